@@ -1,0 +1,269 @@
+/*
+ * curve.c - kerf_curve, the owning chain of rational Bézier segments, and its
+ * conversions from and to B-spline / NURBS form.
+ *
+ * From a B-spline: each non-empty knot span's Bézier form by blossoming
+ * (kerf__bspline_span_bezier), which equals raising every knot to
+ * multiplicity p by insertion.  To a B-spline: segments are elevated to the
+ * common degree, weights of each rational segment are rescaled (a rational
+ * segment is unchanged by scaling all its weights) so that joint weights
+ * agree, and the knot vector is the segments' parameter breaks with interior
+ * multiplicity p and end multiplicity p + 1.  Reference: Piegl & Tiller, The
+ * NURBS Book, 5.6 and 5.5 (degree elevation); Farin, CAGD, 7.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "internal.h"
+
+struct kerf_curve {
+    kerf_allocator alloc;
+    int has_alloc;
+    size_t count, dim;
+    int closed;
+    size_t *degree;          /* per segment */
+    size_t *offset;          /* first control point of each segment in points/weights */
+    unsigned char *rational; /* per segment */
+    double *points;          /* all segments' points, row-major */
+    double *weights;         /* one weight per control point (1 for integral segments) */
+    double *params;          /* count + 1 parameter breaks */
+};
+
+void kerf_curve_free(kerf_curve *curve)
+{
+    const kerf_allocator *a;
+    kerf_allocator copy;
+    if (!curve) return;
+    copy = curve->alloc;
+    a = curve->has_alloc ? &copy : NULL;
+    kerf__free(a, curve->degree);
+    kerf__free(a, curve->offset);
+    kerf__free(a, curve->rational);
+    kerf__free(a, curve->points);
+    kerf__free(a, curve->weights);
+    kerf__free(a, curve->params);
+    kerf__free(a, curve);
+}
+
+/* Allocate an empty curve for `count` segments and `npts` control points. */
+static kerf_curve *curve_new(const kerf_allocator *alloc, size_t count, size_t dim, size_t npts)
+{
+    kerf_curve *c = (kerf_curve *)kerf__alloc(alloc, sizeof *c);
+    if (!c) return NULL;
+    memset(c, 0, sizeof *c);
+    if (alloc) {
+        c->alloc = *alloc;
+        c->has_alloc = 1;
+    }
+    c->count = count;
+    c->dim = dim;
+    c->degree = (size_t *)kerf__alloc(alloc, count * sizeof(size_t));
+    c->offset = (size_t *)kerf__alloc(alloc, count * sizeof(size_t));
+    c->rational = (unsigned char *)kerf__alloc(alloc, count);
+    c->points = (double *)kerf__alloc(alloc, npts * dim * sizeof(double));
+    c->weights = (double *)kerf__alloc(alloc, npts * sizeof(double));
+    c->params = (double *)kerf__alloc(alloc, (count + 1) * sizeof(double));
+    if (!c->degree || !c->offset || !c->rational || !c->points || !c->weights || !c->params) {
+        kerf_curve_free(c);
+        return NULL;
+    }
+    return c;
+}
+
+kerf_status kerf_curve_from_beziers(size_t count, const kerf_bezier *segments, int closed,
+                                    const kerf_allocator *alloc, kerf_curve **out,
+                                    kerf_report *report)
+{
+    size_t i, j, npts = 0, off = 0, dim;
+    kerf_curve *c;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(out, 5, "out", report));
+    *out = NULL;
+    if (count == 0) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "a curve needs a segment");
+    KERF_TRY(kerf__check_ptr(segments, 2, "segments", report));
+    dim = segments[0].dim;
+    for (i = 0; i < count; ++i) {
+        kerf_status st = kerf__check_bezier(&segments[i], 2, report);
+        if (st < 0) {
+            if (report) {
+                char msg[sizeof report->message];
+                memcpy(msg, report->message, sizeof msg);
+                snprintf(report->message, sizeof report->message, "segment %zu: %.200s", i, msg);
+                report->index = (int64_t)i;
+            }
+            return st;
+        }
+        if (segments[i].dim != dim)
+            return kerf__fail(report, KERF_ERR_INVALID, 2, (long long)i,
+                              "segment %zu has dim %zu, segment 0 has %zu", i, segments[i].dim, dim);
+        npts += segments[i].degree + 1;
+    }
+    c = curve_new(alloc, count, dim, npts);
+    if (!c) return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "curve allocation failed");
+    c->closed = closed != 0;
+    for (i = 0; i < count; ++i) {
+        const kerf_bezier *s = &segments[i];
+        c->degree[i] = s->degree;
+        c->offset[i] = off;
+        c->rational[i] = s->weights != NULL;
+        memcpy(c->points + off * dim, s->points, (s->degree + 1) * dim * sizeof(double));
+        for (j = 0; j <= s->degree; ++j) c->weights[off + j] = s->weights ? s->weights[j] : 1.0;
+        c->params[i] = (double)i;
+        off += s->degree + 1;
+    }
+    c->params[count] = (double)count;
+    *out = c;
+    return kerf__done(report, KERF_OK);
+}
+
+kerf_status kerf_curve_from_bspline(const kerf_bspline *spline, const kerf_allocator *alloc,
+                                    kerf_curve **out, kerf_report *report)
+{
+    size_t p, k, count = 0, first, seg, dim, j, q;
+    double h[KERF_SEG_DOUBLES];
+    kerf_curve *c;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(out, 3, "out", report));
+    *out = NULL;
+    KERF_TRY(kerf__check_bspline(spline, 1, report));
+    p = spline->degree;
+    dim = spline->dim;
+    first = spline->periodic ? 0 : p;
+    for (k = first; k < spline->count; ++k) count += spline->knots[k + 1] > spline->knots[k];
+    c = curve_new(alloc, count, dim, count * (p + 1));
+    if (!c) return kerf__fail(report, KERF_ERR_NOMEM, 2, -1, "curve allocation failed");
+    c->closed = spline->periodic != 0;
+    seg = 0;
+    for (k = first; k < spline->count; ++k) {
+        double a, b;
+        size_t stride, off = seg * (p + 1);
+        if (!(spline->knots[k + 1] > spline->knots[k])) continue;
+        stride = kerf__bspline_span_bezier(spline, spline->knots[k], h, &a, &b);
+        c->degree[seg] = p;
+        c->offset[seg] = off;
+        c->rational[seg] = spline->weights != NULL;
+        for (j = 0; j <= p; ++j) {
+            double w = spline->weights ? h[j * stride + dim] : 1.0;
+            for (q = 0; q < dim; ++q) c->points[(off + j) * dim + q] = h[j * stride + q] / w;
+            c->weights[off + j] = w;
+        }
+        c->params[seg] = a;
+        c->params[seg + 1] = b;
+        ++seg;
+    }
+    *out = c;
+    return kerf__done(report, KERF_OK);
+}
+
+size_t kerf_curve_segment_count(const kerf_curve *curve) { return curve ? curve->count : 0; }
+size_t kerf_curve_dim(const kerf_curve *curve) { return curve ? curve->dim : 0; }
+int kerf_curve_is_closed(const kerf_curve *curve) { return curve ? curve->closed : 0; }
+
+int kerf_curve_is_rational(const kerf_curve *curve)
+{
+    size_t i;
+    if (!curve) return 0;
+    for (i = 0; i < curve->count; ++i)
+        if (curve->rational[i]) return 1;
+    return 0;
+}
+
+kerf_status kerf_curve_segment(const kerf_curve *curve, size_t i, kerf_bezier *out, double *a,
+                               double *b, kerf_report *report)
+{
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(curve, 1, "curve", report));
+    if (i >= curve->count)
+        return kerf__fail(report, KERF_ERR_DOMAIN, 2, (long long)i,
+                          "segment %zu does not exist (the curve has %zu)", i, curve->count);
+    KERF_TRY(kerf__check_ptr(out, 3, "out", report));
+    out->degree = curve->degree[i];
+    out->dim = curve->dim;
+    out->points = curve->points + curve->offset[i] * curve->dim;
+    out->weights = curve->rational[i] ? curve->weights + curve->offset[i] : NULL;
+    if (a) *a = curve->params[i];
+    if (b) *b = curve->params[i + 1];
+    return kerf__done(report, KERF_OK);
+}
+
+static size_t max_degree(const kerf_curve *c)
+{
+    size_t i, p = 1;
+    for (i = 0; i < c->count; ++i)
+        if (c->degree[i] > p) p = c->degree[i];
+    return p;
+}
+
+kerf_status kerf_curve_bspline_size(const kerf_curve *curve, size_t *degree, size_t *count,
+                                    size_t *knot_count, kerf_report *report)
+{
+    size_t p;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(curve, 1, "curve", report));
+    p = max_degree(curve);
+    if (degree) *degree = p;
+    if (count) *count = curve->count * p + 1;
+    if (knot_count) *knot_count = curve->count * p + p + 2;
+    return kerf__done(report, KERF_OK);
+}
+
+kerf_status kerf_curve_to_bspline(const kerf_curve *curve, double tol, double *out_points,
+                                  double *out_weights, double *out_knots, kerf_report *report)
+{
+    size_t p, i, j, q, dim, rational, stride;
+    double h[KERF_SEG_DOUBLES], e[KERF_SEG_DOUBLES], prev_end[KERF_HDIM];
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(curve, 1, "curve", report));
+    if (!(tol >= 0.0) || !kerf__finite(tol))
+        return kerf__fail(report, KERF_ERR_INVALID, 2, -1, "tol must be finite and >= 0");
+    KERF_TRY(kerf__check_ptr(out_points, 3, "out_points", report));
+    rational = (size_t)kerf_curve_is_rational(curve);
+    if (rational) KERF_TRY(kerf__check_ptr(out_weights, 4, "out_weights", report));
+    KERF_TRY(kerf__check_ptr(out_knots, 5, "out_knots", report));
+    p = max_degree(curve);
+    dim = curve->dim;
+    stride = dim + rational;
+    /* Check the joints first so nothing is written on error. */
+    for (i = 0; i + 1 < curve->count; ++i) {
+        const double *a = curve->points + (curve->offset[i] + curve->degree[i]) * dim;
+        const double *b = curve->points + curve->offset[i + 1] * dim;
+        double g = 0.0;
+        for (q = 0; q < dim; ++q) g += (a[q] - b[q]) * (a[q] - b[q]);
+        g = sqrt(g);
+        if (g > tol) {
+            if (report) report->residual = g;
+            return kerf__fail(report, KERF_ERR_DEGENERATE, 1, (long long)i,
+                              "segments %zu and %zu do not meet (gap %g > tol %g)", i, i + 1, g, tol);
+        }
+    }
+    for (i = 0; i < curve->count; ++i) {
+        kerf_bezier seg;
+        size_t n = curve->degree[i];
+        seg.degree = n;
+        seg.dim = dim;
+        seg.points = curve->points + curve->offset[i] * dim;
+        seg.weights = rational ? curve->weights + curve->offset[i] : NULL;
+        kerf__pack(&seg, h);
+        kerf__elevate_rows(n, stride, h, p - n, e);
+        if (rational && i > 0) {
+            double scale = prev_end[dim] / e[dim];
+            for (j = 0; j < (p + 1) * stride; ++j) e[j] *= scale;
+        }
+        for (j = 0; j <= p; ++j) {
+            size_t row = i * p + j;
+            double w = rational ? e[j * stride + dim] : 1.0;
+            for (q = 0; q < dim; ++q) {
+                double v = e[j * stride + q] / w;
+                /* the joint point: average of both segments' end points */
+                out_points[row * dim + q] = (j == 0 && i > 0) ? 0.5 * (out_points[row * dim + q] + v) : v;
+            }
+            if (rational) out_weights[row] = w;
+        }
+        memcpy(prev_end, e + p * stride, stride * sizeof(double));
+    }
+    for (j = 0; j <= p; ++j) out_knots[j] = curve->params[0];
+    for (i = 1; i < curve->count; ++i)
+        for (j = 0; j < p; ++j) out_knots[p + 1 + (i - 1) * p + j] = curve->params[i];
+    for (j = 0; j <= p; ++j) out_knots[p + 1 + (curve->count - 1) * p + j] = curve->params[curve->count];
+    return kerf__done(report, KERF_OK);
+}

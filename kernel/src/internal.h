@@ -1,0 +1,93 @@
+/*
+ * internal.h - private helpers shared by the kernel's modules: report
+ * handling, input validation, homogeneous-coordinate packing, small dense
+ * kernels.  Never installed; nothing here is part of the ABI.
+ */
+#ifndef KERF_INTERNAL_H
+#define KERF_INTERNAL_H
+
+#include <math.h>
+#include <stddef.h>
+
+#include "kerf/kerf.h"
+
+/* Homogeneous stride: dim coordinates plus a weight. */
+#define KERF_HDIM (KERF_MAX_DIM + 1)
+/* Room for one segment's control points in homogeneous form. */
+#define KERF_SEG_DOUBLES ((KERF_MAX_DEGREE + 1) * KERF_HDIM)
+
+#if defined(__GNUC__)
+#  define KERF_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#  define KERF_PRINTF(a, b)
+#endif
+
+/* Start a call: reset the report (if any).  Returns KERF_ERR_VERSION for an
+ * uninitialised report, else KERF_OK. */
+kerf_status kerf__begin(kerf_report *r);
+/* Record an error or warning with its argument position, index and message. */
+kerf_status kerf__fail(kerf_report *r, kerf_status s, int argument, long long index,
+                       const char *fmt, ...) KERF_PRINTF(5, 6);
+/* Record success (status may be a warning already described, or KERF_OK). */
+kerf_status kerf__done(kerf_report *r, kerf_status s);
+
+#define KERF_BEGIN(r)                                  \
+    do {                                               \
+        kerf_status kerf__s0 = kerf__begin(r);         \
+        if (kerf__s0 != KERF_OK) return kerf__s0;      \
+    } while (0)
+
+#define KERF_TRY(expr)                                 \
+    do {                                               \
+        kerf_status kerf__s1 = (expr);                 \
+        if (kerf__s1 < 0) return kerf__s1;             \
+    } while (0)
+
+/* Validation.  `arg` is the 1-based argument position used in the report. */
+kerf_status kerf__check_bezier(const kerf_bezier *c, int arg, kerf_report *r);
+kerf_status kerf__check_bspline(const kerf_bspline *s, int arg, kerf_report *r);
+kerf_status kerf__check_param(double t, double lo, double hi, int arg, long long index,
+                              kerf_report *r);
+kerf_status kerf__check_ptr(const void *p, int arg, const char *name, kerf_report *r);
+
+/* Pack a segment into homogeneous rows (w*P, w) of stride dim+1, or plain
+ * rows of stride dim when integral.  Returns the stride. */
+size_t kerf__pack(const kerf_bezier *c, double *h);
+/* Unpack homogeneous rows back into points (and weights when rational). */
+void kerf__unpack(size_t count, size_t dim, int rational, const double *h, double *points,
+                  double *weights);
+
+/* de Casteljau on stride-`stride` rows in place-free form: value at t. */
+void kerf__decasteljau(size_t degree, size_t stride, const double *h, double t, double *out);
+/* Split rows h at t into left and right (each (degree+1)*stride). */
+void kerf__split_rows(size_t degree, size_t stride, const double *h, double t, double *left,
+                      double *right);
+/* Derivatives 0..order at t of packed rows (see kerf__pack) into out
+ * ((order+1)*dim doubles, Cartesian). */
+void kerf__deriv_rows(size_t n, size_t dim, int rational, const double *h, size_t order,
+                      double t, double *out);
+/* Elevate packed rows of degree n by r into out (degree n + r). */
+void kerf__elevate_rows(size_t n, size_t stride, const double *h, size_t r, double *out);
+/* Binomial coefficient as a double (exact for n <= 60). */
+double kerf__binom(size_t n, size_t k);
+/* Bernstein product: f (degree a) times g (degree b) -> out (degree a+b). */
+void kerf__bern_mul(size_t a, const double *f, size_t b, const double *g, double *out);
+
+/* Allocation through the optional allocator. */
+void *kerf__alloc(const kerf_allocator *a, size_t size);
+void kerf__free(const kerf_allocator *a, void *p);
+
+/* Least squares core with caller-provided workspace (see lsq.c). */
+size_t kerf__lsq_work_size(size_t rows, size_t cols, size_t rhs, size_t constraints);
+kerf_status kerf__lsq_core(size_t rows, size_t cols, const double *a, size_t rhs,
+                           const double *b, size_t constraints, const double *c,
+                           const double *d, double *work, double *x, kerf_report *r);
+
+/* Local Bézier segment of a valid spline on the span containing t.  Writes
+ * homogeneous (or plain) rows into h, the span [*a, *b], returns the stride. */
+size_t kerf__bspline_span_bezier(const kerf_bspline *s, double t, double *h, double *a,
+                                 double *b);
+
+static inline int kerf__finite(double x) { return isfinite(x) != 0; }
+
+#endif /* KERF_INTERNAL_H */
