@@ -1,1 +1,53 @@
+# kerf tests: Catch2 (v2, Debian's catch2) per kernel module, a pure-C99 ABI
+# test, and a header test compiling every public header as C99 -pedantic and
+# as C++17 on its own.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
 
+add_executable(kerf_kernel_tests
+  kernel/main.cpp
+  kernel/test_bezier.cpp
+  kernel/test_bspline.cpp
+  kernel/test_curve.cpp
+  kernel/test_frame.cpp
+  kernel/test_solve.cpp
+  kernel/test_badinput.cpp)
+kerf_target_defaults(kerf_kernel_tests)
+set_target_properties(kerf_kernel_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_link_libraries(kerf_kernel_tests PRIVATE kerf::kerf Catch2::Catch2)
+catch_discover_tests(kerf_kernel_tests TEST_PREFIX "kernel: ")
+
+# Pure C99 program over the shared library: the ABI as a C user sees it.
+add_executable(kerf_abi_test abi/abi_test.c)
+kerf_target_defaults(kerf_abi_test)
+set_target_properties(kerf_abi_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(kerf_abi_test PRIVATE kerf::kerf)
+add_test(NAME "abi: pure C99 program" COMMAND kerf_abi_test)
+
+# Header test: each public header alone, as strict C99 and as C++17.
+set(KERF_HEADERS kerf common bezier bspline curve frame solve version)
+set(KERF_HEADERTEST_SOURCES)
+foreach(h ${KERF_HEADERS})
+  set(src_c ${CMAKE_CURRENT_BINARY_DIR}/headertest/${h}_c.c)
+  set(src_cxx ${CMAKE_CURRENT_BINARY_DIR}/headertest/${h}_cxx.cpp)
+  file(WRITE ${src_c} "#include <kerf/${h}.h>\n#include <kerf/${h}.h>\nint kerf_headertest_${h}_c(void);\nint kerf_headertest_${h}_c(void) { return 0; }\n")
+  file(WRITE ${src_cxx} "#include <kerf/${h}.h>\nint kerf_headertest_${h}_cxx();\nint kerf_headertest_${h}_cxx() { return 0; }\n")
+  list(APPEND KERF_HEADERTEST_SOURCES ${src_c} ${src_cxx})
+endforeach()
+add_library(kerf_headertest OBJECT ${KERF_HEADERTEST_SOURCES})
+target_include_directories(kerf_headertest PRIVATE ${PROJECT_SOURCE_DIR}/kernel/include
+                           ${PROJECT_BINARY_DIR}/kernel/include)
+set_target_properties(kerf_headertest PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                      CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(kerf_headertest PRIVATE -Wall -Wextra -pedantic -Werror
+                       $<$<COMPILE_LANGUAGE:C>:-pedantic-errors -Wstrict-prototypes>)
+# Built as part of the test stage: a header that does not compile fails the test.
+add_test(NAME "headers: C99 -pedantic and C++17"
+         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target kerf_headertest)
+
+# Exported symbols: only kerf_ names in the shared library.
+if(TARGET kerf_shared)
+  add_test(NAME "abi: only kerf_ symbols exported"
+           COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:kerf_shared>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/abi/check_exports.cmake)
+endif()

@@ -23,7 +23,7 @@
 /* Extended knot u_i for any integer i (periodic extension by the period). */
 static double knot_at(const kerf_bspline *s, long i)
 {
-    if (!s->periodic) return s->knots[i];
+    if (!s->periodic || (i >= 0 && i <= (long)s->count)) return s->knots[i];
     {
         long n = (long)s->count;
         long q = i >= 0 ? i / n : -((-i + n - 1) / n);
@@ -33,13 +33,40 @@ static double knot_at(const kerf_bspline *s, long i)
     }
 }
 
-static size_t point_index(const kerf_bspline *s, long i)
+static size_t cyc(long i, long n)
 {
-    long n = (long)s->count;
-    if (!s->periodic) return (size_t)i;
     i %= n;
     if (i < 0) i += n;
     return (size_t)i;
+}
+
+/* Control point of basis function i (the one supported from u_i).  For a
+ * periodic spline the basis starting at u_i belongs to P[(i + p) mod n]: the
+ * layout of the wrapped open form (P_0..P_n-1, P_0..P_p-1 on u_-p..u_n+p). */
+static size_t point_index(const kerf_bspline *s, long i)
+{
+    if (!s->periodic) return (size_t)i;
+    return cyc(i + (long)s->degree, (long)s->count);
+}
+
+/* Rotate n rows of `stride` doubles left by r (row r becomes row 0). */
+static void rotate_rows(double *rows, size_t n, size_t stride, size_t r)
+{
+    size_t i, j, k;
+    r %= n;
+    if (r == 0) return;
+    /* three reversals: reverse [0, r), [r, n), then all */
+    for (k = 0; k < 3; ++k) {
+        size_t a = k == 1 ? r : 0, b = k == 0 ? r : n;
+        for (i = a, j = b - 1; i < j; ++i, --j) {
+            size_t q;
+            for (q = 0; q < stride; ++q) {
+                double t = rows[i * stride + q];
+                rows[i * stride + q] = rows[j * stride + q];
+                rows[j * stride + q] = t;
+            }
+        }
+    }
 }
 
 /* Homogeneous (or plain) row of control point i into h. */
@@ -272,7 +299,8 @@ kerf_status kerf_bspline_deriv(const kerf_bspline *spline, size_t order, double 
 /* One Boehm insertion of u (span k of `view`) into rows in place: rows hold
  * view->count rows of `stride` doubles with room for one more.  The knots and
  * count of `view` describe the state before the insertion and are not
- * changed here (see add_knot). */
+ * changed here (see add_knot).  Periodic rows are in internal order here
+ * (row i belongs to the basis starting at u_i; see kerf_bspline_insert_knot). */
 static void insert_rows(const kerf_bspline *view, long k, double *rows, size_t stride, double u)
 {
     long p = (long)view->degree, n = (long)view->count, i, m, last_shift;
@@ -282,8 +310,8 @@ static void insert_rows(const kerf_bspline *view, long k, double *rows, size_t s
     for (i = k - p + 1; i <= k; ++i) {
         double a = knot_at(view, i), b = knot_at(view, i + p);
         double al = (u - a) / (b - a);
-        const double *P0 = rows + point_index(view, i - 1) * stride;
-        const double *P1 = rows + point_index(view, i) * stride;
+        const double *P0 = rows + (view->periodic ? cyc(i - 1, n) : (size_t)(i - 1)) * stride;
+        const double *P1 = rows + (view->periodic ? cyc(i, n) : (size_t)i) * stride;
         for (q = 0; q < stride; ++q)
             blend[(size_t)(i - (k - p + 1)) * stride + q] = (1.0 - al) * P0[q] + al * P1[q];
     }
@@ -354,8 +382,19 @@ kerf_status kerf_bspline_insert_knot(const kerf_bspline *spline, double u, size_
     }
     for (i = 0; i < times; ++i) {
         long span = find_span(&view, u);
+        size_t p = spline->degree;
+        if (view.periodic) {
+            /* to internal order: row i for the basis from u_i is user row i + p */
+            rotate_rows(out_points, view.count, d, p);
+            if (spline->weights) rotate_rows(out_weights, view.count, 1, p);
+        }
         insert_rows(&view, span, out_points, d, u);
         if (spline->weights) insert_rows(&view, span, out_weights, 1, u);
+        if (view.periodic) {
+            rotate_rows(out_points, view.count + 1, d, view.count + 1 - p % (view.count + 1));
+            if (spline->weights)
+                rotate_rows(out_weights, view.count + 1, 1, view.count + 1 - p % (view.count + 1));
+        }
         add_knot(&view, out_knots, span, u);
     }
     if (spline->weights)

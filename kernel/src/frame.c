@@ -29,7 +29,7 @@
 
 static const double GL8_X[4] = { 0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
                                  0.9602898564975363 };
-static const double GL8_W[4] = { 0.3626837833783620, 0.3137066238021449, 0.2223810344533745,
+static const double GL8_W[4] = { 0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
                                  0.1012285362903763 };
 
 static kerf_status frame_from_derivs(size_t dim, const double *d, kerf_frame *f, kerf_report *r)

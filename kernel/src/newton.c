@@ -14,7 +14,8 @@
  * direction -J^T F), projected onto the optional box, with Armijo
  * backtracking on ||F||^2 (sufficient-decrease constant KERF_NEWTON_ARMIJO,
  * at most KERF_NEWTON_HALVINGS halvings).  Converged when a full step is
- * accepted and is shorter than xtol, or when max|F| <= ftol.
+ * accepted and is shorter than xtol, when the Newton correction itself is
+ * shorter than xtol, or when max|F| <= ftol.
  *
  * The solvers know nothing about curves; callers supply f and its derivative.
  */
@@ -130,6 +131,7 @@ kerf_status kerf_newton_solve1(kerf_fn1 fn, void *ctx, double lo, double hi, dou
             return kerf__fail(report, KERF_ERR_NO_CONVERGENCE, 1, -1,
                               "zero derivative at x = %.17g without a bracket", xc);
         step = -fc / dc;
+        if (fabs(step) <= o.xtol) break; /* the correction itself is below xtol */
         for (h = 0; h < KERF_NEWTON_HALVINGS; ++h) {
             xn = fmin(hi, fmax(lo, xc + step));
             KERF_TRY(call1(fn, ctx, xn, &fn_, &dn, report));
@@ -246,6 +248,13 @@ kerf_status kerf_newton_solve(size_t n, kerf_fnn fn, void *ctx, const double *lo
         }
         for (i = 0; i < n; ++i) negf[i] = -f[i];
         st = kerf__lsq_core(n, n, J, 1, negf, 0, NULL, NULL, work, dx, NULL);
+        if (st >= 0 && maxabs(n, dx) <= o.xtol) {
+            /* The Newton correction is below xtol: x is the root to within xtol
+             * (checked before the line search, which cannot decrease ||F||
+             * once it is at rounding level). */
+            converged = 1;
+            break;
+        }
         if (st < 0) {
             /* Singular Jacobian: steepest descent on ||F||^2 / 2, dx = -J^T F. */
             for (j = 0; j < n; ++j) {

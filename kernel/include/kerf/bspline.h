@@ -11,8 +11,11 @@
  *    the first), count + 1 non-decreasing knots u[0..count] with u[count] >
  *    u[0]: one period T = u[count] - u[0] of the flat knot sequence.  The knot
  *    sequence is extended by u[i + count] = u[i] + T and the points by
- *    P[i + count] = P[i]; the domain is [u[0], u[count]], and parameters
- *    outside it are reduced modulo T.
+ *    P[i + count] = P[i]; the curve is the open spline with the count + p
+ *    points P[0..count-1], P[0..p-1] on the knots u[-p..count+p] (the
+ *    "wrapped" form other tools write): the span [u[k], u[k+1]] is governed
+ *    by P[k..k+p].  The domain is [u[0], u[count]], and parameters outside it
+ *    are reduced modulo T.
  *
  * In both layouts count >= degree + 1, degree in 1..KERF_MAX_DEGREE.
  * Functions validate as kerf_bezier's do, plus:

@@ -55,7 +55,8 @@ KERF_API kerf_status kerf_bspline_length(const kerf_bspline *spline, double a, d
  * |r(t) - q| over the whole domain, from all real roots of the polynomial
  * numerator of (r(t) - q) . r'(t) (kerf_bernstein_roots) and the end points.
  * Outputs (each may be NULL): *t, point (dim doubles), *distance.
- * Ties go to the smallest parameter.
+ * Where several points are nearest within rounding (a circle seen from its
+ * centre), any one of them is returned.
  */
 KERF_API kerf_status kerf_bezier_nearest(const kerf_bezier *curve, const double *query,
                                          double *t, double *point, double *distance,

@@ -1,0 +1,140 @@
+// support.hpp - shared helpers for the kernel tests: a seeded generator whose
+// seed is printed (and can be set with KERF_TEST_SEED), random curves, and
+// small geometric utilities.  Oracles live in the tests, not here.
+#pragma once
+
+#include <kerf/kerf.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+namespace kt {
+
+// The property-test seed: KERF_TEST_SEED if set, else a fixed default.
+// Printed once so any failure can be replayed.
+inline uint64_t seed()
+{
+    static uint64_t s = [] {
+        const char *e = std::getenv("KERF_TEST_SEED");
+        uint64_t v = e ? std::strtoull(e, nullptr, 10) : 20261214ULL;
+        std::printf("kerf property tests: seed %llu (set KERF_TEST_SEED to replay)\n",
+                    (unsigned long long)v);
+        return v;
+    }();
+    return s;
+}
+
+struct Rng {
+    uint64_t state;
+    explicit Rng(uint64_t salt) : state(seed() ^ (salt * 0x9E3779B97F4A7C15ULL)) {}
+    uint64_t next()
+    {
+        uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+        return z ^ (z >> 31);
+    }
+    double uniform(double a = 0.0, double b = 1.0)
+    {
+        return a + (b - a) * (double)(next() >> 11) * (1.0 / 9007199254740992.0);
+    }
+    size_t below(size_t n) { return (size_t)(next() % n); }
+};
+
+struct Seg {
+    size_t degree = 0, dim = 2;
+    std::vector<double> pts, w;
+    kerf_bezier view() const
+    {
+        kerf_bezier b;
+        b.degree = degree;
+        b.dim = dim;
+        b.points = pts.data();
+        b.weights = w.empty() ? nullptr : w.data();
+        return b;
+    }
+};
+
+inline Seg random_seg(Rng &r, size_t degree, size_t dim, bool rational)
+{
+    Seg s;
+    s.degree = degree;
+    s.dim = dim;
+    for (size_t i = 0; i < (degree + 1) * dim; ++i) s.pts.push_back(r.uniform(-1.0, 1.0));
+    if (rational)
+        for (size_t i = 0; i <= degree; ++i) s.w.push_back(r.uniform(0.3, 3.0));
+    return s;
+}
+
+struct Spline {
+    size_t degree = 3, dim = 2;
+    bool periodic = false;
+    std::vector<double> pts, w, knots;
+    kerf_bspline view() const
+    {
+        kerf_bspline s;
+        s.degree = degree;
+        s.dim = dim;
+        s.count = pts.size() / dim;
+        s.points = pts.data();
+        s.weights = w.empty() ? nullptr : w.data();
+        s.knot_count = knots.size();
+        s.knots = knots.data();
+        s.periodic = periodic ? 1 : 0;
+        return s;
+    }
+};
+
+// Random spline: clamped, unclamped or periodic, with some repeated knots.
+inline Spline random_spline(Rng &r, size_t degree, size_t count, size_t dim, bool rational,
+                            int kind /* 0 clamped, 1 unclamped, 2 periodic */)
+{
+    Spline s;
+    s.degree = degree;
+    s.dim = dim;
+    s.periodic = kind == 2;
+    for (size_t i = 0; i < count * dim; ++i) s.pts.push_back(r.uniform(-1.0, 1.0));
+    if (rational)
+        for (size_t i = 0; i < count; ++i) s.w.push_back(r.uniform(0.3, 3.0));
+    size_t nk = s.periodic ? count + 1 : count + degree + 1;
+    // Interior knots (strictly inside the domain) may be doubled when p >= 2.
+    size_t lo = s.periodic ? 2 : degree + 2, hi = count - 1;
+    double u = r.uniform(-1.0, 1.0);
+    for (size_t i = 0; i < nk; ++i) {
+        bool clamped_end = kind == 0 && (i <= degree || i > count);
+        bool repeat = degree >= 2 && i >= lo && i <= hi && s.knots[i - 1] != s.knots[i - 2] &&
+                      r.uniform() < 0.2;
+        if (i > 0 && !clamped_end && !repeat) u += r.uniform(0.2, 1.0);
+        s.knots.push_back(u);
+    }
+    return s;
+}
+
+inline double dist(const double *a, const double *b, size_t dim)
+{
+    double s = 0.0;
+    for (size_t k = 0; k < dim; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
+    return std::sqrt(s);
+}
+
+// Point at t; NaN coordinates if the call fails, so no comparison passes.
+inline std::vector<double> eval(const kerf_bezier &b, double t)
+{
+    std::vector<double> p(b.dim);
+    if (kerf_bezier_eval(&b, t, p.data(), nullptr) != KERF_OK)
+        for (double &x : p) x = std::nan("");
+    return p;
+}
+
+inline std::vector<double> eval(const kerf_bspline &s, double t)
+{
+    std::vector<double> p(s.dim);
+    if (kerf_bspline_eval(&s, t, p.data(), nullptr) != KERF_OK)
+        for (double &x : p) x = std::nan("");
+    return p;
+}
+
+} // namespace kt

@@ -1,0 +1,97 @@
+// kerf_curve: ownership, the optional allocator, segment views, gaps.
+#include <catch2/catch.hpp>
+
+#include "support.hpp"
+
+#include <cstdlib>
+
+namespace {
+struct Counting {
+    int allocs = 0, frees = 0, fail_after = -1;
+};
+void *c_alloc(void *ctx, size_t n)
+{
+    Counting *c = static_cast<Counting *>(ctx);
+    if (c->fail_after >= 0 && c->allocs >= c->fail_after) return nullptr;
+    ++c->allocs;
+    return std::malloc(n);
+}
+void c_free(void *ctx, void *p)
+{
+    Counting *c = static_cast<Counting *>(ctx);
+    if (p) ++c->frees;
+    std::free(p);
+}
+} // namespace
+
+TEST_CASE("curve handles use the caller's allocator and free everything", "[curve]")
+{
+    Counting cnt;
+    kerf_allocator a{ c_alloc, c_free, &cnt };
+    const double p0[] = { 0, 0, 1, 1, 2, 0 }, p1[] = { 2, 0, 3, -1, 4, 0, 5, 2 };
+    const double w1[] = { 1, 2, 1, 1 };
+    kerf_bezier segs[2] = { { 2, 2, p0, nullptr }, { 3, 2, p1, w1 } };
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(2, segs, 0, &a, &c, nullptr) == KERF_OK);
+    CHECK(cnt.allocs > 0);
+    CHECK(kerf_curve_segment_count(c) == 2);
+    CHECK(kerf_curve_is_rational(c) == 1);
+    kerf_bezier v;
+    double lo, hi;
+    REQUIRE(kerf_curve_segment(c, 1, &v, &lo, &hi, nullptr) == KERF_OK);
+    CHECK(v.degree == 3);
+    CHECK(v.weights != nullptr);
+    CHECK(v.weights[1] == 2);
+    CHECK(lo == 1.0);
+    CHECK(hi == 2.0);
+    REQUIRE(kerf_curve_segment(c, 0, &v, nullptr, nullptr, nullptr) == KERF_OK);
+    CHECK(v.weights == nullptr);
+    // to B-spline: degree 3, weights rescaled to agree at the joint, same curve
+    size_t p, n, nk;
+    REQUIRE(kerf_curve_bspline_size(c, &p, &n, &nk, nullptr) == KERF_OK);
+    CHECK(p == 3);
+    CHECK(n == 7);
+    CHECK(nk == 11);
+    std::vector<double> P(n * 2), W(n), K(nk);
+    REQUIRE(kerf_curve_to_bspline(c, 1e-12, P.data(), W.data(), K.data(), nullptr) == KERF_OK);
+    kerf_bspline s{ p, 2, n, P.data(), W.data(), nk, K.data(), 0 };
+    for (int j = 0; j <= 20; ++j) {
+        double t = 2.0 * j / 20;
+        kerf_bezier seg = segs[t < 1 ? 0 : 1];
+        double u = t < 1 ? t : t - 1;
+        CHECK(kt::dist(kt::eval(s, t).data(), kt::eval(seg, u).data(), 2) < 1e-13);
+    }
+    kerf_curve_free(c);
+    CHECK(cnt.allocs == cnt.frees);
+    kerf_curve_free(nullptr);
+    // allocation failure at every point: clean status, no leak, NULL handle
+    for (int k = 0; k < 8; ++k) {
+        Counting f;
+        f.fail_after = k;
+        kerf_allocator fa{ c_alloc, c_free, &f };
+        kerf_curve *d = reinterpret_cast<kerf_curve *>(&f);
+        kerf_status st = kerf_curve_from_beziers(2, segs, 0, &fa, &d, nullptr);
+        if (st == KERF_OK) {
+            kerf_curve_free(d);
+        } else {
+            CHECK(st == KERF_ERR_NOMEM);
+            CHECK(d == nullptr);
+        }
+        CHECK(f.allocs == f.frees);
+    }
+}
+
+TEST_CASE("to_bspline refuses a chain with a gap", "[curve][badinput]")
+{
+    const double p0[] = { 0, 0, 1, 1 }, p1[] = { 1.1, 1, 2, 0 };
+    kerf_bezier segs[2] = { { 1, 2, p0, nullptr }, { 1, 2, p1, nullptr } };
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(2, segs, 0, nullptr, &c, nullptr) == KERF_OK);
+    std::vector<double> P(6, 12345.0), K(5, 12345.0);
+    kerf_report rep = KERF_REPORT_INIT;
+    CHECK(kerf_curve_to_bspline(c, 1e-9, P.data(), nullptr, K.data(), &rep) == KERF_ERR_DEGENERATE);
+    CHECK(rep.index == 0);
+    CHECK(rep.residual == Approx(0.1).margin(1e-12));
+    for (double x : P) CHECK(x == 12345.0);
+    kerf_curve_free(c);
+}
