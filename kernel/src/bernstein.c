@@ -145,79 +145,223 @@ kerf_status kerf_bezier_eval(const kerf_bezier *curve, double t, double *out,
     return kerf__done(report, KERF_OK);
 }
 
-/* Scaled Horner kernel: rows fwd (C(n,i) h_i) and rev (C(n,i) h_{n-i}). */
-static void eval_many_rows(size_t n, size_t stride, const double *fwd, const double *rev,
-                           size_t count, const double *ts, size_t dim, int rational, double *out)
+/* Batch evaluation by a piecewise power form.  [0, 1] is cut into
+ * KERF_EVAL_PIECES equal pieces; on piece j the segment is the Bézier
+ * sub-segment Q (by de Casteljau), written in the power basis of the local
+ * variable s = PIECES t - j in [0, 1]: c_k = C(n,k) Delta^k Q_0.  Because the
+ * pieces are short, |Delta^k Q| shrinks like PIECES^-k, so the Horner sum is
+ * dominated by c_0 and its rounding error stays near de Casteljau's, while the
+ * cost per point is one Horner pass plus an index computation (PIECES is a
+ * power of two, so s is computed exactly).  Measured by tools/bench/bench_eval. */
+#define KERF_EVAL_PIECES 8
+
+/* Power coefficients of rows h (degree n, stride) into c. */
+static void power_coeffs(size_t n, size_t stride, const double *h, double *c)
 {
-    size_t j, i, k;
-    for (j = 0; j < count; ++j) {
-        double t = ts[j];
-        int lower = t < 0.5;
-        double a = lower ? 1.0 - t : t;
-        double s = (lower ? t : 1.0 - t) / a;
-        const double *c = lower ? fwd : rev;
-        double acc[KERF_HDIM];
-        double scale = 1.0;
-        for (k = 0; k < stride; ++k) acc[k] = c[n * stride + k];
-        for (i = n; i-- > 0;) {
-            for (k = 0; k < stride; ++k) acc[k] = acc[k] * s + c[i * stride + k];
-            scale *= a;
+    double d[KERF_SEG_DOUBLES];
+    size_t i, k, q;
+    memcpy(d, h, (n + 1) * stride * sizeof(double));
+    for (k = 0; k <= n; ++k) {
+        double b = kerf__binom(n, k);
+        for (q = 0; q < stride; ++q) c[k * stride + q] = b * d[q];
+        for (i = 0; i + k < n; ++i)
+            for (q = 0; q < stride; ++q) d[i * stride + q] = d[(i + 1) * stride + q] - d[i * stride + q];
+    }
+}
+
+/* Table of KERF_EVAL_PIECES power-coefficient blocks of (n+1)*stride, plus
+ * one block for t = 1 exactly: the end point as a constant. */
+static void piece_table(size_t n, size_t stride, const double *h, double *table)
+{
+    double left[KERF_SEG_DOUBLES], right[KERF_SEG_DOUBLES], rest[KERF_SEG_DOUBLES];
+    size_t j;
+    memcpy(rest, h, (n + 1) * stride * sizeof(double));
+    for (j = 0; j < KERF_EVAL_PIECES; ++j) {
+        /* split the remaining [j/P, 1] at the next break: local t = 1/(P - j) */
+        if (j + 1 < KERF_EVAL_PIECES) {
+            kerf__split_rows(n, stride, rest, 1.0 / (double)(KERF_EVAL_PIECES - j), left, right);
+            power_coeffs(n, stride, left, table + j * (n + 1) * stride);
+            memcpy(rest, right, (n + 1) * stride * sizeof(double));
+        } else {
+            power_coeffs(n, stride, rest, table + j * (n + 1) * stride);
         }
+    }
+    {
+        double *end = table + KERF_EVAL_PIECES * (n + 1) * stride;
+        size_t q;
+        for (q = 0; q < (n + 1) * stride; ++q) end[q] = 0.0;
+        memcpy(end, h + n * stride, stride * sizeof(double));
+    }
+}
+
+/* Piece of t and the local variable.  t = 1 lands in the extra block
+ * KERF_EVAL_PIECES, which holds the constant P_n (see piece_table). */
+static size_t piece_of(double t, double *s)
+{
+    double x = t * (double)KERF_EVAL_PIECES;
+    size_t j = (size_t)x;
+    *s = x - (double)j;
+    return j;
+}
+
+/* Output stores.  Batches larger than the caches are memory-bound; there,
+ * streaming (non-temporal) stores of each 16-byte point skip the read for
+ * ownership of the output lines.  Used from KERF_EVAL_STREAM_MIN points on,
+ * on SSE2 targets, when out is 16-byte aligned; plain stores otherwise. */
+#define KERF_EVAL_STREAM_MIN 65536
+#if defined(__SSE2__)
+#  include <emmintrin.h>
+#  define KERF_HAVE_STREAM 1
+#else
+#  define KERF_HAVE_STREAM 0
+#endif
+
+static void store2(double *dst, double x, double y, int stream)
+{
+#if KERF_HAVE_STREAM
+    if (stream) {
+        _mm_stream_pd(dst, _mm_set_pd(y, x));
+        return;
+    }
+#else
+    (void)stream;
+#endif
+    dst[0] = x;
+    dst[1] = y;
+}
+
+static int use_stream(const double *out, size_t count)
+{
+#if KERF_HAVE_STREAM
+    return count >= KERF_EVAL_STREAM_MIN && ((size_t)out & 15u) == 0;
+#else
+    (void)out;
+    (void)count;
+    return 0;
+#endif
+}
+
+static void stream_fence(int stream)
+{
+#if KERF_HAVE_STREAM
+    if (stream) _mm_sfence();
+#else
+    (void)stream;
+#endif
+}
+
+/* Planar integral kernels with the degree fixed at compile time. */
+#define KERF_EVAL2D_KERNEL(N)                                                         \
+    static void eval2d_##N(const double *table, size_t count, const double *ts,       \
+                           double *out)                                               \
+    {                                                                                 \
+        size_t j;                                                                     \
+        int k, stream = use_stream(out, count);                                       \
+        for (j = 0; j + 2 <= count; j += 2) {                                         \
+            double s0, s1;                                                            \
+            const double *c0 = table + piece_of(ts[j], &s0) * 2 * ((N) + 1);          \
+            const double *c1 = table + piece_of(ts[j + 1], &s1) * 2 * ((N) + 1);      \
+            double x0 = c0[2 * (N)], y0 = c0[2 * (N) + 1];                            \
+            double x1 = c1[2 * (N)], y1 = c1[2 * (N) + 1];                            \
+            for (k = (N) - 1; k >= 0; --k) {                                          \
+                x0 = x0 * s0 + c0[2 * k];                                             \
+                y0 = y0 * s0 + c0[2 * k + 1];                                         \
+                x1 = x1 * s1 + c1[2 * k];                                             \
+                y1 = y1 * s1 + c1[2 * k + 1];                                         \
+            }                                                                         \
+            store2(out + 2 * j, x0, y0, stream);                                      \
+            store2(out + 2 * j + 2, x1, y1, stream);                                  \
+        }                                                                             \
+        for (; j < count; ++j) {                                                      \
+            double s;                                                                 \
+            const double *c = table + piece_of(ts[j], &s) * 2 * ((N) + 1);           \
+            double x = c[2 * (N)], y = c[2 * (N) + 1];                                \
+            for (k = (N) - 1; k >= 0; --k) {                                          \
+                x = x * s + c[2 * k];                                                 \
+                y = y * s + c[2 * k + 1];                                             \
+            }                                                                         \
+            store2(out + 2 * j, x, y, stream);                                        \
+        }                                                                             \
+        stream_fence(stream);                                                         \
+    }
+KERF_EVAL2D_KERNEL(1)
+KERF_EVAL2D_KERNEL(2)
+KERF_EVAL2D_KERNEL(3)
+KERF_EVAL2D_KERNEL(4)
+KERF_EVAL2D_KERNEL(5)
+KERF_EVAL2D_KERNEL(6)
+KERF_EVAL2D_KERNEL(7)
+
+/* Any degree, dimension and weights (homogeneous rows of `stride`). */
+static void eval_rows(size_t n, size_t stride, const double *table, size_t count,
+                      const double *ts, size_t dim, int rational, double *out)
+{
+    size_t j, q;
+    for (j = 0; j < count; ++j) {
+        double s, acc[KERF_HDIM];
+        const double *c = table + piece_of(ts[j], &s) * (n + 1) * stride;
+        size_t k;
+        for (q = 0; q < stride; ++q) acc[q] = c[n * stride + q];
+        for (k = n; k-- > 0;)
+            for (q = 0; q < stride; ++q) acc[q] = acc[q] * s + c[k * stride + q];
         if (rational) {
             double inv = 1.0 / acc[dim];
-            for (k = 0; k < dim; ++k) out[j * dim + k] = acc[k] * inv;
+            for (q = 0; q < dim; ++q) out[j * dim + q] = acc[q] * inv;
         } else {
-            for (k = 0; k < dim; ++k) out[j * dim + k] = acc[k] * scale;
+            for (q = 0; q < dim; ++q) out[j * dim + q] = acc[q];
         }
     }
 }
 
-/* The common case, planar integral, written out so the compiler keeps it in registers. */
-static void eval_many_2d(size_t n, const double *fwd, const double *rev, size_t count,
-                         const double *ts, double *out)
+/* Whether every t is in [0, 1] (none NaN), at memory speed.  On the bits u
+ * of t + 0.0 (which turns -0 into +0): t in [0, 1] iff u <= L, L the bits
+ * of 1.0, iff neither u nor L - u (unsigned) has its top bit set.  OR-ing
+ * those over all t is a branch-free integer loop the compiler vectorises;
+ * the caller's slow scan only runs when this fails. */
+static int params_in_unit(const double *ts, size_t count)
 {
-    size_t j, i;
-    for (j = 0; j < count; ++j) {
-        double t = ts[j];
-        int lower = t < 0.5;
-        double a = lower ? 1.0 - t : t;
-        double s = (lower ? t : 1.0 - t) / a;
-        const double *c = lower ? fwd : rev;
-        double x = c[2 * n], y = c[2 * n + 1], scale = 1.0;
-        for (i = n; i-- > 0;) {
-            x = x * s + c[2 * i];
-            y = y * s + c[2 * i + 1];
-            scale *= a;
-        }
-        out[2 * j] = x * scale;
-        out[2 * j + 1] = y * scale;
+    const uint64_t L = 0x3FF0000000000000ULL;
+    uint64_t acc = 0;
+    size_t i;
+    for (i = 0; i < count; ++i) {
+        double t = ts[i] + 0.0;
+        uint64_t u;
+        memcpy(&u, &t, sizeof u);
+        acc |= u | (L - u);
     }
+    return (acc >> 63) == 0;
 }
 
 kerf_status kerf_bezier_eval_many(const kerf_bezier *curve, size_t count, const double *ts,
                                   double *out, kerf_report *report)
 {
-    double h[KERF_SEG_DOUBLES], fwd[KERF_SEG_DOUBLES], rev[KERF_SEG_DOUBLES];
-    size_t stride, n, i, k;
+    double h[KERF_SEG_DOUBLES], table[(KERF_EVAL_PIECES + 1) * KERF_SEG_DOUBLES];
+    size_t stride, n, i;
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_bezier(curve, 1, report));
     if (count == 0) return kerf__done(report, KERF_OK);
     KERF_TRY(kerf__check_ptr(ts, 3, "ts", report));
     KERF_TRY(kerf__check_ptr(out, 4, "out", report));
-    for (i = 0; i < count; ++i) KERF_TRY(kerf__check_param(ts[i], 0.0, 1.0, 3, (long long)i, report));
+    if (!params_in_unit(ts, count))
+        for (i = 0; i < count; ++i)
+            if (!(ts[i] >= 0.0 && ts[i] <= 1.0)) /* false for NaN too */
+                return kerf__check_param(ts[i], 0.0, 1.0, 3, (long long)i, report);
     n = curve->degree;
     stride = kerf__pack(curve, h);
-    for (i = 0; i <= n; ++i) {
-        double b = kerf__binom(n, i);
-        for (k = 0; k < stride; ++k) {
-            fwd[i * stride + k] = b * h[i * stride + k];
-            rev[i * stride + k] = b * h[(n - i) * stride + k];
+    piece_table(n, stride, h, table);
+    if (!curve->weights && curve->dim == 2 && n >= 1 && n <= 7) {
+        switch (n) {
+        case 1: eval2d_1(table, count, ts, out); break;
+        case 2: eval2d_2(table, count, ts, out); break;
+        case 3: eval2d_3(table, count, ts, out); break;
+        case 4: eval2d_4(table, count, ts, out); break;
+        case 5: eval2d_5(table, count, ts, out); break;
+        case 6: eval2d_6(table, count, ts, out); break;
+        default: eval2d_7(table, count, ts, out); break;
         }
+    } else {
+        eval_rows(n, stride, table, count, ts, curve->dim, curve->weights != NULL, out);
     }
-    if (!curve->weights && curve->dim == 2)
-        eval_many_2d(n, fwd, rev, count, ts, out);
-    else
-        eval_many_rows(n, stride, fwd, rev, count, ts, curve->dim, curve->weights != NULL, out);
     return kerf__done(report, KERF_OK);
 }
 

@@ -1,1 +1,5 @@
-
+# Benchmarks: programs that print figures; they are not tests.
+add_executable(kerf_bench_eval bench_eval.c)
+kerf_target_defaults(kerf_bench_eval)
+set_target_properties(kerf_bench_eval PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_link_libraries(kerf_bench_eval PRIVATE kerf::kerf_static)
