@@ -1,0 +1,9 @@
+# The Python extension module _kerf (pybind11), linked statically against
+# libkerf so the wheel carries no shared library of its own.
+find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+find_package(pybind11 CONFIG REQUIRED)
+pybind11_add_module(_kerf src/module.cpp)
+kerf_target_defaults(_kerf)
+set_target_properties(_kerf PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_link_libraries(_kerf PRIVATE kerf::kerf_static)
+install(TARGETS _kerf LIBRARY DESTINATION kerf)

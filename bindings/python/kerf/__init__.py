@@ -1,0 +1,68 @@
+"""kerf: an offset kernel for curves and surfaces (Python package).
+
+The numeric core lives in libkerf (C99) and is reached through its public C
+ABI by the extension module ``kerf._kerf``; this package adds the classes
+Bezier, BSpline and Curve, the JSON curve format (kerf.io), and the ``kerf``
+command-line tool (kerf.cli).  Conventions: docs/conventions.md.
+"""
+
+from . import _errors
+from ._errors import (
+    ConvergenceError,
+    DegenerateError,
+    DomainError,
+    IllConditionedWarning,
+    InvalidArgumentError,
+    KerfError,
+    KerfMemoryError,
+    KerfWarning,
+    KnotError,
+    NonFiniteError,
+    ToleranceWarning,
+    WeightError,
+)
+from . import _kerf
+from ._kerf import (
+    abi_version,
+    bernstein_basis,
+    bernstein_roots,
+    lsq_solve,
+    newton_solve,
+    newton_solve1,
+    status_str,
+)
+from .curves import BSpline, Bezier, Curve
+from . import io
+
+__version__ = _kerf.version()
+MAX_DEGREE = _kerf.MAX_DEGREE
+MAX_DIM = _kerf.MAX_DIM
+
+__all__ = [
+    "Bezier",
+    "BSpline",
+    "Curve",
+    "io",
+    "abi_version",
+    "bernstein_basis",
+    "bernstein_roots",
+    "lsq_solve",
+    "newton_solve",
+    "newton_solve1",
+    "status_str",
+    "KerfError",
+    "InvalidArgumentError",
+    "NonFiniteError",
+    "WeightError",
+    "KnotError",
+    "DomainError",
+    "DegenerateError",
+    "ConvergenceError",
+    "KerfMemoryError",
+    "KerfWarning",
+    "ToleranceWarning",
+    "IllConditionedWarning",
+    "MAX_DEGREE",
+    "MAX_DIM",
+]
+del _errors

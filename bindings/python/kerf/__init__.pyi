@@ -1,0 +1,29 @@
+from ._errors import (
+    ConvergenceError as ConvergenceError,
+    DegenerateError as DegenerateError,
+    DomainError as DomainError,
+    IllConditionedWarning as IllConditionedWarning,
+    InvalidArgumentError as InvalidArgumentError,
+    KerfError as KerfError,
+    KerfMemoryError as KerfMemoryError,
+    KerfWarning as KerfWarning,
+    KnotError as KnotError,
+    NonFiniteError as NonFiniteError,
+    ToleranceWarning as ToleranceWarning,
+    WeightError as WeightError,
+)
+from ._kerf import (
+    abi_version as abi_version,
+    bernstein_basis as bernstein_basis,
+    bernstein_roots as bernstein_roots,
+    lsq_solve as lsq_solve,
+    newton_solve as newton_solve,
+    newton_solve1 as newton_solve1,
+    status_str as status_str,
+)
+from .curves import BSpline as BSpline, Bezier as Bezier, Curve as Curve
+from . import io as io
+
+__version__: str
+MAX_DEGREE: int
+MAX_DIM: int

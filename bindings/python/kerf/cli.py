@@ -1,0 +1,200 @@
+"""The ``kerf`` command-line tool.
+
+    kerf demo [-o kerf-demo.svg]          the built-in example, as a picture
+    kerf info FILE.json                   summarise the geometry
+    kerf eval FILE.json -t T [T ...]      points (and derivatives) at parameters
+    kerf split FILE.json -t T -o OUT.json split a curve at a parameter
+
+Parameters are those of the curve: a B-spline's knot domain, or [0, n] for a
+chain of n segments (segment i on [i, i+1]).  Exit status: 0 success, 1 a
+kernel error, 2 bad usage or a bad file (the message names the file and the
+element).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from . import io as kio
+from ._errors import KerfError
+from .curves import BSpline, Bezier, Curve
+
+
+def _fmt(v):
+    return f"{float(v):.10g}"
+
+
+def _vec(a):
+    return "(" + ", ".join(_fmt(x) for x in a) + ")"
+
+
+def _as_curve(c):
+    return c.to_curve() if isinstance(c, BSpline) else c
+
+
+def _pick(curves, index, path):
+    if not 0 <= index < len(curves):
+        raise kio.FormatError(f"{path}: loop {index} does not exist ({len(curves)} loops)")
+    return curves[index]
+
+
+def cmd_info(args):
+    curves = kio.load(args.file)
+    print(f"{args.file}: {len(curves)} curve{'s' if len(curves) != 1 else ''}")
+    for i, c in enumerate(curves):
+        chain = _as_curve(c)
+        kind = repr(c)
+        degrees = sorted({s.degree for s in chain.segments})
+        lo, hi = chain.bbox()
+        print(f"  [{i}] {kind}")
+        print(f"      segments {len(chain)}, degree {'/'.join(map(str, degrees))}, "
+              f"{'closed' if chain.closed else 'open'}, {'rational' if chain.rational else 'integral'}, "
+              f"dim {chain.dim}")
+        print(f"      domain [{_fmt(chain.domain[0])}, {_fmt(chain.domain[1])}]")
+        print(f"      bbox {_vec(lo)} .. {_vec(hi)}")
+        print(f"      length {_fmt(chain.length())}")
+        if chain.dim in (2, 3):
+            kmin, kmax = chain.curvature_range()
+            print(f"      curvature (sampled, 65 per segment) {_fmt(kmin)} .. {_fmt(kmax)}")
+    return 0
+
+
+def cmd_eval(args):
+    curves = kio.load(args.file)
+    c = _pick(curves, args.loop, args.file)
+    rows = []
+    for t in args.t:
+        if isinstance(c, BSpline):
+            d = c.deriv(t, args.deriv)
+        else:
+            i, u = c.locate(t)
+            d = c.segments[i].deriv(u, args.deriv)
+            a, b = c.params[i], c.params[i + 1]
+            d = d / (b - a) ** np.arange(args.deriv + 1)[:, None]
+        rows.append((t, d))
+    if args.json:
+        print(json.dumps([{"t": t, "derivatives": d.tolist()} for t, d in rows]))
+    else:
+        for t, d in rows:
+            print(f"t = {_fmt(t)}: point {_vec(d[0])}" +
+                  "".join(f", d{k} {_vec(d[k])}" for k in range(1, len(d))))
+    return 0
+
+
+def cmd_split(args):
+    curves = kio.load(args.file)
+    c = _as_curve(_pick(curves, args.loop, args.file))
+    before, after = c.split(args.t)
+    parts = [p for p in (before, after) if p is not None]
+    kio.dump(parts, args.output)
+    print(f"split {args.file} at t = {_fmt(args.t)}: "
+          f"{' + '.join(str(len(p)) for p in parts)} segments -> {args.output}")
+    return 0
+
+
+def demo_geometry():
+    """The built-in example: a closed periodic cubic B-spline (a cam-like
+    profile) and a rational quadratic arc."""
+    ang = np.linspace(0.0, 2.0 * np.pi, 9)[:-1]
+    rad = np.array([40.0, 28.0, 36.0, 18.0, 40.0, 30.0, 34.0, 22.0])
+    pts = np.c_[rad * np.cos(ang), rad * np.sin(ang)]
+    profile = BSpline(3, np.arange(9.0), pts, periodic=True)
+    h = np.pi / 4
+    arc = Bezier([[70.0, 0.0], [70.0, 30.0 * np.tan(h)], [70.0 - 30.0 + 30.0 * np.cos(2 * h),
+                                                          30.0 * np.sin(2 * h)]],
+                 [1.0, np.cos(h), 1.0])
+    return profile, arc
+
+
+def cmd_demo(args):
+    from .svg import Picture
+
+    profile, arc = demo_geometry()
+    chain = profile.to_curve()
+    pic = Picture()
+    pic.polyline(np.vstack([profile.points, profile.points[:1]]), "fill:none;stroke:#999;stroke-width:0.3;stroke-dasharray:1.5,1")
+    colours = ["#1f77b4", "#d62728"]
+    for i, s in enumerate(chain.segments):
+        pic.segment(s, f"fill:none;stroke:{colours[i % 2]};stroke-width:0.8")
+        pic.dot(s.points[0], 0.8, "fill:#333")
+    lo, hi = chain.bbox()
+    pic.rect(lo, hi, "fill:none;stroke:#2ca02c;stroke-width:0.25")
+    # curvature comb: inward normals scaled by curvature
+    comb = []
+    for s in chain.segments:
+        for u in np.linspace(0.0, 1.0, 17):
+            f = s.frame(u)
+            comb.append((f["point"], f["point"] - 200.0 * f["curvature"] * f["normal"]))
+    for p, q in comb:
+        pic.polyline(np.array([p, q]), "fill:none;stroke:#ff7f0e;stroke-width:0.15")
+    pic.polyline(np.array([q for _, q in comb]), "fill:none;stroke:#ff7f0e;stroke-width:0.25")
+    query = np.array([10.0, -5.0])
+    t, near, dist = chain.nearest(query)
+    pic.dot(query, 1.0, "fill:#9467bd")
+    pic.polyline(np.array([query, near]), "fill:none;stroke:#9467bd;stroke-width:0.4")
+    pic.segment(arc, "fill:none;stroke:#8c564b;stroke-width:0.8")
+    alo, ahi = arc.bbox()
+    pic.rect(alo, ahi, "fill:none;stroke:#2ca02c;stroke-width:0.25")
+    pic.text((lo[0], hi[1] + 4), "kerf demo: B-spline as Bezier segments, curvature comb, nearest point", 3)
+    pic.write(args.output, "kerf demo")
+    kmin, kmax = chain.curvature_range()
+    print("kerf demo: a closed periodic cubic B-spline (8 points) and a rational quadratic arc")
+    print(f"  B-spline -> {len(chain)} Bezier segments, length {_fmt(chain.length())} mm")
+    print(f"  tight bbox {_vec(lo)} .. {_vec(hi)}")
+    print(f"  curvature {_fmt(kmin)} .. {_fmt(kmax)} 1/mm (min radius {_fmt(1 / max(abs(kmin), abs(kmax)))} mm)")
+    print(f"  nearest point to {_vec(query)}: {_vec(near)} at t = {_fmt(t)}, distance {_fmt(dist)} mm")
+    print(f"  arc: radius {_fmt(1 / arc.frame(0.5)['curvature'])} mm, length {_fmt(arc.length())} mm "
+          f"(exact: {_fmt(30 * np.pi / 2)})")
+    print(f"  picture: {args.output}")
+    return 0
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="kerf", description="kerf: offsets of curves and surfaces")
+    p.add_argument("--version", action="version", version=f"kerf {__import__('kerf').__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+    d = sub.add_parser("demo", help="run the built-in example and write a picture")
+    d.add_argument("-o", "--output", default="kerf-demo.svg")
+    d.set_defaults(func=cmd_demo)
+    i = sub.add_parser("info", help="summarise the geometry of a JSON file")
+    i.add_argument("file")
+    i.set_defaults(func=cmd_info)
+    e = sub.add_parser("eval", help="evaluate a curve at parameters")
+    e.add_argument("file")
+    e.add_argument("-t", type=float, nargs="+", required=True, help="parameters")
+    e.add_argument("--deriv", type=int, default=0, help="also print derivatives up to this order")
+    e.add_argument("--loop", type=int, default=0, help="which curve of a file with several")
+    e.add_argument("--json", action="store_true", help="print JSON")
+    e.set_defaults(func=cmd_eval)
+    s = sub.add_parser("split", help="split a curve at a parameter")
+    s.add_argument("file")
+    s.add_argument("-t", type=float, required=True)
+    s.add_argument("--loop", type=int, default=0)
+    s.add_argument("-o", "--output", required=True)
+    s.set_defaults(func=cmd_split)
+    return p
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except kio.FormatError as e:
+        print(f"kerf: {e}", file=sys.stderr)
+        return 2
+    except KerfError as e:
+        where = getattr(args, "file", "")
+        print(f"kerf: {where + ': ' if where else ''}{e}", file=sys.stderr)
+        return 1
+    except OSError as e:
+        print(f"kerf: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,354 @@
+"""Curve classes over the C ABI: Bezier, BSpline and Curve (a chain).
+
+All three are plain Python objects holding numpy arrays, so they pickle and
+travel to multiprocessing, Dask or Ray workers without extra code.  Arrays
+are float64, C-contiguous, control points of shape (count, dim) with dim in
+1..4; weights of shape (count,) or None for integral curves.  Conventions
+(normal to the right of travel, signed curvature) are in docs/conventions.md.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _kerf
+
+__all__ = ["Bezier", "BSpline", "Curve"]
+
+
+def _points(points):
+    a = np.ascontiguousarray(points, dtype=np.float64)
+    if a.ndim != 2:
+        from ._errors import InvalidArgumentError
+
+        raise InvalidArgumentError(
+            f"points must have shape (count, dim), got {a.shape}", -2, 1, -1
+        )
+    return a
+
+
+def _weights(weights):
+    if weights is None:
+        return None
+    return np.ascontiguousarray(weights, dtype=np.float64)
+
+
+class Bezier:
+    """One Bézier segment on [0, 1], integral or rational."""
+
+    __slots__ = ("points", "weights")
+
+    def __init__(self, points, weights=None):
+        self.points = _points(points)
+        self.weights = _weights(weights)
+        # validate once, eagerly: a bad segment fails here, not later
+        _kerf.bezier_bbox(self.points, self.weights, False)
+
+    @property
+    def degree(self) -> int:
+        return self.points.shape[0] - 1
+
+    @property
+    def dim(self) -> int:
+        return self.points.shape[1]
+
+    @property
+    def rational(self) -> bool:
+        return self.weights is not None
+
+    def __repr__(self):
+        kind = "rational " if self.rational else ""
+        return f"Bezier({kind}degree {self.degree}, dim {self.dim})"
+
+    def __eq__(self, other):
+        if not isinstance(other, Bezier):
+            return NotImplemented
+        return np.array_equal(self.points, other.points) and (
+            (self.weights is None and other.weights is None)
+            or (
+                self.weights is not None
+                and other.weights is not None
+                and np.array_equal(self.weights, other.weights)
+            )
+        )
+
+    def __getstate__(self):
+        return (self.points, self.weights)
+
+    def __setstate__(self, state):
+        self.points, self.weights = state
+
+    def eval(self, t):
+        """Point at t (shape (dim,)) or points at an array of t (shape (m, dim))."""
+        if np.ndim(t) == 0:
+            return _kerf.bezier_eval(self.points, self.weights, float(t))
+        return _kerf.bezier_eval(self.points, self.weights, np.asarray(t, dtype=np.float64))
+
+    __call__ = eval
+
+    def deriv(self, t, order=1):
+        """Derivatives 0..order at t, shape (order+1, dim)."""
+        return _kerf.bezier_deriv(self.points, self.weights, order, float(t))
+
+    def hodograph(self) -> "Bezier":
+        """The derivative curve of an integral segment."""
+        return Bezier(_kerf.bezier_hodograph(self.points)) if self.degree > 0 else self
+
+    def split(self, t):
+        """(left, right) halves at t."""
+        lp, lw, rp, rw = _kerf.bezier_split(self.points, self.weights, float(t))
+        return Bezier(lp, lw), Bezier(rp, rw)
+
+    def subsegment(self, a, b) -> "Bezier":
+        """The piece over [a, b], reparametrised to [0, 1]."""
+        p, w = _kerf.bezier_subsegment(self.points, self.weights, float(a), float(b))
+        return Bezier(p, w)
+
+    def elevate(self, r=1) -> "Bezier":
+        """The same curve with degree raised by r."""
+        p, w = _kerf.bezier_elevate(self.points, self.weights, int(r))
+        return Bezier(p, w)
+
+    def reduce(self, degree):
+        """(segment of the given lower degree, max control point deviation)."""
+        p, w, err = _kerf.bezier_reduce(self.points, self.weights, int(degree))
+        return Bezier(p, w), err
+
+    def bbox(self, tight=True):
+        """(lo, hi) of the curve (tight) or of its control points."""
+        return _kerf.bezier_bbox(self.points, self.weights, bool(tight))
+
+    def frame(self, t):
+        """dict: point, tangent, normal, speed, curvature, dcurvature (dk/ds)."""
+        return _kerf.bezier_frame(self.points, self.weights, float(t))
+
+    def curvature(self, t) -> float:
+        return self.frame(t)["curvature"]
+
+    def length(self, a=0.0, b=1.0, tol=1e-12) -> float:
+        return _kerf.bezier_length(self.points, self.weights, float(a), float(b), float(tol))
+
+    def nearest(self, query):
+        """(t, point, distance) of the globally nearest point."""
+        return _kerf.bezier_nearest(self.points, self.weights, np.asarray(query, dtype=np.float64))
+
+
+class BSpline:
+    """A B-spline / NURBS curve, open (clamped or not) or periodic.
+
+    Knot layouts are those of kerf/bspline.h: open splines have
+    count + degree + 1 knots; periodic ones count + 1 knots of one period
+    (count distinct points, the span [u_k, u_k+1] governed by P_k..P_k+p).
+    """
+
+    __slots__ = ("degree", "points", "weights", "knots", "periodic")
+
+    def __init__(self, degree, knots, points, weights=None, periodic=False):
+        self.degree = int(degree)
+        self.points = _points(points)
+        self.weights = _weights(weights)
+        self.knots = np.ascontiguousarray(knots, dtype=np.float64)
+        self.periodic = bool(periodic)
+        self.domain  # validates
+
+    def _args(self):
+        return (self.degree, self.points, self.weights, self.knots, self.periodic)
+
+    def __getstate__(self):
+        return self._args()
+
+    def __setstate__(self, state):
+        self.degree, self.points, self.weights, self.knots, self.periodic = state
+
+    def __repr__(self):
+        kind = "periodic " if self.periodic else ""
+        kind += "NURBS" if self.weights is not None else "B-spline"
+        return f"BSpline({kind}, degree {self.degree}, {len(self.points)} points)"
+
+    @property
+    def dim(self) -> int:
+        return self.points.shape[1]
+
+    @property
+    def domain(self):
+        return _kerf.bspline_domain(*self._args())
+
+    def eval(self, t):
+        if np.ndim(t) == 0:
+            return _kerf.bspline_eval(*self._args(), float(t))
+        return _kerf.bspline_eval(*self._args(), np.asarray(t, dtype=np.float64))
+
+    __call__ = eval
+
+    def deriv(self, t, order=1):
+        return _kerf.bspline_deriv(*self._args(), order, float(t))
+
+    def insert_knot(self, u, times=1) -> "BSpline":
+        p, w, k = _kerf.bspline_insert_knot(*self._args(), float(u), int(times))
+        return BSpline(self.degree, k, p, w, self.periodic)
+
+    def frame(self, t):
+        return _kerf.bspline_frame(*self._args(), float(t))
+
+    def length(self, a=None, b=None, tol=1e-12) -> float:
+        lo, hi = self.domain
+        return _kerf.bspline_length(
+            *self._args(), lo if a is None else float(a), hi if b is None else float(b), float(tol)
+        )
+
+    def nearest(self, query):
+        return _kerf.bspline_nearest(*self._args(), np.asarray(query, dtype=np.float64))
+
+    def to_curve(self) -> "Curve":
+        """The piecewise Bézier chain (one segment per non-empty knot span)."""
+        segs, closed = _kerf.bspline_to_beziers(*self._args())
+        return Curve(
+            [Bezier(p, w) for p, w, _, _ in segs],
+            closed=closed,
+            params=[segs[0][2]] + [b for _, _, _, b in segs],
+        )
+
+
+class Curve:
+    """A chain of Bézier segments, open or closed.
+
+    Segment i covers the parameter interval [params[i], params[i+1]]
+    (0, 1, 2, ... unless given); parameters of the chain are in that range.
+    """
+
+    __slots__ = ("segments", "closed", "params")
+
+    def __init__(self, segments, closed=False, params=None):
+        self.segments = [s if isinstance(s, Bezier) else Bezier(*s) for s in segments]
+        if not self.segments:
+            from ._errors import InvalidArgumentError
+
+            raise InvalidArgumentError("a curve needs at least one segment", -2, 1, -1)
+        dims = {s.dim for s in self.segments}
+        if len(dims) != 1:
+            from ._errors import InvalidArgumentError
+
+            raise InvalidArgumentError(f"segments have different dimensions {sorted(dims)}", -2, 1, -1)
+        self.closed = bool(closed)
+        if params is None:
+            params = np.arange(len(self.segments) + 1, dtype=np.float64)
+        self.params = np.asarray(params, dtype=np.float64)
+        if self.params.shape != (len(self.segments) + 1,) or np.any(np.diff(self.params) <= 0):
+            from ._errors import InvalidArgumentError
+
+            raise InvalidArgumentError("params must increase, one more than the segments", -2, 3, -1)
+
+    def __getstate__(self):
+        return (self.segments, self.closed, self.params)
+
+    def __setstate__(self, state):
+        self.segments, self.closed, self.params = state
+
+    def __repr__(self):
+        return (
+            f"Curve({len(self.segments)} segments, dim {self.dim}, "
+            f"{'closed' if self.closed else 'open'})"
+        )
+
+    def __len__(self):
+        return len(self.segments)
+
+    def __iter__(self):
+        return iter(self.segments)
+
+    @property
+    def dim(self) -> int:
+        return self.segments[0].dim
+
+    @property
+    def domain(self):
+        return float(self.params[0]), float(self.params[-1])
+
+    @property
+    def rational(self) -> bool:
+        return any(s.rational for s in self.segments)
+
+    @classmethod
+    def from_bspline(cls, spline: BSpline) -> "Curve":
+        return spline.to_curve()
+
+    def to_bspline(self, tol=1e-9) -> BSpline:
+        """One clamped B-spline (degree = largest segment degree); joints
+        farther apart than tol raise DegenerateError."""
+        p, pts, w, knots = _kerf.beziers_to_bspline(
+            [(s.points, s.weights) for s in self.segments], self.closed, float(tol)
+        )
+        # the kernel's knots are 0..count; map them onto this chain's params
+        knots = np.interp(knots, np.arange(len(self.params)), self.params)
+        return BSpline(p, knots, pts, w)
+
+    def locate(self, t):
+        """(segment index, local parameter in [0, 1]) of chain parameter t."""
+        lo, hi = self.domain
+        if not (lo <= t <= hi):
+            from ._errors import DomainError
+
+            raise DomainError(f"parameter {t} is outside the domain [{lo}, {hi}]", -10, 2, -1)
+        i = int(np.searchsorted(self.params, t, side="right") - 1)
+        i = min(max(i, 0), len(self.segments) - 1)
+        a, b = self.params[i], self.params[i + 1]
+        return i, min(1.0, max(0.0, (t - a) / (b - a)))
+
+    def eval(self, t):
+        if np.ndim(t) == 0:
+            i, u = self.locate(float(t))
+            return self.segments[i].eval(u)
+        return np.array([self.eval(float(x)) for x in np.asarray(t, dtype=np.float64)])
+
+    __call__ = eval
+
+    def frame(self, t):
+        i, u = self.locate(float(t))
+        return self.segments[i].frame(u)
+
+    def split(self, t):
+        """(before, after) chains at chain parameter t."""
+        i, u = self.locate(float(t))
+        segs, params = self.segments, self.params
+        tt = float(t)
+        if u <= 0.0:
+            left, right = segs[:i], segs[i:]
+            lp, rp = params[: i + 1], params[i:]
+        elif u >= 1.0:
+            left, right = segs[: i + 1], segs[i + 1 :]
+            lp, rp = params[: i + 2], params[i + 1 :]
+        else:
+            a, b = segs[i].split(u)
+            left, right = segs[:i] + [a], [b] + segs[i + 1 :]
+            lp = np.concatenate([params[: i + 1], [tt]])
+            rp = np.concatenate([[tt], params[i + 1 :]])
+        out = []
+        for s, p in ((left, lp), (right, rp)):
+            out.append(Curve(s, False, p) if s else None)
+        return tuple(out)
+
+    def length(self, tol=1e-12) -> float:
+        return sum(s.length(tol=tol / len(self.segments)) for s in self.segments)
+
+    def bbox(self):
+        boxes = [s.bbox() for s in self.segments]
+        return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
+
+    def nearest(self, query):
+        """(chain parameter, point, distance) of the globally nearest point."""
+        best = None
+        for i, s in enumerate(self.segments):
+            t, p, d = s.nearest(query)
+            if best is None or d < best[2]:
+                a, b = self.params[i], self.params[i + 1]
+                best = (a + t * (b - a), p, d)
+        return best
+
+    def curvature_range(self, samples_per_segment=64):
+        """(min, max) signed curvature over the chain, from the frames at
+        samples_per_segment + 1 parameters per segment (dim 2 or 3)."""
+        ks = []
+        for s in self.segments:
+            for u in np.linspace(0.0, 1.0, samples_per_segment + 1):
+                ks.append(s.frame(u)["curvature"])
+        return float(min(ks)), float(max(ks))

@@ -1,0 +1,849 @@
+// _kerf: pybind11 bindings over libkerf's public C ABI (kerf/kerf.h only).
+//
+// Conventions: inputs are C-contiguous float64 numpy arrays (other dtypes are
+// converted), shapes are checked here with messages that name the expected
+// shape; outputs are numpy arrays allocated here and filled by the C call;
+// the GIL is released around each kernel call (never around a Python
+// callback); negative statuses raise the exception classes of kerf._errors,
+// positive ones issue the matching warnings.  The Pythonic classes live in
+// the pure-Python package (kerf/curves.py) on top of these functions.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <kerf/kerf.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+
+using Arr = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+namespace {
+
+// ---- status -> exception / warning -----------------------------------------
+
+py::handle g_errors; // the kerf._errors module, kept alive for the process
+
+py::handle error_class(kerf_status st)
+{
+    const char *name = "KerfError";
+    switch (st) {
+    case KERF_ERR_NULL:
+    case KERF_ERR_INVALID:
+    case KERF_ERR_BUFFER:
+    case KERF_ERR_VERSION: name = "InvalidArgumentError"; break;
+    case KERF_ERR_NONFINITE: name = "NonFiniteError"; break;
+    case KERF_ERR_DEGENERATE: name = "DegenerateError"; break;
+    case KERF_ERR_NO_CONVERGENCE: name = "ConvergenceError"; break;
+    case KERF_ERR_NOMEM: name = "KerfMemoryError"; break;
+    case KERF_ERR_WEIGHT: name = "WeightError"; break;
+    case KERF_ERR_KNOTS: name = "KnotError"; break;
+    case KERF_ERR_DOMAIN: name = "DomainError"; break;
+    default: break;
+    }
+    return g_errors.attr(name);
+}
+
+py::handle warning_class(kerf_status st)
+{
+    return g_errors.attr(st == KERF_WARN_ILL_CONDITIONED ? "IllConditionedWarning" : "ToleranceWarning");
+}
+
+std::string message_of(kerf_status st, const kerf_report &rep)
+{
+    std::string m = rep.message[0] ? rep.message : kerf_status_str(st);
+    return m;
+}
+
+// Raise for errors, warn for warnings, nothing for KERF_OK.  Call with the GIL.
+void check(kerf_status st, const kerf_report &rep)
+{
+    if (st == KERF_OK) return;
+    std::string msg = message_of(st, rep);
+    if (st < 0) {
+        py::object cls = py::reinterpret_borrow<py::object>(error_class(st));
+        py::object exc = cls(msg, st, rep.argument, rep.index);
+        PyErr_SetObject(cls.ptr(), exc.ptr());
+        throw py::error_already_set();
+    }
+    py::object cls = py::reinterpret_borrow<py::object>(warning_class(st));
+    if (PyErr_WarnEx(cls.ptr(), msg.c_str(), 2) < 0) throw py::error_already_set();
+}
+
+[[noreturn]] void shape_error(const std::string &msg)
+{
+    py::object cls = py::reinterpret_borrow<py::object>(g_errors.attr("InvalidArgumentError"));
+    py::object exc = cls(msg, (int)KERF_ERR_INVALID, 0, -1);
+    PyErr_SetObject(cls.ptr(), exc.ptr());
+    throw py::error_already_set();
+}
+
+std::string shape_str(const py::array &a)
+{
+    std::string s = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) {
+        if (i) s += ", ";
+        s += std::to_string(a.shape(i));
+    }
+    if (a.ndim() == 1) s += ",";
+    return s + ")";
+}
+
+// ---- input views -------------------------------------------------------------
+
+struct Points {
+    Arr pts;
+    Arr w; // size 0 when integral
+    bool rational = false;
+    size_t count = 0, dim = 0;
+};
+
+Points points_in(const py::object &points, const py::object &weights, const char *what)
+{
+    Points p;
+    p.pts = Arr::ensure(points);
+    if (!p.pts) shape_error(std::string(what) + ": points must be a float array of shape (count, dim)");
+    if (p.pts.ndim() != 2 || p.pts.shape(0) < 1 || p.pts.shape(1) < 1 || p.pts.shape(1) > KERF_MAX_DIM)
+        shape_error(std::string(what) + ": points must have shape (count, dim) with count >= 1 and dim in 1.." +
+                    std::to_string(KERF_MAX_DIM) + ", got " + shape_str(p.pts));
+    p.count = (size_t)p.pts.shape(0);
+    p.dim = (size_t)p.pts.shape(1);
+    if (!weights.is_none()) {
+        p.w = Arr::ensure(weights);
+        if (!p.w || p.w.ndim() != 1 || (size_t)p.w.shape(0) != p.count)
+            shape_error(std::string(what) + ": weights must have shape (" + std::to_string(p.count) +
+                        ",), got " + (p.w ? shape_str(p.w) : std::string("a non-array")));
+        p.rational = true;
+    }
+    return p;
+}
+
+kerf_bezier bezier_view(const Points &p)
+{
+    kerf_bezier b;
+    b.degree = p.count - 1;
+    b.dim = p.dim;
+    b.points = p.pts.data();
+    b.weights = p.rational ? p.w.data() : nullptr;
+    return b;
+}
+
+struct Spline {
+    Points p;
+    Arr knots;
+    kerf_bspline view;
+};
+
+Spline spline_in(size_t degree, const py::object &points, const py::object &weights,
+                 const py::object &knots, bool periodic)
+{
+    Spline s;
+    s.p = points_in(points, weights, "bspline");
+    s.knots = Arr::ensure(knots);
+    if (!s.knots || s.knots.ndim() != 1)
+        shape_error("bspline: knots must have shape (k,), got " +
+                    (s.knots ? shape_str(s.knots) : std::string("a non-array")));
+    s.view.degree = degree;
+    s.view.dim = s.p.dim;
+    s.view.count = s.p.count;
+    s.view.points = s.p.pts.data();
+    s.view.weights = s.p.rational ? s.p.w.data() : nullptr;
+    s.view.knot_count = (size_t)s.knots.shape(0);
+    s.view.knots = s.knots.data();
+    s.view.periodic = periodic ? 1 : 0;
+    return s;
+}
+
+Arr new_array(std::vector<py::ssize_t> shape) { return Arr(shape); }
+
+py::object weights_or_none(const Arr &w, bool rational) { return rational ? py::object(w) : py::none(); }
+
+py::dict frame_dict(const kerf_frame &f, size_t dim)
+{
+    Arr point = new_array({(py::ssize_t)dim}), tangent = new_array({(py::ssize_t)dim}),
+        normal = new_array({(py::ssize_t)dim});
+    for (size_t k = 0; k < dim; ++k) {
+        point.mutable_data()[k] = f.point[k];
+        tangent.mutable_data()[k] = f.tangent[k];
+        normal.mutable_data()[k] = f.normal[k];
+    }
+    py::dict d;
+    d["point"] = point;
+    d["tangent"] = tangent;
+    d["normal"] = normal;
+    d["speed"] = f.speed;
+    d["curvature"] = f.curvature;
+    d["dcurvature"] = f.dcurvature;
+    return d;
+}
+
+// ---- Bézier ----------------------------------------------------------------
+
+py::object bezier_eval(const py::object &points, const py::object &weights, const py::object &t)
+{
+    Points p = points_in(points, weights, "bezier_eval");
+    kerf_bezier b = bezier_view(p);
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_status st;
+    if (py::isinstance<py::float_>(t) || py::isinstance<py::int_>(t)) {
+        double tv = t.cast<double>();
+        Arr out = new_array({(py::ssize_t)p.dim});
+        double *o = out.mutable_data();
+        {
+            py::gil_scoped_release nogil;
+            st = kerf_bezier_eval(&b, tv, o, &rep);
+        }
+        check(st, rep);
+        return std::move(out);
+    }
+    Arr ts = Arr::ensure(t);
+    if (!ts || ts.ndim() != 1) shape_error("bezier_eval: t must be a number or shape (m,), got " +
+                                           (ts ? shape_str(ts) : std::string("a non-array")));
+    Arr out = new_array({ts.shape(0), (py::ssize_t)p.dim});
+    const double *tp = ts.data();
+    double *o = out.mutable_data();
+    size_t m = (size_t)ts.shape(0);
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bezier_eval_many(&b, m, tp, o, &rep);
+    }
+    check(st, rep);
+    return std::move(out);
+}
+
+Arr bezier_deriv(const py::object &points, const py::object &weights, size_t order, double t)
+{
+    Points p = points_in(points, weights, "bezier_deriv");
+    kerf_bezier b = bezier_view(p);
+    kerf_report rep = KERF_REPORT_INIT;
+    if (order > KERF_MAX_DEGREE) shape_error("bezier_deriv: order must be at most " + std::to_string(KERF_MAX_DEGREE));
+    Arr out = new_array({(py::ssize_t)order + 1, (py::ssize_t)p.dim});
+    double *o = out.mutable_data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bezier_deriv(&b, order, t, o, &rep);
+    }
+    check(st, rep);
+    return out;
+}
+
+Arr bezier_hodograph(const py::object &points)
+{
+    Points p = points_in(points, py::none(), "bezier_hodograph");
+    kerf_bezier b = bezier_view(p);
+    kerf_report rep = KERF_REPORT_INIT;
+    Arr out = new_array({(py::ssize_t)p.count - 1, (py::ssize_t)p.dim});
+    double *o = out.mutable_data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bezier_hodograph(&b, p.count > 1 ? o : nullptr, &rep);
+    }
+    check(st, rep);
+    return out;
+}
+
+py::tuple bezier_split(const py::object &points, const py::object &weights, double t)
+{
+    Points p = points_in(points, weights, "bezier_split");
+    kerf_bezier b = bezier_view(p);
+    kerf_report rep = KERF_REPORT_INIT;
+    py::ssize_t n1 = (py::ssize_t)p.count, d = (py::ssize_t)p.dim;
+    Arr lp = new_array({n1, d}), rp = new_array({n1, d}), lw = new_array({n1}), rw = new_array({n1});
+    double *a = lp.mutable_data(), *bb = rp.mutable_data(), *c = lw.mutable_data(), *e = rw.mutable_data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bezier_split(&b, t, a, c, bb, e, &rep);
+    }
+    check(st, rep);
+    return py::make_tuple(lp, weights_or_none(lw, p.rational), rp, weights_or_none(rw, p.rational));
+}
+
+py::tuple bezier_subsegment(const py::object &points, const py::object &weights, double a, double bpar)
+{
+    Points p = points_in(points, weights, "bezier_subsegment");
+    kerf_bezier b = bezier_view(p);
+    kerf_report rep = KERF_REPORT_INIT;
+    Arr op = new_array({(py::ssize_t)p.count, (py::ssize_t)p.dim}), ow = new_array({(py::ssize_t)p.count});
+    double *x = op.mutable_data(), *w = ow.mutable_data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bezier_subsegment(&b, a, bpar, x, w, &rep);
+    }
+    check(st, rep);
+    return py::make_tuple(op, weights_or_none(ow, p.rational));
+}
+
+py::tuple bezier_elevate(const py::object &points, const py::object &weights, size_t r)
+{
+    Points p = points_in(points, weights, "bezier_elevate");
+    kerf_bezier b = bezier_view(p);
+    kerf_report rep = KERF_REPORT_INIT;
+    if (r > KERF_MAX_DEGREE) shape_error("bezier_elevate: r is too large");
+    py::ssize_t m = (py::ssize_t)(p.count + r);
+    Arr op = new_array({m, (py::ssize_t)p.dim}), ow = new_array({m});
+    double *x = op.mutable_data(), *w = ow.mutable_data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bezier_elevate(&b, r, x, w, &rep);
+    }
+    check(st, rep);
+    return py::make_tuple(op, weights_or_none(ow, p.rational));
+}
+
+py::tuple bezier_reduce(const py::object &points, const py::object &weights, size_t m)
+{
+    Points p = points_in(points, weights, "bezier_reduce");
+    kerf_bezier b = bezier_view(p);
+    kerf_report rep = KERF_REPORT_INIT;
+    if (m >= p.count - 1 && p.count >= 1)
+        shape_error("bezier_reduce: target degree " + std::to_string(m) + " must be below the degree " +
+                    std::to_string(p.count - 1));
+    Arr op = new_array({(py::ssize_t)m + 1, (py::ssize_t)p.dim}), ow = new_array({(py::ssize_t)m + 1});
+    double *x = op.mutable_data(), *w = ow.mutable_data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bezier_reduce(&b, m, x, w, &rep);
+    }
+    check(st, rep);
+    return py::make_tuple(op, weights_or_none(ow, p.rational), rep.residual);
+}
+
+py::tuple bezier_bbox(const py::object &points, const py::object &weights, bool tight)
+{
+    Points p = points_in(points, weights, "bezier_bbox");
+    kerf_bezier b = bezier_view(p);
+    kerf_report rep = KERF_REPORT_INIT;
+    Arr lo = new_array({(py::ssize_t)p.dim}), hi = new_array({(py::ssize_t)p.dim});
+    double *l = lo.mutable_data(), *h = hi.mutable_data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = tight ? kerf_bezier_bbox(&b, l, h, &rep) : kerf_bezier_bbox_hull(&b, l, h, &rep);
+    }
+    check(st, rep);
+    return py::make_tuple(lo, hi);
+}
+
+py::dict bezier_frame(const py::object &points, const py::object &weights, double t)
+{
+    Points p = points_in(points, weights, "bezier_frame");
+    kerf_bezier b = bezier_view(p);
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_frame f;
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bezier_frame(&b, t, &f, &rep);
+    }
+    check(st, rep);
+    return frame_dict(f, p.dim);
+}
+
+double bezier_length(const py::object &points, const py::object &weights, double a, double bpar, double tol)
+{
+    Points p = points_in(points, weights, "bezier_length");
+    kerf_bezier b = bezier_view(p);
+    kerf_report rep = KERF_REPORT_INIT;
+    double len = 0;
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bezier_length(&b, a, bpar, tol, &len, &rep);
+    }
+    check(st, rep);
+    return len;
+}
+
+Arr query_in(const py::object &q, size_t dim, const char *what)
+{
+    Arr a = Arr::ensure(q);
+    if (!a || a.ndim() != 1 || (size_t)a.shape(0) != dim)
+        shape_error(std::string(what) + ": query must have shape (" + std::to_string(dim) + ",), got " +
+                    (a ? shape_str(a) : std::string("a non-array")));
+    return a;
+}
+
+py::tuple bezier_nearest(const py::object &points, const py::object &weights, const py::object &query)
+{
+    Points p = points_in(points, weights, "bezier_nearest");
+    kerf_bezier b = bezier_view(p);
+    Arr q = query_in(query, p.dim, "bezier_nearest");
+    kerf_report rep = KERF_REPORT_INIT;
+    Arr pt = new_array({(py::ssize_t)p.dim});
+    double t = 0, d = 0, *o = pt.mutable_data();
+    const double *qq = q.data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bezier_nearest(&b, qq, &t, o, &d, &rep);
+    }
+    check(st, rep);
+    return py::make_tuple(t, pt, d);
+}
+
+Arr bernstein_basis(size_t degree, double t)
+{
+    kerf_report rep = KERF_REPORT_INIT;
+    if (degree > KERF_MAX_DEGREE) shape_error("bernstein_basis: degree exceeds " + std::to_string(KERF_MAX_DEGREE));
+    Arr out = new_array({(py::ssize_t)degree + 1});
+    kerf_status st = kerf_bernstein_basis(degree, t, out.mutable_data(), &rep);
+    check(st, rep);
+    return out;
+}
+
+// ---- B-spline ----------------------------------------------------------------
+
+py::tuple bspline_domain(size_t degree, const py::object &points, const py::object &weights,
+                         const py::object &knots, bool periodic)
+{
+    Spline s = spline_in(degree, points, weights, knots, periodic);
+    kerf_report rep = KERF_REPORT_INIT;
+    double lo = 0, hi = 0;
+    kerf_status st = kerf_bspline_domain(&s.view, &lo, &hi, &rep);
+    check(st, rep);
+    return py::make_tuple(lo, hi);
+}
+
+py::object bspline_eval(size_t degree, const py::object &points, const py::object &weights,
+                        const py::object &knots, bool periodic, const py::object &t)
+{
+    Spline s = spline_in(degree, points, weights, knots, periodic);
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_status st = KERF_OK;
+    size_t dim = s.p.dim;
+    if (py::isinstance<py::float_>(t) || py::isinstance<py::int_>(t)) {
+        double tv = t.cast<double>();
+        Arr out = new_array({(py::ssize_t)dim});
+        double *o = out.mutable_data();
+        {
+            py::gil_scoped_release nogil;
+            st = kerf_bspline_eval(&s.view, tv, o, &rep);
+        }
+        check(st, rep);
+        return std::move(out);
+    }
+    Arr ts = Arr::ensure(t);
+    if (!ts || ts.ndim() != 1) shape_error("bspline_eval: t must be a number or shape (m,)");
+    size_t m = (size_t)ts.shape(0);
+    Arr out = new_array({(py::ssize_t)m, (py::ssize_t)dim});
+    std::vector<double> tmp(m * dim);
+    const double *tp = ts.data();
+    size_t bad = 0;
+    {
+        py::gil_scoped_release nogil;
+        for (size_t j = 0; j < m; ++j) {
+            st = kerf_bspline_eval(&s.view, tp[j], tmp.data() + j * dim, &rep);
+            if (st != KERF_OK) {
+                bad = j;
+                break;
+            }
+        }
+    }
+    if (st != KERF_OK) {
+        std::string msg = "parameter " + std::to_string(bad) + ": " + message_of(st, rep);
+        std::strncpy(rep.message, msg.c_str(), sizeof rep.message - 1);
+        rep.index = (int64_t)bad;
+        check(st, rep);
+    }
+    std::memcpy(out.mutable_data(), tmp.data(), tmp.size() * sizeof(double));
+    return std::move(out);
+}
+
+Arr bspline_deriv(size_t degree, const py::object &points, const py::object &weights, const py::object &knots,
+                  bool periodic, size_t order, double t)
+{
+    Spline s = spline_in(degree, points, weights, knots, periodic);
+    kerf_report rep = KERF_REPORT_INIT;
+    if (order > KERF_MAX_DEGREE) shape_error("bspline_deriv: order is too large");
+    Arr out = new_array({(py::ssize_t)order + 1, (py::ssize_t)s.p.dim});
+    double *o = out.mutable_data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bspline_deriv(&s.view, order, t, o, &rep);
+    }
+    check(st, rep);
+    return out;
+}
+
+py::tuple bspline_insert_knot(size_t degree, const py::object &points, const py::object &weights,
+                              const py::object &knots, bool periodic, double u, size_t times)
+{
+    Spline s = spline_in(degree, points, weights, knots, periodic);
+    kerf_report rep = KERF_REPORT_INIT;
+    if (times > KERF_MAX_DEGREE) shape_error("bspline_insert_knot: times exceeds the largest degree");
+    py::ssize_t n = (py::ssize_t)(s.view.count + times), k = (py::ssize_t)(s.view.knot_count + times);
+    Arr op = new_array({n, (py::ssize_t)s.p.dim}), ow = new_array({n}), ok = new_array({k});
+    double *a = op.mutable_data(), *b = ow.mutable_data(), *c = ok.mutable_data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bspline_insert_knot(&s.view, u, times, a, b, c, &rep);
+    }
+    check(st, rep);
+    return py::make_tuple(op, weights_or_none(ow, s.p.rational), ok);
+}
+
+py::dict bspline_frame(size_t degree, const py::object &points, const py::object &weights,
+                       const py::object &knots, bool periodic, double t)
+{
+    Spline s = spline_in(degree, points, weights, knots, periodic);
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_frame f;
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bspline_frame(&s.view, t, &f, &rep);
+    }
+    check(st, rep);
+    return frame_dict(f, s.p.dim);
+}
+
+double bspline_length(size_t degree, const py::object &points, const py::object &weights, const py::object &knots,
+                      bool periodic, double a, double b, double tol)
+{
+    Spline s = spline_in(degree, points, weights, knots, periodic);
+    kerf_report rep = KERF_REPORT_INIT;
+    double len = 0;
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bspline_length(&s.view, a, b, tol, &len, &rep);
+    }
+    check(st, rep);
+    return len;
+}
+
+py::tuple bspline_nearest(size_t degree, const py::object &points, const py::object &weights,
+                          const py::object &knots, bool periodic, const py::object &query)
+{
+    Spline s = spline_in(degree, points, weights, knots, periodic);
+    Arr q = query_in(query, s.p.dim, "bspline_nearest");
+    kerf_report rep = KERF_REPORT_INIT;
+    Arr pt = new_array({(py::ssize_t)s.p.dim});
+    double t = 0, d = 0, *o = pt.mutable_data();
+    const double *qq = q.data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bspline_nearest(&s.view, qq, &t, o, &d, &rep);
+    }
+    check(st, rep);
+    return py::make_tuple(t, pt, d);
+}
+
+// ---- chains (kerf_curve) --------------------------------------------------------
+
+struct CurveHandle {
+    kerf_curve *c = nullptr;
+    ~CurveHandle() { kerf_curve_free(c); }
+};
+
+py::list curve_segments(const kerf_curve *c)
+{
+    py::list out;
+    size_t n = kerf_curve_segment_count(c);
+    for (size_t i = 0; i < n; ++i) {
+        kerf_bezier seg;
+        double a = 0, b = 0;
+        kerf_report rep = KERF_REPORT_INIT;
+        check(kerf_curve_segment(c, i, &seg, &a, &b, &rep), rep);
+        Arr pts = new_array({(py::ssize_t)seg.degree + 1, (py::ssize_t)seg.dim});
+        std::memcpy(pts.mutable_data(), seg.points, (seg.degree + 1) * seg.dim * sizeof(double));
+        py::object w = py::none();
+        if (seg.weights) {
+            Arr wa = new_array({(py::ssize_t)seg.degree + 1});
+            std::memcpy(wa.mutable_data(), seg.weights, (seg.degree + 1) * sizeof(double));
+            w = wa;
+        }
+        out.append(py::make_tuple(pts, w, a, b));
+    }
+    return out;
+}
+
+py::tuple bspline_to_beziers(size_t degree, const py::object &points, const py::object &weights,
+                             const py::object &knots, bool periodic)
+{
+    Spline s = spline_in(degree, points, weights, knots, periodic);
+    kerf_report rep = KERF_REPORT_INIT;
+    CurveHandle h;
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_curve_from_bspline(&s.view, nullptr, &h.c, &rep);
+    }
+    check(st, rep);
+    return py::make_tuple(curve_segments(h.c), kerf_curve_is_closed(h.c) != 0);
+}
+
+py::tuple beziers_to_bspline(const py::list &segments, bool closed, double tol)
+{
+    std::vector<Points> keep;
+    std::vector<kerf_bezier> views;
+    if (segments.size() == 0) shape_error("beziers_to_bspline: at least one segment is needed");
+    for (size_t i = 0; i < segments.size(); ++i) {
+        py::tuple item = segments[i].cast<py::tuple>();
+        if (item.size() < 1) shape_error("beziers_to_bspline: each segment is (points, weights)");
+        keep.push_back(points_in(item[0], item.size() > 1 ? py::object(item[1]) : py::none(), "segment"));
+    }
+    for (const Points &p : keep) views.push_back(bezier_view(p));
+    kerf_report rep = KERF_REPORT_INIT;
+    CurveHandle h;
+    kerf_status st = kerf_curve_from_beziers(views.size(), views.data(), closed ? 1 : 0, nullptr, &h.c, &rep);
+    check(st, rep);
+    size_t p = 0, n = 0, nk = 0;
+    check(kerf_curve_bspline_size(h.c, &p, &n, &nk, &rep), rep);
+    size_t dim = kerf_curve_dim(h.c);
+    bool rational = kerf_curve_is_rational(h.c) != 0;
+    Arr op = new_array({(py::ssize_t)n, (py::ssize_t)dim}), ow = new_array({(py::ssize_t)n}),
+        ok = new_array({(py::ssize_t)nk});
+    double *a = op.mutable_data(), *b = ow.mutable_data(), *c = ok.mutable_data();
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_curve_to_bspline(h.c, tol, a, b, c, &rep);
+    }
+    check(st, rep);
+    return py::make_tuple(p, op, weights_or_none(ow, rational), ok);
+}
+
+// ---- solvers -------------------------------------------------------------------------
+
+py::tuple lsq_solve(const py::object &A, const py::object &B, const py::object &C, const py::object &D)
+{
+    Arr a = Arr::ensure(A), b = Arr::ensure(B);
+    if (!a || a.ndim() != 2) shape_error("lsq_solve: A must have shape (rows, cols)");
+    size_t rows = (size_t)a.shape(0), cols = (size_t)a.shape(1);
+    bool vec = b && b.ndim() == 1;
+    if (!b || (b.ndim() != 1 && b.ndim() != 2) || (size_t)b.shape(0) != rows)
+        shape_error("lsq_solve: B must have shape (" + std::to_string(rows) + ",) or (" + std::to_string(rows) +
+                    ", rhs), got " + (b ? shape_str(b) : std::string("a non-array")));
+    size_t rhs = vec ? 1 : (size_t)b.shape(1);
+    Arr c, d;
+    size_t p = 0;
+    if (!C.is_none()) {
+        c = Arr::ensure(C);
+        d = Arr::ensure(D);
+        if (!c || c.ndim() != 2 || (size_t)c.shape(1) != cols)
+            shape_error("lsq_solve: C must have shape (constraints, " + std::to_string(cols) + ")");
+        p = (size_t)c.shape(0);
+        if (!d || (size_t)d.shape(0) != p || (vec ? d.ndim() != 1 : (d.ndim() != 2 || (size_t)d.shape(1) != rhs)))
+            shape_error("lsq_solve: D must have shape (" + std::to_string(p) + (vec ? ",)" : ", " + std::to_string(rhs) + ")"));
+    }
+    Arr x = vec ? new_array({(py::ssize_t)cols}) : new_array({(py::ssize_t)cols, (py::ssize_t)rhs});
+    kerf_report rep = KERF_REPORT_INIT;
+    const double *ap = a.data(), *bp = b.data(), *cp = p ? c.data() : nullptr, *dp = p ? d.data() : nullptr;
+    double *xp = x.mutable_data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_lsq_solve(rows, cols, ap, rhs, bp, p, cp, dp, nullptr, xp, &rep);
+    }
+    check(st, rep);
+    return py::make_tuple(x, rep.residual);
+}
+
+Arr bernstein_roots(const py::object &coeffs, double tol)
+{
+    Arr c = Arr::ensure(coeffs);
+    if (!c || c.ndim() != 1 || c.shape(0) < 1)
+        shape_error("bernstein_roots: coeffs must have shape (degree + 1,)");
+    size_t n = (size_t)c.shape(0) - 1;
+    std::vector<double> roots(n + 1);
+    size_t count = 0;
+    kerf_report rep = KERF_REPORT_INIT;
+    const double *cp = c.data();
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bernstein_roots(n, cp, tol, roots.data(), roots.size(), &count, &rep);
+    }
+    check(st, rep);
+    Arr out = new_array({(py::ssize_t)count});
+    std::memcpy(out.mutable_data(), roots.data(), count * sizeof(double));
+    return out;
+}
+
+// Python callbacks: the GIL stays held (the kernel calls back into Python).
+// A failing callback leaves its Python error set and returns nonzero, which
+// makes the kernel stop at once; the binding then re-raises that error.
+struct PyCallback {
+    py::object fn;
+    size_t n = 1;
+    bool failed = false;
+};
+
+int newton1_cb(void *ctx, double x, double *f, double *df)
+{
+    PyCallback *cb = static_cast<PyCallback *>(ctx);
+    try {
+        py::tuple r = cb->fn(x).cast<py::tuple>();
+        if (r.size() != 2) throw py::value_error("the function must return (f, df)");
+        *f = r[0].cast<double>();
+        *df = r[1].cast<double>();
+        return 0;
+    } catch (py::error_already_set &e) {
+        cb->failed = true;
+        e.restore();
+        return 1;
+    } catch (std::exception &e) {
+        cb->failed = true;
+        PyErr_SetString(PyExc_ValueError, e.what());
+        return 1;
+    }
+}
+
+py::tuple newton_solve1(const py::object &fn, double lo, double hi, double x0, double xtol, double ftol,
+                        uint32_t max_iterations)
+{
+    PyCallback cb;
+    cb.fn = fn;
+    kerf_newton_options o = KERF_NEWTON_OPTIONS_INIT;
+    o.xtol = xtol;
+    o.ftol = ftol;
+    o.max_iterations = max_iterations;
+    kerf_report rep = KERF_REPORT_INIT;
+    double x = 0;
+    kerf_status st = kerf_newton_solve1(newton1_cb, &cb, lo, hi, x0, &o, &x, &rep);
+    if (cb.failed) throw py::error_already_set();
+    check(st, rep);
+    return py::make_tuple(x, (int64_t)rep.iterations, rep.residual);
+}
+
+int newton_cb(void *ctx, const double *x, double *f, double *jac)
+{
+    PyCallback *cb = static_cast<PyCallback *>(ctx);
+    try {
+        Arr xa = new_array({(py::ssize_t)cb->n});
+        std::memcpy(xa.mutable_data(), x, cb->n * sizeof(double));
+        py::tuple r = cb->fn(xa).cast<py::tuple>();
+        if (r.size() != 2) throw py::value_error("the function must return (F, J)");
+        Arr fa = Arr::ensure(r[0]), ja = Arr::ensure(r[1]);
+        if (!fa || fa.size() != (py::ssize_t)cb->n)
+            throw py::value_error("F must have shape (" + std::to_string(cb->n) + ",)");
+        if (!ja || ja.size() != (py::ssize_t)(cb->n * cb->n))
+            throw py::value_error("J must have shape (" + std::to_string(cb->n) + ", " + std::to_string(cb->n) + ")");
+        std::memcpy(f, fa.data(), cb->n * sizeof(double));
+        if (jac) std::memcpy(jac, ja.data(), cb->n * cb->n * sizeof(double));
+        return 0;
+    } catch (py::error_already_set &e) {
+        cb->failed = true;
+        e.restore();
+        return 1;
+    } catch (std::exception &e) {
+        cb->failed = true;
+        PyErr_SetString(PyExc_ValueError, e.what());
+        return 1;
+    }
+}
+
+py::tuple newton_solve(const py::object &fn, const py::object &x0, const py::object &lo, const py::object &hi,
+                       double xtol, double ftol, uint32_t max_iterations)
+{
+    Arr x0a = Arr::ensure(x0);
+    if (!x0a || x0a.ndim() != 1 || x0a.shape(0) < 1 || x0a.shape(0) > KERF_NEWTON_MAX_DIM)
+        shape_error("newton_solve: x0 must have shape (n,) with n in 1.." + std::to_string(KERF_NEWTON_MAX_DIM));
+    size_t n = (size_t)x0a.shape(0);
+    Arr loa, hia;
+    if (!lo.is_none()) {
+        loa = Arr::ensure(lo);
+        if (!loa || loa.ndim() != 1 || (size_t)loa.shape(0) != n) shape_error("newton_solve: lo must have shape (n,)");
+    }
+    if (!hi.is_none()) {
+        hia = Arr::ensure(hi);
+        if (!hia || hia.ndim() != 1 || (size_t)hia.shape(0) != n) shape_error("newton_solve: hi must have shape (n,)");
+    }
+    PyCallback cb;
+    cb.fn = fn;
+    cb.n = n;
+    kerf_newton_options o = KERF_NEWTON_OPTIONS_INIT;
+    o.xtol = xtol;
+    o.ftol = ftol;
+    o.max_iterations = max_iterations;
+    kerf_report rep = KERF_REPORT_INIT;
+    Arr x = new_array({(py::ssize_t)n});
+    kerf_status st = kerf_newton_solve(n, newton_cb, &cb, lo.is_none() ? nullptr : loa.data(),
+                                       hi.is_none() ? nullptr : hia.data(), x0a.data(), &o, x.mutable_data(), &rep);
+    if (cb.failed) throw py::error_already_set();
+    check(st, rep);
+    return py::make_tuple(x, (int64_t)rep.iterations, rep.residual);
+}
+
+} // namespace
+
+PYBIND11_MODULE(_kerf, m)
+{
+    m.doc() = "Low-level bindings of libkerf's C ABI. Use the kerf package's classes instead.";
+    g_errors = py::module_::import("kerf._errors").release();
+
+    m.def("version", &kerf_version, "The library's version string.");
+    m.def("abi_version", &kerf_abi_version, "The ABI major version (the SONAME number).");
+    m.def("status_str", &kerf_status_str, py::arg("status"), "Name and meaning of a status code.");
+    m.attr("MAX_DEGREE") = KERF_MAX_DEGREE;
+    m.attr("MAX_DIM") = KERF_MAX_DIM;
+
+    m.def("bezier_eval", &bezier_eval, py::arg("points"), py::arg("weights"), py::arg("t"),
+          "Point(s) at t (a number -> shape (dim,), shape (m,) -> shape (m, dim)).");
+    m.def("bezier_deriv", &bezier_deriv, py::arg("points"), py::arg("weights"), py::arg("order"), py::arg("t"),
+          "Derivatives 0..order at t, shape (order+1, dim).");
+    m.def("bezier_hodograph", &bezier_hodograph, py::arg("points"), "Control points of the derivative.");
+    m.def("bezier_split", &bezier_split, py::arg("points"), py::arg("weights"), py::arg("t"),
+          "Split at t: (left_points, left_weights, right_points, right_weights).");
+    m.def("bezier_subsegment", &bezier_subsegment, py::arg("points"), py::arg("weights"), py::arg("a"),
+          py::arg("b"), "The sub-segment over [a, b]: (points, weights).");
+    m.def("bezier_elevate", &bezier_elevate, py::arg("points"), py::arg("weights"), py::arg("r"),
+          "Degree elevation by r: (points, weights).");
+    m.def("bezier_reduce", &bezier_reduce, py::arg("points"), py::arg("weights"), py::arg("degree"),
+          "Least-squares degree reduction: (points, weights, max control point deviation).");
+    m.def("bezier_bbox", &bezier_bbox, py::arg("points"), py::arg("weights"), py::arg("tight") = true,
+          "Bounding box (lo, hi): tight (curve extrema) or of the control points.");
+    m.def("bezier_frame", &bezier_frame, py::arg("points"), py::arg("weights"), py::arg("t"),
+          "Frame at t: dict of point, tangent, normal, speed, curvature, dcurvature.");
+    m.def("bezier_length", &bezier_length, py::arg("points"), py::arg("weights"), py::arg("a"), py::arg("b"),
+          py::arg("tol"), "Arc length over [a, b] within tol.");
+    m.def("bezier_nearest", &bezier_nearest, py::arg("points"), py::arg("weights"), py::arg("query"),
+          "Global nearest point: (t, point, distance).");
+    m.def("bernstein_basis", &bernstein_basis, py::arg("degree"), py::arg("t"), "B_i^n(t), i = 0..n.");
+
+    m.def("bspline_domain", &bspline_domain, py::arg("degree"), py::arg("points"), py::arg("weights"),
+          py::arg("knots"), py::arg("periodic"), "Parameter domain (lo, hi).");
+    m.def("bspline_eval", &bspline_eval, py::arg("degree"), py::arg("points"), py::arg("weights"),
+          py::arg("knots"), py::arg("periodic"), py::arg("t"), "Point(s) at t by de Boor's algorithm.");
+    m.def("bspline_deriv", &bspline_deriv, py::arg("degree"), py::arg("points"), py::arg("weights"),
+          py::arg("knots"), py::arg("periodic"), py::arg("order"), py::arg("t"), "Derivatives 0..order at t.");
+    m.def("bspline_insert_knot", &bspline_insert_knot, py::arg("degree"), py::arg("points"), py::arg("weights"),
+          py::arg("knots"), py::arg("periodic"), py::arg("u"), py::arg("times") = 1,
+          "Boehm knot insertion: (points, weights, knots).");
+    m.def("bspline_frame", &bspline_frame, py::arg("degree"), py::arg("points"), py::arg("weights"),
+          py::arg("knots"), py::arg("periodic"), py::arg("t"), "Frame at t.");
+    m.def("bspline_length", &bspline_length, py::arg("degree"), py::arg("points"), py::arg("weights"),
+          py::arg("knots"), py::arg("periodic"), py::arg("a"), py::arg("b"), py::arg("tol"), "Arc length.");
+    m.def("bspline_nearest", &bspline_nearest, py::arg("degree"), py::arg("points"), py::arg("weights"),
+          py::arg("knots"), py::arg("periodic"), py::arg("query"), "Global nearest point: (t, point, distance).");
+    m.def("bspline_to_beziers", &bspline_to_beziers, py::arg("degree"), py::arg("points"), py::arg("weights"),
+          py::arg("knots"), py::arg("periodic"),
+          "Piecewise Bezier form: ([(points, weights, a, b), ...], closed).");
+    m.def("beziers_to_bspline", &beziers_to_bspline, py::arg("segments"), py::arg("closed"), py::arg("tol"),
+          "One clamped B-spline from [(points, weights), ...]: (degree, points, weights, knots).");
+
+    m.def("lsq_solve", &lsq_solve, py::arg("A"), py::arg("B"), py::arg("C") = py::none(), py::arg("D") = py::none(),
+          "min ||A X - B|| subject to C X = D by Householder QR: (X, residual).");
+    m.def("bernstein_roots", &bernstein_roots, py::arg("coeffs"), py::arg("tol") = 1e-14,
+          "Distinct real roots in [0, 1] of sum c_i B_i^n(t), ascending.");
+    m.def("newton_solve1", &newton_solve1, py::arg("f"), py::arg("lo"), py::arg("hi"), py::arg("x0"),
+          py::arg("xtol") = 1e-13, py::arg("ftol") = 0.0, py::arg("max_iterations") = 100,
+          "Solve f(x) = 0 on [lo, hi]; f(x) returns (f, df). Returns (x, iterations, |f(x)|).");
+    m.def("newton_solve", &newton_solve, py::arg("f"), py::arg("x0"), py::arg("lo") = py::none(),
+          py::arg("hi") = py::none(), py::arg("xtol") = 1e-13, py::arg("ftol") = 0.0,
+          py::arg("max_iterations") = 100,
+          "Solve F(x) = 0; f(x) returns (F, J). Returns (x, iterations, max|F(x)|).");
+}
