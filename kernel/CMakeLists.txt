@@ -77,5 +77,6 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/kerfConfigVersion.c
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/kerfConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/kerfConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kerf)
+file(RELATIVE_PATH KERF_PC_UP ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
 configure_file(kerf.pc.in ${CMAKE_CURRENT_BINARY_DIR}/kerf.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/kerf.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -51,3 +51,12 @@ if(TARGET kerf_shared)
            COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:kerf_shared>
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/abi/check_exports.cmake)
 endif()
+
+# Install rules: a consumer builds against the installed tree through
+# find_package(kerf) and through pkg-config.
+if(TARGET kerf_shared)
+  add_test(NAME "install: find_package and pkg-config consumers"
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/install
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install-check
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
+endif()
