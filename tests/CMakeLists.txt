@@ -53,8 +53,9 @@ if(TARGET kerf_shared)
 endif()
 
 # Install rules: a consumer builds against the installed tree through
-# find_package(kerf) and through pkg-config.
-if(TARGET kerf_shared)
+# find_package(kerf) and through pkg-config.  (Not in sanitizer builds: the
+# installed library would need the sanitizer runtime in the consumer.)
+if(TARGET kerf_shared AND NOT KERF_SANITIZE)
   add_test(NAME "install: find_package and pkg-config consumers"
            COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/install
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install-check
