@@ -74,6 +74,17 @@ void check(kerf_status st, const kerf_report &rep)
     if (PyErr_WarnEx(cls.ptr(), msg.c_str(), 2) < 0) throw py::error_already_set();
 }
 
+// Run a kernel call with the GIL released, then raise or warn for its status.
+template <class F> void run_released(kerf_report &rep, F &&call)
+{
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = call();
+    }
+    check(st, rep);
+}
+
 [[noreturn]] void shape_error(const std::string &msg)
 {
     py::object cls = py::reinterpret_borrow<py::object>(g_errors.attr("InvalidArgumentError"));
@@ -188,16 +199,11 @@ py::object bezier_eval(const py::object &points, const py::object &weights, cons
     Points p = points_in(points, weights, "bezier_eval");
     kerf_bezier b = bezier_view(p);
     kerf_report rep = KERF_REPORT_INIT;
-    kerf_status st;
     if (py::isinstance<py::float_>(t) || py::isinstance<py::int_>(t)) {
         double tv = t.cast<double>();
         Arr out = new_array({(py::ssize_t)p.dim});
         double *o = out.mutable_data();
-        {
-            py::gil_scoped_release nogil;
-            st = kerf_bezier_eval(&b, tv, o, &rep);
-        }
-        check(st, rep);
+        run_released(rep, [&] { return kerf_bezier_eval(&b, tv, o, &rep); });
         return std::move(out);
     }
     Arr ts = Arr::ensure(t);
@@ -207,11 +213,7 @@ py::object bezier_eval(const py::object &points, const py::object &weights, cons
     const double *tp = ts.data();
     double *o = out.mutable_data();
     size_t m = (size_t)ts.shape(0);
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bezier_eval_many(&b, m, tp, o, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bezier_eval_many(&b, m, tp, o, &rep); });
     return std::move(out);
 }
 
@@ -223,12 +225,7 @@ Arr bezier_deriv(const py::object &points, const py::object &weights, size_t ord
     if (order > KERF_MAX_DEGREE) shape_error("bezier_deriv: order must be at most " + std::to_string(KERF_MAX_DEGREE));
     Arr out = new_array({(py::ssize_t)order + 1, (py::ssize_t)p.dim});
     double *o = out.mutable_data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bezier_deriv(&b, order, t, o, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bezier_deriv(&b, order, t, o, &rep); });
     return out;
 }
 
@@ -239,12 +236,7 @@ Arr bezier_hodograph(const py::object &points)
     kerf_report rep = KERF_REPORT_INIT;
     Arr out = new_array({(py::ssize_t)p.count - 1, (py::ssize_t)p.dim});
     double *o = out.mutable_data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bezier_hodograph(&b, p.count > 1 ? o : nullptr, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bezier_hodograph(&b, p.count > 1 ? o : nullptr, &rep); });
     return out;
 }
 
@@ -256,12 +248,7 @@ py::tuple bezier_split(const py::object &points, const py::object &weights, doub
     py::ssize_t n1 = (py::ssize_t)p.count, d = (py::ssize_t)p.dim;
     Arr lp = new_array({n1, d}), rp = new_array({n1, d}), lw = new_array({n1}), rw = new_array({n1});
     double *a = lp.mutable_data(), *bb = rp.mutable_data(), *c = lw.mutable_data(), *e = rw.mutable_data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bezier_split(&b, t, a, c, bb, e, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bezier_split(&b, t, a, c, bb, e, &rep); });
     return py::make_tuple(lp, weights_or_none(lw, p.rational), rp, weights_or_none(rw, p.rational));
 }
 
@@ -272,12 +259,7 @@ py::tuple bezier_subsegment(const py::object &points, const py::object &weights,
     kerf_report rep = KERF_REPORT_INIT;
     Arr op = new_array({(py::ssize_t)p.count, (py::ssize_t)p.dim}), ow = new_array({(py::ssize_t)p.count});
     double *x = op.mutable_data(), *w = ow.mutable_data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bezier_subsegment(&b, a, bpar, x, w, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bezier_subsegment(&b, a, bpar, x, w, &rep); });
     return py::make_tuple(op, weights_or_none(ow, p.rational));
 }
 
@@ -290,12 +272,7 @@ py::tuple bezier_elevate(const py::object &points, const py::object &weights, si
     py::ssize_t m = (py::ssize_t)(p.count + r);
     Arr op = new_array({m, (py::ssize_t)p.dim}), ow = new_array({m});
     double *x = op.mutable_data(), *w = ow.mutable_data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bezier_elevate(&b, r, x, w, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bezier_elevate(&b, r, x, w, &rep); });
     return py::make_tuple(op, weights_or_none(ow, p.rational));
 }
 
@@ -309,12 +286,7 @@ py::tuple bezier_reduce(const py::object &points, const py::object &weights, siz
                     std::to_string(p.count - 1));
     Arr op = new_array({(py::ssize_t)m + 1, (py::ssize_t)p.dim}), ow = new_array({(py::ssize_t)m + 1});
     double *x = op.mutable_data(), *w = ow.mutable_data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bezier_reduce(&b, m, x, w, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bezier_reduce(&b, m, x, w, &rep); });
     return py::make_tuple(op, weights_or_none(ow, p.rational), rep.residual);
 }
 
@@ -325,12 +297,7 @@ py::tuple bezier_bbox(const py::object &points, const py::object &weights, bool 
     kerf_report rep = KERF_REPORT_INIT;
     Arr lo = new_array({(py::ssize_t)p.dim}), hi = new_array({(py::ssize_t)p.dim});
     double *l = lo.mutable_data(), *h = hi.mutable_data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = tight ? kerf_bezier_bbox(&b, l, h, &rep) : kerf_bezier_bbox_hull(&b, l, h, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return tight ? kerf_bezier_bbox(&b, l, h, &rep) : kerf_bezier_bbox_hull(&b, l, h, &rep); });
     return py::make_tuple(lo, hi);
 }
 
@@ -340,12 +307,7 @@ py::dict bezier_frame(const py::object &points, const py::object &weights, doubl
     kerf_bezier b = bezier_view(p);
     kerf_report rep = KERF_REPORT_INIT;
     kerf_frame f;
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bezier_frame(&b, t, &f, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bezier_frame(&b, t, &f, &rep); });
     return frame_dict(f, p.dim);
 }
 
@@ -355,12 +317,7 @@ double bezier_length(const py::object &points, const py::object &weights, double
     kerf_bezier b = bezier_view(p);
     kerf_report rep = KERF_REPORT_INIT;
     double len = 0;
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bezier_length(&b, a, bpar, tol, &len, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bezier_length(&b, a, bpar, tol, &len, &rep); });
     return len;
 }
 
@@ -382,12 +339,7 @@ py::tuple bezier_nearest(const py::object &points, const py::object &weights, co
     Arr pt = new_array({(py::ssize_t)p.dim});
     double t = 0, d = 0, *o = pt.mutable_data();
     const double *qq = q.data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bezier_nearest(&b, qq, &t, o, &d, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bezier_nearest(&b, qq, &t, o, &d, &rep); });
     return py::make_tuple(t, pt, d);
 }
 
@@ -425,11 +377,7 @@ py::object bspline_eval(size_t degree, const py::object &points, const py::objec
         double tv = t.cast<double>();
         Arr out = new_array({(py::ssize_t)dim});
         double *o = out.mutable_data();
-        {
-            py::gil_scoped_release nogil;
-            st = kerf_bspline_eval(&s.view, tv, o, &rep);
-        }
-        check(st, rep);
+        run_released(rep, [&] { return kerf_bspline_eval(&s.view, tv, o, &rep); });
         return std::move(out);
     }
     Arr ts = Arr::ensure(t);
@@ -467,12 +415,7 @@ Arr bspline_deriv(size_t degree, const py::object &points, const py::object &wei
     if (order > KERF_MAX_DEGREE) shape_error("bspline_deriv: order is too large");
     Arr out = new_array({(py::ssize_t)order + 1, (py::ssize_t)s.p.dim});
     double *o = out.mutable_data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bspline_deriv(&s.view, order, t, o, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bspline_deriv(&s.view, order, t, o, &rep); });
     return out;
 }
 
@@ -485,12 +428,7 @@ py::tuple bspline_insert_knot(size_t degree, const py::object &points, const py:
     py::ssize_t n = (py::ssize_t)(s.view.count + times), k = (py::ssize_t)(s.view.knot_count + times);
     Arr op = new_array({n, (py::ssize_t)s.p.dim}), ow = new_array({n}), ok = new_array({k});
     double *a = op.mutable_data(), *b = ow.mutable_data(), *c = ok.mutable_data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bspline_insert_knot(&s.view, u, times, a, b, c, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bspline_insert_knot(&s.view, u, times, a, b, c, &rep); });
     return py::make_tuple(op, weights_or_none(ow, s.p.rational), ok);
 }
 
@@ -500,12 +438,7 @@ py::dict bspline_frame(size_t degree, const py::object &points, const py::object
     Spline s = spline_in(degree, points, weights, knots, periodic);
     kerf_report rep = KERF_REPORT_INIT;
     kerf_frame f;
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bspline_frame(&s.view, t, &f, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bspline_frame(&s.view, t, &f, &rep); });
     return frame_dict(f, s.p.dim);
 }
 
@@ -515,12 +448,7 @@ double bspline_length(size_t degree, const py::object &points, const py::object 
     Spline s = spline_in(degree, points, weights, knots, periodic);
     kerf_report rep = KERF_REPORT_INIT;
     double len = 0;
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bspline_length(&s.view, a, b, tol, &len, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bspline_length(&s.view, a, b, tol, &len, &rep); });
     return len;
 }
 
@@ -533,12 +461,7 @@ py::tuple bspline_nearest(size_t degree, const py::object &points, const py::obj
     Arr pt = new_array({(py::ssize_t)s.p.dim});
     double t = 0, d = 0, *o = pt.mutable_data();
     const double *qq = q.data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bspline_nearest(&s.view, qq, &t, o, &d, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bspline_nearest(&s.view, qq, &t, o, &d, &rep); });
     return py::make_tuple(t, pt, d);
 }
 
@@ -577,12 +500,7 @@ py::tuple bspline_to_beziers(size_t degree, const py::object &points, const py::
     Spline s = spline_in(degree, points, weights, knots, periodic);
     kerf_report rep = KERF_REPORT_INIT;
     CurveHandle h;
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_curve_from_bspline(&s.view, nullptr, &h.c, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_curve_from_bspline(&s.view, nullptr, &h.c, &rep); });
     return py::make_tuple(curve_segments(h.c), kerf_curve_is_closed(h.c) != 0);
 }
 
@@ -608,11 +526,7 @@ py::tuple beziers_to_bspline(const py::list &segments, bool closed, double tol)
     Arr op = new_array({(py::ssize_t)n, (py::ssize_t)dim}), ow = new_array({(py::ssize_t)n}),
         ok = new_array({(py::ssize_t)nk});
     double *a = op.mutable_data(), *b = ow.mutable_data(), *c = ok.mutable_data();
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_curve_to_bspline(h.c, tol, a, b, c, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_curve_to_bspline(h.c, tol, a, b, c, &rep); });
     return py::make_tuple(p, op, weights_or_none(ow, rational), ok);
 }
 
@@ -643,12 +557,7 @@ py::tuple lsq_solve(const py::object &A, const py::object &B, const py::object &
     kerf_report rep = KERF_REPORT_INIT;
     const double *ap = a.data(), *bp = b.data(), *cp = p ? c.data() : nullptr, *dp = p ? d.data() : nullptr;
     double *xp = x.mutable_data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_lsq_solve(rows, cols, ap, rhs, bp, p, cp, dp, nullptr, xp, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_lsq_solve(rows, cols, ap, rhs, bp, p, cp, dp, nullptr, xp, &rep); });
     return py::make_tuple(x, rep.residual);
 }
 
@@ -662,12 +571,7 @@ Arr bernstein_roots(const py::object &coeffs, double tol)
     size_t count = 0;
     kerf_report rep = KERF_REPORT_INIT;
     const double *cp = c.data();
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_bernstein_roots(n, cp, tol, roots.data(), roots.size(), &count, &rep);
-    }
-    check(st, rep);
+    run_released(rep, [&] { return kerf_bernstein_roots(n, cp, tol, roots.data(), roots.size(), &count, &rep); });
     Arr out = new_array({(py::ssize_t)count});
     std::memcpy(out.mutable_data(), roots.data(), count * sizeof(double));
     return out;
