@@ -8,7 +8,9 @@ set(KERF_SOURCES
   src/frame.c
   src/lsq.c
   src/newton.c
-  src/roots.c)
+  src/roots.c
+  src/offset_curve.c
+  src/offset_methods.c)
 
 configure_file(include/kerf/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/kerf/version.h @ONLY)
 
@@ -20,6 +22,7 @@ set(KERF_PUBLIC_HEADERS
   include/kerf/curve.h
   include/kerf/frame.h
   include/kerf/solve.h
+  include/kerf/offset.h
   ${CMAKE_CURRENT_BINARY_DIR}/include/kerf/version.h)
 
 find_library(KERF_LIBM m)

@@ -155,6 +155,11 @@ kerf_status kerf_curve_from_bspline(const kerf_bspline *spline, const kerf_alloc
     return kerf__done(report, KERF_OK);
 }
 
+void kerf__curve_set_params(kerf_curve *c, const double *params)
+{
+    memcpy(c->params, params, (c->count + 1) * sizeof(double));
+}
+
 size_t kerf_curve_segment_count(const kerf_curve *curve) { return curve ? curve->count : 0; }
 size_t kerf_curve_dim(const kerf_curve *curve) { return curve ? curve->dim : 0; }
 int kerf_curve_is_closed(const kerf_curve *curve) { return curve ? curve->closed : 0; }

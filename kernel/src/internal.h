@@ -88,6 +88,11 @@ kerf_status kerf__lsq_core(size_t rows, size_t cols, const double *a, size_t rhs
 size_t kerf__bspline_span_bezier(const kerf_bspline *s, double t, double *h, double *a,
                                  double *b);
 
+/* Replace a curve's parameter breaks (count + 1 increasing values). */
+void kerf__curve_set_params(kerf_curve *c, const double *params);
+
+#define KERF_PI 3.14159265358979323846
+
 static inline int kerf__finite(double x) { return isfinite(x) != 0; }
 
 #endif /* KERF_INTERNAL_H */

@@ -14,5 +14,6 @@
 #include "kerf/curve.h"
 #include "kerf/frame.h"
 #include "kerf/solve.h"
+#include "kerf/offset.h"
 
 #endif /* KERF_H */

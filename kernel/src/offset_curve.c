@@ -1,0 +1,1007 @@
+/*
+ * offset_curve.c - the exact offset of planar curves, its curvature range,
+ * critical distances and cusps, the two-sided error measurement, and the
+ * adaptive driver behind kerf_curve_offset.
+ *
+ * Exact offset (seed 002, 13.5-13.8, kerf's normal to the right of travel):
+ *   o = r + d n,  o' = (1 + d k) r'  (since n' = k r'),  k_o = k / |1 + d k|,
+ *   o'' = d k' r' + (1 + d k) r''.
+ * Cusps (13.9-13.10): 1 + d k = 0, i.e. |r'|^3 = -d (r' x r'').  Squared,
+ * P = |r'|^6 - d^2 (r' x r'')^2 is a polynomial for integral segments (degree
+ * 6n - 6); for rational ones C = A/w gives |C'| = |A'w - Aw'|/w^2 and
+ * C' x C'' = det[A; A'; A''] / w^3 with A = (wx, wy, w), so
+ * P = |A'w - Aw'|^6 - d^2 det^2 w^6 (degree 12n - 6).  Its roots in Bernstein
+ * form where d (r' x r'') < 0 are the cusps (the other sign is 1 - d k = 0).
+ * Curvature extremes: the roots of the numerator of dk/dt,
+ * (r' x r''') |r'|^2 - 3 (r' x r'') (r'.r''), degree 4n - 6 (integral).
+ *
+ * Error of an output segment S on [a, b] (two-sided, cannot be fooled by the
+ * parametrisation): for u_j = j/N, the foot point s* of S(u_j) on the
+ * progenitor by Newton on (r(s) - q).r'(s) = 0 started at a + u_j (b - a);
+ * then |S(u_j) - o(s*)| (the nearest offset point shares the foot point,
+ * since o - r is normal to r').  And for s_j = a + j (b - a)/N, the nearest
+ * point of S to o(s_j) by Newton on (S(u) - o).S'(u) = 0.  The worst sample of
+ * each direction is refined by golden-section search between its neighbours.
+ *
+ * Driver: each input segment is cut at its cusps; on each regular piece
+ * [A, B] the longest [a, b] whose fit meets tol is searched for from a = A:
+ * the error model e ~ L^order (kerf__offset_order) proposes the next length,
+ * kept inside the bracket (largest feasible, smallest infeasible) and
+ * bisected when the model overshoots, until the bracket is within
+ * KERF_OFF_BRACKET of its upper end.  Greedy longest fitting is optimal in
+ * the number of segments when feasibility is monotone in the length.
+ */
+#include <float.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "offset_internal.h"
+
+/* Newton steps for foot points in the error measurement. */
+#define KERF_OFF_NEWTON_STEPS 12
+/* Golden-section steps refining the worst error sample. */
+#define KERF_OFF_GOLDEN_STEPS 12
+/* The driver stops searching when the feasible/infeasible bracket is this
+ * close (relative to the infeasible length). */
+#define KERF_OFF_BRACKET 0.02
+/* Fits tried per output segment before the best feasible one is taken. */
+#define KERF_OFF_MAX_TRIES 24
+/* The driver aims its length model at this fraction of tol. */
+#define KERF_OFF_AIM 0.7
+/* Pieces shorter than this fraction of their segment are not split further. */
+#define KERF_OFF_MIN_PIECE 1e-10
+
+static const char *const method_names[KERF_OFFSET_METHOD_COUNT] = {
+    "auto",     "tiller-hanson", "klass",       "hoschek-cubic",
+    "hoschek-quintic", "hoschek-rational", "fit", "pnc-quintic",
+    "pnc-rational", "pnc-cubic", "pnc-quartic", "exact"
+};
+
+const char *kerf_offset_method_name(int32_t method)
+{
+    if (method < 0 || method >= KERF_OFFSET_METHOD_COUNT) return NULL;
+    return method_names[method];
+}
+
+int32_t kerf_offset_method_from_name(const char *name)
+{
+    int32_t i;
+    if (!name) return -1;
+    for (i = 0; i < KERF_OFFSET_METHOD_COUNT; ++i)
+        if (strcmp(name, method_names[i]) == 0) return i;
+    return -1;
+}
+
+void kerf__prog_init(kerf__prog *P, const kerf_bezier *seg, double d)
+{
+    P->n = seg->degree;
+    P->rational = seg->weights != NULL;
+    P->stride = kerf__pack(seg, P->h);
+    P->d = d;
+    P->seg = seg;
+}
+
+void kerf__prog_derivs(const kerf__prog *P, double t, double *d4)
+{
+    kerf__deriv_rows(P->n, 2, P->rational, P->h, 3, t, d4);
+}
+
+void kerf__offset_data(const kerf__prog *P, double t, kerf__odata *o)
+{
+    double D[8], v2, v, cross, c3, dot, k, dk, g, ag;
+    kerf__prog_derivs(P, t, D);
+    v2 = D[2] * D[2] + D[3] * D[3];
+    v = sqrt(v2);
+    cross = D[2] * D[5] - D[3] * D[4];
+    c3 = D[2] * D[7] - D[3] * D[6];
+    dot = D[2] * D[4] + D[3] * D[5];
+    k = v > 0 ? cross / (v2 * v) : 0.0;
+    dk = v > 0 ? c3 / (v2 * v) - 3.0 * cross * dot / (v2 * v2 * v) : 0.0; /* dk/dt */
+    g = 1.0 + P->d * k;
+    o->r[0] = D[0];
+    o->r[1] = D[1];
+    o->r1[0] = D[2];
+    o->r1[1] = D[3];
+    o->kr = k;
+    o->g = g;
+    if (v > 0) {
+        o->p[0] = D[0] + P->d * D[3] / v;
+        o->p[1] = D[1] - P->d * D[2] / v;
+    } else {
+        o->p[0] = D[0];
+        o->p[1] = D[1];
+    }
+    o->v[0] = g * D[2];
+    o->v[1] = g * D[3];
+    o->acc[0] = P->d * dk * D[2] + g * D[4];
+    o->acc[1] = P->d * dk * D[3] + g * D[5];
+    o->tan[0] = v > 0 ? (g < 0 ? -1.0 : 1.0) * D[2] / v : 0.0;
+    o->tan[1] = v > 0 ? (g < 0 ? -1.0 : 1.0) * D[3] / v : 0.0;
+    ag = fabs(g) < KERF_OFF_GMIN ? KERF_OFF_GMIN : fabs(g);
+    o->k = k / ag;
+}
+
+void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3)
+{
+    double h[KERF_SEG_DOUBLES];
+    size_t i, n = S->degree;
+    if (!S->rational) {
+        kerf__deriv_rows(n, 2, 0, S->pts, 2, u, d3);
+        return;
+    }
+    for (i = 0; i <= n; ++i) {
+        h[3 * i] = S->w[i] * S->pts[2 * i];
+        h[3 * i + 1] = S->w[i] * S->pts[2 * i + 1];
+        h[3 * i + 2] = S->w[i];
+    }
+    kerf__deriv_rows(n, 2, 1, h, 2, u, d3);
+}
+
+/* Forward error at u: distance from S(u) to the exact offset at its foot point. */
+static double err_forward(const kerf__prog *P, double a, double b, const kerf__oseg *S, double u)
+{
+    double q[6], D[8], s = a + u * (b - a), lo = 0.0, hi = 1.0;
+    kerf__odata o;
+    int it;
+    kerf__oseg_derivs(S, u, q);
+    for (it = 0; it < KERF_OFF_NEWTON_STEPS; ++it) {
+        double f, fp, ds;
+        kerf__prog_derivs(P, s, D);
+        f = (D[0] - q[0]) * D[2] + (D[1] - q[1]) * D[3];
+        fp = D[2] * D[2] + D[3] * D[3] + (D[0] - q[0]) * D[4] + (D[1] - q[1]) * D[5];
+        if (!(fp > 0.0)) break;
+        ds = -f / fp;
+        s += ds;
+        if (s < lo) s = lo;
+        if (s > hi) s = hi;
+        if (fabs(ds) < 1e-15) break;
+    }
+    kerf__offset_data(P, s, &o);
+    return hypot(q[0] - o.p[0], q[1] - o.p[1]);
+}
+
+/* Backward error at s: distance from o(s) to the nearest point of S. */
+static double err_backward(const kerf__prog *P, double a, double b, const kerf__oseg *S, double s)
+{
+    kerf__odata o;
+    double u = (s - a) / (b - a), q[6];
+    int it;
+    kerf__offset_data(P, s, &o);
+    if (u < 0) u = 0;
+    if (u > 1) u = 1;
+    for (it = 0; it < KERF_OFF_NEWTON_STEPS; ++it) {
+        double f, fp, du;
+        kerf__oseg_derivs(S, u, q);
+        f = (q[0] - o.p[0]) * q[2] + (q[1] - o.p[1]) * q[3];
+        fp = q[2] * q[2] + q[3] * q[3] + (q[0] - o.p[0]) * q[4] + (q[1] - o.p[1]) * q[5];
+        if (!(fp > 0.0)) break;
+        du = -f / fp;
+        u += du;
+        if (u < 0) u = 0;
+        if (u > 1) u = 1;
+        if (fabs(du) < 1e-15) break;
+    }
+    kerf__oseg_derivs(S, u, q);
+    return hypot(q[0] - o.p[0], q[1] - o.p[1]);
+}
+
+typedef double (*err_fn)(const kerf__prog *, double, double, const kerf__oseg *, double);
+
+static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, const kerf__oseg *S,
+                          unsigned N, double x0, double x1)
+{
+    double best = -1.0, bx = x0;
+    unsigned j;
+    int it;
+    for (j = 0; j <= N; ++j) {
+        double x = x0 + (x1 - x0) * (double)j / (double)N;
+        double e = f(P, a, b, S, x);
+        if (e > best) {
+            best = e;
+            bx = x;
+        }
+    }
+    {
+        /* golden section around the worst sample */
+        const double gr = 0.6180339887498949;
+        double h = (x1 - x0) / (double)N;
+        double lo = bx - h < x0 ? x0 : bx - h, hi = bx + h > x1 ? x1 : bx + h;
+        double c = hi - gr * (hi - lo), d = lo + gr * (hi - lo);
+        double fc = f(P, a, b, S, c), fd = f(P, a, b, S, d);
+        for (it = 0; it < KERF_OFF_GOLDEN_STEPS; ++it) {
+            if (fc > fd) {
+                hi = d;
+                d = c;
+                fd = fc;
+                c = hi - gr * (hi - lo);
+                fc = f(P, a, b, S, c);
+            } else {
+                lo = c;
+                c = d;
+                fc = fd;
+                d = lo + gr * (hi - lo);
+                fd = f(P, a, b, S, d);
+            }
+        }
+        if (fc > best) best = fc;
+        if (fd > best) best = fd;
+    }
+    return best;
+}
+
+double kerf__seg_error(const kerf__prog *P, double a, double b, const kerf__oseg *S, unsigned samples)
+{
+    double ef = sampled_max(err_forward, P, a, b, S, samples, 0.0, 1.0);
+    double eb = sampled_max(err_backward, P, a, b, S, samples, a, b);
+    return ef > eb ? ef : eb;
+}
+
+/* ---- Bernstein polynomial helpers for cusps and curvature extremes ---------- */
+
+enum { BP_MAX = KERF_ROOTS_MAX_DEGREE + 1 };
+
+typedef struct {
+    size_t n;
+    double c[BP_MAX];
+} bpoly;
+
+static int bp_mul(const bpoly *f, const bpoly *g, bpoly *out)
+{
+    bpoly r;
+    if (f->n + g->n >= BP_MAX) return -1;
+    r.n = f->n + g->n;
+    kerf__bern_mul(f->n, f->c, g->n, g->c, r.c);
+    *out = r;
+    return 0;
+}
+
+/* Raise to degree m (m >= f->n) by multiplying with 1 = sum B_i^(m-n). */
+static int bp_elevate(const bpoly *f, size_t m, bpoly *out)
+{
+    bpoly one;
+    size_t i;
+    if (m == f->n) {
+        *out = *f;
+        return 0;
+    }
+    one.n = m - f->n;
+    for (i = 0; i <= one.n; ++i) one.c[i] = 1.0;
+    return bp_mul(f, &one, out);
+}
+
+static int bp_axpy(double alpha, const bpoly *x, const bpoly *y, bpoly *out)
+{
+    bpoly a, b;
+    size_t m = x->n > y->n ? x->n : y->n, i;
+    if (bp_elevate(x, m, &a) || bp_elevate(y, m, &b)) return -1;
+    out->n = m;
+    for (i = 0; i <= m; ++i) out->c[i] = alpha * a.c[i] + b.c[i];
+    return 0;
+}
+
+static void bp_deriv(const bpoly *f, bpoly *out)
+{
+    size_t i;
+    if (f->n == 0) {
+        out->n = 0;
+        out->c[0] = 0.0;
+        return;
+    }
+    out->n = f->n - 1;
+    for (i = 0; i < f->n; ++i) out->c[i] = (double)f->n * (f->c[i + 1] - f->c[i]);
+}
+
+/* Coordinate k (0, 1, or 2 = weight) of a progenitor as a polynomial. */
+static void bp_coord(const kerf__prog *P, size_t k, bpoly *out)
+{
+    size_t i;
+    out->n = P->n;
+    for (i = 0; i <= P->n; ++i) out->c[i] = (k == 2 && !P->rational) ? 1.0 : P->h[i * P->stride + k];
+}
+
+/* P(t) whose roots contain the cusps of the offset at distance d. */
+static int cusp_poly(const kerf__prog *P, double d, bpoly *out)
+{
+    bpoly x, y, x1, y1, x2, y2, t1, t2, s, s3, cr;
+    bp_coord(P, 0, &x);
+    bp_coord(P, 1, &y);
+    bp_deriv(&x, &x1);
+    bp_deriv(&y, &y1);
+    bp_deriv(&x1, &x2);
+    bp_deriv(&y1, &y2);
+    if (!P->rational) {
+        /* |h|^6 - d^2 (h x h')^2 */
+        if (bp_mul(&x1, &x1, &t1) || bp_mul(&y1, &y1, &t2) || bp_axpy(1.0, &t1, &t2, &s)) return -1;
+        if (bp_mul(&s, &s, &s3) || bp_mul(&s3, &s, &s3)) return -1;
+        if (bp_mul(&x1, &y2, &t1) || bp_mul(&y1, &x2, &t2) || bp_axpy(-1.0, &t2, &t1, &cr)) return -1;
+        if (bp_mul(&cr, &cr, &cr)) return -1;
+        return bp_axpy(-d * d, &cr, &s3, out);
+    } else {
+        bpoly w, w1, w2, gx, gy, det, w6, a, b, c;
+        bp_coord(P, 2, &w);
+        bp_deriv(&w, &w1);
+        bp_deriv(&w1, &w2);
+        /* G = A'w - A w' */
+        if (bp_mul(&x1, &w, &a) || bp_mul(&w1, &x, &b) || bp_axpy(-1.0, &b, &a, &gx)) return -1;
+        if (bp_mul(&y1, &w, &a) || bp_mul(&w1, &y, &b) || bp_axpy(-1.0, &b, &a, &gy)) return -1;
+        if (bp_mul(&gx, &gx, &a) || bp_mul(&gy, &gy, &b) || bp_axpy(1.0, &a, &b, &s)) return -1;
+        if (bp_mul(&s, &s, &s3) || bp_mul(&s3, &s, &s3)) return -1;
+        /* det[A; A'; A''] with A = (x, y, w) */
+        if (bp_mul(&y1, &w2, &a) || bp_mul(&w1, &y2, &b) || bp_axpy(-1.0, &b, &a, &c) || bp_mul(&x, &c, &det))
+            return -1;
+        if (bp_mul(&x1, &w2, &a) || bp_mul(&w1, &x2, &b) || bp_axpy(-1.0, &b, &a, &c) || bp_mul(&y, &c, &t1))
+            return -1;
+        if (bp_axpy(-1.0, &t1, &det, &det)) return -1;
+        if (bp_mul(&x1, &y2, &a) || bp_mul(&y1, &x2, &b) || bp_axpy(-1.0, &b, &a, &c) || bp_mul(&w, &c, &t1))
+            return -1;
+        if (bp_axpy(1.0, &t1, &det, &det)) return -1;
+        if (bp_mul(&w, &w, &w6) || bp_mul(&w6, &w, &w6) || bp_mul(&w6, &w6, &w6)) return -1;
+        if (bp_mul(&det, &det, &det) || bp_mul(&det, &w6, &det)) return -1;
+        return bp_axpy(-d * d, &det, &s3, out);
+    }
+}
+
+/* Cusp root tolerance in the local parameter. */
+#define KERF_OFF_CUSP_TOL 1e-14
+/* Samples per segment of the fallback cusp search (degree too high for the
+ * polynomial form) and of the rational curvature-extreme search. */
+#define KERF_OFF_FALLBACK_SAMPLES 256
+
+static double g_at(const kerf__prog *P, double t)
+{
+    kerf__odata o;
+    kerf__offset_data(P, t, &o);
+    return o.g;
+}
+
+/* Cusps of one segment's offset, local parameters ascending, into out. */
+static size_t segment_cusps(const kerf__prog *P, double *out, size_t cap)
+{
+    bpoly p;
+    double roots[BP_MAX];
+    size_t nr = 0, i, count = 0;
+    if (cusp_poly(P, P->d, &p) == 0) {
+        kerf_status st = kerf_bernstein_roots(p.n, p.c, KERF_OFF_CUSP_TOL, roots, BP_MAX, &nr, NULL);
+        if (st != KERF_OK) nr = 0;
+        for (i = 0; i < nr; ++i) {
+            double D[8], cross;
+            kerf__prog_derivs(P, roots[i], D);
+            cross = D[2] * D[5] - D[3] * D[4];
+            if (P->d * cross < 0.0 && count < cap) out[count++] = roots[i];
+        }
+        return count;
+    }
+    /* fallback: sign changes of 1 + d k, refined by bisection */
+    {
+        double prev = g_at(P, 0.0), tp = 0.0;
+        for (i = 1; i <= KERF_OFF_FALLBACK_SAMPLES; ++i) {
+            double t = (double)i / KERF_OFF_FALLBACK_SAMPLES, g = g_at(P, t);
+            if ((prev < 0) != (g < 0)) {
+                double lo = tp, hi = t, glo = prev;
+                int it;
+                for (it = 0; it < 60; ++it) {
+                    double m = 0.5 * (lo + hi), gm = g_at(P, m);
+                    if ((gm < 0) == (glo < 0)) {
+                        lo = m;
+                        glo = gm;
+                    } else {
+                        hi = m;
+                    }
+                }
+                if (count < cap) out[count++] = 0.5 * (lo + hi);
+            }
+            prev = g;
+            tp = t;
+        }
+    }
+    return count;
+}
+
+/* ---- public: frames, curvature range, cusps ------------------------------ */
+
+static kerf_status check_planar(const kerf_curve *c, int arg, kerf_report *r)
+{
+    KERF_TRY(kerf__check_ptr(c, arg, "curve", r));
+    if (kerf_curve_dim(c) != 2)
+        return kerf__fail(r, KERF_ERR_INVALID, arg, -1, "offsets need a planar curve (dim 2), got dim %zu",
+                          kerf_curve_dim(c));
+    return KERF_OK;
+}
+
+/* Segment and local parameter of chain parameter t. */
+static kerf_status locate(const kerf_curve *c, double t, size_t *seg, double *u, kerf_report *r)
+{
+    size_t n = kerf_curve_segment_count(c), lo = 0, hi = n - 1;
+    double a0, b0, a, b;
+    kerf_bezier v;
+    kerf_curve_segment(c, 0, &v, &a0, NULL, NULL);
+    kerf_curve_segment(c, n - 1, &v, NULL, &b0, NULL);
+    KERF_TRY(kerf__check_param(t, a0, b0, 3, 0, r));
+    while (lo < hi) {
+        size_t mid = (lo + hi + 1) / 2;
+        kerf_curve_segment(c, mid, &v, &a, NULL, NULL);
+        if (a <= t)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    kerf_curve_segment(c, lo, &v, &a, &b, NULL);
+    *seg = lo;
+    *u = (t - a) / (b - a);
+    if (*u < 0) *u = 0;
+    if (*u > 1) *u = 1;
+    return KERF_OK;
+}
+
+kerf_status kerf_curve_offset_frame(const kerf_curve *curve, double d, double t, kerf_frame *out,
+                                    kerf_report *report)
+{
+    size_t i;
+    double u, a, b;
+    kerf_bezier seg;
+    kerf__prog P;
+    kerf__odata o;
+    kerf_frame f;
+    KERF_BEGIN(report);
+    KERF_TRY(check_planar(curve, 1, report));
+    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_ptr(out, 4, "out", report));
+    KERF_TRY(locate(curve, t, &i, &u, report));
+    kerf_curve_segment(curve, i, &seg, &a, &b, NULL);
+    kerf__prog_init(&P, &seg, d);
+    kerf__offset_data(&P, u, &o);
+    if (o.r1[0] == 0.0 && o.r1[1] == 0.0)
+        return kerf__fail(report, KERF_ERR_DEGENERATE, 3, (long long)i, "r' = 0: no normal at this parameter");
+    if (o.g == 0.0)
+        return kerf__fail(report, KERF_ERR_DEGENERATE, 3, (long long)i, "the offset has a cusp here (1 + d k = 0)");
+    memset(&f, 0, sizeof f);
+    f.point[0] = o.p[0];
+    f.point[1] = o.p[1];
+    f.tangent[0] = o.tan[0];
+    f.tangent[1] = o.tan[1];
+    f.normal[0] = o.tan[1];
+    f.normal[1] = -o.tan[0];
+    f.speed = hypot(o.v[0], o.v[1]) / (b - a);
+    f.curvature = o.k;
+    {
+        /* dk_o/ds_o from k_o = k/|g|: d/dt = (k' |g| - k sign(g) d k') / g^2 */
+        double D[8], v, cross, c3, dot, dk;
+        kerf__prog_derivs(&P, u, D);
+        v = hypot(D[2], D[3]);
+        cross = D[2] * D[5] - D[3] * D[4];
+        c3 = D[2] * D[7] - D[3] * D[6];
+        dot = D[2] * D[4] + D[3] * D[5];
+        dk = c3 / (v * v * v) - 3.0 * cross * dot / (v * v * v * v * v);
+        f.dcurvature = (dk * fabs(o.g) - o.kr * (o.g < 0 ? -1.0 : 1.0) * d * dk) / (o.g * o.g) /
+                       (fabs(o.g) * v);
+    }
+    *out = f;
+    return kerf__done(report, KERF_OK);
+}
+
+kerf_status kerf_curve_curvature_range(const kerf_curve *curve, double *k_min, double *t_min,
+                                       double *k_max, double *t_max, double *d_pos, double *d_neg,
+                                       kerf_report *report)
+{
+    size_t i, n, j;
+    double kmin = DBL_MAX, kmax = -DBL_MAX, tmin = 0, tmax = 0;
+    KERF_BEGIN(report);
+    KERF_TRY(check_planar(curve, 1, report));
+    n = kerf_curve_segment_count(curve);
+    for (i = 0; i < n; ++i) {
+        kerf_bezier seg;
+        kerf__prog P;
+        double a, b, cand[BP_MAX + 2 + KERF_OFF_FALLBACK_SAMPLES];
+        size_t nc = 0;
+        kerf_curve_segment(curve, i, &seg, &a, &b, NULL);
+        kerf__prog_init(&P, &seg, 0.0);
+        cand[nc++] = 0.0;
+        cand[nc++] = 1.0;
+        if (!P.rational && P.n >= 2) {
+            bpoly x, y, x1, y1, x2, y2, x3, y3, A, B, C, t1, t2, num;
+            double roots[BP_MAX];
+            size_t nr = 0;
+            bp_coord(&P, 0, &x);
+            bp_coord(&P, 1, &y);
+            bp_deriv(&x, &x1);
+            bp_deriv(&y, &y1);
+            bp_deriv(&x1, &x2);
+            bp_deriv(&y1, &y2);
+            bp_deriv(&x2, &x3);
+            bp_deriv(&y2, &y3);
+            /* (h x h'') |h|^2 - 3 (h x h') (h . h') */
+            if (!(bp_mul(&x1, &y3, &t1) || bp_mul(&y1, &x3, &t2) || bp_axpy(-1.0, &t2, &t1, &A) ||
+                  bp_mul(&x1, &x1, &t1) || bp_mul(&y1, &y1, &t2) || bp_axpy(1.0, &t1, &t2, &B) ||
+                  bp_mul(&A, &B, &A) || bp_mul(&x1, &y2, &t1) || bp_mul(&y1, &x2, &t2) ||
+                  bp_axpy(-1.0, &t2, &t1, &B) || bp_mul(&x1, &x2, &t1) || bp_mul(&y1, &y2, &t2) ||
+                  bp_axpy(1.0, &t1, &t2, &C) || bp_mul(&B, &C, &B) || bp_axpy(-3.0, &B, &A, &num)) &&
+                kerf_bernstein_roots(num.n, num.c, 1e-13, roots, BP_MAX, &nr, NULL) == KERF_OK)
+                for (j = 0; j < nr; ++j) cand[nc++] = roots[j];
+        } else if (P.rational) {
+            /* sample, then golden-section refine each interior local extreme */
+            double ks[KERF_OFF_FALLBACK_SAMPLES + 1];
+            for (j = 0; j <= KERF_OFF_FALLBACK_SAMPLES; ++j) {
+                kerf__odata o;
+                kerf__offset_data(&P, (double)j / KERF_OFF_FALLBACK_SAMPLES, &o);
+                ks[j] = o.kr;
+            }
+            for (j = 1; j < KERF_OFF_FALLBACK_SAMPLES; ++j) {
+                int sgn = (ks[j] >= ks[j - 1] && ks[j] >= ks[j + 1]) ? 1
+                          : (ks[j] <= ks[j - 1] && ks[j] <= ks[j + 1]) ? -1 : 0;
+                if (sgn) {
+                    const double gr = 0.6180339887498949;
+                    double lo = (double)(j - 1) / KERF_OFF_FALLBACK_SAMPLES,
+                           hi = (double)(j + 1) / KERF_OFF_FALLBACK_SAMPLES;
+                    int it;
+                    for (it = 0; it < 60; ++it) {
+                        double c = hi - gr * (hi - lo), dd = lo + gr * (hi - lo);
+                        kerf__odata oc, od;
+                        kerf__offset_data(&P, c, &oc);
+                        kerf__offset_data(&P, dd, &od);
+                        if ((sgn > 0) == (oc.kr > od.kr))
+                            hi = dd;
+                        else
+                            lo = c;
+                    }
+                    cand[nc++] = 0.5 * (lo + hi);
+                }
+            }
+        }
+        for (j = 0; j < nc; ++j) {
+            kerf__odata o;
+            kerf__offset_data(&P, cand[j], &o);
+            if (o.kr < kmin) {
+                kmin = o.kr;
+                tmin = a + cand[j] * (b - a);
+            }
+            if (o.kr > kmax) {
+                kmax = o.kr;
+                tmax = a + cand[j] * (b - a);
+            }
+        }
+    }
+    if (k_min) *k_min = kmin;
+    if (t_min) *t_min = tmin;
+    if (k_max) *k_max = kmax;
+    if (t_max) *t_max = tmax;
+    if (d_pos) *d_pos = kmin < 0 ? -1.0 / kmin : HUGE_VAL;
+    if (d_neg) *d_neg = kmax > 0 ? -1.0 / kmax : -HUGE_VAL;
+    return kerf__done(report, KERF_OK);
+}
+
+kerf_status kerf_curve_offset_cusps(const kerf_curve *curve, double d, double *params, size_t capacity,
+                                    size_t *count, kerf_report *report)
+{
+    size_t i, n, total = 0, j;
+    double local[BP_MAX + KERF_OFF_FALLBACK_SAMPLES];
+    KERF_BEGIN(report);
+    KERF_TRY(check_planar(curve, 1, report));
+    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    if (capacity > 0) KERF_TRY(kerf__check_ptr(params, 3, "params", report));
+    KERF_TRY(kerf__check_ptr(count, 5, "count", report));
+    n = kerf_curve_segment_count(curve);
+    for (i = 0; i < n; ++i) {
+        kerf_bezier seg;
+        kerf__prog P;
+        double a, b;
+        size_t m;
+        kerf_curve_segment(curve, i, &seg, &a, &b, NULL);
+        kerf__prog_init(&P, &seg, d);
+        m = segment_cusps(&P, local, sizeof local / sizeof local[0]);
+        for (j = 0; j < m; ++j) {
+            if (total < capacity) params[total] = a + local[j] * (b - a);
+            ++total;
+        }
+    }
+    if (total > capacity)
+        return kerf__fail(report, KERF_ERR_BUFFER, 4, (long long)total, "%zu cusps, capacity %zu", total,
+                          capacity);
+    *count = total;
+    return kerf__done(report, KERF_OK);
+}
+
+/* ---- the driver ------------------------------------------------------------ */
+
+/* A growing list of output segments with their chain parameter ranges. */
+typedef struct {
+    const kerf_allocator *alloc;
+    kerf__oseg *segs;
+    double *ta, *tb;
+    size_t count, cap;
+} out_chain;
+
+static int chain_push(out_chain *c, const kerf__oseg *s, double ta, double tb)
+{
+    if (c->count == c->cap) {
+        size_t nc = c->cap ? 2 * c->cap : 16;
+        kerf__oseg *ns = (kerf__oseg *)kerf__alloc(c->alloc, nc * sizeof *ns);
+        double *na = (double *)kerf__alloc(c->alloc, nc * sizeof(double));
+        double *nb = (double *)kerf__alloc(c->alloc, nc * sizeof(double));
+        if (!ns || !na || !nb) {
+            kerf__free(c->alloc, ns);
+            kerf__free(c->alloc, na);
+            kerf__free(c->alloc, nb);
+            return -1;
+        }
+        if (c->count) {
+            memcpy(ns, c->segs, c->count * sizeof *ns);
+            memcpy(na, c->ta, c->count * sizeof(double));
+            memcpy(nb, c->tb, c->count * sizeof(double));
+        }
+        kerf__free(c->alloc, c->segs);
+        kerf__free(c->alloc, c->ta);
+        kerf__free(c->alloc, c->tb);
+        c->segs = ns;
+        c->ta = na;
+        c->tb = nb;
+        c->cap = nc;
+    }
+    c->segs[c->count] = *s;
+    c->ta[c->count] = ta;
+    c->tb[c->count] = tb;
+    ++c->count;
+    return 0;
+}
+
+static void chain_free(out_chain *c)
+{
+    kerf__free(c->alloc, c->segs);
+    kerf__free(c->alloc, c->ta);
+    kerf__free(c->alloc, c->tb);
+    memset(c, 0, sizeof *c);
+}
+
+static size_t chain_points(const out_chain *c, size_t from)
+{
+    size_t k, n = 0;
+    for (k = from; k < c->count; ++k) n += c->segs[k].degree;
+    return n;
+}
+
+typedef struct {
+    int method;
+    unsigned samples;
+    double tol;
+    size_t max_segments;
+    double worst;     /* largest accepted error */
+    long long fits;
+    int missed;       /* a piece could not meet tol */
+} drive_state;
+
+static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, double b, kerf__oseg *S)
+{
+    ++ds->fits;
+    if (kerf__offset_fit(ds->method, P, a, b, ds->samples, S) != 0) return HUGE_VAL;
+    return kerf__seg_error(P, a, b, S, ds->samples);
+}
+
+/* Approximate the regular piece [A, B] of segment P (chain map ta + t*(tb-ta)). */
+static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, double B, double ta,
+                               double tb, out_chain *out)
+{
+    double a = A, order = kerf__offset_order(ds->method);
+    while (a < B) {
+        double Lf = 0.0, Li = HUGE_VAL, L = B - a, ef = 0.0;
+        kerf__oseg best, S;
+        int tries, have = 0;
+        if (out->count >= ds->max_segments) {
+            ds->missed = 1;
+            return KERF_WARN_TOLERANCE;
+        }
+        for (tries = 0; tries < KERF_OFF_MAX_TRIES; ++tries) {
+            double e = fit_and_measure(ds, P, a, a + L, &S), next;
+            if (e <= ds->tol) {
+                if (L > Lf) {
+                    Lf = L;
+                    best = S;
+                    ef = e;
+                    have = 1;
+                }
+                if (a + L >= B) break;
+            } else if (L < Li) {
+                Li = L;
+            }
+            if (Li < HUGE_VAL && Li - Lf <= KERF_OFF_BRACKET * Li) break;
+            /* error model e ~ L^order aimed at KERF_OFF_AIM * tol */
+            next = (e > 0 && e < HUGE_VAL) ? L * pow(KERF_OFF_AIM * ds->tol / e, 1.0 / order) : 0.5 * L;
+            if (next > B - a) next = B - a;
+            if (!(next > Lf && next < Li)) next = Li < HUGE_VAL ? 0.5 * (Lf + Li) : 0.5 * L;
+            if (next < KERF_OFF_MIN_PIECE) break;
+            L = next;
+        }
+        if (!have) {
+            /* nothing met tol: take the shortest tried piece's fit as it is */
+            double Lm = Li < HUGE_VAL ? Li : L;
+            if (Lm < KERF_OFF_MIN_PIECE) Lm = B - a < KERF_OFF_MIN_PIECE ? B - a : KERF_OFF_MIN_PIECE;
+            ef = fit_and_measure(ds, P, a, a + Lm, &best);
+            if (!(ef < HUGE_VAL)) {
+                /* the method cannot represent it at all: a straight chord */
+                kerf__odata o0, o1;
+                kerf__offset_data(P, a, &o0);
+                kerf__offset_data(P, a + Lm, &o1);
+                best.degree = 1;
+                best.rational = 0;
+                best.pts[0] = o0.p[0];
+                best.pts[1] = o0.p[1];
+                best.pts[2] = o1.p[0];
+                best.pts[3] = o1.p[1];
+                best.w[0] = best.w[1] = 1.0;
+                ef = kerf__seg_error(P, a, a + Lm, &best, ds->samples);
+            }
+            Lf = Lm;
+            ds->missed = 1;
+        }
+        if (ef > ds->worst) ds->worst = ef;
+        if (chain_push(out, &best, ta + a * (tb - ta), ta + (a + Lf) * (tb - ta)) != 0) return KERF_ERR_NOMEM;
+        a = (a + Lf >= B || B - (a + Lf) < 1e-15) ? B : a + Lf;
+    }
+    return KERF_OK;
+}
+
+/* The candidates `auto` runs on every regular piece; the result with the
+ * fewest control points wins (ties: the earlier, G2, candidate). */
+static const int auto_candidates[] = { KERF_OFFSET_PNC_CUBIC, KERF_OFFSET_HOSCHEK_CUBIC };
+
+static kerf_status drive_auto_or(drive_state *ds, const kerf__prog *P, double A, double B, double ta,
+                                 double tb, out_chain *out)
+{
+    size_t c, k, best_pts = (size_t)-1;
+    out_chain tmp, keep;
+    kerf_status st = KERF_OK, best_st = KERF_OK;
+    double best_worst = 0.0, worst0 = ds->worst;
+    int missed0 = ds->missed, best_missed = 0;
+    if (ds->method != KERF_OFFSET_AUTO) return drive_piece(ds, P, A, B, ta, tb, out);
+    memset(&keep, 0, sizeof keep);
+    keep.alloc = out->alloc;
+    for (c = 0; c < sizeof auto_candidates / sizeof auto_candidates[0]; ++c) {
+        memset(&tmp, 0, sizeof tmp);
+        tmp.alloc = out->alloc;
+        ds->method = auto_candidates[c];
+        ds->worst = worst0;
+        ds->missed = 0;
+        st = drive_piece(ds, P, A, B, ta, tb, &tmp);
+        ds->method = KERF_OFFSET_AUTO;
+        if (st < 0) {
+            chain_free(&tmp);
+            chain_free(&keep);
+            return st;
+        }
+        /* fewest control points; a candidate that missed tol loses to one that met it */
+        {
+            size_t score = chain_points(&tmp, 0) + (ds->missed ? ((size_t)1 << 40) : 0);
+            if (best_pts == (size_t)-1 || score < best_pts) {
+                chain_free(&keep);
+                keep = tmp;
+                best_pts = score;
+                best_worst = ds->worst;
+                best_missed = ds->missed;
+                best_st = st;
+                continue;
+            }
+        }
+        chain_free(&tmp);
+    }
+    for (k = 0; k < keep.count; ++k)
+        if (chain_push(out, &keep.segs[k], keep.ta[k], keep.tb[k]) != 0) {
+            chain_free(&keep);
+            return KERF_ERR_NOMEM;
+        }
+    chain_free(&keep);
+    ds->worst = best_worst;
+    ds->missed = missed0 || best_missed;
+    return best_st;
+}
+
+static kerf_status check_offset_args(const kerf_curve *curve, double d, double tol,
+                                     const kerf_offset_options *o, kerf_report *r)
+{
+    KERF_TRY(check_planar(curve, 1, r));
+    if (!kerf__finite(d)) return kerf__fail(r, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    if (!(tol > 0.0) || !kerf__finite(tol))
+        return kerf__fail(r, KERF_ERR_INVALID, 3, -1, "tolerance %g must be positive and finite", tol);
+    if (o) {
+        if (o->version != KERF_OFFSET_OPTIONS_VERSION)
+            return kerf__fail(r, KERF_ERR_VERSION, 4, -1, "offset options version %u is unknown", o->version);
+        if (o->method < 0 || o->method >= KERF_OFFSET_METHOD_COUNT)
+            return kerf__fail(r, KERF_ERR_INVALID, 4, -1, "unknown offset method %d", (int)o->method);
+        if (o->max_segments == 0 || o->samples < 4 || o->samples > 10000)
+            return kerf__fail(r, KERF_ERR_INVALID, 4, -1,
+                              "offset options need max_segments >= 1 and samples in 4..10000");
+    }
+    return KERF_OK;
+}
+
+/* Offset every segment with one method into `out`. */
+static kerf_status offset_with(drive_state *ds, const kerf_curve *curve, double d, out_chain *out,
+                               kerf_report *report)
+{
+    size_t i, n = kerf_curve_segment_count(curve), j;
+    kerf_status worst = KERF_OK;
+    for (i = 0; i < n; ++i) {
+        kerf_bezier seg;
+        kerf__prog P;
+        double a, b, cuts[BP_MAX + KERF_OFF_FALLBACK_SAMPLES + 2];
+        size_t nc, m;
+        kerf__oseg ex;
+        kerf_curve_segment(curve, i, &seg, &a, &b, NULL);
+        kerf__prog_init(&P, &seg, d);
+        {
+            /* a zero first derivative anywhere means no normal there */
+            double D[8];
+            kerf__prog_derivs(&P, 0.0, D);
+            if (D[2] == 0.0 && D[3] == 0.0)
+                return kerf__fail(report, KERF_ERR_DEGENERATE, 1, (long long)i,
+                                  "segment %zu has r' = 0 at its start (coincident control points)", i);
+            kerf__prog_derivs(&P, 1.0, D);
+            if (D[2] == 0.0 && D[3] == 0.0)
+                return kerf__fail(report, KERF_ERR_DEGENERATE, 1, (long long)i,
+                                  "segment %zu has r' = 0 at its end (coincident control points)", i);
+        }
+        if ((ds->method == KERF_OFFSET_EXACT || ds->method == KERF_OFFSET_AUTO) &&
+            kerf__offset_exact(&P, 0.0, 1.0, &ex)) {
+            ++ds->fits;
+            if (chain_push(out, &ex, a, b) != 0) return KERF_ERR_NOMEM;
+            continue;
+        }
+        if (ds->method == KERF_OFFSET_EXACT)
+            return kerf__fail(report, KERF_ERR_INVALID, 4, (long long)i,
+                              "segment %zu is neither a line nor a circular arc: its offset has no "
+                              "exact representation (use another method)", i);
+        nc = 0;
+        cuts[nc++] = 0.0;
+        m = segment_cusps(&P, cuts + 1, BP_MAX + KERF_OFF_FALLBACK_SAMPLES);
+        for (j = 0; j < m; ++j)
+            if (cuts[1 + j] > cuts[nc - 1] + 1e-12 && cuts[1 + j] < 1.0 - 1e-12) cuts[nc++] = cuts[1 + j];
+        cuts[nc++] = 1.0;
+        for (j = 0; j + 1 < nc; ++j) {
+            kerf_status st = drive_auto_or(ds, &P, cuts[j], cuts[j + 1], a, b, out);
+            if (st < 0) return st;
+            if (st > 0) worst = st;
+        }
+    }
+    return worst;
+}
+
+static kerf_status finish(out_chain *oc, const kerf_curve *curve, const kerf_allocator *alloc,
+                          kerf_curve **out, kerf_report *report)
+{
+    size_t k;
+    double *params;
+    kerf_bezier *views;
+    kerf_status st;
+    if (oc->count == 0) return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "the offset is empty");
+    views = (kerf_bezier *)kerf__alloc(alloc, oc->count * sizeof *views);
+    params = (double *)kerf__alloc(alloc, (oc->count + 1) * sizeof(double));
+    if (!views || !params) {
+        kerf__free(alloc, views);
+        kerf__free(alloc, params);
+        return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+    }
+    for (k = 0; k < oc->count; ++k) {
+        views[k].degree = oc->segs[k].degree;
+        views[k].dim = 2;
+        views[k].points = oc->segs[k].pts;
+        views[k].weights = oc->segs[k].rational ? oc->segs[k].w : NULL;
+        params[k] = oc->ta[k];
+    }
+    params[oc->count] = oc->tb[oc->count - 1];
+    /* the breaks must increase: a zero-length piece (at a cusp) moves to the
+     * next representable value */
+    for (k = 1; k <= oc->count; ++k)
+        if (!(params[k] > params[k - 1])) params[k] = nextafter(params[k - 1], HUGE_VAL);
+    st = kerf_curve_from_beziers(oc->count, views, kerf_curve_is_closed(curve), alloc, out, NULL);
+    if (st >= 0) kerf__curve_set_params(*out, params);
+    kerf__free(alloc, views);
+    kerf__free(alloc, params);
+    if (st < 0) return kerf__fail(report, st, 1, -1, "building the offset chain failed: %s", kerf_status_str(st));
+    return KERF_OK;
+}
+
+kerf_status kerf_curve_offset(const kerf_curve *curve, double d, double tol,
+                              const kerf_offset_options *options, const kerf_allocator *alloc,
+                              kerf_curve **out, kerf_report *report)
+{
+    kerf_offset_options o = KERF_OFFSET_OPTIONS_INIT;
+    drive_state ds;
+    out_chain oc;
+    kerf_status st;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(out, 6, "out", report));
+    *out = NULL;
+    KERF_TRY(check_offset_args(curve, d, tol, options, report));
+    if (options) o = *options;
+    memset(&ds, 0, sizeof ds);
+    ds.method = o.method;
+    ds.samples = o.samples;
+    ds.tol = tol;
+    ds.max_segments = o.max_segments;
+    memset(&oc, 0, sizeof oc);
+    oc.alloc = alloc;
+    st = offset_with(&ds, curve, d, &oc, report);
+    if (st < 0) {
+        chain_free(&oc);
+        return st == KERF_ERR_NOMEM ? kerf__fail(report, st, 5, -1, "out of memory") : st;
+    }
+    {
+        kerf_status fs = finish(&oc, curve, alloc, out, report);
+        chain_free(&oc);
+        if (fs < 0) return fs;
+    }
+    if (report) {
+        report->residual = ds.worst;
+        report->iterations = ds.fits;
+    }
+    if (ds.missed || st > 0)
+        return kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1,
+                          "method %s did not meet tol %g everywhere: max error %g",
+                          kerf_offset_method_name(ds.method), tol, ds.worst);
+    return kerf__done(report, KERF_OK);
+}
+
+/* ---- the independent checker ------------------------------------------------ */
+
+/* Global distance from q to the chain, pruned by control-point boxes. */
+static double chain_distance(const kerf_curve *c, const double *q)
+{
+    size_t k, n = kerf_curve_segment_count(c);
+    double best = HUGE_VAL;
+    for (k = 0; k < n; ++k) {
+        kerf_bezier s;
+        double lo[2], hi[2], dx, dy, dist;
+        kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
+        kerf_bezier_bbox_hull(&s, lo, hi, NULL);
+        dx = fmax(0.0, fmax(lo[0] - q[0], q[0] - hi[0]));
+        dy = fmax(0.0, fmax(lo[1] - q[1], q[1] - hi[1]));
+        if (hypot(dx, dy) >= best) continue;
+        if (kerf_bezier_nearest(&s, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < best) best = dist;
+    }
+    return best;
+}
+
+kerf_status kerf_curve_offset_error(const kerf_curve *curve, double d, const kerf_curve *offset,
+                                    uint32_t samples, double *error, kerf_report *report)
+{
+    size_t k, n, m;
+    uint32_t j;
+    double worst = 0.0;
+    KERF_BEGIN(report);
+    KERF_TRY(check_planar(curve, 1, report));
+    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(check_planar(offset, 3, report));
+    if (samples < 1) return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "samples must be at least 1");
+    KERF_TRY(kerf__check_ptr(error, 5, "error", report));
+    n = kerf_curve_segment_count(curve);
+    m = kerf_curve_segment_count(offset);
+    /* output -> progenitor: | distance to the source segment - |d| | */
+    for (k = 0; k < m; ++k) {
+        kerf_bezier s, src;
+        double a, b, u, mid;
+        size_t i;
+        kerf_curve_segment(offset, k, &s, &a, &b, NULL);
+        mid = 0.5 * (a + b);
+        if (locate(curve, mid, &i, &u, NULL) != KERF_OK)
+            return kerf__fail(report, KERF_ERR_DOMAIN, 3, (long long)k,
+                              "offset segment %zu lies outside the input's parameter range", k);
+        kerf_curve_segment(curve, i, &src, NULL, NULL, NULL);
+        for (j = 0; j <= samples; ++j) {
+            double q[2], dist;
+            kerf_bezier_eval(&s, (double)j / samples, q, NULL);
+            kerf_bezier_nearest(&src, q, NULL, NULL, &dist, NULL);
+            worst = fmax(worst, fabs(dist - fabs(d)));
+        }
+    }
+    /* exact offset -> output: global distance to the output chain */
+    for (k = 0; k < n; ++k) {
+        kerf_bezier s;
+        kerf__prog P;
+        kerf_curve_segment(curve, k, &s, NULL, NULL, NULL);
+        kerf__prog_init(&P, &s, d);
+        for (j = 0; j <= samples; ++j) {
+            kerf__odata o;
+            kerf__offset_data(&P, (double)j / samples, &o);
+            worst = fmax(worst, chain_distance(offset, o.p));
+        }
+    }
+    *error = worst;
+    return kerf__done(report, KERF_OK);
+}

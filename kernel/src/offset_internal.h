@@ -1,0 +1,68 @@
+/*
+ * offset_internal.h - what the offset driver (offset_curve.c) and the
+ * approximation methods (offset_methods.c) share: the progenitor segment, the
+ * exact offset's local data, and the output segment.
+ */
+#ifndef KERF_OFFSET_INTERNAL_H
+#define KERF_OFFSET_INTERNAL_H
+
+#include "internal.h"
+
+/* Highest degree a method produces (the quintics). */
+#define KERF_OFF_MAXDEG 5
+/* |1 + d k| is clamped from below by this when the offset curvature
+ * k / |1 + d k| is formed at a cusp end point, where it is infinite. */
+#define KERF_OFF_GMIN 1e-12
+
+/* One planar progenitor segment (local parameter t in [0, 1]) and d. */
+typedef struct {
+    size_t n;
+    int rational;
+    size_t stride;
+    double h[KERF_SEG_DOUBLES];
+    double d;
+    const kerf_bezier *seg;
+} kerf__prog;
+
+/* The exact offset at one parameter. */
+typedef struct {
+    double p[2];   /* o = r + d n */
+    double v[2];   /* o' = (1 + d k) r' */
+    double acc[2]; /* o'' = d k' r' + (1 + d k) r'' */
+    double tan[2]; /* unit tangent of o: sign(1 + d k) r'/|r'| */
+    double k;      /* curvature of o: k / |1 + d k| */
+    double g;      /* 1 + d k */
+    double r[2];   /* progenitor point */
+    double r1[2];  /* progenitor r' */
+    double kr;     /* progenitor curvature */
+} kerf__odata;
+
+/* An output segment. */
+typedef struct {
+    size_t degree;
+    int rational;
+    double pts[(KERF_MAX_DEGREE + 1) * 2]; /* exact offsets keep the input degree */
+    double w[KERF_MAX_DEGREE + 1];
+} kerf__oseg;
+
+void kerf__prog_init(kerf__prog *P, const kerf_bezier *seg, double d);
+/* r, r', r'', r''' at t (8 doubles). */
+void kerf__prog_derivs(const kerf__prog *P, double t, double *d4);
+void kerf__offset_data(const kerf__prog *P, double t, kerf__odata *o);
+/* Point and first two derivatives of an output segment at u (6 doubles). */
+void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3);
+/* Measured two-sided error of S against the exact offset on [a, b]. */
+double kerf__seg_error(const kerf__prog *P, double a, double b, const kerf__oseg *S,
+                       unsigned samples);
+/* Approximate the exact offset on [a, b] with `method`; returns 0 when a
+ * segment was produced, nonzero when the method does not apply there. */
+int kerf__offset_fit(int method, const kerf__prog *P, double a, double b, unsigned samples,
+                     kerf__oseg *out);
+/* Whether the whole segment's offset is exact by translation (lines) or by
+ * scaling about the centre (circular arcs); fills out (degree of the input). */
+int kerf__offset_exact(const kerf__prog *P, double a, double b, kerf__oseg *out);
+/* Approximation order of a method (error ~ length^order), for the driver's
+ * length model. */
+double kerf__offset_order(int method);
+
+#endif /* KERF_OFFSET_INTERNAL_H */

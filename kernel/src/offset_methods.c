@@ -1,0 +1,850 @@
+/*
+ * offset_methods.c - the approximation methods of the seeds, each fitting one
+ * output segment to the exact offset o of a progenitor piece [a, b] (local
+ * parameter u in [0, 1]).  The driver (offset_curve.c) measures the result
+ * and chooses the pieces.  End data: p = o, T = sign(1 + d k) r'/|r'| (the
+ * sign taken inside the piece, so a cusp end gets its limit direction), and
+ * the offset curvature k_o = k/|1 + d k| (seed 002 13.6-13.8; seed 001 writes
+ * k/(1 - d k) for its opposite normal).  Cross products are a x b =
+ * a.x b.y - a.y b.x; N = (-T.y, T.x) is the left normal.
+ *
+ *  tiller-hanson (seed 002 13.2.3, Tiller & Hanson 1984): offset each leg of
+ *      the piece's control polygon by d along the leg's normal, intersect
+ *      consecutive offset legs; the progenitor's weights are kept.
+ *  hoschek-cubic (seed 000): W0 = p0, W1 = p0 + l1 T0, W2 = p1 - l2 T1, W3 = p1;
+ *      l1, l2 by linear least squares on KERF_OFF_FIT_SAMPLES offset points,
+ *      with chord-length parameters refined by KERF_OFF_PARAM_PASSES passes of
+ *      parameter correction (each point's parameter moved to its nearest
+ *      point on the current fit).
+ *  klass (seed 000): the same cubic with l1, l2 such that the end curvatures
+ *      equal k_o (1/k = 1/k~ - d): F1 = (2/3)(T0 x D - l2 T0 x T1) - k0 l1^2,
+ *      F2 = (2/3)(D x T1 - l1 T0 x T1) - k1 l2^2 (D = p1 - p0), solved by
+ *      Newton from the hoschek-cubic solution.
+ *  pnc-cubic (seed 001 2.3.1, de Boor-Hollig-Sabin): the same equations
+ *      (2.2, 2.3); all positive solutions are found by reducing to one
+ *      unknown, l1(l2) = sqrt((2/3)(T0 x D - l2 T0 x T1)/k0), scanning
+ *      KERF_OFF_SCAN values of l2 and bisecting sign changes; the solution
+ *      nearest the least-squares one is taken.  Where none exists (data with
+ *      inflections, long pieces) the hoschek-cubic (G1) segment is the
+ *      documented fallback.
+ *  hoschek-quintic (seed 000): G2 ends, W1 = p0 + l1 D0/5,
+ *      W2 = 2 W1 - W0 + (l1^2 A0 + m1 D0)/20 (and mirrored at the end), with
+ *      D0 = |D| T0 and A0 = |D|^2 k0 N0 (geometric end data); m1, m2 by linear
+ *      least squares for given l1, l2, and l1, l2 by a Nelder-Mead minimiser
+ *      of the maximum deviation.
+ *  hoschek-rational (seed 000): W1 = p0 + (l1/b1) T0, W2 = p1 - (l2/b2) T1,
+ *      weights 1, b1, b2, 1; the denominator-weighted residual is linear in
+ *      (b1, b2, l1, l2): least squares, with parameter correction.
+ *  pnc-quintic (seed 001 2.2.1): local quadratics at each end (b1 = p + l T,
+ *      l^2 = (1/2)(T x (b2 - p))/k, b2 = the point of the osculating circle
+ *      nearest the other end point), elevated to degree 5; the three control
+ *      points of each end make the quintic.
+ *  pnc-rational (seed 001 2.2.2): the same with the local solutions the
+ *      osculating circular arcs (rational quadratics), a rational quintic.
+ *  pnc-quartic (seed 001 2.3.2): b0 = p0, b1 = p0 + l T0, b3 = p1 - g T1,
+ *      b4 = p1, l^2 = (3/4)(T0 x (b2 - p0))/k0, g^2 = (3/4)(T1 x (b2 - p1))/k1,
+ *      with the heuristic b2 = (p0 + p1)/4 + X/2, X the intersection of the end
+ *      tangents (inside the triangle p0 X p1, so both signs are right for
+ *      convex data).
+ *  fit (seed 000 "fitting method"): see kerf__offset_fit_spline in
+ *      offset_curve.c's driver (a least-squares cubic B-spline per piece).
+ *  exact: lines (collinear, monotone control polygons: translate by d n) and
+ *      circular arcs (rational segments with |A - C w|^2 - R^2 w^2 = 0: scale
+ *      the control points about the centre by (R + s d)/R, s = +1 for a
+ *      counter-clockwise arc), one segment of the input's degree.
+ */
+#include <float.h>
+#include <string.h>
+
+#include "offset_internal.h"
+
+/* Offset points sampled per least-squares fit. */
+#define KERF_OFF_FIT_SAMPLES 16
+/* Parameter-correction passes of the least-squares methods. */
+#define KERF_OFF_PARAM_PASSES 3
+/* Values of l2 scanned for the positive solutions of the G2 cubic equations. */
+#define KERF_OFF_SCAN 64
+/* Nelder-Mead iterations of the quintic's l1, l2 search. */
+#define KERF_OFF_NM_ITERS 60
+/* Relative size below which an end curvature counts as zero (times 1/chord). */
+#define KERF_OFF_FLAT 1e-9
+/* Relative tolerance of the exact-case tests (collinearity, circle identity). */
+#define KERF_OFF_EXACT_TOL 1e-12
+
+double kerf__offset_order(int method)
+{
+    switch (method) {
+    case KERF_OFFSET_TILLER_HANSON: return 2.0;
+    case KERF_OFFSET_HOSCHEK_CUBIC: return 4.0;
+    case KERF_OFFSET_HOSCHEK_RATIONAL: return 4.0;
+    case KERF_OFFSET_KLASS:
+    case KERF_OFFSET_PNC_CUBIC: return 6.0;
+    case KERF_OFFSET_HOSCHEK_QUINTIC: return 6.0;
+    default: return 4.0;
+    }
+}
+
+static double cross2(const double *a, const double *b) { return a[0] * b[1] - a[1] * b[0]; }
+
+typedef struct {
+    double p0[2], p1[2], T0[2], T1[2], k0, k1, chord, D[2];
+    double s[KERF_OFF_FIT_SAMPLES][2]; /* sample points of the exact offset */
+} ends;
+
+static void end_data(const kerf__prog *P, double a, double b, ends *e, int with_samples)
+{
+    kerf__odata o0, o1, om;
+    double sg;
+    int i;
+    kerf__offset_data(P, a, &o0);
+    kerf__offset_data(P, b, &o1);
+    kerf__offset_data(P, 0.5 * (a + b), &om);
+    sg = om.g < 0 ? -1.0 : 1.0; /* the piece is regular: g keeps its sign inside */
+    {
+        double v0 = hypot(o0.r1[0], o0.r1[1]), v1 = hypot(o1.r1[0], o1.r1[1]);
+        e->T0[0] = sg * o0.r1[0] / v0;
+        e->T0[1] = sg * o0.r1[1] / v0;
+        e->T1[0] = sg * o1.r1[0] / v1;
+        e->T1[1] = sg * o1.r1[1] / v1;
+    }
+    memcpy(e->p0, o0.p, sizeof e->p0);
+    memcpy(e->p1, o1.p, sizeof e->p1);
+    e->k0 = o0.k;
+    e->k1 = o1.k;
+    e->D[0] = e->p1[0] - e->p0[0];
+    e->D[1] = e->p1[1] - e->p0[1];
+    e->chord = hypot(e->D[0], e->D[1]);
+    if (with_samples)
+        for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
+            kerf__odata o;
+            kerf__offset_data(P, a + (b - a) * (i + 1.0) / (KERF_OFF_FIT_SAMPLES + 1.0), &o);
+            e->s[i][0] = o.p[0];
+            e->s[i][1] = o.p[1];
+        }
+}
+
+static void set_cubic(kerf__oseg *S, const ends *e, double l1, double l2)
+{
+    S->degree = 3;
+    S->rational = 0;
+    S->pts[0] = e->p0[0];
+    S->pts[1] = e->p0[1];
+    S->pts[2] = e->p0[0] + l1 * e->T0[0];
+    S->pts[3] = e->p0[1] + l1 * e->T0[1];
+    S->pts[4] = e->p1[0] - l2 * e->T1[0];
+    S->pts[5] = e->p1[1] - l2 * e->T1[1];
+    S->pts[6] = e->p1[0];
+    S->pts[7] = e->p1[1];
+    S->w[0] = S->w[1] = S->w[2] = S->w[3] = 1.0;
+}
+
+/* Chord-length parameters of the samples between the end points. */
+static void chord_params(const ends *e, double *u)
+{
+    double acc[KERF_OFF_FIT_SAMPLES + 1], tot = 0.0, prev[2];
+    int i;
+    prev[0] = e->p0[0];
+    prev[1] = e->p0[1];
+    for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
+        tot += hypot(e->s[i][0] - prev[0], e->s[i][1] - prev[1]);
+        acc[i] = tot;
+        prev[0] = e->s[i][0];
+        prev[1] = e->s[i][1];
+    }
+    tot += hypot(e->p1[0] - prev[0], e->p1[1] - prev[1]);
+    for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i)
+        u[i] = tot > 0 ? acc[i] / tot : (i + 1.0) / (KERF_OFF_FIT_SAMPLES + 1.0);
+}
+
+/* Move each parameter to the nearest point of S (two Newton steps). */
+static void correct_params(const kerf__oseg *S, const ends *e, double *u)
+{
+    int i, it;
+    for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i)
+        for (it = 0; it < 2; ++it) {
+            double q[6], f, fp;
+            kerf__oseg_derivs(S, u[i], q);
+            f = (q[0] - e->s[i][0]) * q[2] + (q[1] - e->s[i][1]) * q[3];
+            fp = q[2] * q[2] + q[3] * q[3] + (q[0] - e->s[i][0]) * q[4] + (q[1] - e->s[i][1]) * q[5];
+            if (fp > 0) u[i] -= f / fp;
+            if (u[i] < 0) u[i] = 0;
+            if (u[i] > 1) u[i] = 1;
+        }
+}
+
+static void bern3(double u, double *B)
+{
+    double v = 1.0 - u;
+    B[0] = v * v * v;
+    B[1] = 3 * u * v * v;
+    B[2] = 3 * u * u * v;
+    B[3] = u * u * u;
+}
+
+/* Small dense least squares through the kernel's QR (no allocation). */
+static int small_lsq(size_t rows, size_t cols, const double *A, const double *b, double *x)
+{
+    double work[2 * KERF_OFF_FIT_SAMPLES * 8 + 64 * 8];
+    if (kerf__lsq_work_size(rows, cols, 1, 0) > sizeof work / sizeof work[0]) return -1;
+    return kerf__lsq_core(rows, cols, A, 1, b, 0, NULL, NULL, work, x, NULL) < 0 ? -1 : 0;
+}
+
+/* ---- Tiller-Hanson ----------------------------------------------------------- */
+
+static int fit_tiller_hanson(const kerf__prog *P, double a, double b, kerf__oseg *S)
+{
+    double l[KERF_SEG_DOUBLES], r[KERF_SEG_DOUBLES], q[KERF_SEG_DOUBLES], pts[(KERF_MAX_DEGREE + 1) * 2],
+        w[KERF_MAX_DEGREE + 1], nrm[KERF_MAX_DEGREE][2];
+    size_t n = P->n, i, st = P->stride;
+    int have[KERF_MAX_DEGREE];
+    /* the piece [a, b] as its own Bezier segment */
+    kerf__split_rows(n, st, P->h, b, l, r);
+    if (a > 0) {
+        kerf__split_rows(n, st, l, a / b, r, q);
+    } else {
+        memcpy(q, l, (n + 1) * st * sizeof(double));
+    }
+    kerf__unpack(n + 1, 2, P->rational, q, pts, w);
+    for (i = 0; i < n; ++i) {
+        double dx = pts[2 * i + 2] - pts[2 * i], dy = pts[2 * i + 3] - pts[2 * i + 1], L = hypot(dx, dy);
+        have[i] = L > 0;
+        nrm[i][0] = have[i] ? dy / L : 0;
+        nrm[i][1] = have[i] ? -dx / L : 0;
+    }
+    /* zero-length legs borrow the nearest neighbour's normal */
+    for (i = 0; i < n; ++i)
+        if (!have[i]) {
+            size_t j;
+            for (j = 1; j < n; ++j) {
+                if (i >= j && have[i - j]) {
+                    nrm[i][0] = nrm[i - j][0];
+                    nrm[i][1] = nrm[i - j][1];
+                    break;
+                }
+                if (i + j < n && have[i + j]) {
+                    nrm[i][0] = nrm[i + j][0];
+                    nrm[i][1] = nrm[i + j][1];
+                    break;
+                }
+            }
+            if (j == n) return 1;
+        }
+    S->degree = n;
+    S->rational = P->rational;
+    for (i = 0; i <= n; ++i) S->w[i] = P->rational ? w[i] : 1.0;
+    S->pts[0] = pts[0] + P->d * nrm[0][0];
+    S->pts[1] = pts[1] + P->d * nrm[0][1];
+    S->pts[2 * n] = pts[2 * n] + P->d * nrm[n - 1][0];
+    S->pts[2 * n + 1] = pts[2 * n + 1] + P->d * nrm[n - 1][1];
+    for (i = 1; i < n; ++i) {
+        /* lines x = A + s u and x = B + t v, u, v the leg directions */
+        double A[2] = { pts[2 * i - 2] + P->d * nrm[i - 1][0], pts[2 * i - 1] + P->d * nrm[i - 1][1] };
+        double B[2] = { pts[2 * i] + P->d * nrm[i][0], pts[2 * i + 1] + P->d * nrm[i][1] };
+        double u[2] = { -nrm[i - 1][1], nrm[i - 1][0] }, v[2] = { -nrm[i][1], nrm[i][0] };
+        double den = cross2(u, v);
+        if (fabs(den) < 1e-12) {
+            S->pts[2 * i] = pts[2 * i] + P->d * nrm[i][0];
+            S->pts[2 * i + 1] = pts[2 * i + 1] + P->d * nrm[i][1];
+        } else {
+            double BA[2] = { B[0] - A[0], B[1] - A[1] }, s = cross2(BA, v) / den;
+            S->pts[2 * i] = A[0] + s * u[0];
+            S->pts[2 * i + 1] = A[1] + s * u[1];
+        }
+    }
+    return 0;
+}
+
+/* ---- Hoschek cubic ------------------------------------------------------------ */
+
+static int hoschek_cubic_solve(const ends *e, double *l1, double *l2, kerf__oseg *S)
+{
+    double u[KERF_OFF_FIT_SAMPLES], A[2 * KERF_OFF_FIT_SAMPLES * 2], rhs[2 * KERF_OFF_FIT_SAMPLES], x[2];
+    int pass, i, ok = 0;
+    chord_params(e, u);
+    *l1 = *l2 = e->chord / 3.0;
+    for (pass = 0; pass <= KERF_OFF_PARAM_PASSES; ++pass) {
+        for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
+            double B[4];
+            int c;
+            bern3(u[i], B);
+            for (c = 0; c < 2; ++c) {
+                size_t row = (size_t)(2 * i + c);
+                A[row * 2] = e->T0[c] * B[1];
+                A[row * 2 + 1] = -e->T1[c] * B[2];
+                rhs[row] = e->s[i][c] - e->p0[c] * (B[0] + B[1]) - e->p1[c] * (B[2] + B[3]);
+            }
+        }
+        if (small_lsq(2 * KERF_OFF_FIT_SAMPLES, 2, A, rhs, x) != 0 || !(x[0] > 0) || !(x[1] > 0)) break;
+        *l1 = x[0];
+        *l2 = x[1];
+        ok = 1;
+        set_cubic(S, e, *l1, *l2);
+        correct_params(S, e, u);
+    }
+    set_cubic(S, e, *l1, *l2);
+    return ok;
+}
+
+static int fit_hoschek_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
+{
+    ends e;
+    double l1, l2;
+    end_data(P, a, b, &e, 1);
+    if (!(e.chord > 0)) return 1;
+    hoschek_cubic_solve(&e, &l1, &l2, S);
+    return 0;
+}
+
+/* ---- the G2 cubic: Klass (Newton) and de Boor-Hollig-Sabin (all roots) ------- */
+
+typedef struct {
+    const ends *e;
+} g2ctx;
+
+static int g2_fn(void *ctx, const double *x, double *f, double *jac)
+{
+    const ends *e = ((const g2ctx *)ctx)->e;
+    double c = cross2(e->T0, e->T1), tD = cross2(e->T0, e->D), Dt = cross2(e->D, e->T1);
+    f[0] = (2.0 / 3.0) * (tD - x[1] * c) - e->k0 * x[0] * x[0];
+    f[1] = (2.0 / 3.0) * (Dt - x[0] * c) - e->k1 * x[1] * x[1];
+    if (jac) {
+        jac[0] = -2.0 * e->k0 * x[0];
+        jac[1] = -(2.0 / 3.0) * c;
+        jac[2] = -(2.0 / 3.0) * c;
+        jac[3] = -2.0 * e->k1 * x[1];
+    }
+    return 0;
+}
+
+static int fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S)
+{
+    ends e;
+    double l1, l2, x0[2], x[2], lo[2], hi[2];
+    g2ctx g;
+    kerf_newton_options o = KERF_NEWTON_OPTIONS_INIT;
+    end_data(P, a, b, &e, 1);
+    if (!(e.chord > 0)) return 1;
+    hoschek_cubic_solve(&e, &l1, &l2, S);
+    g.e = &e;
+    x0[0] = l1;
+    x0[1] = l2;
+    lo[0] = lo[1] = 1e-9 * e.chord;
+    hi[0] = hi[1] = 3.0 * e.chord;
+    o.xtol = 1e-15 * e.chord;
+    o.max_iterations = 50;
+    if (kerf_newton_solve(2, g2_fn, &g, lo, hi, x0, &o, x, NULL) == KERF_OK)
+        set_cubic(S, &e, x[0], x[1]);
+    /* else: the hoschek-cubic segment already in S is the fallback */
+    return 0;
+}
+
+/* phi(l2) of the reduced G2 system, or NaN where l1 is not real. */
+static double g2_phi(const ends *e, double l2, double *l1)
+{
+    double c = cross2(e->T0, e->T1), tD = cross2(e->T0, e->D), Dt = cross2(e->D, e->T1);
+    double q = (2.0 / 3.0) * (tD - l2 * c) / e->k0;
+    if (!(q > 0)) return NAN;
+    *l1 = sqrt(q);
+    return (2.0 / 3.0) * (Dt - *l1 * c) - e->k1 * l2 * l2;
+}
+
+static int fit_pnc_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
+{
+    ends e, f;
+    double l1h, l2h, best = HUGE_VAL, bl1 = 0, bl2 = 0;
+    int i, swapped = 0, found = 0;
+    end_data(P, a, b, &e, 1);
+    if (!(e.chord > 0)) return 1;
+    hoschek_cubic_solve(&e, &l1h, &l2h, S); /* the fallback, and the reference solution */
+    f = e;
+    if (fabs(f.k0) * f.chord < KERF_OFF_FLAT) {
+        /* reduce on the other end: swap the roles of the ends (reverse the piece) */
+        if (fabs(f.k1) * f.chord < KERF_OFF_FLAT) {
+            double c = cross2(e.T0, e.T1);
+            if (fabs(c) > 1e-12) {
+                double l2 = cross2(e.T0, e.D) / c, l1 = cross2(e.D, e.T1) / c;
+                if (l1 > 0 && l2 > 0) set_cubic(S, &e, l1, l2);
+            }
+            return 0;
+        }
+        memcpy(f.p0, e.p1, sizeof f.p0);
+        memcpy(f.p1, e.p0, sizeof f.p1);
+        f.T0[0] = -e.T1[0];
+        f.T0[1] = -e.T1[1];
+        f.T1[0] = -e.T0[0];
+        f.T1[1] = -e.T0[1];
+        f.k0 = -e.k1;
+        f.k1 = -e.k0;
+        f.D[0] = -e.D[0];
+        f.D[1] = -e.D[1];
+        swapped = 1;
+    }
+    {
+        double hmax = 2.0 * f.chord, prev = NAN, prevx = 0, l1;
+        double ref1 = swapped ? l2h : l1h, ref2 = swapped ? l1h : l2h;
+        for (i = 1; i <= KERF_OFF_SCAN; ++i) {
+            double x = hmax * i / KERF_OFF_SCAN, v = g2_phi(&f, x, &l1);
+            if (!isnan(v) && !isnan(prev) && ((v < 0) != (prev < 0))) {
+                double lo = prevx, hi = x, flo = prev;
+                int it;
+                for (it = 0; it < 80; ++it) {
+                    double m = 0.5 * (lo + hi), fm = g2_phi(&f, m, &l1);
+                    if (isnan(fm)) break;
+                    if ((fm < 0) == (flo < 0)) {
+                        lo = m;
+                        flo = fm;
+                    } else {
+                        hi = m;
+                    }
+                }
+                {
+                    double l2 = 0.5 * (lo + hi), dist;
+                    if (!isnan(g2_phi(&f, l2, &l1)) && l1 > 0 && l2 > 0) {
+                        dist = fabs(l1 - ref1) + fabs(l2 - ref2);
+                        if (dist < best) {
+                            best = dist;
+                            bl1 = l1;
+                            bl2 = l2;
+                            found = 1;
+                        }
+                    }
+                }
+            }
+            prev = v;
+            prevx = x;
+        }
+    }
+    if (found) {
+        if (swapped)
+            set_cubic(S, &e, bl2, bl1);
+        else
+            set_cubic(S, &e, bl1, bl2);
+    }
+    return 0;
+}
+
+/* ---- Hoschek quintic ------------------------------------------------------------ */
+
+typedef struct {
+    const ends *e;
+    double u[KERF_OFF_FIT_SAMPLES];
+    double D0[2], A0[2], D1[2], A1[2];
+    double mu[2];
+} q5ctx;
+
+static void q5_points(const q5ctx *c, double l1, double l2, double m1, double m2, kerf__oseg *S)
+{
+    const ends *e = c->e;
+    int k;
+    S->degree = 5;
+    S->rational = 0;
+    for (k = 0; k < 2; ++k) {
+        double W0 = e->p0[k], W5 = e->p1[k];
+        double W1 = W0 + l1 * c->D0[k] / 5.0, W4 = W5 - l2 * c->D1[k] / 5.0;
+        S->pts[k] = W0;
+        S->pts[2 + k] = W1;
+        S->pts[4 + k] = 2 * W1 - W0 + (l1 * l1 * c->A0[k] + m1 * c->D0[k]) / 20.0;
+        S->pts[6 + k] = 2 * W4 - W5 + (l2 * l2 * c->A1[k] + m2 * c->D1[k]) / 20.0;
+        S->pts[8 + k] = W4;
+        S->pts[10 + k] = W5;
+    }
+    for (k = 0; k < 6; ++k) S->w[k] = 1.0;
+}
+
+/* mu by least squares for fixed lambda; returns the max deviation. */
+static double q5_eval(q5ctx *c, double l1, double l2, kerf__oseg *S)
+{
+    double A[2 * KERF_OFF_FIT_SAMPLES * 2], rhs[2 * KERF_OFF_FIT_SAMPLES], x[2], worst = 0;
+    int i, k;
+    kerf__oseg base;
+    q5_points(c, l1, l2, 0.0, 0.0, &base);
+    for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
+        double B[6], u = c->u[i], v = 1 - u, p[2] = { 0, 0 };
+        B[0] = v * v * v * v * v;
+        B[1] = 5 * u * v * v * v * v;
+        B[2] = 10 * u * u * v * v * v;
+        B[3] = 10 * u * u * u * v * v;
+        B[4] = 5 * u * u * u * u * v;
+        B[5] = u * u * u * u * u;
+        for (k = 0; k < 6; ++k) {
+            p[0] += B[k] * base.pts[2 * k];
+            p[1] += B[k] * base.pts[2 * k + 1];
+        }
+        for (k = 0; k < 2; ++k) {
+            size_t row = (size_t)(2 * i + k);
+            A[row * 2] = B[2] * c->D0[k] / 20.0;
+            A[row * 2 + 1] = B[3] * c->D1[k] / 20.0;
+            rhs[row] = c->e->s[i][k] - p[k];
+        }
+    }
+    if (small_lsq(2 * KERF_OFF_FIT_SAMPLES, 2, A, rhs, x) != 0) x[0] = x[1] = 0;
+    c->mu[0] = x[0];
+    c->mu[1] = x[1];
+    q5_points(c, l1, l2, x[0], x[1], S);
+    for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
+        double q[6];
+        kerf__oseg_derivs(S, c->u[i], q);
+        worst = fmax(worst, hypot(q[0] - c->e->s[i][0], q[1] - c->e->s[i][1]));
+    }
+    return worst;
+}
+
+static int fit_hoschek_quintic(const kerf__prog *P, double a, double b, kerf__oseg *S)
+{
+    ends e;
+    q5ctx c;
+    double simplex[3][2], fv[3];
+    int i, it, k;
+    end_data(P, a, b, &e, 1);
+    if (!(e.chord > 0)) return 1;
+    c.e = &e;
+    chord_params(&e, c.u);
+    for (k = 0; k < 2; ++k) {
+        /* geometric G2 end data: speed |D|, acceleration |D|^2 k N */
+        double N0 = k == 0 ? -e.T0[1] : e.T0[0], N1 = k == 0 ? -e.T1[1] : e.T1[0];
+        c.D0[k] = e.chord * e.T0[k];
+        c.D1[k] = e.chord * e.T1[k];
+        c.A0[k] = e.chord * e.chord * e.k0 * N0;
+        c.A1[k] = e.chord * e.chord * e.k1 * N1;
+    }
+    /* Nelder-Mead on (l1, l2) minimising the max deviation */
+    simplex[0][0] = 1.0;
+    simplex[0][1] = 1.0;
+    simplex[1][0] = 1.2;
+    simplex[1][1] = 1.0;
+    simplex[2][0] = 1.0;
+    simplex[2][1] = 1.2;
+    for (i = 0; i < 3; ++i) fv[i] = q5_eval(&c, simplex[i][0], simplex[i][1], S);
+    for (it = 0; it < KERF_OFF_NM_ITERS; ++it) {
+        int hi = 0, lo = 0, mid;
+        double cen[2], xr[2], fr;
+        for (i = 1; i < 3; ++i) {
+            if (fv[i] > fv[hi]) hi = i;
+            if (fv[i] < fv[lo]) lo = i;
+        }
+        mid = 3 - hi - lo;
+        if (hi == lo) mid = (hi + 1) % 3;
+        cen[0] = 0.5 * (simplex[lo][0] + simplex[mid][0]);
+        cen[1] = 0.5 * (simplex[lo][1] + simplex[mid][1]);
+        xr[0] = 2 * cen[0] - simplex[hi][0];
+        xr[1] = 2 * cen[1] - simplex[hi][1];
+        fr = (xr[0] > 0 && xr[1] > 0) ? q5_eval(&c, xr[0], xr[1], S) : HUGE_VAL;
+        if (fr < fv[lo]) {
+            double xe[2] = { 3 * cen[0] - 2 * simplex[hi][0], 3 * cen[1] - 2 * simplex[hi][1] };
+            double fe = (xe[0] > 0 && xe[1] > 0) ? q5_eval(&c, xe[0], xe[1], S) : HUGE_VAL;
+            if (fe < fr) {
+                simplex[hi][0] = xe[0];
+                simplex[hi][1] = xe[1];
+                fv[hi] = fe;
+            } else {
+                simplex[hi][0] = xr[0];
+                simplex[hi][1] = xr[1];
+                fv[hi] = fr;
+            }
+        } else if (fr < fv[mid]) {
+            simplex[hi][0] = xr[0];
+            simplex[hi][1] = xr[1];
+            fv[hi] = fr;
+        } else {
+            double xc[2] = { 0.5 * (cen[0] + simplex[hi][0]), 0.5 * (cen[1] + simplex[hi][1]) };
+            double fc = q5_eval(&c, xc[0], xc[1], S);
+            if (fc < fv[hi]) {
+                simplex[hi][0] = xc[0];
+                simplex[hi][1] = xc[1];
+                fv[hi] = fc;
+            } else {
+                for (i = 0; i < 3; ++i)
+                    if (i != lo) {
+                        simplex[i][0] = 0.5 * (simplex[i][0] + simplex[lo][0]);
+                        simplex[i][1] = 0.5 * (simplex[i][1] + simplex[lo][1]);
+                        fv[i] = q5_eval(&c, simplex[i][0], simplex[i][1], S);
+                    }
+            }
+        }
+    }
+    {
+        int lo = 0;
+        for (i = 1; i < 3; ++i)
+            if (fv[i] < fv[lo]) lo = i;
+        q5_eval(&c, simplex[lo][0], simplex[lo][1], S);
+    }
+    return 0;
+}
+
+/* ---- Hoschek rational cubic ------------------------------------------------------ */
+
+static int fit_hoschek_rational(const kerf__prog *P, double a, double b, kerf__oseg *S)
+{
+    ends e;
+    double u[KERF_OFF_FIT_SAMPLES], A[2 * KERF_OFF_FIT_SAMPLES * 4], rhs[2 * KERF_OFF_FIT_SAMPLES], x[4];
+    double l1, l2;
+    int pass, i, c;
+    end_data(P, a, b, &e, 1);
+    if (!(e.chord > 0)) return 1;
+    hoschek_cubic_solve(&e, &l1, &l2, S); /* fallback */
+    chord_params(&e, u);
+    for (pass = 0; pass <= KERF_OFF_PARAM_PASSES; ++pass) {
+        for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
+            double B[4];
+            bern3(u[i], B);
+            for (c = 0; c < 2; ++c) {
+                size_t row = (size_t)(2 * i + c);
+                double P0 = e.s[i][c] - e.p0[c], P3 = e.s[i][c] - e.p1[c];
+                A[row * 4 + 0] = P0 * B[1];
+                A[row * 4 + 1] = P3 * B[2];
+                A[row * 4 + 2] = -e.T0[c] * B[1];
+                A[row * 4 + 3] = e.T1[c] * B[2];
+                rhs[row] = -(P0 * B[0] + P3 * B[3]);
+            }
+        }
+        if (small_lsq(2 * KERF_OFF_FIT_SAMPLES, 4, A, rhs, x) != 0) break;
+        if (!(x[0] > 0 && x[1] > 0 && x[2] > 0 && x[3] > 0)) break;
+        S->degree = 3;
+        S->rational = 1;
+        for (c = 0; c < 2; ++c) {
+            S->pts[c] = e.p0[c];
+            S->pts[2 + c] = e.p0[c] + x[2] / x[0] * e.T0[c];
+            S->pts[4 + c] = e.p1[c] - x[3] / x[1] * e.T1[c];
+            S->pts[6 + c] = e.p1[c];
+        }
+        S->w[0] = 1.0;
+        S->w[1] = x[0];
+        S->w[2] = x[1];
+        S->w[3] = 1.0;
+        correct_params(S, &e, u);
+    }
+    return 0;
+}
+
+/* ---- PNC indirect schemes ---------------------------------------------------------- */
+
+/* Local solution at one end: the quadratic (or, rational, the arc) through p
+ * with tangent T and curvature k, ending at the point of its osculating
+ * circle nearest q.  Writes homogeneous rows (x w, y w, w) of degree 2. */
+static int local_quadratic(const double *p, const double *T, double k, const double *q, double chord,
+                           int arc, double *h)
+{
+    double b2[2], b1[2], w1 = 1.0;
+    int i;
+    if (fabs(k) * chord < KERF_OFF_FLAT) {
+        /* straight: a line towards the projection of q on the tangent */
+        double s = (q[0] - p[0]) * T[0] + (q[1] - p[1]) * T[1];
+        if (!(s > 0)) s = chord;
+        b2[0] = p[0] + s * T[0];
+        b2[1] = p[1] + s * T[1];
+        b1[0] = 0.5 * (p[0] + b2[0]);
+        b1[1] = 0.5 * (p[1] + b2[1]);
+    } else {
+        double N[2] = { -T[1], T[0] }, R = 1.0 / fabs(k);
+        double c[2] = { p[0] + N[0] / k, p[1] + N[1] / k }, dq[2] = { q[0] - c[0], q[1] - c[1] };
+        double L = hypot(dq[0], dq[1]), cr;
+        if (!(L > 0)) return 1;
+        b2[0] = c[0] + R * dq[0] / L;
+        b2[1] = c[1] + R * dq[1] / L;
+        {
+            double v[2] = { b2[0] - p[0], b2[1] - p[1] };
+            cr = cross2(T, v);
+        }
+        if (!(cr / k > 0)) return 1;
+        if (!arc) {
+            double lam = sqrt(0.5 * cr / k);
+            b1[0] = p[0] + lam * T[0];
+            b1[1] = p[1] + lam * T[1];
+        } else {
+            /* circular arc p -> b2: middle point where the tangents meet,
+             * weight cos(half the central angle) */
+            double u0[2] = { p[0] - c[0], p[1] - c[1] }, u1[2] = { b2[0] - c[0], b2[1] - c[1] };
+            double cosang = (u0[0] * u1[0] + u0[1] * u1[1]) * k * k;
+            double half = 0.5 * acos(fmax(-1.0, fmin(1.0, cosang)));
+            double tlen;
+            if (!(half < 0.5 * KERF_PI - 1e-6) || !(half > 0)) return 1;
+            tlen = R * tan(half);
+            b1[0] = p[0] + tlen * T[0];
+            b1[1] = p[1] + tlen * T[1];
+            w1 = cos(half);
+        }
+    }
+    for (i = 0; i < 2; ++i) {
+        h[i] = p[i];
+        h[3 + i] = w1 * b1[i];
+        h[6 + i] = b2[i];
+    }
+    h[2] = 1.0;
+    h[5] = w1;
+    h[8] = 1.0;
+    return 0;
+}
+
+static int fit_pnc_indirect(const kerf__prog *P, double a, double b, int arc, kerf__oseg *S)
+{
+    ends e;
+    double h0[9], h1[9], e0[18], e1[18], rT1[2];
+    int i, k;
+    end_data(P, a, b, &e, 0);
+    if (!(e.chord > 0)) return 1;
+    rT1[0] = -e.T1[0];
+    rT1[1] = -e.T1[1];
+    if (local_quadratic(e.p0, e.T0, e.k0, e.p1, e.chord, arc, h0) ||
+        local_quadratic(e.p1, rT1, -e.k1, e.p0, e.chord, arc, h1))
+        return 1;
+    kerf__elevate_rows(2, 3, h0, 3, e0);
+    kerf__elevate_rows(2, 3, h1, 3, e1);
+    S->degree = 5;
+    S->rational = arc;
+    for (i = 0; i < 3; ++i) {
+        const double *r0 = e0 + 3 * i, *r1 = e1 + 3 * i;
+        for (k = 0; k < 2; ++k) {
+            S->pts[2 * i + k] = r0[k] / r0[2];
+            S->pts[2 * (5 - i) + k] = r1[k] / r1[2];
+        }
+        S->w[i] = r0[2];
+        S->w[5 - i] = r1[2];
+    }
+    if (!arc)
+        for (i = 0; i < 6; ++i) S->w[i] = 1.0;
+    return 0;
+}
+
+/* ---- PNC quartic ---------------------------------------------------------------------- */
+
+static int fit_pnc_quartic(const kerf__prog *P, double a, double b, kerf__oseg *S)
+{
+    ends e;
+    double X[2], b2[2], den, lam, gam, v0[2], v1[2];
+    int k;
+    end_data(P, a, b, &e, 0);
+    if (!(e.chord > 0)) return 1;
+    den = cross2(e.T0, e.T1);
+    if (fabs(den) < 1e-12) {
+        X[0] = 0.5 * (e.p0[0] + e.p1[0]);
+        X[1] = 0.5 * (e.p0[1] + e.p1[1]);
+    } else {
+        double s = cross2(e.D, e.T1) / den;
+        X[0] = e.p0[0] + s * e.T0[0];
+        X[1] = e.p0[1] + s * e.T0[1];
+    }
+    for (k = 0; k < 2; ++k) b2[k] = 0.25 * (e.p0[k] + e.p1[k]) + 0.5 * X[k];
+    v0[0] = b2[0] - e.p0[0];
+    v0[1] = b2[1] - e.p0[1];
+    v1[0] = b2[0] - e.p1[0];
+    v1[1] = b2[1] - e.p1[1];
+    if (fabs(e.k0) * e.chord < KERF_OFF_FLAT)
+        lam = 0.25 * e.chord;
+    else if (0.75 * cross2(e.T0, v0) / e.k0 > 0)
+        lam = sqrt(0.75 * cross2(e.T0, v0) / e.k0);
+    else
+        return 1;
+    if (fabs(e.k1) * e.chord < KERF_OFF_FLAT)
+        gam = 0.25 * e.chord;
+    else if (0.75 * cross2(e.T1, v1) / e.k1 > 0)
+        gam = sqrt(0.75 * cross2(e.T1, v1) / e.k1);
+    else
+        return 1;
+    S->degree = 4;
+    S->rational = 0;
+    for (k = 0; k < 2; ++k) {
+        S->pts[k] = e.p0[k];
+        S->pts[2 + k] = e.p0[k] + lam * e.T0[k];
+        S->pts[4 + k] = b2[k];
+        S->pts[6 + k] = e.p1[k] - gam * e.T1[k];
+        S->pts[8 + k] = e.p1[k];
+    }
+    for (k = 0; k < 5; ++k) S->w[k] = 1.0;
+    return 0;
+}
+
+/* ---- exact cases ------------------------------------------------------------------------- */
+
+int kerf__offset_exact(const kerf__prog *P, double a, double b, kerf__oseg *out)
+{
+    size_t n = P->n, i;
+    double pts[(KERF_MAX_DEGREE + 1) * 2], w[KERF_MAX_DEGREE + 1], scale = 0;
+    if (a != 0.0 || b != 1.0) return 0;
+    kerf__unpack(n + 1, 2, P->rational, P->h, pts, w);
+    for (i = 0; i <= n; ++i) scale = fmax(scale, fmax(fabs(pts[2 * i]), fabs(pts[2 * i + 1])));
+    {
+        /* a line: collinear control points, monotone along the chord */
+        double dx = pts[2 * n] - pts[0], dy = pts[2 * n + 1] - pts[1], L = hypot(dx, dy);
+        int line = L > 0;
+        double prev = 0;
+        for (i = 0; line && i <= n; ++i) {
+            double vx = pts[2 * i] - pts[0], vy = pts[2 * i + 1] - pts[1];
+            double along = (vx * dx + vy * dy) / L, off = (vx * dy - vy * dx) / L;
+            if (fabs(off) > KERF_OFF_EXACT_TOL * (scale + L) || along < prev - KERF_OFF_EXACT_TOL * L) line = 0;
+            prev = along;
+        }
+        if (line) {
+            double nx = dy / L, ny = -dx / L;
+            out->degree = n;
+            out->rational = P->rational;
+            for (i = 0; i <= n; ++i) {
+                out->pts[2 * i] = pts[2 * i] + P->d * nx;
+                out->pts[2 * i + 1] = pts[2 * i + 1] + P->d * ny;
+                out->w[i] = P->rational ? w[i] : 1.0;
+            }
+            return 1;
+        }
+    }
+    if (P->rational && n >= 2) {
+        /* a circular arc: centre from three points, then the identity
+         * |A - C w|^2 - R^2 w^2 = 0 checked on its Bernstein coefficients */
+        double q0[KERF_HDIM], qm[KERF_HDIM], q1[KERF_HDIM], C[2], R2, f;
+        double ax, ay, bx, by, cx, cy, den;
+        double fx[KERF_MAX_DEGREE + 1], fy[KERF_MAX_DEGREE + 1], ww[KERF_MAX_DEGREE + 1];
+        double sx[2 * KERF_MAX_DEGREE + 1], sy[2 * KERF_MAX_DEGREE + 1], sw[2 * KERF_MAX_DEGREE + 1], mx = 0;
+        kerf__odata o;
+        kerf__decasteljau(n, 3, P->h, 0.0, q0);
+        kerf__decasteljau(n, 3, P->h, 0.5, qm);
+        kerf__decasteljau(n, 3, P->h, 1.0, q1);
+        ax = q0[0] / q0[2];
+        ay = q0[1] / q0[2];
+        bx = qm[0] / qm[2];
+        by = qm[1] / qm[2];
+        cx = q1[0] / q1[2];
+        cy = q1[1] / q1[2];
+        den = 2.0 * (ax * (by - cy) + bx * (cy - ay) + cx * (ay - by));
+        if (fabs(den) < 1e-14 * (scale * scale + 1e-300)) return 0;
+        C[0] = ((ax * ax + ay * ay) * (by - cy) + (bx * bx + by * by) * (cy - ay) + (cx * cx + cy * cy) * (ay - by)) / den;
+        C[1] = ((ax * ax + ay * ay) * (cx - bx) + (bx * bx + by * by) * (ax - cx) + (cx * cx + cy * cy) * (bx - ax)) / den;
+        R2 = (ax - C[0]) * (ax - C[0]) + (ay - C[1]) * (ay - C[1]);
+        for (i = 0; i <= n; ++i) {
+            fx[i] = P->h[3 * i] - C[0] * P->h[3 * i + 2];
+            fy[i] = P->h[3 * i + 1] - C[1] * P->h[3 * i + 2];
+            ww[i] = P->h[3 * i + 2];
+        }
+        kerf__bern_mul(n, fx, n, fx, sx);
+        kerf__bern_mul(n, fy, n, fy, sy);
+        kerf__bern_mul(n, ww, n, ww, sw);
+        for (i = 0; i <= 2 * n; ++i) mx = fmax(mx, fabs(R2 * sw[i]));
+        for (i = 0; i <= 2 * n; ++i)
+            if (fabs(sx[i] + sy[i] - R2 * sw[i]) > KERF_OFF_EXACT_TOL * mx) return 0;
+        kerf__offset_data(P, 0.5, &o);
+        f = (sqrt(R2) + (o.kr > 0 ? 1.0 : -1.0) * P->d) / sqrt(R2);
+        out->degree = n;
+        out->rational = 1;
+        for (i = 0; i <= n; ++i) {
+            out->pts[2 * i] = C[0] + f * (pts[2 * i] - C[0]);
+            out->pts[2 * i + 1] = C[1] + f * (pts[2 * i + 1] - C[1]);
+            out->w[i] = w[i];
+        }
+        return 1;
+    }
+    return 0;
+}
+
+int kerf__offset_fit(int method, const kerf__prog *P, double a, double b, unsigned samples, kerf__oseg *out)
+{
+    (void)samples;
+    switch (method) {
+    case KERF_OFFSET_TILLER_HANSON: return fit_tiller_hanson(P, a, b, out);
+    case KERF_OFFSET_KLASS: return fit_klass(P, a, b, out);
+    case KERF_OFFSET_HOSCHEK_CUBIC: return fit_hoschek_cubic(P, a, b, out);
+    case KERF_OFFSET_HOSCHEK_QUINTIC: return fit_hoschek_quintic(P, a, b, out);
+    case KERF_OFFSET_HOSCHEK_RATIONAL: return fit_hoschek_rational(P, a, b, out);
+    case KERF_OFFSET_PNC_QUINTIC: return fit_pnc_indirect(P, a, b, 0, out);
+    case KERF_OFFSET_PNC_RATIONAL: return fit_pnc_indirect(P, a, b, 1, out);
+    case KERF_OFFSET_PNC_CUBIC: return fit_pnc_cubic(P, a, b, out);
+    case KERF_OFFSET_PNC_QUARTIC: return fit_pnc_quartic(P, a, b, out);
+    default: return fit_pnc_cubic(P, a, b, out);
+    }
+}
