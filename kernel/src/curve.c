@@ -160,6 +160,23 @@ void kerf__curve_set_params(kerf_curve *c, const double *params)
     memcpy(c->params, params, (c->count + 1) * sizeof(double));
 }
 
+kerf_status kerf_curve_set_params(kerf_curve *curve, const double *params, kerf_report *report)
+{
+    size_t i;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(curve, 1, "curve", report));
+    KERF_TRY(kerf__check_ptr(params, 2, "params", report));
+    for (i = 0; i <= curve->count; ++i) {
+        if (!kerf__finite(params[i]))
+            return kerf__fail(report, KERF_ERR_NONFINITE, 2, (long long)i, "parameter break %zu is not finite", i);
+        if (i > 0 && !(params[i] > params[i - 1]))
+            return kerf__fail(report, KERF_ERR_KNOTS, 2, (long long)i,
+                              "parameter break %zu = %.17g does not increase", i, params[i]);
+    }
+    kerf__curve_set_params(curve, params);
+    return kerf__done(report, KERF_OK);
+}
+
 size_t kerf_curve_segment_count(const kerf_curve *curve) { return curve ? curve->count : 0; }
 size_t kerf_curve_dim(const kerf_curve *curve) { return curve ? curve->dim : 0; }
 int kerf_curve_is_closed(const kerf_curve *curve) { return curve ? curve->closed : 0; }

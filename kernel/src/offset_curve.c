@@ -48,6 +48,8 @@
 #define KERF_OFF_MAX_TRIES 24
 /* The driver aims its length model at this fraction of tol. */
 #define KERF_OFF_AIM 0.7
+/* Parameter-correction passes of the spline fit. */
+#define KERF_OFF_PARAM_PASSES_FIT 2
 /* Pieces shorter than this fraction of their segment are not split further. */
 #define KERF_OFF_MIN_PIECE 1e-10
 
@@ -137,25 +139,38 @@ void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3)
     kerf__deriv_rows(n, 2, 1, h, 2, u, d3);
 }
 
-/* Forward error at u: distance from S(u) to the exact offset at its foot point. */
-static double err_forward(const kerf__prog *P, double a, double b, const kerf__oseg *S, double u)
+/* Foot point of q on the progenitor by Newton from s (clamped to [0, 1]). */
+static double foot_param(const kerf__prog *P, const double *q, double s)
 {
-    double q[6], D[8], s = a + u * (b - a), lo = 0.0, hi = 1.0;
-    kerf__odata o;
+    double D[8];
     int it;
-    kerf__oseg_derivs(S, u, q);
     for (it = 0; it < KERF_OFF_NEWTON_STEPS; ++it) {
         double f, fp, ds;
         kerf__prog_derivs(P, s, D);
         f = (D[0] - q[0]) * D[2] + (D[1] - q[1]) * D[3];
         fp = D[2] * D[2] + D[3] * D[3] + (D[0] - q[0]) * D[4] + (D[1] - q[1]) * D[5];
-        if (!(fp > 0.0)) break;
+        /* beyond the centre of curvature (|d| > radius: the swallowtail side)
+         * the foot point is a maximum of the distance, fp < 0: still the
+         * stationary point sought, so only fp = 0 stops Newton */
+        if (fp == 0.0 || !kerf__finite(fp)) break;
         ds = -f / fp;
+        if (ds > 0.25) ds = 0.25;
+        if (ds < -0.25) ds = -0.25;
         s += ds;
-        if (s < lo) s = lo;
-        if (s > hi) s = hi;
+        if (s < 0.0) s = 0.0;
+        if (s > 1.0) s = 1.0;
         if (fabs(ds) < 1e-15) break;
     }
+    return s;
+}
+
+/* Forward error at u: distance from S(u) to the exact offset at its foot point. */
+static double err_forward(const kerf__prog *P, double a, double b, const kerf__oseg *S, double u)
+{
+    double q[6], s;
+    kerf__odata o;
+    kerf__oseg_derivs(S, u, q);
+    s = foot_param(P, q, a + u * (b - a));
     kerf__offset_data(P, s, &o);
     return hypot(q[0] - o.p[0], q[1] - o.p[1]);
 }
@@ -738,6 +753,207 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
     return KERF_OK;
 }
 
+/* ---- the fitting method: a least-squares cubic B-spline per piece ----------- */
+
+/* Spans tried before a piece is halved instead (keeps the dense system small). */
+#define KERF_OFF_FIT_MAX_SPANS 48
+/* Samples per span of the spline fit. */
+#define KERF_OFF_FIT_PER_SPAN 8
+
+/* Fit o on [A, B] with a clamped uniform cubic B-spline of m spans: end
+ * points interpolated, end tangents along the offset's (c1 = p0 + al T0,
+ * c_{m+1} = p1 - be T1), interior points free; least squares on chord-length
+ * parameters refined by parameter correction.  Writes the m spans and their
+ * progenitor ranges; returns the largest span error, or HUGE_VAL. */
+static double fit_spline(drive_state *ds, const kerf__prog *P, double A, double B, size_t m,
+                         const kerf_allocator *alloc, kerf__oseg *spans, double *ranges)
+{
+    size_t K = KERF_OFF_FIT_PER_SPAN * m + 8, ncp = m + 3, cols = 2 + 2 * (m - 1), rows = 2 * K;
+    size_t i, j, k, pass;
+    double *Am = NULL, *rhs = NULL, *x = NULL, *u = NULL, *sp = NULL, *ss = NULL, *cp = NULL, *knots = NULL;
+    double worst = 0.0, T0[2], T1[2], p0[2], p1[2];
+    kerf__odata o0, o1, om;
+    kerf_bspline view;
+    ++ds->fits;
+    Am = (double *)kerf__alloc(alloc, rows * cols * sizeof(double));
+    rhs = (double *)kerf__alloc(alloc, rows * sizeof(double));
+    x = (double *)kerf__alloc(alloc, cols * sizeof(double));
+    u = (double *)kerf__alloc(alloc, K * sizeof(double));
+    sp = (double *)kerf__alloc(alloc, 2 * K * sizeof(double));
+    ss = (double *)kerf__alloc(alloc, K * sizeof(double));
+    cp = (double *)kerf__alloc(alloc, 2 * ncp * sizeof(double));
+    knots = (double *)kerf__alloc(alloc, (ncp + 4) * sizeof(double));
+    if (!Am || !rhs || !x || !u || !sp || !ss || !cp || !knots) {
+        worst = -1.0;
+        goto done;
+    }
+    kerf__offset_data(P, A, &o0);
+    kerf__offset_data(P, B, &o1);
+    kerf__offset_data(P, 0.5 * (A + B), &om);
+    for (k = 0; k < 2; ++k) {
+        double sg = om.g < 0 ? -1.0 : 1.0;
+        T0[k] = sg * o0.r1[k] / hypot(o0.r1[0], o0.r1[1]);
+        T1[k] = sg * o1.r1[k] / hypot(o1.r1[0], o1.r1[1]);
+        p0[k] = o0.p[k];
+        p1[k] = o1.p[k];
+    }
+    for (i = 0; i < K; ++i) {
+        kerf__odata o;
+        ss[i] = A + (B - A) * (double)i / (double)(K - 1);
+        kerf__offset_data(P, ss[i], &o);
+        sp[2 * i] = o.p[0];
+        sp[2 * i + 1] = o.p[1];
+    }
+    {
+        double tot = 0.0;
+        u[0] = 0.0;
+        for (i = 1; i < K; ++i) {
+            tot += hypot(sp[2 * i] - sp[2 * i - 2], sp[2 * i + 1] - sp[2 * i - 1]);
+            u[i] = tot;
+        }
+        for (i = 0; i < K; ++i) u[i] = tot > 0 ? u[i] / tot : (double)i / (double)(K - 1);
+    }
+    for (i = 0; i < 4; ++i) {
+        knots[i] = 0.0;
+        knots[ncp + i] = 1.0;
+    }
+    for (i = 1; i < m; ++i) knots[3 + i] = (double)i / (double)m;
+    view.degree = 3;
+    view.dim = 2;
+    view.count = ncp;
+    view.points = cp;
+    view.weights = NULL;
+    view.knot_count = ncp + 4;
+    view.knots = knots;
+    view.periodic = 0;
+    for (pass = 0; pass <= KERF_OFF_PARAM_PASSES_FIT; ++pass) {
+        /* basis values N_j(u_i) by evaluating with unit control values */
+        memset(Am, 0, rows * cols * sizeof(double));
+        for (i = 0; i < K; ++i) {
+            double N[KERF_OFF_FIT_MAX_SPANS + 3];
+            for (j = 0; j < ncp; ++j) {
+                double val[2];
+                size_t q;
+                for (q = 0; q < 2 * ncp; ++q) cp[q] = 0.0;
+                cp[2 * j] = 1.0;
+                kerf_bspline_eval(&view, u[i], val, NULL);
+                N[j] = val[0];
+            }
+            for (k = 0; k < 2; ++k) {
+                size_t row = 2 * i + k;
+                /* known part: p0 (N0 + N1) + p1 (N_{m+1} + N_{m+2}) */
+                rhs[row] = sp[2 * i + k] - p0[k] * (N[0] + N[1]) - p1[k] * (N[ncp - 2] + N[ncp - 1]);
+                Am[row * cols + 0] = T0[k] * N[1];
+                Am[row * cols + 1] = -T1[k] * N[ncp - 2];
+                for (j = 2; j + 2 < ncp + 1 && j <= m; ++j) Am[row * cols + 2 + 2 * (j - 2) + k] = N[j];
+            }
+        }
+        if (kerf_lsq_solve(rows, cols, Am, 1, rhs, 0, NULL, NULL, alloc, x, NULL) < 0) {
+            worst = HUGE_VAL;
+            goto done;
+        }
+        for (k = 0; k < 2; ++k) {
+            cp[k] = p0[k];
+            cp[2 + k] = p0[k] + x[0] * T0[k];
+            cp[2 * (ncp - 2) + k] = p1[k] - x[1] * T1[k];
+            cp[2 * (ncp - 1) + k] = p1[k];
+            for (j = 2; j <= m; ++j) cp[2 * j + k] = x[2 + 2 * (j - 2) + k];
+        }
+        /* parameter correction: each sample's parameter to its nearest point */
+        for (i = 1; i + 1 < K; ++i) {
+            int it;
+            for (it = 0; it < 2; ++it) {
+                double dv[6], f, fp;
+                kerf_bspline_deriv(&view, 2, u[i], dv, NULL);
+                f = (dv[0] - sp[2 * i]) * dv[2] + (dv[1] - sp[2 * i + 1]) * dv[3];
+                fp = dv[2] * dv[2] + dv[3] * dv[3] + (dv[0] - sp[2 * i]) * dv[4] + (dv[1] - sp[2 * i + 1]) * dv[5];
+                if (fp > 0) u[i] -= f / fp;
+                if (u[i] < 0) u[i] = 0;
+                if (u[i] > 1) u[i] = 1;
+            }
+        }
+    }
+    /* spans as Bezier segments; progenitor ranges from the samples' parameters */
+    for (k = 0; k < m; ++k) {
+        double h[KERF_SEG_DOUBLES], a, b, ub = (double)(k + 1) / (double)m;
+        kerf__bspline_span_bezier(&view, (double)k / (double)m, h, &a, &b);
+        spans[k].degree = 3;
+        spans[k].rational = 0;
+        memcpy(spans[k].pts, h, 8 * sizeof(double));
+        for (j = 0; j < 4; ++j) spans[k].w[j] = 1.0;
+        /* progenitor parameter at spline parameter ub: interpolate (u_i, s_i) */
+        if (k + 1 == m) {
+            ranges[k + 1] = B;
+        } else {
+            /* interpolate (u_i, s_i), then the foot point of the junction */
+            double guess;
+            for (i = 1; i < K && u[i] < ub; ++i) continue;
+            guess = (i >= K || u[i] <= u[i - 1]) ? ss[i - 1]
+                                                 : ss[i - 1] + (ss[i] - ss[i - 1]) * (ub - u[i - 1]) / (u[i] - u[i - 1]);
+            guess = foot_param(P, h + 3 * 2, guess);
+            ranges[k + 1] = guess < A ? A : (guess > B ? B : guess);
+        }
+    }
+    ranges[0] = A;
+    for (k = 0; k < m; ++k) {
+        double e = kerf__seg_error(P, ranges[k], ranges[k + 1], &spans[k], ds->samples);
+        if (e > worst) worst = e;
+    }
+done:
+    kerf__free(alloc, Am);
+    kerf__free(alloc, rhs);
+    kerf__free(alloc, x);
+    kerf__free(alloc, u);
+    kerf__free(alloc, sp);
+    kerf__free(alloc, ss);
+    kerf__free(alloc, cp);
+    kerf__free(alloc, knots);
+    return worst;
+}
+
+static kerf_status drive_fit(drive_state *ds, const kerf__prog *P, double A, double B, double ta, double tb,
+                             out_chain *out)
+{
+    kerf__oseg spans[KERF_OFF_FIT_MAX_SPANS];
+    double ranges[KERF_OFF_FIT_MAX_SPANS + 1], e = HUGE_VAL;
+    size_t m = 1, k;
+    while (m <= KERF_OFF_FIT_MAX_SPANS) {
+        e = fit_spline(ds, P, A, B, m, out->alloc, spans, ranges);
+        if (e < 0) return KERF_ERR_NOMEM;
+        if (e <= ds->tol) break;
+        {
+            /* error ~ (1/m)^4: the span count that should meet tol, plus one */
+            double want = e < HUGE_VAL ? (double)m * pow(e / (KERF_OFF_AIM * ds->tol), 0.25) : 2.0 * (double)m;
+            size_t next = (size_t)ceil(want);
+            m = next > m ? next : m + 1;
+        }
+    }
+    if (m > KERF_OFF_FIT_MAX_SPANS) {
+        /* too many spans for one system: halve the piece */
+        kerf_status s1, s2;
+        double mid = 0.5 * (A + B);
+        if (B - A < KERF_OFF_MIN_PIECE) {
+            ds->missed = 1;
+            return KERF_WARN_TOLERANCE;
+        }
+        s1 = drive_fit(ds, P, A, mid, ta, tb, out);
+        if (s1 < 0) return s1;
+        s2 = drive_fit(ds, P, mid, B, ta, tb, out);
+        if (s2 < 0) return s2;
+        return s1 > 0 ? s1 : s2;
+    }
+    if (e > ds->worst) ds->worst = e;
+    for (k = 0; k < m; ++k) {
+        if (out->count >= ds->max_segments) {
+            ds->missed = 1;
+            return KERF_WARN_TOLERANCE;
+        }
+        if (chain_push(out, &spans[k], ta + ranges[k] * (tb - ta), ta + ranges[k + 1] * (tb - ta)) != 0)
+            return KERF_ERR_NOMEM;
+    }
+    return KERF_OK;
+}
+
 /* The candidates `auto` runs on every regular piece; the result with the
  * fewest control points wins (ties: the earlier, G2, candidate). */
 static const int auto_candidates[] = { KERF_OFFSET_PNC_CUBIC, KERF_OFFSET_HOSCHEK_CUBIC };
@@ -750,6 +966,7 @@ static kerf_status drive_auto_or(drive_state *ds, const kerf__prog *P, double A,
     kerf_status st = KERF_OK, best_st = KERF_OK;
     double best_worst = 0.0, worst0 = ds->worst;
     int missed0 = ds->missed, best_missed = 0;
+    if (ds->method == KERF_OFFSET_FIT) return drive_fit(ds, P, A, B, ta, tb, out);
     if (ds->method != KERF_OFFSET_AUTO) return drive_piece(ds, P, A, B, ta, tb, out);
     memset(&keep, 0, sizeof keep);
     keep.alloc = out->alloc;

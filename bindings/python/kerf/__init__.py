@@ -31,7 +31,7 @@ from ._kerf import (
     newton_solve1,
     status_str,
 )
-from .curves import BSpline, Bezier, Curve
+from .curves import OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, offset
 from . import io
 
 __version__ = _kerf.version()
@@ -42,6 +42,9 @@ __all__ = [
     "Bezier",
     "BSpline",
     "Curve",
+    "OffsetResult",
+    "offset",
+    "OFFSET_METHODS",
     "io",
     "abi_version",
     "bernstein_basis",

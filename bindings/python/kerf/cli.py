@@ -4,11 +4,14 @@
     kerf info FILE.json                   summarise the geometry
     kerf eval FILE.json -t T [T ...]      points (and derivatives) at parameters
     kerf split FILE.json -t T -o OUT.json split a curve at a parameter
+    kerf offset FILE.json -d D [--tol T] [--method M] -o OUT.json
+                                          offset every curve at signed distance D
 
 Parameters are those of the curve: a B-spline's knot domain, or [0, n] for a
 chain of n segments (segment i on [i, i+1]).  Exit status: 0 success, 1 a
 kernel error, 2 bad usage or a bad file (the message names the file and the
-element).
+element), 3 an offset was written but missed its tolerance somewhere (the
+achieved error is printed).
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ import numpy as np
 
 from . import io as kio
 from ._errors import KerfError
-from .curves import BSpline, Bezier, Curve
+from .curves import OFFSET_METHODS, BSpline, Bezier, Curve
 
 
 def _fmt(v):
@@ -57,10 +60,39 @@ def cmd_info(args):
         print(f"      domain [{_fmt(chain.domain[0])}, {_fmt(chain.domain[1])}]")
         print(f"      bbox {_vec(lo)} .. {_vec(hi)}")
         print(f"      length {_fmt(chain.length())}")
-        if chain.dim in (2, 3):
-            kmin, kmax = chain.curvature_range()
-            print(f"      curvature (sampled, 65 per segment) {_fmt(kmin)} .. {_fmt(kmax)}")
+        if chain.dim == 2:
+            r = chain.curvature_range()
+            print(f"      curvature {_fmt(r['k_min'])} (t = {_fmt(r['t_min'])}) .. "
+                  f"{_fmt(r['k_max'])} (t = {_fmt(r['t_max'])})")
+            print(f"      cusp-free offsets for {_fmt(r['d_neg'])} < d < {_fmt(r['d_pos'])}")
     return 0
+
+
+def cmd_offset(args):
+    import warnings
+
+    from ._errors import KerfWarning
+
+    curves = kio.load(args.file)
+    results, missed = [], False
+    for i, c in enumerate(curves):
+        chain = _as_curve(c)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", KerfWarning)
+            r = chain.offset(args.d, tol=args.tol, method=args.method)
+        miss = any(issubclass(w.category, KerfWarning) for w in caught)
+        missed |= miss
+        line = (f"  [{i}] {len(r.curve)} segments, {r.curve.control_points} control points, "
+                f"achieved error {r.error:.3g} (tol {args.tol:g}, method {args.method})")
+        if args.check:
+            line += f", independent check {chain.offset_error(args.d, r.curve):.3g}"
+        if miss:
+            line += "  ** tolerance missed **"
+        print(line)
+        results.append(r.curve)
+    kio.dump(results, args.output)
+    print(f"offset {args.file} by d = {_fmt(args.d)} -> {args.output}")
+    return 3 if missed else 0
 
 
 def cmd_eval(args):
@@ -170,6 +202,14 @@ def build_parser():
     e.add_argument("--loop", type=int, default=0, help="which curve of a file with several")
     e.add_argument("--json", action="store_true", help="print JSON")
     e.set_defaults(func=cmd_eval)
+    o = sub.add_parser("offset", help="offset every curve of a file at signed distance d")
+    o.add_argument("file")
+    o.add_argument("-d", type=float, required=True, help="signed distance (normal to the right of travel)")
+    o.add_argument("--tol", type=float, default=1e-3, help="absolute tolerance (default 1e-3)")
+    o.add_argument("--method", default="auto", choices=list(OFFSET_METHODS))
+    o.add_argument("--check", action="store_true", help="also run the independent error check")
+    o.add_argument("-o", "--output", required=True)
+    o.set_defaults(func=cmd_offset)
     s = sub.add_parser("split", help="split a curve at a parameter")
     s.add_argument("file")
     s.add_argument("-t", type=float, required=True)

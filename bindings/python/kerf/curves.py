@@ -13,7 +13,9 @@ import numpy as np
 
 from . import _kerf
 
-__all__ = ["Bezier", "BSpline", "Curve"]
+__all__ = ["Bezier", "BSpline", "Curve", "OffsetResult", "offset", "OFFSET_METHODS"]
+
+OFFSET_METHODS = tuple(_kerf.offset_methods())
 
 
 def _points(points):
@@ -344,11 +346,95 @@ class Curve:
                 best = (a + t * (b - a), p, d)
         return best
 
-    def curvature_range(self, samples_per_segment=64):
-        """(min, max) signed curvature over the chain, from the frames at
-        samples_per_segment + 1 parameters per segment (dim 2 or 3)."""
-        ks = []
-        for s in self.segments:
-            for u in np.linspace(0.0, 1.0, samples_per_segment + 1):
-                ks.append(s.frame(u)["curvature"])
-        return float(min(ks)), float(max(ks))
+    def _abi(self):
+        return ([(s.points, s.weights) for s in self.segments], self.closed, self.params)
+
+    def curvature_range(self):
+        """dict: k_min, t_min, k_max, t_max (signed curvature extremes, exact
+        from the roots of dk/dt for integral segments) and the critical offset
+        distances d_pos = -1/k_min, d_neg = -1/k_max (planar chains)."""
+        return _kerf.curve_curvature_range(*self._abi())
+
+    def critical_distances(self):
+        """(d_neg, d_pos): the offset has no cusps for d_neg < d < d_pos."""
+        r = self.curvature_range()
+        return r["d_neg"], r["d_pos"]
+
+    def cusps(self, d):
+        """Chain parameters where the offset at d has cusps (1 + d k = 0)."""
+        return _kerf.curve_offset_cusps(*self._abi(), float(d))
+
+    def offset_frame(self, d, t):
+        """Frame of the exact offset r + d n at chain parameter t."""
+        return _kerf.curve_offset_frame(*self._abi(), float(d), float(t))
+
+    def offset(self, d, tol=1e-3, method="auto", max_segments=100000, samples=24):
+        """Approximate the offset at signed distance d (normal to the right
+        of travel) within the absolute tolerance tol.  Returns an
+        OffsetResult (curve, error, fits, method); a result that missed tol
+        (segment limit, or a method that cannot) comes with a
+        ToleranceWarning and its achieved error."""
+        segs, closed, err, fits = _kerf.curve_offset(
+            *self._abi(), float(d), float(tol), str(method), int(max_segments), int(samples)
+        )
+        curve = Curve(
+            [Bezier(p, w) for p, w, _, _ in segs],
+            closed=closed,
+            params=[segs[0][2]] + [b for _, _, _, b in segs],
+        )
+        return OffsetResult(curve, err, fits, method, float(d), float(tol))
+
+    def offset_error(self, d, offset, samples=200):
+        """Independent two-sided error of `offset` (a Curve) against the exact
+        offset at d: dense sampling with global nearest points."""
+        return _kerf.curve_offset_error(
+            *self._abi(), float(d), [(s.points, s.weights) for s in offset.segments], offset.params, int(samples)
+        )
+
+    @property
+    def control_points(self) -> int:
+        """Number of control points of the chain, a joint shared by two
+        segments (same end point) counted once."""
+        n = sum(s.degree + 1 for s in self.segments)
+        pairs = list(zip(self.segments, self.segments[1:]))
+        if self.closed and len(self.segments) > 1:
+            pairs.append((self.segments[-1], self.segments[0]))
+        for a, b in pairs:
+            if np.array_equal(a.points[-1], b.points[0]):
+                n -= 1
+        return n
+
+
+class OffsetResult:
+    """The result of Curve.offset: the approximating chain, the achieved
+    (measured) error, the number of fits the driver made and the method."""
+
+    __slots__ = ("curve", "error", "fits", "method", "d", "tol")
+
+    def __init__(self, curve, error, fits, method, d, tol):
+        self.curve = curve
+        self.error = error
+        self.fits = fits
+        self.method = method
+        self.d = d
+        self.tol = tol
+
+    def __getstate__(self):
+        return (self.curve, self.error, self.fits, self.method, self.d, self.tol)
+
+    def __setstate__(self, state):
+        self.curve, self.error, self.fits, self.method, self.d, self.tol = state
+
+    def __repr__(self):
+        return (f"OffsetResult({len(self.curve)} segments, {self.curve.control_points} control points, "
+                f"error {self.error:.3g}, method {self.method})")
+
+
+def offset(curve, d, tol=1e-3, method="auto", **kw):
+    """Offset a Curve, BSpline or Bezier at signed distance d within tol
+    (absolute, model units).  See Curve.offset."""
+    if isinstance(curve, BSpline):
+        curve = curve.to_curve()
+    elif isinstance(curve, Bezier):
+        curve = Curve([curve])
+    return curve.offset(d, tol=tol, method=method, **kw)

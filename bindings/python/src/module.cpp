@@ -530,6 +530,120 @@ py::tuple beziers_to_bspline(const py::list &segments, bool closed, double tol)
     return py::make_tuple(p, op, weights_or_none(ow, rational), ok);
 }
 
+// Build a kerf_curve from [(points, weights), ...], closed, params (or None).
+void make_curve(const py::list &segments, bool closed, const py::object &params, CurveHandle &h,
+                const char *what)
+{
+    std::vector<Points> keep;
+    std::vector<kerf_bezier> views;
+    if (segments.size() == 0) shape_error(std::string(what) + ": at least one segment is needed");
+    for (size_t i = 0; i < segments.size(); ++i) {
+        py::tuple item = segments[i].cast<py::tuple>();
+        if (item.size() < 1) shape_error(std::string(what) + ": each segment is (points, weights)");
+        keep.push_back(points_in(item[0], item.size() > 1 ? py::object(item[1]) : py::none(), what));
+    }
+    for (const Points &p : keep) views.push_back(bezier_view(p));
+    kerf_report rep = KERF_REPORT_INIT;
+    check(kerf_curve_from_beziers(views.size(), views.data(), closed ? 1 : 0, nullptr, &h.c, &rep), rep);
+    if (!params.is_none()) {
+        Arr pa = Arr::ensure(params);
+        if (!pa || pa.ndim() != 1 || (size_t)pa.shape(0) != views.size() + 1)
+            shape_error(std::string(what) + ": params must have shape (" + std::to_string(views.size() + 1) + ",)");
+        check(kerf_curve_set_params(h.c, pa.data(), &rep), rep);
+    }
+}
+
+int32_t method_of(const std::string &name)
+{
+    int32_t m = kerf_offset_method_from_name(name.c_str());
+    if (m < 0) {
+        std::string all;
+        for (int32_t i = 0; i < KERF_OFFSET_METHOD_COUNT; ++i) all += std::string(i ? ", " : "") + kerf_offset_method_name(i);
+        shape_error("unknown offset method '" + name + "' (one of: " + all + ")");
+    }
+    return m;
+}
+
+py::tuple curve_offset(const py::list &segments, bool closed, const py::object &params, double d, double tol,
+                       const std::string &method, uint32_t max_segments, uint32_t samples)
+{
+    CurveHandle in, out;
+    make_curve(segments, closed, params, in, "offset");
+    kerf_offset_options o = KERF_OFFSET_OPTIONS_INIT;
+    o.method = method_of(method);
+    o.max_segments = max_segments;
+    o.samples = samples;
+    kerf_report rep = KERF_REPORT_INIT;
+    run_released(rep, [&] { return kerf_curve_offset(in.c, d, tol, &o, nullptr, &out.c, &rep); });
+    return py::make_tuple(curve_segments(out.c), kerf_curve_is_closed(out.c) != 0, rep.residual,
+                          (int64_t)rep.iterations);
+}
+
+double curve_offset_error(const py::list &segments, bool closed, const py::object &params, double d,
+                          const py::list &out_segments, const py::object &out_params, uint32_t samples)
+{
+    CurveHandle in, out;
+    make_curve(segments, closed, params, in, "offset_error");
+    make_curve(out_segments, false, out_params, out, "offset_error");
+    kerf_report rep = KERF_REPORT_INIT;
+    double e = 0;
+    run_released(rep, [&] { return kerf_curve_offset_error(in.c, d, out.c, samples, &e, &rep); });
+    return e;
+}
+
+py::dict curve_curvature_range(const py::list &segments, bool closed, const py::object &params)
+{
+    CurveHandle in;
+    make_curve(segments, closed, params, in, "curvature_range");
+    kerf_report rep = KERF_REPORT_INIT;
+    double kmin, tmin, kmax, tmax, dpos, dneg;
+    run_released(rep, [&] { return kerf_curve_curvature_range(in.c, &kmin, &tmin, &kmax, &tmax, &dpos, &dneg, &rep); });
+    py::dict r;
+    r["k_min"] = kmin;
+    r["t_min"] = tmin;
+    r["k_max"] = kmax;
+    r["t_max"] = tmax;
+    r["d_pos"] = dpos;
+    r["d_neg"] = dneg;
+    return r;
+}
+
+Arr curve_offset_cusps(const py::list &segments, bool closed, const py::object &params, double d)
+{
+    CurveHandle in;
+    make_curve(segments, closed, params, in, "offset_cusps");
+    kerf_report rep = KERF_REPORT_INIT;
+    size_t count = 0;
+    std::vector<double> buf(64);
+    kerf_status st = kerf_curve_offset_cusps(in.c, d, buf.data(), buf.size(), &count, &rep);
+    if (st == KERF_ERR_BUFFER) {
+        buf.resize((size_t)rep.index);
+        rep = KERF_REPORT_INIT;
+        st = kerf_curve_offset_cusps(in.c, d, buf.data(), buf.size(), &count, &rep);
+    }
+    check(st, rep);
+    Arr out = new_array({(py::ssize_t)count});
+    std::memcpy(out.mutable_data(), buf.data(), count * sizeof(double));
+    return out;
+}
+
+py::dict curve_offset_frame(const py::list &segments, bool closed, const py::object &params, double d, double t)
+{
+    CurveHandle in;
+    make_curve(segments, closed, params, in, "offset_frame");
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_frame f;
+    run_released(rep, [&] { return kerf_curve_offset_frame(in.c, d, t, &f, &rep); });
+    return frame_dict(f, 2);
+}
+
+py::list offset_methods()
+{
+    py::list l;
+    for (int32_t i = 0; i < KERF_OFFSET_METHOD_COUNT; ++i) l.append(kerf_offset_method_name(i));
+    return l;
+}
+
 // ---- solvers -------------------------------------------------------------------------
 
 py::tuple lsq_solve(const py::object &A, const py::object &B, const py::object &C, const py::object &D)
@@ -738,6 +852,20 @@ PYBIND11_MODULE(_kerf, m)
           "Piecewise Bezier form: ([(points, weights, a, b), ...], closed).");
     m.def("beziers_to_bspline", &beziers_to_bspline, py::arg("segments"), py::arg("closed"), py::arg("tol"),
           "One clamped B-spline from [(points, weights), ...]: (degree, points, weights, knots).");
+
+    m.def("curve_offset", &curve_offset, py::arg("segments"), py::arg("closed"), py::arg("params"), py::arg("d"),
+          py::arg("tol"), py::arg("method") = "auto", py::arg("max_segments") = 100000, py::arg("samples") = 24,
+          "Offset a planar chain: ([(points, weights, a, b), ...], closed, achieved error, fits).");
+    m.def("curve_offset_error", &curve_offset_error, py::arg("segments"), py::arg("closed"), py::arg("params"),
+          py::arg("d"), py::arg("out_segments"), py::arg("out_params"), py::arg("samples") = 200,
+          "Independent two-sided error of an offset approximation (dense sampling, global nearest points).");
+    m.def("curve_curvature_range", &curve_curvature_range, py::arg("segments"), py::arg("closed"),
+          py::arg("params"), "Curvature extremes and critical offset distances (dict).");
+    m.def("curve_offset_cusps", &curve_offset_cusps, py::arg("segments"), py::arg("closed"), py::arg("params"),
+          py::arg("d"), "Chain parameters where the offset at d has a cusp (1 + d k = 0).");
+    m.def("curve_offset_frame", &curve_offset_frame, py::arg("segments"), py::arg("closed"), py::arg("params"),
+          py::arg("d"), py::arg("t"), "Frame of the exact offset at chain parameter t (dict).");
+    m.def("offset_methods", &offset_methods, "Names of the offset methods, by their C enum value.");
 
     m.def("lsq_solve", &lsq_solve, py::arg("A"), py::arg("B"), py::arg("C") = py::none(), py::arg("D") = py::none(),
           "min ||A X - B|| subject to C X = D by Householder QR: (X, residual).");

@@ -47,6 +47,16 @@ KERF_API kerf_status kerf_curve_from_bspline(const kerf_bspline *spline,
                                              const kerf_allocator *alloc,
                                              kerf_curve **out, kerf_report *report);
 
+/**
+ * Replace the parameter breaks of a curve: params holds segment count + 1
+ * strictly increasing finite values; segment i then covers [params[i],
+ * params[i+1]].  On error the curve is unchanged.
+ *   KERF_ERR_NULL, KERF_ERR_NONFINITE, KERF_ERR_KNOTS (not increasing;
+ *   report.index = the first offending break)
+ */
+KERF_API kerf_status kerf_curve_set_params(kerf_curve *curve, const double *params,
+                                           kerf_report *report);
+
 /** Release a curve; NULL is ignored. */
 KERF_API void kerf_curve_free(kerf_curve *curve);
 

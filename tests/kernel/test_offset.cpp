@@ -1,0 +1,288 @@
+// Offset curves: exact cases, the parabola of seed 002, cusps, and every
+// method against the independent checker on seeded random curves.
+#include <catch2/catch.hpp>
+
+#include "support.hpp"
+
+#include <algorithm>
+#include <memory>
+
+using kt::Rng;
+
+namespace {
+
+struct CurvePtr {
+    kerf_curve *c = nullptr;
+    ~CurvePtr() { kerf_curve_free(c); }
+};
+
+kerf_curve *chain(const std::vector<kt::Seg> &segs, bool closed = false)
+{
+    std::vector<kerf_bezier> v;
+    for (const kt::Seg &s : segs) v.push_back(s.view());
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), closed, nullptr, &c, nullptr) == KERF_OK);
+    return c;
+}
+
+kt::Seg arc(double cx, double cy, double R, double a0, double a1)
+{
+    kt::Seg s;
+    s.degree = 2;
+    double h = 0.5 * (a1 - a0), m = 0.5 * (a0 + a1), r1 = R / std::cos(h);
+    s.pts = { cx + R * std::cos(a0), cy + R * std::sin(a0), cx + r1 * std::cos(m), cy + r1 * std::sin(m),
+              cx + R * std::cos(a1), cy + R * std::sin(a1) };
+    s.w = { 1, std::cos(h), 1 };
+    return s;
+}
+
+struct Result {
+    kerf_status st;
+    size_t segments;
+    double driver, independent;
+};
+
+Result offset(const kerf_curve *c, double d, double tol, int method)
+{
+    kerf_offset_options o = KERF_OFFSET_OPTIONS_INIT;
+    o.method = method;
+    kerf_report rep = KERF_REPORT_INIT;
+    CurvePtr out;
+    Result r;
+    r.st = kerf_curve_offset(c, d, tol, &o, nullptr, &out.c, &rep);
+    if (r.st < 0) {
+        INFO(rep.message);
+        REQUIRE(r.st >= 0);
+    }
+    r.segments = kerf_curve_segment_count(out.c);
+    r.driver = rep.residual;
+    REQUIRE(kerf_curve_offset_error(c, d, out.c, 100, &r.independent, nullptr) == KERF_OK);
+    return r;
+}
+
+} // namespace
+
+TEST_CASE("method names round-trip", "[offset]")
+{
+    for (int m = 0; m < KERF_OFFSET_METHOD_COUNT; ++m)
+        CHECK(kerf_offset_method_from_name(kerf_offset_method_name(m)) == m);
+    CHECK(kerf_offset_method_from_name("nonsense") == -1);
+    CHECK(kerf_offset_method_name(99) == nullptr);
+}
+
+TEST_CASE("offsets of circular arcs are exact arcs", "[offset][oracle]")
+{
+    for (double d : { -0.7, -0.2, 0.3, 2.0 }) {
+        for (int ccw = 0; ccw < 2; ++ccw) {
+            // a clockwise arc offset past its centre (R - d < 0) inverts: that
+            // is trimming's business, and the checker's distance to the arc
+            // is then not |d|
+            if (!ccw && d >= 1.5) continue;
+            kt::Seg a = ccw ? arc(1, 2, 1.5, 0.2, 2.2) : arc(1, 2, 1.5, 2.2, 0.2);
+            CurvePtr c;
+            c.c = chain({ a });
+            // exact-capable methods: one segment, rounding-level error
+            for (int m : { KERF_OFFSET_EXACT, KERF_OFFSET_AUTO, KERF_OFFSET_TILLER_HANSON, KERF_OFFSET_PNC_RATIONAL }) {
+                INFO("d = " << d << " ccw " << ccw << " method " << kerf_offset_method_name(m));
+                Result r = offset(c.c, d, 1e-9, m);
+                CHECK(r.st == KERF_OK);
+                CHECK(r.segments == 1);
+                CHECK(r.independent < 1e-12);
+            }
+            // the offset radius: R + d for counter-clockwise, R - d for clockwise
+            kerf_frame f;
+            REQUIRE(kerf_curve_offset_frame(c.c, d, 0.5, &f, nullptr) == KERF_OK);
+            double R = ccw ? 1.5 + d : 1.5 - d;
+            CHECK(std::hypot(f.point[0] - 1, f.point[1] - 2) == Approx(std::fabs(R)).epsilon(1e-14));
+            CHECK(std::fabs(f.curvature) == Approx(1 / std::fabs(R)).epsilon(1e-12));
+        }
+    }
+}
+
+TEST_CASE("offsets of straight segments are exact", "[offset][oracle]")
+{
+    kt::Seg line, cubic_line;
+    line.degree = 1;
+    line.pts = { 0, 0, 3, 4 };
+    cubic_line.degree = 3;
+    cubic_line.pts = { 0, 0, 0.5, 0.5, 2.5, 2.5, 3, 3 }; // non-uniform speed
+    for (const kt::Seg &s : { line, cubic_line }) {
+        CurvePtr c;
+        c.c = chain({ s });
+        for (int m : { KERF_OFFSET_EXACT, KERF_OFFSET_AUTO, KERF_OFFSET_TILLER_HANSON }) {
+            Result r = offset(c.c, 0.25, 1e-9, m);
+            CHECK(r.segments == 1);
+            CHECK(r.independent < 1e-13);
+        }
+    }
+    // the exact method refuses what it cannot represent
+    kt::Seg cubic;
+    cubic.degree = 3;
+    cubic.pts = { 0, 0, 1, 1, 2, -1, 3, 0 };
+    CurvePtr c;
+    c.c = chain({ cubic });
+    kerf_offset_options o = KERF_OFFSET_OPTIONS_INIT;
+    o.method = KERF_OFFSET_EXACT;
+    kerf_curve *out = reinterpret_cast<kerf_curve *>(&o);
+    kerf_report rep = KERF_REPORT_INIT;
+    CHECK(kerf_curve_offset(c.c, 0.1, 1e-6, &o, nullptr, &out, &rep) == KERF_ERR_INVALID);
+    CHECK(out == nullptr);
+    CHECK(std::string(rep.message).find("neither a line nor a circular arc") != std::string::npos);
+}
+
+// The parabola r(t) = (t, t^2), t in [-1, 1], as a quadratic Bezier.
+static kt::Seg parabola()
+{
+    kt::Seg s;
+    s.degree = 2;
+    s.pts = { -1, 1, 0, -1, 1, 1 };
+    return s;
+}
+
+TEST_CASE("parabola of seed 002 at d = -0.3 and 0.3 meets 1e-6 with every method", "[offset][oracle]")
+{
+    CurvePtr c;
+    c.c = chain({ parabola() });
+    for (double d : { -0.3, 0.3 })
+        for (int m = 0; m < KERF_OFFSET_METHOD_COUNT; ++m) {
+            if (m == KERF_OFFSET_EXACT) continue;
+            INFO("d = " << d << " method " << kerf_offset_method_name(m));
+            Result r = offset(c.c, d, 1e-6, m);
+            CHECK(r.st == KERF_OK);
+            CHECK(r.independent <= 1e-6 * 1.02);
+            CHECK(r.driver <= 1e-6);
+        }
+}
+
+TEST_CASE("parabola curvature range and critical distance", "[offset][oracle]")
+{
+    CurvePtr c;
+    c.c = chain({ parabola() });
+    double kmin, kmax, tmin, tmax, dpos, dneg;
+    REQUIRE(kerf_curve_curvature_range(c.c, &kmin, &tmin, &kmax, &tmax, &dpos, &dneg, nullptr) == KERF_OK);
+    // kappa(t) = 2 / (1 + 4 t^2)^(3/2): max 2 at the vertex (chain parameter 0.5), min at the ends
+    CHECK(kmax == Approx(2.0).epsilon(1e-12));
+    CHECK(tmax == Approx(0.5).margin(1e-9));
+    CHECK(kmin == Approx(2.0 / std::pow(5.0, 1.5)).epsilon(1e-12));
+    CHECK(dneg == Approx(-0.5).epsilon(1e-12));
+    CHECK(std::isinf(dpos));
+}
+
+TEST_CASE("cusps of the parabola's offset at d = -0.8 split the offset", "[offset][oracle]")
+{
+    // kappa(t) = -1/d  =>  (1 + 4 t^2)^(3/2) = -2 d  =>  t = +-sqrt((4 d^2)^(1/3) - 1) / 2
+    // (seed 002 prints sqrt(3 sqrt(4 d^2) - 1) / 2: the cube root is garbled)
+    double d = -0.8, tc = std::sqrt(std::cbrt(4 * d * d) - 1) / 2;
+    CurvePtr c;
+    c.c = chain({ parabola() });
+    double cusps[4];
+    size_t n = 0;
+    REQUIRE(kerf_curve_offset_cusps(c.c, d, cusps, 4, &n, nullptr) == KERF_OK);
+    REQUIRE(n == 2);
+    // chain parameter u = (t + 1) / 2
+    CHECK(cusps[0] == Approx((1 - tc) / 2).margin(1e-12));
+    CHECK(cusps[1] == Approx((1 + tc) / 2).margin(1e-12));
+    // no cusps on the other side or before the critical distance
+    REQUIRE(kerf_curve_offset_cusps(c.c, 0.8, cusps, 4, &n, nullptr) == KERF_OK);
+    CHECK(n == 0);
+    REQUIRE(kerf_curve_offset_cusps(c.c, -0.45, cusps, 4, &n, nullptr) == KERF_OK);
+    CHECK(n == 0);
+    // the offset breaks exactly at the cusps, and every piece meets tol locally
+    kerf_offset_options o = KERF_OFFSET_OPTIONS_INIT;
+    CurvePtr out;
+    kerf_report rep = KERF_REPORT_INIT;
+    REQUIRE(kerf_curve_offset(c.c, d, 1e-6, &o, nullptr, &out.c, &rep) == KERF_OK);
+    std::vector<double> breaks;
+    for (size_t i = 0; i < kerf_curve_segment_count(out.c); ++i) {
+        kerf_bezier s;
+        double a, b;
+        REQUIRE(kerf_curve_segment(out.c, i, &s, &a, &b, nullptr) == KERF_OK);
+        breaks.push_back(a);
+        // each output point is within tol of the exact offset near its parameter range
+        kt::Seg para = parabola();
+        kerf_bezier p = para.view();
+        for (int j = 0; j <= 20; ++j) {
+            double q[2], best = 1e300, prev[2] = { 0, 0 };
+            bool have_prev = false;
+            REQUIRE(kerf_bezier_eval(&s, j / 20.0, q, nullptr) == KERF_OK);
+            // distance to a dense polyline of the exact offset around [a, b]
+            for (int k = 0; k <= 4000; ++k) {
+                double t = std::min(1.0, std::max(0.0, a + (b - a) * (k / 4000.0 * 1.2 - 0.1)));
+                kerf_frame f;
+                if (kerf_bezier_frame(&p, t, &f, nullptr) != KERF_OK) continue;
+                double op[2] = { f.point[0] + d * f.normal[0], f.point[1] + d * f.normal[1] };
+                if (have_prev) {
+                    double ex = op[0] - prev[0], ey = op[1] - prev[1], L2 = ex * ex + ey * ey;
+                    double w = L2 > 0 ? ((q[0] - prev[0]) * ex + (q[1] - prev[1]) * ey) / L2 : 0;
+                    w = std::min(1.0, std::max(0.0, w));
+                    best = std::min(best, std::hypot(q[0] - prev[0] - w * ex, q[1] - prev[1] - w * ey));
+                }
+                prev[0] = op[0];
+                prev[1] = op[1];
+                have_prev = true;
+            }
+            INFO("segment [" << a << ", " << b << "] u = " << j / 20.0);
+            CHECK(best < 1e-6 * 1.05 + 1e-8); // + the dense polyline's chord error
+        }
+    }
+    auto has = [&](double t) {
+        for (double x : breaks)
+            if (std::fabs(x - t) < 1e-12) return true;
+        return false;
+    };
+    CHECK(has((1 - tc) / 2));
+    CHECK(has((1 + tc) / 2));
+}
+
+// Random curves without loops: x increases along the control polygon.
+static std::vector<kt::Seg> random_chain(Rng &r, size_t degree, size_t count)
+{
+    std::vector<kt::Seg> segs;
+    double x = 0, y = r.uniform(-1, 1);
+    for (size_t k = 0; k < count; ++k) {
+        kt::Seg s;
+        s.degree = degree;
+        for (size_t i = 0; i <= degree; ++i) {
+            if (i == 0 && k > 0) {
+                s.pts.push_back(segs.back().pts[2 * degree]);
+                s.pts.push_back(segs.back().pts[2 * degree + 1]);
+                continue;
+            }
+            if (i > 0) x += r.uniform(0.5, 1.5);
+            y = r.uniform(-1, 1);
+            s.pts.push_back(x);
+            s.pts.push_back(y);
+        }
+        segs.push_back(s);
+    }
+    return segs;
+}
+
+TEST_CASE("every method meets its tolerance on random cubics and quartics (independent check)",
+          "[offset][property]")
+{
+    Rng r(41);
+    for (int trial = 0; trial < 4; ++trial) {
+        size_t degree = trial % 2 ? 4 : 3;
+        CurvePtr c;
+        c.c = chain(random_chain(r, degree, 1));
+        double kmin, kmax, dpos, dneg, lo[2], hi[2];
+        kerf_bezier s0;
+        REQUIRE(kerf_curve_segment(c.c, 0, &s0, nullptr, nullptr, nullptr) == KERF_OK);
+        REQUIRE(kerf_bezier_bbox(&s0, lo, hi, nullptr) == KERF_OK);
+        double size = std::hypot(hi[0] - lo[0], hi[1] - lo[1]);
+        REQUIRE(kerf_curve_curvature_range(c.c, &kmin, nullptr, &kmax, nullptr, &dpos, &dneg, nullptr) == KERF_OK);
+        double d = (trial % 3 == 0 ? -1 : 1) * std::min(0.05 * size, 0.5 * std::min(dpos, -dneg));
+        for (double rel : { 1e-3, 1e-6 })
+            for (int m = 0; m < KERF_OFFSET_METHOD_COUNT; ++m) {
+                if (m == KERF_OFFSET_EXACT) continue;
+                if (m == KERF_OFFSET_TILLER_HANSON && rel < 1e-5) continue; // second order: thousands of segments
+                double tol = rel * size;
+                INFO("trial " << trial << " degree " << degree << " d " << d << " tol " << tol << " method "
+                              << kerf_offset_method_name(m));
+                Result res = offset(c.c, d, tol, m);
+                CHECK(res.st == KERF_OK);
+                CHECK(res.independent <= tol * 1.05);
+            }
+    }
+}
