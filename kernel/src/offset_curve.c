@@ -699,8 +699,14 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
         double Lf = 0.0, Li = HUGE_VAL, L = B - a, ef = 0.0;
         kerf__oseg best, S;
         int tries, have = 0;
-        if (out->count >= ds->max_segments) {
+        if (out->count + 1 >= ds->max_segments) {
+            /* the segment limit: the rest of the piece as one segment, so the
+             * result still covers the curve and says what error it reached */
+            double e = fit_and_measure(ds, P, a, B, &S);
+            if (!(e < HUGE_VAL)) return KERF_WARN_TOLERANCE;
+            if (e > ds->worst) ds->worst = e;
             ds->missed = 1;
+            if (chain_push(out, &S, ta + a * (tb - ta), ta + B * (tb - ta)) != 0) return KERF_ERR_NOMEM;
             return KERF_WARN_TOLERANCE;
         }
         for (tries = 0; tries < KERF_OFF_MAX_TRIES; ++tries) {

@@ -113,6 +113,10 @@ def test_cli_demo(tmp_path):
     assert r.returncode == 0, r.stderr
     svg = (tmp_path / "demo.svg").read_text()
     assert svg.startswith("<?xml") and svg.rstrip().endswith("</svg>")
-    assert svg.count("<path") >= 9
-    assert "arc: radius 30 mm" in r.stdout
-    assert "8 Bezier segments" in r.stdout
+    assert svg.count("<path") >= 5
+    assert "8 cubic segments" in r.stdout
+    for d in ("+3", "-3", "+8"):
+        line = next(l for l in r.stdout.splitlines() if f"d = {d} mm" in l)
+        # achieved and independently checked errors are printed, both within tol
+        err = float(line.split("independent check ")[1].split()[0])
+        assert err <= 1.05e-3

@@ -147,40 +147,34 @@ def cmd_demo(args):
 
     profile, arc = demo_geometry()
     chain = profile.to_curve()
+    tol = args.tol
     pic = Picture()
-    pic.polyline(np.vstack([profile.points, profile.points[:1]]), "fill:none;stroke:#999;stroke-width:0.3;stroke-dasharray:1.5,1")
-    colours = ["#1f77b4", "#d62728"]
-    for i, s in enumerate(chain.segments):
-        pic.segment(s, f"fill:none;stroke:{colours[i % 2]};stroke-width:0.8")
-        pic.dot(s.points[0], 0.8, "fill:#333")
+    pic.polyline(np.vstack([profile.points, profile.points[:1]]),
+                 "fill:none;stroke:#bbb;stroke-width:0.25;stroke-dasharray:1.5,1")
+    pic.curve(chain, "fill:none;stroke:#222;stroke-width:0.6")
+    r = chain.curvature_range()
+    print("kerf demo: offsets of a closed periodic cubic B-spline (a cam profile, 8 control points)")
+    print(f"  progenitor: {len(chain)} cubic segments, length {_fmt(chain.length())} mm, "
+          f"curvature {_fmt(r['k_min'])} .. {_fmt(r['k_max'])} 1/mm")
+    print(f"  cusp-free offsets for {_fmt(r['d_neg'])} < d < {_fmt(r['d_pos'])} mm")
+    colours = {3.0: "#1f77b4", -3.0: "#d62728", 8.0: "#2ca02c"}
+    for d, colour in colours.items():
+        res = chain.offset(d, tol=tol)
+        check = chain.offset_error(d, res.curve)
+        pic.curve(res.curve, f"fill:none;stroke:{colour};stroke-width:0.5")
+        for s in res.curve.segments:
+            pic.dot(s.points[0], 0.45, f"fill:{colour}")
+        print(f"  d = {d:+g} mm: {len(res.curve)} segments, {res.curve.control_points} control points, "
+              f"achieved error {res.error:.2g} mm (tol {tol:g}), independent check {check:.2g} mm")
+    # the arc: its offset is exact
+    pic.segment(arc, "fill:none;stroke:#222;stroke-width:0.6")
+    ares = kerf_offset_arc = Curve([arc]).offset(5.0, tol=tol)
+    pic.curve(kerf_offset_arc.curve, "fill:none;stroke:#9467bd;stroke-width:0.5")
+    print(f"  rational arc (radius 30 mm) offset by 5 mm: {len(ares.curve)} segment, radius "
+          f"{_fmt(1 / ares.curve.segments[0].frame(0.5)['curvature'])} mm, error {ares.error:.2g} mm")
     lo, hi = chain.bbox()
-    pic.rect(lo, hi, "fill:none;stroke:#2ca02c;stroke-width:0.25")
-    # curvature comb: inward normals scaled by curvature
-    comb = []
-    for s in chain.segments:
-        for u in np.linspace(0.0, 1.0, 17):
-            f = s.frame(u)
-            comb.append((f["point"], f["point"] - 200.0 * f["curvature"] * f["normal"]))
-    for p, q in comb:
-        pic.polyline(np.array([p, q]), "fill:none;stroke:#ff7f0e;stroke-width:0.15")
-    pic.polyline(np.array([q for _, q in comb]), "fill:none;stroke:#ff7f0e;stroke-width:0.25")
-    query = np.array([10.0, -5.0])
-    t, near, dist = chain.nearest(query)
-    pic.dot(query, 1.0, "fill:#9467bd")
-    pic.polyline(np.array([query, near]), "fill:none;stroke:#9467bd;stroke-width:0.4")
-    pic.segment(arc, "fill:none;stroke:#8c564b;stroke-width:0.8")
-    alo, ahi = arc.bbox()
-    pic.rect(alo, ahi, "fill:none;stroke:#2ca02c;stroke-width:0.25")
-    pic.text((lo[0], hi[1] + 4), "kerf demo: B-spline as Bezier segments, curvature comb, nearest point", 3)
+    pic.text((lo[0] - 8, hi[1] + 12), f"offsets at +3 (blue), -3 (red), +8 (green) mm, tol {tol:g} mm", 3)
     pic.write(args.output, "kerf demo")
-    kmin, kmax = chain.curvature_range()
-    print("kerf demo: a closed periodic cubic B-spline (8 points) and a rational quadratic arc")
-    print(f"  B-spline -> {len(chain)} Bezier segments, length {_fmt(chain.length())} mm")
-    print(f"  tight bbox {_vec(lo)} .. {_vec(hi)}")
-    print(f"  curvature {_fmt(kmin)} .. {_fmt(kmax)} 1/mm (min radius {_fmt(1 / max(abs(kmin), abs(kmax)))} mm)")
-    print(f"  nearest point to {_vec(query)}: {_vec(near)} at t = {_fmt(t)}, distance {_fmt(dist)} mm")
-    print(f"  arc: radius {_fmt(1 / arc.frame(0.5)['curvature'])} mm, length {_fmt(arc.length())} mm "
-          f"(exact: {_fmt(30 * np.pi / 2)})")
     print(f"  picture: {args.output}")
     return 0
 
@@ -191,6 +185,7 @@ def build_parser():
     sub = p.add_subparsers(dest="command", required=True)
     d = sub.add_parser("demo", help="run the built-in example and write a picture")
     d.add_argument("-o", "--output", default="kerf-demo.svg")
+    d.add_argument("--tol", type=float, default=1e-3, help="absolute tolerance in mm (default 1e-3)")
     d.set_defaults(func=cmd_demo)
     i = sub.add_parser("info", help="summarise the geometry of a JSON file")
     i.add_argument("file")

@@ -399,8 +399,10 @@ class Curve:
         pairs = list(zip(self.segments, self.segments[1:]))
         if self.closed and len(self.segments) > 1:
             pairs.append((self.segments[-1], self.segments[0]))
+        scale = max(float(np.abs(s.points).max()) for s in self.segments) or 1.0
         for a, b in pairs:
-            if np.array_equal(a.points[-1], b.points[0]):
+            # the same point up to rounding (neighbours computed from different segments)
+            if np.max(np.abs(a.points[-1] - b.points[0])) <= 1e-12 * scale:
                 n -= 1
         return n
 

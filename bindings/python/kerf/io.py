@@ -3,8 +3,9 @@
 Accepted forms:
 
 * ``{"segments": [{"degree": 3, "points": [[x, y], ...], "weights": [...]}, ...],
-  "closed": false}`` -- Bézier segments sharing end points (degree and
-  weights optional);
+  "closed": false, "params": [...]}`` -- Bézier segments sharing end points
+  (degree, weights and params optional; params are the segments' parameter
+  breaks, 0, 1, 2, ... by default);
 * ``{"bspline": {"degree": 3, "knots": [...], "points": [...],
   "weights": [...], "periodic": false}}`` -- periodic splines in kerf's
   layout (count + 1 knots) or in the wrapped layout other tools write
@@ -107,7 +108,12 @@ def _curve(obj, where):
         dims = {s.dim for s in out}
         if len(dims) != 1:
             raise FormatError(f"{where}.segments: mixed 2-D and 3-D points")
-        return Curve(out, closed=bool(obj.get("closed", False)))
+        params = obj.get("params")
+        if params is not None:
+            params = _array(params, f"{where}.params", 1)
+            if len(params) != len(out) + 1 or np.any(np.diff(params) <= 0):
+                raise FormatError(f"{where}.params: {len(out) + 1} increasing numbers expected")
+        return Curve(out, closed=bool(obj.get("closed", False)), params=params)
     if "bspline" in obj:
         return _bspline(obj["bspline"], f"{where}.bspline")
     raise FormatError(f"{where}: expected 'segments', 'bspline' or 'loops'")
@@ -167,7 +173,10 @@ def to_json(curve):
         if s.weights is not None:
             d["weights"] = [_num(w) for w in s.weights]
         segs.append(d)
-    return {"segments": segs, "closed": curve.closed}
+    d = {"segments": segs, "closed": curve.closed}
+    if not np.array_equal(curve.params, np.arange(len(segs) + 1)):
+        d["params"] = [_num(p) for p in curve.params]
+    return d
 
 
 def dumps(curves, indent=None):
