@@ -39,8 +39,9 @@
 
 /* Newton steps for foot points in the error measurement. */
 #define KERF_OFF_NEWTON_STEPS 12
-/* Golden-section steps refining the worst error sample. */
-#define KERF_OFF_GOLDEN_STEPS 12
+/* Golden-section steps refining the worst error sample (each shrinks the
+ * bracket of two sample spacings by 0.618: 8 steps resolve it to 2 %). */
+#define KERF_OFF_GOLDEN_STEPS 8
 /* The driver stops searching when the feasible/infeasible bracket is this
  * close (relative to the infeasible length). */
 #define KERF_OFF_BRACKET 0.02
@@ -74,6 +75,42 @@ int32_t kerf_offset_method_from_name(const char *name)
     return -1;
 }
 
+void kerf__power_form(size_t n, const double *pts, double *pc)
+{
+    double dd[2 * (KERF_OFF_POWER_MAX + 1)];
+    size_t i, k;
+    memcpy(dd, pts, 2 * (n + 1) * sizeof(double));
+    for (k = 0; k <= n; ++k) {
+        double b = kerf__binom(n, k);
+        pc[k] = b * dd[0];
+        pc[KERF_OFF_POWER_MAX + 1 + k] = b * dd[1];
+        for (i = 0; i + k < n; ++i) {
+            dd[2 * i] = dd[2 * i + 2] - dd[2 * i];
+            dd[2 * i + 1] = dd[2 * i + 3] - dd[2 * i + 1];
+        }
+    }
+}
+
+void kerf__power_derivs(size_t n, const double *pc, double t, size_t order, double *out)
+{
+    /* synthetic division: Horner for p and its derivatives at once */
+    static const double fact[4] = { 1.0, 1.0, 2.0, 6.0 };
+    double dx[4] = { 0, 0, 0, 0 }, dy[4] = { 0, 0, 0, 0 };
+    size_t i, k;
+    for (i = n + 1; i-- > 0;) {
+        for (k = order; k >= 1; --k) {
+            dx[k] = dx[k] * t + dx[k - 1];
+            dy[k] = dy[k] * t + dy[k - 1];
+        }
+        dx[0] = dx[0] * t + pc[i];
+        dy[0] = dy[0] * t + pc[KERF_OFF_POWER_MAX + 1 + i];
+    }
+    for (k = 0; k <= order; ++k) {
+        out[2 * k] = fact[k] * dx[k];
+        out[2 * k + 1] = fact[k] * dy[k];
+    }
+}
+
 void kerf__prog_init(kerf__prog *P, const kerf_bezier *seg, double d)
 {
     P->n = seg->degree;
@@ -81,11 +118,22 @@ void kerf__prog_init(kerf__prog *P, const kerf_bezier *seg, double d)
     P->stride = kerf__pack(seg, P->h);
     P->d = d;
     P->seg = seg;
+    P->power = !P->rational && P->n <= KERF_OFF_POWER_MAX;
+    if (P->power) kerf__power_form(P->n, P->h, P->pc);
+}
+
+/* Derivatives 0..order (<= 3) of the progenitor at t. */
+static void prog_d(const kerf__prog *P, double t, size_t order, double *out)
+{
+    if (P->power)
+        kerf__power_derivs(P->n, P->pc, t, order, out);
+    else
+        kerf__deriv_rows(P->n, 2, P->rational, P->h, order, t, out);
 }
 
 void kerf__prog_derivs(const kerf__prog *P, double t, double *d4)
 {
-    kerf__deriv_rows(P->n, 2, P->rational, P->h, 3, t, d4);
+    prog_d(P, t, 3, d4);
 }
 
 void kerf__offset_data(const kerf__prog *P, double t, kerf__odata *o)
@@ -123,12 +171,30 @@ void kerf__offset_data(const kerf__prog *P, double t, kerf__odata *o)
     o->k = k / ag;
 }
 
+void kerf__offset_point(const kerf__prog *P, double t, double *p)
+{
+    double D[4], v;
+    prog_d(P, t, 1, D);
+    v = hypot(D[2], D[3]);
+    p[0] = D[0] + (v > 0 ? P->d * D[3] / v : 0.0);
+    p[1] = D[1] - (v > 0 ? P->d * D[2] / v : 0.0);
+}
+
+void kerf__oseg_prepare(kerf__oseg *S)
+{
+    S->power = !S->rational && S->degree <= KERF_OFF_POWER_MAX;
+    if (S->power) kerf__power_form(S->degree, S->pts, S->pc);
+}
+
 void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3)
 {
     double h[KERF_SEG_DOUBLES];
     size_t i, n = S->degree;
     if (!S->rational) {
-        kerf__deriv_rows(n, 2, 0, S->pts, 2, u, d3);
+        if (S->power)
+            kerf__power_derivs(n, S->pc, u, 2, d3);
+        else
+            kerf__deriv_rows(n, 2, 0, S->pts, 2, u, d3);
         return;
     }
     for (i = 0; i <= n; ++i) {
@@ -142,11 +208,11 @@ void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3)
 /* Foot point of q on the progenitor by Newton from s (clamped to [0, 1]). */
 static double foot_param(const kerf__prog *P, const double *q, double s)
 {
-    double D[8];
+    double D[6];
     int it;
     for (it = 0; it < KERF_OFF_NEWTON_STEPS; ++it) {
         double f, fp, ds;
-        kerf__prog_derivs(P, s, D);
+        prog_d(P, s, 2, D);
         f = (D[0] - q[0]) * D[2] + (D[1] - q[1]) * D[3];
         fp = D[2] * D[2] + D[3] * D[3] + (D[0] - q[0]) * D[4] + (D[1] - q[1]) * D[5];
         /* beyond the centre of curvature (|d| > radius: the swallowtail side)
@@ -169,10 +235,12 @@ static double err_forward(const kerf__prog *P, double a, double b, const kerf__o
 {
     double q[6], s;
     kerf__odata o;
+    double op[2];
+    (void)o;
     kerf__oseg_derivs(S, u, q);
     s = foot_param(P, q, a + u * (b - a));
-    kerf__offset_data(P, s, &o);
-    return hypot(q[0] - o.p[0], q[1] - o.p[1]);
+    kerf__offset_point(P, s, op);
+    return hypot(q[0] - op[0], q[1] - op[1]);
 }
 
 /* Backward error at s: distance from o(s) to the nearest point of S. */
@@ -181,7 +249,7 @@ static double err_backward(const kerf__prog *P, double a, double b, const kerf__
     kerf__odata o;
     double u = (s - a) / (b - a), q[6];
     int it;
-    kerf__offset_data(P, s, &o);
+    kerf__offset_point(P, s, o.p);
     if (u < 0) u = 0;
     if (u > 1) u = 1;
     for (it = 0; it < KERF_OFF_NEWTON_STEPS; ++it) {
@@ -246,8 +314,11 @@ static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, con
 
 double kerf__seg_error(const kerf__prog *P, double a, double b, const kerf__oseg *S, unsigned samples)
 {
-    double ef = sampled_max(err_forward, P, a, b, S, samples, 0.0, 1.0);
-    double eb = sampled_max(err_backward, P, a, b, S, samples, a, b);
+    kerf__oseg T = *S;
+    double ef, eb;
+    kerf__oseg_prepare(&T);
+    ef = sampled_max(err_forward, P, a, b, &T, samples, 0.0, 1.0);
+    eb = sampled_max(err_backward, P, a, b, &T, samples, a, b);
     return ef > eb ? ef : eb;
 }
 
@@ -681,10 +752,31 @@ typedef struct {
     double worst;     /* largest accepted error */
     long long fits;
     int missed;       /* a piece could not meet tol */
+    int fallbacks;    /* accepted segments where a G2 method fell back to G1 */
 } drive_state;
+
+/* The per-segment candidates of `auto`: every one is fitted and measured,
+ * the smallest measured error wins (all are cubics: 4 control points). */
+static const int auto_segment_candidates[] = { KERF_OFFSET_PNC_CUBIC, KERF_OFFSET_HOSCHEK_RATIONAL };
 
 static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
+    if (ds->method == KERF_OFFSET_AUTO) {
+        size_t c;
+        double best = HUGE_VAL;
+        kerf__oseg T;
+        for (c = 0; c < sizeof auto_segment_candidates / sizeof auto_segment_candidates[0]; ++c) {
+            double e;
+            ++ds->fits;
+            if (kerf__offset_fit(auto_segment_candidates[c], P, a, b, ds->samples, &T) != 0) continue;
+            e = kerf__seg_error(P, a, b, &T, ds->samples);
+            if (e < best) {
+                best = e;
+                *S = T;
+            }
+        }
+        return best;
+    }
     ++ds->fits;
     if (kerf__offset_fit(ds->method, P, a, b, ds->samples, S) != 0) return HUGE_VAL;
     return kerf__seg_error(P, a, b, S, ds->samples);
@@ -696,7 +788,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
 {
     double a = A, order = kerf__offset_order(ds->method);
     while (a < B) {
-        double Lf = 0.0, Li = HUGE_VAL, L = B - a, ef = 0.0;
+        double Lf = 0.0, Li = HUGE_VAL, L = B - a, ef = 0.0, Lprev = 0.0, eprev = 0.0, ord = order;
         kerf__oseg best, S;
         int tries, have = 0;
         if (out->count + 1 >= ds->max_segments) {
@@ -723,8 +815,15 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
                 Li = L;
             }
             if (Li < HUGE_VAL && Li - Lf <= KERF_OFF_BRACKET * Li) break;
-            /* error model e ~ L^order aimed at KERF_OFF_AIM * tol */
-            next = (e > 0 && e < HUGE_VAL) ? L * pow(KERF_OFF_AIM * ds->tol / e, 1.0 / order) : 0.5 * L;
+            /* error model e ~ L^order aimed at KERF_OFF_AIM * tol; the order
+             * is re-estimated from the last two tries (secant in log-log) */
+            if (eprev > 0 && e > 0 && e < HUGE_VAL && eprev < HUGE_VAL && Lprev != L) {
+                double est = log(e / eprev) / log(L / Lprev);
+                if (est > 1.0 && est < 12.0) ord = est;
+            }
+            next = (e > 0 && e < HUGE_VAL) ? L * pow(KERF_OFF_AIM * ds->tol / e, 1.0 / ord) : 0.5 * L;
+            Lprev = L;
+            eprev = e;
             if (next > B - a) next = B - a;
             if (!(next > Lf && next < Li)) next = Li < HUGE_VAL ? 0.5 * (Lf + Li) : 0.5 * L;
             if (next < KERF_OFF_MIN_PIECE) break;
@@ -753,6 +852,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             ds->missed = 1;
         }
         if (ef > ds->worst) ds->worst = ef;
+        ds->fallbacks += best.fallback;
         if (chain_push(out, &best, ta + a * (tb - ta), ta + (a + Lf) * (tb - ta)) != 0) return KERF_ERR_NOMEM;
         a = (a + Lf >= B || B - (a + Lf) < 1e-15) ? B : a + Lf;
     }
@@ -962,7 +1062,13 @@ static kerf_status drive_fit(drive_state *ds, const kerf__prog *P, double A, dou
 
 /* The candidates `auto` runs on every regular piece; the result with the
  * fewest control points wins (ties: the earlier, G2, candidate). */
+/* auto chooses per segment (fit_and_measure); the whole-piece comparison
+ * below is kept for methods lists that differ in continuity. */
+#define AUTO_PER_SEGMENT 1
 static const int auto_candidates[] = { KERF_OFFSET_PNC_CUBIC, KERF_OFFSET_HOSCHEK_CUBIC };
+/* ...but the second candidate only runs where the first had to fall back to
+ * G1 somewhere (without fallbacks the G2 cubic has the smaller error order,
+ * so it needs no more segments). */
 
 static kerf_status drive_auto_or(drive_state *ds, const kerf__prog *P, double A, double B, double ta,
                                  double tb, out_chain *out)
@@ -973,15 +1079,17 @@ static kerf_status drive_auto_or(drive_state *ds, const kerf__prog *P, double A,
     double best_worst = 0.0, worst0 = ds->worst;
     int missed0 = ds->missed, best_missed = 0;
     if (ds->method == KERF_OFFSET_FIT) return drive_fit(ds, P, A, B, ta, tb, out);
-    if (ds->method != KERF_OFFSET_AUTO) return drive_piece(ds, P, A, B, ta, tb, out);
+    if (ds->method != KERF_OFFSET_AUTO || AUTO_PER_SEGMENT) return drive_piece(ds, P, A, B, ta, tb, out);
     memset(&keep, 0, sizeof keep);
     keep.alloc = out->alloc;
     for (c = 0; c < sizeof auto_candidates / sizeof auto_candidates[0]; ++c) {
         memset(&tmp, 0, sizeof tmp);
         tmp.alloc = out->alloc;
+        if (c > 0 && best_pts != (size_t)-1 && !ds->fallbacks) break;
         ds->method = auto_candidates[c];
         ds->worst = worst0;
         ds->missed = 0;
+        ds->fallbacks = 0;
         st = drive_piece(ds, P, A, B, ta, tb, &tmp);
         ds->method = KERF_OFFSET_AUTO;
         if (st < 0) {

@@ -14,6 +14,11 @@
  * k / |1 + d k| is formed at a cusp end point, where it is infinite. */
 #define KERF_OFF_GMIN 1e-12
 
+/* Degree up to which integral segments are evaluated in power form (the
+ * error measurement's hot path; Horner in t on [0, 1] for these low degrees
+ * loses at most a few ulps against de Casteljau). */
+#define KERF_OFF_POWER_MAX 7
+
 /* One planar progenitor segment (local parameter t in [0, 1]) and d. */
 typedef struct {
     size_t n;
@@ -22,7 +27,14 @@ typedef struct {
     double h[KERF_SEG_DOUBLES];
     double d;
     const kerf_bezier *seg;
+    int power;                            /* pc valid */
+    double pc[2 * (KERF_OFF_POWER_MAX + 1)]; /* power coefficients: x, then y */
 } kerf__prog;
+
+/* Power coefficients of an integral planar segment's rows (stride 2). */
+void kerf__power_form(size_t n, const double *pts, double *pc);
+/* Value and derivatives 0..order (<= 3) at t from power coefficients. */
+void kerf__power_derivs(size_t n, const double *pc, double t, size_t order, double *out);
 
 /* The exact offset at one parameter. */
 typedef struct {
@@ -41,6 +53,9 @@ typedef struct {
 typedef struct {
     size_t degree;
     int rational;
+    int fallback; /* a G2 method fell back to its G1 cubic here */
+    int power;    /* pc holds the power form (see kerf__oseg_prepare) */
+    double pc[2 * (KERF_OFF_POWER_MAX + 1)];
     double pts[(KERF_MAX_DEGREE + 1) * 2]; /* exact offsets keep the input degree */
     double w[KERF_MAX_DEGREE + 1];
 } kerf__oseg;
@@ -49,6 +64,10 @@ void kerf__prog_init(kerf__prog *P, const kerf_bezier *seg, double d);
 /* r, r', r'', r''' at t (8 doubles). */
 void kerf__prog_derivs(const kerf__prog *P, double t, double *d4);
 void kerf__offset_data(const kerf__prog *P, double t, kerf__odata *o);
+/* Just the exact offset point r + d n at t (cheaper than kerf__offset_data). */
+void kerf__offset_point(const kerf__prog *P, double t, double *p);
+/* Cache the power form of an integral low-degree segment for evaluation. */
+void kerf__oseg_prepare(kerf__oseg *S);
 /* Point and first two derivatives of an output segment at u (6 doubles). */
 void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3);
 /* Measured two-sided error of S against the exact offset on [a, b]. */

@@ -157,9 +157,12 @@ static void chord_params(const ends *e, double *u)
 }
 
 /* Move each parameter to the nearest point of S (two Newton steps). */
-static void correct_params(const kerf__oseg *S, const ends *e, double *u)
+static void correct_params(const kerf__oseg *S0, const ends *e, double *u)
 {
     int i, it;
+    kerf__oseg T = *S0;
+    const kerf__oseg *S = &T;
+    kerf__oseg_prepare(&T);
     for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i)
         for (it = 0; it < 2; ++it) {
             double q[6], f, fp;
@@ -334,7 +337,8 @@ static int fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S)
     o.max_iterations = 50;
     if (kerf_newton_solve(2, g2_fn, &g, lo, hi, x0, &o, x, NULL) == KERF_OK)
         set_cubic(S, &e, x[0], x[1]);
-    /* else: the hoschek-cubic segment already in S is the fallback */
+    else
+        S->fallback = 1; /* the hoschek-cubic segment already in S */
     return 0;
 }
 
@@ -419,6 +423,8 @@ static int fit_pnc_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
             set_cubic(S, &e, bl2, bl1);
         else
             set_cubic(S, &e, bl1, bl2);
+    } else {
+        S->fallback = 1;
     }
     return 0;
 }
@@ -835,6 +841,8 @@ int kerf__offset_exact(const kerf__prog *P, double a, double b, kerf__oseg *out)
 int kerf__offset_fit(int method, const kerf__prog *P, double a, double b, unsigned samples, kerf__oseg *out)
 {
     (void)samples;
+    out->fallback = 0;
+    out->power = 0;
     switch (method) {
     case KERF_OFFSET_TILLER_HANSON: return fit_tiller_hanson(P, a, b, out);
     case KERF_OFFSET_KLASS: return fit_klass(P, a, b, out);
