@@ -289,3 +289,202 @@ kerf_status kerf_curve_to_bspline(const kerf_curve *curve, double tol, double *o
     for (j = 0; j <= p; ++j) out_knots[p + 1 + (curve->count - 1) * p + j] = curve->params[curve->count];
     return kerf__done(report, KERF_OK);
 }
+
+/* ---- continuity and knot multiplicities ----------------------------------- */
+
+static void seg_view(const kerf_curve *c, size_t i, kerf_bezier *v)
+{
+    v->degree = c->degree[i];
+    v->dim = c->dim;
+    v->points = c->points + c->offset[i] * c->dim;
+    v->weights = c->rational[i] ? c->weights + c->offset[i] : NULL;
+}
+
+kerf_status kerf_curve_continuity(const kerf_curve *curve, size_t joint, double tol, double angle_tol,
+                                  int32_t *g, kerf_report *report)
+{
+    kerf_bezier a, b;
+    size_t i, j, n, k, dim;
+    double da[3 * KERF_MAX_DIM], db[3 * KERF_MAX_DIM], gap = 0, ta = 0, tb = 0, dot = 0, size = 0;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(curve, 1, "curve", report));
+    n = curve->count;
+    if (joint >= (curve->closed ? n : n - 1))
+        return kerf__fail(report, KERF_ERR_DOMAIN, 2, (long long)joint, "joint %zu does not exist", joint);
+    if (!(tol >= 0) || !(angle_tol >= 0) || !kerf__finite(tol) || !kerf__finite(angle_tol))
+        return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tolerances must be finite and >= 0");
+    KERF_TRY(kerf__check_ptr(g, 5, "g", report));
+    i = joint;
+    j = (joint + 1) % n;
+    dim = curve->dim;
+    seg_view(curve, i, &a);
+    seg_view(curve, j, &b);
+    kerf_bezier_deriv(&a, 2, 1.0, da, NULL);
+    kerf_bezier_deriv(&b, 2, 0.0, db, NULL);
+    for (k = 0; k < dim; ++k) {
+        gap += (da[k] - db[k]) * (da[k] - db[k]);
+        ta += da[dim + k] * da[dim + k];
+        tb += db[dim + k] * db[dim + k];
+        dot += da[dim + k] * db[dim + k];
+    }
+    for (k = 0; k < (a.degree + 1) * dim; ++k) size = fmax(size, fabs(a.points[k]));
+    gap = sqrt(gap);
+    if (gap > tol) {
+        *g = KERF_GAP;
+        if (report) report->residual = gap;
+        return kerf__done(report, KERF_OK);
+    }
+    *g = KERF_G0;
+    if (ta > 0 && tb > 0 && dim >= 2 && dim <= 3) {
+        double cosang = dot / sqrt(ta * tb), cr2 = 0, ang;
+        kerf_frame fa, fb;
+        /* the angle from the cross product: accurate for small angles */
+        if (dim == 2) {
+            double c = da[2] * db[3] - da[3] * db[2];
+            cr2 = c * c;
+        } else {
+            double c0 = da[4] * db[5] - da[5] * db[4], c1 = da[5] * db[3] - da[3] * db[5],
+                   c2 = da[3] * db[4] - da[4] * db[3];
+            cr2 = c0 * c0 + c1 * c1 + c2 * c2;
+        }
+        ang = atan2(sqrt(cr2 / (ta * tb)), cosang);
+        if (ang <= angle_tol) {
+            *g = KERF_G1;
+            if (kerf_bezier_frame(&a, 1.0, &fa, NULL) == KERF_OK && kerf_bezier_frame(&b, 0.0, &fb, NULL) == KERF_OK) {
+                double scale = fmax(fmax(fabs(fa.curvature), fabs(fb.curvature)), size > 0 ? 1.0 / size : 0.0);
+                if (fabs(fa.curvature - fb.curvature) <= angle_tol * scale) *g = KERF_G2;
+            }
+        }
+    }
+    return kerf__done(report, KERF_OK);
+}
+
+kerf_status kerf_curve_to_nurbs(const kerf_curve *curve, double tol, double angle_tol, double *out_points,
+                                double *out_weights, double *out_knots, size_t *count, size_t *knot_count,
+                                kerf_report *report)
+{
+    size_t p, n, i, j, q, dim, stride, rational, np = 0, nk = 0;
+    double *rows = NULL, *h = NULL, T = 0.0;
+    unsigned char *removed = NULL;
+    kerf_status st;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(curve, 1, "curve", report));
+    if (!(angle_tol >= 0) || !kerf__finite(angle_tol))
+        return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "angle_tol must be finite and >= 0");
+    KERF_TRY(kerf__check_ptr(out_points, 4, "out_points", report));
+    if (kerf_curve_is_rational(curve)) KERF_TRY(kerf__check_ptr(out_weights, 5, "out_weights", report));
+    KERF_TRY(kerf__check_ptr(out_knots, 6, "out_knots", report));
+    KERF_TRY(kerf__check_ptr(count, 7, "count", report));
+    KERF_TRY(kerf__check_ptr(knot_count, 8, "knot_count", report));
+    /* the plain conversion first: validates, checks the gaps, elevates, aligns weights */
+    {
+        size_t pp, cc, kk;
+        kerf_curve_bspline_size(curve, &pp, &cc, &kk, NULL);
+        rows = (double *)kerf__alloc(curve->has_alloc ? &curve->alloc : NULL, cc * (KERF_MAX_DIM + 1) * sizeof(double));
+        h = (double *)kerf__alloc(curve->has_alloc ? &curve->alloc : NULL, (curve->count + 1) * sizeof(double));
+        removed = (unsigned char *)kerf__alloc(curve->has_alloc ? &curve->alloc : NULL, curve->count + 1);
+        if (!rows || !h || !removed) {
+            st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
+            goto done;
+        }
+        {
+            double *pts = rows, *w = rows + cc * KERF_MAX_DIM, *kn = h; /* scratch: points, weights */
+            double *knots = (double *)kerf__alloc(curve->has_alloc ? &curve->alloc : NULL, kk * sizeof(double));
+            if (!knots) {
+                st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
+                goto done;
+            }
+            st = kerf_curve_to_bspline(curve, tol, pts, w, knots, report);
+            kerf__free(curve->has_alloc ? &curve->alloc : NULL, knots);
+            (void)kn;
+            if (st < 0) goto done;
+        }
+        p = pp;
+        n = curve->count;
+        dim = curve->dim;
+        rational = (size_t)kerf_curve_is_rational(curve);
+        stride = dim + rational;
+        /* homogeneous rows in place: rows[i] = (w P, w) */
+        {
+            double *pts = rows, *w = rows + cc * KERF_MAX_DIM;
+            double *tmp = (double *)kerf__alloc(curve->has_alloc ? &curve->alloc : NULL, cc * stride * sizeof(double));
+            if (!tmp) {
+                st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
+                goto done;
+            }
+            for (i = 0; i < cc; ++i) {
+                double ww = rational ? w[i] : 1.0;
+                for (q = 0; q < dim; ++q) tmp[i * stride + q] = ww * pts[i * dim + q];
+                if (rational) tmp[i * stride + dim] = ww;
+            }
+            memcpy(rows, tmp, cc * stride * sizeof(double));
+            kerf__free(curve->has_alloc ? &curve->alloc : NULL, tmp);
+        }
+    }
+    /* interval lengths: G1 joints with parallel homogeneous legs become C1 */
+    h[0] = curve->params[1] - curve->params[0];
+    for (i = 0; i + 1 < n; ++i) {
+        const double *J = rows + (i + 1) * p * stride, *A = J - stride, *B = J + stride;
+        double la = 0, lb = 0, dotv = 0, cr = 0;
+        int32_t g = KERF_G0;
+        removed[i] = 0;
+        h[i + 1] = curve->params[i + 2] - curve->params[i + 1];
+        if (p < 2) continue;
+        kerf_curve_continuity(curve, i, tol, angle_tol, &g, NULL);
+        if (g < KERF_G1) continue;
+        for (q = 0; q < stride; ++q) {
+            double a = J[q] - A[q], b = B[q] - J[q];
+            size_t r2;
+            la += a * a;
+            lb += b * b;
+            dotv += a * b;
+            /* |a|^2 |b|^2 sin^2 by Lagrange's identity, without cancellation */
+            for (r2 = q + 1; r2 < stride; ++r2) {
+                double m = a * (B[r2] - J[r2]) - (J[r2] - A[r2]) * b;
+                cr += m * m;
+            }
+        }
+        if (!(la > 0 && lb > 0 && dotv > 0) || cr > angle_tol * angle_tol * la * lb) continue;
+        la = sqrt(la);
+        lb = sqrt(lb);
+        h[i + 1] = h[i] * lb / la;
+        {
+            /* the joint implied by the neighbours must be the joint: within tol */
+            double dev = 0, wj = rational ? J[dim] : 1.0;
+            for (q = 0; q < dim; ++q) {
+                double m = (h[i + 1] * A[q] + h[i] * B[q]) / (h[i] + h[i + 1]);
+                double mw = rational ? (h[i + 1] * A[dim] + h[i] * B[dim]) / (h[i] + h[i + 1]) : 1.0;
+                double d = m / mw - J[q] / wj;
+                dev += d * d;
+            }
+            if (sqrt(dev) <= tol) removed[i] = 1;
+            else h[i + 1] = curve->params[i + 2] - curve->params[i + 1];
+        }
+    }
+    /* assemble: control points, skipping removed joints; knots */
+    for (i = 0; i < n; ++i) {
+        size_t first = (i == 0) ? 0 : 1;
+        for (j = first; j <= p; ++j) {
+            const double *r = rows + (i * p + j) * stride;
+            if (j == p && i + 1 < n && removed[i]) continue;
+            for (q = 0; q < dim; ++q) out_points[np * dim + q] = rational ? r[q] / r[dim] : r[q];
+            if (rational && out_weights) out_weights[np] = r[dim];
+            ++np;
+        }
+    }
+    for (j = 0; j <= p; ++j) out_knots[nk++] = 0.0;
+    for (i = 0; i + 1 < n; ++i) {
+        T += h[i];
+        for (j = 0; j < (removed[i] ? p - 1 : p); ++j) out_knots[nk++] = T;
+    }
+    T += h[n - 1];
+    for (j = 0; j <= p; ++j) out_knots[nk++] = T;
+    *count = np;
+    *knot_count = nk;
+    st = kerf__done(report, KERF_OK);
+done:
+    kerf__free(curve->has_alloc ? &curve->alloc : NULL, rows);
+    kerf__free(curve->has_alloc ? &curve->alloc : NULL, h);
+    kerf__free(curve->has_alloc ? &curve->alloc : NULL, removed);
+    return st;
+}

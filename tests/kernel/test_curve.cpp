@@ -3,6 +3,7 @@
 
 #include "support.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 
 namespace {
@@ -94,4 +95,80 @@ TEST_CASE("to_bspline refuses a chain with a gap", "[curve][badinput]")
     CHECK(rep.residual == Approx(0.1).margin(1e-12));
     for (double x : P) CHECK(x == 12345.0);
     kerf_curve_free(c);
+}
+
+TEST_CASE("joint continuity classes", "[curve]")
+{
+    // a C2 cubic spline's Bezier joints are G2; a kinked chain is G0; a gap is a gap
+    kt::Rng r(51);
+    kt::Spline s = kt::random_spline(r, 3, 7, 2, false, 0);
+    s.knots = { 0, 0, 0, 0, 1, 2.5, 3, 4, 4, 4, 4 }; // simple interior knots: C2 joints
+    kerf_bspline v = s.view();
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_bspline(&v, nullptr, &c, nullptr) == KERF_OK);
+    for (size_t j = 0; j + 1 < kerf_curve_segment_count(c); ++j) {
+        int32_t g = -7;
+        REQUIRE(kerf_curve_continuity(c, j, 1e-12, 1e-9, &g, nullptr) == KERF_OK);
+        CHECK(g == KERF_G2);
+    }
+    kerf_curve_free(c);
+    const double p0[] = { 0, 0, 1, 0, 2, 0 }, p1[] = { 2, 0, 2, 1, 2, 2 }, p2[] = { 2.5, 2, 3, 3, 4, 3 };
+    const double q1[] = { 2, 0, 3, 0, 4, 1 }; // G1 with p0, curvature jumps from 0
+    kerf_bezier segs[3] = { { 2, 2, p0, nullptr }, { 2, 2, p1, nullptr }, { 2, 2, p2, nullptr } };
+    REQUIRE(kerf_curve_from_beziers(3, segs, 0, nullptr, &c, nullptr) == KERF_OK);
+    int32_t g;
+    REQUIRE(kerf_curve_continuity(c, 0, 1e-12, 1e-9, &g, nullptr) == KERF_OK);
+    CHECK(g == KERF_G0);
+    REQUIRE(kerf_curve_continuity(c, 1, 1e-12, 1e-9, &g, nullptr) == KERF_OK);
+    CHECK(g == KERF_GAP);
+    kerf_report rep = KERF_REPORT_INIT;
+    CHECK(kerf_curve_continuity(c, 2, 1e-12, 1e-9, &g, &rep) == KERF_ERR_DOMAIN);
+    kerf_curve_free(c);
+    kerf_bezier g1[2] = { { 2, 2, p0, nullptr }, { 2, 2, q1, nullptr } };
+    REQUIRE(kerf_curve_from_beziers(2, g1, 0, nullptr, &c, nullptr) == KERF_OK);
+    REQUIRE(kerf_curve_continuity(c, 0, 1e-12, 1e-9, &g, nullptr) == KERF_OK);
+    CHECK(g == KERF_G1);
+    kerf_curve_free(c);
+}
+
+TEST_CASE("to NURBS with multiplicities matching the continuity", "[curve]")
+{
+    kt::Rng r(52);
+    for (int trial = 0; trial < 20; ++trial) {
+        bool rational = trial % 2 == 1;
+        kt::Spline s = kt::random_spline(r, 3, 8, 2, rational, 0);
+        kerf_bspline v = s.view();
+        kerf_curve *c = nullptr;
+        REQUIRE(kerf_curve_from_bspline(&v, nullptr, &c, nullptr) == KERF_OK);
+        size_t p, n, nk, segs = kerf_curve_segment_count(c);
+        REQUIRE(kerf_curve_bspline_size(c, &p, &n, &nk, nullptr) == KERF_OK);
+        std::vector<double> P(n * 2), W(n), K(nk);
+        size_t cnt = 0, kc = 0;
+        REQUIRE(kerf_curve_to_nurbs(c, 1e-10, 1e-9, P.data(), W.data(), K.data(), &cnt, &kc, nullptr) == KERF_OK);
+        // every interior joint of a C2 spline is at least C1: multiplicity p - 1
+        CHECK(cnt == n - (segs - 1));
+        CHECK(kc == nk - (segs - 1));
+        for (size_t i = p + 1; i + p + 1 < kc; i += p - 1) CHECK(K[i] == K[i + 1]);
+        // the same shape: every NURBS point lies on the chain
+        P.resize(cnt * 2);
+        W.resize(cnt);
+        K.resize(kc);
+        kerf_bspline out{ p, 2, cnt, P.data(), rational ? W.data() : nullptr, kc, K.data(), 0 };
+        REQUIRE(kerf_bspline_eval(&out, 0.0, P.data() + 0, nullptr) == KERF_OK); // domain valid
+        double lo, hi;
+        REQUIRE(kerf_bspline_domain(&out, &lo, &hi, nullptr) == KERF_OK);
+        for (int j = 0; j <= 50; ++j) {
+            std::vector<double> q = kt::eval(out, j == 50 ? hi : lo + (hi - lo) * j / 50.0);
+            double best = 1e300;
+            for (size_t k = 0; k < segs; ++k) {
+                kerf_bezier sg;
+                double dd;
+                REQUIRE(kerf_curve_segment(c, k, &sg, nullptr, nullptr, nullptr) == KERF_OK);
+                REQUIRE(kerf_bezier_nearest(&sg, q.data(), nullptr, nullptr, &dd, nullptr) == KERF_OK);
+                best = std::min(best, dd);
+            }
+            CHECK(best < 1e-9);
+        }
+        kerf_curve_free(c);
+    }
 }

@@ -149,3 +149,30 @@ def test_cli_offset(data, tmp_path):
     assert p.returncode in (0, 3)
     p = run_kerf("offset", data / "s_curve.json", "-d", "0.2", "--method", "nonsense", "-o", out)
     assert p.returncode == 2 and "invalid choice" in p.stderr
+
+
+PROMISE = {"tiller-hanson": 1, "hoschek-cubic": 1, "hoschek-rational": 1, "auto": 1, "klass": 2,
+           "hoschek-quintic": 2, "fit": 2, "pnc-quintic": 2, "pnc-rational": 2, "pnc-cubic": 2, "pnc-quartic": 2}
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_joints_have_the_promised_continuity(method):
+    c = kerf.Curve([kerf.Bezier([[0, 0], [1, 2], [3, 2.5], [4, 0.5]])])
+    r = c.offset(-0.3, tol=1e-6, method=method)
+    assert len(r.curve) >= 2
+    worst = min(r.curve.continuity(i, tol=1e-9, angle_tol=1e-7) for i in range(len(r.curve) - 1))
+    assert worst >= PROMISE[method]
+
+
+def test_offset_to_nurbs_keeps_the_shape_and_matches_multiplicities():
+    c = kerf.Curve([kerf.Bezier([[0, 0], [1, 2], [3, 2.5], [4, 0.5]])])
+    r = c.offset(-0.3, tol=1e-6, method="pnc-cubic")
+    n = r.curve.to_nurbs()
+    k = n.knots
+    interior = k[4:-4]
+    # all joints G2 and integral: every interior knot has multiplicity p - 1 = 2
+    assert len(interior) == 2 * (len(r.curve) - 1)
+    np.testing.assert_array_equal(interior[0::2], interior[1::2])
+    lo, hi = n.domain
+    pts = n.eval(np.linspace(lo, hi, 101))
+    assert max(r.curve.nearest(p)[2] for p in pts) < 1e-10

@@ -284,6 +284,18 @@ class Curve:
         knots = np.interp(knots, np.arange(len(self.params)), self.params)
         return BSpline(p, knots, pts, w)
 
+    def continuity(self, joint, tol=1e-9, angle_tol=1e-9):
+        """Continuity at joint i (between segments i and i+1): -1 gap, 0 G0,
+        1 G1 (tangent angle <= angle_tol), 2 G2 (curvatures agree too)."""
+        return _kerf.curve_continuity(*self._abi(), int(joint), float(tol), float(angle_tol))
+
+    def to_nurbs(self, tol=1e-9, angle_tol=1e-9) -> "BSpline":
+        """One clamped NURBS whose knot multiplicities match the continuity:
+        p - 1 at G1 joints (reparametrised to C1), p at corners.  The shape
+        is kept, the parametrisation is not."""
+        p, pts, w, knots = _kerf.curve_to_nurbs(*self._abi(), float(tol), float(angle_tol))
+        return BSpline(p, knots, pts, w)
+
     def locate(self, t):
         """(segment index, local parameter in [0, 1]) of chain parameter t."""
         lo, hi = self.domain

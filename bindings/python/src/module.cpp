@@ -637,6 +637,39 @@ py::dict curve_offset_frame(const py::list &segments, bool closed, const py::obj
     return frame_dict(f, 2);
 }
 
+int32_t curve_continuity(const py::list &segments, bool closed, const py::object &params, size_t joint,
+                         double tol, double angle_tol)
+{
+    CurveHandle in;
+    make_curve(segments, closed, params, in, "continuity");
+    kerf_report rep = KERF_REPORT_INIT;
+    int32_t g = 0;
+    check(kerf_curve_continuity(in.c, joint, tol, angle_tol, &g, &rep), rep);
+    return g;
+}
+
+py::tuple curve_to_nurbs(const py::list &segments, bool closed, const py::object &params, double tol,
+                         double angle_tol)
+{
+    CurveHandle in;
+    make_curve(segments, closed, params, in, "to_nurbs");
+    kerf_report rep = KERF_REPORT_INIT;
+    size_t p = 0, n = 0, nk = 0, cnt = 0, kc = 0;
+    check(kerf_curve_bspline_size(in.c, &p, &n, &nk, &rep), rep);
+    size_t dim = kerf_curve_dim(in.c);
+    bool rational = kerf_curve_is_rational(in.c) != 0;
+    std::vector<double> P(n * dim), W(n), K(nk);
+    run_released(rep, [&] {
+        return kerf_curve_to_nurbs(in.c, tol, angle_tol, P.data(), W.data(), K.data(), &cnt, &kc, &rep);
+    });
+    Arr op = new_array({(py::ssize_t)cnt, (py::ssize_t)dim}), ow = new_array({(py::ssize_t)cnt}),
+        ok = new_array({(py::ssize_t)kc});
+    std::memcpy(op.mutable_data(), P.data(), cnt * dim * sizeof(double));
+    std::memcpy(ow.mutable_data(), W.data(), cnt * sizeof(double));
+    std::memcpy(ok.mutable_data(), K.data(), kc * sizeof(double));
+    return py::make_tuple(p, op, weights_or_none(ow, rational), ok);
+}
+
 py::list offset_methods()
 {
     py::list l;
@@ -865,6 +898,12 @@ PYBIND11_MODULE(_kerf, m)
           py::arg("d"), "Chain parameters where the offset at d has a cusp (1 + d k = 0).");
     m.def("curve_offset_frame", &curve_offset_frame, py::arg("segments"), py::arg("closed"), py::arg("params"),
           py::arg("d"), py::arg("t"), "Frame of the exact offset at chain parameter t (dict).");
+    m.def("curve_continuity", &curve_continuity, py::arg("segments"), py::arg("closed"), py::arg("params"),
+          py::arg("joint"), py::arg("tol") = 1e-9, py::arg("angle_tol") = 1e-9,
+          "Continuity class of a joint: -1 gap, 0 G0, 1 G1, 2 G2.");
+    m.def("curve_to_nurbs", &curve_to_nurbs, py::arg("segments"), py::arg("closed"), py::arg("params"),
+          py::arg("tol") = 1e-9, py::arg("angle_tol") = 1e-9,
+          "One clamped NURBS with multiplicity p-1 at G1 joints: (degree, points, weights, knots).");
     m.def("offset_methods", &offset_methods, "Names of the offset methods, by their C enum value.");
 
     m.def("lsq_solve", &lsq_solve, py::arg("A"), py::arg("B"), py::arg("C") = py::none(), py::arg("D") = py::none(),

@@ -102,6 +102,42 @@ KERF_API kerf_status kerf_curve_to_bspline(const kerf_curve *curve, double tol, 
                                            double *out_weights, double *out_knots,
                                            kerf_report *report);
 
+/** Continuity classes of a joint (kerf_curve_continuity). */
+enum {
+    KERF_GAP = -1, /**< the end points are farther apart than tol */
+    KERF_G0 = 0,   /**< positions agree */
+    KERF_G1 = 1,   /**< and the unit tangents (angle <= angle_tol) */
+    KERF_G2 = 2    /**< and the curvatures (|k1 - k2| <= angle_tol max(|k1|, |k2|, 1/size)) */
+};
+
+/**
+ * Geometric continuity at joint i (between segment i and i+1; for a closed
+ * chain joint count-1 is between the last and the first segment).  tol: the
+ * largest gap (absolute); angle_tol: the largest tangent angle in radians,
+ * also the relative curvature tolerance.  *g receives a KERF_G* class.
+ * Planar and spatial chains (curvature is compared unsigned in 3-D).
+ */
+KERF_API kerf_status kerf_curve_continuity(const kerf_curve *curve, size_t joint, double tol,
+                                           double angle_tol, int32_t *g, kerf_report *report);
+
+/**
+ * The chain as one clamped NURBS whose knot multiplicities match its
+ * continuity: like kerf_curve_to_bspline, but every G1 joint (angle within
+ * angle_tol) whose control points allow it gets multiplicity p - 1 instead of
+ * p: the segments' parameter intervals are rescaled so that the joint becomes
+ * C1 (h_{i+1}/h_i = |first leg of i+1| / |last leg of i|), and the joint
+ * control point is removed (knot removal), which is exact for a C1 joint and
+ * checked to move the curve by at most tol.  Rational chains qualify where
+ * their homogeneous legs are parallel.  The shape is kept, the
+ * parametrisation is not (knots run from 0 to the sum of the rescaled
+ * intervals).  Buffers sized by kerf_curve_bspline_size (an upper bound);
+ * *count and *knot_count receive what was written.  Degree 1 chains keep
+ * multiplicity 1 (= p).  Errors as kerf_curve_to_bspline.
+ */
+KERF_API kerf_status kerf_curve_to_nurbs(const kerf_curve *curve, double tol, double angle_tol,
+                                         double *out_points, double *out_weights, double *out_knots,
+                                         size_t *count, size_t *knot_count, kerf_report *report);
+
 #ifdef __cplusplus
 }
 #endif
