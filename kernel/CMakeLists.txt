@@ -10,7 +10,8 @@ set(KERF_SOURCES
   src/newton.c
   src/roots.c
   src/offset_curve.c
-  src/offset_methods.c)
+  src/offset_methods.c
+  src/intersect.c)
 
 configure_file(include/kerf/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/kerf/version.h @ONLY)
 
@@ -23,6 +24,7 @@ set(KERF_PUBLIC_HEADERS
   include/kerf/frame.h
   include/kerf/solve.h
   include/kerf/offset.h
+  include/kerf/intersect.h
   ${CMAKE_CURRENT_BINARY_DIR}/include/kerf/version.h)
 
 find_library(KERF_LIBM m)

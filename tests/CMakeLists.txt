@@ -12,7 +12,8 @@ add_executable(kerf_kernel_tests
   kernel/test_frame.cpp
   kernel/test_solve.cpp
   kernel/test_badinput.cpp
-  kernel/test_offset.cpp)
+  kernel/test_offset.cpp
+  kernel/test_intersect.cpp)
 kerf_target_defaults(kerf_kernel_tests)
 set_target_properties(kerf_kernel_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 target_link_libraries(kerf_kernel_tests PRIVATE kerf::kerf Catch2::Catch2)
@@ -26,7 +27,7 @@ target_link_libraries(kerf_abi_test PRIVATE kerf::kerf)
 add_test(NAME "abi: pure C99 program" COMMAND kerf_abi_test)
 
 # Header test: each public header alone, as strict C99 and as C++17.
-set(KERF_HEADERS kerf common bezier bspline curve frame solve offset version)
+set(KERF_HEADERS kerf common bezier bspline curve frame solve offset intersect version)
 set(KERF_HEADERTEST_SOURCES)
 foreach(h ${KERF_HEADERS})
   set(src_c ${CMAKE_CURRENT_BINARY_DIR}/headertest/${h}_c.c)

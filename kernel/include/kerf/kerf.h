@@ -15,5 +15,6 @@
 #include "kerf/frame.h"
 #include "kerf/solve.h"
 #include "kerf/offset.h"
+#include "kerf/intersect.h"
 
 #endif /* KERF_H */

@@ -1,0 +1,525 @@
+/*
+ * intersect.c - intersections of planar Bézier segments and chains, and
+ * Lasser's angle criterion.
+ *
+ * Method.  Two segments: recursive subdivision of the pair (the larger piece
+ * split at its middle) while their control-point boxes, grown by tol/2,
+ * overlap; a pair whose pieces are both flat (control points within
+ * KERF_ISECT_FLAT of their chords, relative to the chord) or both smaller
+ * than tol gives a candidate: the chords' intersection if they cross, else
+ * the pieces' middles.  Candidates are refined by Newton on A(s) - B(t) = 0
+ * (2x2, parameters clamped to the segments), kept when |A(s) - B(t)| <= tol,
+ * and merged when their points lie within tol (a tangential contact gives a
+ * cluster of candidates and one intersection).  A self-intersection of one
+ * segment is only possible when Lasser's criterion fails (sum of exterior
+ * angles of the control polygon > pi, seed 000 / Lasser 1989); then the
+ * segment is split in two and the halves are intersected, the shared middle
+ * point excluded.  References: Sederberg & Nishita, "Curve intersection using
+ * Bézier clipping", CAD 22 (1990); Lane & Riesenfeld (1980); seed 002
+ * 13.11-13.14.
+ */
+#include <float.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+/* Flatness for the chord shortcut: control points within this fraction of
+ * the chord length from the chord. */
+#define KERF_ISECT_FLAT 1e-7
+/* Subdivision depth limit (2^-50 of the parameter range). */
+#define KERF_ISECT_MAX_DEPTH 50
+/* Candidates kept before overlapping curves are declared degenerate. */
+#define KERF_ISECT_MAX_CANDIDATES 4096
+/* Newton iterations of the refinement. */
+#define KERF_ISECT_NEWTON 40
+/* |A' x B'| <= this |A'| |B'| marks a tangential contact. */
+#define KERF_ISECT_TANGENT 1e-6
+
+typedef struct {
+    size_t n, stride;
+    int rational;
+    double h[KERF_SEG_DOUBLES];
+    double s0, s1; /* the piece's range of the original parameter */
+} piece;
+
+typedef struct {
+    double s, t;
+} cand;
+
+typedef struct {
+    cand *c;
+    size_t count, cap;
+    int overflow;
+    double tol;
+    /* a shared joint to stay away from: 1 = end of A at start of B,
+     * 2 = start of A at end of B, 0 = none */
+    int joint;
+    double ja, jb; /* the joint's parameters on A and B */
+    double jlim;   /* box size below which joint pairs are dropped */
+} cand_list;
+
+/* Pairs of sub-pieces that both contain a shared joint are dropped once both
+ * are smaller than max(KERF_ISECT_JOINT tol, 4 L^(1/3) tol^(2/3)), L the
+ * pieces' size: near a joint the two curves may run within tol of each other
+ * (at an ordinary cusp both branches leave in the same direction and separate
+ * like x^(3/2), so they stay within tol for a length ~ L^(1/3) tol^(2/3)), and
+ * intersections that close to the joint are the joint itself. */
+#define KERF_ISECT_JOINT 1000.0
+
+static void piece_init(piece *p, const kerf_bezier *b)
+{
+    p->n = b->degree;
+    p->rational = b->weights != NULL;
+    p->stride = kerf__pack(b, p->h);
+    p->s0 = 0.0;
+    p->s1 = 1.0;
+}
+
+static void piece_point(const piece *p, size_t i, double *x)
+{
+    const double *r = p->h + i * p->stride;
+    double w = p->rational ? r[2] : 1.0;
+    x[0] = r[0] / w;
+    x[1] = r[1] / w;
+}
+
+static void piece_box(const piece *p, double *lo, double *hi)
+{
+    size_t i;
+    double x[2];
+    piece_point(p, 0, x);
+    lo[0] = hi[0] = x[0];
+    lo[1] = hi[1] = x[1];
+    for (i = 1; i <= p->n; ++i) {
+        piece_point(p, i, x);
+        lo[0] = fmin(lo[0], x[0]);
+        hi[0] = fmax(hi[0], x[0]);
+        lo[1] = fmin(lo[1], x[1]);
+        hi[1] = fmax(hi[1], x[1]);
+    }
+}
+
+static void piece_split(const piece *p, piece *l, piece *r)
+{
+    double m = 0.5 * (p->s0 + p->s1);
+    *l = *p;
+    *r = *p;
+    kerf__split_rows(p->n, p->stride, p->h, 0.5, l->h, r->h);
+    l->s1 = m;
+    r->s0 = m;
+}
+
+/* Max distance of the control points from the chord, relative to the chord. */
+static int piece_flat(const piece *p, double *a, double *b)
+{
+    double dx, dy, L, worst = 0.0, x[2];
+    size_t i;
+    piece_point(p, 0, a);
+    piece_point(p, p->n, b);
+    dx = b[0] - a[0];
+    dy = b[1] - a[1];
+    L = hypot(dx, dy);
+    if (!(L > 0)) return 0;
+    for (i = 1; i < p->n; ++i) {
+        piece_point(p, i, x);
+        worst = fmax(worst, fabs((x[0] - a[0]) * dy - (x[1] - a[1]) * dx) / L);
+        /* a control polygon folding back along the chord is not flat */
+        if (((x[0] - a[0]) * dx + (x[1] - a[1]) * dy) < -KERF_ISECT_FLAT * L * L) return 0;
+    }
+    return worst <= KERF_ISECT_FLAT * L;
+}
+
+static void add_cand(cand_list *cl, double s, double t)
+{
+    if (cl->count >= cl->cap) {
+        cl->overflow = 1;
+        return;
+    }
+    cl->c[cl->count].s = s;
+    cl->c[cl->count].t = t;
+    ++cl->count;
+}
+
+static void recurse(cand_list *cl, const piece *A, const piece *B, int depth)
+{
+    double la[2], ha[2], lb[2], hb[2], ea, eb, g = 0.5 * cl->tol;
+    if (cl->overflow) return;
+    piece_box(A, la, ha);
+    piece_box(B, lb, hb);
+    if (la[0] - g > hb[0] || lb[0] - g > ha[0] || la[1] - g > hb[1] || lb[1] - g > ha[1]) return;
+    ea = fmax(ha[0] - la[0], ha[1] - la[1]);
+    eb = fmax(hb[0] - lb[0], hb[1] - lb[1]);
+    if (cl->joint && ea <= cl->jlim && eb <= cl->jlim &&
+        ((cl->joint == 1 && A->s1 == cl->ja && B->s0 == cl->jb) ||
+         (cl->joint == 2 && A->s0 == cl->ja && B->s1 == cl->jb)))
+        return;
+    if ((ea <= cl->tol && eb <= cl->tol) || depth >= KERF_ISECT_MAX_DEPTH) {
+        add_cand(cl, 0.5 * (A->s0 + A->s1), 0.5 * (B->s0 + B->s1));
+        return;
+    }
+    {
+        double a0[2], a1[2], b0[2], b1[2];
+        if (piece_flat(A, a0, a1) && piece_flat(B, b0, b1)) {
+            /* chord against chord */
+            double u[2] = { a1[0] - a0[0], a1[1] - a0[1] }, v[2] = { b1[0] - b0[0], b1[1] - b0[1] };
+            double den = u[0] * v[1] - u[1] * v[0];
+            if (fabs(den) > 1e-12 * hypot(u[0], u[1]) * hypot(v[0], v[1])) {
+                double w[2] = { b0[0] - a0[0], b0[1] - a0[1] };
+                double x = (w[0] * v[1] - w[1] * v[0]) / den, y = (w[0] * u[1] - w[1] * u[0]) / den;
+                double sl = cl->tol / fmax(hypot(u[0], u[1]), 1e-300), tl = cl->tol / fmax(hypot(v[0], v[1]), 1e-300);
+                if (x >= -sl && x <= 1 + sl && y >= -tl && y <= 1 + tl) {
+                    x = fmin(1.0, fmax(0.0, x));
+                    y = fmin(1.0, fmax(0.0, y));
+                    add_cand(cl, A->s0 + x * (A->s1 - A->s0), B->s0 + y * (B->s1 - B->s0));
+                }
+                return;
+            }
+            /* parallel chords: overlapping or touching; keep subdividing */
+        }
+    }
+    if (ea >= eb) {
+        piece l, r;
+        piece_split(A, &l, &r);
+        recurse(cl, &l, B, depth + 1);
+        recurse(cl, &r, B, depth + 1);
+    } else {
+        piece l, r;
+        piece_split(B, &l, &r);
+        recurse(cl, A, &l, depth + 1);
+        recurse(cl, A, &r, depth + 1);
+    }
+}
+
+/* Point and derivative of a segment (packed rows) at u. */
+static void pd(const piece *p, double u, double *d)
+{
+    kerf__deriv_rows(p->n, 2, p->rational, p->h, 1, u, d);
+}
+
+/* Newton on A(s) - B(t) = 0 from (s, t), parameters in the original ranges
+ * [A.s0, A.s1] and [B.s0, B.s1] (the pieces' rows are local); returns the
+ * distance reached. */
+static double refine(const piece *A, const piece *B, double *s, double *t)
+{
+    double da[4], db[4], best = HUGE_VAL;
+    double ha = A->s1 - A->s0, hb = B->s1 - B->s0;
+    double u = (*s - A->s0) / ha, v = (*t - B->s0) / hb, bu = u, bv = v;
+    int it;
+    for (it = 0; it < KERF_ISECT_NEWTON; ++it) {
+        double fx, fy, det, du, dv, dist;
+        pd(A, u, da);
+        pd(B, v, db);
+        fx = da[0] - db[0];
+        fy = da[1] - db[1];
+        dist = hypot(fx, fy);
+        if (dist < best) {
+            best = dist;
+            bu = u;
+            bv = v;
+        }
+        if (dist == 0.0) break;
+        /* J = [A'  -B'] in the local parameters */
+        det = da[2] * (-db[3]) - (-db[2]) * da[3];
+        if (fabs(det) < 1e-300) break;
+        du = (-fx * (-db[3]) - (-db[2]) * (-fy)) / det;
+        dv = (da[2] * (-fy) - (-fx) * da[3]) / det;
+        u = fmin(1.0, fmax(0.0, u + du));
+        v = fmin(1.0, fmax(0.0, v + dv));
+        if (fabs(du) < 1e-16 && fabs(dv) < 1e-16) break;
+    }
+    *s = A->s0 + bu * ha;
+    *t = B->s0 + bv * hb;
+    return best;
+}
+
+static int cmp_isect(const void *x, const void *y)
+{
+    const kerf_intersection *a = (const kerf_intersection *)x, *b = (const kerf_intersection *)y;
+    return a->s < b->s ? -1 : (a->s > b->s ? 1 : 0);
+}
+
+/* Refine, filter and merge candidates of A x B into out (appending). */
+static size_t finish(const piece *A, const piece *B, cand_list *cl, kerf_intersection *buf, size_t have,
+                     size_t bufcap)
+{
+    size_t i, j, n = have;
+    for (i = 0; i < cl->count; ++i) {
+        double s = cl->c[i].s, t = cl->c[i].t, d = refine(A, B, &s, &t), da[4], db[4];
+        int merged = 0;
+        if (!(d <= cl->tol)) continue;
+        pd(A, (s - A->s0) / (A->s1 - A->s0), da);
+        pd(B, (t - B->s0) / (B->s1 - B->s0), db);
+        for (j = have; j < n; ++j)
+            if (hypot(buf[j].point[0] - 0.5 * (da[0] + db[0]), buf[j].point[1] - 0.5 * (da[1] + db[1])) <= cl->tol) {
+                if (d < buf[j].distance) {
+                    buf[j].s = s;
+                    buf[j].t = t;
+                    buf[j].distance = d;
+                }
+                merged = 1;
+                break;
+            }
+        if (merged || n >= bufcap) continue;
+        buf[n].s = s;
+        buf[n].t = t;
+        buf[n].point[0] = 0.5 * (da[0] + db[0]);
+        buf[n].point[1] = 0.5 * (da[1] + db[1]);
+        buf[n].distance = d;
+        {
+            double cr = da[2] * db[3] - da[3] * db[2];
+            buf[n].tangential = fabs(cr) <= KERF_ISECT_TANGENT * hypot(da[2], da[3]) * hypot(db[2], db[3]);
+        }
+        ++n;
+    }
+    return n;
+}
+
+static kerf_status check_planar_seg(const kerf_bezier *b, int arg, kerf_report *r)
+{
+    KERF_TRY(kerf__check_bezier(b, arg, r));
+    if (b->dim != 2) return kerf__fail(r, KERF_ERR_INVALID, arg, -1, "intersections need planar segments (dim 2)");
+    return KERF_OK;
+}
+
+kerf_status kerf_bezier_lasser(const kerf_bezier *curve, double *angle_sum, int *simple, kerf_report *report)
+{
+    size_t i, n;
+    double sum = 0.0, prev[2] = { 0, 0 };
+    int have = 0;
+    KERF_BEGIN(report);
+    KERF_TRY(check_planar_seg(curve, 1, report));
+    KERF_TRY(kerf__check_ptr(angle_sum, 2, "angle_sum", report));
+    n = curve->degree;
+    for (i = 0; i < n; ++i) {
+        double v[2] = { curve->points[2 * i + 2] - curve->points[2 * i], curve->points[2 * i + 3] - curve->points[2 * i + 1] };
+        if (v[0] == 0.0 && v[1] == 0.0) continue;
+        if (have) sum += fabs(atan2(prev[0] * v[1] - prev[1] * v[0], prev[0] * v[0] + prev[1] * v[1]));
+        prev[0] = v[0];
+        prev[1] = v[1];
+        have = 1;
+    }
+    *angle_sum = sum;
+    if (simple) *simple = sum <= KERF_PI;
+    return kerf__done(report, KERF_OK);
+}
+
+/* Intersections of a x b into buf[have..]; returns the new count, or
+ * (size_t)-1 when the candidates overflowed (overlapping curves). */
+static size_t pair_j(const piece *A, const piece *B, double tol, kerf_intersection *buf, size_t have, size_t cap,
+                     cand *cbuf, int joint, double scale)
+{
+    cand_list cl;
+    cl.c = cbuf;
+    cl.count = 0;
+    cl.cap = KERF_ISECT_MAX_CANDIDATES;
+    cl.overflow = 0;
+    cl.tol = tol;
+    cl.joint = joint;
+    cl.ja = joint == 1 ? A->s1 : A->s0;
+    cl.jb = joint == 1 ? B->s0 : B->s1;
+    {
+        double la[2], ha[2], lb[2], hb[2], L;
+        piece_box(A, la, ha);
+        piece_box(B, lb, hb);
+        L = fmax(scale, fmax(fmax(ha[0] - la[0], ha[1] - la[1]), fmax(hb[0] - lb[0], hb[1] - lb[1])));
+        cl.jlim = fmax(KERF_ISECT_JOINT * tol, 4.0 * cbrt(L) * pow(tol, 2.0 / 3.0));
+    }
+    recurse(&cl, A, B, 0);
+    if (cl.overflow) return (size_t)-1;
+    return finish(A, B, &cl, buf, have, cap);
+}
+
+static size_t pair(const piece *A, const piece *B, double tol, kerf_intersection *buf, size_t have, size_t cap,
+                   cand *cbuf)
+{
+    return pair_j(A, B, tol, buf, have, cap, cbuf, 0, 0.0);
+}
+
+kerf_status kerf_bezier_intersect(const kerf_bezier *a, const kerf_bezier *b, double tol,
+                                  const kerf_allocator *alloc, kerf_intersection *out, size_t capacity,
+                                  size_t *count, kerf_report *report)
+{
+    piece A, B;
+    kerf_intersection *buf;
+    cand *cbuf;
+    size_t n;
+    KERF_BEGIN(report);
+    KERF_TRY(check_planar_seg(a, 1, report));
+    KERF_TRY(check_planar_seg(b, 2, report));
+    if (!(tol > 0) || !kerf__finite(tol)) return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tol must be positive");
+    if (capacity > 0) KERF_TRY(kerf__check_ptr(out, 5, "out", report));
+    KERF_TRY(kerf__check_ptr(count, 7, "count", report));
+    cbuf = (cand *)kerf__alloc(alloc, KERF_ISECT_MAX_CANDIDATES * sizeof(cand));
+    buf = (kerf_intersection *)kerf__alloc(alloc, KERF_ISECT_MAX_CANDIDATES * sizeof(kerf_intersection));
+    if (!cbuf || !buf) {
+        kerf__free(alloc, cbuf);
+        kerf__free(alloc, buf);
+        return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
+    }
+    piece_init(&A, a);
+    piece_init(&B, b);
+    n = pair(&A, &B, tol, buf, 0, KERF_ISECT_MAX_CANDIDATES, cbuf);
+    kerf__free(alloc, cbuf);
+    if (n == (size_t)-1) {
+        kerf__free(alloc, buf);
+        return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1,
+                          "the segments overlap along a stretch: infinitely many intersections");
+    }
+    qsort(buf, n, sizeof buf[0], cmp_isect);
+    if (n > capacity) {
+        kerf__free(alloc, buf);
+        return kerf__fail(report, KERF_ERR_BUFFER, 5, (long long)n, "%zu intersections, capacity %zu", n, capacity);
+    }
+    if (n) memcpy(out, buf, n * sizeof buf[0]);
+    kerf__free(alloc, buf);
+    *count = n;
+    return kerf__done(report, KERF_OK);
+}
+
+/* Drop intersections [from, n) whose point lies within tol of p. */
+static size_t drop_near(kerf_intersection *buf, size_t from, size_t n, const double *p, double tol)
+{
+    size_t i, k = from;
+    for (i = from; i < n; ++i)
+        if (hypot(buf[i].point[0] - p[0], buf[i].point[1] - p[1]) > tol) buf[k++] = buf[i];
+    return k;
+}
+
+/* Lasser on a piece's (Cartesian) control polygon. */
+static int piece_simple(const piece *p)
+{
+    size_t i;
+    double sum = 0.0, prev[2] = { 0, 0 }, a[2], b[2];
+    int have = 0;
+    for (i = 0; i < p->n; ++i) {
+        double v[2];
+        piece_point(p, i, a);
+        piece_point(p, i + 1, b);
+        v[0] = b[0] - a[0];
+        v[1] = b[1] - a[1];
+        if (v[0] == 0.0 && v[1] == 0.0) continue;
+        if (have) sum += fabs(atan2(prev[0] * v[1] - prev[1] * v[0], prev[0] * v[0] + prev[1] * v[1]));
+        prev[0] = v[0];
+        prev[1] = v[1];
+        have = 1;
+    }
+    return sum <= KERF_PI;
+}
+
+/* Self-intersections of one piece: split while Lasser fails. */
+static size_t self_piece(const piece *P, double tol, kerf_intersection *buf, size_t n, size_t cap, cand *cbuf,
+                         int depth, double scale)
+{
+    piece l, r;
+    size_t m;
+    double mid[2];
+    if (piece_simple(P) || depth > 24) return n;
+    piece_split(P, &l, &r);
+    m = pair_j(&l, &r, tol, buf, n, cap, cbuf, 1, scale);
+    if (m == (size_t)-1) return m;
+    piece_point(&l, l.n, mid);
+    m = drop_near(buf, n, m, mid, tol);
+    m = self_piece(&l, tol, buf, m, cap, cbuf, depth + 1, scale);
+    if (m == (size_t)-1) return m;
+    return self_piece(&r, tol, buf, m, cap, cbuf, depth + 1, scale);
+}
+
+kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const kerf_allocator *alloc,
+                                      kerf_intersection *out, size_t capacity, size_t *count,
+                                      kerf_report *report)
+{
+    size_t n, i, j, k, total = 0;
+    kerf_intersection *buf;
+    cand *cbuf;
+    piece *pcs;
+    double *pa, *pb, clo[2] = { 0, 0 }, chi[2] = { 0, 0 }, scale = 0.0;
+    kerf_status st = KERF_OK;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(curve, 1, "curve", report));
+    if (kerf_curve_dim(curve) != 2) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "intersections need a planar curve");
+    if (!(tol > 0) || !kerf__finite(tol)) return kerf__fail(report, KERF_ERR_INVALID, 2, -1, "tol must be positive");
+    if (capacity > 0) KERF_TRY(kerf__check_ptr(out, 4, "out", report));
+    KERF_TRY(kerf__check_ptr(count, 6, "count", report));
+    n = kerf_curve_segment_count(curve);
+    cbuf = (cand *)kerf__alloc(alloc, KERF_ISECT_MAX_CANDIDATES * sizeof(cand));
+    buf = (kerf_intersection *)kerf__alloc(alloc, KERF_ISECT_MAX_CANDIDATES * sizeof(kerf_intersection));
+    pcs = (piece *)kerf__alloc(alloc, n * sizeof(piece));
+    pa = (double *)kerf__alloc(alloc, n * sizeof(double));
+    pb = (double *)kerf__alloc(alloc, n * sizeof(double));
+    if (!cbuf || !buf || !pcs || !pa || !pb) {
+        st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
+        goto done;
+    }
+    for (i = 0; i < n; ++i) {
+        kerf_bezier v;
+        double lo[2], hi[2];
+        kerf_curve_segment(curve, i, &v, &pa[i], &pb[i], NULL);
+        piece_init(&pcs[i], &v);
+        piece_box(&pcs[i], lo, hi);
+        if (i == 0) {
+            clo[0] = lo[0];
+            clo[1] = lo[1];
+            chi[0] = hi[0];
+            chi[1] = hi[1];
+        }
+        clo[0] = fmin(clo[0], lo[0]);
+        clo[1] = fmin(clo[1], lo[1]);
+        chi[0] = fmax(chi[0], hi[0]);
+        chi[1] = fmax(chi[1], hi[1]);
+    }
+    scale = fmax(chi[0] - clo[0], chi[1] - clo[1]);
+    for (i = 0; i < n && total != (size_t)-1; ++i) {
+        size_t from = total;
+        total = self_piece(&pcs[i], tol, buf, total, KERF_ISECT_MAX_CANDIDATES, cbuf, 0, scale);
+        if (total == (size_t)-1) break;
+        for (k = from; k < total; ++k) {
+            buf[k].s = pa[i] + buf[k].s * (pb[i] - pa[i]);
+            buf[k].t = pa[i] + buf[k].t * (pb[i] - pa[i]);
+        }
+        for (j = i + 1; j < n; ++j) {
+            int adjacent = (j == i + 1) || (kerf_curve_is_closed(curve) && i == 0 && j == n - 1);
+            from = total;
+            total = pair_j(&pcs[i], &pcs[j], tol, buf, total, KERF_ISECT_MAX_CANDIDATES, cbuf,
+                           adjacent ? (j == i + 1 ? 1 : 2) : 0, scale);
+            if (total == (size_t)-1) break;
+            if (adjacent) {
+                double jp[2];
+                if (j == i + 1)
+                    piece_point(&pcs[i], pcs[i].n, jp);
+                else
+                    piece_point(&pcs[i], 0, jp);
+                total = drop_near(buf, from, total, jp, tol);
+            }
+            for (k = from; k < total; ++k) {
+                buf[k].s = pa[i] + buf[k].s * (pb[i] - pa[i]);
+                buf[k].t = pa[j] + buf[k].t * (pb[j] - pa[j]);
+            }
+        }
+    }
+    if (total == (size_t)-1) {
+        st = kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "parts of the curve overlap: infinitely many intersections");
+        goto done;
+    }
+    for (k = 0; k < total; ++k)
+        if (buf[k].s > buf[k].t) {
+            double x = buf[k].s;
+            buf[k].s = buf[k].t;
+            buf[k].t = x;
+        }
+    qsort(buf, total, sizeof buf[0], cmp_isect);
+    if (total > capacity) {
+        st = kerf__fail(report, KERF_ERR_BUFFER, 4, (long long)total, "%zu intersections, capacity %zu", total, capacity);
+        goto done;
+    }
+    if (total) memcpy(out, buf, total * sizeof buf[0]);
+    *count = total;
+    st = kerf__done(report, KERF_OK);
+done:
+    kerf__free(alloc, cbuf);
+    kerf__free(alloc, buf);
+    kerf__free(alloc, pcs);
+    kerf__free(alloc, pa);
+    kerf__free(alloc, pb);
+    return st;
+}
