@@ -11,7 +11,8 @@ set(KERF_SOURCES
   src/roots.c
   src/offset_curve.c
   src/offset_methods.c
-  src/intersect.c)
+  src/intersect.c
+  src/trim.c)
 
 configure_file(include/kerf/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/kerf/version.h @ONLY)
 
@@ -25,6 +26,7 @@ set(KERF_PUBLIC_HEADERS
   include/kerf/solve.h
   include/kerf/offset.h
   include/kerf/intersect.h
+  include/kerf/trim.h
   ${CMAKE_CURRENT_BINARY_DIR}/include/kerf/version.h)
 
 find_library(KERF_LIBM m)

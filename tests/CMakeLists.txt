@@ -27,7 +27,7 @@ target_link_libraries(kerf_abi_test PRIVATE kerf::kerf)
 add_test(NAME "abi: pure C99 program" COMMAND kerf_abi_test)
 
 # Header test: each public header alone, as strict C99 and as C++17.
-set(KERF_HEADERS kerf common bezier bspline curve frame solve offset intersect version)
+set(KERF_HEADERS kerf common bezier bspline curve frame solve offset intersect trim version)
 set(KERF_HEADERTEST_SOURCES)
 foreach(h ${KERF_HEADERS})
   set(src_c ${CMAKE_CURRENT_BINARY_DIR}/headertest/${h}_c.c)

@@ -16,5 +16,6 @@
 #include "kerf/solve.h"
 #include "kerf/offset.h"
 #include "kerf/intersect.h"
+#include "kerf/trim.h"
 
 #endif /* KERF_H */

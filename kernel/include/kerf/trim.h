@@ -1,0 +1,85 @@
+/*
+ * kerf/trim.h - regions (sets of loops) and their trimmed offsets: the
+ * boundary of the set of points within |d| of the input (d > 0) or of the
+ * region shrunk by |d| (d < 0), as simple, correctly oriented and nested
+ * loops (seed 000 "remove loops"; seed 002 13.9-13.14, Figure 13.8).
+ *
+ * A kerf_region owns its loops (kerf_curve chains).  Closed loops are
+ * oriented by nesting when a region is made: outer boundaries
+ * counter-clockwise, holes clockwise, whatever direction they were drawn in,
+ * so that kerf's normal (right of travel) points out of the material and
+ * d > 0 grows the region.
+ */
+#ifndef KERF_TRIM_H
+#define KERF_TRIM_H
+
+#include "kerf/common.h"
+#include "kerf/curve.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct kerf_region kerf_region;
+
+/** Joins at G0 corners of the input. */
+enum {
+    KERF_JOIN_ROUND = 0, /**< an exact circular arc about the corner (rational quadratic) */
+    KERF_JOIN_MITER = 1, /**< the offset edges extended to their intersection (limit: round beyond miter_limit) */
+    KERF_JOIN_BEVEL = 2  /**< a straight segment between the offset end points */
+};
+
+/** Options of kerf_region_offset.  Initialise with KERF_TRIM_OPTIONS_INIT. */
+typedef struct kerf_trim_options {
+    uint32_t version;     /**< KERF_TRIM_OPTIONS_VERSION */
+    int32_t join;         /**< KERF_JOIN_*; default round */
+    double miter_limit;   /**< miter length / |d| beyond which a miter becomes a bevel; default 4 */
+    int32_t method;       /**< offset method (kerf_offset_method); default auto */
+} kerf_trim_options;
+
+#define KERF_TRIM_OPTIONS_VERSION 1u
+#define KERF_TRIM_OPTIONS_INIT { KERF_TRIM_OPTIONS_VERSION, KERF_JOIN_ROUND, 4.0, 0 }
+
+/**
+ * A region from count planar chains (copied).  Closed chains are re-oriented
+ * by nesting (outer counter-clockwise, holes clockwise); open chains are kept
+ * as drawn.  *out receives a new region (kerf_region_free), NULL on error.
+ *   KERF_ERR_INVALID  count == 0, a chain not planar, a closed chain whose
+ *                     ends do not meet within tol (report.index = chain)
+ */
+KERF_API kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curves, double tol,
+                                             const kerf_allocator *alloc, kerf_region **out,
+                                             kerf_report *report);
+
+/** Release a region; NULL is ignored. */
+KERF_API void kerf_region_free(kerf_region *region);
+/** Number of loops (0 for NULL). */
+KERF_API size_t kerf_region_loop_count(const kerf_region *region);
+/** Loop i, owned by the region (NULL if i is out of range). */
+KERF_API const kerf_curve *kerf_region_loop(const kerf_region *region, size_t i);
+/** Signed area of closed loop i (counter-clockwise > 0) by Gauss-Legendre
+ * quadrature of (x y' - y x')/2; 0 for an open loop. */
+KERF_API kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, double *area,
+                                           kerf_report *report);
+
+/**
+ * The trimmed offset: each loop is offset by d (kerf_curve_offset, tol/2),
+ * G0 corners get joins, all pieces are cut at every intersection (kerf's
+ * intersection functions, tol/100), the pieces whose middle lies closer than
+ * |d| - tol to the input are dropped (they are inside the swallowtails and
+ * overlaps), and the rest are assembled into loops end to end.  Closed input
+ * gives closed loops (outer counter-clockwise, holes clockwise); an offset
+ * that vanishes gives an empty region (not an error).  Open chains give open
+ * chains on the side of d (no caps).  d = 0 returns a copy.
+ *   KERF_ERR_INVALID  tol <= 0, bad options
+ *   KERF_WARN_TOLERANCE  an offset missed its tolerance somewhere
+ */
+KERF_API kerf_status kerf_region_offset(const kerf_region *region, double d, double tol,
+                                        const kerf_trim_options *options, const kerf_allocator *alloc,
+                                        kerf_region **out, kerf_report *report);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* KERF_TRIM_H */

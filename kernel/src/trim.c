@@ -1,0 +1,772 @@
+/*
+ * trim.c - regions and their trimmed offsets.
+ *
+ * Method (global trimming by distance, the approach of seed 000's "remove
+ * loops" made global): the raw offset of every loop (kerf_curve_offset) with
+ * joins at its G0 corners is cut at all its intersections (self and between
+ * loops, kerf_bezier_intersect and kerf_curve_self_intersect); a piece of the
+ * raw offset belongs to the boundary of the offset region exactly when its
+ * points lie at distance |d| from the whole input, so each piece is kept when
+ * its middle point's global distance to the input (kerf_bezier_nearest on
+ * every input segment whose box is near) is at least |d| - KERF_TRIM_KEEP tol
+ * (pieces inside swallowtails and overlaps are closer by far more than tol);
+ * the kept pieces are chained end to end into loops.  Input orientation is
+ * normalised by nesting (even depth counter-clockwise), so the normal points
+ * out of the material on every loop and the sign of d means grow / shrink.
+ * References: seed 000 (regularisation, loop removal), seed 002 13.9-13.14 and
+ * Figure 13.8 (the trimmed parabola offset), Farouki & Neff (1990) on the
+ * trimmed offset as the boundary of the |d|-neighbourhood.
+ */
+#include <float.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+/* A piece is kept when its middle is at least |d| - KERF_TRIM_KEEP tol from
+ * the input. */
+#define KERF_TRIM_KEEP 2.0
+/* Kept pieces are chained when their end points are within this many tol. */
+#define KERF_TRIM_JOIN 10.0
+/* Intersections are computed to tol / KERF_TRIM_ISECT. */
+#define KERF_TRIM_ISECT 100.0
+/* Polyline samples per segment for nesting tests. */
+#define KERF_TRIM_NEST_SAMPLES 32
+
+struct kerf_region {
+    kerf_allocator alloc;
+    int has_alloc;
+    size_t count;
+    kerf_curve **loops;
+};
+
+void kerf_region_free(kerf_region *region)
+{
+    size_t i;
+    kerf_allocator a;
+    const kerf_allocator *pa;
+    if (!region) return;
+    a = region->alloc;
+    pa = region->has_alloc ? &a : NULL;
+    for (i = 0; i < region->count; ++i) kerf_curve_free(region->loops[i]);
+    kerf__free(pa, region->loops);
+    kerf__free(pa, region);
+}
+
+size_t kerf_region_loop_count(const kerf_region *region) { return region ? region->count : 0; }
+
+const kerf_curve *kerf_region_loop(const kerf_region *region, size_t i)
+{
+    if (!region || i >= region->count) return NULL;
+    return region->loops[i];
+}
+
+static kerf_region *region_new(const kerf_allocator *alloc, size_t cap)
+{
+    kerf_region *r = (kerf_region *)kerf__alloc(alloc, sizeof *r);
+    if (!r) return NULL;
+    memset(r, 0, sizeof *r);
+    if (alloc) {
+        r->alloc = *alloc;
+        r->has_alloc = 1;
+    }
+    r->loops = (kerf_curve **)kerf__alloc(alloc, (cap ? cap : 1) * sizeof(kerf_curve *));
+    if (!r->loops) {
+        kerf__free(alloc, r);
+        return NULL;
+    }
+    return r;
+}
+
+/* ---- loop geometry ----------------------------------------------------------- */
+
+static const double GLX[4] = { 0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363 };
+static const double GLW[4] = { 0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763 };
+
+static double curve_area(const kerf_curve *c)
+{
+    size_t i, n = kerf_curve_segment_count(c);
+    double area = 0.0;
+    for (i = 0; i < n; ++i) {
+        kerf_bezier s;
+        int k, q;
+        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
+        for (q = 0; q < 4; ++q) {
+            double a = q / 4.0, b = (q + 1) / 4.0, m = 0.5 * (a + b), h = 0.5 * (b - a);
+            for (k = 0; k < 8; ++k) {
+                double x = k < 4 ? m - h * GLX[k] : m + h * GLX[k - 4], w = GLW[k % 4], d[4];
+                kerf_bezier_deriv(&s, 1, x, d, NULL);
+                area += 0.5 * w * h * (d[0] * d[3] - d[1] * d[2]);
+            }
+        }
+    }
+    return area;
+}
+
+kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, double *area, kerf_report *report)
+{
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(region, 1, "region", report));
+    if (i >= region->count) return kerf__fail(report, KERF_ERR_DOMAIN, 2, (long long)i, "loop %zu does not exist", i);
+    KERF_TRY(kerf__check_ptr(area, 3, "area", report));
+    *area = kerf_curve_is_closed(region->loops[i]) ? curve_area(region->loops[i]) : 0.0;
+    return kerf__done(report, KERF_OK);
+}
+
+/* Winding number of a closed chain about q, from a dense polyline. */
+static int winding(const kerf_curve *c, const double *q)
+{
+    size_t i, n = kerf_curve_segment_count(c);
+    int j, w = 0;
+    double prev[2];
+    kerf_bezier s;
+    kerf_curve_segment(c, 0, &s, NULL, NULL, NULL);
+    kerf_bezier_eval(&s, 0.0, prev, NULL);
+    for (i = 0; i < n; ++i) {
+        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
+        for (j = 1; j <= KERF_TRIM_NEST_SAMPLES; ++j) {
+            double p[2];
+            kerf_bezier_eval(&s, (double)j / KERF_TRIM_NEST_SAMPLES, p, NULL);
+            if (prev[1] <= q[1]) {
+                if (p[1] > q[1] && (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) > 0) ++w;
+            } else if (p[1] <= q[1] &&
+                       (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) < 0) {
+                --w;
+            }
+            prev[0] = p[0];
+            prev[1] = p[1];
+        }
+    }
+    return w;
+}
+
+/* A copy of c, reversed when `reverse`. */
+static kerf_status copy_curve(const kerf_curve *c, int reverse, const kerf_allocator *alloc, kerf_curve **out)
+{
+    size_t n = kerf_curve_segment_count(c), i, k;
+    kerf_bezier *v = (kerf_bezier *)kerf__alloc(alloc, n * sizeof *v);
+    double *buf = (double *)kerf__alloc(alloc, n * (KERF_MAX_DEGREE + 1) * 3 * sizeof(double));
+    double *par = (double *)kerf__alloc(alloc, (n + 1) * sizeof(double));
+    kerf_status st;
+    if (!v || !buf || !par) {
+        kerf__free(alloc, v);
+        kerf__free(alloc, buf);
+        kerf__free(alloc, par);
+        return KERF_ERR_NOMEM;
+    }
+    for (i = 0; i < n; ++i) {
+        kerf_bezier s;
+        double a, b;
+        size_t src = reverse ? n - 1 - i : i, deg;
+        double *pts = buf + i * (KERF_MAX_DEGREE + 1) * 3, *w = pts + (KERF_MAX_DEGREE + 1) * 2;
+        kerf_curve_segment(c, src, &s, &a, &b, NULL);
+        deg = s.degree;
+        for (k = 0; k <= deg; ++k) {
+            size_t from = reverse ? deg - k : k;
+            pts[2 * k] = s.points[2 * from];
+            pts[2 * k + 1] = s.points[2 * from + 1];
+            w[k] = s.weights ? s.weights[from] : 1.0;
+        }
+        v[i].degree = deg;
+        v[i].dim = 2;
+        v[i].points = pts;
+        v[i].weights = s.weights ? w : NULL;
+        par[i] = (double)i;
+    }
+    par[n] = (double)n;
+    st = kerf_curve_from_beziers(n, v, kerf_curve_is_closed(c), alloc, out, NULL);
+    kerf__free(alloc, v);
+    kerf__free(alloc, buf);
+    kerf__free(alloc, par);
+    return st;
+}
+
+static void chain_end(const kerf_curve *c, int last, double *p)
+{
+    kerf_bezier s;
+    kerf_curve_segment(c, last ? kerf_curve_segment_count(c) - 1 : 0, &s, NULL, NULL, NULL);
+    kerf_bezier_eval(&s, last ? 1.0 : 0.0, p, NULL);
+}
+
+kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curves, double tol,
+                                    const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
+{
+    size_t i, j;
+    kerf_region *r;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(out, 5, "out", report));
+    *out = NULL;
+    if (count == 0) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "a region needs at least one curve");
+    KERF_TRY(kerf__check_ptr(curves, 2, "curves", report));
+    if (!(tol > 0) || !kerf__finite(tol)) return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tol must be positive");
+    for (i = 0; i < count; ++i) {
+        if (!curves[i]) return kerf__fail(report, KERF_ERR_NULL, 2, (long long)i, "curve %zu is NULL", i);
+        if (kerf_curve_dim(curves[i]) != 2)
+            return kerf__fail(report, KERF_ERR_INVALID, 2, (long long)i, "curve %zu is not planar", i);
+        if (kerf_curve_is_closed(curves[i])) {
+            double a[2], b[2];
+            chain_end(curves[i], 0, a);
+            chain_end(curves[i], 1, b);
+            if (hypot(a[0] - b[0], a[1] - b[1]) > tol)
+                return kerf__fail(report, KERF_ERR_INVALID, 2, (long long)i,
+                                  "closed curve %zu does not return to its start (gap %g)", i,
+                                  hypot(a[0] - b[0], a[1] - b[1]));
+        }
+    }
+    r = region_new(alloc, count);
+    if (!r) return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
+    for (i = 0; i < count; ++i) {
+        int reverse = 0;
+        if (kerf_curve_is_closed(curves[i])) {
+            double q[2], area = curve_area(curves[i]);
+            int depth = 0;
+            chain_end(curves[i], 0, q);
+            for (j = 0; j < count; ++j)
+                if (j != i && kerf_curve_is_closed(curves[j]) && winding(curves[j], q) != 0) ++depth;
+            reverse = (depth % 2 == 0) ? area < 0 : area > 0;
+        }
+        if (copy_curve(curves[i], reverse, alloc, &r->loops[i]) != KERF_OK) {
+            r->count = i;
+            kerf_region_free(r);
+            return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
+        }
+        r->count = i + 1;
+    }
+    *out = r;
+    return kerf__done(report, KERF_OK);
+}
+
+/* ---- raw offset pieces ---------------------------------------------------------- */
+
+typedef struct {
+    size_t degree;
+    int rational;
+    double pts[(KERF_MAX_DEGREE + 1) * 2];
+    double w[KERF_MAX_DEGREE + 1];
+    double box[4];
+} tpiece;
+
+typedef struct {
+    const kerf_allocator *alloc;
+    tpiece *p;
+    size_t count, cap;
+} plist;
+
+static int plist_push(plist *l, const tpiece *p)
+{
+    if (l->count == l->cap) {
+        size_t nc = l->cap ? 2 * l->cap : 64;
+        tpiece *np = (tpiece *)kerf__alloc(l->alloc, nc * sizeof *np);
+        if (!np) return -1;
+        if (l->count) memcpy(np, l->p, l->count * sizeof *np);
+        kerf__free(l->alloc, l->p);
+        l->p = np;
+        l->cap = nc;
+    }
+    l->p[l->count++] = *p;
+    return 0;
+}
+
+static kerf_bezier pview(const tpiece *p)
+{
+    kerf_bezier b;
+    b.degree = p->degree;
+    b.dim = 2;
+    b.points = p->pts;
+    b.weights = p->rational ? p->w : NULL;
+    return b;
+}
+
+static void pbox(tpiece *p)
+{
+    kerf_bezier b = pview(p);
+    kerf_bezier_bbox_hull(&b, p->box, p->box + 2, NULL);
+}
+
+static void from_bezier(const kerf_bezier *b, tpiece *p)
+{
+    size_t k;
+    p->degree = b->degree;
+    p->rational = b->weights != NULL;
+    memcpy(p->pts, b->points, (b->degree + 1) * 2 * sizeof(double));
+    for (k = 0; k <= b->degree; ++k) p->w[k] = b->weights ? b->weights[k] : 1.0;
+    pbox(p);
+}
+
+/* A join at corner V from P (end of one offset) to Q (start of the next). */
+static int push_join(plist *l, const double *V, const double *P, const double *Q, const double *tP,
+                     const double *tQ, double d, const kerf_trim_options *o)
+{
+    double u[2] = { P[0] - V[0], P[1] - V[1] }, v[2] = { Q[0] - V[0], Q[1] - V[1] };
+    double ang = atan2(u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1]);
+    double R = fabs(d), turn = tP[0] * tQ[1] - tP[1] * tQ[0];
+    int outer = turn * d > 0;
+    tpiece t;
+    memset(&t, 0, sizeof t);
+    if (hypot(P[0] - Q[0], P[1] - Q[1]) == 0.0) return 0;
+    if (!outer || o->join == KERF_JOIN_BEVEL) {
+        t.degree = 1;
+        t.pts[0] = P[0];
+        t.pts[1] = P[1];
+        t.pts[2] = Q[0];
+        t.pts[3] = Q[1];
+        t.w[0] = t.w[1] = 1;
+        pbox(&t);
+        return plist_push(l, &t);
+    }
+    if (o->join == KERF_JOIN_MITER) {
+        double den = tP[0] * tQ[1] - tP[1] * tQ[0];
+        if (fabs(den) > 1e-12) {
+            double w2[2] = { Q[0] - P[0], Q[1] - P[1] }, s = (w2[0] * tQ[1] - w2[1] * tQ[0]) / den;
+            double X[2] = { P[0] + s * tP[0], P[1] + s * tP[1] };
+            if (s > 0 && hypot(X[0] - V[0], X[1] - V[1]) <= o->miter_limit * R) {
+                t.degree = 1;
+                t.pts[0] = P[0];
+                t.pts[1] = P[1];
+                t.pts[2] = X[0];
+                t.pts[3] = X[1];
+                t.w[0] = t.w[1] = 1;
+                pbox(&t);
+                if (plist_push(l, &t)) return -1;
+                t.pts[0] = X[0];
+                t.pts[1] = X[1];
+                t.pts[2] = Q[0];
+                t.pts[3] = Q[1];
+                pbox(&t);
+                return plist_push(l, &t);
+            }
+        }
+        /* beyond the limit: a bevel */
+        t.degree = 1;
+        t.pts[0] = P[0];
+        t.pts[1] = P[1];
+        t.pts[2] = Q[0];
+        t.pts[3] = Q[1];
+        t.w[0] = t.w[1] = 1;
+        pbox(&t);
+        return plist_push(l, &t);
+    }
+    {
+        /* round: rational quadratic arcs of at most 2 pi / 3 each */
+        int parts = fabs(ang) > 2.0 * KERF_PI / 3.0 ? 2 : 1, k;
+        double a0 = atan2(u[1], u[0]), step = ang / parts;
+        for (k = 0; k < parts; ++k) {
+            double s0 = a0 + k * step, s1 = s0 + step, h = 0.5 * step, m = s0 + h;
+            t.degree = 2;
+            t.rational = 1;
+            t.pts[0] = V[0] + R * cos(s0);
+            t.pts[1] = V[1] + R * sin(s0);
+            t.pts[2] = V[0] + R / cos(h) * cos(m);
+            t.pts[3] = V[1] + R / cos(h) * sin(m);
+            t.pts[4] = V[0] + R * cos(s1);
+            t.pts[5] = V[1] + R * sin(s1);
+            if (k == 0) {
+                t.pts[0] = P[0];
+                t.pts[1] = P[1];
+            }
+            if (k == parts - 1) {
+                t.pts[4] = Q[0];
+                t.pts[5] = Q[1];
+            }
+            t.w[0] = 1;
+            t.w[1] = cos(h);
+            t.w[2] = 1;
+            pbox(&t);
+            if (plist_push(l, &t)) return -1;
+        }
+    }
+    return 0;
+}
+
+/* Unit tangent of segment s at u (end points: the limit direction). */
+static void unit_tangent(const kerf_bezier *s, double u, double *t)
+{
+    double d[6], L;
+    kerf_bezier_deriv(s, 1, u, d, NULL);
+    L = hypot(d[2], d[3]);
+    if (L == 0.0) {
+        kerf_bezier_deriv(s, 2, u, d, NULL);
+        L = hypot(d[4], d[5]);
+        t[0] = d[4] / L;
+        t[1] = d[5] / L;
+        return;
+    }
+    t[0] = d[2] / L;
+    t[1] = d[3] / L;
+}
+
+/* Raw offset of one loop with joins, appended to l. */
+static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, const kerf_trim_options *o,
+                            const kerf_allocator *alloc, plist *l, int *missed)
+{
+    kerf_offset_options oo = KERF_OFFSET_OPTIONS_INIT;
+    kerf_curve *off = NULL;
+    kerf_report rep = KERF_REPORT_INIT;
+    size_t n = kerf_curve_segment_count(loop), m, i, k, next = 0;
+    int closed = kerf_curve_is_closed(loop);
+    kerf_status st;
+    oo.method = o->method;
+    st = kerf_curve_offset(loop, d, 0.5 * tol, &oo, alloc, &off, &rep);
+    if (st < 0) return st;
+    if (st > 0) *missed = 1;
+    m = kerf_curve_segment_count(off);
+    /* output segments in order, grouped by input segment (param ranges) */
+    for (i = 0; i < n; ++i) {
+        double a, b;
+        kerf_bezier in;
+        kerf_curve_segment(loop, i, &in, &a, &b, NULL);
+        while (next < m) {
+            kerf_bezier s;
+            double sa, sb;
+            tpiece t;
+            kerf_curve_segment(off, next, &s, &sa, &sb, NULL);
+            if (0.5 * (sa + sb) > b) break;
+            from_bezier(&s, &t);
+            if (plist_push(l, &t)) {
+                kerf_curve_free(off);
+                return KERF_ERR_NOMEM;
+            }
+            ++next;
+        }
+        /* the join to the next input segment, unless G1 there */
+        if (i + 1 < n || closed) {
+            int32_t g = KERF_G0;
+            size_t j = (i + 1) % n;
+            kerf_curve_continuity(loop, i, tol, 1e-9, &g, NULL);
+            if (g < KERF_G1) {
+                kerf_bezier sj, last, first;
+                double V[2], P[2], Q[2], tP[2], tQ[2];
+                size_t fi = next < m ? next : 0;
+                kerf_curve_segment(loop, j, &sj, NULL, NULL, NULL);
+                kerf_bezier_eval(&in, 1.0, V, NULL);
+                kerf_curve_segment(off, next - 1, &last, NULL, NULL, NULL);
+                kerf_curve_segment(off, fi, &first, NULL, NULL, NULL);
+                kerf_bezier_eval(&last, 1.0, P, NULL);
+                kerf_bezier_eval(&first, 0.0, Q, NULL);
+                unit_tangent(&in, 1.0, tP);
+                unit_tangent(&sj, 0.0, tQ);
+                if (push_join(l, V, P, Q, tP, tQ, d, o)) {
+                    kerf_curve_free(off);
+                    return KERF_ERR_NOMEM;
+                }
+            }
+        }
+    }
+    for (; next < m; ++next) {
+        kerf_bezier s;
+        tpiece t;
+        kerf_curve_segment(off, next, &s, NULL, NULL, NULL);
+        from_bezier(&s, &t);
+        if (plist_push(l, &t)) {
+            kerf_curve_free(off);
+            return KERF_ERR_NOMEM;
+        }
+    }
+    (void)k;
+    kerf_curve_free(off);
+    return KERF_OK;
+}
+
+/* ---- cutting, classifying, chaining ------------------------------------------- */
+
+typedef struct {
+    double *u;
+    size_t count, cap;
+} ulist;
+
+static int ulist_push(const kerf_allocator *a, ulist *l, double u)
+{
+    if (l->count == l->cap) {
+        size_t nc = l->cap ? 2 * l->cap : 8;
+        double *nu = (double *)kerf__alloc(a, nc * sizeof(double));
+        if (!nu) return -1;
+        if (l->count) memcpy(nu, l->u, l->count * sizeof(double));
+        kerf__free(a, l->u);
+        l->u = nu;
+        l->cap = nc;
+    }
+    l->u[l->count++] = u;
+    return 0;
+}
+
+static int cmp_double(const void *x, const void *y)
+{
+    double a = *(const double *)x, b = *(const double *)y;
+    return a < b ? -1 : (a > b ? 1 : 0);
+}
+
+static int boxes_near(const double *a, const double *b, double g)
+{
+    return !(a[0] - g > b[2] || b[0] - g > a[2] || a[1] - g > b[3] || b[1] - g > a[3]);
+}
+
+/* Global distance from q to the region's input loops (box-pruned). */
+static double input_distance(const kerf_region *in, const double *q)
+{
+    size_t i, k;
+    double best = HUGE_VAL;
+    for (i = 0; i < in->count; ++i) {
+        size_t n = kerf_curve_segment_count(in->loops[i]);
+        for (k = 0; k < n; ++k) {
+            kerf_bezier s;
+            double lo[2], hi[2], dx, dy, dist;
+            kerf_curve_segment(in->loops[i], k, &s, NULL, NULL, NULL);
+            kerf_bezier_bbox_hull(&s, lo, hi, NULL);
+            dx = fmax(0.0, fmax(lo[0] - q[0], q[0] - hi[0]));
+            dy = fmax(0.0, fmax(lo[1] - q[1], q[1] - hi[1]));
+            if (hypot(dx, dy) >= best) continue;
+            if (kerf_bezier_nearest(&s, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < best) best = dist;
+        }
+    }
+    return best;
+}
+
+static void pend(const tpiece *p, int last, double *x)
+{
+    kerf_bezier b = pview(p);
+    kerf_bezier_eval(&b, last ? 1.0 : 0.0, x, NULL);
+}
+
+static kerf_status build_loops(plist *kept, double jtol, const kerf_allocator *alloc, kerf_region *out)
+{
+    size_t n = kept->count, i, cap = 16;
+    unsigned char *used = (unsigned char *)kerf__alloc(alloc, n ? n : 1);
+    kerf_bezier *v = (kerf_bezier *)kerf__alloc(alloc, (n ? n : 1) * sizeof *v);
+    size_t *idx = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof *idx);
+    kerf_curve **loops = (kerf_curve **)kerf__alloc(alloc, cap * sizeof *loops);
+    size_t nl = 0;
+    kerf_status st = KERF_OK;
+    if (!used || !v || !loops || !idx) {
+        st = KERF_ERR_NOMEM;
+        goto done;
+    }
+    memset(used, 0, n ? n : 1);
+    for (i = 0; i < n; ++i) {
+        size_t len = 0, cur = i;
+        double start[2], end[2];
+        int closed = 0;
+        if (used[i]) continue;
+        pend(&kept->p[i], 0, start);
+        for (;;) {
+            size_t j, bj = (size_t)-1;
+            double bd = HUGE_VAL, e[2];
+            used[cur] = 1;
+            idx[len++] = cur;
+            pend(&kept->p[cur], 1, end);
+            if (len > 1 && hypot(end[0] - start[0], end[1] - start[1]) <= jtol) {
+                closed = 1;
+                break;
+            }
+            for (j = 0; j < n; ++j) {
+                double dd;
+                if (used[j]) continue;
+                pend(&kept->p[j], 0, e);
+                dd = hypot(e[0] - end[0], e[1] - end[1]);
+                if (dd < bd) {
+                    bd = dd;
+                    bj = j;
+                }
+            }
+            if (bj == (size_t)-1 || bd > jtol) {
+                if (len == 1 && hypot(end[0] - start[0], end[1] - start[1]) <= jtol) closed = 1;
+                break;
+            }
+            cur = bj;
+        }
+        /* snap the joints so consecutive segments share their end points */
+        {
+            size_t k, joints = closed ? len : len - 1;
+            for (k = 0; k < joints; ++k) {
+                tpiece *a = &kept->p[idx[k]], *b = &kept->p[idx[(k + 1) % len]];
+                double mx = 0.5 * (a->pts[2 * a->degree] + b->pts[0]), my = 0.5 * (a->pts[2 * a->degree + 1] + b->pts[1]);
+                a->pts[2 * a->degree] = b->pts[0] = mx;
+                a->pts[2 * a->degree + 1] = b->pts[1] = my;
+            }
+            for (k = 0; k < len; ++k) v[k] = pview(&kept->p[idx[k]]);
+        }
+        if (nl == cap) {
+            kerf_curve **nlp = (kerf_curve **)kerf__alloc(alloc, 2 * cap * sizeof *nlp);
+            if (!nlp) {
+                st = KERF_ERR_NOMEM;
+                goto done;
+            }
+            memcpy(nlp, loops, nl * sizeof *nlp);
+            kerf__free(alloc, loops);
+            loops = nlp;
+            cap *= 2;
+        }
+        st = kerf_curve_from_beziers(len, v, closed, alloc, &loops[nl], NULL);
+        if (st < 0) goto done;
+        ++nl;
+    }
+    out->loops = (kerf_curve **)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(kerf_curve *));
+    if (!out->loops) {
+        st = KERF_ERR_NOMEM;
+        goto done;
+    }
+    if (nl) memcpy(out->loops, loops, nl * sizeof(kerf_curve *));
+    out->count = nl;
+    nl = 0;
+done:
+    for (i = 0; i < nl; ++i) kerf_curve_free(loops[i]);
+    kerf__free(alloc, used);
+    kerf__free(alloc, v);
+    kerf__free(alloc, idx);
+    kerf__free(alloc, loops);
+    return st;
+}
+
+kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, const kerf_trim_options *options,
+                               const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
+{
+    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+    plist raw, kept;
+    ulist *cuts = NULL;
+    kerf_intersection *isect = NULL;
+    size_t i, j, k;
+    int missed = 0;
+    kerf_status st = KERF_OK;
+    kerf_region *r = NULL;
+    double itol = tol / KERF_TRIM_ISECT;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(out, 6, "out", report));
+    *out = NULL;
+    KERF_TRY(kerf__check_ptr(region, 1, "region", report));
+    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    if (!(tol > 0) || !kerf__finite(tol)) return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tol must be positive");
+    if (options) {
+        if (options->version != KERF_TRIM_OPTIONS_VERSION)
+            return kerf__fail(report, KERF_ERR_VERSION, 4, -1, "trim options version %u is unknown", options->version);
+        if (options->join < KERF_JOIN_ROUND || options->join > KERF_JOIN_BEVEL || !(options->miter_limit >= 1.0) ||
+            options->method < 0 || options->method >= KERF_OFFSET_METHOD_COUNT || options->method == KERF_OFFSET_EXACT)
+            return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "invalid trim options (join, miter_limit >= 1, method)");
+        o = *options;
+    }
+    r = region_new(alloc, 1);
+    if (!r) return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+    kerf__free(alloc, r->loops);
+    r->loops = NULL;
+    if (d == 0.0) {
+        r->loops = (kerf_curve **)kerf__alloc(alloc, region->count * sizeof(kerf_curve *));
+        if (!r->loops) {
+            kerf_region_free(r);
+            return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+        }
+        for (i = 0; i < region->count; ++i) {
+            if (copy_curve(region->loops[i], 0, alloc, &r->loops[i]) != KERF_OK) {
+                r->count = i;
+                kerf_region_free(r);
+                return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+            }
+            r->count = i + 1;
+        }
+        *out = r;
+        return kerf__done(report, KERF_OK);
+    }
+    memset(&raw, 0, sizeof raw);
+    memset(&kept, 0, sizeof kept);
+    raw.alloc = kept.alloc = alloc;
+    for (i = 0; i < region->count; ++i) {
+        st = raw_loop(region->loops[i], d, tol, &o, alloc, &raw, &missed);
+        if (st < 0) {
+            st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
+            goto done;
+        }
+    }
+    cuts = (ulist *)kerf__alloc(alloc, (raw.count ? raw.count : 1) * sizeof(ulist));
+    isect = (kerf_intersection *)kerf__alloc(alloc, 256 * sizeof(kerf_intersection));
+    if (!cuts || !isect) {
+        st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+        goto done;
+    }
+    memset(cuts, 0, (raw.count ? raw.count : 1) * sizeof(ulist));
+    /* every intersection of every pair (and within a piece that may loop) */
+    for (i = 0; i < raw.count; ++i) {
+        kerf_bezier a = pview(&raw.p[i]);
+        double sum;
+        int simple = 1;
+        size_t cnt = 0;
+        kerf_bezier_lasser(&a, &sum, &simple, NULL);
+        if (!simple) {
+            kerf_curve *one = NULL;
+            if (kerf_curve_from_beziers(1, &a, 0, alloc, &one, NULL) == KERF_OK &&
+                kerf_curve_self_intersect(one, itol, alloc, isect, 256, &cnt, NULL) == KERF_OK)
+                for (k = 0; k < cnt; ++k)
+                    if (ulist_push(alloc, &cuts[i], isect[k].s) || ulist_push(alloc, &cuts[i], isect[k].t)) {
+                        kerf_curve_free(one);
+                        st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                        goto done;
+                    }
+            kerf_curve_free(one);
+        }
+        for (j = i + 1; j < raw.count; ++j) {
+            kerf_bezier b;
+            kerf_status is;
+            if (!boxes_near(raw.p[i].box, raw.p[j].box, tol)) continue;
+            b = pview(&raw.p[j]);
+            is = kerf_bezier_intersect(&a, &b, itol, alloc, isect, 256, &cnt, NULL);
+            if (is != KERF_OK) continue; /* overlapping stretches: left to the distance test */
+            for (k = 0; k < cnt; ++k) {
+                double s = isect[k].s, t = isect[k].t;
+                /* end point to end point contacts (consecutive pieces) are joints */
+                if ((s < 1e-9 || s > 1 - 1e-9) && (t < 1e-9 || t > 1 - 1e-9)) continue;
+                if (ulist_push(alloc, &cuts[i], s) || ulist_push(alloc, &cuts[j], t)) {
+                    st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                    goto done;
+                }
+            }
+        }
+    }
+    /* cut, classify by the distance of each sub-piece's middle to the input */
+    for (i = 0; i < raw.count; ++i) {
+        kerf_bezier a = pview(&raw.p[i]);
+        double prev = 0.0;
+        size_t c;
+        qsort(cuts[i].u, cuts[i].count, sizeof(double), cmp_double);
+        for (c = 0; c <= cuts[i].count; ++c) {
+            double next = c < cuts[i].count ? cuts[i].u[c] : 1.0, mid[2], dist;
+            tpiece t;
+            if (next - prev < 1e-12) continue;
+            memset(&t, 0, sizeof t);
+            t.degree = a.degree;
+            t.rational = a.weights != NULL;
+            if (kerf_bezier_subsegment(&a, prev, next, t.pts, t.w, NULL) != KERF_OK) {
+                prev = next;
+                continue;
+            }
+            if (!t.rational)
+                for (k = 0; k <= t.degree; ++k) t.w[k] = 1.0;
+            {
+                kerf_bezier tb = pview(&t);
+                kerf_bezier_eval(&tb, 0.5, mid, NULL);
+            }
+            dist = input_distance(region, mid);
+            if (dist >= fabs(d) - KERF_TRIM_KEEP * tol) {
+                pbox(&t);
+                if (plist_push(&kept, &t)) {
+                    st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                    goto done;
+                }
+            }
+            prev = next;
+        }
+    }
+    st = build_loops(&kept, KERF_TRIM_JOIN * tol, alloc, r);
+    if (st < 0) {
+        st = kerf__fail(report, st, 5, -1, "assembling the loops failed: %s", kerf_status_str(st));
+        goto done;
+    }
+    *out = r;
+    r = NULL;
+    st = missed ? kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "an offset missed its tolerance somewhere")
+                : kerf__done(report, KERF_OK);
+done:
+    if (cuts)
+        for (i = 0; i < raw.count; ++i) kerf__free(alloc, cuts[i].u);
+    kerf__free(alloc, cuts);
+    kerf__free(alloc, isect);
+    kerf__free(alloc, raw.p);
+    kerf__free(alloc, kept.p);
+    if (r) kerf_region_free(r);
+    return st;
+}
