@@ -93,6 +93,10 @@ void kerf__curve_set_params(kerf_curve *c, const double *params);
 
 #define KERF_PI 3.14159265358979323846
 
+/* Intersections of two planar segments sharing a joint (see intersect.c). */
+size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double tol, int joint, double scale,
+                            const kerf_allocator *alloc, kerf_intersection *out, size_t cap);
+
 static inline int kerf__finite(double x) { return isfinite(x) != 0; }
 
 #endif /* KERF_INTERNAL_H */

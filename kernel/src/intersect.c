@@ -523,3 +523,58 @@ done:
     kerf__free(alloc, pb);
     return st;
 }
+
+/* For the trimming: intersections of a x b where they may share an end
+ * point (joint = 1: end of a at start of b, 2: start of a at end of b, 3:
+ * both), the region near a shared joint excluded as in kerf_curve_self_intersect
+ * with the given scale.  Writes at most cap entries into out; returns the
+ * count, or (size_t)-1 when the curves overlap along a stretch. */
+size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double tol, int joint, double scale,
+                            const kerf_allocator *alloc, kerf_intersection *out, size_t cap)
+{
+    piece A, B;
+    cand *cbuf = (cand *)kerf__alloc(alloc, KERF_ISECT_MAX_CANDIDATES * sizeof(cand));
+    kerf_intersection *buf = (kerf_intersection *)kerf__alloc(alloc, KERF_ISECT_MAX_CANDIDATES * sizeof(kerf_intersection));
+    size_t n = 0, m, k;
+    if (!cbuf || !buf) {
+        kerf__free(alloc, cbuf);
+        kerf__free(alloc, buf);
+        return (size_t)-1;
+    }
+    piece_init(&A, a);
+    piece_init(&B, b);
+    if (joint == 3) {
+        /* both ends shared (a closed pair): split b and treat the halves */
+        piece l, r;
+        double jp[2];
+        piece_split(&B, &l, &r);
+        m = pair_j(&A, &l, tol, buf, 0, KERF_ISECT_MAX_CANDIDATES, cbuf, 2, scale);
+        if (m != (size_t)-1) m = pair_j(&A, &r, tol, buf, m, KERF_ISECT_MAX_CANDIDATES, cbuf, 1, scale);
+        if (m != (size_t)-1) {
+            piece_point(&l, l.n, jp);
+            m = drop_near(buf, 0, m, jp, tol);
+        }
+    } else {
+        m = pair_j(&A, &B, tol, buf, 0, KERF_ISECT_MAX_CANDIDATES, cbuf, joint, scale);
+    }
+    if (m != (size_t)-1) {
+        if (joint) {
+            double jp[2];
+            if (joint == 1 || joint == 3) {
+                piece_point(&A, A.n, jp);
+                m = drop_near(buf, 0, m, jp, tol);
+            }
+            if (joint == 2 || joint == 3) {
+                piece_point(&A, 0, jp);
+                m = drop_near(buf, 0, m, jp, tol);
+            }
+        }
+        for (k = 0; k < m && k < cap; ++k) out[k] = buf[k];
+        n = m;
+    } else {
+        n = (size_t)-1;
+    }
+    kerf__free(alloc, cbuf);
+    kerf__free(alloc, buf);
+    return n;
+}

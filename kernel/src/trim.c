@@ -29,7 +29,7 @@
 /* Kept pieces are chained when their end points are within this many tol. */
 #define KERF_TRIM_JOIN 10.0
 /* Intersections are computed to tol / KERF_TRIM_ISECT. */
-#define KERF_TRIM_ISECT 100.0
+#define KERF_TRIM_ISECT 1e4
 /* Polyline samples per segment for nesting tests. */
 #define KERF_TRIM_NEST_SAMPLES 32
 
@@ -244,6 +244,8 @@ typedef struct {
     double pts[(KERF_MAX_DEGREE + 1) * 2];
     double w[KERF_MAX_DEGREE + 1];
     double box[4];
+    int join;       /* a miter or bevel join piece: classified against its corner */
+    double V[2];    /* the corner of a join piece */
 } tpiece;
 
 typedef struct {
@@ -251,6 +253,16 @@ typedef struct {
     tpiece *p;
     size_t count, cap;
 } plist;
+
+/* Whether all control points of p lie within eps of its first one (a
+ * degenerate piece, e.g. an arc offset onto its centre). */
+static int degenerate(const tpiece *p, double eps)
+{
+    size_t k;
+    for (k = 1; k <= p->degree; ++k)
+        if (hypot(p->pts[2 * k] - p->pts[0], p->pts[2 * k + 1] - p->pts[1]) > eps) return 0;
+    return 1;
+}
 
 static int plist_push(plist *l, const tpiece *p)
 {
@@ -286,6 +298,7 @@ static void pbox(tpiece *p)
 static void from_bezier(const kerf_bezier *b, tpiece *p)
 {
     size_t k;
+    memset(p, 0, sizeof *p);
     p->degree = b->degree;
     p->rational = b->weights != NULL;
     memcpy(p->pts, b->points, (b->degree + 1) * 2 * sizeof(double));
@@ -304,6 +317,9 @@ static int push_join(plist *l, const double *V, const double *P, const double *Q
     tpiece t;
     memset(&t, 0, sizeof t);
     if (hypot(P[0] - Q[0], P[1] - Q[1]) == 0.0) return 0;
+    t.join = 1;
+    t.V[0] = V[0];
+    t.V[1] = V[1];
     if (!outer || o->join == KERF_JOIN_BEVEL) {
         t.degree = 1;
         t.pts[0] = P[0];
@@ -347,13 +363,15 @@ static int push_join(plist *l, const double *V, const double *P, const double *Q
         return plist_push(l, &t);
     }
     {
-        /* round: rational quadratic arcs of at most 2 pi / 3 each */
+        /* round: rational quadratic arcs of at most 2 pi / 3 each; an arc
+         * is at distance |d| from its corner: classified like any piece */
         int parts = fabs(ang) > 2.0 * KERF_PI / 3.0 ? 2 : 1, k;
         double a0 = atan2(u[1], u[0]), step = ang / parts;
         for (k = 0; k < parts; ++k) {
             double s0 = a0 + k * step, s1 = s0 + step, h = 0.5 * step, m = s0 + h;
             t.degree = 2;
             t.rational = 1;
+            t.join = 0;
             t.pts[0] = V[0] + R * cos(s0);
             t.pts[1] = V[1] + R * sin(s0);
             t.pts[2] = V[0] + R / cos(h) * cos(m);
@@ -422,6 +440,10 @@ static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, const 
             kerf_curve_segment(off, next, &s, &sa, &sb, NULL);
             if (0.5 * (sa + sb) > b) break;
             from_bezier(&s, &t);
+            if (degenerate(&t, 1e-3 * tol)) {
+                ++next;
+                continue;
+            }
             if (plist_push(l, &t)) {
                 kerf_curve_free(off);
                 return KERF_ERR_NOMEM;
@@ -457,6 +479,7 @@ static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, const 
         tpiece t;
         kerf_curve_segment(off, next, &s, NULL, NULL, NULL);
         from_bezier(&s, &t);
+        if (degenerate(&t, 1e-3 * tol)) continue;
         if (plist_push(l, &t)) {
             kerf_curve_free(off);
             return KERF_ERR_NOMEM;
@@ -468,6 +491,8 @@ static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, const 
 }
 
 /* ---- cutting, classifying, chaining ------------------------------------------- */
+
+static void pend(const tpiece *p, int last, double *x);
 
 typedef struct {
     double *u;
@@ -627,7 +652,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
     int missed = 0;
     kerf_status st = KERF_OK;
     kerf_region *r = NULL;
-    double itol = tol / KERF_TRIM_ISECT;
+    double itol = tol / KERF_TRIM_ISECT, scale = 0.0, sbox[4] = { 0, 0, 0, 0 };
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_ptr(out, 6, "out", report));
     *out = NULL;
@@ -673,6 +698,14 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
             goto done;
         }
     }
+    for (i = 0; i < raw.count; ++i) {
+        scale = fmax(scale, fmax(raw.p[i].box[2] - raw.p[i].box[0], raw.p[i].box[3] - raw.p[i].box[1]));
+        if (i == 0 || raw.p[i].box[0] < sbox[0]) sbox[0] = raw.p[i].box[0];
+        if (i == 0 || raw.p[i].box[1] < sbox[1]) sbox[1] = raw.p[i].box[1];
+        if (i == 0 || raw.p[i].box[2] > sbox[2]) sbox[2] = raw.p[i].box[2];
+        if (i == 0 || raw.p[i].box[3] > sbox[3]) sbox[3] = raw.p[i].box[3];
+    }
+    scale = fmax(scale, fmax(sbox[2] - sbox[0], sbox[3] - sbox[1]));
     cuts = (ulist *)kerf__alloc(alloc, (raw.count ? raw.count : 1) * sizeof(ulist));
     isect = (kerf_intersection *)kerf__alloc(alloc, 256 * sizeof(kerf_intersection));
     if (!cuts || !isect) {
@@ -704,12 +737,34 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
             kerf_status is;
             if (!boxes_near(raw.p[i].box, raw.p[j].box, tol)) continue;
             b = pview(&raw.p[j]);
-            is = kerf_bezier_intersect(&a, &b, itol, alloc, isect, 256, &cnt, NULL);
-            if (is != KERF_OK) continue; /* overlapping stretches: left to the distance test */
+            {
+                /* consecutive pieces share an end point: exclude the joint's
+                 * neighbourhood (two branches of a cusp run within tol there) */
+                double ai[2], bi[2], aj[2], bj[2], jt = KERF_TRIM_JOIN * itol;
+                int joint = 0;
+                size_t got;
+                pend(&raw.p[i], 0, ai);
+                pend(&raw.p[i], 1, bi);
+                pend(&raw.p[j], 0, aj);
+                pend(&raw.p[j], 1, bj);
+                if (hypot(bi[0] - aj[0], bi[1] - aj[1]) <= jt) joint |= 1;
+                if (hypot(ai[0] - bj[0], ai[1] - bj[1]) <= jt) joint |= 2;
+                got = kerf__intersect_pair(&a, &b, itol, joint, scale, alloc, isect, 256);
+                (void)is;
+                if (got == (size_t)-1) continue; /* overlapping stretches: left to the distance test */
+                cnt = got < 256 ? got : 256;
+            }
             for (k = 0; k < cnt; ++k) {
-                double s = isect[k].s, t = isect[k].t;
+                double s = isect[k].s, t = isect[k].t, ai[2], bi[2], aj[2], bj[2], *x = isect[k].point;
+                double jt = KERF_TRIM_JOIN * itol;
                 /* end point to end point contacts (consecutive pieces) are joints */
-                if ((s < 1e-9 || s > 1 - 1e-9) && (t < 1e-9 || t > 1 - 1e-9)) continue;
+                pend(&raw.p[i], 0, ai);
+                pend(&raw.p[i], 1, bi);
+                pend(&raw.p[j], 0, aj);
+                pend(&raw.p[j], 1, bj);
+                if ((hypot(x[0] - ai[0], x[1] - ai[1]) <= jt || hypot(x[0] - bi[0], x[1] - bi[1]) <= jt) &&
+                    (hypot(x[0] - aj[0], x[1] - aj[1]) <= jt || hypot(x[0] - bj[0], x[1] - bj[1]) <= jt))
+                    continue;
                 if (ulist_push(alloc, &cuts[i], s) || ulist_push(alloc, &cuts[j], t)) {
                     st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
                     goto done;
@@ -730,18 +785,35 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
             memset(&t, 0, sizeof t);
             t.degree = a.degree;
             t.rational = a.weights != NULL;
+            t.join = raw.p[i].join;
+            t.V[0] = raw.p[i].V[0];
+            t.V[1] = raw.p[i].V[1];
             if (kerf_bezier_subsegment(&a, prev, next, t.pts, t.w, NULL) != KERF_OK) {
                 prev = next;
                 continue;
             }
             if (!t.rational)
                 for (k = 0; k <= t.degree; ++k) t.w[k] = 1.0;
+            if (degenerate(&t, itol)) {
+                prev = next;
+                continue;
+            }
             {
                 kerf_bezier tb = pview(&t);
                 kerf_bezier_eval(&tb, 0.5, mid, NULL);
             }
             dist = input_distance(region, mid);
-            if (dist >= fabs(d) - KERF_TRIM_KEEP * tol) {
+            {
+                /* a miter or bevel lies off the |d| boundary by design: keep
+                 * it unless the input is closer to it than its own corner */
+                double need = fabs(d);
+                if (t.join) need = fmin(need, hypot(mid[0] - t.V[0], mid[1] - t.V[1]));
+                if (dist < need - KERF_TRIM_KEEP * tol) {
+                    prev = next;
+                    continue;
+                }
+            }
+            {
                 pbox(&t);
                 if (plist_push(&kept, &t)) {
                     st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
