@@ -655,8 +655,11 @@ kerf_status kerf_curve_curvature_range(const kerf_curve *curve, double *k_min, d
     return kerf__done(report, KERF_OK);
 }
 
-kerf_status kerf_curve_offset_cusps(const kerf_curve *curve, double d, double *params, size_t capacity,
-                                    size_t *count, kerf_report *report)
+/* Relative size of dk/ds (against k^2) below which a cusp is extraordinary. */
+#define KERF_OFF_EXTRAORDINARY 1e-6
+
+kerf_status kerf_curve_offset_cusps(const kerf_curve *curve, double d, double *params, int32_t *kinds,
+                                    size_t capacity, size_t *count, kerf_report *report)
 {
     size_t i, n, total = 0, j;
     double local[BP_MAX + KERF_OFF_FALLBACK_SAMPLES];
@@ -675,7 +678,17 @@ kerf_status kerf_curve_offset_cusps(const kerf_curve *curve, double d, double *p
         kerf__prog_init(&P, &seg, d);
         m = segment_cusps(&P, local, sizeof local / sizeof local[0]);
         for (j = 0; j < m; ++j) {
-            if (total < capacity) params[total] = a + local[j] * (b - a);
+            if (total < capacity) {
+                params[total] = a + local[j] * (b - a);
+                if (kinds) {
+                    kerf_frame f;
+                    int32_t kind = KERF_CUSP_ORDINARY;
+                    if (kerf_bezier_frame(&seg, local[j], &f, NULL) == KERF_OK &&
+                        fabs(f.dcurvature) <= KERF_OFF_EXTRAORDINARY * f.curvature * f.curvature)
+                        kind = KERF_CUSP_EXTRAORDINARY;
+                    kinds[total] = kind;
+                }
+            }
             ++total;
         }
     }

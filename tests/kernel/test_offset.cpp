@@ -176,16 +176,29 @@ TEST_CASE("cusps of the parabola's offset at d = -0.8 split the offset", "[offse
     CurvePtr c;
     c.c = chain({ parabola() });
     double cusps[4];
+    int32_t kinds[4];
     size_t n = 0;
-    REQUIRE(kerf_curve_offset_cusps(c.c, d, cusps, 4, &n, nullptr) == KERF_OK);
+    REQUIRE(kerf_curve_offset_cusps(c.c, d, cusps, kinds, 4, &n, nullptr) == KERF_OK);
     REQUIRE(n == 2);
+    CHECK(kinds[0] == KERF_CUSP_ORDINARY);
+    CHECK(kinds[1] == KERF_CUSP_ORDINARY);
+    // at d = -1/2 the vertex (k' = 0, k = 2) is an extraordinary point
+    {
+        double c2[4];
+        int32_t k2[4];
+        size_t n2 = 0;
+        REQUIRE(kerf_curve_offset_cusps(c.c, -0.5, c2, k2, 4, &n2, nullptr) == KERF_OK);
+        REQUIRE(n2 == 1);
+        CHECK(c2[0] == Approx(0.5).margin(1e-6));
+        CHECK(k2[0] == KERF_CUSP_EXTRAORDINARY);
+    }
     // chain parameter u = (t + 1) / 2
     CHECK(cusps[0] == Approx((1 - tc) / 2).margin(1e-12));
     CHECK(cusps[1] == Approx((1 + tc) / 2).margin(1e-12));
     // no cusps on the other side or before the critical distance
-    REQUIRE(kerf_curve_offset_cusps(c.c, 0.8, cusps, 4, &n, nullptr) == KERF_OK);
+    REQUIRE(kerf_curve_offset_cusps(c.c, 0.8, cusps, nullptr, 4, &n, nullptr) == KERF_OK);
     CHECK(n == 0);
-    REQUIRE(kerf_curve_offset_cusps(c.c, -0.45, cusps, 4, &n, nullptr) == KERF_OK);
+    REQUIRE(kerf_curve_offset_cusps(c.c, -0.45, cusps, nullptr, 4, &n, nullptr) == KERF_OK);
     CHECK(n == 0);
     // the offset breaks exactly at the cusps, and every piece meets tol locally
     kerf_offset_options o = KERF_OFFSET_OPTIONS_INIT;

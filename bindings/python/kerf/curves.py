@@ -372,9 +372,11 @@ class Curve:
         r = self.curvature_range()
         return r["d_neg"], r["d_pos"]
 
-    def cusps(self, d):
-        """Chain parameters where the offset at d has cusps (1 + d k = 0)."""
-        return _kerf.curve_offset_cusps(*self._abi(), float(d))
+    def cusps(self, d, kinds=False):
+        """Chain parameters where the offset at d has cusps (1 + d k = 0);
+        with kinds=True also the list of "ordinary" / "extraordinary"."""
+        params, k = _kerf.curve_offset_cusps(*self._abi(), float(d))
+        return (params, k) if kinds else params
 
     def offset_frame(self, d, t):
         """Frame of the exact offset r + d n at chain parameter t."""

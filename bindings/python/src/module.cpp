@@ -608,23 +608,27 @@ py::dict curve_curvature_range(const py::list &segments, bool closed, const py::
     return r;
 }
 
-Arr curve_offset_cusps(const py::list &segments, bool closed, const py::object &params, double d)
+py::tuple curve_offset_cusps(const py::list &segments, bool closed, const py::object &params, double d)
 {
     CurveHandle in;
     make_curve(segments, closed, params, in, "offset_cusps");
     kerf_report rep = KERF_REPORT_INIT;
     size_t count = 0;
     std::vector<double> buf(64);
-    kerf_status st = kerf_curve_offset_cusps(in.c, d, buf.data(), buf.size(), &count, &rep);
+    std::vector<int32_t> kinds(64);
+    kerf_status st = kerf_curve_offset_cusps(in.c, d, buf.data(), kinds.data(), buf.size(), &count, &rep);
     if (st == KERF_ERR_BUFFER) {
         buf.resize((size_t)rep.index);
+        kinds.resize((size_t)rep.index);
         rep = KERF_REPORT_INIT;
-        st = kerf_curve_offset_cusps(in.c, d, buf.data(), buf.size(), &count, &rep);
+        st = kerf_curve_offset_cusps(in.c, d, buf.data(), kinds.data(), buf.size(), &count, &rep);
     }
     check(st, rep);
     Arr out = new_array({(py::ssize_t)count});
     std::memcpy(out.mutable_data(), buf.data(), count * sizeof(double));
-    return out;
+    py::list k;
+    for (size_t i = 0; i < count; ++i) k.append(kinds[i] == KERF_CUSP_EXTRAORDINARY ? "extraordinary" : "ordinary");
+    return py::make_tuple(out, k);
 }
 
 py::dict curve_offset_frame(const py::list &segments, bool closed, const py::object &params, double d, double t)

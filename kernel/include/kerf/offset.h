@@ -75,15 +75,22 @@ KERF_API kerf_status kerf_curve_curvature_range(const kerf_curve *curve, double 
                                                 double *d_pos, double *d_neg,
                                                 kerf_report *report);
 
+/** Kinds of cusps (seed 002 13.9, after Farouki & Neff). */
+enum {
+    KERF_CUSP_ORDINARY = 0,     /**< dk/ds != 0: 1 + d k changes sign, the offset reverses */
+    KERF_CUSP_EXTRAORDINARY = 1 /**< dk/ds = 0 (|dk/ds| <= 1e-6 k^2): 1 + d k touches zero */
+};
+
 /**
  * Cusp parameters of the offset at distance d: every chain parameter where
  * 1 + d k = 0, from the roots of |r'|^6 - d^2 (r' x r'')^2 (integral) or its
  * homogeneous form (rational) in Bernstein form, keeping those where d k < 0.
- * params: capacity doubles, ascending; *count receives the number found.
+ * params: capacity doubles, ascending; kinds (may be NULL): capacity values
+ * KERF_CUSP_*; *count receives the number found.
  *   KERF_ERR_BUFFER if more than capacity (report.index = needed)
  */
 KERF_API kerf_status kerf_curve_offset_cusps(const kerf_curve *curve, double d, double *params,
-                                             size_t capacity, size_t *count,
+                                             int32_t *kinds, size_t capacity, size_t *count,
                                              kerf_report *report);
 
 /**
