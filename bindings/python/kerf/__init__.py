@@ -31,7 +31,7 @@ from ._kerf import (
     newton_solve1,
     status_str,
 )
-from .curves import OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, offset
+from .curves import JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, offset, offset_region
 from . import io
 
 __version__ = _kerf.version()
@@ -44,6 +44,8 @@ __all__ = [
     "Curve",
     "OffsetResult",
     "offset",
+    "offset_region",
+    "JOINS",
     "OFFSET_METHODS",
     "io",
     "abi_version",

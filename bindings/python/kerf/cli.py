@@ -4,8 +4,9 @@
     kerf info FILE.json                   summarise the geometry
     kerf eval FILE.json -t T [T ...]      points (and derivatives) at parameters
     kerf split FILE.json -t T -o OUT.json split a curve at a parameter
-    kerf offset FILE.json -d D [--tol T] [--method M] -o OUT.json
-                                          offset every curve at signed distance D
+    kerf offset FILE.json -d D [--tol T] [--method M] [--trim|--no-trim] [--join J] -o OUT.json
+                                          offset at signed distance D (trimmed for closed input)
+    kerf cusps FILE.json -d D             cusps and self-intersections of the offset
 
 Parameters are those of the curve: a B-spline's knot domain, or [0, n] for a
 chain of n segments (segment i on [i, i+1]).  Exit status: 0 success, 1 a
@@ -72,27 +73,60 @@ def cmd_offset(args):
     import warnings
 
     from ._errors import KerfWarning
+    from .curves import offset_region
 
     curves = kio.load(args.file)
-    results, missed = [], False
+    chains = [_as_curve(c) for c in curves]
+    all_closed = all(c.closed for c in chains)
+    trim = args.trim if args.trim is not None else all_closed
+    missed = False
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", KerfWarning)
+        if trim:
+            results = offset_region(chains, args.d, tol=args.tol, join=args.join, method=args.method)
+            print(f"  trimmed: {len(results)} loop{'s' if len(results) != 1 else ''} "
+                  f"(join {args.join}, tol {args.tol:g})")
+            for i, r in enumerate(results):
+                print(f"  [{i}] {len(r)} segments, {r.control_points} control points, "
+                      f"{'closed' if r.closed else 'open'}")
+        else:
+            results = []
+            for i, chain in enumerate(chains):
+                r = chain.offset(args.d, tol=args.tol, method=args.method)
+                line = (f"  [{i}] {len(r.curve)} segments, {r.curve.control_points} control points, "
+                        f"achieved error {r.error:.3g} (tol {args.tol:g}, method {args.method})")
+                if args.check:
+                    line += f", independent check {chain.offset_error(args.d, r.curve):.3g}"
+                print(line)
+                results.append(r.curve)
+    missed = any(issubclass(w.category, KerfWarning) for w in caught)
+    if missed:
+        print("  ** tolerance missed somewhere **")
+    if results:
+        kio.dump(results, args.output)
+        print(f"offset {args.file} by d = {_fmt(args.d)} -> {args.output}")
+    else:
+        kio.dump_empty(args.output)
+        print(f"offset {args.file} by d = {_fmt(args.d)}: the offset vanishes -> {args.output} (no loops)")
+    return 3 if missed else 0
+
+
+def cmd_cusps(args):
+    curves = kio.load(args.file)
     for i, c in enumerate(curves):
         chain = _as_curve(c)
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", KerfWarning)
-            r = chain.offset(args.d, tol=args.tol, method=args.method)
-        miss = any(issubclass(w.category, KerfWarning) for w in caught)
-        missed |= miss
-        line = (f"  [{i}] {len(r.curve)} segments, {r.curve.control_points} control points, "
-                f"achieved error {r.error:.3g} (tol {args.tol:g}, method {args.method})")
-        if args.check:
-            line += f", independent check {chain.offset_error(args.d, r.curve):.3g}"
-        if miss:
-            line += "  ** tolerance missed **"
-        print(line)
-        results.append(r.curve)
-    kio.dump(results, args.output)
-    print(f"offset {args.file} by d = {_fmt(args.d)} -> {args.output}")
-    return 3 if missed else 0
+        params, kinds = chain.cusps(args.d, kinds=True)
+        print(f"[{i}] offset at d = {_fmt(args.d)}: {len(params)} cusp{'s' if len(params) != 1 else ''}")
+        for t, k in zip(params, kinds):
+            f = chain.frame(float(t))
+            p = f["point"] + args.d * f["normal"]
+            print(f"    t = {_fmt(t)} ({k}) at {_vec(p)}")
+        raw = chain.offset(args.d, tol=args.tol).curve
+        xs = raw.self_intersections(tol=args.tol * 1e-2)
+        print(f"    raw offset self-intersections: {len(xs)}")
+        for s, t, p, tg in xs:
+            print(f"    t = {_fmt(s)} and {_fmt(t)} at {_vec(p)}{' (tangential)' if tg else ''}")
+    return 0
 
 
 def cmd_eval(args):
@@ -202,9 +236,18 @@ def build_parser():
     o.add_argument("-d", type=float, required=True, help="signed distance (normal to the right of travel)")
     o.add_argument("--tol", type=float, default=1e-3, help="absolute tolerance (default 1e-3)")
     o.add_argument("--method", default="auto", choices=list(OFFSET_METHODS))
-    o.add_argument("--check", action="store_true", help="also run the independent error check")
+    o.add_argument("--check", action="store_true", help="also run the independent error check (untrimmed)")
+    o.add_argument("--trim", dest="trim", action="store_true", default=None,
+                   help="trim loops and overlaps (the default for closed input)")
+    o.add_argument("--no-trim", dest="trim", action="store_false", help="write the raw offset")
+    o.add_argument("--join", default="round", choices=["round", "miter", "bevel"], help="joins at corners")
     o.add_argument("-o", "--output", required=True)
     o.set_defaults(func=cmd_offset)
+    c = sub.add_parser("cusps", help="list the cusps and self-intersections of the offset at d")
+    c.add_argument("file")
+    c.add_argument("-d", type=float, required=True)
+    c.add_argument("--tol", type=float, default=1e-6)
+    c.set_defaults(func=cmd_cusps)
     s = sub.add_parser("split", help="split a curve at a parameter")
     s.add_argument("file")
     s.add_argument("-t", type=float, required=True)

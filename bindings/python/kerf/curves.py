@@ -13,7 +13,9 @@ import numpy as np
 
 from . import _kerf
 
-__all__ = ["Bezier", "BSpline", "Curve", "OffsetResult", "offset", "OFFSET_METHODS"]
+__all__ = ["Bezier", "BSpline", "Curve", "OffsetResult", "offset", "offset_region", "OFFSET_METHODS", "JOINS"]
+
+JOINS = ("round", "miter", "bevel")
 
 OFFSET_METHODS = tuple(_kerf.offset_methods())
 
@@ -204,6 +206,11 @@ class BSpline:
     def to_curve(self) -> "Curve":
         """The piecewise Bézier chain (one segment per non-empty knot span)."""
         segs, closed = _kerf.bspline_to_beziers(*self._args())
+        if not closed:
+            # a clamped spline whose ends meet is a closed profile
+            first, last = segs[0][0][0], segs[-1][0][-1]
+            scale = max(float(np.abs(self.points).max()), 1e-300)
+            closed = bool(np.max(np.abs(first - last)) <= 1e-12 * scale)
         return Curve(
             [Bezier(p, w) for p, w, _, _ in segs],
             closed=closed,
@@ -378,6 +385,11 @@ class Curve:
         params, k = _kerf.curve_offset_cusps(*self._abi(), float(d))
         return (params, k) if kinds else params
 
+    def self_intersections(self, tol=1e-9):
+        """[(s, t, point, tangential)] pairs of chain parameters s < t with C(s) = C(t)."""
+        return [(s, t, np.array([x, y]), tg)
+                for s, t, x, y, tg in _kerf.curve_self_intersect(*self._abi(), float(tol))]
+
     def offset_frame(self, d, t):
         """Frame of the exact offset r + d n at chain parameter t."""
         return _kerf.curve_offset_frame(*self._abi(), float(d), float(t))
@@ -454,3 +466,29 @@ def offset(curve, d, tol=1e-3, method="auto", **kw):
     elif isinstance(curve, Bezier):
         curve = Curve([curve])
     return curve.offset(d, tol=tol, method=method, **kw)
+
+
+def _as_chain(c):
+    if isinstance(c, BSpline):
+        return c.to_curve()
+    if isinstance(c, Bezier):
+        return Curve([c])
+    return c
+
+
+def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="auto"):
+    """Trimmed offset of a region: the boundary of the points within |d| of
+    the curves (d > 0) or of the region shrunk by |d| (d < 0), as a list of
+    Curves.  Closed curves are oriented by nesting (outer counter-clockwise,
+    holes clockwise) whatever their drawn direction, so d > 0 grows the
+    region; open curves are offset on the side of d and trimmed.  join:
+    "round", "miter" (with miter_limit) or "bevel" at corners.  An offset
+    that vanishes gives []."""
+    if join not in JOINS:
+        from ._errors import InvalidArgumentError
+
+        raise InvalidArgumentError(f"join must be one of {JOINS}, got {join!r}", -2, 4, -1)
+    chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
+    loops, _ = _kerf.region_offset([c._abi() for c in chains], float(d), float(tol), JOINS.index(join),
+                                   float(miter_limit), str(method))
+    return [Curve([Bezier(p, w) for p, w, _, _ in segs], closed=closed) for segs, closed, _ in loops]

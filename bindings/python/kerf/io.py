@@ -123,8 +123,8 @@ def parse(obj):
     """A list of curves (Curve or BSpline) from a decoded JSON value."""
     if isinstance(obj, dict) and "loops" in obj:
         loops = obj["loops"]
-        if not isinstance(loops, list) or not loops:
-            raise FormatError("loops: expected a non-empty list")
+        if not isinstance(loops, list):
+            raise FormatError("loops: expected a list")
         return [_curve(c, f"loops[{i}]") for i, c in enumerate(loops)]
     return [_curve(obj, "curve")]
 
@@ -183,6 +183,23 @@ def dumps(curves, indent=None):
     curves = list(curves)
     value = to_json(curves[0]) if len(curves) == 1 else {"loops": [to_json(c) for c in curves]}
     return json.dumps(value, indent=indent)
+
+
+def dump_empty(path):
+    """Write an empty set of loops ({"loops": []}) atomically."""
+    _write(json.dumps({"loops": []}), path)
+
+
+def _write(text, path):
+    tmp = f"{path}.tmp{os.getpid()}"
+    try:
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.write("\n")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
 
 
 def dump(curves, path, indent=1):

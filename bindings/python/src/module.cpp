@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -674,6 +675,67 @@ py::tuple curve_to_nurbs(const py::list &segments, bool closed, const py::object
     return py::make_tuple(p, op, weights_or_none(ow, rational), ok);
 }
 
+struct RegionHandle {
+    kerf_region *r = nullptr;
+    ~RegionHandle() { kerf_region_free(r); }
+};
+
+py::tuple region_offset(const py::list &curves, double d, double tol, int32_t join, double miter_limit,
+                        const std::string &method, double close_tol)
+{
+    std::vector<std::unique_ptr<CurveHandle>> keep;
+    std::vector<const kerf_curve *> cs;
+    for (size_t i = 0; i < curves.size(); ++i) {
+        py::tuple t = curves[i].cast<py::tuple>();
+        if (t.size() != 3) shape_error("region_offset: each curve is (segments, closed, params)");
+        keep.emplace_back(new CurveHandle());
+        make_curve(t[0].cast<py::list>(), t[1].cast<bool>(), t[2], *keep.back(), "region");
+        cs.push_back(keep.back()->c);
+    }
+    if (cs.empty()) shape_error("region_offset: at least one curve is needed");
+    kerf_report rep = KERF_REPORT_INIT;
+    RegionHandle in, out;
+    check(kerf_region_from_curves(cs.size(), cs.data(), close_tol, nullptr, &in.r, &rep), rep);
+    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+    o.join = join;
+    o.miter_limit = miter_limit;
+    o.method = method_of(method);
+    run_released(rep, [&] { return kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep); });
+    py::list loops;
+    for (size_t i = 0; i < kerf_region_loop_count(out.r); ++i) {
+        const kerf_curve *l = kerf_region_loop(out.r, i);
+        double area = 0;
+        kerf_region_loop_area(out.r, i, &area, nullptr);
+        loops.append(py::make_tuple(curve_segments(l), kerf_curve_is_closed(l) != 0, area));
+    }
+    py::list inputs;
+    for (size_t i = 0; i < kerf_region_loop_count(in.r); ++i) {
+        const kerf_curve *l = kerf_region_loop(in.r, i);
+        inputs.append(py::make_tuple(curve_segments(l), kerf_curve_is_closed(l) != 0));
+    }
+    return py::make_tuple(loops, inputs);
+}
+
+py::list curve_self_intersect(const py::list &segments, bool closed, const py::object &params, double tol)
+{
+    CurveHandle in;
+    make_curve(segments, closed, params, in, "self_intersect");
+    kerf_report rep = KERF_REPORT_INIT;
+    std::vector<kerf_intersection> buf(64);
+    size_t count = 0;
+    kerf_status st = kerf_curve_self_intersect(in.c, tol, nullptr, buf.data(), buf.size(), &count, &rep);
+    if (st == KERF_ERR_BUFFER) {
+        buf.resize((size_t)rep.index);
+        rep = KERF_REPORT_INIT;
+        st = kerf_curve_self_intersect(in.c, tol, nullptr, buf.data(), buf.size(), &count, &rep);
+    }
+    check(st, rep);
+    py::list out;
+    for (size_t i = 0; i < count; ++i)
+        out.append(py::make_tuple(buf[i].s, buf[i].t, buf[i].point[0], buf[i].point[1], buf[i].tangential != 0));
+    return out;
+}
+
 py::list offset_methods()
 {
     py::list l;
@@ -908,6 +970,12 @@ PYBIND11_MODULE(_kerf, m)
     m.def("curve_to_nurbs", &curve_to_nurbs, py::arg("segments"), py::arg("closed"), py::arg("params"),
           py::arg("tol") = 1e-9, py::arg("angle_tol") = 1e-9,
           "One clamped NURBS with multiplicity p-1 at G1 joints: (degree, points, weights, knots).");
+    m.def("region_offset", &region_offset, py::arg("curves"), py::arg("d"), py::arg("tol"), py::arg("join") = 0,
+          py::arg("miter_limit") = 4.0, py::arg("method") = "auto", py::arg("close_tol") = 1e-9,
+          "Trimmed offset of a region of chains [(segments, closed, params), ...]: "
+          "([(segments, closed, area), ...] loops, the oriented input loops).");
+    m.def("curve_self_intersect", &curve_self_intersect, py::arg("segments"), py::arg("closed"), py::arg("params"),
+          py::arg("tol") = 1e-9, "Self-intersections [(s, t, x, y, tangential), ...].");
     m.def("offset_methods", &offset_methods, "Names of the offset methods, by their C enum value.");
 
     m.def("lsq_solve", &lsq_solve, py::arg("A"), py::arg("B"), py::arg("C") = py::none(), py::arg("D") = py::none(),

@@ -1,0 +1,95 @@
+"""Trimmed offsets through Python and the command line."""
+
+import math
+
+import numpy as np
+import pytest
+
+import kerf
+from kerf import io as kio
+
+
+def circle(cx, cy, R, ccw=True):
+    segs = []
+    for k in range(4):
+        a0, a1 = k * math.pi / 2, (k + 1) * math.pi / 2
+        if not ccw:
+            a0, a1 = -a0, -a1
+        h, m = 0.5 * (a1 - a0), 0.5 * (a0 + a1)
+        r1 = R / math.cos(h)
+        segs.append(kerf.Bezier([[cx + R * math.cos(a0), cy + R * math.sin(a0)],
+                                 [cx + r1 * math.cos(m), cy + r1 * math.sin(m)],
+                                 [cx + R * math.cos(a1), cy + R * math.sin(a1)]], [1, math.cos(h), 1]))
+    return kerf.Curve(segs, closed=True)
+
+
+def area(c):
+    t = np.linspace(0, len(c), 20001)
+    p = c.eval(t)
+    return 0.5 * float(np.sum(p[:-1, 0] * p[1:, 1] - p[1:, 0] * p[:-1, 1]))
+
+
+@pytest.mark.parametrize("ccw", [True, False])
+def test_circle_grows_shrinks_vanishes(ccw):
+    c = circle(0, 0, 2, ccw)
+    (out,) = kerf.offset_region([c], 0.5, tol=1e-7)
+    assert area(out) == pytest.approx(math.pi * 2.5 ** 2, rel=1e-6)
+    (inn,) = kerf.offset_region([c], -0.5, tol=1e-7)
+    assert area(inn) == pytest.approx(math.pi * 1.5 ** 2, rel=1e-6)
+    assert kerf.offset_region([c], -2.5, tol=1e-7) == []
+
+
+def test_two_circles_merge_and_a_hole_closes():
+    a, b = circle(0, 0, 1), circle(3, 0, 1)
+    assert len(kerf.offset_region([a, b], 0.4, tol=1e-7)) == 2
+    assert len(kerf.offset_region([a, b], 0.8, tol=1e-7)) == 1
+    outer, hole = circle(0, 0, 5), circle(0, 0, 1)
+    res = kerf.offset_region([outer, hole], 0.5, tol=1e-7)
+    assert len(res) == 2
+    areas = sorted(area(r) for r in res)
+    assert areas[0] == pytest.approx(-math.pi * 0.25, rel=1e-6)  # the hole, clockwise, radius 0.5
+    assert areas[1] == pytest.approx(math.pi * 30.25, rel=1e-6)
+    assert len(kerf.offset_region([outer, hole], 1.5, tol=1e-7)) == 1
+
+
+def test_joins():
+    sq = kerf.Curve([kerf.Bezier([[0, 0], [4, 0]]), kerf.Bezier([[4, 0], [4, 4]]),
+                     kerf.Bezier([[4, 4], [0, 4]]), kerf.Bezier([[0, 4], [0, 0]])], closed=True)
+    expect = {"round": 24 + math.pi / 4, "miter": 25.0, "bevel": 24.5}
+    for join, a in expect.items():
+        (r,) = kerf.offset_region([sq], 0.5, tol=1e-8, join=join)
+        assert area(r) == pytest.approx(a, rel=1e-6), join
+    with pytest.raises(kerf.InvalidArgumentError):
+        kerf.offset_region([sq], 0.5, join="nonsense")
+
+
+def test_parabola_trimmed():
+    p = kerf.Curve([kerf.Bezier([[-1, 1], [0, -1], [1, 1]])])
+    (r,) = kerf.offset_region([p], -0.8, tol=1e-7)
+    assert not r.closed
+    tc = math.sqrt(4 * 0.64 - 1) / 2
+    assert r.nearest([0, tc * tc + 0.5])[2] < 1e-7
+    assert len(r.self_intersections()) == 0
+    raw = p.offset(-0.8, tol=1e-10).curve
+    xs = raw.self_intersections(tol=1e-10)
+    # the double point of the swallowtail (near-cusp contacts of pieces that
+    # are not neighbours can add spurious ones: a known limitation, see notes)
+    assert any(np.allclose(pt, [0, tc * tc + 0.5], atol=1e-8) for _, _, pt, _ in xs)
+
+
+def test_cli_trims_closed_input_and_lists_cusps(data, tmp_path):
+    from test_io_cli import run_kerf
+
+    out = tmp_path / "t.json"
+    p = run_kerf("offset", data / "two_loops.json", "-d", "1", "--tol", "1e-6", "-o", out)
+    assert p.returncode == 0, p.stderr
+    assert "trimmed: 2 loops" in p.stdout
+    loops = kio.load(out)
+    assert len(loops) == 2 and all(c.closed for c in loops)
+    p = run_kerf("offset", data / "two_loops.json", "-d", "-6", "--tol", "1e-6", "-o", out)
+    assert p.returncode == 0 and "vanishes" in p.stdout
+    assert kio.load(out) == []
+    p = run_kerf("cusps", data / "s_curve.json", "-d", "0.8")
+    assert p.returncode == 0, p.stderr
+    assert "2 cusps" in p.stdout and "ordinary" in p.stdout
+    assert "raw offset self-intersections: 1" in p.stdout
