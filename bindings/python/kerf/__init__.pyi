@@ -21,7 +21,16 @@ from ._kerf import (
     newton_solve1 as newton_solve1,
     status_str as status_str,
 )
-from .curves import BSpline as BSpline, Bezier as Bezier, Curve as Curve
+from .curves import (
+    JOINS as JOINS,
+    OFFSET_METHODS as OFFSET_METHODS,
+    BSpline as BSpline,
+    Bezier as Bezier,
+    Curve as Curve,
+    OffsetResult as OffsetResult,
+    offset as offset,
+    offset_region as offset_region,
+)
 from . import io as io
 
 __version__: str
