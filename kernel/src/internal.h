@@ -93,6 +93,9 @@ void kerf__curve_set_params(kerf_curve *c, const double *params);
 
 #define KERF_PI 3.14159265358979323846
 
+/* Global distance from q to a set of planar chains (box-pruned nearest
+ * points; see offset_curve.c). */
+double kerf__curves_distance(const kerf_curve *const *curves, size_t count, const double *q);
 /* Intersections of two planar segments sharing a joint (see intersect.c). */
 size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double tol, int joint, double scale,
                             const kerf_allocator *alloc, kerf_intersection *out, size_t cap);

@@ -1284,22 +1284,29 @@ kerf_status kerf_curve_offset(const kerf_curve *curve, double d, double tol,
 
 /* ---- the independent checker ------------------------------------------------ */
 
-/* Global distance from q to the chain, pruned by control-point boxes. */
-static double chain_distance(const kerf_curve *c, const double *q)
+double kerf__curves_distance(const kerf_curve *const *curves, size_t count, const double *q)
 {
-    size_t k, n = kerf_curve_segment_count(c);
+    size_t i, k;
     double best = HUGE_VAL;
-    for (k = 0; k < n; ++k) {
-        kerf_bezier s;
-        double lo[2], hi[2], dx, dy, dist;
-        kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
-        kerf_bezier_bbox_hull(&s, lo, hi, NULL);
-        dx = fmax(0.0, fmax(lo[0] - q[0], q[0] - hi[0]));
-        dy = fmax(0.0, fmax(lo[1] - q[1], q[1] - hi[1]));
-        if (hypot(dx, dy) >= best) continue;
-        if (kerf_bezier_nearest(&s, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < best) best = dist;
+    for (i = 0; i < count; ++i) {
+        size_t n = kerf_curve_segment_count(curves[i]);
+        for (k = 0; k < n; ++k) {
+            kerf_bezier s;
+            double lo[2], hi[2], dx, dy, dist;
+            kerf_curve_segment(curves[i], k, &s, NULL, NULL, NULL);
+            kerf_bezier_bbox_hull(&s, lo, hi, NULL);
+            dx = fmax(0.0, fmax(lo[0] - q[0], q[0] - hi[0]));
+            dy = fmax(0.0, fmax(lo[1] - q[1], q[1] - hi[1]));
+            if (hypot(dx, dy) >= best) continue; /* the box is farther than the best so far */
+            if (kerf_bezier_nearest(&s, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < best) best = dist;
+        }
     }
     return best;
+}
+
+static double chain_distance(const kerf_curve *c, const double *q)
+{
+    return kerf__curves_distance(&c, 1, q);
 }
 
 kerf_status kerf_curve_offset_error(const kerf_curve *curve, double d, const kerf_curve *offset,

@@ -306,6 +306,24 @@ static void from_bezier(const kerf_bezier *b, tpiece *p)
     pbox(p);
 }
 
+/* A straight piece P -> Q (a bevel, or half a miter) of a join at V. */
+static int push_line(plist *l, const double *P, const double *Q, const double *V)
+{
+    tpiece t;
+    memset(&t, 0, sizeof t);
+    t.degree = 1;
+    t.pts[0] = P[0];
+    t.pts[1] = P[1];
+    t.pts[2] = Q[0];
+    t.pts[3] = Q[1];
+    t.w[0] = t.w[1] = 1;
+    t.join = 1;
+    t.V[0] = V[0];
+    t.V[1] = V[1];
+    pbox(&t);
+    return plist_push(l, &t);
+}
+
 /* A join at corner V from P (end of one offset) to Q (start of the next). */
 static int push_join(plist *l, const double *V, const double *P, const double *Q, const double *tP,
                      const double *tQ, double d, const kerf_trim_options *o)
@@ -317,50 +335,16 @@ static int push_join(plist *l, const double *V, const double *P, const double *Q
     tpiece t;
     memset(&t, 0, sizeof t);
     if (hypot(P[0] - Q[0], P[1] - Q[1]) == 0.0) return 0;
-    t.join = 1;
-    t.V[0] = V[0];
-    t.V[1] = V[1];
-    if (!outer || o->join == KERF_JOIN_BEVEL) {
-        t.degree = 1;
-        t.pts[0] = P[0];
-        t.pts[1] = P[1];
-        t.pts[2] = Q[0];
-        t.pts[3] = Q[1];
-        t.w[0] = t.w[1] = 1;
-        pbox(&t);
-        return plist_push(l, &t);
-    }
+    if (!outer || o->join == KERF_JOIN_BEVEL) return push_line(l, P, Q, V);
     if (o->join == KERF_JOIN_MITER) {
         double den = tP[0] * tQ[1] - tP[1] * tQ[0];
         if (fabs(den) > 1e-12) {
             double w2[2] = { Q[0] - P[0], Q[1] - P[1] }, s = (w2[0] * tQ[1] - w2[1] * tQ[0]) / den;
             double X[2] = { P[0] + s * tP[0], P[1] + s * tP[1] };
-            if (s > 0 && hypot(X[0] - V[0], X[1] - V[1]) <= o->miter_limit * R) {
-                t.degree = 1;
-                t.pts[0] = P[0];
-                t.pts[1] = P[1];
-                t.pts[2] = X[0];
-                t.pts[3] = X[1];
-                t.w[0] = t.w[1] = 1;
-                pbox(&t);
-                if (plist_push(l, &t)) return -1;
-                t.pts[0] = X[0];
-                t.pts[1] = X[1];
-                t.pts[2] = Q[0];
-                t.pts[3] = Q[1];
-                pbox(&t);
-                return plist_push(l, &t);
-            }
+            if (s > 0 && hypot(X[0] - V[0], X[1] - V[1]) <= o->miter_limit * R)
+                return push_line(l, P, X, V) || push_line(l, X, Q, V) ? -1 : 0;
         }
-        /* beyond the limit: a bevel */
-        t.degree = 1;
-        t.pts[0] = P[0];
-        t.pts[1] = P[1];
-        t.pts[2] = Q[0];
-        t.pts[3] = Q[1];
-        t.w[0] = t.w[1] = 1;
-        pbox(&t);
-        return plist_push(l, &t);
+        return push_line(l, P, Q, V); /* beyond the limit: a bevel */
     }
     {
         /* round: rational quadratic arcs of at most 2 pi / 3 each; an arc
@@ -525,25 +509,10 @@ static int boxes_near(const double *a, const double *b, double g)
     return !(a[0] - g > b[2] || b[0] - g > a[2] || a[1] - g > b[3] || b[1] - g > a[3]);
 }
 
-/* Global distance from q to the region's input loops (box-pruned). */
+/* Global distance from q to the region's input loops. */
 static double input_distance(const kerf_region *in, const double *q)
 {
-    size_t i, k;
-    double best = HUGE_VAL;
-    for (i = 0; i < in->count; ++i) {
-        size_t n = kerf_curve_segment_count(in->loops[i]);
-        for (k = 0; k < n; ++k) {
-            kerf_bezier s;
-            double lo[2], hi[2], dx, dy, dist;
-            kerf_curve_segment(in->loops[i], k, &s, NULL, NULL, NULL);
-            kerf_bezier_bbox_hull(&s, lo, hi, NULL);
-            dx = fmax(0.0, fmax(lo[0] - q[0], q[0] - hi[0]));
-            dy = fmax(0.0, fmax(lo[1] - q[1], q[1] - hi[1]));
-            if (hypot(dx, dy) >= best) continue;
-            if (kerf_bezier_nearest(&s, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < best) best = dist;
-        }
-    }
-    return best;
+    return kerf__curves_distance((const kerf_curve *const *)in->loops, in->count, q);
 }
 
 static void pend(const tpiece *p, int last, double *x)

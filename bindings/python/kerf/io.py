@@ -205,13 +205,4 @@ def _write(text, path):
 def dump(curves, path, indent=1):
     """Write curves atomically: a temporary file renamed into place, so a
     failure leaves nothing partly written."""
-    text = dumps(curves, indent=indent)
-    tmp = f"{path}.tmp{os.getpid()}"
-    try:
-        with open(tmp, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.write("\n")
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    _write(dumps(curves, indent=indent), path)
