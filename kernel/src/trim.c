@@ -746,7 +746,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
         kerf_bezier a = pview(&raw.p[i]);
         double prev = 0.0;
         size_t c;
-        qsort(cuts[i].u, cuts[i].count, sizeof(double), cmp_double);
+        if (cuts[i].count > 1) qsort(cuts[i].u, cuts[i].count, sizeof(double), cmp_double);
         for (c = 0; c <= cuts[i].count; ++c) {
             double next = c < cuts[i].count ? cuts[i].u[c] : 1.0, mid[2], dist;
             tpiece t;
