@@ -24,8 +24,10 @@
 #include "internal.h"
 
 /* A piece is kept when its middle is at least |d| - KERF_TRIM_KEEP tol from
- * the input. */
-#define KERF_TRIM_KEEP 2.0
+ * the input: the raw offset is computed within tol/2, so valid pieces are at
+ * |d| +- tol/2; the margin above that keeps swallowtails as small as the
+ * tolerance from passing. */
+#define KERF_TRIM_KEEP 0.6
 /* Kept pieces are chained when their end points are within this many tol. */
 #define KERF_TRIM_JOIN 10.0
 /* Intersections are computed to tol / KERF_TRIM_ISECT. */

@@ -389,11 +389,11 @@ TEST_CASE("trim edge cases and bad input", "[trim][badinput]")
     kerf_curve_free(bad);
 }
 
-// Known bug, kept visible: on this curve a tiny swallowtail near a cusp
-// survives the trimming at tol 1e-4 (one loop crosses itself near
-// (0.372, 3.078); the pieces' distance is off by 1.06e-4).  The intersection
-// next to the cusp joint falls in the neighbourhood the joint exclusion
-// drops.  [!mayfail] runs it and reports it without failing the suite.
+// Known bug, kept visible: on this curve a tiny swallowtail (0.7e-3 across)
+// survives the trimming at tol 1e-4: the output loop touches itself at the
+// swallowtail's double point near (0.372, 3.078), because one of the two raw
+// pieces crossing there is not cut.  [!mayfail] runs it and reports it
+// without failing the suite.
 TEST_CASE("trim bug: a tiny swallowtail next to a cusp survives at tol 1e-4", "[trim][!mayfail]")
 {
     Rng r(62);
