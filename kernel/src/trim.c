@@ -382,6 +382,49 @@ static int push_join(plist *l, const double *V, const double *P, const double *Q
     return 0;
 }
 
+/* End cap at point E of an open chain, from P (end of one side's offset) to
+ * Q (start of the other side's), T the chain's unit tangent pointing out of
+ * the chain at E, R = |d|. */
+static int push_cap(plist *l, const double *E, const double *P, const double *Q, const double *T, double R,
+                    int cap)
+{
+    if (cap == KERF_CAP_ROUND) {
+        /* two quarter arcs about E through E + R T */
+        double M[2] = { E[0] + R * T[0], E[1] + R * T[1] };
+        const double *from[2] = { P, M }, *to[2] = { M, Q };
+        int k;
+        for (k = 0; k < 2; ++k) {
+            tpiece t;
+            double a0 = atan2(from[k][1] - E[1], from[k][0] - E[0]), a1 = atan2(to[k][1] - E[1], to[k][0] - E[0]);
+            double sweep = a1 - a0, h, m;
+            while (sweep > KERF_PI) sweep -= 2 * KERF_PI;
+            while (sweep < -KERF_PI) sweep += 2 * KERF_PI;
+            h = 0.5 * sweep;
+            m = a0 + h;
+            memset(&t, 0, sizeof t);
+            t.degree = 2;
+            t.rational = 1;
+            t.pts[0] = from[k][0];
+            t.pts[1] = from[k][1];
+            t.pts[2] = E[0] + R / cos(h) * cos(m);
+            t.pts[3] = E[1] + R / cos(h) * sin(m);
+            t.pts[4] = to[k][0];
+            t.pts[5] = to[k][1];
+            t.w[0] = 1;
+            t.w[1] = cos(h);
+            t.w[2] = 1;
+            pbox(&t);
+            if (plist_push(l, &t)) return -1;
+        }
+        return 0;
+    }
+    if (cap == KERF_CAP_SQUARE) {
+        double P2[2] = { P[0] + R * T[0], P[1] + R * T[1] }, Q2[2] = { Q[0] + R * T[0], Q[1] + R * T[1] };
+        return push_line(l, P, P2, E) || push_line(l, P2, Q2, E) || push_line(l, Q2, Q, E) ? -1 : 0;
+    }
+    return push_line(l, P, Q, E);
+}
+
 /* Unit tangent of segment s at u (end points: the limit direction). */
 static void unit_tangent(const kerf_bezier *s, double u, double *t)
 {
@@ -634,6 +677,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
         if (options->version != KERF_TRIM_OPTIONS_VERSION)
             return kerf__fail(report, KERF_ERR_VERSION, 4, -1, "trim options version %u is unknown", options->version);
         if (options->join < KERF_JOIN_ROUND || options->join > KERF_JOIN_BEVEL || !(options->miter_limit >= 1.0) ||
+            options->cap < KERF_CAP_BUTT || options->cap > KERF_CAP_SQUARE ||
             options->method < 0 || options->method >= KERF_OFFSET_METHOD_COUNT || options->method == KERF_OFFSET_EXACT)
             return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "invalid trim options (join, miter_limit >= 1, method)");
         o = *options;
@@ -663,7 +707,61 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
     memset(&kept, 0, sizeof kept);
     raw.alloc = kept.alloc = alloc;
     for (i = 0; i < region->count; ++i) {
-        st = raw_loop(region->loops[i], d, tol, &o, alloc, &raw, &missed);
+        const kerf_curve *loop = region->loops[i];
+        if (o.outline && !kerf_curve_is_closed(loop)) {
+            /* the stroke: one side, the end cap, the other side (the reversed
+             * chain offset to its right), the start cap */
+            kerf_curve *rev = NULL;
+            double R = fabs(d), E0[2], E1[2], T0[2], T1[2], P[2], Q[2];
+            size_t first = raw.count, mid, k2;
+            kerf_bezier s0, s1;
+            st = raw_loop(loop, R, tol, &o, alloc, &raw, &missed);
+            if (st >= 0) st = copy_curve(loop, 1, alloc, &rev);
+            if (st < 0) {
+                kerf_curve_free(rev);
+                st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
+                goto done;
+            }
+            mid = raw.count;
+            kerf_curve_segment(loop, 0, &s0, NULL, NULL, NULL);
+            kerf_curve_segment(loop, kerf_curve_segment_count(loop) - 1, &s1, NULL, NULL, NULL);
+            kerf_bezier_eval(&s0, 0.0, E0, NULL);
+            kerf_bezier_eval(&s1, 1.0, E1, NULL);
+            unit_tangent(&s0, 0.0, T0);
+            unit_tangent(&s1, 1.0, T1);
+            T0[0] = -T0[0];
+            T0[1] = -T0[1];
+            /* end cap: from this side's last point to the other side's first */
+            P[0] = E1[0] + R * T1[1];
+            P[1] = E1[1] - R * T1[0];
+            Q[0] = E1[0] - R * T1[1];
+            Q[1] = E1[1] + R * T1[0];
+            (void)first;
+            if (push_cap(&raw, E1, P, Q, T1, R, o.cap)) {
+                kerf_curve_free(rev);
+                st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                goto done;
+            }
+            st = raw_loop(rev, R, tol, &o, alloc, &raw, &missed);
+            kerf_curve_free(rev);
+            if (st < 0) {
+                st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
+                goto done;
+            }
+            /* start cap: T0 points out of the chain at its start */
+            P[0] = E0[0] + R * T0[1];
+            P[1] = E0[1] - R * T0[0];
+            Q[0] = E0[0] - R * T0[1];
+            Q[1] = E0[1] + R * T0[0];
+            if (push_cap(&raw, E0, P, Q, T0, R, o.cap)) {
+                st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                goto done;
+            }
+            (void)mid;
+            (void)k2;
+            continue;
+        }
+        st = raw_loop(loop, d, tol, &o, alloc, &raw, &missed);
         if (st < 0) {
             st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
             goto done;

@@ -405,3 +405,42 @@ TEST_CASE("trim bug: a tiny swallowtail next to a cusp survives at tol 1e-4", "[
     Region out = offset(st, 0.7, 1e-4);
     check_valid(st.r, 0.7, 1e-4, out.r);
 }
+
+TEST_CASE("outlines of open chains with butt, round and square caps", "[trim][oracle]")
+{
+    for (int cap : { KERF_CAP_BUTT, KERF_CAP_ROUND, KERF_CAP_SQUARE }) {
+        kt::Seg l;
+        l.degree = 1;
+        l.pts = { 0, 0, 4, 0 };
+        kerf_bezier b = l.view();
+        kerf_curve *c = nullptr;
+        REQUIRE(kerf_curve_from_beziers(1, &b, 0, nullptr, &c, nullptr) == KERF_OK);
+        Region in = make_region({ c });
+        Region out;
+        kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+        o.outline = 1;
+        o.cap = cap;
+        REQUIRE(kerf_region_offset(in.r, 0.5, 1e-8, &o, nullptr, &out.r, nullptr) == KERF_OK);
+        REQUIRE(kerf_region_loop_count(out.r) == 1);
+        CHECK(kerf_curve_is_closed(kerf_region_loop(out.r, 0)) == 1);
+        double expect = cap == KERF_CAP_BUTT ? 4.0 : (cap == KERF_CAP_ROUND ? 4.0 + M_PI * 0.25 : 5.0);
+        INFO("cap " << cap);
+        CHECK(total_area(out.r) == Approx(expect).epsilon(1e-9));
+    }
+    // an S-shaped cubic stroked with round caps: a valid single loop at distance |d|
+    kt::Seg s;
+    s.degree = 3;
+    s.pts = { 0, 0, 1, 2, 3, -1, 4, 1 };
+    kerf_bezier b = s.view();
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(1, &b, 0, nullptr, &c, nullptr) == KERF_OK);
+    Region in = make_region({ c });
+    Region out;
+    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+    o.outline = 1;
+    o.cap = KERF_CAP_ROUND;
+    REQUIRE(kerf_region_offset(in.r, 0.3, 1e-6, &o, nullptr, &out.r, nullptr) == KERF_OK);
+    REQUIRE(kerf_region_loop_count(out.r) == 1);
+    check_valid(in.r, 0.3, 1e-6, out.r);
+    check_valid(in.r, -0.3, 1e-6, out.r); // both sides are part of the boundary
+}

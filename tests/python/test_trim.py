@@ -93,3 +93,21 @@ def test_cli_trims_closed_input_and_lists_cusps(data, tmp_path):
     assert p.returncode == 0, p.stderr
     assert "2 cusps" in p.stdout and "ordinary" in p.stdout
     assert "raw offset self-intersections: 1" in p.stdout
+
+
+@pytest.mark.parametrize("cap, expect", [("butt", 4.0), ("round", 4.0 + math.pi / 4), ("square", 5.0)])
+def test_stroke_outlines(cap, expect):
+    line = kerf.Curve([kerf.Bezier([[0, 0], [4, 0]])])
+    (o,) = kerf.offset_region([line], 0.5, tol=1e-8, outline=True, cap=cap)
+    assert o.closed
+    assert area(o) == pytest.approx(expect, rel=1e-6)
+
+
+def test_cli_cap_outlines_open_input(data, tmp_path):
+    from test_io_cli import run_kerf
+
+    out = tmp_path / "stroke.json"
+    p = run_kerf("offset", data / "s_curve.json", "-d", "0.2", "--cap", "round", "--tol", "1e-6", "-o", out)
+    assert p.returncode == 0, p.stderr
+    (o,) = kio.load(out)
+    assert o.closed

@@ -78,12 +78,13 @@ def cmd_offset(args):
     curves = kio.load(args.file)
     chains = [_as_curve(c) for c in curves]
     all_closed = all(c.closed for c in chains)
-    trim = args.trim if args.trim is not None else all_closed
+    trim = args.trim if args.trim is not None else (all_closed or args.cap is not None)
     missed = False
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", KerfWarning)
         if trim:
-            results = offset_region(chains, args.d, tol=args.tol, join=args.join, method=args.method)
+            results = offset_region(chains, args.d, tol=args.tol, join=args.join, method=args.method,
+                                    outline=args.cap is not None, cap=args.cap or "butt")
             print(f"  trimmed: {len(results)} loop{'s' if len(results) != 1 else ''} "
                   f"(join {args.join}, tol {args.tol:g})")
             for i, r in enumerate(results):
@@ -241,6 +242,8 @@ def build_parser():
                    help="trim loops and overlaps (the default for closed input)")
     o.add_argument("--no-trim", dest="trim", action="store_false", help="write the raw offset")
     o.add_argument("--join", default="round", choices=["round", "miter", "bevel"], help="joins at corners")
+    o.add_argument("--cap", default=None, choices=["butt", "round", "square"],
+                   help="outline open curves on both sides with these end caps (a stroke of half-width |d|)")
     o.add_argument("-o", "--output", required=True)
     o.set_defaults(func=cmd_offset)
     c = sub.add_parser("cusps", help="list the cusps and self-intersections of the offset at d")

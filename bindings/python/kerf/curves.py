@@ -16,6 +16,7 @@ from . import _kerf
 __all__ = ["Bezier", "BSpline", "Curve", "OffsetResult", "offset", "offset_region", "OFFSET_METHODS", "JOINS"]
 
 JOINS = ("round", "miter", "bevel")
+CAPS = ("butt", "round", "square")
 
 OFFSET_METHODS = tuple(_kerf.offset_methods())
 
@@ -476,19 +477,25 @@ def _as_chain(c):
     return c
 
 
-def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="auto"):
+def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="auto", outline=False, cap="butt"):
     """Trimmed offset of a region: the boundary of the points within |d| of
     the curves (d > 0) or of the region shrunk by |d| (d < 0), as a list of
     Curves.  Closed curves are oriented by nesting (outer counter-clockwise,
     holes clockwise) whatever their drawn direction, so d > 0 grows the
     region; open curves are offset on the side of d and trimmed.  join:
-    "round", "miter" (with miter_limit) or "bevel" at corners.  An offset
-    that vanishes gives []."""
+    "round", "miter" (with miter_limit) or "bevel" at corners.  With
+    outline=True open curves become the closed outline of their stroke of
+    half-width |d|, with caps "butt", "round" or "square".  An offset that
+    vanishes gives []."""
     if join not in JOINS:
         from ._errors import InvalidArgumentError
 
         raise InvalidArgumentError(f"join must be one of {JOINS}, got {join!r}", -2, 4, -1)
+    if cap not in CAPS:
+        from ._errors import InvalidArgumentError
+
+        raise InvalidArgumentError(f"cap must be one of {CAPS}, got {cap!r}", -2, 8, -1)
     chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
     loops, _ = _kerf.region_offset([c._abi() for c in chains], float(d), float(tol), JOINS.index(join),
-                                   float(miter_limit), str(method))
+                                   float(miter_limit), str(method), 1e-9, bool(outline), CAPS.index(cap))
     return [Curve([Bezier(p, w) for p, w, _, _ in segs], closed=closed) for segs, closed, _ in loops]

@@ -29,16 +29,25 @@ enum {
     KERF_JOIN_BEVEL = 2  /**< a straight segment between the offset end points */
 };
 
+/** End caps of outlined open chains. */
+enum {
+    KERF_CAP_BUTT = 0,   /**< a straight line across the end */
+    KERF_CAP_ROUND = 1,  /**< a half circle about the end point */
+    KERF_CAP_SQUARE = 2  /**< the butt pushed out by |d| along the end tangent */
+};
+
 /** Options of kerf_region_offset.  Initialise with KERF_TRIM_OPTIONS_INIT. */
 typedef struct kerf_trim_options {
     uint32_t version;     /**< KERF_TRIM_OPTIONS_VERSION */
     int32_t join;         /**< KERF_JOIN_*; default round */
     double miter_limit;   /**< miter length / |d| beyond which a miter becomes a bevel; default 4 */
     int32_t method;       /**< offset method (kerf_offset_method); default auto */
+    int32_t outline;      /**< nonzero: open chains are outlined on both sides (a stroke of half-width |d|) */
+    int32_t cap;          /**< KERF_CAP_* for outlines; default butt */
 } kerf_trim_options;
 
 #define KERF_TRIM_OPTIONS_VERSION 1u
-#define KERF_TRIM_OPTIONS_INIT { KERF_TRIM_OPTIONS_VERSION, KERF_JOIN_ROUND, 4.0, 0 }
+#define KERF_TRIM_OPTIONS_INIT { KERF_TRIM_OPTIONS_VERSION, KERF_JOIN_ROUND, 4.0, 0, 0, KERF_CAP_BUTT }
 
 /**
  * A region from count planar chains (copied).  Closed chains are re-oriented
@@ -70,7 +79,8 @@ KERF_API kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, 
  * overlaps), and the rest are assembled into loops end to end.  Closed input
  * gives closed loops (outer counter-clockwise, holes clockwise); an offset
  * that vanishes gives an empty region (not an error).  Open chains give open
- * chains on the side of d (no caps).  d = 0 returns a copy.
+ * chains on the side of d, or with options.outline the closed outline of the
+ * stroke of half-width |d| with the chosen caps.  d = 0 returns a copy.
  *   KERF_ERR_INVALID  tol <= 0, bad options
  *   KERF_WARN_TOLERANCE  an offset missed its tolerance somewhere
  */
