@@ -543,6 +543,22 @@ static int ulist_push(const kerf_allocator *a, ulist *l, double u)
     return 0;
 }
 
+/* Sort piece indices by their boxes' smallest x (bottom-up merge sort: qsort
+ * has no context argument, and a global would break reentrancy). */
+static void sort_by_xmin(size_t *ord, size_t n, const tpiece *p, size_t *tmp)
+{
+    size_t w, i;
+    for (w = 1; w < n; w *= 2) {
+        for (i = 0; i < n; i += 2 * w) {
+            size_t a = i, am = i + w < n ? i + w : n, b = am, bm = i + 2 * w < n ? i + 2 * w : n, k = i;
+            while (a < am && b < bm) tmp[k++] = p[ord[a]].box[0] <= p[ord[b]].box[0] ? ord[a++] : ord[b++];
+            while (a < am) tmp[k++] = ord[a++];
+            while (b < bm) tmp[k++] = ord[b++];
+        }
+        memcpy(ord, tmp, n * sizeof *ord);
+    }
+}
+
 static int cmp_double(const void *x, const void *y)
 {
     double a = *(const double *)x, b = *(const double *)y;
@@ -554,10 +570,64 @@ static int boxes_near(const double *a, const double *b, double g)
     return !(a[0] - g > b[2] || b[0] - g > a[2] || a[1] - g > b[3] || b[1] - g > a[3]);
 }
 
-/* Global distance from q to the region's input loops. */
-static double input_distance(const kerf_region *in, const double *q)
+/* The input's segments sorted by their boxes' smallest x, for distance
+ * queries within a radius (the classification only needs to know whether
+ * the input comes closer than |d|). */
+typedef struct {
+    kerf_bezier seg;
+    double box[4];
+} iseg;
+
+typedef struct {
+    iseg *s;
+    size_t n;
+    double wmax; /* widest box */
+} input_index;
+
+static int cmp_iseg(const void *x, const void *y)
 {
-    return kerf__curves_distance((const kerf_curve *const *)in->loops, in->count, q);
+    double a = ((const iseg *)x)->box[0], b = ((const iseg *)y)->box[0];
+    return a < b ? -1 : (a > b ? 1 : 0);
+}
+
+static int index_build(const kerf_region *in, const kerf_allocator *alloc, input_index *ix)
+{
+    size_t i, k, n = 0;
+    for (i = 0; i < in->count; ++i) n += kerf_curve_segment_count(in->loops[i]);
+    ix->s = (iseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof(iseg));
+    ix->n = 0;
+    ix->wmax = 0.0;
+    if (!ix->s) return -1;
+    for (i = 0; i < in->count; ++i)
+        for (k = 0; k < kerf_curve_segment_count(in->loops[i]); ++k) {
+            iseg *e = &ix->s[ix->n++];
+            kerf_curve_segment(in->loops[i], k, &e->seg, NULL, NULL, NULL);
+            kerf_bezier_bbox_hull(&e->seg, e->box, e->box + 2, NULL);
+            ix->wmax = fmax(ix->wmax, e->box[2] - e->box[0]);
+        }
+    qsort(ix->s, ix->n, sizeof(iseg), cmp_iseg);
+    return 0;
+}
+
+/* Distance from q to the input if it is below r, else a value >= r. */
+static double input_distance(const input_index *ix, const double *q, double r)
+{
+    size_t lo = 0, hi = ix->n, k;
+    double best = HUGE_VAL, x0 = q[0] - r - ix->wmax;
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (ix->s[mid].box[0] < x0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    for (k = lo; k < ix->n && ix->s[k].box[0] <= q[0] + r; ++k) {
+        const double *b = ix->s[k].box;
+        double dx = fmax(0.0, fmax(b[0] - q[0], q[0] - b[2])), dy = fmax(0.0, fmax(b[1] - q[1], q[1] - b[3])), dist;
+        if (hypot(dx, dy) >= fmin(best, r)) continue;
+        if (kerf_bezier_nearest(&ix->s[k].seg, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < best) best = dist;
+    }
+    return best;
 }
 
 static void pend(const tpiece *p, int last, double *x)
@@ -596,7 +666,16 @@ static kerf_status build_loops(plist *kept, double jtol, const kerf_allocator *a
                 closed = 1;
                 break;
             }
-            for (j = 0; j < n; ++j) {
+            /* the kept pieces mostly follow each other in raw order: try the
+             * next one first, scan only at the points where trimming cut */
+            if (cur + 1 < n && !used[cur + 1]) {
+                pend(&kept->p[cur + 1], 0, e);
+                if (hypot(e[0] - end[0], e[1] - end[1]) <= 1e-3 * jtol) {
+                    bd = 0.0;
+                    bj = cur + 1;
+                }
+            }
+            for (j = 0; j < n && bd > 0.0; ++j) {
                 double dd;
                 if (used[j]) continue;
                 pend(&kept->p[j], 0, e);
@@ -667,6 +746,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
     kerf_status st = KERF_OK;
     kerf_region *r = NULL;
     double itol = tol / KERF_TRIM_ISECT, scale = 0.0, sbox[4] = { 0, 0, 0, 0 };
+    input_index index;
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_ptr(out, 6, "out", report));
     *out = NULL;
@@ -705,6 +785,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
     }
     memset(&raw, 0, sizeof raw);
     memset(&kept, 0, sizeof kept);
+    memset(&index, 0, sizeof index);
     raw.alloc = kept.alloc = alloc;
     for (i = 0; i < region->count; ++i) {
         const kerf_curve *loop = region->loops[i];
@@ -801,47 +882,73 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
                     }
             kerf_curve_free(one);
         }
-        for (j = i + 1; j < raw.count; ++j) {
-            kerf_bezier b;
-            kerf_status is;
-            if (!boxes_near(raw.p[i].box, raw.p[j].box, tol)) continue;
-            b = pview(&raw.p[j]);
-            {
-                /* consecutive pieces share an end point: exclude the joint's
-                 * neighbourhood (two branches of a cusp run within tol there) */
-                double ai[2], bi[2], aj[2], bj[2], jt = KERF_TRIM_JOIN * itol;
-                int joint = 0;
-                size_t got;
-                pend(&raw.p[i], 0, ai);
-                pend(&raw.p[i], 1, bi);
-                pend(&raw.p[j], 0, aj);
-                pend(&raw.p[j], 1, bj);
-                if (hypot(bi[0] - aj[0], bi[1] - aj[1]) <= jt) joint |= 1;
-                if (hypot(ai[0] - bj[0], ai[1] - bj[1]) <= jt) joint |= 2;
-                got = kerf__intersect_pair(&a, &b, itol, joint, scale, alloc, isect, 256);
-                (void)is;
-                if (got == (size_t)-1) continue; /* overlapping stretches: left to the distance test */
-                cnt = got < 256 ? got : 256;
-            }
-            for (k = 0; k < cnt; ++k) {
-                double s = isect[k].s, t = isect[k].t, ai[2], bi[2], aj[2], bj[2], *x = isect[k].point;
-                double jt = KERF_TRIM_JOIN * itol;
-                /* end point to end point contacts (consecutive pieces) are joints */
-                pend(&raw.p[i], 0, ai);
-                pend(&raw.p[i], 1, bi);
-                pend(&raw.p[j], 0, aj);
-                pend(&raw.p[j], 1, bj);
-                if ((hypot(x[0] - ai[0], x[1] - ai[1]) <= jt || hypot(x[0] - bi[0], x[1] - bi[1]) <= jt) &&
-                    (hypot(x[0] - aj[0], x[1] - aj[1]) <= jt || hypot(x[0] - bj[0], x[1] - bj[1]) <= jt))
-                    continue;
-                if (ulist_push(alloc, &cuts[i], s) || ulist_push(alloc, &cuts[j], t)) {
-                    st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-                    goto done;
+    }
+    /* pairs of pieces whose boxes come within tol, by a sweep over x */
+    {
+        size_t *ord = (size_t *)kerf__alloc(alloc, (raw.count ? raw.count : 1) * sizeof(size_t)), a0, b0;
+        size_t *tmp = (size_t *)kerf__alloc(alloc, (raw.count ? raw.count : 1) * sizeof(size_t));
+        if (!ord || !tmp) {
+            kerf__free(alloc, ord);
+            kerf__free(alloc, tmp);
+            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+            goto done;
+        }
+        for (i = 0; i < raw.count; ++i) ord[i] = i;
+        sort_by_xmin(ord, raw.count, raw.p, tmp);
+        kerf__free(alloc, tmp);
+        for (a0 = 0; a0 < raw.count; ++a0)
+            for (b0 = a0 + 1; b0 < raw.count && raw.p[ord[b0]].box[0] <= raw.p[ord[a0]].box[2] + tol; ++b0) {
+                kerf_bezier a;
+                size_t cnt = 0;
+                i = ord[a0] < ord[b0] ? ord[a0] : ord[b0];
+                j = ord[a0] < ord[b0] ? ord[b0] : ord[a0];
+                a = pview(&raw.p[i]);
+                {
+                    kerf_bezier b;
+                    if (!boxes_near(raw.p[i].box, raw.p[j].box, tol)) continue;
+                    b = pview(&raw.p[j]);
+                    {
+                        /* consecutive pieces share an end point: exclude the joint's
+                         * neighbourhood (two branches of a cusp run within tol there) */
+                        double ai[2], bi[2], aj[2], bj[2], jt = KERF_TRIM_JOIN * itol;
+                        int joint = 0;
+                        size_t got;
+                        pend(&raw.p[i], 0, ai);
+                        pend(&raw.p[i], 1, bi);
+                        pend(&raw.p[j], 0, aj);
+                        pend(&raw.p[j], 1, bj);
+                        if (hypot(bi[0] - aj[0], bi[1] - aj[1]) <= jt) joint |= 1;
+                        if (hypot(ai[0] - bj[0], ai[1] - bj[1]) <= jt) joint |= 2;
+                        got = kerf__intersect_pair(&a, &b, itol, joint, scale, alloc, isect, 256);
+                        if (got == (size_t)-1) continue; /* overlapping stretches: left to the distance test */
+                        cnt = got < 256 ? got : 256;
+                    }
+                    for (k = 0; k < cnt; ++k) {
+                        double s = isect[k].s, t = isect[k].t, ai[2], bi[2], aj[2], bj[2], *x = isect[k].point;
+                        double jt = KERF_TRIM_JOIN * itol;
+                        /* end point to end point contacts (consecutive pieces) are joints */
+                        pend(&raw.p[i], 0, ai);
+                        pend(&raw.p[i], 1, bi);
+                        pend(&raw.p[j], 0, aj);
+                        pend(&raw.p[j], 1, bj);
+                        if ((hypot(x[0] - ai[0], x[1] - ai[1]) <= jt || hypot(x[0] - bi[0], x[1] - bi[1]) <= jt) &&
+                            (hypot(x[0] - aj[0], x[1] - aj[1]) <= jt || hypot(x[0] - bj[0], x[1] - bj[1]) <= jt))
+                            continue;
+                        if (ulist_push(alloc, &cuts[i], s) || ulist_push(alloc, &cuts[j], t)) {
+                            kerf__free(alloc, ord);
+                            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                            goto done;
+                        }
+                    }
                 }
             }
-        }
+        kerf__free(alloc, ord);
     }
     /* cut, classify by the distance of each sub-piece's middle to the input */
+    if (index_build(region, alloc, &index) != 0) {
+        st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+        goto done;
+    }
     for (i = 0; i < raw.count; ++i) {
         kerf_bezier a = pview(&raw.p[i]);
         double prev = 0.0;
@@ -871,7 +978,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
                 kerf_bezier tb = pview(&t);
                 kerf_bezier_eval(&tb, 0.5, mid, NULL);
             }
-            dist = input_distance(region, mid);
+            dist = input_distance(&index, mid, fabs(d) + tol);
             {
                 /* a miter or bevel lies off the |d| boundary by design: keep
                  * it unless the input is closer to it than its own corner */
@@ -908,6 +1015,7 @@ done:
     kerf__free(alloc, isect);
     kerf__free(alloc, raw.p);
     kerf__free(alloc, kept.p);
+    kerf__free(alloc, index.s);
     if (r) kerf_region_free(r);
     return st;
 }
