@@ -182,19 +182,50 @@ void kerf__offset_point(const kerf__prog *P, double t, double *p)
 
 void kerf__oseg_prepare(kerf__oseg *S)
 {
-    S->power = !S->rational && S->degree <= KERF_OFF_POWER_MAX;
-    if (S->power) kerf__power_form(S->degree, S->pts, S->pc);
+    S->power = S->degree <= KERF_OFF_POWER_MAX;
+    if (!S->power) return;
+    if (!S->rational) {
+        kerf__power_form(S->degree, S->pts, S->pc);
+    } else {
+        /* homogeneous rows (w x, w y) and (w, 0) in power form */
+        double hx[2 * (KERF_OFF_POWER_MAX + 1)], hw[2 * (KERF_OFF_POWER_MAX + 1)];
+        size_t i;
+        for (i = 0; i <= S->degree; ++i) {
+            hx[2 * i] = S->w[i] * S->pts[2 * i];
+            hx[2 * i + 1] = S->w[i] * S->pts[2 * i + 1];
+            hw[2 * i] = S->w[i];
+            hw[2 * i + 1] = 0.0;
+        }
+        kerf__power_form(S->degree, hx, S->pc);
+        kerf__power_form(S->degree, hw, S->pw);
+    }
 }
 
 void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3)
 {
     double h[KERF_SEG_DOUBLES];
     size_t i, n = S->degree;
-    if (!S->rational) {
-        if (S->power)
+    if (S->power) {
+        if (!S->rational) {
             kerf__power_derivs(n, S->pc, u, 2, d3);
-        else
-            kerf__deriv_rows(n, 2, 0, S->pts, 2, u, d3);
+        } else {
+            /* C = A/w, C' = (A' - w'C)/w, C'' = (A'' - 2 w'C' - w''C)/w */
+            double A[6], W[6];
+            int k;
+            kerf__power_derivs(n, S->pc, u, 2, A);
+            kerf__power_derivs(n, S->pw, u, 2, W);
+            for (k = 0; k < 2; ++k) {
+                double c = A[k] / W[0];
+                double c1 = (A[2 + k] - W[2] * c) / W[0];
+                d3[k] = c;
+                d3[2 + k] = c1;
+                d3[4 + k] = (A[4 + k] - 2.0 * W[2] * c1 - W[4] * c) / W[0];
+            }
+        }
+        return;
+    }
+    if (!S->rational) {
+        kerf__deriv_rows(n, 2, 0, S->pts, 2, u, d3);
         return;
     }
     for (i = 0; i <= n; ++i) {

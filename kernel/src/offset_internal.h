@@ -54,8 +54,9 @@ typedef struct {
     size_t degree;
     int rational;
     int fallback; /* a G2 method fell back to its G1 cubic here */
-    int power;    /* pc holds the power form (see kerf__oseg_prepare) */
-    double pc[2 * (KERF_OFF_POWER_MAX + 1)];
+    int power;    /* pc (and pw, rational) hold the power form (kerf__oseg_prepare) */
+    double pc[2 * (KERF_OFF_POWER_MAX + 1)]; /* w x, w y (rational) or x, y */
+    double pw[2 * (KERF_OFF_POWER_MAX + 1)]; /* w (rational), in the first half */
     double pts[(KERF_MAX_DEGREE + 1) * 2]; /* exact offsets keep the input degree */
     double w[KERF_MAX_DEGREE + 1];
 } kerf__oseg;
