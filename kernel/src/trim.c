@@ -675,6 +675,18 @@ static kerf_status build_loops(plist *kept, double jtol, const kerf_allocator *a
                     bj = cur + 1;
                 }
             }
+            /* at a crossing whose four sub-pieces were all kept (a swallowtail
+             * within tol of |d|) the boundary turns onto the other branch:
+             * another piece starting exactly here wins over the raw successor */
+            if (bj == cur + 1)
+                for (j = 0; j < n; ++j) {
+                    if (used[j] || j == cur + 1) continue;
+                    pend(&kept->p[j], 0, e);
+                    if (hypot(e[0] - end[0], e[1] - end[1]) <= 1e-3 * jtol) {
+                        bj = j;
+                        break;
+                    }
+                }
             for (j = 0; j < n && bd > 0.0; ++j) {
                 double dd;
                 if (used[j]) continue;
@@ -701,6 +713,23 @@ static kerf_status build_loops(plist *kept, double jtol, const kerf_allocator *a
                 a->pts[2 * a->degree + 1] = b->pts[1] = my;
             }
             for (k = 0; k < len; ++k) v[k] = pview(&kept->p[idx[k]]);
+        }
+        /* a closed chain smaller (after snapping) than the chaining distance
+         * is what is left of a swallowtail whose pieces all lie within tol of
+         * |d|: at this tolerance it has no interior, so it is no offset loop */
+        if (closed) {
+            double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL };
+            size_t k, q;
+            for (k = 0; k < len; ++k) {
+                const tpiece *a = &kept->p[idx[k]];
+                for (q = 0; q <= a->degree; ++q) {
+                    lo[0] = fmin(lo[0], a->pts[2 * q]);
+                    hi[0] = fmax(hi[0], a->pts[2 * q]);
+                    lo[1] = fmin(lo[1], a->pts[2 * q + 1]);
+                    hi[1] = fmax(hi[1], a->pts[2 * q + 1]);
+                }
+            }
+            if (hypot(hi[0] - lo[0], hi[1] - lo[1]) < jtol) continue;
         }
         if (nl == cap) {
             kerf_curve **nlp = (kerf_curve **)kerf__alloc(alloc, 2 * cap * sizeof *nlp);

@@ -357,7 +357,6 @@ TEST_CASE("random star-like closed B-splines, inward and outward, pass the check
         Region st = make_region({ star(r, 3 + trial % 3, { 2, 4, 4.5 }, true) });
         for (double d : { -0.5, 0.7 })
             for (double tol : { 1e-4, 1e-6 }) {
-                if (trial == 5 && d == 0.7 && tol == 1e-4) continue; // the known bug below
                 INFO("trial " << trial << " d " << d << " tol " << tol);
                 Region out = offset(st, d, tol);
                 REQUIRE(kerf_region_loop_count(out.r) >= 1);
@@ -389,12 +388,12 @@ TEST_CASE("trim edge cases and bad input", "[trim][badinput]")
     kerf_curve_free(bad);
 }
 
-// Known bug, kept visible: on this curve a tiny swallowtail (0.7e-3 across)
-// survives the trimming at tol 1e-4: the output loop touches itself at the
-// swallowtail's double point near (0.372, 3.078), because one of the two raw
-// pieces crossing there is not cut.  [!mayfail] runs it and reports it
-// without failing the suite.
-TEST_CASE("trim bug: a tiny swallowtail next to a cusp survives at tol 1e-4", "[trim][!mayfail]")
+// Regression: on this curve a tiny swallowtail (0.7e-3 across) lies wholly
+// within tol of |d| at tol 1e-4, so the distance test keeps all four pieces at
+// its double point near (0.372, 3.078); chaining must turn onto the other
+// branch there and drop the closed chain left over, smaller than the
+// chaining distance.
+TEST_CASE("trim: a tiny swallowtail next to a cusp is removed at tol 1e-4", "[trim]")
 {
     Rng r(62);
     Region st;
@@ -403,6 +402,7 @@ TEST_CASE("trim bug: a tiny swallowtail next to a cusp survives at tol 1e-4", "[
         if (trial == 5) std::swap(st.r, cur.r);
     }
     Region out = offset(st, 0.7, 1e-4);
+    CHECK(kerf_region_loop_count(out.r) == 1); // the star's outer offset, no leftover swallowtail loop
     check_valid(st.r, 0.7, 1e-4, out.r);
 }
 
