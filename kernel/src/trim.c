@@ -248,6 +248,7 @@ typedef struct {
     double box[4];
     int join;       /* a miter or bevel join piece: classified against its corner */
     double V[2];    /* the corner of a join piece */
+    int cut_end;    /* ends where trimming cut a raw piece (at a crossing) */
 } tpiece;
 
 typedef struct {
@@ -678,7 +679,7 @@ static kerf_status build_loops(plist *kept, double jtol, const kerf_allocator *a
             /* at a crossing whose four sub-pieces were all kept (a swallowtail
              * within tol of |d|) the boundary turns onto the other branch:
              * another piece starting exactly here wins over the raw successor */
-            if (bj == cur + 1)
+            if (bj == cur + 1 && kept->p[cur].cut_end)
                 for (j = 0; j < n; ++j) {
                     if (used[j] || j == cur + 1) continue;
                     pend(&kept->p[j], 0, e);
@@ -993,6 +994,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
             t.join = raw.p[i].join;
             t.V[0] = raw.p[i].V[0];
             t.V[1] = raw.p[i].V[1];
+            t.cut_end = c < cuts[i].count;
             if (kerf_bezier_subsegment(&a, prev, next, t.pts, t.w, NULL) != KERF_OK) {
                 prev = next;
                 continue;
