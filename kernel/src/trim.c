@@ -1006,16 +1006,23 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
                 continue;
             }
             {
+                /* the middle and the quarter points: a swallowtail's pieces
+                 * are closer than |d| everywhere inside, but only by a little
+                 * where it is small, so one sample can miss it */
+                static const double us[3] = { 0.5, 0.25, 0.75 };
                 kerf_bezier tb = pview(&t);
-                kerf_bezier_eval(&tb, 0.5, mid, NULL);
-            }
-            dist = input_distance(&index, mid, fabs(d) + tol);
-            {
-                /* a miter or bevel lies off the |d| boundary by design: keep
-                 * it unless the input is closer to it than its own corner */
-                double need = fabs(d);
-                if (t.join) need = fmin(need, hypot(mid[0] - t.V[0], mid[1] - t.V[1]));
-                if (dist < need - KERF_TRIM_KEEP * tol) {
+                int keep = 1;
+                size_t q;
+                for (q = 0; q < (t.join ? 1u : 3u) && keep; ++q) {
+                    /* a miter or bevel lies off the |d| boundary by design: keep
+                     * it unless the input is closer to it than its own corner */
+                    double need = fabs(d);
+                    kerf_bezier_eval(&tb, us[q], mid, NULL);
+                    dist = input_distance(&index, mid, fabs(d) + tol);
+                    if (t.join) need = fmin(need, hypot(mid[0] - t.V[0], mid[1] - t.V[1]));
+                    if (dist < need - KERF_TRIM_KEEP * tol) keep = 0;
+                }
+                if (!keep) {
                     prev = next;
                     continue;
                 }

@@ -355,7 +355,9 @@ TEST_CASE("random star-like closed B-splines, inward and outward, pass the check
     Rng r(62);
     for (int trial = 0; trial < 6; ++trial) {
         Region st = make_region({ star(r, 3 + trial % 3, { 2, 4, 4.5 }, true) });
-        for (double d : { -0.5, 0.7 })
+        // d = -0.9 on trial 0 at tol 1e-4: a swallowtail about 1.3 tol deep that
+        // a single middle-point distance test kept as a loop of its own
+        for (double d : { -0.5, 0.7, -0.9 })
             for (double tol : { 1e-4, 1e-6 }) {
                 INFO("trial " << trial << " d " << d << " tol " << tol);
                 Region out = offset(st, d, tol);
