@@ -236,8 +236,8 @@ void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3)
     kerf__deriv_rows(n, 2, 1, h, 2, u, d3);
 }
 
-/* Foot point of q on the progenitor by Newton from s (clamped to [0, 1]). */
-static double foot_param(const kerf__prog *P, const double *q, double s)
+/* Foot point of q on the progenitor by Newton from s, kept in [lo, hi]. */
+static double foot_param(const kerf__prog *P, const double *q, double s, double lo, double hi)
 {
     double D[6];
     int it;
@@ -254,8 +254,8 @@ static double foot_param(const kerf__prog *P, const double *q, double s)
         if (ds > 0.25) ds = 0.25;
         if (ds < -0.25) ds = -0.25;
         s += ds;
-        if (s < 0.0) s = 0.0;
-        if (s > 1.0) s = 1.0;
+        if (s < lo) s = lo;
+        if (s > hi) s = hi;
         if (fabs(ds) < 1e-15) break;
     }
     return s;
@@ -269,7 +269,11 @@ static double err_forward(const kerf__prog *P, double a, double b, const kerf__o
     double op[2];
     (void)o;
     kerf__oseg_derivs(S, u, q);
-    s = foot_param(P, q, a + u * (b - a));
+    /* on the segment's own piece [a, b]: at a cusp q is the centre of
+     * curvature, the foot point problem is degenerate there (fp ~ 0) and
+     * Newton would jump to an unrelated part of the offset; restricted to
+     * the piece the measure can only overstate the error */
+    s = foot_param(P, q, a + u * (b - a), a < b ? a : b, a < b ? b : a);
     kerf__offset_point(P, s, op);
     return hypot(q[0] - op[0], q[1] - op[1]);
 }
@@ -878,22 +882,32 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             double Lm = Li < HUGE_VAL ? Li : L;
             if (Lm < KERF_OFF_MIN_PIECE) Lm = B - a < KERF_OFF_MIN_PIECE ? B - a : KERF_OFF_MIN_PIECE;
             ef = fit_and_measure(ds, P, a, a + Lm, &best);
-            if (!(ef < HUGE_VAL)) {
-                /* the method cannot represent it at all: a straight chord */
+            {
+                /* the straight chord, when it measures better: where the
+                 * method cannot represent the piece at all, and on slivers
+                 * next to a cusp, where the offset's speed vanishes and the
+                 * method's end conditions make its fit wild */
                 kerf__odata o0, o1;
+                kerf__oseg chord;
+                double ec;
+                memset(&chord, 0, sizeof chord);
                 kerf__offset_data(P, a, &o0);
                 kerf__offset_data(P, a + Lm, &o1);
-                best.degree = 1;
-                best.rational = 0;
-                best.pts[0] = o0.p[0];
-                best.pts[1] = o0.p[1];
-                best.pts[2] = o1.p[0];
-                best.pts[3] = o1.p[1];
-                best.w[0] = best.w[1] = 1.0;
-                ef = kerf__seg_error(P, a, a + Lm, &best, ds->samples);
+                chord.degree = 1;
+                chord.rational = 0;
+                chord.pts[0] = o0.p[0];
+                chord.pts[1] = o0.p[1];
+                chord.pts[2] = o1.p[0];
+                chord.pts[3] = o1.p[1];
+                chord.w[0] = chord.w[1] = 1.0;
+                ec = kerf__seg_error(P, a, a + Lm, &chord, ds->samples);
+                if (!(ef < HUGE_VAL) || ec < ef) {
+                    best = chord;
+                    ef = ec;
+                }
             }
             Lf = Lm;
-            ds->missed = 1;
+            if (!(ef <= ds->tol)) ds->missed = 1;
         }
         if (ef > ds->worst) ds->worst = ef;
         ds->fallbacks += best.fallback;
@@ -1040,7 +1054,7 @@ static double fit_spline(drive_state *ds, const kerf__prog *P, double A, double 
             for (i = 1; i < K && u[i] < ub; ++i) continue;
             guess = (i >= K || u[i] <= u[i - 1]) ? ss[i - 1]
                                                  : ss[i - 1] + (ss[i] - ss[i - 1]) * (ub - u[i - 1]) / (u[i] - u[i - 1]);
-            guess = foot_param(P, h + 3 * 2, guess);
+            guess = foot_param(P, h + 3 * 2, guess, 0.0, 1.0);
             ranges[k + 1] = guess < A ? A : (guess > B ? B : guess);
         }
     }

@@ -367,6 +367,84 @@ TEST_CASE("random star-like closed B-splines, inward and outward, pass the check
     }
 }
 
+// Regression: star 20 of the seeded sequence offset inward by 0.5 has two
+// swallowtails; the driver's forward error used to search the foot point over
+// the whole progenitor, and at a cusp (the offset point is the centre of
+// curvature, a degenerate foot point problem) Newton jumped to an unrelated
+// part of the offset: slivers next to the cusps measured 0.0065 and 0.022 and
+// the offset reported KERF_WARN_TOLERANCE at every tol.
+TEST_CASE("offsets next to swallowtail cusps meet tol (independent check)", "[trim][offset]")
+{
+    Rng r(62);
+    kerf_curve *c = nullptr;
+    for (int trial = 0; trial <= 20; ++trial) {
+        kerf_curve *x = star(r, 3 + trial % 3, { 2, 4, 4.5 }, true);
+        if (trial == 20)
+            c = x;
+        else
+            kerf_curve_free(x);
+    }
+    double cusps[16];
+    size_t nc = 0;
+    REQUIRE(kerf_curve_offset_cusps(c, -0.5, cusps, nullptr, 16, &nc, nullptr) == KERF_OK);
+    CHECK(nc == 4);
+    for (double tol : { 1e-4, 1e-5, 1e-6 }) {
+        INFO("tol " << tol);
+        kerf_offset_options o = KERF_OFFSET_OPTIONS_INIT;
+        kerf_curve *off = nullptr;
+        kerf_report rep = KERF_REPORT_INIT;
+        CHECK(kerf_curve_offset(c, -0.5, tol, &o, nullptr, &off, &rep) == KERF_OK);
+        REQUIRE(off != nullptr);
+        CHECK(rep.residual <= tol);
+        // oracle: each output segment against a dense polyline of the exact
+        // offset c(s) + d n(s) over its own range, both ways (kerf's own
+        // checker measures |distance to the input| - |d|, which inside a
+        // swallowtail is its depth, not an approximation error)
+        double worst = 0;
+        for (size_t i = 0; i < kerf_curve_segment_count(off); ++i) {
+            kerf_bezier os, is;
+            double a, b, ia, ib;
+            REQUIRE(kerf_curve_segment(off, i, &os, &a, &b, nullptr) == KERF_OK);
+            size_t k = 0;
+            while (k + 1 < kerf_curve_segment_count(c)) {
+                REQUIRE(kerf_curve_segment(c, k, &is, &ia, &ib, nullptr) == KERF_OK);
+                if (0.5 * (a + b) <= ib) break;
+                ++k;
+            }
+            REQUIRE(kerf_curve_segment(c, k, &is, &ia, &ib, nullptr) == KERF_OK);
+            const int N = 1500;
+            std::vector<double> ex, ox;
+            for (int j = 0; j <= N; ++j) {
+                double s = a + (b - a) * j / N, t = (s - ia) / (ib - ia), q[2];
+                kerf_frame f;
+                REQUIRE(kerf_bezier_frame(&is, std::min(1.0, std::max(0.0, t)), &f, nullptr) == KERF_OK);
+                ex.push_back(f.point[0] - 0.5 * f.normal[0]);
+                ex.push_back(f.point[1] - 0.5 * f.normal[1]);
+                REQUIRE(kerf_bezier_eval(&os, double(j) / N, q, nullptr) == KERF_OK);
+                ox.push_back(q[0]);
+                ox.push_back(q[1]);
+            }
+            auto to_polyline = [](const double *q, const std::vector<double> &pl) {
+                double best = 1e300;
+                for (size_t m = 2; m < pl.size(); m += 2) {
+                    double px = pl[m - 2], py = pl[m - 1], vx = pl[m] - px, vy = pl[m + 1] - py;
+                    double L2 = vx * vx + vy * vy, w = L2 > 0 ? ((q[0] - px) * vx + (q[1] - py) * vy) / L2 : 0;
+                    w = std::min(1.0, std::max(0.0, w));
+                    best = std::min(best, std::hypot(q[0] - px - w * vx, q[1] - py - w * vy));
+                }
+                return best;
+            };
+            for (int j = 0; j <= N; j += 50) {
+                worst = std::max(worst, to_polyline(&ox[2 * j], ex));
+                worst = std::max(worst, to_polyline(&ex[2 * j], ox));
+            }
+        }
+        CHECK(worst <= tol * 1.05 + 1e-8); // + the dense polylines' chord error
+        kerf_curve_free(off);
+    }
+    kerf_curve_free(c);
+}
+
 TEST_CASE("trim edge cases and bad input", "[trim][badinput]")
 {
     Region in = make_region({ closed_chain(circle(0, 0, 1)) });

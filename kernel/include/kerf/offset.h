@@ -128,6 +128,10 @@ KERF_API kerf_status kerf_curve_offset(const kerf_curve *curve, double d, double
  * with the global nearest point (kerf_bezier_nearest), and for every sampled
  * exact offset point, its global distance to the output chain.  *error
  * receives the larger of the two maxima.  Used by the tests and benchmarks.
+ * Inside a swallowtail (between two cusps and around them) the exact offset
+ * itself is closer to the input than |d|, so there this measures the
+ * swallowtail's depth, not the approximation error: use it on offsets
+ * without cusps, or on trimmed ones.
  */
 KERF_API kerf_status kerf_curve_offset_error(const kerf_curve *curve, double d,
                                              const kerf_curve *offset, uint32_t samples,
