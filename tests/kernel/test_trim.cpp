@@ -414,16 +414,18 @@ TEST_CASE("offsets next to swallowtail cusps meet tol (independent check)", "[tr
             REQUIRE(kerf_curve_segment(c, k, &is, &ia, &ib, nullptr) == KERF_OK);
             const int N = 1500;
             std::vector<double> ex, ox;
+            bool evaluated = true;
             for (int j = 0; j <= N; ++j) {
-                double s = a + (b - a) * j / N, t = (s - ia) / (ib - ia), q[2];
-                kerf_frame f;
-                REQUIRE(kerf_bezier_frame(&is, std::min(1.0, std::max(0.0, t)), &f, nullptr) == KERF_OK);
+                double s = a + (b - a) * j / N, t = (s - ia) / (ib - ia), q[2] = { 0, 0 };
+                kerf_frame f{};
+                evaluated &= kerf_bezier_frame(&is, std::min(1.0, std::max(0.0, t)), &f, nullptr) == KERF_OK;
                 ex.push_back(f.point[0] - 0.5 * f.normal[0]);
                 ex.push_back(f.point[1] - 0.5 * f.normal[1]);
-                REQUIRE(kerf_bezier_eval(&os, double(j) / N, q, nullptr) == KERF_OK);
+                evaluated &= kerf_bezier_eval(&os, double(j) / N, q, nullptr) == KERF_OK;
                 ox.push_back(q[0]);
                 ox.push_back(q[1]);
             }
+            REQUIRE(evaluated);
             auto to_polyline = [](const double *q, const std::vector<double> &pl) {
                 double best = 1e300;
                 for (size_t m = 2; m < pl.size(); m += 2) {
