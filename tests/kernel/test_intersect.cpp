@@ -15,12 +15,6 @@ static kt::Seg seg(std::vector<double> pts, std::vector<double> w = {})
     return s;
 }
 
-static kt::Seg unit_arc(double a0, double a1)
-{
-    double h = 0.5 * (a1 - a0), m = 0.5 * (a0 + a1), r1 = 1 / std::cos(h);
-    return seg({ std::cos(a0), std::sin(a0), r1 * std::cos(m), r1 * std::sin(m), std::cos(a1), std::sin(a1) },
-               { 1, std::cos(h), 1 });
-}
 
 TEST_CASE("intersections of lines and circles", "[intersect][oracle]")
 {
@@ -34,15 +28,15 @@ TEST_CASE("intersections of lines and circles", "[intersect][oracle]")
     CHECK(x[0].s == Approx(0.5).margin(1e-14));
     CHECK(x[0].tangential == 0);
     // a unit quarter circle against the diagonal: (sqrt(1/2), sqrt(1/2))
-    kt::Seg arc = unit_arc(0, M_PI / 2), diag = seg({ 0, 0, 1, 0.5, 2, 2 });
+    kt::Seg arc = kt::arc(0, 0, 1, 0, M_PI / 2), diag = seg({ 0, 0, 1, 0.5, 2, 2 });
     kerf_bezier c = arc.view(), dg = diag.view();
     REQUIRE(kerf_bezier_intersect(&c, &dg, 1e-12, nullptr, x, 8, &n, nullptr) == KERF_OK);
     REQUIRE(n == 1);
     double r = std::hypot(x[0].point[0], x[0].point[1]);
     CHECK(r == Approx(1).margin(1e-12));
     // two circles of radius 1 centred 1 apart meet at x = 1/2, y = +-sqrt(3)/2
-    kt::Seg c1 = unit_arc(-1.5, 1.5);
-    kt::Seg c2 = unit_arc(M_PI - 1.5, M_PI + 1.5);
+    kt::Seg c1 = kt::arc(0, 0, 1, -1.5, 1.5);
+    kt::Seg c2 = kt::arc(0, 0, 1, M_PI - 1.5, M_PI + 1.5);
     for (size_t i = 0; i < c2.pts.size(); i += 2) c2.pts[i] += 1.0;
     kerf_bezier e1 = c1.view(), e2 = c2.view();
     REQUIRE(kerf_bezier_intersect(&e1, &e2, 1e-12, nullptr, x, 8, &n, nullptr) == KERF_OK);
@@ -54,7 +48,7 @@ TEST_CASE("intersections of lines and circles", "[intersect][oracle]")
 
 TEST_CASE("a tangential contact is one intersection", "[intersect][oracle]")
 {
-    kt::Seg arc = unit_arc(M_PI / 4, 3 * M_PI / 4), tangent = seg({ -2, 1, 2, 1 });
+    kt::Seg arc = kt::arc(0, 0, 1, M_PI / 4, 3 * M_PI / 4), tangent = seg({ -2, 1, 2, 1 });
     kerf_bezier a = arc.view(), b = tangent.view();
     kerf_intersection x[16];
     size_t n = 0;
@@ -98,7 +92,7 @@ TEST_CASE("self-intersection of a symmetric loop and Lasser's criterion", "[inte
     CHECK(-1 + 12 * s - 30 * s * s + 20 * s * s * s == Approx(0).margin(1e-12));
     kerf_curve_free(c);
     // a quarter-circle polygon turns by pi/2: simple
-    kt::Seg arc = unit_arc(0, M_PI / 2);
+    kt::Seg arc = kt::arc(0, 0, 1, 0, M_PI / 2);
     kerf_bezier a = arc.view();
     REQUIRE(kerf_bezier_lasser(&a, &sum, &simple, nullptr) == KERF_OK);
     CHECK(sum == Approx(M_PI / 2).epsilon(1e-14));

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <memory>
 
+using kt::arc;
 using kt::Rng;
 
 namespace {
@@ -23,17 +24,6 @@ kerf_curve *chain(const std::vector<kt::Seg> &segs, bool closed = false)
     kerf_curve *c = nullptr;
     REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), closed, nullptr, &c, nullptr) == KERF_OK);
     return c;
-}
-
-kt::Seg arc(double cx, double cy, double R, double a0, double a1)
-{
-    kt::Seg s;
-    s.degree = 2;
-    double h = 0.5 * (a1 - a0), m = 0.5 * (a0 + a1), r1 = R / std::cos(h);
-    s.pts = { cx + R * std::cos(a0), cy + R * std::sin(a0), cx + r1 * std::cos(m), cy + r1 * std::sin(m),
-              cx + R * std::cos(a1), cy + R * std::sin(a1) };
-    s.w = { 1, std::cos(h), 1 };
-    return s;
 }
 
 struct Result {

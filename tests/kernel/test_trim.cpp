@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+using kt::arc;
 using kt::Rng;
 
 namespace {
@@ -32,17 +33,6 @@ kt::Seg line(double x0, double y0, double x1, double y1)
     kt::Seg s;
     s.degree = 1;
     s.pts = { x0, y0, x1, y1 };
-    return s;
-}
-
-kt::Seg arc(double cx, double cy, double R, double a0, double a1)
-{
-    kt::Seg s;
-    s.degree = 2;
-    double h = 0.5 * (a1 - a0), m = 0.5 * (a0 + a1), r1 = R / std::cos(h);
-    s.pts = { cx + R * std::cos(a0), cy + R * std::sin(a0), cx + r1 * std::cos(m), cy + r1 * std::sin(m),
-              cx + R * std::cos(a1), cy + R * std::sin(a1) };
-    s.w = { 1, std::cos(h), 1 };
     return s;
 }
 
