@@ -719,15 +719,13 @@ static kerf_status build_loops(plist *kept, double jtol, const kerf_allocator *a
          * is what is left of a swallowtail whose pieces all lie within tol of
          * |d|: at this tolerance it has no interior, so it is no offset loop */
         if (closed) {
-            double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL };
+            double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL }, bl[2], bh[2];
             size_t k, q;
             for (k = 0; k < len; ++k) {
-                const tpiece *a = &kept->p[idx[k]];
-                for (q = 0; q <= a->degree; ++q) {
-                    lo[0] = fmin(lo[0], a->pts[2 * q]);
-                    hi[0] = fmax(hi[0], a->pts[2 * q]);
-                    lo[1] = fmin(lo[1], a->pts[2 * q + 1]);
-                    hi[1] = fmax(hi[1], a->pts[2 * q + 1]);
+                kerf_bezier_bbox_hull(&v[k], bl, bh, NULL);
+                for (q = 0; q < 2; ++q) {
+                    lo[q] = fmin(lo[q], bl[q]);
+                    hi[q] = fmax(hi[q], bh[q]);
                 }
             }
             if (hypot(hi[0] - lo[0], hi[1] - lo[1]) < jtol) continue;
