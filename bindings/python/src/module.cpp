@@ -801,14 +801,11 @@ struct PyCallback {
     bool failed = false;
 };
 
-int newton1_cb(void *ctx, double x, double *f, double *df)
+// Runs body, turning a Python or C++ exception into that protocol.
+template <class Body> int guarded(PyCallback *cb, Body &&body)
 {
-    PyCallback *cb = static_cast<PyCallback *>(ctx);
     try {
-        py::tuple r = cb->fn(x).cast<py::tuple>();
-        if (r.size() != 2) throw py::value_error("the function must return (f, df)");
-        *f = r[0].cast<double>();
-        *df = r[1].cast<double>();
+        body();
         return 0;
     } catch (py::error_already_set &e) {
         cb->failed = true;
@@ -819,6 +816,17 @@ int newton1_cb(void *ctx, double x, double *f, double *df)
         PyErr_SetString(PyExc_ValueError, e.what());
         return 1;
     }
+}
+
+int newton1_cb(void *ctx, double x, double *f, double *df)
+{
+    PyCallback *cb = static_cast<PyCallback *>(ctx);
+    return guarded(cb, [&] {
+        py::tuple r = cb->fn(x).cast<py::tuple>();
+        if (r.size() != 2) throw py::value_error("the function must return (f, df)");
+        *f = r[0].cast<double>();
+        *df = r[1].cast<double>();
+    });
 }
 
 py::tuple newton_solve1(const py::object &fn, double lo, double hi, double x0, double xtol, double ftol,
@@ -841,7 +849,7 @@ py::tuple newton_solve1(const py::object &fn, double lo, double hi, double x0, d
 int newton_cb(void *ctx, const double *x, double *f, double *jac)
 {
     PyCallback *cb = static_cast<PyCallback *>(ctx);
-    try {
+    return guarded(cb, [&] {
         Arr xa = new_array({(py::ssize_t)cb->n});
         std::memcpy(xa.mutable_data(), x, cb->n * sizeof(double));
         py::tuple r = cb->fn(xa).cast<py::tuple>();
@@ -853,16 +861,7 @@ int newton_cb(void *ctx, const double *x, double *f, double *jac)
             throw py::value_error("J must have shape (" + std::to_string(cb->n) + ", " + std::to_string(cb->n) + ")");
         std::memcpy(f, fa.data(), cb->n * sizeof(double));
         if (jac) std::memcpy(jac, ja.data(), cb->n * cb->n * sizeof(double));
-        return 0;
-    } catch (py::error_already_set &e) {
-        cb->failed = true;
-        e.restore();
-        return 1;
-    } catch (std::exception &e) {
-        cb->failed = true;
-        PyErr_SetString(PyExc_ValueError, e.what());
-        return 1;
-    }
+    });
 }
 
 py::tuple newton_solve(const py::object &fn, const py::object &x0, const py::object &lo, const py::object &hi,
