@@ -39,6 +39,9 @@
 
 /* Newton steps for foot points in the error measurement. */
 #define KERF_OFF_NEWTON_STEPS 12
+/* Newton stops below this parameter step: a foot parameter off by h moves
+ * the measured distance by O(h^2 |o'|^2 / R), far below any tolerance. */
+#define KERF_OFF_NEWTON_XTOL 1e-10
 /* Golden-section steps refining the worst error sample (each shrinks the
  * bracket of two sample spacings by 0.618: 8 steps resolve it to 2 %). */
 #define KERF_OFF_GOLDEN_STEPS 8
@@ -47,8 +50,15 @@
 #define KERF_OFF_BRACKET 0.02
 /* Fits tried per output segment before the best feasible one is taken. */
 #define KERF_OFF_MAX_TRIES 24
-/* The driver aims its length model at this fraction of tol. */
+/* The driver aims its length model at this fraction of tol until a length
+ * is feasible, then at KERF_OFF_AIM_NEAR; with nothing infeasible known it
+ * grows a feasible length by KERF_OFF_GROW when the model gives no guess. */
 #define KERF_OFF_AIM 0.7
+#define KERF_OFF_AIM_NEAR 0.97
+#define KERF_OFF_GROW 1.25
+/* A rest of a piece shorter than this fraction of the feasible length is
+ * tried as part of it before a segment is closed. */
+#define KERF_OFF_TAIL 0.25
 /* Parameter-correction passes of the spline fit. */
 #define KERF_OFF_PARAM_PASSES_FIT 2
 /* Pieces shorter than this fraction of their segment are not split further. */
@@ -93,21 +103,62 @@ void kerf__power_form(size_t n, const double *pts, double *pc)
 
 void kerf__power_derivs(size_t n, const double *pc, double t, size_t order, double *out)
 {
-    /* synthetic division: Horner for p and its derivatives at once */
-    static const double fact[4] = { 1.0, 1.0, 2.0, 6.0 };
-    double dx[4] = { 0, 0, 0, 0 }, dy[4] = { 0, 0, 0, 0 };
-    size_t i, k;
-    for (i = n + 1; i-- > 0;) {
-        for (k = order; k >= 1; --k) {
-            dx[k] = dx[k] * t + dx[k - 1];
-            dy[k] = dy[k] * t + dy[k - 1];
+    /* synthetic division: Horner for p and its derivatives at once, one
+     * loop per order so the accumulators stay in registers */
+    const double *py = pc + KERF_OFF_POWER_MAX + 1;
+    double x0 = 0, x1 = 0, x2 = 0, x3 = 0, y0 = 0, y1 = 0, y2 = 0, y3 = 0;
+    size_t i;
+    switch (order) {
+    case 0:
+        for (i = n + 1; i-- > 0;) {
+            x0 = x0 * t + pc[i];
+            y0 = y0 * t + py[i];
         }
-        dx[0] = dx[0] * t + pc[i];
-        dy[0] = dy[0] * t + pc[KERF_OFF_POWER_MAX + 1 + i];
+        break;
+    case 1:
+        for (i = n + 1; i-- > 0;) {
+            x1 = x1 * t + x0;
+            y1 = y1 * t + y0;
+            x0 = x0 * t + pc[i];
+            y0 = y0 * t + py[i];
+        }
+        break;
+    case 2:
+        for (i = n + 1; i-- > 0;) {
+            x2 = x2 * t + x1;
+            y2 = y2 * t + y1;
+            x1 = x1 * t + x0;
+            y1 = y1 * t + y0;
+            x0 = x0 * t + pc[i];
+            y0 = y0 * t + py[i];
+        }
+        break;
+    default:
+        for (i = n + 1; i-- > 0;) {
+            x3 = x3 * t + x2;
+            y3 = y3 * t + y2;
+            x2 = x2 * t + x1;
+            y2 = y2 * t + y1;
+            x1 = x1 * t + x0;
+            y1 = y1 * t + y0;
+            x0 = x0 * t + pc[i];
+            y0 = y0 * t + py[i];
+        }
+        break;
     }
-    for (k = 0; k <= order; ++k) {
-        out[2 * k] = fact[k] * dx[k];
-        out[2 * k + 1] = fact[k] * dy[k];
+    out[0] = x0;
+    out[1] = y0;
+    if (order >= 1) {
+        out[2] = x1;
+        out[3] = y1;
+    }
+    if (order >= 2) {
+        out[4] = 2.0 * x2;
+        out[5] = 2.0 * y2;
+    }
+    if (order >= 3) {
+        out[6] = 6.0 * x3;
+        out[7] = 6.0 * y3;
     }
 }
 
@@ -256,7 +307,7 @@ static double foot_param(const kerf__prog *P, const double *q, double s, double 
         s += ds;
         if (s < lo) s = lo;
         if (s > hi) s = hi;
-        if (fabs(ds) < 1e-15) break;
+        if (fabs(ds) < KERF_OFF_NEWTON_XTOL) break;
     }
     return s;
 }
@@ -297,7 +348,7 @@ static double err_backward(const kerf__prog *P, double a, double b, const kerf__
         u += du;
         if (u < 0) u = 0;
         if (u > 1) u = 1;
-        if (fabs(du) < 1e-15) break;
+        if (fabs(du) < KERF_OFF_NEWTON_XTOL) break;
     }
     kerf__oseg_derivs(S, u, q);
     return hypot(q[0] - o.p[0], q[1] - o.p[1]);
@@ -803,54 +854,94 @@ typedef struct {
     int fallbacks;    /* accepted segments where a G2 method fell back to G1 */
 } drive_state;
 
-/* The per-segment candidates of `auto`: every one is fitted and measured,
- * the smallest measured error wins (all are cubics: 4 control points). */
-static const int auto_segment_candidates[] = { KERF_OFFSET_PNC_CUBIC, KERF_OFFSET_HOSCHEK_RATIONAL };
+/* The per-segment candidates of `auto` are the G2 cubic (pnc-cubic) and the
+ * rational cubic (hoschek-rational), fitted from shared end data
+ * (kerf__offset_fit_auto): the smaller error wins (both are cubics: 4
+ * control points). */
 
-static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, double b, kerf__oseg *S)
+/* The screening measure of the length search: forward error only, at
+ * KERF_OFF_SCREEN_SAMPLES + 1 parameters, no refinement.  It can only
+ * underestimate the thorough measure (kerf__seg_error), so a length it
+ * rejects is rejected; a length it accepts is measured thoroughly before it
+ * becomes output. */
+#define KERF_OFF_SCREEN_SAMPLES 8
+
+static double screen_error(const kerf__prog *P, double a, double b, const kerf__oseg *S)
+{
+    kerf__oseg T = *S;
+    double best = 0.0;
+    unsigned j;
+    kerf__oseg_prepare(&T);
+    for (j = 0; j <= KERF_OFF_SCREEN_SAMPLES; ++j) {
+        double e = err_forward(P, a, b, &T, (double)j / KERF_OFF_SCREEN_SAMPLES);
+        if (!(e <= best)) best = e; /* NaN propagates as a failure */
+    }
+    return best;
+}
+
+/* Fit [a, b] and measure it: thoroughly (thorough != 0) or by screening. */
+static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, double b, kerf__oseg *S,
+                              int thorough)
 {
     if (ds->method == KERF_OFFSET_AUTO) {
-        size_t c;
-        double best = HUGE_VAL;
-        kerf__oseg T;
-        for (c = 0; c < sizeof auto_segment_candidates / sizeof auto_segment_candidates[0]; ++c) {
-            double e;
-            ++ds->fits;
-            if (kerf__offset_fit(auto_segment_candidates[c], P, a, b, ds->samples, &T) != 0) continue;
-            e = kerf__seg_error(P, a, b, &T, ds->samples);
-            if (e < best) {
-                best = e;
-                *S = T;
-            }
-        }
+        kerf__oseg T[2];
+        double e0, e1, best;
+        ds->fits += 2;
+        if (kerf__offset_fit_auto(P, a, b, &T[0], &T[1]) != 0) return HUGE_VAL;
+        e0 = screen_error(P, a, b, &T[0]);
+        e1 = screen_error(P, a, b, &T[1]);
+        /* compared by screening (ties: the G2 cubic); the winner is measured */
+        *S = e1 < e0 ? T[1] : T[0];
+        best = e1 < e0 ? e1 : e0;
+        if (thorough && best < HUGE_VAL) best = kerf__seg_error(P, a, b, S, ds->samples);
         return best;
     }
     ++ds->fits;
     if (kerf__offset_fit(ds->method, P, a, b, ds->samples, S) != 0) return HUGE_VAL;
-    return kerf__seg_error(P, a, b, S, ds->samples);
+    return thorough ? kerf__seg_error(P, a, b, S, ds->samples) : screen_error(P, a, b, S);
 }
 
 /* Approximate the regular piece [A, B] of segment P (chain map ta + t*(tb-ta)). */
 static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, double B, double ta,
                                double tb, out_chain *out)
 {
-    double a = A, order = kerf__offset_order(ds->method);
+    double a = A, order = kerf__offset_order(ds->method), Lacc = 0.0;
     while (a < B) {
-        double Lf = 0.0, Li = HUGE_VAL, L = B - a, ef = 0.0, Lprev = 0.0, eprev = 0.0, ord = order;
+        double Lf = 0.0, Li = HUGE_VAL, ei = HUGE_VAL, L = B - a, ef = 0.0, Lprev = 0.0, eprev = 0.0, ord = order;
         kerf__oseg best, S;
-        int tries, have = 0;
+        int tries, have = 0, tail = 0;
         if (out->count + 1 >= ds->max_segments) {
             /* the segment limit: the rest of the piece as one segment, so the
              * result still covers the curve and says what error it reached */
-            double e = fit_and_measure(ds, P, a, B, &S);
+            double e = fit_and_measure(ds, P, a, B, &S, 1);
             if (!(e < HUGE_VAL)) return KERF_WARN_TOLERANCE;
             if (e > ds->worst) ds->worst = e;
             ds->missed = 1;
             if (chain_push(out, &S, ta + a * (tb - ta), ta + B * (tb - ta)) != 0) return KERF_ERR_NOMEM;
             return KERF_WARN_TOLERANCE;
         }
+        if (Lacc > 0 && Lacc < L) L = Lacc; /* the previous segment's length: a good first guess */
         for (tries = 0; tries < KERF_OFF_MAX_TRIES; ++tries) {
-            double e = fit_and_measure(ds, P, a, a + L, &S), next;
+            double e = fit_and_measure(ds, P, a, a + L, &S, 0), next;
+            if (e <= ds->tol && (L > Lf || tail == 2)) {
+                /* screening passed: the thorough measure decides */
+                double et = kerf__seg_error(P, a, a + L, &S, ds->samples);
+                if (et > e) e = et;
+            }
+            if (tail == 2) {
+                /* the rest split in two equal halves instead of a sliver */
+                if (e <= ds->tol) {
+                    Lf = L;
+                    best = S;
+                    ef = e;
+                }
+                break;
+            }
+            if (tail == 1 && !(e <= ds->tol)) {
+                tail = 2;
+                L = 0.5 * (B - a);
+                continue;
+            }
             if (e <= ds->tol) {
                 if (L > Lf) {
                     Lf = L;
@@ -861,19 +952,48 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
                 if (a + L >= B) break;
             } else if (L < Li) {
                 Li = L;
+                ei = e;
             }
-            if (Li < HUGE_VAL && Li - Lf <= KERF_OFF_BRACKET * Li) break;
-            /* error model e ~ L^order aimed at KERF_OFF_AIM * tol; the order
-             * is re-estimated from the last two tries (secant in log-log) */
+            /* error model e ~ L^order; the order is re-estimated from the
+             * last two tries (secant in log-log) */
             if (eprev > 0 && e > 0 && e < HUGE_VAL && eprev < HUGE_VAL && Lprev != L) {
                 double est = log(e / eprev) / log(L / Lprev);
                 if (est > 1.0 && est < 12.0) ord = est;
             }
-            next = (e > 0 && e < HUGE_VAL) ? L * pow(KERF_OFF_AIM * ds->tol / e, 1.0 / ord) : 0.5 * L;
+            /* done when the bracket is closed or the model promises little
+             * more length than the feasible one -- but a short rest of the
+             * piece is tried whole first, rather than left as a sliver */
+            if ((Li < HUGE_VAL && Li - Lf <= KERF_OFF_BRACKET * Li) ||
+                (have && ef > 0 && pow(ds->tol / ef, 1.0 / ord) - 1.0 <= KERF_OFF_BRACKET)) {
+                if (have && !tail && B - a - Lf > 0 && B - a - Lf < KERF_OFF_TAIL * Lf) {
+                    /* the whole rest, unless a shorter length already failed */
+                    tail = Li > B - a ? 1 : 2;
+                    L = tail == 1 ? B - a : 0.5 * (B - a);
+                    continue;
+                }
+                break;
+            }
+            if (have && Li < HUGE_VAL && ei < HUGE_VAL && ef > 0 && ei > ef) {
+                /* both sides known: interpolate log e between them */
+                double s = log(KERF_OFF_AIM_NEAR * ds->tol / ef) / log(ei / ef);
+                next = Lf * pow(Li / Lf, s);
+            } else if (e > 0 && e < HUGE_VAL) {
+                /* aim below tol until something is feasible, then near it */
+                next = L * pow((have ? KERF_OFF_AIM_NEAR : KERF_OFF_AIM) * ds->tol / e, 1.0 / ord);
+            } else {
+                next = have ? KERF_OFF_GROW * Lf : 0.5 * L;
+            }
             Lprev = L;
             eprev = e;
             if (next > B - a) next = B - a;
-            if (!(next > Lf && next < Li)) next = Li < HUGE_VAL ? 0.5 * (Lf + Li) : 0.5 * L;
+            if (!(next > Lf && next < Li)) {
+                if (Li < HUGE_VAL)
+                    next = 0.5 * (Lf + Li);
+                else if (have)
+                    next = KERF_OFF_GROW * Lf > B - a ? B - a : KERF_OFF_GROW * Lf;
+                else
+                    next = 0.5 * L;
+            }
             if (next < KERF_OFF_MIN_PIECE) break;
             L = next;
         }
@@ -881,7 +1001,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             /* nothing met tol: take the shortest tried piece's fit as it is */
             double Lm = Li < HUGE_VAL ? Li : L;
             if (Lm < KERF_OFF_MIN_PIECE) Lm = B - a < KERF_OFF_MIN_PIECE ? B - a : KERF_OFF_MIN_PIECE;
-            ef = fit_and_measure(ds, P, a, a + Lm, &best);
+            ef = fit_and_measure(ds, P, a, a + Lm, &best, 1);
             {
                 /* the straight chord, when it measures better: where the
                  * method cannot represent the piece at all, and on slivers
@@ -912,6 +1032,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
         if (ef > ds->worst) ds->worst = ef;
         ds->fallbacks += best.fallback;
         if (chain_push(out, &best, ta + a * (tb - ta), ta + (a + Lf) * (tb - ta)) != 0) return KERF_ERR_NOMEM;
+        Lacc = Lf;
         a = (a + Lf >= B || B - (a + Lf) < 1e-15) ? B : a + Lf;
     }
     return KERF_OK;

@@ -78,6 +78,10 @@ double kerf__seg_error(const kerf__prog *P, double a, double b, const kerf__oseg
  * segment was produced, nonzero when the method does not apply there. */
 int kerf__offset_fit(int method, const kerf__prog *P, double a, double b, unsigned samples,
                      kerf__oseg *out);
+/* The two per-segment candidates of `auto` from shared end data: the G2
+ * cubic (pnc-cubic) and the rational cubic (hoschek-rational); each exactly
+ * what kerf__offset_fit gives for its method.  0 when produced. */
+int kerf__offset_fit_auto(const kerf__prog *P, double a, double b, kerf__oseg *g2, kerf__oseg *rat);
 /* Whether the whole segment's offset is exact by translation (lines) or by
  * scaling about the centre (circular arcs); fills out (degree of the input). */
 int kerf__offset_exact(const kerf__prog *P, double a, double b, kerf__oseg *out);

@@ -184,10 +184,67 @@ static void bern3(double u, double *B)
     B[3] = u * u * u;
 }
 
-/* Small dense least squares through the kernel's QR (no allocation). */
+/* Small dense least squares (cols <= 4, no allocation).  The normal
+ * equations of the column-scaled system by Cholesky when they are well
+ * conditioned (smallest pivot >= KERF_OFF_NE_PIVOT of the largest: then the
+ * condition number of A is below 1e3 and squaring it costs nothing that
+ * matters); otherwise the kernel's Householder QR. */
+#define KERF_OFF_NE_PIVOT 1e-6
 static int small_lsq(size_t rows, size_t cols, const double *A, const double *b, double *x)
 {
     double work[2 * KERF_OFF_FIT_SAMPLES * 8 + 64 * 8];
+    double N[4][4], y[4], sc[4], pmax = 0.0, pmin = HUGE_VAL;
+    size_t i, j, k;
+    int ok = cols <= 4;
+    for (j = 0; ok && j < cols; ++j) {
+        double n2 = 0.0;
+        for (i = 0; i < rows; ++i) n2 += A[i * cols + j] * A[i * cols + j];
+        if (!(n2 > 0.0) || !kerf__finite(n2)) ok = 0;
+        else sc[j] = 1.0 / sqrt(n2);
+    }
+    if (ok) {
+        for (j = 0; j < cols; ++j) {
+            for (k = j; k < cols; ++k) {
+                double v = 0.0;
+                for (i = 0; i < rows; ++i) v += A[i * cols + j] * A[i * cols + k];
+                N[j][k] = N[k][j] = v * sc[j] * sc[k];
+            }
+            y[j] = 0.0;
+            for (i = 0; i < rows; ++i) y[j] += A[i * cols + j] * b[i];
+            y[j] *= sc[j];
+        }
+        /* Cholesky N = L L^T in place (lower triangle) */
+        for (j = 0; ok && j < cols; ++j) {
+            double dj = N[j][j];
+            for (k = 0; k < j; ++k) dj -= N[j][k] * N[j][k];
+            if (!(dj > 0.0)) {
+                ok = 0;
+                break;
+            }
+            if (dj > pmax) pmax = dj;
+            if (dj < pmin) pmin = dj;
+            N[j][j] = sqrt(dj);
+            for (i = j + 1; i < cols; ++i) {
+                double v = N[i][j];
+                for (k = 0; k < j; ++k) v -= N[i][k] * N[j][k];
+                N[i][j] = v / N[j][j];
+            }
+        }
+        if (ok && pmin >= KERF_OFF_NE_PIVOT * pmax) {
+            for (j = 0; j < cols; ++j) {
+                double v = y[j];
+                for (k = 0; k < j; ++k) v -= N[j][k] * y[k];
+                y[j] = v / N[j][j];
+            }
+            for (j = cols; j-- > 0;) {
+                double v = y[j];
+                for (k = j + 1; k < cols; ++k) v -= N[k][j] * y[k];
+                y[j] = v / N[j][j];
+            }
+            for (j = 0; j < cols; ++j) x[j] = y[j] * sc[j];
+            return 0;
+        }
+    }
     if (kerf__lsq_work_size(rows, cols, 1, 0) > sizeof work / sizeof work[0]) return -1;
     return kerf__lsq_core(rows, cols, A, 1, b, 0, NULL, NULL, work, x, NULL) < 0 ? -1 : 0;
 }
@@ -352,14 +409,14 @@ static double g2_phi(const ends *e, double l2, double *l1)
     return (2.0 / 3.0) * (Dt - *l1 * c) - e->k1 * l2 * l2;
 }
 
-static int fit_pnc_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
+/* The G2 cubic from the end data e, with the Hoschek cubic (l1h, l2h)
+ * already in S: the fallback, and the reference for choosing a root. */
+static void pnc_cubic_from(const ends *ep, double l1h, double l2h, kerf__oseg *S)
 {
-    ends e, f;
-    double l1h, l2h, best = HUGE_VAL, bl1 = 0, bl2 = 0;
+    ends f;
+    const ends e = *ep;
+    double best = HUGE_VAL, bl1 = 0, bl2 = 0;
     int i, swapped = 0, found = 0;
-    end_data(P, a, b, &e, 1);
-    if (!(e.chord > 0)) return 1;
-    hoschek_cubic_solve(&e, &l1h, &l2h, S); /* the fallback, and the reference solution */
     f = e;
     if (fabs(f.k0) * f.chord < KERF_OFF_FLAT) {
         /* reduce on the other end: swap the roles of the ends (reverse the piece) */
@@ -369,7 +426,7 @@ static int fit_pnc_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
                 double l2 = cross2(e.T0, e.D) / c, l1 = cross2(e.D, e.T1) / c;
                 if (l1 > 0 && l2 > 0) set_cubic(S, &e, l1, l2);
             }
-            return 0;
+            return;
         }
         memcpy(f.p0, e.p1, sizeof f.p0);
         memcpy(f.p1, e.p0, sizeof f.p1);
@@ -426,6 +483,16 @@ static int fit_pnc_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
     } else {
         S->fallback = 1;
     }
+}
+
+static int fit_pnc_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
+{
+    ends e;
+    double l1h, l2h;
+    end_data(P, a, b, &e, 1);
+    if (!(e.chord > 0)) return 1;
+    hoschek_cubic_solve(&e, &l1h, &l2h, S);
+    pnc_cubic_from(&e, l1h, l2h, S);
     return 0;
 }
 
@@ -579,15 +646,12 @@ static int fit_hoschek_quintic(const kerf__prog *P, double a, double b, kerf__os
 
 /* ---- Hoschek rational cubic ------------------------------------------------------ */
 
-static int fit_hoschek_rational(const kerf__prog *P, double a, double b, kerf__oseg *S)
+/* The rational cubic from the end data e, S holding the fallback. */
+static void hoschek_rational_from(const ends *ep, kerf__oseg *S)
 {
-    ends e;
+    const ends e = *ep;
     double u[KERF_OFF_FIT_SAMPLES], A[2 * KERF_OFF_FIT_SAMPLES * 4], rhs[2 * KERF_OFF_FIT_SAMPLES], x[4];
-    double l1, l2;
     int pass, i, c;
-    end_data(P, a, b, &e, 1);
-    if (!(e.chord > 0)) return 1;
-    hoschek_cubic_solve(&e, &l1, &l2, S); /* fallback */
     chord_params(&e, u);
     for (pass = 0; pass <= KERF_OFF_PARAM_PASSES; ++pass) {
         for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
@@ -619,6 +683,31 @@ static int fit_hoschek_rational(const kerf__prog *P, double a, double b, kerf__o
         S->w[3] = 1.0;
         correct_params(S, &e, u);
     }
+}
+
+static int fit_hoschek_rational(const kerf__prog *P, double a, double b, kerf__oseg *S)
+{
+    ends e;
+    double l1, l2;
+    end_data(P, a, b, &e, 1);
+    if (!(e.chord > 0)) return 1;
+    hoschek_cubic_solve(&e, &l1, &l2, S); /* fallback */
+    hoschek_rational_from(&e, S);
+    return 0;
+}
+
+int kerf__offset_fit_auto(const kerf__prog *P, double a, double b, kerf__oseg *g2, kerf__oseg *rat)
+{
+    ends e;
+    double l1, l2;
+    g2->fallback = rat->fallback = 0;
+    g2->power = rat->power = 0;
+    end_data(P, a, b, &e, 1);
+    if (!(e.chord > 0)) return 1;
+    hoschek_cubic_solve(&e, &l1, &l2, g2);
+    *rat = *g2;
+    pnc_cubic_from(&e, l1, l2, g2);
+    hoschek_rational_from(&e, rat);
     return 0;
 }
 
