@@ -226,7 +226,7 @@ void kerf__offset_point(const kerf__prog *P, double t, double *p)
 {
     double D[4], v;
     prog_d(P, t, 1, D);
-    v = hypot(D[2], D[3]);
+    v = kerf__len(D[2], D[3]);
     p[0] = D[0] + (v > 0 ? P->d * D[3] / v : 0.0);
     p[1] = D[1] - (v > 0 ? P->d * D[2] / v : 0.0);
 }
@@ -326,7 +326,7 @@ static double err_forward(const kerf__prog *P, double a, double b, const kerf__o
      * the piece the measure can only overstate the error */
     s = foot_param(P, q, a + u * (b - a), a < b ? a : b, a < b ? b : a);
     kerf__offset_point(P, s, op);
-    return hypot(q[0] - op[0], q[1] - op[1]);
+    return kerf__len(q[0] - op[0], q[1] - op[1]);
 }
 
 /* Backward error at s: distance from o(s) to the nearest point of S. */
@@ -351,7 +351,7 @@ static double err_backward(const kerf__prog *P, double a, double b, const kerf__
         if (fabs(du) < KERF_OFF_NEWTON_XTOL) break;
     }
     kerf__oseg_derivs(S, u, q);
-    return hypot(q[0] - o.p[0], q[1] - o.p[1]);
+    return kerf__len(q[0] - o.p[0], q[1] - o.p[1]);
 }
 
 typedef double (*err_fn)(const kerf__prog *, double, double, const kerf__oseg *, double);

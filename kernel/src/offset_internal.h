@@ -34,6 +34,10 @@ typedef struct {
 /* Power coefficients of an integral planar segment's rows (stride 2). */
 void kerf__power_form(size_t n, const double *pts, double *pc);
 /* Value and derivatives 0..order (<= 3) at t from power coefficients. */
+/* Length of (x, y) for the hot loops: sqrt(x^2 + y^2), which unlike
+ * hypot() overflows for coordinates beyond ~1e150 (far outside any drawing;
+ * an overflow shows as an infinite error, never as a false pass). */
+static inline double kerf__len(double x, double y) { return sqrt(x * x + y * y); }
 void kerf__power_derivs(size_t n, const double *pc, double t, size_t order, double *out);
 
 /* The exact offset at one parameter. */

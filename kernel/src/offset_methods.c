@@ -62,6 +62,8 @@
 #define KERF_OFF_FIT_SAMPLES 16
 /* Parameter-correction passes of the least-squares methods. */
 #define KERF_OFF_PARAM_PASSES 3
+/* ...of the rational cubic, which starts from the Hoschek cubic's parameters. */
+#define KERF_OFF_PARAM_PASSES_RAT 1
 /* Values of l2 scanned for the positive solutions of the G2 cubic equations. */
 #define KERF_OFF_SCAN 64
 /* Nelder-Mead iterations of the quintic's l1, l2 search. */
@@ -101,7 +103,7 @@ static void end_data(const kerf__prog *P, double a, double b, ends *e, int with_
     kerf__offset_data(P, 0.5 * (a + b), &om);
     sg = om.g < 0 ? -1.0 : 1.0; /* the piece is regular: g keeps its sign inside */
     {
-        double v0 = hypot(o0.r1[0], o0.r1[1]), v1 = hypot(o1.r1[0], o1.r1[1]);
+        double v0 = kerf__len(o0.r1[0], o0.r1[1]), v1 = kerf__len(o1.r1[0], o1.r1[1]);
         e->T0[0] = sg * o0.r1[0] / v0;
         e->T0[1] = sg * o0.r1[1] / v0;
         e->T1[0] = sg * o1.r1[0] / v1;
@@ -113,7 +115,7 @@ static void end_data(const kerf__prog *P, double a, double b, ends *e, int with_
     e->k1 = o1.k;
     e->D[0] = e->p1[0] - e->p0[0];
     e->D[1] = e->p1[1] - e->p0[1];
-    e->chord = hypot(e->D[0], e->D[1]);
+    e->chord = kerf__len(e->D[0], e->D[1]);
     if (with_samples)
         for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
             kerf__odata o;
@@ -146,12 +148,12 @@ static void chord_params(const ends *e, double *u)
     prev[0] = e->p0[0];
     prev[1] = e->p0[1];
     for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
-        tot += hypot(e->s[i][0] - prev[0], e->s[i][1] - prev[1]);
+        tot += kerf__len(e->s[i][0] - prev[0], e->s[i][1] - prev[1]);
         acc[i] = tot;
         prev[0] = e->s[i][0];
         prev[1] = e->s[i][1];
     }
-    tot += hypot(e->p1[0] - prev[0], e->p1[1] - prev[1]);
+    tot += kerf__len(e->p1[0] - prev[0], e->p1[1] - prev[1]);
     for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i)
         u[i] = tot > 0 ? acc[i] / tot : (i + 1.0) / (KERF_OFF_FIT_SAMPLES + 1.0);
 }
@@ -316,9 +318,10 @@ static int fit_tiller_hanson(const kerf__prog *P, double a, double b, kerf__oseg
 
 /* ---- Hoschek cubic ------------------------------------------------------------ */
 
-static int hoschek_cubic_solve(const ends *e, double *l1, double *l2, kerf__oseg *S)
+/* The Hoschek cubic in S; u receives the samples' final parameters. */
+static int hoschek_cubic_solve(const ends *e, double *l1, double *l2, kerf__oseg *S, double *u)
 {
-    double u[KERF_OFF_FIT_SAMPLES], A[2 * KERF_OFF_FIT_SAMPLES * 2], rhs[2 * KERF_OFF_FIT_SAMPLES], x[2];
+    double A[2 * KERF_OFF_FIT_SAMPLES * 2], rhs[2 * KERF_OFF_FIT_SAMPLES], x[2];
     int pass, i, ok = 0;
     chord_params(e, u);
     *l1 = *l2 = e->chord / 3.0;
@@ -348,10 +351,10 @@ static int hoschek_cubic_solve(const ends *e, double *l1, double *l2, kerf__oseg
 static int fit_hoschek_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
     ends e;
-    double l1, l2;
+    double l1, l2, u[KERF_OFF_FIT_SAMPLES];
     end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
-    hoschek_cubic_solve(&e, &l1, &l2, S);
+    hoschek_cubic_solve(&e, &l1, &l2, S, u);
     return 0;
 }
 
@@ -379,12 +382,12 @@ static int g2_fn(void *ctx, const double *x, double *f, double *jac)
 static int fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
     ends e;
-    double l1, l2, x0[2], x[2], lo[2], hi[2];
+    double l1, l2, u[KERF_OFF_FIT_SAMPLES], x0[2], x[2], lo[2], hi[2];
     g2ctx g;
     kerf_newton_options o = KERF_NEWTON_OPTIONS_INIT;
     end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
-    hoschek_cubic_solve(&e, &l1, &l2, S);
+    hoschek_cubic_solve(&e, &l1, &l2, S, u);
     g.e = &e;
     x0[0] = l1;
     x0[1] = l2;
@@ -488,10 +491,10 @@ static void pnc_cubic_from(const ends *ep, double l1h, double l2h, kerf__oseg *S
 static int fit_pnc_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
     ends e;
-    double l1h, l2h;
+    double l1h, l2h, u[KERF_OFF_FIT_SAMPLES];
     end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
-    hoschek_cubic_solve(&e, &l1h, &l2h, S);
+    hoschek_cubic_solve(&e, &l1h, &l2h, S, u);
     pnc_cubic_from(&e, l1h, l2h, S);
     return 0;
 }
@@ -557,7 +560,7 @@ static double q5_eval(q5ctx *c, double l1, double l2, kerf__oseg *S)
     for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
         double q[6];
         kerf__oseg_derivs(S, c->u[i], q);
-        worst = fmax(worst, hypot(q[0] - c->e->s[i][0], q[1] - c->e->s[i][1]));
+        worst = fmax(worst, kerf__len(q[0] - c->e->s[i][0], q[1] - c->e->s[i][1]));
     }
     return worst;
 }
@@ -646,14 +649,15 @@ static int fit_hoschek_quintic(const kerf__prog *P, double a, double b, kerf__os
 
 /* ---- Hoschek rational cubic ------------------------------------------------------ */
 
-/* The rational cubic from the end data e, S holding the fallback. */
-static void hoschek_rational_from(const ends *ep, kerf__oseg *S)
+/* The rational cubic from the end data e, S holding the fallback (the
+ * Hoschek cubic) and u the samples' parameters on it: a warm start, so
+ * KERF_OFF_PARAM_PASSES_RAT corrections suffice. */
+static void hoschek_rational_from(const ends *ep, kerf__oseg *S, double *u)
 {
     const ends e = *ep;
-    double u[KERF_OFF_FIT_SAMPLES], A[2 * KERF_OFF_FIT_SAMPLES * 4], rhs[2 * KERF_OFF_FIT_SAMPLES], x[4];
+    double A[2 * KERF_OFF_FIT_SAMPLES * 4], rhs[2 * KERF_OFF_FIT_SAMPLES], x[4];
     int pass, i, c;
-    chord_params(&e, u);
-    for (pass = 0; pass <= KERF_OFF_PARAM_PASSES; ++pass) {
+    for (pass = 0; pass <= KERF_OFF_PARAM_PASSES_RAT; ++pass) {
         for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
             double B[4];
             bern3(u[i], B);
@@ -688,26 +692,26 @@ static void hoschek_rational_from(const ends *ep, kerf__oseg *S)
 static int fit_hoschek_rational(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
     ends e;
-    double l1, l2;
+    double l1, l2, u[KERF_OFF_FIT_SAMPLES];
     end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
-    hoschek_cubic_solve(&e, &l1, &l2, S); /* fallback */
-    hoschek_rational_from(&e, S);
+    hoschek_cubic_solve(&e, &l1, &l2, S, u); /* fallback */
+    hoschek_rational_from(&e, S, u);
     return 0;
 }
 
 int kerf__offset_fit_auto(const kerf__prog *P, double a, double b, kerf__oseg *g2, kerf__oseg *rat)
 {
     ends e;
-    double l1, l2;
+    double l1, l2, u[KERF_OFF_FIT_SAMPLES];
     g2->fallback = rat->fallback = 0;
     g2->power = rat->power = 0;
     end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
-    hoschek_cubic_solve(&e, &l1, &l2, g2);
+    hoschek_cubic_solve(&e, &l1, &l2, g2, u);
     *rat = *g2;
     pnc_cubic_from(&e, l1, l2, g2);
-    hoschek_rational_from(&e, rat);
+    hoschek_rational_from(&e, rat, u);
     return 0;
 }
 
