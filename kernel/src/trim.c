@@ -190,10 +190,41 @@ static void chain_end(const kerf_curve *c, int last, double *p)
     kerf_bezier_eval(&s, last ? 1.0 : 0.0, p, NULL);
 }
 
+/* A curve's box (of its segments' control points) and its index. */
+typedef struct {
+    double box[4];
+    size_t i;
+} lbox;
+
+static int cmp_lbox(const void *x, const void *y)
+{
+    double a = ((const lbox *)x)->box[0], b = ((const lbox *)y)->box[0];
+    return a < b ? -1 : (a > b ? 1 : 0);
+}
+
+static void loop_box(const kerf_curve *c, double *box)
+{
+    size_t k, n = kerf_curve_segment_count(c);
+    box[0] = box[1] = HUGE_VAL;
+    box[2] = box[3] = -HUGE_VAL;
+    for (k = 0; k < n; ++k) {
+        kerf_bezier s;
+        double lo[2], hi[2];
+        kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
+        kerf_bezier_bbox_hull(&s, lo, hi, NULL);
+        box[0] = fmin(box[0], lo[0]);
+        box[1] = fmin(box[1], lo[1]);
+        box[2] = fmax(box[2], hi[0]);
+        box[3] = fmax(box[3], hi[1]);
+    }
+}
+
 kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curves, double tol,
                                     const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
 {
-    size_t i, j;
+    size_t i, j, nb = 0;
+    double wmax = 0.0;
+    lbox *boxes;
     kerf_region *r;
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_ptr(out, 5, "out", report));
@@ -216,24 +247,54 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
         }
     }
     r = region_new(alloc, count);
-    if (!r) return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
+    boxes = (lbox *)kerf__alloc(alloc, count * sizeof *boxes);
+    if (!r || !boxes) {
+        kerf__free(alloc, boxes);
+        if (r) kerf_region_free(r);
+        return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
+    }
+    /* the closed curves' boxes sorted by smallest x: a start point can only
+     * be inside curves whose box holds it (a window of the sorted list) */
+    for (i = 0; i < count; ++i) {
+        loop_box(curves[i], boxes[nb].box);
+        boxes[nb].i = i;
+        if (kerf_curve_is_closed(curves[i])) {
+            wmax = fmax(wmax, boxes[nb].box[2] - boxes[nb].box[0]);
+            ++nb;
+        }
+    }
+    qsort(boxes, nb, sizeof *boxes, cmp_lbox);
     for (i = 0; i < count; ++i) {
         int reverse = 0;
         if (kerf_curve_is_closed(curves[i])) {
             double q[2], area = curve_area(curves[i]);
             int depth = 0;
+            size_t lo = 0, hi = nb, k;
             chain_end(curves[i], 0, q);
-            for (j = 0; j < count; ++j)
-                if (j != i && kerf_curve_is_closed(curves[j]) && winding(curves[j], q) != 0) ++depth;
+            while (lo < hi) {
+                size_t mid = (lo + hi) / 2;
+                if (boxes[mid].box[0] < q[0] - wmax)
+                    lo = mid + 1;
+                else
+                    hi = mid;
+            }
+            for (k = lo; k < nb && boxes[k].box[0] <= q[0]; ++k) {
+                const double *b = boxes[k].box;
+                j = boxes[k].i;
+                if (j == i || q[0] > b[2] || q[1] < b[1] || q[1] > b[3]) continue;
+                if (winding(curves[j], q) != 0) ++depth;
+            }
             reverse = (depth % 2 == 0) ? area < 0 : area > 0;
         }
         if (copy_curve(curves[i], reverse, alloc, &r->loops[i]) != KERF_OK) {
             r->count = i;
             kerf_region_free(r);
+            kerf__free(alloc, boxes);
             return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
         }
         r->count = i + 1;
     }
+    kerf__free(alloc, boxes);
     *out = r;
     return kerf__done(report, KERF_OK);
 }
