@@ -19,6 +19,7 @@
  */
 #include <float.h>
 #include <stdlib.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "internal.h"
@@ -34,6 +35,8 @@
 #define KERF_TRIM_ISECT 1e4
 /* Polyline samples per segment for nesting tests. */
 #define KERF_TRIM_NEST_SAMPLES 32
+/* Turns of the tangent (radians) below which a joint is no corner to fillet. */
+#define KERF_TRIM_CORNER 1e-4
 
 struct kerf_region {
     kerf_allocator alloc;
@@ -309,7 +312,8 @@ typedef struct {
     double box[4];
     int join;       /* a miter or bevel join piece: classified against its corner */
     double V[2];    /* the corner of a join piece */
-    int cut_end;    /* ends where trimming cut a raw piece (at a crossing) */
+    int cut_end;    /* the piece ends where trimming cut a raw piece (at a crossing) */
+    int cut_start;  /* ...starts there */
 } tpiece;
 
 typedef struct {
@@ -388,6 +392,35 @@ static int push_line(plist *l, const double *P, const double *Q, const double *V
     return plist_push(l, &t);
 }
 
+/* The arc of radius R about C from angle a0 sweeping ang (signed, |ang| <
+ * 4 pi / 3) as rational quadratics of at most 2 pi / 3 each, its ends
+ * snapped to P and Q. */
+static int push_arc(plist *l, const double *C, double R, double a0, double ang, const double *P,
+                    const double *Q)
+{
+    int parts = fabs(ang) > 2.0 * KERF_PI / 3.0 ? 2 : 1, k;
+    double step = ang / parts;
+    tpiece t;
+    memset(&t, 0, sizeof t);
+    for (k = 0; k < parts; ++k) {
+        double s0 = a0 + k * step, s1 = s0 + step, h = 0.5 * step, m = s0 + h;
+        t.degree = 2;
+        t.rational = 1;
+        t.pts[0] = k == 0 ? P[0] : C[0] + R * cos(s0);
+        t.pts[1] = k == 0 ? P[1] : C[1] + R * sin(s0);
+        t.pts[2] = C[0] + R / cos(h) * cos(m);
+        t.pts[3] = C[1] + R / cos(h) * sin(m);
+        t.pts[4] = k == parts - 1 ? Q[0] : C[0] + R * cos(s1);
+        t.pts[5] = k == parts - 1 ? Q[1] : C[1] + R * sin(s1);
+        t.w[0] = 1;
+        t.w[1] = cos(h);
+        t.w[2] = 1;
+        pbox(&t);
+        if (plist_push(l, &t)) return -1;
+    }
+    return 0;
+}
+
 /* A join at corner V from P (end of one offset) to Q (start of the next). */
 static int push_join(plist *l, const double *V, const double *P, const double *Q, const double *tP,
                      const double *tQ, double d, const kerf_trim_options *o)
@@ -396,8 +429,6 @@ static int push_join(plist *l, const double *V, const double *P, const double *Q
     double ang = atan2(u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1]);
     double R = fabs(d), turn = tP[0] * tQ[1] - tP[1] * tQ[0];
     int outer = turn * d > 0;
-    tpiece t;
-    memset(&t, 0, sizeof t);
     if (hypot(P[0] - Q[0], P[1] - Q[1]) == 0.0) return 0;
     if (!outer || o->join == KERF_JOIN_BEVEL) return push_line(l, P, Q, V);
     if (o->join == KERF_JOIN_MITER) {
@@ -410,38 +441,8 @@ static int push_join(plist *l, const double *V, const double *P, const double *Q
         }
         return push_line(l, P, Q, V); /* beyond the limit: a bevel */
     }
-    {
-        /* round: rational quadratic arcs of at most 2 pi / 3 each; an arc
-         * is at distance |d| from its corner: classified like any piece */
-        int parts = fabs(ang) > 2.0 * KERF_PI / 3.0 ? 2 : 1, k;
-        double a0 = atan2(u[1], u[0]), step = ang / parts;
-        for (k = 0; k < parts; ++k) {
-            double s0 = a0 + k * step, s1 = s0 + step, h = 0.5 * step, m = s0 + h;
-            t.degree = 2;
-            t.rational = 1;
-            t.join = 0;
-            t.pts[0] = V[0] + R * cos(s0);
-            t.pts[1] = V[1] + R * sin(s0);
-            t.pts[2] = V[0] + R / cos(h) * cos(m);
-            t.pts[3] = V[1] + R / cos(h) * sin(m);
-            t.pts[4] = V[0] + R * cos(s1);
-            t.pts[5] = V[1] + R * sin(s1);
-            if (k == 0) {
-                t.pts[0] = P[0];
-                t.pts[1] = P[1];
-            }
-            if (k == parts - 1) {
-                t.pts[4] = Q[0];
-                t.pts[5] = Q[1];
-            }
-            t.w[0] = 1;
-            t.w[1] = cos(h);
-            t.w[2] = 1;
-            pbox(&t);
-            if (plist_push(l, &t)) return -1;
-        }
-    }
-    return 0;
+    /* round: an arc is at distance |d| from its corner: classified like any piece */
+    return push_arc(l, V, R, atan2(u[1], u[0]), ang, P, Q);
 }
 
 /* End cap at point E of an open chain, from P (end of one side's offset) to
@@ -698,15 +699,211 @@ static void pend(const tpiece *p, int last, double *x)
     kerf_bezier_eval(&b, last ? 1.0 : 0.0, x, NULL);
 }
 
-static kerf_status build_loops(plist *kept, double jtol, const kerf_allocator *alloc, kerf_region *out)
+/* ---- fillets at the corners trimming leaves -------------------------------------- */
+
+typedef struct {
+    kerf_bezier a, b;
+    double rs; /* signed radius: + on the left of both pieces */
+} fillet_ctx;
+
+/* The centre offset o(s) = c(s) + rs n(s) (n the left normal) and
+ * o'(s) = c'(s) (1 - rs k(s)); *g = 1 - rs k. */
+static void centre_offset(const kerf_bezier *c, double rs, double s, double *o, double *o1, double *g)
+{
+    double D[6], v, k;
+    kerf_bezier_deriv(c, 2, s, D, NULL);
+    v = hypot(D[2], D[3]);
+    k = v > 0 ? (D[2] * D[5] - D[3] * D[4]) / (v * v * v) : 0.0;
+    *g = 1.0 - rs * k;
+    o[0] = D[0] - rs * D[3] / v;
+    o[1] = D[1] + rs * D[2] / v;
+    o1[0] = D[2] * *g;
+    o1[1] = D[3] * *g;
+}
+
+static int fillet_fn(void *ctx, const double *x, double *f, double *jac)
+{
+    const fillet_ctx *c = (const fillet_ctx *)ctx;
+    double oa[2], ob[2], da[2], db[2], ga, gb;
+    centre_offset(&c->a, c->rs, x[0], oa, da, &ga);
+    centre_offset(&c->b, c->rs, x[1], ob, db, &gb);
+    f[0] = oa[0] - ob[0];
+    f[1] = oa[1] - ob[1];
+    if (jac) {
+        jac[0] = da[0];
+        jac[1] = -db[0];
+        jac[2] = da[1];
+        jac[3] = -db[1];
+    }
+    return 0;
+}
+
+/* Chord length of a piece's control polygon (an upper bound of its length). */
+static double plen(const tpiece *p)
+{
+    double L = 0.0;
+    size_t k;
+    for (k = 0; k < p->degree; ++k)
+        L += hypot(p->pts[2 * k + 2] - p->pts[2 * k], p->pts[2 * k + 3] - p->pts[2 * k + 1]);
+    return L;
+}
+
+/* The fillet circle of signed radius rs tangent to a (at x[0]) and b (at
+ * x[1]), from x0.  Returns 0 when found with both tangent points inside the
+ * pieces and the circle on the convex side of both (1 - rs k > 0); else a
+ * mask of where the solution is stuck: 1 at a's start, 2 at a's end, 4 at
+ * b's start, 8 at b's end; 16 when it failed otherwise. */
+static int fillet_solve(const tpiece *a, const tpiece *b, double rs, const double *x0, double *x)
+{
+    fillet_ctx c;
+    double lo[2] = { 0.0, 0.0 }, hi[2] = { 1.0, 1.0 }, oa[2], ob[2], da[2], db[2], ga, gb;
+    kerf_newton_options no = KERF_NEWTON_OPTIONS_INIT;
+    int stuck = 0;
+    c.a = pview(a);
+    c.b = pview(b);
+    c.rs = rs;
+    no.xtol = 1e-14;
+    no.max_iterations = 60;
+    if (kerf_newton_solve(2, fillet_fn, &c, lo, hi, x0, &no, x, NULL) < 0) {
+        /* no root in the box: say which side the best point leans to */
+        if (x[0] <= 1e-9) stuck |= 1;
+        if (x[1] >= 1.0 - 1e-9) stuck |= 8;
+        return stuck ? stuck : 16;
+    }
+    if (x[0] <= 1e-9) stuck |= 1;
+    if (x[0] >= 1.0 - 1e-9) stuck |= 2;
+    if (x[1] <= 1e-9) stuck |= 4;
+    if (x[1] >= 1.0 - 1e-9) stuck |= 8;
+    centre_offset(&c.a, rs, x[0], oa, da, &ga);
+    centre_offset(&c.b, rs, x[1], ob, db, &gb);
+    if (!(hypot(oa[0] - ob[0], oa[1] - ob[1]) <= 1e-9 * fabs(rs))) stuck |= 16;
+    if (!(ga > 0) || !(gb > 0)) stuck |= 16;
+    return stuck;
+}
+
+/* Round the corner of a loop between positions k and k + 1 of its pieces
+ * P[0..len) (closed: cyclic) with the circle of radius rho tangent to both
+ * sides on the inside of the turn.  The tangent points may lie several
+ * pieces away from the corner (never past another cut corner): the pieces
+ * between them and the corner are marked in drop, the two touched pieces are
+ * cut back to the tangent points, and the arc is pushed onto arcs, to follow
+ * position *after.  Returns 1 when filleted, 0 when there is no corner (turn
+ * below KERF_TRIM_CORNER) or no tangent circle touches the two sides (too
+ * large for them, or beyond their radius of curvature), -1 out of memory. */
+static int fillet_corner(tpiece **P, size_t len, int closed, size_t k, unsigned char *drop, double rho,
+                         plist *arcs, size_t *after)
+{
+    double ta[2], tb[2], ang, L, x0[2], x[2], rs;
+    size_t ia = k, ib = (k + 1) % len, steps, walked = 2;
+    int attempt;
+    {
+        kerf_bezier va = pview(P[k]), vb = pview(P[(k + 1) % len]);
+        unit_tangent(&va, 1.0, ta);
+        unit_tangent(&vb, 0.0, tb);
+    }
+    ang = atan2(ta[0] * tb[1] - ta[1] * tb[0], ta[0] * tb[0] + ta[1] * tb[1]);
+    if (fabs(ang) < KERF_TRIM_CORNER) return 0;
+    rs = ang > 0 ? rho : -rho;
+    /* first guess: the pieces holding the tangent points of the fillet of
+     * the two tangent lines, at distance L from the corner */
+    L = rho * tan(0.5 * fabs(ang));
+    {
+        double acc = plen(P[ia]);
+        while (acc < L && walked < len && (closed || ia > 0) && !drop[(ia + len - 1) % len] &&
+               !P[(ia + len - 1) % len]->cut_end && !P[ia]->cut_start) {
+            ia = (ia + len - 1) % len;
+            acc += plen(P[ia]);
+            ++walked;
+        }
+        x0[0] = acc > L ? (acc - L) / plen(P[ia]) : 0.0;
+        acc = plen(P[ib]);
+        while (acc < L && walked < len && (closed || ib + 1 < len) && !drop[(ib + 1) % len] &&
+               !P[ib]->cut_end && !P[(ib + 1) % len]->cut_start) {
+            ib = (ib + 1) % len;
+            acc += plen(P[ib]);
+            ++walked;
+        }
+        x0[1] = acc > L ? 1.0 - (acc - L) / plen(P[ib]) : 1.0;
+    }
+    for (attempt = 0; attempt < 16; ++attempt) {
+        int stuck = fillet_solve(P[ia], P[ib], rs, x0, x);
+        if (!stuck) break;
+        if (stuck & 16 && !(stuck & 15)) return 0;
+        /* move the piece on a stuck side one step: away from the corner when
+         * stuck at its far end, towards it when stuck at its near end */
+        steps = 0;
+        if ((stuck & 1) && walked < len && (closed || ia > 0) && !P[ia]->cut_start &&
+            !P[(ia + len - 1) % len]->cut_end) {
+            ia = (ia + len - 1) % len;
+            ++walked;
+            ++steps;
+        } else if ((stuck & 2) && ia != k) {
+            ia = (ia + 1) % len;
+            --walked;
+            ++steps;
+        }
+        if ((stuck & 8) && walked < len && (closed || ib + 1 < len) && !P[ib]->cut_end &&
+            !P[(ib + 1) % len]->cut_start) {
+            ib = (ib + 1) % len;
+            ++walked;
+            ++steps;
+        } else if ((stuck & 4) && ib != (k + 1) % len) {
+            ib = (ib + len - 1) % len;
+            --walked;
+            ++steps;
+        }
+        if (!steps) return 0;
+        x0[0] = 0.5;
+        x0[1] = 0.5;
+    }
+    if (attempt == 16) return 0;
+    {
+        /* cut the two pieces back to the tangent points, drop those between */
+        kerf_bezier va = pview(P[ia]), vb = pview(P[ib]);
+        double pa[(KERF_MAX_DEGREE + 1) * 2], pb[(KERF_MAX_DEGREE + 1) * 2], wa[KERF_MAX_DEGREE + 1],
+            wb[KERF_MAX_DEGREE + 1], PA[2], PB[2], C[2], o1[2], g, a0, a1, sweep;
+        size_t q;
+        if (kerf_bezier_subsegment(&va, 0.0, x[0], pa, wa, NULL) != KERF_OK ||
+            kerf_bezier_subsegment(&vb, x[1], 1.0, pb, wb, NULL) != KERF_OK)
+            return 0;
+        kerf_bezier_eval(&va, x[0], PA, NULL);
+        kerf_bezier_eval(&vb, x[1], PB, NULL);
+        centre_offset(&va, rs, x[0], C, o1, &g);
+        a0 = atan2(PA[1] - C[1], PA[0] - C[0]);
+        a1 = atan2(PB[1] - C[1], PB[0] - C[0]);
+        sweep = a1 - a0; /* the arc turns with the corner */
+        if (ang > 0 && sweep < 0) sweep += 2.0 * KERF_PI;
+        if (ang < 0 && sweep > 0) sweep -= 2.0 * KERF_PI;
+        if (push_arc(arcs, C, rho, a0, sweep, PA, PB) != 0) return -1;
+        memcpy(P[ia]->pts, pa, (P[ia]->degree + 1) * 2 * sizeof(double));
+        memcpy(P[ib]->pts, pb, (P[ib]->degree + 1) * 2 * sizeof(double));
+        for (q = 0; q <= P[ia]->degree; ++q) P[ia]->w[q] = P[ia]->rational ? wa[q] : 1.0;
+        for (q = 0; q <= P[ib]->degree; ++q) P[ib]->w[q] = P[ib]->rational ? wb[q] : 1.0;
+        pbox(P[ia]);
+        pbox(P[ib]);
+        for (q = (ia + 1) % len; q != ib; q = (q + 1) % len) drop[q] = 1;
+        *after = ia;
+    }
+    return 1;
+}
+
+static kerf_status build_loops(plist *kept, double jtol, double fillet, const kerf_allocator *alloc,
+                               kerf_region *out)
 {
     size_t n = kept->count, i, cap = 16;
+    plist arcs;
+    size_t *afrom = NULL, fcap = 0;
+    kerf_bezier *fv = NULL;
+    tpiece **fp = NULL;
+    unsigned char *fdrop = NULL;
     unsigned char *used = (unsigned char *)kerf__alloc(alloc, n ? n : 1);
     kerf_bezier *v = (kerf_bezier *)kerf__alloc(alloc, (n ? n : 1) * sizeof *v);
     size_t *idx = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof *idx);
     kerf_curve **loops = (kerf_curve **)kerf__alloc(alloc, cap * sizeof *loops);
     size_t nl = 0;
     kerf_status st = KERF_OK;
+    memset(&arcs, 0, sizeof arcs);
+    arcs.alloc = alloc;
     if (!used || !v || !loops || !idx) {
         st = KERF_ERR_NOMEM;
         goto done;
@@ -802,7 +999,55 @@ static kerf_status build_loops(plist *kept, double jtol, const kerf_allocator *a
             loops = nlp;
             cap *= 2;
         }
-        st = kerf_curve_from_beziers(len, v, closed, alloc, &loops[nl], NULL);
+        if (fillet > 0 && len > 1) {
+            /* round the corners at the cuts: fillets first (they shorten
+             * pieces in place, drop those they bridge and append arcs), then
+             * the views in loop order, each arc after the piece it follows */
+            size_t k, q, m = 0, joints = closed ? len : len - 1;
+            if (fcap < len) {
+                kerf__free(alloc, afrom);
+                kerf__free(alloc, fv);
+                kerf__free(alloc, fp);
+                kerf__free(alloc, fdrop);
+                fcap = 2 * len;
+                afrom = (size_t *)kerf__alloc(alloc, 2 * fcap * sizeof *afrom);
+                fv = (kerf_bezier *)kerf__alloc(alloc, 3 * fcap * sizeof *fv);
+                fp = (tpiece **)kerf__alloc(alloc, fcap * sizeof *fp);
+                fdrop = (unsigned char *)kerf__alloc(alloc, fcap);
+                if (!afrom || !fv || !fp || !fdrop) {
+                    st = KERF_ERR_NOMEM;
+                    goto done;
+                }
+            }
+            arcs.count = 0;
+            for (k = 0; k < len; ++k) {
+                fp[k] = &kept->p[idx[k]];
+                fdrop[k] = 0;
+                afrom[2 * k] = afrom[2 * k + 1] = 0; /* arcs [from, to) after position k */
+            }
+            for (k = 0; k < joints; ++k) {
+                size_t from = arcs.count, at = 0;
+                int r;
+                if (fdrop[k] || fdrop[(k + 1) % len] || !(fp[k]->cut_end || fp[(k + 1) % len]->cut_start)) continue;
+                r = fillet_corner(fp, len, closed, k, fdrop, fillet, &arcs, &at);
+                if (r < 0) {
+                    st = KERF_ERR_NOMEM;
+                    goto done;
+                }
+                if (r > 0) {
+                    afrom[2 * at] = from;
+                    afrom[2 * at + 1] = arcs.count;
+                }
+            }
+            for (k = 0; k < len; ++k) {
+                if (fdrop[k]) continue;
+                fv[m++] = pview(fp[k]);
+                for (q = afrom[2 * k]; q < afrom[2 * k + 1]; ++q) fv[m++] = pview(&arcs.p[q]);
+            }
+            st = kerf_curve_from_beziers(m, fv, closed, alloc, &loops[nl], NULL);
+        } else {
+            st = kerf_curve_from_beziers(len, v, closed, alloc, &loops[nl], NULL);
+        }
         if (st < 0) goto done;
         ++nl;
     }
@@ -816,6 +1061,11 @@ static kerf_status build_loops(plist *kept, double jtol, const kerf_allocator *a
     nl = 0;
 done:
     for (i = 0; i < nl; ++i) kerf_curve_free(loops[i]);
+    kerf__free(alloc, arcs.p);
+    kerf__free(alloc, afrom);
+    kerf__free(alloc, fv);
+    kerf__free(alloc, fp);
+    kerf__free(alloc, fdrop);
     kerf__free(alloc, used);
     kerf__free(alloc, v);
     kerf__free(alloc, idx);
@@ -843,13 +1093,17 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
     if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
     if (!(tol > 0) || !kerf__finite(tol)) return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tol must be positive");
     if (options) {
-        if (options->version != KERF_TRIM_OPTIONS_VERSION)
+        if (options->version != 1u && options->version != KERF_TRIM_OPTIONS_VERSION)
             return kerf__fail(report, KERF_ERR_VERSION, 4, -1, "trim options version %u is unknown", options->version);
         if (options->join < KERF_JOIN_ROUND || options->join > KERF_JOIN_BEVEL || !(options->miter_limit >= 1.0) ||
             options->cap < KERF_CAP_BUTT || options->cap > KERF_CAP_SQUARE ||
             options->method < 0 || options->method >= KERF_OFFSET_METHOD_COUNT || options->method == KERF_OFFSET_EXACT)
             return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "invalid trim options (join, miter_limit >= 1, method)");
-        o = *options;
+        /* version 1 callers' struct ends before fillet: copy only what they have */
+        memcpy(&o, options, options->version == 1u ? offsetof(kerf_trim_options, fillet) : sizeof o);
+        o.version = KERF_TRIM_OPTIONS_VERSION;
+        if (!(o.fillet >= 0.0) || !kerf__finite(o.fillet))
+            return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "fillet radius %g must be >= 0 and finite", o.fillet);
     }
     r = region_new(alloc, 1);
     if (!r) return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
@@ -1054,6 +1308,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
             t.V[0] = raw.p[i].V[0];
             t.V[1] = raw.p[i].V[1];
             t.cut_end = c < cuts[i].count;
+            t.cut_start = c > 0;
             if (kerf_bezier_subsegment(&a, prev, next, t.pts, t.w, NULL) != KERF_OK) {
                 prev = next;
                 continue;
@@ -1096,7 +1351,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
             prev = next;
         }
     }
-    st = build_loops(&kept, KERF_TRIM_JOIN * tol, alloc, r);
+    st = build_loops(&kept, KERF_TRIM_JOIN * tol, o.fillet, alloc, r);
     if (st < 0) {
         st = kerf__fail(report, st, 5, -1, "assembling the loops failed: %s", kerf_status_str(st));
         goto done;

@@ -167,11 +167,12 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
     }
 }
 
-Region offset(const Region &in, double d, double tol, int join = KERF_JOIN_ROUND)
+Region offset(const Region &in, double d, double tol, int join = KERF_JOIN_ROUND, double fillet = 0.0)
 {
     Region out;
     kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
     o.join = join;
+    o.fillet = fillet;
     kerf_report rep = KERF_REPORT_INIT;
     kerf_status st = kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep);
     INFO(rep.message);
@@ -338,6 +339,144 @@ TEST_CASE("the trimmed parabola offset of seed 002 (Figure 13.8)", "[trim][oracl
     double below[2] = { 0, 0.8 }; // the vertex of the raw swallowtail at (0, 0 + 0.8): trimmed away
     CHECK(distance_to_region(out.r, below) > 0.05);
     check_valid(in.r, -0.8, 1e-7, out.r);
+}
+
+TEST_CASE("a fillet rounds the trimmed parabola's corner with the exact tangent circle", "[trim][oracle][fillet]")
+{
+    // The fillet of radius rho at the corner on x = 0 is centred where the
+    // parabola's offset at distance 0.8 + rho crosses itself: (0, t'^2 + 1/2)
+    // with t' = sqrt(4 (0.8 + rho)^2 - 1) / 2, and touches the two branches of
+    // the 0.8-offset at their points of parameter -t' and t'.
+    kt::Seg par;
+    par.degree = 2;
+    par.pts = { -1, 1, 0, -1, 1, 1 };
+    kerf_bezier p = par.view();
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(1, &p, 0, nullptr, &c, nullptr) == KERF_OK);
+    Region in = make_region({ c });
+    const double d = -0.8, tol = 1e-7;
+    for (double rho : { 0.02, 0.1, 0.3 }) {
+        INFO("rho " << rho);
+        Region out = offset(in, d, tol, KERF_JOIN_ROUND, rho);
+        REQUIRE(kerf_region_loop_count(out.r) == 1);
+        const kerf_curve *o = kerf_region_loop(out.r, 0);
+        double D = 0.8 + rho, tq = std::sqrt(4 * D * D - 1) / 2, centre[2] = { 0, tq * tq + 0.5 };
+        // the arc: the rational quadratics at radius rho from the centre.  The
+        // fillet touches the approximated offset (within tol / 2 of the exact
+        // one), so centre and tangent points agree to a few tol.
+        const double close = 10 * tol;
+        size_t arcs = 0;
+        double ends[2][2] = { { 0, 0 }, { 0, 0 } };
+        std::vector<bool> is_arc(kerf_curve_segment_count(o), false);
+        for (size_t k = 0; k < kerf_curve_segment_count(o); ++k) {
+            kerf_bezier s;
+            kerf_curve_segment(o, k, &s, nullptr, nullptr, nullptr);
+            if (!s.weights || s.degree != 2) continue;
+            double worst = 0;
+            for (int j = 0; j <= 20; ++j) {
+                double q[2];
+                kerf_bezier_eval(&s, j / 20.0, q, nullptr);
+                worst = std::max(worst, std::fabs(std::hypot(q[0] - centre[0], q[1] - centre[1]) - rho));
+            }
+            CHECK(worst < close);
+            if (worst >= close) continue;
+            is_arc[k] = true;
+            if (arcs == 0) kerf_bezier_eval(&s, 0.0, ends[0], nullptr);
+            kerf_bezier_eval(&s, 1.0, ends[1], nullptr);
+            ++arcs;
+        }
+        REQUIRE(arcs >= 1);
+        // tangent continuity at every joint of the filleted chain
+        for (size_t k = 0; k + 1 < kerf_curve_segment_count(o); ++k) {
+            int32_t g = -1;
+            REQUIRE(kerf_curve_continuity(o, k, 1e-9, 1e-6, &g, nullptr) == KERF_OK);
+            INFO("joint " << k);
+            CHECK(g >= KERF_G1);
+        }
+        // the tangent points: the 0.8-offset at parameters -t' and t' (u = (t + 1) / 2)
+        for (int side = 0; side < 2; ++side) {
+            double t = side == 0 ? -tq : tq;
+            kerf_frame f;
+            REQUIRE(kerf_curve_offset_frame(kerf_region_loop(in.r, 0), d, (t + 1) / 2, &f, nullptr) == KERF_OK);
+            double best = std::min(std::hypot(ends[0][0] - f.point[0], ends[0][1] - f.point[1]),
+                                   std::hypot(ends[1][0] - f.point[0], ends[1][1] - f.point[1]));
+            CHECK(best < close);
+        }
+        // off the fillet the output is the trimmed offset; on it no point
+        // comes closer to the input than |d|
+        for (size_t k = 0; k < kerf_curve_segment_count(o); ++k) {
+            kerf_bezier s;
+            kerf_curve_segment(o, k, &s, nullptr, nullptr, nullptr);
+            for (int j = 0; j <= 20; ++j) {
+                double q[2];
+                kerf_bezier_eval(&s, j / 20.0, q, nullptr);
+                double dist = distance_to_region(in.r, q);
+                INFO("point (" << q[0] << ", " << q[1] << ") at distance " << dist);
+                if (is_arc[k])
+                    CHECK(dist >= 0.8 - tol);
+                else
+                    CHECK(std::fabs(dist - 0.8) <= 1.05 * tol);
+            }
+        }
+    }
+}
+
+TEST_CASE("fillets: too large to fit stays sharp; rounded-star inner offsets; bad radius", "[trim][fillet][badinput]")
+{
+    kt::Seg par;
+    par.degree = 2;
+    par.pts = { -1, 1, 0, -1, 1, 1 };
+    kerf_bezier p = par.view();
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(1, &p, 0, nullptr, &c, nullptr) == KERF_OK);
+    Region in = make_region({ c });
+    // a radius whose tangent points lie beyond the ends of the branches
+    Region sharp = offset(in, -0.8, 1e-7, KERF_JOIN_ROUND, 50.0);
+    Region plain = offset(in, -0.8, 1e-7);
+    REQUIRE(kerf_region_loop_count(sharp.r) == 1);
+    CHECK(kerf_curve_segment_count(kerf_region_loop(sharp.r, 0)) ==
+          kerf_curve_segment_count(kerf_region_loop(plain.r, 0)));
+    // version-1 callers get no fillet; a negative or NaN radius is refused
+    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+    kerf_region *r = nullptr;
+    kerf_report rep = KERF_REPORT_INIT;
+    o.fillet = -1.0;
+    CHECK(kerf_region_offset(in.r, -0.8, 1e-7, &o, nullptr, &r, &rep) == KERF_ERR_INVALID);
+    CHECK(r == nullptr);
+    o.fillet = std::nan("");
+    CHECK(kerf_region_offset(in.r, -0.8, 1e-7, &o, nullptr, &r, &rep) == KERF_ERR_INVALID);
+    o.fillet = 0.1;
+    o.version = 1;
+    REQUIRE(kerf_region_offset(in.r, -0.8, 1e-7, &o, nullptr, &r, &rep) == KERF_OK);
+    CHECK(kerf_curve_segment_count(kerf_region_loop(r, 0)) == kerf_curve_segment_count(kerf_region_loop(plain.r, 0)));
+    kerf_region_free(r);
+    o.version = 3;
+    r = nullptr;
+    CHECK(kerf_region_offset(in.r, -0.8, 1e-7, &o, nullptr, &r, &rep) == KERF_ERR_VERSION);
+    CHECK(r == nullptr);
+    // a star's inward offset: every corner the trimming leaves is rounded, so
+    // each loop is G1 at every joint, and no point is closer than |d|
+    Rng rng(7);
+    Region st = make_region({ star(rng, 5, { 2, 4, 4.5 }, true) });
+    Region f = offset(st, -0.9, 1e-5, KERF_JOIN_ROUND, 0.05);
+    REQUIRE(kerf_region_loop_count(f.r) >= 1);
+    for (size_t i = 0; i < kerf_region_loop_count(f.r); ++i) {
+        const kerf_curve *lp = kerf_region_loop(f.r, i);
+        size_t n = kerf_curve_segment_count(lp);
+        for (size_t k = 0; k < n; ++k) {
+            int32_t g = -1;
+            REQUIRE(kerf_curve_continuity(lp, k, 1e-6, 1e-6, &g, nullptr) == KERF_OK);
+            INFO("loop " << i << " joint " << k);
+            CHECK(g >= KERF_G1);
+            kerf_bezier s;
+            kerf_curve_segment(lp, k, &s, nullptr, nullptr, nullptr);
+            for (int j = 0; j <= 10; ++j) {
+                double q[2];
+                kerf_bezier_eval(&s, j / 10.0, q, nullptr);
+                CHECK(distance_to_region(st.r, q) >= 0.9 - 1.05e-5);
+            }
+        }
+    }
 }
 
 TEST_CASE("random star-like closed B-splines, inward and outward, pass the checker", "[trim][property]")

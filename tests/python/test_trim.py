@@ -111,3 +111,35 @@ def test_cli_cap_outlines_open_input(data, tmp_path):
     assert p.returncode == 0, p.stderr
     (o,) = kio.load(out)
     assert o.closed
+
+
+def test_fillet_rounds_the_trimmed_parabola():
+    # the fillet's centre is where the offset at distance 0.8 + rho crosses
+    # itself on x = 0: (0, t'^2 + 1/2), t' = sqrt(4 (0.8 + rho)^2 - 1) / 2
+    p = kerf.Curve([kerf.Bezier([[-1, 1], [0, -1], [1, 1]])])
+    rho, tol = 0.1, 1e-7
+    (plain,) = kerf.offset_region([p], -0.8, tol=tol)
+    (r,) = kerf.offset_region([p], -0.8, tol=tol, fillet=rho)
+    tq = math.sqrt(4 * (0.8 + rho) ** 2 - 1) / 2
+    centre = np.array([0.0, tq * tq + 0.5])
+    arcs = [s for s in r.segments if s.weights is not None and len(s.points) == 3
+            and np.allclose(np.hypot(*(s.eval(np.linspace(0, 1, 9)) - centre).T), rho, atol=1e-6)]
+    assert arcs
+    # the corner is gone: nothing of the output comes nearer to it than the arc
+    corner = [0.0, math.sqrt(4 * 0.64 - 1) ** 2 / 4 + 0.5]
+    assert plain.nearest(corner)[2] < 1e-7
+    assert r.nearest(corner)[2] > 0.05
+    with pytest.raises(kerf.InvalidArgumentError):
+        kerf.offset_region([p], -0.8, tol=tol, fillet=-1)
+
+
+def test_cli_fillet(data, tmp_path):
+    from test_io_cli import run_kerf
+
+    out = tmp_path / "f.json"
+    p = run_kerf("offset", data / "s_curve.json", "-d", "0.8", "--trim", "--fillet", "0.05", "--tol", "1e-6",
+                 "-o", out)
+    assert p.returncode == 0, p.stderr
+    assert "fillet 0.05" in p.stdout
+    p = run_kerf("offset", data / "s_curve.json", "-d", "0.8", "--fillet", "-1", "-o", out)
+    assert p.returncode == 2 and "--fillet" in p.stderr

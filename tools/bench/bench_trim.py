@@ -43,10 +43,18 @@ def flatten(curve, tol):
 
 
 def input_error(curves, d, pts):
-    """max | distance to the inputs - |d| | over pts."""
+    """max | distance to the inputs - |d| | over pts (curves visited nearest
+    box first, stopping at the first box farther than the best distance)."""
+    boxes = np.array([np.concatenate(c.bbox()) for c in curves])
     worst = 0.0
     for p in pts:
-        dist = min(c.nearest(p)[2] for c in curves)
+        gap = np.hypot(np.maximum(0, np.maximum(boxes[:, 0] - p[0], p[0] - boxes[:, 2])),
+                       np.maximum(0, np.maximum(boxes[:, 1] - p[1], p[1] - boxes[:, 3])))
+        dist = math.inf
+        for k in np.argsort(gap):
+            if gap[k] >= dist:
+                break
+            dist = min(dist, curves[k].nearest(p)[2])
         worst = max(worst, abs(dist - abs(d)))
     return worst
 
@@ -104,7 +112,7 @@ def main():
             if pyclipr:
                 co = pyclipr.ClipperOffset()
                 co.scaleFactor = int(1e6)
-                co.arcTolerance = tol
+                co.arcTolerance = tol * co.scaleFactor  # in the scaled integer units
                 for p in polys:
                     co.addPath(p, pyclipr.JoinType.Round, pyclipr.EndType.Polygon)
                 t0 = time.perf_counter()

@@ -4,7 +4,7 @@
     kerf info FILE.json                   summarise the geometry
     kerf eval FILE.json -t T [T ...]      points (and derivatives) at parameters
     kerf split FILE.json -t T -o OUT.json split a curve at a parameter
-    kerf offset FILE.json -d D [--tol T] [--method M] [--trim|--no-trim] [--join J] -o OUT.json
+    kerf offset FILE.json -d D [--tol T] [--method M] [--trim|--no-trim] [--join J] [--fillet R] -o OUT.json
                                           offset at signed distance D (trimmed for closed input)
     kerf cusps FILE.json -d D             cusps and self-intersections of the offset
 
@@ -26,6 +26,13 @@ import numpy as np
 from . import io as kio
 from ._errors import KerfError
 from .curves import OFFSET_METHODS, BSpline, Bezier, Curve
+
+
+def _nonneg(text):
+    v = float(text)
+    if not (v >= 0.0) or v == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
+    return v
 
 
 def _fmt(v):
@@ -84,9 +91,10 @@ def cmd_offset(args):
         warnings.simplefilter("always", KerfWarning)
         if trim:
             results = offset_region(chains, args.d, tol=args.tol, join=args.join, method=args.method,
-                                    outline=args.cap is not None, cap=args.cap or "butt")
+                                    outline=args.cap is not None, cap=args.cap or "butt", fillet=args.fillet)
             print(f"  trimmed: {len(results)} loop{'s' if len(results) != 1 else ''} "
-                  f"(join {args.join}, tol {args.tol:g})")
+                  f"(join {args.join}, tol {args.tol:g}"
+                  + (f", fillet {args.fillet:g}" if args.fillet else "") + ")")
             for i, r in enumerate(results):
                 print(f"  [{i}] {len(r)} segments, {r.control_points} control points, "
                       f"{'closed' if r.closed else 'open'}")
@@ -242,6 +250,8 @@ def build_parser():
                    help="trim loops and overlaps (the default for closed input)")
     o.add_argument("--no-trim", dest="trim", action="store_false", help="write the raw offset")
     o.add_argument("--join", default="round", choices=["round", "miter", "bevel"], help="joins at corners")
+    o.add_argument("--fillet", type=_nonneg, default=0.0, metavar="R",
+                   help="round the corners trimming leaves with arcs of radius R (default 0: sharp)")
     o.add_argument("--cap", default=None, choices=["butt", "round", "square"],
                    help="outline open curves on both sides with these end caps (a stroke of half-width |d|)")
     o.add_argument("-o", "--output", required=True)

@@ -477,7 +477,8 @@ def _as_chain(c):
     return c
 
 
-def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="auto", outline=False, cap="butt"):
+def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="auto", outline=False, cap="butt",
+                  fillet=0.0):
     """Trimmed offset of a region: the boundary of the points within |d| of
     the curves (d > 0) or of the region shrunk by |d| (d < 0), as a list of
     Curves.  Closed curves are oriented by nesting (outer counter-clockwise,
@@ -485,8 +486,11 @@ def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="au
     region; open curves are offset on the side of d and trimmed.  join:
     "round", "miter" (with miter_limit) or "bevel" at corners.  With
     outline=True open curves become the closed outline of their stroke of
-    half-width |d|, with caps "butt", "round" or "square".  An offset that
-    vanishes gives []."""
+    half-width |d|, with caps "butt", "round" or "square".  fillet > 0
+    rounds the corners trimming leaves (where swallowtails were cut away)
+    with arcs of that radius, tangent to both sides on the inside of the
+    turn: they keep farther than |d| from the input; a corner whose fillet
+    does not touch both sides stays sharp.  An offset that vanishes gives []."""
     if join not in JOINS:
         from ._errors import InvalidArgumentError
 
@@ -497,5 +501,6 @@ def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="au
         raise InvalidArgumentError(f"cap must be one of {CAPS}, got {cap!r}", -2, 8, -1)
     chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
     loops, _ = _kerf.region_offset([c._abi() for c in chains], float(d), float(tol), JOINS.index(join),
-                                   float(miter_limit), str(method), 1e-9, bool(outline), CAPS.index(cap))
+                                   float(miter_limit), str(method), 1e-9, bool(outline), CAPS.index(cap),
+                                   float(fillet))
     return [Curve([Bezier(p, w) for p, w, _, _ in segs], closed=closed) for segs, closed, _ in loops]

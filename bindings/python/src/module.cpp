@@ -681,7 +681,7 @@ struct RegionHandle {
 };
 
 py::tuple region_offset(const py::list &curves, double d, double tol, int32_t join, double miter_limit,
-                        const std::string &method, double close_tol, bool outline, int32_t cap)
+                        const std::string &method, double close_tol, bool outline, int32_t cap, double fillet)
 {
     std::vector<std::unique_ptr<CurveHandle>> keep;
     std::vector<const kerf_curve *> cs;
@@ -702,6 +702,7 @@ py::tuple region_offset(const py::list &curves, double d, double tol, int32_t jo
     o.method = method_of(method);
     o.outline = outline ? 1 : 0;
     o.cap = cap;
+    o.fillet = fillet;
     run_released(rep, [&] { return kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep); });
     py::list loops;
     for (size_t i = 0; i < kerf_region_loop_count(out.r); ++i) {
@@ -973,7 +974,7 @@ PYBIND11_MODULE(_kerf, m)
           "One clamped NURBS with multiplicity p-1 at G1 joints: (degree, points, weights, knots).");
     m.def("region_offset", &region_offset, py::arg("curves"), py::arg("d"), py::arg("tol"), py::arg("join") = 0,
           py::arg("miter_limit") = 4.0, py::arg("method") = "auto", py::arg("close_tol") = 1e-9,
-          py::arg("outline") = false, py::arg("cap") = 0,
+          py::arg("outline") = false, py::arg("cap") = 0, py::arg("fillet") = 0.0,
           "Trimmed offset of a region of chains [(segments, closed, params), ...]: "
           "([(segments, closed, area), ...] loops, the oriented input loops).");
     m.def("curve_self_intersect", &curve_self_intersect, py::arg("segments"), py::arg("closed"), py::arg("params"),

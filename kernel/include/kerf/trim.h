@@ -44,10 +44,13 @@ typedef struct kerf_trim_options {
     int32_t method;       /**< offset method (kerf_offset_method); default auto */
     int32_t outline;      /**< nonzero: open chains are outlined on both sides (a stroke of half-width |d|) */
     int32_t cap;          /**< KERF_CAP_* for outlines; default butt */
+    /* version 2 */
+    double fillet;        /**< radius of the arcs rounding the corners trimming leaves
+                               (where swallowtails were cut away); 0 = sharp, the default */
 } kerf_trim_options;
 
-#define KERF_TRIM_OPTIONS_VERSION 1u
-#define KERF_TRIM_OPTIONS_INIT { KERF_TRIM_OPTIONS_VERSION, KERF_JOIN_ROUND, 4.0, 0, 0, KERF_CAP_BUTT }
+#define KERF_TRIM_OPTIONS_VERSION 2u
+#define KERF_TRIM_OPTIONS_INIT { KERF_TRIM_OPTIONS_VERSION, KERF_JOIN_ROUND, 4.0, 0, 0, KERF_CAP_BUTT, 0.0 }
 
 /**
  * A region from count planar chains (copied).  Closed chains are re-oriented
