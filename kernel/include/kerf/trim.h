@@ -84,7 +84,12 @@ KERF_API kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, 
  * that vanishes gives an empty region (not an error).  Open chains give open
  * chains on the side of d, or with options.outline the closed outline of the
  * stroke of half-width |d| with the chosen caps.  d = 0 returns a copy.
- *   KERF_ERR_INVALID  tol <= 0, bad options
+ * With options.fillet = R > 0 (options version 2) the corners trimming
+ * leaves are rounded by the circle of radius R tangent to both sides on the
+ * inside of the turn (its points are farther than |d| from the input); a
+ * corner that no such circle touches on both sides stays sharp.
+ *   KERF_ERR_INVALID  tol <= 0, bad options (fillet < 0 or not finite)
+ *   KERF_ERR_VERSION  options.version neither 1 nor 2
  *   KERF_WARN_TOLERANCE  an offset missed its tolerance somewhere
  */
 KERF_API kerf_status kerf_region_offset(const kerf_region *region, double d, double tol,
