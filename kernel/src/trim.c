@@ -35,6 +35,8 @@
 #define KERF_TRIM_ISECT 1e4
 /* Polyline samples per segment for nesting tests. */
 #define KERF_TRIM_NEST_SAMPLES 32
+/* Samples per segment testing a left-over open chain for lying on the loops. */
+#define KERF_TRIM_DUP_SAMPLES 8
 /* Turns of the tangent (radians) below which a joint is no corner to fillet. */
 #define KERF_TRIM_CORNER 1e-4
 
@@ -1073,6 +1075,53 @@ done:
     return st;
 }
 
+/* Distance from q to the loops of r other than loop `skip`, if below lim. */
+static double others_distance(const kerf_region *r, size_t skip, const double *q, double lim)
+{
+    size_t i, k;
+    double best = HUGE_VAL;
+    for (i = 0; i < r->count; ++i) {
+        if (i == skip) continue;
+        for (k = 0; k < kerf_curve_segment_count(r->loops[i]); ++k) {
+            kerf_bezier s;
+            double lo[2], hi[2], dist;
+            kerf_curve_segment(r->loops[i], k, &s, NULL, NULL, NULL);
+            kerf_bezier_bbox_hull(&s, lo, hi, NULL);
+            if (q[0] < lo[0] - lim || q[0] > hi[0] + lim || q[1] < lo[1] - lim || q[1] > hi[1] + lim) continue;
+            if (kerf_bezier_nearest(&s, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < best) best = dist;
+        }
+    }
+    return best;
+}
+
+/* Drop the open chains of r all of whose sampled points lie within tol of
+ * its other loops (duplicates of parts of them). */
+static void drop_duplicates(kerf_region *r, double tol)
+{
+    size_t i = 0, k;
+    while (i < r->count) {
+        const kerf_curve *c = r->loops[i];
+        int dup = !kerf_curve_is_closed(c);
+        for (k = 0; dup && k < kerf_curve_segment_count(c); ++k) {
+            kerf_bezier s;
+            int j;
+            kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
+            for (j = 0; j <= KERF_TRIM_DUP_SAMPLES && dup; ++j) {
+                double q[2];
+                kerf_bezier_eval(&s, (double)j / KERF_TRIM_DUP_SAMPLES, q, NULL);
+                if (!(others_distance(r, i, q, tol) <= tol)) dup = 0;
+            }
+        }
+        if (!dup) {
+            ++i;
+            continue;
+        }
+        kerf_curve_free(r->loops[i]);
+        memmove(r->loops + i, r->loops + i + 1, (r->count - i - 1) * sizeof *r->loops);
+        --r->count;
+    }
+}
+
 kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, const kerf_trim_options *options,
                                const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
 {
@@ -1355,6 +1404,15 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
     if (st < 0) {
         st = kerf__fail(report, st, 5, -1, "assembling the loops failed: %s", kerf_status_str(st));
         goto done;
+    }
+    {
+        /* the offset of closed loops (and of outlines) is closed loops: an
+         * open chain left over lies on one of them (a sliver cut between a
+         * crossing and a tangential contact of overlapping pieces) */
+        int all_closed = 1;
+        for (i = 0; i < region->count; ++i)
+            if (!kerf_curve_is_closed(region->loops[i]) && !o.outline) all_closed = 0;
+        if (all_closed) drop_duplicates(r, tol);
     }
     *out = r;
     r = NULL;

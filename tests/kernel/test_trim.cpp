@@ -502,6 +502,97 @@ TEST_CASE("random star-like closed B-splines, inward and outward, pass the check
 // curvature, a degenerate foot point problem) Newton jumped to an unrelated
 // part of the offset: slivers next to the cusps measured 0.0065 and 0.022 and
 // the offset reported KERF_WARN_TOLERANCE at every tol.
+// A closed chain with G0 corners: n vertices around the origin (radii
+// 2..4.5, angles jittered), each edge a line or a cubic bulging to either
+// side by up to a quarter of its length.  Drawn clockwise or not at random.
+static kerf_curve *cornered(Rng &r, int n)
+{
+    std::vector<double> vx, vy;
+    for (int i = 0; i < n; ++i) {
+        double a = 2 * M_PI * (i + r.uniform(-0.3, 0.3)) / n, rad = r.uniform(2.0, 4.5);
+        vx.push_back(rad * std::cos(a));
+        vy.push_back(rad * std::sin(a));
+    }
+    bool cw = r.uniform() < 0.5;
+    std::vector<kt::Seg> segs;
+    for (int k = 0; k < n; ++k) {
+        int i = cw ? n - 1 - k : k, j = cw ? (i + n - 1) % n : (i + 1) % n;
+        double dx = vx[j] - vx[i], dy = vy[j] - vy[i];
+        kt::Seg sg;
+        if (r.uniform() < 0.3) {
+            sg = line(vx[i], vy[i], vx[j], vy[j]);
+        } else {
+            double b1 = r.uniform(-0.25, 0.25), b2 = r.uniform(-0.25, 0.25);
+            sg.degree = 3;
+            sg.pts = { vx[i], vy[i], vx[i] + dx / 3 - b1 * dy, vy[i] + dy / 3 + b1 * dx,
+                       vx[i] + 2 * dx / 3 - b2 * dy, vy[i] + 2 * dy / 3 + b2 * dx, vx[j], vy[j] };
+        }
+        segs.push_back(sg);
+    }
+    return closed_chain(segs);
+}
+
+TEST_CASE("random closed chains with corners, inward and outward, pass the checker", "[trim][property]")
+{
+    Rng r(63);
+    int tested = 0;
+    for (int trial = 0; trial < 8; ++trial) {
+        kerf_curve *c = cornered(r, 5 + trial % 4);
+        kerf_intersection x[4];
+        size_t nx = 0;
+        REQUIRE(kerf_curve_self_intersect(c, 1e-9, nullptr, x, 4, &nx, nullptr) == KERF_OK);
+        if (nx != 0) { // a bulge crossed another edge: not a profile
+            kerf_curve_free(c);
+            continue;
+        }
+        Region in = make_region({ c });
+        for (double d : { -0.6, -0.25, 0.4 })
+            for (double tol : { 1e-4, 1e-6 }) {
+                INFO("trial " << trial << " d " << d << " tol " << tol);
+                Region out = offset(in, d, tol);
+                check_valid(in.r, d, tol, out.r);
+                ++tested;
+            }
+    }
+    CHECK(tested >= 30);
+}
+
+// The wide sweep (30 stars x 4 distances x 2 tolerances, 30 chains with
+// corners x 5 x 2; ~20 s in a Release build): hidden from the default run,
+// run by hand with
+//   kerf_kernel_tests "[sweep]"
+TEST_CASE("sweep: random stars at four distances and two tolerances pass the checker", "[.][sweep]")
+{
+    Rng r(62);
+    for (int trial = 0; trial < 30; ++trial) {
+        Region st = make_region({ star(r, 3 + trial % 3, { 2, 4, 4.5 }, true) });
+        for (double d : { -0.9, -0.5, 0.7, 1.3 })
+            for (double tol : { 1e-4, 1e-6 }) {
+                INFO("trial " << trial << " d " << d << " tol " << tol);
+                Region out = offset(st, d, tol);
+                check_valid(st.r, d, tol, out.r);
+            }
+    }
+    Rng q(63);
+    for (int trial = 0; trial < 30; ++trial) {
+        kerf_curve *c = cornered(q, 5 + trial % 4);
+        kerf_intersection x[4];
+        size_t nx = 0;
+        REQUIRE(kerf_curve_self_intersect(c, 1e-9, nullptr, x, 4, &nx, nullptr) == KERF_OK);
+        if (nx != 0) {
+            kerf_curve_free(c);
+            continue;
+        }
+        Region in = make_region({ c });
+        for (double d : { -0.9, -0.6, -0.25, 0.4, 1.3 })
+            for (double tol : { 1e-4, 1e-6 }) {
+                INFO("chain with corners " << trial << " d " << d << " tol " << tol);
+                Region out = offset(in, d, tol);
+                check_valid(in.r, d, tol, out.r);
+            }
+    }
+}
+
 TEST_CASE("offsets next to swallowtail cusps meet tol (independent check)", "[trim][offset]")
 {
     Rng r(62);
