@@ -1,12 +1,14 @@
 """The ``kerf`` command-line tool.
 
     kerf demo [-o kerf-demo.svg]          the built-in example, as a picture
-    kerf info FILE.json                   summarise the geometry
+    kerf info FILE                        summarise the geometry (JSON, SVG, DXF)
     kerf eval FILE.json -t T [T ...]      points (and derivatives) at parameters
     kerf split FILE.json -t T -o OUT.json split a curve at a parameter
-    kerf offset FILE.json -d D [--tol T] [--method M] [--trim|--no-trim] [--join J] [--fillet R] -o OUT.json
-                                          offset at signed distance D (trimmed for closed input)
-    kerf cusps FILE.json -d D             cusps and self-intersections of the offset
+    kerf offset FILE -d D [--tol T] [--method M] [--trim|--no-trim] [--join J] [--fillet R] -o OUT
+                                          offset at signed distance D (trimmed for closed input);
+                                          FILE .json/.svg/.dxf, OUT .json/.svg/.dxf/.gcode (G-code
+                                          options: kerf offset --help)
+    kerf cusps FILE -d D                  cusps and self-intersections of the offset
 
 Parameters are those of the curve: a B-spline's knot domain, or [0, n] for a
 chain of n segments (segment i on [i, i+1]).  Exit status: 0 success, 1 a
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 
 import numpy as np
@@ -54,7 +57,7 @@ def _pick(curves, index, path):
 
 
 def cmd_info(args):
-    curves = kio.load(args.file)
+    curves = kio.load_any(args.file)
     print(f"{args.file}: {len(curves)} curve{'s' if len(curves) != 1 else ''}")
     for i, c in enumerate(curves):
         chain = _as_curve(c)
@@ -76,22 +79,86 @@ def cmd_info(args):
     return 0
 
 
+def _clusters(chains, reach):
+    """Groups of chains whose boxes, grown by reach, overlap (transitively):
+    groups that cannot interact are offset separately."""
+    boxes = [np.concatenate(c.bbox()) + np.array([-reach, -reach, reach, reach]) for c in chains]
+    order = sorted(range(len(chains)), key=lambda i: boxes[i][0])
+    parent = list(range(len(chains)))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    active = []
+    for i in order:
+        active = [j for j in active if boxes[j][2] >= boxes[i][0]]
+        for j in active:
+            if boxes[j][1] <= boxes[i][3] and boxes[i][1] <= boxes[j][3]:
+                parent[find(i)] = find(j)
+        active.append(i)
+    groups = {}
+    for i in range(len(chains)):
+        groups.setdefault(find(i), []).append(chains[i])
+    return list(groups.values())
+
+
+def _progress(items, total, label):
+    """tqdm over items when there are many and stderr is a terminal."""
+    if total >= 20 and sys.stderr.isatty():
+        try:
+            from tqdm import tqdm
+
+            return tqdm(items, total=total, desc=label, unit="path", file=sys.stderr)
+        except ImportError:
+            pass
+    return items
+
+
 def cmd_offset(args):
     import warnings
 
     from ._errors import KerfWarning
     from .curves import offset_region
 
-    curves = kio.load(args.file)
+    ext = os.path.splitext(args.output)[1].lower()
+    if ext not in kio.WRITE_FORMATS:
+        raise kio.FormatError(f"{args.output}: unknown output format {ext or '(no extension)'!r} "
+                              f"(kerf writes {', '.join(kio.WRITE_FORMATS)})")
+    gopts = None
+    if ext in (".gcode", ".nc", ".ngc"):
+        from .gcode import GcodeOptions
+
+        try:
+            gopts = GcodeOptions(feed=args.feed, plunge_feed=args.plunge_feed, safe_z=args.safe_z,
+                                 depth=args.depth, step_down=args.step_down, direction=args.direction,
+                                 lead=args.lead, spindle=args.spindle, plotter=args.plotter)
+        except ValueError as e:
+            raise kio.FormatError(f"G-code options: {e}") from None
+    curves = kio.load_any(args.file)
     chains = [_as_curve(c) for c in curves]
     all_closed = all(c.closed for c in chains)
     trim = args.trim if args.trim is not None else (all_closed or args.cap is not None)
     missed = False
+    passes = []
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", KerfWarning)
-        if trim:
-            results = offset_region(chains, args.d, tol=args.tol, join=args.join, method=args.method,
-                                    outline=args.cap is not None, cap=args.cap or "butt", fillet=args.fillet)
+        if args.pocket is not None:
+            from .gcode import pocket_passes
+
+            passes = pocket_passes(chains, abs(args.d), args.pocket, args.tol)
+            results = [c for _, loops in passes for c in loops]
+            print(f"  pocket: {len(passes)} passes from d = {_fmt(-abs(args.d))} in steps of "
+                  f"{_fmt(args.pocket)}, {len(results)} loops")
+        elif trim:
+            groups = _clusters(chains, 2.0 * abs(args.d) + args.tol)
+            results = []
+            for g in _progress(groups, len(groups), "offset"):
+                results += offset_region(g, args.d, tol=args.tol, join=args.join, method=args.method,
+                                         outline=args.cap is not None, cap=args.cap or "butt",
+                                         fillet=args.fillet)
             print(f"  trimmed: {len(results)} loop{'s' if len(results) != 1 else ''} "
                   f"(join {args.join}, tol {args.tol:g}"
                   + (f", fillet {args.fillet:g}" if args.fillet else "") + ")")
@@ -100,7 +167,7 @@ def cmd_offset(args):
                       f"{'closed' if r.closed else 'open'}")
         else:
             results = []
-            for i, chain in enumerate(chains):
+            for i, chain in enumerate(_progress(chains, len(chains), "offset")):
                 r = chain.offset(args.d, tol=args.tol, method=args.method)
                 line = (f"  [{i}] {len(r.curve)} segments, {r.curve.control_points} control points, "
                         f"achieved error {r.error:.3g} (tol {args.tol:g}, method {args.method})")
@@ -111,17 +178,39 @@ def cmd_offset(args):
     missed = any(issubclass(w.category, KerfWarning) for w in caught)
     if missed:
         print("  ** tolerance missed somewhere **")
+    if gopts is not None:
+        from . import __version__
+        from .gcode import write_gcode
+
+        st = write_gcode(args.output, passes or [(args.d, results)], args.tol, gopts,
+                         source=f"{os.path.basename(args.file)} d {_fmt(args.d)}", version=__version__)
+        print(f"  G-code: {st['G1']} G1, {st['G2']} G2, {st['G3']} G3, {st['G0']} G0 moves over "
+              f"{st['loops']} loops (fit within {st['deviation']:.3g} mm)")
+    elif ext == ".svg":
+        layers = {"tol": args.tol}
+        if args.show_input:
+            layers["input"] = chains
+        if args.show_raw:
+            layers["raw"] = [c.offset(args.d, tol=args.tol).curve for c in chains]
+        if args.show_cusps:
+            pts = []
+            for c in chains:
+                for t in c.cusps(args.d):
+                    f = c.frame(float(t))
+                    pts.append(f["point"] + args.d * f["normal"])
+            layers["cusps"] = pts
+        kio.save_any(args.output, results, **layers)
+    else:
+        kio.save_any(args.output, results)
     if results:
-        kio.dump(results, args.output)
         print(f"offset {args.file} by d = {_fmt(args.d)} -> {args.output}")
     else:
-        kio.dump_empty(args.output)
         print(f"offset {args.file} by d = {_fmt(args.d)}: the offset vanishes -> {args.output} (no loops)")
     return 3 if missed else 0
 
 
 def cmd_cusps(args):
-    curves = kio.load(args.file)
+    curves = kio.load_any(args.file)
     for i, c in enumerate(curves):
         chain = _as_curve(c)
         params, kinds = chain.cusps(args.d, kinds=True)
@@ -230,7 +319,7 @@ def build_parser():
     d.add_argument("-o", "--output", default="kerf-demo.svg")
     d.add_argument("--tol", type=float, default=1e-3, help="absolute tolerance in mm (default 1e-3)")
     d.set_defaults(func=cmd_demo)
-    i = sub.add_parser("info", help="summarise the geometry of a JSON file")
+    i = sub.add_parser("info", help="summarise the geometry of a JSON, SVG or DXF file")
     i.add_argument("file")
     i.set_defaults(func=cmd_info)
     e = sub.add_parser("eval", help="evaluate a curve at parameters")
@@ -254,7 +343,24 @@ def build_parser():
                    help="round the corners trimming leaves with arcs of radius R (default 0: sharp)")
     o.add_argument("--cap", default=None, choices=["butt", "round", "square"],
                    help="outline open curves on both sides with these end caps (a stroke of half-width |d|)")
-    o.add_argument("-o", "--output", required=True)
+    o.add_argument("-o", "--output", required=True,
+                   help="output file: .json, .svg, .dxf, or G-code (.gcode, .nc, .ngc)")
+    o.add_argument("--show-input", action="store_true", help="SVG: draw the input (black) underneath")
+    o.add_argument("--show-raw", action="store_true", help="SVG: draw the raw untrimmed offset (dashed red)")
+    o.add_argument("--show-cusps", action="store_true", help="SVG: mark the cusps of the raw offset (green)")
+    g = o.add_argument_group("G-code (output .gcode, .nc, .ngc)")
+    g.add_argument("--feed", type=float, default=600.0, help="cutting feed, mm/min (default 600)")
+    g.add_argument("--plunge-feed", type=float, default=200.0, help="plunge feed, mm/min (default 200)")
+    g.add_argument("--safe-z", type=float, default=5.0, help="travel height, mm (default 5)")
+    g.add_argument("--depth", type=float, default=1.0, help="total cut depth, mm (default 1)")
+    g.add_argument("--step-down", type=float, default=None, help="depth per pass, mm (default: one pass)")
+    g.add_argument("--direction", default="climb", choices=["climb", "conventional"])
+    g.add_argument("--lead", type=_nonneg, default=0.0, metavar="R",
+                   help="tangent arc lead-in/lead-out of radius R (default 0: none)")
+    g.add_argument("--pocket", type=float, default=None, metavar="STEPOVER",
+                   help="clear the pocket: |d| is the tool radius, rings every STEPOVER inwards")
+    g.add_argument("--spindle", type=float, default=None, metavar="RPM", help="emit M3 S<RPM> / M5")
+    g.add_argument("--plotter", action="store_true", help="pen plotter: M3/M5 pen down/up instead of Z moves")
     o.set_defaults(func=cmd_offset)
     c = sub.add_parser("cusps", help="list the cusps and self-intersections of the offset at d")
     c.add_argument("file")

@@ -24,7 +24,11 @@ import numpy as np
 
 from .curves import BSpline, Bezier, Curve
 
-__all__ = ["FormatError", "load", "loads", "parse", "dump", "dumps", "to_json"]
+__all__ = ["FormatError", "load", "loads", "parse", "dump", "dumps", "to_json", "load_any", "save_any",
+           "READ_FORMATS", "WRITE_FORMATS"]
+
+READ_FORMATS = (".json", ".svg", ".dxf")
+WRITE_FORMATS = (".json", ".svg", ".dxf", ".gcode", ".nc", ".ngc")
 
 
 class FormatError(ValueError):
@@ -206,3 +210,48 @@ def dump(curves, path, indent=1):
     """Write curves atomically: a temporary file renamed into place, so a
     failure leaves nothing partly written."""
     _write(dumps(curves, indent=indent), path)
+
+
+def _ext(path):
+    return os.path.splitext(str(path))[1].lower()
+
+
+def load_any(path):
+    """Curves from a JSON, SVG or DXF file, picked by the extension (SVG and
+    DXF in millimetres, y up)."""
+    ext = _ext(path)
+    if ext == ".json":
+        return load(path)
+    if ext == ".svg":
+        from .svg import load_svg
+
+        return load_svg(path)
+    if ext == ".dxf":
+        from .dxf import load_dxf
+
+        return load_dxf(path)
+    raise FormatError(f"{path}: unknown input format {ext or '(no extension)'!r} "
+                      f"(kerf reads {', '.join(READ_FORMATS)})")
+
+
+def save_any(path, curves, **svg_layers):
+    """Write curves as JSON, SVG or DXF by the extension (G-code needs
+    machining parameters: kerf.gcode.write_gcode)."""
+    ext = _ext(path)
+    curves = list(curves)
+    if ext == ".json":
+        if curves:
+            dump(curves, path)
+        else:
+            dump_empty(path)
+    elif ext == ".svg":
+        from .svg import save_svg
+
+        save_svg(path, [c if isinstance(c, Curve) else c.to_curve() for c in curves], **svg_layers)
+    elif ext == ".dxf":
+        from .dxf import save_dxf
+
+        save_dxf(path, [c if isinstance(c, Curve) else c.to_curve() for c in curves])
+    else:
+        raise FormatError(f"{path}: unknown output format {ext or '(no extension)'!r} "
+                          f"(kerf writes {', '.join(WRITE_FORMATS)})")

@@ -1,30 +1,82 @@
-"""A small SVG writer for pictures of kerf geometry.
+"""SVG in and out for kerf geometry.
 
-Coordinates are model units (millimetres), y up; the document flips y so the
-picture looks like the model.  Integral segments of degree 1-3 are written
-exactly as SVG line, quadratic and cubic commands; other segments (rational,
-or degree above 3) as a polyline of `samples` points, an approximation for
-display only.
+Out (``Picture``, ``save_svg``): coordinates are model units (millimetres),
+y up; the document flips y so the picture looks like the model, and states
+its units (width/height in mm, a viewBox in mm).  Integral segments of degree
+1-3 are written exactly as SVG line, quadratic and cubic commands; rational
+quadratics that are circular or elliptical arcs as exact SVG arcs (``A``);
+any other segment (rational cubics, degree above 3) as integral cubics
+within ``tol`` (Hermite cubics on pieces halved until their parametric
+distance, at 16 parameters per piece, is at most tol -- an upper bound of the
+geometric one there).
+
+In (``load_svg``): parsed with svgelements (a maintained, pure-Python SVG
+parser that resolves every path command, relative and absolute, transforms,
+basic shapes, units and the viewBox: kerf does not write its own parser);
+lengths come out in CSS pixels at 96 per inch and are converted to
+millimetres, y flipped up.  Lines, quadratic and cubic curves stay as they are
+(no flattening); elliptical and circular arcs become exact rational
+quadratics (kerf.arcs).  Each subpath is one chain, closed when it ends with Z
+or returns to its start.
 """
 
 from __future__ import annotations
 
+import math
 import os
 
 import numpy as np
 
-__all__ = ["Picture"]
+from . import arcs as _arcs
+from .curves import Bezier, Curve
+
+__all__ = ["Picture", "save_svg", "load_svg", "SVGError"]
+
+MM_PER_PX = 25.4 / 96.0
+# coordinates beyond this (in mm) are refused as nonsense
+MAX_COORD = 1e9
 
 
-def _fmt(v):
-    return f"{float(v):.6g}"
+from .io import FormatError  # noqa: E402
+
+
+class SVGError(FormatError):
+    """The SVG cannot be read as kerf geometry; the message says where."""
+
+
+def _fmt(v, digits=6):
+    return f"{float(v):.{digits}g}"
+
+
+def hermite_cubics(seg, tol, max_depth=30):
+    """Integral cubics within tol of seg (Hermite interpolation of positions
+    and derivatives on pieces halved until the parametric distance at 16
+    parameters per piece is at most tol)."""
+    out = []
+    stack = [(0.0, 1.0, 0)]
+    while stack:
+        a, b, depth = stack.pop()
+        p0, p3 = np.asarray(seg.eval(a)), np.asarray(seg.eval(b))
+        d0 = np.asarray(seg.deriv(a, 1))[-1] * (b - a)
+        d1 = np.asarray(seg.deriv(b, 1))[-1] * (b - a)
+        h = Bezier([p0, p0 + d0 / 3.0, p3 - d1 / 3.0, p3])
+        u = np.linspace(0.0, 1.0, 17)
+        err = float(np.max(np.linalg.norm(h.eval(u) - seg.eval(a + u * (b - a)), axis=1)))
+        if err <= tol or depth >= max_depth:
+            out.append((a, h))
+        else:
+            m = 0.5 * (a + b)
+            stack.append((m, b, depth + 1))
+            stack.append((a, m, depth + 1))
+    return [h for _, h in sorted(out, key=lambda x: x[0])]
 
 
 class Picture:
     """Collects styled elements, then writes one SVG file."""
 
-    def __init__(self, samples=64):
-        self.samples = samples
+    def __init__(self, tol=1e-6, digits=6):
+        self.tol = tol
+        self.digits = digits
         self.items = []
         self.lo = np.array([np.inf, np.inf])
         self.hi = np.array([-np.inf, -np.inf])
@@ -34,9 +86,11 @@ class Picture:
         self.lo = np.minimum(self.lo, pts.min(axis=0))
         self.hi = np.maximum(self.hi, pts.max(axis=0))
 
-    @staticmethod
-    def _xy(p):
-        return f"{_fmt(p[0])},{_fmt(-p[1])}"
+    def _n(self, v):
+        return _fmt(v, self.digits)
+
+    def _xy(self, p):
+        return f"{self._n(p[0])},{self._n(-p[1])}"
 
     def _segment_d(self, seg, first):
         p = seg.points
@@ -47,8 +101,19 @@ class Picture:
             return d + f"Q {self._xy(p[1])} {self._xy(p[2])} "
         if seg.weights is None and seg.degree == 3:
             return d + f"C {self._xy(p[1])} {self._xy(p[2])} {self._xy(p[3])} "
-        pts = seg.eval(np.linspace(0.0, 1.0, self.samples + 1))
-        return d + "L " + " ".join(self._xy(q) for q in pts[1:]) + " "
+        k = _arcs.conic_of(seg)
+        if k is not None:
+            # an exact SVG arc; y is flipped, so the rotation and the turning
+            # direction flip too (counter-clockwise in the model = sweep 0)
+            _, u, v, _, sweep = k
+            rx, ry, rot = _arcs.ellipse_axes(u, v)
+            ccw = (p[1][0] - p[0][0]) * (p[2][1] - p[1][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[1][0]) > 0
+            return d + (f"A {self._n(rx)} {self._n(ry)} {self._n(-math.degrees(rot))} "
+                        f"{1 if sweep > math.pi else 0} {0 if ccw else 1} {self._xy(p[2])} ")
+        for h in hermite_cubics(seg, self.tol):
+            q = h.points
+            d += f"C {self._xy(q[1])} {self._xy(q[2])} {self._xy(q[3])} "
+        return d
 
     def curve(self, curve, style):
         """A chain (kerf.Curve) as one path."""
@@ -73,33 +138,36 @@ class Picture:
 
     def dot(self, p, r, style):
         self._grow(np.array([p]))
-        self.items.append(f'<circle cx="{_fmt(p[0])}" cy="{_fmt(-p[1])}" r="{_fmt(r)}" style="{style}"/>')
+        self.items.append(f'<circle cx="{self._n(p[0])}" cy="{self._n(-p[1])}" r="{self._n(r)}" style="{style}"/>')
 
     def rect(self, lo, hi, style):
         self._grow(np.array([lo, hi]))
         self.items.append(
-            f'<rect x="{_fmt(lo[0])}" y="{_fmt(-hi[1])}" width="{_fmt(hi[0] - lo[0])}" '
-            f'height="{_fmt(hi[1] - lo[1])}" style="{style}"/>'
+            f'<rect x="{self._n(lo[0])}" y="{self._n(-hi[1])}" width="{self._n(hi[0] - lo[0])}" '
+            f'height="{self._n(hi[1] - lo[1])}" style="{style}"/>'
         )
 
     def text(self, p, s, size):
         self._grow(np.array([p]))
         self.items.append(
-            f'<text x="{_fmt(p[0])}" y="{_fmt(-p[1])}" font-family="sans-serif" '
-            f'font-size="{_fmt(size)}">{s}</text>'
+            f'<text x="{self._n(p[0])}" y="{self._n(-p[1])}" font-family="sans-serif" '
+            f'font-size="{self._n(size)}">{s}</text>'
         )
 
-    def write(self, path, title="kerf"):
+    def write(self, path, title="kerf", margin=0.05):
         """Write the picture (atomically: nothing partly written on failure)."""
+        if not self.items:
+            self.lo = np.zeros(2)
+            self.hi = np.ones(2)
         span = self.hi - self.lo
-        m = 0.05 * float(max(span.max(), 1e-9))
+        m = margin * float(max(span.max(), 1e-9))
         x0, y0 = self.lo[0] - m, -(self.hi[1] + m)
         w, h = span[0] + 2 * m, span[1] + 2 * m
         body = "\n  ".join(self.items)
         svg = (
             '<?xml version="1.0" encoding="UTF-8"?>\n'
-            f'<svg xmlns="http://www.w3.org/2000/svg" width="{_fmt(w)}mm" height="{_fmt(h)}mm" '
-            f'viewBox="{_fmt(x0)} {_fmt(y0)} {_fmt(w)} {_fmt(h)}">\n'
+            f'<svg xmlns="http://www.w3.org/2000/svg" width="{self._n(w)}mm" height="{self._n(h)}mm" '
+            f'viewBox="{self._n(x0)} {self._n(y0)} {self._n(w)} {self._n(h)}">\n'
             f"  <title>{title}</title>\n"
             "  <!-- units: millimetres; written by kerf -->\n"
             f"  {body}\n</svg>\n"
@@ -112,3 +180,227 @@ class Picture:
         finally:
             if os.path.exists(tmp):
                 os.remove(tmp)
+
+
+# ---- files ------------------------------------------------------------------------
+
+STYLES = {
+    "input": "fill:none;stroke:#000000;stroke-width:0.25",
+    "raw": "fill:none;stroke:#d62728;stroke-width:0.15;stroke-dasharray:0.8,0.4",
+    "trimmed": "fill:none;stroke:#1f77b4;stroke-width:0.35",
+    "cusp": "fill:#2ca02c;stroke:none",
+}
+
+
+def save_svg(path, curves, tol=1e-6, input=None, raw=None, cusps=None, title="kerf offset"):
+    """Write curves (the result) as an SVG file in millimetres: exact lines,
+    quadratics, cubics and arcs (other segments as cubics within tol).
+    Optionally the input (black), the raw untrimmed offset (dashed red) and
+    cusp points (green dots) underneath, each in a group with its id."""
+    pic = Picture(tol=tol, digits=15)
+    for name, group in (("input", input), ("raw", raw)):
+        if group:
+            pic.items.append(f'<g id="{name}">')
+            for c in group:
+                pic.curve(c, STYLES[name])
+            pic.items.append("</g>")
+    if cusps is not None and len(cusps):
+        pic.items.append('<g id="cusps">')
+        lo_hi = [np.asarray(c.bbox()) for c in (curves or input or [])]
+        size = max((float(np.hypot(*(b[1] - b[0]))) for b in lo_hi), default=1.0)
+        for q in cusps:
+            pic.dot(q, 0.01 * size, STYLES["cusp"])
+        pic.items.append("</g>")
+    pic.items.append('<g id="offset">')
+    for c in curves:
+        pic.curve(c, STYLES["trimmed"])
+    pic.items.append("</g>")
+    pic.write(path, title=title)
+
+
+def _svg_module():
+    try:
+        import svgelements
+    except ImportError:  # pragma: no cover - a dependency of the package
+        raise SVGError("reading SVG needs the svgelements package (pip install svgelements)") from None
+    return svgelements
+
+
+_UNIT_MM = {"mm": 1.0, "cm": 10.0, "in": 25.4, "pt": 25.4 / 72.0, "pc": 25.4 / 6.0, "px": MM_PER_PX,
+            "q": 0.25, "": MM_PER_PX}
+
+
+def _length_mm(text, where):
+    """A root width/height in millimetres (None for percentages or absent)."""
+    import re
+
+    if text is None:
+        return None
+    m = re.fullmatch(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-zA-Z%]*)\s*", text)
+    if not m:
+        raise SVGError(f"{where}: cannot read the length {text!r}")
+    unit = m.group(2).lower()
+    if unit == "%":
+        return None
+    if unit not in _UNIT_MM:
+        raise SVGError(f"{where}: unknown unit {m.group(2)!r} in {text!r}")
+    return float(m.group(1)) * _UNIT_MM[unit]
+
+
+class _Frame:
+    """User units of the root to model millimetres: x_mm = s (x + ox),
+    y_mm = -s (y + oy), where svgelements reports root user coordinates
+    minus the viewBox origin (ox, oy)."""
+
+    def __init__(self, scale, ox, oy):
+        self.s, self.ox, self.oy = scale, ox, oy
+
+    def pt(self, p, where):
+        x, y = self.s * (float(p[0]) + self.ox), -self.s * (float(p[1]) + self.oy)
+        if not (math.isfinite(x) and math.isfinite(y)) or abs(x) > MAX_COORD or abs(y) > MAX_COORD:
+            raise SVGError(f"{where}: coordinate ({x:g}, {y:g}) mm is not a finite drawing coordinate "
+                           f"(|x|, |y| <= {MAX_COORD:g} mm)")
+        return np.array([x, y])
+
+
+def _root_frame(root, name):
+    """Rewrite the root so svgelements keeps user units (width and height =
+    the viewBox size, unitless) and return the exact user-unit scale in mm."""
+    w = _length_mm(root.get("width"), f"{name}: <svg width>")
+    h = _length_mm(root.get("height"), f"{name}: <svg height>")
+    vb = root.get("viewBox")
+    if vb is None:
+        # user units are CSS pixels
+        return _Frame(MM_PER_PX, 0.0, 0.0)
+    try:
+        x0, y0, vw, vh = (float(v) for v in vb.replace(",", " ").split())
+    except ValueError:
+        raise SVGError(f"{name}: <svg viewBox> {vb!r} is not four numbers") from None
+    if not (vw > 0 and vh > 0) or not all(math.isfinite(v) for v in (x0, y0, vw, vh)):
+        raise SVGError(f"{name}: <svg viewBox> {vb!r} needs a positive width and height")
+    scales = [v for v in ((w / vw) if w else None, (h / vh) if h else None) if v]
+    # preserveAspectRatio's default (meet) keeps the smaller scale; no size: px
+    scale = min(scales) if scales else MM_PER_PX
+    root.set("width", repr(vw))
+    root.set("height", repr(vh))
+    return _Frame(scale, x0, y0)
+
+
+def _arc_segments(fr, a, where):
+    """An svgelements Arc as exact rational quadratics (in mm, y up)."""
+    c = fr.pt(a.center, where)
+    u = fr.pt(a.prx, where) - c
+    v = fr.pt(a.pry, where) - c
+    p0, p1 = fr.pt(a.start, where), fr.pt(a.end, where)
+    M = np.column_stack([u, v])
+    if abs(np.linalg.det(M)) <= 1e-300:
+        return [Bezier([p0, p1])]
+    t0 = math.atan2(*np.linalg.solve(M, p0 - c)[::-1])
+    t1 = math.atan2(*np.linalg.solve(M, p1 - c)[::-1])
+    mid = fr.pt(a.point(0.5), where)
+    best = None
+    for sweep in ((t1 - t0) % (2 * math.pi), (t1 - t0) % (2 * math.pi) - 2 * math.pi):
+        if sweep == 0:
+            sweep = 2 * math.pi
+        m = c + u * math.cos(t0 + sweep / 2) + v * math.sin(t0 + sweep / 2)
+        e = float(np.linalg.norm(m - mid))
+        if best is None or e < best[0]:
+            best = (e, sweep)
+    segs = _arcs.ellipse_arc(c, u, v, t0, best[1])
+    # exact end points (the arc's own), so chains close without gaps
+    s0, s1 = segs[0], segs[-1]
+    segs[0] = Bezier([p0, *s0.points[1:]], s0.weights)
+    segs[-1] = Bezier([*s1.points[:-1], p1], s1.weights)
+    return segs
+
+
+def load_svg(source):
+    """Curves of an SVG file (path or text): one kerf.Curve per subpath of
+    every shape, in millimetres with y up.  Raises SVGError naming the file and
+    the element on anything that is not usable geometry."""
+    se = _svg_module()
+    import io as _io
+    import xml.etree.ElementTree as ET
+
+    text_given = isinstance(source, str) and source.lstrip().startswith("<")
+    name = "<svg text>" if text_given else str(source)
+    try:
+        if text_given:
+            root = ET.fromstring(source)
+        else:
+            root = ET.parse(str(source)).getroot()
+    except ET.ParseError as e:
+        raise SVGError(f"{name}: not well-formed XML ({e})") from None
+    except OSError as e:
+        raise SVGError(f"{name}: cannot read ({e.strerror or e})") from None
+    if not root.tag.endswith("svg"):
+        raise SVGError(f"{name}: the root element is <{root.tag}>, not <svg>")
+    fr = _root_frame(root, name)
+    try:
+        svg = se.SVG.parse(_io.StringIO(ET.tostring(root, encoding="unicode")), ppi=96.0)
+    except Exception as e:  # svgelements raises assorted errors on bad data
+        raise SVGError(f"{name}: cannot be parsed ({e})") from None
+    curves = []
+    for k, el in enumerate(svg.elements()):
+        if not isinstance(el, se.Shape):
+            continue
+        tag = type(el).__name__.lower()
+        where = f"{name}: {tag} #{k}" + (f" (id {el.id!r})" if getattr(el, "id", None) else "")
+        try:
+            path = se.Path(el)
+            path.reify()
+            segments = list(path)
+        except Exception as e:  # svgelements raises assorted errors on bad data
+            raise SVGError(f"{where}: cannot be parsed ({e})") from None
+        cur, start, closed = [], None, False
+
+        def flush():
+            nonlocal cur
+            if cur:
+                chain_closed = closed or float(np.linalg.norm(cur[-1].points[-1] - cur[0].points[0])) <= 1e-9 * (
+                    1.0 + float(np.abs(cur[0].points[0]).max()))
+                if chain_closed:
+                    last = cur[-1]
+                    cur[-1] = Bezier([*last.points[:-1], cur[0].points[0]], last.weights)
+                curves.append(Curve(cur, closed=chain_closed))
+            cur = []
+
+        for s in segments:
+            if isinstance(s, se.Move):
+                flush()
+                closed = False
+                start = fr.pt(s.end, where)
+                continue
+            if isinstance(s, se.Close):
+                if cur:
+                    gap = float(np.linalg.norm(cur[-1].points[-1] - cur[0].points[0]))
+                    size = 1.0 + float(np.abs(cur[0].points[0]).max())
+                    if gap > 1e-9 * size:  # Z draws the closing line; below that it only snaps
+                        cur.append(Bezier([cur[-1].points[-1], cur[0].points[0]]))
+                closed = True
+                flush()
+                closed = False
+                continue
+            if isinstance(s, se.Line):
+                p0, p1 = fr.pt(s.start, where), fr.pt(s.end, where)
+                if float(np.linalg.norm(p1 - p0)) > 0:
+                    cur.append(Bezier([p0, p1]))
+            elif isinstance(s, se.QuadraticBezier):
+                cur.append(Bezier([fr.pt(s.start, where), fr.pt(s.control, where), fr.pt(s.end, where)]))
+            elif isinstance(s, se.CubicBezier):
+                cur.append(Bezier([fr.pt(s.start, where), fr.pt(s.control1, where), fr.pt(s.control2, where),
+                                   fr.pt(s.end, where)]))
+            elif isinstance(s, se.Arc):
+                if float(np.linalg.norm(fr.pt(s.end, where) - fr.pt(s.start, where))) > 0:
+                    cur.extend(_arc_segments(fr, s, where))
+            if cur:
+                # consecutive segments share their end points exactly
+                prev = cur[-2] if len(cur) > 1 else None
+                if prev is not None and not np.array_equal(prev.points[-1], cur[-1].points[0]):
+                    last = cur[-1]
+                    cur[-1] = Bezier([prev.points[-1], *last.points[1:]], last.weights)
+        flush()
+        del start
+    if not curves:
+        raise SVGError(f"{name}: no drawable geometry (no path or shape with a segment)")
+    return curves
