@@ -2,8 +2,10 @@
 
 The numeric core lives in libkerf (C99) and is reached through its public C
 ABI by the extension module ``kerf._kerf``; this package adds the classes
-Bezier, BSpline and Curve, the JSON curve format (kerf.io), and the ``kerf``
-command-line tool (kerf.cli).  Conventions: docs/conventions.md.
+Bezier, BSpline and Curve, file formats (kerf.read / kerf.write: JSON, SVG,
+DXF; kerf.gcode for toolpaths), shapely and matplotlib helpers, and the
+``kerf`` command-line tool (kerf.cli).  Conventions: docs/conventions.md;
+a tutorial: docs/tutorial.md.
 """
 
 from . import _errors
@@ -33,6 +35,9 @@ from ._kerf import (
 )
 from .curves import JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, offset, offset_region
 from . import io
+from .interop import from_shapely, plot, to_shapely
+from .io import load_any as read
+from .io import save_any as write
 
 __version__ = _kerf.version()
 MAX_DEGREE = _kerf.MAX_DEGREE
@@ -48,6 +53,11 @@ __all__ = [
     "JOINS",
     "OFFSET_METHODS",
     "io",
+    "read",
+    "write",
+    "plot",
+    "to_shapely",
+    "from_shapely",
     "abi_version",
     "bernstein_basis",
     "bernstein_roots",
