@@ -286,13 +286,30 @@ def test_gcode_is_parsed_and_follows_the_trimmed_offset(d, direction):
     assert moves < poly / 3
 
 
-def test_pocket_passes_shrink_to_nothing():
+def test_pocket_passes_shrink_to_nothing_and_keep_clear_of_islands():
     part = [_snap_closed(c) for c in _gallery_part()]
     passes = pocket_passes(part[:1], 1.0, 1.5, 1e-3)
     ds = [d for d, _ in passes]
     assert ds == sorted(ds) and ds[-1] == -1.0  # innermost first, the wall last
     assert len(passes) >= 5
     assert kerf.offset_region(part[:1], ds[0] - 1.5, tol=1e-3) == []
+    # with islands (the hole and the slot stand as islands in the pocket):
+    # every ring keeps the tool radius from the wall and from every island,
+    # and the rings step by the stepover
+    r, step, tol = 1.0, 1.5, 1e-3
+    passes = pocket_passes(part, r, step, tol)
+    assert len(passes) >= 3
+    for d, loops in passes:
+        for c in loops:
+            for seg in c.segments:
+                for q in seg.eval(np.linspace(0, 1, 5)):
+                    dist = min(b.nearest(q)[2] for b in part)
+                    assert dist == pytest.approx(-d, abs=1.05 * tol)
+    # the islands' rings: around the circular hole of radius 4, the first
+    # ring is a circle of radius 4 + r
+    wall = passes[-1][1]
+    assert any(all(arcs.circle_of(s) is not None and abs(arcs.circle_of(s)[1] - (4 + r)) < 1e-9
+                   for s in c.segments) for c in wall)
 
 
 def test_curves_pickle_and_run_under_multiprocessing():
