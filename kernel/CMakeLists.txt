@@ -12,7 +12,8 @@ set(KERF_SOURCES
   src/offset_curve.c
   src/offset_methods.c
   src/intersect.c
-  src/trim.c)
+  src/trim.c
+  src/surface.c)
 
 configure_file(include/kerf/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/kerf/version.h @ONLY)
 
@@ -27,6 +28,7 @@ set(KERF_PUBLIC_HEADERS
   include/kerf/offset.h
   include/kerf/intersect.h
   include/kerf/trim.h
+  include/kerf/surface.h
   ${CMAKE_CURRENT_BINARY_DIR}/include/kerf/version.h)
 
 find_library(KERF_LIBM m)

@@ -14,7 +14,8 @@ add_executable(kerf_kernel_tests
   kernel/test_badinput.cpp
   kernel/test_offset.cpp
   kernel/test_intersect.cpp
-  kernel/test_trim.cpp)
+  kernel/test_trim.cpp
+  kernel/test_surface.cpp)
 kerf_target_defaults(kerf_kernel_tests)
 set_target_properties(kerf_kernel_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 target_link_libraries(kerf_kernel_tests PRIVATE kerf::kerf Catch2::Catch2)

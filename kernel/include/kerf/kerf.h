@@ -17,5 +17,6 @@
 #include "kerf/offset.h"
 #include "kerf/intersect.h"
 #include "kerf/trim.h"
+#include "kerf/surface.h"
 
 #endif /* KERF_H */

@@ -1,0 +1,147 @@
+/*
+ * kerf/surface.h - tensor-product Bézier patches and B-spline surfaces, their
+ * differential geometry, and the exact offset surface (seed 002, 13.3).
+ *
+ * Layout: control point (i, j), i = 0..degree_u along u and j = 0..degree_v
+ * along v, is points[(i * (degree_v + 1) + j) * dim + k] (the rows of the net
+ * run along u); weights[i * (degree_v + 1) + j] (NULL: integral).
+ *
+ * Normal and curvature convention (the seed's): n = S_u x S_v / |S_u x S_v|;
+ * a normal curvature is positive when its centre of curvature lies opposite
+ * to n, i.e. k = -II/I.  So the unit sphere with its outward normal has
+ * k_max = k_min = 1, the offset r + d n grows it for d > 0 and has curvature
+ * 1/(1 + d), and the offset degenerates where 1 + d k = 0.  See
+ * docs/algorithms/offset-surfaces.md.
+ */
+#ifndef KERF_SURFACE_H
+#define KERF_SURFACE_H
+
+#include "kerf/common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** A tensor-product Bézier patch (a view: kerf copies nothing). */
+typedef struct kerf_patch {
+    size_t degree_u;       /**< 1..KERF_MAX_DEGREE */
+    size_t degree_v;       /**< 1..KERF_MAX_DEGREE */
+    size_t dim;            /**< 1..KERF_MAX_DIM (3 for frames and offsets) */
+    const double *points;  /**< (degree_u+1)*(degree_v+1)*dim doubles, rows along u */
+    const double *weights; /**< (degree_u+1)*(degree_v+1) positive weights, or NULL */
+} kerf_patch;
+
+/** A B-spline / NURBS surface (a view).  Knot vectors have count + degree + 1
+ * non-decreasing values; the domain is [knots[degree], knots[count]] in each
+ * direction (clamped or not). */
+typedef struct kerf_bspline_surface {
+    size_t degree_u, degree_v; /**< 1..KERF_MAX_DEGREE */
+    size_t count_u, count_v;   /**< control points per direction, >= degree + 1 */
+    size_t dim;                /**< 1..KERF_MAX_DIM */
+    const double *points;      /**< count_u*count_v*dim doubles, rows along u */
+    const double *weights;     /**< count_u*count_v positive weights, or NULL */
+    const double *knots_u;     /**< count_u + degree_u + 1 values */
+    const double *knots_v;     /**< count_v + degree_v + 1 values */
+} kerf_bspline_surface;
+
+/** Differential geometry at one point of a surface (3-D). */
+typedef struct kerf_surface_frame {
+    double point[3];   /**< S */
+    double du[3];      /**< S_u */
+    double dv[3];      /**< S_v */
+    double normal[3];  /**< unit normal (for an offset: the offset's own, +-n by 13.20) */
+    double E, F, G;    /**< first fundamental form */
+    double L, M, N;    /**< second fundamental form (S_uu.n, S_uv.n, S_vv.n) */
+    double K;          /**< Gaussian curvature k_max k_min */
+    double H;          /**< mean curvature (k_max + k_min) / 2 */
+    double k_max;      /**< principal curvatures (k = -II/I), k_max >= k_min */
+    double k_min;
+    double dir_max[3]; /**< unit principal direction of k_max (in space) */
+    double dir_min[3]; /**< unit principal direction of k_min */
+} kerf_surface_frame;
+
+/** S(u, v), u, v in [0, 1].  out: dim doubles. */
+KERF_API kerf_status kerf_patch_eval(const kerf_patch *patch, double u, double v, double *out,
+                                     kerf_report *report);
+
+/**
+ * S and its partial derivatives up to order 2 at (u, v): out holds 6 rows of
+ * dim doubles: S, S_u, S_v, S_uu, S_uv, S_vv (rational patches by the
+ * quotient rule on the homogeneous sums).
+ */
+KERF_API kerf_status kerf_patch_deriv(const kerf_patch *patch, double u, double v, double *out,
+                                      kerf_report *report);
+
+/**
+ * Split at t in direction dir (0: u, 1: v) into two patches of the same
+ * degrees (de Casteljau on every column, or row, of the homogeneous net).
+ * Weights outputs may be NULL for integral patches.
+ */
+KERF_API kerf_status kerf_patch_split(const kerf_patch *patch, int32_t dir, double t,
+                                      double *lo_points, double *lo_weights, double *hi_points,
+                                      double *hi_weights, kerf_report *report);
+
+/** Elevate the degrees by ru and rv (degree + r <= KERF_MAX_DEGREE). */
+KERF_API kerf_status kerf_patch_elevate(const kerf_patch *patch, size_t ru, size_t rv,
+                                        double *out_points, double *out_weights,
+                                        kerf_report *report);
+
+/**
+ * Normal, fundamental forms, Gaussian, mean and principal curvatures and
+ * directions at (u, v).  dim must be 3.  KERF_ERR_DEGENERATE where
+ * S_u x S_v = 0 (no normal).
+ */
+KERF_API kerf_status kerf_patch_frame(const kerf_patch *patch, double u, double v,
+                                      kerf_surface_frame *out, kerf_report *report);
+
+/**
+ * The exact offset surface S + d n at (u, v): its point, its normal
+ * sign(g) n with g = (1 + d k_max)(1 + d k_min) (13.20), K = K/g (13.21),
+ * H = (H + K d)/|g| (13.22), principal curvatures by 13.23-13.24 (sorted,
+ * k_max >= k_min) in the progenitor's principal directions; E..N of the
+ * offset from S_u + d n_u, S_v + d n_v.  KERF_ERR_DEGENERATE where g = 0
+ * (a ridge point: the offset has no normal) or the progenitor has none.
+ */
+KERF_API kerf_status kerf_patch_offset_frame(const kerf_patch *patch, double d, double u,
+                                             double v, kerf_surface_frame *out,
+                                             kerf_report *report);
+
+/**
+ * Range of the principal curvatures over the patch and the critical offset
+ * distances: the offset has no degenerate point for d_neg < d < d_pos, where
+ * d_pos = -1/min(k_min) (+inf if k_min >= 0 everywhere) and
+ * d_neg = -1/max(k_max) (-inf if k_max <= 0 everywhere).  The extremes are
+ * found by sampling (33 x 33) and Nelder-Mead refinement; report.residual
+ * is not set.  Outputs may be NULL.
+ */
+KERF_API kerf_status kerf_patch_curvature_range(const kerf_patch *patch, double *k_min,
+                                                double *k_max, double *d_pos, double *d_neg,
+                                                kerf_report *report);
+
+/** Number of Bézier patches of a B-spline surface (non-empty spans). */
+KERF_API kerf_status kerf_bspline_surface_patch_count(const kerf_bspline_surface *surface,
+                                                      size_t *count_u, size_t *count_v,
+                                                      kerf_report *report);
+
+/**
+ * Every non-empty span as a Bézier patch, by Boehm knot insertion on the
+ * homogeneous net: patch (a, b) (a-th span in u, b-th in v) is written at
+ * index a * count_v + b of out_points ((degree_u+1)(degree_v+1) dim doubles
+ * each) and out_weights (NULL for integral surfaces); spans_u / spans_v
+ * (may be NULL) receive the count_u + 1 and count_v + 1 span boundaries.
+ * Sizes from kerf_bspline_surface_patch_count.  KERF_ERR_NOMEM.
+ */
+KERF_API kerf_status kerf_bspline_surface_to_patches(const kerf_bspline_surface *surface,
+                                                     double *out_points, double *out_weights,
+                                                     double *spans_u, double *spans_v,
+                                                     kerf_report *report);
+
+/** S(u, v) of a B-spline surface, (u, v) in its domain. */
+KERF_API kerf_status kerf_bspline_surface_eval(const kerf_bspline_surface *surface, double u,
+                                               double v, double *out, kerf_report *report);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* KERF_SURFACE_H */

@@ -1,0 +1,780 @@
+/*
+ * surface.c - tensor-product Bézier patches and B-spline surfaces: evaluation,
+ * partial derivatives, split, elevation, Boehm conversion to patches; normal,
+ * fundamental forms and curvatures; the exact offset surface (seed 002,
+ * 13.15-13.24) and the critical offset distance.  docs/algorithms/offset-surfaces.md.
+ */
+#include <string.h>
+
+#include "internal.h"
+
+/* Patch control points in homogeneous form, stride hd = dim (+1 if rational). */
+#define KERF_PATCH_MAX ((KERF_MAX_DEGREE + 1) * (KERF_MAX_DEGREE + 1))
+/* Critical distance: sampling grid (per direction) and Nelder-Mead iterations. */
+#define KERF_SURF_GRID 33
+#define KERF_SURF_NM_ITERS 60
+
+static kerf_status check_patch(const kerf_patch *p, int arg, kerf_report *r)
+{
+    size_t i, n;
+    KERF_TRY(kerf__check_ptr(p, arg, "patch", r));
+    if (p->degree_u < 1 || p->degree_u > KERF_MAX_DEGREE || p->degree_v < 1 || p->degree_v > KERF_MAX_DEGREE)
+        return kerf__fail(r, KERF_ERR_INVALID, arg, -1, "patch degrees (%zu, %zu) must be in 1..%d", p->degree_u,
+                          p->degree_v, KERF_MAX_DEGREE);
+    if (p->dim < 1 || p->dim > KERF_MAX_DIM)
+        return kerf__fail(r, KERF_ERR_INVALID, arg, -1, "patch dim %zu must be in 1..%d", p->dim, KERF_MAX_DIM);
+    KERF_TRY(kerf__check_ptr(p->points, arg, "patch points", r));
+    n = (p->degree_u + 1) * (p->degree_v + 1);
+    for (i = 0; i < n * p->dim; ++i)
+        if (!kerf__finite(p->points[i]))
+            return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)(i / p->dim),
+                              "patch control point %zu is not finite", i / p->dim);
+    if (p->weights)
+        for (i = 0; i < n; ++i) {
+            if (!kerf__finite(p->weights[i]))
+                return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)i, "patch weight %zu is not finite", i);
+            if (!(p->weights[i] > 0.0))
+                return kerf__fail(r, KERF_ERR_WEIGHT, arg, (long long)i, "patch weight %zu = %g is not positive", i,
+                                  p->weights[i]);
+        }
+    return KERF_OK;
+}
+
+/* Homogeneous net (w P, w) or plain points; returns the stride. */
+static size_t pack_patch(const kerf_patch *p, double *h)
+{
+    size_t n = (p->degree_u + 1) * (p->degree_v + 1), i, k, hd = p->dim + (p->weights ? 1 : 0);
+    for (i = 0; i < n; ++i) {
+        double w = p->weights ? p->weights[i] : 1.0;
+        for (k = 0; k < p->dim; ++k) h[i * hd + k] = w * p->points[i * p->dim + k];
+        if (p->weights) h[i * hd + p->dim] = w;
+    }
+    return hd;
+}
+
+static void unpack_patch(size_t n, size_t dim, int rational, const double *h, double *pts, double *w)
+{
+    size_t i, k, hd = dim + (rational ? 1 : 0);
+    for (i = 0; i < n; ++i) {
+        double wi = rational ? h[i * hd + dim] : 1.0;
+        for (k = 0; k < dim; ++k) pts[i * dim + k] = h[i * hd + k] / wi;
+        if (rational && w) w[i] = wi;
+    }
+}
+
+/* Bernstein basis of degree n and its first two derivatives at t. */
+static void basis2(size_t n, double t, double *b0, double *b1, double *b2)
+{
+    double lo[KERF_MAX_DEGREE + 1], lo2[KERF_MAX_DEGREE + 1];
+    size_t i, k;
+    /* degree n, n-1, n-2 bases by the triangle recursion */
+    double tri[KERF_MAX_DEGREE + 1];
+    tri[0] = 1.0;
+    for (k = 1; k <= n; ++k) {
+        tri[k] = t * tri[k - 1];
+        for (i = k - 1; i >= 1; --i) tri[i] = (1.0 - t) * tri[i] + t * tri[i - 1];
+        tri[0] *= (1.0 - t);
+        if (k == n - 1)
+            for (i = 0; i <= k; ++i) lo[i] = tri[i];
+        if (n >= 2 && k == n - 2)
+            for (i = 0; i <= k; ++i) lo2[i] = tri[i];
+    }
+    if (n == 1) lo[0] = 1.0;
+    if (n == 2) lo2[0] = 1.0;
+    for (i = 0; i <= n; ++i) b0[i] = tri[i];
+    for (i = 0; i <= n; ++i) {
+        double a = i >= 1 ? lo[i - 1] : 0.0, b = i <= n - 1 ? lo[i] : 0.0;
+        b1[i] = (double)n * (a - b);
+    }
+    for (i = 0; i <= n; ++i) {
+        double a = 0.0, b = 0.0, c = 0.0;
+        if (n >= 2) {
+            a = i >= 2 ? lo2[i - 2] : 0.0;
+            b = (i >= 1 && i - 1 <= n - 2) ? lo2[i - 1] : 0.0;
+            c = i <= n - 2 ? lo2[i] : 0.0;
+        }
+        b2[i] = (double)n * (double)(n - 1) * (a - 2.0 * b + c);
+    }
+}
+
+/* S, S_u, S_v, S_uu, S_uv, S_vv (Cartesian, dim each) of a checked patch. */
+static void patch_d2(const kerf_patch *p, double u, double v, double *out)
+{
+    double h[KERF_PATCH_MAX * KERF_HDIM], bu[3][KERF_MAX_DEGREE + 1], bv[3][KERF_MAX_DEGREE + 1];
+    double A[6][KERF_HDIM];
+    static const int ord[6][2] = { { 0, 0 }, { 1, 0 }, { 0, 1 }, { 2, 0 }, { 1, 1 }, { 0, 2 } };
+    size_t i, j, k, c, m = p->degree_u, n = p->degree_v, dim = p->dim, hd = pack_patch(p, h);
+    basis2(m, u, bu[0], bu[1], bu[2]);
+    basis2(n, v, bv[0], bv[1], bv[2]);
+    memset(A, 0, sizeof A);
+    for (i = 0; i <= m; ++i)
+        for (j = 0; j <= n; ++j) {
+            const double *q = h + (i * (n + 1) + j) * hd;
+            for (c = 0; c < 6; ++c) {
+                double b = bu[ord[c][0]][i] * bv[ord[c][1]][j];
+                for (k = 0; k < hd; ++k) A[c][k] += b * q[k];
+            }
+        }
+    if (!p->weights) {
+        for (c = 0; c < 6; ++c)
+            for (k = 0; k < dim; ++k) out[c * dim + k] = A[c][k];
+        return;
+    }
+    {
+        double w = A[0][dim], wu = A[1][dim], wv = A[2][dim], wuu = A[3][dim], wuv = A[4][dim], wvv = A[5][dim];
+        for (k = 0; k < dim; ++k) {
+            double S = A[0][k] / w;
+            double Su = (A[1][k] - wu * S) / w, Sv = (A[2][k] - wv * S) / w;
+            out[k] = S;
+            out[dim + k] = Su;
+            out[2 * dim + k] = Sv;
+            out[3 * dim + k] = (A[3][k] - 2.0 * wu * Su - wuu * S) / w;
+            out[4 * dim + k] = (A[4][k] - wu * Sv - wv * Su - wuv * S) / w;
+            out[5 * dim + k] = (A[5][k] - 2.0 * wv * Sv - wvv * S) / w;
+        }
+    }
+}
+
+kerf_status kerf_patch_eval(const kerf_patch *patch, double u, double v, double *out, kerf_report *report)
+{
+    double d[6 * KERF_MAX_DIM];
+    KERF_BEGIN(report);
+    KERF_TRY(check_patch(patch, 1, report));
+    KERF_TRY(kerf__check_param(u, 0.0, 1.0, 2, 0, report));
+    KERF_TRY(kerf__check_param(v, 0.0, 1.0, 3, 0, report));
+    KERF_TRY(kerf__check_ptr(out, 4, "out", report));
+    patch_d2(patch, u, v, d);
+    memcpy(out, d, patch->dim * sizeof(double));
+    return kerf__done(report, KERF_OK);
+}
+
+kerf_status kerf_patch_deriv(const kerf_patch *patch, double u, double v, double *out, kerf_report *report)
+{
+    KERF_BEGIN(report);
+    KERF_TRY(check_patch(patch, 1, report));
+    KERF_TRY(kerf__check_param(u, 0.0, 1.0, 2, 0, report));
+    KERF_TRY(kerf__check_param(v, 0.0, 1.0, 3, 0, report));
+    KERF_TRY(kerf__check_ptr(out, 4, "out", report));
+    patch_d2(patch, u, v, out);
+    return kerf__done(report, KERF_OK);
+}
+
+/* Apply a curve operation to every column (dir 0: along u) or row (dir 1)
+ * of the homogeneous net h (m+1 by n+1, stride hd). */
+static void gather(const double *h, size_t m, size_t n, size_t hd, int dir, size_t line, double *row)
+{
+    size_t t, cnt = dir == 0 ? m + 1 : n + 1;
+    for (t = 0; t < cnt; ++t) {
+        size_t i = dir == 0 ? t : line, j = dir == 0 ? line : t;
+        memcpy(row + t * hd, h + (i * (n + 1) + j) * hd, hd * sizeof(double));
+    }
+}
+
+static void scatter(double *h, size_t m, size_t n, size_t hd, int dir, size_t line, const double *row)
+{
+    size_t t, cnt = dir == 0 ? m + 1 : n + 1;
+    for (t = 0; t < cnt; ++t) {
+        size_t i = dir == 0 ? t : line, j = dir == 0 ? line : t;
+        memcpy(h + (i * (n + 1) + j) * hd, row + t * hd, hd * sizeof(double));
+    }
+}
+
+kerf_status kerf_patch_split(const kerf_patch *patch, int32_t dir, double t, double *lo_points, double *lo_weights,
+                             double *hi_points, double *hi_weights, kerf_report *report)
+{
+    double h[KERF_PATCH_MAX * KERF_HDIM], lo[KERF_PATCH_MAX * KERF_HDIM], hi[KERF_PATCH_MAX * KERF_HDIM];
+    double row[KERF_SEG_DOUBLES], l[KERF_SEG_DOUBLES], r[KERF_SEG_DOUBLES];
+    size_t m, n, hd, line, lines, deg, cnt;
+    KERF_BEGIN(report);
+    KERF_TRY(check_patch(patch, 1, report));
+    if (dir != 0 && dir != 1) return kerf__fail(report, KERF_ERR_INVALID, 2, -1, "dir %d must be 0 (u) or 1 (v)", dir);
+    KERF_TRY(kerf__check_param(t, 0.0, 1.0, 3, 0, report));
+    KERF_TRY(kerf__check_ptr(lo_points, 4, "lo_points", report));
+    KERF_TRY(kerf__check_ptr(hi_points, 6, "hi_points", report));
+    if (patch->weights) {
+        KERF_TRY(kerf__check_ptr(lo_weights, 5, "lo_weights", report));
+        KERF_TRY(kerf__check_ptr(hi_weights, 7, "hi_weights", report));
+    }
+    m = patch->degree_u;
+    n = patch->degree_v;
+    hd = pack_patch(patch, h);
+    deg = dir == 0 ? m : n;
+    lines = dir == 0 ? n + 1 : m + 1;
+    cnt = (m + 1) * (n + 1);
+    for (line = 0; line < lines; ++line) {
+        gather(h, m, n, hd, dir, line, row);
+        kerf__split_rows(deg, hd, row, t, l, r);
+        scatter(lo, m, n, hd, dir, line, l);
+        scatter(hi, m, n, hd, dir, line, r);
+    }
+    unpack_patch(cnt, patch->dim, patch->weights != NULL, lo, lo_points, lo_weights);
+    unpack_patch(cnt, patch->dim, patch->weights != NULL, hi, hi_points, hi_weights);
+    return kerf__done(report, KERF_OK);
+}
+
+kerf_status kerf_patch_elevate(const kerf_patch *patch, size_t ru, size_t rv, double *out_points,
+                               double *out_weights, kerf_report *report)
+{
+    double h[KERF_PATCH_MAX * KERF_HDIM], g[KERF_PATCH_MAX * KERF_HDIM], o[KERF_PATCH_MAX * KERF_HDIM];
+    double row[KERF_SEG_DOUBLES], e[KERF_SEG_DOUBLES];
+    size_t m, n, hd, line, M, Nn;
+    KERF_BEGIN(report);
+    KERF_TRY(check_patch(patch, 1, report));
+    m = patch->degree_u;
+    n = patch->degree_v;
+    if (m + ru > KERF_MAX_DEGREE || n + rv > KERF_MAX_DEGREE)
+        return kerf__fail(report, KERF_ERR_INVALID, 2, -1, "elevated degrees (%zu, %zu) exceed %d", m + ru, n + rv,
+                          KERF_MAX_DEGREE);
+    KERF_TRY(kerf__check_ptr(out_points, 4, "out_points", report));
+    if (patch->weights) KERF_TRY(kerf__check_ptr(out_weights, 5, "out_weights", report));
+    hd = pack_patch(patch, h);
+    M = m + ru;
+    Nn = n + rv;
+    /* u first: (m+1) x (n+1) -> (M+1) x (n+1) in g */
+    for (line = 0; line <= n; ++line) {
+        gather(h, m, n, hd, 0, line, row);
+        kerf__elevate_rows(m, hd, row, ru, e);
+        scatter(g, M, n, hd, 0, line, e);
+    }
+    for (line = 0; line <= M; ++line) {
+        gather(g, M, n, hd, 1, line, row);
+        kerf__elevate_rows(n, hd, row, rv, e);
+        scatter(o, M, Nn, hd, 1, line, e);
+    }
+    unpack_patch((M + 1) * (Nn + 1), patch->dim, patch->weights != NULL, o, out_points, out_weights);
+    return kerf__done(report, KERF_OK);
+}
+
+/* ---- differential geometry ------------------------------------------------------ */
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void cross3(const double *a, const double *b, double *c)
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* Unit principal direction in space for curvature k (k = -II/I): solves
+ * (L + k E) du + (M + k F) dv = 0 (or the second row), mapped by S_u, S_v. */
+static void principal_dir(const kerf_surface_frame *f, double k, double *dir)
+{
+    double a = f->L + k * f->E, b = f->M + k * f->F, c = f->N + k * f->G, du, dv, x[3], len;
+    int q;
+    if (fabs(a) + fabs(b) >= fabs(b) + fabs(c)) {
+        du = -b;
+        dv = a;
+    } else {
+        du = c;
+        dv = -b;
+    }
+    if (du == 0.0 && dv == 0.0) { /* umbilic: any direction; take S_u */
+        du = 1.0;
+        dv = 0.0;
+    }
+    for (q = 0; q < 3; ++q) x[q] = du * f->du[q] + dv * f->dv[q];
+    len = sqrt(dot3(x, x));
+    for (q = 0; q < 3; ++q) dir[q] = len > 0 ? x[q] / len : 0.0;
+}
+
+/* Curvatures from the fundamental forms already in f. */
+static void curvatures(kerf_surface_frame *f)
+{
+    double det = f->E * f->G - f->F * f->F, disc;
+    f->K = (f->L * f->N - f->M * f->M) / det;
+    f->H = -(f->E * f->N - 2.0 * f->F * f->M + f->G * f->L) / (2.0 * det);
+    disc = f->H * f->H - f->K;
+    disc = disc > 0.0 ? sqrt(disc) : 0.0;
+    f->k_max = f->H + disc;
+    f->k_min = f->H - disc;
+}
+
+/* Frame of a checked 3-D patch; returns 0, or -1 where there is no normal. */
+static int frame_at(const kerf_patch *p, double u, double v, kerf_surface_frame *f, double *nu, double *nv)
+{
+    double D[18], c[3], len, det;
+    int q;
+    patch_d2(p, u, v, D);
+    memset(f, 0, sizeof *f);
+    for (q = 0; q < 3; ++q) {
+        f->point[q] = D[q];
+        f->du[q] = D[3 + q];
+        f->dv[q] = D[6 + q];
+    }
+    cross3(f->du, f->dv, c);
+    len = sqrt(dot3(c, c));
+    if (!(len > 0.0)) return -1;
+    for (q = 0; q < 3; ++q) f->normal[q] = c[q] / len;
+    f->E = dot3(f->du, f->du);
+    f->F = dot3(f->du, f->dv);
+    f->G = dot3(f->dv, f->dv);
+    f->L = dot3(D + 9, f->normal);
+    f->M = dot3(D + 12, f->normal);
+    f->N = dot3(D + 15, f->normal);
+    det = f->E * f->G - f->F * f->F;
+    if (!(det > 0.0)) return -1;
+    curvatures(f);
+    principal_dir(f, f->k_max, f->dir_max);
+    principal_dir(f, f->k_min, f->dir_min);
+    if (nu && nv) {
+        /* Weingarten: n_u, n_v in the tangent plane */
+        double a11 = (f->F * f->M - f->G * f->L) / det, a12 = (f->F * f->L - f->E * f->M) / det;
+        double a21 = (f->F * f->N - f->G * f->M) / det, a22 = (f->F * f->M - f->E * f->N) / det;
+        for (q = 0; q < 3; ++q) {
+            nu[q] = a11 * f->du[q] + a12 * f->dv[q];
+            nv[q] = a21 * f->du[q] + a22 * f->dv[q];
+        }
+    }
+    return 0;
+}
+
+static kerf_status check_frame_args(const kerf_patch *patch, double u, double v, const void *out, int arg_u,
+                                    kerf_report *report)
+{
+    KERF_TRY(check_patch(patch, 1, report));
+    if (patch->dim != 3)
+        return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "surface frames need dim 3 (got %zu)", patch->dim);
+    KERF_TRY(kerf__check_param(u, 0.0, 1.0, arg_u, 0, report));
+    KERF_TRY(kerf__check_param(v, 0.0, 1.0, arg_u + 1, 0, report));
+    return kerf__check_ptr(out, arg_u + 2, "out", report);
+}
+
+kerf_status kerf_patch_frame(const kerf_patch *patch, double u, double v, kerf_surface_frame *out,
+                             kerf_report *report)
+{
+    KERF_BEGIN(report);
+    KERF_TRY(check_frame_args(patch, u, v, out, 2, report));
+    if (frame_at(patch, u, v, out, NULL, NULL) != 0)
+        return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "no normal at (%g, %g): S_u x S_v = 0", u, v);
+    return kerf__done(report, KERF_OK);
+}
+
+kerf_status kerf_patch_offset_frame(const kerf_patch *patch, double d, double u, double v, kerf_surface_frame *out,
+                                    kerf_report *report)
+{
+    kerf_surface_frame f, o;
+    double nu[3], nv[3], gmax, gmin, g, s, kmax, kmin;
+    int q;
+    KERF_BEGIN(report);
+    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(check_frame_args(patch, u, v, out, 3, report));
+    if (frame_at(patch, u, v, &f, nu, nv) != 0)
+        return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "no normal at (%g, %g): S_u x S_v = 0", u, v);
+    gmax = 1.0 + d * f.k_max;
+    gmin = 1.0 + d * f.k_min;
+    g = gmax * gmin; /* = 1 + 2 H d + K d^2 */
+    if (g == 0.0)
+        return kerf__fail(report, KERF_ERR_DEGENERATE, 2, -1,
+                          "(%g, %g) is a ridge point of the offset at d = %g: 1 + d k = 0", u, v, d);
+    s = g < 0 ? -1.0 : 1.0;
+    memset(&o, 0, sizeof o);
+    for (q = 0; q < 3; ++q) {
+        o.point[q] = f.point[q] + d * f.normal[q];
+        o.du[q] = f.du[q] + d * nu[q];
+        o.dv[q] = f.dv[q] + d * nv[q];
+        o.normal[q] = s * f.normal[q]; /* 13.20 */
+    }
+    o.E = dot3(o.du, o.du);
+    o.F = dot3(o.du, o.dv);
+    o.G = dot3(o.dv, o.dv);
+    /* II of the offset: -r_i . n_j with n = s n, r_i = S_i + d n_i */
+    o.L = s * (f.L - d * dot3(nu, nu));
+    o.M = s * (f.M - d * dot3(nu, nv));
+    o.N = s * (f.N - d * dot3(nv, nv));
+    o.K = f.K / g;                         /* 13.21 */
+    o.H = (f.H + f.K * d) / fabs(g);       /* 13.22 */
+    kmax = gmin * f.k_max / fabs(g);       /* 13.23 */
+    kmin = gmax * f.k_min / fabs(g);       /* 13.24 */
+    if (kmax >= kmin) {
+        o.k_max = kmax;
+        o.k_min = kmin;
+        memcpy(o.dir_max, f.dir_max, sizeof o.dir_max);
+        memcpy(o.dir_min, f.dir_min, sizeof o.dir_min);
+    } else {
+        o.k_max = kmin;
+        o.k_min = kmax;
+        memcpy(o.dir_max, f.dir_min, sizeof o.dir_max);
+        memcpy(o.dir_min, f.dir_max, sizeof o.dir_min);
+    }
+    *out = o;
+    return kerf__done(report, KERF_OK);
+}
+
+/* ---- curvature extremes ----------------------------------------------------------- */
+
+/* sign * k_max or sign * k_min at (u, v) clamped into the square; +inf where
+ * there is no normal (never the extreme). */
+static double kval(const kerf_patch *p, double u, double v, int which, double sign)
+{
+    kerf_surface_frame f;
+    u = u < 0 ? 0 : (u > 1 ? 1 : u);
+    v = v < 0 ? 0 : (v > 1 ? 1 : v);
+    if (frame_at(p, u, v, &f, NULL, NULL) != 0) return HUGE_VAL;
+    return sign * (which ? f.k_max : f.k_min);
+}
+
+/* Minimum of sign * k over the patch: grid, then Nelder-Mead from the best. */
+static double kextreme(const kerf_patch *p, int which, double sign)
+{
+    double best = HUGE_VAL, bu = 0.5, bv = 0.5, x[3][2], fx[3], h = 1.0 / (KERF_SURF_GRID - 1);
+    int i, j, it;
+    for (i = 0; i < KERF_SURF_GRID; ++i)
+        for (j = 0; j < KERF_SURF_GRID; ++j) {
+            double val = kval(p, i * h, j * h, which, sign);
+            if (val < best) {
+                best = val;
+                bu = i * h;
+                bv = j * h;
+            }
+        }
+    x[0][0] = bu;
+    x[0][1] = bv;
+    x[1][0] = bu + 0.5 * h;
+    x[1][1] = bv;
+    x[2][0] = bu;
+    x[2][1] = bv + 0.5 * h;
+    for (i = 0; i < 3; ++i) fx[i] = kval(p, x[i][0], x[i][1], which, sign);
+    for (it = 0; it < KERF_SURF_NM_ITERS; ++it) {
+        int lo = 0, hi = 0, mid;
+        double c[2], r[2], fr;
+        for (i = 1; i < 3; ++i) {
+            if (fx[i] < fx[lo]) lo = i;
+            if (fx[i] > fx[hi]) hi = i;
+        }
+        mid = 3 - lo - hi;
+        if (lo == hi) mid = (lo + 1) % 3;
+        c[0] = 0.5 * (x[lo][0] + x[mid][0]);
+        c[1] = 0.5 * (x[lo][1] + x[mid][1]);
+        r[0] = 2 * c[0] - x[hi][0];
+        r[1] = 2 * c[1] - x[hi][1];
+        fr = kval(p, r[0], r[1], which, sign);
+        if (fr < fx[hi]) {
+            x[hi][0] = r[0];
+            x[hi][1] = r[1];
+            fx[hi] = fr;
+        } else {
+            /* shrink towards the best */
+            for (i = 0; i < 3; ++i)
+                if (i != lo) {
+                    x[i][0] = 0.5 * (x[i][0] + x[lo][0]);
+                    x[i][1] = 0.5 * (x[i][1] + x[lo][1]);
+                    fx[i] = kval(p, x[i][0], x[i][1], which, sign);
+                }
+        }
+    }
+    for (i = 0; i < 3; ++i)
+        if (fx[i] < best) best = fx[i];
+    return best;
+}
+
+kerf_status kerf_patch_curvature_range(const kerf_patch *patch, double *k_min, double *k_max, double *d_pos,
+                                       double *d_neg, kerf_report *report)
+{
+    double kmin, kmax;
+    KERF_BEGIN(report);
+    KERF_TRY(check_patch(patch, 1, report));
+    if (patch->dim != 3)
+        return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "surface curvatures need dim 3 (got %zu)", patch->dim);
+    kmin = kextreme(patch, 0, 1.0);
+    kmax = -kextreme(patch, 1, -1.0);
+    if (!kerf__finite(kmin) || !kerf__finite(kmax))
+        return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "the patch has no normal anywhere sampled");
+    if (k_min) *k_min = kmin;
+    if (k_max) *k_max = kmax;
+    if (d_pos) *d_pos = kmin < 0 ? -1.0 / kmin : HUGE_VAL;
+    if (d_neg) *d_neg = kmax > 0 ? -1.0 / kmax : -HUGE_VAL;
+    return kerf__done(report, KERF_OK);
+}
+
+/* ---- B-spline surfaces ------------------------------------------------------------ */
+
+static kerf_status check_bsurf(const kerf_bspline_surface *s, int arg, kerf_report *r)
+{
+    size_t i, n;
+    KERF_TRY(kerf__check_ptr(s, arg, "surface", r));
+    if (s->degree_u < 1 || s->degree_u > KERF_MAX_DEGREE || s->degree_v < 1 || s->degree_v > KERF_MAX_DEGREE)
+        return kerf__fail(r, KERF_ERR_INVALID, arg, -1, "surface degrees (%zu, %zu) must be in 1..%d", s->degree_u,
+                          s->degree_v, KERF_MAX_DEGREE);
+    if (s->dim < 1 || s->dim > KERF_MAX_DIM)
+        return kerf__fail(r, KERF_ERR_INVALID, arg, -1, "surface dim %zu must be in 1..%d", s->dim, KERF_MAX_DIM);
+    if (s->count_u < s->degree_u + 1 || s->count_v < s->degree_v + 1)
+        return kerf__fail(r, KERF_ERR_INVALID, arg, -1, "%zu x %zu control points are too few for degrees (%zu, %zu)",
+                          s->count_u, s->count_v, s->degree_u, s->degree_v);
+    KERF_TRY(kerf__check_ptr(s->points, arg, "surface points", r));
+    KERF_TRY(kerf__check_ptr(s->knots_u, arg, "knots_u", r));
+    KERF_TRY(kerf__check_ptr(s->knots_v, arg, "knots_v", r));
+    n = s->count_u * s->count_v;
+    for (i = 0; i < n * s->dim; ++i)
+        if (!kerf__finite(s->points[i]))
+            return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)(i / s->dim), "control point %zu is not finite",
+                              i / s->dim);
+    if (s->weights)
+        for (i = 0; i < n; ++i)
+            if (!(s->weights[i] > 0.0) || !kerf__finite(s->weights[i]))
+                return kerf__fail(r, KERF_ERR_WEIGHT, arg, (long long)i, "weight %zu = %g is not positive and finite",
+                                  i, s->weights[i]);
+    {
+        const double *kv[2] = { s->knots_u, s->knots_v };
+        size_t cnt[2] = { s->count_u + s->degree_u + 1, s->count_v + s->degree_v + 1 };
+        size_t deg[2] = { s->degree_u, s->degree_v }, c;
+        for (c = 0; c < 2; ++c) {
+            for (i = 0; i < cnt[c]; ++i) {
+                if (!kerf__finite(kv[c][i]))
+                    return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)i, "knot %zu in %c is not finite", i,
+                                      c ? 'v' : 'u');
+                if (i > 0 && kv[c][i] < kv[c][i - 1])
+                    return kerf__fail(r, KERF_ERR_KNOTS, arg, (long long)i, "knot %zu in %c decreases", i,
+                                      c ? 'v' : 'u');
+            }
+            if (!(kv[c][cnt[c] - deg[c] - 1] > kv[c][deg[c]]))
+                return kerf__fail(r, KERF_ERR_KNOTS, arg, -1, "the %c domain is empty", c ? 'v' : 'u');
+            for (i = deg[c] + 1; i + deg[c] + 1 < cnt[c]; ++i) {
+                size_t mlt = 1;
+                while (i + mlt < cnt[c] - deg[c] - 1 && kv[c][i + mlt] == kv[c][i]) ++mlt;
+                if (mlt > deg[c])
+                    return kerf__fail(r, KERF_ERR_KNOTS, arg, (long long)i,
+                                      "interior knot %zu in %c has multiplicity %zu > degree", i, c ? 'v' : 'u', mlt);
+                i += mlt - 1;
+            }
+        }
+    }
+    return KERF_OK;
+}
+
+/* A net of `count` lines (along the converted direction) of `width` doubles. */
+typedef struct {
+    double *h;
+    double *knots;
+    size_t count, width, nk, cap;
+} net_t;
+
+/* Boehm: insert t once into net (degree p). */
+static int insert_once(const kerf_allocator *a, net_t *net, size_t p, double t)
+{
+    size_t k, i, c, w = net->width;
+    double *nh, *nk;
+    /* span k: knots[k] <= t < knots[k+1], within [p, count - 1] */
+    k = p;
+    while (k + 1 < net->count && net->knots[k + 1] <= t) ++k;
+    nh = (double *)kerf__alloc(a, (net->count + 1) * w * sizeof(double));
+    nk = (double *)kerf__alloc(a, (net->nk + 1) * sizeof(double));
+    if (!nh || !nk) {
+        kerf__free(a, nh);
+        kerf__free(a, nk);
+        return -1;
+    }
+    for (i = 0; i <= net->count; ++i) {
+        double *dst = nh + i * w;
+        if (i + p <= k) {
+            memcpy(dst, net->h + i * w, w * sizeof(double));
+        } else if (i > k) {
+            memcpy(dst, net->h + (i - 1) * w, w * sizeof(double));
+        } else {
+            double al = (t - net->knots[i]) / (net->knots[i + p] - net->knots[i]);
+            for (c = 0; c < w; ++c) dst[c] = al * net->h[i * w + c] + (1.0 - al) * net->h[(i - 1) * w + c];
+        }
+    }
+    for (i = 0; i <= k; ++i) nk[i] = net->knots[i];
+    nk[k + 1] = t;
+    for (i = k + 1; i < net->nk; ++i) nk[i + 1] = net->knots[i];
+    kerf__free(a, net->h);
+    kerf__free(a, net->knots);
+    net->h = nh;
+    net->knots = nk;
+    ++net->count;
+    ++net->nk;
+    return 0;
+}
+
+/* Raise every knot inside [knots[p], knots[count]] (ends included) to
+ * multiplicity p. */
+static int to_bezier(const kerf_allocator *a, net_t *net, size_t p)
+{
+    size_t i = p;
+    while (i <= net->count) {
+        double t = net->knots[i];
+        size_t mlt = 0, j;
+        for (j = 0; j < net->nk; ++j)
+            if (net->knots[j] == t) ++mlt;
+        while (mlt < p) {
+            if (insert_once(a, net, p, t) != 0) return -1;
+            ++mlt;
+        }
+        /* next distinct knot within the domain */
+        while (i <= net->count && net->knots[i] == t) ++i;
+        if (i > net->count) break;
+    }
+    return 0;
+}
+
+/* Distinct span boundaries of the domain [knots[p], knots[count]]. */
+static size_t spans(const double *knots, size_t p, size_t count, double *out)
+{
+    size_t i, n = 0;
+    for (i = p; i <= count; ++i)
+        if (n == 0 || knots[i] > out[n - 1]) {
+            if (out) out[n] = knots[i];
+            ++n;
+        }
+    return n - 1;
+}
+
+kerf_status kerf_bspline_surface_patch_count(const kerf_bspline_surface *surface, size_t *count_u, size_t *count_v,
+                                             kerf_report *report)
+{
+    double *tmp;
+    size_t nu, nv;
+    const kerf_allocator *a = NULL;
+    KERF_BEGIN(report);
+    KERF_TRY(check_bsurf(surface, 1, report));
+    tmp = (double *)kerf__alloc(a, (surface->count_u + surface->count_v + 2) * sizeof(double));
+    if (!tmp) return kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
+    nu = spans(surface->knots_u, surface->degree_u, surface->count_u, tmp);
+    nv = spans(surface->knots_v, surface->degree_v, surface->count_v, tmp);
+    kerf__free(a, tmp);
+    if (count_u) *count_u = nu;
+    if (count_v) *count_v = nv;
+    return kerf__done(report, KERF_OK);
+}
+
+kerf_status kerf_bspline_surface_to_patches(const kerf_bspline_surface *surface, double *out_points,
+                                            double *out_weights, double *spans_u, double *spans_v,
+                                            kerf_report *report)
+{
+    const kerf_allocator *a = NULL;
+    size_t p, q, hd, i, j, k, nu = 0, nv = 0, cu, cv, per;
+    net_t U, V;
+    double *su = NULL, *sv = NULL, *tr = NULL;
+    kerf_status st = KERF_OK;
+    KERF_BEGIN(report);
+    KERF_TRY(check_bsurf(surface, 1, report));
+    KERF_TRY(kerf__check_ptr(out_points, 2, "out_points", report));
+    if (surface->weights) KERF_TRY(kerf__check_ptr(out_weights, 3, "out_weights", report));
+    p = surface->degree_u;
+    q = surface->degree_v;
+    hd = surface->dim + (surface->weights ? 1 : 0);
+    memset(&U, 0, sizeof U);
+    memset(&V, 0, sizeof V);
+    /* u: lines are the u-rows of the net (each count_v * hd wide) */
+    U.count = surface->count_u;
+    U.width = surface->count_v * hd;
+    U.nk = surface->count_u + p + 1;
+    U.h = (double *)kerf__alloc(a, U.count * U.width * sizeof(double));
+    U.knots = (double *)kerf__alloc(a, U.nk * sizeof(double));
+    su = (double *)kerf__alloc(a, (U.nk + 1) * sizeof(double));
+    sv = (double *)kerf__alloc(a, (surface->count_v + q + 2) * sizeof(double));
+    if (!U.h || !U.knots || !su || !sv) goto nomem;
+    for (i = 0; i < surface->count_u * surface->count_v; ++i) {
+        double w = surface->weights ? surface->weights[i] : 1.0;
+        for (k = 0; k < surface->dim; ++k) U.h[i * hd + k] = w * surface->points[i * surface->dim + k];
+        if (surface->weights) U.h[i * hd + surface->dim] = w;
+    }
+    memcpy(U.knots, surface->knots_u, U.nk * sizeof(double));
+    nu = spans(surface->knots_u, p, surface->count_u, su);
+    nv = spans(surface->knots_v, q, surface->count_v, sv);
+    if (to_bezier(a, &U, p) != 0) goto nomem;
+    /* v: transpose so that lines are v-columns (each cu * hd wide) */
+    cu = U.count;
+    cv = surface->count_v;
+    V.count = cv;
+    V.width = cu * hd;
+    V.nk = cv + q + 1;
+    V.h = (double *)kerf__alloc(a, V.count * V.width * sizeof(double));
+    V.knots = (double *)kerf__alloc(a, V.nk * sizeof(double));
+    if (!V.h || !V.knots) goto nomem;
+    for (i = 0; i < cu; ++i)
+        for (j = 0; j < cv; ++j) memcpy(V.h + (j * cu + i) * hd, U.h + (i * cv + j) * hd, hd * sizeof(double));
+    memcpy(V.knots, surface->knots_v, V.nk * sizeof(double));
+    if (to_bezier(a, &V, q) != 0) goto nomem;
+    /* extract: span a in u starts at the u-index of its left knot minus p */
+    per = (p + 1) * (q + 1);
+    tr = (double *)kerf__alloc(a, per * hd * sizeof(double));
+    if (!tr) goto nomem;
+    {
+        size_t au = 0, av, ku, kv;
+        for (ku = p; ku < U.count; ++ku) {
+            if (!(U.knots[ku + 1] > U.knots[ku])) continue;
+            av = 0;
+            for (kv = q; kv < V.count; ++kv) {
+                size_t idx;
+                if (!(V.knots[kv + 1] > V.knots[kv])) continue;
+                for (i = 0; i <= p; ++i)
+                    for (j = 0; j <= q; ++j)
+                        memcpy(tr + (i * (q + 1) + j) * hd, V.h + ((kv - q + j) * cu + (ku - p + i)) * hd,
+                               hd * sizeof(double));
+                idx = au * nv + av;
+                unpack_patch(per, surface->dim, surface->weights != NULL, tr, out_points + idx * per * surface->dim,
+                             surface->weights ? out_weights + idx * per : NULL);
+                ++av;
+            }
+            ++au;
+        }
+    }
+    if (spans_u) memcpy(spans_u, su, (nu + 1) * sizeof(double));
+    if (spans_v) memcpy(spans_v, sv, (nv + 1) * sizeof(double));
+    goto done;
+nomem:
+    st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
+done:
+    kerf__free(a, U.h);
+    kerf__free(a, U.knots);
+    kerf__free(a, V.h);
+    kerf__free(a, V.knots);
+    kerf__free(a, su);
+    kerf__free(a, sv);
+    kerf__free(a, tr);
+    return st < 0 ? st : kerf__done(report, KERF_OK);
+}
+
+kerf_status kerf_bspline_surface_eval(const kerf_bspline_surface *surface, double u, double v, double *out,
+                                      kerf_report *report)
+{
+    size_t nu, nv, a, b, per, k;
+    double *pts = NULL, *w = NULL, *su = NULL, *sv = NULL;
+    kerf_patch pt;
+    kerf_status st;
+    const kerf_allocator *al = NULL;
+    KERF_BEGIN(report);
+    KERF_TRY(check_bsurf(surface, 1, report));
+    KERF_TRY(kerf_bspline_surface_patch_count(surface, &nu, &nv, NULL));
+    KERF_TRY(kerf__check_param(u, surface->knots_u[surface->degree_u], surface->knots_u[surface->count_u], 2, 0,
+                               report));
+    KERF_TRY(kerf__check_param(v, surface->knots_v[surface->degree_v], surface->knots_v[surface->count_v], 3, 0,
+                               report));
+    KERF_TRY(kerf__check_ptr(out, 4, "out", report));
+    per = (surface->degree_u + 1) * (surface->degree_v + 1);
+    pts = (double *)kerf__alloc(al, nu * nv * per * surface->dim * sizeof(double));
+    w = surface->weights ? (double *)kerf__alloc(al, nu * nv * per * sizeof(double)) : NULL;
+    su = (double *)kerf__alloc(al, (nu + 1) * sizeof(double));
+    sv = (double *)kerf__alloc(al, (nv + 1) * sizeof(double));
+    if (!pts || !su || !sv || (surface->weights && !w)) {
+        st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
+        goto done;
+    }
+    st = kerf_bspline_surface_to_patches(surface, pts, w, su, sv, report);
+    if (st < 0) goto done;
+    for (a = 0; a + 1 < nu && u >= su[a + 1]; ++a) {
+    }
+    for (b = 0; b + 1 < nv && v >= sv[b + 1]; ++b) {
+    }
+    pt.degree_u = surface->degree_u;
+    pt.degree_v = surface->degree_v;
+    pt.dim = surface->dim;
+    pt.points = pts + (a * nv + b) * per * surface->dim;
+    pt.weights = w ? w + (a * nv + b) * per : NULL;
+    {
+        double uu = (u - su[a]) / (su[a + 1] - su[a]), vv = (v - sv[b]) / (sv[b + 1] - sv[b]), d[6 * KERF_MAX_DIM];
+        uu = uu < 0 ? 0 : (uu > 1 ? 1 : uu);
+        vv = vv < 0 ? 0 : (vv > 1 ? 1 : vv);
+        patch_d2(&pt, uu, vv, d);
+        for (k = 0; k < surface->dim; ++k) out[k] = d[k];
+    }
+    st = kerf__done(report, KERF_OK);
+done:
+    kerf__free(al, pts);
+    kerf__free(al, w);
+    kerf__free(al, su);
+    kerf__free(al, sv);
+    return st;
+}

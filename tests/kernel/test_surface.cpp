@@ -1,0 +1,426 @@
+// Surfaces: patch derivatives against central differences, split and
+// elevation, B-spline surfaces against a Cox-de Boor oracle, curvatures
+// against closed forms (sphere, the explicit quadratics of seed 002 13.47-13.52)
+// and the offset's curvatures (13.20-13.24) against finite differences of the
+// offset surface itself; the critical distance; bad input.
+#include <catch2/catch.hpp>
+
+#include "support.hpp"
+
+#include <cmath>
+#include <vector>
+
+using kt::Rng;
+
+namespace {
+
+struct Patch {
+    size_t m = 1, n = 1, dim = 3;
+    std::vector<double> pts, w;
+    kerf_patch view() const { return kerf_patch{ m, n, dim, pts.data(), w.empty() ? nullptr : w.data() }; }
+};
+
+Patch random_patch(Rng &r, size_t m, size_t n, bool rational)
+{
+    Patch p;
+    p.m = m;
+    p.n = n;
+    for (size_t i = 0; i <= m; ++i)
+        for (size_t j = 0; j <= n; ++j) {
+            p.pts.push_back(double(i) / m + r.uniform(-0.15, 0.15));
+            p.pts.push_back(double(j) / n + r.uniform(-0.15, 0.15));
+            p.pts.push_back(r.uniform(-0.3, 0.3));
+            if (rational) p.w.push_back(r.uniform(0.5, 2.0));
+        }
+    return p;
+}
+
+// z = (alpha x^2 + beta y^2) / 2 over [-1, 1]^2 as an exact biquadratic patch:
+// x = 2u - 1 has Bernstein coefficients (-1, 0, 1), (2u - 1)^2 has (1, -1, 1).
+Patch quadric(double alpha, double beta)
+{
+    Patch p;
+    p.m = p.n = 2;
+    const double lin[3] = { -1, 0, 1 }, sq[3] = { 1, -1, 1 };
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            p.pts.push_back(lin[i]);
+            p.pts.push_back(lin[j]);
+            p.pts.push_back(0.5 * (alpha * sq[i] + beta * sq[j]));
+        }
+    return p;
+}
+
+// A band of the sphere of radius R (longitude 0..90 degrees, latitude 0..45) as
+// a rational biquadratic: the tensor product of two rational quadratic arcs.
+Patch sphere_band(double R)
+{
+    Patch p;
+    p.m = p.n = 2;
+    const double h1 = M_PI / 4, h2 = M_PI / 8;
+    const double lon[3][3] = { { 1, 0, 1 }, { 1, std::tan(h1), std::cos(h1) }, { 0, 1, 1 } };
+    const double lat[3][3] = { { 1, 0, 1 }, { 1, std::tan(h2), std::cos(h2) }, { std::cos(2 * h2), std::sin(2 * h2), 1 } };
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            p.pts.push_back(R * lat[j][0] * lon[i][0]);
+            p.pts.push_back(R * lat[j][0] * lon[i][1]);
+            p.pts.push_back(R * lat[j][1]);
+            p.w.push_back(lon[i][2] * lat[j][2]);
+        }
+    return p;
+}
+
+double dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+void cross(const double *a, const double *b, double *c)
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+// The offset point S + d n by kerf's own frame (normal) at (u, v).
+void offset_point(const kerf_patch &p, double d, double u, double v, double *o)
+{
+    kerf_surface_frame f;
+    REQUIRE(kerf_patch_frame(&p, u, v, &f, nullptr) == KERF_OK);
+    for (int q = 0; q < 3; ++q) o[q] = f.point[q] + d * f.normal[q];
+}
+
+// Curvatures of the surface X(u, v) from central differences of its points:
+// normal X_u x X_v, I and II, then K, H, k_max, k_min with k = -II/I.
+struct Numeric {
+    double normal[3], K, H, kmax, kmin;
+};
+
+Numeric numeric_offset(const kerf_patch &p, double d, double u, double v, double h)
+{
+    double c[3], pu[3], mu[3], pv[3], mv[3], pp[3], pm[3], mp[3], mm[3];
+    offset_point(p, d, u, v, c);
+    offset_point(p, d, u + h, v, pu);
+    offset_point(p, d, u - h, v, mu);
+    offset_point(p, d, u, v + h, pv);
+    offset_point(p, d, u, v - h, mv);
+    offset_point(p, d, u + h, v + h, pp);
+    offset_point(p, d, u + h, v - h, pm);
+    offset_point(p, d, u - h, v + h, mp);
+    offset_point(p, d, u - h, v - h, mm);
+    double Xu[3], Xv[3], Xuu[3], Xvv[3], Xuv[3], n[3];
+    for (int q = 0; q < 3; ++q) {
+        Xu[q] = (pu[q] - mu[q]) / (2 * h);
+        Xv[q] = (pv[q] - mv[q]) / (2 * h);
+        Xuu[q] = (pu[q] - 2 * c[q] + mu[q]) / (h * h);
+        Xvv[q] = (pv[q] - 2 * c[q] + mv[q]) / (h * h);
+        Xuv[q] = (pp[q] - pm[q] - mp[q] + mm[q]) / (4 * h * h);
+    }
+    cross(Xu, Xv, n);
+    double len = std::sqrt(dot(n, n));
+    Numeric r;
+    for (int q = 0; q < 3; ++q) r.normal[q] = n[q] / len;
+    double E = dot(Xu, Xu), F = dot(Xu, Xv), G = dot(Xv, Xv);
+    double L = dot(Xuu, r.normal), M = dot(Xuv, r.normal), N = dot(Xvv, r.normal), det = E * G - F * F;
+    r.K = (L * N - M * M) / det;
+    r.H = -(E * N - 2 * F * M + G * L) / (2 * det);
+    double disc = std::sqrt(std::max(0.0, r.H * r.H - r.K));
+    r.kmax = r.H + disc;
+    r.kmin = r.H - disc;
+    return r;
+}
+
+} // namespace
+
+TEST_CASE("patch derivatives match central differences; split and elevation reproduce the patch",
+          "[surface][property]")
+{
+    Rng r(71);
+    for (int trial = 0; trial < 60; ++trial) {
+        size_t m = 1 + r.below(5), n = 1 + r.below(5);
+        Patch P = random_patch(r, m, n, trial % 2 == 1);
+        kerf_patch p = P.view();
+        double u = r.uniform(0.1, 0.9), v = r.uniform(0.1, 0.9), h = 1e-5, D[18], a[3], b[3], c[3], e[3];
+        REQUIRE(kerf_patch_deriv(&p, u, v, D, nullptr) == KERF_OK);
+        REQUIRE(kerf_patch_eval(&p, u, v, a, nullptr) == KERF_OK);
+        for (int q = 0; q < 3; ++q) CHECK(D[q] == Approx(a[q]).margin(1e-14));
+        REQUIRE(kerf_patch_eval(&p, u + h, v, a, nullptr) == KERF_OK);
+        REQUIRE(kerf_patch_eval(&p, u - h, v, b, nullptr) == KERF_OK);
+        REQUIRE(kerf_patch_eval(&p, u, v + h, c, nullptr) == KERF_OK);
+        REQUIRE(kerf_patch_eval(&p, u, v - h, e, nullptr) == KERF_OK);
+        for (int q = 0; q < 3; ++q) {
+            CHECK(D[3 + q] == Approx((a[q] - b[q]) / (2 * h)).margin(1e-7));
+            CHECK(D[6 + q] == Approx((c[q] - e[q]) / (2 * h)).margin(1e-7));
+            CHECK(D[9 + q] == Approx((a[q] - 2 * D[q] + b[q]) / (h * h)).margin(2e-3));
+            CHECK(D[15 + q] == Approx((c[q] - 2 * D[q] + e[q]) / (h * h)).margin(2e-3));
+        }
+        // the mixed partial from differences of S_u
+        double Dp[18], Dm[18];
+        REQUIRE(kerf_patch_deriv(&p, u, v + h, Dp, nullptr) == KERF_OK);
+        REQUIRE(kerf_patch_deriv(&p, u, v - h, Dm, nullptr) == KERF_OK);
+        for (int q = 0; q < 3; ++q) CHECK(D[12 + q] == Approx((Dp[3 + q] - Dm[3 + q]) / (2 * h)).margin(1e-6));
+        // split in u and v at t: the halves reproduce S
+        size_t cnt = (m + 1) * (n + 1);
+        std::vector<double> lp(cnt * 3), lw(cnt), hp(cnt * 3), hw(cnt);
+        for (int dir = 0; dir < 2; ++dir) {
+            double t = r.uniform(0.2, 0.8);
+            REQUIRE(kerf_patch_split(&p, dir, t, lp.data(), lw.data(), hp.data(), hw.data(), nullptr) == KERF_OK);
+            kerf_patch lo{ m, n, 3, lp.data(), P.w.empty() ? nullptr : lw.data() };
+            kerf_patch hi{ m, n, 3, hp.data(), P.w.empty() ? nullptr : hw.data() };
+            for (int k = 0; k < 10; ++k) {
+                double s = r.uniform(), q2 = r.uniform(), x[3], y[3];
+                REQUIRE(kerf_patch_eval(&lo, s, q2, x, nullptr) == KERF_OK);
+                REQUIRE(kerf_patch_eval(&p, dir == 0 ? s * t : s, dir == 0 ? q2 : q2 * t, y, nullptr) == KERF_OK);
+                for (int z = 0; z < 3; ++z) CHECK(x[z] == Approx(y[z]).margin(1e-13));
+                REQUIRE(kerf_patch_eval(&hi, s, q2, x, nullptr) == KERF_OK);
+                REQUIRE(kerf_patch_eval(&p, dir == 0 ? t + s * (1 - t) : s, dir == 0 ? q2 : t + q2 * (1 - t), y,
+                                        nullptr) == KERF_OK);
+                for (int z = 0; z < 3; ++z) CHECK(x[z] == Approx(y[z]).margin(1e-13));
+            }
+        }
+        // elevation by (1, 2)
+        std::vector<double> ep((m + 2) * (n + 3) * 3), ew((m + 2) * (n + 3));
+        REQUIRE(kerf_patch_elevate(&p, 1, 2, ep.data(), ew.data(), nullptr) == KERF_OK);
+        kerf_patch el{ m + 1, n + 2, 3, ep.data(), P.w.empty() ? nullptr : ew.data() };
+        for (int k = 0; k < 10; ++k) {
+            double s = r.uniform(), q2 = r.uniform(), x[3], y[3];
+            REQUIRE(kerf_patch_eval(&el, s, q2, x, nullptr) == KERF_OK);
+            REQUIRE(kerf_patch_eval(&p, s, q2, y, nullptr) == KERF_OK);
+            for (int z = 0; z < 3; ++z) CHECK(x[z] == Approx(y[z]).margin(1e-13));
+        }
+    }
+}
+
+TEST_CASE("curvatures of the explicit quadratics (seed 002 13.47-13.52) and of a sphere", "[surface][oracle]")
+{
+    // at the origin n = e_z, L = alpha, N = beta: principal curvatures -alpha, -beta
+    for (auto ab : std::vector<std::pair<double, double>>{ { -2, 2 }, { 1.75, 2 }, { 0, 2 }, { 2, 2 }, { 2, 4 } }) {
+        double alpha = ab.first, beta = ab.second;
+        Patch Q = quadric(alpha, beta);
+        kerf_patch p = Q.view();
+        kerf_surface_frame f;
+        REQUIRE(kerf_patch_frame(&p, 0.5, 0.5, &f, nullptr) == KERF_OK);
+        CHECK(f.normal[2] == Approx(1).margin(1e-15));
+        CHECK(f.k_max == Approx(std::max(-alpha, -beta)).margin(1e-12));
+        CHECK(f.k_min == Approx(std::min(-alpha, -beta)).margin(1e-12));
+        CHECK(f.K == Approx(alpha * beta).margin(1e-12));
+        CHECK(f.H == Approx(-(alpha + beta) / 2).margin(1e-12));
+        // the offset's curvatures there: -alpha / (1 - d alpha), -beta / (1 - d beta)
+        // relative to n; where g = (1 - d alpha)(1 - d beta) < 0 the offset's
+        // normal is -n (13.20) and both signs flip with it (13.23-13.24)
+        for (double d : { 0.2, -0.3, 0.9 }) {
+            if (std::fabs(1 - d * alpha) < 1e-9 || std::fabs(1 - d * beta) < 1e-9) continue;
+            double g = (1 - d * alpha) * (1 - d * beta), sg = g > 0 ? 1 : -1;
+            double ka = -sg * alpha / (1 - d * alpha), kb = -sg * beta / (1 - d * beta);
+            kerf_surface_frame o;
+            REQUIRE(kerf_patch_offset_frame(&p, d, 0.5, 0.5, &o, nullptr) == KERF_OK);
+            INFO("alpha " << alpha << " beta " << beta << " d " << d);
+            CHECK(o.k_max == Approx(std::max(ka, kb)).margin(1e-11));
+            CHECK(o.k_min == Approx(std::min(ka, kb)).margin(1e-11));
+            CHECK(o.normal[2] == Approx(sg).margin(1e-15)); // 13.20's flip
+            CHECK(o.point[2] == Approx(d).margin(1e-15));
+        }
+    }
+    // the sphere band of radius 2 with its outward normal: k = 1/2 everywhere;
+    // its offset by d is the sphere of radius 2 + d
+    Patch S = sphere_band(2.0);
+    kerf_patch p = S.view();
+    Rng r(72);
+    for (int k = 0; k < 50; ++k) {
+        double u = r.uniform(), v = r.uniform();
+        kerf_surface_frame f, o;
+        REQUIRE(kerf_patch_frame(&p, u, v, &f, nullptr) == KERF_OK);
+        CHECK(std::sqrt(dot(f.point, f.point)) == Approx(2).margin(1e-14));
+        CHECK(dot(f.normal, f.point) == Approx(2).margin(1e-13));
+        CHECK(f.k_max == Approx(0.5).margin(1e-12));
+        CHECK(f.k_min == Approx(0.5).margin(1e-12));
+        for (double d : { 1.0, -0.5, -3.0 }) {
+            REQUIRE(kerf_patch_offset_frame(&p, d, u, v, &o, nullptr) == KERF_OK);
+            CHECK(std::sqrt(dot(o.point, o.point)) == Approx(std::fabs(2 + d)).margin(1e-13));
+            // g = (1 + d/2)^2 > 0: the offset's normal stays n (13.20).  Past the
+            // centre (d = -3) the offset is the sphere of radius 1 run through
+            // antipodally, n points into it, and its curvature is 1/(2 + d) = -1
+            CHECK(dot(o.normal, f.normal) == Approx(1).margin(1e-14));
+            CHECK(o.k_max == Approx(1 / (2 + d)).margin(1e-12));
+            CHECK(o.k_min == Approx(1 / (2 + d)).margin(1e-12));
+            CHECK(o.K == Approx(1 / ((2 + d) * (2 + d))).margin(1e-12));
+        }
+    }
+}
+
+TEST_CASE("the offset's normal and curvatures (13.20-13.24) match finite differences of the offset itself",
+          "[surface][property]")
+{
+    Rng r(73);
+    int tested = 0, flipped = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        Patch P = random_patch(r, 2 + r.below(2), 2 + r.below(2), trial % 2 == 0);
+        kerf_patch p = P.view();
+        double u = r.uniform(0.2, 0.8), v = r.uniform(0.2, 0.8);
+        kerf_surface_frame f;
+        REQUIRE(kerf_patch_frame(&p, u, v, &f, nullptr) == KERF_OK);
+        // distances on both sides, some beyond a focal point (sign flips)
+        double rho = 1 / std::max(std::fabs(f.k_max), std::fabs(f.k_min));
+        for (double t : { -0.5, 0.3, 1.7, -2.5 }) {
+            double d = t * rho;
+            double gmax = 1 + d * f.k_max, gmin = 1 + d * f.k_min;
+            if (std::fabs(gmax) < 0.2 || std::fabs(gmin) < 0.2) continue; // too near a ridge for differences
+            kerf_surface_frame o;
+            REQUIRE(kerf_patch_offset_frame(&p, d, u, v, &o, nullptr) == KERF_OK);
+            Numeric nm = numeric_offset(p, d, u, v, 1e-4);
+            INFO("trial " << trial << " d " << d << " g " << gmax * gmin);
+            CHECK(dot(o.normal, nm.normal) == Approx(1).margin(1e-6));
+            double scale = std::max({ 1.0, std::fabs(o.k_max), std::fabs(o.k_min) });
+            CHECK(o.K == Approx(nm.K).margin(2e-4 * scale * scale));
+            CHECK(o.H == Approx(nm.H).margin(2e-4 * scale));
+            CHECK(o.k_max == Approx(nm.kmax).margin(2e-4 * scale));
+            CHECK(o.k_min == Approx(nm.kmin).margin(2e-4 * scale));
+            // the offset's own fundamental forms give the same curvatures
+            double det = o.E * o.G - o.F * o.F, K2 = (o.L * o.N - o.M * o.M) / det;
+            double H2 = -(o.E * o.N - 2 * o.F * o.M + o.G * o.L) / (2 * det);
+            CHECK(K2 == Approx(o.K).margin(1e-9 * scale * scale));
+            CHECK(H2 == Approx(o.H).margin(1e-9 * scale));
+            ++tested;
+            flipped += gmax * gmin < 0;
+        }
+    }
+    CHECK(tested >= 60);
+    CHECK(flipped >= 10);
+}
+
+TEST_CASE("critical offset distances of the explicit quadratics", "[surface][oracle]")
+{
+    // elliptic paraboloid z = (1.75 x^2 + 2 y^2)/2: the curvature is largest at the
+    // vertex, k_min = -2 there, so d_pos = 1/2 (seed: self-intersection for d > 1/beta);
+    // k_max < 0 everywhere: no critical distance on the other side
+    Patch Q = quadric(1.75, 2.0);
+    kerf_patch p = Q.view();
+    double kmin, kmax, dpos, dneg;
+    REQUIRE(kerf_patch_curvature_range(&p, &kmin, &kmax, &dpos, &dneg, nullptr) == KERF_OK);
+    CHECK(kmin == Approx(-2).margin(1e-9));
+    CHECK(dpos == Approx(0.5).margin(1e-9));
+    CHECK(kmax < 0);
+    CHECK(std::isinf(dneg));
+    // hyperbolic paraboloid alpha = -2, beta = 2: k in [-2, 2] at the vertex
+    Patch Hq = quadric(-2, 2);
+    kerf_patch h = Hq.view();
+    REQUIRE(kerf_patch_curvature_range(&h, &kmin, &kmax, &dpos, &dneg, nullptr) == KERF_OK);
+    CHECK(kmin == Approx(-2).margin(1e-9));
+    CHECK(kmax == Approx(2).margin(1e-9));
+    CHECK(dpos == Approx(0.5).margin(1e-9));
+    CHECK(dneg == Approx(-0.5).margin(1e-9));
+    // beyond the critical distance the offset frame reports the ridge region by its sign flip
+    kerf_surface_frame o;
+    REQUIRE(kerf_patch_offset_frame(&p, 0.55, 0.5, 0.5, &o, nullptr) == KERF_OK); // (1 - 0.55 1.75)(1 - 0.55 2) < 0
+    CHECK(o.normal[2] == Approx(-1).margin(1e-15));
+}
+
+namespace {
+
+double cox(const std::vector<double> &U, size_t i, size_t p, double t)
+{
+    if (p == 0) return (U[i] <= t && t < U[i + 1]) ? 1.0 : 0.0;
+    double a = 0.0, b = 0.0;
+    if (U[i + p] > U[i]) a = (t - U[i]) / (U[i + p] - U[i]) * cox(U, i, p - 1, t);
+    if (U[i + p + 1] > U[i + 1]) b = (U[i + p + 1] - t) / (U[i + p + 1] - U[i + 1]) * cox(U, i + 1, p - 1, t);
+    return a + b;
+}
+
+} // namespace
+
+TEST_CASE("B-spline surfaces: patches and evaluation against a Cox-de Boor oracle", "[surface][property]")
+{
+    Rng r(74);
+    for (int trial = 0; trial < 24; ++trial) {
+        size_t p = 1 + r.below(3), q = 1 + r.below(3), nu = p + 1 + r.below(4), nv = q + 1 + r.below(4);
+        bool clamped = trial % 3 != 0, rational = trial % 2 == 0;
+        auto knots = [&](size_t deg, size_t cnt) {
+            std::vector<double> U;
+            double x = 0;
+            for (size_t i = 0; i < cnt + deg + 1; ++i) {
+                if (clamped && (i <= deg || i >= cnt)) {
+                    U.push_back(i <= deg ? 0.0 : double(cnt - deg));
+                    continue;
+                }
+                U.push_back(clamped ? double(i - deg) : x);
+                x += 1.0;
+            }
+            if (clamped && deg >= 2 && r.uniform() < 0.5 && cnt > deg + 2) U[deg + 2] = U[deg + 1]; // a double knot
+            return U;
+        };
+        std::vector<double> Uu = knots(p, nu), Uv = knots(q, nv), pts, w;
+        for (size_t i = 0; i < nu * nv; ++i) {
+            pts.push_back(r.uniform(-1, 1));
+            pts.push_back(r.uniform(-1, 1));
+            pts.push_back(r.uniform(-1, 1));
+            w.push_back(rational ? r.uniform(0.5, 2) : 1.0);
+        }
+        kerf_bspline_surface s{ p, q, nu, nv, 3, pts.data(), rational ? w.data() : nullptr, Uu.data(), Uv.data() };
+        size_t cu = 0, cv = 0;
+        REQUIRE(kerf_bspline_surface_patch_count(&s, &cu, &cv, nullptr) == KERF_OK);
+        CHECK(cu >= 1);
+        CHECK(cv >= 1);
+        double a = Uu[p], b = Uu[nu], c = Uv[q], e = Uv[nv];
+        for (int k = 0; k < 20; ++k) {
+            double u = r.uniform(a, b), v = r.uniform(c, e), x[3], ref[3] = { 0, 0, 0 }, den = 0;
+            for (size_t i = 0; i < nu; ++i)
+                for (size_t j = 0; j < nv; ++j) {
+                    double bb = cox(Uu, i, p, u) * cox(Uv, j, q, v) * w[i * nv + j];
+                    den += bb;
+                    for (int z = 0; z < 3; ++z) ref[z] += bb * pts[(i * nv + j) * 3 + z];
+                }
+            REQUIRE(kerf_bspline_surface_eval(&s, u, v, x, nullptr) == KERF_OK);
+            for (int z = 0; z < 3; ++z) CHECK(x[z] == Approx(ref[z] / den).margin(1e-12));
+        }
+    }
+}
+
+TEST_CASE("surface bad input", "[surface][badinput]")
+{
+    Patch Q = quadric(1, 2);
+    kerf_patch p = Q.view();
+    kerf_surface_frame f;
+    double out[18];
+    kerf_report rep = KERF_REPORT_INIT;
+    CHECK(kerf_patch_eval(nullptr, 0.5, 0.5, out, &rep) == KERF_ERR_NULL);
+    CHECK(kerf_patch_eval(&p, 1.5, 0.5, out, &rep) == KERF_ERR_DOMAIN);
+    CHECK(kerf_patch_eval(&p, 0.5, std::nan(""), out, &rep) == KERF_ERR_NONFINITE);
+    CHECK(kerf_patch_frame(&p, 0.5, 0.5, nullptr, &rep) == KERF_ERR_NULL);
+    kerf_patch bad = p;
+    bad.degree_u = 0;
+    CHECK(kerf_patch_eval(&bad, 0.5, 0.5, out, &rep) == KERF_ERR_INVALID);
+    bad = p;
+    bad.dim = 2;
+    CHECK(kerf_patch_frame(&bad, 0.5, 0.5, &f, &rep) == KERF_ERR_INVALID);
+    std::vector<double> nanpts = Q.pts;
+    nanpts[7] = INFINITY;
+    bad = p;
+    bad.points = nanpts.data();
+    CHECK(kerf_patch_eval(&bad, 0.5, 0.5, out, &rep) == KERF_ERR_NONFINITE);
+    CHECK(rep.index == 2);
+    std::vector<double> w(9, 1.0);
+    w[4] = 0.0;
+    bad = p;
+    bad.weights = w.data();
+    CHECK(kerf_patch_eval(&bad, 0.5, 0.5, out, &rep) == KERF_ERR_WEIGHT);
+    CHECK(rep.index == 4);
+    CHECK(kerf_patch_split(&p, 2, 0.5, out, nullptr, out, nullptr, &rep) == KERF_ERR_INVALID);
+    CHECK(kerf_patch_elevate(&p, 40, 0, out, nullptr, &rep) == KERF_ERR_INVALID);
+    CHECK(kerf_patch_offset_frame(&p, std::nan(""), 0.5, 0.5, &f, &rep) == KERF_ERR_NONFINITE);
+    // a ridge point: the elliptic paraboloid's vertex at d = 1/beta
+    CHECK(kerf_patch_offset_frame(&p, 0.5, 0.5, 0.5, &f, &rep) == KERF_ERR_DEGENERATE);
+    // a collapsed patch has no normal
+    Patch flat = quadric(0, 0);
+    for (size_t i = 0; i < flat.pts.size(); i += 3) flat.pts[i + 1] = 0;
+    kerf_patch fl = flat.view();
+    CHECK(kerf_patch_frame(&fl, 0.5, 0.5, &f, &rep) == KERF_ERR_DEGENERATE);
+    // B-spline surfaces: decreasing knots, multiplicity above the degree, too few points
+    std::vector<double> U = { 0, 0, 1, 1 }, V = { 0, 0, 0.5, 0.2, 1, 1 }, pts(12 * 3, 0.0);
+    kerf_bspline_surface s{ 1, 1, 2, 4, 3, pts.data(), nullptr, U.data(), V.data() };
+    CHECK(kerf_bspline_surface_eval(&s, 0.5, 0.5, out, &rep) == KERF_ERR_KNOTS);
+    CHECK(rep.index == 3);
+    std::vector<double> V2 = { 0, 0, 0.5, 0.5, 1, 1 };
+    s.knots_v = V2.data();
+    CHECK(kerf_bspline_surface_eval(&s, 0.5, 0.5, out, &rep) == KERF_ERR_KNOTS);
+    s.count_u = 1;
+    CHECK(kerf_bspline_surface_eval(&s, 0.5, 0.5, out, &rep) == KERF_ERR_INVALID);
+    size_t cu, cv;
+    CHECK(kerf_bspline_surface_patch_count(nullptr, &cu, &cv, &rep) == KERF_ERR_NULL);
+}
