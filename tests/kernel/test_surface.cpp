@@ -372,6 +372,74 @@ TEST_CASE("B-spline surfaces: patches and evaluation against a Cox-de Boor oracl
     }
 }
 
+TEST_CASE("ridges of the paraboloid's offset are the predicted circles; they appear only past 1/beta",
+          "[surface][oracle][ridge]")
+{
+    // z = beta r^2 / 2: k_parallel = -beta / sqrt(1 + beta^2 r^2) is k_min and
+    // k_meridian = -beta / (1 + beta^2 r^2)^(3/2) is k_max, so 1 + d k_min = 0 on
+    // r = sqrt((beta d)^2 - 1) / beta (the circle of 13.57) and 1 + d k_max = 0
+    // on r = sqrt((beta d)^(2/3) - 1) / beta; x = 2u - 1, y = 2v - 1.
+    const double beta = 2.0;
+    Patch Q = quadric(beta, beta);
+    kerf_patch p = Q.view();
+    std::vector<kerf_ridge_point> pts(20000);
+    size_t n = 0;
+    for (double d : { 0.6, 0.8 }) {
+        REQUIRE(kerf_patch_ridges(&p, d, 96, pts.data(), pts.size(), &n, nullptr) == KERF_OK);
+        double rmin = std::sqrt(beta * beta * d * d - 1) / beta, rmax = std::sqrt(std::pow(beta * d, 2.0 / 3) - 1) / beta;
+        int curves_min = -1, curves_max = -1, count_min = 0, count_max = 0;
+        double worst = 0, amin = 1e9, amax = -1e9;
+        for (size_t k = 0; k < n; ++k) {
+            const kerf_ridge_point &q = pts[k];
+            double x = 2 * q.u - 1, y = 2 * q.v - 1, r = std::hypot(x, y);
+            worst = std::max(worst, std::fabs(r - (q.which == 0 ? rmin : rmax)));
+            if (q.which == 0) {
+                ++count_min;
+                if (curves_min != q.curve) curves_min = curves_min < 0 ? q.curve : -2;
+                CHECK(q.closed == 1);
+                double a = std::atan2(y, x);
+                amin = std::min(amin, a);
+                amax = std::max(amax, a);
+            } else {
+                ++count_max;
+                if (curves_max != q.curve) curves_max = curves_max < 0 ? q.curve : -2;
+            }
+            // the space points: on the paraboloid, and S + d n
+            CHECK(q.point[2] == Approx(0.5 * beta * (x * x + y * y)).margin(1e-12));
+        }
+        INFO("d " << d);
+        CHECK(worst < 1e-9);
+        CHECK(count_min > 30);
+        CHECK(count_max > 10);
+        CHECK(curves_min >= 0); // one closed curve each
+        CHECK(curves_max >= 0);
+        CHECK(amin < -3.0);
+        CHECK(amax > 3.0);
+    }
+    // below d = 1/beta there is no ridge
+    REQUIRE(kerf_patch_ridges(&p, 0.45, 96, pts.data(), pts.size(), &n, nullptr) == KERF_OK);
+    CHECK(n == 0);
+    // the elliptic paraboloid (1.75, 2): for 1/2 < d < 1/1.75 only the k_min ridge exists
+    Patch E = quadric(1.75, 2.0);
+    kerf_patch e = E.view();
+    REQUIRE(kerf_patch_ridges(&e, 0.55, 96, pts.data(), pts.size(), &n, nullptr) == KERF_OK);
+    REQUIRE(n > 0);
+    for (size_t k = 0; k < n; ++k) {
+        CHECK(pts[k].which == 0);
+        kerf_surface_frame f;
+        REQUIRE(kerf_patch_frame(&e, pts[k].u, pts[k].v, &f, nullptr) == KERF_OK);
+        CHECK(1 + 0.55 * f.k_min == Approx(0).margin(1e-10));
+    }
+    // a buffer too small: KERF_ERR_BUFFER with the count needed, nothing written
+    kerf_report rep = KERF_REPORT_INIT;
+    std::vector<kerf_ridge_point> small(3);
+    small[0].u = -7;
+    CHECK(kerf_patch_ridges(&p, 0.6, 96, small.data(), small.size(), &n, &rep) == KERF_ERR_BUFFER);
+    CHECK((size_t)rep.index == n);
+    CHECK(small[0].u == -7);
+    CHECK(kerf_patch_ridges(&p, 0.6, 5000, small.data(), small.size(), &n, &rep) == KERF_ERR_INVALID);
+}
+
 TEST_CASE("surface bad input", "[surface][badinput]")
 {
     Patch Q = quadric(1, 2);

@@ -118,6 +118,35 @@ KERF_API kerf_status kerf_patch_curvature_range(const kerf_patch *patch, double 
                                                 double *k_max, double *d_pos, double *d_neg,
                                                 kerf_report *report);
 
+/** One point of a ridge polyline (kerf_patch_ridges). */
+typedef struct kerf_ridge_point {
+    double u, v;            /**< parameters on the patch */
+    double point[3];        /**< S(u, v) on the progenitor */
+    double offset_point[3]; /**< S + d n: where the offset degenerates */
+    int32_t which;          /**< 0: 1 + d k_min = 0, 1: 1 + d k_max = 0 */
+    int32_t curve;          /**< polyline index: points of a curve are consecutive, in order */
+    int32_t closed;         /**< 1 when this point's polyline is closed (its last point joins its first) */
+} kerf_ridge_point;
+
+#define KERF_RIDGE_GRID_DEFAULT 64u
+
+/**
+ * Ridges of the offset at distance d: the curves in (u, v) where
+ * 1 + d k_min = 0 or 1 + d k_max = 0 (the offset is singular there; seed 002
+ * 13.3.2).  Found on a grid x grid partition of [0, 1]^2 (0: the default)
+ * by marching squares on f = 1 + d k, every crossing located by bisection on
+ * its cell edge to 1e-13 in the parameter, crossings linked into polylines
+ * (cells with four crossings paired by the sign at the cell centre).  Curves
+ * narrower than a grid cell can be missed; a finer grid finds them.
+ * out: capacity points; *count receives the number of points.
+ *   KERF_ERR_BUFFER   more points than capacity (report.index = needed; out untouched)
+ *   KERF_ERR_INVALID  dim != 3, grid > 4096
+ *   KERF_ERR_NOMEM
+ */
+KERF_API kerf_status kerf_patch_ridges(const kerf_patch *patch, double d, uint32_t grid,
+                                       kerf_ridge_point *out, size_t capacity, size_t *count,
+                                       kerf_report *report);
+
 /** Number of Bézier patches of a B-spline surface (non-empty spans). */
 KERF_API kerf_status kerf_bspline_surface_patch_count(const kerf_bspline_surface *surface,
                                                       size_t *count_u, size_t *count_v,
