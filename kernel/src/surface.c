@@ -67,6 +67,8 @@ static void basis2(size_t n, double t, double *b0, double *b1, double *b2)
 {
     double lo[KERF_MAX_DEGREE + 1], lo2[KERF_MAX_DEGREE + 1];
     size_t i, k;
+    memset(lo, 0, sizeof lo);
+    memset(lo2, 0, sizeof lo2);
     /* degree n, n-1, n-2 bases by the triangle recursion */
     double tri[KERF_MAX_DEGREE + 1];
     tri[0] = 1.0;

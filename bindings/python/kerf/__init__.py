@@ -35,6 +35,7 @@ from ._kerf import (
 )
 from .curves import JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, offset, offset_region
 from . import io
+from .surfaces import Patch, Surface
 from .interop import from_shapely, plot, to_shapely
 from .io import load_any as read
 from .io import save_any as write
@@ -53,6 +54,8 @@ __all__ = [
     "JOINS",
     "OFFSET_METHODS",
     "io",
+    "Patch",
+    "Surface",
     "read",
     "write",
     "plot",

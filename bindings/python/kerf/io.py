@@ -124,7 +124,11 @@ def _curve(obj, where):
 
 
 def parse(obj):
-    """A list of curves (Curve or BSpline) from a decoded JSON value."""
+    """A list of curves (Curve or BSpline), or [Surface], from a decoded JSON value."""
+    if isinstance(obj, dict) and "surface" in obj:
+        from .surfaces import Surface
+
+        return [Surface.from_json(obj["surface"])]
     if isinstance(obj, dict) and "loops" in obj:
         loops = obj["loops"]
         if not isinstance(loops, list):
@@ -160,7 +164,9 @@ def _num(x):
 
 
 def to_json(curve):
-    """The JSON value of one Curve or BSpline."""
+    """The JSON value of one Curve, BSpline or Surface."""
+    if hasattr(curve, "patches"):
+        return curve.to_json()
     if isinstance(curve, BSpline):
         d = {
             "degree": curve.degree,

@@ -1,0 +1,232 @@
+"""Surfaces over the C ABI: Patch (a tensor-product Bézier patch) and Surface
+(a B-spline / NURBS surface, or one patch), with their differential geometry
+and the exact offset surface.
+
+Conventions (kerf/surface.h): control points ``points[i, j]`` with i along u
+and j along v (the rows of the net run along u); the normal is
+S_u x S_v / |S_u x S_v|; normal curvatures are positive when the centre of
+curvature lies opposite to the normal (k = -II/I), so a sphere with its
+outward normal has k = 1/R and its offset by d has 1/(R + d).
+
+JSON (docs/json-format.md)::
+
+    {"surface": {"degree": [p, q], "points": [[[x, y, z], ...], ...],
+                 "weights": [[...], ...], "knots": [[u...], [v...]]}}
+
+weights and knots optional; without knots the net is one Bézier patch.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _kerf
+
+__all__ = ["Patch", "Surface"]
+
+
+def _net(points):
+    a = np.asarray(points, dtype=np.float64)
+    if a.ndim != 3:
+        raise ValueError(f"a control net has shape (p+1, q+1, dim), got {a.shape}")
+    return np.ascontiguousarray(a)
+
+
+def _wts(weights, shape):
+    if weights is None:
+        return None
+    w = np.ascontiguousarray(np.asarray(weights, dtype=np.float64))
+    if w.shape != shape:
+        raise ValueError(f"weights must have shape {shape}, got {w.shape}")
+    return w
+
+
+class Patch:
+    """A tensor-product Bézier patch on [0, 1]^2."""
+
+    __slots__ = ("points", "weights")
+
+    def __init__(self, points, weights=None):
+        self.points = _net(points)
+        self.weights = _wts(weights, self.points.shape[:2])
+
+    def __getstate__(self):
+        return (self.points, self.weights)
+
+    def __setstate__(self, state):
+        self.points, self.weights = state
+
+    @property
+    def degree(self):
+        return (self.points.shape[0] - 1, self.points.shape[1] - 1)
+
+    def __repr__(self):
+        return f"Patch(degree {self.degree}, {'rational' if self.weights is not None else 'integral'})"
+
+    def deriv(self, u, v):
+        """(6, dim): S, S_u, S_v, S_uu, S_uv, S_vv."""
+        return _kerf.patch_deriv(self.points, self.weights, float(u), float(v))
+
+    def eval(self, u, v):
+        return self.deriv(u, v)[0]
+
+    def frame(self, u, v):
+        """dict: point, du, dv, normal, E..N, K, H, k_max, k_min, dir_max, dir_min."""
+        return _kerf.patch_frame(self.points, self.weights, float(u), float(v))
+
+    def offset_frame(self, d, u, v):
+        """The exact offset S + d n at (u, v): its point, normal (13.20) and
+        curvatures (13.21-13.24)."""
+        return _kerf.patch_offset_frame(self.points, self.weights, float(d), float(u), float(v))
+
+    def curvature_range(self):
+        """dict: k_min, k_max over the patch, and the critical offset
+        distances d_pos, d_neg (no degenerate point for d_neg < d < d_pos)."""
+        return _kerf.patch_curvature_range(self.points, self.weights)
+
+    def split(self, t, direction="u"):
+        (a, wa), (b, wb) = _kerf.patch_split(self.points, self.weights, 0 if direction == "u" else 1, float(t))
+        return Patch(a, wa), Patch(b, wb)
+
+    def elevate(self, ru=1, rv=1):
+        p, w = _kerf.patch_elevate(self.points, self.weights, int(ru), int(rv))
+        return Patch(p, w)
+
+    def ridges(self, d, grid=0):
+        """Ridge polylines of the offset at d (1 + d k = 0): a list of dicts
+        {which, closed, uv, points, offset_points}."""
+        return _kerf.patch_ridges(self.points, self.weights, float(d), int(grid))
+
+
+class Surface:
+    """A B-spline / NURBS surface (degree (p, q), control net (count_u,
+    count_v, dim), knots per direction), or a single Bézier patch when no
+    knots are given.  Pickles; converts to patches."""
+
+    __slots__ = ("degree", "points", "weights", "knots_u", "knots_v", "_patches")
+
+    def __init__(self, points, weights=None, degree=None, knots=None):
+        self.points = _net(points)
+        self.weights = _wts(weights, self.points.shape[:2])
+        cu, cv = self.points.shape[:2]
+        if knots is None:
+            self.degree = (cu - 1, cv - 1) if degree is None else tuple(int(x) for x in degree)
+            if self.degree != (cu - 1, cv - 1):
+                raise ValueError(f"without knots the net is one patch of degree {(cu - 1, cv - 1)}, "
+                                 f"not {self.degree}")
+            p, q = self.degree
+            self.knots_u = np.array([0.0] * (p + 1) + [1.0] * (p + 1))
+            self.knots_v = np.array([0.0] * (q + 1) + [1.0] * (q + 1))
+        else:
+            if degree is None or len(knots) != 2:
+                raise ValueError("a B-spline surface needs degree [p, q] and knots [[u...], [v...]]")
+            self.degree = tuple(int(x) for x in degree)
+            self.knots_u = np.ascontiguousarray(np.asarray(knots[0], dtype=np.float64))
+            self.knots_v = np.ascontiguousarray(np.asarray(knots[1], dtype=np.float64))
+        self._patches = None
+
+    def __getstate__(self):
+        return (self.degree, self.points, self.weights, self.knots_u, self.knots_v)
+
+    def __setstate__(self, state):
+        self.degree, self.points, self.weights, self.knots_u, self.knots_v = state
+        self._patches = None
+
+    def __repr__(self):
+        return (f"Surface(degree {self.degree}, net {self.points.shape[0]} x {self.points.shape[1]}, "
+                f"{'rational' if self.weights is not None else 'integral'})")
+
+    @property
+    def domain(self):
+        p, q = self.degree
+        cu, cv = self.points.shape[:2]
+        return (float(self.knots_u[p]), float(self.knots_u[cu])), (float(self.knots_v[q]), float(self.knots_v[cv]))
+
+    def patches(self):
+        """[(Patch, (u0, u1), (v0, v1)), ...] over the non-empty spans."""
+        if self._patches is None:
+            pts, w, su, sv = _kerf.bsurface_to_patches(self.degree[0], self.degree[1], self.points, self.weights,
+                                                       self.knots_u, self.knots_v)
+            out = []
+            for a in range(pts.shape[0]):
+                for b in range(pts.shape[1]):
+                    out.append((Patch(pts[a, b], None if w is None else w[a, b]),
+                                (float(su[a]), float(su[a + 1])), (float(sv[b]), float(sv[b + 1]))))
+            self._patches = out
+        return self._patches
+
+    def locate(self, u, v):
+        """(patch, local u, local v) holding the surface parameters (u, v)."""
+        (u0, u1), (v0, v1) = self.domain
+        if not (u0 <= u <= u1 and v0 <= v <= v1):
+            from ._errors import DomainError
+
+            raise DomainError(f"({u}, {v}) is outside the domain [{u0}, {u1}] x [{v0}, {v1}]", -10, 2, -1)
+        for patch, (a, b), (c, d) in self.patches():
+            if a <= u <= b and c <= v <= d:
+                return patch, (u - a) / (b - a), (v - c) / (d - c)
+        raise AssertionError("unreachable: the spans cover the domain")
+
+    def eval(self, u, v):
+        p, s, t = self.locate(u, v)
+        return p.eval(s, t)
+
+    def frame(self, u, v):
+        """Frame at surface parameters (u, v); du, dv are with respect to the
+        patch's local parameters."""
+        p, s, t = self.locate(u, v)
+        return p.frame(s, t)
+
+    def offset_frame(self, d, u, v):
+        p, s, t = self.locate(u, v)
+        return p.offset_frame(d, s, t)
+
+    def curvature_range(self):
+        """Curvature extremes and critical offset distances over all patches."""
+        rs = [p.curvature_range() for p, _, _ in self.patches()]
+        kmin = min(r["k_min"] for r in rs)
+        kmax = max(r["k_max"] for r in rs)
+        return {"k_min": kmin, "k_max": kmax, "d_pos": -1.0 / kmin if kmin < 0 else float("inf"),
+                "d_neg": -1.0 / kmax if kmax > 0 else float("-inf")}
+
+    def ridges(self, d, grid=0):
+        """Ridge polylines per patch (uv mapped to surface parameters)."""
+        out = []
+        for p, (a, b), (c, e) in self.patches():
+            for r in p.ridges(d, grid):
+                r["uv"] = np.column_stack([a + (b - a) * r["uv"][:, 0], c + (e - c) * r["uv"][:, 1]])
+                out.append(r)
+        return out
+
+    def to_json(self):
+        d = {"degree": list(self.degree), "points": self.points.tolist()}
+        if self.weights is not None:
+            d["weights"] = self.weights.tolist()
+        p, q = self.degree
+        bezier = (np.array_equal(self.knots_u, [0.0] * (p + 1) + [1.0] * (p + 1)) and
+                  np.array_equal(self.knots_v, [0.0] * (q + 1) + [1.0] * (q + 1)) and
+                  self.points.shape[:2] == (p + 1, q + 1))
+        if not bezier:
+            d["knots"] = [self.knots_u.tolist(), self.knots_v.tolist()]
+        return {"surface": d}
+
+    @classmethod
+    def from_json(cls, obj, where="surface"):
+        from .io import FormatError
+
+        if not isinstance(obj, dict) or "points" not in obj:
+            raise FormatError(f"{where}: a surface is an object with 'points'")
+        try:
+            pts = np.asarray(obj["points"], dtype=np.float64)
+        except (TypeError, ValueError):
+            raise FormatError(f"{where}.points: expected [[[x, y, z], ...], ...] (rows along u)") from None
+        if pts.ndim != 3 or pts.shape[0] < 2 or pts.shape[1] < 2 or pts.shape[2] != 3:
+            raise FormatError(f"{where}.points: expected rows of [x, y, z] points, at least 2 x 2, "
+                              f"got shape {pts.shape}")
+        if not np.all(np.isfinite(pts)):
+            raise FormatError(f"{where}.points: contains a non-finite number")
+        try:
+            return cls(pts, obj.get("weights"), obj.get("degree"), obj.get("knots"))
+        except ValueError as e:
+            raise FormatError(f"{where}: {e}") from None
+

@@ -1,0 +1,95 @@
+"""Surfaces from Python: closed forms, ridges, B-spline patches, JSON, pickling."""
+
+import math
+import pickle
+
+import numpy as np
+import pytest
+
+import kerf
+
+
+def quadric(alpha, beta):
+    lin, sq = [-1.0, 0.0, 1.0], [1.0, -1.0, 1.0]
+    return kerf.Patch([[[lin[i], lin[j], 0.5 * (alpha * sq[i] + beta * sq[j])] for j in range(3)] for i in range(3)])
+
+
+def sphere_band(R):
+    h1, h2 = math.pi / 4, math.pi / 8
+    lon = [(1, 0, 1), (1, math.tan(h1), math.cos(h1)), (0, 1, 1)]
+    lat = [(1, 0, 1), (1, math.tan(h2), math.cos(h2)), (math.cos(2 * h2), math.sin(2 * h2), 1)]
+    pts = [[[R * lat[j][0] * lon[i][0], R * lat[j][0] * lon[i][1], R * lat[j][1]] for j in range(3)] for i in range(3)]
+    w = [[lon[i][2] * lat[j][2] for j in range(3)] for i in range(3)]
+    return kerf.Patch(pts, w)
+
+
+def test_sphere_offsets_exactly():
+    s = sphere_band(2.0)
+    for u, v in [(0.1, 0.2), (0.5, 0.5), (0.9, 0.7)]:
+        f = s.frame(u, v)
+        assert np.linalg.norm(f["point"]) == pytest.approx(2.0, abs=1e-14)
+        assert f["k_max"] == pytest.approx(0.5, abs=1e-12) and f["k_min"] == pytest.approx(0.5, abs=1e-12)
+        o = s.offset_frame(1.5, u, v)
+        assert np.linalg.norm(o["point"]) == pytest.approx(3.5, abs=1e-13)
+        assert o["K"] == pytest.approx(1 / 3.5**2, abs=1e-12)
+
+
+def test_quadric_curvatures_and_critical_distance():
+    q = quadric(1.75, 2.0)
+    f = q.frame(0.5, 0.5)
+    assert (f["k_max"], f["k_min"]) == (pytest.approx(-1.75), pytest.approx(-2.0))
+    r = q.curvature_range()
+    assert r["d_pos"] == pytest.approx(0.5, abs=1e-9) and math.isinf(r["d_neg"])
+    with pytest.raises(kerf.DegenerateError):
+        q.offset_frame(0.5, 0.5, 0.5)  # the vertex is a ridge point at d = 1/beta
+
+
+def test_paraboloid_ridges_are_circles():
+    q = quadric(2.0, 2.0)
+    rs = q.ridges(0.6, grid=64)
+    assert {r["which"] for r in rs} == {"k_min", "k_max"}
+    r = next(r for r in rs if r["which"] == "k_min")
+    assert r["closed"]
+    x = 2 * r["uv"] - 1
+    assert np.allclose(np.hypot(x[:, 0], x[:, 1]), math.sqrt(1.2**2 - 1) / 2, atol=1e-9)
+    assert q.ridges(0.4) == []
+
+
+def test_bspline_surface_patches_split_elevate_json_pickle(tmp_path):
+    rng = np.random.default_rng(5)
+    pts = rng.uniform(-1, 1, size=(5, 4, 3))
+    w = rng.uniform(0.5, 2, size=(5, 4))
+    s = kerf.Surface(pts, w, degree=(2, 2), knots=[[0, 0, 0, 1, 2, 3, 3, 3], [0, 0, 0, 1, 2, 2, 2]])
+    assert s.domain == ((0.0, 3.0), (0.0, 2.0))
+    assert len(s.patches()) == 3 * 2
+    # patches join: the surface is continuous across span boundaries
+    for u in (1.0, 2.0):
+        a = s.patches()[0][0]
+        assert np.allclose(s.eval(u - 1e-12, 0.5), s.eval(u + 1e-12, 0.5), atol=1e-9)
+    p = s.patches()[0][0]
+    lo, hi = p.split(0.3)
+    assert np.allclose(lo.eval(1.0, 0.4), p.eval(0.3, 0.4), atol=1e-13)
+    assert np.allclose(p.elevate(1, 2).eval(0.2, 0.7), p.eval(0.2, 0.7), atol=1e-13)
+    f = tmp_path / "s.json"
+    kerf.io.dump([s], f)
+    (back,) = kerf.io.load(f)
+    assert np.allclose(back.eval(1.3, 0.7), s.eval(1.3, 0.7), atol=1e-14)
+    again = pickle.loads(pickle.dumps(s))
+    assert np.allclose(again.eval(2.5, 1.5), s.eval(2.5, 1.5), atol=1e-15)
+    # the issue's minimal form: one Bezier patch, no knots
+    (one,) = kerf.io.loads('{"surface": {"degree": [1, 1], "points": [[[0,0,0],[0,1,0]],[[1,0,0],[1,1,1]]]}}')
+    assert np.allclose(one.eval(0.5, 0.5), [0.5, 0.5, 0.25])
+    assert np.allclose(one.frame(0.0, 0.0)["normal"], [0, 0, 1])
+
+
+@pytest.mark.parametrize("text, expect", [
+    ('{"surface": {"points": [[0, 0, 0]]}}', "rows of [x, y, z]"),
+    ('{"surface": {"points": [[[0,0,0],[0,1,0]],[[1,0,0],[1,1,"x"]]]}}', "expected"),
+    ('{"surface": {"points": [[[0,0,0],[0,1,0]],[[1,0,0],[1,1,1e999]]]}}', "non-finite"),
+    ('{"surface": {"degree": [3, 3], "points": [[[0,0,0],[0,1,0]],[[1,0,0],[1,1,1]]]}}', "one patch of degree"),
+    ('{"surface": 5}', "an object with 'points'"),
+])
+def test_bad_surface_json(text, expect):
+    with pytest.raises(kerf.io.FormatError) as e:
+        kerf.io.loads(text)
+    assert expect in str(e.value)
