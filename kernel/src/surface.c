@@ -1001,3 +1001,481 @@ done:
     kerf__free(al, pts);
     return st;
 }
+
+/* ---- owned surfaces ---------------------------------------------------------------- */
+
+struct kerf_surface {
+    const kerf_allocator *alloc;
+    size_t p, q, cu, cv, dim;
+    double *pts, *w, *ku, *kv;
+};
+
+void kerf_surface_free(kerf_surface *s)
+{
+    if (!s) return;
+    kerf__free(s->alloc, s->pts);
+    kerf__free(s->alloc, s->w);
+    kerf__free(s->alloc, s->ku);
+    kerf__free(s->alloc, s->kv);
+    kerf__free(s->alloc, s);
+}
+
+kerf_status kerf_surface_view(const kerf_surface *surface, kerf_bspline_surface *view, kerf_report *report)
+{
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(surface, 1, "surface", report));
+    KERF_TRY(kerf__check_ptr(view, 2, "view", report));
+    view->degree_u = surface->p;
+    view->degree_v = surface->q;
+    view->count_u = surface->cu;
+    view->count_v = surface->cv;
+    view->dim = surface->dim;
+    view->points = surface->pts;
+    view->weights = surface->w;
+    view->knots_u = surface->ku;
+    view->knots_v = surface->kv;
+    return kerf__done(report, KERF_OK);
+}
+
+static kerf_surface *surface_new(const kerf_allocator *a, size_t p, size_t q, size_t cu, size_t cv, int rational)
+{
+    kerf_surface *s = (kerf_surface *)kerf__alloc(a, sizeof *s);
+    if (!s) return NULL;
+    memset(s, 0, sizeof *s);
+    s->alloc = a;
+    s->p = p;
+    s->q = q;
+    s->cu = cu;
+    s->cv = cv;
+    s->dim = 3;
+    s->pts = (double *)kerf__alloc(a, cu * cv * 3 * sizeof(double));
+    s->w = rational ? (double *)kerf__alloc(a, cu * cv * sizeof(double)) : NULL;
+    s->ku = (double *)kerf__alloc(a, (cu + p + 1) * sizeof(double));
+    s->kv = (double *)kerf__alloc(a, (cv + q + 1) * sizeof(double));
+    if (!s->pts || (rational && !s->w) || !s->ku || !s->kv) {
+        kerf_surface_free(s);
+        return NULL;
+    }
+    return s;
+}
+
+/* ---- evaluating a B-spline surface through its patches --------------------------- */
+
+typedef struct {
+    size_t nu, nv, per, dim;
+    kerf_patch pv;
+    double *pts, *w, *su, *sv;
+    const kerf_allocator *a;
+} patchset;
+
+static void ps_free(patchset *ps)
+{
+    kerf__free(ps->a, ps->pts);
+    kerf__free(ps->a, ps->w);
+    kerf__free(ps->a, ps->su);
+    kerf__free(ps->a, ps->sv);
+}
+
+static int ps_init(patchset *ps, const kerf_bspline_surface *s, const kerf_allocator *a)
+{
+    memset(ps, 0, sizeof *ps);
+    ps->a = a;
+    if (kerf_bspline_surface_patch_count(s, &ps->nu, &ps->nv, NULL) != KERF_OK) return -1;
+    ps->per = (s->degree_u + 1) * (s->degree_v + 1);
+    ps->dim = s->dim;
+    ps->pts = (double *)kerf__alloc(a, ps->nu * ps->nv * ps->per * s->dim * sizeof(double));
+    ps->w = s->weights ? (double *)kerf__alloc(a, ps->nu * ps->nv * ps->per * sizeof(double)) : NULL;
+    ps->su = (double *)kerf__alloc(a, (ps->nu + 1) * sizeof(double));
+    ps->sv = (double *)kerf__alloc(a, (ps->nv + 1) * sizeof(double));
+    if (!ps->pts || (s->weights && !ps->w) || !ps->su || !ps->sv) return -2;
+    if (kerf_bspline_surface_to_patches(s, ps->pts, ps->w, ps->su, ps->sv, NULL) != KERF_OK) return -2;
+    ps->pv.degree_u = s->degree_u;
+    ps->pv.degree_v = s->degree_v;
+    ps->pv.dim = s->dim;
+    return 0;
+}
+
+/* S and partials (as patch_d2, but with respect to the surface parameters). */
+static void ps_d2(patchset *ps, double u, double v, double *D)
+{
+    size_t a = 0, b = 0, k;
+    double hu, hv, uu, vv;
+    while (a + 1 < ps->nu && u >= ps->su[a + 1]) ++a;
+    while (b + 1 < ps->nv && v >= ps->sv[b + 1]) ++b;
+    ps->pv.points = ps->pts + (a * ps->nv + b) * ps->per * ps->dim;
+    ps->pv.weights = ps->w ? ps->w + (a * ps->nv + b) * ps->per : NULL;
+    hu = ps->su[a + 1] - ps->su[a];
+    hv = ps->sv[b + 1] - ps->sv[b];
+    uu = (u - ps->su[a]) / hu;
+    vv = (v - ps->sv[b]) / hv;
+    uu = uu < 0 ? 0 : (uu > 1 ? 1 : uu);
+    vv = vv < 0 ? 0 : (vv > 1 ? 1 : vv);
+    patch_d2(&ps->pv, uu, vv, D);
+    for (k = 0; k < 3; ++k) {
+        D[3 + k] /= hu;
+        D[6 + k] /= hv;
+        D[9 + k] /= hu * hu;
+        D[12 + k] /= hu * hv;
+        D[15 + k] /= hv * hv;
+    }
+}
+
+typedef void (*d2_fn)(void *ctx, double u, double v, double *D);
+
+static void patch_d2_fn(void *ctx, double u, double v, double *D) { patch_d2((const kerf_patch *)ctx, u, v, D); }
+static void ps_d2_fn(void *ctx, double u, double v, double *D) { ps_d2((patchset *)ctx, u, v, D); }
+
+/* Foot point of q on a surface by Newton from (u, v), kept in [0, 1]^2;
+ * returns the distance. */
+static double foot3(d2_fn f, void *ctx, const double *q, double u, double v)
+{
+    double D[18];
+    int it, k;
+    for (it = 0; it < 30; ++it) {
+        double r[3], g0, g1, h00, h01, h11, det, du, dv;
+        f(ctx, u, v, D);
+        for (k = 0; k < 3; ++k) r[k] = D[k] - q[k];
+        g0 = dot3(r, D + 3);
+        g1 = dot3(r, D + 6);
+        h00 = dot3(D + 3, D + 3) + dot3(r, D + 9);
+        h01 = dot3(D + 3, D + 6) + dot3(r, D + 12);
+        h11 = dot3(D + 6, D + 6) + dot3(r, D + 15);
+        det = h00 * h11 - h01 * h01;
+        if (!(det > 0)) {
+            /* not convex here: a gradient step on the first fundamental form */
+            double e = dot3(D + 3, D + 3), g = dot3(D + 6, D + 6);
+            du = e > 0 ? -g0 / e : 0.0;
+            dv = g > 0 ? -g1 / g : 0.0;
+        } else {
+            du = -(h11 * g0 - h01 * g1) / det;
+            dv = -(h00 * g1 - h01 * g0) / det;
+        }
+        if (du > 0.25) du = 0.25;
+        if (du < -0.25) du = -0.25;
+        if (dv > 0.25) dv = 0.25;
+        if (dv < -0.25) dv = -0.25;
+        u += du;
+        v += dv;
+        u = u < 0 ? 0 : (u > 1 ? 1 : u);
+        v = v < 0 ? 0 : (v > 1 ? 1 : v);
+        if (fabs(du) < 1e-14 && fabs(dv) < 1e-14) break;
+    }
+    f(ctx, u, v, D);
+    {
+        double r[3];
+        for (k = 0; k < 3; ++k) r[k] = D[k] - q[k];
+        return sqrt(dot3(r, r));
+    }
+}
+
+static kerf_status offset_error(const kerf_patch *patch, double d, const kerf_bspline_surface *approx,
+                                uint32_t samples, const kerf_allocator *a, double *error)
+{
+    patchset ps;
+    size_t i, j, nu, nv;
+    double worst = 0.0;
+    int rc = ps_init(&ps, approx, a);
+    if (rc != 0) {
+        ps_free(&ps);
+        return rc == -1 ? KERF_ERR_INVALID : KERF_ERR_NOMEM;
+    }
+    nu = ps.nu * samples;
+    nv = ps.nv * samples;
+    for (i = 0; i <= nu; ++i)
+        for (j = 0; j <= nv; ++j) {
+            double u = (double)i / (double)nu, v = (double)j / (double)nv, D[18], e;
+            kerf_surface_frame f;
+            /* approximation -> progenitor: | distance - |d| | */
+            ps_d2(&ps, u, v, D);
+            e = fabs(foot3(patch_d2_fn, (void *)patch, D, u, v) - fabs(d));
+            if (!(e <= worst)) worst = e;
+            /* exact offset -> approximation */
+            if (frame_at(patch, u, v, &f, NULL, NULL) == 0) {
+                double o[3];
+                int k;
+                for (k = 0; k < 3; ++k) o[k] = f.point[k] + d * f.normal[k];
+                e = foot3(ps_d2_fn, &ps, o, u, v);
+                if (!(e <= worst)) worst = e;
+            }
+        }
+    ps_free(&ps);
+    *error = worst;
+    return KERF_OK;
+}
+
+kerf_status kerf_patch_offset_error(const kerf_patch *patch, double d, const kerf_bspline_surface *approx,
+                                    uint32_t samples, double *error, kerf_report *report)
+{
+    kerf_status st;
+    KERF_BEGIN(report);
+    KERF_TRY(check_patch(patch, 1, report));
+    if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "offset errors need dim 3");
+    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(check_bsurf(approx, 3, report));
+    if (approx->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "the approximation needs dim 3");
+    if (samples < 1 || samples > 1000)
+        return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "samples %u must be in 1..1000", samples);
+    KERF_TRY(kerf__check_ptr(error, 5, "error", report));
+    st = offset_error(patch, d, approx, samples, NULL, error);
+    if (st < 0) return kerf__fail(report, st, 3, -1, "measuring the approximation failed");
+    return kerf__done(report, KERF_OK);
+}
+
+/* ---- the control-net method (seed 002 13.60) --------------------------------------- */
+
+/* The patch refined uniformly into n x n spans as one net (homogeneous,
+ * rows along u) with knots; returns 0 or -1 (memory). */
+static int uniform_net(const kerf_patch *patch, size_t n, const kerf_allocator *a, net_t *U, net_t *V)
+{
+    size_t p = patch->degree_u, q = patch->degree_v, hd = patch->dim + (patch->weights ? 1 : 0), i, j, k;
+    double h[KERF_PATCH_MAX * KERF_HDIM];
+    pack_patch(patch, h);
+    memset(U, 0, sizeof *U);
+    memset(V, 0, sizeof *V);
+    U->count = p + 1;
+    U->width = (q + 1) * hd;
+    U->nk = 2 * (p + 1);
+    U->h = (double *)kerf__alloc(a, U->count * U->width * sizeof(double));
+    U->knots = (double *)kerf__alloc(a, U->nk * sizeof(double));
+    if (!U->h || !U->knots) return -1;
+    memcpy(U->h, h, U->count * U->width * sizeof(double));
+    for (i = 0; i < U->nk; ++i) U->knots[i] = i <= p ? 0.0 : 1.0;
+    for (k = 1; k < n; ++k)
+        for (i = 0; i < p; ++i)
+            if (insert_once(a, U, p, (double)k / (double)n) != 0) return -1;
+    V->count = q + 1;
+    V->width = U->count * hd;
+    V->nk = 2 * (q + 1);
+    V->h = (double *)kerf__alloc(a, V->count * V->width * sizeof(double));
+    V->knots = (double *)kerf__alloc(a, V->nk * sizeof(double));
+    if (!V->h || !V->knots) return -1;
+    for (i = 0; i < U->count; ++i)
+        for (j = 0; j <= q; ++j) memcpy(V->h + (j * U->count + i) * hd, U->h + (i * (q + 1) + j) * hd, hd * sizeof(double));
+    for (i = 0; i < V->nk; ++i) V->knots[i] = i <= q ? 0.0 : 1.0;
+    for (k = 1; k < n; ++k)
+        for (i = 0; i < q; ++i)
+            if (insert_once(a, V, q, (double)k / (double)n) != 0) return -1;
+    return 0;
+}
+
+/* Offset the net V (lines along v of U->count points) by averaged normals
+ * into the owned surface s (rows along u). */
+static void net_offset(const net_t *V, size_t cu, size_t hd, int rational, double d, kerf_surface *s)
+{
+    size_t cv = V->count, i, j;
+#define NP(ii, jj, out)                                                                     \
+    do {                                                                                    \
+        const double *hh = V->h + ((jj) * cu + (ii)) * hd;                                  \
+        double ww = rational ? hh[3] : 1.0;                                                 \
+        (out)[0] = hh[0] / ww;                                                              \
+        (out)[1] = hh[1] / ww;                                                              \
+        (out)[2] = hh[2] / ww;                                                              \
+    } while (0)
+    for (i = 0; i < cu; ++i)
+        for (j = 0; j < cv; ++j) {
+            double P[3], N[3] = { 0, 0, 0 }, len;
+            int si, sj, k;
+            NP(i, j, P);
+            for (si = -1; si <= 1; si += 2)
+                for (sj = -1; sj <= 1; sj += 2) {
+                    double A[3], B[3], C[3], a[3], b[3], c[3], n1[3], n2[3], l1, l2;
+                    long ii = (long)i + si, jj = (long)j + sj;
+                    if (ii < 0 || jj < 0 || ii >= (long)cu || jj >= (long)cv) continue;
+                    NP((size_t)ii, j, A);
+                    NP((size_t)ii, (size_t)jj, C);
+                    NP(i, (size_t)jj, B);
+                    for (k = 0; k < 3; ++k) {
+                        a[k] = A[k] - P[k];
+                        b[k] = B[k] - P[k];
+                        c[k] = C[k] - P[k];
+                    }
+                    cross3(a, c, n1);
+                    cross3(c, b, n2);
+                    l1 = sqrt(dot3(n1, n1));
+                    l2 = sqrt(dot3(n2, n2));
+                    for (k = 0; k < 3; ++k) {
+                        if (l1 > 0) N[k] += si * sj * n1[k] / l1;
+                        if (l2 > 0) N[k] += si * sj * n2[k] / l2;
+                    }
+                }
+            len = sqrt(dot3(N, N));
+            for (k = 0; k < 3; ++k) s->pts[(i * cv + j) * 3 + k] = P[k] + (len > 0 ? d * N[k] / len : 0.0);
+            if (rational) s->w[i * cv + j] = V->h[(j * cu + i) * hd + 3];
+        }
+#undef NP
+}
+
+/* ---- the least-squares method ------------------------------------------------------ */
+
+/* Basis N_{span-p..span}(t) of degree p on knots U (count + p + 1 values);
+ * returns span (the NURBS book's BasisFuns). */
+static size_t bs_basis(const double *U, size_t count, size_t p, double t, double *N)
+{
+    size_t span = p, j, r;
+    double left[KERF_MAX_DEGREE + 1], right[KERF_MAX_DEGREE + 1];
+    while (span + 1 < count && U[span + 1] <= t) ++span;
+    N[0] = 1.0;
+    for (j = 1; j <= p; ++j) {
+        double saved = 0.0;
+        left[j] = t - U[span + 1 - j];
+        right[j] = U[span + j] - t;
+        for (r = 0; r < j; ++r) {
+            double tmp = N[r] / (right[r + 1] + left[j - r]);
+            N[r] = saved + right[r + 1] * tmp;
+            saved = left[j - r] * tmp;
+        }
+        N[j] = saved;
+    }
+    return span;
+}
+
+/* The least-squares bicubic with m x m control points: s must have room. */
+static kerf_status lsq_fit(const kerf_patch *patch, double d, size_t m, const kerf_allocator *a, kerf_surface *s)
+{
+    size_t spans = m - 3, M = 4 * spans + 8, i, j, k, c;
+    double *A = NULL, *D = NULL, *X1 = NULL, *T = NULL, *Z = NULL, N[4];
+    kerf_status st = KERF_OK;
+    for (i = 0; i < m + 4; ++i) {
+        double t = i < 4 ? 0.0 : (i >= m ? 1.0 : (double)(i - 3) / (double)spans);
+        s->ku[i] = s->kv[i] = t;
+    }
+    A = (double *)kerf__alloc(a, M * m * sizeof(double));
+    D = (double *)kerf__alloc(a, M * M * 3 * sizeof(double));
+    X1 = (double *)kerf__alloc(a, m * M * 3 * sizeof(double));
+    T = (double *)kerf__alloc(a, M * m * 3 * sizeof(double));
+    Z = (double *)kerf__alloc(a, m * m * 3 * sizeof(double));
+    if (!A || !D || !X1 || !T || !Z) {
+        st = KERF_ERR_NOMEM;
+        goto done;
+    }
+    memset(A, 0, M * m * sizeof(double));
+    for (i = 0; i < M; ++i) {
+        double t = (double)i / (double)(M - 1);
+        size_t sp = bs_basis(s->ku, m, 3, t, N);
+        for (k = 0; k < 4; ++k) A[i * m + sp - 3 + k] = N[k];
+    }
+    /* exact offset points on the M x M grid: D[a][b*3 + k] */
+    for (i = 0; i < M; ++i)
+        for (j = 0; j < M; ++j) {
+            kerf_surface_frame f;
+            if (frame_at(patch, (double)i / (double)(M - 1), (double)j / (double)(M - 1), &f, NULL, NULL) != 0) {
+                st = KERF_ERR_DEGENERATE;
+                goto done;
+            }
+            for (k = 0; k < 3; ++k) D[i * M * 3 + j * 3 + k] = f.point[k] + d * f.normal[k];
+        }
+    /* u: A X1 = D (X1: m x 3M); then v: A Z = T with T[b][i*3 + k] = X1[i][b*3 + k] */
+    st = kerf_lsq_solve(M, m, A, M * 3, D, 0, NULL, NULL, a, X1, NULL);
+    if (st < 0) goto done;
+    for (j = 0; j < M; ++j)
+        for (i = 0; i < m; ++i)
+            for (c = 0; c < 3; ++c) T[j * m * 3 + i * 3 + c] = X1[i * M * 3 + j * 3 + c];
+    st = kerf_lsq_solve(M, m, A, m * 3, T, 0, NULL, NULL, a, Z, NULL);
+    if (st < 0) goto done;
+    for (i = 0; i < m; ++i)
+        for (j = 0; j < m; ++j)
+            for (c = 0; c < 3; ++c) s->pts[(i * m + j) * 3 + c] = Z[j * m * 3 + i * 3 + c];
+    st = KERF_OK;
+done:
+    kerf__free(a, A);
+    kerf__free(a, D);
+    kerf__free(a, X1);
+    kerf__free(a, T);
+    kerf__free(a, Z);
+    return st;
+}
+
+kerf_status kerf_patch_offset_approx(const kerf_patch *patch, double d, double tol,
+                                     const kerf_surface_approx_options *options, const kerf_allocator *alloc,
+                                     kerf_surface **out, kerf_report *report)
+{
+    kerf_surface_approx_options o = KERF_SURFACE_APPROX_OPTIONS_INIT;
+    kerf_surface *best = NULL;
+    double err = HUGE_VAL;
+    unsigned level;
+    long long tries = 0;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(out, 6, "out", report));
+    *out = NULL;
+    KERF_TRY(check_patch(patch, 1, report));
+    if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "offset surfaces need dim 3");
+    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    if (!(tol > 0) || !kerf__finite(tol))
+        return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tolerance %g must be positive and finite", tol);
+    if (options) {
+        if (options->version != KERF_SURFACE_APPROX_OPTIONS_VERSION)
+            return kerf__fail(report, KERF_ERR_VERSION, 4, -1, "approximation options version %u is unknown",
+                              options->version);
+        if ((options->method != KERF_SURFACE_APPROX_NET && options->method != KERF_SURFACE_APPROX_LSQ) ||
+            options->max_level > 10 || options->samples < 1 || options->samples > 100)
+            return kerf__fail(report, KERF_ERR_INVALID, 4, -1,
+                              "approximation options need a known method, max_level <= 10, samples in 1..100");
+        o = *options;
+    }
+    for (level = 0; level <= o.max_level; ++level) {
+        kerf_surface *s = NULL;
+        kerf_bspline_surface view;
+        kerf_status st;
+        double e;
+        ++tries;
+        if (o.method == KERF_SURFACE_APPROX_NET) {
+            size_t n = (size_t)1 << level, hd = 3 + (patch->weights ? 1 : 0);
+            net_t U, V;
+            if (uniform_net(patch, n, alloc, &U, &V) != 0) {
+                kerf__free(alloc, U.h);
+                kerf__free(alloc, U.knots);
+                kerf__free(alloc, V.h);
+                kerf__free(alloc, V.knots);
+                kerf_surface_free(best);
+                return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+            }
+            s = surface_new(alloc, patch->degree_u, patch->degree_v, U.count, V.count, patch->weights != NULL);
+            if (s) {
+                net_offset(&V, U.count, hd, patch->weights != NULL, d, s);
+                memcpy(s->ku, U.knots, U.nk * sizeof(double));
+                memcpy(s->kv, V.knots, V.nk * sizeof(double));
+            }
+            kerf__free(alloc, U.h);
+            kerf__free(alloc, U.knots);
+            kerf__free(alloc, V.h);
+            kerf__free(alloc, V.knots);
+            if (!s) {
+                kerf_surface_free(best);
+                return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+            }
+        } else {
+            size_t m = ((size_t)1 << level) + 3;
+            s = surface_new(alloc, 3, 3, m, m, 0);
+            if (!s) {
+                kerf_surface_free(best);
+                return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+            }
+            st = lsq_fit(patch, d, m, alloc, s);
+            if (st < 0) {
+                kerf_surface_free(s);
+                kerf_surface_free(best);
+                return kerf__fail(report, st, 1, -1, "the least-squares fit failed: %s", kerf_status_str(st));
+            }
+        }
+        kerf_surface_view(s, &view, NULL);
+        st = offset_error(patch, d, &view, o.samples, alloc, &e);
+        if (st < 0) {
+            kerf_surface_free(s);
+            kerf_surface_free(best);
+            return kerf__fail(report, st, 1, -1, "measuring the approximation failed");
+        }
+        kerf_surface_free(best);
+        best = s;
+        err = e;
+        if (e <= tol) break;
+    }
+    *out = best;
+    if (report) {
+        report->residual = err;
+        report->iterations = tries;
+    }
+    if (!(err <= tol))
+        return kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "max_level %u reached: error %g > tol %g", o.max_level,
+                          err, tol);
+    return kerf__done(report, KERF_OK);
+}

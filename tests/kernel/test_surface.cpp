@@ -440,6 +440,108 @@ TEST_CASE("ridges of the paraboloid's offset are the predicted circles; they app
     CHECK(kerf_patch_ridges(&p, 0.6, 5000, small.data(), small.size(), &n, &rep) == KERF_ERR_INVALID);
 }
 
+namespace {
+
+// Independent of kerf_patch_offset_error: the approximation sampled densely
+// through kerf_bspline_surface_eval, each sample's nearest point on the
+// progenitor by a coarse grid search then Newton on central differences.
+double independent_error(const kerf_patch &p, double d, const kerf_bspline_surface &a, int grid)
+{
+    auto S = [&](double u, double v, double *x) { kerf_patch_eval(&p, u, v, x, nullptr); };
+    double worst = 0;
+    for (int i = 0; i <= grid; ++i)
+        for (int j = 0; j <= grid; ++j) {
+            double u = double(i) / grid, v = double(j) / grid, q[3];
+            if (kerf_bspline_surface_eval(&a, u, v, q, nullptr) != KERF_OK) return 1e300;
+            // coarse search over a 9 x 9 neighbourhood of (u, v), then Newton
+            double bu = u, bv = v, best = 1e300;
+            for (int s2 = -4; s2 <= 4; ++s2)
+                for (int t2 = -4; t2 <= 4; ++t2) {
+                    double uu = std::min(1.0, std::max(0.0, u + 0.02 * s2)), vv = std::min(1.0, std::max(0.0, v + 0.02 * t2)), x[3];
+                    S(uu, vv, x);
+                    double dd = std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]);
+                    if (dd < best) {
+                        best = dd;
+                        bu = uu;
+                        bv = vv;
+                    }
+                }
+            for (int it = 0; it < 30; ++it) {
+                double D[18];
+                kerf_patch_deriv(&p, bu, bv, D, nullptr);
+                double r[3] = { D[0] - q[0], D[1] - q[1], D[2] - q[2] };
+                double g0 = dot(r, D + 3), g1 = dot(r, D + 6);
+                double h00 = dot(D + 3, D + 3) + dot(r, D + 9), h01 = dot(D + 3, D + 6) + dot(r, D + 12),
+                       h11 = dot(D + 6, D + 6) + dot(r, D + 15), det = h00 * h11 - h01 * h01;
+                if (!(det > 0)) break;
+                double du = -(h11 * g0 - h01 * g1) / det, dv = -(h00 * g1 - h01 * g0) / det;
+                bu = std::min(1.0, std::max(0.0, bu + du));
+                bv = std::min(1.0, std::max(0.0, bv + dv));
+                if (std::fabs(du) + std::fabs(dv) < 1e-15) break;
+            }
+            double x[3];
+            S(bu, bv, x);
+            double dist = std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]);
+            worst = std::max(worst, std::fabs(dist - std::fabs(d)));
+        }
+    return worst;
+}
+
+} // namespace
+
+TEST_CASE("offset surface approximation meets its tolerance, measured independently", "[surface][approx]")
+{
+    Rng r(75);
+    struct Case {
+        Patch P;
+        double d;
+    };
+    std::vector<Case> cases;
+    cases.push_back({ quadric(1.75, 2.0), 0.1 });
+    cases.push_back({ sphere_band(2.0), 0.5 });
+    for (size_t deg : { 2, 3, 5 }) cases.push_back({ random_patch(r, deg, deg == 5 ? 3 : deg, deg != 2), 0.0 });
+    int ci = 0;
+    for (Case &c : cases) {
+        kerf_patch p = c.P.view();
+        if (c.d == 0.0) {
+            // a third of the critical distance: the offset is regular
+            double dpos, dneg;
+            REQUIRE(kerf_patch_curvature_range(&p, nullptr, nullptr, &dpos, &dneg, nullptr) == KERF_OK);
+            c.d = std::min(0.3 * std::min(dpos, -dneg), 0.2);
+        }
+        for (int method : { KERF_SURFACE_APPROX_LSQ, KERF_SURFACE_APPROX_NET })
+            for (double tol : { 1e-2, 1e-3, 1e-4 }) {
+                // the net method is second order (4^L patches): 1e-4 is the benchmark's
+                if (method == KERF_SURFACE_APPROX_NET && tol < 1e-3) continue;
+                kerf_surface_approx_options o = KERF_SURFACE_APPROX_OPTIONS_INIT;
+                o.method = method;
+                o.max_level = method == KERF_SURFACE_APPROX_NET ? 5 : 6;
+                kerf_surface *s = nullptr;
+                kerf_report rep = KERF_REPORT_INIT;
+                kerf_status st = kerf_patch_offset_approx(&p, c.d, tol, &o, nullptr, &s, &rep);
+                INFO("case " << ci << " method " << method << " tol " << tol << ": " << rep.message);
+                REQUIRE(s != nullptr);
+                kerf_bspline_surface v;
+                REQUIRE(kerf_surface_view(s, &v, nullptr) == KERF_OK);
+                double e = independent_error(p, c.d, v, 16);
+                INFO("reported " << rep.residual << ", independent " << e << ", net " << v.count_u << " x " << v.count_v);
+                // the least-squares fit meets every tolerance here; the net
+                // method may run out of levels, and then says so
+                if (method == KERF_SURFACE_APPROX_LSQ) CHECK(st == KERF_OK);
+                if (st == KERF_OK) {
+                    CHECK(rep.residual <= tol);
+                    CHECK(e <= 1.05 * tol);
+                } else {
+                    CHECK(st == KERF_WARN_TOLERANCE); // not a silent miss
+                    CHECK(rep.residual > tol);
+                }
+                CHECK(e <= rep.residual * (1 + 1e-9)); // the driver's measure is the stricter
+                kerf_surface_free(s);
+            }
+        ++ci;
+    }
+}
+
 TEST_CASE("surface bad input", "[surface][badinput]")
 {
     Patch Q = quadric(1, 2);

@@ -169,6 +169,70 @@ KERF_API kerf_status kerf_bspline_surface_to_patches(const kerf_bspline_surface 
 KERF_API kerf_status kerf_bspline_surface_eval(const kerf_bspline_surface *surface, double u,
                                                double v, double *out, kerf_report *report);
 
+/* ---- offset surface approximation ------------------------------------------------- */
+
+/** An owned B-spline surface (results of kerf's functions); free with kerf_surface_free. */
+typedef struct kerf_surface kerf_surface;
+
+/** A view of an owned surface (valid until kerf_surface_free). */
+KERF_API kerf_status kerf_surface_view(const kerf_surface *surface, kerf_bspline_surface *view,
+                                       kerf_report *report);
+/** Free an owned surface (NULL-safe). */
+KERF_API void kerf_surface_free(kerf_surface *surface);
+
+/** Approximation methods of kerf_patch_offset_approx. */
+enum {
+    KERF_SURFACE_APPROX_NET = 0, /**< Patrikalakis-Prakash: offset the control net by averaged normals, subdivide */
+    KERF_SURFACE_APPROX_LSQ = 1  /**< least-squares bicubic B-spline fit to exact offset points */
+};
+
+/** Options of kerf_patch_offset_approx.  Initialise with KERF_SURFACE_APPROX_OPTIONS_INIT. */
+typedef struct kerf_surface_approx_options {
+    uint32_t version;   /**< KERF_SURFACE_APPROX_OPTIONS_VERSION */
+    int32_t method;     /**< KERF_SURFACE_APPROX_*; default least squares */
+    uint32_t max_level; /**< net method: at most 2^level x 2^level sub-patches; lsq: at most 2^level + 3
+                             control points per direction; default 6 */
+    uint32_t samples;   /**< error samples per patch span and direction; default 8 */
+} kerf_surface_approx_options;
+
+#define KERF_SURFACE_APPROX_OPTIONS_VERSION 1u
+#define KERF_SURFACE_APPROX_OPTIONS_INIT { KERF_SURFACE_APPROX_OPTIONS_VERSION, KERF_SURFACE_APPROX_LSQ, 6u, 8u }
+
+/**
+ * Approximate the offset S + d n of a 3-D patch within tol by a B-spline
+ * surface on [0, 1]^2 parametrised like the patch:
+ *  - NET (seed 002 13.60, Patrikalakis-Prakash): the patch is subdivided
+ *    uniformly into 2^L x 2^L sub-patches (one C0 NURBS net), every net
+ *    vertex moved by d along the average of the unit normals of the up to 8
+ *    net triangles around it (13.60), weights kept; L = 0, 1, ... until the
+ *    measured error is at most tol;
+ *  - LSQ: integral clamped uniform bicubic B-splines with 4, 5, 7, 11, 19, ...
+ *    control points per direction (2^k + 3), each the least-squares fit to a
+ *    grid of exact offset points (separable: two QR solves), until tol.
+ * The error is measured by kerf_patch_offset_error; report.residual receives
+ * it, report.iterations the number of tries.
+ *   KERF_WARN_TOLERANCE  max_level reached: the last result and its error
+ *   KERF_ERR_INVALID     dim != 3, tol <= 0, bad options; KERF_ERR_DEGENERATE
+ *                        where the patch has no normal; KERF_ERR_NOMEM
+ */
+KERF_API kerf_status kerf_patch_offset_approx(const kerf_patch *patch, double d, double tol,
+                                              const kerf_surface_approx_options *options,
+                                              const kerf_allocator *alloc, kerf_surface **out,
+                                              kerf_report *report);
+
+/**
+ * Independent error of an approximation `approx` (on [0, 1]^2, parametrised
+ * like the patch) of the offset at distance d, both ways, on a grid of
+ * samples per span and direction of approx: for every sampled approximation
+ * point q, | |S(u*, v*) - q| - |d| | with (u*, v*) its foot point on the
+ * patch (Newton from q's own parameters); for every sampled exact offset
+ * point o, its distance to the approximation (nearest point by Newton from
+ * o's parameters).  *error receives the larger maximum.
+ */
+KERF_API kerf_status kerf_patch_offset_error(const kerf_patch *patch, double d,
+                                             const kerf_bspline_surface *approx, uint32_t samples,
+                                             double *error, kerf_report *report);
+
 #ifdef __cplusplus
 }
 #endif
