@@ -93,3 +93,17 @@ def test_bad_surface_json(text, expect):
     with pytest.raises(kerf.io.FormatError) as e:
         kerf.io.loads(text)
     assert expect in str(e.value)
+
+
+def test_offset_approx_from_python():
+    q = quadric(1.75, 2.0)
+    for method in ("lsq", "net"):
+        s, err = q.offset_approx(0.1, 1e-3, method=method)
+        assert err <= 1e-3
+        # spot check: approximation points at distance 0.1 from the paraboloid
+        for u, v in [(0.3, 0.4), (0.8, 0.1)]:
+            x = s.eval(u, v)
+            assert abs(np.linalg.norm(x - q.offset_frame(0.1, u, v)["point"])) < 0.05
+    with pytest.warns(kerf.ToleranceWarning):
+        s, err = q.offset_approx(0.1, 1e-9, method="net", max_level=1)
+    assert err > 1e-9

@@ -3,3 +3,8 @@ add_executable(kerf_bench_eval bench_eval.c)
 kerf_target_defaults(kerf_bench_eval)
 set_target_properties(kerf_bench_eval PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
 target_link_libraries(kerf_bench_eval PRIVATE kerf::kerf_static)
+
+add_executable(kerf_bench_surface bench_surface.c)
+kerf_target_defaults(kerf_bench_surface)
+set_target_properties(kerf_bench_surface PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_link_libraries(kerf_bench_surface PRIVATE kerf::kerf_static)

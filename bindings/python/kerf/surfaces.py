@@ -97,6 +97,15 @@ class Patch:
         {which, closed, uv, points, offset_points}."""
         return _kerf.patch_ridges(self.points, self.weights, float(d), int(grid))
 
+    def offset_approx(self, d, tol, method="lsq", max_level=6, samples=8):
+        """(Surface, error): a B-spline surface within tol of the offset at d
+        (method "lsq": least-squares bicubics; "net": Patrikalakis-Prakash
+        control-net offset), error measured both ways.  A ToleranceWarning
+        when max_level is reached."""
+        deg, pts, w, ku, kv, err, _ = _kerf.patch_offset_approx(self.points, self.weights, float(d), float(tol),
+                                                                str(method), int(max_level), int(samples))
+        return Surface(pts, w, degree=deg, knots=[ku, kv]), float(err)
+
 
 class Surface:
     """A B-spline / NURBS surface (degree (p, q), control net (count_u,

@@ -947,6 +947,46 @@ py::tuple bsurface_to_patches(size_t pu, size_t pv, const py::object &points, co
     return py::make_tuple(out, weights_or_none(ow, s.weights != nullptr), su, sv);
 }
 
+py::tuple patch_offset_approx(const py::object &points, const py::object &weights, double d, double tol,
+                              const std::string &method, uint32_t max_level, uint32_t samples)
+{
+    PatchIn p = patch_in(points, weights, "patch_offset_approx");
+    kerf_surface_approx_options o = KERF_SURFACE_APPROX_OPTIONS_INIT;
+    if (method == "net")
+        o.method = KERF_SURFACE_APPROX_NET;
+    else if (method == "lsq")
+        o.method = KERF_SURFACE_APPROX_LSQ;
+    else
+        shape_error("patch_offset_approx: method must be 'net' or 'lsq', got '" + method + "'");
+    o.max_level = max_level;
+    o.samples = samples;
+    kerf_surface *s = nullptr;
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_patch_offset_approx(&p.view, d, tol, &o, nullptr, &s, &rep);
+    }
+    std::unique_ptr<kerf_surface, void (*)(kerf_surface *)> keep(s, kerf_surface_free);
+    if (st < 0) check(st, rep);
+    kerf_bspline_surface v;
+    kerf_surface_view(s, &v, nullptr);
+    Arr P = new_array({(py::ssize_t)v.count_u, (py::ssize_t)v.count_v, 3});
+    std::memcpy(P.mutable_data(), v.points, v.count_u * v.count_v * 3 * sizeof(double));
+    py::object W = py::none();
+    if (v.weights) {
+        Arr w = new_array({(py::ssize_t)v.count_u, (py::ssize_t)v.count_v});
+        std::memcpy(w.mutable_data(), v.weights, v.count_u * v.count_v * sizeof(double));
+        W = w;
+    }
+    Arr ku = new_array({(py::ssize_t)(v.count_u + v.degree_u + 1)}), kv = new_array({(py::ssize_t)(v.count_v + v.degree_v + 1)});
+    std::memcpy(ku.mutable_data(), v.knots_u, (v.count_u + v.degree_u + 1) * sizeof(double));
+    std::memcpy(kv.mutable_data(), v.knots_v, (v.count_v + v.degree_v + 1) * sizeof(double));
+    py::tuple out = py::make_tuple(py::make_tuple(v.degree_u, v.degree_v), P, W, ku, kv, rep.residual, rep.iterations);
+    if (st > 0) check(st, rep); // the warning, after the result is safe
+    return out;
+}
+
 // ---- solvers -------------------------------------------------------------------------
 
 py::tuple lsq_solve(const py::object &A, const py::object &B, const py::object &C, const py::object &D)
@@ -1187,6 +1227,9 @@ PYBIND11_MODULE(_kerf, m)
           "Degree elevation by (ru, rv): (points, weights).");
     m.def("patch_ridges", &patch_ridges, py::arg("points"), py::arg("weights"), py::arg("d"), py::arg("grid") = 0,
           "Ridge polylines of the offset at d: [{which, closed, uv, points, offset_points}, ...].");
+    m.def("patch_offset_approx", &patch_offset_approx, py::arg("points"), py::arg("weights"), py::arg("d"),
+          py::arg("tol"), py::arg("method") = "lsq", py::arg("max_level") = 6, py::arg("samples") = 8,
+          "Approximate the offset surface within tol: (degree, points, weights, knots_u, knots_v, error, tries).");
     m.def("bsurface_to_patches", &bsurface_to_patches, py::arg("degree_u"), py::arg("degree_v"), py::arg("points"),
           py::arg("weights"), py::arg("knots_u"), py::arg("knots_v"),
           "B-spline surface to Bezier patches: (points (nu, nv, p+1, q+1, dim), weights or None, spans_u, spans_v).");
