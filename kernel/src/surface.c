@@ -1479,3 +1479,191 @@ kerf_status kerf_patch_offset_approx(const kerf_patch *patch, double d, double t
                           err, tol);
     return kerf__done(report, KERF_OK);
 }
+
+/* ---- tessellation ------------------------------------------------------------------ */
+
+#define KERF_MESH_MAX_GRID 1024u
+
+struct kerf_mesh {
+    const kerf_allocator *alloc;
+    size_t nv, nt;
+    double *xyz, *nrm, *kmax, *kmin, *uv;
+    uint32_t *tri;
+};
+
+void kerf_mesh_free(kerf_mesh *m)
+{
+    if (!m) return;
+    kerf__free(m->alloc, m->xyz);
+    kerf__free(m->alloc, m->nrm);
+    kerf__free(m->alloc, m->kmax);
+    kerf__free(m->alloc, m->kmin);
+    kerf__free(m->alloc, m->uv);
+    kerf__free(m->alloc, m->tri);
+    kerf__free(m->alloc, m);
+}
+
+kerf_status kerf_mesh_get(const kerf_mesh *mesh, kerf_mesh_data *data, kerf_report *report)
+{
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(mesh, 1, "mesh", report));
+    KERF_TRY(kerf__check_ptr(data, 2, "data", report));
+    data->vertex_count = mesh->nv;
+    data->triangle_count = mesh->nt;
+    data->vertices = mesh->xyz;
+    data->normals = mesh->nrm;
+    data->k_max = mesh->kmax;
+    data->k_min = mesh->kmin;
+    data->uv = mesh->uv;
+    data->triangles = mesh->tri;
+    return kerf__done(report, KERF_OK);
+}
+
+/* The exact offset point at (u, v) (S + d n); -1 where there is no normal. */
+static int offset_pt(const kerf_patch *p, double d, double u, double v, double *o)
+{
+    kerf_surface_frame f;
+    int k;
+    if (frame_at(p, u, v, &f, NULL, NULL) != 0) return -1;
+    for (k = 0; k < 3; ++k) o[k] = f.point[k] + d * f.normal[k];
+    return 0;
+}
+
+/* Distance from q to the segment a-b. */
+static double seg_dist(const double *q, const double *a, const double *b)
+{
+    double ab[3], aq[3], t, L2, x[3];
+    int k;
+    for (k = 0; k < 3; ++k) {
+        ab[k] = b[k] - a[k];
+        aq[k] = q[k] - a[k];
+    }
+    L2 = dot3(ab, ab);
+    t = L2 > 0 ? dot3(aq, ab) / L2 : 0.0;
+    t = t < 0 ? 0 : (t > 1 ? 1 : t);
+    for (k = 0; k < 3; ++k) x[k] = a[k] + t * ab[k] - q[k];
+    return sqrt(dot3(x, x));
+}
+
+/* Largest chordal deviation of the n x n grid G ((n+1)^2 points). */
+static int chordal(const kerf_patch *p, double d, size_t n, const double *G, double *err)
+{
+    size_t i, j;
+    double h = 1.0 / (double)n, worst = 0.0, q[3];
+#define GP(a, b) (G + ((a) * (n + 1) + (b)) * 3)
+    for (i = 0; i <= n; ++i)
+        for (j = 0; j <= n; ++j) {
+            double e;
+            if (i < n) { /* edge along u */
+                if (offset_pt(p, d, (i + 0.5) * h, j * h, q) != 0) return -1;
+                e = seg_dist(q, GP(i, j), GP(i + 1, j));
+                if (!(e <= worst)) worst = e;
+            }
+            if (j < n) { /* edge along v */
+                if (offset_pt(p, d, i * h, (j + 0.5) * h, q) != 0) return -1;
+                e = seg_dist(q, GP(i, j), GP(i, j + 1));
+                if (!(e <= worst)) worst = e;
+            }
+            if (i < n && j < n) { /* cell centre against the diagonal of the two triangles */
+                if (offset_pt(p, d, (i + 0.5) * h, (j + 0.5) * h, q) != 0) return -1;
+                e = seg_dist(q, GP(i, j), GP(i + 1, j + 1));
+                if (!(e <= worst)) worst = e;
+            }
+        }
+#undef GP
+    *err = worst;
+    return 0;
+}
+
+kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol, const kerf_allocator *alloc,
+                                   kerf_mesh **out, kerf_report *report)
+{
+    size_t n, i, j, nv;
+    double *G = NULL, err = HUGE_VAL;
+    kerf_mesh *m;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(out, 5, "out", report));
+    *out = NULL;
+    KERF_TRY(check_patch(patch, 1, report));
+    if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "offset meshes need dim 3");
+    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    if (!(tol > 0) || !kerf__finite(tol))
+        return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tolerance %g must be positive and finite", tol);
+    for (n = 2;; n *= 2) {
+        kerf__free(alloc, G);
+        G = (double *)kerf__alloc(alloc, (n + 1) * (n + 1) * 3 * sizeof(double));
+        if (!G) return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
+        for (i = 0; i <= n; ++i)
+            for (j = 0; j <= n; ++j)
+                if (offset_pt(patch, d, (double)i / (double)n, (double)j / (double)n, G + (i * (n + 1) + j) * 3) != 0) {
+                    kerf__free(alloc, G);
+                    return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "the patch has no normal at (%g, %g)",
+                                      (double)i / (double)n, (double)j / (double)n);
+                }
+        if (chordal(patch, d, n, G, &err) != 0) {
+            kerf__free(alloc, G);
+            return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "the patch has no normal somewhere");
+        }
+        if (err <= tol || n >= KERF_MESH_MAX_GRID) break;
+    }
+    nv = (n + 1) * (n + 1);
+    m = (kerf_mesh *)kerf__alloc(alloc, sizeof *m);
+    if (m) {
+        memset(m, 0, sizeof *m);
+        m->alloc = alloc;
+        m->nv = nv;
+        m->nt = 2 * n * n;
+        m->xyz = G;
+        G = NULL;
+        m->nrm = (double *)kerf__alloc(alloc, nv * 3 * sizeof(double));
+        m->kmax = (double *)kerf__alloc(alloc, nv * sizeof(double));
+        m->kmin = (double *)kerf__alloc(alloc, nv * sizeof(double));
+        m->uv = (double *)kerf__alloc(alloc, nv * 2 * sizeof(double));
+        m->tri = (uint32_t *)kerf__alloc(alloc, m->nt * 3 * sizeof(uint32_t));
+    }
+    if (!m || !m->nrm || !m->kmax || !m->kmin || !m->uv || !m->tri) {
+        kerf__free(alloc, G);
+        kerf_mesh_free(m);
+        return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
+    }
+    for (i = 0; i <= n; ++i)
+        for (j = 0; j <= n; ++j) {
+            size_t v = i * (n + 1) + j;
+            double u = (double)i / (double)n, w = (double)j / (double)n;
+            kerf_surface_frame f;
+            int k;
+            m->uv[2 * v] = u;
+            m->uv[2 * v + 1] = w;
+            if (kerf_patch_offset_frame(patch, d, u, w, &f, NULL) == KERF_OK) {
+                for (k = 0; k < 3; ++k) m->nrm[3 * v + k] = f.normal[k];
+                m->kmax[v] = f.k_max;
+                m->kmin[v] = f.k_min;
+            } else {
+                /* a ridge point: the progenitor's normal, no curvature */
+                frame_at(patch, u, w, &f, NULL, NULL);
+                for (k = 0; k < 3; ++k) m->nrm[3 * v + k] = f.normal[k];
+                m->kmax[v] = m->kmin[v] = NAN;
+            }
+        }
+    for (i = 0; i < n; ++i)
+        for (j = 0; j < n; ++j) {
+            uint32_t a = (uint32_t)(i * (n + 1) + j), b = (uint32_t)((i + 1) * (n + 1) + j), c = b + 1, e = a + 1;
+            uint32_t *t = m->tri + 6 * (i * n + j);
+            /* (u, v) counter-clockwise: the triangle normal is r_u x r_v = g S_u x S_v,
+             * the direction of the offset's normal (13.18) */
+            t[0] = a;
+            t[1] = b;
+            t[2] = c;
+            t[3] = a;
+            t[4] = c;
+            t[5] = e;
+        }
+    *out = m;
+    if (report) {
+        report->residual = err;
+        report->iterations = (int64_t)n;
+    }
+    if (!(err <= tol))
+        return kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "grid %zu reached: chordal error %g > tol %g", n, err, tol);
+    return kerf__done(report, KERF_OK);
+}

@@ -542,6 +542,62 @@ TEST_CASE("offset surface approximation meets its tolerance, measured independen
     }
 }
 
+TEST_CASE("the offset mesh: exact vertices, chordal tolerance, consistent orientation", "[surface][mesh]")
+{
+    // the sphere band of radius 2 offset by 0.5: every vertex on the sphere of
+    // radius 2.5, every triangle within the chordal tolerance of it (measured
+    // at random points of every triangle: 2.5 - |x|), triangles facing outwards
+    Patch S = sphere_band(2.0);
+    kerf_patch p = S.view();
+    Rng r(76);
+    for (double tol : { 1e-2, 1e-3, 1e-4 }) {
+        kerf_mesh *m = nullptr;
+        kerf_report rep = KERF_REPORT_INIT;
+        REQUIRE(kerf_patch_offset_mesh(&p, 0.5, tol, nullptr, &m, &rep) == KERF_OK);
+        kerf_mesh_data md;
+        REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
+        CHECK(rep.residual <= tol);
+        size_t n = (size_t)rep.iterations;
+        CHECK(md.vertex_count == (n + 1) * (n + 1));
+        CHECK(md.triangle_count == 2 * n * n);
+        double worst_v = 0, worst_t = 0;
+        for (size_t v = 0; v < md.vertex_count; ++v) {
+            const double *x = md.vertices + 3 * v, *nn = md.normals + 3 * v;
+            worst_v = std::max(worst_v, std::fabs(std::sqrt(dot(x, x)) - 2.5));
+            CHECK(dot(nn, x) == Approx(2.5).margin(1e-12)); // outward unit normals
+            CHECK(md.k_max[v] == Approx(0.4).margin(1e-12));
+        }
+        CHECK(worst_v < 1e-13);
+        for (size_t t = 0; t < md.triangle_count; ++t) {
+            const uint32_t *tr = md.triangles + 3 * t;
+            const double *a = md.vertices + 3 * tr[0], *b = md.vertices + 3 * tr[1], *c = md.vertices + 3 * tr[2];
+            double ab[3], ac[3], nt[3];
+            for (int k = 0; k < 3; ++k) {
+                ab[k] = b[k] - a[k];
+                ac[k] = c[k] - a[k];
+            }
+            cross(ab, ac, nt);
+            CHECK(dot(nt, md.normals + 3 * tr[0]) > 0);
+            for (int k = 0; k < 3; ++k) {
+                double w1 = r.uniform(), w2 = r.uniform() * (1 - w1), x[3];
+                for (int q = 0; q < 3; ++q) x[q] = a[q] + w1 * ab[q] + w2 * ac[q];
+                worst_t = std::max(worst_t, 2.5 - std::sqrt(dot(x, x)));
+            }
+        }
+        INFO("tol " << tol << " grid " << n << " worst inside triangles " << worst_t);
+        // midpoints are where the driver measures; inside a triangle the
+        // deviation of a sphere is at most 4/3 of its edge midpoints'
+        CHECK(worst_t <= 4.0 / 3.0 * tol);
+        kerf_mesh_free(m);
+    }
+    kerf_mesh *m = nullptr;
+    CHECK(kerf_patch_offset_mesh(&p, 0.5, 0.0, nullptr, &m, nullptr) == KERF_ERR_INVALID);
+    CHECK(m == nullptr);
+    CHECK(kerf_patch_offset_mesh(&p, std::nan(""), 1e-3, nullptr, &m, nullptr) == KERF_ERR_NONFINITE);
+    CHECK(kerf_patch_offset_mesh(&p, 0.5, 1e-3, nullptr, nullptr, nullptr) == KERF_ERR_NULL);
+    CHECK(kerf_mesh_get(nullptr, nullptr, nullptr) == KERF_ERR_NULL);
+}
+
 TEST_CASE("surface bad input", "[surface][badinput]")
 {
     Patch Q = quadric(1, 2);

@@ -233,6 +233,43 @@ KERF_API kerf_status kerf_patch_offset_error(const kerf_patch *patch, double d,
                                              const kerf_bspline_surface *approx, uint32_t samples,
                                              double *error, kerf_report *report);
 
+/* ---- tessellation ---------------------------------------------------------------- */
+
+/** An owned triangle mesh (kerf_patch_offset_mesh); free with kerf_mesh_free. */
+typedef struct kerf_mesh kerf_mesh;
+
+/** The arrays of a mesh (valid until kerf_mesh_free). */
+typedef struct kerf_mesh_data {
+    size_t vertex_count;
+    size_t triangle_count;
+    const double *vertices;    /**< 3 per vertex: points of the exact offset */
+    const double *normals;     /**< 3 per vertex: the offset's unit normal (13.20) */
+    const double *k_max;       /**< per vertex: principal curvatures of the offset (13.23-13.24) */
+    const double *k_min;
+    const double *uv;          /**< 2 per vertex: the patch parameters */
+    const uint32_t *triangles; /**< 3 vertex indices per triangle, counter-clockwise about the normals */
+} kerf_mesh_data;
+
+/**
+ * Triangulate the exact offset S + d n of a 3-D patch within the chordal
+ * tolerance tol: a (n + 1) x (n + 1) grid of exact offset points, two
+ * triangles per cell, n = 2, 4, 8, ... until the distance of the exact offset
+ * at every edge midpoint and cell centre from the chord through it is at
+ * most tol (measured there; report.residual receives the largest).  Vertex
+ * normals and curvatures are the offset's exact ones (ridge points, where
+ * the offset has no normal, get the progenitor's normal and NaN curvatures).
+ * Self-intersections of the offset are not cut away (not yet implemented).
+ *   KERF_WARN_TOLERANCE  n reached 1024: the mesh and its error
+ *   KERF_ERR_INVALID, KERF_ERR_DEGENERATE (no normal on the patch), KERF_ERR_NOMEM
+ */
+KERF_API kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol,
+                                            const kerf_allocator *alloc, kerf_mesh **out,
+                                            kerf_report *report);
+/** The arrays of a mesh. */
+KERF_API kerf_status kerf_mesh_get(const kerf_mesh *mesh, kerf_mesh_data *data, kerf_report *report);
+/** Free a mesh (NULL-safe). */
+KERF_API void kerf_mesh_free(kerf_mesh *mesh);
+
 #ifdef __cplusplus
 }
 #endif
