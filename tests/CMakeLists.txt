@@ -65,3 +65,12 @@ if(TARGET kerf_shared AND NOT KERF_SANITIZE)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install-check
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.cmake)
 endif()
+
+# The OpenMesh exporter: meshes written in every format and read back by OpenMesh.
+if(KERF_HAVE_OPENMESH)
+  add_executable(kerf_mesh_tests mesh/test_mesh_export.cpp kernel/main.cpp)
+  kerf_target_defaults(kerf_mesh_tests)
+  set_target_properties(kerf_mesh_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+  target_link_libraries(kerf_mesh_tests PRIVATE kerf_mesh_export Catch2::Catch2)
+  add_test(NAME mesh:export COMMAND kerf_mesh_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()

@@ -107,3 +107,59 @@ def test_offset_approx_from_python():
     with pytest.warns(kerf.ToleranceWarning):
         s, err = q.offset_approx(0.1, 1e-9, method="net", max_level=1)
     assert err > 1e-9
+
+
+@pytest.mark.skipif(not kerf._kerf.have_mesh_exporter(), reason="built without OpenMesh")
+@pytest.mark.parametrize("ext", [".obj", ".ply", ".off", ".stl"])
+def test_exported_meshes_read_back_by_meshio(tmp_path, ext):
+    meshio = pytest.importorskip("meshio")
+    s = sphere_band(2.0)
+    path = tmp_path / f"band{ext}"
+    m = kerf.export_mesh(s, 0.5, 1e-3, path)
+    assert m["error"] <= 1e-3
+    back = meshio.read(path)
+    tri = np.concatenate([c.data for c in back.cells if c.type == "triangle"])
+    assert len(tri) == len(m["triangles"])
+    pts = back.points
+    # STL repeats vertices per triangle; the others share them
+    if ext != ".stl":
+        assert len(pts) == len(m["vertices"])
+    # every vertex at distance |d| from the progenitor sphere (radius 2): |x| = 2.5
+    # (OpenMesh's writers store floats: about 1e-7 relative)
+    assert np.abs(np.linalg.norm(pts, axis=1) - 2.5).max() < 1e-6
+    # consistent orientation: every triangle faces outwards
+    a, b, c = pts[tri[:, 0]], pts[tri[:, 1]], pts[tri[:, 2]]
+    n = np.cross(b - a, c - a)
+    assert np.all(np.einsum("ij,ij->i", n, a) > 0)
+    # every edge inside the patch is shared by exactly two triangles, in opposite directions
+    edges = {}
+    for t in tri:
+        for i in range(3):
+            e = (int(t[i]), int(t[(i + 1) % 3]))
+            edges[e] = edges.get(e, 0) + 1
+    if ext != ".stl":
+        assert all(v == 1 for v in edges.values())  # no edge twice in the same direction
+
+
+def test_surface_offset_cli(tmp_path):
+    from test_io_cli import run_kerf
+
+    src = tmp_path / "q.json"
+    q = quadric(1.75, 2.0)
+    kerf.io.dump([kerf.Surface(q.points)], src)
+    p = run_kerf("surface-offset", src, "-d", "0.1", "--tol", "1e-3", "-o", tmp_path / "o.json")
+    assert p.returncode == 0, p.stderr
+    (approx,) = kerf.io.load(tmp_path / "o.json")
+    assert isinstance(approx, kerf.Surface)
+    assert "error" in p.stdout and "cusp-free offsets for -inf < d < 0.5" in p.stdout
+    if kerf._kerf.have_mesh_exporter():
+        p = run_kerf("surface-offset", src, "-d", "0.1", "--tol", "1e-3", "-o", tmp_path / "o.ply")
+        assert p.returncode == 0, p.stderr
+        assert (tmp_path / "o.ply").stat().st_size > 0
+    p = run_kerf("surface-offset", src, "-d", "0.1", "-o", tmp_path / "o.xyz")
+    assert p.returncode == 2 and "unknown output format" in p.stderr
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"segments": [{"points": [[0, 0], [1, 1]]}]}')
+    p = run_kerf("surface-offset", bad, "-d", "0.1", "-o", tmp_path / "o.obj")
+    assert p.returncode == 2 and "expected one surface" in p.stderr
+    assert not (tmp_path / "o.obj").exists()

@@ -35,7 +35,7 @@ from ._kerf import (
 )
 from .curves import JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, offset, offset_region
 from . import io
-from .surfaces import Patch, Surface
+from .surfaces import Patch, Surface, export_mesh, offset_surface
 from .interop import from_shapely, plot, to_shapely
 from .io import load_any as read
 from .io import save_any as write
@@ -56,6 +56,8 @@ __all__ = [
     "io",
     "Patch",
     "Surface",
+    "offset_surface",
+    "export_mesh",
     "read",
     "write",
     "plot",

@@ -9,6 +9,8 @@
                                           FILE .json/.svg/.dxf, OUT .json/.svg/.dxf/.gcode (G-code
                                           options: kerf offset --help)
     kerf cusps FILE -d D                  cusps and self-intersections of the offset
+    kerf surface-offset IN.json -d D [--tol T] -o OUT.obj|.ply|.off|.stl|.json
+                                          offset a surface: a mesh, or the approximating NURBS
 
 Parameters are those of the curve: a B-spline's knot domain, or [0, n] for a
 chain of n segments (segment i on [i, i+1]).  Exit status: 0 success, 1 a
@@ -260,6 +262,35 @@ def cmd_split(args):
     return 0
 
 
+def cmd_surface_offset(args):
+    from .surfaces import Surface, export_mesh, offset_surface
+
+    items = kio.load(args.file)
+    if len(items) != 1 or not isinstance(items[0], Surface):
+        raise kio.FormatError(f"{args.file}: expected one surface ({{\"surface\": ...}})")
+    s = items[0]
+    ext = os.path.splitext(args.output)[1].lower()
+    try:
+        r = s.curvature_range()
+        print(f"{args.file}: {s!r}; cusp-free offsets for {_fmt(r['d_neg'])} < d < {_fmt(r['d_pos'])}")
+        if ext == ".json":
+            approx, err = offset_surface(s, args.d, args.tol, method=args.method)
+            kio.dump([approx], args.output)
+            print(f"  offset surface ({args.method}): net {approx.points.shape[0]} x {approx.points.shape[1]}, "
+                  f"error {err:.3g} (tol {args.tol:g}) -> {args.output}")
+        elif ext in (".obj", ".ply", ".off", ".stl"):
+            m = export_mesh(s, args.d, args.tol, args.output)
+            print(f"  mesh: {len(m['vertices'])} vertices, {len(m['triangles'])} triangles, chordal error "
+                  f"{m['error']:.3g} (tol {args.tol:g}) -> {args.output}")
+        else:
+            raise kio.FormatError(f"{args.output}: unknown output format {ext!r} (.json, .obj, .ply, .off, .stl)")
+    except ValueError as e:
+        if isinstance(e, (kio.FormatError, KerfError)):
+            raise
+        raise kio.FormatError(f"{args.file}: {e}") from None
+    return 0
+
+
 def demo_geometry():
     """The built-in example: a closed periodic cubic B-spline (a cam-like
     profile) and a rational quadratic arc."""
@@ -367,6 +398,13 @@ def build_parser():
     c.add_argument("-d", type=float, required=True)
     c.add_argument("--tol", type=float, default=1e-6)
     c.set_defaults(func=cmd_cusps)
+    so = sub.add_parser("surface-offset", help="offset a surface: a mesh (.obj/.ply/.off/.stl) or NURBS (.json)")
+    so.add_argument("file")
+    so.add_argument("-d", type=float, required=True, help="signed distance along n = S_u x S_v / |S_u x S_v|")
+    so.add_argument("--tol", type=float, default=1e-3, help="tolerance: chordal for meshes, offset error for .json")
+    so.add_argument("--method", default="lsq", choices=["lsq", "net"], help="approximation for .json output")
+    so.add_argument("-o", "--output", required=True)
+    so.set_defaults(func=cmd_surface_offset)
     s = sub.add_parser("split", help="split a curve at a parameter")
     s.add_argument("file")
     s.add_argument("-t", type=float, required=True)

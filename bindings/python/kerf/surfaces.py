@@ -22,7 +22,7 @@ import numpy as np
 
 from . import _kerf
 
-__all__ = ["Patch", "Surface"]
+__all__ = ["Patch", "Surface", "offset_surface", "export_mesh"]
 
 
 def _net(points):
@@ -96,6 +96,13 @@ class Patch:
         """Ridge polylines of the offset at d (1 + d k = 0): a list of dicts
         {which, closed, uv, points, offset_points}."""
         return _kerf.patch_ridges(self.points, self.weights, float(d), int(grid))
+
+    def offset_mesh(self, d, tol, path=None):
+        """Triangulation of the exact offset within the chordal tolerance tol:
+        dict of vertices, normals, k_max, k_min, uv, triangles, error, grid.
+        With a path (.obj, .ply, .off, .stl) also written through OpenMesh
+        (vertex normals; PLY also the curvatures)."""
+        return _kerf.patch_offset_mesh(self.points, self.weights, float(d), float(tol), "" if path is None else str(path))
 
     def offset_approx(self, d, tol, method="lsq", max_level=6, samples=8):
         """(Surface, error): a B-spline surface within tol of the offset at d
@@ -239,3 +246,25 @@ class Surface:
         except ValueError as e:
             raise FormatError(f"{where}: {e}") from None
 
+
+
+def _single_patch(surface):
+    if isinstance(surface, Patch):
+        return surface
+    ps = surface.patches()
+    if len(ps) != 1:
+        raise ValueError(f"{len(ps)} patches: kerf offsets and meshes one patch at a time so far "
+                         "(take surface.patches())")
+    return ps[0][0]
+
+
+def offset_surface(surface, d, tol, method="lsq", max_level=6):
+    """(Surface, error): the offset of a patch (or one-patch Surface) as a
+    B-spline surface within tol (Patch.offset_approx)."""
+    return _single_patch(surface).offset_approx(d, tol, method=method, max_level=max_level)
+
+
+def export_mesh(surface, d, tol, path):
+    """Triangulate the offset within the chordal tolerance tol and write it
+    through OpenMesh (.obj, .ply, .off, .stl); returns the mesh dict."""
+    return _single_patch(surface).offset_mesh(d, tol, path)

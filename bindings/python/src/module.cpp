@@ -12,6 +12,9 @@
 #include <pybind11/stl.h>
 
 #include <kerf/kerf.h>
+#ifdef KERF_HAVE_OPENMESH
+#include "kerf_mesh_export.hpp"
+#endif
 
 #include <cmath>
 #include <cstring>
@@ -987,6 +990,66 @@ py::tuple patch_offset_approx(const py::object &points, const py::object &weight
     return out;
 }
 
+py::dict patch_offset_mesh(const py::object &points, const py::object &weights, double d, double tol,
+                           const std::string &path)
+{
+    PatchIn p = patch_in(points, weights, "patch_offset_mesh");
+    kerf_mesh *m = nullptr;
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_patch_offset_mesh(&p.view, d, tol, nullptr, &m, &rep);
+    }
+    std::unique_ptr<kerf_mesh, void (*)(kerf_mesh *)> keep(m, kerf_mesh_free);
+    if (st < 0) check(st, rep);
+    kerf_mesh_data md;
+    kerf_mesh_get(m, &md, nullptr);
+    if (!path.empty()) {
+#ifdef KERF_HAVE_OPENMESH
+        std::string err;
+        bool ok;
+        {
+            py::gil_scoped_release nogil;
+            ok = kerf_om::write(md, path, &err);
+        }
+        if (!ok) throw py::value_error(err);
+#else
+        throw py::value_error("the mesh exporter was not built: OpenMesh was not found (apt-get install libopenmesh-dev, "
+                              "then reinstall kerf)");
+#endif
+    }
+    py::ssize_t nv = (py::ssize_t)md.vertex_count, nt = (py::ssize_t)md.triangle_count;
+    Arr V = new_array({nv, 3}), N = new_array({nv, 3}), K1 = new_array({nv}), K2 = new_array({nv}), UV = new_array({nv, 2});
+    std::memcpy(V.mutable_data(), md.vertices, (size_t)nv * 3 * sizeof(double));
+    std::memcpy(N.mutable_data(), md.normals, (size_t)nv * 3 * sizeof(double));
+    std::memcpy(K1.mutable_data(), md.k_max, (size_t)nv * sizeof(double));
+    std::memcpy(K2.mutable_data(), md.k_min, (size_t)nv * sizeof(double));
+    std::memcpy(UV.mutable_data(), md.uv, (size_t)nv * 2 * sizeof(double));
+    py::array_t<uint32_t> T({nt, (py::ssize_t)3});
+    std::memcpy(T.mutable_data(), md.triangles, (size_t)nt * 3 * sizeof(uint32_t));
+    py::dict out;
+    out["vertices"] = V;
+    out["normals"] = N;
+    out["k_max"] = K1;
+    out["k_min"] = K2;
+    out["uv"] = UV;
+    out["triangles"] = T;
+    out["error"] = rep.residual;
+    out["grid"] = (int64_t)rep.iterations;
+    if (st > 0) check(st, rep);
+    return out;
+}
+
+bool have_mesh_exporter()
+{
+#ifdef KERF_HAVE_OPENMESH
+    return true;
+#else
+    return false;
+#endif
+}
+
 // ---- solvers -------------------------------------------------------------------------
 
 py::tuple lsq_solve(const py::object &A, const py::object &B, const py::object &C, const py::object &D)
@@ -1230,6 +1293,10 @@ PYBIND11_MODULE(_kerf, m)
     m.def("patch_offset_approx", &patch_offset_approx, py::arg("points"), py::arg("weights"), py::arg("d"),
           py::arg("tol"), py::arg("method") = "lsq", py::arg("max_level") = 6, py::arg("samples") = 8,
           "Approximate the offset surface within tol: (degree, points, weights, knots_u, knots_v, error, tries).");
+    m.def("patch_offset_mesh", &patch_offset_mesh, py::arg("points"), py::arg("weights"), py::arg("d"), py::arg("tol"),
+          py::arg("path") = "",
+          "Triangulate the exact offset within a chordal tol; with a path, also write it through OpenMesh.");
+    m.def("have_mesh_exporter", &have_mesh_exporter, "Whether the OpenMesh exporter was built in.");
     m.def("bsurface_to_patches", &bsurface_to_patches, py::arg("degree_u"), py::arg("degree_v"), py::arg("points"),
           py::arg("weights"), py::arg("knots_u"), py::arg("knots_v"),
           "B-spline surface to Bezier patches: (points (nu, nv, p+1, q+1, dim), weights or None, spans_u, spans_v).");
