@@ -1667,3 +1667,311 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
         return kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "grid %zu reached: chordal error %g > tol %g", n, err, tol);
     return kerf__done(report, KERF_OK);
 }
+
+/* ---- self-intersections of the offset ------------------------------------------------ */
+
+#define KERF_SX_GRID 24
+#define KERF_SX_MAX_POINTS 20000
+#define KERF_SX_NEWTON 12
+
+/* The offset O = S + d n and its partials at (u, v); -1 without a normal. */
+static int offset_d1(const kerf_patch *p, double d, double u, double v, double *O, double *Ou, double *Ov)
+{
+    kerf_surface_frame f;
+    double nu[3], nv[3];
+    int k;
+    if (frame_at(p, u, v, &f, nu, nv) != 0) return -1;
+    for (k = 0; k < 3; ++k) {
+        O[k] = f.point[k] + d * f.normal[k];
+        Ou[k] = f.du[k] + d * nu[k];
+        Ov[k] = f.dv[k] + d * nv[k];
+    }
+    return 0;
+}
+
+/* F = O(s,t) - O(u,v) and J = [O_s, O_t, -O_u, -O_v] (3 x 4, row-major). */
+static int sx_eval(const kerf_patch *p, double d, const double *x, double *F, double *J)
+{
+    double A[3], As[3], At[3], B[3], Bu[3], Bv[3];
+    int k;
+    if (offset_d1(p, d, x[0], x[1], A, As, At) != 0 || offset_d1(p, d, x[2], x[3], B, Bu, Bv) != 0) return -1;
+    for (k = 0; k < 3; ++k) {
+        F[k] = A[k] - B[k];
+        J[4 * k] = As[k];
+        J[4 * k + 1] = At[k];
+        J[4 * k + 2] = -Bu[k];
+        J[4 * k + 3] = -Bv[k];
+    }
+    return 0;
+}
+
+static double det3(double a, double b, double c, double d_, double e, double f, double g, double h, double i)
+{
+    return a * (e * i - f * h) - b * (d_ * i - f * g) + c * (d_ * h - e * g);
+}
+
+/* Null vector of the 3 x 4 J by cofactors (13.41-13.44 up to the factor). */
+static void sx_tangent(const double *J, double *T)
+{
+    int k;
+    for (k = 0; k < 4; ++k) {
+        int c[3], m = 0, q;
+        for (q = 0; q < 4; ++q)
+            if (q != k) c[m++] = q;
+        T[k] = ((k % 2) ? -1.0 : 1.0) * det3(J[c[0]], J[c[1]], J[c[2]], J[4 + c[0]], J[4 + c[1]], J[4 + c[2]],
+                                             J[8 + c[0]], J[8 + c[1]], J[8 + c[2]]);
+    }
+}
+
+/* Minimum-norm Newton: x <- x - J^T (J J^T)^-1 F until |F| <= ftol.
+ * Returns 0 on convergence inside [0, 1]^4. */
+static int sx_newton(const kerf_patch *p, double d, double *x, double ftol)
+{
+    int it, k;
+    for (it = 0; it < KERF_SX_NEWTON; ++it) {
+        double F[3], J[12], G[9], y[3], det, inv[9], nf;
+        if (sx_eval(p, d, x, F, J) != 0) return -1;
+        nf = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+        if (nf <= ftol) return 0;
+        for (k = 0; k < 3; ++k) {
+            int m;
+            for (m = 0; m < 3; ++m)
+                G[3 * k + m] = J[4 * k] * J[4 * m] + J[4 * k + 1] * J[4 * m + 1] + J[4 * k + 2] * J[4 * m + 2] +
+                               J[4 * k + 3] * J[4 * m + 3];
+        }
+        det = det3(G[0], G[1], G[2], G[3], G[4], G[5], G[6], G[7], G[8]);
+        if (!(fabs(det) > 1e-300)) return -1;
+        inv[0] = (G[4] * G[8] - G[5] * G[7]) / det;
+        inv[1] = (G[2] * G[7] - G[1] * G[8]) / det;
+        inv[2] = (G[1] * G[5] - G[2] * G[4]) / det;
+        inv[3] = (G[5] * G[6] - G[3] * G[8]) / det;
+        inv[4] = (G[0] * G[8] - G[2] * G[6]) / det;
+        inv[5] = (G[2] * G[3] - G[0] * G[5]) / det;
+        inv[6] = (G[3] * G[7] - G[4] * G[6]) / det;
+        inv[7] = (G[1] * G[6] - G[0] * G[7]) / det;
+        inv[8] = (G[0] * G[4] - G[1] * G[3]) / det;
+        for (k = 0; k < 3; ++k) y[k] = inv[3 * k] * F[0] + inv[3 * k + 1] * F[1] + inv[3 * k + 2] * F[2];
+        for (k = 0; k < 4; ++k) {
+            x[k] -= J[k] * y[0] + J[4 + k] * y[1] + J[8 + k] * y[2];
+            if (x[k] < -1e-12 || x[k] > 1 + 1e-12) return -1;
+        }
+    }
+    {
+        double F[3], J[12];
+        if (sx_eval(p, d, x, F, J) != 0) return -1;
+        return sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]) <= ftol ? 0 : -1;
+    }
+}
+
+typedef struct {
+    const kerf_allocator *a;
+    kerf_selfx_point *p;
+    size_t n, cap;
+} sxlist;
+
+static int sx_push(sxlist *l, const double *x, const double *O, int32_t curve)
+{
+    if (l->n == l->cap) {
+        size_t nc = l->cap ? 2 * l->cap : 256;
+        kerf_selfx_point *np = (kerf_selfx_point *)kerf__alloc(l->a, nc * sizeof *np);
+        if (!np) return -1;
+        if (l->n) memcpy(np, l->p, l->n * sizeof *np);
+        kerf__free(l->a, l->p);
+        l->p = np;
+        l->cap = nc;
+    }
+    memset(&l->p[l->n], 0, sizeof l->p[l->n]);
+    l->p[l->n].s = x[0];
+    l->p[l->n].t = x[1];
+    l->p[l->n].u = x[2];
+    l->p[l->n].v = x[3];
+    l->p[l->n].point[0] = O[0];
+    l->p[l->n].point[1] = O[1];
+    l->p[l->n].point[2] = O[2];
+    l->p[l->n].curve = curve;
+    ++l->n;
+    return 0;
+}
+
+/* Whether x (or x with its pre-images swapped) is within r of a traced point. */
+static int sx_known(const sxlist *l, const double *x, double r)
+{
+    size_t i;
+    for (i = 0; i < l->n; ++i) {
+        const kerf_selfx_point *q = &l->p[i];
+        double a = fabs(q->s - x[0]) + fabs(q->t - x[1]) + fabs(q->u - x[2]) + fabs(q->v - x[3]);
+        double b = fabs(q->s - x[2]) + fabs(q->t - x[3]) + fabs(q->u - x[0]) + fabs(q->v - x[1]);
+        if (a < r || b < r) return 1;
+    }
+    return 0;
+}
+
+/* Trace from x0 in direction sign; appends points (not x0) to tmp. */
+static int sx_trace(const kerf_patch *p, double d, const double *x0, double sign, double hmax, double ftol,
+                    sxlist *tmp, int32_t curve, int *closed)
+{
+    double x[4], prevT[4], h = hmax;
+    int k, first = 1, steps = 0;
+    memcpy(x, x0, sizeof x);
+    *closed = 0;
+    for (steps = 0; steps < KERF_SX_MAX_POINTS; ++steps) {
+        double F[3], J[12], T[4], nst, y[4], O[3], Ou[3], Ov[3];
+        if (sx_eval(p, d, x, F, J) != 0) return 0;
+        sx_tangent(J, T);
+        nst = sqrt(T[0] * T[0] + T[1] * T[1]); /* unit speed in (s, t): 13.45-13.46 */
+        if (!(nst > 1e-14 * (fabs(T[2]) + fabs(T[3]) + 1e-300))) nst = sqrt(T[0] * T[0] + T[1] * T[1] + T[2] * T[2] + T[3] * T[3]);
+        if (!(nst > 0)) return 0;
+        for (k = 0; k < 4; ++k) T[k] /= nst;
+        if (first) {
+            for (k = 0; k < 4; ++k) T[k] *= sign;
+            first = 0;
+        } else if (T[0] * prevT[0] + T[1] * prevT[1] + T[2] * prevT[2] + T[3] * prevT[3] < 0) {
+            for (k = 0; k < 4; ++k) T[k] = -T[k];
+        }
+        memcpy(prevT, T, sizeof T);
+        for (;;) {
+            for (k = 0; k < 4; ++k) y[k] = x[k] + h * T[k];
+            /* leaving the domain: step onto the boundary instead, then stop */
+            {
+                double lim = 1.0;
+                int out = 0;
+                for (k = 0; k < 4; ++k) {
+                    if (y[k] < 0 && T[k] < 0) {
+                        lim = fmin(lim, -x[k] / (h * T[k]));
+                        out = 1;
+                    }
+                    if (y[k] > 1 && T[k] > 0) {
+                        lim = fmin(lim, (1 - x[k]) / (h * T[k]));
+                        out = 1;
+                    }
+                }
+                if (out) {
+                    for (k = 0; k < 4; ++k) {
+                        y[k] = x[k] + lim * h * T[k];
+                        y[k] = y[k] < 0 ? 0 : (y[k] > 1 ? 1 : y[k]);
+                    }
+                    if (lim * h < 1e-12 || sx_newton(p, d, y, ftol) != 0) return 0;
+                    if (offset_d1(p, d, y[0], y[1], O, Ou, Ov) != 0) return 0;
+                    if (sx_push(tmp, y, O, curve) != 0) return -1;
+                    return 0;
+                }
+            }
+            if (sx_newton(p, d, y, ftol) == 0) break;
+            h *= 0.5;
+            if (h < 1e-7 * hmax) return 0;
+        }
+        /* the two pre-images meet: the curve ends at a ridge */
+        if (fabs(y[0] - y[2]) + fabs(y[1] - y[3]) < 0.5 * hmax) return 0;
+        if (offset_d1(p, d, y[0], y[1], O, Ou, Ov) != 0) return 0;
+        if (sx_push(tmp, y, O, curve) != 0) return -1;
+        /* closed: back near the start after leaving it */
+        if (steps > 4 && fabs(y[0] - x0[0]) + fabs(y[1] - x0[1]) + fabs(y[2] - x0[2]) + fabs(y[3] - x0[3]) < 0.75 * h) {
+            *closed = 1;
+            return 0;
+        }
+        memcpy(x, y, sizeof x);
+        if (h < hmax) h = fmin(hmax, 1.5 * h);
+    }
+    return 0;
+}
+
+kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, double step, kerf_selfx_point *out,
+                                             size_t capacity, size_t *count, kerf_report *report)
+{
+    const kerf_allocator *al = NULL;
+    double box[KERF_SX_GRID * KERF_SX_GRID][6], corner[(KERF_SX_GRID + 1) * (KERF_SX_GRID + 1)][3];
+    double h = 1.0 / KERF_SX_GRID, hmax, ftol, scale = 0.0;
+    sxlist res, fw, bw;
+    int32_t curve = 0;
+    size_t i, j, a, b;
+    kerf_status st = KERF_OK;
+    KERF_BEGIN(report);
+    KERF_TRY(check_patch(patch, 1, report));
+    if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "self-intersections need dim 3");
+    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    if (!(step >= 0.0 && step <= 0.25))
+        return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "step %g must be in (0, 0.25] (0: default)", step);
+    KERF_TRY(kerf__check_ptr(count, 6, "count", report));
+    if (capacity) KERF_TRY(kerf__check_ptr(out, 4, "out", report));
+    hmax = step > 0 ? step : 1.0 / 64.0;
+    memset(&res, 0, sizeof res);
+    memset(&fw, 0, sizeof fw);
+    memset(&bw, 0, sizeof bw);
+    res.a = fw.a = bw.a = al;
+    for (i = 0; i <= KERF_SX_GRID; ++i)
+        for (j = 0; j <= KERF_SX_GRID; ++j) {
+            double Ou[3], Ov[3];
+            if (offset_d1(patch, d, i * h, j * h, corner[i * (KERF_SX_GRID + 1) + j], Ou, Ov) != 0)
+                return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "the patch has no normal at (%g, %g)", i * h, j * h);
+        }
+    for (i = 0; i < KERF_SX_GRID; ++i)
+        for (j = 0; j < KERF_SX_GRID; ++j) {
+            double *bx = box[i * KERF_SX_GRID + j], ext = 0.0;
+            int k, c;
+            for (k = 0; k < 3; ++k) {
+                bx[k] = HUGE_VAL;
+                bx[3 + k] = -HUGE_VAL;
+            }
+            for (c = 0; c < 4; ++c) {
+                const double *q = corner[(i + (size_t)(c & 1)) * (KERF_SX_GRID + 1) + j + (size_t)(c >> 1)];
+                for (k = 0; k < 3; ++k) {
+                    bx[k] = fmin(bx[k], q[k]);
+                    bx[3 + k] = fmax(bx[3 + k], q[k]);
+                }
+            }
+            for (k = 0; k < 3; ++k) ext = fmax(ext, bx[3 + k] - bx[k]);
+            for (k = 0; k < 3; ++k) {
+                bx[k] -= 0.5 * ext; /* the cell's offset bulges beyond its corners */
+                bx[3 + k] += 0.5 * ext;
+                scale = fmax(scale, fabs(bx[k]) + fabs(bx[3 + k]));
+            }
+        }
+    ftol = 1e-12 * (1.0 + scale);
+    for (a = 0; a < KERF_SX_GRID * KERF_SX_GRID; ++a)
+        for (b = a + 1; b < KERF_SX_GRID * KERF_SX_GRID; ++b) {
+            size_t ai = a / KERF_SX_GRID, aj = a % KERF_SX_GRID, bi = b / KERF_SX_GRID, bj = b % KERF_SX_GRID;
+            const double *A = box[a], *B = box[b];
+            double x[4];
+            int closed = 0;
+            if ((ai > bi ? ai - bi : bi - ai) <= 1 && (aj > bj ? aj - bj : bj - aj) <= 1) continue;
+            if (A[0] > B[3] || B[0] > A[3] || A[1] > B[4] || B[1] > A[4] || A[2] > B[5] || B[2] > A[5]) continue;
+            x[0] = (ai + 0.5) * h;
+            x[1] = (aj + 0.5) * h;
+            x[2] = (bi + 0.5) * h;
+            x[3] = (bj + 0.5) * h;
+            if (sx_newton(patch, d, x, ftol) != 0) continue;
+            if (fabs(x[0] - x[2]) + fabs(x[1] - x[3]) < hmax) continue; /* the trivial solution */
+            if (sx_known(&res, x, 2.0 * hmax)) continue;
+            /* trace both ways from the seed, join: reversed backward half, seed, forward half */
+            fw.n = bw.n = 0;
+            if (sx_trace(patch, d, x, 1.0, hmax, ftol, &fw, curve, &closed) != 0) goto nomem;
+            if (!closed && sx_trace(patch, d, x, -1.0, hmax, ftol, &bw, curve, &closed) != 0) goto nomem;
+            {
+                size_t start = res.n, q;
+                double O[3], Ou[3], Ov[3];
+                for (q = bw.n; q-- > 0;)
+                    if (sx_push(&res, &bw.p[q].s, bw.p[q].point, curve) != 0) goto nomem;
+                offset_d1(patch, d, x[0], x[1], O, Ou, Ov);
+                if (sx_push(&res, x, O, curve) != 0) goto nomem;
+                for (q = 0; q < fw.n; ++q)
+                    if (sx_push(&res, &fw.p[q].s, fw.p[q].point, curve) != 0) goto nomem;
+                for (q = start; q < res.n; ++q) res.p[q].closed = closed;
+            }
+            ++curve;
+        }
+    *count = res.n;
+    if (res.n > capacity) {
+        st = kerf__fail(report, KERF_ERR_BUFFER, 5, (long long)res.n, "%zu points do not fit in %zu", res.n, capacity);
+        goto done;
+    }
+    if (res.n) memcpy(out, res.p, res.n * sizeof *res.p);
+    st = kerf__done(report, KERF_OK);
+    goto done;
+nomem:
+    st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
+done:
+    kerf__free(al, res.p);
+    kerf__free(al, fw.p);
+    kerf__free(al, bw.p);
+    return st;
+}

@@ -598,6 +598,76 @@ TEST_CASE("the offset mesh: exact vertices, chordal tolerance, consistent orient
     CHECK(kerf_mesh_get(nullptr, nullptr, nullptr) == KERF_ERR_NULL);
 }
 
+TEST_CASE("self-intersection curves of the explicit quadratics' offsets match 13.53-13.59", "[surface][oracle][selfx]")
+{
+    // Derived (the seed's 13.57 and 13.58 print (beta d)^2 - 1 for the height;
+    // it is (beta d)^2 + 1): pairs (x, y), (x, -y) meet where W = |(-a x, -b y, 1)|
+    // equals b d, i.e. on the ellipse a^2 x^2 + b^2 y^2 = (b d)^2 - 1, at the
+    // point (x (b - a)/b, 0, a b X^2 / (2 (b - a)) + ((b d)^2 + 1) / (2 b)).
+    // Parameters: x = 2u - 1, y = 2v - 1.
+    std::vector<kerf_selfx_point> pts(50000);
+    size_t n = 0;
+    auto check_y_curves = [&](double a, double b, double d, bool expect_x_too) {
+        Patch Q = quadric(a, b);
+        kerf_patch p = Q.view();
+        REQUIRE(kerf_patch_offset_self_intersect(&p, d, 1.0 / 128, pts.data(), pts.size(), &n, nullptr) == KERF_OK);
+        INFO("alpha " << a << " beta " << b << " d " << d);
+        REQUIRE(n > 10);
+        double worst = 0, xmin = 1e9, xmax = -1e9;
+        int ycount = 0, xcount = 0;
+        for (size_t k = 0; k < n; ++k) {
+            const kerf_selfx_point &q = pts[k];
+            double x1 = 2 * q.s - 1, y1 = 2 * q.t - 1, x2 = 2 * q.u - 1, y2 = 2 * q.v - 1;
+            if (std::fabs(x1 - x2) < 1e-7) { // a y-direction pair
+                ++ycount;
+                worst = std::max(worst, std::fabs(y1 + y2));
+                worst = std::max(worst, std::fabs(a * a * x1 * x1 + b * b * y1 * y1 - (b * d * b * d - 1)));
+                double X = x1 * (b - a) / b;
+                worst = std::max(worst, std::fabs(q.point[0] - X));
+                worst = std::max(worst, std::fabs(q.point[1]));
+                worst = std::max(worst, std::fabs(q.point[2] - ((b - a) != 0 ? a * b * X * X / (2 * (b - a)) : 0.0) -
+                                                  (b * d * b * d + 1) / (2 * b)));
+                xmin = std::min(xmin, x1);
+                xmax = std::max(xmax, x1);
+            } else { // an x-direction pair: (x, y), (-x, y) on a^2 x^2 + b^2 y^2 = (a d)^2 - 1
+                ++xcount;
+                worst = std::max(worst, std::fabs(x1 + x2));
+                worst = std::max(worst, std::fabs(y1 - y2));
+                worst = std::max(worst, std::fabs(a * a * x1 * x1 + b * b * y1 * y1 - (a * d * a * d - 1)));
+                double Y = y1 * (a - b) / a;
+                worst = std::max(worst, std::fabs(q.point[0]));
+                worst = std::max(worst, std::fabs(q.point[2] - a * b * Y * Y / (2 * (a - b)) - (a * d * a * d + 1) / (2 * a)));
+            }
+        }
+        CHECK(worst < 1e-9);
+        CHECK(ycount > 10);
+        CHECK((xcount > 10) == expect_x_too);
+        return std::make_pair(xmin, xmax);
+    };
+    // elliptic paraboloid: only the y-direction curve for 1/beta < d < 1/alpha, both past 1/alpha
+    auto r1 = check_y_curves(1.75, 2.0, 0.55, false);
+    double half = std::sqrt(4 * 0.55 * 0.55 - 1) / 1.75; // the ellipse's x half-axis
+    CHECK(r1.first < -0.95 * half);
+    CHECK(r1.second > 0.95 * half);
+    check_y_curves(1.75, 2.0, 0.6, true);
+    // hyperbolic paraboloid (the pre-image ellipse is a circle for |alpha| = beta)
+    check_y_curves(-2.0, 2.0, 0.6, false);
+    // parabolic cylinder: the pre-images are the lines y = +-sqrt((beta d)^2 - 1)/beta across the patch
+    auto r3 = check_y_curves(0.0, 2.0, 0.6, false);
+    CHECK(r3.first < -0.999);
+    CHECK(r3.second > 0.999);
+    // below the critical distance there is none
+    Patch E = quadric(1.75, 2.0);
+    kerf_patch e = E.view();
+    REQUIRE(kerf_patch_offset_self_intersect(&e, 0.45, 0, pts.data(), pts.size(), &n, nullptr) == KERF_OK);
+    CHECK(n == 0);
+    kerf_report rep = KERF_REPORT_INIT;
+    CHECK(kerf_patch_offset_self_intersect(&e, 0.55, 0.5, pts.data(), pts.size(), &n, &rep) == KERF_ERR_INVALID);
+    std::vector<kerf_selfx_point> small(2);
+    CHECK(kerf_patch_offset_self_intersect(&e, 0.55, 0, small.data(), small.size(), &n, &rep) == KERF_ERR_BUFFER);
+    CHECK((size_t)rep.index == n);
+}
+
 TEST_CASE("surface bad input", "[surface][badinput]")
 {
     Patch Q = quadric(1, 2);

@@ -233,6 +233,36 @@ KERF_API kerf_status kerf_patch_offset_error(const kerf_patch *patch, double d,
                                              const kerf_bspline_surface *approx, uint32_t samples,
                                              double *error, kerf_report *report);
 
+/* ---- self-intersections ------------------------------------------------------------ */
+
+/** One point of a traced self-intersection curve of an offset. */
+typedef struct kerf_selfx_point {
+    double s, t;     /**< the first pre-image (s, t) */
+    double u, v;     /**< the second pre-image (u, v) != (s, t): r(s,t) + d n(s,t) = r(u,v) + d n(u,v) */
+    double point[3]; /**< the offset point where the two sheets meet */
+    int32_t curve;   /**< curve index: points of a curve are consecutive, in order */
+    int32_t closed;  /**< 1 when the curve closes on itself */
+} kerf_selfx_point;
+
+/**
+ * Self-intersection curves of the offset S + d n of a 3-D patch (seed 002,
+ * 13.25-13.46): starting points by subdivision (pairs of non-adjacent cells
+ * of a 24 x 24 partition whose offset boxes overlap, refined by minimum-norm
+ * Newton on r(s,t) + d n(s,t) - r(u,v) - d n(u,v) = 0), then each curve
+ * traced both ways by its tangent (13.41-13.44: the null vector of the 3 x 4
+ * Jacobian, normalised to unit speed in the (s, t) plane as 13.45-13.46 do)
+ * with a predictor step of at most `step` (parameter units, 0: 1/64) and a
+ * Newton corrector, halving the step where the corrector fails.  A curve
+ * ends at the domain boundary, where its two pre-images meet (at a ridge),
+ * or when it closes.  Each curve is reported once (not also with its
+ * pre-images swapped).  out: capacity points, *count the number found.
+ *   KERF_ERR_BUFFER   more points than capacity (report.index = needed)
+ *   KERF_ERR_INVALID  dim != 3, step out of (0, 0.25]; KERF_ERR_NOMEM
+ */
+KERF_API kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, double step,
+                                                      kerf_selfx_point *out, size_t capacity,
+                                                      size_t *count, kerf_report *report);
+
 /* ---- tessellation ---------------------------------------------------------------- */
 
 /** An owned triangle mesh (kerf_patch_offset_mesh); free with kerf_mesh_free. */
