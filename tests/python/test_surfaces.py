@@ -163,3 +163,13 @@ def test_surface_offset_cli(tmp_path):
     p = run_kerf("surface-offset", bad, "-d", "0.1", "-o", tmp_path / "o.obj")
     assert p.returncode == 2 and "expected one surface" in p.stderr
     assert not (tmp_path / "o.obj").exists()
+
+
+def test_self_intersections_from_python():
+    q = quadric(1.75, 2.0)
+    assert q.self_intersections(0.45) == []
+    (c,) = q.self_intersections(0.55)
+    x, y = 2 * c["st"][:, 0] - 1, 2 * c["st"][:, 1] - 1
+    assert np.allclose(1.75**2 * x**2 + 4 * y**2, 4 * 0.55**2 - 1, atol=1e-9)
+    assert np.allclose(c["points"][:, 1], 0, atol=1e-9)
+    assert len(q.self_intersections(0.6)) == 2

@@ -97,6 +97,12 @@ class Patch:
         {which, closed, uv, points, offset_points}."""
         return _kerf.patch_ridges(self.points, self.weights, float(d), int(grid))
 
+    def self_intersections(self, d, step=0.0):
+        """Self-intersection curves of the offset at d (13.25-13.46): a list
+        of dicts {closed, st, uv, points}: the two pre-image polylines (s, t)
+        and (u, v) and the curve in space."""
+        return _kerf.patch_self_intersect(self.points, self.weights, float(d), float(step))
+
     def offset_mesh(self, d, tol, path=None):
         """Triangulation of the exact offset within the chordal tolerance tol:
         dict of vertices, normals, k_max, k_min, uv, triangles, error, grid.

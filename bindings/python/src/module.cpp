@@ -1050,6 +1050,49 @@ bool have_mesh_exporter()
 #endif
 }
 
+py::list patch_self_intersect(const py::object &points, const py::object &weights, double d, double step)
+{
+    PatchIn p = patch_in(points, weights, "patch_self_intersect");
+    std::vector<kerf_selfx_point> pts;
+    size_t n = 0;
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_patch_offset_self_intersect(&p.view, d, step, nullptr, 0, &n, &rep);
+        if (st == KERF_ERR_BUFFER) {
+            pts.resize(n);
+            rep = KERF_REPORT_INIT;
+            st = kerf_patch_offset_self_intersect(&p.view, d, step, pts.data(), pts.size(), &n, &rep);
+        }
+    }
+    check(st, rep);
+    py::list curves;
+    size_t k = 0;
+    while (k < n) {
+        size_t e = k;
+        while (e < n && pts[e].curve == pts[k].curve) ++e;
+        py::ssize_t m = (py::ssize_t)(e - k);
+        Arr st2 = new_array({m, 2}), uv = new_array({m, 2}), xyz = new_array({m, 3});
+        for (size_t i = k; i < e; ++i) {
+            size_t r = i - k;
+            st2.mutable_data()[2 * r] = pts[i].s;
+            st2.mutable_data()[2 * r + 1] = pts[i].t;
+            uv.mutable_data()[2 * r] = pts[i].u;
+            uv.mutable_data()[2 * r + 1] = pts[i].v;
+            for (int q = 0; q < 3; ++q) xyz.mutable_data()[3 * r + q] = pts[i].point[q];
+        }
+        py::dict c;
+        c["closed"] = pts[k].closed != 0;
+        c["st"] = st2;
+        c["uv"] = uv;
+        c["points"] = xyz;
+        curves.append(c);
+        k = e;
+    }
+    return curves;
+}
+
 // ---- solvers -------------------------------------------------------------------------
 
 py::tuple lsq_solve(const py::object &A, const py::object &B, const py::object &C, const py::object &D)
@@ -1297,6 +1340,9 @@ PYBIND11_MODULE(_kerf, m)
           py::arg("path") = "",
           "Triangulate the exact offset within a chordal tol; with a path, also write it through OpenMesh.");
     m.def("have_mesh_exporter", &have_mesh_exporter, "Whether the OpenMesh exporter was built in.");
+    m.def("patch_self_intersect", &patch_self_intersect, py::arg("points"), py::arg("weights"), py::arg("d"),
+          py::arg("step") = 0.0,
+          "Self-intersection curves of the offset at d: [{closed, st, uv, points}, ...] (both pre-images, space).");
     m.def("bsurface_to_patches", &bsurface_to_patches, py::arg("degree_u"), py::arg("degree_v"), py::arg("points"),
           py::arg("weights"), py::arg("knots_u"), py::arg("knots_v"),
           "B-spline surface to Bezier patches: (points (nu, nv, p+1, q+1, dim), weights or None, spans_u, spans_v).");
