@@ -1575,24 +1575,248 @@ static int chordal(const kerf_patch *p, double d, size_t n, const double *G, dou
     return 0;
 }
 
-kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol, const kerf_allocator *alloc,
-                                   kerf_mesh **out, kerf_report *report)
+/* The mesh under construction: vertices (u, v) deduplicated by a hash of
+ * their exact bits (midpoints are computed symmetrically, so neighbours
+ * share them), triangles. */
+typedef struct {
+    const kerf_allocator *a;
+    double *uv;
+    size_t nv, capv;
+    uint32_t *tri;
+    size_t nt, capt;
+    long *hash;
+    size_t hcap;
+} mbuild;
+
+static size_t mb_key(double u, double v)
 {
-    size_t n, i, j, nv;
+    uint64_t x, y;
+    memcpy(&x, &u, 8);
+    memcpy(&y, &v, 8);
+    x ^= y * 0x9E3779B97F4A7C15ULL;
+    x ^= x >> 29;
+    x *= 0xBF58476D1CE4E5B9ULL;
+    x ^= x >> 32;
+    return (size_t)x;
+}
+
+static int mb_rehash(mbuild *m, size_t cap)
+{
+    long *h = (long *)kerf__alloc(m->a, cap * sizeof(long));
+    size_t i;
+    if (!h) return -1;
+    for (i = 0; i < cap; ++i) h[i] = -1;
+    for (i = 0; i < m->nv; ++i) {
+        size_t k = mb_key(m->uv[2 * i], m->uv[2 * i + 1]) & (cap - 1);
+        while (h[k] >= 0) k = (k + 1) & (cap - 1);
+        h[k] = (long)i;
+    }
+    kerf__free(m->a, m->hash);
+    m->hash = h;
+    m->hcap = cap;
+    return 0;
+}
+
+/* Index of vertex (u, v), added when new; -1 out of memory. */
+static long mb_vertex(mbuild *m, double u, double v)
+{
+    size_t k;
+    if (2 * (m->nv + 1) > m->hcap && mb_rehash(m, m->hcap ? 2 * m->hcap : 1024) != 0) return -1;
+    k = mb_key(u, v) & (m->hcap - 1);
+    while (m->hash[k] >= 0) {
+        long i = m->hash[k];
+        if (m->uv[2 * i] == u && m->uv[2 * i + 1] == v) return i;
+        k = (k + 1) & (m->hcap - 1);
+    }
+    if (m->nv == m->capv) {
+        size_t nc = m->capv ? 2 * m->capv : 1024;
+        double *n = (double *)kerf__alloc(m->a, nc * 2 * sizeof(double));
+        if (!n) return -1;
+        if (m->nv) memcpy(n, m->uv, m->nv * 2 * sizeof(double));
+        kerf__free(m->a, m->uv);
+        m->uv = n;
+        m->capv = nc;
+    }
+    m->uv[2 * m->nv] = u;
+    m->uv[2 * m->nv + 1] = v;
+    m->hash[k] = (long)m->nv;
+    return (long)m->nv++;
+}
+
+static int mb_tri(mbuild *m, long a, long b, long c)
+{
+    if (m->nt == m->capt) {
+        size_t nc = m->capt ? 2 * m->capt : 2048;
+        uint32_t *n = (uint32_t *)kerf__alloc(m->a, nc * 3 * sizeof(uint32_t));
+        if (!n) return -1;
+        if (m->nt) memcpy(n, m->tri, m->nt * 3 * sizeof(uint32_t));
+        kerf__free(m->a, m->tri);
+        m->tri = n;
+        m->capt = nc;
+    }
+    m->tri[3 * m->nt] = (uint32_t)a;
+    m->tri[3 * m->nt + 1] = (uint32_t)b;
+    m->tri[3 * m->nt + 2] = (uint32_t)c;
+    ++m->nt;
+    return 0;
+}
+
+/* Cut polygons in the parameter plane: the two pre-images of every
+ * self-intersection curve joined into one loop. */
+typedef struct {
+    double *xy; /* 2 per point */
+    size_t *start, n, np;
+} polys;
+
+static int inside_polys(const polys *P, double u, double v)
+{
+    size_t k, i;
+    int in = 0;
+    for (k = 0; k < P->n; ++k) {
+        size_t a = P->start[k], b = P->start[k + 1];
+        for (i = a; i < b; ++i) {
+            const double *p = P->xy + 2 * i, *q = P->xy + 2 * (i + 1 < b ? i + 1 : a);
+            if ((p[1] > v) != (q[1] > v) && u < p[0] + (v - p[1]) * (q[0] - p[0]) / (q[1] - p[1])) in = !in;
+        }
+    }
+    return in;
+}
+
+static int seg_cross(const double *a, const double *b, const double *c, const double *e)
+{
+    double d1 = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    double d2 = (b[0] - a[0]) * (e[1] - a[1]) - (b[1] - a[1]) * (e[0] - a[0]);
+    double d3 = (e[0] - c[0]) * (a[1] - c[1]) - (e[1] - c[1]) * (a[0] - c[0]);
+    double d4 = (e[0] - c[0]) * (b[1] - c[1]) - (e[1] - c[1]) * (b[0] - c[0]);
+    return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
+}
+
+/* Whether a polygon edge crosses an edge of triangle t (3 points). */
+static int polys_cross_tri(const polys *P, const double *t)
+{
+    double lo0 = fmin(t[0], fmin(t[2], t[4])), hi0 = fmax(t[0], fmax(t[2], t[4]));
+    double lo1 = fmin(t[1], fmin(t[3], t[5])), hi1 = fmax(t[1], fmax(t[3], t[5]));
+    size_t k, i;
+    for (k = 0; k < P->n; ++k) {
+        size_t a = P->start[k], b = P->start[k + 1];
+        for (i = a; i < b; ++i) {
+            const double *p = P->xy + 2 * i, *q = P->xy + 2 * (i + 1 < b ? i + 1 : a);
+            int e;
+            if (fmax(p[0], q[0]) < lo0 || fmin(p[0], q[0]) > hi0 || fmax(p[1], q[1]) < lo1 || fmin(p[1], q[1]) > hi1)
+                continue;
+            for (e = 0; e < 3; ++e)
+                if (seg_cross(p, q, t + 2 * e, t + 2 * ((e + 1) % 3))) return 1;
+        }
+    }
+    return 0;
+}
+
+/* Emit triangle (a, b, c) (vertex indices), cut by the polygons. */
+static int mb_cut(mbuild *m, const polys *P, long a, long b, long c, unsigned depth)
+{
+    double t[6];
+    int ia, ib, ic;
+    long ab, bc, ca;
+    t[0] = m->uv[2 * a];
+    t[1] = m->uv[2 * a + 1];
+    t[2] = m->uv[2 * b];
+    t[3] = m->uv[2 * b + 1];
+    t[4] = m->uv[2 * c];
+    t[5] = m->uv[2 * c + 1];
+    if (!P || P->n == 0) return mb_tri(m, a, b, c);
+    ia = inside_polys(P, t[0], t[1]);
+    ib = inside_polys(P, t[2], t[3]);
+    ic = inside_polys(P, t[4], t[5]);
+    if (ia == ib && ib == ic && !polys_cross_tri(P, t)) return ia ? 0 : mb_tri(m, a, b, c);
+    if (depth == 0)
+        return inside_polys(P, (t[0] + t[2] + t[4]) / 3, (t[1] + t[3] + t[5]) / 3) ? 0 : mb_tri(m, a, b, c);
+    ab = mb_vertex(m, 0.5 * (t[0] + t[2]), 0.5 * (t[1] + t[3]));
+    bc = mb_vertex(m, 0.5 * (t[2] + t[4]), 0.5 * (t[3] + t[5]));
+    ca = mb_vertex(m, 0.5 * (t[4] + t[0]), 0.5 * (t[5] + t[1]));
+    if (ab < 0 || bc < 0 || ca < 0) return -1;
+    if (mb_cut(m, P, a, ab, ca, depth - 1) || mb_cut(m, P, ab, b, bc, depth - 1) ||
+        mb_cut(m, P, ca, bc, c, depth - 1) || mb_cut(m, P, ab, bc, ca, depth - 1))
+        return -1;
+    return 0;
+}
+
+/* The cut polygons of the offset's self-intersections (curve points at
+ * most `step` apart); 0 or a negative status. */
+static kerf_status cut_polys(const kerf_patch *patch, double d, double step, const kerf_allocator *a, polys *P)
+{
+    size_t n = 0, i, k, np = 0;
+    kerf_selfx_point *pts = NULL;
+    kerf_status st = kerf_patch_offset_self_intersect(patch, d, step, NULL, 0, &n, NULL);
+    memset(P, 0, sizeof *P);
+    if (st == KERF_OK && n == 0) return KERF_OK;
+    if (st != KERF_ERR_BUFFER) return st < 0 ? st : KERF_OK;
+    pts = (kerf_selfx_point *)kerf__alloc(a, n * sizeof *pts);
+    if (!pts) return KERF_ERR_NOMEM;
+    st = kerf_patch_offset_self_intersect(patch, d, step, pts, n, &n, NULL);
+    if (st < 0) {
+        kerf__free(a, pts);
+        return st;
+    }
+    /* each curve: (s, t) forwards, then (u, v) backwards; a closed curve gives two loops */
+    P->xy = (double *)kerf__alloc(a, 2 * n * 2 * sizeof(double));
+    P->start = (size_t *)kerf__alloc(a, (2 * n + 2) * sizeof(size_t));
+    if (!P->xy || !P->start) {
+        kerf__free(a, pts);
+        return KERF_ERR_NOMEM;
+    }
+    for (i = 0; i < n;) {
+        size_t e = i;
+        while (e < n && pts[e].curve == pts[i].curve) ++e;
+        if (e - i >= 2) {
+            P->start[P->n++] = np;
+            for (k = i; k < e; ++k) {
+                P->xy[2 * np] = pts[k].s;
+                P->xy[2 * np + 1] = pts[k].t;
+                ++np;
+            }
+            if (pts[i].closed) P->start[P->n++] = np;
+            for (k = e; k-- > i;) {
+                P->xy[2 * np] = pts[k].u;
+                P->xy[2 * np + 1] = pts[k].v;
+                ++np;
+            }
+        }
+        i = e;
+    }
+    P->start[P->n] = np;
+    P->np = np;
+    kerf__free(a, pts);
+    return KERF_OK;
+}
+
+kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol, const kerf_mesh_options *options,
+                                   const kerf_allocator *alloc, kerf_mesh **out, kerf_report *report)
+{
+    kerf_mesh_options o = KERF_MESH_OPTIONS_INIT;
+    size_t n, i, j;
     double *G = NULL, err = HUGE_VAL;
-    kerf_mesh *m;
+    kerf_mesh *m = NULL;
+    mbuild mb;
+    polys P;
+    kerf_status st = KERF_OK;
     KERF_BEGIN(report);
-    KERF_TRY(kerf__check_ptr(out, 5, "out", report));
+    KERF_TRY(kerf__check_ptr(out, 6, "out", report));
     *out = NULL;
     KERF_TRY(check_patch(patch, 1, report));
     if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "offset meshes need dim 3");
     if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
     if (!(tol > 0) || !kerf__finite(tol))
         return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tolerance %g must be positive and finite", tol);
+    if (options) {
+        if (options->version != KERF_MESH_OPTIONS_VERSION)
+            return kerf__fail(report, KERF_ERR_VERSION, 4, -1, "mesh options version %u is unknown", options->version);
+        if (options->refine > 10) return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "refine %u exceeds 10", options->refine);
+        o = *options;
+    }
     for (n = 2;; n *= 2) {
         kerf__free(alloc, G);
         G = (double *)kerf__alloc(alloc, (n + 1) * (n + 1) * 3 * sizeof(double));
-        if (!G) return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
+        if (!G) return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
         for (i = 0; i <= n; ++i)
             for (j = 0; j <= n; ++j)
                 if (offset_pt(patch, d, (double)i / (double)n, (double)j / (double)n, G + (i * (n + 1) + j) * 3) != 0) {
@@ -1606,58 +1830,91 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
         }
         if (err <= tol || n >= KERF_MESH_MAX_GRID) break;
     }
-    nv = (n + 1) * (n + 1);
-    m = (kerf_mesh *)kerf__alloc(alloc, sizeof *m);
-    if (m) {
-        memset(m, 0, sizeof *m);
-        m->alloc = alloc;
-        m->nv = nv;
-        m->nt = 2 * n * n;
-        m->xyz = G;
-        G = NULL;
-        m->nrm = (double *)kerf__alloc(alloc, nv * 3 * sizeof(double));
-        m->kmax = (double *)kerf__alloc(alloc, nv * sizeof(double));
-        m->kmin = (double *)kerf__alloc(alloc, nv * sizeof(double));
-        m->uv = (double *)kerf__alloc(alloc, nv * 2 * sizeof(double));
-        m->tri = (uint32_t *)kerf__alloc(alloc, m->nt * 3 * sizeof(uint32_t));
-    }
-    if (!m || !m->nrm || !m->kmax || !m->kmin || !m->uv || !m->tri) {
-        kerf__free(alloc, G);
-        kerf_mesh_free(m);
-        return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
+    kerf__free(alloc, G);
+    memset(&mb, 0, sizeof mb);
+    mb.a = alloc;
+    memset(&P, 0, sizeof P);
+    if (o.trim) {
+        st = cut_polys(patch, d, fmin(1.0 / 64.0, 0.5 / (double)n), alloc, &P);
+        if (st < 0) goto fail;
     }
     for (i = 0; i <= n; ++i)
-        for (j = 0; j <= n; ++j) {
-            size_t v = i * (n + 1) + j;
-            double u = (double)i / (double)n, w = (double)j / (double)n;
-            kerf_surface_frame f;
-            int k;
-            m->uv[2 * v] = u;
-            m->uv[2 * v + 1] = w;
-            if (kerf_patch_offset_frame(patch, d, u, w, &f, NULL) == KERF_OK) {
-                for (k = 0; k < 3; ++k) m->nrm[3 * v + k] = f.normal[k];
-                m->kmax[v] = f.k_max;
-                m->kmin[v] = f.k_min;
-            } else {
-                /* a ridge point: the progenitor's normal, no curvature */
-                frame_at(patch, u, w, &f, NULL, NULL);
-                for (k = 0; k < 3; ++k) m->nrm[3 * v + k] = f.normal[k];
-                m->kmax[v] = m->kmin[v] = NAN;
+        for (j = 0; j <= n; ++j)
+            if (mb_vertex(&mb, (double)i / (double)n, (double)j / (double)n) < 0) {
+                st = KERF_ERR_NOMEM;
+                goto fail;
             }
-        }
     for (i = 0; i < n; ++i)
         for (j = 0; j < n; ++j) {
-            uint32_t a = (uint32_t)(i * (n + 1) + j), b = (uint32_t)((i + 1) * (n + 1) + j), c = b + 1, e = a + 1;
-            uint32_t *t = m->tri + 6 * (i * n + j);
+            long a = (long)(i * (n + 1) + j), b = (long)((i + 1) * (n + 1) + j), c = b + 1, e = a + 1;
             /* (u, v) counter-clockwise: the triangle normal is r_u x r_v = g S_u x S_v,
              * the direction of the offset's normal (13.18) */
-            t[0] = a;
-            t[1] = b;
-            t[2] = c;
-            t[3] = a;
-            t[4] = c;
-            t[5] = e;
+            if (mb_cut(&mb, o.trim ? &P : NULL, a, b, c, o.refine) || mb_cut(&mb, o.trim ? &P : NULL, a, c, e, o.refine)) {
+                st = KERF_ERR_NOMEM;
+                goto fail;
+            }
         }
+    {
+        /* drop the vertices the cut left unused, renumber the triangles */
+        long *map = (long *)kerf__alloc(alloc, (mb.nv ? mb.nv : 1) * sizeof(long));
+        size_t k, nv = 0;
+        if (!map) {
+            st = KERF_ERR_NOMEM;
+            goto fail;
+        }
+        for (k = 0; k < mb.nv; ++k) map[k] = -1;
+        for (k = 0; k < 3 * mb.nt; ++k) map[mb.tri[k]] = 0;
+        for (k = 0; k < mb.nv; ++k)
+            if (map[k] == 0) {
+                map[k] = (long)nv;
+                mb.uv[2 * nv] = mb.uv[2 * k];
+                mb.uv[2 * nv + 1] = mb.uv[2 * k + 1];
+                ++nv;
+            }
+        for (k = 0; k < 3 * mb.nt; ++k) mb.tri[k] = (uint32_t)map[mb.tri[k]];
+        mb.nv = nv;
+        kerf__free(alloc, map);
+    }
+    m = (kerf_mesh *)kerf__alloc(alloc, sizeof *m);
+    if (!m) {
+        st = KERF_ERR_NOMEM;
+        goto fail;
+    }
+    memset(m, 0, sizeof *m);
+    m->alloc = alloc;
+    m->nv = mb.nv;
+    m->nt = mb.nt;
+    m->uv = mb.uv;
+    m->tri = mb.tri;
+    mb.uv = NULL;
+    mb.tri = NULL;
+    m->xyz = (double *)kerf__alloc(alloc, (m->nv ? m->nv : 1) * 3 * sizeof(double));
+    m->nrm = (double *)kerf__alloc(alloc, (m->nv ? m->nv : 1) * 3 * sizeof(double));
+    m->kmax = (double *)kerf__alloc(alloc, (m->nv ? m->nv : 1) * sizeof(double));
+    m->kmin = (double *)kerf__alloc(alloc, (m->nv ? m->nv : 1) * sizeof(double));
+    if (!m->xyz || !m->nrm || !m->kmax || !m->kmin) {
+        st = KERF_ERR_NOMEM;
+        goto fail;
+    }
+    for (i = 0; i < m->nv; ++i) {
+        double u = m->uv[2 * i], w = m->uv[2 * i + 1];
+        kerf_surface_frame f;
+        int k;
+        offset_pt(patch, d, u, w, m->xyz + 3 * i);
+        if (kerf_patch_offset_frame(patch, d, u, w, &f, NULL) == KERF_OK) {
+            for (k = 0; k < 3; ++k) m->nrm[3 * i + k] = f.normal[k];
+            m->kmax[i] = f.k_max;
+            m->kmin[i] = f.k_min;
+        } else {
+            /* a ridge point: the progenitor's normal, no curvature */
+            frame_at(patch, u, w, &f, NULL, NULL);
+            for (k = 0; k < 3; ++k) m->nrm[3 * i + k] = f.normal[k];
+            m->kmax[i] = m->kmin[i] = NAN;
+        }
+    }
+    kerf__free(alloc, mb.hash);
+    kerf__free(alloc, P.xy);
+    kerf__free(alloc, P.start);
     *out = m;
     if (report) {
         report->residual = err;
@@ -1666,6 +1923,14 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
     if (!(err <= tol))
         return kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "grid %zu reached: chordal error %g > tol %g", n, err, tol);
     return kerf__done(report, KERF_OK);
+fail:
+    kerf__free(alloc, mb.uv);
+    kerf__free(alloc, mb.tri);
+    kerf__free(alloc, mb.hash);
+    kerf__free(alloc, P.xy);
+    kerf__free(alloc, P.start);
+    kerf_mesh_free(m);
+    return kerf__fail(report, st, 1, -1, "meshing failed: %s", kerf_status_str(st));
 }
 
 /* ---- self-intersections of the offset ------------------------------------------------ */
@@ -1860,8 +2125,11 @@ static int sx_trace(const kerf_patch *p, double d, const double *x0, double sign
             h *= 0.5;
             if (h < 1e-7 * hmax) return 0;
         }
-        /* the two pre-images meet: the curve ends at a ridge */
+        /* the two pre-images meet: the curve ends at a ridge (where they come
+         * close, or where the step carried them past each other: then the
+         * curve would run on as itself with its pre-images swapped) */
         if (fabs(y[0] - y[2]) + fabs(y[1] - y[3]) < 0.5 * hmax) return 0;
+        if ((y[0] - y[2]) * (x[0] - x[2]) + (y[1] - y[3]) * (x[1] - x[3]) < 0) return 0;
         if (offset_d1(p, d, y[0], y[1], O, Ou, Ov) != 0) return 0;
         if (sx_push(tmp, y, O, curve) != 0) return -1;
         /* closed: back near the start after leaving it */

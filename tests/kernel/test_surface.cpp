@@ -553,7 +553,7 @@ TEST_CASE("the offset mesh: exact vertices, chordal tolerance, consistent orient
     for (double tol : { 1e-2, 1e-3, 1e-4 }) {
         kerf_mesh *m = nullptr;
         kerf_report rep = KERF_REPORT_INIT;
-        REQUIRE(kerf_patch_offset_mesh(&p, 0.5, tol, nullptr, &m, &rep) == KERF_OK);
+        REQUIRE(kerf_patch_offset_mesh(&p, 0.5, tol, nullptr, nullptr, &m, &rep) == KERF_OK);
         kerf_mesh_data md;
         REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
         CHECK(rep.residual <= tol);
@@ -591,10 +591,10 @@ TEST_CASE("the offset mesh: exact vertices, chordal tolerance, consistent orient
         kerf_mesh_free(m);
     }
     kerf_mesh *m = nullptr;
-    CHECK(kerf_patch_offset_mesh(&p, 0.5, 0.0, nullptr, &m, nullptr) == KERF_ERR_INVALID);
+    CHECK(kerf_patch_offset_mesh(&p, 0.5, 0.0, nullptr, nullptr, &m, nullptr) == KERF_ERR_INVALID);
     CHECK(m == nullptr);
-    CHECK(kerf_patch_offset_mesh(&p, std::nan(""), 1e-3, nullptr, &m, nullptr) == KERF_ERR_NONFINITE);
-    CHECK(kerf_patch_offset_mesh(&p, 0.5, 1e-3, nullptr, nullptr, nullptr) == KERF_ERR_NULL);
+    CHECK(kerf_patch_offset_mesh(&p, std::nan(""), 1e-3, nullptr, nullptr, &m, nullptr) == KERF_ERR_NONFINITE);
+    CHECK(kerf_patch_offset_mesh(&p, 0.5, 1e-3, nullptr, nullptr, nullptr, nullptr) == KERF_ERR_NULL);
     CHECK(kerf_mesh_get(nullptr, nullptr, nullptr) == KERF_ERR_NULL);
 }
 
@@ -666,6 +666,90 @@ TEST_CASE("self-intersection curves of the explicit quadratics' offsets match 13
     std::vector<kerf_selfx_point> small(2);
     CHECK(kerf_patch_offset_self_intersect(&e, 0.55, 0, small.data(), small.size(), &n, &rep) == KERF_ERR_BUFFER);
     CHECK((size_t)rep.index == n);
+}
+
+namespace {
+
+// Global distance from q to the quadric patch: grid search, then Newton.
+double global_distance(const kerf_patch &p, const double *q)
+{
+    double bu = 0.5, bv = 0.5, best = 1e300;
+    for (int i = 0; i <= 16; ++i)
+        for (int j = 0; j <= 16; ++j) {
+            double x[3];
+            kerf_patch_eval(&p, i / 16.0, j / 16.0, x, nullptr);
+            double dd = std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]);
+            if (dd < best) {
+                best = dd;
+                bu = i / 16.0;
+                bv = j / 16.0;
+            }
+        }
+    for (int it = 0; it < 40; ++it) {
+        double D[18];
+        kerf_patch_deriv(&p, bu, bv, D, nullptr);
+        double r[3] = { D[0] - q[0], D[1] - q[1], D[2] - q[2] };
+        double g0 = dot(r, D + 3), g1 = dot(r, D + 6);
+        double h00 = dot(D + 3, D + 3) + dot(r, D + 9), h01 = dot(D + 3, D + 6) + dot(r, D + 12),
+               h11 = dot(D + 6, D + 6) + dot(r, D + 15), det = h00 * h11 - h01 * h01;
+        if (!(det > 0)) break;
+        double du = -(h11 * g0 - h01 * g1) / det, dv = -(h00 * g1 - h01 * g0) / det;
+        bu = std::min(1.0, std::max(0.0, bu + du));
+        bv = std::min(1.0, std::max(0.0, bv + dv));
+        if (std::fabs(du) + std::fabs(dv) < 1e-15) break;
+    }
+    double x[3];
+    kerf_patch_eval(&p, bu, bv, x, nullptr);
+    return std::min(best, std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]));
+}
+
+} // namespace
+
+TEST_CASE("the trimmed offset mesh leaves no triangle in the swallowtail", "[surface][mesh][selfx]")
+{
+    // the elliptic paraboloid's offset at d = 0.55 has a swallowtail between its
+    // y-direction self-intersection and its ridges: there the offset lies closer
+    // than d to the surface.  Untrimmed, vertices there show it; trimmed, every
+    // vertex is at distance d (its own foot point is its nearest)
+    Patch Q = quadric(1.75, 2.0);
+    kerf_patch p = Q.view();
+    const double d = 0.55, tol = 4e-3;
+    for (int trim : { 0, 1 }) {
+        kerf_mesh_options o = KERF_MESH_OPTIONS_INIT;
+        o.trim = trim;
+        kerf_mesh *m = nullptr;
+        kerf_report rep = KERF_REPORT_INIT;
+        REQUIRE(kerf_patch_offset_mesh(&p, d, tol, &o, nullptr, &m, &rep) == KERF_OK);
+        kerf_mesh_data md;
+        REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
+        double worst = 0;
+        for (size_t v = 0; v < md.vertex_count; ++v) {
+            double def = d - global_distance(p, md.vertices + 3 * v);
+            worst = std::max(worst, def);
+        }
+        // triangle centroids too: nothing of the mesh is inside the swallowtail
+        double worst_c = 0;
+        for (size_t t = 0; t < md.triangle_count; ++t) {
+            double c[3] = { 0, 0, 0 };
+            for (int k = 0; k < 3; ++k)
+                for (int q = 0; q < 3; ++q) c[q] += md.vertices[3 * md.triangles[3 * t + k] + q] / 3;
+            worst_c = std::max(worst_c, d - global_distance(p, c) - 2 * tol); // a chord is inside by its sagitta
+        }
+        INFO("trim " << trim << ": vertices up to " << worst << " closer than d, centroids " << worst_c);
+        if (trim) {
+            // the cut follows the curve to 2^-6 of a grid cell: vertices on it
+            // may lie inside by a hair, never by more than tol
+            CHECK(worst <= tol);
+            CHECK(worst_c <= 0);
+            // every vertex is used
+            std::vector<int> used(md.vertex_count, 0);
+            for (size_t t = 0; t < 3 * md.triangle_count; ++t) used[md.triangles[t]] = 1;
+            CHECK(std::count(used.begin(), used.end(), 0) == 0);
+        } else {
+            CHECK(worst > 0.005); // the check sees the swallowtail
+        }
+        kerf_mesh_free(m);
+    }
 }
 
 TEST_CASE("surface bad input", "[surface][badinput]")

@@ -38,7 +38,7 @@ TEST_CASE("meshes written in every format read back by OpenMesh", "[mesh]")
     std::vector<double> w, pts = band_points(2.0, w);
     kerf_patch p{ 2, 2, 3, pts.data(), w.data() };
     kerf_mesh *m = nullptr;
-    REQUIRE(kerf_patch_offset_mesh(&p, 0.5, 1e-3, nullptr, &m, nullptr) == KERF_OK);
+    REQUIRE(kerf_patch_offset_mesh(&p, 0.5, 1e-3, nullptr, nullptr, &m, nullptr) == KERF_OK);
     kerf_mesh_data md;
     REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
     for (std::string ext : { ".obj", ".ply", ".off", ".stl" }) {

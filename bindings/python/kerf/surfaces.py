@@ -103,12 +103,14 @@ class Patch:
         and (u, v) and the curve in space."""
         return _kerf.patch_self_intersect(self.points, self.weights, float(d), float(step))
 
-    def offset_mesh(self, d, tol, path=None):
-        """Triangulation of the exact offset within the chordal tolerance tol:
-        dict of vertices, normals, k_max, k_min, uv, triangles, error, grid.
-        With a path (.obj, .ply, .off, .stl) also written through OpenMesh
-        (vertex normals; PLY also the curvatures)."""
-        return _kerf.patch_offset_mesh(self.points, self.weights, float(d), float(tol), "" if path is None else str(path))
+    def offset_mesh(self, d, tol, path=None, trim=True):
+        """Triangulation of the exact offset within the chordal tolerance tol,
+        the self-intersected (swallowtail) regions cut away unless
+        trim=False: dict of vertices, normals, k_max, k_min, uv, triangles,
+        error, grid.  With a path (.obj, .ply, .off, .stl) also written
+        through OpenMesh (vertex normals; PLY also the curvatures)."""
+        return _kerf.patch_offset_mesh(self.points, self.weights, float(d), float(tol),
+                                       "" if path is None else str(path), bool(trim))
 
     def offset_approx(self, d, tol, method="lsq", max_level=6, samples=8):
         """(Surface, error): a B-spline surface within tol of the offset at d

@@ -991,7 +991,7 @@ py::tuple patch_offset_approx(const py::object &points, const py::object &weight
 }
 
 py::dict patch_offset_mesh(const py::object &points, const py::object &weights, double d, double tol,
-                           const std::string &path)
+                           const std::string &path, bool trim)
 {
     PatchIn p = patch_in(points, weights, "patch_offset_mesh");
     kerf_mesh *m = nullptr;
@@ -999,7 +999,9 @@ py::dict patch_offset_mesh(const py::object &points, const py::object &weights, 
     kerf_status st;
     {
         py::gil_scoped_release nogil;
-        st = kerf_patch_offset_mesh(&p.view, d, tol, nullptr, &m, &rep);
+        kerf_mesh_options mo = KERF_MESH_OPTIONS_INIT;
+        mo.trim = trim ? 1 : 0;
+        st = kerf_patch_offset_mesh(&p.view, d, tol, &mo, nullptr, &m, &rep);
     }
     std::unique_ptr<kerf_mesh, void (*)(kerf_mesh *)> keep(m, kerf_mesh_free);
     if (st < 0) check(st, rep);
@@ -1337,8 +1339,9 @@ PYBIND11_MODULE(_kerf, m)
           py::arg("tol"), py::arg("method") = "lsq", py::arg("max_level") = 6, py::arg("samples") = 8,
           "Approximate the offset surface within tol: (degree, points, weights, knots_u, knots_v, error, tries).");
     m.def("patch_offset_mesh", &patch_offset_mesh, py::arg("points"), py::arg("weights"), py::arg("d"), py::arg("tol"),
-          py::arg("path") = "",
-          "Triangulate the exact offset within a chordal tol; with a path, also write it through OpenMesh.");
+          py::arg("path") = "", py::arg("trim") = true,
+          "Triangulate the exact offset within a chordal tol (self-intersected regions cut away unless trim=False); "
+          "with a path, also write it through OpenMesh.");
     m.def("have_mesh_exporter", &have_mesh_exporter, "Whether the OpenMesh exporter was built in.");
     m.def("patch_self_intersect", &patch_self_intersect, py::arg("points"), py::arg("weights"), py::arg("d"),
           py::arg("step") = 0.0,

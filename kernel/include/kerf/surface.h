@@ -280,6 +280,16 @@ typedef struct kerf_mesh_data {
     const uint32_t *triangles; /**< 3 vertex indices per triangle, counter-clockwise about the normals */
 } kerf_mesh_data;
 
+/** Options of kerf_patch_offset_mesh.  Initialise with KERF_MESH_OPTIONS_INIT. */
+typedef struct kerf_mesh_options {
+    uint32_t version; /**< KERF_MESH_OPTIONS_VERSION */
+    int32_t trim;     /**< nonzero (default): cut the self-intersected regions away */
+    uint32_t refine;  /**< halvings of the triangles the cut crosses (0..10, default 6) */
+} kerf_mesh_options;
+
+#define KERF_MESH_OPTIONS_VERSION 1u
+#define KERF_MESH_OPTIONS_INIT { KERF_MESH_OPTIONS_VERSION, 1, 6u }
+
 /**
  * Triangulate the exact offset S + d n of a 3-D patch within the chordal
  * tolerance tol: a (n + 1) x (n + 1) grid of exact offset points, two
@@ -288,11 +298,19 @@ typedef struct kerf_mesh_data {
  * most tol (measured there; report.residual receives the largest).  Vertex
  * normals and curvatures are the offset's exact ones (ridge points, where
  * the offset has no normal, get the progenitor's normal and NaN curvatures).
- * Self-intersections of the offset are not cut away (not yet implemented).
+ * With options.trim (the default) the regions between the two sheets of every
+ * self-intersection curve (kerf_patch_offset_self_intersect; in the
+ * parameter plane, the polygon of its two pre-images) are cut away: triangles
+ * inside are dropped, those the cut crosses are halved options.refine times
+ * (new vertices on the exact offset, shared between neighbours) and their
+ * pieces inside dropped, so the cut follows the curve to 2^-refine of a grid
+ * cell.  options NULL: the defaults.
  *   KERF_WARN_TOLERANCE  n reached 1024: the mesh and its error
- *   KERF_ERR_INVALID, KERF_ERR_DEGENERATE (no normal on the patch), KERF_ERR_NOMEM
+ *   KERF_ERR_INVALID, KERF_ERR_VERSION, KERF_ERR_DEGENERATE (no normal on the
+ *   patch), KERF_ERR_NOMEM
  */
 KERF_API kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol,
+                                            const kerf_mesh_options *options,
                                             const kerf_allocator *alloc, kerf_mesh **out,
                                             kerf_report *report);
 /** The arrays of a mesh. */
