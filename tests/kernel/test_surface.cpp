@@ -245,6 +245,46 @@ TEST_CASE("curvatures of the explicit quadratics (seed 002 13.47-13.52) and of a
     }
 }
 
+TEST_CASE("a cylinder offsets exactly to the cylinder of radius R + d", "[surface][oracle]")
+{
+    // a quarter of the cylinder x^2 + y^2 = R^2, 0 <= z <= 3, as a rational
+    // (2, 1) patch: the arc along u, the axis along v; n points outwards
+    const double R = 1.5, h = M_PI / 4;
+    Patch C;
+    C.m = 2;
+    C.n = 1;
+    const double arc[3][3] = { { R, 0, 1 }, { R, R * std::tan(h), std::cos(h) }, { R * std::cos(2 * h), R * std::sin(2 * h), 1 } };
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 2; ++j) {
+            C.pts.push_back(arc[i][0]);
+            C.pts.push_back(arc[i][1]);
+            C.pts.push_back(3.0 * j);
+            C.w.push_back(arc[i][2]);
+        }
+    kerf_patch p = C.view();
+    Rng r(77);
+    for (int k = 0; k < 40; ++k) {
+        double u = r.uniform(), v = r.uniform();
+        for (double d : { 0.5, -0.7, -2.5 }) {
+            kerf_surface_frame o;
+            REQUIRE(kerf_patch_offset_frame(&p, d, u, v, &o, nullptr) == KERF_OK);
+            CHECK(std::hypot(o.point[0], o.point[1]) == Approx(std::fabs(R + d)).margin(1e-13));
+            // curvature around 1/|R + d|, along the axis 0: past the axis (d = -2.5)
+            // 1 + d k < 0, the offset's normal is -n (13.20), which points out of
+            // the offset cylinder there, so its curvature is positive again
+            double around = 1 / std::fabs(R + d);
+            CHECK(std::max(o.k_max, o.k_min) == Approx(std::max(around, 0.0)).margin(1e-12));
+            CHECK(std::min(o.k_max, o.k_min) == Approx(std::min(around, 0.0)).margin(1e-12));
+            CHECK(o.K == Approx(0).margin(1e-12));
+        }
+    }
+    double kmin, kmax, dpos, dneg;
+    REQUIRE(kerf_patch_curvature_range(&p, &kmin, &kmax, &dpos, &dneg, nullptr) == KERF_OK);
+    CHECK(kmax == Approx(1 / R).margin(1e-12));
+    CHECK(dneg == Approx(-R).margin(1e-12)); // the axis
+    CHECK(std::isinf(dpos));
+}
+
 TEST_CASE("the offset's normal and curvatures (13.20-13.24) match finite differences of the offset itself",
           "[surface][property]")
 {
