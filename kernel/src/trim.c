@@ -459,27 +459,11 @@ static int push_cap(plist *l, const double *E, const double *P, const double *Q,
         const double *from[2] = { P, M }, *to[2] = { M, Q };
         int k;
         for (k = 0; k < 2; ++k) {
-            tpiece t;
             double a0 = atan2(from[k][1] - E[1], from[k][0] - E[0]), a1 = atan2(to[k][1] - E[1], to[k][0] - E[0]);
-            double sweep = a1 - a0, h, m;
+            double sweep = a1 - a0;
             while (sweep > KERF_PI) sweep -= 2 * KERF_PI;
             while (sweep < -KERF_PI) sweep += 2 * KERF_PI;
-            h = 0.5 * sweep;
-            m = a0 + h;
-            memset(&t, 0, sizeof t);
-            t.degree = 2;
-            t.rational = 1;
-            t.pts[0] = from[k][0];
-            t.pts[1] = from[k][1];
-            t.pts[2] = E[0] + R / cos(h) * cos(m);
-            t.pts[3] = E[1] + R / cos(h) * sin(m);
-            t.pts[4] = to[k][0];
-            t.pts[5] = to[k][1];
-            t.w[0] = 1;
-            t.w[1] = cos(h);
-            t.w[2] = 1;
-            pbox(&t);
-            if (plist_push(l, &t)) return -1;
+            if (push_arc(l, E, R, a0, sweep, from[k], to[k]) != 0) return -1;
         }
         return 0;
     }

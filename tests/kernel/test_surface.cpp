@@ -482,6 +482,27 @@ TEST_CASE("ridges of the paraboloid's offset are the predicted circles; they app
 
 namespace {
 
+// Newton for the foot point of q on the patch from (bu, bv): the distance.
+double newton_foot(const kerf_patch &p, const double *q, double bu, double bv)
+{
+    for (int it = 0; it < 40; ++it) {
+        double D[18];
+        kerf_patch_deriv(&p, bu, bv, D, nullptr);
+        double r[3] = { D[0] - q[0], D[1] - q[1], D[2] - q[2] };
+        double g0 = dot(r, D + 3), g1 = dot(r, D + 6);
+        double h00 = dot(D + 3, D + 3) + dot(r, D + 9), h01 = dot(D + 3, D + 6) + dot(r, D + 12),
+               h11 = dot(D + 6, D + 6) + dot(r, D + 15), det = h00 * h11 - h01 * h01;
+        if (!(det > 0)) break;
+        double du = -(h11 * g0 - h01 * g1) / det, dv = -(h00 * g1 - h01 * g0) / det;
+        bu = std::min(1.0, std::max(0.0, bu + du));
+        bv = std::min(1.0, std::max(0.0, bv + dv));
+        if (std::fabs(du) + std::fabs(dv) < 1e-15) break;
+    }
+    double x[3];
+    kerf_patch_eval(&p, bu, bv, x, nullptr);
+    return std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]);
+}
+
 // Independent of kerf_patch_offset_error: the approximation sampled densely
 // through kerf_bspline_surface_eval, each sample's nearest point on the
 // progenitor by a coarse grid search then Newton on central differences.
@@ -506,22 +527,7 @@ double independent_error(const kerf_patch &p, double d, const kerf_bspline_surfa
                         bv = vv;
                     }
                 }
-            for (int it = 0; it < 30; ++it) {
-                double D[18];
-                kerf_patch_deriv(&p, bu, bv, D, nullptr);
-                double r[3] = { D[0] - q[0], D[1] - q[1], D[2] - q[2] };
-                double g0 = dot(r, D + 3), g1 = dot(r, D + 6);
-                double h00 = dot(D + 3, D + 3) + dot(r, D + 9), h01 = dot(D + 3, D + 6) + dot(r, D + 12),
-                       h11 = dot(D + 6, D + 6) + dot(r, D + 15), det = h00 * h11 - h01 * h01;
-                if (!(det > 0)) break;
-                double du = -(h11 * g0 - h01 * g1) / det, dv = -(h00 * g1 - h01 * g0) / det;
-                bu = std::min(1.0, std::max(0.0, bu + du));
-                bv = std::min(1.0, std::max(0.0, bv + dv));
-                if (std::fabs(du) + std::fabs(dv) < 1e-15) break;
-            }
-            double x[3];
-            S(bu, bv, x);
-            double dist = std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]);
+            double dist = newton_foot(p, q, bu, bv);
             worst = std::max(worst, std::fabs(dist - std::fabs(d)));
         }
     return worst;
@@ -725,22 +731,7 @@ double global_distance(const kerf_patch &p, const double *q)
                 bv = j / 16.0;
             }
         }
-    for (int it = 0; it < 40; ++it) {
-        double D[18];
-        kerf_patch_deriv(&p, bu, bv, D, nullptr);
-        double r[3] = { D[0] - q[0], D[1] - q[1], D[2] - q[2] };
-        double g0 = dot(r, D + 3), g1 = dot(r, D + 6);
-        double h00 = dot(D + 3, D + 3) + dot(r, D + 9), h01 = dot(D + 3, D + 6) + dot(r, D + 12),
-               h11 = dot(D + 6, D + 6) + dot(r, D + 15), det = h00 * h11 - h01 * h01;
-        if (!(det > 0)) break;
-        double du = -(h11 * g0 - h01 * g1) / det, dv = -(h00 * g1 - h01 * g0) / det;
-        bu = std::min(1.0, std::max(0.0, bu + du));
-        bv = std::min(1.0, std::max(0.0, bv + dv));
-        if (std::fabs(du) + std::fabs(dv) < 1e-15) break;
-    }
-    double x[3];
-    kerf_patch_eval(&p, bu, bv, x, nullptr);
-    return std::min(best, std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]));
+    return std::min(best, newton_foot(p, q, bu, bv));
 }
 
 } // namespace

@@ -64,7 +64,6 @@ def test_bspline_surface_patches_split_elevate_json_pickle(tmp_path):
     assert len(s.patches()) == 3 * 2
     # patches join: the surface is continuous across span boundaries
     for u in (1.0, 2.0):
-        a = s.patches()[0][0]
         assert np.allclose(s.eval(u - 1e-12, 0.5), s.eval(u + 1e-12, 0.5), atol=1e-9)
     p = s.patches()[0][0]
     lo, hi = p.split(0.3)

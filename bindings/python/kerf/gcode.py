@@ -26,7 +26,6 @@ so loops are reversed where the requested direction needs it.
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 
@@ -197,15 +196,10 @@ def toolpath(passes, tol, options=None, source="", version=""):
 
 def write_gcode(path, passes, tol, options=None, source="", version=""):
     """toolpath() written to path atomically; returns the stats."""
+    from .io import write_text_atomic
+
     text, stats = toolpath(passes, tol, options, source, version)
-    tmp = f"{path}.tmp{os.getpid()}"
-    try:
-        with open(tmp, "w", encoding="ascii") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    write_text_atomic(path, text, encoding="ascii")
     return stats
 
 

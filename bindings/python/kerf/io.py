@@ -200,16 +200,21 @@ def dump_empty(path):
     _write(json.dumps({"loops": []}), path)
 
 
-def _write(text, path):
+def write_text_atomic(path, text, encoding="utf-8"):
+    """Write text to a temporary file beside path and rename it into place:
+    a failure leaves nothing partly written (the writers of every format)."""
     tmp = f"{path}.tmp{os.getpid()}"
     try:
-        with open(tmp, "w", encoding="utf-8") as f:
+        with open(tmp, "w", encoding=encoding) as f:
             f.write(text)
-            f.write("\n")
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
+
+
+def _write(text, path):
+    write_text_atomic(path, text + "\n")
 
 
 def dump(curves, path, indent=1):

@@ -23,7 +23,6 @@ or returns to its start.
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 
@@ -172,14 +171,9 @@ class Picture:
             "  <!-- units: millimetres; written by kerf -->\n"
             f"  {body}\n</svg>\n"
         )
-        tmp = f"{path}.tmp{os.getpid()}"
-        try:
-            with open(tmp, "w", encoding="utf-8") as f:
-                f.write(svg)
-            os.replace(tmp, path)
-        finally:
-            if os.path.exists(tmp):
-                os.remove(tmp)
+        from .io import write_text_atomic
+
+        write_text_atomic(path, svg)
 
 
 # ---- files ------------------------------------------------------------------------

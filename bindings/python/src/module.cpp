@@ -875,28 +875,52 @@ py::tuple patch_elevate(const py::object &points, const py::object &weights, siz
     return py::make_tuple(out, weights_or_none(w, p.view.weights != nullptr));
 }
 
-py::list patch_ridges(const py::object &points, const py::object &weights, double d, uint32_t grid)
+// The kernel's two-call protocol for variable-length point lists: ask for
+// the count (KERF_ERR_BUFFER), then fetch into a vector of that size.
+template <class T, class Call> std::vector<T> fetch_points(Call &&call)
 {
-    PatchIn p = patch_in(points, weights, "patch_ridges");
-    std::vector<kerf_ridge_point> pts;
+    std::vector<T> pts;
     size_t n = 0;
     kerf_report rep = KERF_REPORT_INIT;
     kerf_status st;
     {
         py::gil_scoped_release nogil;
-        st = kerf_patch_ridges(&p.view, d, grid, nullptr, 0, &n, &rep);
+        st = call(static_cast<T *>(nullptr), static_cast<size_t>(0), &n, &rep);
         if (st == KERF_ERR_BUFFER) {
             pts.resize(n);
             rep = KERF_REPORT_INIT;
-            st = kerf_patch_ridges(&p.view, d, grid, pts.data(), pts.size(), &n, &rep);
+            st = call(pts.data(), pts.size(), &n, &rep);
         }
     }
     check(st, rep);
-    py::list curves;
+    pts.resize(n);
+    return pts;
+}
+
+// [begin, end) runs of consecutive points with the same .curve.
+template <class T> std::vector<std::pair<size_t, size_t>> curve_runs(const std::vector<T> &pts)
+{
+    std::vector<std::pair<size_t, size_t>> runs;
     size_t k = 0;
-    while (k < n) {
+    while (k < pts.size()) {
         size_t e = k;
-        while (e < n && pts[e].curve == pts[k].curve) ++e;
+        while (e < pts.size() && pts[e].curve == pts[k].curve) ++e;
+        runs.emplace_back(k, e);
+        k = e;
+    }
+    return runs;
+}
+
+py::list patch_ridges(const py::object &points, const py::object &weights, double d, uint32_t grid)
+{
+    PatchIn p = patch_in(points, weights, "patch_ridges");
+    std::vector<kerf_ridge_point> pts = fetch_points<kerf_ridge_point>(
+        [&](kerf_ridge_point *out, size_t cap, size_t *n, kerf_report *rep) {
+            return kerf_patch_ridges(&p.view, d, grid, out, cap, n, rep);
+        });
+    py::list curves;
+    for (auto run : curve_runs(pts)) {
+        size_t k = run.first, e = run.second;
         Arr uv = new_array({(py::ssize_t)(e - k), 2}), xyz = new_array({(py::ssize_t)(e - k), 3}),
             off = new_array({(py::ssize_t)(e - k), 3});
         for (size_t i = k; i < e; ++i) {
@@ -914,7 +938,6 @@ py::list patch_ridges(const py::object &points, const py::object &weights, doubl
         c["points"] = xyz;
         c["offset_points"] = off;
         curves.append(c);
-        k = e;
     }
     return curves;
 }
@@ -1055,25 +1078,13 @@ bool have_mesh_exporter()
 py::list patch_self_intersect(const py::object &points, const py::object &weights, double d, double step)
 {
     PatchIn p = patch_in(points, weights, "patch_self_intersect");
-    std::vector<kerf_selfx_point> pts;
-    size_t n = 0;
-    kerf_report rep = KERF_REPORT_INIT;
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        st = kerf_patch_offset_self_intersect(&p.view, d, step, nullptr, 0, &n, &rep);
-        if (st == KERF_ERR_BUFFER) {
-            pts.resize(n);
-            rep = KERF_REPORT_INIT;
-            st = kerf_patch_offset_self_intersect(&p.view, d, step, pts.data(), pts.size(), &n, &rep);
-        }
-    }
-    check(st, rep);
+    std::vector<kerf_selfx_point> pts = fetch_points<kerf_selfx_point>(
+        [&](kerf_selfx_point *out, size_t cap, size_t *n, kerf_report *rep) {
+            return kerf_patch_offset_self_intersect(&p.view, d, step, out, cap, n, rep);
+        });
     py::list curves;
-    size_t k = 0;
-    while (k < n) {
-        size_t e = k;
-        while (e < n && pts[e].curve == pts[k].curve) ++e;
+    for (auto run : curve_runs(pts)) {
+        size_t k = run.first, e = run.second;
         py::ssize_t m = (py::ssize_t)(e - k);
         Arr st2 = new_array({m, 2}), uv = new_array({m, 2}), xyz = new_array({m, 3});
         for (size_t i = k; i < e; ++i) {
@@ -1090,7 +1101,6 @@ py::list patch_self_intersect(const py::object &points, const py::object &weight
         c["uv"] = uv;
         c["points"] = xyz;
         curves.append(c);
-        k = e;
     }
     return curves;
 }
