@@ -1810,10 +1810,12 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
     if (options) {
         if (options->version != KERF_MESH_OPTIONS_VERSION)
             return kerf__fail(report, KERF_ERR_VERSION, 4, -1, "mesh options version %u is unknown", options->version);
-        if (options->refine > 10) return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "refine %u exceeds 10", options->refine);
+        if (options->refine > 10 || options->grid > KERF_MESH_MAX_GRID)
+            return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "refine %u must be <= 10 and grid %u <= %u",
+                              options->refine, options->grid, KERF_MESH_MAX_GRID);
         o = *options;
     }
-    for (n = 2;; n *= 2) {
+    for (n = o.grid ? o.grid : 2;; n *= 2) {
         kerf__free(alloc, G);
         G = (double *)kerf__alloc(alloc, (n + 1) * (n + 1) * 3 * sizeof(double));
         if (!G) return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
@@ -1828,7 +1830,7 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
             kerf__free(alloc, G);
             return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "the patch has no normal somewhere");
         }
-        if (err <= tol || n >= KERF_MESH_MAX_GRID) break;
+        if (o.grid || err <= tol || n >= KERF_MESH_MAX_GRID) break;
     }
     kerf__free(alloc, G);
     memset(&mb, 0, sizeof mb);

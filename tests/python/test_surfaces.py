@@ -172,3 +172,48 @@ def test_self_intersections_from_python():
     assert np.allclose(1.75**2 * x**2 + 4 * y**2, 4 * 0.55**2 - 1, atol=1e-9)
     assert np.allclose(c["points"][:, 1], 0, atol=1e-9)
     assert len(q.self_intersections(0.6)) == 2
+
+
+def torus(R=3.0, r=1.0):
+    """The NURBS torus: degree (2, 2), 9 x 9 net, double interior knots (16 patches)."""
+    h = math.sqrt(0.5)
+    circ = [(1, 0, 1), (1, 1, h), (0, 1, 1), (-1, 1, h), (-1, 0, 1), (-1, -1, h), (0, -1, 1), (1, -1, h), (1, 0, 1)]
+    tube = [(R + r * x, r * y, w) for x, y, w in circ]
+    pts = [[[tx * cx, tx * cy, tz] for tx, tz, _ in tube] for cx, cy, _ in circ]
+    w = [[cw * tw for _, _, tw in tube] for _, _, cw in circ]
+    k = [0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4]
+    return kerf.Surface(pts, w, degree=(2, 2), knots=[k, k])
+
+
+def test_multi_patch_mesh_is_watertight_torus(tmp_path):
+    s = torus()
+    assert len(s.patches()) == 16
+    d, tol = 0.25, 2e-3
+    m = s.offset_mesh(d, tol)
+    v, t = m["vertices"], m["triangles"].astype(np.int64)
+    assert m["error"] <= tol
+    # every vertex on the offset torus: distance 1 + d from the tube's centre circle
+    rho = np.hypot(v[:, 0], v[:, 1])
+    assert np.abs(np.hypot(rho - 3.0, v[:, 2]) - (1.0 + d)).max() < 1e-12
+    # watertight and consistently oriented: every directed edge once, its reverse once
+    directed = {}
+    for a, b, c in t:
+        for e in ((a, b), (b, c), (c, a)):
+            directed[e] = directed.get(e, 0) + 1
+    assert all(n == 1 for n in directed.values())
+    assert all((b, a) in directed for a, b in directed)
+    # a torus: V - E + F = 0
+    assert len(v) - len(directed) // 2 + len(t) == 0
+    # outward: triangle normals away from the tube's centre circle
+    a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
+    n = np.cross(b - a, c - a)
+    cen = np.column_stack([3.0 * a[:, 0] / np.hypot(a[:, 0], a[:, 1]), 3.0 * a[:, 1] / np.hypot(a[:, 0], a[:, 1]),
+                           np.zeros(len(a))])
+    assert np.all(np.einsum("ij,ij->i", n, a - cen) > 0)
+    if kerf._kerf.have_mesh_exporter():
+        meshio = pytest.importorskip("meshio")
+        path = tmp_path / "torus.ply"
+        kerf.export_mesh(s, d, tol, path)
+        back = meshio.read(path)
+        tri = np.concatenate([c.data for c in back.cells if c.type == "triangle"])
+        assert len(back.points) == len(v) and len(tri) == len(t)

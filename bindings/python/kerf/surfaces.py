@@ -103,14 +103,15 @@ class Patch:
         and (u, v) and the curve in space."""
         return _kerf.patch_self_intersect(self.points, self.weights, float(d), float(step))
 
-    def offset_mesh(self, d, tol, path=None, trim=True):
+    def offset_mesh(self, d, tol, path=None, trim=True, grid=0):
         """Triangulation of the exact offset within the chordal tolerance tol,
         the self-intersected (swallowtail) regions cut away unless
         trim=False: dict of vertices, normals, k_max, k_min, uv, triangles,
-        error, grid.  With a path (.obj, .ply, .off, .stl) also written
-        through OpenMesh (vertex normals; PLY also the curvatures)."""
+        error, grid.  grid = n fixes the n x n grid.  With a path (.obj, .ply,
+        .off, .stl) also written through OpenMesh (vertex normals; PLY also
+        the curvatures)."""
         return _kerf.patch_offset_mesh(self.points, self.weights, float(d), float(tol),
-                                       "" if path is None else str(path), bool(trim))
+                                       "" if path is None else str(path), bool(trim), int(grid))
 
     def offset_approx(self, d, tol, method="lsq", max_level=6, samples=8):
         """(Surface, error): a B-spline surface within tol of the offset at d
@@ -222,6 +223,41 @@ class Surface:
                 out.append(r)
         return out
 
+    def offset_mesh(self, d, tol, trim=True):
+        """The offset of every patch meshed on one common grid (the finest any
+        patch needs for tol), with the vertices the patches share welded
+        (equal positions to 1e-9 of the surface's size), so the mesh of a
+        closed surface is watertight.  Same dict as Patch.offset_mesh (uv in
+        the surface's parameters)."""
+        ps = self.patches()
+        n = max(p.offset_mesh(d, tol, trim=False)["grid"] for p, _, _ in ps)
+        meshes = [(p.offset_mesh(d, tol, trim=trim, grid=n), su, sv) for p, su, sv in ps]
+        allv = np.vstack([m["vertices"] for m, _, _ in meshes])
+        size = float(np.ptp(allv, axis=0).max()) if len(allv) else 1.0
+        q = 1e-9 * max(size, 1e-300)
+        keys, out = {}, {"vertices": [], "normals": [], "k_max": [], "k_min": [], "uv": []}
+        tris = []
+        for m, (u0, u1), (v0, v1) in meshes:
+            local = np.empty(len(m["vertices"]), dtype=np.int64)
+            for i, x in enumerate(m["vertices"]):
+                key = tuple(np.round(x / q).astype(np.int64))
+                j = keys.get(key)
+                if j is None:
+                    j = keys[key] = len(out["vertices"])
+                    out["vertices"].append(x)
+                    out["normals"].append(m["normals"][i])
+                    out["k_max"].append(m["k_max"][i])
+                    out["k_min"].append(m["k_min"][i])
+                    uv = m["uv"][i]
+                    out["uv"].append([u0 + (u1 - u0) * uv[0], v0 + (v1 - v0) * uv[1]])
+                local[i] = j
+            tris.append(local[m["triangles"]])
+        res = {k: np.asarray(v, dtype=np.float64) for k, v in out.items()}
+        res["triangles"] = np.vstack(tris).astype(np.uint32) if tris else np.zeros((0, 3), np.uint32)
+        res["error"] = max(m["error"] for m, _, _ in meshes)
+        res["grid"] = n
+        return res
+
     def to_json(self):
         d = {"degree": list(self.degree), "points": self.points.tolist()}
         if self.weights is not None:
@@ -272,7 +308,12 @@ def offset_surface(surface, d, tol, method="lsq", max_level=6):
     return _single_patch(surface).offset_approx(d, tol, method=method, max_level=max_level)
 
 
-def export_mesh(surface, d, tol, path):
-    """Triangulate the offset within the chordal tolerance tol and write it
+def export_mesh(surface, d, tol, path, trim=True):
+    """Triangulate the offset within the chordal tolerance tol (every patch
+    of a Surface, welded: watertight where the offset is closed) and write it
     through OpenMesh (.obj, .ply, .off, .stl); returns the mesh dict."""
-    return _single_patch(surface).offset_mesh(d, tol, path)
+    if isinstance(surface, Patch):
+        return surface.offset_mesh(d, tol, path, trim=trim)
+    m = surface.offset_mesh(d, tol, trim=trim)
+    _kerf.mesh_write(m["vertices"], m["normals"], m["k_max"], m["k_min"], m["triangles"], str(path))
+    return m

@@ -1014,7 +1014,7 @@ py::tuple patch_offset_approx(const py::object &points, const py::object &weight
 }
 
 py::dict patch_offset_mesh(const py::object &points, const py::object &weights, double d, double tol,
-                           const std::string &path, bool trim)
+                           const std::string &path, bool trim, uint32_t grid)
 {
     PatchIn p = patch_in(points, weights, "patch_offset_mesh");
     kerf_mesh *m = nullptr;
@@ -1024,6 +1024,7 @@ py::dict patch_offset_mesh(const py::object &points, const py::object &weights, 
         py::gil_scoped_release nogil;
         kerf_mesh_options mo = KERF_MESH_OPTIONS_INIT;
         mo.trim = trim ? 1 : 0;
+        mo.grid = grid;
         st = kerf_patch_offset_mesh(&p.view, d, tol, &mo, nullptr, &m, &rep);
     }
     std::unique_ptr<kerf_mesh, void (*)(kerf_mesh *)> keep(m, kerf_mesh_free);
@@ -1064,6 +1065,49 @@ py::dict patch_offset_mesh(const py::object &points, const py::object &weights, 
     out["grid"] = (int64_t)rep.iterations;
     if (st > 0) check(st, rep);
     return out;
+}
+
+// Write mesh arrays (e.g. several patches' meshes welded in Python) through the exporter.
+void mesh_write(const py::object &vertices, const py::object &normals, const py::object &k_max,
+                const py::object &k_min, const py::object &triangles, const std::string &path)
+{
+#ifdef KERF_HAVE_OPENMESH
+    Arr V = Arr::ensure(vertices), N = Arr::ensure(normals), K1 = Arr::ensure(k_max), K2 = Arr::ensure(k_min);
+    auto T = py::array_t<uint32_t, py::array::c_style | py::array::forcecast>::ensure(triangles);
+    if (!V || V.ndim() != 2 || V.shape(1) != 3) shape_error("mesh_write: vertices must have shape (n, 3)");
+    py::ssize_t n = V.shape(0);
+    if (!N || N.ndim() != 2 || N.shape(0) != n || N.shape(1) != 3) shape_error("mesh_write: normals must have shape (n, 3)");
+    if (!K1 || K1.ndim() != 1 || K1.shape(0) != n || !K2 || K2.ndim() != 1 || K2.shape(0) != n)
+        shape_error("mesh_write: k_max and k_min must have shape (n,)");
+    if (!T || T.ndim() != 2 || T.shape(1) != 3) shape_error("mesh_write: triangles must have shape (m, 3)");
+    for (py::ssize_t i = 0; i < T.size(); ++i)
+        if ((py::ssize_t)T.data()[i] >= n) shape_error("mesh_write: a triangle refers to a vertex past the end");
+    kerf_mesh_data md;
+    md.vertex_count = (size_t)n;
+    md.triangle_count = (size_t)T.shape(0);
+    md.vertices = V.data();
+    md.normals = N.data();
+    md.k_max = K1.data();
+    md.k_min = K2.data();
+    md.uv = nullptr;
+    md.triangles = T.data();
+    std::string err;
+    bool ok;
+    {
+        py::gil_scoped_release nogil;
+        ok = kerf_om::write(md, path, &err);
+    }
+    if (!ok) throw py::value_error(err);
+#else
+    (void)vertices;
+    (void)normals;
+    (void)k_max;
+    (void)k_min;
+    (void)triangles;
+    (void)path;
+    throw py::value_error("the mesh exporter was not built: OpenMesh was not found (apt-get install libopenmesh-dev, "
+                          "then reinstall kerf)");
+#endif
 }
 
 bool have_mesh_exporter()
@@ -1349,9 +1393,11 @@ PYBIND11_MODULE(_kerf, m)
           py::arg("tol"), py::arg("method") = "lsq", py::arg("max_level") = 6, py::arg("samples") = 8,
           "Approximate the offset surface within tol: (degree, points, weights, knots_u, knots_v, error, tries).");
     m.def("patch_offset_mesh", &patch_offset_mesh, py::arg("points"), py::arg("weights"), py::arg("d"), py::arg("tol"),
-          py::arg("path") = "", py::arg("trim") = true,
+          py::arg("path") = "", py::arg("trim") = true, py::arg("grid") = 0,
           "Triangulate the exact offset within a chordal tol (self-intersected regions cut away unless trim=False); "
           "with a path, also write it through OpenMesh.");
+    m.def("mesh_write", &mesh_write, py::arg("vertices"), py::arg("normals"), py::arg("k_max"), py::arg("k_min"),
+          py::arg("triangles"), py::arg("path"), "Write mesh arrays through the OpenMesh exporter.");
     m.def("have_mesh_exporter", &have_mesh_exporter, "Whether the OpenMesh exporter was built in.");
     m.def("patch_self_intersect", &patch_self_intersect, py::arg("points"), py::arg("weights"), py::arg("d"),
           py::arg("step") = 0.0,

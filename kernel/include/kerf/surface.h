@@ -285,10 +285,12 @@ typedef struct kerf_mesh_options {
     uint32_t version; /**< KERF_MESH_OPTIONS_VERSION */
     int32_t trim;     /**< nonzero (default): cut the self-intersected regions away */
     uint32_t refine;  /**< halvings of the triangles the cut crosses (0..10, default 6) */
+    uint32_t grid;    /**< 0 (default): n chosen by tol; else this n (1..1024): patches meshed alike
+                           share their boundary vertices */
 } kerf_mesh_options;
 
 #define KERF_MESH_OPTIONS_VERSION 1u
-#define KERF_MESH_OPTIONS_INIT { KERF_MESH_OPTIONS_VERSION, 1, 6u }
+#define KERF_MESH_OPTIONS_INIT { KERF_MESH_OPTIONS_VERSION, 1, 6u, 0u }
 
 /**
  * Triangulate the exact offset S + d n of a 3-D patch within the chordal
@@ -304,7 +306,9 @@ typedef struct kerf_mesh_options {
  * inside are dropped, those the cut crosses are halved options.refine times
  * (new vertices on the exact offset, shared between neighbours) and their
  * pieces inside dropped, so the cut follows the curve to 2^-refine of a grid
- * cell.  options NULL: the defaults.
+ * cell.  With options.grid = n the grid is n x n whatever the error (which
+ * is still measured and returned): neighbouring patches meshed with the
+ * same n have the same boundary vertices.  options NULL: the defaults.
  *   KERF_WARN_TOLERANCE  n reached 1024: the mesh and its error
  *   KERF_ERR_INVALID, KERF_ERR_VERSION, KERF_ERR_DEGENERATE (no normal on the
  *   patch), KERF_ERR_NOMEM
