@@ -1168,7 +1168,21 @@ static double foot3(d2_fn f, void *ctx, const double *q, double u, double v)
     }
 }
 
-static kerf_status offset_error(const kerf_patch *patch, double d, const kerf_bspline_surface *approx,
+/* S + d n of a progenitor given by its evaluator; -1 without a normal. */
+static int prog_offset(d2_fn f, void *ctx, double d, double u, double v, double *o)
+{
+    double D[18], c[3], len;
+    int k;
+    f(ctx, u, v, D);
+    cross3(D + 3, D + 6, c);
+    len = sqrt(dot3(c, c));
+    if (!(len > 0)) return -1;
+    for (k = 0; k < 3; ++k) o[k] = D[k] + d * c[k] / len;
+    return 0;
+}
+
+/* The error measure of kerf_patch_offset_error for any progenitor on [0, 1]^2. */
+static kerf_status offset_error(d2_fn pf, void *pctx, double d, const kerf_bspline_surface *approx,
                                 uint32_t samples, const kerf_allocator *a, double *error)
 {
     patchset ps;
@@ -1183,17 +1197,13 @@ static kerf_status offset_error(const kerf_patch *patch, double d, const kerf_bs
     nv = ps.nv * samples;
     for (i = 0; i <= nu; ++i)
         for (j = 0; j <= nv; ++j) {
-            double u = (double)i / (double)nu, v = (double)j / (double)nv, D[18], e;
-            kerf_surface_frame f;
+            double u = (double)i / (double)nu, v = (double)j / (double)nv, D[18], e, o[3];
             /* approximation -> progenitor: | distance - |d| | */
             ps_d2(&ps, u, v, D);
-            e = fabs(foot3(patch_d2_fn, (void *)patch, D, u, v) - fabs(d));
+            e = fabs(foot3(pf, pctx, D, u, v) - fabs(d));
             if (!(e <= worst)) worst = e;
             /* exact offset -> approximation */
-            if (frame_at(patch, u, v, &f, NULL, NULL) == 0) {
-                double o[3];
-                int k;
-                for (k = 0; k < 3; ++k) o[k] = f.point[k] + d * f.normal[k];
+            if (prog_offset(pf, pctx, d, u, v, o) == 0) {
                 e = foot3(ps_d2_fn, &ps, o, u, v);
                 if (!(e <= worst)) worst = e;
             }
@@ -1216,7 +1226,7 @@ kerf_status kerf_patch_offset_error(const kerf_patch *patch, double d, const ker
     if (samples < 1 || samples > 1000)
         return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "samples %u must be in 1..1000", samples);
     KERF_TRY(kerf__check_ptr(error, 5, "error", report));
-    st = offset_error(patch, d, approx, samples, NULL, error);
+    st = offset_error(patch_d2_fn, (void *)patch, d, approx, samples, NULL, error);
     if (st < 0) return kerf__fail(report, st, 3, -1, "measuring the approximation failed");
     return kerf__done(report, KERF_OK);
 }
@@ -1330,7 +1340,7 @@ static size_t bs_basis(const double *U, size_t count, size_t p, double t, double
 }
 
 /* The least-squares bicubic with m x m control points: s must have room. */
-static kerf_status lsq_fit(const kerf_patch *patch, double d, size_t m, const kerf_allocator *a, kerf_surface *s)
+static kerf_status lsq_fit(d2_fn pf, void *pctx, double d, size_t m, const kerf_allocator *a, kerf_surface *s)
 {
     size_t spans = m - 3, M = 4 * spans + 8, i, j, k, c;
     double *A = NULL, *D = NULL, *X1 = NULL, *T = NULL, *Z = NULL, N[4];
@@ -1357,12 +1367,10 @@ static kerf_status lsq_fit(const kerf_patch *patch, double d, size_t m, const ke
     /* exact offset points on the M x M grid: D[a][b*3 + k] */
     for (i = 0; i < M; ++i)
         for (j = 0; j < M; ++j) {
-            kerf_surface_frame f;
-            if (frame_at(patch, (double)i / (double)(M - 1), (double)j / (double)(M - 1), &f, NULL, NULL) != 0) {
+            if (prog_offset(pf, pctx, d, (double)i / (double)(M - 1), (double)j / (double)(M - 1), D + i * M * 3 + j * 3) != 0) {
                 st = KERF_ERR_DEGENERATE;
                 goto done;
             }
-            for (k = 0; k < 3; ++k) D[i * M * 3 + j * 3 + k] = f.point[k] + d * f.normal[k];
         }
     /* u: A X1 = D (X1: m x 3M); then v: A Z = T with T[b][i*3 + k] = X1[i][b*3 + k] */
     st = kerf_lsq_solve(M, m, A, M * 3, D, 0, NULL, NULL, a, X1, NULL);
@@ -1450,7 +1458,7 @@ kerf_status kerf_patch_offset_approx(const kerf_patch *patch, double d, double t
                 kerf_surface_free(best);
                 return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
             }
-            st = lsq_fit(patch, d, m, alloc, s);
+            st = lsq_fit(patch_d2_fn, (void *)patch, d, m, alloc, s);
             if (st < 0) {
                 kerf_surface_free(s);
                 kerf_surface_free(best);
@@ -1458,7 +1466,7 @@ kerf_status kerf_patch_offset_approx(const kerf_patch *patch, double d, double t
             }
         }
         kerf_surface_view(s, &view, NULL);
-        st = offset_error(patch, d, &view, o.samples, alloc, &e);
+        st = offset_error(patch_d2_fn, (void *)patch, d, &view, o.samples, alloc, &e);
         if (st < 0) {
             kerf_surface_free(s);
             kerf_surface_free(best);
@@ -1469,6 +1477,110 @@ kerf_status kerf_patch_offset_approx(const kerf_patch *patch, double d, double t
         err = e;
         if (e <= tol) break;
     }
+    *out = best;
+    if (report) {
+        report->residual = err;
+        report->iterations = tries;
+    }
+    if (!(err <= tol))
+        return kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "max_level %u reached: error %g > tol %g", o.max_level,
+                          err, tol);
+    return kerf__done(report, KERF_OK);
+}
+
+/* A B-spline surface seen on [0, 1]^2 (its domain mapped), for the generic
+ * least-squares fit and error measure. */
+typedef struct {
+    patchset ps;
+    double u0, u1, v0, v1;
+} normsurf;
+
+static void normsurf_d2(void *ctx, double a, double b, double *D)
+{
+    normsurf *n = (normsurf *)ctx;
+    double hu = n->u1 - n->u0, hv = n->v1 - n->v0;
+    int k;
+    ps_d2(&n->ps, n->u0 + a * hu, n->v0 + b * hv, D);
+    for (k = 0; k < 3; ++k) {
+        D[3 + k] *= hu;
+        D[6 + k] *= hv;
+        D[9 + k] *= hu * hu;
+        D[12 + k] *= hu * hv;
+        D[15 + k] *= hv * hv;
+    }
+}
+
+kerf_status kerf_bspline_surface_offset_approx(const kerf_bspline_surface *surface, double d, double tol,
+                                               const kerf_surface_approx_options *options,
+                                               const kerf_allocator *alloc, kerf_surface **out, kerf_report *report)
+{
+    kerf_surface_approx_options o = KERF_SURFACE_APPROX_OPTIONS_INIT;
+    kerf_surface *best = NULL;
+    normsurf ns;
+    double err = HUGE_VAL;
+    unsigned level;
+    long long tries = 0;
+    size_t i;
+    int rc;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(out, 6, "out", report));
+    *out = NULL;
+    KERF_TRY(check_bsurf(surface, 1, report));
+    if (surface->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "offset surfaces need dim 3");
+    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    if (!(tol > 0) || !kerf__finite(tol))
+        return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tolerance %g must be positive and finite", tol);
+    if (options) {
+        if (options->version != KERF_SURFACE_APPROX_OPTIONS_VERSION)
+            return kerf__fail(report, KERF_ERR_VERSION, 4, -1, "approximation options version %u is unknown",
+                              options->version);
+        if (options->method != KERF_SURFACE_APPROX_LSQ || options->max_level > 10 || options->samples < 1 ||
+            options->samples > 100)
+            return kerf__fail(report, KERF_ERR_INVALID, 4, -1,
+                              "surface approximation takes the least-squares method (the control-net method takes "
+                              "one patch), max_level <= 10, samples in 1..100");
+        o = *options;
+    }
+    rc = ps_init(&ns.ps, surface, alloc);
+    if (rc != 0) {
+        ps_free(&ns.ps);
+        return kerf__fail(report, rc == -1 ? KERF_ERR_INVALID : KERF_ERR_NOMEM, 1, -1, "converting the surface failed");
+    }
+    ns.u0 = surface->knots_u[surface->degree_u];
+    ns.u1 = surface->knots_u[surface->count_u];
+    ns.v0 = surface->knots_v[surface->degree_v];
+    ns.v1 = surface->knots_v[surface->count_v];
+    for (level = 0; level <= o.max_level; ++level) {
+        size_t m = ((size_t)1 << level) + 3;
+        kerf_surface *s = surface_new(alloc, 3, 3, m, m, 0);
+        kerf_bspline_surface view;
+        kerf_status st;
+        double e;
+        ++tries;
+        if (!s) {
+            st = KERF_ERR_NOMEM;
+        } else {
+            st = lsq_fit(normsurf_d2, &ns, d, m, alloc, s);
+            if (st >= 0) {
+                kerf_surface_view(s, &view, NULL);
+                st = offset_error(normsurf_d2, &ns, d, &view, o.samples, alloc, &e);
+            }
+        }
+        if (st < 0) {
+            kerf_surface_free(s);
+            kerf_surface_free(best);
+            ps_free(&ns.ps);
+            return kerf__fail(report, st, 1, -1, "approximating the offset failed: %s", kerf_status_str(st));
+        }
+        kerf_surface_free(best);
+        best = s;
+        err = e;
+        if (e <= tol) break;
+    }
+    ps_free(&ns.ps);
+    /* the fit lives on [0, 1]^2: its knots onto the surface's domain */
+    for (i = 0; i < best->cu + best->p + 1; ++i) best->ku[i] = ns.u0 + best->ku[i] * (ns.u1 - ns.u0);
+    for (i = 0; i < best->cv + best->q + 1; ++i) best->kv[i] = ns.v0 + best->kv[i] * (ns.v1 - ns.v0);
     *out = best;
     if (report) {
         report->residual = err;

@@ -783,6 +783,100 @@ TEST_CASE("the trimmed offset mesh leaves no triangle in the swallowtail", "[sur
     }
 }
 
+TEST_CASE("offset approximation of a whole NURBS surface (several spans)", "[surface][approx]")
+{
+    // a rational bicubic B-spline surface with 3 x 3 spans and bumps
+    Rng r(78);
+    const size_t cu = 6, cv = 6;
+    std::vector<double> pts, w, U = { 0, 0, 0, 0, 1, 2, 3, 3, 3, 3 };
+    for (size_t i = 0; i < cu; ++i)
+        for (size_t j = 0; j < cv; ++j) {
+            pts.push_back(double(i) / (cu - 1) + r.uniform(-0.05, 0.05));
+            pts.push_back(double(j) / (cv - 1) + r.uniform(-0.05, 0.05));
+            pts.push_back(r.uniform(-0.12, 0.12));
+            w.push_back(r.uniform(0.7, 1.4));
+        }
+    kerf_bspline_surface s{ 3, 3, cu, cv, 3, pts.data(), w.data(), U.data(), U.data() };
+    // a third of the critical distance over all its patches
+    size_t nu, nv;
+    REQUIRE(kerf_bspline_surface_patch_count(&s, &nu, &nv, nullptr) == KERF_OK);
+    std::vector<double> pp(nu * nv * 16 * 3), pw(nu * nv * 16);
+    REQUIRE(kerf_bspline_surface_to_patches(&s, pp.data(), pw.data(), nullptr, nullptr, nullptr) == KERF_OK);
+    double dcrit = 1e300;
+    for (size_t k = 0; k < nu * nv; ++k) {
+        kerf_patch pk{ 3, 3, 3, pp.data() + k * 48, pw.data() + k * 16 };
+        double dpos, dneg;
+        REQUIRE(kerf_patch_curvature_range(&pk, nullptr, nullptr, &dpos, &dneg, nullptr) == KERF_OK);
+        dcrit = std::min({ dcrit, dpos, -dneg });
+    }
+    const double d = std::min(0.3 * dcrit, 0.1);
+    // the progenitor sampled once for the independent nearest-point search
+    const int G = 60;
+    std::vector<double> grid((G + 1) * (G + 1) * 3);
+    for (int i = 0; i <= G; ++i)
+        for (int j = 0; j <= G; ++j)
+            REQUIRE(kerf_bspline_surface_eval(&s, 3.0 * i / G, 3.0 * j / G, grid.data() + (i * (G + 1) + j) * 3, nullptr) == KERF_OK);
+    auto distance = [&](const double *q) {
+        int bi = 0, bj = 0;
+        double best = 1e300;
+        for (int i = 0; i <= G; ++i)
+            for (int j = 0; j <= G; ++j) {
+                const double *x = grid.data() + (i * (G + 1) + j) * 3;
+                double dd = std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]);
+                if (dd < best) {
+                    best = dd;
+                    bi = i;
+                    bj = j;
+                }
+            }
+        // two finer local searches around the best sample
+        double cu0 = 3.0 * bi / G, cv0 = 3.0 * bj / G, h = 3.0 / G;
+        for (int pass = 0; pass < 4; ++pass) {
+            double nu0 = cu0, nv0 = cv0;
+            for (int a = -5; a <= 5; ++a)
+                for (int b = -5; b <= 5; ++b) {
+                    double u = std::min(3.0, std::max(0.0, cu0 + a * h / 5)), v = std::min(3.0, std::max(0.0, cv0 + b * h / 5)), x[3];
+                    kerf_bspline_surface_eval(&s, u, v, x, nullptr);
+                    double dd = std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]);
+                    if (dd < best) {
+                        best = dd;
+                        nu0 = u;
+                        nv0 = v;
+                    }
+                }
+            cu0 = nu0;
+            cv0 = nv0;
+            h /= 5;
+        }
+        return best;
+    };
+    for (double tol : { 1e-3, 1e-4 }) {
+        kerf_surface *a = nullptr;
+        kerf_report rep = KERF_REPORT_INIT;
+        REQUIRE(kerf_bspline_surface_offset_approx(&s, d, tol, nullptr, nullptr, &a, &rep) == KERF_OK);
+        kerf_bspline_surface v;
+        REQUIRE(kerf_surface_view(a, &v, nullptr) == KERF_OK);
+        CHECK(v.knots_u[0] == 0.0);
+        CHECK(v.knots_u[v.count_u + 3] == 3.0); // on the surface's domain
+        double worst = 0;
+        for (int i = 0; i <= 16; ++i)
+            for (int j = 0; j <= 16; ++j) {
+                double q[3];
+                REQUIRE(kerf_bspline_surface_eval(&v, 3.0 * i / 16, 3.0 * j / 16, q, nullptr) == KERF_OK);
+                worst = std::max(worst, std::fabs(distance(q) - d));
+            }
+        INFO("tol " << tol << " reported " << rep.residual << " independent " << worst << " net " << v.count_u);
+        CHECK(rep.residual <= tol);
+        CHECK(worst <= 1.05 * tol);
+        kerf_surface_free(a);
+    }
+    kerf_surface_approx_options o = KERF_SURFACE_APPROX_OPTIONS_INIT;
+    o.method = KERF_SURFACE_APPROX_NET;
+    kerf_surface *a = nullptr;
+    CHECK(kerf_bspline_surface_offset_approx(&s, d, 1e-3, &o, nullptr, &a, nullptr) == KERF_ERR_INVALID);
+    CHECK(a == nullptr);
+}
+
 TEST_CASE("surface bad input", "[surface][badinput]")
 {
     Patch Q = quadric(1, 2);

@@ -217,3 +217,13 @@ def test_multi_patch_mesh_is_watertight_torus(tmp_path):
         back = meshio.read(path)
         tri = np.concatenate([c.data for c in back.cells if c.type == "triangle"])
         assert len(back.points) == len(v) and len(tri) == len(t)
+
+
+def test_offset_surface_of_a_torus_from_python():
+    s = torus()
+    approx, err = kerf.offset_surface(s, 0.25, 1e-3)
+    assert err <= 1e-3
+    # points of the approximation on the offset torus (tube radius 1.25) within tol
+    for u, v in [(0.3, 0.7), (1.9, 3.2), (3.5, 0.1)]:
+        x = approx.eval(u, v)
+        assert abs(np.hypot(np.hypot(x[0], x[1]) - 3.0, x[2]) - 1.25) <= 1e-3

@@ -223,6 +223,15 @@ class Surface:
                 out.append(r)
         return out
 
+    def offset_approx(self, d, tol, max_level=6, samples=8):
+        """(Surface, error): one least-squares bicubic B-spline on this
+        surface's domain within tol of its offset at d (all spans at once;
+        the control-net method is Patch.offset_approx)."""
+        pts, ku, kv, err = _kerf.bsurface_offset_approx(self.degree[0], self.degree[1], self.points, self.weights,
+                                                         self.knots_u, self.knots_v, float(d), float(tol),
+                                                         int(max_level), int(samples))
+        return Surface(pts, None, degree=(3, 3), knots=[ku, kv]), float(err)
+
     def offset_mesh(self, d, tol, trim=True):
         """The offset of every patch meshed on one common grid (the finest any
         patch needs for tol), with the vertices the patches share welded
@@ -303,8 +312,13 @@ def _single_patch(surface):
 
 
 def offset_surface(surface, d, tol, method="lsq", max_level=6):
-    """(Surface, error): the offset of a patch (or one-patch Surface) as a
-    B-spline surface within tol (Patch.offset_approx)."""
+    """(Surface, error): the offset as a B-spline surface within tol: a Patch
+    by either method (Patch.offset_approx), a Surface by least squares over
+    all its spans (Surface.offset_approx; the net method needs one patch)."""
+    if isinstance(surface, Surface) and (method == "lsq" or len(surface.patches()) > 1):
+        if method != "lsq":
+            raise ValueError("the control-net method takes one patch (surface.patches())")
+        return surface.offset_approx(d, tol, max_level=max_level)
     return _single_patch(surface).offset_approx(d, tol, method=method, max_level=max_level)
 
 

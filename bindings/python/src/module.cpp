@@ -1149,6 +1149,46 @@ py::list patch_self_intersect(const py::object &points, const py::object &weight
     return curves;
 }
 
+py::tuple bsurface_offset_approx(size_t pu, size_t pv, const py::object &points, const py::object &weights,
+                                 const py::object &knots_u, const py::object &knots_v, double d, double tol,
+                                 uint32_t max_level, uint32_t samples)
+{
+    Arr P = Arr::ensure(points), W, KU = Arr::ensure(knots_u), KV = Arr::ensure(knots_v);
+    if (!P || P.ndim() != 3 || P.shape(2) != 3) shape_error("bsurface_offset_approx: points must have shape (cu, cv, 3)");
+    if (!KU || KU.ndim() != 1 || !KV || KV.ndim() != 1) shape_error("bsurface_offset_approx: knots must be 1-D");
+    size_t cu = (size_t)P.shape(0), cv = (size_t)P.shape(1);
+    if ((size_t)KU.shape(0) != cu + pu + 1 || (size_t)KV.shape(0) != cv + pv + 1)
+        shape_error("bsurface_offset_approx: knots need count + degree + 1 values per direction");
+    if (!weights.is_none()) {
+        W = Arr::ensure(weights);
+        if (!W || W.ndim() != 2 || (size_t)W.shape(0) != cu || (size_t)W.shape(1) != cv)
+            shape_error("bsurface_offset_approx: weights must have shape (cu, cv)");
+    }
+    kerf_bspline_surface s{ pu, pv, cu, cv, 3, P.data(), weights.is_none() ? nullptr : W.data(), KU.data(), KV.data() };
+    kerf_surface_approx_options o = KERF_SURFACE_APPROX_OPTIONS_INIT;
+    o.max_level = max_level;
+    o.samples = samples;
+    kerf_surface *res = nullptr;
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        st = kerf_bspline_surface_offset_approx(&s, d, tol, &o, nullptr, &res, &rep);
+    }
+    std::unique_ptr<kerf_surface, void (*)(kerf_surface *)> keep(res, kerf_surface_free);
+    if (st < 0) check(st, rep);
+    kerf_bspline_surface v;
+    kerf_surface_view(res, &v, nullptr);
+    Arr out = new_array({(py::ssize_t)v.count_u, (py::ssize_t)v.count_v, 3});
+    std::memcpy(out.mutable_data(), v.points, v.count_u * v.count_v * 3 * sizeof(double));
+    Arr ku = new_array({(py::ssize_t)(v.count_u + 4)}), kv = new_array({(py::ssize_t)(v.count_v + 4)});
+    std::memcpy(ku.mutable_data(), v.knots_u, (v.count_u + 4) * sizeof(double));
+    std::memcpy(kv.mutable_data(), v.knots_v, (v.count_v + 4) * sizeof(double));
+    py::tuple t = py::make_tuple(out, ku, kv, rep.residual);
+    if (st > 0) check(st, rep);
+    return t;
+}
+
 // ---- solvers -------------------------------------------------------------------------
 
 py::tuple lsq_solve(const py::object &A, const py::object &B, const py::object &C, const py::object &D)
@@ -1402,6 +1442,10 @@ PYBIND11_MODULE(_kerf, m)
     m.def("patch_self_intersect", &patch_self_intersect, py::arg("points"), py::arg("weights"), py::arg("d"),
           py::arg("step") = 0.0,
           "Self-intersection curves of the offset at d: [{closed, st, uv, points}, ...] (both pre-images, space).");
+    m.def("bsurface_offset_approx", &bsurface_offset_approx, py::arg("degree_u"), py::arg("degree_v"), py::arg("points"),
+          py::arg("weights"), py::arg("knots_u"), py::arg("knots_v"), py::arg("d"), py::arg("tol"),
+          py::arg("max_level") = 6, py::arg("samples") = 8,
+          "Least-squares bicubic approximation of a B-spline surface's offset: (points, knots_u, knots_v, error).");
     m.def("bsurface_to_patches", &bsurface_to_patches, py::arg("degree_u"), py::arg("degree_v"), py::arg("points"),
           py::arg("weights"), py::arg("knots_u"), py::arg("knots_v"),
           "B-spline surface to Bezier patches: (points (nu, nv, p+1, q+1, dim), weights or None, spans_u, spans_v).");

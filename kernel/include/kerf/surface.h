@@ -221,6 +221,21 @@ KERF_API kerf_status kerf_patch_offset_approx(const kerf_patch *patch, double d,
                                               kerf_report *report);
 
 /**
+ * The least-squares approximation of kerf_patch_offset_approx for a whole
+ * B-spline / NURBS surface (all its spans at once): one clamped uniform
+ * bicubic on the surface's domain, parametrised like it, within tol of the
+ * offset (measured both ways as kerf_patch_offset_error does, with foot
+ * points on the whole surface).  options.method must be
+ * KERF_SURFACE_APPROX_LSQ (the control-net method takes one patch).
+ * report.residual: the error.  KERF_WARN_TOLERANCE at max_level.
+ */
+KERF_API kerf_status kerf_bspline_surface_offset_approx(const kerf_bspline_surface *surface, double d,
+                                                        double tol,
+                                                        const kerf_surface_approx_options *options,
+                                                        const kerf_allocator *alloc, kerf_surface **out,
+                                                        kerf_report *report);
+
+/**
  * Independent error of an approximation `approx` (on [0, 1]^2, parametrised
  * like the patch) of the offset at distance d, both ways, on a grid of
  * samples per span and direction of approx: for every sampled approximation
