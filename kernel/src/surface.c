@@ -1886,11 +1886,14 @@ static kerf_status cut_polys(const kerf_patch *patch, double d, double step, con
                 P->xy[2 * np + 1] = pts[k].t;
                 ++np;
             }
-            if (pts[i].closed) P->start[P->n++] = np;
-            for (k = e; k-- > i;) {
-                P->xy[2 * np] = pts[k].u;
-                P->xy[2 * np + 1] = pts[k].v;
-                ++np;
+            /* an isolated (point-type) curve bounds its region alone: (u, v) repeats (s, t) */
+            if (!pts[i].isolated) {
+                if (pts[i].closed) P->start[P->n++] = np;
+                for (k = e; k-- > i;) {
+                    P->xy[2 * np] = pts[k].u;
+                    P->xy[2 * np + 1] = pts[k].v;
+                    ++np;
+                }
             }
         }
         i = e;
@@ -2257,6 +2260,110 @@ static int sx_trace(const kerf_patch *p, double d, const double *x0, double sign
     return 0;
 }
 
+/* Rank of the 3 x 4 Jacobian below 3: the smallest eigenvalue of J J^T
+ * tiny against the largest (Gershgorin bound for the largest). */
+static int sx_rank_deficient(const double *J)
+{
+    double G[9], det, tr;
+    int k, m;
+    for (k = 0; k < 3; ++k)
+        for (m = 0; m < 3; ++m)
+            G[3 * k + m] = J[4 * k] * J[4 * m] + J[4 * k + 1] * J[4 * m + 1] + J[4 * k + 2] * J[4 * m + 2] +
+                           J[4 * k + 3] * J[4 * m + 3];
+    det = det3(G[0], G[1], G[2], G[3], G[4], G[5], G[6], G[7], G[8]);
+    tr = G[0] + G[4] + G[8];
+    /* det = l1 l2 l3 <= l_min tr^2: l_min >= det / tr^2 */
+    return !(det > 1e-10 * tr * tr * tr);
+}
+
+/* The pre-image curve of the point P = O(x0) where O(s, t) = P has rank 1:
+ * traced by the null direction of the 2 x 2 matrix [O_s O_t]^T [O_s O_t]
+ * with Gauss-Newton corrections; appended to res as one isolated curve. */
+static int sx_trace_point(const kerf_patch *p, double d, const double *x0, double hmax, double ftol, sxlist *res,
+                          int32_t curve)
+{
+    double P[3], Ou[3], Ov[3], x[2] = { x0[0], x0[1] }, prev[2] = { 0, 0 };
+    size_t start = res->n, k;
+    int steps, closed = 0, dir;
+    if (offset_d1(p, d, x[0], x[1], P, Ou, Ov) != 0) return 0;
+    for (dir = 0; dir < 1; ++dir) {
+        for (steps = 0; steps < KERF_SX_MAX_POINTS; ++steps) {
+            double O[3], a, b, c, t0, t1, n, y[2], q[4];
+            int it, ok = 0;
+            if (offset_d1(p, d, x[0], x[1], O, Ou, Ov) != 0) break;
+            q[0] = q[2] = x[0];
+            q[1] = q[3] = x[1];
+            if (sx_push(res, q, O, curve) != 0) return -1;
+            /* null direction of [[a, b], [b, c]] (rank 1): (-b, a) or (c, -b) */
+            a = dot3(Ou, Ou);
+            b = dot3(Ou, Ov);
+            c = dot3(Ov, Ov);
+            if (a >= c) {
+                t0 = -b;
+                t1 = a;
+            } else {
+                t0 = c;
+                t1 = -b;
+            }
+            n = sqrt(t0 * t0 + t1 * t1);
+            if (!(n > 0)) break;
+            t0 /= n;
+            t1 /= n;
+            if (steps > 0 && t0 * prev[0] + t1 * prev[1] < 0) {
+                t0 = -t0;
+                t1 = -t1;
+            }
+            prev[0] = t0;
+            prev[1] = t1;
+            y[0] = x[0] + hmax * t0;
+            y[1] = x[1] + hmax * t1;
+            if (y[0] < 0 || y[0] > 1 || y[1] < 0 || y[1] > 1) break;
+            /* Gauss-Newton onto O(s, t) = P */
+            for (it = 0; it < KERF_SX_NEWTON; ++it) {
+                double F[3], g0, g1, A, B, C, det, du, dv;
+                int m2;
+                if (offset_d1(p, d, y[0], y[1], O, Ou, Ov) != 0) break;
+                for (m2 = 0; m2 < 3; ++m2) F[m2] = O[m2] - P[m2];
+                if (sqrt(dot3(F, F)) <= ftol) {
+                    ok = 1;
+                    break;
+                }
+                g0 = dot3(Ou, F);
+                g1 = dot3(Ov, F);
+                A = dot3(Ou, Ou);
+                B = dot3(Ou, Ov);
+                C = dot3(Ov, Ov);
+                /* minimum-norm step of the rank-1 system: along the gradient */
+                det = A * C - B * B;
+                if (fabs(det) > 1e-12 * (A + C) * (A + C)) {
+                    du = -(C * g0 - B * g1) / det;
+                    dv = -(A * g1 - B * g0) / det;
+                } else {
+                    double gg = g0 * g0 + g1 * g1, Hg0 = A * g0 + B * g1, Hg1 = B * g0 + C * g1;
+                    double den = g0 * Hg0 + g1 * Hg1;
+                    if (!(den > 0)) break;
+                    du = -g0 * gg / den;
+                    dv = -g1 * gg / den;
+                }
+                y[0] += du;
+                y[1] += dv;
+            }
+            if (!ok) break;
+            if (steps > 4 && fabs(y[0] - x0[0]) + fabs(y[1] - x0[1]) < 0.75 * hmax) {
+                closed = 1;
+                break;
+            }
+            x[0] = y[0];
+            x[1] = y[1];
+        }
+    }
+    for (k = start; k < res->n; ++k) {
+        res->p[k].closed = closed;
+        res->p[k].isolated = 1;
+    }
+    return 0;
+}
+
 kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, double step, kerf_selfx_point *out,
                                              size_t capacity, size_t *count, kerf_report *report)
 {
@@ -2324,6 +2431,27 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
             if (sx_newton(patch, d, x, ftol) != 0) continue;
             if (fabs(x[0] - x[2]) + fabs(x[1] - x[3]) < hmax) continue; /* the trivial solution */
             if (sx_known(&res, x, 2.0 * hmax)) continue;
+            {
+                double F[3], J[12];
+                if (sx_eval(patch, d, x, F, J) == 0 && sx_rank_deficient(J)) {
+                    /* a point-type self-intersection: skip if its point is known */
+                    size_t q;
+                    int known = 0;
+                    for (q = 0; q < res.n && !known; ++q)
+                        if (res.p[q].isolated) {
+                            double O[3], Ou[3], Ov[3], e[3];
+                            int m2;
+                            offset_d1(patch, d, x[0], x[1], O, Ou, Ov);
+                            for (m2 = 0; m2 < 3; ++m2) e[m2] = O[m2] - res.p[q].point[m2];
+                            if (sqrt(dot3(e, e)) < 1e-9 * (1.0 + scale)) known = 1;
+                        }
+                    if (!known) {
+                        if (sx_trace_point(patch, d, x, hmax, ftol, &res, curve) != 0) goto nomem;
+                        ++curve;
+                    }
+                    continue;
+                }
+            }
             /* trace both ways from the seed, join: reversed backward half, seed, forward half */
             fw.n = bw.n = 0;
             if (sx_trace(patch, d, x, 1.0, hmax, ftol, &fw, curve, &closed) != 0) goto nomem;

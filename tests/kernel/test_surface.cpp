@@ -702,6 +702,30 @@ TEST_CASE("self-intersection curves of the explicit quadratics' offsets match 13
     auto r3 = check_y_curves(0.0, 2.0, 0.6, false);
     CHECK(r3.first < -0.999);
     CHECK(r3.second > 0.999);
+    // the paraboloid (alpha = beta, umbilic): the whole circle of pre-images
+    // a^2 (x^2 + y^2) = (a d)^2 - 1 meets in the one point (0, 0, ((a d)^2 + 1)/(2a)):
+    // one isolated, closed pre-image curve
+    {
+        Patch Pq = quadric(2.0, 2.0);
+        kerf_patch pq = Pq.view();
+        REQUIRE(kerf_patch_offset_self_intersect(&pq, 0.6, 1.0 / 128, pts.data(), pts.size(), &n, nullptr) == KERF_OK);
+        REQUIRE(n > 50);
+        double worst = 0, amin = 1e9, amax = -1e9;
+        for (size_t k = 0; k < n; ++k) {
+            const kerf_selfx_point &q = pts[k];
+            CHECK(q.isolated == 1);
+            CHECK(q.curve == pts[0].curve);
+            double x = 2 * q.s - 1, y = 2 * q.t - 1;
+            worst = std::max(worst, std::fabs(std::hypot(x, y) - std::sqrt(1.44 - 1) / 2));
+            worst = std::max(worst, std::fabs(q.point[0]) + std::fabs(q.point[1]) + std::fabs(q.point[2] - 2.44 / 4));
+            amin = std::min(amin, std::atan2(y, x));
+            amax = std::max(amax, std::atan2(y, x));
+        }
+        CHECK(worst < 1e-9);
+        CHECK(pts[0].closed == 1);
+        CHECK(amin < -3.0);
+        CHECK(amax > 3.0);
+    }
     // below the critical distance there is none
     Patch E = quadric(1.75, 2.0);
     kerf_patch e = E.view();
@@ -735,6 +759,25 @@ double global_distance(const kerf_patch &p, const double *q)
 }
 
 } // namespace
+
+TEST_CASE("the trimmed offset mesh of the umbilic paraboloid", "[surface][mesh][selfx]")
+{
+    // its self-intersection is one point with a circle of pre-images: the disc
+    // inside is the swallowtail and is cut away
+    Patch Q = quadric(2.0, 2.0);
+    kerf_patch p = Q.view();
+    kerf_mesh *m = nullptr;
+    REQUIRE(kerf_patch_offset_mesh(&p, 0.6, 4e-3, nullptr, nullptr, &m, nullptr) == KERF_OK);
+    kerf_mesh_data md;
+    REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
+    double r = std::sqrt(1.44 - 1) / 2, inside = 0;
+    for (size_t v = 0; v < md.vertex_count; ++v) {
+        double x = 2 * md.uv[2 * v] - 1, y = 2 * md.uv[2 * v + 1] - 1;
+        inside = std::max(inside, r - std::hypot(x, y));
+    }
+    CHECK(inside < 0.02 * r); // no vertex deeper inside than the cut's resolution
+    kerf_mesh_free(m);
+}
 
 TEST_CASE("the trimmed offset mesh leaves no triangle in the swallowtail", "[surface][mesh][selfx]")
 {

@@ -257,6 +257,8 @@ typedef struct kerf_selfx_point {
     double point[3]; /**< the offset point where the two sheets meet */
     int32_t curve;   /**< curve index: points of a curve are consecutive, in order */
     int32_t closed;  /**< 1 when the curve closes on itself */
+    int32_t isolated; /**< 1: a point-type self-intersection: the whole pre-image curve (s, t) maps to
+                           one point (the seed's umbilic paraboloid); (u, v) repeats (s, t) */
 } kerf_selfx_point;
 
 /**
@@ -270,7 +272,10 @@ typedef struct kerf_selfx_point {
  * Newton corrector, halving the step where the corrector fails.  A curve
  * ends at the domain boundary, where its two pre-images meet (at a ridge),
  * or when it closes.  Each curve is reported once (not also with its
- * pre-images swapped).  out: capacity points, *count the number found.
+ * pre-images swapped).  Where the Jacobian has rank 2 (a whole curve of
+ * pre-images meets in one point, as for the paraboloid of revolution) the
+ * pre-image curve of that point is traced instead (O(s, t) = P, rank 1) and
+ * reported once with `isolated` set.  out: capacity points, *count the number found.
  *   KERF_ERR_BUFFER   more points than capacity (report.index = needed)
  *   KERF_ERR_INVALID  dim != 3, step out of (0, 0.25]; KERF_ERR_NOMEM
  */
