@@ -62,6 +62,18 @@ Region make_region(const std::vector<kerf_curve *> &curves)
     return R;
 }
 
+// The parabola (t, t^2), t in [-1, 1], of seed 002 as a region (one open chain).
+Region parabola_region()
+{
+    kt::Seg par;
+    par.degree = 2;
+    par.pts = { -1, 1, 0, -1, 1, 1 };
+    kerf_bezier p = par.view();
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(1, &p, 0, nullptr, &c, nullptr) == KERF_OK);
+    return make_region({ c });
+}
+
 double distance_to_region(const kerf_region *reg, const double *q)
 {
     double best = 1e300;
@@ -322,13 +334,7 @@ TEST_CASE("a star-shaped closed B-spline offset inward splits into one loop per 
 
 TEST_CASE("the trimmed parabola offset of seed 002 (Figure 13.8)", "[trim][oracle]")
 {
-    kt::Seg par;
-    par.degree = 2;
-    par.pts = { -1, 1, 0, -1, 1, 1 };
-    kerf_bezier p = par.view();
-    kerf_curve *c = nullptr;
-    REQUIRE(kerf_curve_from_beziers(1, &p, 0, nullptr, &c, nullptr) == KERF_OK);
-    Region in = make_region({ c });
+    Region in = parabola_region();
     Region out = offset(in, -0.8, 1e-7);
     REQUIRE(kerf_region_loop_count(out.r) == 1);
     const kerf_curve *o = kerf_region_loop(out.r, 0);
@@ -347,13 +353,7 @@ TEST_CASE("a fillet rounds the trimmed parabola's corner with the exact tangent 
     // parabola's offset at distance 0.8 + rho crosses itself: (0, t'^2 + 1/2)
     // with t' = sqrt(4 (0.8 + rho)^2 - 1) / 2, and touches the two branches of
     // the 0.8-offset at their points of parameter -t' and t'.
-    kt::Seg par;
-    par.degree = 2;
-    par.pts = { -1, 1, 0, -1, 1, 1 };
-    kerf_bezier p = par.view();
-    kerf_curve *c = nullptr;
-    REQUIRE(kerf_curve_from_beziers(1, &p, 0, nullptr, &c, nullptr) == KERF_OK);
-    Region in = make_region({ c });
+    Region in = parabola_region();
     const double d = -0.8, tol = 1e-7;
     for (double rho : { 0.02, 0.1, 0.3 }) {
         INFO("rho " << rho);
@@ -423,13 +423,7 @@ TEST_CASE("a fillet rounds the trimmed parabola's corner with the exact tangent 
 
 TEST_CASE("fillets: too large to fit stays sharp; rounded-star inner offsets; bad radius", "[trim][fillet][badinput]")
 {
-    kt::Seg par;
-    par.degree = 2;
-    par.pts = { -1, 1, 0, -1, 1, 1 };
-    kerf_bezier p = par.view();
-    kerf_curve *c = nullptr;
-    REQUIRE(kerf_curve_from_beziers(1, &p, 0, nullptr, &c, nullptr) == KERF_OK);
-    Region in = make_region({ c });
+    Region in = parabola_region();
     // a radius whose tangent points lie beyond the ends of the branches
     Region sharp = offset(in, -0.8, 1e-7, KERF_JOIN_ROUND, 50.0);
     Region plain = offset(in, -0.8, 1e-7);
