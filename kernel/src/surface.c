@@ -1595,6 +1595,8 @@ kerf_status kerf_bspline_surface_offset_approx(const kerf_bspline_surface *surfa
 /* ---- tessellation ------------------------------------------------------------------ */
 
 #define KERF_MESH_MAX_GRID 1024u
+/* The adaptive mesh starts from this grid and splits triangles from there. */
+#define KERF_MESH_START_GRID 4u
 
 struct kerf_mesh {
     const kerf_allocator *alloc;
@@ -1657,47 +1659,20 @@ static double seg_dist(const double *q, const double *a, const double *b)
     return sqrt(dot3(x, x));
 }
 
-/* Largest chordal deviation of the n x n grid G ((n+1)^2 points). */
-static int chordal(const kerf_patch *p, double d, size_t n, const double *G, double *err)
-{
-    size_t i, j;
-    double h = 1.0 / (double)n, worst = 0.0, q[3];
-#define GP(a, b) (G + ((a) * (n + 1) + (b)) * 3)
-    for (i = 0; i <= n; ++i)
-        for (j = 0; j <= n; ++j) {
-            double e;
-            if (i < n) { /* edge along u */
-                if (offset_pt(p, d, (i + 0.5) * h, j * h, q) != 0) return -1;
-                e = seg_dist(q, GP(i, j), GP(i + 1, j));
-                if (!(e <= worst)) worst = e;
-            }
-            if (j < n) { /* edge along v */
-                if (offset_pt(p, d, i * h, (j + 0.5) * h, q) != 0) return -1;
-                e = seg_dist(q, GP(i, j), GP(i, j + 1));
-                if (!(e <= worst)) worst = e;
-            }
-            if (i < n && j < n) { /* cell centre against the diagonal of the two triangles */
-                if (offset_pt(p, d, (i + 0.5) * h, (j + 0.5) * h, q) != 0) return -1;
-                e = seg_dist(q, GP(i, j), GP(i + 1, j + 1));
-                if (!(e <= worst)) worst = e;
-            }
-        }
-#undef GP
-    *err = worst;
-    return 0;
-}
-
 /* The mesh under construction: vertices (u, v) deduplicated by a hash of
  * their exact bits (midpoints are computed symmetrically, so neighbours
  * share them), triangles. */
 typedef struct {
     const kerf_allocator *a;
-    double *uv;
+    const kerf_patch *patch; /* vertices are exact offset points of this patch at distance d */
+    double d;
+    double *uv, *xyz;
     size_t nv, capv;
     uint32_t *tri;
     size_t nt, capt;
     long *hash;
     size_t hcap;
+    int degenerate; /* a vertex without a normal was asked for */
 } mbuild;
 
 static size_t mb_key(double u, double v)
@@ -1729,7 +1704,22 @@ static int mb_rehash(mbuild *m, size_t cap)
     return 0;
 }
 
-/* Index of vertex (u, v), added when new; -1 out of memory. */
+/* Index of vertex (u, v) if it exists, else -1. */
+static long mb_find(const mbuild *m, double u, double v)
+{
+    size_t k;
+    if (!m->hcap) return -1;
+    k = mb_key(u, v) & (m->hcap - 1);
+    while (m->hash[k] >= 0) {
+        long i = m->hash[k];
+        if (m->uv[2 * i] == u && m->uv[2 * i + 1] == v) return i;
+        k = (k + 1) & (m->hcap - 1);
+    }
+    return -1;
+}
+
+/* Index of vertex (u, v), added when new (with its exact offset point);
+ * -1 out of memory (or no normal there: m->degenerate). */
 static long mb_vertex(mbuild *m, double u, double v)
 {
     size_t k;
@@ -1743,11 +1733,25 @@ static long mb_vertex(mbuild *m, double u, double v)
     if (m->nv == m->capv) {
         size_t nc = m->capv ? 2 * m->capv : 1024;
         double *n = (double *)kerf__alloc(m->a, nc * 2 * sizeof(double));
-        if (!n) return -1;
-        if (m->nv) memcpy(n, m->uv, m->nv * 2 * sizeof(double));
+        double *x = (double *)kerf__alloc(m->a, nc * 3 * sizeof(double));
+        if (!n || !x) {
+            kerf__free(m->a, n);
+            kerf__free(m->a, x);
+            return -1;
+        }
+        if (m->nv) {
+            memcpy(n, m->uv, m->nv * 2 * sizeof(double));
+            memcpy(x, m->xyz, m->nv * 3 * sizeof(double));
+        }
         kerf__free(m->a, m->uv);
+        kerf__free(m->a, m->xyz);
         m->uv = n;
+        m->xyz = x;
         m->capv = nc;
+    }
+    if (offset_pt(m->patch, m->d, u, v, m->xyz + 3 * m->nv) != 0) {
+        m->degenerate = 1;
+        return -1;
     }
     m->uv[2 * m->nv] = u;
     m->uv[2 * m->nv + 1] = v;
@@ -1904,15 +1908,117 @@ static kerf_status cut_polys(const kerf_patch *patch, double d, double step, con
     return KERF_OK;
 }
 
+/* ---- adaptive refinement ---- */
+
+typedef struct {
+    long *t; /* 3 per leaf */
+    size_t n, cap;
+} leaves;
+
+static int leaf_push(const kerf_allocator *a, leaves *l, long x, long y, long z)
+{
+    if (l->n == l->cap) {
+        size_t nc = l->cap ? 2 * l->cap : 1024;
+        long *nt = (long *)kerf__alloc(a, nc * 3 * sizeof(long));
+        if (!nt) return -1;
+        if (l->n) memcpy(nt, l->t, l->n * 3 * sizeof(long));
+        kerf__free(a, l->t);
+        l->t = nt;
+        l->cap = nc;
+    }
+    l->t[3 * l->n] = x;
+    l->t[3 * l->n + 1] = y;
+    l->t[3 * l->n + 2] = z;
+    ++l->n;
+    return 0;
+}
+
+/* Chordal error of triangle (a, b, c): the exact offset at the edge
+ * midpoints against the chords, at the centroid against the plane point. */
+static int tri_error(const mbuild *m, long a, long b, long c, double *err)
+{
+    const double *ua = m->uv + 2 * a, *ub = m->uv + 2 * b, *uc = m->uv + 2 * c;
+    const double *pa = m->xyz + 3 * a, *pb = m->xyz + 3 * b, *pc = m->xyz + 3 * c;
+    double q[3], e = 0.0, x[3];
+    int k;
+    if (offset_pt(m->patch, m->d, 0.5 * (ua[0] + ub[0]), 0.5 * (ua[1] + ub[1]), q) != 0) return -1;
+    e = fmax(e, seg_dist(q, pa, pb));
+    if (offset_pt(m->patch, m->d, 0.5 * (ub[0] + uc[0]), 0.5 * (ub[1] + uc[1]), q) != 0) return -1;
+    e = fmax(e, seg_dist(q, pb, pc));
+    if (offset_pt(m->patch, m->d, 0.5 * (uc[0] + ua[0]), 0.5 * (uc[1] + ua[1]), q) != 0) return -1;
+    e = fmax(e, seg_dist(q, pc, pa));
+    if (offset_pt(m->patch, m->d, (ua[0] + ub[0] + uc[0]) / 3, (ua[1] + ub[1] + uc[1]) / 3, q) != 0) return -1;
+    for (k = 0; k < 3; ++k) x[k] = (pa[k] + pb[k] + pc[k]) / 3 - q[k];
+    *err = fmax(e, sqrt(dot3(x, x)));
+    return 0;
+}
+
+/* Split triangles until their chordal error is at most tol (or depth runs
+ * out); leaves collected.  Returns 0, -1 memory, -2 no normal. */
+static int adapt(mbuild *m, leaves *L, const polys *P, double tol, long a, long b, long c, unsigned depth,
+                 unsigned level, double *worst, unsigned *deepest)
+{
+    double e;
+    long ab, bc, ca;
+    const double *ua, *ub, *uc;
+    if (P && P->n) {
+        /* wholly inside a region the cut removes: no need to refine it */
+        double t[6] = { m->uv[2 * a], m->uv[2 * a + 1], m->uv[2 * b], m->uv[2 * b + 1], m->uv[2 * c], m->uv[2 * c + 1] };
+        if (inside_polys(P, t[0], t[1]) && inside_polys(P, t[2], t[3]) && inside_polys(P, t[4], t[5]) &&
+            !polys_cross_tri(P, t))
+            return 0;
+    }
+    if (tri_error(m, a, b, c, &e) != 0) return -2;
+    if (e <= tol || depth == 0) {
+        if (e > *worst) *worst = e;
+        if (level > *deepest) *deepest = level;
+        return leaf_push(m->a, L, a, b, c);
+    }
+    ua = m->uv + 2 * a;
+    ub = m->uv + 2 * b;
+    uc = m->uv + 2 * c;
+    ab = mb_vertex(m, 0.5 * (ua[0] + ub[0]), 0.5 * (ua[1] + ub[1]));
+    if (ab < 0) return m->degenerate ? -2 : -1;
+    ub = m->uv + 2 * b; /* the arrays may have moved */
+    uc = m->uv + 2 * c;
+    bc = mb_vertex(m, 0.5 * (ub[0] + uc[0]), 0.5 * (ub[1] + uc[1]));
+    if (bc < 0) return m->degenerate ? -2 : -1;
+    ua = m->uv + 2 * a;
+    uc = m->uv + 2 * c;
+    ca = mb_vertex(m, 0.5 * (uc[0] + ua[0]), 0.5 * (uc[1] + ua[1]));
+    if (ca < 0) return m->degenerate ? -2 : -1;
+    {
+        int r;
+        if ((r = adapt(m, L, P, tol, a, ab, ca, depth - 1, level + 1, worst, deepest)) != 0) return r;
+        if ((r = adapt(m, L, P, tol, ab, b, bc, depth - 1, level + 1, worst, deepest)) != 0) return r;
+        if ((r = adapt(m, L, P, tol, ca, bc, c, depth - 1, level + 1, worst, deepest)) != 0) return r;
+        return adapt(m, L, P, tol, ab, bc, ca, depth - 1, level + 1, worst, deepest);
+    }
+}
+
+/* The vertices strictly inside edge a-b that neighbours' refinement made
+ * (midpoints of midpoints ...), in order from a to b, appended to out. */
+static size_t edge_inner(const mbuild *m, long a, long b, long *out, size_t n, size_t cap)
+{
+    long mid;
+    if (n >= cap) return n;
+    mid = mb_find(m, 0.5 * (m->uv[2 * a] + m->uv[2 * b]), 0.5 * (m->uv[2 * a + 1] + m->uv[2 * b + 1]));
+    if (mid < 0) return n;
+    n = edge_inner(m, a, mid, out, n, cap);
+    if (n < cap) out[n++] = mid;
+    return edge_inner(m, mid, b, out, n, cap);
+}
+
 kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol, const kerf_mesh_options *options,
                                    const kerf_allocator *alloc, kerf_mesh **out, kerf_report *report)
 {
     kerf_mesh_options o = KERF_MESH_OPTIONS_INIT;
     size_t n, i, j;
-    double *G = NULL, err = HUGE_VAL;
+    double err = HUGE_VAL;
     kerf_mesh *m = NULL;
     mbuild mb;
     polys P;
+    leaves L;
     kerf_status st = KERF_OK;
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_ptr(out, 6, "out", report));
@@ -1930,47 +2036,92 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
                               options->refine, options->grid, KERF_MESH_MAX_GRID);
         o = *options;
     }
-    for (n = o.grid ? o.grid : 2;; n *= 2) {
-        kerf__free(alloc, G);
-        G = (double *)kerf__alloc(alloc, (n + 1) * (n + 1) * 3 * sizeof(double));
-        if (!G) return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-        for (i = 0; i <= n; ++i)
-            for (j = 0; j <= n; ++j)
-                if (offset_pt(patch, d, (double)i / (double)n, (double)j / (double)n, G + (i * (n + 1) + j) * 3) != 0) {
-                    kerf__free(alloc, G);
-                    return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "the patch has no normal at (%g, %g)",
-                                      (double)i / (double)n, (double)j / (double)n);
-                }
-        if (chordal(patch, d, n, G, &err) != 0) {
-            kerf__free(alloc, G);
-            return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "the patch has no normal somewhere");
-        }
-        if (o.grid || err <= tol || n >= KERF_MESH_MAX_GRID) break;
-    }
-    kerf__free(alloc, G);
     memset(&mb, 0, sizeof mb);
     mb.a = alloc;
+    mb.patch = patch;
+    mb.d = d;
     memset(&P, 0, sizeof P);
+    memset(&L, 0, sizeof L);
+    n = o.grid ? o.grid : KERF_MESH_START_GRID;
     if (o.trim) {
-        st = cut_polys(patch, d, fmin(1.0 / 64.0, 0.5 / (double)n), alloc, &P);
+        /* the cut first: the adaptive refinement skips what it removes */
+        st = cut_polys(patch, d, o.grid ? fmin(1.0 / 64.0, 0.5 / (double)o.grid) : 1.0 / 256.0, alloc, &P);
         if (st < 0) goto fail;
     }
     for (i = 0; i <= n; ++i)
         for (j = 0; j <= n; ++j)
             if (mb_vertex(&mb, (double)i / (double)n, (double)j / (double)n) < 0) {
-                st = KERF_ERR_NOMEM;
+                st = mb.degenerate ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
                 goto fail;
             }
-    for (i = 0; i < n; ++i)
-        for (j = 0; j < n; ++j) {
-            long a = (long)(i * (n + 1) + j), b = (long)((i + 1) * (n + 1) + j), c = b + 1, e = a + 1;
-            /* (u, v) counter-clockwise: the triangle normal is r_u x r_v = g S_u x S_v,
-             * the direction of the offset's normal (13.18) */
-            if (mb_cut(&mb, o.trim ? &P : NULL, a, b, c, o.refine) || mb_cut(&mb, o.trim ? &P : NULL, a, c, e, o.refine)) {
-                st = KERF_ERR_NOMEM;
-                goto fail;
+    err = 0.0;
+    {
+        /* the start grid's triangles, (u, v) counter-clockwise: their normal
+         * is r_u x r_v = g S_u x S_v, the direction of the offset's normal
+         * (13.18); with a fixed grid they are the leaves, else each is split
+         * where its chordal error exceeds tol */
+        unsigned deepest = 0, depth = 0;
+        while (!o.grid && (n << (depth + 1)) <= KERF_MESH_MAX_GRID) ++depth;
+        for (i = 0; i < n; ++i)
+            for (j = 0; j < n; ++j) {
+                long a = (long)(i * (n + 1) + j), b = (long)((i + 1) * (n + 1) + j), c = b + 1, e = a + 1;
+                int r = adapt(&mb, &L, o.trim ? &P : NULL, o.grid ? HUGE_VAL : tol, a, b, c, depth, 0, &err, &deepest);
+                if (r == 0) r = adapt(&mb, &L, o.trim ? &P : NULL, o.grid ? HUGE_VAL : tol, a, c, e, depth, 0, &err, &deepest);
+                if (r != 0) {
+                    st = r == -2 ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
+                    goto fail;
+                }
+            }
+        if (o.grid) {
+            /* the fixed grid's error, measured the same way */
+            size_t k;
+            for (k = 0; k < L.n; ++k) {
+                double e;
+                if (tri_error(&mb, L.t[3 * k], L.t[3 * k + 1], L.t[3 * k + 2], &e) != 0) {
+                    st = KERF_ERR_DEGENERATE;
+                    goto fail;
+                }
+                if (e > err) err = e;
             }
         }
+        n <<= deepest; /* the finest level used, as a grid size */
+    }
+    {
+        /* emit the leaves; where a neighbour was split finer, the leaf's edges
+         * carry its vertices: then a fan about the leaf's centroid, so the
+         * mesh has no cracks */
+        size_t k, cap = 4 * ((size_t)1 << 11);
+        long *ring = (long *)kerf__alloc(alloc, (3 * cap + 3) * sizeof(long));
+        if (!ring) {
+            st = KERF_ERR_NOMEM;
+            goto fail;
+        }
+        for (k = 0; k < L.n && st >= 0; ++k) {
+            long t3[3] = { L.t[3 * k], L.t[3 * k + 1], L.t[3 * k + 2] };
+            size_t nr = 0, e, q;
+            for (e = 0; e < 3; ++e) {
+                ring[nr++] = t3[e];
+                nr = edge_inner(&mb, t3[e], t3[(e + 1) % 3], ring, nr, 3 * cap);
+            }
+            if (nr == 3) {
+                if (mb_cut(&mb, o.trim ? &P : NULL, t3[0], t3[1], t3[2], o.refine)) st = KERF_ERR_NOMEM;
+                continue;
+            }
+            {
+                double gu = (mb.uv[2 * t3[0]] + mb.uv[2 * t3[1]] + mb.uv[2 * t3[2]]) / 3;
+                double gv = (mb.uv[2 * t3[0] + 1] + mb.uv[2 * t3[1] + 1] + mb.uv[2 * t3[2] + 1]) / 3;
+                long g = mb_vertex(&mb, gu, gv);
+                if (g < 0) {
+                    st = mb.degenerate ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
+                    break;
+                }
+                for (q = 0; q < nr && st >= 0; ++q)
+                    if (mb_cut(&mb, o.trim ? &P : NULL, ring[q], ring[(q + 1) % nr], g, o.refine)) st = KERF_ERR_NOMEM;
+            }
+        }
+        kerf__free(alloc, ring);
+        if (st < 0) goto fail;
+    }
     {
         /* drop the vertices the cut left unused, renumber the triangles */
         long *map = (long *)kerf__alloc(alloc, (mb.nv ? mb.nv : 1) * sizeof(long));
@@ -1986,6 +2137,7 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
                 map[k] = (long)nv;
                 mb.uv[2 * nv] = mb.uv[2 * k];
                 mb.uv[2 * nv + 1] = mb.uv[2 * k + 1];
+                memmove(mb.xyz + 3 * nv, mb.xyz + 3 * k, 3 * sizeof(double));
                 ++nv;
             }
         for (k = 0; k < 3 * mb.nt; ++k) mb.tri[k] = (uint32_t)map[mb.tri[k]];
@@ -2003,13 +2155,14 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
     m->nt = mb.nt;
     m->uv = mb.uv;
     m->tri = mb.tri;
+    m->xyz = mb.xyz;
     mb.uv = NULL;
     mb.tri = NULL;
-    m->xyz = (double *)kerf__alloc(alloc, (m->nv ? m->nv : 1) * 3 * sizeof(double));
+    mb.xyz = NULL;
     m->nrm = (double *)kerf__alloc(alloc, (m->nv ? m->nv : 1) * 3 * sizeof(double));
     m->kmax = (double *)kerf__alloc(alloc, (m->nv ? m->nv : 1) * sizeof(double));
     m->kmin = (double *)kerf__alloc(alloc, (m->nv ? m->nv : 1) * sizeof(double));
-    if (!m->xyz || !m->nrm || !m->kmax || !m->kmin) {
+    if (!m->nrm || !m->kmax || !m->kmin) {
         st = KERF_ERR_NOMEM;
         goto fail;
     }
@@ -2017,7 +2170,6 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
         double u = m->uv[2 * i], w = m->uv[2 * i + 1];
         kerf_surface_frame f;
         int k;
-        offset_pt(patch, d, u, w, m->xyz + 3 * i);
         if (kerf_patch_offset_frame(patch, d, u, w, &f, NULL) == KERF_OK) {
             for (k = 0; k < 3; ++k) m->nrm[3 * i + k] = f.normal[k];
             m->kmax[i] = f.k_max;
@@ -2030,6 +2182,7 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
         }
     }
     kerf__free(alloc, mb.hash);
+    kerf__free(alloc, L.t);
     kerf__free(alloc, P.xy);
     kerf__free(alloc, P.start);
     *out = m;
@@ -2042,8 +2195,10 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
     return kerf__done(report, KERF_OK);
 fail:
     kerf__free(alloc, mb.uv);
+    kerf__free(alloc, mb.xyz);
     kerf__free(alloc, mb.tri);
     kerf__free(alloc, mb.hash);
+    kerf__free(alloc, L.t);
     kerf__free(alloc, P.xy);
     kerf__free(alloc, P.start);
     kerf_mesh_free(m);

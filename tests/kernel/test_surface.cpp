@@ -8,6 +8,7 @@
 #include "support.hpp"
 
 #include <cmath>
+#include <map>
 #include <vector>
 
 using kt::Rng;
@@ -603,9 +604,26 @@ TEST_CASE("the offset mesh: exact vertices, chordal tolerance, consistent orient
         kerf_mesh_data md;
         REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
         CHECK(rep.residual <= tol);
+        // adaptive: fewer triangles than the uniform grid of its finest level
         size_t n = (size_t)rep.iterations;
-        CHECK(md.vertex_count == (n + 1) * (n + 1));
-        CHECK(md.triangle_count == 2 * n * n);
+        CHECK(md.triangle_count <= 2 * n * n);
+        CHECK(md.triangle_count >= 32);
+        // no cracks: every directed edge once; every edge off the patch's
+        // boundary also the other way round (its neighbour)
+        std::map<std::pair<uint32_t, uint32_t>, int> edges;
+        for (size_t t = 0; t < md.triangle_count; ++t)
+            for (int k = 0; k < 3; ++k) ++edges[{ md.triangles[3 * t + k], md.triangles[3 * t + (k + 1) % 3] }];
+        size_t open = 0;
+        for (auto &e : edges) {
+            CHECK(e.second == 1);
+            if (!edges.count({ e.first.second, e.first.first })) {
+                const double *a = md.uv + 2 * e.first.first, *b = md.uv + 2 * e.first.second;
+                bool border = (a[0] == b[0] && (a[0] == 0 || a[0] == 1)) || (a[1] == b[1] && (a[1] == 0 || a[1] == 1));
+                CHECK(border);
+                ++open;
+            }
+        }
+        CHECK(open > 0);
         double worst_v = 0, worst_t = 0;
         for (size_t v = 0; v < md.vertex_count; ++v) {
             const double *x = md.vertices + 3 * v, *nn = md.normals + 3 * v;
@@ -796,14 +814,22 @@ TEST_CASE("the trimmed offset mesh leaves no triangle in the swallowtail", "[sur
         REQUIRE(kerf_patch_offset_mesh(&p, d, tol, &o, nullptr, &m, &rep) == KERF_OK);
         kerf_mesh_data md;
         REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
+        // (near its ridges the offset has a cuspidal edge: the adaptive mesh is
+        // finest there, so the untrimmed one is large -- sampled, not all)
         double worst = 0;
+        size_t vstep = std::max<size_t>(1, md.vertex_count / 2000), tstep = std::max<size_t>(1, md.triangle_count / 2000);
+        INFO("vertices " << md.vertex_count << ", triangles " << md.triangle_count);
         for (size_t v = 0; v < md.vertex_count; ++v) {
+            // all vertices near the cut (the pre-image ellipse 1.75^2 x^2 + 4 y^2 = 4 d^2 - 1), a sample elsewhere
+            double x = 2 * md.uv[2 * v] - 1, y = 2 * md.uv[2 * v + 1] - 1;
+            bool near = std::fabs(1.75 * 1.75 * x * x + 4 * y * y - (4 * d * d - 1)) < 0.03;
+            if (!near && v % vstep) continue;
             double def = d - global_distance(p, md.vertices + 3 * v);
             worst = std::max(worst, def);
         }
         // triangle centroids too: nothing of the mesh is inside the swallowtail
         double worst_c = 0;
-        for (size_t t = 0; t < md.triangle_count; ++t) {
+        for (size_t t = 0; t < md.triangle_count; t += tstep) {
             double c[3] = { 0, 0, 0 };
             for (int k = 0; k < 3; ++k)
                 for (int q = 0; q < 3; ++q) c[q] += md.vertices[3 * md.triangles[3 * t + k] + q] / 3;

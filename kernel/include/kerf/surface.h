@@ -314,10 +314,13 @@ typedef struct kerf_mesh_options {
 
 /**
  * Triangulate the exact offset S + d n of a 3-D patch within the chordal
- * tolerance tol: a (n + 1) x (n + 1) grid of exact offset points, two
- * triangles per cell, n = 2, 4, 8, ... until the distance of the exact offset
- * at every edge midpoint and cell centre from the chord through it is at
- * most tol (measured there; report.residual receives the largest).  Vertex
+ * tolerance tol, adaptively: from a 4 x 4 grid (two triangles per cell),
+ * every triangle whose exact offset at its edge midpoints or centroid lies
+ * farther than tol from its chords or plane is split into four (to at most
+ * 1024 cells per direction); leaves next to finer neighbours are fanned about
+ * their centroid through the neighbours' edge vertices, so the mesh has no
+ * cracks (report.residual: the largest measured error; report.iterations:
+ * the finest level as a grid size).  Vertex
  * normals and curvatures are the offset's exact ones (ridge points, where
  * the offset has no normal, get the progenitor's normal and NaN curvatures).
  * With options.trim (the default) the regions between the two sheets of every
@@ -326,10 +329,12 @@ typedef struct kerf_mesh_options {
  * inside are dropped, those the cut crosses are halved options.refine times
  * (new vertices on the exact offset, shared between neighbours) and their
  * pieces inside dropped, so the cut follows the curve to 2^-refine of a grid
- * cell.  With options.grid = n the grid is n x n whatever the error (which
- * is still measured and returned): neighbouring patches meshed with the
- * same n have the same boundary vertices.  options NULL: the defaults.
- *   KERF_WARN_TOLERANCE  n reached 1024: the mesh and its error
+ * triangle.  With options.grid = n the mesh is the uniform n x n grid
+ * whatever the error (which is still measured and returned): neighbouring
+ * patches meshed with the same n have the same boundary vertices.  options
+ * NULL: the defaults.
+ *   KERF_WARN_TOLERANCE  the finest level (1024) did not reach tol somewhere (near
+ *                        ridges the offset has a cuspidal edge): the mesh and its error
  *   KERF_ERR_INVALID, KERF_ERR_VERSION, KERF_ERR_DEGENERATE (no normal on the
  *   patch), KERF_ERR_NOMEM
  */
