@@ -546,7 +546,7 @@ TEST_CASE("offset surface approximation meets its tolerance, measured independen
     std::vector<Case> cases;
     cases.push_back({ quadric(1.75, 2.0), 0.1 });
     cases.push_back({ sphere_band(2.0), 0.5 });
-    for (size_t deg : { 2, 3, 5 }) cases.push_back({ random_patch(r, deg, deg == 5 ? 3 : deg, deg != 2), 0.0 });
+    for (size_t deg : { 2, 3, 4, 5 }) cases.push_back({ random_patch(r, deg, deg == 5 ? 3 : deg, deg != 2), 0.0 });
     int ci = 0;
     for (Case &c : cases) {
         kerf_patch p = c.P.view();
