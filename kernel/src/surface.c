@@ -729,6 +729,77 @@ done:
     return st < 0 ? st : kerf__done(report, KERF_OK);
 }
 
+kerf_status kerf_bspline_surface_insert_knot(const kerf_bspline_surface *surface, int32_t dir, double t, size_t times,
+                                             double *out_points, double *out_weights, double *out_knots,
+                                             kerf_report *report)
+{
+    const kerf_allocator *a = NULL;
+    size_t p, cnt, other, hd, i, j, k, mult = 0, nk;
+    const double *kv;
+    net_t N;
+    KERF_BEGIN(report);
+    KERF_TRY(check_bsurf(surface, 1, report));
+    if (dir != 0 && dir != 1) return kerf__fail(report, KERF_ERR_INVALID, 2, -1, "dir %d must be 0 (u) or 1 (v)", dir);
+    p = dir == 0 ? surface->degree_u : surface->degree_v;
+    cnt = dir == 0 ? surface->count_u : surface->count_v;
+    other = dir == 0 ? surface->count_v : surface->count_u;
+    kv = dir == 0 ? surface->knots_u : surface->knots_v;
+    nk = cnt + p + 1;
+    KERF_TRY(kerf__check_param(t, kv[p], kv[cnt], 3, 0, report));
+    KERF_TRY(kerf__check_ptr(out_points, 5, "out_points", report));
+    if (surface->weights) KERF_TRY(kerf__check_ptr(out_weights, 6, "out_weights", report));
+    KERF_TRY(kerf__check_ptr(out_knots, 7, "out_knots", report));
+    for (i = 0; i < nk; ++i)
+        if (kv[i] == t) ++mult;
+    if (mult + times > p && !(t == kv[p] || t == kv[cnt]))
+        return kerf__fail(report, KERF_ERR_KNOTS, 4, -1, "inserting %g %zu times would make its multiplicity %zu > %zu",
+                          t, times, mult + times, p);
+    if (times == 0) {
+        memcpy(out_points, surface->points, surface->count_u * surface->count_v * surface->dim * sizeof(double));
+        if (surface->weights) memcpy(out_weights, surface->weights, surface->count_u * surface->count_v * sizeof(double));
+        memcpy(out_knots, kv, nk * sizeof(double));
+        return kerf__done(report, KERF_OK);
+    }
+    hd = surface->dim + (surface->weights ? 1 : 0);
+    memset(&N, 0, sizeof N);
+    N.count = cnt;
+    N.width = other * hd;
+    N.nk = nk;
+    N.h = (double *)kerf__alloc(a, cnt * N.width * sizeof(double));
+    N.knots = (double *)kerf__alloc(a, nk * sizeof(double));
+    if (!N.h || !N.knots) goto nomem;
+    /* lines along the direction: line i holds the other direction's points */
+    for (i = 0; i < surface->count_u; ++i)
+        for (j = 0; j < surface->count_v; ++j) {
+            size_t line = dir == 0 ? i : j, pos = dir == 0 ? j : i, src = i * surface->count_v + j;
+            double w = surface->weights ? surface->weights[src] : 1.0, *dst = N.h + line * N.width + pos * hd;
+            for (k = 0; k < surface->dim; ++k) dst[k] = w * surface->points[src * surface->dim + k];
+            if (surface->weights) dst[surface->dim] = w;
+        }
+    memcpy(N.knots, kv, nk * sizeof(double));
+    for (k = 0; k < times; ++k)
+        if (insert_once(a, &N, p, t) != 0) goto nomem;
+    {
+        size_t cu = dir == 0 ? N.count : surface->count_u, cv = dir == 0 ? surface->count_v : N.count;
+        for (i = 0; i < cu; ++i)
+            for (j = 0; j < cv; ++j) {
+                size_t line = dir == 0 ? i : j, pos = dir == 0 ? j : i, dst = i * cv + j;
+                const double *h = N.h + line * N.width + pos * hd;
+                double w = surface->weights ? h[surface->dim] : 1.0;
+                for (k = 0; k < surface->dim; ++k) out_points[dst * surface->dim + k] = h[k] / w;
+                if (surface->weights) out_weights[dst] = w;
+            }
+    }
+    memcpy(out_knots, N.knots, N.nk * sizeof(double));
+    kerf__free(a, N.h);
+    kerf__free(a, N.knots);
+    return kerf__done(report, KERF_OK);
+nomem:
+    kerf__free(a, N.h);
+    kerf__free(a, N.knots);
+    return kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
+}
+
 kerf_status kerf_bspline_surface_eval(const kerf_bspline_surface *surface, double u, double v, double *out,
                                       kerf_report *report)
 {

@@ -399,6 +399,23 @@ TEST_CASE("B-spline surfaces: patches and evaluation against a Cox-de Boor oracl
         CHECK(cu >= 1);
         CHECK(cv >= 1);
         double a = Uu[p], b = Uu[nu], c = Uv[q], e = Uv[nv];
+        // knot insertion in u and in v leaves the surface unchanged
+        for (int dir = 0; dir < 2; ++dir) {
+            size_t deg = dir ? q : p, times = 1 + r.below(deg);
+            double t = dir ? r.uniform(c, e) : r.uniform(a, b);
+            size_t ncu = dir ? nu : nu + times, ncv = dir ? nv + times : nv;
+            std::vector<double> np(ncu * ncv * 3), nw(ncu * ncv), nk((dir ? nv : nu) + times + deg + 1);
+            REQUIRE(kerf_bspline_surface_insert_knot(&s, dir, t, times, np.data(), rational ? nw.data() : nullptr, nk.data(),
+                                                     nullptr) == KERF_OK);
+            kerf_bspline_surface s2{ p, q, ncu, ncv, 3, np.data(), rational ? nw.data() : nullptr,
+                                     dir ? Uu.data() : nk.data(), dir ? nk.data() : Uv.data() };
+            for (int k = 0; k < 10; ++k) {
+                double u = r.uniform(a, b), v = r.uniform(c, e), x1[3], x2[3];
+                REQUIRE(kerf_bspline_surface_eval(&s, u, v, x1, nullptr) == KERF_OK);
+                REQUIRE(kerf_bspline_surface_eval(&s2, u, v, x2, nullptr) == KERF_OK);
+                for (int z = 0; z < 3; ++z) CHECK(x2[z] == Approx(x1[z]).margin(1e-12));
+            }
+        }
         for (int k = 0; k < 20; ++k) {
             double u = r.uniform(a, b), v = r.uniform(c, e), x[3], ref[3] = { 0, 0, 0 }, den = 0;
             for (size_t i = 0; i < nu; ++i)
@@ -997,4 +1014,11 @@ TEST_CASE("surface bad input", "[surface][badinput]")
     CHECK(kerf_bspline_surface_eval(&s, 0.5, 0.5, out, &rep) == KERF_ERR_INVALID);
     size_t cu, cv;
     CHECK(kerf_bspline_surface_patch_count(nullptr, &cu, &cv, &rep) == KERF_ERR_NULL);
+    {
+        std::vector<double> K = { 0, 0, 0, 1, 1, 1 }, P(9 * 3, 0.0), ins(20 * 3), kn(10);
+        kerf_bspline_surface q2{ 2, 2, 3, 3, 3, P.data(), nullptr, K.data(), K.data() };
+        CHECK(kerf_bspline_surface_insert_knot(&q2, 0, 1.5, 1, ins.data(), nullptr, kn.data(), &rep) == KERF_ERR_DOMAIN);
+        CHECK(kerf_bspline_surface_insert_knot(&q2, 0, 0.5, 3, ins.data(), nullptr, kn.data(), &rep) == KERF_ERR_KNOTS);
+        CHECK(kerf_bspline_surface_insert_knot(&q2, 2, 0.5, 1, ins.data(), nullptr, kn.data(), &rep) == KERF_ERR_INVALID);
+    }
 }

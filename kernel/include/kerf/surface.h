@@ -165,6 +165,20 @@ KERF_API kerf_status kerf_bspline_surface_to_patches(const kerf_bspline_surface 
                                                      double *spans_u, double *spans_v,
                                                      kerf_report *report);
 
+/**
+ * Insert the knot t `times` times in direction dir (0: u, 1: v) by Boehm's
+ * algorithm on the homogeneous net (the surface is unchanged).  The new net
+ * has count + times rows (or columns): out_points (same layout, rows along
+ * u), out_weights (NULL for integral surfaces) and out_knots (the knot vector
+ * of that direction, count + times + degree + 1 values) must have room.
+ *   KERF_ERR_DOMAIN  t outside the domain; KERF_ERR_KNOTS  the multiplicity
+ *                    would exceed the degree; KERF_ERR_NOMEM
+ */
+KERF_API kerf_status kerf_bspline_surface_insert_knot(const kerf_bspline_surface *surface, int32_t dir,
+                                                      double t, size_t times, double *out_points,
+                                                      double *out_weights, double *out_knots,
+                                                      kerf_report *report);
+
 /** S(u, v) of a B-spline surface, (u, v) in its domain. */
 KERF_API kerf_status kerf_bspline_surface_eval(const kerf_bspline_surface *surface, double u,
                                                double v, double *out, kerf_report *report);
