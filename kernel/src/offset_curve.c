@@ -836,13 +836,6 @@ static void chain_free(out_chain *c)
     memset(c, 0, sizeof *c);
 }
 
-static size_t chain_points(const out_chain *c, size_t from)
-{
-    size_t k, n = 0;
-    for (k = from; k < c->count; ++k) n += c->segs[k].degree;
-    return n;
-}
-
 typedef struct {
     int method;
     unsigned samples;
@@ -851,7 +844,6 @@ typedef struct {
     double worst;     /* largest accepted error */
     long long fits;
     int missed;       /* a piece could not meet tol */
-    int fallbacks;    /* accepted segments where a G2 method fell back to G1 */
 } drive_state;
 
 /* The per-segment candidates of `auto` are the G2 cubic (pnc-cubic) and the
@@ -1030,7 +1022,6 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             if (!(ef <= ds->tol)) ds->missed = 1;
         }
         if (ef > ds->worst) ds->worst = ef;
-        ds->fallbacks += best.fallback;
         if (chain_push(out, &best, ta + a * (tb - ta), ta + (a + Lf) * (tb - ta)) != 0) return KERF_ERR_NOMEM;
         Lacc = Lf;
         a = (a + Lf >= B || B - (a + Lf) < 1e-15) ? B : a + Lf;
@@ -1239,67 +1230,14 @@ static kerf_status drive_fit(drive_state *ds, const kerf__prog *P, double A, dou
     return KERF_OK;
 }
 
-/* The candidates `auto` runs on every regular piece; the result with the
- * fewest control points wins (ties: the earlier, G2, candidate). */
-/* auto chooses per segment (fit_and_measure); the whole-piece comparison
- * below is kept for methods lists that differ in continuity. */
-#define AUTO_PER_SEGMENT 1
-static const int auto_candidates[] = { KERF_OFFSET_PNC_CUBIC, KERF_OFFSET_HOSCHEK_CUBIC };
-/* ...but the second candidate only runs where the first had to fall back to
- * G1 somewhere (without fallbacks the G2 cubic has the smaller error order,
- * so it needs no more segments). */
-
-static kerf_status drive_auto_or(drive_state *ds, const kerf__prog *P, double A, double B, double ta,
-                                 double tb, out_chain *out)
+/* One regular piece: the fitting method covers it with its own spline
+ * driver, every other method (auto included: it chooses per segment, see
+ * fit_and_measure) with the segment driver. */
+static kerf_status drive_regular(drive_state *ds, const kerf__prog *P, double A, double B, double ta, double tb,
+                                 out_chain *out)
 {
-    size_t c, k, best_pts = (size_t)-1;
-    out_chain tmp, keep;
-    kerf_status st = KERF_OK, best_st = KERF_OK;
-    double best_worst = 0.0, worst0 = ds->worst;
-    int missed0 = ds->missed, best_missed = 0;
     if (ds->method == KERF_OFFSET_FIT) return drive_fit(ds, P, A, B, ta, tb, out);
-    if (ds->method != KERF_OFFSET_AUTO || AUTO_PER_SEGMENT) return drive_piece(ds, P, A, B, ta, tb, out);
-    memset(&keep, 0, sizeof keep);
-    keep.alloc = out->alloc;
-    for (c = 0; c < sizeof auto_candidates / sizeof auto_candidates[0]; ++c) {
-        memset(&tmp, 0, sizeof tmp);
-        tmp.alloc = out->alloc;
-        if (c > 0 && best_pts != (size_t)-1 && !ds->fallbacks) break;
-        ds->method = auto_candidates[c];
-        ds->worst = worst0;
-        ds->missed = 0;
-        ds->fallbacks = 0;
-        st = drive_piece(ds, P, A, B, ta, tb, &tmp);
-        ds->method = KERF_OFFSET_AUTO;
-        if (st < 0) {
-            chain_free(&tmp);
-            chain_free(&keep);
-            return st;
-        }
-        /* fewest control points; a candidate that missed tol loses to one that met it */
-        {
-            size_t score = chain_points(&tmp, 0) + (ds->missed ? ((size_t)1 << 40) : 0);
-            if (best_pts == (size_t)-1 || score < best_pts) {
-                chain_free(&keep);
-                keep = tmp;
-                best_pts = score;
-                best_worst = ds->worst;
-                best_missed = ds->missed;
-                best_st = st;
-                continue;
-            }
-        }
-        chain_free(&tmp);
-    }
-    for (k = 0; k < keep.count; ++k)
-        if (chain_push(out, &keep.segs[k], keep.ta[k], keep.tb[k]) != 0) {
-            chain_free(&keep);
-            return KERF_ERR_NOMEM;
-        }
-    chain_free(&keep);
-    ds->worst = best_worst;
-    ds->missed = missed0 || best_missed;
-    return best_st;
+    return drive_piece(ds, P, A, B, ta, tb, out);
 }
 
 static kerf_status check_offset_args(const kerf_curve *curve, double d, double tol,
@@ -1364,7 +1302,7 @@ static kerf_status offset_with(drive_state *ds, const kerf_curve *curve, double 
             if (cuts[1 + j] > cuts[nc - 1] + 1e-12 && cuts[1 + j] < 1.0 - 1e-12) cuts[nc++] = cuts[1 + j];
         cuts[nc++] = 1.0;
         for (j = 0; j + 1 < nc; ++j) {
-            kerf_status st = drive_auto_or(ds, &P, cuts[j], cuts[j + 1], a, b, out);
+            kerf_status st = drive_regular(ds, &P, cuts[j], cuts[j + 1], a, b, out);
             if (st < 0) return st;
             if (st > 0) worst = st;
         }

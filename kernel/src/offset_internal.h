@@ -57,7 +57,6 @@ typedef struct {
 typedef struct {
     size_t degree;
     int rational;
-    int fallback; /* a G2 method fell back to its G1 cubic here */
     int power;    /* pc (and pw, rational) hold the power form (kerf__oseg_prepare) */
     double pc[2 * (KERF_OFF_POWER_MAX + 1)]; /* w x, w y (rational) or x, y */
     double pw[2 * (KERF_OFF_POWER_MAX + 1)]; /* w (rational), in the first half */

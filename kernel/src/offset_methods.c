@@ -395,10 +395,8 @@ static int fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S)
     hi[0] = hi[1] = 3.0 * e.chord;
     o.xtol = 1e-15 * e.chord;
     o.max_iterations = 50;
-    if (kerf_newton_solve(2, g2_fn, &g, lo, hi, x0, &o, x, NULL) == KERF_OK)
-        set_cubic(S, &e, x[0], x[1]);
-    else
-        S->fallback = 1; /* the hoschek-cubic segment already in S */
+    /* where Newton fails, the hoschek-cubic segment already in S stays */
+    if (kerf_newton_solve(2, g2_fn, &g, lo, hi, x0, &o, x, NULL) == KERF_OK) set_cubic(S, &e, x[0], x[1]);
     return 0;
 }
 
@@ -478,13 +476,12 @@ static void pnc_cubic_from(const ends *ep, double l1h, double l2h, kerf__oseg *S
             prevx = x;
         }
     }
+    /* no positive root: the hoschek-cubic segment already in S stays */
     if (found) {
         if (swapped)
             set_cubic(S, &e, bl2, bl1);
         else
             set_cubic(S, &e, bl1, bl2);
-    } else {
-        S->fallback = 1;
     }
 }
 
@@ -704,7 +701,6 @@ int kerf__offset_fit_auto(const kerf__prog *P, double a, double b, kerf__oseg *g
 {
     ends e;
     double l1, l2, u[KERF_OFF_FIT_SAMPLES];
-    g2->fallback = rat->fallback = 0;
     g2->power = rat->power = 0;
     end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
@@ -934,7 +930,6 @@ int kerf__offset_exact(const kerf__prog *P, double a, double b, kerf__oseg *out)
 int kerf__offset_fit(int method, const kerf__prog *P, double a, double b, unsigned samples, kerf__oseg *out)
 {
     (void)samples;
-    out->fallback = 0;
     out->power = 0;
     switch (method) {
     case KERF_OFFSET_TILLER_HANSON: return fit_tiller_hanson(P, a, b, out);
