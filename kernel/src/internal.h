@@ -76,6 +76,10 @@ void kerf__bern_mul(size_t a, const double *f, size_t b, const double *g, double
 /* Allocation through the optional allocator. */
 void *kerf__alloc(const kerf_allocator *a, size_t size);
 void kerf__free(const kerf_allocator *a, void *p);
+/* A block of cap elements of elem bytes holding the first `used` of old,
+ * which is freed; NULL when out of memory (old kept).  The growing arrays'
+ * step: p = kerf__enlarge(a, p, n, 2 * cap, sizeof *p). */
+void *kerf__enlarge(const kerf_allocator *a, void *old, size_t used, size_t cap, size_t elem);
 
 /* Least squares core with caller-provided workspace (see lsq.c). */
 size_t kerf__lsq_work_size(size_t rows, size_t cols, size_t rhs, size_t constraints);

@@ -798,26 +798,17 @@ typedef struct {
 static int chain_push(out_chain *c, const kerf__oseg *s, double ta, double tb)
 {
     if (c->count == c->cap) {
+        /* each array is replaced as it grows; cap counts only when all did */
         size_t nc = c->cap ? 2 * c->cap : 16;
-        kerf__oseg *ns = (kerf__oseg *)kerf__alloc(c->alloc, nc * sizeof *ns);
-        double *na = (double *)kerf__alloc(c->alloc, nc * sizeof(double));
-        double *nb = (double *)kerf__alloc(c->alloc, nc * sizeof(double));
-        if (!ns || !na || !nb) {
-            kerf__free(c->alloc, ns);
-            kerf__free(c->alloc, na);
-            kerf__free(c->alloc, nb);
-            return -1;
-        }
-        if (c->count) {
-            memcpy(ns, c->segs, c->count * sizeof *ns);
-            memcpy(na, c->ta, c->count * sizeof(double));
-            memcpy(nb, c->tb, c->count * sizeof(double));
-        }
-        kerf__free(c->alloc, c->segs);
-        kerf__free(c->alloc, c->ta);
-        kerf__free(c->alloc, c->tb);
+        kerf__oseg *ns = (kerf__oseg *)kerf__enlarge(c->alloc, c->segs, c->count, nc, sizeof *ns);
+        double *na, *nb;
+        if (!ns) return -1;
         c->segs = ns;
+        na = (double *)kerf__enlarge(c->alloc, c->ta, c->count, nc, sizeof *na);
+        if (!na) return -1;
         c->ta = na;
+        nb = (double *)kerf__enlarge(c->alloc, c->tb, c->count, nc, sizeof *nb);
+        if (!nb) return -1;
         c->tb = nb;
         c->cap = nc;
     }

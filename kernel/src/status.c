@@ -88,6 +88,15 @@ void *kerf__alloc(const kerf_allocator *a, size_t size)
     return malloc(size);
 }
 
+void *kerf__enlarge(const kerf_allocator *a, void *old, size_t used, size_t cap, size_t elem)
+{
+    void *p = kerf__alloc(a, cap * elem);
+    if (!p) return NULL;
+    if (used) memcpy(p, old, used * elem);
+    kerf__free(a, old);
+    return p;
+}
+
 void kerf__free(const kerf_allocator *a, void *p)
 {
     if (!p) return;

@@ -1014,10 +1014,8 @@ kerf_status kerf_patch_ridges(const kerf_patch *patch, double d, uint32_t grid, 
                 long sg;
                 if (npts == ptcap) {
                     size_t nc = ptcap ? 2 * ptcap : 256;
-                    kerf_ridge_point *np = (kerf_ridge_point *)kerf__alloc(al, nc * sizeof *np);
+                    kerf_ridge_point *np = (kerf_ridge_point *)kerf__enlarge(al, pts, npts, nc, sizeof *np);
                     if (!np) goto nomem;
-                    if (npts) memcpy(np, pts, npts * sizeof *np);
-                    kerf__free(al, pts);
                     pts = np;
                     ptcap = nc;
                 }
@@ -1803,20 +1801,11 @@ static long mb_vertex(mbuild *m, double u, double v)
     }
     if (m->nv == m->capv) {
         size_t nc = m->capv ? 2 * m->capv : 1024;
-        double *n = (double *)kerf__alloc(m->a, nc * 2 * sizeof(double));
-        double *x = (double *)kerf__alloc(m->a, nc * 3 * sizeof(double));
-        if (!n || !x) {
-            kerf__free(m->a, n);
-            kerf__free(m->a, x);
-            return -1;
-        }
-        if (m->nv) {
-            memcpy(n, m->uv, m->nv * 2 * sizeof(double));
-            memcpy(x, m->xyz, m->nv * 3 * sizeof(double));
-        }
-        kerf__free(m->a, m->uv);
-        kerf__free(m->a, m->xyz);
+        double *n = (double *)kerf__enlarge(m->a, m->uv, m->nv, nc, 2 * sizeof(double)), *x;
+        if (!n) return -1;
         m->uv = n;
+        x = (double *)kerf__enlarge(m->a, m->xyz, m->nv, nc, 3 * sizeof(double));
+        if (!x) return -1;
         m->xyz = x;
         m->capv = nc;
     }
@@ -1834,10 +1823,8 @@ static int mb_tri(mbuild *m, long a, long b, long c)
 {
     if (m->nt == m->capt) {
         size_t nc = m->capt ? 2 * m->capt : 2048;
-        uint32_t *n = (uint32_t *)kerf__alloc(m->a, nc * 3 * sizeof(uint32_t));
+        uint32_t *n = (uint32_t *)kerf__enlarge(m->a, m->tri, m->nt, nc, 3 * sizeof(uint32_t));
         if (!n) return -1;
-        if (m->nt) memcpy(n, m->tri, m->nt * 3 * sizeof(uint32_t));
-        kerf__free(m->a, m->tri);
         m->tri = n;
         m->capt = nc;
     }
@@ -1990,10 +1977,8 @@ static int leaf_push(const kerf_allocator *a, leaves *l, long x, long y, long z)
 {
     if (l->n == l->cap) {
         size_t nc = l->cap ? 2 * l->cap : 1024;
-        long *nt = (long *)kerf__alloc(a, nc * 3 * sizeof(long));
+        long *nt = (long *)kerf__enlarge(a, l->t, l->n, nc, 3 * sizeof(long));
         if (!nt) return -1;
-        if (l->n) memcpy(nt, l->t, l->n * 3 * sizeof(long));
-        kerf__free(a, l->t);
         l->t = nt;
         l->cap = nc;
     }
@@ -2381,10 +2366,8 @@ static int sx_push(sxlist *l, const double *x, const double *O, int32_t curve)
 {
     if (l->n == l->cap) {
         size_t nc = l->cap ? 2 * l->cap : 256;
-        kerf_selfx_point *np = (kerf_selfx_point *)kerf__alloc(l->a, nc * sizeof *np);
+        kerf_selfx_point *np = (kerf_selfx_point *)kerf__enlarge(l->a, l->p, l->n, nc, sizeof *np);
         if (!np) return -1;
-        if (l->n) memcpy(np, l->p, l->n * sizeof *np);
-        kerf__free(l->a, l->p);
         l->p = np;
         l->cap = nc;
     }

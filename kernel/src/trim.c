@@ -338,10 +338,8 @@ static int plist_push(plist *l, const tpiece *p)
 {
     if (l->count == l->cap) {
         size_t nc = l->cap ? 2 * l->cap : 64;
-        tpiece *np = (tpiece *)kerf__alloc(l->alloc, nc * sizeof *np);
+        tpiece *np = (tpiece *)kerf__enlarge(l->alloc, l->p, l->count, nc, sizeof *np);
         if (!np) return -1;
-        if (l->count) memcpy(np, l->p, l->count * sizeof *np);
-        kerf__free(l->alloc, l->p);
         l->p = np;
         l->cap = nc;
     }
@@ -581,10 +579,8 @@ static int ulist_push(const kerf_allocator *a, ulist *l, double u)
 {
     if (l->count == l->cap) {
         size_t nc = l->cap ? 2 * l->cap : 8;
-        double *nu = (double *)kerf__alloc(a, nc * sizeof(double));
+        double *nu = (double *)kerf__enlarge(a, l->u, l->count, nc, sizeof *nu);
         if (!nu) return -1;
-        if (l->count) memcpy(nu, l->u, l->count * sizeof(double));
-        kerf__free(a, l->u);
         l->u = nu;
         l->cap = nc;
     }
@@ -975,13 +971,11 @@ static kerf_status build_loops(plist *kept, double jtol, double fillet, const ke
             if (hypot(hi[0] - lo[0], hi[1] - lo[1]) < jtol) continue;
         }
         if (nl == cap) {
-            kerf_curve **nlp = (kerf_curve **)kerf__alloc(alloc, 2 * cap * sizeof *nlp);
+            kerf_curve **nlp = (kerf_curve **)kerf__enlarge(alloc, loops, nl, 2 * cap, sizeof *nlp);
             if (!nlp) {
                 st = KERF_ERR_NOMEM;
                 goto done;
             }
-            memcpy(nlp, loops, nl * sizeof *nlp);
-            kerf__free(alloc, loops);
             loops = nlp;
             cap *= 2;
         }
