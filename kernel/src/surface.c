@@ -800,56 +800,33 @@ nomem:
     return kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
 }
 
+static size_t bs_basis(const double *U, size_t count, size_t p, double t, double *N);
+
 kerf_status kerf_bspline_surface_eval(const kerf_bspline_surface *surface, double u, double v, double *out,
                                       kerf_report *report)
 {
-    size_t nu, nv, a, b, per, k;
-    double *pts = NULL, *w = NULL, *su = NULL, *sv = NULL;
-    kerf_patch pt;
-    kerf_status st;
-    const kerf_allocator *al = NULL;
+    /* the (p+1)(q+1) basis functions that do not vanish at (u, v): no
+     * conversion of the whole surface for one point */
+    double Nu[KERF_MAX_DEGREE + 1], Nv[KERF_MAX_DEGREE + 1], acc[KERF_MAX_DIM] = { 0 }, wsum = 0.0;
+    size_t su, sv, i, j, k, p, q;
     KERF_BEGIN(report);
     KERF_TRY(check_bsurf(surface, 1, report));
-    KERF_TRY(kerf_bspline_surface_patch_count(surface, &nu, &nv, NULL));
-    KERF_TRY(kerf__check_param(u, surface->knots_u[surface->degree_u], surface->knots_u[surface->count_u], 2, 0,
-                               report));
-    KERF_TRY(kerf__check_param(v, surface->knots_v[surface->degree_v], surface->knots_v[surface->count_v], 3, 0,
-                               report));
+    p = surface->degree_u;
+    q = surface->degree_v;
+    KERF_TRY(kerf__check_param(u, surface->knots_u[p], surface->knots_u[surface->count_u], 2, 0, report));
+    KERF_TRY(kerf__check_param(v, surface->knots_v[q], surface->knots_v[surface->count_v], 3, 0, report));
     KERF_TRY(kerf__check_ptr(out, 4, "out", report));
-    per = (surface->degree_u + 1) * (surface->degree_v + 1);
-    pts = (double *)kerf__alloc(al, nu * nv * per * surface->dim * sizeof(double));
-    w = surface->weights ? (double *)kerf__alloc(al, nu * nv * per * sizeof(double)) : NULL;
-    su = (double *)kerf__alloc(al, (nu + 1) * sizeof(double));
-    sv = (double *)kerf__alloc(al, (nv + 1) * sizeof(double));
-    if (!pts || !su || !sv || (surface->weights && !w)) {
-        st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
-        goto done;
-    }
-    st = kerf_bspline_surface_to_patches(surface, pts, w, su, sv, report);
-    if (st < 0) goto done;
-    for (a = 0; a + 1 < nu && u >= su[a + 1]; ++a) {
-    }
-    for (b = 0; b + 1 < nv && v >= sv[b + 1]; ++b) {
-    }
-    pt.degree_u = surface->degree_u;
-    pt.degree_v = surface->degree_v;
-    pt.dim = surface->dim;
-    pt.points = pts + (a * nv + b) * per * surface->dim;
-    pt.weights = w ? w + (a * nv + b) * per : NULL;
-    {
-        double uu = (u - su[a]) / (su[a + 1] - su[a]), vv = (v - sv[b]) / (sv[b + 1] - sv[b]), d[6 * KERF_MAX_DIM];
-        uu = uu < 0 ? 0 : (uu > 1 ? 1 : uu);
-        vv = vv < 0 ? 0 : (vv > 1 ? 1 : vv);
-        patch_d2(&pt, uu, vv, d);
-        for (k = 0; k < surface->dim; ++k) out[k] = d[k];
-    }
-    st = kerf__done(report, KERF_OK);
-done:
-    kerf__free(al, pts);
-    kerf__free(al, w);
-    kerf__free(al, su);
-    kerf__free(al, sv);
-    return st;
+    su = bs_basis(surface->knots_u, surface->count_u, p, u, Nu);
+    sv = bs_basis(surface->knots_v, surface->count_v, q, v, Nv);
+    for (i = 0; i <= p; ++i)
+        for (j = 0; j <= q; ++j) {
+            size_t idx = (su - p + i) * surface->count_v + (sv - q + j);
+            double bw = Nu[i] * Nv[j] * (surface->weights ? surface->weights[idx] : 1.0);
+            for (k = 0; k < surface->dim; ++k) acc[k] += bw * surface->points[idx * surface->dim + k];
+            wsum += bw;
+        }
+    for (k = 0; k < surface->dim; ++k) out[k] = surface->weights ? acc[k] / wsum : acc[k];
+    return kerf__done(report, KERF_OK);
 }
 
 /* ---- ridges ---------------------------------------------------------------------- */
