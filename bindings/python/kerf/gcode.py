@@ -207,14 +207,9 @@ def polyline_moves(curve, tol):
     """G1 moves a polyline toolpath needs for the chain at the same
     tolerance: per segment, chords whose sagitta stays below tol
     (n = ceil(L sqrt(k_max / (8 tol))))."""
-    n = 0
-    for s in curve.segments:
-        if _arcs._is_line(s):
-            n += 1
-            continue
-        k = max(abs(s.curvature(u)) for u in np.linspace(0.0, 1.0, 33))
-        n += max(1, int(math.ceil(s.length() * math.sqrt(max(k, 1e-300) / (8.0 * tol)))))
-    return n
+    from .interop import chords
+
+    return sum(chords(s, tol) for s in curve.segments)
 
 
 def reversed_curve(c):

@@ -20,20 +20,24 @@ import numpy as np
 
 from .curves import Bezier, Curve
 
-__all__ = ["flatten", "to_shapely", "from_shapely", "plot"]
+__all__ = ["chords", "flatten", "to_shapely", "from_shapely", "plot"]
+
+
+def chords(seg, tol):
+    """Chords a polyline needs for the segment within tol: sagitta <= tol,
+    n = ceil(L sqrt(k_max / (8 tol))) with k_max from 33 samples (1 for a line)."""
+    if seg.degree == 1:
+        return 1
+    k = max(abs(seg.curvature(u)) for u in np.linspace(0.0, 1.0, 33))
+    return max(1, int(math.ceil(seg.length() * math.sqrt(max(k, 1e-300) / (8.0 * tol)))))
 
 
 def flatten(curve, tol):
-    """Points of a polyline within tol of the chain (per segment, chords with
-    sagitta <= tol: n = ceil(L sqrt(k_max / (8 tol)))); closed chains do not
-    repeat their first point."""
+    """Points of a polyline within tol of the chain (per segment, `chords`
+    of equal parameter steps); closed chains do not repeat their first point."""
     out = []
     for s in curve.segments:
-        if s.degree == 1:
-            n = 1
-        else:
-            k = max(abs(s.curvature(u)) for u in np.linspace(0.0, 1.0, 33))
-            n = max(1, int(math.ceil(s.length() * math.sqrt(max(k, 1e-300) / (8.0 * tol)))))
+        n = chords(s, tol)
         out.append(s.eval(np.linspace(0.0, 1.0, n + 1))[:-1])
     if not curve.closed:
         out.append(np.asarray(curve.segments[-1].points[-1:], dtype=np.float64))

@@ -346,7 +346,7 @@ def load_svg(source):
             segments = list(path)
         except Exception as e:  # svgelements raises assorted errors on bad data
             raise SVGError(f"{where}: cannot be parsed ({e})") from None
-        cur, start, closed = [], None, False
+        cur, closed = [], False
 
         def flush():
             nonlocal cur
@@ -363,7 +363,7 @@ def load_svg(source):
             if isinstance(s, se.Move):
                 flush()
                 closed = False
-                start = fr.pt(s.end, where)
+                fr.pt(s.end, where)  # checked like every coordinate
                 continue
             if isinstance(s, se.Close):
                 if cur:
@@ -394,7 +394,6 @@ def load_svg(source):
                     last = cur[-1]
                     cur[-1] = Bezier([prev.points[-1], *last.points[1:]], last.weights)
         flush()
-        del start
     if not curves:
         raise SVGError(f"{name}: no drawable geometry (no path or shape with a segment)")
     return curves

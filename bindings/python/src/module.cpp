@@ -1013,6 +1013,25 @@ py::tuple patch_offset_approx(const py::object &points, const py::object &weight
     return out;
 }
 
+// Write a mesh through the OpenMesh exporter, or say that it was not built.
+void write_mesh_data(const kerf_mesh_data &md, const std::string &path)
+{
+#ifdef KERF_HAVE_OPENMESH
+    std::string err;
+    bool ok;
+    {
+        py::gil_scoped_release nogil;
+        ok = kerf_om::write(md, path, &err);
+    }
+    if (!ok) throw py::value_error(err);
+#else
+    (void)md;
+    (void)path;
+    throw py::value_error("the mesh exporter was not built: OpenMesh was not found (apt-get install libopenmesh-dev, "
+                          "then reinstall kerf)");
+#endif
+}
+
 py::dict patch_offset_mesh(const py::object &points, const py::object &weights, double d, double tol,
                            const std::string &path, bool trim, uint32_t grid)
 {
@@ -1031,20 +1050,7 @@ py::dict patch_offset_mesh(const py::object &points, const py::object &weights, 
     if (st < 0) check(st, rep);
     kerf_mesh_data md;
     kerf_mesh_get(m, &md, nullptr);
-    if (!path.empty()) {
-#ifdef KERF_HAVE_OPENMESH
-        std::string err;
-        bool ok;
-        {
-            py::gil_scoped_release nogil;
-            ok = kerf_om::write(md, path, &err);
-        }
-        if (!ok) throw py::value_error(err);
-#else
-        throw py::value_error("the mesh exporter was not built: OpenMesh was not found (apt-get install libopenmesh-dev, "
-                              "then reinstall kerf)");
-#endif
-    }
+    if (!path.empty()) write_mesh_data(md, path);
     py::ssize_t nv = (py::ssize_t)md.vertex_count, nt = (py::ssize_t)md.triangle_count;
     Arr V = new_array({nv, 3}), N = new_array({nv, 3}), K1 = new_array({nv}), K2 = new_array({nv}), UV = new_array({nv, 2});
     std::memcpy(V.mutable_data(), md.vertices, (size_t)nv * 3 * sizeof(double));
@@ -1071,7 +1077,6 @@ py::dict patch_offset_mesh(const py::object &points, const py::object &weights, 
 void mesh_write(const py::object &vertices, const py::object &normals, const py::object &k_max,
                 const py::object &k_min, const py::object &triangles, const std::string &path)
 {
-#ifdef KERF_HAVE_OPENMESH
     Arr V = Arr::ensure(vertices), N = Arr::ensure(normals), K1 = Arr::ensure(k_max), K2 = Arr::ensure(k_min);
     auto T = py::array_t<uint32_t, py::array::c_style | py::array::forcecast>::ensure(triangles);
     if (!V || V.ndim() != 2 || V.shape(1) != 3) shape_error("mesh_write: vertices must have shape (n, 3)");
@@ -1091,23 +1096,7 @@ void mesh_write(const py::object &vertices, const py::object &normals, const py:
     md.k_min = K2.data();
     md.uv = nullptr;
     md.triangles = T.data();
-    std::string err;
-    bool ok;
-    {
-        py::gil_scoped_release nogil;
-        ok = kerf_om::write(md, path, &err);
-    }
-    if (!ok) throw py::value_error(err);
-#else
-    (void)vertices;
-    (void)normals;
-    (void)k_max;
-    (void)k_min;
-    (void)triangles;
-    (void)path;
-    throw py::value_error("the mesh exporter was not built: OpenMesh was not found (apt-get install libopenmesh-dev, "
-                          "then reinstall kerf)");
-#endif
+    write_mesh_data(md, path);
 }
 
 bool have_mesh_exporter()
