@@ -17,6 +17,7 @@ option(KERF_BUILD_BENCH "Build the benchmarks" ${KERF_TOP_LEVEL})
 option(KERF_BUILD_PYTHON "Build the Python extension module" OFF)
 option(KERF_BUILD_SHARED "Build the shared library" ON)
 option(KERF_BUILD_MESH "Build the OpenMesh exporter when OpenMesh is found" ON)
+option(KERF_BUILD_PLOT "Build kerf-plot (its libgpiod backend when libgpiod is found)" ON)
 set(KERF_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -30,6 +31,10 @@ add_subdirectory(kernel)
 set(KERF_HAVE_OPENMESH OFF)
 if(KERF_BUILD_MESH)
   add_subdirectory(bindings/mesh)
+endif()
+
+if(KERF_BUILD_PLOT)
+  add_subdirectory(tools/plot)
 endif()
 
 if(KERF_BUILD_TESTS)
