@@ -31,6 +31,11 @@ static int sim_edges(kp_backend *be, const kp_edge *e, kp_error *err)
     static const char *names[4] = {"xstep", "xdir", "ystep", "ydir"};
     int64_t t = s->base_ns + e->t_ns;
     unsigned changed = e->levels ^ s->levels, i;
+    if (s->cfg->sim_estop_at >= 0 && (double)e->t_ns * 1e-9 >= s->cfg->sim_estop_at) {
+        /* like the GPIO backend waiting for this edge: the press comes first */
+        s->run_ns = (int64_t)llround(s->cfg->sim_estop_at * 1e9);
+        return 0;
+    }
     if (t < s->last_ns) {
         kp_fail(err, "simulation: edge at %lld ns before the previous one at %lld ns",
                 (long long)t, (long long)s->last_ns);

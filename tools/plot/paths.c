@@ -911,9 +911,10 @@ int kp_order(kp_paths *ps, const double start[2], double tol, kp_order_stats *st
             }
         }
     }
-    /* nearest neighbour with reversal */
+    /* nearest neighbour with reversal; greedy can lose to the drawing's own
+     * order, so keep whichever travels less */
     n = ps->count;
-    out = malloc(n * sizeof *out);
+    out = malloc((n ? n : 1) * sizeof *out);
     used = calloc(n ? n : 1, 1);
     if (!out || !used) {
         free(out);
@@ -921,36 +922,48 @@ int kp_order(kp_paths *ps, const double start[2], double tol, kp_order_stats *st
         kp_fail(err, "out of memory ordering %zu paths", n);
         return -1;
     }
-    for (i = 0; i < n; i++) {
-        size_t best = 0;
-        int best_rev = 0;
-        double bd = INFINITY;
-        for (j = 0; j < n; j++) {
-            double d0, d1;
-            if (used[j])
-                continue;
-            d0 = dist2(at, ps->items[j].xy);
-            d1 = dist2(at, ps->items[j].xy + 2 * (ps->items[j].count - 1));
-            if (d0 < bd) {
-                bd = d0;
-                best = j;
-                best_rev = 0;
+    {
+        double before = travel(ps, start), after = 0;
+        const double *end;
+        size_t flips = 0;
+        for (i = 0; i < n; i++) {
+            size_t best = 0;
+            int best_rev = 0;
+            double bd = INFINITY;
+            for (j = 0; j < n; j++) {
+                double d0, d1;
+                if (used[j])
+                    continue;
+                d0 = dist2(at, ps->items[j].xy);
+                d1 = dist2(at, ps->items[j].xy + 2 * (ps->items[j].count - 1));
+                if (d0 < bd) {
+                    bd = d0;
+                    best = j;
+                    best_rev = 0;
+                }
+                if (d1 < bd) {
+                    bd = d1;
+                    best = j;
+                    best_rev = 1;
+                }
             }
-            if (d1 < bd) {
-                bd = d1;
-                best = j;
-                best_rev = 1;
-            }
+            used[best] = (char)(1 + best_rev);
+            out[i] = ps->items[best];
+            after += sqrt(bd);
+            end = best_rev ? out[i].xy : out[i].xy + 2 * (out[i].count - 1);
+            at = end;
+            flips += (size_t)best_rev;
         }
-        used[best] = 1;
-        out[i] = ps->items[best];
-        if (best_rev) {
-            reverse(&out[i]);
-            stats->reversed++;
+        after += n ? sqrt(dist2(at, start)) : 0;
+        if (after < before) {
+            for (i = 0; i < n; i++)
+                if (used[i] == 2)
+                    reverse(&ps->items[i]);
+            /* out[] holds the same buffers, now reversed where chosen */
+            memcpy(ps->items, out, n * sizeof *out);
+            stats->reversed += flips;
         }
-        at = out[i].xy + 2 * (out[i].count - 1);
     }
-    memcpy(ps->items, out, n * sizeof *out);
     free(out);
     free(used);
     stats->travel_after = travel(ps, start);

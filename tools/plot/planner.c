@@ -118,6 +118,7 @@ int kp_planner_push(kp_planner *pl, const double target_mm[KP_AXES], int pen_dow
     }
     b.junction_limit = 0.0;
     b.max_entry = 0.0;
+    b.joined = pl->have_prev;
     if (pl->have_prev) {
         double lim = pen_down ? cfg->draw_accel : cfg->travel_accel;
         b.junction_limit = kp_junction_speed(pl->prev_unit, b.unit, cfg->junction_deviation,

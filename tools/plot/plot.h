@@ -126,6 +126,7 @@ typedef struct kp_block {
     double entry, exit;           /* mm/s, planned */
     double junction_limit;        /* mm/s: the junction-deviation formula (inf if straight) */
     int pen_down;
+    int joined;                   /* 1: follows the previous block without a stop */
     size_t index;                 /* sequence number */
 } kp_block;
 

@@ -87,12 +87,12 @@ static int execute(run *r, const kp_block *b)
         s->up_mm += b->mm;
     if (r->opts && r->opts->plan_out)
         fprintf(r->opts->plan_out,
-                "block %zu pen %d from %lld %lld steps %lld %lld mm %.6f nominal %.6f accel %.6f "
-                "entry %.6f exit %.6f junction %.6f t %.9f\n",
+                "block %zu pen %d from %lld %lld steps %lld %lld mm %.17g nominal %.17g accel %.17g "
+                "entry %.17g exit %.17g junction %.17g joined %d t %.17g\n",
                 b->index, b->pen_down, (long long)r->st.pos[0], (long long)r->st.pos[1],
                 (long long)b->steps[0], (long long)b->steps[1], b->mm, b->nominal, b->accel,
                 b->entry, b->exit, isinf(b->junction_limit) ? -1.0 : b->junction_limit,
-                r->st.clock);
+                b->joined, r->st.clock);
     preview_point(r, b->pen_down, r->st.pos[0] + b->steps[0], r->st.pos[1] + b->steps[1]);
     r->preview_steps[0] = r->st.pos[0] + b->steps[0];
     r->preview_steps[1] = r->st.pos[1] + b->steps[1];
@@ -312,7 +312,7 @@ int kp_home(const kp_config *cfg, kp_backend *be, kp_error *err)
     unsigned dirbit[KP_AXES] = {KP_L_XDIR, KP_L_YDIR};
     int inbit[KP_AXES] = {KP_IN_XLIMIT, KP_IN_YLIMIT};
     kp_edge e;
-    double t = 0;
+    double t = 0, t_fall = -1;
     unsigned levels = 0;
     if (be->pen(be, 0, err) || be->enable(be, 1, err)) {
         kp_error ignore;
@@ -332,6 +332,8 @@ int kp_home(const kp_config *cfg, kp_backend *be, kp_error *err)
                 levels |= dirbit[a];
             else
                 levels &= ~dirbit[a];
+            if (t_fall > t)
+                t = t_fall; /* never change direction during a pulse */
             e.t_ns = (int64_t)llround(t * 1e9);
             e.levels = levels;
             if (be->edges(be, &e, err)) {
@@ -363,7 +365,8 @@ int kp_home(const kp_config *cfg, kp_backend *be, kp_error *err)
                     rc = -1;
                     break;
                 }
-                e.t_ns = (int64_t)llround((t + cfg->pulse_us * 1e-6) * 1e9);
+                t_fall = t + cfg->pulse_us * 1e-6;
+                e.t_ns = (int64_t)llround(t_fall * 1e9);
                 e.levels = levels;
                 if (be->edges(be, &e, err)) {
                     rc = -1;

@@ -11,6 +11,9 @@
     kerf cusps FILE -d D                  cusps and self-intersections of the offset
     kerf surface-offset IN.json -d D [--tol T] -o OUT.obj|.ply|.off|.stl|.json
                                           offset a surface: a mesh, or the approximating NURBS
+    kerf plot FILE [-d D] [-c plotter.cfg] [--dry-run] [--backend sim|gpiod] [--preview P.svg]
+                                          offset (when -d is given) and draw on a pen plotter
+                                          through kerf-plot (docs/plotter.md)
 
 Parameters are those of the curve: a B-spline's knot domain, or [0, n] for a
 chain of n segments (segment i on [i, i+1]).  Exit status: 0 success, 1 a
@@ -211,6 +214,73 @@ def cmd_offset(args):
     return 3 if missed else 0
 
 
+def _kerf_plot_binary():
+    """kerf-plot: $KERF_PLOT, next to this Python (a venv's bin), or on PATH."""
+    import shutil
+
+    env = os.environ.get("KERF_PLOT")
+    if env:
+        return env
+    here = os.path.join(os.path.dirname(sys.executable), "kerf-plot")
+    if os.access(here, os.X_OK):
+        return here
+    found = shutil.which("kerf-plot")
+    if not found:
+        raise kio.FormatError("kerf-plot not found (pip install . builds it; or set KERF_PLOT)")
+    return found
+
+
+def cmd_plot(args):
+    import subprocess
+    import tempfile
+
+    from .curves import offset_region
+
+    ext = os.path.splitext(args.file)[1].lower()
+    tmpdir = None
+    try:
+        if args.d is None and ext in (".json", ".gcode", ".nc", ".ngc"):
+            src = args.file
+        else:
+            curves = kio.load_any(args.file)
+            chains = [_as_curve(c) for c in curves]
+            if args.d is not None and args.d != 0.0:
+                results = []
+                closed = [c for c in chains if c.closed]
+                if closed:
+                    results += offset_region(closed, args.d, tol=args.tol, join=args.join)
+                results += [c.offset(args.d, tol=args.tol).curve for c in chains if not c.closed]
+                print(f"  offset by d = {_fmt(args.d)}: {len(results)} paths")
+            else:
+                results = chains
+            if not results:
+                raise kio.FormatError(f"{args.file}: nothing to plot (the offset vanishes)")
+            tmpdir = tempfile.mkdtemp(prefix="kerf-plot-")
+            src = os.path.join(tmpdir, "paths.json")
+            kio.save_any(src, results)
+        cmd = [_kerf_plot_binary()]
+        if args.config:
+            cmd += ["-c", args.config]
+        for kv in args.set or []:
+            cmd += ["--set", kv]
+        for flag, value in (("--backend", args.backend), ("--preview", args.preview),
+                            ("--trace", args.trace), ("--plan", args.plan)):
+            if value:
+                cmd += [flag, value]
+        if args.dry_run:
+            cmd.append("--dry-run")
+        if args.quiet:
+            cmd.append("-q")
+        cmd += ["plot", src]
+        sys.stdout.flush()
+        return subprocess.call(cmd)
+    finally:
+        if tmpdir:
+            import shutil
+
+            shutil.rmtree(tmpdir, ignore_errors=True)
+
+
 def cmd_cusps(args):
     curves = kio.load_any(args.file)
     for i, c in enumerate(curves):
@@ -405,6 +475,20 @@ def build_parser():
     so.add_argument("--method", default="lsq", choices=["lsq", "net"], help="approximation for .json output")
     so.add_argument("-o", "--output", required=True)
     so.set_defaults(func=cmd_surface_offset)
+    pl = sub.add_parser("plot", help="draw a file (offset first with -d) on a pen plotter through kerf-plot")
+    pl.add_argument("file", help=".svg, .dxf, .json or G-code (.gcode/.nc/.ngc)")
+    pl.add_argument("-d", type=float, default=None, help="offset by this signed distance first")
+    pl.add_argument("--tol", type=float, default=1e-3, help="offset tolerance (default 1e-3)")
+    pl.add_argument("--join", default="round", choices=["round", "miter", "bevel"])
+    pl.add_argument("-c", "--config", help="kerf-plot machine configuration")
+    pl.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a configuration key")
+    pl.add_argument("--backend", choices=["gpiod", "sim"], help="default: gpiod when built")
+    pl.add_argument("--dry-run", action="store_true", help="plan only: time, pen lifts, distances")
+    pl.add_argument("--preview", help="SVG of the planned moves")
+    pl.add_argument("--trace", help="simulation: every edge with its time")
+    pl.add_argument("--plan", help="one line per planned block")
+    pl.add_argument("-q", "--quiet", action="store_true")
+    pl.set_defaults(func=cmd_plot)
     s = sub.add_parser("split", help="split a curve at a parameter")
     s.add_argument("file")
     s.add_argument("-t", type=float, required=True)

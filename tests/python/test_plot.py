@@ -1,0 +1,490 @@
+"""kerf-plot measured from its simulation trace (docs/plotter.md).
+
+The drawing is the gallery plate offset by kerf; kerf-plot plans and steps it
+with the simulation backend, which records every edge with its time.  The
+tests read the trace alone as a logic analyser would and check it against
+the geometry and the planner's published rules (plot_trace.py): the path
+within one step of the plan, no axis above its rate or acceleration, corner
+speeds by the junction-deviation formula, pen-down strokes on the offset,
+pulse widths and direction set-up, the e-stop, limits and the work area."""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import kerf
+from kerf import io as kio
+from kerf.cli import _kerf_plot_binary
+from kerf.curves import offset_region
+
+sys.path.insert(0, os.path.dirname(__file__))
+from plot_trace import junction_speed, model_plan, read_plan, read_trace, step_events  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+PLATE = os.path.join(ROOT, "docs", "gallery", "input", "plate.svg")
+# the fixture's drawing: the plate and a star, written as SVG for `kerf plot`
+
+CFG = {
+    "steps_per_mm": (80.0, 100.0), "max_rate": (120.0, 90.0), "max_accel": (1500.0, 1100.0),
+    "draw_speed": 60.0, "draw_accel": 1000.0, "travel_speed": 150.0, "travel_accel": 1800.0,
+    "junction_deviation": 0.02, "pulse_us": 2.0, "dir_setup_us": 1.0,
+}
+CHORD = 0.01
+
+
+def _sets(cfg, extra=()):
+    out = []
+    for a, ax in enumerate("xy"):
+        out += [f"{ax}.steps_per_mm={cfg['steps_per_mm'][a]}", f"{ax}.max_rate={cfg['max_rate'][a]}",
+                f"{ax}.max_accel={cfg['max_accel'][a]}"]
+    out += [f"motion.{k}={cfg[k]}" for k in ("draw_speed", "draw_accel", "travel_speed", "travel_accel",
+                                             "junction_deviation")]
+    out += [f"timing.pulse_us={cfg['pulse_us']}", f"timing.dir_setup_us={cfg['dir_setup_us']}",
+            f"motion.arc_tolerance={CHORD}"]
+    out += list(extra)
+    args = []
+    for s in out:
+        args += ["--set", s]
+    return args
+
+
+def _near(points, polylines):
+    """Distance from each point to the nearest of the polylines' segments."""
+    import shapely
+    from shapely.geometry import LineString
+
+    segs = [LineString(p[i:i + 2]) for p in polylines for i in range(len(p) - 1)]
+    tree = shapely.STRtree(segs)
+    _, dist = tree.query_nearest(shapely.points(points), return_distance=True, all_matches=False)
+    return dist
+
+
+def run_plot(*args, check=True):
+    p = subprocess.run([_kerf_plot_binary(), *args], capture_output=True, text=True)
+    if check and p.returncode != 0:
+        raise AssertionError(f"kerf-plot {' '.join(args)} -> {p.returncode}\n{p.stdout}\n{p.stderr}")
+    return p
+
+
+@pytest.fixture(scope="module")
+def plate(tmp_path_factory):
+    """The plate offset outward by 1.5 mm and a five-pointed star beside it
+    offset with mitred corners (sharp corners for the junction limits),
+    plotted in simulation."""
+    d = tmp_path_factory.mktemp("plot")
+    curves = [c.to_curve() if isinstance(c, kerf.BSpline) else c for c in kio.load_any(PLATE)]
+    loops = offset_region(curves, 1.5, tol=1e-4)
+    plate_loops = len(loops)
+    ang = np.pi / 2 + np.arange(10) * np.pi / 5
+    rad = np.where(np.arange(10) % 2 == 0, 20.0, 8.0)
+    star = np.c_[110 + rad * np.cos(ang), -30 + rad * np.sin(ang)]
+    edges = [kerf.Bezier([star[i], star[(i + 1) % 10]]) for i in range(10)]
+    loops += offset_region([kerf.Curve(edges, closed=True)], 1.5, tol=1e-4, join="miter")
+    src = str(d / "plate.json")
+    kio.save_any(src, loops)
+    lo = np.min([np.min(c.eval(np.linspace(*c.domain, 400)), axis=0) for c in loops], axis=0)
+    origin = lo - 5.0
+    extra = [f"machine.origin_x={origin[0]}", f"machine.origin_y={origin[1]}", "machine.width=150",
+             "machine.height=70", "motion.lookahead=4096"]
+    trace, plan = str(d / "plate.trace"), str(d / "plate.plan")
+    out = run_plot("--backend", "sim", "--trace", trace, "--plan", plan, "--preview", str(d / "p.svg"),
+                   *_sets(CFG, extra), "plot", src).stdout
+    return {"loops": loops, "plate_loops": plate_loops, "origin": origin, "trace": read_trace(trace), "plan": read_plan(plan),
+            "stdout": out, "dir": d, "src": src, "extra": extra}
+
+
+def _major_counts(plan):
+    return np.array([max(abs(b.steps[0]), abs(b.steps[1])) for b in plan])
+
+
+def test_trace_events_match_the_plan_block_by_block(plate):
+    ev = step_events(plate["trace"])
+    plan = plate["plan"]
+    n = _major_counts(plan)
+    assert len(ev.t) == int(n.sum())
+    # every step event lies within one step of its block's straight segment
+    # (Bresenham keeps the minor axis within half a step), and each block
+    # ends exactly on its target
+    worst = 0.0
+    k = 0
+    for b, nb in zip(plan, n):
+        p = ev.pos[k:k + nb].astype(float)
+        a = np.array(b.start, float)
+        d = np.array(b.steps, float)
+        s = np.clip((p - a) @ d / (d @ d), 0.0, 1.0)
+        dist = np.linalg.norm(p - (a + s[:, None] * d), axis=1)
+        worst = max(worst, float(dist.max()))
+        assert tuple(ev.pos[k + nb - 1]) == (b.start[0] + b.steps[0], b.start[1] + b.steps[1])
+        k += nb
+    assert worst <= 1.0, worst
+    print(f"max distance of a step from its planned segment: {worst:.3f} steps")
+
+
+def test_pulse_width_and_direction_setup(plate):
+    tr = plate["trace"]
+    pw, setup = tr.pulse_us * 1e3, tr.dir_setup_us * 1e3
+    for ax in "xy":
+        st = tr.line == f"{ax}step"
+        t, lv = tr.t[st], tr.level[st]
+        assert np.all(lv[0::2] == 1) and np.all(lv[1::2] == 0)
+        high = t[1::2] - t[0::2]
+        assert high.min() >= pw - 1, high.min()
+        low = t[2::2] - t[1:-1:2]
+        assert low.min() >= pw - 1
+        # every rising edge comes at least the set-up time after the last change of its dir line
+        dt = tr.t[tr.line == f"{ax}dir"]
+        rise = t[0::2]
+        idx = np.searchsorted(dt, rise, side="right") - 1
+        has = idx >= 0
+        gap = rise[has] - dt[idx[has]]
+        assert gap.min() >= setup - 1, gap.min()
+        # and no dir change while the step line is high
+        inside = np.searchsorted(t, dt, side="right")
+        assert np.all(inside % 2 == 0)
+
+
+def test_no_axis_exceeds_its_rate(plate):
+    ev = step_events(plate["trace"])
+    m = 10
+    for a in range(2):
+        t = ev.axis_t[a] * 1e-9
+        dirs = ev.axis_dir[a]
+        # windows of m steps in one direction: minor-axis steps come up to one
+        # major step late (Bresenham), so the measured rate may exceed the true
+        # one by at most m / (m - 1)
+        same = np.array([np.all(dirs[i:i + m + 1] == dirs[i]) for i in range(len(t) - m)])
+        span = (t[m:] - t[:-m])[same]
+        v = m / (CFG["steps_per_mm"][a] * span)
+        assert v.max() <= CFG["max_rate"][a] * m / (m - 1), (a, v.max())
+        print(f"axis {'xy'[a]}: max measured rate {v.max():.2f} mm/s (limit {CFG['max_rate'][a]})")
+
+
+def test_no_axis_exceeds_its_acceleration_within_blocks(plate):
+    """Acceleration from the edge times: speeds over windows of m steps of one
+    axis inside one block, differenced.  The block's major axis steps at the
+    exact times of the trapezoid; a minor axis may come up to one major step
+    late, which bounds the measurement error used as the allowance."""
+    ev = step_events(plate["trace"])
+    plan = plate["plan"]
+    n = _major_counts(plan)
+    ends = np.cumsum(n)
+    starts = ends - n
+    m = 8
+    peak_ratio = 0.0
+    for b, s0, s1 in zip(plan, starts, ends):
+        t_ev = ev.t[s0:s1] * 1e-9
+        p_ev = ev.pos[s0:s1]
+        prev = np.array(b.start)
+        moved = np.vstack([p_ev[:1] - prev, np.diff(p_ev, axis=0)])
+        major = 0 if abs(b.steps[0]) >= abs(b.steps[1]) else 1
+        dmaj = np.diff(t_ev).max() if len(t_ev) > 1 else 0.0
+        for a in range(2):
+            ta = t_ev[moved[:, a] != 0]
+            if len(ta) < 2 * m + 2:
+                continue
+            jitter = 2e-9 if a == major else dmaj + 2e-9
+            spm = CFG["steps_per_mm"][a]
+            span = ta[m:] - ta[:-m]
+            v = m / (spm * span)
+            mid = 0.5 * (ta[m:] + ta[:-m])
+            dv = v[m:] - v[:-m]
+            dtm = mid[m:] - mid[:-m]
+            acc = np.abs(dv) / dtm
+            # error of each speed: v * 2 jitter / (span - 2 jitter); of the
+            # midpoints: jitter each
+            ev1 = v[:-m] * 2 * jitter / np.maximum(span[:-m] - 2 * jitter, 1e-12)
+            ev2 = v[m:] * 2 * jitter / np.maximum(span[m:] - 2 * jitter, 1e-12)
+            allow = (ev1 + ev2) / np.maximum(dtm - 2 * jitter, 1e-12)
+            amax_axis = CFG["max_accel"][a]
+            planned = b.accel * abs(b.steps[a] / spm) / b.mm
+            assert planned <= amax_axis * (1 + 1e-9)
+            bad = acc > amax_axis * (1 + 1e-6) + allow
+            assert not bad.any(), (b.index, a, acc[bad][:3], allow[bad][:3])
+            if a == major:
+                tight = acc - allow
+                assert np.all(tight <= planned * (1 + 1e-4) + 1e-6), (b.index, tight.max(), planned)
+                peak_ratio = max(peak_ratio, float(tight.max() / planned))
+    # the planner does accelerate at its limit somewhere (the test measures something)
+    assert peak_ratio > 0.95, peak_ratio
+    print(f"peak measured/planned major-axis acceleration: {peak_ratio:.4f}")
+
+
+def test_planned_speeds_equal_an_independent_model(plate):
+    """Entry and exit speeds of every block from the blocks' geometry alone
+    (junction deviation, per-axis limits, backward and forward passes with
+    unlimited look-ahead): the planner, given a buffer longer than any path,
+    must reproduce them."""
+    plan = plate["plan"]
+    for i in range(1, len(plan)):
+        if plan[i].pen != plan[i - 1].pen:
+            assert not plan[i].joined
+    entry, exits, nominal, accel, units = model_plan(plan, CFG)
+    e = np.array([b.entry for b in plan])
+    x = np.array([b.exit for b in plan])
+    assert np.allclose(e, entry, rtol=1e-7, atol=1e-7)
+    assert np.allclose(x, exits, rtol=1e-7, atol=1e-7)
+    assert np.allclose([b.nominal for b in plan], nominal, rtol=1e-9)
+    assert np.allclose([b.accel for b in plan], accel, rtol=1e-9)
+    # and the star's corners (at least ten) are limited by the formula itself
+    limited = sum(1 for i in range(1, len(plan)) if plan[i].joined and
+                  math.isfinite(plan[i].junction) and
+                  abs(plan[i].entry - plan[i].junction) < 1e-6 * max(1.0, plan[i].junction))
+    assert limited >= 10, limited
+
+
+def test_corner_speeds_measured_from_the_trace_obey_the_formula(plate):
+    """At every junction the speed measured over the step before and the step
+    after it stays below the junction-deviation limit computed here, with the
+    allowance of what the acceleration can change over one step."""
+    ev = step_events(plate["trace"])
+    plan = plate["plan"]
+    n = _major_counts(plan)
+    ends = np.cumsum(n)
+    spm = np.array(CFG["steps_per_mm"])
+    checked = 0
+    near = 0
+    for i in range(1, len(plan)):
+        b0, b1 = plan[i - 1], plan[i]
+        if not b1.joined or n[i - 1] < 2 or n[i] < 2:
+            continue
+        u0 = np.array(b0.steps) / spm
+        u0 /= np.linalg.norm(u0)
+        u1 = np.array(b1.steps) / spm
+        u1 /= np.linalg.norm(u1)
+        lim = min(junction_speed(u0, u1, CFG["junction_deviation"], CFG["max_accel"],
+                                 CFG["draw_accel"] if b1.pen else CFG["travel_accel"]), b0.nominal, b1.nominal)
+        k = ends[i - 1] - 1  # last event of block i-1
+        s_before = b0.mm / n[i - 1]
+        s_after = b1.mm / n[i]
+        v_before = s_before / ((ev.t[k] - ev.t[k - 1]) * 1e-9)
+        v_after = s_after / ((ev.t[k + 1] - ev.t[k]) * 1e-9)
+        slack_b = math.sqrt(lim ** 2 + 2 * b0.accel * s_before) - lim
+        slack_a = math.sqrt(lim ** 2 + 2 * b1.accel * s_after) - lim
+        assert v_before <= lim + slack_b + 1e-6, (i, v_before, lim)
+        assert v_after <= lim + slack_a + 1e-6, (i, v_after, lim)
+        checked += 1
+        near += v_before >= 0.9 * lim and v_after >= 0.9 * lim
+    assert checked > 100
+    assert near > 0.1 * checked
+    print(f"{checked} corners measured, {near} taken at >= 90 % of their limit")
+
+
+def test_pen_down_strokes_lie_on_the_offset(plate):
+    """Positions with the pen down, in drawing millimetres, lie within the
+    chord tolerance plus one step of the offset curves, and every point of
+    the offset has a pen-down position that close."""
+    pytest.importorskip("shapely")
+    ev = step_events(plate["trace"])
+    spm = np.array(CFG["steps_per_mm"])
+    pts = ev.pos / spm + plate["origin"]
+    down = ev.pen == 1
+    bound = CHORD + float(np.linalg.norm(1.0 / spm)) + 1e-9
+    dense = []
+    for c in plate["loops"]:
+        dense.append(c.eval(np.linspace(*c.domain, 20000)))
+    dist = _near(pts[down], dense)
+    assert dist.max() <= bound, dist.max()
+    # strokes: consecutive pen-down events
+    starts = np.flatnonzero(np.diff(np.r_[0, down.astype(int)]) == 1)
+    stops_ = np.flatnonzero(np.diff(np.r_[down.astype(int), 0]) == -1)
+    strokes = [pts[a:b + 1] for a, b in zip(starts, stops_)]
+    assert len(strokes) == len(plate["loops"])
+    cover = _near(np.vstack(dense), strokes)
+    assert cover.max() <= bound, cover.max()
+    print(f"{len(strokes)} strokes; max distance to the offset {dist.max():.4f} mm, "
+          f"coverage {cover.max():.4f} mm (bound {bound:.4f})")
+
+
+def test_dry_run_reports_and_agrees_with_the_simulation(plate):
+    dry = run_plot("--dry-run", *_sets(CFG, plate["extra"]), "plot", plate["src"]).stdout
+    real = plate["stdout"]
+
+    def field(text, name):
+        for line in text.splitlines():
+            if line.startswith(name):
+                return float(line.split()[len(name.split())])
+        raise AssertionError(f"{name} missing in\n{text}")
+
+    for name in ("time estimate", "pen lifts", "pen-down distance", "pen-up distance"):
+        assert field(dry, name) == pytest.approx(field(real, name), rel=1e-9)
+    assert field(dry, "pen lifts") == len(plate["loops"])
+    # pen-down distance is the length of the flattened offset: within the chord error
+    length = sum(c.length() for c in plate["loops"])
+    assert field(dry, "pen-down distance") == pytest.approx(length, rel=2e-3)
+    # the duration in the trace equals the estimate
+    tr = plate["trace"]
+    en = tr.t[tr.line == "enable"]
+    assert (en[-1] - en[0]) * 1e-9 == pytest.approx(field(dry, "time estimate"), abs=1e-3)
+    assert "saved" in dry
+
+
+def test_ordering_saves_travel(tmp_path):
+    """Nearest-neighbour ordering with reversal, and joining of touching paths."""
+    segs = []
+    rng = np.random.default_rng(4)
+    for i in range(30):
+        a = rng.uniform(0, 100, 2)
+        b = a + rng.uniform(-10, 10, 2)
+        segs.append({"segments": [{"degree": 1, "points": [a.tolist(), b.tolist()]}]})
+    # two halves of one stroke drawn as separate paths, meeting at (50, 50)
+    segs.append({"segments": [{"degree": 1, "points": [[40, 50], [50, 50]]}]})
+    segs.append({"segments": [{"degree": 1, "points": [[60, 50], [50, 50]]}]})
+    import json
+
+    src = tmp_path / "s.json"
+    src.write_text(json.dumps({"loops": segs}))
+    out = run_plot("--backend", "sim", "--dry-run", "--set", "machine.width=120", "--set",
+                   "machine.height=120", "--set", "machine.origin_x=-10", "--set", "machine.origin_y=-10",
+                   "plot", str(src)).stdout
+    unordered = run_plot("--backend", "sim", "--dry-run", "--no-order", "--set", "machine.width=120", "--set",
+                         "machine.height=120", "--set", "machine.origin_x=-10", "--set",
+                         "machine.origin_y=-10", "plot", str(src)).stdout
+    line = [x for x in out.splitlines() if x.startswith("ordering")][0]
+    w = line.replace(",", "").split()
+    joined, before, after = int(w[1]), float(w[7]), float(w[9])
+    assert joined == 1
+    assert after < 0.5 * before
+    up = [float(x.split()[2]) for x in out.splitlines() if x.startswith("pen-up distance")][0]
+    up0 = [float(x.split()[2]) for x in unordered.splitlines() if x.startswith("pen-up distance")][0]
+    assert up == pytest.approx(after, rel=1e-3)
+    assert up < 0.5 * up0
+    lifts = [int(x.split()[2]) for x in out.splitlines() if x.startswith("pen lifts")][0]
+    assert lifts == 31
+
+
+def test_estop_in_simulation_stops_lifts_and_disables(plate, tmp_path):
+    trace = str(tmp_path / "e.trace")
+    p = run_plot("--backend", "sim", "--trace", trace, *_sets(CFG, plate["extra"] + ["sim.estop_at=3.0"]),
+                 "plot", plate["src"], check=False)
+    assert p.returncode == 3, p.stderr
+    assert "e-stop" in p.stderr and "motors disabled" in p.stderr
+    tr = read_trace(trace)
+    steps = tr.t[np.isin(tr.line, ["xstep", "ystep"]) & (tr.level == 1)]
+    en = tr.t[tr.line == "enable"]
+    lv = tr.level[tr.line == "enable"]
+    assert lv[-1] == 0
+    # the e-stop closed at 3.0 s of run time; stepping stopped at the next edge
+    t0 = en[0]
+    assert (steps[-1] - t0) * 1e-9 <= 3.0
+    assert steps[-1] < en[-1]
+    pen = tr.level[tr.line == "pen"]
+    assert pen[-1] == 0
+
+
+def test_limit_switch_stops_the_run(plate, tmp_path):
+    # the carriage starts 1 mm from the X switch; a drawing that needs x < -1
+    # relative to there runs into it
+    trace = str(tmp_path / "l.trace")
+    extra = [e for e in plate["extra"] if not e.startswith("machine.origin_x")]
+    extra += [f"machine.origin_x={plate['origin'][0] + 20}", "sim.start_x=1", "machine.width=400"]
+    p = run_plot("--backend", "sim", "--trace", trace, *_sets(CFG, extra), "plot", plate["src"], check=False)
+    # the work-area check refuses it first
+    assert p.returncode == 2 and "outside the work area" in p.stderr
+    assert not os.path.exists(trace)
+
+
+def test_homing_in_simulation(tmp_path, plate):
+    trace = str(tmp_path / "h.trace")
+    extra = plate["extra"] + ["homing.enabled=true", "pins.x_limit=xlimit", "pins.y_limit=ylimit",
+                              "sim.start_x=37.5", "sim.start_y=12.25", "homing.pulloff=2"]
+    p = run_plot("--backend", "sim", "--trace", trace, *_sets(CFG, extra), "plot", plate["src"])
+    tr = read_trace(trace)
+    ev = step_events(tr)
+    spm = np.array(CFG["steps_per_mm"])
+    # homing ran first: the carriage went from its start to the switch (one
+    # step past 0) and back by the pull-off, then plotted from there
+    start = np.round(np.array([37.5, 12.25]) * spm)
+    lowest = ev.pos.min(axis=0) + start
+    assert tuple(lowest) == (-1, -1)
+    assert p.returncode == 0
+
+
+def test_bad_config_names_the_key(tmp_path):
+    cases = {
+        "[x]\nsteps_per_mm = -3\n": "x.steps_per_mm: must be > 0",
+        "[x]\nsteps_per_mm = abc\n": "x.steps_per_mm: 'abc' is not a number",
+        "[x]\nspeed = 3\n": "x.speed: unknown key",
+        "steps = 3\n": "before any [section]",
+        "[pins]\nx_step = 3\ny_step = 3\n": "pins.y_step: same line as pins.x_step",
+        "[pen]\ntype = laser\n": "pen.type: 'laser' is not none, servo or gpio",
+        "[pen]\ntype = gpio\n": "pen.type: gpio needs pins.pen",
+        "[homing]\nenabled = yes\n": "homing.enabled: homing needs pins.x_limit",
+        "[x]\nmax_rate = 5000\n": "x.max_rate: 5000 mm/s at 80 steps/mm",
+        "[pins]\nenable = 4 sideways\n": "pins.enable: unknown line flag 'sideways'",
+        "[motion\n": "bad section header",
+        "[motion]\nlookahead = 1\n": "motion.lookahead: must be at least 2",
+    }
+    for text, msg in cases.items():
+        cfg = tmp_path / "bad.cfg"
+        cfg.write_text(text)
+        p = run_plot("-c", str(cfg), "--backend", "sim", "--dry-run", "plot", "x.json", check=False)
+        assert p.returncode == 2, (text, p.stderr)
+        assert msg in p.stderr, (text, p.stderr)
+        assert str(cfg) in p.stderr
+
+
+def test_bad_inputs(tmp_path):
+    good = tmp_path / "ok.json"
+    good.write_text('{"segments": [{"points": [[1, 1], [5, 5]]}]}')
+    cases = {
+        "a.json": ('{"segments": [{"points": [[0, 0], [1, 1]]}', "not valid JSON"),
+        "b.json": ('{"segments": [{"points": [[0, 0]]}]}', "points: expected an array of at least 2"),
+        "c.json": ('{"segments": [{"points": [[0, 0], [1, "x"]]}]}', "points[1]"),
+        "d.json": ('{"segments": [{"points": [[0, 0], [1, 1], [2, 0]], "weights": [1, -1, 1]}]}',
+                   "weights[1]: must be a positive number"),
+        "e.json": ('[1, 2]', "expected an object"),
+        "f.gcode": ("G1 X1 Y1\n", "no pen-down moves"),
+        "g.gcode": ("M3\nG1 X1 Y\n", "word Y without a number"),
+        "h.gcode": ("M3\nG5 X1\n", "G5 is not in the subset"),
+        "i.gcode": ("M3\nG2 X10 Y0 I1 J0\n", "arc end"),
+        "j.svg": ("<svg/>", "unknown file type"),
+    }
+    for name, (text, msg) in cases.items():
+        f = tmp_path / name
+        f.write_text(text)
+        p = run_plot("--backend", "sim", "--dry-run", "plot", str(f), check=False)
+        assert p.returncode == 2, (name, p.stderr)
+        assert msg in p.stderr, (name, p.stderr)
+    p = run_plot("--backend", "sim", "--dry-run", "plot", str(tmp_path / "missing.json"), check=False)
+    assert p.returncode == 2 and "cannot open" in p.stderr
+    p = run_plot("--backend", "sim", "--trace", str(tmp_path / "no" / "t.trace"), "plot", str(good), check=False)
+    assert p.returncode == 1 and "cannot write the trace" in p.stderr
+    p = run_plot("--backend", "warp", "plot", str(good), check=False)
+    assert p.returncode == 2
+    p = run_plot("--backend", "sim", "jog", "1", "x", check=False)
+    assert p.returncode == 1 and "jog: expected DX DY" in p.stderr
+
+
+def test_gcode_input_matches_json_input(tmp_path, plate):
+    """The same offset written by `kerf offset` as plotter G-code (G2/G3 arcs,
+    M3/M5) and as JSON plots the same strokes within the chord tolerance."""
+    gc = tmp_path / "plate.gcode"
+    subprocess.run([sys.executable, "-m", "kerf.cli", "offset", PLATE, "-d", "1.5", "--tol", "1e-4",
+                    "--plotter", "-o", str(gc)], check=True, capture_output=True)
+    trace = str(tmp_path / "g.trace")
+    run_plot("--backend", "sim", "--trace", trace, *_sets(CFG, plate["extra"]), "plot", str(gc))
+    ev = step_events(read_trace(trace))
+    spm = np.array(CFG["steps_per_mm"])
+    pytest.importorskip("shapely")
+    pts = (ev.pos / spm + plate["origin"])[ev.pen == 1]
+    dist = _near(pts, [c.eval(np.linspace(*c.domain, 20000)) for c in plate["loops"]])
+    assert dist.max() <= CHORD + 1e-4 + float(np.linalg.norm(1 / spm)) + 1e-9
+
+
+def test_kerf_plot_command_offsets_then_plots(tmp_path, plate):
+    pv = tmp_path / "pv.svg"
+    p = subprocess.run([sys.executable, "-m", "kerf.cli", "plot", PLATE, "-d", "1.5", "--backend", "sim",
+                        "--dry-run", "--preview", str(pv), *sum([["--set", e] for e in plate["extra"]], [])],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "dry run" in p.stdout and f"pen lifts {plate['plate_loops']}" in p.stdout
+    text = pv.read_text()
+    assert text.count('class="down"') == plate["plate_loops"]
+    assert 'class="up"' in text
