@@ -74,3 +74,24 @@ if(KERF_HAVE_OPENMESH)
   target_link_libraries(kerf_mesh_tests PRIVATE kerf_mesh_export Catch2::Catch2)
   add_test(NAME mesh:export COMMAND kerf_mesh_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
+
+# kerf-plot: the planner and step generator, and the libgpiod backend against
+# a test double of libgpiod compiled against the real <gpiod.h>.
+if(TARGET kerf_plot_core)
+  set(KERF_PLOT_TEST_SOURCES plot/main.cpp plot/test_planner.cpp)
+  find_path(KERF_GPIOD_INCLUDE gpiod.h)
+  if(KERF_GPIOD_INCLUDE AND KERF_PLOT_GPIOD)
+    list(APPEND KERF_PLOT_TEST_SOURCES plot/test_gpiod_backend.cpp plot/gpiod_double.cpp
+         ${PROJECT_SOURCE_DIR}/tools/plot/backend_gpiod.c)
+  endif()
+  add_executable(kerf_plot_tests ${KERF_PLOT_TEST_SOURCES})
+  kerf_target_defaults(kerf_plot_tests)
+  set_target_properties(kerf_plot_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                        C_STANDARD 99 C_STANDARD_REQUIRED ON)
+  target_link_libraries(kerf_plot_tests PRIVATE kerf_plot_core Catch2::Catch2)
+  if(KERF_GPIOD_INCLUDE AND KERF_PLOT_GPIOD)
+    target_compile_definitions(kerf_plot_tests PRIVATE KERF_PLOT_HAVE_GPIOD=1)
+    target_include_directories(kerf_plot_tests PRIVATE ${KERF_GPIOD_INCLUDE})
+  endif()
+  catch_discover_tests(kerf_plot_tests TEST_PREFIX "plot: ")
+endif()

@@ -30,6 +30,7 @@ typedef struct gb {
     struct gpiod_line *enable, *pen, *in[IN_COUNT];
     int in_state[IN_COUNT];
     unsigned levels;
+    double t_dir;                   /* run time of the last direction change, < 0: none */
     int enabled;
     struct timespec t0;             /* run time 0 */
 } gb;
@@ -151,12 +152,20 @@ static int gb_edges(kp_backend *be, const kp_edge *e, kp_error *err)
     static const unsigned bit[4] = {KP_L_XSTEP, KP_L_XDIR, KP_L_YSTEP, KP_L_YDIR};
     if (wait_until(g, (double)e->t_ns * 1e-9))
         return 0; /* an input fired: the caller's next check stops the run */
+    /* a late direction change still gets its set-up time before the step edge */
+    if ((e->levels & ~g->levels & (KP_L_XSTEP | KP_L_YSTEP)) && g->t_dir >= 0) {
+        double ready = g->t_dir + g->cfg->dir_setup_us * 1e-6;
+        while (since(&g->t0) < ready)
+            ;
+    }
     for (i = 0; i < 4; i++)
         vals[i] = ((e->levels & bit[i]) != 0) != (g->motion_low[i] != 0);
     if (gpiod_line_set_value_bulk(&g->motion, vals)) {
         kp_fail(err, "setting the step/dir lines failed: %s", strerror(errno));
         return -1;
     }
+    if ((e->levels ^ g->levels) & (KP_L_XDIR | KP_L_YDIR))
+        g->t_dir = since(&g->t0);
     g->levels = e->levels;
     return 0;
 }
@@ -249,9 +258,17 @@ static int open_lines(gb *g, kp_error *err)
         g->motion_low[i] = m[i]->active_low;
         zero[i] = m[i]->active_low;
     }
-    if (gpiod_line_request_bulk_output_flags(&g->motion, KP_CONSUMER, 0, zero))
-        return busy("pins.x_step/x_dir/y_step/y_dir", gpiod_line_bulk_get_line(&g->motion, 0),
-                    err);
+    if (gpiod_line_request_bulk_output_flags(&g->motion, KP_CONSUMER, 0, zero)) {
+        /* name the line someone else holds */
+        int culprit = 0, saved = errno;
+        for (i = 0; i < 4; i++)
+            if (gpiod_line_is_used(gpiod_line_bulk_get_line(&g->motion, (unsigned)i))) {
+                culprit = i;
+                break;
+            }
+        errno = saved;
+        return busy(mkey[culprit], gpiod_line_bulk_get_line(&g->motion, (unsigned)culprit), err);
+    }
     g->motion_held = 1;
     if (cfg->enable.offset != -2) {
         struct gpiod_line *l = find_line(g, &cfg->enable, "pins.enable", err);
@@ -309,6 +326,7 @@ kp_backend *kp_gpiod_open(const kp_config *cfg, kp_error *err)
         return NULL;
     }
     g->cfg = cfg;
+    g->t_dir = -1;
     if (open_lines(g, err) || (cfg->pen_type == KP_PEN_SERVO && kp_pwm_pen_open(cfg, err))) {
         release(g);
         free(g);

@@ -1,0 +1,274 @@
+// kerf-plot's libgpiod backend against the libgpiod test double
+// (gpiod_double.cpp, compiled against the real <gpiod.h>).
+#include <catch2/catch.hpp>
+
+#include "gpiod_double.hpp"
+
+extern "C" {
+#include "plot.h"
+}
+
+#include <cstring>
+#include <map>
+
+namespace {
+
+const std::vector<std::string> kNames = {"xstep", "xdir", "ystep", "ydir", "enable",
+                                         "pen", "estop", "xlimit", "ylimit", "spare"};
+
+kp_config config()
+{
+    kp_config c;
+    kp_error err;
+    kp_config_defaults(&c);
+    REQUIRE(kp_config_set(&c, "pins.estop", "estop", &err) == 0);
+    REQUIRE(kp_config_set(&c, "pins.x_limit", "xlimit active_low", &err) == 0);
+    REQUIRE(kp_config_set(&c, "pins.y_limit", "8", &err) == 0);
+    REQUIRE(kp_config_set(&c, "pins.pen", "pen", &err) == 0);
+    REQUIRE(kp_config_set(&c, "pen.type", "gpio", &err) == 0);
+    REQUIRE(kp_config_set(&c, "pen.settle_ms", "5", &err) == 0);
+    REQUIRE(kp_config_set(&c, "motion.draw_speed", "40", &err) == 0);
+    REQUIRE(kp_config_validate(&c, &err) == 0);
+    return c;
+}
+
+// a 2 mm square and a 1 mm diagonal stroke
+kp_paths drawing()
+{
+    kp_paths p{};
+    kp_error err;
+    const double sq[] = {10, 10, 12, 10, 12, 12, 10, 12, 10, 10};
+    const double diag[] = {20, 5, 21, 6};
+    REQUIRE(kp_paths_add(&p, sq, 5, &err) == 0);
+    REQUIRE(kp_paths_add(&p, diag, 2, &err) == 0);
+    return p;
+}
+
+// the fake chip with the X limit's pull-up (active low: open reads physical 1)
+void reset_machine()
+{
+    fake::reset(kNames);
+    fake::S().lines[7].physical = 1;
+}
+
+std::vector<fake::call> calls(const char *op)
+{
+    std::vector<fake::call> out;
+    for (auto &c : fake::S().log)
+        if (c.op == op)
+            out.push_back(c);
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("gpiod backend requests the configured lines", "[gpiod]")
+{
+    reset_machine();
+    kp_config cfg = config();
+    kp_error err;
+    kp_backend *be = kp_gpiod_open(&cfg, &err);
+    REQUIRE(be != nullptr);
+    // step and direction of both axes: one bulk output request, low
+    auto bulk = calls("request_bulk_output");
+    REQUIRE(bulk.size() == 1);
+    CHECK(bulk[0].offsets == std::vector<unsigned>{0, 1, 2, 3});
+    CHECK(bulk[0].values == std::vector<int>{0, 0, 0, 0});
+    // enable: an active-low output requested "off" (physical high)
+    auto outs = calls("request_output");
+    REQUIRE(outs.size() == 2);
+    CHECK(outs[0].offsets[0] == 4);
+    CHECK(outs[0].values[0] == 0);
+    CHECK((outs[0].flags & GPIOD_LINE_REQUEST_FLAG_ACTIVE_LOW) != 0);
+    CHECK(fake::physical(4) == 1);
+    CHECK(outs[1].offsets[0] == 5); // the pen solenoid, up
+    CHECK(fake::physical(5) == 0);
+    // e-stop and both limits: edge-event inputs, by name and by offset
+    auto ev = calls("request_events");
+    REQUIRE(ev.size() == 3);
+    CHECK(ev[0].offsets[0] == 6);
+    CHECK(ev[1].offsets[0] == 7);
+    CHECK((ev[1].flags & GPIOD_LINE_REQUEST_FLAG_ACTIVE_LOW) != 0);
+    CHECK(ev[2].offsets[0] == 8);
+    CHECK(fake::S().lines[9].requested == false);
+    be->close(be);
+    for (auto &l : fake::S().lines)
+        CHECK_FALSE(l.requested);
+    CHECK(fake::S().open_chips == 0);
+    CHECK(fake::physical(4) == 1); // released with the motors off
+}
+
+TEST_CASE("gpiod backend: a plot is bulk sets, direction before step", "[gpiod]")
+{
+    reset_machine();
+    kp_config cfg = config();
+    kp_paths paths = drawing();
+    kp_error err;
+    kp_run_stats stats;
+    kp_run_opts opts{};
+    kp_backend *be = kp_gpiod_open(&cfg, &err);
+    REQUIRE(be != nullptr);
+    fake::S().log.clear();
+    int rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
+    INFO(err.msg);
+    REQUIRE(rc == 0);
+    be->close(be);
+
+    int64_t rising[2] = {0, 0};
+    int dir[2] = {0, 0};
+    int64_t dir_t[2] = {-1, -1};
+    int step[2] = {0, 0};
+    int64_t min_setup = INT64_MAX;
+    size_t single_motion_sets = 0, bulk = 0;
+    for (auto &c : fake::S().log) {
+        if (c.op == "set" && c.offsets[0] < 4)
+            single_motion_sets++;
+        if (c.op != "set_bulk")
+            continue;
+        bulk++;
+        REQUIRE(c.offsets == std::vector<unsigned>{0, 1, 2, 3});
+        for (int a = 0; a < 2; a++) {
+            int s = c.values[2 * a], d = c.values[2 * a + 1];
+            if (d != dir[a]) {
+                // never in the same call as a rising step of that axis
+                CHECK_FALSE((s && !step[a]));
+                dir[a] = d;
+                dir_t[a] = c.t_ns;
+            }
+            if (s && !step[a]) {
+                rising[a]++;
+                if (dir_t[a] >= 0)
+                    min_setup = std::min(min_setup, c.t_ns - dir_t[a]);
+            }
+            step[a] = s;
+        }
+    }
+    CHECK(single_motion_sets == 0);
+    CHECK(bulk > 0);
+    CHECK(rising[0] == stats.steps[0]);
+    CHECK(rising[1] == stats.steps[1]);
+    // the square is 2 mm each way at 80 steps/mm, twice, plus travel; the
+    // diagonal 80 each way
+    CHECK(stats.steps[0] >= 4 * 160 + 80);
+    CHECK(min_setup >= static_cast<int64_t>(cfg.dir_setup_us * 1000));
+    // pen: down twice, up twice (solenoid line 5); motors end off
+    auto sets = calls("set");
+    int pen_down = 0;
+    for (auto &c : sets)
+        pen_down += c.offsets[0] == 5 && c.values[0] == 1;
+    CHECK(pen_down == 2);
+    CHECK(fake::physical(4) == 1);
+    kp_paths_free(&paths);
+}
+
+TEST_CASE("gpiod backend: e-stop mid-run stops within one step and disables", "[gpiod]")
+{
+    reset_machine();
+    kp_config cfg = config();
+    kp_paths paths = drawing();
+    kp_error err;
+    kp_run_stats stats;
+    kp_run_opts opts{};
+    kp_backend *be = kp_gpiod_open(&cfg, &err);
+    REQUIRE(be != nullptr);
+    size_t pressed_at = 0;
+    fake::S().on_set_bulk = [&](size_t n) {
+        if (n == 300) {
+            fake::drive(6, 1); // the e-stop closes
+            pressed_at = n;
+        }
+    };
+    int rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
+    CHECK(rc == 1);
+    CHECK(std::string(err.msg).find("e-stop") != std::string::npos);
+    CHECK(pressed_at == 300);
+    // not one more edge after the press
+    CHECK(fake::S().bulk_sets == 300);
+    // pen lifted, then the enable line set off, and it reads off (physical high, active low)
+    auto sets = calls("set");
+    REQUIRE(sets.size() >= 2);
+    CHECK(sets.back().offsets[0] == 4);
+    CHECK(sets.back().values[0] == 0);
+    CHECK(fake::physical(4) == 1);
+    CHECK(fake::physical(5) == 0);
+    // a new run refuses to start while the e-stop is held
+    fake::S().on_set_bulk = nullptr;
+    rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
+    CHECK(rc == -1);
+    CHECK(std::string(err.msg).find("e-stop is pressed") != std::string::npos);
+    CHECK(fake::physical(4) == 1);
+    be->close(be);
+    kp_paths_free(&paths);
+}
+
+TEST_CASE("gpiod backend: a limit switch stops the run", "[gpiod]")
+{
+    reset_machine();
+    kp_config cfg = config();
+    kp_paths paths = drawing();
+    kp_error err;
+    kp_run_stats stats;
+    kp_run_opts opts{};
+    kp_backend *be = kp_gpiod_open(&cfg, &err);
+    REQUIRE(be != nullptr);
+    fake::S().on_set_bulk = [&](size_t n) {
+        if (n == 120)
+            fake::drive(7, 1); // X limit (active low: the line goes to 0)
+    };
+    int rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
+    CHECK(rc == 1);
+    CHECK(std::string(err.msg).find("X limit") != std::string::npos);
+    CHECK(fake::S().bulk_sets == 120);
+    CHECK(fake::physical(7) == 0);
+    CHECK(fake::physical(4) == 1);
+    be->close(be);
+    kp_paths_free(&paths);
+}
+
+TEST_CASE("gpiod backend refuses a line already held and leaves nothing held", "[gpiod]")
+{
+    reset_machine();
+    fake::S().lines[2].held_elsewhere = true;
+    fake::S().lines[2].consumer = "other-daemon";
+    kp_config cfg = config();
+    kp_error err;
+    kp_backend *be = kp_gpiod_open(&cfg, &err);
+    CHECK(be == nullptr);
+    std::string msg = err.msg;
+    CHECK(msg.find("pins.y_step: line 2 is held by other-daemon") != std::string::npos);
+    CHECK(msg.find("other-daemon") != std::string::npos);
+    for (auto &l : fake::S().lines)
+        CHECK_FALSE(l.requested);
+    CHECK(fake::S().open_chips == 0);
+
+    // the e-stop held by someone else: the motion lines taken so far are released again
+    reset_machine();
+    fake::S().lines[6].held_elsewhere = true;
+    be = kp_gpiod_open(&cfg, &err);
+    CHECK(be == nullptr);
+    CHECK(std::string(err.msg).find("pins.estop") != std::string::npos);
+    for (auto &l : fake::S().lines)
+        CHECK_FALSE(l.requested);
+    CHECK(fake::physical(4) == 1);
+}
+
+TEST_CASE("gpiod backend: missing chip and missing lines are named", "[gpiod]")
+{
+    reset_machine();
+    kp_config cfg = config();
+    kp_error err;
+    REQUIRE(kp_config_set(&cfg, "pins.chip", "gpiochip7", &err) == 0);
+    CHECK(kp_gpiod_open(&cfg, &err) == nullptr);
+    CHECK(std::string(err.msg).find("pins.chip: cannot open GPIO chip 'gpiochip7'") != std::string::npos);
+    cfg = config();
+    REQUIRE(kp_config_set(&cfg, "pins.y_dir", "ydirection", &err) == 0);
+    CHECK(kp_gpiod_open(&cfg, &err) == nullptr);
+    CHECK(std::string(err.msg).find("pins.y_dir: no line 'ydirection'") != std::string::npos);
+    cfg = config();
+    REQUIRE(kp_config_set(&cfg, "pins.enable", "40", &err) == 0);
+    CHECK(kp_gpiod_open(&cfg, &err) == nullptr);
+    CHECK(std::string(err.msg).find("pins.enable: line 40 does not exist") != std::string::npos);
+    for (auto &l : fake::S().lines)
+        CHECK_FALSE(l.requested);
+    CHECK(fake::S().open_chips == 0);
+}
