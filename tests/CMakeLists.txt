@@ -95,3 +95,19 @@ if(TARGET kerf_plot_core)
   endif()
   catch_discover_tests(kerf_plot_tests TEST_PREFIX "plot: ")
 endif()
+
+# The VM test (scripts/test-plotter-vm): a static program run under qemu
+# against gpio-sim, built when libgpiod's static library is there.  Not a
+# CTest test: it needs the VM.  No sanitizers in a static binary.
+if(TARGET kerf_plot_core AND KERF_PLOT_GPIOD AND NOT KERF_SANITIZE)
+  find_library(KERF_GPIOD_STATIC NAMES libgpiod.a)
+  if(KERF_GPIOD_STATIC)
+    add_executable(kerf_plot_vmtest plot/vm_gpio_sim.c ${PROJECT_SOURCE_DIR}/tools/plot/backend_gpiod.c)
+    kerf_target_defaults(kerf_plot_vmtest)
+    set_target_properties(kerf_plot_vmtest PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+    target_compile_definitions(kerf_plot_vmtest PRIVATE KERF_PLOT_HAVE_GPIOD=1)
+    target_include_directories(kerf_plot_vmtest PRIVATE ${KERF_GPIOD_INCLUDE})
+    target_link_libraries(kerf_plot_vmtest PRIVATE kerf_plot_core ${KERF_GPIOD_STATIC})
+    target_link_options(kerf_plot_vmtest PRIVATE -static)
+  endif()
+endif()

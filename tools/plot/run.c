@@ -219,8 +219,12 @@ static int finish(run *r, int rc)
         fprintf(r->opts->preview, "\"/>\n");
     kp_planner_free(&r->pl);
     if (rc > 0) {
-        kp_fail(r->err, "%s after %.2f s of %.2f s; pen lifted, motors disabled",
-                stop_reason(r->stats->stopped), r->st.clock, r->opts ? r->opts->total_s : 0.0);
+        if (r->opts && r->opts->total_s > 0)
+            kp_fail(r->err, "%s after %.2f s of %.2f s; pen lifted, motors disabled",
+                    stop_reason(r->stats->stopped), r->st.clock, r->opts->total_s);
+        else
+            kp_fail(r->err, "%s after %.2f s; pen lifted, motors disabled",
+                    stop_reason(r->stats->stopped), r->st.clock);
         return 1;
     }
     return rc;

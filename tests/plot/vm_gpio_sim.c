@@ -1,0 +1,286 @@
+/*
+ * vm_gpio_sim.c - kerf-plot's libgpiod backend against a real (simulated)
+ * GPIO chip: gpio-sim under qemu (scripts/test-plotter-vm).  Runs in the VM
+ * as `vm_gpio_sim CHIP SYSFS_DIR`; SYSFS_DIR/sim_gpioN/value is the level the
+ * chip sees on line N and SYSFS_DIR/sim_gpioN/pull drives an input.
+ *
+ * It plots a small drawing through the libgpiod backend, wrapped in a tap
+ * that reads the chip's own view of the step and direction lines after
+ * every edge, and checks: the chip saw exactly the planned number of step
+ * pulses per axis and every commanded level; then it presses the e-stop
+ * (a pull-up on its line) mid-run and checks that stepping stops, the pen
+ * lifts and the enable line reads "off"; a limit switch likewise; and that
+ * a second kerf-plot cannot take lines the first holds.
+ * Ends with "N passed, N failed".
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "plot.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* line offsets of the chip, as named by the VM (LINE_NAMES) */
+enum { XSTEP, XDIR, YSTEP, YDIR, ENABLE, PEN, ESTOP, XLIMIT, YLIMIT };
+
+static int passed, failed;
+static const char *sysdir;
+
+#define CHECK(cond, ...)                                                                        \
+    do {                                                                                        \
+        int ok_ = (cond);                                                                       \
+        if (ok_)                                                                                \
+            passed++;                                                                           \
+        else                                                                                    \
+            failed++;                                                                           \
+        printf("%s ", ok_ ? "ok  " : "FAIL");                                                   \
+        printf(__VA_ARGS__);                                                                    \
+        printf("\n");                                                                           \
+    } while (0)
+
+static int sim_value(int line)
+{
+    char p[300], buf[8] = {0};
+    FILE *f;
+    snprintf(p, sizeof p, "%s/sim_gpio%d/value", sysdir, line);
+    f = fopen(p, "r");
+    if (!f)
+        return -1;
+    if (!fgets(buf, sizeof buf, f))
+        buf[0] = '?';
+    fclose(f);
+    return buf[0] == '1' ? 1 : buf[0] == '0' ? 0 : -1;
+}
+
+static int sim_pull(int line, const char *pull)
+{
+    char p[300];
+    FILE *f;
+    snprintf(p, sizeof p, "%s/sim_gpio%d/pull", sysdir, line);
+    f = fopen(p, "w");
+    if (!f)
+        return -1;
+    fputs(pull, f);
+    return fclose(f);
+}
+
+/* the tap: forwards to the libgpiod backend and watches the chip */
+typedef struct tap {
+    kp_backend *inner;
+    int last[4];            /* chip levels of xstep xdir ystep ydir */
+    long rising[2];         /* step pulses the chip saw per axis */
+    long mismatches;        /* commanded level not on the chip */
+    long edges;
+    long press_after;       /* press `press_line` after this many edges (0: never) */
+    int press_line;
+    long rising_at_press;
+} tap;
+
+static int tap_edges(kp_backend *be, const kp_edge *e, kp_error *err)
+{
+    tap *t = be->impl;
+    static const int lines[4] = {XSTEP, XDIR, YSTEP, YDIR};
+    static const unsigned bits[4] = {KP_L_XSTEP, KP_L_XDIR, KP_L_YSTEP, KP_L_YDIR};
+    int i, rc = t->inner->edges(t->inner, e, err);
+    int pressed = t->rising_at_press >= 0;
+    if (rc)
+        return rc;
+    for (i = 0; i < 4; i++) {
+        int v = sim_value(lines[i]);
+        if (i == 0 && v == 1 && t->last[0] == 0)
+            t->rising[0]++;
+        if (i == 2 && v == 1 && t->last[2] == 0)
+            t->rising[1]++;
+        if (!pressed && v != ((e->levels & bits[i]) != 0))
+            t->mismatches++;
+        t->last[i] = v;
+    }
+    t->edges++;
+    if (t->press_after && t->edges == t->press_after) {
+        t->rising_at_press = t->rising[0] + t->rising[1];
+        sim_pull(t->press_line, "pull-up");
+    }
+    return 0;
+}
+
+static int tap_enable(kp_backend *be, int on, kp_error *err)
+{
+    tap *t = be->impl;
+    return t->inner->enable(t->inner, on, err);
+}
+
+static int tap_pen(kp_backend *be, int down, kp_error *err)
+{
+    tap *t = be->impl;
+    return t->inner->pen(t->inner, down, err);
+}
+
+static int tap_wait(kp_backend *be, int64_t ns, kp_error *err)
+{
+    tap *t = be->impl;
+    return t->inner->wait(t->inner, ns, err);
+}
+
+static int tap_inputs(kp_backend *be)
+{
+    tap *t = be->impl;
+    return t->inner->inputs(t->inner);
+}
+
+static void tap_close(kp_backend *be)
+{
+    tap *t = be->impl;
+    t->inner->close(t->inner);
+}
+
+static void setup(kp_config *c, const char *chip)
+{
+    kp_error err;
+    kp_config_defaults(c);
+    snprintf(c->chip, sizeof c->chip, "%s", chip);
+    if (kp_config_set(c, "pins.estop", "estop", &err) || kp_config_set(c, "pins.x_limit", "xlimit", &err) ||
+        kp_config_set(c, "pins.y_limit", "ylimit", &err) || kp_config_set(c, "pins.pen", "pen", &err) ||
+        kp_config_set(c, "pen.type", "gpio", &err) || kp_config_set(c, "pen.settle_ms", "20", &err) ||
+        /* slow enough for the tap's sysfs reads under emulation */
+        kp_config_set(c, "x.steps_per_mm", "20", &err) || kp_config_set(c, "y.steps_per_mm", "20", &err) ||
+        kp_config_set(c, "motion.draw_speed", "20", &err) ||
+        kp_config_set(c, "motion.travel_speed", "30", &err) || kp_config_validate(c, &err)) {
+        printf("FAIL config: %s\n", err.msg);
+        exit(1);
+    }
+}
+
+static void drawing(kp_paths *p)
+{
+    kp_error err;
+    static const double square[] = {5, 5, 15, 5, 15, 15, 5, 15, 5, 5};
+    static const double diag[] = {20, 2, 27, 9};
+    memset(p, 0, sizeof *p);
+    if (kp_paths_add(p, square, 5, &err) || kp_paths_add(p, diag, 2, &err)) {
+        printf("FAIL paths: %s\n", err.msg);
+        exit(1);
+    }
+}
+
+static kp_backend *open_tap(const kp_config *c, tap *t, kp_backend *outer)
+{
+    kp_error err;
+    memset(t, 0, sizeof *t);
+    memset(outer, 0, sizeof *outer);
+    t->rising_at_press = -1;
+    t->inner = kp_gpiod_open(c, &err);
+    if (!t->inner) {
+        printf("FAIL kp_gpiod_open: %s\n", err.msg);
+        return NULL;
+    }
+    t->last[0] = sim_value(XSTEP);
+    t->last[1] = sim_value(XDIR);
+    t->last[2] = sim_value(YSTEP);
+    t->last[3] = sim_value(YDIR);
+    outer->name = "tap";
+    outer->edges = tap_edges;
+    outer->enable = tap_enable;
+    outer->pen = tap_pen;
+    outer->wait = tap_wait;
+    outer->inputs = tap_inputs;
+    outer->close = tap_close;
+    outer->impl = t;
+    return outer;
+}
+
+int main(int argc, char **argv)
+{
+    kp_config cfg;
+    kp_paths paths;
+    kp_run_opts opts;
+    kp_run_stats st;
+    kp_error err;
+    kp_backend outer, *be;
+    tap t;
+    int rc;
+    if (argc != 3) {
+        fprintf(stderr, "usage: %s CHIP SYSFS_DIR\n", argv[0]);
+        return 2;
+    }
+    sysdir = argv[2];
+    setup(&cfg, argv[1]);
+    drawing(&paths);
+    memset(&opts, 0, sizeof opts);
+    sim_pull(ESTOP, "pull-down");
+    sim_pull(XLIMIT, "pull-down");
+    sim_pull(YLIMIT, "pull-down");
+    /* the wiring docs/plotter.md asks for: a pull-up on the drivers' active-low
+     * EN, so that a released line (kerf-plot exited or crashed) means off */
+    sim_pull(ENABLE, "pull-up");
+
+    /* 1. a whole plot: the chip sees every planned pulse */
+    be = open_tap(&cfg, &t, &outer);
+    if (!be)
+        return 1;
+    CHECK(sim_value(ENABLE) == 1, "enable requested off (active low: physical high)");
+    rc = kp_run(&cfg, &paths, be, &opts, &st, &err);
+    CHECK(rc == 0, "plot through libgpiod: rc %d %s", rc, rc ? err.msg : "");
+    CHECK(t.rising[0] == st.steps[0] && t.rising[1] == st.steps[1],
+          "step pulses seen by the chip x %ld y %ld, planned x %lld y %lld", t.rising[0], t.rising[1],
+          (long long)st.steps[0], (long long)st.steps[1]);
+    CHECK(st.steps[0] >= 2 * 2 * 10 * 20 + 7 * 20, "the plan has the drawing's steps (x %lld)",
+          (long long)st.steps[0]);
+    CHECK(t.mismatches == 0, "every commanded level of %ld edges read back from the chip "
+          "(%ld mismatches)", t.edges, t.mismatches);
+    CHECK(sim_value(ENABLE) == 1 && sim_value(PEN) == 0, "after the plot: motors off, pen up");
+    printf("     planned %.2f s, %zu pen lifts, %.1f mm pen down\n", st.time_s, st.pen_lifts,
+           st.down_mm);
+
+    /* 2. a second kerf-plot cannot take the lines the first holds */
+    {
+        kp_backend *other = kp_gpiod_open(&cfg, &err);
+        CHECK(other == NULL && strstr(err.msg, "held by kerf-plot") != NULL,
+              "a second open is refused: %s", other ? "(opened!)" : err.msg);
+        if (other)
+            other->close(other);
+    }
+    be->close(be);
+
+    /* 3. e-stop mid-run: stepping stops, pen up, enable off */
+    be = open_tap(&cfg, &t, &outer);
+    if (!be)
+        return 1;
+    t.press_after = 400;
+    t.press_line = ESTOP;
+    rc = kp_run(&cfg, &paths, be, &opts, &st, &err);
+    CHECK(rc == 1 && strstr(err.msg, "e-stop") != NULL, "e-stop stops the run: %s", err.msg);
+    CHECK(t.rising_at_press >= 0 && t.rising[0] + t.rising[1] - t.rising_at_press <= 1,
+          "step pulses after the press: %ld (at most one step period)",
+          t.rising[0] + t.rising[1] - t.rising_at_press);
+    CHECK(t.edges <= t.press_after + 1, "edges after the press: %ld", t.edges - t.press_after);
+    CHECK(sim_value(ENABLE) == 1, "enable reads off (physical high) after the e-stop");
+    CHECK(sim_value(PEN) == 0, "pen up after the e-stop");
+    /* held: a new run refuses to start */
+    rc = kp_run(&cfg, &paths, be, &opts, &st, &err);
+    CHECK(rc < 0 && strstr(err.msg, "e-stop is pressed") != NULL, "refuses to start while pressed: %s",
+          err.msg);
+    sim_pull(ESTOP, "pull-down");
+    be->close(be);
+
+    /* 4. a limit switch mid-run */
+    be = open_tap(&cfg, &t, &outer);
+    if (!be)
+        return 1;
+    t.press_after = 250;
+    t.press_line = XLIMIT;
+    rc = kp_run(&cfg, &paths, be, &opts, &st, &err);
+    CHECK(rc == 1 && strstr(err.msg, "X limit") != NULL, "X limit stops the run: %s", err.msg);
+    CHECK(t.rising[0] + t.rising[1] - t.rising_at_press <= 1, "step pulses after the switch: %ld",
+          t.rising[0] + t.rising[1] - t.rising_at_press);
+    CHECK(sim_value(ENABLE) == 1, "enable reads off after the limit");
+    sim_pull(XLIMIT, "pull-down");
+    be->close(be);
+    CHECK(sim_value(ENABLE) == 1, "enable still off after the lines are released (pull-up)");
+    sim_pull(ENABLE, "pull-down");
+    CHECK(sim_value(ENABLE) == 0, "without the pull-up a released EN line would read on: the "
+          "wiring needs it");
+
+    kp_paths_free(&paths);
+    printf("%d passed, %d failed\n", passed, failed);
+    return failed ? 1 : 0;
+}
