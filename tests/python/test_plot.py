@@ -232,11 +232,12 @@ def test_planned_speeds_equal_an_independent_model(plate):
     assert np.allclose(x, exits, rtol=1e-7, atol=1e-7)
     assert np.allclose([b.nominal for b in plan], nominal, rtol=1e-9)
     assert np.allclose([b.accel for b in plan], accel, rtol=1e-9)
-    # and the star's corners (at least ten) are limited by the formula itself
+    # and the star's corners (ten, less the one where the loop starts and
+    # ends) are limited by the formula itself
     limited = sum(1 for i in range(1, len(plan)) if plan[i].joined and
                   math.isfinite(plan[i].junction) and
                   abs(plan[i].entry - plan[i].junction) < 1e-6 * max(1.0, plan[i].junction))
-    assert limited >= 10, limited
+    assert limited >= 9, limited
 
 
 def test_corner_speeds_measured_from_the_trace_obey_the_formula(plate):
@@ -348,7 +349,7 @@ def test_ordering_saves_travel(tmp_path):
                          "machine.origin_y=-10", "plot", str(src)).stdout
     line = [x for x in out.splitlines() if x.startswith("ordering")][0]
     w = line.replace(",", "").split()
-    joined, before, after = int(w[1]), float(w[7]), float(w[9])
+    joined, before, after = int(w[1]), float(w[9]), float(w[11])
     assert joined == 1
     assert after < 0.5 * before
     up = [float(x.split()[2]) for x in out.splitlines() if x.startswith("pen-up distance")][0]
@@ -488,3 +489,31 @@ def test_kerf_plot_command_offsets_then_plots(tmp_path, plate):
     text = pv.read_text()
     assert text.count('class="down"') == plate["plate_loops"]
     assert 'class="up"' in text
+
+
+def test_ordering_enters_loops_at_their_nearest_vertex(tmp_path):
+    """Closed squares along a line, each drawn from its far corner: entered
+    at the corner nearest the pen instead, the pen-up travel is the gaps
+    between them (plus the way back)."""
+    import json
+
+    loops = []
+    for i in range(6):
+        x = 10 + 20 * i
+        sq = [[x + 10, 10], [x + 10, 20], [x, 20], [x, 10], [x + 10, 10]]
+        loops.append({"segments": [{"degree": 1, "points": [sq[k], sq[k + 1]]} for k in range(4)],
+                      "closed": True})
+    src = tmp_path / "sq.json"
+    src.write_text(json.dumps({"loops": loops}))
+    sets = ["--set", "machine.width=200", "--set", "machine.height=50"]
+    out = run_plot("--backend", "sim", "--dry-run", *sets, "plot", str(src)).stdout
+    w = [x for x in out.splitlines() if x.startswith("ordering")][0].replace(",", "").split()
+    rotated, after = int(w[5]), float(w[11])
+    assert rotated == 6
+    # from the origin to (10, 10), then 20 mm from each square's (x, 10) to
+    # the next one's, and back from the last square's (110, 10) to the origin
+    # (drawn from their far corners, the file's order would start at (20, 10))
+    expect = math.hypot(10, 10) + 5 * 20 + math.hypot(110, 10)
+    before = float(w[9])
+    assert before == pytest.approx(math.hypot(20, 10) + 5 * 20 + math.hypot(120, 10), rel=1e-9)
+    assert after == pytest.approx(expect, rel=1e-9)

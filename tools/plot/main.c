@@ -73,11 +73,11 @@ static int realtime(kp_error *err)
 
 static void print_stats(FILE *f, const kp_run_stats *s, const kp_order_stats *o, int ordered)
 {
-    fprintf(f, "time estimate %.2f s\npen lifts %zu\npen-down distance %.3f mm\n"
+    fprintf(f, "time estimate %.3f s\npen lifts %zu\npen-down distance %.3f mm\n"
             "pen-up distance %.3f mm\n", s->time_s, s->pen_lifts, s->down_mm, s->up_mm);
     if (ordered)
-        fprintf(f, "ordering: %zu joined, %zu reversed, pen-up travel %.3f -> %.3f mm "
-                "(saved %.3f mm)\n", o->joined, o->reversed, o->travel_before, o->travel_after,
+        fprintf(f, "ordering: %zu joined, %zu reversed, %zu rotated, pen-up travel %.3f -> %.3f mm "
+                "(saved %.3f mm)\n", o->joined, o->reversed, o->rotated, o->travel_before, o->travel_after,
                 o->travel_before - o->travel_after);
     fprintf(f, "extent x %.3f..%.3f y %.3f..%.3f mm\nsteps x %lld y %lld\nblocks %zu\n",
             s->min[0], s->max[0], s->min[1], s->max[1], (long long)s->steps[0],

@@ -856,6 +856,22 @@ static double travel(const kp_paths *ps, const double start[2])
     return t + sqrt(dist2(at, start));
 }
 
+/* a closed loop (last point = first) made to start at vertex k */
+static int rotate(kp_path *p, size_t k)
+{
+    size_t n = p->count - 1, i; /* distinct vertices */
+    double *xy = malloc(2 * p->count * sizeof *xy);
+    if (!xy)
+        return -1;
+    for (i = 0; i <= n; i++) {
+        xy[2 * i] = p->xy[2 * ((k + i) % n)];
+        xy[2 * i + 1] = p->xy[2 * ((k + i) % n) + 1];
+    }
+    free(p->xy);
+    p->xy = xy;
+    return 0;
+}
+
 static int is_closed(const kp_path *p, double tol)
 {
     return dist2(p->xy, p->xy + 2 * (p->count - 1)) <= tol * tol;
@@ -864,10 +880,9 @@ static int is_closed(const kp_path *p, double tol)
 int kp_order(kp_paths *ps, const double start[2], double tol, kp_order_stats *stats,
              kp_error *err)
 {
-    size_t i, j, n;
-    kp_path *out;
+    size_t i, j, n, *order;
+    long *entry;
     char *used;
-    const double *at = start;
     memset(stats, 0, sizeof *stats);
     stats->travel_before = travel(ps, start);
     /* join: an open path whose end touches another open path's end */
@@ -911,60 +926,102 @@ int kp_order(kp_paths *ps, const double start[2], double tol, kp_order_stats *st
             }
         }
     }
-    /* nearest neighbour with reversal; greedy can lose to the drawing's own
-     * order, so keep whichever travels less */
+    /* nearest neighbour: an open path entered at its nearer end (reversed
+     * if that is its last point), a closed one at its nearest vertex (the
+     * loop rotated to start there).  Greedy can lose to the drawing's own
+     * order, so the choices are applied only when they travel less. */
     n = ps->count;
-    out = malloc((n ? n : 1) * sizeof *out);
+    order = malloc((n ? n : 1) * sizeof *order);
+    entry = malloc((n ? n : 1) * sizeof *entry);
     used = calloc(n ? n : 1, 1);
-    if (!out || !used) {
-        free(out);
+    if (!order || !entry || !used) {
+        free(order);
+        free(entry);
         free(used);
         kp_fail(err, "out of memory ordering %zu paths", n);
         return -1;
     }
     {
-        double before = travel(ps, start), after = 0;
-        const double *end;
-        size_t flips = 0;
+        double before = travel(ps, start), after = 0, here[2];
+        here[0] = start[0];
+        here[1] = start[1];
         for (i = 0; i < n; i++) {
-            size_t best = 0;
-            int best_rev = 0;
+            size_t best = 0, k;
+            long best_entry = 0; /* vertex index, or -1: the open path reversed */
             double bd = INFINITY;
             for (j = 0; j < n; j++) {
-                double d0, d1;
+                const kp_path *p = &ps->items[j];
                 if (used[j])
                     continue;
-                d0 = dist2(at, ps->items[j].xy);
-                d1 = dist2(at, ps->items[j].xy + 2 * (ps->items[j].count - 1));
-                if (d0 < bd) {
-                    bd = d0;
-                    best = j;
-                    best_rev = 0;
-                }
-                if (d1 < bd) {
-                    bd = d1;
-                    best = j;
-                    best_rev = 1;
+                if (is_closed(p, tol)) {
+                    for (k = 0; k + 1 < p->count; k++) {
+                        double d = dist2(here, p->xy + 2 * k);
+                        if (d < bd) {
+                            bd = d;
+                            best = j;
+                            best_entry = (long)k;
+                        }
+                    }
+                } else {
+                    double d0 = dist2(here, p->xy), d1 = dist2(here, p->xy + 2 * (p->count - 1));
+                    if (d0 < bd) {
+                        bd = d0;
+                        best = j;
+                        best_entry = 0;
+                    }
+                    if (d1 < bd) {
+                        bd = d1;
+                        best = j;
+                        best_entry = -1;
+                    }
                 }
             }
-            used[best] = (char)(1 + best_rev);
-            out[i] = ps->items[best];
+            used[best] = 1;
+            order[i] = best;
+            entry[i] = best_entry;
             after += sqrt(bd);
-            end = best_rev ? out[i].xy : out[i].xy + 2 * (out[i].count - 1);
-            at = end;
-            flips += (size_t)best_rev;
+            {
+                const kp_path *p = &ps->items[best];
+                const double *end = best_entry < 0 ? p->xy
+                                    : is_closed(p, tol) ? p->xy + 2 * best_entry
+                                                        : p->xy + 2 * (p->count - 1);
+                here[0] = end[0];
+                here[1] = end[1];
+            }
         }
-        after += n ? sqrt(dist2(at, start)) : 0;
+        after += sqrt(dist2(here, start));
         if (after < before) {
-            for (i = 0; i < n; i++)
-                if (used[i] == 2)
-                    reverse(&ps->items[i]);
-            /* out[] holds the same buffers, now reversed where chosen */
+            kp_path *out = malloc((n ? n : 1) * sizeof *out);
+            if (!out) {
+                free(order);
+                free(entry);
+                free(used);
+                kp_fail(err, "out of memory ordering %zu paths", n);
+                return -1;
+            }
+            for (i = 0; i < n; i++) {
+                kp_path *p = &ps->items[order[i]];
+                if (entry[i] < 0) {
+                    reverse(p);
+                    stats->reversed++;
+                } else if (entry[i] > 0 && rotate(p, (size_t)entry[i])) {
+                    free(out);
+                    free(order);
+                    free(entry);
+                    free(used);
+                    kp_fail(err, "out of memory rotating a loop");
+                    return -1;
+                } else if (entry[i] > 0) {
+                    stats->rotated++;
+                }
+                out[i] = *p;
+            }
             memcpy(ps->items, out, n * sizeof *out);
-            stats->reversed += flips;
+            free(out);
         }
     }
-    free(out);
+    free(order);
+    free(entry);
     free(used);
     stats->travel_after = travel(ps, start);
     return 0;

@@ -103,12 +103,14 @@ int kp_read_file(const char *path, double tol, kp_paths *out, kp_error *err);
 typedef struct kp_order_stats {
     size_t joined;             /* paths appended to another because they touch */
     size_t reversed;           /* paths drawn backwards */
+    size_t rotated;            /* closed loops started at another vertex */
     double travel_before;      /* pen-up mm in file order */
     double travel_after;       /* pen-up mm after ordering */
 } kp_order_stats;
 
-/* Join paths that touch (end points within tol), then order by nearest
- * neighbour from `start`, reversing paths when their far end is nearer. */
+/* Join open paths that touch (end points within tol), then order by nearest
+ * neighbour from `start`: open paths from their nearer end, closed loops from
+ * their nearest vertex; kept in file order if that travels less. */
 int kp_order(kp_paths *paths, const double start[2], double tol, kp_order_stats *stats,
              kp_error *err);
 
