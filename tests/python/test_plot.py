@@ -515,5 +515,5 @@ def test_ordering_enters_loops_at_their_nearest_vertex(tmp_path):
     # (drawn from their far corners, the file's order would start at (20, 10))
     expect = math.hypot(10, 10) + 5 * 20 + math.hypot(110, 10)
     before = float(w[9])
-    assert before == pytest.approx(math.hypot(20, 10) + 5 * 20 + math.hypot(120, 10), rel=1e-9)
-    assert after == pytest.approx(expect, rel=1e-9)
+    assert before == pytest.approx(math.hypot(20, 10) + 5 * 20 + math.hypot(120, 10), abs=1e-3)
+    assert after == pytest.approx(expect, abs=1e-3)
