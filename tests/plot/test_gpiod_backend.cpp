@@ -8,8 +8,11 @@ extern "C" {
 #include "plot.h"
 }
 
+#include <csignal>
+#include <cstdio>
 #include <cstring>
-#include <map>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace {
 
@@ -201,6 +204,35 @@ TEST_CASE("gpiod backend: e-stop mid-run stops within one step and disables", "[
     kp_paths_free(&paths);
 }
 
+TEST_CASE("gpiod backend: SIGTERM mid-run stops at the next edge and disables", "[gpiod]")
+{
+    reset_machine();
+    kp_config cfg = config();
+    kp_paths paths = drawing();
+    kp_error err;
+    kp_run_stats stats;
+    kp_run_opts opts{};
+    kp_install_signal_handlers();
+    kp_backend *be = kp_gpiod_open(&cfg, &err);
+    REQUIRE(be != nullptr);
+    fake::S().on_set_bulk = [&](size_t n) {
+        if (n == 200)
+            raise(SIGTERM);
+    };
+    int rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
+    CHECK(rc == 1);
+    CHECK(std::string(err.msg).find("signal") != std::string::npos);
+    CHECK(fake::S().bulk_sets == 200);
+    CHECK(fake::physical(4) == 1); // enable off
+    CHECK(fake::physical(5) == 0); // pen up
+    kp_stop_requested = 0;
+    signal(SIGTERM, SIG_DFL);
+    signal(SIGINT, SIG_DFL);
+    signal(SIGHUP, SIG_DFL);
+    be->close(be);
+    kp_paths_free(&paths);
+}
+
 TEST_CASE("gpiod backend: a limit switch stops the run", "[gpiod]")
 {
     reset_machine();
@@ -271,4 +303,80 @@ TEST_CASE("gpiod backend: missing chip and missing lines are named", "[gpiod]")
     for (auto &l : fake::S().lines)
         CHECK_FALSE(l.requested);
     CHECK(fake::S().open_chips == 0);
+}
+
+namespace {
+
+std::string slurp(const std::string &path)
+{
+    FILE *f = std::fopen(path.c_str(), "r");
+    if (!f)
+        return "<missing>";
+    char buf[64] = {0};
+    size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+    std::fclose(f);
+    return std::string(buf, n);
+}
+
+void touch(const std::string &path)
+{
+    FILE *f = std::fopen(path.c_str(), "w");
+    REQUIRE(f != nullptr);
+    std::fclose(f);
+}
+
+}  // namespace
+
+TEST_CASE("servo pen through the PWM sysfs interface", "[gpiod][pen]")
+{
+    reset_machine();
+    char root[] = "/tmp/kerf-pwm-XXXXXX";
+    REQUIRE(mkdtemp(root) != nullptr);
+    std::string chip = std::string(root) + "/pwmchip1", ch = chip + "/pwm3";
+    REQUIRE(mkdir(chip.c_str(), 0755) == 0);
+    touch(chip + "/export");
+    kp_config cfg = config();
+    kp_error err;
+    REQUIRE(kp_config_set(&cfg, "pen.type", "servo", &err) == 0);
+    REQUIRE(kp_config_set(&cfg, "pen.pwm_sysfs", root, &err) == 0);
+    REQUIRE(kp_config_set(&cfg, "pen.pwm_chip", "1", &err) == 0);
+    REQUIRE(kp_config_set(&cfg, "pen.pwm_channel", "3", &err) == 0);
+    REQUIRE(kp_config_set(&cfg, "pen.up_us", "1900", &err) == 0);
+    REQUIRE(kp_config_set(&cfg, "pen.down_us", "1150", &err) == 0);
+
+    SECTION("no channel appears after export: a clear error, nothing held")
+    {
+        CHECK(kp_gpiod_open(&cfg, &err) == nullptr);
+        CHECK(std::string(err.msg).find("pwm3/period") != std::string::npos);
+        CHECK(slurp(chip + "/export") == "3");
+        for (auto &l : fake::S().lines)
+            CHECK_FALSE(l.requested);
+    }
+    SECTION("an exported channel: period, pen up, enabled; down and up; off at close")
+    {
+        REQUIRE(mkdir(ch.c_str(), 0755) == 0);
+        touch(ch + "/period");
+        touch(ch + "/duty_cycle");
+        touch(ch + "/enable");
+        kp_backend *be = kp_gpiod_open(&cfg, &err);
+        INFO(err.msg);
+        REQUIRE(be != nullptr);
+        CHECK(slurp(ch + "/period") == "20000000");
+        CHECK(slurp(ch + "/duty_cycle") == "1900000");
+        CHECK(slurp(ch + "/enable") == "1");
+        REQUIRE(be->pen(be, 1, &err) == 0);
+        CHECK(slurp(ch + "/duty_cycle") == "1150000");
+        // the pen line (solenoid) is not requested for a servo pen
+        CHECK_FALSE(fake::S().lines[5].requested);
+        be->close(be);
+        CHECK(slurp(ch + "/duty_cycle") == "1900000");
+        CHECK(slurp(ch + "/enable") == "0");
+        std::remove((ch + "/period").c_str());
+        std::remove((ch + "/duty_cycle").c_str());
+        std::remove((ch + "/enable").c_str());
+        rmdir(ch.c_str());
+    }
+    std::remove((chip + "/export").c_str());
+    rmdir(chip.c_str());
+    rmdir(root);
 }

@@ -74,6 +74,9 @@ typedef struct tap {
     long press_after;       /* press `press_line` after this many edges (0: never) */
     int press_line;
     long rising_at_press;
+    int switches;           /* simulate limit switches at switch_at (steps) */
+    long pos[2], switch_at[2];
+    int closed[2];
 } tap;
 
 static int tap_edges(kp_backend *be, const kp_edge *e, kp_error *err)
@@ -87,13 +90,27 @@ static int tap_edges(kp_backend *be, const kp_edge *e, kp_error *err)
         return rc;
     for (i = 0; i < 4; i++) {
         int v = sim_value(lines[i]);
-        if (i == 0 && v == 1 && t->last[0] == 0)
+        if (i == 0 && v == 1 && t->last[0] == 0) {
             t->rising[0]++;
-        if (i == 2 && v == 1 && t->last[2] == 0)
+            t->pos[0] += sim_value(XDIR) ? 1 : -1;
+        }
+        if (i == 2 && v == 1 && t->last[2] == 0) {
             t->rising[1]++;
+            t->pos[1] += sim_value(YDIR) ? 1 : -1;
+        }
         if (!pressed && v != ((e->levels & bits[i]) != 0))
             t->mismatches++;
         t->last[i] = v;
+    }
+    if (t->switches) {
+        static const int limit_line[2] = {XLIMIT, YLIMIT};
+        int a;
+        for (a = 0; a < 2; a++) {
+            int c = t->pos[a] <= t->switch_at[a];
+            if (c != t->closed[a])
+                sim_pull(limit_line[a], c ? "pull-up" : "pull-down");
+            t->closed[a] = c;
+        }
     }
     t->edges++;
     if (t->press_after && t->edges == t->press_after) {
@@ -279,6 +296,44 @@ int main(int argc, char **argv)
     sim_pull(ENABLE, "pull-down");
     CHECK(sim_value(ENABLE) == 0, "without the pull-up a released EN line would read on: the "
           "wiring needs it");
+
+    /* 5. homing: each axis runs to its switch (simulated by the tap at -60
+     * and -40 steps from the start) and pulls off 1 mm (20 steps) */
+    if (kp_config_set(&cfg, "homing.enabled", "true", &err) ||
+        kp_config_set(&cfg, "homing.speed", "20", &err) ||
+        kp_config_set(&cfg, "homing.pulloff", "1", &err) || kp_config_validate(&cfg, &err)) {
+        printf("FAIL homing config: %s\n", err.msg);
+        return 1;
+    }
+    be = open_tap(&cfg, &t, &outer);
+    if (!be)
+        return 1;
+    t.switches = 1;
+    t.switch_at[0] = -60;
+    t.switch_at[1] = -40;
+    rc = kp_home(&cfg, be, &err);
+    CHECK(rc == 0, "homing: rc %d %s", rc, rc ? err.msg : "");
+    CHECK(t.pos[0] == -40 && t.pos[1] == -20, "homed and pulled off to x %ld y %ld steps (-40, -20)",
+          t.pos[0], t.pos[1]);
+    CHECK(!t.closed[0] && !t.closed[1] && sim_value(ENABLE) == 1, "switches open, motors off");
+    be->close(be);
+
+    /* 6. the pins listing names every configured line with its offset */
+    {
+        FILE *f = tmpfile();
+        char text[4096] = {0};
+        size_t n;
+        rc = f ? kp_gpiod_pins(&cfg, NULL, f, &err) : -1;
+        if (f) {
+            rewind(f);
+            n = fread(text, 1, sizeof text - 1, f);
+            text[n] = 0;
+            fclose(f);
+        }
+        CHECK(rc == 0 && strstr(text, "pins.x_step   line   0 xstep") &&
+              strstr(text, "pins.estop    line   6 estop") && strstr(text, "pins.pen      line   5 pen"),
+              "pins lists the lines:\n%s", text);
+    }
 
     kp_paths_free(&paths);
     printf("%d passed, %d failed\n", passed, failed);

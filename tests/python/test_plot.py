@@ -517,3 +517,19 @@ def test_ordering_enters_loops_at_their_nearest_vertex(tmp_path):
     before = float(w[9])
     assert before == pytest.approx(math.hypot(20, 10) + 5 * 20 + math.hypot(120, 10), abs=1e-3)
     assert after == pytest.approx(expect, abs=1e-3)
+
+
+def test_jog_pen_and_pins_commands(tmp_path):
+    trace = str(tmp_path / "j.trace")
+    run_plot("--backend", "sim", "--trace", trace, "jog", "10", "5.5")
+    ev = step_events(read_trace(trace))
+    assert tuple(ev.pos[-1]) == (800, 440)
+    assert np.all(ev.pen == 0)
+    run_plot("--backend", "sim", "--trace", trace, "pen", "down")
+    tr = read_trace(trace)
+    assert list(tr.line) == ["pen"] and tr.level[0] == 1
+    p = run_plot("--backend", "sim", "pen", "sideways", check=False)
+    assert p.returncode == 1 and "pen: expected up or down" in p.stderr
+    p = run_plot("--set", "pins.chip=gpiochip97", "pins", check=False)
+    assert p.returncode == 1
+    assert "gpiochip97" in p.stderr

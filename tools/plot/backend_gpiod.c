@@ -125,23 +125,23 @@ static int gb_inputs(kp_backend *be)
 }
 
 /* Wait for run time t (s): sleep in poll() on the inputs while more than
- * 200 us remain, spin for the rest.  Returns early when an input fires. */
+ * 200 us remain, spin for the rest.  Returns 1 early when an input becomes
+ * active (one already active, like a limit switch being pulled off, does
+ * not end the wait). */
 static int wait_until(gb *g, double t)
 {
+    int before = poll_inputs(g, 0);
     for (;;) {
         double left = t - since(&g->t0);
+        int ms = 0;
         if (left <= 0)
             return 0;
-        if (left > 200e-6) {
-            int ms = (int)((left - 150e-6) * 1e3);
-            if (poll_inputs(g, ms > 0 ? ms : 0))
-                return 1;
-            if (ms > 0)
-                continue;
-        } else {
-            if (poll_inputs(g, 0))
-                return 1;
-        }
+        if (kp_stop_requested)
+            return 1; /* Ctrl-C or SIGTERM: the caller's next check stops the run */
+        if (left > 200e-6)
+            ms = (int)((left - 150e-6) * 1e3);
+        if (poll_inputs(g, ms) & ~before)
+            return 1;
     }
 }
 
