@@ -80,16 +80,16 @@ endif()
 if(TARGET kerf_plot_core)
   set(KERF_PLOT_TEST_SOURCES plot/main.cpp plot/test_planner.cpp)
   find_path(KERF_GPIOD_INCLUDE gpiod.h)
-  if(KERF_GPIOD_INCLUDE AND KERF_PLOT_GPIOD)
+  if(KERF_GPIOD_INCLUDE AND KERF_PLOT_GPIOD AND KERF_PLOT_GPIO_API STREQUAL "gpio_v1.c")
     list(APPEND KERF_PLOT_TEST_SOURCES plot/test_gpiod_backend.cpp plot/gpiod_double.cpp
-         ${PROJECT_SOURCE_DIR}/tools/plot/backend_gpiod.c)
+         ${PROJECT_SOURCE_DIR}/tools/plot/backend_gpiod.c ${PROJECT_SOURCE_DIR}/tools/plot/gpio_v1.c)
   endif()
   add_executable(kerf_plot_tests ${KERF_PLOT_TEST_SOURCES})
   kerf_target_defaults(kerf_plot_tests)
   set_target_properties(kerf_plot_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                         C_STANDARD 99 C_STANDARD_REQUIRED ON)
   target_link_libraries(kerf_plot_tests PRIVATE kerf_plot_core Catch2::Catch2)
-  if(KERF_GPIOD_INCLUDE AND KERF_PLOT_GPIOD)
+  if(KERF_GPIOD_INCLUDE AND KERF_PLOT_GPIOD AND KERF_PLOT_GPIO_API STREQUAL "gpio_v1.c")
     target_compile_definitions(kerf_plot_tests PRIVATE KERF_PLOT_HAVE_GPIOD=1)
     target_include_directories(kerf_plot_tests PRIVATE ${KERF_GPIOD_INCLUDE})
   endif()
@@ -97,17 +97,29 @@ if(TARGET kerf_plot_core)
 endif()
 
 # The VM test (scripts/test-plotter-vm): a static program run under qemu
-# against gpio-sim, built when libgpiod's static library is there.  Not a
-# CTest test: it needs the VM.  No sanitizers in a static binary.
-if(TARGET kerf_plot_core AND KERF_PLOT_GPIOD AND NOT KERF_SANITIZE)
+# against gpio-sim, built when libgpiod's static library is there; with
+# KERF_GPIOD2_INCLUDE and KERF_GPIOD2_LIB (libgpiod 2's gpiod.h directory and
+# static library, as the gpio-sim-qemu tool builds them from PyPI's gpiod
+# sdist) also against libgpiod 2.
+# Not a CTest test: it needs the VM.  No sanitizers in a static binary.
+set(KERF_GPIOD2_INCLUDE "" CACHE PATH "libgpiod 2's include directory, for the v2 VM test")
+set(KERF_GPIOD2_LIB "" CACHE FILEPATH "libgpiod 2's static library, for the v2 VM test")
+function(kerf_plot_vmtest name api include lib)
+  add_executable(${name} plot/vm_gpio_sim.c ${PROJECT_SOURCE_DIR}/tools/plot/backend_gpiod.c
+                 ${PROJECT_SOURCE_DIR}/tools/plot/${api})
+  kerf_target_defaults(${name})
+  set_target_properties(${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+  target_compile_definitions(${name} PRIVATE KERF_PLOT_HAVE_GPIOD=1)
+  target_include_directories(${name} BEFORE PRIVATE ${include})
+  target_link_libraries(${name} PRIVATE kerf_plot_core ${lib})
+  target_link_options(${name} PRIVATE -static)
+endfunction()
+if(TARGET kerf_plot_core AND NOT KERF_SANITIZE)
   find_library(KERF_GPIOD_STATIC NAMES libgpiod.a)
-  if(KERF_GPIOD_STATIC)
-    add_executable(kerf_plot_vmtest plot/vm_gpio_sim.c ${PROJECT_SOURCE_DIR}/tools/plot/backend_gpiod.c)
-    kerf_target_defaults(kerf_plot_vmtest)
-    set_target_properties(kerf_plot_vmtest PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
-    target_compile_definitions(kerf_plot_vmtest PRIVATE KERF_PLOT_HAVE_GPIOD=1)
-    target_include_directories(kerf_plot_vmtest PRIVATE ${KERF_GPIOD_INCLUDE})
-    target_link_libraries(kerf_plot_vmtest PRIVATE kerf_plot_core ${KERF_GPIOD_STATIC})
-    target_link_options(kerf_plot_vmtest PRIVATE -static)
+  if(KERF_GPIOD_STATIC AND KERF_GPIOD_INCLUDE AND KERF_PLOT_GPIO_API STREQUAL "gpio_v1.c")
+    kerf_plot_vmtest(kerf_plot_vmtest gpio_v1.c ${KERF_GPIOD_INCLUDE} ${KERF_GPIOD_STATIC})
+  endif()
+  if(KERF_GPIOD2_INCLUDE AND KERF_GPIOD2_LIB)
+    kerf_plot_vmtest(kerf_plot_vmtest_v2 gpio_v2.c ${KERF_GPIOD2_INCLUDE} ${KERF_GPIOD2_LIB})
   endif()
 endif()

@@ -81,6 +81,8 @@ static int take(gpiod_line *l, const char *consumer, int direction, int flags)
 
 using namespace fake;
 
+const char *gpiod_version_string(void) { return "test-double"; }
+
 struct gpiod_chip *gpiod_chip_open_lookup(const char *descr)
 {
     if (S().chip_name != descr && std::string("/dev/") + S().chip_name != descr) {

@@ -14,6 +14,7 @@
  * Ends with "N passed, N failed".
  */
 #define _POSIX_C_SOURCE 200809L
+#include "gpio_api.h"
 #include "plot.h"
 
 #include <stdio.h>
@@ -220,6 +221,7 @@ int main(int argc, char **argv)
         return 2;
     }
     sysdir = argv[2];
+    printf("     kerf-plot's GPIO backend over libgpiod %s\n", kp_gpio_version());
     setup(&cfg, argv[1]);
     drawing(&paths);
     memset(&opts, 0, sizeof opts);

@@ -1,0 +1,271 @@
+/* gpio_v1.c - gpio_api.h over libgpiod 1.x (Debian 12's libgpiod-dev 1.6,
+ * Raspberry Pi OS bookworm): gpiod_line_bulk for the four motion lines. */
+#define _GNU_SOURCE
+#include "gpio_api.h"
+
+#include <gpiod.h>
+
+#include <errno.h>
+#include <poll.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+struct kp_gpio {
+    const kp_config *cfg;
+    struct gpiod_chip *chip;
+    struct gpiod_line_bulk motion;  /* xstep xdir ystep ydir */
+    int motion_low[4];              /* active-low step/dir lines, inverted here */
+    int motion_held;
+    struct gpiod_line *enable, *pen, *in[KP_GPIO_INPUTS];
+};
+
+const char *kp_gpio_version(void)
+{
+    return gpiod_version_string();
+}
+
+static struct gpiod_line *find_line(struct gpiod_chip *chip, const char *chipname,
+                                    const kp_line_ref *r, const char *key, kp_error *err)
+{
+    struct gpiod_line *l;
+    if (r->offset >= 0) {
+        if ((unsigned)r->offset >= gpiod_chip_num_lines(chip)) {
+            kp_fail(err, "%s: line %d does not exist on %s (%u lines)", key, r->offset, chipname,
+                    gpiod_chip_num_lines(chip));
+            return NULL;
+        }
+        l = gpiod_chip_get_line(chip, (unsigned)r->offset);
+    } else {
+        l = gpiod_chip_find_line(chip, r->name);
+    }
+    if (!l)
+        kp_fail(err, "%s: no line '%s' on %s", key, r->offset >= 0 ? "?" : r->name, chipname);
+    return l;
+}
+
+static void *busy(const char *key, struct gpiod_line *l, kp_error *err)
+{
+    const char *c = gpiod_line_consumer(l);
+    kp_fail(err, "%s: line %u is held by %s (%s); is another kerf-plot or a daemon running?",
+            key, gpiod_line_offset(l), c ? c : "another process", strerror(errno));
+    return NULL;
+}
+
+void kp_gpio_close(kp_gpio *g)
+{
+    int i;
+    if (!g)
+        return;
+    if (g->motion_held)
+        gpiod_line_release_bulk(&g->motion);
+    if (g->enable) {
+        gpiod_line_set_value(g->enable, 0);
+        gpiod_line_release(g->enable);
+    }
+    if (g->pen) {
+        gpiod_line_set_value(g->pen, 0);
+        gpiod_line_release(g->pen);
+    }
+    for (i = 0; i < KP_GPIO_INPUTS; i++)
+        if (g->in[i])
+            gpiod_line_release(g->in[i]);
+    if (g->chip)
+        gpiod_chip_close(g->chip);
+    free(g);
+}
+
+static void *fail(kp_gpio *g)
+{
+    kp_gpio_close(g);
+    return NULL;
+}
+
+kp_gpio *kp_gpio_open(const kp_config *cfg, int state[KP_GPIO_INPUTS], kp_error *err)
+{
+    const kp_line_ref *refs[KP_PIN_COUNT];
+    int i, zero[4];
+    kp_gpio *g = calloc(1, sizeof *g);
+    if (!g) {
+        kp_fail(err, "out of memory");
+        return NULL;
+    }
+    g->cfg = cfg;
+    kp_gpio_pin_table(cfg, refs);
+    g->chip = gpiod_chip_open_lookup(cfg->chip);
+    if (!g->chip) {
+        kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", cfg->chip, strerror(errno));
+        return fail(g);
+    }
+    gpiod_line_bulk_init(&g->motion);
+    for (i = 0; i < 4; i++) {
+        struct gpiod_line *l = find_line(g->chip, cfg->chip, refs[i], kp_pin_keys[i], err);
+        if (!l)
+            return fail(g);
+        gpiod_line_bulk_add(&g->motion, l);
+        g->motion_low[i] = refs[i]->active_low;
+        zero[i] = refs[i]->active_low;
+    }
+    if (gpiod_line_request_bulk_output_flags(&g->motion, KP_CONSUMER, 0, zero)) {
+        /* name the line someone else holds */
+        int culprit = 0, saved = errno;
+        for (i = 0; i < 4; i++)
+            if (gpiod_line_is_used(gpiod_line_bulk_get_line(&g->motion, (unsigned)i))) {
+                culprit = i;
+                break;
+            }
+        errno = saved;
+        busy(kp_pin_keys[culprit], gpiod_line_bulk_get_line(&g->motion, (unsigned)culprit), err);
+        return fail(g);
+    }
+    g->motion_held = 1;
+    for (i = 4; i < KP_PIN_COUNT; i++) {
+        const kp_line_ref *r = refs[i];
+        struct gpiod_line *l;
+        int flags = r->active_low ? GPIOD_LINE_REQUEST_FLAG_ACTIVE_LOW : 0, rc;
+        if (r->offset == -2 || (i == 8 && cfg->pen_type != KP_PEN_GPIO))
+            continue;
+        l = find_line(g->chip, cfg->chip, r, kp_pin_keys[i], err);
+        if (!l)
+            return fail(g);
+        if (i == 4 || i == 8)
+            rc = gpiod_line_request_output_flags(l, KP_CONSUMER, flags, 0);
+        else
+            rc = gpiod_line_request_both_edges_events_flags(l, KP_CONSUMER, flags);
+        if (rc) {
+            busy(kp_pin_keys[i], l, err);
+            return fail(g);
+        }
+        if (i == 4)
+            g->enable = l;
+        else if (i == 8)
+            g->pen = l;
+        else {
+            int v = gpiod_line_get_value(l);
+            g->in[i - 5] = l;
+            if (v < 0) {
+                kp_fail(err, "%s: reading the line failed: %s", kp_pin_keys[i], strerror(errno));
+                return fail(g);
+            }
+            state[i - 5] = v;
+        }
+    }
+    return g;
+}
+
+int kp_gpio_set_motion(kp_gpio *g, const int levels[4])
+{
+    int v[4], i;
+    for (i = 0; i < 4; i++)
+        v[i] = levels[i] != g->motion_low[i];
+    return gpiod_line_set_value_bulk(&g->motion, v);
+}
+
+int kp_gpio_set_enable(kp_gpio *g, int on)
+{
+    return g->enable ? gpiod_line_set_value(g->enable, on) : 0;
+}
+
+int kp_gpio_set_pen(kp_gpio *g, int down)
+{
+    return g->pen ? gpiod_line_set_value(g->pen, down) : 0;
+}
+
+int kp_gpio_poll(kp_gpio *g, int timeout_ms, int state[KP_GPIO_INPUTS])
+{
+    struct pollfd fds[KP_GPIO_INPUTS];
+    int idx[KP_GPIO_INPUTS], n = 0, i, got = 0;
+    for (i = 0; i < KP_GPIO_INPUTS; i++)
+        if (g->in[i]) {
+            fds[n].fd = gpiod_line_event_get_fd(g->in[i]);
+            fds[n].events = POLLIN;
+            fds[n].revents = 0;
+            idx[n++] = i;
+        }
+    if (!n) {
+        if (timeout_ms > 0) {
+            struct timespec ts = {timeout_ms / 1000, (long)(timeout_ms % 1000) * 1000000L};
+            nanosleep(&ts, NULL);
+        }
+        return 0;
+    }
+    if (poll(fds, (nfds_t)n, timeout_ms) <= 0)
+        return 0;
+    for (i = 0; i < n; i++)
+        if (fds[i].revents & POLLIN) {
+            struct gpiod_line_event ev;
+            if (gpiod_line_event_read(g->in[idx[i]], &ev) == 0) {
+                state[idx[i]] = ev.event_type == GPIOD_LINE_EVENT_RISING_EDGE;
+                got = 1;
+            }
+        }
+    return got;
+}
+
+int kp_gpiod_pins(const kp_config *cfg, const char *test_line, FILE *out, kp_error *err)
+{
+    struct gpiod_chip *chip = gpiod_chip_open_lookup(cfg->chip);
+    const kp_line_ref *refs[KP_PIN_COUNT];
+    int i, found = !test_line;
+    if (!chip) {
+        kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", cfg->chip, strerror(errno));
+        return -1;
+    }
+    kp_gpio_pin_table(cfg, refs);
+    fprintf(out, "chip %s (%s), %u lines, libgpiod %s\n", gpiod_chip_name(chip),
+            gpiod_chip_label(chip), gpiod_chip_num_lines(chip), gpiod_version_string());
+    for (i = 0; i < KP_PIN_COUNT; i++) {
+        struct gpiod_line *l;
+        const char *name, *cons;
+        if (refs[i]->offset == -2) {
+            fprintf(out, "%-13s not wired\n", kp_pin_keys[i]);
+            continue;
+        }
+        l = refs[i]->offset >= 0 ? gpiod_chip_get_line(chip, (unsigned)refs[i]->offset)
+                                 : gpiod_chip_find_line(chip, refs[i]->name);
+        if (!l) {
+            fprintf(out, "%-13s MISSING (%s)\n", kp_pin_keys[i], refs[i]->name);
+            continue;
+        }
+        name = gpiod_line_name(l);
+        cons = gpiod_line_consumer(l);
+        fprintf(out, "%-13s line %3u %-10s %s%s%s%s\n", kp_pin_keys[i], gpiod_line_offset(l),
+                name ? name : "(unnamed)",
+                gpiod_line_direction(l) == GPIOD_LINE_DIRECTION_OUTPUT ? "output" : "input",
+                refs[i]->active_low ? " active-low" : "", gpiod_line_is_used(l) ? " used by " : "",
+                gpiod_line_is_used(l) ? (cons ? cons : "?") : "");
+        if (test_line && (!strcmp(test_line, kp_pin_keys[i] + 5) || (name && !strcmp(test_line, name)))) {
+            int k;
+            found = 1;
+            if (i >= 5 && i <= 7) {
+                if (gpiod_line_request_input(l, KP_CONSUMER)) {
+                    busy(kp_pin_keys[i], l, err);
+                    gpiod_chip_close(chip);
+                    return -1;
+                }
+                fprintf(out, "  %s reads %d\n", kp_pin_keys[i], gpiod_line_get_value(l));
+            } else {
+                if (gpiod_line_request_output(l, KP_CONSUMER, 0)) {
+                    busy(kp_pin_keys[i], l, err);
+                    gpiod_chip_close(chip);
+                    return -1;
+                }
+                for (k = 0; k < 10 && !kp_stop_requested; k++) {
+                    struct timespec half = {0, 250000000};
+                    gpiod_line_set_value(l, !(k & 1));
+                    fprintf(out, "  %s -> %d\n", kp_pin_keys[i], !(k & 1));
+                    nanosleep(&half, NULL);
+                }
+                gpiod_line_set_value(l, 0);
+            }
+            gpiod_line_release(l);
+        }
+    }
+    gpiod_chip_close(chip);
+    if (!found) {
+        kp_fail(err, "'%s' is not a configured line (x_step, enable, pen, ... or a line name)",
+                test_line);
+        return -1;
+    }
+    return 0;
+}

@@ -1,0 +1,359 @@
+/* gpio_v2.c - gpio_api.h over libgpiod 2.x: one line request for the four
+ * motion lines (gpiod_line_request_set_values is one ioctl), one for the
+ * enable and pen outputs, one with edge detection for the inputs. */
+#define _GNU_SOURCE
+#include "gpio_api.h"
+
+#include <gpiod.h>
+
+#include <errno.h>
+#include <poll.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+struct kp_gpio {
+    const kp_config *cfg;
+    struct gpiod_chip *chip;
+    struct gpiod_line_request *motion, *outs, *ins;
+    unsigned motion_off[4];
+    unsigned enable_off, pen_off;
+    int have_enable, have_pen;
+    unsigned in_off[KP_GPIO_INPUTS];
+    int have_in[KP_GPIO_INPUTS];
+    struct gpiod_edge_event_buffer *events;
+};
+
+const char *kp_gpio_version(void)
+{
+    return gpiod_api_version();
+}
+
+static struct gpiod_chip *open_chip(const char *name)
+{
+    char path[128];
+    if (name[0] == '/')
+        return gpiod_chip_open(name);
+    snprintf(path, sizeof path, "/dev/%s", name);
+    return gpiod_chip_open(path);
+}
+
+static size_t num_lines(struct gpiod_chip *chip)
+{
+    struct gpiod_chip_info *info = gpiod_chip_get_info(chip);
+    size_t n = info ? gpiod_chip_info_get_num_lines(info) : 0;
+    gpiod_chip_info_free(info);
+    return n;
+}
+
+static int find_line(struct gpiod_chip *chip, const char *chipname, const kp_line_ref *r,
+                     const char *key, unsigned *off, kp_error *err)
+{
+    if (r->offset >= 0) {
+        size_t n = num_lines(chip);
+        if ((size_t)r->offset >= n) {
+            kp_fail(err, "%s: line %d does not exist on %s (%zu lines)", key, r->offset, chipname, n);
+            return -1;
+        }
+        *off = (unsigned)r->offset;
+        return 0;
+    } else {
+        int o = gpiod_chip_get_line_offset_from_name(chip, r->name);
+        if (o < 0) {
+            kp_fail(err, "%s: no line '%s' on %s", key, r->name, chipname);
+            return -1;
+        }
+        *off = (unsigned)o;
+        return 0;
+    }
+}
+
+/* after a refused request: name the first of the lines someone holds */
+static void busy(struct gpiod_chip *chip, const unsigned *off, const int *keys, int n,
+                 kp_error *err)
+{
+    int i, saved = errno;
+    for (i = 0; i < n; i++) {
+        struct gpiod_line_info *info = gpiod_chip_get_line_info(chip, off[i]);
+        if (info && gpiod_line_info_is_used(info)) {
+            const char *c = gpiod_line_info_get_consumer(info);
+            kp_fail(err, "%s: line %u is held by %s (%s); is another kerf-plot or a daemon "
+                    "running?", kp_pin_keys[keys[i]], off[i], c && *c ? c : "another process",
+                    strerror(saved));
+            gpiod_line_info_free(info);
+            return;
+        }
+        gpiod_line_info_free(info);
+    }
+    kp_fail(err, "%s: requesting the line failed: %s", kp_pin_keys[keys[0]], strerror(saved));
+}
+
+/* one request of n lines with the same direction; per-line active-low */
+static struct gpiod_line_request *request(struct gpiod_chip *chip, const unsigned *off,
+                                          const int *low, int n, int output, kp_error *err,
+                                          const int *keys)
+{
+    struct gpiod_request_config *rc = gpiod_request_config_new();
+    struct gpiod_line_config *lc = gpiod_line_config_new();
+    struct gpiod_line_request *req = NULL;
+    int i, ok = rc && lc;
+    gpiod_request_config_set_consumer(rc, KP_CONSUMER);
+    for (i = 0; ok && i < n; i++) {
+        struct gpiod_line_settings *s = gpiod_line_settings_new();
+        ok = s != NULL;
+        if (ok) {
+            gpiod_line_settings_set_direction(s, output ? GPIOD_LINE_DIRECTION_OUTPUT
+                                                        : GPIOD_LINE_DIRECTION_INPUT);
+            gpiod_line_settings_set_active_low(s, low[i] != 0);
+            if (output)
+                gpiod_line_settings_set_output_value(s, GPIOD_LINE_VALUE_INACTIVE);
+            else
+                gpiod_line_settings_set_edge_detection(s, GPIOD_LINE_EDGE_BOTH);
+            ok = gpiod_line_config_add_line_settings(lc, &off[i], 1, s) == 0;
+            gpiod_line_settings_free(s);
+        }
+    }
+    if (ok) {
+        req = gpiod_chip_request_lines(chip, rc, lc);
+        if (!req)
+            busy(chip, off, keys, n, err);
+    } else {
+        kp_fail(err, "out of memory configuring the lines");
+    }
+    gpiod_line_config_free(lc);
+    gpiod_request_config_free(rc);
+    return req;
+}
+
+void kp_gpio_close(kp_gpio *g)
+{
+    if (!g)
+        return;
+    if (g->outs) {
+        if (g->have_enable)
+            gpiod_line_request_set_value(g->outs, g->enable_off, GPIOD_LINE_VALUE_INACTIVE);
+        if (g->have_pen)
+            gpiod_line_request_set_value(g->outs, g->pen_off, GPIOD_LINE_VALUE_INACTIVE);
+        gpiod_line_request_release(g->outs);
+    }
+    if (g->motion)
+        gpiod_line_request_release(g->motion);
+    if (g->ins)
+        gpiod_line_request_release(g->ins);
+    gpiod_edge_event_buffer_free(g->events);
+    if (g->chip)
+        gpiod_chip_close(g->chip);
+    free(g);
+}
+
+static void *fail(kp_gpio *g)
+{
+    kp_gpio_close(g);
+    return NULL;
+}
+
+kp_gpio *kp_gpio_open(const kp_config *cfg, int state[KP_GPIO_INPUTS], kp_error *err)
+{
+    const kp_line_ref *refs[KP_PIN_COUNT];
+    unsigned off[4];
+    int low[4], keys[4], i, n;
+    kp_gpio *g = calloc(1, sizeof *g);
+    if (!g) {
+        kp_fail(err, "out of memory");
+        return NULL;
+    }
+    g->cfg = cfg;
+    kp_gpio_pin_table(cfg, refs);
+    g->chip = open_chip(cfg->chip);
+    if (!g->chip) {
+        kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", cfg->chip, strerror(errno));
+        return fail(g);
+    }
+    for (i = 0; i < 4; i++) {
+        if (find_line(g->chip, cfg->chip, refs[i], kp_pin_keys[i], &g->motion_off[i], err))
+            return fail(g);
+        low[i] = refs[i]->active_low;
+        keys[i] = i;
+    }
+    g->motion = request(g->chip, g->motion_off, low, 4, 1, err, keys);
+    if (!g->motion)
+        return fail(g);
+    /* enable and pen: one output request */
+    n = 0;
+    if (refs[4]->offset != -2) {
+        if (find_line(g->chip, cfg->chip, refs[4], kp_pin_keys[4], &g->enable_off, err))
+            return fail(g);
+        off[n] = g->enable_off;
+        low[n] = refs[4]->active_low;
+        keys[n++] = 4;
+        g->have_enable = 1;
+    }
+    if (cfg->pen_type == KP_PEN_GPIO) {
+        if (find_line(g->chip, cfg->chip, refs[8], kp_pin_keys[8], &g->pen_off, err))
+            return fail(g);
+        off[n] = g->pen_off;
+        low[n] = refs[8]->active_low;
+        keys[n++] = 8;
+        g->have_pen = 1;
+    }
+    if (n && !(g->outs = request(g->chip, off, low, n, 1, err, keys)))
+        return fail(g);
+    /* inputs with edge events */
+    n = 0;
+    for (i = 0; i < KP_GPIO_INPUTS; i++) {
+        if (refs[5 + i]->offset == -2)
+            continue;
+        if (find_line(g->chip, cfg->chip, refs[5 + i], kp_pin_keys[5 + i], &g->in_off[i], err))
+            return fail(g);
+        g->have_in[i] = 1;
+        off[n] = g->in_off[i];
+        low[n] = refs[5 + i]->active_low;
+        keys[n++] = 5 + i;
+    }
+    if (n) {
+        if (!(g->ins = request(g->chip, off, low, n, 0, err, keys)))
+            return fail(g);
+        g->events = gpiod_edge_event_buffer_new(16);
+        if (!g->events) {
+            kp_fail(err, "out of memory for the edge event buffer");
+            return fail(g);
+        }
+        for (i = 0; i < KP_GPIO_INPUTS; i++)
+            if (g->have_in[i]) {
+                enum gpiod_line_value v = gpiod_line_request_get_value(g->ins, g->in_off[i]);
+                if (v == GPIOD_LINE_VALUE_ERROR) {
+                    kp_fail(err, "%s: reading the line failed: %s", kp_pin_keys[5 + i],
+                            strerror(errno));
+                    return fail(g);
+                }
+                state[i] = v == GPIOD_LINE_VALUE_ACTIVE;
+            }
+    }
+    return g;
+}
+
+int kp_gpio_set_motion(kp_gpio *g, const int levels[4])
+{
+    enum gpiod_line_value v[4];
+    int i;
+    for (i = 0; i < 4; i++)
+        v[i] = levels[i] ? GPIOD_LINE_VALUE_ACTIVE : GPIOD_LINE_VALUE_INACTIVE;
+    return gpiod_line_request_set_values(g->motion, v);
+}
+
+int kp_gpio_set_enable(kp_gpio *g, int on)
+{
+    if (!g->have_enable)
+        return 0;
+    return gpiod_line_request_set_value(g->outs, g->enable_off,
+                                        on ? GPIOD_LINE_VALUE_ACTIVE : GPIOD_LINE_VALUE_INACTIVE);
+}
+
+int kp_gpio_set_pen(kp_gpio *g, int down)
+{
+    if (!g->have_pen)
+        return 0;
+    return gpiod_line_request_set_value(g->outs, g->pen_off,
+                                        down ? GPIOD_LINE_VALUE_ACTIVE : GPIOD_LINE_VALUE_INACTIVE);
+}
+
+int kp_gpio_poll(kp_gpio *g, int timeout_ms, int state[KP_GPIO_INPUTS])
+{
+    struct pollfd fd;
+    int n, k, i, got = 0;
+    if (!g->ins) {
+        if (timeout_ms > 0) {
+            struct timespec ts = {timeout_ms / 1000, (long)(timeout_ms % 1000) * 1000000L};
+            nanosleep(&ts, NULL);
+        }
+        return 0;
+    }
+    fd.fd = gpiod_line_request_get_fd(g->ins);
+    fd.events = POLLIN;
+    fd.revents = 0;
+    if (poll(&fd, 1, timeout_ms) <= 0 || !(fd.revents & POLLIN))
+        return 0;
+    n = gpiod_line_request_read_edge_events(g->ins, g->events, 16);
+    for (k = 0; k < n; k++) {
+        struct gpiod_edge_event *ev = gpiod_edge_event_buffer_get_event(g->events, (unsigned long)k);
+        unsigned off = gpiod_edge_event_get_line_offset(ev);
+        for (i = 0; i < KP_GPIO_INPUTS; i++)
+            if (g->have_in[i] && g->in_off[i] == off) {
+                state[i] = gpiod_edge_event_get_event_type(ev) == GPIOD_EDGE_EVENT_RISING_EDGE;
+                got = 1;
+            }
+    }
+    return got;
+}
+
+int kp_gpiod_pins(const kp_config *cfg, const char *test_line, FILE *out, kp_error *err)
+{
+    struct gpiod_chip *chip = open_chip(cfg->chip);
+    const kp_line_ref *refs[KP_PIN_COUNT];
+    struct gpiod_chip_info *ci;
+    int i, found = !test_line;
+    if (!chip) {
+        kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", cfg->chip, strerror(errno));
+        return -1;
+    }
+    kp_gpio_pin_table(cfg, refs);
+    ci = gpiod_chip_get_info(chip);
+    fprintf(out, "chip %s (%s), %zu lines, libgpiod %s\n", ci ? gpiod_chip_info_get_name(ci) : "?",
+            ci ? gpiod_chip_info_get_label(ci) : "?", ci ? gpiod_chip_info_get_num_lines(ci) : 0,
+            gpiod_api_version());
+    gpiod_chip_info_free(ci);
+    for (i = 0; i < KP_PIN_COUNT; i++) {
+        unsigned off;
+        kp_error miss;
+        struct gpiod_line_info *info;
+        const char *name, *cons;
+        if (refs[i]->offset == -2) {
+            fprintf(out, "%-13s not wired\n", kp_pin_keys[i]);
+            continue;
+        }
+        if (find_line(chip, cfg->chip, refs[i], kp_pin_keys[i], &off, &miss) ||
+            !(info = gpiod_chip_get_line_info(chip, off))) {
+            fprintf(out, "%-13s MISSING (%s)\n", kp_pin_keys[i], refs[i]->name);
+            continue;
+        }
+        name = gpiod_line_info_get_name(info);
+        cons = gpiod_line_info_get_consumer(info);
+        fprintf(out, "%-13s line %3u %-10s %s%s%s%s\n", kp_pin_keys[i], off, name ? name : "(unnamed)",
+                gpiod_line_info_get_direction(info) == GPIOD_LINE_DIRECTION_OUTPUT ? "output" : "input",
+                refs[i]->active_low ? " active-low" : "",
+                gpiod_line_info_is_used(info) ? " used by " : "",
+                gpiod_line_info_is_used(info) ? (cons ? cons : "?") : "");
+        if (test_line && (!strcmp(test_line, kp_pin_keys[i] + 5) || (name && !strcmp(test_line, name)))) {
+            int lowz = 0, keys1 = i, k;
+            struct gpiod_line_request *req;
+            found = 1;
+            req = request(chip, &off, &lowz, 1, !(i >= 5 && i <= 7), err, &keys1);
+            if (!req) {
+                gpiod_line_info_free(info);
+                gpiod_chip_close(chip);
+                return -1;
+            }
+            if (i >= 5 && i <= 7) {
+                fprintf(out, "  %s reads %d\n", kp_pin_keys[i], (int)gpiod_line_request_get_value(req, off));
+            } else {
+                for (k = 0; k < 10 && !kp_stop_requested; k++) {
+                    struct timespec half = {0, 250000000};
+                    gpiod_line_request_set_value(req, off, (k & 1) ? GPIOD_LINE_VALUE_INACTIVE
+                                                                   : GPIOD_LINE_VALUE_ACTIVE);
+                    fprintf(out, "  %s -> %d\n", kp_pin_keys[i], !(k & 1));
+                    nanosleep(&half, NULL);
+                }
+                gpiod_line_request_set_value(req, off, GPIOD_LINE_VALUE_INACTIVE);
+            }
+            gpiod_line_request_release(req);
+        }
+        gpiod_line_info_free(info);
+    }
+    gpiod_chip_close(chip);
+    if (!found) {
+        kp_fail(err, "'%s' is not a configured line (x_step, enable, pen, ... or a line name)",
+                test_line);
+        return -1;
+    }
+    return 0;
+}
