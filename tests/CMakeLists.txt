@@ -78,7 +78,7 @@ endif()
 # kerf-plot: the planner and step generator, and the libgpiod backend against
 # a test double of libgpiod compiled against the real <gpiod.h>.
 if(TARGET kerf_plot_core)
-  set(KERF_PLOT_TEST_SOURCES plot/main.cpp plot/test_planner.cpp)
+  set(KERF_PLOT_TEST_SOURCES plot/main.cpp plot/test_planner.cpp plot/test_inputs.cpp)
   find_path(KERF_GPIOD_INCLUDE gpiod.h)
   if(KERF_GPIOD_INCLUDE AND KERF_PLOT_GPIOD AND KERF_PLOT_GPIO_API STREQUAL "gpio_v1.c")
     list(APPEND KERF_PLOT_TEST_SOURCES plot/test_gpiod_backend.cpp plot/gpiod_double.cpp
@@ -122,4 +122,40 @@ if(TARGET kerf_plot_core AND NOT KERF_SANITIZE)
   if(KERF_GPIOD2_INCLUDE AND KERF_GPIOD2_LIB)
     kerf_plot_vmtest(kerf_plot_vmtest_v2 gpio_v2.c ${KERF_GPIOD2_INCLUDE} ${KERF_GPIOD2_LIB})
   endif()
+endif()
+
+# kerf-plot's command line end to end (under the sanitizers in that build):
+# a simulated plot of the gallery's G-code with trace, plan and preview, a
+# dry run, the configuration printout, and refusals with their messages.
+if(TARGET kerf-plot)
+  set(_kp $<TARGET_FILE:kerf-plot>)
+  set(_plate ${PROJECT_SOURCE_DIR}/docs/gallery/plate.gcode)
+  add_test(NAME "plot: cli simulated plot"
+           COMMAND ${_kp} --backend sim --trace plot.trace --plan plot.plan --preview plot.svg
+                   --set machine.origin_x=-60 --set machine.origin_y=-60 plot ${_plate})
+  set_tests_properties("plot: cli simulated plot" PROPERTIES PASS_REGULAR_EXPRESSION "plotted 8 paths")
+  add_test(NAME "plot: cli dry run of the example configuration"
+           COMMAND ${_kp} -c ${PROJECT_SOURCE_DIR}/docs/plotter-example.cfg --backend sim --dry-run
+                   --set machine.origin_x=-60 --set machine.origin_y=-60 plot ${_plate})
+  set_tests_properties("plot: cli dry run of the example configuration" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "work area 280 x 200 mm: ok")
+  # refusals: the exit status (2) and the message; a sanitizer report would
+  # change the status
+  function(kerf_plot_refusal name message)
+    add_test(NAME "plot: cli refuses ${name}"
+             COMMAND sh -c "\"$0\" \"$@\"; echo \"exit status [$?]\"" ${_kp} ${ARGN})
+    set_tests_properties("plot: cli refuses ${name}" PROPERTIES
+                         PASS_REGULAR_EXPRESSION "${message}.*exit status \\[2\\]")
+  endfunction()
+  kerf_plot_refusal("a drawing outside the work area" "outside the work area"
+                    --backend sim --dry-run plot ${_plate})
+  kerf_plot_refusal("an unknown key" "x.speed: unknown key" --set x.speed=3 config)
+  kerf_plot_refusal("a broken JSON file" "not valid JSON"
+                    --backend sim plot ${PROJECT_SOURCE_DIR}/tests/data/bad_truncated.json)
+  kerf_plot_refusal("an SVG (kerf plot converts it)" "unknown file type"
+                    --backend sim plot ${PROJECT_SOURCE_DIR}/docs/gallery/plate.svg)
+  add_test(NAME "plot: cli prints the configuration"
+           COMMAND ${_kp} -c ${PROJECT_SOURCE_DIR}/docs/plotter-example.cfg config)
+  set_tests_properties("plot: cli prints the configuration" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "x_step = GPIO17")
 endif()

@@ -533,3 +533,38 @@ def test_jog_pen_and_pins_commands(tmp_path):
     p = run_plot("--set", "pins.chip=gpiochip97", "pins", check=False)
     assert p.returncode == 1
     assert "gpiochip97" in p.stderr
+
+
+def test_config_prints_every_documented_key_and_reads_back(tmp_path):
+    """`kerf-plot config` prints a file that loads back to the same
+    configuration, and docs/plotter.md's reference has every key."""
+    import re
+
+    out = run_plot("-c", os.path.join(ROOT, "docs", "plotter-example.cfg"), "config").stdout
+    f = tmp_path / "round.cfg"
+    f.write_text(out)
+    again = run_plot("-c", str(f), "config").stdout
+    assert again == out
+    assert "x_step = GPIO17" in out and "enable = GPIO24 active_low" in out and "type = servo" in out
+    keys, section = set(), None
+    for line in out.splitlines():
+        if line.startswith("["):
+            section = line.strip("[]")
+        elif "=" in line:
+            keys.add(f"{section}.{line.split('=')[0].strip()}")
+    doc = open(os.path.join(ROOT, "docs", "plotter.md")).read()
+    table = doc[doc.index("## Configuration reference"):doc.index("## Safety behaviour")]
+    documented = set(re.findall(r"`([a-z]+\.[a-z_]+)`", table))
+    assert keys <= documented, keys - documented
+    assert len(keys) == 45
+
+
+def test_example_config_plans_the_gallery_plate(tmp_path):
+    """The documented example configuration validates and plans a drawing
+    (dry run; the GPIO lines it names exist only on a Raspberry Pi)."""
+    cfg = os.path.join(ROOT, "docs", "plotter-example.cfg")
+    p = subprocess.run([sys.executable, "-m", "kerf.cli", "plot", PLATE, "-d", "1.5", "-c", cfg, "--backend",
+                        "sim", "--dry-run", "--set", "machine.origin_x=-2", "--set", "machine.origin_y=-60"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "work area 280 x 200 mm: ok" in p.stdout

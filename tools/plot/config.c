@@ -433,3 +433,66 @@ int kp_config_validate(const kp_config *cfg, kp_error *err)
             }
     return 0;
 }
+
+static void print_line(FILE *out, const kp_line_ref *r)
+{
+    if (r->offset == -2)
+        fputs("none", out);
+    else if (r->offset >= 0)
+        fprintf(out, "%d", r->offset);
+    else
+        fputs(r->name, out);
+    if (r->offset != -2 && r->active_low)
+        fputs(" active_low", out);
+}
+
+void kp_config_print(const kp_config *cfg, FILE *out)
+{
+    static const char *pens[3] = {"none", "servo", "gpio"};
+    const char *base = (const char *)cfg;
+    char section[32] = "";
+    size_t i;
+    for (i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+        const key_def *k = &keys[i];
+        const char *dot = strchr(k->key, '.');
+        size_t n = (size_t)(dot - k->key);
+        if (strlen(section) != n || strncmp(section, k->key, n)) {
+            snprintf(section, sizeof section, "%.*s", (int)n, k->key);
+            fprintf(out, "%s[%s]\n", i ? "\n" : "", section);
+        }
+        fprintf(out, "%s = ", dot + 1);
+        switch (k->kind) {
+        case K_POS:
+        case K_NONNEG:
+        case K_REAL: {
+            double d;
+            memcpy(&d, base + k->off, sizeof d);
+            fprintf(out, "%.17g", d);
+            break;
+        }
+        case K_INT:
+        case K_BOOL:
+        case K_PEN: {
+            int v;
+            memcpy(&v, base + k->off, sizeof v);
+            if (k->kind == K_INT)
+                fprintf(out, "%d", v);
+            else if (k->kind == K_BOOL)
+                fputs(v ? "true" : "false", out);
+            else
+                fputs(pens[v], out);
+            break;
+        }
+        case K_STR:
+            fputs(base + k->off, out);
+            break;
+        case K_LINE: {
+            kp_line_ref r;
+            memcpy(&r, base + k->off, sizeof r);
+            print_line(out, &r);
+            break;
+        }
+        }
+        fprintf(out, "    # %s\n", k->help);
+    }
+}

@@ -17,6 +17,7 @@ static const char usage[] =
     "       kerf-plot [options] pen up|down\n"
     "       kerf-plot [options] home\n"
     "       kerf-plot [options] pins [LINE]      (list the lines; with LINE, toggle it 5 times)\n"
+    "       kerf-plot [options] config           (print the effective configuration)\n"
     "options:\n"
     "  -c, --config FILE   machine configuration (docs/plotter.md)\n"
     "  --set KEY=VALUE     override one configuration key, e.g. --set x.max_rate=100\n"
@@ -182,6 +183,10 @@ int main(int argc, char **argv)
         return 2;
     }
 
+    if (!strcmp(argv[i], "config")) {
+        kp_config_print(&cfg, stdout);
+        return 0;
+    }
     if (!strcmp(argv[i], "pins")) {
         if (kp_gpiod_pins(&cfg, i + 1 < argc ? argv[i + 1] : NULL, stdout, &err)) {
             fprintf(stderr, "kerf-plot: pins: %s\n", err.msg);

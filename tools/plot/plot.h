@@ -79,6 +79,8 @@ void kp_config_defaults(kp_config *cfg);
 int kp_config_load(kp_config *cfg, const char *path, kp_error *err);
 int kp_config_set(kp_config *cfg, const char *key, const char *value, kp_error *err);
 int kp_config_validate(const kp_config *cfg, kp_error *err);
+/* The configuration as a file kp_config_load reads back, every key with a comment. */
+void kp_config_print(const kp_config *cfg, FILE *out);
 
 /* ----------------------------------------------------------------- paths */
 
