@@ -28,23 +28,6 @@ typedef struct gb {
 
 static const int in_bit[KP_GPIO_INPUTS] = {KP_IN_ESTOP, KP_IN_XLIMIT, KP_IN_YLIMIT};
 
-const char *const kp_pin_keys[KP_PIN_COUNT] = {"pins.x_step", "pins.x_dir",   "pins.y_step",
-                                               "pins.y_dir",  "pins.enable",  "pins.estop",
-                                               "pins.x_limit", "pins.y_limit", "pins.pen"};
-
-void kp_gpio_pin_table(const kp_config *cfg, const kp_line_ref *refs[KP_PIN_COUNT])
-{
-    refs[0] = &cfg->step[0];
-    refs[1] = &cfg->dir[0];
-    refs[2] = &cfg->step[1];
-    refs[3] = &cfg->dir[1];
-    refs[4] = &cfg->enable;
-    refs[5] = &cfg->estop;
-    refs[6] = &cfg->limit[0];
-    refs[7] = &cfg->limit[1];
-    refs[8] = &cfg->pen_line;
-}
-
 static double since(const struct timespec *t0)
 {
     struct timespec now;

@@ -369,13 +369,27 @@ static int same_line(const kp_line_ref *a, const kp_line_ref *b)
     return !strcmp(a->name, b->name);
 }
 
+const char *const kp_pin_keys[KP_PIN_COUNT] = {"pins.x_step", "pins.x_dir",   "pins.y_step",
+                                               "pins.y_dir",  "pins.enable",  "pins.estop",
+                                               "pins.x_limit", "pins.y_limit", "pins.pen"};
+
+void kp_config_pins(const kp_config *cfg, const kp_line_ref *refs[KP_PIN_COUNT])
+{
+    refs[0] = &cfg->step[0];
+    refs[1] = &cfg->dir[0];
+    refs[2] = &cfg->step[1];
+    refs[3] = &cfg->dir[1];
+    refs[4] = &cfg->enable;
+    refs[5] = &cfg->estop;
+    refs[6] = &cfg->limit[0];
+    refs[7] = &cfg->limit[1];
+    refs[8] = &cfg->pen_line;
+}
+
 int kp_config_validate(const kp_config *cfg, kp_error *err)
 {
     static const char *axis[KP_AXES] = {"x", "y"};
-    const kp_line_ref *lines[10];
-    static const char *names[10] = {"pins.x_step", "pins.x_dir", "pins.y_step", "pins.y_dir",
-                                    "pins.enable", "pins.estop", "pins.x_limit", "pins.y_limit",
-                                    "pins.pen", ""};
+    const kp_line_ref *lines[KP_PIN_COUNT];
     int a, i, j;
     for (a = 0; a < KP_AXES; a++) {
         /* one full step period (high + low) at the maximum rate must fit two pulse widths */
@@ -411,24 +425,17 @@ int kp_config_validate(const kp_config *cfg, kp_error *err)
         kp_fail(err, "homing.enabled: homing needs pins.x_limit and pins.y_limit");
         return -1;
     }
-    lines[0] = &cfg->step[0];
-    lines[1] = &cfg->dir[0];
-    lines[2] = &cfg->step[1];
-    lines[3] = &cfg->dir[1];
-    lines[4] = &cfg->enable;
-    lines[5] = &cfg->estop;
-    lines[6] = &cfg->limit[0];
-    lines[7] = &cfg->limit[1];
-    lines[8] = &cfg->pen_line;
+    kp_config_pins(cfg, lines);
     for (i = 0; i < 4; i++)
         if (lines[i]->offset == -2) {
-            kp_fail(err, "%s: the step and direction lines must be wired (not none)", names[i]);
+            kp_fail(err, "%s: the step and direction lines must be wired (not none)",
+                    kp_pin_keys[i]);
             return -1;
         }
-    for (i = 0; i < 9; i++)
-        for (j = i + 1; j < 9; j++)
+    for (i = 0; i < KP_PIN_COUNT; i++)
+        for (j = i + 1; j < KP_PIN_COUNT; j++)
             if (same_line(lines[i], lines[j])) {
-                kp_fail(err, "%s: same line as %s", names[j], names[i]);
+                kp_fail(err, "%s: same line as %s", kp_pin_keys[j], kp_pin_keys[i]);
                 return -1;
             }
     return 0;

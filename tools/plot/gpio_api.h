@@ -32,9 +32,4 @@ void kp_gpio_close(kp_gpio *g);
 /* The API's version string (libgpiod's). */
 const char *kp_gpio_version(void);
 
-/* shared by both: the configured lines in a fixed order and their keys */
-enum { KP_PIN_COUNT = 9 };
-void kp_gpio_pin_table(const kp_config *cfg, const kp_line_ref *refs[KP_PIN_COUNT]);
-extern const char *const kp_pin_keys[KP_PIN_COUNT];
-
 #endif

@@ -91,7 +91,7 @@ kp_gpio *kp_gpio_open(const kp_config *cfg, int state[KP_GPIO_INPUTS], kp_error 
         return NULL;
     }
     g->cfg = cfg;
-    kp_gpio_pin_table(cfg, refs);
+    kp_config_pins(cfg, refs);
     g->chip = gpiod_chip_open_lookup(cfg->chip);
     if (!g->chip) {
         kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", cfg->chip, strerror(errno));
@@ -211,7 +211,7 @@ int kp_gpiod_pins(const kp_config *cfg, const char *test_line, FILE *out, kp_err
         kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", cfg->chip, strerror(errno));
         return -1;
     }
-    kp_gpio_pin_table(cfg, refs);
+    kp_config_pins(cfg, refs);
     fprintf(out, "chip %s (%s), %u lines, libgpiod %s\n", gpiod_chip_name(chip),
             gpiod_chip_label(chip), gpiod_chip_num_lines(chip), gpiod_version_string());
     for (i = 0; i < KP_PIN_COUNT; i++) {

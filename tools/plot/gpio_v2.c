@@ -163,7 +163,7 @@ kp_gpio *kp_gpio_open(const kp_config *cfg, int state[KP_GPIO_INPUTS], kp_error 
         return NULL;
     }
     g->cfg = cfg;
-    kp_gpio_pin_table(cfg, refs);
+    kp_config_pins(cfg, refs);
     g->chip = open_chip(cfg->chip);
     if (!g->chip) {
         kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", cfg->chip, strerror(errno));
@@ -296,7 +296,7 @@ int kp_gpiod_pins(const kp_config *cfg, const char *test_line, FILE *out, kp_err
         kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", cfg->chip, strerror(errno));
         return -1;
     }
-    kp_gpio_pin_table(cfg, refs);
+    kp_config_pins(cfg, refs);
     ci = gpiod_chip_get_info(chip);
     fprintf(out, "chip %s (%s), %zu lines, libgpiod %s\n", ci ? gpiod_chip_info_get_name(ci) : "?",
             ci ? gpiod_chip_info_get_label(ci) : "?", ci ? gpiod_chip_info_get_num_lines(ci) : 0,

@@ -74,6 +74,11 @@ typedef struct kp_config {
 } kp_config;
 
 void kp_config_defaults(kp_config *cfg);
+/* The configured lines in a fixed order (x_step x_dir y_step y_dir enable
+ * estop x_limit y_limit pen) and their keys. */
+enum { KP_PIN_COUNT = 9 };
+extern const char *const kp_pin_keys[KP_PIN_COUNT];
+void kp_config_pins(const kp_config *cfg, const kp_line_ref *refs[KP_PIN_COUNT]);
 /* Parse an INI-style file ([section] then key = value); unknown keys, bad
  * values and inconsistent settings are errors naming the key. */
 int kp_config_load(kp_config *cfg, const char *path, kp_error *err);
