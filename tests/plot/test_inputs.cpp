@@ -13,6 +13,7 @@ extern "C" {
 #include <cstring>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 namespace {
 
@@ -109,6 +110,24 @@ TEST_CASE("G-code paths: the subset kerf writes, and every prefix is safe", "[in
     }
     CHECK(over);
     CHECK(under);
+    // chords within the tolerance, and no more of them than it needs: the
+    // half-circle of radius 2 at 1e-3 takes n = ceil(pi / (2 acos(1 - 1e-3/2)))
+    {
+        const double r = 2, tol = 1e-3;
+        long n = static_cast<long>(std::ceil(M_PI / (2 * std::acos(1 - tol / r))));
+        std::vector<double> sag;
+        for (size_t i = 0; i + 1 < p.items[0].count; i++) {
+            const double *a = p.items[0].xy + 2 * i, *b = a + 2;
+            if (a[0] >= 5 && b[0] <= 9) {
+                double mx = 0.5 * (a[0] + b[0]) - 7, my = 0.5 * (a[1] + b[1]) - 1;
+                sag.push_back(r - std::hypot(mx, my));
+            }
+        }
+        CHECK(static_cast<long>(sag.size()) == n);
+        for (double v : sag)
+            CHECK(v <= tol * (1 + 1e-9));
+        CHECK(r * (1 - std::cos(M_PI / (2.0 * (n - 1)))) > tol);
+    }
     CHECK(p.items[1].count == 2);
     kp_paths_free(&p);
     std::string text(kGcode);

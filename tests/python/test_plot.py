@@ -379,16 +379,55 @@ def test_estop_in_simulation_stops_lifts_and_disables(plate, tmp_path):
     assert pen[-1] == 0
 
 
-def test_limit_switch_stops_the_run(plate, tmp_path):
-    # the carriage starts 1 mm from the X switch; a drawing that needs x < -1
-    # relative to there runs into it
+def test_work_area_is_checked_before_anything_moves(plate, tmp_path):
     trace = str(tmp_path / "l.trace")
     extra = [e for e in plate["extra"] if not e.startswith("machine.origin_x")]
-    extra += [f"machine.origin_x={plate['origin'][0] + 20}", "sim.start_x=1", "machine.width=400"]
+    extra += [f"machine.origin_x={plate['origin'][0] + 20}"]
     p = run_plot("--backend", "sim", "--trace", trace, *_sets(CFG, extra), "plot", plate["src"], check=False)
-    # the work-area check refuses it first
     assert p.returncode == 2 and "outside the work area" in p.stderr
+    assert "(machine.width/height, machine.origin_x/y)" in p.stderr
     assert not os.path.exists(trace)
+
+
+def test_limit_switch_stops_a_move(tmp_path):
+    """The simulated X switch sits 1 mm behind the start: a jog of -5 mm
+    runs into it, stops at the step that closes it, and disables."""
+    trace = str(tmp_path / "lim.trace")
+    p = run_plot("--backend", "sim", "--trace", trace, "--set", "sim.start_x=1", "--set", "x.steps_per_mm=80",
+                 "jog", "-5", "0", check=False)
+    assert p.returncode == 3, p.stderr
+    assert "X limit switch" in p.stderr and "motors disabled" in p.stderr
+    tr = read_trace(trace)
+    ev = step_events(tr)
+    # 80 steps reach the switch's edge; the 81st closes it; no step after that
+    assert ev.pos[-1][0] == -81
+    assert tr.line[-1] == "enable" and tr.level[-1] == 0
+
+
+def test_realtime_flag(tmp_path):
+    """--realtime: as root SCHED_FIFO and mlockall succeed; as an unprivileged
+    user it is refused with a message that says what to do."""
+    good = tmp_path / "ok.json"
+    good.write_text('{"segments": [{"points": [[1, 1], [5, 5]]}]}')
+    binary = _kerf_plot_binary()
+    if os.geteuid() == 0:
+        p = run_plot("--realtime", "--backend", "sim", "plot", str(good))
+        assert "plotted 1 paths" in p.stdout
+        import shutil
+
+        if shutil.which("setpriv"):
+            q = subprocess.run(["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", binary,
+                                "--realtime", "--backend", "sim", "pen", "up"],
+                               capture_output=True, text=True)
+            if "failed to execute" in q.stderr:
+                pytest.skip("the unprivileged user cannot reach kerf-plot here")
+            assert q.returncode == 1, q.stderr
+            assert "--realtime: SCHED_FIFO refused" in q.stderr and "CAP_SYS_NICE" in q.stderr
+    else:
+        q = run_plot("--realtime", "--backend", "sim", "plot", str(good), check=False)
+        assert q.returncode in (0, 1)
+        if q.returncode == 1:
+            assert "CAP_SYS_NICE" in q.stderr
 
 
 def test_homing_in_simulation(tmp_path, plate):
