@@ -20,6 +20,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 /* line offsets of the chip, as named by the VM (LINE_NAMES) */
 enum { XSTEP, XDIR, YSTEP, YDIR, ENABLE, PEN, ESTOP, XLIMIT, YLIMIT };
@@ -335,6 +336,36 @@ int main(int argc, char **argv)
         CHECK(rc == 0 && strstr(text, "pins.x_step   line   0 xstep") &&
               strstr(text, "pins.estop    line   6 estop") && strstr(text, "pins.pen      line   5 pen"),
               "pins lists the lines:\n%s", text);
+    }
+
+    /* 7. timing without the tap, at a plotter's rates (80 steps/mm, 60 mm/s
+     * pen down: 4 800 steps/s per axis): the backend waits for every edge's
+     * time, so the run never ends before the plan, and here it keeps up */
+    {
+        kp_config fast;
+        struct timespec a, b;
+        double wall;
+        setup(&fast, argv[1]);
+        if (kp_config_set(&fast, "x.steps_per_mm", "80", &err) ||
+            kp_config_set(&fast, "y.steps_per_mm", "80", &err) ||
+            kp_config_set(&fast, "motion.draw_speed", "60", &err) ||
+            kp_config_set(&fast, "motion.travel_speed", "120", &err) || kp_config_validate(&fast, &err)) {
+            printf("FAIL fast config: %s\n", err.msg);
+            return 1;
+        }
+        be = kp_gpiod_open(&fast, &err);
+        if (!be) {
+            printf("FAIL kp_gpiod_open: %s\n", err.msg);
+            return 1;
+        }
+        clock_gettime(CLOCK_MONOTONIC, &a);
+        rc = kp_run(&fast, &paths, be, &opts, &st, &err);
+        clock_gettime(CLOCK_MONOTONIC, &b);
+        wall = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
+        CHECK(rc == 0 && wall >= st.time_s, "untapped plot at 4800 steps/s: planned %.3f s, took %.3f s "
+              "(%lld + %lld steps)", st.time_s, wall, (long long)st.steps[0], (long long)st.steps[1]);
+        printf("     wall / planned = %.4f\n", wall / st.time_s);
+        be->close(be);
     }
 
     kp_paths_free(&paths);
