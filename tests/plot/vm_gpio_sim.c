@@ -314,7 +314,7 @@ int main(int argc, char **argv)
     t.switches = 1;
     t.switch_at[0] = -60;
     t.switch_at[1] = -40;
-    rc = kp_home(&cfg, be, &err);
+    rc = kp_home(&cfg, be, 0, &err);
     CHECK(rc == 0, "homing: rc %d %s", rc, rc ? err.msg : "");
     CHECK(t.pos[0] == -40 && t.pos[1] == -20, "homed and pulled off to x %ld y %ld steps (-40, -20)",
           t.pos[0], t.pos[1]);

@@ -444,6 +444,9 @@ def test_homing_in_simulation(tmp_path, plate):
     lowest = ev.pos.min(axis=0) + start
     assert tuple(lowest) == (-1, -1)
     assert p.returncode == 0
+    # the motors stay on from homing through the plot (a disabled stepper may
+    # lose the homed position), and are off at the end
+    assert list(tr.level[tr.line == "enable"]) == [1, 0]
 
 
 def test_bad_config_names_the_key(tmp_path):

@@ -59,7 +59,7 @@ static int sim_enable(kp_backend *be, int on, kp_error *err)
 {
     sim *s = be->impl;
     (void)err;
-    if (on && !s->enable) /* a new run's clock starts 1 ms after the last edge */
+    if (on) /* enable(1) starts a run: its clock starts 1 ms after the last edge */
         s->base_ns = s->last_ns + 1000000;
     if (on != s->enable)
         rec(s, on ? s->base_ns : s->last_ns, "enable", on);

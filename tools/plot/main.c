@@ -264,7 +264,7 @@ int main(int argc, char **argv)
             if (!be)
                 rc = -1;
             else if (cfg.homing)
-                rc = kp_home(&cfg, be, &err);
+                rc = kp_home(&cfg, be, 1, &err); /* the plot follows with the motors on */
         }
         if (!rc)
             rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
@@ -287,7 +287,7 @@ int main(int argc, char **argv)
         if (!be)
             rc = -1;
         else if (!strcmp(argv[i], "home"))
-            rc = kp_home(&cfg, be, &err);
+            rc = kp_home(&cfg, be, 0, &err);
         else if (!strcmp(argv[i], "jog")) {
             char *e1 = NULL, *e2 = NULL;
             double dx = i + 2 < argc ? strtod(argv[i + 1], &e1) : NAN;

@@ -222,7 +222,9 @@ struct kp_backend {
     const char *name;
     /* set step/dir lines in one bulk call at time t_ns (the backend waits for it) */
     int (*edges)(kp_backend *be, const kp_edge *edge, kp_error *err);
-    /* motors on/off; pen up (0) or down (1) */
+    /* motors on/off; enable(1) also starts a run's clock (edge times count
+     * from 1 ms after it, even when the motors were on already); pen up (0)
+     * or down (1) */
     int (*enable)(kp_backend *be, int on, kp_error *err);
     int (*pen)(kp_backend *be, int down, kp_error *err);
     /* wait until t_ns without edges (pen settle) */
@@ -279,6 +281,9 @@ int kp_run(const kp_config *cfg, const kp_paths *paths, kp_backend *be, const kp
            kp_run_stats *stats, kp_error *err);
 /* Relative jog (mm) with pen up, and homing (moves to the limit switches). */
 int kp_jog(const kp_config *cfg, kp_backend *be, double dx, double dy, kp_error *err);
-int kp_home(const kp_config *cfg, kp_backend *be, kp_error *err);
+/* Homing; with leave_enabled the motors stay on afterwards (for the plot
+ * that follows: a disabled stepper may lose the homed position), and off on
+ * any error. */
+int kp_home(const kp_config *cfg, kp_backend *be, int leave_enabled, kp_error *err);
 
 #endif

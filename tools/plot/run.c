@@ -309,7 +309,7 @@ int kp_jog(const kp_config *cfg, kp_backend *be, double dx, double dy, kp_error 
 
 /* Homing: each axis in turn moves toward its switch one step at a time at
  * homing.speed until the switch closes, then backs off homing.pulloff. */
-int kp_home(const kp_config *cfg, kp_backend *be, kp_error *err)
+int kp_home(const kp_config *cfg, kp_backend *be, int leave_enabled, kp_error *err)
 {
     int a, rc = 0;
     unsigned stepbit[KP_AXES] = {KP_L_XSTEP, KP_L_YSTEP};
@@ -389,7 +389,7 @@ int kp_home(const kp_config *cfg, kp_backend *be, kp_error *err)
             rc = -1;
         }
     }
-    {
+    if (rc || !leave_enabled) {
         kp_error ignore;
         if (be->enable(be, 0, rc ? &ignore : err) && !rc)
             rc = -1;
