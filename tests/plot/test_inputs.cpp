@@ -21,12 +21,15 @@ struct temp_file {
     std::string path;
     explicit temp_file(const char *ext)
     {
-        char tmpl[] = "/tmp/kerf-plot-test-XXXXXX";
-        int fd = mkstemp(tmpl);
+        const char *dir = std::getenv("TMPDIR");
+        std::string tmpl = std::string(dir && *dir ? dir : "/tmp") + "/kerf-plot-test-XXXXXX";
+        std::vector<char> buf(tmpl.begin(), tmpl.end());
+        buf.push_back(0);
+        int fd = mkstemp(buf.data());
         REQUIRE(fd >= 0);
         close(fd);
-        std::remove(tmpl);
-        path = std::string(tmpl) + ext;
+        std::remove(buf.data());
+        path = std::string(buf.data()) + ext;
     }
     void write(const std::string &text) const
     {

@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #define PI 3.14159265358979323846
 
@@ -82,7 +83,8 @@ int main(int argc, char **argv)
     kp_paths paths;
     kp_error err;
     int rings = argc > 1 ? atoi(argv[1]) : 12;
-    char path[] = "/tmp/kerf-bench-plot-XXXXXX";
+    char path[512];
+    const char *tmp = getenv("TMPDIR");
     kp_config_defaults(&cfg);
     if (kp_config_set(&cfg, "motion.draw_speed", "100", &err) ||
         kp_config_set(&cfg, "motion.travel_speed", "150", &err) ||
@@ -91,6 +93,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "%s\n", err.msg);
         return 1;
     }
+    snprintf(path, sizeof path, "%s/kerf-bench-plot-XXXXXX", tmp && *tmp ? tmp : "/tmp");
     drawing(&paths, rings);
     printf("kerf-plot planning + step generation, simulation backend; %zu paths, 80 steps/mm, "
            "100 mm/s pen down\n", paths.count);
@@ -101,6 +104,7 @@ int main(int argc, char **argv)
             perror("mkstemp");
             return 1;
         }
+        close(fd);
         run("trace written to a file", &cfg, &paths, path);
         remove(path);
     }
