@@ -252,7 +252,8 @@ static void drop(gpiod_line *l)
     l->consumer.clear();
     if (l->events) {
         close(l->evfd[0]);
-        close(l->evfd[1]);
+        if (l->evfd[1] >= 0)
+            close(l->evfd[1]);
         l->evfd[0] = l->evfd[1] = -1;
         l->events = false;
     }

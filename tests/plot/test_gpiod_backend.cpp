@@ -233,6 +233,34 @@ TEST_CASE("gpiod backend: SIGTERM mid-run stops at the next edge and disables", 
     kp_paths_free(&paths);
 }
 
+TEST_CASE("gpiod backend: an input that stops reporting fails safe", "[gpiod]")
+{
+    // the e-stop's event descriptor hangs up (the chip or line went away):
+    // that counts as pressed
+    reset_machine();
+    kp_config cfg = config();
+    kp_paths paths = drawing();
+    kp_error err;
+    kp_run_stats stats;
+    kp_run_opts opts{};
+    kp_backend *be = kp_gpiod_open(&cfg, &err);
+    REQUIRE(be != nullptr);
+    fake::S().on_set_bulk = [&](size_t n) {
+        if (n == 150) {
+            close(fake::S().lines[6].evfd[1]);
+            fake::S().lines[6].evfd[1] = -1;
+        }
+    };
+    int rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
+    CHECK(rc == 1);
+    CHECK(std::string(err.msg).find("e-stop") != std::string::npos);
+    CHECK(fake::S().bulk_sets == 150);
+    CHECK(fake::physical(4) == 1);
+    fake::S().on_set_bulk = nullptr;
+    be->close(be);
+    kp_paths_free(&paths);
+}
+
 TEST_CASE("gpiod backend: a limit switch stops the run", "[gpiod]")
 {
     reset_machine();

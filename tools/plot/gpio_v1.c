@@ -191,7 +191,13 @@ int kp_gpio_poll(kp_gpio *g, int timeout_ms, int state[KP_GPIO_INPUTS])
     }
     if (poll(fds, (nfds_t)n, timeout_ms) <= 0)
         return 0;
-    for (i = 0; i < n; i++)
+    for (i = 0; i < n; i++) {
+        if (fds[i].revents & (POLLERR | POLLHUP | POLLNVAL)) {
+            /* an input that can no longer report (line or chip gone) fails safe: active */
+            state[idx[i]] = 1;
+            got = 1;
+            continue;
+        }
         if (fds[i].revents & POLLIN) {
             struct gpiod_line_event ev;
             if (gpiod_line_event_read(g->in[idx[i]], &ev) == 0) {
@@ -199,6 +205,7 @@ int kp_gpio_poll(kp_gpio *g, int timeout_ms, int state[KP_GPIO_INPUTS])
                 got = 1;
             }
         }
+    }
     return got;
 }
 

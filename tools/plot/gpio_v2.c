@@ -271,7 +271,16 @@ int kp_gpio_poll(kp_gpio *g, int timeout_ms, int state[KP_GPIO_INPUTS])
     fd.fd = gpiod_line_request_get_fd(g->ins);
     fd.events = POLLIN;
     fd.revents = 0;
-    if (poll(&fd, 1, timeout_ms) <= 0 || !(fd.revents & POLLIN))
+    if (poll(&fd, 1, timeout_ms) <= 0)
+        return 0;
+    if (fd.revents & (POLLERR | POLLHUP | POLLNVAL)) {
+        /* the inputs can no longer report (chip gone): fail safe, all active */
+        for (i = 0; i < KP_GPIO_INPUTS; i++)
+            if (g->have_in[i])
+                state[i] = 1;
+        return 1;
+    }
+    if (!(fd.revents & POLLIN))
         return 0;
     n = gpiod_line_request_read_edge_events(g->ins, g->events, 16);
     for (k = 0; k < n; k++) {
