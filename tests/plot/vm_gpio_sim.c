@@ -89,7 +89,7 @@ static int tap_edges(kp_backend *be, const kp_edge *e, kp_error *err)
     int i, rc = t->inner->edges(t->inner, e, err);
     int pressed = t->rising_at_press >= 0;
     if (rc)
-        return rc;
+        return rc; /* not sent (an input fired) or an error */
     for (i = 0; i < 4; i++) {
         int v = sim_value(lines[i]);
         if (i == 0 && v == 1 && t->last[0] == 0) {

@@ -389,6 +389,34 @@ def test_work_area_is_checked_before_anything_moves(plate, tmp_path):
     assert not os.path.exists(trace)
 
 
+def test_stop_reports_where_and_resumes(plate, tmp_path):
+    """After an e-stop the message gives the position of the last step sent
+    and how to go on; --from-path then draws the rest."""
+    import re
+
+    trace = str(tmp_path / "s.trace")
+    p = run_plot("--backend", "sim", "--trace", trace, *_sets(CFG, plate["extra"] + ["sim.estop_at=5.0"]),
+                 "plot", plate["src"], check=False)
+    assert p.returncode == 3, p.stderr
+    m = re.search(r"stopped at \((-?[0-9.]+), (-?[0-9.]+)\) mm from the origin with (\d+) paths done; "
+                  r"`jog (-?[0-9.]+) (-?[0-9.]+)` returns to the origin, then `--from-path (\d+)`", p.stderr)
+    assert m, p.stderr
+    x, y, done, jx, jy, nxt = float(m[1]), float(m[2]), int(m[3]), float(m[4]), float(m[5]), int(m[6])
+    ev = step_events(read_trace(trace))
+    last = ev.pos[-1] / np.array(CFG["steps_per_mm"])
+    assert (x, y) == pytest.approx(tuple(last), abs=1e-4)
+    assert (jx, jy) == (-x, -y) and nxt == done + 1
+    assert 1 <= done < len(plate["loops"])
+    trace2 = str(tmp_path / "r.trace")
+    run_plot("--backend", "sim", "--trace", trace2, *_sets(CFG, plate["extra"]), "--from-path", str(nxt),
+             "plot", plate["src"])
+    ev2 = step_events(read_trace(trace2))
+    strokes = np.count_nonzero(np.diff(np.r_[0, ev2.pen]) == 1)
+    assert strokes == len(plate["loops"]) - done
+    p = run_plot("--backend", "sim", "--from-path", "99", "plot", plate["src"], check=False)
+    assert p.returncode == 2 and "the drawing has" in p.stderr
+
+
 def test_limit_switch_stops_a_move(tmp_path):
     """The simulated X switch sits 1 mm behind the start: a jog of -5 mm
     runs into it, stops at the step that closes it, and disables."""

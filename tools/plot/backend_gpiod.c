@@ -76,7 +76,7 @@ static int gb_edges(kp_backend *be, const kp_edge *e, kp_error *err)
     gb *g = be->impl;
     int vals[4];
     if (wait_until(g, (double)e->t_ns * 1e-9))
-        return 0; /* an input fired: the caller's next check stops the run */
+        return 1; /* an input fired: not sent; the caller's next check stops the run */
     /* a late direction change still gets its set-up time before the step edge */
     if ((e->levels & ~g->levels & (KP_L_XSTEP | KP_L_YSTEP)) && g->t_dir >= 0) {
         double ready = g->t_dir + g->cfg->dir_setup_us * 1e-6;

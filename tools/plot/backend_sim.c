@@ -34,7 +34,7 @@ static int sim_edges(kp_backend *be, const kp_edge *e, kp_error *err)
     if (s->cfg->sim_estop_at >= 0 && (double)e->t_ns * 1e-9 >= s->cfg->sim_estop_at) {
         /* like the GPIO backend waiting for this edge: the press comes first */
         s->run_ns = (int64_t)llround(s->cfg->sim_estop_at * 1e9);
-        return 0;
+        return 1;
     }
     if (t < s->last_ns) {
         kp_fail(err, "simulation: edge at %lld ns before the previous one at %lld ns",

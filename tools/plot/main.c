@@ -28,6 +28,7 @@ static const char usage[] =
     "  --plan FILE         one line per planned block (speeds, junction limits)\n"
     "  --tolerance MM      chord tolerance for curves and arcs (default motion.arc_tolerance)\n"
     "  --no-order          keep the file's path order\n"
+    "  --from-path N       start with the N-th path of the (ordered) drawing, after a stop\n"
     "  --realtime          SCHED_FIFO and mlockall for the step loop (needs root or CAP_SYS_NICE)\n"
     "  -q, --quiet         no progress line\n";
 
@@ -93,6 +94,7 @@ int main(int argc, char **argv)
     const char *sets[64];
     int nsets = 0, dry = 0, order = 1, rt = 0, quiet = 0, i, rc = 0;
     double tol = -1;
+    long from_path = 1;
     kp_backend *be = NULL;
     kp_paths paths = {0};
     kp_order_stats ostats;
@@ -123,6 +125,14 @@ int main(int argc, char **argv)
             tol = strtod(argv[++i], &end);
             if (*end || !(tol > 0) || !isfinite(tol)) {
                 fprintf(stderr, "kerf-plot: --tolerance: '%s' is not a positive number\n",
+                        argv[i]);
+                return 2;
+            }
+        } else if (!strcmp(a, "--from-path") && i + 1 < argc) {
+            char *end;
+            from_path = strtol(argv[++i], &end, 10);
+            if (*end || from_path < 1) {
+                fprintf(stderr, "kerf-plot: --from-path: '%s' is not a path number (1, 2, ...)\n",
                         argv[i]);
                 return 2;
             }
@@ -232,6 +242,13 @@ int main(int argc, char **argv)
         kp_run_opts opts;
         FILE *pv = NULL, *pf = NULL;
         memset(&opts, 0, sizeof opts);
+        if ((size_t)from_path > paths.count) {
+            fprintf(stderr, "kerf-plot: --from-path %ld: the drawing has %zu paths\n", from_path,
+                    paths.count);
+            kp_paths_free(&paths);
+            return 2;
+        }
+        opts.from_path = (size_t)from_path - 1;
         /* a dry run first: the work-area check and the time estimate for the ETA */
         opts.dry_run = 1;
         if (kp_run(&cfg, &paths, NULL, &opts, &est, &err)) {

@@ -220,7 +220,9 @@ enum kp_input { KP_IN_NONE = 0, KP_IN_ESTOP = 1, KP_IN_XLIMIT = 2, KP_IN_YLIMIT 
 typedef struct kp_backend kp_backend;
 struct kp_backend {
     const char *name;
-    /* set step/dir lines in one bulk call at time t_ns (the backend waits for it) */
+    /* set step/dir lines in one bulk call at time t_ns (the backend waits for
+     * it): 0 sent, 1 not sent because a stop input became active meanwhile,
+     * -1 error */
     int (*edges)(kp_backend *be, const kp_edge *edge, kp_error *err);
     /* motors on/off; enable(1) also starts a run's clock (edge times count
      * from 1 ms after it, even when the motors were on already); pen up (0)
@@ -262,7 +264,8 @@ typedef struct kp_run_stats {
     int64_t steps[KP_AXES];       /* step edges emitted per axis */
     double min[KP_AXES], max[KP_AXES]; /* machine-frame extent, mm */
     int stopped;                  /* 0 finished, KP_IN_* or -1 (signal) when stopped */
-    size_t paths_done;
+    size_t paths_done;            /* paths drawn completely, counting the skipped ones */
+    double stop_mm[KP_AXES];      /* machine position of the last step sent, mm */
 } kp_run_stats;
 
 typedef void (*kp_progress_fn)(void *ctx, double t_s, double total_s);
@@ -274,6 +277,7 @@ typedef struct kp_run_opts {
     kp_progress_fn progress;
     void *progress_ctx;
     double total_s;               /* for ETA (from a dry run) */
+    size_t from_path;             /* start with this path (0-based); the ones before are skipped */
 } kp_run_opts;
 
 /* Plan and run the paths (drawing coordinates) from the origin and back. */

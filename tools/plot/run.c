@@ -39,6 +39,8 @@ typedef struct run {
     int preview_open;         /* an SVG polyline is open */
     int preview_pen;
     int64_t preview_steps[KP_AXES];
+    int64_t sent[KP_AXES];    /* position after the edges sent to the backend, steps */
+    unsigned sent_levels;
     kp_error *err;
 } run;
 
@@ -71,6 +73,17 @@ static void preview_point(run *r, int pen, int64_t sx, int64_t sy)
         r->preview_pen = pen;
     }
     fprintf(f, " %.4f,%.4f", x, y);
+}
+
+/* The machine position follows the step edges actually sent. */
+static void note_sent(run *r, const kp_edge *e)
+{
+    unsigned rising = e->levels & ~r->sent_levels;
+    if (rising & KP_L_XSTEP)
+        r->sent[0] += ((e->levels & KP_L_XDIR) != 0) != (r->cfg->invert_dir[0] != 0) ? 1 : -1;
+    if (rising & KP_L_YSTEP)
+        r->sent[1] += ((e->levels & KP_L_YDIR) != 0) != (r->cfg->invert_dir[1] != 0) ? 1 : -1;
+    r->sent_levels = e->levels;
 }
 
 /* Execute one planned block: edges to the backend, checking the stop sources
@@ -110,8 +123,15 @@ static int execute(run *r, const kp_block *b)
                                                                                  : KP_IN_YLIMIT;
                 return 1;
             }
-            if (r->be->edges(r->be, &e, r->err))
+            switch (r->be->edges(r->be, &e, r->err)) {
+            case 0:
+                note_sent(r, &e);
+                break;
+            case 1:
+                break; /* not sent: the check above stops the run */
+            default:
                 return -1;
+            }
         }
     }
     for (a = 0; a < KP_AXES; a++) {
@@ -218,13 +238,21 @@ static int finish(run *r, int rc)
     if (r->opts && r->opts->preview && r->preview_open)
         fprintf(r->opts->preview, "\"/>\n");
     kp_planner_free(&r->pl);
+    r->stats->stop_mm[0] = (double)r->sent[0] / r->cfg->steps_per_mm[0];
+    r->stats->stop_mm[1] = (double)r->sent[1] / r->cfg->steps_per_mm[1];
     if (rc > 0) {
+        char when[96], where[200];
         if (r->opts && r->opts->total_s > 0)
-            kp_fail(r->err, "%s after %.2f s of %.2f s; pen lifted, motors disabled",
-                    stop_reason(r->stats->stopped), r->st.clock, r->opts->total_s);
+            snprintf(when, sizeof when, "after %.2f s of %.2f s", r->st.clock, r->opts->total_s);
         else
-            kp_fail(r->err, "%s after %.2f s; pen lifted, motors disabled",
-                    stop_reason(r->stats->stopped), r->st.clock);
+            snprintf(when, sizeof when, "after %.2f s", r->st.clock);
+        snprintf(where, sizeof where,
+                 "stopped at (%.4f, %.4f) mm from the origin with %zu paths done; "
+                 "`jog %.4f %.4f` returns to the origin, then `--from-path %zu` goes on",
+                 r->stats->stop_mm[0], r->stats->stop_mm[1], r->stats->paths_done,
+                 -r->stats->stop_mm[0], -r->stats->stop_mm[1], r->stats->paths_done + 1);
+        kp_fail(r->err, "%s %s; pen lifted, motors disabled; %s", stop_reason(r->stats->stopped),
+                when, where);
         return 1;
     }
     return rc;
@@ -272,6 +300,10 @@ int kp_run(const kp_config *cfg, const kp_paths *paths, kp_backend *be, const kp
     rc = 0;
     for (i = 0; i < paths->count && !rc; i++) {
         const kp_path *p = &paths->items[i];
+        if (opts && i < opts->from_path) {
+            stats->paths_done++; /* skipped: drawn by an earlier run */
+            continue;
+        }
         rc = move_to(&r, p->xy[0] - cfg->origin_x, p->xy[1] - cfg->origin_y, 0);
         if (!rc)
             rc = set_pen(&r, 1);
@@ -340,7 +372,7 @@ int kp_home(const kp_config *cfg, kp_backend *be, int leave_enabled, kp_error *e
                 t = t_fall; /* never change direction during a pulse */
             e.t_ns = (int64_t)llround(t * 1e9);
             e.levels = levels;
-            if (be->edges(be, &e, err)) {
+            if (be->edges(be, &e, err) < 0) {
                 rc = -1;
                 break;
             }
@@ -365,14 +397,14 @@ int kp_home(const kp_config *cfg, kp_backend *be, int leave_enabled, kp_error *e
                 t += period;
                 e.t_ns = (int64_t)llround(t * 1e9);
                 e.levels = levels | stepbit[a];
-                if (be->edges(be, &e, err)) {
+                if (be->edges(be, &e, err) < 0) {
                     rc = -1;
                     break;
                 }
                 t_fall = t + cfg->pulse_us * 1e-6;
                 e.t_ns = (int64_t)llround(t_fall * 1e9);
                 e.levels = levels;
-                if (be->edges(be, &e, err)) {
+                if (be->edges(be, &e, err) < 0) {
                     rc = -1;
                     break;
                 }
