@@ -638,3 +638,14 @@ def test_example_config_plans_the_gallery_plate(tmp_path):
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     assert "work area 280 x 200 mm: ok" in p.stdout
+
+
+def test_place_puts_the_lower_left_corner(plate, tmp_path):
+    plan = str(tmp_path / "p.plan")
+    run_plot("--backend", "sim", "--dry-run", "--place", "2", "--plan", plan, *_sets(CFG), "plot", plate["src"])
+    blocks = [b for b in read_plan(plan) if b.pen]
+    spm = np.array(CFG["steps_per_mm"])
+    pts = np.array([b.start for b in blocks] + [np.add(b.start, b.steps) for b in blocks]) / spm
+    assert pts.min(axis=0) == pytest.approx([2.0, 2.0], abs=0.5 / spm.min())
+    p = run_plot("--place", "-1", "plot", plate["src"], check=False)
+    assert p.returncode == 2 and "--place" in p.stderr

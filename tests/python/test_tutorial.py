@@ -34,5 +34,7 @@ def test_tutorial_runs(tmp_path, capsys):
         os.chdir(cwd)
     out = capsys.readouterr().out
     assert "segments, error" in out and "Polygon" in out
-    for f in ("part.svg", "toolpath.svg", "toolpath.dxf", "toolpath.json", "part.nc", "pocket.nc", "part.png"):
+    assert "time estimate" in out
+    for f in ("part.svg", "toolpath.svg", "toolpath.dxf", "toolpath.json", "part.nc", "pocket.nc", "part.png",
+              "plot.svg"):
         assert (tmp_path / f).stat().st_size > 0, f

@@ -29,6 +29,8 @@ static const char usage[] =
     "  --tolerance MM      chord tolerance for curves and arcs (default motion.arc_tolerance)\n"
     "  --no-order          keep the file's path order\n"
     "  --from-path N       start with the N-th path of the (ordered) drawing, after a stop\n"
+    "  --place MM          put the drawing's lower-left corner MM from the machine origin\n"
+    "                      (sets machine.origin_x/y from the drawing's extent)\n"
     "  --realtime          SCHED_FIFO and mlockall for the step loop (needs root or CAP_SYS_NICE)\n"
     "  -q, --quiet         no progress line\n";
 
@@ -95,6 +97,7 @@ int main(int argc, char **argv)
     int nsets = 0, dry = 0, order = 1, rt = 0, quiet = 0, i, rc = 0;
     double tol = -1;
     long from_path = 1;
+    double place = -1;
     kp_backend *be = NULL;
     kp_paths paths = {0};
     kp_order_stats ostats;
@@ -134,6 +137,13 @@ int main(int argc, char **argv)
             if (*end || from_path < 1) {
                 fprintf(stderr, "kerf-plot: --from-path: '%s' is not a path number (1, 2, ...)\n",
                         argv[i]);
+                return 2;
+            }
+        } else if (!strcmp(a, "--place") && i + 1 < argc) {
+            char *end;
+            place = strtod(argv[++i], &end);
+            if (*end || !(place >= 0) || !isfinite(place)) {
+                fprintf(stderr, "kerf-plot: --place: '%s' is not a distance >= 0 in mm\n", argv[i]);
                 return 2;
             }
         } else if (!strcmp(a, "--dry-run"))
@@ -216,6 +226,19 @@ int main(int argc, char **argv)
                 kp_paths_free(&paths);
                 return 2;
             }
+        if (place >= 0) {
+            double lo[2] = {INFINITY, INFINITY};
+            size_t pi, pj;
+            for (pi = 0; pi < paths.count; pi++)
+                for (pj = 0; pj < paths.items[pi].count; pj++) {
+                    if (paths.items[pi].xy[2 * pj] < lo[0])
+                        lo[0] = paths.items[pi].xy[2 * pj];
+                    if (paths.items[pi].xy[2 * pj + 1] < lo[1])
+                        lo[1] = paths.items[pi].xy[2 * pj + 1];
+                }
+            cfg.origin_x = lo[0] - place;
+            cfg.origin_y = lo[1] - place;
+        }
         if (order) {
             double start[2];
             start[0] = cfg.origin_x;

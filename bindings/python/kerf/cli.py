@@ -11,7 +11,7 @@
     kerf cusps FILE -d D                  cusps and self-intersections of the offset
     kerf surface-offset IN.json -d D [--tol T] -o OUT.obj|.ply|.off|.stl|.json
                                           offset a surface: a mesh, or the approximating NURBS
-    kerf plot FILE [-d D] [-c plotter.cfg] [--dry-run] [--backend sim|gpiod] [--preview P.svg]
+    kerf plot FILE [-d D] [-c plotter.cfg] [--place MM] [--dry-run] [--backend sim|gpiod] [--preview P.svg]
                                           offset (when -d is given) and draw on a pen plotter
                                           through kerf-plot (docs/plotter.md)
 
@@ -267,6 +267,8 @@ def cmd_plot(args):
                             ("--trace", args.trace), ("--plan", args.plan)):
             if value:
                 cmd += [flag, value]
+        if args.place is not None:
+            cmd += ["--place", repr(float(args.place))]
         if args.dry_run:
             cmd.append("--dry-run")
         if args.quiet:
@@ -483,6 +485,8 @@ def build_parser():
     pl.add_argument("-c", "--config", help="kerf-plot machine configuration")
     pl.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a configuration key")
     pl.add_argument("--backend", choices=["gpiod", "sim"], help="default: gpiod when built")
+    pl.add_argument("--place", type=_nonneg, default=None, metavar="MM",
+                    help="put the drawing's lower-left corner MM from the machine origin")
     pl.add_argument("--dry-run", action="store_true", help="plan only: time, pen lifts, distances")
     pl.add_argument("--preview", help="SVG of the planned moves")
     pl.add_argument("--trace", help="simulation: every edge with its time")
