@@ -24,10 +24,18 @@
 
 #include "internal.h"
 
+/* The raw offset is computed within KERF_TRIM_RAW tol.  Where two raw pieces
+ * cross at an angle phi, each within e of its exact offset, the cut moves by
+ * up to e / sin(phi / 2) from the true corner: at 0.35 tol that stays within
+ * tol down to phi = 41 degrees (at 0.5 tol only to 60; the random-star sweep
+ * met a 67-degree corner 1.052 tol off).  The offset driver's time is not
+ * monotone in its tolerance (200 stars inward: 0.5 tol 0.24 s, 0.4 tol
+ * 0.47 s, 0.35 tol 0.21 s); 0.35 is no slower than 0.5 on the trimming
+ * benchmark. */
+#define KERF_TRIM_RAW 0.35
 /* A piece is kept when its middle is at least |d| - KERF_TRIM_KEEP tol from
- * the input: the raw offset is computed within tol/2, so valid pieces are at
- * |d| +- tol/2; the margin above that keeps swallowtails as small as the
- * tolerance from passing. */
+ * the input: valid pieces are at |d| +- KERF_TRIM_RAW tol; the margin above
+ * that keeps swallowtails as small as the tolerance from passing. */
 #define KERF_TRIM_KEEP 0.6
 /* Kept pieces are chained when their end points are within this many tol. */
 #define KERF_TRIM_JOIN 10.0
@@ -500,7 +508,7 @@ static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, const 
     int closed = kerf_curve_is_closed(loop);
     kerf_status st;
     oo.method = o->method;
-    st = kerf_curve_offset(loop, d, 0.5 * tol, &oo, alloc, &off, &rep);
+    st = kerf_curve_offset(loop, d, KERF_TRIM_RAW * tol, &oo, alloc, &off, &rep);
     if (st < 0) return st;
     if (st > 0) *missed = 1;
     m = kerf_curve_segment_count(off);
@@ -746,6 +754,8 @@ static int fillet_solve(const tpiece *a, const tpiece *b, double rs, const doubl
     c.rs = rs;
     no.xtol = 1e-14;
     no.max_iterations = 60;
+    x[0] = x0[0]; /* a failed solve writes nothing: judge it from the start */
+    x[1] = x0[1];
     if (kerf_newton_solve(2, fillet_fn, &c, lo, hi, x0, &no, x, NULL) < 0) {
         /* no root in the box: say which side the best point leans to */
         if (x[0] <= 1e-9) stuck |= 1;
@@ -763,6 +773,44 @@ static int fillet_solve(const tpiece *a, const tpiece *b, double rs, const doubl
     return stuck;
 }
 
+/* The fillet's tangent pieces by trial: every pair of pieces within reach of
+ * the corner (back from k and on from k + 1, never past a cut or a dropped
+ * piece), each from three starts, nearest pairs first.  Returns 1 and sets
+ * *ia, *ib, x when a circle is found. */
+static int fillet_scan(tpiece **P, size_t len, int closed, size_t k, const unsigned char *drop, double rs,
+                       size_t *ia, size_t *ib, double *x)
+{
+    static const double starts[3][2] = { { 0.5, 0.5 }, { 0.9, 0.1 }, { 0.1, 0.9 } };
+    size_t back[64], fwd[64], nb = 0, nf = 0, i, j, s, a = k, b = (k + 1) % len;
+    back[nb++] = a;
+    while (nb < 64 && nb + 1 < len && (closed || a > 0) && !drop[(a + len - 1) % len] &&
+           !P[(a + len - 1) % len]->cut_end && !P[a]->cut_start) {
+        a = (a + len - 1) % len;
+        back[nb++] = a;
+    }
+    fwd[nf++] = b;
+    while (nf < 64 && nb + nf < len && (closed || b + 1 < len) && !drop[(b + 1) % len] && !P[b]->cut_end &&
+           !P[(b + 1) % len]->cut_start) {
+        b = (b + 1) % len;
+        fwd[nf++] = b;
+    }
+    for (s = 0; s + 2 <= nb + nf; ++s)      /* s = i + j: nearest pairs first */
+        for (i = 0; i < nb && i <= s; ++i) {
+            j = s - i;
+            if (j >= nf || back[i] == fwd[j]) continue;
+            {
+                size_t q;
+                for (q = 0; q < 3; ++q)
+                    if (fillet_solve(P[back[i]], P[fwd[j]], rs, starts[q], x) == 0) {
+                        *ia = back[i];
+                        *ib = fwd[j];
+                        return 1;
+                    }
+            }
+        }
+    return 0;
+}
+
 /* Round the corner of a loop between positions k and k + 1 of its pieces
  * P[0..len) (closed: cyclic) with the circle of radius rho tangent to both
  * sides on the inside of the turn.  The tangent points may lie several
@@ -777,7 +825,7 @@ static int fillet_corner(tpiece **P, size_t len, int closed, size_t k, unsigned 
 {
     double ta[2], tb[2], ang, L, x0[2], x[2], rs;
     size_t ia = k, ib = (k + 1) % len, steps, walked = 2;
-    int attempt;
+    int attempt, scanned = 0;
     {
         kerf_bezier va = pview(P[k]), vb = pview(P[(k + 1) % len]);
         unit_tangent(&va, 1.0, ta);
@@ -807,10 +855,14 @@ static int fillet_corner(tpiece **P, size_t len, int closed, size_t k, unsigned 
         }
         x0[1] = acc > L ? 1.0 - (acc - L) / plen(P[ib]) : 1.0;
     }
-    for (attempt = 0; attempt < 16; ++attempt) {
+    for (attempt = 0; attempt < 16 + 2 * (int)len; ++attempt) {
         int stuck = fillet_solve(P[ia], P[ib], rs, x0, x);
         if (!stuck) break;
-        if (stuck & 16 && !(stuck & 15)) return 0;
+        if (stuck & 16 && !(stuck & 15)) {
+            /* Newton found nothing it can lean on: try the pieces within reach */
+            if (!fillet_scan(P, len, closed, k, drop, rs, &ia, &ib, x)) return 0;
+            break;
+        }
         /* move the piece on a stuck side one step: away from the corner when
          * stuck at its far end, towards it when stuck at its near end */
         steps = 0;
@@ -834,11 +886,15 @@ static int fillet_corner(tpiece **P, size_t len, int closed, size_t k, unsigned 
             --walked;
             ++steps;
         }
-        if (!steps) return 0;
+        if (!steps) {
+            if (scanned || !fillet_scan(P, len, closed, k, drop, rs, &ia, &ib, x)) return 0;
+            break; /* the scan found the circle */
+        }
         x0[0] = 0.5;
         x0[1] = 0.5;
     }
-    if (attempt == 16) return 0;
+    if (attempt == 16 + 2 * (int)len && !(scanned = fillet_scan(P, len, closed, k, drop, rs, &ia, &ib, x)))
+        return 0;
     {
         /* cut the two pieces back to the tangent points, drop those between */
         kerf_bezier va = pview(P[ia]), vb = pview(P[ib]);
