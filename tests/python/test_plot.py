@@ -491,6 +491,7 @@ def test_bad_config_names_the_key(tmp_path):
         "[pins]\nenable = 4 sideways\n": "pins.enable: unknown line flag 'sideways'",
         "[motion\n": "bad section header",
         "[motion]\nlookahead = 1\n": "motion.lookahead: must be at least 2",
+        "[motion]\narc_tolerance = 1e-9\n": "motion.arc_tolerance: 1e-09 mm is below 1e-06 mm",
     }
     for text, msg in cases.items():
         cfg = tmp_path / "bad.cfg"

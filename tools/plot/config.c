@@ -407,6 +407,11 @@ int kp_config_validate(const kp_config *cfg, kp_error *err)
             return -1;
         }
     }
+    if (cfg->arc_tolerance < KP_MIN_CHORD_TOL) {
+        kp_fail(err, "motion.arc_tolerance: %g mm is below %g mm, far finer than any plotter's "
+                "step", cfg->arc_tolerance, KP_MIN_CHORD_TOL);
+        return -1;
+    }
     if (cfg->lookahead < 2) {
         kp_fail(err, "motion.lookahead: must be at least 2 blocks, got %d", cfg->lookahead);
         return -1;

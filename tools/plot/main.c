@@ -126,9 +126,9 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--tolerance") && i + 1 < argc) {
             char *end;
             tol = strtod(argv[++i], &end);
-            if (*end || !(tol > 0) || !isfinite(tol)) {
-                fprintf(stderr, "kerf-plot: --tolerance: '%s' is not a positive number\n",
-                        argv[i]);
+            if (*end || !(tol >= KP_MIN_CHORD_TOL) || !isfinite(tol)) {
+                fprintf(stderr, "kerf-plot: --tolerance: '%s' is not a number >= %g mm\n", argv[i],
+                        KP_MIN_CHORD_TOL);
                 return 2;
             }
         } else if (!strcmp(a, "--from-path") && i + 1 < argc) {

@@ -67,6 +67,10 @@ static int poly_add(poly *p, double x, double y, kp_error *err)
     }
     if (p->count && p->xy[2 * p->count - 2] == x && p->xy[2 * p->count - 1] == y)
         return 0;
+    if (p->count >= KP_MAX_POINTS) {
+        kp_fail(err, "a path of more than %u points: the tolerance is too fine for it", KP_MAX_POINTS);
+        return -1;
+    }
     if (p->count == p->cap) {
         size_t cap = p->cap ? 2 * p->cap : 64;
         double *n = realloc(p->xy, 2 * cap * sizeof *n);

@@ -30,6 +30,12 @@ void kp_fail(kp_error *err, const char *fmt, ...)
 
 enum { KP_AXES = 2 };
 
+/* The finest chord tolerance accepted (mm): a micrometre is far below any
+ * plotter's step, and finer ones only multiply the points. */
+#define KP_MIN_CHORD_TOL 1e-6
+/* The most points one path may flatten to (160 MB). */
+#define KP_MAX_POINTS 10000000u
+
 typedef struct kp_line_ref {
     char name[64];      /* line name, or empty when offset is used */
     int offset;         /* line offset on the chip, or -1 when name is used; -2: not wired */
