@@ -33,6 +33,12 @@
  * 0.47 s, 0.35 tol 0.21 s); 0.35 is no slower than 0.5 on the trimming
  * benchmark. */
 #define KERF_TRIM_RAW 0.35
+/* When the result has a corner sharper than that (sin(phi / 2) < KERF_TRIM_RAW),
+ * the region is offset once more with the raw offsets within
+ * KERF_TRIM_RAW_SHARP sin(phi / 2) tol, but not finer than KERF_TRIM_RAW_MIN tol
+ * (crossings under 2.3 degrees stay beyond the bound). */
+#define KERF_TRIM_RAW_SHARP 0.9
+#define KERF_TRIM_RAW_MIN 0.02
 /* A piece is kept when its middle is at least |d| - KERF_TRIM_KEEP tol from
  * the input: valid pieces are at |d| +- KERF_TRIM_RAW tol; the margin above
  * that keeps swallowtails as small as the tolerance from passing. */
@@ -498,7 +504,7 @@ static void unit_tangent(const kerf_bezier *s, double u, double *t)
 }
 
 /* Raw offset of one loop with joins, appended to l. */
-static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, const kerf_trim_options *o,
+static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, double raw, const kerf_trim_options *o,
                             const kerf_allocator *alloc, plist *l, int *missed)
 {
     kerf_offset_options oo = KERF_OFFSET_OPTIONS_INIT;
@@ -508,7 +514,7 @@ static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, const 
     int closed = kerf_curve_is_closed(loop);
     kerf_status st;
     oo.method = o->method;
-    st = kerf_curve_offset(loop, d, KERF_TRIM_RAW * tol, &oo, alloc, &off, &rep);
+    st = kerf_curve_offset(loop, d, raw * tol, &oo, alloc, &off, &rep);
     if (st < 0) return st;
     if (st > 0) *missed = 1;
     m = kerf_curve_segment_count(off);
@@ -1156,8 +1162,69 @@ static void drop_duplicates(kerf_region *r, double tol)
     }
 }
 
+/* The smallest acute angle between the tangents at the corners of r's loops
+ * (joints turning by at least KERF_TRIM_CORNER), pi/2 when there is none. */
+static double sharpest_corner(const kerf_region *r)
+{
+    double best = 0.5 * KERF_PI;
+    size_t i, k;
+    for (i = 0; i < r->count; ++i) {
+        const kerf_curve *c = r->loops[i];
+        size_t n = kerf_curve_segment_count(c), joints = kerf_curve_is_closed(c) ? n : n - 1;
+        for (k = 0; k < joints; ++k) {
+            kerf_bezier a, b;
+            double ta[2], tb[2], turn, phi;
+            kerf_curve_segment(c, k, &a, NULL, NULL, NULL);
+            kerf_curve_segment(c, (k + 1) % n, &b, NULL, NULL, NULL);
+            unit_tangent(&a, 1.0, ta);
+            unit_tangent(&b, 0.0, tb);
+            turn = fabs(atan2(ta[0] * tb[1] - ta[1] * tb[0], ta[0] * tb[0] + ta[1] * tb[1]));
+            if (!(turn >= KERF_TRIM_CORNER)) continue;
+            phi = turn < KERF_PI - turn ? turn : KERF_PI - turn;
+            if (phi < best) best = phi;
+        }
+    }
+    return best;
+}
+
+static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
+                                 const kerf_trim_options *options, const kerf_allocator *alloc,
+                                 kerf_region **out, kerf_report *report);
+
 kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, const kerf_trim_options *options,
                                const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
+{
+    kerf_status st = region_offset(region, d, tol, KERF_TRIM_RAW, options, alloc, out, report);
+    if (st >= 0 && *out) {
+        /* a corner cut where raw pieces cross at phi is off by up to
+         * KERF_TRIM_RAW tol / sin(phi / 2): where that exceeds tol, once
+         * more with the raw offsets tight enough for the sharpest corner */
+        double phi = sharpest_corner(*out), s = sin(0.5 * phi);
+        if (KERF_TRIM_RAW > s) {
+            kerf_region *again = NULL;
+            kerf_report r2 = KERF_REPORT_INIT;
+            double rawf = KERF_TRIM_RAW_SHARP * s;
+            kerf_status st2;
+            if (rawf < KERF_TRIM_RAW_MIN) rawf = KERF_TRIM_RAW_MIN;
+            st2 = region_offset(region, d, tol, rawf, options, alloc, &again, &r2);
+            if (st2 >= 0 && again) {
+                kerf_region_free(*out);
+                *out = again;
+                st = st2;
+                if (report) {
+                    r2.version = report->version;
+                    *report = r2;
+                }
+            }
+            /* (a failed second pass keeps the first result: the same up to its corners) */
+        }
+    }
+    return st;
+}
+
+static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
+                                 const kerf_trim_options *options, const kerf_allocator *alloc,
+                                 kerf_region **out, kerf_report *report)
 {
     kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
     plist raw, kept;
@@ -1222,7 +1289,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
             double R = fabs(d), E0[2], E1[2], T0[2], T1[2], P[2], Q[2];
             size_t first = raw.count, mid, k2;
             kerf_bezier s0, s1;
-            st = raw_loop(loop, R, tol, &o, alloc, &raw, &missed);
+            st = raw_loop(loop, R, tol, rawf, &o, alloc, &raw, &missed);
             if (st >= 0) st = copy_curve(loop, 1, alloc, &rev);
             if (st < 0) {
                 kerf_curve_free(rev);
@@ -1249,7 +1316,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
                 st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
                 goto done;
             }
-            st = raw_loop(rev, R, tol, &o, alloc, &raw, &missed);
+            st = raw_loop(rev, R, tol, rawf, &o, alloc, &raw, &missed);
             kerf_curve_free(rev);
             if (st < 0) {
                 st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
@@ -1268,7 +1335,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
             (void)k2;
             continue;
         }
-        st = raw_loop(loop, d, tol, &o, alloc, &raw, &missed);
+        st = raw_loop(loop, d, tol, rawf, &o, alloc, &raw, &missed);
         if (st < 0) {
             st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
             goto done;

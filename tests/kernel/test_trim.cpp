@@ -740,3 +740,28 @@ TEST_CASE("outlines of open chains with butt, round and square caps", "[trim][or
     check_valid(in.r, 0.3, 1e-6, out.r);
     check_valid(in.r, -0.3, 1e-6, out.r); // both sides are part of the boundary
 }
+
+TEST_CASE("corners where the offset crosses itself at a shallow angle stay within tol", "[trim][oracle]")
+{
+    // Just past the critical distance 1/2 of the parabola's vertex the two
+    // branches of its offset cross on x = 0 at a shallow angle phi: a corner
+    // cut from raw offsets within e moves by up to e / sin(phi / 2), so the
+    // trimming offsets such a region once more with tighter raw offsets.
+    // Without that second pass d = -0.51 at tol 1e-4 left the true corner
+    // (0, 0.51) 1.08 tol from the output.
+    Region in = parabola_region();
+    for (double d : { -0.51, -0.52, -0.55, -0.6 })
+        for (double tol : { 1e-4, 1e-6 }) {
+            INFO("d " << d << " tol " << tol);
+            Region out = offset(in, d, tol);
+            REQUIRE(kerf_region_loop_count(out.r) == 1);
+            check_valid(in.r, d, tol, out.r);
+            // the crossing angle: the branches cross at the offsets of the
+            // parameters +-t*, t* = sqrt(4 d^2 - 1) / 2, with the parabola's
+            // tangents (1, +-2 t*) there
+            double ts = std::sqrt(4 * d * d - 1) / 2, phi = 2 * std::atan(2 * ts);
+            phi = std::min(phi, 3.14159265358979323846 - phi);
+            INFO("crossing angle " << phi * 180 / 3.14159265358979323846 << " degrees");
+            if (d == -0.51) CHECK(std::sin(phi / 2) < 0.35); // beyond what the first pass covers
+        }
+}
