@@ -9,6 +9,7 @@ extern "C" {
 }
 
 #include <csignal>
+#include <functional>
 #include <cstdio>
 #include <cstring>
 #include <sys/stat.h>
@@ -164,27 +165,46 @@ TEST_CASE("gpiod backend: a plot is bulk sets, direction before step", "[gpiod]"
     kp_paths_free(&paths);
 }
 
-TEST_CASE("gpiod backend: e-stop mid-run stops within one step and disables", "[gpiod]")
-{
-    reset_machine();
+namespace {
+
+// A plot of the drawing through the backend on the double, with `act` done
+// (once) right after the n-th bulk set; the backend stays open for checks.
+struct stopped_run {
     kp_config cfg = config();
     kp_paths paths = drawing();
-    kp_error err;
-    kp_run_stats stats;
+    kp_error err{};
+    kp_run_stats stats{};
     kp_run_opts opts{};
-    kp_backend *be = kp_gpiod_open(&cfg, &err);
-    REQUIRE(be != nullptr);
-    size_t pressed_at = 0;
-    fake::S().on_set_bulk = [&](size_t n) {
-        if (n == 300) {
-            fake::drive(6, 1); // the e-stop closes
-            pressed_at = n;
-        }
-    };
-    int rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
-    CHECK(rc == 1);
-    CHECK(std::string(err.msg).find("e-stop") != std::string::npos);
-    CHECK(pressed_at == 300);
+    kp_backend *be = nullptr;
+    int rc = 0;
+    stopped_run(size_t n, std::function<void()> act)
+    {
+        reset_machine();
+        be = kp_gpiod_open(&cfg, &err);
+        REQUIRE(be != nullptr);
+        fake::S().on_set_bulk = [n, act](size_t k) {
+            if (k == n)
+                act();
+        };
+        rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
+        fake::S().on_set_bulk = nullptr;
+    }
+    ~stopped_run()
+    {
+        if (be)
+            be->close(be);
+        kp_paths_free(&paths);
+    }
+    bool says(const char *what) const { return std::string(err.msg).find(what) != std::string::npos; }
+};
+
+}  // namespace
+
+TEST_CASE("gpiod backend: e-stop mid-run stops within one step and disables", "[gpiod]")
+{
+    stopped_run r(300, [] { fake::drive(6, 1); }); // the e-stop closes
+    CHECK(r.rc == 1);
+    CHECK(r.says("e-stop"));
     // not one more edge after the press
     CHECK(fake::S().bulk_sets == 300);
     // pen lifted, then the enable line set off, and it reads off (physical high, active low)
@@ -195,94 +215,51 @@ TEST_CASE("gpiod backend: e-stop mid-run stops within one step and disables", "[
     CHECK(fake::physical(4) == 1);
     CHECK(fake::physical(5) == 0);
     // a new run refuses to start while the e-stop is held
-    fake::S().on_set_bulk = nullptr;
-    rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
+    int rc = kp_run(&r.cfg, &r.paths, r.be, &r.opts, &r.stats, &r.err);
     CHECK(rc == -1);
-    CHECK(std::string(err.msg).find("e-stop is pressed") != std::string::npos);
+    CHECK(r.says("e-stop is pressed"));
     CHECK(fake::physical(4) == 1);
-    be->close(be);
-    kp_paths_free(&paths);
 }
 
 TEST_CASE("gpiod backend: SIGTERM mid-run stops at the next edge and disables", "[gpiod]")
 {
-    reset_machine();
-    kp_config cfg = config();
-    kp_paths paths = drawing();
-    kp_error err;
-    kp_run_stats stats;
-    kp_run_opts opts{};
     kp_install_signal_handlers();
-    kp_backend *be = kp_gpiod_open(&cfg, &err);
-    REQUIRE(be != nullptr);
-    fake::S().on_set_bulk = [&](size_t n) {
-        if (n == 200)
-            raise(SIGTERM);
-    };
-    int rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
-    CHECK(rc == 1);
-    CHECK(std::string(err.msg).find("signal") != std::string::npos);
-    CHECK(fake::S().bulk_sets == 200);
-    CHECK(fake::physical(4) == 1); // enable off
-    CHECK(fake::physical(5) == 0); // pen up
+    {
+        stopped_run r(200, [] { raise(SIGTERM); });
+        CHECK(r.rc == 1);
+        CHECK(r.says("signal"));
+        CHECK(fake::S().bulk_sets == 200);
+        CHECK(fake::physical(4) == 1); // enable off
+        CHECK(fake::physical(5) == 0); // pen up
+    }
     kp_stop_requested = 0;
     signal(SIGTERM, SIG_DFL);
     signal(SIGINT, SIG_DFL);
     signal(SIGHUP, SIG_DFL);
-    be->close(be);
-    kp_paths_free(&paths);
 }
 
 TEST_CASE("gpiod backend: an input that stops reporting fails safe", "[gpiod]")
 {
     // the e-stop's event descriptor hangs up (the chip or line went away):
     // that counts as pressed
-    reset_machine();
-    kp_config cfg = config();
-    kp_paths paths = drawing();
-    kp_error err;
-    kp_run_stats stats;
-    kp_run_opts opts{};
-    kp_backend *be = kp_gpiod_open(&cfg, &err);
-    REQUIRE(be != nullptr);
-    fake::S().on_set_bulk = [&](size_t n) {
-        if (n == 150) {
-            close(fake::S().lines[6].evfd[1]);
-            fake::S().lines[6].evfd[1] = -1;
-        }
-    };
-    int rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
-    CHECK(rc == 1);
-    CHECK(std::string(err.msg).find("e-stop") != std::string::npos);
+    stopped_run r(150, [] {
+        close(fake::S().lines[6].evfd[1]);
+        fake::S().lines[6].evfd[1] = -1;
+    });
+    CHECK(r.rc == 1);
+    CHECK(r.says("e-stop"));
     CHECK(fake::S().bulk_sets == 150);
     CHECK(fake::physical(4) == 1);
-    fake::S().on_set_bulk = nullptr;
-    be->close(be);
-    kp_paths_free(&paths);
 }
 
 TEST_CASE("gpiod backend: a limit switch stops the run", "[gpiod]")
 {
-    reset_machine();
-    kp_config cfg = config();
-    kp_paths paths = drawing();
-    kp_error err;
-    kp_run_stats stats;
-    kp_run_opts opts{};
-    kp_backend *be = kp_gpiod_open(&cfg, &err);
-    REQUIRE(be != nullptr);
-    fake::S().on_set_bulk = [&](size_t n) {
-        if (n == 120)
-            fake::drive(7, 1); // X limit (active low: the line goes to 0)
-    };
-    int rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
-    CHECK(rc == 1);
-    CHECK(std::string(err.msg).find("X limit") != std::string::npos);
+    stopped_run r(120, [] { fake::drive(7, 1); }); // X limit (active low: the line goes to 0)
+    CHECK(r.rc == 1);
+    CHECK(r.says("X limit"));
     CHECK(fake::S().bulk_sets == 120);
     CHECK(fake::physical(7) == 0);
     CHECK(fake::physical(4) == 1);
-    be->close(be);
-    kp_paths_free(&paths);
 }
 
 TEST_CASE("gpiod backend refuses a line already held and leaves nothing held", "[gpiod]")

@@ -196,13 +196,11 @@ static kp_backend *open_tap(const kp_config *c, tap *t, kp_backend *outer)
     t->last[1] = sim_value(XDIR);
     t->last[2] = sim_value(YSTEP);
     t->last[3] = sim_value(YDIR);
-    outer->name = "tap";
-    outer->edges = tap_edges;
-    outer->enable = tap_enable;
-    outer->pen = tap_pen;
-    outer->wait = tap_wait;
-    outer->inputs = tap_inputs;
-    outer->close = tap_close;
+    {
+        static const kp_backend ops = {"tap", tap_edges, tap_enable, tap_pen, tap_wait, tap_inputs,
+                                       tap_close, NULL};
+        *outer = ops;
+    }
     outer->impl = t;
     return outer;
 }

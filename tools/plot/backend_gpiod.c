@@ -180,13 +180,11 @@ kp_backend *kp_gpiod_open(const kp_config *cfg, kp_error *err)
         free(be);
         return NULL;
     }
-    be->name = "libgpiod";
-    be->edges = gb_edges;
-    be->enable = gb_enable;
-    be->pen = gb_pen;
-    be->wait = gb_wait;
-    be->inputs = gb_inputs;
-    be->close = gb_close;
+    {
+        static const kp_backend ops = {"libgpiod", gb_edges, gb_enable, gb_pen, gb_wait, gb_inputs,
+                                       gb_close, NULL};
+        *be = ops;
+    }
     be->impl = g;
     return be;
 }

@@ -143,13 +143,11 @@ kp_backend *kp_sim_open(const kp_config *cfg, const char *trace, kp_error *err)
                 cfg->steps_per_mm[0], cfg->steps_per_mm[1], cfg->invert_dir[0],
                 cfg->invert_dir[1], cfg->pulse_us, cfg->dir_setup_us);
     }
-    be->name = "simulation";
-    be->edges = sim_edges;
-    be->enable = sim_enable;
-    be->pen = sim_pen;
-    be->wait = sim_wait;
-    be->inputs = sim_inputs;
-    be->close = sim_close;
+    {
+        static const kp_backend ops = {"simulation", sim_edges, sim_enable, sim_pen, sim_wait,
+                                       sim_inputs, sim_close, NULL};
+        *be = ops;
+    }
     be->impl = s;
     return be;
 }
