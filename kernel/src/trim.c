@@ -33,7 +33,7 @@
  * 0.47 s, 0.35 tol 0.21 s); 0.35 is no slower than 0.5 on the trimming
  * benchmark. */
 #define KERF_TRIM_RAW 0.35
-/* When the result has a corner sharper than that (sin(phi / 2) < KERF_TRIM_RAW),
+/* When trimming cut a corner sharper than that (sin(phi / 2) < KERF_TRIM_RAW),
  * the region is offset once more with the raw offsets within
  * KERF_TRIM_RAW_SHARP sin(phi / 2) tol, but not finer than KERF_TRIM_RAW_MIN tol
  * (crossings under 2.3 degrees stay beyond the bound). */
@@ -931,8 +931,21 @@ static int fillet_corner(tpiece **P, size_t len, int closed, size_t k, unsigned 
     return 1;
 }
 
+/* The acute angle (radians) between the tangents where piece a ends and b starts. */
+static double crossing_angle(const tpiece *a, const tpiece *b)
+{
+    kerf_bezier va = pview(a), vb = pview(b);
+    double ta[2], tb[2], turn;
+    unit_tangent(&va, 1.0, ta);
+    unit_tangent(&vb, 0.0, tb);
+    turn = fabs(atan2(ta[0] * tb[1] - ta[1] * tb[0], ta[0] * tb[0] + ta[1] * tb[1]));
+    return turn < KERF_PI - turn ? turn : KERF_PI - turn;
+}
+
+/* Chain the kept pieces into loops (with fillets); *sharpest receives the
+ * smallest acute angle at a joint where trimming cut (pi/2 if none). */
 static kerf_status build_loops(plist *kept, double jtol, double fillet, const kerf_allocator *alloc,
-                               kerf_region *out)
+                               kerf_region *out, double *sharpest)
 {
     size_t n = kept->count, i, cap = 16;
     plist arcs;
@@ -1005,6 +1018,17 @@ static kerf_status build_loops(plist *kept, double jtol, double fillet, const ke
                 break;
             }
             cur = bj;
+        }
+        /* the sharpest corner trimming made in this chain (before fillets) */
+        {
+            size_t q, pairs = closed ? len : len - 1;
+            for (q = 0; q < pairs; ++q) {
+                const tpiece *pa = &kept->p[idx[q]], *pb = &kept->p[idx[(q + 1) % len]];
+                if (len > 1 && (pa->cut_end || pb->cut_start)) {
+                    double phi = crossing_angle(pa, pb);
+                    if (phi >= KERF_TRIM_CORNER && phi < *sharpest) *sharpest = phi;
+                }
+            }
         }
         /* snap the joints so consecutive segments share their end points */
         {
@@ -1162,51 +1186,27 @@ static void drop_duplicates(kerf_region *r, double tol)
     }
 }
 
-/* The smallest acute angle between the tangents at the corners of r's loops
- * (joints turning by at least KERF_TRIM_CORNER), pi/2 when there is none. */
-static double sharpest_corner(const kerf_region *r)
-{
-    double best = 0.5 * KERF_PI;
-    size_t i, k;
-    for (i = 0; i < r->count; ++i) {
-        const kerf_curve *c = r->loops[i];
-        size_t n = kerf_curve_segment_count(c), joints = kerf_curve_is_closed(c) ? n : n - 1;
-        for (k = 0; k < joints; ++k) {
-            kerf_bezier a, b;
-            double ta[2], tb[2], turn, phi;
-            kerf_curve_segment(c, k, &a, NULL, NULL, NULL);
-            kerf_curve_segment(c, (k + 1) % n, &b, NULL, NULL, NULL);
-            unit_tangent(&a, 1.0, ta);
-            unit_tangent(&b, 0.0, tb);
-            turn = fabs(atan2(ta[0] * tb[1] - ta[1] * tb[0], ta[0] * tb[0] + ta[1] * tb[1]));
-            if (!(turn >= KERF_TRIM_CORNER)) continue;
-            phi = turn < KERF_PI - turn ? turn : KERF_PI - turn;
-            if (phi < best) best = phi;
-        }
-    }
-    return best;
-}
-
 static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
                                  const kerf_trim_options *options, const kerf_allocator *alloc,
-                                 kerf_region **out, kerf_report *report);
+                                 kerf_region **out, double *sharpest, kerf_report *report);
 
 kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, const kerf_trim_options *options,
                                const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
 {
-    kerf_status st = region_offset(region, d, tol, KERF_TRIM_RAW, options, alloc, out, report);
+    double phi = 0.5 * KERF_PI;
+    kerf_status st = region_offset(region, d, tol, KERF_TRIM_RAW, options, alloc, out, &phi, report);
     if (st >= 0 && *out) {
         /* a corner cut where raw pieces cross at phi is off by up to
          * KERF_TRIM_RAW tol / sin(phi / 2): where that exceeds tol, once
-         * more with the raw offsets tight enough for the sharpest corner */
-        double phi = sharpest_corner(*out), s = sin(0.5 * phi);
+         * more with the raw offsets tight enough for the sharpest cut */
+        double s = sin(0.5 * phi), phi2 = 0.5 * KERF_PI;
         if (KERF_TRIM_RAW > s) {
             kerf_region *again = NULL;
             kerf_report r2 = KERF_REPORT_INIT;
             double rawf = KERF_TRIM_RAW_SHARP * s;
             kerf_status st2;
             if (rawf < KERF_TRIM_RAW_MIN) rawf = KERF_TRIM_RAW_MIN;
-            st2 = region_offset(region, d, tol, rawf, options, alloc, &again, &r2);
+            st2 = region_offset(region, d, tol, rawf, options, alloc, &again, &phi2, &r2);
             if (st2 >= 0 && again) {
                 kerf_region_free(*out);
                 *out = again;
@@ -1224,7 +1224,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
 
 static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
                                  const kerf_trim_options *options, const kerf_allocator *alloc,
-                                 kerf_region **out, kerf_report *report)
+                                 kerf_region **out, double *sharpest, kerf_report *report)
 {
     kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
     plist raw, kept;
@@ -1501,7 +1501,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             prev = next;
         }
     }
-    st = build_loops(&kept, KERF_TRIM_JOIN * tol, o.fillet, alloc, r);
+    st = build_loops(&kept, KERF_TRIM_JOIN * tol, o.fillet, alloc, r, sharpest);
     if (st < 0) {
         st = kerf__fail(report, st, 5, -1, "assembling the loops failed: %s", kerf_status_str(st));
         goto done;
