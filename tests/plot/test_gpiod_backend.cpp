@@ -9,11 +9,13 @@ extern "C" {
 }
 
 #include <csignal>
+#include <cstdlib>
 #include <functional>
 #include <cstdio>
 #include <cstring>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <vector>
 
 namespace {
 
@@ -335,7 +337,11 @@ void touch(const std::string &path)
 TEST_CASE("servo pen through the PWM sysfs interface", "[gpiod][pen]")
 {
     reset_machine();
-    char root[] = "/tmp/kerf-pwm-XXXXXX";
+    const char *tmp = std::getenv("TMPDIR");
+    std::string tmpl = std::string(tmp && *tmp ? tmp : "/tmp") + "/kerf-pwm-XXXXXX";
+    std::vector<char> rootbuf(tmpl.begin(), tmpl.end());
+    rootbuf.push_back(0);
+    char *root = rootbuf.data();
     REQUIRE(mkdtemp(root) != nullptr);
     std::string chip = std::string(root) + "/pwmchip1", ch = chip + "/pwm3";
     REQUIRE(mkdir(chip.c_str(), 0755) == 0);
