@@ -44,11 +44,7 @@ static int sim_edges(kp_backend *be, const kp_edge *e, kp_error *err)
     for (i = 0; i < 4; i++)
         if (changed & (1u << i))
             rec(s, t, names[i], (e->levels >> i) & 1);
-    /* a rising step edge moves the carriage in the direction its line shows */
-    if ((changed & KP_L_XSTEP) && (e->levels & KP_L_XSTEP))
-        s->pos[0] += (((e->levels & KP_L_XDIR) != 0) != (s->cfg->invert_dir[0] != 0)) ? 1 : -1;
-    if ((changed & KP_L_YSTEP) && (e->levels & KP_L_YSTEP))
-        s->pos[1] += (((e->levels & KP_L_YDIR) != 0) != (s->cfg->invert_dir[1] != 0)) ? 1 : -1;
+    kp_edge_move(s->cfg, s->levels, e->levels, s->pos);
     s->levels = e->levels;
     s->last_ns = t;
     s->run_ns = e->t_ns;

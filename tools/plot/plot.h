@@ -214,6 +214,10 @@ void kp_stepper_init(kp_stepper *st, const kp_config *cfg);
 void kp_stepper_load(kp_stepper *st, const kp_block *blk);
 /* Next edge of the loaded block; returns 0 when the block is finished. */
 int kp_stepper_next(kp_stepper *st, kp_edge *edge);
+/* The carriage moves of a change of the step/dir lines from `before` to
+ * `after`: a rising step edge moves its axis one step the way its direction
+ * line shows (a set line is the positive direction unless invert_dir). */
+void kp_edge_move(const kp_config *cfg, unsigned before, unsigned after, int64_t pos[KP_AXES]);
 /* Add a pause (pen settle) to the clock. */
 void kp_stepper_wait(kp_stepper *st, double seconds);
 /* Trapezoid: time (s, from the block start) at which distance s (mm) is reached. */

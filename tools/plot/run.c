@@ -75,17 +75,6 @@ static void preview_point(run *r, int pen, int64_t sx, int64_t sy)
     fprintf(f, " %.4f,%.4f", x, y);
 }
 
-/* The machine position follows the step edges actually sent. */
-static void note_sent(run *r, const kp_edge *e)
-{
-    unsigned rising = e->levels & ~r->sent_levels;
-    if (rising & KP_L_XSTEP)
-        r->sent[0] += ((e->levels & KP_L_XDIR) != 0) != (r->cfg->invert_dir[0] != 0) ? 1 : -1;
-    if (rising & KP_L_YSTEP)
-        r->sent[1] += ((e->levels & KP_L_YDIR) != 0) != (r->cfg->invert_dir[1] != 0) ? 1 : -1;
-    r->sent_levels = e->levels;
-}
-
 /* Execute one planned block: edges to the backend, checking the stop sources
  * before every edge. */
 static int execute(run *r, const kp_block *b)
@@ -125,7 +114,9 @@ static int execute(run *r, const kp_block *b)
             }
             switch (r->be->edges(r->be, &e, r->err)) {
             case 0:
-                note_sent(r, &e);
+                /* the machine position follows the edges actually sent */
+                kp_edge_move(r->cfg, r->sent_levels, e.levels, r->sent);
+                r->sent_levels = e.levels;
                 break;
             case 1:
                 break; /* not sent: the check above stops the run */

@@ -163,6 +163,15 @@ int kp_stepper_next(kp_stepper *st, kp_edge *edge)
     }
 }
 
+void kp_edge_move(const kp_config *cfg, unsigned before, unsigned after, int64_t pos[KP_AXES])
+{
+    unsigned rising = after & ~before;
+    if (rising & KP_L_XSTEP)
+        pos[0] += ((after & KP_L_XDIR) != 0) != (cfg->invert_dir[0] != 0) ? 1 : -1;
+    if (rising & KP_L_YSTEP)
+        pos[1] += ((after & KP_L_YDIR) != 0) != (cfg->invert_dir[1] != 0) ? 1 : -1;
+}
+
 void kp_stepper_wait(kp_stepper *st, double seconds)
 {
     if (st->t_fall > st->clock)
