@@ -272,7 +272,8 @@ int main(int argc, char **argv)
             return 2;
         }
         opts.from_path = (size_t)from_path - 1;
-        /* a dry run first: the work-area check and the time estimate for the ETA */
+        /* a dry run first: the work-area check before any file is written, and
+         * the time estimate for the ETA */
         opts.dry_run = 1;
         if (kp_run(&cfg, &paths, NULL, &opts, &est, &err)) {
             fprintf(stderr, "kerf-plot: %s\n", err.msg);
@@ -306,7 +307,9 @@ int main(int argc, char **argv)
             else if (cfg.homing)
                 rc = kp_home(&cfg, be, 1, &err); /* the plot follows with the motors on */
         }
-        if (!rc)
+        if (!rc && dry && !pv && !pf)
+            stats = est; /* the estimate was this dry run */
+        else if (!rc)
             rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
         if (prog.enabled)
             fputc('\n', stderr);
