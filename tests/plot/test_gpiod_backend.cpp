@@ -334,6 +334,42 @@ void touch(const std::string &path)
 
 }  // namespace
 
+TEST_CASE("pins lists the configured lines and reads an input", "[gpiod][pins]")
+{
+    reset_machine();
+    fake::S().lines[3].held_elsewhere = true;
+    fake::S().lines[3].consumer = "other";
+    kp_config cfg = config();
+    kp_error err;
+    char *buf = nullptr;
+    size_t len = 0;
+    FILE *out = open_memstream(&buf, &len);
+    REQUIRE(out != nullptr);
+    fake::drive(6, 1); // the e-stop pressed
+    CHECK(kp_gpiod_pins(&cfg, "estop", out, &err) == 0);
+    std::fclose(out);
+    std::string text(buf, len);
+    std::free(buf);
+    INFO(text);
+    CHECK(text.find("chip gpiochip0 (fake), 10 lines, libgpiod test-double") != std::string::npos);
+    CHECK(text.find("pins.x_step   line   0 xstep      input") != std::string::npos);
+    CHECK(text.find("pins.y_dir    line   3 ydir       input used by other") != std::string::npos);
+    CHECK(text.find("pins.enable   line   4 enable     input active-low") != std::string::npos);
+    CHECK(text.find("pins.estop reads 1") != std::string::npos);
+    for (auto &l : fake::S().lines)
+        CHECK_FALSE(l.requested);
+    CHECK(fake::S().open_chips == 0);
+    // a line that is not configured, and a held one to test
+    out = open_memstream(&buf, &len);
+    CHECK(kp_gpiod_pins(&cfg, "laser", out, &err) == -1);
+    CHECK(std::string(err.msg).find("'laser' is not a configured line") != std::string::npos);
+    CHECK(kp_gpiod_pins(&cfg, "y_dir", out, &err) == -1);
+    CHECK(std::string(err.msg).find("pins.y_dir: line 3 is held by other") != std::string::npos);
+    std::fclose(out);
+    std::free(buf);
+    CHECK(fake::S().open_chips == 0);
+}
+
 TEST_CASE("servo pen through the PWM sysfs interface", "[gpiod][pen]")
 {
     reset_machine();

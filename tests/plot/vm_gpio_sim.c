@@ -335,6 +335,26 @@ int main(int argc, char **argv)
               strstr(text, "pins.estop    line   6 estop") && strstr(text, "pins.pen      line   5 pen"),
               "pins lists the lines:\n%s", text);
     }
+    /* and `pins estop` reads the input: released, then pressed */
+    {
+        int level;
+        for (level = 0; level < 2; level++) {
+            FILE *f = tmpfile();
+            char text[4096] = {0};
+            size_t n;
+            sim_pull(ESTOP, level ? "pull-up" : "pull-down");
+            rc = f ? kp_gpiod_pins(&cfg, "estop", f, &err) : -1;
+            if (f) {
+                rewind(f);
+                n = fread(text, 1, sizeof text - 1, f);
+                text[n] = 0;
+                fclose(f);
+            }
+            CHECK(rc == 0 && strstr(text, level ? "pins.estop reads 1" : "pins.estop reads 0"),
+                  "pins estop with the line %s reads %d", level ? "pulled up" : "pulled down", level);
+        }
+        sim_pull(ESTOP, "pull-down");
+    }
 
     /* 7. timing without the tap, at a plotter's rates (80 steps/mm, 60 mm/s
      * pen down: 4 800 steps/s per axis): the backend waits for every edge's

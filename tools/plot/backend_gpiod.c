@@ -189,6 +189,62 @@ kp_backend *kp_gpiod_open(const kp_config *cfg, kp_error *err)
     return be;
 }
 
+int kp_gpiod_pins(const kp_config *cfg, const char *test_line, FILE *out, kp_error *err)
+{
+    const kp_line_ref *refs[KP_PIN_COUNT];
+    kp_gpio_chip *chip = kp_gpio_chip_open(cfg->chip, err);
+    int i, found = !test_line, rc = 0;
+    if (!chip)
+        return -1;
+    kp_config_pins(cfg, refs);
+    kp_gpio_chip_describe(chip, out);
+    for (i = 0; i < KP_PIN_COUNT && !rc; i++) {
+        const char *key = kp_pin_keys[i];
+        int input = i >= 5 && i <= 7; /* estop, x_limit, y_limit */
+        kp_gpio_info info;
+        if (refs[i]->offset == -2) {
+            fprintf(out, "%-13s not wired\n", key);
+            continue;
+        }
+        if (kp_gpio_line_info(chip, refs[i], &info)) {
+            fprintf(out, "%-13s MISSING (%s)\n", key, refs[i]->name);
+            continue;
+        }
+        fprintf(out, "%-13s line %3u %-10s %s%s%s%s\n", key, info.offset,
+                info.name[0] ? info.name : "(unnamed)", info.output ? "output" : "input",
+                refs[i]->active_low ? " active-low" : "", info.used ? " used by " : "",
+                info.used ? (info.consumer[0] ? info.consumer : "?") : "");
+        if (test_line && (!strcmp(test_line, key + 5) || (info.name[0] && !strcmp(test_line, info.name)))) {
+            kp_gpio_probe *p = kp_gpio_probe_open(chip, info.offset, !input, i, err);
+            found = 1;
+            if (!p) {
+                rc = -1;
+                break;
+            }
+            if (input) {
+                fprintf(out, "  %s reads %d\n", key, kp_gpio_probe_get(p));
+            } else {
+                int k;
+                for (k = 0; k < 10 && !kp_stop_requested; k++) { /* 5 times at 2 Hz */
+                    struct timespec half = {0, 250000000};
+                    kp_gpio_probe_set(p, !(k & 1));
+                    fprintf(out, "  %s -> %d\n", key, !(k & 1));
+                    nanosleep(&half, NULL);
+                }
+                kp_gpio_probe_set(p, 0);
+            }
+            kp_gpio_probe_close(p);
+        }
+    }
+    kp_gpio_chip_close(chip);
+    if (!rc && !found) {
+        kp_fail(err, "'%s' is not a configured line (x_step, enable, pen, ... or a line name)",
+                test_line);
+        rc = -1;
+    }
+    return rc;
+}
+
 #else /* no libgpiod */
 
 int kp_gpiod_available(void)

@@ -32,4 +32,29 @@ void kp_gpio_close(kp_gpio *g);
 /* The API's version string (libgpiod's). */
 const char *kp_gpio_version(void);
 
+/* For the `pins` command (backend_gpiod.c): a chip opened to list and test
+ * single lines, what it says about a line, and one line requested alone. */
+typedef struct kp_gpio_chip kp_gpio_chip;
+typedef struct kp_gpio_probe kp_gpio_probe;
+typedef struct kp_gpio_info {
+    unsigned offset;
+    char name[64];          /* "" when the line has none */
+    char consumer[64];      /* "" when unknown */
+    int output, used;
+} kp_gpio_info;
+/* Open the chip; on failure err says "pins.chip: cannot open ...". */
+kp_gpio_chip *kp_gpio_chip_open(const char *name, kp_error *err);
+void kp_gpio_chip_close(kp_gpio_chip *c);
+/* One line: "chip NAME (LABEL), N lines, libgpiod VERSION". */
+void kp_gpio_chip_describe(kp_gpio_chip *c, FILE *out);
+/* The line a reference names; -1 when the chip has none such. */
+int kp_gpio_line_info(kp_gpio_chip *c, const kp_line_ref *r, kp_gpio_info *info);
+/* Request one line as an output (low) or an input; on refusal err names
+ * kp_pin_keys[pin] and the holder. */
+kp_gpio_probe *kp_gpio_probe_open(kp_gpio_chip *c, unsigned offset, int output, int pin,
+                                  kp_error *err);
+int kp_gpio_probe_get(kp_gpio_probe *p);
+int kp_gpio_probe_set(kp_gpio_probe *p, int value);
+void kp_gpio_probe_close(kp_gpio_probe *p);
+
 #endif

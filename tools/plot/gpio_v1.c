@@ -25,6 +25,14 @@ const char *kp_gpio_version(void)
     return gpiod_version_string();
 }
 
+static struct gpiod_chip *open_chip(const char *name, kp_error *err)
+{
+    struct gpiod_chip *chip = gpiod_chip_open_lookup(name);
+    if (!chip)
+        kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", name, strerror(errno));
+    return chip;
+}
+
 static struct gpiod_line *find_line(struct gpiod_chip *chip, const char *chipname,
                                     const kp_line_ref *r, const char *key, kp_error *err)
 {
@@ -92,11 +100,9 @@ kp_gpio *kp_gpio_open(const kp_config *cfg, int state[KP_GPIO_INPUTS], kp_error 
     }
     g->cfg = cfg;
     kp_config_pins(cfg, refs);
-    g->chip = gpiod_chip_open_lookup(cfg->chip);
-    if (!g->chip) {
-        kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", cfg->chip, strerror(errno));
+    g->chip = open_chip(cfg->chip, err);
+    if (!g->chip)
         return fail(g);
-    }
     gpiod_line_bulk_init(&g->motion);
     for (i = 0; i < 4; i++) {
         struct gpiod_line *l = find_line(g->chip, cfg->chip, refs[i], kp_pin_keys[i], err);
@@ -209,70 +215,98 @@ int kp_gpio_poll(kp_gpio *g, int timeout_ms, int state[KP_GPIO_INPUTS])
     return got;
 }
 
-int kp_gpiod_pins(const kp_config *cfg, const char *test_line, FILE *out, kp_error *err)
+struct kp_gpio_chip {
+    struct gpiod_chip *chip;
+    const char *name;
+};
+
+struct kp_gpio_probe {
+    struct gpiod_line *line;
+};
+
+kp_gpio_chip *kp_gpio_chip_open(const char *name, kp_error *err)
 {
-    struct gpiod_chip *chip = gpiod_chip_open_lookup(cfg->chip);
-    const kp_line_ref *refs[KP_PIN_COUNT];
-    int i, found = !test_line;
-    if (!chip) {
-        kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", cfg->chip, strerror(errno));
+    kp_gpio_chip *c = calloc(1, sizeof *c);
+    if (!c) {
+        kp_fail(err, "out of memory");
+        return NULL;
+    }
+    c->name = name;
+    c->chip = open_chip(name, err);
+    if (!c->chip) {
+        free(c);
+        return NULL;
+    }
+    return c;
+}
+
+void kp_gpio_chip_close(kp_gpio_chip *c)
+{
+    if (!c)
+        return;
+    gpiod_chip_close(c->chip);
+    free(c);
+}
+
+void kp_gpio_chip_describe(kp_gpio_chip *c, FILE *out)
+{
+    fprintf(out, "chip %s (%s), %u lines, libgpiod %s\n", gpiod_chip_name(c->chip),
+            gpiod_chip_label(c->chip), gpiod_chip_num_lines(c->chip), gpiod_version_string());
+}
+
+int kp_gpio_line_info(kp_gpio_chip *c, const kp_line_ref *r, kp_gpio_info *info)
+{
+    kp_error miss;
+    struct gpiod_line *l = find_line(c->chip, c->name, r, "", &miss);
+    const char *name, *cons;
+    if (!l)
         return -1;
-    }
-    kp_config_pins(cfg, refs);
-    fprintf(out, "chip %s (%s), %u lines, libgpiod %s\n", gpiod_chip_name(chip),
-            gpiod_chip_label(chip), gpiod_chip_num_lines(chip), gpiod_version_string());
-    for (i = 0; i < KP_PIN_COUNT; i++) {
-        struct gpiod_line *l;
-        const char *name, *cons;
-        if (refs[i]->offset == -2) {
-            fprintf(out, "%-13s not wired\n", kp_pin_keys[i]);
-            continue;
-        }
-        l = refs[i]->offset >= 0 ? gpiod_chip_get_line(chip, (unsigned)refs[i]->offset)
-                                 : gpiod_chip_find_line(chip, refs[i]->name);
-        if (!l) {
-            fprintf(out, "%-13s MISSING (%s)\n", kp_pin_keys[i], refs[i]->name);
-            continue;
-        }
-        name = gpiod_line_name(l);
-        cons = gpiod_line_consumer(l);
-        fprintf(out, "%-13s line %3u %-10s %s%s%s%s\n", kp_pin_keys[i], gpiod_line_offset(l),
-                name ? name : "(unnamed)",
-                gpiod_line_direction(l) == GPIOD_LINE_DIRECTION_OUTPUT ? "output" : "input",
-                refs[i]->active_low ? " active-low" : "", gpiod_line_is_used(l) ? " used by " : "",
-                gpiod_line_is_used(l) ? (cons ? cons : "?") : "");
-        if (test_line && (!strcmp(test_line, kp_pin_keys[i] + 5) || (name && !strcmp(test_line, name)))) {
-            int k;
-            found = 1;
-            if (i >= 5 && i <= 7) {
-                if (gpiod_line_request_input(l, KP_CONSUMER)) {
-                    busy(kp_pin_keys[i], l, err);
-                    gpiod_chip_close(chip);
-                    return -1;
-                }
-                fprintf(out, "  %s reads %d\n", kp_pin_keys[i], gpiod_line_get_value(l));
-            } else {
-                if (gpiod_line_request_output(l, KP_CONSUMER, 0)) {
-                    busy(kp_pin_keys[i], l, err);
-                    gpiod_chip_close(chip);
-                    return -1;
-                }
-                for (k = 0; k < 10 && !kp_stop_requested; k++) {
-                    struct timespec half = {0, 250000000};
-                    gpiod_line_set_value(l, !(k & 1));
-                    fprintf(out, "  %s -> %d\n", kp_pin_keys[i], !(k & 1));
-                    nanosleep(&half, NULL);
-                }
-                gpiod_line_set_value(l, 0);
-            }
-            gpiod_line_release(l);
-        }
-    }
-    gpiod_chip_close(chip);
-    if (!found) {
-        kp_fail(err, "'%s' is not a configured line (x_step, enable, pen, ... or a line name)",
-                test_line);
-        return -1;
-    }
+    name = gpiod_line_name(l);
+    cons = gpiod_line_consumer(l);
+    info->offset = gpiod_line_offset(l);
+    snprintf(info->name, sizeof info->name, "%s", name ? name : "");
+    snprintf(info->consumer, sizeof info->consumer, "%s", cons ? cons : "");
+    info->output = gpiod_line_direction(l) == GPIOD_LINE_DIRECTION_OUTPUT;
+    info->used = gpiod_line_is_used(l);
     return 0;
+}
+
+kp_gpio_probe *kp_gpio_probe_open(kp_gpio_chip *c, unsigned offset, int output, int pin,
+                                  kp_error *err)
+{
+    struct gpiod_line *l = gpiod_chip_get_line(c->chip, offset);
+    kp_gpio_probe *p;
+    if (!l) {
+        kp_fail(err, "%s: line %u does not exist on %s", kp_pin_keys[pin], offset, c->name);
+        return NULL;
+    }
+    if (output ? gpiod_line_request_output(l, KP_CONSUMER, 0)
+               : gpiod_line_request_input(l, KP_CONSUMER))
+        return busy(kp_pin_keys[pin], l, err);
+    p = calloc(1, sizeof *p);
+    if (!p) {
+        gpiod_line_release(l);
+        kp_fail(err, "out of memory");
+        return NULL;
+    }
+    p->line = l;
+    return p;
+}
+
+int kp_gpio_probe_get(kp_gpio_probe *p)
+{
+    return gpiod_line_get_value(p->line);
+}
+
+int kp_gpio_probe_set(kp_gpio_probe *p, int value)
+{
+    return gpiod_line_set_value(p->line, value);
+}
+
+void kp_gpio_probe_close(kp_gpio_probe *p)
+{
+    if (!p)
+        return;
+    gpiod_line_release(p->line);
+    free(p);
 }

@@ -29,13 +29,19 @@ const char *kp_gpio_version(void)
     return gpiod_api_version();
 }
 
-static struct gpiod_chip *open_chip(const char *name)
+static struct gpiod_chip *open_chip(const char *name, kp_error *err)
 {
     char path[128];
-    if (name[0] == '/')
-        return gpiod_chip_open(name);
-    snprintf(path, sizeof path, "/dev/%s", name);
-    return gpiod_chip_open(path);
+    struct gpiod_chip *chip;
+    if (name[0] == '/') {
+        chip = gpiod_chip_open(name);
+    } else {
+        snprintf(path, sizeof path, "/dev/%s", name);
+        chip = gpiod_chip_open(path);
+    }
+    if (!chip)
+        kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", name, strerror(errno));
+    return chip;
 }
 
 static size_t num_lines(struct gpiod_chip *chip)
@@ -164,11 +170,9 @@ kp_gpio *kp_gpio_open(const kp_config *cfg, int state[KP_GPIO_INPUTS], kp_error 
     }
     g->cfg = cfg;
     kp_config_pins(cfg, refs);
-    g->chip = open_chip(cfg->chip);
-    if (!g->chip) {
-        kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", cfg->chip, strerror(errno));
+    g->chip = open_chip(cfg->chip, err);
+    if (!g->chip)
         return fail(g);
-    }
     for (i = 0; i < 4; i++) {
         if (find_line(g->chip, cfg->chip, refs[i], kp_pin_keys[i], &g->motion_off[i], err))
             return fail(g);
@@ -295,74 +299,101 @@ int kp_gpio_poll(kp_gpio *g, int timeout_ms, int state[KP_GPIO_INPUTS])
     return got;
 }
 
-int kp_gpiod_pins(const kp_config *cfg, const char *test_line, FILE *out, kp_error *err)
+struct kp_gpio_chip {
+    struct gpiod_chip *chip;
+    const char *name;
+};
+
+struct kp_gpio_probe {
+    struct gpiod_line_request *req;
+    unsigned offset;
+};
+
+kp_gpio_chip *kp_gpio_chip_open(const char *name, kp_error *err)
 {
-    struct gpiod_chip *chip = open_chip(cfg->chip);
-    const kp_line_ref *refs[KP_PIN_COUNT];
-    struct gpiod_chip_info *ci;
-    int i, found = !test_line;
-    if (!chip) {
-        kp_fail(err, "pins.chip: cannot open GPIO chip '%s': %s", cfg->chip, strerror(errno));
-        return -1;
+    kp_gpio_chip *c = calloc(1, sizeof *c);
+    if (!c) {
+        kp_fail(err, "out of memory");
+        return NULL;
     }
-    kp_config_pins(cfg, refs);
-    ci = gpiod_chip_get_info(chip);
+    c->name = name;
+    c->chip = open_chip(name, err);
+    if (!c->chip) {
+        free(c);
+        return NULL;
+    }
+    return c;
+}
+
+void kp_gpio_chip_close(kp_gpio_chip *c)
+{
+    if (!c)
+        return;
+    gpiod_chip_close(c->chip);
+    free(c);
+}
+
+void kp_gpio_chip_describe(kp_gpio_chip *c, FILE *out)
+{
+    struct gpiod_chip_info *ci = gpiod_chip_get_info(c->chip);
     fprintf(out, "chip %s (%s), %zu lines, libgpiod %s\n", ci ? gpiod_chip_info_get_name(ci) : "?",
             ci ? gpiod_chip_info_get_label(ci) : "?", ci ? gpiod_chip_info_get_num_lines(ci) : 0,
             gpiod_api_version());
     gpiod_chip_info_free(ci);
-    for (i = 0; i < KP_PIN_COUNT; i++) {
-        unsigned off;
-        kp_error miss;
-        struct gpiod_line_info *info;
-        const char *name, *cons;
-        if (refs[i]->offset == -2) {
-            fprintf(out, "%-13s not wired\n", kp_pin_keys[i]);
-            continue;
-        }
-        if (find_line(chip, cfg->chip, refs[i], kp_pin_keys[i], &off, &miss) ||
-            !(info = gpiod_chip_get_line_info(chip, off))) {
-            fprintf(out, "%-13s MISSING (%s)\n", kp_pin_keys[i], refs[i]->name);
-            continue;
-        }
-        name = gpiod_line_info_get_name(info);
-        cons = gpiod_line_info_get_consumer(info);
-        fprintf(out, "%-13s line %3u %-10s %s%s%s%s\n", kp_pin_keys[i], off, name ? name : "(unnamed)",
-                gpiod_line_info_get_direction(info) == GPIOD_LINE_DIRECTION_OUTPUT ? "output" : "input",
-                refs[i]->active_low ? " active-low" : "",
-                gpiod_line_info_is_used(info) ? " used by " : "",
-                gpiod_line_info_is_used(info) ? (cons ? cons : "?") : "");
-        if (test_line && (!strcmp(test_line, kp_pin_keys[i] + 5) || (name && !strcmp(test_line, name)))) {
-            int lowz = 0, keys1 = i, k;
-            struct gpiod_line_request *req;
-            found = 1;
-            req = request(chip, &off, &lowz, 1, !(i >= 5 && i <= 7), err, &keys1);
-            if (!req) {
-                gpiod_line_info_free(info);
-                gpiod_chip_close(chip);
-                return -1;
-            }
-            if (i >= 5 && i <= 7) {
-                fprintf(out, "  %s reads %d\n", kp_pin_keys[i], (int)gpiod_line_request_get_value(req, off));
-            } else {
-                for (k = 0; k < 10 && !kp_stop_requested; k++) {
-                    struct timespec half = {0, 250000000};
-                    gpiod_line_request_set_value(req, off, (k & 1) ? GPIOD_LINE_VALUE_INACTIVE
-                                                                   : GPIOD_LINE_VALUE_ACTIVE);
-                    fprintf(out, "  %s -> %d\n", kp_pin_keys[i], !(k & 1));
-                    nanosleep(&half, NULL);
-                }
-                gpiod_line_request_set_value(req, off, GPIOD_LINE_VALUE_INACTIVE);
-            }
-            gpiod_line_request_release(req);
-        }
-        gpiod_line_info_free(info);
-    }
-    gpiod_chip_close(chip);
-    if (!found) {
-        kp_fail(err, "'%s' is not a configured line (x_step, enable, pen, ... or a line name)",
-                test_line);
+}
+
+int kp_gpio_line_info(kp_gpio_chip *c, const kp_line_ref *r, kp_gpio_info *info)
+{
+    kp_error miss;
+    unsigned off;
+    struct gpiod_line_info *li;
+    const char *name, *cons;
+    if (find_line(c->chip, c->name, r, "", &off, &miss) || !(li = gpiod_chip_get_line_info(c->chip, off)))
         return -1;
-    }
+    name = gpiod_line_info_get_name(li);
+    cons = gpiod_line_info_get_consumer(li);
+    info->offset = off;
+    snprintf(info->name, sizeof info->name, "%s", name ? name : "");
+    snprintf(info->consumer, sizeof info->consumer, "%s", cons ? cons : "");
+    info->output = gpiod_line_info_get_direction(li) == GPIOD_LINE_DIRECTION_OUTPUT;
+    info->used = gpiod_line_info_is_used(li);
+    gpiod_line_info_free(li);
     return 0;
+}
+
+kp_gpio_probe *kp_gpio_probe_open(kp_gpio_chip *c, unsigned offset, int output, int pin,
+                                  kp_error *err)
+{
+    int low = 0;
+    kp_gpio_probe *p = calloc(1, sizeof *p);
+    if (!p) {
+        kp_fail(err, "out of memory");
+        return NULL;
+    }
+    p->offset = offset;
+    p->req = request(c->chip, &offset, &low, 1, output, err, &pin);
+    if (!p->req) {
+        free(p);
+        return NULL;
+    }
+    return p;
+}
+
+int kp_gpio_probe_get(kp_gpio_probe *p)
+{
+    return (int)gpiod_line_request_get_value(p->req, p->offset);
+}
+
+int kp_gpio_probe_set(kp_gpio_probe *p, int value)
+{
+    return gpiod_line_request_set_value(p->req, p->offset,
+                                        value ? GPIOD_LINE_VALUE_ACTIVE : GPIOD_LINE_VALUE_INACTIVE);
+}
+
+void kp_gpio_probe_close(kp_gpio_probe *p)
+{
+    if (!p)
+        return;
+    gpiod_line_request_release(p->req);
+    free(p);
 }
