@@ -215,49 +215,38 @@ int kp_gpio_poll(kp_gpio *g, int timeout_ms, int state[KP_GPIO_INPUTS])
     return got;
 }
 
-struct kp_gpio_chip {
-    struct gpiod_chip *chip;
-    const char *name;
-};
 
 struct kp_gpio_probe {
     struct gpiod_line *line;
 };
 
+/* kp_gpio_chip is the library's chip itself, opaque to backend_gpiod.c */
+static struct gpiod_chip *native(kp_gpio_chip *c)
+{
+    return (struct gpiod_chip *)(void *)c;
+}
+
 kp_gpio_chip *kp_gpio_chip_open(const char *name, kp_error *err)
 {
-    kp_gpio_chip *c = calloc(1, sizeof *c);
-    if (!c) {
-        kp_fail(err, "out of memory");
-        return NULL;
-    }
-    c->name = name;
-    c->chip = open_chip(name, err);
-    if (!c->chip) {
-        free(c);
-        return NULL;
-    }
-    return c;
+    return (kp_gpio_chip *)(void *)open_chip(name, err);
 }
 
 void kp_gpio_chip_close(kp_gpio_chip *c)
 {
-    if (!c)
-        return;
-    gpiod_chip_close(c->chip);
-    free(c);
+    if (c)
+        gpiod_chip_close(native(c));
 }
 
 void kp_gpio_chip_describe(kp_gpio_chip *c, FILE *out)
 {
-    fprintf(out, "chip %s (%s), %u lines, libgpiod %s\n", gpiod_chip_name(c->chip),
-            gpiod_chip_label(c->chip), gpiod_chip_num_lines(c->chip), gpiod_version_string());
+    fprintf(out, "chip %s (%s), %u lines, libgpiod %s\n", gpiod_chip_name(native(c)),
+            gpiod_chip_label(native(c)), gpiod_chip_num_lines(native(c)), gpiod_version_string());
 }
 
 int kp_gpio_line_info(kp_gpio_chip *c, const kp_line_ref *r, kp_gpio_info *info)
 {
     kp_error miss;
-    struct gpiod_line *l = find_line(c->chip, c->name, r, "", &miss);
+    struct gpiod_line *l = find_line(native(c), "", r, "", &miss);
     const char *name, *cons;
     if (!l)
         return -1;
@@ -274,10 +263,10 @@ int kp_gpio_line_info(kp_gpio_chip *c, const kp_line_ref *r, kp_gpio_info *info)
 kp_gpio_probe *kp_gpio_probe_open(kp_gpio_chip *c, unsigned offset, int output, int pin,
                                   kp_error *err)
 {
-    struct gpiod_line *l = gpiod_chip_get_line(c->chip, offset);
+    struct gpiod_line *l = gpiod_chip_get_line(native(c), offset);
     kp_gpio_probe *p;
     if (!l) {
-        kp_fail(err, "%s: line %u does not exist on %s", kp_pin_keys[pin], offset, c->name);
+        kp_fail(err, "%s: line %u does not exist on the chip", kp_pin_keys[pin], offset);
         return NULL;
     }
     if (output ? gpiod_line_request_output(l, KP_CONSUMER, 0)

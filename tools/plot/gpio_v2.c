@@ -299,43 +299,32 @@ int kp_gpio_poll(kp_gpio *g, int timeout_ms, int state[KP_GPIO_INPUTS])
     return got;
 }
 
-struct kp_gpio_chip {
-    struct gpiod_chip *chip;
-    const char *name;
-};
 
 struct kp_gpio_probe {
     struct gpiod_line_request *req;
     unsigned offset;
 };
 
+/* kp_gpio_chip is the library's chip itself, opaque to backend_gpiod.c */
+static struct gpiod_chip *native(kp_gpio_chip *c)
+{
+    return (struct gpiod_chip *)(void *)c;
+}
+
 kp_gpio_chip *kp_gpio_chip_open(const char *name, kp_error *err)
 {
-    kp_gpio_chip *c = calloc(1, sizeof *c);
-    if (!c) {
-        kp_fail(err, "out of memory");
-        return NULL;
-    }
-    c->name = name;
-    c->chip = open_chip(name, err);
-    if (!c->chip) {
-        free(c);
-        return NULL;
-    }
-    return c;
+    return (kp_gpio_chip *)(void *)open_chip(name, err);
 }
 
 void kp_gpio_chip_close(kp_gpio_chip *c)
 {
-    if (!c)
-        return;
-    gpiod_chip_close(c->chip);
-    free(c);
+    if (c)
+        gpiod_chip_close(native(c));
 }
 
 void kp_gpio_chip_describe(kp_gpio_chip *c, FILE *out)
 {
-    struct gpiod_chip_info *ci = gpiod_chip_get_info(c->chip);
+    struct gpiod_chip_info *ci = gpiod_chip_get_info(native(c));
     fprintf(out, "chip %s (%s), %zu lines, libgpiod %s\n", ci ? gpiod_chip_info_get_name(ci) : "?",
             ci ? gpiod_chip_info_get_label(ci) : "?", ci ? gpiod_chip_info_get_num_lines(ci) : 0,
             gpiod_api_version());
@@ -348,7 +337,7 @@ int kp_gpio_line_info(kp_gpio_chip *c, const kp_line_ref *r, kp_gpio_info *info)
     unsigned off;
     struct gpiod_line_info *li;
     const char *name, *cons;
-    if (find_line(c->chip, c->name, r, "", &off, &miss) || !(li = gpiod_chip_get_line_info(c->chip, off)))
+    if (find_line(native(c), "", r, "", &off, &miss) || !(li = gpiod_chip_get_line_info(native(c), off)))
         return -1;
     name = gpiod_line_info_get_name(li);
     cons = gpiod_line_info_get_consumer(li);
@@ -371,7 +360,7 @@ kp_gpio_probe *kp_gpio_probe_open(kp_gpio_chip *c, unsigned offset, int output, 
         return NULL;
     }
     p->offset = offset;
-    p->req = request(c->chip, &offset, &low, 1, output, err, &pin);
+    p->req = request(native(c), &offset, &low, 1, output, err, &pin);
     if (!p->req) {
         free(p);
         return NULL;
