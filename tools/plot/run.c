@@ -38,7 +38,6 @@ typedef struct run {
     int pen;                  /* pen state of the planned blocks */
     int preview_open;         /* an SVG polyline is open */
     int preview_pen;
-    int64_t preview_steps[KP_AXES];
     int64_t sent[KP_AXES];    /* position after the edges sent to the backend, steps */
     unsigned sent_levels;
     kp_error *err;
@@ -55,17 +54,18 @@ static const char *stop_reason(int stopped)
     }
 }
 
-static void preview_point(run *r, int pen, int64_t sx, int64_t sy)
+/* The block from the stepper's position by steps[] into the SVG preview. */
+static void preview_block(run *r, int pen, const int64_t steps[KP_AXES])
 {
     FILE *f = r->opts ? r->opts->preview : NULL;
     double x, y;
     if (!f)
         return;
-    x = (double)sx / r->cfg->steps_per_mm[0];
-    y = r->cfg->work_height - (double)sy / r->cfg->steps_per_mm[1];
+    x = (double)(r->st.pos[0] + steps[0]) / r->cfg->steps_per_mm[0];
+    y = r->cfg->work_height - (double)(r->st.pos[1] + steps[1]) / r->cfg->steps_per_mm[1];
     if (!r->preview_open || pen != r->preview_pen) {
-        double px = (double)r->preview_steps[0] / r->cfg->steps_per_mm[0];
-        double py = r->cfg->work_height - (double)r->preview_steps[1] / r->cfg->steps_per_mm[1];
+        double px = (double)r->st.pos[0] / r->cfg->steps_per_mm[0];
+        double py = r->cfg->work_height - (double)r->st.pos[1] / r->cfg->steps_per_mm[1];
         if (r->preview_open)
             fprintf(f, "\"/>\n");
         fprintf(f, "<polyline class=\"%s\" points=\"%.4f,%.4f", pen ? "down" : "up", px, py);
@@ -95,9 +95,7 @@ static int execute(run *r, const kp_block *b)
                 (long long)b->steps[0], (long long)b->steps[1], b->mm, b->nominal, b->accel,
                 b->entry, b->exit, isinf(b->junction_limit) ? -1.0 : b->junction_limit,
                 b->joined, r->st.clock);
-    preview_point(r, b->pen_down, r->st.pos[0] + b->steps[0], r->st.pos[1] + b->steps[1]);
-    r->preview_steps[0] = r->st.pos[0] + b->steps[0];
-    r->preview_steps[1] = r->st.pos[1] + b->steps[1];
+    preview_block(r, b->pen_down, b->steps);
     kp_stepper_load(&r->st, b);
     while (kp_stepper_next(&r->st, &e)) {
         if (r->be) {
