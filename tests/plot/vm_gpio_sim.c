@@ -152,6 +152,26 @@ static void tap_close(kp_backend *be)
     t->inner->close(t->inner);
 }
 
+/* The `pins` command's output (testing `line` when not NULL) into text. */
+static int pins_text(const kp_config *cfg, const char *line, char *text, size_t size)
+{
+    kp_error err;
+    FILE *f = tmpfile();
+    size_t n;
+    int rc;
+    text[0] = 0;
+    if (!f)
+        return -1;
+    rc = kp_gpiod_pins(cfg, line, f, &err);
+    rewind(f);
+    n = fread(text, 1, size - 1, f);
+    text[n] = 0;
+    fclose(f);
+    if (rc)
+        printf("     pins: %s\n", err.msg);
+    return rc;
+}
+
 static void setup(kp_config *c, const char *chip)
 {
     kp_error err;
@@ -321,16 +341,8 @@ int main(int argc, char **argv)
 
     /* 6. the pins listing names every configured line with its offset */
     {
-        FILE *f = tmpfile();
-        char text[4096] = {0};
-        size_t n;
-        rc = f ? kp_gpiod_pins(&cfg, NULL, f, &err) : -1;
-        if (f) {
-            rewind(f);
-            n = fread(text, 1, sizeof text - 1, f);
-            text[n] = 0;
-            fclose(f);
-        }
+        char text[4096];
+        rc = pins_text(&cfg, NULL, text, sizeof text);
         CHECK(rc == 0 && strstr(text, "pins.x_step   line   0 xstep") &&
               strstr(text, "pins.estop    line   6 estop") && strstr(text, "pins.pen      line   5 pen"),
               "pins lists the lines:\n%s", text);
@@ -339,17 +351,9 @@ int main(int argc, char **argv)
     {
         int level;
         for (level = 0; level < 2; level++) {
-            FILE *f = tmpfile();
-            char text[4096] = {0};
-            size_t n;
+            char text[4096];
             sim_pull(ESTOP, level ? "pull-up" : "pull-down");
-            rc = f ? kp_gpiod_pins(&cfg, "estop", f, &err) : -1;
-            if (f) {
-                rewind(f);
-                n = fread(text, 1, sizeof text - 1, f);
-                text[n] = 0;
-                fclose(f);
-            }
+            rc = pins_text(&cfg, "estop", text, sizeof text);
             CHECK(rc == 0 && strstr(text, level ? "pins.estop reads 1" : "pins.estop reads 0"),
                   "pins estop with the line %s reads %d", level ? "pulled up" : "pulled down", level);
         }
