@@ -831,7 +831,7 @@ static int fillet_corner(tpiece **P, size_t len, int closed, size_t k, unsigned 
 {
     double ta[2], tb[2], ang, L, x0[2], x[2], rs;
     size_t ia = k, ib = (k + 1) % len, steps, walked = 2;
-    int attempt, scanned = 0;
+    int attempt;
     {
         kerf_bezier va = pview(P[k]), vb = pview(P[(k + 1) % len]);
         unit_tangent(&va, 1.0, ta);
@@ -893,14 +893,13 @@ static int fillet_corner(tpiece **P, size_t len, int closed, size_t k, unsigned 
             ++steps;
         }
         if (!steps) {
-            if (scanned || !fillet_scan(P, len, closed, k, drop, rs, &ia, &ib, x)) return 0;
+            if (!fillet_scan(P, len, closed, k, drop, rs, &ia, &ib, x)) return 0;
             break; /* the scan found the circle */
         }
         x0[0] = 0.5;
         x0[1] = 0.5;
     }
-    if (attempt == 16 + 2 * (int)len && !(scanned = fillet_scan(P, len, closed, k, drop, rs, &ia, &ib, x)))
-        return 0;
+    if (attempt == 16 + 2 * (int)len && !fillet_scan(P, len, closed, k, drop, rs, &ia, &ib, x)) return 0;
     {
         /* cut the two pieces back to the tangent points, drop those between */
         kerf_bezier va = pview(P[ia]), vb = pview(P[ib]);
