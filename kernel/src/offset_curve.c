@@ -17,8 +17,8 @@
  *
  * Error of an output segment S on [a, b] (two-sided, cannot be fooled by the
  * parametrisation): for u_j = j/N, the foot point s* of S(u_j) on the
- * progenitor by Newton on (r(s) - q).r'(s) = 0 started at a + u_j (b - a);
- * then |S(u_j) - o(s*)| (the nearest offset point shares the foot point,
+ * progenitor by Newton on (r(s) - q).r'(s) = 0 started at a + u_j (b - a)
+ * plus the previous sample's shift from it (a warm start); then |S(u_j) - o(s*)| (the nearest offset point shares the foot point,
  * since o - r is normal to r').  And for s_j = a + j (b - a)/N, the nearest
  * point of S to o(s_j) by Newton on (S(u) - o).S'(u) = 0.  The worst sample of
  * each direction is refined by golden-section search between its neighbours.
@@ -28,8 +28,12 @@
  * the error model e ~ L^order (kerf__offset_order) proposes the next length,
  * kept inside the bracket (largest feasible, smallest infeasible) and
  * bisected when the model overshoots, until the bracket is within
- * KERF_OFF_BRACKET of its upper end.  Greedy longest fitting is optimal in
- * the number of segments when feasibility is monotone in the length.
+ * KERF_OFF_BRACKET of its upper end.  Lengths are judged by a cheap screen
+ * (forward error at a few parameters, which can only underestimate); the
+ * length the search settles on is then certified by the thorough two-sided
+ * measure, and one that fails becomes infeasible and the search goes on.
+ * Greedy longest fitting is optimal in the number of segments when
+ * feasibility is monotone in the length.
  */
 #include <float.h>
 #include <stdio.h>
@@ -39,9 +43,10 @@
 
 /* Newton steps for foot points in the error measurement. */
 #define KERF_OFF_NEWTON_STEPS 12
-/* Newton stops below this parameter step: a foot parameter off by h moves
- * the measured distance by O(h^2 |o'|^2 / R), far below any tolerance. */
-#define KERF_OFF_NEWTON_XTOL 1e-10
+/* Newton stops below this parameter step: convergence is quadratic, so the
+ * parameter is then off by O(step^2) ~ 1e-14, and a foot parameter off by h
+ * moves the measured distance by O(h^2 |o'|^2 / R), far below any tolerance. */
+#define KERF_OFF_NEWTON_XTOL 1e-7
 /* Golden-section steps refining the worst error sample (each shrinks the
  * bracket of two sample spacings by 0.618: 8 steps resolve it to 2 %). */
 #define KERF_OFF_GOLDEN_STEPS 8
@@ -59,6 +64,10 @@
 /* A rest of a piece shorter than this fraction of the feasible length is
  * tried as part of it before a segment is closed. */
 #define KERF_OFF_TAIL 0.25
+/* When the search ends without a certified length: this many shorter
+ * lengths, each KERF_OFF_SHRINK of the one before, measured thoroughly. */
+#define KERF_OFF_RETRIES 8
+#define KERF_OFF_SHRINK 0.85
 /* Parameter-correction passes of the spline fit. */
 #define KERF_OFF_PARAM_PASSES_FIT 2
 /* Pieces shorter than this fraction of their segment are not split further. */
@@ -260,17 +269,30 @@ void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3)
         if (!S->rational) {
             kerf__power_derivs(n, S->pc, u, 2, d3);
         } else {
-            /* C = A/w, C' = (A' - w'C)/w, C'' = (A'' - 2 w'C' - w''C)/w */
-            double A[6], W[6];
+            /* C = A/w, C' = (A' - w'C)/w, C'' = (A'' - 2 w'C' - w''C)/w;
+             * A and w with their derivatives by one synthetic division */
+            const double *px = S->pc, *py = S->pc + KERF_OFF_POWER_MAX + 1, *pw = S->pw;
+            double x0 = 0, x1 = 0, x2 = 0, y0 = 0, y1 = 0, y2 = 0, w0 = 0, w1 = 0, w2 = 0, iw;
             int k;
-            kerf__power_derivs(n, S->pc, u, 2, A);
-            kerf__power_derivs(n, S->pw, u, 2, W);
+            for (i = n + 1; i-- > 0;) {
+                x2 = x2 * u + x1;
+                y2 = y2 * u + y1;
+                w2 = w2 * u + w1;
+                x1 = x1 * u + x0;
+                y1 = y1 * u + y0;
+                w1 = w1 * u + w0;
+                x0 = x0 * u + px[i];
+                y0 = y0 * u + py[i];
+                w0 = w0 * u + pw[i];
+            }
+            iw = 1.0 / w0;
             for (k = 0; k < 2; ++k) {
-                double c = A[k] / W[0];
-                double c1 = (A[2 + k] - W[2] * c) / W[0];
+                double a0 = k ? y0 : x0, a1 = k ? y1 : x1, a2 = 2.0 * (k ? y2 : x2);
+                double c = a0 * iw;
+                double c1 = (a1 - w1 * c) * iw;
                 d3[k] = c;
                 d3[2 + k] = c1;
-                d3[4 + k] = (A[4 + k] - 2.0 * W[2] * c1 - W[4] * c) / W[0];
+                d3[4 + k] = (a2 - 2.0 * w1 * c1 - 2.0 * w2 * c) * iw;
             }
         }
         return;
@@ -312,28 +334,31 @@ static double foot_param(const kerf__prog *P, const double *q, double s, double 
     return s;
 }
 
-/* Forward error at u: distance from S(u) to the exact offset at its foot point. */
-static double err_forward(const kerf__prog *P, double a, double b, const kerf__oseg *S, double u)
+/* Forward error at u: distance from S(u) to the exact offset at its foot
+ * point.  *shift: the foot parameter's offset from the proportional one,
+ * a + u (b - a) -- Newton starts there and leaves the new one (the sampled
+ * measures pass it from sample to sample: a warm start). */
+static double err_forward(const kerf__prog *P, double a, double b, const kerf__oseg *S, double u, double *shift)
 {
-    double q[6], s;
-    kerf__odata o;
+    double q[6], s, s0 = a + u * (b - a);
     double op[2];
-    (void)o;
     kerf__oseg_derivs(S, u, q);
     /* on the segment's own piece [a, b]: at a cusp q is the centre of
      * curvature, the foot point problem is degenerate there (fp ~ 0) and
      * Newton would jump to an unrelated part of the offset; restricted to
      * the piece the measure can only overstate the error */
-    s = foot_param(P, q, a + u * (b - a), a < b ? a : b, a < b ? b : a);
+    s = foot_param(P, q, s0 + *shift, a < b ? a : b, a < b ? b : a);
+    *shift = s - s0;
     kerf__offset_point(P, s, op);
     return kerf__len(q[0] - op[0], q[1] - op[1]);
 }
 
-/* Backward error at s: distance from o(s) to the nearest point of S. */
-static double err_backward(const kerf__prog *P, double a, double b, const kerf__oseg *S, double s)
+/* Backward error at s: distance from o(s) to the nearest point of S;
+ * *shift as in err_forward, for u against (s - a) / (b - a). */
+static double err_backward(const kerf__prog *P, double a, double b, const kerf__oseg *S, double s, double *shift)
 {
     kerf__odata o;
-    double u = (s - a) / (b - a), q[6];
+    double u0 = (s - a) / (b - a), u = u0 + *shift, q[6];
     int it;
     kerf__offset_point(P, s, o.p);
     if (u < 0) u = 0;
@@ -350,24 +375,26 @@ static double err_backward(const kerf__prog *P, double a, double b, const kerf__
         if (u > 1) u = 1;
         if (fabs(du) < KERF_OFF_NEWTON_XTOL) break;
     }
+    *shift = u - u0;
     kerf__oseg_derivs(S, u, q);
     return kerf__len(q[0] - o.p[0], q[1] - o.p[1]);
 }
 
-typedef double (*err_fn)(const kerf__prog *, double, double, const kerf__oseg *, double);
+typedef double (*err_fn)(const kerf__prog *, double, double, const kerf__oseg *, double, double *);
 
 static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, const kerf__oseg *S,
                           unsigned N, double x0, double x1)
 {
-    double best = -1.0, bx = x0;
+    double best = -1.0, bx = x0, shift = 0.0, bshift = 0.0, sh;
     unsigned j;
     int it;
     for (j = 0; j <= N; ++j) {
         double x = x0 + (x1 - x0) * (double)j / (double)N;
-        double e = f(P, a, b, S, x);
+        double e = f(P, a, b, S, x, &shift);
         if (e > best) {
             best = e;
             bx = x;
+            bshift = shift;
         }
     }
     {
@@ -376,20 +403,26 @@ static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, con
         double h = (x1 - x0) / (double)N;
         double lo = bx - h < x0 ? x0 : bx - h, hi = bx + h > x1 ? x1 : bx + h;
         double c = hi - gr * (hi - lo), d = lo + gr * (hi - lo);
-        double fc = f(P, a, b, S, c), fd = f(P, a, b, S, d);
+        double fc, fd;
+        sh = bshift;
+        fc = f(P, a, b, S, c, &sh);
+        sh = bshift;
+        fd = f(P, a, b, S, d, &sh);
         for (it = 0; it < KERF_OFF_GOLDEN_STEPS; ++it) {
             if (fc > fd) {
                 hi = d;
                 d = c;
                 fd = fc;
                 c = hi - gr * (hi - lo);
-                fc = f(P, a, b, S, c);
+                sh = bshift;
+                fc = f(P, a, b, S, c, &sh);
             } else {
                 lo = c;
                 c = d;
                 fc = fd;
                 d = lo + gr * (hi - lo);
-                fd = f(P, a, b, S, d);
+                sh = bshift;
+                fd = f(P, a, b, S, d, &sh);
             }
         }
         if (fc > best) best = fc;
@@ -852,11 +885,11 @@ typedef struct {
 static double screen_error(const kerf__prog *P, double a, double b, const kerf__oseg *S)
 {
     kerf__oseg T = *S;
-    double best = 0.0;
+    double best = 0.0, shift = 0.0;
     unsigned j;
     kerf__oseg_prepare(&T);
     for (j = 0; j <= KERF_OFF_SCREEN_SAMPLES; ++j) {
-        double e = err_forward(P, a, b, &T, (double)j / KERF_OFF_SCREEN_SAMPLES);
+        double e = err_forward(P, a, b, &T, (double)j / KERF_OFF_SCREEN_SAMPLES, &shift);
         if (!(e <= best)) best = e; /* NaN propagates as a failure */
     }
     return best;
@@ -884,15 +917,104 @@ static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, do
     return thorough ? kerf__seg_error(P, a, b, S, ds->samples) : screen_error(P, a, b, S);
 }
 
+/* The length search of one output segment (drive_piece).  Lengths are
+ * judged by the screening measure, which can only underestimate the
+ * thorough one; only the length the search settles on is measured
+ * thoroughly (certified).  A candidate that fails certification becomes the
+ * shortest infeasible length and the search goes on below it, starting from
+ * the longest screened length before it. */
+typedef struct {
+    double Lf, ef;   /* longest length feasible by screening, its error */
+    double Lf2, ef2; /* the one before it (the fallback if Lf fails) */
+    double Li, ei;   /* shortest infeasible length, its error */
+    double Lprev, eprev, ord;
+    int have, tail;
+    kerf__oseg best, best2;
+} search;
+
+static void search_record(search *s, double L, double e, const kerf__oseg *S)
+{
+    s->Lf2 = s->Lf;
+    s->ef2 = s->ef;
+    s->best2 = s->best;
+    s->Lf = L;
+    s->ef = e;
+    s->best = *S;
+    s->have = 1;
+}
+
+/* The next length to try after length L measured e (rest: B - a). */
+static double search_next(const drive_state *ds, search *s, double L, double e, double rest)
+{
+    double next;
+    /* error model e ~ L^order; the order is re-estimated from the last two
+     * tries (secant in log-log) */
+    if (s->eprev > 0 && e > 0 && e < HUGE_VAL && s->eprev < HUGE_VAL && s->Lprev != L) {
+        double est = log(e / s->eprev) / log(L / s->Lprev);
+        if (est > 1.0 && est < 12.0) s->ord = est;
+    }
+    if (s->have && s->Li < HUGE_VAL && s->ei < HUGE_VAL && s->ef > 0 && s->ei > s->ef) {
+        /* both sides known: interpolate log e between them */
+        double t = log(KERF_OFF_AIM_NEAR * ds->tol / s->ef) / log(s->ei / s->ef);
+        next = s->Lf * pow(s->Li / s->Lf, t);
+    } else if (e > 0 && e < HUGE_VAL) {
+        /* aim below tol until something is feasible, then near it */
+        next = L * pow((s->have ? KERF_OFF_AIM_NEAR : KERF_OFF_AIM) * ds->tol / e, 1.0 / s->ord);
+    } else {
+        next = s->have ? KERF_OFF_GROW * s->Lf : 0.5 * L;
+    }
+    s->Lprev = L;
+    s->eprev = e;
+    if (next > rest) next = rest;
+    if (!(next > s->Lf && next < s->Li)) {
+        if (s->Li < HUGE_VAL)
+            next = 0.5 * (s->Lf + s->Li);
+        else if (s->have)
+            next = KERF_OFF_GROW * s->Lf > rest ? rest : KERF_OFF_GROW * s->Lf;
+        else
+            next = 0.5 * L;
+    }
+    return next;
+}
+
+/* Certify the search's candidate; on failure fall back to the one before it.
+ * Returns 1 when s->best is certified, 0 when nothing is left to certify
+ * (then the search may go on: s->have says whether a screened one remains). */
+static int search_certify(drive_state *ds, const kerf__prog *P, double a, search *s)
+{
+    while (s->have) {
+        double et = kerf__seg_error(P, a, a + s->Lf, &s->best, ds->samples);
+        if (et <= ds->tol) {
+            if (et > s->ef) s->ef = et;
+            return 1;
+        }
+        if (s->Lf < s->Li) {
+            s->Li = s->Lf;
+            s->ei = et;
+        }
+        s->Lprev = s->Lf;
+        s->eprev = et;
+        s->Lf = s->Lf2;
+        s->ef = s->ef2;
+        s->best = s->best2;
+        s->have = s->Lf2 > 0;
+        s->Lf2 = 0.0;
+        /* the fallback is certified at once when the bracket is closed */
+        if (!(s->have && s->Li - s->Lf <= KERF_OFF_BRACKET * s->Li)) return 0;
+    }
+    return 0;
+}
+
 /* Approximate the regular piece [A, B] of segment P (chain map ta + t*(tb-ta)). */
 static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, double B, double ta,
                                double tb, out_chain *out)
 {
     double a = A, order = kerf__offset_order(ds->method), Lacc = 0.0;
     while (a < B) {
-        double Lf = 0.0, Li = HUGE_VAL, ei = HUGE_VAL, L = B - a, ef = 0.0, Lprev = 0.0, eprev = 0.0, ord = order;
-        kerf__oseg best, S;
-        int tries, have = 0, tail = 0;
+        double L = B - a;
+        search s;
+        kerf__oseg S;
+        int tries, done = 0;
         if (out->count + 1 >= ds->max_segments) {
             /* the segment limit: the rest of the piece as one segment, so the
              * result still covers the curve and says what error it reached */
@@ -903,88 +1025,87 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             if (chain_push(out, &S, ta + a * (tb - ta), ta + B * (tb - ta)) != 0) return KERF_ERR_NOMEM;
             return KERF_WARN_TOLERANCE;
         }
+        memset(&s, 0, sizeof s);
+        s.Li = s.ei = HUGE_VAL;
+        s.ord = order;
         if (Lacc > 0 && Lacc < L) L = Lacc; /* the previous segment's length: a good first guess */
-        for (tries = 0; tries < KERF_OFF_MAX_TRIES; ++tries) {
+        for (tries = 0; tries < KERF_OFF_MAX_TRIES && !done; ++tries) {
             double e = fit_and_measure(ds, P, a, a + L, &S, 0), next;
-            if (e <= ds->tol && (L > Lf || tail == 2)) {
-                /* screening passed: the thorough measure decides */
-                double et = kerf__seg_error(P, a, a + L, &S, ds->samples);
-                if (et > e) e = et;
-            }
-            if (tail == 2) {
+            int stop = 0;
+            if (s.tail == 2) {
                 /* the rest split in two equal halves instead of a sliver */
-                if (e <= ds->tol) {
-                    Lf = L;
-                    best = S;
-                    ef = e;
-                }
-                break;
-            }
-            if (tail == 1 && !(e <= ds->tol)) {
-                tail = 2;
+                if (e <= ds->tol) search_record(&s, L, e, &S);
+                stop = 1;
+            } else if (s.tail == 1 && !(e <= ds->tol)) {
+                s.tail = 2;
                 L = 0.5 * (B - a);
                 continue;
-            }
-            if (e <= ds->tol) {
-                if (L > Lf) {
-                    Lf = L;
-                    best = S;
-                    ef = e;
-                    have = 1;
-                }
-                if (a + L >= B) break;
-            } else if (L < Li) {
-                Li = L;
-                ei = e;
-            }
-            /* error model e ~ L^order; the order is re-estimated from the
-             * last two tries (secant in log-log) */
-            if (eprev > 0 && e > 0 && e < HUGE_VAL && eprev < HUGE_VAL && Lprev != L) {
-                double est = log(e / eprev) / log(L / Lprev);
-                if (est > 1.0 && est < 12.0) ord = est;
-            }
-            /* done when the bracket is closed or the model promises little
-             * more length than the feasible one -- but a short rest of the
-             * piece is tried whole first, rather than left as a sliver */
-            if ((Li < HUGE_VAL && Li - Lf <= KERF_OFF_BRACKET * Li) ||
-                (have && ef > 0 && pow(ds->tol / ef, 1.0 / ord) - 1.0 <= KERF_OFF_BRACKET)) {
-                if (have && !tail && B - a - Lf > 0 && B - a - Lf < KERF_OFF_TAIL * Lf) {
-                    /* the whole rest, unless a shorter length already failed */
-                    tail = Li > B - a ? 1 : 2;
-                    L = tail == 1 ? B - a : 0.5 * (B - a);
-                    continue;
-                }
-                break;
-            }
-            if (have && Li < HUGE_VAL && ei < HUGE_VAL && ef > 0 && ei > ef) {
-                /* both sides known: interpolate log e between them */
-                double s = log(KERF_OFF_AIM_NEAR * ds->tol / ef) / log(ei / ef);
-                next = Lf * pow(Li / Lf, s);
-            } else if (e > 0 && e < HUGE_VAL) {
-                /* aim below tol until something is feasible, then near it */
-                next = L * pow((have ? KERF_OFF_AIM_NEAR : KERF_OFF_AIM) * ds->tol / e, 1.0 / ord);
             } else {
-                next = have ? KERF_OFF_GROW * Lf : 0.5 * L;
+                if (e <= ds->tol) {
+                    if (L > s.Lf) search_record(&s, L, e, &S);
+                    if (a + L >= B) stop = 1;
+                } else if (L < s.Li) {
+                    s.Li = L;
+                    s.ei = e;
+                }
+                /* done when the bracket is closed or the model promises
+                 * little more length than the feasible one -- but a short
+                 * rest of the piece is tried whole first, rather than left as
+                 * a sliver */
+                if (!stop && ((s.Li < HUGE_VAL && s.Li - s.Lf <= KERF_OFF_BRACKET * s.Li) ||
+                              (s.have && s.ef > 0 &&
+                               pow(ds->tol / s.ef, 1.0 / s.ord) - 1.0 <= KERF_OFF_BRACKET))) {
+                    if (s.have && !s.tail && B - a - s.Lf > 0 && B - a - s.Lf < KERF_OFF_TAIL * s.Lf) {
+                        /* the whole rest, unless a shorter length already failed */
+                        s.tail = s.Li > B - a ? 1 : 2;
+                        L = s.tail == 1 ? B - a : 0.5 * (B - a);
+                        continue;
+                    }
+                    stop = 1;
+                }
             }
-            Lprev = L;
-            eprev = e;
-            if (next > B - a) next = B - a;
-            if (!(next > Lf && next < Li)) {
-                if (Li < HUGE_VAL)
-                    next = 0.5 * (Lf + Li);
-                else if (have)
-                    next = KERF_OFF_GROW * Lf > B - a ? B - a : KERF_OFF_GROW * Lf;
-                else
-                    next = 0.5 * L;
+            if (stop) {
+                if (search_certify(ds, P, a, &s) || !s.have) {
+                    done = s.have;
+                    if (!done && s.Li <= KERF_OFF_MIN_PIECE) break;
+                    if (done) break;
+                }
+                /* the candidate failed: search on below it */
+                s.tail = 0;
+                e = s.eprev;
+                L = s.Lprev;
             }
+            next = search_next(ds, &s, L, e, B - a);
             if (next < KERF_OFF_MIN_PIECE) break;
+            if (s.have && next <= s.Lf * (1.0 + KERF_OFF_BRACKET) && s.Lf < B - a && !stop) {
+                /* the model only creeps on: settle on what is feasible */
+                if (search_certify(ds, P, a, &s)) break;
+                s.tail = 0;
+                next = search_next(ds, &s, s.Lprev, s.eprev, B - a);
+                if (next < KERF_OFF_MIN_PIECE) break;
+            }
             L = next;
         }
-        if (!have) {
+        if (s.have && !done) done = search_certify(ds, P, a, &s);
+        if (!done) {
+            /* no certified length: shorter ones, each measured thoroughly */
+            double Lt = s.have ? s.Lf : (s.Li < HUGE_VAL ? s.Li : L);
+            int k;
+            for (k = 0; k < KERF_OFF_RETRIES && !done; ++k) {
+                Lt *= KERF_OFF_SHRINK;
+                if (Lt < KERF_OFF_MIN_PIECE) break;
+                s.ef = fit_and_measure(ds, P, a, a + Lt, &s.best, 1);
+                if (s.ef <= ds->tol) {
+                    s.Lf = Lt;
+                    done = 1;
+                }
+            }
+        }
+        if (!done) {
             /* nothing met tol: take the shortest tried piece's fit as it is */
-            double Lm = Li < HUGE_VAL ? Li : L;
+            double Lm = s.Li < HUGE_VAL ? s.Li : L;
             if (Lm < KERF_OFF_MIN_PIECE) Lm = B - a < KERF_OFF_MIN_PIECE ? B - a : KERF_OFF_MIN_PIECE;
-            ef = fit_and_measure(ds, P, a, a + Lm, &best, 1);
+            s.ef = fit_and_measure(ds, P, a, a + Lm, &s.best, 1);
             {
                 /* the straight chord, when it measures better: where the
                  * method cannot represent the piece at all, and on slivers
@@ -1004,18 +1125,18 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
                 chord.pts[3] = o1.p[1];
                 chord.w[0] = chord.w[1] = 1.0;
                 ec = kerf__seg_error(P, a, a + Lm, &chord, ds->samples);
-                if (!(ef < HUGE_VAL) || ec < ef) {
-                    best = chord;
-                    ef = ec;
+                if (!(s.ef < HUGE_VAL) || ec < s.ef) {
+                    s.best = chord;
+                    s.ef = ec;
                 }
             }
-            Lf = Lm;
-            if (!(ef <= ds->tol)) ds->missed = 1;
+            s.Lf = Lm;
+            if (!(s.ef <= ds->tol)) ds->missed = 1;
         }
-        if (ef > ds->worst) ds->worst = ef;
-        if (chain_push(out, &best, ta + a * (tb - ta), ta + (a + Lf) * (tb - ta)) != 0) return KERF_ERR_NOMEM;
-        Lacc = Lf;
-        a = (a + Lf >= B || B - (a + Lf) < 1e-15) ? B : a + Lf;
+        if (s.ef > ds->worst) ds->worst = s.ef;
+        if (chain_push(out, &s.best, ta + a * (tb - ta), ta + (a + s.Lf) * (tb - ta)) != 0) return KERF_ERR_NOMEM;
+        Lacc = s.Lf;
+        a = (a + s.Lf >= B || B - (a + s.Lf) < 1e-15) ? B : a + s.Lf;
     }
     return KERF_OK;
 }

@@ -410,14 +410,51 @@ static double g2_phi(const ends *e, double l2, double *l1)
     return (2.0 / 3.0) * (Dt - *l1 * c) - e->k1 * l2 * l2;
 }
 
-/* The G2 cubic from the end data e, with the Hoschek cubic (l1h, l2h)
- * already in S: the fallback, and the reference for choosing a root. */
-static void pnc_cubic_from(const ends *ep, double l1h, double l2h, kerf__oseg *S)
+/* The root of phi in [lo, hi], where it changes sign (flo, fhi: its values
+ * there), by the Illinois variant of regula falsi: superlinear, and always
+ * bracketed; it stops when the bracket is down to a few ulps or phi is
+ * undefined inside (then the bracket's midpoint). */
+#define KERF_OFF_ROOT_ITERS 100
+static double g2_root(const ends *e, double lo, double flo, double hi, double fhi)
+{
+    int it, side = 0;
+    double l1;
+    for (it = 0; it < KERF_OFF_ROOT_ITERS && hi - lo > 4.0 * DBL_EPSILON * hi; ++it) {
+        double m = (lo * fhi - hi * flo) / (fhi - flo), fm;
+        if (!(m > lo && m < hi)) m = 0.5 * (lo + hi);
+        fm = g2_phi(e, m, &l1);
+        if (isnan(fm)) break;
+        if (fm == 0.0) return m;
+        if ((fm < 0) == (flo < 0)) {
+            lo = m;
+            flo = fm;
+            if (side == -1) fhi *= 0.5;
+            side = -1;
+        } else {
+            hi = m;
+            fhi = fm;
+            if (side == 1) flo *= 0.5;
+            side = 1;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* Most positive root pairs of the reduced G2 system kept (it is a quartic
+ * in l2 after squaring: at most four). */
+#define KERF_OFF_G2_ROOTS 4
+
+/* The positive solutions (l1, l2) of the G2 cubic's end conditions for the
+ * end data e: the reduced equation phi(l2) = 0 scanned at KERF_OFF_SCAN
+ * points of (0, 2 |D|] and its sign changes refined.  Writes up to
+ * KERF_OFF_G2_ROOTS pairs to r (in e's orientation) and returns their count;
+ * -1 when both ends are flat (then r[0] holds the one candidate, the
+ * tangent-line intersection, if it has positive lengths; else 0 is returned). */
+static int g2_roots(const ends *ep, double (*r)[2])
 {
     ends f;
     const ends e = *ep;
-    double best = HUGE_VAL, bl1 = 0, bl2 = 0;
-    int i, swapped = 0, found = 0;
+    int i, swapped = 0, n = 0;
     f = e;
     if (fabs(f.k0) * f.chord < KERF_OFF_FLAT) {
         /* reduce on the other end: swap the roles of the ends (reverse the piece) */
@@ -425,9 +462,13 @@ static void pnc_cubic_from(const ends *ep, double l1h, double l2h, kerf__oseg *S
             double c = cross2(e.T0, e.T1);
             if (fabs(c) > 1e-12) {
                 double l2 = cross2(e.T0, e.D) / c, l1 = cross2(e.D, e.T1) / c;
-                if (l1 > 0 && l2 > 0) set_cubic(S, &e, l1, l2);
+                if (l1 > 0 && l2 > 0) {
+                    r[0][0] = l1;
+                    r[0][1] = l2;
+                    return -1;
+                }
             }
-            return;
+            return 0;
         }
         memcpy(f.p0, e.p1, sizeof f.p0);
         memcpy(f.p1, e.p0, sizeof f.p1);
@@ -443,56 +484,52 @@ static void pnc_cubic_from(const ends *ep, double l1h, double l2h, kerf__oseg *S
     }
     {
         double hmax = 2.0 * f.chord, prev = NAN, prevx = 0, l1;
-        double ref1 = swapped ? l2h : l1h, ref2 = swapped ? l1h : l2h;
-        for (i = 1; i <= KERF_OFF_SCAN; ++i) {
+        for (i = 1; i <= KERF_OFF_SCAN && n < KERF_OFF_G2_ROOTS; ++i) {
             double x = hmax * i / KERF_OFF_SCAN, v = g2_phi(&f, x, &l1);
             if (!isnan(v) && !isnan(prev) && ((v < 0) != (prev < 0))) {
-                double lo = prevx, hi = x, flo = prev;
-                int it;
-                for (it = 0; it < 80; ++it) {
-                    double m = 0.5 * (lo + hi), fm = g2_phi(&f, m, &l1);
-                    if (isnan(fm)) break;
-                    if ((fm < 0) == (flo < 0)) {
-                        lo = m;
-                        flo = fm;
-                    } else {
-                        hi = m;
-                    }
-                }
-                {
-                    double l2 = 0.5 * (lo + hi), dist;
-                    if (!isnan(g2_phi(&f, l2, &l1)) && l1 > 0 && l2 > 0) {
-                        dist = fabs(l1 - ref1) + fabs(l2 - ref2);
-                        if (dist < best) {
-                            best = dist;
-                            bl1 = l1;
-                            bl2 = l2;
-                            found = 1;
-                        }
-                    }
+                double l2 = g2_root(&f, prevx, prev, x, v);
+                if (!isnan(g2_phi(&f, l2, &l1)) && l1 > 0 && l2 > 0) {
+                    r[n][0] = swapped ? l2 : l1;
+                    r[n][1] = swapped ? l1 : l2;
+                    ++n;
                 }
             }
             prev = v;
             prevx = x;
         }
     }
-    /* no positive root: the hoschek-cubic segment already in S stays */
-    if (found) {
-        if (swapped)
-            set_cubic(S, &e, bl2, bl1);
-        else
-            set_cubic(S, &e, bl1, bl2);
+    return n;
+}
+
+/* The G2 cubic (pnc-cubic) of the end data e in S, and (u not NULL) the
+ * samples' parameters on it (chord-length, then corrected).  A single positive
+ * solution is taken as it is; with several, the one nearest the Hoschek
+ * cubic's tangent lengths; with none, the Hoschek cubic itself (G1).  The
+ * Hoschek cubic is only fitted when it is needed. */
+static void g2_cubic(const ends *e, kerf__oseg *S, double *u)
+{
+    double r[KERF_OFF_G2_ROOTS][2], l1h, l2h, uh[KERF_OFF_FIT_SAMPLES];
+    int n = g2_roots(e, r), i, k = 0;
+    if (n == 1 || n == -1) {
+        set_cubic(S, e, r[0][0], r[0][1]);
+    } else {
+        hoschek_cubic_solve(e, &l1h, &l2h, S, uh);
+        for (i = 1; i < n; ++i)
+            if (fabs(r[i][0] - l1h) + fabs(r[i][1] - l2h) < fabs(r[k][0] - l1h) + fabs(r[k][1] - l2h)) k = i;
+        if (n > 0) set_cubic(S, e, r[k][0], r[k][1]);
+    }
+    if (u) {
+        chord_params(e, u);
+        correct_params(S, e, u);
     }
 }
 
 static int fit_pnc_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
     ends e;
-    double l1h, l2h, u[KERF_OFF_FIT_SAMPLES];
     end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
-    hoschek_cubic_solve(&e, &l1h, &l2h, S, u);
-    pnc_cubic_from(&e, l1h, l2h, S);
+    g2_cubic(&e, S, NULL);
     return 0;
 }
 
@@ -646,8 +683,8 @@ static int fit_hoschek_quintic(const kerf__prog *P, double a, double b, kerf__os
 
 /* ---- Hoschek rational cubic ------------------------------------------------------ */
 
-/* The rational cubic from the end data e, S holding the fallback (the
- * Hoschek cubic) and u the samples' parameters on it: a warm start, so
+/* The rational cubic from the end data e, S holding the fallback (the G2
+ * cubic) and u the samples' parameters on it: a warm start, so
  * KERF_OFF_PARAM_PASSES_RAT corrections suffice. */
 static void hoschek_rational_from(const ends *ep, kerf__oseg *S, double *u)
 {
@@ -689,10 +726,10 @@ static void hoschek_rational_from(const ends *ep, kerf__oseg *S, double *u)
 static int fit_hoschek_rational(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
     ends e;
-    double l1, l2, u[KERF_OFF_FIT_SAMPLES];
+    double u[KERF_OFF_FIT_SAMPLES];
     end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
-    hoschek_cubic_solve(&e, &l1, &l2, S, u); /* fallback */
+    g2_cubic(&e, S, u); /* the start, and the fallback */
     hoschek_rational_from(&e, S, u);
     return 0;
 }
@@ -700,13 +737,12 @@ static int fit_hoschek_rational(const kerf__prog *P, double a, double b, kerf__o
 int kerf__offset_fit_auto(const kerf__prog *P, double a, double b, kerf__oseg *g2, kerf__oseg *rat)
 {
     ends e;
-    double l1, l2, u[KERF_OFF_FIT_SAMPLES];
+    double u[KERF_OFF_FIT_SAMPLES];
     g2->power = rat->power = 0;
     end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
-    hoschek_cubic_solve(&e, &l1, &l2, g2, u);
+    g2_cubic(&e, g2, u);
     *rat = *g2;
-    pnc_cubic_from(&e, l1, l2, g2);
     hoschek_rational_from(&e, rat, u);
     return 0;
 }
