@@ -871,26 +871,39 @@ typedef struct {
 } drive_state;
 
 /* The per-segment candidates of `auto` are the G2 cubic (pnc-cubic) and the
- * rational cubic (hoschek-rational), fitted from shared end data
- * (kerf__offset_fit_auto): the smaller error wins (both are cubics: 4
- * control points). */
+ * rational cubic (hoschek-rational, started from the G2 cubic), fitted from
+ * shared end data (kerf__offset_fit_auto): the rational one when its screen
+ * passes, else the smaller error (both are cubics: 4 control points). */
 
 /* The screening measure of the length search: forward error only, at
- * KERF_OFF_SCREEN_SAMPLES + 1 parameters, no refinement.  It can only
- * underestimate the thorough measure (kerf__seg_error), so a length it
- * rejects is rejected; a length it accepts is measured thoroughly before it
- * becomes output. */
+ * KERF_OFF_SCREEN_SAMPLES + 1 parameters (a subset of the thorough
+ * measure's), the worst one's peak estimated by the parabola through it and
+ * its neighbours (no further evaluations).  It steers the search; a length
+ * becomes output only when the thorough measure (kerf__seg_error) certifies
+ * it. */
 #define KERF_OFF_SCREEN_SAMPLES 8
 
 static double screen_error(const kerf__prog *P, double a, double b, const kerf__oseg *S)
 {
     kerf__oseg T = *S;
-    double best = 0.0, shift = 0.0;
-    unsigned j;
+    double best = 0.0, shift = 0.0, e[KERF_OFF_SCREEN_SAMPLES + 1];
+    unsigned j, jb = 0;
     kerf__oseg_prepare(&T);
     for (j = 0; j <= KERF_OFF_SCREEN_SAMPLES; ++j) {
-        double e = err_forward(P, a, b, &T, (double)j / KERF_OFF_SCREEN_SAMPLES, &shift);
-        if (!(e <= best)) best = e; /* NaN propagates as a failure */
+        e[j] = err_forward(P, a, b, &T, (double)j / KERF_OFF_SCREEN_SAMPLES, &shift);
+        if (!(e[j] <= best)) { /* NaN propagates as a failure */
+            best = e[j];
+            jb = j;
+        }
+    }
+    if (jb > 0 && jb < KERF_OFF_SCREEN_SAMPLES && best < HUGE_VAL) {
+        /* the peak between the samples: the vertex of the parabola through
+         * the worst sample and its neighbours (an estimate; at most 1.5x) */
+        double c = e[jb - 1] - 2.0 * e[jb] + e[jb + 1];
+        if (c < 0) {
+            double g = e[jb + 1] - e[jb - 1], v = e[jb] - g * g / (8.0 * c);
+            best = v < 1.5 * best ? v : 1.5 * best;
+        }
     }
     return best;
 }
@@ -904,11 +917,13 @@ static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, do
         double e0, e1, best;
         ds->fits += 2;
         if (kerf__offset_fit_auto(P, a, b, &T[0], &T[1]) != 0) return HUGE_VAL;
-        e0 = screen_error(P, a, b, &T[0]);
+        /* the rational cubic first (it starts from the G2 cubic and is the
+         * better one almost everywhere); the G2 cubic is screened only when
+         * the rational one fails, and the smaller error wins */
         e1 = screen_error(P, a, b, &T[1]);
-        /* compared by screening (ties: the G2 cubic); the winner is measured */
-        *S = e1 < e0 ? T[1] : T[0];
-        best = e1 < e0 ? e1 : e0;
+        e0 = e1 <= ds->tol ? HUGE_VAL : screen_error(P, a, b, &T[0]);
+        *S = e1 <= e0 ? T[1] : T[0];
+        best = e1 <= e0 ? e1 : e0;
         if (thorough && best < HUGE_VAL) best = kerf__seg_error(P, a, b, S, ds->samples);
         return best;
     }

@@ -318,7 +318,7 @@ static int fit_tiller_hanson(const kerf__prog *P, double a, double b, kerf__oseg
 
 /* ---- Hoschek cubic ------------------------------------------------------------ */
 
-/* The Hoschek cubic in S; u receives the samples' final parameters. */
+/* The Hoschek cubic in S; u: room for the samples' parameters (work). */
 static int hoschek_cubic_solve(const ends *e, double *l1, double *l2, kerf__oseg *S, double *u)
 {
     double A[2 * KERF_OFF_FIT_SAMPLES * 2], rhs[2 * KERF_OFF_FIT_SAMPLES], x[2];
@@ -342,7 +342,7 @@ static int hoschek_cubic_solve(const ends *e, double *l1, double *l2, kerf__oseg
         *l2 = x[1];
         ok = 1;
         set_cubic(S, e, *l1, *l2);
-        correct_params(S, e, u);
+        if (pass < KERF_OFF_PARAM_PASSES) correct_params(S, e, u); /* for the next pass */
     }
     set_cubic(S, e, *l1, *l2);
     return ok;
@@ -401,13 +401,33 @@ static int fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S)
 }
 
 /* phi(l2) of the reduced G2 system, or NaN where l1 is not real. */
-static double g2_phi(const ends *e, double l2, double *l1)
+/* The reduced G2 system of end data e (k0 != 0):
+ * l1(l2) = sqrt(q0 - q1 l2), phi(l2) = p0 - p1 l1 - k1 l2^2, with
+ * q0 = (2/3) T0xD / k0, q1 = (2/3) T0xT1 / k0, p0 = (2/3) DxT1,
+ * p1 = (2/3) T0xT1. */
+typedef struct {
+    double q0, q1, p0, p1, k1;
+} g2sys;
+
+static g2sys g2_system(const ends *e)
 {
-    double c = cross2(e->T0, e->T1), tD = cross2(e->T0, e->D), Dt = cross2(e->D, e->T1);
-    double q = (2.0 / 3.0) * (tD - l2 * c) / e->k0;
+    g2sys g;
+    double c = cross2(e->T0, e->T1);
+    g.q0 = (2.0 / 3.0) * cross2(e->T0, e->D) / e->k0;
+    g.q1 = (2.0 / 3.0) * c / e->k0;
+    g.p0 = (2.0 / 3.0) * cross2(e->D, e->T1);
+    g.p1 = (2.0 / 3.0) * c;
+    g.k1 = e->k1;
+    return g;
+}
+
+/* phi(l2) of the reduced G2 system, or NaN where l1 is not real. */
+static double g2_phi(const g2sys *g, double l2, double *l1)
+{
+    double q = g->q0 - g->q1 * l2;
     if (!(q > 0)) return NAN;
     *l1 = sqrt(q);
-    return (2.0 / 3.0) * (Dt - *l1 * c) - e->k1 * l2 * l2;
+    return g->p0 - g->p1 * *l1 - g->k1 * l2 * l2;
 }
 
 /* The root of phi in [lo, hi], where it changes sign (flo, fhi: its values
@@ -415,14 +435,14 @@ static double g2_phi(const ends *e, double l2, double *l1)
  * bracketed; it stops when the bracket is down to a few ulps or phi is
  * undefined inside (then the bracket's midpoint). */
 #define KERF_OFF_ROOT_ITERS 100
-static double g2_root(const ends *e, double lo, double flo, double hi, double fhi)
+static double g2_root(const g2sys *g, double lo, double flo, double hi, double fhi)
 {
     int it, side = 0;
     double l1;
     for (it = 0; it < KERF_OFF_ROOT_ITERS && hi - lo > 4.0 * DBL_EPSILON * hi; ++it) {
         double m = (lo * fhi - hi * flo) / (fhi - flo), fm;
         if (!(m > lo && m < hi)) m = 0.5 * (lo + hi);
-        fm = g2_phi(e, m, &l1);
+        fm = g2_phi(g, m, &l1);
         if (isnan(fm)) break;
         if (fm == 0.0) return m;
         if ((fm < 0) == (flo < 0)) {
@@ -484,11 +504,12 @@ static int g2_roots(const ends *ep, double (*r)[2])
     }
     {
         double hmax = 2.0 * f.chord, prev = NAN, prevx = 0, l1;
+        const g2sys g = g2_system(&f);
         for (i = 1; i <= KERF_OFF_SCAN && n < KERF_OFF_G2_ROOTS; ++i) {
-            double x = hmax * i / KERF_OFF_SCAN, v = g2_phi(&f, x, &l1);
+            double x = hmax * i / KERF_OFF_SCAN, v = g2_phi(&g, x, &l1);
             if (!isnan(v) && !isnan(prev) && ((v < 0) != (prev < 0))) {
-                double l2 = g2_root(&f, prevx, prev, x, v);
-                if (!isnan(g2_phi(&f, l2, &l1)) && l1 > 0 && l2 > 0) {
+                double l2 = g2_root(&g, prevx, prev, x, v);
+                if (!isnan(g2_phi(&g, l2, &l1)) && l1 > 0 && l2 > 0) {
                     r[n][0] = swapped ? l2 : l1;
                     r[n][1] = swapped ? l1 : l2;
                     ++n;
@@ -719,7 +740,7 @@ static void hoschek_rational_from(const ends *ep, kerf__oseg *S, double *u)
         S->w[1] = x[0];
         S->w[2] = x[1];
         S->w[3] = 1.0;
-        correct_params(S, &e, u);
+        if (pass < KERF_OFF_PARAM_PASSES_RAT) correct_params(S, &e, u); /* for the next pass */
     }
 }
 
