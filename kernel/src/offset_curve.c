@@ -19,9 +19,12 @@
  * parametrisation): for u_j = j/N, the foot point s* of S(u_j) on the
  * progenitor by Newton on (r(s) - q).r'(s) = 0 started at a + u_j (b - a)
  * plus the previous sample's shift from it (a warm start); then |S(u_j) - o(s*)| (the nearest offset point shares the foot point,
- * since o - r is normal to r').  And for s_j = a + j (b - a)/N, the nearest
- * point of S to o(s_j) by Newton on (S(u) - o).S'(u) = 0.  The worst sample of
- * each direction is refined by golden-section search between its neighbours.
+ * since o - r is normal to r').  When those foot points run from a to b in
+ * small monotone steps they bound the other direction too (kerf__seg_error);
+ * else, for s_j = a + j (b - a)/N, the nearest point of S to o(s_j) by
+ * Newton on (S(u) - o).S'(u) = 0.  The worst sample of
+ * each direction is refined by successive parabolic interpolation between
+ * its neighbours.
  *
  * Driver: each input segment is cut at its cusps; on each regular piece
  * [A, B] the longest [a, b] whose fit meets tol is searched for from a = A:
@@ -47,9 +50,15 @@
  * parameter is then off by O(step^2) ~ 1e-14, and a foot parameter off by h
  * moves the measured distance by O(h^2 |o'|^2 / R), far below any tolerance. */
 #define KERF_OFF_NEWTON_XTOL 1e-7
-/* Golden-section steps refining the worst error sample (each shrinks the
- * bracket of two sample spacings by 0.618: 8 steps resolve it to 2 %). */
-#define KERF_OFF_GOLDEN_STEPS 8
+/* The forward measure covers the exact offset (kerf__seg_error) when its
+ * samples' foot parameters start and end within KERF_OFF_FOOT_END of the
+ * piece's ends (relative to its length) and advance by at most
+ * KERF_OFF_FOOT_GAP sample spacings. */
+#define KERF_OFF_FOOT_END 1e-9
+#define KERF_OFF_FOOT_GAP 4.0
+/* Successive parabolic interpolation steps refining the worst error sample
+ * in the bracket of its neighbours (superlinear near a smooth peak). */
+#define KERF_OFF_REFINE_STEPS 3
 /* The driver stops searching when the feasible/infeasible bracket is this
  * close (relative to the infeasible length). */
 #define KERF_OFF_BRACKET 0.02
@@ -64,6 +73,12 @@
 /* A rest of a piece shorter than this fraction of the feasible length is
  * tried as part of it before a segment is closed. */
 #define KERF_OFF_TAIL 0.25
+/* A piece whose whole fit fails is first tried in equal parts: as many as
+ * its error predicts at this order (the G2 and rational cubics' 6), more
+ * when a part fails, the length search (below) when more than
+ * KERF_OFF_PLAN_MAX would be needed. */
+#define KERF_OFF_PLAN_ORDER 6.0
+#define KERF_OFF_PLAN_MAX 4
 /* When the search ends without a certified length: this many shorter
  * lengths, each KERF_OFF_SHRINK of the one before, measured thoroughly. */
 #define KERF_OFF_RETRIES 8
@@ -240,15 +255,17 @@ void kerf__offset_point(const kerf__prog *P, double t, double *p)
     p[1] = D[1] - (v > 0 ? P->d * D[2] / v : 0.0);
 }
 
-void kerf__oseg_prepare(kerf__oseg *S)
+void kerf__oseg_prepare(const kerf__oseg *S, kerf__oeval *E)
 {
-    S->power = S->degree <= KERF_OFF_POWER_MAX;
-    if (!S->power) return;
+    E->S = S;
+    E->power = S->degree <= KERF_OFF_POWER_MAX;
+    if (!E->power) return;
     if (!S->rational) {
-        kerf__power_form(S->degree, S->pts, S->pc);
+        kerf__power_form(S->degree, S->pts, E->pc);
     } else {
         /* homogeneous rows (w x, w y) and (w, 0) in power form */
         double hx[2 * (KERF_OFF_POWER_MAX + 1)], hw[2 * (KERF_OFF_POWER_MAX + 1)];
+        double pw[2 * (KERF_OFF_POWER_MAX + 1)];
         size_t i;
         for (i = 0; i <= S->degree; ++i) {
             hx[2 * i] = S->w[i] * S->pts[2 * i];
@@ -256,8 +273,47 @@ void kerf__oseg_prepare(kerf__oseg *S)
             hw[2 * i] = S->w[i];
             hw[2 * i + 1] = 0.0;
         }
-        kerf__power_form(S->degree, hx, S->pc);
-        kerf__power_form(S->degree, hw, S->pw);
+        kerf__power_form(S->degree, hx, E->pc);
+        kerf__power_form(S->degree, hw, pw);
+        memcpy(E->pw, pw, sizeof E->pw);
+    }
+}
+
+void kerf__oeval_derivs(const kerf__oeval *E, double u, double *d3)
+{
+    size_t i, n = E->S->degree;
+    if (!E->power) {
+        kerf__oseg_derivs(E->S, u, d3);
+        return;
+    }
+    if (!E->S->rational) {
+        kerf__power_derivs(n, E->pc, u, 2, d3);
+    } else {
+        /* C = A/w, C' = (A' - w'C)/w, C'' = (A'' - 2 w'C' - w''C)/w;
+         * A and w with their derivatives by one synthetic division */
+        const double *px = E->pc, *py = E->pc + KERF_OFF_POWER_MAX + 1, *pw = E->pw;
+        double x0 = 0, x1 = 0, x2 = 0, y0 = 0, y1 = 0, y2 = 0, w0 = 0, w1 = 0, w2 = 0, iw;
+        int k;
+        for (i = n + 1; i-- > 0;) {
+            x2 = x2 * u + x1;
+            y2 = y2 * u + y1;
+            w2 = w2 * u + w1;
+            x1 = x1 * u + x0;
+            y1 = y1 * u + y0;
+            w1 = w1 * u + w0;
+            x0 = x0 * u + px[i];
+            y0 = y0 * u + py[i];
+            w0 = w0 * u + pw[i];
+        }
+        iw = 1.0 / w0;
+        for (k = 0; k < 2; ++k) {
+            double a0 = k ? y0 : x0, a1 = k ? y1 : x1, a2 = 2.0 * (k ? y2 : x2);
+            double c = a0 * iw;
+            double c1 = (a1 - w1 * c) * iw;
+            d3[k] = c;
+            d3[2 + k] = c1;
+            d3[4 + k] = (a2 - 2.0 * w1 * c1 - 2.0 * w2 * c) * iw;
+        }
     }
 }
 
@@ -265,38 +321,6 @@ void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3)
 {
     double h[KERF_SEG_DOUBLES];
     size_t i, n = S->degree;
-    if (S->power) {
-        if (!S->rational) {
-            kerf__power_derivs(n, S->pc, u, 2, d3);
-        } else {
-            /* C = A/w, C' = (A' - w'C)/w, C'' = (A'' - 2 w'C' - w''C)/w;
-             * A and w with their derivatives by one synthetic division */
-            const double *px = S->pc, *py = S->pc + KERF_OFF_POWER_MAX + 1, *pw = S->pw;
-            double x0 = 0, x1 = 0, x2 = 0, y0 = 0, y1 = 0, y2 = 0, w0 = 0, w1 = 0, w2 = 0, iw;
-            int k;
-            for (i = n + 1; i-- > 0;) {
-                x2 = x2 * u + x1;
-                y2 = y2 * u + y1;
-                w2 = w2 * u + w1;
-                x1 = x1 * u + x0;
-                y1 = y1 * u + y0;
-                w1 = w1 * u + w0;
-                x0 = x0 * u + px[i];
-                y0 = y0 * u + py[i];
-                w0 = w0 * u + pw[i];
-            }
-            iw = 1.0 / w0;
-            for (k = 0; k < 2; ++k) {
-                double a0 = k ? y0 : x0, a1 = k ? y1 : x1, a2 = 2.0 * (k ? y2 : x2);
-                double c = a0 * iw;
-                double c1 = (a1 - w1 * c) * iw;
-                d3[k] = c;
-                d3[2 + k] = c1;
-                d3[4 + k] = (a2 - 2.0 * w1 * c1 - 2.0 * w2 * c) * iw;
-            }
-        }
-        return;
-    }
     if (!S->rational) {
         kerf__deriv_rows(n, 2, 0, S->pts, 2, u, d3);
         return;
@@ -338,11 +362,11 @@ static double foot_param(const kerf__prog *P, const double *q, double s, double 
  * point.  *shift: the foot parameter's offset from the proportional one,
  * a + u (b - a) -- Newton starts there and leaves the new one (the sampled
  * measures pass it from sample to sample: a warm start). */
-static double err_forward(const kerf__prog *P, double a, double b, const kerf__oseg *S, double u, double *shift)
+static double err_forward(const kerf__prog *P, double a, double b, const kerf__oeval *S, double u, double *shift)
 {
     double q[6], s, s0 = a + u * (b - a);
     double op[2];
-    kerf__oseg_derivs(S, u, q);
+    kerf__oeval_derivs(S, u, q);
     /* on the segment's own piece [a, b]: at a cusp q is the centre of
      * curvature, the foot point problem is degenerate there (fp ~ 0) and
      * Newton would jump to an unrelated part of the offset; restricted to
@@ -355,7 +379,7 @@ static double err_forward(const kerf__prog *P, double a, double b, const kerf__o
 
 /* Backward error at s: distance from o(s) to the nearest point of S;
  * *shift as in err_forward, for u against (s - a) / (b - a). */
-static double err_backward(const kerf__prog *P, double a, double b, const kerf__oseg *S, double s, double *shift)
+static double err_backward(const kerf__prog *P, double a, double b, const kerf__oeval *S, double s, double *shift)
 {
     kerf__odata o;
     double u0 = (s - a) / (b - a), u = u0 + *shift, q[6];
@@ -365,7 +389,7 @@ static double err_backward(const kerf__prog *P, double a, double b, const kerf__
     if (u > 1) u = 1;
     for (it = 0; it < KERF_OFF_NEWTON_STEPS; ++it) {
         double f, fp, du;
-        kerf__oseg_derivs(S, u, q);
+        kerf__oeval_derivs(S, u, q);
         f = (q[0] - o.p[0]) * q[2] + (q[1] - o.p[1]) * q[3];
         fp = q[2] * q[2] + q[3] * q[3] + (q[0] - o.p[0]) * q[4] + (q[1] - o.p[1]) * q[5];
         if (!(fp > 0.0)) break;
@@ -376,68 +400,113 @@ static double err_backward(const kerf__prog *P, double a, double b, const kerf__
         if (fabs(du) < KERF_OFF_NEWTON_XTOL) break;
     }
     *shift = u - u0;
-    kerf__oseg_derivs(S, u, q);
+    kerf__oeval_derivs(S, u, q);
     return kerf__len(q[0] - o.p[0], q[1] - o.p[1]);
 }
 
-typedef double (*err_fn)(const kerf__prog *, double, double, const kerf__oseg *, double, double *);
+typedef double (*err_fn)(const kerf__prog *, double, double, const kerf__oeval *, double, double *);
 
-static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, const kerf__oseg *S,
-                          unsigned N, double x0, double x1)
+/* The largest error of f over N + 1 samples of [x0, x1], refined.  covers
+ * (not NULL, forward measure only): whether the samples' foot parameters
+ * run continuously from a to b (see kerf__seg_error). */
+static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, const kerf__oeval *S,
+                          unsigned N, double x0, double x1, int *covers)
 {
-    double best = -1.0, bx = x0, shift = 0.0, bshift = 0.0, sh;
-    unsigned j;
+    double best = -1.0, bx = x0, shift = 0.0, bshift = 0.0, sh, prev = 0.0, fl = 0.0, fr = 0.0;
+    double h = (x1 - x0) / (double)N, xl, xm, xr, fm, sprev = a, gap = KERF_OFF_FOOT_GAP * (b - a) / (double)N;
+    unsigned j, jb = 0;
     int it;
+    if (covers) *covers = 1;
     for (j = 0; j <= N; ++j) {
         double x = x0 + (x1 - x0) * (double)j / (double)N;
         double e = f(P, a, b, S, x, &shift);
+        if (e != e) return HUGE_VAL; /* NaN: a failure, never a pass */
+        if (covers) {
+            /* foot parameter a + x (b - a) + shift: from a, forward in
+             * steps of at most `gap`, to b */
+            double sj = a + x * (b - a) + shift, step = sj - sprev;
+            if ((j == 0 || j == N) && fabs((j == 0 ? a : b) - sj) > KERF_OFF_FOOT_END * fabs(b - a)) *covers = 0;
+            if (j > 0 && (step * (b - a) < 0 || fabs(step) > fabs(gap))) *covers = 0;
+            sprev = sj;
+        }
+        if (j == jb + 1) fr = e;
         if (e > best) {
             best = e;
             bx = x;
             bshift = shift;
+            jb = j;
+            fl = prev;
         }
+        prev = e;
     }
-    {
-        /* golden section around the worst sample */
-        const double gr = 0.6180339887498949;
-        double h = (x1 - x0) / (double)N;
-        double lo = bx - h < x0 ? x0 : bx - h, hi = bx + h > x1 ? x1 : bx + h;
-        double c = hi - gr * (hi - lo), d = lo + gr * (hi - lo);
-        double fc, fd;
+    /* successive parabolic interpolation in the bracket of the worst
+     * sample's neighbours (at an end of the range: between the end and its
+     * neighbour, from their midpoint) */
+    xm = bx;
+    fm = best;
+    if (jb == 0 || jb == N) {
+        double xe = jb == 0 ? x0 : x1, xn = jb == 0 ? x0 + h : x1 - h, fn = jb == 0 ? fr : fl;
+        double xc = 0.5 * (xe + xn), fc;
         sh = bshift;
-        fc = f(P, a, b, S, c, &sh);
+        fc = f(P, a, b, S, xc, &sh);
+        if (fc != fc) return HUGE_VAL;
+        if (fc <= fm) return best;
+        xl = jb == 0 ? xe : xn;
+        xr = jb == 0 ? xn : xe;
+        fl = jb == 0 ? fm : fn;
+        fr = jb == 0 ? fn : fm;
+        xm = xc;
+        fm = fc;
+    } else {
+        xl = bx - h;
+        xr = bx + h;
+    }
+    for (it = 0; it < KERF_OFF_REFINE_STEPS; ++it) {
+        double dl = xm - xl, dr = xm - xr, p = dl * dl * (fm - fr) - dr * dr * (fm - fl);
+        double q = dl * (fm - fr) - dr * (fm - fl), xv, fv;
+        xv = q != 0.0 ? xm - 0.5 * p / q : xm;
+        if (!(xv > xl && xv < xr) || xv == xm)
+            xv = xr - xm > xm - xl ? 0.5 * (xm + xr) : 0.5 * (xl + xm); /* the larger side's middle */
         sh = bshift;
-        fd = f(P, a, b, S, d, &sh);
-        for (it = 0; it < KERF_OFF_GOLDEN_STEPS; ++it) {
-            if (fc > fd) {
-                hi = d;
-                d = c;
-                fd = fc;
-                c = hi - gr * (hi - lo);
-                sh = bshift;
-                fc = f(P, a, b, S, c, &sh);
+        fv = f(P, a, b, S, xv, &sh);
+        if (fv != fv) return HUGE_VAL;
+        if (fv > fm) {
+            if (xv < xm) {
+                xr = xm;
+                fr = fm;
             } else {
-                lo = c;
-                c = d;
-                fc = fd;
-                d = lo + gr * (hi - lo);
-                sh = bshift;
-                fd = f(P, a, b, S, d, &sh);
+                xl = xm;
+                fl = fm;
             }
+            xm = xv;
+            fm = fv;
+            bshift = sh;
+        } else if (xv < xm) {
+            xl = xv;
+            fl = fv;
+        } else {
+            xr = xv;
+            fr = fv;
         }
-        if (fc > best) best = fc;
-        if (fd > best) best = fd;
     }
-    return best;
+    return fm > best ? fm : best;
 }
 
 double kerf__seg_error(const kerf__prog *P, double a, double b, const kerf__oseg *S, unsigned samples)
 {
-    kerf__oseg T = *S;
+    kerf__oeval T;
     double ef, eb;
-    kerf__oseg_prepare(&T);
-    ef = sampled_max(err_forward, P, a, b, &T, samples, 0.0, 1.0);
-    eb = sampled_max(err_backward, P, a, b, &T, samples, a, b);
+    int covers;
+    kerf__oseg_prepare(S, &T);
+    ef = sampled_max(err_forward, P, a, b, &T, samples, 0.0, 1.0, &covers);
+    /* When the foot parameters s*(u) of the forward samples run from a to b
+     * monotonically in small steps, the foot map is a continuous surjection
+     * onto [a, b]: every exact offset point o(s) is o(s*(u)) for some u, and
+     * S(u) lies on the normal of o there at the forward error's distance, so
+     * the backward error cannot exceed the forward one (the forward measure
+     * bounds the Frechet distance).  Otherwise it is measured. */
+    if (covers && ef < HUGE_VAL) return ef;
+    eb = sampled_max(err_backward, P, a, b, &T, samples, a, b, NULL);
     return ef > eb ? ef : eb;
 }
 
@@ -885,10 +954,10 @@ typedef struct {
 
 static double screen_error(const kerf__prog *P, double a, double b, const kerf__oseg *S)
 {
-    kerf__oseg T = *S;
+    kerf__oeval T;
     double best = 0.0, shift = 0.0, e[KERF_OFF_SCREEN_SAMPLES + 1];
     unsigned j, jb = 0;
-    kerf__oseg_prepare(&T);
+    kerf__oseg_prepare(S, &T);
     for (j = 0; j <= KERF_OFF_SCREEN_SAMPLES; ++j) {
         e[j] = err_forward(P, a, b, &T, (double)j / KERF_OFF_SCREEN_SAMPLES, &shift);
         if (!(e[j] <= best)) { /* NaN propagates as a failure */
@@ -1024,7 +1093,8 @@ static int search_certify(drive_state *ds, const kerf__prog *P, double a, search
 static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, double B, double ta,
                                double tb, out_chain *out)
 {
-    double a = A, order = kerf__offset_order(ds->method), Lacc = 0.0;
+    double a = A, order = kerf__offset_order(ds->method), Lacc = 0.0, ewhole = -1.0;
+    int plan = 0; /* equal parts planned for the rest of the piece (0: none) */
     while (a < B) {
         double L = B - a;
         search s;
@@ -1040,10 +1110,52 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             if (chain_push(out, &S, ta + a * (tb - ta), ta + B * (tb - ta)) != 0) return KERF_ERR_NOMEM;
             return KERF_WARN_TOLERANCE;
         }
+        if (a == A) {
+            /* the whole piece first; if it fails, the parts its error
+             * predicts at the order KERF_OFF_PLAN_ORDER, if few */
+            double e = fit_and_measure(ds, P, A, B, &S, 0);
+            if (e <= ds->tol) {
+                double et = kerf__seg_error(P, A, B, &S, ds->samples);
+                if (et <= ds->tol) {
+                    if (et > ds->worst) ds->worst = et;
+                    if (chain_push(out, &S, ta + A * (tb - ta), ta + B * (tb - ta)) != 0) return KERF_ERR_NOMEM;
+                    return KERF_OK;
+                }
+                e = et;
+            }
+            ewhole = e;
+            if (e < HUGE_VAL) {
+                double n = ceil(pow(e / (KERF_OFF_AIM_NEAR * ds->tol), 1.0 / KERF_OFF_PLAN_ORDER));
+                plan = n < 2 ? 2 : n <= KERF_OFF_PLAN_MAX ? (int)n : 0;
+            }
+        }
+        while (plan > 0 && plan <= KERF_OFF_PLAN_MAX) {
+            /* planned: the rest in `plan` equal parts; a part that fails adds one */
+            double Lp = plan == 1 ? B - a : (B - a) / plan, e = fit_and_measure(ds, P, a, a + Lp, &S, 0);
+            if (e <= ds->tol) e = kerf__seg_error(P, a, a + Lp, &S, ds->samples);
+            if (e <= ds->tol) {
+                if (e > ds->worst) ds->worst = e;
+                if (chain_push(out, &S, ta + a * (tb - ta), ta + (a + Lp) * (tb - ta)) != 0) return KERF_ERR_NOMEM;
+                a = plan == 1 ? B : a + Lp;
+                Lacc = Lp;
+                --plan;
+                if (plan == 0) return KERF_OK;
+                continue;
+            }
+            ++plan;
+        }
+        if (a >= B) break;
+        plan = 0;
         memset(&s, 0, sizeof s);
         s.Li = s.ei = HUGE_VAL;
         s.ord = order;
         if (Lacc > 0 && Lacc < L) L = Lacc; /* the previous segment's length: a good first guess */
+        if (a == A && ewhole >= 0) {
+            /* the whole piece is known to fail: the model's next length */
+            s.Li = B - A;
+            s.ei = ewhole;
+            L = search_next(ds, &s, B - A, ewhole, B - A);
+        }
         for (tries = 0; tries < KERF_OFF_MAX_TRIES && !done; ++tries) {
             double e = fit_and_measure(ds, P, a, a + L, &S, 0), next;
             int stop = 0;

@@ -57,12 +57,18 @@ typedef struct {
 typedef struct {
     size_t degree;
     int rational;
-    int power;    /* pc (and pw, rational) hold the power form (kerf__oseg_prepare) */
-    double pc[2 * (KERF_OFF_POWER_MAX + 1)]; /* w x, w y (rational) or x, y */
-    double pw[2 * (KERF_OFF_POWER_MAX + 1)]; /* w (rational), in the first half */
     double pts[(KERF_MAX_DEGREE + 1) * 2]; /* exact offsets keep the input degree */
     double w[KERF_MAX_DEGREE + 1];
 } kerf__oseg;
+
+/* An output segment prepared for repeated evaluation (kerf__oseg_prepare):
+ * its power form when its degree allows, else the segment itself. */
+typedef struct {
+    const kerf__oseg *S;
+    int power;    /* pc (and pw, rational) hold the power form */
+    double pc[2 * (KERF_OFF_POWER_MAX + 1)]; /* w x, w y (rational) or x, y */
+    double pw[KERF_OFF_POWER_MAX + 1];       /* w (rational) */
+} kerf__oeval;
 
 void kerf__prog_init(kerf__prog *P, const kerf_bezier *seg, double d);
 /* r, r', r'', r''' at t (8 doubles). */
@@ -70,9 +76,11 @@ void kerf__prog_derivs(const kerf__prog *P, double t, double *d4);
 void kerf__offset_data(const kerf__prog *P, double t, kerf__odata *o);
 /* Just the exact offset point r + d n at t (cheaper than kerf__offset_data). */
 void kerf__offset_point(const kerf__prog *P, double t, double *p);
-/* Cache the power form of an integral low-degree segment for evaluation. */
-void kerf__oseg_prepare(kerf__oseg *S);
-/* Point and first two derivatives of an output segment at u (6 doubles). */
+/* Prepare S (which must outlive E) for evaluation. */
+void kerf__oseg_prepare(const kerf__oseg *S, kerf__oeval *E);
+/* Point and first two derivatives of an output segment at u (6 doubles):
+ * of a prepared one, and of any one directly. */
+void kerf__oeval_derivs(const kerf__oeval *E, double u, double *d3);
 void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3);
 /* Measured two-sided error of S against the exact offset on [a, b]. */
 double kerf__seg_error(const kerf__prog *P, double a, double b, const kerf__oseg *S,

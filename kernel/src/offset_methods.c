@@ -162,13 +162,13 @@ static void chord_params(const ends *e, double *u)
 static void correct_params(const kerf__oseg *S0, const ends *e, double *u)
 {
     int i, it;
-    kerf__oseg T = *S0;
-    const kerf__oseg *S = &T;
-    kerf__oseg_prepare(&T);
+    kerf__oeval T;
+    const kerf__oeval *S = &T;
+    kerf__oseg_prepare(S0, &T);
     for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i)
         for (it = 0; it < 2; ++it) {
             double q[6], f, fp;
-            kerf__oseg_derivs(S, u[i], q);
+            kerf__oeval_derivs(S, u[i], q);
             f = (q[0] - e->s[i][0]) * q[2] + (q[1] - e->s[i][1]) * q[3];
             fp = q[2] * q[2] + q[3] * q[3] + (q[0] - e->s[i][0]) * q[4] + (q[1] - e->s[i][1]) * q[5];
             if (fp > 0) u[i] -= f / fp;
@@ -759,7 +759,6 @@ int kerf__offset_fit_auto(const kerf__prog *P, double a, double b, kerf__oseg *g
 {
     ends e;
     double u[KERF_OFF_FIT_SAMPLES];
-    g2->power = rat->power = 0;
     end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
     g2_cubic(&e, g2, u);
@@ -987,7 +986,6 @@ int kerf__offset_exact(const kerf__prog *P, double a, double b, kerf__oseg *out)
 int kerf__offset_fit(int method, const kerf__prog *P, double a, double b, unsigned samples, kerf__oseg *out)
 {
     (void)samples;
-    out->power = 0;
     switch (method) {
     case KERF_OFFSET_TILLER_HANSON: return fit_tiller_hanson(P, a, b, out);
     case KERF_OFFSET_KLASS: return fit_klass(P, a, b, out);

@@ -261,6 +261,39 @@ static std::vector<kt::Seg> random_chain(Rng &r, size_t degree, size_t count)
     return segs;
 }
 
+TEST_CASE("the driver's reported error is the independent checker's (both directions)", "[offset][property]")
+{
+    // The driver bounds the exact -> output direction by the forward measure
+    // when the foot points cover the piece (docs/algorithms/offset-curves.md);
+    // the independent checker measures both directions densely with global
+    // nearest points.  The driver must not report less than it finds.
+    Rng r(43);
+    int compared = 0;
+    for (int trial = 0; trial < 12; ++trial) {
+        size_t degree = trial % 2 ? 4 : 3;
+        CurvePtr c;
+        c.c = chain(random_chain(r, degree, 1));
+        double kmin, kmax, dpos, dneg, lo[2], hi[2];
+        kerf_bezier s0;
+        REQUIRE(kerf_curve_segment(c.c, 0, &s0, nullptr, nullptr, nullptr) == KERF_OK);
+        REQUIRE(kerf_bezier_bbox(&s0, lo, hi, nullptr) == KERF_OK);
+        double size = std::hypot(hi[0] - lo[0], hi[1] - lo[1]);
+        REQUIRE(kerf_curve_curvature_range(c.c, &kmin, nullptr, &kmax, nullptr, &dpos, &dneg, nullptr) == KERF_OK);
+        double d = (trial % 3 == 0 ? -1 : 1) * std::min(0.1 * size, 0.5 * std::min(dpos, -dneg));
+        for (double rel : { 1e-2, 1e-4, 1e-6 })
+            for (int m : { KERF_OFFSET_AUTO, KERF_OFFSET_PNC_CUBIC, KERF_OFFSET_HOSCHEK_RATIONAL, KERF_OFFSET_KLASS,
+                           KERF_OFFSET_HOSCHEK_QUINTIC, KERF_OFFSET_PNC_RATIONAL }) {
+                double tol = rel * size;
+                INFO("trial " << trial << " d " << d << " tol " << tol << " method " << kerf_offset_method_name(m));
+                Result res = offset(c.c, d, tol, m);
+                REQUIRE(res.st == KERF_OK);
+                CHECK(res.independent <= 1.02 * res.driver + 1e-3 * tol);
+                ++compared;
+            }
+    }
+    CHECK(compared == 12 * 3 * 6);
+}
+
 TEST_CASE("every method meets its tolerance on random cubics and quartics (independent check)",
           "[offset][property]")
 {

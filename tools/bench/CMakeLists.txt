@@ -15,3 +15,8 @@ if(TARGET kerf_plot_core)
   set_target_properties(kerf_bench_plot PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
   target_link_libraries(kerf_bench_plot PRIVATE kerf_plot_core)
 endif()
+
+add_executable(kerf_bench_offset bench_offset.c)
+kerf_target_defaults(kerf_bench_offset)
+set_target_properties(kerf_bench_offset PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_link_libraries(kerf_bench_offset PRIVATE kerf::kerf_static)

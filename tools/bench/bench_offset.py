@@ -8,8 +8,12 @@ for reference, `pnc-cubic`) and with kurbo, and measures every result with
 kerf's independent checker (kerf_curve_offset_error: dense sampling with
 global nearest points, both directions) -- the same for both.  Prints, per
 case: segments, control points, achieved error / tol, and time per offset and
-per output segment.  kerf is timed through its Python binding (which adds the
-conversion of the arrays); kurbo inside its own process.  Figures, not a test.
+per output segment.  Both are timed inside their own processes: kurbo in its
+harness, kerf in `kerf_bench_offset` (tools/bench/bench_offset.c, the same
+protocol, built here with CMake in Release like the wheel); each harness is
+run three times, interleaved, and the best time per job kept.  The results
+are computed again through the Python binding for the checker (the harness
+prints its segment counts, which must agree).  Figures, not a test.
 
     python3 tools/bench/bench_offset.py [--quick]
 """
@@ -20,7 +24,6 @@ import pathlib
 import shutil
 import subprocess
 import sys
-import time
 
 import numpy as np
 
@@ -30,6 +33,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 HARNESS = ROOT / "tools" / "bench" / "kurbo_harness"
 
 # kerf's curve set: planar cubics of different character (size ~ 1..4).
+METHODS = ("auto", "pnc-cubic")
+
 CURVES = {
     "one-inflection S": [[0, 0], [1, 2], [3, -1], [4, 1]],
     "C arc-like": [[0, 0], [0, 2], [3, 2], [3, 0]],
@@ -52,9 +57,34 @@ def build_harness():
     return target / "release" / "kurbo_harness"
 
 
+def build_kerf_harness():
+    cmake = shutil.which("cmake")
+    if not cmake:
+        return None
+    build = ROOT / "build" / "bench-release"
+    gen = ["-G", "Ninja"] if shutil.which("ninja") else []
+    for cmd in ([cmake, "-S", str(ROOT), "-B", str(build), *gen, "-DCMAKE_BUILD_TYPE=Release",
+                 "-DKERF_BUILD_TESTS=OFF", "-DKERF_BUILD_PLOT=OFF", "-DKERF_BUILD_MESH=OFF",
+                 "-DKERF_BUILD_SHARED=OFF"],
+                [cmake, "--build", str(build), "--target", "kerf_bench_offset"]):
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            print("kerf harness did not build:\n" + r.stdout + r.stderr, file=sys.stderr)
+            return None
+    return build / "tools" / "bench" / "kerf_bench_offset"
+
+
+def job_text(jobs):
+    return "".join(f"{d!r} {tol!r} " + " ".join(repr(float(v)) for v in np.ravel(p)) + "\n" for d, tol, p in jobs)
+
+
+def run_kerf(exe, jobs, method):
+    r = subprocess.run([str(exe), method], input=job_text(jobs), capture_output=True, text=True, check=True)
+    return [(float(v[0]), int(v[1])) for v in (line.split() for line in r.stdout.splitlines())]
+
+
 def run_kurbo(exe, jobs):
-    text = "".join(f"{d!r} {tol!r} " + " ".join(repr(float(v)) for v in np.ravel(p)) + "\n" for d, tol, p in jobs)
-    r = subprocess.run([str(exe)], input=text, capture_output=True, text=True, check=True)
+    r = subprocess.run([str(exe)], input=job_text(jobs), capture_output=True, text=True, check=True)
     out = []
     for line in r.stdout.splitlines():
         v = line.split()
@@ -64,34 +94,18 @@ def run_kurbo(exe, jobs):
     return out
 
 
-def time_kerf(chain, d, tol, method):
-    res = chain.offset(d, tol=tol, method=method)
-    reps, best = 1, float("inf")
-    while True:
-        t0 = time.perf_counter()
-        for _ in range(reps):
-            chain.offset(d, tol=tol, method=method)
-        el = time.perf_counter() - t0
-        if el > 0.05 or reps >= 1 << 12:
-            best = min(best, el / reps)
-            break
-        reps *= 2
-    for _ in range(2):
-        t0 = time.perf_counter()
-        for _ in range(reps):
-            chain.offset(d, tol=tol, method=method)
-        best = min(best, (time.perf_counter() - t0) / reps)
-    return res, best
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="two curves, two tolerances")
     args = ap.parse_args()
     exe = build_harness()
+    kexe = build_kerf_harness()
+    if kexe is None:
+        sys.exit("bench_offset: kerf_bench_offset could not be built (cmake and a C compiler are needed)")
     rels = [1e-3, 1e-6] if args.quick else [1e-3, 1e-4, 1e-5, 1e-6]
     curves = dict(list(CURVES.items())[:2]) if args.quick else CURVES
-    print(f"kerf {kerf.__version__} vs kurbo 0.13.1 (offset_cubic); d = 0.1 x size; errors by kerf's checker")
+    print(f"kerf {kerf.__version__} vs kurbo 0.13.1 (offset_cubic); d = 0.1 x size; errors by kerf's checker; "
+          "both timed in-process (best of 3 interleaved rounds)")
     print(f"{'curve':22} {'tol/size':>8} {'impl':10} {'segs':>5} {'ctrl':>5} {'err/tol':>8} "
           f"{'us/offset':>10} {'us/seg':>8}")
     totals = {}
@@ -102,14 +116,27 @@ def main():
         size = float(np.hypot(*(hi - lo)))
         d = 0.1 * size
         jobs = [(d, rel * size, pts) for rel in rels]
-        kres = run_kurbo(exe, jobs) if exe else [None] * len(jobs)
-        for (dd, tol, _), rel, kr in zip(jobs, rels, kres):
+        # three interleaved rounds of each harness; the best time per job
+        ktime = {m: [float("inf")] * len(jobs) for m in METHODS}
+        kseg = {m: [0] * len(jobs) for m in METHODS}
+        kres = [None] * len(jobs)
+        for _ in range(3):
+            for m in METHODS:
+                for i, (t, n) in enumerate(run_kerf(kexe, jobs, m)):
+                    ktime[m][i] = min(ktime[m][i], t)
+                    kseg[m][i] = n
+            if exe:
+                for i, (t, cub) in enumerate(run_kurbo(exe, jobs)):
+                    kres[i] = (min(t, kres[i][0]) if kres[i] else t, cub)
+        for i, ((dd, tol, _), rel, kr) in enumerate(zip(jobs, rels, kres)):
             rows = []
-            for method in ("auto", "pnc-cubic"):
-                res, t = time_kerf(chain, dd, tol, method)
+            for method in METHODS:
+                res = chain.offset(dd, tol=tol, method=method)
+                if len(res.curve) != kseg[method][i]:
+                    sys.exit(f"bench_offset: the harness and the binding disagree ({method}, {name}, {rel:g})")
                 err = chain.offset_error(dd, res.curve, samples=200)
                 rows.append((f"kerf {method if method != 'auto' else ''}".strip(), len(res.curve),
-                             res.curve.control_points, err / tol, t))
+                             res.curve.control_points, err / tol, ktime[method][i]))
             if kr is not None:
                 t, cub = kr
                 kc = kerf.Curve([kerf.Bezier(c) for c in cub], params=np.linspace(0, 1, len(cub) + 1))

@@ -101,9 +101,11 @@ KERF_API kerf_status kerf_curve_offset_cusps(const kerf_curve *curve, double d, 
  * is searched for (error model and bracketing), so splits go where the error
  * demands them.  The error of every output segment is measured against the
  * exact offset in both directions (output -> exact by foot-point Newton on the
- * progenitor, exact -> output by nearest-point Newton on the segment, at
- * options.samples + 1 parameters each, refined by golden section at the worst
- * one).  Output segment i covers input chain parameters [params[i],
+ * progenitor at options.samples + 1 parameters, refined by parabolic
+ * interpolation at the worst one; exact -> output bounded by it when the foot
+ * points run monotonically over the whole piece, else measured by
+ * nearest-point Newton on the segment in the same way; see
+ * docs/algorithms/offset-curves.md).  Output segment i covers input chain parameters [params[i],
  * params[i+1]] (kerf_curve_segment's a, b).  Joints of the output keep the
  * method's continuity; at G0 corners of the input and at cusps the output is
  * open (joins and trimming are kerf's trimming functions).  report.residual
