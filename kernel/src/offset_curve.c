@@ -1094,7 +1094,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
                                double tb, out_chain *out)
 {
     double a = A, order = kerf__offset_order(ds->method), Lacc = 0.0, ewhole = -1.0;
-    int plan = 0; /* equal parts planned for the rest of the piece (0: none) */
+    int plan = 0, dir = 0; /* equal parts planned for the rest of the piece (0: none), last change */
     while (a < B) {
         double L = B - a;
         search s;
@@ -1130,8 +1130,17 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             }
         }
         while (plan > 0 && plan <= KERF_OFF_PLAN_MAX) {
-            /* planned: the rest in `plan` equal parts; a part that fails adds one */
+            /* planned: the rest in `plan` equal parts; a part that fails adds
+             * one, a part whose error promises that one fewer would do (at
+             * the order KERF_OFF_PLAN_ORDER) takes one away -- unless the
+             * count just went up, or the whole piece is known to fail */
             double Lp = plan == 1 ? B - a : (B - a) / plan, e = fit_and_measure(ds, P, a, a + Lp, &S, 0);
+            if (dir != 1 && plan >= 2 && (plan > 2 || a > A) &&
+                e * pow((double)plan / (plan - 1), KERF_OFF_PLAN_ORDER) <= KERF_OFF_AIM_NEAR * ds->tol) {
+                --plan;
+                dir = -1;
+                continue;
+            }
             if (e <= ds->tol) e = kerf__seg_error(P, a, a + Lp, &S, ds->samples);
             if (e <= ds->tol) {
                 if (e > ds->worst) ds->worst = e;
@@ -1139,10 +1148,12 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
                 a = plan == 1 ? B : a + Lp;
                 Lacc = Lp;
                 --plan;
+                dir = 0;
                 if (plan == 0) return KERF_OK;
                 continue;
             }
             ++plan;
+            dir = 1;
         }
         if (a >= B) break;
         plan = 0;
