@@ -100,9 +100,14 @@ void kerf__curve_set_params(kerf_curve *c, const double *params);
 /* Global distance from q to a set of planar chains (box-pruned nearest
  * points; see offset_curve.c). */
 double kerf__curves_distance(const kerf_curve *const *curves, size_t count, const double *q);
+/* Work buffers of kerf__intersect_pair, allocated once by its caller for
+ * any number of calls (kerf__isect_work_free releases them). */
+typedef struct kerf__isect_work kerf__isect_work;
+kerf__isect_work *kerf__isect_work_new(const kerf_allocator *alloc);
+void kerf__isect_work_free(kerf__isect_work *w);
 /* Intersections of two planar segments sharing a joint (see intersect.c). */
 size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double tol, int joint, double scale,
-                            const kerf_allocator *alloc, kerf_intersection *out, size_t cap);
+                            kerf__isect_work *work, kerf_intersection *out, size_t cap);
 
 static inline int kerf__finite(double x) { return isfinite(x) != 0; }
 

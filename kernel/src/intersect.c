@@ -103,11 +103,15 @@ static void piece_box(const piece *p, double *lo, double *hi)
 static void piece_split(const piece *p, piece *l, piece *r)
 {
     double m = 0.5 * (p->s0 + p->s1);
-    *l = *p;
-    *r = *p;
+    /* the header only: split_rows writes the rows (h is KERF_SEG_DOUBLES long) */
+    l->n = r->n = p->n;
+    l->stride = r->stride = p->stride;
+    l->rational = r->rational = p->rational;
     kerf__split_rows(p->n, p->stride, p->h, 0.5, l->h, r->h);
+    l->s0 = p->s0;
     l->s1 = m;
     r->s0 = m;
+    r->s1 = p->s1;
 }
 
 /* Max distance of the control points from the chord, relative to the chord. */
@@ -529,18 +533,41 @@ done:
  * both), the region near a shared joint excluded as in kerf_curve_self_intersect
  * with the given scale.  Writes at most cap entries into out; returns the
  * count, or (size_t)-1 when the curves overlap along a stretch. */
+struct kerf__isect_work {
+    const kerf_allocator *alloc;
+    cand *cbuf;
+    kerf_intersection *buf;
+};
+
+kerf__isect_work *kerf__isect_work_new(const kerf_allocator *alloc)
+{
+    kerf__isect_work *w = (kerf__isect_work *)kerf__alloc(alloc, sizeof *w);
+    if (!w) return NULL;
+    w->alloc = alloc;
+    w->cbuf = (cand *)kerf__alloc(alloc, KERF_ISECT_MAX_CANDIDATES * sizeof(cand));
+    w->buf = (kerf_intersection *)kerf__alloc(alloc, KERF_ISECT_MAX_CANDIDATES * sizeof(kerf_intersection));
+    if (!w->cbuf || !w->buf) {
+        kerf__isect_work_free(w);
+        return NULL;
+    }
+    return w;
+}
+
+void kerf__isect_work_free(kerf__isect_work *w)
+{
+    if (!w) return;
+    kerf__free(w->alloc, w->cbuf);
+    kerf__free(w->alloc, w->buf);
+    kerf__free(w->alloc, w);
+}
+
 size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double tol, int joint, double scale,
-                            const kerf_allocator *alloc, kerf_intersection *out, size_t cap)
+                            kerf__isect_work *work, kerf_intersection *out, size_t cap)
 {
     piece A, B;
-    cand *cbuf = (cand *)kerf__alloc(alloc, KERF_ISECT_MAX_CANDIDATES * sizeof(cand));
-    kerf_intersection *buf = (kerf_intersection *)kerf__alloc(alloc, KERF_ISECT_MAX_CANDIDATES * sizeof(kerf_intersection));
+    cand *cbuf = work->cbuf;
+    kerf_intersection *buf = work->buf;
     size_t n = 0, m, k;
-    if (!cbuf || !buf) {
-        kerf__free(alloc, cbuf);
-        kerf__free(alloc, buf);
-        return (size_t)-1;
-    }
     piece_init(&A, a);
     piece_init(&B, b);
     if (joint == 3) {
@@ -574,7 +601,5 @@ size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double t
     } else {
         n = (size_t)-1;
     }
-    kerf__free(alloc, cbuf);
-    kerf__free(alloc, buf);
     return n;
 }

@@ -1229,6 +1229,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     plist raw, kept;
     ulist *cuts = NULL;
     kerf_intersection *isect = NULL;
+    kerf__isect_work *iwork = NULL;
     size_t i, j, k;
     int missed = 0;
     kerf_status st = KERF_OK;
@@ -1350,7 +1351,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     scale = fmax(scale, fmax(sbox[2] - sbox[0], sbox[3] - sbox[1]));
     cuts = (ulist *)kerf__alloc(alloc, (raw.count ? raw.count : 1) * sizeof(ulist));
     isect = (kerf_intersection *)kerf__alloc(alloc, 256 * sizeof(kerf_intersection));
-    if (!cuts || !isect) {
+    iwork = kerf__isect_work_new(alloc);
+    if (!cuts || !isect || !iwork) {
         st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
         goto done;
     }
@@ -1411,7 +1413,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                         pend(&raw.p[j], 1, bj);
                         if (hypot(bi[0] - aj[0], bi[1] - aj[1]) <= jt) joint |= 1;
                         if (hypot(ai[0] - bj[0], ai[1] - bj[1]) <= jt) joint |= 2;
-                        got = kerf__intersect_pair(&a, &b, itol, joint, scale, alloc, isect, 256);
+                        got = kerf__intersect_pair(&a, &b, itol, joint, scale, iwork, isect, 256);
                         if (got == (size_t)-1) continue; /* overlapping stretches: left to the distance test */
                         cnt = got < 256 ? got : 256;
                     }
@@ -1523,6 +1525,7 @@ done:
         for (i = 0; i < raw.count; ++i) kerf__free(alloc, cuts[i].u);
     kerf__free(alloc, cuts);
     kerf__free(alloc, isect);
+    kerf__isect_work_free(iwork);
     kerf__free(alloc, raw.p);
     kerf__free(alloc, kept.p);
     kerf__free(alloc, index.s);
