@@ -73,7 +73,7 @@
 /* A rest of a piece shorter than this fraction of the feasible length is
  * tried as part of it before a segment is closed. */
 #define KERF_OFF_TAIL 0.25
-/* A piece whose whole fit fails is first tried in equal parts: as many as
+/* With `auto`, a piece whose whole fit fails is first tried in equal parts: as many as
  * its error predicts at this order (the G2 and rational cubics' 6), more
  * when a part fails, the length search (below) when more than
  * KERF_OFF_PLAN_MAX would be needed. */
@@ -1110,9 +1110,11 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             if (chain_push(out, &S, ta + a * (tb - ta), ta + B * (tb - ta)) != 0) return KERF_ERR_NOMEM;
             return KERF_WARN_TOLERANCE;
         }
-        if (a == A) {
-            /* the whole piece first; if it fails, the parts its error
-             * predicts at the order KERF_OFF_PLAN_ORDER, if few */
+        if (a == A && ds->method == KERF_OFFSET_AUTO) {
+            /* auto: the whole piece first; if it fails, the parts its error
+             * predicts at the order KERF_OFF_PLAN_ORDER, if few (the other
+             * methods keep the plain length search, which they were
+             * measured with) */
             double e = fit_and_measure(ds, P, A, B, &S, 0);
             if (e <= ds->tol) {
                 double et = kerf__seg_error(P, A, B, &S, ds->samples);
