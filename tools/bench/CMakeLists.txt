@@ -20,3 +20,8 @@ add_executable(kerf_bench_offset bench_offset.c)
 kerf_target_defaults(kerf_bench_offset)
 set_target_properties(kerf_bench_offset PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
 target_link_libraries(kerf_bench_offset PRIVATE kerf::kerf_static)
+
+add_executable(kerf_bench_trim bench_trim.c)
+kerf_target_defaults(kerf_bench_trim)
+set_target_properties(kerf_bench_trim PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_link_libraries(kerf_bench_trim PRIVATE kerf::kerf_static)
