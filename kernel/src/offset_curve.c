@@ -79,6 +79,9 @@
  * KERF_OFF_PLAN_MAX would be needed. */
 #define KERF_OFF_PLAN_ORDER 6.0
 #define KERF_OFF_PLAN_MAX 4
+/* ... and one part fewer is tried when a part's error, scaled to the longer
+ * parts at that order, is below this fraction of tol. */
+#define KERF_OFF_PLAN_FEWER 0.15
 /* When the search ends without a certified length: this many shorter
  * lengths, each KERF_OFF_SHRINK of the one before, measured thoroughly. */
 #define KERF_OFF_RETRIES 8
@@ -937,6 +940,7 @@ typedef struct {
     double worst;     /* largest accepted error */
     long long fits;
     int missed;       /* a piece could not meet tol */
+    int last_parts;   /* auto: equal parts the previous piece was planned in (0: none) */
 } drive_state;
 
 /* The per-segment candidates of `auto` are the G2 cubic (pnc-cubic) and the
@@ -1095,6 +1099,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
 {
     double a = A, order = kerf__offset_order(ds->method), Lacc = 0.0, ewhole = -1.0;
     int plan = 0, dir = 0; /* equal parts planned for the rest of the piece (0: none), last change */
+    int done_parts = 0; /* parts made by planning */
     while (a < B) {
         double L = B - a;
         search s;
@@ -1110,7 +1115,12 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             if (chain_push(out, &S, ta + a * (tb - ta), ta + B * (tb - ta)) != 0) return KERF_ERR_NOMEM;
             return KERF_WARN_TOLERANCE;
         }
-        if (a == A && ds->method == KERF_OFFSET_AUTO) {
+        if (a == A && ds->method == KERF_OFFSET_AUTO && ds->last_parts >= 2) {
+            /* the previous piece's parts: neighbouring pieces of a chain are
+             * alike (the plan may still take parts away, down to one) */
+            plan = ds->last_parts;
+            ds->last_parts = 0;
+        } else if (a == A && ds->method == KERF_OFFSET_AUTO) {
             /* auto: the whole piece first; if it fails, the parts its error
              * predicts at the order KERF_OFF_PLAN_ORDER, if few (the other
              * methods keep the plain length search, which they were
@@ -1137,8 +1147,8 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
              * the order KERF_OFF_PLAN_ORDER) takes one away -- unless the
              * count just went up, or the whole piece is known to fail */
             double Lp = plan == 1 ? B - a : (B - a) / plan, e = fit_and_measure(ds, P, a, a + Lp, &S, 0);
-            if (dir != 1 && plan >= 2 && (plan > 2 || a > A) &&
-                e * pow((double)plan / (plan - 1), KERF_OFF_PLAN_ORDER) <= KERF_OFF_AIM_NEAR * ds->tol) {
+            if (dir != 1 && plan >= 2 && (plan > 2 || a > A || ewhole < 0) &&
+                e * pow((double)plan / (plan - 1), KERF_OFF_PLAN_ORDER) <= KERF_OFF_PLAN_FEWER * ds->tol) {
                 --plan;
                 dir = -1;
                 continue;
@@ -1150,8 +1160,13 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
                 a = plan == 1 ? B : a + Lp;
                 Lacc = Lp;
                 --plan;
+                ++done_parts;
                 dir = 0;
-                if (plan == 0) return KERF_OK;
+                if (plan == 0) {
+                    /* planned in equal parts throughout: the next piece starts there */
+                    ds->last_parts = done_parts >= 2 ? done_parts : 0;
+                    return KERF_OK;
+                }
                 continue;
             }
             ++plan;
