@@ -117,12 +117,8 @@ static void end_data(const kerf__prog *P, double a, double b, ends *e, int with_
     e->D[1] = e->p1[1] - e->p0[1];
     e->chord = kerf__len(e->D[0], e->D[1]);
     if (with_samples)
-        for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
-            kerf__odata o;
-            kerf__offset_data(P, a + (b - a) * (i + 1.0) / (KERF_OFF_FIT_SAMPLES + 1.0), &o);
-            e->s[i][0] = o.p[0];
-            e->s[i][1] = o.p[1];
-        }
+        for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i)
+            kerf__offset_point(P, a + (b - a) * (i + 1.0) / (KERF_OFF_FIT_SAMPLES + 1.0), e->s[i]);
 }
 
 static void set_cubic(kerf__oseg *S, const ends *e, double l1, double l2)
