@@ -90,7 +90,15 @@ void *kerf__alloc(const kerf_allocator *a, size_t size)
 
 void *kerf__enlarge(const kerf_allocator *a, void *old, size_t used, size_t cap, size_t elem)
 {
-    void *p = kerf__alloc(a, cap * elem);
+    void *p;
+    if (!a || (!a->alloc && !a->free)) {
+        /* the C library's: realloc may grow in place (or remap pages)
+         * instead of copying; on failure old stays valid, as below */
+        size_t bytes = cap * elem;
+        (void)used;
+        return realloc(old, bytes > 0 ? bytes : 1);
+    }
+    p = kerf__alloc(a, cap * elem);
     if (!p) return NULL;
     if (used) memcpy(p, old, used * elem);
     kerf__free(a, old);
