@@ -104,6 +104,23 @@ static kerf_region *region_new(const kerf_allocator *alloc, size_t cap)
 static const double GLX[4] = { 0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363 };
 static const double GLW[4] = { 0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763 };
 
+/* (1/2) int (x y' - y x') dt of an integral planar segment, exactly: with
+ * y' = n sum_j (y_{j+1} - y_j) B_j^{n-1} and
+ * int B_i^n B_j^{n-1} = C(n,i) C(n-1,j) / (2n C(2n-1,i+j)). */
+static double poly_area(const kerf_bezier *s)
+{
+    size_t n = s->degree, i, j;
+    const double *P = s->points;
+    double area = 0.0;
+    for (i = 0; i <= n; ++i)
+        for (j = 0; j < n; ++j) {
+            double I = kerf__binom(n, i) * kerf__binom(n - 1, j) / (2.0 * (double)n * kerf__binom(2 * n - 1, i + j));
+            double dx = P[2 * j + 2] - P[2 * j], dy = P[2 * j + 3] - P[2 * j + 1];
+            area += 0.5 * (double)n * I * (P[2 * i] * dy - P[2 * i + 1] * dx);
+        }
+    return area;
+}
+
 static double curve_area(const kerf_curve *c)
 {
     size_t i, n = kerf_curve_segment_count(c);
@@ -112,6 +129,10 @@ static double curve_area(const kerf_curve *c)
         kerf_bezier s;
         int k, q;
         kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
+        if (!s.weights && s.degree >= 1) {
+            area += poly_area(&s);
+            continue;
+        }
         for (q = 0; q < 4; ++q) {
             double a = q / 4.0, b = (q + 1) / 4.0, m = 0.5 * (a + b), h = 0.5 * (b - a);
             for (k = 0; k < 8; ++k) {

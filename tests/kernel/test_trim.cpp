@@ -292,6 +292,45 @@ static kerf_curve *star(Rng &r, int lobes, const std::vector<double> &pattern, b
     return c;
 }
 
+TEST_CASE("loop areas: exact over integral segments, against a fine polygon over a B-spline star", "[trim][oracle]")
+{
+    // a 3 x 2 rectangle of lines; a clockwise one is oriented by the region
+    Region rect = make_region({ closed_chain({ line(0, 0, 3, 0), line(3, 0, 3, 2), line(3, 2, 0, 2), line(0, 2, 0, 0) }) });
+    double a;
+    REQUIRE(kerf_region_loop_area(rect.r, 0, &a, nullptr) == KERF_OK);
+    CHECK(a == Approx(6).epsilon(1e-15));
+    // a star B-spline (cubic segments): the shoelace area of 20 000 points
+    // per segment differs from the true area by O(1/N^2) ~ 1e-9 relative
+    Rng r(67);
+    Region st = make_region({ star(r, 5, { 2.0, 4.0, 4.5 }, true) });
+    REQUIRE(kerf_region_loop_area(st.r, 0, &a, nullptr) == KERF_OK);
+    const kerf_curve *c = kerf_region_loop(st.r, 0);
+    double shoelace = 0.0, prev[2] = { 0, 0 }, first[2] = { 0, 0 };
+    const int N = 20000;
+    bool have = false;
+    for (size_t i = 0; i < kerf_curve_segment_count(c); ++i) {
+        kerf_bezier seg;
+        REQUIRE(kerf_curve_segment(c, i, &seg, nullptr, nullptr, nullptr) == KERF_OK);
+        int failed = 0;
+        for (int k = 0; k < N; ++k) {
+            double q[2];
+            if (kerf_bezier_eval(&seg, (double)k / N, q, nullptr) != KERF_OK) ++failed;
+            if (have) shoelace += 0.5 * (prev[0] * q[1] - prev[1] * q[0]);
+            else {
+                first[0] = q[0];
+                first[1] = q[1];
+            }
+            prev[0] = q[0];
+            prev[1] = q[1];
+            have = true;
+        }
+        REQUIRE(failed == 0);
+    }
+    shoelace += 0.5 * (prev[0] * first[1] - prev[1] * first[0]);
+    CHECK(a > 0);
+    CHECK(a == Approx(shoelace).epsilon(1e-8));
+}
+
 TEST_CASE("a star-shaped closed B-spline offset inward splits into one loop per lobe", "[trim][oracle]")
 {
     Rng r(61);

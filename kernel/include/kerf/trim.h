@@ -69,8 +69,9 @@ KERF_API void kerf_region_free(kerf_region *region);
 KERF_API size_t kerf_region_loop_count(const kerf_region *region);
 /** Loop i, owned by the region (NULL if i is out of range). */
 KERF_API const kerf_curve *kerf_region_loop(const kerf_region *region, size_t i);
-/** Signed area of closed loop i (counter-clockwise > 0) by Gauss-Legendre
- * quadrature of (x y' - y x')/2; 0 for an open loop. */
+/** Signed area of closed loop i (counter-clockwise > 0): the integral of
+ * (x y' - y x')/2, exact (closed form) over integral segments, by
+ * Gauss-Legendre quadrature over rational ones; 0 for an open loop. */
 KERF_API kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, double *area,
                                            kerf_report *report);
 
