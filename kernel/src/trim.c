@@ -129,16 +129,37 @@ static double curve_area(const kerf_curve *c)
         kerf_bezier s;
         int k, q;
         kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
-        if (!s.weights && s.degree >= 1) {
+        if (s.degree < 1) continue;
+        if (!s.weights) {
             area += poly_area(&s);
             continue;
         }
-        for (q = 0; q < 4; ++q) {
-            double a = q / 4.0, b = (q + 1) / 4.0, m = 0.5 * (a + b), h = 0.5 * (b - a);
-            for (k = 0; k < 8; ++k) {
-                double x = k < 4 ? m - h * GLX[k] : m + h * GLX[k - 4], w = GLW[k % 4], d[4];
-                kerf_bezier_deriv(&s, 1, x, d, NULL);
-                area += 0.5 * w * h * (d[0] * d[3] - d[1] * d[2]);
+        {
+            /* rational: with A = (w x, w y) homogeneous, x y' - y x' =
+             * (A_x A_y' - A_y A_x') / w^2, a polynomial of degree 2n - 1
+             * (Bernstein products) over w^2, by Gauss-Legendre quadrature */
+            size_t m = s.degree, j;
+            double ax[KERF_MAX_DEGREE + 1], ay[KERF_MAX_DEGREE + 1], dax[KERF_MAX_DEGREE], day[KERF_MAX_DEGREE];
+            double p1[2 * KERF_MAX_DEGREE], p2[2 * KERF_MAX_DEGREE];
+            for (j = 0; j <= m; ++j) {
+                ax[j] = s.weights[j] * s.points[2 * j];
+                ay[j] = s.weights[j] * s.points[2 * j + 1];
+            }
+            for (j = 0; j < m; ++j) {
+                dax[j] = (double)m * (ax[j + 1] - ax[j]);
+                day[j] = (double)m * (ay[j + 1] - ay[j]);
+            }
+            kerf__bern_mul(m, ax, m - 1, day, p1);
+            kerf__bern_mul(m, ay, m - 1, dax, p2);
+            for (j = 0; j < 2 * m; ++j) p1[j] -= p2[j];
+            for (q = 0; q < 4; ++q) {
+                double a = q / 4.0, b = (q + 1) / 4.0, mid = 0.5 * (a + b), h = 0.5 * (b - a);
+                for (k = 0; k < 8; ++k) {
+                    double x = k < 4 ? mid - h * GLX[k] : mid + h * GLX[k - 4], gw = GLW[k % 4], num, w;
+                    kerf__decasteljau(2 * m - 1, 1, p1, x, &num);
+                    kerf__decasteljau(m, 1, s.weights, x, &w);
+                    area += 0.5 * gw * h * num / (w * w);
+                }
             }
         }
     }

@@ -299,6 +299,10 @@ TEST_CASE("loop areas: exact over integral segments, against a fine polygon over
     double a;
     REQUIRE(kerf_region_loop_area(rect.r, 0, &a, nullptr) == KERF_OK);
     CHECK(a == Approx(6).epsilon(1e-15));
+    // a circle of rational quadratic arcs (quadrature of N / w^2)
+    Region disc = make_region({ closed_chain(circle(1, -2, 2.5)) });
+    REQUIRE(kerf_region_loop_area(disc.r, 0, &a, nullptr) == KERF_OK);
+    CHECK(a == Approx(M_PI * 6.25).epsilon(1e-12));
     // a star B-spline (cubic segments): the shoelace area of 20 000 points
     // per segment differs from the true area by O(1/N^2) ~ 1e-9 relative
     Rng r(67);
