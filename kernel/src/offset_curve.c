@@ -18,8 +18,9 @@
  * Error of an output segment S on [a, b] (two-sided, cannot be fooled by the
  * parametrisation): for u_j = j/N, the foot point s* of S(u_j) on the
  * progenitor by Newton on (r(s) - q).r'(s) = 0 started at a + u_j (b - a)
- * plus the previous sample's shift from it (a warm start); then |S(u_j) - o(s*)| (the nearest offset point shares the foot point,
- * since o - r is normal to r').  When those foot points run from a to b in
+ * plus the previous sample's shift from it (a warm start); then
+ * |S(u_j) - o(s*)| (the nearest offset point shares the foot point, since
+ * o - r is normal to r').  When those foot points run from a to b in
  * small monotone steps they bound the other direction too (kerf__seg_error);
  * else, for s_j = a + j (b - a)/N, the nearest point of S to o(s_j) by
  * Newton on (S(u) - o).S'(u) = 0.  The worst sample of
@@ -981,9 +982,14 @@ static double screen_error(const kerf__prog *P, double a, double b, const kerf__
     return best;
 }
 
-/* Fit [a, b] and measure it: thoroughly (thorough != 0) or by screening. */
+/* How fit_and_measure measures: the screen only, the screen and then the
+ * thorough measure of the winner, or the thorough measure only (for lengths
+ * expected to pass: the screen would only repeat a part of it). */
+enum { MEASURE_SCREEN = 0, MEASURE_BOTH = 1, MEASURE_THOROUGH = 2 };
+
+/* Fit [a, b] and measure it as `how` says. */
 static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, double b, kerf__oseg *S,
-                              int thorough)
+                              int how)
 {
     if (ds->method == KERF_OFFSET_AUTO) {
         kerf__oseg T[2];
@@ -991,18 +997,24 @@ static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, do
         ds->fits += 2;
         if (kerf__offset_fit_auto(P, a, b, &T[0], &T[1]) != 0) return HUGE_VAL;
         /* the rational cubic first (it starts from the G2 cubic and is the
-         * better one almost everywhere); the G2 cubic is screened only when
+         * better one almost everywhere); the G2 cubic is measured only when
          * the rational one fails, and the smaller error wins */
+        if (how == MEASURE_THOROUGH) {
+            e1 = kerf__seg_error(P, a, b, &T[1], ds->samples);
+            e0 = e1 <= ds->tol ? HUGE_VAL : kerf__seg_error(P, a, b, &T[0], ds->samples);
+            *S = e1 <= e0 ? T[1] : T[0];
+            return e1 <= e0 ? e1 : e0;
+        }
         e1 = screen_error(P, a, b, &T[1]);
         e0 = e1 <= ds->tol ? HUGE_VAL : screen_error(P, a, b, &T[0]);
         *S = e1 <= e0 ? T[1] : T[0];
         best = e1 <= e0 ? e1 : e0;
-        if (thorough && best < HUGE_VAL) best = kerf__seg_error(P, a, b, S, ds->samples);
+        if (how == MEASURE_BOTH && best < HUGE_VAL) best = kerf__seg_error(P, a, b, S, ds->samples);
         return best;
     }
     ++ds->fits;
     if (kerf__offset_fit(ds->method, P, a, b, ds->samples, S) != 0) return HUGE_VAL;
-    return thorough ? kerf__seg_error(P, a, b, S, ds->samples) : screen_error(P, a, b, S);
+    return how != MEASURE_SCREEN ? kerf__seg_error(P, a, b, S, ds->samples) : screen_error(P, a, b, S);
 }
 
 /* The length search of one output segment (drive_piece).  Lengths are
@@ -1108,7 +1120,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
         if (out->count + 1 >= ds->max_segments) {
             /* the segment limit: the rest of the piece as one segment, so the
              * result still covers the curve and says what error it reached */
-            double e = fit_and_measure(ds, P, a, B, &S, 1);
+            double e = fit_and_measure(ds, P, a, B, &S, MEASURE_BOTH);
             if (!(e < HUGE_VAL)) return KERF_WARN_TOLERANCE;
             if (e > ds->worst) ds->worst = e;
             ds->missed = 1;
@@ -1125,7 +1137,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
              * predicts at the order KERF_OFF_PLAN_ORDER, if few (the other
              * methods keep the plain length search, which they were
              * measured with) */
-            double e = fit_and_measure(ds, P, A, B, &S, 0);
+            double e = fit_and_measure(ds, P, A, B, &S, MEASURE_SCREEN);
             if (e <= ds->tol) {
                 double et = kerf__seg_error(P, A, B, &S, ds->samples);
                 if (et <= ds->tol) {
@@ -1146,14 +1158,14 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
              * one, a part whose error promises that one fewer would do (at
              * the order KERF_OFF_PLAN_ORDER) takes one away -- unless the
              * count just went up, or the whole piece is known to fail */
-            double Lp = plan == 1 ? B - a : (B - a) / plan, e = fit_and_measure(ds, P, a, a + Lp, &S, 0);
+            double Lp = plan == 1 ? B - a : (B - a) / plan;
+            double e = fit_and_measure(ds, P, a, a + Lp, &S, MEASURE_THOROUGH);
             if (dir != 1 && plan >= 2 && (plan > 2 || a > A || ewhole < 0) &&
                 e * pow((double)plan / (plan - 1), KERF_OFF_PLAN_ORDER) <= KERF_OFF_PLAN_FEWER * ds->tol) {
                 --plan;
                 dir = -1;
                 continue;
             }
-            if (e <= ds->tol) e = kerf__seg_error(P, a, a + Lp, &S, ds->samples);
             if (e <= ds->tol) {
                 if (e > ds->worst) ds->worst = e;
                 if (chain_push(out, &S, ta + a * (tb - ta), ta + (a + Lp) * (tb - ta)) != 0) return KERF_ERR_NOMEM;
@@ -1185,7 +1197,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             L = search_next(ds, &s, B - A, ewhole, B - A);
         }
         for (tries = 0; tries < KERF_OFF_MAX_TRIES && !done; ++tries) {
-            double e = fit_and_measure(ds, P, a, a + L, &S, 0), next;
+            double e = fit_and_measure(ds, P, a, a + L, &S, MEASURE_SCREEN), next;
             int stop = 0;
             if (s.tail == 2) {
                 /* the rest split in two equal halves instead of a sliver */
@@ -1249,7 +1261,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             for (k = 0; k < KERF_OFF_RETRIES && !done; ++k) {
                 Lt *= KERF_OFF_SHRINK;
                 if (Lt < KERF_OFF_MIN_PIECE) break;
-                s.ef = fit_and_measure(ds, P, a, a + Lt, &s.best, 1);
+                s.ef = fit_and_measure(ds, P, a, a + Lt, &s.best, MEASURE_BOTH);
                 if (s.ef <= ds->tol) {
                     s.Lf = Lt;
                     done = 1;
@@ -1260,7 +1272,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             /* nothing met tol: take the shortest tried piece's fit as it is */
             double Lm = s.Li < HUGE_VAL ? s.Li : L;
             if (Lm < KERF_OFF_MIN_PIECE) Lm = B - a < KERF_OFF_MIN_PIECE ? B - a : KERF_OFF_MIN_PIECE;
-            s.ef = fit_and_measure(ds, P, a, a + Lm, &s.best, 1);
+            s.ef = fit_and_measure(ds, P, a, a + Lm, &s.best, MEASURE_BOTH);
             {
                 /* the straight chord, when it measures better: where the
                  * method cannot represent the piece at all, and on slivers
