@@ -98,12 +98,14 @@ void kerf__split_rows(size_t degree, size_t stride, const double *h, double t, d
 
 void kerf__bern_mul(size_t a, const double *f, size_t b, const double *g, double *out)
 {
+    /* the binomial rows once (kerf__binom is a loop of divisions) */
+    double ca[KERF_ROOTS_MAX_DEGREE + 1], cb[KERF_ROOTS_MAX_DEGREE + 1];
     size_t i, j;
+    for (i = 0; i <= a; ++i) ca[i] = kerf__binom(a, i) * f[i];
+    for (j = 0; j <= b; ++j) cb[j] = kerf__binom(b, j) * g[j];
     for (i = 0; i <= a + b; ++i) out[i] = 0.0;
-    for (i = 0; i <= a; ++i) {
-        double ci = kerf__binom(a, i) * f[i];
-        for (j = 0; j <= b; ++j) out[i + j] += ci * kerf__binom(b, j) * g[j];
-    }
+    for (i = 0; i <= a; ++i)
+        for (j = 0; j <= b; ++j) out[i + j] += ca[i] * cb[j];
     for (i = 0; i <= a + b; ++i) out[i] /= kerf__binom(a + b, i);
 }
 

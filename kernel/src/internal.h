@@ -70,7 +70,8 @@ void kerf__deriv_rows(size_t n, size_t dim, int rational, const double *h, size_
 void kerf__elevate_rows(size_t n, size_t stride, const double *h, size_t r, double *out);
 /* Binomial coefficient as a double (exact for n <= 60). */
 double kerf__binom(size_t n, size_t k);
-/* Bernstein product: f (degree a) times g (degree b) -> out (degree a+b). */
+/* Bernstein product: f (degree a) times g (degree b) -> out (degree a+b);
+ * a, b <= KERF_ROOTS_MAX_DEGREE. */
 void kerf__bern_mul(size_t a, const double *f, size_t b, const double *g, double *out);
 
 /* Allocation through the optional allocator. */
