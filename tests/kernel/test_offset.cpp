@@ -261,6 +261,28 @@ static std::vector<kt::Seg> random_chain(Rng &r, size_t degree, size_t count)
     return segs;
 }
 
+/* A random one-segment cubic (even trials) or quartic, its size (bounding-box
+ * diagonal) and an offset distance of `frac` of it, kept below half the
+ * critical distance on its side (no cusps); negative on every third trial. */
+struct RandomCase {
+    CurvePtr c;
+    size_t degree;
+    double size, d;
+};
+
+static void random_case(Rng &r, int trial, double frac, RandomCase &rc)
+{
+    rc.degree = trial % 2 ? 4 : 3;
+    rc.c.c = chain(random_chain(r, rc.degree, 1));
+    double kmin, kmax, dpos, dneg, lo[2], hi[2];
+    kerf_bezier s0;
+    REQUIRE(kerf_curve_segment(rc.c.c, 0, &s0, nullptr, nullptr, nullptr) == KERF_OK);
+    REQUIRE(kerf_bezier_bbox(&s0, lo, hi, nullptr) == KERF_OK);
+    rc.size = std::hypot(hi[0] - lo[0], hi[1] - lo[1]);
+    REQUIRE(kerf_curve_curvature_range(rc.c.c, &kmin, nullptr, &kmax, nullptr, &dpos, &dneg, nullptr) == KERF_OK);
+    rc.d = (trial % 3 == 0 ? -1 : 1) * std::min(frac * rc.size, 0.5 * std::min(dpos, -dneg));
+}
+
 TEST_CASE("the driver's reported error is the independent checker's (both directions)", "[offset][property]")
 {
     // The driver bounds the exact -> output direction by the forward measure
@@ -270,22 +292,16 @@ TEST_CASE("the driver's reported error is the independent checker's (both direct
     Rng r(43);
     int compared = 0;
     for (int trial = 0; trial < 12; ++trial) {
-        size_t degree = trial % 2 ? 4 : 3;
-        CurvePtr c;
-        c.c = chain(random_chain(r, degree, 1));
-        double kmin, kmax, dpos, dneg, lo[2], hi[2];
-        kerf_bezier s0;
-        REQUIRE(kerf_curve_segment(c.c, 0, &s0, nullptr, nullptr, nullptr) == KERF_OK);
-        REQUIRE(kerf_bezier_bbox(&s0, lo, hi, nullptr) == KERF_OK);
-        double size = std::hypot(hi[0] - lo[0], hi[1] - lo[1]);
-        REQUIRE(kerf_curve_curvature_range(c.c, &kmin, nullptr, &kmax, nullptr, &dpos, &dneg, nullptr) == KERF_OK);
-        double d = (trial % 3 == 0 ? -1 : 1) * std::min(0.1 * size, 0.5 * std::min(dpos, -dneg));
+        RandomCase rc;
+        random_case(r, trial, 0.1, rc);
+        const kerf_curve *cv = rc.c.c;
+        double size = rc.size, d = rc.d;
         for (double rel : { 1e-2, 1e-4, 1e-6 })
             for (int m : { KERF_OFFSET_AUTO, KERF_OFFSET_PNC_CUBIC, KERF_OFFSET_HOSCHEK_RATIONAL, KERF_OFFSET_KLASS,
                            KERF_OFFSET_HOSCHEK_QUINTIC, KERF_OFFSET_PNC_RATIONAL }) {
                 double tol = rel * size;
                 INFO("trial " << trial << " d " << d << " tol " << tol << " method " << kerf_offset_method_name(m));
-                Result res = offset(c.c, d, tol, m);
+                Result res = offset(cv, d, tol, m);
                 REQUIRE(res.st == KERF_OK);
                 CHECK(res.independent <= 1.02 * res.driver + 1e-3 * tol);
                 ++compared;
@@ -299,16 +315,11 @@ TEST_CASE("every method meets its tolerance on random cubics and quartics (indep
 {
     Rng r(41);
     for (int trial = 0; trial < 4; ++trial) {
-        size_t degree = trial % 2 ? 4 : 3;
-        CurvePtr c;
-        c.c = chain(random_chain(r, degree, 1));
-        double kmin, kmax, dpos, dneg, lo[2], hi[2];
-        kerf_bezier s0;
-        REQUIRE(kerf_curve_segment(c.c, 0, &s0, nullptr, nullptr, nullptr) == KERF_OK);
-        REQUIRE(kerf_bezier_bbox(&s0, lo, hi, nullptr) == KERF_OK);
-        double size = std::hypot(hi[0] - lo[0], hi[1] - lo[1]);
-        REQUIRE(kerf_curve_curvature_range(c.c, &kmin, nullptr, &kmax, nullptr, &dpos, &dneg, nullptr) == KERF_OK);
-        double d = (trial % 3 == 0 ? -1 : 1) * std::min(0.05 * size, 0.5 * std::min(dpos, -dneg));
+        RandomCase rc;
+        random_case(r, trial, 0.05, rc);
+        const kerf_curve *cv = rc.c.c;
+        size_t degree = rc.degree;
+        double size = rc.size, d = rc.d;
         for (double rel : { 1e-3, 1e-6 })
             for (int m = 0; m < KERF_OFFSET_METHOD_COUNT; ++m) {
                 if (m == KERF_OFFSET_EXACT) continue;
@@ -316,7 +327,7 @@ TEST_CASE("every method meets its tolerance on random cubics and quartics (indep
                 double tol = rel * size;
                 INFO("trial " << trial << " degree " << degree << " d " << d << " tol " << tol << " method "
                               << kerf_offset_method_name(m));
-                Result res = offset(c.c, d, tol, m);
+                Result res = offset(cv, d, tol, m);
                 CHECK(res.st == KERF_OK);
                 CHECK(res.independent <= tol * 1.05);
             }

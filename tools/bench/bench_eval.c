@@ -18,16 +18,11 @@
 #include <time.h>
 
 #include <kerf/kerf.h>
+#include "bench_clock.h"
 
 #define NPTS 1000000
 #define REPS 15
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static unsigned long long rng_state = 0x2545F4914F6CDD1DULL;
 static double urand(void)
@@ -170,9 +165,9 @@ static double best_time(method_fn f, size_t n, const double *p, const double *a,
     double best = 1e300;
     int r;
     for (r = 0; r < 1; ++r) {
-        double t0 = now(), t1;
+        double t0 = bench_now(), t1;
         f(n, p, a, NPTS, ts, out);
-        t1 = now();
+        t1 = bench_now();
         sink += out[NPTS];
         if (t1 - t0 < best) best = t1 - t0;
     }

@@ -15,13 +15,8 @@
 #include <time.h>
 
 #include "kerf/kerf.h"
+#include "bench_clock.h"
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* One offset; returns its segment count, 0 on failure (message to stderr). */
 static size_t offset_once(const kerf_curve *c, double d, double tol, const kerf_offset_options *o,
@@ -79,10 +74,10 @@ int main(int argc, char **argv)
         if (n == 0) return 1;
         /* repetitions: enough to take at least ~20 ms, best of three rounds */
         for (;;) {
-            double t0 = now(), el;
+            double t0 = bench_now(), el;
             size_t r;
             for (r = 0; r < reps; ++r) offset_once(c, v[0], v[1], &o, NULL);
-            el = now() - t0;
+            el = bench_now() - t0;
             if (el > 0.02 || reps > ((size_t)1 << 16)) {
                 best = el / (double)reps;
                 break;
@@ -90,10 +85,10 @@ int main(int argc, char **argv)
             reps *= 2;
         }
         for (round = 0; round < 2; ++round) {
-            double t0 = now(), el;
+            double t0 = bench_now(), el;
             size_t r;
             for (r = 0; r < reps; ++r) offset_once(c, v[0], v[1], &o, NULL);
-            el = (now() - t0) / (double)reps;
+            el = (bench_now() - t0) / (double)reps;
             if (el < best) best = el;
         }
         printf("%.9g %zu %zu\n", best, n, ctrl);

@@ -18,15 +18,10 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#include "bench_clock.h"
 
 #define PI 3.14159265358979323846
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static void drawing(kp_paths *p, int rings)
 {
@@ -63,12 +58,12 @@ static void run(const char *label, const kp_config *cfg, const kp_paths *paths, 
         fprintf(stderr, "%s\n", err.msg);
         exit(1);
     }
-    t0 = now();
+    t0 = bench_now();
     if (kp_run(cfg, paths, be, &opts, &st, &err)) {
         fprintf(stderr, "%s\n", err.msg);
         exit(1);
     }
-    wall = now() - t0;
+    wall = bench_now() - t0;
     be->close(be);
     steps = (double)(st.steps[0] + st.steps[1]);
     printf("%-28s %9zu blocks %11.0f steps  machine %8.1f s  wall %7.3f s  %11.0f steps/s  "

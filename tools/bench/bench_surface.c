@@ -14,13 +14,8 @@
 #include <math.h>
 #include <stdio.h>
 #include <time.h>
+#include "bench_clock.h"
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static void run(const char *name, const kerf_patch *p, double d, double size)
 {
@@ -37,9 +32,9 @@ static void run(const char *name, const kerf_patch *p, double d, double size)
             kerf_status st;
             o.method = m;
             o.max_level = m == 0 ? 7 : 8;
-            t0 = now();
+            t0 = bench_now();
             st = kerf_patch_offset_approx(p, d, tol, &o, NULL, &s, &r);
-            t1 = now();
+            t1 = bench_now();
             if (st < 0 || !s) {
                 printf("%-12s %-4s %8.0e  error: %s\n", name, mname[m], rel[k], r.message);
                 continue;

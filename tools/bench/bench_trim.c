@@ -14,17 +14,12 @@
 #include <time.h>
 
 #include "kerf/kerf.h"
+#include "bench_clock.h"
 
 #define STAR_POINTS 15
 /* the share of tol the trimming gives the raw offsets (trim.c, KERF_TRIM_RAW) */
 #define RAW_SHARE 0.35
 
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static kerf_curve *star(double cx)
 {
@@ -73,7 +68,7 @@ int main(int argc, char **argv)
         kerf_offset_options o = KERF_OFFSET_OPTIONS_INIT;
         kerf_trim_options to = KERF_TRIM_OPTIONS_INIT;
         for (r = 0; r < rounds; ++r) {
-            double t0 = now(), t;
+            double t0 = bench_now(), t;
             kerf_region *out = NULL;
             raw_segments = 0;
             for (i = 0; i < n; ++i) {
@@ -82,11 +77,11 @@ int main(int argc, char **argv)
                 raw_segments += kerf_curve_segment_count(oc);
                 kerf_curve_free(oc);
             }
-            t = now() - t0;
+            t = bench_now() - t0;
             if (t < traw) traw = t;
-            t0 = now();
+            t0 = bench_now();
             if (kerf_region_offset(region, d, tol, &to, NULL, &out, NULL) < 0) return 1;
-            t = now() - t0;
+            t = bench_now() - t0;
             if (t < ttrim) ttrim = t;
             loops = kerf_region_loop_count(out);
             segments = 0;
