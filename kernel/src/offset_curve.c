@@ -33,9 +33,10 @@
  * kept inside the bracket (largest feasible, smallest infeasible) and
  * bisected when the model overshoots, until the bracket is within
  * KERF_OFF_BRACKET of its upper end.  Lengths are judged by a cheap screen
- * (forward error at a few parameters, which can only underestimate); the
+ * (forward error at a few parameters and an estimate of its peak); the
  * length the search settles on is then certified by the thorough two-sided
  * measure, and one that fails becomes infeasible and the search goes on.
+ * With auto, a piece is first tried whole and then in equal parts.
  * Greedy longest fitting is optimal in the number of segments when
  * feasibility is monotone in the length.
  */
@@ -74,9 +75,9 @@
 /* A rest of a piece shorter than this fraction of the feasible length is
  * tried as part of it before a segment is closed. */
 #define KERF_OFF_TAIL 0.25
-/* With `auto`, a piece whose whole fit fails is first tried in equal parts: as many as
- * its error predicts at this order (the G2 and rational cubics' 6), more
- * when a part fails, the length search (below) when more than
+/* With `auto`, a piece whose whole fit fails is first tried in equal parts:
+ * as many as its error predicts at this order (the G2 and rational cubics'
+ * 6), more when a part fails, the length search (below) when more than
  * KERF_OFF_PLAN_MAX would be needed. */
 #define KERF_OFF_PLAN_ORDER 6.0
 #define KERF_OFF_PLAN_MAX 4
