@@ -171,7 +171,12 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
             double t = lo + (hi - lo) * j / 400.0;
             kerf_frame f;
             if (kerf_curve_offset_frame(c, d, t, &f, nullptr) != KERF_OK) continue;
-            if (distance_to_region(in, f.point) < std::fabs(d) - tol) continue; // not on the boundary
+            // on the boundary exactly when no input point is nearer than |d|
+            // (up to the nearest-point solver's rounding); exact offset points
+            // nearer than that lie inside swallowtails or overlaps, which the
+            // trimming removes -- even those within tol of |d|, like the bottom
+            // of a swallowtail just past the critical distance
+            if (distance_to_region(in, f.point) < std::fabs(d) * (1 - 1e-10)) continue;
             double e = distance_to_region(out, f.point);
             INFO("true boundary point (" << f.point[0] << ", " << f.point[1] << ") is " << e << " from the output");
             CHECK(e <= tol * 1.05);
@@ -790,8 +795,9 @@ TEST_CASE("corners where the offset crosses itself at a shallow angle stay withi
     // branches of its offset cross on x = 0 at a shallow angle phi: a corner
     // cut from raw offsets within e moves by up to e / sin(phi / 2), so the
     // trimming offsets such a region once more with tighter raw offsets.
-    // Without that second pass d = -0.51 at tol 1e-4 left the true corner
-    // (0, 0.51) 1.08 tol from the output.
+    // (The point (0, |d|) at the bottom of the swallowtail is not the corner:
+    // at d = -0.51 it is 0.98 tol inside the region and 1.0 tol below the
+    // corner (0, 0.5101); check_valid once took it for a boundary point.)
     Region in = parabola_region();
     for (double d : { -0.51, -0.52, -0.55, -0.6 })
         for (double tol : { 1e-4, 1e-6 }) {
@@ -806,5 +812,17 @@ TEST_CASE("corners where the offset crosses itself at a shallow angle stay withi
             phi = std::min(phi, 3.14159265358979323846 - phi);
             INFO("crossing angle " << phi * 180 / 3.14159265358979323846 << " degrees");
             if (d == -0.51) CHECK(std::sin(phi / 2) < 0.35); // beyond what the first pass covers
+            // the corner itself: the offsets of the parabola's points +-t*
+            // (in the Bezier parameter of parabola_region, x = 2u - 1)
+            kerf_frame f;
+            const kerf_curve *pc = kerf_region_loop(in.r, 0);
+            double lo, hi, u = 0.5 + 0.5 * ts;
+            kerf_bezier s0;
+            REQUIRE(kerf_curve_segment(pc, 0, &s0, &lo, &hi, nullptr) == KERF_OK);
+            REQUIRE(kerf_curve_offset_frame(pc, d, lo + (hi - lo) * u, &f, nullptr) == KERF_OK);
+            CHECK(std::fabs(f.point[0]) < 1e-12);
+            double corner_error = distance_to_region(out.r, f.point);
+            INFO("corner (" << f.point[0] << ", " << f.point[1] << ") is " << corner_error / tol << " tol from the output");
+            CHECK(corner_error <= tol);
         }
 }
