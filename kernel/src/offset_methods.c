@@ -82,7 +82,6 @@ double kerf__offset_order(int method)
     case KERF_OFFSET_KLASS:
     case KERF_OFFSET_PNC_CUBIC: return 6.0;
     case KERF_OFFSET_HOSCHEK_QUINTIC: return 6.0;
-    case KERF_OFFSET_AUTO: return 6.0;
     default: return 4.0;
     }
 }
