@@ -528,11 +528,7 @@ done:
     return st;
 }
 
-/* For the trimming: intersections of a x b where they may share an end
- * point (joint = 1: end of a at start of b, 2: start of a at end of b, 3:
- * both), the region near a shared joint excluded as in kerf_curve_self_intersect
- * with the given scale.  Writes at most cap entries into out; returns the
- * count, or (size_t)-1 when the curves overlap along a stretch. */
+/* The pair test's candidate and result buffers (internal.h). */
 struct kerf__isect_work {
     const kerf_allocator *alloc;
     cand *cbuf;
@@ -561,6 +557,11 @@ void kerf__isect_work_free(kerf__isect_work *w)
     kerf__free(w->alloc, w);
 }
 
+/* For the trimming: intersections of a x b where they may share an end
+ * point (joint = 1: end of a at start of b, 2: start of a at end of b, 3:
+ * both), the region near a shared joint excluded as in kerf_curve_self_intersect
+ * with the given scale.  Writes at most cap entries into out; returns the
+ * count, or (size_t)-1 when the curves overlap along a stretch. */
 size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double tol, int joint, double scale,
                             kerf__isect_work *work, kerf_intersection *out, size_t cap)
 {
