@@ -988,10 +988,18 @@ static double screen_error(const kerf__prog *P, double a, double b, const kerf__
  * expected to pass: the screen would only repeat a part of it). */
 enum { MEASURE_SCREEN = 0, MEASURE_BOTH = 1, MEASURE_THOROUGH = 2 };
 
+/* The thorough measure or the screen of S on [a, b]. */
+static double measure(const drive_state *ds, const kerf__prog *P, double a, double b, const kerf__oseg *S,
+                      int thorough)
+{
+    return thorough ? kerf__seg_error(P, a, b, S, ds->samples) : screen_error(P, a, b, S);
+}
+
 /* Fit [a, b] and measure it as `how` says. */
 static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, double b, kerf__oseg *S,
                               int how)
 {
+    int first = how == MEASURE_THOROUGH; /* what the candidates are compared by */
     if (ds->method == KERF_OFFSET_AUTO) {
         kerf__oseg T[2];
         double e0, e1, best;
@@ -1000,14 +1008,8 @@ static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, do
         /* the rational cubic first (it starts from the G2 cubic and is the
          * better one almost everywhere); the G2 cubic is measured only when
          * the rational one fails, and the smaller error wins */
-        if (how == MEASURE_THOROUGH) {
-            e1 = kerf__seg_error(P, a, b, &T[1], ds->samples);
-            e0 = e1 <= ds->tol ? HUGE_VAL : kerf__seg_error(P, a, b, &T[0], ds->samples);
-            *S = e1 <= e0 ? T[1] : T[0];
-            return e1 <= e0 ? e1 : e0;
-        }
-        e1 = screen_error(P, a, b, &T[1]);
-        e0 = e1 <= ds->tol ? HUGE_VAL : screen_error(P, a, b, &T[0]);
+        e1 = measure(ds, P, a, b, &T[1], first);
+        e0 = e1 <= ds->tol ? HUGE_VAL : measure(ds, P, a, b, &T[0], first);
         *S = e1 <= e0 ? T[1] : T[0];
         best = e1 <= e0 ? e1 : e0;
         if (how == MEASURE_BOTH && best < HUGE_VAL) best = kerf__seg_error(P, a, b, S, ds->samples);
@@ -1015,7 +1017,7 @@ static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, do
     }
     ++ds->fits;
     if (kerf__offset_fit(ds->method, P, a, b, ds->samples, S) != 0) return HUGE_VAL;
-    return how != MEASURE_SCREEN ? kerf__seg_error(P, a, b, S, ds->samples) : screen_error(P, a, b, S);
+    return measure(ds, P, a, b, S, how != MEASURE_SCREEN);
 }
 
 /* The length search of one output segment (drive_piece).  Lengths are
@@ -1106,6 +1108,15 @@ static int search_certify(drive_state *ds, const kerf__prog *P, double a, search
     return 0;
 }
 
+/* An output segment for the piece [a, b] of P (chain map ta + t (tb - ta))
+ * with its measured error e; nonzero when out of memory. */
+static int accept(drive_state *ds, out_chain *out, const kerf__oseg *S, double e, double a, double b, double ta,
+                  double tb)
+{
+    if (e > ds->worst) ds->worst = e;
+    return chain_push(out, S, ta + a * (tb - ta), ta + b * (tb - ta));
+}
+
 /* Approximate the regular piece [A, B] of segment P (chain map ta + t*(tb-ta)). */
 static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, double B, double ta,
                                double tb, out_chain *out)
@@ -1123,10 +1134,8 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
              * result still covers the curve and says what error it reached */
             double e = fit_and_measure(ds, P, a, B, &S, MEASURE_BOTH);
             if (!(e < HUGE_VAL)) return KERF_WARN_TOLERANCE;
-            if (e > ds->worst) ds->worst = e;
             ds->missed = 1;
-            if (chain_push(out, &S, ta + a * (tb - ta), ta + B * (tb - ta)) != 0) return KERF_ERR_NOMEM;
-            return KERF_WARN_TOLERANCE;
+            return accept(ds, out, &S, e, a, B, ta, tb) ? KERF_ERR_NOMEM : KERF_WARN_TOLERANCE;
         }
         if (a == A && ds->method == KERF_OFFSET_AUTO && ds->last_parts >= 2) {
             /* the previous piece's parts: neighbouring pieces of a chain are
@@ -1141,11 +1150,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             double e = fit_and_measure(ds, P, A, B, &S, MEASURE_SCREEN);
             if (e <= ds->tol) {
                 double et = kerf__seg_error(P, A, B, &S, ds->samples);
-                if (et <= ds->tol) {
-                    if (et > ds->worst) ds->worst = et;
-                    if (chain_push(out, &S, ta + A * (tb - ta), ta + B * (tb - ta)) != 0) return KERF_ERR_NOMEM;
-                    return KERF_OK;
-                }
+                if (et <= ds->tol) return accept(ds, out, &S, et, A, B, ta, tb) ? KERF_ERR_NOMEM : KERF_OK;
                 e = et;
             }
             ewhole = e;
@@ -1159,7 +1164,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
              * one, a part whose error promises that one fewer would do (at
              * the order KERF_OFF_PLAN_ORDER) takes one away -- unless the
              * count just went up, or the whole piece is known to fail */
-            double Lp = plan == 1 ? B - a : (B - a) / plan;
+            double Lp = (B - a) / plan;
             double e = fit_and_measure(ds, P, a, a + Lp, &S, MEASURE_THOROUGH);
             if (dir != 1 && plan >= 2 && (plan > 2 || a > A || ewhole < 0) &&
                 e * pow((double)plan / (plan - 1), KERF_OFF_PLAN_ORDER) <= KERF_OFF_PLAN_FEWER * ds->tol) {
@@ -1168,8 +1173,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
                 continue;
             }
             if (e <= ds->tol) {
-                if (e > ds->worst) ds->worst = e;
-                if (chain_push(out, &S, ta + a * (tb - ta), ta + (a + Lp) * (tb - ta)) != 0) return KERF_ERR_NOMEM;
+                if (accept(ds, out, &S, e, a, plan == 1 ? B : a + Lp, ta, tb)) return KERF_ERR_NOMEM;
                 a = plan == 1 ? B : a + Lp;
                 Lacc = Lp;
                 --plan;
@@ -1233,11 +1237,8 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
                 }
             }
             if (stop) {
-                if (search_certify(ds, P, a, &s) || !s.have) {
-                    done = s.have;
-                    if (!done && s.Li <= KERF_OFF_MIN_PIECE) break;
-                    if (done) break;
-                }
+                done = search_certify(ds, P, a, &s);
+                if (done || (!s.have && s.Li <= KERF_OFF_MIN_PIECE)) break;
                 /* the candidate failed: search on below it */
                 s.tail = 0;
                 e = s.eprev;
@@ -1301,8 +1302,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
             s.Lf = Lm;
             if (!(s.ef <= ds->tol)) ds->missed = 1;
         }
-        if (s.ef > ds->worst) ds->worst = s.ef;
-        if (chain_push(out, &s.best, ta + a * (tb - ta), ta + (a + s.Lf) * (tb - ta)) != 0) return KERF_ERR_NOMEM;
+        if (accept(ds, out, &s.best, s.ef, a, a + s.Lf, ta, tb)) return KERF_ERR_NOMEM;
         Lacc = s.Lf;
         a = (a + s.Lf >= B || B - (a + s.Lf) < 1e-15) ? B : a + s.Lf;
     }
