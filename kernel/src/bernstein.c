@@ -96,17 +96,44 @@ void kerf__split_rows(size_t degree, size_t stride, const double *h, double t, d
     }
 }
 
+/* Pascal's triangle, rows 0..KERF_PASCAL_ROWS - 1 (row n starts at n(n+1)/2). */
+#define KERF_PASCAL_ROWS 9
+static const double pascal[KERF_PASCAL_ROWS * (KERF_PASCAL_ROWS + 1) / 2] = {
+    1,
+    1, 1,
+    1, 2, 1,
+    1, 3, 3, 1,
+    1, 4, 6, 4, 1,
+    1, 5, 10, 10, 5, 1,
+    1, 6, 15, 20, 15, 6, 1,
+    1, 7, 21, 35, 35, 21, 7, 1,
+    1, 8, 28, 56, 70, 56, 28, 8, 1,
+};
+
+void kerf__binom_row(size_t n, double *c)
+{
+    size_t i;
+    if (n < KERF_PASCAL_ROWS) {
+        memcpy(c, pascal + n * (n + 1) / 2, (n + 1) * sizeof *c);
+        return;
+    }
+    c[0] = 1.0;
+    for (i = 0; i < n; ++i) c[i + 1] = floor(c[i] * (double)(n - i) / (double)(i + 1) + 0.5);
+}
+
 void kerf__bern_mul(size_t a, const double *f, size_t b, const double *g, double *out)
 {
-    /* the binomial rows once (kerf__binom is a loop of divisions) */
-    double ca[KERF_ROOTS_MAX_DEGREE + 1], cb[KERF_ROOTS_MAX_DEGREE + 1];
+    double ca[KERF_ROOTS_MAX_DEGREE + 1], cb[KERF_ROOTS_MAX_DEGREE + 1], cab[2 * KERF_ROOTS_MAX_DEGREE + 1];
     size_t i, j;
-    for (i = 0; i <= a; ++i) ca[i] = kerf__binom(a, i) * f[i];
-    for (j = 0; j <= b; ++j) cb[j] = kerf__binom(b, j) * g[j];
+    kerf__binom_row(a, ca);
+    kerf__binom_row(b, cb);
+    kerf__binom_row(a + b, cab);
+    for (i = 0; i <= a; ++i) ca[i] *= f[i];
+    for (j = 0; j <= b; ++j) cb[j] *= g[j];
     for (i = 0; i <= a + b; ++i) out[i] = 0.0;
     for (i = 0; i <= a; ++i)
         for (j = 0; j <= b; ++j) out[i + j] += ca[i] * cb[j];
-    for (i = 0; i <= a + b; ++i) out[i] /= kerf__binom(a + b, i);
+    for (i = 0; i <= a + b; ++i) out[i] /= cab[i];
 }
 
 kerf_status kerf_bernstein_basis(size_t degree, double t, double *out, kerf_report *report)
@@ -160,12 +187,12 @@ kerf_status kerf_bezier_eval(const kerf_bezier *curve, double t, double *out,
 /* Power coefficients of rows h (degree n, stride) into c. */
 static void power_coeffs(size_t n, size_t stride, const double *h, double *c)
 {
-    double d[KERF_SEG_DOUBLES];
+    double d[KERF_SEG_DOUBLES], bin[KERF_MAX_DEGREE + 1];
     size_t i, k, q;
     memcpy(d, h, (n + 1) * stride * sizeof(double));
+    kerf__binom_row(n, bin);
     for (k = 0; k <= n; ++k) {
-        double b = kerf__binom(n, k);
-        for (q = 0; q < stride; ++q) c[k * stride + q] = b * d[q];
+        for (q = 0; q < stride; ++q) c[k * stride + q] = bin[k] * d[q];
         for (i = 0; i + k < n; ++i)
             for (q = 0; q < stride; ++q) d[i * stride + q] = d[(i + 1) * stride + q] - d[i * stride + q];
     }

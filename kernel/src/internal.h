@@ -70,6 +70,10 @@ void kerf__deriv_rows(size_t n, size_t dim, int rational, const double *h, size_
 void kerf__elevate_rows(size_t n, size_t stride, const double *h, size_t r, double *out);
 /* Binomial coefficient as a double (exact for n <= 60). */
 double kerf__binom(size_t n, size_t k);
+/* The binomial row C(n, 0..n) into row (n + 1 doubles), by
+ * C(n, i + 1) = C(n, i) (n - i) / (i + 1): exact for n <= 56 (checked
+ * against integer arithmetic), relative error below 1e-14 up to n = 256. */
+void kerf__binom_row(size_t n, double *row);
 /* Bernstein product: f (degree a) times g (degree b) -> out (degree a+b);
  * a, b <= KERF_ROOTS_MAX_DEGREE. */
 void kerf__bern_mul(size_t a, const double *f, size_t b, const double *g, double *out);

@@ -52,6 +52,11 @@
  * parameter is then off by O(step^2) ~ 1e-14, and a foot parameter off by h
  * moves the measured distance by O(h^2 |o'|^2 / R), far below any tolerance. */
 #define KERF_OFF_NEWTON_XTOL 1e-7
+/* The measures' absolute accuracy, relative to the tolerance: a foot point
+ * Newton stops as soon as an upper bound of the distance it yields is known
+ * to within this (see foot_param), so an error sample overstates the true
+ * one by at most KERF_OFF_MEASURE_EPS tol and never understates it. */
+#define KERF_OFF_MEASURE_EPS 1e-3
 /* The forward measure covers the exact offset (kerf__seg_error) when its
  * samples' foot parameters start and end within KERF_OFF_FOOT_END of the
  * piece's ends (relative to its length) and advance by at most
@@ -116,13 +121,13 @@ int32_t kerf_offset_method_from_name(const char *name)
 
 void kerf__power_form(size_t n, const double *pts, double *pc)
 {
-    double dd[2 * (KERF_OFF_POWER_MAX + 1)];
+    double dd[2 * (KERF_OFF_POWER_MAX + 1)], b[KERF_OFF_POWER_MAX + 1];
     size_t i, k;
     memcpy(dd, pts, 2 * (n + 1) * sizeof(double));
+    kerf__binom_row(n, b);
     for (k = 0; k <= n; ++k) {
-        double b = kerf__binom(n, k);
-        pc[k] = b * dd[0];
-        pc[KERF_OFF_POWER_MAX + 1 + k] = b * dd[1];
+        pc[k] = b[k] * dd[0];
+        pc[KERF_OFF_POWER_MAX + 1 + k] = b[k] * dd[1];
         for (i = 0; i + k < n; ++i) {
             dd[2 * i] = dd[2 * i + 2] - dd[2 * i];
             dd[2 * i + 1] = dd[2 * i + 3] - dd[2 * i + 1];
@@ -199,7 +204,19 @@ void kerf__prog_init(kerf__prog *P, const kerf_bezier *seg, double d)
     P->d = d;
     P->seg = seg;
     P->power = !P->rational && P->n <= KERF_OFF_POWER_MAX;
-    if (P->power) kerf__power_form(P->n, P->h, P->pc);
+    P->m3 = 0.0;
+    if (P->power) {
+        /* |r'''(t)| on [0, 1]: at most sum k(k-1)(k-2) |c_k| per coordinate */
+        double mx = 0.0, my = 0.0;
+        size_t k;
+        kerf__power_form(P->n, P->h, P->pc);
+        for (k = 3; k <= P->n; ++k) {
+            double f = (double)(k * (k - 1) * (k - 2));
+            mx += f * fabs(P->pc[k]);
+            my += f * fabs(P->pc[KERF_OFF_POWER_MAX + 1 + k]);
+        }
+        P->m3 = kerf__len(mx, my);
+    }
 }
 
 /* Derivatives 0..order (<= 3) of the progenitor at t. */
@@ -338,93 +355,153 @@ void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3)
     kerf__deriv_rows(n, 2, 1, h, 2, u, d3);
 }
 
-/* Foot point of q on the progenitor by Newton from s, kept in [lo, hi]. */
-static double foot_param(const kerf__prog *P, const double *q, double s, double lo, double hi)
+/* Foot point of q on the progenitor by Newton from s, kept in [lo, hi];
+ * err (not NULL): the distance |q - o(s*)| from q to the exact offset point
+ * o = r + d n at the foot s*.
+ *
+ * With eps > 0 Newton stops as soon as an upper bound of that distance,
+ * overstating it by at most eps, is known without another evaluation.  For
+ * integral progenitors (power form) from the quadratic model of
+ * phi(x) = |r(s + x) - q|^2 at the current s, phi0 + 2 f x + fp x^2
+ * (f = (r - q).r', fp = |r'|^2 + (r - q).r''): its stationary value
+ * phi0 - f^2 / fp is the squared foot distance h^2 up to the cubic
+ * remainder, at most |phi'''| (1.5 x)^3 / 6 at the foot (x the Newton step,
+ * the foot within 1.5 x of s), with phi''' = 2 (3 r'.r'' + (r - q).r''')
+ * bounded by 2 (3 |r'| |r''| + |r - q| m3), taken twice for its variation
+ * over the step; h is then off by at most rem = that remainder over h, and
+ * the error |h - d| + rem (h signed by the side of q) is taken once
+ * rem <= eps / 2.  For rational progenitors at the current s, once twice the
+ * step times the offset's speed |o'| = |1 + d k| |r'| is at most eps: o(s)
+ * is then within eps / 2 of o(s*), and s* is where |q - o| is least (the
+ * normals of parallel curves coincide), so |q - o(s)| overstates the error
+ * by at most eps / 2.  Without an early stop Newton runs until a step is
+ * below KERF_OFF_NEWTON_XTOL and the offset point is evaluated there. */
+static double foot_param(const kerf__prog *P, const double *q, double s, double lo, double hi, double eps,
+                         double *err)
 {
-    double D[6];
+    double D[6], op[2];
     int it;
     for (it = 0; it < KERF_OFF_NEWTON_STEPS; ++it) {
-        double f, fp, ds;
+        double f, fp, ds, prev = s, wx, wy;
         prog_d(P, s, 2, D);
-        f = (D[0] - q[0]) * D[2] + (D[1] - q[1]) * D[3];
-        fp = D[2] * D[2] + D[3] * D[3] + (D[0] - q[0]) * D[4] + (D[1] - q[1]) * D[5];
+        wx = D[0] - q[0];
+        wy = D[1] - q[1];
+        f = wx * D[2] + wy * D[3];
+        fp = D[2] * D[2] + D[3] * D[3] + wx * D[4] + wy * D[5];
         /* beyond the centre of curvature (|d| > radius: the swallowtail side)
          * the foot point is a maximum of the distance, fp < 0: still the
          * stationary point sought, so only fp = 0 stops Newton */
         if (fp == 0.0 || !kerf__finite(fp)) break;
         ds = -f / fp;
+        if (eps > 0 && err && s + ds >= lo && s + ds <= hi) {
+            double v2 = D[2] * D[2] + D[3] * D[3], v = sqrt(v2);
+            if (P->power) {
+                double w = kerf__len(wx, wy), h2 = w * w - f * f / fp, h = h2 > 0 ? sqrt(h2) : 0.0;
+                double x = 1.5 * fabs(ds);
+                double phi3 = 2.0 * (3.0 * v * kerf__len(D[4], D[5]) + w * P->m3);
+                double rem = h > 0 ? phi3 * x * x * x / (6.0 * h) : HUGE_VAL;
+                if (rem <= 0.5 * eps) {
+                    /* the side of q: q - r along n = (r'.y, -r'.x) / |r'| */
+                    double side = -(wx * D[3] - wy * D[2]);
+                    *err = fabs((side < 0 ? -h : h) - P->d) + rem;
+                    return s + ds;
+                }
+            } else {
+                double speed = v > 0 ? fabs(v + P->d * (D[2] * D[5] - D[3] * D[4]) / v2) : 0.0;
+                if (2.0 * fabs(ds) * speed <= eps) {
+                    op[0] = D[0] + (v > 0 ? P->d * D[3] / v : 0.0);
+                    op[1] = D[1] - (v > 0 ? P->d * D[2] / v : 0.0);
+                    *err = kerf__len(q[0] - op[0], q[1] - op[1]);
+                    return s;
+                }
+            }
+        }
         if (ds > 0.25) ds = 0.25;
         if (ds < -0.25) ds = -0.25;
         s += ds;
         if (s < lo) s = lo;
         if (s > hi) s = hi;
-        if (fabs(ds) < KERF_OFF_NEWTON_XTOL) break;
+        if (fabs(ds) < KERF_OFF_NEWTON_XTOL || s == prev) break;
+    }
+    if (err) {
+        kerf__offset_point(P, s, op);
+        *err = kerf__len(q[0] - op[0], q[1] - op[1]);
     }
     return s;
 }
 
 /* Forward error at u: distance from S(u) to the exact offset at its foot
- * point.  *shift: the foot parameter's offset from the proportional one,
- * a + u (b - a) -- Newton starts there and leaves the new one (the sampled
- * measures pass it from sample to sample: a warm start). */
-static double err_forward(const kerf__prog *P, double a, double b, const kerf__oeval *S, double u, double *shift)
+ * point, to within eps (foot_param).  *shift: the foot parameter's offset
+ * from the proportional one, a + u (b - a) -- Newton starts there and leaves
+ * the new one (the sampled measures pass it from sample to sample: a warm
+ * start). */
+static double err_forward(const kerf__prog *P, double a, double b, const kerf__oeval *S, double u, double eps,
+                          double *shift)
 {
-    double q[6], s, s0 = a + u * (b - a);
-    double op[2];
+    double q[6], s, s0 = a + u * (b - a), e;
     kerf__oeval_derivs(S, u, q);
     /* on the segment's own piece [a, b]: at a cusp q is the centre of
      * curvature, the foot point problem is degenerate there (fp ~ 0) and
      * Newton would jump to an unrelated part of the offset; restricted to
      * the piece the measure can only overstate the error */
-    s = foot_param(P, q, s0 + *shift, a < b ? a : b, a < b ? b : a);
+    s = foot_param(P, q, s0 + *shift, a < b ? a : b, a < b ? b : a, eps, &e);
     *shift = s - s0;
-    kerf__offset_point(P, s, op);
-    return kerf__len(q[0] - op[0], q[1] - op[1]);
+    return e;
 }
 
-/* Backward error at s: distance from o(s) to the nearest point of S;
+/* Backward error at s: distance from o(s) to the nearest point of S, to
+ * within eps (Newton stops early as in foot_param, the speed being |S'|);
  * *shift as in err_forward, for u against (s - a) / (b - a). */
-static double err_backward(const kerf__prog *P, double a, double b, const kerf__oeval *S, double s, double *shift)
+static double err_backward(const kerf__prog *P, double a, double b, const kerf__oeval *S, double s, double eps,
+                           double *shift)
 {
-    kerf__odata o;
-    double u0 = (s - a) / (b - a), u = u0 + *shift, q[6];
-    int it;
-    kerf__offset_point(P, s, o.p);
+    double op[2], u0 = (s - a) / (b - a), u = u0 + *shift, q[6];
+    int it, fresh = 0;
+    kerf__offset_point(P, s, op);
     if (u < 0) u = 0;
     if (u > 1) u = 1;
     for (it = 0; it < KERF_OFF_NEWTON_STEPS; ++it) {
         double f, fp, du;
         kerf__oeval_derivs(S, u, q);
-        f = (q[0] - o.p[0]) * q[2] + (q[1] - o.p[1]) * q[3];
-        fp = q[2] * q[2] + q[3] * q[3] + (q[0] - o.p[0]) * q[4] + (q[1] - o.p[1]) * q[5];
+        fresh = 1;
+        f = (q[0] - op[0]) * q[2] + (q[1] - op[1]) * q[3];
+        fp = q[2] * q[2] + q[3] * q[3] + (q[0] - op[0]) * q[4] + (q[1] - op[1]) * q[5];
         if (!(fp > 0.0)) break;
         du = -f / fp;
+        if (eps > 0 && 2.0 * fabs(du) * kerf__len(q[2], q[3]) <= eps) break;
         u += du;
         if (u < 0) u = 0;
         if (u > 1) u = 1;
+        fresh = 0;
         if (fabs(du) < KERF_OFF_NEWTON_XTOL) break;
     }
     *shift = u - u0;
-    kerf__oeval_derivs(S, u, q);
-    return kerf__len(q[0] - o.p[0], q[1] - o.p[1]);
+    if (!fresh) kerf__oeval_derivs(S, u, q);
+    return kerf__len(q[0] - op[0], q[1] - op[1]);
 }
 
-typedef double (*err_fn)(const kerf__prog *, double, double, const kerf__oeval *, double, double *);
+typedef double (*err_fn)(const kerf__prog *, double, double, const kerf__oeval *, double, double, double *);
 
-/* The largest error of f over N + 1 samples of [x0, x1], refined.  covers
- * (not NULL, forward measure only): whether the samples' foot parameters
- * run continuously from a to b (see kerf__seg_error). */
+/* The largest error of f over N + 1 samples of [x0, x1], refined, each to
+ * within eps.  covers (not NULL, forward measure only): whether the samples'
+ * foot parameters run continuously from a to b (see kerf__seg_error).  Each
+ * sample's Newton starts from the shift extrapolated linearly from the two
+ * before it (the samples are equally spaced). */
 static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, const kerf__oeval *S,
-                          unsigned N, double x0, double x1, int *covers)
+                          unsigned N, double x0, double x1, double eps, int *covers)
 {
-    double best = -1.0, bx = x0, shift = 0.0, bshift = 0.0, sh, prev = 0.0, fl = 0.0, fr = 0.0;
+    double best = -1.0, bx = x0, shift = 0.0, bshift = 0.0, sh, prev = 0.0, fl = 0.0, fr = 0.0, sh1 = 0.0;
     double h = (x1 - x0) / (double)N, xl, xm, xr, fm, sprev = a, gap = KERF_OFF_FOOT_GAP * (b - a) / (double)N;
     unsigned j, jb = 0;
     int it;
     if (covers) *covers = 1;
     for (j = 0; j <= N; ++j) {
-        double x = x0 + (x1 - x0) * (double)j / (double)N;
-        double e = f(P, a, b, S, x, &shift);
+        double x = x0 + (x1 - x0) * (double)j / (double)N, e, sh0 = shift;
+        if (j >= 2) shift = 2.0 * shift - sh1;
+        sh1 = sh0;
+        /* the end samples' feet exactly (no early stop): covers checks
+         * that they are the piece's ends */
+        e = f(P, a, b, S, x, covers && (j == 0 || j == N) ? 0.0 : eps, &shift);
         if (e != e) return HUGE_VAL; /* NaN: a failure, never a pass */
         if (covers) {
             /* foot parameter a + x (b - a) + shift: from a, forward in
@@ -453,7 +530,7 @@ static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, con
         double xe = jb == 0 ? x0 : x1, xn = jb == 0 ? x0 + h : x1 - h, fn = jb == 0 ? fr : fl;
         double xc = 0.5 * (xe + xn), fc;
         sh = bshift;
-        fc = f(P, a, b, S, xc, &sh);
+        fc = f(P, a, b, S, xc, eps, &sh);
         if (fc != fc) return HUGE_VAL;
         if (fc <= fm) return best;
         xl = jb == 0 ? xe : xn;
@@ -473,7 +550,7 @@ static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, con
         if (!(xv > xl && xv < xr) || xv == xm)
             xv = xr - xm > xm - xl ? 0.5 * (xm + xr) : 0.5 * (xl + xm); /* the larger side's middle */
         sh = bshift;
-        fv = f(P, a, b, S, xv, &sh);
+        fv = f(P, a, b, S, xv, eps, &sh);
         if (fv != fv) return HUGE_VAL;
         if (fv > fm) {
             if (xv < xm) {
@@ -497,13 +574,14 @@ static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, con
     return fm > best ? fm : best;
 }
 
-double kerf__seg_error(const kerf__prog *P, double a, double b, const kerf__oseg *S, unsigned samples)
+double kerf__seg_error(const kerf__prog *P, double a, double b, const kerf__oseg *S, unsigned samples,
+                       double eps)
 {
     kerf__oeval T;
     double ef, eb;
     int covers;
     kerf__oseg_prepare(S, &T);
-    ef = sampled_max(err_forward, P, a, b, &T, samples, 0.0, 1.0, &covers);
+    ef = sampled_max(err_forward, P, a, b, &T, samples, 0.0, 1.0, eps, &covers);
     /* When the foot parameters s*(u) of the forward samples run from a to b
      * monotonically in small steps, the foot map is a continuous surjection
      * onto [a, b]: every exact offset point o(s) is o(s*(u)) for some u, and
@@ -511,7 +589,7 @@ double kerf__seg_error(const kerf__prog *P, double a, double b, const kerf__oseg
      * the backward error cannot exceed the forward one (the forward measure
      * bounds the Frechet distance).  Otherwise it is measured. */
     if (covers && ef < HUGE_VAL) return ef;
-    eb = sampled_max(err_backward, P, a, b, &T, samples, a, b, NULL);
+    eb = sampled_max(err_backward, P, a, b, &T, samples, a, b, eps, NULL);
     return ef > eb ? ef : eb;
 }
 
@@ -958,14 +1036,17 @@ typedef struct {
  * it. */
 #define KERF_OFF_SCREEN_SAMPLES 8
 
-static double screen_error(const kerf__prog *P, double a, double b, const kerf__oseg *S)
+static double screen_error(const kerf__prog *P, double a, double b, const kerf__oseg *S, double eps)
 {
     kerf__oeval T;
-    double best = 0.0, shift = 0.0, e[KERF_OFF_SCREEN_SAMPLES + 1];
+    double best = 0.0, shift = 0.0, sh1 = 0.0, e[KERF_OFF_SCREEN_SAMPLES + 1];
     unsigned j, jb = 0;
     kerf__oseg_prepare(S, &T);
     for (j = 0; j <= KERF_OFF_SCREEN_SAMPLES; ++j) {
-        e[j] = err_forward(P, a, b, &T, (double)j / KERF_OFF_SCREEN_SAMPLES, &shift);
+        double sh0 = shift;
+        if (j >= 2) shift = 2.0 * shift - sh1; /* extrapolated, as in sampled_max */
+        sh1 = sh0;
+        e[j] = err_forward(P, a, b, &T, (double)j / KERF_OFF_SCREEN_SAMPLES, eps, &shift);
         if (!(e[j] <= best)) { /* NaN propagates as a failure */
             best = e[j];
             jb = j;
@@ -988,11 +1069,18 @@ static double screen_error(const kerf__prog *P, double a, double b, const kerf__
  * expected to pass: the screen would only repeat a part of it). */
 enum { MEASURE_SCREEN = 0, MEASURE_BOTH = 1, MEASURE_THOROUGH = 2 };
 
+/* The thorough measure of S on [a, b] (kerf__seg_error at the driver's
+ * samples and accuracy). */
+static double thorough_error(const drive_state *ds, const kerf__prog *P, double a, double b, const kerf__oseg *S)
+{
+    return kerf__seg_error(P, a, b, S, ds->samples, KERF_OFF_MEASURE_EPS * ds->tol);
+}
+
 /* The thorough measure or the screen of S on [a, b]. */
 static double measure(const drive_state *ds, const kerf__prog *P, double a, double b, const kerf__oseg *S,
                       int thorough)
 {
-    return thorough ? kerf__seg_error(P, a, b, S, ds->samples) : screen_error(P, a, b, S);
+    return thorough ? thorough_error(ds, P, a, b, S) : screen_error(P, a, b, S, KERF_OFF_MEASURE_EPS * ds->tol);
 }
 
 /* Fit [a, b] and measure it as `how` says. */
@@ -1012,7 +1100,7 @@ static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, do
         e0 = e1 <= ds->tol ? HUGE_VAL : measure(ds, P, a, b, &T[0], first);
         *S = e1 <= e0 ? T[1] : T[0];
         best = e1 <= e0 ? e1 : e0;
-        if (how == MEASURE_BOTH && best < HUGE_VAL) best = kerf__seg_error(P, a, b, S, ds->samples);
+        if (how == MEASURE_BOTH && best < HUGE_VAL) best = thorough_error(ds, P, a, b, S);
         return best;
     }
     ++ds->fits;
@@ -1086,7 +1174,7 @@ static double search_next(const drive_state *ds, search *s, double L, double e, 
 static int search_certify(drive_state *ds, const kerf__prog *P, double a, search *s)
 {
     while (s->have) {
-        double et = kerf__seg_error(P, a, a + s->Lf, &s->best, ds->samples);
+        double et = thorough_error(ds, P, a, a + s->Lf, &s->best);
         if (et <= ds->tol) {
             if (et > s->ef) s->ef = et;
             return 1;
@@ -1149,7 +1237,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
              * measured with) */
             double e = fit_and_measure(ds, P, A, B, &S, MEASURE_SCREEN);
             if (e <= ds->tol) {
-                double et = kerf__seg_error(P, A, B, &S, ds->samples);
+                double et = thorough_error(ds, P, A, B, &S);
                 if (et <= ds->tol) return accept(ds, out, &S, et, A, B, ta, tb) ? KERF_ERR_NOMEM : KERF_OK;
                 e = et;
             }
@@ -1293,7 +1381,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
                 chord.pts[2] = o1.p[0];
                 chord.pts[3] = o1.p[1];
                 chord.w[0] = chord.w[1] = 1.0;
-                ec = kerf__seg_error(P, a, a + Lm, &chord, ds->samples);
+                ec = thorough_error(ds, P, a, a + Lm, &chord);
                 if (!(s.ef < HUGE_VAL) || ec < s.ef) {
                     s.best = chord;
                     s.ef = ec;
@@ -1446,13 +1534,13 @@ static double fit_spline(drive_state *ds, const kerf__prog *P, double A, double 
             for (i = 1; i < K && u[i] < ub; ++i) continue;
             guess = (i >= K || u[i] <= u[i - 1]) ? ss[i - 1]
                                                  : ss[i - 1] + (ss[i] - ss[i - 1]) * (ub - u[i - 1]) / (u[i] - u[i - 1]);
-            guess = foot_param(P, h + 3 * 2, guess, 0.0, 1.0);
+            guess = foot_param(P, h + 3 * 2, guess, 0.0, 1.0, 0.0, NULL);
             ranges[k + 1] = guess < A ? A : (guess > B ? B : guess);
         }
     }
     ranges[0] = A;
     for (k = 0; k < m; ++k) {
-        double e = kerf__seg_error(P, ranges[k], ranges[k + 1], &spans[k], ds->samples);
+        double e = thorough_error(ds, P, ranges[k], ranges[k + 1], &spans[k]);
         if (e > worst) worst = e;
     }
 done:

@@ -29,6 +29,7 @@ typedef struct {
     const kerf_bezier *seg;
     int power;                            /* pc valid */
     double pc[2 * (KERF_OFF_POWER_MAX + 1)]; /* power coefficients: x, then y */
+    double m3;                            /* power: a bound on |r'''| over [0, 1] */
 } kerf__prog;
 
 /* Power coefficients of an integral planar segment's rows (stride 2). */
@@ -82,9 +83,10 @@ void kerf__oseg_prepare(const kerf__oseg *S, kerf__oeval *E);
  * of a prepared one, and of any one directly. */
 void kerf__oeval_derivs(const kerf__oeval *E, double u, double *d3);
 void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3);
-/* Measured two-sided error of S against the exact offset on [a, b]. */
+/* Measured two-sided error of S against the exact offset on [a, b], to
+ * within eps (overstated by at most eps, never understated at a sample). */
 double kerf__seg_error(const kerf__prog *P, double a, double b, const kerf__oseg *S,
-                       unsigned samples);
+                       unsigned samples, double eps);
 /* Approximate the exact offset on [a, b] with `method`; returns 0 when a
  * segment was produced, nonzero when the method does not apply there. */
 int kerf__offset_fit(int method, const kerf__prog *P, double a, double b, unsigned samples,

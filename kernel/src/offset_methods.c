@@ -194,23 +194,29 @@ static int small_lsq(size_t rows, size_t cols, const double *A, const double *b,
     double N[4][4], y[4], sc[4], pmax = 0.0, pmin = HUGE_VAL;
     size_t i, j, k;
     int ok = cols <= 4;
-    for (j = 0; ok && j < cols; ++j) {
-        double n2 = 0.0;
-        for (i = 0; i < rows; ++i) n2 += A[i * cols + j] * A[i * cols + j];
-        if (!(n2 > 0.0) || !kerf__finite(n2)) ok = 0;
-        else sc[j] = 1.0 / sqrt(n2);
+    if (ok) {
+        /* A^T A and A^T b in one pass over the rows: the sums are
+         * independent, so they run side by side instead of one after the
+         * other (each is a chain of dependent additions) */
+        double acc[4][5];
+        memset(acc, 0, sizeof acc);
+        for (i = 0; i < rows; ++i) {
+            const double *r = A + i * cols;
+            for (j = 0; j < cols; ++j) {
+                for (k = j; k < cols; ++k) acc[j][k] += r[j] * r[k];
+                acc[j][4] += r[j] * b[i];
+            }
+        }
+        for (j = 0; ok && j < cols; ++j) {
+            if (!(acc[j][j] > 0.0) || !kerf__finite(acc[j][j])) ok = 0;
+            else sc[j] = 1.0 / sqrt(acc[j][j]);
+        }
+        for (j = 0; ok && j < cols; ++j) {
+            for (k = j; k < cols; ++k) N[j][k] = N[k][j] = acc[j][k] * sc[j] * sc[k];
+            y[j] = acc[j][4] * sc[j];
+        }
     }
     if (ok) {
-        for (j = 0; j < cols; ++j) {
-            for (k = j; k < cols; ++k) {
-                double v = 0.0;
-                for (i = 0; i < rows; ++i) v += A[i * cols + j] * A[i * cols + k];
-                N[j][k] = N[k][j] = v * sc[j] * sc[k];
-            }
-            y[j] = 0.0;
-            for (i = 0; i < rows; ++i) y[j] += A[i * cols + j] * b[i];
-            y[j] *= sc[j];
-        }
         /* Cholesky N = L L^T in place (lower triangle) */
         for (j = 0; ok && j < cols; ++j) {
             double dj = N[j][j];

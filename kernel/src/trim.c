@@ -111,10 +111,13 @@ static double poly_area(const kerf_bezier *s)
 {
     size_t n = s->degree, i, j;
     const double *P = s->points;
-    double area = 0.0;
+    double area = 0.0, bn[KERF_MAX_DEGREE + 1], bn1[KERF_MAX_DEGREE + 1], b2[2 * KERF_MAX_DEGREE + 1];
+    kerf__binom_row(n, bn);
+    kerf__binom_row(n - 1, bn1);
+    kerf__binom_row(2 * n - 1, b2);
     for (i = 0; i <= n; ++i)
         for (j = 0; j < n; ++j) {
-            double I = kerf__binom(n, i) * kerf__binom(n - 1, j) / (2.0 * (double)n * kerf__binom(2 * n - 1, i + j));
+            double I = bn[i] * bn1[j] / (2.0 * (double)n * b2[i + j]);
             double dx = P[2 * j + 2] - P[2 * j], dy = P[2 * j + 3] - P[2 * j + 1];
             area += 0.5 * (double)n * I * (P[2 * i] * dy - P[2 * i + 1] * dx);
         }
