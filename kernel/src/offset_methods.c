@@ -59,7 +59,7 @@
 #include "offset_internal.h"
 
 /* Offset points sampled per least-squares fit. */
-#define KERF_OFF_FIT_SAMPLES 16
+#define KERF_OFF_FIT_SAMPLES 8
 /* Parameter-correction passes of the least-squares methods. */
 #define KERF_OFF_PARAM_PASSES 3
 /* ...of the rational cubic, which starts from the Hoschek cubic's parameters. */
@@ -320,14 +320,15 @@ static int fit_tiller_hanson(const kerf__prog *P, double a, double b, kerf__oseg
 
 /* ---- Hoschek cubic ------------------------------------------------------------ */
 
-/* The Hoschek cubic in S; u: room for the samples' parameters (work). */
-static int hoschek_cubic_solve(const ends *e, double *l1, double *l2, kerf__oseg *S, double *u)
+/* The Hoschek cubic in S after `passes` parameter corrections; u: room for
+ * the samples' parameters (work). */
+static int hoschek_cubic_solve(const ends *e, double *l1, double *l2, kerf__oseg *S, double *u, int passes)
 {
     double A[2 * KERF_OFF_FIT_SAMPLES * 2], rhs[2 * KERF_OFF_FIT_SAMPLES], x[2];
     int pass, i, ok = 0;
     chord_params(e, u);
     *l1 = *l2 = e->chord / 3.0;
-    for (pass = 0; pass <= KERF_OFF_PARAM_PASSES; ++pass) {
+    for (pass = 0; pass <= passes; ++pass) {
         for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i) {
             double B[4];
             int c;
@@ -344,7 +345,7 @@ static int hoschek_cubic_solve(const ends *e, double *l1, double *l2, kerf__oseg
         *l2 = x[1];
         ok = 1;
         set_cubic(S, e, *l1, *l2);
-        if (pass < KERF_OFF_PARAM_PASSES) correct_params(S, e, u); /* for the next pass */
+        if (pass < passes) correct_params(S, e, u); /* for the next pass */
     }
     set_cubic(S, e, *l1, *l2);
     return ok;
@@ -356,7 +357,7 @@ static int fit_hoschek_cubic(const kerf__prog *P, double a, double b, kerf__oseg
     double l1, l2, u[KERF_OFF_FIT_SAMPLES];
     end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
-    hoschek_cubic_solve(&e, &l1, &l2, S, u);
+    hoschek_cubic_solve(&e, &l1, &l2, S, u, KERF_OFF_PARAM_PASSES);
     return 0;
 }
 
@@ -389,7 +390,7 @@ static int fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S)
     kerf_newton_options o = KERF_NEWTON_OPTIONS_INIT;
     end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
-    hoschek_cubic_solve(&e, &l1, &l2, S, u);
+    hoschek_cubic_solve(&e, &l1, &l2, S, u, KERF_OFF_PARAM_PASSES);
     g.e = &e;
     x0[0] = l1;
     x0[1] = l2;
@@ -536,7 +537,9 @@ static void g2_cubic(const ends *e, kerf__oseg *S, double *u)
     if (n == 1 || n == -1) {
         set_cubic(S, e, r[0][0], r[0][1]);
     } else {
-        hoschek_cubic_solve(e, &l1h, &l2h, S, uh);
+        /* to choose between roots the chord-length solution suffices; as
+         * the fallback the cubic gets its parameter corrections */
+        hoschek_cubic_solve(e, &l1h, &l2h, S, uh, n > 0 ? 0 : KERF_OFF_PARAM_PASSES);
         for (i = 1; i < n; ++i)
             if (fabs(r[i][0] - l1h) + fabs(r[i][1] - l2h) < fabs(r[k][0] - l1h) + fabs(r[k][1] - l2h)) k = i;
         if (n > 0) set_cubic(S, e, r[k][0], r[k][1]);
