@@ -7,9 +7,11 @@
  * loops, kerf_bezier_intersect and kerf_curve_self_intersect); a piece of the
  * raw offset belongs to the boundary of the offset region exactly when its
  * points lie at distance |d| from the whole input, so each piece is kept when
- * its middle point's global distance to the input (kerf_bezier_nearest on
- * every input segment whose box is near) is at least |d| - KERF_TRIM_KEEP tol
- * (pieces inside swallowtails and overlaps are closer by far more than tol);
+ * its middle point's global distance to the input is at least
+ * |d| - KERF_TRIM_KEEP tol (pieces inside swallowtails and overlaps are
+ * closer by far more than tol) -- decided per input segment whose box is
+ * near by the sign of the squared-distance polynomial's Bernstein
+ * coefficients (input_closer), the nearest point only where that cannot;
  * the kept pieces are chained end to end into loops.  Input orientation is
  * normalised by nesting (even depth counter-clockwise), so the normal points
  * out of the material on every loop and the sign of d means grow / shrink.
@@ -49,6 +51,12 @@
 #define KERF_TRIM_ISECT 1e4
 /* Polyline samples per segment for nesting tests. */
 #define KERF_TRIM_NEST_SAMPLES 32
+/* The classification's test "is the input nearer than r" decides on
+ * Bernstein coefficients up to this input degree, halving at most
+ * KERF_TRIM_CLOSE_DEPTH times (then, and above the degree, by the nearest
+ * point). */
+#define KERF_TRIM_CLOSE_DEGREE 7
+#define KERF_TRIM_CLOSE_DEPTH 40
 /* Samples per segment testing a left-over open chain for lying on the loops. */
 #define KERF_TRIM_DUP_SAMPLES 8
 /* Turns of the tangent (radians) below which a joint is no corner to fillet. */
@@ -713,11 +721,70 @@ static int index_build(const kerf_region *in, const kerf_allocator *alloc, input
     return 0;
 }
 
-/* Distance from q to the input if it is below r, else a value >= r. */
-static double input_distance(const input_index *ix, const double *q, double r)
+/* Whether the Bernstein polynomial c (degree m) takes a negative value on
+ * [0, 1]: no when every coefficient is >= 0 (the polynomial lies in their
+ * convex hull), yes when an end value or the midpoint value is negative,
+ * otherwise decided on both halves; -1 when still undecided after `depth`
+ * halvings. */
+static int bern_negative(size_t m, const double *c, int depth)
+{
+    double lo[2 * KERF_TRIM_CLOSE_DEGREE + 1], hi[2 * KERF_TRIM_CLOSE_DEGREE + 1];
+    size_t i, k;
+    int all = 1, r1, r2;
+    if (c[0] < 0 || c[m] < 0) return 1;
+    for (i = 1; i < m && all; ++i) all = c[i] >= 0;
+    if (all) return 0;
+    if (depth == 0) return -1;
+    /* de Casteljau at 1/2: lo and hi share the midpoint value lo[m] = hi[0] */
+    memcpy(hi, c, (m + 1) * sizeof *hi);
+    lo[0] = hi[0];
+    for (k = 1; k <= m; ++k) {
+        for (i = 0; i + k <= m; ++i) hi[i] = 0.5 * (hi[i] + hi[i + 1]);
+        lo[k] = hi[0];
+    }
+    if (lo[m] < 0) return 1;
+    r1 = bern_negative(m, lo, depth - 1);
+    if (r1 == 1) return 1;
+    r2 = bern_negative(m, hi, depth - 1);
+    if (r2 == 1) return 1;
+    return r1 < 0 || r2 < 0 ? -1 : 0;
+}
+
+/* Whether some point of segment s is nearer than r to q: the sign of
+ * D(t) = |A(t) - q w(t)|^2 - r^2 w(t)^2 in Bernstein form (A, w the
+ * homogeneous points and weight, w > 0: D < 0 exactly where the distance is
+ * below r), degree 2n; -1 when undecided (degree above
+ * KERF_TRIM_CLOSE_DEGREE, or the depth limit: distance within rounding of r). */
+static int seg_closer(const kerf_bezier *s, const double *q, double r)
+{
+    double X[KERF_TRIM_CLOSE_DEGREE + 1], Y[KERF_TRIM_CLOSE_DEGREE + 1], W[KERF_TRIM_CLOSE_DEGREE + 1];
+    double XX[2 * KERF_TRIM_CLOSE_DEGREE + 1], YY[2 * KERF_TRIM_CLOSE_DEGREE + 1], WW[2 * KERF_TRIM_CLOSE_DEGREE + 1];
+    size_t n = s->degree, i;
+    if (n > KERF_TRIM_CLOSE_DEGREE || s->dim != 2) return -1;
+    for (i = 0; i <= n; ++i) {
+        double w = s->weights ? s->weights[i] : 1.0;
+        X[i] = w * (s->points[2 * i] - q[0]);
+        Y[i] = w * (s->points[2 * i + 1] - q[1]);
+        W[i] = w;
+    }
+    kerf__bern_mul(n, X, n, X, XX);
+    kerf__bern_mul(n, Y, n, Y, YY);
+    if (s->weights)
+        kerf__bern_mul(n, W, n, W, WW);
+    else
+        for (i = 0; i <= 2 * n; ++i) WW[i] = 1.0;
+    for (i = 0; i <= 2 * n; ++i) XX[i] += YY[i] - r * r * WW[i];
+    return bern_negative(2 * n, XX, KERF_TRIM_CLOSE_DEPTH);
+}
+
+/* Whether the input comes nearer than r to q (r <= 0: never): segments
+ * whose boxes are within r, by seg_closer, by the nearest point where that
+ * cannot decide. */
+static int input_closer(const input_index *ix, const double *q, double r)
 {
     size_t lo = 0, hi = ix->n, k;
-    double best = HUGE_VAL, x0 = q[0] - r - ix->wmax;
+    double x0 = q[0] - r - ix->wmax;
+    if (!(r > 0)) return 0;
     while (lo < hi) {
         size_t mid = (lo + hi) / 2;
         if (ix->s[mid].box[0] < x0)
@@ -728,10 +795,13 @@ static double input_distance(const input_index *ix, const double *q, double r)
     for (k = lo; k < ix->n && ix->s[k].box[0] <= q[0] + r; ++k) {
         const double *b = ix->s[k].box;
         double dx = fmax(0.0, fmax(b[0] - q[0], q[0] - b[2])), dy = fmax(0.0, fmax(b[1] - q[1], q[1] - b[3])), dist;
-        if (hypot(dx, dy) >= fmin(best, r)) continue;
-        if (kerf_bezier_nearest(&ix->s[k].seg, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < best) best = dist;
+        int c;
+        if (hypot(dx, dy) >= r) continue;
+        c = seg_closer(&ix->s[k].seg, q, r);
+        if (c == 1) return 1;
+        if (c < 0 && kerf_bezier_nearest(&ix->s[k].seg, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < r) return 1;
     }
-    return best;
+    return 0;
 }
 
 static void pend(const tpiece *p, int last, double *x)
@@ -1519,7 +1589,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
         size_t c;
         if (cuts[i].count > 1) qsort(cuts[i].u, cuts[i].count, sizeof(double), cmp_double);
         for (c = 0; c <= cuts[i].count; ++c) {
-            double next = c < cuts[i].count ? cuts[i].u[c] : 1.0, mid[2], dist;
+            double next = c < cuts[i].count ? cuts[i].u[c] : 1.0, mid[2];
             tpiece t;
             if (next - prev < 1e-12) continue;
             memset(&t, 0, sizeof t);
@@ -1553,9 +1623,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                      * it unless the input is closer to it than its own corner */
                     double need = fabs(d);
                     kerf_bezier_eval(&tb, us[q], mid, NULL);
-                    dist = input_distance(&index, mid, fabs(d) + tol);
                     if (t.join) need = fmin(need, hypot(mid[0] - t.V[0], mid[1] - t.V[1]));
-                    if (dist < need - KERF_TRIM_KEEP * tol) keep = 0;
+                    if (input_closer(&index, mid, need - KERF_TRIM_KEEP * tol)) keep = 0;
                 }
                 if (!keep) {
                     prev = next;
