@@ -49,6 +49,15 @@ class Bezier:
         # validate once, eagerly: a bad segment fails here, not later
         _kerf.bezier_bbox(self.points, self.weights, False)
 
+    @classmethod
+    def _from_kernel(cls, points, weights):
+        # a segment the kernel made: already valid float64 arrays of the right
+        # shapes, so no conversion and no second validation
+        b = object.__new__(cls)
+        b.points = points
+        b.weights = weights
+        return b
+
     @property
     def degree(self) -> int:
         return self.points.shape[0] - 1
@@ -212,11 +221,7 @@ class BSpline:
             first, last = segs[0][0][0], segs[-1][0][-1]
             scale = max(float(np.abs(self.points).max()), 1e-300)
             closed = bool(np.max(np.abs(first - last)) <= 1e-12 * scale)
-        return Curve(
-            [Bezier(p, w) for p, w, _, _ in segs],
-            closed=closed,
-            params=[segs[0][2]] + [b for _, _, _, b in segs],
-        )
+        return Curve._from_kernel(segs, closed)
 
 
 class Curve:
@@ -247,6 +252,19 @@ class Curve:
             from ._errors import InvalidArgumentError
 
             raise InvalidArgumentError("params must increase, one more than the segments", -2, 3, -1)
+
+    @classmethod
+    def _from_kernel(cls, segs, closed, with_params=True):
+        # the kernel's (points, weights, a, b) segments of one chain: valid, one
+        # dimension, increasing parameters
+        c = object.__new__(cls)
+        c.segments = [Bezier._from_kernel(p, w) for p, w, _, _ in segs]
+        c.closed = bool(closed)
+        if with_params:
+            c.params = np.array([segs[0][2]] + [b for _, _, _, b in segs], dtype=np.float64)
+        else:
+            c.params = np.arange(len(segs) + 1, dtype=np.float64)
+        return c
 
     def __getstate__(self):
         return (self.segments, self.closed, self.params)
@@ -404,11 +422,7 @@ class Curve:
         segs, closed, err, fits = _kerf.curve_offset(
             *self._abi(), float(d), float(tol), str(method), int(max_segments), int(samples)
         )
-        curve = Curve(
-            [Bezier(p, w) for p, w, _, _ in segs],
-            closed=closed,
-            params=[segs[0][2]] + [b for _, _, _, b in segs],
-        )
+        curve = Curve._from_kernel(segs, closed)
         return OffsetResult(curve, err, fits, method, float(d), float(tol))
 
     def offset_error(self, d, offset, samples=200):
@@ -500,7 +514,7 @@ def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="au
 
         raise InvalidArgumentError(f"cap must be one of {CAPS}, got {cap!r}", -2, 8, -1)
     chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
-    loops, _ = _kerf.region_offset([c._abi() for c in chains], float(d), float(tol), JOINS.index(join),
+    loops = _kerf.region_offset([c._abi() for c in chains], float(d), float(tol), JOINS.index(join),
                                    float(miter_limit), str(method), 1e-9, bool(outline), CAPS.index(cap),
                                    float(fillet))
-    return [Curve([Bezier(p, w) for p, w, _, _ in segs], closed=closed) for segs, closed, _ in loops]
+    return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed, _ in loops]

@@ -683,7 +683,7 @@ struct RegionHandle {
     ~RegionHandle() { kerf_region_free(r); }
 };
 
-py::tuple region_offset(const py::list &curves, double d, double tol, int32_t join, double miter_limit,
+py::list region_offset(const py::list &curves, double d, double tol, int32_t join, double miter_limit,
                         const std::string &method, double close_tol, bool outline, int32_t cap, double fillet)
 {
     std::vector<std::unique_ptr<CurveHandle>> keep;
@@ -714,12 +714,7 @@ py::tuple region_offset(const py::list &curves, double d, double tol, int32_t jo
         kerf_region_loop_area(out.r, i, &area, nullptr);
         loops.append(py::make_tuple(curve_segments(l), kerf_curve_is_closed(l) != 0, area));
     }
-    py::list inputs;
-    for (size_t i = 0; i < kerf_region_loop_count(in.r); ++i) {
-        const kerf_curve *l = kerf_region_loop(in.r, i);
-        inputs.append(py::make_tuple(curve_segments(l), kerf_curve_is_closed(l) != 0));
-    }
-    return py::make_tuple(loops, inputs);
+    return loops;
 }
 
 py::list curve_self_intersect(const py::list &segments, bool closed, const py::object &params, double tol)
@@ -1442,7 +1437,7 @@ PYBIND11_MODULE(_kerf, m)
           py::arg("miter_limit") = 4.0, py::arg("method") = "auto", py::arg("close_tol") = 1e-9,
           py::arg("outline") = false, py::arg("cap") = 0, py::arg("fillet") = 0.0,
           "Trimmed offset of a region of chains [(segments, closed, params), ...]: "
-          "([(segments, closed, area), ...] loops, the oriented input loops).");
+          "its loops [(segments, closed, area), ...].");
     m.def("curve_self_intersect", &curve_self_intersect, py::arg("segments"), py::arg("closed"), py::arg("params"),
           py::arg("tol") = 1e-9, "Self-intersections [(s, t, x, y, tangential), ...].");
     m.def("offset_methods", &offset_methods, "Names of the offset methods, by their C enum value.");
