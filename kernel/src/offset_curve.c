@@ -602,13 +602,20 @@ typedef struct {
     double c[BP_MAX];
 } bpoly;
 
+/* Copy f into out: its coefficients only (a bpoly holds BP_MAX). */
+static void bp_copy(const bpoly *f, bpoly *out)
+{
+    out->n = f->n;
+    memcpy(out->c, f->c, (f->n + 1) * sizeof f->c[0]);
+}
+
 static int bp_mul(const bpoly *f, const bpoly *g, bpoly *out)
 {
     bpoly r;
     if (f->n + g->n >= BP_MAX) return -1;
     r.n = f->n + g->n;
     kerf__bern_mul(f->n, f->c, g->n, g->c, r.c);
-    *out = r;
+    bp_copy(&r, out);
     return 0;
 }
 
@@ -618,7 +625,7 @@ static int bp_elevate(const bpoly *f, size_t m, bpoly *out)
     bpoly one;
     size_t i;
     if (m == f->n) {
-        *out = *f;
+        bp_copy(f, out);
         return 0;
     }
     one.n = m - f->n;
@@ -1036,7 +1043,8 @@ typedef struct {
  * it. */
 #define KERF_OFF_SCREEN_SAMPLES 8
 
-static double screen_error(const kerf__prog *P, double a, double b, const kerf__oseg *S, double eps)
+static double screen_error(const kerf__prog *P, double a, double b, const kerf__oseg *S, double eps,
+                           double limit)
 {
     kerf__oeval T;
     double best = 0.0, shift = 0.0, sh1 = 0.0, e[KERF_OFF_SCREEN_SAMPLES + 1];
@@ -1047,6 +1055,7 @@ static double screen_error(const kerf__prog *P, double a, double b, const kerf__
         if (j >= 2) shift = 2.0 * shift - sh1; /* extrapolated, as in sampled_max */
         sh1 = sh0;
         e[j] = err_forward(P, a, b, &T, (double)j / KERF_OFF_SCREEN_SAMPLES, eps, &shift);
+        if (e[j] > limit) return HUGE_VAL; /* a fail is all the caller needs */
         if (!(e[j] <= best)) { /* NaN propagates as a failure */
             best = e[j];
             jb = j;
@@ -1080,7 +1089,7 @@ static double thorough_error(const drive_state *ds, const kerf__prog *P, double 
 static double measure(const drive_state *ds, const kerf__prog *P, double a, double b, const kerf__oseg *S,
                       int thorough)
 {
-    return thorough ? thorough_error(ds, P, a, b, S) : screen_error(P, a, b, S, KERF_OFF_MEASURE_EPS * ds->tol);
+    return thorough ? thorough_error(ds, P, a, b, S) : screen_error(P, a, b, S, KERF_OFF_MEASURE_EPS * ds->tol, HUGE_VAL);
 }
 
 /* Fit [a, b] and measure it as `how` says. */
@@ -1095,9 +1104,14 @@ static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, do
         if (kerf__offset_fit_auto(P, a, b, &T[0], &T[1]) != 0) return HUGE_VAL;
         /* the rational cubic first (it starts from the G2 cubic and is the
          * better one almost everywhere); the G2 cubic is measured only when
-         * the rational one fails, and the smaller error wins */
+         * the rational one fails, and the smaller error wins -- screened, it
+         * only matters when it passes, so its screen gives up at the first
+         * sample above tol (on the bench set it passed in 2 of the 83 fits
+         * where the rational failed) */
         e1 = measure(ds, P, a, b, &T[1], first);
-        e0 = e1 <= ds->tol ? HUGE_VAL : measure(ds, P, a, b, &T[0], first);
+        e0 = e1 <= ds->tol ? HUGE_VAL
+             : first       ? thorough_error(ds, P, a, b, &T[0])
+                           : screen_error(P, a, b, &T[0], KERF_OFF_MEASURE_EPS * ds->tol, ds->tol);
         *S = e1 <= e0 ? T[1] : T[0];
         best = e1 <= e0 ? e1 : e0;
         if (how == MEASURE_BOTH && best < HUGE_VAL) best = thorough_error(ds, P, a, b, S);
