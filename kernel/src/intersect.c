@@ -145,6 +145,53 @@ static void add_cand(cand_list *cl, double s, double t)
     ++cl->count;
 }
 
+/* Whether P (ending at the joint) and Q (starting there) can meet only
+ * within tol / 2 of the joint, so that their pair needs no subdivision
+ * (drop_near removes what lies within tol of it).  With Ja = P's end,
+ * Jb = Q's start and t their mean end tangent: every other control point of
+ * P strictly behind the line through Ja across t, by at least mA, every
+ * other one of Q strictly ahead of the parallel line through Jb.  By
+ * the convex hull property (positive weights) P lies behind its line and Q
+ * ahead of its own, so a common point lies in the strip between the lines,
+ * of width w = max(0, (Ja - Jb).t/|t|) <= |Ja - Jb|; a point of P in it has
+ * Bernstein weight at most w / mA off Ja, so it is within (w / mA) DA of Ja
+ * (DA: the farthest control point of P from Ja).  Exactly one joint point
+ * (w = 0): the curves share nothing else. */
+static int joint_apart(const piece *P, const piece *Q, double tol)
+{
+    double Ja[2], Jb[2], x[2], t[2], tn, mA = HUGE_VAL, DA = 0.0, w;
+    size_t k;
+    if (P->n < 1 || Q->n < 1) return 0;
+    piece_point(P, P->n, Ja);
+    piece_point(Q, 0, Jb);
+    piece_point(P, P->n - 1, x);
+    t[0] = Ja[0] - x[0];
+    t[1] = Ja[1] - x[1];
+    piece_point(Q, 1, x);
+    t[0] += x[0] - Jb[0];
+    t[1] += x[1] - Jb[1];
+    tn = hypot(t[0], t[1]);
+    if (!(tn > 0)) return 0;
+    t[0] /= tn;
+    t[1] /= tn;
+    for (k = 0; k < P->n; ++k) {
+        double e;
+        piece_point(P, k, x);
+        e = -((x[0] - Ja[0]) * t[0] + (x[1] - Ja[1]) * t[1]);
+        if (!(e > 0)) return 0;
+        mA = fmin(mA, e);
+        DA = fmax(DA, hypot(x[0] - Ja[0], x[1] - Ja[1]));
+    }
+    for (k = 1; k <= Q->n; ++k) {
+        double e;
+        piece_point(Q, k, x);
+        e = (x[0] - Jb[0]) * t[0] + (x[1] - Jb[1]) * t[1];
+        if (!(e > 0)) return 0;
+    }
+    w = fmax(0.0, (Ja[0] - Jb[0]) * t[0] + (Ja[1] - Jb[1]) * t[1]);
+    return w == 0.0 || w / mA * DA <= 0.5 * tol;
+}
+
 static void recurse(cand_list *cl, const piece *A, const piece *B, int depth)
 {
     double la[2], ha[2], lb[2], hb[2], ea, eb, g = 0.5 * cl->tol;
@@ -154,10 +201,13 @@ static void recurse(cand_list *cl, const piece *A, const piece *B, int depth)
     if (la[0] - g > hb[0] || lb[0] - g > ha[0] || la[1] - g > hb[1] || lb[1] - g > ha[1]) return;
     ea = fmax(ha[0] - la[0], ha[1] - la[1]);
     eb = fmax(hb[0] - lb[0], hb[1] - lb[1]);
-    if (cl->joint && ea <= cl->jlim && eb <= cl->jlim &&
-        ((cl->joint == 1 && A->s1 == cl->ja && B->s0 == cl->jb) ||
-         (cl->joint == 2 && A->s0 == cl->ja && B->s1 == cl->jb)))
-        return;
+    if (cl->joint && ((cl->joint == 1 && A->s1 == cl->ja && B->s0 == cl->jb) ||
+                      (cl->joint == 2 && A->s0 == cl->ja && B->s1 == cl->jb))) {
+        /* the sub-pair holding the joint: done once it provably meets only
+         * there, or once both are small (see KERF_ISECT_JOINT) */
+        if (cl->joint == 1 ? joint_apart(A, B, cl->tol) : joint_apart(B, A, cl->tol)) return;
+        if (ea <= cl->jlim && eb <= cl->jlim) return;
+    }
     if ((ea <= cl->tol && eb <= cl->tol) || depth >= KERF_ISECT_MAX_DEPTH) {
         add_cand(cl, 0.5 * (A->s0 + A->s1), 0.5 * (B->s0 + B->s1));
         return;

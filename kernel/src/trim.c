@@ -810,28 +810,6 @@ static void pend(const tpiece *p, int last, double *x)
     kerf_bezier_eval(&b, last ? 1.0 : 0.0, x, NULL);
 }
 
-/* Whether a (ending at the joint J) and b (starting there) are separated by
- * the line through J across their mean tangent: every other control point of
- * a strictly behind it, every other one of b strictly ahead.  Then, by the
- * convex hull property (positive weights), J is their only common point: a
- * consecutive pair that needs no intersection test. */
-static int joint_separates(const tpiece *a, const tpiece *b)
-{
-    size_t na = a->degree, nb = b->degree, k;
-    const double *J = a->pts + 2 * na;
-    double t[2], L;
-    if (na < 1 || nb < 1) return 0;
-    t[0] = (J[0] - a->pts[2 * na - 2]) + (b->pts[2] - b->pts[0]);
-    t[1] = (J[1] - a->pts[2 * na - 1]) + (b->pts[3] - b->pts[1]);
-    L = hypot(t[0], t[1]);
-    if (!(L > 0) || hypot(b->pts[0] - J[0], b->pts[1] - J[1]) > 0) return 0; /* not one joint */
-    for (k = 0; k < na; ++k)
-        if (!((a->pts[2 * k] - J[0]) * t[0] + (a->pts[2 * k + 1] - J[1]) * t[1] < 0)) return 0;
-    for (k = 1; k <= nb; ++k)
-        if (!((b->pts[2 * k] - J[0]) * t[0] + (b->pts[2 * k + 1] - J[1]) * t[1] > 0)) return 0;
-    return 1;
-}
-
 /* ---- fillets at the corners trimming leaves -------------------------------------- */
 
 typedef struct {
@@ -1550,9 +1528,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                         pend(&raw.p[j], 1, bj);
                         if (hypot(bi[0] - aj[0], bi[1] - aj[1]) <= jt) joint |= 1;
                         if (hypot(ai[0] - bj[0], ai[1] - bj[1]) <= jt) joint |= 2;
-                        if ((joint == 1 && joint_separates(&raw.p[i], &raw.p[j])) ||
-                            (joint == 2 && joint_separates(&raw.p[j], &raw.p[i])))
-                            continue; /* they meet only at the joint */
+                        /* (a consecutive pair separated at its joint costs one test
+                         * there: kerf__intersect_pair's joint_apart) */
                         got = kerf__intersect_pair(&a, &b, itol, joint, scale, iwork, isect, 256);
                         if (got == (size_t)-1) continue; /* overlapping stretches: left to the distance test */
                         cnt = got < 256 ? got : 256;

@@ -125,6 +125,38 @@ TEST_CASE("the parabola's offset at d = -0.8 crosses itself on x = 0 (seed 002)"
     kerf_curve_free(c);
 }
 
+TEST_CASE("consecutive segments: only the joint when they stay apart, a crossing when one turns back", "[intersect][oracle]")
+{
+    // A runs along y = 0 from (0, 0) to (2, 0); B leaves the joint (2, 0).
+    // Apart: B goes on to the right, every control point ahead of the joint
+    // (the joint test settles the pair at once) -- no intersection.  Back: B
+    // turns and crosses y = 0 again; its crossing of A is where B's y
+    // vanishes, found by subdivision (the joint test cannot separate them).
+    kt::Seg a = seg({ 0, 0, 0.7, 0, 1.3, 0, 2, 0 });
+    kt::Seg apart = seg({ 2, 0, 2.5, 1, 3.5, 1, 4, 0 });
+    kt::Seg back = seg({ 2, 0, 2.5, 1, 0.5, 1, 1, -1 });
+    for (int turn = 0; turn < 2; ++turn) {
+        kerf_bezier s[2] = { a.view(), (turn ? back : apart).view() };
+        kerf_curve *c = nullptr;
+        REQUIRE(kerf_curve_from_beziers(2, s, 0, nullptr, &c, nullptr) == KERF_OK);
+        kerf_intersection x[8];
+        size_t n = 0;
+        REQUIRE(kerf_curve_self_intersect(c, 1e-12, nullptr, x, 8, &n, nullptr) == KERF_OK);
+        if (!turn) {
+            CHECK(n == 0);
+        } else {
+            REQUIRE(n == 1);
+            // B's y(u) = 3u(1-u)^2 + 3u^2(1-u) - u^3 = 3u - 3u^2 - u^3 = 0 at
+            // u = (-3 + sqrt(21)) / 2, where x = B's x(u)
+            double u = (-3 + std::sqrt(21.0)) / 2, v = 1 - u;
+            double xb = 2 * v * v * v + 3 * 2.5 * u * v * v + 3 * 0.5 * u * u * v + u * u * u;
+            CHECK(x[0].point[1] == Approx(0).margin(1e-12));
+            CHECK(x[0].point[0] == Approx(xb).margin(1e-12));
+        }
+        kerf_curve_free(c);
+    }
+}
+
 TEST_CASE("intersection bad input and overlap", "[intersect][badinput]")
 {
     kt::Seg l1 = seg({ 0, 0, 2, 2 });
