@@ -159,18 +159,23 @@ kerf_status kerf_bernstein_basis(size_t degree, double t, double *out, kerf_repo
     return kerf__done(report, KERF_OK);
 }
 
-kerf_status kerf_bezier_eval(const kerf_bezier *curve, double t, double *out,
-                             kerf_report *report)
+void kerf__eval_point(const kerf_bezier *curve, double t, double *out)
 {
     double h[KERF_SEG_DOUBLES], p[KERF_HDIM];
     size_t stride, k;
+    stride = kerf__pack(curve, h);
+    kerf__decasteljau(curve->degree, stride, h, t, p);
+    for (k = 0; k < curve->dim; ++k) out[k] = curve->weights ? p[k] / p[curve->dim] : p[k];
+}
+
+kerf_status kerf_bezier_eval(const kerf_bezier *curve, double t, double *out,
+                             kerf_report *report)
+{
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_bezier(curve, 1, report));
     KERF_TRY(kerf__check_param(t, 0.0, 1.0, 2, 0, report));
     KERF_TRY(kerf__check_ptr(out, 3, "out", report));
-    stride = kerf__pack(curve, h);
-    kerf__decasteljau(curve->degree, stride, h, t, p);
-    for (k = 0; k < curve->dim; ++k) out[k] = curve->weights ? p[k] / p[curve->dim] : p[k];
+    kerf__eval_point(curve, t, out);
     return kerf__done(report, KERF_OK);
 }
 

@@ -57,6 +57,9 @@ size_t kerf__pack(const kerf_bezier *c, double *h);
 void kerf__unpack(size_t count, size_t dim, int rational, const double *h, double *points,
                   double *weights);
 
+/* kerf_bezier_eval without its argument checks, for segments the kernel
+ * made or has validated. */
+void kerf__eval_point(const kerf_bezier *curve, double t, double *out);
 /* de Casteljau on stride-`stride` rows in place-free form: value at t. */
 void kerf__decasteljau(size_t degree, size_t stride, const double *h, double t, double *out);
 /* Split rows h at t into left and right (each (degree+1)*stride). */

@@ -195,12 +195,12 @@ static int winding(const kerf_curve *c, const double *q)
     double prev[2];
     kerf_bezier s;
     kerf_curve_segment(c, 0, &s, NULL, NULL, NULL);
-    kerf_bezier_eval(&s, 0.0, prev, NULL);
+    kerf__eval_point(&s, 0.0, prev);
     for (i = 0; i < n; ++i) {
         kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
         for (j = 1; j <= KERF_TRIM_NEST_SAMPLES; ++j) {
             double p[2];
-            kerf_bezier_eval(&s, (double)j / KERF_TRIM_NEST_SAMPLES, p, NULL);
+            kerf__eval_point(&s, (double)j / KERF_TRIM_NEST_SAMPLES, p);
             if (prev[1] <= q[1]) {
                 if (p[1] > q[1] && (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) > 0) ++w;
             } else if (p[1] <= q[1] &&
@@ -259,7 +259,7 @@ static void chain_end(const kerf_curve *c, int last, double *p)
 {
     kerf_bezier s;
     kerf_curve_segment(c, last ? kerf_curve_segment_count(c) - 1 : 0, &s, NULL, NULL, NULL);
-    kerf_bezier_eval(&s, last ? 1.0 : 0.0, p, NULL);
+    kerf__eval_point(&s, last ? 1.0 : 0.0, p);
 }
 
 /* A curve's box (of its segments' control points) and its index. */
@@ -603,11 +603,11 @@ static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, double
                 double V[2], P[2], Q[2], tP[2], tQ[2];
                 size_t fi = next < m ? next : 0;
                 kerf_curve_segment(loop, j, &sj, NULL, NULL, NULL);
-                kerf_bezier_eval(&in, 1.0, V, NULL);
+                kerf__eval_point(&in, 1.0, V);
                 kerf_curve_segment(off, next - 1, &last, NULL, NULL, NULL);
                 kerf_curve_segment(off, fi, &first, NULL, NULL, NULL);
-                kerf_bezier_eval(&last, 1.0, P, NULL);
-                kerf_bezier_eval(&first, 0.0, Q, NULL);
+                kerf__eval_point(&last, 1.0, P);
+                kerf__eval_point(&first, 0.0, Q);
                 unit_tangent(&in, 1.0, tP);
                 unit_tangent(&sj, 0.0, tQ);
                 if (push_join(l, V, P, Q, tP, tQ, d, o)) {
@@ -804,10 +804,12 @@ static int input_closer(const input_index *ix, const double *q, double r)
     return 0;
 }
 
+/* An end point of a piece: its end control point. */
 static void pend(const tpiece *p, int last, double *x)
 {
-    kerf_bezier b = pview(p);
-    kerf_bezier_eval(&b, last ? 1.0 : 0.0, x, NULL);
+    const double *q = p->pts + (last ? 2 * p->degree : 0);
+    x[0] = q[0];
+    x[1] = q[1];
 }
 
 /* ---- fillets at the corners trimming leaves -------------------------------------- */
@@ -1024,8 +1026,8 @@ static int fillet_corner(tpiece **P, size_t len, int closed, size_t k, unsigned 
         if (kerf_bezier_subsegment(&va, 0.0, x[0], pa, wa, NULL) != KERF_OK ||
             kerf_bezier_subsegment(&vb, x[1], 1.0, pb, wb, NULL) != KERF_OK)
             return 0;
-        kerf_bezier_eval(&va, x[0], PA, NULL);
-        kerf_bezier_eval(&vb, x[1], PB, NULL);
+        kerf__eval_point(&va, x[0], PA);
+        kerf__eval_point(&vb, x[1], PB);
         centre_offset(&va, rs, x[0], C, o1, &g);
         a0 = atan2(PA[1] - C[1], PA[0] - C[0]);
         a1 = atan2(PB[1] - C[1], PB[0] - C[0]);
@@ -1286,7 +1288,7 @@ static void drop_duplicates(kerf_region *r, double tol)
             kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
             for (j = 0; j <= KERF_TRIM_DUP_SAMPLES && dup; ++j) {
                 double q[2];
-                kerf_bezier_eval(&s, (double)j / KERF_TRIM_DUP_SAMPLES, q, NULL);
+                kerf__eval_point(&s, (double)j / KERF_TRIM_DUP_SAMPLES, q);
                 if (!(others_distance(r, i, q, tol) <= tol)) dup = 0;
             }
         }
@@ -1414,8 +1416,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             mid = raw.count;
             kerf_curve_segment(loop, 0, &s0, NULL, NULL, NULL);
             kerf_curve_segment(loop, kerf_curve_segment_count(loop) - 1, &s1, NULL, NULL, NULL);
-            kerf_bezier_eval(&s0, 0.0, E0, NULL);
-            kerf_bezier_eval(&s1, 1.0, E1, NULL);
+            kerf__eval_point(&s0, 0.0, E0);
+            kerf__eval_point(&s1, 1.0, E1);
             unit_tangent(&s0, 0.0, T0);
             unit_tangent(&s1, 1.0, T1);
             T0[0] = -T0[0];
@@ -1599,7 +1601,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                     /* a miter or bevel lies off the |d| boundary by design: keep
                      * it unless the input is closer to it than its own corner */
                     double need = fabs(d);
-                    kerf_bezier_eval(&tb, us[q], mid, NULL);
+                    kerf__eval_point(&tb, us[q], mid);
                     if (t.join) need = fmin(need, hypot(mid[0] - t.V[0], mid[1] - t.V[1]));
                     if (input_closer(&index, mid, need - KERF_TRIM_KEEP * tol)) keep = 0;
                 }
