@@ -300,44 +300,29 @@ static void seg_view(const kerf_curve *c, size_t i, kerf_bezier *v)
     v->weights = c->rational[i] ? c->weights + c->offset[i] : NULL;
 }
 
-kerf_status kerf_curve_continuity(const kerf_curve *curve, size_t joint, double tol, double angle_tol,
-                                  int32_t *g, kerf_report *report)
+int32_t kerf__joint_continuity(const kerf_curve *curve, size_t joint, double tol, double angle_tol, int32_t upto,
+                               double *gap_out)
 {
     kerf_bezier a, b;
-    size_t i, j, n, k, dim;
+    size_t i, j, n = curve->count, k, dim = curve->dim;
     double da[3 * KERF_MAX_DIM], db[3 * KERF_MAX_DIM], gap = 0, ta = 0, tb = 0, dot = 0, size = 0;
-    KERF_BEGIN(report);
-    KERF_TRY(kerf__check_ptr(curve, 1, "curve", report));
-    n = curve->count;
-    if (joint >= (curve->closed ? n : n - 1))
-        return kerf__fail(report, KERF_ERR_DOMAIN, 2, (long long)joint, "joint %zu does not exist", joint);
-    if (!(tol >= 0) || !(angle_tol >= 0) || !kerf__finite(tol) || !kerf__finite(angle_tol))
-        return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tolerances must be finite and >= 0");
-    KERF_TRY(kerf__check_ptr(g, 5, "g", report));
     i = joint;
     j = (joint + 1) % n;
-    dim = curve->dim;
     seg_view(curve, i, &a);
     seg_view(curve, j, &b);
-    kerf_bezier_deriv(&a, 2, 1.0, da, NULL);
-    kerf_bezier_deriv(&b, 2, 0.0, db, NULL);
+    kerf_bezier_deriv(&a, 1, 1.0, da, NULL);
+    kerf_bezier_deriv(&b, 1, 0.0, db, NULL);
     for (k = 0; k < dim; ++k) {
         gap += (da[k] - db[k]) * (da[k] - db[k]);
         ta += da[dim + k] * da[dim + k];
         tb += db[dim + k] * db[dim + k];
         dot += da[dim + k] * db[dim + k];
     }
-    for (k = 0; k < (a.degree + 1) * dim; ++k) size = fmax(size, fabs(a.points[k]));
     gap = sqrt(gap);
-    if (gap > tol) {
-        *g = KERF_GAP;
-        if (report) report->residual = gap;
-        return kerf__done(report, KERF_OK);
-    }
-    *g = KERF_G0;
-    if (ta > 0 && tb > 0 && dim >= 2 && dim <= 3) {
+    if (gap_out) *gap_out = gap;
+    if (gap > tol) return KERF_GAP;
+    if (upto >= KERF_G1 && ta > 0 && tb > 0 && dim >= 2 && dim <= 3) {
         double cosang = dot / sqrt(ta * tb), cr2 = 0, ang;
-        kerf_frame fa, fb;
         /* the angle from the cross product: accurate for small angles */
         if (dim == 2) {
             double c = da[2] * db[3] - da[3] * db[2];
@@ -349,13 +334,32 @@ kerf_status kerf_curve_continuity(const kerf_curve *curve, size_t joint, double 
         }
         ang = atan2(sqrt(cr2 / (ta * tb)), cosang);
         if (ang <= angle_tol) {
-            *g = KERF_G1;
+            kerf_frame fa, fb;
+            if (upto < KERF_G2) return KERF_G1;
+            for (k = 0; k < (a.degree + 1) * dim; ++k) size = fmax(size, fabs(a.points[k]));
             if (kerf_bezier_frame(&a, 1.0, &fa, NULL) == KERF_OK && kerf_bezier_frame(&b, 0.0, &fb, NULL) == KERF_OK) {
                 double scale = fmax(fmax(fabs(fa.curvature), fabs(fb.curvature)), size > 0 ? 1.0 / size : 0.0);
-                if (fabs(fa.curvature - fb.curvature) <= angle_tol * scale) *g = KERF_G2;
+                if (fabs(fa.curvature - fb.curvature) <= angle_tol * scale) return KERF_G2;
             }
+            return KERF_G1;
         }
     }
+    return KERF_G0;
+}
+
+kerf_status kerf_curve_continuity(const kerf_curve *curve, size_t joint, double tol, double angle_tol,
+                                  int32_t *g, kerf_report *report)
+{
+    double gap = 0.0;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(curve, 1, "curve", report));
+    if (joint >= (curve->closed ? curve->count : curve->count - 1))
+        return kerf__fail(report, KERF_ERR_DOMAIN, 2, (long long)joint, "joint %zu does not exist", joint);
+    if (!(tol >= 0) || !(angle_tol >= 0) || !kerf__finite(tol) || !kerf__finite(angle_tol))
+        return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tolerances must be finite and >= 0");
+    KERF_TRY(kerf__check_ptr(g, 5, "g", report));
+    *g = kerf__joint_continuity(curve, joint, tol, angle_tol, KERF_G2, &gap);
+    if (*g == KERF_GAP && report) report->residual = gap;
     return kerf__done(report, KERF_OK);
 }
 
@@ -430,7 +434,7 @@ kerf_status kerf_curve_to_nurbs(const kerf_curve *curve, double tol, double angl
         removed[i] = 0;
         h[i + 1] = curve->params[i + 2] - curve->params[i + 1];
         if (p < 2) continue;
-        kerf_curve_continuity(curve, i, tol, angle_tol, &g, NULL);
+        g = kerf__joint_continuity(curve, i, tol, angle_tol, KERF_G1, NULL);
         if (g < KERF_G1) continue;
         for (q = 0; q < stride; ++q) {
             double a = J[q] - A[q], b = B[q] - J[q];

@@ -57,6 +57,12 @@ size_t kerf__pack(const kerf_bezier *c, double *h);
 void kerf__unpack(size_t count, size_t dim, int rational, const double *h, double *points,
                   double *weights);
 
+/* kerf_curve_continuity without its argument checks (a joint that exists,
+ * finite tolerances), deciding only up to `upto` (KERF_G0, G1 or G2: a G1
+ * joint is not tested for G2 when upto is KERF_G1); gap (not NULL): the
+ * distance between the two end points. */
+int32_t kerf__joint_continuity(const kerf_curve *curve, size_t joint, double tol, double angle_tol, int32_t upto,
+                               double *gap);
 /* kerf_bezier_eval without its argument checks, for segments the kernel
  * made or has validated. */
 void kerf__eval_point(const kerf_bezier *curve, double t, double *out);

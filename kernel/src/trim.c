@@ -597,7 +597,7 @@ static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, double
         if (i + 1 < n || closed) {
             int32_t g = KERF_G0;
             size_t j = (i + 1) % n;
-            kerf_curve_continuity(loop, i, tol, 1e-9, &g, NULL);
+            g = kerf__joint_continuity(loop, i, tol, 1e-9, KERF_G1, NULL);
             if (g < KERF_G1) {
                 kerf_bezier sj, last, first;
                 double V[2], P[2], Q[2], tP[2], tQ[2];
