@@ -482,23 +482,38 @@ static double err_backward(const kerf__prog *P, double a, double b, const kerf__
 
 typedef double (*err_fn)(const kerf__prog *, double, double, const kerf__oeval *, double, double, double *);
 
+/* The shifts of the two samples before the last one; next_shift predicts
+ * sample j's from the last one's (`shift`) by extrapolating the equally
+ * spaced samples: quadratically from the fourth on, linearly for the third. */
+typedef struct {
+    double s1, s2;
+} shift_history;
+
+static double next_shift(shift_history *h, unsigned j, double shift)
+{
+    double pred = j >= 3 ? 3.0 * shift - 3.0 * h->s1 + h->s2 : j >= 2 ? 2.0 * shift - h->s1 : shift;
+    h->s2 = h->s1;
+    h->s1 = shift;
+    return pred;
+}
+
 /* The largest error of f over N + 1 samples of [x0, x1], refined, each to
  * within eps.  covers (not NULL, forward measure only): whether the samples'
  * foot parameters run continuously from a to b (see kerf__seg_error).  Each
- * sample's Newton starts from the shift extrapolated linearly from the two
- * before it (the samples are equally spaced). */
+ * sample's Newton starts from the shift extrapolated from the ones before it
+ * (next_shift). */
 static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, const kerf__oeval *S,
                           unsigned N, double x0, double x1, double eps, int *covers)
 {
-    double best = -1.0, bx = x0, shift = 0.0, bshift = 0.0, sh, prev = 0.0, fl = 0.0, fr = 0.0, sh1 = 0.0;
+    double best = -1.0, bx = x0, shift = 0.0, bshift = 0.0, sh, prev = 0.0, fl = 0.0, fr = 0.0;
+    shift_history hist = { 0.0, 0.0 };
     double h = (x1 - x0) / (double)N, xl, xm, xr, fm, sprev = a, gap = KERF_OFF_FOOT_GAP * (b - a) / (double)N;
     unsigned j, jb = 0;
     int it;
     if (covers) *covers = 1;
     for (j = 0; j <= N; ++j) {
-        double x = x0 + (x1 - x0) * (double)j / (double)N, e, sh0 = shift;
-        if (j >= 2) shift = 2.0 * shift - sh1;
-        sh1 = sh0;
+        double x = x0 + (x1 - x0) * (double)j / (double)N, e;
+        shift = next_shift(&hist, j, shift);
         /* the end samples' feet exactly (no early stop): covers checks
          * that they are the piece's ends */
         e = f(P, a, b, S, x, covers && (j == 0 || j == N) ? 0.0 : eps, &shift);
@@ -1047,13 +1062,12 @@ static double screen_error(const kerf__prog *P, double a, double b, const kerf__
                            double limit)
 {
     kerf__oeval T;
-    double best = 0.0, shift = 0.0, sh1 = 0.0, e[KERF_OFF_SCREEN_SAMPLES + 1];
+    double best = 0.0, shift = 0.0, e[KERF_OFF_SCREEN_SAMPLES + 1];
+    shift_history hist = { 0.0, 0.0 };
     unsigned j, jb = 0;
     kerf__oseg_prepare(S, &T);
     for (j = 0; j <= KERF_OFF_SCREEN_SAMPLES; ++j) {
-        double sh0 = shift;
-        if (j >= 2) shift = 2.0 * shift - sh1; /* extrapolated, as in sampled_max */
-        sh1 = sh0;
+        shift = next_shift(&hist, j, shift); /* extrapolated, as in sampled_max */
         e[j] = err_forward(P, a, b, &T, (double)j / KERF_OFF_SCREEN_SAMPLES, eps, &shift);
         if (e[j] > limit) return HUGE_VAL; /* a fail is all the caller needs */
         if (!(e[j] <= best)) { /* NaN propagates as a failure */
