@@ -678,7 +678,9 @@ static void bp_coord(const kerf__prog *P, size_t k, bpoly *out)
     for (i = 0; i <= P->n; ++i) out->c[i] = (k == 2 && !P->rational) ? 1.0 : P->h[i * P->stride + k];
 }
 
-/* P(t) whose roots contain the cusps of the offset at distance d. */
+/* P(t) whose roots contain the cusps of the offset at distance d: 0 and
+ * P in out, 1 when the offset provably has no cusps (out untouched), -1
+ * when the degree is too high. */
 static int cusp_poly(const kerf__prog *P, double d, bpoly *out)
 {
     bpoly x, y, x1, y1, x2, y2, t1, t2, s, s3, cr;
@@ -689,10 +691,23 @@ static int cusp_poly(const kerf__prog *P, double d, bpoly *out)
     bp_deriv(&x1, &x2);
     bp_deriv(&y1, &y2);
     if (!P->rational) {
-        /* |h|^6 - d^2 (h x h')^2 */
-        if (bp_mul(&x1, &x1, &t1) || bp_mul(&y1, &y1, &t2) || bp_axpy(1.0, &t1, &t2, &s)) return -1;
-        if (bp_mul(&s, &s, &s3) || bp_mul(&s3, &s, &s3)) return -1;
+        /* |h|^6 - d^2 (h x h')^2; first the cheap proofs that it has no
+         * cusp root, from the Bernstein coefficients (bounds of the
+         * polynomials over [0, 1]): 1 + d k = 0 needs d (h x h') < 0 and
+         * d^2 (h x h')^2 = |h|^6 */
+        double smin = HUGE_VAL, cmax = 0.0;
+        int sign_ok = 1;
+        size_t i;
         if (bp_mul(&x1, &y2, &t1) || bp_mul(&y1, &x2, &t2) || bp_axpy(-1.0, &t2, &t1, &cr)) return -1;
+        for (i = 0; i <= cr.n; ++i) {
+            if (d * cr.c[i] < 0) sign_ok = 0;
+            cmax = fmax(cmax, fabs(cr.c[i]));
+        }
+        if (sign_ok) return 1;
+        if (bp_mul(&x1, &x1, &t1) || bp_mul(&y1, &y1, &t2) || bp_axpy(1.0, &t1, &t2, &s)) return -1;
+        for (i = 0; i <= s.n; ++i) smin = fmin(smin, s.c[i]);
+        if (smin > 0 && d * d * cmax * cmax < smin * smin * smin) return 1;
+        if (bp_mul(&s, &s, &s3) || bp_mul(&s3, &s, &s3)) return -1;
         if (bp_mul(&cr, &cr, &cr)) return -1;
         return bp_axpy(-d * d, &cr, &s3, out);
     } else {
@@ -739,7 +754,9 @@ static size_t segment_cusps(const kerf__prog *P, double *out, size_t cap)
     bpoly p;
     double roots[BP_MAX];
     size_t nr = 0, i, count = 0;
-    if (cusp_poly(P, P->d, &p) == 0) {
+    int have = cusp_poly(P, P->d, &p);
+    if (have == 1) return 0; /* none, provably */
+    if (have == 0) {
         kerf_status st = kerf_bernstein_roots(p.n, p.c, KERF_OFF_CUSP_TOL, roots, BP_MAX, &nr, NULL);
         if (st != KERF_OK) nr = 0;
         for (i = 0; i < nr; ++i) {
