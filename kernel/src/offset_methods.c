@@ -62,8 +62,16 @@
 #define KERF_OFF_FIT_SAMPLES 8
 /* Parameter-correction passes of the least-squares methods. */
 #define KERF_OFF_PARAM_PASSES 3
-/* ...of the rational cubic, which starts from the Hoschek cubic's parameters. */
+/* ...of the rational cubic, which starts from the G2 cubic's parameters. */
 #define KERF_OFF_PARAM_PASSES_RAT 1
+/* Newton steps per parameter correction: of the least-squares passes; of the
+ * samples' parameters on the G2 cubic, where the rational cubic starts (4
+ * instead of 2 took the bench set from 227 to 221 control points and 240
+ * random cubic offsets from 5172 to 5022); between the rational cubic's
+ * passes (1 did as well as 2 there). */
+#define KERF_OFF_CORRECT_STEPS 2
+#define KERF_OFF_CORRECT_STEPS_G2 4
+#define KERF_OFF_CORRECT_STEPS_RAT 1
 /* Values of l2 scanned for the positive solutions of the G2 cubic equations. */
 #define KERF_OFF_SCAN 64
 /* Nelder-Mead iterations of the quintic's l1, l2 search. */
@@ -154,15 +162,15 @@ static void chord_params(const ends *e, double *u)
         u[i] = tot > 0 ? acc[i] / tot : (i + 1.0) / (KERF_OFF_FIT_SAMPLES + 1.0);
 }
 
-/* Move each parameter to the nearest point of S (two Newton steps). */
-static void correct_params(const kerf__oseg *S0, const ends *e, double *u)
+/* Move each parameter towards the nearest point of S (`steps` Newton steps). */
+static void correct_params(const kerf__oseg *S0, const ends *e, double *u, int steps)
 {
     int i, it;
     kerf__oeval T;
     const kerf__oeval *S = &T;
     kerf__oseg_prepare(S0, &T);
     for (i = 0; i < KERF_OFF_FIT_SAMPLES; ++i)
-        for (it = 0; it < 2; ++it) {
+        for (it = 0; it < steps; ++it) {
             double q[6], f, fp;
             kerf__oeval_derivs(S, u[i], q);
             f = (q[0] - e->s[i][0]) * q[2] + (q[1] - e->s[i][1]) * q[3];
@@ -345,7 +353,7 @@ static int hoschek_cubic_solve(const ends *e, double *l1, double *l2, kerf__oseg
         *l2 = x[1];
         ok = 1;
         set_cubic(S, e, *l1, *l2);
-        if (pass < passes) correct_params(S, e, u); /* for the next pass */
+        if (pass < passes) correct_params(S, e, u, KERF_OFF_CORRECT_STEPS); /* for the next pass */
     }
     set_cubic(S, e, *l1, *l2);
     return ok;
@@ -546,7 +554,7 @@ static void g2_cubic(const ends *e, kerf__oseg *S, double *u)
     }
     if (u) {
         chord_params(e, u);
-        correct_params(S, e, u);
+        correct_params(S, e, u, KERF_OFF_CORRECT_STEPS_G2);
     }
 }
 
@@ -745,7 +753,7 @@ static void hoschek_rational_from(const ends *ep, kerf__oseg *S, double *u)
         S->w[1] = x[0];
         S->w[2] = x[1];
         S->w[3] = 1.0;
-        if (pass < KERF_OFF_PARAM_PASSES_RAT) correct_params(S, &e, u); /* for the next pass */
+        if (pass < KERF_OFF_PARAM_PASSES_RAT) correct_params(S, &e, u, KERF_OFF_CORRECT_STEPS_RAT); /* next pass */
     }
 }
 
