@@ -19,7 +19,9 @@
  *  klass (seed 000): the same cubic with l1, l2 such that the end curvatures
  *      equal k_o (1/k = 1/k~ - d): F1 = (2/3)(T0 x D - l2 T0 x T1) - k0 l1^2,
  *      F2 = (2/3)(D x T1 - l1 T0 x T1) - k1 l2^2 (D = p1 - p0), solved by
- *      Newton from the hoschek-cubic solution.
+ *      Newton from the hoschek-cubic solution; where Newton fails, the
+ *      positive root of the same system nearest that start (pnc-cubic's
+ *      scan), and only without one the hoschek cubic (G1).
  *  pnc-cubic (seed 001 2.3.1, de Boor-Hollig-Sabin): the same equations
  *      (2.2, 2.3); all positive solutions are found by reducing to one
  *      unknown, l1(l2) = sqrt((2/3)(T0 x D - l2 T0 x T1)/k0), scanning
@@ -390,6 +392,11 @@ static int g2_fn(void *ctx, const double *x, double *f, double *jac)
     return 0;
 }
 
+/* Most positive root pairs of the reduced G2 system kept (it is a quartic
+ * in l2 after squaring: at most four). */
+#define KERF_OFF_G2_ROOTS 4
+static int g2_roots(const ends *ep, double (*r)[2]);
+
 static int fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
     ends e;
@@ -406,8 +413,20 @@ static int fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S)
     hi[0] = hi[1] = 3.0 * e.chord;
     o.xtol = 1e-15 * e.chord;
     o.max_iterations = 50;
-    /* where Newton fails, the hoschek-cubic segment already in S stays */
-    if (kerf_newton_solve(2, g2_fn, &g, lo, hi, x0, &o, x, NULL) == KERF_OK) set_cubic(S, &e, x[0], x[1]);
+    if (kerf_newton_solve(2, g2_fn, &g, lo, hi, x0, &o, x, NULL) == KERF_OK) {
+        set_cubic(S, &e, x[0], x[1]);
+    } else {
+        /* where Newton fails from the hoschek start, the positive root of the
+         * same system nearest that start (pnc-cubic's scan: the equations are
+         * de Boor-Hollig-Sabin's), and only without one the hoschek-cubic
+         * segment already in S (G1) */
+        double r[KERF_OFF_G2_ROOTS][2];
+        int n = g2_roots(&e, r), i, k = 0;
+        if (n < 0) n = 1;
+        for (i = 1; i < n; ++i)
+            if (fabs(r[i][0] - l1) + fabs(r[i][1] - l2) < fabs(r[k][0] - l1) + fabs(r[k][1] - l2)) k = i;
+        if (n > 0) set_cubic(S, &e, r[k][0], r[k][1]);
+    }
     return 0;
 }
 
@@ -471,9 +490,6 @@ static double g2_root(const g2sys *g, double lo, double flo, double hi, double f
     return 0.5 * (lo + hi);
 }
 
-/* Most positive root pairs of the reduced G2 system kept (it is a quartic
- * in l2 after squaring: at most four). */
-#define KERF_OFF_G2_ROOTS 4
 
 /* The positive solutions (l1, l2) of the G2 cubic's end conditions for the
  * end data e: the reduced equation phi(l2) = 0 scanned at KERF_OFF_SCAN
