@@ -83,9 +83,14 @@
 /* With `auto`, a piece whose whole fit fails is first tried in equal parts:
  * as many as its error predicts at this order (the G2 and rational cubics'
  * 6), more when a part fails, the length search (below) when more than
- * KERF_OFF_PLAN_MAX would be needed. */
+ * KERF_OFF_PLAN_MAX would be needed.  Halves only: where the error density
+ * varies along the piece, three or four equal parts are shorter than the
+ * longest feasible ones (with 4: 7 % more control points than the search
+ * alone on 240 random cubic offsets, 1.3 % with 2), while halves keep what
+ * the plan is for -- the star field's spans, offset at a third of the time
+ * the search alone takes. */
 #define KERF_OFF_PLAN_ORDER 6.0
-#define KERF_OFF_PLAN_MAX 4
+#define KERF_OFF_PLAN_MAX 2
 /* ... and one part fewer is tried when a part's error, scaled to the longer
  * parts at that order, is below this fraction of tol. */
 #define KERF_OFF_PLAN_FEWER 0.15
