@@ -515,6 +515,6 @@ def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="au
         raise InvalidArgumentError(f"cap must be one of {CAPS}, got {cap!r}", -2, 8, -1)
     chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
     loops = _kerf.region_offset([c._abi() for c in chains], float(d), float(tol), JOINS.index(join),
-                                   float(miter_limit), str(method), 1e-9, bool(outline), CAPS.index(cap),
-                                   float(fillet))
+                                float(miter_limit), str(method), 1e-9, bool(outline), CAPS.index(cap),
+                                float(fillet))
     return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed, _ in loops]
