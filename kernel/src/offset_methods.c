@@ -397,6 +397,15 @@ static int g2_fn(void *ctx, const double *x, double *f, double *jac)
 #define KERF_OFF_G2_ROOTS 4
 static int g2_roots(const ends *ep, double (*r)[2]);
 
+/* Of the n >= 1 root pairs r, the index of the one nearest (l1, l2). */
+static int nearest_root(double (*r)[2], int n, double l1, double l2)
+{
+    int i, k = 0;
+    for (i = 1; i < n; ++i)
+        if (fabs(r[i][0] - l1) + fabs(r[i][1] - l2) < fabs(r[k][0] - l1) + fabs(r[k][1] - l2)) k = i;
+    return k;
+}
+
 static int fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
     ends e;
@@ -421,11 +430,12 @@ static int fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S)
          * de Boor-Hollig-Sabin's), and only without one the hoschek-cubic
          * segment already in S (G1) */
         double r[KERF_OFF_G2_ROOTS][2];
-        int n = g2_roots(&e, r), i, k = 0;
+        int n = g2_roots(&e, r);
         if (n < 0) n = 1;
-        for (i = 1; i < n; ++i)
-            if (fabs(r[i][0] - l1) + fabs(r[i][1] - l2) < fabs(r[k][0] - l1) + fabs(r[k][1] - l2)) k = i;
-        if (n > 0) set_cubic(S, &e, r[k][0], r[k][1]);
+        if (n > 0) {
+            int k = nearest_root(r, n, l1, l2);
+            set_cubic(S, &e, r[k][0], r[k][1]);
+        }
     }
     return 0;
 }
@@ -489,7 +499,6 @@ static double g2_root(const g2sys *g, double lo, double flo, double hi, double f
     }
     return 0.5 * (lo + hi);
 }
-
 
 /* The positive solutions (l1, l2) of the G2 cubic's end conditions for the
  * end data e: the reduced equation phi(l2) = 0 scanned at KERF_OFF_SCAN
@@ -557,16 +566,17 @@ static int g2_roots(const ends *ep, double (*r)[2])
 static void g2_cubic(const ends *e, kerf__oseg *S, double *u)
 {
     double r[KERF_OFF_G2_ROOTS][2], l1h, l2h, uh[KERF_OFF_FIT_SAMPLES];
-    int n = g2_roots(e, r), i, k = 0;
+    int n = g2_roots(e, r);
     if (n == 1 || n == -1) {
         set_cubic(S, e, r[0][0], r[0][1]);
     } else {
         /* to choose between roots the chord-length solution suffices; as
          * the fallback the cubic gets its parameter corrections */
         hoschek_cubic_solve(e, &l1h, &l2h, S, uh, n > 0 ? 0 : KERF_OFF_PARAM_PASSES);
-        for (i = 1; i < n; ++i)
-            if (fabs(r[i][0] - l1h) + fabs(r[i][1] - l2h) < fabs(r[k][0] - l1h) + fabs(r[k][1] - l2h)) k = i;
-        if (n > 0) set_cubic(S, e, r[k][0], r[k][1]);
+        if (n > 0) {
+            int k = nearest_root(r, n, l1h, l2h);
+            set_cubic(S, e, r[k][0], r[k][1]);
+        }
     }
     if (u) {
         chord_params(e, u);
