@@ -238,6 +238,13 @@ void kerf__prog_derivs(const kerf__prog *P, double t, double *d4)
     prog_d(P, t, 3, d4);
 }
 
+/* The exact offset point r + d n from r, r' (D[0..3]) and |r'| (v). */
+static void offset_point_of(const kerf__prog *P, const double *D, double v, double *p)
+{
+    p[0] = D[0] + (v > 0 ? P->d * D[3] / v : 0.0);
+    p[1] = D[1] - (v > 0 ? P->d * D[2] / v : 0.0);
+}
+
 void kerf__offset_data(const kerf__prog *P, double t, kerf__odata *o)
 {
     double D[8], v2, v, cross, c3, dot, k, dk, g, ag;
@@ -256,13 +263,7 @@ void kerf__offset_data(const kerf__prog *P, double t, kerf__odata *o)
     o->r1[1] = D[3];
     o->kr = k;
     o->g = g;
-    if (v > 0) {
-        o->p[0] = D[0] + P->d * D[3] / v;
-        o->p[1] = D[1] - P->d * D[2] / v;
-    } else {
-        o->p[0] = D[0];
-        o->p[1] = D[1];
-    }
+    offset_point_of(P, D, v, o->p);
     o->v[0] = g * D[2];
     o->v[1] = g * D[3];
     o->acc[0] = P->d * dk * D[2] + g * D[4];
@@ -275,11 +276,9 @@ void kerf__offset_data(const kerf__prog *P, double t, kerf__odata *o)
 
 void kerf__offset_point(const kerf__prog *P, double t, double *p)
 {
-    double D[4], v;
+    double D[4];
     prog_d(P, t, 1, D);
-    v = kerf__len(D[2], D[3]);
-    p[0] = D[0] + (v > 0 ? P->d * D[3] / v : 0.0);
-    p[1] = D[1] - (v > 0 ? P->d * D[2] / v : 0.0);
+    offset_point_of(P, D, kerf__len(D[2], D[3]), p);
 }
 
 void kerf__oseg_prepare(const kerf__oseg *S, kerf__oeval *E)
@@ -414,8 +413,7 @@ static double foot_param(const kerf__prog *P, const double *q, double s, double 
             } else {
                 double speed = v > 0 ? fabs(v + P->d * (D[2] * D[5] - D[3] * D[4]) / v2) : 0.0;
                 if (2.0 * fabs(ds) * speed <= eps) {
-                    op[0] = D[0] + (v > 0 ? P->d * D[3] / v : 0.0);
-                    op[1] = D[1] - (v > 0 ? P->d * D[2] / v : 0.0);
+                    offset_point_of(P, D, v, op);
                     *err = kerf__len(q[0] - op[0], q[1] - op[1]);
                     return s;
                 }
@@ -1115,17 +1113,24 @@ static double screen_error(const kerf__prog *P, double a, double b, const kerf__
 enum { MEASURE_SCREEN = 0, MEASURE_BOTH = 1, MEASURE_THOROUGH = 2 };
 
 /* The thorough measure of S on [a, b] (kerf__seg_error at the driver's
- * samples and accuracy). */
+ * samples and accuracy), and the screen at that accuracy (HUGE_VAL as soon
+ * as a sample exceeds limit). */
 static double thorough_error(const drive_state *ds, const kerf__prog *P, double a, double b, const kerf__oseg *S)
 {
     return kerf__seg_error(P, a, b, S, ds->samples, KERF_OFF_MEASURE_EPS * ds->tol);
+}
+
+static double screened_error(const drive_state *ds, const kerf__prog *P, double a, double b, const kerf__oseg *S,
+                             double limit)
+{
+    return screen_error(P, a, b, S, KERF_OFF_MEASURE_EPS * ds->tol, limit);
 }
 
 /* The thorough measure or the screen of S on [a, b]. */
 static double measure(const drive_state *ds, const kerf__prog *P, double a, double b, const kerf__oseg *S,
                       int thorough)
 {
-    return thorough ? thorough_error(ds, P, a, b, S) : screen_error(P, a, b, S, KERF_OFF_MEASURE_EPS * ds->tol, HUGE_VAL);
+    return thorough ? thorough_error(ds, P, a, b, S) : screened_error(ds, P, a, b, S, HUGE_VAL);
 }
 
 /* Fit [a, b] and measure it as `how` says. */
@@ -1147,7 +1152,7 @@ static double fit_and_measure(drive_state *ds, const kerf__prog *P, double a, do
         e1 = measure(ds, P, a, b, &T[1], first);
         e0 = e1 <= ds->tol ? HUGE_VAL
              : first       ? thorough_error(ds, P, a, b, &T[0])
-                           : screen_error(P, a, b, &T[0], KERF_OFF_MEASURE_EPS * ds->tol, ds->tol);
+                           : screened_error(ds, P, a, b, &T[0], ds->tol);
         *S = e1 <= e0 ? T[1] : T[0];
         best = e1 <= e0 ? e1 : e0;
         if (how == MEASURE_BOTH && best < HUGE_VAL) best = thorough_error(ds, P, a, b, S);
