@@ -83,6 +83,10 @@ double kerf__binom(size_t n, size_t k);
  * C(n, i + 1) = C(n, i) (n - i) / (i + 1): exact for n <= 56 (checked
  * against integer arithmetic), relative error below 1e-14 up to n = 256. */
 void kerf__binom_row(size_t n, double *row);
+/* A Bernstein polynomial c (degree n <= KERF_ROOTS_MAX_DEGREE) split at 1/2
+ * into the coefficients of its halves (left[n] = right[0]: the midpoint
+ * value). */
+void kerf__bern_halve(size_t n, const double *c, double *left, double *right);
 /* Bernstein product: f (degree a) times g (degree b) -> out (degree a+b);
  * a, b <= KERF_ROOTS_MAX_DEGREE. */
 void kerf__bern_mul(size_t a, const double *f, size_t b, const double *g, double *out);

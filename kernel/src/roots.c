@@ -113,7 +113,7 @@ static void push_unresolved(roots_ctx *rc, const double *c, double lo, double hi
     rc->last_val = best;
 }
 
-static void subdivide(size_t n, const double *c, double *left, double *right)
+void kerf__bern_halve(size_t n, const double *c, double *left, double *right)
 {
     double tmp[KERF_ROOTS_MAX_DEGREE + 1];
     size_t r, i;
@@ -167,7 +167,7 @@ static void isolate(roots_ctx *rc, const double *c, double lo, double hi, int de
         push_unresolved(rc, c, lo, hi);
         return;
     }
-    subdivide(n, c, left, right);
+    kerf__bern_halve(n, c, left, right);
     isolate(rc, left, lo, 0.5 * (lo + hi), depth + 1);
     isolate(rc, right, 0.5 * (lo + hi), hi, depth + 1);
 }

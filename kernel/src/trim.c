@@ -595,9 +595,8 @@ static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, double
         }
         /* the join to the next input segment, unless G1 there */
         if (i + 1 < n || closed) {
-            int32_t g = KERF_G0;
+            int32_t g = kerf__joint_continuity(loop, i, tol, 1e-9, KERF_G1, NULL);
             size_t j = (i + 1) % n;
-            g = kerf__joint_continuity(loop, i, tol, 1e-9, KERF_G1, NULL);
             if (g < KERF_G1) {
                 kerf_bezier sj, last, first;
                 double V[2], P[2], Q[2], tP[2], tQ[2];
@@ -729,19 +728,13 @@ static int index_build(const kerf_region *in, const kerf_allocator *alloc, input
 static int bern_negative(size_t m, const double *c, int depth)
 {
     double lo[2 * KERF_TRIM_CLOSE_DEGREE + 1], hi[2 * KERF_TRIM_CLOSE_DEGREE + 1];
-    size_t i, k;
+    size_t i;
     int all = 1, r1, r2;
     if (c[0] < 0 || c[m] < 0) return 1;
     for (i = 1; i < m && all; ++i) all = c[i] >= 0;
     if (all) return 0;
     if (depth == 0) return -1;
-    /* de Casteljau at 1/2: lo and hi share the midpoint value lo[m] = hi[0] */
-    memcpy(hi, c, (m + 1) * sizeof *hi);
-    lo[0] = hi[0];
-    for (k = 1; k <= m; ++k) {
-        for (i = 0; i + k <= m; ++i) hi[i] = 0.5 * (hi[i] + hi[i + 1]);
-        lo[k] = hi[0];
-    }
+    kerf__bern_halve(m, c, lo, hi); /* lo[m] = hi[0]: the midpoint value */
     if (lo[m] < 0) return 1;
     r1 = bern_negative(m, lo, depth - 1);
     if (r1 == 1) return 1;
