@@ -210,11 +210,49 @@ static int small_lsq(size_t rows, size_t cols, const double *A, const double *b,
          * other (each is a chain of dependent additions) */
         double acc[4][5];
         memset(acc, 0, sizeof acc);
-        for (i = 0; i < rows; ++i) {
-            const double *r = A + i * cols;
-            for (j = 0; j < cols; ++j) {
-                for (k = j; k < cols; ++k) acc[j][k] += r[j] * r[k];
-                acc[j][4] += r[j] * b[i];
+        if (cols == 4) {
+            /* the fitting's cases written out: the sums stay in registers */
+            double s00 = 0, s01 = 0, s02 = 0, s03 = 0, s11 = 0, s12 = 0, s13 = 0, s22 = 0, s23 = 0, s33 = 0;
+            double t0 = 0, t1 = 0, t2 = 0, t3 = 0;
+            for (i = 0; i < rows; ++i) {
+                const double *r = A + 4 * i, bi = b[i];
+                s00 += r[0] * r[0];
+                s01 += r[0] * r[1];
+                s02 += r[0] * r[2];
+                s03 += r[0] * r[3];
+                s11 += r[1] * r[1];
+                s12 += r[1] * r[2];
+                s13 += r[1] * r[3];
+                s22 += r[2] * r[2];
+                s23 += r[2] * r[3];
+                s33 += r[3] * r[3];
+                t0 += r[0] * bi;
+                t1 += r[1] * bi;
+                t2 += r[2] * bi;
+                t3 += r[3] * bi;
+            }
+            acc[0][0] = s00; acc[0][1] = s01; acc[0][2] = s02; acc[0][3] = s03;
+            acc[1][1] = s11; acc[1][2] = s12; acc[1][3] = s13;
+            acc[2][2] = s22; acc[2][3] = s23; acc[3][3] = s33;
+            acc[0][4] = t0; acc[1][4] = t1; acc[2][4] = t2; acc[3][4] = t3;
+        } else if (cols == 2) {
+            double s00 = 0, s01 = 0, s11 = 0, t0 = 0, t1 = 0;
+            for (i = 0; i < rows; ++i) {
+                const double *r = A + 2 * i, bi = b[i];
+                s00 += r[0] * r[0];
+                s01 += r[0] * r[1];
+                s11 += r[1] * r[1];
+                t0 += r[0] * bi;
+                t1 += r[1] * bi;
+            }
+            acc[0][0] = s00; acc[0][1] = s01; acc[1][1] = s11; acc[0][4] = t0; acc[1][4] = t1;
+        } else {
+            for (i = 0; i < rows; ++i) {
+                const double *r = A + i * cols;
+                for (j = 0; j < cols; ++j) {
+                    for (k = j; k < cols; ++k) acc[j][k] += r[j] * r[k];
+                    acc[j][4] += r[j] * b[i];
+                }
             }
         }
         for (j = 0; ok && j < cols; ++j) {

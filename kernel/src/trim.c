@@ -751,23 +751,28 @@ static int bern_negative(size_t m, const double *c, int depth)
 static int seg_closer(const kerf_bezier *s, const double *q, double r)
 {
     double X[KERF_TRIM_CLOSE_DEGREE + 1], Y[KERF_TRIM_CLOSE_DEGREE + 1], W[KERF_TRIM_CLOSE_DEGREE + 1];
-    double XX[2 * KERF_TRIM_CLOSE_DEGREE + 1], YY[2 * KERF_TRIM_CLOSE_DEGREE + 1], WW[2 * KERF_TRIM_CLOSE_DEGREE + 1];
-    size_t n = s->degree, i;
+    double D[2 * KERF_TRIM_CLOSE_DEGREE + 1], cn[KERF_TRIM_CLOSE_DEGREE + 1], c2n[2 * KERF_TRIM_CLOSE_DEGREE + 1];
+    double r2 = r * r;
+    size_t n = s->degree, i, j;
     if (n > KERF_TRIM_CLOSE_DEGREE || s->dim != 2) return -1;
+    /* the products in one pass: with the binomials folded into the factors,
+     * D_k = sum over i + j = k of (X_i X_j + Y_i Y_j - r^2 W_i W_j) / C(2n, k);
+     * integral, the weight terms sum to r^2 (Vandermonde's identity) */
+    kerf__binom_row(n, cn);
+    kerf__binom_row(2 * n, c2n);
     for (i = 0; i <= n; ++i) {
         double w = s->weights ? s->weights[i] : 1.0;
-        X[i] = w * (s->points[2 * i] - q[0]);
-        Y[i] = w * (s->points[2 * i + 1] - q[1]);
-        W[i] = w;
+        X[i] = cn[i] * w * (s->points[2 * i] - q[0]);
+        Y[i] = cn[i] * w * (s->points[2 * i + 1] - q[1]);
+        W[i] = cn[i] * w;
     }
-    kerf__bern_mul(n, X, n, X, XX);
-    kerf__bern_mul(n, Y, n, Y, YY);
-    if (s->weights)
-        kerf__bern_mul(n, W, n, W, WW);
-    else
-        for (i = 0; i <= 2 * n; ++i) WW[i] = 1.0;
-    for (i = 0; i <= 2 * n; ++i) XX[i] += YY[i] - r * r * WW[i];
-    return bern_negative(2 * n, XX, KERF_TRIM_CLOSE_DEPTH);
+    for (i = 0; i <= 2 * n; ++i) D[i] = 0.0;
+    for (i = 0; i <= n; ++i) {
+        double xi = X[i], yi = Y[i], wi = s->weights ? r2 * W[i] : 0.0;
+        for (j = 0; j <= n; ++j) D[i + j] += xi * X[j] + yi * Y[j] - wi * W[j];
+    }
+    for (i = 0; i <= 2 * n; ++i) D[i] = D[i] / c2n[i] - (s->weights ? 0.0 : r2);
+    return bern_negative(2 * n, D, KERF_TRIM_CLOSE_DEPTH);
 }
 
 /* Whether the input comes nearer than r to q (r <= 0: never): segments
