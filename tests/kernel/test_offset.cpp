@@ -323,7 +323,6 @@ TEST_CASE("every method meets its tolerance on random cubics and quartics (indep
         for (double rel : { 1e-3, 1e-6 })
             for (int m = 0; m < KERF_OFFSET_METHOD_COUNT; ++m) {
                 if (m == KERF_OFFSET_EXACT) continue;
-                if (m == KERF_OFFSET_TILLER_HANSON && rel < 1e-5) continue; // second order: thousands of segments
                 double tol = rel * size;
                 INFO("trial " << trial << " degree " << degree << " d " << d << " tol " << tol << " method "
                               << kerf_offset_method_name(m));

@@ -80,8 +80,6 @@ CURVES = random_curves()
 @pytest.mark.parametrize("rel", [1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7])
 @pytest.mark.parametrize("method", METHODS)
 def test_every_method_meets_tolerance(kind, curve, rel, method):
-    if method in ("tiller-hanson", "pnc-quartic") and rel < 1e-5:
-        pytest.skip("second/fourth order with heuristics: thousands of segments below 1e-5 (see the docs table)")
     lo, hi = curve.bbox()
     size = float(np.hypot(*(hi - lo)))
     d_neg, d_pos = curve.critical_distances()
