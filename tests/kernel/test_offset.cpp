@@ -328,7 +328,7 @@ TEST_CASE("every method meets its tolerance on random cubics and quartics (indep
                               << kerf_offset_method_name(m));
                 Result res = offset(cv, d, tol, m);
                 CHECK(res.st == KERF_OK);
-                CHECK(res.independent <= tol * 1.05);
+                CHECK(res.independent <= tol);
             }
     }
 }

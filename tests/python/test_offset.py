@@ -49,7 +49,7 @@ def test_parabola_meets_1e6(method, d):
     c = kerf.Curve([kerf.Bezier([[-1, 1], [0, -1], [1, 1]])])
     r = c.offset(d, tol=1e-6, method=method)
     assert r.error <= 1e-6
-    assert c.offset_error(d, r.curve, samples=400) <= 1.02e-6
+    assert c.offset_error(d, r.curve, samples=400) <= 1e-6
 
 
 def random_curves():
@@ -89,7 +89,7 @@ def test_every_method_meets_tolerance(kind, curve, rel, method):
         warnings.simplefilter("error", kerf.KerfWarning)  # a miss must say so: here it would fail
         r = curve.offset(d, tol=tol, method=method)
     assert r.error <= tol
-    assert curve.offset_error(d, r.curve, samples=100) <= 1.05 * tol
+    assert curve.offset_error(d, r.curve, samples=100) <= tol
 
 
 def test_segment_limit_gives_a_warning_and_the_reached_error():
