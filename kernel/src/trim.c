@@ -47,6 +47,10 @@
 #define KERF_TRIM_KEEP 0.6
 /* Kept pieces are chained when their end points are within this many tol. */
 #define KERF_TRIM_JOIN 10.0
+/* In an assembled loop, a run of consecutive pieces whose control points all
+ * lie within a box of diagonal KERF_TRIM_TINY tol is replaced by its
+ * neighbours meeting at its middle (collapse_tiny). */
+#define KERF_TRIM_TINY 0.05
 /* Intersections are computed to tol / KERF_TRIM_ISECT. */
 #define KERF_TRIM_ISECT 1e4
 /* Polyline samples per segment for nesting tests. */
@@ -57,8 +61,13 @@
  * point). */
 #define KERF_TRIM_CLOSE_DEGREE 7
 #define KERF_TRIM_CLOSE_DEPTH 40
-/* Samples per segment testing a left-over open chain for lying on the loops. */
+/* Samples per segment testing a left-over open chain or sliver for lying on
+ * the other loops (drop_duplicates), and what makes a closed loop a sliver:
+ * mean width below KERF_TRIM_SLIVER tol, every sample within
+ * KERF_TRIM_SLIVER_NEAR tol of the other loops. */
 #define KERF_TRIM_DUP_SAMPLES 8
+#define KERF_TRIM_SLIVER 1.0
+#define KERF_TRIM_SLIVER_NEAR 2.0
 /* Turns of the tangent (radians) below which a joint is no corner to fillet. */
 #define KERF_TRIM_CORNER 1e-4
 
@@ -441,7 +450,8 @@ static void from_bezier(const kerf_bezier *b, tpiece *p)
     pbox(p);
 }
 
-/* A straight piece P -> Q (a bevel, or half a miter) of a join at V. */
+/* A straight piece P -> Q: a bevel, half a miter or a cap of a join at V
+ * (classified against V), or (V NULL) the link of an inner corner. */
 static int push_line(plist *l, const double *P, const double *Q, const double *V)
 {
     tpiece t;
@@ -452,9 +462,11 @@ static int push_line(plist *l, const double *P, const double *Q, const double *V
     t.pts[2] = Q[0];
     t.pts[3] = Q[1];
     t.w[0] = t.w[1] = 1;
-    t.join = 1;
-    t.V[0] = V[0];
-    t.V[1] = V[1];
+    if (V) {
+        t.join = 1;
+        t.V[0] = V[0];
+        t.V[1] = V[1];
+    }
     pbox(&t);
     return plist_push(l, &t);
 }
@@ -497,7 +509,13 @@ static int push_join(plist *l, const double *V, const double *P, const double *Q
     double R = fabs(d), turn = tP[0] * tQ[1] - tP[1] * tQ[0];
     int outer = turn * d > 0;
     if (hypot(P[0] - Q[0], P[1] - Q[1]) == 0.0) return 0;
-    if (!outer || o->join == KERF_JOIN_BEVEL) return push_line(l, P, Q, V);
+    /* at an inner corner the raw offset's two sides cross: the straight
+     * piece between them lies inside the offset region and is classified
+     * like any raw piece (as a join against its corner it would survive at
+     * corners that turn by a few degrees: its middle is nearer to the input
+     * than |d| by |d| sin^2(ang / 2), nearer than the corner by less) */
+    if (!outer) return push_line(l, P, Q, NULL);
+    if (o->join == KERF_JOIN_BEVEL) return push_line(l, P, Q, V);
     if (o->join == KERF_JOIN_MITER) {
         double den = tP[0] * tQ[1] - tP[1] * tQ[0];
         if (fabs(den) > 1e-12) {
@@ -1058,7 +1076,84 @@ static double crossing_angle(const tpiece *a, const tpiece *b)
 
 /* Chain the kept pieces into loops (with fillets); *sharpest receives the
  * smallest acute angle at a joint where trimming cut (pi/2 if none). */
-static kerf_status build_loops(plist *kept, double jtol, double fillet, const kerf_allocator *alloc,
+/* The box of the control points of p grown by those of box b (b[0] > b[2]:
+ * empty). */
+static void grow_box(const tpiece *p, double *b)
+{
+    size_t k;
+    for (k = 0; k <= p->degree; ++k) {
+        b[0] = fmin(b[0], p->pts[2 * k]);
+        b[1] = fmin(b[1], p->pts[2 * k + 1]);
+        b[2] = fmax(b[2], p->pts[2 * k]);
+        b[3] = fmax(b[3], p->pts[2 * k + 1]);
+    }
+}
+
+static int within_box(const tpiece *p, const double *b0, double tiny)
+{
+    double b[4];
+    memcpy(b, b0, sizeof b);
+    grow_box(p, b);
+    return hypot(b[2] - b[0], b[3] - b[1]) <= tiny;
+}
+
+/* Collapse the runs of tiny pieces of the chain idx[0..len) of `kept`
+ * (closed or open; joints already snapped): a run of consecutive pieces whose
+ * control points all fit in a box of diagonal `tiny`, between two pieces
+ * that do not, is removed and its neighbours meet at the middle of its end
+ * points (each moves by at most tiny / 2).  Where the raw offset of an input
+ * arc of radius near |d| collapses towards its centre, it is a cluster of
+ * such pieces turning back and forth, crossing each other at the rounding
+ * level: the loop would not be simple.  Cut flags of a removed run pass to
+ * the joint that replaces it.  Returns the new length. */
+static size_t collapse_tiny(plist *kept, size_t *idx, size_t len, int closed, double tiny)
+{
+    size_t k, first = 0, out = 0, r;
+    double empty[4] = { HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+    if (len < 3) return len;
+    if (closed) {
+        /* start the scan at a piece that is not tiny (none: leave the chain) */
+        while (first < len && within_box(&kept->p[idx[first]], empty, tiny)) ++first;
+        if (first == len) return len;
+        if (first > 0) {
+            /* rotate idx so that it starts there */
+            for (r = 0; r < first; ++r) {
+                size_t t = idx[0];
+                memmove(idx, idx + 1, (len - 1) * sizeof *idx);
+                idx[len - 1] = t;
+            }
+        }
+    }
+    for (k = 0; k < len;) {
+        size_t m = k;
+        double b[4];
+        memcpy(b, empty, sizeof b);
+        while (m < len && within_box(&kept->p[idx[m]], b, tiny)) grow_box(&kept->p[idx[m++]], b);
+        if (m == k) {
+            idx[out++] = idx[k++];
+            continue;
+        }
+        /* a run [k, m): removed when both neighbours exist (an open chain
+         * keeps the runs at its ends) */
+        if (k > 0 && (m < len || closed) && m - k < len - 1) {
+            tpiece *a = &kept->p[idx[out - 1]], *c = &kept->p[idx[m % len]], *f = &kept->p[idx[k]],
+                   *l = &kept->p[idx[m - 1]];
+            double mx = 0.5 * (f->pts[0] + l->pts[2 * l->degree]), my = 0.5 * (f->pts[1] + l->pts[2 * l->degree + 1]);
+            size_t q;
+            int cut = 0;
+            for (q = k; q < m; ++q) cut |= kept->p[idx[q]].cut_start | kept->p[idx[q]].cut_end;
+            a->pts[2 * a->degree] = c->pts[0] = mx;
+            a->pts[2 * a->degree + 1] = c->pts[1] = my;
+            if (cut) a->cut_end = c->cut_start = 1;
+            k = m;
+            continue;
+        }
+        while (k < m) idx[out++] = idx[k++];
+    }
+    return out;
+}
+
+static kerf_status build_loops(plist *kept, double jtol, double tiny, double fillet, const kerf_allocator *alloc,
                                kerf_region *out, double *sharpest)
 {
     size_t n = kept->count, i, cap = 16;
@@ -1153,6 +1248,7 @@ static kerf_status build_loops(plist *kept, double jtol, double fillet, const ke
                 a->pts[2 * a->degree] = b->pts[0] = mx;
                 a->pts[2 * a->degree + 1] = b->pts[1] = my;
             }
+            len = collapse_tiny(kept, idx, len, closed, tiny);
             for (k = 0; k < len; ++k) v[k] = pview(&kept->p[idx[k]]);
         }
         /* a closed chain smaller (after snapping) than the chaining distance
@@ -1272,14 +1368,38 @@ static double others_distance(const kerf_region *r, size_t skip, const double *q
     return best;
 }
 
-/* Drop the open chains of r all of whose sampled points lie within tol of
- * its other loops (duplicates of parts of them). */
-static void drop_duplicates(kerf_region *r, double tol)
+/* The length of the control polygons of c (at least its arc length). */
+static double polygon_length(const kerf_curve *c)
+{
+    size_t k, j;
+    double L = 0.0;
+    for (k = 0; k < kerf_curve_segment_count(c); ++k) {
+        kerf_bezier s;
+        kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
+        for (j = 0; j < s.degree; ++j)
+            L += hypot(s.points[2 * j + 2] - s.points[2 * j], s.points[2 * j + 3] - s.points[2 * j + 1]);
+    }
+    return L;
+}
+
+/* Drop the loops of r that duplicate parts of its other loops: (open_too)
+ * the open chains all of whose sampled points lie within tol of them, and
+ * the closed slivers -- mean width 2 |area| / length below
+ * KERF_TRIM_SLIVER tol -- all of whose sampled points lie within
+ * KERF_TRIM_SLIVER_NEAR tol of them.  A sliver is what is left of a crossing
+ * too shallow to be trimmed: two raw pieces that cross at a small angle run
+ * within tol of each other on both sides of it, so neither is closer to the
+ * input than |d| - KERF_TRIM_KEEP tol and both are kept; the loop they close
+ * touches the outline at the crossing.  Dropping it keeps the true boundary
+ * within (KERF_TRIM_SLIVER_NEAR + KERF_TRIM_RAW) tol of the rest. */
+static void drop_duplicates(kerf_region *r, double tol, int open_too)
 {
     size_t i = 0, k;
     while (i < r->count) {
         const kerf_curve *c = r->loops[i];
-        int dup = !kerf_curve_is_closed(c);
+        int closed = kerf_curve_is_closed(c), dup;
+        double near = KERF_TRIM_SLIVER_NEAR * tol;
+        dup = closed ? 2.0 * fabs(curve_area(c)) <= KERF_TRIM_SLIVER * tol * polygon_length(c) : open_too;
         for (k = 0; dup && k < kerf_curve_segment_count(c); ++k) {
             kerf_bezier s;
             int j;
@@ -1287,7 +1407,7 @@ static void drop_duplicates(kerf_region *r, double tol)
             for (j = 0; j <= KERF_TRIM_DUP_SAMPLES && dup; ++j) {
                 double q[2];
                 kerf__eval_point(&s, (double)j / KERF_TRIM_DUP_SAMPLES, q);
-                if (!(others_distance(r, i, q, tol) <= tol)) dup = 0;
+                if (!(others_distance(r, i, q, near) <= near)) dup = 0;
             }
         }
         if (!dup) {
@@ -1618,7 +1738,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             prev = next;
         }
     }
-    st = build_loops(&kept, KERF_TRIM_JOIN * tol, o.fillet, alloc, r, sharpest);
+    st = build_loops(&kept, KERF_TRIM_JOIN * tol, KERF_TRIM_TINY * tol, o.fillet, alloc, r, sharpest);
     if (st < 0) {
         st = kerf__fail(report, st, 5, -1, "assembling the loops failed: %s", kerf_status_str(st));
         goto done;
@@ -1626,11 +1746,12 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     {
         /* the offset of closed loops (and of outlines) is closed loops: an
          * open chain left over lies on one of them (a sliver cut between a
-         * crossing and a tangential contact of overlapping pieces) */
+         * crossing and a tangential contact of overlapping pieces); closed
+         * slivers are dropped whatever the input */
         int all_closed = 1;
         for (i = 0; i < region->count; ++i)
             if (!kerf_curve_is_closed(region->loops[i]) && !o.outline) all_closed = 0;
-        if (all_closed) drop_duplicates(r, tol);
+        drop_duplicates(r, tol, all_closed);
     }
     *out = r;
     r = NULL;

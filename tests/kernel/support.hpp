@@ -30,6 +30,9 @@ inline uint64_t seed()
 struct Rng {
     uint64_t state;
     explicit Rng(uint64_t salt) : state(seed() ^ (salt * 0x9E3779B97F4A7C15ULL)) {}
+    // the generator of a given seed whatever KERF_TEST_SEED says (for
+    // regression data drawn from one seed's sequence)
+    Rng(uint64_t salt, uint64_t fixed_seed) : state(fixed_seed ^ (salt * 0x9E3779B97F4A7C15ULL)) {}
     uint64_t next()
     {
         uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
