@@ -51,6 +51,10 @@
  * lie within a box of diagonal KERF_TRIM_TINY tol is replaced by its
  * neighbours meeting at its middle (collapse_tiny). */
 #define KERF_TRIM_TINY 0.05
+/* A loop with a piece smaller than KERF_TRIM_TANGLE tol is checked for
+ * crossing itself; the side of each crossing whose control points fit in a
+ * box of that diagonal is cut out (untangle). */
+#define KERF_TRIM_TANGLE 4.0
 /* Intersections are computed to tol / KERF_TRIM_ISECT. */
 #define KERF_TRIM_ISECT 1e4
 /* Polyline samples per segment for nesting tests. */
@@ -1153,7 +1157,214 @@ static size_t collapse_tiny(plist *kept, size_t *idx, size_t len, int closed, do
     return out;
 }
 
-static kerf_status build_loops(plist *kept, double jtol, double tiny, double fillet, const kerf_allocator *alloc,
+/* ---- untangling ----------------------------------------------------------------- */
+
+typedef struct {
+    double a, b;
+} span;
+
+static int cmp_span(const void *x, const void *y)
+{
+    double a = ((const span *)x)->a, b = ((const span *)y)->a;
+    return a < b ? -1 : (a > b ? 1 : 0);
+}
+
+/* The part [a, b] of segment i of c (chain parameters, clamped to the
+ * segment) as control points and weights; returns its degree, or -1 when the
+ * segment and [a, b] do not overlap. */
+static int part_of(const kerf_curve *c, size_t i, double a, double b, double *pts, double *w)
+{
+    kerf_bezier s;
+    double sa, sb, ua, ub;
+    size_t k;
+    kerf_curve_segment(c, i, &s, &sa, &sb, NULL);
+    if (!(b > sa && a < sb)) return -1;
+    ua = a <= sa ? 0.0 : (a - sa) / (sb - sa);
+    ub = b >= sb ? 1.0 : (b - sa) / (sb - sa);
+    if (!(ub > ua) || kerf_bezier_subsegment(&s, ua, ub, pts, w, NULL) != KERF_OK) return -1;
+    if (!s.weights)
+        for (k = 0; k <= s.degree; ++k) w[k] = 1.0;
+    return (int)s.degree;
+}
+
+/* Diagonal of the box of the control points of the part [a, b] of c. */
+static double part_extent(const kerf_curve *c, double a, double b)
+{
+    double box[4] = { HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL }, pts[(KERF_MAX_DEGREE + 1) * 2],
+           w[KERF_MAX_DEGREE + 1];
+    size_t i, k;
+    for (i = 0; i < kerf_curve_segment_count(c); ++i) {
+        int deg = part_of(c, i, a, b, pts, w);
+        for (k = 0; deg >= 0 && k <= (size_t)deg; ++k) {
+            box[0] = fmin(box[0], pts[2 * k]);
+            box[1] = fmin(box[1], pts[2 * k + 1]);
+            box[2] = fmax(box[2], pts[2 * k]);
+            box[3] = fmax(box[3], pts[2 * k + 1]);
+        }
+    }
+    return box[2] >= box[0] ? hypot(box[2] - box[0], box[3] - box[1]) : 0.0;
+}
+
+/* Cut out of *loop the small sides of its self-crossings.  Where a raw
+ * offset collapses almost to a point (an input arc whose radius is within
+ * rounding of |d|), its two cusps are so close that the swallowtail between
+ * them is far below tol: its branches run within rounding of each other,
+ * cross at every few ulps, and no piece of it is nearer to the input than
+ * |d| - KERF_TRIM_KEEP tol, so all of them are kept and chained into a
+ * loop that crosses itself.  Each crossing s < t whose loop part [s, t] (or,
+ * closed, the rest) has control points within a box of diagonal
+ * KERF_TRIM_TANGLE tol marks that part; the union of the marked parts is cut
+ * out and the parts left meet at the middle of the cut's ends.  Only loops
+ * with a piece that small are checked (a swallowtail's pieces are).  Returns
+ * KERF_OK (also when nothing changed) or an error; *loop is replaced only on
+ * success. */
+static kerf_status untangle(kerf_curve **loop, double tol, const kerf_allocator *alloc)
+{
+    kerf_curve *c = *loop, *nc = NULL;
+    size_t n = kerf_curve_segment_count(c), i, k, cnt = 0, cap = 64, nsp = 0, m = 0, g, ng;
+    int closed = kerf_curve_is_closed(c), small = 0;
+    double lo, hi, lim = KERF_TRIM_TANGLE * tol, dummy;
+    kerf_intersection *x = NULL;
+    span *sp = NULL, *gaps = NULL;
+    double *pts = NULL, *wts = NULL;
+    kerf_bezier *views = NULL, s;
+    kerf_status st = KERF_OK;
+    for (i = 0; i < n && !small; ++i) {
+        double l2[2], h2[2];
+        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
+        kerf_bezier_bbox_hull(&s, l2, h2, NULL);
+        small = hypot(h2[0] - l2[0], h2[1] - l2[1]) <= lim;
+    }
+    if (!small) return KERF_OK;
+    kerf_curve_segment(c, 0, &s, &lo, &dummy, NULL);
+    kerf_curve_segment(c, n - 1, &s, &dummy, &hi, NULL);
+    for (;;) {
+        kerf_report rep = KERF_REPORT_INIT;
+        x = (kerf_intersection *)kerf__alloc(alloc, cap * sizeof *x);
+        if (!x) return KERF_ERR_NOMEM;
+        st = kerf_curve_self_intersect(c, tol / KERF_TRIM_ISECT, alloc, x, cap, &cnt, &rep);
+        if (st != KERF_ERR_BUFFER || rep.index <= (int64_t)cap) break;
+        kerf__free(alloc, x);
+        cap = (size_t)rep.index;
+    }
+    if (st < 0 || cnt == 0) {
+        kerf__free(alloc, x);
+        return st == KERF_ERR_NOMEM ? st : KERF_OK;
+    }
+    sp = (span *)kerf__alloc(alloc, 2 * cnt * sizeof *sp);
+    if (!sp) {
+        kerf__free(alloc, x);
+        return KERF_ERR_NOMEM;
+    }
+    for (k = 0; k < cnt; ++k) {
+        double a = fmin(x[k].s, x[k].t), b = fmax(x[k].s, x[k].t), ein = part_extent(c, a, b);
+        double eout = closed ? fmax(part_extent(c, b, hi), part_extent(c, lo, a)) : HUGE_VAL;
+        if (ein <= eout && ein <= lim) {
+            sp[nsp].a = a;
+            sp[nsp++].b = b;
+        } else if (eout < ein && eout <= lim) {
+            /* the rest of the closed loop: [b, hi] and [lo, a] */
+            sp[nsp].a = b;
+            sp[nsp++].b = hi;
+            sp[nsp].a = lo;
+            sp[nsp++].b = a;
+        }
+    }
+    kerf__free(alloc, x);
+    if (nsp == 0) {
+        kerf__free(alloc, sp);
+        return KERF_OK;
+    }
+    qsort(sp, nsp, sizeof *sp, cmp_span);
+    for (k = 1, m = 1; k < nsp; ++k) {
+        if (sp[k].a <= sp[m - 1].b)
+            sp[m - 1].b = fmax(sp[m - 1].b, sp[k].b);
+        else
+            sp[m++] = sp[k];
+    }
+    /* the parts left, in loop order: between the cuts, and (closed) the one
+     * across the closing joint as the last */
+    gaps = (span *)kerf__alloc(alloc, (m + 2) * sizeof *gaps);
+    if (!gaps) {
+        kerf__free(alloc, sp);
+        return KERF_ERR_NOMEM;
+    }
+    ng = 0;
+    if (!closed && sp[0].a > lo) {
+        gaps[ng].a = lo;
+        gaps[ng++].b = sp[0].a;
+    }
+    for (k = 0; k + 1 < m; ++k) {
+        gaps[ng].a = sp[k].b;
+        gaps[ng++].b = sp[k + 1].a;
+    }
+    if (sp[m - 1].b < hi || (closed && sp[0].a > lo)) {
+        gaps[ng].a = sp[m - 1].b;
+        gaps[ng++].b = closed ? sp[0].a + (hi - lo) : hi; /* past hi: wraps to lo */
+    }
+    kerf__free(alloc, sp);
+    if (ng == 0) {
+        kerf__free(alloc, gaps);
+        return KERF_OK;
+    }
+    pts = (double *)kerf__alloc(alloc, (n + 2 * ng) * (KERF_MAX_DEGREE + 1) * 2 * sizeof *pts);
+    wts = (double *)kerf__alloc(alloc, (n + 2 * ng) * (KERF_MAX_DEGREE + 1) * sizeof *wts);
+    views = (kerf_bezier *)kerf__alloc(alloc, (n + 2 * ng) * sizeof *views);
+    if (!pts || !wts || !views) {
+        st = KERF_ERR_NOMEM;
+        goto done;
+    }
+    m = 0;
+    for (g = 0; g < ng; ++g) {
+        size_t first = m;
+        int turn;
+        for (turn = 0; turn < 2; ++turn) {
+            /* a gap past hi continues from lo */
+            double a = turn ? lo : gaps[g].a, b = turn ? gaps[g].b - (hi - lo) : fmin(gaps[g].b, hi);
+            if (turn && gaps[g].b <= hi) break;
+            for (i = 0; i < n; ++i) {
+                double *P = pts + m * (KERF_MAX_DEGREE + 1) * 2, *W = wts + m * (KERF_MAX_DEGREE + 1);
+                int deg = part_of(c, i, a, b, P, W);
+                if (deg < 0) continue;
+                views[m].degree = (size_t)deg;
+                views[m].dim = 2;
+                views[m].points = P;
+                views[m].weights = W;
+                ++m;
+            }
+        }
+        if (m > first && g > 0) {
+            /* meet the part before at the middle of the cut's ends */
+            kerf_bezier *pa = &views[first - 1], *pb = &views[first];
+            double *ea = (double *)pa->points + 2 * pa->degree, *eb = (double *)pb->points;
+            ea[0] = eb[0] = 0.5 * (ea[0] + eb[0]);
+            ea[1] = eb[1] = 0.5 * (ea[1] + eb[1]);
+        }
+    }
+    if (closed && m > 1) {
+        kerf_bezier *pa = &views[m - 1], *pb = &views[0];
+        double *ea = (double *)pa->points + 2 * pa->degree, *eb = (double *)pb->points;
+        ea[0] = eb[0] = 0.5 * (ea[0] + eb[0]);
+        ea[1] = eb[1] = 0.5 * (ea[1] + eb[1]);
+    }
+    for (k = 0; k < m; ++k) {
+        size_t q, rational = 0;
+        for (q = 0; q <= views[k].degree; ++q) rational |= views[k].weights[q] != 1.0;
+        if (!rational) views[k].weights = NULL;
+    }
+    if (m > 0 && kerf_curve_from_beziers(m, views, closed, alloc, &nc, NULL) == KERF_OK) {
+        kerf_curve_free(c);
+        *loop = nc;
+    }
+done:
+    kerf__free(alloc, gaps);
+    kerf__free(alloc, pts);
+    kerf__free(alloc, wts);
+    kerf__free(alloc, views);
+    return st;
+}
+
+static kerf_status build_loops(plist *kept, double jtol, double tol, double fillet, const kerf_allocator *alloc,
                                kerf_region *out, double *sharpest)
 {
     size_t n = kept->count, i, cap = 16;
@@ -1228,6 +1439,23 @@ static kerf_status build_loops(plist *kept, double jtol, double tiny, double fil
             }
             cur = bj;
         }
+        if (!closed && len > 2) {
+            /* a chain that ends where one of its own pieces starts began on a
+             * spur: a piece of a crossing too shallow to trim, kept with the
+             * branch it leads into (its other end lies on no piece).  The
+             * loop is the rest; the spur is left out. */
+            size_t k, q;
+            for (k = 1; k + 1 < len; ++k) {
+                double e[2];
+                pend(&kept->p[idx[k]], 0, e);
+                if (hypot(e[0] - end[0], e[1] - end[1]) <= 1e-3 * jtol) break;
+            }
+            if (k + 1 < len) {
+                for (q = k; q < len; ++q) idx[q - k] = idx[q];
+                len -= k;
+                closed = 1;
+            }
+        }
         /* the sharpest corner trimming made in this chain (before fillets) */
         {
             size_t q, pairs = closed ? len : len - 1;
@@ -1248,7 +1476,7 @@ static kerf_status build_loops(plist *kept, double jtol, double tiny, double fil
                 a->pts[2 * a->degree] = b->pts[0] = mx;
                 a->pts[2 * a->degree + 1] = b->pts[1] = my;
             }
-            len = collapse_tiny(kept, idx, len, closed, tiny);
+            len = collapse_tiny(kept, idx, len, closed, KERF_TRIM_TINY * tol);
             for (k = 0; k < len; ++k) v[k] = pview(&kept->p[idx[k]]);
         }
         /* a closed chain smaller (after snapping) than the chaining distance
@@ -1326,6 +1554,8 @@ static kerf_status build_loops(plist *kept, double jtol, double tiny, double fil
         }
         if (st < 0) goto done;
         ++nl;
+        st = untangle(&loops[nl - 1], tol, alloc);
+        if (st < 0) goto done;
     }
     out->loops = (kerf_curve **)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(kerf_curve *));
     if (!out->loops) {
@@ -1382,6 +1612,36 @@ static double polygon_length(const kerf_curve *c)
     return L;
 }
 
+/* Whether closed c is a sliver candidate: 2 |area| <= width * length, L its
+ * control polygons' length.  The exact area costs quadrature on rational
+ * pieces, so it is computed only when the control polygon's area A_P does
+ * not already decide: the curve and its control polygon differ in area by at
+ * most twice the sum of the pieces' control point boxes, B, so
+ * |A_P| - 2 B > width L / 2 proves no sliver. */
+static int thin_loop(const kerf_curve *c, double width)
+{
+    size_t k, j, n = kerf_curve_segment_count(c);
+    double ap = 0.0, boxes = 0.0, L = polygon_length(c);
+    for (k = 0; k < n; ++k) {
+        kerf_bezier s;
+        double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL };
+        kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
+        for (j = 0; j <= s.degree; ++j) {
+            const double *p = s.points + 2 * j;
+            lo[0] = fmin(lo[0], p[0]);
+            lo[1] = fmin(lo[1], p[1]);
+            hi[0] = fmax(hi[0], p[0]);
+            hi[1] = fmax(hi[1], p[1]);
+            if (j < s.degree) ap += p[0] * p[3] - p[1] * p[2];
+        }
+        boxes += (hi[0] - lo[0]) * (hi[1] - lo[1]);
+    }
+    /* the closing joints: consecutive pieces share their end points, so the
+     * shoelace above already runs around the whole polygon */
+    if (fabs(0.5 * ap) - 2.0 * boxes > 0.5 * width * L) return 0;
+    return 2.0 * fabs(curve_area(c)) <= width * L;
+}
+
 /* Drop the loops of r that duplicate parts of its other loops: (open_too)
  * the open chains all of whose sampled points lie within tol of them, and
  * the closed slivers -- mean width 2 |area| / length below
@@ -1399,7 +1659,7 @@ static void drop_duplicates(kerf_region *r, double tol, int open_too)
         const kerf_curve *c = r->loops[i];
         int closed = kerf_curve_is_closed(c), dup;
         double near = KERF_TRIM_SLIVER_NEAR * tol;
-        dup = closed ? 2.0 * fabs(curve_area(c)) <= KERF_TRIM_SLIVER * tol * polygon_length(c) : open_too;
+        dup = closed ? thin_loop(c, KERF_TRIM_SLIVER * tol) : open_too;
         for (k = 0; dup && k < kerf_curve_segment_count(c); ++k) {
             kerf_bezier s;
             int j;
@@ -1738,7 +1998,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             prev = next;
         }
     }
-    st = build_loops(&kept, KERF_TRIM_JOIN * tol, KERF_TRIM_TINY * tol, o.fillet, alloc, r, sharpest);
+    st = build_loops(&kept, KERF_TRIM_JOIN * tol, tol, o.fillet, alloc, r, sharpest);
     if (st < 0) {
         st = kerf__fail(report, st, 5, -1, "assembling the loops failed: %s", kerf_status_str(st));
         goto done;
