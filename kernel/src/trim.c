@@ -1394,11 +1394,12 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
         pend(&kept->p[i], 0, start);
         for (;;) {
             size_t j, bj = (size_t)-1;
-            double bd = HUGE_VAL, e[2];
+            double bd = HUGE_VAL, e[2], dclose;
             used[cur] = 1;
             idx[len++] = cur;
             pend(&kept->p[cur], 1, end);
-            if (len > 1 && hypot(end[0] - start[0], end[1] - start[1]) <= jtol) {
+            dclose = hypot(end[0] - start[0], end[1] - start[1]);
+            if (len > 1 && dclose <= 1e-3 * jtol) {
                 closed = 1;
                 break;
             }
@@ -1433,8 +1434,14 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
                     bj = j;
                 }
             }
+            /* back at the start across a gap: closed, unless a piece starts
+             * nearer (the gap is a piece still to come, not a closure) */
+            if (len > 1 && dclose <= jtol && !(bd < dclose)) {
+                closed = 1;
+                break;
+            }
             if (bj == (size_t)-1 || bd > jtol) {
-                if (len == 1 && hypot(end[0] - start[0], end[1] - start[1]) <= jtol) closed = 1;
+                if (len == 1 && dclose <= jtol) closed = 1;
                 break;
             }
             cur = bj;
