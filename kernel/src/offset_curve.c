@@ -500,66 +500,61 @@ static double next_shift(shift_history *h, unsigned j, double shift)
     return pred;
 }
 
-/* The largest error of f over N + 1 samples of [x0, x1], refined, each to
- * within eps.  covers (not NULL, forward measure only): whether the samples'
- * foot parameters run continuously from a to b (see kerf__seg_error).  Each
- * sample's Newton starts from the shift extrapolated from the ones before it
- * (next_shift). */
-static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, const kerf__oeval *S,
-                          unsigned N, double x0, double x1, double eps, int *covers)
+/* A sampled local maximum of the error: its position, value and foot shift,
+ * and its neighbours' values (jb: its sample index). */
+typedef struct {
+    double x, e, shift, fl, fr;
+    unsigned j;
+} peak;
+
+/* Local maxima refined (sampled_max): the largest one and every other one
+ * within KERF_OFF_REFINE_NEAR of it -- two arches of the error curve can peak
+ * at nearly the same height, and the one whose samples straddle its top may be
+ * the higher one (a random cubic's rational offset measured 0.841 tol at its
+ * worst sample, 0.867 tol at the top of the other arch) -- at most
+ * KERF_OFF_PEAKS of them. */
+#define KERF_OFF_REFINE_NEAR 0.85
+#define KERF_OFF_PEAKS 4
+
+/* Keep pk among the KERF_OFF_PEAKS largest in list (n of them so far). */
+static void peak_keep(peak *list, unsigned *n, const peak *pk)
 {
-    double best = -1.0, bx = x0, shift = 0.0, bshift = 0.0, sh, prev = 0.0, fl = 0.0, fr = 0.0;
-    shift_history hist = { 0.0, 0.0 };
-    double h = (x1 - x0) / (double)N, xl, xm, xr, fm, sprev = a, gap = KERF_OFF_FOOT_GAP * (b - a) / (double)N;
-    unsigned j, jb = 0;
-    int it;
-    if (covers) *covers = 1;
-    for (j = 0; j <= N; ++j) {
-        double x = x0 + (x1 - x0) * (double)j / (double)N, e;
-        shift = next_shift(&hist, j, shift);
-        /* the end samples' feet exactly (no early stop): covers checks
-         * that they are the piece's ends */
-        e = f(P, a, b, S, x, covers && (j == 0 || j == N) ? 0.0 : eps, &shift);
-        if (e != e) return HUGE_VAL; /* NaN: a failure, never a pass */
-        if (covers) {
-            /* foot parameter a + x (b - a) + shift: from a, forward in
-             * steps of at most `gap`, to b */
-            double sj = a + x * (b - a) + shift, step = sj - sprev;
-            if ((j == 0 || j == N) && fabs((j == 0 ? a : b) - sj) > KERF_OFF_FOOT_END * fabs(b - a)) *covers = 0;
-            if (j > 0 && (step * (b - a) < 0 || fabs(step) > fabs(gap))) *covers = 0;
-            sprev = sj;
-        }
-        if (j == jb + 1) fr = e;
-        if (e > best) {
-            best = e;
-            bx = x;
-            bshift = shift;
-            jb = j;
-            fl = prev;
-        }
-        prev = e;
+    unsigned k, lo = 0;
+    if (*n < KERF_OFF_PEAKS) {
+        list[(*n)++] = *pk;
+        return;
     }
-    /* successive parabolic interpolation in the bracket of the worst
-     * sample's neighbours (at an end of the range: between the end and its
-     * neighbour, from their midpoint) */
-    xm = bx;
-    fm = best;
-    if (jb == 0 || jb == N) {
-        double xe = jb == 0 ? x0 : x1, xn = jb == 0 ? x0 + h : x1 - h, fn = jb == 0 ? fr : fl;
+    for (k = 1; k < KERF_OFF_PEAKS; ++k)
+        if (list[k].e < list[lo].e) lo = k;
+    if (pk->e > list[lo].e) list[lo] = *pk;
+}
+
+/* Successive parabolic interpolation around the sampled local maximum pk of
+ * f on [x0, x1] (sample spacing h; at an end of the range: between the end
+ * and its neighbour, from their midpoint).  Returns the largest value found,
+ * NaN on a failure. */
+static double refine_peak(err_fn f, const kerf__prog *P, double a, double b, const kerf__oeval *S, unsigned N,
+                          double x0, double x1, double eps, const peak *pk)
+{
+    double h = (x1 - x0) / (double)N, xl, xr, xm = pk->x, fm = pk->e, fl = pk->fl, fr = pk->fr, sh,
+           bshift = pk->shift;
+    int it;
+    if (pk->j == 0 || pk->j == N) {
+        double xe = pk->j == 0 ? x0 : x1, xn = pk->j == 0 ? x0 + h : x1 - h, fn = pk->j == 0 ? fr : fl;
         double xc = 0.5 * (xe + xn), fc;
         sh = bshift;
         fc = f(P, a, b, S, xc, eps, &sh);
-        if (fc != fc) return HUGE_VAL;
-        if (fc <= fm) return best;
-        xl = jb == 0 ? xe : xn;
-        xr = jb == 0 ? xn : xe;
-        fl = jb == 0 ? fm : fn;
-        fr = jb == 0 ? fn : fm;
+        if (fc != fc) return fc;
+        if (fc <= fm) return fm;
+        xl = pk->j == 0 ? xe : xn;
+        xr = pk->j == 0 ? xn : xe;
+        fl = pk->j == 0 ? fm : fn;
+        fr = pk->j == 0 ? fn : fm;
         xm = xc;
         fm = fc;
     } else {
-        xl = bx - h;
-        xr = bx + h;
+        xl = xm - h;
+        xr = xm + h;
     }
     for (it = 0; it < KERF_OFF_REFINE_STEPS; ++it) {
         double dl = xm - xl, dr = xm - xr, p = dl * dl * (fm - fr) - dr * dr * (fm - fl);
@@ -569,7 +564,7 @@ static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, con
             xv = xr - xm > xm - xl ? 0.5 * (xm + xr) : 0.5 * (xl + xm); /* the larger side's middle */
         sh = bshift;
         fv = f(P, a, b, S, xv, eps, &sh);
-        if (fv != fv) return HUGE_VAL;
+        if (fv != fv) return fv;
         if (fv > fm) {
             if (xv < xm) {
                 xr = xm;
@@ -589,7 +584,77 @@ static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, con
             fr = fv;
         }
     }
-    return fm > best ? fm : best;
+    return fm;
+}
+
+/* The largest error of f over N + 1 samples of [x0, x1], refined, each to
+ * within eps.  covers (not NULL, forward measure only): whether the samples'
+ * foot parameters run continuously from a to b (see kerf__seg_error).  Each
+ * sample's Newton starts from the shift extrapolated from the ones before it
+ * (next_shift). */
+static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, const kerf__oeval *S,
+                          unsigned N, double x0, double x1, double eps, int *covers)
+{
+    double best = -1.0, shift = 0.0, sprev = a, gap = KERF_OFF_FOOT_GAP * (b - a) / (double)N;
+    double e1 = 0.0, e2 = 0.0, x1s = 0.0, s1 = 0.0; /* the last two samples: e1 at x1s (shift s1), e2 before */
+    shift_history hist = { 0.0, 0.0 };
+    peak list[KERF_OFF_PEAKS];
+    unsigned j, np = 0, k;
+    if (covers) *covers = 1;
+    for (j = 0; j <= N; ++j) {
+        double x = x0 + (x1 - x0) * (double)j / (double)N, e;
+        shift = next_shift(&hist, j, shift);
+        /* the end samples' feet exactly (no early stop): covers checks
+         * that they are the piece's ends */
+        e = f(P, a, b, S, x, covers && (j == 0 || j == N) ? 0.0 : eps, &shift);
+        if (e != e) return HUGE_VAL; /* NaN: a failure, never a pass */
+        if (covers) {
+            /* foot parameter a + x (b - a) + shift: from a, forward in
+             * steps of at most `gap`, to b */
+            double sj = a + x * (b - a) + shift, step = sj - sprev;
+            if ((j == 0 || j == N) && fabs((j == 0 ? a : b) - sj) > KERF_OFF_FOOT_END * fabs(b - a)) *covers = 0;
+            if (j > 0 && (step * (b - a) < 0 || fabs(step) > fabs(gap))) *covers = 0;
+            sprev = sj;
+        }
+        if (e > best) best = e;
+        /* sample j - 1 is a local maximum when neither neighbour is larger
+         * (the first sample: when the second is not) */
+        if (j >= 1 && e1 >= e && (j == 1 || e1 >= e2)) {
+            peak pk;
+            pk.x = x1s;
+            pk.e = e1;
+            pk.shift = s1;
+            pk.fl = j >= 2 ? e2 : 0.0;
+            pk.fr = e;
+            pk.j = j - 1;
+            peak_keep(list, &np, &pk);
+        }
+        if (j == N && (N == 0 || e >= e1)) {
+            peak pk;
+            pk.x = x;
+            pk.e = e;
+            pk.shift = shift;
+            pk.fl = e1;
+            pk.fr = 0.0;
+            pk.j = N;
+            peak_keep(list, &np, &pk);
+        }
+        e2 = e1;
+        e1 = e;
+        x1s = x;
+        s1 = shift;
+    }
+    {
+        double top = best;
+        for (k = 0; k < np; ++k) {
+            double v;
+            if (!(list[k].e >= KERF_OFF_REFINE_NEAR * top)) continue;
+            v = refine_peak(f, P, a, b, S, N, x0, x1, eps, &list[k]);
+            if (v != v) return HUGE_VAL;
+            if (v > best) best = v;
+        }
+    }
+    return best;
 }
 
 double kerf__seg_error(const kerf__prog *P, double a, double b, const kerf__oseg *S, unsigned samples,

@@ -332,3 +332,22 @@ TEST_CASE("every method meets its tolerance on random cubics and quartics (indep
             }
     }
 }
+
+TEST_CASE("the measure refines every competitive peak (a case where the worst sample was not on the worst arch)",
+          "[offset]")
+{
+    // trial 8 of the property test above under seed 46: the rational cubic's
+    // error has two arches of nearly equal height; refining only the worst
+    // sample reported 0.841 tol where the checker measures 0.867 tol
+    Rng r(43, 46);
+    RandomCase rc;
+    for (int trial = 0; trial <= 8; ++trial) random_case(r, trial, 0.1, rc);
+    double tol = 1e-4 * rc.size;
+    for (int m : { KERF_OFFSET_AUTO, KERF_OFFSET_HOSCHEK_RATIONAL }) {
+        INFO("method " << kerf_offset_method_name(m));
+        Result res = offset(rc.c.c, rc.d, tol, m);
+        REQUIRE(res.st == KERF_OK);
+        CHECK(res.independent > 0.85 * tol); // the case itself: near tol
+        CHECK(res.independent <= 1.02 * res.driver + 1e-3 * tol);
+    }
+}
