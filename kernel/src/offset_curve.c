@@ -501,7 +501,7 @@ static double next_shift(shift_history *h, unsigned j, double shift)
 }
 
 /* A sampled local maximum of the error: its position, value and foot shift,
- * and its neighbours' values (jb: its sample index). */
+ * its neighbours' values and its sample index j. */
 typedef struct {
     double x, e, shift, fl, fr;
     unsigned j;

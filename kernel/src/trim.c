@@ -1078,8 +1078,6 @@ static double crossing_angle(const tpiece *a, const tpiece *b)
     return turn < KERF_PI - turn ? turn : KERF_PI - turn;
 }
 
-/* Chain the kept pieces into loops (with fillets); *sharpest receives the
- * smallest acute angle at a joint where trimming cut (pi/2 if none). */
 /* The box of the control points of p grown by those of box b (b[0] > b[2]:
  * empty). */
 static void grow_box(const tpiece *p, double *b)
@@ -1364,6 +1362,9 @@ done:
     return st;
 }
 
+/* Chain the kept pieces into loops (with fillets; cleaned up by
+ * collapse_tiny and untangle); *sharpest receives the smallest acute angle at
+ * a joint where trimming cut (pi/2 if none). */
 static kerf_status build_loops(plist *kept, double jtol, double tol, double fillet, const kerf_allocator *alloc,
                                kerf_region *out, double *sharpest)
 {
