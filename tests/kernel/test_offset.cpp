@@ -341,7 +341,11 @@ TEST_CASE("the measure refines every competitive peak (a case where the worst sa
     // sample reported 0.841 tol where the checker measures 0.867 tol
     Rng r(43, 46);
     RandomCase rc;
-    for (int trial = 0; trial <= 8; ++trial) random_case(r, trial, 0.1, rc);
+    for (int trial = 0; trial <= 8; ++trial) {
+        kerf_curve_free(rc.c.c); // each case replaces the one before
+        rc.c.c = nullptr;
+        random_case(r, trial, 0.1, rc);
+    }
     double tol = 1e-4 * rc.size;
     for (int m : { KERF_OFFSET_AUTO, KERF_OFFSET_HOSCHEK_RATIONAL }) {
         INFO("method " << kerf_offset_method_name(m));
