@@ -516,17 +516,24 @@ typedef struct {
 #define KERF_OFF_REFINE_NEAR 0.85
 #define KERF_OFF_PEAKS 4
 
-/* Keep pk among the KERF_OFF_PEAKS largest in list (n of them so far). */
-static void peak_keep(peak *list, unsigned *n, const peak *pk)
+/* Keep the local maximum e at sample j (position x, foot shift, neighbours'
+ * values fl, fr) among the KERF_OFF_PEAKS largest in list (n so far). */
+static void peak_keep(peak *list, unsigned *n, double x, double e, double shift, double fl, double fr, unsigned j)
 {
-    unsigned k, lo = 0;
-    if (*n < KERF_OFF_PEAKS) {
-        list[(*n)++] = *pk;
-        return;
+    unsigned k, at = *n;
+    if (*n == KERF_OFF_PEAKS) {
+        for (k = at = 0; k < KERF_OFF_PEAKS; ++k)
+            if (list[k].e < list[at].e) at = k;
+        if (!(e > list[at].e)) return;
+    } else {
+        ++*n;
     }
-    for (k = 1; k < KERF_OFF_PEAKS; ++k)
-        if (list[k].e < list[lo].e) lo = k;
-    if (pk->e > list[lo].e) list[lo] = *pk;
+    list[at].x = x;
+    list[at].e = e;
+    list[at].shift = shift;
+    list[at].fl = fl;
+    list[at].fr = fr;
+    list[at].j = j;
 }
 
 /* Successive parabolic interpolation around the sampled local maximum pk of
@@ -619,26 +626,8 @@ static double sampled_max(err_fn f, const kerf__prog *P, double a, double b, con
         if (e > best) best = e;
         /* sample j - 1 is a local maximum when neither neighbour is larger
          * (the first sample: when the second is not) */
-        if (j >= 1 && e1 >= e && (j == 1 || e1 >= e2)) {
-            peak pk;
-            pk.x = x1s;
-            pk.e = e1;
-            pk.shift = s1;
-            pk.fl = j >= 2 ? e2 : 0.0;
-            pk.fr = e;
-            pk.j = j - 1;
-            peak_keep(list, &np, &pk);
-        }
-        if (j == N && (N == 0 || e >= e1)) {
-            peak pk;
-            pk.x = x;
-            pk.e = e;
-            pk.shift = shift;
-            pk.fl = e1;
-            pk.fr = 0.0;
-            pk.j = N;
-            peak_keep(list, &np, &pk);
-        }
+        if (j >= 1 && e1 >= e && (j == 1 || e1 >= e2)) peak_keep(list, &np, x1s, e1, s1, j >= 2 ? e2 : 0.0, e, j - 1);
+        if (j == N && e >= e1) peak_keep(list, &np, x, e, shift, e1, 0.0, N);
         e2 = e1;
         e1 = e;
         x1s = x;
