@@ -1459,9 +1459,16 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
                 if (hypot(e[0] - end[0], e[1] - end[1]) <= 1e-3 * jtol) break;
             }
             if (k + 1 < len) {
-                for (q = k; q < len; ++q) idx[q - k] = idx[q];
-                len -= k;
-                closed = 1;
+                /* ... unless the loop is the smaller part: a tiny loop at the
+                 * end of a chain (rounding-level cuts) is no spur's remainder */
+                double bs[4] = { HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL }, bl[4];
+                memcpy(bl, bs, sizeof bl);
+                for (q = 0; q < len; ++q) grow_box(&kept->p[idx[q]], q < k ? bs : bl);
+                if (hypot(bl[2] - bl[0], bl[3] - bl[1]) > hypot(bs[2] - bs[0], bs[3] - bs[1])) {
+                    for (q = k; q < len; ++q) idx[q - k] = idx[q];
+                    len -= k;
+                    closed = 1;
+                }
             }
         }
         /* the sharpest corner trimming made in this chain (before fillets) */
@@ -1860,6 +1867,62 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
         goto done;
     }
     memset(cuts, 0, (raw.count ? raw.count : 1) * sizeof(ulist));
+    /* an open chain offset on one side (no caps): where the nearest input
+     * point of a raw piece moves onto the chain's end point, its distance to
+     * the input can fall below |d| with no other piece crossing there -- on
+     * the circle of radius |d| about that end.  The circles cut the raw
+     * pieces like any crossing (they are not part of the result). */
+    for (i = 0; i < region->count && !o.outline; ++i) {
+        const kerf_curve *loop = region->loops[i];
+        int e;
+        if (kerf_curve_is_closed(loop)) continue;
+        for (e = 0; e < 2; ++e) {
+            plist circle;
+            double E[2], P[2], M[2];
+            kerf_bezier s;
+            size_t q;
+            memset(&circle, 0, sizeof circle);
+            circle.alloc = alloc;
+            kerf_curve_segment(loop, e ? kerf_curve_segment_count(loop) - 1 : 0, &s, NULL, NULL, NULL);
+            kerf__eval_point(&s, e ? 1.0 : 0.0, E);
+            P[0] = E[0] + fabs(d);
+            M[0] = E[0] - fabs(d);
+            P[1] = M[1] = E[1];
+            if (push_arc(&circle, E, fabs(d), 0.0, KERF_PI, P, M) || push_arc(&circle, E, fabs(d), KERF_PI, KERF_PI, M, P)) {
+                kerf__free(alloc, circle.p);
+                st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                goto done;
+            }
+            for (q = 0; q < circle.count; ++q) {
+                kerf_bezier cb = pview(&circle.p[q]);
+                for (j = 0; j < raw.count; ++j) {
+                    kerf_bezier a = pview(&raw.p[j]);
+                    size_t got, cnt;
+                    if (!boxes_near(raw.p[j].box, circle.p[q].box, tol)) continue;
+                    got = kerf__intersect_pair(&a, &cb, itol, 0, scale, iwork, isect, 256);
+                    if (got == (size_t)-1) continue;
+                    cnt = got < 256 ? got : 256;
+                    for (k = 0; k < cnt; ++k) {
+                        /* where the offset of the end point itself touches its
+                         * circle (tangentially, at a raw piece's end) nothing
+                         * changes: hits within KERF_TRIM_TINY tol of a piece's
+                         * end are left out (the solver finds the tangential
+                         * contact as several hits up to ~1e-8 away) */
+                        double p0[2], p1[2], *x = isect[k].point, jt = KERF_TRIM_TINY * tol;
+                        pend(&raw.p[j], 0, p0);
+                        pend(&raw.p[j], 1, p1);
+                        if (hypot(x[0] - p0[0], x[1] - p0[1]) <= jt || hypot(x[0] - p1[0], x[1] - p1[1]) <= jt) continue;
+                        if (ulist_push(alloc, &cuts[j], isect[k].s)) {
+                            kerf__free(alloc, circle.p);
+                            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                            goto done;
+                        }
+                    }
+                }
+            }
+            kerf__free(alloc, circle.p);
+        }
+    }
     /* every intersection of every pair (and within a piece that may loop) */
     for (i = 0; i < raw.count; ++i) {
         kerf_bezier a = pview(&raw.p[i]);

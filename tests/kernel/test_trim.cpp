@@ -997,3 +997,45 @@ TEST_CASE("random open chains stroked with round caps pass the checker", "[trim]
     }
     CHECK(tested == 48);
 }
+
+// The same kind of chains offset on one side (trimmed, no caps): near the
+// chain's ends a raw piece's nearest input point can move onto the end
+// point, where its distance to the input falls below |d| with no other
+// piece crossing it (before the end circles cut the raw pieces, 12 of 1 280
+// cases over 8 seeds failed, trial 15 at the default seed; seeds 1-20 pass
+// now).
+TEST_CASE("random open chains offset on one side pass the checker", "[trim][property]")
+{
+    Rng r(73);
+    int tested = 0;
+    for (int trial = 0; trial < 16; ++trial) {
+        std::vector<kt::Seg> segs;
+        int n = 1 + trial % 3;
+        double x = 0, y = r.uniform(-1, 1);
+        for (int k = 0; k < n; ++k) {
+            kt::Seg s;
+            s.degree = 3;
+            s.pts = { x, y };
+            for (int i = 1; i <= 3; ++i) {
+                x += r.uniform(0.5, 1.5);
+                y = r.uniform(-1, 1);
+                s.pts.push_back(x);
+                s.pts.push_back(y);
+            }
+            segs.push_back(s);
+        }
+        std::vector<kerf_bezier> v;
+        for (const kt::Seg &s : segs) v.push_back(s.view());
+        kerf_curve *c = nullptr;
+        REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 0, nullptr, &c, nullptr) == KERF_OK);
+        Region in = make_region({ c });
+        for (double d : { -0.5, -0.2, 0.2, 0.5 })
+            for (double tol : { 1e-4, 1e-6 }) {
+                INFO("trial " << trial << " d " << d << " tol " << tol);
+                Region out = offset(in, d, tol);
+                check_valid(in.r, d, tol, out.r);
+                ++tested;
+            }
+    }
+    CHECK(tested == 128);
+}
