@@ -950,6 +950,30 @@ TEST_CASE("trimming regressions: slivers and spurs at shallow crossings, inner c
     CHECK(k == 8);
 }
 
+// An open chain of n random cubics, x increasing along each control polygon.
+static kerf_curve *random_open_chain(Rng &r, int n)
+{
+    std::vector<kt::Seg> segs;
+    double x = 0, y = r.uniform(-1, 1);
+    for (int k = 0; k < n; ++k) {
+        kt::Seg s;
+        s.degree = 3;
+        s.pts = { x, y };
+        for (int i = 1; i <= 3; ++i) {
+            x += r.uniform(0.5, 1.5);
+            y = r.uniform(-1, 1);
+            s.pts.push_back(x);
+            s.pts.push_back(y);
+        }
+        segs.push_back(s);
+    }
+    std::vector<kerf_bezier> v;
+    for (const kt::Seg &s : segs) v.push_back(s.view());
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 0, nullptr, &c, nullptr) == KERF_OK);
+    return c;
+}
+
 // Random open chains of 1-3 cubics (G0 corners where they meet, any shape the
 // random control points give: loops, cusps of the offset, tight turns)
 // stroked with round caps: the outline is the boundary of the region within
@@ -960,26 +984,7 @@ TEST_CASE("random open chains stroked with round caps pass the checker", "[trim]
     Rng r(71);
     int tested = 0;
     for (int trial = 0; trial < 12; ++trial) {
-        std::vector<kt::Seg> segs;
-        int n = 1 + trial % 3;
-        double x = 0, y = r.uniform(-1, 1);
-        for (int k = 0; k < n; ++k) {
-            kt::Seg s;
-            s.degree = 3;
-            s.pts = { x, y };
-            for (int i = 1; i <= 3; ++i) {
-                x += r.uniform(0.5, 1.5);
-                y = r.uniform(-1, 1);
-                s.pts.push_back(x);
-                s.pts.push_back(y);
-            }
-            segs.push_back(s);
-        }
-        std::vector<kerf_bezier> v;
-        for (const kt::Seg &s : segs) v.push_back(s.view());
-        kerf_curve *c = nullptr;
-        REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 0, nullptr, &c, nullptr) == KERF_OK);
-        Region in = make_region({ c });
+        Region in = make_region({ random_open_chain(r, 1 + trial % 3) });
         for (double d : { 0.2, 0.5 })
             for (double tol : { 1e-4, 1e-6 }) {
                 INFO("trial " << trial << " d " << d << " tol " << tol);
@@ -1009,26 +1014,7 @@ TEST_CASE("random open chains offset on one side pass the checker", "[trim][prop
     Rng r(73);
     int tested = 0;
     for (int trial = 0; trial < 16; ++trial) {
-        std::vector<kt::Seg> segs;
-        int n = 1 + trial % 3;
-        double x = 0, y = r.uniform(-1, 1);
-        for (int k = 0; k < n; ++k) {
-            kt::Seg s;
-            s.degree = 3;
-            s.pts = { x, y };
-            for (int i = 1; i <= 3; ++i) {
-                x += r.uniform(0.5, 1.5);
-                y = r.uniform(-1, 1);
-                s.pts.push_back(x);
-                s.pts.push_back(y);
-            }
-            segs.push_back(s);
-        }
-        std::vector<kerf_bezier> v;
-        for (const kt::Seg &s : segs) v.push_back(s.view());
-        kerf_curve *c = nullptr;
-        REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 0, nullptr, &c, nullptr) == KERF_OK);
-        Region in = make_region({ c });
+        Region in = make_region({ random_open_chain(r, 1 + trial % 3) });
         for (double d : { -0.5, -0.2, 0.2, 0.5 })
             for (double tol : { 1e-4, 1e-6 }) {
                 INFO("trial " << trial << " d " << d << " tol " << tol);
