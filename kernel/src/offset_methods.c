@@ -192,7 +192,8 @@ static void bern3(double u, double *B)
     B[3] = u * u * u;
 }
 
-/* Small dense least squares (cols <= 4, no allocation).  The normal
+/* Small dense least squares (the fitting's 2 or 4 columns, no
+ * allocation).  The normal
  * equations of the column-scaled system by Cholesky when they are well
  * conditioned (smallest pivot >= KERF_OFF_NE_PIVOT of the largest: then the
  * condition number of A is below 1e3 and squaring it costs nothing that
@@ -203,7 +204,7 @@ static int small_lsq(size_t rows, size_t cols, const double *A, const double *b,
     double work[2 * KERF_OFF_FIT_SAMPLES * 8 + 64 * 8];
     double N[4][4], y[4], sc[4], pmax = 0.0, pmin = HUGE_VAL;
     size_t i, j, k;
-    int ok = cols <= 4;
+    int ok = cols == 2 || cols == 4;
     if (ok) {
         /* A^T A and A^T b in one pass over the rows: the sums are
          * independent, so they run side by side instead of one after the
@@ -211,7 +212,7 @@ static int small_lsq(size_t rows, size_t cols, const double *A, const double *b,
         double acc[4][5];
         memset(acc, 0, sizeof acc);
         if (cols == 4) {
-            /* the fitting's cases written out: the sums stay in registers */
+            /* written out: the sums stay in registers */
             double s00 = 0, s01 = 0, s02 = 0, s03 = 0, s11 = 0, s12 = 0, s13 = 0, s22 = 0, s23 = 0, s33 = 0;
             double t0 = 0, t1 = 0, t2 = 0, t3 = 0;
             for (i = 0; i < rows; ++i) {
@@ -246,14 +247,6 @@ static int small_lsq(size_t rows, size_t cols, const double *A, const double *b,
                 t1 += r[1] * bi;
             }
             acc[0][0] = s00; acc[0][1] = s01; acc[1][1] = s11; acc[0][4] = t0; acc[1][4] = t1;
-        } else {
-            for (i = 0; i < rows; ++i) {
-                const double *r = A + i * cols;
-                for (j = 0; j < cols; ++j) {
-                    for (k = j; k < cols; ++k) acc[j][k] += r[j] * r[k];
-                    acc[j][4] += r[j] * b[i];
-                }
-            }
         }
         for (j = 0; ok && j < cols; ++j) {
             if (!(acc[j][j] > 0.0) || !kerf__finite(acc[j][j])) ok = 0;

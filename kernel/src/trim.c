@@ -1078,17 +1078,30 @@ static double crossing_angle(const tpiece *a, const tpiece *b)
     return turn < KERF_PI - turn ? turn : KERF_PI - turn;
 }
 
-/* The box of the control points of p grown by those of box b (b[0] > b[2]:
- * empty). */
-static void grow_box(const tpiece *p, double *b)
+/* Boxes b = (x lo, y lo, x hi, y hi) of control points: BOX_EMPTY grows by
+ * box_add (count planar points); box_diag is its diagonal (0 when empty). */
+#define BOX_EMPTY { HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL }
+
+static void box_add(double *b, const double *pts, size_t count)
 {
     size_t k;
-    for (k = 0; k <= p->degree; ++k) {
-        b[0] = fmin(b[0], p->pts[2 * k]);
-        b[1] = fmin(b[1], p->pts[2 * k + 1]);
-        b[2] = fmax(b[2], p->pts[2 * k]);
-        b[3] = fmax(b[3], p->pts[2 * k + 1]);
+    for (k = 0; k < count; ++k) {
+        b[0] = fmin(b[0], pts[2 * k]);
+        b[1] = fmin(b[1], pts[2 * k + 1]);
+        b[2] = fmax(b[2], pts[2 * k]);
+        b[3] = fmax(b[3], pts[2 * k + 1]);
     }
+}
+
+static double box_diag(const double *b)
+{
+    return b[2] >= b[0] ? hypot(b[2] - b[0], b[3] - b[1]) : 0.0;
+}
+
+/* The box of the control points of p grown by those of box b. */
+static void grow_box(const tpiece *p, double *b)
+{
+    box_add(b, p->pts, p->degree + 1);
 }
 
 static int within_box(const tpiece *p, const double *b0, double tiny)
@@ -1096,7 +1109,7 @@ static int within_box(const tpiece *p, const double *b0, double tiny)
     double b[4];
     memcpy(b, b0, sizeof b);
     grow_box(p, b);
-    return hypot(b[2] - b[0], b[3] - b[1]) <= tiny;
+    return box_diag(b) <= tiny;
 }
 
 /* Collapse the runs of tiny pieces of the chain idx[0..len) of `kept`
@@ -1111,7 +1124,7 @@ static int within_box(const tpiece *p, const double *b0, double tiny)
 static size_t collapse_tiny(plist *kept, size_t *idx, size_t len, int closed, double tiny)
 {
     size_t k, first = 0, out = 0, r;
-    double empty[4] = { HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+    double empty[4] = BOX_EMPTY;
     if (len < 3) return len;
     if (closed) {
         /* start the scan at a piece that is not tiny (none: leave the chain) */
@@ -1188,19 +1201,13 @@ static int part_of(const kerf_curve *c, size_t i, double a, double b, double *pt
 /* Diagonal of the box of the control points of the part [a, b] of c. */
 static double part_extent(const kerf_curve *c, double a, double b)
 {
-    double box[4] = { HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL }, pts[(KERF_MAX_DEGREE + 1) * 2],
-           w[KERF_MAX_DEGREE + 1];
-    size_t i, k;
+    double box[4] = BOX_EMPTY, pts[(KERF_MAX_DEGREE + 1) * 2], w[KERF_MAX_DEGREE + 1];
+    size_t i;
     for (i = 0; i < kerf_curve_segment_count(c); ++i) {
         int deg = part_of(c, i, a, b, pts, w);
-        for (k = 0; deg >= 0 && k <= (size_t)deg; ++k) {
-            box[0] = fmin(box[0], pts[2 * k]);
-            box[1] = fmin(box[1], pts[2 * k + 1]);
-            box[2] = fmax(box[2], pts[2 * k]);
-            box[3] = fmax(box[3], pts[2 * k + 1]);
-        }
+        if (deg >= 0) box_add(box, pts, (size_t)deg + 1);
     }
-    return box[2] >= box[0] ? hypot(box[2] - box[0], box[3] - box[1]) : 0.0;
+    return box_diag(box);
 }
 
 /* Cut out of *loop the small sides of its self-crossings.  Where a raw
@@ -1228,10 +1235,10 @@ static kerf_status untangle(kerf_curve **loop, double tol, const kerf_allocator 
     kerf_bezier *views = NULL, s;
     kerf_status st = KERF_OK;
     for (i = 0; i < n && !small; ++i) {
-        double l2[2], h2[2];
+        double b[4] = BOX_EMPTY;
         kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
-        kerf_bezier_bbox_hull(&s, l2, h2, NULL);
-        small = hypot(h2[0] - l2[0], h2[1] - l2[1]) <= lim;
+        box_add(b, s.points, s.degree + 1);
+        small = box_diag(b) <= lim;
     }
     if (!small) return KERF_OK;
     kerf_curve_segment(c, 0, &s, &lo, &dummy, NULL);
@@ -1461,10 +1468,9 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
             if (k + 1 < len) {
                 /* ... unless the loop is the smaller part: a tiny loop at the
                  * end of a chain (rounding-level cuts) is no spur's remainder */
-                double bs[4] = { HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL }, bl[4];
-                memcpy(bl, bs, sizeof bl);
+                double bs[4] = BOX_EMPTY, bl[4] = BOX_EMPTY;
                 for (q = 0; q < len; ++q) grow_box(&kept->p[idx[q]], q < k ? bs : bl);
-                if (hypot(bl[2] - bl[0], bl[3] - bl[1]) > hypot(bs[2] - bs[0], bs[3] - bs[1])) {
+                if (box_diag(bl) > box_diag(bs)) {
                     for (q = k; q < len; ++q) idx[q - k] = idx[q];
                     len -= k;
                     closed = 1;
@@ -1639,17 +1645,14 @@ static int thin_loop(const kerf_curve *c, double width)
     double ap = 0.0, boxes = 0.0, L = polygon_length(c);
     for (k = 0; k < n; ++k) {
         kerf_bezier s;
-        double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL };
+        double b[4] = BOX_EMPTY;
         kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
-        for (j = 0; j <= s.degree; ++j) {
+        for (j = 0; j < s.degree; ++j) {
             const double *p = s.points + 2 * j;
-            lo[0] = fmin(lo[0], p[0]);
-            lo[1] = fmin(lo[1], p[1]);
-            hi[0] = fmax(hi[0], p[0]);
-            hi[1] = fmax(hi[1], p[1]);
-            if (j < s.degree) ap += p[0] * p[3] - p[1] * p[2];
+            ap += p[0] * p[3] - p[1] * p[2];
         }
-        boxes += (hi[0] - lo[0]) * (hi[1] - lo[1]);
+        box_add(b, s.points, s.degree + 1);
+        boxes += (b[2] - b[0]) * (b[3] - b[1]);
     }
     /* the closing joints: consecutive pieces share their end points, so the
      * shoelace above already runs around the whole polygon */
@@ -1879,12 +1882,10 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
         for (e = 0; e < 2; ++e) {
             plist circle;
             double E[2], P[2], M[2];
-            kerf_bezier s;
             size_t q;
             memset(&circle, 0, sizeof circle);
             circle.alloc = alloc;
-            kerf_curve_segment(loop, e ? kerf_curve_segment_count(loop) - 1 : 0, &s, NULL, NULL, NULL);
-            kerf__eval_point(&s, e ? 1.0 : 0.0, E);
+            chain_end(loop, e, E);
             P[0] = E[0] + fabs(d);
             M[0] = E[0] - fabs(d);
             P[1] = M[1] = E[1];
