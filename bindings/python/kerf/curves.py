@@ -517,4 +517,4 @@ def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="au
     loops = _kerf.region_offset([c._abi() for c in chains], float(d), float(tol), JOINS.index(join),
                                 float(miter_limit), str(method), 1e-9, bool(outline), CAPS.index(cap),
                                 float(fillet))
-    return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed, _ in loops]
+    return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed in loops]

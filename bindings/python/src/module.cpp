@@ -710,9 +710,7 @@ py::list region_offset(const py::list &curves, double d, double tol, int32_t joi
     py::list loops;
     for (size_t i = 0; i < kerf_region_loop_count(out.r); ++i) {
         const kerf_curve *l = kerf_region_loop(out.r, i);
-        double area = 0;
-        kerf_region_loop_area(out.r, i, &area, nullptr);
-        loops.append(py::make_tuple(curve_segments(l), kerf_curve_is_closed(l) != 0, area));
+        loops.append(py::make_tuple(curve_segments(l), kerf_curve_is_closed(l) != 0));
     }
     return loops;
 }
@@ -1437,7 +1435,7 @@ PYBIND11_MODULE(_kerf, m)
           py::arg("miter_limit") = 4.0, py::arg("method") = "auto", py::arg("close_tol") = 1e-9,
           py::arg("outline") = false, py::arg("cap") = 0, py::arg("fillet") = 0.0,
           "Trimmed offset of a region of chains [(segments, closed, params), ...]: "
-          "its loops [(segments, closed, area), ...].");
+          "its loops [(segments, closed), ...].");
     m.def("curve_self_intersect", &curve_self_intersect, py::arg("segments"), py::arg("closed"), py::arg("params"),
           py::arg("tol") = 1e-9, "Self-intersections [(s, t, x, y, tangential), ...].");
     m.def("offset_methods", &offset_methods, "Names of the offset methods, by their C enum value.");
