@@ -55,6 +55,12 @@
  * crossing itself; the side of each crossing whose control points fit in a
  * box of that diagonal is cut out (untangle). */
 #define KERF_TRIM_TANGLE 4.0
+/* A closed loop whose joints come within KERF_TRIM_PINCH tol of each other
+ * (not neighbours) is two loops touching there, split (build_loops).  Small:
+ * a neck of the region thinner than this is lost with it (at a tangential
+ * contact the two raw pieces' cuts may agree only to ~0.1 tol along the
+ * tangent: the loop is then one, through a neck that thin). */
+#define KERF_TRIM_PINCH 0.05
 /* Intersections are computed to tol / KERF_TRIM_ISECT. */
 #define KERF_TRIM_ISECT 1e4
 /* Polyline samples per segment for nesting tests. */
@@ -200,20 +206,28 @@ kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, double *a
     return kerf__done(report, KERF_OK);
 }
 
-/* Winding number of a closed chain about q, from a dense polyline. */
+/* Winding number of a closed chain about q, from a dense polyline (closed
+ * on its first point: no rounding gap at the last joint). */
 static int winding(const kerf_curve *c, const double *q)
 {
     size_t i, n = kerf_curve_segment_count(c);
     int j, w = 0;
-    double prev[2];
+    double prev[2], first[2];
     kerf_bezier s;
     kerf_curve_segment(c, 0, &s, NULL, NULL, NULL);
     kerf__eval_point(&s, 0.0, prev);
+    first[0] = prev[0];
+    first[1] = prev[1];
     for (i = 0; i < n; ++i) {
         kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
         for (j = 1; j <= KERF_TRIM_NEST_SAMPLES; ++j) {
             double p[2];
-            kerf__eval_point(&s, (double)j / KERF_TRIM_NEST_SAMPLES, p);
+            if (i + 1 == n && j == KERF_TRIM_NEST_SAMPLES) {
+                p[0] = first[0];
+                p[1] = first[1];
+            } else {
+                kerf__eval_point(&s, (double)j / KERF_TRIM_NEST_SAMPLES, p);
+            }
             if (prev[1] <= q[1]) {
                 if (p[1] > q[1] && (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) > 0) ++w;
             } else if (p[1] <= q[1] &&
@@ -225,6 +239,36 @@ static int winding(const kerf_curve *c, const double *q)
         }
     }
     return w;
+}
+
+/* The m-th (0, 1, 2) of the three points of closed chain c that nesting
+ * tests take: at a sixth, a half and five sixths of its segments. */
+static void nest_point(const kerf_curve *c, int m, double *q)
+{
+    size_t n = kerf_curve_segment_count(c), k;
+    double pos = (m + 0.5) * (double)n / 3.0;
+    kerf_bezier s;
+    k = (size_t)pos;
+    if (k >= n) k = n - 1;
+    kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
+    kerf__eval_point(&s, pos - (double)k, q);
+}
+
+/* Whether the closed chain with the nest points q[0..5] (nest_point) lies
+ * inside closed chain `outer` (whose box is ob): by the majority of the
+ * three points.  Loops of a region do not cross but may touch (a hole
+ * touching the outer boundary, islands touching at a point); one point may
+ * fall on the other loop, where the winding number is undecided -- two of
+ * three cannot. */
+static int nested_in(const kerf_curve *outer, const double *ob, const double *q)
+{
+    int m, in = 0;
+    for (m = 0; m < 3; ++m) {
+        const double *x = q + 2 * m;
+        if (x[0] >= ob[0] && x[0] <= ob[2] && x[1] >= ob[1] && x[1] <= ob[3]) in += winding(outer, x) != 0;
+        if (in == 2 || in + (2 - m) < 2) break;
+    }
+    return in >= 2;
 }
 
 /* A copy of c, reversed when `reverse`. */
@@ -352,22 +396,26 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
     for (i = 0; i < count; ++i) {
         int reverse = 0;
         if (kerf_curve_is_closed(curves[i])) {
-            double q[2], area = curve_area(curves[i]);
-            int depth = 0;
+            double q[6], qlo = HUGE_VAL, qhi = -HUGE_VAL, area = curve_area(curves[i]);
+            int depth = 0, m;
             size_t lo = 0, hi = nb, k;
-            chain_end(curves[i], 0, q);
+            for (m = 0; m < 3; ++m) {
+                nest_point(curves[i], m, q + 2 * m);
+                qlo = fmin(qlo, q[2 * m]);
+                qhi = fmax(qhi, q[2 * m]);
+            }
+            /* a containing loop's box holds two of the points: a window of
+             * the list sorted by smallest x */
             while (lo < hi) {
                 size_t mid = (lo + hi) / 2;
-                if (boxes[mid].box[0] < q[0] - wmax)
+                if (boxes[mid].box[0] < qlo - wmax)
                     lo = mid + 1;
                 else
                     hi = mid;
             }
-            for (k = lo; k < nb && boxes[k].box[0] <= q[0]; ++k) {
-                const double *b = boxes[k].box;
+            for (k = lo; k < nb && boxes[k].box[0] <= qhi; ++k) {
                 j = boxes[k].i;
-                if (j == i || q[0] > b[2] || q[1] < b[1] || q[1] > b[3]) continue;
-                if (winding(curves[j], q) != 0) ++depth;
+                if (j != i && nested_in(curves[j], boxes[k].box, q)) ++depth;
             }
             reverse = (depth % 2 == 0) ? area < 0 : area > 0;
         }
@@ -1372,6 +1420,113 @@ done:
 /* Chain the kept pieces into loops (with fillets; cleaned up by
  * collapse_tiny and untangle); *sharpest receives the smallest acute angle at
  * a joint where trimming cut (pi/2 if none). */
+/* A joint of a closed loop: the end point of segment k. */
+typedef struct {
+    double x, y;
+    size_t k;
+} joint_pt;
+
+static int cmp_joint(const void *a, const void *b)
+{
+    double x = ((const joint_pt *)a)->x, y = ((const joint_pt *)b)->x;
+    return x < y ? -1 : (x > y ? 1 : 0);
+}
+
+/* A closed loop that passes twice through one point -- two joints that are
+ * not neighbours, each with at least two segments between them either way,
+ * within eps of each other -- is two loops touching there (where offsets
+ * touch tangentially both raw pieces are cut at the contact, and chaining
+ * may turn from one onto the other).  Splits c into *a and *b (both new;
+ * the joint moved to the two points' middle) and returns 1; 0 when c has no
+ * such point; -1 when out of memory. */
+static int split_pinch(const kerf_curve *c, double eps, const kerf_allocator *alloc, kerf_curve **a,
+                       kerf_curve **b)
+{
+    size_t n = kerf_curve_segment_count(c), i, j, k0 = 0, m0 = 0, stride = (KERF_MAX_DEGREE + 1);
+    joint_pt Js[64], *J = Js;
+    kerf_bezier *v;
+    double *pts, *w, P[2] = { 0.0, 0.0 };
+    int found = 0, r = 1;
+    if (n < 4) return 0;
+    if (n > 64 && !(J = (joint_pt *)kerf__alloc(alloc, n * sizeof *J))) return -1;
+    for (i = 0; i < n; ++i) {
+        kerf_bezier s;
+        double e[2];
+        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
+        e[0] = s.points[2 * s.degree];
+        e[1] = s.points[2 * s.degree + 1];
+        J[i].x = e[0];
+        J[i].y = e[1];
+        J[i].k = i;
+    }
+    /* pairs by a sweep over x (all pairs, x first, when there are few) */
+    if (n > 64) qsort(J, n, sizeof *J, cmp_joint);
+    for (i = 0; i < n && !found; ++i)
+        for (j = i + 1; j < n && (n <= 64 || J[j].x - J[i].x <= eps) && !found; ++j) {
+            size_t k = J[i].k < J[j].k ? J[i].k : J[j].k, m = J[i].k < J[j].k ? J[j].k : J[i].k;
+            if (fabs(J[j].x - J[i].x) > eps || m - k < 2 || n - (m - k) < 2 ||
+                hypot(J[j].x - J[i].x, J[j].y - J[i].y) > eps)
+                continue;
+            k0 = k;
+            m0 = m;
+            P[0] = 0.5 * (J[i].x + J[j].x);
+            P[1] = 0.5 * (J[i].y + J[j].y);
+            found = 1;
+        }
+    if (J != Js) kerf__free(alloc, J);
+    if (!found) return 0;
+    v = (kerf_bezier *)kerf__alloc(alloc, n * sizeof *v);
+    pts = (double *)kerf__alloc(alloc, n * stride * 2 * sizeof *pts);
+    w = (double *)kerf__alloc(alloc, n * stride * sizeof *w);
+    if (!v || !pts || !w) {
+        r = -1;
+        goto done;
+    }
+    /* the segments in the order [k0+1 .. m0] (the first loop), then
+     * [m0+1 .. n-1, 0 .. k0] (the second), copied so their joints can move */
+    for (i = 0; i < n; ++i) {
+        size_t src = (k0 + 1 + i) % n, q;
+        kerf_bezier s;
+        kerf_curve_segment(c, src, &s, NULL, NULL, NULL);
+        v[i].degree = s.degree;
+        v[i].dim = 2;
+        v[i].points = pts + i * stride * 2;
+        memcpy(pts + i * stride * 2, s.points, 2 * (s.degree + 1) * sizeof *pts);
+        if (s.weights) {
+            v[i].weights = w + i * stride;
+            for (q = 0; q <= s.degree; ++q) w[i * stride + q] = s.weights[q];
+        } else {
+            v[i].weights = NULL;
+        }
+    }
+    {
+        size_t na = m0 - k0, ends[4], q;
+        /* the first and last segment of either loop meet at P */
+        ends[0] = 0;
+        ends[1] = na - 1;
+        ends[2] = na;
+        ends[3] = n - 1;
+        for (q = 0; q < 4; ++q) {
+            double *x = (double *)v[ends[q]].points + (q % 2 ? 2 * v[ends[q]].degree : 0);
+            x[0] = P[0];
+            x[1] = P[1];
+        }
+        *a = *b = NULL;
+        if (kerf_curve_from_beziers(na, v, 1, alloc, a, NULL) != KERF_OK ||
+            kerf_curve_from_beziers(n - na, v + na, 1, alloc, b, NULL) != KERF_OK) {
+            kerf_curve_free(*a);
+            kerf_curve_free(*b);
+            *a = *b = NULL;
+            r = -1;
+        }
+    }
+done:
+    kerf__free(alloc, v);
+    kerf__free(alloc, pts);
+    kerf__free(alloc, w);
+    return r;
+}
+
 static kerf_status build_loops(plist *kept, double jtol, double tol, double fillet, const kerf_allocator *alloc,
                                kerf_region *out, double *sharpest)
 {
@@ -1577,6 +1732,36 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
         ++nl;
         st = untangle(&loops[nl - 1], tol, alloc);
         if (st < 0) goto done;
+        if (closed) {
+            /* loops that touch themselves: split at the contact */
+            size_t q = nl - 1;
+            while (q < nl) {
+                kerf_curve *pa = NULL, *pb = NULL;
+                int sp = split_pinch(loops[q], KERF_TRIM_PINCH * tol, alloc, &pa, &pb);
+                if (sp < 0) {
+                    st = KERF_ERR_NOMEM;
+                    goto done;
+                }
+                if (sp == 0) {
+                    ++q;
+                    continue;
+                }
+                if (nl == cap) {
+                    kerf_curve **nlp = (kerf_curve **)kerf__enlarge(alloc, loops, nl, 2 * cap, sizeof *nlp);
+                    if (!nlp) {
+                        kerf_curve_free(pa);
+                        kerf_curve_free(pb);
+                        st = KERF_ERR_NOMEM;
+                        goto done;
+                    }
+                    loops = nlp;
+                    cap *= 2;
+                }
+                kerf_curve_free(loops[q]);
+                loops[q] = pa;
+                loops[nl++] = pb;
+            }
+        }
     }
     out->loops = (kerf_curve **)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(kerf_curve *));
     if (!out->loops) {
@@ -1633,30 +1818,39 @@ static double polygon_length(const kerf_curve *c)
     return L;
 }
 
-/* Whether closed c is a sliver candidate: 2 |area| <= width * length, L its
- * control polygons' length.  The exact area costs quadrature on rational
- * pieces, so it is computed only when the control polygon's area A_P does
- * not already decide: the curve and its control polygon differ in area by at
- * most twice the sum of the pieces' control point boxes, B, so
- * |A_P| - 2 B > width L / 2 proves no sliver. */
-static int thin_loop(const kerf_curve *c, double width)
+/* The shoelace area of closed c's control polygons, *ap, and the sum of its
+ * pieces' control point box areas, *boxes: the curve and its control
+ * polygon differ in area by at most 2 *boxes, so |*ap| > 2 *boxes gives the
+ * sign of the area without quadrature.  all (if not NULL) grows by the
+ * control points' box. */
+static void polygon_area(const kerf_curve *c, double *ap, double *boxes, double *all)
 {
     size_t k, j, n = kerf_curve_segment_count(c);
-    double ap = 0.0, boxes = 0.0, L = polygon_length(c);
+    *ap = *boxes = 0.0;
     for (k = 0; k < n; ++k) {
         kerf_bezier s;
         double b[4] = BOX_EMPTY;
         kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
         for (j = 0; j < s.degree; ++j) {
             const double *p = s.points + 2 * j;
-            ap += p[0] * p[3] - p[1] * p[2];
+            *ap += 0.5 * (p[0] * p[3] - p[1] * p[2]);
         }
         box_add(b, s.points, s.degree + 1);
-        boxes += (b[2] - b[0]) * (b[3] - b[1]);
+        *boxes += (b[2] - b[0]) * (b[3] - b[1]);
+        if (all) box_add(all, s.points, s.degree + 1);
     }
-    /* the closing joints: consecutive pieces share their end points, so the
-     * shoelace above already runs around the whole polygon */
-    if (fabs(0.5 * ap) - 2.0 * boxes > 0.5 * width * L) return 0;
+    /* (consecutive pieces share their end points, so the shoelace already
+     * runs around the whole polygon) */
+}
+
+/* Whether closed c is a sliver candidate: 2 |area| <= width * length, L its
+ * control polygons' length; the exact area (quadrature on rational pieces)
+ * only when the control polygon's does not decide. */
+static int thin_loop(const kerf_curve *c, double width)
+{
+    double ap, boxes, L = polygon_length(c);
+    polygon_area(c, &ap, &boxes, NULL);
+    if (fabs(ap) - 2.0 * boxes > 0.5 * width * L) return 0;
     return 2.0 * fabs(curve_area(c)) <= width * L;
 }
 
@@ -1696,6 +1890,105 @@ static void drop_duplicates(kerf_region *r, double tol, int open_too)
         memmove(r->loops + i, r->loops + i + 1, (r->count - i - 1) * sizeof *r->loops);
         --r->count;
     }
+}
+
+/* Drop the closed loops of r whose orientation contradicts their nesting
+ * (counter-clockwise at even depth, clockwise at odd).  Every kept raw piece
+ * has the offset region on its left, so every loop of the true boundary is
+ * oriented by its depth; a loop that is not consists of pieces with the
+ * region on the wrong side: where two offsets overlap by less than tol (two
+ * profiles whose offsets just touch), the lens between them is within tol of
+ * |d| everywhere and survives the distance test, but it bounds the overlap,
+ * not the union.  Loops are taken largest first (by control polygon area; a
+ * loop can only lie inside a larger one), their depth counted among the
+ * loops kept before them. */
+typedef struct {
+    double size; /* |control polygon area| */
+    double area; /* signed area: the control polygon's where it decides the sign */
+    size_t i;
+} oloop;
+
+static int cmp_oloop(const void *x, const void *y)
+{
+    double a = ((const oloop *)x)->size, b = ((const oloop *)y)->size;
+    return a > b ? -1 : (a < b ? 1 : 0);
+}
+
+static kerf_status drop_misoriented(kerf_region *r, const kerf_allocator *alloc)
+{
+    size_t n = r->count, i, k, m, nb = 0;
+    double wmax = 0.0;
+    oloop *order = (oloop *)kerf__alloc(alloc, (n ? n : 1) * sizeof *order);
+    lbox *boxes = (lbox *)kerf__alloc(alloc, (n ? n : 1) * sizeof *boxes);
+    size_t *rank = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof *rank);
+    unsigned char *keep = (unsigned char *)kerf__alloc(alloc, n ? n : 1);
+    if (!order || !boxes || !rank || !keep) {
+        kerf__free(alloc, order);
+        kerf__free(alloc, boxes);
+        kerf__free(alloc, rank);
+        kerf__free(alloc, keep);
+        return KERF_ERR_NOMEM;
+    }
+    for (i = 0; i < n; ++i) {
+        double ap, bx, *box = boxes[nb].box;
+        keep[i] = 1;
+        order[i].i = i;
+        order[i].size = -1.0; /* open chains: last, never containers */
+        if (!kerf_curve_is_closed(r->loops[i])) continue;
+        box[0] = box[1] = HUGE_VAL;
+        box[2] = box[3] = -HUGE_VAL;
+        polygon_area(r->loops[i], &ap, &bx, box);
+        order[i].size = fabs(ap);
+        order[i].area = fabs(ap) > 2.0 * bx ? ap : HUGE_VAL; /* HUGE_VAL: exact area needed */
+        boxes[nb].i = i;
+        wmax = fmax(wmax, boxes[nb].box[2] - boxes[nb].box[0]);
+        ++nb;
+    }
+    qsort(order, n, sizeof *order, cmp_oloop);
+    qsort(boxes, nb, sizeof *boxes, cmp_lbox);
+    for (i = 0; i < n; ++i) rank[order[i].i] = i;
+    for (k = 0; k < n; ++k) {
+        const kerf_curve *c;
+        double q[6], qlo = HUGE_VAL, qhi = -HUGE_VAL, area;
+        size_t lo = 0, hi = nb, b;
+        int depth = 0, t;
+        i = order[k].i;
+        c = r->loops[i];
+        if (!kerf_curve_is_closed(c)) continue;
+        for (t = 0; t < 3; ++t) {
+            nest_point(c, t, q + 2 * t);
+            qlo = fmin(qlo, q[2 * t]);
+            qhi = fmax(qhi, q[2 * t]);
+        }
+        while (lo < hi) {
+            size_t mid = (lo + hi) / 2;
+            if (boxes[mid].box[0] < qlo - wmax)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        for (b = lo; b < nb && boxes[b].box[0] <= qhi; ++b) {
+            size_t j = boxes[b].i;
+            if (rank[j] < k && keep[j] && nested_in(r->loops[j], boxes[b].box, q)) ++depth;
+        }
+        area = order[k].area < HUGE_VAL ? order[k].area : curve_area(c);
+        /* (zero area counts as wrong: a doubled stretch, where two raw
+         * pieces overlap in opposite directions -- a part of the region
+         * with no interior) */
+        if (depth % 2 == 0 ? !(area > 0) : !(area < 0)) keep[i] = 0;
+    }
+    for (i = 0, m = 0; i < n; ++i) {
+        if (keep[i])
+            r->loops[m++] = r->loops[i];
+        else
+            kerf_curve_free(r->loops[i]);
+    }
+    r->count = m;
+    kerf__free(alloc, order);
+    kerf__free(alloc, boxes);
+    kerf__free(alloc, rank);
+    kerf__free(alloc, keep);
+    return KERF_OK;
 }
 
 static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
@@ -2084,6 +2377,10 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
         for (i = 0; i < region->count; ++i)
             if (!kerf_curve_is_closed(region->loops[i]) && !o.outline) all_closed = 0;
         drop_duplicates(r, tol, all_closed);
+        if (all_closed && drop_misoriented(r, alloc) != KERF_OK) {
+            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+            goto done;
+        }
     }
     *out = r;
     r = NULL;

@@ -89,19 +89,105 @@ double distance_to_region(const kerf_region *reg, const double *q)
     return best;
 }
 
+// Winding number of closed chain c about q, against a dense polyline.
+int winding(const kerf_curve *c, const double *q)
+{
+    int w = 0;
+    double p0[2], first[2]; // one closed polyline (no rounding gaps at the joints)
+    {
+        kerf_bezier s0;
+        kerf_curve_segment(c, 0, &s0, nullptr, nullptr, nullptr);
+        kerf_bezier_eval(&s0, 0.0, p0, nullptr);
+        first[0] = p0[0];
+        first[1] = p0[1];
+    }
+    size_t ns = kerf_curve_segment_count(c);
+    for (size_t b = 0; b < ns; ++b) {
+        kerf_bezier sb;
+        kerf_curve_segment(c, b, &sb, nullptr, nullptr, nullptr);
+        for (int k = 1; k <= 200; ++k) {
+            double p1[2];
+            if (b + 1 == ns && k == 200) {
+                p1[0] = first[0];
+                p1[1] = first[1];
+            } else {
+                kerf_bezier_eval(&sb, k / 200.0, p1, nullptr);
+            }
+            if ((p0[1] <= q[1]) != (p1[1] <= q[1])) {
+                double xc = p0[0] + (q[1] - p0[1]) * (p1[0] - p0[0]) / (p1[1] - p0[1]);
+                if (xc > q[0]) w += p1[1] > p0[1] ? 1 : -1;
+            }
+            p0[0] = p1[0];
+            p0[1] = p1[1];
+        }
+    }
+    return w;
+}
+
+// Whether closed loop `inner` lies inside closed loop `outer`: by the
+// majority of five of its points (loops may touch at a point, where the
+// winding number of that point is undecided).
+bool inside(const kerf_curve *outer, const kerf_curve *inner)
+{
+    size_t n = kerf_curve_segment_count(inner);
+    int in = 0;
+    for (int m = 0; m < 5; ++m) {
+        double pos = (m + 0.5) * n / 5.0, q[2];
+        size_t k = std::min((size_t)pos, n - 1);
+        kerf_bezier s;
+        kerf_curve_segment(inner, k, &s, nullptr, nullptr, nullptr);
+        kerf_bezier_eval(&s, pos - k, q, nullptr);
+        in += winding(outer, q) != 0;
+    }
+    return in >= 3;
+}
+
+// Whether q lies inside the region bounded by the closed loops of `in`
+// (odd number of loops winding about it).
+bool in_region(const kerf_region *in, const double *q)
+{
+    int depth = 0;
+    for (size_t i = 0; i < kerf_region_loop_count(in); ++i) depth += winding(kerf_region_loop(in, i), q) != 0;
+    return depth % 2 == 1;
+}
+
 // The validity checker: simple, pairwise disjoint, oriented and nested
 // loops; output at distance |d| from the input; the true boundary (raw exact
-// offset points at distance |d| from the whole input) covered within tol.
-void check_valid(const kerf_region *in, double d, double tol, const kerf_region *out)
+// offset points at distance |d| from the whole input, on the side of the
+// region d points to) covered within tol.  With touch_ok, loops may touch
+// each other tangentially (at isolated points), as two offsets that just
+// touch do; no loop may pass through a point twice either way.  With
+// thin_ok, true boundary points with no region beyond them within tol (a
+// part of the region of zero width, which trimming drops) are not required.
+void check_valid(const kerf_region *in, double d, double tol, const kerf_region *out, bool touch_ok = false,
+                 bool thin_ok = false)
 {
     size_t nl = kerf_region_loop_count(out);
+    bool closed_input = true;
+    for (size_t i = 0; i < kerf_region_loop_count(in); ++i)
+        closed_input = closed_input && kerf_curve_is_closed(kerf_region_loop(in, i));
     for (size_t i = 0; i < nl; ++i) {
         const kerf_curve *c = kerf_region_loop(out, i);
         kerf_intersection x[8];
-        size_t n = 0;
+        size_t n = 0, ns = kerf_curve_segment_count(c);
         REQUIRE(kerf_curve_self_intersect(c, tol * 1e-3, nullptr, x, 8, &n, nullptr) == KERF_OK);
         INFO("loop " << i << " crosses itself at " << (n ? x[0].point[0] : 0) << ", " << (n ? x[0].point[1] : 0));
         CHECK(n == 0);
+        // no loop passes through one of its joints twice (a figure eight
+        // touching itself at joints escapes the crossing test)
+        if (kerf_curve_is_closed(c))
+            for (size_t a = 0; a < ns; ++a)
+                for (size_t b = a + 2; b < ns; ++b) {
+                    if (a == 0 && b == ns - 1) continue;
+                    kerf_bezier sa, sb;
+                    double pa[2], pb[2];
+                    kerf_curve_segment(c, a, &sa, nullptr, nullptr, nullptr);
+                    kerf_curve_segment(c, b, &sb, nullptr, nullptr, nullptr);
+                    kerf_bezier_eval(&sa, 1.0, pa, nullptr);
+                    kerf_bezier_eval(&sb, 1.0, pb, nullptr);
+                    INFO("loop " << i << " passes twice through (" << pa[0] << ", " << pa[1] << ")");
+                    CHECK(std::hypot(pa[0] - pb[0], pa[1] - pb[1]) > tol * 1e-3);
+                }
         for (size_t j = i + 1; j < nl; ++j) {
             const kerf_curve *e = kerf_region_loop(out, j);
             for (size_t a = 0; a < kerf_curve_segment_count(c); ++a)
@@ -110,40 +196,21 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
                     kerf_curve_segment(c, a, &sa, nullptr, nullptr, nullptr);
                     kerf_curve_segment(e, b, &sb, nullptr, nullptr, nullptr);
                     REQUIRE(kerf_bezier_intersect(&sa, &sb, tol * 1e-3, nullptr, x, 8, &n, nullptr) == KERF_OK);
-                    CHECK(n == 0);
+                    for (size_t k = 0; k < n; ++k) {
+                        INFO("loops " << i << " and " << j << " meet at (" << x[k].point[0] << ", " << x[k].point[1]
+                                      << "), tangential " << x[k].tangential);
+                        CHECK((touch_ok && x[k].tangential));
+                    }
                 }
         }
         // orientation by nesting: even depth counter-clockwise
         if (kerf_curve_is_closed(c)) {
-            double area, q[2];
-            kerf_bezier s0;
+            double area;
             REQUIRE(kerf_region_loop_area(out, i, &area, nullptr) == KERF_OK);
-            kerf_curve_segment(c, 0, &s0, nullptr, nullptr, nullptr);
-            kerf_bezier_eval(&s0, 0.0, q, nullptr);
             int depth = 0;
-            for (size_t j = 0; j < nl; ++j) {
-                if (j == i || !kerf_curve_is_closed(kerf_region_loop(out, j))) continue;
-                // winding by a ray to +x against a dense polyline
-                const kerf_curve *e = kerf_region_loop(out, j);
-                int wnd = 0;
-                for (size_t b = 0; b < kerf_curve_segment_count(e); ++b) {
-                    kerf_bezier sb;
-                    kerf_curve_segment(e, b, &sb, nullptr, nullptr, nullptr);
-                    double p0[2];
-                    kerf_bezier_eval(&sb, 0.0, p0, nullptr);
-                    for (int k = 1; k <= 200; ++k) {
-                        double p1[2];
-                        kerf_bezier_eval(&sb, k / 200.0, p1, nullptr);
-                        if ((p0[1] <= q[1]) != (p1[1] <= q[1])) {
-                            double xc = p0[0] + (q[1] - p0[1]) * (p1[0] - p0[0]) / (p1[1] - p0[1]);
-                            if (xc > q[0]) wnd += p1[1] > p0[1] ? 1 : -1;
-                        }
-                        p0[0] = p1[0];
-                        p0[1] = p1[1];
-                    }
-                }
-                depth += wnd != 0;
-            }
+            for (size_t j = 0; j < nl; ++j)
+                if (j != i && kerf_curve_is_closed(kerf_region_loop(out, j)) && inside(kerf_region_loop(out, j), c))
+                    ++depth;
             INFO("loop " << i << " depth " << depth << " area " << area);
             CHECK((depth % 2 == 0 ? area > 0 : area < 0));
         }
@@ -177,6 +244,17 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
             // trimming removes -- even those within tol of |d|, like the bottom
             // of a swallowtail just past the critical distance
             if (distance_to_region(in, f.point) < std::fabs(d) * (1 - 1e-10)) continue;
+            // ... and, for closed input, on the side d points to: where input
+            // loops touch, the offset of one lies inside the region of the
+            // other at distance |d| from both
+            if (closed_input && in_region(in, f.point) == (d > 0)) continue;
+            if (thin_ok) {
+                kerf_frame f0;
+                REQUIRE(kerf_curve_offset_frame(c, 0.0, t, &f0, nullptr) == KERF_OK);
+                double q[2] = { f.point[0] + (f.point[0] - f0.point[0]) / std::fabs(d) * tol,
+                                f.point[1] + (f.point[1] - f0.point[1]) / std::fabs(d) * tol };
+                if (distance_to_region(in, q) < std::fabs(d)) continue;
+            }
             double e = distance_to_region(out, f.point);
             INFO("true boundary point (" << f.point[0] << ", " << f.point[1] << ") is " << e << " from the output");
             CHECK(e <= tol);
@@ -1024,4 +1102,99 @@ TEST_CASE("random open chains offset on one side pass the checker", "[trim][prop
             }
     }
     CHECK(tested == 128);
+}
+
+static std::vector<kt::Seg> polygon(const std::vector<double> &xy)
+{
+    std::vector<kt::Seg> s;
+    size_t n = xy.size() / 2;
+    for (size_t i = 0; i < n; ++i)
+        s.push_back(line(xy[2 * i], xy[2 * i + 1], xy[2 * ((i + 1) % n)], xy[2 * ((i + 1) % n) + 1]));
+    return s;
+}
+
+// Area of the intersection of two discs of radii r1, r2 whose centres are c
+// apart (|r1 - r2| < c < r1 + r2).
+static double lens_area(double r1, double r2, double c)
+{
+    return r1 * r1 * std::acos((c * c + r1 * r1 - r2 * r2) / (2 * c * r1)) +
+           r2 * r2 * std::acos((c * c + r2 * r2 - r1 * r1) / (2 * c * r2)) -
+           0.5 * std::sqrt((-c + r1 + r2) * (c + r1 - r2) * (c - r1 + r2) * (c + r1 + r2));
+}
+
+// The closed chain of the unit circles about (0, 0) and (2, 0), both
+// counter-clockwise, drawn as one loop through their contact (1, 0).
+static std::vector<kt::Seg> figure_eight()
+{
+    std::vector<kt::Seg> s = circle(0, 0, 1);
+    for (int k = 0; k < 4; ++k) s.push_back(arc(2, 0, 1, M_PI + k * M_PI / 2, M_PI + (k + 1) * M_PI / 2));
+    return s;
+}
+
+TEST_CASE("touching profiles and offsets that touch: nesting, loop counts and areas", "[trim][oracle][contact]")
+{
+    struct Case {
+        const char *name;
+        std::vector<std::vector<kt::Seg>> loops;
+        double d;
+        int count;      // expected loops (0: either 1 or 2, at an exact tangency)
+        double area;    // expected total area (closed form; NAN: not checked)
+        bool thin = false;
+    };
+    const double NaN = std::nan("");
+    auto two = [](double R) { return 2 * M_PI * R * R - lens_area(R, R, 3.0); };
+    std::vector<Case> cases = {
+        // offsets of two unit circles 3 apart touch at d = 0.5; just past it
+        // the lens between them (within tol of |d| everywhere) is no loop
+        { "two circles", { circle(0, 0, 1), circle(3, 0, 1) }, 0.5, 0, 2 * M_PI * 2.25 },
+        { "two circles", { circle(0, 0, 1), circle(3, 0, 1) }, 0.5 + 1e-9, 0, 2 * M_PI * 2.25 },
+        { "two circles", { circle(0, 0, 1), circle(3, 0, 1) }, 0.5 - 1e-9, 2, 2 * M_PI * std::pow(1.5 - 1e-9, 2) },
+        { "two circles", { circle(0, 0, 1), circle(3, 0, 1) }, 0.5 + 3e-5, 1, two(1.5 + 3e-5) },
+        { "two circles", { circle(0, 0, 1), circle(3, 0, 1) }, 0.5 - 3e-5, 2, 2 * M_PI * std::pow(1.5 - 3e-5, 2) },
+        // profiles touching themselves: at a vertex, tangentially
+        { "hourglass", { polygon({ 0, 0, 3, 0, 1.5, 1.5, 3, 3, 0, 3, 1.5, 1.5 }) }, 0.1, 1, NaN },
+        { "hourglass", { polygon({ 0, 0, 3, 0, 1.5, 1.5, 3, 3, 0, 3, 1.5, 1.5 }) }, -0.1, 2, NaN },
+        { "hourglass", { polygon({ 0, 0, 3, 0, 1.5, 1.5, 3, 3, 0, 3, 1.5, 1.5 }) }, -0.3, 2, NaN },
+        { "squares at a corner", { polygon({ 0, 0, 1, 0, 1, 1, 2, 1, 2, 2, 1, 2, 1, 1, 0, 1 }) }, 0.1, 1, NaN },
+        { "squares at a corner", { polygon({ 0, 0, 1, 0, 1, 1, 2, 1, 2, 2, 1, 2, 1, 1, 0, 1 }) }, -0.1, 2, 2 * 0.64 },
+        { "figure eight", { figure_eight() }, 0.2, 1, 2 * M_PI * 1.44 - lens_area(1.2, 1.2, 2.0) },
+        { "figure eight", { figure_eight() }, 0.5, 1, 2 * M_PI * 2.25 - lens_area(1.5, 1.5, 2.0) },
+        { "figure eight", { figure_eight() }, -0.2, 2, 2 * M_PI * 0.64 },
+        { "tangent circles", { circle(0, 0, 1), circle(2, 0, 1) }, 0.2, 1, 2 * M_PI * 1.44 - lens_area(1.2, 1.2, 2.0) },
+        { "tangent circles", { circle(0, 0, 1), circle(2, 0, 1) }, -0.2, 2, 2 * M_PI * 0.64 },
+        // a hole touching the outer boundary from inside (both start at the contact)
+        { "hole touching outer", { circle(0, 0, 2), circle(1, 0, 1) }, 0.2, 2, M_PI * (4.84 - 0.64) },
+        { "hole touching outer", { circle(0, 0, 2), circle(1, 0, 1) }, -0.2, 1, M_PI * 3.24 - lens_area(1.8, 1.2, 1.0) },
+        { "hole touching outer", { circle(0, 0, 2), circle(1, 0, 1) }, -0.45, 1, M_PI * 1.55 * 1.55 - lens_area(1.55, 1.45, 1.0) },
+        // a neck 1 wide between two blocks: it closes at d = -0.5; a neck
+        // thinner than 0.05 tol (here: zero) vanishes with it
+        { "dumbbell", { polygon({ -3, -2, -1, -2, -1, -0.5, 1, -0.5, 1, -2, 3, -2, 3, 2, 1, 2, 1, 0.5, -1, 0.5, -1, 2, -3, 2 }) }, -0.4, 1, NaN },
+        { "dumbbell", { polygon({ -3, -2, -1, -2, -1, -0.5, 1, -0.5, 1, -2, 3, -2, 3, 2, 1, 2, 1, 0.5, -1, 0.5, -1, 2, -3, 2 }) }, -0.5 + 1e-5, 1, NaN },
+        { "dumbbell", { polygon({ -3, -2, -1, -2, -1, -0.5, 1, -0.5, 1, -2, 3, -2, 3, 2, 1, 2, 1, 0.5, -1, 0.5, -1, 2, -3, 2 }) }, -0.5 - 1e-5, 2, NaN },
+        { "dumbbell", { polygon({ -3, -2, -1, -2, -1, -0.5, 1, -0.5, 1, -2, 3, -2, 3, 2, 1, 2, 1, 0.5, -1, 0.5, -1, 2, -3, 2 }) }, -0.5, 2, NaN, true },
+        { "dumbbell", { polygon({ -3, -2, -1, -2, -1, -0.5, 1, -0.5, 1, -2, 3, -2, 3, 2, 1, 2, 1, 0.5, -1, 0.5, -1, 2, -3, 2 }) }, -0.6, 2, NaN },
+    };
+    for (const Case &c : cases)
+        for (double tol : { 1e-4, 1e-7 }) {
+            std::vector<kerf_curve *> cs;
+            for (const auto &l : c.loops) cs.push_back(closed_chain(l));
+            Region in = make_region(cs);
+            INFO(c.name << ", d " << c.d << ", tol " << tol);
+            if (std::string(c.name) == "hole touching outer") {
+                // nesting: the hole touches the outer loop at its first point
+                double a0, a1;
+                REQUIRE(kerf_region_loop_area(in.r, 0, &a0, nullptr) == KERF_OK);
+                REQUIRE(kerf_region_loop_area(in.r, 1, &a1, nullptr) == KERF_OK);
+                CHECK(a0 == Approx(4 * M_PI).epsilon(1e-12));
+                CHECK(a1 == Approx(-M_PI).epsilon(1e-12));
+            }
+            Region out = offset(in, c.d, tol);
+            size_t n = kerf_region_loop_count(out.r);
+            if (c.count)
+                CHECK(n == (size_t)c.count);
+            else
+                CHECK((n == 1 || n == 2));
+            if (!std::isnan(c.area)) CHECK(std::fabs(total_area(out.r) - c.area) <= 30 * tol);
+            check_valid(in.r, c.d, tol, out.r, true, c.thin);
+        }
 }

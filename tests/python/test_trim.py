@@ -52,6 +52,19 @@ def test_two_circles_merge_and_a_hole_closes():
     assert len(kerf.offset_region([outer, hole], 1.5, tol=1e-7)) == 1
 
 
+def test_a_hole_touching_its_outer_boundary_stays_a_hole():
+    # the hole touches the outer circle at (2, 0), its first point
+    outer, hole = circle(0, 0, 2), circle(1, 0, 1)
+    res = kerf.offset_region([outer, hole], 0.2, tol=1e-7)
+    areas = sorted(area(r) for r in res)
+    assert areas == pytest.approx([-math.pi * 0.8 ** 2, math.pi * 2.2 ** 2], rel=1e-6)
+    # two unit circles 3 apart: offsets touch at d = 0.5 and merge past it,
+    # with no loop left of the lens where they overlap by less than tol
+    a, b = circle(0, 0, 1), circle(3, 0, 1)
+    assert len(kerf.offset_region([a, b], 0.5 - 3e-5, tol=1e-4)) == 2
+    assert len(kerf.offset_region([a, b], 0.5 + 3e-5, tol=1e-4)) == 1
+
+
 def test_joins():
     sq = kerf.Curve([kerf.Bezier([[0, 0], [4, 0]]), kerf.Bezier([[4, 0], [4, 4]]),
                      kerf.Bezier([[4, 4], [0, 4]]), kerf.Bezier([[0, 4], [0, 0]])], closed=True)

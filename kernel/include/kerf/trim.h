@@ -54,8 +54,8 @@ typedef struct kerf_trim_options {
 
 /**
  * A region from count planar chains (copied).  Closed chains are re-oriented
- * by nesting (outer counter-clockwise, holes clockwise); open chains are kept
- * as drawn.  *out receives a new region (kerf_region_free), NULL on error.
+ * by nesting (outer counter-clockwise, holes clockwise); they may touch each
+ * other or themselves at points, not cross.  Open chains are kept as drawn.  *out receives a new region (kerf_region_free), NULL on error.
  *   KERF_ERR_INVALID  count == 0, a chain not planar, a closed chain whose
  *                     ends do not meet within tol (report.index = chain)
  */
@@ -76,13 +76,15 @@ KERF_API kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, 
                                            kerf_report *report);
 
 /**
- * The trimmed offset: each loop is offset by d (kerf_curve_offset, tol/2),
- * G0 corners get joins, all pieces are cut at every intersection (kerf's
- * intersection functions, tol/100), the pieces whose middle lies closer than
- * |d| - tol to the input are dropped (they are inside the swallowtails and
- * overlaps), and the rest are assembled into loops end to end.  Closed input
- * gives closed loops (outer counter-clockwise, holes clockwise); an offset
- * that vanishes gives an empty region (not an error).  Open chains give open
+ * The trimmed offset: each loop is offset by d (kerf_curve_offset within
+ * 0.35 tol), G0 corners get joins, all pieces are cut at every intersection
+ * (kerf's intersection functions, tol/1e4), the pieces with a sample point
+ * closer than |d| - 0.6 tol to the input are dropped (they are inside the
+ * swallowtails and overlaps), and the rest are assembled into loops end to
+ * end (docs/algorithms/trimming.md).  Closed input gives closed loops (outer
+ * counter-clockwise, holes clockwise) that neither cross nor overlap; loops
+ * may touch at a point, where offsets touch.  An offset that vanishes gives
+ * an empty region (not an error).  Open chains give open
  * chains on the side of d, or with options.outline the closed outline of the
  * stroke of half-width |d| with the chosen caps.  d = 0 returns a copy.
  * With options.fillet = R > 0 (options version 2) the corners trimming
