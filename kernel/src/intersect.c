@@ -532,17 +532,22 @@ kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const
             buf[k].t = pa[i] + buf[k].t * (pb[i] - pa[i]);
         }
         for (j = i + 1; j < n; ++j) {
-            int adjacent = (j == i + 1) || (kerf_curve_is_closed(curve) && i == 0 && j == n - 1);
+            /* the joints pcs[i] shares with pcs[j]: its end (the next
+             * piece), its start (the closing joint) -- both for a closed
+             * chain of two pieces */
+            int next = j == i + 1, closing = kerf_curve_is_closed(curve) && i == 0 && j == n - 1;
             from = total;
             total = pair_j(&pcs[i], &pcs[j], tol, buf, total, KERF_ISECT_MAX_CANDIDATES, cbuf,
-                           adjacent ? (j == i + 1 ? 1 : 2) : 0, scale);
+                           next ? 1 : (closing ? 2 : 0), scale);
             if (total == (size_t)-1) break;
-            if (adjacent) {
+            if (next) {
                 double jp[2];
-                if (j == i + 1)
-                    piece_point(&pcs[i], pcs[i].n, jp);
-                else
-                    piece_point(&pcs[i], 0, jp);
+                piece_point(&pcs[i], pcs[i].n, jp);
+                total = drop_near(buf, from, total, jp, tol);
+            }
+            if (closing) {
+                double jp[2];
+                piece_point(&pcs[i], 0, jp);
                 total = drop_near(buf, from, total, jp, tol);
             }
             for (k = from; k < total; ++k) {

@@ -55,6 +55,9 @@
  * crossing itself; the side of each crossing whose control points fit in a
  * box of that diagonal is cut out (untangle). */
 #define KERF_TRIM_TANGLE 4.0
+/* ... and so is a loop whose control polygon turns back somewhere: the
+ * cosine of the angle between consecutive legs below KERF_TRIM_REVERSE. */
+#define KERF_TRIM_REVERSE (-0.95)
 /* A closed loop whose joints come within KERF_TRIM_PINCH tol of each other
  * (not neighbours) is two loops touching there, split (build_loops).  Small:
  * a neck of the region thinner than this is lost with it (at a tangential
@@ -444,6 +447,8 @@ typedef struct {
     double V[2];    /* the corner of a join piece */
     int cut_end;    /* the piece ends where trimming cut a raw piece (at a crossing) */
     int cut_start;  /* ...starts there */
+    int cutter;     /* not part of the offset: only cuts the raw pieces (open chains) */
+    int free_end;   /* the piece ends where a cutter cut it: nothing continues it there */
 } tpiece;
 
 typedef struct {
@@ -1271,6 +1276,15 @@ static double part_extent(const kerf_curve *c, double a, double b)
  * with a piece that small are checked (a swallowtail's pieces are).  Returns
  * KERF_OK (also when nothing changed) or an error; *loop is replaced only on
  * success. */
+/* Whether the direction b turns back from a: cos(a, b) < KERF_TRIM_REVERSE
+ * (< 0), without square roots. */
+static int turns_back(const double *a, const double *b)
+{
+    double dot = a[0] * b[0] + a[1] * b[1];
+    return dot < 0 && dot * dot > KERF_TRIM_REVERSE * KERF_TRIM_REVERSE * (a[0] * a[0] + a[1] * a[1]) *
+                                       (b[0] * b[0] + b[1] * b[1]);
+}
+
 static kerf_status untangle(kerf_curve **loop, double tol, const kerf_allocator *alloc)
 {
     kerf_curve *c = *loop, *nc = NULL;
@@ -1287,6 +1301,34 @@ static kerf_status untangle(kerf_curve **loop, double tol, const kerf_allocator 
         kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
         box_add(b, s.points, s.degree + 1);
         small = box_diag(b) <= lim;
+    }
+    if (!small) {
+        /* ... or a control polygon that turns back (across joints too): a
+         * cusp of the raw offset that survived within tol, or a fit with a
+         * hook next to one -- the two branches there run within tol of each
+         * other and may cross */
+        double prev[2] = { 0.0, 0.0 }, first[2] = { 0.0, 0.0 };
+        int have = 0;
+        size_t j;
+        for (i = 0; i < n && !small; ++i) {
+            kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
+            for (j = 0; j < s.degree && !small; ++j) {
+                double l[2], ll;
+                l[0] = s.points[2 * j + 2] - s.points[2 * j];
+                l[1] = s.points[2 * j + 3] - s.points[2 * j + 1];
+                ll = l[0] * l[0] + l[1] * l[1];
+                if (!(ll > 0)) continue;
+                if (have) small = turns_back(prev, l);
+                if (!have) {
+                    first[0] = l[0];
+                    first[1] = l[1];
+                }
+                prev[0] = l[0];
+                prev[1] = l[1];
+                have = 1;
+            }
+        }
+        if (closed && have && !small) small = turns_back(prev, first);
     }
     if (!small) return KERF_OK;
     kerf_curve_segment(c, 0, &s, &lo, &dummy, NULL);
@@ -1527,10 +1569,98 @@ done:
     return r;
 }
 
-static kerf_status build_loops(plist *kept, double jtol, double tol, double fillet, const kerf_allocator *alloc,
-                               kerf_region *out, double *sharpest)
+/* The open chain a followed by the open chain b, their joint (and, when
+ * `closed`, the closing joint) moved to the middle of the two end points. */
+static int concat_chains(const kerf_curve *a, const kerf_curve *b, int closed, const kerf_allocator *alloc,
+                         kerf_curve **out)
 {
-    size_t n = kept->count, i, cap = 16;
+    size_t na = kerf_curve_segment_count(a), n = na + kerf_curve_segment_count(b), i, q;
+    size_t stride = KERF_MAX_DEGREE + 1;
+    kerf_bezier *v = (kerf_bezier *)kerf__alloc(alloc, n * sizeof *v);
+    double *pts = (double *)kerf__alloc(alloc, n * stride * 2 * sizeof *pts);
+    double *w = (double *)kerf__alloc(alloc, n * stride * sizeof *w);
+    int r = -1;
+    *out = NULL;
+    if (v && pts && w) {
+        for (i = 0; i < n; ++i) {
+            kerf_bezier s;
+            kerf_curve_segment(i < na ? a : b, i < na ? i : i - na, &s, NULL, NULL, NULL);
+            v[i].degree = s.degree;
+            v[i].dim = 2;
+            v[i].points = pts + i * stride * 2;
+            memcpy(pts + i * stride * 2, s.points, 2 * (s.degree + 1) * sizeof *pts);
+            v[i].weights = NULL;
+            if (s.weights) {
+                v[i].weights = w + i * stride;
+                for (q = 0; q <= s.degree; ++q) w[i * stride + q] = s.weights[q];
+            }
+        }
+        for (q = 0; q < (closed ? 2u : 1u); ++q) {
+            /* the joint between v[e] (its end) and v[f] (its start) */
+            size_t e = q == 0 ? na - 1 : n - 1, f = q == 0 ? na : 0;
+            double *pe = pts + e * stride * 2 + 2 * v[e].degree, *pf = pts + f * stride * 2;
+            pe[0] = pf[0] = 0.5 * (pe[0] + pf[0]);
+            pe[1] = pf[1] = 0.5 * (pe[1] + pf[1]);
+        }
+        r = kerf_curve_from_beziers(n, v, closed, alloc, out, NULL) == KERF_OK ? 0 : -1;
+    }
+    kerf__free(alloc, v);
+    kerf__free(alloc, pts);
+    kerf__free(alloc, w);
+    return r;
+}
+
+/* Chains are built forward from the first unused piece, so an open chain
+ * whose first piece continues another's last (offsets of an open chain on
+ * one side meeting at a corner where the chain crosses itself) comes out in
+ * two.  Joins open chain ends to the nearest open chain start within eps
+ * (the cut at a crossing: both ends are its point); a chain that then
+ * returns to its own start closes.  -1 when out of memory. */
+static int join_open_chains(kerf_curve **loops, size_t *count, double eps, const kerf_allocator *alloc)
+{
+    size_t n = *count, i, j;
+    int changed = 1;
+    while (changed) {
+        changed = 0;
+        for (i = 0; i < n && !changed; ++i) {
+            double e[2], bd = HUGE_VAL;
+            size_t bj = n;
+            if (kerf_curve_is_closed(loops[i])) continue;
+            chain_end(loops[i], 1, e);
+            for (j = 0; j < n; ++j) {
+                double st[2], dd;
+                if (j == i || kerf_curve_is_closed(loops[j])) continue;
+                chain_end(loops[j], 0, st);
+                dd = hypot(st[0] - e[0], st[1] - e[1]);
+                if (dd < bd) {
+                    bd = dd;
+                    bj = j;
+                }
+            }
+            if (bj < n && bd <= eps) {
+                kerf_curve *m = NULL;
+                double s0[2], e1[2];
+                chain_end(loops[i], 0, s0);
+                chain_end(loops[bj], 1, e1);
+                if (concat_chains(loops[i], loops[bj], hypot(e1[0] - s0[0], e1[1] - s0[1]) <= eps, alloc, &m))
+                    return -1;
+                kerf_curve_free(loops[i]);
+                kerf_curve_free(loops[bj]);
+                loops[i] = m;
+                loops[bj] = loops[n - 1];
+                --n;
+                changed = 1;
+            }
+        }
+    }
+    *count = n;
+    return 0;
+}
+
+static kerf_status build_loops(plist *kept, double jtol, double tol, double fillet, int join_open,
+                               const kerf_allocator *alloc, kerf_region *out, double *sharpest)
+{
+    size_t n = kept->count, i, oi, cap = 16, *starts = NULL;
     plist arcs;
     size_t *afrom = NULL, fcap = 0;
     kerf_bezier *fv = NULL;
@@ -1549,15 +1679,54 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
         goto done;
     }
     memset(used, 0, n ? n : 1);
-    for (i = 0; i < n; ++i) {
-        size_t len = 0, cur = i;
+    if (join_open && n > 1) {
+        /* open chains start where no piece ends: chains are only built
+         * forward, and one started in the middle of a run (after the turn at
+         * a crossing) leaves the run's beginning to end on the wrong branch */
+        joint_pt *ends = (joint_pt *)kerf__alloc(alloc, n * sizeof *ends);
+        size_t m = 0, k, lo, hi;
+        int pass;
+        starts = (size_t *)kerf__alloc(alloc, n * sizeof *starts);
+        if (!ends || !starts) {
+            kerf__free(alloc, ends);
+            st = KERF_ERR_NOMEM;
+            goto done;
+        }
+        for (k = 0; k < n; ++k) {
+            double e[2];
+            pend(&kept->p[k], 1, e);
+            ends[k].x = e[0];
+            ends[k].y = e[1];
+            ends[k].k = k;
+        }
+        qsort(ends, n, sizeof *ends, cmp_joint);
+        for (pass = 0; pass < 2; ++pass)
+            for (k = 0; k < n; ++k) {
+                double b[2], eps = 1e-3 * jtol;
+                int pred = 0;
+                pend(&kept->p[k], 0, b);
+                for (lo = 0, hi = n; lo < hi;) {
+                    size_t mid = (lo + hi) / 2;
+                    if (ends[mid].x < b[0] - eps)
+                        lo = mid + 1;
+                    else
+                        hi = mid;
+                }
+                for (; lo < n && ends[lo].x <= b[0] + eps && !pred; ++lo)
+                    pred = ends[lo].k != k && hypot(ends[lo].x - b[0], ends[lo].y - b[1]) <= eps;
+                if (pred == pass) starts[m++] = k;
+            }
+        kerf__free(alloc, ends);
+    }
+    for (oi = 0; oi < n; ++oi) {
+        size_t len = 0, cur = i = starts ? starts[oi] : oi;
         double start[2], end[2];
         int closed = 0;
         if (used[i]) continue;
         pend(&kept->p[i], 0, start);
         for (;;) {
             size_t j, bj = (size_t)-1;
-            double bd = HUGE_VAL, e[2], dclose;
+            double bd = HUGE_VAL, e[2], dclose, gap;
             used[cur] = 1;
             idx[len++] = cur;
             pend(&kept->p[cur], 1, end);
@@ -1598,13 +1767,17 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
                 }
             }
             /* back at the start across a gap: closed, unless a piece starts
-             * nearer (the gap is a piece still to come, not a closure) */
-            if (len > 1 && dclose <= jtol && !(bd < dclose)) {
+             * nearer (the gap is a piece still to come, not a closure).  A
+             * piece that a cutter cut has a free end: only an exact
+             * continuation goes on from it (bridging a gap there joined
+             * unrelated pieces, moving their ends by up to 5 tol) */
+            gap = kept->p[cur].free_end ? 1e-3 * jtol : jtol;
+            if (len > 1 && dclose <= gap && !(bd < dclose)) {
                 closed = 1;
                 break;
             }
-            if (bj == (size_t)-1 || bd > jtol) {
-                if (len == 1 && dclose <= jtol) closed = 1;
+            if (bj == (size_t)-1 || bd > gap) {
+                if (len == 1 && dclose <= gap) closed = 1;
                 break;
             }
             cur = bj;
@@ -1760,8 +1933,16 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
                 kerf_curve_free(loops[q]);
                 loops[q] = pa;
                 loops[nl++] = pb;
+                /* (the joint moved: the parts are checked again) */
+                st = untangle(&loops[q], tol, alloc);
+                if (st >= 0) st = untangle(&loops[nl - 1], tol, alloc);
+                if (st < 0) goto done;
             }
         }
+    }
+    if (join_open && join_open_chains(loops, &nl, 1e-3 * jtol, alloc)) {
+        st = KERF_ERR_NOMEM;
+        goto done;
     }
     out->loops = (kerf_curve **)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(kerf_curve *));
     if (!out->loops) {
@@ -1782,6 +1963,7 @@ done:
     kerf__free(alloc, v);
     kerf__free(alloc, idx);
     kerf__free(alloc, loops);
+    kerf__free(alloc, starts);
     return st;
 }
 
@@ -1854,8 +2036,10 @@ static int thin_loop(const kerf_curve *c, double width)
     return 2.0 * fabs(curve_area(c)) <= width * L;
 }
 
-/* Drop the loops of r that duplicate parts of its other loops: (open_too)
- * the open chains all of whose sampled points lie within tol of them, and
+/* Drop the loops of r that duplicate parts of its other loops: the open
+ * chains all of whose sampled points lie within KERF_TRIM_SLIVER_NEAR tol of
+ * them (for closed input every open chain is left over; for open input, a
+ * spur of a shallow crossing, kept with the branch it runs along), and
  * the closed slivers -- mean width 2 |area| / length below
  * KERF_TRIM_SLIVER tol -- all of whose sampled points lie within
  * KERF_TRIM_SLIVER_NEAR tol of them.  A sliver is what is left of a crossing
@@ -1864,14 +2048,14 @@ static int thin_loop(const kerf_curve *c, double width)
  * input than |d| - KERF_TRIM_KEEP tol and both are kept; the loop they close
  * touches the outline at the crossing.  Dropping it keeps the true boundary
  * within (KERF_TRIM_SLIVER_NEAR + KERF_TRIM_RAW) tol of the rest. */
-static void drop_duplicates(kerf_region *r, double tol, int open_too)
+static void drop_duplicates(kerf_region *r, double tol)
 {
     size_t i = 0, k;
     while (i < r->count) {
         const kerf_curve *c = r->loops[i];
         int closed = kerf_curve_is_closed(c), dup;
         double near = KERF_TRIM_SLIVER_NEAR * tol;
-        dup = closed ? thin_loop(c, KERF_TRIM_SLIVER * tol) : open_too;
+        dup = closed ? thin_loop(c, KERF_TRIM_SLIVER * tol) : 1;
         for (k = 0; dup && k < kerf_curve_segment_count(c); ++k) {
             kerf_bezier s;
             int j;
@@ -2033,7 +2217,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
 {
     kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
     plist raw, kept;
-    ulist *cuts = NULL;
+    ulist *cuts = NULL, *fcuts = NULL; /* all cuts of each raw piece; those by cutters */
     kerf_intersection *isect = NULL;
     kerf__isect_work *iwork = NULL;
     size_t i, j, k;
@@ -2147,6 +2331,42 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             goto done;
         }
     }
+    /* an open chain offset on one side (no caps): the boundary of the points
+     * within |d| of the chain is its offset on both sides and the circles of
+     * radius |d| about its ends, and a raw piece is nearer than |d| to the
+     * chain exactly past where it crosses one of them.  Crossings with this
+     * side's raw offset are found anyway; the other side's (round joins: the
+     * exact boundary) and the end circles are added as cutters, which cut
+     * the raw pieces like any crossing but are not part of the result (a
+     * chain touching itself, a raw piece running into the end circle). */
+    {
+        size_t first = raw.count;
+        kerf_trim_options co = o;
+        int cmissed = 0;
+        co.join = KERF_JOIN_ROUND;
+        for (i = 0; i < region->count && !o.outline; ++i) {
+            const kerf_curve *loop = region->loops[i];
+            int e;
+            if (kerf_curve_is_closed(loop)) continue;
+            st = raw_loop(loop, -d, tol, rawf, &co, alloc, &raw, &cmissed);
+            if (st < 0) {
+                st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
+                goto done;
+            }
+            for (e = 0; e < 2; ++e) {
+                double E[2], P[2], M[2];
+                chain_end(loop, e, E);
+                P[0] = E[0] + fabs(d);
+                M[0] = E[0] - fabs(d);
+                P[1] = M[1] = E[1];
+                if (push_arc(&raw, E, fabs(d), 0.0, KERF_PI, P, M) || push_arc(&raw, E, fabs(d), KERF_PI, KERF_PI, M, P)) {
+                    st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                    goto done;
+                }
+            }
+        }
+        for (i = first; i < raw.count; ++i) raw.p[i].cutter = 1;
+    }
     for (i = 0; i < raw.count; ++i) {
         scale = fmax(scale, fmax(raw.p[i].box[2] - raw.p[i].box[0], raw.p[i].box[3] - raw.p[i].box[1]));
         if (i == 0 || raw.p[i].box[0] < sbox[0]) sbox[0] = raw.p[i].box[0];
@@ -2156,66 +2376,15 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     }
     scale = fmax(scale, fmax(sbox[2] - sbox[0], sbox[3] - sbox[1]));
     cuts = (ulist *)kerf__alloc(alloc, (raw.count ? raw.count : 1) * sizeof(ulist));
+    fcuts = (ulist *)kerf__alloc(alloc, (raw.count ? raw.count : 1) * sizeof(ulist));
     isect = (kerf_intersection *)kerf__alloc(alloc, 256 * sizeof(kerf_intersection));
     iwork = kerf__isect_work_new(alloc);
-    if (!cuts || !isect || !iwork) {
+    /* (zeroed before any failure: the clean-up frees their lists) */
+    if (cuts) memset(cuts, 0, (raw.count ? raw.count : 1) * sizeof(ulist));
+    if (fcuts) memset(fcuts, 0, (raw.count ? raw.count : 1) * sizeof(ulist));
+    if (!cuts || !fcuts || !isect || !iwork) {
         st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
         goto done;
-    }
-    memset(cuts, 0, (raw.count ? raw.count : 1) * sizeof(ulist));
-    /* an open chain offset on one side (no caps): where the nearest input
-     * point of a raw piece moves onto the chain's end point, its distance to
-     * the input can fall below |d| with no other piece crossing there -- on
-     * the circle of radius |d| about that end.  The circles cut the raw
-     * pieces like any crossing (they are not part of the result). */
-    for (i = 0; i < region->count && !o.outline; ++i) {
-        const kerf_curve *loop = region->loops[i];
-        int e;
-        if (kerf_curve_is_closed(loop)) continue;
-        for (e = 0; e < 2; ++e) {
-            plist circle;
-            double E[2], P[2], M[2];
-            size_t q;
-            memset(&circle, 0, sizeof circle);
-            circle.alloc = alloc;
-            chain_end(loop, e, E);
-            P[0] = E[0] + fabs(d);
-            M[0] = E[0] - fabs(d);
-            P[1] = M[1] = E[1];
-            if (push_arc(&circle, E, fabs(d), 0.0, KERF_PI, P, M) || push_arc(&circle, E, fabs(d), KERF_PI, KERF_PI, M, P)) {
-                kerf__free(alloc, circle.p);
-                st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-                goto done;
-            }
-            for (q = 0; q < circle.count; ++q) {
-                kerf_bezier cb = pview(&circle.p[q]);
-                for (j = 0; j < raw.count; ++j) {
-                    kerf_bezier a = pview(&raw.p[j]);
-                    size_t got, cnt;
-                    if (!boxes_near(raw.p[j].box, circle.p[q].box, tol)) continue;
-                    got = kerf__intersect_pair(&a, &cb, itol, 0, scale, iwork, isect, 256);
-                    if (got == (size_t)-1) continue;
-                    cnt = got < 256 ? got : 256;
-                    for (k = 0; k < cnt; ++k) {
-                        /* where the offset of the end point itself touches its
-                         * circle (tangentially, at a raw piece's end) nothing
-                         * changes: hits within KERF_TRIM_TINY tol of a piece's
-                         * end are left out (the solver finds the tangential
-                         * contact as several hits up to ~1e-8 away) */
-                        double p0[2], p1[2], *x = isect[k].point, jt = KERF_TRIM_TINY * tol;
-                        pend(&raw.p[j], 0, p0);
-                        pend(&raw.p[j], 1, p1);
-                        if (hypot(x[0] - p0[0], x[1] - p0[1]) <= jt || hypot(x[0] - p1[0], x[1] - p1[1]) <= jt) continue;
-                        if (ulist_push(alloc, &cuts[j], isect[k].s)) {
-                            kerf__free(alloc, circle.p);
-                            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-                            goto done;
-                        }
-                    }
-                }
-            }
-            kerf__free(alloc, circle.p);
-        }
     }
     /* every intersection of every pair (and within a piece that may loop) */
     for (i = 0; i < raw.count; ++i) {
@@ -2223,6 +2392,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
         double sum;
         int simple = 1;
         size_t cnt = 0;
+        if (raw.p[i].cutter) continue;
         kerf_bezier_lasser(&a, &sum, &simple, NULL);
         if (!simple) {
             kerf_curve *one = NULL;
@@ -2259,6 +2429,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                 a = pview(&raw.p[i]);
                 {
                     kerf_bezier b;
+                    if (raw.p[i].cutter && raw.p[j].cutter) continue;
                     if (!boxes_near(raw.p[i].box, raw.p[j].box, tol)) continue;
                     b = pview(&raw.p[j]);
                     {
@@ -2282,11 +2453,43 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                     for (k = 0; k < cnt; ++k) {
                         double s = isect[k].s, t = isect[k].t, ai[2], bi[2], aj[2], bj[2], *x = isect[k].point;
                         double jt = KERF_TRIM_JOIN * itol;
-                        /* end point to end point contacts (consecutive pieces) are joints */
                         pend(&raw.p[i], 0, ai);
                         pend(&raw.p[i], 1, bi);
                         pend(&raw.p[j], 0, aj);
                         pend(&raw.p[j], 1, bj);
+                        if (raw.p[i].cutter || raw.p[j].cutter) {
+                            /* a cutter cuts the raw piece only; where the offset
+                             * of the chain's end point touches its circle
+                             * (tangentially, at a raw piece's end) nothing
+                             * changes: hits within KERF_TRIM_TINY tol of the
+                             * piece's ends are left out (the solver finds such
+                             * a contact as several hits up to ~1e-8 apart) */
+                            int ri = raw.p[i].cutter ? 0 : 1;
+                            const double *p0 = ri ? ai : aj, *p1 = ri ? bi : bj;
+                            double et = KERF_TRIM_TINY * tol;
+                            if (hypot(x[0] - p0[0], x[1] - p0[1]) <= et || hypot(x[0] - p1[0], x[1] - p1[1]) <= et)
+                                continue;
+                            {
+                                /* the cut may end the offset there (the band's
+                                 * boundary goes on along the cutter): a corner
+                                 * of the boundary, its angle counts for the
+                                 * second pass like a corner between raw pieces */
+                                double ta[2], tb[2], turn;
+                                unit_tangent(&a, s, ta);
+                                unit_tangent(&b, t, tb);
+                                turn = fabs(atan2(ta[0] * tb[1] - ta[1] * tb[0], ta[0] * tb[0] + ta[1] * tb[1]));
+                                turn = turn < KERF_PI - turn ? turn : KERF_PI - turn;
+                                if (turn >= KERF_TRIM_CORNER && turn < *sharpest) *sharpest = turn;
+                            }
+                            if (ulist_push(alloc, &cuts[ri ? i : j], ri ? s : t) ||
+                                ulist_push(alloc, &fcuts[ri ? i : j], ri ? s : t)) {
+                                kerf__free(alloc, ord);
+                                st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                                goto done;
+                            }
+                            continue;
+                        }
+                        /* end point to end point contacts (consecutive pieces) are joints */
                         if ((hypot(x[0] - ai[0], x[1] - ai[1]) <= jt || hypot(x[0] - bi[0], x[1] - bi[1]) <= jt) &&
                             (hypot(x[0] - aj[0], x[1] - aj[1]) <= jt || hypot(x[0] - bj[0], x[1] - bj[1]) <= jt))
                             continue;
@@ -2309,6 +2512,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
         kerf_bezier a = pview(&raw.p[i]);
         double prev = 0.0;
         size_t c;
+        if (raw.p[i].cutter) continue;
         if (cuts[i].count > 1) qsort(cuts[i].u, cuts[i].count, sizeof(double), cmp_double);
         for (c = 0; c <= cuts[i].count; ++c) {
             double next = c < cuts[i].count ? cuts[i].u[c] : 1.0, mid[2];
@@ -2321,6 +2525,11 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             t.V[0] = raw.p[i].V[0];
             t.V[1] = raw.p[i].V[1];
             t.cut_end = c < cuts[i].count;
+            if (t.cut_end) {
+                size_t q;
+                for (q = 0; q < fcuts[i].count && fcuts[i].u[q] != next; ++q) {}
+                t.free_end = q < fcuts[i].count;
+            }
             t.cut_start = c > 0;
             if (kerf_bezier_subsegment(&a, prev, next, t.pts, t.w, NULL) != KERF_OK) {
                 prev = next;
@@ -2363,20 +2572,21 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             prev = next;
         }
     }
-    st = build_loops(&kept, KERF_TRIM_JOIN * tol, tol, o.fillet, alloc, r, sharpest);
-    if (st < 0) {
-        st = kerf__fail(report, st, 5, -1, "assembling the loops failed: %s", kerf_status_str(st));
-        goto done;
-    }
     {
         /* the offset of closed loops (and of outlines) is closed loops: an
          * open chain left over lies on one of them (a sliver cut between a
          * crossing and a tangential contact of overlapping pieces); closed
-         * slivers are dropped whatever the input */
+         * slivers are dropped whatever the input.  Open chains offset on one
+         * side give open chains, joined where one ends as another starts. */
         int all_closed = 1;
         for (i = 0; i < region->count; ++i)
             if (!kerf_curve_is_closed(region->loops[i]) && !o.outline) all_closed = 0;
-        drop_duplicates(r, tol, all_closed);
+        st = build_loops(&kept, KERF_TRIM_JOIN * tol, tol, o.fillet, !all_closed, alloc, r, sharpest);
+        if (st < 0) {
+            st = kerf__fail(report, st, 5, -1, "assembling the loops failed: %s", kerf_status_str(st));
+            goto done;
+        }
+        drop_duplicates(r, tol);
         if (all_closed && drop_misoriented(r, alloc) != KERF_OK) {
             st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
             goto done;
@@ -2390,6 +2600,9 @@ done:
     if (cuts)
         for (i = 0; i < raw.count; ++i) kerf__free(alloc, cuts[i].u);
     kerf__free(alloc, cuts);
+    if (fcuts)
+        for (i = 0; i < raw.count; ++i) kerf__free(alloc, fcuts[i].u);
+    kerf__free(alloc, fcuts);
     kerf__free(alloc, isect);
     kerf__isect_work_free(iwork);
     kerf__free(alloc, raw.p);

@@ -157,6 +157,40 @@ TEST_CASE("consecutive segments: only the joint when they stay apart, a crossing
     }
 }
 
+// A closed chain of two segments shares both its joints between the same
+// pair: neither is a crossing (the closing joint of a two-segment lens was
+// reported as one); a real crossing between them still is.
+TEST_CASE("closed chains of two segments: both joints are joints", "[intersect][oracle]")
+{
+    // a lens of two parabolic arcs meeting at corners (-1, 0) and (1, 0)
+    kt::Seg up, down;
+    up.degree = down.degree = 2;
+    up.pts = { -1, 0, 0, 1, 1, 0 };
+    down.pts = { 1, 0, 0, -1, -1, 0 };
+    // an eight: two S-shaped cubics, mirror images about y = 0, cross at (0, 0)
+    kt::Seg a = seg({ -1, 0, -0.3, 1.5, 0.3, -1.5, 1, 0 });
+    kt::Seg b = seg({ 1, 0, 0.3, 1.5, -0.3, -1.5, -1, 0 });
+    for (int eight = 0; eight < 2; ++eight) {
+        kerf_bezier s[2] = { (eight ? a : up).view(), (eight ? b : down).view() };
+        kerf_curve *c = nullptr;
+        REQUIRE(kerf_curve_from_beziers(2, s, 1, nullptr, &c, nullptr) == KERF_OK);
+        kerf_intersection x[8];
+        size_t n = 0;
+        REQUIRE(kerf_curve_self_intersect(c, 1e-12, nullptr, x, 8, &n, nullptr) == KERF_OK);
+        if (!eight) {
+            CHECK(n == 0);
+        } else {
+            // y(t) = 4.5 t (1 - t) (1 - 2t) vanishes at t = 1/2 on both, at x = 0
+            REQUIRE(n == 1);
+            CHECK(x[0].point[0] == Approx(0).margin(1e-12));
+            CHECK(x[0].point[1] == Approx(0).margin(1e-12));
+            CHECK(x[0].s == Approx(0.5).margin(1e-9)); // chain parameter: segment 0 at its middle
+            CHECK(x[0].t == Approx(1.5).margin(1e-9));
+        }
+        kerf_curve_free(c);
+    }
+}
+
 TEST_CASE("intersection bad input and overlap", "[intersect][badinput]")
 {
     kt::Seg l1 = seg({ 0, 0, 2, 2 });

@@ -154,14 +154,20 @@ bool in_region(const kerf_region *in, const double *q)
 // The validity checker: simple, pairwise disjoint, oriented and nested
 // loops; output at distance |d| from the input; the true boundary (raw exact
 // offset points at distance |d| from the whole input, on the side of the
-// region d points to) covered within tol.  With touch_ok, loops may touch
+// region d points to) covered within tol.  Flags: TOUCH_OK, loops may touch
 // each other tangentially (at isolated points), as two offsets that just
-// touch do; no loop may pass through a point twice either way.  With
-// thin_ok, true boundary points with no region beyond them within tol (a
-// part of the region of zero width, which trimming drops) are not required.
-void check_valid(const kerf_region *in, double d, double tol, const kerf_region *out, bool touch_ok = false,
-                 bool thin_ok = false)
+// touch do (no loop may pass through a point twice either way); THIN_OK,
+// true boundary points with no region beyond them within tol (a part of the
+// region of zero width, which trimming drops) are not required; ONE_SIDED,
+// open input offset on one side: its closed loops follow the input's
+// direction, not a nesting (there is no region), so their orientation is
+// not checked, and isolated true boundary points (the raw offset touching
+// the band within |d| from inside) are not required.
+enum { TOUCH_OK = 1, THIN_OK = 2, ONE_SIDED = 4 };
+
+void check_valid(const kerf_region *in, double d, double tol, const kerf_region *out, int flags = 0)
 {
+    const bool touch_ok = flags & TOUCH_OK, thin_ok = flags & THIN_OK;
     size_t nl = kerf_region_loop_count(out);
     bool closed_input = true;
     for (size_t i = 0; i < kerf_region_loop_count(in); ++i)
@@ -204,7 +210,7 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
                 }
         }
         // orientation by nesting: even depth counter-clockwise
-        if (kerf_curve_is_closed(c)) {
+        if (kerf_curve_is_closed(c) && !(flags & ONE_SIDED)) {
             double area;
             REQUIRE(kerf_region_loop_area(out, i, &area, nullptr) == KERF_OK);
             int depth = 0;
@@ -248,6 +254,22 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
             // loops touch, the offset of one lies inside the region of the
             // other at distance |d| from both
             if (closed_input && in_region(in, f.point) == (d > 0)) continue;
+            if (flags & ONE_SIDED) {
+                // one side of an open chain: the raw offset can touch the
+                // boundary of the band within |d| at one point from inside
+                // (a tangency with the other side's offset or an end
+                // circle, which are not part of the output): an isolated
+                // boundary point, not a stretch to cover
+                bool isolated = true;
+                for (double h : { -1e-3, 1e-3 }) {
+                    kerf_frame g;
+                    double th = std::min(hi, std::max(lo, t + h * (hi - lo)));
+                    if (kerf_curve_offset_frame(c, d, th, &g, nullptr) == KERF_OK &&
+                        !(distance_to_region(in, g.point) < std::fabs(d) - tol))
+                        isolated = false;
+                }
+                if (isolated) continue;
+            }
             if (thin_ok) {
                 kerf_frame f0;
                 REQUIRE(kerf_curve_offset_frame(c, 0.0, t, &f0, nullptr) == KERF_OK);
@@ -1097,7 +1119,7 @@ TEST_CASE("random open chains offset on one side pass the checker", "[trim][prop
             for (double tol : { 1e-4, 1e-6 }) {
                 INFO("trial " << trial << " d " << d << " tol " << tol);
                 Region out = offset(in, d, tol);
-                check_valid(in.r, d, tol, out.r);
+                check_valid(in.r, d, tol, out.r, ONE_SIDED);
                 ++tested;
             }
     }
@@ -1195,6 +1217,117 @@ TEST_CASE("touching profiles and offsets that touch: nesting, loop counts and ar
             else
                 CHECK((n == 1 || n == 2));
             if (!std::isnan(c.area)) CHECK(std::fabs(total_area(out.r) - c.area) <= 30 * tol);
-            check_valid(in.r, c.d, tol, out.r, true, c.thin);
+            check_valid(in.r, c.d, tol, out.r, TOUCH_OK | (c.thin ? THIN_OK : 0));
         }
+}
+
+// The parabola's two cusps coincide at its vertex at d = -1/2 (kappa(0) = 2,
+// kappa'(0) = 0: an extraordinary point); just before, none; just after, a
+// swallowtail of width ~ sqrt of the excess.
+TEST_CASE("trimming where two cusps coincide: the parabola at d = -1/2", "[trim][oracle]")
+{
+    Region par = parabola_region();
+    for (double d : { -0.5, -0.5 + 1e-9, -0.5 - 1e-9, -0.5 - 1e-6, -0.5 + 1e-6 })
+        for (double tol : { 1e-4, 1e-7 }) {
+            INFO("d " << d << ", tol " << tol);
+            Region out = offset(par, d, tol);
+            CHECK(kerf_region_loop_count(out.r) == 1);
+            check_valid(par.r, d, tol, out.r);
+        }
+}
+
+// Open chains that touch themselves, offset on one side and outlined: the
+// chain's end on its first edge (a T), its end on its start (a triangle
+// drawn open), a vertex on an edge, a vertex on a vertex.  On one side, the
+// raw offset of a later edge runs into the band within |d| of an earlier
+// edge on the earlier edge's other side, where no raw piece of this side
+// crosses it: the other side's offset cuts it (before, the T and the vertex
+// on an edge kept pieces 0.05 from the input at d = 0.1).
+TEST_CASE("open chains that touch themselves, on one side and outlined", "[trim][oracle][contact]")
+{
+    std::vector<std::vector<double>> chains = {
+        { 0, 0, 2, 0, 2, 1, 1, 1, 1, 0 },
+        { 0, 0, 1, 0, 1, 1, 0, 0 },
+        { 0, 0, 2, 0, 2, 1, 1, 0, 1, -1 },
+        { 0, 0, 3, 0, 3, 2, 1.5, 0, 0, 2 },
+    };
+    for (size_t ci = 0; ci < chains.size(); ++ci) {
+        const auto &xy = chains[ci];
+        std::vector<kerf_bezier> v;
+        std::vector<kt::Seg> segs;
+        for (size_t i = 0; i + 3 < xy.size(); i += 2) segs.push_back(line(xy[i], xy[i + 1], xy[i + 2], xy[i + 3]));
+        for (const kt::Seg &sg : segs) v.push_back(sg.view());
+        kerf_curve *c = nullptr;
+        REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 0, nullptr, &c, nullptr) == KERF_OK);
+        Region in = make_region({ c });
+        for (int outline : { 0, 1 })
+            for (double d : { 0.1, -0.1, 0.3, -0.3 })
+                for (double tol : { 1e-4, 1e-7 }) {
+                    if (outline && d < 0) continue;
+                    INFO("chain " << ci << ", outline " << outline << ", d " << d << ", tol " << tol);
+                    Region out;
+                    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+                    o.outline = outline;
+                    o.cap = KERF_CAP_ROUND;
+                    kerf_report rep = KERF_REPORT_INIT;
+                    REQUIRE(kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep) == KERF_OK);
+                    // the triangle's inradius is (2 - sqrt 2) / 2 = 0.293: nothing inside at 0.3
+                    if (ci == 1 && !outline && d == -0.3) CHECK(kerf_region_loop_count(out.r) == 0);
+                    if (ci == 1 && !outline && d == -0.1) CHECK(kerf_region_loop_count(out.r) == 1);
+                    check_valid(in.r, d, tol, out.r, TOUCH_OK | (outline ? 0 : ONE_SIDED));
+                }
+    }
+}
+
+// Random open chains that cross themselves: 4-8 random lines or cubics in a
+// 2 x 2 square, offset on one side and outlined.  Where the chain crosses
+// itself the one-sided offsets of its two branches meet at a corner and
+// must come out as one chain (chains are built forward from the first
+// unused piece, so the second half had been left as a chain of its own);
+// a closed chain of two pieces shares both joints (the checker's
+// self-intersection took the closing one for a crossing).
+TEST_CASE("random open chains that cross themselves pass the checker", "[trim][property]")
+{
+    Rng r(97);
+    int tested = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        int nv = 4 + trial % 5;
+        std::vector<kt::Seg> segs;
+        double px = r.uniform(0, 2), py = r.uniform(0, 2);
+        for (int k = 0; k < nv; ++k) {
+            double qx = r.uniform(0, 2), qy = r.uniform(0, 2);
+            if (trial % 2) {
+                kt::Seg cs;
+                cs.degree = 3;
+                cs.pts = { px, py, r.uniform(0, 2), r.uniform(0, 2), r.uniform(0, 2), r.uniform(0, 2), qx, qy };
+                segs.push_back(cs);
+            } else {
+                segs.push_back(line(px, py, qx, qy));
+            }
+            px = qx;
+            py = qy;
+        }
+        std::vector<kerf_bezier> v;
+        for (const kt::Seg &sg : segs) v.push_back(sg.view());
+        kerf_curve *c = nullptr;
+        REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 0, nullptr, &c, nullptr) == KERF_OK);
+        Region in = make_region({ c });
+        for (int outline : { 0, 1 })
+            for (double d : { 0.05, -0.05, 0.15, -0.15 }) {
+                if (outline && d < 0) continue;
+                double tol = trial % 4 < 2 ? 1e-4 : 1e-6;
+                INFO("trial " << trial << ", outline " << outline << ", d " << d << ", tol " << tol);
+                Region out;
+                kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+                o.outline = outline;
+                o.cap = KERF_CAP_ROUND;
+                kerf_report rep = KERF_REPORT_INIT;
+                kerf_status st = kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep);
+                INFO(rep.message);
+                REQUIRE(st == KERF_OK);
+                check_valid(in.r, d, tol, out.r, outline ? 0 : ONE_SIDED);
+                ++tested;
+            }
+    }
+    CHECK(tested == 240);
 }
