@@ -163,7 +163,12 @@ bool in_region(const kerf_region *in, const double *q)
 // direction, not a nesting (there is no region), so their orientation is
 // not checked, and isolated true boundary points (the raw offset touching
 // the band within |d| from inside) are not required.
-enum { TOUCH_OK = 1, THIN_OK = 2, ONE_SIDED = 4 };
+// MITER, BEVEL: the output has miter (limit 4) or bevel joins, which lie
+// off the |d| boundary by design: output points must lie between |d| and
+// 4 |d| (miter) or within |d| (bevel) of the input, up to tol; a true
+// boundary point away from the output must lie inside the miters (outside
+// the output for d < 0) or cut off by a bevel (the other way round).
+enum { TOUCH_OK = 1, THIN_OK = 2, ONE_SIDED = 4, MITER = 8, BEVEL = 16 };
 
 void check_valid(const kerf_region *in, double d, double tol, const kerf_region *out, int flags = 0)
 {
@@ -229,7 +234,12 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
                 kerf_bezier_eval(&s, j / 20.0, q, nullptr);
                 double dist = distance_to_region(in, q);
                 INFO("output point (" << q[0] << ", " << q[1] << ") at distance " << dist);
-                CHECK(std::fabs(dist - std::fabs(d)) <= tol);
+                if (flags & MITER)
+                    CHECK((dist >= std::fabs(d) - tol && dist <= 4 * std::fabs(d) + tol));
+                else if (flags & BEVEL)
+                    CHECK(dist <= std::fabs(d) + tol);
+                else
+                    CHECK(std::fabs(dist - std::fabs(d)) <= tol);
             }
         }
     }
@@ -279,6 +289,14 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
             }
             double e = distance_to_region(out, f.point);
             INFO("true boundary point (" << f.point[0] << ", " << f.point[1] << ") is " << e << " from the output");
+            if (e > tol && (flags & (MITER | BEVEL))) {
+                // miters enlarge the offset (grow the region more for d > 0,
+                // shrink it more for d < 0), bevels the other way
+                bool inside = in_region(out, f.point), grown = (d > 0) == bool(flags & MITER);
+                INFO("inside the output " << inside);
+                CHECK(inside == grown);
+                continue;
+            }
             CHECK(e <= tol);
         }
     }
@@ -666,6 +684,34 @@ static kerf_curve *cornered(Rng &r, int n)
         segs.push_back(sg);
     }
     return closed_chain(segs);
+}
+
+TEST_CASE("random closed chains with corners and miter or bevel joins pass the checker", "[trim][property]")
+{
+    Rng r(64);
+    int tested = 0;
+    for (int trial = 0; trial < 10; ++trial) {
+        kerf_curve *c = cornered(r, 5 + trial % 4);
+        kerf_intersection x[4];
+        size_t nx = 0;
+        REQUIRE(kerf_curve_self_intersect(c, 1e-9, nullptr, x, 4, &nx, nullptr) == KERF_OK);
+        if (nx != 0) { // a bulge crossed another edge: not a profile
+            kerf_curve_free(c);
+            continue;
+        }
+        Region in = make_region({ c });
+        // (not d = 1.3 with bevels: see trimming.md's known limits)
+        for (int join : { KERF_JOIN_MITER, KERF_JOIN_BEVEL })
+            for (double d : { -0.6, -0.25, 0.4, 1.3 }) {
+                if (join == KERF_JOIN_BEVEL && d == 1.3) continue;
+                double tol = trial % 2 ? 1e-4 : 1e-6;
+                INFO("trial " << trial << " join " << join << " d " << d << " tol " << tol);
+                Region out = offset(in, d, tol, join);
+                check_valid(in.r, d, tol, out.r, join == KERF_JOIN_MITER ? MITER : BEVEL);
+                ++tested;
+            }
+    }
+    CHECK(tested >= 50);
 }
 
 TEST_CASE("random closed chains with corners, inward and outward, pass the checker", "[trim][property]")
