@@ -163,9 +163,10 @@ bool in_region(const kerf_region *in, const double *q)
 // direction, not a nesting (there is no region), so their orientation is
 // not checked, and isolated true boundary points (the raw offset touching
 // the band within |d| from inside) are not required.
-// MITER, BEVEL: the output has miter (limit 4) or bevel joins, which lie
-// off the |d| boundary by design: output points must lie between |d| and
-// 4 |d| (miter) or within |d| (bevel) of the input, up to tol; a true
+// MITER, BEVEL: the output has miter (limit 1000, so that none becomes a
+// bevel) or bevel joins, which lie off the |d| boundary by design: output
+// points must lie at |d| or more (miter) or within |d| (bevel) of the
+// input, up to tol; a true
 // boundary point away from the output must lie inside the miters (outside
 // the output for d < 0) or cut off by a bevel (the other way round).
 enum { TOUCH_OK = 1, THIN_OK = 2, ONE_SIDED = 4, MITER = 8, BEVEL = 16 };
@@ -235,7 +236,7 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
                 double dist = distance_to_region(in, q);
                 INFO("output point (" << q[0] << ", " << q[1] << ") at distance " << dist);
                 if (flags & MITER)
-                    CHECK((dist >= std::fabs(d) - tol && dist <= 4 * std::fabs(d) + tol));
+                    CHECK(dist >= std::fabs(d) - tol);
                 else if (flags & BEVEL)
                     CHECK(dist <= std::fabs(d) + tol);
                 else
@@ -706,7 +707,16 @@ TEST_CASE("random closed chains with corners and miter or bevel joins pass the c
                 if (join == KERF_JOIN_BEVEL && d == 1.3) continue;
                 double tol = trial % 2 ? 1e-4 : 1e-6;
                 INFO("trial " << trial << " join " << join << " d " << d << " tol " << tol);
-                Region out = offset(in, d, tol, join);
+                // a miter beyond its limit is a bevel: the limit high enough
+                // for none to be (at spikes the miters reach far out)
+                Region out;
+                kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+                o.join = join;
+                o.miter_limit = 1e3;
+                kerf_report rep = KERF_REPORT_INIT;
+                kerf_status st = kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep);
+                INFO(rep.message);
+                REQUIRE(st == KERF_OK);
                 check_valid(in.r, d, tol, out.r, join == KERF_JOIN_MITER ? MITER : BEVEL);
                 ++tested;
             }
