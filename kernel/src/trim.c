@@ -445,6 +445,7 @@ typedef struct {
     double box[4];
     int join;       /* a miter or bevel join piece: classified against its corner */
     double V[2];    /* the corner of a join piece */
+    kerf_bezier adj[2]; /* ... and the input segments meeting there (views into the region) */
     int cut_end;    /* the piece ends where trimming cut a raw piece (at a crossing) */
     int cut_start;  /* ...starts there */
     int cutter;     /* not part of the offset: only cuts the raw pieces (open chains) */
@@ -632,8 +633,9 @@ static void unit_tangent(const kerf_bezier *s, double u, double *t)
 }
 
 /* Raw offset of one loop with joins, appended to l. */
-static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, double raw, const kerf_trim_options *o,
-                            const kerf_allocator *alloc, plist *l, int *missed)
+static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int reversed, double d, double tol,
+                            double raw, const kerf_trim_options *o, const kerf_allocator *alloc, plist *l,
+                            int *missed)
 {
     kerf_offset_options oo = KERF_OFFSET_OPTIONS_INIT;
     kerf_curve *off = NULL;
@@ -684,9 +686,16 @@ static kerf_status raw_loop(const kerf_curve *loop, double d, double tol, double
                 kerf__eval_point(&first, 0.0, Q);
                 unit_tangent(&in, 1.0, tP);
                 unit_tangent(&sj, 0.0, tQ);
+                size_t before = l->count, q;
                 if (push_join(l, V, P, Q, tP, tQ, d, o)) {
                     kerf_curve_free(off);
                     return KERF_ERR_NOMEM;
+                }
+                /* the corner's input segments, in the region (src is loop,
+                 * or loop is src reversed) */
+                for (q = before; q < l->count; ++q) {
+                    kerf_curve_segment(src, reversed ? n - 1 - i : i, &l->p[q].adj[0], NULL, NULL, NULL);
+                    kerf_curve_segment(src, reversed ? n - 1 - j : j, &l->p[q].adj[1], NULL, NULL, NULL);
                 }
             }
         }
@@ -853,7 +862,20 @@ static int seg_closer(const kerf_bezier *s, const double *q, double r)
 /* Whether the input comes nearer than r to q (r <= 0: never): segments
  * whose boxes are within r, by seg_closer, by the nearest point where that
  * cannot decide. */
-static int input_closer(const input_index *ix, const double *q, double r)
+/* Whether segment s is nearer than r to q (its box b first). */
+static int one_closer(const kerf_bezier *s, const double *b, const double *q, double r)
+{
+    double dx = fmax(0.0, fmax(b[0] - q[0], q[0] - b[2])), dy = fmax(0.0, fmax(b[1] - q[1], q[1] - b[3])), dist;
+    int c;
+    if (hypot(dx, dy) >= r) return 0;
+    c = seg_closer(s, q, r);
+    if (c == 1) return 1;
+    return c < 0 && kerf_bezier_nearest(s, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < r;
+}
+
+/* Whether the input other than the segments whose points are skip[0] and
+ * skip[1] (skip may be NULL) comes nearer than r to q. */
+static int input_closer(const input_index *ix, const double *q, double r, const kerf_bezier *skip)
 {
     size_t lo = 0, hi = ix->n, k;
     double x0 = q[0] - r - ix->wmax;
@@ -866,13 +888,8 @@ static int input_closer(const input_index *ix, const double *q, double r)
             hi = mid;
     }
     for (k = lo; k < ix->n && ix->s[k].box[0] <= q[0] + r; ++k) {
-        const double *b = ix->s[k].box;
-        double dx = fmax(0.0, fmax(b[0] - q[0], q[0] - b[2])), dy = fmax(0.0, fmax(b[1] - q[1], q[1] - b[3])), dist;
-        int c;
-        if (hypot(dx, dy) >= r) continue;
-        c = seg_closer(&ix->s[k].seg, q, r);
-        if (c == 1) return 1;
-        if (c < 0 && kerf_bezier_nearest(&ix->s[k].seg, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < r) return 1;
+        if (skip && (ix->s[k].seg.points == skip[0].points || ix->s[k].seg.points == skip[1].points)) continue;
+        if (one_closer(&ix->s[k].seg, ix->s[k].box, q, r)) return 1;
     }
     return 0;
 }
@@ -2279,7 +2296,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             double R = fabs(d), E0[2], E1[2], T0[2], T1[2], P[2], Q[2];
             size_t first = raw.count, mid, k2;
             kerf_bezier s0, s1;
-            st = raw_loop(loop, R, tol, rawf, &o, alloc, &raw, &missed);
+            st = raw_loop(loop, loop, 0, R, tol, rawf, &o, alloc, &raw, &missed);
             if (st >= 0) st = copy_curve(loop, 1, alloc, &rev);
             if (st < 0) {
                 kerf_curve_free(rev);
@@ -2306,7 +2323,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                 st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
                 goto done;
             }
-            st = raw_loop(rev, R, tol, rawf, &o, alloc, &raw, &missed);
+            st = raw_loop(rev, loop, 1, R, tol, rawf, &o, alloc, &raw, &missed);
             kerf_curve_free(rev);
             if (st < 0) {
                 st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
@@ -2325,7 +2342,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             (void)k2;
             continue;
         }
-        st = raw_loop(loop, d, tol, rawf, &o, alloc, &raw, &missed);
+        st = raw_loop(loop, loop, 0, d, tol, rawf, &o, alloc, &raw, &missed);
         if (st < 0) {
             st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
             goto done;
@@ -2348,7 +2365,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             const kerf_curve *loop = region->loops[i];
             int e;
             if (kerf_curve_is_closed(loop)) continue;
-            st = raw_loop(loop, -d, tol, rawf, &co, alloc, &raw, &cmissed);
+            st = raw_loop(loop, loop, 0, -d, tol, rawf, &co, alloc, &raw, &cmissed);
             if (st < 0) {
                 st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
                 goto done;
@@ -2524,6 +2541,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             t.join = raw.p[i].join;
             t.V[0] = raw.p[i].V[0];
             t.V[1] = raw.p[i].V[1];
+            t.adj[0] = raw.p[i].adj[0];
+            t.adj[1] = raw.p[i].adj[1];
             t.cut_end = c < cuts[i].count;
             if (t.cut_end) {
                 size_t q;
@@ -2549,13 +2568,35 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                 kerf_bezier tb = pview(&t);
                 int keep = 1;
                 size_t q;
-                for (q = 0; q < (t.join ? 1u : 3u) && keep; ++q) {
-                    /* a miter or bevel lies off the |d| boundary by design: keep
-                     * it unless the input is closer to it than its own corner */
-                    double need = fabs(d);
+                /* (caps: join pieces without corner segments, by their middle) */
+                int cap = t.join && !t.adj[0].points;
+                for (q = 0; q < (cap ? 1u : 3u) && keep; ++q) {
                     kerf__eval_point(&tb, us[q], mid);
-                    if (t.join) need = fmin(need, hypot(mid[0] - t.V[0], mid[1] - t.V[1]));
-                    if (input_closer(&index, mid, need - KERF_TRIM_KEEP * tol)) keep = 0;
+                    if (!t.join) {
+                        if (input_closer(&index, mid, fabs(d) - KERF_TRIM_KEEP * tol, NULL)) keep = 0;
+                    } else if (cap) {
+                        /* a butt or square cap runs through or past its chain's
+                         * end: kept unless the input is nearer than that end */
+                        double need = fmin(fabs(d), hypot(mid[0] - t.V[0], mid[1] - t.V[1]));
+                        if (input_closer(&index, mid, need - KERF_TRIM_KEEP * tol, NULL)) keep = 0;
+                    } else {
+                        /* a miter or bevel lies off the |d| boundary by design,
+                         * near its corner: it is kept where the rest of the
+                         * input is not nearer than |d| and its two segments
+                         * are not nearer than the corner */
+                        double rc = fmin(fabs(d), hypot(mid[0] - t.V[0], mid[1] - t.V[1])) - KERF_TRIM_KEEP * tol;
+                        int e;
+                        if (input_closer(&index, mid, fabs(d) - KERF_TRIM_KEEP * tol, t.adj)) keep = 0;
+                        for (e = 0; e < 2 && keep; ++e) {
+                            double lo[2], hi[2], b[4];
+                            kerf_bezier_bbox_hull(&t.adj[e], lo, hi, NULL);
+                            b[0] = lo[0];
+                            b[1] = lo[1];
+                            b[2] = hi[0];
+                            b[3] = hi[1];
+                            if (rc > 0 && one_closer(&t.adj[e], b, mid, rc)) keep = 0;
+                        }
+                    }
                 }
                 if (!keep) {
                     prev = next;
