@@ -351,6 +351,30 @@ static void loop_box(const kerf_curve *c, double *box)
     }
 }
 
+/* The nest points q[0..5] of closed chain c and the first of the boxes
+ * (sorted by smallest x, the widest wmax wide) that may hold one of them;
+ * *qhi: the points' largest x (boxes from there on start beyond them). */
+static size_t nest_window(const kerf_curve *c, const lbox *boxes, size_t nb, double wmax, double *q, double *qhi)
+{
+    double qlo = HUGE_VAL;
+    size_t lo = 0, hi = nb;
+    int m;
+    *qhi = -HUGE_VAL;
+    for (m = 0; m < 3; ++m) {
+        nest_point(c, m, q + 2 * m);
+        qlo = fmin(qlo, q[2 * m]);
+        *qhi = fmax(*qhi, q[2 * m]);
+    }
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (boxes[mid].box[0] < qlo - wmax)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
 kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curves, double tol,
                                     const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
 {
@@ -399,24 +423,11 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
     for (i = 0; i < count; ++i) {
         int reverse = 0;
         if (kerf_curve_is_closed(curves[i])) {
-            double q[6], qlo = HUGE_VAL, qhi = -HUGE_VAL, area = curve_area(curves[i]);
-            int depth = 0, m;
-            size_t lo = 0, hi = nb, k;
-            for (m = 0; m < 3; ++m) {
-                nest_point(curves[i], m, q + 2 * m);
-                qlo = fmin(qlo, q[2 * m]);
-                qhi = fmax(qhi, q[2 * m]);
-            }
-            /* a containing loop's box holds two of the points: a window of
-             * the list sorted by smallest x */
-            while (lo < hi) {
-                size_t mid = (lo + hi) / 2;
-                if (boxes[mid].box[0] < qlo - wmax)
-                    lo = mid + 1;
-                else
-                    hi = mid;
-            }
-            for (k = lo; k < nb && boxes[k].box[0] <= qhi; ++k) {
+            double q[6], qhi, area = curve_area(curves[i]);
+            int depth = 0;
+            /* a containing loop's box holds two of the points */
+            size_t k = nest_window(curves[i], boxes, nb, wmax, q, &qhi);
+            for (; k < nb && boxes[k].box[0] <= qhi; ++k) {
                 j = boxes[k].i;
                 if (j != i && nested_in(curves[j], boxes[k].box, q)) ++depth;
             }
@@ -2150,25 +2161,13 @@ static kerf_status drop_misoriented(kerf_region *r, const kerf_allocator *alloc)
     for (i = 0; i < n; ++i) rank[order[i].i] = i;
     for (k = 0; k < n; ++k) {
         const kerf_curve *c;
-        double q[6], qlo = HUGE_VAL, qhi = -HUGE_VAL, area;
-        size_t lo = 0, hi = nb, b;
-        int depth = 0, t;
+        double q[6], qhi, area;
+        size_t b;
+        int depth = 0;
         i = order[k].i;
         c = r->loops[i];
         if (!kerf_curve_is_closed(c)) continue;
-        for (t = 0; t < 3; ++t) {
-            nest_point(c, t, q + 2 * t);
-            qlo = fmin(qlo, q[2 * t]);
-            qhi = fmax(qhi, q[2 * t]);
-        }
-        while (lo < hi) {
-            size_t mid = (lo + hi) / 2;
-            if (boxes[mid].box[0] < qlo - wmax)
-                lo = mid + 1;
-            else
-                hi = mid;
-        }
-        for (b = lo; b < nb && boxes[b].box[0] <= qhi; ++b) {
+        for (b = nest_window(c, boxes, nb, wmax, q, &qhi); b < nb && boxes[b].box[0] <= qhi; ++b) {
             size_t j = boxes[b].i;
             if (rank[j] < k && keep[j] && nested_in(r->loops[j], boxes[b].box, q)) ++depth;
         }

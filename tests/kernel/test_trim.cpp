@@ -687,19 +687,25 @@ static kerf_curve *cornered(Rng &r, int n)
     return closed_chain(segs);
 }
 
+// cornered(), or nullptr when a bulge crossed another edge (not a profile).
+static kerf_curve *cornered_profile(Rng &r, int n)
+{
+    kerf_curve *c = cornered(r, n);
+    kerf_intersection x[4];
+    size_t nx = 0;
+    REQUIRE(kerf_curve_self_intersect(c, 1e-9, nullptr, x, 4, &nx, nullptr) == KERF_OK);
+    if (nx == 0) return c;
+    kerf_curve_free(c);
+    return nullptr;
+}
+
 TEST_CASE("random closed chains with corners and miter or bevel joins pass the checker", "[trim][property]")
 {
     Rng r(64);
     int tested = 0;
     for (int trial = 0; trial < 10; ++trial) {
-        kerf_curve *c = cornered(r, 5 + trial % 4);
-        kerf_intersection x[4];
-        size_t nx = 0;
-        REQUIRE(kerf_curve_self_intersect(c, 1e-9, nullptr, x, 4, &nx, nullptr) == KERF_OK);
-        if (nx != 0) { // a bulge crossed another edge: not a profile
-            kerf_curve_free(c);
-            continue;
-        }
+        kerf_curve *c = cornered_profile(r, 5 + trial % 4);
+        if (!c) continue;
         Region in = make_region({ c });
         // (not d = 1.3 with bevels: see trimming.md's known limits)
         for (int join : { KERF_JOIN_MITER, KERF_JOIN_BEVEL })
@@ -729,14 +735,8 @@ TEST_CASE("random closed chains with corners, inward and outward, pass the check
     Rng r(63);
     int tested = 0;
     for (int trial = 0; trial < 8; ++trial) {
-        kerf_curve *c = cornered(r, 5 + trial % 4);
-        kerf_intersection x[4];
-        size_t nx = 0;
-        REQUIRE(kerf_curve_self_intersect(c, 1e-9, nullptr, x, 4, &nx, nullptr) == KERF_OK);
-        if (nx != 0) { // a bulge crossed another edge: not a profile
-            kerf_curve_free(c);
-            continue;
-        }
+        kerf_curve *c = cornered_profile(r, 5 + trial % 4);
+        if (!c) continue;
         Region in = make_region({ c });
         for (double d : { -0.6, -0.25, 0.4 })
             for (double tol : { 1e-4, 1e-6 }) {
