@@ -688,7 +688,7 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
             if (g < KERF_G1) {
                 kerf_bezier sj, last, first;
                 double V[2], P[2], Q[2], tP[2], tQ[2];
-                size_t fi = next < m ? next : 0;
+                size_t fi = next < m ? next : 0, before, q;
                 kerf_curve_segment(loop, j, &sj, NULL, NULL, NULL);
                 kerf__eval_point(&in, 1.0, V);
                 kerf_curve_segment(off, next - 1, &last, NULL, NULL, NULL);
@@ -697,7 +697,7 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
                 kerf__eval_point(&first, 0.0, Q);
                 unit_tangent(&in, 1.0, tP);
                 unit_tangent(&sj, 0.0, tQ);
-                size_t before = l->count, q;
+                before = l->count;
                 if (push_join(l, V, P, Q, tP, tQ, d, o)) {
                     kerf_curve_free(off);
                     return KERF_ERR_NOMEM;
@@ -870,10 +870,8 @@ static int seg_closer(const kerf_bezier *s, const double *q, double r)
     return bern_negative(2 * n, D, KERF_TRIM_CLOSE_DEPTH);
 }
 
-/* Whether the input comes nearer than r to q (r <= 0: never): segments
- * whose boxes are within r, by seg_closer, by the nearest point where that
- * cannot decide. */
-/* Whether segment s is nearer than r to q (its box b first). */
+/* Whether segment s is nearer than r to q (its box b first): by
+ * seg_closer, by the nearest point where that cannot decide. */
 static int one_closer(const kerf_bezier *s, const double *b, const double *q, double r)
 {
     double dx = fmax(0.0, fmax(b[0] - q[0], q[0] - b[2])), dy = fmax(0.0, fmax(b[1] - q[1], q[1] - b[3])), dist;
@@ -884,8 +882,9 @@ static int one_closer(const kerf_bezier *s, const double *b, const double *q, do
     return c < 0 && kerf_bezier_nearest(s, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < r;
 }
 
-/* Whether the input other than the segments whose points are skip[0] and
- * skip[1] (skip may be NULL) comes nearer than r to q. */
+/* Whether the input comes nearer than r to q (r <= 0: never), the segments
+ * whose boxes are within r tested; those whose points are skip[0].points and
+ * skip[1].points left out (skip may be NULL). */
 static int input_closer(const input_index *ix, const double *q, double r, const kerf_bezier *skip)
 {
     size_t lo = 0, hi = ix->n, k;
@@ -1291,6 +1290,15 @@ static double part_extent(const kerf_curve *c, double a, double b)
     return box_diag(box);
 }
 
+/* Whether the direction b turns back from a: cos(a, b) < KERF_TRIM_REVERSE
+ * (< 0), without square roots. */
+static int turns_back(const double *a, const double *b)
+{
+    double dot = a[0] * b[0] + a[1] * b[1];
+    return dot < 0 && dot * dot > KERF_TRIM_REVERSE * KERF_TRIM_REVERSE * (a[0] * a[0] + a[1] * a[1]) *
+                                       (b[0] * b[0] + b[1] * b[1]);
+}
+
 /* Cut out of *loop the small sides of its self-crossings.  Where a raw
  * offset collapses almost to a point (an input arc whose radius is within
  * rounding of |d|), its two cusps are so close that the swallowtail between
@@ -1304,15 +1312,6 @@ static double part_extent(const kerf_curve *c, double a, double b)
  * with a piece that small are checked (a swallowtail's pieces are).  Returns
  * KERF_OK (also when nothing changed) or an error; *loop is replaced only on
  * success. */
-/* Whether the direction b turns back from a: cos(a, b) < KERF_TRIM_REVERSE
- * (< 0), without square roots. */
-static int turns_back(const double *a, const double *b)
-{
-    double dot = a[0] * b[0] + a[1] * b[1];
-    return dot < 0 && dot * dot > KERF_TRIM_REVERSE * KERF_TRIM_REVERSE * (a[0] * a[0] + a[1] * a[1]) *
-                                       (b[0] * b[0] + b[1] * b[1]);
-}
-
 static kerf_status untangle(kerf_curve **loop, double tol, const kerf_allocator *alloc)
 {
     kerf_curve *c = *loop, *nc = NULL;
@@ -1487,9 +1486,6 @@ done:
     return st;
 }
 
-/* Chain the kept pieces into loops (with fillets; cleaned up by
- * collapse_tiny and untangle); *sharpest receives the smallest acute angle at
- * a joint where trimming cut (pi/2 if none). */
 /* A joint of a closed loop: the end point of segment k. */
 typedef struct {
     double x, y;
@@ -1571,6 +1567,7 @@ static int split_pinch(const kerf_curve *c, double eps, const kerf_allocator *al
     }
     {
         size_t na = m0 - k0, ends[4], q;
+        kerf_status sa, sb = KERF_OK;
         /* the first and last segment of either loop meet at P */
         ends[0] = 0;
         ends[1] = na - 1;
@@ -1582,12 +1579,14 @@ static int split_pinch(const kerf_curve *c, double eps, const kerf_allocator *al
             x[1] = P[1];
         }
         *a = *b = NULL;
-        if (kerf_curve_from_beziers(na, v, 1, alloc, a, NULL) != KERF_OK ||
-            kerf_curve_from_beziers(n - na, v + na, 1, alloc, b, NULL) != KERF_OK) {
+        sa = kerf_curve_from_beziers(na, v, 1, alloc, a, NULL);
+        if (sa == KERF_OK) sb = kerf_curve_from_beziers(n - na, v + na, 1, alloc, b, NULL);
+        if (sa != KERF_OK || sb != KERF_OK) {
+            /* (not out of memory: the loop stays as it is) */
             kerf_curve_free(*a);
             kerf_curve_free(*b);
             *a = *b = NULL;
-            r = -1;
+            r = sa == KERF_ERR_NOMEM || sb == KERF_ERR_NOMEM ? -1 : 0;
         }
     }
 done:
@@ -1598,7 +1597,8 @@ done:
 }
 
 /* The open chain a followed by the open chain b, their joint (and, when
- * `closed`, the closing joint) moved to the middle of the two end points. */
+ * `closed`, the closing joint) moved to the middle of the two end points:
+ * 0, or -1 when out of memory, 1 when they do not make a chain. */
 static int concat_chains(const kerf_curve *a, const kerf_curve *b, int closed, const kerf_allocator *alloc,
                          kerf_curve **out)
 {
@@ -1608,6 +1608,7 @@ static int concat_chains(const kerf_curve *a, const kerf_curve *b, int closed, c
     double *pts = (double *)kerf__alloc(alloc, n * stride * 2 * sizeof *pts);
     double *w = (double *)kerf__alloc(alloc, n * stride * sizeof *w);
     int r = -1;
+    kerf_status st;
     *out = NULL;
     if (v && pts && w) {
         for (i = 0; i < n; ++i) {
@@ -1630,7 +1631,8 @@ static int concat_chains(const kerf_curve *a, const kerf_curve *b, int closed, c
             pe[0] = pf[0] = 0.5 * (pe[0] + pf[0]);
             pe[1] = pf[1] = 0.5 * (pe[1] + pf[1]);
         }
-        r = kerf_curve_from_beziers(n, v, closed, alloc, out, NULL) == KERF_OK ? 0 : -1;
+        st = kerf_curve_from_beziers(n, v, closed, alloc, out, NULL);
+        r = st == KERF_OK ? 0 : (st == KERF_ERR_NOMEM ? -1 : 1);
     }
     kerf__free(alloc, v);
     kerf__free(alloc, pts);
@@ -1668,10 +1670,12 @@ static int join_open_chains(kerf_curve **loops, size_t *count, double eps, const
             if (bj < n && bd <= eps) {
                 kerf_curve *m = NULL;
                 double s0[2], e1[2];
+                int cr;
                 chain_end(loops[i], 0, s0);
                 chain_end(loops[bj], 1, e1);
-                if (concat_chains(loops[i], loops[bj], hypot(e1[0] - s0[0], e1[1] - s0[1]) <= eps, alloc, &m))
-                    return -1;
+                cr = concat_chains(loops[i], loops[bj], hypot(e1[0] - s0[0], e1[1] - s0[1]) <= eps, alloc, &m);
+                if (cr < 0) return -1;
+                if (cr > 0) break; /* the two stay as they are, and the joining ends */
                 kerf_curve_free(loops[i]);
                 kerf_curve_free(loops[bj]);
                 loops[i] = m;
@@ -1685,6 +1689,10 @@ static int join_open_chains(kerf_curve **loops, size_t *count, double eps, const
     return 0;
 }
 
+/* Chain the kept pieces into loops (with fillets; cleaned up by
+ * collapse_tiny, untangle and split_pinch; open chains joined with
+ * join_open); *sharpest receives the smallest acute angle at a joint where
+ * trimming cut (pi/2 if none). */
 static kerf_status build_loops(plist *kept, double jtol, double tol, double fillet, int join_open,
                                const kerf_allocator *alloc, kerf_region *out, double *sharpest)
 {
@@ -2104,16 +2112,6 @@ static void drop_duplicates(kerf_region *r, double tol)
     }
 }
 
-/* Drop the closed loops of r whose orientation contradicts their nesting
- * (counter-clockwise at even depth, clockwise at odd).  Every kept raw piece
- * has the offset region on its left, so every loop of the true boundary is
- * oriented by its depth; a loop that is not consists of pieces with the
- * region on the wrong side: where two offsets overlap by less than tol (two
- * profiles whose offsets just touch), the lens between them is within tol of
- * |d| everywhere and survives the distance test, but it bounds the overlap,
- * not the union.  Loops are taken largest first (by control polygon area; a
- * loop can only lie inside a larger one), their depth counted among the
- * loops kept before them. */
 typedef struct {
     double size; /* |control polygon area| */
     double area; /* signed area: the control polygon's where it decides the sign */
@@ -2126,6 +2124,16 @@ static int cmp_oloop(const void *x, const void *y)
     return a > b ? -1 : (a < b ? 1 : 0);
 }
 
+/* Drop the closed loops of r whose orientation contradicts their nesting
+ * (counter-clockwise at even depth, clockwise at odd).  Every kept raw piece
+ * has the offset region on its left, so every loop of the true boundary is
+ * oriented by its depth; a loop that is not consists of pieces with the
+ * region on the wrong side: where two offsets overlap by less than tol (two
+ * profiles whose offsets just touch), the lens between them is within tol of
+ * |d| everywhere and survives the distance test, but it bounds the overlap,
+ * not the union.  Loops are taken largest first (by control polygon area; a
+ * loop can only lie inside a larger one), their depth counted among the
+ * loops kept before them. */
 static kerf_status drop_misoriented(kerf_region *r, const kerf_allocator *alloc)
 {
     size_t n = r->count, i, k, m, nb = 0;
