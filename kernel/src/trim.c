@@ -2244,7 +2244,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     ulist *cuts = NULL, *fcuts = NULL; /* all cuts of each raw piece; those by cutters */
     kerf_intersection *isect = NULL;
     kerf__isect_work *iwork = NULL;
-    size_t i, j, k;
+    size_t i, j, k, open_left = 0;
     int missed = 0;
     kerf_status st = KERF_OK;
     kerf_region *r = NULL;
@@ -2639,11 +2639,19 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
             goto done;
         }
+        if (all_closed)
+            for (i = 0; i < r->count; ++i)
+                if (!kerf_curve_is_closed(r->loops[i])) ++open_left;
     }
     *out = r;
     r = NULL;
-    st = missed ? kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "an offset missed its tolerance somewhere")
-                : kerf__done(report, KERF_OK);
+    /* closed input whose loops did not all close: the result is not a
+     * region's boundary (trimming.md, known limits: bevels and miters at
+     * large distances) -- said, not passed off as one */
+    st = open_left ? kerf__fail(report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
+                                "closed input left %zu open chains: the trimming could not close them", open_left)
+         : missed  ? kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "an offset missed its tolerance somewhere")
+                   : kerf__done(report, KERF_OK);
 done:
     if (cuts)
         for (i = 0; i < raw.count; ++i) kerf__free(alloc, cuts[i].u);

@@ -702,15 +702,13 @@ static kerf_curve *cornered_profile(Rng &r, int n)
 TEST_CASE("random closed chains with corners and miter or bevel joins pass the checker", "[trim][property]")
 {
     Rng r(64);
-    int tested = 0;
+    int tested = 0, flagged = 0;
     for (int trial = 0; trial < 10; ++trial) {
         kerf_curve *c = cornered_profile(r, 5 + trial % 4);
         if (!c) continue;
         Region in = make_region({ c });
-        // (not d = 1.3 with bevels: see trimming.md's known limits)
         for (int join : { KERF_JOIN_MITER, KERF_JOIN_BEVEL })
             for (double d : { -0.6, -0.25, 0.4, 1.3 }) {
-                if (join == KERF_JOIN_BEVEL && d == 1.3) continue;
                 double tol = trial % 2 ? 1e-4 : 1e-6;
                 INFO("trial " << trial << " join " << join << " d " << d << " tol " << tol);
                 // a miter beyond its limit is a bevel: the limit high enough
@@ -722,12 +720,25 @@ TEST_CASE("random closed chains with corners and miter or bevel joins pass the c
                 kerf_report rep = KERF_REPORT_INIT;
                 kerf_status st = kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep);
                 INFO(rep.message);
+                if (st == KERF_WARN_TOLERANCE && rep.index > 0) {
+                    // the known limit (trimming.md: bevels at large d), said
+                    // by the status: the result does close for round joins
+                    CHECK(std::string(rep.message).find("open chains") != std::string::npos);
+                    size_t open = 0;
+                    for (size_t L = 0; L < kerf_region_loop_count(out.r); ++L)
+                        open += !kerf_curve_is_closed(kerf_region_loop(out.r, L));
+                    CHECK(open == (size_t)rep.index);
+                    CHECK(d == 1.3); // only past the chains' curvature radii so far
+                    ++flagged;
+                    continue;
+                }
                 REQUIRE(st == KERF_OK);
                 check_valid(in.r, d, tol, out.r, join == KERF_JOIN_MITER ? MITER : BEVEL);
                 ++tested;
             }
     }
-    CHECK(tested >= 50);
+    CHECK(tested + flagged >= 60);
+    CHECK(flagged <= tested / 8);
 }
 
 TEST_CASE("random closed chains with corners, inward and outward, pass the checker", "[trim][property]")

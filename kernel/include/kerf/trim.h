@@ -93,7 +93,9 @@ KERF_API kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, 
  * corner that no such circle touches on both sides stays sharp.
  *   KERF_ERR_INVALID  tol <= 0, bad options (fillet < 0 or not finite)
  *   KERF_ERR_VERSION  options.version neither 1 nor 2
- *   KERF_WARN_TOLERANCE  an offset missed its tolerance somewhere
+ *   KERF_WARN_TOLERANCE  an offset missed its tolerance somewhere, or closed
+ *                        input left open chains the trimming could not close
+ *                        (report.index: how many; the result holds them)
  */
 KERF_API kerf_status kerf_region_offset(const kerf_region *region, double d, double tol,
                                         const kerf_trim_options *options, const kerf_allocator *alloc,
