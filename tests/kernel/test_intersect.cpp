@@ -125,6 +125,20 @@ TEST_CASE("the parabola's offset at d = -0.8 crosses itself on x = 0 (seed 002)"
     kerf_curve_free(c);
 }
 
+// The self-intersections (at 1e-12) of the chain of segments a, b.
+static std::vector<kerf_intersection> two_segment_self_hits(const kt::Seg &a, const kt::Seg &b, bool closed)
+{
+    kerf_bezier s[2] = { a.view(), b.view() };
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(2, s, closed, nullptr, &c, nullptr) == KERF_OK);
+    kerf_intersection x[8];
+    size_t n = 0;
+    kerf_status st = kerf_curve_self_intersect(c, 1e-12, nullptr, x, 8, &n, nullptr);
+    kerf_curve_free(c);
+    REQUIRE(st == KERF_OK);
+    return std::vector<kerf_intersection>(x, x + n);
+}
+
 TEST_CASE("consecutive segments: only the joint when they stay apart, a crossing when one turns back", "[intersect][oracle]")
 {
     // A runs along y = 0 from (0, 0) to (2, 0); B leaves the joint (2, 0).
@@ -136,12 +150,8 @@ TEST_CASE("consecutive segments: only the joint when they stay apart, a crossing
     kt::Seg apart = seg({ 2, 0, 2.5, 1, 3.5, 1, 4, 0 });
     kt::Seg back = seg({ 2, 0, 2.5, 1, 0.5, 1, 1, -1 });
     for (int turn = 0; turn < 2; ++turn) {
-        kerf_bezier s[2] = { a.view(), (turn ? back : apart).view() };
-        kerf_curve *c = nullptr;
-        REQUIRE(kerf_curve_from_beziers(2, s, 0, nullptr, &c, nullptr) == KERF_OK);
-        kerf_intersection x[8];
-        size_t n = 0;
-        REQUIRE(kerf_curve_self_intersect(c, 1e-12, nullptr, x, 8, &n, nullptr) == KERF_OK);
+        std::vector<kerf_intersection> x = two_segment_self_hits(a, turn ? back : apart, false);
+        size_t n = x.size();
         if (!turn) {
             CHECK(n == 0);
         } else {
@@ -153,7 +163,6 @@ TEST_CASE("consecutive segments: only the joint when they stay apart, a crossing
             CHECK(x[0].point[1] == Approx(0).margin(1e-12));
             CHECK(x[0].point[0] == Approx(xb).margin(1e-12));
         }
-        kerf_curve_free(c);
     }
 }
 
@@ -171,12 +180,8 @@ TEST_CASE("closed chains of two segments: both joints are joints", "[intersect][
     kt::Seg a = seg({ -1, 0, -0.3, 1.5, 0.3, -1.5, 1, 0 });
     kt::Seg b = seg({ 1, 0, 0.3, 1.5, -0.3, -1.5, -1, 0 });
     for (int eight = 0; eight < 2; ++eight) {
-        kerf_bezier s[2] = { (eight ? a : up).view(), (eight ? b : down).view() };
-        kerf_curve *c = nullptr;
-        REQUIRE(kerf_curve_from_beziers(2, s, 1, nullptr, &c, nullptr) == KERF_OK);
-        kerf_intersection x[8];
-        size_t n = 0;
-        REQUIRE(kerf_curve_self_intersect(c, 1e-12, nullptr, x, 8, &n, nullptr) == KERF_OK);
+        std::vector<kerf_intersection> x = two_segment_self_hits(eight ? a : up, eight ? b : down, true);
+        size_t n = x.size();
         if (!eight) {
             CHECK(n == 0);
         } else {
@@ -187,7 +192,6 @@ TEST_CASE("closed chains of two segments: both joints are joints", "[intersect][
             CHECK(x[0].s == Approx(0.5).margin(1e-9)); // chain parameter: segment 0 at its middle
             CHECK(x[0].t == Approx(1.5).margin(1e-9));
         }
-        kerf_curve_free(c);
     }
 }
 

@@ -19,14 +19,16 @@ struct Region {
     ~Region() { kerf_region_free(r); }
 };
 
-kerf_curve *closed_chain(const std::vector<kt::Seg> &segs)
+kerf_curve *chain(const std::vector<kt::Seg> &segs, bool closed)
 {
     std::vector<kerf_bezier> v;
     for (const kt::Seg &s : segs) v.push_back(s.view());
     kerf_curve *c = nullptr;
-    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr) == KERF_OK);
+    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), closed, nullptr, &c, nullptr) == KERF_OK);
     return c;
 }
+
+kerf_curve *closed_chain(const std::vector<kt::Seg> &segs) { return chain(segs, true); }
 
 kt::Seg line(double x0, double y0, double x1, double y1)
 {
@@ -303,17 +305,31 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
     }
 }
 
-Region offset(const Region &in, double d, double tol, int join = KERF_JOIN_ROUND, double fillet = 0.0)
+Region offset(const Region &in, double d, double tol, const kerf_trim_options &o)
 {
     Region out;
-    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
-    o.join = join;
-    o.fillet = fillet;
     kerf_report rep = KERF_REPORT_INIT;
     kerf_status st = kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep);
     INFO(rep.message);
     REQUIRE(st == KERF_OK);
     return out;
+}
+
+Region offset(const Region &in, double d, double tol, int join = KERF_JOIN_ROUND, double fillet = 0.0)
+{
+    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+    o.join = join;
+    o.fillet = fillet;
+    return offset(in, d, tol, o);
+}
+
+// The outline (outline = 1) or one side (0) of open input, round caps.
+Region stroke(const Region &in, double d, double tol, int outline)
+{
+    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+    o.outline = outline;
+    o.cap = KERF_CAP_ROUND;
+    return offset(in, d, tol, o);
 }
 
 double total_area(const kerf_region *r)
@@ -1134,10 +1150,7 @@ static kerf_curve *random_open_chain(Rng &r, int n)
         }
         segs.push_back(s);
     }
-    std::vector<kerf_bezier> v;
-    for (const kt::Seg &s : segs) v.push_back(s.view());
-    kerf_curve *c = nullptr;
-    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 0, nullptr, &c, nullptr) == KERF_OK);
+    kerf_curve *c = chain(segs, false);
     return c;
 }
 
@@ -1155,14 +1168,7 @@ TEST_CASE("random open chains stroked with round caps pass the checker", "[trim]
         for (double d : { 0.2, 0.5 })
             for (double tol : { 1e-4, 1e-6 }) {
                 INFO("trial " << trial << " d " << d << " tol " << tol);
-                Region out;
-                kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
-                o.outline = 1;
-                o.cap = KERF_CAP_ROUND;
-                kerf_report rep = KERF_REPORT_INIT;
-                kerf_status st = kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep);
-                INFO(rep.message);
-                REQUIRE(st == KERF_OK);
+                Region out = stroke(in, d, tol, 1);
                 check_valid(in.r, d, tol, out.r);
                 ++tested;
             }
@@ -1320,24 +1326,16 @@ TEST_CASE("open chains that touch themselves, on one side and outlined", "[trim]
     };
     for (size_t ci = 0; ci < chains.size(); ++ci) {
         const auto &xy = chains[ci];
-        std::vector<kerf_bezier> v;
         std::vector<kt::Seg> segs;
         for (size_t i = 0; i + 3 < xy.size(); i += 2) segs.push_back(line(xy[i], xy[i + 1], xy[i + 2], xy[i + 3]));
-        for (const kt::Seg &sg : segs) v.push_back(sg.view());
-        kerf_curve *c = nullptr;
-        REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 0, nullptr, &c, nullptr) == KERF_OK);
+        kerf_curve *c = chain(segs, false);
         Region in = make_region({ c });
         for (int outline : { 0, 1 })
             for (double d : { 0.1, -0.1, 0.3, -0.3 })
                 for (double tol : { 1e-4, 1e-7 }) {
                     if (outline && d < 0) continue;
                     INFO("chain " << ci << ", outline " << outline << ", d " << d << ", tol " << tol);
-                    Region out;
-                    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
-                    o.outline = outline;
-                    o.cap = KERF_CAP_ROUND;
-                    kerf_report rep = KERF_REPORT_INIT;
-                    REQUIRE(kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep) == KERF_OK);
+                    Region out = stroke(in, d, tol, outline);
                     // the triangle's inradius is (2 - sqrt 2) / 2 = 0.293: nothing inside at 0.3
                     if (ci == 1 && !outline && d == -0.3) CHECK(kerf_region_loop_count(out.r) == 0);
                     if (ci == 1 && !outline && d == -0.1) CHECK(kerf_region_loop_count(out.r) == 1);
@@ -1374,24 +1372,14 @@ TEST_CASE("random open chains that cross themselves pass the checker", "[trim][p
             px = qx;
             py = qy;
         }
-        std::vector<kerf_bezier> v;
-        for (const kt::Seg &sg : segs) v.push_back(sg.view());
-        kerf_curve *c = nullptr;
-        REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 0, nullptr, &c, nullptr) == KERF_OK);
+        kerf_curve *c = chain(segs, false);
         Region in = make_region({ c });
         for (int outline : { 0, 1 })
             for (double d : { 0.05, -0.05, 0.15, -0.15 }) {
                 if (outline && d < 0) continue;
                 double tol = trial % 4 < 2 ? 1e-4 : 1e-6;
                 INFO("trial " << trial << ", outline " << outline << ", d " << d << ", tol " << tol);
-                Region out;
-                kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
-                o.outline = outline;
-                o.cap = KERF_CAP_ROUND;
-                kerf_report rep = KERF_REPORT_INIT;
-                kerf_status st = kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep);
-                INFO(rep.message);
-                REQUIRE(st == KERF_OK);
+                Region out = stroke(in, d, tol, outline);
                 check_valid(in.r, d, tol, out.r, outline ? 0 : ONE_SIDED);
                 ++tested;
             }
