@@ -274,44 +274,69 @@ static int nested_in(const kerf_curve *outer, const double *ob, const double *q)
     return in >= 2;
 }
 
+/* Owned copies of n segments, so that their end points can move: views v[i]
+ * into slots of one buffer (points, then weights). */
+typedef struct {
+    kerf_bezier *v;
+    double *buf;
+} segcopy;
+
+#define SEGCOPY_SLOT ((KERF_MAX_DEGREE + 1) * 3)
+
+static int segcopy_new(segcopy *sc, size_t n, const kerf_allocator *alloc)
+{
+    sc->v = (kerf_bezier *)kerf__alloc(alloc, (n ? n : 1) * sizeof *sc->v);
+    sc->buf = (double *)kerf__alloc(alloc, (n ? n : 1) * SEGCOPY_SLOT * sizeof(double));
+    return sc->v && sc->buf ? 0 : -1;
+}
+
+static void segcopy_free(segcopy *sc, const kerf_allocator *alloc)
+{
+    kerf__free(alloc, sc->v);
+    kerf__free(alloc, sc->buf);
+}
+
+/* Slot i: segment s (reversed when `reverse`). */
+static void segcopy_set(segcopy *sc, size_t i, const kerf_bezier *s, int reverse)
+{
+    double *pts = sc->buf + i * SEGCOPY_SLOT, *w = pts + (KERF_MAX_DEGREE + 1) * 2;
+    size_t k, deg = s->degree;
+    for (k = 0; k <= deg; ++k) {
+        size_t from = reverse ? deg - k : k;
+        pts[2 * k] = s->points[2 * from];
+        pts[2 * k + 1] = s->points[2 * from + 1];
+        w[k] = s->weights ? s->weights[from] : 1.0;
+    }
+    sc->v[i].degree = deg;
+    sc->v[i].dim = 2;
+    sc->v[i].points = pts;
+    sc->v[i].weights = s->weights ? w : NULL;
+}
+
+/* A point of slot i's segment that may move: its first (last = 0) or last
+ * control point. */
+static double *segcopy_end(segcopy *sc, size_t i, int last)
+{
+    return sc->buf + i * SEGCOPY_SLOT + (last ? 2 * sc->v[i].degree : 0);
+}
+
 /* A copy of c, reversed when `reverse`. */
 static kerf_status copy_curve(const kerf_curve *c, int reverse, const kerf_allocator *alloc, kerf_curve **out)
 {
-    size_t n = kerf_curve_segment_count(c), i, k;
-    kerf_bezier *v = (kerf_bezier *)kerf__alloc(alloc, n * sizeof *v);
-    double *buf = (double *)kerf__alloc(alloc, n * (KERF_MAX_DEGREE + 1) * 3 * sizeof(double));
-    double *par = (double *)kerf__alloc(alloc, (n + 1) * sizeof(double));
+    size_t n = kerf_curve_segment_count(c), i;
+    segcopy sc;
     kerf_status st;
-    if (!v || !buf || !par) {
-        kerf__free(alloc, v);
-        kerf__free(alloc, buf);
-        kerf__free(alloc, par);
+    if (segcopy_new(&sc, n, alloc)) {
+        segcopy_free(&sc, alloc);
         return KERF_ERR_NOMEM;
     }
     for (i = 0; i < n; ++i) {
         kerf_bezier s;
-        double a, b;
-        size_t src = reverse ? n - 1 - i : i, deg;
-        double *pts = buf + i * (KERF_MAX_DEGREE + 1) * 3, *w = pts + (KERF_MAX_DEGREE + 1) * 2;
-        kerf_curve_segment(c, src, &s, &a, &b, NULL);
-        deg = s.degree;
-        for (k = 0; k <= deg; ++k) {
-            size_t from = reverse ? deg - k : k;
-            pts[2 * k] = s.points[2 * from];
-            pts[2 * k + 1] = s.points[2 * from + 1];
-            w[k] = s.weights ? s.weights[from] : 1.0;
-        }
-        v[i].degree = deg;
-        v[i].dim = 2;
-        v[i].points = pts;
-        v[i].weights = s.weights ? w : NULL;
-        par[i] = (double)i;
+        kerf_curve_segment(c, reverse ? n - 1 - i : i, &s, NULL, NULL, NULL);
+        segcopy_set(&sc, i, &s, reverse);
     }
-    par[n] = (double)n;
-    st = kerf_curve_from_beziers(n, v, kerf_curve_is_closed(c), alloc, out, NULL);
-    kerf__free(alloc, v);
-    kerf__free(alloc, buf);
-    kerf__free(alloc, par);
+    st = kerf_curve_from_beziers(n, sc.v, kerf_curve_is_closed(c), alloc, out, NULL);
+    segcopy_free(&sc, alloc);
     return st;
 }
 
@@ -1148,14 +1173,20 @@ static int fillet_corner(tpiece **P, size_t len, int closed, size_t k, unsigned 
 }
 
 /* The acute angle (radians) between the tangents where piece a ends and b starts. */
+/* The acute angle (0 to pi/2) between the lines of directions ta and tb. */
+static double acute_angle(const double *ta, const double *tb)
+{
+    double turn = fabs(atan2(ta[0] * tb[1] - ta[1] * tb[0], ta[0] * tb[0] + ta[1] * tb[1]));
+    return turn < KERF_PI - turn ? turn : KERF_PI - turn;
+}
+
 static double crossing_angle(const tpiece *a, const tpiece *b)
 {
     kerf_bezier va = pview(a), vb = pview(b);
-    double ta[2], tb[2], turn;
+    double ta[2], tb[2];
     unit_tangent(&va, 1.0, ta);
     unit_tangent(&vb, 0.0, tb);
-    turn = fabs(atan2(ta[0] * tb[1] - ta[1] * tb[0], ta[0] * tb[0] + ta[1] * tb[1]));
-    return turn < KERF_PI - turn ? turn : KERF_PI - turn;
+    return acute_angle(ta, tb);
 }
 
 /* Boxes b = (x lo, y lo, x hi, y hi) of control points: BOX_EMPTY grows by
@@ -1508,10 +1539,10 @@ static int cmp_joint(const void *a, const void *b)
 static int split_pinch(const kerf_curve *c, double eps, const kerf_allocator *alloc, kerf_curve **a,
                        kerf_curve **b)
 {
-    size_t n = kerf_curve_segment_count(c), i, j, k0 = 0, m0 = 0, stride = (KERF_MAX_DEGREE + 1);
+    size_t n = kerf_curve_segment_count(c), i, j, k0 = 0, m0 = 0;
     joint_pt Js[64], *J = Js;
-    kerf_bezier *v;
-    double *pts, *w, P[2] = { 0.0, 0.0 };
+    segcopy sc;
+    double P[2] = { 0.0, 0.0 };
     int found = 0, r = 1;
     if (n < 4) return 0;
     if (n > 64 && !(J = (joint_pt *)kerf__alloc(alloc, n * sizeof *J))) return -1;
@@ -1541,29 +1572,16 @@ static int split_pinch(const kerf_curve *c, double eps, const kerf_allocator *al
         }
     if (J != Js) kerf__free(alloc, J);
     if (!found) return 0;
-    v = (kerf_bezier *)kerf__alloc(alloc, n * sizeof *v);
-    pts = (double *)kerf__alloc(alloc, n * stride * 2 * sizeof *pts);
-    w = (double *)kerf__alloc(alloc, n * stride * sizeof *w);
-    if (!v || !pts || !w) {
-        r = -1;
-        goto done;
+    if (segcopy_new(&sc, n, alloc)) {
+        segcopy_free(&sc, alloc);
+        return -1;
     }
     /* the segments in the order [k0+1 .. m0] (the first loop), then
-     * [m0+1 .. n-1, 0 .. k0] (the second), copied so their joints can move */
+     * [m0+1 .. n-1, 0 .. k0] (the second) */
     for (i = 0; i < n; ++i) {
-        size_t src = (k0 + 1 + i) % n, q;
         kerf_bezier s;
-        kerf_curve_segment(c, src, &s, NULL, NULL, NULL);
-        v[i].degree = s.degree;
-        v[i].dim = 2;
-        v[i].points = pts + i * stride * 2;
-        memcpy(pts + i * stride * 2, s.points, 2 * (s.degree + 1) * sizeof *pts);
-        if (s.weights) {
-            v[i].weights = w + i * stride;
-            for (q = 0; q <= s.degree; ++q) w[i * stride + q] = s.weights[q];
-        } else {
-            v[i].weights = NULL;
-        }
+        kerf_curve_segment(c, (k0 + 1 + i) % n, &s, NULL, NULL, NULL);
+        segcopy_set(&sc, i, &s, 0);
     }
     {
         size_t na = m0 - k0, ends[4], q;
@@ -1574,13 +1592,13 @@ static int split_pinch(const kerf_curve *c, double eps, const kerf_allocator *al
         ends[2] = na;
         ends[3] = n - 1;
         for (q = 0; q < 4; ++q) {
-            double *x = (double *)v[ends[q]].points + (q % 2 ? 2 * v[ends[q]].degree : 0);
+            double *x = segcopy_end(&sc, ends[q], q % 2);
             x[0] = P[0];
             x[1] = P[1];
         }
         *a = *b = NULL;
-        sa = kerf_curve_from_beziers(na, v, 1, alloc, a, NULL);
-        if (sa == KERF_OK) sb = kerf_curve_from_beziers(n - na, v + na, 1, alloc, b, NULL);
+        sa = kerf_curve_from_beziers(na, sc.v, 1, alloc, a, NULL);
+        if (sa == KERF_OK) sb = kerf_curve_from_beziers(n - na, sc.v + na, 1, alloc, b, NULL);
         if (sa != KERF_OK || sb != KERF_OK) {
             /* (not out of memory: the loop stays as it is) */
             kerf_curve_free(*a);
@@ -1589,10 +1607,7 @@ static int split_pinch(const kerf_curve *c, double eps, const kerf_allocator *al
             r = sa == KERF_ERR_NOMEM || sb == KERF_ERR_NOMEM ? -1 : 0;
         }
     }
-done:
-    kerf__free(alloc, v);
-    kerf__free(alloc, pts);
-    kerf__free(alloc, w);
+    segcopy_free(&sc, alloc);
     return r;
 }
 
@@ -1603,40 +1618,26 @@ static int concat_chains(const kerf_curve *a, const kerf_curve *b, int closed, c
                          kerf_curve **out)
 {
     size_t na = kerf_curve_segment_count(a), n = na + kerf_curve_segment_count(b), i, q;
-    size_t stride = KERF_MAX_DEGREE + 1;
-    kerf_bezier *v = (kerf_bezier *)kerf__alloc(alloc, n * sizeof *v);
-    double *pts = (double *)kerf__alloc(alloc, n * stride * 2 * sizeof *pts);
-    double *w = (double *)kerf__alloc(alloc, n * stride * sizeof *w);
+    segcopy sc;
     int r = -1;
-    kerf_status st;
     *out = NULL;
-    if (v && pts && w) {
+    if (segcopy_new(&sc, n, alloc) == 0) {
+        kerf_status st;
         for (i = 0; i < n; ++i) {
             kerf_bezier s;
             kerf_curve_segment(i < na ? a : b, i < na ? i : i - na, &s, NULL, NULL, NULL);
-            v[i].degree = s.degree;
-            v[i].dim = 2;
-            v[i].points = pts + i * stride * 2;
-            memcpy(pts + i * stride * 2, s.points, 2 * (s.degree + 1) * sizeof *pts);
-            v[i].weights = NULL;
-            if (s.weights) {
-                v[i].weights = w + i * stride;
-                for (q = 0; q <= s.degree; ++q) w[i * stride + q] = s.weights[q];
-            }
+            segcopy_set(&sc, i, &s, 0);
         }
         for (q = 0; q < (closed ? 2u : 1u); ++q) {
-            /* the joint between v[e] (its end) and v[f] (its start) */
-            size_t e = q == 0 ? na - 1 : n - 1, f = q == 0 ? na : 0;
-            double *pe = pts + e * stride * 2 + 2 * v[e].degree, *pf = pts + f * stride * 2;
+            /* the joint between slot e (its end) and slot f (its start) */
+            double *pe = segcopy_end(&sc, q == 0 ? na - 1 : n - 1, 1), *pf = segcopy_end(&sc, q == 0 ? na : 0, 0);
             pe[0] = pf[0] = 0.5 * (pe[0] + pf[0]);
             pe[1] = pf[1] = 0.5 * (pe[1] + pf[1]);
         }
-        st = kerf_curve_from_beziers(n, v, closed, alloc, out, NULL);
+        st = kerf_curve_from_beziers(n, sc.v, closed, alloc, out, NULL);
         r = st == KERF_OK ? 0 : (st == KERF_ERR_NOMEM ? -1 : 1);
     }
-    kerf__free(alloc, v);
-    kerf__free(alloc, pts);
-    kerf__free(alloc, w);
+    segcopy_free(&sc, alloc);
     return r;
 }
 
@@ -2501,8 +2502,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                                 double ta[2], tb[2], turn;
                                 unit_tangent(&a, s, ta);
                                 unit_tangent(&b, t, tb);
-                                turn = fabs(atan2(ta[0] * tb[1] - ta[1] * tb[0], ta[0] * tb[0] + ta[1] * tb[1]));
-                                turn = turn < KERF_PI - turn ? turn : KERF_PI - turn;
+                                turn = acute_angle(ta, tb);
                                 if (turn >= KERF_TRIM_CORNER && turn < *sharpest) *sharpest = turn;
                             }
                             if (ulist_push(alloc, &cuts[ri ? i : j], ri ? s : t) ||
@@ -2577,6 +2577,16 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                 size_t q;
                 /* (caps: join pieces without corner segments, by their middle) */
                 int cap = t.join && !t.adj[0].points;
+                double adjbox[2][4];
+                if (t.join && !cap)
+                    for (q = 0; q < 2; ++q) {
+                        double lo[2], hi[2];
+                        kerf_bezier_bbox_hull(&t.adj[q], lo, hi, NULL);
+                        adjbox[q][0] = lo[0];
+                        adjbox[q][1] = lo[1];
+                        adjbox[q][2] = hi[0];
+                        adjbox[q][3] = hi[1];
+                    }
                 for (q = 0; q < (cap ? 1u : 3u) && keep; ++q) {
                     kerf__eval_point(&tb, us[q], mid);
                     if (!t.join) {
@@ -2594,15 +2604,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                         double rc = fmin(fabs(d), hypot(mid[0] - t.V[0], mid[1] - t.V[1])) - KERF_TRIM_KEEP * tol;
                         int e;
                         if (input_closer(&index, mid, fabs(d) - KERF_TRIM_KEEP * tol, t.adj)) keep = 0;
-                        for (e = 0; e < 2 && keep; ++e) {
-                            double lo[2], hi[2], b[4];
-                            kerf_bezier_bbox_hull(&t.adj[e], lo, hi, NULL);
-                            b[0] = lo[0];
-                            b[1] = lo[1];
-                            b[2] = hi[0];
-                            b[3] = hi[1];
-                            if (rc > 0 && one_closer(&t.adj[e], b, mid, rc)) keep = 0;
-                        }
+                        for (e = 0; e < 2 && keep; ++e)
+                            if (rc > 0 && one_closer(&t.adj[e], adjbox[e], mid, rc)) keep = 0;
                     }
                 }
                 if (!keep) {
