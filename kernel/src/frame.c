@@ -243,64 +243,94 @@ kerf_status kerf_bspline_length(const kerf_bspline *spline, double a, double b, 
 
 /* ---- nearest point ------------------------------------------------------ */
 
+/* The parameters in [0, 1] where |r(t) - q| is stationary, on packed rows:
+ * the real roots of the numerator of (r(t) - q) . r'(t) (degree 2n - 1, or
+ * 3n - 1 when rational), ascending, into roots (3 n + 2 doubles); returns
+ * their count (0 when the numerator vanishes identically: every point is
+ * equidistant). */
+static size_t stationary_params(size_t n, size_t dim, int rational, const double *h, const double *q,
+                                double *roots)
+{
+    double g[3 * KERF_MAX_DEGREE + 2];
+    double f[KERF_MAX_DEGREE + 1], fd[KERF_MAX_DEGREE + 1], w[KERF_MAX_DEGREE + 1],
+        wd[KERF_MAX_DEGREE + 1], p1[2 * KERF_MAX_DEGREE + 2], p2[2 * KERF_MAX_DEGREE + 2],
+        num[2 * KERF_MAX_DEGREE + 2], prod[3 * KERF_MAX_DEGREE + 2];
+    size_t stride = dim + (rational ? 1 : 0), gdeg, i, k, nr = 0;
+    if (n == 0) return 0;
+    gdeg = rational ? 3 * n - 1 : 2 * n - 1;
+    for (i = 0; i <= gdeg; ++i) g[i] = 0.0;
+    for (k = 0; k < dim; ++k) {
+        for (i = 0; i <= n; ++i) f[i] = h[i * stride + k] - (rational ? q[k] * h[i * stride + dim] : q[k]);
+        if (!rational) {
+            for (i = 0; i < n; ++i) fd[i] = (double)n * (h[(i + 1) * stride + k] - h[i * stride + k]);
+            kerf__bern_mul(n, f, n - 1, fd, prod);
+        } else {
+            double a[KERF_MAX_DEGREE + 1];
+            for (i = 0; i <= n; ++i) {
+                a[i] = h[i * stride + k];
+                w[i] = h[i * stride + dim];
+            }
+            for (i = 0; i < n; ++i) {
+                fd[i] = (double)n * (a[i + 1] - a[i]);
+                wd[i] = (double)n * (w[i + 1] - w[i]);
+            }
+            kerf__bern_mul(n - 1, fd, n, w, p1);
+            kerf__bern_mul(n - 1, wd, n, a, p2);
+            for (i = 0; i < 2 * n; ++i) num[i] = p1[i] - p2[i];
+            kerf__bern_mul(n, f, 2 * n - 1, num, prod);
+        }
+        for (i = 0; i <= gdeg; ++i) g[i] += prod[i];
+    }
+    if (kerf_bernstein_roots(gdeg, g, KERF_NEAREST_ROOT_TOL, roots, 3 * KERF_MAX_DEGREE + 2, &nr, NULL) != KERF_OK)
+        nr = 0;
+    return nr;
+}
+
+/* Squared distance from q to the point of packed rows at t (the point into x). */
+static double dist2_at(size_t n, size_t dim, int rational, const double *h, const double *q, double t, double *x)
+{
+    double pt[KERF_HDIM], d2 = 0.0;
+    size_t k;
+    kerf__decasteljau(n, dim + (rational ? 1 : 0), h, t, pt);
+    for (k = 0; k < dim; ++k) {
+        x[k] = rational ? pt[k] / pt[dim] : pt[k];
+        d2 += (x[k] - q[k]) * (x[k] - q[k]);
+    }
+    return d2;
+}
+
 /* Nearest point on packed rows over [0, 1]: *t, point, squared distance. */
 static void seg_nearest(size_t n, size_t dim, int rational, const double *h, const double *q,
                         double *bt, double *bp, double *bd2)
 {
-    double g[3 * KERF_MAX_DEGREE + 2], roots[3 * KERF_MAX_DEGREE + 2];
-    double f[KERF_MAX_DEGREE + 1], fd[KERF_MAX_DEGREE + 1], w[KERF_MAX_DEGREE + 1],
-        wd[KERF_MAX_DEGREE + 1], p1[2 * KERF_MAX_DEGREE + 2], p2[2 * KERF_MAX_DEGREE + 2],
-        num[2 * KERF_MAX_DEGREE + 2], prod[3 * KERF_MAX_DEGREE + 2];
-    double cand[3 * KERF_MAX_DEGREE + 4], pt[KERF_HDIM];
-    size_t stride = dim + (rational ? 1 : 0), gdeg = 0, i, k, nr = 0, nc = 0;
-    if (n > 0) {
-        gdeg = rational ? 3 * n - 1 : 2 * n - 1;
-        for (i = 0; i <= gdeg; ++i) g[i] = 0.0;
-        for (k = 0; k < dim; ++k) {
-            for (i = 0; i <= n; ++i)
-                f[i] = h[i * stride + k] - (rational ? q[k] * h[i * stride + dim] : q[k]);
-            if (!rational) {
-                for (i = 0; i < n; ++i)
-                    fd[i] = (double)n * (h[(i + 1) * stride + k] - h[i * stride + k]);
-                kerf__bern_mul(n, f, n - 1, fd, prod);
-            } else {
-                double a[KERF_MAX_DEGREE + 1];
-                for (i = 0; i <= n; ++i) {
-                    a[i] = h[i * stride + k];
-                    w[i] = h[i * stride + dim];
-                }
-                for (i = 0; i < n; ++i) {
-                    fd[i] = (double)n * (a[i + 1] - a[i]);
-                    wd[i] = (double)n * (w[i + 1] - w[i]);
-                }
-                kerf__bern_mul(n - 1, fd, n, w, p1);
-                kerf__bern_mul(n - 1, wd, n, a, p2);
-                for (i = 0; i < 2 * n; ++i) num[i] = p1[i] - p2[i];
-                kerf__bern_mul(n, f, 2 * n - 1, num, prod);
-            }
-            for (i = 0; i <= gdeg; ++i) g[i] += prod[i];
-        }
-        if (kerf_bernstein_roots(gdeg, g, KERF_NEAREST_ROOT_TOL, roots,
-                                 sizeof roots / sizeof roots[0], &nr, NULL) != KERF_OK)
-            nr = 0; /* identically zero: every point is equidistant */
-    }
-    cand[nc++] = 0.0;
-    for (i = 0; i < nr; ++i) cand[nc++] = roots[i];
-    cand[nc++] = 1.0;
+    double cand[3 * KERF_MAX_DEGREE + 4];
+    size_t nr = stationary_params(n, dim, rational, h, q, cand + 1), nc = nr + 2, i;
+    cand[0] = 0.0;
+    cand[nr + 1] = 1.0;
     *bd2 = DBL_MAX;
     for (i = 0; i < nc; ++i) {
-        double d2 = 0.0, x[KERF_MAX_DIM];
-        kerf__decasteljau(n, stride, h, cand[i], pt);
-        for (k = 0; k < dim; ++k) {
-            x[k] = rational ? pt[k] / pt[dim] : pt[k];
-            d2 += (x[k] - q[k]) * (x[k] - q[k]);
-        }
+        double x[KERF_MAX_DIM], d2 = dist2_at(n, dim, rational, h, q, cand[i], x);
         if (d2 < *bd2) {
             *bd2 = d2;
             *bt = cand[i];
             memcpy(bp, x, dim * sizeof(double));
         }
     }
+}
+
+int kerf__bezier_band(const kerf_bezier *curve, const double *q, double r, unsigned skip_ends)
+{
+    double h[KERF_SEG_DOUBLES], roots[3 * KERF_MAX_DEGREE + 2], x[KERF_MAX_DIM], r2 = r * r;
+    size_t n = curve->degree, dim = curve->dim, nr, i;
+    int rational = curve->weights != NULL;
+    if (!(r > 0)) return 0;
+    kerf__pack(curve, h);
+    if (!(skip_ends & 1u) && dist2_at(n, dim, rational, h, q, 0.0, x) < r2) return 1;
+    if (!(skip_ends & 2u) && dist2_at(n, dim, rational, h, q, 1.0, x) < r2) return 1;
+    nr = stationary_params(n, dim, rational, h, q, roots);
+    for (i = 0; i < nr; ++i)
+        if (dist2_at(n, dim, rational, h, q, roots[i], x) < r2) return 1;
+    return 0;
 }
 
 static kerf_status check_query(const double *q, size_t dim, kerf_report *r)

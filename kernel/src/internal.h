@@ -118,6 +118,11 @@ void kerf__curve_set_params(kerf_curve *c, const double *params);
 /* Global distance from q to a set of planar chains (box-pruned nearest
  * points; see offset_curve.c). */
 double kerf__curves_distance(const kerf_curve *const *curves, size_t count, const double *q);
+/* Whether q lies within r of the curve (a valid Bezier, r > 0) at a point
+ * where the distance is stationary -- q on one of its normals, nearer than r:
+ * the band swept by its normals -- or at an end point not in skip_ends
+ * (bit 0: t = 0, bit 1: t = 1), whose disc then counts whole. */
+int kerf__bezier_band(const kerf_bezier *curve, const double *q, double r, unsigned skip_ends);
 /* Work buffers of kerf__intersect_pair, allocated once by its caller for
  * any number of calls (kerf__isect_work_free releases them). */
 typedef struct kerf__isect_work kerf__isect_work;

@@ -22,6 +22,7 @@
 #include <float.h>
 #include <stdlib.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "internal.h"
@@ -479,20 +480,62 @@ typedef struct {
     double pts[(KERF_MAX_DEGREE + 1) * 2];
     double w[KERF_MAX_DEGREE + 1];
     double box[4];
-    int join;       /* a miter or bevel join piece: classified against its corner */
-    double V[2];    /* the corner of a join piece */
-    kerf_bezier adj[2]; /* ... and the input segments meeting there (views into the region) */
+    int kind;       /* PIECE_OFFSET, _JOIN, _NORMAL or _CAP (how step 4 classifies it) */
+    int side;       /* +1: the input lies on the piece's left (d > 0), -1: on its right */
+    double V[2];    /* the chain's end point of a cap */
     int cut_end;    /* the piece ends where trimming cut a raw piece (at a crossing) */
     int cut_start;  /* ...starts there */
     int cutter;     /* not part of the offset: only cuts the raw pieces (open chains) */
     int free_end;   /* the piece ends where a cutter cut it: nothing continues it there */
 } tpiece;
 
+/* Kinds of raw pieces: the offset itself (and inner corner links); a miter
+ * or bevel line; an end normal of a segment at a miter or bevel corner (the
+ * corner to the end of that segment's offset); a butt or square cap; the
+ * evolute of a segment next to a miter or bevel corner where its offset
+ * turns back (1 + d k < 0 there: the band's edge, trimming.md step 2). */
+enum { PIECE_OFFSET = 0, PIECE_JOIN = 1, PIECE_NORMAL = 2, PIECE_CAP = 3, PIECE_EVOLUTE = 4 };
+
 typedef struct {
     const kerf_allocator *alloc;
     tpiece *p;
     size_t count, cap;
 } plist;
+
+/* The shape of a miter or bevel join (trimming.md, step 4): the convex
+ * polygon corner, end of one offset, [miter point,] start of the next,
+ * counter-clockwise.  Near such a corner the points within |d| of the input
+ * are the bands swept by its segments' normals and this polygon, not the disc
+ * about the corner: the corner is an end (bit 0: t = 0, bit 1: t = 1) of
+ * the two input segments whose points arrays are seg[0], seg[1], and those
+ * ends' discs do not count. */
+typedef struct {
+    double v[4][2];
+    int n;
+    double box[4];
+    const double *seg[2];
+    unsigned end[2];
+} jshape;
+
+typedef struct {
+    const kerf_allocator *alloc;
+    jshape *s;
+    size_t count, cap;
+    double wmax; /* widest box */
+} jlist;
+
+static int jlist_push(jlist *l, const jshape *j)
+{
+    if (l->count == l->cap) {
+        size_t nc = l->cap ? 2 * l->cap : 16;
+        jshape *np = (jshape *)kerf__enlarge(l->alloc, l->s, l->count, nc, sizeof *np);
+        if (!np) return -1;
+        l->s = np;
+        l->cap = nc;
+    }
+    l->s[l->count++] = *j;
+    return 0;
+}
 
 /* Whether all control points of p lie within eps of its first one (a
  * degenerate piece, e.g. an arc offset onto its centre). */
@@ -544,9 +587,8 @@ static void from_bezier(const kerf_bezier *b, tpiece *p)
     pbox(p);
 }
 
-/* A straight piece P -> Q: a bevel, half a miter or a cap of a join at V
- * (classified against V), or (V NULL) the link of an inner corner. */
-static int push_line(plist *l, const double *P, const double *Q, const double *V)
+/* A straight piece P -> Q of the given kind (a cap: V its chain's end). */
+static int push_line(plist *l, const double *P, const double *Q, int kind, const double *V)
 {
     tpiece t;
     memset(&t, 0, sizeof t);
@@ -556,8 +598,8 @@ static int push_line(plist *l, const double *P, const double *Q, const double *V
     t.pts[2] = Q[0];
     t.pts[3] = Q[1];
     t.w[0] = t.w[1] = 1;
+    t.kind = kind;
     if (V) {
-        t.join = 1;
         t.V[0] = V[0];
         t.V[1] = V[1];
     }
@@ -594,34 +636,66 @@ static int push_arc(plist *l, const double *C, double R, double a0, double ang, 
     return 0;
 }
 
-/* A join at corner V from P (end of one offset) to Q (start of the next). */
+/* A join at corner V from P (end of one offset) to Q (start of the next);
+ * a miter or bevel also writes its shape's polygon into sh (sh->n = 0
+ * otherwise) and pushes the end normals V -> P and Q -> V. */
 static int push_join(plist *l, const double *V, const double *P, const double *Q, const double *tP,
-                     const double *tQ, double d, const kerf_trim_options *o)
+                     const double *tQ, double d, const kerf_trim_options *o, jshape *sh)
 {
     double u[2] = { P[0] - V[0], P[1] - V[1] }, v[2] = { Q[0] - V[0], Q[1] - V[1] };
     double ang = atan2(u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1]);
     double R = fabs(d), turn = tP[0] * tQ[1] - tP[1] * tQ[0];
-    int outer = turn * d > 0;
+    int outer = turn * d > 0, k;
+    double X[2];
+    sh->n = 0;
     if (hypot(P[0] - Q[0], P[1] - Q[1]) == 0.0) return 0;
     /* at an inner corner the raw offset's two sides cross: the straight
      * piece between them lies inside the offset region and is classified
      * like any raw piece (as a join against its corner it would survive at
      * corners that turn by a few degrees: its middle is nearer to the input
      * than |d| by |d| sin^2(ang / 2), nearer than the corner by less) */
-    if (!outer) return push_line(l, P, Q, NULL);
-    if (o->join == KERF_JOIN_BEVEL) return push_line(l, P, Q, V);
+    if (!outer) return push_line(l, P, Q, PIECE_OFFSET, NULL);
+    /* round: an arc is at distance |d| from its corner: classified like any piece */
+    if (o->join == KERF_JOIN_ROUND) return push_arc(l, V, R, atan2(u[1], u[0]), ang, P, Q);
+    sh->n = 3;
     if (o->join == KERF_JOIN_MITER) {
         double den = tP[0] * tQ[1] - tP[1] * tQ[0];
         if (fabs(den) > 1e-12) {
             double w2[2] = { Q[0] - P[0], Q[1] - P[1] }, s = (w2[0] * tQ[1] - w2[1] * tQ[0]) / den;
-            double X[2] = { P[0] + s * tP[0], P[1] + s * tP[1] };
-            if (s > 0 && hypot(X[0] - V[0], X[1] - V[1]) <= o->miter_limit * R)
-                return push_line(l, P, X, V) || push_line(l, X, Q, V) ? -1 : 0;
+            X[0] = P[0] + s * tP[0];
+            X[1] = P[1] + s * tP[1];
+            if (s > 0 && hypot(X[0] - V[0], X[1] - V[1]) <= o->miter_limit * R) sh->n = 4;
         }
-        return push_line(l, P, Q, V); /* beyond the limit: a bevel */
     }
-    /* round: an arc is at distance |d| from its corner: classified like any piece */
-    return push_arc(l, V, R, atan2(u[1], u[0]), ang, P, Q);
+    /* (beyond the miter limit: a bevel) */
+    if (sh->n == 4 ? push_line(l, P, X, PIECE_JOIN, NULL) || push_line(l, X, Q, PIECE_JOIN, NULL)
+                   : push_line(l, P, Q, PIECE_JOIN, NULL))
+        return -1;
+    if (push_line(l, V, P, PIECE_NORMAL, NULL) || push_line(l, Q, V, PIECE_NORMAL, NULL)) return -1;
+    /* the polygon V, P, [X,] Q, counter-clockwise */
+    {
+        const double *c[4];
+        int n = sh->n, ccw;
+        double area = 0.0;
+        c[0] = V;
+        c[1] = P;
+        c[2] = n == 4 ? X : Q;
+        c[3] = Q;
+        for (k = 0; k < n; ++k) area += c[k][0] * c[(k + 1) % n][1] - c[k][1] * c[(k + 1) % n][0];
+        ccw = area > 0;
+        sh->box[0] = sh->box[1] = HUGE_VAL;
+        sh->box[2] = sh->box[3] = -HUGE_VAL;
+        for (k = 0; k < n; ++k) {
+            const double *src = c[ccw ? k : (n - k) % n];
+            sh->v[k][0] = src[0];
+            sh->v[k][1] = src[1];
+            sh->box[0] = fmin(sh->box[0], src[0]);
+            sh->box[1] = fmin(sh->box[1], src[1]);
+            sh->box[2] = fmax(sh->box[2], src[0]);
+            sh->box[3] = fmax(sh->box[3], src[1]);
+        }
+    }
+    return 0;
 }
 
 /* End cap at point E of an open chain, from P (end of one side's offset) to
@@ -646,9 +720,12 @@ static int push_cap(plist *l, const double *E, const double *P, const double *Q,
     }
     if (cap == KERF_CAP_SQUARE) {
         double P2[2] = { P[0] + R * T[0], P[1] + R * T[1] }, Q2[2] = { Q[0] + R * T[0], Q[1] + R * T[1] };
-        return push_line(l, P, P2, E) || push_line(l, P2, Q2, E) || push_line(l, Q2, Q, E) ? -1 : 0;
+        return push_line(l, P, P2, PIECE_CAP, E) || push_line(l, P2, Q2, PIECE_CAP, E) ||
+                       push_line(l, Q2, Q, PIECE_CAP, E)
+                   ? -1
+                   : 0;
     }
-    return push_line(l, P, Q, E);
+    return push_line(l, P, Q, PIECE_CAP, E);
 }
 
 /* Unit tangent of segment s at u (end points: the limit direction). */
@@ -668,15 +745,163 @@ static void unit_tangent(const kerf_bezier *s, double u, double *t)
     t[1] = d[3] / L;
 }
 
-/* Raw offset of one loop with joins, appended to l. */
+/* 1 + d k(t) of segment s (k signed, positive where s turns left): the
+ * factor of the offset's speed, negative where it runs backwards. */
+static double speed_factor(const kerf_bezier *s, double d, double t)
+{
+    double D[6], v2;
+    kerf_bezier_deriv(s, 2, t, D, NULL);
+    v2 = D[2] * D[2] + D[3] * D[3];
+    if (!(v2 > 0)) return 1.0;
+    return 1.0 + d * (D[2] * D[5] - D[3] * D[4]) / (v2 * sqrt(v2));
+}
+
+/* Pieces of the rational rows h (x w, y w, w; degree m) over [0, 1] with
+ * weights of one sign, halved until they are (at most `depth` times), in
+ * Cartesian form with positive weights, pushed as evolute pieces. */
+static int push_rows(plist *l, size_t m, const double *h, int depth)
+{
+    double left[3 * (KERF_MAX_DEGREE + 1)], right[3 * (KERF_MAX_DEGREE + 1)];
+    size_t k;
+    int pos = 1, neg = 1;
+    for (k = 0; k <= m; ++k) {
+        pos = pos && h[3 * k + 2] > 0;
+        neg = neg && h[3 * k + 2] < 0;
+    }
+    if (pos || neg) {
+        tpiece t;
+        memset(&t, 0, sizeof t);
+        t.degree = m;
+        t.rational = 1;
+        t.kind = PIECE_EVOLUTE;
+        for (k = 0; k <= m; ++k) {
+            double w = h[3 * k + 2];
+            t.pts[2 * k] = h[3 * k] / w;
+            t.pts[2 * k + 1] = h[3 * k + 1] / w;
+            t.w[k] = fabs(w);
+        }
+        pbox(&t);
+        return plist_push(l, &t);
+    }
+    if (depth == 0) return 0; /* the weight vanishes in there: left out */
+    kerf__split_rows(m, 3, h, 0.5, left, right);
+    return push_rows(l, m, left, depth - 1) || push_rows(l, m, right, depth - 1) ? -1 : 0;
+}
+
+/* Samples along a segment for the stretches where 1 + d k < 0. */
+#define KERF_TRIM_EVOLUTE_SAMPLES 64
+
+/* The parameter between a (factor < 0) and b (factor >= 0) where s's speed
+ * factor changes sign (bisection; the offset's cusp there). */
+static double factor_root(const kerf_bezier *s, double d, double a, double b)
+{
+    int it;
+    for (it = 0; it < 60 && fabs(b - a) > 1e-14; ++it) {
+        double mid = 0.5 * (a + b);
+        if (speed_factor(s, d, mid) < 0)
+            a = mid;
+        else
+            b = mid;
+    }
+    return b;
+}
+
+/* The evolute of segment s (its centres of curvature) over each stretch
+ * where its offset by d runs backwards (1 + d k < 0, between two of the
+ * offset's cusps or a cusp and an end), as raw pieces in s's direction: next
+ * to a miter or bevel corner, where the disc about the corner no longer
+ * covers it, the evolute can be the edge of the band (trimming.md, step 2).
+ * Polynomial segments of degree 2..11 (the evolute x + |x'|^2 J x' /
+ * (x' x x''), J the quarter turn to the left, is rational of degree
+ * 3n - 3); rational ones are left without one. */
+static int push_evolute(plist *l, const kerf_bezier *s, double d)
+{
+    size_t n = s->degree, m, i;
+    double x1[2][KERF_MAX_DEGREE], x2[2][KERF_MAX_DEGREE], c[2 * KERF_MAX_DEGREE], v2[2 * KERF_MAX_DEGREE];
+    double px[KERF_MAX_DEGREE + 1], py[KERF_MAX_DEGREE + 1], t1[3 * KERF_MAX_DEGREE + 1], t2[3 * KERF_MAX_DEGREE + 1];
+    double h[3 * (KERF_MAX_DEGREE + 1)], lo[3 * (KERF_MAX_DEGREE + 1)], hi[3 * (KERF_MAX_DEGREE + 1)];
+    double wr[KERF_MAX_DEGREE + 1], start = -1.0, prev = 0.0;
+    int k, neg;
+    if (s->weights || n < 2 || 3 * n - 3 > KERF_MAX_DEGREE) return 0;
+    m = 3 * n - 3;
+    for (i = 0; i <= n; ++i) {
+        px[i] = s->points[2 * i];
+        py[i] = s->points[2 * i + 1];
+    }
+    for (i = 0; i < n; ++i) {
+        x1[0][i] = (double)n * (px[i + 1] - px[i]);
+        x1[1][i] = (double)n * (py[i + 1] - py[i]);
+    }
+    for (i = 0; i + 1 < n; ++i) {
+        x2[0][i] = (double)(n - 1) * (x1[0][i + 1] - x1[0][i]);
+        x2[1][i] = (double)(n - 1) * (x1[1][i + 1] - x1[1][i]);
+    }
+    /* c = x' x x'' (degree 2n - 3), v2 = |x'|^2 (degree 2n - 2) */
+    kerf__bern_mul(n - 1, x1[0], n - 2, x2[1], t1);
+    kerf__bern_mul(n - 1, x1[1], n - 2, x2[0], t2);
+    for (i = 0; i <= 2 * n - 3; ++i) c[i] = t1[i] - t2[i];
+    kerf__bern_mul(n - 1, x1[0], n - 1, x1[0], t1);
+    kerf__bern_mul(n - 1, x1[1], n - 1, x1[1], t2);
+    for (i = 0; i <= 2 * n - 2; ++i) v2[i] = t1[i] + t2[i];
+    /* homogeneous rows: x c - v2 y', y c + v2 x', c (elevated to 3n - 3) */
+    kerf__bern_mul(n, px, 2 * n - 3, c, t1);
+    kerf__bern_mul(2 * n - 2, v2, n - 1, x1[1], t2);
+    for (i = 0; i <= m; ++i) h[3 * i] = t1[i] - t2[i];
+    kerf__bern_mul(n, py, 2 * n - 3, c, t1);
+    kerf__bern_mul(2 * n - 2, v2, n - 1, x1[0], t2);
+    for (i = 0; i <= m; ++i) h[3 * i + 1] = t1[i] + t2[i];
+    kerf__elevate_rows(2 * n - 3, 1, c, n, wr);
+    for (i = 0; i <= m; ++i) h[3 * i + 2] = wr[i];
+    /* the stretches, by samples and bisection at each change of sign */
+    neg = speed_factor(s, d, 0.0) < 0;
+    if (neg) start = 0.0;
+    for (k = 1; k <= KERF_TRIM_EVOLUTE_SAMPLES; ++k) {
+        double t = (double)k / KERF_TRIM_EVOLUTE_SAMPLES, a, b;
+        int now = speed_factor(s, d, t) < 0;
+        if (now && !neg) start = factor_root(s, d, t, prev);
+        if (now == neg && k < KERF_TRIM_EVOLUTE_SAMPLES) {
+            prev = t;
+            continue;
+        }
+        if (!now && neg) {
+            /* a stretch [start, its end] */
+            a = start;
+            b = factor_root(s, d, prev, t);
+        } else if (now && k == KERF_TRIM_EVOLUTE_SAMPLES) {
+            a = start;
+            b = 1.0;
+        } else {
+            neg = now;
+            prev = t;
+            continue;
+        }
+        neg = now;
+        prev = t;
+        if (!(b > a)) continue;
+        kerf__split_rows(m, 3, h, a, lo, hi);
+        if (b < 1) {
+            double keep[3 * (KERF_MAX_DEGREE + 1)];
+            memcpy(keep, hi, 3 * (m + 1) * sizeof(double));
+            kerf__split_rows(m, 3, keep, (b - a) / (1.0 - a), lo, hi);
+            if (push_rows(l, m, lo, 8)) return -1;
+        } else if (push_rows(l, m, hi, 8)) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* Raw offset of one loop with joins, appended to l; the shapes of its miter
+ * and bevel joins appended to shapes (src: the region's loop, which is loop
+ * or, reversed, loop's reversed copy -- the shapes name src's segments). */
 static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int reversed, double d, double tol,
                             double raw, const kerf_trim_options *o, const kerf_allocator *alloc, plist *l,
-                            int *missed)
+                            jlist *shapes, int *missed)
 {
     kerf_offset_options oo = KERF_OFFSET_OPTIONS_INIT;
     kerf_curve *off = NULL;
     kerf_report rep = KERF_REPORT_INIT;
-    size_t n = kerf_curve_segment_count(loop), m, i, k, next = 0;
+    size_t n = kerf_curve_segment_count(loop), m, i, next = 0, first_piece = l->count;
     int closed = kerf_curve_is_closed(loop);
     kerf_status st;
     oo.method = o->method;
@@ -713,7 +938,8 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
             if (g < KERF_G1) {
                 kerf_bezier sj, last, first;
                 double V[2], P[2], Q[2], tP[2], tQ[2];
-                size_t fi = next < m ? next : 0, before, q;
+                size_t fi = next < m ? next : 0;
+                jshape sh;
                 kerf_curve_segment(loop, j, &sj, NULL, NULL, NULL);
                 kerf__eval_point(&in, 1.0, V);
                 kerf_curve_segment(off, next - 1, &last, NULL, NULL, NULL);
@@ -722,16 +948,29 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
                 kerf__eval_point(&first, 0.0, Q);
                 unit_tangent(&in, 1.0, tP);
                 unit_tangent(&sj, 0.0, tQ);
-                before = l->count;
-                if (push_join(l, V, P, Q, tP, tQ, d, o)) {
+                if (push_join(l, V, P, Q, tP, tQ, d, o, &sh)) {
                     kerf_curve_free(off);
                     return KERF_ERR_NOMEM;
                 }
-                /* the corner's input segments, in the region (src is loop,
-                 * or loop is src reversed) */
-                for (q = before; q < l->count; ++q) {
-                    kerf_curve_segment(src, reversed ? n - 1 - i : i, &l->p[q].adj[0], NULL, NULL, NULL);
-                    kerf_curve_segment(src, reversed ? n - 1 - j : j, &l->p[q].adj[1], NULL, NULL, NULL);
+                if (sh.n > 0) {
+                    /* the corner ends segment i and starts segment j (in
+                     * src's direction the other way round when reversed) */
+                    kerf_bezier s0, s1;
+                    kerf_curve_segment(src, reversed ? n - 1 - i : i, &s0, NULL, NULL, NULL);
+                    kerf_curve_segment(src, reversed ? n - 1 - j : j, &s1, NULL, NULL, NULL);
+                    sh.seg[0] = s0.points;
+                    sh.seg[1] = s1.points;
+                    sh.end[0] = reversed ? 1u : 2u;
+                    sh.end[1] = reversed ? 2u : 1u;
+                    if (shapes && jlist_push(shapes, &sh)) {
+                        kerf_curve_free(off);
+                        return KERF_ERR_NOMEM;
+                    }
+                    if (shapes) shapes->wmax = fmax(shapes->wmax, sh.box[2] - sh.box[0]);
+                    if (push_evolute(l, &in, d) || (sj.points != in.points && push_evolute(l, &sj, d))) {
+                        kerf_curve_free(off);
+                        return KERF_ERR_NOMEM;
+                    }
                 }
             }
         }
@@ -747,7 +986,7 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
             return KERF_ERR_NOMEM;
         }
     }
-    (void)k;
+    for (i = first_piece; i < l->count; ++i) l->p[i].side = d > 0 ? 1 : -1;
     kerf_curve_free(off);
     return KERF_OK;
 }
@@ -807,6 +1046,7 @@ static int boxes_near(const double *a, const double *b, double g)
 typedef struct {
     kerf_bezier seg;
     double box[4];
+    unsigned skip; /* its ends at miter or bevel corners (jshape.end bits): their discs do not count */
 } iseg;
 
 typedef struct {
@@ -821,7 +1061,15 @@ static int cmp_iseg(const void *x, const void *y)
     return a < b ? -1 : (a > b ? 1 : 0);
 }
 
-static int index_build(const kerf_region *in, const kerf_allocator *alloc, input_index *ix)
+static int cmp_iseg_points(const void *x, const void *y)
+{
+    uintptr_t a = (uintptr_t)(*(const iseg *const *)x)->seg.points, b = (uintptr_t)(*(const iseg *const *)y)->seg.points;
+    return a < b ? -1 : (a > b ? 1 : 0);
+}
+
+/* The index of the region's segments, with the ends at the join shapes'
+ * corners marked (shapes may be empty). */
+static int index_build(const kerf_region *in, const jlist *shapes, const kerf_allocator *alloc, input_index *ix)
 {
     size_t i, k, n = 0;
     for (i = 0; i < in->count; ++i) n += kerf_curve_segment_count(in->loops[i]);
@@ -834,9 +1082,25 @@ static int index_build(const kerf_region *in, const kerf_allocator *alloc, input
             iseg *e = &ix->s[ix->n++];
             kerf_curve_segment(in->loops[i], k, &e->seg, NULL, NULL, NULL);
             kerf_bezier_bbox_hull(&e->seg, e->box, e->box + 2, NULL);
+            e->skip = 0;
             ix->wmax = fmax(ix->wmax, e->box[2] - e->box[0]);
         }
     qsort(ix->s, ix->n, sizeof(iseg), cmp_iseg);
+    if (shapes->count > 0 && ix->n > 0) {
+        /* the shapes name their segments by points array: found by bisection */
+        iseg **by = (iseg **)kerf__alloc(alloc, ix->n * sizeof(iseg *));
+        if (!by) return -1;
+        for (i = 0; i < ix->n; ++i) by[i] = &ix->s[i];
+        qsort(by, ix->n, sizeof(iseg *), cmp_iseg_points);
+        for (i = 0; i < shapes->count; ++i)
+            for (k = 0; k < 2; ++k) {
+                iseg key, *kp = &key, **hit;
+                key.seg.points = shapes->s[i].seg[k];
+                hit = (iseg **)bsearch(&kp, by, ix->n, sizeof(iseg *), cmp_iseg_points);
+                if (hit) (*hit)->skip |= shapes->s[i].end[k];
+            }
+        kerf__free(alloc, by);
+    }
     return 0;
 }
 
@@ -896,21 +1160,24 @@ static int seg_closer(const kerf_bezier *s, const double *q, double r)
 }
 
 /* Whether segment s is nearer than r to q (its box b first): by
- * seg_closer, by the nearest point where that cannot decide. */
-static int one_closer(const kerf_bezier *s, const double *b, const double *q, double r)
+ * seg_closer, by the nearest point where that cannot decide.  With ends in
+ * skip (at miter or bevel corners), only its band and its other ends count
+ * (kerf__bezier_band), once seg_closer finds it nearer at all. */
+static int one_closer(const kerf_bezier *s, const double *b, const double *q, double r, unsigned skip)
 {
     double dx = fmax(0.0, fmax(b[0] - q[0], q[0] - b[2])), dy = fmax(0.0, fmax(b[1] - q[1], q[1] - b[3])), dist;
     int c;
     if (hypot(dx, dy) >= r) return 0;
     c = seg_closer(s, q, r);
+    if (c == 0) return 0;
+    if (skip) return kerf__bezier_band(s, q, r, skip);
     if (c == 1) return 1;
-    return c < 0 && kerf_bezier_nearest(s, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < r;
+    return kerf_bezier_nearest(s, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < r;
 }
 
 /* Whether the input comes nearer than r to q (r <= 0: never), the segments
- * whose boxes are within r tested; those whose points are skip[0].points and
- * skip[1].points left out (skip may be NULL). */
-static int input_closer(const input_index *ix, const double *q, double r, const kerf_bezier *skip)
+ * whose boxes are within r tested. */
+static int input_closer(const input_index *ix, const double *q, double r)
 {
     size_t lo = 0, hi = ix->n, k;
     double x0 = q[0] - r - ix->wmax;
@@ -922,9 +1189,39 @@ static int input_closer(const input_index *ix, const double *q, double r, const 
         else
             hi = mid;
     }
-    for (k = lo; k < ix->n && ix->s[k].box[0] <= q[0] + r; ++k) {
-        if (skip && (ix->s[k].seg.points == skip[0].points || ix->s[k].seg.points == skip[1].points)) continue;
-        if (one_closer(&ix->s[k].seg, ix->s[k].box, q, r)) return 1;
+    for (k = lo; k < ix->n && ix->s[k].box[0] <= q[0] + r; ++k)
+        if (one_closer(&ix->s[k].seg, ix->s[k].box, q, r, ix->s[k].skip)) return 1;
+    return 0;
+}
+
+static int cmp_jshape(const void *x, const void *y)
+{
+    double a = ((const jshape *)x)->box[0], b = ((const jshape *)y)->box[0];
+    return a < b ? -1 : (a > b ? 1 : 0);
+}
+
+/* Whether q lies strictly inside one of the join shapes (sorted by their
+ * boxes' smallest x). */
+static int in_shape(const jlist *sh, const double *q)
+{
+    size_t lo = 0, hi = sh->count, k;
+    double x0 = q[0] - sh->wmax;
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (sh->s[mid].box[0] < x0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    for (k = lo; k < sh->count && sh->s[k].box[0] <= q[0]; ++k) {
+        const jshape *j = &sh->s[k];
+        int e, in = 1;
+        if (q[0] >= j->box[2] || q[1] <= j->box[1] || q[1] >= j->box[3]) continue;
+        for (e = 0; e < j->n && in; ++e) {
+            const double *a = j->v[e], *b = j->v[(e + 1) % j->n];
+            in = (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]) > 0;
+        }
+        if (in) return 1;
     }
     return 0;
 }
@@ -2242,6 +2539,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
 {
     kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
     plist raw, kept;
+    jlist shapes;
     ulist *cuts = NULL, *fcuts = NULL; /* all cuts of each raw piece; those by cutters */
     kerf_intersection *isect = NULL;
     kerf__isect_work *iwork = NULL;
@@ -2293,8 +2591,9 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     }
     memset(&raw, 0, sizeof raw);
     memset(&kept, 0, sizeof kept);
+    memset(&shapes, 0, sizeof shapes);
     memset(&index, 0, sizeof index);
-    raw.alloc = kept.alloc = alloc;
+    raw.alloc = kept.alloc = shapes.alloc = alloc;
     for (i = 0; i < region->count; ++i) {
         const kerf_curve *loop = region->loops[i];
         if (o.outline && !kerf_curve_is_closed(loop)) {
@@ -2304,7 +2603,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             double R = fabs(d), E0[2], E1[2], T0[2], T1[2], P[2], Q[2];
             size_t first = raw.count, mid, k2;
             kerf_bezier s0, s1;
-            st = raw_loop(loop, loop, 0, R, tol, rawf, &o, alloc, &raw, &missed);
+            st = raw_loop(loop, loop, 0, R, tol, rawf, &o, alloc, &raw, &shapes, &missed);
             if (st >= 0) st = copy_curve(loop, 1, alloc, &rev);
             if (st < 0) {
                 kerf_curve_free(rev);
@@ -2331,7 +2630,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                 st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
                 goto done;
             }
-            st = raw_loop(rev, loop, 1, R, tol, rawf, &o, alloc, &raw, &missed);
+            st = raw_loop(rev, loop, 1, R, tol, rawf, &o, alloc, &raw, &shapes, &missed);
             kerf_curve_free(rev);
             if (st < 0) {
                 st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
@@ -2350,7 +2649,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             (void)k2;
             continue;
         }
-        st = raw_loop(loop, loop, 0, d, tol, rawf, &o, alloc, &raw, &missed);
+        st = raw_loop(loop, loop, 0, d, tol, rawf, &o, alloc, &raw, &shapes, &missed);
         if (st < 0) {
             st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
             goto done;
@@ -2373,7 +2672,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             const kerf_curve *loop = region->loops[i];
             int e;
             if (kerf_curve_is_closed(loop)) continue;
-            st = raw_loop(loop, loop, 0, -d, tol, rawf, &co, alloc, &raw, &cmissed);
+            st = raw_loop(loop, loop, 0, -d, tol, rawf, &co, alloc, &raw, NULL, &cmissed);
             if (st < 0) {
                 st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
                 goto done;
@@ -2528,7 +2827,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
         kerf__free(alloc, ord);
     }
     /* cut, classify by the distance of each sub-piece's middle to the input */
-    if (index_build(region, alloc, &index) != 0) {
+    if (shapes.count > 1) qsort(shapes.s, shapes.count, sizeof(jshape), cmp_jshape);
+    if (index_build(region, &shapes, alloc, &index) != 0) {
         st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
         goto done;
     }
@@ -2545,11 +2845,10 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             memset(&t, 0, sizeof t);
             t.degree = a.degree;
             t.rational = a.weights != NULL;
-            t.join = raw.p[i].join;
+            t.kind = raw.p[i].kind;
+            t.side = raw.p[i].side;
             t.V[0] = raw.p[i].V[0];
             t.V[1] = raw.p[i].V[1];
-            t.adj[0] = raw.p[i].adj[0];
-            t.adj[1] = raw.p[i].adj[1];
             t.cut_end = c < cuts[i].count;
             if (t.cut_end) {
                 size_t q;
@@ -2575,37 +2874,32 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                 kerf_bezier tb = pview(&t);
                 int keep = 1;
                 size_t q;
-                /* (caps: join pieces without corner segments, by their middle) */
-                int cap = t.join && !t.adj[0].points;
-                double adjbox[2][4];
-                if (t.join && !cap)
-                    for (q = 0; q < 2; ++q) {
-                        double lo[2], hi[2];
-                        kerf_bezier_bbox_hull(&t.adj[q], lo, hi, NULL);
-                        adjbox[q][0] = lo[0];
-                        adjbox[q][1] = lo[1];
-                        adjbox[q][2] = hi[0];
-                        adjbox[q][3] = hi[1];
-                    }
-                for (q = 0; q < (cap ? 1u : 3u) && keep; ++q) {
+                double rk = fabs(d) - KERF_TRIM_KEEP * tol;
+                for (q = 0; q < (t.kind == PIECE_CAP ? 1u : 3u) && keep; ++q) {
                     kerf__eval_point(&tb, us[q], mid);
-                    if (!t.join) {
-                        if (input_closer(&index, mid, fabs(d) - KERF_TRIM_KEEP * tol, NULL)) keep = 0;
-                    } else if (cap) {
+                    if (t.kind == PIECE_CAP) {
                         /* a butt or square cap runs through or past its chain's
                          * end: kept unless the input is nearer than that end */
                         double need = fmin(fabs(d), hypot(mid[0] - t.V[0], mid[1] - t.V[1]));
-                        if (input_closer(&index, mid, need - KERF_TRIM_KEEP * tol, NULL)) keep = 0;
-                    } else {
-                        /* a miter or bevel lies off the |d| boundary by design,
-                         * near its corner: it is kept where the rest of the
-                         * input is not nearer than |d| and its two segments
-                         * are not nearer than the corner */
-                        double rc = fmin(fabs(d), hypot(mid[0] - t.V[0], mid[1] - t.V[1])) - KERF_TRIM_KEEP * tol;
-                        int e;
-                        if (input_closer(&index, mid, fabs(d) - KERF_TRIM_KEEP * tol, t.adj)) keep = 0;
-                        for (e = 0; e < 2 && keep; ++e)
-                            if (rc > 0 && one_closer(&t.adj[e], adjbox[e], mid, rc)) keep = 0;
+                        if (input_closer(&index, mid, need - KERF_TRIM_KEEP * tol)) keep = 0;
+                        continue;
+                    }
+                    if (t.kind == PIECE_OFFSET && input_closer(&index, mid, rk)) {
+                        keep = 0;
+                        continue;
+                    }
+                    if (t.kind != PIECE_OFFSET || shapes.count > 0) { /* (joins, normals, evolutes) */
+                        /* against the join shapes, and the join pieces against
+                         * the bands too, at the point KERF_TRIM_KEEP tol off
+                         * the piece away from the input: miter and bevel lines
+                         * and end normals lie on a shape's edge, and an end
+                         * normal on its segment's band's edge as well */
+                        double tg[2], away[2];
+                        unit_tangent(&tb, us[q], tg);
+                        away[0] = mid[0] + t.side * KERF_TRIM_KEEP * tol * tg[1];
+                        away[1] = mid[1] - t.side * KERF_TRIM_KEEP * tol * tg[0];
+                        if (in_shape(&shapes, away) || (t.kind != PIECE_OFFSET && input_closer(&index, away, fabs(d))))
+                            keep = 0;
                     }
                 }
                 if (!keep) {
@@ -2666,6 +2960,7 @@ done:
     kerf__isect_work_free(iwork);
     kerf__free(alloc, raw.p);
     kerf__free(alloc, kept.p);
+    kerf__free(alloc, shapes.s);
     kerf__free(alloc, index.s);
     if (r) kerf_region_free(r);
     return st;

@@ -6,8 +6,10 @@
 #include "support.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
+#include <vector>
 
 using kt::arc;
 using kt::Rng;
@@ -153,6 +155,256 @@ bool in_region(const kerf_region *in, const double *q)
     return depth % 2 == 1;
 }
 
+// The offset region of miter and bevel joins, measured independently of the
+// trimming (trimming.md, step 4): the points within |d| of the input along
+// one of its normals (the bands its segments' normals of length |d| sweep),
+// within |d| of a segment's end that is not a miter or bevel corner (a
+// joint that is G1, a round corner), or inside a join's polygon (corner,
+// end of one offset, [miter point,] start of the next, on the corner's outer
+// side; a miter beyond the limit is a bevel); grown onto the region for
+// d > 0, cut out of it for d < 0.  The bands by dense sampling: a sign
+// change of (x(t) - q) . x'(t) between samples, refined by bisection.
+struct JoinRegion {
+    struct Seg {
+        kerf_bezier b;
+        bool skip0 = false, skip1 = false;
+        double lo[2], hi[2];
+        std::vector<double> x, y, gx, gy; // samples and derivatives
+    };
+    const kerf_region *in;
+    double d;
+    std::vector<Seg> segs;
+    std::vector<std::vector<std::array<double, 2>>> shapes;
+    static constexpr int N = 400;
+
+    JoinRegion(const kerf_region *region, double dist, int join, double limit) : in(region), d(dist)
+    {
+        for (size_t L = 0; L < kerf_region_loop_count(in); ++L) {
+            const kerf_curve *c = kerf_region_loop(in, L);
+            size_t first = segs.size(), n = kerf_curve_segment_count(c);
+            for (size_t k = 0; k < n; ++k) {
+                Seg sg;
+                kerf_curve_segment(c, k, &sg.b, nullptr, nullptr, nullptr);
+                REQUIRE(kerf_bezier_bbox_hull(&sg.b, sg.lo, sg.hi, nullptr) == KERF_OK);
+                for (int j = 0; j <= N; ++j) {
+                    double D[4];
+                    kerf_bezier_deriv(&sg.b, 1, (double)j / N, D, nullptr);
+                    sg.x.push_back(D[0]);
+                    sg.y.push_back(D[1]);
+                    sg.gx.push_back(D[2]);
+                    sg.gy.push_back(D[3]);
+                }
+                segs.push_back(sg);
+            }
+            for (size_t k = 0; k < n; ++k) {
+                if (k + 1 == n && !kerf_curve_is_closed(c)) break;
+                Seg &a = segs[first + k], &b = segs[first + (k + 1) % n];
+                double ta[2] = { a.gx[N], a.gy[N] }, tb[2] = { b.gx[0], b.gy[0] };
+                double la = std::hypot(ta[0], ta[1]), lb = std::hypot(tb[0], tb[1]);
+                ta[0] /= la, ta[1] /= la, tb[0] /= lb, tb[1] /= lb;
+                double turn = ta[0] * tb[1] - ta[1] * tb[0], dot = ta[0] * tb[0] + ta[1] * tb[1];
+                if (std::fabs(std::atan2(turn, dot)) < 1e-7 || !(turn * d > 0)) continue; // G1, or the inner side
+                a.skip1 = b.skip0 = true;
+                double V[2] = { a.x[N], a.y[N] };
+                // kerf's normal: the right-hand one, out of the material
+                double P[2] = { V[0] + d * ta[1], V[1] - d * ta[0] }, Q[2] = { V[0] + d * tb[1], V[1] - d * tb[0] };
+                std::vector<std::array<double, 2>> poly = { { V[0], V[1] }, { P[0], P[1] } };
+                if (join == KERF_JOIN_MITER) {
+                    double w[2] = { Q[0] - P[0], Q[1] - P[1] }, t = (w[0] * tb[1] - w[1] * tb[0]) / turn;
+                    double X[2] = { P[0] + t * ta[0], P[1] + t * ta[1] };
+                    if (t > 0 && std::hypot(X[0] - V[0], X[1] - V[1]) <= limit * std::fabs(d)) poly.push_back({ X[0], X[1] });
+                }
+                poly.push_back({ Q[0], Q[1] });
+                shapes.push_back(poly);
+            }
+        }
+    }
+
+    // Whether q is within r of segment s along a normal, or of an end it
+    // does not skip.  Two stationary points closer together than the samples
+    // (q next to the evolute, where they merge) show as an extremum of g of
+    // the other sign than its neighbours, found by golden section.
+    bool near_seg(const Seg &s, const double *q, double r) const
+    {
+        if (q[0] < s.lo[0] - r || q[0] > s.hi[0] + r || q[1] < s.lo[1] - r || q[1] > s.hi[1] + r) return false;
+        auto dist = [&](int j) { return std::hypot(s.x[j] - q[0], s.y[j] - q[1]); };
+        if (!s.skip0 && dist(0) < r) return true;
+        if (!s.skip1 && dist(N) < r) return true;
+        auto g = [&](double t) {
+            double D[4];
+            kerf_bezier_deriv(&s.b, 1, t, D, nullptr);
+            return (D[0] - q[0]) * D[2] + (D[1] - q[1]) * D[3];
+        };
+        auto gs = [&](int j) { return (s.x[j] - q[0]) * s.gx[j] + (s.y[j] - q[1]) * s.gy[j]; };
+        auto within = [&](double t) {
+            double p[2];
+            kerf_bezier_eval(&s.b, t, p, nullptr);
+            return std::hypot(p[0] - q[0], p[1] - q[1]) < r;
+        };
+        for (int j = 1; j < N; ++j) {
+            double a = gs(j - 1), m = gs(j), b = gs(j + 1);
+            if (!((m - a) * (b - m) < 0) || dist(j) > r + 0.1 || (a <= 0) != (m <= 0) || (b <= 0) != (m <= 0)) continue;
+            // golden section for the extremum of g on [t_j-1, t_j+1]
+            bool maxi = m > a;
+            double lo = (j - 1.0) / N, hi = (j + 1.0) / N, phi = 0.5 * (std::sqrt(5.0) - 1);
+            for (int it = 0; it < 60; ++it) {
+                double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo), g1 = g(x1), g2 = g(x2);
+                if ((g1 > g2) == maxi)
+                    hi = x2;
+                else
+                    lo = x1;
+            }
+            double te = 0.5 * (lo + hi);
+            if ((g(te) <= 0) != (m <= 0) && within(te)) return true;
+        }
+        double gp = gs(0);
+        for (int j = 1; j <= N; ++j) {
+            double gj = gs(j);
+            if ((gp <= 0) != (gj <= 0) && std::min(dist(j - 1), dist(j)) < r + 0.1) {
+                double a = (j - 1.0) / N, b = (double)j / N, ga = gp;
+                for (int it = 0; it < 50; ++it) {
+                    double m = 0.5 * (a + b), gm = g(m);
+                    if ((gm <= 0) == (ga <= 0))
+                        a = m, ga = gm;
+                    else
+                        b = m;
+                }
+                double p[2];
+                kerf_bezier_eval(&s.b, 0.5 * (a + b), p, nullptr);
+                if (std::hypot(p[0] - q[0], p[1] - q[1]) < r) return true;
+            }
+            gp = gj;
+        }
+        return false;
+    }
+
+    // Whether q lies inside a join polygon, by more than margin.
+    bool in_shapes(const double *q, double margin = 0.0) const
+    {
+        for (const auto &poly : shapes) {
+            int pos = 0, neg = 0;
+            for (size_t k = 0; k < poly.size(); ++k) {
+                const auto &a = poly[k], &b = poly[(k + 1) % poly.size()];
+                double L = std::hypot(b[0] - a[0], b[1] - a[1]);
+                double c = ((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0])) / L;
+                pos += c > margin;
+                neg += c < -margin;
+            }
+            if (pos == (int)poly.size() || neg == (int)poly.size()) return true;
+        }
+        return false;
+    }
+
+    bool in_U(const double *q, double r, double margin = 0.0) const
+    {
+        if (in_shapes(q, margin)) return true;
+        for (const Seg &s : segs)
+            if (near_seg(s, q, r)) return true;
+        return false;
+    }
+
+    bool in_result(const double *q) const
+    {
+        bool r = in_region(in, q);
+        bool u = in_U(q, std::fabs(d));
+        return d > 0 ? (r || u) : (r && !u);
+    }
+
+    // Whether q lies on the result's boundary: q +- h mu on either side of it.
+    bool on_boundary(const double *q, const double *mu, double h) const
+    {
+        double a[2] = { q[0] + h * mu[0], q[1] + h * mu[1] }, b[2] = { q[0] - h * mu[0], q[1] - h * mu[1] };
+        return in_result(a) != in_result(b);
+    }
+};
+
+// The join oracle's checks of a miter or bevel offset (join, limit): every
+// output point away from its segment's ends (10 tol: the corners of the
+// boundary) has the result 3 tol to its left and none 3 tol to its right;
+// every point of the result's boundary -- exact offset points, the join
+// polygons' edges and the evolutes x + N / k where 1 + d k < 0 (the band's
+// edge next to a corner) -- is within tol of the output.
+void check_joins(const kerf_region *in, double d, double tol, const kerf_region *out, int join, double limit)
+{
+    JoinRegion U(in, d, join, limit);
+    const double h = 3 * tol;
+    for (size_t i = 0; i < kerf_region_loop_count(out); ++i) {
+        const kerf_curve *c = kerf_region_loop(out, i);
+        for (size_t k = 0; k < kerf_curve_segment_count(c); ++k) {
+            kerf_bezier s;
+            double e0[2], e1[2];
+            kerf_curve_segment(c, k, &s, nullptr, nullptr, nullptr);
+            kerf_bezier_eval(&s, 0.0, e0, nullptr);
+            kerf_bezier_eval(&s, 1.0, e1, nullptr);
+            for (int j = 1; j < 20; ++j) {
+                double D[4];
+                kerf_bezier_deriv(&s, 1, j / 20.0, D, nullptr);
+                if (std::hypot(D[0] - e0[0], D[1] - e0[1]) < 10 * tol || std::hypot(D[0] - e1[0], D[1] - e1[1]) < 10 * tol)
+                    continue;
+                double L = std::hypot(D[2], D[3]), right[2] = { D[1] + h * D[3] / L, 0 }, left[2];
+                right[0] = D[0] + h * D[3] / L;
+                right[1] = D[1] - h * D[2] / L;
+                left[0] = D[0] - h * D[3] / L;
+                left[1] = D[1] + h * D[2] / L;
+                INFO("output point (" << D[0] << ", " << D[1] << ") of loop " << i);
+                CHECK(U.in_result(left));
+                CHECK(!U.in_result(right));
+            }
+        }
+    }
+    // exact offset points on the boundary: those inside no band, disc or
+    // polygon (up to rounding), on the side of the region d points to
+    int covered = 0;
+    for (size_t L = 0; L < kerf_region_loop_count(in); ++L) {
+        const kerf_curve *c = kerf_region_loop(in, L);
+        double lo, hi;
+        kerf_bezier s;
+        kerf_curve_segment(c, 0, &s, &lo, nullptr, nullptr);
+        kerf_curve_segment(c, kerf_curve_segment_count(c) - 1, &s, nullptr, &hi, nullptr);
+        for (int j = 0; j <= 400; ++j) {
+            kerf_frame f;
+            double t = lo + (hi - lo) * j / 400.0;
+            if (kerf_curve_offset_frame(c, d, t, &f, nullptr) != KERF_OK) continue;
+            if (U.in_U(f.point, std::fabs(d) * (1 - 1e-10), 1e-10 * std::fabs(d))) continue;
+            if (in_region(in, f.point) == (d > 0)) continue;
+            double e = distance_to_region(out, f.point);
+            INFO("true boundary point (" << f.point[0] << ", " << f.point[1] << ") is " << e << " from the output");
+            CHECK(e <= tol);
+            ++covered;
+        }
+    }
+    // the polygons' edges and the evolutes: on the boundary where the result
+    // lies on one side only (1e-3 tol across: the oracle is exact to far less), with a direction across them
+    std::vector<std::array<double, 4>> cand;
+    for (const auto &poly : U.shapes)
+        for (size_t k = 0; k < poly.size(); ++k) {
+            const auto &a = poly[k], &b = poly[(k + 1) % poly.size()];
+            double L = std::hypot(b[0] - a[0], b[1] - a[1]);
+            for (int j = 1; j < 50; ++j)
+                cand.push_back({ a[0] + (b[0] - a[0]) * j / 50.0, a[1] + (b[1] - a[1]) * j / 50.0, (b[1] - a[1]) / L,
+                                 -(b[0] - a[0]) / L });
+        }
+    for (const auto &sg : U.segs) {
+        if (!sg.skip0 && !sg.skip1) continue;
+        for (int j = 0; j <= 400; ++j) {
+            double D[6], t = j / 400.0;
+            kerf_bezier_deriv(&sg.b, 2, t, D, nullptr);
+            double v = std::hypot(D[2], D[3]), k = (D[2] * D[5] - D[3] * D[4]) / (v * v * v);
+            if (!(1 + d * k < 0)) continue;
+            // the centre of curvature; the evolute runs along the normal there
+            cand.push_back({ D[0] - D[3] / v / k, D[1] + D[2] / v / k, D[2] / v, D[3] / v });
+        }
+    }
+    for (const auto &q : cand) {
+        if (!U.on_boundary(q.data(), q.data() + 2, 1e-3 * tol)) continue;
+        double e = distance_to_region(out, q.data());
+        INFO("boundary point (" << q[0] << ", " << q[1] << ") is " << e << " from the output");
+        CHECK(e <= tol);
+        ++covered;
+    }
+    CHECK(covered > 0);
+}
+
 // The validity checker: simple, pairwise disjoint, oriented and nested
 // loops; output at distance |d| from the input; the true boundary (raw exact
 // offset points at distance |d| from the whole input, on the side of the
@@ -166,11 +418,8 @@ bool in_region(const kerf_region *in, const double *q)
 // not checked, and isolated true boundary points (the raw offset touching
 // the band within |d| from inside) are not required.
 // MITER, BEVEL: the output has miter (limit 1000, so that none becomes a
-// bevel) or bevel joins, which lie off the |d| boundary by design: output
-// points must lie at |d| or more (miter) or within |d| (bevel) of the
-// input, up to tol; a true
-// boundary point away from the output must lie inside the miters (outside
-// the output for d < 0) or cut off by a bevel (the other way round).
+// bevel) or bevel joins, which lie off the |d| boundary by design: the
+// distance and coverage tests are check_joins', against the join oracle.
 enum { TOUCH_OK = 1, THIN_OK = 2, ONE_SIDED = 4, MITER = 8, BEVEL = 16 };
 
 void check_valid(const kerf_region *in, double d, double tol, const kerf_region *out, int flags = 0)
@@ -235,16 +484,16 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
             for (int j = 0; j <= 20; ++j) {
                 double q[2];
                 kerf_bezier_eval(&s, j / 20.0, q, nullptr);
+                if (flags & (MITER | BEVEL)) continue; // check_joins below
                 double dist = distance_to_region(in, q);
                 INFO("output point (" << q[0] << ", " << q[1] << ") at distance " << dist);
-                if (flags & MITER)
-                    CHECK(dist >= std::fabs(d) - tol);
-                else if (flags & BEVEL)
-                    CHECK(dist <= std::fabs(d) + tol);
-                else
-                    CHECK(std::fabs(dist - std::fabs(d)) <= tol);
+                CHECK(std::fabs(dist - std::fabs(d)) <= tol);
             }
         }
+    }
+    if (flags & (MITER | BEVEL)) {
+        check_joins(in, d, tol, out, flags & MITER ? KERF_JOIN_MITER : KERF_JOIN_BEVEL, 1e3);
+        return;
     }
     // the true boundary is covered
     for (size_t i = 0; i < kerf_region_loop_count(in); ++i) {
@@ -292,14 +541,6 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
             }
             double e = distance_to_region(out, f.point);
             INFO("true boundary point (" << f.point[0] << ", " << f.point[1] << ") is " << e << " from the output");
-            if (e > tol && (flags & (MITER | BEVEL))) {
-                // miters enlarge the offset (grow the region more for d > 0,
-                // shrink it more for d < 0), bevels the other way
-                bool inside = in_region(out, f.point), grown = (d > 0) == bool(flags & MITER);
-                INFO("inside the output " << inside);
-                CHECK(inside == grown);
-                continue;
-            }
             CHECK(e <= tol);
         }
     }
@@ -718,7 +959,7 @@ static kerf_curve *cornered_profile(Rng &r, int n)
 TEST_CASE("random closed chains with corners and miter or bevel joins pass the checker", "[trim][property]")
 {
     Rng r(64);
-    int tested = 0, flagged = 0;
+    int tested = 0;
     for (int trial = 0; trial < 10; ++trial) {
         kerf_curve *c = cornered_profile(r, 5 + trial % 4);
         if (!c) continue;
@@ -736,25 +977,12 @@ TEST_CASE("random closed chains with corners and miter or bevel joins pass the c
                 kerf_report rep = KERF_REPORT_INIT;
                 kerf_status st = kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep);
                 INFO(rep.message);
-                if (st == KERF_WARN_TOLERANCE && rep.index > 0) {
-                    // the known limit (trimming.md: bevels at large d), said
-                    // by the status: the result does close for round joins
-                    CHECK(std::string(rep.message).find("open chains") != std::string::npos);
-                    size_t open = 0;
-                    for (size_t L = 0; L < kerf_region_loop_count(out.r); ++L)
-                        open += !kerf_curve_is_closed(kerf_region_loop(out.r, L));
-                    CHECK(open == (size_t)rep.index);
-                    CHECK(d == 1.3); // only past the chains' curvature radii so far
-                    ++flagged;
-                    continue;
-                }
                 REQUIRE(st == KERF_OK);
                 check_valid(in.r, d, tol, out.r, join == KERF_JOIN_MITER ? MITER : BEVEL);
                 ++tested;
             }
     }
-    CHECK(tested + flagged >= 60);
-    CHECK(flagged <= tested / 8);
+    CHECK(tested >= 60);
 }
 
 TEST_CASE("random closed chains with corners, inward and outward, pass the checker", "[trim][property]")
