@@ -480,21 +480,21 @@ typedef struct {
     double pts[(KERF_MAX_DEGREE + 1) * 2];
     double w[KERF_MAX_DEGREE + 1];
     double box[4];
-    int kind;       /* PIECE_OFFSET, _JOIN, _NORMAL or _CAP (how step 4 classifies it) */
+    int kind;       /* PIECE_OFFSET, _JOIN, _NORMAL or _EVOLUTE (how step 4 classifies it) */
     int side;       /* +1: the input lies on the piece's left (d > 0), -1: on its right */
-    double V[2];    /* the chain's end point of a cap */
     int cut_end;    /* the piece ends where trimming cut a raw piece (at a crossing) */
     int cut_start;  /* ...starts there */
     int cutter;     /* not part of the offset: only cuts the raw pieces (open chains) */
     int free_end;   /* the piece ends where a cutter cut it: nothing continues it there */
 } tpiece;
 
-/* Kinds of raw pieces: the offset itself (and inner corner links); a miter
- * or bevel line; an end normal of a segment at a miter or bevel corner (the
- * corner to the end of that segment's offset); a butt or square cap; the
+/* Kinds of raw pieces: the offset itself (and inner corner links, round
+ * joins and caps); a miter or bevel line or a butt or square cap's; an end
+ * normal of a segment at a miter or bevel corner (the corner to the end of
+ * that segment's offset); the
  * evolute of a segment next to a miter or bevel corner where its offset
  * turns back (1 + d k < 0 there: the band's edge, trimming.md step 2). */
-enum { PIECE_OFFSET = 0, PIECE_JOIN = 1, PIECE_NORMAL = 2, PIECE_CAP = 3, PIECE_EVOLUTE = 4 };
+enum { PIECE_OFFSET = 0, PIECE_JOIN = 1, PIECE_NORMAL = 2, PIECE_EVOLUTE = 3 };
 
 typedef struct {
     const kerf_allocator *alloc;
@@ -587,8 +587,8 @@ static void from_bezier(const kerf_bezier *b, tpiece *p)
     pbox(p);
 }
 
-/* A straight piece P -> Q of the given kind (a cap: V its chain's end). */
-static int push_line(plist *l, const double *P, const double *Q, int kind, const double *V)
+/* A straight piece P -> Q of the given kind. */
+static int push_line(plist *l, const double *P, const double *Q, int kind)
 {
     tpiece t;
     memset(&t, 0, sizeof t);
@@ -599,10 +599,6 @@ static int push_line(plist *l, const double *P, const double *Q, int kind, const
     t.pts[3] = Q[1];
     t.w[0] = t.w[1] = 1;
     t.kind = kind;
-    if (V) {
-        t.V[0] = V[0];
-        t.V[1] = V[1];
-    }
     pbox(&t);
     return plist_push(l, &t);
 }
@@ -636,16 +632,81 @@ static int push_arc(plist *l, const double *C, double R, double a0, double ang, 
     return 0;
 }
 
+/* 1 + d k(t) of segment s (k signed, positive where s turns left): the
+ * factor of the offset's speed, negative where it runs backwards. */
+static double speed_factor(const kerf_bezier *s, double d, double t)
+{
+    double D[6], v2;
+    kerf_bezier_deriv(s, 2, t, D, NULL);
+    v2 = D[2] * D[2] + D[3] * D[3];
+    if (!(v2 > 0)) return 1.0;
+    return 1.0 + d * (D[2] * D[5] - D[3] * D[4]) / (v2 * sqrt(v2));
+}
+
+/* Segments push_evolute gives an evolute: polynomial, degree 2..11. */
+static int has_evolute(const kerf_bezier *s)
+{
+    return !s->weights && s->degree >= 2 && 3 * s->degree - 3 <= KERF_MAX_DEGREE;
+}
+
+/* Where s's offset by d runs backwards at t (1 + d k < 0) and s has an
+ * evolute: its centre of curvature there into Z (on the normal at t, within
+ * |d| on the side of d: where the evolute piece ends on the end normal or
+ * cap through s(t), which is split there); 0 otherwise. */
+static int back_centre(const kerf_bezier *s, double d, double t, double *Z)
+{
+    double D[6], v2, c;
+    if (!has_evolute(s) || !(speed_factor(s, d, t) < 0)) return 0;
+    kerf_bezier_deriv(s, 2, t, D, NULL);
+    v2 = D[2] * D[2] + D[3] * D[3];
+    c = D[2] * D[5] - D[3] * D[4];
+    Z[0] = D[0] - v2 * D[3] / c;
+    Z[1] = D[1] + v2 * D[2] / c;
+    return 1;
+}
+
+/* The straight pieces A -> Z -> B (A -> B when Z is NULL) of the given kind. */
+static int push_split(plist *l, const double *A, const double *B, const double *Z, int kind)
+{
+    if (!Z) return push_line(l, A, B, kind);
+    return push_line(l, A, Z, kind) || push_line(l, Z, B, kind) ? -1 : 0;
+}
+
+/* The polygon c[0..n-1] (n = 3, 4) into sh, counter-clockwise, with its box. */
+static void shape_set(jshape *sh, const double *const *c, int n)
+{
+    double area = 0.0;
+    int k, ccw;
+    for (k = 0; k < n; ++k) area += c[k][0] * c[(k + 1) % n][1] - c[k][1] * c[(k + 1) % n][0];
+    ccw = area > 0;
+    sh->n = n;
+    sh->box[0] = sh->box[1] = HUGE_VAL;
+    sh->box[2] = sh->box[3] = -HUGE_VAL;
+    for (k = 0; k < n; ++k) {
+        const double *src = c[ccw ? k : (n - k) % n];
+        sh->v[k][0] = src[0];
+        sh->v[k][1] = src[1];
+        sh->box[0] = fmin(sh->box[0], src[0]);
+        sh->box[1] = fmin(sh->box[1], src[1]);
+        sh->box[2] = fmax(sh->box[2], src[0]);
+        sh->box[3] = fmax(sh->box[3], src[1]);
+    }
+}
+
 /* A join at corner V from P (end of one offset) to Q (start of the next);
  * a miter or bevel also writes its shape's polygon into sh (sh->n = 0
- * otherwise) and pushes the end normals V -> P and Q -> V. */
+ * otherwise) and pushes the end normals V -> P and Q -> V, split where the
+ * segments before and after (a, b) have their centres of curvature on them
+ * (back_centre). */
 static int push_join(plist *l, const double *V, const double *P, const double *Q, const double *tP,
-                     const double *tQ, double d, const kerf_trim_options *o, jshape *sh)
+                     const double *tQ, double d, const kerf_trim_options *o, const kerf_bezier *a,
+                     const kerf_bezier *b, jshape *sh)
 {
+    double Za[2], Zb[2];
     double u[2] = { P[0] - V[0], P[1] - V[1] }, v[2] = { Q[0] - V[0], Q[1] - V[1] };
     double ang = atan2(u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1]);
     double R = fabs(d), turn = tP[0] * tQ[1] - tP[1] * tQ[0];
-    int outer = turn * d > 0, k;
+    int outer = turn * d > 0;
     double X[2];
     sh->n = 0;
     if (hypot(P[0] - Q[0], P[1] - Q[1]) == 0.0) return 0;
@@ -654,7 +715,7 @@ static int push_join(plist *l, const double *V, const double *P, const double *Q
      * like any raw piece (as a join against its corner it would survive at
      * corners that turn by a few degrees: its middle is nearer to the input
      * than |d| by |d| sin^2(ang / 2), nearer than the corner by less) */
-    if (!outer) return push_line(l, P, Q, PIECE_OFFSET, NULL);
+    if (!outer) return push_line(l, P, Q, PIECE_OFFSET);
     /* round: an arc is at distance |d| from its corner: classified like any piece */
     if (o->join == KERF_JOIN_ROUND) return push_arc(l, V, R, atan2(u[1], u[0]), ang, P, Q);
     sh->n = 3;
@@ -668,42 +729,38 @@ static int push_join(plist *l, const double *V, const double *P, const double *Q
         }
     }
     /* (beyond the miter limit: a bevel) */
-    if (sh->n == 4 ? push_line(l, P, X, PIECE_JOIN, NULL) || push_line(l, X, Q, PIECE_JOIN, NULL)
-                   : push_line(l, P, Q, PIECE_JOIN, NULL))
+    if (sh->n == 4 ? push_line(l, P, X, PIECE_JOIN) || push_line(l, X, Q, PIECE_JOIN)
+                   : push_line(l, P, Q, PIECE_JOIN))
         return -1;
-    if (push_line(l, V, P, PIECE_NORMAL, NULL) || push_line(l, Q, V, PIECE_NORMAL, NULL)) return -1;
-    /* the polygon V, P, [X,] Q, counter-clockwise */
+    if (push_split(l, V, P, back_centre(a, d, 1.0, Za) ? Za : NULL, PIECE_NORMAL) ||
+        push_split(l, Q, V, back_centre(b, d, 0.0, Zb) ? Zb : NULL, PIECE_NORMAL))
+        return -1;
     {
         const double *c[4];
-        int n = sh->n, ccw;
-        double area = 0.0;
         c[0] = V;
         c[1] = P;
-        c[2] = n == 4 ? X : Q;
+        c[2] = sh->n == 4 ? X : Q;
         c[3] = Q;
-        for (k = 0; k < n; ++k) area += c[k][0] * c[(k + 1) % n][1] - c[k][1] * c[(k + 1) % n][0];
-        ccw = area > 0;
-        sh->box[0] = sh->box[1] = HUGE_VAL;
-        sh->box[2] = sh->box[3] = -HUGE_VAL;
-        for (k = 0; k < n; ++k) {
-            const double *src = c[ccw ? k : (n - k) % n];
-            sh->v[k][0] = src[0];
-            sh->v[k][1] = src[1];
-            sh->box[0] = fmin(sh->box[0], src[0]);
-            sh->box[1] = fmin(sh->box[1], src[1]);
-            sh->box[2] = fmax(sh->box[2], src[0]);
-            sh->box[3] = fmax(sh->box[3], src[1]);
-        }
+        shape_set(sh, c, sh->n);
     }
     return 0;
 }
 
-/* End cap at point E of an open chain, from P (end of one side's offset) to
- * Q (start of the other side's), T the chain's unit tangent pointing out of
- * the chain at E, R = |d|. */
+/* End cap at point E (parameter te of segment s) of an open chain, from P
+ * (end of one side's offset) to Q (start of the other side's), T the
+ * chain's unit tangent pointing out of the chain at E, R = |d|.  A butt or
+ * square cap replaces the disc about E, like a miter or bevel the disc about
+ * its corner: sh receives its polygon (square: the rectangle beyond the end;
+ * butt: none, sh->n = 0) and the caller marks the chain's end; the square
+ * cap's end normals E -> P and Q -> E are pieces too, and the end normal
+ * (the butt cap) is split at s's centre of curvature where it lies on it. */
 static int push_cap(plist *l, const double *E, const double *P, const double *Q, const double *T, double R,
-                    int cap)
+                    int cap, const kerf_bezier *s, double te, jshape *sh)
 {
+    double Z[2], *z = back_centre(s, R, te, Z) || back_centre(s, -R, te, Z) ? Z : NULL;
+    int zp; /* Z on E -> P (else on E -> Q) */
+    sh->n = 0;
+    zp = z && hypot(Z[0] - P[0], Z[1] - P[1]) < hypot(Z[0] - Q[0], Z[1] - Q[1]);
     if (cap == KERF_CAP_ROUND) {
         /* two quarter arcs about E through E + R T */
         double M[2] = { E[0] + R * T[0], E[1] + R * T[1] };
@@ -720,12 +777,45 @@ static int push_cap(plist *l, const double *E, const double *P, const double *Q,
     }
     if (cap == KERF_CAP_SQUARE) {
         double P2[2] = { P[0] + R * T[0], P[1] + R * T[1] }, Q2[2] = { Q[0] + R * T[0], Q[1] + R * T[1] };
-        return push_line(l, P, P2, PIECE_CAP, E) || push_line(l, P2, Q2, PIECE_CAP, E) ||
-                       push_line(l, Q2, Q, PIECE_CAP, E)
+        const double *c[4];
+        c[0] = P;
+        c[1] = P2;
+        c[2] = Q2;
+        c[3] = Q;
+        shape_set(sh, c, 4);
+        return push_line(l, P, P2, PIECE_JOIN) || push_line(l, P2, Q2, PIECE_JOIN) ||
+                       push_line(l, Q2, Q, PIECE_JOIN) || push_split(l, E, P, zp ? z : NULL, PIECE_NORMAL) ||
+                       push_split(l, Q, E, z && !zp ? z : NULL, PIECE_NORMAL)
                    ? -1
                    : 0;
     }
-    return push_line(l, P, Q, PIECE_CAP, E);
+    return push_split(l, P, Q, z, PIECE_JOIN);
+}
+
+/* The cap at end point E of a stroked chain (push_cap), its pieces with the
+ * input on their left; a butt or square cap's shape recorded with the
+ * chain's end there (the end of segment seg: bit as in jshape.end).
+ * Nonzero when out of memory. */
+static int add_cap(plist *l, jlist *shapes, const double *E, const double *P, const double *Q, const double *T,
+                   double R, int cap, const kerf_bezier *seg, unsigned bit)
+{
+    jshape sh;
+    size_t first = l->count, k;
+    if (push_cap(l, E, P, Q, T, R, cap, seg, bit == 1u ? 0.0 : 1.0, &sh)) return -1;
+    for (k = first; k < l->count; ++k) l->p[k].side = 1;
+    if (cap == KERF_CAP_ROUND) return 0;
+    if (sh.n == 0) {
+        /* butt: no polygon, only the end's disc gone */
+        sh.box[0] = sh.box[1] = HUGE_VAL;
+        sh.box[2] = sh.box[3] = -HUGE_VAL;
+    }
+    sh.seg[0] = seg->points;
+    sh.end[0] = bit;
+    sh.seg[1] = NULL;
+    sh.end[1] = 0;
+    if (jlist_push(shapes, &sh)) return -1;
+    if (sh.n > 0) shapes->wmax = fmax(shapes->wmax, sh.box[2] - sh.box[0]);
+    return 0;
 }
 
 /* Unit tangent of segment s at u (end points: the limit direction). */
@@ -743,17 +833,6 @@ static void unit_tangent(const kerf_bezier *s, double u, double *t)
     }
     t[0] = d[2] / L;
     t[1] = d[3] / L;
-}
-
-/* 1 + d k(t) of segment s (k signed, positive where s turns left): the
- * factor of the offset's speed, negative where it runs backwards. */
-static double speed_factor(const kerf_bezier *s, double d, double t)
-{
-    double D[6], v2;
-    kerf_bezier_deriv(s, 2, t, D, NULL);
-    v2 = D[2] * D[2] + D[3] * D[3];
-    if (!(v2 > 0)) return 1.0;
-    return 1.0 + d * (D[2] * D[5] - D[3] * D[4]) / (v2 * sqrt(v2));
 }
 
 /* Pieces of the rational rows h (x w, y w, w; degree m) over [0, 1] with
@@ -822,7 +901,7 @@ static int push_evolute(plist *l, const kerf_bezier *s, double d)
     double h[3 * (KERF_MAX_DEGREE + 1)], lo[3 * (KERF_MAX_DEGREE + 1)], hi[3 * (KERF_MAX_DEGREE + 1)];
     double wr[KERF_MAX_DEGREE + 1], start = -1.0, prev = 0.0;
     int k, neg;
-    if (s->weights || n < 2 || 3 * n - 3 > KERF_MAX_DEGREE) return 0;
+    if (!has_evolute(s)) return 0;
     m = 3 * n - 3;
     for (i = 0; i <= n; ++i) {
         px[i] = s->points[2 * i];
@@ -903,10 +982,18 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
     kerf_report rep = KERF_REPORT_INIT;
     size_t n = kerf_curve_segment_count(loop), m, i, next = 0, first_piece = l->count;
     int closed = kerf_curve_is_closed(loop);
+    unsigned char *evo; /* segments next to a miter or bevel corner or a butt or square end */
     kerf_status st;
     oo.method = o->method;
+    evo = (unsigned char *)kerf__alloc(alloc, n);
+    if (!evo) return KERF_ERR_NOMEM;
+    memset(evo, 0, n);
+    if (!closed && o->outline && o->cap != KERF_CAP_ROUND) evo[0] = evo[n - 1] = 1;
     st = kerf_curve_offset(loop, d, raw * tol, &oo, alloc, &off, &rep);
-    if (st < 0) return st;
+    if (st < 0) {
+        kerf__free(alloc, evo);
+        return st;
+    }
     if (st > 0) *missed = 1;
     m = kerf_curve_segment_count(off);
     /* output segments in order, grouped by input segment (param ranges) */
@@ -925,10 +1012,7 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
                 ++next;
                 continue;
             }
-            if (plist_push(l, &t)) {
-                kerf_curve_free(off);
-                return KERF_ERR_NOMEM;
-            }
+            if (plist_push(l, &t)) goto nomem;
             ++next;
         }
         /* the join to the next input segment, unless G1 there */
@@ -948,10 +1032,7 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
                 kerf__eval_point(&first, 0.0, Q);
                 unit_tangent(&in, 1.0, tP);
                 unit_tangent(&sj, 0.0, tQ);
-                if (push_join(l, V, P, Q, tP, tQ, d, o, &sh)) {
-                    kerf_curve_free(off);
-                    return KERF_ERR_NOMEM;
-                }
+                if (push_join(l, V, P, Q, tP, tQ, d, o, &in, &sj, &sh)) goto nomem;
                 if (sh.n > 0) {
                     /* the corner ends segment i and starts segment j (in
                      * src's direction the other way round when reversed) */
@@ -962,15 +1043,9 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
                     sh.seg[1] = s1.points;
                     sh.end[0] = reversed ? 1u : 2u;
                     sh.end[1] = reversed ? 2u : 1u;
-                    if (shapes && jlist_push(shapes, &sh)) {
-                        kerf_curve_free(off);
-                        return KERF_ERR_NOMEM;
-                    }
+                    if (shapes && jlist_push(shapes, &sh)) goto nomem;
                     if (shapes) shapes->wmax = fmax(shapes->wmax, sh.box[2] - sh.box[0]);
-                    if (push_evolute(l, &in, d) || (sj.points != in.points && push_evolute(l, &sj, d))) {
-                        kerf_curve_free(off);
-                        return KERF_ERR_NOMEM;
-                    }
+                    evo[i] = evo[j] = 1;
                 }
             }
         }
@@ -981,14 +1056,23 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
         kerf_curve_segment(off, next, &s, NULL, NULL, NULL);
         from_bezier(&s, &t);
         if (degenerate(&t, 1e-3 * tol)) continue;
-        if (plist_push(l, &t)) {
-            kerf_curve_free(off);
-            return KERF_ERR_NOMEM;
-        }
+        if (plist_push(l, &t)) goto nomem;
+    }
+    /* the evolutes where those segments' offsets turn back */
+    for (i = 0; i < n; ++i) {
+        kerf_bezier s;
+        if (!evo[i]) continue;
+        kerf_curve_segment(loop, i, &s, NULL, NULL, NULL);
+        if (push_evolute(l, &s, d)) goto nomem;
     }
     for (i = first_piece; i < l->count; ++i) l->p[i].side = d > 0 ? 1 : -1;
     kerf_curve_free(off);
+    kerf__free(alloc, evo);
     return KERF_OK;
+nomem:
+    kerf_curve_free(off);
+    kerf__free(alloc, evo);
+    return KERF_ERR_NOMEM;
 }
 
 /* ---- cutting, classifying, chaining ------------------------------------------- */
@@ -1216,7 +1300,7 @@ static int in_shape(const jlist *sh, const double *q)
     for (k = lo; k < sh->count && sh->s[k].box[0] <= q[0]; ++k) {
         const jshape *j = &sh->s[k];
         int e, in = 1;
-        if (q[0] >= j->box[2] || q[1] <= j->box[1] || q[1] >= j->box[3]) continue;
+        if (j->n < 3 || q[0] >= j->box[2] || q[1] <= j->box[1] || q[1] >= j->box[3]) continue;
         for (e = 0; e < j->n && in; ++e) {
             const double *a = j->v[e], *b = j->v[(e + 1) % j->n];
             in = (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]) > 0;
@@ -1528,7 +1612,8 @@ static int within_box(const tpiece *p, const double *b0, double tiny)
  * arc of radius near |d| collapses towards its centre, it is a cluster of
  * such pieces turning back and forth, crossing each other at the rounding
  * level: the loop would not be simple.  Cut flags of a removed run pass to
- * the joint that replaces it.  Returns the new length. */
+ * the joint that replaces it.  A run at an end of an open chain is dropped.
+ * Returns the new length. */
 static size_t collapse_tiny(plist *kept, size_t *idx, size_t len, int closed, double tiny)
 {
     size_t k, first = 0, out = 0, r;
@@ -1556,8 +1641,8 @@ static size_t collapse_tiny(plist *kept, size_t *idx, size_t len, int closed, do
             idx[out++] = idx[k++];
             continue;
         }
-        /* a run [k, m): removed when both neighbours exist (an open chain
-         * keeps the runs at its ends) */
+        /* a run [k, m): removed, its neighbours meeting in its middle, when
+         * both exist */
         if (k > 0 && (m < len || closed) && m - k < len - 1) {
             tpiece *a = &kept->p[idx[out - 1]], *c = &kept->p[idx[m % len]], *f = &kept->p[idx[k]],
                    *l = &kept->p[idx[m - 1]];
@@ -1568,6 +1653,13 @@ static size_t collapse_tiny(plist *kept, size_t *idx, size_t len, int closed, do
             a->pts[2 * a->degree] = c->pts[0] = mx;
             a->pts[2 * a->degree + 1] = c->pts[1] = my;
             if (cut) a->cut_end = c->cut_start = 1;
+            k = m;
+            continue;
+        }
+        if (!closed && m - k < len - 1) {
+            /* a run at an end of an open chain (a cusp's slivers there, next
+             * to the end point): dropped, the chain ends within tiny of where
+             * it did */
             k = m;
             continue;
         }
@@ -2116,11 +2208,14 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
             }
             cur = bj;
         }
-        if (!closed && len > 2) {
+        if (len > 2 && (!closed || hypot(end[0] - start[0], end[1] - start[1]) > 1e-3 * jtol)) {
             /* a chain that ends where one of its own pieces starts began on a
              * spur: a piece of a crossing too shallow to trim, kept with the
-             * branch it leads into (its other end lies on no piece).  The
-             * loop is the rest; the spur is left out. */
+             * branch it leads into (its other end lies on no piece; also when
+             * the chain closed across a gap onto it: next to a cusp, a sliver
+             * of the swallowtail thinner than the classification's margin,
+             * where the cusp's evolute ends too).  The loop is the rest; the
+             * spur is left out. */
             size_t k, q;
             for (k = 1; k + 1 < len; ++k) {
                 double e[2];
@@ -2533,6 +2628,65 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
     return st;
 }
 
+/* Whether a kept piece other than skip has an end within eps of x. */
+static int end_near(const plist *kept, size_t skip, const double *x, double eps)
+{
+    size_t j;
+    int a;
+    for (j = 0; j < kept->count; ++j)
+        for (a = 0; a < 2 && j != skip; ++a) {
+            double y[2];
+            pend(&kept->p[j], a, y);
+            if (hypot(x[0] - y[0], x[1] - y[1]) <= eps) return 1;
+        }
+    return 0;
+}
+
+/* Next to a cusp of the raw offset the swallowtail is thinner than the
+ * classification's margin, and a sliver of it can be kept: a kept offset
+ * piece of extent below jtol with one end where a kept evolute piece ends
+ * (the evolute ends at the cusp, and the boundary runs on along it) and its
+ * other end at no kept piece (the sliver's continuation was dropped) is
+ * removed from kept; the chaining would otherwise take it at the cusp and
+ * bridge from its other end to the evolute, moving that end. */
+static void drop_cusp_slivers(plist *kept, double jtol)
+{
+    size_t i, j, n = kept->count, w = 0;
+    double eps = 1e-3 * jtol;
+    unsigned char *drop;
+    int any = 0;
+    for (i = 0; i < n && !any; ++i) any = kept->p[i].kind == PIECE_EVOLUTE;
+    if (!any) return;
+    drop = (unsigned char *)kerf__alloc(kept->alloc, n);
+    if (!drop) return; /* (a cleanup: without memory the slivers stay) */
+    for (i = 0; i < n; ++i) {
+        const tpiece *p = &kept->p[i];
+        int a;
+        drop[i] = 0;
+        if (p->kind != PIECE_OFFSET || !(box_diag(p->box) < jtol)) continue;
+        for (a = 0; a < 2 && !drop[i]; ++a) {
+            double x[2], o[2];
+            int at_evolute = 0;
+            pend(p, a, x);
+            for (j = 0; j < n && !at_evolute; ++j) {
+                int b;
+                if (kept->p[j].kind != PIECE_EVOLUTE) continue;
+                for (b = 0; b < 2 && !at_evolute; ++b) {
+                    double y[2];
+                    pend(&kept->p[j], b, y);
+                    at_evolute = hypot(x[0] - y[0], x[1] - y[1]) <= eps;
+                }
+            }
+            pend(p, 1 - a, o);
+            drop[i] = at_evolute && !end_near(kept, i, o, eps);
+        }
+    }
+    for (i = 0; i < n; ++i)
+        if (!drop[i]) kept->p[w++] = kept->p[i];
+    kept->count = w;
+    kerf__free(kept->alloc, drop);
+}
+
 static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
                                  const kerf_trim_options *options, const kerf_allocator *alloc,
                                  kerf_region **out, double *sharpest, kerf_report *report)
@@ -2601,7 +2755,6 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
              * chain offset to its right), the start cap */
             kerf_curve *rev = NULL;
             double R = fabs(d), E0[2], E1[2], T0[2], T1[2], P[2], Q[2];
-            size_t first = raw.count, mid, k2;
             kerf_bezier s0, s1;
             st = raw_loop(loop, loop, 0, R, tol, rawf, &o, alloc, &raw, &shapes, &missed);
             if (st >= 0) st = copy_curve(loop, 1, alloc, &rev);
@@ -2610,7 +2763,6 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                 st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
                 goto done;
             }
-            mid = raw.count;
             kerf_curve_segment(loop, 0, &s0, NULL, NULL, NULL);
             kerf_curve_segment(loop, kerf_curve_segment_count(loop) - 1, &s1, NULL, NULL, NULL);
             kerf__eval_point(&s0, 0.0, E0);
@@ -2624,8 +2776,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             P[1] = E1[1] - R * T1[0];
             Q[0] = E1[0] - R * T1[1];
             Q[1] = E1[1] + R * T1[0];
-            (void)first;
-            if (push_cap(&raw, E1, P, Q, T1, R, o.cap)) {
+            if (add_cap(&raw, &shapes, E1, P, Q, T1, R, o.cap, &s1, 2u)) {
                 kerf_curve_free(rev);
                 st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
                 goto done;
@@ -2641,12 +2792,10 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             P[1] = E0[1] - R * T0[0];
             Q[0] = E0[0] - R * T0[1];
             Q[1] = E0[1] + R * T0[0];
-            if (push_cap(&raw, E0, P, Q, T0, R, o.cap)) {
+            if (add_cap(&raw, &shapes, E0, P, Q, T0, R, o.cap, &s0, 1u)) {
                 st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
                 goto done;
             }
-            (void)mid;
-            (void)k2;
             continue;
         }
         st = raw_loop(loop, loop, 0, d, tol, rawf, &o, alloc, &raw, &shapes, &missed);
@@ -2847,8 +2996,6 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             t.rational = a.weights != NULL;
             t.kind = raw.p[i].kind;
             t.side = raw.p[i].side;
-            t.V[0] = raw.p[i].V[0];
-            t.V[1] = raw.p[i].V[1];
             t.cut_end = c < cuts[i].count;
             if (t.cut_end) {
                 size_t q;
@@ -2875,15 +3022,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                 int keep = 1;
                 size_t q;
                 double rk = fabs(d) - KERF_TRIM_KEEP * tol;
-                for (q = 0; q < (t.kind == PIECE_CAP ? 1u : 3u) && keep; ++q) {
+                for (q = 0; q < 3u && keep; ++q) {
                     kerf__eval_point(&tb, us[q], mid);
-                    if (t.kind == PIECE_CAP) {
-                        /* a butt or square cap runs through or past its chain's
-                         * end: kept unless the input is nearer than that end */
-                        double need = fmin(fabs(d), hypot(mid[0] - t.V[0], mid[1] - t.V[1]));
-                        if (input_closer(&index, mid, need - KERF_TRIM_KEEP * tol)) keep = 0;
-                        continue;
-                    }
                     if (t.kind == PIECE_OFFSET && input_closer(&index, mid, rk)) {
                         keep = 0;
                         continue;
@@ -2917,6 +3057,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             prev = next;
         }
     }
+    drop_cusp_slivers(&kept, KERF_TRIM_JOIN * tol);
     {
         /* the offset of closed loops (and of outlines) is closed loops: an
          * open chain left over lies on one of them (a sliver cut between a

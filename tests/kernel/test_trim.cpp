@@ -159,11 +159,13 @@ bool in_region(const kerf_region *in, const double *q)
 // trimming (trimming.md, step 4): the points within |d| of the input along
 // one of its normals (the bands its segments' normals of length |d| sweep),
 // within |d| of a segment's end that is not a miter or bevel corner (a
-// joint that is G1, a round corner), or inside a join's polygon (corner,
-// end of one offset, [miter point,] start of the next, on the corner's outer
-// side; a miter beyond the limit is a bevel); grown onto the region for
-// d > 0, cut out of it for d < 0.  The bands by dense sampling: a sign
-// change of (x(t) - q) . x'(t) between samples, refined by bisection.
+// joint that is G1, a round corner) nor a stroke's butt or square end, or
+// inside a join's polygon (corner, end of one offset, [miter point,] start
+// of the next, on the corner's outer side; a miter beyond the limit is a
+// bevel) or a square cap's; grown onto the region for d > 0, cut out of it
+// for d < 0; for open input (a stroke, or one side) the points themselves.
+// The bands by dense sampling: a sign change of (x(t) - q) . x'(t) between
+// samples, refined by bisection.
 struct JoinRegion {
     struct Seg {
         kerf_bezier b;
@@ -173,11 +175,16 @@ struct JoinRegion {
     };
     const kerf_region *in;
     double d;
+    bool closed = true;
     std::vector<Seg> segs;
     std::vector<std::vector<std::array<double, 2>>> shapes;
+    std::vector<std::array<double, 4>> ends; // a stroke's butt ends: from, to
     static constexpr int N = 400;
 
-    JoinRegion(const kerf_region *region, double dist, int join, double limit) : in(region), d(dist)
+    // outline: open chains stroked with caps `cap` (else one side of them)
+    JoinRegion(const kerf_region *region, double dist, int join, double limit, bool outline = false,
+               int cap = KERF_CAP_ROUND)
+        : in(region), d(dist)
     {
         for (size_t L = 0; L < kerf_region_loop_count(in); ++L) {
             const kerf_curve *c = kerf_region_loop(in, L);
@@ -196,6 +203,26 @@ struct JoinRegion {
                 }
                 segs.push_back(sg);
             }
+            closed = closed && kerf_curve_is_closed(c);
+            if (outline && !kerf_curve_is_closed(c) && cap != KERF_CAP_ROUND) {
+                // butt and square ends: no disc; a square one's rectangle
+                Seg &a = segs[first], &b = segs[first + n - 1];
+                a.skip0 = b.skip1 = true;
+                for (int e = 0; e < 2; ++e) {
+                    const Seg &sg = e ? b : a;
+                    int j = e ? N : 0;
+                    double E[2] = { sg.x[j], sg.y[j] }, len = std::hypot(sg.gx[j], sg.gy[j]), R = std::fabs(d);
+                    double T[2] = { (e ? 1 : -1) * sg.gx[j] / len, (e ? 1 : -1) * sg.gy[j] / len }; // out of the chain
+                    double nx = T[1] * R, ny = -T[0] * R;
+                    if (cap == KERF_CAP_SQUARE)
+                        shapes.push_back({ { E[0] + nx, E[1] + ny },
+                                           { E[0] + nx + R * T[0], E[1] + ny + R * T[1] },
+                                           { E[0] - nx + R * T[0], E[1] - ny + R * T[1] },
+                                           { E[0] - nx, E[1] - ny } });
+                    else
+                        ends.push_back({ E[0] + nx, E[1] + ny, E[0] - nx, E[1] - ny });
+                }
+            }
             for (size_t k = 0; k < n; ++k) {
                 if (k + 1 == n && !kerf_curve_is_closed(c)) break;
                 Seg &a = segs[first + k], &b = segs[first + (k + 1) % n];
@@ -203,11 +230,13 @@ struct JoinRegion {
                 double la = std::hypot(ta[0], ta[1]), lb = std::hypot(tb[0], tb[1]);
                 ta[0] /= la, ta[1] /= la, tb[0] /= lb, tb[1] /= lb;
                 double turn = ta[0] * tb[1] - ta[1] * tb[0], dot = ta[0] * tb[0] + ta[1] * tb[1];
-                if (std::fabs(std::atan2(turn, dot)) < 1e-7 || !(turn * d > 0)) continue; // G1, or the inner side
+                // a stroke has both sides: its corners' outer one
+                double dd = outline && !kerf_curve_is_closed(c) ? (turn > 0 ? 1 : -1) * std::fabs(d) : d;
+                if (std::fabs(std::atan2(turn, dot)) < 1e-7 || !(turn * dd > 0)) continue; // G1, or the inner side
                 a.skip1 = b.skip0 = true;
                 double V[2] = { a.x[N], a.y[N] };
                 // kerf's normal: the right-hand one, out of the material
-                double P[2] = { V[0] + d * ta[1], V[1] - d * ta[0] }, Q[2] = { V[0] + d * tb[1], V[1] - d * tb[0] };
+                double P[2] = { V[0] + dd * ta[1], V[1] - dd * ta[0] }, Q[2] = { V[0] + dd * tb[1], V[1] - dd * tb[0] };
                 std::vector<std::array<double, 2>> poly = { { V[0], V[1] }, { P[0], P[1] } };
                 if (join == KERF_JOIN_MITER) {
                     double w[2] = { Q[0] - P[0], Q[1] - P[1] }, t = (w[0] * tb[1] - w[1] * tb[0]) / turn;
@@ -241,22 +270,31 @@ struct JoinRegion {
             kerf_bezier_eval(&s.b, t, p, nullptr);
             return std::hypot(p[0] - q[0], p[1] - q[1]) < r;
         };
-        for (int j = 1; j < N; ++j) {
-            double a = gs(j - 1), m = gs(j), b = gs(j + 1);
-            if (!((m - a) * (b - m) < 0) || dist(j) > r + 0.1 || (a <= 0) != (m <= 0) || (b <= 0) != (m <= 0)) continue;
-            // golden section for the extremum of g on [t_j-1, t_j+1]
-            bool maxi = m > a;
-            double lo = (j - 1.0) / N, hi = (j + 1.0) / N, phi = 0.5 * (std::sqrt(5.0) - 1);
+        // the extremum of g on [lo, hi] (golden section) crossing zero from
+        // the sign of g there, nearer than r
+        auto dip = [&](double lo, double hi, bool positive) {
+            double phi = 0.5 * (std::sqrt(5.0) - 1);
             for (int it = 0; it < 60; ++it) {
-                double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo), g1 = g(x1), g2 = g(x2);
-                if ((g1 > g2) == maxi)
+                double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
+                if ((g(x1) < g(x2)) == positive)
                     hi = x2;
                 else
                     lo = x1;
             }
             double te = 0.5 * (lo + hi);
-            if ((g(te) <= 0) != (m <= 0) && within(te)) return true;
+            return (g(te) <= 0) == positive && within(te);
+        };
+        for (int j = 1; j < N; ++j) {
+            double a = gs(j - 1), m = gs(j), b = gs(j + 1);
+            if (!((m - a) * (b - m) < 0) || dist(j) > r + 0.1 || (a <= 0) != (m <= 0) || (b <= 0) != (m <= 0)) continue;
+            if (dip((j - 1.0) / N, (j + 1.0) / N, m > 0)) return true;
         }
+        // ... and in the end intervals, where the extremum need not show
+        // among the samples
+        for (int j : { 1, N })
+            if ((gs(j - 1) <= 0) == (gs(j) <= 0) && std::min(dist(j - 1), dist(j)) < r + 0.1 &&
+                dip((j - 1.0) / N, (double)j / N, gs(j) > 0))
+                return true;
         double gp = gs(0);
         for (int j = 1; j <= N; ++j) {
             double gj = gs(j);
@@ -305,6 +343,7 @@ struct JoinRegion {
 
     bool in_result(const double *q) const
     {
+        if (!closed) return in_U(q, std::fabs(d));
         bool r = in_region(in, q);
         bool u = in_U(q, std::fabs(d));
         return d > 0 ? (r || u) : (r && !u);
@@ -318,16 +357,22 @@ struct JoinRegion {
     }
 };
 
-// The join oracle's checks of a miter or bevel offset (join, limit): every
-// output point away from its segment's ends (10 tol: the corners of the
-// boundary) has the result 3 tol to its left and none 3 tol to its right;
-// every point of the result's boundary -- exact offset points, the join
-// polygons' edges and the evolutes x + N / k where 1 + d k < 0 (the band's
-// edge next to a corner) -- is within tol of the output.
-void check_joins(const kerf_region *in, double d, double tol, const kerf_region *out, int join, double limit)
+// The join oracle's checks of a miter or bevel offset (join, limit; open
+// input: its outline with caps `cap`, or one side): every output point away
+// from its segment's ends (10 tol: the corners of the boundary) has the
+// result (the region U for open input) 3 tol to one side of it -- its left,
+// but the right of one side offset by d < 0 -- and none 3 tol to the other;
+// every point of the result's boundary -- exact offset points, the join and
+// cap polygons' edges, butt ends, end circles and the evolutes x + N / k
+// where 1 + d k < 0 (the band's edge next to a corner) -- is within tol of
+// the output (for one side, exact offset points on that side only, and not
+// where the raw offset only touches U's edge from inside, an isolated point).
+void check_joins(const kerf_region *in, double d, double tol, const kerf_region *out, int join, double limit,
+                 bool outline = false, int cap = KERF_CAP_ROUND)
 {
-    JoinRegion U(in, d, join, limit);
-    const double h = 3 * tol;
+    JoinRegion U(in, d, join, limit, outline, cap);
+    const bool one_side = !U.closed && !outline, flip = one_side && d < 0;
+    const double h = 3 * tol, R = std::fabs(d);
     for (size_t i = 0; i < kerf_region_loop_count(out); ++i) {
         const kerf_curve *c = kerf_region_loop(out, i);
         for (size_t k = 0; k < kerf_curve_segment_count(c); ++k) {
@@ -341,7 +386,7 @@ void check_joins(const kerf_region *in, double d, double tol, const kerf_region 
                 kerf_bezier_deriv(&s, 1, j / 20.0, D, nullptr);
                 if (std::hypot(D[0] - e0[0], D[1] - e0[1]) < 10 * tol || std::hypot(D[0] - e1[0], D[1] - e1[1]) < 10 * tol)
                     continue;
-                double L = std::hypot(D[2], D[3]), right[2] = { D[1] + h * D[3] / L, 0 }, left[2];
+                double L = (flip ? -1 : 1) * std::hypot(D[2], D[3]), right[2], left[2];
                 right[0] = D[0] + h * D[3] / L;
                 right[1] = D[1] - h * D[2] / L;
                 left[0] = D[0] - h * D[3] / L;
@@ -361,36 +406,70 @@ void check_joins(const kerf_region *in, double d, double tol, const kerf_region 
         kerf_bezier s;
         kerf_curve_segment(c, 0, &s, &lo, nullptr, nullptr);
         kerf_curve_segment(c, kerf_curve_segment_count(c) - 1, &s, nullptr, &hi, nullptr);
-        for (int j = 0; j <= 400; ++j) {
-            kerf_frame f;
-            double t = lo + (hi - lo) * j / 400.0;
-            if (kerf_curve_offset_frame(c, d, t, &f, nullptr) != KERF_OK) continue;
-            if (U.in_U(f.point, std::fabs(d) * (1 - 1e-10), 1e-10 * std::fabs(d))) continue;
-            if (in_region(in, f.point) == (d > 0)) continue;
-            double e = distance_to_region(out, f.point);
-            INFO("true boundary point (" << f.point[0] << ", " << f.point[1] << ") is " << e << " from the output");
-            CHECK(e <= tol);
-            ++covered;
+        for (double dd : { d, -d }) {
+            if (dd != d && !outline) continue;
+            for (int j = 0; j <= 400; ++j) {
+                kerf_frame f;
+                double t = lo + (hi - lo) * j / 400.0;
+                if (kerf_curve_offset_frame(c, dd, t, &f, nullptr) != KERF_OK) continue;
+                if (U.in_U(f.point, R * (1 - 1e-10), 1e-10 * R)) continue;
+                if (U.closed && in_region(in, f.point) == (d > 0)) continue;
+                if (one_side) {
+                    bool isolated = true;
+                    for (double step : { -1e-3, 1e-3 }) {
+                        kerf_frame g;
+                        double th = std::min(hi, std::max(lo, t + step * (hi - lo)));
+                        if (kerf_curve_offset_frame(c, dd, th, &g, nullptr) == KERF_OK && !U.in_U(g.point, R - tol))
+                            isolated = false;
+                    }
+                    if (isolated) continue;
+                }
+                double e = distance_to_region(out, f.point);
+                INFO("true boundary point (" << f.point[0] << ", " << f.point[1] << ") is " << e << " from the output");
+                CHECK(e <= tol);
+                ++covered;
+            }
+        }
+        if (outline && !kerf_curve_is_closed(c) && cap == KERF_CAP_ROUND) {
+            // the end circles
+            kerf_bezier s0, s1;
+            double E[2][2];
+            kerf_curve_segment(c, 0, &s0, nullptr, nullptr, nullptr);
+            kerf_curve_segment(c, kerf_curve_segment_count(c) - 1, &s1, nullptr, nullptr, nullptr);
+            kerf_bezier_eval(&s0, 0.0, E[0], nullptr);
+            kerf_bezier_eval(&s1, 1.0, E[1], nullptr);
+            for (int e = 0; e < 2; ++e)
+                for (int j = 0; j < 100; ++j) {
+                    double q[2] = { E[e][0] + R * std::cos(2 * M_PI * j / 100), E[e][1] + R * std::sin(2 * M_PI * j / 100) };
+                    if (U.in_U(q, R * (1 - 1e-10), 1e-10 * R)) continue;
+                    double dist = distance_to_region(out, q);
+                    INFO("end circle point (" << q[0] << ", " << q[1] << ") is " << dist << " from the output");
+                    CHECK(dist <= tol);
+                    ++covered;
+                }
         }
     }
-    // the polygons' edges and the evolutes: on the boundary where the result
-    // lies on one side only (1e-3 tol across: the oracle is exact to far less), with a direction across them
+    // the polygons' edges, butt ends and the evolutes: on the boundary where
+    // the result lies on one side only (1e-3 tol across: the oracle is exact
+    // to far less), with a direction across them
     std::vector<std::array<double, 4>> cand;
+    auto edge = [&](const double *a, const double *b) {
+        double L = std::hypot(b[0] - a[0], b[1] - a[1]);
+        for (int j = 1; j < 50; ++j)
+            cand.push_back({ a[0] + (b[0] - a[0]) * j / 50.0, a[1] + (b[1] - a[1]) * j / 50.0, (b[1] - a[1]) / L,
+                             -(b[0] - a[0]) / L });
+    };
     for (const auto &poly : U.shapes)
-        for (size_t k = 0; k < poly.size(); ++k) {
-            const auto &a = poly[k], &b = poly[(k + 1) % poly.size()];
-            double L = std::hypot(b[0] - a[0], b[1] - a[1]);
-            for (int j = 1; j < 50; ++j)
-                cand.push_back({ a[0] + (b[0] - a[0]) * j / 50.0, a[1] + (b[1] - a[1]) * j / 50.0, (b[1] - a[1]) / L,
-                                 -(b[0] - a[0]) / L });
-        }
+        for (size_t k = 0; k < poly.size(); ++k) edge(poly[k].data(), poly[(k + 1) % poly.size()].data());
+    for (const auto &e : U.ends) edge(e.data(), e.data() + 2);
     for (const auto &sg : U.segs) {
         if (!sg.skip0 && !sg.skip1) continue;
         for (int j = 0; j <= 400; ++j) {
             double D[6], t = j / 400.0;
             kerf_bezier_deriv(&sg.b, 2, t, D, nullptr);
             double v = std::hypot(D[2], D[3]), k = (D[2] * D[5] - D[3] * D[4]) / (v * v * v);
-            if (!(1 + d * k < 0)) continue;
+            // (a stroke: either side)
+            if (!(1 + d * k < 0) && !(outline && 1 - d * k < 0)) continue;
             // the centre of curvature; the evolute runs along the normal there
             cand.push_back({ D[0] - D[3] / v / k, D[1] + D[2] / v / k, D[2] / v, D[3] / v });
         }
@@ -422,7 +501,8 @@ void check_joins(const kerf_region *in, double d, double tol, const kerf_region 
 // distance and coverage tests are check_joins', against the join oracle.
 enum { TOUCH_OK = 1, THIN_OK = 2, ONE_SIDED = 4, MITER = 8, BEVEL = 16 };
 
-void check_valid(const kerf_region *in, double d, double tol, const kerf_region *out, int flags = 0)
+void check_valid(const kerf_region *in, double d, double tol, const kerf_region *out, int flags = 0,
+                 const kerf_trim_options *joins = nullptr)
 {
     const bool touch_ok = flags & TOUCH_OK, thin_ok = flags & THIN_OK;
     size_t nl = kerf_region_loop_count(out);
@@ -492,7 +572,10 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
         }
     }
     if (flags & (MITER | BEVEL)) {
-        check_joins(in, d, tol, out, flags & MITER ? KERF_JOIN_MITER : KERF_JOIN_BEVEL, 1e3);
+        if (joins)
+            check_joins(in, d, tol, out, joins->join, joins->miter_limit, joins->outline, joins->cap);
+        else
+            check_joins(in, d, tol, out, flags & MITER ? KERF_JOIN_MITER : KERF_JOIN_BEVEL, 1e3);
         return;
     }
     // the true boundary is covered
@@ -1425,6 +1508,58 @@ TEST_CASE("random open chains offset on one side pass the checker", "[trim][prop
             }
     }
     CHECK(tested == 128);
+}
+
+// Open chains of lines and cubics with corners (random_open_chain's kind of
+// cubics: tight turns, offsets with cusps), stroked with miter or bevel joins
+// and butt, square or round caps, and offset on one side with those joins,
+// against the join oracle (check_joins): the stroke is the region the
+// segments' normals of length |d| sweep, with the joins' and square caps'
+// polygons (SVG's stroke), and one side is that region's boundary on the
+// side d points to.
+TEST_CASE("random open chains with miter or bevel joins and butt, square or round caps pass the join oracle",
+          "[trim][property]")
+{
+    Rng r(101);
+    int tested = 0;
+    for (int trial = 0; trial < 12; ++trial) {
+        std::vector<kt::Seg> segs;
+        double x = 0, y = r.uniform(-1, 1);
+        for (int k = 0; k < 2 + trial % 3; ++k) {
+            kt::Seg sg;
+            if ((trial + k) % 3 == 0) {
+                double qx = x + r.uniform(0.5, 1.5), qy = r.uniform(-1, 1);
+                sg = line(x, y, qx, qy);
+                x = qx, y = qy;
+            } else {
+                sg.degree = 3;
+                sg.pts = { x, y };
+                for (int i = 1; i <= 3; ++i) {
+                    x += r.uniform(0.3, 1.0);
+                    y = r.uniform(-1, 1);
+                    sg.pts.push_back(x);
+                    sg.pts.push_back(y);
+                }
+            }
+            segs.push_back(sg);
+        }
+        Region in = make_region({ chain(segs, false) });
+        kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+        o.join = trial % 2 ? KERF_JOIN_BEVEL : KERF_JOIN_MITER;
+        o.miter_limit = 1e3;
+        double d = trial % 3 == 0 ? 0.15 : trial % 3 == 1 ? 0.4 : 0.8, tol = (trial / 2) % 2 ? 1e-4 : 1e-6;
+        for (int mode = 0; mode < 5; ++mode) {
+            // one side at +d and -d, then the stroke with each cap
+            o.outline = mode >= 2;
+            o.cap = mode == 2 ? KERF_CAP_BUTT : mode == 3 ? KERF_CAP_SQUARE : KERF_CAP_ROUND;
+            double dm = mode == 1 ? -d : d;
+            INFO("trial " << trial << " join " << o.join << " mode " << mode << " d " << dm << " tol " << tol);
+            Region out = offset(in, dm, tol, o);
+            check_valid(in.r, dm, tol, out.r, (o.outline ? 0 : ONE_SIDED) | (o.join == KERF_JOIN_MITER ? MITER : BEVEL), &o);
+            ++tested;
+        }
+    }
+    CHECK(tested == 60);
 }
 
 static std::vector<kt::Seg> polygon(const std::vector<double> &xy)

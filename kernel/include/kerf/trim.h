@@ -25,7 +25,7 @@ typedef struct kerf_region kerf_region;
 /** Joins at G0 corners of the input. */
 enum {
     KERF_JOIN_ROUND = 0, /**< an exact circular arc about the corner (rational quadratic) */
-    KERF_JOIN_MITER = 1, /**< the offset edges extended to their intersection (limit: round beyond miter_limit) */
+    KERF_JOIN_MITER = 1, /**< the offset edges extended to their intersection (a bevel beyond miter_limit) */
     KERF_JOIN_BEVEL = 2  /**< a straight segment between the offset end points */
 };
 
@@ -81,7 +81,12 @@ KERF_API kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, 
  * (kerf's intersection functions, tol/1e4), the pieces with a sample point
  * closer than |d| - 0.6 tol to the input are dropped (they are inside the
  * swallowtails and overlaps), and the rest are assembled into loops end to
- * end (docs/algorithms/trimming.md).  Closed input gives closed loops (outer
+ * end (docs/algorithms/trimming.md).  With miter and bevel joins, and butt
+ * and square caps, the offset region is the union of the bands the input
+ * segments' normals of length |d| sweep and the joins' and caps' polygons
+ * (no disc about such a corner or end: SVG's stroke), so the boundary can
+ * also run along a segment's end normal or its evolute where its offset turns
+ * back next to the corner.  Closed input gives closed loops (outer
  * counter-clockwise, holes clockwise) that neither cross nor overlap; loops
  * may touch at a point, where offsets touch.  An offset that vanishes gives
  * an empty region (not an error).  Open chains give open
@@ -95,7 +100,8 @@ KERF_API kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, 
  *   KERF_ERR_VERSION  options.version neither 1 nor 2
  *   KERF_WARN_TOLERANCE  an offset missed its tolerance somewhere, or closed
  *                        input left open chains the trimming could not close
- *                        (report.index: how many; the result holds them)
+ *                        (report.index: how many; the result holds them; no
+ *                        test input does any more)
  */
 KERF_API kerf_status kerf_region_offset(const kerf_region *region, double d, double tol,
                                         const kerf_trim_options *options, const kerf_allocator *alloc,
