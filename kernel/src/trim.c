@@ -482,6 +482,8 @@ typedef struct {
     double box[4];
     int kind;       /* PIECE_OFFSET, _JOIN, _NORMAL or _EVOLUTE (how step 4 classifies it) */
     int side;       /* +1: the input lies on the piece's left (d > 0), -1: on its right */
+    int backward;   /* an offset piece of a rational segment where 1 + d k < 0 (it runs
+                       against its progenitor) */
     int cut_end;    /* the piece ends where trimming cut a raw piece (at a crossing) */
     int cut_start;  /* ...starts there */
     int cutter;     /* not part of the offset: only cuts the raw pieces (open chains) */
@@ -649,14 +651,15 @@ static int has_evolute(const kerf_bezier *s)
     return !s->weights && s->degree >= 2 && 3 * s->degree - 3 <= KERF_MAX_DEGREE;
 }
 
-/* Where s's offset by d runs backwards at t (1 + d k < 0) and s has an
- * evolute: its centre of curvature there into Z (on the normal at t, within
- * |d| on the side of d: where the evolute piece ends on the end normal or
- * cap through s(t), which is split there); 0 otherwise. */
+/* Where s's offset by d runs backwards at t (1 + d k < 0): its centre of
+ * curvature there into Z (on the normal at t, within |d| on the side of d:
+ * where the evolute piece ends on the end normal or cap through s(t), which
+ * is split there -- for a circular arc the point its end normals cross at);
+ * 0 otherwise. */
 static int back_centre(const kerf_bezier *s, double d, double t, double *Z)
 {
     double D[6], v2, c;
-    if (!has_evolute(s) || !(speed_factor(s, d, t) < 0)) return 0;
+    if (!(speed_factor(s, d, t) < 0)) return 0;
     kerf_bezier_deriv(s, 2, t, D, NULL);
     v2 = D[2] * D[2] + D[3] * D[3];
     c = D[2] * D[5] - D[3] * D[4];
@@ -1008,6 +1011,9 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
             kerf_curve_segment(off, next, &s, &sa, &sb, NULL);
             if (0.5 * (sa + sb) > b) break;
             from_bezier(&s, &t);
+            /* (rational segments only: circular arcs, whose evolute is a
+             * point; a polynomial one's band edge is its evolute piece) */
+            t.backward = in.weights && b > a && speed_factor(&in, d, (0.5 * (sa + sb) - a) / (b - a)) < 0;
             if (degenerate(&t, 1e-3 * tol)) {
                 ++next;
                 continue;
@@ -1152,8 +1158,11 @@ static int cmp_iseg_points(const void *x, const void *y)
 }
 
 /* The index of the region's segments, with the ends at the join shapes'
- * corners marked (shapes may be empty). */
-static int index_build(const kerf_region *in, const jlist *shapes, const kerf_allocator *alloc, input_index *ix)
+ * corners marked (shapes may be empty) and, when there are shapes, the ends
+ * at G1 joints too (within tol): the region there is the bands, the disc
+ * about a point inside a smooth chain is no part of it (its normals are). */
+static int index_build(const kerf_region *in, const jlist *shapes, double tol, const kerf_allocator *alloc,
+                       input_index *ix)
 {
     size_t i, k, n = 0;
     for (i = 0; i < in->count; ++i) n += kerf_curve_segment_count(in->loops[i]);
@@ -1167,6 +1176,16 @@ static int index_build(const kerf_region *in, const jlist *shapes, const kerf_al
             kerf_curve_segment(in->loops[i], k, &e->seg, NULL, NULL, NULL);
             kerf_bezier_bbox_hull(&e->seg, e->box, e->box + 2, NULL);
             e->skip = 0;
+            if (shapes->count > 0) {
+                const kerf_curve *c = in->loops[i];
+                size_t ns = kerf_curve_segment_count(c);
+                int closed = kerf_curve_is_closed(c);
+                /* joint k - 1 ends before segment k, joint k after it */
+                if ((k > 0 || closed) && kerf__joint_continuity(c, (k + ns - 1) % ns, tol, 1e-9, KERF_G1, NULL) >= KERF_G1)
+                    e->skip |= 1u;
+                if ((k + 1 < ns || closed) && kerf__joint_continuity(c, k, tol, 1e-9, KERF_G1, NULL) >= KERF_G1)
+                    e->skip |= 2u;
+            }
             ix->wmax = fmax(ix->wmax, e->box[2] - e->box[0]);
         }
     qsort(ix->s, ix->n, sizeof(iseg), cmp_iseg);
@@ -2628,6 +2647,25 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
     return st;
 }
 
+/* Turn piece p round (its cut flags with it). */
+static void reverse_piece(tpiece *p)
+{
+    size_t k, n = p->degree;
+    int c;
+    for (k = 0; k < (n + 1) / 2; ++k) {
+        double x = p->pts[2 * k], y = p->pts[2 * k + 1], w = p->w[k];
+        p->pts[2 * k] = p->pts[2 * (n - k)];
+        p->pts[2 * k + 1] = p->pts[2 * (n - k) + 1];
+        p->w[k] = p->w[n - k];
+        p->pts[2 * (n - k)] = x;
+        p->pts[2 * (n - k) + 1] = y;
+        p->w[n - k] = w;
+    }
+    c = p->cut_start;
+    p->cut_start = p->cut_end;
+    p->cut_end = c;
+}
+
 /* Whether a kept piece other than skip has an end within eps of x. */
 static int end_near(const plist *kept, size_t skip, const double *x, double eps)
 {
@@ -2977,7 +3015,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     }
     /* cut, classify by the distance of each sub-piece's middle to the input */
     if (shapes.count > 1) qsort(shapes.s, shapes.count, sizeof(jshape), cmp_jshape);
-    if (index_build(region, &shapes, alloc, &index) != 0) {
+    if (index_build(region, &shapes, tol, alloc, &index) != 0) {
         st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
         goto done;
     }
@@ -2996,6 +3034,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             t.rational = a.weights != NULL;
             t.kind = raw.p[i].kind;
             t.side = raw.p[i].side;
+            t.backward = raw.p[i].backward;
             t.cut_end = c < cuts[i].count;
             if (t.cut_end) {
                 size_t q;
@@ -3045,6 +3084,24 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                 if (!keep) {
                     prev = next;
                     continue;
+                }
+                if (t.kind == PIECE_OFFSET && t.backward && shapes.count > 0) {
+                    /* with miter and bevel joins a stretch of the offset that
+                     * runs backwards (1 + d k < 0) can be boundary too: the
+                     * edge of the fan of normals beyond their centre of
+                     * curvature next to the corner; the region lies on its
+                     * far side from the input then, and the piece is turned
+                     * round to run with the region on the input's side */
+                    double tg[2], pa[2], pb[2], h = KERF_TRIM_KEEP * tol * t.side;
+                    kerf__eval_point(&tb, 0.5, mid);
+                    unit_tangent(&tb, 0.5, tg);
+                    pa[0] = mid[0] + h * tg[1];
+                    pa[1] = mid[1] - h * tg[0];
+                    pb[0] = mid[0] - h * tg[1];
+                    pb[1] = mid[1] + h * tg[0];
+                    if ((in_shape(&shapes, pa) || input_closer(&index, pa, fabs(d))) &&
+                        !(in_shape(&shapes, pb) || input_closer(&index, pb, fabs(d))))
+                        reverse_piece(&t);
                 }
             }
             {

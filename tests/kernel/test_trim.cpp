@@ -158,8 +158,8 @@ bool in_region(const kerf_region *in, const double *q)
 // The offset region of miter and bevel joins, measured independently of the
 // trimming (trimming.md, step 4): the points within |d| of the input along
 // one of its normals (the bands its segments' normals of length |d| sweep),
-// within |d| of a segment's end that is not a miter or bevel corner (a
-// joint that is G1, a round corner) nor a stroke's butt or square end, or
+// within |d| of a chain's end or a corner that is not a miter or bevel
+// corner (an inner one) nor a stroke's butt or square end, or
 // inside a join's polygon (corner, end of one offset, [miter point,] start
 // of the next, on the corner's outer side; a miter beyond the limit is a
 // bevel) or a square cap's; grown onto the region for d > 0, cut out of it
@@ -232,7 +232,13 @@ struct JoinRegion {
                 double turn = ta[0] * tb[1] - ta[1] * tb[0], dot = ta[0] * tb[0] + ta[1] * tb[1];
                 // a stroke has both sides: its corners' outer one
                 double dd = outline && !kerf_curve_is_closed(c) ? (turn > 0 ? 1 : -1) * std::fabs(d) : d;
-                if (std::fabs(std::atan2(turn, dot)) < 1e-7 || !(turn * dd > 0)) continue; // G1, or the inner side
+                if (std::fabs(std::atan2(turn, dot)) < 1e-7) {
+                    // a G1 joint: inside a smooth chain the region is its
+                    // normals, no disc about the joint
+                    a.skip1 = b.skip0 = true;
+                    continue;
+                }
+                if (!(turn * dd > 0)) continue; // the inner side
                 a.skip1 = b.skip0 = true;
                 double V[2] = { a.x[N], a.y[N] };
                 // kerf's normal: the right-hand one, out of the material
@@ -1066,6 +1072,33 @@ TEST_CASE("random closed chains with corners and miter or bevel joins pass the c
             }
     }
     CHECK(tested >= 60);
+}
+
+// A crescent: the lower arc of the circle of radius 2 about the origin and,
+// back between its ends A, B = (-+1.6, 1.2), the lower arc of radius 1.7
+// about (0, 1.2 + sqrt(0.33)); its tips are corners.  Offset outward by more
+// than 1.7 the inner arc's offset runs backwards next to the tips; rational
+// arcs have no evolute piece, the end normals crossing at the centre bound
+// the band there (trimming.md, step 2).
+TEST_CASE("a crescent's tips with miter and bevel joins pass the join oracle", "[trim][oracle]")
+{
+    // the big arc from A counter-clockwise through the bottom to B, in four;
+    // the small one from B clockwise through its bottom back to A, in two
+    double yc = 1.2 + std::sqrt(0.33), a0 = std::atan2(1.2 - yc, 1.6), a1 = -M_PI - a0;
+    double b0 = std::atan2(1.2, -1.6), b1 = std::atan2(1.2, 1.6) + 2 * M_PI;
+    std::vector<kt::Seg> segs;
+    for (int k = 0; k < 4; ++k) segs.push_back(arc(0, 0, 2, b0 + k * (b1 - b0) / 4, b0 + (k + 1) * (b1 - b0) / 4));
+    for (int k = 0; k < 2; ++k) segs.push_back(arc(0, yc, 1.7, a0 + k * (a1 - a0) / 2, a0 + (k + 1) * (a1 - a0) / 2));
+    Region in = make_region({ closed_chain(segs) });
+    for (int join : { KERF_JOIN_MITER, KERF_JOIN_BEVEL })
+        for (double d : { -0.3, 0.5, 1.0, 2.0, 2.6 }) {
+            INFO("join " << join << " d " << d);
+            kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+            o.join = join;
+            o.miter_limit = 1e3;
+            Region out = offset(in, d, 1e-6, o);
+            check_valid(in.r, d, 1e-6, out.r, join == KERF_JOIN_MITER ? MITER : BEVEL, &o);
+        }
 }
 
 TEST_CASE("random closed chains with corners, inward and outward, pass the checker", "[trim][property]")
