@@ -2647,6 +2647,16 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
     return st;
 }
 
+/* The point of b at u moved by h along its right-hand normal into q. */
+static void side_point(const kerf_bezier *b, double u, double h, double *q)
+{
+    double tg[2];
+    kerf__eval_point(b, u, q);
+    unit_tangent(b, u, tg);
+    q[0] += h * tg[1];
+    q[1] -= h * tg[0];
+}
+
 /* Turn piece p round (its cut flags with it). */
 static void reverse_piece(tpiece *p)
 {
@@ -3073,10 +3083,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                          * the piece away from the input: miter and bevel lines
                          * and end normals lie on a shape's edge, and an end
                          * normal on its segment's band's edge as well */
-                        double tg[2], away[2];
-                        unit_tangent(&tb, us[q], tg);
-                        away[0] = mid[0] + t.side * KERF_TRIM_KEEP * tol * tg[1];
-                        away[1] = mid[1] - t.side * KERF_TRIM_KEEP * tol * tg[0];
+                        double away[2];
+                        side_point(&tb, us[q], t.side * KERF_TRIM_KEEP * tol, away);
                         if (in_shape(&shapes, away) || (t.kind != PIECE_OFFSET && input_closer(&index, away, fabs(d))))
                             keep = 0;
                     }
@@ -3086,19 +3094,17 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                     continue;
                 }
                 if (t.kind == PIECE_OFFSET && t.backward && shapes.count > 0) {
-                    /* with miter and bevel joins a stretch of the offset that
-                     * runs backwards (1 + d k < 0) can be boundary too: the
-                     * edge of the fan of normals beyond their centre of
-                     * curvature next to the corner; the region lies on its
-                     * far side from the input then, and the piece is turned
-                     * round to run with the region on the input's side */
-                    double tg[2], pa[2], pb[2], h = KERF_TRIM_KEEP * tol * t.side;
-                    kerf__eval_point(&tb, 0.5, mid);
-                    unit_tangent(&tb, 0.5, tg);
-                    pa[0] = mid[0] + h * tg[1];
-                    pa[1] = mid[1] - h * tg[0];
-                    pb[0] = mid[0] - h * tg[1];
-                    pb[1] = mid[1] + h * tg[0];
+                    /* with miter and bevel joins an arc's offset that runs
+                     * backwards (1 + d k < 0) can be boundary too: the outer
+                     * edge of the fan of its normals beyond their centre,
+                     * next to the corner.  The region lies on the input's
+                     * side of it, but the piece runs against its progenitor,
+                     * the input on its other side: where the region is on
+                     * the side the piece takes for away from the input, and
+                     * not on the other, it is turned round */
+                    double pa[2], pb[2], h = KERF_TRIM_KEEP * tol * t.side;
+                    side_point(&tb, 0.5, h, pa);
+                    side_point(&tb, 0.5, -h, pb);
                     if ((in_shape(&shapes, pa) || input_closer(&index, pa, fabs(d))) &&
                         !(in_shape(&shapes, pb) || input_closer(&index, pb, fabs(d))))
                         reverse_piece(&t);
