@@ -526,15 +526,27 @@ typedef struct {
     double wmax; /* widest box */
 } jlist;
 
+/* Room for one more element in the array *p of count elements (capacity
+ * *cap, doubled from `first`); nonzero when out of memory. */
+static int room_for_one(const kerf_allocator *a, void **p, size_t count, size_t *cap, size_t elem, size_t first)
+{
+    void *np;
+    size_t nc;
+    if (count < *cap) return 0;
+    nc = *cap ? 2 * *cap : first;
+    np = kerf__enlarge(a, *p, count, nc, elem);
+    if (!np) return -1;
+    *p = np;
+    *cap = nc;
+    return 0;
+}
+
 static int jlist_push(jlist *l, const jshape *j)
 {
-    if (l->count == l->cap) {
-        size_t nc = l->cap ? 2 * l->cap : 16;
-        jshape *np = (jshape *)kerf__enlarge(l->alloc, l->s, l->count, nc, sizeof *np);
-        if (!np) return -1;
-        l->s = np;
-        l->cap = nc;
-    }
+    void *p = l->s;
+    int r = room_for_one(l->alloc, &p, l->count, &l->cap, sizeof *j, 16);
+    l->s = (jshape *)p;
+    if (r) return -1;
     l->s[l->count++] = *j;
     return 0;
 }
@@ -551,13 +563,10 @@ static int degenerate(const tpiece *p, double eps)
 
 static int plist_push(plist *l, const tpiece *p)
 {
-    if (l->count == l->cap) {
-        size_t nc = l->cap ? 2 * l->cap : 64;
-        tpiece *np = (tpiece *)kerf__enlarge(l->alloc, l->p, l->count, nc, sizeof *np);
-        if (!np) return -1;
-        l->p = np;
-        l->cap = nc;
-    }
+    void *q = l->p;
+    int r = room_for_one(l->alloc, &q, l->count, &l->cap, sizeof *p, 64);
+    l->p = (tpiece *)q;
+    if (r) return -1;
     l->p[l->count++] = *p;
     return 0;
 }

@@ -1478,22 +1478,27 @@ TEST_CASE("trimming regressions: slivers and spurs at shallow crossings, inner c
 }
 
 // An open chain of n random cubics, x increasing along each control polygon.
+// A cubic from (x, y) rightwards: each control point dx in [lo, hi] on, y
+// in [-1, 1]; (x, y) moves to its end.
+static kt::Seg random_cubic(Rng &r, double &x, double &y, double lo, double hi)
+{
+    kt::Seg s;
+    s.degree = 3;
+    s.pts = { x, y };
+    for (int i = 1; i <= 3; ++i) {
+        x += r.uniform(lo, hi);
+        y = r.uniform(-1, 1);
+        s.pts.push_back(x);
+        s.pts.push_back(y);
+    }
+    return s;
+}
+
 static kerf_curve *random_open_chain(Rng &r, int n)
 {
     std::vector<kt::Seg> segs;
     double x = 0, y = r.uniform(-1, 1);
-    for (int k = 0; k < n; ++k) {
-        kt::Seg s;
-        s.degree = 3;
-        s.pts = { x, y };
-        for (int i = 1; i <= 3; ++i) {
-            x += r.uniform(0.5, 1.5);
-            y = r.uniform(-1, 1);
-            s.pts.push_back(x);
-            s.pts.push_back(y);
-        }
-        segs.push_back(s);
-    }
+    for (int k = 0; k < n; ++k) segs.push_back(random_cubic(r, x, y, 0.5, 1.5));
     kerf_curve *c = chain(segs, false);
     return c;
 }
@@ -1559,22 +1564,13 @@ TEST_CASE("random open chains with miter or bevel joins and butt, square or roun
         std::vector<kt::Seg> segs;
         double x = 0, y = r.uniform(-1, 1);
         for (int k = 0; k < 2 + trial % 3; ++k) {
-            kt::Seg sg;
             if ((trial + k) % 3 == 0) {
                 double qx = x + r.uniform(0.5, 1.5), qy = r.uniform(-1, 1);
-                sg = line(x, y, qx, qy);
+                segs.push_back(line(x, y, qx, qy));
                 x = qx, y = qy;
             } else {
-                sg.degree = 3;
-                sg.pts = { x, y };
-                for (int i = 1; i <= 3; ++i) {
-                    x += r.uniform(0.3, 1.0);
-                    y = r.uniform(-1, 1);
-                    sg.pts.push_back(x);
-                    sg.pts.push_back(y);
-                }
+                segs.push_back(random_cubic(r, x, y, 0.3, 1.0));
             }
-            segs.push_back(sg);
         }
         Region in = make_region({ chain(segs, false) });
         kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
