@@ -1,6 +1,7 @@
 """Trimmed offsets through Python and the command line."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -9,17 +10,20 @@ import kerf
 from kerf import io as kio
 
 
+def arc(cx, cy, R, a0, a1):
+    """The arc of radius R about (cx, cy) from angle a0 to a1 (|a1 - a0| < pi)."""
+    h, m = 0.5 * (a1 - a0), 0.5 * (a0 + a1)
+    r1 = R / math.cos(h)
+    return kerf.Bezier([[cx + R * math.cos(a0), cy + R * math.sin(a0)],
+                        [cx + r1 * math.cos(m), cy + r1 * math.sin(m)],
+                        [cx + R * math.cos(a1), cy + R * math.sin(a1)]], [1, math.cos(h), 1])
+
+
 def circle(cx, cy, R, ccw=True):
     segs = []
     for k in range(4):
         a0, a1 = k * math.pi / 2, (k + 1) * math.pi / 2
-        if not ccw:
-            a0, a1 = -a0, -a1
-        h, m = 0.5 * (a1 - a0), 0.5 * (a0 + a1)
-        r1 = R / math.cos(h)
-        segs.append(kerf.Bezier([[cx + R * math.cos(a0), cy + R * math.sin(a0)],
-                                 [cx + r1 * math.cos(m), cy + r1 * math.sin(m)],
-                                 [cx + R * math.cos(a1), cy + R * math.sin(a1)]], [1, math.cos(h), 1]))
+        segs.append(arc(cx, cy, R, a0, a1) if ccw else arc(cx, cy, R, -a0, -a1))
     return kerf.Curve(segs, closed=True)
 
 
@@ -74,6 +78,30 @@ def test_joins():
         assert area(r) == pytest.approx(a, rel=1e-6), join
     with pytest.raises(kerf.InvalidArgumentError):
         kerf.offset_region([sq], 0.5, join="nonsense")
+
+
+def test_miter_and_bevel_joins_past_the_curvature_radius_close():
+    # a crescent: arcs of radius 2 about the origin and 1.7 about (0, yc),
+    # tips (-+1.6, 1.2); grown by 2, more than the inner radius, its bevel
+    # joins leave the fan of the inner arc's normals beyond their centre
+    # standing out, its top at (0, yc + 0.3)
+    yc = 1.2 + math.sqrt(0.33)
+    a0, b0, b1 = math.atan2(1.2 - yc, 1.6), math.atan2(1.2, -1.6), math.atan2(1.2, 1.6) + 2 * math.pi
+    a1 = -math.pi - a0
+    segs = [arc(0, 0, 2, b0 + k * (b1 - b0) / 4, b0 + (k + 1) * (b1 - b0) / 4) for k in range(4)]
+    segs += [arc(0, yc, 1.7, a0 + k * (a1 - a0) / 2, a0 + (k + 1) * (a1 - a0) / 2) for k in range(2)]
+    crescent = kerf.Curve(segs, closed=True)
+    areas = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # closed: no "open chains" warning
+        for join in ("round", "miter", "bevel"):
+            (r,) = kerf.offset_region([crescent], 2.0, tol=1e-6, join=join)
+            assert r.closed
+            areas[join] = area(r)
+            if join == "bevel":
+                assert r.nearest([0, yc + 0.3])[2] < 1e-6
+    # bevels cut the round joins' discs, miters grow past them
+    assert areas["bevel"] < areas["round"] < areas["miter"]
 
 
 def test_parabola_trimmed():
