@@ -348,6 +348,23 @@ static void chain_end(const kerf_curve *c, int last, double *p)
     kerf__eval_point(&s, last ? 1.0 : 0.0, p);
 }
 
+/* The first of n elements (size bytes each from base, sorted by the double
+ * at byte offset off: their boxes' smallest x) whose value is not below x. */
+static size_t first_from(const void *base, size_t n, size_t size, size_t off, double x)
+{
+    size_t lo = 0, hi = n;
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        double v;
+        memcpy(&v, (const char *)base + mid * size + off, sizeof v);
+        if (v < x)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
 /* A curve's box (of its segments' control points) and its index. */
 typedef struct {
     double box[4];
@@ -383,7 +400,6 @@ static void loop_box(const kerf_curve *c, double *box)
 static size_t nest_window(const kerf_curve *c, const lbox *boxes, size_t nb, double wmax, double *q, double *qhi)
 {
     double qlo = HUGE_VAL;
-    size_t lo = 0, hi = nb;
     int m;
     *qhi = -HUGE_VAL;
     for (m = 0; m < 3; ++m) {
@@ -391,14 +407,7 @@ static size_t nest_window(const kerf_curve *c, const lbox *boxes, size_t nb, dou
         qlo = fmin(qlo, q[2 * m]);
         *qhi = fmax(*qhi, q[2 * m]);
     }
-    while (lo < hi) {
-        size_t mid = (lo + hi) / 2;
-        if (boxes[mid].box[0] < qlo - wmax)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo;
+    return first_from(boxes, nb, sizeof *boxes, offsetof(lbox, box), qlo - wmax);
 }
 
 kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curves, double tol,
@@ -994,6 +1003,8 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
     kerf_report rep = KERF_REPORT_INIT;
     size_t n = kerf_curve_segment_count(loop), m, i, next = 0, first_piece = l->count;
     int closed = kerf_curve_is_closed(loop);
+    /* whether this loop's joins or caps can make shapes (push_join, add_cap) */
+    int shaped = o->join != KERF_JOIN_ROUND || (!closed && o->outline && o->cap != KERF_CAP_ROUND);
     unsigned char *evo; /* segments next to a miter or bevel corner or a butt or square end */
     kerf_status st;
     oo.method = o->method;
@@ -1021,8 +1032,9 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
             if (0.5 * (sa + sb) > b) break;
             from_bezier(&s, &t);
             /* (rational segments only: circular arcs, whose evolute is a
-             * point; a polynomial one's band edge is its evolute piece) */
-            t.backward = in.weights && b > a && speed_factor(&in, d, (0.5 * (sa + sb) - a) / (b - a)) < 0;
+             * point; a polynomial one's band edge is its evolute piece; and
+             * only where joins or caps make shapes, the flag's one use) */
+            t.backward = shaped && in.weights && b > a && speed_factor(&in, d, (0.5 * (sa + sb) - a) / (b - a)) < 0;
             if (degenerate(&t, 1e-3 * tol)) {
                 ++next;
                 continue;
@@ -1179,24 +1191,25 @@ static int index_build(const kerf_region *in, const jlist *shapes, double tol, c
     ix->n = 0;
     ix->wmax = 0.0;
     if (!ix->s) return -1;
-    for (i = 0; i < in->count; ++i)
-        for (k = 0; k < kerf_curve_segment_count(in->loops[i]); ++k) {
+    for (i = 0; i < in->count; ++i) {
+        const kerf_curve *c = in->loops[i];
+        size_t ns = kerf_curve_segment_count(c), base = ix->n;
+        for (k = 0; k < ns; ++k) {
             iseg *e = &ix->s[ix->n++];
-            kerf_curve_segment(in->loops[i], k, &e->seg, NULL, NULL, NULL);
+            kerf_curve_segment(c, k, &e->seg, NULL, NULL, NULL);
             kerf_bezier_bbox_hull(&e->seg, e->box, e->box + 2, NULL);
             e->skip = 0;
-            if (shapes->count > 0) {
-                const kerf_curve *c = in->loops[i];
-                size_t ns = kerf_curve_segment_count(c);
-                int closed = kerf_curve_is_closed(c);
-                /* joint k - 1 ends before segment k, joint k after it */
-                if ((k > 0 || closed) && kerf__joint_continuity(c, (k + ns - 1) % ns, tol, 1e-9, KERF_G1, NULL) >= KERF_G1)
-                    e->skip |= 1u;
-                if ((k + 1 < ns || closed) && kerf__joint_continuity(c, k, tol, 1e-9, KERF_G1, NULL) >= KERF_G1)
-                    e->skip |= 2u;
-            }
             ix->wmax = fmax(ix->wmax, e->box[2] - e->box[0]);
         }
+        /* joint k ends segment k and starts the next one (before sorting,
+         * the loop's segments are ix->s[base..]) */
+        for (k = 0; shapes->count > 0 && k < ns; ++k)
+            if ((k + 1 < ns || kerf_curve_is_closed(c)) &&
+                kerf__joint_continuity(c, k, tol, 1e-9, KERF_G1, NULL) >= KERF_G1) {
+                ix->s[base + k].skip |= 2u;
+                ix->s[base + (k + 1) % ns].skip |= 1u;
+            }
+    }
     qsort(ix->s, ix->n, sizeof(iseg), cmp_iseg);
     if (shapes->count > 0 && ix->n > 0) {
         /* the shapes name their segments by points array: found by bisection */
@@ -1291,17 +1304,9 @@ static int one_closer(const kerf_bezier *s, const double *b, const double *q, do
  * whose boxes are within r tested. */
 static int input_closer(const input_index *ix, const double *q, double r)
 {
-    size_t lo = 0, hi = ix->n, k;
-    double x0 = q[0] - r - ix->wmax;
+    size_t k;
     if (!(r > 0)) return 0;
-    while (lo < hi) {
-        size_t mid = (lo + hi) / 2;
-        if (ix->s[mid].box[0] < x0)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    for (k = lo; k < ix->n && ix->s[k].box[0] <= q[0] + r; ++k)
+    for (k = first_from(ix->s, ix->n, sizeof *ix->s, offsetof(iseg, box), q[0] - r - ix->wmax); k < ix->n && ix->s[k].box[0] <= q[0] + r; ++k)
         if (one_closer(&ix->s[k].seg, ix->s[k].box, q, r, ix->s[k].skip)) return 1;
     return 0;
 }
@@ -1316,16 +1321,8 @@ static int cmp_jshape(const void *x, const void *y)
  * boxes' smallest x). */
 static int in_shape(const jlist *sh, const double *q)
 {
-    size_t lo = 0, hi = sh->count, k;
-    double x0 = q[0] - sh->wmax;
-    while (lo < hi) {
-        size_t mid = (lo + hi) / 2;
-        if (sh->s[mid].box[0] < x0)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    for (k = lo; k < sh->count && sh->s[k].box[0] <= q[0]; ++k) {
+    size_t k;
+    for (k = first_from(sh->s, sh->count, sizeof *sh->s, offsetof(jshape, box), q[0] - sh->wmax); k < sh->count && sh->s[k].box[0] <= q[0]; ++k) {
         const jshape *j = &sh->s[k];
         int e, in = 1;
         if (j->n < 3 || q[0] >= j->box[2] || q[1] <= j->box[1] || q[1] >= j->box[3]) continue;
