@@ -502,14 +502,15 @@ void check_joins(const kerf_region *in, double d, double tol, const kerf_region 
 // direction, not a nesting (there is no region), so their orientation is
 // not checked, and isolated true boundary points (the raw offset touching
 // the band within |d| from inside) are not required.
-// MITER, BEVEL: the output has miter (limit 1000, so that none becomes a
-// bevel) or bevel joins, which lie off the |d| boundary by design: the
-// distance and coverage tests are check_joins', against the join oracle.
-enum { TOUCH_OK = 1, THIN_OK = 2, ONE_SIDED = 4, MITER = 8, BEVEL = 16 };
+// joins: the options of an offset with miter or bevel joins, which lie off
+// the |d| boundary by design: the distance and coverage tests are then
+// check_joins', against the join oracle.
+enum { TOUCH_OK = 1, THIN_OK = 2, ONE_SIDED = 4 };
 
 void check_valid(const kerf_region *in, double d, double tol, const kerf_region *out, int flags = 0,
                  const kerf_trim_options *joins = nullptr)
 {
+    const bool joined = joins && joins->join != KERF_JOIN_ROUND;
     const bool touch_ok = flags & TOUCH_OK, thin_ok = flags & THIN_OK;
     size_t nl = kerf_region_loop_count(out);
     bool closed_input = true;
@@ -570,18 +571,15 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
             for (int j = 0; j <= 20; ++j) {
                 double q[2];
                 kerf_bezier_eval(&s, j / 20.0, q, nullptr);
-                if (flags & (MITER | BEVEL)) continue; // check_joins below
+                if (joined) continue; // check_joins below
                 double dist = distance_to_region(in, q);
                 INFO("output point (" << q[0] << ", " << q[1] << ") at distance " << dist);
                 CHECK(std::fabs(dist - std::fabs(d)) <= tol);
             }
         }
     }
-    if (flags & (MITER | BEVEL)) {
-        if (joins)
-            check_joins(in, d, tol, out, joins->join, joins->miter_limit, joins->outline, joins->cap);
-        else
-            check_joins(in, d, tol, out, flags & MITER ? KERF_JOIN_MITER : KERF_JOIN_BEVEL, 1e3);
+    if (joined) {
+        check_joins(in, d, tol, out, joins->join, joins->miter_limit, joins->outline, joins->cap);
         return;
     }
     // the true boundary is covered
@@ -643,6 +641,16 @@ Region offset(const Region &in, double d, double tol, const kerf_trim_options &o
     INFO(rep.message);
     REQUIRE(st == KERF_OK);
     return out;
+}
+
+// Options with miter or bevel joins for the join oracle: the miter limit
+// high enough for no miter to become a bevel (at spikes they reach far out).
+kerf_trim_options joined_options(int join)
+{
+    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+    o.join = join;
+    o.miter_limit = 1e3;
+    return o;
 }
 
 Region offset(const Region &in, double d, double tol, int join = KERF_JOIN_ROUND, double fillet = 0.0)
@@ -1057,17 +1065,9 @@ TEST_CASE("random closed chains with corners and miter or bevel joins pass the c
             for (double d : { -0.6, -0.25, 0.4, 1.3 }) {
                 double tol = trial % 2 ? 1e-4 : 1e-6;
                 INFO("trial " << trial << " join " << join << " d " << d << " tol " << tol);
-                // a miter beyond its limit is a bevel: the limit high enough
-                // for none to be (at spikes the miters reach far out)
-                Region out;
-                kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
-                o.join = join;
-                o.miter_limit = 1e3;
-                kerf_report rep = KERF_REPORT_INIT;
-                kerf_status st = kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep);
-                INFO(rep.message);
-                REQUIRE(st == KERF_OK);
-                check_valid(in.r, d, tol, out.r, join == KERF_JOIN_MITER ? MITER : BEVEL);
+                kerf_trim_options o = joined_options(join);
+                Region out = offset(in, d, tol, o);
+                check_valid(in.r, d, tol, out.r, 0, &o);
                 ++tested;
             }
     }
@@ -1093,11 +1093,9 @@ TEST_CASE("a crescent's tips with miter and bevel joins pass the join oracle", "
     for (int join : { KERF_JOIN_MITER, KERF_JOIN_BEVEL })
         for (double d : { -0.3, 0.5, 1.0, 2.0, 2.6 }) {
             INFO("join " << join << " d " << d);
-            kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
-            o.join = join;
-            o.miter_limit = 1e3;
+            kerf_trim_options o = joined_options(join);
             Region out = offset(in, d, 1e-6, o);
-            check_valid(in.r, d, 1e-6, out.r, join == KERF_JOIN_MITER ? MITER : BEVEL, &o);
+            check_valid(in.r, d, 1e-6, out.r, 0, &o);
         }
 }
 
@@ -1573,9 +1571,7 @@ TEST_CASE("random open chains with miter or bevel joins and butt, square or roun
             }
         }
         Region in = make_region({ chain(segs, false) });
-        kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
-        o.join = trial % 2 ? KERF_JOIN_BEVEL : KERF_JOIN_MITER;
-        o.miter_limit = 1e3;
+        kerf_trim_options o = joined_options(trial % 2 ? KERF_JOIN_BEVEL : KERF_JOIN_MITER);
         double d = trial % 3 == 0 ? 0.15 : trial % 3 == 1 ? 0.4 : 0.8, tol = (trial / 2) % 2 ? 1e-4 : 1e-6;
         for (int mode = 0; mode < 5; ++mode) {
             // one side at +d and -d, then the stroke with each cap
@@ -1584,7 +1580,7 @@ TEST_CASE("random open chains with miter or bevel joins and butt, square or roun
             double dm = mode == 1 ? -d : d;
             INFO("trial " << trial << " join " << o.join << " mode " << mode << " d " << dm << " tol " << tol);
             Region out = offset(in, dm, tol, o);
-            check_valid(in.r, dm, tol, out.r, (o.outline ? 0 : ONE_SIDED) | (o.join == KERF_JOIN_MITER ? MITER : BEVEL), &o);
+            check_valid(in.r, dm, tol, out.r, o.outline ? 0 : ONE_SIDED, &o);
             ++tested;
         }
     }
