@@ -663,10 +663,12 @@ static double speed_factor(const kerf_bezier *s, double d, double t)
     return 1.0 + d * (D[2] * D[5] - D[3] * D[4]) / (v2 * sqrt(v2));
 }
 
-/* Segments push_evolute gives an evolute: polynomial, degree 2..11. */
+/* Segments push_evolute gives an evolute: polynomial of degree 2..11
+ * (evolute degree 3n - 3), rational of degree 2..6 (6n - 6). */
 static int has_evolute(const kerf_bezier *s)
 {
-    return !s->weights && s->degree >= 2 && 3 * s->degree - 3 <= KERF_MAX_DEGREE;
+    if (s->degree < 2) return 0;
+    return s->weights ? 6 * s->degree - 6 <= KERF_MAX_DEGREE : 3 * s->degree - 3 <= KERF_MAX_DEGREE;
 }
 
 /* Where s's offset by d runs backwards at t (1 + d k < 0): its centre of
@@ -906,52 +908,175 @@ static double factor_root(const kerf_bezier *s, double d, double a, double b)
     return b;
 }
 
+/* The Bernstein polynomial c of degree N, whose true degree is below N,
+ * in degree N - 1 (out): the two recursions of degree elevation solved from
+ * the left for the first half of the coefficients and from the right for
+ * the second, each dividing by the larger factor (stable). */
+static void bern_lower(size_t N, const double *c, double *out)
+{
+    double left[3 * KERF_MAX_DEGREE + 1], right[3 * KERF_MAX_DEGREE + 1];
+    size_t i;
+    left[0] = c[0];
+    for (i = 1; i < N; ++i) left[i] = ((double)N * c[i] - (double)i * left[i - 1]) / (double)(N - i);
+    right[N - 1] = c[N];
+    for (i = N - 1; i >= 1; --i) right[i - 1] = ((double)N * c[i] - (double)(N - i) * right[i]) / (double)i;
+    for (i = 0; i < N; ++i) out[i] = 2 * i < N ? left[i] : right[i];
+}
+
+/* The first and second derivatives' Bernstein coefficients of c (degree n):
+ * d1 (degree n - 1), d2 (degree n - 2). */
+static void bern_derivs(size_t n, const double *c, double *d1, double *d2)
+{
+    size_t i;
+    for (i = 0; i < n; ++i) d1[i] = (double)n * (c[i + 1] - c[i]);
+    for (i = 0; i + 1 < n; ++i) d2[i] = (double)(n - 1) * (d1[i + 1] - d1[i]);
+}
+
+/* The evolute e = x + |x'|^2 J x' / (x' x x'') of segment s (degree n >= 2)
+ * as homogeneous rows h (x w, y w, w), stride 3; returns its degree.
+ * Polynomial: x c - v2 y', y c + v2 x', c with c = x' x x'' (degree
+ * 2n - 3) and v2 = |x'|^2, degree 3n - 3.  Rational, from the homogeneous
+ * X = (X, Y, W): x' = Q / W^2 with Q = X' W - X W' (true degree 2n - 2)
+ * and x' x x'' = det(X, X', X'') / W^3 (true degree 3n - 6), so e is
+ * (X W^2 det - |Q|^2 Qy, Y W^2 det + |Q|^2 Qx, W^3 det), degree 6n - 6 (an
+ * ellipse's, a sextic). */
+static size_t evolute_rows(const kerf_bezier *s, double *h)
+{
+    enum { M = 3 * KERF_MAX_DEGREE + 1 };
+    size_t n = s->degree, m, i;
+    double t1[2 * M], t2[2 * M];
+    if (!s->weights) {
+        double px[KERF_MAX_DEGREE + 1], py[KERF_MAX_DEGREE + 1], x1[2][KERF_MAX_DEGREE], x2[2][KERF_MAX_DEGREE];
+        double c[2 * KERF_MAX_DEGREE], v2[2 * KERF_MAX_DEGREE], wr[M];
+        m = 3 * n - 3;
+        for (i = 0; i <= n; ++i) {
+            px[i] = s->points[2 * i];
+            py[i] = s->points[2 * i + 1];
+        }
+        bern_derivs(n, px, x1[0], x2[0]);
+        bern_derivs(n, py, x1[1], x2[1]);
+        /* c = x' x x'' (degree 2n - 3), v2 = |x'|^2 (degree 2n - 2) */
+        kerf__bern_mul(n - 1, x1[0], n - 2, x2[1], t1);
+        kerf__bern_mul(n - 1, x1[1], n - 2, x2[0], t2);
+        for (i = 0; i <= 2 * n - 3; ++i) c[i] = t1[i] - t2[i];
+        kerf__bern_mul(n - 1, x1[0], n - 1, x1[0], t1);
+        kerf__bern_mul(n - 1, x1[1], n - 1, x1[1], t2);
+        for (i = 0; i <= 2 * n - 2; ++i) v2[i] = t1[i] + t2[i];
+        kerf__bern_mul(n, px, 2 * n - 3, c, t1);
+        kerf__bern_mul(2 * n - 2, v2, n - 1, x1[1], t2);
+        for (i = 0; i <= m; ++i) h[3 * i] = t1[i] - t2[i];
+        kerf__bern_mul(n, py, 2 * n - 3, c, t1);
+        kerf__bern_mul(2 * n - 2, v2, n - 1, x1[0], t2);
+        for (i = 0; i <= m; ++i) h[3 * i + 1] = t1[i] + t2[i];
+        kerf__elevate_rows(2 * n - 3, 1, c, n, wr);
+        for (i = 0; i <= m; ++i) h[3 * i + 2] = wr[i];
+        return m;
+    } else {
+        double X[3][KERF_MAX_DEGREE + 1], X1[3][KERF_MAX_DEGREE], X2[3][KERF_MAX_DEGREE];
+        double Q[2][2 * KERF_MAX_DEGREE], det[M], minor[2 * KERF_MAX_DEGREE], v2[M], w2d[M], tmp[M];
+        size_t k, a, b;
+        m = 6 * n - 6;
+        for (i = 0; i <= n; ++i) {
+            X[2][i] = s->weights[i];
+            X[0][i] = s->points[2 * i] * s->weights[i];
+            X[1][i] = s->points[2 * i + 1] * s->weights[i];
+        }
+        for (k = 0; k < 3; ++k) bern_derivs(n, X[k], X1[k], X2[k]);
+        /* Q = X' W - X W' (degree 2n - 1, true 2n - 2) */
+        for (k = 0; k < 2; ++k) {
+            kerf__bern_mul(n - 1, X1[k], n, X[2], t1);
+            kerf__bern_mul(n, X[k], n - 1, X1[2], t2);
+            for (i = 0; i <= 2 * n - 1; ++i) t1[i] -= t2[i];
+            bern_lower(2 * n - 1, t1, Q[k]);
+        }
+        /* det(X, X', X'') = sum over the rows of X_k (X'_a X''_b - X'_b X''_a),
+         * (k, a, b) cyclic (degree 3n - 3, true 3n - 6) */
+        for (i = 0; i <= 3 * n - 3; ++i) det[i] = 0.0;
+        for (k = 0; k < 3; ++k) {
+            a = (k + 1) % 3;
+            b = (k + 2) % 3;
+            kerf__bern_mul(n - 1, X1[a], n - 2, X2[b], t1);
+            kerf__bern_mul(n - 1, X1[b], n - 2, X2[a], t2);
+            for (i = 0; i <= 2 * n - 3; ++i) minor[i] = t1[i] - t2[i];
+            kerf__bern_mul(n, X[k], 2 * n - 3, minor, t1);
+            for (i = 0; i <= 3 * n - 3; ++i) det[i] += t1[i];
+        }
+        for (k = 3 * n - 3; k > 3 * n - 6; --k) {
+            bern_lower(k, det, tmp);
+            memcpy(det, tmp, k * sizeof(double));
+        }
+        /* v2 = |Q|^2 (degree 4n - 4); w2d = W^2 det (degree 5n - 6) */
+        kerf__bern_mul(2 * n - 2, Q[0], 2 * n - 2, Q[0], t1);
+        kerf__bern_mul(2 * n - 2, Q[1], 2 * n - 2, Q[1], t2);
+        for (i = 0; i <= 4 * n - 4; ++i) v2[i] = t1[i] + t2[i];
+        kerf__bern_mul(n, X[2], n, X[2], t1);
+        kerf__bern_mul(2 * n, t1, 3 * n - 6, det, w2d);
+        for (k = 0; k < 2; ++k) {
+            kerf__bern_mul(n, X[k], 5 * n - 6, w2d, t1);
+            kerf__bern_mul(4 * n - 4, v2, 2 * n - 2, Q[1 - k], t2);
+            for (i = 0; i <= m; ++i) h[3 * i + k] = k == 0 ? t1[i] - t2[i] : t1[i] + t2[i];
+        }
+        kerf__bern_mul(n, X[2], 5 * n - 6, w2d, t1);
+        for (i = 0; i <= m; ++i) h[3 * i + 2] = t1[i];
+        return m;
+    }
+}
+
+/* The larger side of segment s's control box. */
+static double seg_size(const kerf_bezier *s)
+{
+    double box[4] = { HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+    size_t i;
+    for (i = 0; i <= s->degree; ++i) {
+        box[0] = fmin(box[0], s->points[2 * i]);
+        box[1] = fmin(box[1], s->points[2 * i + 1]);
+        box[2] = fmax(box[2], s->points[2 * i]);
+        box[3] = fmax(box[3], s->points[2 * i + 1]);
+    }
+    return fmax(box[2] - box[0], box[3] - box[1]);
+}
+
+/* Whether the rows h (degree m) are one point: a circular arc's evolute
+ * (its centre) -- within 1e-9 of the segment's size. */
+static int rows_one_point(size_t m, const double *h, double size)
+{
+    double x0, y0;
+    size_t i;
+    if (h[2] == 0.0) return 0;
+    x0 = h[0] / h[2];
+    y0 = h[1] / h[2];
+    for (i = 1; i <= m; ++i) {
+        double w = h[3 * i + 2];
+        if (w == 0.0 || fabs(h[3 * i] / w - x0) > 1e-9 * size || fabs(h[3 * i + 1] / w - y0) > 1e-9 * size)
+            return 0;
+    }
+    return 1;
+}
+
+/* Whether s is a circular arc: rational, its evolute one point. */
+static int circular(const kerf_bezier *s)
+{
+    double h[3 * (KERF_MAX_DEGREE + 1)];
+    if (!s->weights || !has_evolute(s)) return 0;
+    return rows_one_point(evolute_rows(s, h), h, seg_size(s));
+}
+
 /* The evolute of segment s (its centres of curvature) over each stretch
  * where its offset by d runs backwards (1 + d k < 0, between two of the
  * offset's cusps or a cusp and an end), as raw pieces in s's direction: next
  * to a miter or bevel corner, where the disc about the corner no longer
  * covers it, the evolute can be the edge of the band (trimming.md, step 2).
- * Polynomial segments of degree 2..11 (the evolute x + |x'|^2 J x' /
- * (x' x x''), J the quarter turn to the left, is rational of degree
- * 3n - 3); rational ones are left without one. */
+ * Segments of has_evolute (evolute_rows); a circular arc's evolute is a
+ * point, its centre, and gives no piece. */
 static int push_evolute(plist *l, const kerf_bezier *s, double d)
 {
-    size_t n = s->degree, m, i;
-    double x1[2][KERF_MAX_DEGREE], x2[2][KERF_MAX_DEGREE], c[2 * KERF_MAX_DEGREE], v2[2 * KERF_MAX_DEGREE];
-    double px[KERF_MAX_DEGREE + 1], py[KERF_MAX_DEGREE + 1], t1[3 * KERF_MAX_DEGREE + 1], t2[3 * KERF_MAX_DEGREE + 1];
     double h[3 * (KERF_MAX_DEGREE + 1)], lo[3 * (KERF_MAX_DEGREE + 1)], hi[3 * (KERF_MAX_DEGREE + 1)];
-    double wr[KERF_MAX_DEGREE + 1], start = -1.0, prev = 0.0;
+    double start = -1.0, prev = 0.0;
+    size_t m;
     int k, neg;
     if (!has_evolute(s)) return 0;
-    m = 3 * n - 3;
-    for (i = 0; i <= n; ++i) {
-        px[i] = s->points[2 * i];
-        py[i] = s->points[2 * i + 1];
-    }
-    for (i = 0; i < n; ++i) {
-        x1[0][i] = (double)n * (px[i + 1] - px[i]);
-        x1[1][i] = (double)n * (py[i + 1] - py[i]);
-    }
-    for (i = 0; i + 1 < n; ++i) {
-        x2[0][i] = (double)(n - 1) * (x1[0][i + 1] - x1[0][i]);
-        x2[1][i] = (double)(n - 1) * (x1[1][i + 1] - x1[1][i]);
-    }
-    /* c = x' x x'' (degree 2n - 3), v2 = |x'|^2 (degree 2n - 2) */
-    kerf__bern_mul(n - 1, x1[0], n - 2, x2[1], t1);
-    kerf__bern_mul(n - 1, x1[1], n - 2, x2[0], t2);
-    for (i = 0; i <= 2 * n - 3; ++i) c[i] = t1[i] - t2[i];
-    kerf__bern_mul(n - 1, x1[0], n - 1, x1[0], t1);
-    kerf__bern_mul(n - 1, x1[1], n - 1, x1[1], t2);
-    for (i = 0; i <= 2 * n - 2; ++i) v2[i] = t1[i] + t2[i];
-    /* homogeneous rows: x c - v2 y', y c + v2 x', c (elevated to 3n - 3) */
-    kerf__bern_mul(n, px, 2 * n - 3, c, t1);
-    kerf__bern_mul(2 * n - 2, v2, n - 1, x1[1], t2);
-    for (i = 0; i <= m; ++i) h[3 * i] = t1[i] - t2[i];
-    kerf__bern_mul(n, py, 2 * n - 3, c, t1);
-    kerf__bern_mul(2 * n - 2, v2, n - 1, x1[0], t2);
-    for (i = 0; i <= m; ++i) h[3 * i + 1] = t1[i] + t2[i];
-    kerf__elevate_rows(2 * n - 3, 1, c, n, wr);
-    for (i = 0; i <= m; ++i) h[3 * i + 2] = wr[i];
+    m = evolute_rows(s, h);
+    if (s->weights && rows_one_point(m, h, seg_size(s))) return 0;
     /* the stretches, by samples and bisection at each change of sign */
     neg = speed_factor(s, d, 0.0) < 0;
     if (neg) start = 0.0;
@@ -1023,7 +1148,9 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
     for (i = 0; i < n; ++i) {
         double a, b;
         kerf_bezier in;
+        int in_circ;
         kerf_curve_segment(loop, i, &in, &a, &b, NULL);
+        in_circ = shaped && circular(&in);
         while (next < m) {
             kerf_bezier s;
             double sa, sb;
@@ -1034,7 +1161,7 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
             /* (rational segments only: circular arcs, whose evolute is a
              * point; a polynomial one's band edge is its evolute piece; and
              * only where joins or caps make shapes, the flag's one use) */
-            t.backward = shaped && in.weights && b > a && speed_factor(&in, d, (0.5 * (sa + sb) - a) / (b - a)) < 0;
+            t.backward = shaped && (in_circ || in.weights) && b > a && speed_factor(&in, d, (0.5 * (sa + sb) - a) / (b - a)) < 0;
             if (degenerate(&t, 1e-3 * tol)) {
                 ++next;
                 continue;
@@ -2682,18 +2809,18 @@ static void reverse_piece(tpiece *p)
     p->cut_end = c;
 }
 
-/* Whether a kept piece other than skip has an end within eps of x. */
-static int end_near(const plist *kept, size_t skip, const double *x, double eps)
+/* How many ends of kept pieces other than skip lie within eps of x. */
+static int ends_near(const plist *kept, size_t skip, const double *x, double eps)
 {
     size_t j;
-    int a;
+    int a, count = 0;
     for (j = 0; j < kept->count; ++j)
         for (a = 0; a < 2 && j != skip; ++a) {
             double y[2];
             pend(&kept->p[j], a, y);
-            if (hypot(x[0] - y[0], x[1] - y[1]) <= eps) return 1;
+            if (hypot(x[0] - y[0], x[1] - y[1]) <= eps) ++count;
         }
-    return 0;
+    return count;
 }
 
 /* Next to a cusp of the raw offset the swallowtail is thinner than the
@@ -2703,6 +2830,7 @@ static int end_near(const plist *kept, size_t skip, const double *x, double eps)
  * other end at no kept piece (the sliver's continuation was dropped) is
  * removed from kept; the chaining would otherwise take it at the cusp and
  * bridge from its other end to the evolute, moving that end. */
+#define KERF_TRIM_SLIVER_MAX 100.0
 static void drop_cusp_slivers(plist *kept, double jtol)
 {
     size_t i, j, n = kept->count, w = 0;
@@ -2717,7 +2845,7 @@ static void drop_cusp_slivers(plist *kept, double jtol)
         const tpiece *p = &kept->p[i];
         int a;
         drop[i] = 0;
-        if (p->kind != PIECE_OFFSET || !(box_diag(p->box) < jtol)) continue;
+        if (p->kind != PIECE_OFFSET || !(box_diag(p->box) < KERF_TRIM_SLIVER_MAX * jtol)) continue;
         for (a = 0; a < 2 && !drop[i]; ++a) {
             double x[2], o[2];
             int at_evolute = 0;
@@ -2732,7 +2860,12 @@ static void drop_cusp_slivers(plist *kept, double jtol)
                 }
             }
             pend(p, 1 - a, o);
-            drop[i] = at_evolute && !end_near(kept, i, o, eps);
+            /* a dead end; a longer one only where the boundary has another
+             * way on from the cusp than the evolute (a spurious crossing of
+             * the evolute and the backward branch, tangent at the cusp, can
+             * leave a sliver of many tol there) */
+            drop[i] = at_evolute && ends_near(kept, i, o, eps) == 0 &&
+                      (box_diag(p->box) < jtol || ends_near(kept, i, x, eps) >= 2);
         }
     }
     for (i = 0; i < n; ++i)

@@ -63,15 +63,22 @@ struct Seg {
 
 // The exact arc of radius R about (cx, cy) from angle a0 to a1 (|a1 - a0| < pi)
 // as a rational quadratic: middle weight cos of the half angle.
-inline Seg arc(double cx, double cy, double R, double a0, double a1)
+// The arc of the ellipse (cx + A cos t, cy + B sin t) from t = a0 to a1
+// (|a1 - a0| < pi) as a rational quadratic: the circle's, scaled.
+inline Seg ellipse_arc(double cx, double cy, double A, double B, double a0, double a1)
 {
     Seg s;
     s.degree = 2;
-    double h = 0.5 * (a1 - a0), m = 0.5 * (a0 + a1), r1 = R / std::cos(h);
-    s.pts = { cx + R * std::cos(a0), cy + R * std::sin(a0), cx + r1 * std::cos(m), cy + r1 * std::sin(m),
-              cx + R * std::cos(a1), cy + R * std::sin(a1) };
-    s.w = { 1, std::cos(h), 1 };
+    double h = 0.5 * (a1 - a0), m = 0.5 * (a0 + a1), c = std::cos(h);
+    s.pts = { cx + A * std::cos(a0), cy + B * std::sin(a0), cx + A * std::cos(m) / c, cy + B * std::sin(m) / c,
+              cx + A * std::cos(a1), cy + B * std::sin(a1) };
+    s.w = { 1, c, 1 };
     return s;
+}
+
+inline Seg arc(double cx, double cy, double R, double a0, double a1)
+{
+    return ellipse_arc(cx, cy, R, R, a0, a1);
 }
 
 inline Seg random_seg(Rng &r, size_t degree, size_t dim, bool rational)

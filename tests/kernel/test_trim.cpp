@@ -1077,9 +1077,9 @@ TEST_CASE("random closed chains with corners and miter or bevel joins pass the c
 // A crescent: the lower arc of the circle of radius 2 about the origin and,
 // back between its ends A, B = (-+1.6, 1.2), the lower arc of radius 1.7
 // about (0, 1.2 + sqrt(0.33)); its tips are corners.  Offset outward by more
-// than 1.7 the inner arc's offset runs backwards next to the tips; rational
-// arcs have no evolute piece, the end normals crossing at the centre bound
-// the band there (trimming.md, step 2).
+// than 1.7 the inner arc's offset runs backwards next to the tips; a
+// circular arc's evolute is its centre, where the end normals cross and
+// bound the band (trimming.md, step 2).
 TEST_CASE("a crescent's tips with miter and bevel joins pass the join oracle", "[trim][oracle]")
 {
     // the big arc from A counter-clockwise through the bottom to B, in four;
@@ -1095,6 +1095,44 @@ TEST_CASE("a crescent's tips with miter and bevel joins pass the join oracle", "
             INFO("join " << join << " d " << d);
             kerf_trim_options o = joined_options(join);
             Region out = offset(in, d, 1e-6, o);
+            check_valid(in.r, d, 1e-6, out.r, 0, &o);
+        }
+}
+
+// The same with ellipses, whose evolutes are curves (rational sextics for
+// the conic arcs): the outer arc of x^2/2.4^2 + y^2/2^2 = 1 from the left
+// tip counter-clockwise through its bottom to the right one, and back the
+// arc of the ellipse with semi-axes 1.9, 1.2 about (0, 1.3) through its
+// bottom; its radius of curvature runs from 3 at the bottom to 0.76, so
+// grown by 0.8 to 2.6 the inner arc's offset runs backwards next to the
+// tips, ever further.  Before its evolute was a piece, the bevel joins left
+// open chains from d = 0.8 on.
+TEST_CASE("an elliptic crescent's tips with miter and bevel joins pass the join oracle", "[trim][oracle]")
+{
+    const double ai = 1.9, bi = 1.2, yc = 1.3;
+    // the tips: the inner ellipse's parameter t where it meets the outer one
+    auto f = [&](double t) {
+        double x = ai * std::cos(t), y = yc + bi * std::sin(t);
+        return x * x / (2.4 * 2.4) + y * y / 4.0 - 1.0;
+    };
+    double lo = -M_PI / 2, hi = 0.0; // f(-pi/2) < 0 < f(0)
+    REQUIRE(f(lo) < 0);
+    REQUIRE(f(hi) > 0);
+    for (int it = 0; it < 200; ++it) (f(0.5 * (lo + hi)) < 0 ? lo : hi) = 0.5 * (lo + hi);
+    double t1 = 0.5 * (lo + hi), x = ai * std::cos(t1), y = yc + bi * std::sin(t1);
+    double s0 = std::atan2(y / 2.0, -x / 2.4), s1 = std::atan2(y / 2.0, x / 2.4) + 2 * M_PI;
+    double a0 = t1, a1 = -M_PI - t1;
+    std::vector<kt::Seg> segs;
+    for (int k = 0; k < 4; ++k)
+        segs.push_back(kt::ellipse_arc(0, 0, 2.4, 2.0, s0 + k * (s1 - s0) / 4, s0 + (k + 1) * (s1 - s0) / 4));
+    for (int k = 0; k < 2; ++k)
+        segs.push_back(kt::ellipse_arc(0, yc, ai, bi, a0 + k * (a1 - a0) / 2, a0 + (k + 1) * (a1 - a0) / 2));
+    Region in = make_region({ closed_chain(segs) });
+    for (int join : { KERF_JOIN_MITER, KERF_JOIN_BEVEL })
+        for (double d : { -0.3, 0.8, 1.3, 2.0, 2.6 }) {
+            INFO("join " << join << " d " << d);
+            kerf_trim_options o = joined_options(join);
+            Region out = offset(in, d, 1e-6, o); // KERF_OK: no "open chains" warning
             check_valid(in.r, d, 1e-6, out.r, 0, &o);
         }
 }
