@@ -1053,14 +1053,6 @@ static int rows_one_point(size_t m, const double *h, double size)
     return 1;
 }
 
-/* Whether s is a circular arc: rational, its evolute one point. */
-static int circular(const kerf_bezier *s)
-{
-    double h[3 * (KERF_MAX_DEGREE + 1)];
-    if (!s->weights || !has_evolute(s)) return 0;
-    return rows_one_point(evolute_rows(s, h), h, seg_size(s));
-}
-
 /* The evolute of segment s (its centres of curvature) over each stretch
  * where its offset by d runs backwards (1 + d k < 0, between two of the
  * offset's cusps or a cusp and an end), as raw pieces in s's direction: next
@@ -1148,9 +1140,7 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
     for (i = 0; i < n; ++i) {
         double a, b;
         kerf_bezier in;
-        int in_circ;
         kerf_curve_segment(loop, i, &in, &a, &b, NULL);
-        in_circ = shaped && circular(&in);
         while (next < m) {
             kerf_bezier s;
             double sa, sb;
@@ -1158,10 +1148,13 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
             kerf_curve_segment(off, next, &s, &sa, &sb, NULL);
             if (0.5 * (sa + sb) > b) break;
             from_bezier(&s, &t);
-            /* (rational segments only: circular arcs, whose evolute is a
-             * point; a polynomial one's band edge is its evolute piece; and
-             * only where joins or caps make shapes, the flag's one use) */
-            t.backward = shaped && (in_circ || in.weights) && b > a && speed_factor(&in, d, (0.5 * (sa + sb) - a) / (b - a)) < 0;
+            /* (rational segments only: a circular arc's backward offset is
+             * the outer edge of the fan of its normals, and an ellipse
+             * arc's can be the band's edge between its evolute and the
+             * corner (the elliptic crescent at d = 2.6); a polynomial one's
+             * band edge there is its evolute piece; and only where joins or
+             * caps make shapes, the flag's one use) */
+            t.backward = shaped && in.weights && b > a && speed_factor(&in, d, (0.5 * (sa + sb) - a) / (b - a)) < 0;
             if (degenerate(&t, 1e-3 * tol)) {
                 ++next;
                 continue;
@@ -2825,11 +2818,15 @@ static int ends_near(const plist *kept, size_t skip, const double *x, double eps
 
 /* Next to a cusp of the raw offset the swallowtail is thinner than the
  * classification's margin, and a sliver of it can be kept: a kept offset
- * piece of extent below jtol with one end where a kept evolute piece ends
- * (the evolute ends at the cusp, and the boundary runs on along it) and its
- * other end at no kept piece (the sliver's continuation was dropped) is
- * removed from kept; the chaining would otherwise take it at the cusp and
- * bridge from its other end to the evolute, moving that end. */
+ * piece with one end where a kept evolute piece ends (the evolute ends at
+ * the cusp, and the boundary runs on along it) and its other end at no kept
+ * piece (the sliver's continuation was dropped) is removed from kept when
+ * its extent is below jtol, or below KERF_TRIM_SLIVER_MAX jtol when another
+ * kept piece goes on from the cusp too (the evolute is tangent to the
+ * backward branch there, and a spurious crossing of the two can cut a
+ * longer sliver); the chaining would otherwise take it at the cusp and
+ * bridge from its other end to the evolute, moving that end, or leave an
+ * open chain. */
 #define KERF_TRIM_SLIVER_MAX 100.0
 static void drop_cusp_slivers(plist *kept, double jtol)
 {

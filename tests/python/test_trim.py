@@ -104,6 +104,44 @@ def test_miter_and_bevel_joins_past_the_curvature_radius_close():
     assert areas["bevel"] < areas["round"] < areas["miter"]
 
 
+def test_bevel_joins_next_to_elliptic_arcs_close():
+    # the same with ellipse arcs (SVG's arcs are elliptic): the outer
+    # x^2/2.4^2 + y^2/2^2 = 1, the inner with semi-axes 1.9, 1.2 about
+    # (0, 1.3), meeting at the tips; the inner arc's radius of curvature runs
+    # from 3 at its bottom (0, 0.1) to 0.76, so its offset runs backwards
+    # next to the tips for d from 0.8 on, and its evolute bounds the band
+    from kerf.arcs import ellipse_arc
+
+    def f(t):
+        x, y = 1.9 * math.cos(t), 1.3 + 1.2 * math.sin(t)
+        return x * x / 2.4 ** 2 + y * y / 4 - 1
+
+    lo, hi = -math.pi / 2, 0.0
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if f(mid) < 0 else (lo, mid)
+    t1 = 0.5 * (lo + hi)
+    x, y = 1.9 * math.cos(t1), 1.3 + 1.2 * math.sin(t1)
+    s0, s1 = math.atan2(y / 2, -x / 2.4), math.atan2(y / 2, x / 2.4) + 2 * math.pi
+    segs = ellipse_arc([0, 0], [2.4, 0], [0, 2], s0, s1 - s0)
+    segs += ellipse_arc([0, 1.3], [1.9, 0], [0, 1.2], t1, -math.pi - 2 * t1)
+    crescent = kerf.Curve(segs, closed=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # closed: no "open chains" warning
+        for d in (0.8, 2.0, 2.6):
+            areas = {}
+            for join in ("round", "miter", "bevel"):
+                (r,) = kerf.offset_region([crescent], d, tol=1e-6, join=join)
+                assert r.closed
+                areas[join] = area(r)
+                if join == "bevel":
+                    # the offset of the inner arc's bottom vertex bounds the
+                    # top (the round joins' discs about the tips and the
+                    # miters reach over it at larger d)
+                    assert r.nearest([0, 0.1 + d])[2] < 1e-6
+            assert areas["bevel"] < areas["round"] < areas["miter"]
+
+
 def test_parabola_trimmed():
     p = kerf.Curve([kerf.Bezier([[-1, 1], [0, -1], [1, 1]])])
     (r,) = kerf.offset_region([p], -0.8, tol=1e-7)
