@@ -239,6 +239,7 @@ struct JoinRegion {
                     continue;
                 }
                 if (!(turn * dd > 0)) continue; // the inner side
+                if (join == KERF_JOIN_ROUND) continue; // a round join: the disc about the corner
                 a.skip1 = b.skip0 = true;
                 double V[2] = { a.x[N], a.y[N] };
                 // kerf's normal: the right-hand one, out of the material
@@ -510,7 +511,7 @@ enum { TOUCH_OK = 1, THIN_OK = 2, ONE_SIDED = 4 };
 void check_valid(const kerf_region *in, double d, double tol, const kerf_region *out, int flags = 0,
                  const kerf_trim_options *joins = nullptr)
 {
-    const bool joined = joins && joins->join != KERF_JOIN_ROUND;
+    const bool joined = joins && (joins->join != KERF_JOIN_ROUND || (joins->outline && joins->cap != KERF_CAP_ROUND));
     const bool touch_ok = flags & TOUCH_OK, thin_ok = flags & THIN_OK;
     size_t nl = kerf_region_loop_count(out);
     bool closed_input = true;
@@ -1137,6 +1138,32 @@ TEST_CASE("an elliptic crescent's tips with miter and bevel joins pass the join 
         }
 }
 
+// An arc of the ellipse (2 cos t, 0.6 sin t) across its vertex t = 0
+// (radius of curvature 0.18 there), cut at t = 0 and 0.3, stroked with butt
+// and square caps: at its start t = -0.3 the offset inside already runs
+// backwards, and the band's edge runs from the cap along the evolute,
+// through both G1 joints, to the cusp in the last segment.  The evolute of
+// the middle segment, next to no cap or corner, was missing until the
+// flags that ask for evolutes ran on across G1 joints where the offset
+// still turns back there (the butt cap at d = 0.5 failed the oracle).
+TEST_CASE("an ellipse arc across its vertex stroked with butt and square caps passes the join oracle", "[trim][oracle]")
+{
+    std::vector<kt::Seg> segs;
+    segs.push_back(kt::ellipse_arc(0, 0, 2.0, 0.6, -0.3, 0.0));
+    segs.push_back(kt::ellipse_arc(0, 0, 2.0, 0.6, 0.0, 0.3));
+    segs.push_back(kt::ellipse_arc(0, 0, 2.0, 0.6, 0.3, 1.4));
+    Region in = make_region({ chain(segs, false) });
+    for (int cap : { KERF_CAP_BUTT, KERF_CAP_SQUARE })
+        for (double d : { 0.5, 1.0, 1.5, 2.0 }) {
+            kerf_trim_options o = joined_options(KERF_JOIN_BEVEL);
+            o.outline = 1;
+            o.cap = cap;
+            INFO("cap " << cap << " d " << d);
+            Region out = offset(in, d, 1e-6, o);
+            check_valid(in.r, d, 1e-6, out.r, 0, &o);
+        }
+}
+
 TEST_CASE("random closed chains with corners, inward and outward, pass the checker", "[trim][property]")
 {
     Rng r(63);
@@ -1591,7 +1618,7 @@ TEST_CASE("random open chains offset on one side pass the checker", "[trim][prop
 // segments' normals of length |d| sweep, with the joins' and square caps'
 // polygons (SVG's stroke), and one side is that region's boundary on the
 // side d points to.
-TEST_CASE("random open chains with miter or bevel joins and butt, square or round caps pass the join oracle",
+TEST_CASE("random open chains with miter, bevel or round joins and butt, square or round caps pass the join oracle",
           "[trim][property]")
 {
     Rng r(101);
@@ -1620,9 +1647,18 @@ TEST_CASE("random open chains with miter or bevel joins and butt, square or roun
             Region out = offset(in, dm, tol, o);
             check_valid(in.r, dm, tol, out.r, o.outline ? 0 : ONE_SIDED, &o);
             ++tested;
+            if (mode == 2 || mode == 3) {
+                // the same stroke with round joins: discs about the corners
+                kerf_trim_options ro = o;
+                ro.join = KERF_JOIN_ROUND;
+                INFO("round joins");
+                Region rout = offset(in, dm, tol, ro);
+                check_valid(in.r, dm, tol, rout.r, 0, &ro);
+                ++tested;
+            }
         }
     }
-    CHECK(tested == 60);
+    CHECK(tested == 84);
 }
 
 static std::vector<kt::Seg> polygon(const std::vector<double> &xy)
