@@ -21,7 +21,6 @@
  */
 #include <float.h>
 #include <stdlib.h>
-#include <stdio.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <string.h>
@@ -884,7 +883,6 @@ static int push_rows(plist *l, size_t m, const double *h, int depth)
             t.w[k] = fabs(w);
         }
         pbox(&t);
-        if (getenv("KDBG")) fprintf(stderr, "PUSH evolute (%.6f %.6f) -> (%.6f %.6f)\n", t.pts[0], t.pts[1], t.pts[2*m], t.pts[2*m+1]);
         return plist_push(l, &t);
     }
     if (depth == 0) return 0; /* the weight vanishes in there: left out */
@@ -1055,16 +1053,6 @@ static int rows_one_point(size_t m, const double *h, double size)
     return 1;
 }
 
-/* kappa' of segment s at t times |x'|^5 (its sign):
- * (x' x x''') |x'|^2 - 3 (x' x x'') (x' . x''). */
-static double kappa_slope(const kerf_bezier *s, double t)
-{
-    double D[8];
-    kerf_bezier_deriv(s, 3, t, D, NULL);
-    return (D[2] * D[7] - D[3] * D[6]) * (D[2] * D[2] + D[3] * D[3]) -
-           3.0 * (D[2] * D[5] - D[3] * D[4]) * (D[2] * D[4] + D[3] * D[5]);
-}
-
 /* The evolute of segment s (its centres of curvature) over each stretch
  * where its offset by d runs backwards (1 + d k < 0, between two of the
  * offset's cusps or a cusp and an end), as raw pieces in s's direction: next
@@ -1107,44 +1095,14 @@ static int push_evolute(plist *l, const kerf_bezier *s, double d)
         neg = now;
         prev = t;
         if (!(b > a)) continue;
-        {
-            /* split at the evolute's cusps (kappa' = 0: the direction of
-             * e' = rho' n turns there), so each piece has one direction */
-            double cut[KERF_TRIM_EVOLUTE_SAMPLES + 2], f0 = kappa_slope(s, a);
-            int nc = 0, j;
-            cut[nc++] = a;
-            for (j = 1; j < KERF_TRIM_EVOLUTE_SAMPLES; ++j) {
-                double u = a + (b - a) * j / KERF_TRIM_EVOLUTE_SAMPLES, f1 = kappa_slope(s, u);
-                if ((f0 < 0) != (f1 < 0) && f0 != 0 && f1 != 0) {
-                    double x0 = a + (b - a) * (j - 1) / KERF_TRIM_EVOLUTE_SAMPLES, x1 = u, g0 = f0;
-                    int it;
-                    for (it = 0; it < 60 && x1 - x0 > 1e-15; ++it) {
-                        double xm = 0.5 * (x0 + x1), gm = kappa_slope(s, xm);
-                        if ((gm < 0) == (g0 < 0)) {
-                            x0 = xm;
-                            g0 = gm;
-                        } else {
-                            x1 = xm;
-                        }
-                    }
-                    cut[nc++] = 0.5 * (x0 + x1);
-                }
-                f0 = f1;
-            }
-            cut[nc++] = b;
-            for (j = 0; j + 1 < nc; ++j) {
-                double u0 = cut[j], u1 = cut[j + 1];
-                if (!(u1 > u0)) continue;
-                kerf__split_rows(m, 3, h, u0, lo, hi);
-                if (u1 < 1) {
-                    double keep[3 * (KERF_MAX_DEGREE + 1)];
-                    memcpy(keep, hi, 3 * (m + 1) * sizeof(double));
-                    kerf__split_rows(m, 3, keep, (u1 - u0) / (1.0 - u0), lo, hi);
-                    if (push_rows(l, m, lo, 8)) return -1;
-                } else if (push_rows(l, m, hi, 8)) {
-                    return -1;
-                }
-            }
+        kerf__split_rows(m, 3, h, a, lo, hi);
+        if (b < 1) {
+            double keep[3 * (KERF_MAX_DEGREE + 1)];
+            memcpy(keep, hi, 3 * (m + 1) * sizeof(double));
+            kerf__split_rows(m, 3, keep, (b - a) / (1.0 - a), lo, hi);
+            if (push_rows(l, m, lo, 8)) return -1;
+        } else if (push_rows(l, m, hi, 8)) {
+            return -1;
         }
     }
     return 0;
@@ -3287,24 +3245,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                             keep = 0;
                     }
                 }
-                if (!keep && t.kind == PIECE_EVOLUTE) {
-                    /* an evolute piece runs with its segment, and its
-                     * direction turns at its cusps (where rho' changes
-                     * sign; push_evolute splits it there): where the region
-                     * lies on the side taken for away and not on the other,
-                     * it is boundary the other way round */
-                    keep = 1;
-                    for (q = 0; q < 3u && keep; ++q) {
-                        double pa[2], pb[2], h = KERF_TRIM_KEEP * tol * t.side;
-                        side_point(&tb, us[q], h, pa);
-                        side_point(&tb, us[q], -h, pb);
-                        keep = (in_shape(&shapes, pa) || input_closer(&index, pa, fabs(d))) &&
-                               !(in_shape(&shapes, pb) || input_closer(&index, pb, fabs(d)));
-                    }
-                    if (keep) reverse_piece(&t);
-                }
                 if (!keep) {
-                    if (getenv("KDBG") && t.kind >= 2) { double e0[2], e1[2]; pend(&t, 0, e0); pend(&t, 1, e1); fprintf(stderr, "DROP kind %d deg %zu (%.6f %.6f) -> (%.6f %.6f)\n", t.kind, (size_t)t.degree, e0[0], e0[1], e1[0], e1[1]); }
                     prev = next;
                     continue;
                 }
@@ -3327,7 +3268,6 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             }
             {
                 pbox(&t);
-                if (getenv("KDBG")) { double e0[2], e1[2]; pend(&t, 0, e0); pend(&t, 1, e1); fprintf(stderr, "KEEP kind %d back %d deg %zu (%.6f %.6f) -> (%.6f %.6f)\n", t.kind, t.backward, (size_t)t.degree, e0[0], e0[1], e1[0], e1[1]); }
                 if (plist_push(&kept, &t)) {
                     st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
                     goto done;
