@@ -2757,6 +2757,56 @@ static kerf_status drop_misoriented(kerf_region *r, const kerf_allocator *alloc)
     return KERF_OK;
 }
 
+/* Whether closed loops of the region cross, each other or themselves (a
+ * non-tangential intersection, tol / KERF_TRIM_ISECT): the loops la <= lb
+ * and the point of the first crossing found. */
+static int input_crossing(const kerf_region *region, double tol, size_t *la, size_t *lb, double *at)
+{
+    enum { CAP = 64 };
+    kerf_intersection x[CAP];
+    size_t i, j, a, b, cnt, k;
+    for (i = 0; i < region->count; ++i) {
+        const kerf_curve *ci = region->loops[i];
+        if (!kerf_curve_is_closed(ci)) continue;
+        cnt = 0;
+        if (kerf_curve_self_intersect(ci, tol / KERF_TRIM_ISECT, NULL, x, CAP, &cnt, NULL) == KERF_OK)
+            for (k = 0; k < cnt; ++k)
+                if (!x[k].tangential) {
+                    *la = *lb = i;
+                    at[0] = x[k].point[0];
+                    at[1] = x[k].point[1];
+                    return 1;
+                }
+        for (j = i + 1; j < region->count; ++j) {
+            const kerf_curve *cj = region->loops[j];
+            if (!kerf_curve_is_closed(cj)) continue;
+            for (a = 0; a < kerf_curve_segment_count(ci); ++a)
+                for (b = 0; b < kerf_curve_segment_count(cj); ++b) {
+                    kerf_bezier sa, sb;
+                    double lo_a[2], hi_a[2], lo_b[2], hi_b[2];
+                    kerf_curve_segment(ci, a, &sa, NULL, NULL, NULL);
+                    kerf_curve_segment(cj, b, &sb, NULL, NULL, NULL);
+                    if (kerf_bezier_bbox_hull(&sa, lo_a, hi_a, NULL) != KERF_OK ||
+                        kerf_bezier_bbox_hull(&sb, lo_b, hi_b, NULL) != KERF_OK || lo_a[0] > hi_b[0] ||
+                        lo_b[0] > hi_a[0] || lo_a[1] > hi_b[1] || lo_b[1] > hi_a[1])
+                        continue;
+                    cnt = 0;
+                    if (kerf_bezier_intersect(&sa, &sb, tol / KERF_TRIM_ISECT, NULL, x, CAP, &cnt, NULL) != KERF_OK)
+                        continue;
+                    for (k = 0; k < cnt; ++k)
+                        if (!x[k].tangential && x[k].s > 0 && x[k].s < 1 && x[k].t > 0 && x[k].t < 1) {
+                            *la = i;
+                            *lb = j;
+                            at[0] = x[k].point[0];
+                            at[1] = x[k].point[1];
+                            return 1;
+                        }
+                }
+        }
+    }
+    return 0;
+}
+
 static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
                                  const kerf_trim_options *options, const kerf_allocator *alloc,
                                  kerf_region **out, double *sharpest, kerf_report *report);
@@ -3305,10 +3355,23 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     /* closed input whose loops did not all close: the result is not a
      * region's boundary (trimming.md, known limits: bevels and miters at
      * large distances) -- said, not passed off as one */
-    st = open_left ? kerf__fail(report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
-                                "closed input left %zu open chains: the trimming could not close them", open_left)
-         : missed  ? kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "an offset missed its tolerance somewhere")
-                   : kerf__done(report, KERF_OK);
+    if (open_left) {
+        /* the cause most worth naming: loops that cross, which a region's
+         * may not (kerf_region_from_curves) -- looked for only here */
+        size_t la, lb;
+        double at[2];
+        if (input_crossing(region, tol, &la, &lb, at))
+            st = kerf__fail(report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
+                            "closed input left %zu open chains: input loops %zu and %zu cross at (%.9g, %.9g), "
+                            "and a region's loops may touch but not cross",
+                            open_left, la, lb, at[0], at[1]);
+        else
+            st = kerf__fail(report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
+                            "closed input left %zu open chains: the trimming could not close them", open_left);
+    } else {
+        st = missed ? kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "an offset missed its tolerance somewhere")
+                    : kerf__done(report, KERF_OK);
+    }
 done:
     if (cuts)
         for (i = 0; i < raw.count; ++i) kerf__free(alloc, cuts[i].u);

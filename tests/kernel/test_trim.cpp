@@ -1164,6 +1164,33 @@ TEST_CASE("an ellipse arc across its vertex stroked with butt and square caps pa
         }
 }
 
+// Input loops that cross are not a region (kerf_region_from_curves: they may
+// touch, not cross).  Grown, two overlapping unit circles merge into their
+// union's offset; shrunk by 0.3 the interior arcs' offsets break the loops,
+// and the warning names the cause: the crossing, at (0.6, 0.8) exactly.
+TEST_CASE("crossing input loops are named in the warning when the loops do not close", "[trim][badinput]")
+{
+    Region in = make_region({ closed_chain(circle(0, 0, 1)), closed_chain(circle(1.2, 0, 1)) });
+    Region grown = offset(in, 0.3, 1e-6); // KERF_OK
+    REQUIRE(kerf_region_loop_count(grown.r) == 1);
+    // the union of two circles of radius 1.3 at distance 1.2
+    double h = std::acos(0.6 / 1.3), lens = 2 * 1.69 * h - 0.6 * std::sqrt(4 * 1.69 - 1.44);
+    CHECK(total_area(grown.r) == Approx(2 * M_PI * 1.69 - lens).epsilon(1e-6));
+    Region shrunk;
+    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_status st = kerf_region_offset(in.r, -0.3, 1e-6, &o, nullptr, &shrunk.r, &rep);
+    INFO(rep.message);
+    CHECK(st == KERF_WARN_TOLERANCE);
+    std::string msg = rep.message;
+    CHECK(msg.find("input loops 0 and 1 cross at (0.6, 0.8)") != std::string::npos);
+    // disjoint circles are a region: shrunk, no warning
+    Region apart = make_region({ closed_chain(circle(0, 0, 1)), closed_chain(circle(3, 0, 1)) });
+    Region a2;
+    rep = KERF_REPORT_INIT;
+    CHECK(kerf_region_offset(apart.r, -0.3, 1e-6, &o, nullptr, &a2.r, &rep) == KERF_OK);
+}
+
 TEST_CASE("random closed chains with corners, inward and outward, pass the checker", "[trim][property]")
 {
     Rng r(63);

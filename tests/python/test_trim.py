@@ -142,6 +142,17 @@ def test_bevel_joins_next_to_elliptic_arcs_close():
             assert areas["bevel"] < areas["round"] < areas["miter"]
 
 
+def test_crossing_input_loops_are_named_in_the_warning():
+    # overlapping circles are no region (loops may touch, not cross): grown
+    # they merge, shrunk past the lens the warning says where they cross
+    a, b = circle(0, 0, 1), circle(1.2, 0, 1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert len(kerf.offset_region([a, b], 0.3, tol=1e-6)) == 1
+    with pytest.warns(kerf.ToleranceWarning, match=r"input loops 0 and 1 cross at \(0\.6, 0\.8\)"):
+        kerf.offset_region([a, b], -0.3, tol=1e-6)
+
+
 def test_parabola_trimmed():
     p = kerf.Curve([kerf.Bezier([[-1, 1], [0, -1], [1, 1]])])
     (r,) = kerf.offset_region([p], -0.8, tol=1e-7)

@@ -100,8 +100,10 @@ KERF_API kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, 
  *   KERF_ERR_VERSION  options.version neither 1 nor 2
  *   KERF_WARN_TOLERANCE  an offset missed its tolerance somewhere, or closed
  *                        input left open chains the trimming could not close
- *                        (report.index: how many; the result holds them; no
- *                        test input does any more)
+ *                        (report.index: how many; the result holds them;
+ *                        the message names two input loops that cross, and
+ *                        where, when that is the cause; see
+ *                        docs/algorithms/trimming.md's known limits)
  */
 KERF_API kerf_status kerf_region_offset(const kerf_region *region, double d, double tol,
                                         const kerf_trim_options *options, const kerf_allocator *alloc,
