@@ -153,6 +153,19 @@ def test_crossing_input_loops_are_named_in_the_warning():
         kerf.offset_region([a, b], -0.3, tol=1e-6)
 
 
+def test_cli_says_which_input_chains_cross(tmp_path):
+    # the kernel's loop numbers are its group's: the CLI gives the file's
+    # (a lone circle first, offset apart from the crossing pair)
+    from test_io_cli import run_kerf
+
+    src = tmp_path / "crossing.json"
+    src.write_text(kio.dumps([circle(10, 0, 1), circle(0, 0, 1), circle(1.2, 0, 1)]))
+    p = run_kerf("offset", src, "-d", "-0.3", "--tol", "1e-6", "-o", tmp_path / "out.json")
+    assert p.returncode == 0, p.stderr
+    assert "warning: closed input left" in p.stdout
+    assert "input chains 1 and 2 cross at (0.6, 0.8)" in p.stdout
+
+
 def test_parabola_trimmed():
     p = kerf.Curve([kerf.Bezier([[-1, 1], [0, -1], [1, 1]])])
     (r,) = kerf.offset_region([p], -0.8, tol=1e-7)

@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
 
 import numpy as np
@@ -85,8 +86,8 @@ def cmd_info(args):
 
 
 def _clusters(chains, reach):
-    """Groups of chains whose boxes, grown by reach, overlap (transitively):
-    groups that cannot interact are offset separately."""
+    """Groups of chains (their indices) whose boxes, grown by reach, overlap
+    (transitively): groups that cannot interact are offset separately."""
     boxes = [np.concatenate(c.bbox()) + np.array([-reach, -reach, reach, reach]) for c in chains]
     order = sorted(range(len(chains)), key=lambda i: boxes[i][0])
     parent = list(range(len(chains)))
@@ -106,8 +107,15 @@ def _clusters(chains, reach):
         active.append(i)
     groups = {}
     for i in range(len(chains)):
-        groups.setdefault(find(i), []).append(chains[i])
+        groups.setdefault(find(i), []).append(i)
     return list(groups.values())
+
+
+def _in_file_terms(message, group):
+    """A kernel warning about a group's loops, with the loops' numbers as
+    the input file's chain numbers."""
+    return re.sub(r"input loops (\d+) and (\d+)",
+                  lambda m: f"input chains {group[int(m.group(1))]} and {group[int(m.group(2))]}", message)
 
 
 def _progress(items, total, label):
@@ -161,9 +169,13 @@ def cmd_offset(args):
             groups = _clusters(chains, 2.0 * abs(args.d) + args.tol)
             results = []
             for g in _progress(groups, len(groups), "offset"):
-                results += offset_region(g, args.d, tol=args.tol, join=args.join, method=args.method,
-                                         outline=args.cap is not None, cap=args.cap or "butt",
-                                         fillet=args.fillet)
+                with warnings.catch_warnings(record=True) as got:
+                    warnings.simplefilter("always", KerfWarning)
+                    results += offset_region([chains[i] for i in g], args.d, tol=args.tol, join=args.join,
+                                             method=args.method, outline=args.cap is not None,
+                                             cap=args.cap or "butt", fillet=args.fillet)
+                for w in got:
+                    warnings.warn_explicit(_in_file_terms(str(w.message), g), w.category, w.filename, w.lineno)
             print(f"  trimmed: {len(results)} loop{'s' if len(results) != 1 else ''} "
                   f"(join {args.join}, tol {args.tol:g}"
                   + (f", fillet {args.fillet:g}" if args.fillet else "") + ")")
@@ -180,9 +192,11 @@ def cmd_offset(args):
                     line += f", independent check {chain.offset_error(args.d, r.curve):.3g}"
                 print(line)
                 results.append(r.curve)
-    missed = any(issubclass(w.category, KerfWarning) for w in caught)
-    if missed:
-        print("  ** tolerance missed somewhere **")
+    said = set()
+    for w in caught:
+        if issubclass(w.category, KerfWarning) and str(w.message) not in said:
+            said.add(str(w.message))
+            print(f"  ** warning: {w.message} **")
     if gopts is not None:
         from . import __version__
         from .gcode import write_gcode
