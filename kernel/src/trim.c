@@ -652,15 +652,27 @@ static int push_arc(plist *l, const double *C, double R, double a0, double ang, 
     return 0;
 }
 
-/* 1 + d k(t) of segment s (k signed, positive where s turns left): the
- * factor of the offset's speed, negative where it runs backwards. */
-static double speed_factor(const kerf_bezier *s, double d, double t)
+/* 1 + d k(t) of segment s (k signed, positive where s turns left), from
+ * its point and derivatives D at t: the factor of the offset's speed,
+ * negative where it runs backwards. */
+static double factor_of(const double *D, double d)
 {
-    double D[6], v2;
-    kerf_bezier_deriv(s, 2, t, D, NULL);
-    v2 = D[2] * D[2] + D[3] * D[3];
+    double v2 = D[2] * D[2] + D[3] * D[3];
     if (!(v2 > 0)) return 1.0;
     return 1.0 + d * (D[2] * D[5] - D[3] * D[4]) / (v2 * sqrt(v2));
+}
+
+/* ... at t of s, its point and derivatives into D (6 doubles). */
+static double speed_factor_d(const kerf_bezier *s, double d, double t, double *D)
+{
+    kerf_bezier_deriv(s, 2, t, D, NULL);
+    return factor_of(D, d);
+}
+
+static double speed_factor(const kerf_bezier *s, double d, double t)
+{
+    double D[6];
+    return speed_factor_d(s, d, t, D);
 }
 
 /* Segments push_evolute gives an evolute: polynomial of degree 2..11
@@ -679,8 +691,7 @@ static int has_evolute(const kerf_bezier *s)
 static int back_centre(const kerf_bezier *s, double d, double t, double *Z)
 {
     double D[6], v2, c;
-    if (!(speed_factor(s, d, t) < 0)) return 0;
-    kerf_bezier_deriv(s, 2, t, D, NULL);
+    if (!(speed_factor_d(s, d, t, D) < 0)) return 0;
     v2 = D[2] * D[2] + D[3] * D[3];
     c = D[2] * D[5] - D[3] * D[4];
     Z[0] = D[0] - v2 * D[3] / c;
@@ -1025,15 +1036,9 @@ static size_t evolute_rows(const kerf_bezier *s, double *h)
 /* The larger side of segment s's control box. */
 static double seg_size(const kerf_bezier *s)
 {
-    double box[4] = { HUGE_VAL, HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
-    size_t i;
-    for (i = 0; i <= s->degree; ++i) {
-        box[0] = fmin(box[0], s->points[2 * i]);
-        box[1] = fmin(box[1], s->points[2 * i + 1]);
-        box[2] = fmax(box[2], s->points[2 * i]);
-        box[3] = fmax(box[3], s->points[2 * i + 1]);
-    }
-    return fmax(box[2] - box[0], box[3] - box[1]);
+    double lo[2], hi[2];
+    kerf_bezier_bbox_hull(s, lo, hi, NULL);
+    return fmax(hi[0] - lo[0], hi[1] - lo[1]);
 }
 
 /* Whether the rows h (degree m) are one point: a circular arc's evolute
@@ -1108,6 +1113,8 @@ static int push_evolute(plist *l, const kerf_bezier *s, double d)
     return 0;
 }
 
+enum { EVO_WANT = 1, EVO_G1_AFTER = 2 };
+
 /* Raw offset of one loop with joins, appended to l; the shapes of its miter
  * and bevel joins appended to shapes (src: the region's loop, which is loop
  * or, reversed, loop's reversed copy -- the shapes name src's segments). */
@@ -1122,13 +1129,15 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
     int closed = kerf_curve_is_closed(loop);
     /* whether this loop's joins or caps can make shapes (push_join, add_cap) */
     int shaped = o->join != KERF_JOIN_ROUND || (!closed && o->outline && o->cap != KERF_CAP_ROUND);
-    unsigned char *evo; /* segments next to a miter or bevel corner or a butt or square end */
+    /* per segment: EVO_WANT, next to a miter or bevel corner or a butt or
+     * square end (it gets its evolute); EVO_G1_AFTER, G1 at its end joint */
+    unsigned char *evo;
     kerf_status st;
     oo.method = o->method;
     evo = (unsigned char *)kerf__alloc(alloc, n);
     if (!evo) return KERF_ERR_NOMEM;
     memset(evo, 0, n);
-    if (!closed && o->outline && o->cap != KERF_CAP_ROUND) evo[0] = evo[n - 1] = 1;
+    if (!closed && o->outline && o->cap != KERF_CAP_ROUND) evo[0] = evo[n - 1] = EVO_WANT;
     st = kerf_curve_offset(loop, d, raw * tol, &oo, alloc, &off, &rep);
     if (st < 0) {
         kerf__free(alloc, evo);
@@ -1166,6 +1175,7 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
         if (i + 1 < n || closed) {
             int32_t g = kerf__joint_continuity(loop, i, tol, 1e-9, KERF_G1, NULL);
             size_t j = (i + 1) % n;
+            if (g >= KERF_G1) evo[i] |= EVO_G1_AFTER;
             if (g < KERF_G1) {
                 kerf_bezier sj, last, first;
                 double V[2], P[2], Q[2], tP[2], tQ[2];
@@ -1192,7 +1202,8 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
                     sh.end[1] = reversed ? 2u : 1u;
                     if (shapes && jlist_push(shapes, &sh)) goto nomem;
                     if (shapes) shapes->wmax = fmax(shapes->wmax, sh.box[2] - sh.box[0]);
-                    evo[i] = evo[j] = 1;
+                    evo[i] |= EVO_WANT;
+                    evo[j] |= EVO_WANT;
                 }
             }
         }
@@ -1215,11 +1226,12 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
             for (i = 0; i < n && (i + 1 < n || closed); ++i) {
                 size_t j = (i + 1) % n;
                 kerf_bezier si, sj;
-                if (evo[i] == evo[j] || kerf__joint_continuity(loop, i, tol, 1e-9, KERF_G1, NULL) < KERF_G1) continue;
+                if (!(evo[i] & EVO_G1_AFTER) || (evo[i] & EVO_WANT) == (evo[j] & EVO_WANT)) continue;
                 kerf_curve_segment(loop, i, &si, NULL, NULL, NULL);
                 kerf_curve_segment(loop, j, &sj, NULL, NULL, NULL);
-                if (evo[i] ? speed_factor(&si, d, 1.0) < 0 : speed_factor(&sj, d, 0.0) < 0) {
-                    evo[i] = evo[j] = 1;
+                if (evo[i] & EVO_WANT ? speed_factor(&si, d, 1.0) < 0 : speed_factor(&sj, d, 0.0) < 0) {
+                    evo[i] |= EVO_WANT;
+                    evo[j] |= EVO_WANT;
                     changed = 1;
                 }
             }
@@ -1228,7 +1240,7 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
     /* the evolutes where those segments' offsets turn back */
     for (i = 0; i < n; ++i) {
         kerf_bezier s;
-        if (!evo[i]) continue;
+        if (!(evo[i] & EVO_WANT)) continue;
         kerf_curve_segment(loop, i, &s, NULL, NULL, NULL);
         if (push_evolute(l, &s, d)) goto nomem;
     }
@@ -2780,14 +2792,16 @@ static int input_crossing(const kerf_region *region, double tol, size_t *la, siz
         for (j = i + 1; j < region->count; ++j) {
             const kerf_curve *cj = region->loops[j];
             if (!kerf_curve_is_closed(cj)) continue;
-            for (a = 0; a < kerf_curve_segment_count(ci); ++a)
+            for (a = 0; a < kerf_curve_segment_count(ci); ++a) {
+                kerf_bezier sa;
+                double lo_a[2], hi_a[2];
+                kerf_curve_segment(ci, a, &sa, NULL, NULL, NULL);
+                if (kerf_bezier_bbox_hull(&sa, lo_a, hi_a, NULL) != KERF_OK) continue;
                 for (b = 0; b < kerf_curve_segment_count(cj); ++b) {
-                    kerf_bezier sa, sb;
-                    double lo_a[2], hi_a[2], lo_b[2], hi_b[2];
-                    kerf_curve_segment(ci, a, &sa, NULL, NULL, NULL);
+                    kerf_bezier sb;
+                    double lo_b[2], hi_b[2];
                     kerf_curve_segment(cj, b, &sb, NULL, NULL, NULL);
-                    if (kerf_bezier_bbox_hull(&sa, lo_a, hi_a, NULL) != KERF_OK ||
-                        kerf_bezier_bbox_hull(&sb, lo_b, hi_b, NULL) != KERF_OK || lo_a[0] > hi_b[0] ||
+                    if (kerf_bezier_bbox_hull(&sb, lo_b, hi_b, NULL) != KERF_OK || lo_a[0] > hi_b[0] ||
                         lo_b[0] > hi_a[0] || lo_a[1] > hi_b[1] || lo_b[1] > hi_a[1])
                         continue;
                     cnt = 0;
@@ -2802,6 +2816,7 @@ static int input_crossing(const kerf_region *region, double tol, size_t *la, siz
                             return 1;
                         }
                 }
+            }
         }
     }
     return 0;

@@ -57,6 +57,15 @@ std::vector<kt::Seg> rounded_rect(double w, double h, double r)
              line(0, h - r, 0, r), arc(r, r, r, M_PI, 1.5 * M_PI) };
 }
 
+// The parameter range [*lo, *hi] of chain c: from its first segment's start
+// to its last one's end.
+void chain_domain(const kerf_curve *c, double *lo, double *hi)
+{
+    kerf_bezier s;
+    kerf_curve_segment(c, 0, &s, lo, nullptr, nullptr);
+    kerf_curve_segment(c, kerf_curve_segment_count(c) - 1, &s, nullptr, hi, nullptr);
+}
+
 Region make_region(const std::vector<kerf_curve *> &curves)
 {
     Region R;
@@ -410,9 +419,7 @@ void check_joins(const kerf_region *in, double d, double tol, const kerf_region 
     for (size_t L = 0; L < kerf_region_loop_count(in); ++L) {
         const kerf_curve *c = kerf_region_loop(in, L);
         double lo, hi;
-        kerf_bezier s;
-        kerf_curve_segment(c, 0, &s, &lo, nullptr, nullptr);
-        kerf_curve_segment(c, kerf_curve_segment_count(c) - 1, &s, nullptr, &hi, nullptr);
+        chain_domain(c, &lo, &hi);
         for (double dd : { d, -d }) {
             if (dd != d && !outline) continue;
             for (int j = 0; j <= 400; ++j) {
@@ -587,9 +594,7 @@ void check_valid(const kerf_region *in, double d, double tol, const kerf_region 
     for (size_t i = 0; i < kerf_region_loop_count(in); ++i) {
         const kerf_curve *c = kerf_region_loop(in, i);
         double lo, hi;
-        kerf_bezier s;
-        kerf_curve_segment(c, 0, &s, &lo, nullptr, nullptr);
-        kerf_curve_segment(c, kerf_curve_segment_count(c) - 1, &s, nullptr, &hi, nullptr);
+        chain_domain(c, &lo, &hi);
         for (int j = 0; j <= 400; ++j) {
             double t = lo + (hi - lo) * j / 400.0;
             kerf_frame f;
