@@ -483,11 +483,19 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
 
 /* ---- raw offset pieces ---------------------------------------------------------- */
 
+/* A piece's control points and weights live in its list's pool (plist_push
+ * copies them there) or, while it is being built, in a caller's buffer of
+ * PIECE_BUF doubles (piece_init): pieces are mostly cubics, and a list of
+ * them is a few times smaller than one with room for KERF_MAX_DEGREE in
+ * each (the star benchmark's 60 000 pieces: 11 MB, not 49 MB of fresh pages
+ * to fault in). */
+#define PIECE_BUF (3 * (KERF_MAX_DEGREE + 1))
+
 typedef struct {
     size_t degree;
     int rational;
-    double pts[(KERF_MAX_DEGREE + 1) * 2];
-    double w[KERF_MAX_DEGREE + 1];
+    double *pts; /* (degree + 1) points, x y interleaved */
+    double *w;   /* degree + 1 weights (1 for polynomial pieces) */
     double box[4];
     int kind;       /* PIECE_OFFSET, _JOIN, _NORMAL or _EVOLUTE (how step 4 classifies it) */
     int side;       /* +1: the input lies on the piece's left (d > 0), -1: on its right */
@@ -507,10 +515,22 @@ typedef struct {
  * turns back (1 + d k < 0 there: the band's edge, trimming.md step 2). */
 enum { PIECE_OFFSET = 0, PIECE_JOIN = 1, PIECE_NORMAL = 2, PIECE_EVOLUTE = 3 };
 
+/* Storage blocks of a list's control points, never moved (pieces point
+ * into them), freed with the list. */
+typedef struct tblock {
+    struct tblock *next;
+    size_t used, cap;
+    double v[1]; /* cap doubles */
+} tblock;
+
+/* Doubles per storage block (more for a piece that needs more). */
+#define PIECE_BLOCK 8192
+
 typedef struct {
     const kerf_allocator *alloc;
     tpiece *p;
     size_t count, cap;
+    tblock *pool;
 } plist;
 
 /* The shape of a miter or bevel join (trimming.md, step 4): the convex
@@ -570,14 +590,54 @@ static int degenerate(const tpiece *p, double eps)
     return 1;
 }
 
+/* Start building a piece in buf (PIECE_BUF doubles): all fields zero. */
+static void piece_init(tpiece *p, double *buf)
+{
+    memset(p, 0, sizeof *p);
+    p->pts = buf;
+    p->w = buf + 2 * (KERF_MAX_DEGREE + 1);
+}
+
+/* A copy of p at the end of l, its points and weights in l's pool. */
 static int plist_push(plist *l, const tpiece *p)
 {
     void *q = l->p;
+    size_t n = p->degree + 1, need = 3 * n;
+    tblock *b = l->pool;
+    tpiece *e;
     int r = room_for_one(l->alloc, &q, l->count, &l->cap, sizeof *p, 64);
     l->p = (tpiece *)q;
     if (r) return -1;
-    l->p[l->count++] = *p;
+    if (!b || b->cap - b->used < need) {
+        size_t cap = need > PIECE_BLOCK ? need : PIECE_BLOCK;
+        b = (tblock *)kerf__alloc(l->alloc, offsetof(tblock, v) + cap * sizeof(double));
+        if (!b) return -1;
+        b->next = l->pool;
+        b->used = 0;
+        b->cap = cap;
+        l->pool = b;
+    }
+    e = &l->p[l->count++];
+    *e = *p;
+    e->pts = b->v + b->used;
+    e->w = e->pts + 2 * n;
+    b->used += need;
+    memcpy(e->pts, p->pts, 2 * n * sizeof(double));
+    memcpy(e->w, p->w, n * sizeof(double));
     return 0;
+}
+
+/* Free l's pieces and their storage. */
+static void plist_free(plist *l)
+{
+    while (l->pool) {
+        tblock *b = l->pool;
+        l->pool = b->next;
+        kerf__free(l->alloc, b);
+    }
+    kerf__free(l->alloc, l->p);
+    l->p = NULL;
+    l->count = l->cap = 0;
 }
 
 static kerf_bezier pview(const tpiece *p)
@@ -596,10 +656,10 @@ static void pbox(tpiece *p)
     kerf_bezier_bbox_hull(&b, p->box, p->box + 2, NULL);
 }
 
-static void from_bezier(const kerf_bezier *b, tpiece *p)
+static void from_bezier(const kerf_bezier *b, tpiece *p, double *buf)
 {
     size_t k;
-    memset(p, 0, sizeof *p);
+    piece_init(p, buf);
     p->degree = b->degree;
     p->rational = b->weights != NULL;
     memcpy(p->pts, b->points, (b->degree + 1) * 2 * sizeof(double));
@@ -611,7 +671,8 @@ static void from_bezier(const kerf_bezier *b, tpiece *p)
 static int push_line(plist *l, const double *P, const double *Q, int kind)
 {
     tpiece t;
-    memset(&t, 0, sizeof t);
+    double buf[PIECE_BUF];
+    piece_init(&t, buf);
     t.degree = 1;
     t.pts[0] = P[0];
     t.pts[1] = P[1];
@@ -632,7 +693,8 @@ static int push_arc(plist *l, const double *C, double R, double a0, double ang, 
     int parts = fabs(ang) > 2.0 * KERF_PI / 3.0 ? 2 : 1, k;
     double step = ang / parts;
     tpiece t;
-    memset(&t, 0, sizeof t);
+    double buf[PIECE_BUF];
+    piece_init(&t, buf);
     for (k = 0; k < parts; ++k) {
         double s0 = a0 + k * step, s1 = s0 + step, h = 0.5 * step, m = s0 + h;
         t.degree = 2;
@@ -883,7 +945,8 @@ static int push_rows(plist *l, size_t m, const double *h, int depth)
     }
     if (pos || neg) {
         tpiece t;
-        memset(&t, 0, sizeof t);
+        double buf[PIECE_BUF];
+        piece_init(&t, buf);
         t.degree = m;
         t.rational = 1;
         t.kind = PIECE_EVOLUTE;
@@ -1154,9 +1217,10 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
             kerf_bezier s;
             double sa, sb;
             tpiece t;
+            double buf[PIECE_BUF];
             kerf_curve_segment(off, next, &s, &sa, &sb, NULL);
             if (0.5 * (sa + sb) > b) break;
-            from_bezier(&s, &t);
+            from_bezier(&s, &t, buf);
             /* (rational segments only: a circular arc's backward offset is
              * the outer edge of the fan of its normals, and an ellipse
              * arc's can be the band's edge between its evolute and the
@@ -1211,8 +1275,9 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
     for (; next < m; ++next) {
         kerf_bezier s;
         tpiece t;
+        double buf[PIECE_BUF];
         kerf_curve_segment(off, next, &s, NULL, NULL, NULL);
-        from_bezier(&s, &t);
+        from_bezier(&s, &t, buf);
         if (degenerate(&t, 1e-3 * tol)) continue;
         if (plist_push(l, &t)) goto nomem;
     }
@@ -2560,7 +2625,7 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
     nl = 0;
 done:
     for (i = 0; i < nl; ++i) kerf_curve_free(loops[i]);
-    kerf__free(alloc, arcs.p);
+    plist_free(&arcs);
     kerf__free(alloc, afrom);
     kerf__free(alloc, fv);
     kerf__free(alloc, fp);
@@ -3259,8 +3324,9 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
         for (c = 0; c <= cuts[i].count; ++c) {
             double next = c < cuts[i].count ? cuts[i].u[c] : 1.0, mid[2];
             tpiece t;
+            double buf[PIECE_BUF];
             if (next - prev < 1e-12) continue;
-            memset(&t, 0, sizeof t);
+            piece_init(&t, buf);
             t.degree = a.degree;
             t.rational = a.weights != NULL;
             t.kind = raw.p[i].kind;
@@ -3396,8 +3462,8 @@ done:
     kerf__free(alloc, fcuts);
     kerf__free(alloc, isect);
     kerf__isect_work_free(iwork);
-    kerf__free(alloc, raw.p);
-    kerf__free(alloc, kept.p);
+    plist_free(&raw);
+    plist_free(&kept);
     kerf__free(alloc, shapes.s);
     kerf__free(alloc, index.s);
     if (r) kerf_region_free(r);
