@@ -505,6 +505,7 @@ typedef struct {
     int cut_start;  /* ...starts there */
     int cutter;     /* not part of the offset: only cuts the raw pieces (open chains) */
     int free_end;   /* the piece ends where a cutter cut it: nothing continues it there */
+    int crowded;    /* a raw piece other than its neighbours in the chain comes within tol of its box */
 } tpiece;
 
 /* Kinds of raw pieces: the offset itself (and inner corner links, round
@@ -3021,6 +3022,32 @@ static void drop_cusp_slivers(plist *kept, double jtol)
     kerf__free(kept->alloc, drop);
 }
 
+/* Whether raw piece i is classified by its middle alone (region_offset): an
+ * offset piece (no join shapes about), uncut (ncuts), not crowded, whose
+ * neighbours in the raw list continue it at both ends (within jt) with the
+ * tangent turning by less than a right angle. */
+static int lone_piece(const plist *raw, size_t i, size_t ncuts, size_t nshapes, double jt)
+{
+    const tpiece *p = &raw->p[i];
+    int e;
+    if (p->kind != PIECE_OFFSET || p->cutter || p->crowded || ncuts > 0 || nshapes > 0) return 0;
+    if (i == 0 || i + 1 >= raw->count) return 0;
+    for (e = 0; e < 2; ++e) {
+        const tpiece *a = e ? p : &raw->p[i - 1], *b = e ? &raw->p[i + 1] : p;
+        const double *x = a->pts + 2 * a->degree, *y = b->pts;
+        /* the end tangents along the end legs (the weights are positive) */
+        double ta[2], tb[2];
+        if (b->cutter || b->kind != PIECE_OFFSET || a->kind != PIECE_OFFSET) return 0;
+        if (hypot(x[0] - y[0], x[1] - y[1]) > jt) return 0;
+        ta[0] = x[0] - x[-2];
+        ta[1] = x[1] - x[-1];
+        tb[0] = y[2] - y[0];
+        tb[1] = y[3] - y[1];
+        if (!(ta[0] * tb[0] + ta[1] * tb[1] > 0)) return 0; /* (a degenerate leg: 0, not lone) */
+    }
+    return 1;
+}
+
 static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
                                  const kerf_trim_options *options, const kerf_allocator *alloc,
                                  kerf_region **out, double *sharpest, kerf_report *report)
@@ -3251,6 +3278,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                         pend(&raw.p[j], 1, bj);
                         if (hypot(bi[0] - aj[0], bi[1] - aj[1]) <= jt) joint |= 1;
                         if (hypot(ai[0] - bj[0], ai[1] - bj[1]) <= jt) joint |= 2;
+                        /* anything near but the next piece of the chain */
+                        if (!(j == i + 1 && (joint & 1))) raw.p[i].crowded = raw.p[j].crowded = 1;
                         /* (a consecutive pair separated at its joint costs one test
                          * there: kerf__intersect_pair's joint_apart) */
                         got = kerf__intersect_pair(&a, &b, itol, joint, scale, iwork, isect, 256);
@@ -3352,13 +3381,19 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             {
                 /* the middle and the quarter points: a swallowtail's pieces
                  * are closer than |d| everywhere inside, but only by a little
-                 * where it is small, so one sample can miss it */
+                 * where it is small, so one sample can miss it.  The middle
+                 * alone for a whole raw offset piece that nothing cuts,
+                 * nothing but its neighbours comes near, and that goes on
+                 * smoothly into both (no cusp at its ends): the distance to
+                 * the input is |d| within the raw tolerance all along it, or
+                 * it lies inside another part's band, farther than tol from
+                 * that band's edge, all along it (trimming.md, step 4). */
                 static const double us[3] = { 0.5, 0.25, 0.75 };
                 kerf_bezier tb = pview(&t);
                 int keep = 1;
-                size_t q;
+                size_t q, samples = lone_piece(&raw, i, cuts[i].count, shapes.count, KERF_TRIM_JOIN * itol) ? 1u : 3u;
                 double rk = fabs(d) - KERF_TRIM_KEEP * tol;
-                for (q = 0; q < 3u && keep; ++q) {
+                for (q = 0; q < samples && keep; ++q) {
                     kerf__eval_point(&tb, us[q], mid);
                     if (t.kind == PIECE_OFFSET && input_closer(&index, mid, rk)) {
                         keep = 0;
