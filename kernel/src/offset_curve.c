@@ -124,20 +124,37 @@ int32_t kerf_offset_method_from_name(const char *name)
     return -1;
 }
 
+/* Binomial coefficients C(n, k) for n <= KERF_OFF_POWER_MAX. */
+static const double power_binom[KERF_OFF_POWER_MAX + 1][KERF_OFF_POWER_MAX + 1] = {
+    { 1 }, { 1, 1 }, { 1, 2, 1 }, { 1, 3, 3, 1 }, { 1, 4, 6, 4, 1 }, { 1, 5, 10, 10, 5, 1 },
+    { 1, 6, 15, 20, 15, 6, 1 }, { 1, 7, 21, 35, 35, 21, 7, 1 }
+};
+
+/* Power coefficients c_k = C(n, k) (Delta^k b)_0 of one channel of Bernstein
+ * coefficients b (stride apart), by the forward-difference table. */
+static void power_channel(size_t n, const double *b, size_t stride, double *c)
+{
+    double dd[KERF_OFF_POWER_MAX + 1];
+    size_t i, k;
+    if (n == 3) { /* the common case, unrolled */
+        double b0 = b[0], b1 = b[stride], b2 = b[2 * stride], b3 = b[3 * stride];
+        c[0] = b0;
+        c[1] = 3.0 * (b1 - b0);
+        c[2] = 3.0 * ((b2 - b1) - (b1 - b0));
+        c[3] = ((b3 - b2) - (b2 - b1)) - ((b2 - b1) - (b1 - b0));
+        return;
+    }
+    for (i = 0; i <= n; ++i) dd[i] = b[i * stride];
+    for (k = 0; k <= n; ++k) {
+        c[k] = power_binom[n][k] * dd[0];
+        for (i = 0; i + k < n; ++i) dd[i] = dd[i + 1] - dd[i];
+    }
+}
+
 void kerf__power_form(size_t n, const double *pts, double *pc)
 {
-    double dd[2 * (KERF_OFF_POWER_MAX + 1)], b[KERF_OFF_POWER_MAX + 1];
-    size_t i, k;
-    memcpy(dd, pts, 2 * (n + 1) * sizeof(double));
-    kerf__binom_row(n, b);
-    for (k = 0; k <= n; ++k) {
-        pc[k] = b[k] * dd[0];
-        pc[KERF_OFF_POWER_MAX + 1 + k] = b[k] * dd[1];
-        for (i = 0; i + k < n; ++i) {
-            dd[2 * i] = dd[2 * i + 2] - dd[2 * i];
-            dd[2 * i + 1] = dd[2 * i + 3] - dd[2 * i + 1];
-        }
-    }
+    power_channel(n, pts, 2, pc);
+    power_channel(n, pts + 1, 2, pc + KERF_OFF_POWER_MAX + 1);
 }
 
 void kerf__power_derivs(size_t n, const double *pc, double t, size_t order, double *out)
@@ -289,19 +306,15 @@ void kerf__oseg_prepare(const kerf__oseg *S, kerf__oeval *E)
     if (!S->rational) {
         kerf__power_form(S->degree, S->pts, E->pc);
     } else {
-        /* homogeneous rows (w x, w y) and (w, 0) in power form */
-        double hx[2 * (KERF_OFF_POWER_MAX + 1)], hw[2 * (KERF_OFF_POWER_MAX + 1)];
-        double pw[2 * (KERF_OFF_POWER_MAX + 1)];
+        /* homogeneous rows (w x, w y) and w in power form */
+        double hx[2 * (KERF_OFF_POWER_MAX + 1)];
         size_t i;
         for (i = 0; i <= S->degree; ++i) {
             hx[2 * i] = S->w[i] * S->pts[2 * i];
             hx[2 * i + 1] = S->w[i] * S->pts[2 * i + 1];
-            hw[2 * i] = S->w[i];
-            hw[2 * i + 1] = 0.0;
         }
         kerf__power_form(S->degree, hx, E->pc);
-        kerf__power_form(S->degree, hw, pw);
-        memcpy(E->pw, pw, sizeof E->pw);
+        power_channel(S->degree, S->w, 1, E->pw);
     }
 }
 
@@ -340,6 +353,33 @@ void kerf__oeval_derivs(const kerf__oeval *E, double u, double *d3)
             d3[2 + k] = c1;
             d3[4 + k] = (a2 - 2.0 * w1 * c1 - 2.0 * w2 * c) * iw;
         }
+    }
+}
+
+/* Just the point of a prepared output segment at u (the forward error's
+ * foot point problem needs no more). */
+static void oeval_point(const kerf__oeval *E, double u, double *p)
+{
+    size_t i, n = E->S->degree;
+    double d3[6];
+    if (!E->power) {
+        kerf__oseg_derivs(E->S, u, d3);
+        p[0] = d3[0];
+        p[1] = d3[1];
+        return;
+    }
+    if (!E->S->rational) {
+        kerf__power_derivs(n, E->pc, u, 0, p);
+    } else {
+        const double *px = E->pc, *py = E->pc + KERF_OFF_POWER_MAX + 1, *pw = E->pw;
+        double x = 0, y = 0, w = 0;
+        for (i = n + 1; i-- > 0;) {
+            x = x * u + px[i];
+            y = y * u + py[i];
+            w = w * u + pw[i];
+        }
+        p[0] = x / w;
+        p[1] = y / w;
     }
 }
 
@@ -398,19 +438,21 @@ static double foot_param(const kerf__prog *P, const double *q, double s, double 
         if (fp == 0.0 || !kerf__finite(fp)) break;
         ds = -f / fp;
         if (eps > 0 && err && s + ds >= lo && s + ds <= hi) {
-            double v2 = D[2] * D[2] + D[3] * D[3], v = sqrt(v2);
+            double v2 = D[2] * D[2] + D[3] * D[3];
             if (P->power) {
-                double w = kerf__len(wx, wy), h2 = w * w - f * f / fp, h = h2 > 0 ? sqrt(h2) : 0.0;
-                double x = 1.5 * fabs(ds);
-                double phi3 = 2.0 * (3.0 * v * kerf__len(D[4], D[5]) + w * P->m3);
-                double rem = h > 0 ? phi3 * x * x * x / (6.0 * h) : HUGE_VAL;
-                if (rem <= 0.5 * eps) {
+                /* (f^2 / fp = -f ds; |r'| |r''| as one root; rem <= eps / 2
+                 * tested as phi3 x^3 <= 3 eps h, no division) */
+                double w2 = wx * wx + wy * wy, h2 = w2 + f * ds, h = h2 > 0 ? sqrt(h2) : 0.0;
+                double x = 1.5 * fabs(ds), x3 = x * x * x;
+                double phi3 = 2.0 * (3.0 * sqrt(v2 * (D[4] * D[4] + D[5] * D[5])) + sqrt(w2) * P->m3);
+                if (h > 0 && phi3 * x3 <= 3.0 * eps * h) {
                     /* the side of q: q - r along n = (r'.y, -r'.x) / |r'| */
-                    double side = -(wx * D[3] - wy * D[2]);
+                    double side = -(wx * D[3] - wy * D[2]), rem = phi3 * x3 / (6.0 * h);
                     *err = fabs((side < 0 ? -h : h) - P->d) + rem;
                     return s + ds;
                 }
             } else {
+                double v = sqrt(v2);
                 double speed = v > 0 ? fabs(v + P->d * (D[2] * D[5] - D[3] * D[4]) / v2) : 0.0;
                 if (2.0 * fabs(ds) * speed <= eps) {
                     offset_point_of(P, D, v, op);
@@ -441,8 +483,8 @@ static double foot_param(const kerf__prog *P, const double *q, double s, double 
 static double err_forward(const kerf__prog *P, double a, double b, const kerf__oeval *S, double u, double eps,
                           double *shift)
 {
-    double q[6], s, s0 = a + u * (b - a), e;
-    kerf__oeval_derivs(S, u, q);
+    double q[2], s, s0 = a + u * (b - a), e;
+    oeval_point(S, u, q);
     /* on the segment's own piece [a, b]: at a cusp q is the centre of
      * curvature, the foot point problem is degenerate there (fp ~ 0) and
      * Newton would jump to an unrelated part of the offset; restricted to

@@ -501,6 +501,19 @@ static double g2_phi(const g2sys *g, double l2, double *l1)
     return g->p0 - g->p1 * *l1 - g->k1 * l2 * l2;
 }
 
+/* Whether phi(l2) < 0 (1), >= 0 (0) or undefined (-1), without its square
+ * root: phi = A - B with A = p0 - k1 l2^2, B = p1 sqrt(q); where A and B
+ * have one sign, by A^2 against B^2 = p1^2 q. */
+static int g2_negative(const g2sys *g, double l2)
+{
+    double q = g->q0 - g->q1 * l2, A, B2;
+    if (!(q > 0)) return -1;
+    A = g->p0 - g->k1 * l2 * l2;
+    B2 = g->p1 * g->p1 * q;
+    if (g->p1 >= 0) return A <= 0 ? (A < 0 || g->p1 > 0) : A * A < B2;
+    return A >= 0 ? 0 : A * A > B2;
+}
+
 /* The root of phi in [lo, hi], where it changes sign (flo, fhi: its values
  * there), by the Illinois variant of regula falsi: superlinear, and always
  * bracketed; it stops when the bracket is down to a few ulps or phi is
@@ -570,19 +583,22 @@ static int g2_roots(const ends *ep, double (*r)[2])
         swapped = 1;
     }
     {
-        double hmax = 2.0 * f.chord, prev = NAN, prevx = 0, l1;
+        double hmax = 2.0 * f.chord, prevx = 0, l1;
         const g2sys g = g2_system(&f);
+        int prev = -1; /* (the scan tests signs only; phi where it changes) */
         for (i = 1; i <= KERF_OFF_SCAN && n < KERF_OFF_G2_ROOTS; ++i) {
-            double x = hmax * i / KERF_OFF_SCAN, v = g2_phi(&g, x, &l1);
-            if (!isnan(v) && !isnan(prev) && ((v < 0) != (prev < 0))) {
-                double l2 = g2_root(&g, prevx, prev, x, v);
+            double x = hmax * i / KERF_OFF_SCAN;
+            int sg = g2_negative(&g, x);
+            if (sg >= 0 && prev >= 0 && sg != prev) {
+                double v0 = g2_phi(&g, prevx, &l1), v = g2_phi(&g, x, &l1);
+                double l2 = g2_root(&g, prevx, v0, x, v);
                 if (!isnan(g2_phi(&g, l2, &l1)) && l1 > 0 && l2 > 0) {
                     r[n][0] = swapped ? l2 : l1;
                     r[n][1] = swapped ? l1 : l2;
                     ++n;
                 }
             }
-            prev = v;
+            prev = sg;
             prevx = x;
         }
     }
