@@ -90,6 +90,7 @@ struct kerf_region {
     int has_alloc;
     size_t count;
     kerf_curve **loops;
+    int crossing; /* closed loops cross (kerf_region_from_curves): offset as their union */
 };
 
 void kerf_region_free(kerf_region *region)
@@ -410,6 +411,8 @@ static size_t nest_window(const kerf_curve *c, const lbox *boxes, size_t nb, dou
     return first_from(boxes, nb, sizeof *boxes, offsetof(lbox, box), qlo - wmax);
 }
 
+static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc);
+
 kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curves, double tol,
                                     const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
 {
@@ -477,6 +480,13 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
         r->count = i + 1;
     }
     kerf__free(alloc, boxes);
+    /* loops that cross are read as their union when offset (input_union):
+     * found once here, to the closing tolerance */
+    r->crossing = loops_cross(r, tol, alloc);
+    if (r->crossing < 0) {
+        kerf_region_free(r);
+        return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
+    }
     *out = r;
     return kerf__done(report, KERF_OK);
 }
@@ -2888,12 +2898,433 @@ static int input_crossing(const kerf_region *region, double tol, size_t *la, siz
     return 0;
 }
 
+/* ---- crossing input loops read as their union ------------------------------------ */
+
+/* A region's loops may touch but not cross.  Where closed input loops cross
+ * and the trimming could not close its loops, the input is read as a filled
+ * set instead (trimming.md, "Crossing input loops"): each loop is a shape
+ * or a hole as the region's nesting oriented it (counter-clockwise: +1,
+ * clockwise: -1), and a point is in the set when the shapes around it
+ * outnumber the holes, sum of role_j [winding_j(p) != 0] > 0 -- the union of
+ * overlapping shapes, a figure eight's two lobes, the union of overlapping
+ * holes.  The loops are cut at their crossings; a piece is boundary where
+ * the set is on one side of it and not on the other, turned so that the
+ * set is on its left; the pieces are chained at their ends into loops. */
+
+/* Cuts of one loop (chain parameters). */
+typedef struct {
+    double *t;
+    size_t n, cap;
+} cutlist;
+
+static int cut_push(const kerf_allocator *a, cutlist *l, double t)
+{
+    void *p = l->t;
+    int r = room_for_one(a, &p, l->n, &l->cap, sizeof(double), 16);
+    l->t = (double *)p;
+    if (r) return -1;
+    l->t[l->n++] = t;
+    return 0;
+}
+
+/* Point and unit tangent of closed chain c at chain parameter t. */
+static void chain_frame(const kerf_curve *c, double t, double *p, double *tg)
+{
+    size_t i, n = kerf_curve_segment_count(c);
+    kerf_bezier s;
+    double a = 0, b = 1;
+    for (i = 0; i < n; ++i) {
+        kerf_curve_segment(c, i, &s, &a, &b, NULL);
+        if (t <= b || i + 1 == n) break;
+    }
+    t = b > a ? (t - a) / (b - a) : 0.0;
+    if (t < 0) t = 0;
+    if (t > 1) t = 1;
+    kerf__eval_point(&s, t, p);
+    unit_tangent(&s, t, tg);
+}
+
+/* Winding number of closed chain c about m (no closer than eps to it along
+ * the ray), counted on the ray from m along the unit vector n: the roots of
+ * the homogeneous y' (across the ray) of each segment in Bernstein form
+ * where x' (along it) > eps, each +1 crossing upwards and -1 downwards.
+ * *unsure is set where the ray passes within rounding of a segment's end or
+ * touches a segment (the caller tries another ray). */
+static int ray_winding(const kerf_curve *c, const double *m, const double *n, double eps, int *unsure)
+{
+    size_t i, k, ns = kerf_curve_segment_count(c);
+    int w = 0;
+    for (i = 0; i < ns; ++i) {
+        kerf_bezier s;
+        double cy[KERF_MAX_DEGREE + 1], roots[2 * KERF_MAX_DEGREE + 2];
+        size_t cnt = 0;
+        int pos = 1, neg = 1, ahead = 0;
+        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
+        for (k = 0; k <= s.degree; ++k) {
+            double dx = s.points[2 * k] - m[0], dy = s.points[2 * k + 1] - m[1];
+            double x = dx * n[0] + dy * n[1], y = -dx * n[1] + dy * n[0];
+            cy[k] = (s.weights ? s.weights[k] : 1.0) * y;
+            pos = pos && cy[k] > 0;
+            neg = neg && cy[k] < 0;
+            ahead = ahead || x > eps;
+        }
+        if (pos || neg || !ahead) continue; /* the convex hull misses the ray */
+        if (kerf_bernstein_roots(s.degree, cy, 1e-13, roots, sizeof roots / sizeof roots[0], &cnt, NULL) != KERF_OK)
+            continue;
+        for (k = 0; k < cnt; ++k) {
+            double D[6], x, dy;
+            kerf_bezier_deriv(&s, 1, roots[k], D, NULL);
+            x = (D[0] - m[0]) * n[0] + (D[1] - m[1]) * n[1];
+            dy = -D[2] * n[1] + D[3] * n[0];
+            if (!(x > eps)) continue;
+            if (roots[k] < 1e-9 || roots[k] > 1.0 - 1e-9 || fabs(dy) <= 1e-9 * hypot(D[2], D[3])) *unsure = 1;
+            w += dy > 0 ? 1 : -1;
+        }
+    }
+    return w;
+}
+
+/* A union piece: loop `loop` from chain parameter a to b (b < a: wrapping
+ * past the loop's end), reversed when `rev`; `used` when chained. */
+typedef struct {
+    size_t loop;
+    double a, b;
+    int rev, used;
+    double p0[2], p1[2]; /* its start and end as oriented */
+} upiece;
+
+/* Append the parts of loop c from a to b (no wrap) to sc at *m, in the
+ * loop's direction or (rev) against it. */
+static void append_parts(const kerf_curve *c, double a, double b, int rev, segcopy *sc, size_t *m)
+{
+    size_t n = kerf_curve_segment_count(c), k;
+    for (k = 0; k < n; ++k) {
+        double pts[(KERF_MAX_DEGREE + 1) * 2], w[KERF_MAX_DEGREE + 1];
+        size_t i = rev ? n - 1 - k : k;
+        kerf_bezier s;
+        int deg = part_of(c, i, a, b, pts, w), rat;
+        if (deg < 0) continue;
+        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
+        rat = s.weights != NULL;
+        s.degree = (size_t)deg;
+        s.points = pts;
+        s.weights = rat ? w : NULL;
+        segcopy_set(sc, (*m)++, &s, rev);
+    }
+}
+
+/* The union of the closed loops of `region` where they cross (*out NULL
+ * when none cross or the pieces do not chain).  Returns nonzero when out
+ * of memory. */
+static int input_union(const kerf_region *region, double tol, const kerf_allocator *alloc, kerf_region **out)
+{
+    enum { CAP = 256 };
+    kerf_intersection x[CAP];
+    size_t nl = region->count, i, j, a, b, k, np = 0, pcap = 0, total = 0, nout = 0;
+    double itol = tol / KERF_TRIM_ISECT, scale = 0.0, eps;
+    cutlist *cuts = (cutlist *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof *cuts);
+    double *boxes = (double *)kerf__alloc(alloc, 4 * (nl ? nl : 1) * sizeof(double));
+    int *role = (int *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(int)), fail = 0, any = 0;
+    upiece *pc = NULL;
+    kerf_curve **loops = NULL;
+    segcopy sc;
+    memset(&sc, 0, sizeof sc);
+    *out = NULL;
+    if (!cuts || !boxes || !role) {
+        fail = -1;
+        goto done;
+    }
+    memset(cuts, 0, nl * sizeof *cuts);
+    for (i = 0; i < nl; ++i) {
+        if (!kerf_curve_is_closed(region->loops[i])) goto done; /* closed input only */
+        loop_box(region->loops[i], boxes + 4 * i);
+        scale = fmax(scale, box_diag(boxes + 4 * i));
+    }
+    eps = 1e-9 * scale;
+    for (i = 0; i < nl; ++i) /* (a figure eight's area is about 0: a shape) */
+        role[i] = curve_area(region->loops[i]) < -1e-12 * scale * scale ? -1 : 1;
+    /* the crossings: of each loop with itself and of pairs whose boxes meet */
+    for (i = 0; i < nl && !fail; ++i) {
+        const kerf_curve *ci = region->loops[i];
+        size_t cnt = 0;
+        if (kerf_curve_self_intersect(ci, itol, alloc, x, CAP, &cnt, NULL) == KERF_OK)
+            for (k = 0; k < cnt && k < CAP; ++k)
+                if (!x[k].tangential && (cut_push(alloc, &cuts[i], x[k].s) || cut_push(alloc, &cuts[i], x[k].t)))
+                    fail = -1;
+        for (j = i + 1; j < nl && !fail; ++j) {
+            const kerf_curve *cj = region->loops[j];
+            const double *bi = boxes + 4 * i, *bj = boxes + 4 * j;
+            if (bi[0] > bj[2] || bj[0] > bi[2] || bi[1] > bj[3] || bj[1] > bi[3]) continue;
+            for (a = 0; a < kerf_curve_segment_count(ci) && !fail; ++a) {
+                kerf_bezier sa;
+                double a0, a1;
+                kerf_curve_segment(ci, a, &sa, &a0, &a1, NULL);
+                for (b = 0; b < kerf_curve_segment_count(cj) && !fail; ++b) {
+                    kerf_bezier sb;
+                    double b0, b1;
+                    kerf_curve_segment(cj, b, &sb, &b0, &b1, NULL);
+                    cnt = 0;
+                    if (kerf_bezier_intersect(&sa, &sb, itol, alloc, x, CAP, &cnt, NULL) != KERF_OK) continue;
+                    for (k = 0; k < cnt && k < CAP && !fail; ++k)
+                        if (!x[k].tangential && (cut_push(alloc, &cuts[i], a0 + x[k].s * (a1 - a0)) ||
+                                                 cut_push(alloc, &cuts[j], b0 + x[k].t * (b1 - b0))))
+                            fail = -1;
+                }
+            }
+        }
+    }
+    if (fail) goto done;
+    /* the pieces between the cuts, kept where the set is on one side only */
+    for (i = 0; i < nl; ++i) {
+        const kerf_curve *c = region->loops[i];
+        double t0, t1, period;
+        size_t m;
+        kerf_bezier s;
+        kerf_curve_segment(c, 0, &s, &t0, NULL, NULL);
+        kerf_curve_segment(c, kerf_curve_segment_count(c) - 1, &s, NULL, &t1, NULL);
+        period = t1 - t0;
+        if (cuts[i].n == 0) continue;
+        any = 1;
+        qsort(cuts[i].t, cuts[i].n, sizeof(double), cmp_double);
+        /* (cuts within rounding of each other, or of the loop's ends, are one) */
+        for (k = 0, m = 0; k < cuts[i].n; ++k)
+            if (m == 0 || cuts[i].t[k] - cuts[i].t[m - 1] > 1e-12 * period) cuts[i].t[m++] = cuts[i].t[k];
+        if (m > 1 && cuts[i].t[m - 1] - cuts[i].t[0] > period * (1 - 1e-12)) --m;
+        cuts[i].n = m;
+        for (k = 0; k < m; ++k) {
+            double pa = cuts[i].t[k], pb = cuts[i].t[(k + 1) % m], len = pb > pa ? pb - pa : pb + period - pa;
+            double mid = pa + 0.5 * len, p[2], tg[2], nv[2];
+            int wl, g = 0, fl, fr;
+            upiece u;
+            if (mid > t1) mid -= period;
+            chain_frame(c, mid, p, tg);
+            {
+                /* rays into the left side, off the normal by an angle that
+                 * symmetric input's joints are unlikely to line up with */
+                static const double turn[3] = { 0.3, -0.45, 0.7 };
+                int r, unsure = 1;
+                for (r = 0; r < 3 && unsure; ++r) {
+                    double cs = cos(turn[r]), sn = sin(turn[r]);
+                    nv[0] = -tg[1] * cs - tg[0] * sn; /* the left normal turned by turn[r] */
+                    nv[1] = tg[0] * cs - tg[1] * sn;
+                    unsure = 0;
+                    g = 0;
+                    wl = ray_winding(c, p, nv, eps, &unsure);
+                    for (j = 0; j < nl; ++j)
+                        if (j != i) g += role[j] * (ray_winding(region->loops[j], p, nv, eps, &unsure) != 0);
+                }
+            }
+            fl = g + role[i] * (wl != 0) > 0;
+            fr = g + role[i] * (wl - 1 != 0) > 0;
+            if (fl == fr) continue;
+            if (np == pcap) {
+                void *q = pc;
+                if (room_for_one(alloc, &q, np, &pcap, sizeof *pc, 16)) {
+                    pc = (upiece *)q;
+                    fail = -1;
+                    goto done;
+                }
+                pc = (upiece *)q;
+            }
+            u.loop = i;
+            u.a = pa;
+            u.b = pb;
+            u.rev = !fl;
+            u.used = 0;
+            chain_frame(c, u.rev ? pb : pa, u.p0, tg);
+            chain_frame(c, u.rev ? pa : pb, u.p1, tg);
+            pc[np++] = u;
+        }
+    }
+    if (!any) goto done;
+    /* chain: each piece goes on with the unused one starting nearest its end */
+    for (i = 0; i < nl; ++i) total += kerf_curve_segment_count(region->loops[i]) + 2 * cuts[i].n;
+    loops = (kerf_curve **)kerf__alloc(alloc, (nl + np + 1) * sizeof *loops);
+    if (!loops || segcopy_new(&sc, total, alloc)) {
+        fail = -1;
+        goto done;
+    }
+    for (i = 0; i < nl; ++i)
+        if (cuts[i].n == 0) {
+            if (copy_curve(region->loops[i], 0, alloc, &loops[nout]) != KERF_OK) {
+                fail = -1;
+                goto done;
+            }
+            ++nout;
+        }
+    for (i = 0; i < np; ++i) {
+        size_t cur = i, m = 0, first = 0;
+        if (pc[i].used) continue;
+        for (;;) {
+            const kerf_curve *c = region->loops[pc[cur].loop];
+            size_t from = m, q, best = np;
+            double bd = HUGE_VAL, t0, t1;
+            kerf_bezier s;
+            pc[cur].used = 1;
+            kerf_curve_segment(c, 0, &s, &t0, NULL, NULL);
+            kerf_curve_segment(c, kerf_curve_segment_count(c) - 1, &s, NULL, &t1, NULL);
+            if (pc[cur].b > pc[cur].a) {
+                append_parts(c, pc[cur].a, pc[cur].b, pc[cur].rev, &sc, &m);
+            } else if (!pc[cur].rev) {
+                append_parts(c, pc[cur].a, t1, 0, &sc, &m);
+                append_parts(c, t0, pc[cur].b, 0, &sc, &m);
+            } else {
+                append_parts(c, t0, pc[cur].b, 1, &sc, &m);
+                append_parts(c, pc[cur].a, t1, 1, &sc, &m);
+            }
+            if (from > first) {
+                /* meet the piece before at the middle of the two ends */
+                double *e = segcopy_end(&sc, from - 1, 1), *f = segcopy_end(&sc, from, 0);
+                e[0] = f[0] = 0.5 * (e[0] + f[0]);
+                e[1] = f[1] = 0.5 * (e[1] + f[1]);
+            }
+            for (q = 0; q < np; ++q) {
+                double dd = hypot(pc[q].p0[0] - pc[cur].p1[0], pc[q].p0[1] - pc[cur].p1[1]);
+                if ((!pc[q].used || q == i) && dd < bd) {
+                    bd = dd;
+                    best = q;
+                }
+            }
+            if (best == np || bd > tol) {
+                fail = 1; /* no piece goes on here: not a union this reads */
+                goto done;
+            }
+            if (best == i) break;
+            cur = best;
+        }
+        {
+            double *e = segcopy_end(&sc, m - 1, 1), *f = segcopy_end(&sc, first, 0);
+            e[0] = f[0] = 0.5 * (e[0] + f[0]);
+            e[1] = f[1] = 0.5 * (e[1] + f[1]);
+        }
+        if (kerf_curve_from_beziers(m, sc.v, 1, alloc, &loops[nout], NULL) != KERF_OK) {
+            fail = 1;
+            goto done;
+        }
+        ++nout;
+    }
+    if (nout > 0 &&
+        kerf_region_from_curves(nout, (const kerf_curve *const *)loops, tol, alloc, out, NULL) != KERF_OK) {
+        *out = NULL;
+        fail = 1;
+    }
+done:
+    if (loops)
+        for (i = 0; i < nout; ++i) kerf_curve_free(loops[i]);
+    kerf__free(alloc, loops);
+    segcopy_free(&sc, alloc);
+    if (cuts)
+        for (i = 0; i < nl; ++i) kerf__free(alloc, cuts[i].t);
+    kerf__free(alloc, cuts);
+    kerf__free(alloc, boxes);
+    kerf__free(alloc, role);
+    kerf__free(alloc, pc);
+    return fail < 0 ? -1 : 0;
+}
+
 static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
                                  const kerf_trim_options *options, const kerf_allocator *alloc,
                                  kerf_region **out, double *sharpest, kerf_report *report);
 
-kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, const kerf_trim_options *options,
-                               const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
+/* A segment of the input for loops_cross: its box, view, loop and place. */
+typedef struct {
+    double box[4];
+    kerf_bezier s;
+    size_t loop;
+} xseg;
+
+static int cmp_xseg(const void *x, const void *y)
+{
+    double a = ((const xseg *)x)->box[0], b = ((const xseg *)y)->box[0];
+    return a < b ? -1 : (a > b ? 1 : 0);
+}
+
+/* Whether the closed loops of the region cross, themselves or each other
+ * (a non-tangential intersection, to itol): one sweep over all
+ * segments' boxes sorted by smallest x; segments of one loop meeting at an
+ * end point meet there at a joint, not a crossing (kerf__intersect_pair's
+ * joint test); a segment failing Lasser's test is intersected with itself.
+ * 1: they cross, 0: not (or some loop is open), -1: out of memory. */
+static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc)
+{
+    enum { CAP = 64 };
+    kerf_intersection x[CAP];
+    size_t n = 0, i, k, a, b;
+    double jt = KERF_TRIM_JOIN * itol, scale = 0.0;
+    xseg *xs;
+    kerf__isect_work *iw;
+    int found = 0;
+    for (i = 0; i < region->count; ++i) {
+        if (!kerf_curve_is_closed(region->loops[i])) return 0;
+        n += kerf_curve_segment_count(region->loops[i]);
+    }
+    xs = (xseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof *xs);
+    iw = kerf__isect_work_new(alloc);
+    if (!xs || !iw) {
+        kerf__free(alloc, xs);
+        kerf__isect_work_free(iw);
+        return -1;
+    }
+    for (i = 0, n = 0; i < region->count; ++i)
+        for (k = 0; k < kerf_curve_segment_count(region->loops[i]); ++k, ++n) {
+            xseg *e = &xs[n];
+            kerf_curve_segment(region->loops[i], k, &e->s, NULL, NULL, NULL);
+            kerf_bezier_bbox_hull(&e->s, e->box, e->box + 2, NULL);
+            e->loop = i;
+            scale = fmax(scale, fmax(e->box[2] - e->box[0], e->box[3] - e->box[1]));
+        }
+    qsort(xs, n, sizeof *xs, cmp_xseg);
+    for (a = 0; a < n && !found; ++a) {
+        double sum;
+        int simple = 1;
+        kerf_bezier_lasser(&xs[a].s, &sum, &simple, NULL);
+        if (!simple) {
+            kerf_curve *one = NULL;
+            size_t cnt = 0;
+            if (kerf_curve_from_beziers(1, &xs[a].s, 0, alloc, &one, NULL) != KERF_OK) {
+                found = -1;
+                break;
+            }
+            if (kerf_curve_self_intersect(one, itol, alloc, x, CAP, &cnt, NULL) == KERF_OK)
+                for (k = 0; k < cnt && k < CAP; ++k)
+                    if (!x[k].tangential) found = 1;
+            kerf_curve_free(one);
+        }
+        for (b = a + 1; b < n && xs[b].box[0] <= xs[a].box[2] && !found; ++b) {
+            const kerf_bezier *A = &xs[a].s, *B = &xs[b].s;
+            const double *a0 = A->points, *a1 = A->points + 2 * A->degree, *b0 = B->points,
+                         *b1 = B->points + 2 * B->degree;
+            int joint = 0;
+            size_t got;
+            if (!boxes_near(xs[a].box, xs[b].box, 0.0)) continue;
+            if (xs[a].loop == xs[b].loop) {
+                if (hypot(a1[0] - b0[0], a1[1] - b0[1]) <= jt) joint |= 1;
+                if (hypot(a0[0] - b1[0], a0[1] - b1[1]) <= jt) joint |= 2;
+            }
+            got = kerf__intersect_pair(A, B, itol, joint, scale, iw, x, CAP);
+            if (got == (size_t)-1) continue; /* overlapping stretches: a contact */
+            for (k = 0; k < got && k < CAP && !found; ++k) {
+                const double *p = x[k].point;
+                if (x[k].tangential) continue;
+                /* (at an end point: a joint, or a corner touching the other
+                 * loop -- loops may touch; a crossing through a corner is
+                 * left to the check after the trimming) */
+                if (hypot(p[0] - a0[0], p[1] - a0[1]) <= jt || hypot(p[0] - a1[0], p[1] - a1[1]) <= jt ||
+                    hypot(p[0] - b0[0], p[1] - b0[1]) <= jt || hypot(p[0] - b1[0], p[1] - b1[1]) <= jt)
+                    continue;
+                found = 1;
+            }
+        }
+    }
+    kerf__free(alloc, xs);
+    kerf__isect_work_free(iw);
+    return found;
+}
+
+/* The trimmed offset (region_offset), and once more with finer raw offsets
+ * where it cut a sharp corner. */
+static kerf_status offset_passes(const kerf_region *region, double d, double tol, const kerf_trim_options *options,
+                                 const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
 {
     double phi = 0.5 * KERF_PI;
     kerf_status st = region_offset(region, d, tol, KERF_TRIM_RAW, options, alloc, out, &phi, report);
@@ -2922,6 +3353,28 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
         }
     }
     return st;
+}
+
+kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, const kerf_trim_options *options,
+                               const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
+{
+    if (region && out && region->crossing && d != 0.0 && kerf__finite(d) && tol > 0 && kerf__finite(tol)) {
+        /* closed loops that cross: their union is offset (input_union; if
+         * its pieces do not chain, the loops as they are) */
+        kerf_region *u = NULL;
+        kerf_status st;
+        *out = NULL;
+        if (input_union(region, tol, alloc, &u) != 0) {
+            KERF_BEGIN(report);
+            return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+        }
+        if (u) {
+            st = offset_passes(u, d, tol, options, alloc, out, report);
+            kerf_region_free(u);
+            return st;
+        }
+    }
+    return offset_passes(region, d, tol, options, alloc, out, report);
 }
 
 /* The point of b at u moved by h along its right-hand normal into q. */
@@ -3476,14 +3929,15 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
          * may not (kerf_region_from_curves) -- looked for only here */
         size_t la, lb;
         double at[2];
-        if (input_crossing(region, tol, &la, &lb, at))
+        if (input_crossing(region, tol, &la, &lb, at)) {
             st = kerf__fail(report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
                             "closed input left %zu open chains: input loops %zu and %zu cross at (%.9g, %.9g), "
                             "and a region's loops may touch but not cross",
                             open_left, la, lb, at[0], at[1]);
-        else
+        } else {
             st = kerf__fail(report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
                             "closed input left %zu open chains: the trimming could not close them", open_left);
+        }
     } else {
         st = missed ? kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "an offset missed its tolerance somewhere")
                     : kerf__done(report, KERF_OK);

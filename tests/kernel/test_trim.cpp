@@ -1173,27 +1173,91 @@ TEST_CASE("an ellipse arc across its vertex stroked with butt and square caps pa
 // touch, not cross).  Grown, two overlapping unit circles merge into their
 // union's offset; shrunk by 0.3 the interior arcs' offsets break the loops,
 // and the warning names the cause: the crossing, at (0.6, 0.8) exactly.
-TEST_CASE("crossing input loops are named in the warning when the loops do not close", "[trim][badinput]")
+// The area enclosed by circular arcs about c of radius R from angle a0 to a1
+// (counter-clockwise where a1 > a0): its part of (1/2) closed-integral of
+// x dy - y dx.
+static double arc_area(double cx, double cy, double R, double a0, double a1)
 {
-    Region in = make_region({ closed_chain(circle(0, 0, 1)), closed_chain(circle(1.2, 0, 1)) });
-    Region grown = offset(in, 0.3, 1e-6); // KERF_OK
-    REQUIRE(kerf_region_loop_count(grown.r) == 1);
-    // the union of two circles of radius 1.3 at distance 1.2
-    double h = std::acos(0.6 / 1.3), lens = 2 * 1.69 * h - 0.6 * std::sqrt(4 * 1.69 - 1.44);
-    CHECK(total_area(grown.r) == Approx(2 * M_PI * 1.69 - lens).epsilon(1e-6));
-    Region shrunk;
-    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
-    kerf_report rep = KERF_REPORT_INIT;
-    kerf_status st = kerf_region_offset(in.r, -0.3, 1e-6, &o, nullptr, &shrunk.r, &rep);
-    INFO(rep.message);
-    CHECK(st == KERF_WARN_TOLERANCE);
-    std::string msg = rep.message;
-    CHECK(msg.find("input loops 0 and 1 cross at (0.6, 0.8)") != std::string::npos);
-    // disjoint circles are a region: shrunk, no warning
+    return 0.5 * (R * R * (a1 - a0) + R * (cx * (std::sin(a1) - std::sin(a0)) - cy * (std::cos(a1) - std::cos(a0))));
+}
+
+TEST_CASE("crossing input loops are offset as their union", "[trim][oracle]")
+{
+    const double tol = 1e-6, t = std::atan2(0.8, 0.6);
+    // two unit circles 1.2 apart, crossing at P = (0.6, +-0.8), the second
+    // drawn either way round: grown, the union of the two circles of radius
+    // 1.3; shrunk by 0.3, arcs of radius 0.7 about the centres and of 0.3
+    // about P (the union's inner corners), tangent where they meet
+    const double grown = 2 * M_PI * 1.69 - (2 * 1.69 * std::acos(0.6 / 1.3) - 0.6 * std::sqrt(4 * 1.69 - 1.44));
+    const double shrunk = arc_area(0, 0, 0.7, t, 2 * M_PI - t) + arc_area(0.6, -0.8, 0.3, M_PI - t, t) +
+                          arc_area(1.2, 0, 0.7, t - M_PI, M_PI - t) + arc_area(0.6, 0.8, 0.3, -t, t - M_PI);
+    // the union's boundary, densely sampled: the arc of each circle outside
+    // the other disc
+    std::vector<std::array<double, 2>> edge;
+    for (int k = 0; k <= 40000; ++k) {
+        double a = t + (2 * M_PI - 2 * t) * k / 40000.0;
+        edge.push_back({ std::cos(a), std::sin(a) });
+        edge.push_back({ 1.2 - std::cos(a), std::sin(a) });
+    }
+    auto to_edge = [&](const double *q) {
+        double best = HUGE_VAL;
+        for (const auto &e : edge) best = std::min(best, std::hypot(q[0] - e[0], q[1] - e[1]));
+        return best;
+    };
+    for (bool ccw : { true, false }) {
+        INFO("second circle " << (ccw ? "counter-clockwise" : "clockwise"));
+        Region in = make_region({ closed_chain(circle(0, 0, 1)), closed_chain(circle(1.2, 0, 1, ccw)) });
+        Region g = offset(in, 0.3, tol); // KERF_OK
+        REQUIRE(kerf_region_loop_count(g.r) == 1);
+        CHECK(total_area(g.r) == Approx(grown).epsilon(1e-6));
+        Region s = offset(in, -0.3, tol);
+        REQUIRE(kerf_region_loop_count(s.r) == 1);
+        CHECK(total_area(s.r) == Approx(shrunk).epsilon(1e-6));
+        for (Region *r : { &g, &s }) {
+            const kerf_curve *c = kerf_region_loop(r->r, 0);
+            double worst = 0;
+            for (size_t i = 0; i < kerf_curve_segment_count(c); ++i) {
+                kerf_bezier b;
+                REQUIRE(kerf_curve_segment(c, i, &b, nullptr, nullptr, nullptr) == KERF_OK);
+                for (int j = 0; j <= 16; ++j) {
+                    double q[2];
+                    REQUIRE(kerf_bezier_eval(&b, j / 16.0, q, nullptr) == KERF_OK);
+                    worst = std::max(worst, std::fabs(to_edge(q) - 0.3));
+                }
+            }
+            CHECK(worst <= tol);
+        }
+        // the shrunk union's corner arc: its lowest point (0.6, 0.5) is on it
+        double q[2] = { 0.6, 0.5 };
+        CHECK(distance_to_region(s.r, q) <= tol);
+    }
+    // a circle inside the lens crosses nothing: taken as it is, nested anew
+    // with the union, it stays a hole (grown by 0.05)
+    Region lens = make_region(
+        { closed_chain(circle(0, 0, 1)), closed_chain(circle(1.2, 0, 1)), closed_chain(circle(0.6, 0, 0.1)) });
+    Region l2 = offset(lens, -0.05, tol);
+    REQUIRE(kerf_region_loop_count(l2.r) == 2);
+    double a0 = 0, a1 = 0;
+    REQUIRE(kerf_region_loop_area(l2.r, 0, &a0, nullptr) == KERF_OK);
+    REQUIRE(kerf_region_loop_area(l2.r, 1, &a1, nullptr) == KERF_OK);
+    CHECK(std::min(a0, a1) == Approx(-M_PI * 0.15 * 0.15).epsilon(1e-6));
+    // a bowtie, one loop crossing itself at (1, 1): its two right isosceles
+    // triangles (legs sqrt 2, inradius r = sqrt 2 - 1), shrunk, are their
+    // inner parallels, area ((r - 0.1) / r)^2 each; grown, one loop; both
+    // pass the checker (every edge bounds the filled set)
+    Region bow = make_region({ closed_chain({ line(0, 0, 2, 2), line(2, 2, 2, 0), line(2, 0, 0, 2), line(0, 2, 0, 0) }) });
+    const double r = std::sqrt(2.0) - 1;
+    Region in2 = offset(bow, -0.1, tol);
+    REQUIRE(kerf_region_loop_count(in2.r) == 2);
+    CHECK(total_area(in2.r) == Approx(2 * std::pow((r - 0.1) / r, 2)).epsilon(1e-9));
+    check_valid(bow.r, -0.1, tol, in2.r);
+    Region out2 = offset(bow, 0.1, tol);
+    CHECK(kerf_region_loop_count(out2.r) == 1);
+    check_valid(bow.r, 0.1, tol, out2.r);
+    // disjoint and touching loops are read as they are (no union)
     Region apart = make_region({ closed_chain(circle(0, 0, 1)), closed_chain(circle(3, 0, 1)) });
-    Region a2;
-    rep = KERF_REPORT_INIT;
-    CHECK(kerf_region_offset(apart.r, -0.3, 1e-6, &o, nullptr, &a2.r, &rep) == KERF_OK);
+    Region a2 = offset(apart, -0.3, tol);
+    CHECK(kerf_region_loop_count(a2.r) == 2);
 }
 
 TEST_CASE("random closed chains with corners, inward and outward, pass the checker", "[trim][property]")

@@ -142,28 +142,41 @@ def test_bevel_joins_next_to_elliptic_arcs_close():
             assert areas["bevel"] < areas["round"] < areas["miter"]
 
 
-def test_crossing_input_loops_are_named_in_the_warning():
-    # overlapping circles are no region (loops may touch, not cross): grown
-    # they merge, shrunk past the lens the warning says where they cross
-    a, b = circle(0, 0, 1), circle(1.2, 0, 1)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        assert len(kerf.offset_region([a, b], 0.3, tol=1e-6)) == 1
-    with pytest.warns(kerf.ToleranceWarning, match=r"input loops 0 and 1 cross at \(0\.6, 0\.8\)"):
-        kerf.offset_region([a, b], -0.3, tol=1e-6)
+def test_crossing_input_loops_are_offset_as_their_union():
+    # overlapping circles bound the union of their discs: grown, one loop of
+    # the grown union's area; shrunk by 0.3, one loop of arcs of radius 0.7
+    # about the centres and 0.3 about the crossings (0.6, +-0.8)
+    t = math.atan2(0.8, 0.6)
+
+    def arc_area(cx, cy, R, a0, a1):
+        return 0.5 * (R * R * (a1 - a0) + R * (cx * (math.sin(a1) - math.sin(a0)) - cy * (math.cos(a1) - math.cos(a0))))
+
+    shrunk = (arc_area(0, 0, 0.7, t, 2 * math.pi - t) + arc_area(0.6, -0.8, 0.3, math.pi - t, t)
+              + arc_area(1.2, 0, 0.7, t - math.pi, math.pi - t) + arc_area(0.6, 0.8, 0.3, -t, t - math.pi))
+    grown = 2 * math.pi * 1.69 - (2 * 1.69 * math.acos(0.6 / 1.3) - 0.6 * math.sqrt(4 * 1.69 - 1.44))
+    for ccw in (True, False):
+        a, b = circle(0, 0, 1), circle(1.2, 0, 1, ccw)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            (g,) = kerf.offset_region([a, b], 0.3, tol=1e-6)
+            (s,) = kerf.offset_region([a, b], -0.3, tol=1e-6)
+        assert g.closed and s.closed
+        assert area(g) == pytest.approx(grown, rel=1e-6)
+        assert area(s) == pytest.approx(shrunk, rel=1e-6)
+        assert s.nearest([0.6, 0.5])[2] < 1e-6  # the corner arc's lowest point
 
 
-def test_cli_says_which_input_chains_cross(tmp_path):
-    # the kernel's loop numbers are its group's: the CLI gives the file's
-    # (a lone circle first, offset apart from the crossing pair)
+def test_cli_offsets_overlapping_shapes_as_their_union(tmp_path):
+    # a lone circle apart from a crossing pair: two loops, no warning
     from test_io_cli import run_kerf
 
     src = tmp_path / "crossing.json"
     src.write_text(kio.dumps([circle(10, 0, 1), circle(0, 0, 1), circle(1.2, 0, 1)]))
     p = run_kerf("offset", src, "-d", "-0.3", "--tol", "1e-6", "-o", tmp_path / "out.json")
     assert p.returncode == 0, p.stderr
-    assert "warning: closed input left" in p.stdout
-    assert "input chains 1 and 2 cross at (0.6, 0.8)" in p.stdout
+    assert "warning" not in p.stdout
+    loops = kio.load(tmp_path / "out.json")
+    assert len(loops) == 2 and all(c.closed for c in loops)
 
 
 def test_parabola_trimmed():
@@ -246,3 +259,12 @@ def test_cli_fillet(data, tmp_path):
     assert "fillet 0.05" in p.stdout
     p = run_kerf("offset", data / "s_curve.json", "-d", "0.8", "--fillet", "-1", "-o", out)
     assert p.returncode == 2 and "--fillet" in p.stderr
+
+
+def test_cli_names_crossing_loops_in_the_files_terms():
+    # the kernel names a group's loops; the CLI says which chains of the file
+    from kerf.cli import _in_file_terms
+
+    msg = "closed input left 3 open chains: input loops 0 and 1 cross at (0.6, 0.8)"
+    assert _in_file_terms(msg, [1, 2]) == "closed input left 3 open chains: input chains 1 and 2 cross at (0.6, 0.8)"
+    assert _in_file_terms("an offset missed its tolerance somewhere", [4]) == "an offset missed its tolerance somewhere"

@@ -55,7 +55,10 @@ typedef struct kerf_trim_options {
 /**
  * A region from count planar chains (copied).  Closed chains are re-oriented
  * by nesting (outer counter-clockwise, holes clockwise); they may touch each
- * other or themselves at points, not cross.  Open chains are kept as drawn.  *out receives a new region (kerf_region_free), NULL on error.
+ * other or themselves at points.  Closed chains that cross (each other or
+ * themselves, found here to tol) are offset as the filled set they bound
+ * (kerf_region_offset); the loops are kept as given.  Open chains are kept as
+ * drawn.  *out receives a new region (kerf_region_free), NULL on error.
  *   KERF_ERR_INVALID  count == 0, a chain not planar, a closed chain whose
  *                     ends do not meet within tol (report.index = chain)
  */
@@ -96,14 +99,21 @@ KERF_API kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, 
  * leaves are rounded by the circle of radius R tangent to both sides on the
  * inside of the turn (its points are farther than |d| from the input); a
  * corner that no such circle touches on both sides stays sharp.
+ * Closed loops that cross are offset as the set they fill: each is a shape
+ * or a hole as its nesting made it (counter-clockwise or clockwise), and a
+ * point is in the set when the shapes winding around it outnumber the holes
+ * -- the union of overlapping shapes and of overlapping holes, both lobes
+ * of a figure eight; that set's boundary (the loops cut at their crossings,
+ * the pieces with the set on one side only) is what is offset.
  *   KERF_ERR_INVALID  tol <= 0, bad options (fillet < 0 or not finite)
  *   KERF_ERR_VERSION  options.version neither 1 nor 2
  *   KERF_WARN_TOLERANCE  an offset missed its tolerance somewhere, or closed
  *                        input left open chains the trimming could not close
  *                        (report.index: how many; the result holds them;
  *                        the message names two input loops that cross, and
- *                        where, when that is the cause; see
- *                        docs/algorithms/trimming.md's known limits)
+ *                        where, when that is the cause and their union could
+ *                        not be formed; see docs/algorithms/trimming.md's
+ *                        known limits)
  */
 KERF_API kerf_status kerf_region_offset(const kerf_region *region, double d, double tol,
                                         const kerf_trim_options *options, const kerf_allocator *alloc,
