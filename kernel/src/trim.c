@@ -2901,11 +2901,12 @@ static int input_crossing(const kerf_region *region, double tol, size_t *la, siz
 /* ---- crossing input loops read as their union ------------------------------------ */
 
 /* A region's loops may touch but not cross.  Where closed input loops cross
- * and the trimming could not close its loops, the input is read as a filled
- * set instead (trimming.md, "Crossing input loops"): each loop is a shape
- * or a hole as the region's nesting oriented it (counter-clockwise: +1,
- * clockwise: -1), and a point is in the set when the shapes around it
- * outnumber the holes, sum of role_j [winding_j(p) != 0] > 0 -- the union of
+ * (kerf_region_from_curves found it), the input is read as a filled set
+ * instead (trimming.md, "Crossing input loops"): each loop is a shape (+1)
+ * or a hole (-1) by the parity of the number of loops it lies inside of
+ * among those it does not cross (a loop crossing another is inside it only
+ * in part), and a point is in the set when the shapes around it outnumber
+ * the holes, sum of role_j [winding_j(p) != 0] > 0 -- the union of
  * overlapping shapes, a figure eight's two lobes, the union of overlapping
  * holes.  The loops are cut at their crossings; a piece is boundary where
  * the set is on one side of it and not on the other, turned so that the
@@ -3025,6 +3026,7 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
     cutlist *cuts = (cutlist *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof *cuts);
     double *boxes = (double *)kerf__alloc(alloc, 4 * (nl ? nl : 1) * sizeof(double));
     int *role = (int *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(int)), fail = 0, any = 0;
+    size_t *pairs = NULL, npairs = 0, paircap = 0; /* the pairs of loops that cross (i < j, 2 entries each) */
     upiece *pc = NULL;
     kerf_curve **loops = NULL;
     segcopy sc;
@@ -3041,8 +3043,6 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
         scale = fmax(scale, box_diag(boxes + 4 * i));
     }
     eps = 1e-9 * scale;
-    for (i = 0; i < nl; ++i) /* (a figure eight's area is about 0: a shape) */
-        role[i] = curve_area(region->loops[i]) < -1e-12 * scale * scale ? -1 : 1;
     /* the crossings: of each loop with itself and of pairs whose boxes meet */
     for (i = 0; i < nl && !fail; ++i) {
         const kerf_curve *ci = region->loops[i];
@@ -3065,15 +3065,47 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
                     kerf_curve_segment(cj, b, &sb, &b0, &b1, NULL);
                     cnt = 0;
                     if (kerf_bezier_intersect(&sa, &sb, itol, alloc, x, CAP, &cnt, NULL) != KERF_OK) continue;
-                    for (k = 0; k < cnt && k < CAP && !fail; ++k)
-                        if (!x[k].tangential && (cut_push(alloc, &cuts[i], a0 + x[k].s * (a1 - a0)) ||
-                                                 cut_push(alloc, &cuts[j], b0 + x[k].t * (b1 - b0))))
+                    for (k = 0; k < cnt && k < CAP && !fail; ++k) {
+                        if (x[k].tangential) continue;
+                        if (cut_push(alloc, &cuts[i], a0 + x[k].s * (a1 - a0)) ||
+                            cut_push(alloc, &cuts[j], b0 + x[k].t * (b1 - b0))) {
                             fail = -1;
+                            break;
+                        }
+                        if (npairs == 0 || pairs[npairs - 2] != i || pairs[npairs - 1] != j) {
+                            void *q = pairs;
+                            size_t c2 = paircap / 2;
+                            if (room_for_one(alloc, &q, npairs / 2, &c2, 2 * sizeof(size_t), 16)) {
+                                fail = -1;
+                                break;
+                            }
+                            pairs = (size_t *)q;
+                            paircap = 2 * c2;
+                            pairs[npairs++] = i;
+                            pairs[npairs++] = j;
+                        }
+                    }
                 }
             }
         }
     }
     if (fail) goto done;
+    /* the roles: inside how many of the loops it does not cross */
+    for (i = 0; i < nl; ++i) {
+        double q[6];
+        int depth = 0, m;
+        for (m = 0; m < 3; ++m) nest_point(region->loops[i], m, q + 2 * m);
+        for (j = 0; j < nl; ++j) {
+            const double *bj = boxes + 4 * j, *bi = boxes + 4 * i;
+            size_t p;
+            int crosses = 0;
+            if (j == i || bi[0] < bj[0] || bi[1] < bj[1] || bi[2] > bj[2] || bi[3] > bj[3]) continue;
+            for (p = 0; p < npairs && !crosses; p += 2)
+                crosses = (pairs[p] == i && pairs[p + 1] == j) || (pairs[p] == j && pairs[p + 1] == i);
+            if (!crosses && nested_in(region->loops[j], bj, q)) ++depth;
+        }
+        role[i] = depth % 2 == 0 ? 1 : -1;
+    }
     /* the pieces between the cuts, kept where the set is on one side only */
     for (i = 0; i < nl; ++i) {
         const kerf_curve *c = region->loops[i];
@@ -3219,6 +3251,7 @@ done:
     kerf__free(alloc, boxes);
     kerf__free(alloc, role);
     kerf__free(alloc, pc);
+    kerf__free(alloc, pairs);
     return fail < 0 ? -1 : 0;
 }
 

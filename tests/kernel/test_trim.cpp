@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -1258,6 +1259,169 @@ TEST_CASE("crossing input loops are offset as their union", "[trim][oracle]")
     Region apart = make_region({ closed_chain(circle(0, 0, 1)), closed_chain(circle(3, 0, 1)) });
     Region a2 = offset(apart, -0.3, tol);
     CHECK(kerf_region_loop_count(a2.r) == 2);
+}
+
+// The set circles bound as kerf reads crossing loops, and the exact distance
+// to its boundary.  Each disc is a shape or a hole by the parity of the
+// discs that contain it whole (that it does not cross); a point is in the
+// set when the shapes holding it outnumber the holes.  Circle i is boundary
+// at q where the count with disc i and without it lie on either side of 0;
+// the nearest point of circle i's boundary arcs is q's radial projection
+// when that is boundary, else an end of an arc: a crossing of two circles
+// with the set on some of its four sides and not on others.
+struct DiscSet {
+    std::vector<std::array<double, 3>> c; // centre, radius
+    std::vector<int> role;
+    std::vector<std::array<double, 2>> corners;
+    int count(const double *p, size_t skip = (size_t)-1) const
+    {
+        int n = 0;
+        for (size_t j = 0; j < c.size(); ++j)
+            if (j != skip && std::hypot(p[0] - c[j][0], p[1] - c[j][1]) < c[j][2]) n += role[j];
+        return n;
+    }
+    bool inside(const double *p) const { return count(p) > 0; }
+    bool on_circle_boundary(const double *q, size_t i) const
+    {
+        int g = count(q, i);
+        return (g > 0) != (g + role[i] > 0);
+    }
+    void build()
+    {
+        role.assign(c.size(), 1);
+        for (size_t i = 0; i < c.size(); ++i) {
+            int depth = 0;
+            for (size_t j = 0; j < c.size(); ++j)
+                if (j != i && std::hypot(c[i][0] - c[j][0], c[i][1] - c[j][1]) + c[i][2] < c[j][2]) ++depth;
+            role[i] = depth % 2 ? -1 : 1;
+        }
+        for (size_t i = 0; i < c.size(); ++i)
+            for (size_t j = i + 1; j < c.size(); ++j) {
+                double dx = c[j][0] - c[i][0], dy = c[j][1] - c[i][1], L = std::hypot(dx, dy);
+                if (L >= c[i][2] + c[j][2] || L <= std::fabs(c[i][2] - c[j][2])) continue;
+                double a = (L * L + c[i][2] * c[i][2] - c[j][2] * c[j][2]) / (2 * L), h = std::sqrt(c[i][2] * c[i][2] - a * a);
+                for (int s : { -1, 1 }) {
+                    double p[2] = { c[i][0] + a * dx / L - s * h * dy / L, c[i][1] + a * dy / L + s * h * dx / L };
+                    // the four regions about the crossing: in or out of each circle
+                    int in = 0;
+                    double ni[2] = { (p[0] - c[i][0]) / c[i][2], (p[1] - c[i][1]) / c[i][2] };
+                    double nj[2] = { (p[0] - c[j][0]) / c[j][2], (p[1] - c[j][1]) / c[j][2] };
+                    for (int si : { -1, 1 })
+                        for (int sj : { -1, 1 }) {
+                            double q[2] = { p[0] + 1e-7 * (si * ni[0] + sj * nj[0]), p[1] + 1e-7 * (si * ni[1] + sj * nj[1]) };
+                            in += inside(q);
+                        }
+                    if (in > 0 && in < 4) corners.push_back({ p[0], p[1] });
+                }
+            }
+    }
+    double distance(const double *p) const
+    {
+        double best = HUGE_VAL;
+        for (size_t i = 0; i < c.size(); ++i) {
+            double dx = p[0] - c[i][0], dy = p[1] - c[i][1], L = std::hypot(dx, dy);
+            if (L == 0) continue;
+            double q[2] = { c[i][0] + c[i][2] * dx / L, c[i][1] + c[i][2] * dy / L };
+            if (on_circle_boundary(q, i)) best = std::min(best, std::fabs(L - c[i][2]));
+        }
+        for (const auto &x : corners) best = std::min(best, std::hypot(p[0] - x[0], p[1] - x[1]));
+        return best;
+    }
+};
+
+TEST_CASE("random overlapping discs are offset as the set they fill", "[trim][property]")
+{
+    Rng r(113);
+    int tested = 0, crossing = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+        DiscSet u;
+        size_t n = 2 + r.below(3);
+        for (size_t i = 0; i < n; ++i) u.c.push_back({ r.uniform(0, 2), r.uniform(0, 1.5), r.uniform(0.5, 1.2) });
+        // no near-tangencies or near-triple points: the oracle's corners
+        // and kerf's cuts must agree on which crossings exist
+        // -- and every disc crosses another (a loop that crosses nothing is
+        // nested anew among the union's loops, which the oracle does not
+        // model; the lens test above has one)
+        bool ok = true;
+        std::vector<int> crosses(n, 0);
+        for (size_t i = 0; i < n; ++i)
+            for (size_t j = i + 1; j < n; ++j) {
+                double L = std::hypot(u.c[i][0] - u.c[j][0], u.c[i][1] - u.c[j][1]);
+                ok = ok && std::fabs(L - u.c[i][2] - u.c[j][2]) > 0.02 && std::fabs(L - std::fabs(u.c[i][2] - u.c[j][2])) > 0.02;
+                if (L < u.c[i][2] + u.c[j][2] && L > std::fabs(u.c[i][2] - u.c[j][2])) crosses[i] = crosses[j] = 1;
+            }
+        for (size_t i = 0; i < n; ++i) ok = ok && crosses[i];
+        u.build();
+        for (const auto &x : u.corners)
+            for (size_t k = 0; k < n; ++k) {
+                double e = std::fabs(std::hypot(x[0] - u.c[k][0], x[1] - u.c[k][1]) - u.c[k][2]);
+                ok = ok && (e < 1e-9 || e > 0.02); // on its two circles, clear of the others
+            }
+        if (!ok || u.corners.empty()) continue;
+        ++crossing;
+        std::vector<kerf_curve *> loops;
+        for (size_t i = 0; i < n; ++i) loops.push_back(closed_chain(circle(u.c[i][0], u.c[i][1], u.c[i][2], r.below(2) == 0)));
+        Region in = make_region(loops);
+        std::ostringstream discs;
+        discs.precision(17);
+        for (const auto &e : u.c) discs << " (" << e[0] << ", " << e[1] << ", r " << e[2] << ")";
+        for (double d : { -0.3, -0.1, 0.2 }) {
+            const double tol = 1e-6;
+            INFO("trial " << trial << " discs" << discs.str() << " d " << d);
+            Region out = offset(in, d, tol);
+            size_t nl = kerf_region_loop_count(out.r);
+            double worst = 0;
+            for (size_t i = 0; i < nl; ++i) {
+                const kerf_curve *c = kerf_region_loop(out.r, i);
+                CHECK(kerf_curve_is_closed(c));
+                kerf_intersection x[4];
+                size_t cnt = 0;
+                REQUIRE(kerf_curve_self_intersect(c, 1e-3 * tol, nullptr, x, 4, &cnt, nullptr) == KERF_OK);
+                CHECK(cnt == 0);
+                for (size_t k = 0; k < kerf_curve_segment_count(c); ++k) {
+                    kerf_bezier b;
+                    kerf_curve_segment(c, k, &b, nullptr, nullptr, nullptr);
+                    for (int j = 0; j < 16; ++j) {
+                        double q[2];
+                        kerf_bezier_eval(&b, j / 16.0, q, nullptr);
+                        worst = std::max(worst, std::fabs(u.distance(q) - std::fabs(d)));
+                        // on the side of the set d points to
+                        CHECK(u.inside(q) == (d < 0));
+                    }
+                }
+            }
+            CHECK(worst <= tol);
+            // the true boundary: points at |d| from the set's boundary on the
+            // side d points to -- offsets of its arcs, arcs about its
+            // corners -- are within tol of the output
+            std::vector<std::array<double, 2>> truth;
+            for (size_t i = 0; i < n; ++i)
+                for (int k = 0; k < 720; ++k) {
+                    double a = 2 * M_PI * (k + 0.5) / 720, q[2] = { u.c[i][0] + u.c[i][2] * std::cos(a), u.c[i][1] + u.c[i][2] * std::sin(a) };
+                    if (!u.on_circle_boundary(q, i)) continue;
+                    // off the boundary by |d| to the side d points to
+                    for (int sgn : { -1, 1 }) truth.push_back({ q[0] + sgn * d * std::cos(a), q[1] + sgn * d * std::sin(a) });
+                }
+            {
+                for (const auto &x : u.corners)
+                    for (int k = 0; k < 720; ++k) {
+                        double a = 2 * M_PI * (k + 0.5) / 720;
+                        truth.push_back({ x[0] - d * std::cos(a), x[1] - d * std::sin(a) });
+                    }
+            }
+            size_t checked = 0;
+            for (const auto &p : truth) {
+                if (u.distance(p.data()) < std::fabs(d) * (1 - 1e-9) || u.inside(p.data()) != (d < 0)) continue;
+                ++checked;
+                INFO("true boundary point " << p[0] << ", " << p[1]);
+                CHECK(distance_to_region(out.r, p.data()) <= tol);
+            }
+            CHECK((checked > 0) == (nl > 0));
+            ++tested;
+        }
+    }
+    CHECK(crossing >= 10);
+    CHECK(tested >= 30);
 }
 
 TEST_CASE("random closed chains with corners, inward and outward, pass the checker", "[trim][property]")

@@ -100,8 +100,9 @@ KERF_API kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, 
  * inside of the turn (its points are farther than |d| from the input); a
  * corner that no such circle touches on both sides stays sharp.
  * Closed loops that cross are offset as the set they fill: each is a shape
- * or a hole as its nesting made it (counter-clockwise or clockwise), and a
- * point is in the set when the shapes winding around it outnumber the holes
+ * or a hole by the parity of the loops it lies inside of among those it does
+ * not cross, and a point is in the set when the shapes around it outnumber
+ * the holes
  * -- the union of overlapping shapes and of overlapping holes, both lobes
  * of a figure eight; that set's boundary (the loops cut at their crossings,
  * the pieces with the set on one side only) is what is offset.
