@@ -3264,11 +3264,18 @@ typedef struct {
     double box[4];
     kerf_bezier s;
     size_t loop;
+    double turn; /* the sum of its control polygon's exterior angles (Lasser) */
 } xseg;
 
-static int cmp_xseg(const void *x, const void *y)
+/* A sort key: a segment's smallest x and its place (small, for qsort). */
+typedef struct {
+    double x;
+    size_t i;
+} xkey;
+
+static int cmp_xkey(const void *x, const void *y)
 {
-    double a = ((const xseg *)x)->box[0], b = ((const xseg *)y)->box[0];
+    double a = ((const xkey *)x)->x, b = ((const xkey *)y)->x;
     return a < b ? -1 : (a > b ? 1 : 0);
 }
 
@@ -3277,6 +3284,10 @@ static int cmp_xseg(const void *x, const void *y)
  * segments' boxes sorted by smallest x; segments of one loop meeting at an
  * end point meet there at a joint, not a crossing (kerf__intersect_pair's
  * joint test); a segment failing Lasser's test is intersected with itself.
+ * Two segments meeting at a joint whose control polygons and the angle
+ * between them turn by less than pi in all cannot meet again (a loop of a
+ * curve turns by more than pi, and a Bezier curve turns by no more than its
+ * control polygon): the star field's joints cost no intersection.
  * 1: they cross, 0: not (or some loop is open), -1: out of memory. */
 static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc)
 {
@@ -3284,7 +3295,8 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
     kerf_intersection x[CAP];
     size_t n = 0, i, k, a, b;
     double jt = KERF_TRIM_JOIN * itol, scale = 0.0;
-    xseg *xs;
+    xseg *xs, *raw;
+    xkey *keys;
     kerf__isect_work *iw;
     int found = 0;
     for (i = 0; i < region->count; ++i) {
@@ -3292,26 +3304,37 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
         n += kerf_curve_segment_count(region->loops[i]);
     }
     xs = (xseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof *xs);
+    raw = (xseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof *raw);
+    keys = (xkey *)kerf__alloc(alloc, (n ? n : 1) * sizeof *keys);
     iw = kerf__isect_work_new(alloc);
-    if (!xs || !iw) {
+    if (!xs || !raw || !keys || !iw) {
         kerf__free(alloc, xs);
+        kerf__free(alloc, raw);
+        kerf__free(alloc, keys);
         kerf__isect_work_free(iw);
         return -1;
     }
     for (i = 0, n = 0; i < region->count; ++i)
         for (k = 0; k < kerf_curve_segment_count(region->loops[i]); ++k, ++n) {
-            xseg *e = &xs[n];
+            xseg *e = &raw[n];
             kerf_curve_segment(region->loops[i], k, &e->s, NULL, NULL, NULL);
             kerf_bezier_bbox_hull(&e->s, e->box, e->box + 2, NULL);
             e->loop = i;
             scale = fmax(scale, fmax(e->box[2] - e->box[0], e->box[3] - e->box[1]));
+            keys[n].x = e->box[0];
+            keys[n].i = n;
         }
-    qsort(xs, n, sizeof *xs, cmp_xseg);
-    for (a = 0; a < n && !found; ++a) {
-        double sum;
+    qsort(keys, n, sizeof *keys, cmp_xkey);
+    for (k = 0; k < n; ++k) xs[k] = raw[keys[k].i];
+    kerf__free(alloc, raw);
+    kerf__free(alloc, keys);
+    for (a = 0; a < n; ++a) {
         int simple = 1;
-        kerf_bezier_lasser(&xs[a].s, &sum, &simple, NULL);
-        if (!simple) {
+        kerf_bezier_lasser(&xs[a].s, &xs[a].turn, &simple, NULL);
+        if (!simple) xs[a].turn = HUGE_VAL;
+    }
+    for (a = 0; a < n && !found; ++a) {
+        if (xs[a].turn == HUGE_VAL) {
             kerf_curve *one = NULL;
             size_t cnt = 0;
             if (kerf_curve_from_beziers(1, &xs[a].s, 0, alloc, &one, NULL) != KERF_OK) {
@@ -3333,6 +3356,14 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
             if (xs[a].loop == xs[b].loop) {
                 if (hypot(a1[0] - b0[0], a1[1] - b0[1]) <= jt) joint |= 1;
                 if (hypot(a0[0] - b1[0], a0[1] - b1[1]) <= jt) joint |= 2;
+                if (joint == 1 || joint == 2) {
+                    /* the legs at the joint: of the one that ends there, of the one that starts */
+                    const kerf_bezier *E = joint == 1 ? A : B, *S = joint == 1 ? B : A;
+                    const double *e1 = E->points + 2 * E->degree, *e0 = e1 - 2, *s0 = S->points, *s1 = s0 + 2;
+                    double u[2] = { e1[0] - e0[0], e1[1] - e0[1] }, v[2] = { s1[0] - s0[0], s1[1] - s0[1] };
+                    double turn = fabs(atan2(u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1]));
+                    if (xs[a].turn + xs[b].turn + turn < 0.99 * KERF_PI) continue;
+                }
             }
             got = kerf__intersect_pair(A, B, itol, joint, scale, iw, x, CAP);
             if (got == (size_t)-1) continue; /* overlapping stretches: a contact */
