@@ -497,7 +497,10 @@ def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="au
     the curves (d > 0) or of the region shrunk by |d| (d < 0), as a list of
     Curves.  Closed curves are oriented by nesting (outer counter-clockwise,
     holes clockwise) whatever their drawn direction, so d > 0 grows the
-    region; open curves are offset on the side of d and trimmed.  join:
+    region; closed curves that cross (each other or themselves) bound the
+    set they fill -- overlapping shapes their union, a figure eight both
+    lobes -- and that set is offset; open curves are offset on the side of d
+    and trimmed.  join:
     "round", "miter" (with miter_limit) or "bevel" at corners.  With
     outline=True open curves become the closed outline of their stroke of
     half-width |d|, with caps "butt", "round" or "square".  fillet > 0
