@@ -3032,11 +3032,11 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
     segcopy sc;
     memset(&sc, 0, sizeof sc);
     *out = NULL;
+    if (cuts) memset(cuts, 0, (nl ? nl : 1) * sizeof *cuts); /* (before any failure: the clean-up frees them) */
     if (!cuts || !boxes || !role) {
         fail = -1;
         goto done;
     }
-    memset(cuts, 0, nl * sizeof *cuts);
     for (i = 0; i < nl; ++i) {
         if (!kerf_curve_is_closed(region->loops[i])) goto done; /* closed input only */
         loop_box(region->loops[i], boxes + 4 * i);
@@ -3047,7 +3047,9 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
     for (i = 0; i < nl && !fail; ++i) {
         const kerf_curve *ci = region->loops[i];
         size_t cnt = 0;
-        if (kerf_curve_self_intersect(ci, itol, alloc, x, CAP, &cnt, NULL) == KERF_OK)
+        kerf_status s1 = kerf_curve_self_intersect(ci, itol, alloc, x, CAP, &cnt, NULL);
+        if (s1 == KERF_ERR_NOMEM) fail = -1;
+        if (s1 == KERF_OK)
             for (k = 0; k < cnt && k < CAP; ++k)
                 if (!x[k].tangential && (cut_push(alloc, &cuts[i], x[k].s) || cut_push(alloc, &cuts[i], x[k].t)))
                     fail = -1;
@@ -3063,8 +3065,11 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
                     kerf_bezier sb;
                     double b0, b1;
                     kerf_curve_segment(cj, b, &sb, &b0, &b1, NULL);
+                    kerf_status s2;
                     cnt = 0;
-                    if (kerf_bezier_intersect(&sa, &sb, itol, alloc, x, CAP, &cnt, NULL) != KERF_OK) continue;
+                    s2 = kerf_bezier_intersect(&sa, &sb, itol, alloc, x, CAP, &cnt, NULL);
+                    if (s2 == KERF_ERR_NOMEM) fail = -1;
+                    if (s2 != KERF_OK) continue;
                     for (k = 0; k < cnt && k < CAP && !fail; ++k) {
                         if (x[k].tangential) continue;
                         if (cut_push(alloc, &cuts[i], a0 + x[k].s * (a1 - a0)) ||
@@ -3229,16 +3234,21 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
             e[0] = f[0] = 0.5 * (e[0] + f[0]);
             e[1] = f[1] = 0.5 * (e[1] + f[1]);
         }
-        if (kerf_curve_from_beziers(m, sc.v, 1, alloc, &loops[nout], NULL) != KERF_OK) {
-            fail = 1;
-            goto done;
+        {
+            kerf_status s3 = kerf_curve_from_beziers(m, sc.v, 1, alloc, &loops[nout], NULL);
+            if (s3 != KERF_OK) {
+                fail = s3 == KERF_ERR_NOMEM ? -1 : 1;
+                goto done;
+            }
         }
         ++nout;
     }
-    if (nout > 0 &&
-        kerf_region_from_curves(nout, (const kerf_curve *const *)loops, tol, alloc, out, NULL) != KERF_OK) {
-        *out = NULL;
-        fail = 1;
+    if (nout > 0) {
+        kerf_status s4 = kerf_region_from_curves(nout, (const kerf_curve *const *)loops, tol, alloc, out, NULL);
+        if (s4 != KERF_OK) {
+            *out = NULL;
+            fail = s4 == KERF_ERR_NOMEM ? -1 : 1;
+        }
     }
 done:
     if (loops)
@@ -3341,9 +3351,13 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
                 found = -1;
                 break;
             }
-            if (kerf_curve_self_intersect(one, itol, alloc, x, CAP, &cnt, NULL) == KERF_OK)
-                for (k = 0; k < cnt && k < CAP; ++k)
-                    if (!x[k].tangential) found = 1;
+            {
+                kerf_status s1 = kerf_curve_self_intersect(one, itol, alloc, x, CAP, &cnt, NULL);
+                if (s1 == KERF_ERR_NOMEM) found = -1;
+                if (s1 == KERF_OK)
+                    for (k = 0; k < cnt && k < CAP; ++k)
+                        if (!x[k].tangential) found = 1;
+            }
             kerf_curve_free(one);
         }
         for (b = a + 1; b < n && xs[b].box[0] <= xs[a].box[2] && !found; ++b) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -1328,6 +1329,71 @@ struct DiscSet {
         return best;
     }
 };
+
+namespace {
+struct CountingAlloc {
+    long allocs = 0, frees = 0, fail_at = -1;
+};
+void *counting_alloc(void *ctx, size_t n)
+{
+    CountingAlloc *c = static_cast<CountingAlloc *>(ctx);
+    if (c->fail_at >= 0 && c->allocs >= c->fail_at) return nullptr;
+    ++c->allocs;
+    return std::malloc(n);
+}
+void counting_free(void *ctx, void *p)
+{
+    CountingAlloc *c = static_cast<CountingAlloc *>(ctx);
+    if (p) ++c->frees;
+    std::free(p);
+}
+} // namespace
+
+TEST_CASE("crossing loops run out of memory cleanly at every allocation", "[trim][badinput]")
+{
+    // the union's path allocates at many points: each failure is
+    // KERF_ERR_NOMEM with no result and nothing leaked, or (where the
+    // allocation was not needed) the right result -- never a wrong one
+    std::vector<kerf_curve *> cs = { closed_chain(circle(0, 0, 1)), closed_chain(circle(1.2, 0, 1)) };
+    double ref = 0;
+    {
+        Region in = make_region({ closed_chain(circle(0, 0, 1)), closed_chain(circle(1.2, 0, 1)) });
+        Region out = offset(in, -0.3, 1e-6);
+        ref = total_area(out.r);
+    }
+    int nomem = 0;
+    for (long k = 0;; ++k) {
+        CountingAlloc cnt;
+        cnt.fail_at = k;
+        kerf_allocator a{ counting_alloc, counting_free, &cnt };
+        kerf_region *in = nullptr, *out = nullptr;
+        kerf_status st = kerf_region_from_curves(cs.size(), cs.data(), 1e-9, &a, &in, nullptr);
+        if (st == KERF_OK) {
+            kerf_report rep = KERF_REPORT_INIT;
+            out = reinterpret_cast<kerf_region *>(&cnt);
+            st = kerf_region_offset(in, -0.3, 1e-6, nullptr, &a, &out, &rep);
+            INFO("failing at allocation " << k << ": " << rep.message);
+            if (st == KERF_OK) {
+                CHECK(total_area(out) == Approx(ref).epsilon(1e-12));
+            } else {
+                CHECK(st == KERF_ERR_NOMEM);
+                CHECK(out == nullptr);
+                ++nomem;
+            }
+        } else {
+            CHECK(st == KERF_ERR_NOMEM);
+            CHECK(in == nullptr);
+            ++nomem;
+        }
+        kerf_region_free(out);
+        kerf_region_free(in);
+        CHECK(cnt.allocs == cnt.frees);
+        if (st == KERF_OK && cnt.allocs < k) break; // no allocation failed
+        if (k > 100000) break;
+    }
+    CHECK(nomem > 50);
+    for (kerf_curve *c : cs) kerf_curve_free(c);
+}
 
 TEST_CASE("random overlapping discs are offset as the set they fill", "[trim][property]")
 {
