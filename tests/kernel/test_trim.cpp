@@ -1490,6 +1490,195 @@ TEST_CASE("random overlapping discs are offset as the set they fill", "[trim][pr
     CHECK(tested >= 30);
 }
 
+// The set convex polygons bound as kerf reads crossing loops (roles as in
+// DiscSet), with the exact distance to its boundary: each edge split at its
+// crossings with the other polygons' edges, a part boundary where the set
+// is on one side of its middle only.
+struct PolySet {
+    std::vector<std::vector<std::array<double, 2>>> poly; // counter-clockwise
+    std::vector<int> role;
+    std::vector<std::array<double, 4>> edges; // boundary parts, the set on the left
+    static bool in_poly(const std::vector<std::array<double, 2>> &p, const double *q)
+    {
+        for (size_t k = 0; k < p.size(); ++k) {
+            const auto &a = p[k], &b = p[(k + 1) % p.size()];
+            if ((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]) <= 0) return false;
+        }
+        return true;
+    }
+    int count(const double *q) const
+    {
+        int n = 0;
+        for (size_t j = 0; j < poly.size(); ++j)
+            if (in_poly(poly[j], q)) n += role[j];
+        return n;
+    }
+    bool inside(const double *q) const { return count(q) > 0; }
+    void build()
+    {
+        role.assign(poly.size(), 1);
+        for (size_t i = 0; i < poly.size(); ++i) {
+            int depth = 0;
+            for (size_t j = 0; j < poly.size(); ++j) {
+                if (j == i) continue;
+                bool all = true;
+                for (const auto &v : poly[i]) all = all && in_poly(poly[j], v.data());
+                depth += all;
+            }
+            role[i] = depth % 2 ? -1 : 1;
+        }
+        for (size_t i = 0; i < poly.size(); ++i)
+            for (size_t k = 0; k < poly[i].size(); ++k) {
+                const auto &a = poly[i][k], &b = poly[i][(k + 1) % poly[i].size()];
+                std::vector<double> ts = { 0.0, 1.0 };
+                for (size_t j = 0; j < poly.size(); ++j)
+                    for (size_t m = 0; m < poly[j].size() && j != i; ++m) {
+                        const auto &c = poly[j][m], &e = poly[j][(m + 1) % poly[j].size()];
+                        double den = (b[0] - a[0]) * (e[1] - c[1]) - (b[1] - a[1]) * (e[0] - c[0]);
+                        if (std::fabs(den) < 1e-14) continue;
+                        double t = ((c[0] - a[0]) * (e[1] - c[1]) - (c[1] - a[1]) * (e[0] - c[0])) / den;
+                        double u = ((c[0] - a[0]) * (b[1] - a[1]) - (c[1] - a[1]) * (b[0] - a[0])) / den;
+                        if (t > 0 && t < 1 && u > 0 && u < 1) ts.push_back(t);
+                    }
+                std::sort(ts.begin(), ts.end());
+                for (size_t q = 0; q + 1 < ts.size(); ++q) {
+                    double m = 0.5 * (ts[q] + ts[q + 1]), L = std::hypot(b[0] - a[0], b[1] - a[1]);
+                    double mid[2] = { a[0] + m * (b[0] - a[0]), a[1] + m * (b[1] - a[1]) };
+                    double nx = -(b[1] - a[1]) / L * 1e-7, ny = (b[0] - a[0]) / L * 1e-7;
+                    double l[2] = { mid[0] + nx, mid[1] + ny }, r[2] = { mid[0] - nx, mid[1] - ny };
+                    bool il = inside(l), ir = inside(r);
+                    if (il == ir) continue;
+                    std::array<double, 4> e = { a[0] + ts[q] * (b[0] - a[0]), a[1] + ts[q] * (b[1] - a[1]),
+                                                a[0] + ts[q + 1] * (b[0] - a[0]), a[1] + ts[q + 1] * (b[1] - a[1]) };
+                    if (!il) e = { e[2], e[3], e[0], e[1] };
+                    edges.push_back(e);
+                }
+            }
+    }
+    static double seg_dist(const std::array<double, 4> &e, const double *q)
+    {
+        double dx = e[2] - e[0], dy = e[3] - e[1], t = ((q[0] - e[0]) * dx + (q[1] - e[1]) * dy) / (dx * dx + dy * dy);
+        t = std::min(1.0, std::max(0.0, t));
+        return std::hypot(q[0] - e[0] - t * dx, q[1] - e[1] - t * dy);
+    }
+    double distance(const double *q) const
+    {
+        double best = HUGE_VAL;
+        for (const auto &e : edges) best = std::min(best, seg_dist(e, q));
+        return best;
+    }
+};
+
+TEST_CASE("random overlapping polygons are offset as the set they fill", "[trim][property]")
+{
+    Rng r(127);
+    int tested = 0, used = 0;
+    for (int trial = 0; trial < 30; ++trial) {
+        PolySet u;
+        size_t n = 2 + r.below(3);
+        for (size_t i = 0; i < n; ++i) {
+            // a rectangle or a triangle, turned, counter-clockwise
+            double cx = r.uniform(0, 2), cy = r.uniform(0, 1.5), a = r.uniform(0, M_PI), w = r.uniform(0.6, 1.6),
+                   h = r.uniform(0.6, 1.6);
+            std::vector<std::array<double, 2>> p;
+            int sides = r.below(2) ? 4 : 3;
+            for (int k = 0; k < sides; ++k) {
+                double x = sides == 4 ? (k == 1 || k == 2 ? w : -w) / 2 : w * std::cos(2 * M_PI * k / 3),
+                       y = sides == 4 ? (k >= 2 ? h : -h) / 2 : h * std::sin(2 * M_PI * k / 3);
+                p.push_back({ cx + x * std::cos(a) - y * std::sin(a), cy + x * std::sin(a) + y * std::cos(a) });
+            }
+            u.poly.push_back(p);
+        }
+        u.build();
+        // every polygon crosses another, away from vertices (the oracle's
+        // and kerf's crossings must be the same)
+        bool ok = true;
+        for (size_t i = 0; i < n && ok; ++i) {
+            bool crosses = false;
+            for (size_t j = 0; j < n; ++j)
+                for (size_t k = 0; k < u.poly[i].size() && j != i; ++k)
+                    for (size_t m = 0; m < u.poly[j].size(); ++m) {
+                        const auto &a = u.poly[i][k], &b = u.poly[i][(k + 1) % u.poly[i].size()];
+                        const auto &c = u.poly[j][m], &e = u.poly[j][(m + 1) % u.poly[j].size()];
+                        double den = (b[0] - a[0]) * (e[1] - c[1]) - (b[1] - a[1]) * (e[0] - c[0]);
+                        if (std::fabs(den) < 1e-3) continue;
+                        double t = ((c[0] - a[0]) * (e[1] - c[1]) - (c[1] - a[1]) * (e[0] - c[0])) / den;
+                        double v = ((c[0] - a[0]) * (b[1] - a[1]) - (c[1] - a[1]) * (b[0] - a[0])) / den;
+                        if (t > -0.02 && t < 1.02 && v > -0.02 && v < 1.02) {
+                            if (t < 0.02 || t > 0.98 || v < 0.02 || v > 0.98) ok = false; // near a vertex
+                            else crosses = true;
+                        }
+                    }
+            ok = ok && crosses;
+        }
+        if (!ok || u.edges.empty()) continue;
+        ++used;
+        std::vector<kerf_curve *> loops;
+        for (const auto &p : u.poly) {
+            std::vector<kt::Seg> segs;
+            bool rev = r.below(2) == 0;
+            for (size_t k = 0; k < p.size(); ++k) {
+                size_t a = rev ? p.size() - k : k, b = rev ? p.size() - k - 1 : k + 1;
+                segs.push_back(line(p[a % p.size()][0], p[a % p.size()][1], p[b % p.size()][0], p[b % p.size()][1]));
+            }
+            loops.push_back(closed_chain(segs));
+        }
+        Region in = make_region(loops);
+        for (double d : { -0.2, -0.05, 0.15 }) {
+            const double tol = 1e-6;
+            INFO("trial " << trial << " polygons " << n << " d " << d);
+            Region out = offset(in, d, tol);
+            size_t nl = kerf_region_loop_count(out.r);
+            double worst = 0;
+            for (size_t i = 0; i < nl; ++i) {
+                const kerf_curve *c = kerf_region_loop(out.r, i);
+                CHECK(kerf_curve_is_closed(c));
+                kerf_intersection x[4];
+                size_t cnt = 0;
+                REQUIRE(kerf_curve_self_intersect(c, 1e-3 * tol, nullptr, x, 4, &cnt, nullptr) == KERF_OK);
+                CHECK(cnt == 0);
+                for (size_t k = 0; k < kerf_curve_segment_count(c); ++k) {
+                    kerf_bezier b;
+                    kerf_curve_segment(c, k, &b, nullptr, nullptr, nullptr);
+                    for (int j = 0; j < 16; ++j) {
+                        double q[2];
+                        kerf_bezier_eval(&b, j / 16.0, q, nullptr);
+                        worst = std::max(worst, std::fabs(u.distance(q) - std::fabs(d)));
+                        CHECK(u.inside(q) == (d < 0));
+                    }
+                }
+            }
+            CHECK(worst <= tol);
+            // the true boundary: the boundary parts moved by |d| to the side
+            // d points to, and arcs of radius |d| about their ends, kept
+            // where the model puts them at |d| on that side
+            std::vector<std::array<double, 2>> truth;
+            for (const auto &e : u.edges) {
+                double L = std::hypot(e[2] - e[0], e[3] - e[1]), nx = (e[3] - e[1]) / L, ny = -(e[2] - e[0]) / L;
+                for (int k = 0; k <= 40; ++k) {
+                    double t = k / 40.0;
+                    truth.push_back({ e[0] + t * (e[2] - e[0]) + d * nx, e[1] + t * (e[3] - e[1]) + d * ny });
+                }
+                for (int k = 0; k < 90; ++k) {
+                    double a = 2 * M_PI * (k + 0.5) / 90;
+                    truth.push_back({ e[0] + std::fabs(d) * std::cos(a), e[1] + std::fabs(d) * std::sin(a) });
+                }
+            }
+            size_t checked = 0;
+            for (const auto &p : truth) {
+                if (u.distance(p.data()) < std::fabs(d) * (1 - 1e-9) || u.inside(p.data()) != (d < 0)) continue;
+                ++checked;
+                INFO("true boundary point " << p[0] << ", " << p[1]);
+                CHECK(distance_to_region(out.r, p.data()) <= tol);
+            }
+            CHECK((checked > 0) == (nl > 0));
+            ++tested;
+        }
+    }
+    CHECK(used >= 8);
+    CHECK(tested >= 24);
+}
+
 TEST_CASE("random closed chains with corners, inward and outward, pass the checker", "[trim][property]")
 {
     Rng r(63);
