@@ -136,6 +136,26 @@ inline Spline random_spline(Rng &r, size_t degree, size_t count, size_t dim, boo
     return s;
 }
 
+// An allocator that counts, and fails every allocation from the
+// fail_after-th on (-1: never): for the out-of-memory tests.
+struct Counting {
+    long allocs = 0, frees = 0, fail_after = -1;
+    kerf_allocator allocator() { return kerf_allocator{ alloc, release, this }; }
+    static void *alloc(void *ctx, size_t n)
+    {
+        Counting *c = static_cast<Counting *>(ctx);
+        if (c->fail_after >= 0 && c->allocs >= c->fail_after) return nullptr;
+        ++c->allocs;
+        return std::malloc(n);
+    }
+    static void release(void *ctx, void *p)
+    {
+        Counting *c = static_cast<Counting *>(ctx);
+        if (p) ++c->frees;
+        std::free(p);
+    }
+};
+
 inline double dist(const double *a, const double *b, size_t dim)
 {
     double s = 0.0;

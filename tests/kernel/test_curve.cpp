@@ -6,29 +6,11 @@
 #include <algorithm>
 #include <cstdlib>
 
-namespace {
-struct Counting {
-    int allocs = 0, frees = 0, fail_after = -1;
-};
-void *c_alloc(void *ctx, size_t n)
-{
-    Counting *c = static_cast<Counting *>(ctx);
-    if (c->fail_after >= 0 && c->allocs >= c->fail_after) return nullptr;
-    ++c->allocs;
-    return std::malloc(n);
-}
-void c_free(void *ctx, void *p)
-{
-    Counting *c = static_cast<Counting *>(ctx);
-    if (p) ++c->frees;
-    std::free(p);
-}
-} // namespace
 
 TEST_CASE("curve handles use the caller's allocator and free everything", "[curve]")
 {
-    Counting cnt;
-    kerf_allocator a{ c_alloc, c_free, &cnt };
+    kt::Counting cnt;
+    kerf_allocator a = cnt.allocator();
     const double p0[] = { 0, 0, 1, 1, 2, 0 }, p1[] = { 2, 0, 3, -1, 4, 0, 5, 2 };
     const double w1[] = { 1, 2, 1, 1 };
     kerf_bezier segs[2] = { { 2, 2, p0, nullptr }, { 3, 2, p1, w1 } };
@@ -67,9 +49,9 @@ TEST_CASE("curve handles use the caller's allocator and free everything", "[curv
     kerf_curve_free(nullptr);
     // allocation failure at every point: clean status, no leak, NULL handle
     for (int k = 0; k < 8; ++k) {
-        Counting f;
+        kt::Counting f;
         f.fail_after = k;
-        kerf_allocator fa{ c_alloc, c_free, &f };
+        kerf_allocator fa = f.allocator();
         kerf_curve *d = reinterpret_cast<kerf_curve *>(&f);
         kerf_status st = kerf_curve_from_beziers(2, segs, 0, &fa, &d, nullptr);
         if (st == KERF_OK) {

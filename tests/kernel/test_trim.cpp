@@ -1330,25 +1330,6 @@ struct DiscSet {
     }
 };
 
-namespace {
-struct CountingAlloc {
-    long allocs = 0, frees = 0, fail_at = -1;
-};
-void *counting_alloc(void *ctx, size_t n)
-{
-    CountingAlloc *c = static_cast<CountingAlloc *>(ctx);
-    if (c->fail_at >= 0 && c->allocs >= c->fail_at) return nullptr;
-    ++c->allocs;
-    return std::malloc(n);
-}
-void counting_free(void *ctx, void *p)
-{
-    CountingAlloc *c = static_cast<CountingAlloc *>(ctx);
-    if (p) ++c->frees;
-    std::free(p);
-}
-} // namespace
-
 TEST_CASE("crossing loops run out of memory cleanly at every allocation", "[trim][badinput]")
 {
     // the union's path allocates at many points: each failure is
@@ -1363,9 +1344,9 @@ TEST_CASE("crossing loops run out of memory cleanly at every allocation", "[trim
     }
     int nomem = 0;
     for (long k = 0;; ++k) {
-        CountingAlloc cnt;
-        cnt.fail_at = k;
-        kerf_allocator a{ counting_alloc, counting_free, &cnt };
+        kt::Counting cnt;
+        cnt.fail_after = k;
+        kerf_allocator a = cnt.allocator();
         kerf_region *in = nullptr, *out = nullptr;
         kerf_status st = kerf_region_from_curves(cs.size(), cs.data(), 1e-9, &a, &in, nullptr);
         if (st == KERF_OK) {
@@ -1393,6 +1374,46 @@ TEST_CASE("crossing loops run out of memory cleanly at every allocation", "[trim
     }
     CHECK(nomem > 50);
     for (kerf_curve *c : cs) kerf_curve_free(c);
+}
+
+// An offset of a filled set checked against an exact model of the set
+// (DiscSet, PolySet: distance() to its boundary, inside()): closed loops
+// that do not cross themselves, every output point within tol of distance
+// |d| from the set's boundary and on the side d points to, and every
+// candidate true boundary point the model puts at |d| on that side within
+// tol of the output.
+template <class Model>
+void check_against(const Model &u, const kerf_region *out, double d, double tol,
+                   const std::vector<std::array<double, 2>> &candidates)
+{
+    size_t nl = kerf_region_loop_count(out), checked = 0;
+    double worst = 0;
+    for (size_t i = 0; i < nl; ++i) {
+        const kerf_curve *c = kerf_region_loop(out, i);
+        CHECK(kerf_curve_is_closed(c));
+        kerf_intersection x[4];
+        size_t cnt = 0;
+        REQUIRE(kerf_curve_self_intersect(c, 1e-3 * tol, nullptr, x, 4, &cnt, nullptr) == KERF_OK);
+        CHECK(cnt == 0);
+        for (size_t k = 0; k < kerf_curve_segment_count(c); ++k) {
+            kerf_bezier b;
+            kerf_curve_segment(c, k, &b, nullptr, nullptr, nullptr);
+            for (int j = 0; j < 16; ++j) {
+                double q[2];
+                kerf_bezier_eval(&b, j / 16.0, q, nullptr);
+                worst = std::max(worst, std::fabs(u.distance(q) - std::fabs(d)));
+                CHECK(u.inside(q) == (d < 0));
+            }
+        }
+    }
+    CHECK(worst <= tol);
+    for (const auto &p : candidates) {
+        if (u.distance(p.data()) < std::fabs(d) * (1 - 1e-9) || u.inside(p.data()) != (d < 0)) continue;
+        ++checked;
+        INFO("true boundary point " << p[0] << ", " << p[1]);
+        CHECK(distance_to_region(out, p.data()) <= tol);
+    }
+    CHECK((checked > 0) == (nl > 0));
 }
 
 TEST_CASE("random overlapping discs are offset as the set they fill", "[trim][property]")
@@ -1435,28 +1456,6 @@ TEST_CASE("random overlapping discs are offset as the set they fill", "[trim][pr
             const double tol = 1e-6;
             INFO("trial " << trial << " discs" << discs.str() << " d " << d);
             Region out = offset(in, d, tol);
-            size_t nl = kerf_region_loop_count(out.r);
-            double worst = 0;
-            for (size_t i = 0; i < nl; ++i) {
-                const kerf_curve *c = kerf_region_loop(out.r, i);
-                CHECK(kerf_curve_is_closed(c));
-                kerf_intersection x[4];
-                size_t cnt = 0;
-                REQUIRE(kerf_curve_self_intersect(c, 1e-3 * tol, nullptr, x, 4, &cnt, nullptr) == KERF_OK);
-                CHECK(cnt == 0);
-                for (size_t k = 0; k < kerf_curve_segment_count(c); ++k) {
-                    kerf_bezier b;
-                    kerf_curve_segment(c, k, &b, nullptr, nullptr, nullptr);
-                    for (int j = 0; j < 16; ++j) {
-                        double q[2];
-                        kerf_bezier_eval(&b, j / 16.0, q, nullptr);
-                        worst = std::max(worst, std::fabs(u.distance(q) - std::fabs(d)));
-                        // on the side of the set d points to
-                        CHECK(u.inside(q) == (d < 0));
-                    }
-                }
-            }
-            CHECK(worst <= tol);
             // the true boundary: points at |d| from the set's boundary on the
             // side d points to -- offsets of its arcs, arcs about its
             // corners -- are within tol of the output
@@ -1468,21 +1467,12 @@ TEST_CASE("random overlapping discs are offset as the set they fill", "[trim][pr
                     // off the boundary by |d| to the side d points to
                     for (int sgn : { -1, 1 }) truth.push_back({ q[0] + sgn * d * std::cos(a), q[1] + sgn * d * std::sin(a) });
                 }
-            {
-                for (const auto &x : u.corners)
-                    for (int k = 0; k < 720; ++k) {
-                        double a = 2 * M_PI * (k + 0.5) / 720;
-                        truth.push_back({ x[0] - d * std::cos(a), x[1] - d * std::sin(a) });
-                    }
-            }
-            size_t checked = 0;
-            for (const auto &p : truth) {
-                if (u.distance(p.data()) < std::fabs(d) * (1 - 1e-9) || u.inside(p.data()) != (d < 0)) continue;
-                ++checked;
-                INFO("true boundary point " << p[0] << ", " << p[1]);
-                CHECK(distance_to_region(out.r, p.data()) <= tol);
-            }
-            CHECK((checked > 0) == (nl > 0));
+            for (const auto &x : u.corners)
+                for (int k = 0; k < 720; ++k) {
+                    double a = 2 * M_PI * (k + 0.5) / 720;
+                    truth.push_back({ x[0] - d * std::cos(a), x[1] - d * std::sin(a) });
+                }
+            check_against(u, out.r, d, tol, truth);
             ++tested;
         }
     }
@@ -1495,6 +1485,17 @@ TEST_CASE("random overlapping discs are offset as the set they fill", "[trim][pr
 // crossings with the other polygons' edges, a part boundary where the set
 // is on one side of its middle only.
 struct PolySet {
+    using P = std::array<double, 2>;
+    // Where segments ab and ce cross: parameters t on ab and u on ce; the
+    // determinant (0: parallel, t and u not set).
+    static double cross_at(const P &a, const P &b, const P &c, const P &e, double *t, double *u)
+    {
+        double den = (b[0] - a[0]) * (e[1] - c[1]) - (b[1] - a[1]) * (e[0] - c[0]);
+        if (den == 0) return 0;
+        *t = ((c[0] - a[0]) * (e[1] - c[1]) - (c[1] - a[1]) * (e[0] - c[0])) / den;
+        *u = ((c[0] - a[0]) * (b[1] - a[1]) - (c[1] - a[1]) * (b[0] - a[0])) / den;
+        return den;
+    }
     std::vector<std::vector<std::array<double, 2>>> poly; // counter-clockwise
     std::vector<int> role;
     std::vector<std::array<double, 4>> edges; // boundary parts, the set on the left
@@ -1533,11 +1534,9 @@ struct PolySet {
                 std::vector<double> ts = { 0.0, 1.0 };
                 for (size_t j = 0; j < poly.size(); ++j)
                     for (size_t m = 0; m < poly[j].size() && j != i; ++m) {
-                        const auto &c = poly[j][m], &e = poly[j][(m + 1) % poly[j].size()];
-                        double den = (b[0] - a[0]) * (e[1] - c[1]) - (b[1] - a[1]) * (e[0] - c[0]);
-                        if (std::fabs(den) < 1e-14) continue;
-                        double t = ((c[0] - a[0]) * (e[1] - c[1]) - (c[1] - a[1]) * (e[0] - c[0])) / den;
-                        double u = ((c[0] - a[0]) * (b[1] - a[1]) - (c[1] - a[1]) * (b[0] - a[0])) / den;
+                        double t = 0, u = 0;
+                        if (std::fabs(cross_at(a, b, poly[j][m], poly[j][(m + 1) % poly[j].size()], &t, &u)) < 1e-14)
+                            continue;
                         if (t > 0 && t < 1 && u > 0 && u < 1) ts.push_back(t);
                     }
                 std::sort(ts.begin(), ts.end());
@@ -1598,12 +1597,10 @@ TEST_CASE("random overlapping polygons are offset as the set they fill", "[trim]
             for (size_t j = 0; j < n; ++j)
                 for (size_t k = 0; k < u.poly[i].size() && j != i; ++k)
                     for (size_t m = 0; m < u.poly[j].size(); ++m) {
-                        const auto &a = u.poly[i][k], &b = u.poly[i][(k + 1) % u.poly[i].size()];
-                        const auto &c = u.poly[j][m], &e = u.poly[j][(m + 1) % u.poly[j].size()];
-                        double den = (b[0] - a[0]) * (e[1] - c[1]) - (b[1] - a[1]) * (e[0] - c[0]);
-                        if (std::fabs(den) < 1e-3) continue;
-                        double t = ((c[0] - a[0]) * (e[1] - c[1]) - (c[1] - a[1]) * (e[0] - c[0])) / den;
-                        double v = ((c[0] - a[0]) * (b[1] - a[1]) - (c[1] - a[1]) * (b[0] - a[0])) / den;
+                        double t = 0, v = 0;
+                        if (std::fabs(PolySet::cross_at(u.poly[i][k], u.poly[i][(k + 1) % u.poly[i].size()], u.poly[j][m],
+                                                        u.poly[j][(m + 1) % u.poly[j].size()], &t, &v)) < 1e-3)
+                            continue;
                         if (t > -0.02 && t < 1.02 && v > -0.02 && v < 1.02) {
                             if (t < 0.02 || t > 0.98 || v < 0.02 || v > 0.98) ok = false; // near a vertex
                             else crosses = true;
@@ -1628,27 +1625,6 @@ TEST_CASE("random overlapping polygons are offset as the set they fill", "[trim]
             const double tol = 1e-6;
             INFO("trial " << trial << " polygons " << n << " d " << d);
             Region out = offset(in, d, tol);
-            size_t nl = kerf_region_loop_count(out.r);
-            double worst = 0;
-            for (size_t i = 0; i < nl; ++i) {
-                const kerf_curve *c = kerf_region_loop(out.r, i);
-                CHECK(kerf_curve_is_closed(c));
-                kerf_intersection x[4];
-                size_t cnt = 0;
-                REQUIRE(kerf_curve_self_intersect(c, 1e-3 * tol, nullptr, x, 4, &cnt, nullptr) == KERF_OK);
-                CHECK(cnt == 0);
-                for (size_t k = 0; k < kerf_curve_segment_count(c); ++k) {
-                    kerf_bezier b;
-                    kerf_curve_segment(c, k, &b, nullptr, nullptr, nullptr);
-                    for (int j = 0; j < 16; ++j) {
-                        double q[2];
-                        kerf_bezier_eval(&b, j / 16.0, q, nullptr);
-                        worst = std::max(worst, std::fabs(u.distance(q) - std::fabs(d)));
-                        CHECK(u.inside(q) == (d < 0));
-                    }
-                }
-            }
-            CHECK(worst <= tol);
             // the true boundary: the boundary parts moved by |d| to the side
             // d points to, and arcs of radius |d| about their ends, kept
             // where the model puts them at |d| on that side
@@ -1664,14 +1640,7 @@ TEST_CASE("random overlapping polygons are offset as the set they fill", "[trim]
                     truth.push_back({ e[0] + std::fabs(d) * std::cos(a), e[1] + std::fabs(d) * std::sin(a) });
                 }
             }
-            size_t checked = 0;
-            for (const auto &p : truth) {
-                if (u.distance(p.data()) < std::fabs(d) * (1 - 1e-9) || u.inside(p.data()) != (d < 0)) continue;
-                ++checked;
-                INFO("true boundary point " << p[0] << ", " << p[1]);
-                CHECK(distance_to_region(out.r, p.data()) <= tol);
-            }
-            CHECK((checked > 0) == (nl > 0));
+            check_against(u, out.r, d, tol, truth);
             ++tested;
         }
     }
