@@ -531,7 +531,7 @@ enum { PIECE_OFFSET = 0, PIECE_JOIN = 1, PIECE_NORMAL = 2, PIECE_EVOLUTE = 3 };
 typedef struct tblock {
     struct tblock *next;
     size_t used, cap;
-    double v[1]; /* cap doubles */
+    double v[]; /* cap doubles */
 } tblock;
 
 /* Doubles per storage block (more for a piece that needs more). */
@@ -3209,7 +3209,7 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
                 append_parts(c, t0, pc[cur].b, 1, &sc, &m);
                 append_parts(c, pc[cur].a, t1, 1, &sc, &m);
             }
-            if (from > first) {
+            if (from > first && m > from) {
                 /* meet the piece before at the middle of the two ends */
                 double *e = segcopy_end(&sc, from - 1, 1), *f = segcopy_end(&sc, from, 0);
                 e[0] = f[0] = 0.5 * (e[0] + f[0]);
@@ -3228,6 +3228,10 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
             }
             if (best == i) break;
             cur = best;
+        }
+        if (m == 0) {
+            fail = 1;
+            goto done;
         }
         {
             double *e = segcopy_end(&sc, m - 1, 1), *f = segcopy_end(&sc, first, 0);
@@ -3376,7 +3380,9 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
                     const double *e1 = E->points + 2 * E->degree, *e0 = e1 - 2, *s0 = S->points, *s1 = s0 + 2;
                     double u[2] = { e1[0] - e0[0], e1[1] - e0[1] }, v[2] = { s1[0] - s0[0], s1[1] - s0[1] };
                     double turn = fabs(atan2(u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1]));
-                    if (xs[a].turn + xs[b].turn + turn < 0.99 * KERF_PI) continue;
+                    if ((u[0] != 0 || u[1] != 0) && (v[0] != 0 || v[1] != 0) &&
+                        xs[a].turn + xs[b].turn + turn < 0.99 * KERF_PI)
+                        continue; /* (a leg of length 0 has no direction: intersected) */
                 }
             }
             got = kerf__intersect_pair(A, B, itol, joint, scale, iw, x, CAP);
