@@ -164,6 +164,17 @@ void kerf__power_derivs(size_t n, const double *pc, double t, size_t order, doub
     const double *py = pc + KERF_OFF_POWER_MAX + 1;
     double x0 = 0, x1 = 0, x2 = 0, x3 = 0, y0 = 0, y1 = 0, y2 = 0, y3 = 0;
     size_t i;
+    if (n == 3 && order == 2) {
+        /* the foot points' case (a cubic progenitor), written out: three
+         * short Horner chains side by side instead of one long one */
+        out[0] = pc[0] + t * (pc[1] + t * (pc[2] + t * pc[3]));
+        out[1] = py[0] + t * (py[1] + t * (py[2] + t * py[3]));
+        out[2] = pc[1] + t * (2.0 * pc[2] + 3.0 * t * pc[3]);
+        out[3] = py[1] + t * (2.0 * py[2] + 3.0 * t * py[3]);
+        out[4] = 2.0 * pc[2] + 6.0 * t * pc[3];
+        out[5] = 2.0 * py[2] + 6.0 * t * py[3];
+        return;
+    }
     switch (order) {
     case 0:
         for (i = n + 1; i-- > 0;) {
