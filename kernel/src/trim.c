@@ -3277,9 +3277,31 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
 typedef struct {
     double box[4];
     kerf_bezier s;
-    size_t loop;
-    double turn; /* the sum of its control polygon's exterior angles (Lasser) */
+    size_t loop, k; /* its loop, its place there */
+    double turn;    /* the sum of its control polygon's exterior angles (Lasser) */
 } xseg;
+
+/* Whether loop `loop` of the region, passing through X at the end `end`
+ * (0: start, 1: end) of its segment k, crosses segment T there (X inside
+ * T): the two segments of the loop meeting at X, a little before and after
+ * it, lie on opposite sides of T's tangent at X. */
+static int vertex_crosses(const kerf_region *region, size_t loop, size_t k, int end, const kerf_bezier *T,
+                          const double *X)
+{
+    const kerf_curve *c = region->loops[loop];
+    size_t n = kerf_curve_segment_count(c);
+    kerf_bezier s1, s2;
+    double t, D[4], p1[2], p2[2], side1, side2;
+    kerf_curve_segment(c, end ? k : (k + n - 1) % n, &s1, NULL, NULL, NULL);
+    kerf_curve_segment(c, end ? (k + 1) % n : k, &s2, NULL, NULL, NULL);
+    if (kerf_bezier_nearest(T, X, &t, NULL, NULL, NULL) != KERF_OK) return 0;
+    kerf_bezier_deriv(T, 1, t, D, NULL);
+    kerf__eval_point(&s1, 1.0 - 1e-3, p1);
+    kerf__eval_point(&s2, 1e-3, p2);
+    side1 = D[2] * (p1[1] - X[1]) - D[3] * (p1[0] - X[0]);
+    side2 = D[2] * (p2[1] - X[1]) - D[3] * (p2[0] - X[0]);
+    return side1 * side2 < 0;
+}
 
 /* A sort key: a segment's smallest x and its place (small, for qsort). */
 typedef struct {
@@ -3298,6 +3320,9 @@ static int cmp_xkey(const void *x, const void *y)
  * segments' boxes sorted by smallest x; segments of one loop meeting at an
  * end point meet there at a joint, not a crossing (kerf__intersect_pair's
  * joint test); a segment failing Lasser's test is intersected with itself.
+ * A corner on another segment's inside is a crossing where the loop goes
+ * through (vertex_crosses), a contact where it only touches; corners on
+ * corners are contacts.
  * Two segments meeting at a joint whose control polygons and the angle
  * between them turn by less than pi in all cannot meet again (a loop of a
  * curve turns by more than pi, and a Bezier curve turns by no more than its
@@ -3334,6 +3359,7 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
             kerf_curve_segment(region->loops[i], k, &e->s, NULL, NULL, NULL);
             kerf_bezier_bbox_hull(&e->s, e->box, e->box + 2, NULL);
             e->loop = i;
+            e->k = k;
             scale = fmax(scale, fmax(e->box[2] - e->box[0], e->box[3] - e->box[1]));
             keys[n].x = e->box[0];
             keys[n].i = n;
@@ -3389,14 +3415,18 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
             if (got == (size_t)-1) continue; /* overlapping stretches: a contact */
             for (k = 0; k < got && k < CAP && !found; ++k) {
                 const double *p = x[k].point;
+                int ea = hypot(p[0] - a0[0], p[1] - a0[1]) <= jt ? 0 : hypot(p[0] - a1[0], p[1] - a1[1]) <= jt ? 1 : -1;
+                int eb = hypot(p[0] - b0[0], p[1] - b0[1]) <= jt ? 0 : hypot(p[0] - b1[0], p[1] - b1[1]) <= jt ? 1 : -1;
                 if (x[k].tangential) continue;
-                /* (at an end point: a joint, or a corner touching the other
-                 * loop -- loops may touch; a crossing through a corner is
-                 * left to the check after the trimming) */
-                if (hypot(p[0] - a0[0], p[1] - a0[1]) <= jt || hypot(p[0] - a1[0], p[1] - a1[1]) <= jt ||
-                    hypot(p[0] - b0[0], p[1] - b0[1]) <= jt || hypot(p[0] - b1[0], p[1] - b1[1]) <= jt)
-                    continue;
-                found = 1;
+                if (ea < 0 && eb < 0) {
+                    found = 1;
+                } else if (ea < 0 || eb < 0) {
+                    /* a corner on the other's inside: loops may touch there,
+                     * or cross through the corner */
+                    const xseg *v = ea >= 0 ? &xs[a] : &xs[b], *o = ea >= 0 ? &xs[b] : &xs[a];
+                    found = vertex_crosses(region, v->loop, v->k, ea >= 0 ? ea : eb, &o->s, p);
+                }
+                /* (end point on end point: a joint, or corners touching) */
             }
         }
     }

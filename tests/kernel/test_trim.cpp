@@ -1537,10 +1537,11 @@ struct PolySet {
                         double t = 0, u = 0;
                         if (std::fabs(cross_at(a, b, poly[j][m], poly[j][(m + 1) % poly[j].size()], &t, &u)) < 1e-14)
                             continue;
-                        if (t > 0 && t < 1 && u > 0 && u < 1) ts.push_back(t);
+                        if (t > 0 && t < 1 && u >= 0 && u <= 1) ts.push_back(t); // (a corner on it too)
                     }
                 std::sort(ts.begin(), ts.end());
                 for (size_t q = 0; q + 1 < ts.size(); ++q) {
+                    if (ts[q + 1] - ts[q] < 1e-12) continue; // (a corner found by both its edges)
                     double m = 0.5 * (ts[q] + ts[q + 1]), L = std::hypot(b[0] - a[0], b[1] - a[1]);
                     double mid[2] = { a[0] + m * (b[0] - a[0]), a[1] + m * (b[1] - a[1]) };
                     double nx = -(b[1] - a[1]) / L * 1e-7, ny = (b[0] - a[0]) / L * 1e-7;
@@ -1646,6 +1647,34 @@ TEST_CASE("random overlapping polygons are offset as the set they fill", "[trim]
     }
     CHECK(used >= 8);
     CHECK(tested >= 24);
+}
+
+TEST_CASE("a polygon crossing another only at its corners is offset with their union", "[trim][oracle]")
+{
+    // a rhombus crossing the square [0, 2]^2's right edge only at two of
+    // its corners, (2, 0.5) and (2, 1.5): their union (area 4.5) -- shrunk
+    // and grown against the model of the filled set
+    const double tol = 1e-6;
+    PolySet u;
+    u.poly = { { { 0, 0 }, { 2, 0 }, { 2, 2 }, { 0, 2 } }, { { 1, 1 }, { 2, 0.5 }, { 3, 1 }, { 2, 1.5 } } };
+    u.build();
+    Region rh = make_region({ closed_chain({ line(0, 0, 2, 0), line(2, 0, 2, 2), line(2, 2, 0, 2), line(0, 2, 0, 0) }),
+                              closed_chain({ line(1, 1, 2, 0.5), line(2, 0.5, 3, 1), line(3, 1, 2, 1.5), line(2, 1.5, 1, 1) }) });
+    for (double d : { -0.1, 0.1 }) {
+        INFO("rhombus d " << d);
+        Region o = offset(rh, d, tol);
+        CHECK(kerf_region_loop_count(o.r) == 1);
+        std::vector<std::array<double, 2>> truth;
+        for (const auto &e : u.edges) {
+            double L = std::hypot(e[2] - e[0], e[3] - e[1]), nx = (e[3] - e[1]) / L, ny = -(e[2] - e[0]) / L;
+            for (int k = 0; k <= 40; ++k)
+                truth.push_back({ e[0] + k / 40.0 * (e[2] - e[0]) + d * nx, e[1] + k / 40.0 * (e[3] - e[1]) + d * ny });
+            for (int k = 0; k < 90; ++k)
+                truth.push_back({ e[0] + std::fabs(d) * std::cos(2 * M_PI * (k + 0.5) / 90),
+                                  e[1] + std::fabs(d) * std::sin(2 * M_PI * (k + 0.5) / 90) });
+        }
+        check_against(u, o.r, d, tol, truth);
+    }
 }
 
 TEST_CASE("random closed chains with corners, inward and outward, pass the checker", "[trim][property]")
