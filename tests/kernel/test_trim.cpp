@@ -1567,6 +1567,22 @@ struct PolySet {
         for (const auto &e : edges) best = std::min(best, seg_dist(e, q));
         return best;
     }
+    // Candidates for the true boundary of the offset by d: the boundary
+    // parts moved by |d| to the side d points to, arcs of radius |d| about
+    // their ends (check_against keeps those the model puts at |d|).
+    std::vector<std::array<double, 2>> candidates(double d) const
+    {
+        std::vector<std::array<double, 2>> truth;
+        for (const auto &e : edges) {
+            double L = std::hypot(e[2] - e[0], e[3] - e[1]), nx = (e[3] - e[1]) / L, ny = -(e[2] - e[0]) / L;
+            for (int k = 0; k <= 40; ++k)
+                truth.push_back({ e[0] + k / 40.0 * (e[2] - e[0]) + d * nx, e[1] + k / 40.0 * (e[3] - e[1]) + d * ny });
+            for (int k = 0; k < 90; ++k)
+                truth.push_back({ e[0] + std::fabs(d) * std::cos(2 * M_PI * (k + 0.5) / 90),
+                                  e[1] + std::fabs(d) * std::sin(2 * M_PI * (k + 0.5) / 90) });
+        }
+        return truth;
+    }
 };
 
 TEST_CASE("random overlapping polygons are offset as the set they fill", "[trim][property]")
@@ -1626,22 +1642,7 @@ TEST_CASE("random overlapping polygons are offset as the set they fill", "[trim]
             const double tol = 1e-6;
             INFO("trial " << trial << " polygons " << n << " d " << d);
             Region out = offset(in, d, tol);
-            // the true boundary: the boundary parts moved by |d| to the side
-            // d points to, and arcs of radius |d| about their ends, kept
-            // where the model puts them at |d| on that side
-            std::vector<std::array<double, 2>> truth;
-            for (const auto &e : u.edges) {
-                double L = std::hypot(e[2] - e[0], e[3] - e[1]), nx = (e[3] - e[1]) / L, ny = -(e[2] - e[0]) / L;
-                for (int k = 0; k <= 40; ++k) {
-                    double t = k / 40.0;
-                    truth.push_back({ e[0] + t * (e[2] - e[0]) + d * nx, e[1] + t * (e[3] - e[1]) + d * ny });
-                }
-                for (int k = 0; k < 90; ++k) {
-                    double a = 2 * M_PI * (k + 0.5) / 90;
-                    truth.push_back({ e[0] + std::fabs(d) * std::cos(a), e[1] + std::fabs(d) * std::sin(a) });
-                }
-            }
-            check_against(u, out.r, d, tol, truth);
+            check_against(u, out.r, d, tol, u.candidates(d));
             ++tested;
         }
     }
@@ -1664,16 +1665,7 @@ TEST_CASE("a polygon crossing another only at its corners is offset with their u
         INFO("rhombus d " << d);
         Region o = offset(rh, d, tol);
         CHECK(kerf_region_loop_count(o.r) == 1);
-        std::vector<std::array<double, 2>> truth;
-        for (const auto &e : u.edges) {
-            double L = std::hypot(e[2] - e[0], e[3] - e[1]), nx = (e[3] - e[1]) / L, ny = -(e[2] - e[0]) / L;
-            for (int k = 0; k <= 40; ++k)
-                truth.push_back({ e[0] + k / 40.0 * (e[2] - e[0]) + d * nx, e[1] + k / 40.0 * (e[3] - e[1]) + d * ny });
-            for (int k = 0; k < 90; ++k)
-                truth.push_back({ e[0] + std::fabs(d) * std::cos(2 * M_PI * (k + 0.5) / 90),
-                                  e[1] + std::fabs(d) * std::sin(2 * M_PI * (k + 0.5) / 90) });
-        }
-        check_against(u, o.r, d, tol, truth);
+        check_against(u, o.r, d, tol, u.candidates(d));
     }
 }
 
