@@ -411,7 +411,8 @@ static size_t nest_window(const kerf_curve *c, const lbox *boxes, size_t nb, dou
     return first_from(boxes, nb, sizeof *boxes, offsetof(lbox, box), qlo - wmax);
 }
 
-static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc);
+static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc, size_t *la, size_t *lb,
+                       double *at);
 
 kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curves, double tol,
                                     const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
@@ -482,7 +483,7 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
     kerf__free(alloc, boxes);
     /* loops that cross are read as their union when offset (input_union):
      * found once here, to the closing tolerance */
-    r->crossing = loops_cross(r, tol, alloc);
+    r->crossing = loops_cross(r, tol, alloc, NULL, NULL, NULL);
     if (r->crossing < 0) {
         kerf_region_free(r);
         return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
@@ -2845,59 +2846,6 @@ static kerf_status drop_misoriented(kerf_region *r, const kerf_allocator *alloc)
     return KERF_OK;
 }
 
-/* Whether closed loops of the region cross, each other or themselves (a
- * non-tangential intersection, tol / KERF_TRIM_ISECT): the loops la <= lb
- * and the point of the first crossing found. */
-static int input_crossing(const kerf_region *region, double tol, size_t *la, size_t *lb, double *at)
-{
-    enum { CAP = 64 };
-    kerf_intersection x[CAP];
-    size_t i, j, a, b, cnt, k;
-    for (i = 0; i < region->count; ++i) {
-        const kerf_curve *ci = region->loops[i];
-        if (!kerf_curve_is_closed(ci)) continue;
-        cnt = 0;
-        if (kerf_curve_self_intersect(ci, tol / KERF_TRIM_ISECT, NULL, x, CAP, &cnt, NULL) == KERF_OK)
-            for (k = 0; k < cnt; ++k)
-                if (!x[k].tangential) {
-                    *la = *lb = i;
-                    at[0] = x[k].point[0];
-                    at[1] = x[k].point[1];
-                    return 1;
-                }
-        for (j = i + 1; j < region->count; ++j) {
-            const kerf_curve *cj = region->loops[j];
-            if (!kerf_curve_is_closed(cj)) continue;
-            for (a = 0; a < kerf_curve_segment_count(ci); ++a) {
-                kerf_bezier sa;
-                double lo_a[2], hi_a[2];
-                kerf_curve_segment(ci, a, &sa, NULL, NULL, NULL);
-                if (kerf_bezier_bbox_hull(&sa, lo_a, hi_a, NULL) != KERF_OK) continue;
-                for (b = 0; b < kerf_curve_segment_count(cj); ++b) {
-                    kerf_bezier sb;
-                    double lo_b[2], hi_b[2];
-                    kerf_curve_segment(cj, b, &sb, NULL, NULL, NULL);
-                    if (kerf_bezier_bbox_hull(&sb, lo_b, hi_b, NULL) != KERF_OK || lo_a[0] > hi_b[0] ||
-                        lo_b[0] > hi_a[0] || lo_a[1] > hi_b[1] || lo_b[1] > hi_a[1])
-                        continue;
-                    cnt = 0;
-                    if (kerf_bezier_intersect(&sa, &sb, tol / KERF_TRIM_ISECT, NULL, x, CAP, &cnt, NULL) != KERF_OK)
-                        continue;
-                    for (k = 0; k < cnt; ++k)
-                        if (!x[k].tangential && x[k].s > 0 && x[k].s < 1 && x[k].t > 0 && x[k].t < 1) {
-                            *la = i;
-                            *lb = j;
-                            at[0] = x[k].point[0];
-                            at[1] = x[k].point[1];
-                            return 1;
-                        }
-                }
-            }
-        }
-    }
-    return 0;
-}
-
 /* ---- crossing input loops read as their union ------------------------------------ */
 
 /* A region's loops may touch but not cross.  Where closed input loops cross
@@ -2926,6 +2874,14 @@ static int cut_push(const kerf_allocator *a, cutlist *l, double t)
     if (r) return -1;
     l->t[l->n++] = t;
     return 0;
+}
+
+/* The chain parameter range [*t0, *t1] of c. */
+static void chain_range(const kerf_curve *c, double *t0, double *t1)
+{
+    kerf_bezier s;
+    kerf_curve_segment(c, 0, &s, t0, NULL, NULL);
+    kerf_curve_segment(c, kerf_curve_segment_count(c) - 1, &s, NULL, t1, NULL);
 }
 
 /* Point and unit tangent of closed chain c at chain parameter t. */
@@ -3116,9 +3072,7 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
         const kerf_curve *c = region->loops[i];
         double t0, t1, period;
         size_t m;
-        kerf_bezier s;
-        kerf_curve_segment(c, 0, &s, &t0, NULL, NULL);
-        kerf_curve_segment(c, kerf_curve_segment_count(c) - 1, &s, NULL, &t1, NULL);
+        chain_range(c, &t0, &t1);
         period = t1 - t0;
         if (cuts[i].n == 0) continue;
         any = 1;
@@ -3196,10 +3150,8 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
             const kerf_curve *c = region->loops[pc[cur].loop];
             size_t from = m, q, best = np;
             double bd = HUGE_VAL, t0, t1;
-            kerf_bezier s;
             pc[cur].used = 1;
-            kerf_curve_segment(c, 0, &s, &t0, NULL, NULL);
-            kerf_curve_segment(c, kerf_curve_segment_count(c) - 1, &s, NULL, &t1, NULL);
+            chain_range(c, &t0, &t1);
             if (pc[cur].b > pc[cur].a) {
                 append_parts(c, pc[cur].a, pc[cur].b, pc[cur].rev, &sc, &m);
             } else if (!pc[cur].rev) {
@@ -3327,8 +3279,10 @@ static int cmp_xkey(const void *x, const void *y)
  * between them turn by less than pi in all cannot meet again (a loop of a
  * curve turns by more than pi, and a Bezier curve turns by no more than its
  * control polygon): the star field's joints cost no intersection.
- * 1: they cross, 0: not (or some loop is open), -1: out of memory. */
-static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc)
+ * Open chains are left out.  1: they cross (the first crossing found: loops
+ * *la <= *lb and the point at, each may be NULL), 0: not, -1: out of memory. */
+static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc, size_t *la, size_t *lb,
+                       double *at)
 {
     enum { CAP = 64 };
     kerf_intersection x[CAP];
@@ -3338,10 +3292,8 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
     xkey *keys;
     kerf__isect_work *iw;
     int found = 0;
-    for (i = 0; i < region->count; ++i) {
-        if (!kerf_curve_is_closed(region->loops[i])) return 0;
-        n += kerf_curve_segment_count(region->loops[i]);
-    }
+    for (i = 0; i < region->count; ++i)
+        if (kerf_curve_is_closed(region->loops[i])) n += kerf_curve_segment_count(region->loops[i]);
     xs = (xseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof *xs);
     raw = (xseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof *raw);
     keys = (xkey *)kerf__alloc(alloc, (n ? n : 1) * sizeof *keys);
@@ -3354,7 +3306,7 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
         return -1;
     }
     for (i = 0, n = 0; i < region->count; ++i)
-        for (k = 0; k < kerf_curve_segment_count(region->loops[i]); ++k, ++n) {
+        for (k = 0; kerf_curve_is_closed(region->loops[i]) && k < kerf_curve_segment_count(region->loops[i]); ++k, ++n) {
             xseg *e = &raw[n];
             kerf_curve_segment(region->loops[i], k, &e->s, NULL, NULL, NULL);
             kerf_bezier_bbox_hull(&e->s, e->box, e->box + 2, NULL);
@@ -3385,8 +3337,13 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
                 kerf_status s1 = kerf_curve_self_intersect(one, itol, alloc, x, CAP, &cnt, NULL);
                 if (s1 == KERF_ERR_NOMEM) found = -1;
                 if (s1 == KERF_OK)
-                    for (k = 0; k < cnt && k < CAP; ++k)
-                        if (!x[k].tangential) found = 1;
+                    for (k = 0; k < cnt && k < CAP && !found; ++k)
+                        if (!x[k].tangential) {
+                            found = 1;
+                            if (la) *la = xs[a].loop;
+                            if (lb) *lb = xs[a].loop;
+                            if (at) memcpy(at, x[k].point, 2 * sizeof(double));
+                        }
             }
             kerf_curve_free(one);
         }
@@ -3427,6 +3384,11 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
                     found = vertex_crosses(region, v->loop, v->k, ea >= 0 ? ea : eb, &o->s, p);
                 }
                 /* (end point on end point: a joint, or corners touching) */
+                if (found) {
+                    if (la) *la = xs[a].loop < xs[b].loop ? xs[a].loop : xs[b].loop;
+                    if (lb) *lb = xs[a].loop < xs[b].loop ? xs[b].loop : xs[a].loop;
+                    if (at) memcpy(at, p, 2 * sizeof(double));
+                }
             }
         }
     }
@@ -4039,11 +4001,11 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
      * region's boundary (trimming.md, known limits: bevels and miters at
      * large distances) -- said, not passed off as one */
     if (open_left) {
-        /* the cause most worth naming: loops that cross, which a region's
-         * may not (kerf_region_from_curves) -- looked for only here */
-        size_t la, lb;
-        double at[2];
-        if (input_crossing(region, tol, &la, &lb, at)) {
+        /* the cause most worth naming: loops that cross, whose union could
+         * not be formed (kerf_region_offset) */
+        size_t la = 0, lb = 0;
+        double at[2] = { 0, 0 };
+        if (loops_cross(region, tol / KERF_TRIM_ISECT, alloc, &la, &lb, at) > 0) {
             st = kerf__fail(report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
                             "closed input left %zu open chains: input loops %zu and %zu cross at (%.9g, %.9g), "
                             "and a region's loops may touch but not cross",
