@@ -411,8 +411,20 @@ static size_t nest_window(const kerf_curve *c, const lbox *boxes, size_t nb, dou
     return first_from(boxes, nb, sizeof *boxes, offsetof(lbox, box), qlo - wmax);
 }
 
+/* A crossing of a region's closed loops (loops_cross): loop la at chain
+ * parameter ta with loop lb at tb (la == lb: a loop crossing itself). */
+typedef struct {
+    size_t la, lb;
+    double ta, tb;
+} xing;
+
+typedef struct {
+    xing *v;
+    size_t n, cap;
+} xinglist;
+
 static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc, size_t *la, size_t *lb,
-                       double *at);
+                       double *at, xinglist *all);
 
 kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curves, double tol,
                                     const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
@@ -483,7 +495,7 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
     kerf__free(alloc, boxes);
     /* loops that cross are read as their union when offset (input_union):
      * found once here, to the closing tolerance */
-    r->crossing = loops_cross(r, tol, alloc, NULL, NULL, NULL);
+    r->crossing = loops_cross(r, tol, alloc, NULL, NULL, NULL, NULL);
     if (r->crossing < 0) {
         kerf_region_free(r);
         return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
@@ -2884,6 +2896,21 @@ static void chain_range(const kerf_curve *c, double *t0, double *t1)
     kerf_curve_segment(c, kerf_curve_segment_count(c) - 1, &s, NULL, t1, NULL);
 }
 
+/* Whether chain parameter t of c is at a joint (within 1e-6 of its
+ * segment's length in parameter): no tangent there, and a ray from there
+ * runs along the joint's other segment. */
+static int at_joint(const kerf_curve *c, double t)
+{
+    size_t i, n = kerf_curve_segment_count(c);
+    for (i = 0; i < n; ++i) {
+        kerf_bezier s;
+        double a = 0, b = 1;
+        kerf_curve_segment(c, i, &s, &a, &b, NULL);
+        if (t <= b || i + 1 == n) return t - a < 1e-6 * (b - a) || b - t < 1e-6 * (b - a);
+    }
+    return 0;
+}
+
 /* Point and unit tangent of closed chain c at chain parameter t. */
 static void chain_frame(const kerf_curve *c, double t, double *p, double *tg)
 {
@@ -2975,14 +3002,12 @@ static void append_parts(const kerf_curve *c, double a, double b, int rev, segco
  * of memory. */
 static int input_union(const kerf_region *region, double tol, const kerf_allocator *alloc, kerf_region **out)
 {
-    enum { CAP = 256 };
-    kerf_intersection x[CAP];
-    size_t nl = region->count, i, j, a, b, k, np = 0, pcap = 0, total = 0, nout = 0;
+    size_t nl = region->count, i, j, k, np = 0, pcap = 0, total = 0, nout = 0;
     double itol = tol / KERF_TRIM_ISECT, scale = 0.0, eps;
     cutlist *cuts = (cutlist *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof *cuts);
     double *boxes = (double *)kerf__alloc(alloc, 4 * (nl ? nl : 1) * sizeof(double));
     int *role = (int *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(int)), fail = 0, any = 0;
-    size_t *pairs = NULL, npairs = 0, paircap = 0; /* the pairs of loops that cross (i < j, 2 entries each) */
+    size_t *pairs = NULL, npairs = 0, paircap = 0; /* the pairs of loops that cross (2 entries each) */
     upiece *pc = NULL;
     kerf_curve **loops = NULL;
     segcopy sc;
@@ -2999,56 +3024,29 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
         scale = fmax(scale, box_diag(boxes + 4 * i));
     }
     eps = 1e-9 * scale;
-    /* the crossings: of each loop with itself and of pairs whose boxes meet */
-    for (i = 0; i < nl && !fail; ++i) {
-        const kerf_curve *ci = region->loops[i];
-        size_t cnt = 0;
-        kerf_status s1 = kerf_curve_self_intersect(ci, itol, alloc, x, CAP, &cnt, NULL);
-        if (s1 == KERF_ERR_NOMEM) fail = -1;
-        if (s1 == KERF_OK)
-            for (k = 0; k < cnt && k < CAP; ++k)
-                if (!x[k].tangential && (cut_push(alloc, &cuts[i], x[k].s) || cut_push(alloc, &cuts[i], x[k].t)))
+    /* the crossings, as kerf_region_from_curves found that there are some */
+    {
+        xinglist xl = { NULL, 0, 0 };
+        if (loops_cross(region, itol, alloc, NULL, NULL, NULL, &xl) < 0) fail = -1;
+        for (k = 0; k < xl.n && !fail; ++k) {
+            const xing *c = &xl.v[k];
+            if (cut_push(alloc, &cuts[c->la], c->ta) || cut_push(alloc, &cuts[c->lb], c->tb)) fail = -1;
+            for (j = 0; j < npairs && c->la != c->lb; j += 2)
+                if ((pairs[j] == c->la && pairs[j + 1] == c->lb) || (pairs[j] == c->lb && pairs[j + 1] == c->la)) break;
+            if (!fail && c->la != c->lb && j >= npairs) {
+                void *q = pairs;
+                size_t c2 = paircap / 2;
+                if (room_for_one(alloc, &q, npairs / 2, &c2, 2 * sizeof(size_t), 16)) {
                     fail = -1;
-        for (j = i + 1; j < nl && !fail; ++j) {
-            const kerf_curve *cj = region->loops[j];
-            const double *bi = boxes + 4 * i, *bj = boxes + 4 * j;
-            if (bi[0] > bj[2] || bj[0] > bi[2] || bi[1] > bj[3] || bj[1] > bi[3]) continue;
-            for (a = 0; a < kerf_curve_segment_count(ci) && !fail; ++a) {
-                kerf_bezier sa;
-                double a0, a1;
-                kerf_curve_segment(ci, a, &sa, &a0, &a1, NULL);
-                for (b = 0; b < kerf_curve_segment_count(cj) && !fail; ++b) {
-                    kerf_bezier sb;
-                    double b0, b1;
-                    kerf_curve_segment(cj, b, &sb, &b0, &b1, NULL);
-                    kerf_status s2;
-                    cnt = 0;
-                    s2 = kerf_bezier_intersect(&sa, &sb, itol, alloc, x, CAP, &cnt, NULL);
-                    if (s2 == KERF_ERR_NOMEM) fail = -1;
-                    if (s2 != KERF_OK) continue;
-                    for (k = 0; k < cnt && k < CAP && !fail; ++k) {
-                        if (x[k].tangential) continue;
-                        if (cut_push(alloc, &cuts[i], a0 + x[k].s * (a1 - a0)) ||
-                            cut_push(alloc, &cuts[j], b0 + x[k].t * (b1 - b0))) {
-                            fail = -1;
-                            break;
-                        }
-                        if (npairs == 0 || pairs[npairs - 2] != i || pairs[npairs - 1] != j) {
-                            void *q = pairs;
-                            size_t c2 = paircap / 2;
-                            if (room_for_one(alloc, &q, npairs / 2, &c2, 2 * sizeof(size_t), 16)) {
-                                fail = -1;
-                                break;
-                            }
-                            pairs = (size_t *)q;
-                            paircap = 2 * c2;
-                            pairs[npairs++] = i;
-                            pairs[npairs++] = j;
-                        }
-                    }
+                    break;
                 }
+                pairs = (size_t *)q;
+                paircap = 2 * c2;
+                pairs[npairs++] = c->la;
+                pairs[npairs++] = c->lb;
             }
         }
+        kerf__free(alloc, xl.v);
     }
     if (fail) goto done;
     /* the roles: inside how many of the loops it does not cross */
@@ -3084,10 +3082,17 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
         cuts[i].n = m;
         for (k = 0; k < m; ++k) {
             double pa = cuts[i].t[k], pb = cuts[i].t[(k + 1) % m], len = pb > pa ? pb - pa : pb + period - pa;
-            double mid = pa + 0.5 * len, p[2], tg[2], nv[2];
-            int wl, g = 0, fl, fr;
+            /* where it is probed: its middle, unless that is a joint (a
+             * symmetric piece's often is), then off the middle */
+            static const double probe[3] = { 0.5, 0.381966, 0.618034 };
+            double mid = 0.0, p[2], tg[2], nv[2];
+            int wl, g = 0, fl, fr, f;
             upiece u;
-            if (mid > t1) mid -= period;
+            for (f = 0; f < 3; ++f) {
+                mid = pa + probe[f] * len;
+                if (mid > t1) mid -= period;
+                if (!at_joint(c, mid)) break;
+            }
             chain_frame(c, mid, p, tg);
             {
                 /* rays into the left side, off the normal by an angle that
@@ -3230,6 +3235,7 @@ typedef struct {
     double box[4];
     kerf_bezier s;
     size_t loop, k; /* its loop, its place there */
+    double t0, t1;  /* its chain parameters */
     double turn;    /* the sum of its control polygon's exterior angles (Lasser) */
 } xseg;
 
@@ -3255,6 +3261,71 @@ static int vertex_crosses(const kerf_region *region, size_t loop, size_t k, int 
     return side1 * side2 < 0;
 }
 
+/* The directions in which loop `loop` leaves its vertex v (where its
+ * segment v starts) backwards (back) and forwards (fwd): towards points a
+ * little way along its two segments there, as vertex_crosses takes them. */
+static void vertex_rays(const kerf_region *region, size_t loop, size_t v, const double *X, double *back, double *fwd)
+{
+    const kerf_curve *c = region->loops[loop];
+    size_t n = kerf_curve_segment_count(c);
+    kerf_bezier s1, s2;
+    double p[2];
+    kerf_curve_segment(c, (v + n - 1) % n, &s1, NULL, NULL, NULL);
+    kerf_curve_segment(c, v % n, &s2, NULL, NULL, NULL);
+    kerf__eval_point(&s1, 1.0 - 1e-3, p);
+    back[0] = p[0] - X[0];
+    back[1] = p[1] - X[1];
+    kerf__eval_point(&s2, 1e-3, p);
+    fwd[0] = p[0] - X[0];
+    fwd[1] = p[1] - X[1];
+}
+
+/* The angle from direction r0 counter-clockwise to r, in [0, 2 pi). */
+static double ccw_angle(const double *r0, const double *r)
+{
+    double a = atan2(r0[0] * r[1] - r0[1] * r[0], r0[0] * r[0] + r0[1] * r[1]);
+    return a < 0 ? a + 2.0 * KERF_PI : a;
+}
+
+/* Whether loops la and lb, both passing through X at a vertex (va of la,
+ * vb of lb), cross there: around X the two directions of lb lie on
+ * different sides of la's two (the four alternate), so lb goes from one
+ * side of la to the other.  A direction of lb along one of la's (within
+ * KERF_TRIM_RAY_SAME rad: the loops share a stretch or touch tangentially
+ * there) is read as a contact. */
+#define KERF_TRIM_RAY_SAME 1e-7
+static int corners_cross(const kerf_region *region, size_t la, size_t va, size_t lb, size_t vb, const double *X)
+{
+    double ab[2], af[2], bb[2], bf[2], wedge, t[2];
+    int k, in[2];
+    vertex_rays(region, la, va, X, ab, af);
+    vertex_rays(region, lb, vb, X, bb, bf);
+    wedge = ccw_angle(af, ab); /* la's side from its forward direction round to its backward one */
+    t[0] = ccw_angle(af, bb);
+    t[1] = ccw_angle(af, bf);
+    for (k = 0; k < 2; ++k) {
+        if (t[k] < KERF_TRIM_RAY_SAME || t[k] > 2.0 * KERF_PI - KERF_TRIM_RAY_SAME ||
+            fabs(t[k] - wedge) < KERF_TRIM_RAY_SAME)
+            return 0;
+        in[k] = t[k] < wedge;
+    }
+    return in[0] != in[1];
+}
+
+static int xing_push(const kerf_allocator *alloc, xinglist *l, size_t la, double ta, size_t lb, double tb)
+{
+    void *p = l->v;
+    int r = room_for_one(alloc, &p, l->n, &l->cap, sizeof *l->v, 16);
+    l->v = (xing *)p;
+    if (r) return -1;
+    l->v[l->n].la = la;
+    l->v[l->n].ta = ta;
+    l->v[l->n].lb = lb;
+    l->v[l->n].tb = tb;
+    ++l->n;
+    return 0;
+}
+
 /* A sort key: a segment's smallest x and its place (small, for qsort). */
 typedef struct {
     double x;
@@ -3273,16 +3344,19 @@ static int cmp_xkey(const void *x, const void *y)
  * end point meet there at a joint, not a crossing (kerf__intersect_pair's
  * joint test); a segment failing Lasser's test is intersected with itself.
  * A corner on another segment's inside is a crossing where the loop goes
- * through (vertex_crosses), a contact where it only touches; corners on
- * corners are contacts.
+ * through (vertex_crosses), a contact where it only touches; so is a corner
+ * on a corner (corners_cross).
  * Two segments meeting at a joint whose control polygons and the angle
  * between them turn by less than pi in all cannot meet again (a loop of a
  * curve turns by more than pi, and a Bezier curve turns by no more than its
  * control polygon): the star field's joints cost no intersection.
  * Open chains are left out.  1: they cross (the first crossing found: loops
- * *la <= *lb and the point at, each may be NULL), 0: not, -1: out of memory. */
+ * *la <= *lb and the point at, each may be NULL), 0: not, -1: out of memory.
+ * With `all` (not NULL) the sweep goes on after the first crossing and
+ * appends every crossing to it (a crossing through a vertex may come more
+ * than once, at the vertex's exact parameter). */
 static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc, size_t *la, size_t *lb,
-                       double *at)
+                       double *at, xinglist *all)
 {
     enum { CAP = 64 };
     kerf_intersection x[CAP];
@@ -3291,7 +3365,7 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
     xseg *xs, *raw;
     xkey *keys;
     kerf__isect_work *iw;
-    int found = 0;
+    int found = 0, fail = 0;
     for (i = 0; i < region->count; ++i)
         if (kerf_curve_is_closed(region->loops[i])) n += kerf_curve_segment_count(region->loops[i]);
     xs = (xseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof *xs);
@@ -3308,7 +3382,7 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
     for (i = 0, n = 0; i < region->count; ++i)
         for (k = 0; kerf_curve_is_closed(region->loops[i]) && k < kerf_curve_segment_count(region->loops[i]); ++k, ++n) {
             xseg *e = &raw[n];
-            kerf_curve_segment(region->loops[i], k, &e->s, NULL, NULL, NULL);
+            kerf_curve_segment(region->loops[i], k, &e->s, &e->t0, &e->t1, NULL);
             kerf_bezier_bbox_hull(&e->s, e->box, e->box + 2, NULL);
             e->loop = i;
             e->k = k;
@@ -3325,76 +3399,103 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
         kerf_bezier_lasser(&xs[a].s, &xs[a].turn, &simple, NULL);
         if (!simple) xs[a].turn = HUGE_VAL;
     }
-    for (a = 0; a < n && !found; ++a) {
-        if (xs[a].turn == HUGE_VAL) {
+#define KERF_XING_GO_ON (!fail && (!found || all))
+    for (a = 0; a < n && KERF_XING_GO_ON; ++a) {
+        const xseg *A = &xs[a];
+        if (A->turn == HUGE_VAL) {
             kerf_curve *one = NULL;
             size_t cnt = 0;
-            if (kerf_curve_from_beziers(1, &xs[a].s, 0, alloc, &one, NULL) != KERF_OK) {
-                found = -1;
+            if (kerf_curve_from_beziers(1, &A->s, 0, alloc, &one, NULL) != KERF_OK) {
+                fail = 1;
                 break;
             }
             {
+                double u0 = 0, u1 = 1;
+                kerf_bezier view;
                 kerf_status s1 = kerf_curve_self_intersect(one, itol, alloc, x, CAP, &cnt, NULL);
-                if (s1 == KERF_ERR_NOMEM) found = -1;
+                kerf_curve_segment(one, 0, &view, &u0, &u1, NULL);
+                if (s1 == KERF_ERR_NOMEM) fail = 1;
                 if (s1 == KERF_OK)
-                    for (k = 0; k < cnt && k < CAP && !found; ++k)
+                    for (k = 0; k < cnt && k < CAP && KERF_XING_GO_ON; ++k)
                         if (!x[k].tangential) {
                             found = 1;
-                            if (la) *la = xs[a].loop;
-                            if (lb) *lb = xs[a].loop;
+                            if (la) *la = A->loop;
+                            if (lb) *lb = A->loop;
                             if (at) memcpy(at, x[k].point, 2 * sizeof(double));
+                            la = lb = NULL;
+                            at = NULL;
+                            if (all && xing_push(alloc, all, A->loop, A->t0 + (x[k].s - u0) / (u1 - u0) * (A->t1 - A->t0),
+                                                 A->loop, A->t0 + (x[k].t - u0) / (u1 - u0) * (A->t1 - A->t0)))
+                                fail = 1;
                         }
             }
             kerf_curve_free(one);
         }
-        for (b = a + 1; b < n && xs[b].box[0] <= xs[a].box[2] && !found; ++b) {
-            const kerf_bezier *A = &xs[a].s, *B = &xs[b].s;
-            const double *a0 = A->points, *a1 = A->points + 2 * A->degree, *b0 = B->points,
-                         *b1 = B->points + 2 * B->degree;
+        for (b = a + 1; b < n && xs[b].box[0] <= A->box[2] && KERF_XING_GO_ON; ++b) {
+            const xseg *B = &xs[b];
+            const double *a0 = A->s.points, *a1 = A->s.points + 2 * A->s.degree, *b0 = B->s.points,
+                         *b1 = B->s.points + 2 * B->s.degree;
             int joint = 0;
             size_t got;
-            if (!boxes_near(xs[a].box, xs[b].box, 0.0)) continue;
-            if (xs[a].loop == xs[b].loop) {
-                if (hypot(a1[0] - b0[0], a1[1] - b0[1]) <= jt) joint |= 1;
-                if (hypot(a0[0] - b1[0], a0[1] - b1[1]) <= jt) joint |= 2;
+            if (!boxes_near(A->box, B->box, 0.0)) continue;
+            if (A->loop == B->loop) {
+                /* (consecutive segments only: a loop may pass through a
+                 * vertex twice) */
+                size_t nk = kerf_curve_segment_count(region->loops[A->loop]);
+                if ((A->k + 1) % nk == B->k && hypot(a1[0] - b0[0], a1[1] - b0[1]) <= jt) joint |= 1;
+                if ((B->k + 1) % nk == A->k && hypot(a0[0] - b1[0], a0[1] - b1[1]) <= jt) joint |= 2;
                 if (joint == 1 || joint == 2) {
                     /* the legs at the joint: of the one that ends there, of the one that starts */
-                    const kerf_bezier *E = joint == 1 ? A : B, *S = joint == 1 ? B : A;
+                    const kerf_bezier *E = joint == 1 ? &A->s : &B->s, *S = joint == 1 ? &B->s : &A->s;
                     const double *e1 = E->points + 2 * E->degree, *e0 = e1 - 2, *s0 = S->points, *s1 = s0 + 2;
                     double u[2] = { e1[0] - e0[0], e1[1] - e0[1] }, v[2] = { s1[0] - s0[0], s1[1] - s0[1] };
                     double turn = fabs(atan2(u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1]));
                     if ((u[0] != 0 || u[1] != 0) && (v[0] != 0 || v[1] != 0) &&
-                        xs[a].turn + xs[b].turn + turn < 0.99 * KERF_PI)
+                        A->turn + B->turn + turn < 0.99 * KERF_PI)
                         continue; /* (a leg of length 0 has no direction: intersected) */
                 }
             }
-            got = kerf__intersect_pair(A, B, itol, joint, scale, iw, x, CAP);
+            got = kerf__intersect_pair(&A->s, &B->s, itol, joint, scale, iw, x, CAP);
             if (got == (size_t)-1) continue; /* overlapping stretches: a contact */
-            for (k = 0; k < got && k < CAP && !found; ++k) {
+            for (k = 0; k < got && k < CAP && KERF_XING_GO_ON; ++k) {
                 const double *p = x[k].point;
                 int ea = hypot(p[0] - a0[0], p[1] - a0[1]) <= jt ? 0 : hypot(p[0] - a1[0], p[1] - a1[1]) <= jt ? 1 : -1;
                 int eb = hypot(p[0] - b0[0], p[1] - b0[1]) <= jt ? 0 : hypot(p[0] - b1[0], p[1] - b1[1]) <= jt ? 1 : -1;
+                int here = 0;
                 if (x[k].tangential) continue;
                 if (ea < 0 && eb < 0) {
-                    found = 1;
+                    here = 1;
                 } else if (ea < 0 || eb < 0) {
                     /* a corner on the other's inside: loops may touch there,
                      * or cross through the corner */
-                    const xseg *v = ea >= 0 ? &xs[a] : &xs[b], *o = ea >= 0 ? &xs[b] : &xs[a];
-                    found = vertex_crosses(region, v->loop, v->k, ea >= 0 ? ea : eb, &o->s, p);
+                    const xseg *v = ea >= 0 ? A : B, *o = ea >= 0 ? B : A;
+                    here = vertex_crosses(region, v->loop, v->k, ea >= 0 ? ea : eb, &o->s, p);
+                } else {
+                    /* end point on end point: a joint (the same vertex of
+                     * one loop), or corners touching or crossing */
+                    size_t na = kerf_curve_segment_count(region->loops[A->loop]);
+                    size_t nb = kerf_curve_segment_count(region->loops[B->loop]);
+                    size_t va = (A->k + (size_t)ea) % na, vb = (B->k + (size_t)eb) % nb;
+                    if (A->loop != B->loop || va != vb) here = corners_cross(region, A->loop, va, B->loop, vb, p);
                 }
-                /* (end point on end point: a joint, or corners touching) */
-                if (found) {
-                    if (la) *la = xs[a].loop < xs[b].loop ? xs[a].loop : xs[b].loop;
-                    if (lb) *lb = xs[a].loop < xs[b].loop ? xs[b].loop : xs[a].loop;
-                    if (at) memcpy(at, p, 2 * sizeof(double));
-                }
+                if (!here) continue;
+                found = 1;
+                if (la) *la = A->loop < B->loop ? A->loop : B->loop;
+                if (lb) *lb = A->loop < B->loop ? B->loop : A->loop;
+                if (at) memcpy(at, p, 2 * sizeof(double));
+                la = lb = NULL;
+                at = NULL;
+                /* (at a vertex its exact parameter) */
+                if (all && xing_push(alloc, all, A->loop, ea < 0 ? A->t0 + x[k].s * (A->t1 - A->t0) : ea ? A->t1 : A->t0,
+                                     B->loop, eb < 0 ? B->t0 + x[k].t * (B->t1 - B->t0) : eb ? B->t1 : B->t0))
+                    fail = 1;
             }
         }
     }
+#undef KERF_XING_GO_ON
     kerf__free(alloc, xs);
     kerf__isect_work_free(iw);
-    return found;
+    return fail ? -1 : found;
 }
 
 /* The trimmed offset (region_offset), and once more with finer raw offsets
@@ -3494,6 +3595,27 @@ static int ends_near(const plist *kept, size_t skip, const double *x, double eps
             if (hypot(x[0] - y[0], x[1] - y[1]) <= eps) ++count;
         }
     return count;
+}
+
+/* Where raw pieces A and B (views a, b) overlap along a stretch: cut each
+ * where an end of the other lies on it (within tol, inside it), so that the
+ * stretch becomes a sub-piece of both.  Nonzero when out of memory. */
+static int overlap_cuts(const kerf_bezier *a, const tpiece *A, const kerf_bezier *b, const tpiece *B, double tol,
+                        const kerf_allocator *alloc, ulist *ca, ulist *cb)
+{
+    int k, e;
+    for (k = 0; k < 2; ++k) {
+        const kerf_bezier *on = k ? b : a;
+        const tpiece *other = k ? A : B;
+        ulist *cut = k ? cb : ca;
+        for (e = 0; e < 2; ++e) {
+            double x[2], t, dist;
+            pend(other, e, x);
+            if (kerf_bezier_nearest(on, x, &t, NULL, &dist, NULL) != KERF_OK) continue;
+            if (dist <= tol && t > 1e-9 && t < 1.0 - 1e-9 && ulist_push(alloc, cut, t)) return -1;
+        }
+    }
+    return 0;
 }
 
 /* Next to a cusp of the raw offset the swallowtail is thinner than the
@@ -3812,7 +3934,20 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                         /* (a consecutive pair separated at its joint costs one test
                          * there: kerf__intersect_pair's joint_apart) */
                         got = kerf__intersect_pair(&a, &b, itol, joint, scale, iwork, isect, 256);
-                        if (got == (size_t)-1) continue; /* overlapping stretches: left to the distance test */
+                        if (got == (size_t)-1) {
+                            /* overlapping stretches (round joins of two
+                             * corners that touch, on one circle): each cut
+                             * where the other ends on it; the distance test
+                             * drops what lies in another's band, and the
+                             * chaining the second copy of the rest (an open
+                             * chain on a closed loop) */
+                            if (overlap_cuts(&a, &raw.p[i], &b, &raw.p[j], tol, alloc, &cuts[i], &cuts[j])) {
+                                kerf__free(alloc, ord);
+                                st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                                goto done;
+                            }
+                            continue;
+                        }
                         cnt = got < 256 ? got : 256;
                     }
                     for (k = 0; k < cnt; ++k) {
@@ -4005,7 +4140,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
          * not be formed (kerf_region_offset) */
         size_t la = 0, lb = 0;
         double at[2] = { 0, 0 };
-        if (loops_cross(region, tol / KERF_TRIM_ISECT, alloc, &la, &lb, at) > 0) {
+        if (loops_cross(region, tol / KERF_TRIM_ISECT, alloc, &la, &lb, at, NULL) > 0) {
             st = kerf__fail(report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
                             "closed input left %zu open chains: input loops %zu and %zu cross at (%.9g, %.9g), "
                             "and a region's loops may touch but not cross",

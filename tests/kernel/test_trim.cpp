@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -1667,6 +1668,160 @@ TEST_CASE("a polygon crossing another only at its corners is offset with their u
         CHECK(kerf_region_loop_count(o.r) == 1);
         check_against(u, o.r, d, tol, u.candidates(d));
     }
+}
+
+TEST_CASE("loops crossing at shared corners are offset with the set they fill", "[trim][oracle]")
+{
+    const double tol = 1e-6;
+    auto polygon = [](const std::vector<std::array<double, 2>> &p, bool rev) {
+        std::vector<kt::Seg> segs;
+        size_t n = p.size();
+        for (size_t k = 0; k < n; ++k) {
+            const auto &a = p[rev ? (n - k) % n : k], &b = p[rev ? n - k - 1 : (k + 1) % n];
+            segs.push_back(line(a[0], a[1], b[0], b[1]));
+        }
+        return closed_chain(segs);
+    };
+    SECTION("a kite crossing a square at two of its corners")
+    {
+        // the kite's corners (0, 0) and (2, 2) are the square's; it runs
+        // inside the square between them and outside back: their union is
+        // the quadrilateral (0, 0), (2, 0), (2, 2), (-2, 4) -- as a contact
+        // the loops were offset apart and left open chains
+        PolySet u;
+        u.poly = { { { 0, 0 }, { 2, 0 }, { 2, 2 }, { 0, 2 } }, { { 0, 0 }, { 1.8, 0.2 }, { 2, 2 }, { -2, 4 } } };
+        u.build();
+        for (bool rev : { false, true })
+            for (double d : { -0.1, 0.1 }) {
+                INFO("kite drawn " << (rev ? "clockwise" : "counter-clockwise") << ", d " << d);
+                Region in = make_region({ polygon(u.poly[0], false), polygon(u.poly[1], rev) });
+                Region o = offset(in, d, tol);
+                CHECK(kerf_region_loop_count(o.r) == 1);
+                check_against(u, o.r, d, tol, u.candidates(d));
+            }
+    }
+    SECTION("one loop through a vertex twice: crossing there, or touching")
+    {
+        // the same two triangles, meeting at (1, 1): a bowtie that passes
+        // straight through its vertex (1, 1) twice, crossing itself there,
+        // and the loop that turns back at it, touching itself -- both fill
+        // the two triangles
+        PolySet u;
+        u.poly = { { { 1, 1 }, { 0, 2 }, { 0, 0 } }, { { 1, 1 }, { 2, 0 }, { 2, 2 } } };
+        u.build();
+        const std::vector<std::array<double, 2>> bowtie = { { 0, 0 }, { 1, 1 }, { 2, 2 }, { 2, 0 }, { 1, 1 }, { 0, 2 } };
+        const std::vector<std::array<double, 2>> pinch = { { 0, 0 }, { 1, 1 }, { 2, 0 }, { 2, 2 }, { 1, 1 }, { 0, 2 } };
+        for (int shape = 0; shape < 2; ++shape)
+            for (double d : { -0.05, 0.05 }) {
+                INFO((shape ? "touching" : "crossing") << " at its vertex, d " << d);
+                Region in = make_region({ polygon(shape ? pinch : bowtie, false) });
+                Region o = offset(in, d, tol);
+                CHECK(kerf_region_loop_count(o.r) == (d < 0 ? 2u : 1u));
+                check_against(u, o.r, d, tol, u.candidates(d));
+            }
+    }
+}
+
+TEST_CASE("random triangles sharing a corner are offset as the set they fill", "[trim][property]")
+{
+    // two triangles with one corner in common, where they cross through
+    // it or touch, and may cross elsewhere too; drawn either way round
+    Rng r(131);
+    int tested = 0, through = 0, touching = 0, same_circle = 0;
+    auto angle = [](const std::array<double, 2> &v, const std::array<double, 2> &w) {
+        return std::atan2(w[1] - v[1], w[0] - v[0]);
+    };
+    for (int trial = 0; trial < 60 && tested < 48; ++trial) {
+        PolySet u;
+        std::array<double, 2> V = { r.uniform(0, 2), r.uniform(0, 2) };
+        for (int i = 0; i < 2; ++i) {
+            double a = r.uniform(0, 2 * M_PI), b = a + r.uniform(0.4, 2.6);
+            std::vector<std::array<double, 2>> t = { V, { V[0] + r.uniform(0.8, 1.8) * std::cos(a), V[1] + r.uniform(0.8, 1.8) * std::sin(a) },
+                                                     { V[0] + r.uniform(0.8, 1.8) * std::cos(b), V[1] + r.uniform(0.8, 1.8) * std::sin(b) } };
+            size_t k = r.below(3); // the shared corner's place in the loop
+            std::rotate(t.begin(), t.begin() + (long)k, t.end());
+            u.poly.push_back(t);
+        }
+        // well apart: the four edges' directions at V, every crossing away
+        // from the corners, neither triangle inside the other
+        std::vector<double> dirs;
+        for (const auto &t : u.poly)
+            for (const auto &w : t)
+                if (w != V) dirs.push_back(angle(V, w));
+        bool ok = true;
+        for (size_t i = 0; i < dirs.size(); ++i)
+            for (size_t j = i + 1; j < dirs.size(); ++j) {
+                double g = std::fabs(std::remainder(dirs[i] - dirs[j], 2 * M_PI));
+                ok = ok && g > 0.15;
+            }
+        for (size_t k = 0; k < 3 && ok; ++k)
+            for (size_t m = 0; m < 3; ++m) {
+                const auto &a = u.poly[0][k], &b = u.poly[0][(k + 1) % 3], &c = u.poly[1][m], &e = u.poly[1][(m + 1) % 3];
+                double t = 0, v = 0;
+                if ((a == V || b == V) && (c == V || e == V)) continue; // (they meet at V only)
+                if (std::fabs(PolySet::cross_at(a, b, c, e, &t, &v)) < 1e-3) continue;
+                if (t > -0.03 && t < 1.03 && v > -0.03 && v < 1.03 && (t < 0.03 || t > 0.97 || v < 0.03 || v > 0.97))
+                    ok = false;
+            }
+        for (int i = 0; i < 2 && ok; ++i) {
+            int in = 0;
+            for (const auto &w : u.poly[1 - i]) in += w != V && PolySet::in_poly(u.poly[i], w.data());
+            ok = in < 2;
+        }
+        if (!ok) continue;
+        u.build();
+        {
+            // the four edges within a half-plane: grown, the round joins at
+            // V lie on one circle and overlap along an arc
+            std::vector<double> g = dirs;
+            std::sort(g.begin(), g.end());
+            double gap = g.front() + 2 * M_PI - g.back();
+            for (size_t k = 0; k + 1 < g.size(); ++k) gap = std::max(gap, g[k + 1] - g[k]);
+            same_circle += gap > M_PI;
+        }
+        // through V: the second's edges there on both sides of the first
+        // (its edges at V span its inside counter-clockwise)
+        {
+            auto at_v = [&](const std::vector<std::array<double, 2>> &t, double *out_, double *back) {
+                for (size_t k = 0; k < 3; ++k)
+                    if (t[k] == V) {
+                        *out_ = angle(V, t[(k + 1) % 3]);
+                        *back = angle(V, t[(k + 2) % 3]);
+                    }
+            };
+            double o0 = 0, b0 = 0, o1 = 0, b1 = 0;
+            at_v(u.poly[0], &o0, &b0);
+            at_v(u.poly[1], &o1, &b1);
+            auto ccw = [](double from, double to) { double g = std::fmod(to - from, 2 * M_PI); return g < 0 ? g + 2 * M_PI : g; };
+            bool i1 = ccw(o0, o1) < ccw(o0, b0), i2 = ccw(o0, b1) < ccw(o0, b0);
+            (i1 != i2 ? through : touching) += 1;
+        }
+        std::vector<kerf_curve *> loops;
+        for (const auto &t : u.poly) {
+            bool rev = r.below(2) == 0;
+            std::vector<kt::Seg> segs;
+            for (size_t k = 0; k < 3; ++k) {
+                const auto &a = t[rev ? (3 - k) % 3 : k], &b = t[rev ? 2 - k : (k + 1) % 3];
+                segs.push_back(line(a[0], a[1], b[0], b[1]));
+            }
+            loops.push_back(closed_chain(segs));
+        }
+        Region in = make_region(loops);
+        for (double d : { -0.1, -0.03, 0.08 }) {
+            const double tol = 1e-6;
+            INFO("trial " << trial << " d " << d << " corner (" << V[0] << ", " << V[1] << ")");
+            std::ostringstream desc;
+            for (const auto &t : u.poly) desc << std::setprecision(17) << t[0][0] << "," << t[0][1] << " " << t[1][0] << "," << t[1][1] << " " << t[2][0] << "," << t[2][1] << "; ";
+            INFO(desc.str());
+            Region out = offset(in, d, tol);
+            check_against(u, out.r, d, tol, u.candidates(d));
+        }
+        ++tested;
+    }
+    CHECK(tested >= 16);
+    CHECK(through >= 4);
+    CHECK(touching >= 4);
+    CHECK(same_circle >= 2);
 }
 
 TEST_CASE("random closed chains with corners, inward and outward, pass the checker", "[trim][property]")
