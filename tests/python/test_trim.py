@@ -166,6 +166,35 @@ def test_crossing_input_loops_are_offset_as_their_union():
         assert s.nearest([0.6, 0.5])[2] < 1e-6  # the corner arc's lowest point
 
 
+def test_loops_crossing_at_shared_corners_are_offset_as_their_union():
+    # a kite sharing the corners (0, 0) and (2, 2) with the square [0, 2]^2,
+    # inside it between them and outside back: their union is the convex
+    # quadrilateral Q = (0, 0), (2, 0), (2, 2), (-2, 4).  Grown by d its
+    # area is Steiner's A + P d + pi d^2; shrunk, the polygon of its edges
+    # moved in by d.
+    def poly(p):
+        return kerf.Curve([kerf.Bezier([p[i], p[(i + 1) % len(p)]]) for i in range(len(p))], closed=True)
+
+    q = np.array([[0, 0], [2, 0], [2, 2], [-2, 4]], dtype=float)
+    e = np.roll(q, -1, axis=0) - q
+    shoelace = lambda v: 0.5 * float(np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1]))
+    per = float(np.sum(np.hypot(e[:, 0], e[:, 1])))
+    nrm = np.stack([-e[:, 1], e[:, 0]], axis=1) / np.hypot(e[:, 0], e[:, 1])[:, None]  # inward (Q counter-clockwise)
+    inner = []
+    for k in range(4):  # moved edges k - 1 and k meet at the new corner k
+        a0, a1 = q[k - 1] + 0.1 * nrm[k - 1], q[k] + 0.1 * nrm[k]
+        t = np.linalg.solve(np.stack([e[k - 1], -e[k]], axis=1), a1 - a0)[0]
+        inner.append(a0 + t * e[k - 1])
+    for kite in ([[0, 0], [1.8, 0.2], [2, 2], [-2, 4]], [[-2, 4], [2, 2], [1.8, 0.2], [0, 0]]):
+        square, k = poly([[0, 0], [2, 0], [2, 2], [0, 2]]), poly(kite)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            (g,) = kerf.offset_region([square, k], 0.1, tol=1e-7)
+            (s,) = kerf.offset_region([square, k], -0.1, tol=1e-7)
+        assert area(g) == pytest.approx(shoelace(q) + 0.1 * per + math.pi * 0.01, rel=1e-6)
+        assert area(s) == pytest.approx(shoelace(np.array(inner)), rel=1e-6)
+
+
 def test_cli_offsets_overlapping_shapes_as_their_union(tmp_path):
     # a lone circle apart from a crossing pair: two loops, no warning
     from test_io_cli import run_kerf
