@@ -2997,16 +2997,67 @@ static void append_parts(const kerf_curve *c, double a, double b, int rev, segco
     }
 }
 
+/* The fills of a region's loops (kerf_region_from_fills), input_union's
+ * rule instead of the roles: per loop its path and its drawn orientation
+ * against the stored one (sign), per path its rule (-1: no loop), and room
+ * for a winding sum per path. */
+typedef struct {
+    const kerf_fill *fills;
+    const signed char *sign;
+    const int *rule;
+    int *sum;
+} fillset;
+
+/* Whether a point is in the set, from the winding numbers w[j] of the
+ * loops about it (loop i's is wi instead): by the roles, sum of
+ * role_j [w_j != 0] > 0, or (fs) in some path's set by its rule. */
+static int set_has(const int *role, const fillset *fs, const int *w, size_t nl, size_t i, int wi)
+{
+    size_t j;
+    if (!fs) {
+        int g = 0;
+        for (j = 0; j < nl; ++j) g += role[j] * ((j == i ? wi : w[j]) != 0);
+        return g > 0;
+    }
+    for (j = 0; j < nl; ++j) fs->sum[j] = 0;
+    for (j = 0; j < nl; ++j) fs->sum[fs->fills[j].path] += fs->sign[j] * (j == i ? wi : w[j]);
+    for (j = 0; j < nl; ++j)
+        if (fs->rule[j] >= 0 && (fs->rule[j] == KERF_FILL_EVENODD ? fs->sum[j] % 2 != 0 : fs->sum[j] != 0)) return 1;
+    return 0;
+}
+
+/* Winding numbers w[j] about p of the region's loops (of the one p is on:
+ * counted from p on it), along a ray into the left
+ * of the tangent tg at p, off the normal by an angle that symmetric input's
+ * joints are unlikely to line up with (turned again when unsure). */
+static void windings_left(const kerf_region *region, const double *p, const double *tg, double eps, int *w)
+{
+    static const double turn[3] = { 0.3, -0.45, 0.7 };
+    size_t j;
+    int r, unsure = 1;
+    for (r = 0; r < 3 && unsure; ++r) {
+        double cs = cos(turn[r]), sn = sin(turn[r]), nv[2];
+        nv[0] = -tg[1] * cs - tg[0] * sn; /* the left normal turned by turn[r] */
+        nv[1] = tg[0] * cs - tg[1] * sn;
+        unsure = 0;
+        for (j = 0; j < region->count; ++j) w[j] = ray_winding(region->loops[j], p, nv, eps, &unsure);
+    }
+}
+
 /* The union of the closed loops of `region` where they cross (*out NULL
- * when none cross or the pieces do not chain).  Returns nonzero when out
- * of memory. */
-static int input_union(const kerf_region *region, double tol, const kerf_allocator *alloc, kerf_region **out)
+ * when none cross or the pieces do not chain), or (fs not NULL) the
+ * boundary of the set they fill by the rules of fs (*out NULL when the
+ * pieces do not chain; a region of no loops when nothing is filled).
+ * Returns nonzero when out of memory. */
+static int input_union(const kerf_region *region, double tol, const fillset *fs, const kerf_allocator *alloc,
+                       kerf_region **out)
 {
     size_t nl = region->count, i, j, k, np = 0, pcap = 0, total = 0, nout = 0;
     double itol = tol / KERF_TRIM_ISECT, scale = 0.0, eps;
     cutlist *cuts = (cutlist *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof *cuts);
     double *boxes = (double *)kerf__alloc(alloc, 4 * (nl ? nl : 1) * sizeof(double));
-    int *role = (int *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(int)), fail = 0, any = 0;
+    int *role = (int *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(int)), fail = 0, any = fs != NULL;
+    int *wind = (int *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(int));
     size_t *pairs = NULL, npairs = 0, paircap = 0; /* the pairs of loops that cross (2 entries each) */
     upiece *pc = NULL;
     kerf_curve **loops = NULL;
@@ -3014,7 +3065,7 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
     memset(&sc, 0, sizeof sc);
     *out = NULL;
     if (cuts) memset(cuts, 0, (nl ? nl : 1) * sizeof *cuts); /* (before any failure: the clean-up frees them) */
-    if (!cuts || !boxes || !role) {
+    if (!cuts || !boxes || !role || !wind) {
         fail = -1;
         goto done;
     }
@@ -3050,7 +3101,7 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
     }
     if (fail) goto done;
     /* the roles: inside how many of the loops it does not cross */
-    for (i = 0; i < nl; ++i) {
+    for (i = 0; i < nl && !fs; ++i) {
         double q[6];
         int depth = 0, m;
         for (m = 0; m < 3; ++m) nest_point(region->loops[i], m, q + 2 * m);
@@ -3085,8 +3136,8 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
             /* where it is probed: its middle, unless that is a joint (a
              * symmetric piece's often is), then off the middle */
             static const double probe[3] = { 0.5, 0.381966, 0.618034 };
-            double mid = 0.0, p[2], tg[2], nv[2];
-            int wl, g = 0, fl, fr, f;
+            double mid = 0.0, p[2], tg[2];
+            int wl, fl, fr, f;
             upiece u;
             for (f = 0; f < 3; ++f) {
                 mid = pa + probe[f] * len;
@@ -3094,24 +3145,10 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
                 if (!at_joint(c, mid)) break;
             }
             chain_frame(c, mid, p, tg);
-            {
-                /* rays into the left side, off the normal by an angle that
-                 * symmetric input's joints are unlikely to line up with */
-                static const double turn[3] = { 0.3, -0.45, 0.7 };
-                int r, unsure = 1;
-                for (r = 0; r < 3 && unsure; ++r) {
-                    double cs = cos(turn[r]), sn = sin(turn[r]);
-                    nv[0] = -tg[1] * cs - tg[0] * sn; /* the left normal turned by turn[r] */
-                    nv[1] = tg[0] * cs - tg[1] * sn;
-                    unsure = 0;
-                    g = 0;
-                    wl = ray_winding(c, p, nv, eps, &unsure);
-                    for (j = 0; j < nl; ++j)
-                        if (j != i) g += role[j] * (ray_winding(region->loops[j], p, nv, eps, &unsure) != 0);
-                }
-            }
-            fl = g + role[i] * (wl != 0) > 0;
-            fr = g + role[i] * (wl - 1 != 0) > 0;
+            windings_left(region, p, tg, eps, wind);
+            wl = wind[i];
+            fl = set_has(role, fs, wind, nl, i, wl);
+            fr = set_has(role, fs, wind, nl, i, wl - 1);
             if (fl == fr) continue;
             if (np == pcap) {
                 void *q = pc;
@@ -3142,7 +3179,24 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
     }
     for (i = 0; i < nl; ++i)
         if (cuts[i].n == 0) {
-            if (copy_curve(region->loops[i], 0, alloc, &loops[nout]) != KERF_OK) {
+            int rev = 0;
+            if (fs) {
+                /* a loop that crosses nothing bounds the set where it is
+                 * in on one side only, with the set on its left */
+                double t0, t1, mid, p[2], tg[2];
+                int wl, fl, fr;
+                chain_range(region->loops[i], &t0, &t1);
+                mid = t0 + 0.5 * (t1 - t0);
+                if (at_joint(region->loops[i], mid)) mid = t0 + 0.381966 * (t1 - t0);
+                chain_frame(region->loops[i], mid, p, tg);
+                windings_left(region, p, tg, eps, wind);
+                wl = wind[i];
+                fl = set_has(role, fs, wind, nl, i, wl);
+                fr = set_has(role, fs, wind, nl, i, wl - 1);
+                if (fl == fr) continue;
+                rev = !fl;
+            }
+            if (copy_curve(region->loops[i], rev, alloc, &loops[nout]) != KERF_OK) {
                 fail = -1;
                 goto done;
             }
@@ -3210,6 +3264,9 @@ static int input_union(const kerf_region *region, double tol, const kerf_allocat
             *out = NULL;
             fail = s4 == KERF_ERR_NOMEM ? -1 : 1;
         }
+    } else if (fs) {
+        *out = region_new(alloc, 1); /* nothing filled: no loop */
+        if (!*out) fail = -1;
     }
 done:
     if (loops)
@@ -3221,6 +3278,7 @@ done:
     kerf__free(alloc, cuts);
     kerf__free(alloc, boxes);
     kerf__free(alloc, role);
+    kerf__free(alloc, wind);
     kerf__free(alloc, pc);
     kerf__free(alloc, pairs);
     return fail < 0 ? -1 : 0;
@@ -3498,6 +3556,76 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
     return fail ? -1 : found;
 }
 
+kerf_status kerf_region_from_fills(size_t count, const kerf_curve *const *curves, const kerf_fill *fills,
+                                   double tol, const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
+{
+    kerf_region *r = NULL, *u = NULL;
+    signed char *sign = NULL;
+    int *rule = NULL, *sum = NULL, fail;
+    size_t i;
+    kerf_status st;
+    fillset fs;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(out, 6, "out", report));
+    *out = NULL;
+    if (count == 0) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "a region needs at least one curve");
+    KERF_TRY(kerf__check_ptr(curves, 2, "curves", report));
+    KERF_TRY(kerf__check_ptr(fills, 3, "fills", report));
+    for (i = 0; i < count; ++i) {
+        if (curves[i] && !kerf_curve_is_closed(curves[i]))
+            return kerf__fail(report, KERF_ERR_INVALID, 2, (long long)i, "curve %zu is open: a fill needs closed curves",
+                              i);
+        if (fills[i].path >= count)
+            return kerf__fail(report, KERF_ERR_INVALID, 3, (long long)i, "fill %zu: path %u is not below the count %zu",
+                              i, (unsigned)fills[i].path, count);
+        if (fills[i].rule != KERF_FILL_NONZERO && fills[i].rule != KERF_FILL_EVENODD)
+            return kerf__fail(report, KERF_ERR_INVALID, 3, (long long)i, "fill %zu: unknown rule %d", i,
+                              (int)fills[i].rule);
+    }
+    /* the loops, nested and oriented (and checked) as any region's */
+    st = kerf_region_from_curves(count, curves, tol, alloc, &r, report);
+    if (st != KERF_OK) return st;
+    sign = (signed char *)kerf__alloc(alloc, count);
+    rule = (int *)kerf__alloc(alloc, count * sizeof *rule);
+    sum = (int *)kerf__alloc(alloc, count * sizeof *sum);
+    if (!sign || !rule || !sum) {
+        st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+        goto done;
+    }
+    for (i = 0; i < count; ++i) rule[i] = -1;
+    for (i = 0; i < count; ++i) {
+        int *pr = &rule[fills[i].path];
+        if (*pr >= 0 && *pr != fills[i].rule) {
+            st = kerf__fail(report, KERF_ERR_INVALID, 3, (long long)i, "fill %zu: path %u has two rules", i,
+                            (unsigned)fills[i].path);
+            goto done;
+        }
+        *pr = fills[i].rule;
+        /* as drawn against as kept */
+        sign[i] = (curve_area(curves[i]) < 0) == (curve_area(r->loops[i]) < 0) ? 1 : -1;
+    }
+    fs.fills = fills;
+    fs.sign = sign;
+    fs.rule = rule;
+    fs.sum = sum;
+    fail = input_union(r, tol, &fs, alloc, &u);
+    if (fail) {
+        st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+    } else if (!u) {
+        st = kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1,
+                        "the boundary of the filled set could not be formed: its pieces do not chain at tol %g", tol);
+    } else {
+        *out = u;
+        st = kerf__done(report, KERF_OK);
+    }
+done:
+    kerf_region_free(r);
+    kerf__free(alloc, sign);
+    kerf__free(alloc, rule);
+    kerf__free(alloc, sum);
+    return st;
+}
+
 /* The trimmed offset (region_offset), and once more with finer raw offsets
  * where it cut a sharp corner. */
 static kerf_status offset_passes(const kerf_region *region, double d, double tol, const kerf_trim_options *options,
@@ -3541,7 +3669,7 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
         kerf_region *u = NULL;
         kerf_status st;
         *out = NULL;
-        if (input_union(region, tol, alloc, &u) != 0) {
+        if (input_union(region, tol, NULL, alloc, &u) != 0) {
             KERF_BEGIN(report);
             return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
         }

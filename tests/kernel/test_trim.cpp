@@ -2508,3 +2508,152 @@ TEST_CASE("random open chains that cross themselves pass the checker", "[trim][p
     }
     CHECK(tested == 240);
 }
+
+// ---- fills (kerf_region_from_fills) ---------------------------------------------
+
+namespace {
+// A region from fills; REQUIREs success.
+Region fill_region(const std::vector<kerf_curve *> &curves, const std::vector<kerf_fill> &fills)
+{
+    Region r;
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_status st = kerf_region_from_fills(curves.size(), curves.data(), fills.data(), 1e-9, nullptr, &r.r, &rep);
+    for (kerf_curve *c : curves) kerf_curve_free(c);
+    INFO(rep.message);
+    REQUIRE(st == KERF_OK);
+    return r;
+}
+} // namespace
+
+TEST_CASE("fills: nested circles by the nonzero and even-odd rules", "[trim][fill][oracle]")
+{
+    const kerf_fill nz = { 0, KERF_FILL_NONZERO }, eo = { 0, KERF_FILL_EVENODD };
+    // both drawn counter-clockwise: nonzero fills the disc, even-odd the ring
+    Region disc = fill_region({ closed_chain(circle(0, 0, 2)), closed_chain(circle(0, 0, 1)) }, { nz, nz });
+    CHECK(kerf_region_loop_count(disc.r) == 1);
+    CHECK(total_area(disc.r) == Approx(4 * M_PI).epsilon(1e-12));
+    Region ring = fill_region({ closed_chain(circle(0, 0, 2)), closed_chain(circle(0, 0, 1)) }, { eo, eo });
+    CHECK(kerf_region_loop_count(ring.r) == 2);
+    CHECK(total_area(ring.r) == Approx(3 * M_PI).epsilon(1e-12));
+    // the inner one drawn the other way: a ring by both rules
+    Region ring2 = fill_region({ closed_chain(circle(0, 0, 2)), closed_chain(circle(0, 0, 1, false)) }, { nz, nz });
+    CHECK(kerf_region_loop_count(ring2.r) == 2);
+    CHECK(total_area(ring2.r) == Approx(3 * M_PI).epsilon(1e-12));
+    // the region offsets as any: the ring shrunk by 0.1
+    Region o = offset(ring, -0.1, 1e-7);
+    CHECK(kerf_region_loop_count(o.r) == 2);
+    CHECK(total_area(o.r) == Approx(M_PI * (1.9 * 1.9 - 1.1 * 1.1)).epsilon(1e-6));
+}
+
+TEST_CASE("fills: paths are filled apart and painted together", "[trim][fill][oracle]")
+{
+    // a square [0, 4]^2 and a donut inside it (circles R 1.5, r 0.5 about
+    // (2, 2)), even-odd: as two paths the donut lies on the square (one
+    // loop, the square's area); as one path even-odd leaves the donut's
+    // ring empty (winding 2 there)
+    auto square = [] { return closed_chain({ line(0, 0, 4, 0), line(4, 0, 4, 4), line(4, 4, 0, 4), line(0, 4, 0, 0) }); };
+    const kerf_fill p0 = { 0, KERF_FILL_EVENODD }, p1 = { 1, KERF_FILL_EVENODD };
+    Region two = fill_region({ square(), closed_chain(circle(2, 2, 1.5)), closed_chain(circle(2, 2, 0.5)) }, { p0, p1, p1 });
+    CHECK(kerf_region_loop_count(two.r) == 1);
+    CHECK(total_area(two.r) == Approx(16).epsilon(1e-12));
+    Region one = fill_region({ square(), closed_chain(circle(2, 2, 1.5)), closed_chain(circle(2, 2, 0.5)) }, { p0, p0, p0 });
+    CHECK(kerf_region_loop_count(one.r) == 3);
+    CHECK(total_area(one.r) == Approx(16 - 2 * M_PI).epsilon(1e-12));
+}
+
+TEST_CASE("fills: overlapping circles by the nonzero and even-odd rules", "[trim][fill][oracle]")
+{
+    // unit circles 1.2 apart; the lens between them 2 acos(0.6) - 0.96
+    const double lens = 2 * std::acos(0.6) - 0.6 * 1.6;
+    for (bool ccw : { true, false }) {
+        INFO("second circle " << (ccw ? "counter-clockwise" : "clockwise"));
+        // nonzero: the union when both run one way; the two crescents when
+        // they run opposite ways (winding 0 in the lens), as even-odd gives
+        // whatever the directions
+        Region nz = fill_region({ closed_chain(circle(0, 0, 1)), closed_chain(circle(1.2, 0, 1, ccw)) },
+                                { { 0, KERF_FILL_NONZERO }, { 0, KERF_FILL_NONZERO } });
+        CHECK(total_area(nz.r) == Approx(ccw ? 2 * M_PI - lens : 2 * M_PI - 2 * lens).epsilon(1e-9));
+        CHECK(kerf_region_loop_count(nz.r) == (ccw ? 1u : 2u));
+        Region eo = fill_region({ closed_chain(circle(0, 0, 1)), closed_chain(circle(1.2, 0, 1, ccw)) },
+                                { { 0, KERF_FILL_EVENODD }, { 0, KERF_FILL_EVENODD } });
+        CHECK(total_area(eo.r) == Approx(2 * M_PI - 2 * lens).epsilon(1e-9));
+        CHECK(kerf_region_loop_count(eo.r) == 2);
+        // as two paths: painted together, the union
+        Region two = fill_region({ closed_chain(circle(0, 0, 1)), closed_chain(circle(1.2, 0, 1, ccw)) },
+                                 { { 0, KERF_FILL_EVENODD }, { 1, KERF_FILL_EVENODD } });
+        CHECK(total_area(two.r) == Approx(2 * M_PI - lens).epsilon(1e-9));
+    }
+}
+
+TEST_CASE("fills: bad input gets a status and no region", "[trim][fill][badinput]")
+{
+    std::vector<kerf_curve *> cs = { closed_chain(circle(0, 0, 1)), closed_chain(circle(3, 0, 1)) };
+    kerf_curve *open = chain({ line(0, 0, 1, 0) }, false);
+    auto status = [&](std::vector<kerf_curve *> curves, const kerf_fill *fills, int *index) {
+        kerf_region *r = reinterpret_cast<kerf_region *>(&cs);
+        kerf_report rep = KERF_REPORT_INIT;
+        kerf_status st = kerf_region_from_fills(curves.size(), curves.data(), fills, 1e-9, nullptr, &r, &rep);
+        CHECK(r == nullptr);
+        CHECK(std::string(rep.message).size() > 0);
+        if (index) *index = (int)rep.index;
+        return st;
+    };
+    int idx = -1;
+    const kerf_fill ok[2] = { { 0, KERF_FILL_NONZERO }, { 0, KERF_FILL_NONZERO } };
+    CHECK(status(cs, nullptr, nullptr) == KERF_ERR_NULL);
+    CHECK(status({ cs[0], open }, ok, &idx) == KERF_ERR_INVALID);
+    CHECK(idx == 1);
+    const kerf_fill far[2] = { { 0, KERF_FILL_NONZERO }, { 2, KERF_FILL_NONZERO } };
+    CHECK(status(cs, far, &idx) == KERF_ERR_INVALID);
+    CHECK(idx == 1);
+    const kerf_fill odd[2] = { { 0, KERF_FILL_NONZERO }, { 1, 7 } };
+    CHECK(status(cs, odd, &idx) == KERF_ERR_INVALID);
+    CHECK(idx == 1);
+    const kerf_fill two[2] = { { 0, KERF_FILL_NONZERO }, { 0, KERF_FILL_EVENODD } };
+    CHECK(status(cs, two, &idx) == KERF_ERR_INVALID);
+    CHECK(idx == 1);
+    {
+        kerf_region *r = nullptr;
+        CHECK(kerf_region_from_fills(0, cs.data(), ok, 1e-9, nullptr, &r, nullptr) == KERF_ERR_INVALID);
+        CHECK(kerf_region_from_fills(2, cs.data(), ok, 1e-9, nullptr, nullptr, nullptr) == KERF_ERR_NULL);
+        CHECK(r == nullptr);
+    }
+    for (kerf_curve *c : cs) kerf_curve_free(c);
+    kerf_curve_free(open);
+}
+
+TEST_CASE("fills run out of memory cleanly at every allocation", "[trim][fill][badinput]")
+{
+    std::vector<kerf_curve *> cs = { closed_chain(circle(0, 0, 1)), closed_chain(circle(1.2, 0, 1, false)),
+                                     closed_chain(circle(0.6, 0, 0.2)) };
+    const kerf_fill f[3] = { { 0, KERF_FILL_EVENODD }, { 0, KERF_FILL_EVENODD }, { 1, KERF_FILL_NONZERO } };
+    double ref = 0;
+    {
+        kerf_region *r = nullptr;
+        REQUIRE(kerf_region_from_fills(3, cs.data(), f, 1e-9, nullptr, &r, nullptr) == KERF_OK);
+        ref = total_area(r);
+        kerf_region_free(r);
+    }
+    int nomem = 0;
+    for (long k = 0;; ++k) {
+        kt::Counting cnt;
+        cnt.fail_after = k;
+        kerf_allocator a = cnt.allocator();
+        kerf_region *r = reinterpret_cast<kerf_region *>(&cnt);
+        kerf_status st = kerf_region_from_fills(3, cs.data(), f, 1e-9, &a, &r, nullptr);
+        INFO("failing at allocation " << k);
+        if (st == KERF_OK) {
+            CHECK(total_area(r) == Approx(ref).epsilon(1e-12));
+        } else {
+            CHECK(st == KERF_ERR_NOMEM);
+            CHECK(r == nullptr);
+            ++nomem;
+        }
+        kerf_region_free(st == KERF_OK ? r : nullptr);
+        CHECK(cnt.allocs == cnt.frees);
+        if (st == KERF_OK && cnt.allocs < k) break;
+        if (k > 100000) break;
+    }
+    CHECK(nomem > 20);
+    for (kerf_curve *c : cs) kerf_curve_free(c);
+}

@@ -297,3 +297,69 @@ def test_cli_names_crossing_loops_in_the_files_terms():
     msg = "closed input left 3 open chains: input loops 0 and 1 cross at (0.6, 0.8)"
     assert _in_file_terms(msg, [1, 2]) == "closed input left 3 open chains: input chains 1 and 2 cross at (0.6, 0.8)"
     assert _in_file_terms("an offset missed its tolerance somewhere", [4]) == "an offset missed its tolerance somewhere"
+
+
+def test_fill_region_by_the_nonzero_and_evenodd_rules():
+    # two circles about the origin, both drawn counter-clockwise: nonzero
+    # fills the disc, even-odd the ring; the inner one drawn the other way:
+    # a ring by both; a second path is painted over the first
+    big, small, rev = circle(0, 0, 2), circle(0, 0, 1), circle(0, 0, 1, False)
+    (disc,) = kerf.fill_region([big, small], "nonzero")
+    assert area(disc) == pytest.approx(4 * math.pi, rel=1e-6)
+    ring = kerf.fill_region([big, small], "evenodd")
+    assert len(ring) == 2 and sum(area(c) for c in ring) == pytest.approx(3 * math.pi, rel=1e-6)
+    assert len(kerf.fill_region([big, rev], "nonzero")) == 2
+    assert len(kerf.fill_region([big, small], "evenodd", paths=[0, 1])) == 1  # the disc painted over the ring
+    assert len(kerf.fill_region([big, small], ["evenodd", "nonzero"], paths=[0, 1])) == 1
+    # offset_region with a rule offsets that set: the ring shrunk by 0.1
+    shrunk = kerf.offset_region([big, small], -0.1, tol=1e-7, fill="evenodd")
+    assert sum(area(c) for c in shrunk) == pytest.approx(math.pi * (1.9**2 - 1.1**2), rel=1e-6)
+    (grown,) = kerf.offset_region([big, small], 0.1, tol=1e-7, fill="nonzero")
+    assert area(grown) == pytest.approx(math.pi * 2.1**2, rel=1e-6)
+
+
+def test_fill_region_bad_input():
+    big, small = circle(0, 0, 2), circle(0, 0, 1)
+    with pytest.raises(kerf.InvalidArgumentError, match="fill must be one of"):
+        kerf.fill_region([big, small], "winding")
+    with pytest.raises(kerf.InvalidArgumentError, match="one entry per curve"):
+        kerf.fill_region([big, small], ["nonzero"])
+    with pytest.raises(kerf.InvalidArgumentError, match="paths needs a fill rule"):
+        kerf.offset_region([big, small], 0.1, paths=[0, 1])
+    with pytest.raises(kerf.InvalidArgumentError, match="two rules"):
+        kerf.fill_region([big, small], ["nonzero", "evenodd"])
+    with pytest.raises(kerf.InvalidArgumentError, match="open"):
+        kerf.fill_region([big, kerf.Curve([kerf.Bezier([[0, 0], [1, 0]])])], "nonzero")
+
+
+RING_SVG = """<svg xmlns="http://www.w3.org/2000/svg" width="100mm" height="100mm" viewBox="0 0 100 100">
+  <path {attr} d="M 10 50 A 40 40 0 1 1 90 50 A 40 40 0 1 1 10 50 Z
+                  M 30 50 A 20 20 0 1 1 70 50 A 20 20 0 1 1 30 50 Z"/>
+</svg>"""
+
+
+def test_svg_fill_rules_are_read_and_offset(tmp_path):
+    # one path of two circles drawn the same way round: SVG's default rule
+    # (nonzero) fills the disc, fill-rule evenodd (on the path or inherited
+    # from a group's style) the ring
+    from kerf.svg import load_svg
+    from test_io_cli import run_kerf
+
+    curves, fills = load_svg(RING_SVG.format(attr=""), fills=True)
+    assert len(curves) == 2 and fills == [(0, "nonzero"), (0, "nonzero")]
+    grouped = RING_SVG.format(attr="").replace("<path", '<g style="fill-rule:evenodd"><path').replace("/>\n</svg>", "/></g>\n</svg>")
+    assert load_svg(grouped, fills=True)[1] == [(0, "evenodd"), (0, "evenodd")]
+    for attr, loops in (("", 1), ('fill-rule="evenodd"', 2)):
+        src = tmp_path / "ring.svg"
+        src.write_text(RING_SVG.format(attr=attr))
+        p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-4", "-o", tmp_path / "out.json")
+        assert p.returncode == 0, p.stderr
+        assert "fill: " in p.stdout
+        out = kio.load(tmp_path / "out.json")
+        assert len(out) == loops
+    # --fill nesting: kerf's own rule, the inner circle a hole
+    p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-4", "--fill", "nesting", "-o", tmp_path / "out.json")
+    assert p.returncode == 0, p.stderr
+    assert len(kio.load(tmp_path / "out.json")) == 2
+    p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-4", "--fill", "nonzero", "-o", tmp_path / "out.json")
+    assert p.returncode == 0 and len(kio.load(tmp_path / "out.json")) == 1

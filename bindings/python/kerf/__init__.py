@@ -33,7 +33,7 @@ from ._kerf import (
     newton_solve1,
     status_str,
 )
-from .curves import JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, offset, offset_region
+from .curves import FILL_RULES, JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, fill_region, offset, offset_region
 from . import io
 from .surfaces import Patch, Surface, export_mesh, offset_surface
 from .interop import from_shapely, plot, to_shapely
@@ -51,6 +51,8 @@ __all__ = [
     "OffsetResult",
     "offset",
     "offset_region",
+    "fill_region",
+    "FILL_RULES",
     "JOINS",
     "OFFSET_METHODS",
     "io",

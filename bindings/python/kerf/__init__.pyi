@@ -22,6 +22,7 @@ from ._kerf import (
     status_str as status_str,
 )
 from .curves import (
+    FILL_RULES as FILL_RULES,
     JOINS as JOINS,
     OFFSET_METHODS as OFFSET_METHODS,
     BSpline as BSpline,
@@ -30,6 +31,7 @@ from .curves import (
     OffsetResult as OffsetResult,
     offset as offset,
     offset_region as offset_region,
+    fill_region as fill_region,
 )
 from . import io as io
 from .surfaces import Patch as Patch, Surface as Surface, export_mesh as export_mesh, offset_surface as offset_surface

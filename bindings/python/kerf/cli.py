@@ -4,7 +4,7 @@
     kerf info FILE                        summarise the geometry (JSON, SVG, DXF)
     kerf eval FILE.json -t T [T ...]      points (and derivatives) at parameters
     kerf split FILE.json -t T -o OUT.json split a curve at a parameter
-    kerf offset FILE -d D [--tol T] [--method M] [--trim|--no-trim] [--join J] [--fillet R] -o OUT
+    kerf offset FILE -d D [--tol T] [--method M] [--trim|--no-trim] [--join J] [--fillet R] [--fill F] -o OUT
                                           offset at signed distance D (trimmed for closed input);
                                           FILE .json/.svg/.dxf, OUT .json/.svg/.dxf/.gcode (G-code
                                           options: kerf offset --help)
@@ -150,10 +150,30 @@ def cmd_offset(args):
                                  lead=args.lead, spindle=args.spindle, plotter=args.plotter)
         except ValueError as e:
             raise kio.FormatError(f"G-code options: {e}") from None
-    curves = kio.load_any(args.file)
+    fills = None  # (path, rule) per chain, or None: the region by nesting
+    if os.path.splitext(args.file)[1].lower() == ".svg":
+        from .svg import load_svg
+
+        curves, fills = load_svg(args.file, fills=True)
+    else:
+        curves = kio.load_any(args.file)
     chains = [_as_curve(c) for c in curves]
     all_closed = all(c.closed for c in chains)
     trim = args.trim if args.trim is not None else (all_closed or args.cap is not None)
+    if args.fill == "nesting":
+        fills = None
+    elif args.fill is not None:
+        if not all_closed:
+            raise kio.FormatError(f"{args.file}: --fill {args.fill} needs closed curves only (curve "
+                                  f"{next(i for i, c in enumerate(chains) if not c.closed)} is open)")
+        fills = [(p, args.fill) for p, _ in fills] if fills else [(0, args.fill)] * len(chains)
+    elif fills is not None and not all_closed:
+        print("  note: open subpaths: the SVG's fill rules are not applied (closed loops nest instead)")
+        fills = None
+    if fills is not None and trim:
+        rules = sorted({r for _, r in fills})
+        print(f"  fill: {' and '.join(rules)} ({len({p for p, _ in fills})} path"
+              f"{'s' if len({p for p, _ in fills}) != 1 else ''})")
     missed = False
     passes = []
     with warnings.catch_warnings(record=True) as caught:
@@ -171,9 +191,16 @@ def cmd_offset(args):
             for g in _progress(groups, len(groups), "offset"):
                 with warnings.catch_warnings(record=True) as got:
                     warnings.simplefilter("always", KerfWarning)
+                    kw = {}
+                    if fills is not None:
+                        # the group's paths numbered from 0 (a path's chains
+                        # far apart from each other do not interact)
+                        num = {}
+                        gp = [num.setdefault(fills[i][0], len(num)) for i in g]
+                        kw = {"fill": [fills[i][1] for i in g], "paths": gp}
                     results += offset_region([chains[i] for i in g], args.d, tol=args.tol, join=args.join,
                                              method=args.method, outline=args.cap is not None,
-                                             cap=args.cap or "butt", fillet=args.fillet)
+                                             cap=args.cap or "butt", fillet=args.fillet, **kw)
                 for w in got:
                     warnings.warn_explicit(_in_file_terms(str(w.message), g), w.category, w.filename, w.lineno)
             print(f"  trimmed: {len(results)} loop{'s' if len(results) != 1 else ''} "
@@ -458,6 +485,10 @@ def build_parser():
     o.add_argument("--join", default="round", choices=["round", "miter", "bevel"], help="joins at corners")
     o.add_argument("--fillet", type=_nonneg, default=0.0, metavar="R",
                    help="round the corners trimming leaves with arcs of radius R (default 0: sharp)")
+    o.add_argument("--fill", default=None, choices=["nesting", "nonzero", "evenodd"],
+                   help="how closed curves bound the region: by nesting (kerf's rule; the default for JSON "
+                        "and DXF), or by a fill rule (the default for SVG: each path's own fill-rule, the "
+                        "paths painted together)")
     o.add_argument("--cap", default=None, choices=["butt", "round", "square"],
                    help="outline open curves on both sides with these end caps (a stroke of half-width |d|)")
     o.add_argument("-o", "--output", required=True,

@@ -491,8 +491,47 @@ def _as_chain(c):
     return c
 
 
+FILL_RULES = ("nonzero", "evenodd")
+
+
+def _fills(chains, fill, paths):
+    """[(path, rule index), ...] per chain for the kernel's fills, or None
+    (fill None: the region by nesting)."""
+    if fill is None:
+        if paths is not None:
+            from ._errors import InvalidArgumentError
+
+            raise InvalidArgumentError("paths needs a fill rule (fill='nonzero' or 'evenodd')", -2, 3, -1)
+        return None
+    rules = [fill] * len(chains) if isinstance(fill, str) else list(fill)
+    paths = [0] * len(chains) if paths is None else [int(p) for p in paths]
+    if len(rules) != len(chains) or len(paths) != len(chains):
+        from ._errors import InvalidArgumentError
+
+        raise InvalidArgumentError(f"fill and paths need one entry per curve ({len(chains)})", -2, 3, -1)
+    for r in rules:
+        if r not in FILL_RULES:
+            from ._errors import InvalidArgumentError
+
+            raise InvalidArgumentError(f"fill must be one of {FILL_RULES}, got {r!r}", -2, 3, -1)
+    return [(p, FILL_RULES.index(r)) for p, r in zip(paths, rules)]
+
+
+def fill_region(curves, fill="nonzero", paths=None, close_tol=1e-9):
+    """The boundary of the set closed curves fill the way SVG fills paths,
+    as a list of Curves (outer loops counter-clockwise, holes clockwise):
+    the curves of one path (paths: a path number per curve, default all
+    one path) fill where their winding numbers, as drawn, sum to nonzero
+    (fill="nonzero") or to an odd number ("evenodd"; fill may also be a
+    rule per curve, one per path), and the paths' sets are painted together
+    (their union).  [] when nothing is filled."""
+    chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
+    loops = _kerf.region_fill([c._abi() for c in chains], _fills(chains, fill, paths), float(close_tol))
+    return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed in loops]
+
+
 def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="auto", outline=False, cap="butt",
-                  fillet=0.0):
+                  fillet=0.0, fill=None, paths=None):
     """Trimmed offset of a region: the boundary of the points within |d| of
     the curves (d > 0) or of the region shrunk by |d| (d < 0), as a list of
     Curves.  Closed curves are oriented by nesting (outer counter-clockwise,
@@ -507,7 +546,10 @@ def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="au
     rounds the corners trimming leaves (where swallowtails were cut away)
     with arcs of that radius, tangent to both sides on the inside of the
     turn: they keep farther than |d| from the input; a corner whose fillet
-    does not touch both sides stays sharp.  An offset that vanishes gives []."""
+    does not touch both sides stays sharp.  With fill ("nonzero",
+    "evenodd", or a rule per curve; paths as for fill_region) the closed
+    curves bound the set they fill by that rule, as SVG fills paths, and
+    that set is offset.  An offset that vanishes gives []."""
     if join not in JOINS:
         from ._errors import InvalidArgumentError
 
@@ -519,5 +561,5 @@ def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="au
     chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
     loops = _kerf.region_offset([c._abi() for c in chains], float(d), float(tol), JOINS.index(join),
                                 float(miter_limit), str(method), 1e-9, bool(outline), CAPS.index(cap),
-                                float(fillet))
+                                float(fillet), _fills(chains, fill, paths))
     return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed in loops]

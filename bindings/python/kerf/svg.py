@@ -308,10 +308,14 @@ def _arc_segments(fr, a, where):
     return segs
 
 
-def load_svg(source):
+def load_svg(source, fills=False):
     """Curves of an SVG file (path or text): one kerf.Curve per subpath of
-    every shape, in millimetres with y up.  Raises SVGError naming the file and
-    the element on anything that is not usable geometry."""
+    every shape, in millimetres with y up.  With fills=True, (curves, fills):
+    per curve (path, rule) -- the number of the shape it comes from and that
+    shape's fill-rule ("nonzero", SVG's default, or "evenodd"), for
+    kerf.fill_region and offset_region's fill and paths.  Raises SVGError
+    naming the file and the element on anything that is not usable
+    geometry."""
     se = _svg_module()
     import io as _io
     import xml.etree.ElementTree as ET
@@ -334,10 +338,16 @@ def load_svg(source):
         svg = se.SVG.parse(_io.StringIO(ET.tostring(root, encoding="unicode")), ppi=96.0)
     except Exception as e:  # svgelements raises assorted errors on bad data
         raise SVGError(f"{name}: cannot be parsed ({e})") from None
-    curves = []
+    curves, fill_of = [], []
+    shapes = 0
     for k, el in enumerate(svg.elements()):
         if not isinstance(el, se.Shape):
             continue
+        rule = str(el.values.get("fill-rule") or "nonzero").strip().lower()
+        if rule not in ("nonzero", "evenodd"):
+            rule = "nonzero"  # (an unknown value: the initial one, as SVG renderers do)
+        shape = shapes
+        shapes += 1
         tag = type(el).__name__.lower()
         where = f"{name}: {tag} #{k}" + (f" (id {el.id!r})" if getattr(el, "id", None) else "")
         try:
@@ -357,6 +367,7 @@ def load_svg(source):
                     last = cur[-1]
                     cur[-1] = Bezier([*last.points[:-1], cur[0].points[0]], last.weights)
                 curves.append(Curve(cur, closed=chain_closed))
+                fill_of.append((shape, rule))
             cur = []
 
         for s in segments:
@@ -396,4 +407,4 @@ def load_svg(source):
         flush()
     if not curves:
         raise SVGError(f"{name}: no drawable geometry (no path or shape with a segment)")
-    return curves
+    return (curves, fill_of) if fills else curves

@@ -66,6 +66,41 @@ KERF_API kerf_status kerf_region_from_curves(size_t count, const kerf_curve *con
                                              const kerf_allocator *alloc, kerf_region **out,
                                              kerf_report *report);
 
+/** Fill rules of kerf_region_from_fills (SVG's fill-rule). */
+enum kerf_fill_rule {
+    KERF_FILL_NONZERO = 0, /**< inside where the winding numbers of the path's chains sum to nonzero */
+    KERF_FILL_EVENODD = 1  /**< ...sum to an odd number */
+};
+
+/** How one chain of kerf_region_from_fills is filled: the path it belongs
+ * to and that path's rule (every chain of a path gives the same rule). */
+typedef struct kerf_fill {
+    uint32_t path; /**< the path (0 .. count - 1) */
+    int32_t rule;  /**< a kerf_fill_rule */
+} kerf_fill;
+
+/**
+ * A region from closed planar chains filled the way SVG fills paths: the
+ * chains of path k (fills[i].path == k) bound the points where the winding
+ * numbers of those chains, as drawn, sum to nonzero or to an odd number
+ * (fills[i].rule), and the region is the union of its paths' sets -- a
+ * path's loops may cross, overlap paths are merged.  The region's loops are
+ * the boundary of that set: simple, nested and oriented as
+ * kerf_region_from_curves makes them (no loop when nothing is filled), ready
+ * for kerf_region_offset.  tol: as for kerf_region_from_curves (closing and
+ * the crossings).  *out receives a new region, NULL on error.
+ *   KERF_ERR_INVALID     count == 0, a chain not planar or open, a closed
+ *                        chain whose ends do not meet within tol, a path
+ *                        number >= count, an unknown rule or two rules for
+ *                        one path (report.index = chain)
+ *   KERF_ERR_DEGENERATE  the boundary of the filled set could not be formed
+ *                        (its pieces do not chain; crossings too near to
+ *                        tell apart at tol)
+ */
+KERF_API kerf_status kerf_region_from_fills(size_t count, const kerf_curve *const *curves, const kerf_fill *fills,
+                                            double tol, const kerf_allocator *alloc, kerf_region **out,
+                                            kerf_report *report);
+
 /** Release a region; NULL is ignored. */
 KERF_API void kerf_region_free(kerf_region *region);
 /** Number of loops (0 for NULL). */
