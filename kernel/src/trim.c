@@ -2933,8 +2933,11 @@ static void chain_frame(const kerf_curve *c, double t, double *p, double *tg)
  * the homogeneous y' (across the ray) of each segment in Bernstein form
  * where x' (along it) > eps, each +1 crossing upwards and -1 downwards.
  * *unsure is set where the ray passes within rounding of a segment's end or
- * touches a segment (the caller tries another ray). */
-static int ray_winding(const kerf_curve *c, const double *m, const double *n, double eps, int *unsure)
+ * touches a segment (the caller tries another ray).  through (not NULL):
+ * set to c's derivative where c passes through m (within eps; left as it
+ * is otherwise). */
+static int ray_winding(const kerf_curve *c, const double *m, const double *n, double eps, int *unsure,
+                       double *through)
 {
     size_t i, k, ns = kerf_curve_segment_count(c);
     int w = 0;
@@ -2952,7 +2955,7 @@ static int ray_winding(const kerf_curve *c, const double *m, const double *n, do
             neg = neg && cy[k] < 0;
             ahead = ahead || x > eps;
         }
-        if (pos || neg || !ahead) continue; /* the convex hull misses the ray */
+        if (pos || neg || (!ahead && !through)) continue; /* the convex hull misses the ray */
         if (kerf_bernstein_roots(s.degree, cy, 1e-13, roots, sizeof roots / sizeof roots[0], &cnt, NULL) != KERF_OK)
             continue;
         for (k = 0; k < cnt; ++k) {
@@ -2960,6 +2963,10 @@ static int ray_winding(const kerf_curve *c, const double *m, const double *n, do
             kerf_bezier_deriv(&s, 1, roots[k], D, NULL);
             x = (D[0] - m[0]) * n[0] + (D[1] - m[1]) * n[1];
             dy = -D[2] * n[1] + D[3] * n[0];
+            if (through && fabs(x) <= eps) {
+                through[0] = D[2]; /* c passes through m: its direction there */
+                through[1] = D[3];
+            }
             if (!(x > eps)) continue;
             if (roots[k] < 1e-9 || roots[k] > 1.0 - 1e-9 || fabs(dy) <= 1e-9 * hypot(D[2], D[3])) *unsure = 1;
             w += dy > 0 ? 1 : -1;
@@ -3009,39 +3016,55 @@ typedef struct {
 } fillset;
 
 /* Whether a point is in the set, from the winding numbers w[j] of the
- * loops about it (loop i's is wi instead): by the roles, sum of
- * role_j [w_j != 0] > 0, or (fs) in some path's set by its rule. */
-static int set_has(const int *role, const fillset *fs, const int *w, size_t nl, size_t i, int wi)
+ * loops about it: by the roles, sum of role_j [w_j != 0] > 0, or (fs) in
+ * some path's set by its rule. */
+static int set_has(const int *role, const fillset *fs, const int *w, size_t nl)
 {
     size_t j;
     if (!fs) {
         int g = 0;
-        for (j = 0; j < nl; ++j) g += role[j] * ((j == i ? wi : w[j]) != 0);
+        for (j = 0; j < nl; ++j) g += role[j] * (w[j] != 0);
         return g > 0;
     }
     for (j = 0; j < nl; ++j) fs->sum[j] = 0;
-    for (j = 0; j < nl; ++j) fs->sum[fs->fills[j].path] += fs->sign[j] * (j == i ? wi : w[j]);
+    for (j = 0; j < nl; ++j) fs->sum[fs->fills[j].path] += fs->sign[j] * w[j];
     for (j = 0; j < nl; ++j)
         if (fs->rule[j] >= 0 && (fs->rule[j] == KERF_FILL_EVENODD ? fs->sum[j] % 2 != 0 : fs->sum[j] != 0)) return 1;
     return 0;
 }
 
-/* Winding numbers w[j] about p of the region's loops (of the one p is on:
- * counted from p on it), along a ray into the left
- * of the tangent tg at p, off the normal by an angle that symmetric input's
- * joints are unlikely to line up with (turned again when unsure). */
-static void windings_left(const kerf_region *region, const double *p, const double *tg, double eps, int *w)
+/* Winding numbers of the region's loops just left (wl) and right (wr) of
+ * the point p of loop i, whose tangent there is tg: counted from p along a
+ * ray into the left, off the normal by an angle that symmetric input's
+ * joints are unlikely to line up with (turned again when unsure).  Loop i
+ * and any other loop through p (a stretch two loops share) change by one
+ * from left to right: down where they run along tg, up where against it.
+ * Returns 1 when a loop before i passes through p (the piece is that
+ * loop's too). */
+static int windings_at(const kerf_region *region, size_t i, const double *p, const double *tg, double eps, int *wl,
+                       int *wr)
 {
     static const double turn[3] = { 0.3, -0.45, 0.7 };
     size_t j;
-    int r, unsure = 1;
+    int r, unsure = 1, shared = 0;
     for (r = 0; r < 3 && unsure; ++r) {
         double cs = cos(turn[r]), sn = sin(turn[r]), nv[2];
         nv[0] = -tg[1] * cs - tg[0] * sn; /* the left normal turned by turn[r] */
         nv[1] = tg[0] * cs - tg[1] * sn;
         unsure = 0;
-        for (j = 0; j < region->count; ++j) w[j] = ray_winding(region->loops[j], p, nv, eps, &unsure);
+        shared = 0;
+        for (j = 0; j < region->count; ++j) {
+            double th[2] = { 0.0, 0.0 };
+            wl[j] = wr[j] = ray_winding(region->loops[j], p, nv, eps, &unsure, j == i ? NULL : th);
+            if (j == i) {
+                wr[j] = wl[j] - 1;
+            } else if (th[0] != 0.0 || th[1] != 0.0) {
+                wr[j] = wl[j] + (th[0] * tg[0] + th[1] * tg[1] > 0 ? -1 : 1);
+                if (j < i) shared = 1;
+            }
+        }
     }
+    return shared;
 }
 
 /* The union of the closed loops of `region` where they cross (*out NULL
@@ -3057,7 +3080,7 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
     cutlist *cuts = (cutlist *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof *cuts);
     double *boxes = (double *)kerf__alloc(alloc, 4 * (nl ? nl : 1) * sizeof(double));
     int *role = (int *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(int)), fail = 0, any = fs != NULL;
-    int *wind = (int *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(int));
+    int *wind = (int *)kerf__alloc(alloc, 2 * (nl ? nl : 1) * sizeof(int)), *windr = wind ? wind + (nl ? nl : 1) : NULL;
     size_t *pairs = NULL, npairs = 0, paircap = 0; /* the pairs of loops that cross (2 entries each) */
     upiece *pc = NULL;
     kerf_curve **loops = NULL;
@@ -3137,7 +3160,7 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
              * symmetric piece's often is), then off the middle */
             static const double probe[3] = { 0.5, 0.381966, 0.618034 };
             double mid = 0.0, p[2], tg[2];
-            int wl, fl, fr, f;
+            int fl, fr, f;
             upiece u;
             for (f = 0; f < 3; ++f) {
                 mid = pa + probe[f] * len;
@@ -3145,10 +3168,10 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
                 if (!at_joint(c, mid)) break;
             }
             chain_frame(c, mid, p, tg);
-            windings_left(region, p, tg, eps, wind);
-            wl = wind[i];
-            fl = set_has(role, fs, wind, nl, i, wl);
-            fr = set_has(role, fs, wind, nl, i, wl - 1);
+            /* (a stretch shared with a loop before this one is that loop's piece) */
+            if (windings_at(region, i, p, tg, eps, wind, windr)) continue;
+            fl = set_has(role, fs, wind, nl);
+            fr = set_has(role, fs, windr, nl);
             if (fl == fr) continue;
             if (np == pcap) {
                 void *q = pc;
@@ -3184,15 +3207,14 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
                 /* a loop that crosses nothing bounds the set where it is
                  * in on one side only, with the set on its left */
                 double t0, t1, mid, p[2], tg[2];
-                int wl, fl, fr;
+                int fl, fr;
                 chain_range(region->loops[i], &t0, &t1);
                 mid = t0 + 0.5 * (t1 - t0);
                 if (at_joint(region->loops[i], mid)) mid = t0 + 0.381966 * (t1 - t0);
                 chain_frame(region->loops[i], mid, p, tg);
-                windings_left(region, p, tg, eps, wind);
-                wl = wind[i];
-                fl = set_has(role, fs, wind, nl, i, wl);
-                fr = set_has(role, fs, wind, nl, i, wl - 1);
+                if (windings_at(region, i, p, tg, eps, wind, windr)) continue; /* (a copy of a loop before it) */
+                fl = set_has(role, fs, wind, nl);
+                fr = set_has(role, fs, windr, nl);
                 if (fl == fr) continue;
                 rev = !fl;
             }
@@ -3412,7 +3434,9 @@ static int cmp_xkey(const void *x, const void *y)
  * *la <= *lb and the point at, each may be NULL), 0: not, -1: out of memory.
  * With `all` (not NULL) the sweep goes on after the first crossing and
  * appends every crossing to it (a crossing through a vertex may come more
- * than once, at the vertex's exact parameter). */
+ * than once, at the vertex's exact parameter), and where segments of two
+ * loops overlap along a stretch, a cut of each where the other ends on it
+ * (an entry of one loop, la == lb). */
 static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc, size_t *la, size_t *lb,
                        double *at, xinglist *all)
 {
@@ -3514,7 +3538,28 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
                 }
             }
             got = kerf__intersect_pair(&A->s, &B->s, itol, joint, scale, iw, x, CAP);
-            if (got == (size_t)-1) continue; /* overlapping stretches: a contact */
+            if (got == (size_t)-1) {
+                /* overlapping stretches: a contact; collecting, each is
+                 * cut at its ends and where the other ends on it, so that
+                 * the shared stretch is a piece of both (input_union) */
+                int k2, e2;
+                for (k2 = 0; k2 < 2 && all && !fail; ++k2) {
+                    const xseg *on = k2 ? B : A, *other = k2 ? A : B;
+                    const double *o0 = other->s.points, *o1 = other->s.points + 2 * other->s.degree;
+                    if (xing_push(alloc, all, on->loop, on->t0, on->loop, on->t0) ||
+                        xing_push(alloc, all, on->loop, on->t1, on->loop, on->t1))
+                        fail = 1;
+                    for (e2 = 0; e2 < 2 && !fail; ++e2) {
+                        double u = 0.0, dist = HUGE_VAL;
+                        if (kerf_bezier_nearest(&on->s, e2 ? o1 : o0, &u, NULL, &dist, NULL) != KERF_OK) continue;
+                        if (dist <= jt && u > 1e-9 && u < 1.0 - 1e-9) {
+                            double t = on->t0 + u * (on->t1 - on->t0);
+                            if (xing_push(alloc, all, on->loop, t, on->loop, t)) fail = 1;
+                        }
+                    }
+                }
+                continue;
+            }
             for (k = 0; k < got && k < CAP && KERF_XING_GO_ON; ++k) {
                 const double *p = x[k].point;
                 int ea = hypot(p[0] - a0[0], p[1] - a0[1]) <= jt ? 0 : hypot(p[0] - a1[0], p[1] - a1[1]) <= jt ? 1 : -1;

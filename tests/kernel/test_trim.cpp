@@ -2585,6 +2585,55 @@ TEST_CASE("fills: overlapping circles by the nonzero and even-odd rules", "[trim
     }
 }
 
+TEST_CASE("fills: loops that share stretches", "[trim][fill][oracle]")
+{
+    auto poly = [](const std::vector<std::array<double, 2>> &p) {
+        std::vector<kt::Seg> segs;
+        for (size_t k = 0; k < p.size(); ++k)
+            segs.push_back(line(p[k][0], p[k][1], p[(k + 1) % p.size()][0], p[(k + 1) % p.size()][1]));
+        return closed_chain(segs);
+    };
+    const std::vector<std::array<double, 2>> A = { { 0, 0 }, { 1, 0 }, { 1, 1 }, { 0, 1 } };
+    const kerf_fill nz = { 0, KERF_FILL_NONZERO }, eo = { 0, KERF_FILL_EVENODD }, nz1 = { 1, KERF_FILL_NONZERO };
+    for (const kerf_fill &f : { nz, eo }) {
+        INFO("rule " << f.rule);
+        // two unit squares sharing an edge, the second drawn either way:
+        // the 2 x 1 rectangle (six edges), shrunk by 0.1 one loop
+        for (bool rev : { false, true }) {
+            std::vector<std::array<double, 2>> B = { { 1, 0 }, { 2, 0 }, { 2, 1 }, { 1, 1 } };
+            if (rev) std::reverse(B.begin(), B.end());
+            Region r = fill_region({ poly(A), poly(B) }, { f, f });
+            REQUIRE(kerf_region_loop_count(r.r) == 1);
+            CHECK(kerf_curve_segment_count(kerf_region_loop(r.r, 0)) == 6);
+            CHECK(total_area(r.r) == Approx(2).epsilon(1e-12));
+            Region o = offset(r, -0.1, 1e-7);
+            CHECK(kerf_region_loop_count(o.r) == 1);
+            CHECK(total_area(o.r) == Approx(1.8 * 0.8).epsilon(1e-9));
+        }
+        // a square sharing half of that edge: one loop of eight edges
+        Region p = fill_region({ poly(A), poly({ { 1, 0.5 }, { 2, 0.5 }, { 2, 1.5 }, { 1, 1.5 } }) }, { f, f });
+        REQUIRE(kerf_region_loop_count(p.r) == 1);
+        CHECK(kerf_curve_segment_count(kerf_region_loop(p.r, 0)) == 8);
+        CHECK(total_area(p.r) == Approx(2).epsilon(1e-12));
+    }
+    // one square twice: the same way round, nonzero fills it and even-odd
+    // not (winding 2); opposite ways neither (winding 0), as two paths both
+    Region same = fill_region({ poly(A), poly(A) }, { nz, nz });
+    CHECK(kerf_region_loop_count(same.r) == 1);
+    CHECK(total_area(same.r) == Approx(1).epsilon(1e-12));
+    Region twice = fill_region({ poly(A), poly(A) }, { eo, eo });
+    CHECK(kerf_region_loop_count(twice.r) == 0);
+    std::vector<std::array<double, 2>> Ar(A.rbegin(), A.rend());
+    Region cancel = fill_region({ poly(A), poly(Ar) }, { nz, nz });
+    CHECK(kerf_region_loop_count(cancel.r) == 0);
+    Region paths = fill_region({ poly(A), poly(Ar) }, { nz, nz1 });
+    CHECK(kerf_region_loop_count(paths.r) == 1);
+    CHECK(total_area(paths.r) == Approx(1).epsilon(1e-12));
+    // nothing filled offsets to nothing
+    Region none = offset(cancel, 0.1, 1e-6);
+    CHECK(kerf_region_loop_count(none.r) == 0);
+}
+
 TEST_CASE("fills: bad input gets a status and no region", "[trim][fill][badinput]")
 {
     std::vector<kerf_curve *> cs = { closed_chain(circle(0, 0, 1)), closed_chain(circle(3, 0, 1)) };

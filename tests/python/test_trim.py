@@ -363,3 +363,20 @@ def test_svg_fill_rules_are_read_and_offset(tmp_path):
     assert len(kio.load(tmp_path / "out.json")) == 2
     p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-4", "--fill", "nonzero", "-o", tmp_path / "out.json")
     assert p.returncode == 0 and len(kio.load(tmp_path / "out.json")) == 1
+
+
+def test_cli_offsets_adjacent_svg_shapes_as_one(tmp_path):
+    # two rects sharing an edge are painted as one 20 x 10 rectangle: shrunk
+    # by 1 it is one loop of area 18 x 8 (by nesting: two squares apart)
+    from test_io_cli import run_kerf
+
+    src = tmp_path / "tiles.svg"
+    src.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="40mm" height="20mm" viewBox="0 0 40 20">'
+                   '<rect x="5" y="5" width="10" height="10"/><rect x="15" y="5" width="10" height="10"/></svg>')
+    for fill, loops, total in ((None, 1, 18 * 8), ("nesting", 2, 2 * 8 * 8)):
+        extra = ["--fill", fill] if fill else []
+        p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-4", *extra, "-o", tmp_path / "out.json")
+        assert p.returncode == 0, p.stderr
+        out = kio.load(tmp_path / "out.json")
+        assert len(out) == loops
+        assert sum(area(c) for c in out) == pytest.approx(total, rel=1e-6)
