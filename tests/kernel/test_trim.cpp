@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 #include <string>
@@ -1515,7 +1516,9 @@ struct PolySet {
             if (in_poly(poly[j], q)) n += role[j];
         return n;
     }
-    bool inside(const double *q) const { return count(q) > 0; }
+    // the set's membership: by the roles, or (fills) member's rule
+    std::function<bool(const double *)> member;
+    bool inside(const double *q) const { return member ? member(q) : count(q) > 0; }
     void build()
     {
         role.assign(poly.size(), 1);
@@ -2632,6 +2635,106 @@ TEST_CASE("fills: loops that share stretches", "[trim][fill][oracle]")
     // nothing filled offsets to nothing
     Region none = offset(cancel, 0.1, 1e-6);
     CHECK(kerf_region_loop_count(none.r) == 0);
+}
+
+TEST_CASE("random polygons filled by random rules are offset as the set they fill", "[trim][fill][property]")
+{
+    // 2-4 turned rectangles and triangles, each drawn either way round, in
+    // one or two paths with a rule each; the model: a point is in path P's
+    // set when the signed count of P's polygons around it (+1 drawn
+    // counter-clockwise, -1 clockwise) is nonzero or odd by P's rule, in the
+    // set when in some path's.  A third are shrunk copies of the one
+    // before, inside it.
+    Rng r(137);
+    int tested = 0, used = 0, nested = 0;
+    for (int trial = 0; trial < 30; ++trial) {
+        PolySet u;
+        size_t n = 2 + r.below(3);
+        std::vector<int> sign, path;
+        int rule[2] = { (int)r.below(2), (int)r.below(2) };
+        for (size_t i = 0; i < n; ++i) {
+            double cx = r.uniform(0, 2), cy = r.uniform(0, 1.5), a = r.uniform(0, M_PI), w = r.uniform(0.5, 1.8),
+                   h = r.uniform(0.5, 1.8);
+            std::vector<std::array<double, 2>> p;
+            int sides = r.below(2) ? 4 : 3;
+            for (int k = 0; k < sides; ++k) {
+                double x = sides == 4 ? (k == 1 || k == 2 ? w : -w) / 2 : w * std::cos(2 * M_PI * k / 3),
+                       y = sides == 4 ? (k >= 2 ? h : -h) / 2 : h * std::sin(2 * M_PI * k / 3);
+                p.push_back({ cx + x * std::cos(a) - y * std::sin(a), cy + x * std::sin(a) + y * std::cos(a) });
+            }
+            if (i > 0 && r.below(3) == 0) {
+                // a third of them inside the one before: nesting, where
+                // the rules differ most
+                const auto &q = u.poly[i - 1];
+                double mx = 0, my = 0, f = r.uniform(0.3, 0.6);
+                for (const auto &v : q) {
+                    mx += v[0] / q.size();
+                    my += v[1] / q.size();
+                }
+                p = q;
+                for (auto &v : p) v = { mx + f * (v[0] - mx), my + f * (v[1] - my) };
+            }
+            u.poly.push_back(p);
+            sign.push_back(r.below(2) ? 1 : -1);
+            path.push_back((int)r.below(2));
+        }
+        u.member = [&u, sign, path, rule](const double *q) {
+            int sum[2] = { 0, 0 };
+            for (size_t j = 0; j < u.poly.size(); ++j)
+                if (PolySet::in_poly(u.poly[j], q)) sum[path[j]] += sign[j];
+            for (int k = 0; k < 2; ++k)
+                if (rule[k] == KERF_FILL_EVENODD ? sum[k] % 2 != 0 : sum[k] != 0) return true;
+            return false;
+        };
+        // crossings away from the vertices (the model's and kerf's
+        // crossings must be the same)
+        bool ok = true;
+        for (size_t i = 0; i < n && ok; ++i)
+            for (size_t j = i + 1; j < n && ok; ++j)
+                for (size_t k = 0; k < u.poly[i].size() && ok; ++k)
+                    for (size_t m = 0; m < u.poly[j].size(); ++m) {
+                        double t = 0, v = 0;
+                        if (std::fabs(PolySet::cross_at(u.poly[i][k], u.poly[i][(k + 1) % u.poly[i].size()], u.poly[j][m],
+                                                        u.poly[j][(m + 1) % u.poly[j].size()], &t, &v)) < 1e-3)
+                            continue;
+                        if (t > -0.02 && t < 1.02 && v > -0.02 && v < 1.02 && (t < 0.02 || t > 0.98 || v < 0.02 || v > 0.98))
+                            ok = false;
+                    }
+        if (!ok) continue;
+        u.build();
+        if (u.edges.empty()) continue;
+        ++used;
+        for (size_t i = 0; i < n; ++i)
+            for (size_t j = 0; j < n; ++j) {
+                bool all = i != j;
+                for (const auto &v : u.poly[i]) all = all && PolySet::in_poly(u.poly[j], v.data());
+                nested += all;
+            }
+        std::vector<kerf_curve *> loops;
+        std::vector<kerf_fill> fills;
+        for (size_t i = 0; i < n; ++i) {
+            const auto &p = u.poly[i];
+            std::vector<kt::Seg> segs;
+            bool rev = sign[i] < 0;
+            for (size_t k = 0; k < p.size(); ++k) {
+                size_t a = rev ? p.size() - k : k, b = rev ? p.size() - k - 1 : k + 1;
+                segs.push_back(line(p[a % p.size()][0], p[a % p.size()][1], p[b % p.size()][0], p[b % p.size()][1]));
+            }
+            loops.push_back(closed_chain(segs));
+            fills.push_back({ (uint32_t)path[i], rule[path[i]] });
+        }
+        Region in = fill_region(loops, fills);
+        for (double d : { -0.1, 0.05 }) {
+            const double tol = 1e-6;
+            INFO("trial " << trial << " polygons " << n << " d " << d);
+            Region out = offset(in, d, tol);
+            check_against(u, out.r, d, tol, u.candidates(d));
+            ++tested;
+        }
+    }
+    CHECK(used >= 8);
+    CHECK(tested >= 16);
+    CHECK(nested >= 1);
 }
 
 TEST_CASE("fills: bad input gets a status and no region", "[trim][fill][badinput]")
