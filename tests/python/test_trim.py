@@ -352,28 +352,40 @@ def test_svg_fill_rules_are_read_and_offset(tmp_path):
     for attr, loops in (("", 1), ('fill-rule="evenodd"', 2)):
         src = tmp_path / "ring.svg"
         src.write_text(RING_SVG.format(attr=attr))
-        p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-4", "-o", tmp_path / "out.json")
+        p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-4", "--fill", "svg", "-o", tmp_path / "out.json")
         assert p.returncode == 0, p.stderr
         assert "fill: " in p.stdout
         out = kio.load(tmp_path / "out.json")
         assert len(out) == loops
-    # --fill nesting: kerf's own rule, the inner circle a hole
-    p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-4", "--fill", "nesting", "-o", tmp_path / "out.json")
-    assert p.returncode == 0, p.stderr
-    assert len(kio.load(tmp_path / "out.json")) == 2
+    # by default (nesting, as without --fill) the inner circle is a hole
+    for extra in ([], ["--fill", "nesting"]):
+        p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-4", *extra, "-o", tmp_path / "out.json")
+        assert p.returncode == 0, p.stderr
+        assert "fill: " not in p.stdout
+        assert len(kio.load(tmp_path / "out.json")) == 2
     p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-4", "--fill", "nonzero", "-o", tmp_path / "out.json")
     assert p.returncode == 0 and len(kio.load(tmp_path / "out.json")) == 1
+    # the file's rules need an SVG file, and every fill closed curves
+    js = tmp_path / "ring.json"
+    kio.dump(kio.load(tmp_path / "out.json"), js)
+    p = run_kerf("offset", js, "-d", "-1", "--fill", "svg", "-o", tmp_path / "o2.json")
+    assert p.returncode == 2 and "needs SVG input" in p.stderr
+    opened = tmp_path / "open.svg"
+    opened.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10"><path d="M 1 1 L 5 5 L 9 1"/></svg>')
+    p = run_kerf("offset", opened, "-d", "1", "--fill", "evenodd", "-o", tmp_path / "o3.json")
+    assert p.returncode == 2 and "needs closed curves only" in p.stderr
 
 
 def test_cli_offsets_adjacent_svg_shapes_as_one(tmp_path):
-    # two rects sharing an edge are painted as one 20 x 10 rectangle: shrunk
-    # by 1 it is one loop of area 18 x 8 (by nesting: two squares apart)
+    # two rects sharing an edge are painted as one 20 x 10 rectangle: with
+    # --fill svg, shrunk by 1 it is one loop of area 18 x 8 (by nesting, the
+    # default: two squares apart)
     from test_io_cli import run_kerf
 
     src = tmp_path / "tiles.svg"
     src.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="40mm" height="20mm" viewBox="0 0 40 20">'
                    '<rect x="5" y="5" width="10" height="10"/><rect x="15" y="5" width="10" height="10"/></svg>')
-    for fill, loops, total in ((None, 1, 18 * 8), ("nesting", 2, 2 * 8 * 8)):
+    for fill, loops, total in (("svg", 1, 18 * 8), (None, 2, 2 * 8 * 8)):
         extra = ["--fill", fill] if fill else []
         p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-4", *extra, "-o", tmp_path / "out.json")
         assert p.returncode == 0, p.stderr

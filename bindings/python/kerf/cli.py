@@ -151,7 +151,8 @@ def cmd_offset(args):
         except ValueError as e:
             raise kio.FormatError(f"G-code options: {e}") from None
     fills = None  # (path, rule) per chain, or None: the region by nesting
-    if os.path.splitext(args.file)[1].lower() == ".svg":
+    is_svg = os.path.splitext(args.file)[1].lower() == ".svg"
+    if is_svg:
         from .svg import load_svg
 
         curves, fills = load_svg(args.file, fills=True)
@@ -162,14 +163,14 @@ def cmd_offset(args):
     trim = args.trim if args.trim is not None else (all_closed or args.cap is not None)
     if args.fill == "nesting":
         fills = None
-    elif args.fill is not None:
+    else:
+        if args.fill == "svg" and not is_svg:
+            raise kio.FormatError(f"{args.file}: --fill svg needs SVG input (the file's own fill rules)")
         if not all_closed:
             raise kio.FormatError(f"{args.file}: --fill {args.fill} needs closed curves only (curve "
                                   f"{next(i for i, c in enumerate(chains) if not c.closed)} is open)")
-        fills = [(p, args.fill) for p, _ in fills] if fills else [(0, args.fill)] * len(chains)
-    elif fills is not None and not all_closed:
-        print("  note: open subpaths: the SVG's fill rules are not applied (closed loops nest instead)")
-        fills = None
+        if args.fill != "svg":
+            fills = [(p, args.fill) for p, _ in fills] if fills else [(0, args.fill)] * len(chains)
     if fills is not None and trim:
         rules = sorted({r for _, r in fills})
         print(f"  fill: {' and '.join(rules)} ({len({p for p, _ in fills})} path"
@@ -485,10 +486,10 @@ def build_parser():
     o.add_argument("--join", default="round", choices=["round", "miter", "bevel"], help="joins at corners")
     o.add_argument("--fillet", type=_nonneg, default=0.0, metavar="R",
                    help="round the corners trimming leaves with arcs of radius R (default 0: sharp)")
-    o.add_argument("--fill", default=None, choices=["nesting", "nonzero", "evenodd"],
-                   help="how closed curves bound the region: by nesting (kerf's rule; the default for JSON "
-                        "and DXF), or by a fill rule (the default for SVG: each path's own fill-rule, the "
-                        "paths painted together)")
+    o.add_argument("--fill", default="nesting", choices=["nesting", "svg", "nonzero", "evenodd"],
+                   help="how closed curves bound the region: by nesting (the default: a loop inside another "
+                        "is a hole, as CAM tools read drawings), by the SVG file's own fill rules (svg: each "
+                        "shape's fill-rule, the shapes painted together), or by one rule (nonzero, evenodd)")
     o.add_argument("--cap", default=None, choices=["butt", "round", "square"],
                    help="outline open curves on both sides with these end caps (a stroke of half-width |d|)")
     o.add_argument("-o", "--output", required=True,
