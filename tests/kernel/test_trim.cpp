@@ -1589,6 +1589,63 @@ struct PolySet {
     }
 };
 
+// A rectangle or a triangle about a random centre in [0, 2] x [0, 1.5],
+// turned, counter-clockwise, of sides (rectangle) or radius (triangle) in
+// [lo, hi].
+std::vector<std::array<double, 2>> random_convex(Rng &r, double lo, double hi)
+{
+    double cx = r.uniform(0, 2), cy = r.uniform(0, 1.5), a = r.uniform(0, M_PI), w = r.uniform(lo, hi),
+           h = r.uniform(lo, hi);
+    std::vector<std::array<double, 2>> p;
+    int sides = r.below(2) ? 4 : 3;
+    for (int k = 0; k < sides; ++k) {
+        double x = sides == 4 ? (k == 1 || k == 2 ? w : -w) / 2 : w * std::cos(2 * M_PI * k / 3),
+               y = sides == 4 ? (k >= 2 ? h : -h) / 2 : h * std::sin(2 * M_PI * k / 3);
+        p.push_back({ cx + x * std::cos(a) - y * std::sin(a), cy + x * std::sin(a) + y * std::cos(a) });
+    }
+    return p;
+}
+
+// Whether edges k of polygon i and m of polygon j cross: 0 not, 1 away
+// from their ends (2 % of them), -1 near an end (where the oracle's and
+// kerf's crossings may differ).
+int edges_cross(const PolySet &u, size_t i, size_t k, size_t j, size_t m)
+{
+    const auto &P = u.poly[i], &Q = u.poly[j];
+    double t = 0, v = 0;
+    if (std::fabs(PolySet::cross_at(P[k], P[(k + 1) % P.size()], Q[m], Q[(m + 1) % Q.size()], &t, &v)) < 1e-3) return 0;
+    if (!(t > -0.02 && t < 1.02 && v > -0.02 && v < 1.02)) return 0;
+    return t < 0.02 || t > 0.98 || v < 0.02 || v > 0.98 ? -1 : 1;
+}
+
+// Offsets of `in` by each of ds at tol 1e-6 checked against the model u;
+// returns how many.
+template <class Model>
+int offsets_against(const Model &u, const Region &in, std::initializer_list<double> ds, int trial)
+{
+    int tested = 0;
+    for (double d : ds) {
+        const double tol = 1e-6;
+        INFO("trial " << trial << " d " << d);
+        Region out = offset(in, d, tol);
+        check_against(u, out.r, d, tol, u.candidates(d));
+        ++tested;
+    }
+    return tested;
+}
+
+// Polygon p as a closed chain of lines, drawn the other way round when rev.
+kerf_curve *polygon_chain(const std::vector<std::array<double, 2>> &p, bool rev)
+{
+    std::vector<kt::Seg> segs;
+    size_t n = p.size();
+    for (size_t k = 0; k < n; ++k) {
+        const auto &a = p[rev ? (n - k) % n : k], &b = p[rev ? n - k - 1 : (k + 1) % n];
+        segs.push_back(line(a[0], a[1], b[0], b[1]));
+    }
+    return closed_chain(segs);
+}
+
 TEST_CASE("random overlapping polygons are offset as the set they fill", "[trim][property]")
 {
     Rng r(127);
@@ -1596,19 +1653,7 @@ TEST_CASE("random overlapping polygons are offset as the set they fill", "[trim]
     for (int trial = 0; trial < 30; ++trial) {
         PolySet u;
         size_t n = 2 + r.below(3);
-        for (size_t i = 0; i < n; ++i) {
-            // a rectangle or a triangle, turned, counter-clockwise
-            double cx = r.uniform(0, 2), cy = r.uniform(0, 1.5), a = r.uniform(0, M_PI), w = r.uniform(0.6, 1.6),
-                   h = r.uniform(0.6, 1.6);
-            std::vector<std::array<double, 2>> p;
-            int sides = r.below(2) ? 4 : 3;
-            for (int k = 0; k < sides; ++k) {
-                double x = sides == 4 ? (k == 1 || k == 2 ? w : -w) / 2 : w * std::cos(2 * M_PI * k / 3),
-                       y = sides == 4 ? (k >= 2 ? h : -h) / 2 : h * std::sin(2 * M_PI * k / 3);
-                p.push_back({ cx + x * std::cos(a) - y * std::sin(a), cy + x * std::sin(a) + y * std::cos(a) });
-            }
-            u.poly.push_back(p);
-        }
+        for (size_t i = 0; i < n; ++i) u.poly.push_back(random_convex(r, 0.6, 1.6));
         u.build();
         // every polygon crosses another, away from vertices (the oracle's
         // and kerf's crossings must be the same)
@@ -1618,37 +1663,19 @@ TEST_CASE("random overlapping polygons are offset as the set they fill", "[trim]
             for (size_t j = 0; j < n; ++j)
                 for (size_t k = 0; k < u.poly[i].size() && j != i; ++k)
                     for (size_t m = 0; m < u.poly[j].size(); ++m) {
-                        double t = 0, v = 0;
-                        if (std::fabs(PolySet::cross_at(u.poly[i][k], u.poly[i][(k + 1) % u.poly[i].size()], u.poly[j][m],
-                                                        u.poly[j][(m + 1) % u.poly[j].size()], &t, &v)) < 1e-3)
-                            continue;
-                        if (t > -0.02 && t < 1.02 && v > -0.02 && v < 1.02) {
-                            if (t < 0.02 || t > 0.98 || v < 0.02 || v > 0.98) ok = false; // near a vertex
-                            else crosses = true;
-                        }
+                        int x = edges_cross(u, i, k, j, m);
+                        if (x < 0) ok = false; // near a vertex
+                        if (x > 0) crosses = true;
                     }
             ok = ok && crosses;
         }
         if (!ok || u.edges.empty()) continue;
         ++used;
         std::vector<kerf_curve *> loops;
-        for (const auto &p : u.poly) {
-            std::vector<kt::Seg> segs;
-            bool rev = r.below(2) == 0;
-            for (size_t k = 0; k < p.size(); ++k) {
-                size_t a = rev ? p.size() - k : k, b = rev ? p.size() - k - 1 : k + 1;
-                segs.push_back(line(p[a % p.size()][0], p[a % p.size()][1], p[b % p.size()][0], p[b % p.size()][1]));
-            }
-            loops.push_back(closed_chain(segs));
-        }
+        for (const auto &p : u.poly) loops.push_back(polygon_chain(p, r.below(2) == 0));
         Region in = make_region(loops);
-        for (double d : { -0.2, -0.05, 0.15 }) {
-            const double tol = 1e-6;
-            INFO("trial " << trial << " polygons " << n << " d " << d);
-            Region out = offset(in, d, tol);
-            check_against(u, out.r, d, tol, u.candidates(d));
-            ++tested;
-        }
+        INFO("polygons " << n);
+        tested += offsets_against(u, in, { -0.2, -0.05, 0.15 }, trial);
     }
     CHECK(used >= 8);
     CHECK(tested >= 24);
@@ -1676,15 +1703,7 @@ TEST_CASE("a polygon crossing another only at its corners is offset with their u
 TEST_CASE("loops crossing at shared corners are offset with the set they fill", "[trim][oracle]")
 {
     const double tol = 1e-6;
-    auto polygon = [](const std::vector<std::array<double, 2>> &p, bool rev) {
-        std::vector<kt::Seg> segs;
-        size_t n = p.size();
-        for (size_t k = 0; k < n; ++k) {
-            const auto &a = p[rev ? (n - k) % n : k], &b = p[rev ? n - k - 1 : (k + 1) % n];
-            segs.push_back(line(a[0], a[1], b[0], b[1]));
-        }
-        return closed_chain(segs);
-    };
+    auto polygon = polygon_chain;
     SECTION("a kite crossing a square at two of its corners")
     {
         // the kite's corners (0, 0) and (2, 2) are the square's; it runs
@@ -1800,15 +1819,7 @@ TEST_CASE("random triangles sharing a corner are offset as the set they fill", "
             (i1 != i2 ? through : touching) += 1;
         }
         std::vector<kerf_curve *> loops;
-        for (const auto &t : u.poly) {
-            bool rev = r.below(2) == 0;
-            std::vector<kt::Seg> segs;
-            for (size_t k = 0; k < 3; ++k) {
-                const auto &a = t[rev ? (3 - k) % 3 : k], &b = t[rev ? 2 - k : (k + 1) % 3];
-                segs.push_back(line(a[0], a[1], b[0], b[1]));
-            }
-            loops.push_back(closed_chain(segs));
-        }
+        for (const auto &t : u.poly) loops.push_back(polygon_chain(t, r.below(2) == 0));
         Region in = make_region(loops);
         for (double d : { -0.1, -0.03, 0.08 }) {
             const double tol = 1e-6;
@@ -2590,12 +2601,7 @@ TEST_CASE("fills: overlapping circles by the nonzero and even-odd rules", "[trim
 
 TEST_CASE("fills: loops that share stretches", "[trim][fill][oracle]")
 {
-    auto poly = [](const std::vector<std::array<double, 2>> &p) {
-        std::vector<kt::Seg> segs;
-        for (size_t k = 0; k < p.size(); ++k)
-            segs.push_back(line(p[k][0], p[k][1], p[(k + 1) % p.size()][0], p[(k + 1) % p.size()][1]));
-        return closed_chain(segs);
-    };
+    auto poly = [](const std::vector<std::array<double, 2>> &p) { return polygon_chain(p, false); };
     const std::vector<std::array<double, 2>> A = { { 0, 0 }, { 1, 0 }, { 1, 1 }, { 0, 1 } };
     const kerf_fill nz = { 0, KERF_FILL_NONZERO }, eo = { 0, KERF_FILL_EVENODD }, nz1 = { 1, KERF_FILL_NONZERO };
     for (const kerf_fill &f : { nz, eo }) {
@@ -2653,15 +2659,7 @@ TEST_CASE("random polygons filled by random rules are offset as the set they fil
         std::vector<int> sign, path;
         int rule[2] = { (int)r.below(2), (int)r.below(2) };
         for (size_t i = 0; i < n; ++i) {
-            double cx = r.uniform(0, 2), cy = r.uniform(0, 1.5), a = r.uniform(0, M_PI), w = r.uniform(0.5, 1.8),
-                   h = r.uniform(0.5, 1.8);
-            std::vector<std::array<double, 2>> p;
-            int sides = r.below(2) ? 4 : 3;
-            for (int k = 0; k < sides; ++k) {
-                double x = sides == 4 ? (k == 1 || k == 2 ? w : -w) / 2 : w * std::cos(2 * M_PI * k / 3),
-                       y = sides == 4 ? (k >= 2 ? h : -h) / 2 : h * std::sin(2 * M_PI * k / 3);
-                p.push_back({ cx + x * std::cos(a) - y * std::sin(a), cy + x * std::sin(a) + y * std::cos(a) });
-            }
+            std::vector<std::array<double, 2>> p = random_convex(r, 0.5, 1.8);
             if (i > 0 && r.below(3) == 0) {
                 // a third of them inside the one before: nesting, where
                 // the rules differ most
@@ -2692,14 +2690,7 @@ TEST_CASE("random polygons filled by random rules are offset as the set they fil
         for (size_t i = 0; i < n && ok; ++i)
             for (size_t j = i + 1; j < n && ok; ++j)
                 for (size_t k = 0; k < u.poly[i].size() && ok; ++k)
-                    for (size_t m = 0; m < u.poly[j].size(); ++m) {
-                        double t = 0, v = 0;
-                        if (std::fabs(PolySet::cross_at(u.poly[i][k], u.poly[i][(k + 1) % u.poly[i].size()], u.poly[j][m],
-                                                        u.poly[j][(m + 1) % u.poly[j].size()], &t, &v)) < 1e-3)
-                            continue;
-                        if (t > -0.02 && t < 1.02 && v > -0.02 && v < 1.02 && (t < 0.02 || t > 0.98 || v < 0.02 || v > 0.98))
-                            ok = false;
-                    }
+                    for (size_t m = 0; m < u.poly[j].size(); ++m) ok = ok && edges_cross(u, i, k, j, m) >= 0;
         if (!ok) continue;
         u.build();
         if (u.edges.empty()) continue;
@@ -2713,24 +2704,12 @@ TEST_CASE("random polygons filled by random rules are offset as the set they fil
         std::vector<kerf_curve *> loops;
         std::vector<kerf_fill> fills;
         for (size_t i = 0; i < n; ++i) {
-            const auto &p = u.poly[i];
-            std::vector<kt::Seg> segs;
-            bool rev = sign[i] < 0;
-            for (size_t k = 0; k < p.size(); ++k) {
-                size_t a = rev ? p.size() - k : k, b = rev ? p.size() - k - 1 : k + 1;
-                segs.push_back(line(p[a % p.size()][0], p[a % p.size()][1], p[b % p.size()][0], p[b % p.size()][1]));
-            }
-            loops.push_back(closed_chain(segs));
+            loops.push_back(polygon_chain(u.poly[i], sign[i] < 0));
             fills.push_back({ (uint32_t)path[i], rule[path[i]] });
         }
         Region in = fill_region(loops, fills);
-        for (double d : { -0.1, 0.05 }) {
-            const double tol = 1e-6;
-            INFO("trial " << trial << " polygons " << n << " d " << d);
-            Region out = offset(in, d, tol);
-            check_against(u, out.r, d, tol, u.candidates(d));
-            ++tested;
-        }
+        INFO("polygons " << n);
+        tested += offsets_against(u, in, { -0.1, 0.05 }, trial);
     }
     CHECK(used >= 8);
     CHECK(tested >= 16);
