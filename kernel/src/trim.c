@@ -3067,6 +3067,32 @@ static int windings_at(const kerf_region *region, size_t i, const double *p, con
     return shared;
 }
 
+/* On which sides of loop i's piece from chain parameter pa on for len
+ * (past the loop's end: on from its start) the set is, *fl left and *fr
+ * right: probed at the piece's middle, unless that is a joint (a symmetric
+ * piece's often is), then off the middle.  Returns 0 when a loop before i
+ * passes there too (the piece is that loop's as well, which stands for
+ * it).  wind, windr: room for the loops' winding numbers. */
+static int piece_sides(const kerf_region *region, size_t i, double pa, double len, const int *role,
+                       const fillset *fs, double eps, int *wind, int *windr, int *fl, int *fr)
+{
+    static const double probe[3] = { 0.5, 0.381966, 0.618034 };
+    const kerf_curve *c = region->loops[i];
+    double t0, t1, mid = 0.0, p[2], tg[2];
+    int f;
+    chain_range(c, &t0, &t1);
+    for (f = 0; f < 3; ++f) {
+        mid = pa + probe[f] * len;
+        if (mid > t1) mid -= t1 - t0;
+        if (!at_joint(c, mid)) break;
+    }
+    chain_frame(c, mid, p, tg);
+    if (windings_at(region, i, p, tg, eps, wind, windr)) return 0;
+    *fl = set_has(role, fs, wind, region->count);
+    *fr = set_has(role, fs, windr, region->count);
+    return 1;
+}
+
 /* The union of the closed loops of `region` where they cross (*out NULL
  * when none cross or the pieces do not chain), or (fs not NULL) the
  * boundary of the set they fill by the rules of fs (*out NULL when the
@@ -3156,23 +3182,10 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
         cuts[i].n = m;
         for (k = 0; k < m; ++k) {
             double pa = cuts[i].t[k], pb = cuts[i].t[(k + 1) % m], len = pb > pa ? pb - pa : pb + period - pa;
-            /* where it is probed: its middle, unless that is a joint (a
-             * symmetric piece's often is), then off the middle */
-            static const double probe[3] = { 0.5, 0.381966, 0.618034 };
-            double mid = 0.0, p[2], tg[2];
-            int fl, fr, f;
+            double tg[2];
+            int fl, fr;
             upiece u;
-            for (f = 0; f < 3; ++f) {
-                mid = pa + probe[f] * len;
-                if (mid > t1) mid -= period;
-                if (!at_joint(c, mid)) break;
-            }
-            chain_frame(c, mid, p, tg);
-            /* (a stretch shared with a loop before this one is that loop's piece) */
-            if (windings_at(region, i, p, tg, eps, wind, windr)) continue;
-            fl = set_has(role, fs, wind, nl);
-            fr = set_has(role, fs, windr, nl);
-            if (fl == fr) continue;
+            if (!piece_sides(region, i, pa, len, role, fs, eps, wind, windr, &fl, &fr) || fl == fr) continue;
             if (np == pcap) {
                 void *q = pc;
                 if (room_for_one(alloc, &q, np, &pcap, sizeof *pc, 16)) {
@@ -3206,16 +3219,10 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
             if (fs) {
                 /* a loop that crosses nothing bounds the set where it is
                  * in on one side only, with the set on its left */
-                double t0, t1, mid, p[2], tg[2];
+                double t0, t1;
                 int fl, fr;
                 chain_range(region->loops[i], &t0, &t1);
-                mid = t0 + 0.5 * (t1 - t0);
-                if (at_joint(region->loops[i], mid)) mid = t0 + 0.381966 * (t1 - t0);
-                chain_frame(region->loops[i], mid, p, tg);
-                if (windings_at(region, i, p, tg, eps, wind, windr)) continue; /* (a copy of a loop before it) */
-                fl = set_has(role, fs, wind, nl);
-                fr = set_has(role, fs, windr, nl);
-                if (fl == fr) continue;
+                if (!piece_sides(region, i, t0, t1 - t0, role, fs, eps, wind, windr, &fl, &fr) || fl == fr) continue;
                 rev = !fl;
             }
             if (copy_curve(region->loops[i], rev, alloc, &loops[nout]) != KERF_OK) {
@@ -3339,6 +3346,22 @@ static int vertex_crosses(const kerf_region *region, size_t loop, size_t k, int 
     side1 = D[2] * (p1[1] - X[1]) - D[3] * (p1[0] - X[0]);
     side2 = D[2] * (p2[1] - X[1]) - D[3] * (p2[0] - X[0]);
     return side1 * side2 < 0;
+}
+
+/* Where curves that overlap along a stretch are cut, so that the stretch
+ * becomes a piece of both: the parameters inside `on` (more than 1e-9 from
+ * its ends) where an end point of `other` lies on it within tol, into u;
+ * returns how many (0-2). */
+static int ends_on(const kerf_bezier *on, const kerf_bezier *other, double tol, double *u)
+{
+    int e, n = 0;
+    for (e = 0; e < 2; ++e) {
+        double t = 0.0, dist = HUGE_VAL;
+        if (kerf_bezier_nearest(on, other->points + (e ? 2 * other->degree : 0), &t, NULL, &dist, NULL) != KERF_OK)
+            continue;
+        if (dist <= tol && t > 1e-9 && t < 1.0 - 1e-9) u[n++] = t;
+    }
+    return n;
 }
 
 /* The directions in which loop `loop` leaves its vertex v (where its
@@ -3545,17 +3568,14 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
                 int k2, e2;
                 for (k2 = 0; k2 < 2 && all && !fail; ++k2) {
                     const xseg *on = k2 ? B : A, *other = k2 ? A : B;
-                    const double *o0 = other->s.points, *o1 = other->s.points + 2 * other->s.degree;
+                    double u[2];
+                    int nu = ends_on(&on->s, &other->s, jt, u);
                     if (xing_push(alloc, all, on->loop, on->t0, on->loop, on->t0) ||
                         xing_push(alloc, all, on->loop, on->t1, on->loop, on->t1))
                         fail = 1;
-                    for (e2 = 0; e2 < 2 && !fail; ++e2) {
-                        double u = 0.0, dist = HUGE_VAL;
-                        if (kerf_bezier_nearest(&on->s, e2 ? o1 : o0, &u, NULL, &dist, NULL) != KERF_OK) continue;
-                        if (dist <= jt && u > 1e-9 && u < 1.0 - 1e-9) {
-                            double t = on->t0 + u * (on->t1 - on->t0);
-                            if (xing_push(alloc, all, on->loop, t, on->loop, t)) fail = 1;
-                        }
+                    for (e2 = 0; e2 < nu && !fail; ++e2) {
+                        double t = on->t0 + u[e2] * (on->t1 - on->t0);
+                        if (xing_push(alloc, all, on->loop, t, on->loop, t)) fail = 1;
                     }
                 }
                 continue;
@@ -3768,27 +3788,6 @@ static int ends_near(const plist *kept, size_t skip, const double *x, double eps
             if (hypot(x[0] - y[0], x[1] - y[1]) <= eps) ++count;
         }
     return count;
-}
-
-/* Where raw pieces A and B (views a, b) overlap along a stretch: cut each
- * where an end of the other lies on it (within tol, inside it), so that the
- * stretch becomes a sub-piece of both.  Nonzero when out of memory. */
-static int overlap_cuts(const kerf_bezier *a, const tpiece *A, const kerf_bezier *b, const tpiece *B, double tol,
-                        const kerf_allocator *alloc, ulist *ca, ulist *cb)
-{
-    int k, e;
-    for (k = 0; k < 2; ++k) {
-        const kerf_bezier *on = k ? b : a;
-        const tpiece *other = k ? A : B;
-        ulist *cut = k ? cb : ca;
-        for (e = 0; e < 2; ++e) {
-            double x[2], t, dist;
-            pend(other, e, x);
-            if (kerf_bezier_nearest(on, x, &t, NULL, &dist, NULL) != KERF_OK) continue;
-            if (dist <= tol && t > 1e-9 && t < 1.0 - 1e-9 && ulist_push(alloc, cut, t)) return -1;
-        }
-    }
-    return 0;
 }
 
 /* Next to a cusp of the raw offset the swallowtail is thinner than the
@@ -4110,15 +4109,18 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                         if (got == (size_t)-1) {
                             /* overlapping stretches (round joins of two
                              * corners that touch, on one circle): each cut
-                             * where the other ends on it; the distance test
-                             * drops what lies in another's band, and the
-                             * chaining the second copy of the rest (an open
-                             * chain on a closed loop) */
-                            if (overlap_cuts(&a, &raw.p[i], &b, &raw.p[j], tol, alloc, &cuts[i], &cuts[j])) {
-                                kerf__free(alloc, ord);
-                                st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-                                goto done;
-                            }
+                             * where the other ends on it (ends_on); the
+                             * distance test drops what lies in another's
+                             * band, and the chaining the second copy of the
+                             * rest (an open chain on a closed loop) */
+                            double ua[2], ub[2];
+                            int na = ends_on(&a, &b, tol, ua), nb = ends_on(&b, &a, tol, ub), e;
+                            for (e = 0; e < na + nb; ++e)
+                                if (ulist_push(alloc, e < na ? &cuts[i] : &cuts[j], e < na ? ua[e] : ub[e - na])) {
+                                    kerf__free(alloc, ord);
+                                    st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                                    goto done;
+                                }
                             continue;
                         }
                         cnt = got < 256 ? got : 256;

@@ -172,9 +172,8 @@ def cmd_offset(args):
         if args.fill != "svg":
             fills = [(p, args.fill) for p, _ in fills] if fills else [(0, args.fill)] * len(chains)
     if fills is not None and trim:
-        rules = sorted({r for _, r in fills})
-        print(f"  fill: {' and '.join(rules)} ({len({p for p, _ in fills})} path"
-              f"{'s' if len({p for p, _ in fills}) != 1 else ''})")
+        rules, npaths = sorted({r for _, r in fills}), len({p for p, _ in fills})
+        print(f"  fill: {' and '.join(rules)} ({npaths} path{'s' if npaths != 1 else ''})")
     missed = False
     passes = []
     with warnings.catch_warnings(record=True) as caught:

@@ -497,22 +497,18 @@ FILL_RULES = ("nonzero", "evenodd")
 def _fills(chains, fill, paths):
     """[(path, rule index), ...] per chain for the kernel's fills, or None
     (fill None: the region by nesting)."""
+    from ._errors import InvalidArgumentError
+
     if fill is None:
         if paths is not None:
-            from ._errors import InvalidArgumentError
-
             raise InvalidArgumentError("paths needs a fill rule (fill='nonzero' or 'evenodd')", -2, 3, -1)
         return None
     rules = [fill] * len(chains) if isinstance(fill, str) else list(fill)
     paths = [0] * len(chains) if paths is None else [int(p) for p in paths]
     if len(rules) != len(chains) or len(paths) != len(chains):
-        from ._errors import InvalidArgumentError
-
         raise InvalidArgumentError(f"fill and paths need one entry per curve ({len(chains)})", -2, 3, -1)
     for r in rules:
         if r not in FILL_RULES:
-            from ._errors import InvalidArgumentError
-
             raise InvalidArgumentError(f"fill must be one of {FILL_RULES}, got {r!r}", -2, 3, -1)
     return [(p, FILL_RULES.index(r)) for p, r in zip(paths, rules)]
 
