@@ -11,6 +11,7 @@ set(KERF_SOURCES
   src/roots.c
   src/offset_curve.c
   src/offset_methods.c
+  src/regular.c
   src/intersect.c
   src/trim.c
   src/surface.c)

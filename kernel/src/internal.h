@@ -132,6 +132,17 @@ void kerf__isect_work_free(kerf__isect_work *w);
 size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double tol, int joint, double scale,
                             kerf__isect_work *work, kerf_intersection *out, size_t cap);
 
+/* How far (a fraction of the offset tolerance) the offset and the trimming
+ * may move the input to replace degenerate segment ends (regular.c): small
+ * enough to vanish against tol, large enough that the replaced pieces stay
+ * far above the intersection tolerance (tol / 1e4). */
+#define KERF_REG_MOVE 1e-3
+/* A copy of curve whose segments have r' != 0 at both ends (regular.c):
+ * segments within h of a point dropped, degenerate ends replaced, no point
+ * moved by more than h; *out = NULL when the curve needs no change.
+ * KERF_OK or KERF_ERR_NOMEM. */
+kerf_status kerf__curve_regular(const kerf_curve *curve, double h, const kerf_allocator *alloc, kerf_curve **out);
+
 static inline int kerf__finite(double x) { return isfinite(x) != 0; }
 
 #endif /* KERF_INTERNAL_H */

@@ -1895,7 +1895,15 @@ kerf_status kerf_curve_offset(const kerf_curve *curve, double d, double tol,
     ds.max_segments = o.max_segments;
     memset(&oc, 0, sizeof oc);
     oc.alloc = alloc;
-    st = offset_with(&ds, curve, d, &oc, report);
+    {
+        /* degenerate ends (coincident control points, zero-length segments)
+         * replaced within KERF_REG_MOVE tol: their tangent is the limit one */
+        kerf_curve *reg = NULL;
+        if (kerf__curve_regular(curve, KERF_REG_MOVE * tol, alloc, &reg) != KERF_OK)
+            return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+        st = offset_with(&ds, reg ? reg : curve, d, &oc, report);
+        kerf_curve_free(reg);
+    }
     if (st < 0) {
         chain_free(&oc);
         return st == KERF_ERR_NOMEM ? kerf__fail(report, st, 5, -1, "out of memory") : st;

@@ -3725,8 +3725,66 @@ static kerf_status offset_passes(const kerf_region *region, double d, double tol
     return st;
 }
 
+/* The region with its loops' degenerate ends replaced (regular.c, moving no
+ * point by more than h) into *out, or NULL when every loop is regular
+ * already.  Returns 0, or -1 when out of memory. */
+static int regular_region(const kerf_region *region, double h, const kerf_allocator *alloc, kerf_region **out)
+{
+    size_t i, j;
+    kerf_region *r = NULL;
+    *out = NULL;
+    for (i = 0; i < region->count; ++i) {
+        kerf_curve *c = NULL;
+        if (kerf__curve_regular(region->loops[i], h, alloc, &c) != KERF_OK) goto nomem;
+        if (!c) continue;
+        if (!r) {
+            r = region_new(alloc, region->count);
+            if (!r) {
+                kerf_curve_free(c);
+                return -1;
+            }
+            r->crossing = region->crossing;
+            r->count = region->count;
+            for (j = 0; j < region->count; ++j) r->loops[j] = NULL;
+        }
+        r->loops[i] = c;
+    }
+    if (!r) return 0;
+    for (i = 0; i < region->count; ++i)
+        if (!r->loops[i] && copy_curve(region->loops[i], 0, alloc, &r->loops[i]) != KERF_OK) goto nomem;
+    *out = r;
+    return 0;
+nomem:
+    kerf_region_free(r);
+    return -1;
+}
+
+static kerf_status region_offset_regular(const kerf_region *region, double d, double tol,
+                                         const kerf_trim_options *options, const kerf_allocator *alloc,
+                                         kerf_region **out, kerf_report *report);
+
 kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, const kerf_trim_options *options,
                                const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
+{
+    kerf_region *reg = NULL;
+    kerf_status st;
+    if (region && out && tol > 0 && kerf__finite(tol)) {
+        /* degenerate ends (coincident control points, zero-length segments)
+         * replaced within KERF_REG_MOVE tol first */
+        if (regular_region(region, KERF_REG_MOVE * tol, alloc, &reg) != 0) {
+            KERF_BEGIN(report);
+            *out = NULL;
+            return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+        }
+    }
+    st = region_offset_regular(reg ? reg : region, d, tol, options, alloc, out, report);
+    kerf_region_free(reg);
+    return st;
+}
+
+static kerf_status region_offset_regular(const kerf_region *region, double d, double tol,
+                                         const kerf_trim_options *options, const kerf_allocator *alloc,
+                                         kerf_region **out, kerf_report *report)
 {
     if (region && out && region->crossing && d != 0.0 && kerf__finite(d) && tol > 0 && kerf__finite(tol)) {
         /* closed loops that cross: their union is offset (input_union; if

@@ -1,0 +1,194 @@
+"""An independent check of a drawing's trimmed offset (bench_corpus.py and
+the tests use it).
+
+The reference is built by another method than kerf's: the input chains are
+flattened densely (chords within FLAT of each curve, by sampling), the
+region they bound is formed from the faces of their noded linework (shapely),
+and it is offset by shapely's buffer with round joins fine enough that the
+chords of its arcs stay within FLAT of the circle.  Open chains (d > 0) are
+buffered with round caps and joined to it: the union, as shapely's buffer of
+a collection gives.  The region follows kerf's nesting rule: a closed loop is
+a shape or a hole by the parity of the loops around it that it does not
+cross, and a point is in the region where the shapes around it outnumber
+the holes (for loops that do not cross, that is even-odd).
+
+The checks, each within tol plus the reference's own error (SLACK * tol):
+  closed   every output chain is closed;
+  distance every output point is at |d| from the input (the closed loops'
+           boundaries for d < 0, every chain for d > 0);
+  outside  every output point lies on the reference's boundary (catches a
+           loop at the right distance on the wrong side);
+  covered  every point of the reference's boundary lies on the output
+           (catches a lost piece or loop).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+FLAT = 0.02   # flattening error of the reference, as a fraction of tol
+SLACK = 0.06  # what the reference's flattening and buffer may add to an error, as a fraction of tol
+
+
+def flatten_segment(seg, eps):
+    """Points along a Bezier segment whose chords stay within eps of it
+    (the mid-parameter point of every chord checked, the sampling doubled
+    until it is)."""
+    if seg.degree == 1 and seg.weights is None:
+        return np.asarray(seg.points, dtype=np.float64)[:, :2]
+    n = 8
+    while True:
+        t = np.linspace(0.0, 1.0, n + 1)
+        p = np.asarray(seg.eval(t))[:, :2]
+        mid = np.asarray(seg.eval(0.5 * (t[:-1] + t[1:])))[:, :2]
+        dev = np.linalg.norm(mid - 0.5 * (p[:-1] + p[1:]), axis=1)
+        if float(dev.max()) <= eps or n >= 1 << 16:
+            return p
+        n *= 2
+
+
+def flatten(curve, eps):
+    """One polyline (m, 2) along a chain; a closed chain's ends coincide."""
+    parts = [flatten_segment(s, eps) for s in curve.segments]
+    pts = np.vstack([parts[0]] + [q[1:] for q in parts[1:]])
+    if curve.closed:
+        pts[-1] = pts[0]
+    return pts
+
+
+def _ring_polygon(shapely, pts):
+    poly = shapely.Polygon(pts)
+    return poly if poly.is_valid else shapely.make_valid(poly)
+
+
+def region_of(shapely, rings):
+    """The region closed rings bound by kerf's nesting rule (module doc)."""
+    if not rings:
+        return shapely.Polygon()
+    polys = [_ring_polygon(shapely, r) for r in rings]
+    tree = shapely.STRtree(polys)
+    role = []
+    for i, r in enumerate(rings):
+        probe = shapely.Point(r[int(np.argmax(np.linalg.norm(np.diff(r, axis=0), axis=1)))] * 0.5
+                              + r[int(np.argmax(np.linalg.norm(np.diff(r, axis=0), axis=1))) + 1] * 0.5)
+        depth = 0
+        for j in tree.query(polys[i]):
+            if j == i or polys[i].overlaps(polys[j]):
+                continue
+            if polys[j].contains(probe) and polys[j].area > polys[i].area:
+                depth += 1
+        role.append(1 if depth % 2 == 0 else -1)
+    lines = shapely.unary_union([shapely.LineString(r) for r in rings])
+    faces = list(shapely.get_parts(shapely.polygonize(shapely.get_parts(lines))))
+    if not faces:
+        return shapely.Polygon()
+    keep = []
+    for f in faces:
+        p = f.representative_point()
+        score = sum(role[j] for j in tree.query(p, predicate="within"))
+        if score > 0:
+            keep.append(f)
+    return shapely.unary_union(keep) if keep else shapely.Polygon()
+
+
+def reference(shapely, closed, open_, d, tol):
+    """The reference offset set: polylines of the closed and open chains,
+    offset by d (module doc)."""
+    eps = FLAT * tol
+    q = max(8, math.ceil(math.pi / (4.0 * math.acos(max(-1.0, 1.0 - eps / max(abs(d), 1e-300))))))
+    q = min(q, 2048)
+    region = region_of(shapely, closed)
+    out = region.buffer(d, quad_segs=q) if not region.is_empty else region
+    if d > 0 and open_:
+        bands = [shapely.LineString(p).buffer(d, quad_segs=q) for p in open_ if len(p) >= 2]
+        out = shapely.unary_union([out, *bands])
+    return out
+
+
+def _boundary_points(shapely, geom, step):
+    b = geom.boundary
+    if b.is_empty:
+        return np.zeros((0, 2))
+    b = shapely.segmentize(b, step)
+    return shapely.get_coordinates(b)
+
+
+def _chunks(shapely, polylines, size=32):
+    """Short LineStrings covering polylines (for a spatial index)."""
+    out = []
+    for p in polylines:
+        for a in range(0, max(len(p) - 1, 1), size):
+            piece = p[a:a + size + 1]
+            if len(piece) >= 2:
+                out.append(shapely.LineString(piece))
+    return out
+
+
+def nearest(shapely, pts, polylines):
+    """Distance from each point to the nearest of the polylines (an
+    STRtree over their short pieces: no all-pairs loop)."""
+    pieces = _chunks(shapely, polylines)
+    tree = shapely.STRtree(pieces)
+    idx, dist = tree.query_nearest(shapely.points(pts), return_distance=True, all_matches=False)
+    out = np.full(len(pts), np.inf)
+    np.minimum.at(out, idx[0], dist)
+    return out
+
+
+def _rings_of(shapely, geom):
+    return [np.asarray(g.coords) for g in shapely.get_parts(geom.boundary)] if not geom.is_empty else []
+
+
+def check(closed_in, open_in, outputs, d, tol):
+    """Checks one drawing's offset.  closed_in / open_in: polylines (from
+    flatten) of the input's closed and open chains that take part (open ones
+    only for d > 0); outputs: (polyline, closed) per output chain.  Returns
+    (failures, figures): the names of the checks that fail with what was
+    measured, and the worst figures of each check."""
+    import shapely
+
+    eps = FLAT * tol
+    lim = tol * (1.0 + SLACK)
+    fails, figures = [], {}
+    open_out = sum(1 for _, c in outputs if not c)
+    if open_out:
+        fails.append(f"closed: {open_out} of {len(outputs)} output chains are open")
+    ref = reference(shapely, closed_in, open_in if d > 0 else [], d, tol)
+    out_pts = np.vstack([p for p, _ in outputs]) if outputs else np.zeros((0, 2))
+    lines = [p for p, _ in outputs if len(p) >= 2]
+    if len(out_pts):
+        src = list(closed_in) + (list(open_in) if d > 0 else [])
+        if src:
+            dist = nearest(shapely, out_pts, src)
+            worst = float(np.max(np.abs(dist - abs(d))))
+            figures["distance"] = worst / tol
+            if worst > lim:
+                k = int(np.argmax(np.abs(dist - abs(d))))
+                fails.append(f"distance: point ({out_pts[k][0]:.6g}, {out_pts[k][1]:.6g}) is {dist[k]:.6g} "
+                             f"from the input, |d| = {abs(d):.6g} (off by {worst / tol:.3g} tol)")
+        rings = _rings_of(shapely, ref)
+        if not rings:
+            fails.append(f"outside: {len(outputs)} output chains where the offset vanishes")
+        else:
+            dist = nearest(shapely, out_pts, rings)
+            worst = float(np.max(dist))
+            figures["outside"] = worst / tol
+            if worst > lim:
+                k = int(np.argmax(dist))
+                fails.append(f"outside: point ({out_pts[k][0]:.6g}, {out_pts[k][1]:.6g}) is {worst:.6g} "
+                             f"off the true offset ({worst / tol:.3g} tol)")
+    ref_pts = _boundary_points(shapely, ref, max(tol, 1e-300) * 4.0)
+    if len(ref_pts):
+        if not lines:
+            fails.append(f"covered: the output is empty, the true offset is not ({ref.length:.6g} long)")
+        else:
+            dist = nearest(shapely, ref_pts, lines)
+            worst = float(np.max(dist))
+            figures["covered"] = worst / tol
+            if worst > lim + eps:
+                k = int(np.argmax(dist))
+                fails.append(f"covered: the true offset's point ({ref_pts[k][0]:.6g}, {ref_pts[k][1]:.6g}) is "
+                             f"{worst:.6g} from the output ({worst / tol:.3g} tol)")
+    return fails, figures
