@@ -87,14 +87,10 @@ def _last_message(text):
 def drawing_chains(path, close_tol):
     """The input chains as kerf reads them (the checker compares the offset
     with them; the reading itself is checked by the tests)."""
-    from kerf import io as kio
+    from kerf.drawing import read_drawing
 
-    kw = {} if close_tol is None else {"close_tol": close_tol}
-    curves = kio.load_any(path, **kw)
-    chains = [c.to_curve() if hasattr(c, "to_curve") else c for c in curves]
-    lo = np.min([c.bbox()[0] for c in chains], axis=0)
-    hi = np.max([c.bbox()[1] for c in chains], axis=0)
-    return chains, float(np.hypot(*(hi - lo)))
+    dr = read_drawing(path, close_tol=close_tol)
+    return dr.chains, dr.size()
 
 
 def validate(chains, out_path, d, tol):

@@ -62,53 +62,92 @@ def _pick(curves, index, path):
     return curves[index]
 
 
+def _info_layers(dr):
+    counts = getattr(dr, "layer_counts", None)
+    if counts:
+        print(f"  layers: {len(counts)}")
+        for name, n in counts.items():
+            k = sum(1 for lay in dr.layers if lay == name)
+            print(f"    {name}: {n} entit{'ies' if n != 1 else 'y'}, {k} chain{'s' if k != 1 else ''}")
+    elif any(lay is not None for lay in dr.layers):
+        names = list(dict.fromkeys(lay for lay in dr.layers if lay is not None))
+        print(f"  layers: {len(names)}")
+        for name in names:
+            k = sum(1 for lay in dr.layers if lay == name)
+            print(f"    {name}: {k} chain{'s' if k != 1 else ''}")
+
+
+def _info_ends(dr):
+    from .drawing import dangling_ends
+
+    ends = dangling_ends(dr.chains)
+    print(f"  dangling ends: {len(ends)}" + (" (open chains' ends; --close-tol joins those within it)"
+                                            if ends else ""))
+    for chain, which, p, gap, other in ends:
+        where = f"    chain {chain} ({dr.labels[chain]}) {'start' if which == 0 else 'end'} at {_vec(p)}"
+        if gap is None:
+            print(where + ": no other end")
+        else:
+            print(where + f": {_fmt(gap)} from the nearest other end (chain {other})")
+
+
 def cmd_info(args):
-    curves = kio.load_any(args.file)
+    import warnings
+
+    from ._errors import KerfWarning
+    from .drawing import read_drawing
+
+    if os.path.splitext(args.file)[1].lower() == ".json":
+        items = kio.load(args.file)
+        if any(hasattr(c, "patches") for c in items):
+            for i, s in enumerate(items):
+                print(f"{args.file}: [{i}] {s!r}")
+            return 0
+    layers = [n for n in args.layers.split(",") if n] if args.layers else None
+    dr = read_drawing(args.file, close_tol=args.close_tol, layers=layers)
+    curves = dr.chains
     print(f"{args.file}: {len(curves)} curve{'s' if len(curves) != 1 else ''}")
-    for i, c in enumerate(curves):
-        chain = _as_curve(c)
-        kind = repr(c)
-        degrees = sorted({s.degree for s in chain.segments})
-        lo, hi = chain.bbox()
-        print(f"  [{i}] {kind}")
-        print(f"      segments {len(chain)}, degree {'/'.join(map(str, degrees))}, "
-              f"{'closed' if chain.closed else 'open'}, {'rational' if chain.rational else 'integral'}, "
-              f"dim {chain.dim}")
-        print(f"      domain [{_fmt(chain.domain[0])}, {_fmt(chain.domain[1])}]")
-        print(f"      bbox {_vec(lo)} .. {_vec(hi)}")
-        print(f"      length {_fmt(chain.length())}")
-        if chain.dim == 2:
-            r = chain.curvature_range()
-            print(f"      curvature {_fmt(r['k_min'])} (t = {_fmt(r['t_min'])}) .. "
-                  f"{_fmt(r['k_max'])} (t = {_fmt(r['t_max'])})")
-            print(f"      cusp-free offsets for {_fmt(r['d_neg'])} < d < {_fmt(r['d_pos'])}")
+    msg = dr.skipped_message()
+    if msg:
+        print(f"  ** warning: {msg} **")
+    for note in getattr(dr, "notes", []):
+        print(f"  ** warning: {note} **")
+    size = dr.size()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", KerfWarning)
+        for i, chain in enumerate(curves):
+            degrees = sorted({s.degree for s in chain.segments})
+            lo, hi = chain.bbox()
+            print(f"  [{i}] {dr.labels[i]}: {chain!r}")
+            print(f"      segments {len(chain)}, degree {'/'.join(map(str, degrees))}, "
+                  f"{'closed' if chain.closed else 'open'}, {'rational' if chain.rational else 'integral'}, "
+                  f"dim {chain.dim}")
+            print(f"      bbox {_vec(lo)} .. {_vec(hi)}")
+            print(f"      length {_fmt(chain.length(tol=1e-9 * size))}")
+            if chain.dim == 2:
+                r = chain.curvature_range()
+                print(f"      curvature {_fmt(r['k_min'])} .. {_fmt(r['k_max'])}")
+                if chain.closed:
+                    ccw = _signed_area(chain) > 0
+                    lo_d, hi_d = (r["d_neg"], r["d_pos"]) if ccw else (-r["d_pos"], -r["d_neg"])
+                    print(f"      cusp-free offsets for {_fmt(lo_d)} < d < {_fmt(hi_d)} as an outer boundary "
+                          f"(kerf offset's sign: d > 0 grows; drawn {'counter-' if ccw else ''}clockwise)")
+                else:
+                    print(f"      cusp-free offsets for {_fmt(r['d_neg'])} < d < {_fmt(r['d_pos'])} "
+                          "(d > 0: right of travel)")
+    said = set()
+    for w in caught:
+        if str(w.message) not in said:
+            said.add(str(w.message))
+            print(f"  ** warning: {w.message} **")
+    _info_layers(dr)
+    _info_ends(dr)
     return 0
 
 
-def _clusters(chains, reach):
-    """Groups of chains (their indices) whose boxes, grown by reach, overlap
-    (transitively): groups that cannot interact are offset separately."""
-    boxes = [np.concatenate(c.bbox()) + np.array([-reach, -reach, reach, reach]) for c in chains]
-    order = sorted(range(len(chains)), key=lambda i: boxes[i][0])
-    parent = list(range(len(chains)))
-
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    active = []
-    for i in order:
-        active = [j for j in active if boxes[j][2] >= boxes[i][0]]
-        for j in active:
-            if boxes[j][1] <= boxes[i][3] and boxes[i][1] <= boxes[j][3]:
-                parent[find(i)] = find(j)
-        active.append(i)
-    groups = {}
-    for i in range(len(chains)):
-        groups.setdefault(find(i), []).append(i)
-    return list(groups.values())
+def _signed_area(chain):
+    pts = chain.eval(np.linspace(chain.domain[0], chain.domain[1], 64 * len(chain) + 1))
+    return 0.5 * float(np.sum(pts[:-1, 0] * pts[1:, 1] - pts[1:, 0] * pts[:-1, 1]))
 
 
 def _in_file_terms(message, group):
@@ -130,16 +169,94 @@ def _progress(items, total, label):
     return items
 
 
+def _read(args):
+    """The input as a Drawing (kerf.drawing), its notes and skipped
+    elements said as warnings."""
+    from .drawing import read_drawing
+
+    layers = [n for n in args.layers.split(",") if n] if getattr(args, "layers", None) else None
+    dr = read_drawing(args.file, close_tol=getattr(args, "close_tol", None), layers=layers)
+    for note in getattr(dr, "notes", []):
+        print(f"  ** warning: {note} **")
+    msg = dr.skipped_message()
+    if msg:
+        print(f"  ** warning: {msg} **")
+    return dr
+
+
+def _fills_for(args, dr):
+    """(fill rules, paths) for offset_drawing from --fill, or (None, None)."""
+    if args.fill == "nesting":
+        return None, None
+    is_svg = os.path.splitext(args.file)[1].lower() == ".svg"
+    if args.fill == "svg" and not is_svg:
+        raise kio.FormatError(f"{args.file}: --fill svg needs SVG input (the file's own fill rules)")
+    if args.fill == "svg":
+        fills = dr.fills or [(i, "nonzero") for i in range(len(dr.chains))]
+    else:
+        fills = [(p, args.fill) for p, _ in dr.fills] if dr.fills else [(0, args.fill)] * len(dr.chains)
+    rules, npaths = sorted({r for _, r in fills}), len({p for p, _ in fills})
+    print(f"  fill: {' and '.join(rules)} ({npaths} path{'s' if npaths != 1 else ''})")
+    return [r for _, r in fills], [p for p, _ in fills]
+
+
+def _offset_raw(args, chains):
+    """--raw: every chain offset on its own, untrimmed."""
+    results = []
+    for i, chain in enumerate(_progress(chains, len(chains), "offset")):
+        r = chain.offset(args.d, tol=args.tol, method=args.method)
+        line = (f"  [{i}] {len(r.curve)} segments, {r.curve.control_points} control points, "
+                f"achieved error {r.error:.3g} (tol {args.tol:g}, method {args.method})")
+        if args.check:
+            line += f", independent check {chain.offset_error(args.d, r.curve):.3g}"
+        print(line)
+        results.append(r.curve)
+    return results
+
+
+def _offset_trimmed(args, dr):
+    from .drawing import offset_drawing
+
+    fill, paths = _fills_for(args, dr)
+    prog = (lambda groups: _progress(groups, len(groups), "offset")) if len(dr.chains) >= 20 else None
+    results = offset_drawing(dr.chains, args.d, tol=args.tol, join=args.join, miter_limit=args.miter_limit,
+                             method=args.method, open=args.open, cap=args.cap, fillet=args.fillet, fill=fill,
+                             paths=paths, allow_partial=args.allow_partial, labels=dr.labels, progress=prog)
+    n_open = sum(1 for c in dr.chains if not c.closed)
+    what = {"outline": "outlined" if args.d > 0 else "left out (d < 0: a line has no inside)",
+            "one-sided": "offset on the side of d", "skip": "left out"}[args.open]
+    if n_open:
+        print(f"  open chains: {n_open}, {what}")
+    print(f"  trimmed: {len(results)} loop{'s' if len(results) != 1 else ''} "
+          f"(join {args.join}, tol {args.tol:g}" + (f", fillet {args.fillet:g}" if args.fillet else "") + ")")
+    for i, r in enumerate(results):
+        print(f"  [{i}] {len(r)} segments, {r.control_points} control points, {'closed' if r.closed else 'open'}")
+    return results
+
+
+def _check_output_path(path):
+    """The output's directory exists and is writable, before any work."""
+    if path == "-":
+        return
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise kio.FormatError(f"{path}: the directory {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise kio.FormatError(f"{path}: the directory {folder} is not writable")
+
+
 def cmd_offset(args):
     import warnings
 
-    from ._errors import KerfWarning
-    from .curves import offset_region
+    from ._errors import KerfWarning, ToleranceWarning
 
     ext = os.path.splitext(args.output)[1].lower()
     if ext not in kio.WRITE_FORMATS:
         raise kio.FormatError(f"{args.output}: unknown output format {ext or '(no extension)'!r} "
                               f"(kerf writes {', '.join(kio.WRITE_FORMATS)})")
+    _check_output_path(args.output)
+    if not (args.tol > 0):
+        raise kio.FormatError(f"--tol must be > 0, got {args.tol:g}")
     gopts = None
     if ext in (".gcode", ".nc", ".ngc"):
         from .gcode import GcodeOptions
@@ -150,31 +267,8 @@ def cmd_offset(args):
                                  lead=args.lead, spindle=args.spindle, plotter=args.plotter)
         except ValueError as e:
             raise kio.FormatError(f"G-code options: {e}") from None
-    fills = None  # (path, rule) per chain, or None: the region by nesting
-    is_svg = os.path.splitext(args.file)[1].lower() == ".svg"
-    if is_svg:
-        from .svg import load_svg
-
-        curves, fills = load_svg(args.file, fills=True)
-    else:
-        curves = kio.load_any(args.file)
-    chains = [_as_curve(c) for c in curves]
-    all_closed = all(c.closed for c in chains)
-    trim = args.trim if args.trim is not None else (all_closed or args.cap is not None)
-    if args.fill == "nesting":
-        fills = None
-    else:
-        if args.fill == "svg" and not is_svg:
-            raise kio.FormatError(f"{args.file}: --fill svg needs SVG input (the file's own fill rules)")
-        if not all_closed:
-            raise kio.FormatError(f"{args.file}: --fill {args.fill} needs closed curves only (curve "
-                                  f"{next(i for i, c in enumerate(chains) if not c.closed)} is open)")
-        if args.fill != "svg":
-            fills = [(p, args.fill) for p, _ in fills] if fills else [(0, args.fill)] * len(chains)
-    if fills is not None and trim:
-        rules, npaths = sorted({r for _, r in fills}), len({p for p, _ in fills})
-        print(f"  fill: {' and '.join(rules)} ({npaths} path{'s' if npaths != 1 else ''})")
-    missed = False
+    dr = _read(args)
+    chains = dr.chains
     passes = []
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", KerfWarning)
@@ -185,44 +279,15 @@ def cmd_offset(args):
             results = [c for _, loops in passes for c in loops]
             print(f"  pocket: {len(passes)} passes from d = {_fmt(-abs(args.d))} in steps of "
                   f"{_fmt(args.pocket)}, {len(results)} loops")
-        elif trim:
-            groups = _clusters(chains, 2.0 * abs(args.d) + args.tol)
-            results = []
-            for g in _progress(groups, len(groups), "offset"):
-                with warnings.catch_warnings(record=True) as got:
-                    warnings.simplefilter("always", KerfWarning)
-                    kw = {}
-                    if fills is not None:
-                        # the group's paths numbered from 0 (a path's chains
-                        # far apart from each other do not interact)
-                        num = {}
-                        gp = [num.setdefault(fills[i][0], len(num)) for i in g]
-                        kw = {"fill": [fills[i][1] for i in g], "paths": gp}
-                    results += offset_region([chains[i] for i in g], args.d, tol=args.tol, join=args.join,
-                                             method=args.method, outline=args.cap is not None,
-                                             cap=args.cap or "butt", fillet=args.fillet, **kw)
-                for w in got:
-                    warnings.warn_explicit(_in_file_terms(str(w.message), g), w.category, w.filename, w.lineno)
-            print(f"  trimmed: {len(results)} loop{'s' if len(results) != 1 else ''} "
-                  f"(join {args.join}, tol {args.tol:g}"
-                  + (f", fillet {args.fillet:g}" if args.fillet else "") + ")")
-            for i, r in enumerate(results):
-                print(f"  [{i}] {len(r)} segments, {r.control_points} control points, "
-                      f"{'closed' if r.closed else 'open'}")
+        elif args.raw:
+            results = _offset_raw(args, chains)
         else:
-            results = []
-            for i, chain in enumerate(_progress(chains, len(chains), "offset")):
-                r = chain.offset(args.d, tol=args.tol, method=args.method)
-                line = (f"  [{i}] {len(r.curve)} segments, {r.curve.control_points} control points, "
-                        f"achieved error {r.error:.3g} (tol {args.tol:g}, method {args.method})")
-                if args.check:
-                    line += f", independent check {chain.offset_error(args.d, r.curve):.3g}"
-                print(line)
-                results.append(r.curve)
-    said = set()
+            results = _offset_trimmed(args, dr)
+    said, missed = set(), False
     for w in caught:
         if issubclass(w.category, KerfWarning) and str(w.message) not in said:
             said.add(str(w.message))
+            missed = missed or issubclass(w.category, ToleranceWarning)
             print(f"  ** warning: {w.message} **")
     if gopts is not None:
         from . import __version__
@@ -455,6 +520,28 @@ def cmd_demo(args):
     return 0
 
 
+OFFSET_HELP = """Offset every chain of a drawing at signed distance d.
+
+Closed chains, nested (a loop inside another is a hole; --fill for fill
+rules), bound the region that is offset and trimmed.  For d > 0 open chains
+become their outlines at distance d with round caps (--open, --cap), and the
+region's offset and the outlines are one set, their union; for d < 0 open
+chains are left out.  Chains whose ends lie within --close-tol are joined or
+closed.  Text, images and other elements that are not geometry are listed in
+one warning and not offset.
+
+exit status:
+  0  the offset is complete and written
+  1  the offset is incomplete (closed input left open pieces; the message
+     names the chain and where the gap is) or the kernel failed: nothing is
+     written (--allow-partial writes what there is, with a warning)
+  2  bad usage, or an input file that cannot be read (the message names the
+     file and the element)
+  3  the offset was written but missed its tolerance somewhere (the achieved
+     error is printed)
+"""
+
+
 def build_parser():
     p = argparse.ArgumentParser(prog="kerf", description="kerf: offsets of curves and surfaces")
     p.add_argument("--version", action="version", version=f"kerf {__import__('kerf').__version__}")
@@ -463,8 +550,11 @@ def build_parser():
     d.add_argument("-o", "--output", default="kerf-demo.svg")
     d.add_argument("--tol", type=float, default=1e-3, help="absolute tolerance in mm (default 1e-3)")
     d.set_defaults(func=cmd_demo)
-    i = sub.add_parser("info", help="summarise the geometry of a JSON, SVG or DXF file")
+    i = sub.add_parser("info", help="summarise the geometry of a JSON, SVG or DXF file: chains, layers, gaps")
     i.add_argument("file")
+    i.add_argument("--layers", default=None, metavar="NAME,...", help="only these layers")
+    i.add_argument("--close-tol", type=_nonneg, default=None, metavar="LEN",
+                   help="join and close chains within LEN first (as kerf offset does)")
     i.set_defaults(func=cmd_info)
     e = sub.add_parser("eval", help="evaluate a curve at parameters")
     e.add_argument("file")
@@ -473,24 +563,43 @@ def build_parser():
     e.add_argument("--loop", type=int, default=0, help="which curve of a file with several")
     e.add_argument("--json", action="store_true", help="print JSON")
     e.set_defaults(func=cmd_eval)
-    o = sub.add_parser("offset", help="offset every curve of a file at signed distance d")
+    o = sub.add_parser("offset", help="offset a drawing at signed distance d (trimmed)",
+                       description=OFFSET_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
     o.add_argument("file")
-    o.add_argument("-d", type=float, required=True, help="signed distance (normal to the right of travel)")
+    o.add_argument("-d", type=float, required=True,
+                   help="signed distance: d > 0 grows closed shapes and outlines open chains, d < 0 shrinks "
+                        "closed shapes (open chains are left out); with --raw or --open one-sided, the side "
+                        "of an open chain is to the right of travel for d > 0")
     o.add_argument("--tol", type=float, default=1e-3, help="absolute tolerance (default 1e-3)")
     o.add_argument("--method", default="auto", choices=list(OFFSET_METHODS))
-    o.add_argument("--check", action="store_true", help="also run the independent error check (untrimmed)")
-    o.add_argument("--trim", dest="trim", action="store_true", default=None,
-                   help="trim loops and overlaps (the default for closed input)")
-    o.add_argument("--no-trim", dest="trim", action="store_false", help="write the raw offset")
+    o.add_argument("--check", action="store_true", help="also run the independent error check (--raw)")
+    o.add_argument("--trim", dest="raw", action="store_false", default=False,
+                   help="trim loops and overlaps: the default")
+    o.add_argument("--raw", "--no-trim", dest="raw", action="store_true",
+                   help="write each chain's raw, untrimmed offset")
+    o.add_argument("--open", default="outline", choices=["outline", "one-sided", "skip"],
+                   help="open chains: outline (d > 0: the closed outline at distance d with --cap ends, joined "
+                        "with the region's offset; d < 0: left out), one-sided (offset on the side of d, "
+                        "trimmed), skip (left out). Default outline")
     o.add_argument("--join", default="round", choices=["round", "miter", "bevel"], help="joins at corners")
+    o.add_argument("--miter-limit", type=float, default=4.0, metavar="L",
+                   help="miter length / |d| beyond which a miter becomes a bevel (default 4)")
     o.add_argument("--fillet", type=_nonneg, default=0.0, metavar="R",
                    help="round the corners trimming leaves with arcs of radius R (default 0: sharp)")
     o.add_argument("--fill", default="nesting", choices=["nesting", "svg", "nonzero", "evenodd"],
                    help="how closed curves bound the region: by nesting (the default: a loop inside another "
                         "is a hole, as CAM tools read drawings), by the SVG file's own fill rules (svg: each "
                         "shape's fill-rule, the shapes painted together), or by one rule (nonzero, evenodd)")
-    o.add_argument("--cap", default=None, choices=["butt", "round", "square"],
-                   help="outline open curves on both sides with these end caps (a stroke of half-width |d|)")
+    o.add_argument("--cap", default="round", choices=["butt", "round", "square"],
+                   help="end caps of the outlines of open chains (default round)")
+    o.add_argument("--close-tol", type=_nonneg, default=None, metavar="LEN",
+                   help="join chains whose ends lie within LEN and close those that return to their start "
+                        "within LEN (default 1e-6 of the drawing's size; kerf info lists the gaps)")
+    o.add_argument("--layers", default=None, metavar="NAME,...",
+                   help="offset only these layers (DXF layers, SVG top-level groups; kerf info lists them)")
+    o.add_argument("--allow-partial", action="store_true",
+                   help="write an incomplete offset (open pieces where closed input should give closed "
+                        "loops) with a warning, instead of failing with exit status 1")
     o.add_argument("-o", "--output", required=True,
                    help="output file: .json, .svg, .dxf, or G-code (.gcode, .nc, .ngc)")
     o.add_argument("--show-input", action="store_true", help="SVG: draw the input (black) underneath")

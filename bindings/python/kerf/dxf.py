@@ -4,10 +4,16 @@ In (``load_dxf``): the modelspace's LINE, ARC, CIRCLE, LWPOLYLINE (with
 bulges), POLYLINE (2-D), SPLINE (its NURBS data: degree, knots, control points,
 weights; fit-point-only splines through ezdxf's construction) and ELLIPSE
 entities, in millimetres ($INSUNITS: unitless and mm as they are; inches,
-feet, cm, m converted).  Arcs and ellipses become exact rational quadratics
-(kerf.arcs).  Entities that share end points are joined into chains (closed
-when they return to their start).  Any other entity is refused with a
-DXFError naming it (kerf does not guess what a TEXT or HATCH should cut).
+feet, cm, m converted), INSERTs exploded with their transforms (nested
+blocks too), entities drawn seen from below (extrusion (0, 0, -1)) mirrored
+into the drawing's plane.  Arcs and ellipses become exact rational
+quadratics (kerf.arcs).  Duplicate and overlapping collinear LINEs are
+merged, exact duplicate pieces dropped, and entities that share end points
+are joined into chains (closed when they return to their start), per layer.
+Entities that are not geometry to offset (TEXT, MTEXT, DIMENSION, HATCH,
+POINT, 3DFACE, ...) are skipped and counted by type (read_dxf's skipped);
+kerf does not guess what a TEXT or HATCH should cut.  A damaged file is read
+in ezdxf's recover mode, with a note.
 
 Out (``save_dxf``): R2010, $INSUNITS = mm; straight segments as LINE,
 circular arcs as ARC, elliptical ones as ELLIPSE,
@@ -22,6 +28,7 @@ import os
 import numpy as np
 
 from . import arcs as _arcs
+from .chaining import chain_pieces
 from .curves import BSpline, Bezier, Curve
 
 __all__ = ["load_dxf", "save_dxf", "DXFError", "ENTITIES"]
@@ -37,6 +44,10 @@ from .io import FormatError  # noqa: E402
 
 class DXFError(FormatError):
     """The DXF cannot be read as kerf geometry; the message says where."""
+
+
+class _NotPlanar(Exception):
+    """An entity outside the drawing plane (skipped, counted)."""
 
 
 def _ezdxf():
@@ -92,19 +103,21 @@ def _entity_pieces(rd, e, where):
     if t in ("ARC", "CIRCLE"):
         c = rd.pt(e.dxf.center, where)
         r = float(e.dxf.radius) * rd.s
-        if not (r > 0):
-            raise DXFError(f"{where}: radius {e.dxf.radius!r} must be positive")
+        if not (r > 0) or not math.isfinite(r):
+            raise DXFError(f"{where}: radius {float(e.dxf.radius):g} must be positive")
         if t == "CIRCLE":
             return _arcs.circle_arc(c, r, 0.0, 2 * math.pi), True
         a0, a1 = math.radians(e.dxf.start_angle), math.radians(e.dxf.end_angle)
+        if not (math.isfinite(a0) and math.isfinite(a1)):
+            raise DXFError(f"{where}: arc angles {e.dxf.start_angle:g} and {e.dxf.end_angle:g} are not finite")
         sweep = (a1 - a0) % (2 * math.pi) or 2 * math.pi
         return _arcs.circle_arc(c, r, a0, sweep), False
     if t == "ELLIPSE":
         c = rd.pt(e.dxf.center, where)
         u = np.array([e.dxf.major_axis[0], e.dxf.major_axis[1]], dtype=np.float64) * rd.s
         ratio = float(e.dxf.ratio)
-        if not (0 < ratio <= 1) or not np.linalg.norm(u) > 0:
-            raise DXFError(f"{where}: ellipse with major axis {tuple(u)} and ratio {ratio} is degenerate")
+        if not (0 < ratio < math.inf) or not np.linalg.norm(u) > 0:
+            raise DXFError(f"{where}: ellipse with major axis ({u[0]:g}, {u[1]:g}) and ratio {ratio:g} is degenerate")
         v = ratio * np.array([-u[1], u[0]])
         if float(e.dxf.extrusion[2]) < 0:
             v = -v  # drawn in a mirrored plane
@@ -117,12 +130,14 @@ def _entity_pieces(rd, e, where):
             pts = [(x, y, b) for x, y, b in e.get_points("xyb")]
             closed = bool(e.closed)
         else:
-            if e.get_mode() != "AcDb2dPolyline":
-                raise DXFError(f"{where}: only 2-D POLYLINEs are read (this one is {e.get_mode()})")
+            mode = e.get_mode()
+            zs = {float(v.dxf.location[2]) for v in e.vertices} if mode == "AcDb3dPolyline" else {0.0}
+            if mode not in ("AcDb2dPolyline", "AcDb3dPolyline") or len(zs) > 1:
+                raise _NotPlanar(f"a {mode} that is not flat")
             pts = [(v.dxf.location[0], v.dxf.location[1], v.dxf.bulge) for v in e.vertices]
             closed = bool(e.is_closed)
         if len(pts) < 2:
-            raise DXFError(f"{where}: a polyline needs at least 2 vertices")
+            return [], False
         segs = []
         n = len(pts) if closed else len(pts) - 1
         for i in range(n):
@@ -157,83 +172,228 @@ def _entity_pieces(rd, e, where):
 
 
 def _join(pieces, tol):
-    """Chains from open pieces (lists of segments) whose ends meet within tol."""
-    chains = []
-    pool = [list(p) for p in pieces]
-
-    def rev(segs):
-        return [Bezier(s.points[::-1], None if s.weights is None else s.weights[::-1]) for s in segs[::-1]]
-
-    while pool:
-        chain = pool.pop(0)
-        grown = True
-        while grown and pool:
-            grown = False
-            head, tail = chain[0].points[0], chain[-1].points[-1]
-            for i, p in enumerate(pool):
-                a, b = p[0].points[0], p[-1].points[-1]
-                if np.linalg.norm(a - tail) <= tol:
-                    chain = chain + p
-                elif np.linalg.norm(b - tail) <= tol:
-                    chain = chain + rev(p)
-                elif np.linalg.norm(b - head) <= tol:
-                    chain = p + chain
-                elif np.linalg.norm(a - head) <= tol:
-                    chain = rev(p) + chain
-                else:
-                    continue
-                pool.pop(i)
-                grown = True
-                break
-        # shared end points exactly
-        for k in range(1, len(chain)):
-            s = chain[k]
-            if not np.array_equal(chain[k - 1].points[-1], s.points[0]):
-                chain[k] = Bezier([chain[k - 1].points[-1], *s.points[1:]], s.weights)
-        closed = len(chain) > 1 and np.linalg.norm(chain[0].points[0] - chain[-1].points[-1]) <= tol
-        if closed:
-            s = chain[-1]
-            chain[-1] = Bezier([*s.points[:-1], chain[0].points[0]], s.weights)
-        chains.append(Curve(chain, closed=closed))
-    return chains
+    """Chains from open pieces (lists of segments) whose ends meet within
+    tol (kerf.chaining: nearest ends first, no all-pairs loop)."""
+    return [Curve(segs, closed=closed and len(segs) > 1) for segs, closed, _ in chain_pieces(pieces, tol, tol)]
 
 
-def load_dxf(path):
-    """Curves of a DXF file's modelspace (see the module doc), in mm."""
-    ezdxf = _ezdxf()
-    name = str(path)
+_OCS_TYPES = ("ARC", "CIRCLE", "LWPOLYLINE", "POLYLINE")
+# INSERTs nested deeper than this are refused (a block that inserts itself)
+MAX_INSERT_DEPTH = 32
+
+
+def _wcs_pieces(rd, e, where):
+    """_entity_pieces in world coordinates: entities drawn in a plane
+    seen from below (extrusion (0, 0, -1), a mirrored block) are mirrored
+    in x; any other plane is not the drawing's (_NotPlanar)."""
+    segs, closed = _entity_pieces(rd, e, where)
+    if e.dxftype() in _OCS_TYPES and e.dxf.hasattr("extrusion"):
+        ex = [float(v) for v in e.dxf.extrusion]
+        if abs(ex[0]) > 1e-9 or abs(ex[1]) > 1e-9:
+            raise _NotPlanar("drawn in a tilted plane")
+        if ex[2] < 0:
+            segs = [Bezier(np.asarray(sg.points) * np.array([-1.0, 1.0]), sg.weights) for sg in segs]
+    return segs, closed
+
+
+def _readfile(ezdxf, name, notes):
     try:
-        doc = ezdxf.readfile(name)
+        return ezdxf.readfile(name)
     except OSError as e:
         raise DXFError(f"{name}: cannot read ({e.strerror or e})") from None
-    except Exception as e:  # ezdxf.DXFStructureError and friends
-        raise DXFError(f"{name}: not a readable DXF file ({e})") from None
-    units = int(doc.header.get("$INSUNITS", 0))
+    except Exception as first:  # ezdxf.DXFStructureError and friends: try the recover mode
+        from ezdxf import recover
+
+        try:
+            doc, auditor = recover.readfile(name)
+        except Exception as e:
+            raise DXFError(f"{name}: not a readable DXF file ({first}; recover mode: {e})") from None
+        fixes = len(getattr(auditor, "fixes", []) or [])
+        notes.append(f"{name}: damaged DXF ({first}), read in ezdxf's recover mode ({fixes} fixes)")
+        return doc
+
+
+def _explode(ins):
+    """The entities of an INSERT in world coordinates, every cell of a
+    MINSERT array (a zero z scale, common in 2-D files, made 1: it scales
+    nothing of a flat drawing)."""
+    if float(ins.dxf.get("zscale", 1.0)) == 0.0:
+        ins.dxf.zscale = 1.0
+    cells = list(ins.multi_insert()) if getattr(ins, "mcount", 1) > 1 else [ins]
+    for cell in cells:
+        if float(cell.dxf.get("zscale", 1.0)) == 0.0:
+            cell.dxf.zscale = 1.0
+        yield from cell.virtual_entities()
+
+
+def _entities(msp, notes, name):
+    """(entity, where, layer) of the modelspace, INSERTs exploded with their
+    transforms (nested blocks too)."""
+    def walk(ents, depth, path):
+        for k, e in enumerate(ents):
+            t = e.dxftype()
+            layer = str(e.dxf.get("layer", "0"))
+            handle = e.dxf.get("handle", None) or "virtual"
+            where = f"{path}{t} #{k} (handle {handle}, layer {layer})"
+            if t == "INSERT":
+                if depth >= MAX_INSERT_DEPTH:
+                    raise DXFError(f"{name}: {where}: blocks nested deeper than {MAX_INSERT_DEPTH} "
+                                   "(a block that inserts itself?)")
+                try:
+                    parts = list(_explode(e))
+                except Exception as ex:
+                    notes.append(f"{name}: {where}: block {e.dxf.get('name', '?')!r} cannot be exploded ({ex})")
+                    continue
+                block = e.dxf.get("name", "?")
+                yield from walk(parts, depth + 1, f"{where} > block {block!r}: ")
+            else:
+                yield e, where, layer
+
+    yield from walk(list(msp), 0, "")
+
+
+def _line_key(p0, p1, eps):
+    """(angle, offset) of the line through p0, p1: its direction folded
+    into [0, pi) and its signed distance from the origin."""
+    d = p1 - p0
+    ang = math.atan2(d[1], d[0]) % math.pi
+    u = np.array([math.cos(ang), math.sin(ang)])
+    return ang, float(u[0] * p0[1] - u[1] * p0[0]), u
+
+
+def merge_lines(pieces, eps):
+    """Pieces with their duplicate and overlapping collinear lines merged:
+    single straight segments on one line (angle within 1e-9, offset within
+    eps) whose extents overlap by more than eps become one; exact copies of
+    other pieces (either direction) are dropped.  Returns (pieces, how many
+    were merged away)."""
+    lines, others, seen = [], [], set()
+    for p in pieces:
+        if len(p) == 1 and p[0].degree == 1 and p[0].weights is None:
+            lines.append(p[0])
+            continue
+        key = tuple(np.round(np.concatenate([s.points.ravel() for s in p]) / max(eps, 1e-300)).astype(np.int64))
+        rkey = tuple(np.round(np.concatenate([s.points[::-1].ravel() for s in p[::-1]])
+                              / max(eps, 1e-300)).astype(np.int64))
+        if key in seen or rkey in seen:
+            continue
+        seen.add(key)
+        others.append(p)
+    dropped = len(pieces) - len(lines) - len(others)
+    info = []
+    for s in lines:
+        ang, off, u = _line_key(s.points[0], s.points[-1], eps)
+        info.append((ang, off, u, s))
+    info.sort(key=lambda r: (r[0], r[1]))
+    out, i = [], 0
+    while i < len(info):
+        j = i + 1  # a run of the same direction and offset
+        while j < len(info) and info[j][0] - info[i][0] <= 1e-9 and abs(info[j][1] - info[j - 1][1]) <= eps:
+            j += 1
+        run = info[i:j]
+        u = run[0][2]
+        spans = sorted((min(float(u @ r[3].points[0]), float(u @ r[3].points[-1])),
+                        max(float(u @ r[3].points[0]), float(u @ r[3].points[-1])), r[3]) for r in run)
+        cur = None
+        for a, b, seg in spans:
+            if cur is not None and a < cur[1] - eps:  # overlaps the current one: merge
+                if b > cur[1]:
+                    far = seg.points[0] if float(u @ seg.points[0]) > float(u @ seg.points[-1]) else seg.points[-1]
+                    cur = (cur[0], b, cur[2], far)
+                dropped += 1
+                continue
+            if cur is not None:
+                out.append([Bezier([cur[2], cur[3]])])
+            lo = seg.points[0] if float(u @ seg.points[0]) <= float(u @ seg.points[-1]) else seg.points[-1]
+            hi = seg.points[-1] if lo is seg.points[0] else seg.points[0]
+            cur = (a, b, lo, hi)
+        if cur is not None:
+            out.append([Bezier([cur[2], cur[3]])])
+        i = j
+    return others + out, dropped
+
+
+def read_dxf(path, layers=None):
+    """The geometry of a DXF file's modelspace (see the module doc) as a
+    dict: curves (mm), labels (each chain's entities: handle and layer),
+    layers (each chain's layer), skipped ({kind: [entity names]}: what is
+    not offset), layer_counts ({layer: entities}), notes (warnings: recover
+    mode, blocks that cannot be exploded).  layers: names to keep, None for
+    all."""
+    ezdxf = _ezdxf()
+    name = str(path)
+    notes = []
+    doc = _readfile(ezdxf, name, notes)
+    try:
+        units = int(doc.header.get("$INSUNITS", 0))
+    except (TypeError, ValueError):
+        units = 0
     if units not in _UNITS:
         raise DXFError(f"{name}: $INSUNITS = {units} is not a length unit kerf reads (0, 1, 2, 4, 5, 6)")
     rd = _Reader(name, _UNITS[units])
-    closed, open_pieces = [], []
-    for k, e in enumerate(doc.modelspace()):
-        where = f"{name}: {e.dxftype()} #{k} (handle {e.dxf.handle})"
-        segs, is_closed = _entity_pieces(rd, e, where)
+    skipped, counts = {}, {}
+    closed, closed_labels, closed_layers = [], [], []
+    open_by_layer = {}
+    for e, where, layer in _entities(doc.modelspace(), notes, name):
+        counts[layer] = counts.get(layer, 0) + 1
+        if layers is not None and layer not in layers:
+            continue
+        t = e.dxftype()
+        if t not in ENTITIES:
+            skipped.setdefault(t, []).append(where)
+            continue
+        try:
+            segs, is_closed = _wcs_pieces(rd, e, f"{name}: {where}")
+        except _NotPlanar as why:
+            skipped.setdefault(f"{t} ({why})", []).append(where)
+            continue
         if not segs:
+            skipped.setdefault("zero-size " + t, []).append(where)
             continue
         if is_closed:
             s = segs[-1]
             segs[-1] = Bezier([*s.points[:-1], segs[0].points[0]], s.weights)
             closed.append(Curve(segs, closed=True))
+            closed_labels.append(where)
+            closed_layers.append(layer)
         else:
-            open_pieces.append(segs)
+            open_by_layer.setdefault(layer, []).append((segs, where))
+    if layers is not None:
+        unknown = [n for n in layers if n not in counts]
+        if unknown:
+            raise DXFError(f"{name}: no layer {unknown[0]!r} (the file's layers: {', '.join(map(repr, counts))})")
+    boxes = [np.asarray(c.bbox()) for c in closed] + [np.asarray(Curve(p).bbox()) for v in open_by_layer.values()
+                                                       for p, _ in v]
     size = 1.0
-    boxes = [np.asarray(c.bbox()) for c in closed] + [np.asarray(Curve(p).bbox()) for p in open_pieces]
     if boxes:
         lo = np.min([b[0] for b in boxes], axis=0)
         hi = np.max([b[1] for b in boxes], axis=0)
         size = max(1.0, float(np.hypot(*(hi - lo))))
-    curves = closed + _join(open_pieces, 1e-9 * size)
+    curves, labels, layer_of = list(closed), list(closed_labels), list(closed_layers)
+    merged = 0
+    for layer, items in open_by_layer.items():
+        pieces, gone = merge_lines([p for p, _ in items], 1e-9 * size)
+        merged += gone
+        chains = _join(pieces, 1e-9 * size)
+        curves += chains
+        first = items[0][1]
+        labels += [f"open entities of layer {layer} (the first: {first})"] * len(chains)
+        layer_of += [layer] * len(chains)
+    if merged:
+        notes.append(f"{name}: {merged} duplicate or overlapping LINE/ARC piece{'s' if merged != 1 else ''} "
+                     "merged before chaining")
     if not curves:
-        raise DXFError(f"{name}: no geometry in the modelspace")
-    return curves
+        raise DXFError(f"{name}: no geometry to offset in the modelspace"
+                       + (f" ({sum(len(v) for v in skipped.values())} entities of other kinds: "
+                          f"{', '.join(sorted(skipped))})" if skipped else ""))
+    return {"curves": curves, "labels": labels, "layers": layer_of, "skipped": skipped, "layer_counts": counts,
+            "notes": notes}
+
+
+def load_dxf(path, layers=None):
+    """Curves of a DXF file's modelspace (see the module doc), in mm
+    (read_dxf: with labels, layers and what was skipped)."""
+    return read_dxf(path, layers)["curves"]
 
 
 def _angle_deg(p, c):

@@ -23,6 +23,7 @@ or returns to its start.
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 
@@ -308,13 +309,103 @@ def _arc_segments(fr, a, where):
     return segs
 
 
-def load_svg(source, fills=False):
-    """Curves of an SVG file (path or text): one kerf.Curve per subpath of
-    every shape, in millimetres with y up.  With fills=True, (curves, fills):
-    per curve (path, rule) -- the number of the shape it comes from and that
-    shape's fill-rule ("nonzero", SVG's default, or "evenodd"), for
-    kerf.fill_region and offset_region's fill and paths.  Raises SVGError
-    naming the file and the element on anything that is not usable
+_NOT_GEOMETRY = {"text": "text", "image": "image", "foreignObject": "foreignObject", "video": "video",
+                 "audio": "audio", "canvas": "canvas", "iframe": "iframe"}
+_SHAPES = ("path", "rect", "circle", "ellipse", "line", "polyline", "polygon")
+_KERF_LAYER = "data-kerf-layer"
+_KERF_NUM = "data-kerf-element"
+
+
+def _local(tag):
+    return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
+
+
+def _hidden(el):
+    style = (el.get("style") or "").replace(" ", "").lower()
+    return el.get("display") == "none" or "display:none" in style
+
+
+def _zero_size(el, tag):
+    def num(key):
+        try:
+            return float(re.sub(r"[a-zA-Z%]+$", "", (el.get(key) or "").strip()) or "nan")
+        except ValueError:
+            return float("nan")
+
+    if tag == "rect":
+        return num("width") == 0 or num("height") == 0
+    if tag == "circle":
+        return num("r") == 0
+    if tag == "ellipse":
+        return num("rx") == 0 or num("ry") == 0
+    if tag == "path":
+        return not (el.get("d") or "").strip()
+    if tag in ("polyline", "polygon"):
+        return not (el.get("points") or "").strip()
+    return False
+
+
+def _prescan(root):
+    """Mark the shapes of the XML tree (their number, their layer) and list
+    what will not be offset: {kind: [names]} for text, images and the like,
+    hidden subtrees (display:none), zero-size shapes; and the number of SVG
+    font glyphs.  Shapes inside <defs>, <symbol>, <clipPath>, <mask>,
+    <marker> and <pattern> are drawn only where used (svgelements resolves
+    <use>)."""
+    skipped, glyphs = {}, 0
+    layer_names = []
+
+    def name_of(el, tag, k):
+        i = el.get("id")
+        return f"{tag} #{k}" + (f" (id {i!r})" if i else "")
+
+    counter = [0]
+
+    def walk(el, layer, hidden, in_defs):
+        nonlocal glyphs
+        tag = _local(el.tag)
+        if tag == "glyph":
+            glyphs += 1
+        hidden = hidden or _hidden(el)
+        in_defs = in_defs or tag in ("defs", "symbol", "clipPath", "mask", "marker", "pattern", "font")
+        if tag in _SHAPES or tag in _NOT_GEOMETRY:
+            k = counter[0]
+            counter[0] += 1
+            el.set(_KERF_NUM, str(k))
+            if layer is not None:
+                el.set(_KERF_LAYER, layer)
+            if not in_defs:
+                if hidden:
+                    skipped.setdefault("hidden (display:none)", []).append(name_of(el, tag, k))
+                elif tag in _NOT_GEOMETRY:
+                    skipped.setdefault(_NOT_GEOMETRY[tag], []).append(name_of(el, tag, k))
+                elif _zero_size(el, tag):
+                    skipped.setdefault("zero-size shape", []).append(name_of(el, tag, k))
+        for ch in list(el):
+            walk(ch, layer, hidden, in_defs)
+
+    for ch in list(root):
+        tag = _local(ch.tag)
+        layer = None
+        if tag == "g":
+            label = None
+            for key, v in ch.attrib.items():
+                if key.endswith("}label") or key == "inkscape:label":
+                    label = v
+            layer = label or ch.get("id") or f"layer {len(layer_names) + 1}"
+            layer_names.append(layer)
+        walk(ch, layer, False, False)
+    return skipped, glyphs, layer_names
+
+
+def read_svg(source, layers=None):
+    """The geometry of an SVG file (path or text) as a dict: curves (one
+    kerf.Curve per subpath of every shape, in millimetres with y up), fills
+    ((shape number, fill-rule) per curve), labels (the element of each
+    curve), layers (the top-level group of each, None outside one), skipped
+    ({kind: [element names]}: what is not offset).  layers: names of the
+    top-level groups (Inkscape layers) to keep, None for all.  Raises
+    SVGError naming the file and the element on anything that is not usable
     geometry."""
     se = _svg_module()
     import io as _io
@@ -334,22 +425,37 @@ def load_svg(source, fills=False):
     if not root.tag.endswith("svg"):
         raise SVGError(f"{name}: the root element is <{root.tag}>, not <svg>")
     fr = _root_frame(root, name)
+    skipped, glyphs, layer_names = _prescan(root)
+    if layers is not None:
+        unknown = [n for n in layers if n not in layer_names]
+        if unknown:
+            raise SVGError(f"{name}: no layer {unknown[0]!r} (the file's layers: "
+                           f"{', '.join(map(repr, layer_names)) or 'none'})")
     try:
         svg = se.SVG.parse(_io.StringIO(ET.tostring(root, encoding="unicode")), ppi=96.0)
     except Exception as e:  # svgelements raises assorted errors on bad data
         raise SVGError(f"{name}: cannot be parsed ({e})") from None
-    curves, fill_of = [], []
+    curves, fill_of, labels, layer_of = [], [], [], []
     shapes = 0
-    for k, el in enumerate(svg.elements()):
+    for el in svg.elements():
         if not isinstance(el, se.Shape):
+            continue
+        num = el.values.get(_KERF_NUM)
+        layer = el.values.get(_KERF_LAYER)
+        tag = type(el).__name__.lower()
+        k = num if num is not None else "?"
+        label = f"{tag} #{k}" + (f" (id {el.id!r})" if getattr(el, "id", None) else "")
+        if layers is not None and layer not in layers:
+            continue
+        if all(str(el.values.get(key) or "none").strip().lower() == "none" for key in ("fill", "stroke")):
+            skipped.setdefault("invisible (fill and stroke none)", []).append(label)
             continue
         rule = str(el.values.get("fill-rule") or "nonzero").strip().lower()
         if rule not in ("nonzero", "evenodd"):
             rule = "nonzero"  # (an unknown value: the initial one, as SVG renderers do)
         shape = shapes
         shapes += 1
-        tag = type(el).__name__.lower()
-        where = f"{name}: {tag} #{k}" + (f" (id {el.id!r})" if getattr(el, "id", None) else "")
+        where = f"{name}: {label}"
         try:
             path = se.Path(el)
             path.reify()
@@ -368,6 +474,8 @@ def load_svg(source, fills=False):
                     cur[-1] = Bezier([*last.points[:-1], cur[0].points[0]], last.weights)
                 curves.append(Curve(cur, closed=chain_closed))
                 fill_of.append((shape, rule))
+                labels.append(label)
+                layer_of.append(layer)
             cur = []
 
         for s in segments:
@@ -406,5 +514,21 @@ def load_svg(source, fills=False):
                     cur[-1] = Bezier([prev.points[-1], *last.points[1:]], last.weights)
         flush()
     if not curves:
+        if glyphs:
+            raise SVGError(f"{name}: an SVG font ({glyphs} glyphs in <font>): kerf offsets drawn shapes, "
+                           "not font glyphs (convert the text to paths first)")
         raise SVGError(f"{name}: no drawable geometry (no path or shape with a segment)")
-    return (curves, fill_of) if fills else curves
+    return {"curves": curves, "fills": fill_of, "labels": labels, "layers": layer_of, "skipped": skipped,
+            "layer_names": layer_names}
+
+
+def load_svg(source, fills=False):
+    """Curves of an SVG file (path or text): one kerf.Curve per subpath of
+    every shape, in millimetres with y up.  With fills=True, (curves, fills):
+    per curve (path, rule) -- the number of the shape it comes from and that
+    shape's fill-rule ("nonzero", SVG's default, or "evenodd"), for
+    kerf.fill_region and offset_region's fill and paths.  Raises SVGError
+    naming the file and the element on anything that is not usable
+    geometry (read_svg: the labels, layers and skipped elements too)."""
+    got = read_svg(source)
+    return (got["curves"], got["fills"]) if fills else got["curves"]

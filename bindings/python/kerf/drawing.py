@@ -1,0 +1,308 @@
+"""Drawings: the chains of an SVG, DXF or JSON file as a CAM tool reads
+them, and their offset as one set.
+
+``read_drawing(path, close_tol=None, layers=None)`` reads a file into a
+``Drawing``: its chains, a label per chain naming the file's element (SVG
+id or element number, DXF handle and layer), the elements it does not
+offset (counted by kind), and the chains' dangling ends.  Open chains whose
+ends lie within ``close_tol`` of each other are joined end to end, and a
+chain whose two ends lie within it is closed (a line bridges a gap wider
+than the drawing's rounding); the default is CLOSE_TOL_REL of the drawing's
+size.
+
+``offset_drawing(chains, d, ...)`` offsets them the way the ``kerf`` command
+does: the closed chains bound the region (by nesting, or by fill rules), and
+for d > 0 the open chains become their outlines at distance d with round
+caps; for d < 0 they are left out (a line has no inside).  The region's
+offset and the outlines are one set, their union.  ``open="one-sided"``
+offsets open chains on the side of d instead, ``open="skip"`` leaves them
+out.  Closed input that gives open output raises IncompleteOffsetError,
+naming the chain and where the gap is (``allow_partial=True``: a warning
+and what there is).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import warnings
+
+import numpy as np
+
+from ._errors import KerfError, KerfWarning
+from .chaining import Grid, chain_pieces
+from .curves import Bezier, BSpline, Curve, fill_region, offset_region
+
+__all__ = ["Drawing", "read_drawing", "offset_drawing", "close_gaps", "dangling_ends", "IncompleteOffsetError",
+           "DrawingWarning", "OPEN_MODES", "CLOSE_TOL_REL"]
+
+OPEN_MODES = ("outline", "one-sided", "skip")
+# The default gap closed and joined, as a fraction of the drawing's size:
+# above the rounding of coordinates written with 6-7 significant digits
+# (the common SVG and DXF output), far below any gap drawn on purpose.
+CLOSE_TOL_REL = 1e-6
+
+
+class IncompleteOffsetError(KerfError):
+    """Closed input gave an offset with open chains (a piece could not be
+    closed); the message names the chain and where the gap is."""
+
+
+class DrawingWarning(KerfWarning):
+    """Something in a drawing was not offset: skipped elements, a file
+    read in recovery mode, an incomplete offset written on request."""
+
+
+class Drawing:
+    """A file's chains (kerf.Curve), a label per chain, the elements left
+    out ({kind: [names]}), and the layer of each chain (None when the
+    format has none)."""
+
+    def __init__(self, chains, labels, skipped=None, layers=None, name=""):
+        self.chains = list(chains)
+        self.labels = list(labels)
+        self.skipped = dict(skipped or {})
+        self.layers = list(layers) if layers is not None else [None] * len(self.chains)
+        self.name = name
+        self.notes = []  # warnings of the reader (recover mode, merged duplicates)
+        self.layer_counts = None  # {layer: entities} where the format counts them
+        self.fills = None  # SVG: (shape, fill-rule) per chain
+
+    def size(self):
+        """The diagonal of the chains' box (1 for an empty drawing)."""
+        if not self.chains:
+            return 1.0
+        lo = np.min([c.bbox()[0] for c in self.chains], axis=0)
+        hi = np.max([c.bbox()[1] for c in self.chains], axis=0)
+        return float(np.hypot(*(hi - lo))) or 1.0
+
+    def skipped_message(self):
+        """One line that counts what was left out, by kind, with some names;
+        "" when nothing was."""
+        if not self.skipped:
+            return ""
+        parts = []
+        for kind, names in sorted(self.skipped.items()):
+            shown = [n for n in names if n][:4]
+            more = f": {', '.join(shown)}" + (", ..." if len(names) > len(shown) else "") if shown else ""
+            parts.append(f"{len(names)} {kind}{more}")
+        total = sum(len(v) for v in self.skipped.values())
+        return f"{self.name}: {total} element{'s' if total != 1 else ''} not offset ({'; '.join(parts)})"
+
+
+def _as_chain(c):
+    if isinstance(c, BSpline):
+        return c.to_curve()
+    if isinstance(c, Bezier):
+        return Curve([c])
+    return c
+
+
+def read_drawing(path, close_tol=None, layers=None):
+    """The Drawing of a JSON, SVG or DXF file (module doc).  layers: names
+    to keep (SVG layers and DXF layers), None for all."""
+    from . import io as kio
+
+    ext = os.path.splitext(str(path))[1].lower()
+    name = str(path)
+    if ext == ".svg":
+        from .svg import read_svg
+
+        got = read_svg(path, layers=layers)
+        dr = Drawing(got["curves"], got["labels"], got["skipped"], got["layers"], name)
+        dr.fills = got["fills"]
+    elif ext == ".dxf":
+        from .dxf import read_dxf
+
+        got = read_dxf(path, layers=layers)
+        dr = Drawing(got["curves"], got["labels"], got["skipped"], got["layers"], name)
+        dr.notes = got["notes"]
+        dr.layer_counts = got["layer_counts"]
+    elif ext == ".json":
+        items = kio.load(path)
+        if any(hasattr(c, "patches") for c in items):
+            raise kio.FormatError(f"{name}: a surface, not curves (kerf surface-offset offsets surfaces)")
+        chains = [_as_chain(c) for c in items]
+        dr = Drawing(chains, [f"loop {i}" for i in range(len(chains))], name=name)
+    else:
+        raise kio.FormatError(f"{name}: unknown input format {ext or '(no extension)'!r} "
+                              f"(kerf reads {', '.join(kio.READ_FORMATS)})")
+    tol = CLOSE_TOL_REL * dr.size() if close_tol is None else float(close_tol)
+    if not (tol >= 0) or not math.isfinite(tol):
+        raise kio.FormatError(f"close_tol must be a finite length >= 0, got {close_tol!r}")
+    close_gaps(dr, tol)
+    return dr
+
+
+# ---- gaps ----------------------------------------------------------------------
+
+
+def _ends(chains):
+    """(k, 2) end points of the open chains and, per row, (chain, which end)."""
+    pts, who = [], []
+    for i, c in enumerate(chains):  # (open chains only)
+        if not c.closed:
+            pts += [c.segments[0].points[0][:2], c.segments[-1].points[-1][:2]]
+            who += [(i, 0), (i, 1)]
+    return np.array(pts, dtype=np.float64).reshape(-1, 2), who
+
+
+def close_gaps(dr, tol):
+    """Join the drawing's open chains end to end where their ends lie within
+    tol, and close those whose ends meet within tol (in place): each end
+    joins its nearest partner, nearest pairs first (kerf.chaining)."""
+    opened = [i for i, c in enumerate(dr.chains) if not c.closed]
+    if tol <= 0 or not opened:
+        return
+    got = chain_pieces([list(dr.chains[i].segments) for i in opened], tol, 1e-9 * dr.size())
+    if len(got) == len(opened) and not any(closed for _, closed, _ in got):
+        return
+    keep = [i for i, c in enumerate(dr.chains) if c.closed]
+    chains = [dr.chains[i] for i in keep]
+    labels = [dr.labels[i] for i in keep]
+    layers = [dr.layers[i] for i in keep]
+    for segs, closed, members in got:
+        names = [dr.labels[opened[m]] for m in members]
+        chains.append(Curve(segs, closed=closed))
+        labels.append(" + ".join(names[:3]) + (" + ..." if len(names) > 3 else ""))
+        layers.append(dr.layers[opened[members[0]]])
+    if dr.fills is not None:
+        # closed chains keep their path and rule; joined ones are paths of their own
+        kept = [dr.fills[i] for i in keep]
+        top = max((p for p, _ in dr.fills), default=-1)
+        dr.fills = kept + [(top + 1 + k, "nonzero") for k in range(len(chains) - len(kept))]
+    dr.chains, dr.labels, dr.layers = chains, labels, layers
+
+
+def dangling_ends(chains):
+    """Every end of an open chain: [(chain, which end, point, gap to the
+    nearest other end or None, that end's chain)], nearest ends found
+    through a grid of the ends (no all-pairs loop)."""
+    pts, who = _ends(chains)
+    n = len(pts)
+    if n == 0:
+        return []
+    span = float(np.max(pts.max(axis=0) - pts.min(axis=0))) or 1.0
+    h = span / max(1.0, math.sqrt(n))
+    grid = Grid(pts, h)
+    out = []
+    for k, p in enumerate(pts):
+        best, bj = None, None
+        ring = 1
+        while ring <= 2 + int(span / h):
+            kx, ky = grid._key(p)
+            for dx in range(-ring, ring + 1):
+                for dy in range(-ring, ring + 1):
+                    for j in grid.cells.get((kx + dx, ky + dy), ()):
+                        if j != k:
+                            g = float(np.hypot(*(pts[j] - p)))
+                            if best is None or g < best:
+                                best, bj = g, j
+            if best is not None and best <= ring * h:
+                break
+            ring *= 2
+        out.append((who[k][0], who[k][1], p, best, who[bj][0] if bj is not None else None))
+    return out
+
+
+# ---- the offset ----------------------------------------------------------------
+
+
+def _clusters(chains, reach):
+    """Groups of chains (their indices) whose boxes, grown by reach, overlap
+    (transitively): groups that cannot interact are offset separately.  The
+    boxes are hashed into a grid of cells the size of the median box, so
+    no all-pairs loop runs."""
+    n = len(chains)
+    boxes = np.array([np.concatenate(c.bbox()) for c in chains]).reshape(n, 4)
+    boxes += np.array([-reach, -reach, reach, reach])
+    parent = list(range(n))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    if n:
+        h = max(float(np.median(np.maximum(boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1]))), 1e-300)
+        cells = {}
+        for i, b in enumerate(boxes):
+            x0, y0 = int(math.floor(b[0] / h)), int(math.floor(b[1] / h))
+            x1, y1 = int(math.floor(b[2] / h)), int(math.floor(b[3] / h))
+            if (x1 - x0 + 1) * (y1 - y0 + 1) > 4 * n:  # a huge box: compare it with every box
+                for j in range(n):
+                    if j != i and boxes[j][0] <= b[2] and b[0] <= boxes[j][2] and boxes[j][1] <= b[3] \
+                            and b[1] <= boxes[j][3]:
+                        parent[find(i)] = find(j)
+                continue
+            for x in range(x0, x1 + 1):
+                for y in range(y0, y1 + 1):
+                    for j in cells.get((x, y), ()):
+                        bj = boxes[j]
+                        if bj[0] <= b[2] and b[0] <= bj[2] and bj[1] <= b[3] and b[1] <= bj[3]:
+                            parent[find(i)] = find(j)
+                    cells.setdefault((x, y), []).append(i)
+    groups = {}
+    for i in range(n):
+        groups.setdefault(find(i), []).append(i)
+    return list(groups.values())
+
+
+def _incomplete(results, chains, labels):
+    """The message for open output chains of closed input: the first gap's
+    position and the input chain nearest to it."""
+    gaps = [r for r in results if not r.closed]
+    p = gaps[0].segments[0].points[0][:2]
+    near = min(range(len(chains)), key=lambda i: chains[i].nearest(p)[2])
+    return (f"the offset of {labels[near]} is incomplete: {len(gaps)} open piece{'s' if len(gaps) != 1 else ''} "
+            f"left where the result should be closed, the first ending at ({p[0]:.6g}, {p[1]:.6g})")
+
+
+def offset_drawing(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="auto", open="outline",
+                   cap="round", fillet=0.0, fill=None, paths=None, allow_partial=False, labels=None,
+                   progress=None):
+    """The trimmed offset of a drawing's chains, closed and open (module
+    doc), as a list of Curves: the region of the closed chains (by nesting;
+    with fill, by those rules as for offset_region) offset by d, joined for
+    d > 0 by the outlines of the open chains with caps ``cap`` (open=
+    "outline"), or with the open chains offset on the side of d
+    ("one-sided"), or without them ("skip").  Groups of chains whose
+    offsets cannot meet are offset separately.  labels: a name per chain
+    for messages.  Raises IncompleteOffsetError when closed input or an
+    outline gives open output (allow_partial: a DrawingWarning instead)."""
+    from ._errors import InvalidArgumentError
+
+    if open not in OPEN_MODES:
+        raise InvalidArgumentError(f"open must be one of {OPEN_MODES}, got {open!r}", -2, 7, -1)
+    chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
+    labels = list(labels) if labels is not None else [f"chain {i}" for i in range(len(chains))]
+    keep = [i for i, c in enumerate(chains) if c.closed or (open == "one-sided" or (open == "outline" and d > 0))]
+    if fill is not None:
+        keep_closed = [i for i in keep if chains[i].closed]
+        rules = [fill] * len(chains) if isinstance(fill, str) else list(fill)
+        pth = [0] * len(chains) if paths is None else list(paths)
+        loops = fill_region([chains[i] for i in keep_closed], [rules[i] for i in keep_closed],
+                            [pth[i] for i in keep_closed]) if keep_closed else []
+        opened = [i for i in keep if not chains[i].closed]
+        work = loops + [chains[i] for i in opened]
+        names = [f"the filled set's boundary {k}" for k in range(len(loops))] + [labels[i] for i in opened]
+    else:
+        work = [chains[i] for i in keep]
+        names = [labels[i] for i in keep]
+    if not work or d == 0:
+        return [c for c in work] if d == 0 else []
+    results = []
+    groups = _clusters(work, 2.0 * abs(d) + tol)
+    for g in (progress(groups) if progress else groups):
+        sub = [work[i] for i in g]
+        got = offset_region(sub, d, tol=tol, join=join, miter_limit=miter_limit, method=method,
+                            outline=(open == "outline"), cap=cap, fillet=fillet)
+        expect_closed = all(c.closed for c in sub) or open == "outline"
+        if expect_closed and any(not r.closed for r in got):
+            msg = _incomplete(got, sub, [names[i] for i in g])
+            if not allow_partial:
+                raise IncompleteOffsetError(msg)
+            warnings.warn(msg, DrawingWarning, stacklevel=2)
+        results += got
+    return results
