@@ -3929,6 +3929,24 @@ static int lone_piece(const plist *raw, size_t i, size_t ncuts, size_t nshapes, 
     return 1;
 }
 
+/* Whether q lies inside the region of the closed loops (an odd number of
+ * them wind about it): with outlined open chains (d > 0) the offset is the
+ * union of the region's and the outlines', and an outline's pieces inside
+ * the region are inside that set. */
+static int in_closed_region(const kerf_region *region, const double *q)
+{
+    size_t i;
+    int count = 0;
+    for (i = 0; i < region->count; ++i) {
+        double b[4];
+        if (!kerf_curve_is_closed(region->loops[i])) continue;
+        loop_box(region->loops[i], b);
+        if (q[0] < b[0] || q[0] > b[2] || q[1] < b[1] || q[1] > b[3]) continue;
+        if (winding(region->loops[i], q) != 0) ++count;
+    }
+    return count & 1;
+}
+
 static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
                                  const kerf_trim_options *options, const kerf_allocator *alloc,
                                  kerf_region **out, double *sharpest, kerf_report *report)
@@ -3940,7 +3958,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     kerf_intersection *isect = NULL;
     kerf__isect_work *iwork = NULL;
     size_t i, j, k, open_left = 0;
-    int missed = 0;
+    int missed = 0, mixed = 0;
     kerf_status st = KERF_OK;
     kerf_region *r = NULL;
     double itol = tol / KERF_TRIM_ISECT, scale = 0.0, sbox[4] = { 0, 0, 0, 0 };
@@ -3984,6 +4002,16 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
         }
         *out = r;
         return kerf__done(report, KERF_OK);
+    }
+    {
+        int has_open = 0, has_closed = 0;
+        for (i = 0; i < region->count; ++i) {
+            if (kerf_curve_is_closed(region->loops[i]))
+                has_closed = 1;
+            else
+                has_open = 1;
+        }
+        mixed = d > 0.0 && o.outline && has_open && has_closed;
     }
     memset(&raw, 0, sizeof raw);
     memset(&kept, 0, sizeof kept);
@@ -4293,6 +4321,12 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                 for (q = 0; q < samples && keep; ++q) {
                     kerf__eval_point(&tb, us[q], mid);
                     if (t.kind == PIECE_OFFSET && input_closer(&index, mid, rk)) {
+                        keep = 0;
+                        continue;
+                    }
+                    if (mixed && in_closed_region(region, mid)) {
+                        /* an open chain's outline inside the closed loops'
+                         * region: inside the set (trimming.md, mixed input) */
                         keep = 0;
                         continue;
                     }

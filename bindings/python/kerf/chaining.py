@@ -55,14 +55,16 @@ def _bridge(segs_a, segs_b, gap_snap):
     return segs_a + [Bezier([a_end, b_start])] + segs_b
 
 
-def _links(pts, tol):
+def _links(pts, tol, tiny=()):
     """end -> partner end: each end linked to at most one other end within
-    tol, nearest pairs first (the ends hashed into a grid)."""
+    tol, nearest pairs first (the ends hashed into a grid).  The two ends of
+    a piece in tiny (no larger than tol) are never linked to each other: such
+    a piece lies within a gap, not round a loop."""
     grid = Grid(pts, tol)
     pairs = []
     for k, p in enumerate(pts):
         for j in grid.near(p, tol):
-            if j > k:
+            if j > k and not (j == k + 1 and k % 2 == 0 and k // 2 in tiny):
                 pairs.append((float(np.hypot(*(pts[j] - p))), k, j))
     pairs.sort()
     link = {}
@@ -101,21 +103,29 @@ def _walks(n, link):
 
 
 
+def _extent(segs):
+    pts = np.vstack([s.points[:, :2] for s in segs])
+    return float(np.hypot(*(pts.max(axis=0) - pts.min(axis=0))))
+
+
 def chain_pieces(pieces, tol, snap):
     """Chains from open pieces (lists of segments) whose ends meet within
     tol: [(segments, closed, members)], members the pieces' indices in
     order.  Ends within snap are snapped together, wider gaps bridged by a
-    line; a chain whose ends meet is closed."""
+    line; a chain whose ends meet is closed, unless all of it lies within
+    tol (then it is a dot: left open)."""
     if not pieces:
         return []
     pts = np.array([[p[0].points[0][:2], p[-1].points[-1][:2]] for p in pieces], dtype=np.float64).reshape(-1, 2)
-    link = _links(pts, tol) if tol > 0 else {}
+    tiny = {m for m, p in enumerate(pieces) if _extent(p) <= tol}
+    link = _links(pts, tol, tiny) if tol > 0 else {}
     out = []
     for seq, cycle in _walks(len(pieces), link):
         segs = []
         for m, rev in seq:
             part = reversed_segments(pieces[m]) if rev else list(pieces[m])
             segs = _bridge(segs, part, snap) if segs else part
+        cycle = cycle and _extent(segs) > tol
         if cycle:
             gap = float(np.linalg.norm(segs[-1].points[-1] - segs[0].points[0]))
             if gap > snap:

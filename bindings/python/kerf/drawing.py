@@ -131,7 +131,37 @@ def read_drawing(path, close_tol=None, layers=None):
     if not (tol >= 0) or not math.isfinite(tol):
         raise kio.FormatError(f"close_tol must be a finite length >= 0, got {close_tol!r}")
     close_gaps(dr, tol)
+    _drop_dots(dr, max(tol, 1e-9 * dr.size()))
     return dr
+
+
+def _drop_dots(dr, eps):
+    """Segments whose control points all lie within eps of each other are
+    dropped (their neighbours meet where they were), and chains that lie
+    within eps whole are listed as zero-size and left out (in place)."""
+    chains, labels, layers, fills = [], [], [], []
+    for i, c in enumerate(dr.chains):
+        segs = [sg for sg in c.segments if float(np.ptp(sg.points[:, :2], axis=0).max()) > eps]
+        if not segs:
+            dr.skipped.setdefault("zero-size chain", []).append(dr.labels[i])
+            continue
+        if len(segs) < len(c.segments):
+            for k in range(1, len(segs)):
+                if not np.array_equal(segs[k - 1].points[-1], segs[k].points[0]):
+                    s = segs[k]
+                    segs[k] = Bezier([segs[k - 1].points[-1], *s.points[1:]], s.weights)
+            if c.closed:
+                s = segs[-1]
+                segs[-1] = Bezier([*s.points[:-1], segs[0].points[0]], s.weights)
+            c = Curve(segs, closed=c.closed)
+        chains.append(c)
+        labels.append(dr.labels[i])
+        layers.append(dr.layers[i])
+        if dr.fills is not None:
+            fills.append(dr.fills[i])
+    dr.chains, dr.labels, dr.layers = chains, labels, layers
+    if dr.fills is not None:
+        dr.fills = fills
 
 
 # ---- gaps ----------------------------------------------------------------------
