@@ -3562,10 +3562,21 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
             }
             got = kerf__intersect_pair(&A->s, &B->s, itol, joint, scale, iw, x, CAP);
             if (got == (size_t)-1) {
-                /* overlapping stretches: a contact; collecting, each is
-                 * cut at its ends and where the other ends on it, so that
-                 * the shared stretch is a piece of both (input_union) */
+                /* overlapping stretches of two loops: their offsets along
+                 * it lie inside the set they fill (shapes drawn abutting, a
+                 * slot on the border), so the region is offset as their
+                 * union, as for a crossing; collecting, each is cut at its
+                 * ends and where the other ends on it, so that the shared
+                 * stretch is a piece of both (input_union) */
                 int k2, e2;
+                if (A->loop != B->loop && !found) {
+                    found = 1;
+                    if (la) *la = A->loop < B->loop ? A->loop : B->loop;
+                    if (lb) *lb = A->loop < B->loop ? B->loop : A->loop;
+                    if (at) memcpy(at, a0, 2 * sizeof(double));
+                    la = lb = NULL;
+                    at = NULL;
+                }
                 for (k2 = 0; k2 < 2 && all && !fail; ++k2) {
                     const xseg *on = k2 ? B : A, *other = k2 ? A : B;
                     double u[2];

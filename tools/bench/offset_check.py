@@ -14,8 +14,8 @@ the holes (for loops that do not cross, that is even-odd).
 
 The checks, each within tol plus the reference's own error (SLACK * tol):
   closed   every output chain is closed;
-  distance every output point is at |d| from the input (the closed loops'
-           boundaries for d < 0, every chain for d > 0);
+  distance every output point is at |d| from the input (the boundary of
+           the region the closed chains bound, and for d > 0 the open chains);
   outside  every output point lies on the reference's boundary (catches a
            loop at the right distance on the wrong side);
   covered  every point of the reference's boundary lies on the output
@@ -104,7 +104,7 @@ def reference(shapely, closed, open_, d, tol):
     if d > 0 and open_:
         bands = [shapely.LineString(p).buffer(d, quad_segs=q) for p in open_ if len(p) >= 2]
         out = shapely.unary_union([out, *bands])
-    return out
+    return region, out
 
 
 def _boundary_points(shapely, geom, step):
@@ -155,11 +155,14 @@ def check(closed_in, open_in, outputs, d, tol):
     open_out = sum(1 for _, c in outputs if not c)
     if open_out:
         fails.append(f"closed: {open_out} of {len(outputs)} output chains are open")
-    ref = reference(shapely, closed_in, open_in if d > 0 else [], d, tol)
+    region, ref = reference(shapely, closed_in, open_in if d > 0 else [], d, tol)
     out_pts = np.vstack([p for p, _ in outputs]) if outputs else np.zeros((0, 2))
     lines = [p for p, _ in outputs if len(p) >= 2]
     if len(out_pts):
-        src = list(closed_in) + (list(open_in) if d > 0 else [])
+        # the boundary of the set the input bounds (not the input's own
+        # lines: a stretch two shapes share, or loops' crossing parts, lie
+        # inside it), and for d > 0 the open chains
+        src = _rings_of(shapely, region) + (list(open_in) if d > 0 else [])
         if src:
             dist = nearest(shapely, out_pts, src)
             worst = float(np.max(np.abs(dist - abs(d))))

@@ -132,7 +132,36 @@ def read_drawing(path, close_tol=None, layers=None):
         raise kio.FormatError(f"close_tol must be a finite length >= 0, got {close_tol!r}")
     close_gaps(dr, tol)
     _drop_dots(dr, max(tol, 1e-9 * dr.size()))
+    _drop_copies(dr, 1e-9 * dr.size())
     return dr
+
+
+def _segment_key(seg, eps):
+    pts = np.round(np.asarray(seg.points)[:, :2] / eps).astype(np.int64)
+    w = () if seg.weights is None else tuple(np.round(np.asarray(seg.weights) * 1e9).astype(np.int64))
+    fwd, back = (tuple(pts.ravel()), w), (tuple(pts[::-1].ravel()), w[::-1])
+    return min(fwd, back)
+
+
+def _drop_copies(dr, eps):
+    """Closed chains drawn twice (the same segments, from any start and in
+    either direction, to eps) are kept once, with a note: a copy would nest
+    in its original and make it a hole."""
+    seen, keep = set(), []
+    for i, c in enumerate(dr.chains):
+        if c.closed:
+            key = tuple(sorted(_segment_key(sg, eps) for sg in c.segments))
+            if key in seen:
+                dr.notes.append(f"{dr.name}: {dr.labels[i]} repeats a closed chain drawn before it: offset once")
+                continue
+            seen.add(key)
+        keep.append(i)
+    if len(keep) < len(dr.chains):
+        dr.chains = [dr.chains[i] for i in keep]
+        dr.labels = [dr.labels[i] for i in keep]
+        dr.layers = [dr.layers[i] for i in keep]
+        if dr.fills is not None:
+            dr.fills = [dr.fills[i] for i in keep]
 
 
 def _drop_dots(dr, eps):
