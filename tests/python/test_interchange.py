@@ -362,9 +362,7 @@ def test_bad_dxf_files(tmp_path):
     from test_io_cli import run_kerf
 
     doc = ezdxf.new("R2010")
-    msp = doc.modelspace()
-    msp.add_line((0, 0), (1, 0))
-    msp.add_text("hello")
+    doc.modelspace().add_text("hello")
     doc.saveas(tmp_path / "text.dxf")
     (tmp_path / "garbage.dxf").write_text("0\nSECTION\n2\nHEADER\nthis is not dxf")
     doc = ezdxf.new("R2010")

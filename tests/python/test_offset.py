@@ -136,14 +136,14 @@ def test_cli_offset(data, tmp_path):
     from test_io_cli import run_kerf
 
     out = tmp_path / "off.json"
-    p = run_kerf("offset", data / "s_curve.json", "-d", "0.2", "--tol", "1e-5", "--check", "-o", out)
+    p = run_kerf("offset", data / "s_curve.json", "-d", "0.2", "--tol", "1e-5", "--raw", "--check", "-o", out)
     assert p.returncode == 0, p.stderr
     assert "achieved error" in p.stdout and "independent check" in p.stdout
     (o,) = kio.load(out)
     (c,) = kio.load(data / "s_curve.json")
     assert c.offset_error(0.2, o) <= 1.05e-5
     p = run_kerf("offset", data / "s_curve.json", "-d", "0.2", "--tol", "1e-9", "--method", "tiller-hanson",
-                 "-o", out)
+                 "--raw", "-o", out)
     assert p.returncode in (0, 3)
     p = run_kerf("offset", data / "s_curve.json", "-d", "0.2", "--method", "nonsense", "-o", out)
     assert p.returncode == 2 and "invalid choice" in p.stderr

@@ -370,22 +370,29 @@ def test_svg_fill_rules_are_read_and_offset(tmp_path):
     kio.dump(kio.load(tmp_path / "out.json"), js)
     p = run_kerf("offset", js, "-d", "-1", "--fill", "svg", "-o", tmp_path / "o2.json")
     assert p.returncode == 2 and "needs SVG input" in p.stderr
+    # an open subpath is filled as if closed, as SVG fills it: the triangle
+    # (1, 1), (5, 5), (9, 1) grown by 1 (with --fill; by nesting it is a
+    # line outlined)
     opened = tmp_path / "open.svg"
-    opened.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10"><path d="M 1 1 L 5 5 L 9 1"/></svg>')
-    p = run_kerf("offset", opened, "-d", "1", "--fill", "evenodd", "-o", tmp_path / "o3.json")
-    assert p.returncode == 2 and "needs closed curves only" in p.stderr
+    opened.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="10mm" height="10mm" viewBox="0 0 10 10">'
+                      '<path d="M 1 1 L 5 5 L 9 1"/></svg>')
+    p = run_kerf("offset", opened, "-d", "1", "--fill", "evenodd", "--tol", "1e-6", "-o", tmp_path / "o3.json")
+    assert p.returncode == 0, p.stderr
+    (tri,) = kio.load(tmp_path / "o3.json")
+    assert tri.closed and area(tri) == pytest.approx(16 + 1 * (8 + 2 * 4 * math.sqrt(2)) + math.pi, rel=1e-6)
 
 
 def test_cli_offsets_adjacent_svg_shapes_as_one(tmp_path):
     # two rects sharing an edge are painted as one 20 x 10 rectangle: with
-    # --fill svg, shrunk by 1 it is one loop of area 18 x 8 (by nesting, the
-    # default: two squares apart)
+    # --fill svg, shrunk by 1 it is one loop of area 18 x 8; by nesting (the
+    # default) too, since loops sharing a stretch bound the set they fill
+    # together, as loops that cross do (trimming.md)
     from test_io_cli import run_kerf
 
     src = tmp_path / "tiles.svg"
     src.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="40mm" height="20mm" viewBox="0 0 40 20">'
                    '<rect x="5" y="5" width="10" height="10"/><rect x="15" y="5" width="10" height="10"/></svg>')
-    for fill, loops, total in (("svg", 1, 18 * 8), (None, 2, 2 * 8 * 8)):
+    for fill, loops, total in (("svg", 1, 18 * 8), (None, 1, 18 * 8)):
         extra = ["--fill", fill] if fill else []
         p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-4", *extra, "-o", tmp_path / "out.json")
         assert p.returncode == 0, p.stderr

@@ -184,6 +184,30 @@ def _read(args):
     return dr
 
 
+def _close_for_filling(dr):
+    """Open chains closed by a line back to their start, as SVG fills open
+    subpaths (in place); a single straight segment fills nothing and is
+    left out."""
+    from .curves import Bezier, Curve
+
+    keep = []
+    for i, c in enumerate(dr.chains):
+        if not c.closed:
+            segs = list(c.segments)
+            if len(segs) == 1 and segs[0].degree == 1:
+                continue
+            a, b = segs[-1].points[-1], segs[0].points[0]
+            if float(np.linalg.norm(a - b)) > 0:
+                segs.append(Bezier([a, b]))
+            dr.chains[i] = Curve(segs, closed=True)
+        keep.append(i)
+    dr.chains = [dr.chains[i] for i in keep]
+    dr.labels = [dr.labels[i] for i in keep]
+    dr.layers = [dr.layers[i] for i in keep]
+    if dr.fills is not None:
+        dr.fills = [dr.fills[i] for i in keep]
+
+
 def _fills_for(args, dr):
     """(fill rules, paths) for offset_drawing from --fill, or (None, None)."""
     if args.fill == "nesting":
@@ -191,6 +215,7 @@ def _fills_for(args, dr):
     is_svg = os.path.splitext(args.file)[1].lower() == ".svg"
     if args.fill == "svg" and not is_svg:
         raise kio.FormatError(f"{args.file}: --fill svg needs SVG input (the file's own fill rules)")
+    _close_for_filling(dr)
     if args.fill == "svg":
         fills = dr.fills or [(i, "nonzero") for i in range(len(dr.chains))]
     else:

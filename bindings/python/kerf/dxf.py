@@ -304,9 +304,9 @@ def merge_lines(pieces, eps):
                 continue
             if cur is not None:
                 out.append([Bezier([cur[2], cur[3]])])
-            lo = seg.points[0] if float(u @ seg.points[0]) <= float(u @ seg.points[-1]) else seg.points[-1]
-            hi = seg.points[-1] if lo is seg.points[0] else seg.points[0]
-            cur = (a, b, lo, hi)
+            ends = (seg.points[0], seg.points[-1]) if float(u @ seg.points[0]) <= float(u @ seg.points[-1]) \
+                else (seg.points[-1], seg.points[0])
+            cur = (a, b, ends[0], ends[1])
         if cur is not None:
             out.append([Bezier([cur[2], cur[3]])])
         i = j
