@@ -32,7 +32,52 @@ static const double GL8_X[4] = { 0.1834346424956498, 0.5255324099163290, 0.79666
 static const double GL8_W[4] = { 0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
                                  0.1012285362903763 };
 
-static kerf_status frame_from_derivs(size_t dim, const double *d, kerf_frame *f, kerf_report *r)
+/* The frame where r' vanishes at an end of a segment (end 1: t = 0, end 2:
+ * t = 1) of degree n: the limit of the tangent, the direction of the second
+ * derivative there (turned round at t = 1, where the curve arrives against
+ * it), and the limit of the curvature: with r1 = t r2 + ... near t = 0,
+ * k = (r2 x r3) / (2 t |r2|^3) + O(1), infinite with the sign of r2 x r3
+ * (0 where they are parallel; the same at t = 1).  A cubic with r1 = r2 = 0
+ * there is straight near the end (P0 = P1 = P2): the tangent is along r3
+ * and k = 0.  Anything else has no frame here (0 returned). */
+static int limit_frame(size_t dim, size_t n, int end, const double *r2, const double *r3, kerf_frame *f)
+{
+    double L2 = sqrt(r2[0] * r2[0] + r2[1] * r2[1] + r2[2] * r2[2]);
+    double L3 = sqrt(r3[0] * r3[0] + r3[1] * r3[1] + r3[2] * r3[2]);
+    const double *dir;
+    double L, sign, cross = 0.0;
+    size_t k;
+    if (end == 0) return 0;
+    if (L2 > 0.0) {
+        dir = r2;
+        L = L2;
+        sign = end == 2 ? -1.0 : 1.0;
+        if (dim == 2) cross = r2[0] * r3[1] - r2[1] * r3[0];
+    } else if (n <= 3 && L3 > 0.0) {
+        dir = r3;
+        L = L3;
+        sign = 1.0;
+    } else {
+        return 0;
+    }
+    for (k = 0; k < dim; ++k) f->tangent[k] = sign * dir[k] / L;
+    f->speed = 0.0;
+    if (dim == 2) {
+        f->normal[0] = f->tangent[1];
+        f->normal[1] = -f->tangent[0];
+        f->curvature = cross > 0.0 ? HUGE_VAL : (cross < 0.0 ? -HUGE_VAL : 0.0);
+    } else {
+        double c[3];
+        c[0] = r2[1] * r3[2] - r2[2] * r3[1];
+        c[1] = r2[2] * r3[0] - r2[0] * r3[2];
+        c[2] = r2[0] * r3[1] - r2[1] * r3[0];
+        f->curvature = (c[0] != 0.0 || c[1] != 0.0 || c[2] != 0.0) && dir == r2 ? HUGE_VAL : 0.0;
+    }
+    return 1;
+}
+
+static kerf_status frame_from_derivs(size_t dim, size_t n, int end, const double *d, kerf_frame *f,
+                                     kerf_report *r)
 {
     double r1[3] = { 0, 0, 0 }, r2[3] = { 0, 0, 0 }, r3[3] = { 0, 0, 0 };
     double v, v2, dot12;
@@ -43,9 +88,13 @@ static kerf_status frame_from_derivs(size_t dim, const double *d, kerf_frame *f,
         r3[k] = d[3 * dim + k];
     }
     v2 = r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2];
-    if (v2 == 0.0)
+    if (v2 == 0.0) {
+        memset(f, 0, sizeof *f);
+        for (k = 0; k < dim; ++k) f->point[k] = d[k];
+        if (limit_frame(dim, n, end, r2, r3, f)) return KERF_OK;
         return kerf__fail(r, KERF_ERR_DEGENERATE, 1, -1,
                           "the first derivative vanishes: no tangent at this parameter");
+    }
     v = sqrt(v2);
     dot12 = r1[0] * r2[0] + r1[1] * r2[1] + r1[2] * r2[2];
     memset(f, 0, sizeof *f);
@@ -101,7 +150,7 @@ kerf_status kerf_bezier_frame(const kerf_bezier *curve, double t, kerf_frame *ou
     KERF_TRY(kerf__check_ptr(out, 3, "out", report));
     kerf__pack(curve, h);
     kerf__deriv_rows(curve->degree, curve->dim, curve->weights != NULL, h, 3, t, d);
-    KERF_TRY(frame_from_derivs(curve->dim, d, &f, report));
+    KERF_TRY(frame_from_derivs(curve->dim, curve->degree, t == 0.0 ? 1 : (t == 1.0 ? 2 : 0), d, &f, report));
     *out = f;
     return kerf__done(report, KERF_OK);
 }
@@ -116,7 +165,7 @@ kerf_status kerf_bspline_frame(const kerf_bspline *spline, double t, kerf_frame 
     KERF_TRY(check_frame_dim(spline->dim, report));
     KERF_TRY(kerf__check_ptr(out, 3, "out", report));
     KERF_TRY(kerf_bspline_deriv(spline, 3, t, d, report));
-    KERF_TRY(frame_from_derivs(spline->dim, d, &f, report));
+    KERF_TRY(frame_from_derivs(spline->dim, spline->degree, 0, d, &f, report));
     *out = f;
     return kerf__done(report, KERF_OK);
 }

@@ -16,10 +16,14 @@ The checks, each within tol plus the reference's own error (SLACK * tol):
   closed   every output chain is closed;
   distance every output point is at |d| from the input (the boundary of
            the region the closed chains bound, and for d > 0 the open chains);
-  outside  every output point lies on the reference's boundary (catches a
-           loop at the right distance on the wrong side);
+  outside  every output point lies on the right side of the input: inside
+           the region for d < 0, outside it for d > 0 (with distance, that
+           puts it on the true offset's boundary exactly: catches a loop at
+           the right distance on the wrong side);
   covered  every point of the reference's boundary lies on the output
-           (catches a lost piece or loop).
+           (catches a lost piece or loop).  The reference's vertices are put
+           back at |d| from the input first: GEOS simplifies the input of a
+           buffer by up to 1 % of the distance, which is more than tol.
 """
 
 from __future__ import annotations
@@ -107,11 +111,17 @@ def reference(shapely, closed, open_, d, tol):
     return region, out
 
 
+# Points of the reference's boundary the covered check takes at most: its
+# sampling step is 4 tol, or longer where that would give more (a piece
+# lost must then be longer than the step to be seen).
+MAX_SAMPLES = 200_000
+
+
 def _boundary_points(shapely, geom, step):
     b = geom.boundary
     if b.is_empty:
         return np.zeros((0, 2))
-    b = shapely.segmentize(b, step)
+    b = shapely.segmentize(b, max(step, b.length / MAX_SAMPLES))
     return shapely.get_coordinates(b)
 
 
@@ -126,19 +136,40 @@ def _chunks(shapely, polylines, size=32):
     return out
 
 
-def nearest(shapely, pts, polylines):
+def nearest(shapely, pts, polylines, feet=False):
     """Distance from each point to the nearest of the polylines (an
-    STRtree over their short pieces: no all-pairs loop)."""
+    STRtree over their short pieces: no all-pairs loop); with feet, also
+    the nearest points themselves."""
     pieces = _chunks(shapely, polylines)
     tree = shapely.STRtree(pieces)
-    idx, dist = tree.query_nearest(shapely.points(pts), return_distance=True, all_matches=False)
+    geoms = shapely.points(pts)
+    idx, dist = tree.query_nearest(geoms, return_distance=True, all_matches=False)
     out = np.full(len(pts), np.inf)
     np.minimum.at(out, idx[0], dist)
-    return out
+    if not feet:
+        return out
+    lines = np.asarray(pieces, dtype=object)[idx[1]]
+    at = shapely.line_interpolate_point(lines, shapely.line_locate_point(lines, geoms[idx[0]]))
+    foot = np.zeros((len(pts), 2))
+    foot[idx[0]] = shapely.get_coordinates(at)
+    return out, foot
 
 
 def _rings_of(shapely, geom):
     return [np.asarray(g.coords) for g in shapely.get_parts(geom.boundary)] if not geom.is_empty else []
+
+
+def _on_true_boundary(shapely, pts, src, r):
+    """Points moved onto the set at distance r from the polylines src: each
+    put at r from its nearest point on them, twice (GEOS simplifies its
+    buffer's input by up to 1 % of the distance; this puts its vertices
+    back on the exact boundary of the flattened input's offset)."""
+    for _ in range(2):
+        dist, foot = nearest(shapely, pts, src, feet=True)
+        ok = dist > 0
+        pts = pts.copy()
+        pts[ok] = foot[ok] + (pts[ok] - foot[ok]) * (r / dist[ok])[:, None]
+    return pts
 
 
 def check(closed_in, open_in, outputs, d, tol):
@@ -146,7 +177,7 @@ def check(closed_in, open_in, outputs, d, tol):
     flatten) of the input's closed and open chains that take part (open ones
     only for d > 0); outputs: (polyline, closed) per output chain.  Returns
     (failures, figures): the names of the checks that fail with what was
-    measured, and the worst figures of each check."""
+    measured, and the worst figures of each check (in tol)."""
     import shapely
 
     eps = FLAT * tol
@@ -156,34 +187,36 @@ def check(closed_in, open_in, outputs, d, tol):
     if open_out:
         fails.append(f"closed: {open_out} of {len(outputs)} output chains are open")
     region, ref = reference(shapely, closed_in, open_in if d > 0 else [], d, tol)
+    # the boundary of the set the input bounds (not the input's own lines:
+    # a stretch two shapes share, or loops' crossing parts, lie inside it),
+    # and for d > 0 the open chains
+    src = _rings_of(shapely, region) + (list(open_in) if d > 0 else [])
     out_pts = np.vstack([p for p, _ in outputs]) if outputs else np.zeros((0, 2))
     lines = [p for p, _ in outputs if len(p) >= 2]
-    if len(out_pts):
-        # the boundary of the set the input bounds (not the input's own
-        # lines: a stretch two shapes share, or loops' crossing parts, lie
-        # inside it), and for d > 0 the open chains
-        src = _rings_of(shapely, region) + (list(open_in) if d > 0 else [])
-        if src:
-            dist = nearest(shapely, out_pts, src)
-            worst = float(np.max(np.abs(dist - abs(d))))
-            figures["distance"] = worst / tol
-            if worst > lim:
-                k = int(np.argmax(np.abs(dist - abs(d))))
-                fails.append(f"distance: point ({out_pts[k][0]:.6g}, {out_pts[k][1]:.6g}) is {dist[k]:.6g} "
-                             f"from the input, |d| = {abs(d):.6g} (off by {worst / tol:.3g} tol)")
-        rings = _rings_of(shapely, ref)
-        if not rings:
-            fails.append(f"outside: {len(outputs)} output chains where the offset vanishes")
-        else:
-            dist = nearest(shapely, out_pts, rings)
-            worst = float(np.max(dist))
-            figures["outside"] = worst / tol
-            if worst > lim:
-                k = int(np.argmax(dist))
-                fails.append(f"outside: point ({out_pts[k][0]:.6g}, {out_pts[k][1]:.6g}) is {worst:.6g} "
-                             f"off the true offset ({worst / tol:.3g} tol)")
+    if len(out_pts) and not src:
+        fails.append(f"outside: {len(outputs)} output chains from an input that bounds nothing")
+    elif len(out_pts):
+        dist = nearest(shapely, out_pts, src)
+        worst = float(np.max(np.abs(dist - abs(d))))
+        figures["distance"] = worst / tol
+        if worst > lim:
+            k = int(np.argmax(np.abs(dist - abs(d))))
+            fails.append(f"distance: point ({out_pts[k][0]:.6g}, {out_pts[k][1]:.6g}) is {dist[k]:.6g} "
+                         f"from the input, |d| = {abs(d):.6g} (off by {worst / tol:.3g} tol)")
+        # at |d| from the input, a point is on the offset's boundary exactly
+        # when it lies on the right side: inside the region for d < 0,
+        # outside it for d > 0 (the margin is |d|, not tol)
+        inside = shapely.contains_xy(region, out_pts[:, 0], out_pts[:, 1]) if not region.is_empty \
+            else np.zeros(len(out_pts), bool)
+        wrong = np.flatnonzero(inside != (d < 0))
+        figures["outside"] = float(len(wrong))
+        if len(wrong):
+            k = wrong[0]
+            fails.append(f"outside: {len(wrong)} output points on the wrong side of the input, the first "
+                         f"({out_pts[k][0]:.6g}, {out_pts[k][1]:.6g}) ({'outside' if d < 0 else 'inside'} the region)")
     ref_pts = _boundary_points(shapely, ref, max(tol, 1e-300) * 4.0)
-    if len(ref_pts):
+    if len(ref_pts) and src:
+        ref_pts = _on_true_boundary(shapely, ref_pts, src, abs(d))
         if not lines:
             fails.append(f"covered: the output is empty, the true offset is not ({ref.length:.6g} long)")
         else:

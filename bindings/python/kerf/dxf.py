@@ -58,10 +58,53 @@ def _ezdxf():
     return ezdxf
 
 
+def _ellipse_ratios(name):
+    """{handle: group-40 value} of the ELLIPSE entities of an ASCII DXF file,
+    read from its tags (None for a binary file or one that cannot be read
+    so)."""
+    try:
+        with open(name, "rb") as f:
+            raw = f.read()
+    except OSError:
+        return None
+    if raw.startswith(b"AutoCAD Binary DXF"):
+        return None
+    lines = raw.decode("latin-1").splitlines()
+    out, i, n = {}, 0, len(lines) - 1
+    while i < n:
+        if lines[i].strip() == "0" and lines[i + 1].strip() == "ELLIPSE":
+            handle, ratio, j = None, None, i + 2
+            while j < n and lines[j].strip() != "0":
+                code, value = lines[j].strip(), lines[j + 1].strip()
+                if code == "5":
+                    handle = value
+                elif code == "40":
+                    try:
+                        ratio = float(value)
+                    except ValueError:
+                        ratio = None
+                j += 2
+            if handle is not None and ratio is not None:
+                out[handle] = ratio
+            i = j
+        else:
+            i += 2 if lines[i].strip() != "0" else 2
+    return out
+
+
 class _Reader:
     def __init__(self, name, scale):
         self.name = name
         self.s = scale
+        self._ratios = False  # not read yet
+
+    def raw_ratio(self, handle, loaded):
+        """The ratio an ELLIPSE has in the file itself (ezdxf keeps at most 1)."""
+        if self._ratios is False:
+            self._ratios = _ellipse_ratios(self.name)
+        if not self._ratios or handle is None:
+            return loaded
+        return self._ratios.get(str(handle), loaded)
 
     def pt(self, p, where):
         x, y = float(p[0]) * self.s, float(p[1]) * self.s
@@ -116,6 +159,10 @@ def _entity_pieces(rd, e, where):
         c = rd.pt(e.dxf.center, where)
         u = np.array([e.dxf.major_axis[0], e.dxf.major_axis[1]], dtype=np.float64) * rd.s
         ratio = float(e.dxf.ratio)
+        if ratio == 1.0:
+            # ezdxf clamps a ratio above 1 to 1 when it loads the file:
+            # the file's own value (the "major" axis is then the minor one)
+            ratio = rd.raw_ratio(e.dxf.get("handle", None), ratio)
         if not (0 < ratio < math.inf) or not np.linalg.norm(u) > 0:
             raise DXFError(f"{where}: ellipse with major axis ({u[0]:g}, {u[1]:g}) and ratio {ratio:g} is degenerate")
         v = ratio * np.array([-u[1], u[0]])

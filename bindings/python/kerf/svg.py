@@ -462,10 +462,13 @@ def read_svg(source, layers=None):
             segments = list(path)
         except Exception as e:  # svgelements raises assorted errors on bad data
             raise SVGError(f"{where}: cannot be parsed ({e})") from None
-        cur, closed = [], False
+        cur, closed, drawn = [], False, False
 
         def flush():
-            nonlocal cur
+            nonlocal cur, drawn
+            if drawn and not cur:
+                skipped.setdefault("zero-size subpath", []).append(label)
+            drawn = False
             if cur:
                 chain_closed = closed or float(np.linalg.norm(cur[-1].points[-1] - cur[0].points[0])) <= 1e-9 * (
                     1.0 + float(np.abs(cur[0].points[0]).max()))
@@ -494,6 +497,7 @@ def read_svg(source, layers=None):
                 flush()
                 closed = False
                 continue
+            drawn = True
             if isinstance(s, se.Line):
                 p0, p1 = fr.pt(s.start, where), fr.pt(s.end, where)
                 if float(np.linalg.norm(p1 - p0)) > 0:

@@ -1,0 +1,349 @@
+"""Real drawings' failure classes, each as a small synthetic file: what the
+kerf command does with a drawing's chains (closed ones the region, open
+ones outlined), degenerate segments, DXF as CAD programs write it, gaps,
+and what is not offset.  Offsets are checked against closed forms and
+against the independent checker of tools/bench/offset_check.py (dense
+flattening, shapely's buffer)."""
+
+import math
+import os
+import sys
+
+import ezdxf
+import numpy as np
+import pytest
+
+import kerf
+from kerf import io as kio
+from kerf.curves import Bezier, Curve
+from kerf.drawing import IncompleteOffsetError, dangling_ends, offset_drawing, read_drawing
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tools", "bench"))
+import offset_check  # noqa: E402
+from test_io_cli import run_kerf  # noqa: E402
+
+
+def area(c):
+    t = np.linspace(c.domain[0], c.domain[1], 4000 * len(c) + 1)
+    p = c.eval(t)
+    return 0.5 * float(np.sum(p[:-1, 0] * p[1:, 1] - p[1:, 0] * p[:-1, 1]))
+
+
+def svg(body, w=120, h=60):
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}mm" height="{h}mm" viewBox="0 0 {w} {h}">'
+            f"{body}</svg>")
+
+
+def check_against_reference(chains, out, d, tol):
+    """The independent checker's failures (none expected)."""
+    eps = offset_check.FLAT * tol
+    closed = [offset_check.flatten(c, eps) for c in chains if c.closed]
+    opened = [offset_check.flatten(c, eps) for c in chains if not c.closed]
+    outs = [(offset_check.flatten(c, eps), c.closed) for c in out]
+    fails, _ = offset_check.check(closed, opened, outs, d, tol)
+    return fails
+
+
+# ---- 1. one open curve no longer switches the whole file to raw offsets ----------
+
+
+RECT_AND_LINE = svg('<rect x="10" y="10" width="100" height="30" fill="none" stroke="black"/>'
+                    '<path d="M 115 5 L 115 45" fill="none" stroke="black"/>')
+
+
+def test_rectangle_and_line_give_the_grown_rectangle_and_the_lines_outline(tmp_path):
+    src, out = tmp_path / "rl.svg", tmp_path / "o.json"
+    src.write_text(RECT_AND_LINE)
+    p = run_kerf("offset", src, "-d", "1", "--tol", "1e-6", "-o", out)
+    assert p.returncode == 0, p.stderr
+    loops = kio.load(out)
+    assert len(loops) == 2 and all(c.closed for c in loops)
+    areas = sorted(abs(area(c)) for c in loops)
+    # the line's outline (40 long, round caps) and the rectangle grown by 1
+    assert areas[0] == pytest.approx(40 * 2 + math.pi, rel=1e-6)
+    assert areas[1] == pytest.approx(100 * 30 + 2 * (100 + 30) + math.pi, rel=1e-6)
+    # shrunk, the line has no inside: the rectangle alone
+    p = run_kerf("offset", src, "-d", "-1", "--tol", "1e-6", "-o", out)
+    assert p.returncode == 0, p.stderr
+    (inner,) = kio.load(out)
+    assert abs(area(inner)) == pytest.approx(98 * 28, rel=1e-9)
+    assert "left out" in p.stdout
+
+
+def test_open_modes_and_raw(tmp_path):
+    src, out = tmp_path / "rl.svg", tmp_path / "o.json"
+    src.write_text(RECT_AND_LINE)
+    p = run_kerf("offset", src, "-d", "1", "--open", "skip", "-o", out)
+    assert p.returncode == 0 and len(kio.load(out)) == 1
+    p = run_kerf("offset", src, "-d", "1", "--open", "one-sided", "-o", out)
+    assert p.returncode == 0
+    got = kio.load(out)
+    assert sum(c.closed for c in got) == 1 and sum(not c.closed for c in got) == 1
+    p = run_kerf("offset", src, "-d", "1", "--raw", "-o", out)
+    assert p.returncode == 0 and len(kio.load(out)) == 2 and "achieved error" in p.stdout
+
+
+def test_a_line_across_a_circle_is_one_set_with_it():
+    # the outline of a line through a disc joins the disc's offset: one loop
+    circle = read_drawing_text(svg('<circle cx="50" cy="30" r="20" fill="none" stroke="black"/>'
+                                   '<path d="M 10 30 L 90 30" fill="none" stroke="black"/>'))
+    out = offset_drawing(circle.chains, 2.0, tol=1e-3)
+    assert len(out) == 1 and out[0].closed
+    assert check_against_reference(circle.chains, out, 2.0, 1e-3) == []
+
+
+def read_drawing_text(text, tmp=None, **kw):
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "in.svg")
+        with open(path, "w") as f:
+            f.write(text)
+        return read_drawing(path, **kw)
+
+
+# ---- 2. cubics with coincident control points, short and zero-length segments ---
+
+
+def blob(first):
+    """A closed chain: the cubic `first` from (0, 0) to (10, 0), then round
+    by lines through (10, -10) and (0, -10)."""
+    return Curve([Bezier(first), Bezier([[10, 0], [10, -10]]), Bezier([[10, -10], [0, -10]]),
+                  Bezier([[0, -10], [0, 0]])], closed=True)
+
+
+@pytest.mark.parametrize("first", [
+    [[0, 0], [0, 0], [10, 5], [10, 0]],     # P0 = P1
+    [[0, 0], [3, 5], [10, 0], [10, 0]],     # P2 = P3
+    [[0, 0], [3, 5], [3, 5], [10, 0]],      # P1 = P2 (regular)
+    [[0, 0], [0, 0], [0, 0], [10, 0]],      # P0 = P1 = P2 (a straight cubic)
+    [[0, 0], [10, 0], [10, 0], [10, 0]],    # P1 = P2 = P3
+], ids=["P0=P1", "P2=P3", "P1=P2", "P0=P1=P2", "P1=P2=P3"])
+@pytest.mark.parametrize("d", [0.5, -0.5])
+def test_cubics_with_coincident_control_points_are_smooth_curves(first, d):
+    c = blob(first)
+    out = kerf.offset_region([c], d, tol=1e-4)
+    assert out and all(r.closed for r in out)
+    assert check_against_reference([c], out, d, 1e-4) == []
+
+
+def test_the_limit_tangent_at_a_degenerate_end():
+    c = Bezier([[0, 0], [0, 0], [10, 5], [10, 0]])
+    f = c.frame(0.0)
+    near = c.frame(1e-7)
+    assert np.allclose(f["tangent"], near["tangent"], atol=1e-6)
+    assert f["speed"] == 0.0 and f["curvature"] == -math.inf and near["curvature"] < -1e4
+    back = Bezier([[10, 0], [3, 2], [0, 0], [0, 0]]).frame(1.0)
+    assert np.allclose(back["tangent"], Bezier([[10, 0], [3, 2], [0, 0], [0, 0]]).frame(1 - 1e-7)["tangent"],
+                       atol=1e-6)
+
+
+def test_short_and_zero_length_segments(tmp_path):
+    # a closing segment of 10 um and a segment of length 0, in a file
+    src, out = tmp_path / "s.svg", tmp_path / "o.json"
+    src.write_text(svg('<path d="M 10 10 C 30 0 50 20 70 10 L 70 40 L 70 40 L 10 40 L 10 10.01 Z" '
+                       'fill="none" stroke="black"/>'))
+    dr = read_drawing(src)
+    assert len(dr.chains) == 1 and dr.chains[0].closed
+    for d in (0.5, -0.5):
+        p = run_kerf("offset", src, "-d", str(d), "--tol", "1e-3", "-o", out)
+        assert p.returncode == 0, p.stderr
+        assert check_against_reference(dr.chains, kio.load(out), d, 1e-3) == []
+    # a chain of zero length is left out and said
+    src.write_text(svg('<path d="M 5 5 L 5 5" stroke="black"/><rect x="10" y="10" width="5" height="5"/>'))
+    p = run_kerf("offset", src, "-d", "1", "-o", out)
+    assert p.returncode == 0 and "zero-size" in p.stdout
+
+
+# ---- 3. closed input gives closed output, or the run fails ------------------------
+
+
+def test_an_incomplete_offset_fails_and_writes_nothing(tmp_path, monkeypatch, capsys):
+    from kerf import cli, drawing
+
+    src, out = tmp_path / "sq.json", tmp_path / "o.json"
+    sq = Curve([Bezier([[0, 0], [4, 0]]), Bezier([[4, 0], [4, 4]]), Bezier([[4, 4], [0, 4]]),
+                Bezier([[0, 4], [0, 0]])], closed=True)
+    kio.dump([sq], src)
+    real = drawing.offset_region
+
+    def broken(curves, d, **kw):  # the kernel's result with a piece missing
+        loops = real(curves, d, **kw)
+        return [Curve(loops[0].segments[:-1])] + loops[1:]
+
+    monkeypatch.setattr(drawing, "offset_region", broken)
+    assert cli.main(["offset", str(src), "-d", "1", "-o", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "the offset of loop 0 is incomplete: 1 open piece" in err and "ending at (" in err
+    assert not out.exists()
+    assert cli.main(["offset", str(src), "-d", "1", "-o", str(out), "--allow-partial"]) == 0
+    assert "incomplete" in capsys.readouterr().out and out.exists()
+    with pytest.raises(IncompleteOffsetError):
+        offset_drawing([sq], 1.0, tol=1e-3)
+
+
+def test_exit_statuses(tmp_path):
+    src, out = tmp_path / "rl.svg", tmp_path / "o.json"
+    src.write_text(RECT_AND_LINE)
+    assert run_kerf("offset", src, "-d", "1", "-o", out).returncode == 0
+    p = run_kerf("offset", src, "-d", "1", "--open", "sideways", "-o", out)
+    assert p.returncode == 2
+    bad = tmp_path / "bad.svg"
+    bad.write_text("<svg><!-- a -- b --></svg>")
+    out.unlink()
+    p = run_kerf("offset", bad, "-d", "1", "-o", out)
+    assert p.returncode == 2 and "bad.svg" in p.stderr and not out.exists()
+    p = run_kerf("offset", src, "-d", "1", "-o", tmp_path / "nodir" / "o.json")
+    assert p.returncode == 2 and "does not exist" in p.stderr
+    p = run_kerf("offset", "--help")
+    assert "exit status" in p.stdout and "incomplete" in p.stdout
+
+
+# ---- 4. DXF the way CAD files are ----------------------------------------------
+
+
+def cad_dxf(path):
+    doc = ezdxf.new("R2010")
+    doc.header["$INSUNITS"] = 4
+    blk = doc.blocks.new("TILE")
+    for a, b in (((0, 0), (10, 0)), ((10, 0), (10, 10)), ((10, 10), (0, 10)), ((0, 10), (0, 0))):
+        blk.add_line(a, b)
+    inner = doc.blocks.new("PAIR")
+    inner.add_blockref("TILE", (0, 0))
+    inner.add_blockref("TILE", (20, 0), dxfattribs={"rotation": 90, "xscale": 0.5, "yscale": 0.5})
+    msp = doc.modelspace()
+    msp.add_blockref("PAIR", (0, 0))
+    # a square of LINEs with one edge drawn twice and overlapping halves
+    for a, b in (((50, 0), (60, 0)), ((60, 0), (60, 10)), ((60, 10), (50, 10)), ((50, 10), (50, 0)),
+                 ((50, 0), (60, 0)), ((52, 0), (58, 0))):
+        msp.add_line(a, b, dxfattribs={"layer": "cut"})
+    msp.add_text("part A", dxfattribs={"layer": "notes"})
+    dim = msp.add_linear_dim(base=(50, 15), p1=(50, 10), p2=(60, 10))
+    dim.render()
+    msp.add_ellipse((80, 5), major_axis=(0, 2, 0), ratio=0.5)
+    doc.saveas(path)
+    # an ELLIPSE of ratio 2.5, as some exporters write it (the "major" axis is
+    # the minor one; ezdxf writes at most 1)
+    text = open(path).read()
+    at = text.index("AcDbEllipse")
+    k = text.index("\n 40\n", at)
+    end = text.index("\n", k + 5)
+    open(path, "w").write(text[:k] + "\n 40\n2.5" + text[end:])
+
+
+def test_dxf_with_insert_dimension_and_duplicate_lines(tmp_path):
+    src, out = tmp_path / "cad.dxf", tmp_path / "o.json"
+    cad_dxf(src)
+    dr = read_drawing(src)
+    closed = [c for c in dr.chains if c.closed]
+    assert len(dr.chains) == 4 and len(closed) == 4
+    areas = sorted(abs(area(c)) for c in closed)
+    assert areas == pytest.approx([25, math.pi * 2 * 5, 100, 100], rel=1e-6)
+    assert set(dr.skipped) == {"TEXT", "DIMENSION"}
+    p = run_kerf("offset", src, "-d", "1", "--tol", "1e-6", "-o", out)
+    assert p.returncode == 0, p.stderr
+    assert "DIMENSION" in p.stdout and "TEXT" in p.stdout
+    loops = kio.load(out)
+    assert len(loops) == 4 and all(c.closed for c in loops)
+    assert sorted(abs(area(c)) for c in loops)[2:] == pytest.approx([100 + 40 + math.pi] * 2, rel=1e-6)
+    p = run_kerf("offset", src, "-d", "1", "--layers", "cut", "-o", out)
+    assert p.returncode == 0 and len(kio.load(out)) == 1
+    p = run_kerf("info", src)
+    assert p.returncode == 0 and "cut: 6 entities" in p.stdout and "notes: 1 entity" in p.stdout
+    p = run_kerf("offset", src, "-d", "1", "--layers", "nosuch", "-o", out)
+    assert p.returncode == 2 and "no layer 'nosuch'" in p.stderr
+
+
+def test_damaged_dxf_is_read_in_recover_mode(tmp_path):
+    src = tmp_path / "cad.dxf"
+    doc = ezdxf.new("R12")
+    doc.modelspace().add_circle((0, 0), 5)
+    doc.saveas(src)
+    text = src.read_text().replace("ENDSEC\n  0\nEOF", "ENDSEC\n  0\nEOF\n")
+    # a tag with a broken group code: strict reading fails, recover mode reads it
+    text = text.replace("CIRCLE", "CIRCLE\n999\ncomment", 1)
+    src.write_text(text)
+    dr = read_drawing(src)
+    assert len(dr.chains) == 1
+
+
+# ---- 5. gaps ---------------------------------------------------------------------
+
+
+def test_a_gap_of_0_3_mm_is_closed_with_close_tol(tmp_path):
+    src, out = tmp_path / "gap.svg", tmp_path / "o.json"
+    src.write_text(svg('<path d="M 10 10 L 60 10 L 60 40 L 10 40 L 10 10.3" fill="none" stroke="black"/>'))
+    p = run_kerf("info", src)
+    assert p.returncode == 0 and "dangling ends: 2" in p.stdout and "0.3 from the nearest other end" in p.stdout
+    p = run_kerf("offset", src, "-d", "-1", "-o", out)
+    assert p.returncode == 0 and kio.load(out) == []  # an open chain has no inside
+    p = run_kerf("offset", src, "-d", "-1", "--close-tol", "0.5", "--tol", "1e-6", "-o", out)
+    assert p.returncode == 0, p.stderr
+    (inner,) = kio.load(out)
+    assert abs(area(inner)) == pytest.approx(48 * 28, rel=1e-9)
+
+
+def test_chains_are_joined_end_to_end_within_close_tol():
+    a = Curve([Bezier([[0, 0], [10, 0]])])
+    b = Curve([Bezier([[10.2, 0.1], [10, 9.9]])])
+    c = Curve([Bezier([[0, 10], [10, 10]])])  # drawn the other way round
+    e = Curve([Bezier([[0, 10.2], [0, 0.1]])])
+    ends = dangling_ends([a, b, c, e])
+    assert len(ends) == 8
+    assert min(g for _, _, _, g, _ in ends) == pytest.approx(0.1, abs=1e-12)
+    from kerf.drawing import Drawing, close_gaps
+
+    dr = Drawing([a, b, c, e], ["a", "b", "c", "e"])
+    close_gaps(dr, 0.3)
+    assert len(dr.chains) == 1 and dr.chains[0].closed and len(dr.chains[0]) == 8  # 4 lines, 4 bridges
+
+
+# ---- 6. what is not offset is said -----------------------------------------------
+
+
+def test_svg_text_images_and_hidden_shapes_are_listed(tmp_path):
+    src, out = tmp_path / "t.svg", tmp_path / "o.json"
+    src.write_text(svg('<rect x="10" y="10" width="20" height="20"/><text id="label" x="5" y="5">A</text>'
+                       '<image href="x.png" width="5" height="5"/><circle r="0" cx="3" cy="3"/>'
+                       '<g style="display:none"><rect width="3" height="3"/></g>'
+                       '<path d="M0 0h24v24H0z" stroke="none" fill="none"/>'))
+    p = run_kerf("offset", src, "-d", "1", "-o", out)
+    assert p.returncode == 0, p.stderr
+    line = next(ln for ln in p.stdout.splitlines() if "not offset" in ln)
+    for word in ("5 elements", "1 text: text #1 (id 'label')", "1 image", "zero-size", "display:none",
+                 "invisible"):
+        assert word in line, line
+    assert len(kio.load(out)) == 1
+
+
+def test_svg_fonts_are_refused_by_name(tmp_path):
+    src = tmp_path / "f.svg"
+    src.write_text('<svg xmlns="http://www.w3.org/2000/svg"><defs><font><glyph d="M 0 0 L 1 1 L 1 0 Z"/>'
+                   "</font></defs></svg>")
+    p = run_kerf("offset", src, "-d", "1", "-o", tmp_path / "o.json")
+    assert p.returncode == 2 and "SVG font" in p.stderr
+
+
+# ---- the checker itself ------------------------------------------------------------
+
+
+def test_the_checker_finds_each_kind_of_wrong_offset():
+    sq = Curve([Bezier([[0, 0], [10, 0]]), Bezier([[10, 0], [10, 10]]), Bezier([[10, 10], [0, 10]]),
+                Bezier([[0, 10], [0, 0]])], closed=True)
+    hole = Curve([Bezier([[3, 3], [3, 7]]), Bezier([[3, 7], [7, 7]]), Bezier([[7, 7], [7, 3]]),
+                  Bezier([[7, 3], [3, 3]])], closed=True)
+    tol = 1e-4
+    good = kerf.offset_region([sq, hole], 1.0, tol=tol)
+    assert check_against_reference([sq, hole], good, 1.0, tol) == []
+    outer = max(good, key=lambda c: abs(area(c)))
+    # the hole grown instead of shrunk: right distance, wrong side
+    wrong_side = [outer] + kerf.offset_region([hole], 1.0, tol=tol)
+    assert any(f.startswith("outside") for f in check_against_reference([sq, hole], wrong_side, 1.0, tol))
+    # a loop lost
+    assert any(f.startswith("covered") for f in check_against_reference([sq, hole], [outer], 1.0, tol))
+    # off by 2 tol
+    moved = kerf.offset_region([sq, hole], 1.0 + 2 * tol, tol=tol)
+    assert any(f.startswith("distance") for f in check_against_reference([sq, hole], moved, 1.0, tol))
+    # an open piece
+    cut = [Curve(outer.segments[:-1])] + [c for c in good if c is not outer]
+    assert any(f.startswith("closed") for f in check_against_reference([sq, hole], cut, 1.0, tol))
