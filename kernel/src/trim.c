@@ -1271,12 +1271,20 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
                 jshape sh;
                 kerf_curve_segment(loop, j, &sj, NULL, NULL, NULL);
                 kerf__eval_point(&in, 1.0, V);
-                kerf_curve_segment(off, next - 1, &last, NULL, NULL, NULL);
-                kerf_curve_segment(off, fi, &first, NULL, NULL, NULL);
-                kerf__eval_point(&last, 1.0, P);
-                kerf__eval_point(&first, 0.0, Q);
                 unit_tangent(&in, 1.0, tP);
                 unit_tangent(&sj, 0.0, tQ);
+                if (next > 0) {
+                    kerf_curve_segment(off, next - 1, &last, NULL, NULL, NULL);
+                    kerf__eval_point(&last, 1.0, P);
+                } else {
+                    /* no offset segment ends here yet (the first input
+                     * segments' offsets were too short to keep): the exact
+                     * offset point, on the right-hand normal */
+                    P[0] = V[0] + d * tP[1];
+                    P[1] = V[1] - d * tP[0];
+                }
+                kerf_curve_segment(off, fi, &first, NULL, NULL, NULL);
+                kerf__eval_point(&first, 0.0, Q);
                 if (push_join(l, V, P, Q, tP, tQ, d, o, &in, &sj, &sh)) goto nomem;
                 if (sh.n > 0) {
                     /* the corner ends segment i and starts segment j (in
