@@ -14,7 +14,8 @@ table per folder and the times (median, p95, max, the slowest files).
 Each run of `kerf offset` is the command's own main() in a forked child of a
 worker that has imported kerf once (the same code path as the installed
 command, without paying Python's start-up per file).  Exit status: 0 when
-nothing is wrong or failed, 1 otherwise.
+nothing is wrong or failed, 1 otherwise (--fail-on crash: 1 only when kerf
+died of a signal or with a traceback; CI's stage, until every file passes).
 """
 
 from __future__ import annotations
@@ -200,6 +201,9 @@ def main(argv=None):
     ap.add_argument("--only", default=None, help="only files whose path contains this")
     ap.add_argument("--quiet", action="store_true", help="print only the runs that are not ok, and the summary")
     ap.add_argument("--json", default=None, help="also write every row to this file")
+    ap.add_argument("--fail-on", default="any", choices=["any", "crash"],
+                    help="exit 1 when any run is wrong or failed (any, the default), or only when kerf "
+                         "crashed: died of a signal or raised a traceback (crash)")
     args, extra = ap.parse_known_args(argv)
     args.extra = extra + ([] if args.close_tol is None else ["--close-tol", repr(args.close_tol)])
     root = os.path.abspath(args.dir)
@@ -219,6 +223,11 @@ def main(argv=None):
     if args.json:
         with open(args.json, "w") as f:
             json.dump(rows, f, indent=1)
+    if args.fail_on == "crash":
+        crashed = [r for r in rows if r["why"].startswith("exit -") or r["why"].startswith("exit 70")]
+        for r in crashed:
+            print(f"crashed: {r['file']} d {r['d']:+.4g}: {r['why']}")
+        return 1 if crashed else 0
     return 0 if all(r["result"] in ("ok", "refused") for r in rows) else 1
 
 

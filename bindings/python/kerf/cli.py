@@ -365,7 +365,7 @@ def cmd_plot(args):
     import subprocess
     import tempfile
 
-    from .curves import offset_region
+    from .drawing import offset_drawing
 
     ext = os.path.splitext(args.file)[1].lower()
     tmpdir = None
@@ -373,14 +373,14 @@ def cmd_plot(args):
         if args.d is None and ext in (".json", ".gcode", ".nc", ".ngc"):
             src = args.file
         else:
-            curves = kio.load_any(args.file)
-            chains = [_as_curve(c) for c in curves]
+            from .drawing import read_drawing
+
+            dr = read_drawing(args.file)
+            chains = dr.chains
             if args.d is not None and args.d != 0.0:
-                results = []
-                closed = [c for c in chains if c.closed]
-                if closed:
-                    results += offset_region(closed, args.d, tol=args.tol, join=args.join)
-                results += [c.offset(args.d, tol=args.tol).curve for c in chains if not c.closed]
+                # the rules of kerf offset: the closed chains' region, open
+                # chains outlined for d > 0 and left out for d < 0
+                results = offset_drawing(chains, args.d, tol=args.tol, join=args.join, labels=dr.labels)
                 print(f"  offset by d = {_fmt(args.d)}: {len(results)} paths")
             else:
                 results = chains
