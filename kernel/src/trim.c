@@ -2357,6 +2357,23 @@ static int join_open_chains(kerf_curve **loops, size_t *count, double eps, const
  * collapse_tiny, untangle and split_pinch; open chains joined with
  * join_open); *sharpest receives the smallest acute angle at a joint where
  * trimming cut (pi/2 if none). */
+/* Whether the closed chain of segments v[0..len) is thin: twice its area
+ * at most width times its length (control polygons' area and length: the
+ * exact ones differ by far less than the factor that separates a
+ * swallowtail's remnant from a hole). */
+static int thin_chain(const kerf_bezier *v, size_t len, double width)
+{
+    double A = 0.0, L = 0.0;
+    size_t k, i;
+    for (k = 0; k < len; ++k)
+        for (i = 0; i < v[k].degree; ++i) {
+            const double *p = v[k].points + 2 * i, *q = p + 2;
+            A += p[0] * q[1] - q[0] * p[1];
+            L += hypot(q[0] - p[0], q[1] - p[1]);
+        }
+    return fabs(A) <= width * L;
+}
+
 static kerf_status build_loops(plist *kept, double jtol, double tol, double fillet, int join_open,
                                const kerf_allocator *alloc, kerf_region *out, double *sharpest)
 {
@@ -2532,8 +2549,12 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
             for (k = 0; k < len; ++k) v[k] = pview(&kept->p[idx[k]]);
         }
         /* a closed chain smaller (after snapping) than the chaining distance
-         * is what is left of a swallowtail whose pieces all lie within tol of
-         * |d|: at this tolerance it has no interior, so it is no offset loop */
+         * and thin (mean width 2 |area| / length at most KERF_TRIM_SLIVER
+         * tol) is what is left of a swallowtail whose pieces all lie within
+         * tol of |d|: at this tolerance it has no interior, so it is no
+         * offset loop.  A small loop wider than that is a hole or an island
+         * of the offset (three offsets that just fail to cover a spot leave
+         * one of a few tol) and stays. */
         if (closed) {
             double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL }, bl[2], bh[2];
             size_t k, q;
@@ -2544,7 +2565,7 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
                     hi[q] = fmax(hi[q], bh[q]);
                 }
             }
-            if (hypot(hi[0] - lo[0], hi[1] - lo[1]) < jtol) continue;
+            if (hypot(hi[0] - lo[0], hi[1] - lo[1]) < jtol && thin_chain(v, len, KERF_TRIM_SLIVER * tol)) continue;
         }
         if (nl == cap) {
             kerf_curve **nlp = (kerf_curve **)kerf__enlarge(alloc, loops, nl, 2 * cap, sizeof *nlp);

@@ -347,3 +347,19 @@ def test_the_checker_finds_each_kind_of_wrong_offset():
     # an open piece
     cut = [Curve(outer.segments[:-1])] + [c for c in good if c is not outer]
     assert any(f.startswith("closed") for f in check_against_reference([sq, hole], cut, 1.0, tol))
+
+
+@pytest.mark.parametrize("delta", [2e-3, 4e-3])
+def test_a_small_hole_among_three_offsets_is_kept(delta):
+    # three unit circles on a triangle, grown until the spot in the middle is
+    # delta short of being covered: a hole of a few tol that the trimming
+    # took for a swallowtail's remnant (smaller than the chaining distance)
+    from kerf.arcs import circle_arc
+
+    rc = 10.0 / math.sqrt(3.0)
+    cs = [Curve(circle_arc(np.array([rc * math.cos(a), rc * math.sin(a)]), 1.0, 0.0, 2 * math.pi), closed=True)
+          for a in (math.pi / 2, math.pi / 2 + 2 * math.pi / 3, math.pi / 2 + 4 * math.pi / 3)]
+    d, tol = rc - 1.0 - delta, 1e-3
+    out = kerf.offset_region(cs, d, tol=tol)
+    assert len(out) == 2
+    assert check_against_reference(cs, out, d, tol) == []
