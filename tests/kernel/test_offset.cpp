@@ -355,3 +355,70 @@ TEST_CASE("the measure refines every competitive peak (a case where the worst sa
         CHECK(res.independent <= 1.02 * res.driver + 1e-3 * tol);
     }
 }
+
+namespace {
+
+// Distance from q to the nearest point of any segment of c.
+double dist_to(const kerf_curve *c, const double *q)
+{
+    double best = HUGE_VAL;
+    for (size_t i = 0; i < kerf_curve_segment_count(c); ++i) {
+        kerf_bezier s;
+        double dd;
+        kerf_curve_segment(c, i, &s, nullptr, nullptr, nullptr);
+        if (kerf_bezier_nearest(&s, q, nullptr, nullptr, &dd, nullptr) == KERF_OK) best = std::min(best, dd);
+    }
+    return best;
+}
+
+} // namespace
+
+TEST_CASE("cubics with coincident control points are offset with their limit tangents", "[offset][oracle]")
+{
+    // P0 = P1, P2 = P3 and P0 = P1 = P2: smooth curves whose r' vanishes at
+    // an end (KERF_ERR_DEGENERATE before); checked by dense sampling both
+    // ways: the offset's points at |d| from the cubic, the exact offset's
+    // points (inside the segment, where r' != 0) on the offset
+    const std::vector<std::vector<double>> cases = {
+        { 0, 0, 0, 0, 10, 5, 10, 0 }, { 0, 0, 3, 5, 10, 0, 10, 0 }, { 0, 0, 0, 0, 0, 0, 10, 0 } };
+    const double tol = 1e-5;
+    for (const auto &pts : cases)
+        for (double d : { 0.5, -0.5 }) {
+            kt::Seg s;
+            s.degree = 3;
+            s.pts = pts;
+            CurvePtr c, out;
+            c.c = chain({ s });
+            kerf_report rep = KERF_REPORT_INIT;
+            kerf_status st = kerf_curve_offset(c.c, d, tol, nullptr, nullptr, &out.c, &rep);
+            INFO("d " << d << " P1 " << pts[2] << "," << pts[3] << ": " << rep.message);
+            REQUIRE(st >= 0);
+            double worst = 0.0, back = 0.0;
+            for (size_t i = 0; i < kerf_curve_segment_count(out.c); ++i) {
+                kerf_bezier o;
+                kerf_curve_segment(out.c, i, &o, nullptr, nullptr, nullptr);
+                for (int k = 0; k <= 64; ++k) {
+                    double q[2];
+                    REQUIRE(kerf_bezier_eval(&o, k / 64.0, q, nullptr) == KERF_OK);
+                    worst = std::max(worst, std::fabs(dist_to(c.c, q) - std::fabs(d)));
+                }
+            }
+            kerf_bezier in = s.view();
+            for (int k = 1; k < 2000; ++k) {
+                kerf_frame f;
+                REQUIRE(kerf_bezier_frame(&in, k / 2000.0, &f, nullptr) == KERF_OK);
+                double q[2] = { f.point[0] + d * f.normal[0], f.point[1] + d * f.normal[1] };
+                if (1.0 + d * f.curvature <= 0.0) continue; // past a cusp: not on a regular offset
+                back = std::max(back, dist_to(out.c, q));
+            }
+            CHECK(worst <= 1.01 * tol);
+            CHECK(back <= 1.01 * tol);
+            // the frame at the degenerate end is the limit one
+            kerf_frame f0, f1;
+            double t = pts[2] == pts[0] && pts[3] == pts[1] ? 0.0 : 1.0;
+            REQUIRE(kerf_bezier_frame(&in, t, &f0, nullptr) == KERF_OK);
+            REQUIRE(kerf_bezier_frame(&in, t == 0.0 ? 1e-7 : 1.0 - 1e-7, &f1, nullptr) == KERF_OK);
+            CHECK(f0.speed == 0.0);
+            CHECK(std::hypot(f0.tangent[0] - f1.tangent[0], f0.tangent[1] - f1.tangent[1]) < 1e-5);
+        }
+}
