@@ -363,3 +363,27 @@ def test_a_small_hole_among_three_offsets_is_kept(delta):
     out = kerf.offset_region(cs, d, tol=tol)
     assert len(out) == 2
     assert check_against_reference(cs, out, d, tol) == []
+
+
+def test_fine_polylines_are_simplified_within_a_twentieth_of_tol():
+    # a circle exported as 6 000 chords: Douglas-Peucker within 0.05 tol
+    # leaves a few dozen, every dropped vertex within that of the rest, and
+    # the offset (the kernel getting 0.95 tol) within tol of the exact one
+    from kerf.drawing import SIMPLIFY_REL, simplify_lines
+
+    t = np.linspace(0.0, 2 * math.pi, 6001)[:-1]
+    pts = np.c_[3 * np.cos(t), 3 * np.sin(t)]
+    ring = Curve([Bezier([pts[i], pts[(i + 1) % len(pts)]]) for i in range(len(pts))], closed=True)
+    tol = 0.01
+    eps = SIMPLIFY_REL * tol
+    s = simplify_lines(ring, eps)
+    assert s.closed and 20 < len(s) < 200
+    import shapely
+
+    simple = shapely.LinearRing([sg.points[0] for sg in s.segments])
+    assert max(simple.distance(shapely.Point(p)) for p in pts) <= eps * (1 + 1e-9)
+    for d in (6.0, -1.0):
+        out = offset_drawing([ring], d, tol=tol)
+        assert check_against_reference([ring], out, d, tol) == []
+    # curved segments and short runs are left alone
+    assert simplify_lines(blob([[0, 0], [3, 5], [9, 0.7], [10, 0]]), eps).segments[0].degree == 3

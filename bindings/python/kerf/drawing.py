@@ -308,6 +308,78 @@ def _clusters(chains, reach):
     return list(groups.values())
 
 
+# Runs of straight segments are simplified (Douglas-Peucker) within this
+# fraction of tol before offsetting, and the kernel gets the rest of tol:
+# fine polyline exports (a circle as 6 000 chords of 2 um) otherwise make
+# every raw piece overlap every other (quadratic trimming), while 5 % of the
+# tolerance is far below what a user sees and leaves 95 % to the offset.
+SIMPLIFY_REL = 0.05
+
+
+def _dp(pts, eps):
+    """Indices of the points Douglas-Peucker keeps within eps (the first and
+    the last always): every dropped point lies within eps of the chord that
+    replaces it, so the polylines are within eps of each other."""
+    keep = np.zeros(len(pts), bool)
+    keep[0] = keep[-1] = True
+    stack = [(0, len(pts) - 1)]
+    while stack:
+        i, j = stack.pop()
+        if j <= i + 1:
+            continue
+        a, b = pts[i], pts[j]
+        ab = b - a
+        L2 = float(ab @ ab)
+        q = pts[i + 1:j] - a
+        if L2 > 0:
+            t = np.clip(q @ ab / L2, 0.0, 1.0)
+            dist = np.linalg.norm(q - t[:, None] * ab, axis=1)
+        else:
+            dist = np.linalg.norm(q, axis=1)
+        k = int(np.argmax(dist))
+        if dist[k] > eps:
+            m = i + 1 + k
+            keep[m] = True
+            stack += [(i, m), (m, j)]
+    return np.flatnonzero(keep)
+
+
+def simplify_lines(chain, eps):
+    """The chain with each run of consecutive straight (integral, degree 1)
+    segments replaced by fewer lines within eps (Douglas-Peucker); curved
+    segments are kept as they are.  A chain with nothing to drop is returned
+    as it is."""
+    segs = list(chain.segments)
+    straight = [sg.degree == 1 and sg.weights is None for sg in segs]
+    if sum(straight) < 3:
+        return chain
+    n = len(segs)
+    start = 0
+    if chain.closed and not all(straight):
+        start = next(i for i in range(n) if not straight[i])  # runs never wrap past a curved segment
+        segs = segs[start:] + segs[:start]
+        straight = straight[start:] + straight[:start]
+    out, i, changed = [], 0, False
+    while i < n:
+        if not straight[i]:
+            out.append(segs[i])
+            i += 1
+            continue
+        j = i
+        while j < n and straight[j]:
+            j += 1
+        pts = np.array([sg.points[0][:2] for sg in segs[i:j]] + [segs[j - 1].points[-1][:2]])
+        if chain.closed and i == 0 and j == n:
+            far = int(np.argmax(np.linalg.norm(pts - pts[0], axis=1)))  # a closed polygon: split at its far point
+            idx = np.concatenate([_dp(pts[:far + 1], eps), far + _dp(pts[far:], eps)[1:]])
+        else:
+            idx = _dp(pts, eps)
+        changed = changed or len(idx) < len(pts)
+        out += [Bezier([pts[a], pts[b]]) for a, b in zip(idx[:-1], idx[1:])]
+        i = j
+    return Curve(out, closed=chain.closed) if changed else chain
+
+
 def _incomplete(results, chains, labels):
     """The message for open output chains of closed input: the first gap's
     position and the input chain nearest to it."""
@@ -327,7 +399,10 @@ def offset_drawing(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="a
     d > 0 by the outlines of the open chains with caps ``cap`` (open=
     "outline"), or with the open chains offset on the side of d
     ("one-sided"), or without them ("skip").  Groups of chains whose
-    offsets cannot meet are offset separately.  labels: a name per chain
+    offsets cannot meet are offset separately; runs of straight segments are
+    simplified within SIMPLIFY_REL tol first (the offset keeps the rest of
+    tol: within tol of the exact offset of the input as given).  labels: a
+    name per chain
     for messages.  Raises IncompleteOffsetError when closed input or an
     outline gives open output (allow_partial: a DrawingWarning instead)."""
     from ._errors import InvalidArgumentError
@@ -351,6 +426,8 @@ def offset_drawing(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="a
         names = [labels[i] for i in keep]
     if not work or d == 0:
         return [c for c in work] if d == 0 else []
+    work = [simplify_lines(c, SIMPLIFY_REL * tol) for c in work]
+    tol = (1.0 - SIMPLIFY_REL) * tol
     results = []
     groups = _clusters(work, 2.0 * abs(d) + tol)
     for g in (progress(groups) if progress else groups):
