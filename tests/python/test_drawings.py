@@ -377,7 +377,7 @@ def test_fine_polylines_are_simplified_within_a_twentieth_of_tol():
     tol = 0.01
     eps = SIMPLIFY_REL * tol
     s = simplify_lines(ring, eps)
-    assert s.closed and 20 < len(s) < 200
+    assert s.closed and 100 < len(s) < 400  # (a chord of sagitta 5e-4 on radius 3 spans 2 acos(1 - 5e-4 / 3) rad)
     import shapely
 
     simple = shapely.LinearRing([sg.points[0] for sg in s.segments])
