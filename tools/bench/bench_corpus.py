@@ -88,8 +88,15 @@ def _last_message(text):
 def drawing_chains(path, close_tol):
     """The input chains as kerf reads them (the checker compares the offset
     with them; the reading itself is checked by the tests)."""
-    from kerf.drawing import read_drawing
+    try:
+        from kerf.drawing import read_drawing
+    except ImportError:  # a kerf before kerf.drawing (to compare versions): its plain reader
+        from kerf import io as kio
 
+        chains = [c.to_curve() if hasattr(c, "to_curve") else c for c in kio.load_any(path)]
+        lo = np.min([c.bbox()[0] for c in chains], axis=0)
+        hi = np.max([c.bbox()[1] for c in chains], axis=0)
+        return chains, float(np.hypot(*(hi - lo)))
     dr = read_drawing(path, close_tol=close_tol)
     return dr.chains, dr.size()
 
@@ -111,7 +118,7 @@ def _warm():
     import shapely  # noqa: F401
     import svgelements  # noqa: F401
 
-    from kerf import cli, dxf, svg  # noqa: F401
+    from kerf import cli, dxf, svg  # noqa: F401  (the same modules the runs use)
 
 
 def one(task):
