@@ -127,6 +127,26 @@ static int push(build *b, const rows *r, double t0)
     return 0;
 }
 
+/* piece := the quadratic p0, mid, e (a line p0, e when mid is NULL), in
+ * the packed form of its segment's kind (weights 1 when rational). */
+static void set_piece(rows *piece, const double *p0, const double *mid, const double *e, size_t dim)
+{
+    double pts[3 * KERF_MAX_DIM], w[3] = { 1.0, 1.0, 1.0 };
+    kerf_bezier q;
+    size_t k, n = mid ? 2 : 1;
+    for (k = 0; k < dim; ++k) {
+        pts[k] = p0[k];
+        if (mid) pts[dim + k] = mid[k];
+        pts[n * dim + k] = e[k];
+    }
+    q.degree = n;
+    q.dim = dim;
+    q.points = pts;
+    q.weights = piece->rational ? w : NULL;
+    piece->n = n;
+    kerf__pack(&q, piece->h);
+}
+
 /* The short piece at the start of r (r' = 0 there) as a quadratic or a
  * line into *piece, the rest into *rest; tau: the split parameter. */
 static void split_start(const rows *r, double size, double h, rows *piece, rows *rest, double *tau)
@@ -171,32 +191,11 @@ static void split_start(const rows *r, double size, double h, rows *piece, rows 
         piece->rational = r->rational;
         piece->stride = dim + (size_t)r->rational;
         if (s > 0.0 && u > 0.0 && s < 2.0 * L && u < 2.0 * L) {
-            double pts[3 * KERF_MAX_DIM], w[3] = { 1.0, 1.0, 1.0 };
-            kerf_bezier q;
-            for (k = 0; k < dim; ++k) {
-                pts[k] = p0[k];
-                pts[dim + k] = p0[k] + s * t0[k];
-                pts[2 * dim + k] = e[k];
-            }
-            q.degree = 2;
-            q.dim = dim;
-            q.points = pts;
-            q.weights = r->rational ? w : NULL;
-            piece->n = 2;
-            kerf__pack(&q, piece->h);
+            double mid[KERF_MAX_DIM];
+            for (k = 0; k < dim; ++k) mid[k] = p0[k] + s * t0[k];
+            set_piece(piece, p0, mid, e, dim);
         } else {
-            double pts[2 * KERF_MAX_DIM], w[2] = { 1.0, 1.0 };
-            kerf_bezier q;
-            for (k = 0; k < dim; ++k) {
-                pts[k] = p0[k];
-                pts[dim + k] = e[k];
-            }
-            q.degree = 1;
-            q.dim = dim;
-            q.points = pts;
-            q.weights = r->rational ? w : NULL;
-            piece->n = 1;
-            kerf__pack(&q, piece->h);
+            set_piece(piece, p0, NULL, e, dim);
         }
     }
     /* the piece ends exactly where the rest starts */

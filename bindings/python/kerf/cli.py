@@ -201,11 +201,7 @@ def _close_for_filling(dr):
                 segs.append(Bezier([a, b]))
             dr.chains[i] = Curve(segs, closed=True)
         keep.append(i)
-    dr.chains = [dr.chains[i] for i in keep]
-    dr.labels = [dr.labels[i] for i in keep]
-    dr.layers = [dr.layers[i] for i in keep]
-    if dr.fills is not None:
-        dr.fills = [dr.fills[i] for i in keep]
+    dr.keep(keep)
 
 
 def _fills_for(args, dr):

@@ -31,7 +31,7 @@ import numpy as np
 
 from ._errors import KerfError, KerfWarning
 from .chaining import Grid, chain_pieces
-from .curves import Bezier, BSpline, Curve, fill_region, offset_region
+from .curves import Bezier, Curve, _as_chain, fill_region, offset_region
 
 __all__ = ["Drawing", "read_drawing", "offset_drawing", "close_gaps", "dangling_ends", "IncompleteOffsetError",
            "DrawingWarning", "OPEN_MODES", "CLOSE_TOL_REL"]
@@ -68,6 +68,15 @@ class Drawing:
         self.layer_counts = None  # {layer: entities} where the format counts them
         self.fills = None  # SVG: (shape, fill-rule) per chain
 
+    def keep(self, indices):
+        """Keep only the chains at these indices (with their labels, layers
+        and fills), in place."""
+        self.chains = [self.chains[i] for i in indices]
+        self.labels = [self.labels[i] for i in indices]
+        self.layers = [self.layers[i] for i in indices]
+        if self.fills is not None:
+            self.fills = [self.fills[i] for i in indices]
+
     def size(self):
         """The diagonal of the chains' box (1 for an empty drawing)."""
         if not self.chains:
@@ -88,14 +97,6 @@ class Drawing:
             parts.append(f"{len(names)} {kind}{more}")
         total = sum(len(v) for v in self.skipped.values())
         return f"{self.name}: {total} element{'s' if total != 1 else ''} not offset ({'; '.join(parts)})"
-
-
-def _as_chain(c):
-    if isinstance(c, BSpline):
-        return c.to_curve()
-    if isinstance(c, Bezier):
-        return Curve([c])
-    return c
 
 
 def read_drawing(path, close_tol=None, layers=None):
@@ -157,11 +158,7 @@ def _drop_copies(dr, eps):
             seen.add(key)
         keep.append(i)
     if len(keep) < len(dr.chains):
-        dr.chains = [dr.chains[i] for i in keep]
-        dr.labels = [dr.labels[i] for i in keep]
-        dr.layers = [dr.layers[i] for i in keep]
-        if dr.fills is not None:
-            dr.fills = [dr.fills[i] for i in keep]
+        dr.keep(keep)
 
 
 def _drop_dots(dr, eps):
