@@ -180,4 +180,18 @@ inline std::vector<double> eval(const kerf_bspline &s, double t)
     return p;
 }
 
+// Distance from q to the nearest point of any segment of chain c (each
+// segment's global nearest point: the dense-sampling oracles' measure).
+inline double curve_distance(const kerf_curve *c, const double *q)
+{
+    double best = HUGE_VAL;
+    for (size_t k = 0; k < kerf_curve_segment_count(c); ++k) {
+        kerf_bezier s;
+        double dd;
+        kerf_curve_segment(c, k, &s, nullptr, nullptr, nullptr);
+        if (kerf_bezier_nearest(&s, q, nullptr, nullptr, &dd, nullptr) == KERF_OK && dd < best) best = dd;
+    }
+    return best;
+}
+
 } // namespace kt

@@ -356,22 +356,6 @@ TEST_CASE("the measure refines every competitive peak (a case where the worst sa
     }
 }
 
-namespace {
-
-// Distance from q to the nearest point of any segment of c.
-double dist_to(const kerf_curve *c, const double *q)
-{
-    double best = HUGE_VAL;
-    for (size_t i = 0; i < kerf_curve_segment_count(c); ++i) {
-        kerf_bezier s;
-        double dd;
-        kerf_curve_segment(c, i, &s, nullptr, nullptr, nullptr);
-        if (kerf_bezier_nearest(&s, q, nullptr, nullptr, &dd, nullptr) == KERF_OK) best = std::min(best, dd);
-    }
-    return best;
-}
-
-} // namespace
 
 TEST_CASE("cubics with coincident control points are offset with their limit tangents", "[offset][oracle]")
 {
@@ -400,7 +384,7 @@ TEST_CASE("cubics with coincident control points are offset with their limit tan
                 for (int k = 0; k <= 64; ++k) {
                     double q[2];
                     REQUIRE(kerf_bezier_eval(&o, k / 64.0, q, nullptr) == KERF_OK);
-                    worst = std::max(worst, std::fabs(dist_to(c.c, q) - std::fabs(d)));
+                    worst = std::max(worst, std::fabs(kt::curve_distance(c.c, q) - std::fabs(d)));
                 }
             }
             kerf_bezier in = s.view();
@@ -409,7 +393,7 @@ TEST_CASE("cubics with coincident control points are offset with their limit tan
                 REQUIRE(kerf_bezier_frame(&in, k / 2000.0, &f, nullptr) == KERF_OK);
                 double q[2] = { f.point[0] + d * f.normal[0], f.point[1] + d * f.normal[1] };
                 if (1.0 + d * f.curvature <= 0.0) continue; // past a cusp: not on a regular offset
-                back = std::max(back, dist_to(out.c, q));
+                back = std::max(back, kt::curve_distance(out.c, q));
             }
             CHECK(worst <= 1.01 * tol);
             CHECK(back <= 1.01 * tol);

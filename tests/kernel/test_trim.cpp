@@ -94,15 +94,7 @@ Region parabola_region()
 double distance_to_region(const kerf_region *reg, const double *q)
 {
     double best = 1e300;
-    for (size_t i = 0; i < kerf_region_loop_count(reg); ++i) {
-        const kerf_curve *c = kerf_region_loop(reg, i);
-        for (size_t k = 0; k < kerf_curve_segment_count(c); ++k) {
-            kerf_bezier s;
-            double dd;
-            kerf_curve_segment(c, k, &s, nullptr, nullptr, nullptr);
-            if (kerf_bezier_nearest(&s, q, nullptr, nullptr, &dd, nullptr) == KERF_OK) best = std::min(best, dd);
-        }
-    }
+    for (size_t i = 0; i < kerf_region_loop_count(reg); ++i) best = std::min(best, kt::curve_distance(kerf_region_loop(reg, i), q));
     return best;
 }
 
