@@ -11,7 +11,7 @@ else()
   set(KERF_TOP_LEVEL OFF)
 endif()
 
-option(KERF_WERROR "Treat warnings as errors" ${KERF_TOP_LEVEL})
+option(KERF_WERROR "Treat warnings as errors (CI turns it on: scripts/test; off for users and packagers)" OFF)
 option(KERF_BUILD_TESTS "Build the tests" ${KERF_TOP_LEVEL})
 option(KERF_BUILD_BENCH "Build the benchmarks" ${KERF_TOP_LEVEL})
 option(KERF_BUILD_PYTHON "Build the Python extension module" OFF)
