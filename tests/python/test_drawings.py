@@ -195,8 +195,9 @@ def test_exit_statuses(tmp_path):
     assert p.returncode == 2 and "bad.svg" in p.stderr and not out.exists()
     p = run_kerf("offset", src, "-d", "1", "-o", tmp_path / "nodir" / "o.json")
     assert p.returncode == 2 and "does not exist" in p.stderr
-    p = run_kerf("offset", "--help")
-    assert "exit status" in p.stdout and "incomplete" in p.stdout
+    for args in (("offset", "--help"), ("--help",)):
+        p = run_kerf(*args)
+        assert "exit status" in p.stdout and "incomplete" in p.stdout and "3  " in p.stdout
 
 
 # ---- 4. DXF the way CAD files are ----------------------------------------------

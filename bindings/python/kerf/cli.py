@@ -4,8 +4,10 @@
     kerf info FILE                        summarise the geometry (JSON, SVG, DXF)
     kerf eval FILE.json -t T [T ...]      points (and derivatives) at parameters
     kerf split FILE.json -t T -o OUT.json split a curve at a parameter
-    kerf offset FILE -d D [--tol T] [--method M] [--trim|--no-trim] [--join J] [--fillet R] [--fill F] -o OUT
-                                          offset at signed distance D (trimmed for closed input);
+    kerf offset FILE -d D [--tol T] [--method M] [--raw] [--open O] [--join J] [--fillet R] [--fill F]
+                [--close-tol LEN] [--layers L] [--allow-partial] -o OUT
+                                          offset a drawing at signed distance D, trimmed: closed chains
+                                          the region, open ones outlined for D > 0 (kerf offset --help);
                                           FILE .json/.svg/.dxf, OUT .json/.svg/.dxf/.gcode (G-code
                                           options: kerf offset --help)
     kerf cusps FILE -d D                  cusps and self-intersections of the offset
@@ -16,7 +18,8 @@
                                           through kerf-plot (docs/plotter.md)
 
 Parameters are those of the curve: a B-spline's knot domain, or [0, n] for a
-chain of n segments (segment i on [i, i+1]).  Exit status: 0 success, 1 a
+chain of n segments (segment i on [i, i+1]).  Exit status: 0 success, 1 an
+incomplete offset (closed input left open pieces; nothing is written) or a
 kernel error, 2 bad usage or a bad file (the message names the file and the
 element), 3 an offset was written but missed its tolerance somewhere (the
 achieved error is printed).
@@ -541,6 +544,15 @@ def cmd_demo(args):
     return 0
 
 
+EXIT_HELP = """exit status:
+  0  complete: the output is written
+  1  an incomplete offset (closed input left open pieces: the message names
+     the chain and where the gap is) or a kernel failure: nothing is written
+  2  bad usage, or an input file that cannot be read (the message names the
+     file and the element): nothing is written
+  3  the offset was written but missed its tolerance somewhere
+"""
+
 OFFSET_HELP = """Offset every chain of a drawing at signed distance d.
 
 Closed chains, nested (a loop inside another is a hole; --fill for fill
@@ -564,7 +576,8 @@ exit status:
 
 
 def build_parser():
-    p = argparse.ArgumentParser(prog="kerf", description="kerf: offsets of curves and surfaces")
+    p = argparse.ArgumentParser(prog="kerf", description="kerf: offsets of curves and surfaces",
+                                epilog=EXIT_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--version", action="version", version=f"kerf {__import__('kerf').__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     d = sub.add_parser("demo", help="run the built-in example and write a picture")
