@@ -2549,12 +2549,11 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
             for (k = 0; k < len; ++k) v[k] = pview(&kept->p[idx[k]]);
         }
         /* a closed chain smaller (after snapping) than the chaining distance
-         * and thin (mean width 2 |area| / length at most KERF_TRIM_SLIVER
-         * tol) is what is left of a swallowtail whose pieces all lie within
-         * tol of |d|: at this tolerance it has no interior, so it is no
-         * offset loop.  A small loop wider than that is a hole or an island
-         * of the offset (three offsets that just fail to cover a spot leave
-         * one of a few tol) and stays. */
+         * with no area is no loop; other small loops are holes or islands of
+         * the offset (three offsets that just fail to cover a spot leave one
+         * of a few tol) or what is left of a swallowtail whose pieces all
+         * lie within tol of |d|, which region_offset tells apart by the
+         * side of the input they lie on (drop_remnants) */
         if (closed) {
             double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL }, bl[2], bh[2];
             size_t k, q;
@@ -2565,7 +2564,7 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
                     hi[q] = fmax(hi[q], bh[q]);
                 }
             }
-            if (hypot(hi[0] - lo[0], hi[1] - lo[1]) < jtol && thin_chain(v, len, KERF_TRIM_SLIVER * tol)) continue;
+            if (hypot(hi[0] - lo[0], hi[1] - lo[1]) < jtol && thin_chain(v, len, 0.0)) continue;
         }
         if (nl == cap) {
             kerf_curve **nlp = (kerf_curve **)kerf__enlarge(alloc, loops, nl, 2 * cap, sizeof *nlp);
@@ -3987,6 +3986,37 @@ static int in_closed_region(const kerf_region *region, const double *q)
     return count & 1;
 }
 
+/* Drop the closed loops of r smaller than jtol that lie on the wrong side
+ * of the input: every point of the offset's boundary lies outside the
+ * closed loops' region for d > 0 and inside it for d < 0, |d| away from its
+ * boundary (so one point decides, with a margin of |d|, not tol); a
+ * swallowtail's remnant small enough to survive the classification lies
+ * inside the offset set, on the other side.  Small holes and islands of
+ * the offset stay. */
+static void drop_remnants(kerf_region *r, const kerf_region *region, double d, double jtol)
+{
+    size_t i = 0;
+    while (i < r->count) {
+        const kerf_curve *c = r->loops[i];
+        double b[4], q[2];
+        kerf_bezier s;
+        loop_box(c, b);
+        if (!kerf_curve_is_closed(c) || hypot(b[2] - b[0], b[3] - b[1]) >= jtol) {
+            ++i;
+            continue;
+        }
+        kerf_curve_segment(c, 0, &s, NULL, NULL, NULL);
+        kerf__eval_point(&s, 0.5, q);
+        if (in_closed_region(region, q) == (d < 0.0)) {
+            ++i;
+            continue;
+        }
+        kerf_curve_free(r->loops[i]);
+        memmove(r->loops + i, r->loops + i + 1, (r->count - i - 1) * sizeof *r->loops);
+        --r->count;
+    }
+}
+
 static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
                                  const kerf_trim_options *options, const kerf_allocator *alloc,
                                  kerf_region **out, double *sharpest, kerf_report *report)
@@ -4429,6 +4459,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             goto done;
         }
         drop_duplicates(r, tol);
+        if (all_closed) drop_remnants(r, region, d, KERF_TRIM_JOIN * tol);
         if (all_closed && drop_misoriented(r, alloc) != KERF_OK) {
             st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
             goto done;
