@@ -56,9 +56,14 @@ typedef struct kerf_trim_options {
  * A region from count planar chains (copied).  Closed chains are re-oriented
  * by nesting (outer counter-clockwise, holes clockwise); they may touch each
  * other or themselves at points.  Closed chains that cross (each other or
- * themselves, found here to tol) are offset as the filled set they bound
- * (kerf_region_offset); the loops are kept as given.  Open chains are kept as
- * drawn.  *out receives a new region (kerf_region_free), NULL on error.
+ * themselves, found here to tol), or that share a stretch (two shapes drawn
+ * abutting), are offset as the filled set they bound (kerf_region_offset);
+ * the loops are kept as given.  Open chains are kept as
+ * drawn.  Cubics with coincident control points are smooth curves: their
+ * tangent where r' vanishes at an end is the limit one (kerf_region_offset
+ * and kerf_curve_offset replace such ends within 1e-3 tol first,
+ * docs/algorithms/offset-curves.md "Degenerate ends").  *out receives a new
+ * region (kerf_region_free), NULL on error.
  *   KERF_ERR_INVALID  count == 0, a chain not planar, a closed chain whose
  *                     ends do not meet within tol (report.index = chain)
  */
