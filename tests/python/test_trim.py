@@ -292,11 +292,12 @@ def test_cli_fillet(data, tmp_path):
 
 def test_cli_names_crossing_loops_in_the_files_terms():
     # the kernel names a group's loops; the CLI says which chains of the file
-    from kerf.cli import _in_file_terms
+    from kerf.drawing import in_file_terms
 
     msg = "closed input left 3 open chains: input loops 0 and 1 cross at (0.6, 0.8)"
-    assert _in_file_terms(msg, [1, 2]) == "closed input left 3 open chains: input chains 1 and 2 cross at (0.6, 0.8)"
-    assert _in_file_terms("an offset missed its tolerance somewhere", [4]) == "an offset missed its tolerance somewhere"
+    assert in_file_terms(msg, ["path #1", "rect #2"]) == (
+        "closed input left 3 open chains: input chains path #1 and rect #2 cross at (0.6, 0.8)")
+    assert in_file_terms("an offset missed its tolerance somewhere", ["a"]) == "an offset missed its tolerance somewhere"
 
 
 def test_fill_region_by_the_nonzero_and_evenodd_rules():

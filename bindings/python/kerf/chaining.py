@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from .curves import Bezier, Curve
+from .curves import Bezier
 
 __all__ = ["Grid", "chain_pieces", "reversed_segments"]
 

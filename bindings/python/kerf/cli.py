@@ -30,7 +30,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import re
 import sys
 
 import numpy as np
@@ -151,13 +150,6 @@ def cmd_info(args):
 def _signed_area(chain):
     pts = chain.eval(np.linspace(chain.domain[0], chain.domain[1], 64 * len(chain) + 1))
     return 0.5 * float(np.sum(pts[:-1, 0] * pts[1:, 1] - pts[1:, 0] * pts[:-1, 1]))
-
-
-def _in_file_terms(message, group):
-    """A kernel warning about a group's loops, with the loops' numbers as
-    the input file's chain numbers."""
-    return re.sub(r"input loops (\d+) and (\d+)",
-                  lambda m: f"input chains {group[int(m.group(1))]} and {group[int(m.group(2))]}", message)
 
 
 def _progress(items, total, label):

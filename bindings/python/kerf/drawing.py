@@ -377,6 +377,15 @@ def simplify_lines(chain, eps):
     return Curve(out, closed=chain.closed) if changed else chain
 
 
+def in_file_terms(message, names):
+    """A kernel warning about a group's loops, with the loops named as the
+    file's chains (names: the group's labels)."""
+    import re
+
+    return re.sub(r"input loops (\d+) and (\d+)",
+                  lambda m: f"input chains {names[int(m.group(1))]} and {names[int(m.group(2))]}", message)
+
+
 def _incomplete(results, chains, labels):
     """The message for open output chains of closed input: the first gap's
     position and the input chain nearest to it."""
@@ -429,8 +438,13 @@ def offset_drawing(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="a
     groups = _clusters(work, 2.0 * abs(d) + tol)
     for g in (progress(groups) if progress else groups):
         sub = [work[i] for i in g]
-        got = offset_region(sub, d, tol=tol, join=join, miter_limit=miter_limit, method=method,
-                            outline=(open == "outline"), cap=cap, fillet=fillet)
+        with warnings.catch_warnings(record=True) as said:
+            warnings.simplefilter("always", KerfWarning)
+            got = offset_region(sub, d, tol=tol, join=join, miter_limit=miter_limit, method=method,
+                                outline=(open == "outline"), cap=cap, fillet=fillet)
+        for w in said:  # the group's loops named as the file's chains
+            warnings.warn_explicit(in_file_terms(str(w.message), [names[i] for i in g]), w.category,
+                                   w.filename, w.lineno)
         expect_closed = all(c.closed for c in sub) or open == "outline"
         if expect_closed and any(not r.closed for r in got):
             msg = _incomplete(got, sub, [names[i] for i in g])
