@@ -2357,21 +2357,19 @@ static int join_open_chains(kerf_curve **loops, size_t *count, double eps, const
  * collapse_tiny, untangle and split_pinch; open chains joined with
  * join_open); *sharpest receives the smallest acute angle at a joint where
  * trimming cut (pi/2 if none). */
-/* Whether the closed chain of segments v[0..len) is thin: twice its area
- * at most width times its length (control polygons' area and length: the
- * exact ones differ by far less than the factor that separates a
- * swallowtail's remnant from a hole). */
-static int thin_chain(const kerf_bezier *v, size_t len, double width)
+/* Whether the closed chain of segments v[0..len) encloses no area (its
+ * control polygon's, which is zero exactly when all of it lies on one
+ * line, there and back). */
+static int no_area(const kerf_bezier *v, size_t len)
 {
-    double A = 0.0, L = 0.0;
+    double A = 0.0;
     size_t k, i;
     for (k = 0; k < len; ++k)
         for (i = 0; i < v[k].degree; ++i) {
             const double *p = v[k].points + 2 * i, *q = p + 2;
             A += p[0] * q[1] - q[0] * p[1];
-            L += hypot(q[0] - p[0], q[1] - p[1]);
         }
-    return fabs(A) <= width * L;
+    return A == 0.0;
 }
 
 static kerf_status build_loops(plist *kept, double jtol, double tol, double fillet, int join_open,
@@ -2564,7 +2562,7 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
                     hi[q] = fmax(hi[q], bh[q]);
                 }
             }
-            if (hypot(hi[0] - lo[0], hi[1] - lo[1]) < jtol && thin_chain(v, len, 0.0)) continue;
+            if (hypot(hi[0] - lo[0], hi[1] - lo[1]) < jtol && no_area(v, len)) continue;
         }
         if (nl == cap) {
             kerf_curve **nlp = (kerf_curve **)kerf__enlarge(alloc, loops, nl, 2 * cap, sizeof *nlp);
@@ -3488,6 +3486,18 @@ static int cmp_xkey(const void *x, const void *y)
  * than once, at the vertex's exact parameter), and where segments of two
  * loops overlap along a stretch, a cut of each where the other ends on it
  * (an entry of one loop, la == lb). */
+/* The first crossing loops_cross finds, into the caller's outputs (each
+ * may be NULL): the loops in order and the point; the outputs are cleared
+ * after, so later crossings leave them alone. */
+static void first_crossing(size_t **la, size_t **lb, double **at, size_t a, size_t b, const double *p)
+{
+    if (*la) **la = a < b ? a : b;
+    if (*lb) **lb = a < b ? b : a;
+    if (*at) memcpy(*at, p, 2 * sizeof(double));
+    *la = *lb = NULL;
+    *at = NULL;
+}
+
 static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc, size_t *la, size_t *lb,
                        double *at, xinglist *all)
 {
@@ -3552,11 +3562,7 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
                     for (k = 0; k < cnt && k < CAP && KERF_XING_GO_ON; ++k)
                         if (!x[k].tangential) {
                             found = 1;
-                            if (la) *la = A->loop;
-                            if (lb) *lb = A->loop;
-                            if (at) memcpy(at, x[k].point, 2 * sizeof(double));
-                            la = lb = NULL;
-                            at = NULL;
+                            first_crossing(&la, &lb, &at, A->loop, A->loop, x[k].point);
                             if (all && xing_push(alloc, all, A->loop, A->t0 + (x[k].s - u0) / (u1 - u0) * (A->t1 - A->t0),
                                                  A->loop, A->t0 + (x[k].t - u0) / (u1 - u0) * (A->t1 - A->t0)))
                                 fail = 1;
@@ -3599,11 +3605,7 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
                 int k2, e2;
                 if (A->loop != B->loop && !found) {
                     found = 1;
-                    if (la) *la = A->loop < B->loop ? A->loop : B->loop;
-                    if (lb) *lb = A->loop < B->loop ? B->loop : A->loop;
-                    if (at) memcpy(at, a0, 2 * sizeof(double));
-                    la = lb = NULL;
-                    at = NULL;
+                    first_crossing(&la, &lb, &at, A->loop, B->loop, a0);
                 }
                 for (k2 = 0; k2 < 2 && all && !fail; ++k2) {
                     const xseg *on = k2 ? B : A, *other = k2 ? A : B;
@@ -3642,11 +3644,7 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
                 }
                 if (!here) continue;
                 found = 1;
-                if (la) *la = A->loop < B->loop ? A->loop : B->loop;
-                if (lb) *lb = A->loop < B->loop ? B->loop : A->loop;
-                if (at) memcpy(at, p, 2 * sizeof(double));
-                la = lb = NULL;
-                at = NULL;
+                first_crossing(&la, &lb, &at, A->loop, B->loop, p);
                 /* (at a vertex its exact parameter) */
                 if (all && xing_push(alloc, all, A->loop, ea < 0 ? A->t0 + x[k].s * (A->t1 - A->t0) : ea ? A->t1 : A->t0,
                                      B->loop, eb < 0 ? B->t0 + x[k].t * (B->t1 - B->t0) : eb ? B->t1 : B->t0))

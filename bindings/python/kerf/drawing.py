@@ -132,8 +132,9 @@ def read_drawing(path, close_tol=None, layers=None):
     if not (tol >= 0) or not math.isfinite(tol):
         raise kio.FormatError(f"close_tol must be a finite length >= 0, got {close_tol!r}")
     close_gaps(dr, tol)
-    _drop_dots(dr, max(tol, 1e-9 * dr.size()))
-    _drop_copies(dr, 1e-9 * dr.size())
+    size = dr.size()  # (joining and closing move no box by more than tol)
+    _drop_dots(dr, max(tol, 1e-9 * size))
+    _drop_copies(dr, 1e-9 * size)
     return dr
 
 
@@ -165,7 +166,7 @@ def _drop_dots(dr, eps):
     """Segments whose control points all lie within eps of each other are
     dropped (their neighbours meet where they were), and chains that lie
     within eps whole are listed as zero-size and left out (in place)."""
-    chains, labels, layers, fills = [], [], [], []
+    keep = []
     for i, c in enumerate(dr.chains):
         segs = [sg for sg in c.segments if float(np.ptp(sg.points[:, :2], axis=0).max()) > eps]
         if not segs:
@@ -179,15 +180,10 @@ def _drop_dots(dr, eps):
             if c.closed:
                 s = segs[-1]
                 segs[-1] = Bezier([*s.points[:-1], segs[0].points[0]], s.weights)
-            c = Curve(segs, closed=c.closed)
-        chains.append(c)
-        labels.append(dr.labels[i])
-        layers.append(dr.layers[i])
-        if dr.fills is not None:
-            fills.append(dr.fills[i])
-    dr.chains, dr.labels, dr.layers = chains, labels, layers
-    if dr.fills is not None:
-        dr.fills = fills
+            dr.chains[i] = Curve(segs, closed=c.closed)
+        keep.append(i)
+    if len(keep) < len(dr.chains):
+        dr.keep(keep)
 
 
 # ---- gaps ----------------------------------------------------------------------
