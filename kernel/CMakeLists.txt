@@ -12,6 +12,7 @@ set(KERF_SOURCES
   src/offset_curve.c
   src/offset_methods.c
   src/regular.c
+  src/spikes.c
   src/intersect.c
   src/trim.c
   src/surface.c)

@@ -142,6 +142,13 @@ size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double t
  * moved by more than h; *out = NULL when the curve needs no change.
  * KERF_OK or KERF_ERR_NOMEM. */
 kerf_status kerf__curve_regular(const kerf_curve *curve, double h, const kerf_allocator *alloc, kerf_curve **out);
+/* A copy of a closed planar loop with its zero-width spikes folded away
+ * (spikes.c): where the shorter arm of a joint lies within h of the longer
+ * one, it is removed and the longer one cut where it comes nearest; no point
+ * of the loop's closure moves by more than h.  *out = NULL when there is
+ * nothing to fold (open or spatial chains, a loop that is a spike alone).
+ * KERF_OK or KERF_ERR_NOMEM. */
+kerf_status kerf__loop_unspiked(const kerf_curve *curve, double h, const kerf_allocator *alloc, kerf_curve **out);
 
 static inline int kerf__finite(double x) { return isfinite(x) != 0; }
 

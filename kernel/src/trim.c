@@ -59,6 +59,16 @@
 /* ... and so is a loop whose control polygon turns back somewhere: the
  * cosine of the angle between consecutive legs below KERF_TRIM_REVERSE. */
 #define KERF_TRIM_REVERSE (-0.95)
+/* A join whose unit tangents' dot product is below this (a turn of over 154
+ * degrees) has its side decided by how the two segments part at |d| from
+ * the corner, curvature as well as angle (push_join); every other corner by
+ * the sign of the turn alone, as before.  The curvature term matters only
+ * where |d| (k_a + k_b) / 2 rivals sin(turn), which needs turns near 180
+ * degrees: -0.9 (sin = 0.44) takes those in and leaves ordinary corners to
+ * the rule that has always held for them.  An exact reversal (turn 0) needs
+ * the curvature term: the cusp between two arcs of a letter B (test_trim:
+ * "a cusp between two arcs is rounded ..."). */
+#define KERF_TRIM_HAIRPIN (-0.9)
 /* A closed loop whose joints come within KERF_TRIM_PINCH tol of each other
  * (not neighbours) is two loops touching there, split (build_loops).  Small:
  * a neck of the region thinner than this is lost with it (at a tangential
@@ -830,6 +840,29 @@ static int push_join(plist *l, const double *V, const double *P, const double *Q
     double X[2];
     sh->n = 0;
     if (hypot(P[0] - Q[0], P[1] - Q[1]) == 0.0) return 0;
+    if (tP[0] * tQ[0] + tP[1] * tQ[1] < KERF_TRIM_HAIRPIN) {
+        /* the chain turns back (a cusp of the boundary, a stroke's hairpin):
+         * the two segments leave the corner side by side, and which side
+         * of them the offset is on is decided by how they part at |d| from
+         * the corner, by angle and by curvature:
+         *   (b(s) - a(-s)) . n = -s turn + s^2 (k_a + k_b) / 2,  s = |d|
+         * (n the right-hand normal of the incoming tangent, a(-s) the point
+         * s back along a).  At an exact reversal turn is 0 and has no sign;
+         * where the two also part by nothing (a straight hairpin) the
+         * offset rounds the tip.  The arc then runs through V + |d| tP. */
+        kerf_frame fa, fb;
+        double sep = -turn;
+        if (kerf_bezier_frame(a, 1.0, &fa, NULL) == KERF_OK && kerf_bezier_frame(b, 0.0, &fb, NULL) == KERF_OK)
+            sep += 0.5 * R * (fa.curvature + fb.curvature);
+        outer = sep * d < 0 || sep == 0.0;
+        if (outer && o->join == KERF_JOIN_ROUND) {
+            double a0 = atan2(u[1], u[0]), sweep = atan2(v[1], v[0]) - a0, tip = atan2(tP[1], tP[0]) - a0;
+            while (sweep <= 0.0) sweep += 2 * KERF_PI;
+            while (tip < 0.0) tip += 2 * KERF_PI;
+            if (tip > sweep) sweep -= 2 * KERF_PI; /* the other way round */
+            return push_arc(l, V, R, a0, sweep, P, Q);
+        }
+    }
     /* at an inner corner the raw offset's two sides cross: the straight
      * piece between them lies inside the offset region and is classified
      * like any raw piece (as a join against its corner it would survive at
@@ -3762,8 +3795,9 @@ static kerf_status offset_passes(const kerf_region *region, double d, double tol
     return st;
 }
 
-/* The region with its loops' degenerate ends replaced (regular.c, moving no
- * point by more than h) into *out, or NULL when every loop is regular
+/* The region with its loops' degenerate ends replaced (regular.c) and their
+ * zero-width spikes folded away (spikes.c), moving no point by more than h,
+ * into *out, or NULL when every loop is regular
  * already.  Returns 0, or -1 when out of memory. */
 static int regular_region(const kerf_region *region, double h, const kerf_allocator *alloc, kerf_region **out)
 {
@@ -3772,7 +3806,16 @@ static int regular_region(const kerf_region *region, double h, const kerf_alloca
     *out = NULL;
     for (i = 0; i < region->count; ++i) {
         kerf_curve *c = NULL;
+        kerf_curve *u = NULL;
         if (kerf__curve_regular(region->loops[i], h, alloc, &c) != KERF_OK) goto nomem;
+        if (kerf__loop_unspiked(c ? c : region->loops[i], h, alloc, &u) != KERF_OK) {
+            kerf_curve_free(c);
+            goto nomem;
+        }
+        if (u) {
+            kerf_curve_free(c);
+            c = u;
+        }
         if (!c) continue;
         if (!r) {
             r = region_new(alloc, region->count);

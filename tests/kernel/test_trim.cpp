@@ -2422,6 +2422,59 @@ TEST_CASE("touching profiles and offsets that touch: nesting, loop counts and ar
         }
 }
 
+// A square hole with a zero-width spike at a corner: the loop runs down its
+// left edge past the corner by s and straight back (an overshoot of the
+// closing segment, "V 4.673 Z" where the path began at 4.674).  The region
+// is the closure of the interior, which has no spike: the offset is that of
+// the square hole without it (the checker's input).  Before the spikes were
+// folded (spikes.c) every s from 0.1 tol up left an open piece at d < 0,
+// and s >= 10 tol at d > 0.
+TEST_CASE("zero-width spikes of a loop are no part of its region", "[trim][oracle][spike]")
+{
+    for (double tol : { 1e-3, 1e-6 })
+        for (double rel : { 0.1, 0.8, 10.0, 5e4 })
+            for (double d : { -0.05, 0.05 }) {
+                double s = rel * tol, R = std::fabs(d);
+                std::vector<kerf_curve *> spiked = {
+                    closed_chain(polygon({ 0, 0, 10, 0, 10, 10, 0, 10 })),
+                    closed_chain(polygon({ 3, 3, 7, 3, 7, 7, 3, 7, 3, 3 - s })) };
+                std::vector<kerf_curve *> clean = { closed_chain(polygon({ 0, 0, 10, 0, 10, 10, 0, 10 })),
+                                                    closed_chain(polygon({ 3, 3, 7, 3, 7, 7, 3, 7 })) };
+                Region in = make_region(spiked), ref = make_region(clean);
+                INFO("tol " << tol << ", spike " << rel << " tol, d " << d);
+                Region out = offset(in, d, tol);
+                REQUIRE(kerf_region_loop_count(out.r) == 2);
+                for (size_t i = 0; i < 2; ++i) CHECK(kerf_curve_is_closed(kerf_region_loop(out.r, i)));
+                // closed form: the outer square's offset less the hole's
+                double area = d > 0 ? 100 + 40 * R + M_PI * R * R - (4 - 2 * R) * (4 - 2 * R)
+                                    : (10 - 2 * R) * (10 - 2 * R) - (16 + 16 * R + M_PI * R * R);
+                CHECK(std::fabs(total_area(out.r) - area) <= 30 * tol);
+                check_valid(ref.r, d, tol, out.r);
+            }
+}
+
+// The cusp where the two bowls of a letter B meet: the arcs arrive heading
+// west and leave heading east, a turn of exactly pi whose sign is nothing.
+// Shrunk, the offset rounds the cusp (an arc about it, through the tip
+// direction); grown, the notch fills.  The side is decided by how the arcs
+// part at |d| (their curvatures: push_join, KERF_TRIM_HAIRPIN).  Before, the
+// join was the chord through the cusp at d < 0, and the loop stayed open.
+TEST_CASE("a cusp between two arcs is rounded when shrunk and filled when grown", "[trim][oracle][spike]")
+{
+    std::vector<kt::Seg> b = { line(0, 0, 3, 0), kt::arc(3, 2, 2, -M_PI / 2, 0), kt::arc(3, 2, 2, 0, M_PI / 2),
+                               kt::arc(3, 6, 2, -M_PI / 2, 0), kt::arc(3, 6, 2, 0, M_PI / 2), line(3, 8, 0, 8),
+                               line(0, 8, 0, 0) };
+    for (double tol : { 1e-4, 1e-7 })
+        for (double d : { -0.5, -0.2, 0.2, 0.5 }) {
+            Region in = make_region({ closed_chain(b) });
+            INFO("tol " << tol << ", d " << d);
+            Region out = offset(in, d, tol);
+            REQUIRE(kerf_region_loop_count(out.r) == 1);
+            CHECK(kerf_curve_is_closed(kerf_region_loop(out.r, 0)));
+            check_valid(in.r, d, tol, out.r);
+        }
+}
+
 // The parabola's two cusps coincide at its vertex at d = -1/2 (kappa(0) = 2,
 // kappa'(0) = 0: an extraordinary point); just before, none; just after, a
 // swallowtail of width ~ sqrt of the excess.
