@@ -146,9 +146,11 @@ kerf_status kerf__curve_regular(const kerf_curve *curve, double h, const kerf_al
  * (spikes.c): where the shorter arm of a joint lies within h of the longer
  * one, it is removed and the longer one cut where it comes nearest; no point
  * of the loop's closure moves by more than h.  *out = NULL when there is
- * nothing to fold (open or spatial chains, a loop that is a spike alone).
+ * nothing to fold (open or spatial chains) and when the loop folds away
+ * whole: then *flat = 1 (it bounds nothing: a line drawn there and back).
  * KERF_OK or KERF_ERR_NOMEM. */
-kerf_status kerf__loop_unspiked(const kerf_curve *curve, double h, const kerf_allocator *alloc, kerf_curve **out);
+kerf_status kerf__loop_unspiked(const kerf_curve *curve, double h, const kerf_allocator *alloc, kerf_curve **out,
+                                int *flat);
 
 static inline int kerf__finite(double x) { return isfinite(x) != 0; }
 

@@ -19,8 +19,9 @@
  * (a cheap pre-filter: arms within h of each other meet at nearly pi; -0.99
  * is 172 degrees, which lets through any fold with arms longer than 8 h). */
 #define KERF_SPIKE_COS (-0.99)
-/* Points of a curved arm S tested against L: u = k / KERF_SPIKE_SAMPLES,
- * k = 1 .. KERF_SPIKE_SAMPLES (the far end included). */
+/* Points of the shorter arm S tested against L: u = k / KERF_SPIKE_SAMPLES,
+ * k = 1 .. KERF_SPIKE_SAMPLES (the far end included).  A lens of a line and
+ * an arc has both ends of the line on the arc: the middle decides. */
 #define KERF_SPIKE_SAMPLES 8
 
 typedef struct {
@@ -82,11 +83,12 @@ static double distance_to(const arm *a, const double *q, double *t)
 }
 
 /* Whether arm s (running from the joint when from_start, else into it)
- * lies within h of arm l: its far end, and for a curve its sample points. */
+ * lies within h of arm l: its sample points, the far end among them (a
+ * straight s too: its ends near a curved l say nothing of its middle). */
 static int arm_within(const arm *s, int from_start, const arm *l, double h)
 {
     kerf_bezier b = view(s);
-    size_t k, count = s->degree == 1 ? 1 : KERF_SPIKE_SAMPLES;
+    size_t k, count = KERF_SPIKE_SAMPLES;
     for (k = 1; k <= count; ++k) {
         double u = (double)k / (double)count, q[2], t;
         kerf__eval_point(&b, from_start ? u : 1.0 - u, q);
@@ -237,7 +239,8 @@ static kerf_status emit(const loop *lp, size_t first, const kerf_allocator *allo
     return st;
 }
 
-kerf_status kerf__loop_unspiked(const kerf_curve *curve, double h, const kerf_allocator *alloc, kerf_curve **out)
+kerf_status kerf__loop_unspiked(const kerf_curve *curve, double h, const kerf_allocator *alloc, kerf_curve **out,
+                                int *flat)
 {
     size_t n = kerf_curve_segment_count(curve), i, top = 0, folds = 0, first;
     loop lp;
@@ -245,6 +248,7 @@ kerf_status kerf__loop_unspiked(const kerf_curve *curve, double h, const kerf_al
     size_t *stack = NULL;
     kerf_status st = KERF_OK;
     *out = NULL;
+    *flat = 0;
     if (!kerf_curve_is_closed(curve) || kerf_curve_dim(curve) != 2 || n < 2) return KERF_OK;
     memset(&lp, 0, sizeof lp);
     if (load(curve, alloc, &lp, &pool) != 0) goto nomem;
@@ -262,10 +266,13 @@ kerf_status kerf__loop_unspiked(const kerf_curve *curve, double h, const kerf_al
         stack[top++] = lp.s[k].prev;
     }
     for (first = 0; !lp.s[first].alive; ++first) {}
-    /* what is left may be a spike alone (no area): the loop as it was */
+    /* what is left may be a spike alone: the loop bounds nothing */
     if (lp.alive == 2) {
         const arm *a = &lp.s[first], *b = &lp.s[lp.s[first].next];
-        if (polygon_length(b) <= polygon_length(a) ? arm_within(b, 1, a, h) : arm_within(a, 0, b, h)) folds = 0;
+        if (polygon_length(b) <= polygon_length(a) ? arm_within(b, 1, a, h) : arm_within(a, 0, b, h)) {
+            *flat = 1;
+            folds = 0;
+        }
     }
     if (folds > 0) st = emit(&lp, first, alloc, out);
     kerf__free(alloc, stack);

@@ -69,6 +69,11 @@
  * the curvature term: the cusp between two arcs of a letter B (test_trim:
  * "a cusp between two arcs is rounded ..."). */
 #define KERF_TRIM_HAIRPIN (-0.9)
+/* Raw pieces are tested for the side of the input they lie on (inside the
+ * closed loops' region for d < 0, outside for d > 0) where |d| exceeds this
+ * many tol: the test point is |d| +- tol from the input, so at 2 tol it is
+ * at least tol clear of the boundary, where the winding number is sure. */
+#define KERF_TRIM_SIDE 2.0
 /* A closed loop whose joints come within KERF_TRIM_PINCH tol of each other
  * (not neighbours) is two loops touching there, split (build_loops).  Small:
  * a neck of the region thinner than this is lost with it (at a tangential
@@ -101,7 +106,11 @@ struct kerf_region {
     size_t count;
     kerf_curve **loops;
     int crossing; /* closed loops cross (kerf_region_from_curves): offset as their union */
+    size_t *origin; /* the input index of each loop (NULL: the same): messages name that */
 };
+
+/* The index a message gives loop i: its index in the caller's input. */
+static size_t loop_name(const kerf_region *r, size_t i) { return r->origin ? r->origin[i] : i; }
 
 void kerf_region_free(kerf_region *region)
 {
@@ -113,6 +122,7 @@ void kerf_region_free(kerf_region *region)
     pa = region->has_alloc ? &a : NULL;
     for (i = 0; i < region->count; ++i) kerf_curve_free(region->loops[i]);
     kerf__free(pa, region->loops);
+    kerf__free(pa, region->origin);
     kerf__free(pa, region);
 }
 
@@ -823,6 +833,13 @@ static void shape_set(jshape *sh, const double *const *c, int n)
     }
 }
 
+/* The distance between the end points of s. */
+static double chord(const kerf_bezier *s)
+{
+    const double *p = s->points, *q = s->points + 2 * s->degree;
+    return hypot(q[0] - p[0], q[1] - p[1]);
+}
+
 /* A join at corner V from P (end of one offset) to Q (start of the next);
  * a miter or bevel also writes its shape's polygon into sh (sh->n = 0
  * otherwise) and pushes the end normals V -> P and Q -> V, split where the
@@ -843,17 +860,20 @@ static int push_join(plist *l, const double *V, const double *P, const double *Q
     if (tP[0] * tQ[0] + tP[1] * tQ[1] < KERF_TRIM_HAIRPIN) {
         /* the chain turns back (a cusp of the boundary, a stroke's hairpin):
          * the two segments leave the corner side by side, and which side
-         * of them the offset is on is decided by how they part at |d| from
-         * the corner, by angle and by curvature:
-         *   (b(s) - a(-s)) . n = -s turn + s^2 (k_a + k_b) / 2,  s = |d|
+         * of them the offset is on is decided by how they part near it, by
+         * angle and by curvature:
+         *   (b(s) - a(-s)) . n / s = -turn + s (k_a + k_b) / 2
          * (n the right-hand normal of the incoming tangent, a(-s) the point
-         * s back along a).  At an exact reversal turn is 0 and has no sign;
-         * where the two also part by nothing (a straight hairpin) the
-         * offset rounds the tip.  The arc then runs through V + |d| tP. */
+         * s back along a), at s half the least of |d| and the two chords:
+         * where the parting is decided, before segments that meet again
+         * (a lens) come back together.  At an exact reversal turn is 0 and
+         * has no sign; where the two also part by nothing (a straight
+         * hairpin) the offset rounds the tip.  The arc then runs through
+         * V + |d| tP. */
         kerf_frame fa, fb;
-        double sep = -turn;
+        double sep = -turn, ca = chord(a), cb = chord(b), at = 0.5 * fmin(R, fmin(ca, cb));
         if (kerf_bezier_frame(a, 1.0, &fa, NULL) == KERF_OK && kerf_bezier_frame(b, 0.0, &fb, NULL) == KERF_OK)
-            sep += 0.5 * R * (fa.curvature + fb.curvature);
+            sep += 0.5 * at * (fa.curvature + fb.curvature);
         outer = sep * d < 0 || sep == 0.0;
         if (outer && o->join == KERF_JOIN_ROUND) {
             double a0 = atan2(u[1], u[0]), sweep = atan2(v[1], v[0]) - a0, tip = atan2(tP[1], tP[0]) - a0;
@@ -2584,7 +2604,7 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
          * the offset (three offsets that just fail to cover a spot leave one
          * of a few tol) or what is left of a swallowtail whose pieces all
          * lie within tol of |d|, which region_offset tells apart by the
-         * side of the input they lie on (drop_remnants) */
+         * side of the input they lie on (drop_wrong_side) */
         if (closed) {
             double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL }, bl[2], bh[2];
             size_t k, q;
@@ -3797,41 +3817,53 @@ static kerf_status offset_passes(const kerf_region *region, double d, double tol
 
 /* The region with its loops' degenerate ends replaced (regular.c) and their
  * zero-width spikes folded away (spikes.c), moving no point by more than h,
- * into *out, or NULL when every loop is regular
- * already.  Returns 0, or -1 when out of memory. */
+ * and without the loops that fold away whole (they bound nothing; origin
+ * maps the loops kept to their input indices) into *out, or NULL when every
+ * loop is regular already.  Returns 0, or -1 when out of memory. */
 static int regular_region(const kerf_region *region, double h, const kerf_allocator *alloc, kerf_region **out)
 {
-    size_t i, j;
+    size_t i, j, kept = 0;
     kerf_region *r = NULL;
     *out = NULL;
     for (i = 0; i < region->count; ++i) {
-        kerf_curve *c = NULL;
-        kerf_curve *u = NULL;
+        kerf_curve *c = NULL, *u = NULL;
+        int flat = 0;
         if (kerf__curve_regular(region->loops[i], h, alloc, &c) != KERF_OK) goto nomem;
-        if (kerf__loop_unspiked(c ? c : region->loops[i], h, alloc, &u) != KERF_OK) {
+        if (kerf__loop_unspiked(c ? c : region->loops[i], h, alloc, &u, &flat) != KERF_OK) {
             kerf_curve_free(c);
             goto nomem;
         }
-        if (u) {
+        if (u || flat) {
             kerf_curve_free(c);
             c = u;
         }
-        if (!c) continue;
+        if (!c && !flat) continue;
         if (!r) {
             r = region_new(alloc, region->count);
-            if (!r) {
+            if (r) r->origin = (size_t *)kerf__alloc(alloc, region->count * sizeof(size_t));
+            if (!r || !r->origin) {
                 kerf_curve_free(c);
-                return -1;
+                goto nomem;
             }
             r->crossing = region->crossing;
             r->count = region->count;
-            for (j = 0; j < region->count; ++j) r->loops[j] = NULL;
+            for (j = 0; j < region->count; ++j) {
+                r->loops[j] = NULL;
+                r->origin[j] = j;
+            }
         }
         r->loops[i] = c;
+        if (flat) r->origin[i] = (size_t)-1;
     }
     if (!r) return 0;
-    for (i = 0; i < region->count; ++i)
+    for (i = 0; i < region->count; ++i) {
+        if (r->origin[i] == (size_t)-1) continue;
         if (!r->loops[i] && copy_curve(region->loops[i], 0, alloc, &r->loops[i]) != KERF_OK) goto nomem;
+        r->loops[kept] = r->loops[i];
+        if (kept != i) r->loops[i] = NULL;
+        r->origin[kept++] = region->origin ? region->origin[i] : i;
+    }
+    r->count = kept;
     *out = r;
     return 0;
 nomem:
@@ -4013,6 +4045,14 @@ static int lone_piece(const plist *raw, size_t i, size_t ncuts, size_t nshapes, 
  * them wind about it): with outlined open chains (d > 0) the offset is the
  * union of the region's and the outlines', and an outline's pieces inside
  * the region are inside that set. */
+static int has_open_chain(const kerf_region *region)
+{
+    size_t i;
+    for (i = 0; i < region->count; ++i)
+        if (!kerf_curve_is_closed(region->loops[i])) return 1;
+    return 0;
+}
+
 static int in_closed_region(const kerf_region *region, const double *q)
 {
     size_t i;
@@ -4027,22 +4067,24 @@ static int in_closed_region(const kerf_region *region, const double *q)
     return count & 1;
 }
 
-/* Drop the closed loops of r smaller than jtol that lie on the wrong side
- * of the input: every point of the offset's boundary lies outside the
- * closed loops' region for d > 0 and inside it for d < 0, |d| away from its
- * boundary (so one point decides, with a margin of |d|, not tol); a
- * swallowtail's remnant small enough to survive the classification lies
- * inside the offset set, on the other side.  Small holes and islands of
- * the offset stay. */
-static void drop_remnants(kerf_region *r, const kerf_region *region, double d, double jtol)
+/* Drop the closed loops of r that lie on the wrong side of the input:
+ * every point of the offset's boundary lies outside the closed loops'
+ * region for d > 0 and inside it for d < 0, |d| away from its boundary (so
+ * one point decides, with a margin of |d|, not tol).  What survives the
+ * distance test on the wrong side: a swallowtail's remnant small enough
+ * that all of it is within tol of |d|, and the raw offset of a loop smaller
+ * than tol turned inside out (a halftone dot of radius r < 0.3 tol shrunk
+ * by |d|: a circle of radius |d| - r, at |d| - 2 r from the dot).  Small
+ * holes and islands of the offset stay.  (For d < 0 with outlined open
+ * chains the outlines lie outside the region: not called then.) */
+static void drop_wrong_side(kerf_region *r, const kerf_region *region, double d)
 {
     size_t i = 0;
     while (i < r->count) {
         const kerf_curve *c = r->loops[i];
-        double b[4], q[2];
+        double q[2];
         kerf_bezier s;
-        loop_box(c, b);
-        if (!kerf_curve_is_closed(c) || hypot(b[2] - b[0], b[3] - b[1]) >= jtol) {
+        if (!kerf_curve_is_closed(c)) {
             ++i;
             continue;
         }
@@ -4069,7 +4111,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     kerf_intersection *isect = NULL;
     kerf__isect_work *iwork = NULL;
     size_t i, j, k, open_left = 0;
-    int missed = 0, mixed = 0;
+    int missed = 0, sided = 0;
     kerf_status st = KERF_OK;
     kerf_region *r = NULL;
     double itol = tol / KERF_TRIM_ISECT, scale = 0.0, sbox[4] = { 0, 0, 0, 0 };
@@ -4122,7 +4164,10 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             else
                 has_open = 1;
         }
-        mixed = d > 0.0 && o.outline && has_open && has_closed;
+        /* every point of a region's offset lies on the side of d, |d| from
+         * the input: tested where that margin exceeds the tolerance, for
+         * closed input and for outlines grown with it */
+        sided = (!has_open || (o.outline && d > 0.0)) && has_closed && fabs(d) > KERF_TRIM_SIDE * tol;
     }
     memset(&raw, 0, sizeof raw);
     memset(&kept, 0, sizeof kept);
@@ -4141,7 +4186,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             if (st >= 0) st = copy_curve(loop, 1, alloc, &rev);
             if (st < 0) {
                 kerf_curve_free(rev);
-                st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
+                st = kerf__fail(report, st, 1, (long long)loop_name(region, i), "offsetting loop %zu failed: %s", loop_name(region, i),
+                                kerf_status_str(st));
                 goto done;
             }
             kerf_curve_segment(loop, 0, &s0, NULL, NULL, NULL);
@@ -4165,7 +4211,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             st = raw_loop(rev, loop, 1, R, tol, rawf, &o, alloc, &raw, &shapes, &missed);
             kerf_curve_free(rev);
             if (st < 0) {
-                st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
+                st = kerf__fail(report, st, 1, (long long)loop_name(region, i), "offsetting loop %zu failed: %s", loop_name(region, i),
+                                kerf_status_str(st));
                 goto done;
             }
             /* start cap: T0 points out of the chain at its start */
@@ -4181,7 +4228,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
         }
         st = raw_loop(loop, loop, 0, d, tol, rawf, &o, alloc, &raw, &shapes, &missed);
         if (st < 0) {
-            st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
+            st = kerf__fail(report, st, 1, (long long)loop_name(region, i), "offsetting loop %zu failed: %s", loop_name(region, i),
+                                kerf_status_str(st));
             goto done;
         }
     }
@@ -4204,7 +4252,8 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             if (kerf_curve_is_closed(loop)) continue;
             st = raw_loop(loop, loop, 0, -d, tol, rawf, &co, alloc, &raw, NULL, &cmissed);
             if (st < 0) {
-                st = kerf__fail(report, st, 1, (long long)i, "offsetting loop %zu failed: %s", i, kerf_status_str(st));
+                st = kerf__fail(report, st, 1, (long long)loop_name(region, i), "offsetting loop %zu failed: %s", loop_name(region, i),
+                                kerf_status_str(st));
                 goto done;
             }
             for (e = 0; e < 2; ++e) {
@@ -4435,9 +4484,14 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                         keep = 0;
                         continue;
                     }
-                    if (mixed && in_closed_region(region, mid)) {
-                        /* an open chain's outline inside the closed loops'
-                         * region: inside the set (trimming.md, mixed input) */
+                    if (q == 0 && sided && in_closed_region(region, mid) != (d < 0.0)) {
+                        /* on the wrong side of the input: an open chain's
+                         * outline inside the closed loops' region (inside
+                         * the set: trimming.md, mixed input), or the raw
+                         * offset of a part thinner than tol turned inside
+                         * out, which the distance test cannot tell (a dot
+                         * of radius r shrunk by |d| > r: a circle at
+                         * |d| - 2 r from it) */
                         keep = 0;
                         continue;
                     }
@@ -4500,7 +4554,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             goto done;
         }
         drop_duplicates(r, tol);
-        if (all_closed) drop_remnants(r, region, d, KERF_TRIM_JOIN * tol);
+        if (all_closed && (d > 0.0 || !o.outline || !has_open_chain(region))) drop_wrong_side(r, region, d);
         if (all_closed && drop_misoriented(r, alloc) != KERF_OK) {
             st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
             goto done;
@@ -4523,7 +4577,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             st = kerf__fail(report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
                             "closed input left %zu open chains: input loops %zu and %zu cross at (%.9g, %.9g), "
                             "and a region's loops may touch but not cross",
-                            open_left, la, lb, at[0], at[1]);
+                            open_left, loop_name(region, la), loop_name(region, lb), at[0], at[1]);
         } else {
             st = kerf__fail(report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
                             "closed input left %zu open chains: the trimming could not close them", open_left);

@@ -2453,6 +2453,55 @@ TEST_CASE("zero-width spikes of a loop are no part of its region", "[trim][oracl
             }
 }
 
+// What is not a spike: a thin lens of a line and an arc has both ends of the
+// line on the arc (its middle decides, 0.004 off it); it is a loop, grown
+// and shrunk.  And what bounds nothing: a loop drawn there and back (a line
+// closed on itself) is left out, inside the square and outside it; before,
+// it was a slot (d < 0) or a stadium (d > 0).
+TEST_CASE("a thin lens is a loop; a loop drawn there and back bounds nothing", "[trim][oracle][spike]")
+{
+    const double tol = 1e-5;
+    kt::Seg bow = kt::arc(0, -1.0, 1.0 + 0.004, M_PI / 2 + 0.1, M_PI / 2 - 0.1);
+    double ax = bow.pts[0], ay = bow.pts[1], bx = bow.pts[4], by = bow.pts[5];
+    for (double d : { 0.01, -0.001 }) {
+        Region in = make_region({ closed_chain({ line(bx, by, ax, ay), bow }) });
+        INFO("lens, d " << d);
+        Region out = offset(in, d, tol);
+        REQUIRE(kerf_region_loop_count(out.r) == 1);
+        check_valid(in.r, d, tol, out.r);
+    }
+    for (double x0 : { 3.0, 13.0 })
+        for (double d : { -0.05, 0.05 }) {
+            Region in = make_region({ closed_chain(polygon({ 0, 0, 10, 0, 10, 10, 0, 10 })),
+                                      closed_chain(polygon({ x0, 3, x0 + 2, 4 })) });
+            INFO("there and back at x " << x0 << ", d " << d);
+            Region out = offset(in, d, tol);
+            REQUIRE(kerf_region_loop_count(out.r) == 1);
+            double R = std::fabs(d);
+            CHECK(std::fabs(total_area(out.r) - (d > 0 ? 100 + 40 * R + M_PI * R * R : (10 - 2 * R) * (10 - 2 * R))) <=
+                  30 * tol);
+        }
+}
+
+// A dot smaller than tol (a halftone's) shrunk by more than its radius r:
+// its raw offset is a circle of radius |d| - r turned inside out, |d| - 2 r
+// from it, within the distance test's margin of |d|.  It lies outside the
+// region, and every piece is tested for its side (KERF_TRIM_SIDE): nothing
+// is left, alone or next to a square.  Grown, the dot is a circle.
+TEST_CASE("a dot smaller than tol vanishes when shrunk past its radius", "[trim][oracle][spike]")
+{
+    const double tol = 1e-3, r = 0.2 * tol, d = 50 * tol;
+    Region dot = make_region({ closed_chain(circle(0, 0, r)) });
+    Region shrunk = offset(dot, -d, tol), grown = offset(dot, d, tol);
+    CHECK(kerf_region_loop_count(shrunk.r) == 0);
+    REQUIRE(kerf_region_loop_count(grown.r) == 1);
+    CHECK(std::fabs(total_area(grown.r) - M_PI * (r + d) * (r + d)) <= 30 * tol * (r + d));
+    Region both = make_region({ closed_chain(circle(0, 0, r)), closed_chain(polygon({ 1, -1, 3, -1, 3, 1, 1, 1 })) });
+    Region out = offset(both, -d, tol);
+    REQUIRE(kerf_region_loop_count(out.r) == 1);
+    CHECK(std::fabs(total_area(out.r) - (2 - 2 * d) * (2 - 2 * d)) <= 30 * tol);
+}
+
 // The cusp where the two bowls of a letter B meet: the arcs arrive heading
 // west and leave heading east, a turn of exactly pi whose sign is nothing.
 // Shrunk, the offset rounds the cusp (an arc about it, through the tip

@@ -388,3 +388,67 @@ def test_fine_polylines_are_simplified_within_a_twentieth_of_tol():
         assert check_against_reference([ring], out, d, tol) == []
     # curved segments and short runs are left alone
     assert simplify_lines(blob([[0, 0], [3, 5], [9, 0.7], [10, 0]]), eps).segments[0].degree == 3
+
+
+# ---- spikes, lines drawn there and back, dots smaller than tol ------------------
+
+
+def test_a_closed_path_drawn_there_and_back_is_a_line(tmp_path):
+    # "M a L b L a Z": closed, but it runs back along itself and bounds
+    # nothing (an icon's `l-.087.065z`, a plotter's stroke drawn twice): it
+    # is read as the line it is, outlined at d > 0 and left out at d < 0
+    src = tmp_path / "flat.svg"
+    src.write_text(svg('<rect x="10" y="10" width="30" height="30"/>'
+                       '<path d="M 60 20 L 90 35 L 60 20 Z" fill="none" stroke="black"/>'))
+    dr = read_drawing(src)
+    assert [c.closed for c in dr.chains] == [True, False]
+    assert any("runs back along itself" in n for n in dr.notes)
+    for d, count in ((1.0, 2), (-1.0, 1)):
+        out = offset_drawing(dr.chains, d, tol=1e-3)
+        assert len(out) == count and all(c.closed for c in out)
+        assert check_against_reference(dr.chains, out, d, 1e-3) == []
+
+
+def test_a_spike_on_a_hole_is_no_part_of_the_region(tmp_path):
+    # a hole whose closing segment overshoots its start by 0.8 tol and comes
+    # back (`V 4.673 Z` where the path began at 4.674): every such file left
+    # an open piece at d < 0 and failed with exit 1
+    src, out = tmp_path / "spike.svg", tmp_path / "o.json"
+    src.write_text(svg('<path d="M 0 0 H 40 V 40 H 0 Z M 10 10.001 H 30 V 30 H 10 V 10 Z"/>'))
+    for d in (0.5, -0.5):
+        p = run_kerf("offset", src, "-d", str(d), "--tol", "1.25e-3", "-o", out)
+        assert p.returncode == 0, p.stderr
+        loops = kio.load(out)
+        assert len(loops) == 2 and all(c.closed for c in loops)
+
+
+def test_a_dot_with_a_short_closing_line_keeps_its_shrunk_offset(tmp_path):
+    # a halftone dot: an arc the long way round and a closing line of 0.02
+    # tol; shrunk to a circle of radius 0.07 tol.  The line, merged into the
+    # arc (merge_short), made the dot's offset vanish
+    src, out = tmp_path / "dot.svg", tmp_path / "o.json"
+    r, tol = 0.6, 0.01
+    src.write_text(svg(f'<path d="M 50,30 a {r} {r} 0 1 0 0.0002 0 Z"/>'))
+    dr = read_drawing(src)
+    d = -(r - 7e-4)
+    p = run_kerf("offset", src, "-d", repr(d), "--tol", repr(tol), "-o", out)
+    assert p.returncode == 0, p.stderr
+    loops = kio.load(out)
+    assert len(loops) == 1 and check_against_reference(dr.chains, loops, d, tol) == []
+
+
+def test_merge_short_moves_no_point_by_more_than_eps():
+    from kerf.drawing import merge_short
+
+    c = Curve([Bezier([[0, 0], [5, 4], [10, 0]]), Bezier([[10, 0], [10.0004, 0]]),
+               Bezier([[10.0004, 0], [10.0004, -5]]), Bezier([[10.0004, -5], [0, 0]])], closed=True)
+    m = merge_short(c, 1e-3)
+    assert len(m) == 3 and m.closed and np.allclose(m.segments[1].points[0], [10, 0])
+    # a run of chords each shorter than eps is not collapsed beyond eps
+    t = np.linspace(0.0, 2 * math.pi, 6001)[:-1]
+    pts = np.c_[3 * np.cos(t), 3 * np.sin(t)]
+    ring = Curve([Bezier([pts[i], pts[(i + 1) % len(pts)]]) for i in range(len(pts))], closed=True)
+    m = merge_short(ring, 0.01)
+    kept = np.array([sg.points[0] for sg in m.segments])
+    gaps = np.linalg.norm(np.diff(np.vstack([kept, kept[:1]]), axis=0), axis=1)
+    assert len(m) > 1000 and gaps.max() <= 0.01 + 2 * 3 * 2 * math.pi / 6000

@@ -134,8 +134,69 @@ def read_drawing(path, close_tol=None, layers=None):
     close_gaps(dr, tol)
     size = dr.size()  # (joining and closing move no box by more than tol)
     _drop_dots(dr, max(tol, 1e-9 * size))
+    _open_flat(dr, 1e-9 * size)
     _drop_copies(dr, 1e-9 * size)
     return dr
+
+
+def _reversals(P, eps):
+    """Indices of the vertices of the closed polygon P (k, 2) where it runs
+    straight back along itself: the legs in and out collinear within eps
+    and opposed."""
+    a, b = P - np.roll(P, 1, axis=0), np.roll(P, -1, axis=0) - P
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    size = np.maximum(np.hypot(*a.T), np.hypot(*b.T))
+    return np.nonzero((np.abs(cross) <= eps * size) & ((a * b).sum(axis=1) < 0))[0]
+
+
+def _folds_whole(P, eps):
+    """Whether the closed polygon P folds away whole: removing, one at a
+    time, the vertices where it runs straight back leaves two points."""
+    P = [tuple(p) for p in P]
+    changed = True
+    while changed and len(P) > 2:
+        changed = False
+        rev = _reversals(np.asarray(P), eps)
+        if len(rev):
+            del P[int(rev[0])]
+            P = [p for k, p in enumerate(P) if math.dist(p, P[k - 1]) > eps]
+            changed = True
+    return len(P) <= 2
+
+
+def _open_flat(dr, eps):
+    """A closed polyline that runs back along itself whole (a line drawn
+    there and back: zero area) is a line, not a region: it becomes the open
+    chains between its turning points, each stretch once (in place, with a
+    note)."""
+    for i, c in enumerate(list(dr.chains)):
+        if not c.closed or any(sg.degree != 1 for sg in c.segments):
+            continue
+        P = np.array([sg.points[0][:2] for sg in c.segments], dtype=float)
+        if len(P) < 2 or not _folds_whole(P, eps):
+            continue
+        cut = sorted(set(_reversals(P, eps).tolist())) or [0]
+        k0 = cut[0]
+        Q = np.vstack([P[k0:], P[:k0], P[k0:k0 + 1]])  # from a turning point round to it
+        marks = [k - k0 for k in cut] + [len(P)]
+        runs, seen = [], set()
+        for a, b in zip(marks, marks[1:]):
+            run = Q[a:b + 1]
+            key = min(tuple(np.round(run / eps).astype(np.int64).ravel()),
+                      tuple(np.round(run[::-1] / eps).astype(np.int64).ravel()))
+            if len(run) >= 2 and key not in seen:
+                seen.add(key)
+                runs.append(run)
+        dr.chains[i] = Curve([Bezier(run[k:k + 2]) for k in range(len(runs[0]) - 1) for run in runs[:1]])
+        extra = [Curve([Bezier(run[k:k + 2]) for k in range(len(run) - 1)]) for run in runs[1:]]
+        dr.notes.append(f"{dr.name}: {dr.labels[i]} is closed but runs back along itself (no area): "
+                        "offset as a line")
+        for e in extra:
+            dr.chains.append(e)
+            dr.labels.append(dr.labels[i])
+            dr.layers.append(dr.layers[i])
+            if dr.fills is not None:
+                dr.fills.append(dr.fills[i])
 
 
 def _segment_key(seg, eps):
@@ -301,12 +362,42 @@ def _clusters(chains, reach):
     return list(groups.values())
 
 
-# Runs of straight segments are simplified (Douglas-Peucker) within this
-# fraction of tol before offsetting, and the kernel gets the rest of tol:
-# fine polyline exports (a circle as 6 000 chords of 2 um) otherwise make
-# every raw piece overlap every other (quadratic trimming), while 5 % of the
-# tolerance is far below what a user sees and leaves 95 % to the offset.
+# Before offsetting, segments shorter than half this fraction of tol are
+# merged into their neighbours (merge_short) and runs of straight segments
+# are simplified (Douglas-Peucker) within the other half; the kernel gets
+# the rest of tol.  Fine polyline exports (a circle as 6 000 chords of 2 um)
+# otherwise make every raw piece overlap every other (quadratic trimming),
+# and a closing line of 0.02 tol next to a halftone dot's arc made the
+# dot's shrunk offset (smaller than tol) vanish; 5 % of the tolerance is far
+# below what a user sees and leaves 95 % to the offset.
 SIMPLIFY_REL = 0.05
+
+
+def merge_short(chain, eps):
+    """The chain without its segments whose control points all lie within
+    eps of their first one: each is dropped and the next segment starts
+    where the one before it ends (moving no point by more than eps).  A
+    chain with nothing to drop is returned as it is."""
+    segs = list(chain.segments)
+    short = [float(np.max(np.linalg.norm(sg.points[:, :2] - sg.points[0, :2], axis=1))) <= eps for sg in segs]
+    if not any(short) or all(short):
+        return chain
+    kept, anchor = [], None  # anchor: where the last kept segment ends
+    for sg, sh in zip(segs, short):
+        # (a run of short segments goes only as far as stays within eps of
+        # the anchor: a circle of 6 000 chords shorter than eps is kept)
+        if sh and anchor is not None and math.dist(anchor, sg.points[-1][:2]) <= eps:
+            continue
+        kept.append(sg)
+        anchor = sg.points[-1][:2]
+    if len(kept) == len(segs):
+        return chain
+    n = len(kept)
+    for k in range(n if chain.closed else n - 1):
+        a, b = kept[k], kept[(k + 1) % n]
+        if not np.array_equal(a.points[-1], b.points[0]):
+            kept[(k + 1) % n] = Bezier([a.points[-1], *b.points[1:]], b.weights)
+    return Curve(kept, closed=chain.closed)
 
 
 def _dp(pts, eps):
@@ -402,8 +493,9 @@ def offset_drawing(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="a
     "outline"), or with the open chains offset on the side of d
     ("one-sided"), or without them ("skip").  Groups of chains whose
     offsets cannot meet are offset separately; runs of straight segments are
-    simplified within SIMPLIFY_REL tol first (the offset keeps the rest of
-    tol: within tol of the exact offset of the input as given).  labels: a
+    simplified within SIMPLIFY_REL tol first (merge_short, simplify_lines;
+    the offset keeps the rest of tol: within tol of the exact offset of the
+    input as given).  labels: a
     name per chain
     for messages.  Raises IncompleteOffsetError when closed input or an
     outline gives open output (allow_partial: a DrawingWarning instead)."""
@@ -428,7 +520,7 @@ def offset_drawing(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="a
         names = [labels[i] for i in keep]
     if not work or d == 0:
         return [c for c in work] if d == 0 else []
-    work = [simplify_lines(c, SIMPLIFY_REL * tol) for c in work]
+    work = [simplify_lines(merge_short(c, 0.5 * SIMPLIFY_REL * tol), 0.5 * SIMPLIFY_REL * tol) for c in work]
     tol = (1.0 - SIMPLIFY_REL) * tol
     results = []
     groups = _clusters(work, 2.0 * abs(d) + tol)
