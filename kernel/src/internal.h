@@ -152,6 +152,15 @@ kerf_status kerf__curve_regular(const kerf_curve *curve, double h, const kerf_al
 kerf_status kerf__loop_unspiked(const kerf_curve *curve, double h, const kerf_allocator *alloc, kerf_curve **out,
                                 int *flat);
 
+/* A static R-tree over n boxes (xmin, ymin, xmax, ymax each; boxtree.c),
+ * for candidate searches.  NULL when out of memory. */
+typedef struct kerf__boxtree kerf__boxtree;
+kerf__boxtree *kerf__boxtree_new(const double *boxes, size_t n, const kerf_allocator *alloc);
+void kerf__boxtree_free(kerf__boxtree *t);
+/* fn(ctx, id) for every box that overlaps q (closed boxes), in tree order,
+ * until fn returns nonzero: that value is returned (else 0). */
+int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void *ctx, size_t id), void *ctx);
+
 static inline int kerf__finite(double x) { return isfinite(x) != 0; }
 
 #endif /* KERF_INTERNAL_H */

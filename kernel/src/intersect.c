@@ -229,7 +229,21 @@ static void recurse(cand_list *cl, const piece *A, const piece *B, int depth)
                 }
                 return;
             }
-            /* parallel chords: overlapping or touching; keep subdividing */
+            {
+                /* parallel chords: overlapping along more than 2 tol, the
+                 * curves run on one another (an overflow at once: the
+                 * subdivision would go on to KERF_ISECT_MAX_CANDIDATES
+                 * pairs, each refined -- round joins of a mesh's corners on
+                 * one circle); touching or barely overlapping: subdivided */
+                double lu = hypot(u[0], u[1]), w[2] = { b0[0] - a0[0], b0[1] - a0[1] };
+                double off = fabs(w[0] * u[1] - w[1] * u[0]) / lu, p0 = (w[0] * u[0] + w[1] * u[1]) / lu;
+                double p1 = p0 + (v[0] * u[0] + v[1] * u[1]) / lu;
+                double lo = fmax(0.0, fmin(p0, p1)), hi = fmin(lu, fmax(p0, p1));
+                if (lu > 0 && off <= cl->tol && hi - lo > 2.0 * cl->tol) {
+                    cl->overflow = 1;
+                    return;
+                }
+            }
         }
     }
     if (ea >= eb) {
@@ -252,9 +266,9 @@ static void pd(const piece *p, double u, double *d)
 }
 
 /* Newton on A(s) - B(t) = 0 from (s, t), parameters in the original ranges
- * [A.s0, A.s1] and [B.s0, B.s1] (the pieces' rows are local); returns the
- * distance reached. */
-static double refine(const piece *A, const piece *B, double *s, double *t)
+ * [A.s0, A.s1] and [B.s0, B.s1] (the pieces' rows are local), until a step
+ * gets no nearer within 1e-3 tol; returns the distance reached. */
+static double refine(const piece *A, const piece *B, double tol, double *s, double *t)
 {
     double da[4], db[4], best = HUGE_VAL;
     double ha = A->s1 - A->s0, hb = B->s1 - B->s0;
@@ -267,6 +281,11 @@ static double refine(const piece *A, const piece *B, double *s, double *t)
         fx = da[0] - db[0];
         fy = da[1] - db[1];
         dist = hypot(fx, fy);
+        /* past the rounding floor a step no longer gets nearer: done once
+         * within a thousandth of tol (it took all KERF_ISECT_NEWTON steps
+         * when |du| hovered at 1e-16; a step that overshoots from afar goes
+         * on) */
+        if (it > 0 && !(dist < best) && best <= 1e-3 * tol) break;
         if (dist < best) {
             best = dist;
             bu = u;
@@ -299,7 +318,7 @@ static size_t finish(const piece *A, const piece *B, cand_list *cl, kerf_interse
 {
     size_t i, j, n = have;
     for (i = 0; i < cl->count; ++i) {
-        double s = cl->c[i].s, t = cl->c[i].t, d = refine(A, B, &s, &t), da[4], db[4];
+        double s = cl->c[i].s, t = cl->c[i].t, d = refine(A, B, cl->tol, &s, &t), da[4], db[4];
         int merged = 0;
         if (!(d <= cl->tol)) continue;
         pd(A, (s - A->s0) / (A->s1 - A->s0), da);
@@ -479,6 +498,24 @@ static size_t self_piece(const piece *P, double tol, kerf_intersection *buf, siz
     return self_piece(&r, tol, buf, m, cap, cbuf, depth + 1, scale);
 }
 
+/* The segments j > i whose boxes a query meets (kerf_curve_self_intersect). */
+typedef struct {
+    size_t i, count, *j;
+} later_list;
+
+static int near_later(void *ctx, size_t j)
+{
+    later_list *l = (later_list *)ctx;
+    if (j > l->i) l->j[l->count++] = j;
+    return 0;
+}
+
+static int cmp_index(const void *x, const void *y)
+{
+    size_t a = *(const size_t *)x, b = *(const size_t *)y;
+    return a < b ? -1 : a > b;
+}
+
 kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const kerf_allocator *alloc,
                                       kerf_intersection *out, size_t capacity, size_t *count,
                                       kerf_report *report)
@@ -489,6 +526,10 @@ kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const
     piece *pcs;
     double *pa, *pb, clo[2] = { 0, 0 }, chi[2] = { 0, 0 }, scale = 0.0;
     kerf_status st = KERF_OK;
+    kerf__boxtree *tree = NULL;
+    later_list near;
+    near.j = NULL;
+    near.count = 0;
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_ptr(curve, 1, "curve", report));
     if (kerf_curve_dim(curve) != 2) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "intersections need a planar curve");
@@ -523,15 +564,41 @@ kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const
         chi[1] = fmax(chi[1], hi[1]);
     }
     scale = fmax(chi[0] - clo[0], chi[1] - clo[1]);
+    /* the pairs whose boxes come within tol / 2 (the subdivision's own
+     * first test: no other pair has a candidate), from a box tree */
+    {
+        double *boxes = (double *)kerf__alloc(alloc, (n ? n : 1) * 4 * sizeof(double));
+        if (boxes) {
+            for (i = 0; i < n; ++i) piece_box(&pcs[i], boxes + 4 * i, boxes + 4 * i + 2);
+            tree = kerf__boxtree_new(boxes, n, alloc);
+        }
+        kerf__free(alloc, boxes);
+        near.j = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
+        if (!tree || !near.j) {
+            st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
+            goto done;
+        }
+    }
     for (i = 0; i < n && total != (size_t)-1; ++i) {
-        size_t from = total;
+        size_t from = total, c;
+        double q[4];
         total = self_piece(&pcs[i], tol, buf, total, KERF_ISECT_MAX_CANDIDATES, cbuf, 0, scale);
         if (total == (size_t)-1) break;
         for (k = from; k < total; ++k) {
             buf[k].s = pa[i] + buf[k].s * (pb[i] - pa[i]);
             buf[k].t = pa[i] + buf[k].t * (pb[i] - pa[i]);
         }
-        for (j = i + 1; j < n; ++j) {
+        piece_box(&pcs[i], q, q + 2);
+        q[0] -= 0.5 * tol;
+        q[1] -= 0.5 * tol;
+        q[2] += 0.5 * tol;
+        q[3] += 0.5 * tol;
+        near.i = i;
+        near.count = 0;
+        kerf__boxtree_query(tree, q, near_later, &near);
+        if (near.count > 1) qsort(near.j, near.count, sizeof(size_t), cmp_index);
+        for (c = 0; c < near.count; ++c) {
+            j = near.j[c];
             /* the joints pcs[i] shares with pcs[j]: its end (the next
              * piece), its start (the closing joint) -- both for a closed
              * chain of two pieces */
@@ -580,6 +647,8 @@ done:
     kerf__free(alloc, pcs);
     kerf__free(alloc, pa);
     kerf__free(alloc, pb);
+    kerf__free(alloc, near.j);
+    kerf__boxtree_free(tree);
     return st;
 }
 
@@ -617,6 +686,47 @@ void kerf__isect_work_free(kerf__isect_work *w)
  * both), the region near a shared joint excluded as in kerf_curve_self_intersect
  * with the given scale.  Writes at most cap entries into out; returns the
  * count, or (size_t)-1 when the curves overlap along a stretch. */
+/* Two straight integral segments that are not parallel: their crossing in
+ * closed form into *out, as the subdivision and Newton would find it (the
+ * crossing of the chords, within tol of both: parameters clamped to [0, 1]
+ * and the nearer points' distance kept when within tol).  Returns the count
+ * (0 or 1), or -1 for parallel lines within tol of each other (overlapping
+ * or touching: left to the general path). */
+static int line_line(const kerf_bezier *a, const kerf_bezier *b, double tol, kerf_intersection *out)
+{
+    const double *a0 = a->points, *a1 = a->points + 2, *b0 = b->points, *b1 = b->points + 2;
+    double u[2] = { a1[0] - a0[0], a1[1] - a0[1] }, v[2] = { b1[0] - b0[0], b1[1] - b0[1] };
+    double w[2] = { b0[0] - a0[0], b0[1] - a0[1] }, den = u[0] * v[1] - u[1] * v[0];
+    double lu = hypot(u[0], u[1]), lv = hypot(v[0], v[1]), x, y, pa[2], pb[2], dist;
+    if (!(lu > 0 && lv > 0)) return -1;
+    if (!(fabs(den) > 1e-12 * lu * lv)) {
+        /* parallel: apart by more than tol, or end to end with a gap (no
+         * common point); overlapping or touching: the general path */
+        double off = fabs(w[0] * u[1] - w[1] * u[0]) / lu, p0 = (w[0] * u[0] + w[1] * u[1]) / lu;
+        double p1 = p0 + (v[0] * u[0] + v[1] * u[1]) / lu, lo = fmin(p0, p1), hi = fmax(p0, p1);
+        if (off > tol || lo > lu + tol || hi < -tol) return 0;
+        return -1;
+    }
+    x = (w[0] * v[1] - w[1] * v[0]) / den;
+    y = (w[0] * u[1] - w[1] * u[0]) / den;
+    if (x < -tol / lu || x > 1 + tol / lu || y < -tol / lv || y > 1 + tol / lv) return 0;
+    x = fmin(1.0, fmax(0.0, x));
+    y = fmin(1.0, fmax(0.0, y));
+    pa[0] = a0[0] + x * u[0];
+    pa[1] = a0[1] + x * u[1];
+    pb[0] = b0[0] + y * v[0];
+    pb[1] = b0[1] + y * v[1];
+    dist = hypot(pa[0] - pb[0], pa[1] - pb[1]);
+    if (!(dist <= tol)) return 0;
+    out->s = x;
+    out->t = y;
+    out->point[0] = 0.5 * (pa[0] + pb[0]);
+    out->point[1] = 0.5 * (pa[1] + pb[1]);
+    out->distance = dist;
+    out->tangential = fabs(den) <= KERF_ISECT_TANGENT * lu * lv;
+    return 1;
+}
+
 size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double tol, int joint, double scale,
                             kerf__isect_work *work, kerf_intersection *out, size_t cap)
 {
@@ -624,6 +734,10 @@ size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double t
     cand *cbuf = work->cbuf;
     kerf_intersection *buf = work->buf;
     size_t n = 0, m, k;
+    if (joint == 0 && a->degree == 1 && b->degree == 1 && !a->weights && !b->weights && a->dim == 2 && cap > 0) {
+        int got = line_line(a, b, tol, out);
+        if (got >= 0) return (size_t)got;
+    }
     piece_init(&A, a);
     piece_init(&B, b);
     if (joint == 3) {

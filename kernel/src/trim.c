@@ -1428,18 +1428,83 @@ static int ulist_push(const kerf_allocator *a, ulist *l, double u)
 
 /* Sort piece indices by their boxes' smallest x (bottom-up merge sort: qsort
  * has no context argument, and a global would break reentrancy). */
-static void sort_by_xmin(size_t *ord, size_t n, const tpiece *p, size_t *tmp)
+/* For each raw piece i, the pieces j > i whose boxes come within tol of
+ * its box (not two cutters): j[first[i] .. first[i + 1]), ascending. */
+typedef struct {
+    const kerf_allocator *alloc;
+    size_t *first, *j, count, cap;
+} pair_list;
+
+static void pair_list_free(pair_list *l)
 {
-    size_t w, i;
-    for (w = 1; w < n; w *= 2) {
-        for (i = 0; i < n; i += 2 * w) {
-            size_t a = i, am = i + w < n ? i + w : n, b = am, bm = i + 2 * w < n ? i + 2 * w : n, k = i;
-            while (a < am && b < bm) tmp[k++] = p[ord[a]].box[0] <= p[ord[b]].box[0] ? ord[a++] : ord[b++];
-            while (a < am) tmp[k++] = ord[a++];
-            while (b < bm) tmp[k++] = ord[b++];
-        }
-        memcpy(ord, tmp, n * sizeof *ord);
+    kerf__free(l->alloc, l->first);
+    kerf__free(l->alloc, l->j);
+}
+
+typedef struct {
+    pair_list *l;
+    const plist *raw;
+    size_t i;
+} near_ctx;
+
+static int near_hit(void *ctx, size_t j)
+{
+    near_ctx *c = (near_ctx *)ctx;
+    pair_list *l = c->l;
+    if (j <= c->i || (c->raw->p[c->i].cutter && c->raw->p[j].cutter)) return 0;
+    if (l->count == l->cap) {
+        size_t cap = l->cap ? 2 * l->cap : 64;
+        size_t *p = (size_t *)kerf__enlarge(l->alloc, l->j, l->count, cap, sizeof *p);
+        if (!p) return 1;
+        l->j = p;
+        l->cap = cap;
     }
+    l->j[l->count++] = j;
+    return 0;
+}
+
+static int cmp_size(const void *x, const void *y)
+{
+    size_t a = *(const size_t *)x, b = *(const size_t *)y;
+    return a < b ? -1 : a > b;
+}
+
+/* Returns 0, or -1 when out of memory (l freed by the caller). */
+static int near_pairs(const plist *raw, double tol, pair_list *l)
+{
+    size_t i, n = raw->count;
+    double *boxes = (double *)kerf__alloc(l->alloc, (n ? n : 1) * 4 * sizeof(double));
+    kerf__boxtree *tree;
+    near_ctx c;
+    l->first = (size_t *)kerf__alloc(l->alloc, (n + 1) * sizeof(size_t));
+    if (!boxes || !l->first) {
+        kerf__free(l->alloc, boxes);
+        return -1;
+    }
+    for (i = 0; i < n; ++i) memcpy(boxes + 4 * i, raw->p[i].box, 4 * sizeof(double));
+    tree = kerf__boxtree_new(boxes, n, l->alloc);
+    kerf__free(l->alloc, boxes);
+    if (!tree) return -1;
+    c.l = l;
+    c.raw = raw;
+    for (i = 0; i < n; ++i) {
+        const double *b = raw->p[i].box;
+        double q[4];
+        q[0] = b[0] - tol;
+        q[1] = b[1] - tol;
+        q[2] = b[2] + tol;
+        q[3] = b[3] + tol;
+        l->first[i] = l->count;
+        c.i = i;
+        if (kerf__boxtree_query(tree, q, near_hit, &c)) {
+            kerf__boxtree_free(tree);
+            return -1;
+        }
+        if (l->count - l->first[i] > 1) qsort(l->j + l->first[i], l->count - l->first[i], sizeof(size_t), cmp_size);
+    }
+    l->first[n] = l->count;
+    kerf__boxtree_free(tree);
+    return 0;
 }
 
 static int cmp_double(const void *x, const void *y)
@@ -1466,6 +1531,7 @@ typedef struct {
     iseg *s;
     size_t n;
     double wmax; /* widest box */
+    kerf__boxtree *tree; /* over the segments' boxes (s's order) */
 } input_index;
 
 static int cmp_iseg(const void *x, const void *y)
@@ -1513,6 +1579,14 @@ static int index_build(const kerf_region *in, const jlist *shapes, double tol, c
             }
     }
     qsort(ix->s, ix->n, sizeof(iseg), cmp_iseg);
+    {
+        double *boxes = (double *)kerf__alloc(alloc, (ix->n ? ix->n : 1) * 4 * sizeof(double));
+        if (!boxes) return -1;
+        for (i = 0; i < ix->n; ++i) memcpy(boxes + 4 * i, ix->s[i].box, 4 * sizeof(double));
+        ix->tree = kerf__boxtree_new(boxes, ix->n, alloc);
+        kerf__free(alloc, boxes);
+        if (!ix->tree) return -1;
+    }
     if (shapes->count > 0 && ix->n > 0) {
         /* the shapes name their segments by points array: found by bisection */
         iseg **by = (iseg **)kerf__alloc(alloc, ix->n * sizeof(iseg *));
@@ -1604,13 +1678,32 @@ static int one_closer(const kerf_bezier *s, const double *b, const double *q, do
 
 /* Whether the input comes nearer than r to q (r <= 0: never), the segments
  * whose boxes are within r tested. */
+typedef struct {
+    const input_index *ix;
+    const double *q;
+    double r;
+} closer_query;
+
+static int closer_hit(void *ctx, size_t k)
+{
+    const closer_query *c = (const closer_query *)ctx;
+    const iseg *e = &c->ix->s[k];
+    return one_closer(&e->seg, e->box, c->q, c->r, e->skip);
+}
+
 static int input_closer(const input_index *ix, const double *q, double r)
 {
-    size_t k;
+    closer_query c;
+    double box[4];
     if (!(r > 0)) return 0;
-    for (k = first_from(ix->s, ix->n, sizeof *ix->s, offsetof(iseg, box), q[0] - r - ix->wmax); k < ix->n && ix->s[k].box[0] <= q[0] + r; ++k)
-        if (one_closer(&ix->s[k].seg, ix->s[k].box, q, r, ix->s[k].skip)) return 1;
-    return 0;
+    c.ix = ix;
+    c.q = q;
+    c.r = r;
+    box[0] = q[0] - r;
+    box[1] = q[1] - r;
+    box[2] = q[0] + r;
+    box[3] = q[1] + r;
+    return kerf__boxtree_query(ix->tree, box, closer_hit, &c);
 }
 
 static int cmp_jshape(const void *x, const void *y)
@@ -2741,23 +2834,76 @@ done:
     return st;
 }
 
-/* Distance from q to the loops of r other than loop `skip`, if below lim. */
-static double others_distance(const kerf_region *r, size_t skip, const double *q, double lim)
+/* The segments of a region's loops in a box tree, for "is another loop
+ * near this point" (drop_duplicates); loops dropped meanwhile are marked
+ * gone. */
+typedef struct {
+    const kerf_region *r;
+    kerf__boxtree *tree;
+    size_t *loop, *seg; /* per box */
+    unsigned char *gone;  /* per loop */
+    const double *q;
+    size_t skip;
+    double lim;
+} seg_index;
+
+static int seg_index_build(seg_index *x, const kerf_region *r, const kerf_allocator *alloc)
 {
-    size_t i, k;
-    double best = HUGE_VAL;
-    for (i = 0; i < r->count; ++i) {
-        if (i == skip) continue;
-        for (k = 0; k < kerf_curve_segment_count(r->loops[i]); ++k) {
-            kerf_bezier s;
-            double lo[2], hi[2], dist;
-            kerf_curve_segment(r->loops[i], k, &s, NULL, NULL, NULL);
-            kerf_bezier_bbox_hull(&s, lo, hi, NULL);
-            if (q[0] < lo[0] - lim || q[0] > hi[0] + lim || q[1] < lo[1] - lim || q[1] > hi[1] + lim) continue;
-            if (kerf_bezier_nearest(&s, q, NULL, NULL, &dist, NULL) == KERF_OK && dist < best) best = dist;
-        }
+    size_t i, k, n = 0, m = 0;
+    double *boxes;
+    memset(x, 0, sizeof *x);
+    x->r = r;
+    for (i = 0; i < r->count; ++i) n += kerf_curve_segment_count(r->loops[i]);
+    boxes = (double *)kerf__alloc(alloc, (n ? n : 1) * 4 * sizeof(double));
+    x->loop = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
+    x->seg = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
+    x->gone = (unsigned char *)kerf__alloc(alloc, r->count ? r->count : 1);
+    if (boxes && x->loop && x->seg && x->gone) {
+        memset(x->gone, 0, r->count ? r->count : 1);
+        for (i = 0; i < r->count; ++i)
+            for (k = 0; k < kerf_curve_segment_count(r->loops[i]); ++k, ++m) {
+                kerf_bezier s;
+                kerf_curve_segment(r->loops[i], k, &s, NULL, NULL, NULL);
+                kerf_bezier_bbox_hull(&s, boxes + 4 * m, boxes + 4 * m + 2, NULL);
+                x->loop[m] = i;
+                x->seg[m] = k;
+            }
+        x->tree = kerf__boxtree_new(boxes, n, alloc);
     }
-    return best;
+    kerf__free(alloc, boxes);
+    return x->tree ? 0 : -1;
+}
+
+static void seg_index_free(seg_index *x, const kerf_allocator *alloc)
+{
+    kerf__boxtree_free(x->tree);
+    kerf__free(alloc, x->loop);
+    kerf__free(alloc, x->seg);
+    kerf__free(alloc, x->gone);
+}
+
+static int seg_near(void *ctx, size_t id)
+{
+    const seg_index *x = (const seg_index *)ctx;
+    kerf_bezier s;
+    double dist;
+    if (x->loop[id] == x->skip || x->gone[x->loop[id]]) return 0;
+    kerf_curve_segment(x->r->loops[x->loop[id]], x->seg[id], &s, NULL, NULL, NULL);
+    return kerf_bezier_nearest(&s, x->q, NULL, NULL, &dist, NULL) == KERF_OK && dist <= x->lim;
+}
+
+/* Whether a loop of x other than skip (and not gone) comes within lim of q. */
+static int others_within(seg_index *x, size_t skip, const double *q, double lim)
+{
+    double box[4];
+    box[0] = q[0] - lim;
+    box[1] = q[1] - lim;
+    box[2] = q[0] + lim;
+    box[3] = q[1] + lim;
+    x->q = q;
+    x->skip = skip;
+    x->lim = lim;
+    return kerf__boxtree_query(x->tree, box, seg_near, x);
 }
 
 /* The length of the control polygons of c (at least its arc length). */
@@ -2822,10 +2968,15 @@ static int thin_loop(const kerf_curve *c, double width)
  * input than |d| - KERF_TRIM_KEEP tol and both are kept; the loop they close
  * touches the outline at the crossing.  Dropping it keeps the true boundary
  * within (KERF_TRIM_SLIVER_NEAR + KERF_TRIM_RAW) tol of the rest. */
-static void drop_duplicates(kerf_region *r, double tol)
+static int drop_duplicates(kerf_region *r, double tol, const kerf_allocator *alloc)
 {
-    size_t i = 0, k;
-    while (i < r->count) {
+    size_t i, k, kept = 0;
+    seg_index x;
+    if (seg_index_build(&x, r, alloc) != 0) {
+        seg_index_free(&x, alloc);
+        return -1;
+    }
+    for (i = 0; i < r->count; ++i) {
         const kerf_curve *c = r->loops[i];
         int closed = kerf_curve_is_closed(c), dup;
         double near = KERF_TRIM_SLIVER_NEAR * tol;
@@ -2837,17 +2988,22 @@ static void drop_duplicates(kerf_region *r, double tol)
             for (j = 0; j <= KERF_TRIM_DUP_SAMPLES && dup; ++j) {
                 double q[2];
                 kerf__eval_point(&s, (double)j / KERF_TRIM_DUP_SAMPLES, q);
-                if (!(others_distance(r, i, q, near) <= near)) dup = 0;
+                if (!others_within(&x, i, q, near)) dup = 0;
             }
         }
-        if (!dup) {
-            ++i;
+        if (dup) x.gone[i] = 1;
+    }
+    /* (the loops dropped are freed after the search: the index views them) */
+    for (i = 0; i < r->count; ++i) {
+        if (x.gone[i]) {
+            kerf_curve_free(r->loops[i]);
             continue;
         }
-        kerf_curve_free(r->loops[i]);
-        memmove(r->loops + i, r->loops + i + 1, (r->count - i - 1) * sizeof *r->loops);
-        --r->count;
+        r->loops[kept++] = r->loops[i];
     }
+    r->count = kept;
+    seg_index_free(&x, alloc);
+    return 0;
 }
 
 typedef struct {
@@ -4310,25 +4466,24 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             kerf_curve_free(one);
         }
     }
-    /* pairs of pieces whose boxes come within tol, by a sweep over x */
+    /* pairs of pieces whose boxes come within tol (a box tree: a sweep
+     * over x compared every pair sharing an x-range) */
     {
-        size_t *ord = (size_t *)kerf__alloc(alloc, (raw.count ? raw.count : 1) * sizeof(size_t)), a0, b0;
-        size_t *tmp = (size_t *)kerf__alloc(alloc, (raw.count ? raw.count : 1) * sizeof(size_t));
-        if (!ord || !tmp) {
-            kerf__free(alloc, ord);
-            kerf__free(alloc, tmp);
+        pair_list near;
+        size_t a0, b0;
+        memset(&near, 0, sizeof near);
+        near.alloc = alloc;
+        if (near_pairs(&raw, tol, &near) != 0) {
+            pair_list_free(&near);
             st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
             goto done;
         }
-        for (i = 0; i < raw.count; ++i) ord[i] = i;
-        sort_by_xmin(ord, raw.count, raw.p, tmp);
-        kerf__free(alloc, tmp);
         for (a0 = 0; a0 < raw.count; ++a0)
-            for (b0 = a0 + 1; b0 < raw.count && raw.p[ord[b0]].box[0] <= raw.p[ord[a0]].box[2] + tol; ++b0) {
+            for (b0 = near.first[a0]; b0 < near.first[a0 + 1]; ++b0) {
                 kerf_bezier a;
                 size_t cnt = 0;
-                i = ord[a0] < ord[b0] ? ord[a0] : ord[b0];
-                j = ord[a0] < ord[b0] ? ord[b0] : ord[a0];
+                i = a0;
+                j = near.j[b0];
                 a = pview(&raw.p[i]);
                 {
                     kerf_bezier b;
@@ -4363,7 +4518,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                             int na = ends_on(&a, &b, tol, ua), nb = ends_on(&b, &a, tol, ub), e;
                             for (e = 0; e < na + nb; ++e)
                                 if (ulist_push(alloc, e < na ? &cuts[i] : &cuts[j], e < na ? ua[e] : ub[e - na])) {
-                                    kerf__free(alloc, ord);
+                                    pair_list_free(&near);
                                     st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
                                     goto done;
                                 }
@@ -4403,7 +4558,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                             }
                             if (ulist_push(alloc, &cuts[ri ? i : j], ri ? s : t) ||
                                 ulist_push(alloc, &fcuts[ri ? i : j], ri ? s : t)) {
-                                kerf__free(alloc, ord);
+                                pair_list_free(&near);
                                 st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
                                 goto done;
                             }
@@ -4414,14 +4569,14 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                             (hypot(x[0] - aj[0], x[1] - aj[1]) <= jt || hypot(x[0] - bj[0], x[1] - bj[1]) <= jt))
                             continue;
                         if (ulist_push(alloc, &cuts[i], s) || ulist_push(alloc, &cuts[j], t)) {
-                            kerf__free(alloc, ord);
+                            pair_list_free(&near);
                             st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
                             goto done;
                         }
                     }
                 }
             }
-        kerf__free(alloc, ord);
+        pair_list_free(&near);
     }
     /* cut, classify by the distance of each sub-piece's middle to the input */
     if (shapes.count > 1) qsort(shapes.s, shapes.count, sizeof(jshape), cmp_jshape);
@@ -4553,7 +4708,10 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             st = kerf__fail(report, st, 5, -1, "assembling the loops failed: %s", kerf_status_str(st));
             goto done;
         }
-        drop_duplicates(r, tol);
+        if (drop_duplicates(r, tol, alloc) != 0) {
+            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+            goto done;
+        }
         if (all_closed && (d > 0.0 || !o.outline || !has_open_chain(region))) drop_wrong_side(r, region, d);
         if (all_closed && drop_misoriented(r, alloc) != KERF_OK) {
             st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
@@ -4599,6 +4757,7 @@ done:
     plist_free(&kept);
     kerf__free(alloc, shapes.s);
     kerf__free(alloc, index.s);
+    kerf__boxtree_free(index.tree);
     if (r) kerf_region_free(r);
     return st;
 }

@@ -214,3 +214,40 @@ TEST_CASE("intersection bad input and overlap", "[intersect][badinput]")
     CHECK(kerf_bezier_intersect(&w, &h, 1e-9, nullptr, x, 1, &n, &rep) == KERF_ERR_BUFFER);
     CHECK(rep.index == 3);
 }
+
+// The self-intersection search takes its candidate pairs from a box tree
+// (boxtree.c): a random walk of 120 segments in a square, crossing itself
+// ~1 500 times, against the count of crossings found pair by pair with
+// kerf_bezier_intersect over every pair that is not a joint.
+TEST_CASE("self-intersections from the box tree match every pair's", "[intersect][oracle]")
+{
+    kt::Rng r(77);
+    const int n = 120;
+    std::vector<double> xy(2 * (n + 1));
+    for (double &v : xy) v = r.uniform(0.0, 10.0);
+    std::vector<kt::Seg> segs;
+    for (int i = 0; i < n; ++i) {
+        kt::Seg s;
+        s.degree = 1;
+        s.pts = { xy[2 * i], xy[2 * i + 1], xy[2 * i + 2], xy[2 * i + 3] };
+        segs.push_back(s);
+    }
+    std::vector<kerf_bezier> v;
+    for (const kt::Seg &s : segs) v.push_back(s.view());
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 0, nullptr, &c, nullptr) == KERF_OK);
+    std::vector<kerf_intersection> x(20000);
+    size_t count = 0;
+    REQUIRE(kerf_curve_self_intersect(c, 1e-10, nullptr, x.data(), x.size(), &count, nullptr) == KERF_OK);
+    size_t brute = 0;
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 2; j < n; ++j) {
+            kerf_intersection y[4];
+            size_t m = 0;
+            REQUIRE(kerf_bezier_intersect(&v[i], &v[j], 1e-10, nullptr, y, 4, &m, nullptr) == KERF_OK);
+            brute += m;
+        }
+    CHECK(brute > 1000);
+    CHECK(count == brute);
+    kerf_curve_free(c);
+}

@@ -1,0 +1,162 @@
+/*
+ * boxtree.c - a static R-tree over axis-aligned boxes (sort-tile-recursive
+ * packing), for the candidate searches of the trimming: which raw pieces
+ * come near which, which input segments lie near a point.
+ *
+ * The leaves are the boxes in STR order: sorted by the x of their centres,
+ * cut into vertical slices of KERF_BOXTREE_FAN * (rows per slice) boxes,
+ * each slice sorted by the y of the centres.  Each level above groups
+ * KERF_BOXTREE_FAN consecutive nodes of the one below.  A query walks down
+ * from the root into every node whose box overlaps the query box: for boxes
+ * of like size spread over the plane, O(log n + hits), where a sweep over x
+ * visits every box sharing the query's x-range (a column of 10 000 stars:
+ * all of them).
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+/* Children per node: 8 keeps the tree shallow (5 levels for 32 768 boxes)
+ * and a node's box test cheap against the up to 8 child tests it saves. */
+#define KERF_BOXTREE_FAN 8
+
+struct kerf__boxtree {
+    const kerf_allocator *alloc;
+    size_t n, levels;
+    size_t *order;    /* leaf k holds box order[k] */
+    double *box;      /* all nodes' boxes, level 0 (the leaves) first, 4 each */
+    size_t start[40]; /* first node of each level in box[] */
+    size_t count[40]; /* nodes per level */
+};
+
+typedef struct {
+    const double *boxes;
+    int axis;
+} sort_ctx;
+
+/* qsort has no context argument: the boxes and axis of the sort running
+ * (the trimming is single-threaded per call, but calls may run in several
+ * threads: a small merge sort with the context passed instead). */
+static double centre(const double *boxes, size_t id, int axis)
+{
+    return boxes[4 * id + axis] + boxes[4 * id + axis + 2];
+}
+
+static void merge_sort(size_t *a, size_t *tmp, size_t n, const sort_ctx *c)
+{
+    size_t i, j, k, h;
+    if (n < 2) return;
+    h = n / 2;
+    merge_sort(a, tmp, h, c);
+    merge_sort(a + h, tmp, n - h, c);
+    for (i = 0, j = h, k = 0; i < h || j < n;) {
+        if (j >= n || (i < h && centre(c->boxes, a[i], c->axis) <= centre(c->boxes, a[j], c->axis)))
+            tmp[k++] = a[i++];
+        else
+            tmp[k++] = a[j++];
+    }
+    memcpy(a, tmp, n * sizeof *a);
+}
+
+kerf__boxtree *kerf__boxtree_new(const double *boxes, size_t n, const kerf_allocator *alloc)
+{
+    kerf__boxtree *t = (kerf__boxtree *)kerf__alloc(alloc, sizeof *t);
+    size_t *tmp = NULL, total = 0, m, i, lv;
+    sort_ctx c;
+    if (!t) return NULL;
+    memset(t, 0, sizeof *t);
+    t->alloc = alloc;
+    t->n = n;
+    for (m = n ? n : 1, lv = 0;; m = (m + KERF_BOXTREE_FAN - 1) / KERF_BOXTREE_FAN, ++lv) {
+        t->count[lv] = m;
+        t->start[lv] = total;
+        total += m;
+        if (m == 1) break;
+    }
+    t->levels = lv + 1;
+    t->order = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
+    t->box = (double *)kerf__alloc(alloc, 4 * total * sizeof(double));
+    tmp = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
+    if (!t->order || !t->box || !tmp) {
+        kerf__free(alloc, tmp);
+        kerf__boxtree_free(t);
+        return NULL;
+    }
+    for (i = 0; i < n; ++i) t->order[i] = i;
+    c.boxes = boxes;
+    c.axis = 0;
+    merge_sort(t->order, tmp, n, &c);
+    {
+        /* slices of whole leaf groups: ceil(sqrt(leaves)) groups wide */
+        size_t groups = (n + KERF_BOXTREE_FAN - 1) / KERF_BOXTREE_FAN, per = 1, s;
+        while (per * per < groups) ++per;
+        per *= KERF_BOXTREE_FAN;
+        c.axis = 1;
+        for (s = 0; s < n; s += per) merge_sort(t->order + s, tmp, n - s < per ? n - s : per, &c);
+    }
+    kerf__free(alloc, tmp);
+    if (n == 0) {
+        /* an empty tree: a root that overlaps nothing */
+        t->box[0] = t->box[1] = HUGE_VAL;
+        t->box[2] = t->box[3] = -HUGE_VAL;
+    }
+    for (i = 0; i < n; ++i) memcpy(t->box + 4 * i, boxes + 4 * t->order[i], 4 * sizeof(double));
+    for (lv = 1; lv < t->levels; ++lv) {
+        const double *below = t->box + 4 * t->start[lv - 1];
+        double *here = t->box + 4 * t->start[lv];
+        size_t k, q;
+        for (k = 0; k < t->count[lv]; ++k) {
+            double *b = here + 4 * k;
+            size_t first = k * KERF_BOXTREE_FAN, last = first + KERF_BOXTREE_FAN;
+            if (last > t->count[lv - 1]) last = t->count[lv - 1];
+            memcpy(b, below + 4 * first, 4 * sizeof(double));
+            for (q = first + 1; q < last; ++q) {
+                b[0] = fmin(b[0], below[4 * q]);
+                b[1] = fmin(b[1], below[4 * q + 1]);
+                b[2] = fmax(b[2], below[4 * q + 2]);
+                b[3] = fmax(b[3], below[4 * q + 3]);
+            }
+        }
+    }
+    return t;
+}
+
+void kerf__boxtree_free(kerf__boxtree *t)
+{
+    if (!t) return;
+    kerf__free(t->alloc, t->order);
+    kerf__free(t->alloc, t->box);
+    kerf__free(t->alloc, t);
+}
+
+static int overlaps(const double *a, const double *q)
+{
+    return a[0] <= q[2] && q[0] <= a[2] && a[1] <= q[3] && q[1] <= a[3];
+}
+
+int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void *ctx, size_t id), void *ctx)
+{
+    /* (level, node) pairs still to visit: at most FAN per level */
+    size_t stack_lv[40 * KERF_BOXTREE_FAN], stack_k[40 * KERF_BOXTREE_FAN], top = 0;
+    if (t->n == 0) return 0;
+    stack_lv[top] = t->levels - 1;
+    stack_k[top++] = 0;
+    while (top > 0) {
+        size_t lv = stack_lv[--top], k = stack_k[top], first, last, c;
+        if (!overlaps(t->box + 4 * (t->start[lv] + k), q)) continue;
+        if (lv == 0) {
+            int r = fn(ctx, t->order[k]);
+            if (r) return r;
+            continue;
+        }
+        first = k * KERF_BOXTREE_FAN;
+        last = first + KERF_BOXTREE_FAN;
+        if (last > t->count[lv - 1]) last = t->count[lv - 1];
+        for (c = last; c > first; --c) {
+            stack_lv[top] = lv - 1;
+            stack_k[top++] = c - 1;
+        }
+    }
+    return 0;
+}
