@@ -21,6 +21,15 @@ set_target_properties(kerf_kernel_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_
 target_link_libraries(kerf_kernel_tests PRIVATE kerf::kerf Catch2::Catch2)
 catch_discover_tests(kerf_kernel_tests TEST_PREFIX "kernel: ")
 
+# Internal helpers (box tree, closed-form intersections) against brute
+# force: C99 over the static library, which keeps the kerf__ symbols.
+add_executable(kerf_internal_tests internal/test_internal.c)
+kerf_target_defaults(kerf_internal_tests)
+set_target_properties(kerf_internal_tests PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(kerf_internal_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernel/src)
+target_link_libraries(kerf_internal_tests PRIVATE kerf::kerf_static)
+add_test(NAME "internal: box tree and closed-form intersections against brute force" COMMAND kerf_internal_tests)
+
 # Pure C99 program over the shared library: the ABI as a C user sees it.
 add_executable(kerf_abi_test abi/abi_test.c)
 kerf_target_defaults(kerf_abi_test)

@@ -1,0 +1,142 @@
+/*
+ * Internal kernel helpers against brute force (linked to the static
+ * library, which keeps the kerf__ symbols the shared one hides):
+ *   - the box tree (boxtree.c) against every box's overlap test;
+ *   - the closed forms of kerf__intersect_pair (a line and a circular arc,
+ *     of any weights) against the subdivision of kerf_bezier_intersect.
+ * Exit status 0 when all hold; the failures are printed.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "internal.h"
+
+static unsigned long long state = 88172645463325252ULL;
+
+static double uniform(void)
+{
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return (double)(state >> 11) / 9007199254740992.0;
+}
+
+typedef struct {
+    size_t count;
+    unsigned char *seen;
+} hits;
+
+static int on_hit(void *ctx, size_t id)
+{
+    hits *h = (hits *)ctx;
+    h->seen[id] = 1;
+    ++h->count;
+    return 0;
+}
+
+static int test_boxtree(void)
+{
+    enum { N = 3000, Q = 400 };
+    static double boxes[4 * N];
+    static unsigned char seen[N];
+    size_t i, q, bad = 0;
+    kerf__boxtree *t;
+    for (i = 0; i < N; ++i) {
+        double x = uniform() * 100, y = uniform() * 100, w = uniform() * uniform() * 20, h = uniform() * 3;
+        /* (a column of boxes sharing an x-range, and scattered ones) */
+        if (i % 3 == 0) x = 50.0;
+        boxes[4 * i] = x;
+        boxes[4 * i + 1] = y;
+        boxes[4 * i + 2] = x + w;
+        boxes[4 * i + 3] = y + h;
+    }
+    t = kerf__boxtree_new(boxes, N, NULL);
+    if (!t) return 1;
+    for (q = 0; q < Q; ++q) {
+        double x = uniform() * 110 - 5, y = uniform() * 110 - 5, qb[4];
+        hits h;
+        size_t expect = 0;
+        qb[0] = x;
+        qb[1] = y;
+        qb[2] = x + uniform() * 10;
+        qb[3] = y + uniform() * 10;
+        for (i = 0; i < N; ++i) seen[i] = 0;
+        h.count = 0;
+        h.seen = seen;
+        kerf__boxtree_query(t, qb, on_hit, &h);
+        for (i = 0; i < N; ++i) {
+            const double *b = boxes + 4 * i;
+            int over = b[0] <= qb[2] && qb[0] <= b[2] && b[1] <= qb[3] && qb[1] <= b[3];
+            expect += (size_t)over;
+            if (over != seen[i]) ++bad;
+        }
+        if (h.count != expect) ++bad;
+    }
+    kerf__boxtree_free(t);
+    if (bad) printf("boxtree: %zu mismatches against brute force\n", bad);
+    return bad != 0;
+}
+
+static int test_line_arc(void)
+{
+    kerf__isect_work *w = kerf__isect_work_new(NULL);
+    int it, trials = 0, bad = 0, found = 0;
+    for (it = 0; it < 100000; ++it) {
+        double cx = uniform() * 2 - 1, cy = uniform() * 2 - 1, R = 0.2 + uniform(), a0 = uniform() * 6.283;
+        double sw = (uniform() * 2 - 1) * 2.0, h = 0.5 * sw, m = a0 + h, c = cos(h), rho = 0.3 + 3 * uniform();
+        double ap[6], aw[3], lp[4], tol = 1e-6;
+        kerf_bezier A, B;
+        kerf_intersection x[8], y[64];
+        size_t n, m2 = 0, i, j;
+        int ok;
+        ap[0] = cx + R * cos(a0);
+        ap[1] = cy + R * sin(a0);
+        ap[2] = cx + R * cos(m) / c;
+        ap[3] = cy + R * sin(m) / c;
+        ap[4] = cx + R * cos(a0 + sw);
+        ap[5] = cy + R * sin(a0 + sw);
+        /* the weights of any parametrisation: (1, cos h, 1) moved by rho */
+        aw[0] = 1;
+        aw[1] = c * rho;
+        aw[2] = rho * rho;
+        for (i = 0; i < 4; ++i) lp[i] = uniform() * 3 - 1.5;
+        A.degree = 1;
+        A.dim = 2;
+        A.points = lp;
+        A.weights = NULL;
+        B.degree = 2;
+        B.dim = 2;
+        B.points = ap;
+        B.weights = aw;
+        n = kerf__intersect_pair(&A, &B, tol, 0, 3.0, w, x, 8);
+        if (kerf_bezier_intersect(&A, &B, tol, NULL, y, 64, &m2, NULL) != KERF_OK) continue;
+        ++trials;
+        ok = n == m2;
+        for (i = 0; i < n && ok; ++i) {
+            int f = 0;
+            for (j = 0; j < m2; ++j)
+                if (hypot(x[i].point[0] - y[j].point[0], x[i].point[1] - y[j].point[1]) <= 2 * tol &&
+                    fabs(x[i].s - y[j].s) < 1e-6 && fabs(x[i].t - y[j].t) < 1e-6)
+                    f = 1;
+            ok = f;
+        }
+        found += (int)m2;
+        if (!ok) ++bad;
+    }
+    kerf__isect_work_free(w);
+    /* (a crossing within tol of a segment's end can be found by one and
+     * not the other: a few in 1e5) */
+    if (bad > trials / 10000 || found < trials / 20) {
+        printf("line x arc: %d of %d differ from the subdivision (%d crossings)\n", bad, trials, found);
+        return 1;
+    }
+    return 0;
+}
+
+int main(void)
+{
+    int fails = test_boxtree() + test_line_arc();
+    if (!fails) printf("internal: all passed\n");
+    return fails != 0;
+}
