@@ -452,3 +452,18 @@ def test_merge_short_moves_no_point_by_more_than_eps():
     kept = np.array([sg.points[0] for sg in m.segments])
     gaps = np.linalg.norm(np.diff(np.vstack([kept, kept[:1]]), axis=0), axis=1)
     assert len(m) > 1000 and gaps.max() <= 0.01 + 2 * 3 * 2 * math.pi / 6000
+
+
+def test_a_square_drawn_twice_with_its_transform_rounded_apart_is_offset_once(tmp_path):
+    # two copies of one square whose transforms differ in the 7th digit
+    # (1.6e-6 of the drawing apart): they crossed, and their union failed;
+    # within 1e-5 of the size they are one chain, with a note
+    src = tmp_path / "twice.svg"
+    src.write_text(svg('<rect x="10" y="10" width="30" height="30" transform="matrix(1.0000013 0 0 1.0000013 0 0)"/>'
+                       '<rect x="10" y="10" width="30" height="30" transform="matrix(1.0000026 0 0 1.0000026 0 0.0002)"/>'
+                       '<path d="M 10 10 L 40 40" fill="none" stroke="black"/>'))
+    dr = read_drawing(src)
+    assert sum(c.closed for c in dr.chains) == 1 and any("repeats" in n for n in dr.notes)
+    out = offset_drawing(dr.chains, 1.0, tol=1e-3)
+    assert len(out) == 1 and out[0].closed
+    assert check_against_reference(dr.chains, out, 1.0, 1e-3) == []

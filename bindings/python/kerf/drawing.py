@@ -41,6 +41,12 @@ OPEN_MODES = ("outline", "one-sided", "skip")
 # above the rounding of coordinates written with 6-7 significant digits
 # (the common SVG and DXF output), far below any gap drawn on purpose.
 CLOSE_TOL_REL = 1e-6
+# Closed chains whose control points all agree within this fraction of the
+# drawing's size are one chain drawn twice (a part exported twice with its
+# transform rounded apart in the 7th digit: 1.6e-6 of the size apart, which
+# made two crossing squares): 1 um on a 100 mm drawing, far below any shape
+# drawn on purpose.
+DUPLICATE_REL = 1e-5
 
 
 class IncompleteOffsetError(KerfError):
@@ -135,7 +141,7 @@ def read_drawing(path, close_tol=None, layers=None):
     size = dr.size()  # (joining and closing move no box by more than tol)
     _drop_dots(dr, max(tol, 1e-9 * size))
     _open_flat(dr, 1e-9 * size)
-    _drop_copies(dr, 1e-9 * size)
+    _drop_copies(dr, max(tol, DUPLICATE_REL * size))
     return dr
 
 
@@ -206,21 +212,44 @@ def _segment_key(seg, eps):
     return min(fwd, back)
 
 
+def _same_chain(a, b, eps):
+    """Whether closed chains a and b have the same segments within eps (each
+    control point), from any start and in either direction."""
+    if len(a) != len(b):
+        return False
+    pb = [np.asarray(sg.points)[:, :2] for sg in b.segments]
+    used = [False] * len(pb)
+    for sg in a.segments:
+        pa = np.asarray(sg.points)[:, :2]
+        for k, q in enumerate(pb):
+            if not used[k] and len(q) == len(pa) and (np.abs(q - pa).max() <= eps or np.abs(q[::-1] - pa).max() <= eps):
+                used[k] = True
+                break
+        else:
+            return False
+    return True
+
+
 def _drop_copies(dr, eps):
     """Closed chains drawn twice (the same segments, from any start and in
-    either direction, to eps) are kept once, with a note: a copy would nest
-    in its original and make it a hole."""
-    seen, keep = set(), []
-    for i, c in enumerate(dr.chains):
-        if c.closed:
-            key = tuple(sorted(_segment_key(sg, eps) for sg in c.segments))
-            if key in seen:
-                dr.notes.append(f"{dr.name}: {dr.labels[i]} repeats a closed chain drawn before it: offset once")
-                continue
-            seen.add(key)
-        keep.append(i)
-    if len(keep) < len(dr.chains):
-        dr.keep(keep)
+    either direction, each control point within eps: a part exported twice
+    with its transform rounded apart) are kept once, with a note: a copy
+    would nest in its original and make it a hole, or cross it."""
+    closed = [i for i, c in enumerate(dr.chains) if c.closed]
+    boxes = {i: np.concatenate(dr.chains[i].bbox()) for i in closed}
+    order = sorted(closed, key=lambda i: boxes[i][0])
+    gone = set()
+    for a, i in enumerate(order):
+        if i in gone:
+            continue
+        for j in order[a + 1:]:
+            if boxes[j][0] > boxes[i][0] + eps:
+                break
+            if j not in gone and np.abs(boxes[j] - boxes[i]).max() <= eps and _same_chain(dr.chains[i], dr.chains[j], eps):
+                gone.add(j)
+                dr.notes.append(f"{dr.name}: {dr.labels[j]} repeats {dr.labels[i]} (within {eps:.3g}): offset once")
+    if gone:
+        dr.keep([i for i in range(len(dr.chains)) if i not in gone])
 
 
 def _drop_dots(dr, eps):
