@@ -74,6 +74,12 @@
  * many tol: the test point is |d| +- tol from the input, so at 2 tol it is
  * at least tol clear of the boundary, where the winding number is sure. */
 #define KERF_TRIM_SIDE 2.0
+/* ... for the pieces of outlines and of thin loops: mean width 2 |area| /
+ * length below this many tol.  A loop wider than that has its raw offset on
+ * its own side by more than the distance test's margin (KERF_TRIM_KEEP tol:
+ * a piece turned inside out lies |d| - w from it, w its width); the test
+ * costs a winding number per piece (on 1 000 stars it tripled the time). */
+#define KERF_TRIM_SIDE_THIN 4.0
 /* A closed loop whose joints come within KERF_TRIM_PINCH tol of each other
  * (not neighbours) is two loops touching there, split (build_loops).  Small:
  * a neck of the region thinner than this is lost with it (at a tangential
@@ -549,6 +555,7 @@ typedef struct {
     int cutter;     /* not part of the offset: only cuts the raw pieces (open chains) */
     int free_end;   /* the piece ends where a cutter cut it: nothing continues it there */
     int crowded;    /* a raw piece other than its neighbours in the chain comes within tol of its box */
+    int sided;      /* tested for the side of the input it lies on (a thin loop's, an outline's) */
 } tpiece;
 
 /* Kinds of raw pieces: the offset itself (and inner corner links, round
@@ -4209,18 +4216,58 @@ static int has_open_chain(const kerf_region *region)
     return 0;
 }
 
-static int in_closed_region(const kerf_region *region, const double *q)
+/* The closed loops of a region in a box tree, for the parity of the loops
+ * winding about a point (in_closed_region). */
+typedef struct {
+    const kerf_region *region;
+    kerf__boxtree *tree;
+    size_t *loop; /* per box */
+    const double *q;
+    int count;
+} closed_index;
+
+static int closed_index_build(closed_index *x, const kerf_region *region, const kerf_allocator *alloc)
 {
-    size_t i;
-    int count = 0;
-    for (i = 0; i < region->count; ++i) {
-        double b[4];
-        if (!kerf_curve_is_closed(region->loops[i])) continue;
-        loop_box(region->loops[i], b);
-        if (q[0] < b[0] || q[0] > b[2] || q[1] < b[1] || q[1] > b[3]) continue;
-        if (winding(region->loops[i], q) != 0) ++count;
+    size_t i, n = 0;
+    double *boxes = (double *)kerf__alloc(alloc, (region->count ? region->count : 1) * 4 * sizeof(double));
+    memset(x, 0, sizeof *x);
+    x->region = region;
+    x->loop = (size_t *)kerf__alloc(alloc, (region->count ? region->count : 1) * sizeof(size_t));
+    if (boxes && x->loop) {
+        for (i = 0; i < region->count; ++i) {
+            if (!kerf_curve_is_closed(region->loops[i])) continue;
+            loop_box(region->loops[i], boxes + 4 * n);
+            x->loop[n++] = i;
+        }
+        x->tree = kerf__boxtree_new(boxes, n, alloc);
     }
-    return count & 1;
+    kerf__free(alloc, boxes);
+    return x->tree ? 0 : -1;
+}
+
+static void closed_index_free(closed_index *x, const kerf_allocator *alloc)
+{
+    kerf__boxtree_free(x->tree);
+    kerf__free(alloc, x->loop);
+}
+
+static int winds_about(void *ctx, size_t id)
+{
+    closed_index *x = (closed_index *)ctx;
+    if (winding(x->region->loops[x->loop[id]], x->q) != 0) ++x->count;
+    return 0;
+}
+
+/* Whether an odd number of the region's closed loops wind about q. */
+static int in_closed_region(closed_index *x, const double *q)
+{
+    double box[4];
+    box[0] = box[2] = q[0];
+    box[1] = box[3] = q[1];
+    x->q = q;
+    x->count = 0;
+    kerf__boxtree_query(x->tree, box, winds_about, x);
+    return x->count & 1;
 }
 
 /* Drop the closed loops of r that lie on the wrong side of the input:
@@ -4233,7 +4280,7 @@ static int in_closed_region(const kerf_region *region, const double *q)
  * by |d|: a circle of radius |d| - r, at |d| - 2 r from the dot).  Small
  * holes and islands of the offset stay.  (For d < 0 with outlined open
  * chains the outlines lie outside the region: not called then.) */
-static void drop_wrong_side(kerf_region *r, const kerf_region *region, double d)
+static void drop_wrong_side(kerf_region *r, closed_index *region, double d)
 {
     size_t i = 0;
     while (i < r->count) {
@@ -4272,6 +4319,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     kerf_region *r = NULL;
     double itol = tol / KERF_TRIM_ISECT, scale = 0.0, sbox[4] = { 0, 0, 0, 0 };
     input_index index;
+    closed_index closed;
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_ptr(out, 6, "out", report));
     *out = NULL;
@@ -4329,14 +4377,17 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     memset(&kept, 0, sizeof kept);
     memset(&shapes, 0, sizeof shapes);
     memset(&index, 0, sizeof index);
+    memset(&closed, 0, sizeof closed);
     raw.alloc = kept.alloc = shapes.alloc = alloc;
     for (i = 0; i < region->count; ++i) {
         const kerf_curve *loop = region->loops[i];
         if (o.outline && !kerf_curve_is_closed(loop)) {
             /* the stroke: one side, the end cap, the other side (the reversed
-             * chain offset to its right), the start cap */
+             * chain offset to its right), the start cap; all of it tested for
+             * its side (inside closed loops it is inside the set) */
             kerf_curve *rev = NULL;
             double R = fabs(d), E0[2], E1[2], T0[2], T1[2], P[2], Q[2];
+            size_t stroke_first = raw.count;
             kerf_bezier s0, s1;
             st = raw_loop(loop, loop, 0, R, tol, rawf, &o, alloc, &raw, &shapes, &missed);
             if (st >= 0) st = copy_curve(loop, 1, alloc, &rev);
@@ -4380,9 +4431,15 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                 st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
                 goto done;
             }
+            for (k = stroke_first; k < raw.count; ++k) raw.p[k].sided = 1;
             continue;
         }
-        st = raw_loop(loop, loop, 0, d, tol, rawf, &o, alloc, &raw, &shapes, &missed);
+        {
+            size_t first = raw.count;
+            st = raw_loop(loop, loop, 0, d, tol, rawf, &o, alloc, &raw, &shapes, &missed);
+            if (st >= 0 && thin_loop(loop, KERF_TRIM_SIDE_THIN * tol))
+                for (k = first; k < raw.count; ++k) raw.p[k].sided = 1;
+        }
         if (st < 0) {
             st = kerf__fail(report, st, 1, (long long)loop_name(region, i), "offsetting loop %zu failed: %s", loop_name(region, i),
                                 kerf_status_str(st));
@@ -4580,7 +4637,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     }
     /* cut, classify by the distance of each sub-piece's middle to the input */
     if (shapes.count > 1) qsort(shapes.s, shapes.count, sizeof(jshape), cmp_jshape);
-    if (index_build(region, &shapes, tol, alloc, &index) != 0) {
+    if (index_build(region, &shapes, tol, alloc, &index) != 0 || closed_index_build(&closed, region, alloc) != 0) {
         st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
         goto done;
     }
@@ -4601,6 +4658,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             t.kind = raw.p[i].kind;
             t.side = raw.p[i].side;
             t.backward = raw.p[i].backward;
+            t.sided = raw.p[i].sided;
             t.cut_end = c < cuts[i].count;
             if (t.cut_end) {
                 size_t q;
@@ -4639,7 +4697,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                         keep = 0;
                         continue;
                     }
-                    if (q == 0 && sided && in_closed_region(region, mid) != (d < 0.0)) {
+                    if (q == 0 && sided && t.sided && in_closed_region(&closed, mid) != (d < 0.0)) {
                         /* on the wrong side of the input: an open chain's
                          * outline inside the closed loops' region (inside
                          * the set: trimming.md, mixed input), or the raw
@@ -4712,7 +4770,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
             goto done;
         }
-        if (all_closed && (d > 0.0 || !o.outline || !has_open_chain(region))) drop_wrong_side(r, region, d);
+        if (all_closed && (d > 0.0 || !o.outline || !has_open_chain(region))) drop_wrong_side(r, &closed, d);
         if (all_closed && drop_misoriented(r, alloc) != KERF_OK) {
             st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
             goto done;
@@ -4758,6 +4816,7 @@ done:
     kerf__free(alloc, shapes.s);
     kerf__free(alloc, index.s);
     kerf__boxtree_free(index.tree);
+    closed_index_free(&closed, alloc);
     if (r) kerf_region_free(r);
     return st;
 }
