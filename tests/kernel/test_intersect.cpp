@@ -229,7 +229,7 @@ TEST_CASE("self-intersections from the box tree match every pair's", "[intersect
     for (int i = 0; i < n; ++i) {
         kt::Seg s;
         s.degree = 1;
-        s.pts = { xy[2 * i], xy[2 * i + 1], xy[2 * i + 2], xy[2 * i + 3] };
+        s.pts = std::vector<double>{ xy[2 * i], xy[2 * i + 1], xy[2 * i + 2], xy[2 * i + 3] };
         segs.push_back(s);
     }
     std::vector<kerf_bezier> v;
