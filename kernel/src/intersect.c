@@ -732,10 +732,16 @@ static int line_line(const kerf_bezier *a, const kerf_bezier *b, double tol, ker
  * *R; tol the slack of those tests. */
 static int circle_of(const kerf_bezier *b, double tol, double *C, double *R)
 {
-    const double *p0 = b->points, *p1 = b->points + 2, *p2 = b->points + 4;
-    double u[2] = { p1[0] - p0[0], p1[1] - p0[1] }, v[2] = { p1[0] - p2[0], p1[1] - p2[1] }, det, r0, r2, m[2];
-    double c0, c2;
+    const double *p0, *p1, *p2;
+    double u[2], v[2], det, r0, r2, m[2], c0, c2;
     if (b->degree != 2 || !b->weights || b->dim != 2) return 0;
+    p0 = b->points;
+    p1 = b->points + 2;
+    p2 = b->points + 4;
+    u[0] = p1[0] - p0[0];
+    u[1] = p1[1] - p0[1];
+    v[0] = p1[0] - p2[0];
+    v[1] = p1[1] - p2[1];
     /* (C - p0) . u = 0 and (C - p2) . v = 0 */
     det = u[0] * v[1] - u[1] * v[0];
     if (!(fabs(det) > 1e-12 * hypot(u[0], u[1]) * hypot(v[0], v[1]))) return 0;

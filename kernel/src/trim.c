@@ -74,12 +74,6 @@
  * many tol: the test point is |d| +- tol from the input, so at 2 tol it is
  * at least tol clear of the boundary, where the winding number is sure. */
 #define KERF_TRIM_SIDE 2.0
-/* ... for the pieces of outlines and of thin loops: mean width 2 |area| /
- * length below this many tol.  A loop wider than that has its raw offset on
- * its own side by more than the distance test's margin (KERF_TRIM_KEEP tol:
- * a piece turned inside out lies |d| - w from it, w its width); the test
- * costs a winding number per piece (on 1 000 stars it tripled the time). */
-#define KERF_TRIM_SIDE_THIN 4.0
 /* A closed loop whose joints come within KERF_TRIM_PINCH tol of each other
  * (not neighbours) is two loops touching there, split (build_loops).  Small:
  * a neck of the region thinner than this is lost with it (at a tangential
@@ -555,7 +549,6 @@ typedef struct {
     int cutter;     /* not part of the offset: only cuts the raw pieces (open chains) */
     int free_end;   /* the piece ends where a cutter cut it: nothing continues it there */
     int crowded;    /* a raw piece other than its neighbours in the chain comes within tol of its box */
-    int sided;      /* tested for the side of the input it lies on (a thin loop's, an outline's) */
 } tpiece;
 
 /* Kinds of raw pieces: the offset itself (and inner corner links, round
@@ -2525,6 +2518,72 @@ static int no_area(const kerf_bezier *v, size_t len)
     return A == 0.0;
 }
 
+/* The start points of the kept pieces in a box tree (build_loops). */
+typedef struct {
+    const plist *kept;
+    kerf__boxtree *tree;
+    const unsigned char *used;
+    const double *at;
+    double r, best;
+    size_t skip, hit;
+    int nearest; /* the nearest (ties: the lowest index), else the lowest index */
+} start_index;
+
+static int start_index_build(start_index *x, const plist *kept, const kerf_allocator *alloc)
+{
+    size_t k, n = kept->count;
+    double *boxes = (double *)kerf__alloc(alloc, (n ? n : 1) * 4 * sizeof(double));
+    x->kept = kept;
+    x->tree = NULL;
+    if (!boxes) return -1;
+    for (k = 0; k < n; ++k) {
+        pend(&kept->p[k], 0, boxes + 4 * k);
+        boxes[4 * k + 2] = boxes[4 * k];
+        boxes[4 * k + 3] = boxes[4 * k + 1];
+    }
+    x->tree = kerf__boxtree_new(boxes, n, alloc);
+    kerf__free(alloc, boxes);
+    return x->tree ? 0 : -1;
+}
+
+static int start_hit(void *ctx, size_t j)
+{
+    start_index *x = (start_index *)ctx;
+    double e[2], dd;
+    if (x->used[j] || j == x->skip) return 0;
+    pend(&x->kept->p[j], 0, e);
+    dd = hypot(e[0] - x->at[0], e[1] - x->at[1]);
+    if (dd > x->r) return 0;
+    if (x->nearest ? (dd < x->best || (dd == x->best && j < x->hit)) : j < x->hit) {
+        x->best = dd;
+        x->hit = j;
+    }
+    return 0;
+}
+
+/* The unused piece (not skip) whose start lies within r of p: the nearest
+ * when dist is given (its distance there), else the first in raw order;
+ * (size_t)-1 when none. */
+static size_t nearest_start(start_index *x, const double *p, double r, const unsigned char *used, size_t skip,
+                            double *dist)
+{
+    double q[4];
+    q[0] = p[0] - r;
+    q[1] = p[1] - r;
+    q[2] = p[0] + r;
+    q[3] = p[1] + r;
+    x->used = used;
+    x->at = p;
+    x->r = r;
+    x->skip = skip;
+    x->hit = (size_t)-1;
+    x->best = HUGE_VAL;
+    x->nearest = dist != NULL;
+    kerf__boxtree_query(x->tree, q, start_hit, x);
+    if (dist) *dist = x->best;
+    return x->hit;
+}
+
 static kerf_status build_loops(plist *kept, double jtol, double tol, double fillet, int join_open,
                                const kerf_allocator *alloc, kerf_region *out, double *sharpest)
 {
@@ -2540,6 +2599,8 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
     kerf_curve **loops = (kerf_curve **)kerf__alloc(alloc, cap * sizeof *loops);
     size_t nl = 0;
     kerf_status st = KERF_OK;
+    start_index sx;
+    sx.tree = NULL;
     memset(&arcs, 0, sizeof arcs);
     arcs.alloc = alloc;
     if (!used || !v || !loops || !idx) {
@@ -2547,6 +2608,10 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
         goto done;
     }
     memset(used, 0, n ? n : 1);
+    if (start_index_build(&sx, kept, alloc) != 0) {
+        st = KERF_ERR_NOMEM;
+        goto done;
+    }
     if (join_open && n > 1) {
         /* open chains start where no piece ends: chains are only built
          * forward, and one started in the middle of a run (after the turn at
@@ -2593,7 +2658,7 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
         if (used[i]) continue;
         pend(&kept->p[i], 0, start);
         for (;;) {
-            size_t j, bj = (size_t)-1;
+            size_t bj = (size_t)-1;
             double bd = HUGE_VAL, e[2], dclose, gap;
             used[cur] = 1;
             idx[len++] = cur;
@@ -2615,23 +2680,19 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
             /* at a crossing whose four sub-pieces were all kept (a swallowtail
              * within tol of |d|) the boundary turns onto the other branch:
              * another piece starting exactly here wins over the raw successor */
-            if (bj == cur + 1 && kept->p[cur].cut_end)
-                for (j = 0; j < n; ++j) {
-                    if (used[j] || j == cur + 1) continue;
-                    pend(&kept->p[j], 0, e);
-                    if (hypot(e[0] - end[0], e[1] - end[1]) <= 1e-3 * jtol) {
-                        bj = j;
-                        break;
-                    }
-                }
-            for (j = 0; j < n && bd > 0.0; ++j) {
+            if (bj == cur + 1 && kept->p[cur].cut_end) {
+                /* (the first such piece in raw order) */
+                size_t first = nearest_start(&sx, end, 1e-3 * jtol, used, cur + 1, NULL);
+                if (first != (size_t)-1) bj = first;
+            }
+            if (bd > 0.0) {
+                /* the nearest unused start within jtol (nearer ones decide
+                 * nothing beyond the gap: see below), from the starts' tree */
                 double dd;
-                if (used[j]) continue;
-                pend(&kept->p[j], 0, e);
-                dd = hypot(e[0] - end[0], e[1] - end[1]);
-                if (dd < bd) {
+                size_t j2 = nearest_start(&sx, end, jtol, used, (size_t)-1, &dd);
+                if (j2 != (size_t)-1 && dd < bd) {
                     bd = dd;
-                    bj = j;
+                    bj = j2;
                 }
             }
             /* back at the start across a gap: closed, unless a piece starts
@@ -2838,6 +2899,7 @@ done:
     kerf__free(alloc, idx);
     kerf__free(alloc, loops);
     kerf__free(alloc, starts);
+    kerf__boxtree_free(sx.tree);
     return st;
 }
 
@@ -3702,6 +3764,18 @@ static int cmp_xkey(const void *x, const void *y)
  * than once, at the vertex's exact parameter), and where segments of two
  * loops overlap along a stretch, a cut of each where the other ends on it
  * (an entry of one loop, la == lb). */
+/* The boxes j > i a query meets (loops_cross). */
+typedef struct {
+    size_t i, count, *j;
+} later_pairs;
+
+static int later_hit(void *ctx, size_t j)
+{
+    later_pairs *l = (later_pairs *)ctx;
+    if (j > l->i) l->j[l->count++] = j;
+    return 0;
+}
+
 /* The first crossing loops_cross finds, into the caller's outputs (each
  * may be NULL): the loops in order and the point; the outputs are cleared
  * after, so later crossings leave them alone. */
@@ -3724,7 +3798,11 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
     xseg *xs, *raw;
     xkey *keys;
     kerf__isect_work *iw;
+    kerf__boxtree *tree = NULL;
+    later_pairs near;
+    size_t c;
     int found = 0, fail = 0;
+    near.j = NULL;
     for (i = 0; i < region->count; ++i)
         if (kerf_curve_is_closed(region->loops[i])) n += kerf_curve_segment_count(region->loops[i]);
     xs = (xseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof *xs);
@@ -3758,6 +3836,18 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
         kerf_bezier_lasser(&xs[a].s, &xs[a].turn, &simple, NULL);
         if (!simple) xs[a].turn = HUGE_VAL;
     }
+    {
+        /* pairs of segments whose boxes meet, from a box tree (a sweep over
+         * x compared every pair sharing an x-range: a column of stars) */
+        double *boxes = (double *)kerf__alloc(alloc, (n ? n : 1) * 4 * sizeof(double));
+        near.j = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
+        if (boxes && near.j) {
+            for (k = 0; k < n; ++k) memcpy(boxes + 4 * k, xs[k].box, 4 * sizeof(double));
+            tree = kerf__boxtree_new(boxes, n, alloc);
+        }
+        kerf__free(alloc, boxes);
+        if (!tree) fail = 1;
+    }
 #define KERF_XING_GO_ON (!fail && (!found || all))
     for (a = 0; a < n && KERF_XING_GO_ON; ++a) {
         const xseg *A = &xs[a];
@@ -3786,8 +3876,12 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
             }
             kerf_curve_free(one);
         }
-        for (b = a + 1; b < n && xs[b].box[0] <= A->box[2] && KERF_XING_GO_ON; ++b) {
-            const xseg *B = &xs[b];
+        near.i = a;
+        near.count = 0;
+        if (tree) kerf__boxtree_query(tree, A->box, later_hit, &near);
+        if (near.count > 1) qsort(near.j, near.count, sizeof(size_t), cmp_size);
+        for (c = 0; c < near.count && KERF_XING_GO_ON; ++c) {
+            const xseg *B = &xs[b = near.j[c]];
             const double *a0 = A->s.points, *a1 = A->s.points + 2 * A->s.degree, *b0 = B->s.points,
                          *b1 = B->s.points + 2 * B->s.degree;
             int joint = 0;
@@ -3870,6 +3964,8 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
     }
 #undef KERF_XING_GO_ON
     kerf__free(alloc, xs);
+    kerf__free(alloc, near.j);
+    kerf__boxtree_free(tree);
     kerf__isect_work_free(iw);
     return fail ? -1 : found;
 }
@@ -4217,28 +4313,60 @@ static int has_open_chain(const kerf_region *region)
 }
 
 /* The closed loops of a region in a box tree, for the parity of the loops
- * winding about a point (in_closed_region). */
+ * winding about a point (in_closed_region), each flattened once as winding()
+ * samples it (KERF_TRIM_NEST_SAMPLES points a segment; a line its end point
+ * only, which crosses a ray as its samples do): the test costs no
+ * evaluations. */
 typedef struct {
     const kerf_region *region;
     kerf__boxtree *tree;
-    size_t *loop; /* per box */
+    size_t *loop;  /* per box: the loop */
+    size_t *first; /* per box: its polygon's points pts[first[k] .. first[k + 1]) */
+    double *pts;
     const double *q;
     int count;
 } closed_index;
 
 static int closed_index_build(closed_index *x, const kerf_region *region, const kerf_allocator *alloc)
 {
-    size_t i, n = 0;
+    size_t i, k, n = 0, total = 0, m = 0;
     double *boxes = (double *)kerf__alloc(alloc, (region->count ? region->count : 1) * 4 * sizeof(double));
     memset(x, 0, sizeof *x);
     x->region = region;
+    for (i = 0; i < region->count; ++i)
+        if (kerf_curve_is_closed(region->loops[i]))
+            for (k = 0; k < kerf_curve_segment_count(region->loops[i]); ++k) {
+                kerf_bezier s;
+                kerf_curve_segment(region->loops[i], k, &s, NULL, NULL, NULL);
+                total += s.degree == 1 && !s.weights ? 1 : KERF_TRIM_NEST_SAMPLES;
+            }
     x->loop = (size_t *)kerf__alloc(alloc, (region->count ? region->count : 1) * sizeof(size_t));
-    if (boxes && x->loop) {
+    x->first = (size_t *)kerf__alloc(alloc, (region->count + 1) * sizeof(size_t));
+    x->pts = (double *)kerf__alloc(alloc, (total ? total : 1) * 2 * sizeof(double));
+    if (boxes && x->loop && x->first && x->pts) {
         for (i = 0; i < region->count; ++i) {
-            if (!kerf_curve_is_closed(region->loops[i])) continue;
-            loop_box(region->loops[i], boxes + 4 * n);
-            x->loop[n++] = i;
+            const kerf_curve *c = region->loops[i];
+            size_t ns = kerf_curve_segment_count(c);
+            if (!kerf_curve_is_closed(c)) continue;
+            loop_box(c, boxes + 4 * n);
+            x->loop[n] = i;
+            x->first[n] = m;
+            for (k = 0; k < ns; ++k) {
+                kerf_bezier s;
+                int j, count;
+                kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
+                count = s.degree == 1 && !s.weights ? 1 : KERF_TRIM_NEST_SAMPLES;
+                for (j = 1; j <= count; ++j) kerf__eval_point(&s, (double)j / count, x->pts + 2 * m++);
+            }
+            /* (the last point closes the loop exactly, as winding() does) */
+            {
+                kerf_bezier s0;
+                kerf_curve_segment(c, 0, &s0, NULL, NULL, NULL);
+                kerf__eval_point(&s0, 0.0, x->pts + 2 * (m - 1));
+            }
+            ++n;
         }
+        x->first[n] = m;
         x->tree = kerf__boxtree_new(boxes, n, alloc);
     }
     kerf__free(alloc, boxes);
@@ -4249,12 +4377,25 @@ static void closed_index_free(closed_index *x, const kerf_allocator *alloc)
 {
     kerf__boxtree_free(x->tree);
     kerf__free(alloc, x->loop);
+    kerf__free(alloc, x->first);
+    kerf__free(alloc, x->pts);
 }
 
 static int winds_about(void *ctx, size_t id)
 {
     closed_index *x = (closed_index *)ctx;
-    if (winding(x->region->loops[x->loop[id]], x->q) != 0) ++x->count;
+    const double *q = x->q, *P = x->pts + 2 * x->first[id];
+    size_t k, m = x->first[id + 1] - x->first[id];
+    int w = 0;
+    for (k = 0; k < m; ++k) {
+        const double *prev = P + 2 * ((k + m - 1) % m), *p = P + 2 * k;
+        if (prev[1] <= q[1]) {
+            if (p[1] > q[1] && (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) > 0) ++w;
+        } else if (p[1] <= q[1] && (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) < 0) {
+            --w;
+        }
+    }
+    if (w != 0) ++x->count;
     return 0;
 }
 
@@ -4383,11 +4524,9 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
         const kerf_curve *loop = region->loops[i];
         if (o.outline && !kerf_curve_is_closed(loop)) {
             /* the stroke: one side, the end cap, the other side (the reversed
-             * chain offset to its right), the start cap; all of it tested for
-             * its side (inside closed loops it is inside the set) */
+             * chain offset to its right), the start cap */
             kerf_curve *rev = NULL;
             double R = fabs(d), E0[2], E1[2], T0[2], T1[2], P[2], Q[2];
-            size_t stroke_first = raw.count;
             kerf_bezier s0, s1;
             st = raw_loop(loop, loop, 0, R, tol, rawf, &o, alloc, &raw, &shapes, &missed);
             if (st >= 0) st = copy_curve(loop, 1, alloc, &rev);
@@ -4431,15 +4570,9 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                 st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
                 goto done;
             }
-            for (k = stroke_first; k < raw.count; ++k) raw.p[k].sided = 1;
             continue;
         }
-        {
-            size_t first = raw.count;
-            st = raw_loop(loop, loop, 0, d, tol, rawf, &o, alloc, &raw, &shapes, &missed);
-            if (st >= 0 && thin_loop(loop, KERF_TRIM_SIDE_THIN * tol))
-                for (k = first; k < raw.count; ++k) raw.p[k].sided = 1;
-        }
+        st = raw_loop(loop, loop, 0, d, tol, rawf, &o, alloc, &raw, &shapes, &missed);
         if (st < 0) {
             st = kerf__fail(report, st, 1, (long long)loop_name(region, i), "offsetting loop %zu failed: %s", loop_name(region, i),
                                 kerf_status_str(st));
@@ -4658,7 +4791,6 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             t.kind = raw.p[i].kind;
             t.side = raw.p[i].side;
             t.backward = raw.p[i].backward;
-            t.sided = raw.p[i].sided;
             t.cut_end = c < cuts[i].count;
             if (t.cut_end) {
                 size_t q;
@@ -4697,7 +4829,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
                         keep = 0;
                         continue;
                     }
-                    if (q == 0 && sided && t.sided && in_closed_region(&closed, mid) != (d < 0.0)) {
+                    if (q == 0 && sided && in_closed_region(&closed, mid) != (d < 0.0)) {
                         /* on the wrong side of the input: an open chain's
                          * outline inside the closed loops' region (inside
                          * the set: trimming.md, mixed input), or the raw
