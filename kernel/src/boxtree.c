@@ -160,3 +160,31 @@ int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void 
     }
     return 0;
 }
+
+typedef struct {
+    size_t i, count, *out;
+} after_ctx;
+
+static int after_hit(void *ctx, size_t j)
+{
+    after_ctx *a = (after_ctx *)ctx;
+    if (j > a->i) a->out[a->count++] = j;
+    return 0;
+}
+
+static int cmp_id(const void *x, const void *y)
+{
+    size_t a = *(const size_t *)x, b = *(const size_t *)y;
+    return a < b ? -1 : a > b;
+}
+
+size_t kerf__boxtree_after(const kerf__boxtree *t, const double *q, size_t i, size_t *out)
+{
+    after_ctx a;
+    a.i = i;
+    a.count = 0;
+    a.out = out;
+    kerf__boxtree_query(t, q, after_hit, &a);
+    if (a.count > 1) qsort(out, a.count, sizeof *out, cmp_id);
+    return a.count;
+}

@@ -160,6 +160,9 @@ void kerf__boxtree_free(kerf__boxtree *t);
 /* fn(ctx, id) for every box that overlaps q (closed boxes), in tree order,
  * until fn returns nonzero: that value is returned (else 0). */
 int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void *ctx, size_t id), void *ctx);
+/* The ids j > i of the boxes that overlap q, ascending, into out (room for
+ * every box): each pair of a set once, in a sweep's order.  Their count. */
+size_t kerf__boxtree_after(const kerf__boxtree *t, const double *q, size_t i, size_t *out);
 
 static inline int kerf__finite(double x) { return isfinite(x) != 0; }
 

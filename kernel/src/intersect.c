@@ -498,24 +498,6 @@ static size_t self_piece(const piece *P, double tol, kerf_intersection *buf, siz
     return self_piece(&r, tol, buf, m, cap, cbuf, depth + 1, scale);
 }
 
-/* The segments j > i whose boxes a query meets (kerf_curve_self_intersect). */
-typedef struct {
-    size_t i, count, *j;
-} later_list;
-
-static int near_later(void *ctx, size_t j)
-{
-    later_list *l = (later_list *)ctx;
-    if (j > l->i) l->j[l->count++] = j;
-    return 0;
-}
-
-static int cmp_index(const void *x, const void *y)
-{
-    size_t a = *(const size_t *)x, b = *(const size_t *)y;
-    return a < b ? -1 : a > b;
-}
-
 kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const kerf_allocator *alloc,
                                       kerf_intersection *out, size_t capacity, size_t *count,
                                       kerf_report *report)
@@ -527,9 +509,7 @@ kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const
     double *pa, *pb, clo[2] = { 0, 0 }, chi[2] = { 0, 0 }, scale = 0.0;
     kerf_status st = KERF_OK;
     kerf__boxtree *tree = NULL;
-    later_list near;
-    near.j = NULL;
-    near.count = 0;
+    size_t *near = NULL, nn;
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_ptr(curve, 1, "curve", report));
     if (kerf_curve_dim(curve) != 2) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "intersections need a planar curve");
@@ -573,8 +553,8 @@ kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const
             tree = kerf__boxtree_new(boxes, n, alloc);
         }
         kerf__free(alloc, boxes);
-        near.j = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
-        if (!tree || !near.j) {
+        near = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
+        if (!tree || !near) {
             st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
             goto done;
         }
@@ -593,12 +573,9 @@ kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const
         q[1] -= 0.5 * tol;
         q[2] += 0.5 * tol;
         q[3] += 0.5 * tol;
-        near.i = i;
-        near.count = 0;
-        kerf__boxtree_query(tree, q, near_later, &near);
-        if (near.count > 1) qsort(near.j, near.count, sizeof(size_t), cmp_index);
-        for (c = 0; c < near.count; ++c) {
-            j = near.j[c];
+        nn = kerf__boxtree_after(tree, q, i, near);
+        for (c = 0; c < nn; ++c) {
+            j = near[c];
             /* the joints pcs[i] shares with pcs[j]: its end (the next
              * piece), its start (the closing joint) -- both for a closed
              * chain of two pieces */
@@ -647,7 +624,7 @@ done:
     kerf__free(alloc, pcs);
     kerf__free(alloc, pa);
     kerf__free(alloc, pb);
-    kerf__free(alloc, near.j);
+    kerf__free(alloc, near);
     kerf__boxtree_free(tree);
     return st;
 }

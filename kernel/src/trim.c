@@ -3764,18 +3764,6 @@ static int cmp_xkey(const void *x, const void *y)
  * than once, at the vertex's exact parameter), and where segments of two
  * loops overlap along a stretch, a cut of each where the other ends on it
  * (an entry of one loop, la == lb). */
-/* The boxes j > i a query meets (loops_cross). */
-typedef struct {
-    size_t i, count, *j;
-} later_pairs;
-
-static int later_hit(void *ctx, size_t j)
-{
-    later_pairs *l = (later_pairs *)ctx;
-    if (j > l->i) l->j[l->count++] = j;
-    return 0;
-}
-
 /* The first crossing loops_cross finds, into the caller's outputs (each
  * may be NULL): the loops in order and the point; the outputs are cleared
  * after, so later crossings leave them alone. */
@@ -3799,10 +3787,8 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
     xkey *keys;
     kerf__isect_work *iw;
     kerf__boxtree *tree = NULL;
-    later_pairs near;
-    size_t c;
+    size_t c, nn = 0, *near = NULL;
     int found = 0, fail = 0;
-    near.j = NULL;
     for (i = 0; i < region->count; ++i)
         if (kerf_curve_is_closed(region->loops[i])) n += kerf_curve_segment_count(region->loops[i]);
     xs = (xseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof *xs);
@@ -3840,8 +3826,8 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
         /* pairs of segments whose boxes meet, from a box tree (a sweep over
          * x compared every pair sharing an x-range: a column of stars) */
         double *boxes = (double *)kerf__alloc(alloc, (n ? n : 1) * 4 * sizeof(double));
-        near.j = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
-        if (boxes && near.j) {
+        near = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
+        if (boxes && near) {
             for (k = 0; k < n; ++k) memcpy(boxes + 4 * k, xs[k].box, 4 * sizeof(double));
             tree = kerf__boxtree_new(boxes, n, alloc);
         }
@@ -3876,12 +3862,9 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
             }
             kerf_curve_free(one);
         }
-        near.i = a;
-        near.count = 0;
-        if (tree) kerf__boxtree_query(tree, A->box, later_hit, &near);
-        if (near.count > 1) qsort(near.j, near.count, sizeof(size_t), cmp_size);
-        for (c = 0; c < near.count && KERF_XING_GO_ON; ++c) {
-            const xseg *B = &xs[b = near.j[c]];
+        nn = kerf__boxtree_after(tree, A->box, a, near);
+        for (c = 0; c < nn && KERF_XING_GO_ON; ++c) {
+            const xseg *B = &xs[b = near[c]];
             const double *a0 = A->s.points, *a1 = A->s.points + 2 * A->s.degree, *b0 = B->s.points,
                          *b1 = B->s.points + 2 * B->s.degree;
             int joint = 0;
@@ -3964,7 +3947,7 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
     }
 #undef KERF_XING_GO_ON
     kerf__free(alloc, xs);
-    kerf__free(alloc, near.j);
+    kerf__free(alloc, near);
     kerf__boxtree_free(tree);
     kerf__isect_work_free(iw);
     return fail ? -1 : found;
