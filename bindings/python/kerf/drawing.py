@@ -193,7 +193,7 @@ def _open_flat(dr, eps):
             if len(run) >= 2 and key not in seen:
                 seen.add(key)
                 runs.append(run)
-        dr.chains[i] = Curve([Bezier(run[k:k + 2]) for k in range(len(runs[0]) - 1) for run in runs[:1]])
+        dr.chains[i] = Curve([Bezier(runs[0][k:k + 2]) for k in range(len(runs[0]) - 1)])
         extra = [Curve([Bezier(run[k:k + 2]) for k in range(len(run) - 1)]) for run in runs[1:]]
         dr.notes.append(f"{dr.name}: {dr.labels[i]} is closed but runs back along itself (no area): "
                         "offset as a line")
@@ -203,13 +203,6 @@ def _open_flat(dr, eps):
             dr.layers.append(dr.layers[i])
             if dr.fills is not None:
                 dr.fills.append(dr.fills[i])
-
-
-def _segment_key(seg, eps):
-    pts = np.round(np.asarray(seg.points)[:, :2] / eps).astype(np.int64)
-    w = () if seg.weights is None else tuple(np.round(np.asarray(seg.weights) * 1e9).astype(np.int64))
-    fwd, back = (tuple(pts.ravel()), w), (tuple(pts[::-1].ravel()), w[::-1])
-    return min(fwd, back)
 
 
 def _same_chain(a, b, eps):
