@@ -1441,69 +1441,55 @@ static void pair_list_free(pair_list *l)
     kerf__free(l->alloc, l->j);
 }
 
-typedef struct {
-    pair_list *l;
-    const plist *raw;
-    size_t i;
-} near_ctx;
-
-static int near_hit(void *ctx, size_t j)
-{
-    near_ctx *c = (near_ctx *)ctx;
-    pair_list *l = c->l;
-    if (j <= c->i || (c->raw->p[c->i].cutter && c->raw->p[j].cutter)) return 0;
-    if (l->count == l->cap) {
-        size_t cap = l->cap ? 2 * l->cap : 64;
-        size_t *p = (size_t *)kerf__enlarge(l->alloc, l->j, l->count, cap, sizeof *p);
-        if (!p) return 1;
-        l->j = p;
-        l->cap = cap;
-    }
-    l->j[l->count++] = j;
-    return 0;
-}
-
-static int cmp_size(const void *x, const void *y)
-{
-    size_t a = *(const size_t *)x, b = *(const size_t *)y;
-    return a < b ? -1 : a > b;
-}
-
 /* Returns 0, or -1 when out of memory (l freed by the caller). */
 static int near_pairs(const plist *raw, double tol, pair_list *l)
 {
-    size_t i, n = raw->count;
+    size_t i, k, n = raw->count, *hit;
     double *boxes = (double *)kerf__alloc(l->alloc, (n ? n : 1) * 4 * sizeof(double));
     kerf__boxtree *tree;
-    near_ctx c;
     l->first = (size_t *)kerf__alloc(l->alloc, (n + 1) * sizeof(size_t));
-    if (!boxes || !l->first) {
+    hit = (size_t *)kerf__alloc(l->alloc, (n ? n : 1) * sizeof(size_t));
+    if (!boxes || !l->first || !hit) {
         kerf__free(l->alloc, boxes);
+        kerf__free(l->alloc, hit);
         return -1;
     }
     for (i = 0; i < n; ++i) memcpy(boxes + 4 * i, raw->p[i].box, 4 * sizeof(double));
     tree = kerf__boxtree_new(boxes, n, l->alloc);
     kerf__free(l->alloc, boxes);
-    if (!tree) return -1;
-    c.l = l;
-    c.raw = raw;
+    if (!tree) {
+        kerf__free(l->alloc, hit);
+        return -1;
+    }
     for (i = 0; i < n; ++i) {
         const double *b = raw->p[i].box;
         double q[4];
+        size_t m;
         q[0] = b[0] - tol;
         q[1] = b[1] - tol;
         q[2] = b[2] + tol;
         q[3] = b[3] + tol;
         l->first[i] = l->count;
-        c.i = i;
-        if (kerf__boxtree_query(tree, q, near_hit, &c)) {
-            kerf__boxtree_free(tree);
-            return -1;
+        m = kerf__boxtree_after(tree, q, i, hit);
+        for (k = 0; k < m; ++k) {
+            if (raw->p[i].cutter && raw->p[hit[k]].cutter) continue;
+            if (l->count == l->cap) {
+                size_t cap = l->cap ? 2 * l->cap : 64;
+                size_t *p = (size_t *)kerf__enlarge(l->alloc, l->j, l->count, cap, sizeof *p);
+                if (!p) {
+                    kerf__boxtree_free(tree);
+                    kerf__free(l->alloc, hit);
+                    return -1;
+                }
+                l->j = p;
+                l->cap = cap;
+            }
+            l->j[l->count++] = hit[k];
         }
-        if (l->count - l->first[i] > 1) qsort(l->j + l->first[i], l->count - l->first[i], sizeof(size_t), cmp_size);
     }
     l->first[n] = l->count;
     kerf__boxtree_free(tree);
+    kerf__free(l->alloc, hit);
     return 0;
 }
 
@@ -1530,15 +1516,8 @@ typedef struct {
 typedef struct {
     iseg *s;
     size_t n;
-    double wmax; /* widest box */
     kerf__boxtree *tree; /* over the segments' boxes (s's order) */
 } input_index;
-
-static int cmp_iseg(const void *x, const void *y)
-{
-    double a = ((const iseg *)x)->box[0], b = ((const iseg *)y)->box[0];
-    return a < b ? -1 : (a > b ? 1 : 0);
-}
 
 static int cmp_iseg_points(const void *x, const void *y)
 {
@@ -1557,7 +1536,6 @@ static int index_build(const kerf_region *in, const jlist *shapes, double tol, c
     for (i = 0; i < in->count; ++i) n += kerf_curve_segment_count(in->loops[i]);
     ix->s = (iseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof(iseg));
     ix->n = 0;
-    ix->wmax = 0.0;
     if (!ix->s) return -1;
     for (i = 0; i < in->count; ++i) {
         const kerf_curve *c = in->loops[i];
@@ -1567,7 +1545,6 @@ static int index_build(const kerf_region *in, const jlist *shapes, double tol, c
             kerf_curve_segment(c, k, &e->seg, NULL, NULL, NULL);
             kerf_bezier_bbox_hull(&e->seg, e->box, e->box + 2, NULL);
             e->skip = 0;
-            ix->wmax = fmax(ix->wmax, e->box[2] - e->box[0]);
         }
         /* joint k ends segment k and starts the next one (before sorting,
          * the loop's segments are ix->s[base..]) */
@@ -1578,7 +1555,6 @@ static int index_build(const kerf_region *in, const jlist *shapes, double tol, c
                 ix->s[base + (k + 1) % ns].skip |= 1u;
             }
     }
-    qsort(ix->s, ix->n, sizeof(iseg), cmp_iseg);
     {
         double *boxes = (double *)kerf__alloc(alloc, (ix->n ? ix->n : 1) * 4 * sizeof(double));
         if (!boxes) return -1;
