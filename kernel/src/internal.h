@@ -128,6 +128,16 @@ int kerf__bezier_band(const kerf_bezier *curve, const double *q, double r, unsig
 typedef struct kerf__isect_work kerf__isect_work;
 kerf__isect_work *kerf__isect_work_new(const kerf_allocator *alloc);
 void kerf__isect_work_free(kerf__isect_work *w);
+/* |A' x B'| <= this |A'| |B'| marks a tangential contact (intersect.c,
+ * isect_closed.c). */
+#define KERF_ISECT_TANGENT 1e-6
+/* Intersections of a and b (planar, no shared joint) in closed form where
+ * they are two lines, a line and a circular arc, or two overlapping arcs of
+ * one circle (isect_closed.c): the count written into out (at most cap),
+ * (size_t)-1 for an overlap, KERF__ISECT_OPEN when no closed form applies. */
+#define KERF__ISECT_OPEN ((size_t)-2)
+size_t kerf__intersect_closed(const kerf_bezier *a, const kerf_bezier *b, double tol, kerf_intersection *out,
+                              size_t cap);
 /* Intersections of two planar segments sharing a joint (see intersect.c). */
 size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double tol, int joint, double scale,
                             kerf__isect_work *work, kerf_intersection *out, size_t cap);
