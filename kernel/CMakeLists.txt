@@ -13,6 +13,7 @@ set(KERF_SOURCES
   src/offset_methods.c
   src/regular.c
   src/spikes.c
+  src/nesting.c
   src/boxtree.c
   src/intersect.c
   src/isect_closed.c

@@ -152,6 +152,22 @@ size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double t
  * moved by more than h; *out = NULL when the curve needs no change.
  * KERF_OK or KERF_ERR_NOMEM. */
 kerf_status kerf__curve_regular(const kerf_curve *curve, double h, const kerf_allocator *alloc, kerf_curve **out);
+/* Polyline samples per segment for winding numbers (nesting tests: a
+ * loop's own points need not be near another loop's chords). */
+#define KERF_NEST_SAMPLES 32
+
+/* Winding number of closed chain c about q, from a polyline of
+ * KERF_NEST_SAMPLES chords per segment closed on its first point (no
+ * rounding gap at the last joint) (nesting.c). */
+int kerf__winding(const kerf_curve *c, const double *q);
+
+/* Whether closed chain inner lies inside closed chain outer within tol:
+ * points of each of inner's pieces between its sorted chain parameters cuts
+ * (ncuts of them; none: the whole loop is one piece) lie inside outer or
+ * within tol of it (nesting.c). */
+int kerf__loop_within(const kerf_curve *inner, const double *cuts, size_t ncuts, const kerf_curve *outer,
+                      double tol);
+
 /* A copy of a closed planar loop with its zero-width spikes folded away
  * (spikes.c): where the shorter arm of a joint lies within h of the longer
  * one, it is removed and the longer one cut where it comes nearest; no point

@@ -14,8 +14,10 @@
  * closed form into *out, as the subdivision and Newton would find it (the
  * crossing of the chords, within tol of both: parameters clamped to [0, 1]
  * and the nearer points' distance kept when within tol).  Returns the count
- * (0 or 1), or -1 for parallel lines within tol of each other (overlapping
- * or touching: left to the general path). */
+ * (0 or 1), -2 for parallel lines within tol of each other that overlap
+ * along more than 2 tol (the curves run on one another: as the general
+ * path's chord test finds them, whose boxes are only tol / 2 apart at most),
+ * or -1 for parallel lines that touch (left to the general path). */
 static int line_line(const kerf_bezier *a, const kerf_bezier *b, double tol, kerf_intersection *out)
 {
     const double *a0 = a->points, *a1 = a->points + 2, *b0 = b->points, *b1 = b->points + 2;
@@ -25,11 +27,11 @@ static int line_line(const kerf_bezier *a, const kerf_bezier *b, double tol, ker
     if (!(lu > 0 && lv > 0)) return -1;
     if (!(fabs(den) > 1e-12 * lu * lv)) {
         /* parallel: apart by more than tol, or end to end with a gap (no
-         * common point); overlapping or touching: the general path */
+         * common point); overlapping; touching: the general path */
         double off = fabs(w[0] * u[1] - w[1] * u[0]) / lu, p0 = (w[0] * u[0] + w[1] * u[1]) / lu;
         double p1 = p0 + (v[0] * u[0] + v[1] * u[1]) / lu, lo = fmin(p0, p1), hi = fmax(p0, p1);
         if (off > tol || lo > lu + tol || hi < -tol) return 0;
-        return -1;
+        return fmin(hi, lu) - fmax(lo, 0.0) > 2.0 * tol ? -2 : -1;
     }
     x = (w[0] * v[1] - w[1] * v[0]) / den;
     y = (w[0] * u[1] - w[1] * u[0]) / den;
@@ -222,6 +224,7 @@ size_t kerf__intersect_closed(const kerf_bezier *a, const kerf_bezier *b, double
     if (a->degree == 1 && b->degree == 1 && !a->weights && !b->weights && a->dim == 2 && cap > 0) {
         int got = line_line(a, b, tol, out);
         if (got >= 0) return (size_t)got;
+        if (got == -2) return (size_t)-1;
     }
     if (arcs_overlap(a, b, tol)) return (size_t)-1;
     if (cap > 0 && (a->degree == 1) != (b->degree == 1)) {

@@ -82,8 +82,6 @@
 #define KERF_TRIM_PINCH 0.05
 /* Intersections are computed to tol / KERF_TRIM_ISECT. */
 #define KERF_TRIM_ISECT 1e4
-/* Polyline samples per segment for nesting tests. */
-#define KERF_TRIM_NEST_SAMPLES 32
 /* The classification's test "is the input nearer than r" decides on
  * Bernstein coefficients up to this input degree, halving at most
  * KERF_TRIM_CLOSE_DEPTH times (then, and above the degree, by the nearest
@@ -231,41 +229,6 @@ kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, double *a
     return kerf__done(report, KERF_OK);
 }
 
-/* Winding number of a closed chain about q, from a dense polyline (closed
- * on its first point: no rounding gap at the last joint). */
-static int winding(const kerf_curve *c, const double *q)
-{
-    size_t i, n = kerf_curve_segment_count(c);
-    int j, w = 0;
-    double prev[2], first[2];
-    kerf_bezier s;
-    kerf_curve_segment(c, 0, &s, NULL, NULL, NULL);
-    kerf__eval_point(&s, 0.0, prev);
-    first[0] = prev[0];
-    first[1] = prev[1];
-    for (i = 0; i < n; ++i) {
-        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
-        for (j = 1; j <= KERF_TRIM_NEST_SAMPLES; ++j) {
-            double p[2];
-            if (i + 1 == n && j == KERF_TRIM_NEST_SAMPLES) {
-                p[0] = first[0];
-                p[1] = first[1];
-            } else {
-                kerf__eval_point(&s, (double)j / KERF_TRIM_NEST_SAMPLES, p);
-            }
-            if (prev[1] <= q[1]) {
-                if (p[1] > q[1] && (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) > 0) ++w;
-            } else if (p[1] <= q[1] &&
-                       (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) < 0) {
-                --w;
-            }
-            prev[0] = p[0];
-            prev[1] = p[1];
-        }
-    }
-    return w;
-}
-
 /* The m-th (0, 1, 2) of the three points of closed chain c that nesting
  * tests take: at a sixth, a half and five sixths of its segments. */
 static void nest_point(const kerf_curve *c, int m, double *q)
@@ -290,7 +253,7 @@ static int nested_in(const kerf_curve *outer, const double *ob, const double *q)
     int m, in = 0;
     for (m = 0; m < 3; ++m) {
         const double *x = q + 2 * m;
-        if (x[0] >= ob[0] && x[0] <= ob[2] && x[1] >= ob[1] && x[1] <= ob[3]) in += winding(outer, x) != 0;
+        if (x[0] >= ob[0] && x[0] <= ob[2] && x[1] >= ob[1] && x[1] <= ob[3]) in += kerf__winding(outer, x) != 0;
         if (in == 2 || in + (2 - m) < 2) break;
     }
     return in >= 2;
@@ -3208,6 +3171,22 @@ static void chain_frame(const kerf_curve *c, double t, double *p, double *tg)
     unit_tangent(&s, t, tg);
 }
 
+/* Whether cuts a < b (chain parameters; b may pass the loop's end by up to
+ * a period) of closed chain c are apart: by more than rounding in
+ * parameter, and the piece between them reaching farther than r from its
+ * start (at its middle or its end). */
+static int cuts_apart(const kerf_curve *c, double a, double b, double period, double r)
+{
+    double t0, t1, p[2], q[2], tg[2], m = 0.5 * (a + b);
+    if (!(b - a > 1e-12 * period)) return 0;
+    chain_range(c, &t0, &t1);
+    chain_frame(c, a, p, tg);
+    chain_frame(c, m > t1 ? m - period : m, q, tg);
+    if (hypot(q[0] - p[0], q[1] - p[1]) > r) return 1;
+    chain_frame(c, b > t1 ? b - period : b, q, tg);
+    return hypot(q[0] - p[0], q[1] - p[1]) > r;
+}
+
 /* Winding number of closed chain c about m (no closer than eps to it along
  * the ray), counted on the ray from m along the unit vector n: the roots of
  * the homogeneous y' (across the ray) of each segment in Bernstein form
@@ -3403,7 +3382,10 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
         loop_box(region->loops[i], boxes + 4 * i);
         scale = fmax(scale, box_diag(boxes + 4 * i));
     }
-    eps = 1e-9 * scale;
+    /* (a loop within itol of a point passes through it: the crossings and
+     * shared stretches were found to itol, and two shapes' shared edge may
+     * be 1e-8 apart where their transforms rounded differently) */
+    eps = fmax(1e-9 * scale, itol);
     /* the crossings, as kerf_region_from_curves found that there are some */
     {
         xinglist xl = { NULL, 0, 0 };
@@ -3429,7 +3411,27 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
         kerf__free(alloc, xl.v);
     }
     if (fail) goto done;
-    /* the roles: inside how many of the loops it does not cross */
+    for (i = 0; i < nl; ++i) {
+        double t0, t1, period;
+        size_t m;
+        if (cuts[i].n == 0) continue;
+        chain_range(region->loops[i], &t0, &t1);
+        period = t1 - t0;
+        qsort(cuts[i].t, cuts[i].n, sizeof(double), cmp_double);
+        /* (cuts within rounding of each other, or of the loop's ends, are
+         * one; so are cuts whose piece between them lies within
+         * KERF_TRIM_JOIN itol of its start: a shape's corner 5e-8 off a
+         * hole's corner that it fills cut a crumb of the hole's edge, whose
+         * sides the loops passing within itol made undecidable) */
+        for (k = 0, m = 0; k < cuts[i].n; ++k)
+            if (m == 0 || cuts_apart(region->loops[i], cuts[i].t[m - 1], cuts[i].t[k], period, KERF_TRIM_JOIN * itol))
+                cuts[i].t[m++] = cuts[i].t[k];
+        if (m > 1 && !cuts_apart(region->loops[i], cuts[i].t[m - 1], cuts[i].t[0] + period, period, KERF_TRIM_JOIN * itol))
+            --m;
+        cuts[i].n = m;
+    }
+    /* the roles: inside how many loops it does not cross, or crosses by
+     * less than tol (nesting.c) */
     for (i = 0; i < nl && !fs; ++i) {
         double q[6];
         int depth = 0, m;
@@ -3438,10 +3440,16 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
             const double *bj = boxes + 4 * j, *bi = boxes + 4 * i;
             size_t p;
             int crosses = 0;
-            if (j == i || bi[0] < bj[0] || bi[1] < bj[1] || bi[2] > bj[2] || bi[3] > bj[3]) continue;
+            double g;
+            if (j == i) continue;
             for (p = 0; p < npairs && !crosses; p += 2)
                 crosses = (pairs[p] == i && pairs[p + 1] == j) || (pairs[p] == j && pairs[p + 1] == i);
-            if (!crosses && nested_in(region->loops[j], bj, q)) ++depth;
+            g = crosses ? tol : 0.0;
+            if (bi[0] < bj[0] - g || bi[1] < bj[1] - g || bi[2] > bj[2] + g || bi[3] > bj[3] + g) continue;
+            if (!crosses ? nested_in(region->loops[j], bj, q)
+                         : fabs(curve_area(region->loops[j])) > fabs(curve_area(region->loops[i])) &&
+                               kerf__loop_within(region->loops[i], cuts[i].t, cuts[i].n, region->loops[j], tol))
+                ++depth;
         }
         role[i] = depth % 2 == 0 ? 1 : -1;
     }
@@ -3449,17 +3457,11 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
     for (i = 0; i < nl; ++i) {
         const kerf_curve *c = region->loops[i];
         double t0, t1, period;
-        size_t m;
+        size_t m = cuts[i].n;
+        if (m == 0) continue;
         chain_range(c, &t0, &t1);
         period = t1 - t0;
-        if (cuts[i].n == 0) continue;
         any = 1;
-        qsort(cuts[i].t, cuts[i].n, sizeof(double), cmp_double);
-        /* (cuts within rounding of each other, or of the loop's ends, are one) */
-        for (k = 0, m = 0; k < cuts[i].n; ++k)
-            if (m == 0 || cuts[i].t[k] - cuts[i].t[m - 1] > 1e-12 * period) cuts[i].t[m++] = cuts[i].t[k];
-        if (m > 1 && cuts[i].t[m - 1] - cuts[i].t[0] > period * (1 - 1e-12)) --m;
-        cuts[i].n = m;
         for (k = 0; k < m; ++k) {
             double pa = cuts[i].t[k], pb = cuts[i].t[(k + 1) % m], len = pb > pa ? pb - pa : pb + period - pa;
             double tg[2];
@@ -3838,14 +3840,17 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
             }
             kerf_curve_free(one);
         }
-        nn = kerf__boxtree_after(tree, A->box, a, near);
+        {
+            /* (boxes apart by up to itol: segments within itol meet) */
+            double q[4] = { A->box[0] - itol, A->box[1] - itol, A->box[2] + itol, A->box[3] + itol };
+            nn = kerf__boxtree_after(tree, q, a, near);
+        }
         for (c = 0; c < nn && KERF_XING_GO_ON; ++c) {
             const xseg *B = &xs[b = near[c]];
             const double *a0 = A->s.points, *a1 = A->s.points + 2 * A->s.degree, *b0 = B->s.points,
                          *b1 = B->s.points + 2 * B->s.degree;
             int joint = 0;
             size_t got;
-            if (!boxes_near(A->box, B->box, 0.0)) continue;
             if (A->loop == B->loop) {
                 /* (consecutive segments only: a loop may pass through a
                  * vertex twice) */
@@ -4116,7 +4121,20 @@ static kerf_status region_offset_regular(const kerf_region *region, double d, do
                                          const kerf_trim_options *options, const kerf_allocator *alloc,
                                          kerf_region **out, kerf_report *report)
 {
-    if (region && out && region->crossing && d != 0.0 && kerf__finite(d) && tol > 0 && kerf__finite(tol)) {
+    int crossing = region ? region->crossing : 0;
+    if (region && out && !crossing && d != 0.0 && kerf__finite(d) && tol > 0 && kerf__finite(tol)) {
+        /* loops apart by less than the intersections' tolerance, not the
+         * closing one, overlap too (two squares of one grid sharing an
+         * edge, 1e-8 apart where their transforms rounded differently):
+         * their offsets along it lie inside the set they fill */
+        crossing = loops_cross(region, tol / KERF_TRIM_ISECT, alloc, NULL, NULL, NULL, NULL);
+        if (crossing < 0) {
+            KERF_BEGIN(report);
+            *out = NULL;
+            return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+        }
+    }
+    if (region && out && crossing && d != 0.0 && kerf__finite(d) && tol > 0 && kerf__finite(tol)) {
         /* closed loops that cross: their union is offset (input_union; if
          * its pieces do not chain, the loops as they are) */
         kerf_region *u = NULL;
@@ -4272,8 +4290,8 @@ static int has_open_chain(const kerf_region *region)
 }
 
 /* The closed loops of a region in a box tree, for the parity of the loops
- * winding about a point (in_closed_region), each flattened once as winding()
- * samples it (KERF_TRIM_NEST_SAMPLES points a segment; a line its end point
+ * winding about a point (in_closed_region), each flattened once as kerf__winding()
+ * samples it (KERF_NEST_SAMPLES points a segment; a line its end point
  * only, which crosses a ray as its samples do): the test costs no
  * evaluations. */
 typedef struct {
@@ -4297,7 +4315,7 @@ static int closed_index_build(closed_index *x, const kerf_region *region, const 
             for (k = 0; k < kerf_curve_segment_count(region->loops[i]); ++k) {
                 kerf_bezier s;
                 kerf_curve_segment(region->loops[i], k, &s, NULL, NULL, NULL);
-                total += s.degree == 1 && !s.weights ? 1 : KERF_TRIM_NEST_SAMPLES;
+                total += s.degree == 1 && !s.weights ? 1 : KERF_NEST_SAMPLES;
             }
     x->loop = (size_t *)kerf__alloc(alloc, (region->count ? region->count : 1) * sizeof(size_t));
     x->first = (size_t *)kerf__alloc(alloc, (region->count + 1) * sizeof(size_t));
@@ -4314,10 +4332,10 @@ static int closed_index_build(closed_index *x, const kerf_region *region, const 
                 kerf_bezier s;
                 int j, count;
                 kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
-                count = s.degree == 1 && !s.weights ? 1 : KERF_TRIM_NEST_SAMPLES;
+                count = s.degree == 1 && !s.weights ? 1 : KERF_NEST_SAMPLES;
                 for (j = 1; j <= count; ++j) kerf__eval_point(&s, (double)j / count, x->pts + 2 * m++);
             }
-            /* (the last point closes the loop exactly, as winding() does) */
+            /* (the last point closes the loop exactly, as kerf__winding() does) */
             {
                 kerf_bezier s0;
                 kerf_curve_segment(c, 0, &s0, NULL, NULL, NULL);

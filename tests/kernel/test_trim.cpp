@@ -1524,6 +1524,12 @@ struct PolySet {
             }
             role[i] = depth % 2 ? -1 : 1;
         }
+        build_edges();
+    }
+    // the boundary parts: the polygons' edges cut where they cross, kept
+    // where the set is on one side only
+    void build_edges()
+    {
         for (size_t i = 0; i < poly.size(); ++i)
             for (size_t k = 0; k < poly[i].size(); ++k) {
                 const auto &a = poly[i][k], &b = poly[i][(k + 1) % poly[i].size()];
@@ -1733,6 +1739,36 @@ TEST_CASE("loops crossing at shared corners are offset with the set they fill", 
                 CHECK(kerf_region_loop_count(o.r) == (d < 0 ? 2u : 1u));
                 check_against(u, o.r, d, tol, u.candidates(d));
             }
+    }
+}
+
+// A shape inside a hole whose corner sticks out of it by 0.2 tol (an
+// icon's slit drawn from the hole's tip, its last stretch along the hole's
+// edge at a slight angle): it crosses the hole, but lies inside it within
+// tol, and nests as if it did not -- a shape of its own, not a hole in the
+// hole (before nesting.c it vanished: the region lost it whole).
+TEST_CASE("a loop crossing another by less than tol nests inside it", "[trim][oracle]")
+{
+    const double tol = 1e-3;
+    for (double out : { 0.2 * tol, 0.9 * tol }) {
+        PolySet u;
+        u.poly = { { { -2, -2 }, { 6, -2 }, { 6, 6 }, { -2, 6 } },
+                   { { 0, 0 }, { 4, 0 }, { 4, 4 }, { 0, 4 } },
+                   { { 1, -out }, { 3, 1 }, { 1, 2 } } };
+        u.build();
+        u.member = [&u](const double *q) {
+            return PolySet::in_poly(u.poly[0], q) && (!PolySet::in_poly(u.poly[1], q) || PolySet::in_poly(u.poly[2], q));
+        };
+        u.edges.clear();
+        u.build_edges();
+        for (double d : { -0.1, 0.1 }) {
+            INFO("out by " << out << ", d " << d);
+            Region in = make_region({ polygon_chain(u.poly[0], false), polygon_chain(u.poly[1], false),
+                                      polygon_chain(u.poly[2], true) });
+            Region o = offset(in, d, tol);
+            CHECK(kerf_region_loop_count(o.r) == (d < 0 ? 3u : 2u));
+            check_against(u, o.r, d, tol, u.candidates(d));
+        }
     }
 }
 
@@ -2420,6 +2456,52 @@ TEST_CASE("touching profiles and offsets that touch: nesting, loop counts and ar
             if (!std::isnan(c.area)) CHECK(std::fabs(total_area(out.r) - c.area) <= 30 * tol);
             check_valid(in.r, c.d, tol, out.r, TOUCH_OK | (c.thin ? THIN_OK : 0));
         }
+}
+
+// Shapes of a grid drawn one by one share edges that their transforms
+// rounded differently: 1e-8 apart, more than the closing tolerance (1e-9)
+// but far less than tol.  They are read as touching (the union is offset),
+// as exactly shared edges are: apart, each square would be shrunk alone
+// and a block touching a hole's edge from inside would be an island.
+// Areas in closed form (Steiner: A + P r, a quarter disc r^2 pi / 4 at
+// each convex right angle, minus r^2 at each reflex one).
+TEST_CASE("shapes sharing an edge to within rounding are offset as their union", "[trim][oracle][contact]")
+{
+    const double tol = 1e-3, r = 0.2;
+    for (double g : { 0.0, 1e-8, 5e-8 }) {
+        INFO("gap " << g);
+        auto sq = [](double x0, double y0, double x1, double y1) {
+            return closed_chain({ line(x0, y0, x1, y0), line(x1, y0, x1, y1), line(x1, y1, x0, y1), line(x0, y1, x0, y0) });
+        };
+        {
+            Region two = make_region({ sq(0, 0, 1, 1), sq(1 + g, 0, 2, 1) });
+            Region in = offset(two, -r, tol), out = offset(two, r, tol);
+            CHECK(kerf_region_loop_count(in.r) == 1);
+            CHECK(std::fabs(total_area(in.r) - (2 - 2 * r) * (1 - 2 * r)) <= 30 * tol);
+            CHECK(kerf_region_loop_count(out.r) == 1);
+            CHECK(std::fabs(total_area(out.r) - (2 + 6 * r + M_PI * r * r)) <= 30 * tol);
+        }
+        {
+            // a frame around a hole [0, 4]^2 with a block [3, 4] x [1, 2]
+            // touching the hole's right edge from inside: the hole has a notch
+            Region framed = make_region({ sq(-2, -2, 6, 6), sq(0, 0, 4, 4), sq(3, 1, 4 - g, 2) });
+            Region in = offset(framed, -r, tol);
+            double hole = 15 + 18 * r + 6 * M_PI * r * r / 4 - 2 * r * r;
+            CHECK(kerf_region_loop_count(in.r) == 2);
+            CHECK(std::fabs(total_area(in.r) - ((8 - 2 * r) * (8 - 2 * r) - hole)) <= 30 * tol);
+        }
+        {
+            // a block filling the hole's corner, its left edge g inside the
+            // hole's: the hole is an L (a crumb of its edge cut at the
+            // corner, between the cuts of the block's two corners there,
+            // left a crack down to it)
+            Region framed = make_region({ sq(-2, -2, 6, 6), sq(0, 0, 4, 4), sq(g, 0, 1, 1) });
+            Region in = offset(framed, -r, tol);
+            double hole = 15 + 16 * r + 5 * M_PI * r * r / 4 - r * r;
+            CHECK(kerf_region_loop_count(in.r) == 2);
+            CHECK(std::fabs(total_area(in.r) - ((8 - 2 * r) * (8 - 2 * r) - hole)) <= 30 * tol);
+        }
+    }
 }
 
 // A square hole with a zero-width spike at a corner: the loop runs down its

@@ -467,3 +467,54 @@ def test_a_square_drawn_twice_with_its_transform_rounded_apart_is_offset_once(tm
     out = offset_drawing(dr.chains, 1.0, tol=1e-3)
     assert len(out) == 1 and out[0].closed
     assert check_against_reference(dr.chains, out, 1.0, 1e-3) == []
+
+
+def test_squares_of_a_grid_sharing_edges_rounded_apart_are_offset_as_their_union(tmp_path):
+    # a QR code drawn as separate squares inside a frame's hole, each with
+    # its own transform: shared edges 1e-8 apart; the squares on the hole's
+    # edge merge with the frame.  Each square was shrunk alone, and the
+    # frame's shrunk boundary had arcs where it should be straight
+    cells = "".join(f'<rect x="{x}" y="{y}" width="1" height="1" transform="matrix(1 0 0 1 {k * 1e-8} 0)"/>'
+                    for k, (x, y) in enumerate([(10, 10), (11, 10), (12, 10), (10, 11), (12, 11), (10, 19), (11, 19)]))
+    src = tmp_path / "grid.svg"
+    src.write_text(svg('<path d="M 0 0 H 30 V 30 H 0 Z M 10 10 H 20 V 20 H 10 Z" fill-rule="evenodd"/>' + cells))
+    dr = read_drawing(src)
+    for d, count in ((-0.3, 2), (0.3, 2)):
+        out = offset_drawing(dr.chains, d, tol=1e-3)
+        assert len(out) == count and all(c.closed for c in out)
+        assert check_against_reference(dr.chains, out, d, 1e-3) == []
+
+
+def test_a_slit_crossing_its_hole_by_less_than_tol_is_a_shape_inside_it(tmp_path):
+    # a pen nib's slit drawn from the hole's tip, out of the hole by 0.2 tol
+    # along its last stretch: it was read as a hole in the hole and lost
+    src = tmp_path / "nib.svg"
+    src.write_text(svg('<path d="M 0 0 H 40 V 40 H 0 Z M 10 10 V 30 H 30 V 10 Z '
+                       'M 20 9.9998 L 25 20 L 20 25 L 15 20 Z" fill-rule="evenodd"/>'))
+    dr = read_drawing(src)
+    for d, count in ((-0.5, 3), (0.5, 2)):
+        out = offset_drawing(dr.chains, d, tol=1e-3)
+        assert len(out) == count and all(c.closed for c in out)
+        assert check_against_reference(dr.chains, out, d, 1e-3) == []
+
+
+def test_the_checkers_region_follows_kerfs_rules():
+    import shapely
+
+    tol = 1e-3
+    # a pentagram bounds the points it winds about, its pentagon (winding
+    # 2) too: ten triangles (centre, outer corner, inner corner); the parity
+    # make_valid takes would leave the pentagon out
+    k = np.arange(6) * 4 * math.pi / 5
+    star = np.c_[np.sin(k), np.cos(k)]
+    r_in = math.cos(2 * math.pi / 5) / math.cos(math.pi / 5)
+    reg = offset_check.region_of(shapely, [star], tol)
+    assert abs(reg.area - 5 * r_in * math.sin(math.pi / 5)) < 1e-12
+    # squares 1e-8 apart are one set
+    a = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]], float)
+    assert len(shapely.get_parts(offset_check.region_of(shapely, [a, a + [1 + 1e-8, 0]], tol))) == 1
+    # a diamond in a square, its corners on the square's edges, one 1e-12
+    # outside: a hole in it, not a shape crossing it
+    square = 2 * a
+    diamond = np.array([[1, -1e-12], [2, 1], [1, 2], [0, 1], [1, -1e-12]])
+    assert abs(offset_check.region_of(shapely, [square, diamond], tol).area - 2.0) < 1e-9

@@ -9,8 +9,11 @@ chords of its arcs stay within FLAT of the circle.  Open chains (d > 0) are
 buffered with round caps and joined to it: the union, as shapely's buffer of
 a collection gives.  The region follows kerf's nesting rule: a closed loop is
 a shape or a hole by the parity of the loops around it that it does not
-cross, and a point is in the region where the shapes around it outnumber
-the holes (for loops that do not cross, that is even-odd).
+cross (or crosses by no more than tol), and a point is in the region where
+the shapes around it outnumber the holes (for loops that do not cross, that
+is even-odd); a loop crossing itself bounds the points it winds about.
+Rings within CLOSE tol of another are snapped onto it first: kerf reads
+loops that close as touching.
 
 The checks, each within tol plus the reference's own error (SLACK * tol):
   closed   every output chain is closed;
@@ -33,6 +36,7 @@ import math
 import numpy as np
 
 FLAT = 0.02   # flattening error of the reference, as a fraction of tol
+CLOSE = 1e-4  # rings within this fraction of tol of each other touch (_snapped; kerf's intersection tolerance)
 SLACK = 0.06  # what the reference's flattening and buffer may add to an error, as a fraction of tol
 
 
@@ -62,29 +66,86 @@ def flatten(curve, eps):
     return pts
 
 
+def winding(ring, pts):
+    """Winding numbers of a closed polyline about points (n, 2): signed
+    crossings of the upward ray from each point."""
+    a, b = ring[:-1], ring[1:]
+    x, y = pts[:, 0:1], pts[:, 1:2]
+    up = (a[:, 1] <= y) & (b[:, 1] > y)
+    down = (b[:, 1] <= y) & (a[:, 1] > y)
+    side = (b[:, 0] - a[:, 0]) * (y - a[:, 1]) - (x - a[:, 0]) * (b[:, 1] - a[:, 1])
+    return np.sum(up & (side > 0), axis=1) - np.sum(down & (side < 0), axis=1)
+
+
+def _ring_line(shapely, pts):
+    """A ring's linework, closed exactly (a ring of too few points: its
+    line)."""
+    return shapely.LinearRing(pts) if len(pts) >= 4 else shapely.LineString(pts)
+
+
 def _ring_polygon(shapely, pts):
+    """The set a closed polyline bounds by kerf's rule for a loop crossing
+    itself: the points it winds about (nonzero; shapely's make_valid would
+    take the parity, leaving out where the loop overlaps itself)."""
     poly = shapely.Polygon(pts)
-    return poly if poly.is_valid else shapely.make_valid(poly)
+    if poly.is_valid:
+        return poly
+    faces = list(shapely.get_parts(shapely.polygonize(shapely.get_parts(shapely.unary_union(_ring_line(shapely, pts))))))
+    if not faces:
+        return shapely.Polygon()
+    probes = shapely.get_coordinates(shapely.point_on_surface(faces))
+    keep = [f for f, w in zip(faces, winding(np.asarray(pts), probes)) if w != 0]
+    return shapely.unary_union(keep) if keep else shapely.Polygon()
 
 
-def region_of(shapely, rings):
-    """The region closed rings bound by kerf's nesting rule (module doc)."""
+def _snapped(shapely, rings, eps):
+    """The rings, each one's vertices within eps of another ring snapped
+    onto it: edges that two shapes share, 1e-8 apart where their transforms
+    rounded differently, become one (exactly, a slit of the other side would
+    lie between them; kerf reads loops that close as touching).  A ring is
+    not snapped to itself: the chords of two tangent arcs of one loop cross
+    near their contact, and snapping would move that."""
+    if eps <= 0 or len(rings) < 2:
+        return rings
+    lines = [shapely.LineString(r) for r in rings]
+    tree = shapely.STRtree(lines)
+    out = []
+    for i, r in enumerate(rings):
+        near = [j for j in tree.query(lines[i].buffer(eps)) if j != i]
+        if not near:
+            out.append(r)
+            continue
+        # (onto the rings before it as they were snapped: two rings sharing
+        # a vertex 1e-16 apart would otherwise swap their copies of it)
+        ref = [out[j] if j < i else rings[j] for j in near]
+        got = shapely.snap(lines[i], shapely.MultiLineString(ref), eps)
+        out.append(np.asarray(got.coords))
+    return out
+
+
+def region_of(shapely, rings, tol=0.0):
+    """The region closed rings bound by kerf's nesting rule (module doc).
+    A ring that sticks out of another by no more than tol does not cross it
+    (two corners of a rectangle drawn on an octagon's edges, 1e-12 outside
+    in floating point, leave it inside)."""
     if not rings:
         return shapely.Polygon()
+    rings = _snapped(shapely, rings, CLOSE * tol)
     polys = [_ring_polygon(shapely, r) for r in rings]
     tree = shapely.STRtree(polys)
     role = []
     for i, r in enumerate(rings):
-        probe = shapely.Point(r[int(np.argmax(np.linalg.norm(np.diff(r, axis=0), axis=1)))] * 0.5
-                              + r[int(np.argmax(np.linalg.norm(np.diff(r, axis=0), axis=1))) + 1] * 0.5)
+        # (a point inside it, not on it: a square of a grid drawn on a
+        # frame's edge has its longest edge on the frame)
+        probe = polys[i].representative_point()
         depth = 0
         for j in tree.query(polys[i]):
-            if j == i or polys[i].overlaps(polys[j]):
+            if j == i or (polys[i].overlaps(polys[j]) and not polys[j].buffer(tol).contains(polys[i])):
                 continue
             if polys[j].contains(probe) and polys[j].area > polys[i].area:
                 depth += 1
         role.append(1 if depth % 2 == 0 else -1)
-    lines = shapely.unary_union([shapely.LineString(r) for r in rings])
+    lines = shapely.unary_union([_ring_line(shapely, r) for r in rings])
     faces = list(shapely.get_parts(shapely.polygonize(shapely.get_parts(lines))))
     if not faces:
         return shapely.Polygon()
@@ -103,7 +164,7 @@ def reference(shapely, closed, open_, d, tol):
     eps = FLAT * tol
     q = max(8, math.ceil(math.pi / (4.0 * math.acos(max(-1.0, 1.0 - eps / max(abs(d), 1e-300))))))
     q = min(q, 2048)
-    region = region_of(shapely, closed)
+    region = region_of(shapely, closed, tol)
     out = region.buffer(d, quad_segs=q) if not region.is_empty else region
     if d > 0 and open_:
         bands = [shapely.LineString(p).buffer(d, quad_segs=q) for p in open_ if len(p) >= 2]
