@@ -230,16 +230,44 @@ kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, double *a
 }
 
 /* The m-th (0, 1, 2) of the three points of closed chain c that nesting
- * tests take: at a sixth, a half and five sixths of its segments. */
-static void nest_point(const kerf_curve *c, int m, double *q)
+ * tests take: at a sixth, a half and five sixths of its segments (the
+ * middle of a segment where that is a joint), moved inside c by h along
+ * the normal (h > 0: c runs counter-clockwise; h < 0: clockwise), so that
+ * they lie on no loop that shares c's edges -- a porch drawn into a wall
+ * line's dent had all three on the wall's line, where the winding number
+ * is undecided, and was read as a hole.  Left on c where the step leaves
+ * it (a part of c thinner than |h|). */
+static void nest_point(const kerf_curve *c, int m, double h, double *q)
 {
     size_t n = kerf_curve_segment_count(c), k;
-    double pos = (m + 0.5) * (double)n / 3.0;
+    double pos = (m + 0.5) * (double)n / 3.0, u, D[4], L, p[2];
     kerf_bezier s;
     k = (size_t)pos;
     if (k >= n) k = n - 1;
+    u = pos - (double)k;
+    if (u < 1e-3 || u > 1.0 - 1e-3) u = 0.5;
     kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
-    kerf__eval_point(&s, pos - (double)k, q);
+    kerf__eval_point(&s, u, q);
+    kerf_bezier_deriv(&s, 1, u, D, NULL);
+    L = hypot(D[2], D[3]);
+    if (h == 0.0 || !(L > 0)) return;
+    p[0] = q[0] - h * D[3] / L;
+    p[1] = q[1] + h * D[2] / L;
+    if (kerf__winding(c, p) != 0) {
+        q[0] = p[0];
+        q[1] = p[1];
+    }
+}
+
+/* The step of nest_point for closed chain c of signed area `area` and box
+ * `box`: KERF_TRIM_NEST_IN of the box's diagonal (above the gaps of loops
+ * that touch to the intersections' tolerance, 1e-8 of a drawing; far
+ * below its features), to its inside. */
+#define KERF_TRIM_NEST_IN 1e-6
+static double nest_step(double area, const double *box)
+{
+    double diag = hypot(box[2] - box[0], box[3] - box[1]);
+    return area == 0.0 ? 0.0 : (area > 0 ? 1.0 : -1.0) * KERF_TRIM_NEST_IN * diag;
 }
 
 /* Whether the closed chain with the nest points q[0..5] (nest_point) lies
@@ -381,13 +409,14 @@ static void loop_box(const kerf_curve *c, double *box)
 /* The nest points q[0..5] of closed chain c and the first of the boxes
  * (sorted by smallest x, the widest wmax wide) that may hold one of them;
  * *qhi: the points' largest x (boxes from there on start beyond them). */
-static size_t nest_window(const kerf_curve *c, const lbox *boxes, size_t nb, double wmax, double *q, double *qhi)
+static size_t nest_window(const kerf_curve *c, double h, const lbox *boxes, size_t nb, double wmax, double *q,
+                          double *qhi)
 {
     double qlo = HUGE_VAL;
     int m;
     *qhi = -HUGE_VAL;
     for (m = 0; m < 3; ++m) {
-        nest_point(c, m, q + 2 * m);
+        nest_point(c, m, h, q + 2 * m);
         qlo = fmin(qlo, q[2 * m]);
         *qhi = fmax(*qhi, q[2 * m]);
     }
@@ -457,10 +486,12 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
     for (i = 0; i < count; ++i) {
         int reverse = 0;
         if (kerf_curve_is_closed(curves[i])) {
-            double q[6], qhi, area = curve_area(curves[i]);
+            double q[6], qhi, area = curve_area(curves[i]), cb[4];
             int depth = 0;
+            size_t k;
+            loop_box(curves[i], cb);
             /* a containing loop's box holds two of the points */
-            size_t k = nest_window(curves[i], boxes, nb, wmax, q, &qhi);
+            k = nest_window(curves[i], nest_step(area, cb), boxes, nb, wmax, q, &qhi);
             for (; k < nb && boxes[k].box[0] <= qhi; ++k) {
                 j = boxes[k].i;
                 if (j != i && nested_in(curves[j], boxes[k].box, q)) ++depth;
@@ -3014,6 +3045,81 @@ static int drop_duplicates(kerf_region *r, double tol, const kerf_allocator *all
     return 0;
 }
 
+/* Drop the left-over open chains of a closed result that are no part of
+ * its boundary (the boundary is closed curves; a loop that did not close
+ * leaves two free ends, or ends at other open chains, and is still said):
+ * - a spur: it goes on from a loop at one end (within jtol) and ends at
+ *   nothing at the other.  Past the tip of a sliver whose sides meet at a
+ *   small angle (two rings of a drawing 2 d + tol apart, grown by d), one
+ *   side runs on inside the other's band by less than the classification's
+ *   margin KERF_TRIM_KEEP tol;
+ * - a lens piece: it ends at a loop, and has a point nearer the input than
+ *   |d| - KERF_TRIM_DEEP tol, where the boundary's points all are at
+ *   |d| +- KERF_TRIM_RAW tol (with 0.1 tol for the sampling): where two
+ *   bands overlap by less than tol the lens between them is kept by the
+ *   margin where it is thinnest and dropped where it is not (two contour
+ *   lines 2 |d| - 0.5 tol apart, outlined: a chain 25 tol long, 0.57 tol
+ *   deep, was left open).
+ * rdeep: |d| - KERF_TRIM_DEEP tol.  Returns nonzero when out of memory. */
+#define KERF_TRIM_DEEP 0.45
+/* A lens piece ending at nothing at both ends is dropped only when its box
+ * is smaller than this many tol (a loop that did not close, 48 000 tol
+ * round, has points that deep where the rest of the result is amiss too:
+ * said, not dropped). */
+#define KERF_TRIM_LENS_MAX 1000.0
+static int drop_leftovers(kerf_region *r, const input_index *ix, double rdeep, double jtol, double tol,
+                          const kerf_allocator *alloc)
+{
+    size_t i, k, kept = 0;
+    seg_index x;
+    int changed = 1;
+    if (seg_index_build(&x, r, alloc) != 0) {
+        seg_index_free(&x, alloc);
+        return -1;
+    }
+    /* (until nothing changes: a piece that ended at a dropped one may end at
+     * nothing now) */
+    while (changed) {
+        changed = 0;
+        for (i = 0; i < r->count; ++i) {
+            const kerf_curve *c = r->loops[i];
+            size_t n = kerf_curve_segment_count(c);
+            kerf_bezier s;
+            double p0[2], p1[2], box[4];
+            int a0, a1, j, deep = 0, small;
+            if (kerf_curve_is_closed(c) || x.gone[i]) continue;
+            kerf_curve_segment(c, 0, &s, NULL, NULL, NULL);
+            kerf__eval_point(&s, 0.0, p0);
+            kerf_curve_segment(c, n - 1, &s, NULL, NULL, NULL);
+            kerf__eval_point(&s, 1.0, p1);
+            a0 = others_within(&x, i, p0, jtol);
+            a1 = others_within(&x, i, p1, jtol);
+            loop_box(c, box);
+            small = box_diag(box) <= KERF_TRIM_LENS_MAX * tol;
+            for (k = 0; (a0 || a1 || small) && !deep && k < n; ++k) {
+                kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
+                for (j = 0; j <= KERF_TRIM_DUP_SAMPLES && !deep; ++j) {
+                    double q[2];
+                    kerf__eval_point(&s, (double)j / KERF_TRIM_DUP_SAMPLES, q);
+                    deep = input_closer(ix, q, rdeep);
+                }
+            }
+            if (a0 != a1 || deep) x.gone[i] = changed = 1;
+        }
+    }
+    /* (the loops dropped are freed after the search: the index views them) */
+    for (i = 0; i < r->count; ++i) {
+        if (x.gone[i]) {
+            kerf_curve_free(r->loops[i]);
+            continue;
+        }
+        r->loops[kept++] = r->loops[i];
+    }
+    r->count = kept;
+    seg_index_free(&x, alloc);
+    return 0;
+}
+
 typedef struct {
     double size; /* |control polygon area| */
     double area; /* signed area: the control polygon's where it decides the sign */
@@ -3077,11 +3183,16 @@ static kerf_status drop_misoriented(kerf_region *r, const kerf_allocator *alloc)
         i = order[k].i;
         c = r->loops[i];
         if (!kerf_curve_is_closed(c)) continue;
-        for (b = nest_window(c, boxes, nb, wmax, q, &qhi); b < nb && boxes[b].box[0] <= qhi; ++b) {
+        area = order[k].area < HUGE_VAL ? order[k].area : curve_area(c);
+        {
+            double cb[4];
+            loop_box(c, cb);
+            b = nest_window(c, nest_step(area, cb), boxes, nb, wmax, q, &qhi);
+        }
+        for (; b < nb && boxes[b].box[0] <= qhi; ++b) {
             size_t j = boxes[b].i;
             if (rank[j] < k && keep[j] && nested_in(r->loops[j], boxes[b].box, q)) ++depth;
         }
-        area = order[k].area < HUGE_VAL ? order[k].area : curve_area(c);
         /* (zero area counts as wrong: a doubled stretch, where two raw
          * pieces overlap in opposite directions -- a part of the region
          * with no interior) */
@@ -3435,7 +3546,8 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
     for (i = 0; i < nl && !fs; ++i) {
         double q[6];
         int depth = 0, m;
-        for (m = 0; m < 3; ++m) nest_point(region->loops[i], m, q + 2 * m);
+        double h = nest_step(curve_area(region->loops[i]), boxes + 4 * i);
+        for (m = 0; m < 3; ++m) nest_point(region->loops[i], m, h, q + 2 * m);
         for (j = 0; j < nl; ++j) {
             const double *bj = boxes + 4 * j, *bi = boxes + 4 * i;
             size_t p;
@@ -4117,6 +4229,46 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
     return st;
 }
 
+/* input_union of the region's closed loops, its open chains added to the
+ * union as they are (a line drawn along a frame's edge: with it the union
+ * was not read at all, and the walls two holes share stayed).  *out NULL
+ * when the union does not chain; returns nonzero when out of memory. */
+static int union_with_open(const kerf_region *region, double tol, const kerf_allocator *alloc, kerf_region **out)
+{
+    size_t i, nc = 0, no = 0;
+    kerf_region view = *region, *u = NULL;
+    const kerf_curve **all = NULL;
+    int fail = 0;
+    *out = NULL;
+    for (i = 0; i < region->count; ++i) kerf_curve_is_closed(region->loops[i]) ? ++nc : ++no;
+    if (no == 0) return input_union(region, tol, NULL, alloc, out);
+    view.loops = (kerf_curve **)kerf__alloc(alloc, (nc ? nc : 1) * sizeof *view.loops);
+    if (!view.loops) return -1;
+    view.count = 0;
+    view.origin = NULL;
+    for (i = 0; i < region->count; ++i)
+        if (kerf_curve_is_closed(region->loops[i])) view.loops[view.count++] = region->loops[i];
+    if (input_union(&view, tol, NULL, alloc, &u) != 0) fail = -1;
+    kerf__free(alloc, view.loops);
+    if (fail || !u) return fail;
+    all = (const kerf_curve **)kerf__alloc(alloc, (u->count + no) * sizeof *all);
+    if (!all) {
+        kerf_region_free(u);
+        return -1;
+    }
+    for (i = 0; i < u->count; ++i) all[i] = u->loops[i];
+    for (i = 0, nc = u->count; i < region->count; ++i)
+        if (!kerf_curve_is_closed(region->loops[i])) all[nc++] = region->loops[i];
+    {
+        kerf_status st = kerf_region_from_curves(nc, all, tol, alloc, out, NULL);
+        if (st != KERF_OK) *out = NULL;
+        fail = st == KERF_ERR_NOMEM ? -1 : 0;
+    }
+    kerf__free(alloc, (void *)all);
+    kerf_region_free(u);
+    return fail;
+}
+
 static kerf_status region_offset_regular(const kerf_region *region, double d, double tol,
                                          const kerf_trim_options *options, const kerf_allocator *alloc,
                                          kerf_region **out, kerf_report *report)
@@ -4140,7 +4292,7 @@ static kerf_status region_offset_regular(const kerf_region *region, double d, do
         kerf_region *u = NULL;
         kerf_status st;
         *out = NULL;
-        if (input_union(region, tol, NULL, alloc, &u) != 0) {
+        if (union_with_open(region, tol, alloc, &u) != 0) {
             KERF_BEGIN(report);
             return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
         }
@@ -4881,6 +5033,10 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
         }
         if (all_closed && (d > 0.0 || !o.outline || !has_open_chain(region))) drop_wrong_side(r, &closed, d);
         if (all_closed && drop_misoriented(r, alloc) != KERF_OK) {
+            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+            goto done;
+        }
+        if (all_closed && drop_leftovers(r, &index, fabs(d) - KERF_TRIM_DEEP * tol, KERF_TRIM_JOIN * tol, tol, alloc) != 0) {
             st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
             goto done;
         }

@@ -3,7 +3,10 @@
  * library, which keeps the kerf__ symbols the shared one hides):
  *   - the box tree (boxtree.c) against every box's overlap test;
  *   - the closed forms of kerf__intersect_pair (a line and a circular arc,
- *     of any weights) against the subdivision of kerf_bezier_intersect.
+ *     of any weights) against the subdivision of kerf_bezier_intersect;
+ *   - nesting.c: kerf__winding of a square against the closed form, and
+ *     kerf__loop_within of a triangle whose corner sticks out of the square
+ *     by a given amount against that amount.
  * Exit status 0 when all hold; the failures are printed.
  */
 #include <math.h>
@@ -134,9 +137,60 @@ static int test_line_arc(void)
     return 0;
 }
 
+static kerf_curve *polygon(const double *xy, size_t n)
+{
+    kerf_bezier s[8];
+    double pts[8][4];
+    size_t i;
+    kerf_curve *c = NULL;
+    for (i = 0; i < n; ++i) {
+        pts[i][0] = xy[2 * i];
+        pts[i][1] = xy[2 * i + 1];
+        pts[i][2] = xy[2 * ((i + 1) % n)];
+        pts[i][3] = xy[2 * ((i + 1) % n) + 1];
+        s[i].degree = 1;
+        s[i].dim = 2;
+        s[i].points = pts[i];
+        s[i].weights = NULL;
+    }
+    return kerf_curve_from_beziers(n, s, 1, NULL, &c, NULL) == KERF_OK ? c : NULL;
+}
+
+static int test_nesting(void)
+{
+    static const double sq[8] = { 0, 0, 1, 0, 1, 1, 0, 1 };
+    const double tol = 1e-3;
+    kerf_curve *square = polygon(sq, 4);
+    int bad = 0, it, k;
+    if (!square) return 1;
+    for (it = 0; it < 10000; ++it) {
+        double q[2] = { uniform() * 1.4 - 0.2, uniform() * 1.4 - 0.2 };
+        int in = q[0] > 0 && q[0] < 1 && q[1] > 0 && q[1] < 1;
+        if (fabs(q[0]) < 1e-9 || fabs(q[0] - 1) < 1e-9 || fabs(q[1]) < 1e-9 || fabs(q[1] - 1) < 1e-9) continue;
+        if ((kerf__winding(square, q) == 1) != in) ++bad;
+    }
+    if (bad) printf("winding: %d of 10000 points on the wrong side of the unit square\n", bad);
+    /* a triangle P (0.5, -e), Q (0.8, 0.5), R (0.2, 0.5): out of the square
+     * by e at P, cut where it crosses y = 0 (as input_union cuts it) */
+    for (k = 0; k < 4; ++k) {
+        static const double out[4] = { 0.2, 0.9, 1.5, 4.0 };
+        double e = out[k] * tol, tri[6] = { 0.5, -e, 0.8, 0.5, 0.2, 0.5 };
+        double cuts[2] = { e / (0.5 + e), 2.0 + 0.5 / (0.5 + e) };
+        kerf_curve *t = polygon(tri, 3);
+        int got = t ? kerf__loop_within(t, cuts, 2, square, tol) : -1;
+        if (got != (out[k] < 1.0)) {
+            printf("loop_within: a corner out by %g tol gives %d\n", out[k], got);
+            ++bad;
+        }
+        kerf_curve_free(t);
+    }
+    kerf_curve_free(square);
+    return bad != 0;
+}
+
 int main(void)
 {
-    int fails = test_boxtree() + test_line_arc();
+    int fails = test_boxtree() + test_line_arc() + test_nesting();
     if (!fails) printf("internal: all passed\n");
     return fails != 0;
 }

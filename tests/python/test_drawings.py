@@ -518,3 +518,18 @@ def test_the_checkers_region_follows_kerfs_rules():
     square = 2 * a
     diamond = np.array([[1, -1e-12], [2, 1], [1, 2], [0, 1], [1, -1e-12]])
     assert abs(offset_check.region_of(shapely, [square, diamond], tol).area - 2.0) < 1e-9
+
+
+def test_holes_sharing_a_wall_are_one_hole_next_to_an_open_line(tmp_path):
+    # two slots of a laser-cut plate sharing a wall of no width, and a line
+    # drawn along the plate: with an open chain in the group the union of
+    # the crossing loops was not read, and the grown plate kept the wall
+    # (two remnants of the slots instead of one)
+    src = tmp_path / "slots.svg"
+    src.write_text(svg('<path d="M 0 0 H 60 V 30 H 0 Z M 10 10 H 30 V 20 H 10 Z"/>'
+                       '<path d="M 30 10 H 50 V 20 H 30 Z"/>'
+                       '<path d="M 0 32 H 60" fill="none" stroke="black"/>'))
+    dr = read_drawing(src)
+    out = offset_drawing(dr.chains, 4.0, tol=1e-3)
+    assert len(out) == 2 and all(c.closed for c in out)
+    assert check_against_reference(dr.chains, out, 4.0, 1e-3) == []

@@ -400,3 +400,98 @@ def test_cli_offsets_adjacent_svg_shapes_as_one(tmp_path):
         out = kio.load(tmp_path / "out.json")
         assert len(out) == loops
         assert sum(area(c) for c in out) == pytest.approx(total, rel=1e-6)
+
+
+def _checker():
+    import os
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tools", "bench"))
+    import offset_check
+
+    return offset_check
+
+
+def test_outlines_overlapping_by_less_than_tol_leave_no_open_chain():
+    # two contour lines about 2 d apart (between 2 d - tol and 2 d + 0.3
+    # tol at the first line's vertex, both a little slanted), outlined with
+    # round caps: where the bands overlap by less than tol the lens between
+    # them is within tol of |d| and kept where it is thinnest -- 26 of these
+    # 200 left an open chain; with drop_leftovers' depth rule alone
+    # (KERF_TRIM_DEEP 0.45) 3, with its spur rule alone 6, with both none
+    # (trimming.md)
+    oc = _checker()
+    d, tol = 1.559, 0.0296
+    rng = np.random.default_rng(3)
+    failed = []
+    for k in range(200):
+        gap = 2 * d + rng.uniform(-1.0, 0.3) * tol
+        s1, s2, sb = rng.uniform(-0.02, 0.02, 3)
+        vx = rng.uniform(-2, 2)
+        a = np.array([[vx - 10, gap - 10 * s1], [vx, gap], [vx + 17, gap + 17 * s2]])
+        bx = vx + rng.uniform(-1, 1)
+        b = np.array([[bx, 0.0], [bx + 6.6, 6.6 * sb]])
+        cs = [kerf.Curve([kerf.Bezier([p[i], p[i + 1]]) for i in range(len(p) - 1)]) for p in (a, b)]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            got = kerf.offset_region(cs, d, tol=tol, outline=True, cap="round")
+        eps = oc.FLAT * tol
+        fails, _ = oc.check([], [oc.flatten(c, eps) for c in cs], [(oc.flatten(c, eps), c.closed) for c in got], d, tol)
+        if fails:
+            failed.append((k, fails[0]))
+    assert failed == []
+
+
+def test_blocks_about_2d_apart_grown_by_d_leave_no_open_chain():
+    # two blocks whose facing edges are polylines with vertices jittered by
+    # up to 0.6 tol, 2 d -+ dl apart: grown by d, the gap between them is a
+    # crack whose sides meet at a small angle, and one side ran on past the
+    # tip inside the other's band (drop_leftovers): 4 of these 108 were left
+    # open.  (12 of them lose a lens thinner than tol but longer than it,
+    # that the checker counts: trimming.md, known limits -- closedness is
+    # what is asserted here.)
+    d, tol = 0.8, 0.016
+    rng = np.random.default_rng(5)
+    still_open = []
+    for dl in (0.005, 0.01, 0.02, 0.05):
+        for n in (8, 16, 32):
+            for eta in (0.002, 0.005, 0.01):
+                for rep in range(3):
+                    ys = np.linspace(0, 10, n + 1)
+                    xl = 10 + rng.uniform(-eta, eta, n + 1)
+                    xl[0] = xl[-1] = 10
+                    left = [[0, 0]] + [[x, y] for x, y in zip(xl, ys)] + [[0, 10]]
+                    xr = 10 + 2 * d - dl + 2 * dl * ys / 10 + rng.uniform(-eta, eta, n + 1)
+                    right = [[xr[0], 0], [30, 0], [30, 10]] + [[x, y] for x, y in zip(xr[::-1], ys[::-1])][:-1]
+                    cs = [kerf.Curve([kerf.Bezier([p[i], p[(i + 1) % len(p)]]) for i in range(len(p))], closed=True)
+                          for p in (left, right)]
+                    with warnings.catch_warnings():
+                        warnings.simplefilter("ignore")
+                        got = kerf.offset_region(cs, d, tol=tol)
+                    if not all(c.closed for c in got):
+                        still_open.append((dl, n, eta, rep))
+    assert still_open == []
+
+
+def test_a_porch_in_a_walls_dent_is_a_shape_whatever_its_loop_starts_at():
+    # a wall between two lines 4 apart, and a porch drawn into the inner
+    # line's dent, crossing the outer one: the porch's three nest points all
+    # fell on the inner line's edges (its loop started on the dent's top),
+    # where the winding number is undecided, and it was read as a hole: one
+    # loop instead of two, a third of the region gone (nest_point now steps
+    # 1e-6 of the loop's size inside it)
+    oc = _checker()
+
+    def poly(p):
+        return kerf.Curve([kerf.Bezier([p[i], p[(i + 1) % len(p)]]) for i in range(len(p))], closed=True)
+
+    inner = [(0, 0), (40, 0), (40, 30), (60, 30), (60, -50), (100, -50), (100, 100), (0, 100)]
+    outer = [(-4, -4), (44, -4), (44, 26), (56, 26), (56, -54), (104, -54), (104, 104), (-4, 104)]
+    for porch in ([(60, 30), (40, 30), (40, 0), (60, 0)], [(40, 30), (40, 0), (60, 0), (60, 30)]):
+        cs = [poly(inner), poly(outer), poly(porch)]
+        for d in (0.2, -0.2):
+            got = kerf.offset_region(cs, d, tol=0.01)
+            eps = oc.FLAT * 0.01
+            fails, _ = oc.check([oc.flatten(c, eps) for c in cs], [], [(oc.flatten(c, eps), c.closed) for c in got],
+                                d, 0.01)
+            assert len(got) == 2 and fails == []
