@@ -3303,11 +3303,11 @@ static int cuts_apart(const kerf_curve *c, double a, double b, double period, do
  * the homogeneous y' (across the ray) of each segment in Bernstein form
  * where x' (along it) > eps, each +1 crossing upwards and -1 downwards.
  * *unsure is set where the ray passes within rounding of a segment's end or
- * touches a segment (the caller tries another ray).  through (not NULL):
- * set to c's derivative where c passes through m (within eps; left as it
- * is otherwise). */
+ * touches a segment (the caller tries another ray).  tg (not NULL): the
+ * passes of c through m (within eps) are counted, into pass[0] where c runs
+ * along tg there and into pass[1] where it runs against it. */
 static int ray_winding(const kerf_curve *c, const double *m, const double *n, double eps, int *unsure,
-                       double *through)
+                       const double *tg, int *pass)
 {
     size_t i, k, ns = kerf_curve_segment_count(c);
     int w = 0;
@@ -3325,7 +3325,7 @@ static int ray_winding(const kerf_curve *c, const double *m, const double *n, do
             neg = neg && cy[k] < 0;
             ahead = ahead || x > eps;
         }
-        if (pos || neg || (!ahead && !through)) continue; /* the convex hull misses the ray */
+        if (pos || neg || (!ahead && !tg)) continue; /* the convex hull misses the ray */
         if (kerf_bernstein_roots(s.degree, cy, 1e-13, roots, sizeof roots / sizeof roots[0], &cnt, NULL) != KERF_OK)
             continue;
         for (k = 0; k < cnt; ++k) {
@@ -3333,10 +3333,7 @@ static int ray_winding(const kerf_curve *c, const double *m, const double *n, do
             kerf_bezier_deriv(&s, 1, roots[k], D, NULL);
             x = (D[0] - m[0]) * n[0] + (D[1] - m[1]) * n[1];
             dy = -D[2] * n[1] + D[3] * n[0];
-            if (through && fabs(x) <= eps) {
-                through[0] = D[2]; /* c passes through m: its direction there */
-                through[1] = D[3];
-            }
+            if (tg && fabs(x) <= eps) ++pass[D[2] * tg[0] + D[3] * tg[1] > 0 ? 0 : 1]; /* c passes through m */
             if (!(x > eps)) continue;
             if (roots[k] < 1e-9 || roots[k] > 1.0 - 1e-9 || fabs(dy) <= 1e-9 * hypot(D[2], D[3])) *unsure = 1;
             w += dy > 0 ? 1 : -1;
@@ -3406,9 +3403,12 @@ static int set_has(const int *role, const fillset *fs, const int *w, size_t nl)
 /* Winding numbers of the region's loops just left (wl) and right (wr) of
  * the point p of loop i, whose tangent there is tg: counted from p along a
  * ray into the left, off the normal by an angle that symmetric input's
- * joints are unlikely to line up with (turned again when unsure).  Loop i
- * and any other loop through p (a stretch two loops share) change by one
- * from left to right: down where they run along tg, up where against it.
+ * joints are unlikely to line up with (turned again when unsure).  Every
+ * pass of a loop through p -- loop i's own, another loop's along a stretch
+ * two loops share, loop i's again where it runs back along itself (a
+ * triangle mesh's edges chained into one walk, each inner edge drawn both
+ * ways) -- changes its winding by one from left to right: down where it
+ * runs along tg, up where against it.
  * Returns 1 when a loop before i passes through p (the piece is that
  * loop's too). */
 static int windings_at(const kerf_region *region, size_t i, const double *p, const double *tg, double eps, int *wl,
@@ -3424,14 +3424,11 @@ static int windings_at(const kerf_region *region, size_t i, const double *p, con
         unsure = 0;
         shared = 0;
         for (j = 0; j < region->count; ++j) {
-            double th[2] = { 0.0, 0.0 };
-            wl[j] = wr[j] = ray_winding(region->loops[j], p, nv, eps, &unsure, j == i ? NULL : th);
-            if (j == i) {
-                wr[j] = wl[j] - 1;
-            } else if (th[0] != 0.0 || th[1] != 0.0) {
-                wr[j] = wl[j] + (th[0] * tg[0] + th[1] * tg[1] > 0 ? -1 : 1);
-                if (j < i) shared = 1;
-            }
+            int pass[2] = { 0, 0 };
+            wl[j] = ray_winding(region->loops[j], p, nv, eps, &unsure, tg, pass);
+            if (j == i && pass[0] == 0) pass[0] = 1; /* (its own piece runs along tg) */
+            wr[j] = wl[j] - pass[0] + pass[1];
+            if (j < i && pass[0] + pass[1] > 0) shared = 1;
         }
     }
     return shared;
@@ -3989,7 +3986,9 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
                  * ends and where the other ends on it, so that the shared
                  * stretch is a piece of both (input_union) */
                 int k2, e2;
-                if (A->loop != B->loop && !found) {
+                if (!found) {
+                    /* (one loop too: a mesh's edges chained into one walk
+                     * run back along themselves) */
                     found = 1;
                     first_crossing(&la, &lb, &at, A->loop, B->loop, a0);
                 }

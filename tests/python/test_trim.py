@@ -495,3 +495,22 @@ def test_a_porch_in_a_walls_dent_is_a_shape_whatever_its_loop_starts_at():
             fails, _ = oc.check([oc.flatten(c, eps) for c in cs], [], [(oc.flatten(c, eps), c.closed) for c in got],
                                 d, 0.01)
             assert len(got) == 2 and fails == []
+
+
+def test_a_mesh_walk_drawn_both_ways_along_its_inner_edges_is_the_mesh():
+    # four triangles of a mesh around X whose edges a plotter file drew as
+    # single segments, chained into one closed walk that runs both ways
+    # along the inner edges X-C and X-D and there and back along X-A: the set
+    # it winds about is the quadrilateral.  The loop running back along
+    # itself was no crossing (only two loops' shared stretches were), and
+    # its own second pass through a piece's probe was not counted: shrunk,
+    # it gave three triangles
+    oc = _checker()
+    A, B, C, X, D = (0, 10), (2, 0), (18, -1), (8, 3), (17, 7)
+    walk = [A, B, C, X, D, A, X, C, D, X]
+    chain = kerf.Curve([kerf.Bezier([walk[i], walk[(i + 1) % len(walk)]]) for i in range(len(walk))], closed=True)
+    for d in (0.5, -0.5):
+        got = kerf.offset_region([chain], d, tol=1e-3)
+        eps = oc.FLAT * 1e-3
+        fails, _ = oc.check([oc.flatten(chain, eps)], [], [(oc.flatten(c, eps), c.closed) for c in got], d, 1e-3)
+        assert len(got) == 1 and fails == []
