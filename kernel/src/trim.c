@@ -235,12 +235,14 @@ kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, double *a
  * the normal (h > 0: c runs counter-clockwise; h < 0: clockwise), so that
  * they lie on no loop that shares c's edges -- a porch drawn into a wall
  * line's dent had all three on the wall's line, where the winding number
- * is undecided, and was read as a hole.  Left on c where the step leaves
- * it (a part of c thinner than |h|). */
+ * is undecided, and was read as a hole.  (Not checked to lie inside c:
+ * that cost 0.14 s of 0.39 on 1000 stars; where a part of c is thinner
+ * than |h| the point is |h| off c, on the side of every other loop that c
+ * is on there.) */
 static void nest_point(const kerf_curve *c, int m, double h, double *q)
 {
     size_t n = kerf_curve_segment_count(c), k;
-    double pos = (m + 0.5) * (double)n / 3.0, u, D[4], L, p[2];
+    double pos = (m + 0.5) * (double)n / 3.0, u, D[4], L;
     kerf_bezier s;
     k = (size_t)pos;
     if (k >= n) k = n - 1;
@@ -251,12 +253,8 @@ static void nest_point(const kerf_curve *c, int m, double h, double *q)
     kerf_bezier_deriv(&s, 1, u, D, NULL);
     L = hypot(D[2], D[3]);
     if (h == 0.0 || !(L > 0)) return;
-    p[0] = q[0] - h * D[3] / L;
-    p[1] = q[1] + h * D[2] / L;
-    if (kerf__winding(c, p) != 0) {
-        q[0] = p[0];
-        q[1] = p[1];
-    }
+    q[0] -= h * D[3] / L;
+    q[1] += h * D[2] / L;
 }
 
 /* The step of nest_point for closed chain c of signed area `area` and box
