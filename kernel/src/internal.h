@@ -161,6 +161,10 @@ kerf_status kerf__curve_regular(const kerf_curve *curve, double h, const kerf_al
  * rounding gap at the last joint) (nesting.c). */
 int kerf__winding(const kerf_curve *c, const double *q);
 
+/* The segment of chain c holding chain parameter t, into *s, and t's
+ * parameter on it, clamped to [0, 1] (nesting.c). */
+double kerf__chain_locate(const kerf_curve *c, double t, kerf_bezier *s);
+
 /* Whether closed chain inner lies inside closed chain outer within tol:
  * points of each of inner's pieces between its sorted chain parameters cuts
  * (ncuts of them; none: the whole loop is one piece) lie inside outer or

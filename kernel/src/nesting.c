@@ -68,18 +68,24 @@ static int near_chain(const kerf_curve *c, const double *q, double r)
     return 0;
 }
 
-/* The point of chain c at chain parameter t. */
-static void chain_point(const kerf_curve *c, double t, double *p)
+double kerf__chain_locate(const kerf_curve *c, double t, kerf_bezier *s)
 {
     size_t i, n = kerf_curve_segment_count(c);
-    kerf_bezier s;
     double a = 0, b = 1;
     for (i = 0; i < n; ++i) {
-        kerf_curve_segment(c, i, &s, &a, &b, NULL);
+        kerf_curve_segment(c, i, s, &a, &b, NULL);
         if (t <= b || i + 1 == n) break;
     }
     t = b > a ? (t - a) / (b - a) : 0.0;
-    kerf__eval_point(&s, t < 0 ? 0.0 : (t > 1 ? 1.0 : t), p);
+    return t < 0 ? 0.0 : (t > 1 ? 1.0 : t);
+}
+
+/* The point of chain c at chain parameter t. */
+static void chain_point(const kerf_curve *c, double t, double *p)
+{
+    kerf_bezier s;
+    double u = kerf__chain_locate(c, t, &s);
+    kerf__eval_point(&s, u, p);
 }
 
 int kerf__loop_within(const kerf_curve *inner, const double *cuts, size_t ncuts, const kerf_curve *outer,

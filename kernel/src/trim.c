@@ -2993,6 +2993,22 @@ static int thin_loop(const kerf_curve *c, double width)
     return 2.0 * fabs(curve_area(c)) <= width * L;
 }
 
+/* Free the loops of r that x marks gone and the index (after the search:
+ * the index views them), keeping the others in order. */
+static void sweep_gone(kerf_region *r, seg_index *x, const kerf_allocator *alloc)
+{
+    size_t i, kept = 0;
+    for (i = 0; i < r->count; ++i) {
+        if (x->gone[i]) {
+            kerf_curve_free(r->loops[i]);
+            continue;
+        }
+        r->loops[kept++] = r->loops[i];
+    }
+    r->count = kept;
+    seg_index_free(x, alloc);
+}
+
 /* Drop the loops of r that duplicate parts of its other loops: the open
  * chains all of whose sampled points lie within KERF_TRIM_SLIVER_NEAR tol of
  * them (for closed input every open chain is left over; for open input, a
@@ -3007,7 +3023,7 @@ static int thin_loop(const kerf_curve *c, double width)
  * within (KERF_TRIM_SLIVER_NEAR + KERF_TRIM_RAW) tol of the rest. */
 static int drop_duplicates(kerf_region *r, double tol, const kerf_allocator *alloc)
 {
-    size_t i, k, kept = 0;
+    size_t i, k;
     seg_index x;
     if (seg_index_build(&x, r, alloc) != 0) {
         seg_index_free(&x, alloc);
@@ -3030,16 +3046,7 @@ static int drop_duplicates(kerf_region *r, double tol, const kerf_allocator *all
         }
         if (dup) x.gone[i] = 1;
     }
-    /* (the loops dropped are freed after the search: the index views them) */
-    for (i = 0; i < r->count; ++i) {
-        if (x.gone[i]) {
-            kerf_curve_free(r->loops[i]);
-            continue;
-        }
-        r->loops[kept++] = r->loops[i];
-    }
-    r->count = kept;
-    seg_index_free(&x, alloc);
+    sweep_gone(r, &x, alloc);
     return 0;
 }
 
@@ -3068,7 +3075,7 @@ static int drop_duplicates(kerf_region *r, double tol, const kerf_allocator *all
 static int drop_leftovers(kerf_region *r, const input_index *ix, double rdeep, double jtol, double tol,
                           const kerf_allocator *alloc)
 {
-    size_t i, k, kept = 0;
+    size_t i, k;
     seg_index x;
     int changed = 1;
     if (seg_index_build(&x, r, alloc) != 0) {
@@ -3105,16 +3112,7 @@ static int drop_leftovers(kerf_region *r, const input_index *ix, double rdeep, d
             if (a0 != a1 || deep) x.gone[i] = changed = 1;
         }
     }
-    /* (the loops dropped are freed after the search: the index views them) */
-    for (i = 0; i < r->count; ++i) {
-        if (x.gone[i]) {
-            kerf_curve_free(r->loops[i]);
-            continue;
-        }
-        r->loops[kept++] = r->loops[i];
-    }
-    r->count = kept;
-    seg_index_free(&x, alloc);
+    sweep_gone(r, &x, alloc);
     return 0;
 }
 
@@ -3266,16 +3264,8 @@ static int at_joint(const kerf_curve *c, double t)
 /* Point and unit tangent of closed chain c at chain parameter t. */
 static void chain_frame(const kerf_curve *c, double t, double *p, double *tg)
 {
-    size_t i, n = kerf_curve_segment_count(c);
     kerf_bezier s;
-    double a = 0, b = 1;
-    for (i = 0; i < n; ++i) {
-        kerf_curve_segment(c, i, &s, &a, &b, NULL);
-        if (t <= b || i + 1 == n) break;
-    }
-    t = b > a ? (t - a) / (b - a) : 0.0;
-    if (t < 0) t = 0;
-    if (t > 1) t = 1;
+    t = kerf__chain_locate(c, t, &s);
     kerf__eval_point(&s, t, p);
     unit_tangent(&s, t, tg);
 }
