@@ -188,3 +188,19 @@ size_t kerf__boxtree_after(const kerf__boxtree *t, const double *q, size_t i, si
     if (a.count > 1) qsort(out, a.count, sizeof *out, cmp_id);
     return a.count;
 }
+
+void kerf__box_grown(const double *b, double g, double *out)
+{
+    out[0] = b[0] - g;
+    out[1] = b[1] - g;
+    out[2] = b[2] + g;
+    out[3] = b[3] + g;
+}
+
+void kerf__box_about(const double *p, double r, double *out)
+{
+    out[0] = p[0] - r;
+    out[1] = p[1] - r;
+    out[2] = p[0] + r;
+    out[3] = p[1] + r;
+}

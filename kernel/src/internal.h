@@ -194,6 +194,12 @@ int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void 
  * every box): each pair of a set once, in a sweep's order.  Their count. */
 size_t kerf__boxtree_after(const kerf__boxtree *t, const double *q, size_t i, size_t *out);
 
+/* Box b (x0, y0, x1, y1) grown by g on every side, into out (may be b). */
+void kerf__box_grown(const double *b, double g, double *out);
+
+/* The box of half-width r about point p, into out. */
+void kerf__box_about(const double *p, double r, double *out);
+
 static inline int kerf__finite(double x) { return isfinite(x) != 0; }
 
 #endif /* KERF_INTERNAL_H */

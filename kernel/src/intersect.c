@@ -567,10 +567,7 @@ kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const
             buf[k].t = pa[i] + buf[k].t * (pb[i] - pa[i]);
         }
         piece_box(&pcs[i], q, q + 2);
-        q[0] -= 0.5 * tol;
-        q[1] -= 0.5 * tol;
-        q[2] += 0.5 * tol;
-        q[3] += 0.5 * tol;
+        kerf__box_grown(q, 0.5 * tol, q);
         nn = kerf__boxtree_after(tree, q, i, near);
         for (c = 0; c < nn; ++c) {
             j = near[c];

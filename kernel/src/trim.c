@@ -1457,10 +1457,7 @@ static int near_pairs(const plist *raw, double tol, pair_list *l)
         const double *b = raw->p[i].box;
         double q[4];
         size_t m;
-        q[0] = b[0] - tol;
-        q[1] = b[1] - tol;
-        q[2] = b[2] + tol;
-        q[3] = b[3] + tol;
+        kerf__box_grown(b, tol, q);
         l->first[i] = l->count;
         m = kerf__boxtree_after(tree, q, i, hit);
         for (k = 0; k < m; ++k) {
@@ -1667,10 +1664,7 @@ static int input_closer(const input_index *ix, const double *q, double r)
     c.ix = ix;
     c.q = q;
     c.r = r;
-    box[0] = q[0] - r;
-    box[1] = q[1] - r;
-    box[2] = q[0] + r;
-    box[3] = q[1] + r;
+    kerf__box_about(q, r, box);
     return kerf__boxtree_query(ix->tree, box, closer_hit, &c);
 }
 
@@ -2536,10 +2530,7 @@ static size_t nearest_start(start_index *x, const double *p, double r, const uns
                             double *dist)
 {
     double q[4];
-    q[0] = p[0] - r;
-    q[1] = p[1] - r;
-    q[2] = p[0] + r;
-    q[3] = p[1] + r;
+    kerf__box_about(p, r, q);
     x->used = used;
     x->at = p;
     x->r = r;
@@ -2933,10 +2924,7 @@ static int seg_near(void *ctx, size_t id)
 static int others_within(seg_index *x, size_t skip, const double *q, double lim)
 {
     double box[4];
-    box[0] = q[0] - lim;
-    box[1] = q[1] - lim;
-    box[2] = q[0] + lim;
-    box[3] = q[1] + lim;
+    kerf__box_about(q, lim, box);
     x->q = q;
     x->skip = skip;
     x->lim = lim;
@@ -3077,7 +3065,10 @@ static int drop_leftovers(kerf_region *r, const input_index *ix, double rdeep, d
 {
     size_t i, k;
     seg_index x;
-    int changed = 1;
+    int changed = 0, any_open = 0;
+    for (i = 0; i < r->count && !any_open; ++i) any_open = !kerf_curve_is_closed(r->loops[i]);
+    if (!any_open) return 0; /* (no open chain: no index to build) */
+    changed = 1;
     if (seg_index_build(&x, r, alloc) != 0) {
         seg_index_free(&x, alloc);
         return -1;
@@ -3939,7 +3930,8 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
         }
         {
             /* (boxes apart by up to itol: segments within itol meet) */
-            double q[4] = { A->box[0] - itol, A->box[1] - itol, A->box[2] + itol, A->box[3] + itol };
+            double q[4];
+            kerf__box_grown(A->box, itol, q);
             nn = kerf__boxtree_after(tree, q, a, near);
         }
         for (c = 0; c < nn && KERF_XING_GO_ON; ++c) {

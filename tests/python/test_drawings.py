@@ -44,6 +44,15 @@ def check_against_reference(chains, out, d, tol):
     return fails
 
 
+def assert_offsets(chains, cases, tol):
+    """For each (d, count): offset_drawing gives count closed loops that
+    pass the independent checker."""
+    for d, count in cases:
+        out = offset_drawing(chains, d, tol=tol)
+        assert len(out) == count and all(c.closed for c in out)
+        assert check_against_reference(chains, out, d, tol) == []
+
+
 # ---- 1. one open curve no longer switches the whole file to raw offsets ----------
 
 
@@ -403,10 +412,7 @@ def test_a_closed_path_drawn_there_and_back_is_a_line(tmp_path):
     dr = read_drawing(src)
     assert [c.closed for c in dr.chains] == [True, False]
     assert any("runs back along itself" in n for n in dr.notes)
-    for d, count in ((1.0, 2), (-1.0, 1)):
-        out = offset_drawing(dr.chains, d, tol=1e-3)
-        assert len(out) == count and all(c.closed for c in out)
-        assert check_against_reference(dr.chains, out, d, 1e-3) == []
+    assert_offsets(dr.chains, ((1.0, 2), (-1.0, 1)), 1e-3)
 
 
 def test_a_spike_on_a_hole_is_no_part_of_the_region(tmp_path):
@@ -464,9 +470,7 @@ def test_a_square_drawn_twice_with_its_transform_rounded_apart_is_offset_once(tm
                        '<path d="M 10 10 L 40 40" fill="none" stroke="black"/>'))
     dr = read_drawing(src)
     assert sum(c.closed for c in dr.chains) == 1 and any("repeats" in n for n in dr.notes)
-    out = offset_drawing(dr.chains, 1.0, tol=1e-3)
-    assert len(out) == 1 and out[0].closed
-    assert check_against_reference(dr.chains, out, 1.0, 1e-3) == []
+    assert_offsets(dr.chains, ((1.0, 1),), 1e-3)
 
 
 def test_squares_of_a_grid_sharing_edges_rounded_apart_are_offset_as_their_union(tmp_path):
@@ -478,11 +482,7 @@ def test_squares_of_a_grid_sharing_edges_rounded_apart_are_offset_as_their_union
                     for k, (x, y) in enumerate([(10, 10), (11, 10), (12, 10), (10, 11), (12, 11), (10, 19), (11, 19)]))
     src = tmp_path / "grid.svg"
     src.write_text(svg('<path d="M 0 0 H 30 V 30 H 0 Z M 10 10 H 20 V 20 H 10 Z" fill-rule="evenodd"/>' + cells))
-    dr = read_drawing(src)
-    for d, count in ((-0.3, 2), (0.3, 2)):
-        out = offset_drawing(dr.chains, d, tol=1e-3)
-        assert len(out) == count and all(c.closed for c in out)
-        assert check_against_reference(dr.chains, out, d, 1e-3) == []
+    assert_offsets(read_drawing(src).chains, ((-0.3, 2), (0.3, 2)), 1e-3)
 
 
 def test_a_slit_crossing_its_hole_by_less_than_tol_is_a_shape_inside_it(tmp_path):
@@ -491,11 +491,7 @@ def test_a_slit_crossing_its_hole_by_less_than_tol_is_a_shape_inside_it(tmp_path
     src = tmp_path / "nib.svg"
     src.write_text(svg('<path d="M 0 0 H 40 V 40 H 0 Z M 10 10 V 30 H 30 V 10 Z '
                        'M 20 9.9998 L 25 20 L 20 25 L 15 20 Z" fill-rule="evenodd"/>'))
-    dr = read_drawing(src)
-    for d, count in ((-0.5, 3), (0.5, 2)):
-        out = offset_drawing(dr.chains, d, tol=1e-3)
-        assert len(out) == count and all(c.closed for c in out)
-        assert check_against_reference(dr.chains, out, d, 1e-3) == []
+    assert_offsets(read_drawing(src).chains, ((-0.5, 3), (0.5, 2)), 1e-3)
 
 
 def test_the_checkers_region_follows_kerfs_rules():
@@ -529,7 +525,4 @@ def test_holes_sharing_a_wall_are_one_hole_next_to_an_open_line(tmp_path):
     src.write_text(svg('<path d="M 0 0 H 60 V 30 H 0 Z M 10 10 H 30 V 20 H 10 Z"/>'
                        '<path d="M 30 10 H 50 V 20 H 30 Z"/>'
                        '<path d="M 0 32 H 60" fill="none" stroke="black"/>'))
-    dr = read_drawing(src)
-    out = offset_drawing(dr.chains, 4.0, tol=1e-3)
-    assert len(out) == 2 and all(c.closed for c in out)
-    assert check_against_reference(dr.chains, out, 4.0, 1e-3) == []
+    assert_offsets(read_drawing(src).chains, ((4.0, 2),), 1e-3)

@@ -8,6 +8,7 @@ import pytest
 
 import kerf
 from kerf import io as kio
+from test_drawings import check_against_reference
 
 
 def arc(cx, cy, R, a0, a1):
@@ -402,16 +403,6 @@ def test_cli_offsets_adjacent_svg_shapes_as_one(tmp_path):
         assert sum(area(c) for c in out) == pytest.approx(total, rel=1e-6)
 
 
-def _checker():
-    import os
-    import sys
-
-    sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tools", "bench"))
-    import offset_check
-
-    return offset_check
-
-
 def test_outlines_overlapping_by_less_than_tol_leave_no_open_chain():
     # two contour lines about 2 d apart (between 2 d - tol and 2 d + 0.3
     # tol at the first line's vertex, both a little slanted), outlined with
@@ -420,7 +411,6 @@ def test_outlines_overlapping_by_less_than_tol_leave_no_open_chain():
     # 200 left an open chain; with drop_leftovers' depth rule alone
     # (KERF_TRIM_DEEP 0.45) 3, with its spur rule alone 6, with both none
     # (trimming.md)
-    oc = _checker()
     d, tol = 1.559, 0.0296
     rng = np.random.default_rng(3)
     failed = []
@@ -435,8 +425,7 @@ def test_outlines_overlapping_by_less_than_tol_leave_no_open_chain():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             got = kerf.offset_region(cs, d, tol=tol, outline=True, cap="round")
-        eps = oc.FLAT * tol
-        fails, _ = oc.check([], [oc.flatten(c, eps) for c in cs], [(oc.flatten(c, eps), c.closed) for c in got], d, tol)
+        fails = check_against_reference(cs, got, d, tol)
         if fails:
             failed.append((k, fails[0]))
     assert failed == []
@@ -480,8 +469,6 @@ def test_a_porch_in_a_walls_dent_is_a_shape_whatever_its_loop_starts_at():
     # where the winding number is undecided, and it was read as a hole: one
     # loop instead of two, a third of the region gone (nest_point now steps
     # 1e-6 of the loop's size inside it)
-    oc = _checker()
-
     def poly(p):
         return kerf.Curve([kerf.Bezier([p[i], p[(i + 1) % len(p)]]) for i in range(len(p))], closed=True)
 
@@ -491,10 +478,7 @@ def test_a_porch_in_a_walls_dent_is_a_shape_whatever_its_loop_starts_at():
         cs = [poly(inner), poly(outer), poly(porch)]
         for d in (0.2, -0.2):
             got = kerf.offset_region(cs, d, tol=0.01)
-            eps = oc.FLAT * 0.01
-            fails, _ = oc.check([oc.flatten(c, eps) for c in cs], [], [(oc.flatten(c, eps), c.closed) for c in got],
-                                d, 0.01)
-            assert len(got) == 2 and fails == []
+            assert len(got) == 2 and check_against_reference(cs, got, d, 0.01) == []
 
 
 def test_a_mesh_walk_drawn_both_ways_along_its_inner_edges_is_the_mesh():
@@ -505,12 +489,9 @@ def test_a_mesh_walk_drawn_both_ways_along_its_inner_edges_is_the_mesh():
     # itself was no crossing (only two loops' shared stretches were), and
     # its own second pass through a piece's probe was not counted: shrunk,
     # it gave three triangles
-    oc = _checker()
     A, B, C, X, D = (0, 10), (2, 0), (18, -1), (8, 3), (17, 7)
     walk = [A, B, C, X, D, A, X, C, D, X]
     chain = kerf.Curve([kerf.Bezier([walk[i], walk[(i + 1) % len(walk)]]) for i in range(len(walk))], closed=True)
     for d in (0.5, -0.5):
         got = kerf.offset_region([chain], d, tol=1e-3)
-        eps = oc.FLAT * 1e-3
-        fails, _ = oc.check([oc.flatten(chain, eps)], [], [(oc.flatten(c, eps), c.closed) for c in got], d, 1e-3)
-        assert len(got) == 1 and fails == []
+        assert len(got) == 1 and check_against_reference([chain], got, d, 1e-3) == []
