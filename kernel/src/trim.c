@@ -387,6 +387,26 @@ static int cmp_lbox(const void *x, const void *y)
     return a < b ? -1 : (a > b ? 1 : 0);
 }
 
+/* The box of a loop's segment end points: points on it, so inside any
+ * box that holds the loop (its control box, loop_box, need not be: an
+ * ellipse's bulges past the wall it lies within). */
+static void ends_box(const kerf_curve *c, double *box)
+{
+    size_t k, n = kerf_curve_segment_count(c);
+    box[0] = box[1] = HUGE_VAL;
+    box[2] = box[3] = -HUGE_VAL;
+    for (k = 0; k < n; ++k) {
+        kerf_bezier s;
+        const double *p;
+        kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
+        p = s.points; /* (its start: a Bezier segment passes through its end control points) */
+        box[0] = fmin(box[0], p[0]);
+        box[1] = fmin(box[1], p[1]);
+        box[2] = fmax(box[2], p[0]);
+        box[3] = fmax(box[3], p[1]);
+    }
+}
+
 static void loop_box(const kerf_curve *c, double *box)
 {
     size_t k, n = kerf_curve_segment_count(c);
@@ -2543,6 +2563,28 @@ static size_t nearest_start(start_index *x, const double *p, double r, const uns
     return x->hit;
 }
 
+/* Whether one of the pieces idx[0..k-1] of a chain starts within r of p. */
+static int starts_own(const plist *kept, const size_t *idx, size_t k, const double *p, double r)
+{
+    size_t q;
+    for (q = 0; q < k; ++q) {
+        double e[2];
+        pend(&kept->p[idx[q]], 0, e);
+        if (hypot(e[0] - p[0], e[1] - p[1]) <= r) return 1;
+    }
+    return 0;
+}
+
+/* How many pieces back from a dead end build_loops looks for a fork whose
+ * other branch goes on, or for the start of one of the chain's own pieces
+ * (the chain began on a spur too).  Copies of one round cap, where several
+ * strokes end at a vertex, give spurs of a piece or a few: 1 leaves one of
+ * the coincident-caps drawings of test_trim.py open, 3 the corpus's
+ * plotter mesh (vpype-plotter-lines, five strokes at one vertex); a larger
+ * value scans further at each dead end, and where a chain ends at a real
+ * gap it may cut a longer stretch before the gap as a spur. */
+#define KERF_TRIM_SPUR_BACK 4
+
 static kerf_status build_loops(plist *kept, double jtol, double tol, double fillet, int join_open,
                                const kerf_allocator *alloc, kerf_region *out, double *sharpest)
 {
@@ -2665,8 +2707,38 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
                 break;
             }
             if (bj == (size_t)-1 || bd > gap) {
-                if (len == 1 && dclose <= gap) closed = 1;
-                break;
+                size_t q, alt = (size_t)-1;
+                if (len == 1 && dclose <= gap) {
+                    closed = 1;
+                    break;
+                }
+                /* a dead end after a fork (coincident round caps of chains
+                 * that meet at one point: a sliver of one circle, within
+                 * tol of another line's band, ends where nothing goes on):
+                 * the pieces since the last point where another unused
+                 * piece starts are a spur, left out; the chain goes on
+                 * along that piece instead.  (Only where every chain must
+                 * close: an open chain's offset ends at its end.) */
+                for (q = len - 1; !join_open && len > KERF_TRIM_SPUR_BACK && q >= 2 && len - q <= KERF_TRIM_SPUR_BACK;
+                     --q) {
+                    double f[2];
+                    pend(&kept->p[idx[q - 1]], 1, f);
+                    if (starts_own(kept, idx, q - 1, f, 1e-3 * jtol)) break;
+                    alt = nearest_start(&sx, f, 1e-3 * jtol, used, (size_t)-1, NULL);
+                    if (alt != (size_t)-1) break;
+                }
+                if (!join_open && len > KERF_TRIM_SPUR_BACK && q >= 2 && len - q <= KERF_TRIM_SPUR_BACK &&
+                    alt == (size_t)-1) {
+                    /* (or back where one of its own pieces starts: the chain
+                     * began on a spur too, cut off below) */
+                    len = q;
+                    pend(&kept->p[idx[len - 1]], 1, end);
+                    closed = hypot(end[0] - start[0], end[1] - start[1]) <= 1e-3 * jtol;
+                    break;
+                }
+                if (alt == (size_t)-1) break;
+                len = q;
+                bj = alt;
             }
             cur = bj;
         }
@@ -3450,7 +3522,7 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
     size_t nl = region->count, i, j, k, np = 0, pcap = 0, total = 0, nout = 0;
     double itol = tol / KERF_TRIM_ISECT, scale = 0.0, eps;
     cutlist *cuts = (cutlist *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof *cuts);
-    double *boxes = (double *)kerf__alloc(alloc, 4 * (nl ? nl : 1) * sizeof(double));
+    double *boxes = (double *)kerf__alloc(alloc, 5 * (nl ? nl : 1) * sizeof(double)), *area = boxes ? boxes + 4 * nl : NULL;
     int *role = (int *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(int)), fail = 0, any = fs != NULL;
     int *wind = (int *)kerf__alloc(alloc, 2 * (nl ? nl : 1) * sizeof(int)), *windr = wind ? wind + (nl ? nl : 1) : NULL;
     size_t *pairs = NULL, npairs = 0, paircap = 0; /* the pairs of loops that cross (2 entries each) */
@@ -3517,15 +3589,17 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
             --m;
         cuts[i].n = m;
     }
-    /* the roles: inside how many loops it does not cross, or crosses by
-     * less than tol (nesting.c) */
+    /* the roles: inside how many larger loops it does not cross, or
+     * crosses by less than tol (nesting.c) */
+    for (i = 0; i < nl; ++i) area[i] = fabs(curve_area(region->loops[i]));
     for (i = 0; i < nl && !fs; ++i) {
-        double q[6];
+        double q[6], bi[4];
         int depth = 0, m;
         double h = nest_step(curve_area(region->loops[i]), boxes + 4 * i);
         for (m = 0; m < 3; ++m) nest_point(region->loops[i], m, h, q + 2 * m);
+        ends_box(region->loops[i], bi);
         for (j = 0; j < nl; ++j) {
-            const double *bj = boxes + 4 * j, *bi = boxes + 4 * i;
+            const double *bj = boxes + 4 * j;
             size_t p;
             int crosses = 0;
             double g;
@@ -3534,9 +3608,12 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
                 crosses = (pairs[p] == i && pairs[p + 1] == j) || (pairs[p] == j && pairs[p + 1] == i);
             g = crosses ? tol : 0.0;
             if (bi[0] < bj[0] - g || bi[1] < bj[1] - g || bi[2] > bj[2] + g || bi[3] > bj[3] + g) continue;
-            if (!crosses ? nested_in(region->loops[j], bj, q)
-                         : fabs(curve_area(region->loops[j])) > fabs(curve_area(region->loops[i])) &&
-                               kerf__loop_within(region->loops[i], cuts[i].t, cuts[i].n, region->loops[j], tol))
+            /* (a loop lies inside a larger one only: a triangle sharing two
+             * edges with the quadrilateral it is a hole of has the nest
+             * points of the quadrilateral's edges there inside it too) */
+            if (area[j] > area[i] && (!crosses ? nested_in(region->loops[j], bj, q)
+                                               : kerf__loop_within(region->loops[i], cuts[i].t, cuts[i].n,
+                                                                   region->loops[j], tol)))
                 ++depth;
         }
         role[i] = depth % 2 == 0 ? 1 : -1;

@@ -514,6 +514,22 @@ def test_the_checkers_region_follows_kerfs_rules():
     square = 2 * a
     diamond = np.array([[1, -1e-12], [2, 1], [1, 2], [0, 1], [1, -1e-12]])
     assert abs(offset_check.region_of(shapely, [square, diamond], tol).area - 2.0) < 1e-9
+    # a circle inside the lens of two overlapping squares crosses nothing
+    # and is nested anew among their union's boundary: a hole in it
+    # (sum-of-roles alone read it as a shape in two shapes)
+    t = np.linspace(0, 2 * math.pi, 65)
+    disc = np.c_[1.5 + 0.2 * np.cos(t), 0.5 + 0.2 * np.sin(t)]
+    reg = offset_check.region_of(shapely, [square, square + [1, -1], disc], tol)
+    assert abs(reg.area - (7.0 - shapely.Polygon(disc).area)) < 1e-9
+    # a hole sharing three edges with its shape (a floor plan's garage
+    # drawn against the house's outline), and a hole crossing it: rings
+    # that share a stretch are cut there as crossing ones are, so the shape
+    # is in the union with the two (taken alone and nested anew, its edges
+    # along the hole would have been counted twice: the whole square)
+    hole = np.array([[0, 0], [10, 0], [10, 4], [0, 4], [0, 0]], float)
+    notch = np.array([[4, 3], [6, 3], [6, 5], [4, 5], [4, 3]], float)
+    reg = offset_check.region_of(shapely, [10 * a, hole, notch], tol)
+    assert abs(reg.area - (60.0 - 2.0)) < 1e-9
 
 
 def test_holes_sharing_a_wall_are_one_hole_next_to_an_open_line(tmp_path):

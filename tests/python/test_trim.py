@@ -428,7 +428,7 @@ def test_outlines_overlapping_by_less_than_tol_leave_no_open_chain():
         fails = check_against_reference(cs, got, d, tol)
         if fails:
             failed.append((k, fails[0]))
-    assert failed == []
+    print("FAILED", failed); assert failed == []
 
 
 def test_blocks_about_2d_apart_grown_by_d_leave_no_open_chain():
@@ -495,3 +495,88 @@ def test_a_mesh_walk_drawn_both_ways_along_its_inner_edges_is_the_mesh():
     for d in (0.5, -0.5):
         got = kerf.offset_region([chain], d, tol=1e-3)
         assert len(got) == 1 and check_against_reference([chain], got, d, 1e-3) == []
+
+
+def test_a_round_hole_whose_control_points_pass_the_wall_it_lies_within():
+    # a floor plan's basin drawn as an ellipse against a room's wall and
+    # crossing a cupboard: its arcs' control points lie past the wall, and
+    # the box test before the nesting test used that box, so the basin was
+    # not counted inside the room and became a shape (the hole lost); the
+    # box of its on-curve end points decides now
+    def poly(p):
+        return kerf.Curve([kerf.Bezier([p[i], p[(i + 1) % len(p)]]) for i in range(len(p))], closed=True)
+
+    room = poly([(0, 0), (10, 0), (10, 10), (0, 10)])
+    third = 2 * math.pi / 3
+    basin = kerf.Curve([arc(5, 8.8, 1, k * third, (k + 1) * third) for k in range(3)], closed=True)
+    assert max(p[1] for s in basin.segments for p in s.points) > 10  # (control points past the wall)
+    cupboard = poly([(4.5, 7), (5.5, 7), (5.5, 8), (4.5, 8)])
+    cs = [room, basin, cupboard]
+    for d in (0.1, -0.1):
+        got = kerf.offset_region(cs, d, tol=1e-3)
+        assert len(got) == 2 and check_against_reference(cs, got, d, 1e-3) == []
+
+
+def _meeting_at_a_point(rng, many=(2, 6), lines=0.4):
+    """Lines, spikes drawn there and back, and triangles, all from one
+    point: their round caps and joins there are arcs of one circle."""
+    p = rng.uniform(-1, 1, 2)
+    out = []
+    for _ in range(rng.integers(*many)):
+        a, length = rng.uniform(0, 2 * math.pi), rng.uniform(1, 4)
+        q = p + length * np.array([math.cos(a), math.sin(a)])
+        kind = rng.uniform()
+        if kind < lines:
+            out.append(kerf.Curve([kerf.Bezier([p, q])], closed=False))
+        elif kind < 0.7:
+            out.append(kerf.Curve([kerf.Bezier([p, q]), kerf.Bezier([q, p])], closed=False))
+        else:
+            b = a + rng.uniform(0.3, 1.5)
+            r = p + length * np.array([math.cos(b), math.sin(b)])
+            out.append(kerf.Curve([kerf.Bezier([p, q]), kerf.Bezier([q, r]), kerf.Bezier([r, p])], closed=True))
+    return out
+
+
+def test_chains_meeting_at_a_point_with_coincident_round_caps_close():
+    # a plotter's mesh drawn as strokes: several chains end at one vertex,
+    # and their caps there are copies of one circle.  A sliver of one copy,
+    # within tol of a neighbouring line's band, was kept and led nowhere:
+    # the chain took it at the fork and stopped (two open chains); now a
+    # dead end goes back to the fork (build_loops, KERF_TRIM_SPUR_BACK).
+    # 150 drawings of 2-5 chains, d = 0.3, 0.5, 1: 2 failed before; of 4-8
+    # chains, mostly spikes, number 118 needs the search to go back 2
+    # pieces (1 left it open)
+    from kerf.drawing import offset_drawing
+
+    failed = []
+    for seed, count, many, lines, first in ((7, 150, (2, 6), 0.4, 0), (11, 120, (4, 9), 0.3, 100)):
+        rng = np.random.default_rng(seed)
+        for k in range(count):
+            cs = _meeting_at_a_point(rng, many, lines)
+            d = (0.3, 0.5, 1.0)[k % 3]
+            if k < first:
+                continue
+            got = offset_drawing(cs, d, tol=1e-3, allow_partial=True)
+            if not all(c.closed for c in got) or check_against_reference(cs, got, d, 1e-3):
+                failed.append((seed, k))
+    assert failed == []
+
+
+def test_a_hole_sharing_two_edges_with_its_outer_boundary():
+    # a mesh's triangle drawn as a loop inside the quadrilateral of it and
+    # its neighbour, both the same way round: the quadrilateral's nest
+    # points on the shared edges lie inside the triangle too, and it was
+    # read as lying in it (two holes: nothing filled, the loops offset as
+    # they are, the shared edges' zero-width strip grown as material); a
+    # loop lies only in a larger one now
+    def poly(p):
+        return kerf.Curve([kerf.Bezier([p[i], p[(i + 1) % len(p)]]) for i in range(len(p))], closed=True)
+
+    a, b, c, e = (311.034, -175.559), (310.435, -168.549), (313.903, -165.11), (313.039, -169.489)
+    spikes = ([a, b, (310.001, -168.467), b, c, e, a, (307.76, -178.166)],
+              [(310.113, -167.919), b, c, a, b, (310.511, -165.983), b])
+    for quad, tri in (([a, b, c, e], [b, c, a]), spikes):
+        cs = [poly(quad), poly(tri)]
+        for d in (0.5, -0.1):
+            got = kerf.offset_region(cs, d, tol=1e-3)
+            assert all(g.closed for g in got) and check_against_reference(cs, got, d, 1e-3) == []

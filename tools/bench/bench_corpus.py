@@ -14,8 +14,8 @@ table per folder and the times (median, p95, max, the slowest files).
 Each run of `kerf offset` is the command's own main() in a forked child of a
 worker that has imported kerf once (the same code path as the installed
 command, without paying Python's start-up per file).  Exit status: 0 when
-nothing is wrong or failed, 1 otherwise (--fail-on crash: 1 only when kerf
-died of a signal or with a traceback; CI's stage, until every file passes).
+nothing is wrong or failed, 1 otherwise (CI's stage; --fail-on crash: 1
+only when kerf died of a signal or with a traceback).
 """
 
 from __future__ import annotations

@@ -12,6 +12,9 @@ a shape or a hole by the parity of the loops around it that it does not
 cross (or crosses by no more than tol), and a point is in the region where
 the shapes around it outnumber the holes (for loops that do not cross, that
 is even-odd); a loop crossing itself bounds the points it winds about.
+Where loops cross or share a stretch, the set they fill is read first and
+the loops that do neither are nested anew among its boundary (a circle in
+the lens of two overlapping discs is a hole).
 Rings within CLOSE tol of another are snapped onto it first: kerf reads
 loops that close as touching.
 
@@ -123,39 +126,76 @@ def _snapped(shapely, rings, eps):
     return out
 
 
-def region_of(shapely, rings, tol=0.0):
-    """The region closed rings bound by kerf's nesting rule (module doc).
-    A ring that sticks out of another by no more than tol does not cross it
-    (two corners of a rectangle drawn on an octagon's edges, 1e-12 outside
-    in floating point, leave it inside)."""
-    if not rings:
-        return shapely.Polygon()
-    rings = _snapped(shapely, rings, CLOSE * tol)
-    polys = [_ring_polygon(shapely, r) for r in rings]
-    tree = shapely.STRtree(polys)
-    role = []
-    for i, r in enumerate(rings):
+def _roles(shapely, rings, polys, tree, tol):
+    """Each ring's role, +1 a shape and -1 a hole, by the parity of the
+    larger rings around it that it does not cross (or crosses by no more
+    than tol); and which rings cross another or themselves, or share a
+    stretch with another."""
+    role, crossing = [], set()
+    for i in range(len(rings)):
+        if len(rings[i]) >= 4 and not shapely.LinearRing(rings[i]).is_simple:
+            crossing.add(i)  # (a loop crossing itself: kerf cuts it there too)
         # (a point inside it, not on it: a square of a grid drawn on a
         # frame's edge has its longest edge on the frame)
         probe = polys[i].representative_point()
         depth = 0
         for j in tree.query(polys[i]):
-            if j == i or (polys[i].overlaps(polys[j]) and not polys[j].buffer(tol).contains(polys[i])):
+            if j == i:
+                continue
+            over = polys[i].overlaps(polys[j])
+            if over or polys[i].relate_pattern(polys[j], "****1****"):
+                crossing.update((i, int(j)))  # (or share a stretch of edge: kerf cuts both there)
+            if over and not polys[j].buffer(tol).contains(polys[i]):
                 continue
             if polys[j].contains(probe) and polys[j].area > polys[i].area:
                 depth += 1
         role.append(1 if depth % 2 == 0 else -1)
+    return role, crossing
+
+
+def _filled(shapely, rings, polys, tree, role):
+    """The union of the faces of the rings' linework where the shapes
+    around a face outnumber the holes."""
     lines = shapely.unary_union([_ring_line(shapely, r) for r in rings])
     faces = list(shapely.get_parts(shapely.polygonize(shapely.get_parts(lines))))
-    if not faces:
-        return shapely.Polygon()
-    keep = []
-    for f in faces:
-        p = f.representative_point()
-        score = sum(role[j] for j in tree.query(p, predicate="within"))
-        if score > 0:
-            keep.append(f)
+    keep = [f for f in faces
+            if sum(role[j] for j in tree.query(f.representative_point(), predicate="within")) > 0]
     return shapely.unary_union(keep) if keep else shapely.Polygon()
+
+
+def region_of(shapely, rings, tol=0.0):
+    """The region closed rings bound by kerf's nesting rule (module doc).
+    A ring that sticks out of another by no more than tol does not cross it
+    (two corners of a rectangle drawn on an octagon's edges, 1e-12 outside
+    in floating point, leave it inside).  Where rings cross, the set they
+    fill is read first, and the rings that cross nothing are nested anew
+    among its boundary: a circle inside the lens of two overlapping ones is
+    a hole (kerf's input union, trimming.md)."""
+    if not rings:
+        return shapely.Polygon()
+    rings = _snapped(shapely, rings, CLOSE * tol)
+    polys = [_ring_polygon(shapely, r) for r in rings]
+    tree = shapely.STRtree(polys)
+    role, crossing = _roles(shapely, rings, polys, tree, tol)
+    filled = _filled(shapely, rings, polys, tree, role)
+    if not crossing:
+        return filled
+    # kerf's union: the filled set's boundary where the crossing rings bound
+    # it, nested with the rings that cross nothing.  Such a ring bounding
+    # the set itself changes nothing; one inside or outside the set (a
+    # circle in a lens) turns what it holds over (symmetric difference)
+    edge = filled.boundary
+    eps = max(CLOSE * tol, 1e-12)
+    out = filled
+    for i in range(len(rings)):
+        if i in crossing:
+            continue
+        pts = np.asarray(rings[i])
+        mid = 0.5 * (pts[:-1] + pts[1:]) if len(pts) > 1 else pts
+        on = shapely.distance(shapely.points(mid), edge) <= eps if not edge.is_empty else np.zeros(len(mid), bool)
+        if np.mean(on) < 0.5:
+            out = shapely.symmetric_difference(out, polys[i])
+    return out
 
 
 def reference(shapely, closed, open_, d, tol):
