@@ -15,10 +15,12 @@ add_executable(kerf_kernel_tests
   kernel/test_offset.cpp
   kernel/test_intersect.cpp
   kernel/test_trim.cpp
-  kernel/test_surface.cpp)
+  kernel/test_surface.cpp
+  kernel/test_threads.cpp)
 kerf_target_defaults(kerf_kernel_tests)
 set_target_properties(kerf_kernel_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
-target_link_libraries(kerf_kernel_tests PRIVATE kerf::kerf Catch2::Catch2)
+find_package(Threads REQUIRED)
+target_link_libraries(kerf_kernel_tests PRIVATE kerf::kerf Catch2::Catch2 Threads::Threads)
 catch_discover_tests(kerf_kernel_tests TEST_PREFIX "kernel: ")
 
 # Internal helpers (box tree, closed-form intersections) against brute

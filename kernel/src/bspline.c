@@ -103,21 +103,13 @@ kerf_status kerf__check_bspline(const kerf_bspline *s, int arg, kerf_report *r)
     if (!s->knots) return kerf__fail(r, KERF_ERR_NULL, arg, -1, "spline knots pointer is NULL");
     for (i = 0; i < n; ++i) {
         for (k = 0; k < s->dim; ++k)
-            if (!kerf__finite(s->points[i * s->dim + k]))
-                return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)i,
-                                  "control point %zu has a non-finite coordinate", i);
-        if (s->weights) {
-            if (!kerf__finite(s->weights[i]))
-                return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)i,
-                                  "weight %zu is not finite", i);
-            if (!(s->weights[i] > 0.0))
-                return kerf__fail(r, KERF_ERR_WEIGHT, arg, (long long)i,
-                                  "weight %zu = %g is not positive", i, s->weights[i]);
-        }
+            KERF_TRY(kerf__check_coord(s->points[i * s->dim + k], arg, (long long)i, "control point", r));
+        if (s->weights) KERF_TRY(kerf__check_weight(s->weights[i], arg, (long long)i, r));
     }
     for (i = 0; i < need; ++i) {
         if (!kerf__finite(s->knots[i]))
             return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)i, "knot %zu is not finite", i);
+        KERF_TRY(kerf__check_coord(s->knots[i], arg, (long long)i, "knot", r));
         if (i > 0 && s->knots[i] < s->knots[i - 1])
             return kerf__fail(r, KERF_ERR_KNOTS, arg, (long long)i,
                               "knot %zu = %.17g decreases from %.17g", i, s->knots[i],

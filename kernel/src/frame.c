@@ -172,11 +172,19 @@ kerf_status kerf_bspline_frame(const kerf_bspline *spline, double t, kerf_frame 
 
 /* ---- arc length --------------------------------------------------------- */
 
+/* Bisections per segment at most: 2^16 intervals of 8 nodes each.  A smooth
+ * segment meets 1e-12 of its length in a few dozen and a near-cusp one in
+ * about 2 per level along one path (80 at the depth limit); the count only
+ * stops a tolerance the rounding cannot meet (test_frame: a segment of
+ * length 1e50 at tol 1e-300 returns KERF_WARN_TOLERANCE in milliseconds). */
+#define KERF_LENGTH_MAX_SPLITS 65536L
+
 typedef struct {
     size_t n, dim;
     int rational;
     const double *h;
     double scale; /* d(curve param)/d(local param) */
+    long left;    /* bisections still allowed (KERF_LENGTH_MAX_SPLITS) */
 } speed_ctx;
 
 static double speed_at(const speed_ctx *c, double t)
@@ -197,7 +205,7 @@ static double gl8(const speed_ctx *c, double a, double b)
     return s * hw;
 }
 
-static double length_rec(const speed_ctx *c, double a, double b, double whole, double tol,
+static double length_rec(speed_ctx *c, double a, double b, double whole, double tol,
                          int depth, double *err, int *capped)
 {
     double m = 0.5 * (a + b);
@@ -206,7 +214,10 @@ static double length_rec(const speed_ctx *c, double a, double b, double whole, d
         *err += diff;
         return l + r;
     }
-    if (depth >= KERF_LENGTH_MAX_DEPTH) {
+    /* (a count bounds the work as well as the depth: a tolerance far below
+     * what the length's rounding resolves would otherwise bisect every
+     * interval to the depth limit, 2^40 of them) */
+    if (depth >= KERF_LENGTH_MAX_DEPTH || --c->left < 0 || !kerf__finite(diff)) {
         *err += diff;
         *capped = 1;
         return l + r;
@@ -224,13 +235,14 @@ static double seg_length(size_t n, size_t dim, int rational, const double *h, do
     c.rational = rational;
     c.h = h;
     c.scale = 1.0;
+    c.left = KERF_LENGTH_MAX_SPLITS;
     if (n == 0 || b <= a) return 0.0;
     return length_rec(&c, a, b, gl8(&c, a, b), tol, 0, err, capped);
 }
 
 static kerf_status check_tol(double tol, int arg, kerf_report *r)
 {
-    if (tol > 0.0 && kerf__finite(tol)) return KERF_OK;
+    if (tol > 0.0 && kerf__finite(tol)) return kerf__check_length(tol, arg, "tol", r);
     return kerf__fail(r, KERF_ERR_INVALID, arg, -1, "tolerance %g must be positive and finite", tol);
 }
 

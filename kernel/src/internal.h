@@ -49,6 +49,12 @@ kerf_status kerf__check_bspline(const kerf_bspline *s, int arg, kerf_report *r);
 kerf_status kerf__check_param(double t, double lo, double hi, int arg, long long index,
                               kerf_report *r);
 kerf_status kerf__check_ptr(const void *p, int arg, const char *name, kerf_report *r);
+/* A coordinate or knot (NONFINITE, RANGE beyond KERF_COORD_MAX; `what`
+ * and index name the element), a weight (also WEIGHT), a distance or
+ * tolerance (`name`). */
+kerf_status kerf__check_coord(double x, int arg, long long index, const char *what, kerf_report *r);
+kerf_status kerf__check_weight(double w, int arg, long long index, kerf_report *r);
+kerf_status kerf__check_length(double x, int arg, const char *name, kerf_report *r);
 
 /* Pack a segment into homogeneous rows (w*P, w) of stride dim+1, or plain
  * rows of stride dim when integral.  Returns the stride. */

@@ -950,7 +950,7 @@ kerf_status kerf_curve_offset_frame(const kerf_curve *curve, double d, double t,
     kerf_frame f;
     KERF_BEGIN(report);
     KERF_TRY(check_planar(curve, 1, report));
-    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_length(d, 2, "d", report));
     KERF_TRY(kerf__check_ptr(out, 4, "out", report));
     KERF_TRY(locate(curve, t, &i, &u, report));
     kerf_curve_segment(curve, i, &seg, &a, &b, NULL);
@@ -1085,7 +1085,7 @@ kerf_status kerf_curve_offset_cusps(const kerf_curve *curve, double d, double *p
     double local[BP_MAX + KERF_OFF_FALLBACK_SAMPLES];
     KERF_BEGIN(report);
     KERF_TRY(check_planar(curve, 1, report));
-    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_length(d, 2, "d", report));
     if (capacity > 0) KERF_TRY(kerf__check_ptr(params, 3, "params", report));
     KERF_TRY(kerf__check_ptr(count, 5, "count", report));
     n = kerf_curve_segment_count(curve);
@@ -1774,9 +1774,10 @@ static kerf_status check_offset_args(const kerf_curve *curve, double d, double t
                                      const kerf_offset_options *o, kerf_report *r)
 {
     KERF_TRY(check_planar(curve, 1, r));
-    if (!kerf__finite(d)) return kerf__fail(r, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_length(d, 2, "d", r));
     if (!(tol > 0.0) || !kerf__finite(tol))
         return kerf__fail(r, KERF_ERR_INVALID, 3, -1, "tolerance %g must be positive and finite", tol);
+    KERF_TRY(kerf__check_length(tol, 3, "tol", r));
     if (o) {
         if (o->version != KERF_OFFSET_OPTIONS_VERSION)
             return kerf__fail(r, KERF_ERR_VERSION, 4, -1, "offset options version %u is unknown", o->version);
@@ -1959,7 +1960,7 @@ kerf_status kerf_curve_offset_error(const kerf_curve *curve, double d, const ker
     double worst = 0.0;
     KERF_BEGIN(report);
     KERF_TRY(check_planar(curve, 1, report));
-    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_length(d, 2, "d", report));
     KERF_TRY(check_planar(offset, 3, report));
     if (samples < 1) return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "samples must be at least 1");
     KERF_TRY(kerf__check_ptr(error, 5, "error", report));

@@ -5,6 +5,7 @@
  * fills it through kerf__begin / kerf__fail / kerf__done.  There is no global
  * or thread-local "last error": detail travels only in the caller's struct.
  */
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,6 +30,7 @@ const char *kerf_status_str(kerf_status status)
     case KERF_ERR_KNOTS: return "KERF_ERR_KNOTS: invalid knot vector";
     case KERF_ERR_DOMAIN: return "KERF_ERR_DOMAIN: parameter outside the domain";
     case KERF_ERR_VERSION: return "KERF_ERR_VERSION: unknown struct version";
+    case KERF_ERR_RANGE: return "KERF_ERR_RANGE: a number outside the accepted range";
     default: return "KERF_UNKNOWN: unknown status code";
     }
 }
@@ -134,6 +136,38 @@ kerf_status kerf__check_param(double t, double lo, double hi, int arg, long long
     return KERF_OK;
 }
 
+kerf_status kerf__check_coord(double x, int arg, long long index, const char *what, kerf_report *r)
+{
+    if (!kerf__finite(x))
+        return kerf__fail(r, KERF_ERR_NONFINITE, arg, index, "%s %lld has a non-finite coordinate", what,
+                          index < 0 ? 0LL : index);
+    if (fabs(x) > KERF_COORD_MAX)
+        return kerf__fail(r, KERF_ERR_RANGE, arg, index, "%s %lld: coordinate %.17g is beyond the accepted range %g", what,
+                          index < 0 ? 0LL : index, x, KERF_COORD_MAX);
+    return KERF_OK;
+}
+
+kerf_status kerf__check_weight(double w, int arg, long long index, kerf_report *r)
+{
+    if (!kerf__finite(w))
+        return kerf__fail(r, KERF_ERR_NONFINITE, arg, index, "weight %lld is not finite", index < 0 ? 0LL : index);
+    if (!(w > 0.0))
+        return kerf__fail(r, KERF_ERR_WEIGHT, arg, index, "weight %lld = %g is not positive",
+                          index < 0 ? 0LL : index, w);
+    if (w > KERF_WEIGHT_MAX || w < 1.0 / KERF_WEIGHT_MAX)
+        return kerf__fail(r, KERF_ERR_RANGE, arg, index, "weight %lld = %g is outside [%g, %g]",
+                          index < 0 ? 0LL : index, w, 1.0 / KERF_WEIGHT_MAX, KERF_WEIGHT_MAX);
+    return KERF_OK;
+}
+
+kerf_status kerf__check_length(double x, int arg, const char *name, kerf_report *r)
+{
+    if (!kerf__finite(x)) return kerf__fail(r, KERF_ERR_NONFINITE, arg, -1, "%s is not finite", name);
+    if (fabs(x) > KERF_COORD_MAX)
+        return kerf__fail(r, KERF_ERR_RANGE, arg, -1, "%s = %.17g is beyond %g", name, x, KERF_COORD_MAX);
+    return KERF_OK;
+}
+
 kerf_status kerf__check_bezier(const kerf_bezier *c, int arg, kerf_report *r)
 {
     size_t i, k;
@@ -148,18 +182,8 @@ kerf_status kerf__check_bezier(const kerf_bezier *c, int arg, kerf_report *r)
         return kerf__fail(r, KERF_ERR_NULL, arg, -1, "curve points pointer is NULL");
     for (i = 0; i <= c->degree; ++i) {
         for (k = 0; k < c->dim; ++k)
-            if (!kerf__finite(c->points[i * c->dim + k]))
-                return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)i,
-                                  "control point %zu has a non-finite coordinate", i);
-        if (c->weights) {
-            double w = c->weights[i];
-            if (!kerf__finite(w))
-                return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)i,
-                                  "weight %zu is not finite", i);
-            if (!(w > 0.0))
-                return kerf__fail(r, KERF_ERR_WEIGHT, arg, (long long)i,
-                                  "weight %zu = %g is not positive", i, w);
-        }
+            KERF_TRY(kerf__check_coord(c->points[i * c->dim + k], arg, (long long)i, "control point", r));
+        if (c->weights) KERF_TRY(kerf__check_weight(c->weights[i], arg, (long long)i, r));
     }
     return KERF_OK;
 }

@@ -26,17 +26,9 @@ static kerf_status check_patch(const kerf_patch *p, int arg, kerf_report *r)
     KERF_TRY(kerf__check_ptr(p->points, arg, "patch points", r));
     n = (p->degree_u + 1) * (p->degree_v + 1);
     for (i = 0; i < n * p->dim; ++i)
-        if (!kerf__finite(p->points[i]))
-            return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)(i / p->dim),
-                              "patch control point %zu is not finite", i / p->dim);
+        KERF_TRY(kerf__check_coord(p->points[i], arg, (long long)(i / p->dim), "patch control point", r));
     if (p->weights)
-        for (i = 0; i < n; ++i) {
-            if (!kerf__finite(p->weights[i]))
-                return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)i, "patch weight %zu is not finite", i);
-            if (!(p->weights[i] > 0.0))
-                return kerf__fail(r, KERF_ERR_WEIGHT, arg, (long long)i, "patch weight %zu = %g is not positive", i,
-                                  p->weights[i]);
-        }
+        for (i = 0; i < n; ++i) KERF_TRY(kerf__check_weight(p->weights[i], arg, (long long)i, r));
     return KERF_OK;
 }
 
@@ -359,7 +351,7 @@ kerf_status kerf_patch_offset_frame(const kerf_patch *patch, double d, double u,
     double nu[3], nv[3], gmax, gmin, g, s, kmax, kmin;
     int q;
     KERF_BEGIN(report);
-    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_length(d, 2, "d", report));
     KERF_TRY(check_frame_args(patch, u, v, out, 3, report));
     if (frame_at(patch, u, v, &f, nu, nv) != 0)
         return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "no normal at (%g, %g): S_u x S_v = 0", u, v);
@@ -508,14 +500,9 @@ static kerf_status check_bsurf(const kerf_bspline_surface *s, int arg, kerf_repo
     KERF_TRY(kerf__check_ptr(s->knots_v, arg, "knots_v", r));
     n = s->count_u * s->count_v;
     for (i = 0; i < n * s->dim; ++i)
-        if (!kerf__finite(s->points[i]))
-            return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)(i / s->dim), "control point %zu is not finite",
-                              i / s->dim);
+        KERF_TRY(kerf__check_coord(s->points[i], arg, (long long)(i / s->dim), "control point", r));
     if (s->weights)
-        for (i = 0; i < n; ++i)
-            if (!(s->weights[i] > 0.0) || !kerf__finite(s->weights[i]))
-                return kerf__fail(r, KERF_ERR_WEIGHT, arg, (long long)i, "weight %zu = %g is not positive and finite",
-                                  i, s->weights[i]);
+        for (i = 0; i < n; ++i) KERF_TRY(kerf__check_weight(s->weights[i], arg, (long long)i, r));
     {
         const double *kv[2] = { s->knots_u, s->knots_v };
         size_t cnt[2] = { s->count_u + s->degree_u + 1, s->count_v + s->degree_v + 1 };
@@ -525,6 +512,7 @@ static kerf_status check_bsurf(const kerf_bspline_surface *s, int arg, kerf_repo
                 if (!kerf__finite(kv[c][i]))
                     return kerf__fail(r, KERF_ERR_NONFINITE, arg, (long long)i, "knot %zu in %c is not finite", i,
                                       c ? 'v' : 'u');
+                KERF_TRY(kerf__check_coord(kv[c][i], arg, (long long)i, c ? "knot in v" : "knot in u", r));
                 if (i > 0 && kv[c][i] < kv[c][i - 1])
                     return kerf__fail(r, KERF_ERR_KNOTS, arg, (long long)i, "knot %zu in %c decreases", i,
                                       c ? 'v' : 'u');
@@ -886,7 +874,7 @@ kerf_status kerf_patch_ridges(const kerf_patch *patch, double d, uint32_t grid, 
     KERF_BEGIN(report);
     KERF_TRY(check_patch(patch, 1, report));
     if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "ridges need dim 3 (got %zu)", patch->dim);
-    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_length(d, 2, "d", report));
     if (grid > KERF_RIDGE_MAX_GRID)
         return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "grid %u exceeds %u", grid, KERF_RIDGE_MAX_GRID);
     KERF_TRY(kerf__check_ptr(count, 6, "count", report));
@@ -1266,7 +1254,7 @@ kerf_status kerf_patch_offset_error(const kerf_patch *patch, double d, const ker
     KERF_BEGIN(report);
     KERF_TRY(check_patch(patch, 1, report));
     if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "offset errors need dim 3");
-    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_length(d, 2, "d", report));
     KERF_TRY(check_bsurf(approx, 3, report));
     if (approx->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "the approximation needs dim 3");
     if (samples < 1 || samples > 1000)
@@ -1453,9 +1441,10 @@ kerf_status kerf_patch_offset_approx(const kerf_patch *patch, double d, double t
     *out = NULL;
     KERF_TRY(check_patch(patch, 1, report));
     if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "offset surfaces need dim 3");
-    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_length(d, 2, "d", report));
     if (!(tol > 0) || !kerf__finite(tol))
         return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tolerance %g must be positive and finite", tol);
+    KERF_TRY(kerf__check_length(tol, 3, "tol", report));
     if (options) {
         if (options->version != KERF_SURFACE_APPROX_OPTIONS_VERSION)
             return kerf__fail(report, KERF_ERR_VERSION, 4, -1, "approximation options version %u is unknown",
@@ -1573,9 +1562,10 @@ kerf_status kerf_bspline_surface_offset_approx(const kerf_bspline_surface *surfa
     *out = NULL;
     KERF_TRY(check_bsurf(surface, 1, report));
     if (surface->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "offset surfaces need dim 3");
-    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_length(d, 2, "d", report));
     if (!(tol > 0) || !kerf__finite(tol))
         return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tolerance %g must be positive and finite", tol);
+    KERF_TRY(kerf__check_length(tol, 3, "tol", report));
     if (options) {
         if (options->version != KERF_SURFACE_APPROX_OPTIONS_VERSION)
             return kerf__fail(report, KERF_ERR_VERSION, 4, -1, "approximation options version %u is unknown",
@@ -2058,9 +2048,10 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
     *out = NULL;
     KERF_TRY(check_patch(patch, 1, report));
     if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "offset meshes need dim 3");
-    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_length(d, 2, "d", report));
     if (!(tol > 0) || !kerf__finite(tol))
         return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tolerance %g must be positive and finite", tol);
+    KERF_TRY(kerf__check_length(tol, 3, "tol", report));
     if (options) {
         if (options->version != KERF_MESH_OPTIONS_VERSION)
             return kerf__fail(report, KERF_ERR_VERSION, 4, -1, "mesh options version %u is unknown", options->version);
@@ -2563,7 +2554,7 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
     KERF_BEGIN(report);
     KERF_TRY(check_patch(patch, 1, report));
     if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "self-intersections need dim 3");
-    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_length(d, 2, "d", report));
     if (!(step >= 0.0 && step <= 0.25))
         return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "step %g must be in (0, 0.25] (0: default)", step);
     KERF_TRY(kerf__check_ptr(count, 6, "count", report));

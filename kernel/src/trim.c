@@ -82,12 +82,30 @@
 #define KERF_TRIM_PINCH 0.05
 /* Intersections are computed to tol / KERF_TRIM_ISECT. */
 #define KERF_TRIM_ISECT 1e4
+/* A gap below this fraction of the coordinates' size is their rounding:
+ * a closed loop that returns to its start that near is closed (a circle
+ * of radius 1e8 closes 2.4e-8 apart; double precision rounds at 1.1e-16,
+ * a loop's end computed by a few operations at some 1e-15). */
+#define KERF_TRIM_ROUNDING 1e-12
+/* The smallest tolerance kerf_region_offset takes, as a fraction of the
+ * largest coordinate: a circle of radius 1e8 offset at 1e-15 of it gave
+ * nothing, at 1e-14 the right loop (the intersections work to tol / 1e4);
+ * a factor 10 above that (test_trim.cpp, "tolerances the coordinates
+ * cannot resolve are refused"). */
+#define KERF_TRIM_TOL_MIN 1e-13
 /* The classification's test "is the input nearer than r" decides on
  * Bernstein coefficients up to this input degree, halving at most
  * KERF_TRIM_CLOSE_DEPTH times (then, and above the degree, by the nearest
  * point). */
 #define KERF_TRIM_CLOSE_DEGREE 7
 #define KERF_TRIM_CLOSE_DEPTH 40
+/* ... when the coefficients stay below this multiple of r^2: their
+ * rounding is then some 1e-7 r^2, below the margin of a tolerance 1e-6 of
+ * the distance; a segment some 1e4 times longer than |d| goes to the
+ * nearest point instead (test_hardening.py: circles of radius 1e3..1e8
+ * offset by 1 at tol 1e-3 and 1e-5; with 1e12 here radius 1e6 at 1e-5
+ * fails, and without the limit radius 1e8 gave nothing). */
+#define KERF_TRIM_CLOSE_RANGE 1e8
 /* Samples per segment testing a left-over open chain or sliver for lying on
  * the other loops (drop_duplicates), and what makes a closed loop a sliver:
  * mean width below KERF_TRIM_SLIVER tol, every sample within
@@ -469,15 +487,19 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
     if (count == 0) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "a region needs at least one curve");
     KERF_TRY(kerf__check_ptr(curves, 2, "curves", report));
     if (!(tol > 0) || !kerf__finite(tol)) return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tol must be positive");
+    KERF_TRY(kerf__check_length(tol, 3, "tol", report));
     for (i = 0; i < count; ++i) {
         if (!curves[i]) return kerf__fail(report, KERF_ERR_NULL, 2, (long long)i, "curve %zu is NULL", i);
         if (kerf_curve_dim(curves[i]) != 2)
             return kerf__fail(report, KERF_ERR_INVALID, 2, (long long)i, "curve %zu is not planar", i);
         if (kerf_curve_is_closed(curves[i])) {
-            double a[2], b[2];
+            /* (or within rounding of the coordinates' size: a circle of
+             * radius 1e8 closes 2.4e-8 apart, sin(2 pi) rounded) */
+            double a[2], b[2], m;
             chain_end(curves[i], 0, a);
             chain_end(curves[i], 1, b);
-            if (hypot(a[0] - b[0], a[1] - b[1]) > tol)
+            m = fmax(fmax(fabs(a[0]), fabs(a[1])), fmax(fabs(b[0]), fabs(b[1])));
+            if (hypot(a[0] - b[0], a[1] - b[1]) > fmax(tol, KERF_TRIM_ROUNDING * m))
                 return kerf__fail(report, KERF_ERR_INVALID, 2, (long long)i,
                                   "closed curve %zu does not return to its start (gap %g)", i,
                                   hypot(a[0] - b[0], a[1] - b[1]));
@@ -1641,7 +1663,19 @@ static int seg_closer(const kerf_bezier *s, const double *q, double r)
         double xi = X[i], yi = Y[i], wi = s->weights ? r2 * W[i] : 0.0;
         for (j = 0; j <= n; ++j) D[i + j] += xi * X[j] + yi * Y[j] - wi * W[j];
     }
-    for (i = 0; i <= 2 * n; ++i) D[i] = D[i] / c2n[i] - (s->weights ? 0.0 : r2);
+    {
+        double big = 0.0;
+        for (i = 0; i <= 2 * n; ++i) {
+            D[i] = D[i] / c2n[i] - (s->weights ? 0.0 : r2);
+            big = fmax(big, fabs(D[i]));
+        }
+        /* coefficients so large next to r^2 that their rounding (~1e-15 of
+         * them) is no longer small next to the margin the classification
+         * decides by: undecided, the nearest point decides (an arc of
+         * radius 1e8 offset by 1 read every raw piece as too near, and the
+         * offset vanished) */
+        if (big > KERF_TRIM_CLOSE_RANGE * r2) return -1;
+    }
     return bern_negative(2 * n, D, KERF_TRIM_CLOSE_DEPTH);
 }
 
@@ -4266,11 +4300,44 @@ static kerf_status region_offset_regular(const kerf_region *region, double d, do
                                          const kerf_trim_options *options, const kerf_allocator *alloc,
                                          kerf_region **out, kerf_report *report);
 
+/* The largest coordinate magnitude of a region's control points. */
+static double region_coord_max(const kerf_region *region)
+{
+    size_t i, k, j;
+    double m = 0.0;
+    for (i = 0; i < region->count; ++i)
+        for (k = 0; k < kerf_curve_segment_count(region->loops[i]); ++k) {
+            kerf_bezier s;
+            kerf_curve_segment(region->loops[i], k, &s, NULL, NULL, NULL);
+            for (j = 0; j < (s.degree + 1) * s.dim; ++j) m = fmax(m, fabs(s.points[j]));
+        }
+    return m;
+}
+
 kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, const kerf_trim_options *options,
                                const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
 {
     kerf_region *reg = NULL;
     kerf_status st;
+    if (region && out && tol > 0 && kerf__finite(tol) && kerf__finite(d)) {
+        /* a tolerance the coordinates' rounding cannot meet, or one as
+         * large as the distance, gives no offset worth the name (a circle
+         * of radius 1e8 at tol 1e-7 vanished; --tol 0.5 at d = 0.1 was
+         * taken) */
+        double m = region_coord_max(region);
+        if (tol < KERF_TRIM_TOL_MIN * m) {
+            KERF_BEGIN(report);
+            *out = NULL;
+            return kerf__fail(report, KERF_ERR_RANGE, 3, -1,
+                              "tol %g is below what double precision resolves at coordinates of %g: at least %g",
+                              tol, m, KERF_TRIM_TOL_MIN * m);
+        }
+        if (d != 0.0 && tol >= fabs(d)) {
+            KERF_BEGIN(report);
+            *out = NULL;
+            return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tol %g is not smaller than |d| = %g", tol, fabs(d));
+        }
+    }
     if (region && out && tol > 0 && kerf__finite(tol)) {
         /* degenerate ends (coincident control points, zero-length segments)
          * replaced within KERF_REG_MOVE tol first */
@@ -4650,8 +4717,9 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     KERF_TRY(kerf__check_ptr(out, 6, "out", report));
     *out = NULL;
     KERF_TRY(kerf__check_ptr(region, 1, "region", report));
-    if (!kerf__finite(d)) return kerf__fail(report, KERF_ERR_NONFINITE, 2, -1, "d is not finite");
+    KERF_TRY(kerf__check_length(d, 2, "d", report));
     if (!(tol > 0) || !kerf__finite(tol)) return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tol must be positive");
+    KERF_TRY(kerf__check_length(tol, 3, "tol", report));
     if (options) {
         if (options->version != 1u && options->version != KERF_TRIM_OPTIONS_VERSION)
             return kerf__fail(report, KERF_ERR_VERSION, 4, -1, "trim options version %u is unknown", options->version);

@@ -211,12 +211,66 @@ TEST_CASE("tolerances and report versions", "[badinput]")
                              nullptr, -1, 1, 0.5, &o, &x, &rep) == KERF_ERR_VERSION);
 }
 
+TEST_CASE("numbers beyond the range contract are refused, not iterated on", "[badinput]")
+{
+    // a line to (1e200, 1e200): its speed squared overflowed and the arc
+    // length bisected every interval to depth 40 (2^40 calls, a hang)
+    std::vector<double> out(16, SENT);
+    kerf_report rep = KERF_REPORT_INIT;
+    const double far[] = { 0, 0, 1e200, 1e200 };
+    const double edge[] = { 0, 0, KERF_COORD_MAX, 0, KERF_COORD_MAX, KERF_COORD_MAX }, unit[] = { 0, 0, 1, 0, 1, 1 };
+    kerf_bezier bf{ 1, 2, far, nullptr }, be{ 2, 2, edge, nullptr }, bu{ 2, 2, unit, nullptr };
+    double len = SENT;
+    CHECK(kerf_bezier_length(&bf, 0, 1, 1e-3, &len, &rep) == KERF_ERR_RANGE);
+    CHECK(rep.index == 1);
+    CHECK(std::strstr(rep.message, "control point 1") != nullptr);
+    CHECK(len == SENT);
+    CHECK(kerf_bezier_eval(&bf, 0.5, out.data(), &rep) == KERF_ERR_RANGE);
+    CHECK(untouched(out));
+    // at the edge of the range: accepted, and a tolerance far below what
+    // the length's rounding resolves stops at the bisection count
+    double unit_len = 0.0;
+    CHECK(kerf_bezier_length(&be, 0, 1, 1e-300, &len, &rep) == KERF_WARN_TOLERANCE);
+    REQUIRE(kerf_bezier_length(&bu, 0, 1, 1e-14, &unit_len, nullptr) == KERF_OK);
+    CHECK(len == Approx(unit_len * KERF_COORD_MAX).epsilon(1e-12));
+    // weights: the homogeneous products stay finite within [1e-10, 1e10]
+    const double arc[] = { 1, 0, 1, 1, 0, 1 };
+    const double w_small[] = { 1, 1e-12, 1 }, w_big[] = { 1, 1e12, 1 }, w_edge[] = { 1, 1e-10, 1 };
+    kerf_bezier ws{ 2, 2, arc, w_small }, wb{ 2, 2, arc, w_big }, we{ 2, 2, arc, w_edge };
+    CHECK(kerf_bezier_eval(&ws, 0.5, out.data(), &rep) == KERF_ERR_RANGE);
+    CHECK(kerf_bezier_eval(&wb, 0.5, out.data(), &rep) == KERF_ERR_RANGE);
+    CHECK(rep.index == 1);
+    CHECK(untouched(out));
+    CHECK(kerf_bezier_eval(&we, 0.5, out.data(), &rep) == KERF_OK);
+    // knots, and a B-spline's points
+    const double pts[] = { 0, 0, 1, 1, 2, 0 }, knots_far[] = { 0, 0, 1e60, 2e60, 2e60 };
+    const double knots[] = { 0, 0, 0.5, 1, 1 };
+    kerf_bspline kf{ 1, 2, 3, pts, nullptr, 5, knots_far, 0 };
+    CHECK(kerf_bspline_eval(&kf, 0.5, out.data(), &rep) == KERF_ERR_RANGE);
+    CHECK(std::strstr(rep.message, "knot 2") != nullptr);
+    const double pts_far[] = { 0, 0, 1, 1e51, 2, 0 };
+    kerf_bspline pf{ 1, 2, 3, pts_far, nullptr, 5, knots, 0 };
+    CHECK(kerf_bspline_eval(&pf, 0.5, out.data(), &rep) == KERF_ERR_RANGE);
+    CHECK(rep.index == 1);
+    // distances and tolerances of an offset
+    const double seg[] = { 0, 0, 1, 0 };
+    kerf_bezier s{ 1, 2, seg, nullptr };
+    kerf_curve *c = nullptr, *o = nullptr;
+    REQUIRE(kerf_curve_from_beziers(1, &s, 0, nullptr, &c, nullptr) == KERF_OK);
+    CHECK(kerf_curve_offset(c, 1e60, 1e-3, nullptr, nullptr, &o, &rep) == KERF_ERR_RANGE);
+    CHECK(rep.argument == 2);
+    CHECK(kerf_curve_offset(c, 0.1, 1e60, nullptr, nullptr, &o, &rep) == KERF_ERR_RANGE);
+    CHECK(rep.argument == 3);
+    CHECK(o == nullptr);
+    kerf_curve_free(c);
+}
+
 TEST_CASE("status strings name every code", "[status]")
 {
     for (kerf_status s : { KERF_OK, KERF_WARN_TOLERANCE, KERF_WARN_ILL_CONDITIONED, KERF_ERR_NULL,
                            KERF_ERR_INVALID, KERF_ERR_NONFINITE, KERF_ERR_DEGENERATE,
                            KERF_ERR_NO_CONVERGENCE, KERF_ERR_NOMEM, KERF_ERR_BUFFER, KERF_ERR_WEIGHT,
-                           KERF_ERR_KNOTS, KERF_ERR_DOMAIN, KERF_ERR_VERSION }) {
+                           KERF_ERR_KNOTS, KERF_ERR_DOMAIN, KERF_ERR_VERSION, KERF_ERR_RANGE }) {
         const char *name = kerf_status_str(s);
         REQUIRE(name != nullptr);
         CHECK(std::strncmp(name, "KERF_", 5) == 0);

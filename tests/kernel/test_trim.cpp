@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <iomanip>
 #include <sstream>
@@ -970,6 +971,11 @@ TEST_CASE("fillets: too large to fit stays sharp; rounded-star inner offsets; ba
     o.version = 3;
     r = nullptr;
     CHECK(kerf_region_offset(in.r, -0.8, 1e-7, &o, nullptr, &r, &rep) == KERF_ERR_VERSION);
+    CHECK(r == nullptr);
+    // a tolerance as large as the distance is refused (--tol 0.5 at d = 0.1
+    // made the offset vanish, with exit 0)
+    CHECK(kerf_region_offset(in.r, -0.8, 0.8, nullptr, nullptr, &r, &rep) == KERF_ERR_INVALID);
+    CHECK(std::strstr(rep.message, "|d|") != nullptr);
     CHECK(r == nullptr);
     // a star's inward offset: every corner the trimming leaves is rounded, so
     // each loop is G1 at every joint, and no point is closer than |d|
@@ -2963,4 +2969,39 @@ TEST_CASE("fills run out of memory cleanly at every allocation", "[trim][fill][b
     }
     CHECK(nomem > 20);
     for (kerf_curve *c : cs) kerf_curve_free(c);
+}
+
+TEST_CASE("tolerances the coordinates cannot resolve are refused", "[trim]")
+{
+    // a circle of radius 1e8: its rational quarters close 2.4e-8 apart
+    // (sin(2 pi) rounded), within its coordinates' rounding, and it is one
+    // loop at the closing tolerance 1e-9; offset at 1e-15 of its radius it
+    // gave no loop at all, at 1e-14 the right one, and below
+    // KERF_TRIM_TOL_MIN = 1e-13 of the coordinates the tolerance is refused
+    const double R = 1e8;
+    std::vector<kt::Seg> q;
+    for (int k = 0; k < 4; ++k) {
+        double a0 = k * M_PI / 2, a1 = (k + 1) * M_PI / 2, m = 0.5 * (a0 + a1), r1 = R / std::cos(M_PI / 4);
+        kt::Seg s;
+        s.degree = 2;
+        s.pts = { R * std::cos(a0), R * std::sin(a0), r1 * std::cos(m), r1 * std::sin(m), R * std::cos(a1),
+                  R * std::sin(a1) };
+        s.w = { 1, std::cos(M_PI / 4), 1 };
+        q.push_back(s);
+    }
+    Region in = make_region({ closed_chain(q) });
+    kerf_report rep = KERF_REPORT_INIT;
+    for (double rel : { 1e-6, 1e-10, 2e-13 }) {
+        Region out;
+        INFO("tol " << rel << " of the radius");
+        REQUIRE(kerf_region_offset(in.r, 0.01 * R, rel * R, nullptr, nullptr, &out.r, &rep) >= 0);
+        REQUIRE(kerf_region_loop_count(out.r) == 1);
+        kerf_bezier s;
+        kerf_curve_segment(kerf_region_loop(out.r, 0), 0, &s, nullptr, nullptr, nullptr);
+        CHECK(std::hypot(s.points[0], s.points[1]) == Approx(1.01 * R).epsilon(1e-9));
+    }
+    kerf_region *r = nullptr;
+    CHECK(kerf_region_offset(in.r, 0.01 * R, 1e-15 * R, nullptr, nullptr, &r, &rep) == KERF_ERR_RANGE);
+    CHECK(std::strstr(rep.message, "double precision") != nullptr);
+    CHECK(r == nullptr);
 }

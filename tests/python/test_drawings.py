@@ -89,7 +89,11 @@ def test_open_modes_and_raw(tmp_path):
     got = kio.load(out)
     assert sum(c.closed for c in got) == 1 and sum(not c.closed for c in got) == 1
     p = run_kerf("offset", src, "-d", "1", "--raw", "-o", out)
-    assert p.returncode == 0 and len(kio.load(out)) == 2 and "achieved error" in p.stdout
+    # the raw offsets as they are: the rectangle's four edges' offsets
+    # (apart at its corners: the format's chains meet, so each is a chain
+    # of its own) and the line's
+    got = kio.load(out)
+    assert p.returncode == 0 and len(got) == 5 and not any(c.closed for c in got) and "achieved error" in p.stdout
 
 
 def test_a_line_across_a_circle_is_one_set_with_it():

@@ -94,7 +94,8 @@ def test_cli_eval(data):
     np.testing.assert_allclose(rows[2]["derivatives"][0], [7, 1])
     np.testing.assert_allclose(rows[0]["derivatives"][1], [3, 6])  # 3 (P1 - P0)
     r = run_kerf("eval", data / "s_curve.json", "-t", "2.5")
-    assert r.returncode == 1 and "outside the domain" in r.stderr
+    # (a bad argument is bad usage: 2; 1 is for a kernel failure)
+    assert r.returncode == 2 and "outside the domain" in r.stderr
 
 
 def test_cli_split(data, tmp_path):

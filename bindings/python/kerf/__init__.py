@@ -20,6 +20,7 @@ from ._errors import (
     KerfWarning,
     KnotError,
     NonFiniteError,
+    RangeError,
     ToleranceWarning,
     WeightError,
 )
@@ -79,6 +80,7 @@ __all__ = [
     "KnotError",
     "DomainError",
     "DegenerateError",
+    "RangeError",
     "ConvergenceError",
     "KerfMemoryError",
     "KerfWarning",

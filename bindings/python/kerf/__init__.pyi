@@ -1,6 +1,7 @@
 from ._errors import (
     ConvergenceError as ConvergenceError,
     DegenerateError as DegenerateError,
+    RangeError as RangeError,
     DomainError as DomainError,
     IllConditionedWarning as IllConditionedWarning,
     InvalidArgumentError as InvalidArgumentError,

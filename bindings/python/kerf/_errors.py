@@ -41,6 +41,12 @@ class DomainError(InvalidArgumentError):
     """A parameter lies outside the domain."""
 
 
+class RangeError(InvalidArgumentError):
+    """A finite number beyond the accepted range: a coordinate, knot,
+    distance or tolerance above KERF_COORD_MAX (1e50), a weight outside
+    [1e-10, 1e10] (docs/error-handling.md)."""
+
+
 class DegenerateError(InvalidArgumentError):
     """Degenerate input: no tangent, rank deficiency, a gap in a chain."""
 

@@ -30,6 +30,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import sys
 
 import numpy as np
@@ -273,6 +274,9 @@ def cmd_offset(args):
     _check_output_path(args.output)
     if not (args.tol > 0):
         raise kio.FormatError(f"--tol must be > 0, got {args.tol:g}")
+    if args.d != 0 and not (args.tol < abs(args.d)):
+        raise kio.FormatError(f"--tol {args.tol:g} is not smaller than |d| = {abs(args.d):g}: "
+                              "the offset would be lost in the tolerance")
     gopts = None
     if ext in (".gcode", ".nc", ".ngc"):
         from .gcode import GcodeOptions
@@ -682,21 +686,50 @@ def build_parser():
     return p
 
 
+_NEGATIVE = re.compile(r"-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|-inf(inity)?|-nan", re.IGNORECASE)
+
+
+def _negative_values(argv):
+    """argv with a negative number that follows an option joined to it
+    (-d -1e-1 -> -d=-1e-1): argparse takes only plain negative decimals for
+    values, and read -1e-1 as an option."""
+    out = []
+    for tok in argv:
+        prev = out[-1] if out else ""
+        if _NEGATIVE.fullmatch(tok) and prev.startswith("-") and "=" not in prev and not _NEGATIVE.fullmatch(prev):
+            out[-1] = f"{prev}={tok}"
+        else:
+            out.append(tok)
+    return out
+
+
+def _exit_status(e):
+    """The exit status of an error (kerf --help): 2 bad usage or input that
+    cannot be read, 1 an incomplete offset or a kernel failure."""
+    if isinstance(e, (kio.FormatError, OSError, RecursionError, OverflowError)):
+        return 2
+    if isinstance(e, KerfError):
+        return 2 if isinstance(e, ValueError) else 1
+    return 2 if isinstance(e, ValueError) else 1
+
+
 def main(argv=None):
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_negative_values(sys.argv[1:] if argv is None else list(argv)))
     try:
         return args.func(args)
-    except kio.FormatError as e:
-        print(f"kerf: {e}", file=sys.stderr)
-        return 2
-    except KerfError as e:
-        where = getattr(args, "file", "")
-        print(f"kerf: {where + ': ' if where else ''}{e}", file=sys.stderr)
-        return 1
-    except OSError as e:
-        print(f"kerf: {e}", file=sys.stderr)
-        return 2
+    except KeyboardInterrupt:
+        print("kerf: interrupted", file=sys.stderr)
+        return 130
+    except Exception as e:  # one handler: every failure is a message and a status, never a traceback
+        where = getattr(args, "file", "") or ""
+        text = str(e) if isinstance(e, (kio.FormatError, KerfError)) else f"{type(e).__name__}: {e}"
+        if isinstance(e, OSError) and e.strerror:
+            text = f"{e.filename + ': ' if e.filename else ''}{e.strerror}"
+        if where and not isinstance(e, kio.FormatError) and not text.startswith(str(where)):
+            text = f"{where}: {text}"
+        print(f"kerf: {text}", file=sys.stderr)
+        return _exit_status(e)
 
 
 if __name__ == "__main__":

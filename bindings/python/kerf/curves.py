@@ -21,6 +21,18 @@ CAPS = ("butt", "round", "square")
 OFFSET_METHODS = tuple(_kerf.offset_methods())
 
 
+def _count(v, name, lo, hi):
+    """An integer argument in [lo, hi], as kerf's InvalidArgumentError when
+    not (the binding's own check is a TypeError listing C++ signatures)."""
+    import numbers
+
+    from ._errors import InvalidArgumentError
+
+    if isinstance(v, bool) or not isinstance(v, numbers.Integral) or not lo <= int(v) <= hi:
+        raise InvalidArgumentError(f"{name} must be an integer in {lo}..{hi}, got {v!r}", -2, 0, -1)
+    return int(v)
+
+
 def _points(points):
     a = np.ascontiguousarray(points, dtype=np.float64)
     if a.ndim != 2:
@@ -102,10 +114,16 @@ class Bezier:
 
     def deriv(self, t, order=1):
         """Derivatives 0..order at t, shape (order+1, dim)."""
-        return _kerf.bezier_deriv(self.points, self.weights, order, float(t))
+        return _kerf.bezier_deriv(self.points, self.weights, _count(order, "order", 0, _kerf.MAX_DEGREE + 1), float(t))
 
     def hodograph(self) -> "Bezier":
-        """The derivative curve of an integral segment."""
+        """The derivative curve of an integral segment (a rational one's
+        derivative is no Bézier curve of its degree: use deriv)."""
+        if self.weights is not None:
+            from ._errors import InvalidArgumentError
+
+            raise InvalidArgumentError("the hodograph of a rational segment is not a Bezier curve of its points "
+                                       "(its derivative is rational of twice the degree): use deriv", -2, 1, -1)
         return Bezier(_kerf.bezier_hodograph(self.points)) if self.degree > 0 else self
 
     def split(self, t):
@@ -195,10 +213,10 @@ class BSpline:
     __call__ = eval
 
     def deriv(self, t, order=1):
-        return _kerf.bspline_deriv(*self._args(), order, float(t))
+        return _kerf.bspline_deriv(*self._args(), _count(order, "order", 0, _kerf.MAX_DEGREE + 1), float(t))
 
     def insert_knot(self, u, times=1) -> "BSpline":
-        p, w, k = _kerf.bspline_insert_knot(*self._args(), float(u), int(times))
+        p, w, k = _kerf.bspline_insert_knot(*self._args(), float(u), _count(times, "times", 1, _kerf.MAX_DEGREE))
         return BSpline(self.degree, k, p, w, self.periodic)
 
     def frame(self, t):
@@ -252,6 +270,10 @@ class Curve:
             from ._errors import InvalidArgumentError
 
             raise InvalidArgumentError("params must increase, one more than the segments", -2, 3, -1)
+        if not np.all(np.isfinite(self.params)):
+            from ._errors import NonFiniteError
+
+            raise NonFiniteError("params must be finite", -3, 3, int(np.flatnonzero(~np.isfinite(self.params))[0]))
 
     @classmethod
     def _from_kernel(cls, segs, closed, with_params=True):

@@ -35,6 +35,21 @@ from .curves import Curve, offset_region
 __all__ = ["GcodeOptions", "toolpath", "write_gcode", "pocket_passes", "polyline_moves"]
 
 
+# Bounds of the machining options: no hobby or industrial machine feeds
+# faster or spins faster, and a toolpath of more levels is a typo.
+MAX_FEED = 1e6
+MAX_SPINDLE = 1e6
+MAX_LEVELS = 10000
+
+
+def comment(text):
+    """Text as a G-code comment's content: parentheses and ';' (which would
+    end or start a comment, so that the rest became words: a file named
+    'x) G0 Z-50 (.json'), line breaks and other control or non-ASCII
+    characters become '_'."""
+    return "".join(c if 32 <= ord(c) < 127 and c not in "();" else "_" for c in str(text))
+
+
 class GcodeOptions:
     """Machining parameters (mm, mm/min)."""
 
@@ -45,10 +60,21 @@ class GcodeOptions:
         for key, v in (("feed", feed), ("plunge_feed", plunge_feed)):
             if not (v > 0) or not math.isfinite(v):
                 raise ValueError(f"{key} must be a positive number, got {v!r}")
-        if not math.isfinite(safe_z) or not (depth >= 0) or not math.isfinite(depth):
-            raise ValueError("safe_z must be finite and depth >= 0")
-        if step_down is not None and not (step_down > 0):
-            raise ValueError(f"step_down must be positive, got {step_down!r}")
+        for key, v in (("feed", feed), ("plunge_feed", plunge_feed)):
+            if v > MAX_FEED:
+                raise ValueError(f"{key} {v:g} mm/min is beyond {MAX_FEED:g}")
+        if not (depth >= 0) or not math.isfinite(depth):
+            raise ValueError(f"depth must be a finite number >= 0, got {depth!r}")
+        # the part's top is Z = 0 and every cut lies at or below it: a safe
+        # Z at or below 0 would rapid through the part
+        if not math.isfinite(safe_z) or not (safe_z > 0):
+            raise ValueError(f"safe_z must lie above the part's top (Z = 0) and the cut, got {safe_z!r}")
+        if step_down is not None and (not (step_down > 0) or not math.isfinite(step_down)):
+            raise ValueError(f"step_down must be a positive number, got {step_down!r}")
+        if step_down and depth / step_down > MAX_LEVELS:
+            raise ValueError(f"depth {depth:g} in steps of {step_down:g} is more than {MAX_LEVELS} levels")
+        if spindle is not None and (not math.isfinite(spindle) or not (0 < spindle <= MAX_SPINDLE)):
+            raise ValueError(f"spindle must be a speed in (0, {MAX_SPINDLE:g}] rpm, got {spindle!r}")
         if not (lead >= 0) or not math.isfinite(lead):
             raise ValueError(f"lead must be >= 0, got {lead!r}")
         self.feed = float(feed)
@@ -137,7 +163,7 @@ def toolpath(passes, tol, options=None, source="", version=""):
     the counts of moves and the largest measured fit deviation."""
     o = options or GcodeOptions()
     lines = [
-        f"(kerf {version} -- offset toolpath{': ' + source if source else ''})",
+        f"(kerf {comment(version)} -- offset toolpath{': ' + comment(source) if source else ''})",
         f"(units mm, absolute, XY plane, tolerance {_f(tol)} mm, arcs exact where circular, "
         "biarcs within tolerance elsewhere)",
         f"(direction {o.direction}, spindle clockwise, feed {_f(o.feed)} mm/min, plunge {_f(o.plunge_feed)}, "

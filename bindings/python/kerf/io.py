@@ -35,17 +35,63 @@ class FormatError(ValueError):
     """The JSON does not describe kerf geometry; the message says where."""
 
 
+# Consecutive segments of a chain meet within this fraction of the chain's
+# size (the diagonal of its control points' box), and a closed chain's last
+# segment ends that near its first one's start: files other tools write
+# round coordinates to 6-7 significant digits (a 10 mm gap was offset
+# without a word); kerf's own output meets exactly.
+JOIN_REL = 1e-6
+
+
+def _leaves(value, where, depth):
+    """Every leaf of a nested list is a JSON number (not a boolean, a string
+    or null): numpy would read True as 1.0."""
+    if depth == 0:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise FormatError(f"{where}: expected a number, got {json.dumps(value)[:40]}")
+        if isinstance(value, int) and abs(value) > 1.7976931348623157e308:
+            raise FormatError(f"{where}: an integer of {len(str(abs(value)))} digits, beyond the range of a double")
+        return
+    if not isinstance(value, list):
+        raise FormatError(f"{where}: expected a list, got {json.dumps(value)[:40]}")
+    for i, v in enumerate(value):
+        _leaves(v, f"{where}[{i}]", depth - 1)
+
+
 def _array(value, where, ndim):
+    _leaves(value, where, ndim)
     try:
         a = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise FormatError(f"{where}: expected numbers") from None
+    except (TypeError, ValueError, OverflowError):
+        raise FormatError(f"{where}: expected numbers of one shape, within the range of a double") from None
     if a.ndim != ndim:
         shape = "[[x, y], ...]" if ndim == 2 else "[number, ...]"
         raise FormatError(f"{where}: expected {shape}")
     if not np.all(np.isfinite(a)):
         raise FormatError(f"{where}: contains a non-finite number")
     return a
+
+
+def _flag(obj, key, where):
+    """A JSON boolean (absent: false); the string "false" is no boolean."""
+    v = obj.get(key, False)
+    if not isinstance(v, bool):
+        raise FormatError(f"{where}.{key}: expected true or false, got {json.dumps(v)[:40]}")
+    return v
+
+
+def _check_joints(segs, closed, where):
+    """Consecutive segments meet (JOIN_REL of the chain's size)."""
+    pts = np.vstack([s.points for s in segs])
+    size = float(np.hypot(*(pts.max(axis=0) - pts.min(axis=0))[:2])) if len(pts) else 0.0
+    lim = JOIN_REL * max(size, 1e-300)
+    pairs = [(i, i + 1) for i in range(len(segs) - 1)] + ([(len(segs) - 1, 0)] if closed else [])
+    for i, j in pairs:
+        gap = float(np.linalg.norm(segs[i].points[-1] - segs[j].points[0]))
+        if gap > lim:
+            what = "the first segment's start (closed)" if j == 0 and closed else f"segment {j}'s start"
+            raise FormatError(f"{where}.segments[{i}]: ends {gap:.6g} from {what}; segments of a chain "
+                              f"must meet within {JOIN_REL:g} of its size ({lim:.3g})")
 
 
 def _segment(obj, where):
@@ -56,7 +102,7 @@ def _segment(obj, where):
         raise FormatError(f"{where}.points: a segment needs at least 2 points")
     if pts.shape[1] not in (2, 3):
         raise FormatError(f"{where}.points: points must be [x, y] or [x, y, z]")
-    if "degree" in obj and obj["degree"] != len(pts) - 1:
+    if "degree" in obj and (isinstance(obj["degree"], bool) or obj["degree"] != len(pts) - 1):
         raise FormatError(f"{where}.degree: {obj['degree']} does not match {len(pts)} points")
     w = obj.get("weights")
     if w is not None:
@@ -84,7 +130,7 @@ def _bspline(obj, where):
     knots = _array(obj["knots"], f"{where}.knots", 1)
     w = obj.get("weights")
     w = None if w is None else _array(w, f"{where}.weights", 1)
-    periodic = bool(obj.get("periodic", False))
+    periodic = _flag(obj, "periodic", where)
     if periodic and len(knots) == len(pts) + p + 1 and len(pts) > 2 * p:
         # wrapped layout: drop the repeated points, keep one period of knots
         if not np.allclose(pts[-p:], pts[:p], rtol=0, atol=1e-12 * (1 + np.abs(pts).max())):
@@ -117,7 +163,9 @@ def _curve(obj, where):
             params = _array(params, f"{where}.params", 1)
             if len(params) != len(out) + 1 or np.any(np.diff(params) <= 0):
                 raise FormatError(f"{where}.params: {len(out) + 1} increasing numbers expected")
-        return Curve(out, closed=bool(obj.get("closed", False)), params=params)
+        closed = _flag(obj, "closed", where)
+        _check_joints(out, closed, where)
+        return Curve(out, closed=closed, params=params)
     if "bspline" in obj:
         return _bspline(obj["bspline"], f"{where}.bspline")
     raise FormatError(f"{where}: expected 'segments', 'bspline' or 'loops'")
@@ -137,21 +185,40 @@ def parse(obj):
     return [_curve(obj, "curve")]
 
 
+def _no_duplicates(pairs):
+    obj = {}
+    for k, v in pairs:
+        if k in obj:
+            raise FormatError(f"the key {json.dumps(k)} appears twice in one object")
+        obj[k] = v
+    return obj
+
+
 def loads(text):
+    """Curves from JSON text: strict (no key twice in an object, booleans
+    where the format says true or false, numbers where it says numbers;
+    NaN and Infinity, which Python's json reads, are refused where they
+    stand, naming the element)."""
     try:
-        obj = json.loads(text)
+        obj = json.loads(text, object_pairs_hook=_no_duplicates)
     except json.JSONDecodeError as e:
         raise FormatError(f"not valid JSON: {e}") from None
+    except RecursionError:
+        raise FormatError("not kerf JSON: nested too deeply") from None
     return parse(obj)
 
 
 def load(path):
-    """Curves from a JSON file; errors name the file."""
+    """Curves from a JSON file (UTF-8); errors name the file."""
     try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
+        with open(path, "rb") as f:
+            raw = f.read()
     except OSError as e:
         raise FormatError(f"{path}: {e.strerror}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise FormatError(f"{path}: not UTF-8 text (byte {e.start}: {raw[e.start:e.start + 1]!r})") from None
     try:
         return loads(text)
     except FormatError as e:
@@ -189,8 +256,32 @@ def to_json(curve):
     return d
 
 
+def _pieces(curve):
+    """A Curve split where its segments do not meet (JOIN_REL): a raw
+    offset is open at the input's corners, and the format's chains meet
+    (what kerf writes, it reads back)."""
+    if not isinstance(curve, Curve) or len(curve.segments) == 0:
+        return [curve]
+    segs = curve.segments
+    pts = np.vstack([s.points for s in segs])
+    lim = JOIN_REL * max(float(np.hypot(*(pts.max(axis=0) - pts.min(axis=0))[:2])), 1e-300)
+    cuts = [i + 1 for i in range(len(segs) - 1)
+            if float(np.linalg.norm(segs[i].points[-1] - segs[i + 1].points[0])) > lim]
+    shut = curve.closed and float(np.linalg.norm(segs[-1].points[-1] - segs[0].points[0])) <= lim
+    if not cuts and (shut or not curve.closed):
+        return [curve]
+    out = []
+    for a, b in zip([0] + cuts, cuts + [len(segs)]):
+        out.append(Curve(segs[a:b], closed=False, params=curve.params[a:b + 1]))
+    if shut and len(out) > 1:  # (the last piece goes on into the first)
+        last, first = out.pop(), out.pop(0)
+        out.append(Curve(last.segments + first.segments, closed=False,
+                         params=np.concatenate([last.params, first.params[1:] - first.params[0] + last.params[-1]])))
+    return out
+
+
 def dumps(curves, indent=None):
-    curves = list(curves)
+    curves = [p for c in curves for p in _pieces(c)]
     value = to_json(curves[0]) if len(curves) == 1 else {"loops": [to_json(c) for c in curves]}
     return json.dumps(value, indent=indent)
 

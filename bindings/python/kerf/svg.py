@@ -263,6 +263,11 @@ def _root_frame(root, name):
     the viewBox size, unitless) and return the exact user-unit scale in mm."""
     w = _length_mm(root.get("width"), f"{name}: <svg width>")
     h = _length_mm(root.get("height"), f"{name}: <svg height>")
+    for key, v in (("width", w), ("height", h)):
+        # (a negative size is an error in SVG; read as a scale it mirrored
+        # the drawing)
+        if v is not None and not (v > 0 and math.isfinite(v)):
+            raise SVGError(f"{name}: <svg {key}> {root.get(key)!r} is not a positive length")
     vb = root.get("viewBox")
     if vb is None:
         # user units are CSS pixels
@@ -345,6 +350,62 @@ def _zero_size(el, tag):
     return False
 
 
+_PATH_ARGS = {"m": 2, "l": 2, "h": 1, "v": 1, "c": 6, "s": 4, "q": 4, "t": 2, "a": 7, "z": 0}
+_PATH_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+_PATH_SEP = re.compile(r"[\s,]*")
+
+
+def path_data_error(d):
+    """What is wrong with SVG path data d by the grammar of SVG 1.1 (8.3.9),
+    or None: it starts with a moveto, and every command has whole groups of
+    arguments (an arc's flags are single digits 0 or 1, which may run on).
+    svgelements stops reading at a bad token, which silently cut the path
+    there."""
+    i, n, cmd, first = 0, len(d), None, True
+
+    def skip(j):
+        return _PATH_SEP.match(d, j).end()
+
+    i = skip(0)
+    while i < n:
+        c = d[i]
+        if c.isalpha():
+            if c.lower() not in _PATH_ARGS:
+                return f"unknown command {c!r} at character {i}"
+            if first and c.lower() != "m":
+                return f"path data must start with a moveto (M or m), not {c!r}"
+            cmd, first = c.lower(), False
+            i = skip(i + 1)
+            if cmd == "z":
+                continue
+        elif cmd is None:
+            return f"path data must start with a moveto (M or m), not {c!r}"
+        elif cmd == "z":
+            return f"a number after closepath at character {i}"
+        groups = 0
+        while True:
+            for k in range(_PATH_ARGS[cmd]):
+                if cmd == "a" and k in (3, 4):
+                    if i < n and d[i] in "01":
+                        i = skip(i + 1)
+                        continue
+                    return f"arc flag expected at character {i}"
+                m = _PATH_NUMBER.match(d, i)
+                if not m:
+                    if k == 0 and groups > 0:
+                        break
+                    what = repr(d[i:i + 12]) if i < n else "the end"
+                    return f"a number expected for {cmd.upper()} at character {i}, found {what}"
+                i = skip(m.end())
+            else:
+                groups += 1
+                if i >= n or d[i].isalpha():
+                    break
+                continue
+            break
+    return None
+
+
 def _prescan(root):
     """Mark the shapes of the XML tree (their number, their layer) and list
     what will not be offset: {kind: [names]} for text, images and the like,
@@ -381,6 +442,10 @@ def _prescan(root):
                     skipped.setdefault(_NOT_GEOMETRY[tag], []).append(name_of(el, tag, k))
                 elif _zero_size(el, tag):
                     skipped.setdefault("zero-size shape", []).append(name_of(el, tag, k))
+                elif tag == "path":
+                    bad = path_data_error(el.get("d") or "")
+                    if bad:
+                        raise SVGError(f"{name_of(el, tag, k)}: {bad}")
         for ch in list(el):
             walk(ch, layer, hidden, in_defs)
 
@@ -420,12 +485,17 @@ def read_svg(source, layers=None):
             root = ET.parse(str(source)).getroot()
     except ET.ParseError as e:
         raise SVGError(f"{name}: not well-formed XML ({e})") from None
+    except LookupError as e:  # (an encoding Python does not know)
+        raise SVGError(f"{name}: cannot be read: {e}") from None
     except OSError as e:
         raise SVGError(f"{name}: cannot read ({e.strerror or e})") from None
     if not root.tag.endswith("svg"):
         raise SVGError(f"{name}: the root element is <{root.tag}>, not <svg>")
     fr = _root_frame(root, name)
-    skipped, glyphs, layer_names = _prescan(root)
+    try:
+        skipped, glyphs, layer_names = _prescan(root)
+    except SVGError as e:
+        raise SVGError(f"{name}: {e}") from None
     if layers is not None:
         unknown = [n for n in layers if n not in layer_names]
         if unknown:

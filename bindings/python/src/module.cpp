@@ -47,6 +47,7 @@ py::handle error_class(kerf_status st)
     case KERF_ERR_WEIGHT: name = "WeightError"; break;
     case KERF_ERR_KNOTS: name = "KnotError"; break;
     case KERF_ERR_DOMAIN: name = "DomainError"; break;
+    case KERF_ERR_RANGE: name = "RangeError"; break;
     default: break;
     }
     return g_errors.attr(name);

@@ -50,6 +50,17 @@ extern "C" {
 #define KERF_MAX_DIM 4
 /** Largest supported polynomial degree of a Bézier segment or B-spline. */
 #define KERF_MAX_DEGREE 30
+/**
+ * The numeric range every entry point accepts (docs/error-handling.md):
+ * coordinates, knots, distances and tolerances of magnitude at most
+ * KERF_COORD_MAX, weights in [1/KERF_WEIGHT_MAX, KERF_WEIGHT_MAX].  Within
+ * it no intermediate the kernel forms overflows (the largest: |r'|^3 of
+ * curvature and a segment's evolute, of third order in the coordinates, the
+ * rational evolute of sixth in the weights); outside it a call returns
+ * KERF_ERR_RANGE.
+ */
+#define KERF_COORD_MAX 1e50
+#define KERF_WEIGHT_MAX 1e10
 
 /** Status of a call: 0 ok, negative error, positive warning.  Fixed width. */
 typedef int32_t kerf_status;
@@ -72,7 +83,8 @@ enum {
     KERF_ERR_WEIGHT = -8,        /**< a weight is zero or negative */
     KERF_ERR_KNOTS = -9,         /**< knots are not non-decreasing, or a multiplicity is too high */
     KERF_ERR_DOMAIN = -10,       /**< a parameter is outside the domain */
-    KERF_ERR_VERSION = -11       /**< an options or report struct has an unknown version */
+    KERF_ERR_VERSION = -11,      /**< an options or report struct has an unknown version */
+    KERF_ERR_RANGE = -12         /**< a finite number outside the accepted range (KERF_COORD_MAX, KERF_WEIGHT_MAX) */
 };
 
 /** Name and one-line meaning of a status ("KERF_OK: success").  Never NULL. */

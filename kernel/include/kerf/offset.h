@@ -114,7 +114,9 @@ KERF_API kerf_status kerf_curve_offset_cusps(const kerf_curve *curve, double d, 
  *   KERF_WARN_TOLERANCE   max_segments reached, or a method could not meet tol
  *                         on some piece: the best result is returned and
  *                         report.residual says what was reached
- *   KERF_ERR_INVALID      dim != 2, tol <= 0, unknown method, d not finite
+ *   KERF_ERR_INVALID      dim != 2, tol <= 0, unknown method
+ *   KERF_ERR_NONFINITE    d not finite
+ *   KERF_ERR_RANGE        |d| or tol beyond KERF_COORD_MAX
  *   KERF_ERR_DEGENERATE   a segment with r' = 0 somewhere (no normal)
  *   KERF_ERR_NOMEM
  */

@@ -146,7 +146,11 @@ KERF_API kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, 
  * -- the union of overlapping shapes and of overlapping holes, both lobes
  * of a figure eight; that set's boundary (the loops cut at their crossings,
  * the pieces with the set on one side only) is what is offset.
- *   KERF_ERR_INVALID  tol <= 0, bad options (fillet < 0 or not finite)
+ *   KERF_ERR_INVALID  tol <= 0, tol >= |d| (d != 0), bad options (fillet < 0
+ *                     or not finite)
+ *   KERF_ERR_RANGE    |d| or tol beyond KERF_COORD_MAX, or tol below 1e-13
+ *                     of the largest coordinate (what double precision
+ *                     resolves there)
  *   KERF_ERR_VERSION  options.version neither 1 nor 2
  *   KERF_WARN_TOLERANCE  an offset missed its tolerance somewhere, or closed
  *                        input left open chains the trimming could not close
