@@ -492,6 +492,13 @@ def test_bad_config_names_the_key(tmp_path):
         "[motion\n": "bad section header",
         "[motion]\nlookahead = 1\n": "motion.lookahead: must be at least 2",
         "[motion]\narc_tolerance = 1e-9\n": "motion.arc_tolerance: 1e-09 mm is below 1e-06 mm",
+        # bounded so that no step count or time overflows or runs forever
+        # (1e300 steps/mm negated INT64_MIN in stepper.c; 1e12 with a rate of
+        # 1e-9 mm/s ran --dry-run forever)
+        "[x]\nsteps_per_mm = 1e300\n": "x.steps_per_mm: 1e300 is outside 1..10000",
+        "[x]\nsteps_per_mm = 1e12\nmax_rate = 1e-9\n": "x.steps_per_mm: 1e12 is outside 1..10000",
+        "[y]\nmax_rate = 1e-9\n": "y.max_rate: 1e-9 is outside 0.01..1e+06",
+        "[machine]\nwidth = 1e300\n": "machine.width: 1e300 is outside 0..1e+06",
     }
     for text, msg in cases.items():
         cfg = tmp_path / "bad.cfg"
@@ -532,6 +539,21 @@ def test_bad_inputs(tmp_path):
     assert p.returncode == 2
     p = run_plot("--backend", "sim", "jog", "1", "x", check=False)
     assert p.returncode == 1 and "jog: expected DX DY" in p.stderr
+
+
+def test_gcode_lines_of_any_length(tmp_path):
+    # the reader took 1 024 bytes at a time: after byte 1 023 of a long ';'
+    # comment, the rest was executed as words (here a move to X90 Y90, far
+    # from the square)
+    f = tmp_path / "long.gcode"
+    f.write_text("G21 G90\nG0 X1 Y1\nM3\n;" + "c" * 1022 + " G1 X90 Y90\nG1 X5 Y1\nG1 X5 Y5\nM5\n"
+                 + "(" + "k" * 5000 + ")\n")
+    trace = tmp_path / "t.trace"
+    run_plot("--backend", "sim", "--trace", str(trace), "plot", str(f))
+    ev = step_events(read_trace(trace))
+    spm = np.array(CFG["steps_per_mm"])
+    far = np.max(np.abs(ev.pos), axis=0) / spm
+    assert far[0] < 6 and far[1] < 6, far
 
 
 def test_gcode_input_matches_json_input(tmp_path, plate):
@@ -650,3 +672,50 @@ def test_place_puts_the_lower_left_corner(plate, tmp_path):
     assert pts.min(axis=0) == pytest.approx([2.0, 2.0], abs=0.5 / spm.min())
     p = run_plot("--place", "-1", "plot", plate["src"], check=False)
     assert p.returncode == 2 and "--place" in p.stderr
+
+
+def test_an_existing_preview_survives_a_failed_run(tmp_path):
+    # the preview was opened (truncated) before the backend, and a backend
+    # that cannot open left it empty; now it is written beside and renamed
+    good = tmp_path / "ok.json"
+    good.write_text('{"segments": [{"points": [[1, 1], [5, 5]]}]}')
+    pv = tmp_path / "pv.svg"
+    pv.write_text("an earlier preview")
+    p = run_plot("--backend", "gpiod", "--set", "pins.chip=/nonexistent/gpiochip", "--preview", str(pv),
+                 "plot", str(good), check=False)
+    assert p.returncode != 0
+    assert pv.read_text() == "an earlier preview"
+    assert [f.name for f in tmp_path.iterdir() if ".tmp" in f.name] == []
+    run_plot("--backend", "sim", "--dry-run", "--preview", str(pv), "plot", str(good))
+    assert 'class="down"' in pv.read_text()
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_kerf_plot_wrapper_forwards_signals_and_waits_for_the_safe_stop(tmp_path, sig):
+    # subprocess.call killed kerf-plot hard on Ctrl-C (pen down, motors on),
+    # and SIGTERM ended the wrapper alone; a stand-in for kerf-plot that
+    # stops safely on the signal and exits 3 shows what the wrapper does
+    # (with subprocess.call in its place both cases fail)
+    import signal
+    import time
+
+    child = tmp_path / "child.py"
+    log = tmp_path / "log"
+    child.write_text(
+        "import signal, sys, time\n"
+        f"log = open({str(log)!r}, 'w')\n"
+        "def stop(s, f):\n"
+        "    log.write(f'stopped by {s}: pen up, motors off\\n'); log.flush(); sys.exit(3)\n"
+        "signal.signal(signal.SIGINT, stop); signal.signal(signal.SIGTERM, stop)\n"
+        "log.write('plotting\\n'); log.flush()\n"
+        "time.sleep(60)\n")
+    wrapper = subprocess.Popen([sys.executable, "-c",
+                                "import sys; from kerf.cli import _run_forwarding_signals; "
+                                f"sys.exit(_run_forwarding_signals([sys.executable, {str(child)!r}]))"])
+    for _ in range(200):
+        if log.exists() and "plotting" in log.read_text():
+            break
+        time.sleep(0.05)
+    wrapper.send_signal(getattr(signal, sig))
+    assert wrapper.wait(timeout=30) == 3
+    assert f"stopped by {int(getattr(signal, sig))}" in log.read_text()

@@ -80,55 +80,79 @@ typedef struct key_def {
     size_t off;
     size_t size; /* strings */
     const char *help;
+    double lo, hi; /* numbers: the accepted range (both 0: KP_NUM_MAX, see num_range) */
 } key_def;
+
+/* The magnitude no plotter setting reaches (mm, mm/s, mm/s^2, us, ms):
+ * with it every step count and time the planner and the stepper form
+ * stays far inside int64 and double (a steps_per_mm of 1e300 negated
+ * INT64_MIN in stepper.c; 1e12 with max_rate 1e-9 ran --dry-run forever). */
+#define KP_NUM_MAX 1e6
+/* Steps per mm and speeds: 1 .. 10^4 steps/mm (80-400 is usual), speeds
+ * from 0.01 mm/s: a metre at that takes a day, and no more steps than
+ * 10^7 per metre are ever counted. */
+#define KP_STEPS_MAX 1e4
+#define KP_SPEED_MIN 0.01
+
+/* The range of key k's value. */
+static void num_range(const key_def *k, double *lo, double *hi)
+{
+    if (k->lo != 0 || k->hi != 0) {
+        *lo = k->lo;
+        *hi = k->hi;
+        return;
+    }
+    *lo = k->kind == K_REAL ? -KP_NUM_MAX : 0.0;
+    *hi = KP_NUM_MAX;
+}
 
 #define F(m) offsetof(kp_config, m)
 static const key_def keys[] = {
-    {"x.steps_per_mm", K_POS, F(steps_per_mm[0]), 0, "steps per mm of the X axis"},
-    {"x.max_rate", K_POS, F(max_rate[0]), 0, "maximum X speed, mm/s"},
-    {"x.max_accel", K_POS, F(max_accel[0]), 0, "maximum X acceleration, mm/s^2"},
-    {"x.invert_dir", K_BOOL, F(invert_dir[0]), 0, "reverse the X direction line"},
-    {"y.steps_per_mm", K_POS, F(steps_per_mm[1]), 0, "steps per mm of the Y axis"},
-    {"y.max_rate", K_POS, F(max_rate[1]), 0, "maximum Y speed, mm/s"},
-    {"y.max_accel", K_POS, F(max_accel[1]), 0, "maximum Y acceleration, mm/s^2"},
-    {"y.invert_dir", K_BOOL, F(invert_dir[1]), 0, "reverse the Y direction line"},
-    {"motion.draw_speed", K_POS, F(draw_speed), 0, "pen-down speed, mm/s"},
-    {"motion.draw_accel", K_POS, F(draw_accel), 0, "pen-down acceleration, mm/s^2"},
-    {"motion.travel_speed", K_POS, F(travel_speed), 0, "pen-up speed, mm/s"},
-    {"motion.travel_accel", K_POS, F(travel_accel), 0, "pen-up acceleration, mm/s^2"},
-    {"motion.junction_deviation", K_POS, F(junction_deviation), 0, "corner speed parameter, mm"},
-    {"motion.arc_tolerance", K_POS, F(arc_tolerance), 0, "chord error of arcs and curves, mm"},
-    {"motion.lookahead", K_INT, F(lookahead), 0, "planner buffer, blocks (2..4096)"},
-    {"timing.pulse_us", K_POS, F(pulse_us), 0, "step pulse width, microseconds"},
-    {"timing.dir_setup_us", K_NONNEG, F(dir_setup_us), 0, "direction set-up before a step, us"},
-    {"machine.width", K_POS, F(work_width), 0, "work area width, mm"},
-    {"machine.height", K_POS, F(work_height), 0, "work area height, mm"},
-    {"machine.origin_x", K_REAL, F(origin_x), 0, "drawing x at the machine origin, mm"},
-    {"machine.origin_y", K_REAL, F(origin_y), 0, "drawing y at the machine origin, mm"},
-    {"pins.chip", K_STR, F(chip), sizeof(((kp_config *)0)->chip), "GPIO chip name or path"},
-    {"pins.x_step", K_LINE, F(step[0]), 0, "X step line"},
-    {"pins.x_dir", K_LINE, F(dir[0]), 0, "X direction line"},
-    {"pins.y_step", K_LINE, F(step[1]), 0, "Y step line"},
-    {"pins.y_dir", K_LINE, F(dir[1]), 0, "Y direction line"},
-    {"pins.enable", K_LINE, F(enable), 0, "motor enable line"},
-    {"pins.estop", K_LINE, F(estop), 0, "e-stop input"},
-    {"pins.x_limit", K_LINE, F(limit[0]), 0, "X limit switch input"},
-    {"pins.y_limit", K_LINE, F(limit[1]), 0, "Y limit switch input"},
-    {"pins.pen", K_LINE, F(pen_line), 0, "pen solenoid/relay line"},
-    {"pen.type", K_PEN, F(pen_type), 0, "none, servo or gpio"},
-    {"pen.pwm_sysfs", K_STR, F(pwm_sysfs), sizeof(((kp_config *)0)->pwm_sysfs), "PWM sysfs root"},
-    {"pen.pwm_chip", K_INT, F(pwm_chip), 0, "pwmchipN"},
-    {"pen.pwm_channel", K_INT, F(pwm_channel), 0, "PWM channel on the chip"},
-    {"pen.period_us", K_POS, F(pwm_period_us), 0, "servo PWM period, us"},
-    {"pen.up_us", K_POS, F(pen_up_us), 0, "servo pulse for pen up, us"},
-    {"pen.down_us", K_POS, F(pen_down_us), 0, "servo pulse for pen down, us"},
-    {"pen.settle_ms", K_NONNEG, F(pen_settle_ms), 0, "wait after a pen move, ms"},
-    {"homing.enabled", K_BOOL, F(homing), 0, "home to the limit switches before a plot"},
-    {"homing.speed", K_POS, F(homing_speed), 0, "homing speed, mm/s"},
-    {"homing.pulloff", K_NONNEG, F(homing_pulloff), 0, "back-off after a switch closes, mm"},
-    {"sim.start_x", K_REAL, F(sim_start[0]), 0, "simulated machine x at start, mm"},
-    {"sim.start_y", K_REAL, F(sim_start[1]), 0, "simulated machine y at start, mm"},
-    {"sim.estop_at", K_REAL, F(sim_estop_at), 0, "simulated e-stop press time, s (< 0: never)"},
+    {"x.steps_per_mm", K_POS, F(steps_per_mm[0]), 0, "steps per mm of the X axis", 1.0, KP_STEPS_MAX},
+    {"x.max_rate", K_POS, F(max_rate[0]), 0, "maximum X speed, mm/s", KP_SPEED_MIN, KP_NUM_MAX},
+    {"x.max_accel", K_POS, F(max_accel[0]), 0, "maximum X acceleration, mm/s^2", KP_SPEED_MIN, KP_NUM_MAX},
+    {"x.invert_dir", K_BOOL, F(invert_dir[0]), 0, "reverse the X direction line", 0, 0},
+    {"y.steps_per_mm", K_POS, F(steps_per_mm[1]), 0, "steps per mm of the Y axis", 1.0, KP_STEPS_MAX},
+    {"y.max_rate", K_POS, F(max_rate[1]), 0, "maximum Y speed, mm/s", KP_SPEED_MIN, KP_NUM_MAX},
+    {"y.max_accel", K_POS, F(max_accel[1]), 0, "maximum Y acceleration, mm/s^2", KP_SPEED_MIN, KP_NUM_MAX},
+    {"y.invert_dir", K_BOOL, F(invert_dir[1]), 0, "reverse the Y direction line", 0, 0},
+    {"motion.draw_speed", K_POS, F(draw_speed), 0, "pen-down speed, mm/s", KP_SPEED_MIN, KP_NUM_MAX},
+    {"motion.draw_accel", K_POS, F(draw_accel), 0, "pen-down acceleration, mm/s^2", KP_SPEED_MIN, KP_NUM_MAX},
+    {"motion.travel_speed", K_POS, F(travel_speed), 0, "pen-up speed, mm/s", KP_SPEED_MIN, KP_NUM_MAX},
+    {"motion.travel_accel", K_POS, F(travel_accel), 0, "pen-up acceleration, mm/s^2", KP_SPEED_MIN, KP_NUM_MAX},
+    {"motion.junction_deviation", K_POS, F(junction_deviation), 0, "corner speed parameter, mm", 0, 0},
+    {"motion.arc_tolerance", K_POS, F(arc_tolerance), 0, "chord error of arcs and curves, mm", 0, 0},
+    {"motion.lookahead", K_INT, F(lookahead), 0, "planner buffer, blocks (2..4096)", 0, 0},
+    {"timing.pulse_us", K_POS, F(pulse_us), 0, "step pulse width, microseconds", 0, 0},
+    {"timing.dir_setup_us", K_NONNEG, F(dir_setup_us), 0, "direction set-up before a step, us", 0, 0},
+    {"machine.width", K_POS, F(work_width), 0, "work area width, mm", 0, 0},
+    {"machine.height", K_POS, F(work_height), 0, "work area height, mm", 0, 0},
+    {"machine.origin_x", K_REAL, F(origin_x), 0, "drawing x at the machine origin, mm", 0, 0},
+    {"machine.origin_y", K_REAL, F(origin_y), 0, "drawing y at the machine origin, mm", 0, 0},
+    {"pins.chip", K_STR, F(chip), sizeof(((kp_config *)0)->chip), "GPIO chip name or path", 0, 0},
+    {"pins.x_step", K_LINE, F(step[0]), 0, "X step line", 0, 0},
+    {"pins.x_dir", K_LINE, F(dir[0]), 0, "X direction line", 0, 0},
+    {"pins.y_step", K_LINE, F(step[1]), 0, "Y step line", 0, 0},
+    {"pins.y_dir", K_LINE, F(dir[1]), 0, "Y direction line", 0, 0},
+    {"pins.enable", K_LINE, F(enable), 0, "motor enable line", 0, 0},
+    {"pins.estop", K_LINE, F(estop), 0, "e-stop input", 0, 0},
+    {"pins.x_limit", K_LINE, F(limit[0]), 0, "X limit switch input", 0, 0},
+    {"pins.y_limit", K_LINE, F(limit[1]), 0, "Y limit switch input", 0, 0},
+    {"pins.pen", K_LINE, F(pen_line), 0, "pen solenoid/relay line", 0, 0},
+    {"pen.type", K_PEN, F(pen_type), 0, "none, servo or gpio", 0, 0},
+    {"pen.pwm_sysfs", K_STR, F(pwm_sysfs), sizeof(((kp_config *)0)->pwm_sysfs), "PWM sysfs root", 0, 0},
+    {"pen.pwm_chip", K_INT, F(pwm_chip), 0, "pwmchipN", 0, 0},
+    {"pen.pwm_channel", K_INT, F(pwm_channel), 0, "PWM channel on the chip", 0, 0},
+    {"pen.period_us", K_POS, F(pwm_period_us), 0, "servo PWM period, us", 0, 0},
+    {"pen.up_us", K_POS, F(pen_up_us), 0, "servo pulse for pen up, us", 0, 0},
+    {"pen.down_us", K_POS, F(pen_down_us), 0, "servo pulse for pen down, us", 0, 0},
+    {"pen.settle_ms", K_NONNEG, F(pen_settle_ms), 0, "wait after a pen move, ms", 0, 0},
+    {"homing.enabled", K_BOOL, F(homing), 0, "home to the limit switches before a plot", 0, 0},
+    {"homing.speed", K_POS, F(homing_speed), 0, "homing speed, mm/s", KP_SPEED_MIN, KP_NUM_MAX},
+    {"homing.pulloff", K_NONNEG, F(homing_pulloff), 0, "back-off after a switch closes, mm", 0, 0},
+    {"sim.start_x", K_REAL, F(sim_start[0]), 0, "simulated machine x at start, mm", 0, 0},
+    {"sim.start_y", K_REAL, F(sim_start[1]), 0, "simulated machine y at start, mm", 0, 0},
+    {"sim.estop_at", K_REAL, F(sim_estop_at), 0, "simulated e-stop press time, s (< 0: never)", 0, 0},
 };
 #undef F
 
@@ -222,6 +246,14 @@ int kp_config_set(kp_config *cfg, const char *key, const char *value, kp_error *
                 kp_fail(err, "%s: must be %s, got %s (%s)", key,
                         k->kind == K_POS ? "> 0" : ">= 0", value, k->help);
                 return -1;
+            }
+            {
+                double lo, hi;
+                num_range(k, &lo, &hi);
+                if (d < lo || d > hi) {
+                    kp_fail(err, "%s: %s is outside %g..%g (%s)", key, value, lo, hi, k->help);
+                    return -1;
+                }
             }
             memcpy(base + k->off, &d, sizeof d);
             return 0;

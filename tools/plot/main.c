@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <math.h>
 #include <sched.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
@@ -70,6 +71,35 @@ static int realtime(kp_error *err)
     }
     if (mlockall(MCL_CURRENT | MCL_FUTURE)) {
         kp_fail(err, "--realtime: mlockall failed: %s", strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+/* An output file opened under a temporary name beside path (tmp: the name). */
+static FILE *open_tmp(const char *path, char *tmp, size_t cap)
+{
+    int n = snprintf(tmp, cap, "%s.tmp%ld", path, (long)getpid());
+    if (n < 0 || (size_t)n >= cap) {
+        errno = ENAMETOOLONG;
+        return NULL;
+    }
+    return fopen(tmp, "w");
+}
+
+/* Close a temporary output and rename it onto path when the run succeeded
+ * (rc 0), or remove it; returns rc, or -1 when the file could not be
+ * finished (err says why). */
+static int close_tmp(FILE *f, const char *tmp, const char *path, int rc, kp_error *err)
+{
+    int bad = ferror(f) | fclose(f);
+    if (rc) {
+        remove(tmp);
+        return rc;
+    }
+    if (bad || rename(tmp, path)) {
+        kp_fail(err, "%s: cannot write: %s", path, strerror(errno));
+        remove(tmp);
         return -1;
     }
     return 0;
@@ -264,6 +294,7 @@ int main(int argc, char **argv)
         kp_run_stats stats, est;
         kp_run_opts opts;
         FILE *pv = NULL, *pf = NULL;
+        char pv_tmp[4096], pf_tmp[4096];
         memset(&opts, 0, sizeof opts);
         if ((size_t)from_path > paths.count) {
             fprintf(stderr, "kerf-plot: --from-path %ld: the drawing has %zu paths\n", from_path,
@@ -280,15 +311,19 @@ int main(int argc, char **argv)
             kp_paths_free(&paths);
             return 2;
         }
-        if (preview && !(pv = fopen(preview, "w"))) {
+        /* (written to temporary names and renamed once the run is done: an
+         * existing preview was truncated to nothing when a later step failed) */
+        if (preview && !(pv = open_tmp(preview, pv_tmp, sizeof pv_tmp))) {
             fprintf(stderr, "kerf-plot: %s: cannot write: %s\n", preview, strerror(errno));
             kp_paths_free(&paths);
             return 2;
         }
-        if (plan && !(pf = fopen(plan, "w"))) {
+        if (plan && !(pf = open_tmp(plan, pf_tmp, sizeof pf_tmp))) {
             fprintf(stderr, "kerf-plot: %s: cannot write: %s\n", plan, strerror(errno));
-            if (pv)
+            if (pv) {
                 fclose(pv);
+                remove(pv_tmp);
+            }
             kp_paths_free(&paths);
             return 2;
         }
@@ -314,9 +349,9 @@ int main(int argc, char **argv)
         if (prog.enabled)
             fputc('\n', stderr);
         if (pv)
-            fclose(pv);
+            rc = close_tmp(pv, pv_tmp, preview, rc, &err);
         if (pf)
-            fclose(pf);
+            rc = close_tmp(pf, pf_tmp, plan, rc, &err);
         if (!rc) {
             if (dry)
                 printf("dry run: %zu paths, work area %g x %g mm: ok\n", paths.count,

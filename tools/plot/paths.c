@@ -648,11 +648,41 @@ static int arc_points(poly *p, double x0, double y0, double x1, double y1, doubl
     return poly_add(p, x1, y1, err);
 }
 
+/* One line of f, of any length, into *buf (grown as needed, NUL-terminated,
+ * its newline kept): 1, 0 at the end of the file, -1 out of memory.  (A
+ * fixed buffer of 1024 bytes split a long ';' comment, and its rest was
+ * read as words: a move.) */
+static int read_line(FILE *f, char **buf, size_t *cap)
+{
+    size_t n = 0;
+    if (!*buf) {
+        *cap = 256;
+        *buf = (char *)malloc(*cap);
+        if (!*buf)
+            return -1;
+    }
+    for (;;) {
+        if (!fgets(*buf + n, (int)(*cap - n), f))
+            return n > 0;
+        n += strlen(*buf + n);
+        if (n > 0 && (*buf)[n - 1] == '\n')
+            return 1;
+        if (n + 1 >= *cap) {
+            char *q = *cap > ((size_t)-1) / 2 ? NULL : (char *)realloc(*buf, *cap * 2);
+            if (!q)
+                return -1;
+            *buf = q;
+            *cap *= 2;
+        }
+    }
+}
+
 int kp_read_gcode(const char *path, double tol, kp_paths *out, kp_error *err)
 {
     FILE *f = fopen(path, "r");
-    char line[1024];
-    int lineno = 0, motion = 0, relative = 0, pen = 0, rc = 0;
+    char *line = NULL;
+    size_t cap = 0;
+    int lineno = 0, motion = 0, relative = 0, pen = 0, rc = 0, got = 0;
     double x = 0, y = 0, scale = 1.0;
     size_t before = out->count;
     poly p = {0};
@@ -660,7 +690,7 @@ int kp_read_gcode(const char *path, double tol, kp_paths *out, kp_error *err)
         kp_fail(err, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
-    while (!rc && fgets(line, sizeof line, f)) {
+    while (!rc && (got = read_line(f, &line, &cap)) > 0) {
         char *s = line;
         double val[26];
         int have[26] = {0}, g[8], ng = 0, m = -1, i;
@@ -796,6 +826,11 @@ int kp_read_gcode(const char *path, double tol, kp_paths *out, kp_error *err)
         }
     }
     fclose(f);
+    free(line);
+    if (!rc && got < 0) {
+        kp_fail(err, "%s:%d: out of memory reading a line", path, lineno + 1);
+        rc = -1;
+    }
     if (!rc)
         rc = poly_flush(&p, out, err);
     free(p.xy);

@@ -340,6 +340,36 @@ def cmd_offset(args):
     return 3 if missed else 0
 
 
+def _run_forwarding_signals(cmd):
+    """Run kerf-plot, passing SIGINT and SIGTERM on to it and waiting for its
+    safe stop (pen up, motors off, exit 3): subprocess.call killed it hard
+    on Ctrl-C (the trace ended with the pen down and the motors on), and
+    SIGTERM ended this process alone (the plot kept running)."""
+    import signal
+    import subprocess
+
+    procs, pending = [], []
+
+    def forward(sig, _frame):
+        if not procs:
+            pending.append(sig)  # (before the child exists: passed on once it does)
+            return
+        try:
+            procs[0].send_signal(sig)
+        except ProcessLookupError:
+            pass
+
+    old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        procs.append(subprocess.Popen(cmd))
+        for sig in pending:
+            procs[0].send_signal(sig)
+        return procs[0].wait()
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
 def _kerf_plot_binary():
     """kerf-plot: $KERF_PLOT, next to this Python (a venv's bin), or on PATH."""
     import shutil
@@ -401,7 +431,7 @@ def cmd_plot(args):
             cmd.append("-q")
         cmd += ["plot", src]
         sys.stdout.flush()
-        return subprocess.call(cmd)
+        return _run_forwarding_signals(cmd)
     finally:
         if tmpdir:
             import shutil
