@@ -172,12 +172,13 @@ kerf_status kerf_bspline_frame(const kerf_bspline *spline, double t, kerf_frame 
 
 /* ---- arc length --------------------------------------------------------- */
 
-/* Bisections per segment at most: 2^16 intervals of 8 nodes each.  A smooth
+/* Bisections per segment at most: 4096 intervals of 8 nodes each.  A smooth
  * segment meets 1e-12 of its length in a few dozen and a near-cusp one in
  * about 2 per level along one path (80 at the depth limit); the count only
- * stops a tolerance the rounding cannot meet (test_frame: a segment of
- * length 1e50 at tol 1e-300 returns KERF_WARN_TOLERANCE in milliseconds). */
-#define KERF_LENGTH_MAX_SPLITS 65536L
+ * stops a tolerance the rounding cannot meet (test_badinput: a segment of
+ * length 1e50 at tol 1e-300 returns KERF_WARN_TOLERANCE at once).  65536
+ * let a degree-30 segment in 4 dimensions take 10 s under the fuzzer. */
+#define KERF_LENGTH_MAX_SPLITS 4096L
 
 typedef struct {
     size_t n, dim;

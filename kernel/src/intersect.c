@@ -31,6 +31,13 @@
 #define KERF_ISECT_MAX_DEPTH 50
 /* Candidates kept before overlapping curves are declared degenerate. */
 #define KERF_ISECT_MAX_CANDIDATES 4096
+/* Pairs of pieces the subdivision visits before the curves are declared
+ * overlapping: two copies of one cubic at tol 1e-9 pair about 2^k pieces
+ * at level k, 2^33 before any is as small as tol (the fuzzer's hang); a
+ * transversal crossing visits some 4 per level (200 to the depth limit),
+ * and the trimming's tangential contacts a few thousand.  2^18 pairs cost
+ * some 0.1 s. */
+#define KERF_ISECT_MAX_PAIRS 262144L
 /* Newton iterations of the refinement. */
 #define KERF_ISECT_NEWTON 40
 
@@ -49,6 +56,7 @@ typedef struct {
     cand *c;
     size_t count, cap;
     int overflow;
+    long left; /* pairs still to visit (KERF_ISECT_MAX_PAIRS) */
     double tol;
     /* a shared joint to stay away from: 1 = end of A at start of B,
      * 2 = start of A at end of B, 0 = none */
@@ -194,6 +202,10 @@ static void recurse(cand_list *cl, const piece *A, const piece *B, int depth)
 {
     double la[2], ha[2], lb[2], hb[2], ea, eb, g = 0.5 * cl->tol;
     if (cl->overflow) return;
+    if (--cl->left < 0) {
+        cl->overflow = 1;
+        return;
+    }
     piece_box(A, la, ha);
     piece_box(B, lb, hb);
     if (la[0] - g > hb[0] || lb[0] - g > ha[0] || la[1] - g > hb[1] || lb[1] - g > ha[1]) return;
@@ -385,6 +397,7 @@ static size_t pair_j(const piece *A, const piece *B, double tol, kerf_intersecti
     cl.count = 0;
     cl.cap = KERF_ISECT_MAX_CANDIDATES;
     cl.overflow = 0;
+    cl.left = KERF_ISECT_MAX_PAIRS;
     cl.tol = tol;
     cl.joint = joint;
     cl.ja = joint == 1 ? A->s1 : A->s0;

@@ -2078,8 +2078,10 @@ static size_t collapse_tiny(plist *kept, size_t *idx, size_t len, int closed, do
             continue;
         }
         /* a run [k, m): removed, its neighbours meeting in its middle, when
-         * both exist */
-        if (k > 0 && (m < len || closed) && m - k < len - 1) {
+         * both exist (the one before is the last kept, idx[out - 1]: after a
+         * run dropped at an open chain's start there is none, and idx[-1]
+         * was read -- the fuzzer's UB report) */
+        if (out > 0 && (m < len || closed) && m - k < len - 1) {
             tpiece *a = &kept->p[idx[out - 1]], *c = &kept->p[idx[m % len]], *f = &kept->p[idx[k]],
                    *l = &kept->p[idx[m - 1]];
             double mx = 0.5 * (f->pts[0] + l->pts[2 * l->degree]), my = 0.5 * (f->pts[1] + l->pts[2 * l->degree + 1]);

@@ -1,0 +1,20 @@
+# libFuzzer targets (scripts/fuzz builds and runs them): clang, with the
+# library itself instrumented too (-fsanitize=fuzzer-no-link in the flags
+# scripts/fuzz passes) and KERF_SANITIZE=address,undefined.
+if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "KERF_BUILD_FUZZ needs clang (libFuzzer)")
+endif()
+foreach(t bezier bspline intersect offset)
+  add_executable(fuzz_${t} fuzz_${t}.c)
+  kerf_target_defaults(fuzz_${t})
+  target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_${t} PRIVATE kerf::kerf_static m)
+endforeach()
+if(KERF_BUILD_PLOT)
+  add_executable(fuzz_plot fuzz_plot.c)
+  kerf_target_defaults(fuzz_plot)
+  target_compile_options(fuzz_plot PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_plot PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_plot PRIVATE kerf_plot_core)
+endif()
