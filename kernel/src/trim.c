@@ -405,27 +405,11 @@ static int cmp_lbox(const void *x, const void *y)
     return a < b ? -1 : (a > b ? 1 : 0);
 }
 
-/* The box of a loop's segment end points: points on it, so inside any
- * box that holds the loop (its control box, loop_box, need not be: an
- * ellipse's bulges past the wall it lies within). */
-static void ends_box(const kerf_curve *c, double *box)
-{
-    size_t k, n = kerf_curve_segment_count(c);
-    box[0] = box[1] = HUGE_VAL;
-    box[2] = box[3] = -HUGE_VAL;
-    for (k = 0; k < n; ++k) {
-        kerf_bezier s;
-        const double *p;
-        kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
-        p = s.points; /* (its start: a Bezier segment passes through its end control points) */
-        box[0] = fmin(box[0], p[0]);
-        box[1] = fmin(box[1], p[1]);
-        box[2] = fmax(box[2], p[0]);
-        box[3] = fmax(box[3], p[1]);
-    }
-}
-
-static void loop_box(const kerf_curve *c, double *box)
+/* The box of a loop: of its control points (hull 1), or of its segments'
+ * end points (hull 0): points on it, so inside any box that holds the
+ * loop, which its control box need not be (an ellipse's control points lie
+ * past the wall it is inside of). */
+static void loop_box_of(const kerf_curve *c, int hull, double *box)
 {
     size_t k, n = kerf_curve_segment_count(c);
     box[0] = box[1] = HUGE_VAL;
@@ -434,13 +418,22 @@ static void loop_box(const kerf_curve *c, double *box)
         kerf_bezier s;
         double lo[2], hi[2];
         kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
-        kerf_bezier_bbox_hull(&s, lo, hi, NULL);
+        if (hull)
+            kerf_bezier_bbox_hull(&s, lo, hi, NULL);
+        else {
+            lo[0] = hi[0] = s.points[0]; /* (its start: a segment passes through its end points) */
+            lo[1] = hi[1] = s.points[1];
+        }
         box[0] = fmin(box[0], lo[0]);
         box[1] = fmin(box[1], lo[1]);
         box[2] = fmax(box[2], hi[0]);
         box[3] = fmax(box[3], hi[1]);
     }
 }
+
+static void ends_box(const kerf_curve *c, double *box) { loop_box_of(c, 0, box); }
+
+static void loop_box(const kerf_curve *c, double *box) { loop_box_of(c, 1, box); }
 
 /* The nest points q[0..5] of closed chain c and the first of the boxes
  * (sorted by smallest x, the widest wmax wide) that may hold one of them;
