@@ -176,8 +176,10 @@ kerf_status kerf_bspline_frame(const kerf_bspline *spline, double t, kerf_frame 
  * segment meets 1e-12 of its length in a few dozen and a near-cusp one in
  * about 2 per level along one path (80 at the depth limit); the count only
  * stops a tolerance the rounding cannot meet (test_badinput: a segment of
- * length 1e50 at tol 1e-300 returns KERF_WARN_TOLERANCE at once).  65536
- * let a degree-30 segment in 4 dimensions take 10 s under the fuzzer. */
+ * length 1e50 at tol 1e-300 returns KERF_WARN_TOLERANCE at once).  It is
+ * for a cubic; degree n gets 4 / (n + 1) of it, as each node costs ~n^2:
+ * 65536 for all let a degree-30 segment in 4 dimensions take 10 s under
+ * the fuzzer, 4096 for all still 12 s. */
 #define KERF_LENGTH_MAX_SPLITS 4096L
 
 typedef struct {
@@ -236,7 +238,7 @@ static double seg_length(size_t n, size_t dim, int rational, const double *h, do
     c.rational = rational;
     c.h = h;
     c.scale = 1.0;
-    c.left = KERF_LENGTH_MAX_SPLITS;
+    c.left = KERF_LENGTH_MAX_SPLITS * 4 / (long)(n + 1); /* (the work per node grows with the degree) */
     if (n == 0 || b <= a) return 0.0;
     return length_rec(&c, a, b, gl8(&c, a, b), tol, 0, err, capped);
 }

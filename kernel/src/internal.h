@@ -55,6 +55,16 @@ kerf_status kerf__check_ptr(const void *p, int arg, const char *name, kerf_repor
 kerf_status kerf__check_coord(double x, int arg, long long index, const char *what, kerf_report *r);
 kerf_status kerf__check_weight(double w, int arg, long long index, kerf_report *r);
 kerf_status kerf__check_length(double x, int arg, const char *name, kerf_report *r);
+/* The smallest tolerance the offsets take, as a fraction of the largest
+ * coordinate of input and offset (|x| + |d|): a circle of radius 1e8
+ * offset at 1e-15 of it gave nothing, at 1e-14 the right loop (the
+ * trimming's intersections work to tol / 1e4); a factor 10 above that
+ * (test_trim.cpp, "tolerances the coordinates cannot resolve are
+ * refused"). */
+#define KERF_TOL_REL_MIN 1e-13
+/* kerf_curve_offset's floor, lower: the trimming's raw offsets run at down
+ * to 0.02 of its tolerance (KERF_TRIM_RAW_MIN). */
+#define KERF_OFFSET_TOL_REL_MIN 1e-15
 
 /* Pack a segment into homogeneous rows (w*P, w) of stride dim+1, or plain
  * rows of stride dim when integral.  Returns the stride. */

@@ -1778,6 +1778,22 @@ static kerf_status check_offset_args(const kerf_curve *curve, double d, double t
     if (!(tol > 0.0) || !kerf__finite(tol))
         return kerf__fail(r, KERF_ERR_INVALID, 3, -1, "tolerance %g must be positive and finite", tol);
     KERF_TRY(kerf__check_length(tol, 3, "tol", r));
+    {
+        /* the offset's coordinates reach |d| past the curve's: a tolerance
+         * below their rounding is never met (d = -7e38 at tol 0.08 ran the
+         * driver to its segment limit, 10 s per call under the fuzzer) */
+        double m = fabs(d);
+        size_t i, j;
+        for (i = 0; i < kerf_curve_segment_count(curve); ++i) {
+            kerf_bezier s;
+            kerf_curve_segment(curve, i, &s, NULL, NULL, NULL);
+            for (j = 0; j < (s.degree + 1) * s.dim; ++j) m = fmax(m, fabs(s.points[j]) + fabs(d));
+        }
+        if (tol < KERF_OFFSET_TOL_REL_MIN * m)
+            return kerf__fail(r, KERF_ERR_RANGE, 3, -1,
+                              "tol %g is below what double precision resolves at coordinates of %g: at least %g", tol,
+                              m, KERF_OFFSET_TOL_REL_MIN * m);
+    }
     if (o) {
         if (o->version != KERF_OFFSET_OPTIONS_VERSION)
             return kerf__fail(r, KERF_ERR_VERSION, 4, -1, "offset options version %u is unknown", o->version);

@@ -87,12 +87,6 @@
  * of radius 1e8 closes 2.4e-8 apart; double precision rounds at 1.1e-16,
  * a loop's end computed by a few operations at some 1e-15). */
 #define KERF_TRIM_ROUNDING 1e-12
-/* The smallest tolerance kerf_region_offset takes, as a fraction of the
- * largest coordinate: a circle of radius 1e8 offset at 1e-15 of it gave
- * nothing, at 1e-14 the right loop (the intersections work to tol / 1e4);
- * a factor 10 above that (test_trim.cpp, "tolerances the coordinates
- * cannot resolve are refused"). */
-#define KERF_TRIM_TOL_MIN 1e-13
 /* The classification's test "is the input nearer than r" decides on
  * Bernstein coefficients up to this input degree, halving at most
  * KERF_TRIM_CLOSE_DEPTH times (then, and above the degree, by the nearest
@@ -4319,13 +4313,13 @@ kerf_status kerf_region_offset(const kerf_region *region, double d, double tol, 
          * large as the distance, gives no offset worth the name (a circle
          * of radius 1e8 at tol 1e-7 vanished; --tol 0.5 at d = 0.1 was
          * taken) */
-        double m = region_coord_max(region);
-        if (tol < KERF_TRIM_TOL_MIN * m) {
+        double m = region_coord_max(region) + fabs(d);
+        if (tol < KERF_TOL_REL_MIN * m) {
             KERF_BEGIN(report);
             *out = NULL;
             return kerf__fail(report, KERF_ERR_RANGE, 3, -1,
                               "tol %g is below what double precision resolves at coordinates of %g: at least %g",
-                              tol, m, KERF_TRIM_TOL_MIN * m);
+                              tol, m, KERF_TOL_REL_MIN * m);
         }
         if (d != 0.0 && tol >= fabs(d)) {
             KERF_BEGIN(report);

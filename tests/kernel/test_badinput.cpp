@@ -261,6 +261,10 @@ TEST_CASE("numbers beyond the range contract are refused, not iterated on", "[ba
     CHECK(rep.argument == 2);
     CHECK(kerf_curve_offset(c, 0.1, 1e60, nullptr, nullptr, &o, &rep) == KERF_ERR_RANGE);
     CHECK(rep.argument == 3);
+    // an offset 7e38 away at tol 0.08: its coordinates' rounding is 1e22
+    // (the driver ran to its segment limit, 10 s under the fuzzer)
+    CHECK(kerf_curve_offset(c, -6.8e38, 0.08, nullptr, nullptr, &o, &rep) == KERF_ERR_RANGE);
+    CHECK(std::strstr(rep.message, "double precision") != nullptr);
     CHECK(o == nullptr);
     kerf_curve_free(c);
 }

@@ -2977,7 +2977,8 @@ TEST_CASE("tolerances the coordinates cannot resolve are refused", "[trim]")
     // (sin(2 pi) rounded), within its coordinates' rounding, and it is one
     // loop at the closing tolerance 1e-9; offset at 1e-15 of its radius it
     // gave no loop at all, at 1e-14 the right one, and below
-    // KERF_TRIM_TOL_MIN = 1e-13 of the coordinates the tolerance is refused
+    // KERF_TOL_REL_MIN = 1e-13 of the coordinates (and |d|) the tolerance is
+    // refused
     const double R = 1e8;
     std::vector<kt::Seg> q;
     for (int k = 0; k < 4; ++k) {

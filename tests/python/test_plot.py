@@ -523,6 +523,9 @@ def test_bad_inputs(tmp_path):
         "g.gcode": ("M3\nG1 X1 Y\n", "word Y without a number"),
         "h.gcode": ("M3\nG5 X1\n", "G5 is not in the subset"),
         "i.gcode": ("M3\nG2 X10 Y0 I1 J0\n", "arc end"),
+        # (a radius whose chord step rounds to 0: the count was inf, its
+        # conversion to long UB -- a fuzzer finding)
+        "k.gcode": ("M3\nG1 X0 Y0\nG2 X2e300 Y0 I1e300 J0\n", "more than 10^6 chords"),
         "j.svg": ("<svg/>", "unknown file type"),
     }
     for name, (text, msg) in cases.items():

@@ -633,9 +633,13 @@ static int arc_points(poly *p, double x0, double y0, double x1, double y1, doubl
         sweep -= 2 * M_PI;
     /* chord error r (1 - cos(step / 2)) <= tol */
     step = tol < r ? 2 * acos(1 - tol / r) : M_PI / 2;
-    n = (long)ceil(fabs(sweep) / step);
-    if (n < 1)
-        n = 1;
+    {
+        /* (counted in double first: a radius so large that the step
+         * rounds to 0 made the count inf, and its conversion UB -- the
+         * fuzzer's report) */
+        double nd = ceil(fabs(sweep) / step);
+        n = !(nd <= 1e6) ? 1000001L : nd < 1 ? 1 : (long)nd;
+    }
     if (n > 1000000) {
         kp_fail(err, "an arc of radius %g needs more than 10^6 chords", r);
         return -1;

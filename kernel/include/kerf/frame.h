@@ -42,7 +42,7 @@ KERF_API kerf_status kerf_bspline_frame(const kerf_bspline *spline, double t, ke
  * Legendre quadrature (8 nodes per interval, bisection until two halves agree
  * with the whole within tol, absolute).  Any dim.  KERF_WARN_TOLERANCE if the
  * recursion depth limit (KERF_LENGTH_MAX_DEPTH) or the bisection count per
- * segment (4096) stopped refinement somewhere;
+ * segment (4096 for a cubic, fewer for higher degrees) stopped refinement somewhere;
  * report.residual holds the estimated error.
  */
 #define KERF_LENGTH_MAX_DEPTH 40
