@@ -14,13 +14,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    static char path[64];
+    static char path[512];
     kp_error err;
     FILE *f;
     int which, rc;
     if (size < 1) return 0;
     which = data[0] % 3;
-    if (!path[0]) snprintf(path, sizeof path, "/tmp/kerf-fuzz-plot-%ld", (long)getpid());
+    if (!path[0]) {
+        const char *dir = getenv("TMPDIR");
+        snprintf(path, sizeof path, "%s/kerf-fuzz-plot-%ld", dir && *dir ? dir : "/tmp", (long)getpid());
+    }
     f = fopen(path, "wb");
     if (!f) return 0;
     fwrite(data + 1, 1, size - 1, f);
