@@ -736,11 +736,9 @@ def _negative_values(argv):
 def _exit_status(e):
     """The exit status of an error (kerf --help): 2 bad usage or input that
     cannot be read, 1 an incomplete offset or a kernel failure."""
-    if isinstance(e, (kio.FormatError, OSError, RecursionError, OverflowError)):
-        return 2
-    if isinstance(e, KerfError):
-        return 2 if isinstance(e, ValueError) else 1
-    return 2 if isinstance(e, ValueError) else 1
+    # (kerf's bad-argument errors are ValueErrors; an incomplete offset,
+    # ConvergenceError and KerfMemoryError are not)
+    return 2 if isinstance(e, (ValueError, OSError, RecursionError, OverflowError)) else 1
 
 
 def main(argv=None):

@@ -83,7 +83,7 @@ def _flag(obj, key, where):
 def _check_joints(segs, closed, where):
     """Consecutive segments meet (JOIN_REL of the chain's size)."""
     pts = np.vstack([s.points for s in segs])
-    size = float(np.hypot(*(pts.max(axis=0) - pts.min(axis=0))[:2])) if len(pts) else 0.0
+    size = float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))) if len(pts) else 0.0
     lim = JOIN_REL * max(size, 1e-300)
     pairs = [(i, i + 1) for i in range(len(segs) - 1)] + ([(len(segs) - 1, 0)] if closed else [])
     for i, j in pairs:
@@ -264,7 +264,7 @@ def _pieces(curve):
         return [curve]
     segs = curve.segments
     pts = np.vstack([s.points for s in segs])
-    lim = JOIN_REL * max(float(np.hypot(*(pts.max(axis=0) - pts.min(axis=0))[:2])), 1e-300)
+    lim = JOIN_REL * max(float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))), 1e-300)
     cuts = [i + 1 for i in range(len(segs) - 1)
             if float(np.linalg.norm(segs[i].points[-1] - segs[i + 1].points[0])) > lim]
     shut = curve.closed and float(np.linalg.norm(segs[-1].points[-1] - segs[0].points[0])) <= lim
