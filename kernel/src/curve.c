@@ -492,3 +492,15 @@ done:
     kerf__free(curve->has_alloc ? &curve->alloc : NULL, removed);
     return st;
 }
+
+double kerf__curve_coord_max(const kerf_curve *c)
+{
+    size_t i, j;
+    double m = 0.0;
+    for (i = 0; i < kerf_curve_segment_count(c); ++i) {
+        kerf_bezier s;
+        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
+        for (j = 0; j < (s.degree + 1) * s.dim; ++j) m = fmax(m, fabs(s.points[j]));
+    }
+    return m;
+}

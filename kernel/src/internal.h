@@ -128,6 +128,9 @@ size_t kerf__bspline_span_bezier(const kerf_bspline *s, double t, double *h, dou
 
 /* Replace a curve's parameter breaks (count + 1 increasing values). */
 void kerf__curve_set_params(kerf_curve *c, const double *params);
+/* The largest magnitude of a curve's control point coordinates (the
+ * offsets' tolerance floors, KERF_TOL_REL_MIN). */
+double kerf__curve_coord_max(const kerf_curve *c);
 
 #define KERF_PI 3.14159265358979323846
 

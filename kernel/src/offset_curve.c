@@ -1782,13 +1782,7 @@ static kerf_status check_offset_args(const kerf_curve *curve, double d, double t
         /* the offset's coordinates reach |d| past the curve's: a tolerance
          * below their rounding is never met (d = -7e38 at tol 0.08 ran the
          * driver to its segment limit, 10 s per call under the fuzzer) */
-        double m = fabs(d);
-        size_t i, j;
-        for (i = 0; i < kerf_curve_segment_count(curve); ++i) {
-            kerf_bezier s;
-            kerf_curve_segment(curve, i, &s, NULL, NULL, NULL);
-            for (j = 0; j < (s.degree + 1) * s.dim; ++j) m = fmax(m, fabs(s.points[j]) + fabs(d));
-        }
+        double m = kerf__curve_coord_max(curve) + fabs(d);
         if (tol < KERF_OFFSET_TOL_REL_MIN * m)
             return kerf__fail(r, KERF_ERR_RANGE, 3, -1,
                               "tol %g is below what double precision resolves at coordinates of %g: at least %g", tol,

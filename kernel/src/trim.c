@@ -4292,14 +4292,9 @@ static kerf_status region_offset_regular(const kerf_region *region, double d, do
 /* The largest coordinate magnitude of a region's control points. */
 static double region_coord_max(const kerf_region *region)
 {
-    size_t i, k, j;
+    size_t i;
     double m = 0.0;
-    for (i = 0; i < region->count; ++i)
-        for (k = 0; k < kerf_curve_segment_count(region->loops[i]); ++k) {
-            kerf_bezier s;
-            kerf_curve_segment(region->loops[i], k, &s, NULL, NULL, NULL);
-            for (j = 0; j < (s.degree + 1) * s.dim; ++j) m = fmax(m, fabs(s.points[j]));
-        }
+    for (i = 0; i < region->count; ++i) m = fmax(m, kerf__curve_coord_max(region->loops[i]));
     return m;
 }
 

@@ -80,11 +80,16 @@ def _flag(obj, key, where):
     return v
 
 
-def _check_joints(segs, closed, where):
-    """Consecutive segments meet (JOIN_REL of the chain's size)."""
+def _join_limit(segs):
+    """How far apart consecutive segments of a chain may end: JOIN_REL of
+    its size (the diagonal of its control points' box)."""
     pts = np.vstack([s.points for s in segs])
-    size = float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))) if len(pts) else 0.0
-    lim = JOIN_REL * max(size, 1e-300)
+    return JOIN_REL * max(float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))), 1e-300)
+
+
+def _check_joints(segs, closed, where):
+    """Consecutive segments meet (_join_limit)."""
+    lim = _join_limit(segs)
     pairs = [(i, i + 1) for i in range(len(segs) - 1)] + ([(len(segs) - 1, 0)] if closed else [])
     for i, j in pairs:
         gap = float(np.linalg.norm(segs[i].points[-1] - segs[j].points[0]))
@@ -263,8 +268,7 @@ def _pieces(curve):
     if not isinstance(curve, Curve) or len(curve.segments) == 0:
         return [curve]
     segs = curve.segments
-    pts = np.vstack([s.points for s in segs])
-    lim = JOIN_REL * max(float(np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))), 1e-300)
+    lim = _join_limit(segs)
     cuts = [i + 1 for i in range(len(segs) - 1)
             if float(np.linalg.norm(segs[i].points[-1] - segs[i + 1].points[0])) > lim]
     shut = curve.closed and float(np.linalg.norm(segs[-1].points[-1] - segs[0].points[0])) <= lim

@@ -227,8 +227,6 @@ _UNIT_MM = {"mm": 1.0, "cm": 10.0, "in": 25.4, "pt": 25.4 / 72.0, "pc": 25.4 / 6
 
 def _length_mm(text, where):
     """A root width/height in millimetres (None for percentages or absent)."""
-    import re
-
     if text is None:
         return None
     m = re.fullmatch(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-zA-Z%]*)\s*", text)
