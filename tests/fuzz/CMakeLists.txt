@@ -4,7 +4,13 @@
 if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "KERF_BUILD_FUZZ needs clang (libFuzzer)")
 endif()
-foreach(t bezier bspline intersect offset)
+# The kernel is numeric: its comparisons are of doubles and of small counts
+# that the targets' inputs reach by construction (input.h), so tracing every
+# integer comparison (trace-cmp, for finding magic values in parsers) buys it
+# little and costs half of each run (measured: 50-60 % of the kernel
+# targets' time).  The parsers of kerf-plot keep it.
+target_compile_options(kerf_static PRIVATE -fno-sanitize-coverage=trace-cmp)
+foreach(t bezier measure bspline intersect offset region patch surface solve)
   add_executable(fuzz_${t} fuzz_${t}.c)
   kerf_target_defaults(fuzz_${t})
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)

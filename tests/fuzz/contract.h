@@ -4,7 +4,7 @@
  * is one kerf defines, the report's status equals the return, its message
  * is NUL-terminated, and on an error the outputs are untouched and an
  * out-handle is NULL.  A violation aborts, which libFuzzer reports with
- * the input.  Also the input reader: numbers taken from the fuzzer's bytes.
+ * the input.  (How the inputs are read from the fuzzer's bytes: input.h.)
  */
 #ifndef KERF_FUZZ_CONTRACT_H
 #define KERF_FUZZ_CONTRACT_H
@@ -58,47 +58,15 @@ static inline void fuzz_handle(kerf_status st, const void *h, const kerf_report 
     if (st >= 0 && h == NULL) fuzz_fail("success without an out-handle", st, r);
 }
 
-/* Bytes as numbers: a cursor over the input. */
-typedef struct {
-    const uint8_t *p;
-    size_t n;
-} fuzz_in;
-
-static inline uint8_t fuzz_u8(fuzz_in *in)
-{
-    uint8_t v = 0;
-    if (in->n) {
-        v = *in->p++;
-        in->n--;
-    }
-    return v;
-}
-
-/* A double: mostly small values on a grid (so that geometry meets and
- * crosses), sometimes any bit pattern (NaN, inf, huge, denormal). */
-static inline double fuzz_num(fuzz_in *in)
-{
-    uint8_t tag = fuzz_u8(in);
-    if (tag < 200) return ((int)fuzz_u8(in) - 128) / 16.0 + (tag % 8) / 128.0;
-    if (tag < 240) {
-        int8_t e = (int8_t)fuzz_u8(in);
-        return ((int)fuzz_u8(in) - 128) * pow(2.0, e / 2);
-    }
-    {
-        double v = 0.0;
-        uint8_t b[8];
-        size_t k;
-        for (k = 0; k < 8; ++k) b[k] = fuzz_u8(in);
-        memcpy(&v, b, 8);
-        return v;
-    }
-}
-
-/* A weight: positive mostly, sometimes anything. */
-static inline double fuzz_weight(fuzz_in *in)
-{
-    uint8_t tag = fuzz_u8(in);
-    return tag < 240 ? 0.25 + tag / 64.0 : fuzz_num(in);
-}
+/* One call whose outputs out[0 .. n) must stay as they were when it fails:
+ * fill them with the sentinel, call, check the status and the outputs.
+ * Needs `kerf_status st` and `kerf_report r` in scope. */
+#define FUZZ_CALL(out, n, call)            \
+    do {                                   \
+        fuzz_fill((out), (n));             \
+        st = (call);                       \
+        fuzz_check(st, &r);                \
+        fuzz_untouched(st, (out), (n), &r); \
+    } while (0)
 
 #endif

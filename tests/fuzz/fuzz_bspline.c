@@ -1,6 +1,7 @@
 /* B-splines and NURBS: domain, evaluation, derivatives, knot insertion,
  * frames, length, nearest point and the conversion to a chain. */
 #include "contract.h"
+#include "input.h"
 
 #define NMAX 16
 #define CAP (4 * (NMAX + KERF_MAX_DEGREE + 8) * KERF_MAX_DIM)

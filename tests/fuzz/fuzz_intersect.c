@@ -1,5 +1,6 @@
 /* Intersections of two planar segments, and a chain's self-intersections. */
 #include "contract.h"
+#include "input.h"
 
 #define CAP 64
 

@@ -1,48 +1,14 @@
 /* Offsets: a chain's offset (every method), and regions of closed and open
  * chains offset and trimmed, with joins, caps, outlines and fills. */
 #include "contract.h"
+#include "input.h"
 
-#define MAXSEG 6
 #define MAXLOOP 3
-
-/* A chain of up to MAXSEG segments of degree 1..3 whose consecutive ends
- * meet; closed ones end at their start. */
-static kerf_curve *chain(fuzz_in *in, int closed, double *store)
-{
-    kerf_bezier segs[MAXSEG];
-    size_t n = 1 + fuzz_u8(in) % MAXSEG, k, i;
-    double x = fuzz_num(in), y = fuzz_num(in), x0 = x, y0 = y;
-    kerf_curve *c = NULL;
-    for (k = 0; k < n; ++k) {
-        double *p = store + k * 8, *w = store + MAXSEG * 8 + k * 4;
-        uint8_t shape = fuzz_u8(in);
-        size_t deg = 1 + shape % 3;
-        p[0] = x;
-        p[1] = y;
-        for (i = 1; i <= deg; ++i) {
-            p[2 * i] = fuzz_num(in);
-            p[2 * i + 1] = fuzz_num(in);
-        }
-        if (closed && k + 1 == n) {
-            p[2 * deg] = x0;
-            p[2 * deg + 1] = y0;
-        }
-        for (i = 0; i <= deg; ++i) w[i] = fuzz_weight(in);
-        x = p[2 * deg];
-        y = p[2 * deg + 1];
-        segs[k].degree = deg;
-        segs[k].dim = 2;
-        segs[k].points = p;
-        segs[k].weights = shape & 0x40 ? w : NULL;
-    }
-    if (kerf_curve_from_beziers(n, segs, closed, NULL, &c, NULL) != KERF_OK) return NULL;
-    return c;
-}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fuzz_in in = { data, size };
-    double store[MAXLOOP][MAXSEG * 12];
+    double store[MAXLOOP][FUZZ_CHAIN_STORE];
     kerf_curve *loops[MAXLOOP] = { NULL };
     size_t nl = 1 + fuzz_u8(&in) % MAXLOOP, k, m = 0;
     uint8_t flags = fuzz_u8(&in);
@@ -55,7 +21,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     kerf_trim_options to = KERF_TRIM_OPTIONS_INIT;
     if (flags & 0x80) tol = fuzz_num(&in); /* any tolerance, sometimes */
     for (k = 0; k < nl; ++k) {
-        kerf_curve *c = chain(&in, !(flags & (1 << k)) , store[k]);
+        kerf_curve *c = fuzz_chain(&in, !(flags & (1 << k)) , store[k]);
         if (c) loops[m++] = c;
     }
     if (m == 0) return 0;

@@ -268,6 +268,24 @@ def test_dxf_with_insert_dimension_and_duplicate_lines(tmp_path):
     assert p.returncode == 2 and "no layer 'nosuch'" in p.stderr
 
 
+def test_dxf_line_drawn_again_backwards_is_merged(tmp_path):
+    # the same LINE twice, once reversed: equal spans on one line (sorting
+    # them compared the segments, a TypeError before)
+    src = tmp_path / "twice.dxf"
+    doc = ezdxf.new("R2010")
+    doc.header["$INSUNITS"] = 4  # mm
+    msp = doc.modelspace()
+    sq = [(0, 0), (10, 0), (10, 10), (0, 10)]
+    for a, b in zip(sq, sq[1:] + sq[:1]):
+        msp.add_line(a, b)
+    msp.add_line((10, 0), (0, 0))
+    msp.add_line((0, 0), (10, 0))
+    doc.saveas(src)
+    dr = read_drawing(src)
+    assert len(dr.chains) == 1 and dr.chains[0].closed
+    assert abs(area(dr.chains[0])) == pytest.approx(100, rel=1e-12)
+
+
 def test_damaged_dxf_is_read_in_recover_mode(tmp_path):
     src = tmp_path / "cad.dxf"
     doc = ezdxf.new("R12")

@@ -273,14 +273,23 @@ def _explode(ins):
         yield from cell.virtual_entities()
 
 
+def _attr(e, key, default):
+    """An entity's DXF attribute, or default where its type has none (an
+    entity of a type ezdxf does not know is kept as bare tags)."""
+    try:
+        return e.dxf.get(key, default)
+    except _ezdxf().DXFAttributeError:
+        return default
+
+
 def _entities(msp, notes, name):
     """(entity, where, layer) of the modelspace, INSERTs exploded with their
     transforms (nested blocks too)."""
     def walk(ents, depth, path):
         for k, e in enumerate(ents):
             t = e.dxftype()
-            layer = str(e.dxf.get("layer", "0"))
-            handle = e.dxf.get("handle", None) or "virtual"
+            layer = str(_attr(e, "layer", "0"))
+            handle = _attr(e, "handle", None) or "virtual"
             where = f"{path}{t} #{k} (handle {handle}, layer {layer})"
             if t == "INSERT":
                 if depth >= MAX_INSERT_DEPTH:
@@ -339,8 +348,9 @@ def merge_lines(pieces, eps):
             j += 1
         run = info[i:j]
         u = run[0][2]
-        spans = sorted((min(float(u @ r[3].points[0]), float(u @ r[3].points[-1])),
-                        max(float(u @ r[3].points[0]), float(u @ r[3].points[-1])), r[3]) for r in run)
+        spans = sorted(((min(float(u @ r[3].points[0]), float(u @ r[3].points[-1])),
+                        max(float(u @ r[3].points[0]), float(u @ r[3].points[-1])), r[3]) for r in run),
+                       key=lambda sp: (sp[0], sp[1]))  # (equal spans: the segments do not order)
         cur = None
         for a, b, seg in spans:
             if cur is not None and a < cur[1] - eps:  # overlaps the current one: merge
@@ -394,6 +404,8 @@ def read_dxf(path, layers=None):
         except _NotPlanar as why:
             skipped.setdefault(f"{t} ({why})", []).append(where)
             continue
+        except ezdxf.DXFError as ex:  # (an attribute a damaged entity lacks, or of the wrong kind)
+            raise DXFError(f"{name}: {where}: cannot be read ({ex})") from None
         if not segs:
             skipped.setdefault("zero-size " + t, []).append(where)
             continue

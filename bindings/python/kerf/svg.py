@@ -487,8 +487,9 @@ def read_svg(source, layers=None):
         raise SVGError(f"{name}: cannot be read: {e}") from None
     except OSError as e:
         raise SVGError(f"{name}: cannot read ({e.strerror or e})") from None
-    if not root.tag.endswith("svg"):
-        raise SVGError(f"{name}: the root element is <{root.tag}>, not <svg>")
+    if root.tag not in ("svg", "{http://www.w3.org/2000/svg}svg"):
+        raise SVGError(f"{name}: the root element is <{root.tag}>, not <svg>"
+                       + (" of the SVG namespace http://www.w3.org/2000/svg" if root.tag.endswith("}svg") else ""))
     fr = _root_frame(root, name)
     try:
         skipped, glyphs, layer_names = _prescan(root)
@@ -503,6 +504,8 @@ def read_svg(source, layers=None):
         svg = se.SVG.parse(_io.StringIO(ET.tostring(root, encoding="unicode")), ppi=96.0)
     except Exception as e:  # svgelements raises assorted errors on bad data
         raise SVGError(f"{name}: cannot be parsed ({e})") from None
+    if not isinstance(svg, se.SVG):
+        raise SVGError(f"{name}: cannot be parsed (no <svg> document in it)")
     curves, fill_of, labels, layer_of = [], [], [], []
     shapes = 0
     for el in svg.elements():
