@@ -218,7 +218,7 @@ TEST_CASE("gpiod backend: e-stop mid-run stops within one step and disables", "[
     CHECK(fake::physical(5) == 0);
     // a new run refuses to start while the e-stop is held
     int rc = kp_run(&r.cfg, &r.paths, r.be, &r.opts, &r.stats, &r.err);
-    CHECK(rc == -1);
+    CHECK(rc == 1); // (exit status 3, as a stop: nothing was enabled)
     CHECK(r.says("e-stop is pressed"));
     CHECK(fake::physical(4) == 1);
 }

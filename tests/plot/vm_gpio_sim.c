@@ -295,7 +295,7 @@ int main(int argc, char **argv)
     CHECK(sim_value(PEN) == 0, "pen up after the e-stop");
     /* held: a new run refuses to start */
     rc = kp_run(&cfg, &paths, be, &opts, &st, &err);
-    CHECK(rc < 0 && strstr(err.msg, "e-stop is pressed") != NULL, "refuses to start while pressed: %s",
+    CHECK(rc == 1 && strstr(err.msg, "e-stop is pressed") != NULL, "refuses to start while pressed: %s",
           err.msg);
     sim_pull(ESTOP, "pull-down");
     be->close(be);

@@ -37,6 +37,7 @@ CFG = {
     "junction_deviation": 0.02, "pulse_us": 2.0, "dir_setup_us": 1.0,
 }
 CHORD = 0.01
+ENABLE_LEAD_NS = 1_000_000  # the motors are on this long before the first edge (plot.h)
 
 
 def _sets(cfg, extra=()):
@@ -322,7 +323,7 @@ def test_dry_run_reports_and_agrees_with_the_simulation(plate):
     # the duration in the trace equals the estimate
     tr = plate["trace"]
     en = tr.t[tr.line == "enable"]
-    assert (en[-1] - en[0]) * 1e-9 == pytest.approx(field(dry, "time estimate"), abs=1e-3)
+    assert (en[-1] - en[0] - ENABLE_LEAD_NS) * 1e-9 == pytest.approx(field(dry, "time estimate"), abs=6e-4)  # (printed to 1 ms)
     assert "saved" in dry
 
 
@@ -372,11 +373,55 @@ def test_estop_in_simulation_stops_lifts_and_disables(plate, tmp_path):
     lv = tr.level[tr.line == "enable"]
     assert lv[-1] == 0
     # the e-stop closed at 3.0 s of run time; stepping stopped at the next edge
-    t0 = en[0]
+    t0 = en[0] + ENABLE_LEAD_NS
     assert (steps[-1] - t0) * 1e-9 <= 3.0
     assert steps[-1] < en[-1]
     pen = tr.level[tr.line == "pen"]
     assert pen[-1] == 0
+
+
+def test_the_trace_has_the_enable_lead_before_the_first_edge(plate):
+    # the GPIO backend enables the motors, then sends the first edge 1 ms
+    # later; the trace records the same (it had enable at the first edge's
+    # instant)
+    tr = plate["trace"]
+    first_edge = tr.t[np.isin(tr.line, ["xstep", "ystep", "xdir", "ydir"])].min()
+    en = tr.t[(tr.line == "enable") & (tr.level == 1)]
+    assert len(en) == 1
+    assert first_edge - en[0] >= ENABLE_LEAD_NS
+    assert tr.t[0] == en[0] or tr.line[0] == "pen"
+
+
+@pytest.mark.parametrize("at", [1.234, 3.0, 4.567])
+def test_the_stop_message_gives_the_time_of_the_stop(plate, tmp_path, at):
+    # the time in the message is when stepping stopped (the last step sent),
+    # not the start of the block it stopped in
+    import re
+
+    trace = str(tmp_path / "e.trace")
+    p = run_plot("--backend", "sim", "--trace", trace, *_sets(CFG, plate["extra"] + [f"sim.estop_at={at}"]),
+                 "plot", plate["src"], check=False)
+    assert p.returncode == 3, p.stderr
+    said = float(re.search(r"after ([0-9.]+) s of", p.stderr)[1])
+    tr = read_trace(trace)
+    run0 = tr.t[tr.line == "enable"][0] + ENABLE_LEAD_NS
+    last = tr.t[np.isin(tr.line, ["xstep", "ystep", "xdir", "ydir"])].max()
+    assert said == pytest.approx((last - run0) * 1e-9, abs=0.006)
+    assert at - 0.01 <= said <= at + 0.005  # (printed to 10 ms)
+
+
+def test_a_pressed_estop_refuses_to_enable_the_motors(plate, tmp_path):
+    trace = str(tmp_path / "e.trace")
+    for extra in ([], ["homing.enabled=true", "pins.x_limit=xlimit", "pins.y_limit=ylimit"]):
+        p = run_plot("--backend", "sim", "--trace", trace, *_sets(CFG, plate["extra"] + ["sim.estop_at=0"] + extra),
+                     "plot", plate["src"], check=False)
+        assert p.returncode == 3, p.stderr
+        assert "the e-stop is pressed: the motors were not enabled and nothing moved" in p.stderr
+        tr = read_trace(trace)
+        assert not np.any((tr.line == "enable") & (tr.level == 1))
+        assert not np.any(np.isin(tr.line, ["xstep", "ystep"]))
+    p = run_plot("--backend", "sim", *_sets(CFG, ["sim.estop_at=0"]), "jog", "1", "1", check=False)
+    assert p.returncode == 3 and "the e-stop is pressed" in p.stderr
 
 
 def test_work_area_is_checked_before_anything_moves(plate, tmp_path):
@@ -475,6 +520,21 @@ def test_homing_in_simulation(tmp_path, plate):
     # the motors stay on from homing through the plot (a disabled stepper may
     # lose the homed position), and are off at the end
     assert list(tr.level[tr.line == "enable"]) == [1, 0]
+    # the time estimate includes homing: from the simulated start to one step
+    # past the switch and back by the pull-off, at homing.speed (10 mm/s)
+    home = sum((x + 1 / spm[a] + 2) / 10 + 2e-6 for a, x in enumerate((37.5, 12.25)))
+    dry = run_plot("--backend", "sim", "--dry-run", *_sets(CFG, extra), "plot", plate["src"]).stdout
+    plain = run_plot("--backend", "sim", "--dry-run", *_sets(CFG, plate["extra"]), "plot", plate["src"]).stdout
+
+    def estimate(text):
+        return float(text.split("time estimate ")[1].split()[0])
+
+    assert estimate(dry) - estimate(plain) == pytest.approx(home, abs=1e-3)
+    assert estimate(p.stdout) == pytest.approx(estimate(dry), abs=1e-9)
+    assert f"homing {home:.3f} s of the time, from sim.start_x/y" in dry
+    # and the trace's duration agrees with the estimate
+    en = tr.t[tr.line == "enable"]
+    assert (en[-1] - en[0]) * 1e-9 == pytest.approx(estimate(dry), abs=2e-3)
 
 
 def test_bad_config_names_the_key(tmp_path):

@@ -115,9 +115,9 @@ static int gb_enable(kp_backend *be, int on, kp_error *err)
         kp_fail(err, "pins.enable: setting the line failed: %s", strerror(errno));
         return -1;
     }
-    if (on) { /* enable(1) starts a run: edge times count from 1 ms after now */
+    if (on) { /* enable(1) starts a run: edge times count from the lead after now */
         clock_gettime(CLOCK_MONOTONIC, &g->t0);
-        g->t0.tv_nsec += 1000000; /* first edge 1 ms after the motors are on */
+        g->t0.tv_nsec += KP_ENABLE_LEAD_NS;
         if (g->t0.tv_nsec >= 1000000000) {
             g->t0.tv_sec++;
             g->t0.tv_nsec -= 1000000000;

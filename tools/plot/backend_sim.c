@@ -55,10 +55,10 @@ static int sim_enable(kp_backend *be, int on, kp_error *err)
 {
     sim *s = be->impl;
     (void)err;
-    if (on) /* enable(1) starts a run: its clock starts 1 ms after the last edge */
-        s->base_ns = s->last_ns + 1000000;
-    if (on != s->enable)
-        rec(s, on ? s->base_ns : s->last_ns, "enable", on);
+    if (on != s->enable) /* (now: the enable line leads the first edge) */
+        rec(s, s->last_ns, "enable", on);
+    if (on) /* enable(1) starts a run: its clock starts 1 ms later, as the GPIO backend's does */
+        s->base_ns = s->last_ns + KP_ENABLE_LEAD_NS;
     if (on) {
         s->last_ns = s->base_ns;
         s->run_ns = 0;

@@ -295,6 +295,7 @@ int main(int argc, char **argv)
         kp_run_opts opts;
         FILE *pv = NULL, *pf = NULL;
         char pv_tmp[4096], pf_tmp[4096];
+        double homing_s = 0;
         memset(&opts, 0, sizeof opts);
         if ((size_t)from_path > paths.count) {
             fprintf(stderr, "kerf-plot: --from-path %ld: the drawing has %zu paths\n", from_path,
@@ -329,7 +330,10 @@ int main(int argc, char **argv)
         }
         opts.preview = pv;
         opts.plan_out = pf;
-        opts.total_s = est.time_s;
+        opts.total_s = est.time_s; /* (the run's own clock: homing comes before it) */
+        if (cfg.homing) /* the estimate includes homing, from where the carriage is */
+            homing_s = kp_home_time(&cfg, strcmp(backend, "sim") ? NULL : cfg.sim_start);
+        est.time_s += homing_s;
         opts.dry_run = dry;
         prog.enabled = !quiet && !dry && isatty(2);
         clock_gettime(CLOCK_MONOTONIC, &prog.last);
@@ -344,8 +348,10 @@ int main(int argc, char **argv)
         }
         if (!rc && dry && !pv && !pf)
             stats = est; /* the estimate was this dry run */
-        else if (!rc)
+        else if (!rc) {
             rc = kp_run(&cfg, &paths, be, &opts, &stats, &err);
+            stats.time_s += homing_s;
+        }
         if (prog.enabled)
             fputc('\n', stderr);
         if (pv)
@@ -359,6 +365,9 @@ int main(int argc, char **argv)
             else
                 printf("plotted %zu paths with the %s backend\n", paths.count, be->name);
             print_stats(stdout, &stats, &ostats, order);
+            if (cfg.homing)
+                printf("homing %.3f s of the time, from %s\n", homing_s,
+                       strcmp(backend, "sim") ? "the origin (where the last plot ended)" : "sim.start_x/y");
         }
     } else {
         be = strcmp(backend, "sim") ? kp_gpiod_open(&cfg, &err) : kp_sim_open(&cfg, trace, &err);

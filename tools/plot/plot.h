@@ -35,6 +35,10 @@ enum { KP_AXES = 2 };
 #define KP_MIN_CHORD_TOL 1e-6
 /* The most points one path may flatten to (160 MB). */
 #define KP_MAX_POINTS 10000000u
+/* The motors are enabled this long before a run's first edge (both
+ * backends): the A4988's wake-up time, the longest of the common drivers'
+ * (DRV8825: 1.7 us); a longer lead only delays the start. */
+#define KP_ENABLE_LEAD_NS 1000000
 
 typedef struct kp_line_ref {
     char name[64];      /* line name, or empty when offset is used */
@@ -299,5 +303,7 @@ int kp_jog(const kp_config *cfg, kp_backend *be, double dx, double dy, kp_error 
  * that follows: a disabled stepper may lose the homed position), and off on
  * any error. */
 int kp_home(const kp_config *cfg, kp_backend *be, int leave_enabled, kp_error *err);
+/* The time homing takes from start (mm; NULL: from the origin), s. */
+double kp_home_time(const kp_config *cfg, const double *start);
 
 #endif

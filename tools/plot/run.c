@@ -40,6 +40,7 @@ typedef struct run {
     int preview_pen;
     int64_t sent[KP_AXES];    /* position after the edges sent to the backend, steps */
     unsigned sent_levels;
+    int64_t sent_ns;          /* run time of the last edge sent: when a stopped run stopped */
     kp_error *err;
 } run;
 
@@ -115,6 +116,7 @@ static int execute(run *r, const kp_block *b)
                 /* the machine position follows the edges actually sent */
                 kp_edge_move(r->cfg, r->sent_levels, e.levels, r->sent);
                 r->sent_levels = e.levels;
+                r->sent_ns = e.t_ns;
                 break;
             case 1:
                 break; /* not sent: the check above stops the run */
@@ -231,10 +233,11 @@ static int finish(run *r, int rc)
     r->stats->stop_mm[1] = (double)r->sent[1] / r->cfg->steps_per_mm[1];
     if (rc > 0) {
         char when[96], where[200];
+        double t = (double)r->sent_ns * 1e-9; /* (not the clock: it is at the current block's start) */
         if (r->opts && r->opts->total_s > 0)
-            snprintf(when, sizeof when, "after %.2f s of %.2f s", r->st.clock, r->opts->total_s);
+            snprintf(when, sizeof when, "after %.2f s of %.2f s", t, r->opts->total_s);
         else
-            snprintf(when, sizeof when, "after %.2f s", r->st.clock);
+            snprintf(when, sizeof when, "after %.2f s", t);
         snprintf(where, sizeof where,
                  "stopped at (%.4f, %.4f) mm from the origin with %zu paths done; "
                  "`jog %.4f %.4f` returns to the origin, then `--from-path %zu` goes on",
@@ -245,6 +248,18 @@ static int finish(run *r, int rc)
         return 1;
     }
     return rc;
+}
+
+/* Motors on, unless the e-stop is pressed: then nothing is enabled and
+ * nothing moves (1, with the message). */
+static int enable_motors(kp_backend *be, kp_error *err)
+{
+    if (be->inputs(be) & KP_IN_ESTOP) {
+        kp_fail(err, "the e-stop is pressed: the motors were not enabled and nothing moved "
+                "(release it, then start again)");
+        return 1;
+    }
+    return be->enable(be, 1, err);
 }
 
 static int run_begin(run *r, const kp_config *cfg, kp_backend *be, const kp_run_opts *opts,
@@ -270,7 +285,12 @@ static int run_begin(run *r, const kp_config *cfg, kp_backend *be, const kp_run_
                 cfg->work_width, cfg->work_height, cfg->work_width, cfg->work_height,
                 cfg->work_width, cfg->work_height);
     if (r->be) {
-        if (r->be->pen(r->be, 0, err) || r->be->enable(r->be, 1, err))
+        int rc = r->be->pen(r->be, 0, err) ? -1 : enable_motors(r->be, err);
+        if (rc > 0) {
+            kp_planner_free(&r->pl);
+            return rc;
+        }
+        if (rc)
             return finish(r, -1);
     }
     return 0;
@@ -284,9 +304,9 @@ int kp_run(const kp_config *cfg, const kp_paths *paths, kp_backend *be, const kp
     int rc;
     if (check_area(cfg, paths, err))
         return -1;
-    if (run_begin(&r, cfg, be, opts, stats, err))
-        return -1;
-    rc = 0;
+    rc = run_begin(&r, cfg, be, opts, stats, err);
+    if (rc)
+        return rc;
     for (i = 0; i < paths->count && !rc; i++) {
         const kp_path *p = &paths->items[i];
         if (opts && i < opts->from_path) {
@@ -320,12 +340,28 @@ int kp_jog(const kp_config *cfg, kp_backend *be, double dx, double dy, kp_error 
     kp_run_opts opts;
     int rc;
     memset(&opts, 0, sizeof opts);
-    if (run_begin(&r, cfg, be, &opts, &stats, err))
-        return -1;
+    rc = run_begin(&r, cfg, be, &opts, &stats, err);
+    if (rc)
+        return rc;
     rc = move_to(&r, dx, dy, 0);
     if (!rc)
         rc = drain(&r);
     return finish(&r, rc);
+}
+
+/* How long homing takes from a carriage at start (mm, the machine frame;
+ * NULL: at the origin, where the last plot left it, homing.pulloff from the
+ * switches): per axis, the way to the switch and the pull-off at
+ * homing.speed, each move after its direction set-up time. */
+double kp_home_time(const kp_config *cfg, const double *start)
+{
+    double t = 0;
+    int a;
+    for (a = 0; a < KP_AXES; a++) {
+        double to_switch = start ? fmax(start[a], 0.0) + 1.0 / cfg->steps_per_mm[a] : cfg->homing_pulloff;
+        t += (to_switch + cfg->homing_pulloff) / cfg->homing_speed + 2 * cfg->dir_setup_us * 1e-6;
+    }
+    return t;
 }
 
 /* Homing: each axis in turn moves toward its switch one step at a time at
@@ -339,10 +375,11 @@ int kp_home(const kp_config *cfg, kp_backend *be, int leave_enabled, kp_error *e
     kp_edge e;
     double t = 0, t_fall = -1;
     unsigned levels = 0;
-    if (be->pen(be, 0, err) || be->enable(be, 1, err)) {
+    rc = be->pen(be, 0, err) ? -1 : enable_motors(be, err);
+    if (rc) {
         kp_error ignore;
         be->enable(be, 0, &ignore);
-        return -1;
+        return rc;
     }
     for (a = 0; a < KP_AXES && !rc; a++) {
         double period = 1.0 / (cfg->homing_speed * cfg->steps_per_mm[a]);
