@@ -245,3 +245,44 @@ def test_a_file_name_cannot_become_gcode_words(tmp_path):
         assert "Z-50" not in words
         assert line.count("(") == line.count(")") <= 1 or line.startswith("(")
     assert comment("a) b; c\nd(é") == "a_ b_ c_d__"
+
+
+# ---- arguments of the wrong type or range: kerf's error, not pybind11's -----------
+
+
+def _bad_argument_calls():
+    c = kerf.Curve([kerf.Bezier([[0, 0], [1, 0]])])
+    patch = kerf.Patch(np.array([[[0, 0, 0], [0, 1, 0]], [[1, 0, 0], [1, 1, 1]]], dtype=float))
+    return {
+        "max_segments": lambda: c.offset(0.1, tol=1e-3, max_segments=-1),
+        "max_segments ": lambda: c.offset(0.1, tol=1e-3, max_segments=2**70),
+        "samples": lambda: c.offset(0.1, tol=1e-3, samples=2.5),
+        "r ": lambda: kerf.Bezier([[0, 0], [1, 0]]).elevate(-1),
+        "degree": lambda: kerf.Bezier([[0, 0], [1, 0], [2, 1]]).reduce(-1),
+        "joint": lambda: c.continuity(-1),
+        "grid": lambda: patch.ridges(0.1, grid=-1),
+        "ru": lambda: patch.elevate(1.5),
+        "max_level": lambda: patch.offset_approx(0.1, 1e-3, max_level=-1),
+        "bernstein_roots": lambda: kerf.bernstein_roots([1.0, -1.0], tol="x"),
+        "newton_solve1": lambda: kerf.newton_solve1(lambda x: (x, 1.0), -1.0, 1.0, 0.0, max_iterations=-1),
+        "bernstein_basis": lambda: kerf.bernstein_basis(-3, 0.5),
+        "paths[i]": lambda: kerf.fill_region([kerf.Curve([kerf.Bezier([[0, 0], [1, 0]]), kerf.Bezier([[1, 0], [0, 1]]),
+                                                          kerf.Bezier([[0, 1], [0, 0]])], closed=True)], paths=[-1]),
+    }
+
+
+@pytest.mark.parametrize("name", list(_bad_argument_calls()))
+def test_an_argument_of_the_wrong_type_or_range_is_kerfs_error(name):
+    # (pybind11 raised TypeError "incompatible function arguments" with the
+    # C++ signatures, or int() truncated 2.5 to 2)
+    with pytest.raises(kerf.InvalidArgumentError) as e:
+        _bad_argument_calls()[name]()
+    assert name.strip() in str(e.value)
+
+
+def test_a_callbacks_own_type_error_passes_unchanged():
+    def f(x):
+        return None + 1
+
+    with pytest.raises(TypeError, match="NoneType"):
+        kerf.newton_solve1(f, -1.0, 1.0, 0.0)

@@ -25,15 +25,14 @@ from ._errors import (
     WeightError,
 )
 from . import _kerf
-from ._kerf import (
-    abi_version,
-    bernstein_basis,
-    bernstein_roots,
-    lsq_solve,
-    newton_solve,
-    newton_solve1,
-    status_str,
-)
+from ._kerf import abi_version, status_str
+
+# the solvers straight from the extension, with kerf's errors for bad arguments
+bernstein_basis = _errors.native(_kerf.bernstein_basis)
+bernstein_roots = _errors.native(_kerf.bernstein_roots)
+lsq_solve = _errors.native(_kerf.lsq_solve)
+newton_solve = _errors.native(_kerf.newton_solve)
+newton_solve1 = _errors.native(_kerf.newton_solve1)
 from .curves import FILL_RULES, JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, fill_region, offset, offset_region
 from . import io
 from .surfaces import Patch, Surface, export_mesh, offset_surface

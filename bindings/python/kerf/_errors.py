@@ -7,6 +7,14 @@ offending ``index`` (control point, knot, parameter, segment; -1 if none).
 """
 
 
+import functools
+import numbers
+
+# The largest values of the C types of the ABI's integer arguments.
+U32 = 2**32 - 1
+SIZE = 2**63 - 1
+
+
 class KerfError(Exception):
     """Base class of every kerf error."""
 
@@ -69,3 +77,33 @@ class ToleranceWarning(KerfWarning):
 
 class IllConditionedWarning(KerfWarning):
     """A linear problem was solved but is close to singular."""
+
+
+def count_arg(v, name, lo, hi):
+    """An integer argument in [lo, hi], as kerf's InvalidArgumentError when
+    not (the binding's own check is a TypeError listing C++ signatures, and
+    int() would truncate 2.7 to 2)."""
+    if isinstance(v, bool) or not isinstance(v, numbers.Integral) or not lo <= int(v) <= hi:
+        raise InvalidArgumentError(f"{name} must be an integer in {lo}..{hi}, got {v!r}", -2, 0, -1)
+    return int(v)
+
+
+def native(fn):
+    """A function of the extension module whose pybind11 TypeError for an
+    argument of the wrong type or range ("incompatible function arguments")
+    is raised as InvalidArgumentError naming the function and what it was
+    given.  (A TypeError of the caller's own callback passes unchanged.)"""
+
+    @functools.wraps(fn)
+    def call(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except TypeError as e:
+            text = str(e)
+            if "incompatible function arguments" not in text:
+                raise
+            given = " ".join(text.split("Invoked with:", 1)[-1].split())
+            raise InvalidArgumentError(f"{fn.__name__}: an argument has the wrong type or is out of range "
+                                       f"(given: {given[:300]})", -2, 0, -1) from None
+
+    return call

@@ -11,6 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._errors import SIZE, U32
+from ._errors import count_arg as _count
+
 from . import _kerf
 
 __all__ = ["Bezier", "BSpline", "Curve", "OffsetResult", "offset", "offset_region", "OFFSET_METHODS", "JOINS"]
@@ -19,18 +22,6 @@ JOINS = ("round", "miter", "bevel")
 CAPS = ("butt", "round", "square")
 
 OFFSET_METHODS = tuple(_kerf.offset_methods())
-
-
-def _count(v, name, lo, hi):
-    """An integer argument in [lo, hi], as kerf's InvalidArgumentError when
-    not (the binding's own check is a TypeError listing C++ signatures)."""
-    import numbers
-
-    from ._errors import InvalidArgumentError
-
-    if isinstance(v, bool) or not isinstance(v, numbers.Integral) or not lo <= int(v) <= hi:
-        raise InvalidArgumentError(f"{name} must be an integer in {lo}..{hi}, got {v!r}", -2, 0, -1)
-    return int(v)
 
 
 def _points(points):
@@ -138,12 +129,12 @@ class Bezier:
 
     def elevate(self, r=1) -> "Bezier":
         """The same curve with degree raised by r."""
-        p, w = _kerf.bezier_elevate(self.points, self.weights, int(r))
+        p, w = _kerf.bezier_elevate(self.points, self.weights, _count(r, "r", 0, _kerf.MAX_DEGREE))
         return Bezier(p, w)
 
     def reduce(self, degree):
         """(segment of the given lower degree, max control point deviation)."""
-        p, w, err = _kerf.bezier_reduce(self.points, self.weights, int(degree))
+        p, w, err = _kerf.bezier_reduce(self.points, self.weights, _count(degree, "degree", 0, _kerf.MAX_DEGREE))
         return Bezier(p, w), err
 
     def bbox(self, tight=True):
@@ -176,7 +167,7 @@ class BSpline:
     __slots__ = ("degree", "points", "weights", "knots", "periodic")
 
     def __init__(self, degree, knots, points, weights=None, periodic=False):
-        self.degree = int(degree)
+        self.degree = _count(degree, "degree", 0, SIZE)
         self.points = _points(points)
         self.weights = _weights(weights)
         self.knots = np.ascontiguousarray(knots, dtype=np.float64)
@@ -335,7 +326,7 @@ class Curve:
     def continuity(self, joint, tol=1e-9, angle_tol=1e-9):
         """Continuity at joint i (between segments i and i+1): -1 gap, 0 G0,
         1 G1 (tangent angle <= angle_tol), 2 G2 (curvatures agree too)."""
-        return _kerf.curve_continuity(*self._abi(), int(joint), float(tol), float(angle_tol))
+        return _kerf.curve_continuity(*self._abi(), _count(joint, "joint", 0, SIZE), float(tol), float(angle_tol))
 
     def to_nurbs(self, tol=1e-9, angle_tol=1e-9) -> "BSpline":
         """One clamped NURBS whose knot multiplicities match the continuity:
@@ -442,7 +433,7 @@ class Curve:
         (segment limit, or a method that cannot) comes with a
         ToleranceWarning and its achieved error."""
         segs, closed, err, fits = _kerf.curve_offset(
-            *self._abi(), float(d), float(tol), str(method), int(max_segments), int(samples)
+            *self._abi(), float(d), float(tol), str(method), _count(max_segments, "max_segments", 0, U32), _count(samples, "samples", 0, U32)
         )
         curve = Curve._from_kernel(segs, closed)
         return OffsetResult(curve, err, fits, method, float(d), float(tol))
@@ -451,7 +442,7 @@ class Curve:
         """Independent two-sided error of `offset` (a Curve) against the exact
         offset at d: dense sampling with global nearest points."""
         return _kerf.curve_offset_error(
-            *self._abi(), float(d), [(s.points, s.weights) for s in offset.segments], offset.params, int(samples)
+            *self._abi(), float(d), [(s.points, s.weights) for s in offset.segments], offset.params, _count(samples, "samples", 0, U32)
         )
 
     @property
@@ -526,7 +517,7 @@ def _fills(chains, fill, paths):
             raise InvalidArgumentError("paths needs a fill rule (fill='nonzero' or 'evenodd')", -2, 3, -1)
         return None
     rules = [fill] * len(chains) if isinstance(fill, str) else list(fill)
-    paths = [0] * len(chains) if paths is None else [int(p) for p in paths]
+    paths = [0] * len(chains) if paths is None else [_count(p, "paths[i]", 0, U32) for p in paths]
     if len(rules) != len(chains) or len(paths) != len(chains):
         raise InvalidArgumentError(f"fill and paths need one entry per curve ({len(chains)})", -2, 3, -1)
     for r in rules:

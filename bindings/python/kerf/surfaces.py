@@ -21,6 +21,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import _kerf
+from ._errors import SIZE, U32
+from ._errors import count_arg as _count
 
 __all__ = ["Patch", "Surface", "offset_surface", "export_mesh"]
 
@@ -89,13 +91,14 @@ class Patch:
         return Patch(a, wa), Patch(b, wb)
 
     def elevate(self, ru=1, rv=1):
-        p, w = _kerf.patch_elevate(self.points, self.weights, int(ru), int(rv))
+        p, w = _kerf.patch_elevate(self.points, self.weights, _count(ru, "ru", 0, _kerf.MAX_DEGREE),
+                                   _count(rv, "rv", 0, _kerf.MAX_DEGREE))
         return Patch(p, w)
 
     def ridges(self, d, grid=0):
         """Ridge polylines of the offset at d (1 + d k = 0): a list of dicts
         {which, closed, uv, points, offset_points}."""
-        return _kerf.patch_ridges(self.points, self.weights, float(d), int(grid))
+        return _kerf.patch_ridges(self.points, self.weights, float(d), _count(grid, "grid", 0, U32))
 
     def self_intersections(self, d, step=0.0):
         """Self-intersection curves of the offset at d (13.25-13.46): a list
@@ -111,7 +114,7 @@ class Patch:
         .off, .stl) also written through OpenMesh (vertex normals; PLY also
         the curvatures)."""
         return _kerf.patch_offset_mesh(self.points, self.weights, float(d), float(tol),
-                                       "" if path is None else str(path), bool(trim), int(grid))
+                                       "" if path is None else str(path), bool(trim), _count(grid, "grid", 0, U32))
 
     def offset_approx(self, d, tol, method="lsq", max_level=6, samples=8):
         """(Surface, error): a B-spline surface within tol of the offset at d
@@ -119,7 +122,8 @@ class Patch:
         control-net offset), error measured both ways.  A ToleranceWarning
         when max_level is reached."""
         deg, pts, w, ku, kv, err, _ = _kerf.patch_offset_approx(self.points, self.weights, float(d), float(tol),
-                                                                str(method), int(max_level), int(samples))
+                                                                str(method), _count(max_level, "max_level", 0, U32),
+                                                                _count(samples, "samples", 0, U32))
         return Surface(pts, w, degree=deg, knots=[ku, kv]), float(err)
 
 
@@ -135,7 +139,7 @@ class Surface:
         self.weights = _wts(weights, self.points.shape[:2])
         cu, cv = self.points.shape[:2]
         if knots is None:
-            self.degree = (cu - 1, cv - 1) if degree is None else tuple(int(x) for x in degree)
+            self.degree = (cu - 1, cv - 1) if degree is None else tuple(_count(x, "degree", 0, SIZE) for x in degree)
             if self.degree != (cu - 1, cv - 1):
                 raise ValueError(f"without knots the net is one patch of degree {(cu - 1, cv - 1)}, "
                                  f"not {self.degree}")
@@ -145,7 +149,7 @@ class Surface:
         else:
             if degree is None or len(knots) != 2:
                 raise ValueError("a B-spline surface needs degree [p, q] and knots [[u...], [v...]]")
-            self.degree = tuple(int(x) for x in degree)
+            self.degree = tuple(_count(x, "degree", 0, SIZE) for x in degree)
             self.knots_u = np.ascontiguousarray(np.asarray(knots[0], dtype=np.float64))
             self.knots_v = np.ascontiguousarray(np.asarray(knots[1], dtype=np.float64))
         self._patches = None
@@ -229,7 +233,8 @@ class Surface:
         the control-net method is Patch.offset_approx)."""
         pts, ku, kv, err = _kerf.bsurface_offset_approx(self.degree[0], self.degree[1], self.points, self.weights,
                                                          self.knots_u, self.knots_v, float(d), float(tol),
-                                                         int(max_level), int(samples))
+                                                         _count(max_level, "max_level", 0, U32),
+                                                         _count(samples, "samples", 0, U32))
         return Surface(pts, None, degree=(3, 3), knots=[ku, kv]), float(err)
 
     def offset_mesh(self, d, tol, trim=True):
