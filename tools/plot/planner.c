@@ -59,25 +59,37 @@ static kp_block *at(kp_planner *pl, size_t i)
     return &pl->buf[(pl->head + i) % pl->cap];
 }
 
-/* Backward pass from the newest block (exit 0), then forward pass from the
- * oldest, whose entry is fixed once its predecessor has been taken. */
-static void recompute(kp_planner *pl, int oldest_fixed)
+/* Replan after a new block, incrementally (grbl's planner_recalculate): the
+ * blocks up to pl->planned are optimal already -- adding blocks can only
+ * raise what the backward pass allows, and a block at its largest entry, or
+ * whose entry the forward pass holds to what its predecessor can reach,
+ * cannot change again -- so the backward pass runs from the newest block
+ * (exit 0) down to just after it, the forward pass from it, and the
+ * planned mark moves on to the last block proved optimal.  Each block is
+ * passed over O(1) times amortised, whatever the look-ahead: the full
+ * replanning cost O(look-ahead) per block (docs/algorithms/motion-planning.md). */
+static void recompute(kp_planner *pl)
 {
-    size_t i, n = pl->count;
+    size_t n = pl->count, p = pl->planned, i;
     double next_entry = 0.0;
-    for (i = n; i-- > 0;) {
+    for (i = n; i-- > p + 1;) {
         kp_block *b = at(pl, i);
-        double v = sqrt(next_entry * next_entry + 2.0 * b->accel * b->mm);
         b->exit = next_entry;
-        if (!(i == 0 && oldest_fixed))
+        if (b->entry != b->max_entry) {
+            double v = sqrt(next_entry * next_entry + 2.0 * b->accel * b->mm);
             b->entry = v < b->max_entry ? v : b->max_entry;
+        }
         next_entry = b->entry;
     }
-    for (i = 0; i + 1 < n; i++) {
+    for (i = p; i + 1 < n; i++) {
         kp_block *b = at(pl, i), *c = at(pl, i + 1);
         double v = sqrt(b->entry * b->entry + 2.0 * b->accel * b->mm);
-        if (c->entry > v)
+        if (c->entry > v) {
             c->entry = v;
+            pl->planned = i + 1; /* held by its predecessor: optimal */
+        }
+        if (c->entry == c->max_entry)
+            pl->planned = i + 1; /* at its largest: optimal */
         b->exit = c->entry;
     }
     if (n)
@@ -136,10 +148,9 @@ int kp_planner_push(kp_planner *pl, const double target_mm[KP_AXES], int pen_dow
     }
     pl->prev_nominal = b.nominal;
     pl->have_prev = 1;
-    /* the oldest block's entry is fixed when it follows a block already taken */
     *at(pl, pl->count) = b;
     pl->count++;
-    recompute(pl, pl->oldest_fixed);
+    recompute(pl);
     return 0;
 }
 
@@ -155,9 +166,11 @@ int kp_planner_pop(kp_planner *pl, kp_block *out)
     *out = pl->buf[pl->head];
     pl->head = (pl->head + 1) % pl->cap;
     pl->count--;
-    /* the new oldest block starts at the exit speed just handed out; an empty
-     * buffer means that block ended at rest */
-    pl->oldest_fixed = pl->count > 0;
+    /* the new oldest block starts at the exit speed just handed out (it is
+     * planned: its entry never changes again); an empty buffer means that
+     * block ended at rest */
+    if (pl->planned > 0)
+        pl->planned--;
     if (!pl->count)
         pl->have_prev = 0;
     return 1;

@@ -157,7 +157,7 @@ typedef struct kp_planner {
     double prev_unit[KP_AXES];
     double prev_nominal;
     int have_prev;                /* the last block can be joined (speed > 0 at junction) */
-    int oldest_fixed;             /* the oldest block's entry was handed out with its predecessor */
+    size_t planned;               /* blocks 0..planned (from head) are optimal: replanning starts there */
     size_t next_index;
 } kp_planner;
 
