@@ -15,6 +15,7 @@ set(KERF_SOURCES
   src/spikes.c
   src/nesting.c
   src/boxtree.c
+  src/rings.c
   src/intersect.c
   src/isect_closed.c
   src/trim.c

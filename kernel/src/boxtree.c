@@ -12,6 +12,7 @@
  * visits every box sharing the query's x-range (a column of 10 000 stars:
  * all of them).
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -135,7 +136,16 @@ static int overlaps(const double *a, const double *q)
     return a[0] <= q[2] && q[0] <= a[2] && a[1] <= q[3] && q[1] <= a[3];
 }
 
-int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void *ctx, size_t id), void *ctx)
+/* Box a within r of point p (r > 0: its distance below r). */
+static int near(const double *a, const double *p, double r)
+{
+    double dx = fmax(0.0, fmax(a[0] - p[0], p[0] - a[2])), dy = fmax(0.0, fmax(a[1] - p[1], p[1] - a[3]));
+    return dx * dx + dy * dy < r * r;
+}
+
+/* The walk of both queries: into every node whose box passes the test
+ * (r < 0: overlaps the box q; else within r of the point q). */
+static int walk(const kerf__boxtree *t, const double *q, double r, int (*fn)(void *ctx, size_t id), void *ctx)
 {
     /* (level, node) pairs still to visit: at most FAN per level */
     size_t stack_lv[40 * KERF_BOXTREE_FAN], stack_k[40 * KERF_BOXTREE_FAN], top = 0;
@@ -144,10 +154,11 @@ int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void 
     stack_k[top++] = 0;
     while (top > 0) {
         size_t lv = stack_lv[--top], k = stack_k[top], first, last, c;
-        if (!overlaps(t->box + 4 * (t->start[lv] + k), q)) continue;
+        const double *b = t->box + 4 * (t->start[lv] + k);
+        if (r < 0 ? !overlaps(b, q) : !near(b, q, r)) continue;
         if (lv == 0) {
-            int r = fn(ctx, t->order[k]);
-            if (r) return r;
+            int res = fn(ctx, t->order[k]);
+            if (res) return res;
             continue;
         }
         first = k * KERF_BOXTREE_FAN;
@@ -159,6 +170,17 @@ int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void 
         }
     }
     return 0;
+}
+
+int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void *ctx, size_t id), void *ctx)
+{
+    return walk(t, q, -1.0, fn, ctx);
+}
+
+int kerf__boxtree_near(const kerf__boxtree *t, const double *p, double r, int (*fn)(void *ctx, size_t id), void *ctx)
+{
+    if (!(r > 0)) return 0;
+    return walk(t, p, r, fn, ctx);
 }
 
 typedef struct {

@@ -209,9 +209,23 @@ void kerf__boxtree_free(kerf__boxtree *t);
 /* fn(ctx, id) for every box that overlaps q (closed boxes), in tree order,
  * until fn returns nonzero: that value is returned (else 0). */
 int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void *ctx, size_t id), void *ctx);
+/* The same for every box nearer than r to the point p (a node farther is
+ * not entered: a query of a disc, where the box about it visits every node
+ * of its corners). */
+int kerf__boxtree_near(const kerf__boxtree *t, const double *p, double r, int (*fn)(void *ctx, size_t id), void *ctx);
 /* The ids j > i of the boxes that overlap q, ascending, into out (room for
  * every box): each pair of a set once, in a sweep's order.  Their count. */
 size_t kerf__boxtree_after(const kerf__boxtree *t, const double *q, size_t i, size_t *out);
+
+/* Closed polygons (points pts[2 first[i]] .. for polygon i < n, up to
+ * first[i + 1]; each closes from its last point to its first) and the
+ * parity of the number of them that wind about a point (rings.c: a box tree
+ * of their edges in chunks; O(log n + the edges near the ray) per point).
+ * pts and first stay the caller's.  NULL when out of memory. */
+typedef struct kerf__rings kerf__rings;
+kerf__rings *kerf__rings_new(const double *pts, const size_t *first, size_t n, const kerf_allocator *alloc);
+void kerf__rings_free(kerf__rings *x);
+int kerf__rings_parity(kerf__rings *x, const double *q);
 
 /* Box b (x0, y0, x1, y1) grown by g on every side, into out (may be b). */
 void kerf__box_grown(const double *b, double g, double *out);

@@ -1700,13 +1700,11 @@ static int closer_hit(void *ctx, size_t k)
 static int input_closer(const input_index *ix, const double *q, double r)
 {
     closer_query c;
-    double box[4];
     if (!(r > 0)) return 0;
     c.ix = ix;
     c.q = q;
     c.r = r;
-    kerf__box_about(q, r, box);
-    return kerf__boxtree_query(ix->tree, box, closer_hit, &c);
+    return kerf__boxtree_near(ix->tree, q, r, closer_hit, &c);
 }
 
 static int cmp_jshape(const void *x, const void *y)
@@ -4548,27 +4546,21 @@ static int has_open_chain(const kerf_region *region)
     return 0;
 }
 
-/* The closed loops of a region in a box tree, for the parity of the loops
- * winding about a point (in_closed_region), each flattened once as kerf__winding()
- * samples it (KERF_NEST_SAMPLES points a segment; a line its end point
- * only, which crosses a ray as its samples do): the test costs no
- * evaluations. */
+/* The closed loops of a region for the parity of the loops winding about a
+ * point (in_closed_region), each flattened once as kerf__winding() samples
+ * it (KERF_NEST_SAMPLES points a segment; a line its end point only, which
+ * crosses a ray as its samples do), in a kerf__rings: the test costs no
+ * evaluations, and only the edges near the point's ray. */
 typedef struct {
-    const kerf_region *region;
-    kerf__boxtree *tree;
-    size_t *loop;  /* per box: the loop */
-    size_t *first; /* per box: its polygon's points pts[first[k] .. first[k + 1]) */
+    kerf__rings *rings;
+    size_t *first; /* per polygon: its points pts[first[k] .. first[k + 1]) */
     double *pts;
-    const double *q;
-    int count;
 } closed_index;
 
 static int closed_index_build(closed_index *x, const kerf_region *region, const kerf_allocator *alloc)
 {
     size_t i, k, n = 0, total = 0, m = 0;
-    double *boxes = (double *)kerf__alloc(alloc, (region->count ? region->count : 1) * 4 * sizeof(double));
     memset(x, 0, sizeof *x);
-    x->region = region;
     for (i = 0; i < region->count; ++i)
         if (kerf_curve_is_closed(region->loops[i]))
             for (k = 0; k < kerf_curve_segment_count(region->loops[i]); ++k) {
@@ -4576,76 +4568,41 @@ static int closed_index_build(closed_index *x, const kerf_region *region, const 
                 kerf_curve_segment(region->loops[i], k, &s, NULL, NULL, NULL);
                 total += s.degree == 1 && !s.weights ? 1 : KERF_NEST_SAMPLES;
             }
-    x->loop = (size_t *)kerf__alloc(alloc, (region->count ? region->count : 1) * sizeof(size_t));
     x->first = (size_t *)kerf__alloc(alloc, (region->count + 1) * sizeof(size_t));
     x->pts = (double *)kerf__alloc(alloc, (total ? total : 1) * 2 * sizeof(double));
-    if (boxes && x->loop && x->first && x->pts) {
-        for (i = 0; i < region->count; ++i) {
-            const kerf_curve *c = region->loops[i];
-            size_t ns = kerf_curve_segment_count(c);
-            if (!kerf_curve_is_closed(c)) continue;
-            loop_box(c, boxes + 4 * n);
-            x->loop[n] = i;
-            x->first[n] = m;
-            for (k = 0; k < ns; ++k) {
-                kerf_bezier s;
-                int j, count;
-                kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
-                count = s.degree == 1 && !s.weights ? 1 : KERF_NEST_SAMPLES;
-                for (j = 1; j <= count; ++j) kerf__eval_point(&s, (double)j / count, x->pts + 2 * m++);
-            }
-            /* (the last point closes the loop exactly, as kerf__winding() does) */
-            {
-                kerf_bezier s0;
-                kerf_curve_segment(c, 0, &s0, NULL, NULL, NULL);
-                kerf__eval_point(&s0, 0.0, x->pts + 2 * (m - 1));
-            }
-            ++n;
-        }
+    if (!x->first || !x->pts) return -1;
+    for (i = 0; i < region->count; ++i) {
+        const kerf_curve *c = region->loops[i];
+        size_t ns = kerf_curve_segment_count(c);
+        kerf_bezier s0;
+        if (!kerf_curve_is_closed(c)) continue;
         x->first[n] = m;
-        x->tree = kerf__boxtree_new(boxes, n, alloc);
+        for (k = 0; k < ns; ++k) {
+            kerf_bezier s;
+            int j, count;
+            kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
+            count = s.degree == 1 && !s.weights ? 1 : KERF_NEST_SAMPLES;
+            for (j = 1; j <= count; ++j) kerf__eval_point(&s, (double)j / count, x->pts + 2 * m++);
+        }
+        /* (the last point closes the loop exactly, as kerf__winding() does) */
+        kerf_curve_segment(c, 0, &s0, NULL, NULL, NULL);
+        kerf__eval_point(&s0, 0.0, x->pts + 2 * (m - 1));
+        ++n;
     }
-    kerf__free(alloc, boxes);
-    return x->tree ? 0 : -1;
+    x->first[n] = m;
+    x->rings = kerf__rings_new(x->pts, x->first, n, alloc);
+    return x->rings ? 0 : -1;
 }
 
 static void closed_index_free(closed_index *x, const kerf_allocator *alloc)
 {
-    kerf__boxtree_free(x->tree);
-    kerf__free(alloc, x->loop);
+    kerf__rings_free(x->rings);
     kerf__free(alloc, x->first);
     kerf__free(alloc, x->pts);
 }
 
-static int winds_about(void *ctx, size_t id)
-{
-    closed_index *x = (closed_index *)ctx;
-    const double *q = x->q, *P = x->pts + 2 * x->first[id];
-    size_t k, m = x->first[id + 1] - x->first[id];
-    int w = 0;
-    for (k = 0; k < m; ++k) {
-        const double *prev = P + 2 * ((k + m - 1) % m), *p = P + 2 * k;
-        if (prev[1] <= q[1]) {
-            if (p[1] > q[1] && (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) > 0) ++w;
-        } else if (p[1] <= q[1] && (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) < 0) {
-            --w;
-        }
-    }
-    if (w != 0) ++x->count;
-    return 0;
-}
-
 /* Whether an odd number of the region's closed loops wind about q. */
-static int in_closed_region(closed_index *x, const double *q)
-{
-    double box[4];
-    box[0] = box[2] = q[0];
-    box[1] = box[3] = q[1];
-    x->q = q;
-    x->count = 0;
-    kerf__boxtree_query(x->tree, box, winds_about, x);
-    return x->count & 1;
-}
+static int in_closed_region(closed_index *x, const double *q) { return kerf__rings_parity(x->rings, q); }
 
 /* Drop the closed loops of r that lie on the wrong side of the input:
  * every point of the offset's boundary lies outside the closed loops'
