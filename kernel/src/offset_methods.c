@@ -1039,10 +1039,17 @@ int kerf__offset_exact(const kerf__prog *P, double a, double b, kerf__oseg *out)
         by = qm[1] / qm[2];
         cx = q1[0] / q1[2];
         cy = q1[1] / q1[2];
-        den = 2.0 * (ax * (by - cy) + bx * (cy - ay) + cx * (ay - by));
-        if (fabs(den) < 1e-14 * (scale * scale + 1e-300)) return 0;
-        C[0] = ((ax * ax + ay * ay) * (by - cy) + (bx * bx + by * by) * (cy - ay) + (cx * cx + cy * cy) * (ay - by)) / den;
-        C[1] = ((ax * ax + ay * ay) * (cx - bx) + (bx * bx + by * by) * (ax - cx) + (cx * cx + cy * cy) * (bx - ax)) / den;
+        /* (the circumcentre relative to the first point: from the
+         * coordinates themselves its rounding grows with their square, and
+         * an arc of radius 3 at 450 from the origin failed the identity) */
+        bx -= ax;
+        by -= ay;
+        cx -= ax;
+        cy -= ay;
+        den = 2.0 * (bx * cy - by * cx);
+        if (fabs(den) < 1e-14 * (bx * bx + by * by + cx * cx + cy * cy + 1e-300)) return 0;
+        C[0] = ax + ((bx * bx + by * by) * cy - (cx * cx + cy * cy) * by) / den;
+        C[1] = ay + ((cx * cx + cy * cy) * bx - (bx * bx + by * by) * cx) / den;
         R2 = (ax - C[0]) * (ax - C[0]) + (ay - C[1]) * (ay - C[1]);
         for (i = 0; i <= n; ++i) {
             fx[i] = P->h[3 * i] - C[0] * P->h[3 * i + 2];
@@ -1053,8 +1060,12 @@ int kerf__offset_exact(const kerf__prog *P, double a, double b, kerf__oseg *out)
         kerf__bern_mul(n, fy, n, fy, sy);
         kerf__bern_mul(n, ww, n, ww, sw);
         for (i = 0; i <= 2 * n; ++i) mx = fmax(mx, fabs(R2 * sw[i]));
+        /* relative, and no finer than the rounding of the coordinates
+         * themselves: |A - C w|^2 carries 2 R w eps |A| of it (an arc of
+         * radius 3 at 44 445 from the origin has 1e-11 of it) */
+        mx = KERF_OFF_EXACT_TOL * mx + 32.0 * DBL_EPSILON * scale * sqrt(R2) * (mx / (R2 > 0 ? R2 : 1.0));
         for (i = 0; i <= 2 * n; ++i)
-            if (fabs(sx[i] + sy[i] - R2 * sw[i]) > KERF_OFF_EXACT_TOL * mx) return 0;
+            if (fabs(sx[i] + sy[i] - R2 * sw[i]) > mx) return 0;
         kerf__offset_data(P, 0.5, &o);
         f = (sqrt(R2) + (o.kr > 0 ? 1.0 : -1.0) * P->d) / sqrt(R2);
         out->degree = n;

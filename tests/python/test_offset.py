@@ -35,6 +35,23 @@ def test_arc_offsets_are_exact(method):
         np.testing.assert_allclose(np.hypot(p[:, 0], p[:, 1]), 2.0 + d, atol=1e-13)
 
 
+@pytest.mark.parametrize("far", [450.0, 44445.0, 4.4e6])
+def test_a_small_arc_far_from_the_origin_is_still_exact(far):
+    # the circle test's centre was computed from the coordinates themselves
+    # and its rounding grew with their square: a radius-3 arc at 450 from
+    # the origin was approximated (4.6e-4 off, and a trimmed circle in 5 to
+    # 8 segments instead of 4)
+    c = kerf.Curve([arc(far, far, 3.0, 0.1, 1.6)])
+    for d in (-1.0, 0.5):
+        r = c.offset(d, tol=1e-3)
+        assert len(r.curve) == 1 and r.error == 0.0
+        p = r.curve.eval(np.linspace(0, 1, 11))
+        np.testing.assert_allclose(np.hypot(p[:, 0] - far, p[:, 1] - far), 3.0 + d, atol=1e-15 * far * 64)
+    ring = kerf.Curve([arc(far, far, 3.0, k * math.pi / 2, (k + 1) * math.pi / 2) for k in range(4)], closed=True)
+    out = kerf.offset_region([ring], 0.5, tol=1e-3)
+    assert [len(o) for o in out] == [4]
+
+
 def test_lines_are_exact():
     c = kerf.Curve([kerf.Bezier([[0, 0], [1, 1], [3, 3], [4, 4]])])
     r = c.offset(0.5, tol=1e-10)

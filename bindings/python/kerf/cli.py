@@ -217,17 +217,27 @@ def _fills_for(args, dr):
     return [r for _, r in fills], [p for p, _ in fills]
 
 
+# Results listed one per line at most this many (then a summary line): a
+# drawing of 20 000 shapes printed 20 000 lines.
+LIST_MAX = 20
+
+
 def _offset_raw(args, chains):
     """--raw: every chain offset on its own, untrimmed."""
-    results = []
+    results, worst = [], 0.0
     for i, chain in enumerate(_progress(chains, len(chains), "offset")):
         r = chain.offset(args.d, tol=args.tol, method=args.method)
         line = (f"  [{i}] {len(r.curve)} segments, {r.curve.control_points} control points, "
                 f"achieved error {r.error:.3g} (tol {args.tol:g}, method {args.method})")
         if args.check:
             line += f", independent check {chain.offset_error(args.d, r.curve):.3g}"
-        print(line)
+        if i < LIST_MAX:
+            print(line)
+        worst = max(worst, r.error)
         results.append(r.curve)
+    if len(results) > LIST_MAX:
+        print(f"  ... {len(results) - LIST_MAX} more; in all {sum(len(r) for r in results)} segments, "
+              f"the largest achieved error {worst:.3g}")
     return results
 
 
@@ -246,8 +256,12 @@ def _offset_trimmed(args, dr):
         print(f"  open chains: {n_open}, {what}")
     print(f"  trimmed: {len(results)} loop{'s' if len(results) != 1 else ''} "
           f"(join {args.join}, tol {args.tol:g}" + (f", fillet {args.fillet:g}" if args.fillet else "") + ")")
-    for i, r in enumerate(results):
+    for i, r in enumerate(results[:LIST_MAX]):
         print(f"  [{i}] {len(r)} segments, {r.control_points} control points, {'closed' if r.closed else 'open'}")
+    if len(results) > LIST_MAX:
+        print(f"  ... {len(results) - LIST_MAX} more; in all {sum(len(r) for r in results)} segments, "
+              f"{sum(r.control_points for r in results)} control points, "
+              f"{sum(1 for r in results if r.closed)} closed")
     return results
 
 

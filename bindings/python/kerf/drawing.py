@@ -84,12 +84,17 @@ class Drawing:
             self.fills = [self.fills[i] for i in indices]
 
     def size(self):
-        """The diagonal of the chains' box (1 for an empty drawing)."""
+        """The diagonal of the chains' box (1 for an empty drawing), kept
+        until the chains change (it is asked for at every step)."""
+        key = tuple(map(id, self.chains))
+        if getattr(self, "_size", None) is not None and self._size[0] == key:
+            return self._size[1]
         if not self.chains:
             return 1.0
         lo = np.min([c.bbox()[0] for c in self.chains], axis=0)
         hi = np.max([c.bbox()[1] for c in self.chains], axis=0)
-        return float(np.hypot(*(hi - lo))) or 1.0
+        self._size = (key, float(np.hypot(*(hi - lo))) or 1.0)
+        return self._size[1]
 
     def skipped_message(self):
         """One line that counts what was left out, by kind, with some names;
@@ -229,18 +234,22 @@ def _drop_copies(dr, eps):
     with its transform rounded apart) are kept once, with a note: a copy
     would nest in its original and make it a hole, or cross it."""
     closed = [i for i, c in enumerate(dr.chains) if c.closed]
-    boxes = {i: np.concatenate(dr.chains[i].bbox()) for i in closed}
-    order = sorted(closed, key=lambda i: boxes[i][0])
-    gone = set()
-    for a, i in enumerate(order):
-        if i in gone:
-            continue
-        for j in order[a + 1:]:
-            if boxes[j][0] > boxes[i][0] + eps:
+    boxes = {i: np.concatenate(dr.chains[i].bbox()).tolist() for i in closed}
+    # a copy's box lies within eps of its original's: hashed by the lower
+    # corner on a grid of cells of 2 eps, a copy is in the original's cell
+    # or a neighbour (a sweep over x compared every pair of a column)
+    cell = max(2.0 * eps, 1e-9 * dr.size())  # (any cell of at least 2 eps will do)
+    grid, gone = {}, set()
+    for i in closed:
+        b = boxes[i]
+        cx, cy = math.floor(b[0] / cell), math.floor(b[1] / cell)
+        for j in (j for x in (cx - 1, cx, cx + 1) for y in (cy - 1, cy, cy + 1) for j in grid.get((x, y), ())):
+            if max(abs(p - q) for p, q in zip(boxes[j], b)) <= eps and _same_chain(dr.chains[j], dr.chains[i], eps):
+                gone.add(i)
+                dr.notes.append(f"{dr.name}: {dr.labels[i]} repeats {dr.labels[j]} (within {eps:.3g}): offset once")
                 break
-            if j not in gone and np.abs(boxes[j] - boxes[i]).max() <= eps and _same_chain(dr.chains[i], dr.chains[j], eps):
-                gone.add(j)
-                dr.notes.append(f"{dr.name}: {dr.labels[j]} repeats {dr.labels[i]} (within {eps:.3g}): offset once")
+        else:
+            grid.setdefault((cx, cy), []).append(i)
     if gone:
         dr.keep([i for i in range(len(dr.chains)) if i not in gone])
 

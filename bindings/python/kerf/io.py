@@ -235,6 +235,19 @@ def _num(x):
     return int(x) if x.is_integer() and abs(x) < 2**53 else x
 
 
+def _nums(a):
+    """An array as nested lists for JSON, integers where every value is one
+    (as _num writes a single number): the per-value _num calls, and numpy's
+    reductions on arrays this small, were most of the time of writing 20 000
+    loops."""
+    rows = np.asarray(a, dtype=np.float64).tolist()
+    nested = bool(rows) and isinstance(rows[0], list)
+    flat = [v for r in rows for v in r] if nested else rows
+    if flat and all(v.is_integer() and -2**53 < v < 2**53 for v in flat):
+        return [[int(v) for v in r] for r in rows] if nested else [int(v) for v in rows]
+    return rows
+
+
 def to_json(curve):
     """The JSON value of one Curve, BSpline or Surface."""
     if hasattr(curve, "patches"):
@@ -251,9 +264,9 @@ def to_json(curve):
         return {"bspline": d}
     segs = []
     for s in curve.segments:
-        d = {"degree": s.degree, "points": [[_num(v) for v in p] for p in s.points]}
+        d = {"degree": s.degree, "points": _nums(s.points)}
         if s.weights is not None:
-            d["weights"] = [_num(w) for w in s.weights]
+            d["weights"] = _nums(s.weights)
         segs.append(d)
     d = {"segments": segs, "closed": curve.closed}
     if not np.array_equal(curve.params, np.arange(len(segs) + 1)):
@@ -285,9 +298,15 @@ def _pieces(curve):
 
 
 def dumps(curves, indent=None):
+    """JSON text of the curves: one curve as itself, several as {"loops":
+    [...]}.  With indent, several are written one compact curve per line
+    (json's C encoder; its indenting one is pure Python, 4x slower)."""
     curves = [p for c in curves for p in _pieces(c)]
-    value = to_json(curves[0]) if len(curves) == 1 else {"loops": [to_json(c) for c in curves]}
-    return json.dumps(value, indent=indent)
+    if len(curves) == 1:
+        return json.dumps(to_json(curves[0]), indent=indent)
+    if indent is None:
+        return json.dumps({"loops": [to_json(c) for c in curves]})
+    return '{"loops": [\n' + ",\n".join(json.dumps(to_json(c)) for c in curves) + "\n]}"
 
 
 def dump_empty(path):

@@ -312,6 +312,24 @@ def _arc_segments(fr, a, where):
     return segs
 
 
+def _ellipse_segments(fr, el, where):
+    """A <circle> or <ellipse> as its four exact rational quarter arcs in mm,
+    straight from its centre, radii and transform (svgelements' path of four
+    arcs, each taken apart again, cost 30 times as much: 20 000 circles took
+    most of a minute); None when a radius is not positive."""
+    rx, ry = float(el.rx), float(el.ry)
+    if not (rx > 0 and ry > 0 and math.isfinite(rx) and math.isfinite(ry)):
+        return None
+    M = el.transform
+    cx, cy = float(el.cx), float(el.cy)
+    c = fr.pt(M.point_in_matrix_space((cx, cy)), where)
+    u = fr.pt(M.point_in_matrix_space((cx + rx, cy)), where) - c
+    v = fr.pt(M.point_in_matrix_space((cx, cy + ry)), where) - c
+    if abs(u[0] * v[1] - u[1] * v[0]) <= 1e-300:
+        return None
+    return _arcs.ellipse_arc(c, u, v, 0.0, 2 * math.pi)
+
+
 _NOT_GEOMETRY = {"text": "text", "image": "image", "foreignObject": "foreignObject", "video": "video",
                  "audio": "audio", "canvas": "canvas", "iframe": "iframe"}
 _SHAPES = ("path", "rect", "circle", "ellipse", "line", "polyline", "polygon")
@@ -527,10 +545,13 @@ def read_svg(source, layers=None):
         shape = shapes
         shapes += 1
         where = f"{name}: {label}"
+        ring = _ellipse_segments(fr, el, where) if isinstance(el, (se.Circle, se.Ellipse)) else None
         try:
-            path = se.Path(el)
-            path.reify()
-            segments = list(path)
+            segments = []
+            if ring is None:
+                path = se.Path(el)
+                path.reify()
+                segments = list(path)
         except Exception as e:  # svgelements raises assorted errors on bad data
             raise SVGError(f"{where}: cannot be parsed ({e})") from None
         cur, closed, drawn = [], False, False
@@ -552,6 +573,8 @@ def read_svg(source, layers=None):
                 layer_of.append(layer)
             cur = []
 
+        if ring is not None:
+            cur, closed, drawn = ring, True, True
         for s in segments:
             if isinstance(s, se.Move):
                 flush()
