@@ -136,16 +136,50 @@ static int overlaps(const double *a, const double *q)
     return a[0] <= q[2] && q[0] <= a[2] && a[1] <= q[3] && q[1] <= a[3];
 }
 
-/* Box a within r of point p (r > 0: its distance below r). */
-static int near(const double *a, const double *p, double r)
+/* The node tests of the walks: a box query, a disc, a ray. */
+typedef struct {
+    const double *q; /* box: the query box; disc: the centre; ray: its origin */
+    double r;        /* disc: the radius */
+    double dir[2];   /* ray: its direction (unit) */
+    double tmin;     /* ray: where it starts along dir (may be < 0) */
+    int kind;        /* 0 box, 1 disc, 2 ray */
+} probe;
+
+static int ray_meets(const double *a, const probe *pr)
 {
-    double dx = fmax(0.0, fmax(a[0] - p[0], p[0] - a[2])), dy = fmax(0.0, fmax(a[1] - p[1], p[1] - a[3]));
-    return dx * dx + dy * dy < r * r;
+    double lo = pr->tmin, hi = HUGE_VAL;
+    int k;
+    for (k = 0; k < 2; ++k) {
+        double o = pr->q[k], d = pr->dir[k];
+        if (d == 0.0) {
+            if (o < a[k] || o > a[k + 2]) return 0;
+        } else {
+            double t0 = (a[k] - o) / d, t1 = (a[k + 2] - o) / d;
+            if (t0 > t1) {
+                double t = t0;
+                t0 = t1;
+                t1 = t;
+            }
+            if (t0 > lo) lo = t0;
+            if (t1 < hi) hi = t1;
+            if (lo > hi) return 0;
+        }
+    }
+    return 1;
 }
 
-/* The walk of both queries: into every node whose box passes the test
- * (r < 0: overlaps the box q; else within r of the point q). */
-static int walk(const kerf__boxtree *t, const double *q, double r, int (*fn)(void *ctx, size_t id), void *ctx)
+static int passes(const double *a, const probe *pr)
+{
+    if (pr->kind == 0) return overlaps(a, pr->q);
+    if (pr->kind == 1) {
+        double dx = fmax(0.0, fmax(a[0] - pr->q[0], pr->q[0] - a[2])), dy = fmax(0.0, fmax(a[1] - pr->q[1], pr->q[1] - a[3]));
+        return dx * dx + dy * dy < pr->r * pr->r;
+    }
+    return ray_meets(a, pr);
+}
+
+/* Every leaf whose box passes the probe, walking only into nodes that do. */
+static int walk(const kerf__boxtree *t, const probe *pr, int (*fn)(void *ctx, size_t id), void *ctx)
 {
     /* (level, node) pairs still to visit: at most FAN per level */
     size_t stack_lv[40 * KERF_BOXTREE_FAN], stack_k[40 * KERF_BOXTREE_FAN], top = 0;
@@ -154,8 +188,7 @@ static int walk(const kerf__boxtree *t, const double *q, double r, int (*fn)(voi
     stack_k[top++] = 0;
     while (top > 0) {
         size_t lv = stack_lv[--top], k = stack_k[top], first, last, c;
-        const double *b = t->box + 4 * (t->start[lv] + k);
-        if (r < 0 ? !overlaps(b, q) : !near(b, q, r)) continue;
+        if (!passes(t->box + 4 * (t->start[lv] + k), pr)) continue;
         if (lv == 0) {
             int res = fn(ctx, t->order[k]);
             if (res) return res;
@@ -174,13 +207,34 @@ static int walk(const kerf__boxtree *t, const double *q, double r, int (*fn)(voi
 
 int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void *ctx, size_t id), void *ctx)
 {
-    return walk(t, q, -1.0, fn, ctx);
+    probe pr;
+    memset(&pr, 0, sizeof pr);
+    pr.q = q;
+    return walk(t, &pr, fn, ctx);
 }
 
 int kerf__boxtree_near(const kerf__boxtree *t, const double *p, double r, int (*fn)(void *ctx, size_t id), void *ctx)
 {
+    probe pr;
     if (!(r > 0)) return 0;
-    return walk(t, p, r, fn, ctx);
+    memset(&pr, 0, sizeof pr);
+    pr.q = p;
+    pr.r = r;
+    pr.kind = 1;
+    return walk(t, &pr, fn, ctx);
+}
+
+int kerf__boxtree_ray(const kerf__boxtree *t, const double *p, const double *dir, double tmin,
+                      int (*fn)(void *ctx, size_t id), void *ctx)
+{
+    probe pr;
+    memset(&pr, 0, sizeof pr);
+    pr.q = p;
+    pr.dir[0] = dir[0];
+    pr.dir[1] = dir[1];
+    pr.tmin = tmin;
+    pr.kind = 2;
+    return walk(t, &pr, fn, ctx);
 }
 
 typedef struct {

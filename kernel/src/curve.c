@@ -208,6 +208,19 @@ kerf_status kerf_curve_segment(const kerf_curve *curve, size_t i, kerf_bezier *o
     return kerf__done(report, KERF_OK);
 }
 
+size_t kerf__curve_locate(const kerf_curve *c, double t)
+{
+    size_t lo = 0, hi = c->count - 1; /* the answer lies in [lo, hi] */
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (t <= c->params[mid + 1])
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    return lo;
+}
+
 static size_t max_degree(const kerf_curve *c)
 {
     size_t i, p = 1;

@@ -126,6 +126,9 @@ kerf_status kerf__lsq_core(size_t rows, size_t cols, const double *a, size_t rhs
 size_t kerf__bspline_span_bezier(const kerf_bspline *s, double t, double *h, double *a,
                                  double *b);
 
+/* The segment of a curve that chain parameter t falls in: the first i with
+ * t <= params[i + 1] (the last segment past the end), by bisection. */
+size_t kerf__curve_locate(const kerf_curve *c, double t);
 /* Replace a curve's parameter breaks (count + 1 increasing values). */
 void kerf__curve_set_params(kerf_curve *c, const double *params);
 /* The largest magnitude of a curve's control point coordinates (the
@@ -213,6 +216,10 @@ int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void 
  * not entered: a query of a disc, where the box about it visits every node
  * of its corners). */
 int kerf__boxtree_near(const kerf__boxtree *t, const double *p, double r, int (*fn)(void *ctx, size_t id), void *ctx);
+/* The same for every box the ray p + t dir, t >= tmin, meets (closed
+ * boxes, slab test). */
+int kerf__boxtree_ray(const kerf__boxtree *t, const double *p, const double *dir, double tmin,
+                      int (*fn)(void *ctx, size_t id), void *ctx);
 /* The ids j > i of the boxes that overlap q, ascending, into out (room for
  * every box): each pair of a set once, in a sweep's order.  Their count. */
 size_t kerf__boxtree_after(const kerf__boxtree *t, const double *q, size_t i, size_t *out);

@@ -70,12 +70,8 @@ static int near_chain(const kerf_curve *c, const double *q, double r)
 
 double kerf__chain_locate(const kerf_curve *c, double t, kerf_bezier *s)
 {
-    size_t i, n = kerf_curve_segment_count(c);
     double a = 0, b = 1;
-    for (i = 0; i < n; ++i) {
-        kerf_curve_segment(c, i, s, &a, &b, NULL);
-        if (t <= b || i + 1 == n) break;
-    }
+    kerf_curve_segment(c, kerf__curve_locate(c, t), s, &a, &b, NULL);
     t = b > a ? (t - a) / (b - a) : 0.0;
     return t < 0 ? 0.0 : (t > 1 ? 1.0 : t);
 }

@@ -2125,8 +2125,8 @@ static int part_of(const kerf_curve *c, size_t i, double a, double b, double *pt
 static double part_extent(const kerf_curve *c, double a, double b)
 {
     double box[4] = BOX_EMPTY, pts[(KERF_MAX_DEGREE + 1) * 2], w[KERF_MAX_DEGREE + 1];
-    size_t i;
-    for (i = 0; i < kerf_curve_segment_count(c); ++i) {
+    size_t i, last = kerf__curve_locate(c, b);
+    for (i = kerf__curve_locate(c, a); i <= last; ++i) {
         int deg = part_of(c, i, a, b, pts, w);
         if (deg >= 0) box_add(box, pts, (size_t)deg + 1);
     }
@@ -3335,14 +3335,10 @@ static void chain_range(const kerf_curve *c, double *t0, double *t1)
  * runs along the joint's other segment. */
 static int at_joint(const kerf_curve *c, double t)
 {
-    size_t i, n = kerf_curve_segment_count(c);
-    for (i = 0; i < n; ++i) {
-        kerf_bezier s;
-        double a = 0, b = 1;
-        kerf_curve_segment(c, i, &s, &a, &b, NULL);
-        if (t <= b || i + 1 == n) return t - a < 1e-6 * (b - a) || b - t < 1e-6 * (b - a);
-    }
-    return 0;
+    kerf_bezier s;
+    double a = 0, b = 1;
+    kerf_curve_segment(c, kerf__curve_locate(c, t), &s, &a, &b, NULL);
+    return t - a < 1e-6 * (b - a) || b - t < 1e-6 * (b - a);
 }
 
 /* Point and unit tangent of closed chain c at chain parameter t. */
@@ -3378,40 +3374,121 @@ static int cuts_apart(const kerf_curve *c, double a, double b, double period, do
  * touches a segment (the caller tries another ray).  tg (not NULL): the
  * passes of c through m (within eps) are counted, into pass[0] where c runs
  * along tg there and into pass[1] where it runs against it. */
-static int ray_winding(const kerf_curve *c, const double *m, const double *n, double eps, int *unsure,
-                       const double *tg, int *pass)
+static int seg_ray(const kerf_bezier *sp, const double *m, const double *n, double eps, int *unsure,
+                   const double *tg, int *pass)
 {
-    size_t i, k, ns = kerf_curve_segment_count(c);
-    int w = 0;
-    for (i = 0; i < ns; ++i) {
-        kerf_bezier s;
-        double cy[KERF_MAX_DEGREE + 1], roots[2 * KERF_MAX_DEGREE + 2];
-        size_t cnt = 0;
-        int pos = 1, neg = 1, ahead = 0;
-        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
-        for (k = 0; k <= s.degree; ++k) {
-            double dx = s.points[2 * k] - m[0], dy = s.points[2 * k + 1] - m[1];
-            double x = dx * n[0] + dy * n[1], y = -dx * n[1] + dy * n[0];
-            cy[k] = (s.weights ? s.weights[k] : 1.0) * y;
-            pos = pos && cy[k] > 0;
-            neg = neg && cy[k] < 0;
-            ahead = ahead || x > eps;
-        }
-        if (pos || neg || (!ahead && !tg)) continue; /* the convex hull misses the ray */
-        if (kerf_bernstein_roots(s.degree, cy, 1e-13, roots, sizeof roots / sizeof roots[0], &cnt, NULL) != KERF_OK)
-            continue;
-        for (k = 0; k < cnt; ++k) {
-            double D[6], x, dy;
-            kerf_bezier_deriv(&s, 1, roots[k], D, NULL);
-            x = (D[0] - m[0]) * n[0] + (D[1] - m[1]) * n[1];
-            dy = -D[2] * n[1] + D[3] * n[0];
-            if (tg && fabs(x) <= eps) ++pass[D[2] * tg[0] + D[3] * tg[1] > 0 ? 0 : 1]; /* c passes through m */
-            if (!(x > eps)) continue;
-            if (roots[k] < 1e-9 || roots[k] > 1.0 - 1e-9 || fabs(dy) <= 1e-9 * hypot(D[2], D[3])) *unsure = 1;
-            w += dy > 0 ? 1 : -1;
-        }
+    const kerf_bezier s = *sp;
+    double cy[KERF_MAX_DEGREE + 1], roots[2 * KERF_MAX_DEGREE + 2];
+    size_t cnt = 0, k;
+    int pos = 1, neg = 1, ahead = 0, w = 0;
+    for (k = 0; k <= s.degree; ++k) {
+        double dx = s.points[2 * k] - m[0], dy = s.points[2 * k + 1] - m[1];
+        double x = dx * n[0] + dy * n[1], y = -dx * n[1] + dy * n[0];
+        cy[k] = (s.weights ? s.weights[k] : 1.0) * y;
+        pos = pos && cy[k] > 0;
+        neg = neg && cy[k] < 0;
+        ahead = ahead || x > eps;
+    }
+    if (pos || neg || (!ahead && !tg)) return 0; /* the convex hull misses the ray */
+    if (kerf_bernstein_roots(s.degree, cy, 1e-13, roots, sizeof roots / sizeof roots[0], &cnt, NULL) != KERF_OK)
+        return 0;
+    for (k = 0; k < cnt; ++k) {
+        double D[6], x, dy;
+        kerf_bezier_deriv(&s, 1, roots[k], D, NULL);
+        x = (D[0] - m[0]) * n[0] + (D[1] - m[1]) * n[1];
+        dy = -D[2] * n[1] + D[3] * n[0];
+        if (tg && fabs(x) <= eps) ++pass[D[2] * tg[0] + D[3] * tg[1] > 0 ? 0 : 1]; /* c passes through m */
+        if (!(x > eps)) continue;
+        if (roots[k] < 1e-9 || roots[k] > 1.0 - 1e-9 || fabs(dy) <= 1e-9 * hypot(D[2], D[3])) *unsure = 1;
+        w += dy > 0 ? 1 : -1;
     }
     return w;
+}
+
+/* The loops' segments in a box tree of their control boxes (grown by the
+ * query's eps), for the winding numbers along a ray (windings_at) without a
+ * pass over every segment of every loop: the side test of the pieces of
+ * one long self-crossing loop was quadratic (a path of 200 000 segments:
+ * most of a minute).  A segment whose box the ray from m - eps n misses
+ * neither crosses it ahead of m nor passes through m, so the sums are
+ * ray_winding's. */
+typedef struct {
+    kerf__boxtree *tree;
+    size_t *loop, *seg; /* per box */
+    const kerf_region *region;
+    const double *m, *n, *tg;
+    double eps;
+    int *w, *pass; /* the query's: per loop its winding number, its passes along and against tg */
+    int unsure;
+} wind_index;
+
+static int wind_index_build(wind_index *x, const kerf_region *region, double eps, const kerf_allocator *alloc)
+{
+    size_t i, k, n = 0, b = 0;
+    double *boxes;
+    memset(x, 0, sizeof *x);
+    x->region = region;
+    x->eps = eps;
+    for (i = 0; i < region->count; ++i) n += kerf_curve_segment_count(region->loops[i]);
+    boxes = (double *)kerf__alloc(alloc, (n ? n : 1) * 4 * sizeof(double));
+    x->loop = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
+    x->seg = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
+    x->w = (int *)kerf__alloc(alloc, 3 * (region->count ? region->count : 1) * sizeof(int));
+    x->pass = x->w ? x->w + (region->count ? region->count : 1) : NULL;
+    if (boxes && x->loop && x->seg && x->w) {
+        for (i = 0; i < region->count; ++i)
+            for (k = 0; k < kerf_curve_segment_count(region->loops[i]); ++k, ++b) {
+                kerf_bezier s;
+                double *bx = boxes + 4 * b;
+                size_t j;
+                kerf_curve_segment(region->loops[i], k, &s, NULL, NULL, NULL);
+                bx[0] = bx[2] = s.points[0];
+                bx[1] = bx[3] = s.points[1];
+                for (j = 1; j <= s.degree; ++j) {
+                    bx[0] = fmin(bx[0], s.points[2 * j]);
+                    bx[1] = fmin(bx[1], s.points[2 * j + 1]);
+                    bx[2] = fmax(bx[2], s.points[2 * j]);
+                    bx[3] = fmax(bx[3], s.points[2 * j + 1]);
+                }
+                kerf__box_grown(bx, 2.0 * eps, bx);
+                x->loop[b] = i;
+                x->seg[b] = k;
+            }
+        x->tree = kerf__boxtree_new(boxes, n, alloc);
+    }
+    kerf__free(alloc, boxes);
+    return x->tree ? 0 : -1;
+}
+
+static void wind_index_free(wind_index *x, const kerf_allocator *alloc)
+{
+    kerf__boxtree_free(x->tree);
+    kerf__free(alloc, x->loop);
+    kerf__free(alloc, x->seg);
+    kerf__free(alloc, x->w);
+}
+
+static int wind_hit(void *ctx, size_t b)
+{
+    wind_index *x = (wind_index *)ctx;
+    size_t j = x->loop[b];
+    kerf_bezier s;
+    kerf_curve_segment(x->region->loops[j], x->seg[b], &s, NULL, NULL, NULL);
+    x->w[j] += seg_ray(&s, x->m, x->n, x->eps, &x->unsure, x->tg, x->pass + 2 * j);
+    return 0;
+}
+
+/* Every loop's winding number about m along the ray of direction n (ray_winding
+ * for all loops at once, into x->w; the passes through m into x->pass). */
+static void wind_all(wind_index *x, const double *m, const double *n, const double *tg)
+{
+    size_t nl = x->region->count;
+    memset(x->w, 0, 3 * (nl ? nl : 1) * sizeof(int));
+    x->m = m;
+    x->n = n;
+    x->tg = tg;
+    x->unsure = 0;
+    kerf__boxtree_ray(x->tree, m, n, -x->eps, wind_hit, x);
 }
 
 /* A union piece: loop `loop` from chain parameter a to b (b < a: wrapping
@@ -3427,10 +3504,12 @@ typedef struct {
  * loop's direction or (rev) against it. */
 static void append_parts(const kerf_curve *c, double a, double b, int rev, segcopy *sc, size_t *m)
 {
-    size_t n = kerf_curve_segment_count(c), k;
-    for (k = 0; k < n; ++k) {
+    /* (only the segments from a's to b's: a pass over all of them for each
+     * piece was quadratic on a long loop) */
+    size_t first = kerf__curve_locate(c, a), last = kerf__curve_locate(c, b), k;
+    for (k = first; k <= last; ++k) {
         double pts[(KERF_MAX_DEGREE + 1) * 2], w[KERF_MAX_DEGREE + 1];
-        size_t i = rev ? n - 1 - k : k;
+        size_t i = rev ? first + last - k : k;
         kerf_bezier s;
         int deg = part_of(c, i, a, b, pts, w), rat;
         if (deg < 0) continue;
@@ -3483,8 +3562,7 @@ static int set_has(const int *role, const fillset *fs, const int *w, size_t nl)
  * runs along tg, up where against it.
  * Returns 1 when a loop before i passes through p (the piece is that
  * loop's too). */
-static int windings_at(const kerf_region *region, size_t i, const double *p, const double *tg, double eps, int *wl,
-                       int *wr)
+static int windings_at(wind_index *x, size_t i, const double *p, const double *tg, int *wl, int *wr)
 {
     static const double turn[3] = { 0.3, -0.45, 0.7 };
     size_t j;
@@ -3493,11 +3571,12 @@ static int windings_at(const kerf_region *region, size_t i, const double *p, con
         double cs = cos(turn[r]), sn = sin(turn[r]), nv[2];
         nv[0] = -tg[1] * cs - tg[0] * sn; /* the left normal turned by turn[r] */
         nv[1] = tg[0] * cs - tg[1] * sn;
-        unsure = 0;
+        wind_all(x, p, nv, tg);
+        unsure = x->unsure;
         shared = 0;
-        for (j = 0; j < region->count; ++j) {
-            int pass[2] = { 0, 0 };
-            wl[j] = ray_winding(region->loops[j], p, nv, eps, &unsure, tg, pass);
+        for (j = 0; j < x->region->count; ++j) {
+            int *pass = x->pass + 2 * j;
+            wl[j] = x->w[j];
             if (j == i && pass[0] == 0) pass[0] = 1; /* (its own piece runs along tg) */
             wr[j] = wl[j] - pass[0] + pass[1];
             if (j < i && pass[0] + pass[1] > 0) shared = 1;
@@ -3512,9 +3591,10 @@ static int windings_at(const kerf_region *region, size_t i, const double *p, con
  * piece's often is), then off the middle.  Returns 0 when a loop before i
  * passes there too (the piece is that loop's as well, which stands for
  * it).  wind, windr: room for the loops' winding numbers. */
-static int piece_sides(const kerf_region *region, size_t i, double pa, double len, const int *role,
-                       const fillset *fs, double eps, int *wind, int *windr, int *fl, int *fr)
+static int piece_sides(wind_index *wx, size_t i, double pa, double len, const int *role, const fillset *fs,
+                       int *wind, int *windr, int *fl, int *fr)
 {
+    const kerf_region *region = wx->region;
     static const double probe[3] = { 0.5, 0.381966, 0.618034 };
     const kerf_curve *c = region->loops[i];
     double t0, t1, mid = 0.0, p[2], tg[2];
@@ -3526,7 +3606,7 @@ static int piece_sides(const kerf_region *region, size_t i, double pa, double le
         if (!at_joint(c, mid)) break;
     }
     chain_frame(c, mid, p, tg);
-    if (windings_at(region, i, p, tg, eps, wind, windr)) return 0;
+    if (windings_at(wx, i, p, tg, wind, windr)) return 0;
     *fl = set_has(role, fs, wind, region->count);
     *fr = set_has(role, fs, windr, region->count);
     return 1;
@@ -3550,7 +3630,9 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
     upiece *pc = NULL;
     kerf_curve **loops = NULL;
     segcopy sc;
+    wind_index wx;
     memset(&sc, 0, sizeof sc);
+    memset(&wx, 0, sizeof wx);
     *out = NULL;
     if (cuts) memset(cuts, 0, (nl ? nl : 1) * sizeof *cuts); /* (before any failure: the clean-up frees them) */
     if (!cuts || !boxes || !role || !wind) {
@@ -3566,6 +3648,10 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
      * shared stretches were found to itol, and two shapes' shared edge may
      * be 1e-8 apart where their transforms rounded differently) */
     eps = fmax(1e-9 * scale, itol);
+    if (wind_index_build(&wx, region, eps, alloc) != 0) {
+        fail = -1;
+        goto done;
+    }
     /* the crossings, as kerf_region_from_curves found that there are some */
     {
         xinglist xl = { NULL, 0, 0 };
@@ -3653,7 +3739,7 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
             double tg[2];
             int fl, fr;
             upiece u;
-            if (!piece_sides(region, i, pa, len, role, fs, eps, wind, windr, &fl, &fr) || fl == fr) continue;
+            if (!piece_sides(&wx, i, pa, len, role, fs, wind, windr, &fl, &fr) || fl == fr) continue;
             if (np == pcap) {
                 void *q = pc;
                 if (room_for_one(alloc, &q, np, &pcap, sizeof *pc, 16)) {
@@ -3690,7 +3776,7 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
                 double t0, t1;
                 int fl, fr;
                 chain_range(region->loops[i], &t0, &t1);
-                if (!piece_sides(region, i, t0, t1 - t0, role, fs, eps, wind, windr, &fl, &fr) || fl == fr) continue;
+                if (!piece_sides(&wx, i, t0, t1 - t0, role, fs, wind, windr, &fl, &fr) || fl == fr) continue;
                 rev = !fl;
             }
             if (copy_curve(region->loops[i], rev, alloc, &loops[nout]) != KERF_OK) {
@@ -3776,6 +3862,7 @@ done:
     kerf__free(alloc, boxes);
     kerf__free(alloc, role);
     kerf__free(alloc, wind);
+    wind_index_free(&wx, alloc);
     kerf__free(alloc, pc);
     kerf__free(alloc, pairs);
     return fail < 0 ? -1 : 0;

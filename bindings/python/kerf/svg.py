@@ -28,6 +28,7 @@ import re
 import numpy as np
 
 from . import arcs as _arcs
+from . import svgpath as _svgpath
 from .curves import Bezier, Curve
 
 __all__ = ["Picture", "save_svg", "load_svg", "SVGError"]
@@ -312,6 +313,61 @@ def _arc_segments(fr, a, where):
     return segs
 
 
+def _shape_segments(se, fr, el, where):
+    """A shape's segments in mm, as tuples: ("M",), ("Z",), ("L", p0, p1),
+    ("Q", p0, c, p1), ("C", p0, c1, c2, p1) (numpy points) and ("A", [its
+    exact rational pieces]); a path's from its data by kerf.svgpath, any
+    other shape's through svgelements' path of it."""
+    data = el.values.get(_KERF_D) if isinstance(el, se.Path) else None
+    if data is None:
+        path = se.Path(el)
+        path.reify()
+        return [_from_svgelements(se, fr, sg, where) for sg in path]
+    M = el.transform
+    a, b, c, d, e, f = float(M.a), float(M.b), float(M.c), float(M.d), float(M.e), float(M.f)
+
+    def pt(p):
+        return fr.pt((a * p[0] + c * p[1] + e, b * p[0] + d * p[1] + f), where)
+
+    out = []
+    for sg in _svgpath.segments(data):
+        kind = sg[0]
+        if kind in "MZ":
+            out.append((kind,))
+        elif kind == "A":
+            p0, p1, centre, u, v, t0, dt = sg[1:]
+            cm = pt(centre)
+            segs = _arcs.ellipse_arc(cm, pt((centre[0] + u[0], centre[1] + u[1])) - cm,
+                                     pt((centre[0] + v[0], centre[1] + v[1])) - cm, t0, dt)
+            q0, q1 = pt(p0), pt(p1)  # exact end points (the arc's own), so chains close without gaps
+            segs[0] = Bezier([q0, *segs[0].points[1:]], segs[0].weights)
+            segs[-1] = Bezier([*segs[-1].points[:-1], q1], segs[-1].weights)
+            out.append(("A", segs))
+        else:
+            out.append((kind, *[pt(p) for p in sg[1:]]))
+    return out
+
+
+def _from_svgelements(se, fr, s, where):
+    """One svgelements segment as _shape_segments' tuple."""
+    if isinstance(s, se.Move):
+        fr.pt(s.end, where)  # checked like every coordinate
+        return ("M",)
+    if isinstance(s, se.Close):
+        return ("Z",)
+    if isinstance(s, se.Line):
+        return ("L", fr.pt(s.start, where), fr.pt(s.end, where))
+    if isinstance(s, se.QuadraticBezier):
+        return ("Q", fr.pt(s.start, where), fr.pt(s.control, where), fr.pt(s.end, where))
+    if isinstance(s, se.CubicBezier):
+        return ("C", fr.pt(s.start, where), fr.pt(s.control1, where), fr.pt(s.control2, where), fr.pt(s.end, where))
+    if isinstance(s, se.Arc):
+        if float(np.linalg.norm(fr.pt(s.end, where) - fr.pt(s.start, where))) > 0:
+            return ("A", _arc_segments(fr, s, where))
+        return ("A", [])
+    return ("A", [])  # (nothing to draw)
+
+
 def _ellipse_segments(fr, el, where):
     """A <circle> or <ellipse> as its four exact rational quarter arcs in mm,
     straight from its centre, radii and transform (svgelements' path of four
@@ -335,6 +391,7 @@ _NOT_GEOMETRY = {"text": "text", "image": "image", "foreignObject": "foreignObje
 _SHAPES = ("path", "rect", "circle", "ellipse", "line", "polyline", "polygon")
 _KERF_LAYER = "data-kerf-layer"
 _KERF_NUM = "data-kerf-element"
+_KERF_D = "data-kerf-d"  # a path's data, kept from svgelements (kerf.svgpath reads it)
 
 
 def _local(tag):
@@ -462,6 +519,9 @@ def _prescan(root):
                     bad = path_data_error(el.get("d") or "")
                     if bad:
                         raise SVGError(f"{name_of(el, tag, k)}: {bad}")
+            if tag == "path":
+                el.set(_KERF_D, el.get("d") or "")
+                el.set("d", "")
         for ch in list(el):
             walk(ch, layer, hidden, in_defs)
 
@@ -519,7 +579,9 @@ def read_svg(source, layers=None):
             raise SVGError(f"{name}: no layer {unknown[0]!r} (the file's layers: "
                            f"{', '.join(map(repr, layer_names)) or 'none'})")
     try:
-        svg = se.SVG.parse(_io.StringIO(ET.tostring(root, encoding="unicode")), ppi=96.0)
+        # (transforms kept on the elements, not applied: a path's data comes
+        # to kerf.svgpath with its element's transform)
+        svg = se.SVG.parse(_io.StringIO(ET.tostring(root, encoding="unicode")), ppi=96.0, reify=False)
     except Exception as e:  # svgelements raises assorted errors on bad data
         raise SVGError(f"{name}: cannot be parsed ({e})") from None
     if not isinstance(svg, se.SVG):
@@ -547,11 +609,9 @@ def read_svg(source, layers=None):
         where = f"{name}: {label}"
         ring = _ellipse_segments(fr, el, where) if isinstance(el, (se.Circle, se.Ellipse)) else None
         try:
-            segments = []
-            if ring is None:
-                path = se.Path(el)
-                path.reify()
-                segments = list(path)
+            segments = [] if ring is not None else _shape_segments(se, fr, el, where)
+        except SVGError:
+            raise
         except Exception as e:  # svgelements raises assorted errors on bad data
             raise SVGError(f"{where}: cannot be parsed ({e})") from None
         cur, closed, drawn = [], False, False
@@ -576,12 +636,12 @@ def read_svg(source, layers=None):
         if ring is not None:
             cur, closed, drawn = ring, True, True
         for s in segments:
-            if isinstance(s, se.Move):
+            kind = s[0]
+            if kind == "M":
                 flush()
                 closed = False
-                fr.pt(s.end, where)  # checked like every coordinate
                 continue
-            if isinstance(s, se.Close):
+            if kind == "Z":
                 if cur:
                     gap = float(np.linalg.norm(cur[-1].points[-1] - cur[0].points[0]))
                     size = 1.0 + float(np.abs(cur[0].points[0]).max())
@@ -592,18 +652,13 @@ def read_svg(source, layers=None):
                 closed = False
                 continue
             drawn = True
-            if isinstance(s, se.Line):
-                p0, p1 = fr.pt(s.start, where), fr.pt(s.end, where)
-                if float(np.linalg.norm(p1 - p0)) > 0:
-                    cur.append(Bezier([p0, p1]))
-            elif isinstance(s, se.QuadraticBezier):
-                cur.append(Bezier([fr.pt(s.start, where), fr.pt(s.control, where), fr.pt(s.end, where)]))
-            elif isinstance(s, se.CubicBezier):
-                cur.append(Bezier([fr.pt(s.start, where), fr.pt(s.control1, where), fr.pt(s.control2, where),
-                                   fr.pt(s.end, where)]))
-            elif isinstance(s, se.Arc):
-                if float(np.linalg.norm(fr.pt(s.end, where) - fr.pt(s.start, where))) > 0:
-                    cur.extend(_arc_segments(fr, s, where))
+            if kind == "L":
+                if float(np.linalg.norm(s[2] - s[1])) > 0:
+                    cur.append(Bezier([s[1], s[2]]))
+            elif kind in "QC":
+                cur.append(Bezier(list(s[1:])))
+            elif kind == "A":
+                cur.extend(s[1])
             if cur:
                 # consecutive segments share their end points exactly
                 prev = cur[-2] if len(cur) > 1 else None
