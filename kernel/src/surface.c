@@ -1802,11 +1802,16 @@ static int mb_tri(mbuild *m, long a, long b, long c)
     return 0;
 }
 
+/* Points cut_polys makes room for before it knows how many there are
+ * (a search that finds more runs again with room for all). */
+#define KERF_SX_FIRST_CAP 8192
+
 /* Cut polygons in the parameter plane: the two pre-images of every
  * self-intersection curve joined into one loop. */
 typedef struct {
     double *xy; /* 2 per point */
     size_t *start, n, np;
+    kerf_status warn; /* the search's warning (it stopped early), else KERF_OK */
 } polys;
 
 static int inside_polys(const polys *P, double u, double v)
@@ -1887,17 +1892,29 @@ static kerf_status cut_polys(const kerf_patch *patch, double d, double step, con
 {
     size_t n = 0, i, k, np = 0;
     kerf_selfx_point *pts = NULL;
-    kerf_status st = kerf_patch_offset_self_intersect(patch, d, step, NULL, 0, &n, NULL);
+    size_t cap = KERF_SX_FIRST_CAP;
+    kerf_status st;
     memset(P, 0, sizeof *P);
-    if (st == KERF_OK && n == 0) return KERF_OK;
-    if (st != KERF_ERR_BUFFER) return st < 0 ? st : KERF_OK;
-    pts = (kerf_selfx_point *)kerf__alloc(a, n * sizeof *pts);
-    if (!pts) return KERF_ERR_NOMEM;
-    st = kerf_patch_offset_self_intersect(patch, d, step, pts, n, &n, NULL);
+    /* (room for most searches' points at once: asking for the count first
+     * ran every search twice) */
+    for (;;) {
+        pts = (kerf_selfx_point *)kerf__alloc(a, cap * sizeof *pts);
+        if (!pts) return KERF_ERR_NOMEM;
+        st = kerf_patch_offset_self_intersect(patch, d, step, pts, cap, &n, NULL);
+        if (st != KERF_ERR_BUFFER || n <= cap) break;
+        kerf__free(a, pts);
+        cap = n;
+    }
     if (st < 0) {
         kerf__free(a, pts);
         return st;
     }
+    if (n == 0) {
+        kerf__free(a, pts);
+        P->warn = st;
+        return KERF_OK;
+    }
+    P->warn = st; /* (the search stopped early: the mesh says so) */
     /* each curve: (s, t) forwards, then (u, v) backwards; a closed curve gives two loops */
     P->xy = (double *)kerf__alloc(a, 2 * n * 2 * sizeof(double));
     P->start = (size_t *)kerf__alloc(a, (2 * n + 2) * sizeof(size_t));
@@ -2042,7 +2059,7 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
     mbuild mb;
     polys P;
     leaves L;
-    kerf_status st = KERF_OK;
+    kerf_status st = KERF_OK, warn = KERF_OK;
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_ptr(out, 6, "out", report));
     *out = NULL;
@@ -2071,6 +2088,7 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
         /* the cut first: the adaptive refinement skips what it removes */
         st = cut_polys(patch, d, o.grid ? fmin(1.0 / 64.0, 0.5 / (double)o.grid) : 1.0 / 256.0, alloc, &P);
         if (st < 0) goto fail;
+        warn = P.warn;
     }
     for (i = 0; i <= n; ++i)
         for (j = 0; j <= n; ++j)
@@ -2216,6 +2234,9 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
     }
     if (!(err <= tol))
         return kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "grid %zu reached: chordal error %g > tol %g", n, err, tol);
+    if (warn)
+        return kerf__fail(report, KERF_WARN_ILL_CONDITIONED, 1, -1, "the trim may be incomplete: the search for "
+                          "self-intersections stopped early (a degenerate patch?)");
     return kerf__done(report, KERF_OK);
 fail:
     kerf__free(alloc, mb.uv);
@@ -2234,6 +2255,14 @@ fail:
 #define KERF_SX_GRID 24
 #define KERF_SX_MAX_POINTS 20000
 #define KERF_SX_NEWTON 12
+/* Newton seeds tried at most (pairs of cells whose offset boxes overlap):
+ * the tests' folding offsets need up to 17 818 of the grid's 165 600 (the
+ * search fails them at 6 000); a degenerate patch (its control points
+ * piled up: cells of no size whose offsets all overlap) tried all of them,
+ * 5 s of Newton for nothing.  40 000 leave those surfaces 2.2 times their
+ * need; past it the search stops with KERF_WARN_ILL_CONDITIONED (curves may
+ * be missing). */
+#define KERF_SX_MAX_SEEDS 40000
 
 /* The offset O = S + d n and its partials at (u, v); -1 without a normal. */
 static int offset_d1(const kerf_patch *p, double d, double u, double v, double *O, double *Ou, double *Ov)
@@ -2353,16 +2382,71 @@ static int sx_push(sxlist *l, const double *x, const double *O, int32_t curve)
 }
 
 /* Whether x (or x with its pre-images swapped) is within r of a traced point. */
-static int sx_known(const sxlist *l, const double *x, double r)
+/* The found points hashed by their (s, t) on a grid of cells at least r
+ * wide, for sx_known: a pass over every point found for each converged
+ * seed was most of the search's time where many seeds converge. */
+#define KERF_SX_HASH 64
+typedef struct {
+    const kerf_allocator *a;
+    size_t head[KERF_SX_HASH * KERF_SX_HASH]; /* per cell: 1 + its last point, 0: none */
+    size_t *next;                             /* per point: 1 + the cell's point before it */
+    size_t n, cap;                            /* points hashed; room in next */
+    size_t g;                                 /* cells per side */
+} sxhash;
+
+static size_t sx_cell(const sxhash *h, double s, double t)
 {
-    size_t i;
-    for (i = 0; i < l->n; ++i) {
-        const kerf_selfx_point *q = &l->p[i];
-        double a = fabs(q->s - x[0]) + fabs(q->t - x[1]) + fabs(q->u - x[2]) + fabs(q->v - x[3]);
-        double b = fabs(q->s - x[2]) + fabs(q->t - x[3]) + fabs(q->u - x[0]) + fabs(q->v - x[1]);
-        if (a < r || b < r) return 1;
+    double g = (double)h->g;
+    size_t i = s <= 0 ? 0 : (s >= 1 ? h->g - 1 : (size_t)(s * g)), j = t <= 0 ? 0 : (t >= 1 ? h->g - 1 : (size_t)(t * g));
+    if (i >= h->g) i = h->g - 1;
+    if (j >= h->g) j = h->g - 1;
+    return i * KERF_SX_HASH + j;
+}
+
+/* Hash the points of l not hashed yet. */
+static int sx_hash_catch_up(sxhash *h, const sxlist *l)
+{
+    if (l->n > h->cap) {
+        size_t cap = l->n * 2, *nx = (size_t *)kerf__alloc(h->a, cap * sizeof(size_t));
+        if (!nx) return -1;
+        if (h->n) memcpy(nx, h->next, h->n * sizeof(size_t));
+        kerf__free(h->a, h->next);
+        h->next = nx;
+        h->cap = cap;
+    }
+    for (; h->n < l->n; ++h->n) {
+        size_t c = sx_cell(h, l->p[h->n].s, l->p[h->n].t);
+        h->next[h->n] = h->head[c];
+        h->head[c] = h->n + 1;
     }
     return 0;
+}
+
+static int sx_near(const sxlist *l, const sxhash *h, const double *x, const double *y, double r)
+{
+    /* points whose (s, t) lies within r of (y0, y1): the cells around it */
+    double g = (double)h->g;
+    long ci = (long)(y[0] * g), cj = (long)(y[1] * g), i, j;
+    for (i = ci - 1; i <= ci + 1; ++i)
+        for (j = cj - 1; j <= cj + 1; ++j) {
+            size_t k;
+            if (i < 0 || j < 0 || i >= (long)h->g || j >= (long)h->g) continue;
+            for (k = h->head[(size_t)i * KERF_SX_HASH + (size_t)j]; k; k = h->next[k - 1]) {
+                const kerf_selfx_point *q = &l->p[k - 1];
+                double a = fabs(q->s - x[0]) + fabs(q->t - x[1]) + fabs(q->u - x[2]) + fabs(q->v - x[3]);
+                double b = fabs(q->s - x[2]) + fabs(q->t - x[3]) + fabs(q->u - x[0]) + fabs(q->v - x[1]);
+                if (a < r || b < r) return 1;
+            }
+        }
+    return 0;
+}
+
+/* Whether a point of l lies within r of x = (s, t, u, v) or of its swap:
+ * such a point's (s, t) lies within r of (x0, x1) or of (x2, x3). */
+static int sx_known(const sxlist *l, sxhash *h, const double *x, double r)
+{
+    if (sx_hash_catch_up(h, l) != 0) return -1;
+    return sx_near(l, h, x, x, r) || sx_near(l, h, x, x + 2, r);
 }
 
 /* Trace from x0 in direction sign; appends points (not x0) to tmp. */
@@ -2549,7 +2633,9 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
     double h = 1.0 / KERF_SX_GRID, hmax, ftol, scale = 0.0;
     sxlist res, fw, bw;
     int32_t curve = 0;
-    size_t i, j, a, b;
+    size_t i, j, a, b, seeds = 0;
+    int seen;
+    sxhash hash;
     kerf_status st = KERF_OK;
     KERF_BEGIN(report);
     KERF_TRY(check_patch(patch, 1, report));
@@ -2563,7 +2649,10 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
     memset(&res, 0, sizeof res);
     memset(&fw, 0, sizeof fw);
     memset(&bw, 0, sizeof bw);
-    res.a = fw.a = bw.a = al;
+    memset(&hash, 0, sizeof hash);
+    res.a = fw.a = bw.a = hash.a = al;
+    /* (cells at least 2 hmax wide, as sx_known's radius) */
+    hash.g = (size_t)fmax(1.0, fmin((double)KERF_SX_HASH, floor(1.0 / (2.0 * hmax))));
     for (i = 0; i <= KERF_SX_GRID; ++i)
         for (j = 0; j <= KERF_SX_GRID; ++j) {
             double Ou[3], Ov[3];
@@ -2593,8 +2682,8 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
             }
         }
     ftol = 1e-12 * (1.0 + scale);
-    for (a = 0; a < KERF_SX_GRID * KERF_SX_GRID; ++a)
-        for (b = a + 1; b < KERF_SX_GRID * KERF_SX_GRID; ++b) {
+    for (a = 0; a < KERF_SX_GRID * KERF_SX_GRID && seeds <= KERF_SX_MAX_SEEDS; ++a)
+        for (b = a + 1; b < KERF_SX_GRID * KERF_SX_GRID && seeds <= KERF_SX_MAX_SEEDS; ++b) {
             size_t ai = a / KERF_SX_GRID, aj = a % KERF_SX_GRID, bi = b / KERF_SX_GRID, bj = b % KERF_SX_GRID;
             const double *A = box[a], *B = box[b];
             double x[4];
@@ -2605,9 +2694,12 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
             x[1] = (aj + 0.5) * h;
             x[2] = (bi + 0.5) * h;
             x[3] = (bj + 0.5) * h;
+            if (++seeds > KERF_SX_MAX_SEEDS) break;
             if (sx_newton(patch, d, x, ftol) != 0) continue;
             if (fabs(x[0] - x[2]) + fabs(x[1] - x[3]) < hmax) continue; /* the trivial solution */
-            if (sx_known(&res, x, 2.0 * hmax)) continue;
+            seen = sx_known(&res, &hash, x, 2.0 * hmax);
+            if (seen < 0) goto nomem;
+            if (seen) continue;
             {
                 double F[3], J[12];
                 if (sx_eval(patch, d, x, F, J) == 0 && sx_rank_deficient(J)) {
@@ -2652,7 +2744,12 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
         goto done;
     }
     if (res.n) memcpy(out, res.p, res.n * sizeof *res.p);
-    st = kerf__done(report, KERF_OK);
+    if (seeds > KERF_SX_MAX_SEEDS)
+        st = kerf__fail(report, KERF_WARN_ILL_CONDITIONED, 1, (long long)KERF_SX_MAX_SEEDS,
+                        "the offset's cells overlap nearly everywhere (a degenerate patch?): the search stopped "
+                        "after %d seeds, and curves may be missing", KERF_SX_MAX_SEEDS);
+    else
+        st = kerf__done(report, KERF_OK);
     goto done;
 nomem:
     st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
@@ -2660,5 +2757,6 @@ done:
     kerf__free(al, res.p);
     kerf__free(al, fw.p);
     kerf__free(al, bw.p);
+    kerf__free(al, hash.next);
     return st;
 }

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <map>
+#include <string>
 #include <vector>
 
 using kt::Rng;
@@ -771,6 +772,37 @@ TEST_CASE("self-intersection curves of the explicit quadratics' offsets match 13
     std::vector<kerf_selfx_point> small(2);
     CHECK(kerf_patch_offset_self_intersect(&e, 0.55, 0, small.data(), small.size(), &n, &rep) == KERF_ERR_BUFFER);
     CHECK((size_t)rep.index == n);
+}
+
+TEST_CASE("a degenerate patch's self-intersection search ends, and what it reports is true")
+{
+    // (found by fuzz_surface: tests/fuzz/regress/surface) control points
+    // piled up near (-8, -8, -8), cells of no size whose offsets all
+    // overlap: every converged seed was compared with every point found
+    // (now a hash of them) and a trimmed mesh ran the search twice (now
+    // once): 11 s under ASan, now 4.8.  The points it reports: both
+    // pre-images on the same offset point.
+    const double pts[12 * 3] = {-7.9765625, -7.9609375, -7.984375, -7.9765625, -8, -7.9921875, -8, -8, -8,
+                                -7.8515625, -8, -7.9921875, -7.9765625, -7.9765625, -7.984375, -7.9765625,
+                                -6.9609375, -7.984375, -7.9765625, -8, -7.9921875, 7.953125, 0.3125, 0.125,
+                                -0.3125, 1, -6.375, 0.3125, -1, 0.5625, 0.3125, -0.3125, 0.125, 0.3125, 0.3125, -8};
+    kerf_patch p = {2, 3, 3, pts, nullptr};
+    std::vector<kerf_selfx_point> out(200000);
+    for (double step : {3.2044404483656242e-306, 0.0}) {
+        size_t n = 0;
+        kerf_report rep = KERF_REPORT_INIT;
+        kerf_status st = kerf_patch_offset_self_intersect(&p, 0.625, step, out.data(), out.size(), &n, &rep);
+        REQUIRE(st >= 0);
+        double worst = 0;
+        for (size_t k = 0; k < n; k += 7) {
+            kerf_surface_frame a, b;
+            if (kerf_patch_offset_frame(&p, 0.625, out[k].s, out[k].t, &a, nullptr) != KERF_OK ||
+                kerf_patch_offset_frame(&p, 0.625, out[k].u, out[k].v, &b, nullptr) != KERF_OK)
+                continue;
+            for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(a.point[c] - b.point[c]));
+        }
+        CHECK(worst < 1e-6);
+    }
 }
 
 namespace {

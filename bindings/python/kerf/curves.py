@@ -384,6 +384,9 @@ class Curve:
         return sum(s.length(tol=tol / len(self.segments)) for s in self.segments)
 
     def bbox(self):
+        if all(s.points.shape[0] == 2 for s in self.segments):  # lines: the box of their end points
+            pts = np.concatenate([s.points for s in self.segments])
+            return pts.min(axis=0), pts.max(axis=0)
         boxes = [s.bbox() for s in self.segments]
         return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
 

@@ -254,13 +254,20 @@ def _drop_copies(dr, eps):
         dr.keep([i for i in range(len(dr.chains)) if i not in gone])
 
 
+def _spread(sg):
+    """The larger side of a segment's control box (plain floats, as _reach)."""
+    p = sg.points.tolist()
+    xs, ys = [q[0] for q in p], [q[1] for q in p]
+    return max(max(xs) - min(xs), max(ys) - min(ys))
+
+
 def _drop_dots(dr, eps):
     """Segments whose control points all lie within eps of each other are
     dropped (their neighbours meet where they were), and chains that lie
     within eps whole are listed as zero-size and left out (in place)."""
     keep = []
     for i, c in enumerate(dr.chains):
-        segs = [sg for sg in c.segments if float(np.ptp(sg.points[:, :2], axis=0).max()) > eps]
+        segs = [sg for sg in c.segments if _spread(sg) > eps]
         if not segs:
             dr.skipped.setdefault("zero-size chain", []).append(dr.labels[i])
             continue
@@ -404,13 +411,22 @@ def _clusters(chains, reach):
 SIMPLIFY_REL = 0.05
 
 
+def _reach(sg):
+    """How far a segment's control points reach from its first one (plain
+    floats: numpy's calls on arrays this small cost 3 us each, 2 s on a
+    path of 200 000 segments)."""
+    p = sg.points.tolist()
+    x, y = p[0][0], p[0][1]
+    return max(math.hypot(q[0] - x, q[1] - y) for q in p[1:]) if len(p) > 1 else 0.0
+
+
 def merge_short(chain, eps):
     """The chain without its segments whose control points all lie within
     eps of their first one: each is dropped and the next segment starts
     where the one before it ends (moving no point by more than eps).  A
     chain with nothing to drop is returned as it is."""
     segs = list(chain.segments)
-    short = [float(np.max(np.linalg.norm(sg.points[:, :2] - sg.points[0, :2], axis=1))) <= eps for sg in segs]
+    short = [_reach(sg) <= eps for sg in segs]
     if not any(short) or all(short):
         return chain
     kept, anchor = [], None  # anchor: where the last kept segment ends
@@ -431,6 +447,28 @@ def merge_short(chain, eps):
     return Curve(kept, closed=chain.closed)
 
 
+# Douglas-Peucker ranges up to this many points are searched in plain
+# Python (numpy's fixed cost per call outweighs its speed on fewer points).
+_DP_SMALL = 48
+
+
+def _dp_far(p, i, j, eps):
+    """The index of the point of p[i + 1 .. j - 1] farthest from the segment
+    p[i] p[j] when it is farther than eps, else None (as _dp's numpy
+    branch, in plain floats)."""
+    ax, ay = p[i]
+    dx, dy = p[j][0] - ax, p[j][1] - ay
+    L2 = dx * dx + dy * dy
+    best, far = -1.0, None
+    for k in range(i + 1, j):
+        qx, qy = p[k][0] - ax, p[k][1] - ay
+        t = min(1.0, max(0.0, (qx * dx + qy * dy) / L2)) if L2 > 0 else 0.0
+        dist = math.hypot(qx - t * dx, qy - t * dy)
+        if dist > best:
+            best, far = dist, k
+    return far if best > eps else None
+
+
 def _dp(pts, eps):
     """Indices of the points Douglas-Peucker keeps within eps (the first and
     the last always): every dropped point lies within eps of the chord that
@@ -438,9 +476,16 @@ def _dp(pts, eps):
     keep = np.zeros(len(pts), bool)
     keep[0] = keep[-1] = True
     stack = [(0, len(pts) - 1)]
+    plain = pts.tolist()
     while stack:
         i, j = stack.pop()
         if j <= i + 1:
+            continue
+        if j - i <= _DP_SMALL:
+            m = _dp_far(plain, i, j, eps)
+            if m is not None:
+                keep[m] = True
+                stack += [(i, m), (m, j)]
             continue
         a, b = pts[i], pts[j]
         ab = b - a

@@ -290,6 +290,10 @@ typedef struct kerf_selfx_point {
  * pre-images meets in one point, as for the paraboloid of revolution) the
  * pre-image curve of that point is traced instead (O(s, t) = P, rank 1) and
  * reported once with `isolated` set.  out: capacity points, *count the number found.
+ *   KERF_WARN_ILL_CONDITIONED  the search stopped after 40 000 Newton seeds
+ *                     (a degenerate patch whose cells' offsets all overlap):
+ *                     what was found is reported, curves may be missing; a
+ *                     trimmed mesh of it says so with the same status
  *   KERF_ERR_BUFFER   more points than capacity (report.index = needed)
  *   KERF_ERR_INVALID  dim != 3, step out of (0, 0.25]; KERF_ERR_NOMEM
  */
