@@ -38,6 +38,18 @@
  * and the trimming's tangential contacts a few thousand.  2^18 pairs cost
  * some 0.1 s. */
 #define KERF_ISECT_MAX_PAIRS 262144L
+/* The transversal shortcut: a pair of pieces each within this fraction of
+ * its chord from the chord, whose tangent directions (the cones of their
+ * control polygons' edges) stay at least KERF_ISECT_CONE_GAP radians apart,
+ * crosses at most once; where the chords cross well inside both (within
+ * KERF_ISECT_CHORD_IN of their ends as a fraction) that one candidate goes
+ * to Newton, which converges from there (the Jacobian's columns are that
+ * far from parallel).  The pair of a transversal crossing is settled some
+ * 12 levels sooner: subdividing on to tol took some 40 000 pairs for the
+ * 14 crossings of a 6-cubic chain's offset. */
+#define KERF_ISECT_CLIP_FLAT 1e-2
+#define KERF_ISECT_CONE_GAP 0.2
+#define KERF_ISECT_CHORD_IN 0.05
 /* Newton iterations of the refinement. */
 #define KERF_ISECT_NEWTON 40
 
@@ -138,6 +150,57 @@ static int piece_flat(const piece *p, double *a, double *b)
         if (((x[0] - a[0]) * dx + (x[1] - a[1]) * dy) < -KERF_ISECT_FLAT * L * L) return 0;
     }
     return worst <= KERF_ISECT_FLAT * L;
+}
+
+/* Whether p lies within flat |chord| of its chord, and its control
+ * polygon runs forward along it; the angles of its edges from the chord
+ * into *lo .. *hi, its chord's direction into *dir. */
+static int piece_cone(const piece *p, double flat, double *lo, double *hi, double *dir)
+{
+    double a[2], b[2], x[2], prev[2], dx, dy, L;
+    size_t i;
+    piece_point(p, 0, a);
+    piece_point(p, p->n, b);
+    dx = b[0] - a[0];
+    dy = b[1] - a[1];
+    L = hypot(dx, dy);
+    if (!(L > 0)) return 0;
+    *dir = atan2(dy, dx);
+    *lo = HUGE_VAL;
+    *hi = -HUGE_VAL;
+    prev[0] = a[0];
+    prev[1] = a[1];
+    for (i = 1; i <= p->n; ++i) {
+        double ex, ey, along, across;
+        piece_point(p, i, x);
+        if (i < p->n && fabs((x[0] - a[0]) * dy - (x[1] - a[1]) * dx) > flat * L * L) return 0;
+        ex = x[0] - prev[0];
+        ey = x[1] - prev[1];
+        along = ex * dx + ey * dy;
+        across = dx * ey - dy * ex;
+        if (!(along > 0)) return 0; /* an edge not forward: no cone about the chord */
+        *lo = fmin(*lo, atan2(across, along));
+        *hi = fmax(*hi, atan2(across, along));
+        prev[0] = x[0];
+        prev[1] = x[1];
+    }
+    return 1;
+}
+
+/* Whether A's and B's tangent lines stay apart by KERF_ISECT_CONE_GAP
+ * (their cones as lines: modulo pi). */
+static int cones_apart(const piece *A, const piece *B)
+{
+    double la, ha, da, lb, hb, db, off;
+    int k;
+    if (!piece_cone(A, KERF_ISECT_CLIP_FLAT, &la, &ha, &da) || !piece_cone(B, KERF_ISECT_CLIP_FLAT, &lb, &hb, &db))
+        return 0;
+    off = db - da; /* B's cone in A's chord frame, then modulo pi */
+    for (k = -3; k <= 3; ++k) {
+        double b0 = lb + off + k * KERF_PI, b1 = hb + off + k * KERF_PI;
+        if (b0 < ha + KERF_ISECT_CONE_GAP && la < b1 + KERF_ISECT_CONE_GAP) return 0;
+    }
+    return 1;
 }
 
 static void add_cand(cand_list *cl, double s, double t)
@@ -254,6 +317,29 @@ static void recurse(cand_list *cl, const piece *A, const piece *B, int depth)
                     return;
                 }
             }
+        }
+    }
+    if (cones_apart(A, B)) {
+        /* a transversal pair: at most one crossing; one candidate where the
+         * chords cross, when they do well inside both (KERF_ISECT_CLIP_FLAT) */
+        double a0[2], a1[2], b0[2], b1[2], u[2], v[2], w[2], den, x, y;
+        piece_point(A, 0, a0);
+        piece_point(A, A->n, a1);
+        piece_point(B, 0, b0);
+        piece_point(B, B->n, b1);
+        u[0] = a1[0] - a0[0];
+        u[1] = a1[1] - a0[1];
+        v[0] = b1[0] - b0[0];
+        v[1] = b1[1] - b0[1];
+        w[0] = b0[0] - a0[0];
+        w[1] = b0[1] - a0[1];
+        den = u[0] * v[1] - u[1] * v[0];
+        x = (w[0] * v[1] - w[1] * v[0]) / den;
+        y = (w[0] * u[1] - w[1] * u[0]) / den;
+        if (x >= KERF_ISECT_CHORD_IN && x <= 1 - KERF_ISECT_CHORD_IN && y >= KERF_ISECT_CHORD_IN &&
+            y <= 1 - KERF_ISECT_CHORD_IN) {
+            add_cand(cl, A->s0 + x * (A->s1 - A->s0), B->s0 + y * (B->s1 - B->s0));
+            return;
         }
     }
     if (ea >= eb) {

@@ -216,8 +216,81 @@ static int line_arc(const kerf_bezier *l, const kerf_bezier *c, double tol, int 
     return w;
 }
 
+/* A segment P of degree 2 .. KERF_ISECT_IMPLICIT_MAX (integral or rational)
+ * against a circular arc c, by implicitisation: g(t) = |P(t) - C|^2 - R^2
+ * in Bernstein form (degree 2n) has the crossings as its roots, and a
+ * contact within tol (the curves touching, or passing within tol without
+ * meeting) as a root of g' where ||P - C| - R| <= tol; each is kept where
+ * its point lies on the arc's span, within tol of the arc (out: s on P, t
+ * on c; swapped when swap).  -1 when c is no circle's arc or P is not such
+ * a segment.  The subdivision took 25 000 - 38 000 pairs for one such
+ * contact of a cubic's offset and a round join (trimming.md,
+ * "Intersections"). */
+#define KERF_ISECT_IMPLICIT_MAX 7
+static int poly_arc(const kerf_bezier *P, const kerf_bezier *c, double tol, int swap, kerf_intersection *out,
+                    size_t cap)
+{
+    double C[2], R, fx[KERF_ISECT_IMPLICIT_MAX + 1], fy[KERF_ISECT_IMPLICIT_MAX + 1], fw[KERF_ISECT_IMPLICIT_MAX + 1];
+    double g[2 * KERF_ISECT_IMPLICIT_MAX + 1], gx[2 * KERF_ISECT_IMPLICIT_MAX + 1], dg[2 * KERF_ISECT_IMPLICIT_MAX];
+    double roots[4 * KERF_ISECT_IMPLICIT_MAX + 2], ts[4 * KERF_ISECT_IMPLICIT_MAX + 2];
+    size_t n = P->degree, m = 2 * n, nr = 0, nc = 0, k, nt = 0;
+    int w = 0;
+    if (P->dim != 2 || n < 2 || n > KERF_ISECT_IMPLICIT_MAX ||
+        !circle_of(c, 1e-9 * hypot(c->points[0], c->points[1]) + tol * 1e-3, C, &R) || !(R > 0))
+        return -1;
+    /* (rational P: in homogeneous form, w^2 (|P - C|^2 - R^2), same roots) */
+    for (k = 0; k <= n; ++k) {
+        fw[k] = P->weights ? P->weights[k] : 1.0;
+        fx[k] = fw[k] * (P->points[2 * k] - C[0]);
+        fy[k] = fw[k] * (P->points[2 * k + 1] - C[1]);
+    }
+    kerf__bern_mul(n, fx, n, fx, g);
+    kerf__bern_mul(n, fy, n, fy, gx);
+    for (k = 0; k <= m; ++k) g[k] += gx[k];
+    kerf__bern_mul(n, fw, n, fw, gx);
+    for (k = 0; k <= m; ++k) g[k] -= R * R * gx[k];
+    for (k = 0; k < m; ++k) dg[k] = (double)m * (g[k + 1] - g[k]);
+    if (kerf_bernstein_roots(m, g, 1e-14, roots, sizeof roots / sizeof roots[0] / 2, &nr, NULL) < 0) return -1;
+    for (k = 0; k < nr; ++k) ts[nt++] = roots[k];
+    if (kerf_bernstein_roots(m - 1, dg, 1e-14, roots, sizeof roots / sizeof roots[0] / 2, &nc, NULL) < 0) return -1;
+    for (k = 0; k < nc; ++k) {
+        double X[2];
+        kerf__eval_point(P, roots[k], X);
+        if (fabs(hypot(X[0] - C[0], X[1] - C[1]) - R) <= tol) ts[nt++] = roots[k];
+    }
+    ts[nt++] = 0.0; /* (the ends: one may lie within tol of the arc) */
+    ts[nt++] = 1.0;
+    for (k = 0; k < nt && (size_t)w < cap; ++k) {
+        double X[2], Y[2], D[4], T[2], th, t, dist, cr;
+        int j, dup = 0;
+        kerf__eval_point(P, ts[k], X);
+        th = atan2(X[1] - C[1], X[0] - C[0]);
+        t = arc_param(c, C, th, tol / R);
+        if (t < 0) continue;
+        kerf__eval_point(c, t, Y);
+        dist = hypot(X[0] - Y[0], X[1] - Y[1]);
+        if (!(dist <= tol)) continue;
+        for (j = 0; j < w && !dup; ++j)
+            dup = hypot(out[j].point[0] - 0.5 * (X[0] + Y[0]), out[j].point[1] - 0.5 * (X[1] + Y[1])) <= tol;
+        if (dup) continue;
+        kerf_bezier_deriv(P, 1, ts[k], D, NULL);
+        T[0] = -(Y[1] - C[1]); /* the arc's tangent direction (either way) */
+        T[1] = Y[0] - C[0];
+        cr = D[2] * T[1] - D[3] * T[0];
+        out[w].s = swap ? t : ts[k];
+        out[w].t = swap ? ts[k] : t;
+        out[w].point[0] = 0.5 * (X[0] + Y[0]);
+        out[w].point[1] = 0.5 * (X[1] + Y[1]);
+        out[w].distance = dist;
+        out[w].tangential = fabs(cr) <= KERF_ISECT_TANGENT * hypot(D[2], D[3]) * hypot(T[0], T[1]);
+        ++w;
+    }
+    return w;
+}
+
 /* Which closed form applies: two straight integral segments; two arcs of
- * one circle that overlap (only that: -1); a straight segment and an arc. */
+ * one circle that overlap (only that: -1); a straight segment and an arc;
+ * a polynomial segment and an arc. */
 size_t kerf__intersect_closed(const kerf_bezier *a, const kerf_bezier *b, double tol, kerf_intersection *out,
                               size_t cap)
 {
@@ -229,6 +302,14 @@ size_t kerf__intersect_closed(const kerf_bezier *a, const kerf_bezier *b, double
     if (arcs_overlap(a, b, tol)) return (size_t)-1;
     if (cap > 0 && (a->degree == 1) != (b->degree == 1)) {
         int got = a->degree == 1 ? line_arc(a, b, tol, 0, out, cap) : line_arc(b, a, tol, 1, out, cap);
+        if (got >= 0) return (size_t)got;
+    }
+    if (cap > 0 && a->degree >= 2 && b->degree == 2 && b->weights) {
+        int got = poly_arc(a, b, tol, 0, out, cap);
+        if (got >= 0) return (size_t)got;
+    }
+    if (cap > 0 && b->degree >= 2 && a->degree == 2 && a->weights) {
+        int got = poly_arc(b, a, tol, 1, out, cap);
         if (got >= 0) return (size_t)got;
     }
     return KERF__ISECT_OPEN;

@@ -3612,6 +3612,61 @@ static int piece_sides(wind_index *wx, size_t i, double pa, double len, const in
     return 1;
 }
 
+static int cmp_pair(const void *x, const void *y)
+{
+    const size_t *a = (const size_t *)x, *b = (const size_t *)y;
+    if (a[0] != b[0]) return a[0] < b[0] ? -1 : 1;
+    return a[1] < b[1] ? -1 : (a[1] > b[1] ? 1 : 0);
+}
+
+/* Whether loops i and j cross: (min, max) in the sorted pairs. */
+static int pairs_have(const size_t *pairs, size_t npairs, size_t i, size_t j)
+{
+    size_t key[2], lo = 0, hi = npairs / 2;
+    key[0] = i < j ? i : j;
+    key[1] = i < j ? j : i;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        int c = cmp_pair(pairs + 2 * mid, key);
+        if (c == 0) return 1;
+        if (c < 0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return 0;
+}
+
+typedef struct {
+    size_t *ids, n;
+} hit_list;
+
+static int collect_hit(void *ctx, size_t id)
+{
+    hit_list *h = (hit_list *)ctx;
+    h->ids[h->n++] = id;
+    return 0;
+}
+
+/* The nearest piece start to p: unused, or the chain's first. */
+typedef struct {
+    const upiece *pc;
+    const double *p;
+    size_t first, best;
+    double bd;
+} start_query;
+
+static int nearest_start_hit(void *ctx, size_t q)
+{
+    start_query *s = (start_query *)ctx;
+    double dd = hypot(s->pc[q].p0[0] - s->p[0], s->pc[q].p0[1] - s->p[1]);
+    if ((!s->pc[q].used || q == s->first) && (dd < s->bd || (dd == s->bd && q < s->best))) {
+        s->bd = dd;
+        s->best = q;
+    }
+    return 0;
+}
+
 /* The union of the closed loops of `region` where they cross (*out NULL
  * when none cross or the pieces do not chain), or (fs not NULL) the
  * boundary of the set they fill by the rules of fs (*out NULL when the
@@ -3627,6 +3682,8 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
     int *role = (int *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(int)), fail = 0, any = fs != NULL;
     int *wind = (int *)kerf__alloc(alloc, 2 * (nl ? nl : 1) * sizeof(int)), *windr = wind ? wind + (nl ? nl : 1) : NULL;
     size_t *pairs = NULL, npairs = 0, paircap = 0; /* the pairs of loops that cross (2 entries each) */
+    kerf__boxtree *ltree = NULL, *ptree = NULL; /* the loops' boxes; the pieces' starts */
+    size_t *lhits = NULL;
     upiece *pc = NULL;
     kerf_curve **loops = NULL;
     segcopy sc;
@@ -3659,9 +3716,7 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
         for (k = 0; k < xl.n && !fail; ++k) {
             const xing *c = &xl.v[k];
             if (cut_push(alloc, &cuts[c->la], c->ta) || cut_push(alloc, &cuts[c->lb], c->tb)) fail = -1;
-            for (j = 0; j < npairs && c->la != c->lb; j += 2)
-                if ((pairs[j] == c->la && pairs[j + 1] == c->lb) || (pairs[j] == c->lb && pairs[j + 1] == c->la)) break;
-            if (!fail && c->la != c->lb && j >= npairs) {
+            if (!fail && c->la != c->lb) {
                 void *q = pairs;
                 size_t c2 = paircap / 2;
                 if (room_for_one(alloc, &q, npairs / 2, &c2, 2 * sizeof(size_t), 16)) {
@@ -3670,13 +3725,26 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
                 }
                 pairs = (size_t *)q;
                 paircap = 2 * c2;
-                pairs[npairs++] = c->la;
-                pairs[npairs++] = c->lb;
+                pairs[npairs++] = c->la < c->lb ? c->la : c->lb;
+                pairs[npairs++] = c->la < c->lb ? c->lb : c->la;
             }
         }
         kerf__free(alloc, xl.v);
     }
     if (fail) goto done;
+    /* (each pair once, in order, for pairs_have's bisection: a scan of the
+     * pairs for each crossing and each role test was cubic in the loops of
+     * a scatter of overlapping stars) */
+    if (npairs) {
+        size_t u = 2;
+        qsort(pairs, npairs / 2, 2 * sizeof(size_t), cmp_pair);
+        for (k = 2; k < npairs; k += 2)
+            if (pairs[k] != pairs[u - 2] || pairs[k + 1] != pairs[u - 1]) {
+                pairs[u++] = pairs[k];
+                pairs[u++] = pairs[k + 1];
+            }
+        npairs = u;
+    }
     for (i = 0; i < nl; ++i) {
         double t0, t1, period;
         size_t m;
@@ -3699,20 +3767,39 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
     /* the roles: inside how many larger loops it does not cross, or
      * crosses by less than tol (nesting.c) */
     for (i = 0; i < nl; ++i) area[i] = fabs(curve_area(region->loops[i]));
+    if (!fs && nl > 1) {
+        /* (the loops whose boxes may hold loop i's, from a box tree: every
+         * pair of loops was compared) */
+        ltree = kerf__boxtree_new(boxes, nl, alloc);
+        lhits = (size_t *)kerf__alloc(alloc, nl * sizeof(size_t));
+        if (!ltree || !lhits) {
+            fail = -1;
+            goto done;
+        }
+    }
     for (i = 0; i < nl && !fs; ++i) {
-        double q[6], bi[4];
+        double q[6], bi[4], qb[4];
         int depth = 0, m;
         double h = nest_step(curve_area(region->loops[i]), boxes + 4 * i);
+        size_t nh = 0, hk;
         for (m = 0; m < 3; ++m) nest_point(region->loops[i], m, h, q + 2 * m);
         ends_box(region->loops[i], bi);
-        for (j = 0; j < nl; ++j) {
-            const double *bj = boxes + 4 * j;
-            size_t p;
-            int crosses = 0;
+        if (ltree) {
+            hit_list hl;
+            hl.ids = lhits;
+            hl.n = 0;
+            kerf__box_grown(bi, tol, qb);
+            kerf__boxtree_query(ltree, qb, collect_hit, &hl);
+            nh = hl.n;
+        }
+        for (hk = 0; hk < nh; ++hk) {
+            const double *bj;
+            int crosses;
             double g;
+            j = lhits[hk];
+            bj = boxes + 4 * j;
             if (j == i) continue;
-            for (p = 0; p < npairs && !crosses; p += 2)
-                crosses = (pairs[p] == i && pairs[p + 1] == j) || (pairs[p] == j && pairs[p + 1] == i);
+            crosses = pairs_have(pairs, npairs, i, j);
             g = crosses ? tol : 0.0;
             if (bi[0] < bj[0] - g || bi[1] < bj[1] - g || bi[2] > bj[2] + g || bi[3] > bj[3] + g) continue;
             /* (a loop lies inside a larger one only: a triangle sharing two
@@ -3785,6 +3872,23 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
             }
             ++nout;
         }
+    if (np) {
+        double *sb = (double *)kerf__alloc(alloc, np * 4 * sizeof(double));
+        if (!sb) {
+            fail = -1;
+            goto done;
+        }
+        for (i = 0; i < np; ++i) {
+            sb[4 * i] = sb[4 * i + 2] = pc[i].p0[0];
+            sb[4 * i + 1] = sb[4 * i + 3] = pc[i].p0[1];
+        }
+        ptree = kerf__boxtree_new(sb, np, alloc);
+        kerf__free(alloc, sb);
+        if (!ptree) {
+            fail = -1;
+            goto done;
+        }
+    }
     for (i = 0; i < np; ++i) {
         size_t cur = i, m = 0, first = 0;
         if (pc[i].used) continue;
@@ -3809,12 +3913,22 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
                 e[0] = f[0] = 0.5 * (e[0] + f[0]);
                 e[1] = f[1] = 0.5 * (e[1] + f[1]);
             }
-            for (q = 0; q < np; ++q) {
-                double dd = hypot(pc[q].p0[0] - pc[cur].p1[0], pc[q].p0[1] - pc[cur].p1[1]);
-                if ((!pc[q].used || q == i) && dd < bd) {
-                    bd = dd;
-                    best = q;
-                }
+            {
+                /* the nearest start within tol, unused or the chain's own
+                 * first (a box tree of the starts: a scan of all pieces
+                 * for each was quadratic) */
+                start_query sq;
+                double qb[4];
+                sq.pc = pc;
+                sq.p = pc[cur].p1;
+                sq.first = i;
+                sq.best = np;
+                sq.bd = HUGE_VAL;
+                kerf__box_about(pc[cur].p1, tol, qb);
+                kerf__boxtree_query(ptree, qb, nearest_start_hit, &sq);
+                best = sq.best;
+                bd = sq.bd;
+                (void)q;
             }
             if (best == np || bd > tol) {
                 fail = 1; /* no piece goes on here: not a union this reads */
@@ -3863,6 +3977,9 @@ done:
     kerf__free(alloc, role);
     kerf__free(alloc, wind);
     wind_index_free(&wx, alloc);
+    kerf__boxtree_free(ltree);
+    kerf__boxtree_free(ptree);
+    kerf__free(alloc, lhits);
     kerf__free(alloc, pc);
     kerf__free(alloc, pairs);
     return fail < 0 ? -1 : 0;

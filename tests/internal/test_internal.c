@@ -3,7 +3,8 @@
  * library, which keeps the kerf__ symbols the shared one hides):
  *   - the box tree (boxtree.c) against every box's overlap test;
  *   - the closed forms of kerf__intersect_pair (a line and a circular arc,
- *     of any weights) against the subdivision of kerf_bezier_intersect;
+ *     of any weights; a cubic, integral or rational, and an arc) against
+ *     the subdivision of kerf_bezier_intersect;
  *   - nesting.c: kerf__winding of a square against the closed form, and
  *     kerf__loop_within of a triangle whose corner sticks out of the square
  *     by a given amount against that amount.
@@ -137,6 +138,60 @@ static int test_line_arc(void)
     return 0;
 }
 
+/* A random cubic (integral or rational) against a random circular arc:
+ * the implicitisation of kerf__intersect_pair against the subdivision. */
+static int test_poly_arc(void)
+{
+    kerf__isect_work *w = kerf__isect_work_new(NULL);
+    int it, trials = 0, bad = 0, found = 0;
+    for (it = 0; it < 20000; ++it) {
+        double cx = uniform() * 2 - 1, cy = uniform() * 2 - 1, R = 0.2 + uniform(), a0 = uniform() * 6.283;
+        double sw = (uniform() * 2 - 1) * 2.0, h = 0.5 * sw, m = a0 + h, c = cos(h);
+        double ap[6], aw[3], cp[8], cw[4], tol = 1e-6;
+        kerf_bezier A, B;
+        kerf_intersection x[16], y[64];
+        size_t n, m2 = 0, i, j;
+        int ok;
+        ap[0] = cx + R * cos(a0);
+        ap[1] = cy + R * sin(a0);
+        ap[2] = cx + R * cos(m) / c;
+        ap[3] = cy + R * sin(m) / c;
+        ap[4] = cx + R * cos(a0 + sw);
+        ap[5] = cy + R * sin(a0 + sw);
+        aw[0] = 1;
+        aw[1] = c;
+        aw[2] = 1;
+        for (i = 0; i < 8; ++i) cp[i] = uniform() * 3 - 1.5;
+        for (i = 0; i < 4; ++i) cw[i] = 0.5 + uniform();
+        A.degree = 3;
+        A.dim = 2;
+        A.points = cp;
+        A.weights = it % 2 ? cw : NULL;
+        B.degree = 2;
+        B.dim = 2;
+        B.points = ap;
+        B.weights = aw;
+        n = kerf__intersect_pair(&A, &B, tol, 0, 3.0, w, x, 16);
+        if (n == (size_t)-1 || kerf_bezier_intersect(&A, &B, tol, NULL, y, 64, &m2, NULL) != KERF_OK) continue;
+        ++trials;
+        ok = n == m2;
+        for (i = 0; i < n && ok; ++i) {
+            int f = 0;
+            for (j = 0; j < m2; ++j)
+                if (hypot(x[i].point[0] - y[j].point[0], x[i].point[1] - y[j].point[1]) <= 2 * tol) f = 1;
+            ok = f;
+        }
+        found += (int)m2;
+        if (!ok) ++bad;
+    }
+    kerf__isect_work_free(w);
+    if (bad > trials / 1000 || found < trials / 10) {
+        printf("cubic x arc: %d of %d differ from the subdivision (%d crossings)\n", bad, trials, found);
+        return 1;
+    }
+    return 0;
+}
+
 static kerf_curve *polygon(const double *xy, size_t n)
 {
     kerf_bezier s[8];
@@ -190,7 +245,7 @@ static int test_nesting(void)
 
 int main(void)
 {
-    int fails = test_boxtree() + test_line_arc() + test_nesting();
+    int fails = test_boxtree() + test_line_arc() + test_poly_arc() + test_nesting();
     if (!fails) printf("internal: all passed\n");
     return fails != 0;
 }
