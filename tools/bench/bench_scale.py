@@ -229,8 +229,9 @@ def case_command(row, n, impl, tmp):
         src = os.path.join(tmp, f"chords-{n}.json")
         if not os.path.exists(src):
             write_chords_json(src, n)
-        exe = os.path.join(os.path.dirname(sys.executable), "kerf-plot")
-        return [exe, "--dry-run", "--no-order", "--set", f"motion.lookahead={LOOKAHEAD}", "--set", "machine.width=100",
+        from kerf.cli import _kerf_plot_binary
+
+        return [_kerf_plot_binary(), "--dry-run", "--no-order", "--set", f"motion.lookahead={LOOKAHEAD}", "--set", "machine.width=100",
                 "--set", "machine.height=100", "plot", src]
     return [sys.executable, os.path.abspath(__file__), "--worker", row, str(n), impl]
 
