@@ -94,16 +94,22 @@ static void basis2(size_t n, double t, double *b0, double *b1, double *b2)
 /* S, S_u, S_v, S_uu, S_uv, S_vv (Cartesian, dim each) of a checked patch. */
 static void patch_d2(const kerf_patch *p, double u, double v, double *out)
 {
-    double h[KERF_PATCH_MAX * KERF_HDIM], bu[3][KERF_MAX_DEGREE + 1], bv[3][KERF_MAX_DEGREE + 1];
+    double bu[3][KERF_MAX_DEGREE + 1], bv[3][KERF_MAX_DEGREE + 1];
     double A[6][KERF_HDIM];
     static const int ord[6][2] = { { 0, 0 }, { 1, 0 }, { 0, 1 }, { 2, 0 }, { 1, 1 }, { 0, 2 } };
-    size_t i, j, k, c, m = p->degree_u, n = p->degree_v, dim = p->dim, hd = pack_patch(p, h);
+    size_t i, j, k, c, m = p->degree_u, n = p->degree_v, dim = p->dim, hd = dim + (p->weights ? 1 : 0);
     basis2(m, u, bu[0], bu[1], bu[2]);
     basis2(n, v, bv[0], bv[1], bv[2]);
     memset(A, 0, sizeof A);
+    /* (the homogeneous points formed here, not packed into a buffer of the
+     * largest patch first: 38 KB of stack per call, most of the
+     * self-intersection search's time under the sanitizers) */
     for (i = 0; i <= m; ++i)
         for (j = 0; j <= n; ++j) {
-            const double *q = h + (i * (n + 1) + j) * hd;
+            size_t at = i * (n + 1) + j;
+            double q[KERF_HDIM], w = p->weights ? p->weights[at] : 1.0;
+            for (k = 0; k < dim; ++k) q[k] = w * p->points[at * dim + k];
+            if (p->weights) q[dim] = w;
             for (c = 0; c < 6; ++c) {
                 double b = bu[ord[c][0]][i] * bv[ord[c][1]][j];
                 for (k = 0; k < hd; ++k) A[c][k] += b * q[k];
@@ -2254,15 +2260,20 @@ fail:
 
 #define KERF_SX_GRID 24
 #define KERF_SX_MAX_POINTS 20000
+/* The smallest predictor step: KERF_SX_MAX_POINTS steps of it span 2 in
+ * the parameters, more than the domain's diagonal.  Below it a curve ends
+ * unfinished, and nothing is ever near enough to count as found (a step of
+ * 6e-306 traced every seed to the point limit: 10 s). */
+#define KERF_SX_MIN_STEP 1e-4
 #define KERF_SX_NEWTON 12
 /* Newton seeds tried at most (pairs of cells whose offset boxes overlap):
  * the tests' folding offsets need up to 17 818 of the grid's 165 600 (the
  * search fails them at 6 000); a degenerate patch (its control points
  * piled up: cells of no size whose offsets all overlap) tried all of them,
- * 5 s of Newton for nothing.  40 000 leave those surfaces 2.2 times their
+ * 5 s of Newton for nothing.  30 000 leave those surfaces 1.7 times their
  * need; past it the search stops with KERF_WARN_ILL_CONDITIONED (curves may
  * be missing). */
-#define KERF_SX_MAX_SEEDS 40000
+#define KERF_SX_MAX_SEEDS 30000
 
 /* The offset O = S + d n and its partials at (u, v); -1 without a normal. */
 static int offset_d1(const kerf_patch *p, double d, double u, double v, double *O, double *Ou, double *Ov)
@@ -2641,8 +2652,9 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
     KERF_TRY(check_patch(patch, 1, report));
     if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "self-intersections need dim 3");
     KERF_TRY(kerf__check_length(d, 2, "d", report));
-    if (!(step >= 0.0 && step <= 0.25))
-        return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "step %g must be in (0, 0.25] (0: default)", step);
+    if (!(step == 0.0 || (step >= KERF_SX_MIN_STEP && step <= 0.25)))
+        return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "step %g must be in [%g, 0.25] (0: default)", step,
+                          KERF_SX_MIN_STEP);
     KERF_TRY(kerf__check_ptr(count, 6, "count", report));
     if (capacity) KERF_TRY(kerf__check_ptr(out, 4, "out", report));
     hmax = step > 0 ? step : 1.0 / 64.0;

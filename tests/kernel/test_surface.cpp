@@ -780,15 +780,25 @@ TEST_CASE("a degenerate patch's self-intersection search ends, and what it repor
     // piled up near (-8, -8, -8), cells of no size whose offsets all
     // overlap: every converged seed was compared with every point found
     // (now a hash of them) and a trimmed mesh ran the search twice (now
-    // once): 11 s under ASan, now 4.8.  The points it reports: both
-    // pre-images on the same offset point.
+    // once).  The points it reports: both pre-images on the same offset
+    // point.
     const double pts[12 * 3] = {-7.9765625, -7.9609375, -7.984375, -7.9765625, -8, -7.9921875, -8, -8, -8,
                                 -7.8515625, -8, -7.9921875, -7.9765625, -7.9765625, -7.984375, -7.9765625,
                                 -6.9609375, -7.984375, -7.9765625, -8, -7.9921875, 7.953125, 0.3125, 0.125,
                                 -0.3125, 1, -6.375, 0.3125, -1, 0.5625, 0.3125, -0.3125, 0.125, 0.3125, 0.3125, -8};
     kerf_patch p = {2, 3, 3, pts, nullptr};
     std::vector<kerf_selfx_point> out(200000);
-    for (double step : {3.2044404483656242e-306, 0.0}) {
+    {
+        // its step of 3e-306: no curve could be traced across the domain
+        // within a curve's points, nor any found point recognised (every
+        // seed traced to the limit): refused
+        size_t n = 0;
+        kerf_report rep = KERF_REPORT_INIT;
+        CHECK(kerf_patch_offset_self_intersect(&p, 0.625, 3.2044404483656242e-306, out.data(), out.size(), &n,
+                                               &rep) == KERF_ERR_INVALID);
+        CHECK(std::string(rep.message).find("must be in [0.0001, 0.25]") != std::string::npos);
+    }
+    for (double step : {1e-4, 0.0}) {
         size_t n = 0;
         kerf_report rep = KERF_REPORT_INIT;
         kerf_status st = kerf_patch_offset_self_intersect(&p, 0.625, step, out.data(), out.size(), &n, &rep);

@@ -290,12 +290,14 @@ typedef struct kerf_selfx_point {
  * pre-images meets in one point, as for the paraboloid of revolution) the
  * pre-image curve of that point is traced instead (O(s, t) = P, rank 1) and
  * reported once with `isolated` set.  out: capacity points, *count the number found.
- *   KERF_WARN_ILL_CONDITIONED  the search stopped after 40 000 Newton seeds
+ *   KERF_WARN_ILL_CONDITIONED  the search stopped after 30 000 Newton seeds
  *                     (a degenerate patch whose cells' offsets all overlap):
  *                     what was found is reported, curves may be missing; a
  *                     trimmed mesh of it says so with the same status
  *   KERF_ERR_BUFFER   more points than capacity (report.index = needed)
- *   KERF_ERR_INVALID  dim != 3, step out of (0, 0.25]; KERF_ERR_NOMEM
+ *   KERF_ERR_INVALID  dim != 3, step neither 0 nor in [1e-4, 0.25] (below
+ *                     1e-4 a curve's 20 000 points cannot span the domain);
+ *   KERF_ERR_NOMEM
  */
 KERF_API kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, double step,
                                                       kerf_selfx_point *out, size_t capacity,
