@@ -24,65 +24,74 @@
  * chunk fewer costs one box more in the tree; 32 keeps the tree at 1/32 of
  * the edges and a query's edge tests to a few chunks' worth. */
 #define KERF_RINGS_CHUNK 32
+/* Polygons of at most this many chunks are scanned whole, without a tree
+ * of their own (256 edges: a tree's walk costs about as much). */
+#define KERF_RINGS_SMALL 8
 
 struct kerf__rings {
     const kerf_allocator *alloc;
     const double *pts;    /* the polygons' points, 2 each */
     const size_t *first;  /* polygon i: points first[i] .. first[i + 1] */
-    size_t *chunk_ring;   /* per chunk: its polygon */
-    size_t *chunk_k;      /* per chunk: its first edge (edge k joins point k - 1 to k) */
-    kerf__boxtree *tree;
-    int *w;               /* per polygon: its winding number about the query so far */
-    size_t *stamp;        /* per polygon: the last query that listed it in touched */
-    size_t *touched;      /* the polygons the query's chunks crossed the ray in */
-    size_t ntouched, query;
+    size_t n;
+    kerf__boxtree *rings; /* the polygons' boxes */
+    kerf__boxtree **tree; /* per polygon: a tree of its chunks, or NULL (scanned whole) */
+    int w;                /* the query's: the winding number so far of the polygon in hand */
+    size_t ring, count;   /* the polygon in hand; how many polygons wind about q */
     const double *q;
 };
 
 static size_t chunks_of(size_t m) { return (m + KERF_RINGS_CHUNK - 1) / KERF_RINGS_CHUNK; }
 
+/* The box of polygon P's edges k0 .. k1 - 1 (edge k joins point k - 1 to k). */
+static void edges_box(const double *P, size_t m, size_t k0, size_t k1, double *b)
+{
+    size_t k;
+    b[0] = b[1] = DBL_MAX;
+    b[2] = b[3] = -DBL_MAX;
+    for (k = k0; k < k1; ++k) {
+        const double *a = P + 2 * ((k + m - 1) % m), *p = P + 2 * k;
+        b[0] = fmin(b[0], fmin(a[0], p[0]));
+        b[1] = fmin(b[1], fmin(a[1], p[1]));
+        b[2] = fmax(b[2], fmax(a[0], p[0]));
+        b[3] = fmax(b[3], fmax(a[1], p[1]));
+    }
+}
+
 kerf__rings *kerf__rings_new(const double *pts, const size_t *first, size_t n, const kerf_allocator *alloc)
 {
     kerf__rings *x = (kerf__rings *)kerf__alloc(alloc, sizeof *x);
-    size_t i, nc = 0, c = 0;
-    double *boxes;
+    size_t i, c, nc, cap = KERF_RINGS_SMALL + 1;
+    double *boxes, *cb;
+    int fail = 0;
     if (!x) return NULL;
     memset(x, 0, sizeof *x);
     x->alloc = alloc;
     x->pts = pts;
     x->first = first;
-    for (i = 0; i < n; ++i) nc += chunks_of(first[i + 1] - first[i]);
-    boxes = (double *)kerf__alloc(alloc, (nc ? nc : 1) * 4 * sizeof(double));
-    x->chunk_ring = (size_t *)kerf__alloc(alloc, (nc ? nc : 1) * sizeof(size_t));
-    x->chunk_k = (size_t *)kerf__alloc(alloc, (nc ? nc : 1) * sizeof(size_t));
-    x->w = (int *)kerf__alloc(alloc, (n ? n : 1) * sizeof(int));
-    x->touched = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
-    x->stamp = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
-    if (boxes && x->chunk_ring && x->chunk_k && x->w && x->touched && x->stamp) {
-        memset(x->w, 0, (n ? n : 1) * sizeof(int));
-        memset(x->stamp, 0, (n ? n : 1) * sizeof(size_t));
-        for (i = 0; i < n; ++i) {
-            const double *P = pts + 2 * first[i];
-            size_t m = first[i + 1] - first[i], k0, k;
-            for (k0 = 0; k0 < m; k0 += KERF_RINGS_CHUNK, ++c) {
-                double *b = boxes + 4 * c;
-                b[0] = b[1] = DBL_MAX;
-                b[2] = b[3] = -DBL_MAX;
-                for (k = k0; k < m && k < k0 + KERF_RINGS_CHUNK; ++k) {
-                    const double *a = P + 2 * ((k + m - 1) % m), *p = P + 2 * k;
-                    b[0] = fmin(b[0], fmin(a[0], p[0]));
-                    b[1] = fmin(b[1], fmin(a[1], p[1]));
-                    b[2] = fmax(b[2], fmax(a[0], p[0]));
-                    b[3] = fmax(b[3], fmax(a[1], p[1]));
-                }
-                x->chunk_ring[c] = i;
-                x->chunk_k[c] = k0;
-            }
-        }
-        x->tree = kerf__boxtree_new(boxes, nc, alloc);
+    x->n = n;
+    for (i = 0; i < n; ++i)
+        if (chunks_of(first[i + 1] - first[i]) > cap) cap = chunks_of(first[i + 1] - first[i]);
+    boxes = (double *)kerf__alloc(alloc, (n ? n : 1) * 4 * sizeof(double));
+    cb = (double *)kerf__alloc(alloc, cap * 4 * sizeof(double));
+    x->tree = (kerf__boxtree **)kerf__alloc(alloc, (n ? n : 1) * sizeof *x->tree);
+    if (!boxes || !cb || !x->tree) fail = 1;
+    if (x->tree) memset(x->tree, 0, (n ? n : 1) * sizeof *x->tree);
+    for (i = 0; i < n && !fail; ++i) {
+        const double *P = pts + 2 * first[i];
+        size_t m = first[i + 1] - first[i];
+        edges_box(P, m, 0, m, boxes + 4 * i);
+        nc = chunks_of(m);
+        if (nc <= KERF_RINGS_SMALL) continue;
+        for (c = 0; c < nc; ++c)
+            edges_box(P, m, c * KERF_RINGS_CHUNK, c * KERF_RINGS_CHUNK + KERF_RINGS_CHUNK < m ? c * KERF_RINGS_CHUNK + KERF_RINGS_CHUNK : m,
+                      cb + 4 * c);
+        x->tree[i] = kerf__boxtree_new(cb, nc, alloc);
+        if (!x->tree[i]) fail = 1;
     }
+    if (!fail) x->rings = kerf__boxtree_new(boxes, n, alloc);
     kerf__free(alloc, boxes);
-    if (!x->tree) {
+    kerf__free(alloc, cb);
+    if (fail || !x->rings) {
         kerf__rings_free(x);
         return NULL;
     }
@@ -91,23 +100,21 @@ kerf__rings *kerf__rings_new(const double *pts, const size_t *first, size_t n, c
 
 void kerf__rings_free(kerf__rings *x)
 {
+    size_t i;
     if (!x) return;
-    kerf__boxtree_free(x->tree);
-    kerf__free(x->alloc, x->chunk_ring);
-    kerf__free(x->alloc, x->chunk_k);
-    kerf__free(x->alloc, x->w);
-    kerf__free(x->alloc, x->touched);
-    kerf__free(x->alloc, x->stamp);
+    kerf__boxtree_free(x->rings);
+    for (i = 0; x->tree && i < x->n; ++i) kerf__boxtree_free(x->tree[i]);
+    kerf__free(x->alloc, x->tree);
     kerf__free(x->alloc, x);
 }
 
-static int chunk_winds(void *ctx, size_t c)
+/* The crossings of the ray from q by edges k0 .. k1 - 1 of the polygon in hand. */
+static int edges_wind(const kerf__rings *x, size_t k0, size_t k1)
 {
-    kerf__rings *x = (kerf__rings *)ctx;
-    size_t i = x->chunk_ring[c], m = x->first[i + 1] - x->first[i], k;
+    size_t i = x->ring, m = x->first[i + 1] - x->first[i], k;
     const double *q = x->q, *P = x->pts + 2 * x->first[i];
     int w = 0;
-    for (k = x->chunk_k[c]; k < m && k < x->chunk_k[c] + KERF_RINGS_CHUNK; ++k) {
+    for (k = k0; k < k1 && k < m; ++k) {
         const double *prev = P + 2 * ((k + m - 1) % m), *p = P + 2 * k;
         if (prev[1] <= q[1]) {
             if (p[1] > q[1] && (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) > 0) ++w;
@@ -115,32 +122,41 @@ static int chunk_winds(void *ctx, size_t c)
             --w;
         }
     }
-    if (w != 0) {
-        if (x->stamp[i] != x->query) {
-            x->stamp[i] = x->query;
-            x->touched[x->ntouched++] = i;
-        }
-        x->w[i] += w;
+    return w;
+}
+
+static int chunk_winds(void *ctx, size_t c)
+{
+    kerf__rings *x = (kerf__rings *)ctx;
+    x->w += edges_wind(x, c * KERF_RINGS_CHUNK, c * KERF_RINGS_CHUNK + KERF_RINGS_CHUNK);
+    return 0;
+}
+
+static int ring_winds(void *ctx, size_t i)
+{
+    kerf__rings *x = (kerf__rings *)ctx;
+    x->ring = i;
+    x->w = 0;
+    if (x->tree[i]) {
+        double ray[4];
+        ray[0] = x->q[0];
+        ray[1] = ray[3] = x->q[1];
+        ray[2] = DBL_MAX;
+        kerf__boxtree_query(x->tree[i], ray, chunk_winds, x);
+    } else {
+        x->w = edges_wind(x, 0, x->first[i + 1] - x->first[i]);
     }
+    if (x->w != 0) ++x->count;
     return 0;
 }
 
 int kerf__rings_parity(kerf__rings *x, const double *q)
 {
-    double ray[4];
-    size_t t;
-    int count = 0;
-    ray[0] = q[0];
-    ray[1] = ray[3] = q[1];
-    ray[2] = DBL_MAX;
+    double box[4];
+    box[0] = box[2] = q[0];
+    box[1] = box[3] = q[1];
     x->q = q;
-    x->ntouched = 0;
-    ++x->query; /* (from 1: a stamp of 0 is no query's) */
-    kerf__boxtree_query(x->tree, ray, chunk_winds, x);
-    for (t = 0; t < x->ntouched; ++t) {
-        size_t i = x->touched[t];
-        if (x->w[i] != 0) ++count;
-        x->w[i] = 0;
-    }
-    return count & 1;
+    x->count = 0;
+    kerf__boxtree_query(x->rings, box, ring_winds, x);
+    return (int)(x->count & 1);
 }
