@@ -2642,7 +2642,7 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
     const kerf_allocator *al = NULL;
     double box[KERF_SX_GRID * KERF_SX_GRID][6], corner[(KERF_SX_GRID + 1) * (KERF_SX_GRID + 1)][3];
     double h = 1.0 / KERF_SX_GRID, hmax, ftol, scale = 0.0;
-    sxlist res, fw, bw;
+    sxlist res, fw, bw, iso; /* iso: the point of each point-type curve traced */
     int32_t curve = 0;
     size_t i, j, a, b, seeds = 0;
     int seen;
@@ -2662,7 +2662,8 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
     memset(&fw, 0, sizeof fw);
     memset(&bw, 0, sizeof bw);
     memset(&hash, 0, sizeof hash);
-    res.a = fw.a = bw.a = hash.a = al;
+    memset(&iso, 0, sizeof iso);
+    res.a = fw.a = bw.a = hash.a = iso.a = al;
     /* (cells at least 2 hmax wide, as sx_known's radius) */
     hash.g = (size_t)fmax(1.0, fmin((double)KERF_SX_HASH, floor(1.0 / (2.0 * hmax))));
     for (i = 0; i <= KERF_SX_GRID; ++i)
@@ -2715,18 +2716,22 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
             {
                 double F[3], J[12];
                 if (sx_eval(patch, d, x, F, J) == 0 && sx_rank_deficient(J)) {
-                    /* a point-type self-intersection: skip if its point is known */
+                    /* a point-type self-intersection: skip if its point is
+                     * known (each traced one's point kept once in iso: every
+                     * point found was compared, each with an evaluation,
+                     * for each such seed -- 12 s on a degenerate patch) */
+                    double O[3], Ou[3], Ov[3];
                     size_t q;
                     int known = 0;
-                    for (q = 0; q < res.n && !known; ++q)
-                        if (res.p[q].isolated) {
-                            double O[3], Ou[3], Ov[3], e[3];
-                            int m2;
-                            offset_d1(patch, d, x[0], x[1], O, Ou, Ov);
-                            for (m2 = 0; m2 < 3; ++m2) e[m2] = O[m2] - res.p[q].point[m2];
-                            if (sqrt(dot3(e, e)) < 1e-9 * (1.0 + scale)) known = 1;
-                        }
+                    offset_d1(patch, d, x[0], x[1], O, Ou, Ov);
+                    for (q = 0; q < iso.n && !known; ++q) {
+                        double e[3];
+                        int m2;
+                        for (m2 = 0; m2 < 3; ++m2) e[m2] = O[m2] - iso.p[q].point[m2];
+                        if (sqrt(dot3(e, e)) < 1e-9 * (1.0 + scale)) known = 1;
+                    }
                     if (!known) {
+                        if (sx_push(&iso, x, O, curve) != 0) goto nomem;
                         if (sx_trace_point(patch, d, x, hmax, ftol, &res, curve) != 0) goto nomem;
                         ++curve;
                     }
@@ -2770,5 +2775,6 @@ done:
     kerf__free(al, fw.p);
     kerf__free(al, bw.p);
     kerf__free(al, hash.next);
+    kerf__free(al, iso.p);
     return st;
 }
