@@ -132,16 +132,21 @@ static void piece_split(const piece *p, piece *l, piece *r)
     r->s1 = p->s1;
 }
 
+/* A piece's chord: its end points into a, b, their difference, its length. */
+static double piece_chord(const piece *p, double *a, double *b, double *dx, double *dy)
+{
+    piece_point(p, 0, a);
+    piece_point(p, p->n, b);
+    *dx = b[0] - a[0];
+    *dy = b[1] - a[1];
+    return hypot(*dx, *dy);
+}
+
 /* Max distance of the control points from the chord, relative to the chord. */
 static int piece_flat(const piece *p, double *a, double *b)
 {
-    double dx, dy, L, worst = 0.0, x[2];
+    double dx, dy, L = piece_chord(p, a, b, &dx, &dy), worst = 0.0, x[2];
     size_t i;
-    piece_point(p, 0, a);
-    piece_point(p, p->n, b);
-    dx = b[0] - a[0];
-    dy = b[1] - a[1];
-    L = hypot(dx, dy);
     if (!(L > 0)) return 0;
     for (i = 1; i < p->n; ++i) {
         piece_point(p, i, x);
@@ -157,13 +162,8 @@ static int piece_flat(const piece *p, double *a, double *b)
  * into *lo .. *hi, its chord's direction into *dir. */
 static int piece_cone(const piece *p, double flat, double *lo, double *hi, double *dir)
 {
-    double a[2], b[2], x[2], prev[2], dx, dy, L;
+    double a[2], b[2], x[2], prev[2], dx, dy, L = piece_chord(p, a, b, &dx, &dy);
     size_t i;
-    piece_point(p, 0, a);
-    piece_point(p, p->n, b);
-    dx = b[0] - a[0];
-    dy = b[1] - a[1];
-    L = hypot(dx, dy);
     if (!(L > 0)) return 0;
     *dir = atan2(dy, dx);
     *lo = HUGE_VAL;

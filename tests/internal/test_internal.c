@@ -82,6 +82,24 @@ static int test_boxtree(void)
     return bad != 0;
 }
 
+/* Whether the closed form's n hits are the subdivision's m: each within
+ * 2 tol of one of them, its parameters within ptol. */
+static int same_hits(const kerf_intersection *x, size_t n, const kerf_intersection *y, size_t m, double tol,
+                     double ptol)
+{
+    size_t i, j;
+    if (n != m) return 0;
+    for (i = 0; i < n; ++i) {
+        int f = 0;
+        for (j = 0; j < m; ++j)
+            if (hypot(x[i].point[0] - y[j].point[0], x[i].point[1] - y[j].point[1]) <= 2 * tol &&
+                fabs(x[i].s - y[j].s) < ptol && fabs(x[i].t - y[j].t) < ptol)
+                f = 1;
+        if (!f) return 0;
+    }
+    return 1;
+}
+
 static int test_line_arc(void)
 {
     kerf__isect_work *w = kerf__isect_work_new(NULL);
@@ -92,7 +110,7 @@ static int test_line_arc(void)
         double ap[6], aw[3], lp[4], tol = 1e-6;
         kerf_bezier A, B;
         kerf_intersection x[8], y[64];
-        size_t n, m2 = 0, i, j;
+        size_t n, m2 = 0, i;
         int ok;
         ap[0] = cx + R * cos(a0);
         ap[1] = cy + R * sin(a0);
@@ -116,15 +134,7 @@ static int test_line_arc(void)
         n = kerf__intersect_pair(&A, &B, tol, 0, 3.0, w, x, 8);
         if (kerf_bezier_intersect(&A, &B, tol, NULL, y, 64, &m2, NULL) != KERF_OK) continue;
         ++trials;
-        ok = n == m2;
-        for (i = 0; i < n && ok; ++i) {
-            int f = 0;
-            for (j = 0; j < m2; ++j)
-                if (hypot(x[i].point[0] - y[j].point[0], x[i].point[1] - y[j].point[1]) <= 2 * tol &&
-                    fabs(x[i].s - y[j].s) < 1e-6 && fabs(x[i].t - y[j].t) < 1e-6)
-                    f = 1;
-            ok = f;
-        }
+        ok = same_hits(x, n, y, m2, tol, 1e-6);
         found += (int)m2;
         if (!ok) ++bad;
     }
@@ -150,7 +160,7 @@ static int test_poly_arc(void)
         double ap[6], aw[3], cp[8], cw[4], tol = 1e-6;
         kerf_bezier A, B;
         kerf_intersection x[16], y[64];
-        size_t n, m2 = 0, i, j;
+        size_t n, m2 = 0, i;
         int ok;
         ap[0] = cx + R * cos(a0);
         ap[1] = cy + R * sin(a0);
@@ -174,13 +184,7 @@ static int test_poly_arc(void)
         n = kerf__intersect_pair(&A, &B, tol, 0, 3.0, w, x, 16);
         if (n == (size_t)-1 || kerf_bezier_intersect(&A, &B, tol, NULL, y, 64, &m2, NULL) != KERF_OK) continue;
         ++trials;
-        ok = n == m2;
-        for (i = 0; i < n && ok; ++i) {
-            int f = 0;
-            for (j = 0; j < m2; ++j)
-                if (hypot(x[i].point[0] - y[j].point[0], x[i].point[1] - y[j].point[1]) <= 2 * tol) f = 1;
-            ok = f;
-        }
+        ok = same_hits(x, n, y, m2, tol, HUGE_VAL);
         found += (int)m2;
         if (!ok) ++bad;
     }

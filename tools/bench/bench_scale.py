@@ -156,33 +156,20 @@ def work_api(row, n, impl):
     import kerf
 
     tol = 1e-4 * (200 if row in ("polygon",) else STAR if row not in ("polyline", "chain") else 3)
-    if row == "polygon":
-        P = polygon_points(n)
-        d = 1.0
+    if row in ("polygon", "polyline"):
+        closed = row == "polygon"
+        P, d = (polygon_points(n), 1.0) if closed else (zigzag_points(n), 0.25)
         if impl == "geos":
-            from shapely.geometry import Polygon
+            from shapely.geometry import LineString, Polygon
 
-            g = Polygon(P)
             quad = max(1, int(math.ceil(math.pi / (4 * math.acos(1 - tol / d)))))
+            g = Polygon(P) if closed else LineString(P)
             t0 = time.perf_counter()
-            r = g.buffer(d, quad_segs=quad)
-            return time.perf_counter() - t0, len(r.exterior.coords)
-        c = kerf.Curve([kerf.Bezier([P[i], P[(i + 1) % n]]) for i in range(n)], closed=True)
-        t0 = time.perf_counter()
-        out = kerf.offset_region([c], d, tol=tol)
-        return time.perf_counter() - t0, sum(len(x) for x in out)
-    if row == "polyline":
-        P = zigzag_points(n)
-        d = 0.25
-        if impl == "geos":
-            from shapely.geometry import LineString
-
-            g = LineString(P)
-            quad = max(1, int(math.ceil(math.pi / (4 * math.acos(1 - tol / d)))))
-            t0 = time.perf_counter()
-            r = g.offset_curve(d, quad_segs=quad)
-            return time.perf_counter() - t0, len(getattr(r, "coords", []))
-        c = kerf.Curve([kerf.Bezier([P[i], P[i + 1]]) for i in range(n)])
+            r = g.buffer(d, quad_segs=quad) if closed else g.offset_curve(d, quad_segs=quad)
+            size = len(r.exterior.coords) if closed else len(getattr(r, "coords", []))
+            return time.perf_counter() - t0, size
+        m = len(P) if closed else len(P) - 1
+        c = kerf.Curve([kerf.Bezier([P[i], P[(i + 1) % len(P)]]) for i in range(m)], closed=closed)
         t0 = time.perf_counter()
         out = kerf.offset_region([c], d, tol=tol)
         return time.perf_counter() - t0, sum(len(x) for x in out)
