@@ -82,6 +82,25 @@ static int test_boxtree(void)
     return bad != 0;
 }
 
+/* A random circular arc of up to 229 degrees as a rational quadratic:
+ * points ap (3), weights aw (1, cos h, 1), moved by a random factor when
+ * reweighted (any parametrisation of the arc). */
+static void random_arc(double *ap, double *aw, int reweighted)
+{
+    double cx = uniform() * 2 - 1, cy = uniform() * 2 - 1, R = 0.2 + uniform(), a0 = uniform() * 6.283;
+    double sw = (uniform() * 2 - 1) * 2.0, h = 0.5 * sw, m = a0 + h, c = cos(h);
+    double rho = reweighted ? 0.3 + 3 * uniform() : 1.0;
+    ap[0] = cx + R * cos(a0);
+    ap[1] = cy + R * sin(a0);
+    ap[2] = cx + R * cos(m) / c;
+    ap[3] = cy + R * sin(m) / c;
+    ap[4] = cx + R * cos(a0 + sw);
+    ap[5] = cy + R * sin(a0 + sw);
+    aw[0] = 1;
+    aw[1] = c * rho;
+    aw[2] = rho * rho;
+}
+
 /* Whether the closed form's n hits are the subdivision's m: each within
  * 2 tol of one of them, its parameters within ptol. */
 static int same_hits(const kerf_intersection *x, size_t n, const kerf_intersection *y, size_t m, double tol,
@@ -105,23 +124,12 @@ static int test_line_arc(void)
     kerf__isect_work *w = kerf__isect_work_new(NULL);
     int it, trials = 0, bad = 0, found = 0;
     for (it = 0; it < 100000; ++it) {
-        double cx = uniform() * 2 - 1, cy = uniform() * 2 - 1, R = 0.2 + uniform(), a0 = uniform() * 6.283;
-        double sw = (uniform() * 2 - 1) * 2.0, h = 0.5 * sw, m = a0 + h, c = cos(h), rho = 0.3 + 3 * uniform();
         double ap[6], aw[3], lp[4], tol = 1e-6;
         kerf_bezier A, B;
         kerf_intersection x[8], y[64];
         size_t n, m2 = 0, i;
         int ok;
-        ap[0] = cx + R * cos(a0);
-        ap[1] = cy + R * sin(a0);
-        ap[2] = cx + R * cos(m) / c;
-        ap[3] = cy + R * sin(m) / c;
-        ap[4] = cx + R * cos(a0 + sw);
-        ap[5] = cy + R * sin(a0 + sw);
-        /* the weights of any parametrisation: (1, cos h, 1) moved by rho */
-        aw[0] = 1;
-        aw[1] = c * rho;
-        aw[2] = rho * rho;
+        random_arc(ap, aw, 1);
         for (i = 0; i < 4; ++i) lp[i] = uniform() * 3 - 1.5;
         A.degree = 1;
         A.dim = 2;
@@ -155,22 +163,12 @@ static int test_poly_arc(void)
     kerf__isect_work *w = kerf__isect_work_new(NULL);
     int it, trials = 0, bad = 0, found = 0;
     for (it = 0; it < 20000; ++it) {
-        double cx = uniform() * 2 - 1, cy = uniform() * 2 - 1, R = 0.2 + uniform(), a0 = uniform() * 6.283;
-        double sw = (uniform() * 2 - 1) * 2.0, h = 0.5 * sw, m = a0 + h, c = cos(h);
         double ap[6], aw[3], cp[8], cw[4], tol = 1e-6;
         kerf_bezier A, B;
         kerf_intersection x[16], y[64];
         size_t n, m2 = 0, i;
         int ok;
-        ap[0] = cx + R * cos(a0);
-        ap[1] = cy + R * sin(a0);
-        ap[2] = cx + R * cos(m) / c;
-        ap[3] = cy + R * sin(m) / c;
-        ap[4] = cx + R * cos(a0 + sw);
-        ap[5] = cy + R * sin(a0 + sw);
-        aw[0] = 1;
-        aw[1] = c;
-        aw[2] = 1;
+        random_arc(ap, aw, 0);
         for (i = 0; i < 8; ++i) cp[i] = uniform() * 3 - 1.5;
         for (i = 0; i < 4; ++i) cw[i] = 0.5 + uniform();
         A.degree = 3;
