@@ -333,12 +333,14 @@ BAD_SVG = {
     "selfclosing.svg": "<svg/>",
     "notsvg.svg": "<html><body/></html>",
     "huge.svg": '<svg xmlns="http://www.w3.org/2000/svg"><path id="far" d="M 0 0 L 1e300 0"/></svg>',
+    # (a moveto alone is checked too: kerf.svgpath's reader skipped it at first)
+    "hugemove.svg": '<svg xmlns="http://www.w3.org/2000/svg"><path id="far" d="M 0 0 L 1 1 M 1e300 0"/></svg>',
     "badbox.svg": '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 -1 5"><path d="M 0 0 L 1 1"/></svg>',
     "badunit.svg": '<svg xmlns="http://www.w3.org/2000/svg" width="10furlong" viewBox="0 0 1 1">'
                    '<path d="M 0 0 L 1 1"/></svg>',
 }
 EXPECT = {"truncated.svg": "not well-formed", "empty.svg": "no drawable geometry",
-          "selfclosing.svg": "no drawable geometry", "notsvg.svg": "not <svg>", "huge.svg": "id 'far'",
+          "selfclosing.svg": "no drawable geometry", "notsvg.svg": "not <svg>", "huge.svg": "id 'far'", "hugemove.svg": "id 'far'",
           "badbox.svg": "viewBox", "badunit.svg": "unknown unit"}
 
 

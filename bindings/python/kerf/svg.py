@@ -332,6 +332,8 @@ def _shape_segments(se, fr, el, where):
     out = []
     for sg in _svgpath.segments(data):
         kind = sg[0]
+        if kind == "M":
+            pt(sg[1])  # checked like every coordinate (a lone moveto too)
         if kind in "MZ":
             out.append((kind,))
         elif kind == "A":
