@@ -166,10 +166,10 @@ static kerf_region *region_new(const kerf_allocator *alloc, size_t cap)
 static const double GLX[4] = { 0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363 };
 static const double GLW[4] = { 0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763 };
 
-/* (1/2) int (x y' - y x') dt of an integral planar segment, exactly: with
- * y' = n sum_j (y_{j+1} - y_j) B_j^{n-1} and
- * int B_i^n B_j^{n-1} = C(n,i) C(n-1,j) / (2n C(2n-1,i+j)). */
-static double poly_area(const kerf_bezier *s)
+/* (1/2) int (x y' - y x') dt of an integral planar segment, exactly, with x
+ * and y taken from the origin o: with y' = n sum_j (y_{j+1} - y_j) B_j^{n-1}
+ * and int B_i^n B_j^{n-1} = C(n,i) C(n-1,j) / (2n C(2n-1,i+j)). */
+static double poly_area(const kerf_bezier *s, const double o[2])
 {
     size_t n = s->degree, i, j;
     const double *P = s->points;
@@ -181,22 +181,27 @@ static double poly_area(const kerf_bezier *s)
         for (j = 0; j < n; ++j) {
             double I = bn[i] * bn1[j] / (2.0 * (double)n * b2[i + j]);
             double dx = P[2 * j + 2] - P[2 * j], dy = P[2 * j + 3] - P[2 * j + 1];
-            area += 0.5 * (double)n * I * (P[2 * i] * dy - P[2 * i + 1] * dx);
+            area += 0.5 * (double)n * I * ((P[2 * i] - o[0]) * dy - (P[2 * i + 1] - o[1]) * dx);
         }
     return area;
 }
 
+/* The signed area of closed c, its coordinates taken from its first point:
+ * the area does not depend on the origin, and a small loop far from (0, 0)
+ * would otherwise get the rounding of x y' - y x' at its distance (a loop
+ * 1e-10 across at 7.5 from the origin got an area of 1e-16, not 1e-21). */
 static double curve_area(const kerf_curve *c)
 {
     size_t i, n = kerf_curve_segment_count(c);
-    double area = 0.0;
+    double area = 0.0, o[2] = { 0.0, 0.0 };
     for (i = 0; i < n; ++i) {
         kerf_bezier s;
         int k, q;
         kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
+        if (i == 0) o[0] = s.points[0], o[1] = s.points[1];
         if (s.degree < 1) continue;
         if (!s.weights) {
-            area += poly_area(&s);
+            area += poly_area(&s, o);
             continue;
         }
         {
@@ -207,8 +212,8 @@ static double curve_area(const kerf_curve *c)
             double ax[KERF_MAX_DEGREE + 1], ay[KERF_MAX_DEGREE + 1], dax[KERF_MAX_DEGREE], day[KERF_MAX_DEGREE];
             double p1[2 * KERF_MAX_DEGREE], p2[2 * KERF_MAX_DEGREE];
             for (j = 0; j <= m; ++j) {
-                ax[j] = s.weights[j] * s.points[2 * j];
-                ay[j] = s.weights[j] * s.points[2 * j + 1];
+                ax[j] = s.weights[j] * (s.points[2 * j] - o[0]);
+                ay[j] = s.weights[j] * (s.points[2 * j + 1] - o[1]);
             }
             for (j = 0; j < m; ++j) {
                 dax[j] = (double)m * (ax[j + 1] - ax[j]);
@@ -3046,14 +3051,16 @@ static double polygon_length(const kerf_curve *c)
 static void polygon_area(const kerf_curve *c, double *ap, double *boxes, double *all)
 {
     size_t k, j, n = kerf_curve_segment_count(c);
+    double o[2] = { 0.0, 0.0 }; /* the first point, as in curve_area */
     *ap = *boxes = 0.0;
     for (k = 0; k < n; ++k) {
         kerf_bezier s;
         double b[4] = BOX_EMPTY;
         kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
+        if (k == 0) o[0] = s.points[0], o[1] = s.points[1];
         for (j = 0; j < s.degree; ++j) {
             const double *p = s.points + 2 * j;
-            *ap += 0.5 * (p[0] * p[3] - p[1] * p[2]);
+            *ap += 0.5 * ((p[0] - o[0]) * (p[3] - o[1]) - (p[1] - o[1]) * (p[2] - o[0]));
         }
         box_add(b, s.points, s.degree + 1);
         *boxes += (b[2] - b[0]) * (b[3] - b[1]);

@@ -45,6 +45,14 @@ kt::Seg line(double x0, double y0, double x1, double y1)
     return s;
 }
 
+static kt::Seg cubic(double x0, double y0, double x1, double y1, double x2, double y2, double x3, double y3)
+{
+    kt::Seg s;
+    s.degree = 3;
+    s.pts = { x0, y0, x1, y1, x2, y2, x3, y3 };
+    return s;
+}
+
 std::vector<kt::Seg> circle(double cx, double cy, double R, bool ccw = true)
 {
     std::vector<kt::Seg> s;
@@ -784,6 +792,14 @@ TEST_CASE("loop areas: exact over integral segments, against a fine polygon over
     Region disc = make_region({ closed_chain(circle(1, -2, 2.5)) });
     REQUIRE(kerf_region_loop_area(disc.r, 0, &a, nullptr) == KERF_OK);
     CHECK(a == Approx(M_PI * 6.25).epsilon(1e-12));
+    // small loops far from the origin: the area does not take the rounding
+    // of x y' - y x' at their distance (a square 1e-6 across at 1e4 came
+    // out 1e-6 off relative)
+    Region far_sq = make_region({ closed_chain({ line(1e4, 1e4, 1e4 + 1e-6, 1e4), line(1e4 + 1e-6, 1e4, 1e4 + 1e-6, 1e4 + 1e-6),
+                                                 line(1e4 + 1e-6, 1e4 + 1e-6, 1e4, 1e4 + 1e-6), line(1e4, 1e4 + 1e-6, 1e4, 1e4) }) });
+    REQUIRE(kerf_region_loop_area(far_sq.r, 0, &a, nullptr) == KERF_OK);
+    double side = (1e4 + 1e-6) - 1e4; // the square's side as stored
+    CHECK(a == Approx(side * side).epsilon(1e-9));
     // a star B-spline (cubic segments): the shoelace area of 20 000 points
     // per segment differs from the true area by O(1/N^2) ~ 1e-9 relative
     Rng r(67);
@@ -2367,6 +2383,32 @@ TEST_CASE("random open chains with miter, bevel or round joins and butt, square 
         }
     }
     CHECK(tested == 84);
+}
+
+TEST_CASE("an open chain's outline does not keep a speck loop where a butt cap meets the offset",
+          "[trim][property][regression]")
+{
+    // KERF_TEST_SEED=2's trial 8 of the join oracle above: the butt cap of
+    // the last cubic ends on the offset within 2e-10, and the piece between
+    // closed a loop 1e-10 across whose area (the rounding at 7.5 from the
+    // origin) came out 1e-16, too large for a sliver
+    Region in = make_region({ chain({ cubic(0, 0.30345247191539881, 0.33066869369849977, -0.46449409017383614, 1.027723510077861,
+                                            0.26711458720348658, 1.662927216055974, 0.57771855517549886),
+                                      line(1.662927216055974, 0.57771855517549886, 2.8977077343851949, -0.36188386592111077),
+                                      cubic(2.8977077343851949, -0.36188386592111077, 3.644666415488321, -0.22650673886071648,
+                                            4.3375550965596821, -0.12031412666794195, 5.0825908257088006, -0.91383182413539532),
+                                      cubic(5.0825908257088006, -0.91383182413539532, 5.9937649060611351, -0.87558647218950414,
+                                            6.9815408159040597, 0.17779193513198721, 7.4666380267052563, 0.17740321932717862) },
+                                    false) });
+    for (int join : { KERF_JOIN_BEVEL, KERF_JOIN_ROUND }) {
+        kerf_trim_options o = joined_options(join);
+        o.outline = 1;
+        o.cap = KERF_CAP_BUTT;
+        INFO("join " << join);
+        Region out = offset(in, 0.8, 1e-6, o);
+        CHECK(kerf_region_loop_count(out.r) == 1);
+        check_valid(in.r, 0.8, 1e-6, out.r, 0, &o);
+    }
 }
 
 static std::vector<kt::Seg> polygon(const std::vector<double> &xy)
