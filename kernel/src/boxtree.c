@@ -3,14 +3,16 @@
  * packing), for the candidate searches of the trimming: which raw pieces
  * come near which, which input segments lie near a point.
  *
- * The leaves are the boxes in STR order: sorted by the x of their centres,
- * cut into vertical slices of KERF_BOXTREE_FAN * (rows per slice) boxes,
- * each slice sorted by the y of the centres.  Each level above groups
- * KERF_BOXTREE_FAN consecutive nodes of the one below.  A query walks down
- * from the root into every node whose box overlaps the query box: for boxes
- * of like size spread over the plane, O(log n + hits), where a sweep over x
- * visits every box sharing the query's x-range (a column of 10 000 stars:
- * all of them).
+ * The leaves are the boxes in a top-down sort-tile order: the boxes of a
+ * subtree are sorted by their centres along the longer side of the centres'
+ * extent and cut into KERF_BOXTREE_FAN runs, one per child subtree, each
+ * ordered in turn.  Each level above groups KERF_BOXTREE_FAN consecutive
+ * nodes of the one below (the runs are whole subtrees, so the groups are
+ * the runs).  A query walks down from the root into every node whose box
+ * overlaps the query box: for boxes of like size, O(log n + hits) in any
+ * layout.  (Bottom-up STR slices by x first: a column of 1 000 stars made
+ * every slice as tall as the column, and a point query walked into all 43
+ * of them; a sweep over x visits every box sharing the query's x-range.)
  */
 #include <math.h>
 #include <stdlib.h>
@@ -60,6 +62,36 @@ static void merge_sort(size_t *a, size_t *tmp, size_t n, const sort_ctx *c)
     memcpy(a, tmp, n * sizeof *a);
 }
 
+/* The axis along which the centres of boxes a[0..n) spread the most. */
+static int longer_axis(const size_t *a, size_t n, const double *boxes)
+{
+    double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL };
+    size_t i;
+    int k;
+    for (i = 0; i < n; ++i)
+        for (k = 0; k < 2; ++k) {
+            double v = centre(boxes, a[i], k);
+            if (v < lo[k]) lo[k] = v;
+            if (v > hi[k]) hi[k] = v;
+        }
+    return hi[1] - lo[1] > hi[0] - lo[0];
+}
+
+/* Order the n leaves a[] of one subtree: sorted along the longer axis of
+ * their centres, then cut into runs of the child subtrees' size (the
+ * smallest power of KERF_BOXTREE_FAN times FAN^-1 that holds n; all runs
+ * full but the last, so every run starts where a node of the level below
+ * starts), each run ordered alike.  O(n log^2 n) in all. */
+static void tile_order(size_t *a, size_t *tmp, size_t n, sort_ctx *c)
+{
+    size_t child = 1, s;
+    if (n <= KERF_BOXTREE_FAN) return; /* one group: its order does not matter */
+    while (child * KERF_BOXTREE_FAN < n) child *= KERF_BOXTREE_FAN;
+    c->axis = longer_axis(a, n, c->boxes);
+    merge_sort(a, tmp, n, c);
+    for (s = 0; s < n; s += child) tile_order(a + s, tmp, n - s < child ? n - s : child, c);
+}
+
 kerf__boxtree *kerf__boxtree_new(const double *boxes, size_t n, const kerf_allocator *alloc)
 {
     kerf__boxtree *t = (kerf__boxtree *)kerf__alloc(alloc, sizeof *t);
@@ -86,16 +118,7 @@ kerf__boxtree *kerf__boxtree_new(const double *boxes, size_t n, const kerf_alloc
     }
     for (i = 0; i < n; ++i) t->order[i] = i;
     c.boxes = boxes;
-    c.axis = 0;
-    merge_sort(t->order, tmp, n, &c);
-    {
-        /* slices of whole leaf groups: ceil(sqrt(leaves)) groups wide */
-        size_t groups = (n + KERF_BOXTREE_FAN - 1) / KERF_BOXTREE_FAN, per = 1, s;
-        while (per * per < groups) ++per;
-        per *= KERF_BOXTREE_FAN;
-        c.axis = 1;
-        for (s = 0; s < n; s += per) merge_sort(t->order + s, tmp, n - s < per ? n - s : per, &c);
-    }
+    tile_order(t->order, tmp, n, &c);
     kerf__free(alloc, tmp);
     if (n == 0) {
         /* an empty tree: a root that overlaps nothing */
@@ -172,7 +195,10 @@ static int passes(const double *a, const probe *pr)
 {
     if (pr->kind == 0) return overlaps(a, pr->q);
     if (pr->kind == 1) {
-        double dx = fmax(0.0, fmax(a[0] - pr->q[0], pr->q[0] - a[2])), dy = fmax(0.0, fmax(a[1] - pr->q[1], pr->q[1] - a[3]));
+        /* (comparisons, not fmax: libm's is a call on the hottest test) */
+        double x = pr->q[0], y = pr->q[1];
+        double dx = x < a[0] ? a[0] - x : (x > a[2] ? x - a[2] : 0.0);
+        double dy = y < a[1] ? a[1] - y : (y > a[3] ? y - a[3] : 0.0);
         return dx * dx + dy * dy < pr->r * pr->r;
     }
     return ray_meets(a, pr);

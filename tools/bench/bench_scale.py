@@ -3,7 +3,10 @@
 inputs, at 1x, 10x and 100x sizes, with the growth exponent between sizes
 (log(t2 / t1) / log(n2 / n1): 1 is linear), and GEOS (shapely) on the
 polygon rows in the same run.  Every case runs in its own process, so its
-peak memory (ru_maxrss) is its own.  Figures, not a test.
+peak memory (ru_maxrss) is its own; the detail gives the output's size
+(segments; GEOS: coordinates) and the bytes per output segment: the peak
+memory the job added over the process's baseline, divided by the output
+segments.  Figures, not a test.
 
 Rows (the sizes are 1x, 10x, 100x of the first):
   polygon    a convex closed polygon of n edges, trimmed offset (API; GEOS buffer)
@@ -194,10 +197,10 @@ def work_api(row, n, impl):
         quad = max(1, int(math.ceil(math.pi / (4 * math.acos(1 - tol / abs(d))))))
         t0 = time.perf_counter()
         res = shapely.unary_union([g.buffer(d, quad_segs=quad) for g in geoms])
-        return time.perf_counter() - t0, len(getattr(res, "geoms", [res]))
+        return time.perf_counter() - t0, int(shapely.get_num_coordinates(res))
     t0 = time.perf_counter()
     out = kerf.offset_region(curves, d, tol=tol)
-    return time.perf_counter() - t0, len(out)
+    return time.perf_counter() - t0, sum(len(x) for x in out)
 
 
 def kerf_cli():
@@ -243,13 +246,36 @@ def run_case(row, n, impl, tmp):
         blocks = int(out.split("blocks ")[1].split()[0])
         return wall, rss, f"{est / wall:.0f}x real time, {wall / blocks * 1e6:.1f} us/block"
     if cmd[0] == sys.executable and "--worker" in cmd:
-        t, size = json.loads(out.strip().splitlines()[-1])
-        return t, rss, f"output {size}"
+        t, size, base = json.loads(out.strip().splitlines()[-1])
+        return t, rss, f"output {size}" + per_segment(rss - base / 1024.0, size if row != "chain" else 0)
+    if row in ("circles", "selfcross", "dxf"):
+        with open(os.path.join(tmp, "out.json")) as f:
+            segs = sum(len(loop["segments"]) for loop in json.load(f)["loops"])
+        return wall, rss, f"output {segs}" + per_segment(rss - CLI_BASE_MB, segs)
     return wall, rss, ""
 
 
+# the CLI rows' baseline: the peak memory of the interpreter with kerf and its
+# readers imported (measured once, in main)
+CLI_BASE_MB = 0.0
+
+
+def per_segment(mb, segs):
+    """', N bytes per output segment': the peak memory the job added, per
+    segment of its output (its inputs' and its working memory included)."""
+    if segs <= 0:
+        return ""
+    return f", {max(0.0, mb) * 1048576 / segs:.0f} B/segment"
+
+
+def cli_base_mb():
+    code = "import resource, kerf.cli, kerf.svg, kerf.dxf; print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    return float(out.stdout.strip() or 0) / 1024.0
+
+
 def main():
-    global LOOKAHEAD
+    global LOOKAHEAD, CLI_BASE_MB
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--rows", default=",".join(SIZES))
     ap.add_argument("--scale", type=float, default=1.0, help="multiply the sizes (0.1: a quick pass)")
@@ -259,8 +285,12 @@ def main():
     args = ap.parse_args()
     LOOKAHEAD = args.lookahead
     if args.worker:
+        import resource
+
         row, n, impl = args.worker
-        print(json.dumps(work_api(row, int(n), impl)))
+        base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # (KB, the imports' and the input's)
+        t, size = work_api(row, int(n), impl)
+        print(json.dumps([t, size, base]))
         return 0
     try:
         import shapely  # noqa: F401
@@ -268,6 +298,7 @@ def main():
         geos = True
     except ImportError:
         geos = False
+    CLI_BASE_MB = cli_base_mb()
     print(f"{'row':10} {'impl':5} {'n':>8} {'time s':>9} {'peak MB':>8} {'growth':>7}  detail")
     with tempfile.TemporaryDirectory() as tmp:
         for row in args.rows.split(","):
