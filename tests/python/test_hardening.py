@@ -210,7 +210,7 @@ def test_an_unknown_xml_encoding_is_a_message(tmp_path):
 
 def test_cli_failures_are_messages(tmp_path):
     src = write(tmp_path, "sq.json", square_json())
-    refused(run_kerf("offset", src, "-d", "-1", "--pocket", "0", "-o", tmp_path / "o.gcode"), "stepover")
+    refused(run_kerf("offset", src, "-d", "-1", "--pocket", "0", "-o", tmp_path / "o.gcode"), "--pocket", "> 0")
     refused(run_kerf("eval", src, "-t", "0.5", "--deriv", "-1"), "order must be an integer")
     surf = write(tmp_path, "s.json", {"surface": {"degree_u": 1, "degree_v": 1, "knots_u": [0, 0, 1, 1],
                                                   "knots_v": [0, 0, 1, 1],

@@ -4,7 +4,8 @@ The numeric core lives in libkerf (C99) and is reached through its public C
 ABI by the extension module ``kerf._kerf``; this package adds the classes
 Bezier, BSpline and Curve, file formats (kerf.read / kerf.write: JSON, SVG,
 DXF; kerf.gcode for toolpaths), shapely and matplotlib helpers, and the
-``kerf`` command-line tool (kerf.cli).  Conventions: docs/conventions.md;
+``kerf`` command-line tool (kerf.cli); lengths may carry units ("3mm",
+"0.125in": kerf.units).  Conventions: docs/conventions.md;
 a tutorial: docs/tutorial.md.
 """
 
@@ -34,7 +35,7 @@ lsq_solve = _errors.native(_kerf.lsq_solve)
 newton_solve = _errors.native(_kerf.newton_solve)
 newton_solve1 = _errors.native(_kerf.newton_solve1)
 from .curves import FILL_RULES, JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, fill_region, offset, offset_region
-from . import io
+from . import io, units
 from .surfaces import Patch, Surface, export_mesh, offset_surface
 from .interop import from_shapely, plot, to_shapely
 from .io import load_any as read
@@ -56,6 +57,7 @@ __all__ = [
     "JOINS",
     "OFFSET_METHODS",
     "io",
+    "units",
     "Patch",
     "Surface",
     "offset_surface",

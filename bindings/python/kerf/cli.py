@@ -38,13 +38,50 @@ import numpy as np
 from . import io as kio
 from ._errors import KerfError
 from .curves import OFFSET_METHODS, BSpline, Bezier, Curve
+from .units import length
 
 
-def _nonneg(text):
-    v = float(text)
-    if not (v >= 0.0) or v == float("inf"):
-        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
-    return v
+def _length_of(kind):
+    """An argparse type: a length with an optional unit (kerf.units: mm, cm,
+    in, pt, px; a bare number is mm), "signed" any finite one, "nonneg" one
+    >= 0, "positive" one > 0.  A bad value is a usage error (exit 2)."""
+
+    def parse(text):
+        try:
+            v = length(text)
+        except ValueError as e:
+            raise argparse.ArgumentTypeError(str(e).replace("length: ", "", 1)) from None
+        if (kind == "positive" and not v > 0.0) or (kind == "nonneg" and not v >= 0.0):
+            raise argparse.ArgumentTypeError(f"must be a length {'> 0' if kind == 'positive' else '>= 0'}, got {text!r}")
+        return v
+
+    parse.__name__ = "length"  # (argparse names the type in its messages)
+    return parse
+
+
+_signed = _length_of("signed")
+_positive = _length_of("positive")
+_nonneg = _length_of("nonneg")
+
+
+def _number_in(lo, lo_open, what):
+    """An argparse type: a plain finite number >= lo (> lo when lo_open)."""
+
+    def parse(text):
+        try:
+            v = float(text)
+        except ValueError:
+            v = float("nan")
+        if not ((v > lo if lo_open else v >= lo) and v < float("inf")):
+            raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}")
+        return v
+
+    parse.__name__ = "number"
+    return parse
+
+
+_ratio = _number_in(1.0, False, "a number >= 1")  # --miter-limit: a miter's length over |d|
+_rpm = _number_in(0.0, True, "a number > 0")
 
 
 def _fmt(v):
@@ -131,7 +168,7 @@ def cmd_info(args):
                 r = chain.curvature_range()
                 print(f"      curvature {_fmt(r['k_min'])} .. {_fmt(r['k_max'])}")
                 if chain.closed:
-                    ccw = _signed_area(chain) > 0
+                    ccw = chain.area > 0
                     lo_d, hi_d = (r["d_neg"], r["d_pos"]) if ccw else (-r["d_pos"], -r["d_neg"])
                     print(f"      cusp-free offsets for {_fmt(lo_d)} < d < {_fmt(hi_d)} as an outer boundary "
                           f"(kerf offset's sign: d > 0 grows; drawn {'counter-' if ccw else ''}clockwise)")
@@ -146,11 +183,6 @@ def cmd_info(args):
     _info_layers(dr)
     _info_ends(dr)
     return 0
-
-
-def _signed_area(chain):
-    pts = chain.eval(np.linspace(chain.domain[0], chain.domain[1], 64 * len(chain) + 1))
-    return 0.5 * float(np.sum(pts[:-1, 0] * pts[1:, 1] - pts[1:, 0] * pts[:-1, 1]))
 
 
 def _progress(items, total, label):
@@ -171,7 +203,8 @@ def _read(args):
     from .drawing import read_drawing
 
     layers = [n for n in args.layers.split(",") if n] if getattr(args, "layers", None) else None
-    dr = read_drawing(args.file, close_tol=getattr(args, "close_tol", None), layers=layers)
+    dr = read_drawing(args.file, close_tol=getattr(args, "close_tol", None), layers=layers,
+                      format=getattr(args, "input_format", None))
     for note in getattr(dr, "notes", []):
         print(f"  ** warning: {note} **")
     msg = dr.skipped_message()
@@ -204,7 +237,7 @@ def _fills_for(args, dr):
     """(fill rules, paths) for offset_drawing from --fill, or (None, None)."""
     if args.fill == "nesting":
         return None, None
-    is_svg = os.path.splitext(args.file)[1].lower() == ".svg"
+    is_svg = dr.format == ".svg"
     if args.fill == "svg" and not is_svg:
         raise kio.FormatError(f"{args.file}: --fill svg needs SVG input (the file's own fill rules)")
     _close_for_filling(dr)
@@ -276,15 +309,38 @@ def _check_output_path(path):
         raise kio.FormatError(f"{path}: the directory {folder} is not writable")
 
 
+def _output_ext(args):
+    """The output's format as an extension: --format, else the output's own."""
+    from .sources import format_ext
+
+    if args.format:
+        return format_ext(args.format)
+    ext = os.path.splitext(args.output)[1].lower()
+    if args.output == "-" or ext not in kio.WRITE_FORMATS:
+        what = "standard output" if args.output == "-" else f"{ext or '(no extension)'!r}"
+        raise kio.FormatError(f"{args.output}: unknown output format {what} "
+                              f"(kerf writes {', '.join(kio.WRITE_FORMATS)}; --format names one)")
+    return ext
+
+
 def cmd_offset(args):
+    args.target = args.output
+    if args.output != "-":
+        return _offset(args)
+    # the output on standard output: what kerf says goes to standard error
+    import contextlib
+
+    args.target = getattr(sys.stdout, "buffer", sys.stdout)
+    with contextlib.redirect_stdout(sys.stderr):
+        return _offset(args)
+
+
+def _offset(args):
     import warnings
 
     from ._errors import KerfWarning, ToleranceWarning
 
-    ext = os.path.splitext(args.output)[1].lower()
-    if ext not in kio.WRITE_FORMATS:
-        raise kio.FormatError(f"{args.output}: unknown output format {ext or '(no extension)'!r} "
-                              f"(kerf writes {', '.join(kio.WRITE_FORMATS)})")
+    ext = _output_ext(args)
     _check_output_path(args.output)
     if not (args.tol > 0):
         raise kio.FormatError(f"--tol must be > 0, got {args.tol:g}")
@@ -327,8 +383,12 @@ def cmd_offset(args):
         from . import __version__
         from .gcode import write_gcode
 
-        st = write_gcode(args.output, passes or [(args.d, results)], args.tol, gopts,
-                         source=f"{os.path.basename(args.file)} d {_fmt(args.d)}", version=__version__)
+        from .sources import writable
+
+        with writable(args.target, ext) as (path, _):
+            source = "standard input" if args.file == "-" else os.path.basename(args.file)
+            st = write_gcode(path, passes or [(args.d, results)], args.tol, gopts,
+                             source=f"{source} d {_fmt(args.d)}", version=__version__)
         print(f"  G-code: {st['G1']} G1, {st['G2']} G2, {st['G3']} G3, {st['G0']} G0 moves over "
               f"{st['loops']} loops (fit within {st['deviation']:.3g} mm)")
     elif ext == ".svg":
@@ -344,9 +404,9 @@ def cmd_offset(args):
                     f = c.frame(float(t))
                     pts.append(f["point"] + args.d * f["normal"])
             layers["cusps"] = pts
-        kio.save_any(args.output, results, **layers)
+        kio.save_any(args.target, results, format=ext, **layers)
     else:
-        kio.save_any(args.output, results)
+        kio.save_any(args.target, results, format=ext)
     if results:
         print(f"offset {args.file} by d = {_fmt(args.d)} -> {args.output}")
     else:
@@ -622,7 +682,7 @@ def build_parser():
     sub = p.add_subparsers(dest="command", required=True)
     d = sub.add_parser("demo", help="run the built-in example and write a picture")
     d.add_argument("-o", "--output", default="kerf-demo.svg")
-    d.add_argument("--tol", type=float, default=1e-3, help="absolute tolerance in mm (default 1e-3)")
+    d.add_argument("--tol", type=_positive, default=1e-3, help="absolute tolerance (default 1e-3 mm)")
     d.set_defaults(func=cmd_demo)
     i = sub.add_parser("info", help="summarise the geometry of a JSON, SVG or DXF file: chains, layers, gaps")
     i.add_argument("file")
@@ -639,12 +699,12 @@ def build_parser():
     e.set_defaults(func=cmd_eval)
     o = sub.add_parser("offset", help="offset a drawing at signed distance d (trimmed)",
                        description=OFFSET_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
-    o.add_argument("file")
-    o.add_argument("-d", type=float, required=True,
+    o.add_argument("file", help="the drawing: .json, .svg or .dxf; - for standard input")
+    o.add_argument("-d", type=_signed, required=True,
                    help="signed distance: d > 0 grows closed shapes and outlines open chains, d < 0 shrinks "
                         "closed shapes (open chains are left out); with --raw or --open one-sided, the side "
                         "of an open chain is to the right of travel for d > 0")
-    o.add_argument("--tol", type=float, default=1e-3, help="absolute tolerance (default 1e-3)")
+    o.add_argument("--tol", type=_positive, default=1e-3, help="absolute tolerance (default 1e-3 mm)")
     o.add_argument("--method", default="auto", choices=list(OFFSET_METHODS))
     o.add_argument("--check", action="store_true", help="also run the independent error check (--raw)")
     o.add_argument("--trim", dest="raw", action="store_false", default=False,
@@ -655,8 +715,8 @@ def build_parser():
                    help="open chains: outline (d > 0: the closed outline at distance d with --cap ends, joined "
                         "with the region's offset; d < 0: left out), one-sided (offset on the side of d, "
                         "trimmed), skip (left out). Default outline")
-    o.add_argument("--join", default="round", choices=["round", "miter", "bevel"], help="joins at corners")
-    o.add_argument("--miter-limit", type=float, default=4.0, metavar="L",
+    o.add_argument("--join", default="round", choices=["round", "miter", "mitre", "bevel"], help="joins at corners")
+    o.add_argument("--miter-limit", type=_ratio, default=4.0, metavar="L",
                    help="miter length / |d| beyond which a miter becomes a bevel (default 4)")
     o.add_argument("--fillet", type=_nonneg, default=0.0, metavar="R",
                    help="round the corners trimming leaves with arcs of radius R (default 0: sharp)")
@@ -675,46 +735,51 @@ def build_parser():
                    help="write an incomplete offset (open pieces where closed input should give closed "
                         "loops) with a warning, instead of failing with exit status 1")
     o.add_argument("-o", "--output", required=True,
-                   help="output file: .json, .svg, .dxf, or G-code (.gcode, .nc, .ngc)")
+                   help="output file: .json, .svg, .dxf, or G-code (.gcode, .nc, .ngc); - for standard output "
+                        "(with --format; kerf's report then goes to standard error)")
+    o.add_argument("--format", default=None, choices=["json", "svg", "dxf", "gcode"],
+                   help="the output's format, when its name gives none (-o -)")
+    o.add_argument("--input-format", default=None, choices=["json", "svg", "dxf"],
+                   help="the input's format, when its name gives none (default: by the content, for FILE -)")
     o.add_argument("--show-input", action="store_true", help="SVG: draw the input (black) underneath")
     o.add_argument("--show-raw", action="store_true", help="SVG: draw the raw untrimmed offset (dashed red)")
     o.add_argument("--show-cusps", action="store_true", help="SVG: mark the cusps of the raw offset (green)")
     g = o.add_argument_group("G-code (output .gcode, .nc, .ngc)")
-    g.add_argument("--feed", type=float, default=600.0, help="cutting feed, mm/min (default 600)")
-    g.add_argument("--plunge-feed", type=float, default=200.0, help="plunge feed, mm/min (default 200)")
-    g.add_argument("--safe-z", type=float, default=5.0, help="travel height, mm (default 5)")
-    g.add_argument("--depth", type=float, default=1.0, help="total cut depth, mm (default 1)")
-    g.add_argument("--step-down", type=float, default=None, help="depth per pass, mm (default: one pass)")
+    g.add_argument("--feed", type=_positive, default=600.0, help="cutting feed, length per minute (default 600: mm/min)")
+    g.add_argument("--plunge-feed", type=_positive, default=200.0, help="plunge feed, length per minute (default 200: mm/min)")
+    g.add_argument("--safe-z", type=_positive, default=5.0, help="travel height (default 5 mm)")
+    g.add_argument("--depth", type=_positive, default=1.0, help="total cut depth (default 1 mm)")
+    g.add_argument("--step-down", type=_positive, default=None, help="depth per pass (default: one pass)")
     g.add_argument("--direction", default="climb", choices=["climb", "conventional"])
     g.add_argument("--lead", type=_nonneg, default=0.0, metavar="R",
                    help="tangent arc lead-in/lead-out of radius R (default 0: none)")
-    g.add_argument("--pocket", type=float, default=None, metavar="STEPOVER",
+    g.add_argument("--pocket", type=_positive, default=None, metavar="STEPOVER",
                    help="clear the pocket: |d| is the tool radius, rings every STEPOVER inwards")
-    g.add_argument("--spindle", type=float, default=None, metavar="RPM", help="emit M3 S<RPM> / M5")
+    g.add_argument("--spindle", type=_rpm, default=None, metavar="RPM", help="emit M3 S<RPM> / M5")
     g.add_argument("--plotter", action="store_true", help="pen plotter: M3/M5 pen down/up instead of Z moves")
     o.set_defaults(func=cmd_offset)
     c = sub.add_parser("cusps", help="list the cusps and self-intersections of the offset at d")
     c.add_argument("file")
-    c.add_argument("-d", type=float, required=True)
-    c.add_argument("--tol", type=float, default=1e-6)
+    c.add_argument("-d", type=_signed, required=True)
+    c.add_argument("--tol", type=_positive, default=1e-6)
     c.set_defaults(func=cmd_cusps)
     so = sub.add_parser("surface-offset", help="offset a surface: a mesh (.obj/.ply/.off/.stl) or NURBS (.json)")
     so.add_argument("file")
-    so.add_argument("-d", type=float, required=True, help="signed distance along n = S_u x S_v / |S_u x S_v|")
-    so.add_argument("--tol", type=float, default=1e-3, help="tolerance: chordal for meshes, offset error for .json")
+    so.add_argument("-d", type=_signed, required=True, help="signed distance along n = S_u x S_v / |S_u x S_v|")
+    so.add_argument("--tol", type=_positive, default=1e-3, help="tolerance: chordal for meshes, offset error for .json")
     so.add_argument("--method", default="lsq", choices=["lsq", "net"], help="approximation for .json output")
     so.add_argument("-o", "--output", required=True)
     so.set_defaults(func=cmd_surface_offset)
     pl = sub.add_parser("plot", help="draw a file (offset first with -d) on a pen plotter through kerf-plot")
     pl.add_argument("file", help=".svg, .dxf, .json or G-code (.gcode/.nc/.ngc)")
-    pl.add_argument("-d", type=float, default=None, help="offset by this signed distance first")
-    pl.add_argument("--tol", type=float, default=1e-3, help="offset tolerance (default 1e-3)")
-    pl.add_argument("--join", default="round", choices=["round", "miter", "bevel"])
+    pl.add_argument("-d", type=_signed, default=None, help="offset by this signed distance first")
+    pl.add_argument("--tol", type=_positive, default=1e-3, help="offset tolerance (default 1e-3)")
+    pl.add_argument("--join", default="round", choices=["round", "miter", "mitre", "bevel"])
     pl.add_argument("-c", "--config", help="kerf-plot machine configuration")
     pl.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a configuration key")
     pl.add_argument("--backend", choices=["gpiod", "sim"], help="default: gpiod when built")
-    pl.add_argument("--place", type=_nonneg, default=None, metavar="MM",
-                    help="put the drawing's lower-left corner MM from the machine origin")
+    pl.add_argument("--place", type=_nonneg, default=None, metavar="LEN",
+                    help="put the drawing's lower-left corner LEN from the machine origin")
     pl.add_argument("--dry-run", action="store_true", help="plan only: time, pen lifts, distances")
     pl.add_argument("--preview", help="SVG of the planned moves")
     pl.add_argument("--trace", help="simulation: every edge with its time")
@@ -730,13 +795,13 @@ def build_parser():
     return p
 
 
-_NEGATIVE = re.compile(r"-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|-inf(inity)?|-nan", re.IGNORECASE)
+_NEGATIVE = re.compile(r"-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*(mm|cm|in|pt|px)?|-inf(inity)?|-nan", re.IGNORECASE)
 
 
 def _negative_values(argv):
     """argv with a negative number that follows an option joined to it
-    (-d -1e-1 -> -d=-1e-1): argparse takes only plain negative decimals for
-    values, and read -1e-1 as an option."""
+    (-d -1e-1 -> -d=-1e-1, -d -3mm -> -d=-3mm): argparse takes only plain
+    negative decimals for values, and read -1e-1 as an option."""
     out = []
     for tok in argv:
         prev = out[-1] if out else ""
@@ -763,6 +828,12 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("kerf: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader of the output went away (kerf info ... | head): quietly,
+        # with the status of a process SIGPIPE ended, and no second error
+        # when Python flushes standard output at exit
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
     except Exception as e:  # one handler: every failure is a message and a status, never a traceback
         where = getattr(args, "file", "") or ""
         text = str(e) if isinstance(e, (kio.FormatError, KerfError)) else f"{type(e).__name__}: {e}"

@@ -15,10 +15,13 @@ from ._errors import SIZE, U32
 from ._errors import count_arg as _count
 
 from . import _kerf
+from . import curve_ops as ops
+from .units import length
 
 __all__ = ["Bezier", "BSpline", "Curve", "OffsetResult", "offset", "offset_region", "OFFSET_METHODS", "JOINS"]
 
 JOINS = ("round", "miter", "bevel")
+JOIN_ALIASES = {"mitre": "miter"}  # shapely's spelling
 CAPS = ("butt", "round", "square")
 
 OFFSET_METHODS = tuple(_kerf.offset_methods())
@@ -294,6 +297,107 @@ class Curve:
     def __len__(self):
         return len(self.segments)
 
+    def __eq__(self, other):
+        """Exactly the same chain: segments (points, weights), closedness and
+        parameters.  (almost_equals compares within a tolerance.)"""
+        if not isinstance(other, Curve):
+            return NotImplemented
+        return (self.closed == other.closed and len(self.segments) == len(other.segments)
+                and np.array_equal(self.params, other.params)
+                and all(a == b for a, b in zip(self.segments, other.segments)))
+
+    __hash__ = None  # (mutable, compared by value)
+
+    def almost_equals(self, other, tol=1e-9) -> bool:
+        """The same chain up to tol: as many segments of the same degrees,
+        the same closedness, control points within tol (max norm) and
+        weights within tol relative to their size.  Parameters are not
+        compared (two parametrisations of one geometry are equal)."""
+        if not isinstance(other, Curve) or self.closed != other.closed or len(self) != len(other):
+            return False
+        for a, b in zip(self.segments, other.segments):
+            if a.points.shape != b.points.shape or (a.weights is None) != (b.weights is None):
+                return False
+            if np.max(np.abs(a.points - b.points)) > tol:
+                return False
+            if a.weights is not None and np.max(np.abs(a.weights - b.weights)) > tol * np.max(np.abs(a.weights)):
+                return False
+        return True
+
+    def reversed(self) -> "Curve":
+        """The same curve traversed the other way, over the same parameter
+        range (t -> lo + hi - t)."""
+        segs = [Bezier(s.points[::-1].copy(), None if s.weights is None else s.weights[::-1].copy())
+                for s in reversed(self.segments)]
+        lo, hi = self.domain
+        return Curve(segs, self.closed, (lo + hi) - self.params[::-1])
+
+    @property
+    def area(self) -> float:
+        """The signed area a closed planar curve bounds: > 0 counter-clockwise
+        (y up), < 0 clockwise; a figure eight gives the sum of its lobes'
+        signed areas.  Exact for integral segments."""
+        from ._errors import InvalidArgumentError
+
+        if not self.closed or self.dim != 2:
+            raise InvalidArgumentError("area: the curve must be closed and planar", -2, 1, -1)
+        origin = self.segments[0].points[0]
+        return sum(ops.segment_area(s.points, s.weights, origin) for s in self.segments)
+
+    @property
+    def orientation(self) -> int:
+        """1 for a counter-clockwise closed curve (y up), -1 clockwise, 0 when
+        it bounds no area."""
+        a = self.area
+        return 1 if a > 0 else (-1 if a < 0 else 0)
+
+    def transform(self, matrix) -> "Curve":
+        """The curve mapped by an affine map: a dim x dim matrix, dim x (dim+1)
+        (translation in the last column) or homogeneous (dim+1) x (dim+1).
+        Affine maps move control points and keep weights, so the result is
+        exact."""
+        A, b = ops.affine_matrix(matrix, self.dim)
+        segs = [Bezier(s.points @ A.T + b, s.weights) for s in self.segments]
+        return Curve(segs, self.closed, self.params.copy())
+
+    def translate(self, dx=0.0, dy=0.0) -> "Curve":
+        """The curve moved by (dx, dy) (planar)."""
+        return self.transform(np.array([[1.0, 0.0, float(dx)], [0.0, 1.0, float(dy)]]))
+
+    def scale(self, sx, sy=None, origin=(0.0, 0.0)) -> "Curve":
+        """The curve scaled by sx (and sy, default sx) about origin (planar).
+        A negative factor mirrors it (and reverses its orientation)."""
+        sy = sx if sy is None else sy
+        o = np.asarray(origin, dtype=np.float64)
+        A = np.diag([float(sx), float(sy)])
+        return self.transform(np.c_[A, o - A @ o])
+
+    def rotate(self, angle, origin=(0.0, 0.0), use_radians=False) -> "Curve":
+        """The curve rotated counter-clockwise by angle (degrees, as shapely's
+        affinity.rotate, unless use_radians) about origin (planar)."""
+        A, b = ops.rotation(float(angle), origin, use_radians)
+        return self.transform(np.c_[A, b])
+
+    def to_polyline(self, tol=1e-3):
+        """Points (shape (m, dim)) of a polyline within tol of the curve, by
+        adaptive halving of each segment until its control points lie within
+        tol of its chord; a closed curve's last point repeats its first."""
+        tol = length(tol, "tol")
+        if not tol > 0:
+            from ._errors import InvalidArgumentError
+
+            raise InvalidArgumentError(f"to_polyline: tol must be > 0, got {tol!r}", -2, 1, -1)
+        out = [self.segments[0].points[0]]
+        for s in self.segments:
+            ops.flatten_segment(s.points, s.weights, tol, out)
+        return np.array(out)
+
+    def _repr_svg_(self):
+        # Jupyter draws a Curve as this picture (y up)
+        lo, hi = self.bbox()
+        size = float(np.max(hi[:2] - lo[:2])) or 1.0
+        return ops.svg_picture([self.to_polyline(size * 1e-3)[:, :2]], [self.closed])
+
     def __iter__(self):
         return iter(self.segments)
 
@@ -431,15 +535,17 @@ class Curve:
 
     def offset(self, d, tol=1e-3, method="auto", max_segments=100000, samples=24):
         """Approximate the offset at signed distance d (normal to the right
-        of travel) within the absolute tolerance tol.  Returns an
+        of travel) within the absolute tolerance tol (numbers, or lengths
+        with a unit: "0.5mm", "0.02in"; kerf.units).  Returns an
         OffsetResult (curve, error, fits, method); a result that missed tol
         (segment limit, or a method that cannot) comes with a
         ToleranceWarning and its achieved error."""
+        d, tol = length(d, "d"), length(tol, "tol")
         segs, closed, err, fits = _kerf.curve_offset(
-            *self._abi(), float(d), float(tol), str(method), _count(max_segments, "max_segments", 0, U32), _count(samples, "samples", 0, U32)
+            *self._abi(), d, tol, str(method), _count(max_segments, "max_segments", 0, U32), _count(samples, "samples", 0, U32)
         )
         curve = Curve._from_kernel(segs, closed)
-        return OffsetResult(curve, err, fits, method, float(d), float(tol))
+        return OffsetResult(curve, err, fits, method, d, tol)
 
     def offset_error(self, d, offset, samples=200):
         """Independent two-sided error of `offset` (a Curve) against the exact
@@ -561,17 +667,20 @@ def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="au
     does not touch both sides stays sharp.  With fill ("nonzero",
     "evenodd", or a rule per curve; paths as for fill_region) the closed
     curves bound the set they fill by that rule, as SVG fills paths, and
-    that set is offset.  An offset that vanishes gives []."""
+    that set is offset.  An offset that vanishes gives [].  d, tol and
+    fillet are numbers or lengths with a unit ("0.5mm", "0.02in": kerf.units);
+    join also takes shapely's spelling "mitre"."""
+    join = JOIN_ALIASES.get(join, join) if isinstance(join, str) else join
     if join not in JOINS:
         from ._errors import InvalidArgumentError
 
-        raise InvalidArgumentError(f"join must be one of {JOINS}, got {join!r}", -2, 4, -1)
+        raise InvalidArgumentError(f"join must be one of {JOINS} (or 'mitre'), got {join!r}", -2, 4, -1)
     if cap not in CAPS:
         from ._errors import InvalidArgumentError
 
         raise InvalidArgumentError(f"cap must be one of {CAPS}, got {cap!r}", -2, 8, -1)
     chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
-    loops = _kerf.region_offset([c._abi() for c in chains], float(d), float(tol), JOINS.index(join),
+    loops = _kerf.region_offset([c._abi() for c in chains], length(d, "d"), length(tol, "tol"), JOINS.index(join),
                                 float(miter_limit), str(method), 1e-9, bool(outline), CAPS.index(cap),
-                                float(fillet), _fills(chains, fill, paths))
+                                length(fillet, "fillet"), _fills(chains, fill, paths))
     return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed in loops]

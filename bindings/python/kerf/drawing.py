@@ -110,28 +110,25 @@ class Drawing:
         return f"{self.name}: {total} element{'s' if total != 1 else ''} not offset ({'; '.join(parts)})"
 
 
-def read_drawing(path, close_tol=None, layers=None):
-    """The Drawing of a JSON, SVG or DXF file (module doc).  layers: names
-    to keep (SVG layers and DXF layers), None for all."""
+def _read_as(src, name, ext, layers):
+    """The Drawing of the file src in format ext, named name in messages."""
     from . import io as kio
 
-    ext = os.path.splitext(str(path))[1].lower()
-    name = str(path)
     if ext == ".svg":
         from .svg import read_svg
 
-        got = read_svg(path, layers=layers)
+        got = read_svg(src, layers=layers)
         dr = Drawing(got["curves"], got["labels"], got["skipped"], got["layers"], name)
         dr.fills = got["fills"]
     elif ext == ".dxf":
         from .dxf import read_dxf
 
-        got = read_dxf(path, layers=layers)
+        got = read_dxf(src, layers=layers)
         dr = Drawing(got["curves"], got["labels"], got["skipped"], got["layers"], name)
         dr.notes = got["notes"]
         dr.layer_counts = got["layer_counts"]
     elif ext == ".json":
-        items = kio.load(path)
+        items = kio.load(src)
         if any(hasattr(c, "patches") for c in items):
             raise kio.FormatError(f"{name}: a surface, not curves (kerf surface-offset offsets surfaces)")
         chains = [_as_chain(c) for c in items]
@@ -139,6 +136,21 @@ def read_drawing(path, close_tol=None, layers=None):
     else:
         raise kio.FormatError(f"{name}: unknown input format {ext or '(no extension)'!r} "
                               f"(kerf reads {', '.join(kio.READ_FORMATS)})")
+    return dr
+
+
+def read_drawing(path, close_tol=None, layers=None, format=None):
+    """The Drawing of a JSON, SVG or DXF file (module doc).  path: a path,
+    "-" (standard input) or a file object; format: "json", "svg" or "dxf"
+    (default: the extension, else the content).  layers: names to keep (SVG
+    layers and DXF layers), None for all."""
+    from . import io as kio
+    from .sources import readable
+
+    with readable(path, format) as (src, name, ext):
+        dr = _read_as(src, name, ext, layers)
+    dr.format = ext
+    dr.notes = [n.replace(src, name) for n in dr.notes]  # (a stream's temporary copy is no name to print)
     tol = CLOSE_TOL_REL * dr.size() if close_tol is None else float(close_tol)
     if not (tol >= 0) or not math.isfinite(tol):
         raise kio.FormatError(f"close_tol must be a finite length >= 0, got {close_tol!r}")

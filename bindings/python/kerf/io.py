@@ -341,42 +341,55 @@ def _ext(path):
     return os.path.splitext(str(path))[1].lower()
 
 
-def load_any(path):
-    """Curves from a JSON, SVG or DXF file, picked by the extension (SVG and
-    DXF in millimetres, y up)."""
-    ext = _ext(path)
-    if ext == ".json":
-        return load(path)
-    if ext == ".svg":
-        from .svg import load_svg
+def load_any(source, format=None):
+    """Curves from a JSON, SVG or DXF drawing (SVG and DXF in millimetres,
+    y up).  source: a path, "-" for standard input, or a file object (text
+    or binary: io.StringIO(svg_text) works).  format: "json", "svg" or
+    "dxf"; by default the extension, else (a stream) the content's first
+    bytes."""
+    from .sources import readable
 
-        return load_svg(path)
-    if ext == ".dxf":
-        from .dxf import load_dxf
+    with readable(source, format) as (path, name, ext):
+        if ext == ".json":
+            return load(path)
+        if ext == ".svg":
+            from .svg import load_svg
 
-        return load_dxf(path)
-    raise FormatError(f"{path}: unknown input format {ext or '(no extension)'!r} "
-                      f"(kerf reads {', '.join(READ_FORMATS)})")
+            return load_svg(path)
+        if ext == ".dxf":
+            from .dxf import load_dxf
+
+            return load_dxf(path)
+        raise FormatError(f"{name}: unknown input format {ext or '(no extension)'!r} "
+                          f"(kerf reads {', '.join(READ_FORMATS)})")
 
 
-def save_any(path, curves, **svg_layers):
-    """Write curves as JSON, SVG or DXF by the extension (G-code needs
-    machining parameters: kerf.gcode.write_gcode)."""
-    ext = _ext(path)
+def save_any(target, curves, format=None, tol=1e-6, input=None, raw=None, cusps=None, title="kerf offset"):
+    """Write curves as JSON, SVG or DXF, atomically (a failure leaves
+    nothing partly written).  target: a path, "-" for standard output, or a
+    file object (text or binary).  format: "json", "svg" or "dxf"; by
+    default the extension.  SVG only: tol (the cubics SVG draws stay within
+    it of rational segments), input and raw (curves drawn underneath, black
+    and dashed red), cusps (points marked green), title.  G-code needs
+    machining parameters: kerf.gcode.write_gcode."""
+    from .sources import writable
+
     curves = list(curves)
-    if ext == ".json":
-        if curves:
-            dump(curves, path)
+    with writable(target, format) as (path, ext):
+        if ext == ".json":
+            if curves:
+                dump(curves, path)
+            else:
+                dump_empty(path)
+        elif ext == ".svg":
+            from .svg import save_svg
+
+            save_svg(path, [c if isinstance(c, Curve) else c.to_curve() for c in curves], tol=tol, input=input,
+                     raw=raw, cusps=cusps, title=title)
+        elif ext == ".dxf":
+            from .dxf import save_dxf
+
+            save_dxf(path, [c if isinstance(c, Curve) else c.to_curve() for c in curves])
         else:
-            dump_empty(path)
-    elif ext == ".svg":
-        from .svg import save_svg
-
-        save_svg(path, [c if isinstance(c, Curve) else c.to_curve() for c in curves], **svg_layers)
-    elif ext == ".dxf":
-        from .dxf import save_dxf
-
-        save_dxf(path, [c if isinstance(c, Curve) else c.to_curve() for c in curves])
-    else:
-        raise FormatError(f"{path}: unknown output format {ext or '(no extension)'!r} "
-                          f"(kerf writes {', '.join(WRITE_FORMATS)})")
+            raise FormatError(f"{path}: unknown output format {ext or '(no extension)'!r} "
+                              f"(kerf writes {', '.join(WRITE_FORMATS)})")

@@ -1,0 +1,262 @@
+"""What shapely, vpype and Inkscape users reach for: lengths with units,
+pipes, file objects, shapely's spellings, and a Curve that compares, maps,
+measures and draws itself."""
+
+import io
+import math
+import pickle
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+import kerf
+from kerf import io as kio
+from kerf.units import length
+
+SVG = ('<svg xmlns="http://www.w3.org/2000/svg" width="20mm" height="20mm" viewBox="0 0 20 20">'
+       '<circle cx="5" cy="5" r="3"/><rect x="10" y="10" width="5" height="5"/></svg>')
+
+
+def kerf_cmd():
+    exe = shutil.which("kerf")
+    return [exe] if exe else [sys.executable, "-m", "kerf.cli"]
+
+
+def run(*args, stdin=None):
+    return subprocess.run(kerf_cmd() + [str(a) for a in args], input=stdin, capture_output=True)
+
+
+def rectangle(w=3.0, h=2.0):
+    pts = [(0, 0), (w, 0), (w, h), (0, h)]
+    return kerf.Curve([kerf.Bezier([pts[i], pts[(i + 1) % 4]]) for i in range(4)], closed=True)
+
+
+def unit_circle():
+    w = math.sqrt(0.5)
+    q = [((1, 0), (1, 1), (0, 1)), ((0, 1), (-1, 1), (-1, 0)), ((-1, 0), (-1, -1), (0, -1)), ((0, -1), (1, -1), (1, 0))]
+    return kerf.Curve([kerf.Bezier(p, [1, w, 1]) for p in q], closed=True)
+
+
+def star():
+    pat = [2.0, 4.0, 4.5]
+    pts = [[pat[i % 3] * math.cos(2 * math.pi * (i + 0.5) / 15), pat[i % 3] * math.sin(2 * math.pi * (i + 0.5) / 15)]
+           for i in range(15)]
+    return kerf.BSpline(3, range(16), pts, periodic=True).to_curve()
+
+
+# ---- lengths -------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("text, mm", [("3mm", 3.0), ("3", 3.0), ("0.125in", 3.175), ("-2 cm", -20.0),
+                                      ("72pt", 25.4), ("96px", 25.4), ("1e-3", 1e-3), (".5MM", 0.5), (2, 2.0)])
+def test_a_length_reads_its_unit(text, mm):
+    assert length(text) == pytest.approx(mm, rel=1e-15)
+
+
+@pytest.mark.parametrize("bad", ["3 m", "2ft", "", "mm", "1e999", "nan", True, None, [1]])
+def test_what_is_no_length_is_kerfs_error(bad):
+    with pytest.raises(kerf.InvalidArgumentError):
+        length(bad, "d")
+
+
+def test_cli_lengths_take_units(tmp_path):
+    src = tmp_path / "a.svg"
+    src.write_text(SVG)
+    outs = {}
+    for d in ("3mm", "3", "0.125in", "3.175", "-0.5mm", "-0.5"):
+        out = tmp_path / f"o{d}.json"
+        r = run("offset", src, "-d", d, "--tol", "0.001", "-o", out)
+        assert r.returncode == 0, r.stderr
+        outs[d] = out.read_text()
+    assert outs["3mm"] == outs["3"]
+    assert outs["0.125in"] == outs["3.175"]
+    assert outs["-0.5mm"] == outs["-0.5"]
+    # a tolerance in inches is that many mm
+    r = run("offset", src, "-d", "1", "--tol", "0.0001in", "-o", tmp_path / "t.json")
+    assert r.returncode == 0 and b"tol 0.00254" in r.stdout
+
+
+@pytest.mark.parametrize("flag, value", [("--tol", "0"), ("--tol", "-1e-3"), ("--tol", "1ft"), ("-d", "x"),
+                                         ("--miter-limit", "0.5"), ("--fillet", "-1"), ("--close-tol", "-1mm"),
+                                         ("--feed", "0"), ("--spindle", "0"), ("--depth", "nan")])
+def test_bad_flag_values_are_usage_errors(tmp_path, flag, value):
+    src = tmp_path / "a.svg"
+    src.write_text(SVG)
+    args = ["offset", src, "-d", "1", "-o", tmp_path / "o.nc"]
+    if flag == "-d":
+        args[3] = value
+    else:
+        args += [flag, value]
+    r = run(*args)
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert flag.encode() in r.stderr and b"Traceback" not in r.stderr
+    assert not (tmp_path / "o.nc").exists()
+
+
+def test_python_lengths_take_units():
+    c = rectangle()
+    a = kerf.offset_region([c], "0.02in", tol="1e-3mm")
+    b = kerf.offset_region([c], 0.508, tol=1e-3)
+    assert len(a) == len(b) and all(x == y for x, y in zip(a, b))
+    assert c.offset("0.5mm").curve == c.offset(0.5).curve
+
+
+# ---- pipes and file objects ----------------------------------------------------------
+
+
+def test_a_pipe_in_and_out(tmp_path):
+    """cat a.svg | kerf offset - -d 1 --format svg -o - > b.svg"""
+    (tmp_path / "a.svg").write_text(SVG)
+    cmd = " ".join(kerf_cmd()) + " offset - -d 1 --format svg -o - > b.svg"
+    r = subprocess.run(f"cat a.svg | {cmd}", shell=True, cwd=tmp_path, capture_output=True)
+    assert r.returncode == 0, r.stderr
+    assert b"trimmed: 2 loops" in r.stderr and r.stdout == b""  # the report on stderr, the SVG alone on stdout
+    ET.fromstring((tmp_path / "b.svg").read_bytes())  # well-formed
+    assert run("offset", tmp_path / "a.svg", "-d", "1", "-o", tmp_path / "c.svg").returncode == 0
+    assert (tmp_path / "b.svg").read_bytes() == (tmp_path / "c.svg").read_bytes()
+    # G-code and JSON the same way, the input's format told by its content
+    g = run("offset", "-", "-d", "1", "--format", "gcode", "-o", "-", stdin=SVG.encode())
+    assert g.returncode == 0 and g.stdout.startswith(b"(kerf") and b"standard input" in g.stdout
+    j = run("offset", "-", "-d", "1", "--format", "json", "-o", "-", stdin=SVG.encode())
+    assert len(kio.loads(j.stdout.decode())) == 2
+
+
+def test_a_pipe_without_a_format_is_a_usage_error(tmp_path):
+    r = run("offset", "-", "-d", "1", "-o", "-", stdin=SVG.encode())
+    assert r.returncode == 2 and b"--format" in r.stderr
+    r = run("offset", "-", "-d", "1", "-o", tmp_path / "o.json", stdin=b"hello")
+    assert r.returncode == 2 and b"<stdin>" in r.stderr and b"/tmp" not in r.stderr
+    assert not (tmp_path / "o.json").exists()
+    # a bad SVG on stdin is named as standard input, not as a temporary file
+    r = run("offset", "-", "-d", "1", "-o", tmp_path / "o.json", stdin=b"<svg><path d='M 0 0 L x'/></svg>")
+    assert r.returncode == 2 and r.stderr.startswith(b"kerf: <stdin>") and b"kerf-" not in r.stderr
+
+
+def test_read_and_write_file_objects():
+    by_path_free = kerf.read(io.StringIO(SVG))  # the format from the content
+    assert len(by_path_free) == 2
+    assert [c == d for c, d in zip(by_path_free, kerf.read(io.BytesIO(SVG.encode()), format="svg"))] == [True, True]
+    for fmt in ("json", "svg", "dxf"):
+        text, raw = io.StringIO(), io.BytesIO()
+        kerf.write(text, by_path_free, format=fmt)
+        kerf.write(raw, by_path_free, format=fmt)
+        if fmt != "dxf":  # (a DXF file holds the time it was written)
+            assert text.getvalue().encode() == raw.getvalue()
+        back = kerf.read(io.BytesIO(raw.getvalue()))
+        assert len(back) == 2
+        # (DXF keeps no direction for a CIRCLE: |area|)
+        assert all(abs(abs(a.area) - abs(b.area)) < 1e-9 for a, b in zip(by_path_free, back))
+    with pytest.raises(kio.FormatError, match="<stream>"):
+        kerf.read(io.StringIO("not a drawing"))
+    with pytest.raises(kio.FormatError, match="unknown format"):
+        kerf.write(io.StringIO(), by_path_free, format="png")
+
+
+def test_help_names_the_parameters():
+    assert "format" in kerf.read.__doc__ and "file object" in kerf.read.__doc__
+    import inspect
+
+    params = inspect.signature(kerf.write).parameters
+    assert {"target", "curves", "format", "tol", "input", "raw", "cusps", "title"} <= set(params)
+
+
+# ---- shapely's spellings -------------------------------------------------------------
+
+
+def test_join_mitre_is_miter(tmp_path):
+    c = rectangle()
+    a = kerf.offset_region([c], 0.5, join="mitre")
+    b = kerf.offset_region([c], 0.5, join="miter")
+    assert len(a) == 1 and a[0] == b[0]
+    src = tmp_path / "a.svg"
+    src.write_text(SVG)
+    assert run("offset", src, "-d", "1", "--join", "mitre", "-o", tmp_path / "m.json").returncode == 0
+    assert run("offset", src, "-d", "1", "--join", "miter", "-o", tmp_path / "n.json").returncode == 0
+    assert (tmp_path / "m.json").read_text() == (tmp_path / "n.json").read_text()
+
+
+# ---- Curve ---------------------------------------------------------------------------
+
+
+def test_curves_compare_by_value():
+    c = star()
+    assert pickle.loads(pickle.dumps(c)) == c
+    assert c != c.translate(1e-12) and c.almost_equals(c.translate(1e-12), tol=1e-9)
+    assert not c.almost_equals(c.translate(1e-6), tol=1e-9)
+    assert c != rectangle() and not c.almost_equals(rectangle())
+    with pytest.raises(TypeError):
+        hash(c)
+
+
+def test_area_and_orientation_against_closed_forms_and_geos():
+    shapely = pytest.importorskip("shapely")
+    assert rectangle().area == 6.0 and rectangle().orientation == 1
+    assert unit_circle().area == pytest.approx(math.pi, rel=1e-14)
+    r = rectangle().reversed()
+    assert r.area == -6.0 and r.orientation == -1 and r.reversed() == rectangle()
+    s = star()
+    poly = shapely.geometry.Polygon(s.to_polyline(1e-7))
+    assert s.area == pytest.approx(poly.area, rel=1e-6)
+    # far from the origin, small: the area of the rounding is not added
+    tiny = rectangle(1e-6, 1e-6).translate(1e4, 1e4)
+    w = (1e4 + 1e-6) - 1e4
+    assert tiny.area == pytest.approx(w * w, rel=1e-6)
+    with pytest.raises(kerf.InvalidArgumentError):
+        kerf.Curve(s.segments[:3]).area
+
+
+def test_reversed_traces_the_same_points_backwards():
+    s = star()
+    r = s.reversed()
+    lo, hi = s.domain
+    for t in np.linspace(lo, hi, 37):
+        assert np.allclose(r.eval(lo + hi - t), s.eval(t), atol=1e-12)
+
+
+def test_affine_maps_are_exact():
+    s, c = star(), unit_circle()
+    assert s.scale(2, 3).area == pytest.approx(6 * s.area, rel=1e-13)
+    assert s.scale(-1, 1).area == pytest.approx(-s.area, rel=1e-13)
+    q = c.rotate(90)
+    for t in np.linspace(0, 4, 17):
+        p = c.eval(t)
+        assert np.allclose(q.eval(t), [-p[1], p[0]], atol=1e-15)
+    assert np.allclose(c.rotate(math.pi / 2, use_radians=True).eval(0.3), q.eval(0.3))
+    m = c.translate(5, -2).rotate(30, origin=(5, -2))
+    assert np.allclose(m.eval(0.0), [5 + math.cos(math.radians(30)), -2 + math.sin(math.radians(30))])
+    # a rotated rational circle is still a circle: every point at radius 1
+    ts = np.linspace(0, 4, 101)
+    assert np.allclose(np.hypot(*q.eval(ts).T), 1.0, atol=1e-14)
+    A = [[1, 2, 3], [0, 1, -1], [0, 0, 1]]
+    assert s.transform(A) == s.transform(np.array(A)[:2])
+    with pytest.raises(kerf.InvalidArgumentError):
+        s.transform([[1, 0, 0], [0, 1, 0], [0.1, 0, 1]])
+
+
+@pytest.mark.parametrize("curve", [star, unit_circle], ids=["star", "rational circle"])
+def test_to_polyline_stays_within_tol(curve):
+    shapely = pytest.importorskip("shapely")
+    c = curve()
+    for tol in (1e-2, 1e-4):
+        P = c.to_polyline(tol)
+        line = shapely.geometry.LineString(P)
+        dense = np.concatenate([s.eval(np.linspace(0, 1, 400)) for s in c.segments])
+        far = max(line.distance(shapely.geometry.Point(q)) for q in dense)
+        assert far <= tol
+        assert np.allclose(P[0], P[-1])  # closed
+        if curve is unit_circle:  # within 4x the fewest chords of sagitta tol
+            assert len(P) - 1 <= 4 * math.pi / math.acos(1 - tol)
+
+
+def test_a_curve_draws_itself_for_notebooks():
+    for c in (star(), star().scale(1e-3), star().scale(1e3)):
+        svg = c._repr_svg_()
+        root = ET.fromstring(svg)
+        vb = [float(v) for v in root.get("viewBox").split()]
+        size = max(vb[2], vb[3])
+        width = float(root.find(".//{http://www.w3.org/2000/svg}g").get("stroke-width"))
+        assert 0.001 < width / size < 0.02  # the stroke scales with the drawing
