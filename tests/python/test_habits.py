@@ -260,3 +260,25 @@ def test_a_curve_draws_itself_for_notebooks():
         size = max(vb[2], vb[3])
         width = float(root.find(".//{http://www.w3.org/2000/svg}g").get("stroke-width"))
         assert 0.001 < width / size < 0.02  # the stroke scales with the drawing
+
+
+def test_svg_strokes_scale_with_the_drawing(tmp_path):
+    widths = []
+    for k in (0.01, 1.0, 100.0):  # a 0.09 mm, a 9 mm and a 900 mm star
+        c = star().scale(k)
+        out = tmp_path / f"s{k}.svg"
+        kerf.write(out, kerf.offset_region([c], 0.05 * k, tol=1e-4 * k), input=[c])
+        root = ET.parse(out).getroot()
+        vb = [float(v) for v in root.get("viewBox").split()]
+        styles = [e.get("style") for e in root.iter() if e.get("style")]
+        w = [float(st.split("stroke-width:")[1].split(";")[0]) for st in styles if "stroke-width:" in st]
+        widths.append(max(w) / max(vb[2], vb[3]))
+    assert widths[0] == pytest.approx(widths[1], rel=0.05) and widths[2] == pytest.approx(widths[1], rel=0.05)
+    assert 1e-3 < widths[1] < 1e-2
+
+
+def test_gcode_from_python_names_kerfs_version():
+    from kerf.gcode import toolpath
+
+    text, _ = toolpath([(0.5, kerf.offset_region([rectangle()], 0.5))], 1e-3)
+    assert text.splitlines()[0] == f"(kerf {kerf.__version__} -- offset toolpath)"

@@ -157,11 +157,14 @@ def _move(p, cur):
     return f"{'G3' if p.ccw else 'G2'} X{_f(p.p1[0])} Y{_f(p.p1[1])} I{_f(ij[0])} J{_f(ij[1])}"
 
 
-def toolpath(passes, tol, options=None, source="", version=""):
+def toolpath(passes, tol, options=None, source="", version=None):
     """G-code text for passes [(d, loops), ...] (loops: kerf Curves, the
     trimmed offsets at signed distance d).  Returns (text, stats) with stats
-    the counts of moves and the largest measured fit deviation."""
+    the counts of moves and the largest measured fit deviation.  The header
+    names kerf's version (version=None) and the source."""
     o = options or GcodeOptions()
+    if version is None:
+        from . import __version__ as version
     lines = [
         f"(kerf {comment(version)} -- offset toolpath{': ' + comment(source) if source else ''})",
         f"(units mm, absolute, XY plane, tolerance {_f(tol)} mm, arcs exact where circular, "
@@ -220,7 +223,7 @@ def toolpath(passes, tol, options=None, source="", version=""):
     return "\n".join(lines) + "\n", stats
 
 
-def write_gcode(path, passes, tol, options=None, source="", version=""):
+def write_gcode(path, passes, tol, options=None, source="", version=None):
     """toolpath() written to path atomically; returns the stats."""
     from .io import write_text_atomic
 

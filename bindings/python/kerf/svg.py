@@ -186,6 +186,20 @@ STYLES = {
     "trimmed": "fill:none;stroke:#1f77b4;stroke-width:0.35",
     "cusp": "fill:#2ca02c;stroke:none",
 }
+# STYLES' widths and dashes are for a drawing this size (mm, its box's
+# diagonal); a drawing of another size gets them scaled alike, so a 6 mm
+# icon's strokes do not swamp it nor a 2 m sheet's vanish
+STYLE_SIZE = 100.0
+
+
+def _scaled(style, size):
+    """style with its stroke-width and dasharray scaled for a drawing of size."""
+    f = size / STYLE_SIZE if size > 0 else 1.0
+
+    def num(m):
+        return ",".join(f"{float(v) * f:.4g}" for v in m.group(2).split(","))
+
+    return re.sub(r"(stroke-width:|stroke-dasharray:)([\d.,]+)", lambda m: m.group(1) + num(m), style)
 
 
 def save_svg(path, curves, tol=1e-6, input=None, raw=None, cusps=None, title="kerf offset"):
@@ -194,22 +208,23 @@ def save_svg(path, curves, tol=1e-6, input=None, raw=None, cusps=None, title="ke
     Optionally the input (black), the raw untrimmed offset (dashed red) and
     cusp points (green dots) underneath, each in a group with its id."""
     pic = Picture(tol=tol, digits=15)
+    boxes = [np.asarray(c.bbox())[:, :2] for c in list(curves) + list(input or []) + list(raw or [])]
+    size = float(np.hypot(*(np.max([b[1] for b in boxes], axis=0) - np.min([b[0] for b in boxes], axis=0)))) \
+        if boxes else STYLE_SIZE
     for name, group in (("input", input), ("raw", raw)):
         if group:
             pic.items.append(f'<g id="{name}">')
             for c in group:
-                pic.curve(c, STYLES[name])
+                pic.curve(c, _scaled(STYLES[name], size))
             pic.items.append("</g>")
     if cusps is not None and len(cusps):
         pic.items.append('<g id="cusps">')
-        lo_hi = [np.asarray(c.bbox()) for c in (curves or input or [])]
-        size = max((float(np.hypot(*(b[1] - b[0]))) for b in lo_hi), default=1.0)
         for q in cusps:
-            pic.dot(q, 0.01 * size, STYLES["cusp"])
+            pic.dot(q, 0.005 * size, STYLES["cusp"])
         pic.items.append("</g>")
     pic.items.append('<g id="offset">')
     for c in curves:
-        pic.curve(c, STYLES["trimmed"])
+        pic.curve(c, _scaled(STYLES["trimmed"], size))
     pic.items.append("</g>")
     pic.write(path, title=title)
 
