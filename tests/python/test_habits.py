@@ -282,3 +282,62 @@ def test_gcode_from_python_names_kerfs_version():
 
     text, _ = toolpath([(0.5, kerf.offset_region([rectangle()], 0.5))], 1e-3)
     assert text.splitlines()[0] == f"(kerf {kerf.__version__} -- offset toolpath)"
+
+
+# ---- placement -----------------------------------------------------------------------
+
+PART = ('<svg xmlns="http://www.w3.org/2000/svg" width="60mm" height="40mm" viewBox="0 0 60 40">'
+        '<rect x="5" y="2" width="50" height="36" rx="6"/><circle cx="20" cy="20" r="6"/></svg>')
+
+
+def _gcode_box(text):
+    """The box of every X/Y position the G-code moves to, pygcode parsing it
+    (the parts here reach their extremes on lines, so the end points bound
+    them)."""
+    pygcode = pytest.importorskip("pygcode")
+    pos, pts = np.zeros(2), []
+    for raw in text.splitlines():
+        for g in pygcode.Line(raw).block.gcodes:
+            p = g.get_param_dict()
+            if str(g.word) in ("G00", "G01", "G02", "G03") and ("X" in p or "Y" in p):
+                pos = np.array([p.get("X", pos[0]), p.get("Y", pos[1])], dtype=float)
+                pts.append(pos)
+    pts = np.array(pts)
+    return pts.min(axis=0), pts.max(axis=0)
+
+
+def test_gcode_lies_in_positive_xy_by_default(tmp_path):
+    src = tmp_path / "part.svg"
+    src.write_text(PART)
+    out = tmp_path / "part.nc"
+    r = run("offset", src, "-d", "3", "-o", out)
+    assert r.returncode == 0, r.stderr
+    text = out.read_text()
+    lo, hi = _gcode_box(text)
+    # the outline offset by 3 around a 50 x 36 rectangle: 56 x 42, its lower-left at the origin
+    assert lo == pytest.approx([0, 0], abs=1e-9) and hi == pytest.approx([56, 42], abs=1e-6)
+    assert "(placement: the lower-left corner of the toolpath's box at X0 Y0" in text
+    # as drawn it lies at negative y (SVG is read y-up); centred at a place
+    r = run("offset", src, "-d", "3", "--origin", "as-drawn", "-o", out)
+    lo, hi = _gcode_box(out.read_text())
+    assert lo == pytest.approx([2, -41], abs=1e-6) and hi == pytest.approx([58, 1], abs=1e-6)
+    r = run("offset", src, "-d", "3", "--origin", "center", "--place", "100,2in", "-o", out)
+    lo, hi = _gcode_box(out.read_text())
+    assert (lo + hi) / 2 == pytest.approx([100, 50.8], abs=1e-6)
+    # JSON keeps the drawing's coordinates unless told
+    r = run("offset", src, "-d", "3", "-o", tmp_path / "o.json")
+    lo, hi = kerf.read(tmp_path / "o.json")[0].bbox()
+    assert lo[1] == pytest.approx(-41, abs=1e-6)
+
+
+def test_plot_places_the_drawing_in_the_work_area(tmp_path):
+    src = tmp_path / "part.svg"
+    src.write_text(PART)
+    base = ["plot", src, "--backend", "sim", "--dry-run", "--set", "machine.width=100", "--set", "machine.height=60"]
+    r = run(*base)
+    assert r.returncode == 0, r.stderr
+    r = run(*base, "--origin", "as-drawn")  # y < 0: outside the work area, as before
+    assert r.returncode == 2 and b"outside the work area" in r.stderr
+    r = run(*base, "--place", "45")  # 45 + 50 > 100
+    assert r.returncode == 2 and b"outside the work area" in r.stderr
+    assert run(*base, "--place", "40,20").returncode == 0

@@ -624,7 +624,7 @@ def test_gcode_input_matches_json_input(tmp_path, plate):
     M3/M5) and as JSON plots the same strokes within the chord tolerance."""
     gc = tmp_path / "plate.gcode"
     subprocess.run([sys.executable, "-m", "kerf.cli", "offset", PLATE, "-d", "1.5", "--tol", "1e-4",
-                    "--plotter", "-o", str(gc)], check=True, capture_output=True)
+                    "--plotter", "--origin", "as-drawn", "-o", str(gc)], check=True, capture_output=True)
     trace = str(tmp_path / "g.trace")
     run_plot("--backend", "sim", "--trace", trace, *_sets(CFG, plate["extra"]), "plot", str(gc))
     ev = step_events(read_trace(trace))
@@ -638,7 +638,8 @@ def test_gcode_input_matches_json_input(tmp_path, plate):
 def test_kerf_plot_command_offsets_then_plots(tmp_path, plate):
     pv = tmp_path / "pv.svg"
     p = subprocess.run([sys.executable, "-m", "kerf.cli", "plot", PLATE, "-d", "1.5", "--backend", "sim",
-                        "--dry-run", "--preview", str(pv), *sum([["--set", e] for e in plate["extra"]], [])],
+                        "--origin", "as-drawn", "--dry-run", "--preview", str(pv),
+                        *sum([["--set", e] for e in plate["extra"]], [])],
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     assert "dry run" in p.stdout and f"pen lifts {plate['plate_loops']}" in p.stdout

@@ -13,7 +13,7 @@
     kerf cusps FILE -d D                  cusps and self-intersections of the offset
     kerf surface-offset IN.json -d D [--tol T] -o OUT.obj|.ply|.off|.stl|.json
                                           offset a surface: a mesh, or the approximating NURBS
-    kerf plot FILE [-d D] [-c plotter.cfg] [--place MM] [--dry-run] [--backend sim|gpiod] [--preview P.svg]
+    kerf plot FILE [-d D] [-c plotter.cfg] [--origin O] [--place X,Y] [--dry-run] [--backend sim|gpiod] [--preview P.svg]
                                           offset (when -d is given) and draw on a pen plotter
                                           through kerf-plot (docs/plotter.md)
 
@@ -78,6 +78,15 @@ def _number_in(lo, lo_open, what):
 
     parse.__name__ = "number"
     return parse
+
+
+def _point(text):
+    """--place: X,Y (two lengths) or one length for both."""
+    parts = text.split(",")
+    if len(parts) not in (1, 2):
+        raise argparse.ArgumentTypeError(f"must be X,Y or one length, got {text!r}")
+    v = [_signed(p) for p in parts]
+    return (v[0], v[-1])
 
 
 _ratio = _number_in(1.0, False, "a number >= 1")  # --miter-limit: a miter's length over |d|
@@ -323,6 +332,24 @@ def _output_ext(args):
     return ext
 
 
+def _placed(args, results, passes, gcode):
+    """(results, passes, shift, header notes) placed by --origin and --place
+    (kerf.placement): G-code's default puts the toolpath's box at the
+    origin, lower-left; the other formats' keeps the drawing's coordinates."""
+    from .placement import describe, moved, shift_for
+
+    origin = args.origin or ("lower-left" if gcode else "as-drawn")
+    place = args.place or (0.0, 0.0)
+    written = [c for _, loops in passes for c in loops] if passes else results
+    shift = shift_for(written, origin, place)
+    if shift != (0.0, 0.0):
+        results = moved(results, shift)
+        passes = [(d, moved(loops, shift)) for d, loops in passes]
+        print(f"  placed: {origin} at ({_fmt(place[0])}, {_fmt(place[1])}), moved by "
+              f"({_fmt(shift[0])}, {_fmt(shift[1])})")
+    return results, passes, shift, [describe(origin, place, shift)]
+
+
 def cmd_offset(args):
     args.target = args.output
     if args.output != "-":
@@ -379,6 +406,7 @@ def _offset(args):
             said.add(str(w.message))
             missed = missed or issubclass(w.category, ToleranceWarning)
             print(f"  ** warning: {w.message} **")
+    results, passes, shift, notes = _placed(args, results, passes, gopts is not None)
     if gopts is not None:
         from . import __version__
         from .gcode import write_gcode
@@ -388,21 +416,23 @@ def _offset(args):
         with writable(args.target, ext) as (path, _):
             source = "standard input" if args.file == "-" else os.path.basename(args.file)
             st = write_gcode(path, passes or [(args.d, results)], args.tol, gopts,
-                             source=f"{source} d {_fmt(args.d)}", version=__version__)
+                             source=f"{source} d {_fmt(args.d)}", version=__version__, notes=notes)
         print(f"  G-code: {st['G1']} G1, {st['G2']} G2, {st['G3']} G3, {st['G0']} G0 moves over "
               f"{st['loops']} loops (fit within {st['deviation']:.3g} mm)")
     elif ext == ".svg":
+        from .placement import moved
+
         layers = {"tol": args.tol}
         if args.show_input:
-            layers["input"] = chains
+            layers["input"] = moved(chains, shift)
         if args.show_raw:
-            layers["raw"] = [c.offset(args.d, tol=args.tol).curve for c in chains]
+            layers["raw"] = moved([c.offset(args.d, tol=args.tol).curve for c in chains], shift)
         if args.show_cusps:
             pts = []
             for c in chains:
                 for t in c.cusps(args.d):
                     f = c.frame(float(t))
-                    pts.append(f["point"] + args.d * f["normal"])
+                    pts.append(f["point"] + args.d * f["normal"] + np.asarray(shift))
             layers["cusps"] = pts
         kio.save_any(args.target, results, format=ext, **layers)
     else:
@@ -468,9 +498,20 @@ def cmd_plot(args):
 
     ext = os.path.splitext(args.file)[1].lower()
     tmpdir = None
+    place_args = []
     try:
-        if args.d is None and ext in (".json", ".gcode", ".nc", ".ngc"):
+        if ext in (".gcode", ".nc", ".ngc"):
+            # G-code is in machine coordinates already: kerf-plot places it
+            # only when asked, lower-left at one distance from the origin
             src = args.file
+            if args.d is not None:
+                raise kio.FormatError(f"{args.file}: G-code is a toolpath; -d offsets drawings (.svg, .dxf, .json)")
+            if (args.origin or "as-drawn") != "as-drawn" or args.place is not None:
+                if (args.origin or "lower-left") != "lower-left" or args.place is None or \
+                        args.place[0] != args.place[1] or args.place[0] < 0:
+                    raise kio.FormatError("G-code input is placed by kerf-plot: --origin lower-left "
+                                          "--place D (one distance >= 0) only")
+                place_args = ["--place", repr(float(args.place[0]))]
         else:
             from .drawing import read_drawing
 
@@ -485,6 +526,14 @@ def cmd_plot(args):
                 results = chains
             if not results:
                 raise kio.FormatError(f"{args.file}: nothing to plot (the offset vanishes)")
+            from .placement import moved, shift_for
+
+            origin, place = args.origin or "lower-left", args.place or (0.0, 0.0)
+            shift = shift_for(results, origin, place)
+            results = moved(results, shift)
+            if shift != (0.0, 0.0):
+                print(f"  placed: {origin} at ({_fmt(place[0])}, {_fmt(place[1])}), moved by "
+                      f"({_fmt(shift[0])}, {_fmt(shift[1])})")
             tmpdir = tempfile.mkdtemp(prefix="kerf-plot-")
             src = os.path.join(tmpdir, "paths.json")
             kio.save_any(src, results)
@@ -497,8 +546,7 @@ def cmd_plot(args):
                             ("--trace", args.trace), ("--plan", args.plan)):
             if value:
                 cmd += [flag, value]
-        if args.place is not None:
-            cmd += ["--place", repr(float(args.place))]
+        cmd += place_args
         if args.dry_run:
             cmd.append("--dry-run")
         if args.quiet:
@@ -741,6 +789,12 @@ def build_parser():
                    help="the output's format, when its name gives none (-o -)")
     o.add_argument("--input-format", default=None, choices=["json", "svg", "dxf"],
                    help="the input's format, when its name gives none (default: by the content, for FILE -)")
+    o.add_argument("--origin", default=None, choices=["as-drawn", "lower-left", "center"],
+                   help="which point of the output's box goes to --place: the drawing's own origin, the "
+                        "lower-left corner or the centre (default: lower-left for G-code, so the toolpath "
+                        "lies in positive X/Y; as-drawn for the other formats)")
+    o.add_argument("--place", type=_point, default=None, metavar="X,Y",
+                   help="where --origin's point goes (lengths; default 0,0)")
     o.add_argument("--show-input", action="store_true", help="SVG: draw the input (black) underneath")
     o.add_argument("--show-raw", action="store_true", help="SVG: draw the raw untrimmed offset (dashed red)")
     o.add_argument("--show-cusps", action="store_true", help="SVG: mark the cusps of the raw offset (green)")
@@ -778,8 +832,11 @@ def build_parser():
     pl.add_argument("-c", "--config", help="kerf-plot machine configuration")
     pl.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a configuration key")
     pl.add_argument("--backend", choices=["gpiod", "sim"], help="default: gpiod when built")
-    pl.add_argument("--place", type=_nonneg, default=None, metavar="LEN",
-                    help="put the drawing's lower-left corner LEN from the machine origin")
+    pl.add_argument("--origin", default=None, choices=["as-drawn", "lower-left", "center"],
+                    help="which point of the drawing's box goes to --place (default lower-left, so the "
+                         "drawing lies in the machine's positive X/Y; G-code input: as-drawn)")
+    pl.add_argument("--place", type=_point, default=None, metavar="X,Y",
+                    help="where --origin's point goes (lengths; one value for both; default 0,0)")
     pl.add_argument("--dry-run", action="store_true", help="plan only: time, pen lifts, distances")
     pl.add_argument("--preview", help="SVG of the planned moves")
     pl.add_argument("--trace", help="simulation: every edge with its time")

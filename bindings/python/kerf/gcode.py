@@ -157,11 +157,12 @@ def _move(p, cur):
     return f"{'G3' if p.ccw else 'G2'} X{_f(p.p1[0])} Y{_f(p.p1[1])} I{_f(ij[0])} J{_f(ij[1])}"
 
 
-def toolpath(passes, tol, options=None, source="", version=None):
+def toolpath(passes, tol, options=None, source="", version=None, notes=()):
     """G-code text for passes [(d, loops), ...] (loops: kerf Curves, the
     trimmed offsets at signed distance d).  Returns (text, stats) with stats
     the counts of moves and the largest measured fit deviation.  The header
-    names kerf's version (version=None) and the source."""
+    names kerf's version (version=None) and the source, and says each of
+    notes (the placement, kerf.placement) on a comment line of its own."""
     o = options or GcodeOptions()
     if version is None:
         from . import __version__ as version
@@ -172,6 +173,7 @@ def toolpath(passes, tol, options=None, source="", version=None):
         f"(direction {o.direction}, spindle clockwise, feed {_f(o.feed)} mm/min, plunge {_f(o.plunge_feed)}, "
         f"safe z {_f(o.safe_z)}, depth {_f(o.depth)}"
         + (f" in steps of {_f(o.step_down)}" if o.step_down else "") + ")",
+    ] + [f"({comment(n)})" for n in notes] + [
         "G21 G90 G17",
     ]
     if o.spindle and not o.plotter:
@@ -223,11 +225,11 @@ def toolpath(passes, tol, options=None, source="", version=None):
     return "\n".join(lines) + "\n", stats
 
 
-def write_gcode(path, passes, tol, options=None, source="", version=None):
+def write_gcode(path, passes, tol, options=None, source="", version=None, notes=()):
     """toolpath() written to path atomically; returns the stats."""
     from .io import write_text_atomic
 
-    text, stats = toolpath(passes, tol, options, source, version)
+    text, stats = toolpath(passes, tol, options, source, version, notes)
     write_text_atomic(path, text, encoding="ascii")
     return stats
 
