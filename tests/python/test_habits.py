@@ -341,3 +341,64 @@ def test_plot_places_the_drawing_in_the_work_area(tmp_path):
     r = run(*base, "--place", "45")  # 45 + 50 > 100
     assert r.returncode == 2 and b"outside the work area" in r.stderr
     assert run(*base, "--place", "40,20").returncode == 0
+
+
+# ---- layers --------------------------------------------------------------------------
+
+INKSCAPE = ('<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" '
+            'width="60mm" height="40mm" viewBox="0 0 60 40">'
+            '<g inkscape:groupmode="layer" inkscape:label="cut" id="layer1"><rect x="5" y="5" width="20" height="20"/>'
+            '<rect x="20" y="10" width="10" height="10"/></g>'
+            '<g inkscape:groupmode="layer" inkscape:label="engrave" id="layer2"><circle cx="45" cy="20" r="5"/></g></svg>')
+
+
+def _dxf_three_layers(path):
+    ezdxf = pytest.importorskip("ezdxf")
+    doc = ezdxf.new("R2010")
+    doc.header["$INSUNITS"] = 4
+    msp = doc.modelspace()
+    for k, name in enumerate(("outline", "holes", "marks")):
+        x = 30.0 * k
+        sq = [(x, 0), (x + 10, 0), (x + 10, 10), (x, 10)]
+        doc.layers.add(name)
+        msp.add_lwpolyline(sq, close=True, dxfattribs={"layer": name})
+    doc.saveas(path)
+
+
+def test_svg_layers_round_trip(tmp_path):
+    src = tmp_path / "layers.svg"
+    src.write_text(INKSCAPE)
+    out = tmp_path / "out.svg"
+    r = run("offset", src, "-d", "1", "-o", out)
+    assert r.returncode == 0, r.stderr
+    # each layer its own region: the two overlapping squares of "cut" unite,
+    # the circle of "engrave" stays apart
+    assert b"layers: cut (1 loop), engrave (1 loop)" in r.stdout
+    from kerf.drawing import read_drawing
+
+    back = read_drawing(out)
+    assert sorted(set(back.layers)) == ["cut", "engrave"]
+    assert back.layers.count("cut") == 1 and back.layers.count("engrave") == 1
+    # --layers selects
+    r = run("offset", src, "-d", "1", "--layers", "engrave", "-o", out)
+    assert r.returncode == 0 and read_drawing(out).layers == ["engrave"]
+
+
+def test_dxf_layers_round_trip_and_order_the_cut(tmp_path):
+    src = tmp_path / "three.dxf"
+    _dxf_three_layers(src)
+    out = tmp_path / "out.dxf"
+    r = run("offset", src, "-d", "1", "-o", out)
+    assert r.returncode == 0, r.stderr
+    from kerf.drawing import read_drawing
+
+    assert read_drawing(out).layers == ["outline", "holes", "marks"]
+    assert b"layers: outline (1 loop), holes (1 loop), marks (1 loop)" in r.stdout
+    r = run("offset", src, "-d", "1", "--layers", "marks,outline", "-o", out)
+    assert sorted(read_drawing(out).layers) == ["marks", "outline"]
+    # G-code: the passes of each layer after its comment, in --layers' order
+    nc = tmp_path / "out.nc"
+    r = run("offset", src, "-d", "1", "--layers", "marks,outline", "-o", nc)
+    text = nc.read_text()
+    assert text.index("(layer marks)") < text.index("(layer outline)") and "(layer holes)" not in text
+    assert r.returncode == 0

@@ -212,18 +212,31 @@ def case_command(row, n, impl, tmp):
     """The command of one case, and its input's path (a file row) or None."""
     if row in ("circles", "selfcross", "dxf"):
         src = os.path.join(tmp, f"{row}-{n}.{'dxf' if row == 'dxf' else 'svg'}")
-        if not os.path.exists(src):
-            {"circles": write_circles_svg, "selfcross": write_selfcross_svg, "dxf": write_dxf}[row](src, n)
+        make_input(row, n, src)
         return kerf_cli() + ["offset", src, "-d", "0.5", "-o", os.path.join(tmp, "out.json")]
     if row == "planner":
         src = os.path.join(tmp, f"chords-{n}.json")
-        if not os.path.exists(src):
-            write_chords_json(src, n)
-        from kerf.cli import _kerf_plot_binary
-
-        return [_kerf_plot_binary(), "--dry-run", "--no-order", "--set", f"motion.lookahead={LOOKAHEAD}", "--set", "machine.width=100",
+        make_input(row, n, src)
+        return [helper_output("from kerf.cli import _kerf_plot_binary; print(_kerf_plot_binary())"), "--dry-run",
+                "--no-order", "--set", f"motion.lookahead={LOOKAHEAD}", "--set", "machine.width=100",
                 "--set", "machine.height=100", "plot", src]
     return [sys.executable, os.path.abspath(__file__), "--worker", row, str(n), impl]
+
+
+# The inputs are written, and kerf's paths found, in processes of their own:
+# a child's peak memory (ru_maxrss) starts from its parent's size at the
+# fork, and ezdxf building 20 000 entities made this process 121 MB.
+WRITERS = {"circles": "write_circles_svg", "selfcross": "write_selfcross_svg", "dxf": "write_dxf",
+           "planner": "write_chords_json"}
+
+
+def make_input(row, n, path):
+    if not os.path.exists(path):
+        subprocess.run([sys.executable, os.path.abspath(__file__), "--make", row, str(n), path], check=True)
+
+
+def helper_output(code):
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
 
 
 def run_case(row, n, impl, tmp):
@@ -250,13 +263,14 @@ def run_case(row, n, impl, tmp):
         return t, rss, f"output {size}" + per_segment(rss - base / 1024.0, size if row != "chain" else 0)
     if row in ("circles", "selfcross", "dxf"):
         with open(os.path.join(tmp, "out.json")) as f:
-            segs = sum(len(loop["segments"]) for loop in json.load(f)["loops"])
+            doc = json.load(f)  # (one loop is written as itself)
+            segs = sum(len(loop["segments"]) for loop in doc.get("loops", [doc]))
         return wall, rss, f"output {segs}" + per_segment(rss - CLI_BASE_MB, segs)
     return wall, rss, ""
 
 
 # the CLI rows' baseline: the peak memory of the interpreter with kerf and its
-# readers imported (measured once, in main)
+# readers' libraries imported (measured once, in main)
 CLI_BASE_MB = 0.0
 
 
@@ -269,9 +283,9 @@ def per_segment(mb, segs):
 
 
 def cli_base_mb():
-    code = "import resource, kerf.cli, kerf.svg, kerf.dxf; print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    return float(out.stdout.strip() or 0) / 1024.0
+    code = ("import resource, kerf.cli, kerf.svg, kerf.dxf, svgelements, ezdxf; "
+            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+    return float(helper_output(code) or 0) / 1024.0
 
 
 def main():
@@ -282,8 +296,13 @@ def main():
     ap.add_argument("--steps", type=int, default=3, help="sizes per row: 1x, 10x, 100x")
     ap.add_argument("--lookahead", type=int, default=4096, help="the planner row's buffer, blocks")
     ap.add_argument("--worker", nargs=3, help=argparse.SUPPRESS)
+    ap.add_argument("--make", nargs=3, help=argparse.SUPPRESS)
     args = ap.parse_args()
     LOOKAHEAD = args.lookahead
+    if args.make:
+        row, n, path = args.make
+        globals()[WRITERS[row]](path, int(n))
+        return 0
     if args.worker:
         import resource
 
@@ -292,12 +311,9 @@ def main():
         t, size = work_api(row, int(n), impl)
         print(json.dumps([t, size, base]))
         return 0
-    try:
-        import shapely  # noqa: F401
+    import importlib.util
 
-        geos = True
-    except ImportError:
-        geos = False
+    geos = importlib.util.find_spec("shapely") is not None  # (not imported here: see WRITERS)
     CLI_BASE_MB = cli_base_mb()
     print(f"{'row':10} {'impl':5} {'n':>8} {'time s':>9} {'peak MB':>8} {'growth':>7}  detail")
     with tempfile.TemporaryDirectory() as tmp:

@@ -283,14 +283,34 @@ def _offset_raw(args, chains):
     return results
 
 
+def _layer_order(args, dr):
+    """The drawing's layers in the order they are cut: --layers' order, else
+    the file's (None: a drawing without layers)."""
+    present = list(dict.fromkeys(dr.layers))
+    if args.layers:
+        return [n for n in dict.fromkeys(n for n in args.layers.split(",") if n) if n in present]
+    return present
+
+
 def _offset_trimmed(args, dr):
+    """The trimmed offset of the drawing, layer by layer (each layer its own
+    region, as vpype and Inkscape keep them): (results, a layer per result)."""
     from .drawing import offset_drawing
 
     fill, paths = _fills_for(args, dr)
-    prog = (lambda groups: _progress(groups, len(groups), "offset")) if len(dr.chains) >= 20 else None
-    results = offset_drawing(dr.chains, args.d, tol=args.tol, join=args.join, miter_limit=args.miter_limit,
-                             method=args.method, open=args.open, cap=args.cap, fillet=args.fillet, fill=fill,
-                             paths=paths, allow_partial=args.allow_partial, labels=dr.labels, progress=prog)
+    results, layer_of = [], []
+    order = _layer_order(args, dr)
+    for name in order:
+        idx = [i for i, lay in enumerate(dr.layers) if lay == name]
+        pick = (lambda v: [v[i] for i in idx]) if len(order) > 1 else (lambda v: v)
+        chains = pick(dr.chains)
+        prog = (lambda groups: _progress(groups, len(groups), "offset")) if len(chains) >= 20 else None
+        got = offset_drawing(chains, args.d, tol=args.tol, join=args.join, miter_limit=args.miter_limit,
+                             method=args.method, open=args.open, cap=args.cap, fillet=args.fillet,
+                             fill=None if fill is None else pick(fill), paths=None if paths is None else pick(paths),
+                             allow_partial=args.allow_partial, labels=pick(dr.labels), progress=prog)
+        results += got
+        layer_of += [name] * len(got)
     n_open = sum(1 for c in dr.chains if not c.closed)
     what = {"outline": "outlined" if args.d > 0 else "left out (d < 0: a line has no inside)",
             "one-sided": "offset on the side of d", "skip": "left out"}[args.open]
@@ -298,13 +318,16 @@ def _offset_trimmed(args, dr):
         print(f"  open chains: {n_open}, {what}")
     print(f"  trimmed: {len(results)} loop{'s' if len(results) != 1 else ''} "
           f"(join {args.join}, tol {args.tol:g}" + (f", fillet {args.fillet:g}" if args.fillet else "") + ")")
+    if len(order) > 1 or order != [None]:
+        counts = [(n, layer_of.count(n)) for n in order]
+        print("  layers: " + ", ".join(f"{n} ({k} loop{'s' if k != 1 else ''})" for n, k in counts))
     for i, r in enumerate(results[:LIST_MAX]):
         print(f"  [{i}] {len(r)} segments, {r.control_points} control points, {'closed' if r.closed else 'open'}")
     if len(results) > LIST_MAX:
         print(f"  ... {len(results) - LIST_MAX} more; in all {sum(len(r) for r in results)} segments, "
               f"{sum(r.control_points for r in results)} control points, "
               f"{sum(1 for r in results if r.closed)} closed")
-    return results
+    return results, layer_of
 
 
 def _check_output_path(path):
@@ -330,6 +353,23 @@ def _output_ext(args):
         raise kio.FormatError(f"{args.output}: unknown output format {what} "
                               f"(kerf writes {', '.join(kio.WRITE_FORMATS)}; --format names one)")
     return ext
+
+
+def _named(layer_of):
+    """The layer per result for the writers, or None when the drawing has no
+    layers."""
+    return None if all(n is None for n in layer_of) else [n if n is not None else "0" for n in layer_of]
+
+
+def _layer_passes(d, results, layer_of):
+    """G-code passes: one per layer, in the order cut, each named."""
+    passes = []
+    for loop, name in zip(results, layer_of):
+        if passes and passes[-1][2] == name:
+            passes[-1][1].append(loop)
+        else:
+            passes.append((d, [loop], name))
+    return passes or [(d, [], None)]
 
 
 def _placed(args, results, passes, gcode):
@@ -394,12 +434,13 @@ def _offset(args):
 
             passes = pocket_passes(chains, abs(args.d), args.pocket, args.tol)
             results = [c for _, loops in passes for c in loops]
+            layer_of = [None] * len(results)
             print(f"  pocket: {len(passes)} passes from d = {_fmt(-abs(args.d))} in steps of "
                   f"{_fmt(args.pocket)}, {len(results)} loops")
         elif args.raw:
-            results = _offset_raw(args, chains)
+            results, layer_of = _offset_raw(args, chains), list(dr.layers)
         else:
-            results = _offset_trimmed(args, dr)
+            results, layer_of = _offset_trimmed(args, dr)
     said, missed = set(), False
     for w in caught:
         if issubclass(w.category, KerfWarning) and str(w.message) not in said:
@@ -415,7 +456,7 @@ def _offset(args):
 
         with writable(args.target, ext) as (path, _):
             source = "standard input" if args.file == "-" else os.path.basename(args.file)
-            st = write_gcode(path, passes or [(args.d, results)], args.tol, gopts,
+            st = write_gcode(path, passes or _layer_passes(args.d, results, layer_of), args.tol, gopts,
                              source=f"{source} d {_fmt(args.d)}", version=__version__, notes=notes)
         print(f"  G-code: {st['G1']} G1, {st['G2']} G2, {st['G3']} G3, {st['G0']} G0 moves over "
               f"{st['loops']} loops (fit within {st['deviation']:.3g} mm)")
@@ -434,9 +475,9 @@ def _offset(args):
                     f = c.frame(float(t))
                     pts.append(f["point"] + args.d * f["normal"] + np.asarray(shift))
             layers["cusps"] = pts
-        kio.save_any(args.target, results, format=ext, **layers)
+        kio.save_any(args.target, results, format=ext, layers=_named(layer_of), **layers)
     else:
-        kio.save_any(args.target, results, format=ext)
+        kio.save_any(args.target, results, format=ext, layers=_named(layer_of))
     if results:
         print(f"offset {args.file} by d = {_fmt(args.d)} -> {args.output}")
     else:
@@ -778,7 +819,9 @@ def build_parser():
                    help="join chains whose ends lie within LEN and close those that return to their start "
                         "within LEN (default 1e-6 of the drawing's size; kerf info lists the gaps)")
     o.add_argument("--layers", default=None, metavar="NAME,...",
-                   help="offset only these layers (DXF layers, SVG top-level groups; kerf info lists them)")
+                   help="offset only these layers (DXF layers, SVG top-level groups; kerf info lists them), "
+                        "in this order: each layer is offset as its own region, kept as a layer in SVG and "
+                        "DXF output and as a commented run of passes in G-code, cut in --layers' order")
     o.add_argument("--allow-partial", action="store_true",
                    help="write an incomplete offset (open pieces where closed input should give closed "
                         "loops) with a warning, instead of failing with exit status 1")

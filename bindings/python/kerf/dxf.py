@@ -459,48 +459,23 @@ def _angle_deg(p, c):
     return math.degrees(math.atan2(p[1] - c[1], p[0] - c[0]))
 
 
-def save_dxf(path, curves):
-    """Write curves as a DXF file (R2010, mm), atomically."""
+def save_dxf(path, curves, layers=None):
+    """Write curves as a DXF file (R2010, mm), atomically; with layers (a
+    name per curve) each curve's entities on its layer (layer "0" without)."""
     ezdxf = _ezdxf()
     doc = ezdxf.new("R2010")
     doc.header["$INSUNITS"] = 4
     doc.units = 4
     msp = doc.modelspace()
-    for c in curves:
-        for seg in c.segments:
-            p = np.asarray(seg.points, dtype=np.float64)
-            if _arcs._is_line(seg):
-                msp.add_line(tuple(p[0]), tuple(p[-1]))
-                continue
-            k = _arcs.circle_of(seg)
-            if k is not None:
-                ctr, r, _, sweep = k
-                a, b = (p[0], p[-1]) if sweep > 0 else (p[-1], p[0])  # ARC runs counter-clockwise
-                msp.add_arc(tuple(ctr), r, _angle_deg(a, ctr), _angle_deg(b, ctr))
-                continue
-            k = _arcs.conic_of(seg)
-            if k is not None:
-                ctr, u, v, _, sweep = k
-                rx, ry, rot = _arcs.ellipse_axes(u, v)
-                major = rx * np.array([math.cos(rot), math.sin(rot)])
-                minor_dir = np.array([-math.sin(rot), math.cos(rot)])
-                ccw = (p[1][0] - p[0][0]) * (p[2][1] - p[1][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[1][0]) > 0
-                a, b = (p[0], p[-1]) if ccw else (p[-1], p[0])
+    if layers is not None and len(layers) != len(curves):
+        from ._errors import InvalidArgumentError
 
-                def param(q):
-                    d = q - ctr
-                    return math.atan2(float(d @ minor_dir) / ry, float(d @ major) / (rx * rx))
-
-                msp.add_ellipse(tuple(ctr), major_axis=(major[0], major[1], 0.0), ratio=ry / rx,
-                                start_param=param(a), end_param=param(b))
-                continue
-            n = seg.degree
-            knots = [0.0] * (n + 1) + [1.0] * (n + 1)
-            pts3 = [(float(x), float(y), 0.0) for x, y in p[:, :2]]
-            if seg.weights is None:
-                msp.add_open_spline(pts3, degree=n, knots=knots)
-            else:
-                msp.add_rational_spline(pts3, [float(w) for w in seg.weights], degree=n, knots=knots)
+        raise InvalidArgumentError(f"layers: one name per curve ({len(curves)}), got {len(layers)}", -2, 3, -1)
+    for i, c in enumerate(curves):
+        name = "0" if layers is None or layers[i] is None else str(layers[i])
+        if name not in doc.layers:
+            doc.layers.add(name)
+        _add_curve(msp, c, {"layer": name})
     tmp = f"{path}.tmp{os.getpid()}"
     try:
         doc.saveas(tmp)
@@ -508,3 +483,42 @@ def save_dxf(path, curves):
     finally:
         if os.path.exists(tmp):
             os.remove(tmp)
+
+
+def _add_curve(msp, c, attribs):
+    """The entities of curve c: LINE, ARC, ELLIPSE or SPLINE per segment."""
+    for seg in c.segments:
+        p = np.asarray(seg.points, dtype=np.float64)
+        if _arcs._is_line(seg):
+            msp.add_line(tuple(p[0]), tuple(p[-1]), dxfattribs=attribs)
+            continue
+        k = _arcs.circle_of(seg)
+        if k is not None:
+            ctr, r, _, sweep = k
+            a, b = (p[0], p[-1]) if sweep > 0 else (p[-1], p[0])  # ARC runs counter-clockwise
+            msp.add_arc(tuple(ctr), r, _angle_deg(a, ctr), _angle_deg(b, ctr), dxfattribs=attribs)
+            continue
+        k = _arcs.conic_of(seg)
+        if k is not None:
+            ctr, u, v, _, sweep = k
+            rx, ry, rot = _arcs.ellipse_axes(u, v)
+            major = rx * np.array([math.cos(rot), math.sin(rot)])
+            minor_dir = np.array([-math.sin(rot), math.cos(rot)])
+            ccw = (p[1][0] - p[0][0]) * (p[2][1] - p[1][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[1][0]) > 0
+            a, b = (p[0], p[-1]) if ccw else (p[-1], p[0])
+
+            def param(q):
+                d = q - ctr
+                return math.atan2(float(d @ minor_dir) / ry, float(d @ major) / (rx * rx))
+
+            msp.add_ellipse(tuple(ctr), major_axis=(major[0], major[1], 0.0), ratio=ry / rx,
+                            start_param=param(a), end_param=param(b), dxfattribs=attribs)
+            continue
+        n = seg.degree
+        knots = [0.0] * (n + 1) + [1.0] * (n + 1)
+        pts3 = [(float(x), float(y), 0.0) for x, y in p[:, :2]]
+        if seg.weights is None:
+            msp.add_open_spline(pts3, degree=n, knots=knots, dxfattribs=attribs)
+        else:
+            msp.add_rational_spline(pts3, [float(w) for w in seg.weights], degree=n, knots=knots,
+                                    dxfattribs=attribs)

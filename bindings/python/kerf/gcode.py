@@ -158,8 +158,9 @@ def _move(p, cur):
 
 
 def toolpath(passes, tol, options=None, source="", version=None, notes=()):
-    """G-code text for passes [(d, loops), ...] (loops: kerf Curves, the
-    trimmed offsets at signed distance d).  Returns (text, stats) with stats
+    """G-code text for passes [(d, loops), ...] or [(d, loops, layer), ...]
+    (loops: kerf Curves, the trimmed offsets at signed distance d; a layer's
+    name starts its passes with a comment).  Returns (text, stats) with stats
     the counts of moves and the largest measured fit deviation.  The header
     names kerf's version (version=None) and the source, and says each of
     notes (the placement, kerf.placement) on a comment line of its own."""
@@ -180,7 +181,12 @@ def toolpath(passes, tol, options=None, source="", version=None, notes=()):
         lines.append(f"M3 S{_f(o.spindle)}")
     lines.append(f"G0 Z{_f(o.safe_z)}")
     stats = {"G0": 0, "G1": 0, "G2": 0, "G3": 0, "deviation": 0.0, "loops": 0}
-    for d, loops in passes:
+    layer = None
+    for item in passes:
+        d, loops = item[0], item[1]
+        if len(item) > 2 and item[2] is not None and item[2] != layer:
+            layer = item[2]
+            lines.append(f"(layer {comment(str(layer))})")
         for c in _oriented(loops, d, o.direction):
             prims, dev = _arcs.fit_arcs(c, tol)
             if not prims:

@@ -364,14 +364,16 @@ def load_any(source, format=None):
                           f"(kerf reads {', '.join(READ_FORMATS)})")
 
 
-def save_any(target, curves, format=None, tol=1e-6, input=None, raw=None, cusps=None, title="kerf offset"):
+def save_any(target, curves, format=None, tol=1e-6, input=None, raw=None, cusps=None, title="kerf offset",
+             layers=None):
     """Write curves as JSON, SVG or DXF, atomically (a failure leaves
     nothing partly written).  target: a path, "-" for standard output, or a
     file object (text or binary).  format: "json", "svg" or "dxf"; by
-    default the extension.  SVG only: tol (the cubics SVG draws stay within
-    it of rational segments), input and raw (curves drawn underneath, black
-    and dashed red), cusps (points marked green), title.  G-code needs
-    machining parameters: kerf.gcode.write_gcode."""
+    default the extension.  layers: a layer name per curve, kept as SVG
+    layers (Inkscape's) and DXF layers.  SVG only: tol (the cubics SVG draws
+    stay within it of rational segments), input and raw (curves drawn
+    underneath, black and dashed red), cusps (points marked green), title.
+    G-code needs machining parameters: kerf.gcode.write_gcode."""
     from .sources import writable
 
     curves = list(curves)
@@ -385,11 +387,11 @@ def save_any(target, curves, format=None, tol=1e-6, input=None, raw=None, cusps=
             from .svg import save_svg
 
             save_svg(path, [c if isinstance(c, Curve) else c.to_curve() for c in curves], tol=tol, input=input,
-                     raw=raw, cusps=cusps, title=title)
+                     raw=raw, cusps=cusps, title=title, layers=layers)
         elif ext == ".dxf":
             from .dxf import save_dxf
 
-            save_dxf(path, [c if isinstance(c, Curve) else c.to_curve() for c in curves])
+            save_dxf(path, [c if isinstance(c, Curve) else c.to_curve() for c in curves], layers=layers)
         else:
             raise FormatError(f"{path}: unknown output format {ext or '(no extension)'!r} "
                               f"(kerf writes {', '.join(WRITE_FORMATS)})")

@@ -167,7 +167,8 @@ class Picture:
         body = "\n  ".join(self.items)
         svg = (
             '<?xml version="1.0" encoding="UTF-8"?>\n'
-            f'<svg xmlns="http://www.w3.org/2000/svg" width="{self._n(w)}mm" height="{self._n(h)}mm" '
+            f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="{INKSCAPE_NS}" '
+            f'width="{self._n(w)}mm" height="{self._n(h)}mm" '
             f'viewBox="{self._n(x0)} {self._n(y0)} {self._n(w)} {self._n(h)}">\n'
             f"  <title>{title}</title>\n"
             "  <!-- units: millimetres; written by kerf -->\n"
@@ -202,11 +203,34 @@ def _scaled(style, size):
     return re.sub(r"(stroke-width:|stroke-dasharray:)([\d.,]+)", lambda m: m.group(1) + num(m), style)
 
 
-def save_svg(path, curves, tol=1e-6, input=None, raw=None, cusps=None, title="kerf offset"):
+INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
+
+
+def _layer_groups(curves, layers):
+    """[(name or None, [curves])] in the order the layers first come."""
+    if layers is None:
+        return [(None, list(curves))]
+    if len(layers) != len(curves):
+        from ._errors import InvalidArgumentError
+
+        raise InvalidArgumentError(f"layers: one name per curve ({len(curves)}), got {len(layers)}", -2, 3, -1)
+    groups = {}
+    for c, name in zip(curves, layers):
+        groups.setdefault(name, []).append(c)
+    return list(groups.items())
+
+
+def save_svg(path, curves, tol=1e-6, input=None, raw=None, cusps=None, title="kerf offset", layers=None):
     """Write curves (the result) as an SVG file in millimetres: exact lines,
     quadratics, cubics and arcs (other segments as cubics within tol).
     Optionally the input (black), the raw untrimmed offset (dashed red) and
-    cusp points (green dots) underneath, each in a group with its id."""
+    cusp points (green dots) underneath, each in a group with its id.  With
+    layers (a name per curve), the result is one Inkscape layer per name (a
+    top-level group with inkscape:groupmode="layer" and its label), which
+    kerf and Inkscape read back as layers."""
+    from xml.sax.saxutils import quoteattr
+
+    groups = _layer_groups(curves, layers)
     pic = Picture(tol=tol, digits=15)
     boxes = [np.asarray(c.bbox())[:, :2] for c in list(curves) + list(input or []) + list(raw or [])]
     size = float(np.hypot(*(np.max([b[1] for b in boxes], axis=0) - np.min([b[0] for b in boxes], axis=0)))) \
@@ -222,10 +246,14 @@ def save_svg(path, curves, tol=1e-6, input=None, raw=None, cusps=None, title="ke
         for q in cusps:
             pic.dot(q, 0.005 * size, STYLES["cusp"])
         pic.items.append("</g>")
-    pic.items.append('<g id="offset">')
-    for c in curves:
-        pic.curve(c, _scaled(STYLES["trimmed"], size))
-    pic.items.append("</g>")
+    for k, (name, group) in enumerate(groups):
+        if name is None:
+            pic.items.append('<g id="offset">')
+        else:
+            pic.items.append(f'<g id="layer{k + 1}" inkscape:groupmode="layer" inkscape:label={quoteattr(str(name))}>')
+        for c in group:
+            pic.curve(c, _scaled(STYLES["trimmed"], size))
+        pic.items.append("</g>")
     pic.write(path, title=title)
 
 
