@@ -33,33 +33,75 @@ struct kerf__boxtree {
     size_t count[40]; /* nodes per level */
 };
 
+/* A leaf's sort key (its centre along the axis of the split) and its box. */
 typedef struct {
-    const double *boxes;
-    int axis;
-} sort_ctx;
+    double key;
+    size_t id;
+} keyed;
 
-/* qsort has no context argument: the boxes and axis of the sort running
- * (the trimming is single-threaded per call, but calls may run in several
- * threads: a small merge sort with the context passed instead). */
 static double centre(const double *boxes, size_t id, int axis)
 {
     return boxes[4 * id + axis] + boxes[4 * id + axis + 2];
 }
 
-static void merge_sort(size_t *a, size_t *tmp, size_t n, const sort_ctx *c)
+/* The total order of the splits: by key, ties by id (the tree is the same
+ * whatever order the boxes came in with equal centres). */
+static int before(const keyed *a, const keyed *b)
 {
-    size_t i, j, k, h;
-    if (n < 2) return;
-    h = n / 2;
-    merge_sort(a, tmp, h, c);
-    merge_sort(a + h, tmp, n - h, c);
-    for (i = 0, j = h, k = 0; i < h || j < n;) {
-        if (j >= n || (i < h && centre(c->boxes, a[i], c->axis) <= centre(c->boxes, a[j], c->axis)))
-            tmp[k++] = a[i++];
+    return a->key < b->key || (a->key == b->key && a->id < b->id);
+}
+
+static int cmp_keyed(const void *x, const void *y)
+{
+    const keyed *a = (const keyed *)x, *b = (const keyed *)y;
+    return before(a, b) ? -1 : (before(b, a) ? 1 : 0);
+}
+
+static void swap_keyed(keyed *a, keyed *b)
+{
+    keyed t = *a;
+    *a = *b;
+    *b = t;
+}
+
+/* Rearrange v[0..n) so that v[k] is where sorting puts it, the ones before
+ * it no later and the ones after no earlier (quickselect, median-of-three
+ * pivots: O(n) expected).  After 2 log2(n) + 8 rounds a sort finishes it
+ * (O(n log n) whatever the keys). */
+static void select_kth(keyed *v, size_t n, size_t k)
+{
+    size_t lo = 0, hi = n - 1, rounds = 8;
+    for (size_t m = n; m > 1; m >>= 1) rounds += 2;
+    while (hi > lo) {
+        size_t mid = lo + (hi - lo) / 2, i, j;
+        keyed pivot;
+        if (rounds-- == 0) {
+            qsort(v + lo, hi - lo + 1, sizeof *v, cmp_keyed);
+            return;
+        }
+        if (before(&v[mid], &v[lo])) swap_keyed(&v[mid], &v[lo]);
+        if (before(&v[hi], &v[lo])) swap_keyed(&v[hi], &v[lo]);
+        if (before(&v[hi], &v[mid])) swap_keyed(&v[hi], &v[mid]);
+        pivot = v[mid];
+        i = lo;
+        j = hi;
+        while (i <= j) {
+            while (before(&v[i], &pivot)) ++i;
+            while (before(&pivot, &v[j])) --j;
+            if (i <= j) {
+                swap_keyed(&v[i], &v[j]);
+                ++i;
+                if (j == 0) break;
+                --j;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
         else
-            tmp[k++] = a[j++];
+            return;
     }
-    memcpy(a, tmp, n * sizeof *a);
 }
 
 /* The axis along which the centres of boxes a[0..n) spread the most. */
@@ -77,26 +119,33 @@ static int longer_axis(const size_t *a, size_t n, const double *boxes)
     return hi[1] - lo[1] > hi[0] - lo[0];
 }
 
-/* Order the n leaves a[] of one subtree: sorted along the longer axis of
- * their centres, then cut into runs of the child subtrees' size (the
- * smallest power of KERF_BOXTREE_FAN times FAN^-1 that holds n; all runs
- * full but the last, so every run starts where a node of the level below
- * starts), each run ordered alike.  O(n log^2 n) in all. */
-static void tile_order(size_t *a, size_t *tmp, size_t n, sort_ctx *c)
+/* Order the n leaves a[] of one subtree: split along the longer axis of
+ * their centres into runs of the child subtrees' size (the smallest power
+ * of KERF_BOXTREE_FAN of which FAN runs hold n; all runs full but the
+ * last, so every run starts where a node of the level below starts), each
+ * run ordered alike.  A run needs only its members, not
+ * their order: the splits are selections, O(n) each, O(n log n) in all. */
+static void tile_order(size_t *a, keyed *tmp, size_t n, const double *boxes)
 {
-    size_t child = 1, s;
+    size_t child = 1, s, i;
+    int axis;
     if (n <= KERF_BOXTREE_FAN) return; /* one group: its order does not matter */
     while (child * KERF_BOXTREE_FAN < n) child *= KERF_BOXTREE_FAN;
-    c->axis = longer_axis(a, n, c->boxes);
-    merge_sort(a, tmp, n, c);
-    for (s = 0; s < n; s += child) tile_order(a + s, tmp, n - s < child ? n - s : child, c);
+    axis = longer_axis(a, n, boxes);
+    for (i = 0; i < n; ++i) {
+        tmp[i].key = centre(boxes, a[i], axis);
+        tmp[i].id = a[i];
+    }
+    for (s = child; s < n; s += child) select_kth(tmp + s - child, n - (s - child), child);
+    for (i = 0; i < n; ++i) a[i] = tmp[i].id;
+    for (s = 0; s < n; s += child) tile_order(a + s, tmp, n - s < child ? n - s : child, boxes);
 }
 
 kerf__boxtree *kerf__boxtree_new(const double *boxes, size_t n, const kerf_allocator *alloc)
 {
     kerf__boxtree *t = (kerf__boxtree *)kerf__alloc(alloc, sizeof *t);
-    size_t *tmp = NULL, total = 0, m, i, lv;
-    sort_ctx c;
+    keyed *tmp = NULL;
+    size_t total = 0, m, i, lv;
     if (!t) return NULL;
     memset(t, 0, sizeof *t);
     t->alloc = alloc;
@@ -110,15 +159,14 @@ kerf__boxtree *kerf__boxtree_new(const double *boxes, size_t n, const kerf_alloc
     t->levels = lv + 1;
     t->order = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
     t->box = (double *)kerf__alloc(alloc, 4 * total * sizeof(double));
-    tmp = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
+    tmp = (keyed *)kerf__alloc(alloc, (n ? n : 1) * sizeof(keyed));
     if (!t->order || !t->box || !tmp) {
         kerf__free(alloc, tmp);
         kerf__boxtree_free(t);
         return NULL;
     }
     for (i = 0; i < n; ++i) t->order[i] = i;
-    c.boxes = boxes;
-    tile_order(t->order, tmp, n, &c);
+    tile_order(t->order, tmp, n, boxes);
     kerf__free(alloc, tmp);
     if (n == 0) {
         /* an empty tree: a root that overlaps nothing */
@@ -165,12 +213,13 @@ typedef struct {
     double r;        /* disc: the radius */
     double dir[2];   /* ray: its direction (unit) */
     double tmin;     /* ray: where it starts along dir (may be < 0) */
+    double tmax;     /* ray: where it ends (HUGE_VAL: never) */
     int kind;        /* 0 box, 1 disc, 2 ray */
 } probe;
 
 static int ray_meets(const double *a, const probe *pr)
 {
-    double lo = pr->tmin, hi = HUGE_VAL;
+    double lo = pr->tmin, hi = pr->tmax;
     int k;
     for (k = 0; k < 2; ++k) {
         double o = pr->q[k], d = pr->dir[k];
@@ -250,7 +299,7 @@ int kerf__boxtree_near(const kerf__boxtree *t, const double *p, double r, int (*
     return walk(t, &pr, fn, ctx);
 }
 
-int kerf__boxtree_ray(const kerf__boxtree *t, const double *p, const double *dir, double tmin,
+int kerf__boxtree_ray(const kerf__boxtree *t, const double *p, const double *dir, double tmin, double tmax,
                       int (*fn)(void *ctx, size_t id), void *ctx)
 {
     probe pr;
@@ -259,6 +308,7 @@ int kerf__boxtree_ray(const kerf__boxtree *t, const double *p, const double *dir
     pr.dir[0] = dir[0];
     pr.dir[1] = dir[1];
     pr.tmin = tmin;
+    pr.tmax = tmax;
     pr.kind = 2;
     return walk(t, &pr, fn, ctx);
 }

@@ -216,9 +216,9 @@ int kerf__boxtree_query(const kerf__boxtree *t, const double *q, int (*fn)(void 
  * not entered: a query of a disc, where the box about it visits every node
  * of its corners). */
 int kerf__boxtree_near(const kerf__boxtree *t, const double *p, double r, int (*fn)(void *ctx, size_t id), void *ctx);
-/* The same for every box the ray p + t dir, t >= tmin, meets (closed
- * boxes, slab test). */
-int kerf__boxtree_ray(const kerf__boxtree *t, const double *p, const double *dir, double tmin,
+/* The same for every box the ray p + t dir, tmin <= t <= tmax, meets
+ * (closed boxes, slab test; tmax HUGE_VAL for a ray without end). */
+int kerf__boxtree_ray(const kerf__boxtree *t, const double *p, const double *dir, double tmin, double tmax,
                       int (*fn)(void *ctx, size_t id), void *ctx);
 /* The ids j > i of the boxes that overlap q, ascending, into out (room for
  * every box): each pair of a set once, in a sweep's order.  Their count. */

@@ -375,33 +375,73 @@ static void chain_end(const kerf_curve *c, int last, double *p)
     kerf__eval_point(&s, last ? 1.0 : 0.0, p);
 }
 
-/* The first of n elements (size bytes each from base, sorted by the double
- * at byte offset off: their boxes' smallest x) whose value is not below x. */
-static size_t first_from(const void *base, size_t n, size_t size, size_t off, double x)
-{
-    size_t lo = 0, hi = n;
-    while (lo < hi) {
-        size_t mid = (lo + hi) / 2;
-        double v;
-        memcpy(&v, (const char *)base + mid * size + off, sizeof v);
-        if (v < x)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo;
-}
-
 /* A curve's box (of its segments' control points) and its index. */
 typedef struct {
     double box[4];
     size_t i;
 } lbox;
 
-static int cmp_lbox(const void *x, const void *y)
+/* A box tree over the n boxes (4 doubles each) at base + k * size + off. */
+static kerf__boxtree *tree_of(const void *base, size_t n, size_t size, size_t off, const kerf_allocator *alloc)
 {
-    double a = ((const lbox *)x)->box[0], b = ((const lbox *)y)->box[0];
-    return a < b ? -1 : (a > b ? 1 : 0);
+    double *flat = (double *)kerf__alloc(alloc, (n ? n : 1) * 4 * sizeof(double));
+    kerf__boxtree *t;
+    size_t k;
+    if (!flat) return NULL;
+    for (k = 0; k < n; ++k) memcpy(flat + 4 * k, (const char *)base + k * size + off, 4 * sizeof(double));
+    t = kerf__boxtree_new(flat, n, alloc);
+    kerf__free(alloc, flat);
+    return t;
+}
+
+/* Box ids, each listed once: mark[id] set while listed. */
+typedef struct {
+    size_t *ids, n;
+    unsigned char *mark;
+} idset;
+
+static int idset_new(idset *s, size_t n, const kerf_allocator *alloc)
+{
+    s->n = 0;
+    s->ids = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
+    s->mark = (unsigned char *)kerf__alloc(alloc, n ? n : 1);
+    if (s->mark) memset(s->mark, 0, n ? n : 1);
+    return s->ids && s->mark ? 0 : -1;
+}
+
+static void idset_free(idset *s, const kerf_allocator *alloc)
+{
+    kerf__free(alloc, s->ids);
+    kerf__free(alloc, s->mark);
+}
+
+static int idset_add(void *ctx, size_t id)
+{
+    idset *s = (idset *)ctx;
+    if (!s->mark[id]) {
+        s->mark[id] = 1;
+        s->ids[s->n++] = id;
+    }
+    return 0;
+}
+
+/* The boxes of tree t that hold the nest point q[0..1] or q[2..3], each
+ * once, into s: a loop holding two of the three nest points (nested_in)
+ * holds one of these two.  A search of the tree, not a sweep over x: the
+ * boxes of a column of shapes all share its x-range (10 000 stars: 50
+ * million box tests). */
+static void nest_candidates(const kerf__boxtree *t, const double *q, idset *s)
+{
+    size_t k;
+    int m;
+    s->n = 0;
+    for (m = 0; m < 2; ++m) {
+        double pb[4];
+        pb[0] = pb[2] = q[2 * m];
+        pb[1] = pb[3] = q[2 * m + 1];
+        kerf__boxtree_query(t, pb, idset_add, s);
+    }
+    for (k = 0; k < s->n; ++k) s->mark[s->ids[k]] = 0;
 }
 
 /* The box of a loop: of its control points (hull 1), or of its segments'
@@ -434,21 +474,11 @@ static void ends_box(const kerf_curve *c, double *box) { loop_box_of(c, 0, box);
 
 static void loop_box(const kerf_curve *c, double *box) { loop_box_of(c, 1, box); }
 
-/* The nest points q[0..5] of closed chain c and the first of the boxes
- * (sorted by smallest x, the widest wmax wide) that may hold one of them;
- * *qhi: the points' largest x (boxes from there on start beyond them). */
-static size_t nest_window(const kerf_curve *c, double h, const lbox *boxes, size_t nb, double wmax, double *q,
-                          double *qhi)
+/* The nest points q[0..5] of closed chain c (nest_point). */
+static void nest_points(const kerf_curve *c, double h, double *q)
 {
-    double qlo = HUGE_VAL;
     int m;
-    *qhi = -HUGE_VAL;
-    for (m = 0; m < 3; ++m) {
-        nest_point(c, m, h, q + 2 * m);
-        qlo = fmin(qlo, q[2 * m]);
-        *qhi = fmax(*qhi, q[2 * m]);
-    }
-    return first_from(boxes, nb, sizeof *boxes, offsetof(lbox, box), qlo - wmax);
+    for (m = 0; m < 3; ++m) nest_point(c, m, h, q + 2 * m);
 }
 
 /* A crossing of a region's closed loops (loops_cross): loop la at chain
@@ -470,8 +500,9 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
                                     const kerf_allocator *alloc, kerf_region **out, kerf_report *report)
 {
     size_t i, j, nb = 0;
-    double wmax = 0.0;
     lbox *boxes;
+    kerf__boxtree *tree = NULL;
+    idset cand = { NULL, 0, NULL };
     kerf_region *r;
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_ptr(out, 5, "out", report));
@@ -499,34 +530,37 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
     }
     r = region_new(alloc, count);
     boxes = (lbox *)kerf__alloc(alloc, count * sizeof *boxes);
-    if (!r || !boxes) {
+    if (r && boxes) {
+        /* the closed curves' boxes in a tree: a nest point can only be
+         * inside curves whose box holds it */
+        for (i = 0; i < count; ++i) {
+            loop_box(curves[i], boxes[nb].box);
+            boxes[nb].i = i;
+            if (kerf_curve_is_closed(curves[i])) ++nb;
+        }
+        tree = tree_of(boxes, nb, sizeof *boxes, offsetof(lbox, box), alloc);
+    }
+    if (!r || !boxes || !tree || idset_new(&cand, nb, alloc) != 0) {
         kerf__free(alloc, boxes);
+        kerf__boxtree_free(tree);
+        idset_free(&cand, alloc);
         if (r) kerf_region_free(r);
         return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
     }
-    /* the closed curves' boxes sorted by smallest x: a start point can only
-     * be inside curves whose box holds it (a window of the sorted list) */
-    for (i = 0; i < count; ++i) {
-        loop_box(curves[i], boxes[nb].box);
-        boxes[nb].i = i;
-        if (kerf_curve_is_closed(curves[i])) {
-            wmax = fmax(wmax, boxes[nb].box[2] - boxes[nb].box[0]);
-            ++nb;
-        }
-    }
-    qsort(boxes, nb, sizeof *boxes, cmp_lbox);
     for (i = 0; i < count; ++i) {
         int reverse = 0;
         if (kerf_curve_is_closed(curves[i])) {
-            double q[6], qhi, area = curve_area(curves[i]), cb[4];
+            double q[6], area = curve_area(curves[i]), cb[4];
             int depth = 0;
             size_t k;
             loop_box(curves[i], cb);
             /* a containing loop's box holds two of the points */
-            k = nest_window(curves[i], nest_step(area, cb), boxes, nb, wmax, q, &qhi);
-            for (; k < nb && boxes[k].box[0] <= qhi; ++k) {
-                j = boxes[k].i;
-                if (j != i && nested_in(curves[j], boxes[k].box, q)) ++depth;
+            nest_points(curves[i], nest_step(area, cb), q);
+            nest_candidates(tree, q, &cand);
+            for (k = 0; k < cand.n; ++k) {
+                const lbox *b = &boxes[cand.ids[k]];
+                j = b->i;
+                if (j != i && nested_in(curves[j], b->box, q)) ++depth;
             }
             reverse = (depth % 2 == 0) ? area < 0 : area > 0;
         }
@@ -534,11 +568,15 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
             r->count = i;
             kerf_region_free(r);
             kerf__free(alloc, boxes);
+            kerf__boxtree_free(tree);
+            idset_free(&cand, alloc);
             return kerf__fail(report, KERF_ERR_NOMEM, 4, -1, "out of memory");
         }
         r->count = i + 1;
     }
     kerf__free(alloc, boxes);
+    kerf__boxtree_free(tree);
+    idset_free(&cand, alloc);
     /* loops that cross are read as their union when offset (input_union):
      * found once here, to the closing tolerance */
     r->crossing = loops_cross(r, tol, alloc, NULL, NULL, NULL, NULL);
@@ -622,7 +660,7 @@ typedef struct {
     const kerf_allocator *alloc;
     jshape *s;
     size_t count, cap;
-    double wmax; /* widest box */
+    kerf__boxtree *tree; /* of the shapes' boxes, for in_shape (built once all are in) */
 } jlist;
 
 /* Room for one more element in the array *p of count elements (capacity
@@ -1013,7 +1051,6 @@ static int add_cap(plist *l, jlist *shapes, const double *E, const double *P, co
     sh.seg[1] = NULL;
     sh.end[1] = 0;
     if (jlist_push(shapes, &sh)) return -1;
-    if (sh.n > 0) shapes->wmax = fmax(shapes->wmax, sh.box[2] - sh.box[0]);
     return 0;
 }
 
@@ -1376,7 +1413,6 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
                     sh.end[0] = reversed ? 1u : 2u;
                     sh.end[1] = reversed ? 2u : 1u;
                     if (shapes && jlist_push(shapes, &sh)) goto nomem;
-                    if (shapes) shapes->wmax = fmax(shapes->wmax, sh.box[2] - sh.box[0]);
                     evo[i] |= EVO_WANT;
                     evo[j] |= EVO_WANT;
                 }
@@ -1720,20 +1756,35 @@ static int cmp_jshape(const void *x, const void *y)
 
 /* Whether q lies strictly inside one of the join shapes (sorted by their
  * boxes' smallest x). */
+typedef struct {
+    const jlist *sh;
+    const double *q;
+} shape_query;
+
+static int shape_hit(void *ctx, size_t k)
+{
+    const shape_query *sq = (const shape_query *)ctx;
+    const jshape *j = &sq->sh->s[k];
+    const double *q = sq->q;
+    int e, in = 1;
+    if (j->n < 3 || q[0] < j->box[0] || q[0] >= j->box[2] || q[1] <= j->box[1] || q[1] >= j->box[3]) return 0;
+    for (e = 0; e < j->n && in; ++e) {
+        const double *a = j->v[e], *b = j->v[(e + 1) % j->n];
+        in = (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]) > 0;
+    }
+    return in;
+}
+
 static int in_shape(const jlist *sh, const double *q)
 {
-    size_t k;
-    for (k = first_from(sh->s, sh->count, sizeof *sh->s, offsetof(jshape, box), q[0] - sh->wmax); k < sh->count && sh->s[k].box[0] <= q[0]; ++k) {
-        const jshape *j = &sh->s[k];
-        int e, in = 1;
-        if (j->n < 3 || q[0] >= j->box[2] || q[1] <= j->box[1] || q[1] >= j->box[3]) continue;
-        for (e = 0; e < j->n && in; ++e) {
-            const double *a = j->v[e], *b = j->v[(e + 1) % j->n];
-            in = (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]) > 0;
-        }
-        if (in) return 1;
-    }
-    return 0;
+    shape_query sq;
+    double pb[4];
+    if (!sh->tree) return 0;
+    sq.sh = sh;
+    sq.q = q;
+    pb[0] = pb[2] = q[0];
+    pb[1] = pb[3] = q[1];
+    return kerf__boxtree_query(sh->tree, pb, shape_hit, &sq);
 }
 
 /* An end point of a piece: its end control point. */
@@ -3232,17 +3283,16 @@ static int cmp_oloop(const void *x, const void *y)
 static kerf_status drop_misoriented(kerf_region *r, const kerf_allocator *alloc)
 {
     size_t n = r->count, i, k, m, nb = 0;
-    double wmax = 0.0;
     oloop *order = (oloop *)kerf__alloc(alloc, (n ? n : 1) * sizeof *order);
     lbox *boxes = (lbox *)kerf__alloc(alloc, (n ? n : 1) * sizeof *boxes);
     size_t *rank = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof *rank);
     unsigned char *keep = (unsigned char *)kerf__alloc(alloc, n ? n : 1);
-    if (!order || !boxes || !rank || !keep) {
-        kerf__free(alloc, order);
-        kerf__free(alloc, boxes);
-        kerf__free(alloc, rank);
-        kerf__free(alloc, keep);
-        return KERF_ERR_NOMEM;
+    kerf__boxtree *tree = NULL;
+    idset cand = { NULL, 0, NULL };
+    kerf_status st = KERF_OK;
+    if (!order || !boxes || !rank || !keep || idset_new(&cand, n, alloc) != 0) {
+        st = KERF_ERR_NOMEM;
+        goto done;
     }
     for (i = 0; i < n; ++i) {
         double ap, bx, *box = boxes[nb].box;
@@ -3256,15 +3306,18 @@ static kerf_status drop_misoriented(kerf_region *r, const kerf_allocator *alloc)
         order[i].size = fabs(ap);
         order[i].area = fabs(ap) > 2.0 * bx ? ap : HUGE_VAL; /* HUGE_VAL: exact area needed */
         boxes[nb].i = i;
-        wmax = fmax(wmax, boxes[nb].box[2] - boxes[nb].box[0]);
         ++nb;
     }
     qsort(order, n, sizeof *order, cmp_oloop);
-    qsort(boxes, nb, sizeof *boxes, cmp_lbox);
+    tree = tree_of(boxes, nb, sizeof *boxes, offsetof(lbox, box), alloc);
+    if (!tree) {
+        st = KERF_ERR_NOMEM;
+        goto done;
+    }
     for (i = 0; i < n; ++i) rank[order[i].i] = i;
     for (k = 0; k < n; ++k) {
         const kerf_curve *c;
-        double q[6], qhi, area;
+        double q[6], area;
         size_t b;
         int depth = 0;
         i = order[k].i;
@@ -3274,11 +3327,13 @@ static kerf_status drop_misoriented(kerf_region *r, const kerf_allocator *alloc)
         {
             double cb[4];
             loop_box(c, cb);
-            b = nest_window(c, nest_step(area, cb), boxes, nb, wmax, q, &qhi);
+            nest_points(c, nest_step(area, cb), q);
         }
-        for (; b < nb && boxes[b].box[0] <= qhi; ++b) {
-            size_t j = boxes[b].i;
-            if (rank[j] < k && keep[j] && nested_in(r->loops[j], boxes[b].box, q)) ++depth;
+        nest_candidates(tree, q, &cand);
+        for (b = 0; b < cand.n; ++b) {
+            const lbox *lb = &boxes[cand.ids[b]];
+            size_t j = lb->i;
+            if (rank[j] < k && keep[j] && nested_in(r->loops[j], lb->box, q)) ++depth;
         }
         /* (zero area counts as wrong: a doubled stretch, where two raw
          * pieces overlap in opposite directions -- a part of the region
@@ -3292,11 +3347,14 @@ static kerf_status drop_misoriented(kerf_region *r, const kerf_allocator *alloc)
             kerf_curve_free(r->loops[i]);
     }
     r->count = m;
+done:
     kerf__free(alloc, order);
     kerf__free(alloc, boxes);
     kerf__free(alloc, rank);
     kerf__free(alloc, keep);
-    return KERF_OK;
+    kerf__boxtree_free(tree);
+    idset_free(&cand, alloc);
+    return st;
 }
 
 /* ---- crossing input loops read as their union ------------------------------------ */
@@ -3427,6 +3485,23 @@ typedef struct {
     double eps;
     int *w, *pass; /* the query's: per loop its winding number, its passes along and against tg */
     int unsure;
+    /* the loops the query's ray met, and loop i (windings_at): the only
+     * ones whose entries of w, pass and the caller's wl, wr are not 0, so
+     * a query costs what the ray meets, not the loop count (10 000
+     * scattered stars: a pass over all loops per piece was quadratic) */
+    size_t *touched, ntouched;
+    unsigned char *seen;
+    /* the loops' boxes (grown as the segments') in a tree of their own: a
+     * loop whose box does not hold m winds 0 about it and does not pass
+     * through it, and the ray meets the others' segments only before it
+     * leaves their boxes, so it ends there, and the segments of the other
+     * loops it meets are passed over (scattered stars: a ray to infinity
+     * met O(sqrt n) of them) */
+    kerf__boxtree *loop_tree;
+    double *lbox;
+    unsigned char *near; /* the query's loops whose box holds m */
+    size_t *nears, nnear;
+    double tmax;
 } wind_index;
 
 static int wind_index_build(wind_index *x, const kerf_region *region, double eps, const kerf_allocator *alloc)
@@ -3442,7 +3517,21 @@ static int wind_index_build(wind_index *x, const kerf_region *region, double eps
     x->seg = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
     x->w = (int *)kerf__alloc(alloc, 3 * (region->count ? region->count : 1) * sizeof(int));
     x->pass = x->w ? x->w + (region->count ? region->count : 1) : NULL;
-    if (boxes && x->loop && x->seg && x->w) {
+    x->touched = (size_t *)kerf__alloc(alloc, (region->count ? region->count : 1) * sizeof(size_t));
+    x->seen = (unsigned char *)kerf__alloc(alloc, 2 * (region->count ? region->count : 1));
+    x->near = x->seen ? x->seen + (region->count ? region->count : 1) : NULL;
+    x->nears = (size_t *)kerf__alloc(alloc, (region->count ? region->count : 1) * sizeof(size_t));
+    x->lbox = (double *)kerf__alloc(alloc, 4 * (region->count ? region->count : 1) * sizeof(double));
+    x->ntouched = x->nnear = 0;
+    x->loop_tree = NULL;
+    if (x->w) memset(x->w, 0, 3 * (region->count ? region->count : 1) * sizeof(int));
+    if (x->seen) memset(x->seen, 0, 2 * (region->count ? region->count : 1));
+    if (x->lbox)
+        for (i = 0; i < region->count; ++i) {
+            x->lbox[4 * i] = x->lbox[4 * i + 1] = HUGE_VAL;
+            x->lbox[4 * i + 2] = x->lbox[4 * i + 3] = -HUGE_VAL;
+        }
+    if (boxes && x->loop && x->seg && x->w && x->touched && x->seen && x->nears && x->lbox) {
         for (i = 0; i < region->count; ++i)
             for (k = 0; k < kerf_curve_segment_count(region->loops[i]); ++k, ++b) {
                 kerf_bezier s;
@@ -3460,11 +3549,16 @@ static int wind_index_build(wind_index *x, const kerf_region *region, double eps
                 kerf__box_grown(bx, 2.0 * eps, bx);
                 x->loop[b] = i;
                 x->seg[b] = k;
+                x->lbox[4 * i] = fmin(x->lbox[4 * i], bx[0]);
+                x->lbox[4 * i + 1] = fmin(x->lbox[4 * i + 1], bx[1]);
+                x->lbox[4 * i + 2] = fmax(x->lbox[4 * i + 2], bx[2]);
+                x->lbox[4 * i + 3] = fmax(x->lbox[4 * i + 3], bx[3]);
             }
         x->tree = kerf__boxtree_new(boxes, n, alloc);
+        x->loop_tree = kerf__boxtree_new(x->lbox, region->count, alloc);
     }
     kerf__free(alloc, boxes);
-    return x->tree ? 0 : -1;
+    return x->tree && x->loop_tree ? 0 : -1;
 }
 
 static void wind_index_free(wind_index *x, const kerf_allocator *alloc)
@@ -3473,6 +3567,19 @@ static void wind_index_free(wind_index *x, const kerf_allocator *alloc)
     kerf__free(alloc, x->loop);
     kerf__free(alloc, x->seg);
     kerf__free(alloc, x->w);
+    kerf__free(alloc, x->touched);
+    kerf__free(alloc, x->seen);
+    kerf__free(alloc, x->nears);
+    kerf__free(alloc, x->lbox);
+    kerf__boxtree_free(x->loop_tree);
+}
+
+/* Loop j among the query's touched loops. */
+static void wind_touch(wind_index *x, size_t j)
+{
+    if (x->seen[j]) return;
+    x->seen[j] = 1;
+    x->touched[x->ntouched++] = j;
 }
 
 static int wind_hit(void *ctx, size_t b)
@@ -3480,22 +3587,63 @@ static int wind_hit(void *ctx, size_t b)
     wind_index *x = (wind_index *)ctx;
     size_t j = x->loop[b];
     kerf_bezier s;
+    if (!x->near[j]) return 0; /* (its box does not hold m: it winds 0 about m) */
     kerf_curve_segment(x->region->loops[j], x->seg[b], &s, NULL, NULL, NULL);
+    wind_touch(x, j);
     x->w[j] += seg_ray(&s, x->m, x->n, x->eps, &x->unsure, x->tg, x->pass + 2 * j);
     return 0;
+}
+
+/* Loop j's box holds the query's m: the ray must reach where it leaves
+ * that box (it meets no segment of j beyond). */
+static int wind_near(void *ctx, size_t j)
+{
+    wind_index *x = (wind_index *)ctx;
+    const double *b = x->lbox + 4 * j;
+    double t = HUGE_VAL;
+    int k;
+    x->near[j] = 1;
+    x->nears[x->nnear++] = j;
+    for (k = 0; k < 2; ++k) {
+        if (x->n[k] > 0) t = fmin(t, (b[k + 2] - x->m[k]) / x->n[k]);
+        if (x->n[k] < 0) t = fmin(t, (b[k] - x->m[k]) / x->n[k]);
+    }
+    if (t > x->tmax) x->tmax = t;
+    return 0;
+}
+
+/* Zero the touched loops' entries of w and pass (and of wl, wr when given)
+ * and forget them. */
+static void wind_clear(wind_index *x, int *wl, int *wr)
+{
+    size_t k;
+    for (k = 0; k < x->ntouched; ++k) {
+        size_t j = x->touched[k];
+        x->w[j] = x->pass[2 * j] = x->pass[2 * j + 1] = 0;
+        if (wl) wl[j] = wr[j] = 0;
+        x->seen[j] = 0;
+    }
+    x->ntouched = 0;
 }
 
 /* Every loop's winding number about m along the ray of direction n (ray_winding
  * for all loops at once, into x->w; the passes through m into x->pass). */
 static void wind_all(wind_index *x, const double *m, const double *n, const double *tg)
 {
-    size_t nl = x->region->count;
-    memset(x->w, 0, 3 * (nl ? nl : 1) * sizeof(int));
+    double pb[4];
+    size_t k;
+    wind_clear(x, NULL, NULL);
     x->m = m;
     x->n = n;
     x->tg = tg;
     x->unsure = 0;
-    kerf__boxtree_ray(x->tree, m, n, -x->eps, wind_hit, x);
+    x->nnear = 0;
+    x->tmax = 0.0;
+    pb[0] = pb[2] = m[0];
+    pb[1] = pb[3] = m[1];
+    kerf__boxtree_query(x->loop_tree, pb, wind_near, x);
+    if (x->nnear > 0) kerf__boxtree_ray(x->tree, m, n, -x->eps, x->tmax + x->eps, wind_hit, x);
+    for (k = 0; k < x->nnear; ++k) x->near[x->nears[k]] = 0;
 }
 
 /* A union piece: loop `loop` from chain parameter a to b (b < a: wrapping
@@ -3543,18 +3691,22 @@ typedef struct {
 /* Whether a point is in the set, from the winding numbers w[j] of the
  * loops about it: by the roles, sum of role_j [w_j != 0] > 0, or (fs) in
  * some path's set by its rule. */
-static int set_has(const int *role, const fillset *fs, const int *w, size_t nl)
+static int set_has(const int *role, const fillset *fs, const int *w, const size_t *loops, size_t n)
 {
-    size_t j;
+    /* (over the loops whose w may be nonzero: a path none of them is in
+     * sums to 0, filled by neither rule) */
+    size_t k;
     if (!fs) {
         int g = 0;
-        for (j = 0; j < nl; ++j) g += role[j] * (w[j] != 0);
+        for (k = 0; k < n; ++k) g += role[loops[k]] * (w[loops[k]] != 0);
         return g > 0;
     }
-    for (j = 0; j < nl; ++j) fs->sum[j] = 0;
-    for (j = 0; j < nl; ++j) fs->sum[fs->fills[j].path] += fs->sign[j] * w[j];
-    for (j = 0; j < nl; ++j)
-        if (fs->rule[j] >= 0 && (fs->rule[j] == KERF_FILL_EVENODD ? fs->sum[j] % 2 != 0 : fs->sum[j] != 0)) return 1;
+    for (k = 0; k < n; ++k) fs->sum[fs->fills[loops[k]].path] = 0;
+    for (k = 0; k < n; ++k) fs->sum[fs->fills[loops[k]].path] += fs->sign[loops[k]] * w[loops[k]];
+    for (k = 0; k < n; ++k) {
+        size_t p = fs->fills[loops[k]].path;
+        if (fs->rule[p] >= 0 && (fs->rule[p] == KERF_FILL_EVENODD ? fs->sum[p] % 2 != 0 : fs->sum[p] != 0)) return 1;
+    }
     return 0;
 }
 
@@ -3572,16 +3724,19 @@ static int set_has(const int *role, const fillset *fs, const int *w, size_t nl)
 static int windings_at(wind_index *x, size_t i, const double *p, const double *tg, int *wl, int *wr)
 {
     static const double turn[3] = { 0.3, -0.45, 0.7 };
-    size_t j;
+    size_t k;
     int r, unsure = 1, shared = 0;
     for (r = 0; r < 3 && unsure; ++r) {
         double cs = cos(turn[r]), sn = sin(turn[r]), nv[2];
         nv[0] = -tg[1] * cs - tg[0] * sn; /* the left normal turned by turn[r] */
         nv[1] = tg[0] * cs - tg[1] * sn;
+        wind_clear(x, wl, wr); /* (the previous query's entries of wl and wr too) */
         wind_all(x, p, nv, tg);
+        wind_touch(x, i);
         unsure = x->unsure;
         shared = 0;
-        for (j = 0; j < x->region->count; ++j) {
+        for (k = 0; k < x->ntouched; ++k) {
+            size_t j = x->touched[k];
             int *pass = x->pass + 2 * j;
             wl[j] = x->w[j];
             if (j == i && pass[0] == 0) pass[0] = 1; /* (its own piece runs along tg) */
@@ -3614,8 +3769,8 @@ static int piece_sides(wind_index *wx, size_t i, double pa, double len, const in
     }
     chain_frame(c, mid, p, tg);
     if (windings_at(wx, i, p, tg, wind, windr)) return 0;
-    *fl = set_has(role, fs, wind, region->count);
-    *fr = set_has(role, fs, windr, region->count);
+    *fl = set_has(role, fs, wind, wx->touched, wx->ntouched);
+    *fr = set_has(role, fs, windr, wx->touched, wx->ntouched);
     return 1;
 }
 
@@ -3703,6 +3858,7 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
         fail = -1;
         goto done;
     }
+    memset(wind, 0, 2 * (nl ? nl : 1) * sizeof(int)); /* (windings_at keeps them 0 but where it writes) */
     for (i = 0; i < nl; ++i) {
         if (!kerf_curve_is_closed(region->loops[i])) goto done; /* closed input only */
         loop_box(region->loops[i], boxes + 4 * i);
@@ -5175,6 +5331,13 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     }
     /* cut, classify by the distance of each sub-piece's middle to the input */
     if (shapes.count > 1) qsort(shapes.s, shapes.count, sizeof(jshape), cmp_jshape);
+    if (shapes.count > 0) {
+        shapes.tree = tree_of(shapes.s, shapes.count, sizeof(jshape), offsetof(jshape, box), alloc);
+        if (!shapes.tree) {
+            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+            goto done;
+        }
+    }
     if (index_build(region, &shapes, tol, alloc, &index) != 0 || closed_index_build(&closed, region, alloc) != 0) {
         st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
         goto done;
@@ -5355,6 +5518,7 @@ done:
     plist_free(&raw);
     plist_free(&kept);
     kerf__free(alloc, shapes.s);
+    kerf__boxtree_free(shapes.tree);
     kerf__free(alloc, index.s);
     kerf__boxtree_free(index.tree);
     closed_index_free(&closed, alloc);

@@ -39,17 +39,20 @@ static int on_hit(void *ctx, size_t id)
     return 0;
 }
 
-static int test_boxtree(void)
+/* The tree of N boxes (layout 0: a column sharing an x-range among
+ * scattered ones; 1: every box the same, all keys tied) against every
+ * box's overlap test. */
+static size_t boxtree_mismatches(size_t N, int layout)
 {
-    enum { N = 3000, Q = 400 };
-    static double boxes[4 * N];
-    static unsigned char seen[N];
+    enum { NMAX = 3000, Q = 400 };
+    static double boxes[4 * NMAX];
+    static unsigned char seen[NMAX];
     size_t i, q, bad = 0;
     kerf__boxtree *t;
     for (i = 0; i < N; ++i) {
         double x = uniform() * 100, y = uniform() * 100, w = uniform() * uniform() * 20, h = uniform() * 3;
-        /* (a column of boxes sharing an x-range, and scattered ones) */
         if (i % 3 == 0) x = 50.0;
+        if (layout == 1) x = y = 40.0, w = h = 5.0;
         boxes[4 * i] = x;
         boxes[4 * i + 1] = y;
         boxes[4 * i + 2] = x + w;
@@ -78,7 +81,22 @@ static int test_boxtree(void)
         if (h.count != expect) ++bad;
     }
     kerf__boxtree_free(t);
-    if (bad) printf("boxtree: %zu mismatches against brute force\n", bad);
+    return bad;
+}
+
+static int test_boxtree(void)
+{
+    /* sizes around the fan-out's powers (8: one group; 9, 65: a partial
+     * last run) and a large one */
+    static const size_t sizes[] = { 1, 8, 9, 64, 65, 513, 3000 };
+    size_t k, bad = 0;
+    int layout;
+    for (layout = 0; layout < 2; ++layout)
+        for (k = 0; k < sizeof sizes / sizeof sizes[0]; ++k) {
+            size_t b = boxtree_mismatches(sizes[k], layout);
+            if (b) printf("boxtree: %zu boxes (layout %d): %zu mismatches against brute force\n", sizes[k], layout, b);
+            bad += b;
+        }
     return bad != 0;
 }
 

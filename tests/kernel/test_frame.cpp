@@ -152,15 +152,34 @@ TEST_CASE("B-spline nearest and length agree with their Bezier spans", "[frame][
         REQUIRE(kerf_bspline_nearest(&v, q, &t, p, &d, nullptr) == KERF_OK);
         double best = 1e300, len_poly = 0.0;
         const int N = 20000;
+        int jbest = 0;
         std::vector<double> prev = kt::eval(v, lo);
         for (int j = 0; j <= N; ++j) {
             std::vector<double> x = kt::eval(v, j == N ? hi : lo + (hi - lo) * j / N);
-            best = std::min(best, kt::dist(x.data(), q, 2));
+            double dj = kt::dist(x.data(), q, 2);
+            if (dj < best) best = dj, jbest = j;
             len_poly += kt::dist(x.data(), prev.data(), 2);
             prev = x;
         }
+        // the sampled minimum refined between its neighbours (golden
+        // section): at a sharp turn of a random spline the samples alone
+        // miss the true minimum by up to half their spacing (1e-4 at
+        // KERF_TEST_SEED=6 and 7)
+        {
+            double a = lo + (hi - lo) * std::max(0, jbest - 1) / N, b = lo + (hi - lo) * std::min(N, jbest + 1) / N;
+            auto f = [&](double u) { return kt::dist(kt::eval(v, u).data(), q, 2); };
+            const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+            for (int it = 0; it < 200 && b - a > 1e-15 * (hi - lo); ++it) {
+                double c = b - g * (b - a), e = a + g * (b - a);
+                if (f(c) < f(e)) b = e;
+                else a = c;
+            }
+            best = std::min(best, f(0.5 * (a + b)));
+        }
         CHECK(d <= best + 1e-12);
-        CHECK(best - d < 1e-5);
+        CHECK(best - d < 1e-9);
+        // the point kerf gives is the curve's at its parameter
+        CHECK(kt::dist(kt::eval(v, t).data(), p, 2) < 1e-12);
         double len;
         REQUIRE(kerf_bspline_length(&v, lo, hi, 1e-10, &len, nullptr) == KERF_OK);
         // the inscribed polyline is shorter by O(h^2)

@@ -635,6 +635,27 @@ def _fills(chains, fill, paths):
     return [(p, FILL_RULES.index(r)) for p, r in zip(paths, rules)]
 
 
+def _no_gc(work):
+    """work() with Python's cyclic garbage collector paused: converting a
+    region of 300 000 segments to and from the kernel allocates millions of
+    arrays and tuples, none of them in a cycle, and the collections they
+    started walked every live object again and again (8 % of a 10 000-star
+    offset, and growing with the count)."""
+    import gc
+
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        return work()
+    finally:
+        if paused:
+            gc.enable()
+
+
+def _curves_of(loops):
+    return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed in loops]
+
+
 def fill_region(curves, fill="nonzero", paths=None, close_tol=1e-9):
     """The boundary of the set closed curves fill the way SVG fills paths,
     as a list of Curves (outer loops counter-clockwise, holes clockwise):
@@ -644,8 +665,8 @@ def fill_region(curves, fill="nonzero", paths=None, close_tol=1e-9):
     rule per curve, one per path), and the paths' sets are painted together
     (their union).  [] when nothing is filled."""
     chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
-    loops = _kerf.region_fill([c._abi() for c in chains], _fills(chains, fill, paths), float(close_tol))
-    return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed in loops]
+    fills = _fills(chains, fill, paths)
+    return _no_gc(lambda: _curves_of(_kerf.region_fill([c._abi() for c in chains], fills, float(close_tol))))
 
 
 def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="auto", outline=False, cap="butt",
@@ -680,7 +701,7 @@ def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="au
 
         raise InvalidArgumentError(f"cap must be one of {CAPS}, got {cap!r}", -2, 8, -1)
     chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
-    loops = _kerf.region_offset([c._abi() for c in chains], length(d, "d"), length(tol, "tol"), JOINS.index(join),
-                                float(miter_limit), str(method), 1e-9, bool(outline), CAPS.index(cap),
-                                length(fillet, "fillet"), _fills(chains, fill, paths))
-    return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed in loops]
+    d, tol, fillet, fills = length(d, "d"), length(tol, "tol"), length(fillet, "fillet"), _fills(chains, fill, paths)
+    return _no_gc(lambda: _curves_of(_kerf.region_offset(
+        [c._abi() for c in chains], d, tol, JOINS.index(join), float(miter_limit), str(method), 1e-9, bool(outline),
+        CAPS.index(cap), fillet, fills)))
