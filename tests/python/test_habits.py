@@ -402,3 +402,53 @@ def test_dxf_layers_round_trip_and_order_the_cut(tmp_path):
     text = nc.read_text()
     assert text.index("(layer marks)") < text.index("(layer outline)") and "(layer holes)" not in text
     assert r.returncode == 0
+
+
+# ---- batches -------------------------------------------------------------------------
+
+
+def _batch_dir(tmp_path, n=6):
+    src = tmp_path / "parts"
+    (src / "sub").mkdir(parents=True)
+    for i in range(n):
+        w, h = 10 + i, 5 + i
+        svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="40mm" height="40mm" viewBox="0 0 40 40">'
+               f'<rect x="2" y="2" width="{w}" height="{h}" rx="1"/><circle cx="30" cy="30" r="{2 + i % 3}"/></svg>')
+        (src / ("sub" if i % 2 else ".") / f"p{i}.svg").write_text(svg)
+    (src / "broken.svg").write_text("<svg")
+    return src
+
+
+def test_cli_batch_over_a_folder(tmp_path):
+    src = _batch_dir(tmp_path)
+    out = tmp_path / "out"
+    r = run("offset", src, "-d", "-0.5mm", "--join", "mitre", "--jobs", "2", "--format", "json", "-o", out)
+    assert r.returncode == 2, r.stderr  # the broken file's status, the others written
+    text = r.stdout.decode()
+    assert "batch: 7 files" in text and "6 written, 1 failed" in text and "broken.svg" in text
+    for i in range(6):
+        one = tmp_path / f"one{i}.json"
+        path = src / ("sub" if i % 2 else ".") / f"p{i}.svg"
+        assert run("offset", path, "-d", "-0.5", "--join", "miter", "-o", one).returncode == 0
+        assert (out / f"p{i}.json").read_text() == one.read_text()  # each as if alone
+
+
+def test_batch_from_python_and_on_a_dask_cluster(tmp_path):
+    from kerf.batch import drawings_in, offset_file, offset_files, targets_for
+
+    src = _batch_dir(tmp_path)
+    files = drawings_in([src])
+    serial = offset_files(files, tmp_path / "serial", 0.5, ext=".json", jobs=1, tol="1e-3mm")
+    pooled = offset_files(files, tmp_path / "pooled", 0.5, ext=".json", jobs=2, tol="1e-3mm")
+    assert [r.status for r in serial] == [r.status for r in pooled] and sorted(r.status for r in serial) == [0] * 6 + [2]
+    assert not serial[0].ok or serial[0].report
+    distributed = pytest.importorskip("distributed")
+    targets = targets_for(files, str(tmp_path / "dask"), ".json")
+    (tmp_path / "dask").mkdir()
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        results = client.gather(client.map(offset_file, files, targets, d=0.5, tol="1e-3mm"))
+    assert [r.status for r in results] == [r.status for r in serial]
+    for a, b in zip(serial, results):
+        if a.status == 0:
+            assert open(a.target).read() == open(b.target).read()

@@ -35,7 +35,7 @@ lsq_solve = _errors.native(_kerf.lsq_solve)
 newton_solve = _errors.native(_kerf.newton_solve)
 newton_solve1 = _errors.native(_kerf.newton_solve1)
 from .curves import FILL_RULES, JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, fill_region, offset, offset_region
-from . import io, units
+from . import batch, io, units
 from .surfaces import Patch, Surface, export_mesh, offset_surface
 from .interop import from_shapely, plot, to_shapely
 from .io import load_any as read
@@ -58,6 +58,7 @@ __all__ = [
     "OFFSET_METHODS",
     "io",
     "units",
+    "batch",
     "Patch",
     "Surface",
     "offset_surface",

@@ -34,7 +34,7 @@ from .curves import (
     offset_region as offset_region,
     fill_region as fill_region,
 )
-from . import io as io, units as units
+from . import batch as batch, io as io, units as units
 from .surfaces import Patch as Patch, Surface as Surface, export_mesh as export_mesh, offset_surface as offset_surface
 from .interop import from_shapely as from_shapely, plot as plot, to_shapely as to_shapely
 from .io import load_any as read, save_any as write

@@ -390,7 +390,76 @@ def _placed(args, results, passes, gcode):
     return results, passes, shift, [describe(origin, place, shift)]
 
 
+def _offset_flags(args):
+    """kerf offset's options of args as command-line arguments (those not at
+    their defaults), for a batch's workers: --flag=value, so a negative or
+    unit-carrying value reads back as it was parsed."""
+    sub = next(a for a in build_parser()._subparsers._group_actions[0].choices.values()
+               if a.prog.endswith(" offset"))
+    out = []
+    for a in sub._actions:
+        if not a.option_strings or a.dest in ("help", "output", "jobs"):
+            continue
+        v = getattr(args, a.dest, None)
+        if v == a.default or v is None:
+            continue
+        flag = a.option_strings[-1] if a.option_strings[-1].startswith("--") else a.option_strings[0]
+        if isinstance(a, argparse._StoreTrueAction) or isinstance(a, argparse._StoreFalseAction):
+            if (v is True) == isinstance(a, argparse._StoreTrueAction):
+                out.append(flag)
+            continue
+        text = ",".join(repr(float(x)) for x in v) if isinstance(v, tuple) else (repr(v) if isinstance(v, float) else str(v))
+        out.append(f"{flag}={text}")
+    return out
+
+
+def _offset_batch(args):
+    """kerf offset on several files or folders: each offset as it would be
+    alone, into the folder -o names, in --jobs processes; a line per file
+    (or a progress bar), and the worst exit status."""
+    from .batch import drawings_in, map_argv
+
+    sources = drawings_in(args.file)
+    if not sources:
+        raise kio.FormatError(f"{', '.join(args.file)}: no .json, .svg or .dxf drawing")
+    if os.path.exists(args.output) and not os.path.isdir(args.output):
+        raise kio.FormatError(f"{args.output}: a batch writes into a folder (-o DIR), and this is a file")
+    ext = {"gcode": ".gcode"}.get(args.format, f".{args.format}") if args.format else None
+    flags = _offset_flags(args)
+    bar = None
+    if sys.stderr.isatty():
+        try:
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(sources), unit="file", file=sys.stderr)
+        except ImportError:
+            pass
+    worst = 0
+
+    def done(r):
+        nonlocal worst
+        worst = max(worst, r.status)
+        last = (r.report.strip().splitlines() or [""])[-1]
+        if bar is not None:
+            bar.update(1)
+            if r.status:
+                bar.write(f"{r.source}: exit {r.status}: {last}")
+        else:
+            print(f"{r.source} -> {r.target}: " + ("ok" if r.status == 0 else f"exit {r.status}: {last}"), flush=True)
+
+    results = map_argv(sources, args.output, flags, ext, args.jobs, done)
+    if bar is not None:
+        bar.close()
+    bad = sum(1 for r in results if r.status not in (0, 3))
+    print(f"batch: {len(results)} file{'s' if len(results) != 1 else ''} into {args.output}, "
+          f"{len(results) - bad} written, {bad} failed (jobs {args.jobs or os.cpu_count()})")
+    return worst
+
+
 def cmd_offset(args):
+    if len(args.file) > 1 or os.path.isdir(args.file[0]):
+        return _offset_batch(args)
+    args.file = args.file[0]
     args.target = args.output
     if args.output != "-":
         return _offset(args)
@@ -788,7 +857,11 @@ def build_parser():
     e.set_defaults(func=cmd_eval)
     o = sub.add_parser("offset", help="offset a drawing at signed distance d (trimmed)",
                        description=OFFSET_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
-    o.add_argument("file", help="the drawing: .json, .svg or .dxf; - for standard input")
+    o.add_argument("file", nargs="+",
+                   help="the drawing: .json, .svg or .dxf; - for standard input. Several files or a folder: a "
+                        "batch, each file offset alike into the folder -o names (--jobs processes)")
+    o.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="a batch's processes (default: the machine's cores)")
     o.add_argument("-d", type=_signed, required=True,
                    help="signed distance: d > 0 grows closed shapes and outlines open chains, d < 0 shrinks "
                         "closed shapes (open chains are left out); with --raw or --open one-sided, the side "

@@ -356,6 +356,12 @@ def _arc_segments(fr, a, where):
     return segs
 
 
+def _differ(p, q):
+    """Whether the planar points p and q differ (np.array_equal's cost per
+    joint, without its generality)."""
+    return p[0] != q[0] or p[1] != q[1]
+
+
 def _shape_segments(se, fr, el, where):
     """A shape's segments in mm, as tuples: ("M",), ("Z",), ("L", p0, p1),
     ("Q", p0, c, p1), ("C", p0, c1, c2, p1) (numpy points) and ("A", [its
@@ -698,8 +704,12 @@ def read_svg(source, layers=None):
                 continue
             drawn = True
             if kind == "L":
-                if float(np.linalg.norm(s[2] - s[1])) > 0:
-                    cur.append(Bezier([s[1], s[2]]))
+                p, q = s[1], s[2]
+                if p[0] != q[0] or p[1] != q[1]:
+                    # (the points passed _Frame.pt's checks: a line of them
+                    # needs no second validation, which took a tenth of
+                    # reading a path of 200 000 lines)
+                    cur.append(Bezier._from_kernel(np.array((p, q)), None))
             elif kind in "QC":
                 cur.append(Bezier(list(s[1:])))
             elif kind == "A":
@@ -707,7 +717,7 @@ def read_svg(source, layers=None):
             if cur:
                 # consecutive segments share their end points exactly
                 prev = cur[-2] if len(cur) > 1 else None
-                if prev is not None and not np.array_equal(prev.points[-1], cur[-1].points[0]):
+                if prev is not None and _differ(prev.points[-1], cur[-1].points[0]):
                     last = cur[-1]
                     cur[-1] = Bezier([prev.points[-1], *last.points[1:]], last.weights)
         flush()
