@@ -452,3 +452,38 @@ def test_batch_from_python_and_on_a_dask_cluster(tmp_path):
     for a, b in zip(serial, results):
         if a.status == 0:
             assert open(a.target).read() == open(b.target).read()
+
+
+# ---- types ---------------------------------------------------------------------------
+
+USER_SCRIPT = __import__("pathlib").Path(__file__).with_name("typed_user.py")
+
+
+def _mypy(tmp_path, script):
+    pytest.importorskip("mypy")
+    return subprocess.run([sys.executable, "-m", "mypy", "--strict", "--cache-dir", str(tmp_path / "cache"), str(script)],
+                          capture_output=True, text=True, cwd=tmp_path)
+
+
+def test_a_users_script_passes_mypy_strict_and_runs(tmp_path):
+    r = _mypy(tmp_path, USER_SCRIPT)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "no issues found" in r.stdout
+    run_it = subprocess.run([sys.executable, str(USER_SCRIPT)], capture_output=True, text=True)
+    assert run_it.returncode == 0, run_it.stderr
+
+
+def test_the_annotations_are_types_not_any(tmp_path):
+    """A script that misuses kerf's types fails the check: the annotations
+    say float, Curve, List[Curve], not Any."""
+    bad = tmp_path / "bad.py"
+    bad.write_text("import kerf\n"
+                   "c = kerf.Curve([kerf.Bezier([[0.0, 0.0], [1.0, 0.0]])])\n"
+                   "a: str = c.length()\n"
+                   "loops: int = kerf.offset_region([c], 0.5)\n"
+                   "r: kerf.Curve = c.offset(0.5)\n"
+                   "kerf.write(3.5, [c])\n")
+    r = _mypy(tmp_path, bad)
+    assert r.returncode == 1
+    for line in (3, 4, 5, 6):
+        assert f"bad.py:{line}: error" in r.stdout, r.stdout

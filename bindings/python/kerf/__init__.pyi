@@ -37,7 +37,11 @@ from .curves import (
 from . import batch as batch, io as io, units as units
 from .surfaces import Patch as Patch, Surface as Surface, export_mesh as export_mesh, offset_surface as offset_surface
 from .interop import from_shapely as from_shapely, plot as plot, to_shapely as to_shapely
-from .io import load_any as read, save_any as write
+from .io import load_any as _load_any, save_any as _save_any
+
+# (re-exported under other names: mypy's strict re-export check needs them bound here)
+read = _load_any
+write = _save_any
 
 __version__: str
 MAX_DEGREE: int

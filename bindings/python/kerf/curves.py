@@ -9,7 +9,10 @@ are float64, C-contiguous, control points of shape (count, dim) with dim in
 
 from __future__ import annotations
 
+from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple, Union
+
 import numpy as np
+import numpy.typing as npt
 
 from ._errors import SIZE, U32
 from ._errors import count_arg as _count
@@ -19,6 +22,11 @@ from . import curve_ops as ops
 from .units import length
 
 __all__ = ["Bezier", "BSpline", "Curve", "OffsetResult", "offset", "offset_region", "OFFSET_METHODS", "JOINS"]
+
+# the types of the public API's arguments (docs/conventions.md)
+ArrayLike = npt.ArrayLike
+F64 = npt.NDArray[np.float64]
+Length = Union[str, float]  # a number (mm) or a length with a unit (kerf.units)
 
 JOINS = ("round", "miter", "bevel")
 JOIN_ALIASES = {"mitre": "miter"}  # shapely's spelling
@@ -49,7 +57,7 @@ class Bezier:
 
     __slots__ = ("points", "weights")
 
-    def __init__(self, points, weights=None):
+    def __init__(self, points: ArrayLike, weights: Optional[ArrayLike] = None) -> None:
         self.points = _points(points)
         self.weights = _weights(weights)
         # validate once, eagerly: a bad segment fails here, not later
@@ -76,11 +84,11 @@ class Bezier:
     def rational(self) -> bool:
         return self.weights is not None
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         kind = "rational " if self.rational else ""
         return f"Bezier({kind}degree {self.degree}, dim {self.dim})"
 
-    def __eq__(self, other):
+    def __eq__(self, other: object) -> bool:
         if not isinstance(other, Bezier):
             return NotImplemented
         return np.array_equal(self.points, other.points) and (
@@ -98,7 +106,7 @@ class Bezier:
     def __setstate__(self, state):
         self.points, self.weights = state
 
-    def eval(self, t):
+    def eval(self, t: Union[float, ArrayLike]) -> F64:
         """Point at t (shape (dim,)) or points at an array of t (shape (m, dim))."""
         if np.ndim(t) == 0:
             return _kerf.bezier_eval(self.points, self.weights, float(t))
@@ -106,7 +114,7 @@ class Bezier:
 
     __call__ = eval
 
-    def deriv(self, t, order=1):
+    def deriv(self, t: float, order: int = 1) -> F64:
         """Derivatives 0..order at t, shape (order+1, dim)."""
         return _kerf.bezier_deriv(self.points, self.weights, _count(order, "order", 0, _kerf.MAX_DEGREE + 1), float(t))
 
@@ -120,41 +128,41 @@ class Bezier:
                                        "(its derivative is rational of twice the degree): use deriv", -2, 1, -1)
         return Bezier(_kerf.bezier_hodograph(self.points)) if self.degree > 0 else self
 
-    def split(self, t):
+    def split(self, t: float) -> Tuple["Bezier", "Bezier"]:
         """(left, right) halves at t."""
         lp, lw, rp, rw = _kerf.bezier_split(self.points, self.weights, float(t))
         return Bezier(lp, lw), Bezier(rp, rw)
 
-    def subsegment(self, a, b) -> "Bezier":
+    def subsegment(self, a: float, b: float) -> "Bezier":
         """The piece over [a, b], reparametrised to [0, 1]."""
         p, w = _kerf.bezier_subsegment(self.points, self.weights, float(a), float(b))
         return Bezier(p, w)
 
-    def elevate(self, r=1) -> "Bezier":
+    def elevate(self, r: int = 1) -> "Bezier":
         """The same curve with degree raised by r."""
         p, w = _kerf.bezier_elevate(self.points, self.weights, _count(r, "r", 0, _kerf.MAX_DEGREE))
         return Bezier(p, w)
 
-    def reduce(self, degree):
+    def reduce(self, degree: int) -> Tuple["Bezier", float]:
         """(segment of the given lower degree, max control point deviation)."""
         p, w, err = _kerf.bezier_reduce(self.points, self.weights, _count(degree, "degree", 0, _kerf.MAX_DEGREE))
         return Bezier(p, w), err
 
-    def bbox(self, tight=True):
+    def bbox(self, tight: bool = True) -> Tuple[F64, F64]:
         """(lo, hi) of the curve (tight) or of its control points."""
         return _kerf.bezier_bbox(self.points, self.weights, bool(tight))
 
-    def frame(self, t):
+    def frame(self, t: float) -> Dict[str, Any]:
         """dict: point, tangent, normal, speed, curvature, dcurvature (dk/ds)."""
         return _kerf.bezier_frame(self.points, self.weights, float(t))
 
-    def curvature(self, t) -> float:
+    def curvature(self, t: float) -> float:
         return self.frame(t)["curvature"]
 
-    def length(self, a=0.0, b=1.0, tol=1e-12) -> float:
+    def length(self, a: float = 0.0, b: float = 1.0, tol: float = 1e-12) -> float:
         return _kerf.bezier_length(self.points, self.weights, float(a), float(b), float(tol))
 
-    def nearest(self, query):
+    def nearest(self, query: ArrayLike) -> Tuple[float, F64, float]:
         """(t, point, distance) of the globally nearest point."""
         return _kerf.bezier_nearest(self.points, self.weights, np.asarray(query, dtype=np.float64))
 
@@ -169,7 +177,8 @@ class BSpline:
 
     __slots__ = ("degree", "points", "weights", "knots", "periodic")
 
-    def __init__(self, degree, knots, points, weights=None, periodic=False):
+    def __init__(self, degree: int, knots: ArrayLike, points: ArrayLike, weights: Optional[ArrayLike] = None,
+                 periodic: bool = False) -> None:
         self.degree = _count(degree, "degree", 0, SIZE)
         self.points = _points(points)
         self.weights = _weights(weights)
@@ -186,7 +195,7 @@ class BSpline:
     def __setstate__(self, state):
         self.degree, self.points, self.weights, self.knots, self.periodic = state
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         kind = "periodic " if self.periodic else ""
         kind += "NURBS" if self.weights is not None else "B-spline"
         return f"BSpline({kind}, degree {self.degree}, {len(self.points)} points)"
@@ -196,33 +205,33 @@ class BSpline:
         return self.points.shape[1]
 
     @property
-    def domain(self):
+    def domain(self) -> Tuple[float, float]:
         return _kerf.bspline_domain(*self._args())
 
-    def eval(self, t):
+    def eval(self, t: Union[float, ArrayLike]) -> F64:
         if np.ndim(t) == 0:
             return _kerf.bspline_eval(*self._args(), float(t))
         return _kerf.bspline_eval(*self._args(), np.asarray(t, dtype=np.float64))
 
     __call__ = eval
 
-    def deriv(self, t, order=1):
+    def deriv(self, t: float, order: int = 1) -> F64:
         return _kerf.bspline_deriv(*self._args(), _count(order, "order", 0, _kerf.MAX_DEGREE + 1), float(t))
 
-    def insert_knot(self, u, times=1) -> "BSpline":
+    def insert_knot(self, u: float, times: int = 1) -> "BSpline":
         p, w, k = _kerf.bspline_insert_knot(*self._args(), float(u), _count(times, "times", 1, _kerf.MAX_DEGREE))
         return BSpline(self.degree, k, p, w, self.periodic)
 
-    def frame(self, t):
+    def frame(self, t: float) -> Dict[str, Any]:
         return _kerf.bspline_frame(*self._args(), float(t))
 
-    def length(self, a=None, b=None, tol=1e-12) -> float:
+    def length(self, a: Optional[float] = None, b: Optional[float] = None, tol: float = 1e-12) -> float:
         lo, hi = self.domain
         return _kerf.bspline_length(
             *self._args(), lo if a is None else float(a), hi if b is None else float(b), float(tol)
         )
 
-    def nearest(self, query):
+    def nearest(self, query: ArrayLike) -> Tuple[float, F64, float]:
         return _kerf.bspline_nearest(*self._args(), np.asarray(query, dtype=np.float64))
 
     def to_curve(self) -> "Curve":
@@ -245,7 +254,8 @@ class Curve:
 
     __slots__ = ("segments", "closed", "params")
 
-    def __init__(self, segments, closed=False, params=None):
+    def __init__(self, segments: Sequence[Union["Bezier", Tuple[Any, ...]]], closed: bool = False,
+                 params: Optional[ArrayLike] = None) -> None:
         self.segments = [s if isinstance(s, Bezier) else Bezier(*s) for s in segments]
         if not self.segments:
             from ._errors import InvalidArgumentError
@@ -288,16 +298,16 @@ class Curve:
     def __setstate__(self, state):
         self.segments, self.closed, self.params = state
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (
             f"Curve({len(self.segments)} segments, dim {self.dim}, "
             f"{'closed' if self.closed else 'open'})"
         )
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.segments)
 
-    def __eq__(self, other):
+    def __eq__(self, other: object) -> bool:
         """Exactly the same chain: segments (points, weights), closedness and
         parameters.  (almost_equals compares within a tolerance.)"""
         if not isinstance(other, Curve):
@@ -308,7 +318,7 @@ class Curve:
 
     __hash__ = None  # (mutable, compared by value)
 
-    def almost_equals(self, other, tol=1e-9) -> bool:
+    def almost_equals(self, other: object, tol: float = 1e-9) -> bool:
         """The same chain up to tol: as many segments of the same degrees,
         the same closedness, control points within tol (max norm) and
         weights within tol relative to their size.  Parameters are not
@@ -351,7 +361,7 @@ class Curve:
         a = self.area
         return 1 if a > 0 else (-1 if a < 0 else 0)
 
-    def transform(self, matrix) -> "Curve":
+    def transform(self, matrix: ArrayLike) -> "Curve":
         """The curve mapped by an affine map: a dim x dim matrix, dim x (dim+1)
         (translation in the last column) or homogeneous (dim+1) x (dim+1).
         Affine maps move control points and keep weights, so the result is
@@ -360,11 +370,11 @@ class Curve:
         segs = [Bezier(s.points @ A.T + b, s.weights) for s in self.segments]
         return Curve(segs, self.closed, self.params.copy())
 
-    def translate(self, dx=0.0, dy=0.0) -> "Curve":
+    def translate(self, dx: float = 0.0, dy: float = 0.0) -> "Curve":
         """The curve moved by (dx, dy) (planar)."""
         return self.transform(np.array([[1.0, 0.0, float(dx)], [0.0, 1.0, float(dy)]]))
 
-    def scale(self, sx, sy=None, origin=(0.0, 0.0)) -> "Curve":
+    def scale(self, sx: float, sy: Optional[float] = None, origin: Sequence[float] = (0.0, 0.0)) -> "Curve":
         """The curve scaled by sx (and sy, default sx) about origin (planar).
         A negative factor mirrors it (and reverses its orientation)."""
         sy = sx if sy is None else sy
@@ -372,13 +382,13 @@ class Curve:
         A = np.diag([float(sx), float(sy)])
         return self.transform(np.c_[A, o - A @ o])
 
-    def rotate(self, angle, origin=(0.0, 0.0), use_radians=False) -> "Curve":
+    def rotate(self, angle: float, origin: Sequence[float] = (0.0, 0.0), use_radians: bool = False) -> "Curve":
         """The curve rotated counter-clockwise by angle (degrees, as shapely's
         affinity.rotate, unless use_radians) about origin (planar)."""
         A, b = ops.rotation(float(angle), origin, use_radians)
         return self.transform(np.c_[A, b])
 
-    def to_polyline(self, tol=1e-3):
+    def to_polyline(self, tol: Length = 1e-3) -> F64:
         """Points (shape (m, dim)) of a polyline within tol of the curve, by
         adaptive halving of each segment until its control points lie within
         tol of its chord; a closed curve's last point repeats its first."""
@@ -392,13 +402,13 @@ class Curve:
             ops.flatten_segment(s.points, s.weights, tol, out)
         return np.array(out)
 
-    def _repr_svg_(self):
+    def _repr_svg_(self) -> str:
         # Jupyter draws a Curve as this picture (y up)
         lo, hi = self.bbox()
         size = float(np.max(hi[:2] - lo[:2])) or 1.0
         return ops.svg_picture([self.to_polyline(size * 1e-3)[:, :2]], [self.closed])
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[Bezier]:
         return iter(self.segments)
 
     @property
@@ -406,7 +416,7 @@ class Curve:
         return self.segments[0].dim
 
     @property
-    def domain(self):
+    def domain(self) -> Tuple[float, float]:
         return float(self.params[0]), float(self.params[-1])
 
     @property
@@ -417,7 +427,7 @@ class Curve:
     def from_bspline(cls, spline: BSpline) -> "Curve":
         return spline.to_curve()
 
-    def to_bspline(self, tol=1e-9) -> BSpline:
+    def to_bspline(self, tol: float = 1e-9) -> BSpline:
         """One clamped B-spline (degree = largest segment degree); joints
         farther apart than tol raise DegenerateError."""
         p, pts, w, knots = _kerf.beziers_to_bspline(
@@ -427,19 +437,19 @@ class Curve:
         knots = np.interp(knots, np.arange(len(self.params)), self.params)
         return BSpline(p, knots, pts, w)
 
-    def continuity(self, joint, tol=1e-9, angle_tol=1e-9):
+    def continuity(self, joint: int, tol: float = 1e-9, angle_tol: float = 1e-9) -> Any:
         """Continuity at joint i (between segments i and i+1): -1 gap, 0 G0,
         1 G1 (tangent angle <= angle_tol), 2 G2 (curvatures agree too)."""
         return _kerf.curve_continuity(*self._abi(), _count(joint, "joint", 0, SIZE), float(tol), float(angle_tol))
 
-    def to_nurbs(self, tol=1e-9, angle_tol=1e-9) -> "BSpline":
+    def to_nurbs(self, tol: float = 1e-9, angle_tol: float = 1e-9) -> "BSpline":
         """One clamped NURBS whose knot multiplicities match the continuity:
         p - 1 at G1 joints (reparametrised to C1), p at corners.  The shape
         is kept, the parametrisation is not."""
         p, pts, w, knots = _kerf.curve_to_nurbs(*self._abi(), float(tol), float(angle_tol))
         return BSpline(p, knots, pts, w)
 
-    def locate(self, t):
+    def locate(self, t: float) -> Tuple[int, float]:
         """(segment index, local parameter in [0, 1]) of chain parameter t."""
         lo, hi = self.domain
         if not (lo <= t <= hi):
@@ -451,7 +461,7 @@ class Curve:
         a, b = self.params[i], self.params[i + 1]
         return i, min(1.0, max(0.0, (t - a) / (b - a)))
 
-    def eval(self, t):
+    def eval(self, t: Union[float, ArrayLike]) -> F64:
         if np.ndim(t) == 0:
             i, u = self.locate(float(t))
             return self.segments[i].eval(u)
@@ -459,11 +469,11 @@ class Curve:
 
     __call__ = eval
 
-    def frame(self, t):
+    def frame(self, t: float) -> Dict[str, Any]:
         i, u = self.locate(float(t))
         return self.segments[i].frame(u)
 
-    def split(self, t):
+    def split(self, t: float) -> Tuple[Optional["Curve"], Optional["Curve"]]:
         """(before, after) chains at chain parameter t."""
         i, u = self.locate(float(t))
         segs, params = self.segments, self.params
@@ -484,17 +494,17 @@ class Curve:
             out.append(Curve(s, False, p) if s else None)
         return tuple(out)
 
-    def length(self, tol=1e-12) -> float:
+    def length(self, tol: float = 1e-12) -> float:
         return sum(s.length(tol=tol / len(self.segments)) for s in self.segments)
 
-    def bbox(self):
+    def bbox(self) -> Tuple[F64, F64]:
         if all(s.points.shape[0] == 2 for s in self.segments):  # lines: the box of their end points
             pts = np.concatenate([s.points for s in self.segments])
             return pts.min(axis=0), pts.max(axis=0)
         boxes = [s.bbox() for s in self.segments]
         return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
 
-    def nearest(self, query):
+    def nearest(self, query: ArrayLike) -> Tuple[float, F64, float]:
         """(chain parameter, point, distance) of the globally nearest point."""
         best = None
         for i, s in enumerate(self.segments):
@@ -507,33 +517,34 @@ class Curve:
     def _abi(self):
         return ([(s.points, s.weights) for s in self.segments], self.closed, self.params)
 
-    def curvature_range(self):
+    def curvature_range(self) -> Dict[str, float]:
         """dict: k_min, t_min, k_max, t_max (signed curvature extremes, exact
         from the roots of dk/dt for integral segments) and the critical offset
         distances d_pos = -1/k_min, d_neg = -1/k_max (planar chains)."""
         return _kerf.curve_curvature_range(*self._abi())
 
-    def critical_distances(self):
+    def critical_distances(self) -> Tuple[float, float]:
         """(d_neg, d_pos): the offset has no cusps for d_neg < d < d_pos."""
         r = self.curvature_range()
         return r["d_neg"], r["d_pos"]
 
-    def cusps(self, d, kinds=False):
+    def cusps(self, d: float, kinds: bool = False) -> Any:
         """Chain parameters where the offset at d has cusps (1 + d k = 0);
         with kinds=True also the list of "ordinary" / "extraordinary"."""
         params, k = _kerf.curve_offset_cusps(*self._abi(), float(d))
         return (params, k) if kinds else params
 
-    def self_intersections(self, tol=1e-9):
+    def self_intersections(self, tol: float = 1e-9) -> List[Tuple[float, float, F64, bool]]:
         """[(s, t, point, tangential)] pairs of chain parameters s < t with C(s) = C(t)."""
         return [(s, t, np.array([x, y]), tg)
                 for s, t, x, y, tg in _kerf.curve_self_intersect(*self._abi(), float(tol))]
 
-    def offset_frame(self, d, t):
+    def offset_frame(self, d: float, t: float) -> Dict[str, Any]:
         """Frame of the exact offset r + d n at chain parameter t."""
         return _kerf.curve_offset_frame(*self._abi(), float(d), float(t))
 
-    def offset(self, d, tol=1e-3, method="auto", max_segments=100000, samples=24):
+    def offset(self, d: Length, tol: Length = 1e-3, method: str = "auto", max_segments: int = 100000,
+               samples: int = 24) -> "OffsetResult":
         """Approximate the offset at signed distance d (normal to the right
         of travel) within the absolute tolerance tol (numbers, or lengths
         with a unit: "0.5mm", "0.02in"; kerf.units).  Returns an
@@ -547,7 +558,7 @@ class Curve:
         curve = Curve._from_kernel(segs, closed)
         return OffsetResult(curve, err, fits, method, d, tol)
 
-    def offset_error(self, d, offset, samples=200):
+    def offset_error(self, d: float, offset: "Curve", samples: int = 200) -> float:
         """Independent two-sided error of `offset` (a Curve) against the exact
         offset at d: dense sampling with global nearest points."""
         return _kerf.curve_offset_error(
@@ -576,7 +587,7 @@ class OffsetResult:
 
     __slots__ = ("curve", "error", "fits", "method", "d", "tol")
 
-    def __init__(self, curve, error, fits, method, d, tol):
+    def __init__(self, curve: Curve, error: float, fits: int, method: str, d: float, tol: float) -> None:
         self.curve = curve
         self.error = error
         self.fits = fits
@@ -590,12 +601,13 @@ class OffsetResult:
     def __setstate__(self, state):
         self.curve, self.error, self.fits, self.method, self.d, self.tol = state
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return (f"OffsetResult({len(self.curve)} segments, {self.curve.control_points} control points, "
                 f"error {self.error:.3g}, method {self.method})")
 
 
-def offset(curve, d, tol=1e-3, method="auto", **kw):
+def offset(curve: Union[Bezier, BSpline, Curve], d: Length, tol: Length = 1e-3, method: str = "auto",
+           **kw: Any) -> OffsetResult:
     """Offset a Curve, BSpline or Bezier at signed distance d within tol
     (absolute, model units).  See Curve.offset."""
     if isinstance(curve, BSpline):
@@ -656,7 +668,9 @@ def _curves_of(loops):
     return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed in loops]
 
 
-def fill_region(curves, fill="nonzero", paths=None, close_tol=1e-9):
+def fill_region(curves: Union[Bezier, BSpline, Curve, Sequence[Union[Bezier, BSpline, Curve]]],
+                fill: Union[str, Sequence[str]] = "nonzero", paths: Optional[Sequence[int]] = None,
+                close_tol: float = 1e-9) -> List[Curve]:
     """The boundary of the set closed curves fill the way SVG fills paths,
     as a list of Curves (outer loops counter-clockwise, holes clockwise):
     the curves of one path (paths: a path number per curve, default all
@@ -669,8 +683,10 @@ def fill_region(curves, fill="nonzero", paths=None, close_tol=1e-9):
     return _no_gc(lambda: _curves_of(_kerf.region_fill([c._abi() for c in chains], fills, float(close_tol))))
 
 
-def offset_region(curves, d, tol=1e-3, join="round", miter_limit=4.0, method="auto", outline=False, cap="butt",
-                  fillet=0.0, fill=None, paths=None):
+def offset_region(curves: Union[Bezier, BSpline, Curve, Sequence[Union[Bezier, BSpline, Curve]]], d: Length,
+                  tol: Length = 1e-3, join: str = "round", miter_limit: float = 4.0, method: str = "auto",
+                  outline: bool = False, cap: str = "butt", fillet: Length = 0.0,
+                  fill: Optional[Union[str, Sequence[str]]] = None, paths: Optional[Sequence[int]] = None) -> List[Curve]:
     """Trimmed offset of a region: the boundary of the points within |d| of
     the curves (d > 0) or of the region shrunk by |d| (d < 0), as a list of
     Curves.  Closed curves are oriented by nesting (outer counter-clockwise,

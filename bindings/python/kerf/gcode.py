@@ -26,6 +26,8 @@ so loops are reversed where the requested direction needs it.
 from __future__ import annotations
 
 import math
+import os
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -53,8 +55,9 @@ def comment(text):
 class GcodeOptions:
     """Machining parameters (mm, mm/min)."""
 
-    def __init__(self, feed=600.0, plunge_feed=200.0, safe_z=5.0, depth=1.0, step_down=None,
-                 direction="climb", lead=0.0, spindle=None, plotter=False):
+    def __init__(self, feed: float = 600.0, plunge_feed: float = 200.0, safe_z: float = 5.0, depth: float = 1.0,
+                 step_down: Optional[float] = None, direction: str = "climb", lead: float = 0.0,
+                 spindle: Optional[float] = None, plotter: bool = False) -> None:
         if direction not in ("climb", "conventional"):
             raise ValueError(f"direction must be 'climb' or 'conventional', got {direction!r}")
         for key, v in (("feed", feed), ("plunge_feed", plunge_feed)):
@@ -100,7 +103,8 @@ def _f(v):
     return "0" if s in ("-0", "") else s
 
 
-def pocket_passes(curves, tool_radius, stepover, tol, max_passes=1000):
+def pocket_passes(curves: Sequence[Curve], tool_radius: float, stepover: float, tol: float,
+                  max_passes: int = 1000) -> List[Tuple[float, List[Curve]]]:
     """Inward offsets of a region (outer boundaries and islands) at the tool
     radius, then every stepover further in, until nothing is left: a list of
     (d, loops), innermost first (so the last pass finishes the wall)."""
@@ -157,7 +161,8 @@ def _move(p, cur):
     return f"{'G3' if p.ccw else 'G2'} X{_f(p.p1[0])} Y{_f(p.p1[1])} I{_f(ij[0])} J{_f(ij[1])}"
 
 
-def toolpath(passes, tol, options=None, source="", version=None, notes=()):
+def toolpath(passes: Sequence[Tuple[Any, ...]], tol: float, options: Optional["GcodeOptions"] = None, source: str = "",
+             version: Optional[str] = None, notes: Sequence[str] = ()) -> Tuple[str, Dict[str, Any]]:
     """G-code text for passes [(d, loops), ...] or [(d, loops, layer), ...]
     (loops: kerf Curves, the trimmed offsets at signed distance d; a layer's
     name starts its passes with a comment).  Returns (text, stats) with stats
@@ -231,7 +236,9 @@ def toolpath(passes, tol, options=None, source="", version=None, notes=()):
     return "\n".join(lines) + "\n", stats
 
 
-def write_gcode(path, passes, tol, options=None, source="", version=None, notes=()):
+def write_gcode(path: Union[str, "os.PathLike[str]"], passes: Sequence[Tuple[Any, ...]], tol: float,
+                options: Optional["GcodeOptions"] = None, source: str = "", version: Optional[str] = None,
+                notes: Sequence[str] = ()) -> Dict[str, Any]:
     """toolpath() written to path atomically; returns the stats."""
     from .io import write_text_atomic
 

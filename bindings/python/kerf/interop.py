@@ -18,7 +18,9 @@ import math
 
 import numpy as np
 
-from .curves import Bezier, Curve
+from typing import Any, List, Sequence, Union
+
+from .curves import BSpline, Bezier, Curve
 
 __all__ = ["chords", "flatten", "to_shapely", "from_shapely", "plot"]
 
@@ -44,7 +46,7 @@ def flatten(curve, tol):
     return np.vstack(out)
 
 
-def to_shapely(curves, tol=1e-3):
+def to_shapely(curves: Sequence[Union[Curve, BSpline]], tol: float = 1e-3) -> Any:
     """shapely geometry of kerf curves (a Polygon, MultiPolygon, LineString,
     MultiLineString or GeometryCollection)."""
     from shapely.geometry import GeometryCollection, LineString, MultiLineString, MultiPolygon, Point, Polygon
@@ -86,7 +88,7 @@ def _ring_curve(coords, closed):
     return Curve(segs, closed=closed)
 
 
-def from_shapely(geom):
+def from_shapely(geom: Any) -> List[Curve]:
     """kerf chains of straight segments from shapely geometry."""
     t = geom.geom_type
     if t == "Polygon":
@@ -100,7 +102,7 @@ def from_shapely(geom):
     raise ValueError(f"from_shapely: {t} has no curves (points carry no length)")
 
 
-def plot(curves, ax=None, tol=1e-3, **style):
+def plot(curves: Sequence[Union[Curve, BSpline]], ax: Any = None, tol: float = 1e-3, **style: Any) -> Any:
     """Draw kerf curves on a matplotlib Axes (a new one if None); style goes
     to the PathPatch (default: no fill).  Returns the Axes."""
     from matplotlib.patches import PathPatch

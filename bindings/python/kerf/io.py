@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import json
 import os
+from typing import IO, Any, Iterable, List, Optional, Sequence, Union
 
 import numpy as np
 
@@ -199,7 +200,7 @@ def _no_duplicates(pairs):
     return obj
 
 
-def loads(text):
+def loads(text: str) -> List[Any]:
     """Curves from JSON text: strict (no key twice in an object, booleans
     where the format says true or false, numbers where it says numbers;
     NaN and Infinity, which Python's json reads, are refused where they
@@ -213,7 +214,7 @@ def loads(text):
     return parse(obj)
 
 
-def load(path):
+def load(path: Union[str, "os.PathLike[str]"]) -> List[Any]:
     """Curves from a JSON file (UTF-8); errors name the file."""
     try:
         with open(path, "rb") as f:
@@ -297,7 +298,7 @@ def _pieces(curve):
     return out
 
 
-def dumps(curves, indent=None):
+def dumps(curves: Iterable[Union[Curve, BSpline]], indent: Optional[int] = None) -> str:
     """JSON text of the curves: one curve as itself, several as {"loops":
     [...]}.  With indent, several are written one compact curve per line
     (json's C encoder; its indenting one is pure Python, 4x slower)."""
@@ -331,7 +332,7 @@ def _write(text, path):
     write_text_atomic(path, text + "\n")
 
 
-def dump(curves, path, indent=1):
+def dump(curves: Iterable[Union[Curve, BSpline]], path: Union[str, "os.PathLike[str]"], indent: int = 1) -> None:
     """Write curves atomically: a temporary file renamed into place, so a
     failure leaves nothing partly written."""
     _write(dumps(curves, indent=indent), path)
@@ -341,7 +342,7 @@ def _ext(path):
     return os.path.splitext(str(path))[1].lower()
 
 
-def load_any(source, format=None):
+def load_any(source: Union[str, "os.PathLike[str]", IO[Any]], format: Optional[str] = None) -> List[Any]:
     """Curves from a JSON, SVG or DXF drawing (SVG and DXF in millimetres,
     y up).  source: a path, "-" for standard input, or a file object (text
     or binary: io.StringIO(svg_text) works).  format: "json", "svg" or
@@ -364,8 +365,10 @@ def load_any(source, format=None):
                           f"(kerf reads {', '.join(READ_FORMATS)})")
 
 
-def save_any(target, curves, format=None, tol=1e-6, input=None, raw=None, cusps=None, title="kerf offset",
-             layers=None):
+def save_any(target: Union[str, "os.PathLike[str]", IO[Any]], curves: Iterable[Union[Curve, BSpline]],
+             format: Optional[str] = None, tol: float = 1e-6, input: Optional[Sequence[Curve]] = None,
+             raw: Optional[Sequence[Curve]] = None, cusps: Optional[Sequence[Any]] = None, title: str = "kerf offset",
+             layers: Optional[Sequence[Optional[str]]] = None) -> None:
     """Write curves as JSON, SVG or DXF, atomically (a failure leaves
     nothing partly written).  target: a path, "-" for standard output, or a
     file object (text or binary).  format: "json", "svg" or "dxf"; by

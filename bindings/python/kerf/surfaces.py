@@ -18,6 +18,9 @@ weights and knots optional; without knots the net is one Bézier patch.
 
 from __future__ import annotations
 
+import os
+from typing import Any, Dict, Tuple, Union
+
 import numpy as np
 
 from . import _kerf
@@ -48,7 +51,7 @@ class Patch:
 
     __slots__ = ("points", "weights")
 
-    def __init__(self, points, weights=None):
+    def __init__(self, points: Any, weights: Any = None) -> None:
         self.points = _net(points)
         self.weights = _wts(weights, self.points.shape[:2])
 
@@ -69,10 +72,10 @@ class Patch:
         """(6, dim): S, S_u, S_v, S_uu, S_uv, S_vv."""
         return _kerf.patch_deriv(self.points, self.weights, float(u), float(v))
 
-    def eval(self, u, v):
+    def eval(self, u: float, v: float) -> Any:
         return self.deriv(u, v)[0]
 
-    def frame(self, u, v):
+    def frame(self, u: float, v: float) -> Dict[str, Any]:
         """dict: point, du, dv, normal, E..N, K, H, k_max, k_min, dir_max, dir_min."""
         return _kerf.patch_frame(self.points, self.weights, float(u), float(v))
 
@@ -81,7 +84,7 @@ class Patch:
         curvatures (13.21-13.24)."""
         return _kerf.patch_offset_frame(self.points, self.weights, float(d), float(u), float(v))
 
-    def curvature_range(self):
+    def curvature_range(self) -> Dict[str, Any]:
         """dict: k_min, k_max over the patch, and the critical offset
         distances d_pos, d_neg (no degenerate point for d_neg < d < d_pos)."""
         return _kerf.patch_curvature_range(self.points, self.weights)
@@ -106,7 +109,7 @@ class Patch:
         and (u, v) and the curve in space."""
         return _kerf.patch_self_intersect(self.points, self.weights, float(d), float(step))
 
-    def offset_mesh(self, d, tol, path=None, trim=True, grid=0):
+    def offset_mesh(self, d: float, tol: float, path: Any = None, trim: bool = True, grid: int = 0) -> Any:
         """Triangulation of the exact offset within the chordal tolerance tol,
         the self-intersected (swallowtail) regions cut away unless
         trim=False: dict of vertices, normals, k_max, k_min, uv, triangles,
@@ -116,7 +119,7 @@ class Patch:
         return _kerf.patch_offset_mesh(self.points, self.weights, float(d), float(tol),
                                        "" if path is None else str(path), bool(trim), _count(grid, "grid", 0, U32))
 
-    def offset_approx(self, d, tol, method="lsq", max_level=6, samples=8):
+    def offset_approx(self, d: float, tol: float, method: str = "lsq", max_level: int = 6, samples: int = 8) -> Any:
         """(Surface, error): a B-spline surface within tol of the offset at d
         (method "lsq": least-squares bicubics; "net": Patrikalakis-Prakash
         control-net offset), error measured both ways.  A ToleranceWarning
@@ -134,7 +137,7 @@ class Surface:
 
     __slots__ = ("degree", "points", "weights", "knots_u", "knots_v", "_patches")
 
-    def __init__(self, points, weights=None, degree=None, knots=None):
+    def __init__(self, points: Any, weights: Any = None, degree: Any = None, knots: Any = None) -> None:
         self.points = _net(points)
         self.weights = _wts(weights, self.points.shape[:2])
         cu, cv = self.points.shape[:2]
@@ -196,11 +199,11 @@ class Surface:
                 return patch, (u - a) / (b - a), (v - c) / (d - c)
         raise AssertionError("unreachable: the spans cover the domain")
 
-    def eval(self, u, v):
+    def eval(self, u: float, v: float) -> Any:
         p, s, t = self.locate(u, v)
         return p.eval(s, t)
 
-    def frame(self, u, v):
+    def frame(self, u: float, v: float) -> Dict[str, Any]:
         """Frame at surface parameters (u, v); du, dv are with respect to the
         patch's local parameters."""
         p, s, t = self.locate(u, v)
@@ -210,7 +213,7 @@ class Surface:
         p, s, t = self.locate(u, v)
         return p.offset_frame(d, s, t)
 
-    def curvature_range(self):
+    def curvature_range(self) -> Dict[str, Any]:
         """Curvature extremes and critical offset distances over all patches."""
         rs = [p.curvature_range() for p, _, _ in self.patches()]
         kmin = min(r["k_min"] for r in rs)
@@ -227,7 +230,7 @@ class Surface:
                 out.append(r)
         return out
 
-    def offset_approx(self, d, tol, max_level=6, samples=8):
+    def offset_approx(self, d: float, tol: float, max_level: int = 6, samples: int = 8) -> Any:
         """(Surface, error): one least-squares bicubic B-spline on this
         surface's domain within tol of its offset at d (all spans at once;
         the control-net method is Patch.offset_approx)."""
@@ -237,7 +240,7 @@ class Surface:
                                                          _count(samples, "samples", 0, U32))
         return Surface(pts, None, degree=(3, 3), knots=[ku, kv]), float(err)
 
-    def offset_mesh(self, d, tol, trim=True):
+    def offset_mesh(self, d: float, tol: float, trim: bool = True) -> Any:
         """The offset of every patch meshed on one common grid (the finest any
         patch needs for tol), with the vertices the patches share welded
         (equal positions to 1e-9 of the surface's size), so the mesh of a
@@ -316,7 +319,8 @@ def _single_patch(surface):
     return ps[0][0]
 
 
-def offset_surface(surface, d, tol, method="lsq", max_level=6):
+def offset_surface(surface: Union["Patch", "Surface"], d: float, tol: float, method: str = "lsq",
+                   max_level: int = 6) -> Tuple[Any, float]:
     """(Surface, error): the offset as a B-spline surface within tol: a Patch
     by either method (Patch.offset_approx), a Surface by least squares over
     all its spans (Surface.offset_approx; the net method needs one patch)."""
@@ -327,7 +331,8 @@ def offset_surface(surface, d, tol, method="lsq", max_level=6):
     return _single_patch(surface).offset_approx(d, tol, method=method, max_level=max_level)
 
 
-def export_mesh(surface, d, tol, path, trim=True):
+def export_mesh(surface: Union["Patch", "Surface"], d: float, tol: float, path: Union[str, "os.PathLike[str]"],
+                trim: bool = True) -> Dict[str, Any]:
     """Triangulate the offset within the chordal tolerance tol (every patch
     of a Surface, welded: watertight where the offset is closed) and write it
     through OpenMesh (.obj, .ply, .off, .stl); returns the mesh dict."""
