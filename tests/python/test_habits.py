@@ -487,3 +487,27 @@ def test_the_annotations_are_types_not_any(tmp_path):
     assert r.returncode == 1
     for line in (3, 4, 5, 6):
         assert f"bad.py:{line}: error" in r.stdout, r.stdout
+
+
+def test_offset_region_takes_shapely_geometry_and_arrays():
+    """Polygons with holes, multi-geometries and (N, 2) arrays offset as
+    their kerf curves do; the areas against shapely's own buffer (GEOS)."""
+    sg = pytest.importorskip("shapely.geometry")
+    poly = sg.Polygon([(0, 0), (4, 0), (4, 3), (0, 3)], [[(1, 1), (2, 1), (2, 2), (1, 2)]])
+    for d in (0.2, -0.2):
+        got = kerf.offset_region(poly, d, tol=1e-5)
+        geos = poly.buffer(d, quad_segs=256)
+        assert sum(c.area for c in got) == pytest.approx(geos.area, rel=1e-5)
+    mp = sg.MultiPolygon([sg.box(0, 0, 1, 1), sg.box(3, 0, 4, 1)])
+    got = kerf.offset_region(mp, 0.1, tol=1e-5)
+    assert len(got) == 2 and sum(c.area for c in got) == pytest.approx(mp.buffer(0.1, quad_segs=256).area, rel=1e-5)
+    lines = sg.MultiLineString([[(0, 0), (5, 0)], [(0, 2), (5, 2), (5, 4)]])
+    got = kerf.offset_region(lines, 0.3, tol=1e-5, outline=True, cap="round")
+    assert sum(c.area for c in got) == pytest.approx(lines.buffer(0.3, quad_segs=256).area, rel=1e-5)
+    # arrays: a repeated first point closes the ring; otherwise a polyline
+    ring = np.array([[0, 0], [4, 0], [4, 3], [0, 3], [0, 0]], float)
+    assert kerf.offset_region(ring, 0.5)[0].area == pytest.approx(12 + 0.5 * 14 + math.pi * 0.25, rel=1e-6)
+    path = np.array([[0, 0], [4, 0], [4, 3]], float)
+    got = kerf.offset_region(path, 0.5, outline=True, cap="round", tol=1e-5)
+    assert got[0].area == pytest.approx(sg.LineString(path).buffer(0.5, quad_segs=256).area, rel=1e-5)
+    assert kerf.offset_region([ring, rectangle().translate(10, 0)], 0.5) != []

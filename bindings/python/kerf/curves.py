@@ -625,6 +625,40 @@ def _as_chain(c):
     return c
 
 
+def _polyline(a):
+    """An (N, 2) array as a chain of lines: closed when its last point
+    repeats its first (shapely's rings), open otherwise; repeated points
+    are dropped."""
+    P = np.asarray(a, dtype=np.float64)
+    keep = np.r_[True, np.any(P[1:] != P[:-1], axis=1)]
+    P = P[keep]
+    closed = len(P) > 3 and np.array_equal(P[0], P[-1])
+    if len(P) < 2:
+        from ._errors import DegenerateError
+
+        raise DegenerateError("a polyline needs two distinct points", -7, 1, -1)
+    return Curve([Bezier(P[i:i + 2]) for i in range(len(P) - 1)], closed=closed)
+
+
+def _chains_of(curves):
+    """The chains of offset_region's and fill_region's curves argument: one
+    curve or a list of them -- Curve, BSpline, Bezier, shapely geometry
+    ((Multi)Polygon, (Multi)LineString, LinearRing, collections of them:
+    kerf.from_shapely) or an (N, 2) array of points (a polyline)."""
+    items = curves if isinstance(curves, (list, tuple)) else [curves]
+    out = []
+    for c in items:
+        if hasattr(c, "geom_type"):  # shapely, without importing it
+            from .interop import from_shapely
+
+            out += from_shapely(c)
+        elif isinstance(c, np.ndarray) and c.ndim == 2 and c.shape[1] == 2:
+            out.append(_polyline(c))
+        else:
+            out.append(_as_chain(c))
+    return out
+
+
 FILL_RULES = ("nonzero", "evenodd")
 
 
@@ -668,7 +702,7 @@ def _curves_of(loops):
     return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed in loops]
 
 
-def fill_region(curves: Union[Bezier, BSpline, Curve, Sequence[Union[Bezier, BSpline, Curve]]],
+def fill_region(curves: Any,
                 fill: Union[str, Sequence[str]] = "nonzero", paths: Optional[Sequence[int]] = None,
                 close_tol: float = 1e-9) -> List[Curve]:
     """The boundary of the set closed curves fill the way SVG fills paths,
@@ -678,12 +712,12 @@ def fill_region(curves: Union[Bezier, BSpline, Curve, Sequence[Union[Bezier, BSp
     (fill="nonzero") or to an odd number ("evenodd"; fill may also be a
     rule per curve, one per path), and the paths' sets are painted together
     (their union).  [] when nothing is filled."""
-    chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
+    chains = _chains_of(curves)
     fills = _fills(chains, fill, paths)
     return _no_gc(lambda: _curves_of(_kerf.region_fill([c._abi() for c in chains], fills, float(close_tol))))
 
 
-def offset_region(curves: Union[Bezier, BSpline, Curve, Sequence[Union[Bezier, BSpline, Curve]]], d: Length,
+def offset_region(curves: Any, d: Length,
                   tol: Length = 1e-3, join: str = "round", miter_limit: float = 4.0, method: str = "auto",
                   outline: bool = False, cap: str = "butt", fillet: Length = 0.0,
                   fill: Optional[Union[str, Sequence[str]]] = None, paths: Optional[Sequence[int]] = None) -> List[Curve]:
@@ -706,7 +740,10 @@ def offset_region(curves: Union[Bezier, BSpline, Curve, Sequence[Union[Bezier, B
     curves bound the set they fill by that rule, as SVG fills paths, and
     that set is offset.  An offset that vanishes gives [].  d, tol and
     fillet are numbers or lengths with a unit ("0.5mm", "0.02in": kerf.units);
-    join also takes shapely's spelling "mitre"."""
+    join also takes shapely's spelling "mitre".  curves: one or a list of
+    Curve, BSpline, Bezier, shapely geometries ((Multi)Polygon,
+    (Multi)LineString: as kerf.from_shapely reads them) and (N, 2) arrays
+    (polylines, closed when the last point repeats the first)."""
     join = JOIN_ALIASES.get(join, join) if isinstance(join, str) else join
     if join not in JOINS:
         from ._errors import InvalidArgumentError
@@ -716,7 +753,7 @@ def offset_region(curves: Union[Bezier, BSpline, Curve, Sequence[Union[Bezier, B
         from ._errors import InvalidArgumentError
 
         raise InvalidArgumentError(f"cap must be one of {CAPS}, got {cap!r}", -2, 8, -1)
-    chains = [_as_chain(c) for c in (curves if isinstance(curves, (list, tuple)) else [curves])]
+    chains = _chains_of(curves)
     d, tol, fillet, fills = length(d, "d"), length(tol, "tol"), length(fillet, "fillet"), _fills(chains, fill, paths)
     return _no_gc(lambda: _curves_of(_kerf.region_offset(
         [c._abi() for c in chains], d, tol, JOINS.index(join), float(miter_limit), str(method), 1e-9, bool(outline),
