@@ -128,6 +128,44 @@ static int arcs_overlap(const kerf_bezier *a, const kerf_bezier *b, double tol)
     return over * Ra > 2.0 * tol;
 }
 
+static double arc_param(const kerf_bezier *c, const double *C, double th, double slack);
+
+/* Two arcs of one circle that do not overlap (arcs_overlap) meet only at
+ * end points of one lying on the other: those, as tangential contacts
+ * (one tangent line there).  -1 when a and b are no arcs of one circle.
+ * The general path implicitised one arc's circle on the other, a
+ * polynomial that is 0 up to rounding everywhere, and isolated its "roots"
+ * to the bottom: 180 us per circle of four quarter arcs, two thirds of
+ * offsetting 20 000 circles. */
+static int same_circle(const kerf_bezier *a, const kerf_bezier *b, double tol, kerf_intersection *out, size_t cap)
+{
+    double Ca[2], Cb[2], Ra, Rb;
+    int w = 0, k;
+    if (!circle_of(a, tol, Ca, &Ra) || !circle_of(b, tol, Cb, &Rb)) return -1;
+    if (hypot(Ca[0] - Cb[0], Ca[1] - Cb[1]) > tol || fabs(Ra - Rb) > tol || !(Ra > 0)) return -1;
+    for (k = 0; k < 4 && (size_t)w < cap; ++k) {
+        const kerf_bezier *on = k < 2 ? b : a, *from = k < 2 ? a : b;
+        double u = (double)(k % 2), X[2], Y[2], t;
+        int j, dup = 0;
+        kerf__eval_point(from, u, X);
+        t = arc_param(on, Ca, atan2(X[1] - Ca[1], X[0] - Ca[0]), tol / Ra);
+        if (t < 0) continue;
+        kerf__eval_point(on, t, Y);
+        if (!(hypot(X[0] - Y[0], X[1] - Y[1]) <= tol)) continue;
+        for (j = 0; j < w && !dup; ++j)
+            dup = hypot(out[j].point[0] - 0.5 * (X[0] + Y[0]), out[j].point[1] - 0.5 * (X[1] + Y[1])) <= tol;
+        if (dup) continue;
+        out[w].s = k < 2 ? u : t;
+        out[w].t = k < 2 ? t : u;
+        out[w].point[0] = 0.5 * (X[0] + Y[0]);
+        out[w].point[1] = 0.5 * (X[1] + Y[1]);
+        out[w].distance = hypot(X[0] - Y[0], X[1] - Y[1]);
+        out[w].tangential = 1;
+        ++w;
+    }
+    return w;
+}
+
 /* The parameter of the arc c (about C, a circle_of arc) at the point of
  * the circle at angle th, or -1 when th is off the arc by more than slack
  * (radians).  The angle swept from P0 grows with t whatever the weights
@@ -300,6 +338,10 @@ size_t kerf__intersect_closed(const kerf_bezier *a, const kerf_bezier *b, double
         if (got == -2) return (size_t)-1;
     }
     if (arcs_overlap(a, b, tol)) return (size_t)-1;
+    if (cap > 0 && a->degree == 2 && b->degree == 2 && a->weights && b->weights) {
+        int got = same_circle(a, b, tol, out, cap);
+        if (got >= 0) return (size_t)got;
+    }
     if (cap > 0 && (a->degree == 1) != (b->degree == 1)) {
         int got = a->degree == 1 ? line_arc(a, b, tol, 0, out, cap) : line_arc(b, a, tol, 1, out, cap);
         if (got >= 0) return (size_t)got;

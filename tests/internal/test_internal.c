@@ -212,6 +212,63 @@ static int test_poly_arc(void)
     return 0;
 }
 
+/* An arc of the circle (cx, cy, R) from angle a0 sweeping sw (|sw| < pi)
+ * as a rational quadratic. */
+static void arc_of(double cx, double cy, double R, double a0, double sw, double *ap, double *aw)
+{
+    double h = 0.5 * sw, m = a0 + h, c = cos(h);
+    ap[0] = cx + R * cos(a0);
+    ap[1] = cy + R * sin(a0);
+    ap[2] = cx + R * cos(m) / c;
+    ap[3] = cy + R * sin(m) / c;
+    ap[4] = cx + R * cos(a0 + sw);
+    ap[5] = cy + R * sin(a0 + sw);
+    aw[0] = 1;
+    aw[1] = c;
+    aw[2] = 1;
+}
+
+/* Two arcs of one circle meet where an end of one lies on the other: one
+ * point for arcs end to end or leaving one point both ways, none for arcs
+ * apart -- the closed form (same_circle), the hit tangential, at the
+ * shared end's parameters. */
+static int test_same_circle(void)
+{
+    int it, bad = 0;
+    for (it = 0; it < 3000; ++it) {
+        double cx = uniform() * 200 - 100, cy = uniform() * 200 - 100, R = 0.01 + uniform() * 50;
+        double a0 = uniform() * 6.283, s1 = 0.2 + uniform() * 2.5, s2 = 0.2 + uniform() * 2.5, gap;
+        double ap[6], aw[3], bp[6], bw[3], tol = 1e-9 * (1 + R);
+        int kind = it % 3; /* 0: end to end, 1: apart, 2: from one point both ways */
+        size_t n, expect;
+        kerf_bezier A, B;
+        kerf_intersection x[8];
+        gap = kind == 1 ? 0.1 + uniform() * 0.5 : 0.0;
+        if (kind == 1 && s1 + s2 + 2 * gap > 2 * KERF_PI) continue;
+        arc_of(cx, cy, R, a0, s1, ap, aw);
+        if (kind == 2)
+            arc_of(cx, cy, R, a0, -s2, bp, bw);
+        else
+            arc_of(cx, cy, R, a0 + s1 + gap, s2, bp, bw);
+        A.degree = B.degree = 2;
+        A.dim = B.dim = 2;
+        A.points = ap;
+        A.weights = aw;
+        B.points = bp;
+        B.weights = bw;
+        n = kerf__intersect_closed(&A, &B, tol, x, 8);
+        expect = kind == 1 ? 0 : 1;
+        if (n != expect) {
+            ++bad;
+            continue;
+        }
+        if (n == 1 && (!x[0].tangential || fabs(x[0].s - (kind == 0 ? 1.0 : 0.0)) > 1e-6 || fabs(x[0].t) > 1e-6))
+            ++bad;
+    }
+    if (bad) printf("arcs of one circle: %d wrong\n", bad);
+    return bad != 0;
+}
+
 static kerf_curve *polygon(const double *xy, size_t n)
 {
     kerf_bezier s[8];
@@ -265,7 +322,7 @@ static int test_nesting(void)
 
 int main(void)
 {
-    int fails = test_boxtree() + test_line_arc() + test_poly_arc() + test_nesting();
+    int fails = test_boxtree() + test_line_arc() + test_poly_arc() + test_same_circle() + test_nesting();
     if (!fails) printf("internal: all passed\n");
     return fails != 0;
 }

@@ -569,16 +569,17 @@ class Curve:
     def control_points(self) -> int:
         """Number of control points of the chain, a joint shared by two
         segments (same end point) counted once."""
-        n = sum(s.degree + 1 for s in self.segments)
-        pairs = list(zip(self.segments, self.segments[1:]))
+        # (in one pass over all control points: per joint numpy calls took a
+        # second to summarise 20 000 loops)
+        P = np.concatenate([s.points for s in self.segments])
+        ends = np.cumsum([len(s.points) for s in self.segments])
+        last, first = P[ends - 1], P[np.r_[0, ends[:-1]]]
+        gaps = np.abs(last[:-1] - first[1:])
         if self.closed and len(self.segments) > 1:
-            pairs.append((self.segments[-1], self.segments[0]))
-        scale = max(float(np.abs(s.points).max()) for s in self.segments) or 1.0
-        for a, b in pairs:
-            # the same point up to rounding (neighbours computed from different segments)
-            if np.max(np.abs(a.points[-1] - b.points[0])) <= 1e-12 * scale:
-                n -= 1
-        return n
+            gaps = np.vstack([gaps, np.abs(last[-1] - first[0])])
+        scale = float(np.abs(P).max()) or 1.0
+        # a joint: the same point up to rounding (neighbours computed from different segments)
+        return int(len(P) - np.count_nonzero(gaps.max(axis=1) <= 1e-12 * scale)) if len(gaps) else len(P)
 
 
 class OffsetResult:

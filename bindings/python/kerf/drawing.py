@@ -371,13 +371,21 @@ def dangling_ends(chains):
 # ---- the offset ----------------------------------------------------------------
 
 
+def _hull_box(c):
+    """The box of a chain's control points (it holds the chain: positive
+    weights): one numpy call per chain, where the tight box took a kernel
+    call per segment (2 s of offsetting 20 000 circles)."""
+    P = np.concatenate([s.points for s in c.segments])[:, :2]
+    return np.concatenate([P.min(axis=0), P.max(axis=0)])
+
+
 def _clusters(chains, reach):
     """Groups of chains (their indices) whose boxes, grown by reach, overlap
     (transitively): groups that cannot interact are offset separately.  The
     boxes are hashed into a grid of cells the size of the median box, so
     no all-pairs loop runs."""
     n = len(chains)
-    boxes = np.array([np.concatenate(c.bbox()) for c in chains]).reshape(n, 4)
+    boxes = np.array([_hull_box(c) for c in chains]).reshape(n, 4)
     boxes += np.array([-reach, -reach, reach, reach])
     parent = list(range(n))
 
