@@ -369,7 +369,7 @@ def test_svg_layers_round_trip(tmp_path):
     src = tmp_path / "layers.svg"
     src.write_text(INKSCAPE)
     out = tmp_path / "out.svg"
-    r = run("offset", src, "-d", "1", "-o", out)
+    r = run("offset", src, "-d", "1", "--by-layer", "-o", out)
     assert r.returncode == 0, r.stderr
     # each layer its own region: the two overlapping squares of "cut" unite,
     # the circle of "engrave" stays apart
@@ -380,25 +380,29 @@ def test_svg_layers_round_trip(tmp_path):
     assert sorted(set(back.layers)) == ["cut", "engrave"]
     assert back.layers.count("cut") == 1 and back.layers.count("engrave") == 1
     # --layers selects
-    r = run("offset", src, "-d", "1", "--layers", "engrave", "-o", out)
+    r = run("offset", src, "-d", "1", "--layers", "engrave", "--by-layer", "-o", out)
     assert r.returncode == 0 and read_drawing(out).layers == ["engrave"]
+    # without --by-layer the layers are one region, as before: the result is
+    # kerf's one group ("offset"), no layer of the input
+    r = run("offset", src, "-d", "1", "-o", out)
+    assert r.returncode == 0 and read_drawing(out).layers == ["offset", "offset"]
 
 
 def test_dxf_layers_round_trip_and_order_the_cut(tmp_path):
     src = tmp_path / "three.dxf"
     _dxf_three_layers(src)
     out = tmp_path / "out.dxf"
-    r = run("offset", src, "-d", "1", "-o", out)
+    r = run("offset", src, "-d", "1", "--by-layer", "-o", out)
     assert r.returncode == 0, r.stderr
     from kerf.drawing import read_drawing
 
     assert read_drawing(out).layers == ["outline", "holes", "marks"]
     assert b"layers: outline (1 loop), holes (1 loop), marks (1 loop)" in r.stdout
-    r = run("offset", src, "-d", "1", "--layers", "marks,outline", "-o", out)
+    r = run("offset", src, "-d", "1", "--layers", "marks,outline", "--by-layer", "-o", out)
     assert sorted(read_drawing(out).layers) == ["marks", "outline"]
     # G-code: the passes of each layer after its comment, in --layers' order
     nc = tmp_path / "out.nc"
-    r = run("offset", src, "-d", "1", "--layers", "marks,outline", "-o", nc)
+    r = run("offset", src, "-d", "1", "--layers", "marks,outline", "--by-layer", "-o", nc)
     text = nc.read_text()
     assert text.index("(layer marks)") < text.index("(layer outline)") and "(layer holes)" not in text
     assert r.returncode == 0

@@ -293,15 +293,17 @@ def _layer_order(args, dr):
 
 
 def _offset_trimmed(args, dr):
-    """The trimmed offset of the drawing, layer by layer (each layer its own
-    region, as vpype and Inkscape keep them): (results, a layer per result)."""
+    """The trimmed offset of the drawing: (results, a layer per result).  All
+    layers as one region (None for every result), or with --by-layer each
+    layer as its own region (as vpype and Inkscape keep them), in
+    _layer_order."""
     from .drawing import offset_drawing
 
     fill, paths = _fills_for(args, dr)
     results, layer_of = [], []
-    order = _layer_order(args, dr)
+    order = _layer_order(args, dr) if args.by_layer else [None]
     for name in order:
-        idx = [i for i, lay in enumerate(dr.layers) if lay == name]
+        idx = [i for i, lay in enumerate(dr.layers) if lay == name or not args.by_layer]
         pick = (lambda v: [v[i] for i in idx]) if len(order) > 1 else (lambda v: v)
         chains = pick(dr.chains)
         prog = (lambda groups: _progress(groups, len(groups), "offset")) if len(chains) >= 20 else None
@@ -892,9 +894,12 @@ def build_parser():
                    help="join chains whose ends lie within LEN and close those that return to their start "
                         "within LEN (default 1e-6 of the drawing's size; kerf info lists the gaps)")
     o.add_argument("--layers", default=None, metavar="NAME,...",
-                   help="offset only these layers (DXF layers, SVG top-level groups; kerf info lists them), "
-                        "in this order: each layer is offset as its own region, kept as a layer in SVG and "
-                        "DXF output and as a commented run of passes in G-code, cut in --layers' order")
+                   help="offset only these layers (DXF layers, SVG top-level groups; kerf info lists them); "
+                        "with --by-layer also their order")
+    o.add_argument("--by-layer", action="store_true",
+                   help="offset each layer as its own region (layers are operations: cut, engrave), kept as a "
+                        "layer in SVG and DXF output and as a commented run of passes in G-code, cut in the "
+                        "file's order or --layers' (default: all layers one region)")
     o.add_argument("--allow-partial", action="store_true",
                    help="write an incomplete offset (open pieces where closed input should give closed "
                         "loops) with a warning, instead of failing with exit status 1")
