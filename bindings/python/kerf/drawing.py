@@ -382,8 +382,12 @@ def _hull_box(c):
 def _clusters(chains, reach):
     """Groups of chains (their indices) whose boxes, grown by reach, overlap
     (transitively): groups that cannot interact are offset separately.  The
-    boxes are hashed into a grid of cells the size of the median box, so
-    no all-pairs loop runs."""
+    boxes are hashed into a grid of cells the size of the median box, and a
+    cell keeps one box per group it holds (the union of that group's boxes
+    there), so a new box is tested against the groups of its cells, not
+    against every box in them (8 744 crossing lines of a plotter drawing:
+    7 million tests, 4 s).  The union boxes can join groups whose own boxes
+    do not overlap: fewer, larger groups, never a wrong offset."""
     n = len(chains)
     boxes = np.array([_hull_box(c) for c in chains]).reshape(n, 4)
     boxes += np.array([-reach, -reach, reach, reach])
@@ -398,26 +402,48 @@ def _clusters(chains, reach):
     if n:
         h = max(float(np.median(np.maximum(boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1]))), 1e-300)
         cells = {}
-        for i, b in enumerate(boxes):
+        big = []  # boxes over 4 n cells: tested against every group's box at the end
+        for i, b in enumerate(boxes.tolist()):
             x0, y0 = int(math.floor(b[0] / h)), int(math.floor(b[1] / h))
             x1, y1 = int(math.floor(b[2] / h)), int(math.floor(b[3] / h))
-            if (x1 - x0 + 1) * (y1 - y0 + 1) > 4 * n:  # a huge box: compare it with every box
-                for j in range(n):
-                    if j != i and boxes[j][0] <= b[2] and b[0] <= boxes[j][2] and boxes[j][1] <= b[3] \
-                            and b[1] <= boxes[j][3]:
-                        parent[find(i)] = find(j)
+            if (x1 - x0 + 1) * (y1 - y0 + 1) > 4 * n:
+                big.append(i)
                 continue
             for x in range(x0, x1 + 1):
                 for y in range(y0, y1 + 1):
-                    for j in cells.get((x, y), ()):
-                        bj = boxes[j]
-                        if bj[0] <= b[2] and b[0] <= bj[2] and bj[1] <= b[3] and b[1] <= bj[3]:
-                            parent[find(i)] = find(j)
-                    cells.setdefault((x, y), []).append(i)
+                    cell = cells.setdefault((x, y), {})
+                    for root, ub in list(cell.items()):
+                        if ub[0] <= b[2] and b[0] <= ub[2] and ub[1] <= b[3] and b[1] <= ub[3]:
+                            parent[find(i)] = find(root)
+                    _cell_add(cell, find, i, b)
+        for i in big:
+            b = boxes[i]
+            for j in range(n):
+                bj = boxes[j]
+                if j != i and bj[0] <= b[2] and b[0] <= bj[2] and bj[1] <= b[3] and b[1] <= bj[3]:
+                    parent[find(i)] = find(j)
     groups = {}
     for i in range(n):
         groups.setdefault(find(i), []).append(i)
     return list(groups.values())
+
+
+def _cell_add(cell, find, i, b):
+    """Box b of chain i into a cell of _clusters: the cell's groups merged by
+    their current roots, b grown into its group's box."""
+    merged = {}
+    for root, ub in cell.items():
+        r = find(root)
+        if r in merged:
+            m = merged[r]
+            merged[r] = [min(m[0], ub[0]), min(m[1], ub[1]), max(m[2], ub[2]), max(m[3], ub[3])]
+        else:
+            merged[r] = list(ub)
+    r = find(i)
+    m = merged.get(r)
+    merged[r] = list(b) if m is None else [min(m[0], b[0]), min(m[1], b[1]), max(m[2], b[2]), max(m[3], b[3])]
+    cell.clear()
+    cell.update(merged)
 
 
 # Before offsetting, segments shorter than half this fraction of tol are
