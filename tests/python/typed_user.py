@@ -51,8 +51,22 @@ def main(out_dir: str) -> int:
     src = os.path.join(out_dir, "part.svg")
     kerf.write(src, [c], format="svg")
     done: FileResult = offset_file(src, targets_for([src], out_dir, ".json")[0], "1mm", tol=1e-3)
+    # surfaces: a bicubic patch, its offset approximated and meshed
+    net = [[[i / 3.0, j / 3.0, 0.1 * (i - 1.5) * (j - 1.5)] for j in range(4)] for i in range(4)]
+    patch = kerf.Patch(net)
+    approx, err = kerf.offset_surface(patch, 0.05, 1e-3)
+    mesh = kerf.export_mesh(patch, 0.05, 1e-3, os.path.join(out_dir, "patch.obj"))
+    pu, pv = patch.degree
+    # shapely and matplotlib
+    geom = kerf.to_shapely(grown, tol=1e-3)
+    again: List[kerf.Curve] = kerf.from_shapely(geom)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    ax = kerf.plot(grown)
     print(len(p), left.degree + right.degree, float(lo[0] + hi[0]), area, turn, len(pl), res.error, len(grown),
-          len(filled), d_neg < d_pos, same, len(back), stats["loops"], len(text) > 0, len(pockets), done.ok)
+          len(filled), d_neg < d_pos, same, len(back), stats["loops"], len(text) > 0, len(pockets), done.ok,
+          err, len(mesh), pu + pv, len(again), ax is not None, approx is not None)
     return 0 if done.ok and same else 1
 
 

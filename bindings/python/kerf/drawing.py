@@ -24,7 +24,6 @@ and what there is).
 from __future__ import annotations
 
 import math
-import os
 import warnings
 
 import numpy as np

@@ -19,7 +19,7 @@ weights and knots optional; without knots the net is one Bézier patch.
 from __future__ import annotations
 
 import os
-from typing import Any, Dict, Tuple, Union
+from typing import Any, Dict, List, Tuple, Union
 
 import numpy as np
 
@@ -62,13 +62,13 @@ class Patch:
         self.points, self.weights = state
 
     @property
-    def degree(self):
+    def degree(self) -> Tuple[int, int]:
         return (self.points.shape[0] - 1, self.points.shape[1] - 1)
 
     def __repr__(self):
         return f"Patch(degree {self.degree}, {'rational' if self.weights is not None else 'integral'})"
 
-    def deriv(self, u, v):
+    def deriv(self, u: float, v: float) -> Any:
         """(6, dim): S, S_u, S_v, S_uu, S_uv, S_vv."""
         return _kerf.patch_deriv(self.points, self.weights, float(u), float(v))
 
@@ -79,7 +79,7 @@ class Patch:
         """dict: point, du, dv, normal, E..N, K, H, k_max, k_min, dir_max, dir_min."""
         return _kerf.patch_frame(self.points, self.weights, float(u), float(v))
 
-    def offset_frame(self, d, u, v):
+    def offset_frame(self, d: float, u: float, v: float) -> Dict[str, Any]:
         """The exact offset S + d n at (u, v): its point, normal (13.20) and
         curvatures (13.21-13.24)."""
         return _kerf.patch_offset_frame(self.points, self.weights, float(d), float(u), float(v))
@@ -89,21 +89,21 @@ class Patch:
         distances d_pos, d_neg (no degenerate point for d_neg < d < d_pos)."""
         return _kerf.patch_curvature_range(self.points, self.weights)
 
-    def split(self, t, direction="u"):
+    def split(self, t: float, direction: str = "u") -> Tuple["Patch", "Patch"]:
         (a, wa), (b, wb) = _kerf.patch_split(self.points, self.weights, 0 if direction == "u" else 1, float(t))
         return Patch(a, wa), Patch(b, wb)
 
-    def elevate(self, ru=1, rv=1):
+    def elevate(self, ru: int = 1, rv: int = 1) -> "Patch":
         p, w = _kerf.patch_elevate(self.points, self.weights, _count(ru, "ru", 0, _kerf.MAX_DEGREE),
                                    _count(rv, "rv", 0, _kerf.MAX_DEGREE))
         return Patch(p, w)
 
-    def ridges(self, d, grid=0):
+    def ridges(self, d: float, grid: int = 0) -> Any:
         """Ridge polylines of the offset at d (1 + d k = 0): a list of dicts
         {which, closed, uv, points, offset_points}."""
         return _kerf.patch_ridges(self.points, self.weights, float(d), _count(grid, "grid", 0, U32))
 
-    def self_intersections(self, d, step=0.0):
+    def self_intersections(self, d: float, step: float = 0.0) -> Any:
         """Self-intersection curves of the offset at d (13.25-13.46): a list
         of dicts {closed, st, uv, points}: the two pre-image polylines (s, t)
         and (u, v) and the curve in space."""
@@ -169,12 +169,12 @@ class Surface:
                 f"{'rational' if self.weights is not None else 'integral'})")
 
     @property
-    def domain(self):
+    def domain(self) -> Any:
         p, q = self.degree
         cu, cv = self.points.shape[:2]
         return (float(self.knots_u[p]), float(self.knots_u[cu])), (float(self.knots_v[q]), float(self.knots_v[cv]))
 
-    def patches(self):
+    def patches(self) -> List[Tuple["Patch", Tuple[float, float], Tuple[float, float]]]:
         """[(Patch, (u0, u1), (v0, v1)), ...] over the non-empty spans."""
         if self._patches is None:
             pts, w, su, sv = _kerf.bsurface_to_patches(self.degree[0], self.degree[1], self.points, self.weights,
@@ -187,7 +187,7 @@ class Surface:
             self._patches = out
         return self._patches
 
-    def locate(self, u, v):
+    def locate(self, u: float, v: float) -> Any:
         """(patch, local u, local v) holding the surface parameters (u, v)."""
         (u0, u1), (v0, v1) = self.domain
         if not (u0 <= u <= u1 and v0 <= v <= v1):
@@ -209,7 +209,7 @@ class Surface:
         p, s, t = self.locate(u, v)
         return p.frame(s, t)
 
-    def offset_frame(self, d, u, v):
+    def offset_frame(self, d: float, u: float, v: float) -> Dict[str, Any]:
         p, s, t = self.locate(u, v)
         return p.offset_frame(d, s, t)
 
@@ -221,7 +221,7 @@ class Surface:
         return {"k_min": kmin, "k_max": kmax, "d_pos": -1.0 / kmin if kmin < 0 else float("inf"),
                 "d_neg": -1.0 / kmax if kmax > 0 else float("-inf")}
 
-    def ridges(self, d, grid=0):
+    def ridges(self, d: float, grid: int = 0) -> Any:
         """Ridge polylines per patch (uv mapped to surface parameters)."""
         out = []
         for p, (a, b), (c, e) in self.patches():
@@ -275,7 +275,7 @@ class Surface:
         res["grid"] = n
         return res
 
-    def to_json(self):
+    def to_json(self) -> Dict[str, Any]:
         d = {"degree": list(self.degree), "points": self.points.tolist()}
         if self.weights is not None:
             d["weights"] = self.weights.tolist()
@@ -288,7 +288,7 @@ class Surface:
         return {"surface": d}
 
     @classmethod
-    def from_json(cls, obj, where="surface"):
+    def from_json(cls, obj: Any, where: str = "surface") -> "Surface":
         from .io import FormatError
 
         if not isinstance(obj, dict) or "points" not in obj:

@@ -31,7 +31,7 @@ _ARGS = {"m": 2, "l": 2, "h": 1, "v": 1, "c": 6, "s": 4, "q": 4, "t": 2, "a": 7,
 def _groups(d):
     """(command letter, arguments) for every group of arguments, in order;
     an implicit repetition repeats the letter (after a moveto: a lineto)."""
-    i, n, cmd = 0, len(d), None
+    i, cmd = 0, None
     while True:
         m = _TOKEN.match(d, i)
         if not m:
