@@ -252,6 +252,15 @@ def test_to_polyline_stays_within_tol(curve):
             assert len(P) - 1 <= 4 * math.pi / math.acos(1 - tol)
 
 
+def test_a_region_draws_itself_for_notebooks():
+    loops = kerf.offset_region([star(), star().translate(20, 0)], 0.5)
+    assert isinstance(loops, kerf.Loops) and isinstance(loops, list) and len(loops) == 2
+    root = ET.fromstring(loops._repr_svg_())
+    assert len(root.findall(".//{http://www.w3.org/2000/svg}path")) == 2
+    assert pickle.loads(pickle.dumps(loops)) == loops
+    ET.fromstring(kerf.Loops()._repr_svg_())
+
+
 def test_a_curve_draws_itself_for_notebooks():
     for c in (star(), star().scale(1e-3), star().scale(1e3)):
         svg = c._repr_svg_()

@@ -34,7 +34,7 @@ bernstein_roots = _errors.native(_kerf.bernstein_roots)
 lsq_solve = _errors.native(_kerf.lsq_solve)
 newton_solve = _errors.native(_kerf.newton_solve)
 newton_solve1 = _errors.native(_kerf.newton_solve1)
-from .curves import FILL_RULES, JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, fill_region, offset, offset_region
+from .curves import FILL_RULES, JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, Loops, OffsetResult, fill_region, offset, offset_region
 from . import batch, io, units
 from .surfaces import Patch, Surface, export_mesh, offset_surface
 from .interop import from_shapely, plot, to_shapely
@@ -49,6 +49,7 @@ __all__ = [
     "Bezier",
     "BSpline",
     "Curve",
+    "Loops",
     "OffsetResult",
     "offset",
     "offset_region",

@@ -29,6 +29,7 @@ from .curves import (
     BSpline as BSpline,
     Bezier as Bezier,
     Curve as Curve,
+    Loops as Loops,
     OffsetResult as OffsetResult,
     offset as offset,
     offset_region as offset_region,

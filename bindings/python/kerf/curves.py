@@ -21,7 +21,7 @@ from . import _kerf
 from . import curve_ops as ops
 from .units import length
 
-__all__ = ["Bezier", "BSpline", "Curve", "OffsetResult", "offset", "offset_region", "OFFSET_METHODS", "JOINS"]
+__all__ = ["Bezier", "BSpline", "Curve", "Loops", "OffsetResult", "offset", "offset_region", "OFFSET_METHODS", "JOINS"]
 
 # the types of the public API's arguments (docs/conventions.md)
 ArrayLike = npt.ArrayLike
@@ -699,13 +699,27 @@ def _no_gc(work):
             gc.enable()
 
 
+class Loops(List[Curve]):
+    """The loops of a region (offset_region, fill_region): a list of Curves
+    that draws itself in Jupyter (_repr_svg_), as a Curve does."""
+
+    def _repr_svg_(self) -> str:
+        if not self:
+            return '<svg xmlns="http://www.w3.org/2000/svg" width="0" height="0"/>'
+        boxes = [c.bbox() for c in self]
+        lo = np.min([b[0][:2] for b in boxes], axis=0)
+        hi = np.max([b[1][:2] for b in boxes], axis=0)
+        size = float(np.max(hi - lo)) or 1.0
+        return ops.svg_picture([c.to_polyline(size * 1e-3)[:, :2] for c in self], [c.closed for c in self])
+
+
 def _curves_of(loops):
-    return [Curve._from_kernel(segs, closed, with_params=False) for segs, closed in loops]
+    return Loops(Curve._from_kernel(segs, closed, with_params=False) for segs, closed in loops)
 
 
 def fill_region(curves: Any,
                 fill: Union[str, Sequence[str]] = "nonzero", paths: Optional[Sequence[int]] = None,
-                close_tol: float = 1e-9) -> List[Curve]:
+                close_tol: float = 1e-9) -> Loops:
     """The boundary of the set closed curves fill the way SVG fills paths,
     as a list of Curves (outer loops counter-clockwise, holes clockwise):
     the curves of one path (paths: a path number per curve, default all
@@ -721,7 +735,7 @@ def fill_region(curves: Any,
 def offset_region(curves: Any, d: Length,
                   tol: Length = 1e-3, join: str = "round", miter_limit: float = 4.0, method: str = "auto",
                   outline: bool = False, cap: str = "butt", fillet: Length = 0.0,
-                  fill: Optional[Union[str, Sequence[str]]] = None, paths: Optional[Sequence[int]] = None) -> List[Curve]:
+                  fill: Optional[Union[str, Sequence[str]]] = None, paths: Optional[Sequence[int]] = None) -> Loops:
     """Trimmed offset of a region: the boundary of the points within |d| of
     the curves (d > 0) or of the region shrunk by |d| (d < 0), as a list of
     Curves.  Closed curves are oriented by nesting (outer counter-clockwise,
