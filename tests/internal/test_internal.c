@@ -103,11 +103,11 @@ static int test_boxtree(void)
 /* A random circular arc of up to 229 degrees as a rational quadratic:
  * points ap (3), weights aw (1, cos h, 1), moved by a random factor when
  * reweighted (any parametrisation of the arc). */
-static void random_arc(double *ap, double *aw, int reweighted)
+/* An arc of the circle (cx, cy, R) from angle a0 sweeping sw (|sw| < pi)
+ * as a rational quadratic. */
+static void arc_of(double cx, double cy, double R, double a0, double sw, double *ap, double *aw)
 {
-    double cx = uniform() * 2 - 1, cy = uniform() * 2 - 1, R = 0.2 + uniform(), a0 = uniform() * 6.283;
-    double sw = (uniform() * 2 - 1) * 2.0, h = 0.5 * sw, m = a0 + h, c = cos(h);
-    double rho = reweighted ? 0.3 + 3 * uniform() : 1.0;
+    double h = 0.5 * sw, m = a0 + h, c = cos(h);
     ap[0] = cx + R * cos(a0);
     ap[1] = cy + R * sin(a0);
     ap[2] = cx + R * cos(m) / c;
@@ -115,7 +115,17 @@ static void random_arc(double *ap, double *aw, int reweighted)
     ap[4] = cx + R * cos(a0 + sw);
     ap[5] = cy + R * sin(a0 + sw);
     aw[0] = 1;
-    aw[1] = c * rho;
+    aw[1] = c;
+    aw[2] = 1;
+}
+
+static void random_arc(double *ap, double *aw, int reweighted)
+{
+    double cx = uniform() * 2 - 1, cy = uniform() * 2 - 1, R = 0.2 + uniform(), a0 = uniform() * 6.283;
+    double sw = (uniform() * 2 - 1) * 2.0;
+    double rho = reweighted ? 0.3 + 3 * uniform() : 1.0;
+    arc_of(cx, cy, R, a0, sw, ap, aw);
+    aw[1] *= rho;
     aw[2] = rho * rho;
 }
 
@@ -210,22 +220,6 @@ static int test_poly_arc(void)
         return 1;
     }
     return 0;
-}
-
-/* An arc of the circle (cx, cy, R) from angle a0 sweeping sw (|sw| < pi)
- * as a rational quadratic. */
-static void arc_of(double cx, double cy, double R, double a0, double sw, double *ap, double *aw)
-{
-    double h = 0.5 * sw, m = a0 + h, c = cos(h);
-    ap[0] = cx + R * cos(a0);
-    ap[1] = cy + R * sin(a0);
-    ap[2] = cx + R * cos(m) / c;
-    ap[3] = cy + R * sin(m) / c;
-    ap[4] = cx + R * cos(a0 + sw);
-    ap[5] = cy + R * sin(a0 + sw);
-    aw[0] = 1;
-    aw[1] = c;
-    aw[2] = 1;
 }
 
 /* Two arcs of one circle meet where an end of one lies on the other: one
