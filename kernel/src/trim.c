@@ -163,86 +163,13 @@ static kerf_region *region_new(const kerf_allocator *alloc, size_t cap)
 
 /* ---- loop geometry ----------------------------------------------------------- */
 
-static const double GLX[4] = { 0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363 };
-static const double GLW[4] = { 0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763 };
-
-/* (1/2) int (x y' - y x') dt of an integral planar segment, exactly, with x
- * and y taken from the origin o: with y' = n sum_j (y_{j+1} - y_j) B_j^{n-1}
- * and int B_i^n B_j^{n-1} = C(n,i) C(n-1,j) / (2n C(2n-1,i+j)). */
-static double poly_area(const kerf_bezier *s, const double o[2])
-{
-    size_t n = s->degree, i, j;
-    const double *P = s->points;
-    double area = 0.0, bn[KERF_MAX_DEGREE + 1], bn1[KERF_MAX_DEGREE + 1], b2[2 * KERF_MAX_DEGREE + 1];
-    kerf__binom_row(n, bn);
-    kerf__binom_row(n - 1, bn1);
-    kerf__binom_row(2 * n - 1, b2);
-    for (i = 0; i <= n; ++i)
-        for (j = 0; j < n; ++j) {
-            double I = bn[i] * bn1[j] / (2.0 * (double)n * b2[i + j]);
-            double dx = P[2 * j + 2] - P[2 * j], dy = P[2 * j + 3] - P[2 * j + 1];
-            area += 0.5 * (double)n * I * ((P[2 * i] - o[0]) * dy - (P[2 * i + 1] - o[1]) * dx);
-        }
-    return area;
-}
-
-/* The signed area of closed c, its coordinates taken from its first point:
- * the area does not depend on the origin, and a small loop far from (0, 0)
- * would otherwise get the rounding of x y' - y x' at its distance (a loop
- * 1e-10 across at 7.5 from the origin got an area of 1e-16, not 1e-21). */
-static double curve_area(const kerf_curve *c)
-{
-    size_t i, n = kerf_curve_segment_count(c);
-    double area = 0.0, o[2] = { 0.0, 0.0 };
-    for (i = 0; i < n; ++i) {
-        kerf_bezier s;
-        int k, q;
-        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
-        if (i == 0) o[0] = s.points[0], o[1] = s.points[1];
-        if (s.degree < 1) continue;
-        if (!s.weights) {
-            area += poly_area(&s, o);
-            continue;
-        }
-        {
-            /* rational: with A = (w x, w y) homogeneous, x y' - y x' =
-             * (A_x A_y' - A_y A_x') / w^2, a polynomial of degree 2n - 1
-             * (Bernstein products) over w^2, by Gauss-Legendre quadrature */
-            size_t m = s.degree, j;
-            double ax[KERF_MAX_DEGREE + 1], ay[KERF_MAX_DEGREE + 1], dax[KERF_MAX_DEGREE], day[KERF_MAX_DEGREE];
-            double p1[2 * KERF_MAX_DEGREE], p2[2 * KERF_MAX_DEGREE];
-            for (j = 0; j <= m; ++j) {
-                ax[j] = s.weights[j] * (s.points[2 * j] - o[0]);
-                ay[j] = s.weights[j] * (s.points[2 * j + 1] - o[1]);
-            }
-            for (j = 0; j < m; ++j) {
-                dax[j] = (double)m * (ax[j + 1] - ax[j]);
-                day[j] = (double)m * (ay[j + 1] - ay[j]);
-            }
-            kerf__bern_mul(m, ax, m - 1, day, p1);
-            kerf__bern_mul(m, ay, m - 1, dax, p2);
-            for (j = 0; j < 2 * m; ++j) p1[j] -= p2[j];
-            for (q = 0; q < 4; ++q) {
-                double a = q / 4.0, b = (q + 1) / 4.0, mid = 0.5 * (a + b), h = 0.5 * (b - a);
-                for (k = 0; k < 8; ++k) {
-                    double x = k < 4 ? mid - h * GLX[k] : mid + h * GLX[k - 4], gw = GLW[k % 4], num, w;
-                    kerf__decasteljau(2 * m - 1, 1, p1, x, &num);
-                    kerf__decasteljau(m, 1, s.weights, x, &w);
-                    area += 0.5 * gw * h * num / (w * w);
-                }
-            }
-        }
-    }
-    return area;
-}
-
 kerf_status kerf_region_loop_area(const kerf_region *region, size_t i, double *area, kerf_report *report)
 {
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_ptr(region, 1, "region", report));
     if (i >= region->count) return kerf__fail(report, KERF_ERR_DOMAIN, 2, (long long)i, "loop %zu does not exist", i);
     KERF_TRY(kerf__check_ptr(area, 3, "area", report));
-    *area = kerf_curve_is_closed(region->loops[i]) ? curve_area(region->loops[i]) : 0.0;
+    *area = kerf_curve_is_closed(region->loops[i]) ? kerf__curve_area(region->loops[i]) : 0.0;
     return kerf__done(report, KERF_OK);
 }
 
@@ -550,7 +477,7 @@ kerf_status kerf_region_from_curves(size_t count, const kerf_curve *const *curve
     for (i = 0; i < count; ++i) {
         int reverse = 0;
         if (kerf_curve_is_closed(curves[i])) {
-            double q[6], area = curve_area(curves[i]), cb[4];
+            double q[6], area = kerf__curve_area(curves[i]), cb[4];
             int depth = 0;
             size_t k;
             loop_box(curves[i], cb);
@@ -2652,6 +2579,29 @@ static int starts_own(const plist *kept, const size_t *idx, size_t k, const doub
     return 0;
 }
 
+/* Where a chain idx[0..len) that ends at `end` began on a spur: the k >= 1
+ * (with at least two pieces from k on) where piece idx[k] starts within r
+ * of the end, so that idx[k..len) closes and idx[0..k) is a piece of a
+ * crossing too shallow to trim, kept with the branch it leads into (its
+ * other end lies on no piece; also when the chain closed across a gap onto
+ * it: next to a cusp, a sliver of the swallowtail thinner than the
+ * classification's margin, where the cusp's evolute ends too); 0 when
+ * there is none, or when the loop would be the smaller part: a tiny loop
+ * at the end of a chain (rounding-level cuts) is no spur's remainder. */
+static size_t spur_start(const plist *kept, const size_t *idx, size_t len, const double *end, double r)
+{
+    double bs[4] = BOX_EMPTY, bl[4] = BOX_EMPTY;
+    size_t k, q;
+    for (k = 1; k + 1 < len; ++k) {
+        double e[2];
+        pend(&kept->p[idx[k]], 0, e);
+        if (hypot(e[0] - end[0], e[1] - end[1]) <= r) break;
+    }
+    if (k + 1 >= len) return 0;
+    for (q = 0; q < len; ++q) grow_box(&kept->p[idx[q]], q < k ? bs : bl);
+    return box_diag(bl) > box_diag(bs) ? k : 0;
+}
+
 /* How many pieces back from a dead end build_loops looks for a fork whose
  * other branch goes on, or for the start of one of the chain's own pieces
  * (the chain began on a spur too).  Copies of one round cap, where several
@@ -2789,6 +2739,12 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
                     closed = 1;
                     break;
                 }
+                /* back where one of its own pieces starts: the loop closes
+                 * there (cut below), before any fork behind is tried (a
+                 * tiny closing segment of the input leaves a spur of a
+                 * piece at the chain's start and a rounding-level sliver
+                 * loop just before its end, whose fork led away) */
+                if (spur_start(kept, idx, len, end, 1e-3 * jtol)) break;
                 /* a dead end after a fork (coincident round caps of chains
                  * that meet at one point: a sliver of one circle, within
                  * tol of another line's band, ends where nothing goes on):
@@ -2821,28 +2777,12 @@ static kerf_status build_loops(plist *kept, double jtol, double tol, double fill
         }
         if (len > 2 && (!closed || hypot(end[0] - start[0], end[1] - start[1]) > 1e-3 * jtol)) {
             /* a chain that ends where one of its own pieces starts began on a
-             * spur: a piece of a crossing too shallow to trim, kept with the
-             * branch it leads into (its other end lies on no piece; also when
-             * the chain closed across a gap onto it: next to a cusp, a sliver
-             * of the swallowtail thinner than the classification's margin,
-             * where the cusp's evolute ends too).  The loop is the rest; the
-             * spur is left out. */
-            size_t k, q;
-            for (k = 1; k + 1 < len; ++k) {
-                double e[2];
-                pend(&kept->p[idx[k]], 0, e);
-                if (hypot(e[0] - end[0], e[1] - end[1]) <= 1e-3 * jtol) break;
-            }
-            if (k + 1 < len) {
-                /* ... unless the loop is the smaller part: a tiny loop at the
-                 * end of a chain (rounding-level cuts) is no spur's remainder */
-                double bs[4] = BOX_EMPTY, bl[4] = BOX_EMPTY;
-                for (q = 0; q < len; ++q) grow_box(&kept->p[idx[q]], q < k ? bs : bl);
-                if (box_diag(bl) > box_diag(bs)) {
-                    for (q = k; q < len; ++q) idx[q - k] = idx[q];
-                    len -= k;
-                    closed = 1;
-                }
+             * spur (spur_start): the loop is the rest, the spur is left out */
+            size_t k = spur_start(kept, idx, len, end, 1e-3 * jtol), q;
+            if (k) {
+                for (q = k; q < len; ++q) idx[q - k] = idx[q];
+                len -= k;
+                closed = 1;
             }
         }
         /* the sharpest corner trimming made in this chain (before fillets) */
@@ -3102,7 +3042,7 @@ static double polygon_length(const kerf_curve *c)
 static void polygon_area(const kerf_curve *c, double *ap, double *boxes, double *all)
 {
     size_t k, j, n = kerf_curve_segment_count(c);
-    double o[2] = { 0.0, 0.0 }; /* the first point, as in curve_area */
+    double o[2] = { 0.0, 0.0 }; /* the first point, as in kerf__curve_area */
     *ap = *boxes = 0.0;
     for (k = 0; k < n; ++k) {
         kerf_bezier s;
@@ -3129,7 +3069,7 @@ static int thin_loop(const kerf_curve *c, double width)
     double ap, boxes, L = polygon_length(c);
     polygon_area(c, &ap, &boxes, NULL);
     if (fabs(ap) - 2.0 * boxes > 0.5 * width * L) return 0;
-    return 2.0 * fabs(curve_area(c)) <= width * L;
+    return 2.0 * fabs(kerf__curve_area(c)) <= width * L;
 }
 
 /* Free the loops of r that x marks gone and the index (after the search:
@@ -3323,7 +3263,7 @@ static kerf_status drop_misoriented(kerf_region *r, const kerf_allocator *alloc)
         i = order[k].i;
         c = r->loops[i];
         if (!kerf_curve_is_closed(c)) continue;
-        area = order[k].area < HUGE_VAL ? order[k].area : curve_area(c);
+        area = order[k].area < HUGE_VAL ? order[k].area : kerf__curve_area(c);
         {
             double cb[4];
             loop_box(c, cb);
@@ -3929,7 +3869,7 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
     }
     /* the roles: inside how many larger loops it does not cross, or
      * crosses by less than tol (nesting.c) */
-    for (i = 0; i < nl; ++i) area[i] = fabs(curve_area(region->loops[i]));
+    for (i = 0; i < nl; ++i) area[i] = fabs(kerf__curve_area(region->loops[i]));
     if (!fs && nl > 1) {
         /* (the loops whose boxes may hold loop i's, from a box tree: every
          * pair of loops was compared) */
@@ -3943,7 +3883,7 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
     for (i = 0; i < nl && !fs; ++i) {
         double q[6], bi[4], qb[4];
         int depth = 0, m;
-        double h = nest_step(curve_area(region->loops[i]), boxes + 4 * i);
+        double h = nest_step(kerf__curve_area(region->loops[i]), boxes + 4 * i);
         size_t nh = 0, hk;
         for (m = 0; m < 3; ++m) nest_point(region->loops[i], m, h, q + 2 * m);
         ends_box(region->loops[i], bi);
@@ -4536,7 +4476,7 @@ kerf_status kerf_region_from_fills(size_t count, const kerf_curve *const *curves
         }
         *pr = fills[i].rule;
         /* as drawn against as kept */
-        sign[i] = (curve_area(curves[i]) < 0) == (curve_area(r->loops[i]) < 0) ? 1 : -1;
+        sign[i] = (kerf__curve_area(curves[i]) < 0) == (kerf__curve_area(r->loops[i]) < 0) ? 1 : -1;
     }
     fs.fills = fills;
     fs.sign = sign;

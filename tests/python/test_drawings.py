@@ -564,3 +564,24 @@ def test_holes_sharing_a_wall_are_one_hole_next_to_an_open_line(tmp_path):
                        '<path d="M 30 10 H 50 V 20 H 30 Z"/>'
                        '<path d="M 0 32 H 60" fill="none" stroke="black"/>'))
     assert_offsets(read_drawing(src).chains, ((4.0, 2),), 1e-3)
+
+
+@pytest.mark.parametrize("jog", [2e-4, 5e-4, 2e-3])
+def test_a_closing_jog_shorter_than_tol_on_a_slanted_side_closes(tmp_path, jog):
+    # a path that starts where a corner's curve begins and comes back to it
+    # along a slanted side that ends `jog` beside the start (`l .792 -1.848 Z`
+    # of an icon): the Z is a segment shorter than tol across the side's
+    # direction.  Its offset's joins leave a piece of the side's offset as a
+    # spur at the chain's start and a rounding-level loop at the other jog;
+    # the chain took that loop's fork and the result had one open piece
+    # (exit 1) at d = -0.3, tol 1e-3 for jogs of 2e-4 and 5e-4
+    src = tmp_path / "jog.svg"
+    src.write_text(svg(f'<path d="M {14 - jog} 29.333 c 0.8 1.8667 2.5 2.667 4.5 2.667 H 30 '
+                       f'c 2 0 3.7 -0.8 4.5 -2.667 L 38 20 c 0.4 -1 -0.5 -2 -1.5 -2 H 11.5 '
+                       f'c -1 0 -1.9 1 -1.5 2 L 14 29.333 Z"/>'))
+    dr = read_drawing(src)
+    for d in (0.1, 0.378, -0.1, -0.3):
+        for tol in (1e-4, 1e-3):
+            out = offset_drawing(dr.chains, d, tol=tol)
+            assert len(out) == 1 and out[0].closed, (d, tol)
+            assert check_against_reference(dr.chains, out, d, tol) == [], (d, tol)
