@@ -5,6 +5,7 @@ set(KERF_SOURCES
   src/subdivide.c
   src/bspline.c
   src/curve.c
+  src/area.c
   src/frame.c
   src/lsq.c
   src/newton.c

@@ -25,14 +25,35 @@ extern const char *const K_MIN;
 
 // The mesh with vertex normals and the "k_max" / "k_min" vertex properties
 // (persistent, so formats that carry custom properties write them).
-Mesh to_openmesh(const kerf_mesh_data &data);
+// *refused (optional) receives how many triangles OpenMesh's add_face
+// refused (a non-manifold edge or vertex: it prints nothing for them here),
+// *first the index of the first of them.
+Mesh to_openmesh(const kerf_mesh_data &data, size_t *refused = nullptr, size_t *first = nullptr);
+
+// Why OpenMesh's halfedge structure cannot hold the triangles, naming the
+// first triangle and edge at fault ("" when none of these holds): a vertex
+// index past the end, a triangle with a repeated vertex, an edge used twice
+// in one direction (two triangles wound against each other) or by more
+// than two triangles.
+std::string manifold_problem(const kerf_mesh_data &data);
+
+// What write() wrote (the counts in the file), and whether a failure was the
+// mesh's (not manifold: nothing written) rather than the format's or the
+// file system's.
+struct Written {
+    size_t vertices = 0, triangles = 0;
+    bool not_manifold = false;
+};
 
 // Write through OpenMesh::IO (format from the extension: .obj, .ply, .off,
 // .stl; OpenMesh stores single-precision floats, written with 9 digits; STL
 // binary); vertex normals in OBJ and PLY, PLY also the curvatures.
-// Written to a temporary file and renamed: nothing partly written.  Returns
-// false with a message in *error.
-bool write(const kerf_mesh_data &data, const std::string &path, std::string *error);
+// Written to a temporary file and renamed: nothing partly written.  A mesh
+// that OpenMesh would not hold whole (manifold_problem, or a face add_face
+// refuses) is not written: a smaller file would drop faces silently.
+// Returns false with a message in *error; *written (optional) receives the
+// counts written.
+bool write(const kerf_mesh_data &data, const std::string &path, std::string *error, Written *written = nullptr);
 
 } // namespace kerf_om
 

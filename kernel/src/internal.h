@@ -106,6 +106,9 @@ void kerf__bern_halve(size_t n, const double *c, double *left, double *right);
 /* Bernstein product: f (degree a) times g (degree b) -> out (degree a+b);
  * a, b <= KERF_ROOTS_MAX_DEGREE. */
 void kerf__bern_mul(size_t a, const double *f, size_t b, const double *g, double *out);
+/* The signed area of closed planar chain c (counter-clockwise > 0), its
+ * coordinates taken from its first point (area.c; no checks). */
+double kerf__curve_area(const kerf_curve *c);
 
 /* Allocation through the optional allocator. */
 void *kerf__alloc(const kerf_allocator *a, size_t size);

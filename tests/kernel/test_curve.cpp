@@ -4,6 +4,7 @@
 #include "support.hpp"
 
 #include <algorithm>
+#include <string>
 #include <cstdlib>
 
 
@@ -153,4 +154,107 @@ TEST_CASE("to NURBS with multiplicities matching the continuity", "[curve]")
         }
         kerf_curve_free(c);
     }
+}
+
+namespace {
+
+using kt::Seg;
+
+kerf_curve *chain_of(const std::vector<Seg> &segs, int closed)
+{
+    std::vector<kerf_bezier> v;
+    for (const Seg &s : segs) v.push_back(s.view());
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), closed, nullptr, &c, nullptr) == KERF_OK);
+    return c;
+}
+
+// the shoelace sum over 20 000 points per segment: an oracle independent of
+// the Bernstein products and the quadrature
+double sampled_area(const kerf_curve *c)
+{
+    double a = 0.0;
+    for (size_t i = 0; i < kerf_curve_segment_count(c); ++i) {
+        kerf_bezier s;
+        REQUIRE(kerf_curve_segment(c, i, &s, nullptr, nullptr, nullptr) == KERF_OK);
+        double p[2], q[2];
+        REQUIRE(kerf_bezier_eval(&s, 0.0, p, nullptr) == KERF_OK);
+        for (int k = 1; k <= 20000; ++k) {
+            REQUIRE(kerf_bezier_eval(&s, k / 20000.0, q, nullptr) == KERF_OK);
+            a += 0.5 * (p[0] * q[1] - q[0] * p[1]);
+            p[0] = q[0];
+            p[1] = q[1];
+        }
+    }
+    return a;
+}
+
+} // namespace
+
+TEST_CASE("curve area: circles and ellipses in closed form, cubics against sampling", "[curve][oracle]")
+{
+    const double pi = 3.14159265358979323846;
+    std::vector<Seg> ccw, cw, ell;
+    for (int k = 0; k < 4; ++k) {
+        ccw.push_back(kt::arc(7.5, -3, 2, k * pi / 2, (k + 1) * pi / 2));
+        cw.push_back(kt::arc(7.5, -3, 2, -k * pi / 2, -(k + 1) * pi / 2));
+        ell.push_back(kt::ellipse_arc(1, 1, 3, 1, k * pi / 2, (k + 1) * pi / 2));
+    }
+    double a = 1.0;
+    kerf_curve *c = chain_of(ccw, 1);
+    REQUIRE(kerf_curve_area(c, &a, nullptr) == KERF_OK);
+    CHECK(a == Approx(4 * pi).epsilon(1e-13));
+    kerf_curve_free(c);
+    c = chain_of(cw, 1);
+    REQUIRE(kerf_curve_area(c, &a, nullptr) == KERF_OK);
+    CHECK(a == Approx(-4 * pi).epsilon(1e-13));
+    kerf_curve_free(c);
+    c = chain_of(ell, 1);
+    REQUIRE(kerf_curve_area(c, &a, nullptr) == KERF_OK);
+    CHECK(a == Approx(3 * pi).epsilon(1e-13));
+    kerf_curve_free(c);
+    // a cubic and a line closing it, and a figure eight of two cubics (its
+    // lobes' signed areas cancel)
+    Seg cub, back, e1, e2;
+    cub.degree = 3;
+    cub.pts = { 0, 0, 1, 3, 4, -1, 5, 2 };
+    back.degree = 1;
+    back.pts = { 5, 2, 0, 0 };
+    e1.degree = 3;
+    e1.pts = { 0, 0, 1, 2, 3, -2, 4, 0 };
+    e2.degree = 3;
+    e2.pts = { 4, 0, 3, 2, 1, -2, 0, 0 };
+    for (const auto &segs : { std::vector<Seg>{ cub, back }, std::vector<Seg>{ e1, e2 } }) {
+        c = chain_of(segs, 1);
+        REQUIRE(kerf_curve_area(c, &a, nullptr) == KERF_OK);
+        CHECK(a == Approx(sampled_area(c)).margin(1e-7));
+        kerf_curve_free(c);
+    }
+    c = chain_of({ e1, e2 }, 1);
+    REQUIRE(kerf_curve_area(c, &a, nullptr) == KERF_OK);
+    CHECK(std::fabs(a) < 1e-13);
+    kerf_curve_free(c);
+}
+
+TEST_CASE("curve area refuses open and spatial chains", "[curve][badinput]")
+{
+    Seg l1, l2, s3;
+    l1.degree = l2.degree = 1;
+    l1.pts = { 0, 0, 1, 0 };
+    l2.pts = { 1, 0, 0, 1 };
+    kerf_curve *c = chain_of({ l1, l2 }, 0);
+    double a = 5.0;
+    kerf_report rep;
+    CHECK(kerf_curve_area(c, &a, &rep) == KERF_ERR_INVALID);
+    CHECK(a == 0.0);
+    CHECK(std::string(rep.message).find("closed") != std::string::npos);
+    kerf_curve_free(c);
+    s3.degree = 2;
+    s3.dim = 3;
+    s3.pts = { 0, 0, 0, 1, 1, 1, 0, 0, 0 };
+    c = chain_of({ s3 }, 1);
+    CHECK(kerf_curve_area(c, &a, &rep) == KERF_ERR_INVALID);
+    CHECK(std::string(rep.message).find("planar") != std::string::npos);
+    kerf_curve_free(c);
+    CHECK(kerf_curve_area(nullptr, &a, nullptr) == KERF_ERR_NULL);
 }

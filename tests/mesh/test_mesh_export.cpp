@@ -87,3 +87,41 @@ TEST_CASE("meshes written in every format read back by OpenMesh", "[mesh]")
     CHECK(err.find("unknown mesh format") != std::string::npos);
     kerf_mesh_free(m);
 }
+
+TEST_CASE("a mesh OpenMesh cannot hold whole is not written", "[mesh][badinput]")
+{
+    // a closed fan around vertex 0 and one more face at it: every edge is
+    // fine, but add_face refuses the last face (a complex vertex)
+    std::vector<double> V = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 2, 2, 0, 2, 3, 0 }, N(V.size(), 0.0);
+    std::vector<double> K(7, 0.0);
+    for (size_t i = 0; i < 7; ++i) N[3 * i + 2] = 1.0;
+    std::vector<uint32_t> fan = { 0, 1, 2, 0, 2, 4, 0, 4, 1, 0, 5, 6 }, three = { 0, 1, 2, 1, 0, 3, 0, 1, 4 };
+    kerf_mesh_data md{};
+    md.vertex_count = 7;
+    md.vertices = V.data();
+    md.normals = N.data();
+    md.k_max = md.k_min = K.data();
+    md.triangles = fan.data();
+    md.triangle_count = 4;
+    CHECK(kerf_om::manifold_problem(md).empty());
+    size_t refused = 0, first = 0;
+    kerf_om::Mesh m = kerf_om::to_openmesh(md, &refused, &first);
+    CHECK(refused == 1);
+    CHECK(first == 3);
+    CHECK(m.n_faces() == 3);
+    std::string err;
+    kerf_om::Written w;
+    CHECK_FALSE(kerf_om::write(md, "kerf_mesh_bad.obj", &err, &w));
+    CHECK(w.not_manifold);
+    CHECK(err.find("triangle 3") != std::string::npos);
+    CHECK(std::fopen("kerf_mesh_bad.obj", "r") == nullptr);
+    md.triangles = three.data();
+    md.triangle_count = 3;
+    CHECK(kerf_om::manifold_problem(md).find("more than two triangles (0, 1, 2)") != std::string::npos);
+    md.triangle_count = 2;
+    CHECK(kerf_om::manifold_problem(md).empty());
+    REQUIRE(kerf_om::write(md, "kerf_mesh_good.obj", &err, &w));
+    CHECK(w.triangles == 2);
+    CHECK(w.vertices == 7);
+    std::remove("kerf_mesh_good.obj");
+}

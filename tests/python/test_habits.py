@@ -524,3 +524,10 @@ def test_offset_region_takes_shapely_geometry_and_arrays():
     got = kerf.offset_region(path, 0.5, outline=True, cap="round", tol=1e-5)
     assert got[0].area == pytest.approx(sg.LineString(path).buffer(0.5, quad_segs=256).area, rel=1e-5)
     assert kerf.offset_region([ring, rectangle().translate(10, 0)], 0.5) != []
+
+
+def test_python_dash_m_kerf_is_the_command():
+    # `python -m kerf` as pip, pytest and black run: the same main() as `kerf`
+    p = subprocess.run([sys.executable, "-m", "kerf", "--version"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.split() == ["kerf", kerf.__version__]

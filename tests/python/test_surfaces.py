@@ -164,6 +164,21 @@ def test_surface_offset_cli(tmp_path):
     assert not (tmp_path / "o.obj").exists()
 
 
+def test_surface_offset_cli_says_a_missed_tolerance_in_one_line(tmp_path):
+    # past the critical distance at tol 1e-6 the fit stops at max_level: the
+    # warning is one plain line on stdout (no Python warning with a source
+    # line on stderr), the result is written, and the exit status is 3
+    from test_io_cli import run_kerf
+
+    src = tmp_path / "q.json"
+    kerf.io.dump([kerf.Surface(quadric(1.75, 2.0).points)], src)
+    p = run_kerf("surface-offset", src, "-d", "1.2", "--tol", "1e-6", "-o", tmp_path / "o.json")
+    assert p.returncode == 3, p.stderr
+    assert "** warning: max_level 6 reached" in p.stdout
+    assert "Warning" not in p.stderr and ".py" not in p.stderr
+    assert (tmp_path / "o.json").exists()
+
+
 def test_self_intersections_from_python():
     q = quadric(1.75, 2.0)
     assert q.self_intersections(0.45) == []
@@ -172,6 +187,14 @@ def test_self_intersections_from_python():
     assert np.allclose(1.75**2 * x**2 + 4 * y**2, 4 * 0.55**2 - 1, atol=1e-9)
     assert np.allclose(c["points"][:, 1], 0, atol=1e-9)
     assert len(q.self_intersections(0.6)) == 2
+    assert not c["isolated"]
+    # the paraboloid of revolution: the circle a^2 (x^2 + y^2) = (a d)^2 - 1
+    # of pre-images meets in the one point (0, 0, ((a d)^2 + 1) / (2 a))
+    (p,) = quadric(2.0, 2.0).self_intersections(0.6)
+    assert p["isolated"] and p["closed"]
+    x, y = 2 * p["st"][:, 0] - 1, 2 * p["st"][:, 1] - 1
+    assert np.allclose(np.hypot(x, y), math.sqrt(1.44 - 1) / 2, atol=1e-9)
+    assert np.allclose(p["points"], [0, 0, 2.44 / 4], atol=1e-9)
 
 
 def torus(R=3.0, r=1.0):
@@ -227,3 +250,35 @@ def test_offset_surface_of_a_torus_from_python():
     for u, v in [(0.3, 0.7), (1.9, 3.2), (3.5, 0.1)]:
         x = approx.eval(u, v)
         assert abs(np.hypot(np.hypot(x[0], x[1]) - 3.0, x[2]) - 1.25) <= 1e-3
+
+
+@pytest.mark.skipif(not kerf._kerf.have_mesh_exporter(), reason="the OpenMesh exporter was not built")
+@pytest.mark.parametrize("ext", [".obj", ".ply", ".off", ".stl"])
+def test_the_exporter_writes_every_face_or_nothing(tmp_path, ext):
+    # OpenMesh's add_face refuses a face at an edge of more than two
+    # triangles, between two triangles wound against each other, or at a
+    # vertex whose fan is already closed, and its writers then write the
+    # rest: kerf refuses the whole mesh (DegenerateError naming the triangle)
+    # and leaves no file, and for a manifold mesh says the counts written
+    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [2, 2, 0], [2, 3, 0]], float)
+    N = np.tile([0.0, 0.0, 1.0], (len(V), 1))
+    K = np.zeros(len(V))
+    cases = {
+        "more than two triangles": [[0, 1, 2], [1, 0, 3], [0, 1, 4]],
+        "wound against each other": [[0, 1, 2], [0, 1, 3]],
+        "repeats a vertex": [[0, 1, 1]],
+        # a closed fan around vertex 0, then one more face at it
+        "non-manifold vertex": [[0, 1, 2], [0, 2, 4], [0, 4, 1], [0, 5, 6]],
+    }
+    for why, T in cases.items():
+        out = tmp_path / ("bad" + ext)
+        with pytest.raises(kerf.DegenerateError, match=why):
+            kerf._kerf.mesh_write(V, N, K, K, np.array(T, np.uint32), str(out))
+        assert not out.exists() and list(tmp_path.iterdir()) == []
+    good = tmp_path / ("good" + ext)
+    T = np.array([[0, 1, 2], [1, 0, 3], [0, 2, 4]], np.uint32)
+    assert kerf._kerf.mesh_write(V, N, K, K, T, str(good)) == (7, 3)
+    import meshio
+
+    back = meshio.read(str(good))
+    assert sum(len(c.data) for c in back.cells) == 3

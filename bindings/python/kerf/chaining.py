@@ -42,7 +42,7 @@ class Grid:
 
 def reversed_segments(segs):
     """The segments of a piece run backwards."""
-    return ([Bezier(s.points[::-1], None if s.weights is None else s.weights[::-1]) for s in segs[::-1]])
+    return [s.reversed() for s in segs[::-1]]
 
 
 def _bridge(segs_a, segs_b, gap_snap):

@@ -32,12 +32,13 @@ import json
 import os
 import re
 import sys
+import warnings
 
 import numpy as np
 
 from . import io as kio
-from ._errors import KerfError
-from .cli_common import _as_curve, _fmt, _nonneg, _pick, _point, _positive, _ratio, _rpm, _signed, _vec
+from ._errors import KerfError, KerfWarning
+from .cli_common import _as_curve, _fmt, _nonneg, _pick, _point, _positive, _ratio, _rpm, _signed, _vec, say_warnings
 from .cli_offset import cmd_offset
 from .curves import OFFSET_METHODS, BSpline, Bezier, Curve
 
@@ -72,9 +73,6 @@ def _info_ends(dr):
 
 
 def cmd_info(args):
-    import warnings
-
-    from ._errors import KerfWarning
     from .drawing import read_drawing
 
     if os.path.splitext(args.file)[1].lower() == ".json":
@@ -115,11 +113,7 @@ def cmd_info(args):
                 else:
                     print(f"      cusp-free offsets for {_fmt(r['d_neg'])} < d < {_fmt(r['d_pos'])} "
                           "(d > 0: right of travel)")
-    said = set()
-    for w in caught:
-        if str(w.message) not in said:
-            said.add(str(w.message))
-            print(f"  ** warning: {w.message} **")
+    say_warnings(caught)
     _info_layers(dr)
     _info_ends(dr)
     return 0
@@ -293,13 +287,23 @@ def cmd_split(args):
 
 
 def cmd_surface_offset(args):
-    from .surfaces import Surface, export_mesh, offset_surface
+    from .surfaces import Surface
 
     items = kio.load(args.file)
     if len(items) != 1 or not isinstance(items[0], Surface):
         raise kio.FormatError(f"{args.file}: expected one surface ({{\"surface\": ...}})")
     s = items[0]
     ext = os.path.splitext(args.output)[1].lower()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", KerfWarning)
+        status = _surface_offset(args, s, ext)
+    # (exit 3: written, but the tolerance was missed, as for kerf offset)
+    return 3 if say_warnings(caught) and status == 0 else status
+
+
+def _surface_offset(args, s, ext):
+    from .surfaces import export_mesh, offset_surface
+
     try:
         r = s.curvature_range()
         print(f"{args.file}: {s!r}; cusp-free offsets for {_fmt(r['d_neg'])} < d < {_fmt(r['d_pos'])}")
@@ -310,7 +314,8 @@ def cmd_surface_offset(args):
                   f"error {err:.3g} (tol {args.tol:g}) -> {args.output}")
         elif ext in (".obj", ".ply", ".off", ".stl"):
             m = export_mesh(s, args.d, args.tol, args.output)
-            print(f"  mesh: {len(m['vertices'])} vertices, {len(m['triangles'])} triangles, chordal error "
+            nv, nt = m["written"]
+            print(f"  mesh: {nv} vertices, {nt} triangles written, chordal error "
                   f"{m['error']:.3g} (tol {args.tol:g}) -> {args.output}")
         else:
             raise kio.FormatError(f"{args.output}: unknown output format {ext!r} (.json, .obj, .ply, .off, .stl)")

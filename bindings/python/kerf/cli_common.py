@@ -109,3 +109,18 @@ def _read(args):
     if msg:
         print(f"  ** warning: {msg} **")
     return dr
+
+
+def say_warnings(caught):
+    """Each kerf warning of a catch_warnings(record=True) list once, as one
+    plain line (no source line, no category); whether one of them said the
+    tolerance was missed."""
+    from ._errors import KerfWarning, ToleranceWarning
+
+    said, missed = set(), False
+    for w in caught:
+        if issubclass(w.category, KerfWarning) and str(w.message) not in said:
+            said.add(str(w.message))
+            missed = missed or issubclass(w.category, ToleranceWarning)
+            print(f"  ** warning: {w.message} **")
+    return missed

@@ -12,7 +12,7 @@ import sys
 import numpy as np
 
 from . import io as kio
-from .cli_common import _fmt, _progress, _read
+from .cli_common import _fmt, _progress, _read, say_warnings
 
 def _close_for_filling(dr):
     """Open chains closed by a line back to their start, as SVG fills open
@@ -266,7 +266,7 @@ def cmd_offset(args):
 def _offset(args):
     import warnings
 
-    from ._errors import KerfWarning, ToleranceWarning
+    from ._errors import KerfWarning
 
     ext = _output_ext(args)
     _check_output_path(args.output)
@@ -302,12 +302,7 @@ def _offset(args):
             results, layer_of = _offset_raw(args, chains), list(dr.layers)
         else:
             results, layer_of = _offset_trimmed(args, dr)
-    said, missed = set(), False
-    for w in caught:
-        if issubclass(w.category, KerfWarning) and str(w.message) not in said:
-            said.add(str(w.message))
-            missed = missed or issubclass(w.category, ToleranceWarning)
-            print(f"  ** warning: {w.message} **")
+    missed = say_warnings(caught)
     results, passes, shift, notes = _placed(args, results, passes, gopts is not None)
     if gopts is not None:
         from . import __version__

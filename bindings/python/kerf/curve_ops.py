@@ -1,5 +1,5 @@
 """Plain geometry on the control points of Bézier chains, for kerf.Curve:
-signed area, affine maps, flattening to a polyline, and an SVG picture.
+affine maps, flattening to a polyline, and an SVG picture.
 
 Everything here works on (points, weights) pairs -- points of shape
 (count, dim), weights of shape (count,) or None -- and imports nothing of
@@ -12,61 +12,9 @@ import math
 
 import numpy as np
 
-# Gauss-Legendre nodes for the area of a rational segment, 8 per quarter of
-# it as the kernel's loop areas use: N / w^2 of a conic arc's weights to
-# rounding (an integral segment's area is summed exactly instead)
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
 # Flattening depth: 2^30 pieces of a segment at most (a tolerance 1e-9 of a
 # 1 m curve needs about 2^15)
 _FLAT_DEPTH = 30
-
-
-def _binom_row(n):
-    row = [1.0]
-    for k in range(n):
-        row.append(row[-1] * (n - k) / (k + 1))
-    return np.array(row)
-
-
-def segment_area(points, weights, origin):
-    """(1/2) int (x y' - y x') dt of one planar segment, x and y taken from
-    origin: exact for an integral segment (Bernstein products), by
-    composite Gauss-Legendre for a rational one."""
-    P = np.asarray(points, dtype=np.float64)[:, :2] - origin
-    n = len(P) - 1
-    if n < 1:
-        return 0.0
-    if weights is None:
-        # y' = n sum_j (y_{j+1} - y_j) B_j^{n-1}; int B_i^n B_j^{n-1} = C(n,i) C(n-1,j) / (2n C(2n-1,i+j))
-        bn, bn1, b2 = _binom_row(n), _binom_row(n - 1), _binom_row(2 * n - 1)
-        D = np.diff(P, axis=0)
-        i, j = np.meshgrid(np.arange(n + 1), np.arange(n), indexing="ij")
-        integral = bn[i] * bn1[j] / (2.0 * n * b2[i + j])
-        cross = P[i, 0] * D[j, 1] - P[i, 1] * D[j, 0]
-        return float(0.5 * n * np.sum(integral * cross))
-    w = np.asarray(weights, dtype=np.float64)
-    total = 0.0
-    for q in range(4):
-        t = (q + 0.5 * (_GL_X + 1.0)) / 4.0
-        p, dp = _rational_point_deriv(P, w, t)
-        total += float(np.sum(_GL_W / 8.0 * (p[:, 0] * dp[:, 1] - p[:, 1] * dp[:, 0]))) * 0.5
-    return total
-
-
-def _bernstein(n, t):
-    t = np.asarray(t)[:, None]
-    k = np.arange(n + 1)[None, :]
-    return _binom_row(n)[None, :] * t**k * (1.0 - t) ** (n - k)
-
-
-def _rational_point_deriv(P, w, t):
-    n = len(P) - 1
-    B = _bernstein(n, t)
-    dB = n * (np.pad(_bernstein(n - 1, t), ((0, 0), (1, 0))) - np.pad(_bernstein(n - 1, t), ((0, 0), (0, 1))))
-    W, dW = B @ w, dB @ w
-    A, dA = B @ (P * w[:, None]), dB @ (P * w[:, None])
-    p = A / W[:, None]
-    return p, (dA - p * dW[:, None]) / W[:, None]
 
 
 def affine_matrix(matrix, dim):

@@ -133,6 +133,10 @@ class Bezier:
         lp, lw, rp, rw = _kerf.bezier_split(self.points, self.weights, float(t))
         return Bezier(lp, lw), Bezier(rp, rw)
 
+    def reversed(self) -> "Bezier":
+        """The same segment traversed the other way (t -> 1 - t)."""
+        return Bezier(self.points[::-1].copy(), None if self.weights is None else self.weights[::-1].copy())
+
     def subsegment(self, a: float, b: float) -> "Bezier":
         """The piece over [a, b], reparametrised to [0, 1]."""
         p, w = _kerf.bezier_subsegment(self.points, self.weights, float(a), float(b))
@@ -337,8 +341,7 @@ class Curve:
     def reversed(self) -> "Curve":
         """The same curve traversed the other way, over the same parameter
         range (t -> lo + hi - t)."""
-        segs = [Bezier(s.points[::-1].copy(), None if s.weights is None else s.weights[::-1].copy())
-                for s in reversed(self.segments)]
+        segs = [s.reversed() for s in reversed(self.segments)]
         lo, hi = self.domain
         return Curve(segs, self.closed, (lo + hi) - self.params[::-1])
 
@@ -347,12 +350,7 @@ class Curve:
         """The signed area a closed planar curve bounds: > 0 counter-clockwise
         (y up), < 0 clockwise; a figure eight gives the sum of its lobes'
         signed areas.  Exact for integral segments."""
-        from ._errors import InvalidArgumentError
-
-        if not self.closed or self.dim != 2:
-            raise InvalidArgumentError("area: the curve must be closed and planar", -2, 1, -1)
-        origin = self.segments[0].points[0]
-        return sum(ops.segment_area(s.points, s.weights, origin) for s in self.segments)
+        return float(_kerf.curve_area(*self._abi()))
 
     @property
     def orientation(self) -> int:

@@ -127,7 +127,7 @@ def _oriented(loops, d, direction):
     want_left = direction == "conventional"
     if material_left == want_left:
         return list(loops)
-    return [reversed_curve(c) for c in loops]
+    return [c.reversed() for c in loops]
 
 
 def _start_frame(prims, end=False):
@@ -255,10 +255,3 @@ def polyline_moves(curve, tol):
 
     return sum(chords(s, tol) for s in curve.segments)
 
-
-def reversed_curve(c):
-    """The chain traversed the other way."""
-    from .curves import Bezier
-
-    segs = [Bezier(s.points[::-1], None if s.weights is None else s.weights[::-1]) for s in c.segments[::-1]]
-    return Curve(segs, closed=c.closed)

@@ -105,8 +105,10 @@ class Patch:
 
     def self_intersections(self, d: float, step: float = 0.0) -> Any:
         """Self-intersection curves of the offset at d (13.25-13.46): a list
-        of dicts {closed, st, uv, points}: the two pre-image polylines (s, t)
-        and (u, v) and the curve in space."""
+        of dicts {closed, isolated, st, uv, points}: the two pre-image
+        polylines (s, t) and (u, v) and the curve in space; isolated: a
+        point-type self-intersection, a whole pre-image curve (s, t) that
+        meets in one point (the paraboloid of revolution), uv repeating st."""
         return _kerf.patch_self_intersect(self.points, self.weights, float(d), float(step))
 
     def offset_mesh(self, d: float, tol: float, path: Any = None, trim: bool = True, grid: int = 0) -> Any:
@@ -115,7 +117,9 @@ class Patch:
         trim=False: dict of vertices, normals, k_max, k_min, uv, triangles,
         error, grid.  grid = n fixes the n x n grid.  With a path (.obj, .ply,
         .off, .stl) also written through OpenMesh (vertex normals; PLY also
-        the curvatures)."""
+        the curvatures), and "written" holds the (vertices, triangles) counts
+        in the file (None without a path); a mesh that is not manifold is
+        not written (kerf.DegenerateError)."""
         return _kerf.patch_offset_mesh(self.points, self.weights, float(d), float(tol),
                                        "" if path is None else str(path), bool(trim), _count(grid, "grid", 0, U32))
 
@@ -335,9 +339,13 @@ def export_mesh(surface: Union["Patch", "Surface"], d: float, tol: float, path: 
                 trim: bool = True) -> Dict[str, Any]:
     """Triangulate the offset within the chordal tolerance tol (every patch
     of a Surface, welded: watertight where the offset is closed) and write it
-    through OpenMesh (.obj, .ply, .off, .stl); returns the mesh dict."""
+    through OpenMesh (.obj, .ply, .off, .stl); returns the mesh dict, with
+    "written": the (vertices, triangles) counts in the file.  A mesh that is
+    not manifold (an edge of more than two triangles, a vertex where
+    OpenMesh cannot link the faces) is not written: kerf.DegenerateError
+    names the first triangle at fault, and no file is left behind."""
     if isinstance(surface, Patch):
         return surface.offset_mesh(d, tol, path, trim=trim)
     m = surface.offset_mesh(d, tol, trim=trim)
-    _kerf.mesh_write(m["vertices"], m["normals"], m["k_max"], m["k_min"], m["triangles"], str(path))
+    m["written"] = _kerf.mesh_write(m["vertices"], m["normals"], m["k_max"], m["k_min"], m["triangles"], str(path))
     return m

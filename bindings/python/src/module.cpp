@@ -17,6 +17,7 @@
 #endif
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -657,6 +658,16 @@ int32_t curve_continuity(const py::list &segments, bool closed, const py::object
     return g;
 }
 
+double curve_area(const py::list &segments, bool closed, const py::object &params)
+{
+    CurveHandle in;
+    make_curve(segments, closed, params, in, "area");
+    kerf_report rep = KERF_REPORT_INIT;
+    double a = 0.0;
+    check(kerf_curve_area(in.c, &a, &rep), rep);
+    return a;
+}
+
 py::tuple curve_to_nurbs(const py::list &segments, bool closed, const py::object &params, double tol,
                          double angle_tol)
 {
@@ -1043,17 +1054,26 @@ py::tuple patch_offset_approx(const py::object &points, const py::object &weight
     return out;
 }
 
-// Write a mesh through the OpenMesh exporter, or say that it was not built.
-void write_mesh_data(const kerf_mesh_data &md, const std::string &path)
+// Write a mesh through the OpenMesh exporter, or say that it was not built:
+// (vertices, triangles) written.  A mesh that is not manifold is written not
+// at all (kerf.DegenerateError), never as a smaller file.
+py::tuple write_mesh_data(const kerf_mesh_data &md, const std::string &path)
 {
 #ifdef KERF_HAVE_OPENMESH
     std::string err;
+    kerf_om::Written w;
     bool ok;
     {
         py::gil_scoped_release nogil;
-        ok = kerf_om::write(md, path, &err);
+        ok = kerf_om::write(md, path, &err, &w);
+    }
+    if (!ok && w.not_manifold) {
+        kerf_report rep = KERF_REPORT_INIT;
+        std::snprintf(rep.message, sizeof rep.message, "%s", err.c_str());
+        check(KERF_ERR_DEGENERATE, rep);
     }
     if (!ok) throw py::value_error(err);
+    return py::make_tuple((int64_t)w.vertices, (int64_t)w.triangles);
 #else
     (void)md;
     (void)path;
@@ -1080,7 +1100,8 @@ py::dict patch_offset_mesh(const py::object &points, const py::object &weights, 
     if (st < 0) check(st, rep);
     kerf_mesh_data md;
     kerf_mesh_get(m, &md, nullptr);
-    if (!path.empty()) write_mesh_data(md, path);
+    py::object written = py::none();
+    if (!path.empty()) written = write_mesh_data(md, path);
     py::ssize_t nv = (py::ssize_t)md.vertex_count, nt = (py::ssize_t)md.triangle_count;
     Arr V = new_array({nv, 3}), N = new_array({nv, 3}), K1 = new_array({nv}), K2 = new_array({nv}), UV = new_array({nv, 2});
     std::memcpy(V.mutable_data(), md.vertices, (size_t)nv * 3 * sizeof(double));
@@ -1099,13 +1120,14 @@ py::dict patch_offset_mesh(const py::object &points, const py::object &weights, 
     out["triangles"] = T;
     out["error"] = rep.residual;
     out["grid"] = (int64_t)rep.iterations;
+    out["written"] = written;
     if (st > 0) check(st, rep);
     return out;
 }
 
 // Write mesh arrays (e.g. several patches' meshes welded in Python) through the exporter.
-void mesh_write(const py::object &vertices, const py::object &normals, const py::object &k_max,
-                const py::object &k_min, const py::object &triangles, const std::string &path)
+py::tuple mesh_write(const py::object &vertices, const py::object &normals, const py::object &k_max,
+                     const py::object &k_min, const py::object &triangles, const std::string &path)
 {
     Arr V = Arr::ensure(vertices), N = Arr::ensure(normals), K1 = Arr::ensure(k_max), K2 = Arr::ensure(k_min);
     auto T = py::array_t<uint32_t, py::array::c_style | py::array::forcecast>::ensure(triangles);
@@ -1126,7 +1148,7 @@ void mesh_write(const py::object &vertices, const py::object &normals, const py:
     md.k_min = K2.data();
     md.uv = nullptr;
     md.triangles = T.data();
-    write_mesh_data(md, path);
+    return write_mesh_data(md, path);
 }
 
 bool have_mesh_exporter()
@@ -1160,6 +1182,7 @@ py::list patch_self_intersect(const py::object &points, const py::object &weight
         }
         py::dict c;
         c["closed"] = pts[k].closed != 0;
+        c["isolated"] = pts[k].isolated != 0;
         c["st"] = st2;
         c["uv"] = uv;
         c["points"] = xyz;
@@ -1431,6 +1454,8 @@ PYBIND11_MODULE(_kerf, m)
     m.def("curve_continuity", &curve_continuity, py::arg("segments"), py::arg("closed"), py::arg("params"),
           py::arg("joint"), py::arg("tol") = 1e-9, py::arg("angle_tol") = 1e-9,
           "Continuity class of a joint: -1 gap, 0 G0, 1 G1, 2 G2.");
+    m.def("curve_area", &curve_area, py::arg("segments"), py::arg("closed"), py::arg("params"),
+          "Signed area of a closed planar chain (counter-clockwise > 0).");
     m.def("curve_to_nurbs", &curve_to_nurbs, py::arg("segments"), py::arg("closed"), py::arg("params"),
           py::arg("tol") = 1e-9, py::arg("angle_tol") = 1e-9,
           "One clamped NURBS with multiplicity p-1 at G1 joints: (degree, points, weights, knots).");
@@ -1456,7 +1481,9 @@ PYBIND11_MODULE(_kerf, m)
           "Triangulate the exact offset within a chordal tol (self-intersected regions cut away unless trim=False); "
           "with a path, also write it through OpenMesh.");
     m.def("mesh_write", &mesh_write, py::arg("vertices"), py::arg("normals"), py::arg("k_max"), py::arg("k_min"),
-          py::arg("triangles"), py::arg("path"), "Write mesh arrays through the OpenMesh exporter.");
+          py::arg("triangles"), py::arg("path"),
+          "Write mesh arrays through the OpenMesh exporter: (vertices, triangles) written; DegenerateError, "
+          "nothing written, for a mesh that is not manifold.");
     m.def("have_mesh_exporter", &have_mesh_exporter, "Whether the OpenMesh exporter was built in.");
     m.def("patch_self_intersect", &patch_self_intersect, py::arg("points"), py::arg("weights"), py::arg("d"),
           py::arg("step") = 0.0,

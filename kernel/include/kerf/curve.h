@@ -70,6 +70,16 @@ KERF_API int kerf_curve_is_closed(const kerf_curve *curve);
 KERF_API int kerf_curve_is_rational(const kerf_curve *curve);
 
 /**
+ * Signed area a closed planar chain bounds (counter-clockwise > 0, y up):
+ * the integral of (x y' - y x')/2, exact (closed form) over integral
+ * segments, by Gauss-Legendre quadrature over rational ones; a figure
+ * eight gives the sum of its lobes' signed areas.  *area receives 0 on
+ * failure.
+ *   KERF_ERR_INVALID  the curve is open or not planar (dim != 2)
+ */
+KERF_API kerf_status kerf_curve_area(const kerf_curve *curve, double *area, kerf_report *report);
+
+/**
  * View of segment i; the pointers stay valid until the curve is freed.
  * weights is NULL for an integral segment.  Optional a, b receive the
  * segment's parameter interval.  KERF_ERR_DOMAIN if i >= segment count.
