@@ -1639,6 +1639,12 @@ kerf_status kerf_bspline_surface_offset_approx(const kerf_bspline_surface *surfa
 #define KERF_MESH_MAX_GRID 1024u
 /* The adaptive mesh starts from this grid and splits triangles from there. */
 #define KERF_MESH_START_GRID 4u
+/* An edge's end nearer than this many tol (in space) to where the cut
+ * crosses the edge is taken as on the cut (mb_mark_on): it trades moving
+ * the cut by up to 0.1 tol for no sliver at it (crossings a rounding away
+ * from a vertex gave triangles of zero area: 588 below 1e-12 tol^2 in the
+ * test "the cut makes no sliver" without it, none with it). */
+#define KERF_MESH_CUT_SNAP 0.1
 
 struct kerf_mesh {
     const kerf_allocator *alloc;
@@ -1715,6 +1721,9 @@ typedef struct {
     long *hash;
     size_t hcap;
     int degenerate; /* a vertex without a normal was asked for */
+    signed char *inside; /* per vertex: in a region the cut removes (1), not (0), not known yet (-1) */
+    size_t ninside;
+    double snap; /* an edge's end nearer than this (in space) to its crossing is on the cut (mb_mark_on) */
 } mbuild;
 
 static size_t mb_key(double u, double v)
@@ -1817,15 +1826,24 @@ static int mb_tri(mbuild *m, long a, long b, long c)
 typedef struct {
     double *xy; /* 2 per point */
     size_t *start, n, np;
+    unsigned char *first; /* per loop: 1 where a curve's loops begin (a closed curve has two: an annulus) */
     kerf_status warn; /* the search's warning (it stopped early), else KERF_OK */
 } polys;
 
+/* Whether (u, v) lies in a region the cut removes: inside the region of
+ * some curve (the union: swallowtails of different curves overlap), each
+ * curve's region by the parity of its loops (a closed curve's two loops
+ * bound an annulus). */
 static int inside_polys(const polys *P, double u, double v)
 {
     size_t k, i;
     int in = 0;
     for (k = 0; k < P->n; ++k) {
         size_t a = P->start[k], b = P->start[k + 1];
+        if (P->first[k]) {
+            if (in) return 1;
+            in = 0;
+        }
         for (i = a; i < b; ++i) {
             const double *p = P->xy + 2 * i, *q = P->xy + 2 * (i + 1 < b ? i + 1 : a);
             if ((p[1] > v) != (q[1] > v) && u < p[0] + (v - p[1]) * (q[0] - p[0]) / (q[1] - p[1])) in = !in;
@@ -1863,33 +1881,195 @@ static int polys_cross_tri(const polys *P, const double *t)
     return 0;
 }
 
-/* Emit triangle (a, b, c) (vertex indices), cut by the polygons. */
-static int mb_cut(mbuild *m, const polys *P, long a, long b, long c, unsigned depth)
+/* The crossings of segment p-q with the polygons' edges: how many, and at
+ * *t (when not NULL) the parameter along p-q of the one nearest to the end
+ * `from` (0: p, 1: q). */
+static size_t seg_crossings(const polys *P, const double *p, const double *q, int from, double *t)
 {
-    double t[6];
-    int ia, ib, ic;
-    long ab, bc, ca;
-    t[0] = m->uv[2 * a];
-    t[1] = m->uv[2 * a + 1];
-    t[2] = m->uv[2 * b];
-    t[3] = m->uv[2 * b + 1];
-    t[4] = m->uv[2 * c];
-    t[5] = m->uv[2 * c + 1];
-    if (!P || P->n == 0) return mb_tri(m, a, b, c);
-    ia = inside_polys(P, t[0], t[1]);
-    ib = inside_polys(P, t[2], t[3]);
-    ic = inside_polys(P, t[4], t[5]);
-    if (ia == ib && ib == ic && !polys_cross_tri(P, t)) return ia ? 0 : mb_tri(m, a, b, c);
-    if (depth == 0)
-        return inside_polys(P, (t[0] + t[2] + t[4]) / 3, (t[1] + t[3] + t[5]) / 3) ? 0 : mb_tri(m, a, b, c);
-    ab = mb_vertex(m, 0.5 * (t[0] + t[2]), 0.5 * (t[1] + t[3]));
-    bc = mb_vertex(m, 0.5 * (t[2] + t[4]), 0.5 * (t[3] + t[5]));
-    ca = mb_vertex(m, 0.5 * (t[4] + t[0]), 0.5 * (t[5] + t[1]));
-    if (ab < 0 || bc < 0 || ca < 0) return -1;
-    if (mb_cut(m, P, a, ab, ca, depth - 1) || mb_cut(m, P, ab, b, bc, depth - 1) ||
-        mb_cut(m, P, ca, bc, c, depth - 1) || mb_cut(m, P, ab, bc, ca, depth - 1))
-        return -1;
+    double lo0 = fmin(p[0], q[0]), hi0 = fmax(p[0], q[0]), lo1 = fmin(p[1], q[1]), hi1 = fmax(p[1], q[1]);
+    double best = HUGE_VAL;
+    size_t k, i, cnt = 0;
+    for (k = 0; k < P->n; ++k) {
+        size_t s0 = P->start[k], s1 = P->start[k + 1];
+        for (i = s0; i < s1; ++i) {
+            const double *c = P->xy + 2 * i, *e = P->xy + 2 * (i + 1 < s1 ? i + 1 : s0);
+            double r[2], w[2], den, tt;
+            if (fmax(c[0], e[0]) < lo0 || fmin(c[0], e[0]) > hi0 || fmax(c[1], e[1]) < lo1 || fmin(c[1], e[1]) > hi1)
+                continue;
+            if (!seg_cross(p, q, c, e)) continue;
+            ++cnt;
+            /* p + tt (q - p) on the line c-e */
+            r[0] = q[0] - p[0];
+            r[1] = q[1] - p[1];
+            w[0] = e[0] - c[0];
+            w[1] = e[1] - c[1];
+            den = r[0] * w[1] - r[1] * w[0];
+            if (den == 0.0) continue;
+            tt = ((c[0] - p[0]) * w[1] - (c[1] - p[1]) * w[0]) / den;
+            tt = tt < 0 ? 0 : (tt > 1 ? 1 : tt);
+            if ((from ? 1.0 - tt : tt) < best) best = from ? 1.0 - tt : tt;
+        }
+    }
+    if (t && cnt) *t = from ? 1.0 - best : best;
+    return cnt;
+}
+
+/* Vertex i's side of the cut (cached per vertex): bit 0 set in a region the
+ * cut removes, bit 1 set "on" the cut (mb_mark_on); -1 out of memory. */
+static int mb_side(mbuild *m, const polys *P, long i)
+{
+    if ((size_t)i >= m->ninside) {
+        size_t nc = m->nv > 2 * m->ninside ? m->nv : 2 * m->ninside + 1024, k;
+        signed char *n = (signed char *)kerf__enlarge(m->a, m->inside, m->ninside, nc, 1);
+        if (!n) return -1;
+        for (k = m->ninside; k < nc; ++k) n[k] = -1;
+        m->inside = n;
+        m->ninside = nc;
+    }
+    if (m->inside[i] < 0) m->inside[i] = (signed char)inside_polys(P, m->uv[2 * i], m->uv[2 * i + 1]);
+    return m->inside[i];
+}
+
+/* Where edge lo-hi (lo < hi), whose ends lie on either side, meets the cut:
+ * the parameter from lo to hi, on the polygon edge nearest to the outside
+ * end, computed from the ends in index order so that both triangles of the
+ * edge get the same bits. */
+static double mb_edge_t(const mbuild *m, const polys *P, long lo, long hi, int out_is_hi)
+{
+    double t = 0.5;
+    if (!seg_crossings(P, m->uv + 2 * lo, m->uv + 2 * hi, out_is_hi, &t))
+        t = 0.5; /* (the ends' sides differ by rounding at a polygon vertex) */
+    return t;
+}
+
+/* The first pass of the cut: an end of a crossed edge nearer than m->snap
+ * (in space) to the crossing is "on" the cut, so that no piece thinner than
+ * snap is made.  Vertices are marked rather than crossings moved onto
+ * them: a crossing moved onto a vertex from only some of its edges can
+ * leave the vertex's kept triangles in two fans. */
+static int mb_mark_on(mbuild *m, const polys *P, long a, long b)
+{
+    long lo = a < b ? a : b, hi = a < b ? b : a;
+    int slo = mb_side(m, P, lo), shi = mb_side(m, P, hi);
+    const double *A, *B;
+    double t, L;
+    if (slo < 0 || shi < 0) return -1;
+    if ((slo & 1) == (shi & 1)) return 0;
+    t = mb_edge_t(m, P, lo, hi, !(shi & 1));
+    A = m->xyz + 3 * lo;
+    B = m->xyz + 3 * hi;
+    L = sqrt((B[0] - A[0]) * (B[0] - A[0]) + (B[1] - A[1]) * (B[1] - A[1]) + (B[2] - A[2]) * (B[2] - A[2]));
+    if (t * L <= m->snap) m->inside[lo] |= 2;
+    if ((1.0 - t) * L <= m->snap) m->inside[hi] |= 2;
     return 0;
+}
+
+/* A piece of a cut triangle: the polygon p[0..n) (3 or 4 vertices, in the
+ * triangle's order), a quadrilateral split along its shorter diagonal. */
+static int mb_piece(mbuild *m, const long *p, size_t n)
+{
+    const double *P1, *P2, *P3, *P4;
+    double d13 = 0, d24 = 0;
+    int q;
+    if (n < 3) return 0;
+    if (n == 3) return mb_tri(m, p[0], p[1], p[2]);
+    P1 = m->xyz + 3 * p[0];
+    P2 = m->xyz + 3 * p[1];
+    P3 = m->xyz + 3 * p[2];
+    P4 = m->xyz + 3 * p[3];
+    for (q = 0; q < 3; ++q) {
+        d13 += (P1[q] - P3[q]) * (P1[q] - P3[q]);
+        d24 += (P2[q] - P4[q]) * (P2[q] - P4[q]);
+    }
+    if (d13 <= d24) return mb_tri(m, p[0], p[1], p[2]) || mb_tri(m, p[0], p[2], p[3]) ? -1 : 0;
+    return mb_tri(m, p[0], p[1], p[3]) || mb_tri(m, p[1], p[2], p[3]) ? -1 : 0;
+}
+
+/* Emit triangle (a, b, c) (vertex indices, counter-clockwise), cut by the
+ * polygons (after mb_mark_on over every triangle): its part outside them,
+ * the polygon of its vertices outside or on the cut, in order, with the
+ * crossings of its edges from an outside to an inside vertex between them
+ * (marching triangles: neighbours share each edge's crossing, so the cut
+ * mesh is conforming, and the vertices on the cut belong to the kept
+ * part).  A triangle with all three vertices on the cut is kept where its
+ * centroid is outside. */
+static int mb_clip(mbuild *m, const polys *P, long a, long b, long c)
+{
+    long v[3] = { a, b, c }, poly[6];
+    int sd[3], k, nout = 0, nin = 0;
+    size_t n = 0;
+    if (!P || P->n == 0) return mb_tri(m, a, b, c);
+    for (k = 0; k < 3; ++k) {
+        int s0 = mb_side(m, P, v[k]);
+        if (s0 < 0) return -1;
+        sd[k] = (s0 & 2) ? 2 : (s0 & 1); /* 0 outside, 1 inside, 2 on the cut */
+        nout += sd[k] == 0;
+        nin += sd[k] == 1;
+    }
+    if (nin == 0 && nout > 0) return mb_tri(m, a, b, c);
+    if (nout == 0) {
+        if (nin > 0) return 0;
+        return inside_polys(P, (m->uv[2 * a] + m->uv[2 * b] + m->uv[2 * c]) / 3,
+                            (m->uv[2 * a + 1] + m->uv[2 * b + 1] + m->uv[2 * c + 1]) / 3)
+                   ? 0
+                   : mb_tri(m, a, b, c);
+    }
+    for (k = 0; k < 3; ++k) {
+        int e = (k + 1) % 3;
+        if (sd[k] != 1) poly[n++] = v[k];
+        if (sd[k] + sd[e] == 1) { /* one outside, one inside */
+            long lo = v[k] < v[e] ? v[k] : v[e], hi = v[k] < v[e] ? v[e] : v[k], x;
+            double t = mb_edge_t(m, P, lo, hi, sd[hi == v[k] ? k : e] == 0);
+            x = mb_vertex(m, m->uv[2 * lo] + t * (m->uv[2 * hi] - m->uv[2 * lo]),
+                          m->uv[2 * lo + 1] + t * (m->uv[2 * hi + 1] - m->uv[2 * lo + 1]));
+            if (x < 0) return -1;
+            poly[n++] = x;
+        }
+    }
+    return mb_piece(m, poly, n);
+}
+
+/* Whether the cut crosses triangle (a, b, c) simply enough for mb_clip:
+ * each edge at most once, and where the polygons turn inside it, within
+ * tol (in space) of the chord mb_clip puts between the two crossings.
+ * 1 simple, 0 not, -1 no normal at a point evaluated. */
+static int cut_simple(const mbuild *m, const polys *P, long a, long b, long c, double tol)
+{
+    const double *t[3] = { m->uv + 2 * a, m->uv + 2 * b, m->uv + 2 * c };
+    double X[2][2], OX[2][3];
+    size_t k, i, e, nx = 0;
+    int have = 0;
+    for (e = 0; e < 3; ++e) {
+        double u;
+        size_t n = seg_crossings(P, t[e], t[(e + 1) % 3], 0, &u);
+        if (n > 1) return 0;
+        if (n == 1) {
+            if (nx == 2) return 0;
+            X[nx][0] = t[e][0] + u * (t[(e + 1) % 3][0] - t[e][0]);
+            X[nx][1] = t[e][1] + u * (t[(e + 1) % 3][1] - t[e][1]);
+            ++nx;
+        }
+    }
+    if (nx == 1) return 0; /* (a polygon vertex on an edge: split it away) */
+    for (k = 0; k < P->n; ++k)
+        for (i = P->start[k]; i < P->start[k + 1]; ++i) {
+            const double *q = P->xy + 2 * i;
+            double d0 = (t[1][0] - t[0][0]) * (q[1] - t[0][1]) - (t[1][1] - t[0][1]) * (q[0] - t[0][0]);
+            double d1 = (t[2][0] - t[1][0]) * (q[1] - t[1][1]) - (t[2][1] - t[1][1]) * (q[0] - t[1][0]);
+            double d2 = (t[0][0] - t[2][0]) * (q[1] - t[2][1]) - (t[0][1] - t[2][1]) * (q[0] - t[2][0]);
+            double O[3];
+            if (!((d0 > 0 && d1 > 0 && d2 > 0) || (d0 < 0 && d1 < 0 && d2 < 0))) continue;
+            if (nx == 0) return 0; /* a polygon wholly inside: split until it crosses edges */
+            if (!have) {
+                if (offset_pt(m->patch, m->d, X[0][0], X[0][1], OX[0]) != 0 ||
+                    offset_pt(m->patch, m->d, X[1][0], X[1][1], OX[1]) != 0)
+                    return -1;
+                have = 1;
+            }
+            if (offset_pt(m->patch, m->d, q[0], q[1], O) != 0) return -1;
+            if (seg_dist(O, OX[0], OX[1]) > tol) return 0;
+        }
+    return 1;
 }
 
 /* The cut polygons of the offset's self-intersections (curve points at
@@ -1924,14 +2104,19 @@ static kerf_status cut_polys(const kerf_patch *patch, double d, double step, con
     /* each curve: (s, t) forwards, then (u, v) backwards; a closed curve gives two loops */
     P->xy = (double *)kerf__alloc(a, 2 * n * 2 * sizeof(double));
     P->start = (size_t *)kerf__alloc(a, (2 * n + 2) * sizeof(size_t));
-    if (!P->xy || !P->start) {
+    P->first = (unsigned char *)kerf__alloc(a, 2 * n + 2);
+    if (!P->xy || !P->start || !P->first) {
         kerf__free(a, pts);
         return KERF_ERR_NOMEM;
     }
     for (i = 0; i < n;) {
         size_t e = i;
         while (e < n && pts[e].curve == pts[i].curve) ++e;
-        if (e - i >= 2) {
+        /* (an open point-type curve bounds nothing: its pre-images run
+         * there and back along one line, a polygon without inside whose
+         * every crossing is double -- the torus offset through its axis) */
+        if (e - i >= 2 && !(pts[i].isolated && !pts[i].closed)) {
+            P->first[P->n] = 1;
             P->start[P->n++] = np;
             for (k = i; k < e; ++k) {
                 P->xy[2 * np] = pts[k].s;
@@ -1940,7 +2125,10 @@ static kerf_status cut_polys(const kerf_patch *patch, double d, double step, con
             }
             /* an isolated (point-type) curve bounds its region alone: (u, v) repeats (s, t) */
             if (!pts[i].isolated) {
-                if (pts[i].closed) P->start[P->n++] = np;
+                if (pts[i].closed) {
+                    P->first[P->n] = 0;
+                    P->start[P->n++] = np;
+                }
                 for (k = e; k-- > i;) {
                     P->xy[2 * np] = pts[k].u;
                     P->xy[2 * np + 1] = pts[k].v;
@@ -2002,20 +2190,24 @@ static int tri_error(const mbuild *m, long a, long b, long c, double *err)
 /* Split triangles until their chordal error is at most tol (or depth runs
  * out); leaves collected.  Returns 0, -1 memory, -2 no normal. */
 static int adapt(mbuild *m, leaves *L, const polys *P, double tol, long a, long b, long c, unsigned depth,
-                 unsigned level, double *worst, unsigned *deepest)
+                 unsigned cdepth, unsigned level, double *worst, unsigned *deepest)
 {
     double e;
     long ab, bc, ca;
     const double *ua, *ub, *uc;
+    int simple = 1;
     if (P && P->n) {
         /* wholly inside a region the cut removes: no need to refine it */
         double t[6] = { m->uv[2 * a], m->uv[2 * a + 1], m->uv[2 * b], m->uv[2 * b + 1], m->uv[2 * c], m->uv[2 * c + 1] };
         if (inside_polys(P, t[0], t[1]) && inside_polys(P, t[2], t[3]) && inside_polys(P, t[4], t[5]) &&
             !polys_cross_tri(P, t))
             return 0;
+        /* where the cut crosses it, split until mb_clip's chord follows the cut within tol */
+        simple = cut_simple(m, P, a, b, c, tol);
+        if (simple < 0) return -2;
     }
     if (tri_error(m, a, b, c, &e) != 0) return -2;
-    if (e <= tol || depth == 0) {
+    if ((e <= tol || depth == 0) && (simple || cdepth == 0)) {
         if (e > *worst) *worst = e;
         if (level > *deepest) *deepest = level;
         return leaf_push(m->a, L, a, b, c);
@@ -2035,10 +2227,11 @@ static int adapt(mbuild *m, leaves *L, const polys *P, double tol, long a, long 
     if (ca < 0) return m->degenerate ? -2 : -1;
     {
         int r;
-        if ((r = adapt(m, L, P, tol, a, ab, ca, depth - 1, level + 1, worst, deepest)) != 0) return r;
-        if ((r = adapt(m, L, P, tol, ab, b, bc, depth - 1, level + 1, worst, deepest)) != 0) return r;
-        if ((r = adapt(m, L, P, tol, ca, bc, c, depth - 1, level + 1, worst, deepest)) != 0) return r;
-        return adapt(m, L, P, tol, ab, bc, ca, depth - 1, level + 1, worst, deepest);
+        unsigned dn = depth ? depth - 1 : 0, cn = cdepth ? cdepth - 1 : 0;
+        if ((r = adapt(m, L, P, tol, a, ab, ca, dn, cn, level + 1, worst, deepest)) != 0) return r;
+        if ((r = adapt(m, L, P, tol, ab, b, bc, dn, cn, level + 1, worst, deepest)) != 0) return r;
+        if ((r = adapt(m, L, P, tol, ca, bc, c, dn, cn, level + 1, worst, deepest)) != 0) return r;
+        return adapt(m, L, P, tol, ab, bc, ca, dn, cn, level + 1, worst, deepest);
     }
 }
 
@@ -2087,6 +2280,7 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
     mb.a = alloc;
     mb.patch = patch;
     mb.d = d;
+    mb.snap = KERF_MESH_CUT_SNAP * tol;
     memset(&P, 0, sizeof P);
     memset(&L, 0, sizeof L);
     n = o.grid ? o.grid : KERF_MESH_START_GRID;
@@ -2113,8 +2307,11 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
         for (i = 0; i < n; ++i)
             for (j = 0; j < n; ++j) {
                 long a = (long)(i * (n + 1) + j), b = (long)((i + 1) * (n + 1) + j), c = b + 1, e = a + 1;
-                int r = adapt(&mb, &L, o.trim ? &P : NULL, o.grid ? HUGE_VAL : tol, a, b, c, depth, 0, &err, &deepest);
-                if (r == 0) r = adapt(&mb, &L, o.trim ? &P : NULL, o.grid ? HUGE_VAL : tol, a, c, e, depth, 0, &err, &deepest);
+                int r = adapt(&mb, &L, o.trim ? &P : NULL, o.grid ? HUGE_VAL : tol, a, b, c, depth, depth + o.refine, 0,
+                              &err, &deepest);
+                if (r == 0)
+                    r = adapt(&mb, &L, o.trim ? &P : NULL, o.grid ? HUGE_VAL : tol, a, c, e, depth, depth + o.refine, 0,
+                              &err, &deepest);
                 if (r != 0) {
                     st = r == -2 ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
                     goto fail;
@@ -2135,11 +2332,15 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
         n <<= deepest; /* the finest level used, as a grid size */
     }
     {
-        /* emit the leaves; where a neighbour was split finer, the leaf's edges
+        /* the leaves; where a neighbour was split finer, the leaf's edges
          * carry its vertices: then a fan about the leaf's centroid, so the
-         * mesh has no cracks */
+         * mesh has no cracks.  All of them first, then each cut (mb_clip):
+         * a crossing vertex made before a later leaf's edges were read could
+         * pass for a neighbour's midpoint there */
         size_t k, cap = 4 * ((size_t)1 << 11);
         long *ring = (long *)kerf__alloc(alloc, (3 * cap + 3) * sizeof(long));
+        leaves F;
+        memset(&F, 0, sizeof F);
         if (!ring) {
             st = KERF_ERR_NOMEM;
             goto fail;
@@ -2152,7 +2353,7 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
                 nr = edge_inner(&mb, t3[e], t3[(e + 1) % 3], ring, nr, 3 * cap);
             }
             if (nr == 3) {
-                if (mb_cut(&mb, o.trim ? &P : NULL, t3[0], t3[1], t3[2], o.refine)) st = KERF_ERR_NOMEM;
+                if (leaf_push(alloc, &F, t3[0], t3[1], t3[2])) st = KERF_ERR_NOMEM;
                 continue;
             }
             {
@@ -2164,9 +2365,19 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
                     break;
                 }
                 for (q = 0; q < nr && st >= 0; ++q)
-                    if (mb_cut(&mb, o.trim ? &P : NULL, ring[q], ring[(q + 1) % nr], g, o.refine)) st = KERF_ERR_NOMEM;
+                    if (leaf_push(alloc, &F, ring[q], ring[(q + 1) % nr], g)) st = KERF_ERR_NOMEM;
             }
         }
+        if (o.trim && P.n)
+            for (k = 0; k < F.n && st >= 0; ++k) {
+                size_t e;
+                for (e = 0; e < 3 && st >= 0; ++e)
+                    if (mb_mark_on(&mb, &P, F.t[3 * k + e], F.t[3 * k + (e + 1) % 3])) st = KERF_ERR_NOMEM;
+            }
+        for (k = 0; k < F.n && st >= 0; ++k)
+            if (mb_clip(&mb, o.trim ? &P : NULL, F.t[3 * k], F.t[3 * k + 1], F.t[3 * k + 2]))
+                st = mb.degenerate ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
+        kerf__free(alloc, F.t);
         kerf__free(alloc, ring);
         if (st < 0) goto fail;
     }
@@ -2230,9 +2441,11 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
         }
     }
     kerf__free(alloc, mb.hash);
+    kerf__free(alloc, mb.inside);
     kerf__free(alloc, L.t);
     kerf__free(alloc, P.xy);
     kerf__free(alloc, P.start);
+    kerf__free(alloc, P.first);
     *out = m;
     if (report) {
         report->residual = err;
@@ -2249,9 +2462,11 @@ fail:
     kerf__free(alloc, mb.xyz);
     kerf__free(alloc, mb.tri);
     kerf__free(alloc, mb.hash);
+    kerf__free(alloc, mb.inside);
     kerf__free(alloc, L.t);
     kerf__free(alloc, P.xy);
     kerf__free(alloc, P.start);
+    kerf__free(alloc, P.first);
     kerf_mesh_free(m);
     return kerf__fail(report, st, 1, -1, "meshing failed: %s", kerf_status_str(st));
 }
@@ -2362,6 +2577,41 @@ static int sx_newton(const kerf_patch *p, double d, double *x, double ftol)
         if (sx_eval(p, d, x, F, J) != 0) return -1;
         return sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]) <= ftol ? 0 : -1;
     }
+}
+
+/* Newton on the system with coordinate k of x held where it is (a curve's
+ * end on the domain's boundary stays on it: the free corrector moved it up
+ * to 2e-4 back inside, and the cut's polygon left a sliver of the
+ * swallowtail along the boundary); 0 converged, -1 not (x unchanged). */
+static int sx_newton_pinned(const kerf_patch *p, double d, double *x, int k, double ftol)
+{
+    double y[4];
+    int it, q;
+    memcpy(y, x, sizeof y);
+    for (it = 0; it < KERF_SX_NEWTON; ++it) {
+        double F[3], J[12], A[9], det, dx[3];
+        int c, col[3];
+        if (sx_eval(p, d, y, F, J) != 0) return -1;
+        if (sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]) <= ftol) {
+            memcpy(x, y, sizeof y);
+            return 0;
+        }
+        for (c = 0, q = 0; q < 4; ++q)
+            if (q != k) col[c++] = q;
+        for (q = 0; q < 3; ++q)
+            for (c = 0; c < 3; ++c) A[3 * q + c] = J[4 * q + col[c]];
+        det = det3(A[0], A[1], A[2], A[3], A[4], A[5], A[6], A[7], A[8]);
+        if (!(fabs(det) > 1e-300)) return -1;
+        /* Cramer's rule: A dx = F */
+        dx[0] = det3(F[0], A[1], A[2], F[1], A[4], A[5], F[2], A[7], A[8]) / det;
+        dx[1] = det3(A[0], F[0], A[2], A[3], F[1], A[5], A[6], F[2], A[8]) / det;
+        dx[2] = det3(A[0], A[1], F[0], A[3], A[4], F[1], A[6], A[7], F[2]) / det;
+        for (c = 0; c < 3; ++c) {
+            y[col[c]] -= dx[c];
+            if (y[col[c]] < -1e-12 || y[col[c]] > 1 + 1e-12) return -1;
+        }
+    }
+    return -1;
 }
 
 typedef struct {
@@ -2500,11 +2750,15 @@ static int sx_trace(const kerf_patch *p, double d, const double *x0, double sign
                     }
                 }
                 if (out) {
+                    int pin = -1;
                     for (k = 0; k < 4; ++k) {
                         y[k] = x[k] + lim * h * T[k];
+                        if (y[k] <= 0 || y[k] >= 1) pin = k;
                         y[k] = y[k] < 0 ? 0 : (y[k] > 1 ? 1 : y[k]);
                     }
-                    if (lim * h < 1e-12 || sx_newton(p, d, y, ftol) != 0) return 0;
+                    if (lim * h < 1e-12) return 0;
+                    if (pin < 0 || sx_newton_pinned(p, d, y, pin, ftol) != 0)
+                        if (sx_newton(p, d, y, ftol) != 0) return 0;
                     if (offset_d1(p, d, y[0], y[1], O, Ou, Ov) != 0) return 0;
                     if (sx_push(tmp, y, O, curve) != 0) return -1;
                     return 0;

@@ -8,7 +8,9 @@
 #include "support.hpp"
 
 #include <cmath>
+#include <functional>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -909,6 +911,156 @@ TEST_CASE("the trimmed offset mesh leaves no triangle in the swallowtail", "[sur
         }
         kerf_mesh_free(m);
     }
+}
+
+namespace {
+
+// The mesh's defects an exporter or a solid modeller refuses: edges of more
+// than two triangles or twice in one direction, T-junctions (a vertex at
+// the middle of another triangle's free edge), vertices where the
+// triangles form more than one fan, triangles of zero area.
+struct Defects {
+    size_t bad_edges = 0, tjunctions = 0, pinched = 0, zero_area = 0;
+};
+
+Defects mesh_defects(const kerf_mesh_data &md)
+{
+    Defects df;
+    std::map<std::pair<uint32_t, uint32_t>, int> dir;
+    for (size_t t = 0; t < md.triangle_count; ++t)
+        for (int k = 0; k < 3; ++k) ++dir[{ md.triangles[3 * t + k], md.triangles[3 * t + (k + 1) % 3] }];
+    std::set<std::pair<double, double>> uvs;
+    for (size_t v = 0; v < md.vertex_count; ++v) uvs.insert({ md.uv[2 * v], md.uv[2 * v + 1] });
+    for (const auto &e : dir) {
+        auto back = dir.find({ e.first.second, e.first.first });
+        if (e.second > 1) ++df.bad_edges;
+        if (back != dir.end()) continue;
+        const double *a = md.uv + 2 * e.first.first, *b = md.uv + 2 * e.first.second;
+        if (uvs.count({ 0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]) })) ++df.tjunctions;
+    }
+    // fans: the triangles about each vertex, joined where they share an edge through it
+    std::vector<std::vector<size_t>> around(md.vertex_count);
+    for (size_t t = 0; t < md.triangle_count; ++t)
+        for (int k = 0; k < 3; ++k) around[md.triangles[3 * t + k]].push_back(t);
+    for (size_t v = 0; v < md.vertex_count; ++v) {
+        const auto &ts = around[v];
+        std::vector<size_t> comp(ts.size());
+        for (size_t i = 0; i < ts.size(); ++i) comp[i] = i;
+        std::function<size_t(size_t)> root = [&](size_t i) { return comp[i] == i ? i : comp[i] = root(comp[i]); };
+        for (size_t i = 0; i < ts.size(); ++i)
+            for (size_t j = i + 1; j < ts.size(); ++j) {
+                int shared = 0;
+                for (int a = 0; a < 3; ++a)
+                    for (int b = 0; b < 3; ++b)
+                        shared += md.triangles[3 * ts[i] + a] == md.triangles[3 * ts[j] + b];
+                if (shared == 2) comp[root(i)] = root(j);
+            }
+        size_t roots = 0;
+        for (size_t i = 0; i < ts.size(); ++i) roots += root(i) == i;
+        if (roots > 1) ++df.pinched;
+    }
+    for (size_t t = 0; t < md.triangle_count; ++t) {
+        const double *A = md.vertices + 3 * md.triangles[3 * t], *B = md.vertices + 3 * md.triangles[3 * t + 1],
+                     *C = md.vertices + 3 * md.triangles[3 * t + 2];
+        double u[3], w[3];
+        for (int k = 0; k < 3; ++k) {
+            u[k] = B[k] - A[k];
+            w[k] = C[k] - A[k];
+        }
+        double n = std::hypot(std::hypot(u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2]), u[0] * w[1] - u[1] * w[0]);
+        if (!(n > 1e-14)) ++df.zero_area;
+    }
+    return df;
+}
+
+} // namespace
+
+TEST_CASE("the cut follows the self-intersection: conforming, exact, no larger than the untrimmed mesh",
+          "[surface][mesh][selfx]")
+{
+    // the elliptic paraboloid past its critical distance 0.5 (tol 1e-3 and
+    // 1e-4 of its box's diagonal) and the umbilic one (a point-type
+    // self-intersection, its disc cut out).  The cut's vertices lie on the
+    // traced curve (crossings of the mesh's edges with its polygon), shared
+    // by the triangles on both sides of each edge: no T-junction, no pinched
+    // vertex, no sliver of zero area, and every vertex at distance d within
+    // tol.  Before, the cut halved the triangles it crossed 6 times and kept
+    // those whose centroid was outside: 107 680 vertices for 4 187
+    // untrimmed, 5 161 T-junctions, 26 249 pinched vertices, and vertices up
+    // to 8.4 tol inside the swallowtail at tol 1e-3 (83.7 tol at 1e-4).
+    struct Case {
+        double a, b, d, tol;
+    };
+    for (const Case &c : { Case{ 1.75, 2.0, 0.6, 1e-3 }, Case{ 1.75, 2.0, 0.6, 1e-4 }, Case{ 1.75, 2.0, 0.55, 4e-3 },
+                           Case{ 2.0, 2.0, 0.6, 1e-3 } }) {
+        Patch Q = quadric(c.a, c.b);
+        kerf_patch p = Q.view();
+        double zmax = 0.5 * (c.a + c.b), tol = c.tol * std::sqrt(8.0 + zmax * zmax); /* of the box's diagonal */
+        kerf_mesh *m = nullptr, *u = nullptr;
+        kerf_mesh_options o = KERF_MESH_OPTIONS_INIT;
+        o.trim = 0;
+        REQUIRE(kerf_patch_offset_mesh(&p, c.d, tol, nullptr, nullptr, &m, nullptr) == KERF_OK);
+        REQUIRE(kerf_patch_offset_mesh(&p, c.d, tol, &o, nullptr, &u, nullptr) == KERF_OK);
+        kerf_mesh_data md, ud;
+        REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
+        REQUIRE(kerf_mesh_get(u, &ud, nullptr) == KERF_OK);
+        INFO("alpha " << c.a << ", d " << c.d << ", tol " << c.tol << ": " << md.vertex_count << " vertices ("
+                      << ud.vertex_count << " untrimmed), " << md.triangle_count << " triangles");
+        Defects df = mesh_defects(md);
+        CHECK(df.bad_edges == 0);
+        CHECK(df.tjunctions == 0);
+        CHECK(df.pinched == 0);
+        CHECK(df.zero_area == 0);
+        CHECK(md.vertex_count <= ud.vertex_count + ud.vertex_count / 10);
+        // (a vertex is an exact offset point: its own foot point is at d, so
+        // it is never farther; inside the swallowtail it is closer)
+        double closer = 0;
+        size_t step = std::max<size_t>(1, md.vertex_count / 3000);
+        for (size_t v = 0; v < md.vertex_count; v += step)
+            closer = std::max(closer, c.d - global_distance(p, md.vertices + 3 * v));
+        INFO("closer than d by up to " << closer / tol << " tol");
+        CHECK(closer <= tol);
+        kerf_mesh_free(m);
+        kerf_mesh_free(u);
+    }
+}
+
+TEST_CASE("the cut makes no sliver: corners within 0.1 tol of it are on it (KERF_MESH_CUT_SNAP)",
+          "[surface][mesh][selfx]")
+{
+    // across distances past the critical one, elliptic, hyperbolic and
+    // umbilic paraboloids: no triangle of area below 1e-12 tol^2.  Cut where
+    // the curve crosses an edge a rounding away from its end (snap 0), the
+    // same sweep at tol 1e-3 and 1e-4 gave 3 147 such triangles, some of
+    // area 0; with the snap the smallest was 6.5e-8 tol^2
+    size_t slivers = 0;
+    double smallest = HUGE_VAL;
+    for (double a : { 1.75, -2.0, 2.0 })
+        for (int k = 0; k < 8; ++k) {
+            double d = 0.52 + 0.1 * k, zmax = 0.5 * (std::fabs(a) + 2.0), tol = 1e-3 * std::sqrt(8.0 + zmax * zmax);
+            Patch Q = quadric(a, 2.0);
+            kerf_patch p = Q.view();
+            kerf_mesh *m = nullptr;
+            REQUIRE(kerf_patch_offset_mesh(&p, d, tol, nullptr, nullptr, &m, nullptr) >= 0);
+            kerf_mesh_data md;
+            REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
+            for (size_t t = 0; t < md.triangle_count; ++t) {
+                const double *A = md.vertices + 3 * md.triangles[3 * t], *B = md.vertices + 3 * md.triangles[3 * t + 1],
+                             *C = md.vertices + 3 * md.triangles[3 * t + 2];
+                double u[3], w[3];
+                for (int q = 0; q < 3; ++q) {
+                    u[q] = B[q] - A[q];
+                    w[q] = C[q] - A[q];
+                }
+                double area = 0.5 * std::hypot(std::hypot(u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2]),
+                                               u[0] * w[1] - u[1] * w[0]);
+                smallest = std::min(smallest, area / (tol * tol));
+                if (area <= 1e-12 * tol * tol) ++slivers;
+            }
+            kerf_mesh_free(m);
+        }
+    INFO("smallest triangle " << smallest << " tol^2");
+    CHECK(slivers == 0);
 }
 
 TEST_CASE("offset approximation of a whole NURBS surface (several spans)", "[surface][approx]")

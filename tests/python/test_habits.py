@@ -325,7 +325,8 @@ def test_gcode_lies_in_positive_xy_by_default(tmp_path):
     lo, hi = _gcode_box(text)
     # the outline offset by 3 around a 50 x 36 rectangle: 56 x 42, its lower-left at the origin
     assert lo == pytest.approx([0, 0], abs=1e-9) and hi == pytest.approx([56, 42], abs=1e-6)
-    assert "(placement: the lower-left corner of the toolpath's box at X0 Y0" in text
+    assert "(placement: the lower-left corner of the toolpath's box at X0 Y0, moved by -2, 41 from" in text
+    assert "_" not in next(l for l in text.splitlines() if "placement" in l)  # no parentheses or semicolons turned into _
     # as drawn it lies at negative y (SVG is read y-up); centred at a place
     r = run("offset", src, "-d", "3", "--origin", "as-drawn", "-o", out)
     lo, hi = _gcode_box(out.read_text())

@@ -324,7 +324,8 @@ typedef struct kerf_mesh_data {
 typedef struct kerf_mesh_options {
     uint32_t version; /**< KERF_MESH_OPTIONS_VERSION */
     int32_t trim;     /**< nonzero (default): cut the self-intersected regions away */
-    uint32_t refine;  /**< halvings of the triangles the cut crosses (0..10, default 6) */
+    uint32_t refine;  /**< extra halvings (past the chordal error's) of the triangles the cut crosses, until
+                           the cut is straight within tol across each (0..10, default 6) */
     uint32_t grid;    /**< 0 (default): n chosen by tol; else this n (1..1024): patches meshed alike
                            share their boundary vertices */
 } kerf_mesh_options;
@@ -345,11 +346,13 @@ typedef struct kerf_mesh_options {
  * the offset has no normal, get the progenitor's normal and NaN curvatures).
  * With options.trim (the default) the regions between the two sheets of every
  * self-intersection curve (kerf_patch_offset_self_intersect; in the
- * parameter plane, the polygon of its two pre-images) are cut away: triangles
- * inside are dropped, those the cut crosses are halved options.refine times
- * (new vertices on the exact offset, shared between neighbours) and their
- * pieces inside dropped, so the cut follows the curve to 2^-refine of a grid
- * triangle.  With options.grid = n the mesh is the uniform n x n grid
+ * parameter plane, the polygon of its two pre-images; the union over the
+ * curves) are cut away: triangles inside are dropped; those the cut crosses
+ * are split (up to options.refine more levels) until each edge is crossed at
+ * most once and the polygon is within tol of a chord across each, then cut
+ * there: each edge's crossing is a vertex (an exact offset point) shared by
+ * both its triangles, so the trimmed mesh has no T-junctions, and a corner
+ * within 0.1 tol of the cut is taken as on it (no sliver thinner than that).  With options.grid = n the mesh is the uniform n x n grid
  * whatever the error (which is still measured and returned): neighbouring
  * patches meshed with the same n have the same boundary vertices.  options
  * NULL: the defaults.
