@@ -55,5 +55,7 @@ def describe(origin, place, shift):
     """One line for a header: where the drawing was put."""
     where = {"as-drawn": "the drawing's origin", "lower-left": "the lower-left corner of the toolpath's box",
              "center": "the centre of the toolpath's box"}[origin]
-    return (f"placement: {where} at X{place[0]:.6g} Y{place[1]:.6g} "
-            f"(moved by {shift[0]:.6g}, {shift[1]:.6g} from the drawing's coordinates; --origin, --place)")
+    # (no parentheses or semicolons: a G-code comment cannot nest them, and the writer
+    # would turn them into underscores)
+    return (f"placement: {where} at X{place[0]:.6g} Y{place[1]:.6g}, "
+            f"moved by {shift[0]:.6g}, {shift[1]:.6g} from the drawing's coordinates, see --origin and --place")
