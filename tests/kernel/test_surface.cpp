@@ -923,6 +923,19 @@ struct Defects {
     size_t bad_edges = 0, tjunctions = 0, pinched = 0, zero_area = 0;
 };
 
+// The area of triangle t in space.
+double triangle_area(const kerf_mesh_data &md, size_t t)
+{
+    const double *A = md.vertices + 3 * md.triangles[3 * t], *B = md.vertices + 3 * md.triangles[3 * t + 1],
+                 *C = md.vertices + 3 * md.triangles[3 * t + 2];
+    double u[3], w[3];
+    for (int k = 0; k < 3; ++k) {
+        u[k] = B[k] - A[k];
+        w[k] = C[k] - A[k];
+    }
+    return 0.5 * std::hypot(std::hypot(u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2]), u[0] * w[1] - u[1] * w[0]);
+}
+
 Defects mesh_defects(const kerf_mesh_data &md)
 {
     Defects df;
@@ -959,17 +972,8 @@ Defects mesh_defects(const kerf_mesh_data &md)
         for (size_t i = 0; i < ts.size(); ++i) roots += root(i) == i;
         if (roots > 1) ++df.pinched;
     }
-    for (size_t t = 0; t < md.triangle_count; ++t) {
-        const double *A = md.vertices + 3 * md.triangles[3 * t], *B = md.vertices + 3 * md.triangles[3 * t + 1],
-                     *C = md.vertices + 3 * md.triangles[3 * t + 2];
-        double u[3], w[3];
-        for (int k = 0; k < 3; ++k) {
-            u[k] = B[k] - A[k];
-            w[k] = C[k] - A[k];
-        }
-        double n = std::hypot(std::hypot(u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2]), u[0] * w[1] - u[1] * w[0]);
-        if (!(n > 1e-14)) ++df.zero_area;
-    }
+    for (size_t t = 0; t < md.triangle_count; ++t)
+        if (!(triangle_area(md, t) > 5e-15)) ++df.zero_area;
     return df;
 }
 
@@ -1045,15 +1049,7 @@ TEST_CASE("the cut makes no sliver: corners within 0.1 tol of it are on it (KERF
             kerf_mesh_data md;
             REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
             for (size_t t = 0; t < md.triangle_count; ++t) {
-                const double *A = md.vertices + 3 * md.triangles[3 * t], *B = md.vertices + 3 * md.triangles[3 * t + 1],
-                             *C = md.vertices + 3 * md.triangles[3 * t + 2];
-                double u[3], w[3];
-                for (int q = 0; q < 3; ++q) {
-                    u[q] = B[q] - A[q];
-                    w[q] = C[q] - A[q];
-                }
-                double area = 0.5 * std::hypot(std::hypot(u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2]),
-                                               u[0] * w[1] - u[1] * w[0]);
+                double area = triangle_area(md, t);
                 smallest = std::min(smallest, area / (tol * tol));
                 if (area <= 1e-12 * tol * tol) ++slivers;
             }
