@@ -282,3 +282,42 @@ def test_the_exporter_writes_every_face_or_nothing(tmp_path, ext):
 
     back = meshio.read(str(good))
     assert sum(len(c.data) for c in back.cells) == 3
+
+
+@pytest.mark.skipif(not kerf._kerf.have_mesh_exporter(), reason="the OpenMesh exporter was not built")
+def test_the_torus_past_its_tube_radius_is_written_whole_in_every_format(tmp_path):
+    # issue 28's case: the NURBS torus offset by 3.5 (past its tube radius 1):
+    # the in-memory triangles, the counts the exporter says it wrote and what
+    # meshio reads back agree in all four formats (OpenMesh's writers had
+    # dropped 193 of 89 806 faces silently)
+    import meshio
+
+    for ext in (".obj", ".ply", ".off", ".stl"):
+        m = kerf.export_mesh(torus(), 3.5, 3e-3, tmp_path / ("t" + ext))
+        back = meshio.read(str(tmp_path / ("t" + ext)))
+        assert m["written"] == (len(m["vertices"]), len(m["triangles"]))
+        assert sum(len(c.data) for c in back.cells) == len(m["triangles"])
+        assert len(back.points) == len(m["vertices"])
+
+
+@pytest.mark.skipif(not kerf._kerf.have_mesh_exporter(), reason="the OpenMesh exporter was not built")
+def test_surface_offset_cli_refuses_a_mesh_that_is_not_manifold(tmp_path, monkeypatch, capsys):
+    # the kernel's mesh at fault (made so here: its first triangle twice,
+    # every edge of it twice in one direction) is exit 1 with the exporter's
+    # message naming the triangles, and no file
+    from kerf import cli, surfaces
+
+    real = surfaces.Surface.offset_mesh
+
+    def broken(self, d, tol, trim=True):
+        m = real(self, d, tol, trim=trim)
+        m["triangles"] = np.vstack([m["triangles"], m["triangles"][:1]])  # the first triangle twice
+        return m
+
+    monkeypatch.setattr(surfaces.Surface, "offset_mesh", broken)
+    src, out = tmp_path / "q.json", tmp_path / "o.obj"
+    kerf.io.dump([kerf.Surface(quadric(1.75, 2.0).points)], src)
+    assert cli.main(["surface-offset", str(src), "-d", "0.1", "--tol", "1e-2", "-o", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "not manifold" in err and "triangles 0 and" in err
+    assert not out.exists()

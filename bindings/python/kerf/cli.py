@@ -37,7 +37,7 @@ import warnings
 import numpy as np
 
 from . import io as kio
-from ._errors import KerfError, KerfWarning
+from ._errors import DegenerateError, KerfError, KerfWarning
 from .cli_common import _as_curve, _fmt, _nonneg, _pick, _point, _positive, _ratio, _rpm, _signed, _vec, say_warnings
 from .cli_offset import cmd_offset
 from .curves import OFFSET_METHODS, BSpline, Bezier, Curve
@@ -313,7 +313,12 @@ def _surface_offset(args, s, ext):
             print(f"  offset surface ({args.method}): net {approx.points.shape[0]} x {approx.points.shape[1]}, "
                   f"error {err:.3g} (tol {args.tol:g}) -> {args.output}")
         elif ext in (".obj", ".ply", ".off", ".stl"):
-            m = export_mesh(s, args.d, args.tol, args.output)
+            try:
+                m = export_mesh(s, args.d, args.tol, args.output)
+            except DegenerateError as e:
+                # a mesh that is not manifold is the kernel's fault, not the
+                # input's: exit 1 (the exporter wrote nothing)
+                raise KerfError(e.message, e.status, e.argument, e.index) from None
             nv, nt = m["written"]
             print(f"  mesh: {nv} vertices, {nt} triangles written, chordal error "
                   f"{m['error']:.3g} (tol {args.tol:g}) -> {args.output}")
