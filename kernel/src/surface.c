@@ -1645,6 +1645,16 @@ kerf_status kerf_bspline_surface_offset_approx(const kerf_bspline_surface *surfa
  * from a vertex gave triangles of zero area: 588 below 1e-12 tol^2 in the
  * test "the cut makes no sliver" without it, none with it). */
 #define KERF_MESH_CUT_SNAP 0.1
+/* Past a critical distance a vertex whose offset point is nearer than
+ * |d| - KERF_MESH_DIST_MARGIN tol to the patch is inside the swallowtail:
+ * the margin keeps the kept sheet's own points (at |d| to rounding) out,
+ * and every vertex kept is within that margin of |d|. */
+#define KERF_MESH_DIST_MARGIN 0.5
+/* Seed points per direction for the distance to the patch (Newton from the
+ * nearest), and the bisection steps that place a crossing on an edge (to
+ * 2^-24 of it). */
+#define KERF_MESH_DIST_GRID 17
+#define KERF_MESH_DIST_BISECT 24
 
 struct kerf_mesh {
     const kerf_allocator *alloc;
@@ -1724,6 +1734,10 @@ typedef struct {
     signed char *inside; /* per vertex: in a region the cut removes (1), not (0), not known yet (-1) */
     size_t ninside;
     double snap; /* an edge's end nearer than this (in space) to its crossing is on the cut (mb_mark_on) */
+    int trimming;    /* the cut is made (options.trim, and something to cut) */
+    int by_distance; /* sides by the distance to the patch (mb_side), not by the polygons */
+    double dlim;     /* |d| - KERF_MESH_DIST_MARGIN tol: a vertex nearer the patch is inside */
+    double *seeds;   /* KERF_MESH_DIST_GRID^2 points of the patch (3 each), Newton's starts */
 } mbuild;
 
 static size_t mb_key(double u, double v)
@@ -1914,6 +1928,36 @@ static size_t seg_crossings(const polys *P, const double *p, const double *q, in
     return cnt;
 }
 
+/* The distance from q to the patch: the nearest of its seed points, then
+ * Newton (foot3) from there, at most `own` (the distance to q's own foot
+ * point, |d| for an offset point). */
+static double mb_distance(const mbuild *m, const double *q, double own)
+{
+    size_t i, j, n = KERF_MESH_DIST_GRID, bi = 0;
+    double best = HUGE_VAL, f;
+    for (i = 0; i < n * n; ++i) {
+        const double *x = m->seeds + 3 * i;
+        double dd = (x[0] - q[0]) * (x[0] - q[0]) + (x[1] - q[1]) * (x[1] - q[1]) + (x[2] - q[2]) * (x[2] - q[2]);
+        if (dd < best) {
+            best = dd;
+            bi = i;
+        }
+    }
+    j = bi % n;
+    i = bi / n;
+    f = foot3(patch_d2_fn, (void *)m->patch, q, (double)i / (double)(n - 1), (double)j / (double)(n - 1));
+    return fmin(own, fmin(sqrt(best), f));
+}
+
+/* Whether the offset point at (u, v) lies in the swallowtail by distance:
+ * nearer than m->dlim to the patch. */
+static int mb_near_patch(const mbuild *m, double u, double v)
+{
+    double o[3];
+    if (offset_pt(m->patch, m->d, u, v, o) != 0) return 1; /* (a ridge point: no normal, on the cuspidal edge) */
+    return mb_distance(m, o, fabs(m->d)) < m->dlim;
+}
+
 /* Vertex i's side of the cut (cached per vertex): bit 0 set in a region the
  * cut removes, bit 1 set "on" the cut (mb_mark_on); -1 out of memory. */
 static int mb_side(mbuild *m, const polys *P, long i)
@@ -1926,7 +1970,9 @@ static int mb_side(mbuild *m, const polys *P, long i)
         m->inside = n;
         m->ninside = nc;
     }
-    if (m->inside[i] < 0) m->inside[i] = (signed char)inside_polys(P, m->uv[2 * i], m->uv[2 * i + 1]);
+    if (m->inside[i] < 0)
+        m->inside[i] = (signed char)(m->by_distance ? mb_distance(m, m->xyz + 3 * i, fabs(m->d)) < m->dlim
+                                                    : inside_polys(P, m->uv[2 * i], m->uv[2 * i + 1]));
     return m->inside[i];
 }
 
@@ -1937,6 +1983,20 @@ static int mb_side(mbuild *m, const polys *P, long i)
 static double mb_edge_t(const mbuild *m, const polys *P, long lo, long hi, int out_is_hi)
 {
     double t = 0.5;
+    if (m->by_distance) {
+        /* bisection on the side by distance, from the outside end */
+        const double *a = m->uv + 2 * lo, *b = m->uv + 2 * hi;
+        double in = out_is_hi ? 0.0 : 1.0, out = out_is_hi ? 1.0 : 0.0;
+        int it;
+        for (it = 0; it < KERF_MESH_DIST_BISECT; ++it) {
+            double mid = 0.5 * (in + out);
+            if (mb_near_patch(m, a[0] + mid * (b[0] - a[0]), a[1] + mid * (b[1] - a[1])))
+                in = mid;
+            else
+                out = mid;
+        }
+        return out;
+    }
     if (!seg_crossings(P, m->uv + 2 * lo, m->uv + 2 * hi, out_is_hi, &t))
         t = 0.5; /* (the ends' sides differ by rounding at a polygon vertex) */
     return t;
@@ -1998,7 +2058,7 @@ static int mb_clip(mbuild *m, const polys *P, long a, long b, long c)
     long v[3] = { a, b, c }, poly[6];
     int sd[3], k, nout = 0, nin = 0;
     size_t n = 0;
-    if (!P || P->n == 0) return mb_tri(m, a, b, c);
+    if (!m->trimming) return mb_tri(m, a, b, c);
     for (k = 0; k < 3; ++k) {
         int s0 = mb_side(m, P, v[k]);
         if (s0 < 0) return -1;
@@ -2009,10 +2069,12 @@ static int mb_clip(mbuild *m, const polys *P, long a, long b, long c)
     if (nin == 0 && nout > 0) return mb_tri(m, a, b, c);
     if (nout == 0) {
         if (nin > 0) return 0;
-        return inside_polys(P, (m->uv[2 * a] + m->uv[2 * b] + m->uv[2 * c]) / 3,
-                            (m->uv[2 * a + 1] + m->uv[2 * b + 1] + m->uv[2 * c + 1]) / 3)
-                   ? 0
-                   : mb_tri(m, a, b, c);
+        {
+            double gu = (m->uv[2 * a] + m->uv[2 * b] + m->uv[2 * c]) / 3;
+            double gv = (m->uv[2 * a + 1] + m->uv[2 * b + 1] + m->uv[2 * c + 1]) / 3;
+            int in = m->by_distance ? mb_near_patch(m, gu, gv) : inside_polys(P, gu, gv);
+            return in ? 0 : mb_tri(m, a, b, c);
+        }
     }
     for (k = 0; k < 3; ++k) {
         int e = (k + 1) % 3;
@@ -2248,6 +2310,135 @@ static size_t edge_inner(const mbuild *m, long a, long b, long *out, size_t n, s
     return edge_inner(m, mid, b, out, n, cap);
 }
 
+/* A copy of vertex v (its parameters and point), outside the hash: the
+ * same (u, v) on another sheet of the cut; -1 out of memory. */
+static long mb_copy_vertex(mbuild *m, long v)
+{
+    if (m->nv == m->capv) {
+        size_t nc = m->capv ? 2 * m->capv : 1024;
+        double *n = (double *)kerf__enlarge(m->a, m->uv, m->nv, nc, 2 * sizeof(double)), *x;
+        if (!n) return -1;
+        m->uv = n;
+        x = (double *)kerf__enlarge(m->a, m->xyz, m->nv, nc, 3 * sizeof(double));
+        if (!x) return -1;
+        m->xyz = x;
+        m->capv = nc;
+    }
+    memcpy(m->uv + 2 * m->nv, m->uv + 2 * v, 2 * sizeof(double));
+    memcpy(m->xyz + 3 * m->nv, m->xyz + 3 * v, 3 * sizeof(double));
+    return (long)m->nv++;
+}
+
+/* Where a thin strip of the swallowtail passes through a vertex (narrower
+ * than the mesh there), the kept triangles about it form two fans that
+ * touch only at it: a pinched vertex, which OpenMesh cannot link.  Each fan
+ * but the first gets its own copy of the vertex (the two sheets meet there;
+ * they are not one piece of surface).  0 or -1 out of memory. */
+static int split_pinched(mbuild *m)
+{
+    size_t nv = m->nv, nt = m->nt, k, v;
+    size_t *first = (size_t *)kerf__alloc(m->a, (nv + 1) * sizeof(size_t));
+    size_t *list = (size_t *)kerf__alloc(m->a, (nt ? 3 * nt : 1) * sizeof(size_t));
+    size_t *comp = NULL, cap = 0;
+    long *copies = NULL;
+    int r = 0;
+    if (!first || !list) {
+        r = -1;
+        goto out;
+    }
+    memset(first, 0, (nv + 1) * sizeof(size_t));
+    for (k = 0; k < 3 * nt; ++k) ++first[m->tri[k] + 1];
+    for (v = 0; v < nv; ++v) first[v + 1] += first[v];
+    {
+        size_t *fill = (size_t *)kerf__alloc(m->a, (nv ? nv : 1) * sizeof(size_t));
+        if (!fill) {
+            r = -1;
+            goto out;
+        }
+        memcpy(fill, first, nv * sizeof(size_t));
+        for (k = 0; k < 3 * nt; ++k) list[fill[m->tri[k]]++] = k / 3;
+        kerf__free(m->a, fill);
+    }
+    for (v = 0; v < nv; ++v) {
+        size_t a = first[v], n = first[v + 1] - a, i, j, q;
+        if (n < 2) continue;
+        if (n > cap) {
+            kerf__free(m->a, comp);
+            kerf__free(m->a, copies);
+            cap = 2 * n;
+            comp = (size_t *)kerf__alloc(m->a, cap * sizeof(size_t));
+            copies = (long *)kerf__alloc(m->a, cap * sizeof(long));
+            if (!comp || !copies) {
+                r = -1;
+                goto out;
+            }
+        }
+        for (i = 0; i < n; ++i) {
+            comp[i] = i;
+            copies[i] = -1;
+        }
+        /* join the triangles that share an edge through v, until nothing changes */
+        for (q = 1; q;) {
+            q = 0;
+            for (i = 0; i < n; ++i)
+                for (j = i + 1; j < n; ++j) {
+                    const uint32_t *ti = m->tri + 3 * list[a + i], *tj = m->tri + 3 * list[a + j];
+                    int e, f, shared = 0;
+                    if (comp[i] == comp[j]) continue;
+                    for (e = 0; e < 3; ++e)
+                        for (f = 0; f < 3; ++f) shared += ti[e] != v && ti[e] == tj[f];
+                    if (shared) {
+                        size_t lo = comp[i] < comp[j] ? comp[i] : comp[j];
+                        comp[i] = comp[j] = lo;
+                        q = 1;
+                    }
+                }
+        }
+        for (i = 0; i < n; ++i) {
+            /* each fan but the one with the first triangle (comp 0) its own copy */
+            uint32_t *t = m->tri + 3 * list[a + i];
+            int e;
+            if (comp[i] == 0) continue;
+            if (copies[comp[i]] < 0) copies[comp[i]] = mb_copy_vertex(m, (long)v);
+            if (copies[comp[i]] < 0) {
+                r = -1;
+                goto out;
+            }
+            for (e = 0; e < 3; ++e)
+                if (t[e] == v) t[e] = (uint32_t)copies[comp[i]];
+        }
+    }
+out:
+    kerf__free(m->a, first);
+    kerf__free(m->a, list);
+    kerf__free(m->a, comp);
+    kerf__free(m->a, copies);
+    return r;
+}
+
+/* Whether and how the cut is made: where the offset self-intersects (P has
+ * curves) or d is past a critical distance (a swallowtail whose
+ * self-intersection lies beyond the patch: the parabolic cylinder between
+ * its ridges), the sides are taken by the distance to the patch, with its
+ * seed points; else nothing is cut.  0 or KERF_ERR_NOMEM. */
+static kerf_status mb_distance_setup(mbuild *m, const polys *P, double tol)
+{
+    double dpos = HUGE_VAL, dneg = -HUGE_VAL;
+    size_t i, j, n = KERF_MESH_DIST_GRID;
+    if (kerf_patch_curvature_range(m->patch, NULL, NULL, &dpos, &dneg, NULL) != KERF_OK) dpos = dneg = 0.0;
+    m->trimming = P->n > 0 || m->d >= dpos || m->d <= dneg;
+    if (!m->trimming) return KERF_OK;
+    m->by_distance = 1;
+    m->dlim = fabs(m->d) - KERF_MESH_DIST_MARGIN * tol;
+    m->seeds = (double *)kerf__alloc(m->a, n * n * 3 * sizeof(double));
+    if (!m->seeds) return KERF_ERR_NOMEM;
+    for (i = 0; i < n; ++i)
+        for (j = 0; j < n; ++j)
+            kerf_patch_eval(m->patch, (double)i / (double)(n - 1), (double)j / (double)(n - 1), m->seeds + 3 * (i * n + j),
+                            NULL);
+    return KERF_OK;
+}
+
 kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol, const kerf_mesh_options *options,
                                    const kerf_allocator *alloc, kerf_mesh **out, kerf_report *report)
 {
@@ -2289,6 +2480,8 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
         st = cut_polys(patch, d, o.grid ? fmin(1.0 / 64.0, 0.5 / (double)o.grid) : 1.0 / 256.0, alloc, &P);
         if (st < 0) goto fail;
         warn = P.warn;
+        st = mb_distance_setup(&mb, &P, tol);
+        if (st < 0) goto fail;
     }
     for (i = 0; i <= n; ++i)
         for (j = 0; j <= n; ++j)
@@ -2368,14 +2561,14 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
                     if (leaf_push(alloc, &F, ring[q], ring[(q + 1) % nr], g)) st = KERF_ERR_NOMEM;
             }
         }
-        if (o.trim && P.n)
+        if (mb.trimming)
             for (k = 0; k < F.n && st >= 0; ++k) {
                 size_t e;
                 for (e = 0; e < 3 && st >= 0; ++e)
                     if (mb_mark_on(&mb, &P, F.t[3 * k + e], F.t[3 * k + (e + 1) % 3])) st = KERF_ERR_NOMEM;
             }
         for (k = 0; k < F.n && st >= 0; ++k)
-            if (mb_clip(&mb, o.trim ? &P : NULL, F.t[3 * k], F.t[3 * k + 1], F.t[3 * k + 2]))
+            if (mb_clip(&mb, &P, F.t[3 * k], F.t[3 * k + 1], F.t[3 * k + 2]))
                 st = mb.degenerate ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
         kerf__free(alloc, F.t);
         kerf__free(alloc, ring);
@@ -2383,6 +2576,10 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
     }
     {
         /* drop the vertices the cut left unused, renumber the triangles */
+        if (mb.trimming && split_pinched(&mb) != 0) {
+            st = KERF_ERR_NOMEM;
+            goto fail;
+        }
         long *map = (long *)kerf__alloc(alloc, (mb.nv ? mb.nv : 1) * sizeof(long));
         size_t k, nv = 0;
         if (!map) {
@@ -2442,6 +2639,7 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
     }
     kerf__free(alloc, mb.hash);
     kerf__free(alloc, mb.inside);
+    kerf__free(alloc, mb.seeds);
     kerf__free(alloc, L.t);
     kerf__free(alloc, P.xy);
     kerf__free(alloc, P.start);
@@ -2463,6 +2661,7 @@ fail:
     kerf__free(alloc, mb.tri);
     kerf__free(alloc, mb.hash);
     kerf__free(alloc, mb.inside);
+    kerf__free(alloc, mb.seeds);
     kerf__free(alloc, L.t);
     kerf__free(alloc, P.xy);
     kerf__free(alloc, P.start);

@@ -983,28 +983,32 @@ TEST_CASE("the cut follows the self-intersection: conforming, exact, no larger t
           "[surface][mesh][selfx]")
 {
     // the elliptic paraboloid past its critical distance 0.5 (tol 1e-3 and
-    // 1e-4 of its box's diagonal) and the umbilic one (a point-type
-    // self-intersection, its disc cut out).  The cut's vertices lie on the
-    // traced curve (crossings of the mesh's edges with its polygon), shared
-    // by the triangles on both sides of each edge: no T-junction, no pinched
-    // vertex, no sliver of zero area, and every vertex at distance d within
-    // tol.  Before, the cut halved the triangles it crossed 6 times and kept
-    // those whose centroid was outside: 107 680 vertices for 4 187
-    // untrimmed, 5 161 T-junctions, 26 249 pinched vertices, and vertices up
-    // to 8.4 tol inside the swallowtail at tol 1e-3 (83.7 tol at 1e-4).
+    // 1e-4 of its box's diagonal) and past both (1.2), the umbilic one (a
+    // point-type self-intersection, its disc cut out), the hyperbolic one at
+    // 1.3.  A vertex is inside the swallowtail when its offset point is
+    // nearer than |d| - tol/2 to the patch; an edge between the sides is cut
+    // at that bound (bisection), one vertex shared by the triangles on both
+    // sides: no T-junction, no pinched vertex, no sliver of zero area, and
+    // every vertex at distance d within tol.  Before, the cut halved the
+    // triangles its polygons crossed 6 times and kept those whose centroid
+    // was outside: 107 680 vertices for 4 187 untrimmed, 5 161 T-junctions,
+    // 26 249 pinched vertices, and vertices up to 8.4 tol inside the
+    // swallowtail at tol 1e-3 (83.7 tol at 1e-4; 191 tol at d = 1.2).
     struct Case {
         double a, b, d, tol;
     };
     for (const Case &c : { Case{ 1.75, 2.0, 0.6, 1e-3 }, Case{ 1.75, 2.0, 0.6, 1e-4 }, Case{ 1.75, 2.0, 0.55, 4e-3 },
-                           Case{ 2.0, 2.0, 0.6, 1e-3 } }) {
+                           Case{ 2.0, 2.0, 0.6, 1e-3 }, Case{ 1.75, 2.0, 1.2, 1e-3 }, Case{ -2.0, 2.0, 1.3, 1e-3 } }) {
         Patch Q = quadric(c.a, c.b);
         kerf_patch p = Q.view();
         double zmax = 0.5 * (c.a + c.b), tol = c.tol * std::sqrt(8.0 + zmax * zmax); /* of the box's diagonal */
         kerf_mesh *m = nullptr, *u = nullptr;
         kerf_mesh_options o = KERF_MESH_OPTIONS_INIT;
         o.trim = 0;
-        REQUIRE(kerf_patch_offset_mesh(&p, c.d, tol, nullptr, nullptr, &m, nullptr) == KERF_OK);
-        REQUIRE(kerf_patch_offset_mesh(&p, c.d, tol, &o, nullptr, &u, nullptr) == KERF_OK);
+        // (>= 0: the hyperbolic one's self-intersection search stops early, a
+        // warning; its sides are by distance all the same)
+        REQUIRE(kerf_patch_offset_mesh(&p, c.d, tol, nullptr, nullptr, &m, nullptr) >= 0);
+        REQUIRE(kerf_patch_offset_mesh(&p, c.d, tol, &o, nullptr, &u, nullptr) >= 0);
         kerf_mesh_data md, ud;
         REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
         REQUIRE(kerf_mesh_get(u, &ud, nullptr) == KERF_OK);
@@ -1027,6 +1031,36 @@ TEST_CASE("the cut follows the self-intersection: conforming, exact, no larger t
         kerf_mesh_free(m);
         kerf_mesh_free(u);
     }
+}
+
+TEST_CASE("a swallowtail whose self-intersection lies beyond the patch is cut too", "[surface][mesh][selfx]")
+{
+    // the parabolic cylinder z = y^2 at d = 1.2: its pre-images would meet at
+    // |y| = 1.09, beyond the patch, so no self-intersection is traced; the
+    // whole patch's offset lies closer than d to the patch (between its
+    // ridges, and in the wings up to the unseen curve).  Cut by the polygons
+    // alone, it was kept whole (every vertex 45 to 206 tol inside)
+    Patch Q = quadric(0.0, 2.0);
+    kerf_patch p = Q.view();
+    kerf_mesh *m = nullptr;
+    REQUIRE(kerf_patch_offset_mesh(&p, 1.2, 3e-3, nullptr, nullptr, &m, nullptr) >= 0);
+    kerf_mesh_data md;
+    REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
+    CHECK(md.triangle_count == 0);
+    CHECK(md.vertex_count == 0);
+    kerf_mesh_free(m);
+    // below the critical distance 0.5 nothing is cut
+    REQUIRE(kerf_patch_offset_mesh(&p, 0.4, 3e-3, nullptr, nullptr, &m, nullptr) == KERF_OK);
+    REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
+    kerf_mesh *u = nullptr;
+    kerf_mesh_options o = KERF_MESH_OPTIONS_INIT;
+    o.trim = 0;
+    REQUIRE(kerf_patch_offset_mesh(&p, 0.4, 3e-3, &o, nullptr, &u, nullptr) == KERF_OK);
+    kerf_mesh_data ud;
+    REQUIRE(kerf_mesh_get(u, &ud, nullptr) == KERF_OK);
+    CHECK(md.triangle_count == ud.triangle_count);
+    kerf_mesh_free(m);
+    kerf_mesh_free(u);
 }
 
 TEST_CASE("the cut makes no sliver: corners within 0.1 tol of it are on it (KERF_MESH_CUT_SNAP)",

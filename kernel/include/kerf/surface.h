@@ -344,15 +344,18 @@ typedef struct kerf_mesh_options {
  * the finest level as a grid size).  Vertex
  * normals and curvatures are the offset's exact ones (ridge points, where
  * the offset has no normal, get the progenitor's normal and NaN curvatures).
- * With options.trim (the default) the regions between the two sheets of every
- * self-intersection curve (kerf_patch_offset_self_intersect; in the
- * parameter plane, the polygon of its two pre-images; the union over the
- * curves) are cut away: triangles inside are dropped; those the cut crosses
- * are split (up to options.refine more levels) until each edge is crossed at
- * most once and the polygon is within tol of a chord across each, then cut
- * there: each edge's crossing is a vertex (an exact offset point) shared by
- * both its triangles, so the trimmed mesh has no T-junctions, and a corner
- * within 0.1 tol of the cut is taken as on it (no sliver thinner than that).  With options.grid = n the mesh is the uniform n x n grid
+ * With options.trim (the default), where the offset self-intersects or d is
+ * past a critical distance, the swallowtails are cut away: the parts whose
+ * offset points lie nearer than |d| - tol/2 to the patch (so every vertex
+ * kept is within tol/2 of |d|).  Triangles the self-intersection curves'
+ * polygons (kerf_patch_offset_self_intersect) cross are split (up to
+ * options.refine more levels) until the curve is within tol of a chord
+ * across each; each edge between the sides is cut where the distance
+ * crosses the bound, one vertex (an exact offset point) shared by both its
+ * triangles, so the trimmed mesh has no T-junctions; a corner within 0.1 tol
+ * of the cut is taken as on it (no sliver), and a vertex where two kept
+ * fans touch is split (no pinched vertex).  The distance is to this patch
+ * only: a swallowtail made by another patch of a surface is not cut.  With options.grid = n the mesh is the uniform n x n grid
  * whatever the error (which is still measured and returned): neighbouring
  * patches meshed with the same n have the same boundary vertices.  options
  * NULL: the defaults.
