@@ -1783,6 +1783,23 @@ static long mb_find(const mbuild *m, double u, double v)
     return -1;
 }
 
+/* Room for one more vertex; -1 out of memory. */
+static int mb_room(mbuild *m)
+{
+    size_t nc;
+    double *n, *x;
+    if (m->nv < m->capv) return 0;
+    nc = m->capv ? 2 * m->capv : 1024;
+    n = (double *)kerf__enlarge(m->a, m->uv, m->nv, nc, 2 * sizeof(double));
+    if (!n) return -1;
+    m->uv = n;
+    x = (double *)kerf__enlarge(m->a, m->xyz, m->nv, nc, 3 * sizeof(double));
+    if (!x) return -1;
+    m->xyz = x;
+    m->capv = nc;
+    return 0;
+}
+
 /* Index of vertex (u, v), added when new (with its exact offset point);
  * -1 out of memory (or no normal there: m->degenerate). */
 static long mb_vertex(mbuild *m, double u, double v)
@@ -1795,16 +1812,7 @@ static long mb_vertex(mbuild *m, double u, double v)
         if (m->uv[2 * i] == u && m->uv[2 * i + 1] == v) return i;
         k = (k + 1) & (m->hcap - 1);
     }
-    if (m->nv == m->capv) {
-        size_t nc = m->capv ? 2 * m->capv : 1024;
-        double *n = (double *)kerf__enlarge(m->a, m->uv, m->nv, nc, 2 * sizeof(double)), *x;
-        if (!n) return -1;
-        m->uv = n;
-        x = (double *)kerf__enlarge(m->a, m->xyz, m->nv, nc, 3 * sizeof(double));
-        if (!x) return -1;
-        m->xyz = x;
-        m->capv = nc;
-    }
+    if (mb_room(m) != 0) return -1;
     if (offset_pt(m->patch, m->d, u, v, m->xyz + 3 * m->nv) != 0) {
         m->degenerate = 1;
         return -1;
@@ -2314,16 +2322,7 @@ static size_t edge_inner(const mbuild *m, long a, long b, long *out, size_t n, s
  * same (u, v) on another sheet of the cut; -1 out of memory. */
 static long mb_copy_vertex(mbuild *m, long v)
 {
-    if (m->nv == m->capv) {
-        size_t nc = m->capv ? 2 * m->capv : 1024;
-        double *n = (double *)kerf__enlarge(m->a, m->uv, m->nv, nc, 2 * sizeof(double)), *x;
-        if (!n) return -1;
-        m->uv = n;
-        x = (double *)kerf__enlarge(m->a, m->xyz, m->nv, nc, 3 * sizeof(double));
-        if (!x) return -1;
-        m->xyz = x;
-        m->capv = nc;
-    }
+    if (mb_room(m) != 0) return -1;
     memcpy(m->uv + 2 * m->nv, m->uv + 2 * v, 2 * sizeof(double));
     memcpy(m->xyz + 3 * m->nv, m->xyz + 3 * v, 3 * sizeof(double));
     return (long)m->nv++;
