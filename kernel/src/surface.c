@@ -1735,7 +1735,6 @@ typedef struct {
     size_t ninside;
     double snap; /* an edge's end nearer than this (in space) to its crossing is on the cut (mb_mark_on) */
     int trimming;    /* the cut is made (options.trim, and something to cut) */
-    int by_distance; /* sides by the distance to the patch (mb_side), not by the polygons */
     double dlim;     /* |d| - KERF_MESH_DIST_MARGIN tol: a vertex nearer the patch is inside */
     double *seeds;   /* KERF_MESH_DIST_GRID^2 points of the patch (3 each), Newton's starts */
 } mbuild;
@@ -1968,7 +1967,7 @@ static int mb_near_patch(const mbuild *m, double u, double v)
 
 /* Vertex i's side of the cut (cached per vertex): bit 0 set in a region the
  * cut removes, bit 1 set "on" the cut (mb_mark_on); -1 out of memory. */
-static int mb_side(mbuild *m, const polys *P, long i)
+static int mb_side(mbuild *m, long i)
 {
     if ((size_t)i >= m->ninside) {
         size_t nc = m->nv > 2 * m->ninside ? m->nv : 2 * m->ninside + 1024, k;
@@ -1978,36 +1977,27 @@ static int mb_side(mbuild *m, const polys *P, long i)
         m->inside = n;
         m->ninside = nc;
     }
-    if (m->inside[i] < 0)
-        m->inside[i] = (signed char)(m->by_distance ? mb_distance(m, m->xyz + 3 * i, fabs(m->d)) < m->dlim
-                                                    : inside_polys(P, m->uv[2 * i], m->uv[2 * i + 1]));
+    if (m->inside[i] < 0) m->inside[i] = (signed char)(mb_distance(m, m->xyz + 3 * i, fabs(m->d)) < m->dlim);
     return m->inside[i];
 }
 
 /* Where edge lo-hi (lo < hi), whose ends lie on either side, meets the cut:
- * the parameter from lo to hi, on the polygon edge nearest to the outside
- * end, computed from the ends in index order so that both triangles of the
- * edge get the same bits. */
-static double mb_edge_t(const mbuild *m, const polys *P, long lo, long hi, int out_is_hi)
+ * the parameter from lo to hi where the distance to the patch crosses
+ * m->dlim, by bisection from the ends in index order, so that both
+ * triangles of the edge get the same bits (the same vertex). */
+static double mb_edge_t(const mbuild *m, long lo, long hi, int out_is_hi)
 {
-    double t = 0.5;
-    if (m->by_distance) {
-        /* bisection on the side by distance, from the outside end */
-        const double *a = m->uv + 2 * lo, *b = m->uv + 2 * hi;
-        double in = out_is_hi ? 0.0 : 1.0, out = out_is_hi ? 1.0 : 0.0;
-        int it;
-        for (it = 0; it < KERF_MESH_DIST_BISECT; ++it) {
-            double mid = 0.5 * (in + out);
-            if (mb_near_patch(m, a[0] + mid * (b[0] - a[0]), a[1] + mid * (b[1] - a[1])))
-                in = mid;
-            else
-                out = mid;
-        }
-        return out;
+    const double *a = m->uv + 2 * lo, *b = m->uv + 2 * hi;
+    double in = out_is_hi ? 0.0 : 1.0, out = out_is_hi ? 1.0 : 0.0;
+    int it;
+    for (it = 0; it < KERF_MESH_DIST_BISECT; ++it) {
+        double mid = 0.5 * (in + out);
+        if (mb_near_patch(m, a[0] + mid * (b[0] - a[0]), a[1] + mid * (b[1] - a[1])))
+            in = mid;
+        else
+            out = mid;
     }
-    if (!seg_crossings(P, m->uv + 2 * lo, m->uv + 2 * hi, out_is_hi, &t))
-        t = 0.5; /* (the ends' sides differ by rounding at a polygon vertex) */
-    return t;
+    return out;
 }
 
 /* The first pass of the cut: an end of a crossed edge nearer than m->snap
@@ -2015,15 +2005,15 @@ static double mb_edge_t(const mbuild *m, const polys *P, long lo, long hi, int o
  * snap is made.  Vertices are marked rather than crossings moved onto
  * them: a crossing moved onto a vertex from only some of its edges can
  * leave the vertex's kept triangles in two fans. */
-static int mb_mark_on(mbuild *m, const polys *P, long a, long b)
+static int mb_mark_on(mbuild *m, long a, long b)
 {
     long lo = a < b ? a : b, hi = a < b ? b : a;
-    int slo = mb_side(m, P, lo), shi = mb_side(m, P, hi);
+    int slo = mb_side(m, lo), shi = mb_side(m, hi);
     const double *A, *B;
     double t, L;
     if (slo < 0 || shi < 0) return -1;
     if ((slo & 1) == (shi & 1)) return 0;
-    t = mb_edge_t(m, P, lo, hi, !(shi & 1));
+    t = mb_edge_t(m, lo, hi, !(shi & 1));
     A = m->xyz + 3 * lo;
     B = m->xyz + 3 * hi;
     L = sqrt((B[0] - A[0]) * (B[0] - A[0]) + (B[1] - A[1]) * (B[1] - A[1]) + (B[2] - A[2]) * (B[2] - A[2]));
@@ -2053,22 +2043,22 @@ static int mb_piece(mbuild *m, const long *p, size_t n)
     return mb_tri(m, p[0], p[1], p[3]) || mb_tri(m, p[1], p[2], p[3]) ? -1 : 0;
 }
 
-/* Emit triangle (a, b, c) (vertex indices, counter-clockwise), cut by the
- * polygons (after mb_mark_on over every triangle): its part outside them,
- * the polygon of its vertices outside or on the cut, in order, with the
+/* Emit triangle (a, b, c) (vertex indices, counter-clockwise), cut (after
+ * mb_mark_on over every triangle): its part outside the swallowtails, the
+ * polygon of its vertices outside or on the cut, in order, with the
  * crossings of its edges from an outside to an inside vertex between them
  * (marching triangles: neighbours share each edge's crossing, so the cut
  * mesh is conforming, and the vertices on the cut belong to the kept
  * part).  A triangle with all three vertices on the cut is kept where its
  * centroid is outside. */
-static int mb_clip(mbuild *m, const polys *P, long a, long b, long c)
+static int mb_clip(mbuild *m, long a, long b, long c)
 {
     long v[3] = { a, b, c }, poly[6];
     int sd[3], k, nout = 0, nin = 0;
     size_t n = 0;
     if (!m->trimming) return mb_tri(m, a, b, c);
     for (k = 0; k < 3; ++k) {
-        int s0 = mb_side(m, P, v[k]);
+        int s0 = mb_side(m, v[k]);
         if (s0 < 0) return -1;
         sd[k] = (s0 & 2) ? 2 : (s0 & 1); /* 0 outside, 1 inside, 2 on the cut */
         nout += sd[k] == 0;
@@ -2080,8 +2070,7 @@ static int mb_clip(mbuild *m, const polys *P, long a, long b, long c)
         {
             double gu = (m->uv[2 * a] + m->uv[2 * b] + m->uv[2 * c]) / 3;
             double gv = (m->uv[2 * a + 1] + m->uv[2 * b + 1] + m->uv[2 * c + 1]) / 3;
-            int in = m->by_distance ? mb_near_patch(m, gu, gv) : inside_polys(P, gu, gv);
-            return in ? 0 : mb_tri(m, a, b, c);
+            return mb_near_patch(m, gu, gv) ? 0 : mb_tri(m, a, b, c);
         }
     }
     for (k = 0; k < 3; ++k) {
@@ -2089,7 +2078,7 @@ static int mb_clip(mbuild *m, const polys *P, long a, long b, long c)
         if (sd[k] != 1) poly[n++] = v[k];
         if (sd[k] + sd[e] == 1) { /* one outside, one inside */
             long lo = v[k] < v[e] ? v[k] : v[e], hi = v[k] < v[e] ? v[e] : v[k], x;
-            double t = mb_edge_t(m, P, lo, hi, sd[hi == v[k] ? k : e] == 0);
+            double t = mb_edge_t(m, lo, hi, sd[hi == v[k] ? k : e] == 0);
             x = mb_vertex(m, m->uv[2 * lo] + t * (m->uv[2 * hi] - m->uv[2 * lo]),
                           m->uv[2 * lo + 1] + t * (m->uv[2 * hi + 1] - m->uv[2 * lo + 1]));
             if (x < 0) return -1;
@@ -2427,7 +2416,6 @@ static kerf_status mb_distance_setup(mbuild *m, const polys *P, double tol)
     if (kerf_patch_curvature_range(m->patch, NULL, NULL, &dpos, &dneg, NULL) != KERF_OK) dpos = dneg = 0.0;
     m->trimming = P->n > 0 || m->d >= dpos || m->d <= dneg;
     if (!m->trimming) return KERF_OK;
-    m->by_distance = 1;
     m->dlim = fabs(m->d) - KERF_MESH_DIST_MARGIN * tol;
     m->seeds = (double *)kerf__alloc(m->a, n * n * 3 * sizeof(double));
     if (!m->seeds) return KERF_ERR_NOMEM;
@@ -2564,10 +2552,10 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
             for (k = 0; k < F.n && st >= 0; ++k) {
                 size_t e;
                 for (e = 0; e < 3 && st >= 0; ++e)
-                    if (mb_mark_on(&mb, &P, F.t[3 * k + e], F.t[3 * k + (e + 1) % 3])) st = KERF_ERR_NOMEM;
+                    if (mb_mark_on(&mb, F.t[3 * k + e], F.t[3 * k + (e + 1) % 3])) st = KERF_ERR_NOMEM;
             }
         for (k = 0; k < F.n && st >= 0; ++k)
-            if (mb_clip(&mb, &P, F.t[3 * k], F.t[3 * k + 1], F.t[3 * k + 2]))
+            if (mb_clip(&mb, F.t[3 * k], F.t[3 * k + 1], F.t[3 * k + 2]))
                 st = mb.degenerate ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
         kerf__free(alloc, F.t);
         kerf__free(alloc, ring);
