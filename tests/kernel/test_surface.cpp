@@ -991,9 +991,10 @@ TEST_CASE("the cut follows the self-intersection: conforming, exact, no larger t
     // sides: no T-junction, no pinched vertex, no sliver of zero area, and
     // every vertex at distance d within tol.  Before, the cut halved the
     // triangles its polygons crossed 6 times and kept those whose centroid
-    // was outside: 107 680 vertices for 4 187 untrimmed, 5 161 T-junctions,
-    // 26 249 pinched vertices, and vertices up to 8.4 tol inside the
-    // swallowtail at tol 1e-3 (83.7 tol at 1e-4; 191 tol at d = 1.2).
+    // was outside: at d = 0.6, tol 1e-3 (absolute), 107 680 vertices for
+    // 4 187 untrimmed, 5 161 T-junctions, 26 249 pinched vertices; at tol
+    // 1e-3 / 1e-4 of 2 sqrt 2, vertices up to 8.4 / 83.7 tol inside the
+    // swallowtail (191 tol at d = 1.2).
     struct Case {
         double a, b, d, tol;
     };
