@@ -299,6 +299,22 @@ def test_damaged_dxf_is_read_in_recover_mode(tmp_path):
     assert len(dr.chains) == 1
 
 
+def test_dxf_circles_arcs_and_ellipses_beyond_the_coordinate_range_are_refused_by_name(tmp_path):
+    # a fuzz finding: an ARC of radius 1e60 made control points past the
+    # kernel's range, a RangeError naming no entity (a traceback from the
+    # readers); radii and axes are held to the coordinates' bound (1e9 mm)
+    for add in (lambda m: m.add_circle((0, 0), 1e60), lambda m: m.add_arc((0, 0), 1e12, 0, 90),
+                lambda m: m.add_ellipse((0, 0), major_axis=(1e12, 0), ratio=0.5)):
+        src = tmp_path / "far.dxf"
+        doc = ezdxf.new("R2010")
+        add(doc.modelspace())
+        doc.saveas(src)
+        p = run_kerf("offset", src, "-d", "1", "-o", tmp_path / "o.json")
+        assert p.returncode == 2, p.stderr
+        assert "#0 (handle" in p.stderr and ("1e+09 mm" in p.stderr or "degenerate" in p.stderr), p.stderr
+        assert "Traceback" not in p.stderr
+
+
 # ---- 5. gaps ---------------------------------------------------------------------
 
 

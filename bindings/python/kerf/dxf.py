@@ -146,8 +146,10 @@ def _entity_pieces(rd, e, where):
     if t in ("ARC", "CIRCLE"):
         c = rd.pt(e.dxf.center, where)
         r = float(e.dxf.radius) * rd.s
-        if not (r > 0) or not math.isfinite(r):
-            raise DXFError(f"{where}: radius {float(e.dxf.radius):g} must be positive")
+        if not (0 < r <= MAX_COORD):
+            # (a radius of 1e60 made control points past the kernel's range: a RangeError naming no entity)
+            raise DXFError(f"{where}: radius {float(e.dxf.radius):g} must be positive and at most "
+                           f"{MAX_COORD:g} mm")
         if t == "CIRCLE":
             return _arcs.circle_arc(c, r, 0.0, 2 * math.pi), True
         a0, a1 = math.radians(e.dxf.start_angle), math.radians(e.dxf.end_angle)
@@ -163,7 +165,8 @@ def _entity_pieces(rd, e, where):
             # ezdxf clamps a ratio above 1 to 1 when it loads the file:
             # the file's own value (the "major" axis is then the minor one)
             ratio = rd.raw_ratio(e.dxf.get("handle", None), ratio)
-        if not (0 < ratio < math.inf) or not np.linalg.norm(u) > 0:
+        major = float(np.linalg.norm(u))
+        if not (0 < ratio < math.inf) or not (0 < major <= MAX_COORD and ratio * major <= MAX_COORD):
             raise DXFError(f"{where}: ellipse with major axis ({u[0]:g}, {u[1]:g}) and ratio {ratio:g} is degenerate")
         v = ratio * np.array([-u[1], u[0]])
         if float(e.dxf.extrusion[2]) < 0:
