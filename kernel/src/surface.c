@@ -1903,9 +1903,8 @@ static int polys_cross_tri(const polys *P, const double *t)
 }
 
 /* The crossings of segment p-q with the polygons' edges: how many, and at
- * *t (when not NULL) the parameter along p-q of the one nearest to the end
- * `from` (0: p, 1: q). */
-static size_t seg_crossings(const polys *P, const double *p, const double *q, int from, double *t)
+ * *t the parameter along p-q of the one nearest to p. */
+static size_t seg_crossings(const polys *P, const double *p, const double *q, double *t)
 {
     double lo0 = fmin(p[0], q[0]), hi0 = fmax(p[0], q[0]), lo1 = fmin(p[1], q[1]), hi1 = fmax(p[1], q[1]);
     double best = HUGE_VAL;
@@ -1928,10 +1927,10 @@ static size_t seg_crossings(const polys *P, const double *p, const double *q, in
             if (den == 0.0) continue;
             tt = ((c[0] - p[0]) * w[1] - (c[1] - p[1]) * w[0]) / den;
             tt = tt < 0 ? 0 : (tt > 1 ? 1 : tt);
-            if ((from ? 1.0 - tt : tt) < best) best = from ? 1.0 - tt : tt;
+            if (tt < best) best = tt;
         }
     }
-    if (t && cnt) *t = from ? 1.0 - best : best;
+    if (cnt) *t = best;
     return cnt;
 }
 
@@ -2100,7 +2099,7 @@ static int cut_simple(const mbuild *m, const polys *P, long a, long b, long c, d
     int have = 0;
     for (e = 0; e < 3; ++e) {
         double u;
-        size_t n = seg_crossings(P, t[e], t[(e + 1) % 3], 0, &u);
+        size_t n = seg_crossings(P, t[e], t[(e + 1) % 3], &u);
         if (n > 1) return 0;
         if (n == 1) {
             if (nx == 2) return 0;
