@@ -4,15 +4,16 @@
  * fundamental forms and curvatures; the exact offset surface (seed 002,
  * 13.15-13.24) and the critical offset distance.  docs/algorithms/offset-surfaces.md.
  */
+#include <float.h>
 #include <string.h>
 
 #include "internal.h"
 
 /* Patch control points in homogeneous form, stride hd = dim (+1 if rational). */
 #define KERF_PATCH_MAX ((KERF_MAX_DEGREE + 1) * (KERF_MAX_DEGREE + 1))
-/* Critical distance: sampling grid (per direction) and Nelder-Mead iterations. */
+/* Critical distance: the sampling grid (per direction) that finds the basins
+ * of the curvature extremes (kextreme). */
 #define KERF_SURF_GRID 33
-#define KERF_SURF_NM_ITERS 60
 
 static kerf_status check_patch(const kerf_patch *p, int arg, kerf_report *r)
 {
@@ -256,38 +257,42 @@ static void cross3(const double *a, const double *b, double *c)
     c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-/* Unit principal direction in space for curvature k (k = -II/I): solves
- * (L + k E) du + (M + k F) dv = 0 (or the second row), mapped by S_u, S_v. */
-static void principal_dir(const kerf_surface_frame *f, double k, double *dir)
-{
-    double a = f->L + k * f->E, b = f->M + k * f->F, c = f->N + k * f->G, du, dv, x[3], len;
-    int q;
-    if (fabs(a) + fabs(b) >= fabs(b) + fabs(c)) {
-        du = -b;
-        dv = a;
-    } else {
-        du = c;
-        dv = -b;
-    }
-    if (du == 0.0 && dv == 0.0) { /* umbilic: any direction; take S_u */
-        du = 1.0;
-        dv = 0.0;
-    }
-    for (q = 0; q < 3; ++q) x[q] = du * f->du[q] + dv * f->dv[q];
-    len = sqrt(dot3(x, x));
-    for (q = 0; q < 3; ++q) dir[q] = len > 0 ? x[q] / len : 0.0;
-}
-
-/* Curvatures from the fundamental forms already in f. */
+/* Curvatures and principal directions from the fundamental forms in f, by the
+ * shape operator -I^-1 II written in the orthonormal tangent frame
+ * e1 = S_u / |S_u|, e2 = n x e1.  With S_u = al e1 and S_v = be e1 + ga e2
+ * (ga = |S_u x S_v| / al > 0) the map J = [[al, be], [0, ga]] takes (du, dv)
+ * to frame coordinates, and the operator is the symmetric
+ * [[a, b], [b, c]] = -J^-T II J^-1.  Its eigenvalues
+ * (a + c)/2 +- hypot((a - c)/2, b) keep their accuracy at an umbilic
+ * (a = c, b = 0), where H +- sqrt(H^2 - K) loses half the digits (the square
+ * root of a rounding error of H^2: 1e-8 on a sphere), and the eigenvector
+ * angle th = atan2(2b, a - c)/2 gives both directions in one step. */
 static void curvatures(kerf_surface_frame *f)
 {
-    double det = f->E * f->G - f->F * f->F, disc;
-    f->K = (f->L * f->N - f->M * f->M) / det;
-    f->H = -(f->E * f->N - 2.0 * f->F * f->M + f->G * f->L) / (2.0 * det);
-    disc = f->H * f->H - f->K;
-    disc = disc > 0.0 ? sqrt(disc) : 0.0;
-    f->k_max = f->H + disc;
-    f->k_min = f->H - disc;
+    double e1[3], e2[3], al = sqrt(f->E), be, ga, ia, ib, ig, x12, x22, a, b, c, rad, th;
+    int q;
+    for (q = 0; q < 3; ++q) e1[q] = f->du[q] / al;
+    cross3(f->normal, e1, e2);
+    be = dot3(f->dv, e1);
+    ga = dot3(f->dv, e2);
+    ia = 1.0 / al; /* J^-1 = [[ia, ib], [0, ig]] */
+    ib = -be / (al * ga);
+    ig = 1.0 / ga;
+    x12 = f->L * ib + f->M * ig; /* II J^-1 = [[L ia, x12], [M ia, x22]] */
+    x22 = f->M * ib + f->N * ig;
+    a = -ia * ia * f->L;
+    b = -ia * x12;
+    c = -(ib * x12 + ig * x22);
+    rad = hypot(0.5 * (a - c), b);
+    f->H = 0.5 * (a + c);
+    f->K = a * c - b * b;
+    f->k_max = f->H + rad;
+    f->k_min = f->H - rad;
+    th = 0.5 * atan2(2.0 * b, a - c);
+    for (q = 0; q < 3; ++q) {
+        f->dir_max[q] = cos(th) * e1[q] + sin(th) * e2[q];
+        f->dir_min[q] = -sin(th) * e1[q] + cos(th) * e2[q];
+    }
 }
 
 /* Frame of a checked 3-D patch; returns 0, or -1 where there is no normal. */
@@ -315,8 +320,6 @@ static int frame_at(const kerf_patch *p, double u, double v, kerf_surface_frame 
     det = f->E * f->G - f->F * f->F;
     if (!(det > 0.0)) return -1;
     curvatures(f);
-    principal_dir(f, f->k_max, f->dir_max);
-    principal_dir(f, f->k_min, f->dir_min);
     if (nu && nv) {
         /* Weingarten: n_u, n_v in the tangent plane */
         double a11 = (f->F * f->M - f->G * f->L) / det, a12 = (f->F * f->L - f->E * f->M) / det;
@@ -414,58 +417,105 @@ static double kval(const kerf_patch *p, double u, double v, int which, double si
     return sign * (which ? f.k_max : f.k_min);
 }
 
-/* Minimum of sign * k over the patch: grid, then Nelder-Mead from the best. */
-static double kextreme(const kerf_patch *p, int which, double sign)
+/* Rounding error of k at (u, v): de Casteljau's derivatives carry a relative
+ * error of about (degree) eps of the net's size, and k = -II/I divides the
+ * second derivatives' error by |S_u|^2 and |S_v|^2, so the bound is
+ * KERF_SURF_ROUND (m + n + 2) eps (|k| + |2nd derivatives| / min(E, G)).
+ * KERF_SURF_ROUND = 64 trades width for safety: the property test's dense
+ * sampling lands within 1e-15 relative of the refined extremes, far inside it. */
+#define KERF_SURF_ROUND 64.0
+static double kmargin(const kerf_patch *p, double u, double v, double k)
 {
-    double best = HUGE_VAL, bu = 0.5, bv = 0.5, x[3][2], fx[3], h = 1.0 / (KERF_SURF_GRID - 1);
-    int i, j, it;
-    for (i = 0; i < KERF_SURF_GRID; ++i)
-        for (j = 0; j < KERF_SURF_GRID; ++j) {
-            double val = kval(p, i * h, j * h, which, sign);
-            if (val < best) {
-                best = val;
-                bu = i * h;
-                bv = j * h;
+    double D[18], s2 = 0.0, e, g;
+    int i;
+    patch_d2(p, u, v, D);
+    for (i = 9; i < 18; ++i) s2 += fabs(D[i]);
+    e = dot3(D + 3, D + 3);
+    g = dot3(D + 6, D + 6);
+    e = e < g ? e : g;
+    if (!(e > 0.0)) return 0.0;
+    return KERF_SURF_ROUND * (double)(p->degree_u + p->degree_v + 2) * DBL_EPSILON * (fabs(k) + s2 / e);
+}
+
+/* Compass search for a local minimum of sign * k from (u, v), value fu: the
+ * eight axis and diagonal moves of step s, the step halved where none is
+ * lower, down to KERF_SURF_STEP_MIN.  For a smooth k it stops where the
+ * gradient is O(step), so the value is within rounding of the local extreme
+ * (a boundary extreme too: the moves are clamped into the square). */
+#define KERF_SURF_STEP_MIN 1e-13
+static double kdescend(const kerf_patch *p, int which, double sign, double *u, double *v, double fu, double s)
+{
+    static const double dirs[8][2] = { { 1, 0 }, { -1, 0 }, { 0, 1 }, { 0, -1 },
+                                       { 0.7071067811865476, 0.7071067811865476 },
+                                       { -0.7071067811865476, 0.7071067811865476 },
+                                       { 0.7071067811865476, -0.7071067811865476 },
+                                       { -0.7071067811865476, -0.7071067811865476 } };
+    int k, moved;
+    while (s > KERF_SURF_STEP_MIN) {
+        moved = 0;
+        for (k = 0; k < 8; ++k) {
+            double nu = *u + s * dirs[k][0], nv = *v + s * dirs[k][1], f;
+            nu = nu < 0 ? 0 : (nu > 1 ? 1 : nu);
+            nv = nv < 0 ? 0 : (nv > 1 ? 1 : nv);
+            f = kval(p, nu, nv, which, sign);
+            if (f < fu) {
+                fu = f;
+                *u = nu;
+                *v = nv;
+                moved = 1;
+                break;
             }
         }
-    x[0][0] = bu;
-    x[0][1] = bv;
-    x[1][0] = bu + 0.5 * h;
-    x[1][1] = bv;
-    x[2][0] = bu;
-    x[2][1] = bv + 0.5 * h;
-    for (i = 0; i < 3; ++i) fx[i] = kval(p, x[i][0], x[i][1], which, sign);
-    for (it = 0; it < KERF_SURF_NM_ITERS; ++it) {
-        int lo = 0, hi = 0, mid;
-        double c[2], r[2], fr;
-        for (i = 1; i < 3; ++i) {
-            if (fx[i] < fx[lo]) lo = i;
-            if (fx[i] > fx[hi]) hi = i;
+        if (!moved) s *= 0.5;
+    }
+    return fu;
+}
+
+/* Minimum of sign * k over the patch, widened by its rounding error: every
+ * local minimum of the 33 x 33 grid (8 neighbours), best first, up to
+ * KERF_SURF_STARTS of them, is refined by kdescend.  The grid only finds the
+ * basins: a peak narrower than its spacing (1/32 of the square) can be
+ * missed; the refinement then gives the basin's extreme to rounding. */
+#define KERF_SURF_STARTS 8
+static double kextreme(const kerf_patch *p, int which, double sign)
+{
+    enum { G = KERF_SURF_GRID };
+    double val[G * G], h = 1.0 / (G - 1), best = HUGE_VAL, bu = 0.5, bv = 0.5, m;
+    int start[KERF_SURF_STARTS], ns = 0, i, j, a, b, k;
+    for (i = 0; i < G; ++i)
+        for (j = 0; j < G; ++j) val[i * G + j] = kval(p, i * h, j * h, which, sign);
+    for (i = 0; i < G; ++i)
+        for (j = 0; j < G; ++j) {
+            double f = val[i * G + j];
+            int low = kerf__finite(f);
+            for (a = i - 1; a <= i + 1 && low; ++a)
+                for (b = j - 1; b <= j + 1 && low; ++b)
+                    if (a >= 0 && a < G && b >= 0 && b < G && val[a * G + b] < f) low = 0;
+            if (!low) continue;
+            /* keep the KERF_SURF_STARTS lowest, sorted */
+            if (ns < KERF_SURF_STARTS)
+                k = ns++;
+            else if (f < val[start[KERF_SURF_STARTS - 1]])
+                k = KERF_SURF_STARTS - 1;
+            else
+                continue;
+            for (; k > 0 && val[start[k - 1]] > f; --k) start[k] = start[k - 1];
+            start[k] = i * G + j;
         }
-        mid = 3 - lo - hi;
-        if (lo == hi) mid = (lo + 1) % 3;
-        c[0] = 0.5 * (x[lo][0] + x[mid][0]);
-        c[1] = 0.5 * (x[lo][1] + x[mid][1]);
-        r[0] = 2 * c[0] - x[hi][0];
-        r[1] = 2 * c[1] - x[hi][1];
-        fr = kval(p, r[0], r[1], which, sign);
-        if (fr < fx[hi]) {
-            x[hi][0] = r[0];
-            x[hi][1] = r[1];
-            fx[hi] = fr;
-        } else {
-            /* shrink towards the best */
-            for (i = 0; i < 3; ++i)
-                if (i != lo) {
-                    x[i][0] = 0.5 * (x[i][0] + x[lo][0]);
-                    x[i][1] = 0.5 * (x[i][1] + x[lo][1]);
-                    fx[i] = kval(p, x[i][0], x[i][1], which, sign);
-                }
+    for (k = 0; k < ns; ++k) {
+        double u = (start[k] / G) * h, v = (start[k] % G) * h;
+        double f = kdescend(p, which, sign, &u, &v, val[start[k]], 0.5 * h);
+        if (f < best) {
+            best = f;
+            bu = u;
+            bv = v;
         }
     }
-    for (i = 0; i < 3; ++i)
-        if (fx[i] < best) best = fx[i];
-    return best;
+    if (!kerf__finite(best)) return best;
+    m = kmargin(p, bu, bv, best);
+    /* a k of 0 (a cylinder's axis) stays 0 rather than widening to -m: its
+     * critical distance 1/m would lie beyond the coordinates' range */
+    return best >= 0.0 && best - m < 0.0 ? 0.0 : best - m;
 }
 
 kerf_status kerf_patch_curvature_range(const kerf_patch *patch, double *k_min, double *k_max, double *d_pos,

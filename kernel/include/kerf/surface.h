@@ -111,8 +111,11 @@ KERF_API kerf_status kerf_patch_offset_frame(const kerf_patch *patch, double d, 
  * distances: the offset has no degenerate point for d_neg < d < d_pos, where
  * d_pos = -1/min(k_min) (+inf if k_min >= 0 everywhere) and
  * d_neg = -1/max(k_max) (-inf if k_max <= 0 everywhere).  The extremes are
- * found by sampling (33 x 33) and Nelder-Mead refinement; report.residual
- * is not set.  Outputs may be NULL.
+ * the 33 x 33 grid's basins (its 8 lowest local extremes) each refined to
+ * rounding by a compass search, then widened by their rounding error, so the
+ * range contains every sampled curvature; a peak narrower than the grid
+ * spacing can be missed (docs/algorithms/offset-surfaces.md).
+ * report.residual is not set.  Outputs may be NULL.
  */
 KERF_API kerf_status kerf_patch_curvature_range(const kerf_patch *patch, double *k_min,
                                                 double *k_max, double *d_pos, double *d_neg,
