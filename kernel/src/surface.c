@@ -1271,13 +1271,219 @@ static int prog_offset(d2_fn f, void *ctx, double d, double u, double v, double 
     return 0;
 }
 
-/* The error measure of kerf_patch_offset_error for any progenitor on [0, 1]^2. */
+/* O = S + d n of a progenitor given by its evaluator, with O_u and O_v
+ * (n_u = (W_u - n (n . W_u)) / |W| for W = S_u x S_v); -1 without a normal. */
+static int prog_offset_d1(d2_fn f, void *ctx, double d, double u, double v, double *O, double *Ou, double *Ov)
+{
+    double D[18], W[3], Wu[3], Wv[3], a[3], b[3], lw, n[3], pu, pv;
+    int k;
+    f(ctx, u, v, D);
+    cross3(D + 3, D + 6, W);
+    lw = sqrt(dot3(W, W));
+    if (!(lw > 0)) return -1;
+    for (k = 0; k < 3; ++k) n[k] = W[k] / lw;
+    cross3(D + 9, D + 6, a); /* W_u = S_uu x S_v + S_u x S_uv */
+    cross3(D + 3, D + 12, b);
+    for (k = 0; k < 3; ++k) Wu[k] = a[k] + b[k];
+    cross3(D + 12, D + 6, a); /* W_v = S_uv x S_v + S_u x S_vv */
+    cross3(D + 3, D + 15, b);
+    for (k = 0; k < 3; ++k) Wv[k] = a[k] + b[k];
+    pu = dot3(n, Wu);
+    pv = dot3(n, Wv);
+    for (k = 0; k < 3; ++k) {
+        O[k] = D[k] + d * n[k];
+        Ou[k] = D[3 + k] + d * (Wu[k] - n[k] * pu) / lw;
+        Ov[k] = D[6 + k] + d * (Wv[k] - n[k] * pv) / lw;
+    }
+    return 0;
+}
+
+/* Distance from q to the exact offset sheet O = S + d n near (u, v): the
+ * smallest |O - q| seen along a Gauss-Newton descent from (u, v), kept in
+ * [0, 1]^2.  Every value is the distance to a point of O, so the result is
+ * never below the true distance to the sheet, singular (ridge) points
+ * included, where the descent just stops improving. */
+static double foot_offset(d2_fn f, void *ctx, double d, const double *q, double u, double v)
+{
+    double best = HUGE_VAL;
+    int it, k;
+    for (it = 0; it < 30; ++it) {
+        double O[3], Ou[3], Ov[3], r[3], a, b, c, g0, g1, det, du, dv, e;
+        if (prog_offset_d1(f, ctx, d, u, v, O, Ou, Ov) != 0) break;
+        for (k = 0; k < 3; ++k) r[k] = O[k] - q[k];
+        e = sqrt(dot3(r, r));
+        if (it > 0 && !(e < best * (1.0 - 1e-9))) { /* converged (or stalled at a ridge) */
+            if (e < best) best = e;
+            break;
+        }
+        if (e < best) best = e;
+        a = dot3(Ou, Ou);
+        b = dot3(Ou, Ov);
+        c = dot3(Ov, Ov);
+        g0 = dot3(Ou, r);
+        g1 = dot3(Ov, r);
+        det = a * c - b * b;
+        if (!(det > 0)) break;
+        du = -(c * g0 - b * g1) / det;
+        dv = -(a * g1 - b * g0) / det;
+        du = du > 0.25 ? 0.25 : (du < -0.25 ? -0.25 : du);
+        dv = dv > 0.25 ? 0.25 : (dv < -0.25 ? -0.25 : dv);
+        u += du;
+        v += dv;
+        u = u < 0 ? 0 : (u > 1 ? 1 : u);
+        v = v < 0 ? 0 : (v > 1 ? 1 : v);
+        if (fabs(du) < 1e-14 && fabs(dv) < 1e-14) break;
+    }
+    return best;
+}
+
+/* How far the parabola through three equally spaced samples a, b, c rises
+ * above b at its vertex, where it is concave with the vertex between a and
+ * c: (c - a)^2 / (8 (2b - a - c)); else 0. */
+static double peak_rise(double a, double b, double c)
+{
+    double den = 2.0 * b - a - c, x;
+    if (!(den > 0)) return 0.0;
+    x = (c - a) / (2.0 * den);
+    if (x < -1.0 || x > 1.0) return 0.0;
+    return (c - a) * (c - a) / (8.0 * den);
+}
+
+/* One sample of the error measure at (u, v): the larger of the distance
+ * from A(u, v) to the exact offset sheet and from O(u, v) to A, each the
+ * smaller of the parametric |A(u, v) - O(u, v)| and the foot search's, so
+ * each is the distance to a point of the other surface. */
+static double error_sample(d2_fn pf, void *pctx, double d, patchset *ps, double u, double v)
+{
+    double D[18], o[3], para = HUGE_VAL, e1, e2;
+    int k;
+    ps_d2(ps, u, v, D);
+    if (prog_offset(pf, pctx, d, u, v, o) == 0) {
+        double r[3];
+        for (k = 0; k < 3; ++k) r[k] = D[k] - o[k];
+        para = sqrt(dot3(r, r));
+        e2 = foot3(ps_d2_fn, ps, o, u, v);
+        e2 = e2 < para ? e2 : para;
+    } else {
+        e2 = 0.0; /* no normal: no offset point here to measure from */
+    }
+    e1 = foot_offset(pf, pctx, d, D, u, v);
+    e1 = e1 < para ? e1 : para;
+    return e1 > e2 ? e1 : e2;
+}
+
+/* g = (1 + d k_max)(1 + d k_min) = 1 + 2 H d + K d^2 of a progenitor given by
+ * its evaluator: negative between the ridges of the offset at d, 0 on them;
+ * +1 where there is no normal (no ridge is found there). */
+static double prog_g(d2_fn f, void *ctx, double d, double u, double v)
+{
+    double D[18], W[3], lw, E, F, G, L, M, N, det;
+    f(ctx, u, v, D);
+    cross3(D + 3, D + 6, W);
+    lw = sqrt(dot3(W, W));
+    E = dot3(D + 3, D + 3);
+    F = dot3(D + 3, D + 6);
+    G = dot3(D + 6, D + 6);
+    det = E * G - F * F;
+    if (!(lw > 0) || !(det > 0)) return 1.0;
+    L = dot3(D + 9, W) / lw;
+    M = dot3(D + 12, W) / lw;
+    N = dot3(D + 15, W) / lw;
+    return 1.0 - d * (E * N - 2.0 * F * M + G * L) / det + d * d * (L * N - M * M) / det;
+}
+
+/* The cell (u0, v0) + [hu, hv] sampled again on a KERF_SURF_ERR_SUB^2
+ * grid, its edges included (a peak on the domain's border lies on one),
+ * where the error may peak between the samples: a cell a ridge of the
+ * offset crosses (g changes sign at its corners: the exact offset has a
+ * cuspidal edge there and the error a peak narrower than the spacing), and
+ * the KERF_SURF_ERR_TOP cells of the largest corner samples.  Where g
+ * changes sign along the cell's lower and left edges the ridge point itself
+ * (bisected to 2^-30 of the edge) is sampled too: the cusp's tip.  Returns
+ * the largest of these samples.  SUB = 6 and TOP = 32 trade time for the
+ * peak: on the paraboloid past d_crit (tests/python/test_surface_error.py)
+ * the samples alone reported 0.69 of the oracle's error, these 1.0. */
+#define KERF_SURF_ERR_SUB 6
+#define KERF_SURF_ERR_TOP 32
+/* The measure's last factor: 1 % more than the largest sample, for what the
+ * parabolas leave between samples (their cubic and quartic terms).  It
+ * trades 1 % of the tolerance for the bound: without it the sphere band's
+ * least-squares fit at level 2 was reported 5e-5 (relative) below the dense
+ * oracle of tests/python/test_surface_error.py. */
+#define KERF_SURF_ERR_SAFETY 1.01
+static double refine_cell(d2_fn pf, void *pctx, double d, patchset *ps, double u0, double v0, double hu, double hv,
+                         const double *gc)
+{
+    double worst = 0.0, x;
+    int a, b, e;
+    for (a = 0; a <= KERF_SURF_ERR_SUB; ++a)
+        for (b = 0; b <= KERF_SURF_ERR_SUB; ++b) {
+            if ((a == 0 || a == KERF_SURF_ERR_SUB) && (b == 0 || b == KERF_SURF_ERR_SUB)) continue; /* a sample */
+            x = error_sample(pf, pctx, d, ps, u0 + hu * a / KERF_SURF_ERR_SUB, v0 + hv * b / KERF_SURF_ERR_SUB);
+            if (!(x <= worst)) worst = x;
+        }
+    for (e = 0; e < 2; ++e) {
+        /* e = 0: the edge along u from (u0, v0) (corners gc[0], gc[1]); 1: along v (gc[0], gc[2]) */
+        double lo = 0.0, hi = 1.0, glo = gc[0], ghi = gc[1 + e];
+        int it;
+        if (!((glo < 0) != (ghi < 0))) continue;
+        for (it = 0; it < 30; ++it) {
+            double mid = 0.5 * (lo + hi);
+            double gm = prog_g(pf, pctx, d, u0 + (e == 0 ? mid * hu : 0.0), v0 + (e == 1 ? mid * hv : 0.0));
+            if ((gm < 0) == (glo < 0))
+                lo = mid;
+            else
+                hi = mid;
+        }
+        x = error_sample(pf, pctx, d, ps, u0 + (e == 0 ? lo * hu : 0.0), v0 + (e == 1 ? lo * hv : 0.0));
+        if (!(x <= worst)) worst = x;
+    }
+    return worst;
+}
+
+/* Corner g values of cell (i, j) of the (nu + 1) x (nv + 1) sample grid in
+ * refine_cell's order (origin, along u, along v, opposite); 1 when a ridge
+ * crosses the cell. */
+static int cell_g(const double *g, size_t nv, size_t i, size_t j, double *q)
+{
+    const double *c = g + i * (nv + 1) + j;
+    q[0] = c[0];
+    q[1] = c[nv + 1];
+    q[2] = c[1];
+    q[3] = c[nv + 2];
+    return (q[0] < 0) != (q[1] < 0) || (q[0] < 0) != (q[2] < 0) || (q[0] < 0) != (q[3] < 0);
+}
+
+/* Insert cell index k of value x into the KERF_SURF_ERR_TOP largest, sorted
+ * descending in (top, val), n of them so far. */
+static void top_insert(size_t *top, double *val, size_t *n, size_t k, double x)
+{
+    size_t at;
+    if (*n < KERF_SURF_ERR_TOP)
+        at = (*n)++;
+    else if (x > val[KERF_SURF_ERR_TOP - 1])
+        at = KERF_SURF_ERR_TOP - 1;
+    else
+        return;
+    for (; at > 0 && val[at - 1] < x; --at) {
+        top[at] = top[at - 1];
+        val[at] = val[at - 1];
+    }
+    top[at] = k;
+    val[at] = x;
+}
+
+/* The error measure of kerf_patch_offset_error for any progenitor on
+ * [0, 1]^2: the largest sample, each raised by the rise of the parabolas
+ * through it and its neighbours along u and along v (peak_rise), which
+ * estimates a peak between the samples; the cells a ridge crosses and the
+ * cells of the largest samples sampled again (refine_cell). */
 static kerf_status offset_error(d2_fn pf, void *pctx, double d, const kerf_bspline_surface *approx,
                                 uint32_t samples, const kerf_allocator *a, double *error)
 {
     patchset ps;
-    size_t i, j, nu, nv;
-    double worst = 0.0;
+    size_t i, j, nu, nv, nn, top[KERF_SURF_ERR_TOP], ntop = 0;
+    double worst = 0.0, *e, *g, topv[KERF_SURF_ERR_TOP], q[4], x, hu, hv;
     int rc = ps_init(&ps, approx, a);
     if (rc != 0) {
         ps_free(&ps);
@@ -1285,21 +1491,45 @@ static kerf_status offset_error(d2_fn pf, void *pctx, double d, const kerf_bspli
     }
     nu = ps.nu * samples;
     nv = ps.nv * samples;
+    hu = 1.0 / (double)nu;
+    hv = 1.0 / (double)nv;
+    nn = (nu + 1) * (nv + 1);
+    e = (double *)kerf__alloc(a, 2 * nn * sizeof(double));
+    if (!e) {
+        ps_free(&ps);
+        return KERF_ERR_NOMEM;
+    }
+    g = e + nn;
     for (i = 0; i <= nu; ++i)
         for (j = 0; j <= nv; ++j) {
-            double u = (double)i / (double)nu, v = (double)j / (double)nv, D[18], e, o[3];
-            /* approximation -> progenitor: | distance - |d| | */
-            ps_d2(&ps, u, v, D);
-            e = fabs(foot3(pf, pctx, D, u, v) - fabs(d));
-            if (!(e <= worst)) worst = e;
-            /* exact offset -> approximation */
-            if (prog_offset(pf, pctx, d, u, v, o) == 0) {
-                e = foot3(ps_d2_fn, &ps, o, u, v);
-                if (!(e <= worst)) worst = e;
+            e[i * (nv + 1) + j] = error_sample(pf, pctx, d, &ps, (double)i * hu, (double)j * hv);
+            g[i * (nv + 1) + j] = prog_g(pf, pctx, d, (double)i * hu, (double)j * hv);
+        }
+    for (i = 0; i <= nu; ++i)
+        for (j = 0; j <= nv; ++j) {
+            const double *c = e + i * (nv + 1) + j;
+            x = *c;
+            if (i > 0 && i < nu) x += peak_rise(c[-(long)(nv + 1)], *c, c[nv + 1]);
+            if (j > 0 && j < nv) x += peak_rise(c[-1], *c, c[1]);
+            if (!(x <= worst)) worst = x;
+            if (i == nu || j == nv) continue;
+            if (cell_g(g, nv, i, j, q)) {
+                x = refine_cell(pf, pctx, d, &ps, (double)i * hu, (double)j * hv, hu, hv, q);
+                if (!(x <= worst)) worst = x;
+            } else {
+                double m = c[0] > c[1] ? c[0] : c[1], m2 = c[nv + 1] > c[nv + 2] ? c[nv + 1] : c[nv + 2];
+                top_insert(top, topv, &ntop, i * (nv + 1) + j, m > m2 ? m : m2);
             }
         }
+    for (i = 0; i < ntop; ++i) {
+        size_t ci = top[i] / (nv + 1), cj = top[i] % (nv + 1);
+        cell_g(g, nv, ci, cj, q);
+        x = refine_cell(pf, pctx, d, &ps, (double)ci * hu, (double)cj * hv, hu, hv, q);
+        if (!(x <= worst)) worst = x;
+    }
+    kerf__free(a, e);
     ps_free(&ps);
-    *error = worst;
+    *error = KERF_SURF_ERR_SAFETY * worst;
     return KERF_OK;
 }
 
@@ -1403,6 +1633,41 @@ static void net_offset(const net_t *V, size_t cu, size_t hd, int rational, doubl
             if (rational) s->w[i * cv + j] = V->h[(j * cu + i) * hd + 3];
         }
 #undef NP
+}
+
+/* Greville abscissa of control point i of degree p on knots k. */
+static double greville(const double *k, size_t p, size_t i)
+{
+    double g = 0.0;
+    size_t r;
+    for (r = 1; r <= p; ++r) g += k[i + r];
+    return g / (double)p;
+}
+
+/* The net's border vertices moved along the patch's exact normal at their
+ * Greville parameters instead of 13.60's average: at the border the average
+ * takes the net triangles of one side only, and its normal is off by O(h)
+ * (at a corner the diagonal tilts it), so the offset border converged only
+ * linearly: 0.047, 0.027, 0.015, 0.0077 at levels 1-4 on the rational bump
+ * of kerf_bench_surface, its corners the worst.  With the exact normal the
+ * border converges as the interior does.  s holds the offset net (rows
+ * along u, knots set); V is the net it came from. */
+static void net_border_normals(const kerf_patch *patch, const net_t *V, size_t cu, size_t hd, double d,
+                               kerf_surface *s)
+{
+    size_t cv = V->count, i, j, k;
+    for (i = 0; i < cu; ++i)
+        for (j = 0; j < cv; ++j) {
+            const double *h = V->h + (j * cu + i) * hd;
+            double w = s->w ? h[3] : 1.0;
+            kerf_surface_frame f;
+            if (i != 0 && i != cu - 1 && j != 0 && j != cv - 1) {
+                j = cv - 2; /* skip the interior of this row */
+                continue;
+            }
+            if (frame_at(patch, greville(s->ku, s->p, i), greville(s->kv, s->q, j), &f, NULL, NULL) != 0) continue;
+            for (k = 0; k < 3; ++k) s->pts[(i * cv + j) * 3 + k] = h[k] / w + d * f.normal[k];
+        }
 }
 
 /* ---- the least-squares method ------------------------------------------------------ */
@@ -1533,6 +1798,7 @@ kerf_status kerf_patch_offset_approx(const kerf_patch *patch, double d, double t
                 net_offset(&V, U.count, hd, patch->weights != NULL, d, s);
                 memcpy(s->ku, U.knots, U.nk * sizeof(double));
                 memcpy(s->kv, V.knots, V.nk * sizeof(double));
+                net_border_normals(patch, &V, U.count, hd, d, s);
             }
             kerf__free(alloc, U.h);
             kerf__free(alloc, U.knots);

@@ -165,14 +165,15 @@ def test_surface_offset_cli(tmp_path):
 
 
 def test_surface_offset_cli_says_a_missed_tolerance_in_one_line(tmp_path):
-    # past the critical distance at tol 1e-6 the fit stops at max_level: the
-    # warning is one plain line on stdout (no Python warning with a source
-    # line on stderr), the result is written, and the exit status is 3
+    # past the critical distance at tol 1e-8 the fit stops at max_level (its
+    # error there is 3.7e-7): the warning is one plain line on stdout (no
+    # Python warning with a source line on stderr), the result is written,
+    # and the exit status is 3
     from test_io_cli import run_kerf
 
     src = tmp_path / "q.json"
     kerf.io.dump([kerf.Surface(quadric(1.75, 2.0).points)], src)
-    p = run_kerf("surface-offset", src, "-d", "1.2", "--tol", "1e-6", "-o", tmp_path / "o.json")
+    p = run_kerf("surface-offset", src, "-d", "1.2", "--tol", "1e-8", "-o", tmp_path / "o.json")
     assert p.returncode == 3, p.stderr
     assert "** warning: max_level 6 reached" in p.stdout
     assert "Warning" not in p.stderr and ".py" not in p.stderr

@@ -221,8 +221,10 @@ typedef struct kerf_surface_approx_options {
  *  - NET (seed 002 13.60, Patrikalakis-Prakash): the patch is subdivided
  *    uniformly into 2^L x 2^L sub-patches (one C0 NURBS net), every net
  *    vertex moved by d along the average of the unit normals of the up to 8
- *    net triangles around it (13.60), weights kept; L = 0, 1, ... until the
- *    measured error is at most tol;
+ *    net triangles around it (13.60), the border's vertices along the exact
+ *    normal at their Greville parameters (the one-sided average converges
+ *    only linearly there), weights kept; L = 0, 1, ... until the measured
+ *    error is at most tol;
  *  - LSQ: integral clamped uniform bicubic B-splines with 4, 5, 7, 11, 19, ...
  *    control points per direction (2^k + 3), each the least-squares fit to a
  *    grid of exact offset points (separable: two QR solves), until tol.
@@ -253,13 +255,19 @@ KERF_API kerf_status kerf_bspline_surface_offset_approx(const kerf_bspline_surfa
                                                         kerf_report *report);
 
 /**
- * Independent error of an approximation `approx` (on [0, 1]^2, parametrised
- * like the patch) of the offset at distance d, both ways, on a grid of
- * samples per span and direction of approx: for every sampled approximation
- * point q, | |S(u*, v*) - q| - |d| | with (u*, v*) its foot point on the
- * patch (Newton from q's own parameters); for every sampled exact offset
- * point o, its distance to the approximation (nearest point by Newton from
- * o's parameters).  *error receives the larger maximum.
+ * Error of an approximation `approx` (on [0, 1]^2, parametrised like the
+ * patch) of the offset sheet O = S + d n, both ways, on a grid of samples
+ * per span and direction of approx: at every sample (u, v) the distance from
+ * A(u, v) to O (Gauss-Newton on O from (u, v)) and from O(u, v) to A (Newton
+ * on A), each at most the parametric |A(u, v) - O(u, v)|.  Every sampled
+ * value is the distance to a point of the other surface, so never below the
+ * true distance there.  Between samples it is an estimate: each sample
+ * raised by the parabolas through its neighbours, the cells a ridge of the
+ * offset crosses (with the ridge points) and the 32 cells of the largest
+ * samples sampled again 6 x 6, and the largest value times 1.01.  Past a
+ * critical distance O is the untrimmed sheet, swallowtails included; the
+ * number is the distance to it near corresponding parameters.  *error
+ * receives it (docs/algorithms/offset-surfaces.md says what was tested).
  */
 KERF_API kerf_status kerf_patch_offset_error(const kerf_patch *patch, double d,
                                              const kerf_bspline_surface *approx, uint32_t samples,
