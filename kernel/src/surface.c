@@ -1298,6 +1298,27 @@ static int prog_offset_d1(d2_fn f, void *ctx, double d, double u, double v, doub
     return 0;
 }
 
+/* The Gauss-Newton step (du, dv) that lowers |X(u, v) - q| with
+ * r = X - q: the normal equations of [X_u X_v]; where they are rank 1 (a
+ * ridge of an offset), the minimum-norm step along the gradient.  -1 when
+ * there is none (r is orthogonal to both tangents, or they vanish). */
+static int gn_step(const double *Xu, const double *Xv, const double *r, double *du, double *dv)
+{
+    double g0 = dot3(Xu, r), g1 = dot3(Xv, r), A = dot3(Xu, Xu), B = dot3(Xu, Xv), C = dot3(Xv, Xv);
+    double det = A * C - B * B;
+    if (fabs(det) > 1e-12 * (A + C) * (A + C)) {
+        *du = -(C * g0 - B * g1) / det;
+        *dv = -(A * g1 - B * g0) / det;
+    } else {
+        double gg = g0 * g0 + g1 * g1, Hg0 = A * g0 + B * g1, Hg1 = B * g0 + C * g1;
+        double den = g0 * Hg0 + g1 * Hg1;
+        if (!(den > 0)) return -1;
+        *du = -g0 * gg / den;
+        *dv = -g1 * gg / den;
+    }
+    return 0;
+}
+
 /* Distance from q to the exact offset sheet O = S + d n near (u, v): the
  * smallest |O - q| seen along a Gauss-Newton descent from (u, v), kept in
  * [0, 1]^2.  Every value is the distance to a point of O, so the result is
@@ -1308,7 +1329,7 @@ static double foot_offset(d2_fn f, void *ctx, double d, const double *q, double 
     double best = HUGE_VAL;
     int it, k;
     for (it = 0; it < 30; ++it) {
-        double O[3], Ou[3], Ov[3], r[3], a, b, c, g0, g1, det, du, dv, e;
+        double O[3], Ou[3], Ov[3], r[3], du, dv, e;
         if (prog_offset_d1(f, ctx, d, u, v, O, Ou, Ov) != 0) break;
         for (k = 0; k < 3; ++k) r[k] = O[k] - q[k];
         e = sqrt(dot3(r, r));
@@ -1317,15 +1338,7 @@ static double foot_offset(d2_fn f, void *ctx, double d, const double *q, double 
             break;
         }
         if (e < best) best = e;
-        a = dot3(Ou, Ou);
-        b = dot3(Ou, Ov);
-        c = dot3(Ov, Ov);
-        g0 = dot3(Ou, r);
-        g1 = dot3(Ov, r);
-        det = a * c - b * b;
-        if (!(det > 0)) break;
-        du = -(c * g0 - b * g1) / det;
-        dv = -(a * g1 - b * g0) / det;
+        if (gn_step(Ou, Ov, r, &du, &dv) != 0) break;
         du = du > 0.25 ? 0.25 : (du < -0.25 ? -0.25 : du);
         dv = dv > 0.25 ? 0.25 : (dv < -0.25 ? -0.25 : dv);
         u += du;
@@ -3347,7 +3360,7 @@ static int sx_trace_point(const kerf_patch *p, double d, const double *x0, doubl
             if (y[0] < 0 || y[0] > 1 || y[1] < 0 || y[1] > 1) break;
             /* Gauss-Newton onto O(s, t) = P */
             for (it = 0; it < KERF_SX_NEWTON; ++it) {
-                double F[3], g0, g1, A, B, C, det, du, dv;
+                double F[3], du, dv;
                 int m2;
                 if (offset_d1(p, d, y[0], y[1], O, Ou, Ov) != 0) break;
                 for (m2 = 0; m2 < 3; ++m2) F[m2] = O[m2] - P[m2];
@@ -3355,23 +3368,7 @@ static int sx_trace_point(const kerf_patch *p, double d, const double *x0, doubl
                     ok = 1;
                     break;
                 }
-                g0 = dot3(Ou, F);
-                g1 = dot3(Ov, F);
-                A = dot3(Ou, Ou);
-                B = dot3(Ou, Ov);
-                C = dot3(Ov, Ov);
-                /* minimum-norm step of the rank-1 system: along the gradient */
-                det = A * C - B * B;
-                if (fabs(det) > 1e-12 * (A + C) * (A + C)) {
-                    du = -(C * g0 - B * g1) / det;
-                    dv = -(A * g1 - B * g0) / det;
-                } else {
-                    double gg = g0 * g0 + g1 * g1, Hg0 = A * g0 + B * g1, Hg1 = B * g0 + C * g1;
-                    double den = g0 * Hg0 + g1 * Hg1;
-                    if (!(den > 0)) break;
-                    du = -g0 * gg / den;
-                    dv = -g1 * gg / den;
-                }
+                if (gn_step(Ou, Ov, F, &du, &dv) != 0) break;
                 y[0] += du;
                 y[1] += dv;
             }

@@ -14,29 +14,9 @@ import numpy as np
 import pytest
 
 import kerf
+from surface_oracle import bernstein
 
 GRID = 121
-
-
-def bernstein(n, t, deriv):
-    """Values (deriv = 0), first or second derivatives of the degree-n
-    Bernstein basis at the parameters t: shape (len(t), n + 1).  With
-    B_i^n' = n (B_{i-1}^{n-1} - B_i^{n-1})."""
-    t = np.asarray(t, dtype=float)[:, None]
-
-    def at(m, offset):
-        # the degree-m basis placed in columns offset .. offset + m of n + 1
-        j = np.arange(m + 1)[None, :]
-        c = np.array([math.comb(m, k) for k in range(m + 1)], dtype=float)[None, :]
-        out = np.zeros((t.shape[0], n + 1))
-        out[:, offset : offset + m + 1] = c * t**j * (1 - t) ** (m - j)
-        return out
-
-    if deriv == 0:
-        return at(n, 0)
-    if deriv == 1:
-        return n * (at(n - 1, 1) - at(n - 1, 0))
-    return n * (n - 1) * (at(n - 2, 2) - 2 * at(n - 2, 1) + at(n - 2, 0))
 
 
 def sampled_range(points):
