@@ -421,8 +421,10 @@ static double kval(const kerf_patch *p, double u, double v, int which, double si
  * error of about (degree) eps of the net's size, and k = -II/I divides the
  * second derivatives' error by |S_u|^2 and |S_v|^2, so the bound is
  * KERF_SURF_ROUND (m + n + 2) eps (|k| + |2nd derivatives| / min(E, G)).
- * KERF_SURF_ROUND = 64 trades width for safety: the property test's dense
- * sampling lands within 1e-15 relative of the refined extremes, far inside it. */
+ * KERF_SURF_ROUND = 64 trades width (about 1e-13 relative on a bicubic:
+ * the sphere band's range is 0.5 -+ 3e-13) for room over the estimate's
+ * constant; tests/python/test_curvature_bounds.py checks the range against
+ * an independent dense sampling. */
 #define KERF_SURF_ROUND 64.0
 static double kmargin(const kerf_patch *p, double u, double v, double k)
 {
@@ -441,8 +443,13 @@ static double kmargin(const kerf_patch *p, double u, double v, double k)
  * eight axis and diagonal moves of step s, the step halved where none is
  * lower, down to KERF_SURF_STEP_MIN.  For a smooth k it stops where the
  * gradient is O(step), so the value is within rounding of the local extreme
- * (a boundary extreme too: the moves are clamped into the square). */
+ * (a boundary extreme too: the moves are clamped into the square).  At most
+ * KERF_SURF_DESCEND_EVALS evaluations: a smooth extreme takes 300-600 (37
+ * halvings of 8 moves and the steps between); where k grows without bound
+ * along a valley (towards a point without a normal) the walk at a small
+ * step would not end: a fuzzed patch took over 10 s before the cap. */
 #define KERF_SURF_STEP_MIN 1e-13
+#define KERF_SURF_DESCEND_EVALS 4000
 static double kdescend(const kerf_patch *p, int which, double sign, double *u, double *v, double fu, double s)
 {
     static const double dirs[8][2] = { { 1, 0 }, { -1, 0 }, { 0, 1 }, { 0, -1 },
@@ -450,11 +457,12 @@ static double kdescend(const kerf_patch *p, int which, double sign, double *u, d
                                        { -0.7071067811865476, 0.7071067811865476 },
                                        { 0.7071067811865476, -0.7071067811865476 },
                                        { -0.7071067811865476, -0.7071067811865476 } };
-    int k, moved;
-    while (s > KERF_SURF_STEP_MIN) {
+    int k, moved, evals = 0;
+    while (s > KERF_SURF_STEP_MIN && evals < KERF_SURF_DESCEND_EVALS) {
         moved = 0;
         for (k = 0; k < 8; ++k) {
             double nu = *u + s * dirs[k][0], nv = *v + s * dirs[k][1], f;
+            ++evals;
             nu = nu < 0 ? 0 : (nu > 1 ? 1 : nu);
             nv = nv < 0 ? 0 : (nv > 1 ? 1 : nv);
             f = kval(p, nu, nv, which, sign);
