@@ -1423,9 +1423,17 @@ static double prog_g(d2_fn f, void *ctx, double d, double u, double v)
  * (bisected to 2^-30 of the edge) is sampled too: the cusp's tip.  Returns
  * the largest of these samples.  SUB = 6 and TOP = 32 trade time for the
  * peak: on the paraboloid past d_crit (tests/python/test_surface_error.py)
- * the samples alone reported 0.69 of the oracle's error, these 1.0. */
+ * the samples alone reported 0.69 of the oracle's error, these 1.0.  The
+ * top cells are at most 1/32 of the grid's (at least 4), and the ridge
+ * cells at most KERF_SURF_ERR_RIDGE (nu + nv): a ridge curve crosses about
+ * nu + nv cells, and where g changes sign in more than 4 times that, g is
+ * at the level of its noise, not a cuspidal edge; the rest are ordinary
+ * cells.  Both caps keep a coarse measure cheap (ridges in every cell of
+ * a 17 x 17 grid would cost 256 x 47 = 12 032 samples for the grid's 289:
+ * the fuzzer's surface target ran at 2 inputs a second under ASan). */
 #define KERF_SURF_ERR_SUB 6
 #define KERF_SURF_ERR_TOP 32
+#define KERF_SURF_ERR_RIDGE 4
 /* The measure's last factor: 1 % more than the largest sample, for what the
  * parabolas leave between samples (their cubic and quartic terms).  It
  * trades 1 % of the tolerance for the bound: without it the sphere band's
@@ -1475,15 +1483,15 @@ static int cell_g(const double *g, size_t nv, size_t i, size_t j, double *q)
     return (q[0] < 0) != (q[1] < 0) || (q[0] < 0) != (q[2] < 0) || (q[0] < 0) != (q[3] < 0);
 }
 
-/* Insert cell index k of value x into the KERF_SURF_ERR_TOP largest, sorted
- * descending in (top, val), n of them so far. */
-static void top_insert(size_t *top, double *val, size_t *n, size_t k, double x)
+/* Insert cell index k of value x into the cap (<= KERF_SURF_ERR_TOP)
+ * largest, sorted descending in (top, val), n of them so far. */
+static void top_insert(size_t *top, double *val, size_t *n, size_t cap, size_t k, double x)
 {
     size_t at;
-    if (*n < KERF_SURF_ERR_TOP)
+    if (*n < cap)
         at = (*n)++;
-    else if (x > val[KERF_SURF_ERR_TOP - 1])
-        at = KERF_SURF_ERR_TOP - 1;
+    else if (x > val[cap - 1])
+        at = cap - 1;
     else
         return;
     for (; at > 0 && val[at - 1] < x; --at) {
@@ -1503,7 +1511,7 @@ static kerf_status offset_error(d2_fn pf, void *pctx, double d, const kerf_bspli
                                 uint32_t samples, const kerf_allocator *a, double *error)
 {
     patchset ps;
-    size_t i, j, nu, nv, nn, top[KERF_SURF_ERR_TOP], ntop = 0;
+    size_t i, j, nu, nv, nn, top[KERF_SURF_ERR_TOP], ntop = 0, cap, ridge_left;
     double worst = 0.0, *e, *g, topv[KERF_SURF_ERR_TOP], q[4], x, hu, hv;
     int rc = ps_init(&ps, approx, a);
     if (rc != 0) {
@@ -1515,6 +1523,9 @@ static kerf_status offset_error(d2_fn pf, void *pctx, double d, const kerf_bspli
     hu = 1.0 / (double)nu;
     hv = 1.0 / (double)nv;
     nn = (nu + 1) * (nv + 1);
+    cap = nu * nv / 32;
+    cap = cap < 4 ? 4 : (cap > KERF_SURF_ERR_TOP ? KERF_SURF_ERR_TOP : cap);
+    ridge_left = KERF_SURF_ERR_RIDGE * (nu + nv);
     e = (double *)kerf__alloc(a, 2 * nn * sizeof(double));
     if (!e) {
         ps_free(&ps);
@@ -1534,12 +1545,13 @@ static kerf_status offset_error(d2_fn pf, void *pctx, double d, const kerf_bspli
             if (j > 0 && j < nv) x += peak_rise(c[-1], *c, c[1]);
             if (!(x <= worst)) worst = x;
             if (i == nu || j == nv) continue;
-            if (cell_g(g, nv, i, j, q)) {
+            if (cell_g(g, nv, i, j, q) && ridge_left > 0) {
+                --ridge_left;
                 x = refine_cell(pf, pctx, d, &ps, (double)i * hu, (double)j * hv, hu, hv, q);
                 if (!(x <= worst)) worst = x;
             } else {
                 double m = c[0] > c[1] ? c[0] : c[1], m2 = c[nv + 1] > c[nv + 2] ? c[nv + 1] : c[nv + 2];
-                top_insert(top, topv, &ntop, i * (nv + 1) + j, m > m2 ? m : m2);
+                top_insert(top, topv, &ntop, cap, i * (nv + 1) + j, m > m2 ? m : m2);
             }
         }
     for (i = 0; i < ntop; ++i) {
