@@ -20,7 +20,8 @@ set(KERF_SOURCES
   src/intersect.c
   src/isect_closed.c
   src/trim.c
-  src/surface.c)
+  src/surface.c
+  src/mesh_zip.c)
 
 configure_file(include/kerf/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/kerf/version.h @ONLY)
 

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "mesh_zip.h"
 
 /* Patch control points in homogeneous form, stride hd = dim (+1 if rational). */
 #define KERF_PATCH_MAX ((KERF_MAX_DEGREE + 1) * (KERF_MAX_DEGREE + 1))
@@ -1252,10 +1253,17 @@ static double foot3(d2_fn f, void *ctx, const double *q, double u, double v)
         if (du < -0.25) du = -0.25;
         if (dv > 0.25) dv = 0.25;
         if (dv < -0.25) dv = -0.25;
-        u += du;
-        v += dv;
-        u = u < 0 ? 0 : (u > 1 ? 1 : u);
-        v = v < 0 ? 0 : (v > 1 ? 1 : v);
+        {
+            /* (the move made: at the border, where the foot lies beyond it,
+             * the clamped step is none) */
+            double nu = u + du, nv = v + dv;
+            nu = nu < 0 ? 0 : (nu > 1 ? 1 : nu);
+            nv = nv < 0 ? 0 : (nv > 1 ? 1 : nv);
+            du = nu - u;
+            dv = nv - v;
+            u = nu;
+            v = nv;
+        }
         if (fabs(du) < 1e-14 && fabs(dv) < 1e-14) break;
     }
     f(ctx, u, v, D);
@@ -2004,12 +2012,28 @@ kerf_status kerf_bspline_surface_offset_approx(const kerf_bspline_surface *surfa
  * 2^-24 of it). */
 #define KERF_MESH_DIST_GRID 17
 #define KERF_MESH_DIST_BISECT 24
+/* A patch is skipped by the distance when its nearest seed lies farther
+ * than the bound plus this many times its longest seed-cell diagonal (at
+ * least the distance from any point of a cell to its nearest corner, for a
+ * cell bulging no more than half a diagonal).  It trades searches for
+ * safety: at 0 the torus at 3.5 (tol 3e-3) keeps a vertex 0.71 tol below
+ * |d| (inside the 0.5 tol margin: misjudged), at 0.25 and up none; 1 costs
+ * 4.4 s there against 4.2 s at 0.75 and 5.1 s at 2. */
+#define KERF_MESH_DIST_REACH 1.0
+
+/* A closed chain of cut edges no larger than this many tol is the cut about
+ * a point-type self-intersection, and is filled (mesh_zip.h): the cut
+ * vertices lie within tol/2 of |d|, a ring of 0.75 tol about the point for
+ * the torus through its axis (R 3, r 1, d 3.5); a larger closed chain is
+ * one side of a closed crease, joined to the other. */
+#define KERF_MESH_ZIP_POINT 4.0
 
 struct kerf_mesh {
     const kerf_allocator *alloc;
     size_t nv, nt;
     double *xyz, *nrm, *kmax, *kmin, *uv;
     uint32_t *tri;
+    unsigned char *cut; /* per vertex: 1 on a cut (the zipper's input), else 0 */
 };
 
 void kerf_mesh_free(kerf_mesh *m)
@@ -2021,6 +2045,7 @@ void kerf_mesh_free(kerf_mesh *m)
     kerf__free(m->alloc, m->kmin);
     kerf__free(m->alloc, m->uv);
     kerf__free(m->alloc, m->tri);
+    kerf__free(m->alloc, m->cut);
     kerf__free(m->alloc, m);
 }
 
@@ -2066,6 +2091,21 @@ static double seg_dist(const double *q, const double *a, const double *b)
     return sqrt(dot3(x, x));
 }
 
+/* What the side of the cut is measured against: the patches of the
+ * progenitor (one, or every patch of a B-spline surface: a swallowtail
+ * made by another patch is cut too), with KERF_MESH_DIST_GRID^2 seed points
+ * each (Newton's starts) and each one's box (its control points' bounds,
+ * which hold it: a patch whose box is farther than the bound asked about
+ * is skipped). */
+typedef struct {
+    size_t np;
+    const kerf_patch *patch;
+    double *seeds; /* np KERF_MESH_DIST_GRID^2 points, 3 each */
+    double *box;   /* np boxes: lo[3], hi[3] */
+    double *reach; /* np: KERF_MESH_DIST_REACH times the longest diagonal of a seed cell (a patch
+                    * whose nearest seed is farther than the bound plus this is skipped) */
+} mdist;
+
 /* The mesh under construction: vertices (u, v) deduplicated by a hash of
  * their exact bits (midpoints are computed symmetrically, so neighbours
  * share them), triangles. */
@@ -2085,7 +2125,8 @@ typedef struct {
     double snap; /* an edge's end nearer than this (in space) to its crossing is on the cut (mb_mark_on) */
     int trimming;    /* the cut is made (options.trim, and something to cut) */
     double dlim;     /* |d| - KERF_MESH_DIST_MARGIN tol: a vertex nearer the patch is inside */
-    double *seeds;   /* KERF_MESH_DIST_GRID^2 points of the patch (3 each), Newton's starts */
+    const mdist *dist; /* what "nearer" is measured to */
+    long *src;       /* NULL, or per vertex where it came from (copied with the vertex) */
 } mbuild;
 
 static size_t mb_key(double u, double v)
@@ -2144,6 +2185,11 @@ static int mb_room(mbuild *m)
     x = (double *)kerf__enlarge(m->a, m->xyz, m->nv, nc, 3 * sizeof(double));
     if (!x) return -1;
     m->xyz = x;
+    if (m->src) {
+        long *s = (long *)kerf__enlarge(m->a, m->src, m->nv, nc, sizeof(long));
+        if (!s) return -1;
+        m->src = s;
+    }
     m->capv = nc;
     return 0;
 }
@@ -2283,25 +2329,108 @@ static size_t seg_crossings(const polys *P, const double *p, const double *q, do
     return cnt;
 }
 
-/* The distance from q to the patch: the nearest of its seed points, then
- * Newton (foot3) from there, at most `own` (the distance to q's own foot
- * point, |d| for an offset point). */
-static double mb_distance(const mbuild *m, const double *q, double own)
+/* The distance from q to patch k of D: the nearest of its seed points,
+ * then Newton (foot3) from there, unless the nearest seed lies farther than
+ * bound + reach (then bound). */
+static double mdist_patch(const mdist *D, size_t k, const double *q, double bound)
 {
     size_t i, j, n = KERF_MESH_DIST_GRID, bi = 0;
+    const double *sd = D->seeds + 3 * n * n * k;
     double best = HUGE_VAL, f;
     for (i = 0; i < n * n; ++i) {
-        const double *x = m->seeds + 3 * i;
+        const double *x = sd + 3 * i;
         double dd = (x[0] - q[0]) * (x[0] - q[0]) + (x[1] - q[1]) * (x[1] - q[1]) + (x[2] - q[2]) * (x[2] - q[2]);
         if (dd < best) {
             best = dd;
             bi = i;
         }
     }
+    best = sqrt(best);
+    if (best - D->reach[k] >= bound) return bound;
     j = bi % n;
     i = bi / n;
-    f = foot3(patch_d2_fn, (void *)m->patch, q, (double)i / (double)(n - 1), (double)j / (double)(n - 1));
-    return fmin(own, fmin(sqrt(best), f));
+    f = foot3(patch_d2_fn, (void *)(D->patch + k), q, (double)i / (double)(n - 1), (double)j / (double)(n - 1));
+    return fmin(best, f);
+}
+
+/* The distance from q to the progenitor, at most `own` (the distance to
+ * q's own foot point, |d| for an offset point): patches whose box lies at
+ * least as far as the nearest found so far are skipped, and once it is
+ * below `stop` that is the answer (the caller asks only whether it is). */
+static double mdist_to(const mdist *D, const double *q, double own, double stop)
+{
+    size_t k, c;
+    double best = own;
+    for (k = 0; k < D->np && !(best < stop); ++k) {
+        const double *b = D->box + 6 * k;
+        double g = 0.0;
+        for (c = 0; c < 3; ++c) {
+            double e = q[c] < b[c] ? b[c] - q[c] : (q[c] > b[3 + c] ? q[c] - b[3 + c] : 0.0);
+            g += e * e;
+        }
+        if (sqrt(g) >= best) continue;
+        best = fmin(best, mdist_patch(D, k, q, best));
+    }
+    return best;
+}
+
+/* Whether q lies nearer than m->dlim to the progenitor. */
+static int mb_nearer(const mbuild *m, const double *q) { return mdist_to(m->dist, q, fabs(m->d), m->dlim) < m->dlim; }
+
+static void mdist_free(const kerf_allocator *a, mdist *D)
+{
+    kerf__free(a, D->seeds);
+    kerf__free(a, D->box);
+    kerf__free(a, D->reach);
+    memset(D, 0, sizeof *D);
+}
+
+/* D over the np patches at P (which outlive it); 0 or KERF_ERR_NOMEM. */
+static kerf_status mdist_init(const kerf_allocator *a, mdist *D, const kerf_patch *P, size_t np)
+{
+    size_t k, i, j, c, n = KERF_MESH_DIST_GRID;
+    memset(D, 0, sizeof *D);
+    D->np = np;
+    D->patch = P;
+    D->seeds = (double *)kerf__alloc(a, np * n * n * 3 * sizeof(double));
+    D->box = (double *)kerf__alloc(a, np * 6 * sizeof(double));
+    D->reach = (double *)kerf__alloc(a, np * sizeof(double));
+    if (!D->seeds || !D->box || !D->reach) {
+        mdist_free(a, D);
+        return KERF_ERR_NOMEM;
+    }
+    for (k = 0; k < np; ++k) {
+        const kerf_patch *p = P + k;
+        size_t cnt = (p->degree_u + 1) * (p->degree_v + 1);
+        double *b = D->box + 6 * k;
+        for (i = 0; i < n; ++i)
+            for (j = 0; j < n; ++j)
+                kerf_patch_eval(p, (double)i / (double)(n - 1), (double)j / (double)(n - 1),
+                                D->seeds + 3 * (n * n * k + i * n + j), NULL);
+        for (c = 0; c < 3; ++c) {
+            b[c] = HUGE_VAL;
+            b[3 + c] = -HUGE_VAL;
+        }
+        for (i = 0; i < cnt; ++i)
+            for (c = 0; c < 3; ++c) {
+                double x = p->points[p->dim * i + c];
+                b[c] = fmin(b[c], x);
+                b[3 + c] = fmax(b[3 + c], x);
+            }
+        D->reach[k] = 0.0;
+        for (i = 0; i + 1 < n; ++i)
+            for (j = 0; j + 1 < n; ++j) {
+                const double *s0 = D->seeds + 3 * (n * n * k + i * n + j), *s1 = s0 + 3 * (n + 1);
+                const double *s2 = s0 + 3, *s3 = s0 + 3 * n;
+                double e = 0.0, f = 0.0;
+                for (c = 0; c < 3; ++c) {
+                    e += (s1[c] - s0[c]) * (s1[c] - s0[c]);
+                    f += (s3[c] - s2[c]) * (s3[c] - s2[c]);
+                }
+                D->reach[k] = fmax(D->reach[k], KERF_MESH_DIST_REACH * sqrt(fmax(e, f)));
+            }
+    }
+    return KERF_OK;
 }
 
 /* Whether the offset point at (u, v) lies in the swallowtail by distance:
@@ -2310,22 +2439,32 @@ static int mb_near_patch(const mbuild *m, double u, double v)
 {
     double o[3];
     if (offset_pt(m->patch, m->d, u, v, o) != 0) return 1; /* (a ridge point: no normal, on the cuspidal edge) */
-    return mb_distance(m, o, fabs(m->d)) < m->dlim;
+    return mb_nearer(m, o);
+}
+
+/* Room in m->inside for vertex i's entry (-1, not known, where new); -1
+ * out of memory. */
+static int mb_side_room(mbuild *m, size_t i)
+{
+    if (i >= m->ninside) {
+        size_t nc = m->nv > 2 * m->ninside ? m->nv : 2 * m->ninside + 1024, k;
+        signed char *n;
+        if (nc <= i) nc = i + 1;
+        n = (signed char *)kerf__enlarge(m->a, m->inside, m->ninside, nc, 1);
+        if (!n) return -1;
+        for (k = m->ninside; k < nc; ++k) n[k] = -1;
+        m->inside = n;
+        m->ninside = nc;
+    }
+    return 0;
 }
 
 /* Vertex i's side of the cut (cached per vertex): bit 0 set in a region the
  * cut removes, bit 1 set "on" the cut (mb_mark_on); -1 out of memory. */
 static int mb_side(mbuild *m, long i)
 {
-    if ((size_t)i >= m->ninside) {
-        size_t nc = m->nv > 2 * m->ninside ? m->nv : 2 * m->ninside + 1024, k;
-        signed char *n = (signed char *)kerf__enlarge(m->a, m->inside, m->ninside, nc, 1);
-        if (!n) return -1;
-        for (k = m->ninside; k < nc; ++k) n[k] = -1;
-        m->inside = n;
-        m->ninside = nc;
-    }
-    if (m->inside[i] < 0) m->inside[i] = (signed char)(mb_distance(m, m->xyz + 3 * i, fabs(m->d)) < m->dlim);
+    if (mb_side_room(m, (size_t)i) != 0) return -1;
+    if (m->inside[i] < 0) m->inside[i] = (signed char)mb_nearer(m, m->xyz + 3 * i);
     return m->inside[i];
 }
 
@@ -2429,7 +2568,9 @@ static int mb_clip(mbuild *m, long a, long b, long c)
             double t = mb_edge_t(m, lo, hi, sd[hi == v[k] ? k : e] == 0);
             x = mb_vertex(m, m->uv[2 * lo] + t * (m->uv[2 * hi] - m->uv[2 * lo]),
                           m->uv[2 * lo + 1] + t * (m->uv[2 * hi + 1] - m->uv[2 * lo + 1]));
-            if (x < 0) return -1;
+            if (x < 0 || mb_side_room(m, (size_t)x) != 0) return -1;
+            /* (outside, by the bisection's last test, and on the cut: the zipper's) */
+            m->inside[x] = m->inside[x] < 0 ? 2 : (signed char)(m->inside[x] | 2);
             poly[n++] = x;
         }
     }
@@ -2662,6 +2803,11 @@ static long mb_copy_vertex(mbuild *m, long v)
     if (mb_room(m) != 0) return -1;
     memcpy(m->uv + 2 * m->nv, m->uv + 2 * v, 2 * sizeof(double));
     memcpy(m->xyz + 3 * m->nv, m->xyz + 3 * v, 3 * sizeof(double));
+    if (m->src) m->src[m->nv] = m->src[v];
+    if ((size_t)v < m->ninside) {
+        if (mb_side_room(m, m->nv) != 0) return -1;
+        m->inside[m->nv] = m->inside[v];
+    }
     return (long)m->nv++;
 }
 
@@ -2753,43 +2899,350 @@ out:
 }
 
 /* Whether and how the cut is made: where the offset self-intersects (P has
- * curves) or d is past a critical distance (a swallowtail whose
+ * curves), d is past a critical distance (a swallowtail whose
  * self-intersection lies beyond the patch: the parabolic cylinder between
- * its ridges), the sides are taken by the distance to the patch, with its
- * seed points; else nothing is cut.  0 or KERF_ERR_NOMEM. */
-static kerf_status mb_distance_setup(mbuild *m, const polys *P, double tol)
+ * its ridges) or the progenitor has other patches (whose offsets may cross
+ * this one's), the sides are taken by the distance to the progenitor D;
+ * else nothing is cut. */
+static void mb_trim_setup(mbuild *m, const polys *P, double tol, const mdist *D)
 {
     double dpos = HUGE_VAL, dneg = -HUGE_VAL;
-    size_t i, j, n = KERF_MESH_DIST_GRID;
     if (kerf_patch_curvature_range(m->patch, NULL, NULL, &dpos, &dneg, NULL) != KERF_OK) dpos = dneg = 0.0;
-    m->trimming = P->n > 0 || m->d >= dpos || m->d <= dneg;
-    if (!m->trimming) return KERF_OK;
+    m->trimming = D->np > 1 || P->n > 0 || m->d >= dpos || m->d <= dneg;
     m->dlim = fabs(m->d) - KERF_MESH_DIST_MARGIN * tol;
-    m->seeds = (double *)kerf__alloc(m->a, n * n * 3 * sizeof(double));
-    if (!m->seeds) return KERF_ERR_NOMEM;
-    for (i = 0; i < n; ++i)
-        for (j = 0; j < n; ++j)
-            kerf_patch_eval(m->patch, (double)i / (double)(n - 1), (double)j / (double)(n - 1), m->seeds + 3 * (i * n + j),
-                            NULL);
-    return KERF_OK;
+    m->dist = D;
 }
 
-kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol, const kerf_mesh_options *options,
-                                   const kerf_allocator *alloc, kerf_mesh **out, kerf_report *report)
+static void mb_free(mbuild *m)
 {
-    kerf_mesh_options o = KERF_MESH_OPTIONS_INIT;
-    size_t n, i, j;
-    double err = HUGE_VAL;
+    kerf__free(m->a, m->uv);
+    kerf__free(m->a, m->xyz);
+    kerf__free(m->a, m->tri);
+    kerf__free(m->a, m->hash);
+    kerf__free(m->a, m->inside);
+    kerf__free(m->a, m->src);
+    memset(m, 0, sizeof *m);
+}
+
+/* The leaves of the adaptive refinement from the start grid n x n (depth
+ * levels more, the cut's triangles refine more): L, the error in *err and
+ * the finest level as a grid size in *grid.  0, -1 memory, -2 no normal. */
+static int mesh_leaves(mbuild *mb, const polys *P, const kerf_mesh_options *o, double tol, size_t n, leaves *L,
+                       double *err, size_t *grid)
+{
+    unsigned deepest = 0, depth = 0;
+    size_t i, j;
+    *err = 0.0;
+    /* the start grid's triangles, (u, v) counter-clockwise: their normal
+     * is r_u x r_v = g S_u x S_v, the direction of the offset's normal
+     * (13.18); with a fixed grid they are the leaves, else each is split
+     * where its chordal error exceeds tol */
+    while (!o->grid && (n << (depth + 1)) <= KERF_MESH_MAX_GRID) ++depth;
+    for (i = 0; i < n; ++i)
+        for (j = 0; j < n; ++j) {
+            long a = (long)(i * (n + 1) + j), b = (long)((i + 1) * (n + 1) + j), c = b + 1, e = a + 1;
+            double t = o->grid ? HUGE_VAL : tol;
+            int r = adapt(mb, L, P, t, a, b, c, depth, depth + o->refine, 0, err, &deepest);
+            if (r == 0) r = adapt(mb, L, P, t, a, c, e, depth, depth + o->refine, 0, err, &deepest);
+            if (r != 0) return r;
+        }
+    if (o->grid) {
+        /* the fixed grid's error, measured the same way */
+        size_t k;
+        for (k = 0; k < L->n; ++k) {
+            double e;
+            if (tri_error(mb, L->t[3 * k], L->t[3 * k + 1], L->t[3 * k + 2], &e) != 0) return -2;
+            if (e > *err) *err = e;
+        }
+    }
+    *grid = n << deepest;
+    return 0;
+}
+
+/* The leaves as triangles: where a neighbour was split finer, the leaf's
+ * edges carry its vertices: then a fan about the leaf's centroid, so the
+ * mesh has no cracks.  All of them first, then each cut (mb_clip): a
+ * crossing vertex made before a later leaf's edges were read could pass
+ * for a neighbour's midpoint there. */
+static kerf_status mesh_emit(mbuild *mb, const leaves *L)
+{
+    size_t k, cap = 4 * ((size_t)1 << 11);
+    long *ring = (long *)kerf__alloc(mb->a, (3 * cap + 3) * sizeof(long));
+    kerf_status st = KERF_OK;
+    leaves F;
+    memset(&F, 0, sizeof F);
+    if (!ring) return KERF_ERR_NOMEM;
+    for (k = 0; k < L->n && st >= 0; ++k) {
+        long t3[3] = { L->t[3 * k], L->t[3 * k + 1], L->t[3 * k + 2] };
+        size_t nr = 0, e, q;
+        double gu, gv;
+        long g;
+        for (e = 0; e < 3; ++e) {
+            ring[nr++] = t3[e];
+            nr = edge_inner(mb, t3[e], t3[(e + 1) % 3], ring, nr, 3 * cap);
+        }
+        if (nr == 3) {
+            if (leaf_push(mb->a, &F, t3[0], t3[1], t3[2])) st = KERF_ERR_NOMEM;
+            continue;
+        }
+        gu = (mb->uv[2 * t3[0]] + mb->uv[2 * t3[1]] + mb->uv[2 * t3[2]]) / 3;
+        gv = (mb->uv[2 * t3[0] + 1] + mb->uv[2 * t3[1] + 1] + mb->uv[2 * t3[2] + 1]) / 3;
+        g = mb_vertex(mb, gu, gv);
+        if (g < 0) {
+            st = mb->degenerate ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
+            break;
+        }
+        for (q = 0; q < nr && st >= 0; ++q)
+            if (leaf_push(mb->a, &F, ring[q], ring[(q + 1) % nr], g)) st = KERF_ERR_NOMEM;
+    }
+    if (mb->trimming)
+        for (k = 0; k < F.n && st >= 0; ++k) {
+            size_t e;
+            for (e = 0; e < 3 && st >= 0; ++e)
+                if (mb_mark_on(mb, F.t[3 * k + e], F.t[3 * k + (e + 1) % 3])) st = KERF_ERR_NOMEM;
+        }
+    for (k = 0; k < F.n && st >= 0; ++k)
+        if (mb_clip(mb, F.t[3 * k], F.t[3 * k + 1], F.t[3 * k + 2]))
+            st = mb->degenerate ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
+    kerf__free(mb->a, F.t);
+    kerf__free(mb->a, ring);
+    return st;
+}
+
+/* Drop the vertices the cut left unused and renumber the triangles; each
+ * kept vertex's cut flag into *cut (allocated).  0 or -1 out of memory. */
+static int mesh_compact(mbuild *mb, unsigned char **cut)
+{
+    long *map = (long *)kerf__alloc(mb->a, (mb->nv ? mb->nv : 1) * sizeof(long));
+    size_t k, nv = 0;
+    *cut = (unsigned char *)kerf__alloc(mb->a, mb->nv ? mb->nv : 1);
+    if (!map || !*cut) {
+        kerf__free(mb->a, map);
+        return -1;
+    }
+    for (k = 0; k < mb->nv; ++k) map[k] = -1;
+    for (k = 0; k < 3 * mb->nt; ++k) map[mb->tri[k]] = 0;
+    for (k = 0; k < mb->nv; ++k)
+        if (map[k] == 0) {
+            map[k] = (long)nv;
+            (*cut)[nv] = (unsigned char)(k < mb->ninside && mb->inside[k] >= 0 && (mb->inside[k] & 2));
+            mb->uv[2 * nv] = mb->uv[2 * k];
+            mb->uv[2 * nv + 1] = mb->uv[2 * k + 1];
+            memmove(mb->xyz + 3 * nv, mb->xyz + 3 * k, 3 * sizeof(double));
+            ++nv;
+        }
+    for (k = 0; k < 3 * mb->nt; ++k) mb->tri[k] = (uint32_t)map[mb->tri[k]];
+    mb->nv = nv;
+    kerf__free(mb->a, map);
+    return 0;
+}
+
+/* A mesh of nv vertices whose normals and curvatures are to be filled;
+ * NULL out of memory. */
+static kerf_mesh *mesh_new(const kerf_allocator *a, size_t nv)
+{
+    kerf_mesh *m = (kerf_mesh *)kerf__alloc(a, sizeof *m);
+    if (!m) return NULL;
+    memset(m, 0, sizeof *m);
+    m->alloc = a;
+    m->nv = nv;
+    m->nrm = (double *)kerf__alloc(a, (nv ? nv : 1) * 3 * sizeof(double));
+    m->kmax = (double *)kerf__alloc(a, (nv ? nv : 1) * sizeof(double));
+    m->kmin = (double *)kerf__alloc(a, (nv ? nv : 1) * sizeof(double));
+    if (!m->nrm || !m->kmax || !m->kmin) {
+        kerf_mesh_free(m);
+        return NULL;
+    }
+    return m;
+}
+
+/* Vertex i's normal and curvatures: the offset's, or at a ridge point
+ * (no normal there) the progenitor's normal and no curvature. */
+static void mesh_frame(kerf_mesh *m, size_t i, const kerf_patch *patch, double d, double u, double w)
+{
+    kerf_surface_frame f;
+    int k;
+    if (kerf_patch_offset_frame(patch, d, u, w, &f, NULL) == KERF_OK) {
+        for (k = 0; k < 3; ++k) m->nrm[3 * i + k] = f.normal[k];
+        m->kmax[i] = f.k_max;
+        m->kmin[i] = f.k_min;
+    } else {
+        frame_at(patch, u, w, &f, NULL, NULL);
+        for (k = 0; k < 3; ++k) m->nrm[3 * i + k] = f.normal[k];
+        m->kmax[i] = m->kmin[i] = NAN;
+    }
+}
+
+/* Every boundary vertex of a patch's trimmed mesh inside the patch's
+ * domain lies on the cut, flagged or not (a vertex the cut's margin kept
+ * next to a triangle it removed), so the zipper takes it.  0 or -1. */
+static int mesh_mark_cut(kerf_mesh *m)
+{
+    unsigned char *open = (unsigned char *)kerf__alloc(m->alloc, m->nv ? m->nv : 1);
+    size_t i;
+    if (!open || kerf__mesh_boundary(m->alloc, m->tri, m->nt, m->nv, open) != 0) {
+        kerf__free(m->alloc, open);
+        return -1;
+    }
+    for (i = 0; i < m->nv; ++i) {
+        double u = m->uv[2 * i], v = m->uv[2 * i + 1];
+        if (open[i] && u > 0 && u < 1 && v > 0 && v < 1) m->cut[i] = 1;
+    }
+    kerf__free(m->alloc, open);
+    return 0;
+}
+
+/* The zipper's test (mesh_zip.h): x within tol of |d| from the progenitor. */
+typedef struct {
+    const mdist *D;
+    double lo, hi;
+} zip_band;
+
+static int zip_accept(void *ctx, const double *x)
+{
+    const zip_band *b = (const zip_band *)ctx;
+    double g = mdist_to(b->D, x, HUGE_VAL, -HUGE_VAL);
+    return g >= b->lo && g <= b->hi;
+}
+
+/* Drop the vertices no triangle uses (welded away by the zipper), every
+ * per-vertex array with them.  0 or -1 out of memory. */
+static int mesh_drop_unused(kerf_mesh *m)
+{
+    long *map = (long *)kerf__alloc(m->alloc, (m->nv ? m->nv : 1) * sizeof(long));
+    size_t k, nv = 0;
+    if (!map) return -1;
+    for (k = 0; k < m->nv; ++k) map[k] = -1;
+    for (k = 0; k < 3 * m->nt; ++k) map[m->tri[k]] = 0;
+    for (k = 0; k < m->nv; ++k) {
+        if (map[k] < 0) continue;
+        map[k] = (long)nv;
+        memmove(m->xyz + 3 * nv, m->xyz + 3 * k, 3 * sizeof(double));
+        memmove(m->nrm + 3 * nv, m->nrm + 3 * k, 3 * sizeof(double));
+        memmove(m->uv + 2 * nv, m->uv + 2 * k, 2 * sizeof(double));
+        m->kmax[nv] = m->kmax[k];
+        m->kmin[nv] = m->kmin[k];
+        m->cut[nv] = m->cut[k];
+        ++nv;
+    }
+    for (k = 0; k < 3 * m->nt; ++k) m->tri[k] = (uint32_t)map[m->tri[k]];
+    m->nv = nv;
+    kerf__free(m->alloc, map);
+    return 0;
+}
+
+/* Close the cracks along the creases of a trimmed mesh (kerf__mesh_zip);
+ * 0 or -1 out of memory. */
+static int mesh_zip(kerf_mesh *m, const mdist *D, double d, double tol, size_t *cap)
+{
+    kerf__zip_mesh z;
+    zip_band band;
+    int r;
+    z.xyz = m->xyz;
+    z.cut = m->cut;
+    z.nv = m->nv;
+    z.tri = m->tri;
+    z.nt = m->nt;
+    z.cap = *cap;
+    band.D = D;
+    band.lo = fabs(d) - tol;
+    band.hi = fabs(d) + tol;
+    r = kerf__mesh_zip(m->alloc, &z, tol, KERF_MESH_ZIP_POINT * tol, zip_accept, &band);
+    m->tri = z.tri;
+    m->nt = z.nt;
+    *cap = z.cap;
+    return r < 0 || mesh_drop_unused(m) != 0 ? -1 : 0;
+}
+
+/* The offset mesh of one patch (options resolved): cut against D where
+ * trimming (D NULL: not), with the cut vertices flagged in the mesh and,
+ * with zip, its creases closed.  *err the measured chordal error, *grid the
+ * finest level as a grid size, *warn the self-intersection search's
+ * warning.  KERF_OK or a negative status. */
+static kerf_status mesh_patch(const kerf_patch *patch, double d, double tol, const kerf_mesh_options *o,
+                              const kerf_allocator *alloc, const mdist *D, int zip, kerf_mesh **out, double *err,
+                              size_t *grid, kerf_status *warn)
+{
+    size_t n = o->grid ? o->grid : KERF_MESH_START_GRID, i, j, capt;
     kerf_mesh *m = NULL;
     mbuild mb;
     polys P;
     leaves L;
-    kerf_status st = KERF_OK, warn = KERF_OK;
-    KERF_BEGIN(report);
+    kerf_status st = KERF_OK;
+    int r;
+    *out = NULL;
+    *warn = KERF_OK;
+    memset(&mb, 0, sizeof mb);
+    mb.a = alloc;
+    mb.patch = patch;
+    mb.d = d;
+    mb.snap = KERF_MESH_CUT_SNAP * tol;
+    memset(&P, 0, sizeof P);
+    memset(&L, 0, sizeof L);
+    if (D) {
+        /* the cut first: the adaptive refinement skips what it removes */
+        st = cut_polys(patch, d, o->grid ? fmin(1.0 / 64.0, 0.5 / (double)o->grid) : 1.0 / 256.0, alloc, &P);
+        if (st < 0) goto done;
+        *warn = P.warn;
+        mb_trim_setup(&mb, &P, tol, D);
+    }
+    for (i = 0; i <= n; ++i)
+        for (j = 0; j <= n; ++j)
+            if (mb_vertex(&mb, (double)i / (double)n, (double)j / (double)n) < 0) {
+                st = mb.degenerate ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
+                goto done;
+            }
+    r = mesh_leaves(&mb, D ? &P : NULL, o, tol, n, &L, err, grid);
+    if (r != 0) {
+        st = r == -2 ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
+        goto done;
+    }
+    st = mesh_emit(&mb, &L);
+    if (st < 0) goto done;
+    if (mb.trimming && split_pinched(&mb) != 0) {
+        st = KERF_ERR_NOMEM;
+        goto done;
+    }
+    {
+        unsigned char *cut = NULL;
+        if (mesh_compact(&mb, &cut) != 0 || !(m = mesh_new(alloc, mb.nv))) {
+            kerf__free(alloc, cut);
+            st = KERF_ERR_NOMEM;
+            goto done;
+        }
+        m->cut = cut;
+    }
+    m->nt = mb.nt;
+    m->uv = mb.uv;
+    m->tri = mb.tri;
+    m->xyz = mb.xyz;
+    capt = mb.capt;
+    mb.uv = NULL;
+    mb.tri = NULL;
+    mb.xyz = NULL;
+    for (i = 0; i < m->nv; ++i) mesh_frame(m, i, patch, d, m->uv[2 * i], m->uv[2 * i + 1]);
+    if (mb.trimming && mesh_mark_cut(m) != 0) st = KERF_ERR_NOMEM;
+    if (zip && mb.trimming && mesh_zip(m, D, d, tol, &capt) != 0) st = KERF_ERR_NOMEM;
+done:
+    mb_free(&mb);
+    kerf__free(alloc, L.t);
+    kerf__free(alloc, P.xy);
+    kerf__free(alloc, P.start);
+    kerf__free(alloc, P.first);
+    if (st < 0) {
+        kerf_mesh_free(m);
+        return st;
+    }
+    *out = m;
+    return KERF_OK;
+}
+
+/* The arguments shared by the mesh functions; options into *o. */
+static kerf_status check_mesh_args(double d, double tol, const kerf_mesh_options *options, kerf_mesh **out,
+                                   kerf_mesh_options *o, kerf_report *report)
+{
     KERF_TRY(kerf__check_ptr(out, 6, "out", report));
     *out = NULL;
-    KERF_TRY(check_patch(patch, 1, report));
-    if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "offset meshes need dim 3");
     KERF_TRY(kerf__check_length(d, 2, "d", report));
     if (!(tol > 0) || !kerf__finite(tol))
         return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tolerance %g must be positive and finite", tol);
@@ -2800,186 +3253,15 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
         if (options->refine > 10 || options->grid > KERF_MESH_MAX_GRID)
             return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "refine %u must be <= 10 and grid %u <= %u",
                               options->refine, options->grid, KERF_MESH_MAX_GRID);
-        o = *options;
+        *o = *options;
     }
-    memset(&mb, 0, sizeof mb);
-    mb.a = alloc;
-    mb.patch = patch;
-    mb.d = d;
-    mb.snap = KERF_MESH_CUT_SNAP * tol;
-    memset(&P, 0, sizeof P);
-    memset(&L, 0, sizeof L);
-    n = o.grid ? o.grid : KERF_MESH_START_GRID;
-    if (o.trim) {
-        /* the cut first: the adaptive refinement skips what it removes */
-        st = cut_polys(patch, d, o.grid ? fmin(1.0 / 64.0, 0.5 / (double)o.grid) : 1.0 / 256.0, alloc, &P);
-        if (st < 0) goto fail;
-        warn = P.warn;
-        st = mb_distance_setup(&mb, &P, tol);
-        if (st < 0) goto fail;
-    }
-    for (i = 0; i <= n; ++i)
-        for (j = 0; j <= n; ++j)
-            if (mb_vertex(&mb, (double)i / (double)n, (double)j / (double)n) < 0) {
-                st = mb.degenerate ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
-                goto fail;
-            }
-    err = 0.0;
-    {
-        /* the start grid's triangles, (u, v) counter-clockwise: their normal
-         * is r_u x r_v = g S_u x S_v, the direction of the offset's normal
-         * (13.18); with a fixed grid they are the leaves, else each is split
-         * where its chordal error exceeds tol */
-        unsigned deepest = 0, depth = 0;
-        while (!o.grid && (n << (depth + 1)) <= KERF_MESH_MAX_GRID) ++depth;
-        for (i = 0; i < n; ++i)
-            for (j = 0; j < n; ++j) {
-                long a = (long)(i * (n + 1) + j), b = (long)((i + 1) * (n + 1) + j), c = b + 1, e = a + 1;
-                int r = adapt(&mb, &L, o.trim ? &P : NULL, o.grid ? HUGE_VAL : tol, a, b, c, depth, depth + o.refine, 0,
-                              &err, &deepest);
-                if (r == 0)
-                    r = adapt(&mb, &L, o.trim ? &P : NULL, o.grid ? HUGE_VAL : tol, a, c, e, depth, depth + o.refine, 0,
-                              &err, &deepest);
-                if (r != 0) {
-                    st = r == -2 ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
-                    goto fail;
-                }
-            }
-        if (o.grid) {
-            /* the fixed grid's error, measured the same way */
-            size_t k;
-            for (k = 0; k < L.n; ++k) {
-                double e;
-                if (tri_error(&mb, L.t[3 * k], L.t[3 * k + 1], L.t[3 * k + 2], &e) != 0) {
-                    st = KERF_ERR_DEGENERATE;
-                    goto fail;
-                }
-                if (e > err) err = e;
-            }
-        }
-        n <<= deepest; /* the finest level used, as a grid size */
-    }
-    {
-        /* the leaves; where a neighbour was split finer, the leaf's edges
-         * carry its vertices: then a fan about the leaf's centroid, so the
-         * mesh has no cracks.  All of them first, then each cut (mb_clip):
-         * a crossing vertex made before a later leaf's edges were read could
-         * pass for a neighbour's midpoint there */
-        size_t k, cap = 4 * ((size_t)1 << 11);
-        long *ring = (long *)kerf__alloc(alloc, (3 * cap + 3) * sizeof(long));
-        leaves F;
-        memset(&F, 0, sizeof F);
-        if (!ring) {
-            st = KERF_ERR_NOMEM;
-            goto fail;
-        }
-        for (k = 0; k < L.n && st >= 0; ++k) {
-            long t3[3] = { L.t[3 * k], L.t[3 * k + 1], L.t[3 * k + 2] };
-            size_t nr = 0, e, q;
-            for (e = 0; e < 3; ++e) {
-                ring[nr++] = t3[e];
-                nr = edge_inner(&mb, t3[e], t3[(e + 1) % 3], ring, nr, 3 * cap);
-            }
-            if (nr == 3) {
-                if (leaf_push(alloc, &F, t3[0], t3[1], t3[2])) st = KERF_ERR_NOMEM;
-                continue;
-            }
-            {
-                double gu = (mb.uv[2 * t3[0]] + mb.uv[2 * t3[1]] + mb.uv[2 * t3[2]]) / 3;
-                double gv = (mb.uv[2 * t3[0] + 1] + mb.uv[2 * t3[1] + 1] + mb.uv[2 * t3[2] + 1]) / 3;
-                long g = mb_vertex(&mb, gu, gv);
-                if (g < 0) {
-                    st = mb.degenerate ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
-                    break;
-                }
-                for (q = 0; q < nr && st >= 0; ++q)
-                    if (leaf_push(alloc, &F, ring[q], ring[(q + 1) % nr], g)) st = KERF_ERR_NOMEM;
-            }
-        }
-        if (mb.trimming)
-            for (k = 0; k < F.n && st >= 0; ++k) {
-                size_t e;
-                for (e = 0; e < 3 && st >= 0; ++e)
-                    if (mb_mark_on(&mb, F.t[3 * k + e], F.t[3 * k + (e + 1) % 3])) st = KERF_ERR_NOMEM;
-            }
-        for (k = 0; k < F.n && st >= 0; ++k)
-            if (mb_clip(&mb, F.t[3 * k], F.t[3 * k + 1], F.t[3 * k + 2]))
-                st = mb.degenerate ? KERF_ERR_DEGENERATE : KERF_ERR_NOMEM;
-        kerf__free(alloc, F.t);
-        kerf__free(alloc, ring);
-        if (st < 0) goto fail;
-    }
-    {
-        /* drop the vertices the cut left unused, renumber the triangles */
-        if (mb.trimming && split_pinched(&mb) != 0) {
-            st = KERF_ERR_NOMEM;
-            goto fail;
-        }
-        long *map = (long *)kerf__alloc(alloc, (mb.nv ? mb.nv : 1) * sizeof(long));
-        size_t k, nv = 0;
-        if (!map) {
-            st = KERF_ERR_NOMEM;
-            goto fail;
-        }
-        for (k = 0; k < mb.nv; ++k) map[k] = -1;
-        for (k = 0; k < 3 * mb.nt; ++k) map[mb.tri[k]] = 0;
-        for (k = 0; k < mb.nv; ++k)
-            if (map[k] == 0) {
-                map[k] = (long)nv;
-                mb.uv[2 * nv] = mb.uv[2 * k];
-                mb.uv[2 * nv + 1] = mb.uv[2 * k + 1];
-                memmove(mb.xyz + 3 * nv, mb.xyz + 3 * k, 3 * sizeof(double));
-                ++nv;
-            }
-        for (k = 0; k < 3 * mb.nt; ++k) mb.tri[k] = (uint32_t)map[mb.tri[k]];
-        mb.nv = nv;
-        kerf__free(alloc, map);
-    }
-    m = (kerf_mesh *)kerf__alloc(alloc, sizeof *m);
-    if (!m) {
-        st = KERF_ERR_NOMEM;
-        goto fail;
-    }
-    memset(m, 0, sizeof *m);
-    m->alloc = alloc;
-    m->nv = mb.nv;
-    m->nt = mb.nt;
-    m->uv = mb.uv;
-    m->tri = mb.tri;
-    m->xyz = mb.xyz;
-    mb.uv = NULL;
-    mb.tri = NULL;
-    mb.xyz = NULL;
-    m->nrm = (double *)kerf__alloc(alloc, (m->nv ? m->nv : 1) * 3 * sizeof(double));
-    m->kmax = (double *)kerf__alloc(alloc, (m->nv ? m->nv : 1) * sizeof(double));
-    m->kmin = (double *)kerf__alloc(alloc, (m->nv ? m->nv : 1) * sizeof(double));
-    if (!m->nrm || !m->kmax || !m->kmin) {
-        st = KERF_ERR_NOMEM;
-        goto fail;
-    }
-    for (i = 0; i < m->nv; ++i) {
-        double u = m->uv[2 * i], w = m->uv[2 * i + 1];
-        kerf_surface_frame f;
-        int k;
-        if (kerf_patch_offset_frame(patch, d, u, w, &f, NULL) == KERF_OK) {
-            for (k = 0; k < 3; ++k) m->nrm[3 * i + k] = f.normal[k];
-            m->kmax[i] = f.k_max;
-            m->kmin[i] = f.k_min;
-        } else {
-            /* a ridge point: the progenitor's normal, no curvature */
-            frame_at(patch, u, w, &f, NULL, NULL);
-            for (k = 0; k < 3; ++k) m->nrm[3 * i + k] = f.normal[k];
-            m->kmax[i] = m->kmin[i] = NAN;
-        }
-    }
-    kerf__free(alloc, mb.hash);
-    kerf__free(alloc, mb.inside);
-    kerf__free(alloc, mb.seeds);
-    kerf__free(alloc, L.t);
-    kerf__free(alloc, P.xy);
-    kerf__free(alloc, P.start);
-    kerf__free(alloc, P.first);
-    *out = m;
+    return KERF_OK;
+}
+
+/* The mesh functions' ending: the report and the warnings. */
+static kerf_status mesh_done(kerf_status st, double err, size_t n, double tol, kerf_status warn, kerf_report *report)
+{
+    if (st < 0) return kerf__fail(report, st, 1, -1, "meshing failed: %s", kerf_status_str(st));
     if (report) {
         report->residual = err;
         report->iterations = (int64_t)n;
@@ -2990,19 +3272,236 @@ kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol
         return kerf__fail(report, KERF_WARN_ILL_CONDITIONED, 1, -1, "the trim may be incomplete: the search for "
                           "self-intersections stopped early (a degenerate patch?)");
     return kerf__done(report, KERF_OK);
-fail:
-    kerf__free(alloc, mb.uv);
-    kerf__free(alloc, mb.xyz);
-    kerf__free(alloc, mb.tri);
-    kerf__free(alloc, mb.hash);
-    kerf__free(alloc, mb.inside);
-    kerf__free(alloc, mb.seeds);
-    kerf__free(alloc, L.t);
-    kerf__free(alloc, P.xy);
-    kerf__free(alloc, P.start);
-    kerf__free(alloc, P.first);
+}
+
+kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, double tol, const kerf_mesh_options *options,
+                                   const kerf_allocator *alloc, kerf_mesh **out, kerf_report *report)
+{
+    kerf_mesh_options o = KERF_MESH_OPTIONS_INIT;
+    kerf_status st, warn = KERF_OK;
+    double err = HUGE_VAL;
+    size_t n = 0;
+    mdist D;
+    KERF_BEGIN(report);
+    KERF_TRY(check_mesh_args(d, tol, options, out, &o, report));
+    KERF_TRY(check_patch(patch, 1, report));
+    if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "offset meshes need dim 3");
+    memset(&D, 0, sizeof D);
+    st = o.trim ? mdist_init(alloc, &D, patch, 1) : KERF_OK;
+    if (st == KERF_OK) st = mesh_patch(patch, d, tol, &o, alloc, o.trim ? &D : NULL, 1, out, &err, &n, &warn);
+    mdist_free(alloc, &D);
+    return mesh_done(st, err, n, tol, warn, report);
+}
+
+/* ---- the mesh of a B-spline surface: its patches', welded ----------------------- */
+
+/* Welding the patches' vertices: positions equal to q (1e-9 of the size) are
+ * one vertex.  A hash of the rounded coordinates; a lookup tries the
+ * neighbouring cell on each coordinate's nearer side too, so two points a
+ * rounding apart across a cell's edge are found. */
+typedef struct {
+    int64_t *key; /* 3 per slot */
+    long *val;    /* -1 empty */
+    size_t cap;
+    double q;
+} weld;
+
+static size_t weld_slot(const weld *w, const int64_t *k)
+{
+    uint64_t h = (uint64_t)k[0] * 0x9E3779B97F4A7C15ULL ^ (uint64_t)k[1] * 0xC2B2AE3D27D4EB4FULL ^
+                 (uint64_t)k[2] * 0x165667B19E3779F9ULL;
+    size_t i = (size_t)(h ^ (h >> 29)) & (w->cap - 1);
+    while (w->val[i] >= 0 && memcmp(w->key + 3 * i, k, 3 * sizeof(int64_t)) != 0) i = (i + 1) & (w->cap - 1);
+    return i;
+}
+
+/* The vertex at x (within q), else -1 with its slot in *slot. */
+static long weld_find(const weld *w, const double *X, const double *x, size_t *slot)
+{
+    int64_t r[3], alt[3], k[3];
+    int c, bits;
+    for (c = 0; c < 3; ++c) {
+        double s = x[c] / w->q, f = floor(s + 0.5);
+        r[c] = (int64_t)f;
+        alt[c] = s >= f ? r[c] + 1 : r[c] - 1;
+    }
+    *slot = weld_slot(w, r);
+    for (bits = 0; bits < 8; ++bits) {
+        size_t i;
+        for (c = 0; c < 3; ++c) k[c] = (bits >> c) & 1 ? alt[c] : r[c];
+        i = bits ? weld_slot(w, k) : *slot;
+        if (w->val[i] >= 0) {
+            const double *y = X + 3 * w->val[i];
+            if (fabs(y[0] - x[0]) <= w->q && fabs(y[1] - x[1]) <= w->q && fabs(y[2] - x[2]) <= w->q) return w->val[i];
+        }
+    }
+    memcpy(w->key + 3 * *slot, r, sizeof r);
+    return -1;
+}
+
+/* The patches' meshes as one: vertices welded, uv in the surface's
+ * parameters (patch k is span (k / nv, k % nv)), triangles whose corners
+ * weld together dropped; where trimmed, pinched vertices split and the
+ * creases zipped across the patches.  0 or a negative status. */
+static kerf_status mesh_merge(const kerf_allocator *a, kerf_mesh **parts, const patchset *ps, const mdist *D, double d,
+                              double tol, kerf_mesh **out)
+{
+    size_t np = ps->nu * ps->nv, k, i, total = 0, capt, base = 0;
+    double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL }, size = 0.0;
+    long *map = NULL;
+    kerf_mesh *m = NULL;
+    kerf_status st = KERF_ERR_NOMEM;
+    mbuild mb;
+    weld w;
+    memset(&mb, 0, sizeof mb);
+    memset(&w, 0, sizeof w);
+    mb.a = a;
+    for (k = 0; k < np; ++k)
+        for (i = 0; i < parts[k]->nv; ++i) {
+            int c;
+            for (c = 0; c < 3; ++c) {
+                lo[c] = fmin(lo[c], parts[k]->xyz[3 * i + c]);
+                hi[c] = fmax(hi[c], parts[k]->xyz[3 * i + c]);
+            }
+            ++total;
+        }
+    for (i = 0; i < 3 && total; ++i) size = fmax(size, hi[i] - lo[i]);
+    w.q = 1e-9 * (size > 0 ? size : 1.0);
+    for (w.cap = 1024; w.cap < 2 * total; w.cap *= 2) {}
+    w.key = (int64_t *)kerf__alloc(a, 3 * w.cap * sizeof(int64_t));
+    w.val = (long *)kerf__alloc(a, w.cap * sizeof(long));
+    map = (long *)kerf__alloc(a, (total ? total : 1) * sizeof(long));
+    mb.src = (long *)kerf__alloc(a, 1024 * sizeof(long));
+    mb.uv = (double *)kerf__alloc(a, 1024 * 2 * sizeof(double));
+    mb.xyz = (double *)kerf__alloc(a, 1024 * 3 * sizeof(double));
+    if (!w.key || !w.val || !map || !mb.src || !mb.uv || !mb.xyz) goto done;
+    mb.capv = 1024;
+    for (i = 0; i < w.cap; ++i) w.val[i] = -1;
+    for (k = 0; k < np; ++k) {
+        const kerf_mesh *p = parts[k];
+        size_t su = k / ps->nv, sv = k % ps->nv;
+        double u0 = ps->su[su], hu = ps->su[su + 1] - u0, v0 = ps->sv[sv], hv = ps->sv[sv + 1] - v0;
+        for (i = 0; i < p->nv; ++i) {
+            size_t slot;
+            long j = weld_find(&w, mb.xyz, p->xyz + 3 * i, &slot);
+            if (j < 0) {
+                if (mb_room(&mb) != 0) goto done;
+                j = (long)mb.nv++;
+                memcpy(mb.xyz + 3 * j, p->xyz + 3 * i, 3 * sizeof(double));
+                mb.uv[2 * j] = u0 + hu * p->uv[2 * i];
+                mb.uv[2 * j + 1] = v0 + hv * p->uv[2 * i + 1];
+                mb.src[j] = (long)(base + i);
+                w.val[slot] = j;
+            }
+            map[base + i] = j;
+        }
+        for (i = 0; i < p->nt; ++i) {
+            long t0 = map[base + p->tri[3 * i]], t1 = map[base + p->tri[3 * i + 1]], t2 = map[base + p->tri[3 * i + 2]];
+            if (t0 == t1 || t1 == t2 || t2 == t0) continue;
+            if (mb_tri(&mb, t0, t1, t2) != 0) goto done;
+        }
+        base += p->nv;
+    }
+    if (D && split_pinched(&mb) != 0) goto done;
+    m = mesh_new(a, mb.nv);
+    if (!m || !(m->cut = (unsigned char *)kerf__alloc(a, mb.nv ? mb.nv : 1))) goto done;
+    for (i = 0; i < mb.nv; ++i) {
+        size_t s = (size_t)mb.src[i], b = 0;
+        for (k = 0; s >= b + parts[k]->nv; ++k) b += parts[k]->nv;
+        memcpy(m->nrm + 3 * i, parts[k]->nrm + 3 * (s - b), 3 * sizeof(double));
+        m->kmax[i] = parts[k]->kmax[s - b];
+        m->kmin[i] = parts[k]->kmin[s - b];
+        m->cut[i] = parts[k]->cut ? parts[k]->cut[s - b] : 0;
+    }
+    m->nt = mb.nt;
+    m->xyz = mb.xyz;
+    m->uv = mb.uv;
+    m->tri = mb.tri;
+    capt = mb.capt;
+    mb.xyz = mb.uv = NULL;
+    mb.tri = NULL;
+    if (D && mesh_zip(m, D, d, tol, &capt) != 0) goto done;
+    *out = m;
+    m = NULL;
+    st = KERF_OK;
+done:
     kerf_mesh_free(m);
-    return kerf__fail(report, st, 1, -1, "meshing failed: %s", kerf_status_str(st));
+    mb_free(&mb);
+    kerf__free(a, w.key);
+    kerf__free(a, w.val);
+    kerf__free(a, map);
+    return st;
+}
+
+/* Every patch meshed on the grid n (the finest any patch needs for tol
+ * when options.grid is 0), cut against the whole surface: parts[k]. */
+static kerf_status mesh_parts(const kerf_patch *P, size_t np, double d, double tol, const kerf_mesh_options *o,
+                              const kerf_allocator *a, const mdist *D, kerf_mesh **parts, double *err, size_t *grid,
+                              kerf_status *warn)
+{
+    kerf_mesh_options og = *o;
+    size_t k, n = o->grid;
+    double e;
+    kerf_status st = KERF_OK, w;
+    for (k = 0; k < np && !o->grid && st == KERF_OK; ++k) {
+        kerf_mesh *m = NULL;
+        size_t g = 0;
+        og.trim = 0;
+        st = mesh_patch(P + k, d, tol, &og, a, NULL, 0, &m, &e, &g, &w);
+        kerf_mesh_free(m);
+        if (g > n) n = g;
+    }
+    og = *o;
+    og.grid = (uint32_t)n;
+    *err = 0.0;
+    for (k = 0; k < np && st == KERF_OK; ++k) {
+        size_t g;
+        st = mesh_patch(P + k, d, tol, &og, a, o->trim ? D : NULL, 0, parts + k, &e, &g, &w);
+        if (st == KERF_OK && e > *err) *err = e;
+        if (st == KERF_OK && w) *warn = w;
+    }
+    *grid = n;
+    return st;
+}
+
+kerf_status kerf_bspline_surface_offset_mesh(const kerf_bspline_surface *surface, double d, double tol,
+                                             const kerf_mesh_options *options, const kerf_allocator *alloc,
+                                             kerf_mesh **out, kerf_report *report)
+{
+    kerf_mesh_options o = KERF_MESH_OPTIONS_INIT;
+    kerf_status st = KERF_ERR_NOMEM, warn = KERF_OK;
+    kerf_mesh **parts = NULL;
+    kerf_patch *P = NULL;
+    double err = HUGE_VAL;
+    size_t np = 0, k, n = 0;
+    patchset ps;
+    mdist D;
+    KERF_BEGIN(report);
+    KERF_TRY(check_mesh_args(d, tol, options, out, &o, report));
+    KERF_TRY(check_bsurf(surface, 1, report));
+    if (surface->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "offset meshes need dim 3");
+    memset(&D, 0, sizeof D);
+    if (ps_init(&ps, surface, alloc) != 0) goto done;
+    np = ps.nu * ps.nv;
+    P = (kerf_patch *)kerf__alloc(alloc, np * sizeof *P);
+    parts = (kerf_mesh **)kerf__alloc(alloc, np * sizeof *parts);
+    if (!P || !parts) goto done;
+    for (k = 0; k < np; ++k) {
+        P[k] = ps.pv;
+        P[k].points = ps.pts + k * ps.per * ps.dim;
+        P[k].weights = ps.w ? ps.w + k * ps.per : NULL;
+        parts[k] = NULL;
+    }
+    if (o.trim && mdist_init(alloc, &D, P, np) != KERF_OK) goto done;
+    st = mesh_parts(P, np, d, tol, &o, alloc, &D, parts, &err, &n, &warn);
+    if (st == KERF_OK) st = mesh_merge(alloc, parts, &ps, o.trim ? &D : NULL, d, tol, out);
+done:
+    for (k = 0; parts && k < np; ++k) kerf_mesh_free(parts[k]);
+    kerf__free(alloc, parts);
+    kerf__free(alloc, P);
+    mdist_free(alloc, &D);
+    ps_free(&ps);
+    return mesh_done(st, err, n, tol, warn, report);
 }
 
 /* ---- self-intersections of the offset ------------------------------------------------ */

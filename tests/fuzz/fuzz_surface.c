@@ -1,6 +1,7 @@
 /* Offset surfaces of a bicubic-or-lower patch in 3-D: both approximation
  * methods and their independent error, the self-intersection tracer, and
- * the trimmed and untrimmed meshes.  Sizes are kept small (levels <= 2,
+ * the trimmed and untrimmed meshes (of the patch, and of a two-patch
+ * surface: cut across its patches and zipped).  Sizes are kept small (levels <= 2,
  * grids <= 8, refinement <= 2) so that one input runs in milliseconds; the
  * code paths are the full-size ones. */
 #include "contract.h"
@@ -59,6 +60,34 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         for (i = 0; st >= 0 && i < md.triangle_count * 3; ++i)
             if (md.triangles[i] >= md.vertex_count) fuzz_fail("a triangle names a vertex past the end", st, &r);
         kerf_mesh_free(m);
+        m = NULL;
+    }
+    if (knobs & 0x10) {
+        /* two patches along u (a knot at 1/2 of multiplicity du: C0), cut
+         * against each other and zipped */
+        static const double ku1[] = { 0, 0, 0.5, 1, 1 }, ku2[] = { 0, 0, 0, 0.5, 0.5, 1, 1, 1 }, kv[] = { 0, 0, 1, 1 };
+        kerf_bspline_surface b;
+        b.degree_u = 1 + shape % 2;
+        b.degree_v = 1;
+        b.count_u = 2 * b.degree_u + 1;
+        b.count_v = 2;
+        b.dim = 3;
+        b.points = pts;
+        b.weights = shape & 0x40 ? w : NULL;
+        b.knots_u = b.degree_u == 1 ? ku1 : ku2;
+        b.knots_v = kv;
+        mo.grid = 1 + mo.grid % 4;
+        st = kerf_bspline_surface_offset_mesh(&b, d, tol, &mo, NULL, &m, &r);
+        fuzz_check(st, &r);
+        fuzz_handle(st, m, &r);
+        if (m) {
+            kerf_mesh_data md;
+            st = kerf_mesh_get(m, &md, &r);
+            fuzz_check(st, &r);
+            for (i = 0; st >= 0 && i < md.triangle_count * 3; ++i)
+                if (md.triangles[i] >= md.vertex_count) fuzz_fail("a triangle names a vertex past the end", st, &r);
+            kerf_mesh_free(m);
+        }
     }
     return 0;
 }

@@ -7,6 +7,7 @@
 
 #include "support.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -1092,6 +1093,103 @@ TEST_CASE("the cut makes no sliver: corners within 0.1 tol of it are on it (KERF
         }
     INFO("smallest triangle " << smallest << " tol^2");
     CHECK(slivers == 0);
+}
+
+namespace {
+
+// z = |x| on [-1, 1] x [0, 1]: cubic in u with a triple knot at 1/2 (a C0
+// crease, two patches), linear in v.  Its offset towards the valley (d > 0)
+// is two planes whose parts past their crossing lie nearer than d to the
+// other half: a cut across the patches.
+struct Vee {
+    std::vector<double> pts, ku{ 0, 0, 0, 0, 0.5, 0.5, 0.5, 1, 1, 1, 1 }, kv{ 0, 0, 1, 1 };
+    Vee()
+    {
+        for (int i = 0; i < 7; ++i) {
+            double x = -1.0 + i / 3.0;
+            for (int j = 0; j < 2; ++j) {
+                pts.push_back(x);
+                pts.push_back(j);
+                pts.push_back(std::fabs(x));
+            }
+        }
+    }
+    kerf_bspline_surface view() const { return kerf_bspline_surface{ 3, 1, 7, 2, 3, pts.data(), nullptr, ku.data(), kv.data() }; }
+    // distance from q to the V (two segments in x-z; y stays in [0, 1])
+    static double dist(const double *q)
+    {
+        double best = HUGE_VAL;
+        for (int s = -1; s <= 1; s += 2) {
+            double t = std::max(0.0, std::min(1.0, (s * q[0] + q[2]) / 2.0)); // foot at (s t, t)
+            best = std::min(best, std::hypot(q[0] - s * t, q[2] - t));
+        }
+        return best;
+    }
+};
+
+} // namespace
+
+TEST_CASE("two patches whose offsets cross are cut against each other and zipped closed", "[surface][mesh][selfx]")
+{
+    // d = 0.3, tol 1e-3: every vertex within tol of d from the surface, and
+    // the crease closed: each directed edge once, the only boundary on the
+    // domain's border, one disk (V - E + F = 1).  Untrimmed, the parts past
+    // the crossing lie up to 0.21 nearer than d
+    Vee V;
+    kerf_bspline_surface s = V.view();
+    const double d = 0.3, tol = 1e-3;
+    kerf_mesh *m = nullptr, *u = nullptr;
+    kerf_report rep = KERF_REPORT_INIT;
+    REQUIRE(kerf_bspline_surface_offset_mesh(&s, d, tol, nullptr, nullptr, &m, &rep) == KERF_OK);
+    kerf_mesh_data md;
+    REQUIRE(kerf_mesh_get(m, &md, nullptr) == KERF_OK);
+    REQUIRE(md.triangle_count > 0);
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (size_t i = 0; i < md.vertex_count; ++i) {
+        double g = Vee::dist(md.vertices + 3 * i);
+        lo = std::min(lo, g);
+        hi = std::max(hi, g);
+    }
+    CHECK(lo >= d - tol);
+    CHECK(hi <= d + tol);
+    std::map<std::pair<uint32_t, uint32_t>, int> directed;
+    for (size_t t = 0; t < md.triangle_count; ++t)
+        for (int e = 0; e < 3; ++e) ++directed[{ md.triangles[3 * t + e], md.triangles[3 * t + (e + 1) % 3] }];
+    size_t open = 0, inner = 0;
+    for (const auto &kv : directed) {
+        CHECK(kv.second == 1);
+        if (directed.count({ kv.first.second, kv.first.first })) continue;
+        ++open;
+        for (uint32_t x : { kv.first.first, kv.first.second }) {
+            double uu = md.uv[2 * x], vv = md.uv[2 * x + 1];
+            bool border = std::fabs(uu) < 1e-12 || std::fabs(uu - 1) < 1e-12 || std::fabs(vv) < 1e-12 ||
+                          std::fabs(vv - 1) < 1e-12;
+            inner += !border;
+        }
+    }
+    CHECK(open > 0);
+    CHECK(inner == 0);
+    std::set<uint32_t> used(md.triangles, md.triangles + 3 * md.triangle_count);
+    long euler = long(used.size()) - long((directed.size() + open) / 2) + long(md.triangle_count);
+    CHECK(euler == 1);
+    kerf_mesh_options o = KERF_MESH_OPTIONS_INIT;
+    o.trim = 0;
+    REQUIRE(kerf_bspline_surface_offset_mesh(&s, d, tol, &o, nullptr, &u, nullptr) == KERF_OK);
+    kerf_mesh_data ud;
+    REQUIRE(kerf_mesh_get(u, &ud, nullptr) == KERF_OK);
+    double ulo = HUGE_VAL;
+    for (size_t i = 0; i < ud.vertex_count; ++i) ulo = std::min(ulo, Vee::dist(ud.vertices + 3 * i));
+    CHECK(ulo < d - 0.2);
+    kerf_mesh_free(m);
+    kerf_mesh_free(u);
+    // bad input
+    CHECK(kerf_bspline_surface_offset_mesh(&s, d, tol, nullptr, nullptr, nullptr, nullptr) == KERF_ERR_NULL);
+    CHECK(kerf_bspline_surface_offset_mesh(&s, d, 0.0, nullptr, nullptr, &m, nullptr) == KERF_ERR_INVALID);
+    CHECK(m == nullptr);
+    kerf_bspline_surface flat = s;
+    flat.dim = 2;
+    CHECK(kerf_bspline_surface_offset_mesh(&flat, d, tol, nullptr, nullptr, &m, &rep) == KERF_ERR_INVALID);
+    CHECK(kerf_bspline_surface_offset_mesh(nullptr, d, tol, nullptr, nullptr, &m, &rep) == KERF_ERR_NULL);
 }
 
 TEST_CASE("offset approximation of a whole NURBS surface (several spans)", "[surface][approx]")

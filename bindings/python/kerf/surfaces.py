@@ -244,40 +244,18 @@ class Surface:
                                                          _count(samples, "samples", 0, U32))
         return Surface(pts, None, degree=(3, 3), knots=[ku, kv]), float(err)
 
-    def offset_mesh(self, d: float, tol: float, trim: bool = True) -> Any:
-        """The offset of every patch meshed on one common grid (the finest any
-        patch needs for tol), with the vertices the patches share welded
-        (equal positions to 1e-9 of the surface's size), so the mesh of a
-        closed surface is watertight.  Same dict as Patch.offset_mesh (uv in
-        the surface's parameters)."""
-        ps = self.patches()
-        n = max(p.offset_mesh(d, tol, trim=False)["grid"] for p, _, _ in ps)
-        meshes = [(p.offset_mesh(d, tol, trim=trim, grid=n), su, sv) for p, su, sv in ps]
-        allv = np.vstack([m["vertices"] for m, _, _ in meshes])
-        size = float(np.ptp(allv, axis=0).max()) if len(allv) else 1.0
-        q = 1e-9 * max(size, 1e-300)
-        keys, out = {}, {"vertices": [], "normals": [], "k_max": [], "k_min": [], "uv": []}
-        tris = []
-        for m, (u0, u1), (v0, v1) in meshes:
-            local = np.empty(len(m["vertices"]), dtype=np.int64)
-            for i, x in enumerate(m["vertices"]):
-                key = tuple(np.round(x / q).astype(np.int64))
-                j = keys.get(key)
-                if j is None:
-                    j = keys[key] = len(out["vertices"])
-                    out["vertices"].append(x)
-                    out["normals"].append(m["normals"][i])
-                    out["k_max"].append(m["k_max"][i])
-                    out["k_min"].append(m["k_min"][i])
-                    uv = m["uv"][i]
-                    out["uv"].append([u0 + (u1 - u0) * uv[0], v0 + (v1 - v0) * uv[1]])
-                local[i] = j
-            tris.append(local[m["triangles"]])
-        res = {k: np.asarray(v, dtype=np.float64) for k, v in out.items()}
-        res["triangles"] = np.vstack(tris).astype(np.uint32) if tris else np.zeros((0, 3), np.uint32)
-        res["error"] = max(m["error"] for m, _, _ in meshes)
-        res["grid"] = n
-        return res
+    def offset_mesh(self, d: float, tol: float, path: Any = None, trim: bool = True, grid: int = 0) -> Any:
+        """The offset of every patch meshed on one common grid (grid, or the
+        finest any patch needs for tol), with the vertices the patches share
+        welded (equal positions to 1e-9 of the surface's size), so the mesh
+        of a closed surface is watertight; with trim, cut against the whole
+        surface (a swallowtail where two patches' offsets cross is cut away
+        too) and zipped along the creases.  Same dict as Patch.offset_mesh
+        (uv in the surface's parameters); with a path, also written through
+        OpenMesh ("written": the counts in the file)."""
+        return _kerf.bsurface_offset_mesh(self.degree[0], self.degree[1], self.points, self.weights, self.knots_u,
+                                          self.knots_v, float(d), float(tol), "" if path is None else os.fspath(path),
+                                          bool(trim), _count(grid, "grid", 0, U32))
 
     def to_json(self) -> Dict[str, Any]:
         d = {"degree": list(self.degree), "points": self.points.tolist()}

@@ -1082,20 +1082,9 @@ py::tuple write_mesh_data(const kerf_mesh_data &md, const std::string &path)
 #endif
 }
 
-py::dict patch_offset_mesh(const py::object &points, const py::object &weights, double d, double tol,
-                           const std::string &path, bool trim, uint32_t grid)
+// A mesh (owned by keep) as the dict both mesh functions return; written to path when given.
+py::dict mesh_dict(kerf_mesh *m, kerf_status st, const kerf_report &rep, const std::string &path)
 {
-    PatchIn p = patch_in(points, weights, "patch_offset_mesh");
-    kerf_mesh *m = nullptr;
-    kerf_report rep = KERF_REPORT_INIT;
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        kerf_mesh_options mo = KERF_MESH_OPTIONS_INIT;
-        mo.trim = trim ? 1 : 0;
-        mo.grid = grid;
-        st = kerf_patch_offset_mesh(&p.view, d, tol, &mo, nullptr, &m, &rep);
-    }
     std::unique_ptr<kerf_mesh, void (*)(kerf_mesh *)> keep(m, kerf_mesh_free);
     if (st < 0) check(st, rep);
     kerf_mesh_data md;
@@ -1123,6 +1112,23 @@ py::dict patch_offset_mesh(const py::object &points, const py::object &weights, 
     out["written"] = written;
     if (st > 0) check(st, rep);
     return out;
+}
+
+py::dict patch_offset_mesh(const py::object &points, const py::object &weights, double d, double tol,
+                           const std::string &path, bool trim, uint32_t grid)
+{
+    PatchIn p = patch_in(points, weights, "patch_offset_mesh");
+    kerf_mesh *m = nullptr;
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        kerf_mesh_options mo = KERF_MESH_OPTIONS_INIT;
+        mo.trim = trim ? 1 : 0;
+        mo.grid = grid;
+        st = kerf_patch_offset_mesh(&p.view, d, tol, &mo, nullptr, &m, &rep);
+    }
+    return mesh_dict(m, st, rep, path);
 }
 
 // Write mesh arrays (e.g. several patches' meshes welded in Python) through the exporter.
@@ -1191,22 +1197,40 @@ py::list patch_self_intersect(const py::object &points, const py::object &weight
     return curves;
 }
 
+// A B-spline surface's arrays checked and viewed (the arrays held while the view is used).
+struct BSurfIn {
+    Arr P, W, KU, KV;
+    kerf_bspline_surface view;
+};
+
+BSurfIn bsurf_in(size_t pu, size_t pv, const py::object &points, const py::object &weights, const py::object &knots_u,
+                 const py::object &knots_v, const char *fn)
+{
+    BSurfIn b;
+    b.P = Arr::ensure(points);
+    b.KU = Arr::ensure(knots_u);
+    b.KV = Arr::ensure(knots_v);
+    std::string f(fn);
+    if (!b.P || b.P.ndim() != 3 || b.P.shape(2) != 3) shape_error(f + ": points must have shape (cu, cv, 3)");
+    if (!b.KU || b.KU.ndim() != 1 || !b.KV || b.KV.ndim() != 1) shape_error(f + ": knots must be 1-D");
+    size_t cu = (size_t)b.P.shape(0), cv = (size_t)b.P.shape(1);
+    if ((size_t)b.KU.shape(0) != cu + pu + 1 || (size_t)b.KV.shape(0) != cv + pv + 1)
+        shape_error(f + ": knots need count + degree + 1 values per direction");
+    if (!weights.is_none()) {
+        b.W = Arr::ensure(weights);
+        if (!b.W || b.W.ndim() != 2 || (size_t)b.W.shape(0) != cu || (size_t)b.W.shape(1) != cv)
+            shape_error(f + ": weights must have shape (cu, cv)");
+    }
+    b.view = kerf_bspline_surface{ pu, pv, cu, cv, 3, b.P.data(), weights.is_none() ? nullptr : b.W.data(),
+                                   b.KU.data(), b.KV.data() };
+    return b;
+}
+
 py::tuple bsurface_offset_approx(size_t pu, size_t pv, const py::object &points, const py::object &weights,
                                  const py::object &knots_u, const py::object &knots_v, double d, double tol,
                                  uint32_t max_level, uint32_t samples)
 {
-    Arr P = Arr::ensure(points), W, KU = Arr::ensure(knots_u), KV = Arr::ensure(knots_v);
-    if (!P || P.ndim() != 3 || P.shape(2) != 3) shape_error("bsurface_offset_approx: points must have shape (cu, cv, 3)");
-    if (!KU || KU.ndim() != 1 || !KV || KV.ndim() != 1) shape_error("bsurface_offset_approx: knots must be 1-D");
-    size_t cu = (size_t)P.shape(0), cv = (size_t)P.shape(1);
-    if ((size_t)KU.shape(0) != cu + pu + 1 || (size_t)KV.shape(0) != cv + pv + 1)
-        shape_error("bsurface_offset_approx: knots need count + degree + 1 values per direction");
-    if (!weights.is_none()) {
-        W = Arr::ensure(weights);
-        if (!W || W.ndim() != 2 || (size_t)W.shape(0) != cu || (size_t)W.shape(1) != cv)
-            shape_error("bsurface_offset_approx: weights must have shape (cu, cv)");
-    }
-    kerf_bspline_surface s{ pu, pv, cu, cv, 3, P.data(), weights.is_none() ? nullptr : W.data(), KU.data(), KV.data() };
+    BSurfIn b = bsurf_in(pu, pv, points, weights, knots_u, knots_v, "bsurface_offset_approx");
     kerf_surface_approx_options o = KERF_SURFACE_APPROX_OPTIONS_INIT;
     o.max_level = max_level;
     o.samples = samples;
@@ -1215,7 +1239,7 @@ py::tuple bsurface_offset_approx(size_t pu, size_t pv, const py::object &points,
     kerf_status st;
     {
         py::gil_scoped_release nogil;
-        st = kerf_bspline_surface_offset_approx(&s, d, tol, &o, nullptr, &res, &rep);
+        st = kerf_bspline_surface_offset_approx(&b.view, d, tol, &o, nullptr, &res, &rep);
     }
     std::unique_ptr<kerf_surface, void (*)(kerf_surface *)> keep(res, kerf_surface_free);
     if (st < 0) check(st, rep);
@@ -1229,6 +1253,24 @@ py::tuple bsurface_offset_approx(size_t pu, size_t pv, const py::object &points,
     py::tuple t = py::make_tuple(out, ku, kv, rep.residual);
     if (st > 0) check(st, rep);
     return t;
+}
+
+py::dict bsurface_offset_mesh(size_t pu, size_t pv, const py::object &points, const py::object &weights,
+                              const py::object &knots_u, const py::object &knots_v, double d, double tol,
+                              const std::string &path, bool trim, uint32_t grid)
+{
+    BSurfIn b = bsurf_in(pu, pv, points, weights, knots_u, knots_v, "bsurface_offset_mesh");
+    kerf_mesh *m = nullptr;
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_status st;
+    {
+        py::gil_scoped_release nogil;
+        kerf_mesh_options mo = KERF_MESH_OPTIONS_INIT;
+        mo.trim = trim ? 1 : 0;
+        mo.grid = grid;
+        st = kerf_bspline_surface_offset_mesh(&b.view, d, tol, &mo, nullptr, &m, &rep);
+    }
+    return mesh_dict(m, st, rep, path);
 }
 
 // ---- solvers -------------------------------------------------------------------------
@@ -1492,6 +1534,11 @@ PYBIND11_MODULE(_kerf, m)
           py::arg("weights"), py::arg("knots_u"), py::arg("knots_v"), py::arg("d"), py::arg("tol"),
           py::arg("max_level") = 6, py::arg("samples") = 8,
           "Least-squares bicubic approximation of a B-spline surface's offset: (points, knots_u, knots_v, error).");
+    m.def("bsurface_offset_mesh", &bsurface_offset_mesh, py::arg("degree_u"), py::arg("degree_v"), py::arg("points"),
+          py::arg("weights"), py::arg("knots_u"), py::arg("knots_v"), py::arg("d"), py::arg("tol"),
+          py::arg("path") = "", py::arg("trim") = true, py::arg("grid") = 0,
+          "Triangulate a B-spline surface's offset: every patch on one grid, welded, cut against the whole surface; "
+          "with a path, also write it through OpenMesh.");
     m.def("bsurface_to_patches", &bsurface_to_patches, py::arg("degree_u"), py::arg("degree_v"), py::arg("points"),
           py::arg("weights"), py::arg("knots_u"), py::arg("knots_v"),
           "B-spline surface to Bezier patches: (points (nu, nv, p+1, q+1, dim), weights or None, spans_u, spans_v).");

@@ -365,8 +365,12 @@ typedef struct kerf_mesh_options {
  * crosses the bound, one vertex (an exact offset point) shared by both its
  * triangles, so the trimmed mesh has no T-junctions; a corner within 0.1 tol
  * of the cut is taken as on it (no sliver), and a vertex where two kept
- * fans touch is split (no pinched vertex).  The distance is to this patch
- * only: a swallowtail made by another patch of a surface is not cut.  With options.grid = n the mesh is the uniform n x n grid
+ * fans touch is split (no pinched vertex).  The two sheets' cuts along each
+ * self-intersection are then zipped: the crack between their cut vertices
+ * is filled with triangles, each one's new edge midpoint and centroid
+ * within |d| +- tol of the patch, so the mesh is closed along the crease.
+ * The distance is to this patch only (kerf_bspline_surface_offset_mesh
+ * cuts across patches).  With options.grid = n the mesh is the uniform n x n grid
  * whatever the error (which is still measured and returned): neighbouring
  * patches meshed with the same n have the same boundary vertices.  options
  * NULL: the defaults.
@@ -379,6 +383,23 @@ KERF_API kerf_status kerf_patch_offset_mesh(const kerf_patch *patch, double d, d
                                             const kerf_mesh_options *options,
                                             const kerf_allocator *alloc, kerf_mesh **out,
                                             kerf_report *report);
+/**
+ * The offset of a B-spline surface meshed as kerf_patch_offset_mesh meshes
+ * a patch, every patch on one grid (options.grid, or the finest grid any
+ * patch needs for tol), with the vertices the patches share welded (equal
+ * positions to 1e-9 of the size), so the mesh of a closed surface is
+ * watertight; uv are the surface's parameters.  With options.trim every
+ * patch is cut against the whole surface: a vertex whose offset point lies
+ * nearer than |d| - tol/2 to any patch is removed, so a swallowtail made
+ * where two patches' offsets cross (or the offset through a torus's axis)
+ * is cut away too, and the creases are zipped across the patches.
+ * Triangles whose corners weld into one vertex (a collapsed patch edge) are
+ * dropped.  Statuses as kerf_patch_offset_mesh.
+ */
+KERF_API kerf_status kerf_bspline_surface_offset_mesh(const kerf_bspline_surface *surface, double d, double tol,
+                                                      const kerf_mesh_options *options,
+                                                      const kerf_allocator *alloc, kerf_mesh **out,
+                                                      kerf_report *report);
 /** The arrays of a mesh. */
 KERF_API kerf_status kerf_mesh_get(const kerf_mesh *mesh, kerf_mesh_data *data, kerf_report *report);
 /** Free a mesh (NULL-safe). */
