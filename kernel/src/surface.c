@@ -2126,6 +2126,7 @@ typedef struct {
     int trimming;    /* the cut is made (options.trim, and something to cut) */
     double dlim;     /* |d| - KERF_MESH_DIST_MARGIN tol: a vertex nearer the patch is inside */
     const mdist *dist; /* what "nearer" is measured to */
+    long skip;         /* the patch of dist not to measure (this one, when its own offset cannot come nearer), or -1 */
     long *src;       /* NULL, or per vertex where it came from (copied with the vertex) */
 } mbuild;
 
@@ -2355,13 +2356,15 @@ static double mdist_patch(const mdist *D, size_t k, const double *q, double boun
 
 /* The distance from q to the progenitor, at most `own` (the distance to
  * q's own foot point, |d| for an offset point): patches whose box lies at
- * least as far as the nearest found so far are skipped, and once it is
- * below `stop` that is the answer (the caller asks only whether it is). */
-static double mdist_to(const mdist *D, const double *q, double own, double stop)
+ * least as far as the nearest found so far are skipped, and patch `skip`
+ * (-1 none), and once it is below `stop` that is the answer (the caller
+ * asks only whether it is). */
+static double mdist_to(const mdist *D, const double *q, double own, double stop, long skip)
 {
     size_t k, c;
     double best = own;
     for (k = 0; k < D->np && !(best < stop); ++k) {
+        if ((long)k == skip) continue;
         const double *b = D->box + 6 * k;
         double g = 0.0;
         for (c = 0; c < 3; ++c) {
@@ -2375,7 +2378,10 @@ static double mdist_to(const mdist *D, const double *q, double own, double stop)
 }
 
 /* Whether q lies nearer than m->dlim to the progenitor. */
-static int mb_nearer(const mbuild *m, const double *q) { return mdist_to(m->dist, q, fabs(m->d), m->dlim) < m->dlim; }
+static int mb_nearer(const mbuild *m, const double *q)
+{
+    return mdist_to(m->dist, q, fabs(m->d), m->dlim, m->skip) < m->dlim;
+}
 
 static void mdist_free(const kerf_allocator *a, mdist *D)
 {
@@ -2911,6 +2917,11 @@ static void mb_trim_setup(mbuild *m, const polys *P, double tol, const mdist *D)
     m->trimming = D->np > 1 || P->n > 0 || m->d >= dpos || m->d <= dneg;
     m->dlim = fabs(m->d) - KERF_MESH_DIST_MARGIN * tol;
     m->dist = D;
+    m->skip = -1;
+    if (P->n == 0 && !P->warn && m->d < dpos && m->d > dneg && m->patch >= D->patch && m->patch < D->patch + D->np)
+        /* (no fold and no self-intersection: this patch's own offset is
+         * nowhere nearer to it than |d|, as for a patch alone) */
+        m->skip = (long)(m->patch - D->patch);
 }
 
 static void mb_free(mbuild *m)
@@ -3101,7 +3112,7 @@ typedef struct {
 static int zip_accept(void *ctx, const double *x)
 {
     const zip_band *b = (const zip_band *)ctx;
-    double g = mdist_to(b->D, x, HUGE_VAL, -HUGE_VAL);
+    double g = mdist_to(b->D, x, HUGE_VAL, -HUGE_VAL, -1);
     return g >= b->lo && g <= b->hi;
 }
 
