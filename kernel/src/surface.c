@@ -3533,6 +3533,13 @@ done:
  * need; past it the search stops with KERF_WARN_ILL_CONDITIONED (curves may
  * be missing). */
 #define KERF_SX_MAX_SEEDS 30000
+/* Points traced at most, all curves together: five curves of the longest
+ * (a curve across the domain at the smallest step has 14 000).  A fuzzed
+ * patch (tests/fuzz/regress/surface/thousands-of-curves) gave 3 455 curves,
+ * 740 000 points and 3.1e8 comparisons with those known: 40 s under the
+ * sanitizers for its searches (8.7 s at 200 000 points); past it the search
+ * stops with KERF_WARN_ILL_CONDITIONED, as past the seeds. */
+#define KERF_SX_MAX_TOTAL (5 * KERF_SX_MAX_POINTS)
 
 /* The offset O = S + d n and its partials at (u, v); -1 without a normal. */
 static int offset_d1(const kerf_patch *p, double d, double u, double v, double *O, double *Ou, double *Ov)
@@ -3977,8 +3984,9 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
             }
         }
     ftol = 1e-12 * (1.0 + scale);
-    for (a = 0; a < KERF_SX_GRID * KERF_SX_GRID && seeds <= KERF_SX_MAX_SEEDS; ++a)
-        for (b = a + 1; b < KERF_SX_GRID * KERF_SX_GRID && seeds <= KERF_SX_MAX_SEEDS; ++b) {
+    for (a = 0; a < KERF_SX_GRID * KERF_SX_GRID && seeds <= KERF_SX_MAX_SEEDS && res.n <= KERF_SX_MAX_TOTAL; ++a)
+        for (b = a + 1; b < KERF_SX_GRID * KERF_SX_GRID && seeds <= KERF_SX_MAX_SEEDS && res.n <= KERF_SX_MAX_TOTAL;
+             ++b) {
             size_t ai = a / KERF_SX_GRID, aj = a % KERF_SX_GRID, bi = b / KERF_SX_GRID, bj = b % KERF_SX_GRID;
             const double *A = box[a], *B = box[b];
             double x[4];
@@ -4047,6 +4055,10 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
         st = kerf__fail(report, KERF_WARN_ILL_CONDITIONED, 1, (long long)KERF_SX_MAX_SEEDS,
                         "the offset's cells overlap nearly everywhere (a degenerate patch?): the search stopped "
                         "after %d seeds, and curves may be missing", KERF_SX_MAX_SEEDS);
+    else if (res.n > KERF_SX_MAX_TOTAL)
+        st = kerf__fail(report, KERF_WARN_ILL_CONDITIONED, 1, (long long)res.n,
+                        "%zu points traced on %ld curves (a degenerate patch?): the search stopped, and curves may "
+                        "be missing", res.n, (long)curve);
     else
         st = kerf__done(report, KERF_OK);
     goto done;

@@ -818,6 +818,37 @@ TEST_CASE("a degenerate patch's self-intersection search ends, and what it repor
     }
 }
 
+TEST_CASE("a self-intersection search that finds thousands of curves stops at 100 000 points and says so",
+          "[surface][selfx]")
+{
+    // (fuzz_surface: tests/fuzz/regress/surface/thousands-of-curves) a
+    // bilinear sliver 0.04 wide and 7.7 long offset by -8: the offsets of
+    // nearly all its cells cross.  The mesh's search (step 1/64) traced
+    // 3 455 curves, 740 000 points (40 s under the sanitizers, run three
+    // times); it now stops past KERF_SX_MAX_TOTAL, with the warning the
+    // trimmed mesh passes on, and what it found is true
+    const double pts[12] = { -8, -8, -7.9765625, -8, -0.3046875, -8, -7.9765625, -7.984375, -7.9765625,
+                             -7.9609375, -7.984375, -7.9765625 };
+    kerf_patch p = { 1, 1, 3, pts, nullptr };
+    std::vector<kerf_selfx_point> out(130000);
+    size_t n = 0;
+    kerf_report rep = KERF_REPORT_INIT;
+    CHECK(kerf_patch_offset_self_intersect(&p, -8.0, 1.0 / 64, out.data(), out.size(), &n, &rep) ==
+          KERF_WARN_ILL_CONDITIONED);
+    CHECK(n > 100000);
+    CHECK(n <= 120000);
+    CHECK(std::string(rep.message).find("points traced") != std::string::npos);
+    double worst = 0;
+    for (size_t k = 0; k < n; k += 97) {
+        kerf_surface_frame a, b;
+        if (kerf_patch_offset_frame(&p, -8.0, out[k].s, out[k].t, &a, nullptr) != KERF_OK ||
+            kerf_patch_offset_frame(&p, -8.0, out[k].u, out[k].v, &b, nullptr) != KERF_OK)
+            continue;
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(a.point[c] - b.point[c]));
+    }
+    CHECK(worst < 1e-6);
+}
+
 namespace {
 
 // Global distance from q to the quadric patch: grid search, then Newton.

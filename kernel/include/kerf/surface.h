@@ -302,7 +302,8 @@ typedef struct kerf_selfx_point {
  * pre-image curve of that point is traced instead (O(s, t) = P, rank 1) and
  * reported once with `isolated` set.  out: capacity points, *count the number found.
  *   KERF_WARN_ILL_CONDITIONED  the search stopped after 30 000 Newton seeds
- *                     (a degenerate patch whose cells' offsets all overlap):
+ *                     (a degenerate patch whose cells' offsets all overlap)
+ *                     or 100 000 points traced in all:
  *                     what was found is reported, curves may be missing; a
  *                     trimmed mesh of it says so with the same status
  *   KERF_ERR_BUFFER   more points than capacity (report.index = needed)
