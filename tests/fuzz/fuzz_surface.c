@@ -7,6 +7,22 @@
 #include "contract.h"
 #include "input.h"
 
+/* A mesh function's result against the contract; the mesh freed. */
+static void check_mesh(kerf_status st, kerf_mesh *m, kerf_report *r)
+{
+    size_t i;
+    fuzz_check(st, r);
+    fuzz_handle(st, m, r);
+    if (m) {
+        kerf_mesh_data md;
+        st = kerf_mesh_get(m, &md, r);
+        fuzz_check(st, r);
+        for (i = 0; st >= 0 && i < md.triangle_count * 3; ++i)
+            if (md.triangles[i] >= md.vertex_count) fuzz_fail("a triangle names a vertex past the end", st, r);
+        kerf_mesh_free(m);
+    }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     fuzz_in in = { data, size };
@@ -51,17 +67,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     mo.refine = (knobs >> 6) % 3;
     mo.grid = 1 + fuzz_u8(&in) % 8;
     st = kerf_patch_offset_mesh(&p, d, tol, &mo, NULL, &m, &r);
-    fuzz_check(st, &r);
-    fuzz_handle(st, m, &r);
-    if (m) {
-        kerf_mesh_data md;
-        st = kerf_mesh_get(m, &md, &r);
-        fuzz_check(st, &r);
-        for (i = 0; st >= 0 && i < md.triangle_count * 3; ++i)
-            if (md.triangles[i] >= md.vertex_count) fuzz_fail("a triangle names a vertex past the end", st, &r);
-        kerf_mesh_free(m);
-        m = NULL;
-    }
+    check_mesh(st, m, &r);
     if (knobs & 0x10) {
         /* two patches along u (a knot at 1/2 of multiplicity du: C0), cut
          * against each other and zipped */
@@ -77,17 +83,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         b.knots_u = b.degree_u == 1 ? ku1 : ku2;
         b.knots_v = kv;
         mo.grid = 1 + mo.grid % 4;
+        m = NULL;
         st = kerf_bspline_surface_offset_mesh(&b, d, tol, &mo, NULL, &m, &r);
-        fuzz_check(st, &r);
-        fuzz_handle(st, m, &r);
-        if (m) {
-            kerf_mesh_data md;
-            st = kerf_mesh_get(m, &md, &r);
-            fuzz_check(st, &r);
-            for (i = 0; st >= 0 && i < md.triangle_count * 3; ++i)
-                if (md.triangles[i] >= md.vertex_count) fuzz_fail("a triangle names a vertex past the end", st, &r);
-            kerf_mesh_free(m);
-        }
+        check_mesh(st, m, &r);
     }
     return 0;
 }

@@ -1114,10 +1114,9 @@ py::dict mesh_dict(kerf_mesh *m, kerf_status st, const kerf_report &rep, const s
     return out;
 }
 
-py::dict patch_offset_mesh(const py::object &points, const py::object &weights, double d, double tol,
-                           const std::string &path, bool trim, uint32_t grid)
+// Run a mesh function (given the resolved options) without the GIL; its mesh as mesh_dict's.
+template <typename F> py::dict run_mesh(F fn, bool trim, uint32_t grid, const std::string &path)
 {
-    PatchIn p = patch_in(points, weights, "patch_offset_mesh");
     kerf_mesh *m = nullptr;
     kerf_report rep = KERF_REPORT_INIT;
     kerf_status st;
@@ -1126,9 +1125,18 @@ py::dict patch_offset_mesh(const py::object &points, const py::object &weights, 
         kerf_mesh_options mo = KERF_MESH_OPTIONS_INIT;
         mo.trim = trim ? 1 : 0;
         mo.grid = grid;
-        st = kerf_patch_offset_mesh(&p.view, d, tol, &mo, nullptr, &m, &rep);
+        st = fn(&mo, &m, &rep);
     }
     return mesh_dict(m, st, rep, path);
+}
+
+py::dict patch_offset_mesh(const py::object &points, const py::object &weights, double d, double tol,
+                           const std::string &path, bool trim, uint32_t grid)
+{
+    PatchIn p = patch_in(points, weights, "patch_offset_mesh");
+    return run_mesh([&](const kerf_mesh_options *mo, kerf_mesh **m, kerf_report *rep) {
+        return kerf_patch_offset_mesh(&p.view, d, tol, mo, nullptr, m, rep);
+    }, trim, grid, path);
 }
 
 // Write mesh arrays (e.g. several patches' meshes welded in Python) through the exporter.
@@ -1260,17 +1268,9 @@ py::dict bsurface_offset_mesh(size_t pu, size_t pv, const py::object &points, co
                               const std::string &path, bool trim, uint32_t grid)
 {
     BSurfIn b = bsurf_in(pu, pv, points, weights, knots_u, knots_v, "bsurface_offset_mesh");
-    kerf_mesh *m = nullptr;
-    kerf_report rep = KERF_REPORT_INIT;
-    kerf_status st;
-    {
-        py::gil_scoped_release nogil;
-        kerf_mesh_options mo = KERF_MESH_OPTIONS_INIT;
-        mo.trim = trim ? 1 : 0;
-        mo.grid = grid;
-        st = kerf_bspline_surface_offset_mesh(&b.view, d, tol, &mo, nullptr, &m, &rep);
-    }
-    return mesh_dict(m, st, rep, path);
+    return run_mesh([&](const kerf_mesh_options *mo, kerf_mesh **m, kerf_report *rep) {
+        return kerf_bspline_surface_offset_mesh(&b.view, d, tol, mo, nullptr, m, rep);
+    }, trim, grid, path);
 }
 
 // ---- solvers -------------------------------------------------------------------------
