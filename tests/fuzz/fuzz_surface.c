@@ -4,6 +4,8 @@
  * surface: cut across its patches and zipped).  Sizes are kept small (levels <= 2,
  * grids <= 8, refinement <= 2) so that one input runs in milliseconds; the
  * code paths are the full-size ones. */
+#include <string.h>
+
 #include "contract.h"
 #include "input.h"
 
@@ -38,6 +40,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     kerf_selfx_point sx[128];
     kerf_report r = KERF_REPORT_INIT;
     kerf_status st;
+    memset(pts, 0, sizeof pts); /* (the two-patch net may read past the patch's) */
     p.degree_u = 1 + shape % 3;
     p.degree_v = 1 + (shape >> 2) % 3;
     p.dim = 3;

@@ -67,7 +67,7 @@ def patch_seeds():
         shape = (deg - 1) | ((deg - 1) << 2)
         patch.append(bytes([0, shape]) + nums(net) + nums([0.5, 0.25, 0.6]))
         patch.append(bytes([1, shape, 2, 2]) + nums(net + net[:12]))
-        for knobs in (0, 1, 0x22, 0x63):
+        for knobs in (0, 1, 0x22, 0x63, 0x32):  # (0x10: the two-patch surface too)
             surface.append(bytes([shape, knobs]) + nums([0.6, 0.01, 0.125]) + nums(net) + bytes([4]))
     return patch, surface
 
