@@ -20,8 +20,16 @@ set(KERF_SOURCES
   src/intersect.c
   src/isect_closed.c
   src/trim.c
-  src/surface.c
-  src/mesh_zip.c)
+  src/surface/patch.c
+  src/surface/bsurface.c
+  src/surface/ridges.c
+  src/surface/error.c
+  src/surface/approx.c
+  src/surface/mesh_cut.c
+  src/surface/mesh.c
+  src/surface/mesh_surface.c
+  src/surface/mesh_zip.c
+  src/surface/selfx.c)
 
 configure_file(include/kerf/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/kerf/version.h @ONLY)
 
