@@ -46,18 +46,170 @@ typedef struct {
     int used;
 } rseg;
 
+/* The ridge search on an n x n grid: f (the ridge function at the grid
+ * points, for one principal direction at a time), each edge's crossing
+ * (eu, ev where has), the cells' segments, the edges' two segments (sa,
+ * sb), and the points found so far. */
+typedef struct {
+    const kerf_patch *patch;
+    double d;
+    size_t n, nedges, nseg, npts, ptcap;
+    double *f, *eu, *ev;
+    int *has;
+    long *sa, *sb;
+    rseg *seg;
+    kerf_ridge_point *pts;
+    int32_t curve;
+} rgrid;
+
+#define FV(R, a, b) (R)->f[(a) * ((R)->n + 1) + (b)]
+
+/* The ridge function of direction `which` at the grid points, and where it
+ * changes sign along an edge, the crossing by bisection. */
+static void ridge_crossings(rgrid *R, int which)
+{
+    size_t n = R->n, i, j;
+    double h = 1.0 / (double)n;
+    for (i = 0; i <= n; ++i)
+        for (j = 0; j <= n; ++j) R->f[i * (n + 1) + j] = ridge_f(R->patch, R->d, which, i * h, j * h);
+    for (i = 0; i < R->nedges; ++i) R->has[i] = 0;
+    for (j = 0; j <= n; ++j)
+        for (i = 0; i < n; ++i) {
+            double a = FV(R, i, j), b = FV(R, i + 1, j);
+            if (!isnan(a) && !isnan(b) && (a < 0) != (b < 0)) {
+                long e = hedge(n, i, j);
+                ridge_bisect(R->patch, R->d, which, i * h, j * h, a, (i + 1) * h, j * h, &R->eu[e], &R->ev[e]);
+                R->has[e] = 1;
+            }
+        }
+    for (i = 0; i <= n; ++i)
+        for (j = 0; j < n; ++j) {
+            double a = FV(R, i, j), b = FV(R, i, j + 1);
+            if (!isnan(a) && !isnan(b) && (a < 0) != (b < 0)) {
+                long e = vedge(n, i, j);
+                ridge_bisect(R->patch, R->d, which, i * h, j * h, a, i * h, (j + 1) * h, &R->eu[e], &R->ev[e]);
+                R->has[e] = 1;
+            }
+        }
+}
+
+/* Each cell's segments between its crossed edges (bottom, right, top,
+ * left): one for two crossings, two for a saddle (the centre's sign
+ * decides which corners connect). */
+static void ridge_segments(rgrid *R, int which)
+{
+    size_t n = R->n, i, j;
+    double h = 1.0 / (double)n;
+    R->nseg = 0;
+    for (i = 0; i < n; ++i)
+        for (j = 0; j < n; ++j) {
+            long e[4] = { hedge(n, i, j), vedge(n, i + 1, j), hedge(n, i, j + 1), vedge(n, i, j) };
+            long c[4];
+            int k, m = 0;
+            for (k = 0; k < 4; ++k)
+                if (R->has[e[k]]) c[m++] = e[k];
+            if (m == 2) {
+                R->seg[R->nseg].a = c[0];
+                R->seg[R->nseg].b = c[1];
+                R->seg[R->nseg++].used = 0;
+            } else if (m == 4) {
+                double fc = ridge_f(R->patch, R->d, which, (i + 0.5) * h, (j + 0.5) * h);
+                int same = (fc < 0) == (FV(R, i, j) < 0);
+                /* corner (i, j) lies between the bottom and left edges */
+                R->seg[R->nseg].a = same ? e[0] : e[0];
+                R->seg[R->nseg].b = same ? e[1] : e[3];
+                R->seg[R->nseg++].used = 0;
+                R->seg[R->nseg].a = same ? e[2] : e[1];
+                R->seg[R->nseg].b = same ? e[3] : e[2];
+                R->seg[R->nseg++].used = 0;
+            }
+        }
+}
+
+#undef FV
+
+/* Append the crossing of edge `at` as a point of the current curve; 0 or
+ * -1 out of memory. */
+static int ridge_push(rgrid *R, long at, int which)
+{
+    if (R->npts == R->ptcap) {
+        size_t nc = R->ptcap ? 2 * R->ptcap : 256;
+        kerf_ridge_point *np = (kerf_ridge_point *)kerf__enlarge(NULL, R->pts, R->npts, nc, sizeof *np);
+        if (!np) return -1;
+        R->pts = np;
+        R->ptcap = nc;
+    }
+    memset(&R->pts[R->npts], 0, sizeof R->pts[R->npts]);
+    R->pts[R->npts].u = R->eu[at];
+    R->pts[R->npts].v = R->ev[at];
+    R->pts[R->npts].which = (int32_t)which;
+    R->pts[R->npts].curve = R->curve;
+    ++R->npts;
+    return 0;
+}
+
+/* Link the segments into polylines through their shared edges (every
+ * crossing edge touches at most two segments, its two cells'), each from
+ * an open end, or anywhere on a loop.  0 or -1 out of memory. */
+static int ridge_link(rgrid *R, int which)
+{
+    size_t i;
+    for (i = 0; i < R->nedges; ++i) R->sa[i] = R->sb[i] = -1;
+    for (i = 0; i < R->nseg; ++i) {
+        long ends[2] = { R->seg[i].a, R->seg[i].b };
+        int k;
+        for (k = 0; k < 2; ++k) {
+            if (R->sa[ends[k]] < 0)
+                R->sa[ends[k]] = (long)i;
+            else
+                R->sb[ends[k]] = (long)i;
+        }
+    }
+    for (i = 0; i < R->nseg; ++i) {
+        size_t start = R->npts, k;
+        long at, s0 = (long)i, cs;
+        int closed = 0;
+        if (R->seg[i].used) continue;
+        /* find an open end: walk backwards from segment i through edge a */
+        at = R->seg[i].a;
+        cs = s0;
+        for (;;) {
+            long nxt = R->sa[at] == cs ? R->sb[at] : R->sa[at];
+            if (nxt < 0) break; /* an open end at edge `at` */
+            if (nxt == s0) {    /* around a closed loop */
+                closed = 1;
+                break;
+            }
+            cs = nxt;
+            at = R->seg[cs].a == at ? R->seg[cs].b : R->seg[cs].a;
+        }
+        if (closed) at = R->seg[i].a; /* start anywhere on a loop */
+        /* forward walk from edge `at` */
+        for (;;) {
+            long sg;
+            if (ridge_push(R, at, which) != 0) return -1;
+            sg = (R->sa[at] >= 0 && !R->seg[R->sa[at]].used)
+                     ? R->sa[at]
+                     : ((R->sb[at] >= 0 && !R->seg[R->sb[at]].used) ? R->sb[at] : -1);
+            if (sg < 0) break;
+            R->seg[sg].used = 1;
+            at = R->seg[sg].a == at ? R->seg[sg].b : R->seg[sg].a;
+            if (closed && at == R->seg[i].a) break; /* back at the start: not repeated */
+        }
+        for (k = start; k < R->npts; ++k) R->pts[k].closed = closed;
+        ++R->curve;
+    }
+    return 0;
+}
+
 kerf_status kerf_patch_ridges(const kerf_patch *patch, double d, uint32_t grid, kerf_ridge_point *out,
                               size_t capacity, size_t *count, kerf_report *report)
 {
     const kerf_allocator *al = NULL;
-    size_t n, nedges, i, j, which, nseg = 0, segcap, npts = 0, ptcap = 0;
-    double *f = NULL, *eu = NULL, *ev = NULL;
-    int *has = NULL;
-    long *sa = NULL, *sb = NULL;
-    rseg *seg = NULL;
-    kerf_ridge_point *pts = NULL;
+    size_t n, k;
+    int which;
+    rgrid R;
     kerf_status st = KERF_OK;
-    int32_t curve = 0;
     KERF_BEGIN(report);
     KERF_TRY(kerf__surf_check_patch(patch, 1, report));
     if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "ridges need dim 3 (got %zu)", patch->dim);
@@ -66,160 +218,54 @@ kerf_status kerf_patch_ridges(const kerf_patch *patch, double d, uint32_t grid, 
         return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "grid %u exceeds %u", grid, KERF_RIDGE_MAX_GRID);
     KERF_TRY(kerf__check_ptr(count, 6, "count", report));
     if (capacity) KERF_TRY(kerf__check_ptr(out, 4, "out", report));
-    n = grid ? grid : KERF_RIDGE_GRID_DEFAULT;
-    nedges = 2 * n * (n + 1);
-    segcap = 2 * n * n;
-    f = (double *)kerf__alloc(al, (n + 1) * (n + 1) * sizeof(double));
-    eu = (double *)kerf__alloc(al, nedges * sizeof(double));
-    ev = (double *)kerf__alloc(al, nedges * sizeof(double));
-    has = (int *)kerf__alloc(al, nedges * sizeof(int));
-    seg = (rseg *)kerf__alloc(al, segcap * sizeof(rseg));
-    sa = (long *)kerf__alloc(al, nedges * sizeof(long));
-    sb = (long *)kerf__alloc(al, nedges * sizeof(long));
-    if (!f || !eu || !ev || !has || !seg || !sa || !sb) goto nomem;
+    memset(&R, 0, sizeof R);
+    R.patch = patch;
+    R.d = d;
+    n = R.n = grid ? grid : KERF_RIDGE_GRID_DEFAULT;
+    R.nedges = 2 * n * (n + 1);
+    R.f = (double *)kerf__alloc(al, (n + 1) * (n + 1) * sizeof(double));
+    R.eu = (double *)kerf__alloc(al, R.nedges * sizeof(double));
+    R.ev = (double *)kerf__alloc(al, R.nedges * sizeof(double));
+    R.has = (int *)kerf__alloc(al, R.nedges * sizeof(int));
+    R.seg = (rseg *)kerf__alloc(al, 2 * n * n * sizeof(rseg));
+    R.sa = (long *)kerf__alloc(al, R.nedges * sizeof(long));
+    R.sb = (long *)kerf__alloc(al, R.nedges * sizeof(long));
+    if (!R.f || !R.eu || !R.ev || !R.has || !R.seg || !R.sa || !R.sb) goto nomem;
     for (which = 0; which < 2; ++which) {
-        double h = 1.0 / (double)n;
-        nseg = 0;
-        for (i = 0; i <= n; ++i)
-            for (j = 0; j <= n; ++j) f[i * (n + 1) + j] = ridge_f(patch, d, (int)which, i * h, j * h);
-#define FV(a, b) f[(a) * (n + 1) + (b)]
-        /* crossings on the edges */
-        for (i = 0; i < nedges; ++i) has[i] = 0;
-        for (j = 0; j <= n; ++j)
-            for (i = 0; i < n; ++i) {
-                double a = FV(i, j), b = FV(i + 1, j);
-                if (!isnan(a) && !isnan(b) && (a < 0) != (b < 0)) {
-                    long e = hedge(n, i, j);
-                    ridge_bisect(patch, d, (int)which, i * h, j * h, a, (i + 1) * h, j * h, &eu[e], &ev[e]);
-                    has[e] = 1;
-                }
-            }
-        for (i = 0; i <= n; ++i)
-            for (j = 0; j < n; ++j) {
-                double a = FV(i, j), b = FV(i, j + 1);
-                if (!isnan(a) && !isnan(b) && (a < 0) != (b < 0)) {
-                    long e = vedge(n, i, j);
-                    ridge_bisect(patch, d, (int)which, i * h, j * h, a, i * h, (j + 1) * h, &eu[e], &ev[e]);
-                    has[e] = 1;
-                }
-            }
-        /* segments per cell: edges bottom, right, top, left */
-        for (i = 0; i < n; ++i)
-            for (j = 0; j < n; ++j) {
-                long e[4] = { hedge(n, i, j), vedge(n, i + 1, j), hedge(n, i, j + 1), vedge(n, i, j) };
-                long c[4];
-                int k, m = 0;
-                for (k = 0; k < 4; ++k)
-                    if (has[e[k]]) c[m++] = e[k];
-                if (m == 2) {
-                    seg[nseg].a = c[0];
-                    seg[nseg].b = c[1];
-                    seg[nseg++].used = 0;
-                } else if (m == 4) {
-                    /* a saddle: the centre's sign decides which corners connect */
-                    double fc = ridge_f(patch, d, (int)which, (i + 0.5) * h, (j + 0.5) * h);
-                    int same = (fc < 0) == (FV(i, j) < 0);
-                    /* corner (i, j) lies between the bottom and left edges */
-                    seg[nseg].a = same ? e[0] : e[0];
-                    seg[nseg].b = same ? e[1] : e[3];
-                    seg[nseg++].used = 0;
-                    seg[nseg].a = same ? e[2] : e[1];
-                    seg[nseg].b = same ? e[3] : e[2];
-                    seg[nseg++].used = 0;
-                }
-            }
-#undef FV
-        /* link the segments into polylines through their shared edges: every
-         * crossing edge touches at most two segments (its two cells) */
-        for (i = 0; i < nedges; ++i) sa[i] = sb[i] = -1;
-        for (i = 0; i < nseg; ++i) {
-            long ends[2] = { seg[i].a, seg[i].b };
-            int k;
-            for (k = 0; k < 2; ++k) {
-                if (sa[ends[k]] < 0)
-                    sa[ends[k]] = (long)i;
-                else
-                    sb[ends[k]] = (long)i;
-            }
-        }
-        for (i = 0; i < nseg; ++i) {
-            size_t start = npts, k;
-            long at, s0 = (long)i, cs;
-            int closed = 0;
-            if (seg[i].used) continue;
-            /* find an open end: walk backwards from segment i through edge a */
-            at = seg[i].a;
-            cs = s0;
-            for (;;) {
-                long nxt = sa[at] == cs ? sb[at] : sa[at];
-                if (nxt < 0) break; /* an open end at edge `at` */
-                if (nxt == s0) {    /* around a closed loop */
-                    closed = 1;
-                    break;
-                }
-                cs = nxt;
-                at = seg[cs].a == at ? seg[cs].b : seg[cs].a;
-            }
-            if (closed) at = seg[i].a; /* start anywhere on a loop */
-            /* forward walk from edge `at` */
-            for (;;) {
-                long sg;
-                if (npts == ptcap) {
-                    size_t nc = ptcap ? 2 * ptcap : 256;
-                    kerf_ridge_point *np = (kerf_ridge_point *)kerf__enlarge(al, pts, npts, nc, sizeof *np);
-                    if (!np) goto nomem;
-                    pts = np;
-                    ptcap = nc;
-                }
-                memset(&pts[npts], 0, sizeof pts[npts]);
-                pts[npts].u = eu[at];
-                pts[npts].v = ev[at];
-                pts[npts].which = (int32_t)which;
-                pts[npts].curve = curve;
-                ++npts;
-                sg = (sa[at] >= 0 && !seg[sa[at]].used) ? sa[at] : ((sb[at] >= 0 && !seg[sb[at]].used) ? sb[at] : -1);
-                if (sg < 0) break;
-                seg[sg].used = 1;
-                at = seg[sg].a == at ? seg[sg].b : seg[sg].a;
-                if (closed && at == seg[i].a) break; /* back at the start: not repeated */
-            }
-            for (k = start; k < npts; ++k) pts[k].closed = closed;
-            ++curve;
-        }
+        ridge_crossings(&R, which);
+        ridge_segments(&R, which);
+        if (ridge_link(&R, which) != 0) goto nomem;
     }
     /* points in space */
-    {
-        size_t k;
-        for (k = 0; k < npts; ++k) {
-            kerf_surface_frame fr;
-            int q;
-            if (kerf__surf_frame_at(patch, pts[k].u, pts[k].v, &fr, NULL, NULL) != 0) continue;
-            for (q = 0; q < 3; ++q) {
-                pts[k].point[q] = fr.point[q];
-                pts[k].offset_point[q] = fr.point[q] + d * fr.normal[q];
-            }
+    for (k = 0; k < R.npts; ++k) {
+        kerf_surface_frame fr;
+        int q;
+        if (kerf__surf_frame_at(patch, R.pts[k].u, R.pts[k].v, &fr, NULL, NULL) != 0) continue;
+        for (q = 0; q < 3; ++q) {
+            R.pts[k].point[q] = fr.point[q];
+            R.pts[k].offset_point[q] = fr.point[q] + d * fr.normal[q];
         }
     }
-    *count = npts;
-    if (npts > capacity) {
-        st = kerf__fail(report, KERF_ERR_BUFFER, 5, (long long)npts, "%zu ridge points do not fit in %zu", npts,
+    *count = R.npts;
+    if (R.npts > capacity) {
+        st = kerf__fail(report, KERF_ERR_BUFFER, 5, (long long)R.npts, "%zu ridge points do not fit in %zu", R.npts,
                         capacity);
         goto done;
     }
-    if (npts) memcpy(out, pts, npts * sizeof *pts);
+    if (R.npts) memcpy(out, R.pts, R.npts * sizeof *R.pts);
     st = kerf__done(report, KERF_OK);
     goto done;
 nomem:
     st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
 done:
-    kerf__free(al, f);
-    kerf__free(al, eu);
-    kerf__free(al, ev);
-    kerf__free(al, has);
-    kerf__free(al, seg);
-    kerf__free(al, sa);
-    kerf__free(al, sb);
-    kerf__free(al, pts);
+    kerf__free(al, R.f);
+    kerf__free(al, R.eu);
+    kerf__free(al, R.ev);
+    kerf__free(al, R.has);
+    kerf__free(al, R.seg);
+    kerf__free(al, R.sa);
+    kerf__free(al, R.sb);
+    kerf__free(al, R.pts);
     return st;
 }
 

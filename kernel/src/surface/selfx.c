@@ -416,42 +416,37 @@ static int sx_trace_point(const kerf_patch *p, double d, const double *x0, doubl
     return 0;
 }
 
-kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, double step, kerf_selfx_point *out,
-                                             size_t capacity, size_t *count, kerf_report *report)
-{
-    const kerf_allocator *al = NULL;
-    double box[KERF_SX_GRID * KERF_SX_GRID][6], corner[(KERF_SX_GRID + 1) * (KERF_SX_GRID + 1)][3];
-    double h = 1.0 / KERF_SX_GRID, hmax, ftol, scale = 0.0;
-    sxlist res, fw, bw, iso; /* iso: the point of each point-type curve traced */
-    int32_t curve = 0;
-    size_t i, j, a, b, seeds = 0;
-    int seen;
+/* The search's state: the patch and d, its steps and tolerance, the
+ * points found (res), the two halves of the curve being traced, the point
+ * of each point-type curve traced (iso), the hash of res, the curves so far. */
+typedef struct {
+    const kerf_patch *patch;
+    double d, hmax, ftol, scale;
+    sxlist res, fw, bw, iso;
     sxhash hash;
-    kerf_status st = KERF_OK;
-    KERF_BEGIN(report);
-    KERF_TRY(kerf__surf_check_patch(patch, 1, report));
-    if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "self-intersections need dim 3");
-    KERF_TRY(kerf__check_length(d, 2, "d", report));
-    if (!(step == 0.0 || (step >= KERF_SX_MIN_STEP && step <= 0.25)))
-        return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "step %g must be in [%g, 0.25] (0: default)", step,
-                          KERF_SX_MIN_STEP);
-    KERF_TRY(kerf__check_ptr(count, 6, "count", report));
-    if (capacity) KERF_TRY(kerf__check_ptr(out, 4, "out", report));
-    hmax = step > 0 ? step : 1.0 / 64.0;
-    memset(&res, 0, sizeof res);
-    memset(&fw, 0, sizeof fw);
-    memset(&bw, 0, sizeof bw);
-    memset(&hash, 0, sizeof hash);
-    memset(&iso, 0, sizeof iso);
-    res.a = fw.a = bw.a = hash.a = iso.a = al;
-    /* (cells at least 2 hmax wide, as sx_known's radius) */
-    hash.g = (size_t)fmax(1.0, fmin((double)KERF_SX_HASH, floor(1.0 / (2.0 * hmax))));
+    int32_t curve;
+} sxsearch;
+
+/* Each grid cell's box about its corners' offset points, widened by half
+ * its extent (the cell's offset bulges beyond its corners); *scale the
+ * largest |coordinate| sum.  0, or -1 with the corner without a normal in
+ * *bad_u, *bad_v. */
+static int sx_cell_boxes(const kerf_patch *patch, double d, double (*box)[6], double *scale, double *bad_u,
+                         double *bad_v)
+{
+    double corner[(KERF_SX_GRID + 1) * (KERF_SX_GRID + 1)][3];
+    double h = 1.0 / KERF_SX_GRID;
+    size_t i, j;
     for (i = 0; i <= KERF_SX_GRID; ++i)
         for (j = 0; j <= KERF_SX_GRID; ++j) {
             double Ou[3], Ov[3];
-            if (offset_d1(patch, d, i * h, j * h, corner[i * (KERF_SX_GRID + 1) + j], Ou, Ov) != 0)
-                return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "the patch has no normal at (%g, %g)", i * h, j * h);
+            if (offset_d1(patch, d, i * h, j * h, corner[i * (KERF_SX_GRID + 1) + j], Ou, Ov) != 0) {
+                *bad_u = i * h;
+                *bad_v = j * h;
+                return -1;
+            }
         }
+    *scale = 0.0;
     for (i = 0; i < KERF_SX_GRID; ++i)
         for (j = 0; j < KERF_SX_GRID; ++j) {
             double *bx = box[i * KERF_SX_GRID + j], ext = 0.0;
@@ -471,96 +466,142 @@ kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, 
             for (k = 0; k < 3; ++k) {
                 bx[k] -= 0.5 * ext; /* the cell's offset bulges beyond its corners */
                 bx[3 + k] += 0.5 * ext;
-                scale = fmax(scale, fabs(bx[k]) + fabs(bx[3 + k]));
+                *scale = fmax(*scale, fabs(bx[k]) + fabs(bx[3 + k]));
             }
         }
-    ftol = 1e-12 * (1.0 + scale);
-    for (a = 0; a < KERF_SX_GRID * KERF_SX_GRID && seeds <= KERF_SX_MAX_SEEDS && res.n <= KERF_SX_MAX_TOTAL; ++a)
-        for (b = a + 1; b < KERF_SX_GRID * KERF_SX_GRID && seeds <= KERF_SX_MAX_SEEDS && res.n <= KERF_SX_MAX_TOTAL;
+    return 0;
+}
+
+/* A point-type self-intersection at x: its pre-image curve traced, unless
+ * its point is known (each traced one's point kept once in iso: every
+ * point found was compared, each with an evaluation, for each such seed --
+ * 12 s on a degenerate patch).  0 or -1 out of memory. */
+static int sx_point_type(sxsearch *S, const double *x)
+{
+    double O[3], Ou[3], Ov[3];
+    size_t q;
+    offset_d1(S->patch, S->d, x[0], x[1], O, Ou, Ov);
+    for (q = 0; q < S->iso.n; ++q) {
+        double e[3];
+        int m2;
+        for (m2 = 0; m2 < 3; ++m2) e[m2] = O[m2] - S->iso.p[q].point[m2];
+        if (sqrt(dot3(e, e)) < 1e-9 * (1.0 + S->scale)) return 0;
+    }
+    if (sx_push(&S->iso, x, O, S->curve) != 0) return -1;
+    if (sx_trace_point(S->patch, S->d, x, S->hmax, S->ftol, &S->res, S->curve) != 0) return -1;
+    ++S->curve;
+    return 0;
+}
+
+/* The curve through seed x (converged, not known yet): traced both ways
+ * and joined into res, the reversed backward half, the seed, the forward
+ * half.  0 or -1 out of memory. */
+static int sx_curve(sxsearch *S, const double *x)
+{
+    double F[3], J[12], O[3], Ou[3], Ov[3];
+    size_t start, q;
+    int closed = 0;
+    if (sx_eval(S->patch, S->d, x, F, J) == 0 && sx_rank_deficient(J)) return sx_point_type(S, x);
+    S->fw.n = S->bw.n = 0;
+    if (sx_trace(S->patch, S->d, x, 1.0, S->hmax, S->ftol, &S->fw, S->curve, &closed) != 0) return -1;
+    if (!closed && sx_trace(S->patch, S->d, x, -1.0, S->hmax, S->ftol, &S->bw, S->curve, &closed) != 0) return -1;
+    start = S->res.n;
+    for (q = S->bw.n; q-- > 0;)
+        if (sx_push(&S->res, &S->bw.p[q].s, S->bw.p[q].point, S->curve) != 0) return -1;
+    offset_d1(S->patch, S->d, x[0], x[1], O, Ou, Ov);
+    if (sx_push(&S->res, x, O, S->curve) != 0) return -1;
+    for (q = 0; q < S->fw.n; ++q)
+        if (sx_push(&S->res, &S->fw.p[q].s, S->fw.p[q].point, S->curve) != 0) return -1;
+    for (q = start; q < S->res.n; ++q) S->res.p[q].closed = closed;
+    ++S->curve;
+    return 0;
+}
+
+/* Newton from every pair of non-adjacent cells whose boxes overlap, and a
+ * curve from each seed that converges to a new point (until the seeds or
+ * the points run out: *seeds past KERF_SX_MAX_SEEDS, or res past
+ * KERF_SX_MAX_TOTAL).  0 or -1 out of memory. */
+static int sx_seeds(sxsearch *S, double (*box)[6], size_t *seeds)
+{
+    double h = 1.0 / KERF_SX_GRID;
+    size_t a, b;
+    for (a = 0; a < KERF_SX_GRID * KERF_SX_GRID && *seeds <= KERF_SX_MAX_SEEDS && S->res.n <= KERF_SX_MAX_TOTAL; ++a)
+        for (b = a + 1; b < KERF_SX_GRID * KERF_SX_GRID && *seeds <= KERF_SX_MAX_SEEDS && S->res.n <= KERF_SX_MAX_TOTAL;
              ++b) {
             size_t ai = a / KERF_SX_GRID, aj = a % KERF_SX_GRID, bi = b / KERF_SX_GRID, bj = b % KERF_SX_GRID;
             const double *A = box[a], *B = box[b];
             double x[4];
-            int closed = 0;
+            int seen;
             if ((ai > bi ? ai - bi : bi - ai) <= 1 && (aj > bj ? aj - bj : bj - aj) <= 1) continue;
             if (A[0] > B[3] || B[0] > A[3] || A[1] > B[4] || B[1] > A[4] || A[2] > B[5] || B[2] > A[5]) continue;
             x[0] = (ai + 0.5) * h;
             x[1] = (aj + 0.5) * h;
             x[2] = (bi + 0.5) * h;
             x[3] = (bj + 0.5) * h;
-            if (++seeds > KERF_SX_MAX_SEEDS) break;
-            if (sx_newton(patch, d, x, ftol) != 0) continue;
-            if (fabs(x[0] - x[2]) + fabs(x[1] - x[3]) < hmax) continue; /* the trivial solution */
-            seen = sx_known(&res, &hash, x, 2.0 * hmax);
-            if (seen < 0) goto nomem;
-            if (seen) continue;
-            {
-                double F[3], J[12];
-                if (sx_eval(patch, d, x, F, J) == 0 && sx_rank_deficient(J)) {
-                    /* a point-type self-intersection: skip if its point is
-                     * known (each traced one's point kept once in iso: every
-                     * point found was compared, each with an evaluation,
-                     * for each such seed -- 12 s on a degenerate patch) */
-                    double O[3], Ou[3], Ov[3];
-                    size_t q;
-                    int known = 0;
-                    offset_d1(patch, d, x[0], x[1], O, Ou, Ov);
-                    for (q = 0; q < iso.n && !known; ++q) {
-                        double e[3];
-                        int m2;
-                        for (m2 = 0; m2 < 3; ++m2) e[m2] = O[m2] - iso.p[q].point[m2];
-                        if (sqrt(dot3(e, e)) < 1e-9 * (1.0 + scale)) known = 1;
-                    }
-                    if (!known) {
-                        if (sx_push(&iso, x, O, curve) != 0) goto nomem;
-                        if (sx_trace_point(patch, d, x, hmax, ftol, &res, curve) != 0) goto nomem;
-                        ++curve;
-                    }
-                    continue;
-                }
-            }
-            /* trace both ways from the seed, join: reversed backward half, seed, forward half */
-            fw.n = bw.n = 0;
-            if (sx_trace(patch, d, x, 1.0, hmax, ftol, &fw, curve, &closed) != 0) goto nomem;
-            if (!closed && sx_trace(patch, d, x, -1.0, hmax, ftol, &bw, curve, &closed) != 0) goto nomem;
-            {
-                size_t start = res.n, q;
-                double O[3], Ou[3], Ov[3];
-                for (q = bw.n; q-- > 0;)
-                    if (sx_push(&res, &bw.p[q].s, bw.p[q].point, curve) != 0) goto nomem;
-                offset_d1(patch, d, x[0], x[1], O, Ou, Ov);
-                if (sx_push(&res, x, O, curve) != 0) goto nomem;
-                for (q = 0; q < fw.n; ++q)
-                    if (sx_push(&res, &fw.p[q].s, fw.p[q].point, curve) != 0) goto nomem;
-                for (q = start; q < res.n; ++q) res.p[q].closed = closed;
-            }
-            ++curve;
+            if (++*seeds > KERF_SX_MAX_SEEDS) break;
+            if (sx_newton(S->patch, S->d, x, S->ftol) != 0) continue;
+            if (fabs(x[0] - x[2]) + fabs(x[1] - x[3]) < S->hmax) continue; /* the trivial solution */
+            seen = sx_known(&S->res, &S->hash, x, 2.0 * S->hmax);
+            if (seen < 0) return -1;
+            if (!seen && sx_curve(S, x) != 0) return -1;
         }
-    *count = res.n;
-    if (res.n > capacity) {
-        st = kerf__fail(report, KERF_ERR_BUFFER, 5, (long long)res.n, "%zu points do not fit in %zu", res.n, capacity);
+    return 0;
+}
+
+kerf_status kerf_patch_offset_self_intersect(const kerf_patch *patch, double d, double step, kerf_selfx_point *out,
+                                             size_t capacity, size_t *count, kerf_report *report)
+{
+    const kerf_allocator *al = NULL;
+    double box[KERF_SX_GRID * KERF_SX_GRID][6], bu = 0, bv = 0;
+    size_t seeds = 0;
+    sxsearch S;
+    kerf_status st = KERF_OK;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__surf_check_patch(patch, 1, report));
+    if (patch->dim != 3) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "self-intersections need dim 3");
+    KERF_TRY(kerf__check_length(d, 2, "d", report));
+    if (!(step == 0.0 || (step >= KERF_SX_MIN_STEP && step <= 0.25)))
+        return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "step %g must be in [%g, 0.25] (0: default)", step,
+                          KERF_SX_MIN_STEP);
+    KERF_TRY(kerf__check_ptr(count, 6, "count", report));
+    if (capacity) KERF_TRY(kerf__check_ptr(out, 4, "out", report));
+    memset(&S, 0, sizeof S);
+    S.patch = patch;
+    S.d = d;
+    S.hmax = step > 0 ? step : 1.0 / 64.0;
+    S.res.a = S.fw.a = S.bw.a = S.hash.a = S.iso.a = al;
+    /* (cells at least 2 hmax wide, as sx_known's radius) */
+    S.hash.g = (size_t)fmax(1.0, fmin((double)KERF_SX_HASH, floor(1.0 / (2.0 * S.hmax))));
+    if (sx_cell_boxes(patch, d, box, &S.scale, &bu, &bv) != 0)
+        return kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "the patch has no normal at (%g, %g)", bu, bv);
+    S.ftol = 1e-12 * (1.0 + S.scale);
+    if (sx_seeds(&S, box, &seeds) != 0) {
+        st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
         goto done;
     }
-    if (res.n) memcpy(out, res.p, res.n * sizeof *res.p);
+    *count = S.res.n;
+    if (S.res.n > capacity) {
+        st = kerf__fail(report, KERF_ERR_BUFFER, 5, (long long)S.res.n, "%zu points do not fit in %zu", S.res.n,
+                        capacity);
+        goto done;
+    }
+    if (S.res.n) memcpy(out, S.res.p, S.res.n * sizeof *S.res.p);
     if (seeds > KERF_SX_MAX_SEEDS)
         st = kerf__fail(report, KERF_WARN_ILL_CONDITIONED, 1, (long long)KERF_SX_MAX_SEEDS,
                         "the offset's cells overlap nearly everywhere (a degenerate patch?): the search stopped "
                         "after %d seeds, and curves may be missing", KERF_SX_MAX_SEEDS);
-    else if (res.n > KERF_SX_MAX_TOTAL)
-        st = kerf__fail(report, KERF_WARN_ILL_CONDITIONED, 1, (long long)res.n,
+    else if (S.res.n > KERF_SX_MAX_TOTAL)
+        st = kerf__fail(report, KERF_WARN_ILL_CONDITIONED, 1, (long long)S.res.n,
                         "%zu points traced on %ld curves (a degenerate patch?): the search stopped, and curves may "
-                        "be missing", res.n, (long)curve);
+                        "be missing", S.res.n, (long)S.curve);
     else
         st = kerf__done(report, KERF_OK);
-    goto done;
-nomem:
-    st = kerf__fail(report, KERF_ERR_NOMEM, 1, -1, "out of memory");
 done:
-    kerf__free(al, res.p);
-    kerf__free(al, fw.p);
-    kerf__free(al, bw.p);
-    kerf__free(al, hash.next);
-    kerf__free(al, iso.p);
+    kerf__free(al, S.res.p);
+    kerf__free(al, S.fw.p);
+    kerf__free(al, S.bw.p);
+    kerf__free(al, S.hash.next);
+    kerf__free(al, S.iso.p);
     return st;
 }
 
