@@ -367,11 +367,14 @@ typedef struct kerf_mesh_options {
  * triangles, so the trimmed mesh has no T-junctions; a corner within 0.1 tol
  * of the cut is taken as on it (no sliver), and a vertex where two kept
  * fans touch is split (no pinched vertex).  The two sheets' cuts along each
- * self-intersection are then zipped: the crack between their cut vertices
- * is filled with triangles, each one's new edge midpoint and centroid
- * within |d| +- tol of the patch, so the mesh is closed along the crease.
- * The distance is to this patch only (kerf_bspline_surface_offset_mesh
- * cuts across patches).  With options.grid = n the mesh is the uniform n x n grid
+ * self-intersection are then zipped: their cut vertices merged into one
+ * chain (each put into the other side's edge, or welded within 0.1 tol),
+ * and where they part wider than tol the crack filled with triangles whose
+ * new edge midpoints and centroids lie within |d| +- tol of the patch, so
+ * the mesh is closed along a crease that reaches the border or closes on
+ * itself, and about a point-type self-intersection; a crease whose two
+ * ends are tips inside the sheet is left open.  The distance is to this
+ * patch only (kerf_bspline_surface_offset_mesh cuts across patches).  With options.grid = n the mesh is the uniform n x n grid
  * whatever the error (which is still measured and returned): neighbouring
  * patches meshed with the same n have the same boundary vertices.  options
  * NULL: the defaults.
