@@ -1139,7 +1139,7 @@ py::dict patch_offset_mesh(const py::object &points, const py::object &weights, 
     }, trim, grid, path);
 }
 
-// Write mesh arrays (e.g. several patches' meshes welded in Python) through the exporter.
+// Write mesh arrays (a mesh dict, as export_mesh passes it) through the exporter.
 py::tuple mesh_write(const py::object &vertices, const py::object &normals, const py::object &k_max,
                      const py::object &k_min, const py::object &triangles, const std::string &path)
 {

@@ -59,7 +59,7 @@ static long weld_find(const weld *w, const double *X, const double *x, size_t *s
 static kerf_status mesh_merge(const kerf_allocator *a, kerf_mesh **parts, const patchset *ps, const mdist *D, double d,
                               double tol, kerf_mesh **out)
 {
-    size_t np = ps->nu * ps->nv, k, i, total = 0, capt, base = 0;
+    size_t np = ps->nu * ps->nv, k, i, total = 0, capt, *base = NULL;
     double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL }, size = 0.0;
     long *map = NULL;
     kerf_mesh *m = NULL;
@@ -84,10 +84,13 @@ static kerf_status mesh_merge(const kerf_allocator *a, kerf_mesh **parts, const 
     w.key = (int64_t *)kerf__alloc(a, 3 * w.cap * sizeof(int64_t));
     w.val = (long *)kerf__alloc(a, w.cap * sizeof(long));
     map = (long *)kerf__alloc(a, (total ? total : 1) * sizeof(long));
+    base = (size_t *)kerf__alloc(a, (np + 1) * sizeof(size_t));
     mb.src = (long *)kerf__alloc(a, 1024 * sizeof(long));
     mb.uv = (double *)kerf__alloc(a, 1024 * 2 * sizeof(double));
     mb.xyz = (double *)kerf__alloc(a, 1024 * 3 * sizeof(double));
-    if (!w.key || !w.val || !map || !mb.src || !mb.uv || !mb.xyz) goto done;
+    if (!w.key || !w.val || !map || !base || !mb.src || !mb.uv || !mb.xyz) goto done;
+    /* part k's vertices are base[k] .. base[k + 1] - 1 of them all (map, mb.src) */
+    for (base[0] = 0, k = 0; k < np; ++k) base[k + 1] = base[k] + parts[k]->nv;
     mb.capv = 1024;
     for (i = 0; i < w.cap; ++i) w.val[i] = -1;
     for (k = 0; k < np; ++k) {
@@ -103,24 +106,33 @@ static kerf_status mesh_merge(const kerf_allocator *a, kerf_mesh **parts, const 
                 memcpy(mb.xyz + 3 * j, p->xyz + 3 * i, 3 * sizeof(double));
                 mb.uv[2 * j] = u0 + hu * p->uv[2 * i];
                 mb.uv[2 * j + 1] = v0 + hv * p->uv[2 * i + 1];
-                mb.src[j] = (long)(base + i);
+                mb.src[j] = (long)(base[k] + i);
                 w.val[slot] = j;
             }
-            map[base + i] = j;
+            map[base[k] + i] = j;
         }
         for (i = 0; i < p->nt; ++i) {
-            long t0 = map[base + p->tri[3 * i]], t1 = map[base + p->tri[3 * i + 1]], t2 = map[base + p->tri[3 * i + 2]];
+            long t0 = map[base[k] + p->tri[3 * i]], t1 = map[base[k] + p->tri[3 * i + 1]];
+            long t2 = map[base[k] + p->tri[3 * i + 2]];
             if (t0 == t1 || t1 == t2 || t2 == t0) continue;
             if (kerf__surf_mb_tri(&mb, t0, t1, t2) != 0) goto done;
         }
-        base += p->nv;
     }
     if (D && kerf__surf_split_pinched(&mb) != 0) goto done;
     m = kerf__surf_mesh_new(a, mb.nv);
     if (!m || !(m->cut = (unsigned char *)kerf__alloc(a, mb.nv ? mb.nv : 1))) goto done;
     for (i = 0; i < mb.nv; ++i) {
-        size_t s = (size_t)mb.src[i], b = 0;
-        for (k = 0; s >= b + parts[k]->nv; ++k) b += parts[k]->nv;
+        /* the part of vertex src: the last base at or below it (binary search) */
+        size_t s = (size_t)mb.src[i], lo_k = 0, hi_k = np, b;
+        while (hi_k - lo_k > 1) {
+            size_t mid = (lo_k + hi_k) / 2;
+            if (base[mid] <= s)
+                lo_k = mid;
+            else
+                hi_k = mid;
+        }
+        k = lo_k;
+        b = base[k];
         memcpy(m->nrm + 3 * i, parts[k]->nrm + 3 * (s - b), 3 * sizeof(double));
         m->kmax[i] = parts[k]->kmax[s - b];
         m->kmin[i] = parts[k]->kmin[s - b];
@@ -143,6 +155,7 @@ done:
     kerf__free(a, w.key);
     kerf__free(a, w.val);
     kerf__free(a, map);
+    kerf__free(a, base);
     return st;
 }
 

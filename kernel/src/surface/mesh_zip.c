@@ -749,9 +749,8 @@ static int rings(zipper *z)
     double *ext = (double *)kerf__alloc(z->a, cap * sizeof(double));
     double *key = (double *)kerf__alloc(z->a, (nv + 1) * sizeof(double));
     pair *P = (pair *)kerf__alloc(z->a, cap * cap * sizeof(pair));
-    long (*ends)[2] = (long(*)[2])kerf__alloc(z->a, cap * cap * sizeof(long[2]));
     int r = 0;
-    if (!first || !seen || !ext || !key || !P || !ends) {
+    if (!first || !seen || !ext || !key || !P) {
         r = -1;
         goto out;
     }
@@ -766,15 +765,13 @@ static int rings(zipper *z)
             L = nearest_pair(z, first[i], first[j], &a, &b);
             if (a < 0 || !(L <= z->small) || !accept_mid(z, a, b)) continue;
             P[np].key = L;
-            P[np].i = (long)np;
-            P[np].j = (long)(i * cap + j);
-            ends[np][0] = a;
-            ends[np][1] = b;
+            P[np].i = a;
+            P[np].j = b;
             ++np;
         }
     pairs_sort(P, np);
     for (i = 0; i < np && r == 0; ++i) {
-        long a = ends[P[i].i][0], b = ends[P[i].i][1], bn = z->nxt[b];
+        long a = P[i].i, b = P[i].j, bn = z->nxt[b];
         if (z->prv[a] < 0 || z->prv[b] < 0 || bn < 0) continue;
         /* weld b into a: A's links through a stay, B goes on from a by b's successor */
         r = weld(z, b, a);
@@ -791,7 +788,6 @@ out:
     kerf__free(z->a, ext);
     kerf__free(z->a, key);
     kerf__free(z->a, P);
-    kerf__free(z->a, ends);
     return r < 0 ? -1 : 0;
 }
 
