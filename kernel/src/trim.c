@@ -1245,6 +1245,145 @@ static int push_evolute(plist *l, const kerf_bezier *s, double d)
 
 enum { EVO_WANT = 1, EVO_G1_AFTER = 2 };
 
+/* One loop's raw offset under construction (raw_loop). */
+typedef struct {
+    const kerf_curve *loop, *src;
+    kerf_curve *off; /* the loop's offset */
+    int reversed, closed;
+    int shaped; /* this loop's joins or caps can make shapes (push_join, add_cap) */
+    double d, tol;
+    const kerf_trim_options *o;
+    plist *l;
+    jlist *shapes;
+    /* per segment: EVO_WANT, next to a miter or bevel corner or a butt or
+     * square end (it gets its evolute); EVO_G1_AFTER, G1 at its end joint */
+    unsigned char *evo;
+    size_t n, m, next; /* input segments, offset segments, the next offset segment */
+} rawctx;
+
+/* The offset segments of input segment `in` (parameters a..b) appended as
+ * pieces (output segments are in order, grouped by input segment);
+ * nonzero when out of memory. */
+static int raw_pieces(rawctx *R, const kerf_bezier *in, double a, double b)
+{
+    while (R->next < R->m) {
+        kerf_bezier s;
+        double sa, sb;
+        tpiece t;
+        double buf[PIECE_BUF];
+        kerf_curve_segment(R->off, R->next, &s, &sa, &sb, NULL);
+        if (0.5 * (sa + sb) > b) break;
+        from_bezier(&s, &t, buf);
+        /* (rational segments only: a circular arc's backward offset is the
+         * outer edge of the fan of its normals, and an ellipse arc's can be
+         * the band's edge between its evolute and the corner (the elliptic
+         * crescent at d = 2.6); a polynomial one's band edge there is its
+         * evolute piece; and only where joins or caps make shapes, the
+         * flag's one use) */
+        t.backward = R->shaped && in && in->weights && b > a &&
+                     speed_factor(in, R->d, (0.5 * (sa + sb) - a) / (b - a)) < 0;
+        ++R->next;
+        if (degenerate(&t, 1e-3 * R->tol)) continue;
+        if (plist_push(R->l, &t)) return -1;
+    }
+    return 0;
+}
+
+/* The join after input segment i (`in`) to the next, unless G1 there, and
+ * its shape; nonzero when out of memory. */
+static int raw_join(rawctx *R, size_t i, const kerf_bezier *in)
+{
+    int32_t g = kerf__joint_continuity(R->loop, i, R->tol, 1e-9, KERF_G1, NULL);
+    size_t j = (i + 1) % R->n, fi = R->next < R->m ? R->next : 0;
+    kerf_bezier sj, last, first;
+    double V[2], P[2], Q[2], tP[2], tQ[2];
+    jshape sh;
+    if (g >= KERF_G1) {
+        R->evo[i] |= EVO_G1_AFTER;
+        return 0;
+    }
+    kerf_curve_segment(R->loop, j, &sj, NULL, NULL, NULL);
+    kerf__eval_point(in, 1.0, V);
+    unit_tangent(in, 1.0, tP);
+    unit_tangent(&sj, 0.0, tQ);
+    if (R->next > 0) {
+        kerf_curve_segment(R->off, R->next - 1, &last, NULL, NULL, NULL);
+        kerf__eval_point(&last, 1.0, P);
+    } else {
+        /* no offset segment ends here yet (the first input segments'
+         * offsets were too short to keep): the exact offset point, on the
+         * right-hand normal */
+        P[0] = V[0] + R->d * tP[1];
+        P[1] = V[1] - R->d * tP[0];
+    }
+    kerf_curve_segment(R->off, fi, &first, NULL, NULL, NULL);
+    kerf__eval_point(&first, 0.0, Q);
+    if (push_join(R->l, V, P, Q, tP, tQ, R->d, R->o, in, &sj, &sh)) return -1;
+    if (sh.n > 0) {
+        /* the corner ends segment i and starts segment j (in src's
+         * direction the other way round when reversed) */
+        kerf_bezier s0, s1;
+        size_t n = R->n;
+        kerf_curve_segment(R->src, R->reversed ? n - 1 - i : i, &s0, NULL, NULL, NULL);
+        kerf_curve_segment(R->src, R->reversed ? n - 1 - j : j, &s1, NULL, NULL, NULL);
+        sh.seg[0] = s0.points;
+        sh.seg[1] = s1.points;
+        sh.end[0] = R->reversed ? 1u : 2u;
+        sh.end[1] = R->reversed ? 2u : 1u;
+        if (R->shapes && jlist_push(R->shapes, &sh)) return -1;
+        R->evo[i] |= EVO_WANT;
+        R->evo[j] |= EVO_WANT;
+    }
+    return 0;
+}
+
+/* A stretch where the offset turns back can run on across a G1 joint (an
+ * ellipse's vertex between its quarter arcs): its evolute goes on along
+ * the next segment, which gets one too. */
+static void spread_evolutes(rawctx *R)
+{
+    size_t i, n = R->n;
+    int changed = 1;
+    while (changed) {
+        changed = 0;
+        for (i = 0; i < n && (i + 1 < n || R->closed); ++i) {
+            size_t j = (i + 1) % n;
+            kerf_bezier si, sj;
+            if (!(R->evo[i] & EVO_G1_AFTER) || (R->evo[i] & EVO_WANT) == (R->evo[j] & EVO_WANT)) continue;
+            kerf_curve_segment(R->loop, i, &si, NULL, NULL, NULL);
+            kerf_curve_segment(R->loop, j, &sj, NULL, NULL, NULL);
+            if (R->evo[i] & EVO_WANT ? speed_factor(&si, R->d, 1.0) < 0 : speed_factor(&sj, R->d, 0.0) < 0) {
+                R->evo[i] |= EVO_WANT;
+                R->evo[j] |= EVO_WANT;
+                changed = 1;
+            }
+        }
+    }
+}
+
+/* The pieces of R->off with its joins, then the evolutes where the
+ * wanted segments' offsets turn back; nonzero when out of memory. */
+static int raw_build(rawctx *R)
+{
+    size_t i, n = R->n;
+    for (i = 0; i < n; ++i) {
+        double a, b;
+        kerf_bezier in;
+        kerf_curve_segment(R->loop, i, &in, &a, &b, NULL);
+        if (raw_pieces(R, &in, a, b)) return -1;
+        if ((i + 1 < n || R->closed) && raw_join(R, i, &in)) return -1;
+    }
+    if (raw_pieces(R, NULL, 0.0, HUGE_VAL)) return -1; /* (the rest: past the last input segment) */
+    if (R->shaped) spread_evolutes(R);
+    for (i = 0; i < n; ++i) {
+        kerf_bezier s;
+        if (!(R->evo[i] & EVO_WANT)) continue;
+        kerf_curve_segment(R->loop, i, &s, NULL, NULL, NULL);
+        if (push_evolute(R->l, &s, R->d)) return -1;
+    }
+    return 0;
+}
+
 /* Raw offset of one loop with joins, appended to l; the shapes of its miter
  * and bevel joins appended to shapes (src: the region's loop, which is loop
  * or, reversed, loop's reversed copy -- the shapes name src's segments). */
@@ -1253,144 +1392,40 @@ static kerf_status raw_loop(const kerf_curve *loop, const kerf_curve *src, int r
                             jlist *shapes, int *missed)
 {
     kerf_offset_options oo = KERF_OFFSET_OPTIONS_INIT;
-    kerf_curve *off = NULL;
     kerf_report rep = KERF_REPORT_INIT;
-    size_t n = kerf_curve_segment_count(loop), m, i, next = 0, first_piece = l->count;
-    int closed = kerf_curve_is_closed(loop);
-    /* whether this loop's joins or caps can make shapes (push_join, add_cap) */
-    int shaped = o->join != KERF_JOIN_ROUND || (!closed && o->outline && o->cap != KERF_CAP_ROUND);
-    /* per segment: EVO_WANT, next to a miter or bevel corner or a butt or
-     * square end (it gets its evolute); EVO_G1_AFTER, G1 at its end joint */
-    unsigned char *evo;
+    size_t i, first_piece = l->count;
     kerf_status st;
+    rawctx R;
+    memset(&R, 0, sizeof R);
+    R.loop = loop;
+    R.src = src;
+    R.reversed = reversed;
+    R.closed = kerf_curve_is_closed(loop);
+    R.shaped = o->join != KERF_JOIN_ROUND || (!R.closed && o->outline && o->cap != KERF_CAP_ROUND);
+    R.d = d;
+    R.tol = tol;
+    R.o = o;
+    R.l = l;
+    R.shapes = shapes;
+    R.n = kerf_curve_segment_count(loop);
     oo.method = o->method;
-    evo = (unsigned char *)kerf__alloc(alloc, n);
-    if (!evo) return KERF_ERR_NOMEM;
-    memset(evo, 0, n);
-    if (!closed && o->outline && o->cap != KERF_CAP_ROUND) evo[0] = evo[n - 1] = EVO_WANT;
-    st = kerf_curve_offset(loop, d, raw * tol, &oo, alloc, &off, &rep);
+    R.evo = (unsigned char *)kerf__alloc(alloc, R.n);
+    if (!R.evo) return KERF_ERR_NOMEM;
+    memset(R.evo, 0, R.n);
+    if (!R.closed && o->outline && o->cap != KERF_CAP_ROUND) R.evo[0] = R.evo[R.n - 1] = EVO_WANT;
+    st = kerf_curve_offset(loop, d, raw * tol, &oo, alloc, &R.off, &rep);
     if (st < 0) {
-        kerf__free(alloc, evo);
+        kerf__free(alloc, R.evo);
         return st;
     }
     if (st > 0) *missed = 1;
-    m = kerf_curve_segment_count(off);
-    /* output segments in order, grouped by input segment (param ranges) */
-    for (i = 0; i < n; ++i) {
-        double a, b;
-        kerf_bezier in;
-        kerf_curve_segment(loop, i, &in, &a, &b, NULL);
-        while (next < m) {
-            kerf_bezier s;
-            double sa, sb;
-            tpiece t;
-            double buf[PIECE_BUF];
-            kerf_curve_segment(off, next, &s, &sa, &sb, NULL);
-            if (0.5 * (sa + sb) > b) break;
-            from_bezier(&s, &t, buf);
-            /* (rational segments only: a circular arc's backward offset is
-             * the outer edge of the fan of its normals, and an ellipse
-             * arc's can be the band's edge between its evolute and the
-             * corner (the elliptic crescent at d = 2.6); a polynomial one's
-             * band edge there is its evolute piece; and only where joins or
-             * caps make shapes, the flag's one use) */
-            t.backward = shaped && in.weights && b > a && speed_factor(&in, d, (0.5 * (sa + sb) - a) / (b - a)) < 0;
-            if (degenerate(&t, 1e-3 * tol)) {
-                ++next;
-                continue;
-            }
-            if (plist_push(l, &t)) goto nomem;
-            ++next;
-        }
-        /* the join to the next input segment, unless G1 there */
-        if (i + 1 < n || closed) {
-            int32_t g = kerf__joint_continuity(loop, i, tol, 1e-9, KERF_G1, NULL);
-            size_t j = (i + 1) % n;
-            if (g >= KERF_G1) evo[i] |= EVO_G1_AFTER;
-            if (g < KERF_G1) {
-                kerf_bezier sj, last, first;
-                double V[2], P[2], Q[2], tP[2], tQ[2];
-                size_t fi = next < m ? next : 0;
-                jshape sh;
-                kerf_curve_segment(loop, j, &sj, NULL, NULL, NULL);
-                kerf__eval_point(&in, 1.0, V);
-                unit_tangent(&in, 1.0, tP);
-                unit_tangent(&sj, 0.0, tQ);
-                if (next > 0) {
-                    kerf_curve_segment(off, next - 1, &last, NULL, NULL, NULL);
-                    kerf__eval_point(&last, 1.0, P);
-                } else {
-                    /* no offset segment ends here yet (the first input
-                     * segments' offsets were too short to keep): the exact
-                     * offset point, on the right-hand normal */
-                    P[0] = V[0] + d * tP[1];
-                    P[1] = V[1] - d * tP[0];
-                }
-                kerf_curve_segment(off, fi, &first, NULL, NULL, NULL);
-                kerf__eval_point(&first, 0.0, Q);
-                if (push_join(l, V, P, Q, tP, tQ, d, o, &in, &sj, &sh)) goto nomem;
-                if (sh.n > 0) {
-                    /* the corner ends segment i and starts segment j (in
-                     * src's direction the other way round when reversed) */
-                    kerf_bezier s0, s1;
-                    kerf_curve_segment(src, reversed ? n - 1 - i : i, &s0, NULL, NULL, NULL);
-                    kerf_curve_segment(src, reversed ? n - 1 - j : j, &s1, NULL, NULL, NULL);
-                    sh.seg[0] = s0.points;
-                    sh.seg[1] = s1.points;
-                    sh.end[0] = reversed ? 1u : 2u;
-                    sh.end[1] = reversed ? 2u : 1u;
-                    if (shapes && jlist_push(shapes, &sh)) goto nomem;
-                    evo[i] |= EVO_WANT;
-                    evo[j] |= EVO_WANT;
-                }
-            }
-        }
-    }
-    for (; next < m; ++next) {
-        kerf_bezier s;
-        tpiece t;
-        double buf[PIECE_BUF];
-        kerf_curve_segment(off, next, &s, NULL, NULL, NULL);
-        from_bezier(&s, &t, buf);
-        if (degenerate(&t, 1e-3 * tol)) continue;
-        if (plist_push(l, &t)) goto nomem;
-    }
-    /* a stretch where the offset turns back can run on across a G1 joint
-     * (an ellipse's vertex between its quarter arcs): its evolute goes on
-     * along the next segment, which gets one too */
-    if (shaped) {
-        int changed = 1;
-        while (changed) {
-            changed = 0;
-            for (i = 0; i < n && (i + 1 < n || closed); ++i) {
-                size_t j = (i + 1) % n;
-                kerf_bezier si, sj;
-                if (!(evo[i] & EVO_G1_AFTER) || (evo[i] & EVO_WANT) == (evo[j] & EVO_WANT)) continue;
-                kerf_curve_segment(loop, i, &si, NULL, NULL, NULL);
-                kerf_curve_segment(loop, j, &sj, NULL, NULL, NULL);
-                if (evo[i] & EVO_WANT ? speed_factor(&si, d, 1.0) < 0 : speed_factor(&sj, d, 0.0) < 0) {
-                    evo[i] |= EVO_WANT;
-                    evo[j] |= EVO_WANT;
-                    changed = 1;
-                }
-            }
-        }
-    }
-    /* the evolutes where those segments' offsets turn back */
-    for (i = 0; i < n; ++i) {
-        kerf_bezier s;
-        if (!(evo[i] & EVO_WANT)) continue;
-        kerf_curve_segment(loop, i, &s, NULL, NULL, NULL);
-        if (push_evolute(l, &s, d)) goto nomem;
-    }
-    for (i = first_piece; i < l->count; ++i) l->p[i].side = d > 0 ? 1 : -1;
-    kerf_curve_free(off);
-    kerf__free(alloc, evo);
-    return KERF_OK;
-nomem:
-    kerf_curve_free(off);
-    kerf__free(alloc, evo);
-    return KERF_ERR_NOMEM;
+    R.m = kerf_curve_segment_count(R.off);
+    st = raw_build(&R) ? KERF_ERR_NOMEM : KERF_OK;
+    if (st == KERF_OK)
+        for (i = first_piece; i < l->count; ++i) l->p[i].side = d > 0 ? 1 : -1;
+    kerf_curve_free(R.off);
+    kerf__free(alloc, R.evo);
+    return st;
 }
 
 /* ---- cutting, classifying, chaining ------------------------------------------- */
@@ -2138,72 +2173,73 @@ static int turns_back(const double *a, const double *b)
  * with a piece that small are checked (a swallowtail's pieces are).  Returns
  * KERF_OK (also when nothing changed) or an error; *loop is replaced only on
  * success. */
-static kerf_status untangle(kerf_curve **loop, double tol, const kerf_allocator *alloc)
+/* Whether loop c may cross itself where untangle looks: a segment within
+ * a box of diagonal lim, or a control polygon that turns back (across
+ * joints too): a cusp of the raw offset that survived within tol, or a fit
+ * with a hook next to one -- the two branches there run within tol of each
+ * other and may cross. */
+static int tangle_suspect(const kerf_curve *c, double lim)
 {
-    kerf_curve *c = *loop, *nc = NULL;
-    size_t n = kerf_curve_segment_count(c), i, k, cnt = 0, cap = 64, nsp = 0, m = 0, g, ng;
-    int closed = kerf_curve_is_closed(c), small = 0;
-    double lo, hi, lim = KERF_TRIM_TANGLE * tol, dummy;
-    kerf_intersection *x = NULL;
-    span *sp = NULL, *gaps = NULL;
-    double *pts = NULL, *wts = NULL;
-    kerf_bezier *views = NULL, s;
-    kerf_status st = KERF_OK;
+    size_t n = kerf_curve_segment_count(c), i, j;
+    double prev[2] = { 0.0, 0.0 }, first[2] = { 0.0, 0.0 };
+    int have = 0, small = 0;
+    kerf_bezier s;
     for (i = 0; i < n && !small; ++i) {
         double b[4] = BOX_EMPTY;
         kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
         box_add(b, s.points, s.degree + 1);
         small = box_diag(b) <= lim;
     }
-    if (!small) {
-        /* ... or a control polygon that turns back (across joints too): a
-         * cusp of the raw offset that survived within tol, or a fit with a
-         * hook next to one -- the two branches there run within tol of each
-         * other and may cross */
-        double prev[2] = { 0.0, 0.0 }, first[2] = { 0.0, 0.0 };
-        int have = 0;
-        size_t j;
-        for (i = 0; i < n && !small; ++i) {
-            kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
-            for (j = 0; j < s.degree && !small; ++j) {
-                double l[2], ll;
-                l[0] = s.points[2 * j + 2] - s.points[2 * j];
-                l[1] = s.points[2 * j + 3] - s.points[2 * j + 1];
-                ll = l[0] * l[0] + l[1] * l[1];
-                if (!(ll > 0)) continue;
-                if (have) small = turns_back(prev, l);
-                if (!have) {
-                    first[0] = l[0];
-                    first[1] = l[1];
-                }
-                prev[0] = l[0];
-                prev[1] = l[1];
-                have = 1;
+    if (small) return 1;
+    for (i = 0; i < n && !small; ++i) {
+        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
+        for (j = 0; j < s.degree && !small; ++j) {
+            double l[2], ll;
+            l[0] = s.points[2 * j + 2] - s.points[2 * j];
+            l[1] = s.points[2 * j + 3] - s.points[2 * j + 1];
+            ll = l[0] * l[0] + l[1] * l[1];
+            if (!(ll > 0)) continue;
+            if (have) small = turns_back(prev, l);
+            if (!have) {
+                first[0] = l[0];
+                first[1] = l[1];
             }
+            prev[0] = l[0];
+            prev[1] = l[1];
+            have = 1;
         }
-        if (closed && have && !small) small = turns_back(prev, first);
     }
-    if (!small) return KERF_OK;
-    kerf_curve_segment(c, 0, &s, &lo, &dummy, NULL);
-    kerf_curve_segment(c, n - 1, &s, &dummy, &hi, NULL);
+    if (kerf_curve_is_closed(c) && have && !small) small = turns_back(prev, first);
+    return small;
+}
+
+/* The self-intersections of c into a fresh *x (their count *cnt): the
+ * status of kerf_curve_self_intersect, KERF_ERR_NOMEM when out of memory. */
+static kerf_status tangle_hits(const kerf_curve *c, double tol, const kerf_allocator *alloc, kerf_intersection **x,
+                               size_t *cnt)
+{
+    size_t cap = 64;
+    kerf_status st;
     for (;;) {
         kerf_report rep = KERF_REPORT_INIT;
-        x = (kerf_intersection *)kerf__alloc(alloc, cap * sizeof *x);
-        if (!x) return KERF_ERR_NOMEM;
-        st = kerf_curve_self_intersect(c, tol / KERF_TRIM_ISECT, alloc, x, cap, &cnt, &rep);
-        if (st != KERF_ERR_BUFFER || rep.index <= (int64_t)cap) break;
-        kerf__free(alloc, x);
+        *x = (kerf_intersection *)kerf__alloc(alloc, cap * sizeof **x);
+        if (!*x) return KERF_ERR_NOMEM;
+        st = kerf_curve_self_intersect(c, tol / KERF_TRIM_ISECT, alloc, *x, cap, cnt, &rep);
+        if (st != KERF_ERR_BUFFER || rep.index <= (int64_t)cap) return st;
+        kerf__free(alloc, *x);
+        *x = NULL;
         cap = (size_t)rep.index;
     }
-    if (st < 0 || cnt == 0) {
-        kerf__free(alloc, x);
-        return st == KERF_ERR_NOMEM ? st : KERF_OK;
-    }
-    sp = (span *)kerf__alloc(alloc, 2 * cnt * sizeof *sp);
-    if (!sp) {
-        kerf__free(alloc, x);
-        return KERF_ERR_NOMEM;
-    }
+}
+
+/* The spans [a, b] of chain parameter cut out at the cnt crossings x: the
+ * side of each crossing within lim (the rest of a closed loop as two
+ * spans), sorted and merged; their count. */
+static size_t tangle_spans(const kerf_curve *c, const kerf_intersection *x, size_t cnt, double lim, double lo,
+                           double hi, span *sp)
+{
+    int closed = kerf_curve_is_closed(c);
+    size_t k, m, nsp = 0;
     for (k = 0; k < cnt; ++k) {
         double a = fmin(x[k].s, x[k].t), b = fmax(x[k].s, x[k].t), ein = part_extent(c, a, b);
         double eout = closed ? fmax(part_extent(c, b, hi), part_extent(c, lo, a)) : HUGE_VAL;
@@ -2218,11 +2254,7 @@ static kerf_status untangle(kerf_curve **loop, double tol, const kerf_allocator 
             sp[nsp++].b = a;
         }
     }
-    kerf__free(alloc, x);
-    if (nsp == 0) {
-        kerf__free(alloc, sp);
-        return KERF_OK;
-    }
+    if (nsp == 0) return 0;
     qsort(sp, nsp, sizeof *sp, cmp_span);
     for (k = 1, m = 1; k < nsp; ++k) {
         if (sp[k].a <= sp[m - 1].b)
@@ -2230,14 +2262,15 @@ static kerf_status untangle(kerf_curve **loop, double tol, const kerf_allocator 
         else
             sp[m++] = sp[k];
     }
-    /* the parts left, in loop order: between the cuts, and (closed) the one
-     * across the closing joint as the last */
-    gaps = (span *)kerf__alloc(alloc, (m + 2) * sizeof *gaps);
-    if (!gaps) {
-        kerf__free(alloc, sp);
-        return KERF_ERR_NOMEM;
-    }
-    ng = 0;
+    return m;
+}
+
+/* The parts left between the m cut spans, in loop order: between the
+ * cuts, and (closed) the one across the closing joint as the last (past
+ * hi: it wraps to lo); their count. */
+static size_t tangle_gaps(int closed, const span *sp, size_t m, double lo, double hi, span *gaps)
+{
+    size_t k, ng = 0;
     if (!closed && sp[0].a > lo) {
         gaps[ng].a = lo;
         gaps[ng++].b = sp[0].a;
@@ -2248,21 +2281,26 @@ static kerf_status untangle(kerf_curve **loop, double tol, const kerf_allocator 
     }
     if (sp[m - 1].b < hi || (closed && sp[0].a > lo)) {
         gaps[ng].a = sp[m - 1].b;
-        gaps[ng++].b = closed ? sp[0].a + (hi - lo) : hi; /* past hi: wraps to lo */
+        gaps[ng++].b = closed ? sp[0].a + (hi - lo) : hi;
     }
-    kerf__free(alloc, sp);
-    if (ng == 0) {
-        kerf__free(alloc, gaps);
-        return KERF_OK;
-    }
-    pts = (double *)kerf__alloc(alloc, (n + 2 * ng) * (KERF_MAX_DEGREE + 1) * 2 * sizeof *pts);
-    wts = (double *)kerf__alloc(alloc, (n + 2 * ng) * (KERF_MAX_DEGREE + 1) * sizeof *wts);
-    views = (kerf_bezier *)kerf__alloc(alloc, (n + 2 * ng) * sizeof *views);
-    if (!pts || !wts || !views) {
-        st = KERF_ERR_NOMEM;
-        goto done;
-    }
-    m = 0;
+    return ng;
+}
+
+/* Views a and b meet at the middle of a's end and b's start. */
+static void meet_middle(kerf_bezier *pa, kerf_bezier *pb)
+{
+    double *ea = (double *)pa->points + 2 * pa->degree, *eb = (double *)pb->points;
+    ea[0] = eb[0] = 0.5 * (ea[0] + eb[0]);
+    ea[1] = eb[1] = 0.5 * (ea[1] + eb[1]);
+}
+
+/* The segments of c within the ng gaps into views (their points in pts,
+ * weights in wts, room for n + 2 ng segments), each gap meeting the one
+ * before at the middle of the cut's ends: their count. */
+static size_t gap_views(const kerf_curve *c, const span *gaps, size_t ng, double lo, double hi, double *pts,
+                        double *wts, kerf_bezier *views)
+{
+    size_t n = kerf_curve_segment_count(c), g, i, k, m = 0;
     for (g = 0; g < ng; ++g) {
         size_t first = m;
         int turn;
@@ -2281,34 +2319,81 @@ static kerf_status untangle(kerf_curve **loop, double tol, const kerf_allocator 
                 ++m;
             }
         }
-        if (m > first && g > 0) {
-            /* meet the part before at the middle of the cut's ends */
-            kerf_bezier *pa = &views[first - 1], *pb = &views[first];
-            double *ea = (double *)pa->points + 2 * pa->degree, *eb = (double *)pb->points;
-            ea[0] = eb[0] = 0.5 * (ea[0] + eb[0]);
-            ea[1] = eb[1] = 0.5 * (ea[1] + eb[1]);
-        }
+        if (m > first && g > 0) meet_middle(&views[first - 1], &views[first]);
     }
-    if (closed && m > 1) {
-        kerf_bezier *pa = &views[m - 1], *pb = &views[0];
-        double *ea = (double *)pa->points + 2 * pa->degree, *eb = (double *)pb->points;
-        ea[0] = eb[0] = 0.5 * (ea[0] + eb[0]);
-        ea[1] = eb[1] = 0.5 * (ea[1] + eb[1]);
-    }
+    if (kerf_curve_is_closed(c) && m > 1) meet_middle(&views[m - 1], &views[0]);
     for (k = 0; k < m; ++k) {
         size_t q, rational = 0;
         for (q = 0; q <= views[k].degree; ++q) rational |= views[k].weights[q] != 1.0;
         if (!rational) views[k].weights = NULL;
     }
-    if (m > 0 && kerf_curve_from_beziers(m, views, closed, alloc, &nc, NULL) == KERF_OK) {
-        kerf_curve_free(c);
-        *loop = nc;
+    return m;
+}
+
+/* *loop rebuilt from its parts in the ng gaps (unchanged when that
+ * fails). */
+static kerf_status tangle_rebuild(kerf_curve **loop, const span *gaps, size_t ng, double lo, double hi,
+                                  const kerf_allocator *alloc)
+{
+    kerf_curve *c = *loop, *nc = NULL;
+    size_t n = kerf_curve_segment_count(c), m;
+    double *pts = (double *)kerf__alloc(alloc, (n + 2 * ng) * (KERF_MAX_DEGREE + 1) * 2 * sizeof *pts);
+    double *wts = (double *)kerf__alloc(alloc, (n + 2 * ng) * (KERF_MAX_DEGREE + 1) * sizeof *wts);
+    kerf_bezier *views = (kerf_bezier *)kerf__alloc(alloc, (n + 2 * ng) * sizeof *views);
+    kerf_status st = KERF_OK;
+    if (!pts || !wts || !views) {
+        st = KERF_ERR_NOMEM;
+    } else {
+        m = gap_views(c, gaps, ng, lo, hi, pts, wts, views);
+        if (m > 0 && kerf_curve_from_beziers(m, views, kerf_curve_is_closed(c), alloc, &nc, NULL) == KERF_OK) {
+            kerf_curve_free(c);
+            *loop = nc;
+        }
     }
-done:
-    kerf__free(alloc, gaps);
     kerf__free(alloc, pts);
     kerf__free(alloc, wts);
     kerf__free(alloc, views);
+    return st;
+}
+
+static kerf_status untangle(kerf_curve **loop, double tol, const kerf_allocator *alloc)
+{
+    kerf_curve *c = *loop;
+    size_t n = kerf_curve_segment_count(c), cnt = 0, m, ng;
+    int closed = kerf_curve_is_closed(c);
+    double lo, hi, lim = KERF_TRIM_TANGLE * tol, dummy;
+    kerf_intersection *x = NULL;
+    span *sp, *gaps;
+    kerf_bezier s;
+    kerf_status st;
+    if (!tangle_suspect(c, lim)) return KERF_OK;
+    kerf_curve_segment(c, 0, &s, &lo, &dummy, NULL);
+    kerf_curve_segment(c, n - 1, &s, &dummy, &hi, NULL);
+    st = tangle_hits(c, tol, alloc, &x, &cnt);
+    if (st < 0 || cnt == 0) {
+        kerf__free(alloc, x);
+        return st == KERF_ERR_NOMEM ? st : KERF_OK;
+    }
+    sp = (span *)kerf__alloc(alloc, 2 * cnt * sizeof *sp);
+    if (!sp) {
+        kerf__free(alloc, x);
+        return KERF_ERR_NOMEM;
+    }
+    m = tangle_spans(c, x, cnt, lim, lo, hi, sp);
+    kerf__free(alloc, x);
+    if (m == 0) {
+        kerf__free(alloc, sp);
+        return KERF_OK;
+    }
+    gaps = (span *)kerf__alloc(alloc, (m + 2) * sizeof *gaps);
+    if (!gaps) {
+        kerf__free(alloc, sp);
+        return KERF_ERR_NOMEM;
+    }
+    ng = tangle_gaps(closed, sp, m, lo, hi, gaps);
+    kerf__free(alloc, sp);
+    st = ng ? tangle_rebuild(loop, gaps, ng, lo, hi, alloc) : KERF_OK;
+    kerf__free(alloc, gaps);
     return st;
 }
 
@@ -2612,342 +2697,424 @@ static size_t spur_start(const plist *kept, const size_t *idx, size_t len, const
  * gap it may cut a longer stretch before the gap as a spur. */
 #define KERF_TRIM_SPUR_BACK 4
 
+/* The chaining of kept pieces into loops (build_loops), its state. */
+typedef struct {
+    plist *kept;
+    double jtol, tol, fillet;
+    int join_open;
+    const kerf_allocator *alloc;
+    double *sharpest;
+    start_index sx;
+    unsigned char *used; /* per kept piece: in a chain */
+    kerf_bezier *v;      /* the chain's views */
+    size_t *idx;         /* the chain: kept pieces in order */
+    size_t *starts;      /* the order chains start in (open chains: where no piece ends first), or NULL */
+    kerf_curve **loops;
+    size_t nl, cap;
+    /* the fillets' buffers */
+    plist arcs;
+    size_t *afrom, fcap;
+    kerf_bezier *fv;
+    tpiece **fp;
+    unsigned char *fdrop;
+} chainer;
+
+/* Open chains start where no piece ends: chains are only built forward,
+ * and one started in the middle of a run (after the turn at a crossing)
+ * leaves the run's beginning to end on the wrong branch.  C->starts: the
+ * pieces no other ends at, then the rest.  Nonzero when out of memory. */
+static int open_starts(chainer *C)
+{
+    size_t n = C->kept->count, m = 0, k, lo, hi;
+    joint_pt *ends = (joint_pt *)kerf__alloc(C->alloc, n * sizeof *ends);
+    int pass;
+    C->starts = (size_t *)kerf__alloc(C->alloc, n * sizeof *C->starts);
+    if (!ends || !C->starts) {
+        kerf__free(C->alloc, ends);
+        return -1;
+    }
+    for (k = 0; k < n; ++k) {
+        double e[2];
+        pend(&C->kept->p[k], 1, e);
+        ends[k].x = e[0];
+        ends[k].y = e[1];
+        ends[k].k = k;
+    }
+    qsort(ends, n, sizeof *ends, cmp_joint);
+    for (pass = 0; pass < 2; ++pass)
+        for (k = 0; k < n; ++k) {
+            double b[2], eps = 1e-3 * C->jtol;
+            int pred = 0;
+            pend(&C->kept->p[k], 0, b);
+            for (lo = 0, hi = n; lo < hi;) {
+                size_t mid = (lo + hi) / 2;
+                if (ends[mid].x < b[0] - eps)
+                    lo = mid + 1;
+                else
+                    hi = mid;
+            }
+            for (; lo < n && ends[lo].x <= b[0] + eps && !pred; ++lo)
+                pred = ends[lo].k != k && hypot(ends[lo].x - b[0], ends[lo].y - b[1]) <= eps;
+            if (pred == pass) C->starts[m++] = k;
+        }
+    kerf__free(C->alloc, ends);
+    return 0;
+}
+
+/* The piece that goes on from `end`, where piece cur ends (or none), and
+ * *bd the gap to it.  The kept pieces mostly follow each other in raw
+ * order: the next one is tried first, the starts' tree asked only at the
+ * points where trimming cut. */
+static size_t successor(chainer *C, size_t cur, const double *end, double *bd)
+{
+    size_t bj = (size_t)-1;
+    double e[2], exact = 1e-3 * C->jtol;
+    *bd = HUGE_VAL;
+    if (cur + 1 < C->kept->count && !C->used[cur + 1]) {
+        pend(&C->kept->p[cur + 1], 0, e);
+        if (hypot(e[0] - end[0], e[1] - end[1]) <= exact) {
+            *bd = 0.0;
+            bj = cur + 1;
+        }
+    }
+    /* at a crossing whose four sub-pieces were all kept (a swallowtail
+     * within tol of |d|) the boundary turns onto the other branch: another
+     * piece starting exactly here wins over the raw successor */
+    if (bj == cur + 1 && C->kept->p[cur].cut_end) {
+        /* (the first such piece in raw order) */
+        size_t first = nearest_start(&C->sx, end, exact, C->used, cur + 1, NULL);
+        if (first != (size_t)-1) bj = first;
+    }
+    if (*bd > 0.0) {
+        /* the nearest unused start within jtol (nearer ones decide nothing
+         * beyond the gap: see walk_chain) */
+        double dd;
+        size_t j2 = nearest_start(&C->sx, end, C->jtol, C->used, (size_t)-1, &dd);
+        if (j2 != (size_t)-1 && dd < *bd) {
+            *bd = dd;
+            bj = j2;
+        }
+    }
+    return bj;
+}
+
+/* Nothing goes on within the gap from the chain's *len pieces ending at
+ * `end`: nonzero when the chain ends here (*closed, *len and end set),
+ * zero when it goes on from *bj (after *len pieces). */
+static int dead_end(chainer *C, size_t *len, double *end, const double *start, double dclose, double gap,
+                    int *closed, size_t *bj)
+{
+    const plist *kept = C->kept;
+    const size_t *idx = C->idx;
+    size_t q, alt = (size_t)-1, L = *len;
+    double exact = 1e-3 * C->jtol;
+    if (L == 1 && dclose <= gap) {
+        *closed = 1;
+        return 1;
+    }
+    /* back where one of its own pieces starts: the loop closes there (cut
+     * by cut_spur), before any fork behind is tried (a tiny closing segment
+     * of the input leaves a spur of a piece at the chain's start and a
+     * rounding-level sliver loop just before its end, whose fork led
+     * away) */
+    if (spur_start(kept, idx, L, end, exact)) return 1;
+    /* a dead end after a fork (coincident round caps of chains that meet
+     * at one point: a sliver of one circle, within tol of another line's
+     * band, ends where nothing goes on): the pieces since the last point
+     * where another unused piece starts are a spur, left out; the chain
+     * goes on along that piece instead.  (Only where every chain must
+     * close: an open chain's offset ends at its end.) */
+    for (q = L - 1; !C->join_open && L > KERF_TRIM_SPUR_BACK && q >= 2 && L - q <= KERF_TRIM_SPUR_BACK; --q) {
+        double f[2];
+        pend(&kept->p[idx[q - 1]], 1, f);
+        if (starts_own(kept, idx, q - 1, f, exact)) break;
+        alt = nearest_start(&C->sx, f, exact, C->used, (size_t)-1, NULL);
+        if (alt != (size_t)-1) break;
+    }
+    if (!C->join_open && L > KERF_TRIM_SPUR_BACK && q >= 2 && L - q <= KERF_TRIM_SPUR_BACK && alt == (size_t)-1) {
+        /* (or back where one of its own pieces starts: the chain began on
+         * a spur too, cut off by cut_spur) */
+        *len = q;
+        pend(&kept->p[idx[q - 1]], 1, end);
+        *closed = hypot(end[0] - start[0], end[1] - start[1]) <= exact;
+        return 1;
+    }
+    if (alt == (size_t)-1) return 1;
+    *len = q;
+    *bj = alt;
+    return 0;
+}
+
+/* The chain from kept piece i into C->idx: its length; its start and end
+ * points, whether it closed. */
+static size_t walk_chain(chainer *C, size_t i, double *start, double *end, int *closed)
+{
+    size_t len = 0, cur = i;
+    *closed = 0;
+    pend(&C->kept->p[i], 0, start);
+    for (;;) {
+        size_t bj;
+        double bd, dclose, gap;
+        C->used[cur] = 1;
+        C->idx[len++] = cur;
+        pend(&C->kept->p[cur], 1, end);
+        dclose = hypot(end[0] - start[0], end[1] - start[1]);
+        if (len > 1 && dclose <= 1e-3 * C->jtol) {
+            *closed = 1;
+            break;
+        }
+        bj = successor(C, cur, end, &bd);
+        /* back at the start across a gap: closed, unless a piece starts
+         * nearer (the gap is a piece still to come, not a closure).  A
+         * piece that a cutter cut has a free end: only an exact
+         * continuation goes on from it (bridging a gap there joined
+         * unrelated pieces, moving their ends by up to 5 tol) */
+        gap = C->kept->p[cur].free_end ? 1e-3 * C->jtol : C->jtol;
+        if (len > 1 && dclose <= gap && !(bd < dclose)) {
+            *closed = 1;
+            break;
+        }
+        if ((bj == (size_t)-1 || bd > gap) && dead_end(C, &len, end, start, dclose, gap, closed, &bj)) break;
+        cur = bj;
+    }
+    return len;
+}
+
+/* A chain that ends where one of its own pieces starts began on a spur
+ * (spur_start): the loop is the rest, the spur is left out. */
+static size_t cut_spur(chainer *C, size_t len, const double *start, const double *end, int *closed)
+{
+    if (len > 2 && (!*closed || hypot(end[0] - start[0], end[1] - start[1]) > 1e-3 * C->jtol)) {
+        size_t k = spur_start(C->kept, C->idx, len, end, 1e-3 * C->jtol), q;
+        if (k) {
+            for (q = k; q < len; ++q) C->idx[q - k] = C->idx[q];
+            len -= k;
+            *closed = 1;
+        }
+    }
+    return len;
+}
+
+/* The sharpest corner trimming made in this chain (before fillets) into
+ * *C->sharpest; then the joints snapped so consecutive segments share
+ * their end points, tiny runs collapsed, the views into C->v: the new
+ * length. */
+static size_t chain_joints(chainer *C, size_t len, int closed)
+{
+    plist *kept = C->kept;
+    size_t q, k, pairs = closed ? len : len - 1;
+    for (q = 0; q < pairs; ++q) {
+        const tpiece *pa = &kept->p[C->idx[q]], *pb = &kept->p[C->idx[(q + 1) % len]];
+        if (len > 1 && (pa->cut_end || pb->cut_start)) {
+            double phi = crossing_angle(pa, pb);
+            if (phi >= KERF_TRIM_CORNER && phi < *C->sharpest) *C->sharpest = phi;
+        }
+    }
+    for (k = 0; k < pairs; ++k) {
+        tpiece *a = &kept->p[C->idx[k]], *b = &kept->p[C->idx[(k + 1) % len]];
+        double mx = 0.5 * (a->pts[2 * a->degree] + b->pts[0]), my = 0.5 * (a->pts[2 * a->degree + 1] + b->pts[1]);
+        a->pts[2 * a->degree] = b->pts[0] = mx;
+        a->pts[2 * a->degree + 1] = b->pts[1] = my;
+    }
+    len = collapse_tiny(kept, C->idx, len, closed, KERF_TRIM_TINY * C->tol);
+    for (k = 0; k < len; ++k) C->v[k] = pview(&kept->p[C->idx[k]]);
+    return len;
+}
+
+/* A closed chain smaller (after snapping) than the chaining distance with
+ * no area is no loop; other small loops are holes or islands of the offset
+ * (three offsets that just fail to cover a spot leave one of a few tol) or
+ * what is left of a swallowtail whose pieces all lie within tol of |d|,
+ * which region_offset tells apart by the side of the input they lie on
+ * (drop_wrong_side). */
+static int no_loop(const chainer *C, size_t len)
+{
+    double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL }, bl[2], bh[2];
+    size_t k, q;
+    for (k = 0; k < len; ++k) {
+        kerf_bezier_bbox_hull(&C->v[k], bl, bh, NULL);
+        for (q = 0; q < 2; ++q) {
+            lo[q] = fmin(lo[q], bl[q]);
+            hi[q] = fmax(hi[q], bh[q]);
+        }
+    }
+    return hypot(hi[0] - lo[0], hi[1] - lo[1]) < C->jtol && no_area(C->v, len);
+}
+
+/* Room for one more loop; nonzero when out of memory. */
+static int loops_room(chainer *C)
+{
+    kerf_curve **nlp;
+    if (C->nl < C->cap) return 0;
+    nlp = (kerf_curve **)kerf__enlarge(C->alloc, C->loops, C->nl, 2 * C->cap, sizeof *nlp);
+    if (!nlp) return -1;
+    C->loops = nlp;
+    C->cap *= 2;
+    return 0;
+}
+
+/* The fillets' buffers for a chain of len pieces; nonzero when out of
+ * memory. */
+static int fillet_room(chainer *C, size_t len)
+{
+    const kerf_allocator *alloc = C->alloc;
+    if (C->fcap >= len) return 0;
+    kerf__free(alloc, C->afrom);
+    kerf__free(alloc, C->fv);
+    kerf__free(alloc, C->fp);
+    kerf__free(alloc, C->fdrop);
+    C->fcap = 2 * len;
+    C->afrom = (size_t *)kerf__alloc(alloc, 2 * C->fcap * sizeof *C->afrom);
+    C->fv = (kerf_bezier *)kerf__alloc(alloc, 3 * C->fcap * sizeof *C->fv);
+    C->fp = (tpiece **)kerf__alloc(alloc, C->fcap * sizeof *C->fp);
+    C->fdrop = (unsigned char *)kerf__alloc(alloc, C->fcap);
+    return !C->afrom || !C->fv || !C->fp || !C->fdrop ? -1 : 0;
+}
+
+/* The chain as loop C->loops[C->nl] with its corners at the cuts rounded:
+ * fillets first (they shorten pieces in place, drop those they bridge and
+ * append arcs), then the views in loop order, each arc after the piece it
+ * follows. */
+static kerf_status fillet_chain(chainer *C, size_t len, int closed)
+{
+    size_t k, q, m = 0, joints = closed ? len : len - 1;
+    tpiece **fp;
+    if (fillet_room(C, len)) return KERF_ERR_NOMEM;
+    fp = C->fp;
+    C->arcs.count = 0;
+    for (k = 0; k < len; ++k) {
+        fp[k] = &C->kept->p[C->idx[k]];
+        C->fdrop[k] = 0;
+        C->afrom[2 * k] = C->afrom[2 * k + 1] = 0; /* arcs [from, to) after position k */
+    }
+    for (k = 0; k < joints; ++k) {
+        size_t from = C->arcs.count, at = 0;
+        int r;
+        if (C->fdrop[k] || C->fdrop[(k + 1) % len] || !(fp[k]->cut_end || fp[(k + 1) % len]->cut_start)) continue;
+        r = fillet_corner(fp, len, closed, k, C->fdrop, C->fillet, &C->arcs, &at);
+        if (r < 0) return KERF_ERR_NOMEM;
+        if (r > 0) {
+            C->afrom[2 * at] = from;
+            C->afrom[2 * at + 1] = C->arcs.count;
+        }
+    }
+    for (k = 0; k < len; ++k) {
+        if (C->fdrop[k]) continue;
+        C->fv[m++] = pview(fp[k]);
+        for (q = C->afrom[2 * k]; q < C->afrom[2 * k + 1]; ++q) C->fv[m++] = pview(&C->arcs.p[q]);
+    }
+    return kerf_curve_from_beziers(m, C->fv, closed, C->alloc, &C->loops[C->nl], NULL);
+}
+
+/* The newest loop untangled, and a closed one that touches itself split at
+ * the contact (the parts checked again, as the joint moved). */
+static kerf_status split_pinches(chainer *C, int closed)
+{
+    size_t q = C->nl - 1;
+    kerf_status st = untangle(&C->loops[C->nl - 1], C->tol, C->alloc);
+    if (st < 0 || !closed) return st;
+    while (q < C->nl) {
+        kerf_curve *pa = NULL, *pb = NULL;
+        int sp = split_pinch(C->loops[q], KERF_TRIM_PINCH * C->tol, C->alloc, &pa, &pb);
+        if (sp < 0) return KERF_ERR_NOMEM;
+        if (sp == 0) {
+            ++q;
+            continue;
+        }
+        if (loops_room(C)) {
+            kerf_curve_free(pa);
+            kerf_curve_free(pb);
+            return KERF_ERR_NOMEM;
+        }
+        kerf_curve_free(C->loops[q]);
+        C->loops[q] = pa;
+        C->loops[C->nl++] = pb;
+        st = untangle(&C->loops[q], C->tol, C->alloc);
+        if (st >= 0) st = untangle(&C->loops[C->nl - 1], C->tol, C->alloc);
+        if (st < 0) return st;
+    }
+    return st;
+}
+
+/* One chain from kept piece i, made a loop (or dropped as none). */
+static kerf_status chain_from(chainer *C, size_t i)
+{
+    double start[2], end[2];
+    int closed;
+    kerf_status st;
+    size_t len = walk_chain(C, i, start, end, &closed);
+    len = cut_spur(C, len, start, end, &closed);
+    len = chain_joints(C, len, closed);
+    if (closed && no_loop(C, len)) return KERF_OK;
+    if (loops_room(C)) return KERF_ERR_NOMEM;
+    if (C->fillet > 0 && len > 1)
+        st = fillet_chain(C, len, closed);
+    else
+        st = kerf_curve_from_beziers(len, C->v, closed, C->alloc, &C->loops[C->nl], NULL);
+    if (st < 0) return st;
+    ++C->nl;
+    return split_pinches(C, closed);
+}
+
+static void chainer_free(chainer *C)
+{
+    const kerf_allocator *alloc = C->alloc;
+    size_t i;
+    for (i = 0; i < C->nl; ++i) kerf_curve_free(C->loops[i]);
+    plist_free(&C->arcs);
+    kerf__free(alloc, C->afrom);
+    kerf__free(alloc, C->fv);
+    kerf__free(alloc, C->fp);
+    kerf__free(alloc, C->fdrop);
+    kerf__free(alloc, C->used);
+    kerf__free(alloc, C->v);
+    kerf__free(alloc, C->idx);
+    kerf__free(alloc, C->loops);
+    kerf__free(alloc, C->starts);
+    kerf__boxtree_free(C->sx.tree);
+}
+
 static kerf_status build_loops(plist *kept, double jtol, double tol, double fillet, int join_open,
                                const kerf_allocator *alloc, kerf_region *out, double *sharpest)
 {
-    size_t n = kept->count, i, oi, cap = 16, *starts = NULL;
-    plist arcs;
-    size_t *afrom = NULL, fcap = 0;
-    kerf_bezier *fv = NULL;
-    tpiece **fp = NULL;
-    unsigned char *fdrop = NULL;
-    unsigned char *used = (unsigned char *)kerf__alloc(alloc, n ? n : 1);
-    kerf_bezier *v = (kerf_bezier *)kerf__alloc(alloc, (n ? n : 1) * sizeof *v);
-    size_t *idx = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof *idx);
-    kerf_curve **loops = (kerf_curve **)kerf__alloc(alloc, cap * sizeof *loops);
-    size_t nl = 0;
+    size_t n = kept->count, oi;
     kerf_status st = KERF_OK;
-    start_index sx;
-    sx.tree = NULL;
-    memset(&arcs, 0, sizeof arcs);
-    arcs.alloc = alloc;
-    if (!used || !v || !loops || !idx) {
-        st = KERF_ERR_NOMEM;
-        goto done;
+    chainer C;
+    memset(&C, 0, sizeof C);
+    C.kept = kept;
+    C.jtol = jtol;
+    C.tol = tol;
+    C.fillet = fillet;
+    C.join_open = join_open;
+    C.alloc = alloc;
+    C.sharpest = sharpest;
+    C.arcs.alloc = alloc;
+    C.cap = 16;
+    C.used = (unsigned char *)kerf__alloc(alloc, n ? n : 1);
+    C.v = (kerf_bezier *)kerf__alloc(alloc, (n ? n : 1) * sizeof *C.v);
+    C.idx = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof *C.idx);
+    C.loops = (kerf_curve **)kerf__alloc(alloc, C.cap * sizeof *C.loops);
+    if (!C.used || !C.v || !C.loops || !C.idx) st = KERF_ERR_NOMEM;
+    if (st >= 0) {
+        memset(C.used, 0, n ? n : 1);
+        if (start_index_build(&C.sx, kept, alloc) != 0) st = KERF_ERR_NOMEM;
     }
-    memset(used, 0, n ? n : 1);
-    if (start_index_build(&sx, kept, alloc) != 0) {
-        st = KERF_ERR_NOMEM;
-        goto done;
+    if (st >= 0 && join_open && n > 1 && open_starts(&C)) st = KERF_ERR_NOMEM;
+    for (oi = 0; oi < n && st >= 0; ++oi) {
+        size_t i = C.starts ? C.starts[oi] : oi;
+        if (!C.used[i]) st = chain_from(&C, i);
     }
-    if (join_open && n > 1) {
-        /* open chains start where no piece ends: chains are only built
-         * forward, and one started in the middle of a run (after the turn at
-         * a crossing) leaves the run's beginning to end on the wrong branch */
-        joint_pt *ends = (joint_pt *)kerf__alloc(alloc, n * sizeof *ends);
-        size_t m = 0, k, lo, hi;
-        int pass;
-        starts = (size_t *)kerf__alloc(alloc, n * sizeof *starts);
-        if (!ends || !starts) {
-            kerf__free(alloc, ends);
-            st = KERF_ERR_NOMEM;
-            goto done;
-        }
-        for (k = 0; k < n; ++k) {
-            double e[2];
-            pend(&kept->p[k], 1, e);
-            ends[k].x = e[0];
-            ends[k].y = e[1];
-            ends[k].k = k;
-        }
-        qsort(ends, n, sizeof *ends, cmp_joint);
-        for (pass = 0; pass < 2; ++pass)
-            for (k = 0; k < n; ++k) {
-                double b[2], eps = 1e-3 * jtol;
-                int pred = 0;
-                pend(&kept->p[k], 0, b);
-                for (lo = 0, hi = n; lo < hi;) {
-                    size_t mid = (lo + hi) / 2;
-                    if (ends[mid].x < b[0] - eps)
-                        lo = mid + 1;
-                    else
-                        hi = mid;
-                }
-                for (; lo < n && ends[lo].x <= b[0] + eps && !pred; ++lo)
-                    pred = ends[lo].k != k && hypot(ends[lo].x - b[0], ends[lo].y - b[1]) <= eps;
-                if (pred == pass) starts[m++] = k;
-            }
-        kerf__free(alloc, ends);
+    if (st >= 0 && join_open && join_open_chains(C.loops, &C.nl, 1e-3 * jtol, alloc)) st = KERF_ERR_NOMEM;
+    if (st >= 0) {
+        out->loops = (kerf_curve **)kerf__alloc(alloc, (C.nl ? C.nl : 1) * sizeof(kerf_curve *));
+        if (!out->loops) st = KERF_ERR_NOMEM;
     }
-    for (oi = 0; oi < n; ++oi) {
-        size_t len = 0, cur = i = starts ? starts[oi] : oi;
-        double start[2], end[2];
-        int closed = 0;
-        if (used[i]) continue;
-        pend(&kept->p[i], 0, start);
-        for (;;) {
-            size_t bj = (size_t)-1;
-            double bd = HUGE_VAL, e[2], dclose, gap;
-            used[cur] = 1;
-            idx[len++] = cur;
-            pend(&kept->p[cur], 1, end);
-            dclose = hypot(end[0] - start[0], end[1] - start[1]);
-            if (len > 1 && dclose <= 1e-3 * jtol) {
-                closed = 1;
-                break;
-            }
-            /* the kept pieces mostly follow each other in raw order: try the
-             * next one first, scan only at the points where trimming cut */
-            if (cur + 1 < n && !used[cur + 1]) {
-                pend(&kept->p[cur + 1], 0, e);
-                if (hypot(e[0] - end[0], e[1] - end[1]) <= 1e-3 * jtol) {
-                    bd = 0.0;
-                    bj = cur + 1;
-                }
-            }
-            /* at a crossing whose four sub-pieces were all kept (a swallowtail
-             * within tol of |d|) the boundary turns onto the other branch:
-             * another piece starting exactly here wins over the raw successor */
-            if (bj == cur + 1 && kept->p[cur].cut_end) {
-                /* (the first such piece in raw order) */
-                size_t first = nearest_start(&sx, end, 1e-3 * jtol, used, cur + 1, NULL);
-                if (first != (size_t)-1) bj = first;
-            }
-            if (bd > 0.0) {
-                /* the nearest unused start within jtol (nearer ones decide
-                 * nothing beyond the gap: see below), from the starts' tree */
-                double dd;
-                size_t j2 = nearest_start(&sx, end, jtol, used, (size_t)-1, &dd);
-                if (j2 != (size_t)-1 && dd < bd) {
-                    bd = dd;
-                    bj = j2;
-                }
-            }
-            /* back at the start across a gap: closed, unless a piece starts
-             * nearer (the gap is a piece still to come, not a closure).  A
-             * piece that a cutter cut has a free end: only an exact
-             * continuation goes on from it (bridging a gap there joined
-             * unrelated pieces, moving their ends by up to 5 tol) */
-            gap = kept->p[cur].free_end ? 1e-3 * jtol : jtol;
-            if (len > 1 && dclose <= gap && !(bd < dclose)) {
-                closed = 1;
-                break;
-            }
-            if (bj == (size_t)-1 || bd > gap) {
-                size_t q, alt = (size_t)-1;
-                if (len == 1 && dclose <= gap) {
-                    closed = 1;
-                    break;
-                }
-                /* back where one of its own pieces starts: the loop closes
-                 * there (cut below), before any fork behind is tried (a
-                 * tiny closing segment of the input leaves a spur of a
-                 * piece at the chain's start and a rounding-level sliver
-                 * loop just before its end, whose fork led away) */
-                if (spur_start(kept, idx, len, end, 1e-3 * jtol)) break;
-                /* a dead end after a fork (coincident round caps of chains
-                 * that meet at one point: a sliver of one circle, within
-                 * tol of another line's band, ends where nothing goes on):
-                 * the pieces since the last point where another unused
-                 * piece starts are a spur, left out; the chain goes on
-                 * along that piece instead.  (Only where every chain must
-                 * close: an open chain's offset ends at its end.) */
-                for (q = len - 1; !join_open && len > KERF_TRIM_SPUR_BACK && q >= 2 && len - q <= KERF_TRIM_SPUR_BACK;
-                     --q) {
-                    double f[2];
-                    pend(&kept->p[idx[q - 1]], 1, f);
-                    if (starts_own(kept, idx, q - 1, f, 1e-3 * jtol)) break;
-                    alt = nearest_start(&sx, f, 1e-3 * jtol, used, (size_t)-1, NULL);
-                    if (alt != (size_t)-1) break;
-                }
-                if (!join_open && len > KERF_TRIM_SPUR_BACK && q >= 2 && len - q <= KERF_TRIM_SPUR_BACK &&
-                    alt == (size_t)-1) {
-                    /* (or back where one of its own pieces starts: the chain
-                     * began on a spur too, cut off below) */
-                    len = q;
-                    pend(&kept->p[idx[len - 1]], 1, end);
-                    closed = hypot(end[0] - start[0], end[1] - start[1]) <= 1e-3 * jtol;
-                    break;
-                }
-                if (alt == (size_t)-1) break;
-                len = q;
-                bj = alt;
-            }
-            cur = bj;
-        }
-        if (len > 2 && (!closed || hypot(end[0] - start[0], end[1] - start[1]) > 1e-3 * jtol)) {
-            /* a chain that ends where one of its own pieces starts began on a
-             * spur (spur_start): the loop is the rest, the spur is left out */
-            size_t k = spur_start(kept, idx, len, end, 1e-3 * jtol), q;
-            if (k) {
-                for (q = k; q < len; ++q) idx[q - k] = idx[q];
-                len -= k;
-                closed = 1;
-            }
-        }
-        /* the sharpest corner trimming made in this chain (before fillets) */
-        {
-            size_t q, pairs = closed ? len : len - 1;
-            for (q = 0; q < pairs; ++q) {
-                const tpiece *pa = &kept->p[idx[q]], *pb = &kept->p[idx[(q + 1) % len]];
-                if (len > 1 && (pa->cut_end || pb->cut_start)) {
-                    double phi = crossing_angle(pa, pb);
-                    if (phi >= KERF_TRIM_CORNER && phi < *sharpest) *sharpest = phi;
-                }
-            }
-        }
-        /* snap the joints so consecutive segments share their end points */
-        {
-            size_t k, joints = closed ? len : len - 1;
-            for (k = 0; k < joints; ++k) {
-                tpiece *a = &kept->p[idx[k]], *b = &kept->p[idx[(k + 1) % len]];
-                double mx = 0.5 * (a->pts[2 * a->degree] + b->pts[0]), my = 0.5 * (a->pts[2 * a->degree + 1] + b->pts[1]);
-                a->pts[2 * a->degree] = b->pts[0] = mx;
-                a->pts[2 * a->degree + 1] = b->pts[1] = my;
-            }
-            len = collapse_tiny(kept, idx, len, closed, KERF_TRIM_TINY * tol);
-            for (k = 0; k < len; ++k) v[k] = pview(&kept->p[idx[k]]);
-        }
-        /* a closed chain smaller (after snapping) than the chaining distance
-         * with no area is no loop; other small loops are holes or islands of
-         * the offset (three offsets that just fail to cover a spot leave one
-         * of a few tol) or what is left of a swallowtail whose pieces all
-         * lie within tol of |d|, which region_offset tells apart by the
-         * side of the input they lie on (drop_wrong_side) */
-        if (closed) {
-            double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL }, bl[2], bh[2];
-            size_t k, q;
-            for (k = 0; k < len; ++k) {
-                kerf_bezier_bbox_hull(&v[k], bl, bh, NULL);
-                for (q = 0; q < 2; ++q) {
-                    lo[q] = fmin(lo[q], bl[q]);
-                    hi[q] = fmax(hi[q], bh[q]);
-                }
-            }
-            if (hypot(hi[0] - lo[0], hi[1] - lo[1]) < jtol && no_area(v, len)) continue;
-        }
-        if (nl == cap) {
-            kerf_curve **nlp = (kerf_curve **)kerf__enlarge(alloc, loops, nl, 2 * cap, sizeof *nlp);
-            if (!nlp) {
-                st = KERF_ERR_NOMEM;
-                goto done;
-            }
-            loops = nlp;
-            cap *= 2;
-        }
-        if (fillet > 0 && len > 1) {
-            /* round the corners at the cuts: fillets first (they shorten
-             * pieces in place, drop those they bridge and append arcs), then
-             * the views in loop order, each arc after the piece it follows */
-            size_t k, q, m = 0, joints = closed ? len : len - 1;
-            if (fcap < len) {
-                kerf__free(alloc, afrom);
-                kerf__free(alloc, fv);
-                kerf__free(alloc, fp);
-                kerf__free(alloc, fdrop);
-                fcap = 2 * len;
-                afrom = (size_t *)kerf__alloc(alloc, 2 * fcap * sizeof *afrom);
-                fv = (kerf_bezier *)kerf__alloc(alloc, 3 * fcap * sizeof *fv);
-                fp = (tpiece **)kerf__alloc(alloc, fcap * sizeof *fp);
-                fdrop = (unsigned char *)kerf__alloc(alloc, fcap);
-                if (!afrom || !fv || !fp || !fdrop) {
-                    st = KERF_ERR_NOMEM;
-                    goto done;
-                }
-            }
-            arcs.count = 0;
-            for (k = 0; k < len; ++k) {
-                fp[k] = &kept->p[idx[k]];
-                fdrop[k] = 0;
-                afrom[2 * k] = afrom[2 * k + 1] = 0; /* arcs [from, to) after position k */
-            }
-            for (k = 0; k < joints; ++k) {
-                size_t from = arcs.count, at = 0;
-                int r;
-                if (fdrop[k] || fdrop[(k + 1) % len] || !(fp[k]->cut_end || fp[(k + 1) % len]->cut_start)) continue;
-                r = fillet_corner(fp, len, closed, k, fdrop, fillet, &arcs, &at);
-                if (r < 0) {
-                    st = KERF_ERR_NOMEM;
-                    goto done;
-                }
-                if (r > 0) {
-                    afrom[2 * at] = from;
-                    afrom[2 * at + 1] = arcs.count;
-                }
-            }
-            for (k = 0; k < len; ++k) {
-                if (fdrop[k]) continue;
-                fv[m++] = pview(fp[k]);
-                for (q = afrom[2 * k]; q < afrom[2 * k + 1]; ++q) fv[m++] = pview(&arcs.p[q]);
-            }
-            st = kerf_curve_from_beziers(m, fv, closed, alloc, &loops[nl], NULL);
-        } else {
-            st = kerf_curve_from_beziers(len, v, closed, alloc, &loops[nl], NULL);
-        }
-        if (st < 0) goto done;
-        ++nl;
-        st = untangle(&loops[nl - 1], tol, alloc);
-        if (st < 0) goto done;
-        if (closed) {
-            /* loops that touch themselves: split at the contact */
-            size_t q = nl - 1;
-            while (q < nl) {
-                kerf_curve *pa = NULL, *pb = NULL;
-                int sp = split_pinch(loops[q], KERF_TRIM_PINCH * tol, alloc, &pa, &pb);
-                if (sp < 0) {
-                    st = KERF_ERR_NOMEM;
-                    goto done;
-                }
-                if (sp == 0) {
-                    ++q;
-                    continue;
-                }
-                if (nl == cap) {
-                    kerf_curve **nlp = (kerf_curve **)kerf__enlarge(alloc, loops, nl, 2 * cap, sizeof *nlp);
-                    if (!nlp) {
-                        kerf_curve_free(pa);
-                        kerf_curve_free(pb);
-                        st = KERF_ERR_NOMEM;
-                        goto done;
-                    }
-                    loops = nlp;
-                    cap *= 2;
-                }
-                kerf_curve_free(loops[q]);
-                loops[q] = pa;
-                loops[nl++] = pb;
-                /* (the joint moved: the parts are checked again) */
-                st = untangle(&loops[q], tol, alloc);
-                if (st >= 0) st = untangle(&loops[nl - 1], tol, alloc);
-                if (st < 0) goto done;
-            }
-        }
+    if (st >= 0) {
+        if (C.nl) memcpy(out->loops, C.loops, C.nl * sizeof(kerf_curve *));
+        out->count = C.nl;
+        C.nl = 0;
     }
-    if (join_open && join_open_chains(loops, &nl, 1e-3 * jtol, alloc)) {
-        st = KERF_ERR_NOMEM;
-        goto done;
-    }
-    out->loops = (kerf_curve **)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(kerf_curve *));
-    if (!out->loops) {
-        st = KERF_ERR_NOMEM;
-        goto done;
-    }
-    if (nl) memcpy(out->loops, loops, nl * sizeof(kerf_curve *));
-    out->count = nl;
-    nl = 0;
-done:
-    for (i = 0; i < nl; ++i) kerf_curve_free(loops[i]);
-    plist_free(&arcs);
-    kerf__free(alloc, afrom);
-    kerf__free(alloc, fv);
-    kerf__free(alloc, fp);
-    kerf__free(alloc, fdrop);
-    kerf__free(alloc, used);
-    kerf__free(alloc, v);
-    kerf__free(alloc, idx);
-    kerf__free(alloc, loops);
-    kerf__free(alloc, starts);
-    kerf__boxtree_free(sx.tree);
+    chainer_free(&C);
     return st;
 }
 
@@ -3769,175 +3936,174 @@ static int nearest_start_hit(void *ctx, size_t q)
     return 0;
 }
 
-/* The union of the closed loops of `region` where they cross (*out NULL
- * when none cross or the pieces do not chain), or (fs not NULL) the
- * boundary of the set they fill by the rules of fs (*out NULL when the
- * pieces do not chain; a region of no loops when nothing is filled).
- * Returns nonzero when out of memory. */
-static int input_union(const kerf_region *region, double tol, const fillset *fs, const kerf_allocator *alloc,
-                       kerf_region **out)
-{
-    size_t nl = region->count, i, j, k, np = 0, pcap = 0, total = 0, nout = 0;
-    double itol = tol / KERF_TRIM_ISECT, scale = 0.0, eps;
-    cutlist *cuts = (cutlist *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof *cuts);
-    double *boxes = (double *)kerf__alloc(alloc, 5 * (nl ? nl : 1) * sizeof(double)), *area = boxes ? boxes + 4 * nl : NULL;
-    int *role = (int *)kerf__alloc(alloc, (nl ? nl : 1) * sizeof(int)), fail = 0, any = fs != NULL;
-    int *wind = (int *)kerf__alloc(alloc, 2 * (nl ? nl : 1) * sizeof(int)), *windr = wind ? wind + (nl ? nl : 1) : NULL;
-    size_t *pairs = NULL, npairs = 0, paircap = 0; /* the pairs of loops that cross (2 entries each) */
-    kerf__boxtree *ltree = NULL, *ptree = NULL; /* the loops' boxes; the pieces' starts */
-    size_t *lhits = NULL;
-    upiece *pc = NULL;
-    kerf_curve **loops = NULL;
+/* The union of crossing loops (input_union), its state. */
+typedef struct {
+    const kerf_region *region;
+    const fillset *fs;
+    const kerf_allocator *alloc;
+    double tol, itol;
+    size_t nl;
+    cutlist *cuts;
+    double *boxes, *area;
+    int *role, *wind, *windr;
+    size_t *pairs, npairs, paircap; /* the pairs of loops that cross (2 entries each) */
+    kerf__boxtree *ltree, *ptree;   /* the loops' boxes; the pieces' starts */
+    size_t *lhits;
+    upiece *pc;
+    size_t np, pcap;
+    kerf_curve **loops;
+    size_t nout;
     segcopy sc;
     wind_index wx;
-    memset(&sc, 0, sizeof sc);
-    memset(&wx, 0, sizeof wx);
-    *out = NULL;
-    if (cuts) memset(cuts, 0, (nl ? nl : 1) * sizeof *cuts); /* (before any failure: the clean-up frees them) */
-    if (!cuts || !boxes || !role || !wind) {
-        fail = -1;
-        goto done;
+} unioner;
+
+/* Pair la, lb (la != lb) of crossing loops noted; nonzero when out of
+ * memory. */
+static int pair_push(unioner *U, size_t la, size_t lb)
+{
+    void *q = U->pairs;
+    size_t c2 = U->paircap / 2;
+    if (room_for_one(U->alloc, &q, U->npairs / 2, &c2, 2 * sizeof(size_t), 16)) return -1;
+    U->pairs = (size_t *)q;
+    U->paircap = 2 * c2;
+    U->pairs[U->npairs++] = la < lb ? la : lb;
+    U->pairs[U->npairs++] = la < lb ? lb : la;
+    return 0;
+}
+
+/* The crossings (as kerf_region_from_curves found that there are some)
+ * cut their loops, and the pairs of loops that cross, each once, in order
+ * for pairs_have's bisection (a scan of the pairs for each crossing and
+ * each role test was cubic in the loops of a scatter of overlapping
+ * stars).  Nonzero when out of memory. */
+static int union_cuts(unioner *U)
+{
+    xinglist xl = { NULL, 0, 0 };
+    size_t k;
+    int fail = 0;
+    if (loops_cross(U->region, U->itol, U->alloc, NULL, NULL, NULL, &xl) < 0) fail = -1;
+    for (k = 0; k < xl.n && !fail; ++k) {
+        const xing *c = &xl.v[k];
+        if (cut_push(U->alloc, &U->cuts[c->la], c->ta) || cut_push(U->alloc, &U->cuts[c->lb], c->tb)) fail = -1;
+        if (!fail && c->la != c->lb && pair_push(U, c->la, c->lb)) fail = -1;
     }
-    memset(wind, 0, 2 * (nl ? nl : 1) * sizeof(int)); /* (windings_at keeps them 0 but where it writes) */
-    for (i = 0; i < nl; ++i) {
-        if (!kerf_curve_is_closed(region->loops[i])) goto done; /* closed input only */
-        loop_box(region->loops[i], boxes + 4 * i);
-        scale = fmax(scale, box_diag(boxes + 4 * i));
-    }
-    /* (a loop within itol of a point passes through it: the crossings and
-     * shared stretches were found to itol, and two shapes' shared edge may
-     * be 1e-8 apart where their transforms rounded differently) */
-    eps = fmax(1e-9 * scale, itol);
-    if (wind_index_build(&wx, region, eps, alloc) != 0) {
-        fail = -1;
-        goto done;
-    }
-    /* the crossings, as kerf_region_from_curves found that there are some */
+    kerf__free(U->alloc, xl.v);
+    if (fail || !U->npairs) return fail;
     {
-        xinglist xl = { NULL, 0, 0 };
-        if (loops_cross(region, itol, alloc, NULL, NULL, NULL, &xl) < 0) fail = -1;
-        for (k = 0; k < xl.n && !fail; ++k) {
-            const xing *c = &xl.v[k];
-            if (cut_push(alloc, &cuts[c->la], c->ta) || cut_push(alloc, &cuts[c->lb], c->tb)) fail = -1;
-            if (!fail && c->la != c->lb) {
-                void *q = pairs;
-                size_t c2 = paircap / 2;
-                if (room_for_one(alloc, &q, npairs / 2, &c2, 2 * sizeof(size_t), 16)) {
-                    fail = -1;
-                    break;
-                }
-                pairs = (size_t *)q;
-                paircap = 2 * c2;
-                pairs[npairs++] = c->la < c->lb ? c->la : c->lb;
-                pairs[npairs++] = c->la < c->lb ? c->lb : c->la;
-            }
-        }
-        kerf__free(alloc, xl.v);
-    }
-    if (fail) goto done;
-    /* (each pair once, in order, for pairs_have's bisection: a scan of the
-     * pairs for each crossing and each role test was cubic in the loops of
-     * a scatter of overlapping stars) */
-    if (npairs) {
-        size_t u = 2;
-        qsort(pairs, npairs / 2, 2 * sizeof(size_t), cmp_pair);
-        for (k = 2; k < npairs; k += 2)
+        size_t u = 2, *pairs = U->pairs;
+        qsort(pairs, U->npairs / 2, 2 * sizeof(size_t), cmp_pair);
+        for (k = 2; k < U->npairs; k += 2)
             if (pairs[k] != pairs[u - 2] || pairs[k + 1] != pairs[u - 1]) {
                 pairs[u++] = pairs[k];
                 pairs[u++] = pairs[k + 1];
             }
-        npairs = u;
+        U->npairs = u;
     }
-    for (i = 0; i < nl; ++i) {
+    return 0;
+}
+
+/* Each loop's cuts sorted; cuts within rounding of each other, or of the
+ * loop's ends, are one; so are cuts whose piece between them lies within
+ * KERF_TRIM_JOIN itol of its start (a shape's corner 5e-8 off a hole's
+ * corner that it fills cut a crumb of the hole's edge, whose sides the
+ * loops passing within itol made undecidable). */
+static void merge_cuts(unioner *U)
+{
+    size_t i, k, m;
+    double r = KERF_TRIM_JOIN * U->itol;
+    for (i = 0; i < U->nl; ++i) {
+        const kerf_curve *c = U->region->loops[i];
+        cutlist *cl = &U->cuts[i];
         double t0, t1, period;
-        size_t m;
-        if (cuts[i].n == 0) continue;
-        chain_range(region->loops[i], &t0, &t1);
+        if (cl->n == 0) continue;
+        chain_range(c, &t0, &t1);
         period = t1 - t0;
-        qsort(cuts[i].t, cuts[i].n, sizeof(double), cmp_double);
-        /* (cuts within rounding of each other, or of the loop's ends, are
-         * one; so are cuts whose piece between them lies within
-         * KERF_TRIM_JOIN itol of its start: a shape's corner 5e-8 off a
-         * hole's corner that it fills cut a crumb of the hole's edge, whose
-         * sides the loops passing within itol made undecidable) */
-        for (k = 0, m = 0; k < cuts[i].n; ++k)
-            if (m == 0 || cuts_apart(region->loops[i], cuts[i].t[m - 1], cuts[i].t[k], period, KERF_TRIM_JOIN * itol))
-                cuts[i].t[m++] = cuts[i].t[k];
-        if (m > 1 && !cuts_apart(region->loops[i], cuts[i].t[m - 1], cuts[i].t[0] + period, period, KERF_TRIM_JOIN * itol))
-            --m;
-        cuts[i].n = m;
+        qsort(cl->t, cl->n, sizeof(double), cmp_double);
+        for (k = 0, m = 0; k < cl->n; ++k)
+            if (m == 0 || cuts_apart(c, cl->t[m - 1], cl->t[k], period, r)) cl->t[m++] = cl->t[k];
+        if (m > 1 && !cuts_apart(c, cl->t[m - 1], cl->t[0] + period, period, r)) --m;
+        cl->n = m;
     }
-    /* the roles: inside how many larger loops it does not cross, or
-     * crosses by less than tol (nesting.c) */
-    for (i = 0; i < nl; ++i) area[i] = fabs(kerf__curve_area(region->loops[i]));
-    if (!fs && nl > 1) {
-        /* (the loops whose boxes may hold loop i's, from a box tree: every
-         * pair of loops was compared) */
-        ltree = kerf__boxtree_new(boxes, nl, alloc);
-        lhits = (size_t *)kerf__alloc(alloc, nl * sizeof(size_t));
-        if (!ltree || !lhits) {
-            fail = -1;
-            goto done;
-        }
+}
+
+/* The role of loop i: inside how many larger loops it does not cross, or
+ * crosses by less than tol (nesting.c), from the loops whose boxes may
+ * hold its (a box tree: every pair of loops was compared). */
+static int loop_role(unioner *U, size_t i)
+{
+    const kerf_region *region = U->region;
+    double q[6], bi[4], qb[4];
+    int depth = 0, m;
+    double h = nest_step(kerf__curve_area(region->loops[i]), U->boxes + 4 * i);
+    size_t nh = 0, hk;
+    for (m = 0; m < 3; ++m) nest_point(region->loops[i], m, h, q + 2 * m);
+    ends_box(region->loops[i], bi);
+    if (U->ltree) {
+        hit_list hl;
+        hl.ids = U->lhits;
+        hl.n = 0;
+        kerf__box_grown(bi, U->tol, qb);
+        kerf__boxtree_query(U->ltree, qb, collect_hit, &hl);
+        nh = hl.n;
     }
-    for (i = 0; i < nl && !fs; ++i) {
-        double q[6], bi[4], qb[4];
-        int depth = 0, m;
-        double h = nest_step(kerf__curve_area(region->loops[i]), boxes + 4 * i);
-        size_t nh = 0, hk;
-        for (m = 0; m < 3; ++m) nest_point(region->loops[i], m, h, q + 2 * m);
-        ends_box(region->loops[i], bi);
-        if (ltree) {
-            hit_list hl;
-            hl.ids = lhits;
-            hl.n = 0;
-            kerf__box_grown(bi, tol, qb);
-            kerf__boxtree_query(ltree, qb, collect_hit, &hl);
-            nh = hl.n;
-        }
-        for (hk = 0; hk < nh; ++hk) {
-            const double *bj;
-            int crosses;
-            double g;
-            j = lhits[hk];
-            bj = boxes + 4 * j;
-            if (j == i) continue;
-            crosses = pairs_have(pairs, npairs, i, j);
-            g = crosses ? tol : 0.0;
-            if (bi[0] < bj[0] - g || bi[1] < bj[1] - g || bi[2] > bj[2] + g || bi[3] > bj[3] + g) continue;
-            /* (a loop lies inside a larger one only: a triangle sharing two
-             * edges with the quadrilateral it is a hole of has the nest
-             * points of the quadrilateral's edges there inside it too) */
-            if (area[j] > area[i] && (!crosses ? nested_in(region->loops[j], bj, q)
-                                               : kerf__loop_within(region->loops[i], cuts[i].t, cuts[i].n,
-                                                                   region->loops[j], tol)))
-                ++depth;
-        }
-        role[i] = depth % 2 == 0 ? 1 : -1;
+    for (hk = 0; hk < nh; ++hk) {
+        size_t j = U->lhits[hk];
+        const double *bj = U->boxes + 4 * j;
+        int crosses;
+        double g;
+        if (j == i) continue;
+        crosses = pairs_have(U->pairs, U->npairs, i, j);
+        g = crosses ? U->tol : 0.0;
+        if (bi[0] < bj[0] - g || bi[1] < bj[1] - g || bi[2] > bj[2] + g || bi[3] > bj[3] + g) continue;
+        /* (a loop lies inside a larger one only: a triangle sharing two
+         * edges with the quadrilateral it is a hole of has the nest points
+         * of the quadrilateral's edges there inside it too) */
+        if (U->area[j] > U->area[i] &&
+            (!crosses ? nested_in(region->loops[j], bj, q)
+                      : kerf__loop_within(region->loops[i], U->cuts[i].t, U->cuts[i].n, region->loops[j], U->tol)))
+            ++depth;
     }
-    /* the pieces between the cuts, kept where the set is on one side only */
-    for (i = 0; i < nl; ++i) {
-        const kerf_curve *c = region->loops[i];
+    return depth % 2 == 0 ? 1 : -1;
+}
+
+/* Every loop's role (without fill rules); nonzero when out of memory. */
+static int union_roles(unioner *U)
+{
+    size_t i, nl = U->nl;
+    for (i = 0; i < nl; ++i) U->area[i] = fabs(kerf__curve_area(U->region->loops[i]));
+    if (U->fs) return 0;
+    if (nl > 1) {
+        U->ltree = kerf__boxtree_new(U->boxes, nl, U->alloc);
+        U->lhits = (size_t *)kerf__alloc(U->alloc, nl * sizeof(size_t));
+        if (!U->ltree || !U->lhits) return -1;
+    }
+    for (i = 0; i < nl; ++i) U->role[i] = loop_role(U, i);
+    return 0;
+}
+
+/* The pieces between the cuts, kept where the set is on one side only;
+ * nonzero when out of memory. */
+static int union_pieces(unioner *U)
+{
+    size_t i, k;
+    for (i = 0; i < U->nl; ++i) {
+        const kerf_curve *c = U->region->loops[i];
         double t0, t1, period;
-        size_t m = cuts[i].n;
+        size_t m = U->cuts[i].n;
         if (m == 0) continue;
         chain_range(c, &t0, &t1);
         period = t1 - t0;
-        any = 1;
         for (k = 0; k < m; ++k) {
-            double pa = cuts[i].t[k], pb = cuts[i].t[(k + 1) % m], len = pb > pa ? pb - pa : pb + period - pa;
+            double pa = U->cuts[i].t[k], pb = U->cuts[i].t[(k + 1) % m], len = pb > pa ? pb - pa : pb + period - pa;
             double tg[2];
             int fl, fr;
             upiece u;
-            if (!piece_sides(&wx, i, pa, len, role, fs, wind, windr, &fl, &fr) || fl == fr) continue;
-            if (np == pcap) {
-                void *q = pc;
-                if (room_for_one(alloc, &q, np, &pcap, sizeof *pc, 16)) {
-                    pc = (upiece *)q;
-                    fail = -1;
-                    goto done;
-                }
-                pc = (upiece *)q;
+            if (!piece_sides(&U->wx, i, pa, len, U->role, U->fs, U->wind, U->windr, &fl, &fr) || fl == fr) continue;
+            if (U->np == U->pcap) {
+                void *q = U->pc;
+                int r = room_for_one(U->alloc, &q, U->np, &U->pcap, sizeof *U->pc, 16);
+                U->pc = (upiece *)q;
+                if (r) return -1;
             }
             u.loop = i;
             u.a = pa;
@@ -3946,145 +4112,222 @@ static int input_union(const kerf_region *region, double tol, const fillset *fs,
             u.used = 0;
             chain_frame(c, u.rev ? pb : pa, u.p0, tg);
             chain_frame(c, u.rev ? pa : pb, u.p1, tg);
-            pc[np++] = u;
+            U->pc[U->np++] = u;
         }
     }
-    if (!any) goto done;
-    /* chain: each piece goes on with the unused one starting nearest its end */
-    for (i = 0; i < nl; ++i) total += kerf_curve_segment_count(region->loops[i]) + 2 * cuts[i].n;
-    loops = (kerf_curve **)kerf__alloc(alloc, (nl + np + 1) * sizeof *loops);
-    if (!loops || segcopy_new(&sc, total, alloc)) {
-        fail = -1;
-        goto done;
-    }
-    for (i = 0; i < nl; ++i)
-        if (cuts[i].n == 0) {
+    return 0;
+}
+
+/* The loops that cross nothing into U->loops as they are (with fill rules:
+ * a loop bounds the set where it is in on one side only, with the set on
+ * its left); nonzero when out of memory. */
+static int union_whole_loops(unioner *U)
+{
+    size_t i;
+    for (i = 0; i < U->nl; ++i)
+        if (U->cuts[i].n == 0) {
             int rev = 0;
-            if (fs) {
-                /* a loop that crosses nothing bounds the set where it is
-                 * in on one side only, with the set on its left */
+            if (U->fs) {
                 double t0, t1;
                 int fl, fr;
-                chain_range(region->loops[i], &t0, &t1);
-                if (!piece_sides(&wx, i, t0, t1 - t0, role, fs, wind, windr, &fl, &fr) || fl == fr) continue;
+                chain_range(U->region->loops[i], &t0, &t1);
+                if (!piece_sides(&U->wx, i, t0, t1 - t0, U->role, U->fs, U->wind, U->windr, &fl, &fr) || fl == fr)
+                    continue;
                 rev = !fl;
             }
-            if (copy_curve(region->loops[i], rev, alloc, &loops[nout]) != KERF_OK) {
-                fail = -1;
-                goto done;
-            }
-            ++nout;
+            if (copy_curve(U->region->loops[i], rev, U->alloc, &U->loops[U->nout]) != KERF_OK) return -1;
+            ++U->nout;
         }
-    if (np) {
-        double *sb = (double *)kerf__alloc(alloc, np * 4 * sizeof(double));
-        if (!sb) {
-            fail = -1;
-            goto done;
-        }
-        for (i = 0; i < np; ++i) {
-            sb[4 * i] = sb[4 * i + 2] = pc[i].p0[0];
-            sb[4 * i + 1] = sb[4 * i + 3] = pc[i].p0[1];
-        }
-        ptree = kerf__boxtree_new(sb, np, alloc);
-        kerf__free(alloc, sb);
-        if (!ptree) {
-            fail = -1;
-            goto done;
-        }
-    }
+    return 0;
+}
+
+/* The pieces' starts in a box tree; nonzero when out of memory. */
+static int start_tree(unioner *U)
+{
+    size_t i, np = U->np;
+    double *sb;
+    if (!np) return 0;
+    sb = (double *)kerf__alloc(U->alloc, np * 4 * sizeof(double));
+    if (!sb) return -1;
     for (i = 0; i < np; ++i) {
-        size_t cur = i, m = 0, first = 0;
-        if (pc[i].used) continue;
-        for (;;) {
-            const kerf_curve *c = region->loops[pc[cur].loop];
-            size_t from = m, q, best = np;
-            double bd = HUGE_VAL, t0, t1;
-            pc[cur].used = 1;
-            chain_range(c, &t0, &t1);
-            if (pc[cur].b > pc[cur].a) {
-                append_parts(c, pc[cur].a, pc[cur].b, pc[cur].rev, &sc, &m);
-            } else if (!pc[cur].rev) {
-                append_parts(c, pc[cur].a, t1, 0, &sc, &m);
-                append_parts(c, t0, pc[cur].b, 0, &sc, &m);
-            } else {
-                append_parts(c, t0, pc[cur].b, 1, &sc, &m);
-                append_parts(c, pc[cur].a, t1, 1, &sc, &m);
-            }
-            if (from > first && m > from) {
-                /* meet the piece before at the middle of the two ends */
-                double *e = segcopy_end(&sc, from - 1, 1), *f = segcopy_end(&sc, from, 0);
-                e[0] = f[0] = 0.5 * (e[0] + f[0]);
-                e[1] = f[1] = 0.5 * (e[1] + f[1]);
-            }
-            {
-                /* the nearest start within tol, unused or the chain's own
-                 * first (a box tree of the starts: a scan of all pieces
-                 * for each was quadratic) */
-                start_query sq;
-                double qb[4];
-                sq.pc = pc;
-                sq.p = pc[cur].p1;
-                sq.first = i;
-                sq.best = np;
-                sq.bd = HUGE_VAL;
-                kerf__box_about(pc[cur].p1, tol, qb);
-                kerf__boxtree_query(ptree, qb, nearest_start_hit, &sq);
-                best = sq.best;
-                bd = sq.bd;
-                (void)q;
-            }
-            if (best == np || bd > tol) {
-                fail = 1; /* no piece goes on here: not a union this reads */
-                goto done;
-            }
-            if (best == i) break;
-            cur = best;
-        }
-        if (m == 0) {
-            fail = 1;
-            goto done;
-        }
-        {
-            double *e = segcopy_end(&sc, m - 1, 1), *f = segcopy_end(&sc, first, 0);
-            e[0] = f[0] = 0.5 * (e[0] + f[0]);
-            e[1] = f[1] = 0.5 * (e[1] + f[1]);
-        }
-        {
-            kerf_status s3 = kerf_curve_from_beziers(m, sc.v, 1, alloc, &loops[nout], NULL);
-            if (s3 != KERF_OK) {
-                fail = s3 == KERF_ERR_NOMEM ? -1 : 1;
-                goto done;
-            }
-        }
-        ++nout;
+        sb[4 * i] = sb[4 * i + 2] = U->pc[i].p0[0];
+        sb[4 * i + 1] = sb[4 * i + 3] = U->pc[i].p0[1];
     }
-    if (nout > 0) {
-        kerf_status s4 = kerf_region_from_curves(nout, (const kerf_curve *const *)loops, tol, alloc, out, NULL);
+    U->ptree = kerf__boxtree_new(sb, np, U->alloc);
+    kerf__free(U->alloc, sb);
+    return U->ptree ? 0 : -1;
+}
+
+/* Piece cur's segments appended to U->sc (after m of them). */
+static void append_piece(unioner *U, size_t cur, size_t *m)
+{
+    const upiece *p = &U->pc[cur];
+    const kerf_curve *c = U->region->loops[p->loop];
+    double t0, t1;
+    chain_range(c, &t0, &t1);
+    if (p->b > p->a) {
+        append_parts(c, p->a, p->b, p->rev, &U->sc, m);
+    } else if (!p->rev) {
+        append_parts(c, p->a, t1, 0, &U->sc, m);
+        append_parts(c, t0, p->b, 0, &U->sc, m);
+    } else {
+        append_parts(c, t0, p->b, 1, &U->sc, m);
+        append_parts(c, p->a, t1, 1, &U->sc, m);
+    }
+}
+
+/* Segment copies e's end and f's start meet at their middle. */
+static void meet_ends(unioner *U, size_t e, size_t f)
+{
+    double *pe = segcopy_end(&U->sc, e, 1), *pf = segcopy_end(&U->sc, f, 0);
+    pe[0] = pf[0] = 0.5 * (pe[0] + pf[0]);
+    pe[1] = pf[1] = 0.5 * (pe[1] + pf[1]);
+}
+
+/* The loop chained from piece i (each piece goes on with the unused one
+ * starting nearest its end) into U->loops: 0, 1 when no piece goes on
+ * somewhere (not a union this reads), -1 when out of memory. */
+static int union_chain(unioner *U, size_t i)
+{
+    size_t cur = i, m = 0, first = 0;
+    kerf_status s3;
+    for (;;) {
+        size_t from = m;
+        start_query sq;
+        double qb[4];
+        U->pc[cur].used = 1;
+        append_piece(U, cur, &m);
+        /* meet the piece before at the middle of the two ends */
+        if (from > first && m > from) meet_ends(U, from - 1, from);
+        /* the nearest start within tol, unused or the chain's own first (a
+         * box tree of the starts: a scan of all pieces for each was
+         * quadratic) */
+        sq.pc = U->pc;
+        sq.p = U->pc[cur].p1;
+        sq.first = i;
+        sq.best = U->np;
+        sq.bd = HUGE_VAL;
+        kerf__box_about(U->pc[cur].p1, U->tol, qb);
+        kerf__boxtree_query(U->ptree, qb, nearest_start_hit, &sq);
+        if (sq.best == U->np || sq.bd > U->tol) return 1;
+        if (sq.best == i) break;
+        cur = sq.best;
+    }
+    if (m == 0) return 1;
+    meet_ends(U, m - 1, first);
+    s3 = kerf_curve_from_beziers(m, U->sc.v, 1, U->alloc, &U->loops[U->nout], NULL);
+    if (s3 != KERF_OK) return s3 == KERF_ERR_NOMEM ? -1 : 1;
+    ++U->nout;
+    return 0;
+}
+
+/* Room for the union's loops and segment copies; nonzero when out of
+ * memory. */
+static int union_room(unioner *U)
+{
+    size_t i, total = 0;
+    for (i = 0; i < U->nl; ++i) total += kerf_curve_segment_count(U->region->loops[i]) + 2 * U->cuts[i].n;
+    U->loops = (kerf_curve **)kerf__alloc(U->alloc, (U->nl + U->np + 1) * sizeof *U->loops);
+    return !U->loops || segcopy_new(&U->sc, total, U->alloc) ? -1 : 0;
+}
+
+/* The loops of `region` checked closed, their boxes and scale, the winding
+ * index: 0, 1 when a loop is open (closed input only), -1 when out of
+ * memory. */
+static int union_start(unioner *U)
+{
+    size_t i, nl = U->nl;
+    double scale = 0.0, eps;
+    for (i = 0; i < nl; ++i) {
+        if (!kerf_curve_is_closed(U->region->loops[i])) return 1;
+        loop_box(U->region->loops[i], U->boxes + 4 * i);
+        scale = fmax(scale, box_diag(U->boxes + 4 * i));
+    }
+    /* (a loop within itol of a point passes through it: the crossings and
+     * shared stretches were found to itol, and two shapes' shared edge may
+     * be 1e-8 apart where their transforms rounded differently) */
+    eps = fmax(1e-9 * scale, U->itol);
+    return wind_index_build(&U->wx, U->region, eps, U->alloc) != 0 ? -1 : 0;
+}
+
+/* The pieces of the union cut, classified and chained into U->loops, the
+ * region of them into *out: as input_union. */
+static int union_build(unioner *U, kerf_region **out)
+{
+    size_t i, k;
+    int fail, any = U->fs != NULL;
+    if ((fail = union_start(U)) != 0) return fail > 0 ? 0 : -1;
+    if (union_cuts(U)) return -1;
+    merge_cuts(U);
+    if (union_roles(U) || union_pieces(U)) return -1;
+    for (k = 0; k < U->nl; ++k) any |= U->cuts[k].n > 0;
+    if (!any) return 0;
+    if (union_room(U) || union_whole_loops(U) || start_tree(U)) return -1;
+    for (i = 0; i < U->np; ++i)
+        if (!U->pc[i].used && (fail = union_chain(U, i)) != 0) return fail;
+    if (U->nout > 0) {
+        kerf_status s4 =
+            kerf_region_from_curves(U->nout, (const kerf_curve *const *)U->loops, U->tol, U->alloc, out, NULL);
         if (s4 != KERF_OK) {
             *out = NULL;
-            fail = s4 == KERF_ERR_NOMEM ? -1 : 1;
+            return s4 == KERF_ERR_NOMEM ? -1 : 1;
         }
-    } else if (fs) {
-        *out = region_new(alloc, 1); /* nothing filled: no loop */
-        if (!*out) fail = -1;
+    } else if (U->fs) {
+        *out = region_new(U->alloc, 1); /* nothing filled: no loop */
+        if (!*out) return -1;
     }
-done:
-    if (loops)
-        for (i = 0; i < nout; ++i) kerf_curve_free(loops[i]);
-    kerf__free(alloc, loops);
-    segcopy_free(&sc, alloc);
-    if (cuts)
-        for (i = 0; i < nl; ++i) kerf__free(alloc, cuts[i].t);
-    kerf__free(alloc, cuts);
-    kerf__free(alloc, boxes);
-    kerf__free(alloc, role);
-    kerf__free(alloc, wind);
-    wind_index_free(&wx, alloc);
-    kerf__boxtree_free(ltree);
-    kerf__boxtree_free(ptree);
-    kerf__free(alloc, lhits);
-    kerf__free(alloc, pc);
-    kerf__free(alloc, pairs);
+    return 0;
+}
+
+/* The union of the closed loops of `region` where they cross (*out NULL
+ * when none cross or the pieces do not chain), or (fs not NULL) the
+ * boundary of the set they fill by the rules of fs (*out NULL when the
+ * pieces do not chain; a region of no loops when nothing is filled).
+ * Returns nonzero when out of memory. */
+static int input_union(const kerf_region *region, double tol, const fillset *fs, const kerf_allocator *alloc,
+                       kerf_region **out)
+{
+    size_t nl = region->count, i, n1 = nl ? nl : 1;
+    int fail = 0;
+    unioner U;
+    memset(&U, 0, sizeof U);
+    U.region = region;
+    U.fs = fs;
+    U.alloc = alloc;
+    U.tol = tol;
+    U.itol = tol / KERF_TRIM_ISECT;
+    U.nl = nl;
+    *out = NULL;
+    U.cuts = (cutlist *)kerf__alloc(alloc, n1 * sizeof *U.cuts);
+    U.boxes = (double *)kerf__alloc(alloc, 5 * n1 * sizeof(double));
+    U.area = U.boxes ? U.boxes + 4 * nl : NULL;
+    U.role = (int *)kerf__alloc(alloc, n1 * sizeof(int));
+    U.wind = (int *)kerf__alloc(alloc, 2 * n1 * sizeof(int));
+    U.windr = U.wind ? U.wind + n1 : NULL;
+    if (U.cuts) memset(U.cuts, 0, n1 * sizeof *U.cuts); /* (before any failure: the clean-up frees them) */
+    if (!U.cuts || !U.boxes || !U.role || !U.wind) {
+        fail = -1;
+    } else {
+        memset(U.wind, 0, 2 * n1 * sizeof(int)); /* (windings_at keeps them 0 but where it writes) */
+        fail = union_build(&U, out);
+    }
+    if (fail) *out = NULL;
+    if (U.loops)
+        for (i = 0; i < U.nout; ++i) kerf_curve_free(U.loops[i]);
+    kerf__free(alloc, U.loops);
+    segcopy_free(&U.sc, alloc);
+    if (U.cuts)
+        for (i = 0; i < nl; ++i) kerf__free(alloc, U.cuts[i].t);
+    kerf__free(alloc, U.cuts);
+    kerf__free(alloc, U.boxes);
+    kerf__free(alloc, U.role);
+    kerf__free(alloc, U.wind);
+    wind_index_free(&U.wx, alloc);
+    kerf__boxtree_free(U.ltree);
+    kerf__boxtree_free(U.ptree);
+    kerf__free(alloc, U.lhits);
+    kerf__free(alloc, U.pc);
+    kerf__free(alloc, U.pairs);
     return fail < 0 ? -1 : 0;
 }
 
@@ -4247,30 +4490,45 @@ static void first_crossing(size_t **la, size_t **lb, double **at, size_t a, size
     *at = NULL;
 }
 
-static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc, size_t *la, size_t *lb,
-                       double *at, xinglist *all)
-{
-    enum { CAP = 64 };
-    kerf_intersection x[CAP];
-    size_t n = 0, i, k, a, b;
-    double jt = KERF_TRIM_JOIN * itol, scale = 0.0;
-    xseg *xs, *raw;
-    xkey *keys;
+/* The search of loops_cross, its state. */
+#define KERF_XING_CAP 64
+typedef struct {
+    const kerf_region *region;
+    double itol, jt, scale;
+    const kerf_allocator *alloc;
+    xseg *xs; /* the closed loops' segments, by smallest x */
+    size_t n;
     kerf__isect_work *iw;
-    kerf__boxtree *tree = NULL;
-    size_t c, nn = 0, *near = NULL;
-    int found = 0, fail = 0;
+    kerf__boxtree *tree;
+    size_t *near;
+    kerf_intersection x[KERF_XING_CAP];
+    size_t *la, *lb; /* the first crossing's outputs (NULL once given) */
+    double *at;
+    xinglist *all;
+    int found, fail;
+} xsearch;
+
+/* Whether the sweep goes on: no failure, and no crossing yet or all of
+ * them wanted. */
+static int go_on(const xsearch *X) { return !X->fail && (!X->found || X->all); }
+
+/* The closed loops' segments into X->xs sorted by smallest x, each with its
+ * box, place and control polygon's turn (HUGE_VAL: it fails Lasser's
+ * test); X->scale their largest extent.  Nonzero when out of memory. */
+static int xsegs_sorted(xsearch *X)
+{
+    const kerf_region *region = X->region;
+    size_t i, k, n = 0;
+    xseg *raw;
+    xkey *keys;
     for (i = 0; i < region->count; ++i)
         if (kerf_curve_is_closed(region->loops[i])) n += kerf_curve_segment_count(region->loops[i]);
-    xs = (xseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof *xs);
-    raw = (xseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof *raw);
-    keys = (xkey *)kerf__alloc(alloc, (n ? n : 1) * sizeof *keys);
-    iw = kerf__isect_work_new(alloc);
-    if (!xs || !raw || !keys || !iw) {
-        kerf__free(alloc, xs);
-        kerf__free(alloc, raw);
-        kerf__free(alloc, keys);
-        kerf__isect_work_free(iw);
+    X->xs = (xseg *)kerf__alloc(X->alloc, (n ? n : 1) * sizeof *X->xs);
+    raw = (xseg *)kerf__alloc(X->alloc, (n ? n : 1) * sizeof *raw);
+    keys = (xkey *)kerf__alloc(X->alloc, (n ? n : 1) * sizeof *keys);
+    if (!X->xs || !raw || !keys) {
+        kerf__free(X->alloc, raw);
+        kerf__free(X->alloc, keys);
         return -1;
     }
     for (i = 0, n = 0; i < region->count; ++i)
@@ -4280,154 +4538,205 @@ static int loops_cross(const kerf_region *region, double itol, const kerf_alloca
             kerf_bezier_bbox_hull(&e->s, e->box, e->box + 2, NULL);
             e->loop = i;
             e->k = k;
-            scale = fmax(scale, fmax(e->box[2] - e->box[0], e->box[3] - e->box[1]));
+            X->scale = fmax(X->scale, fmax(e->box[2] - e->box[0], e->box[3] - e->box[1]));
             keys[n].x = e->box[0];
             keys[n].i = n;
         }
     qsort(keys, n, sizeof *keys, cmp_xkey);
-    for (k = 0; k < n; ++k) xs[k] = raw[keys[k].i];
-    kerf__free(alloc, raw);
-    kerf__free(alloc, keys);
-    for (a = 0; a < n; ++a) {
+    for (k = 0; k < n; ++k) X->xs[k] = raw[keys[k].i];
+    kerf__free(X->alloc, raw);
+    kerf__free(X->alloc, keys);
+    for (k = 0; k < n; ++k) {
         int simple = 1;
-        kerf_bezier_lasser(&xs[a].s, &xs[a].turn, &simple, NULL);
-        if (!simple) xs[a].turn = HUGE_VAL;
+        kerf_bezier_lasser(&X->xs[k].s, &X->xs[k].turn, &simple, NULL);
+        if (!simple) X->xs[k].turn = HUGE_VAL;
     }
-    {
-        /* pairs of segments whose boxes meet, from a box tree (a sweep over
-         * x compared every pair sharing an x-range: a column of stars) */
-        double *boxes = (double *)kerf__alloc(alloc, (n ? n : 1) * 4 * sizeof(double));
-        near = (size_t *)kerf__alloc(alloc, (n ? n : 1) * sizeof(size_t));
-        if (boxes && near) {
-            for (k = 0; k < n; ++k) memcpy(boxes + 4 * k, xs[k].box, 4 * sizeof(double));
-            tree = kerf__boxtree_new(boxes, n, alloc);
-        }
-        kerf__free(alloc, boxes);
-        if (!tree) fail = 1;
+    X->n = n;
+    return 0;
+}
+
+/* Pairs of segments whose boxes meet, from a box tree (a sweep over x
+ * compared every pair sharing an x-range: a column of stars).  Nonzero
+ * when out of memory. */
+static int xseg_tree(xsearch *X)
+{
+    size_t k, n = X->n;
+    double *boxes = (double *)kerf__alloc(X->alloc, (n ? n : 1) * 4 * sizeof(double));
+    X->near = (size_t *)kerf__alloc(X->alloc, (n ? n : 1) * sizeof(size_t));
+    if (boxes && X->near) {
+        for (k = 0; k < n; ++k) memcpy(boxes + 4 * k, X->xs[k].box, 4 * sizeof(double));
+        X->tree = kerf__boxtree_new(boxes, n, X->alloc);
     }
-#define KERF_XING_GO_ON (!fail && (!found || all))
-    for (a = 0; a < n && KERF_XING_GO_ON; ++a) {
-        const xseg *A = &xs[a];
-        if (A->turn == HUGE_VAL) {
-            kerf_curve *one = NULL;
-            size_t cnt = 0;
-            if (kerf_curve_from_beziers(1, &A->s, 0, alloc, &one, NULL) != KERF_OK) {
-                fail = 1;
-                break;
-            }
-            {
-                double u0 = 0, u1 = 1;
-                kerf_bezier view;
-                kerf_status s1 = kerf_curve_self_intersect(one, itol, alloc, x, CAP, &cnt, NULL);
-                kerf_curve_segment(one, 0, &view, &u0, &u1, NULL);
-                if (s1 == KERF_ERR_NOMEM) fail = 1;
-                if (s1 == KERF_OK)
-                    for (k = 0; k < cnt && k < CAP && KERF_XING_GO_ON; ++k)
-                        if (!x[k].tangential) {
-                            found = 1;
-                            first_crossing(&la, &lb, &at, A->loop, A->loop, x[k].point);
-                            if (all && xing_push(alloc, all, A->loop, A->t0 + (x[k].s - u0) / (u1 - u0) * (A->t1 - A->t0),
-                                                 A->loop, A->t0 + (x[k].t - u0) / (u1 - u0) * (A->t1 - A->t0)))
-                                fail = 1;
-                        }
-            }
-            kerf_curve_free(one);
-        }
-        {
-            /* (boxes apart by up to itol: segments within itol meet) */
-            double q[4];
-            kerf__box_grown(A->box, itol, q);
-            nn = kerf__boxtree_after(tree, q, a, near);
-        }
-        for (c = 0; c < nn && KERF_XING_GO_ON; ++c) {
-            const xseg *B = &xs[b = near[c]];
-            const double *a0 = A->s.points, *a1 = A->s.points + 2 * A->s.degree, *b0 = B->s.points,
-                         *b1 = B->s.points + 2 * B->s.degree;
-            int joint = 0;
-            size_t got;
-            if (A->loop == B->loop) {
-                /* (consecutive segments only: a loop may pass through a
-                 * vertex twice) */
-                size_t nk = kerf_curve_segment_count(region->loops[A->loop]);
-                if ((A->k + 1) % nk == B->k && hypot(a1[0] - b0[0], a1[1] - b0[1]) <= jt) joint |= 1;
-                if ((B->k + 1) % nk == A->k && hypot(a0[0] - b1[0], a0[1] - b1[1]) <= jt) joint |= 2;
-                if (joint == 1 || joint == 2) {
-                    /* the legs at the joint: of the one that ends there, of the one that starts */
-                    const kerf_bezier *E = joint == 1 ? &A->s : &B->s, *S = joint == 1 ? &B->s : &A->s;
-                    const double *e1 = E->points + 2 * E->degree, *e0 = e1 - 2, *s0 = S->points, *s1 = s0 + 2;
-                    double u[2] = { e1[0] - e0[0], e1[1] - e0[1] }, v[2] = { s1[0] - s0[0], s1[1] - s0[1] };
-                    double turn = fabs(atan2(u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1]));
-                    if ((u[0] != 0 || u[1] != 0) && (v[0] != 0 || v[1] != 0) &&
-                        A->turn + B->turn + turn < 0.99 * KERF_PI)
-                        continue; /* (a leg of length 0 has no direction: intersected) */
-                }
-            }
-            got = kerf__intersect_pair(&A->s, &B->s, itol, joint, scale, iw, x, CAP);
-            if (got == (size_t)-1) {
-                /* overlapping stretches of two loops: their offsets along
-                 * it lie inside the set they fill (shapes drawn abutting, a
-                 * slot on the border), so the region is offset as their
-                 * union, as for a crossing; collecting, each is cut at its
-                 * ends and where the other ends on it, so that the shared
-                 * stretch is a piece of both (input_union) */
-                int k2, e2;
-                if (!found) {
-                    /* (one loop too: a mesh's edges chained into one walk
-                     * run back along themselves) */
-                    found = 1;
-                    first_crossing(&la, &lb, &at, A->loop, B->loop, a0);
-                }
-                for (k2 = 0; k2 < 2 && all && !fail; ++k2) {
-                    const xseg *on = k2 ? B : A, *other = k2 ? A : B;
-                    double u[2];
-                    int nu = ends_on(&on->s, &other->s, jt, u);
-                    if (xing_push(alloc, all, on->loop, on->t0, on->loop, on->t0) ||
-                        xing_push(alloc, all, on->loop, on->t1, on->loop, on->t1))
-                        fail = 1;
-                    for (e2 = 0; e2 < nu && !fail; ++e2) {
-                        double t = on->t0 + u[e2] * (on->t1 - on->t0);
-                        if (xing_push(alloc, all, on->loop, t, on->loop, t)) fail = 1;
-                    }
-                }
-                continue;
-            }
-            for (k = 0; k < got && k < CAP && KERF_XING_GO_ON; ++k) {
-                const double *p = x[k].point;
-                int ea = hypot(p[0] - a0[0], p[1] - a0[1]) <= jt ? 0 : hypot(p[0] - a1[0], p[1] - a1[1]) <= jt ? 1 : -1;
-                int eb = hypot(p[0] - b0[0], p[1] - b0[1]) <= jt ? 0 : hypot(p[0] - b1[0], p[1] - b1[1]) <= jt ? 1 : -1;
-                int here = 0;
-                if (x[k].tangential) continue;
-                if (ea < 0 && eb < 0) {
-                    here = 1;
-                } else if (ea < 0 || eb < 0) {
-                    /* a corner on the other's inside: loops may touch there,
-                     * or cross through the corner */
-                    const xseg *v = ea >= 0 ? A : B, *o = ea >= 0 ? B : A;
-                    here = vertex_crosses(region, v->loop, v->k, ea >= 0 ? ea : eb, &o->s, p);
-                } else {
-                    /* end point on end point: a joint (the same vertex of
-                     * one loop), or corners touching or crossing */
-                    size_t na = kerf_curve_segment_count(region->loops[A->loop]);
-                    size_t nb = kerf_curve_segment_count(region->loops[B->loop]);
-                    size_t va = (A->k + (size_t)ea) % na, vb = (B->k + (size_t)eb) % nb;
-                    if (A->loop != B->loop || va != vb) here = corners_cross(region, A->loop, va, B->loop, vb, p);
-                }
-                if (!here) continue;
-                found = 1;
-                first_crossing(&la, &lb, &at, A->loop, B->loop, p);
-                /* (at a vertex its exact parameter) */
-                if (all && xing_push(alloc, all, A->loop, ea < 0 ? A->t0 + x[k].s * (A->t1 - A->t0) : ea ? A->t1 : A->t0,
-                                     B->loop, eb < 0 ? B->t0 + x[k].t * (B->t1 - B->t0) : eb ? B->t1 : B->t0))
-                    fail = 1;
-            }
+    kerf__free(X->alloc, boxes);
+    return X->tree ? 0 : -1;
+}
+
+/* A crossing of loops la (at ta) and lb (at tb) found at p. */
+static void xing_found(xsearch *X, size_t la, double ta, size_t lb, double tb, const double *p)
+{
+    X->found = 1;
+    first_crossing(&X->la, &X->lb, &X->at, la, lb, p);
+    if (X->all && xing_push(X->alloc, X->all, la, ta, lb, tb)) X->fail = 1;
+}
+
+/* The crossings of segment A (failing Lasser's test) with itself. */
+static void self_crossings(xsearch *X, const xseg *A)
+{
+    kerf_curve *one = NULL;
+    size_t cnt = 0, k;
+    double u0 = 0, u1 = 1;
+    kerf_bezier view;
+    kerf_status s1;
+    if (kerf_curve_from_beziers(1, &A->s, 0, X->alloc, &one, NULL) != KERF_OK) {
+        X->fail = 1;
+        return;
+    }
+    s1 = kerf_curve_self_intersect(one, X->itol, X->alloc, X->x, KERF_XING_CAP, &cnt, NULL);
+    kerf_curve_segment(one, 0, &view, &u0, &u1, NULL);
+    if (s1 == KERF_ERR_NOMEM) X->fail = 1;
+    if (s1 == KERF_OK)
+        for (k = 0; k < cnt && k < KERF_XING_CAP && go_on(X); ++k)
+            if (!X->x[k].tangential)
+                xing_found(X, A->loop, A->t0 + (X->x[k].s - u0) / (u1 - u0) * (A->t1 - A->t0), A->loop,
+                           A->t0 + (X->x[k].t - u0) / (u1 - u0) * (A->t1 - A->t0), X->x[k].point);
+    kerf_curve_free(one);
+}
+
+/* The joint flags of A and B, segments of one loop (consecutive segments
+ * only: a loop may pass through a vertex twice) into *joint; nonzero when
+ * they cannot meet but there: two segments meeting at a joint whose
+ * control polygons and the angle between them turn by less than pi in all
+ * (a loop of a curve turns by more than pi, and a Bezier curve turns by no
+ * more than its control polygon; a leg of length 0 has no direction). */
+static int joint_only(const xsearch *X, const xseg *A, const xseg *B, int *joint)
+{
+    const double *a0 = A->s.points, *a1 = A->s.points + 2 * A->s.degree, *b0 = B->s.points,
+                 *b1 = B->s.points + 2 * B->s.degree;
+    size_t nk = kerf_curve_segment_count(X->region->loops[A->loop]);
+    if ((A->k + 1) % nk == B->k && hypot(a1[0] - b0[0], a1[1] - b0[1]) <= X->jt) *joint |= 1;
+    if ((B->k + 1) % nk == A->k && hypot(a0[0] - b1[0], a0[1] - b1[1]) <= X->jt) *joint |= 2;
+    if (*joint == 1 || *joint == 2) {
+        /* the legs at the joint: of the one that ends there, of the one that starts */
+        const kerf_bezier *E = *joint == 1 ? &A->s : &B->s, *S = *joint == 1 ? &B->s : &A->s;
+        const double *e1 = E->points + 2 * E->degree, *e0 = e1 - 2, *s0 = S->points, *s1 = s0 + 2;
+        double u[2] = { e1[0] - e0[0], e1[1] - e0[1] }, v[2] = { s1[0] - s0[0], s1[1] - s0[1] };
+        double turn = fabs(atan2(u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1]));
+        return (u[0] != 0 || u[1] != 0) && (v[0] != 0 || v[1] != 0) && A->turn + B->turn + turn < 0.99 * KERF_PI;
+    }
+    return 0;
+}
+
+/* Overlapping stretches of two loops: their offsets along it lie inside
+ * the set they fill (shapes drawn abutting, a slot on the border), so the
+ * region is offset as their union, as for a crossing; collecting, each is
+ * cut at its ends and where the other ends on it, so that the shared
+ * stretch is a piece of both (input_union). */
+static void overlap_cuts(xsearch *X, const xseg *A, const xseg *B)
+{
+    int k2, e2;
+    if (!X->found) {
+        /* (one loop too: a mesh's edges chained into one walk run back
+         * along themselves) */
+        X->found = 1;
+        first_crossing(&X->la, &X->lb, &X->at, A->loop, B->loop, A->s.points);
+    }
+    for (k2 = 0; k2 < 2 && X->all && !X->fail; ++k2) {
+        const xseg *on = k2 ? B : A, *other = k2 ? A : B;
+        double u[2];
+        int nu = ends_on(&on->s, &other->s, X->jt, u);
+        if (xing_push(X->alloc, X->all, on->loop, on->t0, on->loop, on->t0) ||
+            xing_push(X->alloc, X->all, on->loop, on->t1, on->loop, on->t1))
+            X->fail = 1;
+        for (e2 = 0; e2 < nu && !X->fail; ++e2) {
+            double t = on->t0 + u[e2] * (on->t1 - on->t0);
+            if (xing_push(X->alloc, X->all, on->loop, t, on->loop, t)) X->fail = 1;
         }
     }
-#undef KERF_XING_GO_ON
-    kerf__free(alloc, xs);
-    kerf__free(alloc, near);
-    kerf__boxtree_free(tree);
-    kerf__isect_work_free(iw);
-    return fail ? -1 : found;
+}
+
+/* Which end of s (0, 1) p lies within jt of, or -1. */
+static int end_at(const kerf_bezier *s, const double *p, double jt)
+{
+    const double *e0 = s->points, *e1 = s->points + 2 * s->degree;
+    return hypot(p[0] - e0[0], p[1] - e0[1]) <= jt ? 0 : hypot(p[0] - e1[0], p[1] - e1[1]) <= jt ? 1 : -1;
+}
+
+/* Whether hit k of A and B is a crossing: inside both; a corner on the
+ * other's inside where the loop goes through (vertex_crosses), not only
+ * touches; corners on corners crossing (corners_cross), not a joint (the
+ * same vertex of one loop). */
+static int hit_crosses(const xsearch *X, const xseg *A, const xseg *B, const double *p, int ea, int eb)
+{
+    const kerf_region *region = X->region;
+    if (ea < 0 && eb < 0) return 1;
+    if (ea < 0 || eb < 0) {
+        const xseg *v = ea >= 0 ? A : B, *o = ea >= 0 ? B : A;
+        return vertex_crosses(region, v->loop, v->k, ea >= 0 ? ea : eb, &o->s, p);
+    } else {
+        size_t na = kerf_curve_segment_count(region->loops[A->loop]);
+        size_t nb = kerf_curve_segment_count(region->loops[B->loop]);
+        size_t va = (A->k + (size_t)ea) % na, vb = (B->k + (size_t)eb) % nb;
+        return (A->loop != B->loop || va != vb) && corners_cross(region, A->loop, va, B->loop, vb, p);
+    }
+}
+
+/* The crossings of segments A and B (boxes within itol). */
+static void pair_crossings(xsearch *X, const xseg *A, const xseg *B)
+{
+    int joint = 0;
+    size_t got, k;
+    if (A->loop == B->loop && joint_only(X, A, B, &joint)) return;
+    got = kerf__intersect_pair(&A->s, &B->s, X->itol, joint, X->scale, X->iw, X->x, KERF_XING_CAP);
+    if (got == (size_t)-1) {
+        overlap_cuts(X, A, B);
+        return;
+    }
+    for (k = 0; k < got && k < KERF_XING_CAP && go_on(X); ++k) {
+        const double *p = X->x[k].point;
+        int ea = end_at(&A->s, p, X->jt), eb = end_at(&B->s, p, X->jt);
+        if (X->x[k].tangential || !hit_crosses(X, A, B, p, ea, eb)) continue;
+        /* (at a vertex its exact parameter) */
+        xing_found(X, A->loop, ea < 0 ? A->t0 + X->x[k].s * (A->t1 - A->t0) : ea ? A->t1 : A->t0, B->loop,
+                   eb < 0 ? B->t0 + X->x[k].t * (B->t1 - B->t0) : eb ? B->t1 : B->t0, p);
+    }
+}
+
+static int loops_cross(const kerf_region *region, double itol, const kerf_allocator *alloc, size_t *la, size_t *lb,
+                       double *at, xinglist *all)
+{
+    xsearch X;
+    size_t a, c;
+    memset(&X, 0, sizeof X);
+    X.region = region;
+    X.itol = itol;
+    X.jt = KERF_TRIM_JOIN * itol;
+    X.alloc = alloc;
+    X.la = la;
+    X.lb = lb;
+    X.at = at;
+    X.all = all;
+    X.iw = kerf__isect_work_new(alloc);
+    if (!X.iw || xsegs_sorted(&X)) {
+        kerf__free(alloc, X.xs);
+        kerf__isect_work_free(X.iw);
+        return -1;
+    }
+    if (xseg_tree(&X)) X.fail = 1;
+    for (a = 0; a < X.n && go_on(&X); ++a) {
+        const xseg *A = &X.xs[a];
+        double q[4];
+        size_t nn;
+        if (A->turn == HUGE_VAL) self_crossings(&X, A);
+        /* (boxes apart by up to itol: segments within itol meet) */
+        kerf__box_grown(A->box, itol, q);
+        nn = kerf__boxtree_after(X.tree, q, a, X.near);
+        for (c = 0; c < nn && go_on(&X); ++c) pair_crossings(&X, A, &X.xs[X.near[c]]);
+    }
+    kerf__free(alloc, X.xs);
+    kerf__free(alloc, X.near);
+    kerf__boxtree_free(X.tree);
+    kerf__isect_work_free(X.iw);
+    return X.fail ? -1 : X.found;
 }
 
 kerf_status kerf_region_from_fills(size_t count, const kerf_curve *const *curves, const kerf_fill *fills,
@@ -4944,26 +5253,34 @@ static void drop_wrong_side(kerf_region *r, closed_index *region, double d)
     }
 }
 
-static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
-                                 const kerf_trim_options *options, const kerf_allocator *alloc,
-                                 kerf_region **out, double *sharpest, kerf_report *report)
-{
-    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+/* One trimmed offset (region_offset), handed from stage to stage: the raw
+ * pieces (step 2), their cuts (step 3), the kept sub-pieces (step 4) and
+ * the indexes the classification asks. */
+typedef struct {
+    const kerf_region *region;
+    double d, tol, rawf;
+    double itol;  /* tol / KERF_TRIM_ISECT: the intersections' tolerance */
+    double scale; /* the raw pieces' extent, for the intersection solver */
+    kerf_trim_options o;
+    const kerf_allocator *alloc;
+    kerf_report *report;
+    double *sharpest; /* the sharpest corner trimming cut (offset_passes) */
+    int missed;       /* a raw offset missed its tolerance */
+    int sided;        /* pieces are tested for the side of the input they lie on */
     plist raw, kept;
     jlist shapes;
-    ulist *cuts = NULL, *fcuts = NULL; /* all cuts of each raw piece; those by cutters */
-    kerf_intersection *isect = NULL;
-    kerf__isect_work *iwork = NULL;
-    size_t i, j, k, open_left = 0;
-    int missed = 0, sided = 0;
-    kerf_status st = KERF_OK;
-    kerf_region *r = NULL;
-    double itol = tol / KERF_TRIM_ISECT, scale = 0.0, sbox[4] = { 0, 0, 0, 0 };
+    ulist *cuts, *fcuts; /* all cuts of each raw piece; those by cutters */
+    kerf_intersection *isect;
+    kerf__isect_work *iwork;
     input_index index;
     closed_index closed;
-    KERF_BEGIN(report);
-    KERF_TRY(kerf__check_ptr(out, 6, "out", report));
-    *out = NULL;
+} trim_job;
+
+/* The arguments of region_offset checked, the options (any version) into
+ * *o. */
+static kerf_status trim_args(const kerf_region *region, double d, double tol, const kerf_trim_options *options,
+                             kerf_trim_options *o, kerf_report *report)
+{
     KERF_TRY(kerf__check_ptr(region, 1, "region", report));
     KERF_TRY(kerf__check_length(d, 2, "d", report));
     if (!(tol > 0) || !kerf__finite(tol)) return kerf__fail(report, KERF_ERR_INVALID, 3, -1, "tol must be positive");
@@ -4976,492 +5293,549 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
             options->method < 0 || options->method >= KERF_OFFSET_METHOD_COUNT || options->method == KERF_OFFSET_EXACT)
             return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "invalid trim options (join, miter_limit >= 1, method)");
         /* version 1 callers' struct ends before fillet: copy only what they have */
-        memcpy(&o, options, options->version == 1u ? offsetof(kerf_trim_options, fillet) : sizeof o);
-        o.version = KERF_TRIM_OPTIONS_VERSION;
-        if (!(o.fillet >= 0.0) || !kerf__finite(o.fillet))
-            return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "fillet radius %g must be >= 0 and finite", o.fillet);
+        memcpy(o, options, options->version == 1u ? offsetof(kerf_trim_options, fillet) : sizeof *o);
+        o->version = KERF_TRIM_OPTIONS_VERSION;
+        if (!(o->fillet >= 0.0) || !kerf__finite(o->fillet))
+            return kerf__fail(report, KERF_ERR_INVALID, 4, -1, "fillet radius %g must be >= 0 and finite", o->fillet);
     }
+    return KERF_OK;
+}
+
+/* The offset at d = 0: the loops copied into r. */
+static kerf_status offset_zero(const kerf_region *region, const kerf_allocator *alloc, kerf_region *r,
+                               kerf_report *report)
+{
+    size_t i;
+    r->loops = (kerf_curve **)kerf__alloc(alloc, region->count * sizeof(kerf_curve *));
+    if (!r->loops) return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+    for (i = 0; i < region->count; ++i) {
+        if (copy_curve(region->loops[i], 0, alloc, &r->loops[i]) != KERF_OK) {
+            r->count = i;
+            return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+        }
+        r->count = i + 1;
+    }
+    return kerf__done(report, KERF_OK);
+}
+
+/* Whether the pieces are tested for their side: every point of a region's
+ * offset lies on the side of d, |d| from the input, tested where that
+ * margin exceeds the tolerance, for closed input and for outlines grown
+ * with it. */
+static int trim_sided(const kerf_region *region, const kerf_trim_options *o, double d, double tol)
+{
+    int has_open = 0, has_closed = 0;
+    size_t i;
+    for (i = 0; i < region->count; ++i) {
+        if (kerf_curve_is_closed(region->loops[i]))
+            has_closed = 1;
+        else
+            has_open = 1;
+    }
+    return (!has_open || (o->outline && d > 0.0)) && has_closed && fabs(d) > KERF_TRIM_SIDE * tol;
+}
+
+static void job_free(trim_job *J)
+{
+    size_t i;
+    const kerf_allocator *alloc = J->alloc;
+    if (J->cuts)
+        for (i = 0; i < J->raw.count; ++i) kerf__free(alloc, J->cuts[i].u);
+    kerf__free(alloc, J->cuts);
+    if (J->fcuts)
+        for (i = 0; i < J->raw.count; ++i) kerf__free(alloc, J->fcuts[i].u);
+    kerf__free(alloc, J->fcuts);
+    kerf__free(alloc, J->isect);
+    kerf__isect_work_free(J->iwork);
+    plist_free(&J->raw);
+    plist_free(&J->kept);
+    kerf__free(alloc, J->shapes.s);
+    kerf__boxtree_free(J->shapes.tree);
+    kerf__free(alloc, J->index.s);
+    kerf__boxtree_free(J->index.tree);
+    closed_index_free(&J->closed, alloc);
+}
+
+static kerf_status loop_failed(trim_job *J, size_t i, kerf_status st)
+{
+    size_t name = loop_name(J->region, i);
+    return kerf__fail(J->report, st, 1, (long long)name, "offsetting loop %zu failed: %s", name, kerf_status_str(st));
+}
+
+/* The cap at the chain end E with unit tangent T out of the chain, from
+ * the side d's |d| points P to the other side's Q. */
+static int outline_cap(trim_job *J, const double *E, const double *T, const kerf_bezier *s, unsigned end)
+{
+    double R = fabs(J->d), P[2], Q[2];
+    P[0] = E[0] + R * T[1];
+    P[1] = E[1] - R * T[0];
+    Q[0] = E[0] - R * T[1];
+    Q[1] = E[1] + R * T[0];
+    return add_cap(&J->raw, &J->shapes, E, P, Q, T, R, J->o.cap, s, end);
+}
+
+/* Step 5, the outline of open chain i: one side, the end cap, the other
+ * side (the reversed chain offset to its right), the start cap. */
+static kerf_status raw_outline(trim_job *J, size_t i)
+{
+    const kerf_curve *loop = J->region->loops[i];
+    kerf_curve *rev = NULL;
+    double R = fabs(J->d), E0[2], E1[2], T0[2], T1[2];
+    kerf_bezier s0, s1;
+    kerf_status st = raw_loop(loop, loop, 0, R, J->tol, J->rawf, &J->o, J->alloc, &J->raw, &J->shapes, &J->missed);
+    if (st >= 0) st = copy_curve(loop, 1, J->alloc, &rev);
+    if (st < 0) {
+        kerf_curve_free(rev);
+        return loop_failed(J, i, st);
+    }
+    kerf_curve_segment(loop, 0, &s0, NULL, NULL, NULL);
+    kerf_curve_segment(loop, kerf_curve_segment_count(loop) - 1, &s1, NULL, NULL, NULL);
+    kerf__eval_point(&s0, 0.0, E0);
+    kerf__eval_point(&s1, 1.0, E1);
+    unit_tangent(&s0, 0.0, T0);
+    unit_tangent(&s1, 1.0, T1);
+    T0[0] = -T0[0];
+    T0[1] = -T0[1];
+    /* end cap: from this side's last point to the other side's first */
+    if (outline_cap(J, E1, T1, &s1, 2u)) {
+        kerf_curve_free(rev);
+        return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+    }
+    st = raw_loop(rev, loop, 1, R, J->tol, J->rawf, &J->o, J->alloc, &J->raw, &J->shapes, &J->missed);
+    kerf_curve_free(rev);
+    if (st < 0) return loop_failed(J, i, st);
+    /* start cap: T0 points out of the chain at its start */
+    if (outline_cap(J, E0, T0, &s0, 1u)) return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+    return KERF_OK;
+}
+
+/* An open chain offset on one side (no caps): the boundary of the points
+ * within |d| of the chain is its offset on both sides and the circles of
+ * radius |d| about its ends, and a raw piece is nearer than |d| to the
+ * chain exactly past where it crosses one of them.  Crossings with this
+ * side's raw offset are found anyway; the other side's (round joins: the
+ * exact boundary) and the end circles are added as cutters, which cut the
+ * raw pieces like any crossing but are not part of the result (a chain
+ * touching itself, a raw piece running into the end circle). */
+static kerf_status raw_cutters(trim_job *J)
+{
+    size_t i, first = J->raw.count;
+    kerf_trim_options co = J->o;
+    int cmissed = 0;
+    double R = fabs(J->d);
+    co.join = KERF_JOIN_ROUND;
+    for (i = 0; i < J->region->count && !J->o.outline; ++i) {
+        const kerf_curve *loop = J->region->loops[i];
+        kerf_status st;
+        int e;
+        if (kerf_curve_is_closed(loop)) continue;
+        st = raw_loop(loop, loop, 0, -J->d, J->tol, J->rawf, &co, J->alloc, &J->raw, NULL, &cmissed);
+        if (st < 0) return loop_failed(J, i, st);
+        for (e = 0; e < 2; ++e) {
+            double E[2], P[2], M[2];
+            chain_end(loop, e, E);
+            P[0] = E[0] + R;
+            M[0] = E[0] - R;
+            P[1] = M[1] = E[1];
+            if (push_arc(&J->raw, E, R, 0.0, KERF_PI, P, M) || push_arc(&J->raw, E, R, KERF_PI, KERF_PI, M, P))
+                return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+        }
+    }
+    for (i = first; i < J->raw.count; ++i) J->raw.p[i].cutter = 1;
+    return KERF_OK;
+}
+
+/* Step 2: the raw offset of every loop (outlines of open chains with their
+ * caps), then the cutters. */
+static kerf_status raw_offsets(trim_job *J)
+{
+    size_t i;
+    for (i = 0; i < J->region->count; ++i) {
+        const kerf_curve *loop = J->region->loops[i];
+        kerf_status st;
+        if (J->o.outline && !kerf_curve_is_closed(loop)) {
+            KERF_TRY(raw_outline(J, i));
+            continue;
+        }
+        st = raw_loop(loop, loop, 0, J->d, J->tol, J->rawf, &J->o, J->alloc, &J->raw, &J->shapes, &J->missed);
+        if (st < 0) return loop_failed(J, i, st);
+    }
+    return raw_cutters(J);
+}
+
+/* Room for step 3: the scale of the raw pieces, their cut lists, the
+ * intersection buffers. */
+static kerf_status cuts_new(trim_job *J)
+{
+    size_t i, n = J->raw.count ? J->raw.count : 1;
+    double sbox[4] = { 0, 0, 0, 0 };
+    const plist *raw = &J->raw;
+    for (i = 0; i < raw->count; ++i) {
+        J->scale = fmax(J->scale, fmax(raw->p[i].box[2] - raw->p[i].box[0], raw->p[i].box[3] - raw->p[i].box[1]));
+        if (i == 0 || raw->p[i].box[0] < sbox[0]) sbox[0] = raw->p[i].box[0];
+        if (i == 0 || raw->p[i].box[1] < sbox[1]) sbox[1] = raw->p[i].box[1];
+        if (i == 0 || raw->p[i].box[2] > sbox[2]) sbox[2] = raw->p[i].box[2];
+        if (i == 0 || raw->p[i].box[3] > sbox[3]) sbox[3] = raw->p[i].box[3];
+    }
+    J->scale = fmax(J->scale, fmax(sbox[2] - sbox[0], sbox[3] - sbox[1]));
+    J->cuts = (ulist *)kerf__alloc(J->alloc, n * sizeof(ulist));
+    J->fcuts = (ulist *)kerf__alloc(J->alloc, n * sizeof(ulist));
+    J->isect = (kerf_intersection *)kerf__alloc(J->alloc, 256 * sizeof(kerf_intersection));
+    J->iwork = kerf__isect_work_new(J->alloc);
+    /* (zeroed before any failure: the clean-up frees their lists) */
+    if (J->cuts) memset(J->cuts, 0, n * sizeof(ulist));
+    if (J->fcuts) memset(J->fcuts, 0, n * sizeof(ulist));
+    if (!J->cuts || !J->fcuts || !J->isect || !J->iwork)
+        return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+    return KERF_OK;
+}
+
+/* Step 3, within a piece that may loop: its self-intersections. */
+static kerf_status cut_self(trim_job *J)
+{
+    size_t i, k;
+    for (i = 0; i < J->raw.count; ++i) {
+        kerf_bezier a = pview(&J->raw.p[i]);
+        double sum;
+        int simple = 1;
+        size_t cnt = 0;
+        if (J->raw.p[i].cutter) continue;
+        kerf_bezier_lasser(&a, &sum, &simple, NULL);
+        if (!simple) {
+            kerf_curve *one = NULL;
+            if (kerf_curve_from_beziers(1, &a, 0, J->alloc, &one, NULL) == KERF_OK &&
+                kerf_curve_self_intersect(one, J->itol, J->alloc, J->isect, 256, &cnt, NULL) == KERF_OK)
+                for (k = 0; k < cnt; ++k)
+                    if (ulist_push(J->alloc, &J->cuts[i], J->isect[k].s) ||
+                        ulist_push(J->alloc, &J->cuts[i], J->isect[k].t)) {
+                        kerf_curve_free(one);
+                        return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+                    }
+            kerf_curve_free(one);
+        }
+    }
+    return KERF_OK;
+}
+
+/* A hit x (at s on piece i, t on piece j) where one of them is a cutter:
+ * it cuts the raw piece only; where the offset of the chain's end point
+ * touches its circle (tangentially, at a raw piece's end) nothing changes:
+ * hits within KERF_TRIM_TINY tol of the piece's ends are left out (the
+ * solver finds such a contact as several hits up to ~1e-8 apart).  Nonzero
+ * when out of memory. */
+static int cut_by_cutter(trim_job *J, size_t i, size_t j, const kerf_bezier *a, const kerf_bezier *b, double s,
+                         double t, const double *x, const double *const *ends)
+{
+    int ri = J->raw.p[i].cutter ? 0 : 1;
+    const double *p0 = ri ? ends[0] : ends[2], *p1 = ri ? ends[1] : ends[3];
+    double et = KERF_TRIM_TINY * J->tol;
+    if (hypot(x[0] - p0[0], x[1] - p0[1]) <= et || hypot(x[0] - p1[0], x[1] - p1[1]) <= et) return 0;
+    {
+        /* the cut may end the offset there (the band's boundary goes on
+         * along the cutter): a corner of the boundary, its angle counts for
+         * the second pass like a corner between raw pieces */
+        double ta[2], tb[2], turn;
+        unit_tangent(a, s, ta);
+        unit_tangent(b, t, tb);
+        turn = acute_angle(ta, tb);
+        if (turn >= KERF_TRIM_CORNER && turn < *J->sharpest) *J->sharpest = turn;
+    }
+    return ulist_push(J->alloc, &J->cuts[ri ? i : j], ri ? s : t) ||
+           ulist_push(J->alloc, &J->fcuts[ri ? i : j], ri ? s : t);
+}
+
+/* Step 3 for the near pair i, j: every intersection of the two cuts both
+ * (or the raw piece, when the other is a cutter).  Nonzero when out of
+ * memory. */
+static int cut_pair(trim_job *J, size_t i, size_t j)
+{
+    plist *raw = &J->raw;
+    kerf_bezier a = pview(&raw->p[i]), b;
+    double ai[2], bi[2], aj[2], bj[2], jt = KERF_TRIM_JOIN * J->itol;
+    const double *ends[4] = { ai, bi, aj, bj };
+    int joint = 0;
+    size_t got, cnt, k;
+    if (raw->p[i].cutter && raw->p[j].cutter) return 0;
+    if (!boxes_near(raw->p[i].box, raw->p[j].box, J->tol)) return 0;
+    b = pview(&raw->p[j]);
+    /* consecutive pieces share an end point: exclude the joint's
+     * neighbourhood (two branches of a cusp run within tol there) */
+    pend(&raw->p[i], 0, ai);
+    pend(&raw->p[i], 1, bi);
+    pend(&raw->p[j], 0, aj);
+    pend(&raw->p[j], 1, bj);
+    if (hypot(bi[0] - aj[0], bi[1] - aj[1]) <= jt) joint |= 1;
+    if (hypot(ai[0] - bj[0], ai[1] - bj[1]) <= jt) joint |= 2;
+    /* anything near but the next piece of the chain */
+    if (!(j == i + 1 && (joint & 1))) raw->p[i].crowded = raw->p[j].crowded = 1;
+    /* (a consecutive pair separated at its joint costs one test there:
+     * kerf__intersect_pair's joint_apart) */
+    got = kerf__intersect_pair(&a, &b, J->itol, joint, J->scale, J->iwork, J->isect, 256);
+    if (got == (size_t)-1) {
+        /* overlapping stretches (round joins of two corners that touch, on
+         * one circle): each cut where the other ends on it (ends_on); the
+         * distance test drops what lies in another's band, and the chaining
+         * the second copy of the rest (an open chain on a closed loop) */
+        double ua[2], ub[2];
+        int na = ends_on(&a, &b, J->tol, ua), nb = ends_on(&b, &a, J->tol, ub), e;
+        for (e = 0; e < na + nb; ++e)
+            if (ulist_push(J->alloc, e < na ? &J->cuts[i] : &J->cuts[j], e < na ? ua[e] : ub[e - na])) return -1;
+        return 0;
+    }
+    cnt = got < 256 ? got : 256;
+    for (k = 0; k < cnt; ++k) {
+        double s = J->isect[k].s, t = J->isect[k].t, *x = J->isect[k].point;
+        if (raw->p[i].cutter || raw->p[j].cutter) {
+            if (cut_by_cutter(J, i, j, &a, &b, s, t, x, ends)) return -1;
+            continue;
+        }
+        /* end point to end point contacts (consecutive pieces) are joints */
+        if ((hypot(x[0] - ai[0], x[1] - ai[1]) <= jt || hypot(x[0] - bi[0], x[1] - bi[1]) <= jt) &&
+            (hypot(x[0] - aj[0], x[1] - aj[1]) <= jt || hypot(x[0] - bj[0], x[1] - bj[1]) <= jt))
+            continue;
+        if (ulist_push(J->alloc, &J->cuts[i], s) || ulist_push(J->alloc, &J->cuts[j], t)) return -1;
+    }
+    return 0;
+}
+
+/* Step 3 between pieces: pairs whose boxes come within tol (a box tree: a
+ * sweep over x compared every pair sharing an x-range), each cut. */
+static kerf_status cut_pairs(trim_job *J)
+{
+    pair_list near;
+    size_t a0, b0;
+    int fail = 0;
+    memset(&near, 0, sizeof near);
+    near.alloc = J->alloc;
+    fail = near_pairs(&J->raw, J->tol, &near) != 0;
+    for (a0 = 0; a0 < J->raw.count && !fail; ++a0)
+        for (b0 = near.first[a0]; b0 < near.first[a0 + 1] && !fail; ++b0) fail = cut_pair(J, a0, near.j[b0]);
+    pair_list_free(&near);
+    return fail ? kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory") : KERF_OK;
+}
+
+/* Step 4 for the sub-piece t of raw piece i (cut ncut times): whether it is
+ * kept.  The middle and the quarter points: a swallowtail's pieces are
+ * closer than |d| everywhere inside, but only by a little where it is
+ * small, so one sample can miss it.  The middle alone for a whole raw
+ * offset piece that nothing cuts, nothing but its neighbours comes near,
+ * and that goes on smoothly into both (no cusp at its ends): the distance
+ * to the input is |d| within the raw tolerance all along it, or it lies
+ * inside another part's band, farther than tol from that band's edge, all
+ * along it (trimming.md, step 4). */
+static int keep_piece(trim_job *J, size_t i, size_t ncut, tpiece *t)
+{
+    static const double us[3] = { 0.5, 0.25, 0.75 };
+    kerf_bezier tb = pview(t);
+    double d = J->d, tol = J->tol, rk = fabs(d) - KERF_TRIM_KEEP * tol, mid[2];
+    size_t q, samples = lone_piece(&J->raw, i, ncut, J->shapes.count, KERF_TRIM_JOIN * J->itol) ? 1u : 3u;
+    for (q = 0; q < samples; ++q) {
+        kerf__eval_point(&tb, us[q], mid);
+        if (t->kind == PIECE_OFFSET && input_closer(&J->index, mid, rk)) return 0;
+        /* on the wrong side of the input: an open chain's outline inside
+         * the closed loops' region (inside the set: trimming.md, mixed
+         * input), or the raw offset of a part thinner than tol turned
+         * inside out, which the distance test cannot tell (a dot of radius
+         * r shrunk by |d| > r: a circle at |d| - 2 r from it) */
+        if (q == 0 && J->sided && in_closed_region(&J->closed, mid) != (d < 0.0)) return 0;
+        if (t->kind != PIECE_OFFSET || J->shapes.count > 0) { /* (joins, normals, evolutes) */
+            /* against the join shapes, and the join pieces against the
+             * bands too, at the point KERF_TRIM_KEEP tol off the piece away
+             * from the input: miter and bevel lines and end normals lie on
+             * a shape's edge, and an end normal on its segment's band's
+             * edge as well */
+            double away[2];
+            side_point(&tb, us[q], t->side * KERF_TRIM_KEEP * tol, away);
+            if (in_shape(&J->shapes, away) || (t->kind != PIECE_OFFSET && input_closer(&J->index, away, fabs(d))))
+                return 0;
+        }
+    }
+    if (t->kind == PIECE_OFFSET && t->backward && J->shapes.count > 0) {
+        /* with miter and bevel joins an arc's offset that runs backwards
+         * (1 + d k < 0) can be boundary too: the outer edge of the fan of
+         * its normals beyond their centre, next to the corner.  The region
+         * lies on the input's side of it, but the piece runs against its
+         * progenitor, the input on its other side: where the region is on
+         * the side the piece takes for away from the input, and not on the
+         * other, it is turned round */
+        double pa[2], pb[2], h = KERF_TRIM_KEEP * tol * t->side;
+        side_point(&tb, 0.5, h, pa);
+        side_point(&tb, 0.5, -h, pb);
+        if ((in_shape(&J->shapes, pa) || input_closer(&J->index, pa, fabs(d))) &&
+            !(in_shape(&J->shapes, pb) || input_closer(&J->index, pb, fabs(d))))
+            reverse_piece(t);
+    }
+    return 1;
+}
+
+/* The sub-piece of raw piece i between its cuts prev and next (the c-th
+ * of them) into t: zero when it is none (the subdivision failed, or it is
+ * degenerate). */
+static int sub_piece(trim_job *J, size_t i, const kerf_bezier *a, size_t c, double prev, double next, tpiece *t)
+{
+    const tpiece *r = &J->raw.p[i];
+    const ulist *cuts = &J->cuts[i], *fcuts = &J->fcuts[i];
+    size_t k;
+    t->degree = a->degree;
+    t->rational = a->weights != NULL;
+    t->kind = r->kind;
+    t->side = r->side;
+    t->backward = r->backward;
+    t->cut_end = c < cuts->count;
+    if (t->cut_end) {
+        size_t q;
+        for (q = 0; q < fcuts->count && fcuts->u[q] != next; ++q) {}
+        t->free_end = q < fcuts->count;
+    }
+    t->cut_start = c > 0;
+    if (kerf_bezier_subsegment(a, prev, next, t->pts, t->w, NULL) != KERF_OK) return 0;
+    if (!t->rational)
+        for (k = 0; k <= t->degree; ++k) t->w[k] = 1.0;
+    return !degenerate(t, J->itol);
+}
+
+/* Step 4: the indexes of the input and its join shapes, then every raw
+ * piece cut at its cuts and each sub-piece classified by the distance of
+ * its middle to the input; the kept ones into J->kept. */
+static kerf_status classify(trim_job *J)
+{
+    size_t i;
+    jlist *shapes = &J->shapes;
+    if (shapes->count > 1) qsort(shapes->s, shapes->count, sizeof(jshape), cmp_jshape);
+    if (shapes->count > 0) {
+        shapes->tree = tree_of(shapes->s, shapes->count, sizeof(jshape), offsetof(jshape, box), J->alloc);
+        if (!shapes->tree) return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+    }
+    if (index_build(J->region, shapes, J->tol, J->alloc, &J->index) != 0 ||
+        closed_index_build(&J->closed, J->region, J->alloc) != 0)
+        return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+    for (i = 0; i < J->raw.count; ++i) {
+        kerf_bezier a = pview(&J->raw.p[i]);
+        ulist *cuts = &J->cuts[i];
+        double prev = 0.0;
+        size_t c;
+        if (J->raw.p[i].cutter) continue;
+        if (cuts->count > 1) qsort(cuts->u, cuts->count, sizeof(double), cmp_double);
+        for (c = 0; c <= cuts->count; ++c) {
+            double next = c < cuts->count ? cuts->u[c] : 1.0;
+            tpiece t;
+            double buf[PIECE_BUF];
+            if (next - prev < 1e-12) continue;
+            piece_init(&t, buf);
+            if (sub_piece(J, i, &a, c, prev, next, &t) && keep_piece(J, i, cuts->count, &t)) {
+                pbox(&t);
+                if (plist_push(&J->kept, &t)) return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+            }
+            prev = next;
+        }
+    }
+    return KERF_OK;
+}
+
+/* Steps 6 and the clean-up: the kept pieces chained into r's loops, the
+ * duplicates, the wrong side's, misoriented and left-over loops dropped;
+ * *open_left the open chains closed input left.  The offset of closed
+ * loops (and of outlines) is closed loops: an open chain left over lies on
+ * one of them (a sliver cut between a crossing and a tangential contact of
+ * overlapping pieces); closed slivers are dropped whatever the input.  Open
+ * chains offset on one side give open chains, joined where one ends as
+ * another starts. */
+static kerf_status assemble(trim_job *J, kerf_region *r, size_t *open_left)
+{
+    const kerf_region *region = J->region;
+    double d = J->d, tol = J->tol;
+    int all_closed = 1;
+    kerf_status st;
+    size_t i;
+    drop_cusp_slivers(&J->kept, KERF_TRIM_JOIN * tol);
+    for (i = 0; i < region->count; ++i)
+        if (!kerf_curve_is_closed(region->loops[i]) && !J->o.outline) all_closed = 0;
+    st = build_loops(&J->kept, KERF_TRIM_JOIN * tol, tol, J->o.fillet, !all_closed, J->alloc, r, J->sharpest);
+    if (st < 0) return kerf__fail(J->report, st, 5, -1, "assembling the loops failed: %s", kerf_status_str(st));
+    if (drop_duplicates(r, tol, J->alloc) != 0) return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+    if (all_closed && (d > 0.0 || !J->o.outline || !has_open_chain(region))) drop_wrong_side(r, &J->closed, d);
+    if (all_closed && drop_misoriented(r, J->alloc) != KERF_OK)
+        return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+    if (all_closed &&
+        drop_leftovers(r, &J->index, fabs(d) - KERF_TRIM_DEEP * tol, KERF_TRIM_JOIN * tol, tol, J->alloc) != 0)
+        return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
+    if (all_closed)
+        for (i = 0; i < r->count; ++i)
+            if (!kerf_curve_is_closed(r->loops[i])) ++*open_left;
+    return KERF_OK;
+}
+
+/* The status of a finished offset.  Closed input whose loops did not all
+ * close: the result is not a region's boundary (trimming.md, known limits:
+ * bevels and miters at large distances) -- said, not passed off as one,
+ * with the cause most worth naming: loops that cross, whose union could
+ * not be formed (kerf_region_offset). */
+static kerf_status trim_status(trim_job *J, size_t open_left)
+{
+    const kerf_region *region = J->region;
+    size_t la = 0, lb = 0;
+    double at[2] = { 0, 0 };
+    if (!open_left)
+        return J->missed ? kerf__fail(J->report, KERF_WARN_TOLERANCE, 3, -1, "an offset missed its tolerance somewhere")
+                         : kerf__done(J->report, KERF_OK);
+    if (loops_cross(region, J->tol / KERF_TRIM_ISECT, J->alloc, &la, &lb, at, NULL) > 0)
+        return kerf__fail(J->report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
+                          "closed input left %zu open chains: input loops %zu and %zu cross at (%.9g, %.9g), "
+                          "and a region's loops may touch but not cross",
+                          open_left, loop_name(region, la), loop_name(region, lb), at[0], at[1]);
+    return kerf__fail(J->report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
+                      "closed input left %zu open chains: the trimming could not close them", open_left);
+}
+
+static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
+                                 const kerf_trim_options *options, const kerf_allocator *alloc,
+                                 kerf_region **out, double *sharpest, kerf_report *report)
+{
+    trim_job J;
+    kerf_trim_options o0 = KERF_TRIM_OPTIONS_INIT;
+    size_t open_left = 0;
+    kerf_status st;
+    kerf_region *r;
+    KERF_BEGIN(report);
+    KERF_TRY(kerf__check_ptr(out, 6, "out", report));
+    *out = NULL;
+    memset(&J, 0, sizeof J);
+    J.o = o0;
+    KERF_TRY(trim_args(region, d, tol, options, &J.o, report));
     r = region_new(alloc, 1);
     if (!r) return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
     kerf__free(alloc, r->loops);
     r->loops = NULL;
     if (d == 0.0) {
-        r->loops = (kerf_curve **)kerf__alloc(alloc, region->count * sizeof(kerf_curve *));
-        if (!r->loops) {
+        st = offset_zero(region, alloc, r, report);
+        if (st < 0)
             kerf_region_free(r);
-            return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-        }
-        for (i = 0; i < region->count; ++i) {
-            if (copy_curve(region->loops[i], 0, alloc, &r->loops[i]) != KERF_OK) {
-                r->count = i;
-                kerf_region_free(r);
-                return kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-            }
-            r->count = i + 1;
-        }
+        else
+            *out = r;
+        return st;
+    }
+    J.region = region;
+    J.d = d;
+    J.tol = tol;
+    J.rawf = rawf;
+    J.itol = tol / KERF_TRIM_ISECT;
+    J.alloc = alloc;
+    J.report = report;
+    J.sharpest = sharpest;
+    J.sided = trim_sided(region, &J.o, d, tol);
+    J.raw.alloc = J.kept.alloc = J.shapes.alloc = alloc;
+    st = raw_offsets(&J);
+    if (st >= 0) st = cuts_new(&J);
+    if (st >= 0) st = cut_self(&J);
+    if (st >= 0) st = cut_pairs(&J);
+    if (st >= 0) st = classify(&J);
+    if (st >= 0) st = assemble(&J, r, &open_left);
+    if (st >= 0) {
         *out = r;
-        return kerf__done(report, KERF_OK);
+        r = NULL;
+        st = trim_status(&J, open_left);
     }
-    {
-        int has_open = 0, has_closed = 0;
-        for (i = 0; i < region->count; ++i) {
-            if (kerf_curve_is_closed(region->loops[i]))
-                has_closed = 1;
-            else
-                has_open = 1;
-        }
-        /* every point of a region's offset lies on the side of d, |d| from
-         * the input: tested where that margin exceeds the tolerance, for
-         * closed input and for outlines grown with it */
-        sided = (!has_open || (o.outline && d > 0.0)) && has_closed && fabs(d) > KERF_TRIM_SIDE * tol;
-    }
-    memset(&raw, 0, sizeof raw);
-    memset(&kept, 0, sizeof kept);
-    memset(&shapes, 0, sizeof shapes);
-    memset(&index, 0, sizeof index);
-    memset(&closed, 0, sizeof closed);
-    raw.alloc = kept.alloc = shapes.alloc = alloc;
-    for (i = 0; i < region->count; ++i) {
-        const kerf_curve *loop = region->loops[i];
-        if (o.outline && !kerf_curve_is_closed(loop)) {
-            /* the stroke: one side, the end cap, the other side (the reversed
-             * chain offset to its right), the start cap */
-            kerf_curve *rev = NULL;
-            double R = fabs(d), E0[2], E1[2], T0[2], T1[2], P[2], Q[2];
-            kerf_bezier s0, s1;
-            st = raw_loop(loop, loop, 0, R, tol, rawf, &o, alloc, &raw, &shapes, &missed);
-            if (st >= 0) st = copy_curve(loop, 1, alloc, &rev);
-            if (st < 0) {
-                kerf_curve_free(rev);
-                st = kerf__fail(report, st, 1, (long long)loop_name(region, i), "offsetting loop %zu failed: %s", loop_name(region, i),
-                                kerf_status_str(st));
-                goto done;
-            }
-            kerf_curve_segment(loop, 0, &s0, NULL, NULL, NULL);
-            kerf_curve_segment(loop, kerf_curve_segment_count(loop) - 1, &s1, NULL, NULL, NULL);
-            kerf__eval_point(&s0, 0.0, E0);
-            kerf__eval_point(&s1, 1.0, E1);
-            unit_tangent(&s0, 0.0, T0);
-            unit_tangent(&s1, 1.0, T1);
-            T0[0] = -T0[0];
-            T0[1] = -T0[1];
-            /* end cap: from this side's last point to the other side's first */
-            P[0] = E1[0] + R * T1[1];
-            P[1] = E1[1] - R * T1[0];
-            Q[0] = E1[0] - R * T1[1];
-            Q[1] = E1[1] + R * T1[0];
-            if (add_cap(&raw, &shapes, E1, P, Q, T1, R, o.cap, &s1, 2u)) {
-                kerf_curve_free(rev);
-                st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-                goto done;
-            }
-            st = raw_loop(rev, loop, 1, R, tol, rawf, &o, alloc, &raw, &shapes, &missed);
-            kerf_curve_free(rev);
-            if (st < 0) {
-                st = kerf__fail(report, st, 1, (long long)loop_name(region, i), "offsetting loop %zu failed: %s", loop_name(region, i),
-                                kerf_status_str(st));
-                goto done;
-            }
-            /* start cap: T0 points out of the chain at its start */
-            P[0] = E0[0] + R * T0[1];
-            P[1] = E0[1] - R * T0[0];
-            Q[0] = E0[0] - R * T0[1];
-            Q[1] = E0[1] + R * T0[0];
-            if (add_cap(&raw, &shapes, E0, P, Q, T0, R, o.cap, &s0, 1u)) {
-                st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-                goto done;
-            }
-            continue;
-        }
-        st = raw_loop(loop, loop, 0, d, tol, rawf, &o, alloc, &raw, &shapes, &missed);
-        if (st < 0) {
-            st = kerf__fail(report, st, 1, (long long)loop_name(region, i), "offsetting loop %zu failed: %s", loop_name(region, i),
-                                kerf_status_str(st));
-            goto done;
-        }
-    }
-    /* an open chain offset on one side (no caps): the boundary of the points
-     * within |d| of the chain is its offset on both sides and the circles of
-     * radius |d| about its ends, and a raw piece is nearer than |d| to the
-     * chain exactly past where it crosses one of them.  Crossings with this
-     * side's raw offset are found anyway; the other side's (round joins: the
-     * exact boundary) and the end circles are added as cutters, which cut
-     * the raw pieces like any crossing but are not part of the result (a
-     * chain touching itself, a raw piece running into the end circle). */
-    {
-        size_t first = raw.count;
-        kerf_trim_options co = o;
-        int cmissed = 0;
-        co.join = KERF_JOIN_ROUND;
-        for (i = 0; i < region->count && !o.outline; ++i) {
-            const kerf_curve *loop = region->loops[i];
-            int e;
-            if (kerf_curve_is_closed(loop)) continue;
-            st = raw_loop(loop, loop, 0, -d, tol, rawf, &co, alloc, &raw, NULL, &cmissed);
-            if (st < 0) {
-                st = kerf__fail(report, st, 1, (long long)loop_name(region, i), "offsetting loop %zu failed: %s", loop_name(region, i),
-                                kerf_status_str(st));
-                goto done;
-            }
-            for (e = 0; e < 2; ++e) {
-                double E[2], P[2], M[2];
-                chain_end(loop, e, E);
-                P[0] = E[0] + fabs(d);
-                M[0] = E[0] - fabs(d);
-                P[1] = M[1] = E[1];
-                if (push_arc(&raw, E, fabs(d), 0.0, KERF_PI, P, M) || push_arc(&raw, E, fabs(d), KERF_PI, KERF_PI, M, P)) {
-                    st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-                    goto done;
-                }
-            }
-        }
-        for (i = first; i < raw.count; ++i) raw.p[i].cutter = 1;
-    }
-    for (i = 0; i < raw.count; ++i) {
-        scale = fmax(scale, fmax(raw.p[i].box[2] - raw.p[i].box[0], raw.p[i].box[3] - raw.p[i].box[1]));
-        if (i == 0 || raw.p[i].box[0] < sbox[0]) sbox[0] = raw.p[i].box[0];
-        if (i == 0 || raw.p[i].box[1] < sbox[1]) sbox[1] = raw.p[i].box[1];
-        if (i == 0 || raw.p[i].box[2] > sbox[2]) sbox[2] = raw.p[i].box[2];
-        if (i == 0 || raw.p[i].box[3] > sbox[3]) sbox[3] = raw.p[i].box[3];
-    }
-    scale = fmax(scale, fmax(sbox[2] - sbox[0], sbox[3] - sbox[1]));
-    cuts = (ulist *)kerf__alloc(alloc, (raw.count ? raw.count : 1) * sizeof(ulist));
-    fcuts = (ulist *)kerf__alloc(alloc, (raw.count ? raw.count : 1) * sizeof(ulist));
-    isect = (kerf_intersection *)kerf__alloc(alloc, 256 * sizeof(kerf_intersection));
-    iwork = kerf__isect_work_new(alloc);
-    /* (zeroed before any failure: the clean-up frees their lists) */
-    if (cuts) memset(cuts, 0, (raw.count ? raw.count : 1) * sizeof(ulist));
-    if (fcuts) memset(fcuts, 0, (raw.count ? raw.count : 1) * sizeof(ulist));
-    if (!cuts || !fcuts || !isect || !iwork) {
-        st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-        goto done;
-    }
-    /* every intersection of every pair (and within a piece that may loop) */
-    for (i = 0; i < raw.count; ++i) {
-        kerf_bezier a = pview(&raw.p[i]);
-        double sum;
-        int simple = 1;
-        size_t cnt = 0;
-        if (raw.p[i].cutter) continue;
-        kerf_bezier_lasser(&a, &sum, &simple, NULL);
-        if (!simple) {
-            kerf_curve *one = NULL;
-            if (kerf_curve_from_beziers(1, &a, 0, alloc, &one, NULL) == KERF_OK &&
-                kerf_curve_self_intersect(one, itol, alloc, isect, 256, &cnt, NULL) == KERF_OK)
-                for (k = 0; k < cnt; ++k)
-                    if (ulist_push(alloc, &cuts[i], isect[k].s) || ulist_push(alloc, &cuts[i], isect[k].t)) {
-                        kerf_curve_free(one);
-                        st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-                        goto done;
-                    }
-            kerf_curve_free(one);
-        }
-    }
-    /* pairs of pieces whose boxes come within tol (a box tree: a sweep
-     * over x compared every pair sharing an x-range) */
-    {
-        pair_list near;
-        size_t a0, b0;
-        memset(&near, 0, sizeof near);
-        near.alloc = alloc;
-        if (near_pairs(&raw, tol, &near) != 0) {
-            pair_list_free(&near);
-            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-            goto done;
-        }
-        for (a0 = 0; a0 < raw.count; ++a0)
-            for (b0 = near.first[a0]; b0 < near.first[a0 + 1]; ++b0) {
-                kerf_bezier a;
-                size_t cnt = 0;
-                i = a0;
-                j = near.j[b0];
-                a = pview(&raw.p[i]);
-                {
-                    kerf_bezier b;
-                    if (raw.p[i].cutter && raw.p[j].cutter) continue;
-                    if (!boxes_near(raw.p[i].box, raw.p[j].box, tol)) continue;
-                    b = pview(&raw.p[j]);
-                    {
-                        /* consecutive pieces share an end point: exclude the joint's
-                         * neighbourhood (two branches of a cusp run within tol there) */
-                        double ai[2], bi[2], aj[2], bj[2], jt = KERF_TRIM_JOIN * itol;
-                        int joint = 0;
-                        size_t got;
-                        pend(&raw.p[i], 0, ai);
-                        pend(&raw.p[i], 1, bi);
-                        pend(&raw.p[j], 0, aj);
-                        pend(&raw.p[j], 1, bj);
-                        if (hypot(bi[0] - aj[0], bi[1] - aj[1]) <= jt) joint |= 1;
-                        if (hypot(ai[0] - bj[0], ai[1] - bj[1]) <= jt) joint |= 2;
-                        /* anything near but the next piece of the chain */
-                        if (!(j == i + 1 && (joint & 1))) raw.p[i].crowded = raw.p[j].crowded = 1;
-                        /* (a consecutive pair separated at its joint costs one test
-                         * there: kerf__intersect_pair's joint_apart) */
-                        got = kerf__intersect_pair(&a, &b, itol, joint, scale, iwork, isect, 256);
-                        if (got == (size_t)-1) {
-                            /* overlapping stretches (round joins of two
-                             * corners that touch, on one circle): each cut
-                             * where the other ends on it (ends_on); the
-                             * distance test drops what lies in another's
-                             * band, and the chaining the second copy of the
-                             * rest (an open chain on a closed loop) */
-                            double ua[2], ub[2];
-                            int na = ends_on(&a, &b, tol, ua), nb = ends_on(&b, &a, tol, ub), e;
-                            for (e = 0; e < na + nb; ++e)
-                                if (ulist_push(alloc, e < na ? &cuts[i] : &cuts[j], e < na ? ua[e] : ub[e - na])) {
-                                    pair_list_free(&near);
-                                    st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-                                    goto done;
-                                }
-                            continue;
-                        }
-                        cnt = got < 256 ? got : 256;
-                    }
-                    for (k = 0; k < cnt; ++k) {
-                        double s = isect[k].s, t = isect[k].t, ai[2], bi[2], aj[2], bj[2], *x = isect[k].point;
-                        double jt = KERF_TRIM_JOIN * itol;
-                        pend(&raw.p[i], 0, ai);
-                        pend(&raw.p[i], 1, bi);
-                        pend(&raw.p[j], 0, aj);
-                        pend(&raw.p[j], 1, bj);
-                        if (raw.p[i].cutter || raw.p[j].cutter) {
-                            /* a cutter cuts the raw piece only; where the offset
-                             * of the chain's end point touches its circle
-                             * (tangentially, at a raw piece's end) nothing
-                             * changes: hits within KERF_TRIM_TINY tol of the
-                             * piece's ends are left out (the solver finds such
-                             * a contact as several hits up to ~1e-8 apart) */
-                            int ri = raw.p[i].cutter ? 0 : 1;
-                            const double *p0 = ri ? ai : aj, *p1 = ri ? bi : bj;
-                            double et = KERF_TRIM_TINY * tol;
-                            if (hypot(x[0] - p0[0], x[1] - p0[1]) <= et || hypot(x[0] - p1[0], x[1] - p1[1]) <= et)
-                                continue;
-                            {
-                                /* the cut may end the offset there (the band's
-                                 * boundary goes on along the cutter): a corner
-                                 * of the boundary, its angle counts for the
-                                 * second pass like a corner between raw pieces */
-                                double ta[2], tb[2], turn;
-                                unit_tangent(&a, s, ta);
-                                unit_tangent(&b, t, tb);
-                                turn = acute_angle(ta, tb);
-                                if (turn >= KERF_TRIM_CORNER && turn < *sharpest) *sharpest = turn;
-                            }
-                            if (ulist_push(alloc, &cuts[ri ? i : j], ri ? s : t) ||
-                                ulist_push(alloc, &fcuts[ri ? i : j], ri ? s : t)) {
-                                pair_list_free(&near);
-                                st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-                                goto done;
-                            }
-                            continue;
-                        }
-                        /* end point to end point contacts (consecutive pieces) are joints */
-                        if ((hypot(x[0] - ai[0], x[1] - ai[1]) <= jt || hypot(x[0] - bi[0], x[1] - bi[1]) <= jt) &&
-                            (hypot(x[0] - aj[0], x[1] - aj[1]) <= jt || hypot(x[0] - bj[0], x[1] - bj[1]) <= jt))
-                            continue;
-                        if (ulist_push(alloc, &cuts[i], s) || ulist_push(alloc, &cuts[j], t)) {
-                            pair_list_free(&near);
-                            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-                            goto done;
-                        }
-                    }
-                }
-            }
-        pair_list_free(&near);
-    }
-    /* cut, classify by the distance of each sub-piece's middle to the input */
-    if (shapes.count > 1) qsort(shapes.s, shapes.count, sizeof(jshape), cmp_jshape);
-    if (shapes.count > 0) {
-        shapes.tree = tree_of(shapes.s, shapes.count, sizeof(jshape), offsetof(jshape, box), alloc);
-        if (!shapes.tree) {
-            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-            goto done;
-        }
-    }
-    if (index_build(region, &shapes, tol, alloc, &index) != 0 || closed_index_build(&closed, region, alloc) != 0) {
-        st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-        goto done;
-    }
-    for (i = 0; i < raw.count; ++i) {
-        kerf_bezier a = pview(&raw.p[i]);
-        double prev = 0.0;
-        size_t c;
-        if (raw.p[i].cutter) continue;
-        if (cuts[i].count > 1) qsort(cuts[i].u, cuts[i].count, sizeof(double), cmp_double);
-        for (c = 0; c <= cuts[i].count; ++c) {
-            double next = c < cuts[i].count ? cuts[i].u[c] : 1.0, mid[2];
-            tpiece t;
-            double buf[PIECE_BUF];
-            if (next - prev < 1e-12) continue;
-            piece_init(&t, buf);
-            t.degree = a.degree;
-            t.rational = a.weights != NULL;
-            t.kind = raw.p[i].kind;
-            t.side = raw.p[i].side;
-            t.backward = raw.p[i].backward;
-            t.cut_end = c < cuts[i].count;
-            if (t.cut_end) {
-                size_t q;
-                for (q = 0; q < fcuts[i].count && fcuts[i].u[q] != next; ++q) {}
-                t.free_end = q < fcuts[i].count;
-            }
-            t.cut_start = c > 0;
-            if (kerf_bezier_subsegment(&a, prev, next, t.pts, t.w, NULL) != KERF_OK) {
-                prev = next;
-                continue;
-            }
-            if (!t.rational)
-                for (k = 0; k <= t.degree; ++k) t.w[k] = 1.0;
-            if (degenerate(&t, itol)) {
-                prev = next;
-                continue;
-            }
-            {
-                /* the middle and the quarter points: a swallowtail's pieces
-                 * are closer than |d| everywhere inside, but only by a little
-                 * where it is small, so one sample can miss it.  The middle
-                 * alone for a whole raw offset piece that nothing cuts,
-                 * nothing but its neighbours comes near, and that goes on
-                 * smoothly into both (no cusp at its ends): the distance to
-                 * the input is |d| within the raw tolerance all along it, or
-                 * it lies inside another part's band, farther than tol from
-                 * that band's edge, all along it (trimming.md, step 4). */
-                static const double us[3] = { 0.5, 0.25, 0.75 };
-                kerf_bezier tb = pview(&t);
-                int keep = 1;
-                size_t q, samples = lone_piece(&raw, i, cuts[i].count, shapes.count, KERF_TRIM_JOIN * itol) ? 1u : 3u;
-                double rk = fabs(d) - KERF_TRIM_KEEP * tol;
-                for (q = 0; q < samples && keep; ++q) {
-                    kerf__eval_point(&tb, us[q], mid);
-                    if (t.kind == PIECE_OFFSET && input_closer(&index, mid, rk)) {
-                        keep = 0;
-                        continue;
-                    }
-                    if (q == 0 && sided && in_closed_region(&closed, mid) != (d < 0.0)) {
-                        /* on the wrong side of the input: an open chain's
-                         * outline inside the closed loops' region (inside
-                         * the set: trimming.md, mixed input), or the raw
-                         * offset of a part thinner than tol turned inside
-                         * out, which the distance test cannot tell (a dot
-                         * of radius r shrunk by |d| > r: a circle at
-                         * |d| - 2 r from it) */
-                        keep = 0;
-                        continue;
-                    }
-                    if (t.kind != PIECE_OFFSET || shapes.count > 0) { /* (joins, normals, evolutes) */
-                        /* against the join shapes, and the join pieces against
-                         * the bands too, at the point KERF_TRIM_KEEP tol off
-                         * the piece away from the input: miter and bevel lines
-                         * and end normals lie on a shape's edge, and an end
-                         * normal on its segment's band's edge as well */
-                        double away[2];
-                        side_point(&tb, us[q], t.side * KERF_TRIM_KEEP * tol, away);
-                        if (in_shape(&shapes, away) || (t.kind != PIECE_OFFSET && input_closer(&index, away, fabs(d))))
-                            keep = 0;
-                    }
-                }
-                if (!keep) {
-                    prev = next;
-                    continue;
-                }
-                if (t.kind == PIECE_OFFSET && t.backward && shapes.count > 0) {
-                    /* with miter and bevel joins an arc's offset that runs
-                     * backwards (1 + d k < 0) can be boundary too: the outer
-                     * edge of the fan of its normals beyond their centre,
-                     * next to the corner.  The region lies on the input's
-                     * side of it, but the piece runs against its progenitor,
-                     * the input on its other side: where the region is on
-                     * the side the piece takes for away from the input, and
-                     * not on the other, it is turned round */
-                    double pa[2], pb[2], h = KERF_TRIM_KEEP * tol * t.side;
-                    side_point(&tb, 0.5, h, pa);
-                    side_point(&tb, 0.5, -h, pb);
-                    if ((in_shape(&shapes, pa) || input_closer(&index, pa, fabs(d))) &&
-                        !(in_shape(&shapes, pb) || input_closer(&index, pb, fabs(d))))
-                        reverse_piece(&t);
-                }
-            }
-            {
-                pbox(&t);
-                if (plist_push(&kept, &t)) {
-                    st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-                    goto done;
-                }
-            }
-            prev = next;
-        }
-    }
-    drop_cusp_slivers(&kept, KERF_TRIM_JOIN * tol);
-    {
-        /* the offset of closed loops (and of outlines) is closed loops: an
-         * open chain left over lies on one of them (a sliver cut between a
-         * crossing and a tangential contact of overlapping pieces); closed
-         * slivers are dropped whatever the input.  Open chains offset on one
-         * side give open chains, joined where one ends as another starts. */
-        int all_closed = 1;
-        for (i = 0; i < region->count; ++i)
-            if (!kerf_curve_is_closed(region->loops[i]) && !o.outline) all_closed = 0;
-        st = build_loops(&kept, KERF_TRIM_JOIN * tol, tol, o.fillet, !all_closed, alloc, r, sharpest);
-        if (st < 0) {
-            st = kerf__fail(report, st, 5, -1, "assembling the loops failed: %s", kerf_status_str(st));
-            goto done;
-        }
-        if (drop_duplicates(r, tol, alloc) != 0) {
-            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-            goto done;
-        }
-        if (all_closed && (d > 0.0 || !o.outline || !has_open_chain(region))) drop_wrong_side(r, &closed, d);
-        if (all_closed && drop_misoriented(r, alloc) != KERF_OK) {
-            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-            goto done;
-        }
-        if (all_closed && drop_leftovers(r, &index, fabs(d) - KERF_TRIM_DEEP * tol, KERF_TRIM_JOIN * tol, tol, alloc) != 0) {
-            st = kerf__fail(report, KERF_ERR_NOMEM, 5, -1, "out of memory");
-            goto done;
-        }
-        if (all_closed)
-            for (i = 0; i < r->count; ++i)
-                if (!kerf_curve_is_closed(r->loops[i])) ++open_left;
-    }
-    *out = r;
-    r = NULL;
-    /* closed input whose loops did not all close: the result is not a
-     * region's boundary (trimming.md, known limits: bevels and miters at
-     * large distances) -- said, not passed off as one */
-    if (open_left) {
-        /* the cause most worth naming: loops that cross, whose union could
-         * not be formed (kerf_region_offset) */
-        size_t la = 0, lb = 0;
-        double at[2] = { 0, 0 };
-        if (loops_cross(region, tol / KERF_TRIM_ISECT, alloc, &la, &lb, at, NULL) > 0) {
-            st = kerf__fail(report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
-                            "closed input left %zu open chains: input loops %zu and %zu cross at (%.9g, %.9g), "
-                            "and a region's loops may touch but not cross",
-                            open_left, loop_name(region, la), loop_name(region, lb), at[0], at[1]);
-        } else {
-            st = kerf__fail(report, KERF_WARN_TOLERANCE, 1, (long long)open_left,
-                            "closed input left %zu open chains: the trimming could not close them", open_left);
-        }
-    } else {
-        st = missed ? kerf__fail(report, KERF_WARN_TOLERANCE, 3, -1, "an offset missed its tolerance somewhere")
-                    : kerf__done(report, KERF_OK);
-    }
-done:
-    if (cuts)
-        for (i = 0; i < raw.count; ++i) kerf__free(alloc, cuts[i].u);
-    kerf__free(alloc, cuts);
-    if (fcuts)
-        for (i = 0; i < raw.count; ++i) kerf__free(alloc, fcuts[i].u);
-    kerf__free(alloc, fcuts);
-    kerf__free(alloc, isect);
-    kerf__isect_work_free(iwork);
-    plist_free(&raw);
-    plist_free(&kept);
-    kerf__free(alloc, shapes.s);
-    kerf__boxtree_free(shapes.tree);
-    kerf__free(alloc, index.s);
-    kerf__boxtree_free(index.tree);
-    closed_index_free(&closed, alloc);
+    job_free(&J);
     if (r) kerf_region_free(r);
     return st;
 }
