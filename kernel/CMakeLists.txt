@@ -10,6 +10,7 @@ set(KERF_SOURCES
   src/lsq.c
   src/newton.c
   src/roots.c
+  src/offset_eval.c
   src/offset_curve.c
   src/offset_methods.c
   src/regular.c
@@ -19,7 +20,21 @@ set(KERF_SOURCES
   src/rings.c
   src/intersect.c
   src/isect_closed.c
-  src/trim.c
+  src/trim/region.c
+  src/trim/pieces.c
+  src/trim/joins.c
+  src/trim/evolute.c
+  src/trim/raw.c
+  src/trim/cut.c
+  src/trim/classify.c
+  src/trim/fillet.c
+  src/trim/chain.c
+  src/trim/untangle.c
+  src/trim/cleanup.c
+  src/trim/winding.c
+  src/trim/crossing.c
+  src/trim/union.c
+  src/trim/offset.c
   src/surface/patch.c
   src/surface/bsurface.c
   src/surface/ridges.c

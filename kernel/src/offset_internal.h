@@ -1,7 +1,9 @@
 /*
  * offset_internal.h - what the offset driver (offset_curve.c) and the
  * approximation methods (offset_methods.c) share: the progenitor segment, the
- * exact offset's local data, and the output segment.
+ * exact offset's local data, and the output segment.  Their evaluation is
+ * offset_eval.c, below both; the driver calls the methods, never the other
+ * way round.
  */
 #ifndef KERF_OFFSET_INTERNAL_H
 #define KERF_OFFSET_INTERNAL_H
@@ -74,6 +76,10 @@ typedef struct {
 void kerf__prog_init(kerf__prog *P, const kerf_bezier *seg, double d);
 /* r, r', r'', r''' at t (8 doubles). */
 void kerf__prog_derivs(const kerf__prog *P, double t, double *d4);
+/* Derivatives 0..order (<= 3) of the progenitor at t. */
+void kerf__prog_d(const kerf__prog *P, double t, size_t order, double *out);
+/* The exact offset point r + d n from r, r' (D[0..3]) and |r'| (v). */
+void kerf__offset_point_of(const kerf__prog *P, const double *D, double v, double *p);
 void kerf__offset_data(const kerf__prog *P, double t, kerf__odata *o);
 /* Just the exact offset point r + d n at t (cheaper than kerf__offset_data). */
 void kerf__offset_point(const kerf__prog *P, double t, double *p);
@@ -83,6 +89,8 @@ void kerf__oseg_prepare(const kerf__oseg *S, kerf__oeval *E);
  * of a prepared one, and of any one directly. */
 void kerf__oeval_derivs(const kerf__oeval *E, double u, double *d3);
 void kerf__oseg_derivs(const kerf__oseg *S, double u, double *d3);
+/* Just the point of a prepared output segment at u. */
+void kerf__oeval_point(const kerf__oeval *E, double u, double *p);
 /* Measured two-sided error of S against the exact offset on [a, b], to
  * within eps (overstated by at most eps, never understated at a sample). */
 double kerf__seg_error(const kerf__prog *P, double a, double b, const kerf__oseg *S,
