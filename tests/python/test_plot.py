@@ -21,7 +21,7 @@ import pytest
 import kerf
 from kerf import io as kio
 from kerf.cli import _kerf_plot_binary
-from kerf.curves import offset_region
+from kerf.regions import offset_region
 
 sys.path.insert(0, os.path.dirname(__file__))
 from plot_trace import junction_speed, model_plan, read_plan, read_trace, step_events  # noqa: E402

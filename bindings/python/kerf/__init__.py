@@ -14,6 +14,7 @@ from ._errors import (
     ConvergenceError,
     DegenerateError,
     DomainError,
+    FormatError,
     IllConditionedWarning,
     InvalidArgumentError,
     KerfError,
@@ -34,7 +35,8 @@ bernstein_roots = _errors.native(_kerf.bernstein_roots)
 lsq_solve = _errors.native(_kerf.lsq_solve)
 newton_solve = _errors.native(_kerf.newton_solve)
 newton_solve1 = _errors.native(_kerf.newton_solve1)
-from .curves import FILL_RULES, JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, Loops, OffsetResult, fill_region, offset, offset_region
+from .curves import JOINS, OFFSET_METHODS, BSpline, Bezier, Curve, OffsetResult, offset
+from .regions import FILL_RULES, Loops, fill_region, offset_region
 from . import batch, io, units
 from .surfaces import Patch, Surface, export_mesh, offset_surface
 from .interop import from_shapely, plot, to_shapely
@@ -77,6 +79,7 @@ __all__ = [
     "newton_solve1",
     "status_str",
     "KerfError",
+    "FormatError",
     "InvalidArgumentError",
     "NonFiniteError",
     "WeightError",

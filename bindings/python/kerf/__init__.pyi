@@ -3,6 +3,7 @@ from ._errors import (
     DegenerateError as DegenerateError,
     RangeError as RangeError,
     DomainError as DomainError,
+    FormatError as FormatError,
     IllConditionedWarning as IllConditionedWarning,
     InvalidArgumentError as InvalidArgumentError,
     KerfError as KerfError,
@@ -23,15 +24,17 @@ from ._kerf import (
     status_str as status_str,
 )
 from .curves import (
-    FILL_RULES as FILL_RULES,
     JOINS as JOINS,
     OFFSET_METHODS as OFFSET_METHODS,
     BSpline as BSpline,
     Bezier as Bezier,
     Curve as Curve,
-    Loops as Loops,
     OffsetResult as OffsetResult,
     offset as offset,
+)
+from .regions import (
+    FILL_RULES as FILL_RULES,
+    Loops as Loops,
     offset_region as offset_region,
     fill_region as fill_region,
 )

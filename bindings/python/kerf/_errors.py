@@ -67,6 +67,11 @@ class KerfMemoryError(KerfError, MemoryError):
     """The kernel ran out of memory."""
 
 
+class FormatError(ValueError):
+    """A drawing or JSON file does not describe kerf geometry; the message
+    says where (kerf.io, and the SVG and DXF readers' SVGError, DXFError)."""
+
+
 class KerfWarning(UserWarning):
     """Base class of kerf's warnings: the result is valid, with a caveat."""
 

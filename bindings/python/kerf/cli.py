@@ -510,7 +510,7 @@ def build_parser():
                    help="clear the pocket: |d| is the tool radius, rings every STEPOVER inwards")
     g.add_argument("--spindle", type=_rpm, default=None, metavar="RPM", help="emit M3 S<RPM> / M5")
     g.add_argument("--plotter", action="store_true", help="pen plotter: M3/M5 pen down/up instead of Z moves")
-    o.set_defaults(func=cmd_offset, subparser=o)
+    o.set_defaults(func=cmd_offset, subparser=o, run_one=run_one)
     c = sub.add_parser("cusps", help="list the cusps and self-intersections of the offset at d")
     c.add_argument("file")
     c.add_argument("-d", type=_signed, required=True)
@@ -599,6 +599,15 @@ def main(argv=None):
             text = f"{where}: {text}"
         print(f"kerf: {text}", file=sys.stderr)
         return _exit_status(e)
+
+
+def run_one(source, target, flags):
+    """``kerf offset SOURCE -o TARGET FLAGS`` in this process, what it says
+    captured: the worker of kerf offset's batch mode and of kerf.batch
+    (kerf.pool.map_files)."""
+    from .pool import run_captured
+
+    return run_captured(main, source, target, flags)
 
 
 if __name__ == "__main__":

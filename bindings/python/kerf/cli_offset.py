@@ -209,7 +209,7 @@ def _offset_batch(args):
     """kerf offset on several files or folders: each offset as it would be
     alone, into the folder -o names, in --jobs processes; a line per file
     (or a progress bar), and the worst exit status."""
-    from .batch import drawings_in, map_argv
+    from .pool import drawings_in, map_files
 
     sources = drawings_in(args.file)
     if not sources:
@@ -239,7 +239,7 @@ def _offset_batch(args):
         else:
             print(f"{r.source} -> {r.target}: " + ("ok" if r.status == 0 else f"exit {r.status}: {last}"), flush=True)
 
-    results = map_argv(sources, args.output, flags, ext, args.jobs, done)
+    results = map_files(args.run_one, sources, args.output, flags, ext, args.jobs, done)
     if bar is not None:
         bar.close()
     bad = sum(1 for r in results if r.status not in (0, 3))

@@ -30,7 +30,8 @@ import numpy as np
 
 from ._errors import KerfError, KerfWarning
 from .chaining import Grid, chain_pieces
-from .curves import Bezier, Curve, _as_chain, fill_region, offset_region
+from .curves import Bezier, Curve
+from .regions import _as_chain, fill_region, offset_region
 
 __all__ = ["Drawing", "read_drawing", "offset_drawing", "close_gaps", "dangling_ends", "IncompleteOffsetError",
            "DrawingWarning", "OPEN_MODES", "CLOSE_TOL_REL"]

@@ -39,7 +39,7 @@ _UNITS = {0: 1.0, 1: 25.4, 2: 304.8, 4: 1.0, 5: 10.0, 6: 1000.0}
 MAX_COORD = 1e9
 
 
-from .io import FormatError  # noqa: E402
+from ._errors import FormatError  # noqa: E402
 
 
 class DXFError(FormatError):

@@ -32,7 +32,8 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import arcs as _arcs
-from .curves import Curve, offset_region
+from .curves import Curve
+from .regions import offset_region
 
 __all__ = ["GcodeOptions", "toolpath", "write_gcode", "pocket_passes", "polyline_moves"]
 
@@ -240,7 +241,7 @@ def write_gcode(path: Union[str, "os.PathLike[str]"], passes: Sequence[Tuple[Any
                 options: Optional["GcodeOptions"] = None, source: str = "", version: Optional[str] = None,
                 notes: Sequence[str] = ()) -> Dict[str, Any]:
     """toolpath() written to path atomically; returns the stats."""
-    from .io import write_text_atomic
+    from .sources import write_text_atomic
 
     text, stats = toolpath(passes, tol, options, source, version, notes)
     write_text_atomic(path, text, encoding="ascii")

@@ -23,17 +23,15 @@ from typing import IO, Any, Iterable, List, Optional, Sequence, Union
 
 import numpy as np
 
+from ._errors import FormatError
 from .curves import BSpline, Bezier, Curve
+from .sources import write_text_atomic
 
 __all__ = ["FormatError", "load", "loads", "parse", "dump", "dumps", "to_json", "load_any", "save_any",
            "READ_FORMATS", "WRITE_FORMATS"]
 
 READ_FORMATS = (".json", ".svg", ".dxf")
 WRITE_FORMATS = (".json", ".svg", ".dxf", ".gcode", ".nc", ".ngc")
-
-
-class FormatError(ValueError):
-    """The JSON does not describe kerf geometry; the message says where."""
 
 
 # Consecutive segments of a chain meet within this fraction of the chain's
@@ -313,19 +311,6 @@ def dumps(curves: Iterable[Union[Curve, BSpline]], indent: Optional[int] = None)
 def dump_empty(path):
     """Write an empty set of loops ({"loops": []}) atomically."""
     _write(json.dumps({"loops": []}), path)
-
-
-def write_text_atomic(path, text, encoding="utf-8"):
-    """Write text to a temporary file beside path and rename it into place:
-    a failure leaves nothing partly written (the writers of every format)."""
-    tmp = f"{path}.tmp{os.getpid()}"
-    try:
-        with open(tmp, "w", encoding=encoding) as f:
-            f.write(text)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
 
 
 def _write(text, path):

@@ -16,7 +16,9 @@ import os
 import sys
 import tempfile
 
-__all__ = ["FORMATS", "format_ext", "sniff", "readable", "writable"]
+from ._errors import FormatError
+
+__all__ = ["FORMATS", "format_ext", "sniff", "readable", "writable", "write_text_atomic"]
 
 # --format / format= names, with the extension each stands for
 FORMATS = {"json": ".json", "svg": ".svg", "dxf": ".dxf", "gcode": ".gcode", "nc": ".nc", "ngc": ".ngc"}
@@ -25,7 +27,6 @@ FORMATS = {"json": ".json", "svg": ".svg", "dxf": ".dxf", "gcode": ".gcode", "nc
 def format_ext(fmt):
     """".svg" for "svg" or ".svg" (any case); a ValueError naming the formats
     for anything else."""
-    from .io import FormatError
 
     key = str(fmt).lower().lstrip(".")
     if key not in FORMATS:
@@ -73,7 +74,6 @@ def readable(source, format=None):
     """(path, name, ext) for the readers: a path as itself (ext from format,
     else from the path); "-" or a file object copied to a temporary file
     (ext from format, the stream's name, or the content: sniff)."""
-    from .io import FormatError
 
     if not (source == "-" or _is_stream(source)):
         path = os.fspath(source)
@@ -133,3 +133,16 @@ def _wants_bytes(stream):
     import io
 
     return isinstance(stream, (io.BytesIO, io.BufferedIOBase, io.RawIOBase))
+
+
+def write_text_atomic(path, text, encoding="utf-8"):
+    """Write text to a temporary file beside path and rename it into place:
+    a failure leaves nothing partly written (the writers of every format)."""
+    tmp = f"{path}.tmp{os.getpid()}"
+    try:
+        with open(tmp, "w", encoding=encoding) as f:
+            f.write(text)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)

@@ -271,7 +271,7 @@ class Surface:
 
     @classmethod
     def from_json(cls, obj: Any, where: str = "surface") -> "Surface":
-        from .io import FormatError
+        from ._errors import FormatError
 
         if not isinstance(obj, dict) or "points" not in obj:
             raise FormatError(f"{where}: a surface is an object with 'points'")

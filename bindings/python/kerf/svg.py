@@ -38,7 +38,7 @@ MM_PER_PX = 25.4 / 96.0
 MAX_COORD = 1e9
 
 
-from .io import FormatError  # noqa: E402
+from ._errors import FormatError  # noqa: E402
 
 
 class SVGError(FormatError):
@@ -174,7 +174,7 @@ class Picture:
             "  <!-- units: millimetres; written by kerf -->\n"
             f"  {body}\n</svg>\n"
         )
-        from .io import write_text_atomic
+        from .sources import write_text_atomic
 
         write_text_atomic(path, svg)
 
