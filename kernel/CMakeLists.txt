@@ -11,8 +11,13 @@ set(KERF_SOURCES
   src/newton.c
   src/roots.c
   src/offset_eval.c
+  src/offset_error.c
+  src/offset_cusps.c
+  src/offset_fit.c
   src/offset_curve.c
+  src/offset_check.c
   src/offset_methods.c
+  src/offset_indirect.c
   src/regular.c
   src/spikes.c
   src/nesting.c

@@ -110,4 +110,66 @@ int kerf__offset_exact(const kerf__prog *P, double a, double b, kerf__oseg *out)
  * length model. */
 double kerf__offset_order(int method);
 
+/* offset_error.c: the foot point of q on the progenitor by Newton from s,
+ * kept in [lo, hi] (err: |q - o(s*)|, within eps when eps > 0); the screen
+ * of the driver's length search (forward error at a few parameters, its
+ * peak estimated; HUGE_VAL as soon as a sample exceeds limit). */
+double kerf__off_foot_param(const kerf__prog *P, const double *q, double s, double lo, double hi, double eps,
+                            double *err);
+double kerf__off_screen_error(const kerf__prog *P, double a, double b, const kerf__oseg *S, double eps,
+                              double limit);
+
+/* Samples per segment of the fallback cusp search (degree too high for the
+ * polynomial form) and of the rational curvature-extreme search. */
+#define KERF_OFF_FALLBACK_SAMPLES 256
+/* The most cusps kerf__off_segment_cusps gives for one segment. */
+#define KERF_OFF_CUSPS_MAX (KERF_ROOTS_MAX_DEGREE + 1 + KERF_OFF_FALLBACK_SAMPLES)
+
+/* offset_cusps.c: a planar chain's check (argument arg), the segment and
+ * local parameter of chain parameter t, one segment's cusps (local
+ * parameters ascending, at most cap). */
+kerf_status kerf__off_check_planar(const kerf_curve *c, int arg, kerf_report *r);
+kerf_status kerf__off_locate(const kerf_curve *c, double t, size_t *seg, double *u, kerf_report *r);
+size_t kerf__off_segment_cusps(const kerf__prog *P, double *out, size_t cap);
+
+/* Offset points sampled per least-squares fit. */
+#define KERF_OFF_FIT_SAMPLES 8
+
+/* Relative size below which an end curvature counts as zero (times 1/chord). */
+#define KERF_OFF_FLAT 1e-9
+
+/* a x b of plane vectors. */
+static inline double kerf__cross2(const double *a, const double *b) { return a[0] * b[1] - a[1] * b[0]; }
+
+/* A piece's end data for the methods: the exact offset's end points,
+ * tangents and curvatures, its chord, and sample points. */
+typedef struct {
+    double p0[2], p1[2], T0[2], T1[2], k0, k1, chord, D[2];
+    double s[KERF_OFF_FIT_SAMPLES][2]; /* sample points of the exact offset */
+} kerf__ends;
+
+/* offset_methods.c: the end data of [a, b] (with the samples when
+ * with_samples), and the G2 cubic (pnc-cubic). */
+void kerf__off_end_data(const kerf__prog *P, double a, double b, kerf__ends *e, int with_samples);
+int kerf__off_fit_pnc_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S);
+/* ... and the other direct methods, each as kerf__offset_fit gives it. */
+int kerf__off_fit_tiller_hanson(const kerf__prog *P, double a, double b, kerf__oseg *S);
+int kerf__off_fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S);
+int kerf__off_fit_hoschek_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S);
+int kerf__off_fit_hoschek_quintic(const kerf__prog *P, double a, double b, kerf__oseg *S);
+int kerf__off_fit_hoschek_rational(const kerf__prog *P, double a, double b, kerf__oseg *S);
+/* offset_indirect.c: the indirect schemes (arc: pnc-rational, else
+ * pnc-quintic) and pnc-quartic. */
+int kerf__off_fit_pnc_indirect(const kerf__prog *P, double a, double b, int arc, kerf__oseg *S);
+int kerf__off_fit_pnc_quartic(const kerf__prog *P, double a, double b, kerf__oseg *S);
+
+/* Spans tried before a piece is halved instead (keeps the dense system small). */
+#define KERF_OFF_FIT_MAX_SPANS 48
+/* offset_fit.c: the least-squares cubic B-spline of m spans (at most
+ * KERF_OFF_FIT_MAX_SPANS) to the exact offset on [A, B], its spans and their
+ * progenitor ranges (m + 1); 0, 1 when the least squares failed, -1 when out
+ * of memory. */
+int kerf__off_fit_spline(const kerf__prog *P, double A, double B, size_t m, const kerf_allocator *alloc,
+                         kerf__oseg *spans, double *ranges);
+
 #endif /* KERF_OFFSET_INTERNAL_H */

@@ -60,8 +60,6 @@
 
 #include "offset_internal.h"
 
-/* Offset points sampled per least-squares fit. */
-#define KERF_OFF_FIT_SAMPLES 8
 /* Parameter-correction passes of the least-squares methods. */
 #define KERF_OFF_PARAM_PASSES 3
 /* ...of the rational cubic, which starts from the G2 cubic's parameters. */
@@ -78,10 +76,6 @@
 #define KERF_OFF_SCAN 64
 /* Nelder-Mead iterations of the quintic's l1, l2 search. */
 #define KERF_OFF_NM_ITERS 60
-/* Relative size below which an end curvature counts as zero (times 1/chord). */
-#define KERF_OFF_FLAT 1e-9
-/* Relative tolerance of the exact-case tests (collinearity, circle identity). */
-#define KERF_OFF_EXACT_TOL 1e-12
 
 double kerf__offset_order(int method)
 {
@@ -96,14 +90,7 @@ double kerf__offset_order(int method)
     }
 }
 
-static double cross2(const double *a, const double *b) { return a[0] * b[1] - a[1] * b[0]; }
-
-typedef struct {
-    double p0[2], p1[2], T0[2], T1[2], k0, k1, chord, D[2];
-    double s[KERF_OFF_FIT_SAMPLES][2]; /* sample points of the exact offset */
-} ends;
-
-static void end_data(const kerf__prog *P, double a, double b, ends *e, int with_samples)
+void kerf__off_end_data(const kerf__prog *P, double a, double b, kerf__ends *e, int with_samples)
 {
     kerf__odata o0, o1, om;
     double sg;
@@ -131,7 +118,7 @@ static void end_data(const kerf__prog *P, double a, double b, ends *e, int with_
             kerf__offset_point(P, a + (b - a) * (i + 1.0) / (KERF_OFF_FIT_SAMPLES + 1.0), e->s[i]);
 }
 
-static void set_cubic(kerf__oseg *S, const ends *e, double l1, double l2)
+static void set_cubic(kerf__oseg *S, const kerf__ends *e, double l1, double l2)
 {
     S->degree = 3;
     S->rational = 0;
@@ -147,7 +134,7 @@ static void set_cubic(kerf__oseg *S, const ends *e, double l1, double l2)
 }
 
 /* Chord-length parameters of the samples between the end points. */
-static void chord_params(const ends *e, double *u)
+static void chord_params(const kerf__ends *e, double *u)
 {
     double acc[KERF_OFF_FIT_SAMPLES + 1], tot = 0.0, prev[2];
     int i;
@@ -165,7 +152,7 @@ static void chord_params(const ends *e, double *u)
 }
 
 /* Move each parameter towards the nearest point of S (`steps` Newton steps). */
-static void correct_params(const kerf__oseg *S0, const ends *e, double *u, int steps)
+static void correct_params(const kerf__oseg *S0, const kerf__ends *e, double *u, int steps)
 {
     int i, it;
     kerf__oeval T;
@@ -296,7 +283,7 @@ static int small_lsq(size_t rows, size_t cols, const double *A, const double *b,
 
 /* ---- Tiller-Hanson ----------------------------------------------------------- */
 
-static int fit_tiller_hanson(const kerf__prog *P, double a, double b, kerf__oseg *S)
+int kerf__off_fit_tiller_hanson(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
     double l[KERF_SEG_DOUBLES], r[KERF_SEG_DOUBLES], q[KERF_SEG_DOUBLES], pts[(KERF_MAX_DEGREE + 1) * 2],
         w[KERF_MAX_DEGREE + 1], nrm[KERF_MAX_DEGREE][2];
@@ -346,12 +333,12 @@ static int fit_tiller_hanson(const kerf__prog *P, double a, double b, kerf__oseg
         double A[2] = { pts[2 * i - 2] + P->d * nrm[i - 1][0], pts[2 * i - 1] + P->d * nrm[i - 1][1] };
         double B[2] = { pts[2 * i] + P->d * nrm[i][0], pts[2 * i + 1] + P->d * nrm[i][1] };
         double u[2] = { -nrm[i - 1][1], nrm[i - 1][0] }, v[2] = { -nrm[i][1], nrm[i][0] };
-        double den = cross2(u, v);
+        double den = kerf__cross2(u, v);
         if (fabs(den) < 1e-12) {
             S->pts[2 * i] = pts[2 * i] + P->d * nrm[i][0];
             S->pts[2 * i + 1] = pts[2 * i + 1] + P->d * nrm[i][1];
         } else {
-            double BA[2] = { B[0] - A[0], B[1] - A[1] }, s = cross2(BA, v) / den;
+            double BA[2] = { B[0] - A[0], B[1] - A[1] }, s = kerf__cross2(BA, v) / den;
             S->pts[2 * i] = A[0] + s * u[0];
             S->pts[2 * i + 1] = A[1] + s * u[1];
         }
@@ -363,7 +350,7 @@ static int fit_tiller_hanson(const kerf__prog *P, double a, double b, kerf__oseg
 
 /* The Hoschek cubic in S after `passes` parameter corrections; u: room for
  * the samples' parameters (work). */
-static int hoschek_cubic_solve(const ends *e, double *l1, double *l2, kerf__oseg *S, double *u, int passes)
+static int hoschek_cubic_solve(const kerf__ends *e, double *l1, double *l2, kerf__oseg *S, double *u, int passes)
 {
     double A[2 * KERF_OFF_FIT_SAMPLES * 2], rhs[2 * KERF_OFF_FIT_SAMPLES], x[2];
     int pass, i, ok = 0;
@@ -392,11 +379,11 @@ static int hoschek_cubic_solve(const ends *e, double *l1, double *l2, kerf__oseg
     return ok;
 }
 
-static int fit_hoschek_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
+int kerf__off_fit_hoschek_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
-    ends e;
+    kerf__ends e;
     double l1, l2, u[KERF_OFF_FIT_SAMPLES];
-    end_data(P, a, b, &e, 1);
+    kerf__off_end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
     hoschek_cubic_solve(&e, &l1, &l2, S, u, KERF_OFF_PARAM_PASSES);
     return 0;
@@ -405,13 +392,13 @@ static int fit_hoschek_cubic(const kerf__prog *P, double a, double b, kerf__oseg
 /* ---- the G2 cubic: Klass (Newton) and de Boor-Hollig-Sabin (all roots) ------- */
 
 typedef struct {
-    const ends *e;
+    const kerf__ends *e;
 } g2ctx;
 
 static int g2_fn(void *ctx, const double *x, double *f, double *jac)
 {
-    const ends *e = ((const g2ctx *)ctx)->e;
-    double c = cross2(e->T0, e->T1), tD = cross2(e->T0, e->D), Dt = cross2(e->D, e->T1);
+    const kerf__ends *e = ((const g2ctx *)ctx)->e;
+    double c = kerf__cross2(e->T0, e->T1), tD = kerf__cross2(e->T0, e->D), Dt = kerf__cross2(e->D, e->T1);
     f[0] = (2.0 / 3.0) * (tD - x[1] * c) - e->k0 * x[0] * x[0];
     f[1] = (2.0 / 3.0) * (Dt - x[0] * c) - e->k1 * x[1] * x[1];
     if (jac) {
@@ -426,7 +413,7 @@ static int g2_fn(void *ctx, const double *x, double *f, double *jac)
 /* Most positive root pairs of the reduced G2 system kept (it is a quartic
  * in l2 after squaring: at most four). */
 #define KERF_OFF_G2_ROOTS 4
-static int g2_roots(const ends *ep, double (*r)[2]);
+static int g2_roots(const kerf__ends *ep, double (*r)[2]);
 
 /* Of the n >= 1 root pairs r, the index of the one nearest (l1, l2). */
 static int nearest_root(double (*r)[2], int n, double l1, double l2)
@@ -437,13 +424,13 @@ static int nearest_root(double (*r)[2], int n, double l1, double l2)
     return k;
 }
 
-static int fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S)
+int kerf__off_fit_klass(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
-    ends e;
+    kerf__ends e;
     double l1, l2, u[KERF_OFF_FIT_SAMPLES], x0[2], x[2], lo[2], hi[2];
     g2ctx g;
     kerf_newton_options o = KERF_NEWTON_OPTIONS_INIT;
-    end_data(P, a, b, &e, 1);
+    kerf__off_end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
     hoschek_cubic_solve(&e, &l1, &l2, S, u, KERF_OFF_PARAM_PASSES);
     g.e = &e;
@@ -480,13 +467,13 @@ typedef struct {
     double q0, q1, p0, p1, k1;
 } g2sys;
 
-static g2sys g2_system(const ends *e)
+static g2sys g2_system(const kerf__ends *e)
 {
     g2sys g;
-    double c = cross2(e->T0, e->T1);
-    g.q0 = (2.0 / 3.0) * cross2(e->T0, e->D) / e->k0;
+    double c = kerf__cross2(e->T0, e->T1);
+    g.q0 = (2.0 / 3.0) * kerf__cross2(e->T0, e->D) / e->k0;
     g.q1 = (2.0 / 3.0) * c / e->k0;
-    g.p0 = (2.0 / 3.0) * cross2(e->D, e->T1);
+    g.p0 = (2.0 / 3.0) * kerf__cross2(e->D, e->T1);
     g.p1 = (2.0 / 3.0) * c;
     g.k1 = e->k1;
     return g;
@@ -550,18 +537,18 @@ static double g2_root(const g2sys *g, double lo, double flo, double hi, double f
  * KERF_OFF_G2_ROOTS pairs to r (in e's orientation) and returns their count;
  * -1 when both ends are flat (then r[0] holds the one candidate, the
  * tangent-line intersection, if it has positive lengths; else 0 is returned). */
-static int g2_roots(const ends *ep, double (*r)[2])
+static int g2_roots(const kerf__ends *ep, double (*r)[2])
 {
-    ends f;
-    const ends e = *ep;
+    kerf__ends f;
+    const kerf__ends e = *ep;
     int i, swapped = 0, n = 0;
     f = e;
     if (fabs(f.k0) * f.chord < KERF_OFF_FLAT) {
         /* reduce on the other end: swap the roles of the ends (reverse the piece) */
         if (fabs(f.k1) * f.chord < KERF_OFF_FLAT) {
-            double c = cross2(e.T0, e.T1);
+            double c = kerf__cross2(e.T0, e.T1);
             if (fabs(c) > 1e-12) {
-                double l2 = cross2(e.T0, e.D) / c, l1 = cross2(e.D, e.T1) / c;
+                double l2 = kerf__cross2(e.T0, e.D) / c, l1 = kerf__cross2(e.D, e.T1) / c;
                 if (l1 > 0 && l2 > 0) {
                     r[0][0] = l1;
                     r[0][1] = l2;
@@ -610,7 +597,7 @@ static int g2_roots(const ends *ep, double (*r)[2])
  * solution is taken as it is; with several, the one nearest the Hoschek
  * cubic's tangent lengths; with none, the Hoschek cubic itself (G1).  The
  * Hoschek cubic is only fitted when it is needed. */
-static void g2_cubic(const ends *e, kerf__oseg *S, double *u)
+static void g2_cubic(const kerf__ends *e, kerf__oseg *S, double *u)
 {
     double r[KERF_OFF_G2_ROOTS][2], l1h, l2h, uh[KERF_OFF_FIT_SAMPLES];
     int n = g2_roots(e, r);
@@ -631,10 +618,10 @@ static void g2_cubic(const ends *e, kerf__oseg *S, double *u)
     }
 }
 
-static int fit_pnc_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
+int kerf__off_fit_pnc_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
-    ends e;
-    end_data(P, a, b, &e, 1);
+    kerf__ends e;
+    kerf__off_end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
     g2_cubic(&e, S, NULL);
     return 0;
@@ -643,7 +630,7 @@ static int fit_pnc_cubic(const kerf__prog *P, double a, double b, kerf__oseg *S)
 /* ---- Hoschek quintic ------------------------------------------------------------ */
 
 typedef struct {
-    const ends *e;
+    const kerf__ends *e;
     double u[KERF_OFF_FIT_SAMPLES];
     double D0[2], A0[2], D1[2], A1[2];
     double mu[2];
@@ -651,7 +638,7 @@ typedef struct {
 
 static void q5_points(const q5ctx *c, double l1, double l2, double m1, double m2, kerf__oseg *S)
 {
-    const ends *e = c->e;
+    const kerf__ends *e = c->e;
     int k;
     S->degree = 5;
     S->rational = 0;
@@ -706,13 +693,13 @@ static double q5_eval(q5ctx *c, double l1, double l2, kerf__oseg *S)
     return worst;
 }
 
-static int fit_hoschek_quintic(const kerf__prog *P, double a, double b, kerf__oseg *S)
+int kerf__off_fit_hoschek_quintic(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
-    ends e;
+    kerf__ends e;
     q5ctx c;
     double simplex[3][2], fv[3];
     int i, it, k;
-    end_data(P, a, b, &e, 1);
+    kerf__off_end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
     c.e = &e;
     chord_params(&e, c.u);
@@ -793,9 +780,9 @@ static int fit_hoschek_quintic(const kerf__prog *P, double a, double b, kerf__os
 /* The rational cubic from the end data e, S holding the fallback (the G2
  * cubic) and u the samples' parameters on it: a warm start, so
  * KERF_OFF_PARAM_PASSES_RAT corrections suffice. */
-static void hoschek_rational_from(const ends *ep, kerf__oseg *S, double *u)
+static void hoschek_rational_from(const kerf__ends *ep, kerf__oseg *S, double *u)
 {
-    const ends e = *ep;
+    const kerf__ends e = *ep;
     double A[2 * KERF_OFF_FIT_SAMPLES * 4], rhs[2 * KERF_OFF_FIT_SAMPLES], x[4];
     int pass, i, c;
     for (pass = 0; pass <= KERF_OFF_PARAM_PASSES_RAT; ++pass) {
@@ -830,11 +817,11 @@ static void hoschek_rational_from(const ends *ep, kerf__oseg *S, double *u)
     }
 }
 
-static int fit_hoschek_rational(const kerf__prog *P, double a, double b, kerf__oseg *S)
+int kerf__off_fit_hoschek_rational(const kerf__prog *P, double a, double b, kerf__oseg *S)
 {
-    ends e;
+    kerf__ends e;
     double u[KERF_OFF_FIT_SAMPLES];
-    end_data(P, a, b, &e, 1);
+    kerf__off_end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
     g2_cubic(&e, S, u); /* the start, and the fallback */
     hoschek_rational_from(&e, S, u);
@@ -843,256 +830,12 @@ static int fit_hoschek_rational(const kerf__prog *P, double a, double b, kerf__o
 
 int kerf__offset_fit_auto(const kerf__prog *P, double a, double b, kerf__oseg *g2, kerf__oseg *rat)
 {
-    ends e;
+    kerf__ends e;
     double u[KERF_OFF_FIT_SAMPLES];
-    end_data(P, a, b, &e, 1);
+    kerf__off_end_data(P, a, b, &e, 1);
     if (!(e.chord > 0)) return 1;
     g2_cubic(&e, g2, u);
     *rat = *g2;
     hoschek_rational_from(&e, rat, u);
     return 0;
-}
-
-/* ---- PNC indirect schemes ---------------------------------------------------------- */
-
-/* Local solution at one end: the quadratic (or, rational, the arc) through p
- * with tangent T and curvature k, ending at the point of its osculating
- * circle nearest q.  Writes homogeneous rows (x w, y w, w) of degree 2. */
-static int local_quadratic(const double *p, const double *T, double k, const double *q, double chord,
-                           int arc, double *h)
-{
-    double b2[2], b1[2], w1 = 1.0;
-    int i;
-    if (fabs(k) * chord < KERF_OFF_FLAT) {
-        /* straight: a line towards the projection of q on the tangent */
-        double s = (q[0] - p[0]) * T[0] + (q[1] - p[1]) * T[1];
-        if (!(s > 0)) s = chord;
-        b2[0] = p[0] + s * T[0];
-        b2[1] = p[1] + s * T[1];
-        b1[0] = 0.5 * (p[0] + b2[0]);
-        b1[1] = 0.5 * (p[1] + b2[1]);
-    } else {
-        double N[2] = { -T[1], T[0] }, R = 1.0 / fabs(k);
-        double c[2] = { p[0] + N[0] / k, p[1] + N[1] / k }, dq[2] = { q[0] - c[0], q[1] - c[1] };
-        double L = hypot(dq[0], dq[1]), cr;
-        if (!(L > 0)) return 1;
-        b2[0] = c[0] + R * dq[0] / L;
-        b2[1] = c[1] + R * dq[1] / L;
-        {
-            double v[2] = { b2[0] - p[0], b2[1] - p[1] };
-            cr = cross2(T, v);
-        }
-        if (!(cr / k > 0)) return 1;
-        if (!arc) {
-            double lam = sqrt(0.5 * cr / k);
-            b1[0] = p[0] + lam * T[0];
-            b1[1] = p[1] + lam * T[1];
-        } else {
-            /* circular arc p -> b2: middle point where the tangents meet,
-             * weight cos(half the central angle) */
-            double u0[2] = { p[0] - c[0], p[1] - c[1] }, u1[2] = { b2[0] - c[0], b2[1] - c[1] };
-            double cosang = (u0[0] * u1[0] + u0[1] * u1[1]) * k * k;
-            double half = 0.5 * acos(fmax(-1.0, fmin(1.0, cosang)));
-            double tlen;
-            if (!(half < 0.5 * KERF_PI - 1e-6) || !(half > 0)) return 1;
-            tlen = R * tan(half);
-            b1[0] = p[0] + tlen * T[0];
-            b1[1] = p[1] + tlen * T[1];
-            w1 = cos(half);
-        }
-    }
-    for (i = 0; i < 2; ++i) {
-        h[i] = p[i];
-        h[3 + i] = w1 * b1[i];
-        h[6 + i] = b2[i];
-    }
-    h[2] = 1.0;
-    h[5] = w1;
-    h[8] = 1.0;
-    return 0;
-}
-
-static int fit_pnc_indirect(const kerf__prog *P, double a, double b, int arc, kerf__oseg *S)
-{
-    ends e;
-    double h0[9], h1[9], e0[18], e1[18], rT1[2];
-    int i, k;
-    end_data(P, a, b, &e, 0);
-    if (!(e.chord > 0)) return 1;
-    rT1[0] = -e.T1[0];
-    rT1[1] = -e.T1[1];
-    if (local_quadratic(e.p0, e.T0, e.k0, e.p1, e.chord, arc, h0) ||
-        local_quadratic(e.p1, rT1, -e.k1, e.p0, e.chord, arc, h1))
-        return 1;
-    kerf__elevate_rows(2, 3, h0, 3, e0);
-    kerf__elevate_rows(2, 3, h1, 3, e1);
-    S->degree = 5;
-    S->rational = arc;
-    for (i = 0; i < 3; ++i) {
-        const double *r0 = e0 + 3 * i, *r1 = e1 + 3 * i;
-        for (k = 0; k < 2; ++k) {
-            S->pts[2 * i + k] = r0[k] / r0[2];
-            S->pts[2 * (5 - i) + k] = r1[k] / r1[2];
-        }
-        S->w[i] = r0[2];
-        S->w[5 - i] = r1[2];
-    }
-    if (!arc)
-        for (i = 0; i < 6; ++i) S->w[i] = 1.0;
-    return 0;
-}
-
-/* ---- PNC quartic ---------------------------------------------------------------------- */
-
-static int fit_pnc_quartic(const kerf__prog *P, double a, double b, kerf__oseg *S)
-{
-    ends e;
-    double X[2], b2[2], den, lam, gam, v0[2], v1[2];
-    int k;
-    end_data(P, a, b, &e, 0);
-    if (!(e.chord > 0)) return 1;
-    den = cross2(e.T0, e.T1);
-    if (fabs(den) < 1e-12) {
-        X[0] = 0.5 * (e.p0[0] + e.p1[0]);
-        X[1] = 0.5 * (e.p0[1] + e.p1[1]);
-    } else {
-        double s = cross2(e.D, e.T1) / den;
-        X[0] = e.p0[0] + s * e.T0[0];
-        X[1] = e.p0[1] + s * e.T0[1];
-    }
-    for (k = 0; k < 2; ++k) b2[k] = 0.25 * (e.p0[k] + e.p1[k]) + 0.5 * X[k];
-    v0[0] = b2[0] - e.p0[0];
-    v0[1] = b2[1] - e.p0[1];
-    v1[0] = b2[0] - e.p1[0];
-    v1[1] = b2[1] - e.p1[1];
-    if (fabs(e.k0) * e.chord < KERF_OFF_FLAT)
-        lam = 0.25 * e.chord;
-    else if (0.75 * cross2(e.T0, v0) / e.k0 > 0)
-        lam = sqrt(0.75 * cross2(e.T0, v0) / e.k0);
-    else
-        return 1;
-    if (fabs(e.k1) * e.chord < KERF_OFF_FLAT)
-        gam = 0.25 * e.chord;
-    else if (0.75 * cross2(e.T1, v1) / e.k1 > 0)
-        gam = sqrt(0.75 * cross2(e.T1, v1) / e.k1);
-    else
-        return 1;
-    S->degree = 4;
-    S->rational = 0;
-    for (k = 0; k < 2; ++k) {
-        S->pts[k] = e.p0[k];
-        S->pts[2 + k] = e.p0[k] + lam * e.T0[k];
-        S->pts[4 + k] = b2[k];
-        S->pts[6 + k] = e.p1[k] - gam * e.T1[k];
-        S->pts[8 + k] = e.p1[k];
-    }
-    for (k = 0; k < 5; ++k) S->w[k] = 1.0;
-    return 0;
-}
-
-/* ---- exact cases ------------------------------------------------------------------------- */
-
-int kerf__offset_exact(const kerf__prog *P, double a, double b, kerf__oseg *out)
-{
-    size_t n = P->n, i;
-    double pts[(KERF_MAX_DEGREE + 1) * 2], w[KERF_MAX_DEGREE + 1], scale = 0;
-    if (a != 0.0 || b != 1.0) return 0;
-    kerf__unpack(n + 1, 2, P->rational, P->h, pts, w);
-    for (i = 0; i <= n; ++i) scale = fmax(scale, fmax(fabs(pts[2 * i]), fabs(pts[2 * i + 1])));
-    {
-        /* a line: collinear control points, monotone along the chord */
-        double dx = pts[2 * n] - pts[0], dy = pts[2 * n + 1] - pts[1], L = hypot(dx, dy);
-        int line = L > 0;
-        double prev = 0;
-        for (i = 0; line && i <= n; ++i) {
-            double vx = pts[2 * i] - pts[0], vy = pts[2 * i + 1] - pts[1];
-            double along = (vx * dx + vy * dy) / L, off = (vx * dy - vy * dx) / L;
-            if (fabs(off) > KERF_OFF_EXACT_TOL * (scale + L) || along < prev - KERF_OFF_EXACT_TOL * L) line = 0;
-            prev = along;
-        }
-        if (line) {
-            double nx = dy / L, ny = -dx / L;
-            out->degree = n;
-            out->rational = P->rational;
-            for (i = 0; i <= n; ++i) {
-                out->pts[2 * i] = pts[2 * i] + P->d * nx;
-                out->pts[2 * i + 1] = pts[2 * i + 1] + P->d * ny;
-                out->w[i] = P->rational ? w[i] : 1.0;
-            }
-            return 1;
-        }
-    }
-    if (P->rational && n >= 2) {
-        /* a circular arc: centre from three points, then the identity
-         * |A - C w|^2 - R^2 w^2 = 0 checked on its Bernstein coefficients */
-        double q0[KERF_HDIM], qm[KERF_HDIM], q1[KERF_HDIM], C[2], R2, f;
-        double ax, ay, bx, by, cx, cy, den;
-        double fx[KERF_MAX_DEGREE + 1], fy[KERF_MAX_DEGREE + 1], ww[KERF_MAX_DEGREE + 1];
-        double sx[2 * KERF_MAX_DEGREE + 1], sy[2 * KERF_MAX_DEGREE + 1], sw[2 * KERF_MAX_DEGREE + 1], mx = 0;
-        kerf__odata o;
-        kerf__decasteljau(n, 3, P->h, 0.0, q0);
-        kerf__decasteljau(n, 3, P->h, 0.5, qm);
-        kerf__decasteljau(n, 3, P->h, 1.0, q1);
-        ax = q0[0] / q0[2];
-        ay = q0[1] / q0[2];
-        bx = qm[0] / qm[2];
-        by = qm[1] / qm[2];
-        cx = q1[0] / q1[2];
-        cy = q1[1] / q1[2];
-        /* (the circumcentre relative to the first point: from the
-         * coordinates themselves its rounding grows with their square, and
-         * an arc of radius 3 at 450 from the origin failed the identity) */
-        bx -= ax;
-        by -= ay;
-        cx -= ax;
-        cy -= ay;
-        den = 2.0 * (bx * cy - by * cx);
-        if (fabs(den) < 1e-14 * (bx * bx + by * by + cx * cx + cy * cy + 1e-300)) return 0;
-        C[0] = ax + ((bx * bx + by * by) * cy - (cx * cx + cy * cy) * by) / den;
-        C[1] = ay + ((cx * cx + cy * cy) * bx - (bx * bx + by * by) * cx) / den;
-        R2 = (ax - C[0]) * (ax - C[0]) + (ay - C[1]) * (ay - C[1]);
-        for (i = 0; i <= n; ++i) {
-            fx[i] = P->h[3 * i] - C[0] * P->h[3 * i + 2];
-            fy[i] = P->h[3 * i + 1] - C[1] * P->h[3 * i + 2];
-            ww[i] = P->h[3 * i + 2];
-        }
-        kerf__bern_mul(n, fx, n, fx, sx);
-        kerf__bern_mul(n, fy, n, fy, sy);
-        kerf__bern_mul(n, ww, n, ww, sw);
-        for (i = 0; i <= 2 * n; ++i) mx = fmax(mx, fabs(R2 * sw[i]));
-        /* relative, and no finer than the rounding of the coordinates
-         * themselves: |A - C w|^2 carries 2 R w eps |A| of it (an arc of
-         * radius 3 at 44 445 from the origin has 1e-11 of it) */
-        mx = KERF_OFF_EXACT_TOL * mx + 32.0 * DBL_EPSILON * scale * sqrt(R2) * (mx / (R2 > 0 ? R2 : 1.0));
-        for (i = 0; i <= 2 * n; ++i)
-            if (fabs(sx[i] + sy[i] - R2 * sw[i]) > mx) return 0;
-        kerf__offset_data(P, 0.5, &o);
-        f = (sqrt(R2) + (o.kr > 0 ? 1.0 : -1.0) * P->d) / sqrt(R2);
-        out->degree = n;
-        out->rational = 1;
-        for (i = 0; i <= n; ++i) {
-            out->pts[2 * i] = C[0] + f * (pts[2 * i] - C[0]);
-            out->pts[2 * i + 1] = C[1] + f * (pts[2 * i + 1] - C[1]);
-            out->w[i] = w[i];
-        }
-        return 1;
-    }
-    return 0;
-}
-
-int kerf__offset_fit(int method, const kerf__prog *P, double a, double b, unsigned samples, kerf__oseg *out)
-{
-    (void)samples;
-    switch (method) {
-    case KERF_OFFSET_TILLER_HANSON: return fit_tiller_hanson(P, a, b, out);
-    case KERF_OFFSET_KLASS: return fit_klass(P, a, b, out);
-    case KERF_OFFSET_HOSCHEK_CUBIC: return fit_hoschek_cubic(P, a, b, out);
-    case KERF_OFFSET_HOSCHEK_QUINTIC: return fit_hoschek_quintic(P, a, b, out);
-    case KERF_OFFSET_HOSCHEK_RATIONAL: return fit_hoschek_rational(P, a, b, out);
-    case KERF_OFFSET_PNC_QUINTIC: return fit_pnc_indirect(P, a, b, 0, out);
-    case KERF_OFFSET_PNC_RATIONAL: return fit_pnc_indirect(P, a, b, 1, out);
-    case KERF_OFFSET_PNC_CUBIC: return fit_pnc_cubic(P, a, b, out);
-    case KERF_OFFSET_PNC_QUARTIC: return fit_pnc_quartic(P, a, b, out);
-    default: return fit_pnc_cubic(P, a, b, out);
-    }
 }
