@@ -578,10 +578,7 @@ static kerf_status drive_piece(drive_state *ds, const kerf__prog *P, double A, d
 
 /* ---- the fitting method: a least-squares cubic B-spline per piece ----------- */
 
-/* Samples per span of the spline fit. */
-#define KERF_OFF_FIT_PER_SPAN 8
-
-/* The spline /* The spline fit of [A, B] in m spans (offset_fit.c), each span's error
+/* The spline fit of [A, B] in m spans (offset_fit.c), each span's error
  * by the thorough measure: the largest, HUGE_VAL when the least squares
  * failed, -1 when out of memory. */
 static double fit_spline(drive_state *ds, const kerf__prog *P, double A, double B, size_t m,
@@ -599,7 +596,8 @@ static double fit_spline(drive_state *ds, const kerf__prog *P, double A, double 
     }
     return worst;
 }
-ouble ta, double tb,
+
+static kerf_status drive_fit(drive_state *ds, const kerf__prog *P, double A, double B, double ta, double tb,
                              out_chain *out)
 {
     kerf__oseg spans[KERF_OFF_FIT_MAX_SPANS];
