@@ -376,6 +376,48 @@ kerf_status kerf_curve_continuity(const kerf_curve *curve, size_t joint, double 
     return kerf__done(report, KERF_OK);
 }
 
+/* Joint i of the chain as homogeneous rows (degree p, stride values per
+ * row): h[i + 1], the interval after it, set so that a G1 joint with
+ * parallel homogeneous legs becomes C1; nonzero when the joint's knot can
+ * go (the joint the neighbours imply lies within tol of it). */
+static int joint_c1(const kerf_curve *curve, const double *rows, size_t p, size_t stride, size_t rational, size_t i,
+                    double tol, double angle_tol, double *h)
+{
+    const double *J = rows + (i + 1) * p * stride, *A = J - stride, *B = J + stride;
+    double la = 0, lb = 0, dotv = 0, cr = 0, dev = 0, wj;
+    size_t q, dim = stride - rational;
+    h[i + 1] = curve->params[i + 2] - curve->params[i + 1];
+    if (p < 2) return 0;
+    if (kerf__joint_continuity(curve, i, tol, angle_tol, KERF_G1, NULL) < KERF_G1) return 0;
+    for (q = 0; q < stride; ++q) {
+        double a = J[q] - A[q], b = B[q] - J[q];
+        size_t r2;
+        la += a * a;
+        lb += b * b;
+        dotv += a * b;
+        /* |a|^2 |b|^2 sin^2 by Lagrange's identity, without cancellation */
+        for (r2 = q + 1; r2 < stride; ++r2) {
+            double m = a * (B[r2] - J[r2]) - (J[r2] - A[r2]) * b;
+            cr += m * m;
+        }
+    }
+    if (!(la > 0 && lb > 0 && dotv > 0) || cr > angle_tol * angle_tol * la * lb) return 0;
+    la = sqrt(la);
+    lb = sqrt(lb);
+    h[i + 1] = h[i] * lb / la;
+    /* the joint implied by the neighbours must be the joint: within tol */
+    wj = rational ? J[dim] : 1.0;
+    for (q = 0; q < dim; ++q) {
+        double m = (h[i + 1] * A[q] + h[i] * B[q]) / (h[i] + h[i + 1]);
+        double mw = rational ? (h[i + 1] * A[dim] + h[i] * B[dim]) / (h[i] + h[i + 1]) : 1.0;
+        double d = m / mw - J[q] / wj;
+        dev += d * d;
+    }
+    if (sqrt(dev) <= tol) return 1;
+    h[i + 1] = curve->params[i + 2] - curve->params[i + 1];
+    return 0;
+}
+
 kerf_status kerf_curve_to_nurbs(const kerf_curve *curve, double tol, double angle_tol, double *out_points,
                                 double *out_weights, double *out_knots, size_t *count, size_t *knot_count,
                                 kerf_report *report)
@@ -440,44 +482,8 @@ kerf_status kerf_curve_to_nurbs(const kerf_curve *curve, double tol, double angl
     }
     /* interval lengths: G1 joints with parallel homogeneous legs become C1 */
     h[0] = curve->params[1] - curve->params[0];
-    for (i = 0; i + 1 < n; ++i) {
-        const double *J = rows + (i + 1) * p * stride, *A = J - stride, *B = J + stride;
-        double la = 0, lb = 0, dotv = 0, cr = 0;
-        int32_t g = KERF_G0;
-        removed[i] = 0;
-        h[i + 1] = curve->params[i + 2] - curve->params[i + 1];
-        if (p < 2) continue;
-        g = kerf__joint_continuity(curve, i, tol, angle_tol, KERF_G1, NULL);
-        if (g < KERF_G1) continue;
-        for (q = 0; q < stride; ++q) {
-            double a = J[q] - A[q], b = B[q] - J[q];
-            size_t r2;
-            la += a * a;
-            lb += b * b;
-            dotv += a * b;
-            /* |a|^2 |b|^2 sin^2 by Lagrange's identity, without cancellation */
-            for (r2 = q + 1; r2 < stride; ++r2) {
-                double m = a * (B[r2] - J[r2]) - (J[r2] - A[r2]) * b;
-                cr += m * m;
-            }
-        }
-        if (!(la > 0 && lb > 0 && dotv > 0) || cr > angle_tol * angle_tol * la * lb) continue;
-        la = sqrt(la);
-        lb = sqrt(lb);
-        h[i + 1] = h[i] * lb / la;
-        {
-            /* the joint implied by the neighbours must be the joint: within tol */
-            double dev = 0, wj = rational ? J[dim] : 1.0;
-            for (q = 0; q < dim; ++q) {
-                double m = (h[i + 1] * A[q] + h[i] * B[q]) / (h[i] + h[i + 1]);
-                double mw = rational ? (h[i + 1] * A[dim] + h[i] * B[dim]) / (h[i] + h[i + 1]) : 1.0;
-                double d = m / mw - J[q] / wj;
-                dev += d * d;
-            }
-            if (sqrt(dev) <= tol) removed[i] = 1;
-            else h[i + 1] = curve->params[i + 2] - curve->params[i + 1];
-        }
-    }
+    for (i = 0; i + 1 < n; ++i)
+        removed[i] = (unsigned char)joint_c1(curve, rows, p, stride, rational, i, tol, angle_tol, h);
     /* assemble: control points, skipping removed joints; knots */
     for (i = 0; i < n; ++i) {
         size_t first = (i == 0) ? 0 : 1;

@@ -595,11 +595,65 @@ static size_t self_piece(const piece *P, double tol, kerf_intersection *buf, siz
     return self_piece(&r, tol, buf, m, cap, cbuf, depth + 1, scale);
 }
 
+/* One chain's self-intersection search (kerf_curve_self_intersect): its
+ * pieces, their chain parameter ranges pa..pb, the candidates' buffers. */
+typedef struct {
+    const kerf_curve *curve;
+    const piece *pcs;
+    const double *pa, *pb;
+    size_t n;
+    double tol, scale;
+    kerf_intersection *buf;
+    cand *cbuf;
+} self_search;
+
+/* The hits of piece i with itself and with the nn pieces near[] after it
+ * whose boxes come within tol / 2, appended to S->buf after `total` in
+ * chain parameters; the joints pcs[i] shares with a piece (its end: the next
+ * piece; its start: the closing joint -- both for a closed chain of two
+ * pieces) dropped.  The new total, or (size_t)-1 for overlapping parts. */
+static size_t self_hits_of(const self_search *S, size_t i, const size_t *near, size_t nn, size_t total)
+{
+    const piece *pcs = S->pcs;
+    const double *pa = S->pa, *pb = S->pb;
+    kerf_intersection *buf = S->buf;
+    size_t from = total, c, k;
+    total = self_piece(&pcs[i], S->tol, buf, total, KERF_ISECT_MAX_CANDIDATES, S->cbuf, 0, S->scale);
+    if (total == (size_t)-1) return total;
+    for (k = from; k < total; ++k) {
+        buf[k].s = pa[i] + buf[k].s * (pb[i] - pa[i]);
+        buf[k].t = pa[i] + buf[k].t * (pb[i] - pa[i]);
+    }
+    for (c = 0; c < nn; ++c) {
+        size_t j = near[c];
+        int next = j == i + 1, closing = kerf_curve_is_closed(S->curve) && i == 0 && j == S->n - 1;
+        from = total;
+        total = pair_j(&pcs[i], &pcs[j], S->tol, buf, total, KERF_ISECT_MAX_CANDIDATES, S->cbuf,
+                       next ? 1 : (closing ? 2 : 0), S->scale);
+        if (total == (size_t)-1) return total;
+        if (next) {
+            double jp[2];
+            piece_point(&pcs[i], pcs[i].n, jp);
+            total = drop_near(buf, from, total, jp, S->tol);
+        }
+        if (closing) {
+            double jp[2];
+            piece_point(&pcs[i], 0, jp);
+            total = drop_near(buf, from, total, jp, S->tol);
+        }
+        for (k = from; k < total; ++k) {
+            buf[k].s = pa[i] + buf[k].s * (pb[i] - pa[i]);
+            buf[k].t = pa[j] + buf[k].t * (pb[j] - pa[j]);
+        }
+    }
+    return total;
+}
+
 kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const kerf_allocator *alloc,
                                       kerf_intersection *out, size_t capacity, size_t *count,
                                       kerf_report *report)
 {
-    size_t n, i, j, k, total = 0;
+    size_t n, i, k, total = 0;
     kerf_intersection *buf;
     cand *cbuf;
     piece *pcs;
@@ -607,6 +661,7 @@ kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const
     kerf_status st = KERF_OK;
     kerf__boxtree *tree = NULL;
     size_t *near = NULL, nn;
+    self_search S;
     KERF_BEGIN(report);
     KERF_TRY(kerf__check_ptr(curve, 1, "curve", report));
     if (kerf_curve_dim(curve) != 2) return kerf__fail(report, KERF_ERR_INVALID, 1, -1, "intersections need a planar curve");
@@ -641,6 +696,15 @@ kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const
         chi[1] = fmax(chi[1], hi[1]);
     }
     scale = fmax(chi[0] - clo[0], chi[1] - clo[1]);
+    S.curve = curve;
+    S.pcs = pcs;
+    S.pa = pa;
+    S.pb = pb;
+    S.n = n;
+    S.tol = tol;
+    S.scale = scale;
+    S.buf = buf;
+    S.cbuf = cbuf;
     /* the pairs whose boxes come within tol / 2 (the subdivision's own
      * first test: no other pair has a candidate), from a box tree */
     {
@@ -657,42 +721,11 @@ kerf_status kerf_curve_self_intersect(const kerf_curve *curve, double tol, const
         }
     }
     for (i = 0; i < n && total != (size_t)-1; ++i) {
-        size_t from = total, c;
         double q[4];
-        total = self_piece(&pcs[i], tol, buf, total, KERF_ISECT_MAX_CANDIDATES, cbuf, 0, scale);
-        if (total == (size_t)-1) break;
-        for (k = from; k < total; ++k) {
-            buf[k].s = pa[i] + buf[k].s * (pb[i] - pa[i]);
-            buf[k].t = pa[i] + buf[k].t * (pb[i] - pa[i]);
-        }
         piece_box(&pcs[i], q, q + 2);
         kerf__box_grown(q, 0.5 * tol, q);
         nn = kerf__boxtree_after(tree, q, i, near);
-        for (c = 0; c < nn; ++c) {
-            j = near[c];
-            /* the joints pcs[i] shares with pcs[j]: its end (the next
-             * piece), its start (the closing joint) -- both for a closed
-             * chain of two pieces */
-            int next = j == i + 1, closing = kerf_curve_is_closed(curve) && i == 0 && j == n - 1;
-            from = total;
-            total = pair_j(&pcs[i], &pcs[j], tol, buf, total, KERF_ISECT_MAX_CANDIDATES, cbuf,
-                           next ? 1 : (closing ? 2 : 0), scale);
-            if (total == (size_t)-1) break;
-            if (next) {
-                double jp[2];
-                piece_point(&pcs[i], pcs[i].n, jp);
-                total = drop_near(buf, from, total, jp, tol);
-            }
-            if (closing) {
-                double jp[2];
-                piece_point(&pcs[i], 0, jp);
-                total = drop_near(buf, from, total, jp, tol);
-            }
-            for (k = from; k < total; ++k) {
-                buf[k].s = pa[i] + buf[k].s * (pb[i] - pa[i]);
-                buf[k].t = pa[j] + buf[k].t * (pb[j] - pa[j]);
-            }
-        }
+        total = self_hits_of(&S, i, near, nn, total);
     }
     if (total == (size_t)-1) {
         st = kerf__fail(report, KERF_ERR_DEGENERATE, 1, -1, "parts of the curve overlap: infinitely many intersections");

@@ -10,8 +10,6 @@
 
 #include "internal.h"
 
-/* Highest degree a method produces (the quintics). */
-#define KERF_OFF_MAXDEG 5
 /* |1 + d k| is clamped from below by this when the offset curvature
  * k / |1 + d k| is formed at a cusp end point, where it is infinite. */
 #define KERF_OFF_GMIN 1e-12

@@ -525,32 +525,49 @@ double newton_foot(const kerf_patch &p, const double *q, double bu, double bv)
     return std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]);
 }
 
+// The distance from q to the patch: Newton from the best point of a 9 x 9
+// neighbourhood of (u, v) and from the best of a 17 x 17 grid over the
+// patch, and never more than the best sample (Newton unguarded can end
+// farther than it started: a random rational quartic at seed 2, offset by
+// 2e-4, had a sample 2e-4 from its patch measured 0.24 away).
+double nearest_dist(const kerf_patch &p, const double *q, double u, double v)
+{
+    double bu = u, bv = v, best = 1e300, gu = 0, gv = 0, gbest = 1e300, x[3];
+    for (int s2 = -4; s2 <= 4; ++s2)
+        for (int t2 = -4; t2 <= 4; ++t2) {
+            double uu = std::min(1.0, std::max(0.0, u + 0.02 * s2)), vv = std::min(1.0, std::max(0.0, v + 0.02 * t2));
+            kerf_patch_eval(&p, uu, vv, x, nullptr);
+            double dd = std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]);
+            if (dd < best) {
+                best = dd;
+                bu = uu;
+                bv = vv;
+            }
+        }
+    for (int s2 = 0; s2 <= 16; ++s2)
+        for (int t2 = 0; t2 <= 16; ++t2) {
+            kerf_patch_eval(&p, s2 / 16.0, t2 / 16.0, x, nullptr);
+            double dd = std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]);
+            if (dd < gbest) {
+                gbest = dd;
+                gu = s2 / 16.0;
+                gv = t2 / 16.0;
+            }
+        }
+    return std::min(std::min(best, gbest), std::min(newton_foot(p, q, bu, bv), newton_foot(p, q, gu, gv)));
+}
+
 // Independent of kerf_patch_offset_error: the approximation sampled densely
-// through kerf_bspline_surface_eval, each sample's nearest point on the
-// progenitor by a coarse grid search then Newton on central differences.
+// through kerf_bspline_surface_eval, each sample's distance to the
+// progenitor (nearest_dist) against |d|.
 double independent_error(const kerf_patch &p, double d, const kerf_bspline_surface &a, int grid)
 {
-    auto S = [&](double u, double v, double *x) { kerf_patch_eval(&p, u, v, x, nullptr); };
     double worst = 0;
     for (int i = 0; i <= grid; ++i)
         for (int j = 0; j <= grid; ++j) {
             double u = double(i) / grid, v = double(j) / grid, q[3];
             if (kerf_bspline_surface_eval(&a, u, v, q, nullptr) != KERF_OK) return 1e300;
-            // coarse search over a 9 x 9 neighbourhood of (u, v), then Newton
-            double bu = u, bv = v, best = 1e300;
-            for (int s2 = -4; s2 <= 4; ++s2)
-                for (int t2 = -4; t2 <= 4; ++t2) {
-                    double uu = std::min(1.0, std::max(0.0, u + 0.02 * s2)), vv = std::min(1.0, std::max(0.0, v + 0.02 * t2)), x[3];
-                    S(uu, vv, x);
-                    double dd = std::hypot(std::hypot(x[0] - q[0], x[1] - q[1]), x[2] - q[2]);
-                    if (dd < best) {
-                        best = dd;
-                        bu = uu;
-                        bv = vv;
-                    }
-                }
-            double dist = newton_foot(p, q, bu, bv);
-            worst = std::max(worst, std::fabs(dist - std::fabs(d)));
+            worst = std::max(worst, std::fabs(nearest_dist(p, q, u, v) - std::fabs(d)));
         }
     return worst;
 }

@@ -17,7 +17,7 @@
 #include "bench_clock.h"
 
 #define STAR_POINTS 15
-/* the share of tol the trimming gives the raw offsets (trim.c, KERF_TRIM_RAW) */
+/* the share of tol the trimming gives the raw offsets (kernel/src/trim/offset.c, KERF_TRIM_RAW) */
 #define RAW_SHARE 0.35
 
 

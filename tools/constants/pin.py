@@ -74,11 +74,15 @@ def run(cmd, cwd, timeout=None):
 
 
 def first_failure(out):
-    m = re.search(r"^-{10,}\n(.+?)\n-{10,}", out, re.M)
-    if m:
-        return m.group(1).strip()
-    m = re.search(r"^(.+?)\s*\n.*FAILED:", out, re.M)
-    return m.group(1).strip() if m else "(crashed)"
+    """The first failing test case's name in Catch2's console output: the
+    first line of the block between two rules before the first failure."""
+    k = min([i for i in (out.find("FAILED:"), out.find("due to unexpected"), out.find("due to a fatal")) if i >= 0],
+            default=-1)
+    if k < 0:
+        return "(crashed)"
+    blocks = re.findall(r"^-{20,}\n((?:.+\n)+?)-{20,}\n", out[:k], re.M)
+    names = [b.splitlines()[0].strip() for b in blocks if not b.startswith(".")]
+    return names[-1] if names else "(failed)"
 
 
 def main():
