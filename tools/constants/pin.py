@@ -22,6 +22,7 @@ once in Release; the repository itself is never touched.
 import argparse
 import os
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -94,9 +95,14 @@ def main():
     ap.add_argument("--python", default="")
     a = ap.parse_args()
     src, build = os.path.join(a.work, "src"), os.path.join(a.work, "build")
+    head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, stdout=subprocess.PIPE, text=True).stdout.strip()
     if not os.path.isdir(src):
         os.makedirs(a.work, exist_ok=True)
-        subprocess.run(["git", "worktree", "add", "--detach", "-f", src, "HEAD"], cwd=ROOT, check=True)
+        subprocess.run(["git", "worktree", "add", "--detach", "-f", src, head], cwd=ROOT, check=True)
+    # the copy exactly at the repository's HEAD, whatever an interrupted run left
+    subprocess.run(["git", "checkout", "-q", "-f", "--detach", head], cwd=src, check=True)
+    # an interrupted run puts the constant back before it goes
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     if not os.path.isdir(build):
         subprocess.run(["cmake", "-S", src, "-B", build, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
                         "-DKERF_BUILD_BENCH=OFF", "-DKERF_BUILD_PYTHON=OFF"], check=True, stdout=subprocess.DEVNULL)
