@@ -406,3 +406,68 @@ TEST_CASE("cubics with coincident control points are offset with their limit tan
             CHECK(std::hypot(f0.tangent[0] - f1.tangent[0], f0.tangent[1] - f1.tangent[1]) < 1e-5);
         }
 }
+
+namespace {
+
+// The auto driver's output and work on twelve fixed random cubics and
+// quartics (the generator's fixed seed, whatever KERF_TEST_SEED says), per
+// tolerance: segments, control points, fits.
+struct DriverWork {
+    size_t segments = 0, control_points = 0;
+    int64_t fits = 0;
+};
+
+DriverWork driver_work(double rel)
+{
+    Rng r(53, 20261214);
+    DriverWork w;
+    for (int trial = 0; trial < 12; ++trial) {
+        RandomCase rc;
+        random_case(r, trial, 0.1, rc);
+        double d = trial % 4 == 3 ? 3.0 * rc.d : rc.d; // every fourth one past its cusps
+        kerf_offset_options o = KERF_OFFSET_OPTIONS_INIT;
+        kerf_report rep = KERF_REPORT_INIT;
+        CurvePtr out;
+        REQUIRE(kerf_curve_offset(rc.c.c, d, rel * rc.size, &o, nullptr, &out.c, &rep) == KERF_OK);
+        size_t n = kerf_curve_segment_count(out.c);
+        w.segments += n;
+        for (size_t i = 0; i < n; ++i) {
+            kerf_bezier s;
+            REQUIRE(kerf_curve_segment(out.c, i, &s, nullptr, nullptr, nullptr) == KERF_OK);
+            w.control_points += s.degree + 1;
+        }
+        w.fits += rep.iterations;
+    }
+    return w;
+}
+
+} // namespace
+
+TEST_CASE("the driver's output size and work on fixed cubics are as recorded (pins its tuned constants)",
+          "[offset][regression]")
+{
+    // Not a correctness test (the property tests check the tolerance): the
+    // figures each of the driver's constants (KERF_OFF_AIM, _GROW, _TAIL,
+    // _PLAN_*, _BRACKET, ...) steers.  Moving one by a factor of two changes
+    // them (tools/constants/pin.py, docs/constants.md); a change of the
+    // driver that moves them on purpose records the new figures here with
+    // the benchmark's (tools/bench/bench_offset.py) before and after.
+    struct Row {
+        double rel;
+        size_t segments, control_points;
+        int64_t fits;
+    };
+    const Row rows[] = { { 1e-2, 22, 88, 58 },
+                         { 1e-3, 25, 100, 68 },
+                         { 1e-4, 35, 140, 194 },
+                         { 1e-5, 51, 204, 410 },
+                         { 1e-6, 70, 280, 532 } };
+    for (const Row &row : rows) {
+        DriverWork w = driver_work(row.rel);
+        INFO("tol " << row.rel << " x size: " << w.segments << " segments, " << w.control_points
+                    << " control points, " << w.fits << " fits");
+        CHECK(w.segments == row.segments);
+        CHECK(w.control_points == row.control_points);
+        CHECK(w.fits == row.fits);
+    }
+}

@@ -3048,3 +3048,73 @@ TEST_CASE("tolerances the coordinates cannot resolve are refused", "[trim]")
     CHECK(std::strstr(rep.message, "double precision") != nullptr);
     CHECK(r == nullptr);
 }
+
+namespace {
+
+// What the trimming makes of fixed random stars (grown and shrunk) and
+// cornered profiles (miter and bevel joins): loops, segments, control points.
+struct TrimWork {
+    size_t loops = 0, segments = 0, control_points = 0;
+};
+
+void add_work(const Region &out, TrimWork &w)
+{
+    w.loops += kerf_region_loop_count(out.r);
+    for (size_t i = 0; i < kerf_region_loop_count(out.r); ++i) {
+        const kerf_curve *c = kerf_region_loop(out.r, i);
+        size_t n = kerf_curve_segment_count(c);
+        w.segments += n;
+        for (size_t k = 0; k < n; ++k) {
+            kerf_bezier s;
+            REQUIRE(kerf_curve_segment(c, k, &s, nullptr, nullptr, nullptr) == KERF_OK);
+            w.control_points += s.degree + 1;
+        }
+    }
+}
+
+TrimWork trim_work(double tol)
+{
+    Rng r(71, 20261214);
+    TrimWork w;
+    for (int trial = 0; trial < 6; ++trial) {
+        Region st = make_region({ star(r, 3 + trial % 3, { 2, 4, 4.5 }, true) });
+        for (double d : { -0.9, -0.5, 0.7 }) add_work(offset(st, d, tol), w);
+    }
+    for (int trial = 0; trial < 6; ++trial) {
+        kerf_curve *c = cornered_profile(r, 5 + trial % 4);
+        if (!c) continue;
+        Region in = make_region({ c });
+        for (int join : { KERF_JOIN_MITER, KERF_JOIN_BEVEL })
+            for (double d : { -0.6, 0.4, 1.3 }) {
+                kerf_trim_options o = joined_options(join);
+                add_work(offset(in, d, tol, o), w);
+            }
+    }
+    return w;
+}
+
+} // namespace
+
+TEST_CASE("the trimming's output on fixed stars and cornered profiles is as recorded (pins its tuned constants)",
+          "[trim][regression]")
+{
+    // Not a correctness test (the property tests check validity): the
+    // figures the trimming's constants (KERF_TRIM_RAW, _KEEP, _JOIN, _TINY,
+    // _TANGLE, ...) steer.  Moving one by a factor of two changes them or
+    // breaks a validity test (tools/constants/pin.py, docs/constants.md); a
+    // change of the trimming that moves them on purpose records the new
+    // figures here with the trimming benchmark's before and after.
+    struct Row {
+        double tol;
+        size_t loops, segments, control_points;
+    };
+    const Row rows[] = { { 1e-3, 54, 1059, 3726 }, { 1e-4, 54, 1304, 4706 }, { 1e-6, 54, 2109, 7926 } };
+    for (const Row &row : rows) {
+        TrimWork w = trim_work(row.tol);
+        INFO("tol " << row.tol << ": " << w.loops << " loops, " << w.segments << " segments, " << w.control_points
+                    << " control points");
+        CHECK(w.loops == row.loops);
+        CHECK(w.segments == row.segments);
+        CHECK(w.control_points == row.control_points);
+    }
+}
