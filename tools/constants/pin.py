@@ -29,13 +29,13 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
-FILES = ["kernel/src/trim", "kernel/src/offset_curve.c", "kernel/src/offset_methods.c",
-         "kernel/src/offset_eval.c", "kernel/src/offset_internal.h"]
+FILES = ["kernel/src/trim", "kernel/src/offset_internal.h"] + [
+    "kernel/src/" + f for f in sorted(os.listdir(os.path.join(ROOT, "kernel", "src"))) if f.startswith("offset_") and f.endswith(".c")]
 DEFINE = re.compile(r"^#define (KERF_(?:TRIM|OFF)_\w+) (\(?-?[0-9][0-9.eE+-]*\)?)\s*$", re.M)
 # what a constant's tests are: the trimming's with the tags of regions, the
 # driver's with those of curves and offsets (and the bad-input suite for both)
 TAGS = {"TRIM": "[trim],[fill],[fillet],[contact],[spike],[badinput],[regression]",
-        "OFF": "[offset],[curve],[trim],[badinput],[oracle]"}
+        "OFF": "[offset],[curve],[badinput],[regression],[property]~[trim]~[surface]"}
 
 
 def constants(root):
