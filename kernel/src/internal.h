@@ -141,7 +141,7 @@ double kerf__curve_coord_max(const kerf_curve *c);
 #define KERF_PI 3.14159265358979323846
 
 /* Global distance from q to a set of planar chains (box-pruned nearest
- * points; see offset_curve.c). */
+ * points; see offset_check.c). */
 double kerf__curves_distance(const kerf_curve *const *curves, size_t count, const double *q);
 /* Whether q lies within r of the curve (a valid Bezier, r > 0) at a point
  * where the distance is stationary -- q on one of its normals, nearer than r:

@@ -2,9 +2,9 @@
  * nesting.c - whether a point or a loop lies inside a closed chain.
  *
  * The nesting of a region's loops (which is a hole of which) and the roles
- * of crossing loops (input_union, trim.c) ask whether one loop lies inside
- * another.  For loops that do not cross, three points decide (trim.c,
- * nested_in).  A loop that crosses another by less than the tolerance -- a
+ * of crossing loops (input_union, trim/union.c) ask whether one loop lies
+ * inside another.  For loops that do not cross, three points decide
+ * (trim/region.c, nested_in).  A loop that crosses another by less than the tolerance -- a
  * slit drawn from a corner of a hole, its last stretch running along the
  * hole's edge at an angle of a fraction of a degree, out of it by 0.2 tol --
  * lies inside it within tol, and nests as if it did not cross

@@ -48,8 +48,8 @@
  *      with the heuristic b2 = (p0 + p1)/4 + X/2, X the intersection of the end
  *      tangents (inside the triangle p0 X p1, so both signs are right for
  *      convex data).
- *  fit (seed 000 "fitting method"): see kerf__offset_fit_spline in
- *      offset_curve.c's driver (a least-squares cubic B-spline per piece).
+ *  fit (seed 000 "fitting method"): see kerf__off_fit_spline in
+ *      offset_fit.c (a least-squares cubic B-spline per piece).
  *  exact: lines (collinear, monotone control polygons: translate by d n) and
  *      circular arcs (rational segments with |A - C w|^2 - R^2 w^2 = 0: scale
  *      the control points about the centre by (R + s d)/R, s = +1 for a
