@@ -23,6 +23,16 @@ find_package(Threads REQUIRED)
 target_link_libraries(kerf_kernel_tests PRIVATE kerf::kerf Catch2::Catch2 Threads::Threads)
 catch_discover_tests(kerf_kernel_tests TEST_PREFIX "kernel: ")
 
+# The trimming's and the driver's thresholds at their boundaries (their
+# constants pinned: tools/constants/pin.py), over the static library: some
+# rules are tested on the internal step they steer.
+add_executable(kerf_rule_tests kernel/main.cpp kernel/test_rules.cpp)
+kerf_target_defaults(kerf_rule_tests)
+set_target_properties(kerf_rule_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_include_directories(kerf_rule_tests PRIVATE ${PROJECT_SOURCE_DIR}/kernel/src)
+target_link_libraries(kerf_rule_tests PRIVATE kerf::kerf_static Catch2::Catch2)
+catch_discover_tests(kerf_rule_tests TEST_PREFIX "rules: ")
+
 # Internal helpers (box tree, closed-form intersections) against brute
 # force: C99 over the static library, which keeps the kerf__ symbols.
 add_executable(kerf_internal_tests internal/test_internal.c)

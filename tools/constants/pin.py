@@ -4,7 +4,9 @@
 Every KERF_TRIM_* and KERF_OFF_* constant of the trimming (kernel/src/trim/)
 and the offset driver (kernel/src/offset_*.c, offset_internal.h) is moved in
 turn to twice its value, half its value and 0, the kernel rebuilt (only the
-file that defines it recompiles) and the kernel tests run on it.  A variant
+file that defines it recompiles) and the kernel tests run on it, then
+the rule tests (tests/kernel/test_rules.cpp: each threshold at its
+boundary).  A variant
 is *caught* when a test fails, crashes or runs past the time limit, and
 *survives* when all pass; a constant is pinned when every variant is caught.
 With --python FILES, a variant the kernel tests let through is tried on
@@ -106,8 +108,10 @@ def main():
     if not os.path.isdir(build):
         subprocess.run(["cmake", "-S", src, "-B", build, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
                         "-DKERF_BUILD_BENCH=OFF", "-DKERF_BUILD_PYTHON=OFF"], check=True, stdout=subprocess.DEVNULL)
-    subprocess.run(["cmake", "--build", build, "--target", "kerf_kernel_tests"], check=True, stdout=subprocess.DEVNULL)
+    targets = ["--target", "kerf_kernel_tests", "--target", "kerf_rule_tests"]
+    subprocess.run(["cmake", "--build", build] + targets, check=True, stdout=subprocess.DEVNULL)
     tests = os.path.join(build, "tests", "kerf_kernel_tests")
+    rules = os.path.join(build, "tests", "kerf_rule_tests")
     pyfiles = [x for x in a.python.split(",") if x]
     pybuild, pkg = os.path.join(a.work, "build-py"), os.path.join(a.work, "pkg")
     if pyfiles:
@@ -161,11 +165,13 @@ def main():
             open(path, "w").write(changed)
             t0 = time.time()
             try:
-                rc, out = run(["cmake", "--build", build, "--target", "kerf_kernel_tests"], src)
+                rc, out = run(["cmake", "--build", build] + targets, src)
                 if rc != 0:
                     result = "build fails"
                 else:
-                    rc, out = run([tests, tags, "--reporter", "console", "--abort"], src, a.timeout)
+                    rc, out = run([rules, "--reporter", "console", "--abort"], src, a.timeout)
+                    if rc == 0:
+                        rc, out = run([tests, tags, "--reporter", "console", "--abort"], src, a.timeout)
                     result = "survives" if rc == 0 else ("timeout" if rc == "timeout" else first_failure(out))
                     if result == "survives" and pyfiles:
                         result = python_tests()
@@ -174,7 +180,7 @@ def main():
             caught.append((vname, vtext, result))
             print("%-28s %-10s %-3s -> %-12s %s (%.0f s)" % (name, value, vname, vtext, result, time.time() - t0), flush=True)
         rows.append((name, value, rel, caught))
-    subprocess.run(["cmake", "--build", build, "--target", "kerf_kernel_tests"], stdout=subprocess.DEVNULL)
+    subprocess.run(["cmake", "--build", build] + targets, stdout=subprocess.DEVNULL)
     print("\n| constant | value | file | x2 | /2 | 0 |\n|---|---|---|---|---|---|")
     for name, value, rel, caught in rows:
         cells = {v: r for v, _, r in caught}

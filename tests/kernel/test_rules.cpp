@@ -1,0 +1,223 @@
+// The trimming's thresholds at their boundaries: for each rule, the rule's
+// own case just inside and just outside it (a factor of about 1.4 from the
+// constant either way), so that moving the constant by a factor of two, or
+// to 0, fails one of them (tools/constants/pin.py, docs/constants.md).  The
+// oracles are closed forms: the miter offset of a polygon (each edge's line
+// moved by d, consecutive lines intersected) and its area.
+#include <catch2/catch.hpp>
+
+#include "support.hpp"
+
+// (a C99 header: its flexible array members are no C++)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpedantic"
+extern "C" {
+#include "trim/trim_internal.h"
+}
+#pragma GCC diagnostic pop
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace {
+
+using Poly = std::vector<std::array<double, 2>>;
+
+struct Region {
+    kerf_region *r = nullptr;
+    ~Region() { kerf_region_free(r); }
+};
+
+// The closed polygon p as a region (one loop of line segments).
+Region polygon_region(const Poly &p)
+{
+    std::vector<kt::Seg> segs;
+    for (size_t i = 0; i < p.size(); ++i) {
+        kt::Seg s;
+        s.degree = 1;
+        const auto &a = p[i], &b = p[(i + 1) % p.size()];
+        s.pts = { a[0], a[1], b[0], b[1] };
+        segs.push_back(s);
+    }
+    std::vector<kerf_bezier> v;
+    for (const kt::Seg &s : segs) v.push_back(s.view());
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr) == KERF_OK);
+    Region R;
+    const kerf_curve *cs[1] = { c };
+    REQUIRE(kerf_region_from_curves(1, cs, 1e-9, nullptr, &R.r, nullptr) == KERF_OK);
+    kerf_curve_free(c);
+    return R;
+}
+
+Region miter_offset(const Region &in, double d, double tol)
+{
+    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+    o.join = KERF_JOIN_MITER;
+    o.miter_limit = 1e3;
+    Region out;
+    kerf_report rep = KERF_REPORT_INIT;
+    kerf_status st = kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep);
+    INFO(rep.message);
+    REQUIRE(st == KERF_OK);
+    return out;
+}
+
+double shoelace(const Poly &p)
+{
+    double A = 0.0;
+    for (size_t i = 0; i < p.size(); ++i) {
+        const auto &a = p[i], &b = p[(i + 1) % p.size()];
+        A += a[0] * b[1] - b[0] * a[1];
+    }
+    return 0.5 * A;
+}
+
+// The counter-clockwise polygon p grown by d with miter joins (every corner
+// kept, no edge vanishing): the closed form.
+Poly grown(const Poly &p, double d)
+{
+    size_t n = p.size();
+    Poly q(n);
+    for (size_t i = 0; i < n; ++i) {
+        const auto &a = p[(i + n - 1) % n], &b = p[i], &c = p[(i + 1) % n];
+        double u[2] = { b[0] - a[0], b[1] - a[1] }, v[2] = { c[0] - b[0], c[1] - b[1] };
+        double lu = std::hypot(u[0], u[1]), lv = std::hypot(v[0], v[1]);
+        // outward normals (counter-clockwise: the right of the direction)
+        double nu[2] = { u[1] / lu, -u[0] / lu }, nv[2] = { v[1] / lv, -v[0] / lv };
+        double s = 1.0 + nu[0] * nv[0] + nu[1] * nv[1];
+        q[i] = { b[0] + d * (nu[0] + nv[0]) / s, b[1] + d * (nu[1] + nv[1]) / s };
+    }
+    return q;
+}
+
+double total_area(const kerf_region *r)
+{
+    double A = 0.0;
+    for (size_t i = 0; i < kerf_region_loop_count(r); ++i) {
+        double a = 0.0;
+        REQUIRE(kerf_region_loop_area(r, i, &a, nullptr) == KERF_OK);
+        A += a;
+    }
+    return A;
+}
+
+size_t segments(const kerf_region *r)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < kerf_region_loop_count(r); ++i) n += kerf_curve_segment_count(kerf_region_loop(r, i));
+    return n;
+}
+
+} // namespace
+
+TEST_CASE("trimming drops pieces shorter than 0.05 tol and keeps the input's edges from 0.07 tol up (KERF_TRIM_TINY)",
+          "[trim][rules]")
+{
+    // A square with one edge drawn in three collinear parts, the middle one
+    // l long: its offset keeps that part as a piece of its own unless it is
+    // below KERF_TRIM_TINY tol, the specks trimming leaves where raw pieces
+    // are cut (collapse_tiny, trim/chain.c).
+    const double tol = 1e-3;
+    for (double f : { 0.035, 0.07 }) {
+        for (double d : { -0.5, 0.5 }) {
+            double l = f * tol;
+            Poly sq = { { 0, 0 }, { 5, 0 }, { 5 + l, 0 }, { 10, 0 }, { 10, 10 }, { 0, 10 } };
+            Region in = polygon_region(sq);
+            Region out = miter_offset(in, d, tol);
+            INFO("l = " << f << " tol, d = " << d);
+            REQUIRE(kerf_region_loop_count(out.r) == 1);
+            // the square's offset: 4 sides (d < 0), or 4 sides and their 4
+            // miter corners' two legs each (d > 0: the legs meet at the miter
+            // tip), the bottom side in 3 parts or, collapsed, 2
+            size_t sides = d < 0 ? 4 : 4 + 4 * 2;
+            CHECK(segments(out.r) == sides + (f > 0.05 ? 2 : 1));
+            Poly closed = { { 0, 0 }, { 10, 0 }, { 10, 10 }, { 0, 10 } };
+            CHECK(std::fabs(total_area(out.r) - shoelace(grown(closed, d))) < 40.0 * tol);
+        }
+    }
+}
+
+TEST_CASE("a C whose grown ends meet within 0.035 tol closes into an annulus; ends 0.07 tol apart keep one loop "
+          "(KERF_TRIM_PINCH)",
+          "[trim][rules]")
+{
+    // A square ring cut open on its right side, the two arms ending in
+    // right-angled tips facing each other g + 2 sqrt(2) d apart: grown by d
+    // with miter joins the tips come g apart.  A loop whose joints come
+    // within KERF_TRIM_PINCH tol is two loops touching there, split
+    // (split_pinch, trim/untangle.c): the outer boundary and the hole.
+    const double tol = 1e-3, d = 0.125;
+    for (double f : { 0.035, 0.07 }) {
+        double g = f * tol, h = 0.5 * (2.0 * std::sqrt(2.0) * d + g);
+        Poly c = { { 0, 0 },  { 10, 0 },     { 10, 4 - h },  { 9, 5 - h },  { 8, 4 - h },  { 8, 2 },   { 2, 2 },
+                   { 2, 8 },  { 8, 8 },      { 8, 6 + h },   { 9, 5 + h },  { 10, 6 + h }, { 10, 10 }, { 0, 10 } };
+        Region in = polygon_region(c);
+        Region out = miter_offset(in, d, tol);
+        INFO("gap " << f << " tol");
+        CHECK(kerf_region_loop_count(out.r) == (f < 0.05 ? 2u : 1u));
+        // either way the area is the grown C's (the neck or the split adds
+        // or takes g^2 at most)
+        CHECK(std::fabs(total_area(out.r) - shoelace(grown(c, d))) < 80.0 * tol);
+    }
+}
+
+// The closed loop of the polygon p (line segments), unprocessed: as chaining
+// hands it to untangle.
+kerf_curve *polygon_loop(const Poly &p)
+{
+    std::vector<kt::Seg> segs;
+    for (size_t i = 0; i < p.size(); ++i) {
+        kt::Seg s;
+        s.degree = 1;
+        const auto &a = p[i], &b = p[(i + 1) % p.size()];
+        s.pts = { a[0], a[1], b[0], b[1] };
+        segs.push_back(s);
+    }
+    std::vector<kerf_bezier> v;
+    for (const kt::Seg &s : segs) v.push_back(s.view());
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr) == KERF_OK);
+    return c;
+}
+
+size_t self_crossings(const kerf_curve *c)
+{
+    kerf_intersection x[16];
+    size_t n = 0;
+    REQUIRE(kerf_curve_self_intersect(c, 1e-12, nullptr, x, 16, &n, nullptr) == KERF_OK);
+    return n;
+}
+
+TEST_CASE("a loop's self-crossing with a side within 4 tol is cut out; one with sides from 5.6 tol up is left "
+          "(KERF_TRIM_TANGLE)",
+          "[trim][rules]")
+{
+    // The square's bottom edge runs on past x = 5 + e/2, turns up and back
+    // through itself: a kink whose small side, the loop (5 + e/2, 0), (5 + e,
+    // 0), (5 + e, e), (5 + e/2, e), has a box diagonal of 1.118 e.  A loop
+    // with a piece within KERF_TRIM_TANGLE tol is checked for crossings and
+    // the small side of each within a box of that diagonal cut out
+    // (kerf__trim_untangle, trim/untangle.c); e = 2.5 tol (0.7 of the
+    // bound) and e = 5 tol (its piece 5 tol long, 1.25 of it).
+    const double tol = 1e-3;
+    for (double f : { 2.5, 5.0 }) {
+        double e = f * tol;
+        Poly p = { { 0, 0 }, { 5 + e, 0 }, { 5 + e, e }, { 5 + 0.5 * e, e }, { 5 + 0.5 * e, -e }, { 10, -e },
+                   { 10, 10 }, { 0, 10 } };
+        kerf_curve *c = polygon_loop(p);
+        INFO("e = " << f << " tol");
+        REQUIRE(self_crossings(c) == 1);
+        REQUIRE(kerf__trim_untangle(&c, tol, nullptr) == KERF_OK);
+        CHECK(self_crossings(c) == (f < 4.0 ? 0u : 1u));
+        // what is cut is the kink's small side: the loop's area changes by
+        // it (the kink turns counter-clockwise: e^2 / 2), to the square's (10 x
+        // 10, e below the bottom's right half)
+        double A = 0.0;
+        REQUIRE(kerf_curve_area(c, &A, nullptr) == KERF_OK);
+        double square = shoelace({ { 0, 0 }, { 5 + 0.5 * e, 0 }, { 5 + 0.5 * e, -e }, { 10, -e }, { 10, 10 }, { 0, 10 } });
+        CHECK(std::fabs(A - (f < 4.0 ? square : square + 0.5 * e * e)) < 1e-12);
+        kerf_curve_free(c);
+    }
+}
