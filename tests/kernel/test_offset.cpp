@@ -417,7 +417,7 @@ struct DriverWork {
     int64_t fits = 0;
 };
 
-DriverWork driver_work(double rel)
+DriverWork driver_work(double rel, int method = KERF_OFFSET_AUTO)
 {
     Rng r(53, 20261214);
     DriverWork w;
@@ -426,6 +426,7 @@ DriverWork driver_work(double rel)
         random_case(r, trial, 0.1, rc);
         double d = trial % 4 == 3 ? 3.0 * rc.d : rc.d; // every fourth one past its cusps
         kerf_offset_options o = KERF_OFFSET_OPTIONS_INIT;
+        o.method = method;
         kerf_report rep = KERF_REPORT_INIT;
         CurvePtr out;
         REQUIRE(kerf_curve_offset(rc.c.c, d, rel * rc.size, &o, nullptr, &out.c, &rep) == KERF_OK);
@@ -466,6 +467,53 @@ TEST_CASE("the driver's output size and work on fixed cubics are as recorded (pi
         DriverWork w = driver_work(row.rel);
         INFO("tol " << row.rel << " x size: " << w.segments << " segments, " << w.control_points
                     << " control points, " << w.fits << " fits");
+        CHECK(w.segments == row.segments);
+        CHECK(w.control_points == row.control_points);
+        CHECK(w.fits == row.fits);
+    }
+}
+
+TEST_CASE("each method's output size and work on fixed cubics are as recorded (pins the constants of the "
+          "retries and the methods)",
+          "[offset][regression]")
+{
+    // As the test before, for each method the driver runs (auto aside):
+    // the retries after a failed certificate (KERF_OFF_RETRIES, _SHRINK),
+    // the growth where a fit fails (_GROW), the quintic's search
+    // (_NM_ITERS), the spline fit's passes and spans (_PARAM_PASSES_FIT,
+    // _FIT_PER_SPAN, _FIT_MAX_SPANS) steer these figures.
+    struct Row {
+        int method;
+        double rel;
+        size_t segments, control_points;
+        int64_t fits;
+    };
+    const Row rows[] = {
+        { KERF_OFFSET_TILLER_HANSON, 1e-3, 47, 218, 233 },
+        { KERF_OFFSET_TILLER_HANSON, 1e-6, 5507, 26793, 71493 },
+        { KERF_OFFSET_KLASS, 1e-3, 32, 128, 115 },
+        { KERF_OFFSET_KLASS, 1e-6, 84, 336, 269 },
+        { KERF_OFFSET_HOSCHEK_CUBIC, 1e-3, 37, 148, 112 },
+        { KERF_OFFSET_HOSCHEK_CUBIC, 1e-6, 230, 920, 604 },
+        { KERF_OFFSET_HOSCHEK_QUINTIC, 1e-3, 36, 216, 117 },
+        { KERF_OFFSET_HOSCHEK_QUINTIC, 1e-6, 105, 630, 355 },
+        { KERF_OFFSET_HOSCHEK_RATIONAL, 1e-3, 23, 92, 54 },
+        { KERF_OFFSET_HOSCHEK_RATIONAL, 1e-6, 71, 284, 279 },
+        { KERF_OFFSET_FIT, 1e-3, 84, 336, 53 },
+        { KERF_OFFSET_FIT, 1e-6, 598, 2392, 172 },
+        { KERF_OFFSET_PNC_QUINTIC, 1e-3, 43, 258, 137 },
+        { KERF_OFFSET_PNC_QUINTIC, 1e-6, 165, 990, 454 },
+        { KERF_OFFSET_PNC_RATIONAL, 1e-3, 37, 222, 123 },
+        { KERF_OFFSET_PNC_RATIONAL, 1e-6, 119, 714, 361 },
+        { KERF_OFFSET_PNC_CUBIC, 1e-3, 31, 124, 91 },
+        { KERF_OFFSET_PNC_CUBIC, 1e-6, 93, 372, 306 },
+        { KERF_OFFSET_PNC_QUARTIC, 1e-3, 66, 330, 401 },
+        { KERF_OFFSET_PNC_QUARTIC, 1e-6, 536, 2680, 1701 },
+    };
+    for (const Row &row : rows) {
+        DriverWork w = driver_work(row.rel, row.method);
+        INFO("method " << row.method << ", tol " << row.rel << " x size: " << w.segments << " segments, "
+                       << w.control_points << " control points, " << w.fits << " fits");
         CHECK(w.segments == row.segments);
         CHECK(w.control_points == row.control_points);
         CHECK(w.fits == row.fits);

@@ -221,3 +221,45 @@ TEST_CASE("a loop's self-crossing with a side within 4 tol is cut out; one with 
         kerf_curve_free(c);
     }
 }
+
+// A line piece of the given kind from a to b, pushed onto l.
+void push_line(plist *l, int kind, double ax, double ay, double bx, double by)
+{
+    double pts[4] = { ax, ay, bx, by }, buf[PIECE_BUF];
+    kerf_bezier b;
+    b.degree = 1;
+    b.dim = 2;
+    b.points = pts;
+    b.weights = nullptr;
+    tpiece p;
+    kerf__trim_from_bezier(&b, &p, buf);
+    p.kind = kind;
+    REQUIRE(kerf__trim_plist_push(l, &p) == 0);
+}
+
+TEST_CASE("a dead end from a cusp where the boundary goes on two ways is dropped up to 100 jtol long, not beyond "
+          "(KERF_TRIM_SLIVER_MAX)",
+          "[trim][rules]")
+{
+    // At a cusp (the origin) the kept evolute piece ends and the backward
+    // branch goes on; a kept offset piece of length L runs from there to
+    // nothing (its continuation was dropped): a sliver of the swallowtail,
+    // removed when L is below KERF_TRIM_SLIVER_MAX jtol
+    // (kerf__trim_drop_cusp_slivers, trim/chain.c), longer ones left to
+    // the chaining.  L = 70 and 140 jtol.
+    const double jtol = 1e-2;
+    for (double f : { 70.0, 140.0 }) {
+        plist kept = {};
+        kept.alloc = nullptr;
+        push_line(&kept, PIECE_EVOLUTE, 0, -1, 0, 0);
+        push_line(&kept, PIECE_OFFSET, 0, 0, f * jtol, 0);
+        push_line(&kept, PIECE_OFFSET, 0, 0, -1, 1);
+        kerf__trim_drop_cusp_slivers(&kept, jtol);
+        INFO("L = " << f << " jtol");
+        CHECK(kept.count == (f < 100.0 ? 2u : 3u));
+        bool sliver = false;
+        for (size_t i = 0; i < kept.count; ++i) sliver |= kept.p[i].pts[2] == f * jtol;
+        CHECK(sliver == (f > 100.0));
+        kerf__trim_plist_free(&kept);
+    }
+}
