@@ -263,3 +263,81 @@ TEST_CASE("a dead end from a cusp where the boundary goes on two ways is dropped
         kerf__trim_plist_free(&kept);
     }
 }
+
+TEST_CASE("a chain that runs into a dead end three pieces past a fork goes back and closes; the scan goes no "
+          "further back than four (KERF_TRIM_SPUR_BACK)",
+          "[trim][rules]")
+{
+    // Kept pieces: the unit square's four sides, and at its corner (1, 1) a
+    // spur of three pieces ending at nothing (a sliver of a cap copy, where
+    // strokes meet).  The chain from the bottom side takes the spur at the
+    // fork (it comes first), finds the dead end, goes back to the fork --
+    // within KERF_TRIM_SPUR_BACK pieces, on a chain longer than that -- and
+    // closes the square along the other branch (build_loops, trim/chain.c).
+    // A chain of five pieces with a spur of three: a smaller constant does
+    // not reach the fork, a larger one does not look on a chain that short.
+    const double tol = 1e-3;
+    plist kept = {};
+    kept.alloc = nullptr;
+    push_line(&kept, PIECE_OFFSET, 0, 0, 1, 0);
+    push_line(&kept, PIECE_OFFSET, 1, 0, 1, 1);
+    push_line(&kept, PIECE_OFFSET, 1, 1, 1.2, 1.3);
+    push_line(&kept, PIECE_OFFSET, 1.2, 1.3, 1.4, 1.5);
+    push_line(&kept, PIECE_OFFSET, 1.4, 1.5, 1.5, 1.8);
+    push_line(&kept, PIECE_OFFSET, 1, 1, 0, 1);
+    push_line(&kept, PIECE_OFFSET, 0, 1, 0, 0);
+    kerf_region *r = kerf__trim_region_new(nullptr, 4);
+    REQUIRE(r);
+    double sharpest = 0.5 * M_PI;
+    REQUIRE(kerf__trim_build_loops(&kept, 10 * tol, tol, 0.0, 0, nullptr, r, &sharpest) == KERF_OK);
+    size_t closed = 0, open = 0;
+    double area = 0.0;
+    for (size_t i = 0; i < r->count; ++i) {
+        if (kerf_curve_is_closed(r->loops[i])) {
+            ++closed;
+            double a = 0.0;
+            REQUIRE(kerf_curve_area(r->loops[i], &a, nullptr) == KERF_OK);
+            area += a;
+        } else {
+            ++open;
+        }
+        INFO("loop " << i << ": " << kerf_curve_segment_count(r->loops[i]) << " segments");
+    }
+    CHECK(closed == 1);
+    CHECK(std::fabs(area - 1.0) < 1e-12);
+    CHECK(open <= 1); // the spur itself, chained on its own
+    kerf_region_free(r);
+    kerf__trim_plist_free(&kept);
+}
+
+TEST_CASE("kept pieces whose ends are 7 tol apart chain into a loop; 14 tol apart they do not (KERF_TRIM_JOIN)",
+          "[trim][rules]")
+{
+    // The unit square's sides as kept pieces, the bottom one stopping g
+    // short of the corner: trimming chains pieces whose ends come within
+    // KERF_TRIM_JOIN tol (the gaps its cuts and fits leave, a few tol),
+    // the way kerf_region_offset calls build_loops (trim/offset.c); a gap
+    // wider than that is one of the input's (the loop stays open).
+    const double tol = 1e-3;
+    for (double f : { 7.0, 14.0 }) {
+        double g = f * tol;
+        plist kept = {};
+        kept.alloc = nullptr;
+        push_line(&kept, PIECE_OFFSET, 0, 0, 1 - g, 0);
+        push_line(&kept, PIECE_OFFSET, 1, 0, 1, 1);
+        push_line(&kept, PIECE_OFFSET, 1, 1, 0, 1);
+        push_line(&kept, PIECE_OFFSET, 0, 1, 0, 0);
+        kerf_region *r = kerf__trim_region_new(nullptr, 4);
+        REQUIRE(r);
+        double sharpest = 0.5 * M_PI;
+        REQUIRE(kerf__trim_build_loops(&kept, KERF_TRIM_JOIN * tol, tol, 0.0, 0, nullptr, r, &sharpest) == KERF_OK);
+        INFO("gap " << f << " tol");
+        // one loop, or open chains (the bottom side alone, and the others)
+        size_t closed = 0;
+        for (size_t i = 0; i < r->count; ++i) closed += kerf_curve_is_closed(r->loops[i]) ? 1 : 0;
+        CHECK(closed == (f < 10.0 ? 1u : 0u));
+        CHECK(r->count == (f < 10.0 ? 1u : 2u));
+        kerf_region_free(r);
+        kerf__trim_plist_free(&kept);
+    }
+}
