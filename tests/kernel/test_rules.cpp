@@ -17,6 +17,7 @@ extern "C" {
 #pragma GCC diagnostic pop
 
 #include <array>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -51,11 +52,12 @@ Region polygon_region(const Poly &p)
     return R;
 }
 
-Region miter_offset(const Region &in, double d, double tol)
+Region miter_offset(const Region &in, double d, double tol, double fillet = 0.0)
 {
     kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
     o.join = KERF_JOIN_MITER;
     o.miter_limit = 1e3;
+    o.fillet = fillet;
     Region out;
     kerf_report rep = KERF_REPORT_INIT;
     kerf_status st = kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, &rep);
@@ -339,5 +341,88 @@ TEST_CASE("kept pieces whose ends are 7 tol apart chain into a loop; 14 tol apar
         CHECK(r->count == (f < 10.0 ? 1u : 2u));
         kerf_region_free(r);
         kerf__trim_plist_free(&kept);
+    }
+}
+
+TEST_CASE("a corner trimming leaves is filleted from a turn of 1.4e-4 rad up, not at 0.7e-4 (KERF_TRIM_CORNER)",
+          "[trim][fillet][rules]")
+{
+    // A square whose top side bends down by phi at its middle (a reflex
+    // corner), grown by 0.5 with a fillet of radius 10: trimming cuts the
+    // two offset sides where they cross, and the fillet rounds that corner
+    // with an arc (a rational quadratic) unless the turn is below
+    // KERF_TRIM_CORNER, where the arc would move the boundary by
+    // rho phi^2 / 8 (1.2e-8 at 1e-4) and only add a piece
+    // (kerf__trim_fillet_corner, trim/fillet.c).
+    const double tol = 1e-3, rho = 10.0;
+    for (double phi : { 0.7e-4, 1.4e-4 }) {
+        double h = 5.0 * std::tan(0.5 * phi);
+        Region in = polygon_region({ { 0, 0 }, { 10, 0 }, { 10, 10 }, { 5, 10 - h }, { 0, 10 } });
+        Region out = miter_offset(in, 0.5, tol, rho);
+        INFO("phi " << phi);
+        REQUIRE(kerf_region_loop_count(out.r) == 1);
+        const kerf_curve *c = kerf_region_loop(out.r, 0);
+        size_t arcs = 0;
+        for (size_t i = 0; i < kerf_curve_segment_count(c); ++i) {
+            kerf_bezier s;
+            REQUIRE(kerf_curve_segment(c, i, &s, nullptr, nullptr, nullptr) == KERF_OK);
+            if (s.degree == 2 && s.weights) {
+                ++arcs;
+                // the fillet: radius rho, its middle on the bisector x = 5
+                kerf_frame f;
+                REQUIRE(kerf_bezier_frame(&s, 0.5, &f, nullptr) == KERF_OK);
+                CHECK(std::fabs(1.0 / std::fabs(f.curvature) - rho) < 1e-6 * rho);
+                CHECK(std::fabs(f.point[0] - 5.0) < 1e-9);
+            }
+        }
+        CHECK(arcs == (phi > 1e-4 ? 1u : 0u));
+    }
+}
+
+TEST_CASE("offsets of Bezier curves of degree 4 to 12 meet their tolerance (the power form's range, "
+          "KERF_OFF_POWER_MAX)",
+          "[offset][rules]")
+{
+    // The driver evaluates integral progenitors up to degree
+    // KERF_OFF_POWER_MAX in power form (offset_eval.c: its binomial table
+    // goes that far), de Casteljau above: every degree on either side is
+    // offset within tol, checked by dense sampling against the input
+    // (both ways: each output point |d| from the input, each exact offset
+    // point within tol of the output).
+    const double tol = 1e-5, d = 0.03;
+    for (size_t n = 4; n <= 12; ++n) {
+        kt::Seg s;
+        s.degree = n;
+        for (size_t i = 0; i <= n; ++i) {
+            double x = (double)i / n;
+            s.pts.push_back(x);
+            s.pts.push_back(0.15 * std::sin(2.5 * x + 0.3 * (double)(i % 3)));
+        }
+        kerf_bezier b = s.view();
+        kerf_curve *c = nullptr, *o = nullptr;
+        REQUIRE(kerf_curve_from_beziers(1, &b, 0, nullptr, &c, nullptr) == KERF_OK);
+        kerf_report rep = KERF_REPORT_INIT;
+        INFO("degree " << n);
+        REQUIRE(kerf_curve_offset(c, d, tol, nullptr, nullptr, &o, &rep) == KERF_OK);
+        double worst = 0.0, back = 0.0;
+        for (size_t i = 0; i < kerf_curve_segment_count(o); ++i) {
+            kerf_bezier q;
+            REQUIRE(kerf_curve_segment(o, i, &q, nullptr, nullptr, nullptr) == KERF_OK);
+            for (int k = 0; k <= 32; ++k) {
+                double p[2];
+                REQUIRE(kerf_bezier_eval(&q, k / 32.0, p, nullptr) == KERF_OK);
+                worst = std::max(worst, std::fabs(kt::curve_distance(c, p) - d));
+            }
+        }
+        for (int k = 0; k <= 400; ++k) {
+            kerf_frame f;
+            REQUIRE(kerf_bezier_frame(&b, k / 400.0, &f, nullptr) == KERF_OK);
+            double p[2] = { f.point[0] + d * f.normal[0], f.point[1] + d * f.normal[1] };
+            back = std::max(back, kt::curve_distance(o, p));
+        }
+        CHECK(worst <= 1.01 * tol);
+        CHECK(back <= 1.01 * tol);
+        kerf_curve_free(o);
+        kerf_curve_free(c);
     }
 }
