@@ -426,3 +426,32 @@ TEST_CASE("offsets of Bezier curves of degree 4 to 12 meet their tolerance (the 
         kerf_curve_free(c);
     }
 }
+
+TEST_CASE("a cusp where |dk/ds| is 0.7e-6 k^2 is extraordinary, at 1.4e-6 k^2 ordinary (KERF_OFF_EXTRAORDINARY)",
+          "[offset][rules]")
+{
+    // The parabola y = x^2 (x in [-1, 1], a quadratic: t = (x + 1) / 2):
+    // k = 2 / (1 + 4x^2)^1.5, dk/ds = -24 x / (1 + 4x^2)^3, so |dk/ds| / k^2
+    // = 6 |x|.  Its offset at d = -1 / k(x1) has cusps at +-x1 (so close
+    // that the root finder reports them as one, at x1 within a few
+    // percent); kerf_curve_offset_cusps calls a cusp extraordinary (1 + d
+    // k touches 0 rather than crossing it) where |dk/ds| <= 1e-6 k^2.
+    kt::Seg par;
+    par.degree = 2;
+    par.pts = { -1, 1, 0, -1, 1, 1 };
+    kerf_bezier b = par.view();
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(1, &b, 0, nullptr, &c, nullptr) == KERF_OK);
+    for (double ratio : { 0.7e-6, 1.4e-6 }) {
+        double x1 = ratio / 6.0, d = -0.5 * std::pow(1.0 + 4.0 * x1 * x1, 1.5);
+        double t[4];
+        int32_t kinds[4];
+        size_t n = 0;
+        REQUIRE(kerf_curve_offset_cusps(c, d, t, kinds, 4, &n, nullptr) == KERF_OK);
+        INFO("|dk/ds| / k^2 = " << ratio);
+        REQUIRE(n == 1);
+        CHECK(std::fabs(std::fabs(2.0 * t[0] - 1.0) - x1) < 0.1 * x1);
+        CHECK(kinds[0] == (ratio < 1e-6 ? KERF_CUSP_EXTRAORDINARY : KERF_CUSP_ORDINARY));
+    }
+    kerf_curve_free(c);
+}
