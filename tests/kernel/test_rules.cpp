@@ -455,3 +455,51 @@ TEST_CASE("a cusp where |dk/ds| is 0.7e-6 k^2 is extraordinary, at 1.4e-6 k^2 or
     }
     kerf_curve_free(c);
 }
+
+TEST_CASE("circles of radius 1e3 to 1e8 grow and shrink by 1 within tol 1e-3 to 1e-7 (the distance test's "
+          "rounding bound, KERF_TRIM_RESOLVE)",
+          "[trim][rules]")
+{
+    // The classification asks "is the input nearer than r" of Bernstein
+    // coefficients of the squared distance, which at radius 1e8 are 1e16
+    // r^2: where their rounding could move the answer by more than
+    // KERF_TRIM_RESOLVE tol the nearest point decides (d_rounding,
+    // trim/classify.c).  Without the bound nothing was left of the largest
+    // (every raw piece read as too near), and a bound 1e5 times looser
+    // fails here (the derived one is a worst case: 1e4 looser still
+    // passes); the radius is
+    // checked at 101 points of each segment of the result.
+    for (double R : { 1e3, 1e6, 1e8 })
+        for (double tol : { 1e-3, 1e-5, 1e-7 }) {
+            if (tol < 1e-13 * R * 1.0000001) continue; // refused: below double precision there
+            std::vector<kt::Seg> q;
+            for (int k = 0; k < 4; ++k) q.push_back(kt::arc(0, 0, R, k * M_PI / 2, (k + 1) * M_PI / 2));
+            std::vector<kerf_bezier> v;
+            for (const kt::Seg &s : q) v.push_back(s.view());
+            kerf_curve *c = nullptr;
+            REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr) == KERF_OK);
+            Region in;
+            const kerf_curve *cs[1] = { c };
+            REQUIRE(kerf_region_from_curves(1, cs, tol, nullptr, &in.r, nullptr) == KERF_OK);
+            kerf_curve_free(c);
+            for (double d : { 1.0, -1.0 }) {
+                kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+                Region out;
+                INFO("R " << R << " tol " << tol << " d " << d);
+                REQUIRE(kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, nullptr) == KERF_OK);
+                REQUIRE(kerf_region_loop_count(out.r) == 1);
+                const kerf_curve *g = kerf_region_loop(out.r, 0);
+                double worst = 0.0;
+                for (size_t i = 0; i < kerf_curve_segment_count(g); ++i) {
+                    kerf_bezier s;
+                    REQUIRE(kerf_curve_segment(g, i, &s, nullptr, nullptr, nullptr) == KERF_OK);
+                    for (int k = 0; k <= 100; ++k) {
+                        double p[2];
+                        REQUIRE(kerf_bezier_eval(&s, k / 100.0, p, nullptr) == KERF_OK);
+                        worst = std::max(worst, std::fabs(std::hypot(p[0], p[1]) - (R + d)));
+                    }
+                }
+                CHECK(worst < tol);
+            }
+        }
+}

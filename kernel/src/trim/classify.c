@@ -28,13 +28,6 @@
 #define KERF_TRIM_CLOSE_DEGREE 7
 #define KERF_TRIM_CLOSE_DEPTH 40
 
-/* ... when the coefficients stay below this multiple of r^2: their
- * rounding is then some 1e-7 r^2, below the margin of a tolerance 1e-6 of
- * the distance; a segment some 1e4 times longer than |d| goes to the
- * nearest point instead (test_hardening.py: circles of radius 1e3..1e8
- * offset by 1 at tol 1e-3 and 1e-5; with 1e12 here radius 1e6 at 1e-5
- * fails, and without the limit radius 1e8 gave nothing). */
-#define KERF_TRIM_CLOSE_RANGE 1e8
 
 static int cmp_iseg_points(const void *x, const void *y)
 {
@@ -53,6 +46,7 @@ static int index_build(const kerf_region *in, const jlist *shapes, double tol, c
     for (i = 0; i < in->count; ++i) n += kerf_curve_segment_count(in->loops[i]);
     ix->s = (iseg *)kerf__alloc(alloc, (n ? n : 1) * sizeof(iseg));
     ix->n = 0;
+    ix->resolve = KERF_TRIM_RESOLVE * tol;
     if (!ix->s) return -1;
     for (i = 0; i < in->count; ++i) {
         const kerf_curve *c = in->loops[i];
@@ -121,16 +115,36 @@ static int bern_negative(size_t m, const double *c, int depth)
     return r1 < 0 || r2 < 0 ? -1 : 0;
 }
 
+/* A bound on the rounding of D's Bernstein coefficients (seg_closer) and
+ * of their halvings: each coefficient a sum of n + 1 products of terms
+ * whose magnitudes sum to S[k], scaled by a binomial, r^2 taken off (2n + 4
+ * roundings of S[k] at most), then up to KERF_TRIM_CLOSE_DEPTH halvings,
+ * each averaging (one rounding more).  Where it exceeds 2 r w_min^2 times
+ * the resolution it could move the distance D decides by more than that
+ * (D / w^2 = dist^2 - r^2, so a distance error e near r is 2 r e of it):
+ * the nearest point decides instead (an arc of radius 1e8 offset by 1, its
+ * coefficients 1e16 r^2, read every raw piece as too near; test_hardening.py
+ * offsets circles of radius 1e3 ... 1e8 by 1 at tol 1e-3 and 1e-5). */
+static double d_rounding(size_t n, const double *S)
+{
+    double big = 0.0;
+    size_t k;
+    for (k = 0; k <= 2 * n; ++k) big = fmax(big, S[k]);
+    return (double)(2 * n + 4 + KERF_TRIM_CLOSE_DEPTH) * DBL_EPSILON * big;
+}
+
 /* Whether some point of segment s is nearer than r to q: the sign of
  * D(t) = |A(t) - q w(t)|^2 - r^2 w(t)^2 in Bernstein form (A, w the
  * homogeneous points and weight, w > 0: D < 0 exactly where the distance is
  * below r), degree 2n; -1 when undecided (degree above
- * KERF_TRIM_CLOSE_DEGREE, or the depth limit: distance within rounding of r). */
-static int seg_closer(const kerf_bezier *s, const double *q, double r)
+ * KERF_TRIM_CLOSE_DEGREE, the depth limit: distance within rounding of r,
+ * or D's rounding too large for the resolution: d_rounding).  resolve: the
+ * distance within which the answer may go either way. */
+static int seg_closer(const kerf_bezier *s, const double *q, double r, double resolve)
 {
     double X[KERF_TRIM_CLOSE_DEGREE + 1], Y[KERF_TRIM_CLOSE_DEGREE + 1], W[KERF_TRIM_CLOSE_DEGREE + 1];
     double D[2 * KERF_TRIM_CLOSE_DEGREE + 1], cn[KERF_TRIM_CLOSE_DEGREE + 1], c2n[2 * KERF_TRIM_CLOSE_DEGREE + 1];
-    double r2 = r * r;
+    double S[2 * KERF_TRIM_CLOSE_DEGREE + 1], r2 = r * r, wmin = HUGE_VAL;
     size_t n = s->degree, i, j;
     if (n > KERF_TRIM_CLOSE_DEGREE || s->dim != 2) return -1;
     /* the products in one pass: with the binomials folded into the factors,
@@ -144,24 +158,21 @@ static int seg_closer(const kerf_bezier *s, const double *q, double r)
         Y[i] = cn[i] * w * (s->points[2 * i + 1] - q[1]);
         W[i] = cn[i] * w;
     }
-    for (i = 0; i <= 2 * n; ++i) D[i] = 0.0;
+    for (i = 0; i <= 2 * n; ++i) D[i] = S[i] = 0.0;
     for (i = 0; i <= n; ++i) {
         double xi = X[i], yi = Y[i], wi = s->weights ? r2 * W[i] : 0.0;
-        for (j = 0; j <= n; ++j) D[i + j] += xi * X[j] + yi * Y[j] - wi * W[j];
-    }
-    {
-        double big = 0.0;
-        for (i = 0; i <= 2 * n; ++i) {
-            D[i] = D[i] / c2n[i] - (s->weights ? 0.0 : r2);
-            big = fmax(big, fabs(D[i]));
+        for (j = 0; j <= n; ++j) {
+            double a = xi * X[j], b = yi * Y[j], c = wi * W[j];
+            D[i + j] += a + b - c;
+            S[i + j] += fabs(a) + fabs(b) + fabs(c);
         }
-        /* coefficients so large next to r^2 that their rounding (~1e-15 of
-         * them) is no longer small next to the margin the classification
-         * decides by: undecided, the nearest point decides (an arc of
-         * radius 1e8 offset by 1 read every raw piece as too near, and the
-         * offset vanished) */
-        if (big > KERF_TRIM_CLOSE_RANGE * r2) return -1;
     }
+    for (i = 0; i <= 2 * n; ++i) {
+        D[i] = D[i] / c2n[i] - (s->weights ? 0.0 : r2);
+        S[i] = S[i] / c2n[i] + (s->weights ? 0.0 : r2);
+    }
+    for (i = 0; i <= n; ++i) wmin = fmin(wmin, s->weights ? s->weights[i] : 1.0);
+    if (d_rounding(n, S) > 2.0 * r * wmin * wmin * resolve) return -1;
     return bern_negative(2 * n, D, KERF_TRIM_CLOSE_DEPTH);
 }
 
@@ -169,12 +180,13 @@ static int seg_closer(const kerf_bezier *s, const double *q, double r)
  * seg_closer, by the nearest point where that cannot decide.  With ends in
  * skip (at miter or bevel corners), only its band and its other ends count
  * (kerf__bezier_band), once seg_closer finds it nearer at all. */
-static int one_closer(const kerf_bezier *s, const double *b, const double *q, double r, unsigned skip)
+static int one_closer(const kerf_bezier *s, const double *b, const double *q, double r, double resolve,
+                      unsigned skip)
 {
     double dx = fmax(0.0, fmax(b[0] - q[0], q[0] - b[2])), dy = fmax(0.0, fmax(b[1] - q[1], q[1] - b[3])), dist;
     int c;
     if (hypot(dx, dy) >= r) return 0;
-    c = seg_closer(s, q, r);
+    c = seg_closer(s, q, r, resolve);
     if (c == 0) return 0;
     if (skip) return kerf__bezier_band(s, q, r, skip);
     if (c == 1) return 1;
@@ -193,7 +205,7 @@ static int closer_hit(void *ctx, size_t k)
 {
     const closer_query *c = (const closer_query *)ctx;
     const iseg *e = &c->ix->s[k];
-    return one_closer(&e->seg, e->box, c->q, c->r, e->skip);
+    return one_closer(&e->seg, e->box, c->q, c->r, c->ix->resolve, e->skip);
 }
 
 int kerf__trim_input_closer(const input_index *ix, const double *q, double r)

@@ -15,16 +15,6 @@
 
 #include "trim_internal.h"
 
-/* The raw offset is computed within KERF_TRIM_RAW tol.  Where two raw pieces
- * cross at an angle phi, each within e of its exact offset, the cut moves by
- * up to e / sin(phi / 2) from the true corner: at 0.35 tol that stays within
- * tol down to phi = 41 degrees (at 0.5 tol only to 60; the random-star sweep
- * met a 67-degree corner 1.052 tol off).  The offset driver's time is not
- * monotone in its tolerance (200 stars inward: 0.5 tol 0.24 s, 0.4 tol
- * 0.47 s, 0.35 tol 0.21 s); 0.35 is no slower than 0.5 on the trimming
- * benchmark. */
-#define KERF_TRIM_RAW 0.35
-
 /* When trimming cut a corner sharper than that (sin(phi / 2) < KERF_TRIM_RAW),
  * the region is offset once more with the raw offsets within
  * KERF_TRIM_RAW_SHARP sin(phi / 2) tol, but not finer than KERF_TRIM_RAW_MIN tol
@@ -37,12 +27,6 @@
  * many tol: the test point is |d| +- tol from the input, so at 2 tol it is
  * at least tol clear of the boundary, where the winding number is sure. */
 #define KERF_TRIM_SIDE 2.0
-
-/* A lens piece left over with a point nearer the input than |d| -
- * KERF_TRIM_DEEP tol is dropped (drop_leftovers, cleanup.c: the
- * boundary's points all lie at |d| +- KERF_TRIM_RAW tol, with 0.1 tol for
- * the sampling). */
-#define KERF_TRIM_DEEP 0.45
 
 static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
                                  const kerf_trim_options *options, const kerf_allocator *alloc,

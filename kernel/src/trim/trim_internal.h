@@ -16,6 +16,29 @@
 
 #include "internal.h"
 
+/* The raw offset is computed within KERF_TRIM_RAW tol.  Where two raw pieces
+ * cross at an angle phi, each within e of its exact offset, the cut moves by
+ * up to e / sin(phi / 2) from the true corner: at 0.35 tol that stays within
+ * tol down to phi = 41 degrees (at 0.5 tol only to 60; the random-star sweep
+ * met a 67-degree corner 1.052 tol off).  The offset driver's time is not
+ * monotone in its tolerance (200 stars inward: 0.5 tol 0.24 s, 0.4 tol
+ * 0.47 s, 0.35 tol 0.21 s); 0.35 is no slower than 0.5 on the trimming
+ * benchmark. */
+#define KERF_TRIM_RAW 0.35
+
+/* A lens piece left over with a point nearer the input than |d| -
+ * KERF_TRIM_DEEP tol is dropped (drop_leftovers, cleanup.c: the
+ * boundary's points all lie at |d| +- KERF_TRIM_RAW tol, with 0.1 tol for
+ * the sampling). */
+#define KERF_TRIM_DEEP 0.45
+
+/* The distance within which the classification's tests "is the input
+ * nearer than r" may decide either way (their rounding may not move them by
+ * more): half the narrowest slack between where valid pieces lie (|d| +-
+ * KERF_TRIM_RAW tol) and a test's threshold (drop_leftovers' |d| -
+ * KERF_TRIM_DEEP tol).  Derived, not tuned. */
+#define KERF_TRIM_RESOLVE (0.5 * (KERF_TRIM_DEEP - KERF_TRIM_RAW))
+
 /* Kept pieces are chained when their end points are within this many tol. */
 #define KERF_TRIM_JOIN 10.0
 
@@ -161,6 +184,7 @@ typedef struct {
     iseg *s;
     size_t n;
     kerf__boxtree *tree; /* over the segments' boxes (s's order) */
+    double resolve;      /* KERF_TRIM_RESOLVE tol: what the distance tests must resolve */
 } input_index;
 
 /* Boxes b = (x lo, y lo, x hi, y hi) of control points: BOX_EMPTY grows by
