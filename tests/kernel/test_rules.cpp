@@ -503,3 +503,34 @@ TEST_CASE("circles of radius 1e3 to 1e8 grow and shrink by 1 within tol 1e-3 to 
             }
         }
 }
+
+TEST_CASE("a hook that crosses back over its own line within 4 tol is cut out though all its pieces are long "
+          "(KERF_TRIM_REVERSE)",
+          "[trim][rules]")
+{
+    // The line (0, 0) -> (10, 0), then a cubic whose control polygon turns
+    // back there (its first leg at cos -0.9988 to the line), dips below it
+    // and crosses it again 2.4e-3 before its end: a loop of 2.4 tol with no
+    // piece small enough to make untangle look.  A control polygon that
+    // turns back below cos KERF_TRIM_REVERSE makes it look
+    // (tangle_suspect, trim/untangle.c).  A line down the y axis closes it.
+    const double tol = 1e-3;
+    kt::Seg a, hook, back;
+    a.degree = back.degree = 1;
+    a.pts = { 0, 0, 10, 0 };
+    hook.degree = 3;
+    hook.pts = { 10, 0, 9.97, -0.0015, 9.97, 0.015, 0, 5 };
+    back.pts = { 0, 5, 0, 0 };
+    kerf_bezier v[3] = { a.view(), hook.view(), back.view() };
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(3, v, 1, nullptr, &c, nullptr) == KERF_OK);
+    REQUIRE(self_crossings(c) == 1);
+    REQUIRE(kerf__trim_untangle(&c, tol, nullptr) == KERF_OK);
+    CHECK(self_crossings(c) == 0);
+    // the cut takes the hook's tip only: the area stays the triangle's (25)
+    // to within the loop's (below 1e-5) and the hook's bulge
+    double A = 0.0;
+    REQUIRE(kerf_curve_area(c, &A, nullptr) == KERF_OK);
+    CHECK(std::fabs(A - 25.0) < 1.0);
+    kerf_curve_free(c);
+}
