@@ -534,3 +534,69 @@ TEST_CASE("a hook that crosses back over its own line within 4 tol is cut out th
     CHECK(std::fabs(A - 25.0) < 1.0);
     kerf_curve_free(c);
 }
+
+TEST_CASE("a hole of long cubic arcs grown or shrunk by 1.5 to 10 tol keeps its one loop (the side tests' rings "
+          "within a quarter of |d|, KERF_TRIM_RING_MAX)",
+          "[trim][rules]")
+{
+    // A square with an elliptic hole (semi-axes 100 and 40) drawn as three
+    // or seven cubics.  The side tests ask whether a point lies inside the
+    // closed loops by a polygon of their chords; with 32 chords a segment
+    // those were 0.05 from the arcs, and pieces |d| = 3e-6 from the hole --
+    // a valid offset -- read as inside: dropped, the hole left open or lost
+    // (29 of 360 such offsets).  The chords now keep within a quarter of
+    // |d| - KERF_TRIM_RAW tol (ring_chords, trim/classify.c).  Every result
+    // has the outer loop and the hole, closed, the hole's points |d| from
+    // the ellipse by a dense polyline of it.
+    const double A = 100, B = 40;
+    for (double tol : { 1e-3, 1e-6 })
+        for (double f : { 1.5, 3.0, 10.0 })
+            for (int n : { 3, 7 })
+                for (double sgn : { 1.0, -1.0 }) {
+                    double d = sgn * f * tol, rot = 0.3;
+                    std::vector<kt::Seg> segs;
+                    for (int i = 0; i < n; ++i) {
+                        double a0 = rot + 2 * M_PI * i / n, a1 = rot + 2 * M_PI * (i + 1) / n;
+                        double h = 4.0 / 3.0 * std::tan(0.25 * (a1 - a0));
+                        kt::Seg s;
+                        s.degree = 3;
+                        s.pts = { A * std::cos(a0), B * std::sin(a0),
+                                  A * std::cos(a0) - h * A * std::sin(a0), B * std::sin(a0) + h * B * std::cos(a0),
+                                  A * std::cos(a1) + h * A * std::sin(a1), B * std::sin(a1) - h * B * std::cos(a1),
+                                  A * std::cos(a1), B * std::sin(a1) };
+                        segs.push_back(s);
+                    }
+                    std::vector<kerf_bezier> v;
+                    for (const kt::Seg &s : segs) v.push_back(s.view());
+                    kerf_curve *hole = nullptr;
+                    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &hole, nullptr) == KERF_OK);
+                    Region sq = polygon_region({ { -300, -300 }, { 300, -300 }, { 300, 300 }, { -300, 300 } });
+                    const kerf_curve *cs[2] = { kerf_region_loop(sq.r, 0), hole };
+                    Region in;
+                    REQUIRE(kerf_region_from_curves(2, cs, 1e-9, nullptr, &in.r, nullptr) == KERF_OK);
+                    kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+                    Region out;
+                    INFO("tol " << tol << " d " << d << " " << n << " cubics");
+                    REQUIRE(kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, nullptr) == KERF_OK);
+                    REQUIRE(kerf_region_loop_count(out.r) == 2);
+                    for (size_t i = 0; i < 2; ++i) {
+                        const kerf_curve *c = kerf_region_loop(out.r, i);
+                        REQUIRE(kerf_curve_is_closed(c));
+                        kerf_bezier s0;
+                        kerf_curve_segment(c, 0, &s0, nullptr, nullptr, nullptr);
+                        if (std::fabs(s0.points[0]) > 200) continue; // the square's
+                        double worst = 0.0;
+                        for (size_t k = 0; k < kerf_curve_segment_count(c); ++k) {
+                            kerf_bezier s;
+                            kerf_curve_segment(c, k, &s, nullptr, nullptr, nullptr);
+                            for (int j = 0; j <= 8; ++j) {
+                                double p[2];
+                                REQUIRE(kerf_bezier_eval(&s, j / 8.0, p, nullptr) == KERF_OK);
+                                worst = std::max(worst, std::fabs(kt::curve_distance(hole, p) - std::fabs(d)));
+                            }
+                        }
+                        CHECK(worst <= 1.01 * tol);
+                    }
+                    kerf_curve_free(hole);
+                }
+}

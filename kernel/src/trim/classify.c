@@ -324,20 +324,82 @@ int kerf__trim_has_open_chain(const kerf_region *region)
     return 0;
 }
 
-static int closed_index_build(closed_index *x, const kerf_region *region, const kerf_allocator *alloc)
+/* Chords of a segment's ring in closed_index (at most this many: 8192
+ * chords, 128 KB, for a segment 1e7 times longer than eps; a finer need
+ * marks the index coarse).  A segment within the bound needs
+ * sqrt(M2 / (8 eps)) chords: a quarter circle of radius 100 offset by 1e-3
+ * some 350, by 0.1 some 35. */
+#define KERF_TRIM_RING_MAX 8192
+
+/* How many chords of equal parameter steps keep within eps of segment s: 1
+ * for a line; for an integral segment from the bound |r''| <= n (n - 1)
+ * max |second differences of its points| (a chord over a step h is within
+ * h^2 max |r''| / 8 of its arc); for a rational one by doubling from
+ * KERF_NEST_SAMPLES until the control points of each step's piece lie
+ * within eps of its chord (the piece lies in their hull).  0 when more than
+ * KERF_TRIM_RING_MAX would be needed. */
+static size_t ring_chords(const kerf_bezier *s, double eps)
 {
-    size_t i, k, n = 0, total = 0, m = 0;
+    size_t n = s->degree, i, k;
+    if (n == 1 && !s->weights) return 1;
+    if (!s->weights) {
+        double m2 = 0.0, need;
+        for (i = 0; i + 2 <= n; ++i) {
+            const double *p = s->points + 2 * i;
+            m2 = fmax(m2, hypot(p[4] - 2.0 * p[2] + p[0], p[5] - 2.0 * p[3] + p[1]));
+        }
+        need = ceil(sqrt((double)(n * (n - 1)) * m2 / (8.0 * eps)));
+        if (!(need <= KERF_TRIM_RING_MAX)) return 0;
+        return need < KERF_NEST_SAMPLES ? KERF_NEST_SAMPLES : (size_t)need;
+    }
+    for (k = KERF_NEST_SAMPLES; k <= KERF_TRIM_RING_MAX; k *= 2) {
+        double pts[(KERF_MAX_DEGREE + 1) * 2], w[KERF_MAX_DEGREE + 1], dev = 0.0;
+        for (i = 0; i < k && dev <= eps; ++i) {
+            size_t j;
+            double ax, ay, L;
+            if (kerf_bezier_subsegment(s, (double)i / k, (double)(i + 1) / k, pts, w, NULL) != KERF_OK) return 0;
+            ax = pts[2 * n] - pts[0];
+            ay = pts[2 * n + 1] - pts[1];
+            L = hypot(ax, ay);
+            for (j = 1; j < n; ++j) {
+                double vx = pts[2 * j] - pts[0], vy = pts[2 * j + 1] - pts[1];
+                dev = fmax(dev, L > 0 ? fabs(ax * vy - ay * vx) / L : hypot(vx, vy));
+            }
+        }
+        if (dev <= eps) return k;
+    }
+    return 0;
+}
+
+/* The rings of the region's closed loops, each segment in ring_chords(eps)
+ * chords (KERF_NEST_SAMPLES where the index is coarse). */
+static int closed_index_build(closed_index *x, const kerf_region *region, double eps, const kerf_allocator *alloc)
+{
+    size_t i, k, n = 0, total = 0, m = 0, *chords, ns_all = 0, q = 0;
     memset(x, 0, sizeof *x);
+    for (i = 0; i < region->count; ++i)
+        if (kerf_curve_is_closed(region->loops[i])) ns_all += kerf_curve_segment_count(region->loops[i]);
+    chords = (size_t *)kerf__alloc(alloc, (ns_all ? ns_all : 1) * sizeof *chords);
+    if (!chords) return -1;
     for (i = 0; i < region->count; ++i)
         if (kerf_curve_is_closed(region->loops[i]))
             for (k = 0; k < kerf_curve_segment_count(region->loops[i]); ++k) {
                 kerf_bezier s;
                 kerf_curve_segment(region->loops[i], k, &s, NULL, NULL, NULL);
-                total += s.degree == 1 && !s.weights ? 1 : KERF_NEST_SAMPLES;
+                chords[q] = ring_chords(&s, eps);
+                if (chords[q] == 0) {
+                    x->coarse = 1;
+                    chords[q] = KERF_NEST_SAMPLES;
+                }
+                total += chords[q++];
             }
     x->first = (size_t *)kerf__alloc(alloc, (region->count + 1) * sizeof(size_t));
     x->pts = (double *)kerf__alloc(alloc, (total ? total : 1) * 2 * sizeof(double));
-    if (!x->first || !x->pts) return -1;
+    if (!x->first || !x->pts) {
+        kerf__free(alloc, chords);
+        return -1;
+    }
+    q = 0;
     for (i = 0; i < region->count; ++i) {
         const kerf_curve *c = region->loops[i];
         size_t ns = kerf_curve_segment_count(c);
@@ -346,17 +408,17 @@ static int closed_index_build(closed_index *x, const kerf_region *region, const 
         x->first[n] = m;
         for (k = 0; k < ns; ++k) {
             kerf_bezier s;
-            int j, count;
+            size_t j, count = chords[q++];
             kerf_curve_segment(c, k, &s, NULL, NULL, NULL);
-            count = s.degree == 1 && !s.weights ? 1 : KERF_NEST_SAMPLES;
-            for (j = 1; j <= count; ++j) kerf__eval_point(&s, (double)j / count, x->pts + 2 * m++);
+            for (j = 1; j <= count; ++j) kerf__eval_point(&s, (double)j / (double)count, x->pts + 2 * m++);
         }
-        /* (the last point closes the loop exactly, as kerf__winding() does) */
+        /* (the last point closes the loop exactly) */
         kerf_curve_segment(c, 0, &s0, NULL, NULL, NULL);
         kerf__eval_point(&s0, 0.0, x->pts + 2 * (m - 1));
         ++n;
     }
     x->first[n] = m;
+    kerf__free(alloc, chords);
     x->rings = kerf__rings_new(x->pts, x->first, n, alloc);
     return x->rings ? 0 : -1;
 }
@@ -394,7 +456,8 @@ static int keep_piece(trim_job *J, size_t i, size_t ncut, tpiece *t)
          * input), or the raw offset of a part thinner than tol turned
          * inside out, which the distance test cannot tell (a dot of radius
          * r shrunk by |d| > r: a circle at |d| - 2 r from it) */
-        if (q == 0 && J->sided && kerf__trim_in_closed_region(&J->closed, mid) != (d < 0.0)) return 0;
+        if (q == 0 && J->sided && !J->closed.coarse && kerf__trim_in_closed_region(&J->closed, mid) != (d < 0.0))
+            return 0;
         if (t->kind != PIECE_OFFSET || J->shapes.count > 0) { /* (joins, normals, evolutes) */
             /* against the join shapes, and the join pieces against the
              * bands too, at the point KERF_TRIM_KEEP tol off the piece away
@@ -465,7 +528,7 @@ kerf_status kerf__trim_classify(trim_job *J)
         if (!shapes->tree) return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
     }
     if (index_build(J->region, shapes, J->tol, J->alloc, &J->index) != 0 ||
-        closed_index_build(&J->closed, J->region, J->alloc) != 0)
+        closed_index_build(&J->closed, J->region, 0.25 * (fabs(J->d) - KERF_TRIM_RAW * J->tol), J->alloc) != 0)
         return kerf__fail(J->report, KERF_ERR_NOMEM, 5, -1, "out of memory");
     for (i = 0; i < J->raw.count; ++i) {
         kerf_bezier a = kerf__trim_pview(&J->raw.p[i]);

@@ -377,10 +377,13 @@ done:
  * than tol turned inside out (a halftone dot of radius r < 0.3 tol shrunk
  * by |d|: a circle of radius |d| - r, at |d| - 2 r from the dot).  Small
  * holes and islands of the offset stay.  (For d < 0 with outlined open
- * chains the outlines lie outside the region: not called then.) */
+ * chains the outlines lie outside the region: not called then.)  Not
+ * where the rings are coarse (closed_index): their answer is not sure
+ * there. */
 void kerf__trim_drop_wrong_side(kerf_region *r, closed_index *region, double d)
 {
     size_t i = 0;
+    if (region->coarse) return;
     while (i < r->count) {
         const kerf_curve *c = r->loops[i];
         double q[2];

@@ -22,12 +22,6 @@
 #define KERF_TRIM_RAW_SHARP 0.9
 #define KERF_TRIM_RAW_MIN 0.02
 
-/* Raw pieces are tested for the side of the input they lie on (inside the
- * closed loops' region for d < 0, outside for d > 0) where |d| exceeds this
- * many tol: the test point is |d| +- tol from the input, so at 2 tol it is
- * at least tol clear of the boundary, where the winding number is sure. */
-#define KERF_TRIM_SIDE 2.0
-
 static kerf_status region_offset(const kerf_region *region, double d, double tol, double rawf,
                                  const kerf_trim_options *options, const kerf_allocator *alloc,
                                  kerf_region **out, double *sharpest, kerf_report *report);
@@ -291,11 +285,14 @@ static kerf_status offset_zero(const kerf_region *region, const kerf_allocator *
     return kerf__done(report, KERF_OK);
 }
 
-/* Whether the pieces are tested for their side: every point of a region's
- * offset lies on the side of d, |d| from the input, tested where that
- * margin exceeds the tolerance, for closed input and for outlines grown
- * with it. */
-static int trim_sided(const kerf_region *region, const kerf_trim_options *o, double d, double tol)
+/* Whether the pieces are tested for their side (inside the closed loops'
+ * region for d < 0, outside for d > 0): every point of a region's offset
+ * lies on the side of d, |d| from the input, for closed input and for
+ * outlines grown with it.  The rings that test it are within a quarter of
+ * |d| - KERF_TRIM_RAW tol of the input (closed_index, classify.c), and a
+ * valid piece's point is farther than that from it, so the answer is sure
+ * at any |d| > tol. */
+static int trim_sided(const kerf_region *region, const kerf_trim_options *o, double d)
 {
     int has_open = 0, has_closed = 0;
     size_t i;
@@ -305,7 +302,7 @@ static int trim_sided(const kerf_region *region, const kerf_trim_options *o, dou
         else
             has_open = 1;
     }
-    return (!has_open || (o->outline && d > 0.0)) && has_closed && fabs(d) > KERF_TRIM_SIDE * tol;
+    return (!has_open || (o->outline && d > 0.0)) && has_closed;
 }
 
 static void job_free(trim_job *J)
@@ -423,7 +420,7 @@ static kerf_status region_offset(const kerf_region *region, double d, double tol
     J.alloc = alloc;
     J.report = report;
     J.sharpest = sharpest;
-    J.sided = trim_sided(region, &J.o, d, tol);
+    J.sided = trim_sided(region, &J.o, d);
     J.raw.alloc = J.kept.alloc = J.shapes.alloc = alloc;
     st = kerf__trim_raw_offsets(&J);
     if (st >= 0) st = kerf__trim_cuts_new(&J);

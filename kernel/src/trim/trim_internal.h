@@ -249,14 +249,18 @@ typedef struct {
 } fillset;
 
 /* The closed loops of a region for the parity of the loops winding about a
- * point (in_closed_region), each flattened once as kerf__winding() samples
- * it (KERF_NEST_SAMPLES points a segment; a line its end point only, which
- * crosses a ray as its samples do), in a kerf__rings: the test costs no
- * evaluations, and only the edges near the point's ray. */
+ * point (in_closed_region), each flattened once into chords within eps of
+ * the curve (ring_chords: a line its end point only), in a kerf__rings: the
+ * test costs no evaluations, and only the edges near the point's ray.  The
+ * side tests ask it of points |d| -+ KERF_TRIM_RAW tol from the input, so
+ * eps is a quarter of that (and the answer sure); where a segment would need
+ * more than KERF_TRIM_RING_MAX chords, `coarse` is set and the tests that
+ * need the answer sure are not made. */
 typedef struct {
     kerf__rings *rings;
     size_t *first; /* per polygon: its points pts[first[k] .. first[k + 1]) */
     double *pts;
+    int coarse;
 } closed_index;
 
 /* One trimmed offset (region_offset), handed from stage to stage: the raw
