@@ -535,6 +535,47 @@ TEST_CASE("a hook that crosses back over its own line within 4 tol is cut out th
     kerf_curve_free(c);
 }
 
+// The ellipse (A cos t, B sin t), counter-clockwise, as n cubics from t =
+// rot (each the affine image of the usual cubic arc of the circle: within
+// 2.7e-4 A of the ellipse at n = 4, 1e-5 A at n = 7).
+kerf_curve *ellipse_loop(double A, double B, int n, double rot)
+{
+    std::vector<kt::Seg> segs;
+    for (int i = 0; i < n; ++i) {
+        double a0 = rot + 2 * M_PI * i / n, a1 = rot + 2 * M_PI * (i + 1) / n;
+        double h = 4.0 / 3.0 * std::tan(0.25 * (a1 - a0));
+        kt::Seg s;
+        s.degree = 3;
+        s.pts = { A * std::cos(a0), B * std::sin(a0),
+                  A * std::cos(a0) - h * A * std::sin(a0), B * std::sin(a0) + h * B * std::cos(a0),
+                  A * std::cos(a1) + h * A * std::sin(a1), B * std::sin(a1) - h * B * std::cos(a1),
+                  A * std::cos(a1), B * std::sin(a1) };
+        segs.push_back(s);
+    }
+    std::vector<kerf_bezier> v;
+    for (const kt::Seg &s : segs) v.push_back(s.view());
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr) == KERF_OK);
+    return c;
+}
+
+// The largest deviation of loop c's points (9 a segment) from |d| away from
+// curve `from`, by kt::curve_distance.
+double offset_deviation(const kerf_curve *c, const kerf_curve *from, double d)
+{
+    double worst = 0.0;
+    for (size_t k = 0; k < kerf_curve_segment_count(c); ++k) {
+        kerf_bezier s;
+        kerf_curve_segment(c, k, &s, nullptr, nullptr, nullptr);
+        for (int j = 0; j <= 8; ++j) {
+            double p[2];
+            REQUIRE(kerf_bezier_eval(&s, j / 8.0, p, nullptr) == KERF_OK);
+            worst = std::max(worst, std::fabs(kt::curve_distance(from, p) - std::fabs(d)));
+        }
+    }
+    return worst;
+}
+
 TEST_CASE("a hole of long cubic arcs grown or shrunk by 1.5 to 10 tol keeps its one loop (the side tests' rings "
           "within a quarter of |d|, KERF_TRIM_RING_MAX)",
           "[trim][rules]")
@@ -554,22 +595,7 @@ TEST_CASE("a hole of long cubic arcs grown or shrunk by 1.5 to 10 tol keeps its 
             for (int n : { 3, 7 })
                 for (double sgn : { 1.0, -1.0 }) {
                     double d = sgn * f * tol, rot = 0.3;
-                    std::vector<kt::Seg> segs;
-                    for (int i = 0; i < n; ++i) {
-                        double a0 = rot + 2 * M_PI * i / n, a1 = rot + 2 * M_PI * (i + 1) / n;
-                        double h = 4.0 / 3.0 * std::tan(0.25 * (a1 - a0));
-                        kt::Seg s;
-                        s.degree = 3;
-                        s.pts = { A * std::cos(a0), B * std::sin(a0),
-                                  A * std::cos(a0) - h * A * std::sin(a0), B * std::sin(a0) + h * B * std::cos(a0),
-                                  A * std::cos(a1) + h * A * std::sin(a1), B * std::sin(a1) - h * B * std::cos(a1),
-                                  A * std::cos(a1), B * std::sin(a1) };
-                        segs.push_back(s);
-                    }
-                    std::vector<kerf_bezier> v;
-                    for (const kt::Seg &s : segs) v.push_back(s.view());
-                    kerf_curve *hole = nullptr;
-                    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &hole, nullptr) == KERF_OK);
+                    kerf_curve *hole = ellipse_loop(A, B, n, rot);
                     Region sq = polygon_region({ { -300, -300 }, { 300, -300 }, { 300, 300 }, { -300, 300 } });
                     const kerf_curve *cs[2] = { kerf_region_loop(sq.r, 0), hole };
                     Region in;
@@ -585,18 +611,48 @@ TEST_CASE("a hole of long cubic arcs grown or shrunk by 1.5 to 10 tol keeps its 
                         kerf_bezier s0;
                         kerf_curve_segment(c, 0, &s0, nullptr, nullptr, nullptr);
                         if (std::fabs(s0.points[0]) > 200) continue; // the square's
-                        double worst = 0.0;
-                        for (size_t k = 0; k < kerf_curve_segment_count(c); ++k) {
-                            kerf_bezier s;
-                            kerf_curve_segment(c, k, &s, nullptr, nullptr, nullptr);
-                            for (int j = 0; j <= 8; ++j) {
-                                double p[2];
-                                REQUIRE(kerf_bezier_eval(&s, j / 8.0, p, nullptr) == KERF_OK);
-                                worst = std::max(worst, std::fabs(kt::curve_distance(hole, p) - std::fabs(d)));
-                            }
-                        }
-                        CHECK(worst <= 1.01 * tol);
+                        CHECK(offset_deviation(c, hole, d) <= 1.01 * tol);
                     }
                     kerf_curve_free(hole);
                 }
+}
+
+TEST_CASE("a hole close inside its outer loop, drawn in fewer cubics, stays a hole of the offset (the loops "
+          "ordered by area, not by control polygon)",
+          "[trim]")
+{
+    // An elliptic ring 0.27 to 0.3 wide: the outer ellipse (100.3, 40.3) in
+    // 9 to 16 cubics, the hole (100, 40) in 7 or 8, shrunk and grown by
+    // 0.03.  The loops' orientation check (drop_misoriented, trim/cleanup.c)
+    // takes them largest first; by control polygon area the hole's offset,
+    // of fewer and longer cubics, came first, counted no loop around it and
+    // was dropped as misoriented: the ring came out filled (44 of 96 such
+    // offsets).  Both loops, the outer counter-clockwise and the hole
+    // clockwise, each |d| from its ellipse.
+    const double tol = 3e-3;
+    for (int n1 : { 9, 12, 16 })
+        for (int n2 : { 7, 8 })
+            for (double d : { -0.03, 0.03 }) {
+                kerf_curve *outer = ellipse_loop(100.3, 40.3, n1, 0.3), *hole = ellipse_loop(100, 40, n2, 0.3);
+                const kerf_curve *cs[2] = { outer, hole };
+                Region in, out;
+                REQUIRE(kerf_region_from_curves(2, cs, 1e-9, nullptr, &in.r, nullptr) == KERF_OK);
+                kerf_trim_options o = KERF_TRIM_OPTIONS_INIT;
+                INFO(n1 << " and " << n2 << " cubics, d " << d);
+                REQUIRE(kerf_region_offset(in.r, d, tol, &o, nullptr, &out.r, nullptr) == KERF_OK);
+                REQUIRE(kerf_region_loop_count(out.r) == 2);
+                for (size_t i = 0; i < 2; ++i) {
+                    const kerf_curve *c = kerf_region_loop(out.r, i);
+                    double a = 0.0;
+                    REQUIRE(kerf_curve_area(c, &a, nullptr) == KERF_OK);
+                    // the hole's offset runs clockwise, |d| from the hole
+                    CHECK(offset_deviation(c, a < 0 ? hole : outer, d) <= 1.01 * tol);
+                }
+                double a0 = 0.0, a1 = 0.0;
+                kerf_curve_area(kerf_region_loop(out.r, 0), &a0, nullptr);
+                kerf_curve_area(kerf_region_loop(out.r, 1), &a1, nullptr);
+                CHECK(a0 * a1 < 0);
+                kerf_curve_free(outer);
+                kerf_curve_free(hole);
+            }
 }

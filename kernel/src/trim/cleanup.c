@@ -270,8 +270,11 @@ int kerf__trim_drop_leftovers(kerf_region *r, const input_index *ix, double rdee
 }
 
 typedef struct {
-    double size; /* |control polygon area| */
-    double area; /* signed area: the control polygon's where it decides the sign */
+    double size;   /* |area|, or |control polygon area| where that orders it */
+    double lo, hi; /* bounds on |area| (the control polygon's -+ 2 its boxes) */
+    double area;   /* signed area: the control polygon's where it decides the sign, else exact */
+    double q[6];   /* the nest points */
+    int exact;     /* size and area are exact */
     size_t i;
 } oloop;
 
@@ -281,6 +284,66 @@ static int cmp_oloop(const void *x, const void *y)
     return a > b ? -1 : (a < b ? 1 : 0);
 }
 
+static void oloop_exact(oloop *o, const kerf_curve *c)
+{
+    if (o->exact) return;
+    o->area = kerf__curve_area(c);
+    o->size = fabs(o->area);
+    o->exact = 1;
+}
+
+/* The loops of r, each with its bounds, sign and nest points (o[i] for
+ * loop i; open chains size -1: last, never containers), and the boxes of
+ * the closed ones (boxes[0..*nb)). */
+static void oloops_of(const kerf_region *r, oloop *o, lbox *boxes, size_t *nb)
+{
+    size_t i;
+    *nb = 0;
+    for (i = 0; i < r->count; ++i) {
+        const kerf_curve *c = r->loops[i];
+        double ap, bx, *box = boxes[*nb].box;
+        o[i].i = i;
+        o[i].exact = 0;
+        o[i].size = -1.0;
+        if (!kerf_curve_is_closed(c)) continue;
+        box[0] = box[1] = HUGE_VAL;
+        box[2] = box[3] = -HUGE_VAL;
+        polygon_area(c, &ap, &bx, box);
+        o[i].size = fabs(ap);
+        o[i].lo = fabs(ap) - 2.0 * bx;
+        o[i].hi = fabs(ap) + 2.0 * bx;
+        o[i].area = ap;
+        if (!(fabs(ap) > 2.0 * bx)) oloop_exact(&o[i], c);
+        kerf__trim_nest_points(c, kerf__trim_nest_step(o[i].area, box), o[i].q);
+        boxes[*nb].i = i;
+        ++*nb;
+    }
+}
+
+/* The order's key made exact where it could be wrong: for loops that may
+ * lie one inside the other (one's box holds the other's nest points) and
+ * whose area bounds overlap, the areas (a loop lies only inside a larger
+ * one; the control polygons' areas can order them the other way round: a
+ * hole 0.27 inside its outer loop, of 8 cubics against the outer's 16, had
+ * the larger control polygon, came first, counted depth 0 and was
+ * dropped).  Where the bounds do not overlap any key within them orders
+ * the two right, and quadrature is spared (most loops: 1 000 stars). */
+static void oloops_order(const kerf_region *r, oloop *o, const lbox *boxes, const kerf__boxtree *tree,
+                         idset *cand)
+{
+    size_t i, b;
+    for (i = 0; i < r->count; ++i) {
+        if (o[i].size < 0) continue;
+        kerf__trim_nest_candidates(tree, o[i].q, cand);
+        for (b = 0; b < cand->n; ++b) {
+            size_t j = boxes[cand->ids[b]].i;
+            if (j == i || o[j].lo > o[i].hi || o[i].lo > o[j].hi) continue;
+            oloop_exact(&o[i], r->loops[i]);
+            oloop_exact(&o[j], r->loops[j]);
+        }
+    }
+}
+
 /* Drop the closed loops of r whose orientation contradicts their nesting
  * (counter-clockwise at even depth, clockwise at odd).  Every kept raw piece
  * has the offset region on its left, so every loop of the true boundary is
@@ -288,9 +351,9 @@ static int cmp_oloop(const void *x, const void *y)
  * region on the wrong side: where two offsets overlap by less than tol (two
  * profiles whose offsets just touch), the lens between them is within tol of
  * |d| everywhere and survives the distance test, but it bounds the overlap,
- * not the union.  Loops are taken largest first (by control polygon area; a
- * loop can only lie inside a larger one), their depth counted among the
- * loops kept before them. */
+ * not the union.  Loops are taken largest first (oloops_order: a loop can
+ * only lie inside a larger one), their depth counted among the loops kept
+ * before them. */
 kerf_status kerf__trim_drop_misoriented(kerf_region *r, const kerf_allocator *alloc)
 {
     size_t n = r->count, i, k, m, nb = 0;
@@ -305,51 +368,33 @@ kerf_status kerf__trim_drop_misoriented(kerf_region *r, const kerf_allocator *al
         st = KERF_ERR_NOMEM;
         goto done;
     }
-    for (i = 0; i < n; ++i) {
-        double ap, bx, *box = boxes[nb].box;
-        keep[i] = 1;
-        order[i].i = i;
-        order[i].size = -1.0; /* open chains: last, never containers */
-        if (!kerf_curve_is_closed(r->loops[i])) continue;
-        box[0] = box[1] = HUGE_VAL;
-        box[2] = box[3] = -HUGE_VAL;
-        polygon_area(r->loops[i], &ap, &bx, box);
-        order[i].size = fabs(ap);
-        order[i].area = fabs(ap) > 2.0 * bx ? ap : HUGE_VAL; /* HUGE_VAL: exact area needed */
-        boxes[nb].i = i;
-        ++nb;
-    }
-    qsort(order, n, sizeof *order, cmp_oloop);
+    oloops_of(r, order, boxes, &nb);
     tree = kerf__trim_tree_of(boxes, nb, sizeof *boxes, offsetof(lbox, box), alloc);
     if (!tree) {
         st = KERF_ERR_NOMEM;
         goto done;
     }
-    for (i = 0; i < n; ++i) rank[order[i].i] = i;
+    oloops_order(r, order, boxes, tree, &cand);
+    qsort(order, n, sizeof *order, cmp_oloop);
+    for (i = 0; i < n; ++i) {
+        rank[order[i].i] = i;
+        keep[i] = 1;
+    }
     for (k = 0; k < n; ++k) {
-        const kerf_curve *c;
-        double q[6], area;
         size_t b;
         int depth = 0;
-        i = order[k].i;
-        c = r->loops[i];
-        if (!kerf_curve_is_closed(c)) continue;
-        area = order[k].area < HUGE_VAL ? order[k].area : kerf__curve_area(c);
-        {
-            double cb[4];
-            kerf__trim_loop_box(c, cb);
-            kerf__trim_nest_points(c, kerf__trim_nest_step(area, cb), q);
-        }
-        kerf__trim_nest_candidates(tree, q, &cand);
+        const oloop *o = &order[k];
+        if (o->size < 0) continue; /* (open) */
+        kerf__trim_nest_candidates(tree, o->q, &cand);
         for (b = 0; b < cand.n; ++b) {
             const lbox *lb = &boxes[cand.ids[b]];
             size_t j = lb->i;
-            if (rank[j] < k && keep[j] && kerf__trim_nested_in(r->loops[j], lb->box, q)) ++depth;
+            if (rank[j] < k && keep[j] && kerf__trim_nested_in(r->loops[j], lb->box, o->q)) ++depth;
         }
         /* (zero area counts as wrong: a doubled stretch, where two raw
          * pieces overlap in opposite directions -- a part of the region
          * with no interior) */
-        if (depth % 2 == 0 ? !(area > 0) : !(area < 0)) keep[i] = 0;
+        if (depth % 2 == 0 ? !(o->area > 0) : !(o->area < 0)) keep[o->i] = 0;
     }
     for (i = 0, m = 0; i < n; ++i) {
         if (keep[i])
