@@ -177,13 +177,15 @@ size_t kerf__intersect_pair(const kerf_bezier *a, const kerf_bezier *b, double t
  * moved by more than h; *out = NULL when the curve needs no change.
  * KERF_OK or KERF_ERR_NOMEM. */
 kerf_status kerf__curve_regular(const kerf_curve *curve, double h, const kerf_allocator *alloc, kerf_curve **out);
-/* Polyline samples per segment for winding numbers (nesting tests: a
- * loop's own points need not be near another loop's chords). */
+/* Chords per segment, at least, of the polygons the trimming's side tests
+ * count windings on (trim/classify.c, closed_index). */
 #define KERF_NEST_SAMPLES 32
 
-/* Winding number of closed chain c about q, from a polyline of
- * KERF_NEST_SAMPLES chords per segment closed on its first point (no
- * rounding gap at the last joint) (nesting.c). */
+/* Winding number of closed chain c about q, exact: each segment's crossings
+ * of the ray from q by its ends where its control box lies right of q,
+ * halved where the box holds q (nesting.c; a polyline of 32 chords a
+ * segment was 0.15 inside a circle of radius 500 drawn in four arcs, and a
+ * ring 0.1 wide nested wrong). */
 int kerf__winding(const kerf_curve *c, const double *q);
 
 /* The segment of chain c holding chain parameter t, into *s, and t's

@@ -10,6 +10,8 @@
  * lies inside it within tol, and nests as if it did not cross
  * (docs/algorithms/trimming.md, "Crossing input loops").
  */
+#include <string.h>
+
 #include "internal.h"
 
 /* Points tested on each piece of a loop between its crossings:
@@ -19,36 +21,88 @@
  * are cut into pieces of their own). */
 #define KERF_NEST_PIECE 7
 
-int kerf__winding(const kerf_curve *c, const double *q)
+/* Halvings of a piece whose control box still holds q before its chord
+ * decides (winding): 2^-40 of the segment, far below any tolerance. */
+#define KERF_WIND_DEPTH 40
+
+/* Signed crossings of the ray from q towards +x by the chord a -> b (upward
+ * +1, downward -1; the half-open rule: a point at q's height counts as
+ * below, so a vertex on the ray counts once). */
+static int chord_crossing(const double *a, const double *b, const double *q)
 {
-    size_t i, n = kerf_curve_segment_count(c);
-    int j, w = 0;
-    double prev[2], first[2];
-    kerf_bezier s;
-    kerf_curve_segment(c, 0, &s, NULL, NULL, NULL);
-    kerf__eval_point(&s, 0.0, prev);
-    first[0] = prev[0];
-    first[1] = prev[1];
-    for (i = 0; i < n; ++i) {
-        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
-        for (j = 1; j <= KERF_NEST_SAMPLES; ++j) {
-            double p[2];
-            if (i + 1 == n && j == KERF_NEST_SAMPLES) {
-                p[0] = first[0];
-                p[1] = first[1];
-            } else {
-                kerf__eval_point(&s, (double)j / KERF_NEST_SAMPLES, p);
-            }
-            if (prev[1] <= q[1]) {
-                if (p[1] > q[1] && (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) > 0) ++w;
-            } else if (p[1] <= q[1] &&
-                       (p[0] - prev[0]) * (q[1] - prev[1]) - (q[0] - prev[0]) * (p[1] - prev[1]) < 0) {
-                --w;
-            }
-            prev[0] = p[0];
-            prev[1] = p[1];
+    double c = (b[0] - a[0]) * (q[1] - a[1]) - (q[0] - a[0]) * (b[1] - a[1]);
+    if (a[1] <= q[1]) return b[1] > q[1] && c > 0 ? 1 : 0;
+    return b[1] <= q[1] && c < 0 ? -1 : 0;
+}
+
+/* Signed crossings of that ray by the Bezier piece of degree n whose
+ * homogeneous control points are H (x w, y w, w each; w > 0, so the piece
+ * lies in the hull of its points).  A piece whose box lies left of q, or
+ * above or below the ray, meets it nowhere; one wholly right of q crosses
+ * it as often as any path between its ends (up(end) - up(start), which is
+ * exact); one whose box holds q is halved until it does not, or its chord
+ * decides at the depth limit. */
+static int piece_crossings(size_t n, const double *H, const double *q, int depth)
+{
+    double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL }, a[2], b[2];
+    double L[3 * (KERF_MAX_DEGREE + 1)], R[3 * (KERF_MAX_DEGREE + 1)];
+    size_t i, k;
+    for (i = 0; i <= n; ++i) {
+        double x = H[3 * i] / H[3 * i + 2], y = H[3 * i + 1] / H[3 * i + 2];
+        lo[0] = fmin(lo[0], x);
+        lo[1] = fmin(lo[1], y);
+        hi[0] = fmax(hi[0], x);
+        hi[1] = fmax(hi[1], y);
+    }
+    a[0] = H[0] / H[2];
+    a[1] = H[1] / H[2];
+    b[0] = H[3 * n] / H[3 * n + 2];
+    b[1] = H[3 * n + 1] / H[3 * n + 2];
+    if (hi[0] < q[0] || lo[1] > q[1] || hi[1] <= q[1]) return 0;
+    if (lo[0] > q[0]) return (b[1] > q[1]) - (a[1] > q[1]);
+    if (depth == 0) return chord_crossing(a, b, q);
+    /* de Casteljau at 1/2 on the homogeneous points: L the first half's,
+     * R (in place) the second's */
+    memcpy(R, H, 3 * (n + 1) * sizeof(double));
+    for (k = 0; k <= n; ++k) {
+        L[3 * k] = R[0];
+        L[3 * k + 1] = R[1];
+        L[3 * k + 2] = R[2];
+        for (i = 0; i + k < n; ++i) {
+            R[3 * i] = 0.5 * (R[3 * i] + R[3 * i + 3]);
+            R[3 * i + 1] = 0.5 * (R[3 * i + 1] + R[3 * i + 4]);
+            R[3 * i + 2] = 0.5 * (R[3 * i + 2] + R[3 * i + 5]);
         }
     }
+    return piece_crossings(n, L, q, depth - 1) + piece_crossings(n, R, q, depth - 1);
+}
+
+int kerf__winding(const kerf_curve *c, const double *q)
+{
+    size_t i, k, n = kerf_curve_segment_count(c);
+    int w = 0;
+    double first[2], prev[2], H[3 * (KERF_MAX_DEGREE + 1)];
+    kerf_bezier s;
+    for (i = 0; i < n; ++i) {
+        kerf_curve_segment(c, i, &s, NULL, NULL, NULL);
+        for (k = 0; k <= s.degree; ++k) {
+            double wk = s.weights ? s.weights[k] : 1.0;
+            H[3 * k] = wk * s.points[2 * k];
+            H[3 * k + 1] = wk * s.points[2 * k + 1];
+            H[3 * k + 2] = wk;
+        }
+        /* a rounding gap at the joint before it, as a chord */
+        if (i == 0) {
+            first[0] = s.points[0];
+            first[1] = s.points[1];
+        } else {
+            w += chord_crossing(prev, s.points, q);
+        }
+        w += piece_crossings(s.degree, H, q, KERF_WIND_DEPTH);
+        prev[0] = s.points[2 * s.degree];
+        prev[1] = s.points[2 * s.degree + 1];
+    }
+    if (n > 0) w += chord_crossing(prev, first, q);
     return w;
 }
 

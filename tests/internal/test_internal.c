@@ -5,7 +5,9 @@
  *   - the closed forms of kerf__intersect_pair (a line and a circular arc,
  *     of any weights; a cubic, integral or rational, and an arc) against
  *     the subdivision of kerf_bezier_intersect;
- *   - nesting.c: kerf__winding of a square against the closed form, and
+ *   - nesting.c: kerf__winding of a square, and of a circle of radius 500
+ *     drawn in four rational arcs at points 1e-3 in and out of it, against
+ *     the closed form, and
  *     kerf__loop_within of a triangle whose corner sticks out of the square
  *     by a given amount against that amount.
  * Exit status 0 when all hold; the failures are printed.
@@ -314,9 +316,47 @@ static int test_nesting(void)
     return bad != 0;
 }
 
+/* The circle of radius R about the origin in four exact arcs (rational
+ * quadratics) from angle rot: kerf__winding about points a distance h in
+ * and out of it, at random angles, against 1 and 0.  (A polyline of 32
+ * chords an arc is R (1 - cos(pi / 128)) = 0.15 inside it at R = 500.) */
+static int test_winding_circle(void)
+{
+    const double R = 500.0, rot = 0.3, h = 1e-3, c = cos(KERF_PI / 4);
+    kerf_bezier s[4];
+    double pts[4][6], w[3] = { 1.0, 0.0, 1.0 };
+    kerf_curve *circle = NULL;
+    int k, bad = 0, it;
+    w[1] = c;
+    for (k = 0; k < 4; ++k) {
+        double a0 = rot + k * KERF_PI / 2, a1 = a0 + KERF_PI / 2, m = 0.5 * (a0 + a1);
+        pts[k][0] = R * cos(a0);
+        pts[k][1] = R * sin(a0);
+        pts[k][2] = R * cos(m) / c;
+        pts[k][3] = R * sin(m) / c;
+        pts[k][4] = R * cos(a1);
+        pts[k][5] = R * sin(a1);
+        s[k].degree = 2;
+        s[k].dim = 2;
+        s[k].points = pts[k];
+        s[k].weights = w;
+    }
+    if (kerf_curve_from_beziers(4, s, 1, NULL, &circle, NULL) != KERF_OK) return 1;
+    for (it = 0; it < 2000; ++it) {
+        double t = uniform() * 2 * KERF_PI, r = it % 2 ? R + h : R - h, q[2];
+        q[0] = r * cos(t);
+        q[1] = r * sin(t);
+        if (kerf__winding(circle, q) != (it % 2 ? 0 : 1)) ++bad;
+    }
+    if (bad) printf("winding: %d of 2000 points 1e-3 from a circle of radius 500 on the wrong side\n", bad);
+    kerf_curve_free(circle);
+    return bad;
+}
+
 int main(void)
 {
-    int fails = test_boxtree() + test_line_arc() + test_poly_arc() + test_same_circle() + test_nesting();
+    int fails = test_boxtree() + test_line_arc() + test_poly_arc() + test_same_circle() + test_nesting() +
+                test_winding_circle();
     if (!fails) printf("internal: all passed\n");
     return fails != 0;
 }

@@ -656,3 +656,44 @@ TEST_CASE("a hole close inside its outer loop, drawn in fewer cubics, stays a ho
                 kerf_curve_free(hole);
             }
 }
+
+TEST_CASE("a ring 0.1 wide of radius 500, its circles in exact arcs, nests and offsets as a ring (exact winding "
+          "numbers)",
+          "[trim]")
+{
+    // Nesting asks whether the hole's points lie inside the outer circle;
+    // by a polyline of 32 chords an arc the outer one was 0.15 inside its
+    // circle and the hole, 0.1 in, read as outside it: two filled discs,
+    // one loop out (94 of 216 such rings of radius 100 to 2000, 0.03 to 0.3
+    // wide).  kerf__winding is exact now (nesting.c).
+    for (int n2 : { 4, 5 })
+        for (double d : { -0.01, 0.01 }) {
+            std::vector<kt::Seg> o, h;
+            for (int k = 0; k < 4; ++k) o.push_back(kt::arc(0, 0, 500.1, k * M_PI / 2, (k + 1) * M_PI / 2));
+            for (int k = 0; k < n2; ++k)
+                h.push_back(kt::arc(0, 0, 500.0, 0.3 + 2 * M_PI * k / n2, 0.3 + 2 * M_PI * (k + 1) / n2));
+            kerf_curve *outer = nullptr, *hole = nullptr;
+            std::vector<kerf_bezier> vo, vh;
+            for (const kt::Seg &s : o) vo.push_back(s.view());
+            for (const kt::Seg &s : h) vh.push_back(s.view());
+            REQUIRE(kerf_curve_from_beziers(vo.size(), vo.data(), 1, nullptr, &outer, nullptr) == KERF_OK);
+            REQUIRE(kerf_curve_from_beziers(vh.size(), vh.data(), 1, nullptr, &hole, nullptr) == KERF_OK);
+            const kerf_curve *cs[2] = { outer, hole };
+            Region in, out;
+            REQUIRE(kerf_region_from_curves(2, cs, 1e-9, nullptr, &in.r, nullptr) == KERF_OK);
+            kerf_trim_options opt = KERF_TRIM_OPTIONS_INIT;
+            INFO("hole in " << n2 << " arcs, d " << d);
+            REQUIRE(kerf_region_offset(in.r, d, 1e-3, &opt, nullptr, &out.r, nullptr) == KERF_OK);
+            REQUIRE(kerf_region_loop_count(out.r) == 2);
+            for (size_t i = 0; i < 2; ++i) {
+                const kerf_curve *c = kerf_region_loop(out.r, i);
+                double a = 0.0;
+                REQUIRE(kerf_curve_area(c, &a, nullptr) == KERF_OK);
+                // the outer circle grows by d, the hole (clockwise) shrinks by it
+                double R = a > 0 ? 500.1 + d : 500.0 - d;
+                CHECK(std::fabs(std::fabs(a) - M_PI * R * R) < 2 * M_PI * R * 1e-3);
+            }
+            kerf_curve_free(outer);
+            kerf_curve_free(hole);
+        }
+}
