@@ -67,8 +67,8 @@ def circle(R):
 def test_a_circle_far_larger_than_d_is_offset(R, tol):
     # a circle of radius 1e8 grown by 1 gave nothing: the classification's
     # Bernstein test of the squared distance had coefficients of 1e16 and
-    # rounding of 1 against a margin of 1e-3 (KERF_TRIM_CLOSE_RANGE; at 1e12
-    # instead of 1e8 radius 1e6 at tol 1e-5 fails); and its quarters close
+    # rounding of 1 against a margin of 1e-3 (d_rounding in trim/classify.c
+    # hands such segments to the nearest point); and its quarters close
     # 2.4e-8 apart (sin(2 pi) rounded), refused at the closing tolerance
     # 1e-9 before (KERF_TRIM_ROUNDING)
     if tol < 1e-13 * R * 1.0000001:
