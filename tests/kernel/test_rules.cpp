@@ -1,9 +1,15 @@
-// The trimming's thresholds at their boundaries: for each rule, the rule's
-// own case just inside and just outside it (a factor of about 1.4 from the
-// constant either way), so that moving the constant by a factor of two, or
-// to 0, fails one of them (tools/constants/pin.py, docs/constants.md).  The
-// oracles are closed forms: the miter offset of a polygon (each edge's line
-// moved by d, consecutive lines intersected) and its area.
+// The trimming's and the offset driver's thresholds at their boundaries:
+// for each rule, the rule's own case just inside and just outside it (a
+// factor of about 1.4 from the constant either way), so that moving the
+// constant by a factor of two, or to 0, fails one of them
+// (tools/constants/pin.py, docs/constants.md); and the cases of the rules
+// that replaced tuned constants by derived ones (the distance test's
+// rounding bound, the side test's rings, the order of the orientation
+// check, exact winding numbers).  Some rules are tested on the internal step
+// they steer (this program links the static library).  The oracles are
+// closed forms -- the miter offset of a polygon (each edge's line moved by
+// d, consecutive lines intersected) and its area, circles' radii -- and
+// dense sampling against the input.
 #include <catch2/catch.hpp>
 
 #include "support.hpp"
@@ -30,8 +36,9 @@ struct Region {
     ~Region() { kerf_region_free(r); }
 };
 
-// The closed polygon p as a region (one loop of line segments).
-Region polygon_region(const Poly &p)
+// The closed loop of the polygon p (line segments), unprocessed: as chaining
+// hands it to untangle.
+kerf_curve *polygon_loop(const Poly &p)
 {
     std::vector<kt::Seg> segs;
     for (size_t i = 0; i < p.size(); ++i) {
@@ -45,6 +52,13 @@ Region polygon_region(const Poly &p)
     for (const kt::Seg &s : segs) v.push_back(s.view());
     kerf_curve *c = nullptr;
     REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr) == KERF_OK);
+    return c;
+}
+
+// The closed polygon p as a region (one loop of line segments).
+Region polygon_region(const Poly &p)
+{
+    kerf_curve *c = polygon_loop(p);
     Region R;
     const kerf_curve *cs[1] = { c };
     REQUIRE(kerf_region_from_curves(1, cs, 1e-9, nullptr, &R.r, nullptr) == KERF_OK);
@@ -163,25 +177,6 @@ TEST_CASE("a C whose grown ends meet within 0.035 tol closes into an annulus; en
         // or takes g^2 at most)
         CHECK(std::fabs(total_area(out.r) - shoelace(grown(c, d))) < 80.0 * tol);
     }
-}
-
-// The closed loop of the polygon p (line segments), unprocessed: as chaining
-// hands it to untangle.
-kerf_curve *polygon_loop(const Poly &p)
-{
-    std::vector<kt::Seg> segs;
-    for (size_t i = 0; i < p.size(); ++i) {
-        kt::Seg s;
-        s.degree = 1;
-        const auto &a = p[i], &b = p[(i + 1) % p.size()];
-        s.pts = { a[0], a[1], b[0], b[1] };
-        segs.push_back(s);
-    }
-    std::vector<kerf_bezier> v;
-    for (const kt::Seg &s : segs) v.push_back(s.view());
-    kerf_curve *c = nullptr;
-    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr) == KERF_OK);
-    return c;
 }
 
 size_t self_crossings(const kerf_curve *c)
