@@ -25,6 +25,7 @@ extern "C" {
 #include <array>
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace {
@@ -691,4 +692,47 @@ TEST_CASE("a ring 0.1 wide of radius 500, its circles in exact arcs, nests and o
             kerf_curve_free(outer);
             kerf_curve_free(hole);
         }
+}
+
+TEST_CASE("a closed loop at 1e6 whose ends miss by 0.7e-12 of that closes; by 1.4e-12 it is refused at tol 1e-9 "
+          "(KERF_TRIM_ROUNDING)",
+          "[trim][badinput][rules]")
+{
+    // kerf_region_from_curves takes a closed chain whose ends meet within
+    // tol, or within KERF_TRIM_ROUNDING of its coordinates' size: their
+    // rounding (a circle of radius 1e8 closes 2.4e-8 apart); a gap beyond
+    // both is a drawing error, refused naming the curve (trim/region.c).
+    const double m = 1e6;
+    for (double f : { 0.7, 1.4 }) {
+        double g = f * 1e-12 * m;
+        kerf_curve *c = polygon_loop({ { m, m }, { m + 1, m }, { m + 1, m + 1 }, { m, m + 1 } });
+        // move the chain's last point off its first by g (the closing
+        // segment's end)
+        size_t n = kerf_curve_segment_count(c);
+        std::vector<kt::Seg> segs;
+        for (size_t i = 0; i < n; ++i) {
+            kerf_bezier s;
+            REQUIRE(kerf_curve_segment(c, i, &s, nullptr, nullptr, nullptr) == KERF_OK);
+            kt::Seg t;
+            t.degree = s.degree;
+            t.pts.assign(s.points, s.points + 2 * (s.degree + 1));
+            segs.push_back(t);
+        }
+        kerf_curve_free(c);
+        segs.back().pts[3] += g;
+        std::vector<kerf_bezier> v;
+        for (const kt::Seg &s : segs) v.push_back(s.view());
+        c = nullptr;
+        kerf_status made = kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr);
+        INFO("gap " << f << "e-12 of 1e6: " << kerf_status_str(made));
+        REQUIRE(made == KERF_OK);
+        const kerf_curve *cs[1] = { c };
+        kerf_region *r = nullptr;
+        kerf_report rep = KERF_REPORT_INIT;
+        kerf_status st = kerf_region_from_curves(1, cs, 1e-9, nullptr, &r, &rep);
+        CHECK(st == (f < 1.0 ? KERF_OK : KERF_ERR_INVALID));
+        if (st != KERF_OK) CHECK(std::string(rep.message).find("curve 0 does not return to its start") != std::string::npos);
+        kerf_region_free(r);
+        kerf_curve_free(c);
+    }
 }
