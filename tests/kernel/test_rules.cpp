@@ -736,3 +736,94 @@ TEST_CASE("a closed loop at 1e6 whose ends miss by 0.7e-12 of that closes; by 1.
         kerf_curve_free(c);
     }
 }
+
+// The loops of an assembled offset as drop_duplicates gets them: the square
+// (0, 0) - (10, 10) and the given closed polygons, in a region.
+kerf_region *assembled(const std::vector<Poly> &extra)
+{
+    kerf_region *r = kerf__trim_region_new(nullptr, 2 + extra.size());
+    REQUIRE(r);
+    r->loops[r->count++] = polygon_loop({ { 0, 0 }, { 10, 0 }, { 10, 10 }, { 0, 10 } });
+    for (const Poly &p : extra) r->loops[r->count++] = polygon_loop(p);
+    return r;
+}
+
+// A strip [2, 8] x [y0, y1] along the square's bottom edge, inside it.
+Poly strip(double y0, double y1) { return { { 2, y0 }, { 8, y0 }, { 8, y1 }, { 2, y1 } }; }
+
+TEST_CASE("a closed strip along another loop is a sliver, dropped, below a mean width of 1 tol and within 2 tol of "
+          "it (KERF_TRIM_SLIVER, _SLIVER_NEAR)",
+          "[trim][rules]")
+{
+    // What a crossing too shallow to trim leaves: a thin loop against the
+    // boundary (kerf__trim_drop_duplicates, trim/cleanup.c).  Dropped when
+    // its mean width 2 |area| / length is below KERF_TRIM_SLIVER tol and all
+    // its samples lie within KERF_TRIM_SLIVER_NEAR tol of the other loops;
+    // each threshold at 0.7 and 1.4 of it, the other clear.
+    const double tol = 1e-3;
+    struct Case {
+        double y0, y1;
+        bool dropped;
+    } cases[] = {
+        { 0.3 * tol, 1.0 * tol, true },   // width 0.7 tol, 1 tol from the edge at most
+        { 0.3 * tol, 1.7 * tol, false },  // width 1.4 tol
+        { 0.9 * tol, 1.4 * tol, true },   // width 0.5 tol, 1.4 tol from the edge
+        { 2.3 * tol, 2.8 * tol, false },  // width 0.5 tol, 2.8 tol from it
+    };
+    for (const Case &c : cases) {
+        kerf_region *r = assembled({ strip(c.y0, c.y1) });
+        INFO("strip from " << c.y0 / tol << " to " << c.y1 / tol << " tol");
+        REQUIRE(kerf__trim_drop_duplicates(r, tol, nullptr) == 0);
+        CHECK(r->count == (c.dropped ? 1u : 2u));
+        kerf_region_free(r);
+    }
+}
+
+TEST_CASE("a sliver with a spike 3 tol out at an eighth of a side is no duplicate (KERF_TRIM_DUP_SAMPLES)",
+          "[trim][rules]")
+{
+    // drop_duplicates samples each segment at KERF_TRIM_DUP_SAMPLES + 1
+    // points.  A thin loop along the square's bottom edge: a line (2, y) ->
+    // (8, y) and back by a quintic whose height above y is c t (t - 1/4)
+    // (t - 1/2) (t - 3/4) (t - 1), 3 tol at t = 1/8, zero at the quarters:
+    // seen at 8 samples, the loop is kept; at 4 it would pass for a sliver
+    // and the boundary there be lost.  (More samples only cost more: they
+    // find nothing the tolerance asks for.)
+    const double tol = 1e-3, y = 0.5 * tol, n = 5;
+    const double roots[5] = { 0.0, 0.25, 0.5, 0.75, 1.0 };
+    double a[6] = { 1, 0, 0, 0, 0, 0 }; // power coefficients of the product, a[i] t^i
+    for (double r : roots) {
+        for (int i = 5; i >= 0; --i) a[i] = (i > 0 ? a[i - 1] : 0.0) - r * a[i];
+    }
+    double at8 = 0.0;
+    for (int i = 5; i >= 0; --i) at8 = at8 * 0.125 + a[i];
+    const double c = 3.0 * tol / at8;
+    // Bernstein coefficients b_k = sum_{i <= k} C(k, i) / C(n, i) a_i
+    kt::Seg top, bottom;
+    top.degree = 5;
+    for (int k = 0; k <= 5; ++k) {
+        double b = 0.0, ck = 1.0;
+        for (int i = 0; i <= k; ++i) {
+            double cn = 1.0;
+            for (int j = 0; j < i; ++j) cn = cn * (n - j) / (j + 1);
+            b += ck / cn * a[i];
+            ck = ck * (k - i) / (i + 1);
+        }
+        top.pts.push_back(8.0 - 6.0 * k / 5.0);
+        top.pts.push_back(y + c * b);
+    }
+    bottom.degree = 1;
+    bottom.pts = { 2, y, 8, y };
+    kerf_bezier v[2] = { bottom.view(), top.view() };
+    // the spike's height, from the Bezier itself
+    double q[2];
+    REQUIRE(kerf_bezier_eval(&v[1], 0.125, q, nullptr) == KERF_OK);
+    REQUIRE(std::fabs(q[1] - y - 3.0 * tol) < 1e-12);
+    kerf_curve *loop = nullptr;
+    REQUIRE(kerf_curve_from_beziers(2, v, 1, nullptr, &loop, nullptr) == KERF_OK);
+    kerf_region *r = assembled({});
+    r->loops[r->count++] = loop;
+    REQUIRE(kerf__trim_drop_duplicates(r, tol, nullptr) == 0);
+    CHECK(r->count == 2u);
+    kerf_region_free(r);
+}
