@@ -827,3 +827,51 @@ TEST_CASE("a sliver with a spike 3 tol out at an eighth of a side is no duplicat
     CHECK(r->count == 2u);
     kerf_region_free(r);
 }
+
+TEST_CASE("a stretch where the offset runs backwards narrower than 1/64 of its segment gets its evolute piece "
+          "(the stretches from the cusps, not from 64 samples)",
+          "[trim][rules]")
+{
+    // The cubic (0, 0), (1.2, 0), (1, 0), (1, 1) bends sharply near t =
+    // 0.49 (k = 5.105); at d = -1 / (0.999 k) its offset runs backwards,
+    // 1 + d k < 0, on [0.48655, 0.49480] only, between two of 64 samples
+    // (which found none of it).  The evolute piece over that stretch
+    // (kerf__trim_push_evolute, trim/evolute.c) runs between the offset's
+    // two cusps, the centres of curvature there (bisection on 1 + d k).
+    kt::Seg c;
+    c.degree = 3;
+    c.pts = { 0, 0, 1.2, 0, 1, 0, 1, 1 };
+    kerf_bezier b = c.view();
+    const double d = -0.196090272;
+    auto factor = [&](double t) {
+        kerf_frame f;
+        REQUIRE(kerf_bezier_frame(&b, t, &f, nullptr) == KERF_OK);
+        return 1.0 + d * f.curvature;
+    };
+    auto root = [&](double lo, double hi) { // factor(lo), factor(hi) of opposite signs
+        bool neg_lo = factor(lo) < 0;
+        for (int it = 0; it < 60; ++it) {
+            double m = 0.5 * (lo + hi);
+            ((factor(m) < 0) == neg_lo ? lo : hi) = m;
+        }
+        return 0.5 * (lo + hi);
+    };
+    REQUIRE(factor(0.4905) < 0);
+    double t0 = root(0.47, 0.4905), t1 = root(0.4905, 0.51);
+    for (int k = 0; k <= 64; ++k) REQUIRE(!(t0 <= k / 64.0 && k / 64.0 <= t1));
+    plist l = {};
+    l.alloc = nullptr;
+    REQUIRE(kerf__trim_push_evolute(&l, &b, d) == 0);
+    REQUIRE(l.count >= 1);
+    double first[2], last[2];
+    kerf__trim_pend(&l.p[0], 0, first);
+    kerf__trim_pend(&l.p[l.count - 1], 1, last);
+    for (int e = 0; e < 2; ++e) {
+        kerf_frame f;
+        REQUIRE(kerf_bezier_frame(&b, e ? t1 : t0, &f, nullptr) == KERF_OK);
+        const double *got = e ? last : first;
+        double want[2] = { f.point[0] + d * f.normal[0], f.point[1] + d * f.normal[1] };
+        CHECK(std::hypot(got[0] - want[0], got[1] - want[1]) < 1e-6);
+    }
+    kerf__trim_plist_free(&l);
+}

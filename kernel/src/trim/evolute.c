@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "trim_internal.h"
+#include "offset_internal.h"
 
 /* Pieces of the rational rows h (x w, y w, w; degree m) over [0, 1] with
  * weights of one sign, halved until they are (at most `depth` times), in
@@ -44,24 +45,6 @@ static int push_rows(plist *l, size_t m, const double *h, int depth)
     if (depth == 0) return 0; /* the weight vanishes in there: left out */
     kerf__split_rows(m, 3, h, 0.5, left, right);
     return push_rows(l, m, left, depth - 1) || push_rows(l, m, right, depth - 1) ? -1 : 0;
-}
-
-/* Samples along a segment for the stretches where 1 + d k < 0. */
-#define KERF_TRIM_EVOLUTE_SAMPLES 64
-
-/* The parameter between a (factor < 0) and b (factor >= 0) where s's speed
- * factor changes sign (bisection; the offset's cusp there). */
-static double factor_root(const kerf_bezier *s, double d, double a, double b)
-{
-    int it;
-    for (it = 0; it < 60 && fabs(b - a) > 1e-14; ++it) {
-        double mid = 0.5 * (a + b);
-        if (kerf__trim_speed_factor(s, d, mid) < 0)
-            a = mid;
-        else
-            b = mid;
-    }
-    return b;
 }
 
 /* The Bernstein polynomial c of degree N, whose true degree is below N,
@@ -213,38 +196,22 @@ static int rows_one_point(size_t m, const double *h, double size)
 int kerf__trim_push_evolute(plist *l, const kerf_bezier *s, double d)
 {
     double h[3 * (KERF_MAX_DEGREE + 1)], lo[3 * (KERF_MAX_DEGREE + 1)], hi[3 * (KERF_MAX_DEGREE + 1)];
-    double start = -1.0, prev = 0.0;
-    size_t m;
-    int k, neg;
+    double cut[KERF_OFF_CUSPS_MAX + 2];
+    size_t m, nc, k;
+    kerf__prog P;
     if (!kerf__trim_has_evolute(s)) return 0;
     m = evolute_rows(s, h);
     if (s->weights && rows_one_point(m, h, seg_size(s))) return 0;
-    /* the stretches, by samples and bisection at each change of sign */
-    neg = kerf__trim_speed_factor(s, d, 0.0) < 0;
-    if (neg) start = 0.0;
-    for (k = 1; k <= KERF_TRIM_EVOLUTE_SAMPLES; ++k) {
-        double t = (double)k / KERF_TRIM_EVOLUTE_SAMPLES, a, b;
-        int now = kerf__trim_speed_factor(s, d, t) < 0;
-        if (now && !neg) start = factor_root(s, d, t, prev);
-        if (now == neg && k < KERF_TRIM_EVOLUTE_SAMPLES) {
-            prev = t;
-            continue;
-        }
-        if (!now && neg) {
-            /* a stretch [start, its end] */
-            a = start;
-            b = factor_root(s, d, prev, t);
-        } else if (now && k == KERF_TRIM_EVOLUTE_SAMPLES) {
-            a = start;
-            b = 1.0;
-        } else {
-            neg = now;
-            prev = t;
-            continue;
-        }
-        neg = now;
-        prev = t;
-        if (!(b > a)) continue;
+    /* the stretches: between the offset's cusps (where 1 + d k changes
+     * sign, the driver's cusp search: roots of its polynomial), each
+     * negative where its middle is */
+    kerf__prog_init(&P, s, d);
+    cut[0] = 0.0;
+    nc = 1 + kerf__off_segment_cusps(&P, cut + 1, KERF_OFF_CUSPS_MAX);
+    cut[nc++] = 1.0;
+    for (k = 0; k + 1 < nc; ++k) {
+        double a = cut[k], b = cut[k + 1];
+        if (!(b > a) || !(kerf__trim_speed_factor(s, d, 0.5 * (a + b)) < 0)) continue;
         kerf__split_rows(m, 3, h, a, lo, hi);
         if (b < 1) {
             double keep[3 * (KERF_MAX_DEGREE + 1)];
