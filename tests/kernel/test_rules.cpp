@@ -284,8 +284,10 @@ TEST_CASE("a chain that runs into a dead end three pieces past a fork goes back 
     push_line(&kept, PIECE_OFFSET, 1.4, 1.5, 1.5, 1.8);
     push_line(&kept, PIECE_OFFSET, 1, 1, 0, 1);
     push_line(&kept, PIECE_OFFSET, 0, 1, 0, 0);
-    kerf_region *r = kerf__trim_region_new(nullptr, 4);
+    kerf_region *r = kerf__trim_region_new(nullptr, 1);
     REQUIRE(r);
+    kerf__free(nullptr, r->loops); // build_loops gives the region its loops (as region_offset does)
+    r->loops = nullptr;
     double sharpest = 0.5 * M_PI;
     REQUIRE(kerf__trim_build_loops(&kept, 10 * tol, tol, 0.0, 0, nullptr, r, &sharpest) == KERF_OK);
     size_t closed = 0, open = 0;
@@ -325,8 +327,10 @@ TEST_CASE("kept pieces whose ends are 7 tol apart chain into a loop; 14 tol apar
         push_line(&kept, PIECE_OFFSET, 1, 0, 1, 1);
         push_line(&kept, PIECE_OFFSET, 1, 1, 0, 1);
         push_line(&kept, PIECE_OFFSET, 0, 1, 0, 0);
-        kerf_region *r = kerf__trim_region_new(nullptr, 4);
+        kerf_region *r = kerf__trim_region_new(nullptr, 1);
         REQUIRE(r);
+        kerf__free(nullptr, r->loops); // build_loops gives the region its loops
+        r->loops = nullptr;
         double sharpest = 0.5 * M_PI;
         REQUIRE(kerf__trim_build_loops(&kept, KERF_TRIM_JOIN * tol, tol, 0.0, 0, nullptr, r, &sharpest) == KERF_OK);
         INFO("gap " << f << " tol");
