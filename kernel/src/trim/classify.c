@@ -28,7 +28,6 @@
 #define KERF_TRIM_CLOSE_DEGREE 7
 #define KERF_TRIM_CLOSE_DEPTH 40
 
-
 static int cmp_iseg_points(const void *x, const void *y)
 {
     uintptr_t a = (uintptr_t)(*(const iseg *const *)x)->seg.points, b = (uintptr_t)(*(const iseg *const *)y)->seg.points;
