@@ -37,6 +37,10 @@ struct Region {
     ~Region() { kerf_region_free(r); }
 };
 
+// (Control points are assigned as std::vector<double>{...}: gcc 12 at -O3
+// warns a false -Wnonnull where an initializer list is copied into an
+// empty vector.)
+
 // The closed loop of the polygon p (line segments), unprocessed: as chaining
 // hands it to untangle.
 kerf_curve *polygon_loop(const Poly &p)
@@ -46,7 +50,7 @@ kerf_curve *polygon_loop(const Poly &p)
         kt::Seg s;
         s.degree = 1;
         const auto &a = p[i], &b = p[(i + 1) % p.size()];
-        s.pts = { a[0], a[1], b[0], b[1] };
+        s.pts = std::vector<double>{ a[0], a[1], b[0], b[1] };
         segs.push_back(s);
     }
     std::vector<kerf_bezier> v;
@@ -438,7 +442,7 @@ TEST_CASE("a cusp where |dk/ds| is 0.7e-6 k^2 is extraordinary, at 1.4e-6 k^2 or
     // k touches 0 rather than crossing it) where |dk/ds| <= 1e-6 k^2.
     kt::Seg par;
     par.degree = 2;
-    par.pts = { -1, 1, 0, -1, 1, 1 };
+    par.pts = std::vector<double>{ -1, 1, 0, -1, 1, 1 };
     kerf_bezier b = par.view();
     kerf_curve *c = nullptr;
     REQUIRE(kerf_curve_from_beziers(1, &b, 0, nullptr, &c, nullptr) == KERF_OK);
@@ -517,10 +521,10 @@ TEST_CASE("a hook that crosses back over its own line within 4 tol is cut out th
     const double tol = 1e-3;
     kt::Seg a, hook, back;
     a.degree = back.degree = 1;
-    a.pts = { 0, 0, 10, 0 };
+    a.pts = std::vector<double>{ 0, 0, 10, 0 };
     hook.degree = 3;
-    hook.pts = { 10, 0, 9.97, -0.0015, 9.97, 0.015, 0, 5 };
-    back.pts = { 0, 5, 0, 0 };
+    hook.pts = std::vector<double>{ 10, 0, 9.97, -0.0015, 9.97, 0.015, 0, 5 };
+    back.pts = std::vector<double>{ 0, 5, 0, 0 };
     kerf_bezier v[3] = { a.view(), hook.view(), back.view() };
     kerf_curve *c = nullptr;
     REQUIRE(kerf_curve_from_beziers(3, v, 1, nullptr, &c, nullptr) == KERF_OK);
@@ -546,7 +550,7 @@ kerf_curve *ellipse_loop(double A, double B, int n, double rot)
         double h = 4.0 / 3.0 * std::tan(0.25 * (a1 - a0));
         kt::Seg s;
         s.degree = 3;
-        s.pts = { A * std::cos(a0), B * std::sin(a0),
+        s.pts = std::vector<double>{ A * std::cos(a0), B * std::sin(a0),
                   A * std::cos(a0) - h * A * std::sin(a0), B * std::sin(a0) + h * B * std::cos(a0),
                   A * std::cos(a1) + h * A * std::sin(a1), B * std::sin(a1) - h * B * std::cos(a1),
                   A * std::cos(a1), B * std::sin(a1) };
@@ -709,24 +713,19 @@ TEST_CASE("a closed loop at 1e6 whose ends miss by 0.7e-12 of that closes; by 1.
     const double m = 1e6;
     for (double f : { 0.7, 1.4 }) {
         double g = f * 1e-12 * m;
-        kerf_curve *c = polygon_loop({ { m, m }, { m + 1, m }, { m + 1, m + 1 }, { m, m + 1 } });
-        // move the chain's last point off its first by g (the closing
-        // segment's end)
-        size_t n = kerf_curve_segment_count(c);
+        // the square (m, m) - (m + 1, m + 1), its closing side ending g above
+        // its start
+        const double xy[5][2] = { { m, m }, { m + 1, m }, { m + 1, m + 1 }, { m, m + 1 }, { m, m + g } };
         std::vector<kt::Seg> segs;
-        for (size_t i = 0; i < n; ++i) {
-            kerf_bezier s;
-            REQUIRE(kerf_curve_segment(c, i, &s, nullptr, nullptr, nullptr) == KERF_OK);
-            kt::Seg t;
-            t.degree = s.degree;
-            t.pts.assign(s.points, s.points + 2 * (s.degree + 1));
-            segs.push_back(t);
+        for (int i = 0; i < 4; ++i) {
+            kt::Seg e;
+            e.degree = 1;
+            e.pts = std::vector<double>{ xy[i][0], xy[i][1], xy[i + 1][0], xy[i + 1][1] };
+            segs.push_back(e);
         }
-        kerf_curve_free(c);
-        segs.back().pts[3] += g;
         std::vector<kerf_bezier> v;
         for (const kt::Seg &s : segs) v.push_back(s.view());
-        c = nullptr;
+        kerf_curve *c = nullptr;
         kerf_status made = kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr);
         INFO("gap " << f << "e-12 of 1e6: " << kerf_status_str(made));
         REQUIRE(made == KERF_OK);
@@ -817,7 +816,7 @@ TEST_CASE("a sliver with a spike 3 tol out at an eighth of a side is no duplicat
         top.pts.push_back(y + c * b);
     }
     bottom.degree = 1;
-    bottom.pts = { 2, y, 8, y };
+    bottom.pts = std::vector<double>{ 2, y, 8, y };
     kerf_bezier v[2] = { bottom.view(), top.view() };
     // the spike's height, from the Bezier itself
     double q[2];
@@ -844,7 +843,7 @@ TEST_CASE("a stretch where the offset runs backwards narrower than 1/64 of its s
     // two cusps, the centres of curvature there (bisection on 1 + d k).
     kt::Seg c;
     c.degree = 3;
-    c.pts = { 0, 0, 1.2, 0, 1, 0, 1, 1 };
+    c.pts = std::vector<double>{ 0, 0, 1.2, 0, 1, 0, 1, 1 };
     kerf_bezier b = c.view();
     const double d = -0.196090272;
     auto factor = [&](double t) {
