@@ -41,6 +41,16 @@ struct Region {
 // warns a false -Wnonnull where an initializer list is copied into an
 // empty vector.)
 
+// The closed chain of the segments segs.
+kerf_curve *closed_curve(const std::vector<kt::Seg> &segs)
+{
+    std::vector<kerf_bezier> v;
+    for (const kt::Seg &s : segs) v.push_back(s.view());
+    kerf_curve *c = nullptr;
+    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr) == KERF_OK);
+    return c;
+}
+
 // The closed loop of the polygon p (line segments), unprocessed: as chaining
 // hands it to untangle.
 kerf_curve *polygon_loop(const Poly &p)
@@ -53,11 +63,7 @@ kerf_curve *polygon_loop(const Poly &p)
         s.pts = std::vector<double>{ a[0], a[1], b[0], b[1] };
         segs.push_back(s);
     }
-    std::vector<kerf_bezier> v;
-    for (const kt::Seg &s : segs) v.push_back(s.view());
-    kerf_curve *c = nullptr;
-    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr) == KERF_OK);
-    return c;
+    return closed_curve(segs);
 }
 
 // The closed polygon p as a region (one loop of line segments).
@@ -478,10 +484,7 @@ TEST_CASE("circles of radius 1e3 to 1e8 grow and shrink by 1 within tol 1e-3 to 
             if (tol < 1e-13 * R * 1.0000001) continue; // refused: below double precision there
             std::vector<kt::Seg> q;
             for (int k = 0; k < 4; ++k) q.push_back(kt::arc(0, 0, R, k * M_PI / 2, (k + 1) * M_PI / 2));
-            std::vector<kerf_bezier> v;
-            for (const kt::Seg &s : q) v.push_back(s.view());
-            kerf_curve *c = nullptr;
-            REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr) == KERF_OK);
+            kerf_curve *c = closed_curve(q);
             Region in;
             const kerf_curve *cs[1] = { c };
             REQUIRE(kerf_region_from_curves(1, cs, tol, nullptr, &in.r, nullptr) == KERF_OK);
@@ -556,11 +559,7 @@ kerf_curve *ellipse_loop(double A, double B, int n, double rot)
                   A * std::cos(a1), B * std::sin(a1) };
         segs.push_back(s);
     }
-    std::vector<kerf_bezier> v;
-    for (const kt::Seg &s : segs) v.push_back(s.view());
-    kerf_curve *c = nullptr;
-    REQUIRE(kerf_curve_from_beziers(v.size(), v.data(), 1, nullptr, &c, nullptr) == KERF_OK);
-    return c;
+    return closed_curve(segs);
 }
 
 // The largest deviation of loop c's points (9 a segment) from |d| away from
@@ -676,12 +675,7 @@ TEST_CASE("a ring 0.1 wide of radius 500, its circles in exact arcs, nests and o
             for (int k = 0; k < 4; ++k) o.push_back(kt::arc(0, 0, 500.1, k * M_PI / 2, (k + 1) * M_PI / 2));
             for (int k = 0; k < n2; ++k)
                 h.push_back(kt::arc(0, 0, 500.0, 0.3 + 2 * M_PI * k / n2, 0.3 + 2 * M_PI * (k + 1) / n2));
-            kerf_curve *outer = nullptr, *hole = nullptr;
-            std::vector<kerf_bezier> vo, vh;
-            for (const kt::Seg &s : o) vo.push_back(s.view());
-            for (const kt::Seg &s : h) vh.push_back(s.view());
-            REQUIRE(kerf_curve_from_beziers(vo.size(), vo.data(), 1, nullptr, &outer, nullptr) == KERF_OK);
-            REQUIRE(kerf_curve_from_beziers(vh.size(), vh.data(), 1, nullptr, &hole, nullptr) == KERF_OK);
+            kerf_curve *outer = closed_curve(o), *hole = closed_curve(h);
             const kerf_curve *cs[2] = { outer, hole };
             Region in, out;
             REQUIRE(kerf_region_from_curves(2, cs, 1e-9, nullptr, &in.r, nullptr) == KERF_OK);
